@@ -1,0 +1,63 @@
+# surfnav: the pipeline is codegen/robots/*.toml → (CasADi, codegen/build.py) → codegen/tapes/*.json
+#          → (askama renderer, crate surfnav-codegen) → generated/ (crate surfnav-generated) → src/.
+
+VENV      ?= .venv
+PYTHON    ?= python3
+PY        := $(VENV)/bin/python
+STAMP     := $(VENV)/.requirements-installed
+CARGO     ?= cargo
+# One optimised profile for every test: the simulation-heavy tests need it, and building the workspace once
+# in one profile is faster on a 2-core machine than a debug and a release build.
+TEST_PROFILE ?= test-opt
+
+.PHONY: all codegen codegen-check render render-check test run bench lint clean-venv
+
+all: test
+
+# The venv is made from the exactly pinned requirements, and remade when they change.
+$(STAMP): codegen/requirements.txt
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r codegen/requirements.txt
+	@touch $@
+
+## codegen: rebuild the tapes and CasADi's C from the robot files, then render and format generated/.
+codegen: $(STAMP)
+	$(PY) codegen/build.py
+	$(MAKE) --no-print-directory render
+
+## render: only the Rust half (tapes → generated/), no Python needed.
+render:
+	$(CARGO) run --quiet --profile $(TEST_PROFILE) -p surfnav-codegen -- render --tapes codegen/tapes --out generated
+
+## codegen-check: regenerate into a temporary folder and fail with a diff if anything committed differs.
+codegen-check: $(STAMP)
+	@tmp=$$(mktemp -d) && trap 'rm -rf "$$tmp"' EXIT && \
+	$(PY) codegen/build.py --out-tapes "$$tmp/tapes" --out-c "$$tmp/casadi_c" >/dev/null && \
+	if ! diff -ru codegen/tapes "$$tmp/tapes" || ! diff -ru codegen/casadi_c "$$tmp/casadi_c"; then \
+	  echo "codegen/tapes or codegen/casadi_c is not up to date with codegen/robots and codegen/model: run \`make codegen\` and commit the result"; \
+	  exit 1; \
+	fi
+	@echo "codegen-check: codegen/tapes and codegen/casadi_c are up to date"
+	$(MAKE) --no-print-directory render-check
+
+## render-check: the Rust half of codegen-check (generated/ against the committed tapes).
+render-check:
+	$(CARGO) run --quiet --profile $(TEST_PROFILE) -p surfnav-codegen -- check --tapes codegen/tapes --out generated
+
+## test: the drift check, every test of the workspace, and a no_std build of the generated crate.
+test: codegen-check
+	$(CARGO) test --workspace --profile $(TEST_PROFILE)
+	$(CARGO) build -p surfnav-generated --no-default-features --profile $(TEST_PROFILE)
+
+lint:
+	$(CARGO) clippy --workspace --all-targets --profile $(TEST_PROFILE) -- -D warnings
+
+## run: the paper's scenario end to end.
+run:
+	$(CARGO) run --release -- run
+
+bench:
+	$(CARGO) bench --workspace
+
+clean-venv:
+	rm -rf $(VENV)

@@ -1,0 +1,153 @@
+"""The factors of β: proximity of the robot to obstacles, the surface, bad regions, singularities and joint
+limits (paper §III-A, §III-B, §IV-B; docs/navigation.md, "Proximity factors").
+
+Every factor is b(u, s) = tanh(u/s): u = 0 on contact, u > 0 clear, s > 0 a scale, so that each factor is about
+1 away from its obstacle and a product of many of them does not flatten φ (DESIGN.md, "Numerics"). This
+module builds the clearances u and the factors; `navigation` multiplies them into the β of each mode.
+
+Scalars and 3-vectors are those of `kinematics` (CasADi `SX` or exact `float`, vectors as lists), so that the
+robot file's constants fold before they reach CasADi.
+"""
+
+import math
+
+import casadi as ca
+
+from .kinematics import DHJoint, Scalar, Vec3, cross, dot, mat_vec, mul, plus, sub
+from .params import BadRegion, Ellipsoid
+from .robot import Robot
+
+_E_Z: Vec3 = [0.0, 0.0, 1.0]
+# Twist angles closer than this to 0 or ±π/2 count as exact for the structural checks of `check_anthropomorphic`.
+_ANGLE_TOLERANCE = 1e-12
+
+
+def factor(u: Scalar, inverse_scale: Scalar) -> ca.SX:
+    """b(u, s) = tanh(u/s), with 1/s computed once per factor family (one product here, not a division)."""
+    return ca.tanh(u * inverse_scale)
+
+
+def masked(active: ca.SX, b: ca.SX) -> ca.SX:
+    """1 + if_else_zero(active, b − 1): b for a used slot, exactly 1 for an unused one.
+
+    The selection, not a product m·(b − 1), is what keeps an unused slot's numbers (zero axes, say) from leaking
+    a NaN or an infinity into β; CasADi differentiates it into if_else_zero(active, ∂b), so its derivatives are
+    masked alike.
+    """
+    return 1 + ca.if_else(active, b - 1, 0)
+
+
+class EllipsoidMetric:
+    """An ellipsoid (centre c, semi-axes a, rotation R) prepared once for the clearances of every robot part.
+
+    The clearance of a sphere (centre x, radius r) is u = ‖A⁻¹Rᵀ(x − c)‖² − (1 + r/min(a))², A = diag(a): the
+    Minkowski sum of the ellipsoid and the ball lies inside the ellipsoid scaled by 1 + r/min(a) (triangle
+    inequality in the A⁻¹ norm), so u > 0 implies clearance, exactly for a spherical obstacle. The rows of
+    A⁻¹Rᵀ (column i of R over a_i) and 1/min(a) = max(1/a_i) are shared by every sphere tested against it.
+    """
+
+    def __init__(self, ellipsoid: Ellipsoid):
+        inverse_axes = [1 / ellipsoid.axes[i] for i in range(3)]
+        self.center: Vec3 = [ellipsoid.center[i] for i in range(3)]
+        self.rows = [[inverse_axes[i] * ellipsoid.rotation[r, i] for r in range(3)] for i in range(3)]
+        # max(1/a_i) equals 1/min(a_i) exactly (rounding is monotonic) and saves a division.
+        self.inverse_min_axis = ca.fmax(ca.fmax(inverse_axes[0], inverse_axes[1]), inverse_axes[2])
+
+    def clearance(self, center: Vec3, radius: float) -> ca.SX:
+        """u of a sphere of `radius` (≥ 0, a robot file constant) at `center`; radius 0 is a point."""
+        d = sub(center, self.center)
+        x = [dot(row, d) for row in self.rows]
+        distance2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
+        if radius == 0.0:
+            return distance2 - 1
+        grown = 1 + radius * self.inverse_min_axis
+        return distance2 - grown * grown
+
+
+def bad_region_clearance(p: Vec3, region: BadRegion) -> ca.SX:
+    """u = (‖p − b_k‖² − ρ_k²)/ρ_k² of the end effector at p and the bad region's sphere (b_k, ρ_k)."""
+    d = sub(p, [region.center[i] for i in range(3)])
+    radius2 = region.radius * region.radius
+    return (dot(d, d) - radius2) / radius2
+
+
+def joint_limit_clearance(q: ca.SX, limits: tuple[float, float]) -> ca.SX:
+    """u = (q_i − lo_i)(hi_i − q_i) (rad²): positive strictly inside the joint's range, 0 at either stop."""
+    lower, upper = limits
+    return (q - lower) * (upper - q)
+
+
+def check_anthropomorphic(robot: Robot) -> None:
+    """Refuse a robot that the three singularity factors do not describe.
+
+    They are those of an anthropomorphic arm with a spherical wrist (docs/navigation.md): six joints, joints
+    2 and 3 parallel (α₂ = 0), the wrist axes meeting at one point, the wrist centre o₄ (a₄ = a₅ = d₅ = 0).
+    """
+    if robot.nq != 6:
+        raise ValueError(f"{robot.name}: the singularity factors need 6 joints, the robot has {robot.nq}")
+    links = robot.links
+    if abs(math.remainder(links[1].alpha, 2 * math.pi)) > _ANGLE_TOLERANCE:
+        raise ValueError(f"{robot.name}: the elbow factor needs joints 2 and 3 parallel (alpha of link 2 = 0)")
+    if links[3].a != 0.0 or links[4].a != 0.0 or links[4].d != 0.0:
+        raise ValueError(f"{robot.name}: the wrist factors need a spherical wrist (a4 = a5 = d5 = 0)")
+
+
+def _translation(joint: DHJoint) -> Vec3:
+    """p_i = (a cos θ, a sin θ, d): frame i's origin in frame i−1, in frame i−1's axes."""
+    return [mul(joint.a, joint.cos), mul(joint.a, joint.sin), joint.d]
+
+
+def _elbow_to_wrist(joints: list[DHJoint]) -> Vec3:
+    """o₄ − o₂ in frame 2's axes, p₃ + R₃p₄: a function of q₃ alone."""
+    return [plus(a, b) for a, b in zip(_translation(joints[2]), joints[2].rotate(_translation(joints[3])))]
+
+
+def wrist_singularity(joints: list[DHJoint]) -> ca.SX:
+    """s_w² = ‖z₃ × z₅‖² = 1 − (z₃·z₅)² (§III-B): 0 when the axes of joints 4 and 6 line up (sin²q₅ for the PUMA).
+
+    z₃·z₅ is read in frame 3's axes, where z₃ = e_z and z₅ = R₄R₅e_z depends on q₄, q₅ only.
+    """
+    c = joints[3].axis_component(joints[4].rotate(_E_Z))
+    return 1 - c * c
+
+
+def elbow_singularity(joints: list[DHJoint]) -> Scalar:
+    """s_e² with s_e = ((o₂ − o₁) × (o₄ − o₂))·z₁ / ‖o₂ − o₁‖ (§III-B): 0 with the arm stretched or folded.
+
+    A triple product does not depend on the axes it is written in: in frame 2's axes o₂ − o₁ = R₂ᵀp₂ and z₁ are
+    constants and o₄ − o₂ depends on q₃ alone, so s_e = k·(o₄ − o₂) with k = (z₁ × (o₂ − o₁))/‖o₂ − o₁‖ a
+    constant vector, and ‖o₂ − o₁‖ = √(a₂² + d₂²) is a DH constant.
+    """
+    upper_arm = joints[1].origin_in_link()
+    z1 = [0.0, joints[1].sin_alpha, joints[1].cos_alpha]
+    length = math.hypot(joints[1].a, joints[1].d)
+    k = [x / length for x in cross(z1, upper_arm)]
+    s = dot(k, _elbow_to_wrist(joints))
+    return s * s
+
+
+def shoulder_singularity(joints: list[DHJoint]) -> Scalar:
+    """s_s² with s_s = (z₀ × z₁)·(o₄ − o₀) (§III-B): 0 with the wrist centre in the plane of z₀ and z₁ through
+    the shoulder, where joint 1 cannot move it across that plane.
+
+    Written in frame 1's axes, z₀ = R₁ᵀe_z and z₁ = e_z are constants and o₄ − o₀ = R₁ᵀp₁ + p₂ + R₂(o₄ − o₂)
+    depends on q₂, q₃ only.
+    """
+    z0 = [0.0, joints[0].sin_alpha, joints[0].cos_alpha]
+    k = cross(z0, _E_Z)
+    wrist = [
+        plus(plus(a, b), c)
+        for a, b, c in zip(
+            joints[0].origin_in_link(), _translation(joints[1]), joints[1].rotate(_elbow_to_wrist(joints))
+        )
+    ]
+    s = dot(k, wrist)
+    return s * s
+
+
+def sphere_centers(robot: Robot, poses) -> list[Vec3]:
+    """Centres of the robot file's spheres in the base frame, o_i + R_i·centre, in the file's order."""
+    return [
+        [plus(o, c) for o, c in zip(poses[s.link - 1][1], mat_vec(poses[s.link - 1][0], list(s.center)))]
+        for s in robot.spheres
+    ]

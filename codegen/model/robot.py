@@ -1,0 +1,228 @@
+"""Reading and checking a robot file (`codegen/robots/<name>.toml`).
+
+The robot file is the single source of truth for a manipulator's parameters: this script and the Rust runtime
+both read it, and no value in it is copied into code. This module reads the fields that the symbolic model
+needs and checks each one, so that a mistake stops the build with one line naming the file and the field
+instead of surfacing later as a wrong number in generated code. Fields the model does not use (the runtime's
+velocity and torque limits, for example) are left to their own readers.
+"""
+
+import math
+import re
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+# The name prefixes every generated function and, upper-cased, every constant: it must be a Rust identifier.
+_NAME = re.compile(r"[a-z][a-z0-9_]*")
+
+
+class RobotFileError(ValueError):
+    """A robot file that cannot be read or fails a check; the message is one line naming file and field."""
+
+
+@dataclass(frozen=True)
+class Link:
+    """One link of a serial chain and the revolute joint that moves it, standard DH convention.
+
+    Frame i follows joint i; its transform from frame i-1 is Rz(q_i + offset) Tz(d) Tx(a) Rx(alpha).
+    `com` is the centre of mass in frame i, `inertia` = (Ixx, Iyy, Izz, Ixy, Iyz, Ixz) about the centre of mass
+    in frame i's axes; SI units throughout (m, rad, kg, kg·m²).
+    """
+
+    a: float
+    d: float
+    alpha: float
+    offset: float
+    mass: float
+    com: tuple[float, float, float]
+    inertia: tuple[float, float, float, float, float, float]
+    motor_inertia: float
+    gear_ratio: float
+    q_limits: tuple[float, float]
+
+    @property
+    def armature(self) -> float:
+        """The motor's rotor inertia reflected to the joint side, G²·Jm (kg·m²)."""
+        return self.gear_ratio**2 * self.motor_inertia
+
+
+@dataclass(frozen=True)
+class Tool:
+    """Pose of the end effector in the last DH frame: a translation (m) and roll-pitch-yaw angles (rad)."""
+
+    translation: tuple[float, float, float]
+    rpy: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class Sphere:
+    """A sphere of the robot's volume for the obstacle functions (paper §III-A), fixed to one DH frame.
+
+    `link` is the frame's index, 1 … n (the base, frame 0, does not move); `center` is in that frame (m).
+    """
+
+    link: int
+    center: tuple[float, float, float]
+    radius: float
+
+
+@dataclass(frozen=True)
+class Capacities:
+    """Slots of the generated navigation functions' parameter vector (`[codegen]`, docs/navigation.md)."""
+
+    obstacles: int
+    bad_regions: int
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A serial manipulator with revolute joints, as its robot file describes it."""
+
+    name: str
+    gravity: tuple[float, float, float]
+    armature: bool
+    tool: Tool
+    links: tuple[Link, ...]
+    spheres: tuple[Sphere, ...]
+    capacities: Capacities
+
+    @property
+    def nq(self) -> int:
+        """Number of joints."""
+        return len(self.links)
+
+
+class _Table:
+    """A TOML table being read, with the dotted path of the field names for error messages."""
+
+    def __init__(self, file: str, table: dict, where: str = ""):
+        self._file = file
+        self._table = table
+        self._where = where
+
+    def error(self, key: str, message: str) -> RobotFileError:
+        return RobotFileError(f"{self._file}: {self._where}{key}: {message}")
+
+    def _get(self, key: str):
+        if key not in self._table:
+            raise self.error(key, "missing")
+        return self._table[key]
+
+    def _to_number(self, key: str, value) -> float:
+        # TOML booleans are Python ints: refuse them explicitly rather than read `true` as 1.0.
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.error(key, f"expected a number, got {value!r}")
+        if not math.isfinite(value):
+            raise self.error(key, f"expected a finite number, got {value!r}")
+        return float(value)
+
+    def number(self, key: str, minimum: float | None = None) -> float:
+        value = self._to_number(key, self._get(key))
+        if minimum is not None and value < minimum:
+            raise self.error(key, f"must be at least {minimum!r}, got {value!r}")
+        return value
+
+    def numbers(self, key: str, count: int) -> tuple[float, ...]:
+        value = self._get(key)
+        if not isinstance(value, list) or len(value) != count:
+            raise self.error(key, f"expected an array of {count} numbers, got {value!r}")
+        return tuple(self._to_number(key, v) for v in value)
+
+    def integer(self, key: str, minimum: int, maximum: int | None = None) -> int:
+        """A TOML integer (not a float, not a boolean) in [minimum, maximum]."""
+        value = self._get(key)
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise self.error(key, f"expected an integer, got {value!r}")
+        if value < minimum or (maximum is not None and value > maximum):
+            bounds = f"{minimum} … {maximum}" if maximum is not None else f"at least {minimum}"
+            raise self.error(key, f"must be {bounds}, got {value!r}")
+        return value
+
+    def boolean(self, key: str) -> bool:
+        value = self._get(key)
+        if not isinstance(value, bool):
+            raise self.error(key, f"expected true or false, got {value!r}")
+        return value
+
+    def string(self, key: str) -> str:
+        value = self._get(key)
+        if not isinstance(value, str):
+            raise self.error(key, f"expected a string, got {value!r}")
+        return value
+
+    def table(self, key: str) -> "_Table":
+        value = self._get(key)
+        if not isinstance(value, dict):
+            raise self.error(key, f"expected a table ([{key}]), got {value!r}")
+        return _Table(self._file, value, f"{self._where}{key}.")
+
+    def tables(self, key: str) -> list["_Table"]:
+        value = self._get(key)
+        if not isinstance(value, list) or not value or not all(isinstance(v, dict) for v in value):
+            raise self.error(key, f"expected one or more [[{key}]] tables")
+        return [_Table(self._file, v, f"{self._where}{key}[{i}].") for i, v in enumerate(value)]
+
+
+def _read_link(t: _Table) -> Link:
+    inertia = t.numbers("inertia", 6)
+    if min(inertia[:3]) < 0.0:
+        raise t.error("inertia", f"the moments Ixx, Iyy, Izz must not be negative, got {inertia[:3]!r}")
+    lower, upper = t.numbers("q_limits", 2)
+    if not lower < upper:
+        raise t.error("q_limits", f"expected [lower, upper] with lower < upper, got {[lower, upper]!r}")
+    return Link(
+        a=t.number("a"),
+        d=t.number("d"),
+        alpha=t.number("alpha"),
+        offset=t.number("offset"),
+        mass=t.number("mass", minimum=0.0),
+        com=t.numbers("com", 3),
+        inertia=inertia,
+        motor_inertia=t.number("motor_inertia", minimum=0.0),
+        gear_ratio=t.number("gear_ratio"),
+        q_limits=(lower, upper),
+    )
+
+
+def _read_sphere(t: _Table, n: int) -> Sphere:
+    # Frame 0, the base, does not move: a sphere on it would be a constant factor.
+    link = t.integer("link", 1, n)
+    radius = t.number("radius")
+    if not radius > 0.0:
+        raise t.error("radius", f"must be positive, got {radius!r}")
+    return Sphere(link=link, center=t.numbers("center", 3), radius=radius)
+
+
+def load_robot(path: Path, label: str | None = None) -> Robot:
+    """Read and check the robot file at `path`; error messages name it `label` (default: `path`).
+
+    Raises `RobotFileError` with a one-line message naming the file and the field at the first problem.
+    """
+    label = label or str(path)
+    try:
+        with open(path, "rb") as f:
+            top = _Table(label, tomllib.load(f))
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        raise RobotFileError(f"{label}: {e}") from e
+
+    name = top.string("name")
+    if not _NAME.fullmatch(name):
+        raise top.error("name", f"expected lowercase snake_case starting with a letter, got {name!r}")
+    if name != path.stem:
+        raise top.error("name", f"{name!r} differs from the file name {path.name!r}")
+    tool = top.table("tool")
+    links = tuple(_read_link(t) for t in top.tables("links"))
+    codegen = top.table("codegen")
+    return Robot(
+        name=name,
+        gravity=top.numbers("gravity", 3),
+        armature=top.boolean("armature"),
+        tool=Tool(translation=tool.numbers("translation", 3), rpy=tool.numbers("rpy", 3)),
+        links=links,
+        spheres=tuple(_read_sphere(t, len(links)) for t in top.tables("spheres")),
+        capacities=Capacities(
+            obstacles=codegen.integer("obstacle_capacity", 0),
+            bad_regions=codegen.integer("bad_region_capacity", 0),
+        ),
+    )

@@ -1,0 +1,206 @@
+//! The program the renderer optimises and prints: a tape in static single assignment (SSA) form.
+//!
+//! CasADi reuses work slots, so one slot holds many values over a tape's life. Lowering replaces each slot
+//! by the value it holds at each point ([`Operand`]): an SSA variable ([`Var`]) defined by one statement, an
+//! input element, or a constant. Constants and inputs are not statements of their own; they appear inline
+//! wherever they are used, so that a statement is exactly one arithmetic operation.
+
+use std::collections::BTreeMap;
+
+use crate::error::TapeError;
+use crate::op::Op;
+use crate::tape::{Instr, Tape};
+
+/// An SSA variable, printed `v<N>`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Var(pub u32);
+
+/// A value a statement reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Operand {
+    Var(Var),
+    /// Element `nz` (column-major) of input `arg`.
+    Input {
+        arg: usize,
+        nz: usize,
+    },
+    /// A finite constant.
+    Const(f64),
+}
+
+impl Operand {
+    /// A totally ordered identity of the operand, which tells two equal operands apart from two merely
+    /// numerically equal ones (`0.0` and `-0.0` differ here).
+    #[must_use]
+    pub fn key(self) -> (u8, u64, u64) {
+        match self {
+            Operand::Var(Var(v)) => (0, u64::from(v), 0),
+            Operand::Input { arg, nz } => (1, arg as u64, nz as u64),
+            Operand::Const(c) => (2, c.to_bits(), 0),
+        }
+    }
+}
+
+/// One operation of the program.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stmt {
+    /// `dst = op(args)`, with `args.len() == op.arity()`.
+    Op {
+        dst: Var,
+        op: Op,
+        args: Vec<Operand>,
+    },
+    /// `(sin, cos) = sin_cos(arg)`: a sine and a cosine of the same value in one call.
+    SinCos { sin: Var, cos: Var, arg: Operand },
+}
+
+impl Stmt {
+    /// The operands the statement reads.
+    #[must_use]
+    pub fn args(&self) -> &[Operand] {
+        match self {
+            Stmt::Op { args, .. } => args,
+            Stmt::SinCos { arg, .. } => std::slice::from_ref(arg),
+        }
+    }
+
+    /// The operands, to rewrite them.
+    pub fn args_mut(&mut self) -> &mut [Operand] {
+        match self {
+            Stmt::Op { args, .. } => args,
+            Stmt::SinCos { arg, .. } => std::slice::from_mut(arg),
+        }
+    }
+
+    /// The variables the statement defines: one, or two for [`Stmt::SinCos`].
+    #[must_use]
+    pub fn defs(&self) -> Vec<Var> {
+        match *self {
+            Stmt::Op { dst, .. } => vec![dst],
+            Stmt::SinCos { sin, cos, .. } => vec![sin, cos],
+        }
+    }
+}
+
+/// A straight-line program: statements in order, then each output's elements (column-major).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Program {
+    pub stmts: Vec<Stmt>,
+    pub outputs: Vec<Vec<Operand>>,
+    /// One more than the largest variable number in use: the next fresh variable.
+    pub next_var: u32,
+}
+
+impl Program {
+    /// Lowers a validated tape to SSA form: one statement per arithmetic instruction, `OP_ASSIGN` included
+    /// (copy propagation removes it).
+    ///
+    /// # Errors
+    ///
+    /// An instruction that reads a work slot no earlier instruction wrote, or an output element that is
+    /// written twice or never.
+    pub fn lower(tape: &Tape) -> Result<Program, TapeError> {
+        let mut slots: Vec<Option<Operand>> = vec![None; tape.n_work];
+        let mut outputs: Vec<Vec<Option<Operand>>> =
+            tape.outputs.iter().map(|o| vec![None; o.numel()]).collect();
+        let mut program = Program {
+            stmts: Vec::new(),
+            outputs: Vec::new(),
+            next_var: 0,
+        };
+        for (index, ins) in tape.instructions.iter().enumerate() {
+            let read = |w: usize, op: &str| {
+                slots[w].ok_or_else(|| TapeError::Instruction {
+                    index,
+                    op: op.to_owned(),
+                    message: format!("reads work slot {w} before any instruction writes it"),
+                })
+            };
+            match *ins {
+                Instr::Input { dst, arg, nz } => slots[dst] = Some(Operand::Input { arg, nz }),
+                Instr::Const { dst, value } => slots[dst] = Some(Operand::Const(value)),
+                Instr::Output { out, nz, src } => {
+                    let value = read(src, "OP_OUTPUT")?;
+                    if outputs[out][nz].replace(value).is_some() {
+                        return Err(TapeError::Instruction {
+                            index,
+                            op: "OP_OUTPUT".to_owned(),
+                            message: format!(
+                                "writes element {nz} of output `{}` twice",
+                                tape.outputs[out].name
+                            ),
+                        });
+                    }
+                }
+                Instr::Op { op, dst, ref args } => {
+                    let args = args
+                        .iter()
+                        .map(|&w| read(w, op.name()))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    let var = program.fresh();
+                    program.stmts.push(Stmt::Op { dst: var, op, args });
+                    slots[dst] = Some(Operand::Var(var));
+                }
+            }
+        }
+        for (out, elements) in outputs.into_iter().enumerate() {
+            let dense = elements.iter().enumerate().map(|(nz, e)| {
+                e.ok_or_else(|| {
+                    TapeError::Invalid(format!(
+                        "element {nz} of output `{}` is never written (outputs must be dense)",
+                        tape.outputs[out].name
+                    ))
+                })
+            });
+            program.outputs.push(dense.collect::<Result<_, _>>()?);
+        }
+        Ok(program)
+    }
+
+    /// A new variable, distinct from every other of the program.
+    pub fn fresh(&mut self) -> Var {
+        let v = Var(self.next_var);
+        self.next_var += 1;
+        v
+    }
+
+    /// The number of arithmetic operations: one per statement (a `sin_cos` call counts once).
+    #[must_use]
+    pub fn n_ops(&self) -> usize {
+        self.stmts.len()
+    }
+
+    /// Evaluates the program at `inputs` (each flattened column-major) with the semantics of [`Op::eval`].
+    ///
+    /// # Panics
+    ///
+    /// If an input is shorter than the program reads, or the program reads a variable before defining it
+    /// (which neither lowering nor any pass produces).
+    #[must_use]
+    pub fn eval(&self, inputs: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let mut vars: BTreeMap<Var, f64> = BTreeMap::new();
+        let value = |vars: &BTreeMap<Var, f64>, o: Operand| match o {
+            Operand::Var(v) => vars[&v],
+            Operand::Input { arg, nz } => inputs[arg][nz],
+            Operand::Const(c) => c,
+        };
+        for stmt in &self.stmts {
+            match stmt {
+                Stmt::Op { dst, op, args } => {
+                    let x = value(&vars, args[0]);
+                    let y = args.get(1).map_or(0.0, |&a| value(&vars, a));
+                    vars.insert(*dst, op.eval(x, y));
+                }
+                Stmt::SinCos { sin, cos, arg } => {
+                    let x = value(&vars, *arg);
+                    vars.insert(*sin, Op::Sin.eval(x, 0.0));
+                    vars.insert(*cos, Op::Cos.eval(x, 0.0));
+                }
+            }
+        }
+        self.outputs
+            .iter()
+            .map(|out| out.iter().map(|&o| value(&vars, o)).collect())
+            .collect()
+    }
+}

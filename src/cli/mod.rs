@@ -1,0 +1,25 @@
+//! Subcommands of `surfnav`.
+
+mod model;
+
+use clap::{Parser, Subcommand};
+
+/// Force control and motion on curved surfaces with navigation functions (see the README).
+#[derive(Debug, Parser)]
+#[command(name = "surfnav", version, about)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print the robot model of eq. (1) at one joint state: pose, Jacobian, B, C(q, q̇)q̇, g and τ.
+    Model(model::ModelArgs),
+}
+
+pub(crate) fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Model(args) => model::run(&args),
+    }
+}

@@ -1,0 +1,7 @@
+//! surfnav: navigation functions, belt-zone vector fields and switched integrator-backstepping controllers
+//! that make a manipulator press on a curved surface with a chosen force while moving across it.
+pub mod arm;
+pub mod dynamics;
+pub mod kinematics;
+pub mod robot;
+pub mod model;

@@ -1,0 +1,19 @@
+//! The `surfnav` command line.
+
+mod cli;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let args = cli::Cli::parse();
+    match cli::run(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            // One line, naming what is wrong: anyhow's alternate form joins the causes with ": ".
+            eprintln!("error: {error:#}");
+            ExitCode::from(2)
+        }
+    }
+}

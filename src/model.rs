@@ -1,0 +1,114 @@
+//! The terms of the robot model, eq. (1) `B(q)q̈ + C(q, q̇)q̇ + g(q) + Jᵀ(q)F = τ`, at one state: evaluated
+//! by the generated code when the robot has some, by the hand-written version otherwise.
+//!
+//! This is what `surfnav model` prints, and the one place that knows which robot files have generated code.
+
+use nalgebra::{Matrix4, SMatrix, SVector};
+use serde::Serialize;
+
+use crate::arm::SerialArm;
+use crate::robot::Robot;
+
+/// Number of joints of the arms surfnav is built for (the generated PUMA-560's).
+pub const NQ: usize = surfnav_generated::PUMA560_NQ;
+
+/// Which implementation computed a [`ModelTerms`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Implementation {
+    /// The flat functions of `surfnav-generated`.
+    Generated,
+    /// The nalgebra version in [`crate::kinematics`] and [`crate::dynamics`].
+    HandWritten,
+}
+
+/// Every term of eq. (1) at one state `(q, q̇, q̈)`, in the robot's own base frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelTerms {
+    /// Who computed the terms.
+    pub implementation: Implementation,
+    /// End-effector pose, homogeneous 4×4.
+    pub pose: Matrix4<f64>,
+    /// Geometric Jacobian of the end effector, rows [v; ω].
+    pub jacobian: SMatrix<f64, 6, NQ>,
+    /// Inertia matrix B(q).
+    pub inertia: SMatrix<f64, NQ, NQ>,
+    /// Coriolis and centrifugal torques C(q, q̇)q̇.
+    pub coriolis: SVector<f64, NQ>,
+    /// Gravity torques g(q).
+    pub gravity: SVector<f64, NQ>,
+    /// Inverse dynamics τ = B(q)q̈ + C(q, q̇)q̇ + g(q).
+    pub tau: SVector<f64, NQ>,
+}
+
+/// Whether `robot` is the robot file the generated crate was built from (same name and same bytes).
+pub fn has_generated_code(robot: &Robot) -> bool {
+    robot.name == "puma560" && robot.file_fnv1a64 == surfnav_generated::PUMA560_ROBOT_FILE_FNV1A64
+}
+
+impl ModelTerms {
+    /// Evaluates the terms with the generated code if `robot` has some, else with the hand-written version.
+    ///
+    /// `rigid` leaves the motor armature G²Jm out of B and τ, whatever the robot file says. The generated
+    /// code bakes in the file's choice, so the armature is subtracted from its B and τ: the difference is
+    /// exact, since armature only adds the constant diagonal diag(G²Jm) to B.
+    pub fn evaluate(
+        robot: &Robot,
+        arm: &SerialArm<NQ>,
+        state: &JointState,
+        rigid: bool,
+    ) -> ModelTerms {
+        if has_generated_code(robot) {
+            let mut terms = Self::generated(state);
+            if rigid && robot.armature {
+                let armature = arm.armature_inertia();
+                for i in 0..NQ {
+                    terms.inertia[(i, i)] -= armature[i];
+                    terms.tau[i] -= armature[i] * state.qdd[i];
+                }
+            }
+            terms
+        } else {
+            Self::hand_written(&arm.with_armature(robot.armature && !rigid), state)
+        }
+    }
+
+    /// The terms from the generated PUMA-560 functions (armature as its robot file says).
+    pub fn generated(state: &JointState) -> ModelTerms {
+        let (q, qd, qdd) = (state.q.into(), state.qd.into(), state.qdd.into());
+        ModelTerms {
+            implementation: Implementation::Generated,
+            pose: Matrix4::from_column_slice(&surfnav_generated::puma560_fk(&q)),
+            jacobian: SMatrix::from_column_slice(&surfnav_generated::puma560_jacobian(&q)),
+            inertia: SMatrix::from_column_slice(&surfnav_generated::puma560_inertia(&q)),
+            coriolis: SVector::from(surfnav_generated::puma560_coriolis(&q, &qd)),
+            gravity: SVector::from(surfnav_generated::puma560_gravity(&q)),
+            tau: SVector::from(surfnav_generated::puma560_inverse_dynamics(&q, &qd, &qdd)),
+        }
+    }
+
+    /// The terms from the hand-written nalgebra version.
+    pub fn hand_written(arm: &SerialArm<NQ>, state: &JointState) -> ModelTerms {
+        let (pose, jacobian) = arm.fk_jacobian(&state.q);
+        ModelTerms {
+            implementation: Implementation::HandWritten,
+            pose: pose.to_homogeneous(),
+            jacobian,
+            inertia: arm.crba(&state.q),
+            coriolis: arm.coriolis(&state.q, &state.qd),
+            gravity: arm.gravity(&state.q),
+            tau: arm.rnea(&state.q, &state.qd, &state.qdd),
+        }
+    }
+}
+
+/// A joint state (q, q̇, q̈) in rad, rad/s, rad/s².
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointState {
+    /// Joint angles, rad.
+    pub q: SVector<f64, NQ>,
+    /// Joint rates, rad/s.
+    pub qd: SVector<f64, NQ>,
+    /// Joint accelerations, rad/s².
+    pub qdd: SVector<f64, NQ>,
+}

@@ -1,0 +1,584 @@
+//! The robot file: a serial manipulator's standard Denavit–Hartenberg table, inertial parameters, motor
+//! armature and joint limits, read from TOML (`codegen/robots/*.toml`).
+//!
+//! The file is the single source of truth: the CasADi model (`codegen/build.py`) and this runtime both read
+//! it, and its header comments define the conventions (frames, units, inertia order). [`Robot::load`]
+//! keeps the 64-bit FNV-1a hash of the file's bytes ([`fnv1a64`]) so that the runtime can tell whether the
+//! generated crate was built from the same file.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Matrix3, SymmetricEigen};
+use serde::Deserialize;
+
+/// A robot file that could not be read, parsed or accepted; its message is one line naming the field.
+#[derive(Debug, thiserror::Error)]
+pub enum RobotError {
+    /// The file could not be read.
+    #[error("{}: {error}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        error: std::io::Error,
+    },
+    /// The file is not UTF-8 text.
+    #[error("{}: not UTF-8 text ({error})", path.display())]
+    NotUtf8 {
+        /// The file.
+        path: PathBuf,
+        /// Where the first invalid byte is.
+        error: std::str::Utf8Error,
+    },
+    /// The text is not TOML, or does not have the robot file's keys and types (an unknown key included).
+    #[error("line {line}, column {column}: {message}")]
+    Parse {
+        /// 1-based line of the offending text (0 when the parser gave no position).
+        line: usize,
+        /// 1-based column, in characters.
+        column: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// A value is out of its range.
+    #[error("{field}: {message}")]
+    Invalid {
+        /// The field, as a path into the file (`links[2].mass`).
+        field: String,
+        /// What is wrong with it, and the value found.
+        message: String,
+    },
+    /// A [`crate::arm::SerialArm`] of `expected` joints was asked for a robot with `found` links.
+    #[error("links: the robot file has {found} links, SerialArm<{expected}> needs {expected}")]
+    LinkCount {
+        /// The arm's number of joints `N`.
+        expected: usize,
+        /// The number of `[[links]]` in the file.
+        found: usize,
+    },
+    /// An error in a robot file, with the file's path.
+    #[error("{}: {error}", path.display())]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// The error.
+        error: Box<RobotError>,
+    },
+}
+
+/// A serial manipulator with revolute joints, as written in its robot file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    /// Short identifier (`puma560`), the prefix of the generated functions.
+    pub name: String,
+    /// One line for people.
+    pub description: String,
+    /// Acceleration of gravity in the base frame, m/s² (`[0, 0, −9.81]` with z up).
+    pub gravity: [f64; 3],
+    /// Whether the motor armature G²·Jm is added to the diagonal of B(q) (and G²·Jm·q̈ to τ).
+    pub armature: bool,
+    /// Last DH frame → end effector (tool centre point); identity when the file has no `[tool]`.
+    #[serde(default)]
+    pub tool: Tool,
+    /// One entry per joint, from the base outwards.
+    pub links: Vec<Link>,
+    /// The robot's volume for the obstacle functions (paper section III-A): spheres fixed to DH frames.
+    #[serde(default)]
+    pub spheres: Vec<Sphere>,
+    /// Choices the code generator makes for this robot.
+    #[serde(default)]
+    pub codegen: CodegenConfig,
+    /// 64-bit FNV-1a hash of the TOML text's bytes (the file's bytes, for [`Robot::load`]).
+    #[serde(skip)]
+    pub file_fnv1a64: u64,
+}
+
+/// Transform from the last DH frame to the end effector: rotation `Rz(yaw)·Ry(pitch)·Rx(roll)`, then
+/// `translation`, expressed in the last DH frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tool {
+    /// Position of the tool centre point in the last DH frame, m.
+    pub translation: [f64; 3],
+    /// `[roll, pitch, yaw]`, rad: rotation `Rz(yaw)·Ry(pitch)·Rx(roll)` about the last frame's axes.
+    pub rpy: [f64; 3],
+}
+
+/// A sphere of the robot's volume, fixed to one DH frame.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sphere {
+    /// Index of the DH frame it is fixed to: 1 … n (0 is the base, which does not move).
+    pub link: usize,
+    /// Centre in that frame, m.
+    pub center: [f64; 3],
+    /// Radius, m.
+    pub radius: f64,
+}
+
+/// Capacities of the generated navigation functions: the scenario's geometry is a runtime parameter vector
+/// with this many slots; an unused slot is masked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CodegenConfig {
+    /// Slots for workspace obstacles.
+    pub obstacle_capacity: usize,
+    /// Slots for bad regions on the surface.
+    pub bad_region_capacity: usize,
+}
+
+impl Default for CodegenConfig {
+    fn default() -> Self {
+        CodegenConfig { obstacle_capacity: 4, bad_region_capacity: 4 }
+    }
+}
+
+/// One revolute joint and the link it moves: link i's frame follows joint i, and its transform from frame
+/// i−1 is `Rz(q_i + offset)·Tz(d)·Tx(a)·Rx(alpha)` (standard DH).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Link {
+    /// Link length, m (along x_i).
+    pub a: f64,
+    /// Link offset, m (along z_{i−1}).
+    pub d: f64,
+    /// Link twist, rad (about x_i).
+    pub alpha: f64,
+    /// Joint angle offset, rad: the DH angle is `q_i + offset`.
+    pub offset: f64,
+    /// Link mass, kg.
+    pub mass: f64,
+    /// Centre of mass in the link's frame, m.
+    pub com: [f64; 3],
+    /// `[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]` about the centre of mass, in the link frame, kg·m².
+    pub inertia: [f64; 6],
+    /// Motor rotor inertia Jm, kg·m² (motor side).
+    pub motor_inertia: f64,
+    /// Gear ratio G (motor turns per joint turn; its sign does not matter here).
+    pub gear_ratio: f64,
+    /// `[lower, upper]` joint position limits, rad.
+    pub q_limits: [f64; 2],
+    /// Largest joint speed, rad/s.
+    pub qd_max: f64,
+    /// Largest joint torque, N·m.
+    pub tau_max: f64,
+}
+
+impl Link {
+    /// Motor armature reflected to the joint side, G²·Jm, kg·m².
+    pub fn armature_inertia(&self) -> f64 {
+        self.gear_ratio * self.gear_ratio * self.motor_inertia
+    }
+
+    /// Inertia tensor about the centre of mass in the link frame, kg·m².
+    pub fn inertia_matrix(&self) -> Matrix3<f64> {
+        let [ixx, iyy, izz, ixy, iyz, ixz] = self.inertia;
+        Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
+    }
+}
+
+/// Per-joint limits of an `N`-joint arm, as arrays (index i is joint i+1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointLimits<const N: usize> {
+    /// Lower position limits, rad.
+    pub q_min: [f64; N],
+    /// Upper position limits, rad.
+    pub q_max: [f64; N],
+    /// Largest joint speeds, rad/s.
+    pub qd_max: [f64; N],
+    /// Largest joint torques, N·m.
+    pub tau_max: [f64; N],
+}
+
+impl Robot {
+    /// Parses and validates a robot file's text; `file_fnv1a64` is the hash of `text`'s bytes.
+    pub fn from_toml_str(text: &str) -> Result<Robot, RobotError> {
+        let mut robot: Robot = toml::from_str(text).map_err(|e| parse_error(text, &e))?;
+        robot.file_fnv1a64 = fnv1a64(text.as_bytes());
+        robot.validate()?;
+        Ok(robot)
+    }
+
+    /// Reads, parses and validates a robot file; errors carry the path.
+    pub fn load(path: impl AsRef<Path>) -> Result<Robot, RobotError> {
+        let path = path.as_ref();
+        let bytes = std::fs::read(path).map_err(|error| RobotError::Io {
+            path: path.to_owned(),
+            error,
+        })?;
+        let text = std::str::from_utf8(&bytes).map_err(|error| RobotError::NotUtf8 {
+            path: path.to_owned(),
+            error,
+        })?;
+        Robot::from_toml_str(text).map_err(|error| RobotError::InFile {
+            path: path.to_owned(),
+            error: Box::new(error),
+        })
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.links.len()
+    }
+
+    /// Motor armature G²·Jm of every joint, kg·m² (whether or not `armature` is on).
+    pub fn armature_inertias(&self) -> Vec<f64> {
+        self.links.iter().map(Link::armature_inertia).collect()
+    }
+
+    /// The joint limits as arrays; an error if the file does not have exactly `N` links.
+    pub fn joint_limits<const N: usize>(&self) -> Result<JointLimits<N>, RobotError> {
+        self.check_dof(N)?;
+        let l = &self.links;
+        Ok(JointLimits {
+            q_min: std::array::from_fn(|i| l[i].q_limits[0]),
+            q_max: std::array::from_fn(|i| l[i].q_limits[1]),
+            qd_max: std::array::from_fn(|i| l[i].qd_max),
+            tau_max: std::array::from_fn(|i| l[i].tau_max),
+        })
+    }
+
+    /// An error unless the robot has exactly `n` links.
+    pub fn check_dof(&self, n: usize) -> Result<(), RobotError> {
+        if self.links.len() == n {
+            Ok(())
+        } else {
+            Err(RobotError::LinkCount {
+                expected: n,
+                found: self.links.len(),
+            })
+        }
+    }
+
+    /// Checks every value's range; the first failure is returned.
+    pub fn validate(&self) -> Result<(), RobotError> {
+        finite_all("gravity", &self.gravity)?;
+        finite_all("tool.translation", &self.tool.translation)?;
+        finite_all("tool.rpy", &self.tool.rpy)?;
+        if self.links.is_empty() {
+            return Err(invalid(
+                "links",
+                format_args!("at least one [[links]] entry is required"),
+            ));
+        }
+        for (i, link) in self.links.iter().enumerate() {
+            let field = |name: &str| format!("links[{i}].{name}");
+            for (name, value) in [
+                ("a", link.a),
+                ("d", link.d),
+                ("alpha", link.alpha),
+                ("offset", link.offset),
+            ] {
+                finite(&field(name), value)?;
+            }
+            non_negative(&field("mass"), link.mass)?;
+            finite_all(&field("com"), &link.com)?;
+            finite_all(&field("inertia"), &link.inertia)?;
+            check_inertia(&field("inertia"), link)?;
+            non_negative(&field("motor_inertia"), link.motor_inertia)?;
+            finite(&field("gear_ratio"), link.gear_ratio)?;
+            finite_all(&field("q_limits"), &link.q_limits)?;
+            let [lo, hi] = link.q_limits;
+            if lo >= hi {
+                return Err(invalid(
+                    &field("q_limits"),
+                    format_args!("lower must be < upper, got [{lo}, {hi}]"),
+                ));
+            }
+            positive(&field("qd_max"), link.qd_max)?;
+            positive(&field("tau_max"), link.tau_max)?;
+        }
+        for (i, sphere) in self.spheres.iter().enumerate() {
+            let field = |name: &str| format!("spheres[{i}].{name}");
+            if sphere.link == 0 || sphere.link > self.links.len() {
+                return Err(invalid(
+                    &field("link"),
+                    format_args!("must be a DH frame 1 … {}, got {}", self.links.len(), sphere.link),
+                ));
+            }
+            finite_all(&field("center"), &sphere.center)?;
+            positive(&field("radius"), sphere.radius)?;
+        }
+        Ok(())
+    }
+}
+
+/// 64-bit FNV-1a hash (offset basis 0xcbf29ce484222325, prime 0x100000001b3) of `bytes`.
+///
+/// # Example
+/// ```
+/// assert_eq!(surfnav::robot::fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+/// assert_eq!(surfnav::robot::fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+/// ```
+pub const fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut hash = 0xcbf2_9ce4_8422_2325_u64;
+    let mut i = 0;
+    while i < bytes.len() {
+        hash ^= bytes[i] as u64;
+        hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+        i += 1;
+    }
+    hash
+}
+
+fn parse_error(text: &str, error: &toml::de::Error) -> RobotError {
+    let (line, column) = match error.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line_start = before.rfind('\n').map_or(0, |k| k + 1);
+            (
+                before.matches('\n').count() + 1,
+                before[line_start..].chars().count() + 1,
+            )
+        }
+        None => (0, 0),
+    };
+    RobotError::Parse {
+        line,
+        column,
+        message: error.message().trim().replace('\n', " "),
+    }
+}
+
+fn invalid(field: &str, message: fmt::Arguments<'_>) -> RobotError {
+    RobotError::Invalid {
+        field: field.to_owned(),
+        message: message.to_string(),
+    }
+}
+
+fn finite(field: &str, value: f64) -> Result<(), RobotError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(field, format_args!("must be finite, got {value}")))
+    }
+}
+
+fn finite_all(field: &str, values: &[f64]) -> Result<(), RobotError> {
+    values
+        .iter()
+        .enumerate()
+        .try_for_each(|(k, &v)| finite(&format!("{field}[{k}]"), v))
+}
+
+fn non_negative(field: &str, value: f64) -> Result<(), RobotError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            format_args!("must be finite and ≥ 0, got {value}"),
+        ))
+    }
+}
+
+fn positive(field: &str, value: f64) -> Result<(), RobotError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            format_args!("must be finite and > 0, got {value}"),
+        ))
+    }
+}
+
+/// The inertia about the centre of mass must be positive semi-definite (its principal moments ≥ 0), up to
+/// rounding of the written digits. The triangle inequality (Ixx ≤ Iyy + Izz, …) is not required: a lumped
+/// link such as the PUMA's first (mass 0, inertia [0, 0.35, 0]) violates it and is still a valid model of
+/// what the joint feels.
+fn check_inertia(field: &str, link: &Link) -> Result<(), RobotError> {
+    let eigenvalues = SymmetricEigen::new(link.inertia_matrix()).eigenvalues;
+    let smallest = eigenvalues.min();
+    let scale = eigenvalues.amax();
+    if smallest < -1e-12 * scale {
+        return Err(invalid(
+            field,
+            format_args!(
+                "must be positive semi-definite about the centre of mass, got principal moments \
+                 [{:.3e}, {:.3e}, {:.3e}]",
+                eigenvalues[0], eigenvalues[1], eigenvalues[2]
+            ),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PUMA: &str = include_str!("../codegen/robots/puma560.toml");
+
+    /// The PUMA file with the first occurrence of `from` replaced by `to` (which must exist).
+    fn puma_with(from: &str, to: &str) -> String {
+        assert!(
+            PUMA.contains(from),
+            "test fixture: {from:?} not in puma560.toml"
+        );
+        PUMA.replacen(from, to, 1)
+    }
+
+    fn error_of(text: &str) -> String {
+        let message = Robot::from_toml_str(text)
+            .expect_err("the file should be refused")
+            .to_string();
+        assert!(
+            !message.contains('\n'),
+            "error message is not one line: {message:?}"
+        );
+        message
+    }
+
+    #[test]
+    fn puma_file_parses_and_validates() {
+        let robot = Robot::from_toml_str(PUMA).unwrap();
+        assert_eq!(robot.name, "puma560");
+        assert_eq!(robot.dof(), 6);
+        assert!(robot.armature);
+        assert_eq!(robot.gravity, [0.0, 0.0, -9.81]);
+        assert_eq!(robot.links[1].a, 0.4318);
+        assert_eq!(robot.links[2].com, [-0.0203, -0.0141, 0.070]);
+        // G²·Jm of joint 1: 62.6111² · 200e-6.
+        approx::assert_relative_eq!(
+            robot.armature_inertias()[0],
+            0.784_029_968_642,
+            epsilon = 1e-12
+        );
+        let limits = robot.joint_limits::<6>().unwrap();
+        assert_eq!(limits.q_min[1], -std::f64::consts::FRAC_PI_4);
+        assert_eq!(limits.tau_max[5], 21.3);
+        assert!(robot.joint_limits::<7>().is_err());
+        assert_eq!(robot.file_fnv1a64, fnv1a64(PUMA.as_bytes()));
+    }
+
+    #[test]
+    fn load_keeps_the_hash_of_the_file_bytes() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/codegen/robots/puma560.toml");
+        let robot = Robot::load(path).unwrap();
+        assert_eq!(robot.file_fnv1a64, fnv1a64(&std::fs::read(path).unwrap()));
+        let message = Robot::load("/nonexistent/robot.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.starts_with("/nonexistent/robot.toml: "),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn fnv1a64_matches_published_test_vectors() {
+        // From the reference test suite of Fowler, Noll and Vo (fnv.h / test_fnv.c).
+        assert_eq!(fnv1a64(b""), 0xcbf29ce484222325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x85944171f73967e8);
+    }
+
+    #[test]
+    fn tool_defaults_to_identity() {
+        let text = PUMA.replace(
+            "[tool]\ntranslation = [0.0, 0.0, 0.0]\nrpy = [0.0, 0.0, 0.0]\n",
+            "",
+        );
+        assert_ne!(text, PUMA, "test fixture: [tool] table not found");
+        assert_eq!(Robot::from_toml_str(&text).unwrap().tool, Tool::default());
+    }
+
+    #[test]
+    fn unknown_key_is_refused_with_its_line() {
+        let message = error_of(&puma_with("mass = 17.4", "mass = 17.4\nmas = 1.0"));
+        assert!(message.contains("unknown field `mas`"), "{message}");
+        let line = PUMA
+            .lines()
+            .position(|l| l.starts_with("mass = 17.4"))
+            .unwrap()
+            + 2;
+        assert!(message.starts_with(&format!("line {line}, ")), "{message}");
+    }
+
+    #[test]
+    fn negative_mass_is_refused() {
+        assert_eq!(
+            error_of(&puma_with("mass = 4.8", "mass = -1")),
+            "links[2].mass: must be finite and ≥ 0, got -1"
+        );
+    }
+
+    #[test]
+    fn empty_joint_range_is_refused() {
+        let message = error_of(&puma_with(
+            "q_limits = [-1.7453292519943295, 1.7453292519943295]",
+            "q_limits = [1.0, 1.0]",
+        ));
+        assert_eq!(
+            message,
+            "links[4].q_limits: lower must be < upper, got [1, 1]"
+        );
+    }
+
+    #[test]
+    fn nan_is_refused() {
+        assert_eq!(
+            error_of(&puma_with("a = 0.4318", "a = nan")),
+            "links[1].a: must be finite, got NaN"
+        );
+        assert_eq!(
+            error_of(&puma_with("mass = 0.34", "mass = nan")),
+            "links[4].mass: must be finite and ≥ 0, got NaN"
+        );
+        let message = error_of(&puma_with(
+            "gravity = [0.0, 0.0, -9.81]",
+            "gravity = [0.0, -inf, -9.81]",
+        ));
+        assert_eq!(message, "gravity[1]: must be finite, got -inf");
+    }
+
+    #[test]
+    fn non_positive_limits_are_refused() {
+        assert_eq!(
+            error_of(&puma_with("qd_max = 5.0", "qd_max = 0.0")),
+            "links[3].qd_max: must be finite and > 0, got 0"
+        );
+        assert_eq!(
+            error_of(&puma_with("tau_max = 97.6", "tau_max = -97.6")),
+            "links[0].tau_max: must be finite and > 0, got -97.6"
+        );
+    }
+
+    #[test]
+    fn indefinite_inertia_is_refused() {
+        // Principal moments of [[0.13, 0.2], [0.2, 0.13]] in the xy plane are 0.33 and −0.07.
+        let message = error_of(&puma_with(
+            "inertia = [0.13, 0.524, 0.539, 0.0, 0.0, 0.0]",
+            "inertia = [0.13, 0.13, 0.539, 0.2, 0.0, 0.0]",
+        ));
+        assert!(
+            message.starts_with("links[1].inertia: must be positive semi-definite"),
+            "{message}"
+        );
+        let message = error_of(&puma_with(
+            "inertia = [0.066, 0.086, 0.0125, 0.0, 0.0, 0.0]",
+            "inertia = [0.066, -0.086, 0.0125, 0.0, 0.0, 0.0]",
+        ));
+        assert!(
+            message.starts_with("links[2].inertia: must be positive semi-definite"),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn missing_links_and_missing_keys_are_refused() {
+        let header = &PUMA[..PUMA.find("[tool]").unwrap()];
+        assert!(error_of(&format!("{header}links = []\n")).starts_with("links: at least one"));
+        let message = error_of(&puma_with("motor_inertia = 33e-6\n", ""));
+        assert!(
+            message.contains("missing field `motor_inertia`"),
+            "{message}"
+        );
+        let message = error_of(&puma_with("mass = 17.4", "mass = \"heavy\""));
+        assert!(message.contains("invalid type"), "{message}");
+    }
+}

@@ -1,0 +1,52 @@
+//! Helpers shared by the integration tests: the PUMA-560 robot file, seeded random states, tolerances.
+#![allow(dead_code, unreachable_pub)]
+
+use nalgebra::{Dim, Matrix, SVector, Storage};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+use surfnav::arm::SerialArm;
+use surfnav::robot::Robot;
+
+pub const NQ: usize = 6;
+
+pub fn puma_robot() -> Robot {
+    Robot::load(concat!(env!("CARGO_MANIFEST_DIR"), "/codegen/robots/puma560.toml")).expect("robot file")
+}
+
+pub fn puma_arm() -> SerialArm<NQ> {
+    SerialArm::new(&puma_robot()).expect("6 joints")
+}
+
+/// Seeded random states: q inside the joint limits, q̇ in [−2, 2] rad/s, q̈ in [−5, 5] rad/s².
+pub struct States {
+    rng: Pcg64,
+    q_min: [f64; NQ],
+    q_max: [f64; NQ],
+}
+
+impl States {
+    pub fn new(seed: u64) -> Self {
+        let limits = puma_robot().joint_limits::<NQ>().expect("limits");
+        States { rng: Pcg64::seed_from_u64(seed), q_min: limits.q_min, q_max: limits.q_max }
+    }
+
+    pub fn q(&mut self) -> SVector<f64, NQ> {
+        SVector::from_fn(|i, _| self.rng.random_range(self.q_min[i]..self.q_max[i]))
+    }
+
+    pub fn uniform(&mut self, half_width: f64) -> SVector<f64, NQ> {
+        SVector::from_fn(|_, _| self.rng.random_range(-half_width..half_width))
+    }
+}
+
+/// Largest entry-wise difference relative to the reference's largest magnitude (at least 1): structural
+/// zeros come out as 1e-17 on one side and exactly 0 on the other, so a per-entry relative error is
+/// meaningless for them.
+pub fn rel_diff<R: Dim, C: Dim, S1: Storage<f64, R, C>, S2: Storage<f64, R, C>>(
+    a: &Matrix<f64, R, C, S1>,
+    reference: &Matrix<f64, R, C, S2>,
+) -> f64 {
+    assert_eq!(a.shape(), reference.shape());
+    let scale = reference.amax().max(1.0);
+    a.iter().zip(reference.iter()).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale
+}
