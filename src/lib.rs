@@ -5,3 +5,4 @@ pub mod dynamics;
 pub mod kinematics;
 pub mod robot;
 pub mod model;
+pub mod surface;
