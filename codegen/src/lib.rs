@@ -216,6 +216,15 @@ pub fn render(tapes: &Path, rustfmt_dir: &Path) -> Result<Files, Error> {
         )?;
         files.insert(file, text);
     }
+    for robot in &index.robots {
+        if let Some(layout) = &robot.params {
+            let (file, text) = rust(
+                format!("src/{}_params.rs", robot.name),
+                render::params_file(&index, &robot.name, layout),
+            )?;
+            files.insert(file, text);
+        }
+    }
     for (file, result) in [
         ("src/lib.rs", render::lib_file(&index, &functions)),
         ("src/math.rs", render::math_file(&index, &functions)),

@@ -452,6 +452,8 @@ struct RobotConstants {
 struct LibFile<'a> {
     casadi_version: &'a str,
     modules: Vec<&'a str>,
+    /// `<robot>_params` modules, one per robot with a parameter layout.
+    param_modules: Vec<String>,
     robots: Vec<RobotConstants>,
 }
 
@@ -491,10 +493,84 @@ pub fn lib_file(index: &Index, functions: &[Function]) -> Result<String, askama:
                 .collect(),
         })
         .collect();
+    let param_modules = index
+        .robots
+        .iter()
+        .filter(|r| r.params.is_some())
+        .map(|r| format!("{}_params", r.name))
+        .collect();
     LibFile {
         casadi_version: &index.casadi_version,
         modules,
+        param_modules,
         robots,
+    }
+    .render()
+}
+
+/// A block of a parameter layout, as `params.rs.jinja` prints it.
+struct ParamBlockItem {
+    name: String,
+    const_name: String,
+    doc: Vec<String>,
+    start: usize,
+    end: usize,
+    slots: usize,
+    stride: usize,
+    /// `(doc lines, NAME, start, end)` within a record; empty for a plain block.
+    fields: Vec<(Vec<String>, String, usize, usize)>,
+}
+
+#[derive(Template)]
+#[template(path = "params.rs.jinja", escape = "none")]
+struct ParamsFile<'a> {
+    casadi_version: &'a str,
+    robot: &'a str,
+    len: usize,
+    blocks: Vec<ParamBlockItem>,
+}
+
+/// Renders `src/<robot>_params.rs` (before rustfmt), the named layout of a robot's parameter vector.
+///
+/// # Errors
+///
+/// A template error, which would be a bug of the template.
+pub fn params_file(
+    index: &Index,
+    robot: &str,
+    layout: &crate::tape::ParamLayout,
+) -> Result<String, askama::Error> {
+    let blocks = layout
+        .blocks
+        .iter()
+        .map(|b| ParamBlockItem {
+            name: b.name.clone(),
+            const_name: b.name.to_uppercase(),
+            doc: doc_comment(&escape_brackets(&b.doc)),
+            start: b.offset,
+            end: b.offset + b.len,
+            slots: b.slots.unwrap_or(1),
+            stride: b.stride.unwrap_or(b.len),
+            fields: b
+                .fields
+                .iter()
+                .flatten()
+                .map(|f| {
+                    (
+                        doc_comment(&escape_brackets(&f.doc)),
+                        f.name.to_uppercase(),
+                        f.offset,
+                        f.offset + f.len,
+                    )
+                })
+                .collect(),
+        })
+        .collect();
+    ParamsFile {
+        casadi_version: &index.casadi_version,
+        robot,
+        len: layout.len,
+        blocks,
     }
     .render()
 }

@@ -132,6 +132,130 @@ pub struct Robot {
     pub file_fnv1a64: u64,
     pub constants: Vec<Constant>,
     pub functions: Vec<String>,
+    /// Layout of the runtime parameter vector of the robot's navigation functions, if it has any.
+    pub params: Option<ParamLayout>,
+}
+
+/// The layout of a runtime parameter vector (`"params"` of a robot in `index.json`): blocks in order,
+/// each a plain run of numbers or `slots` records of named fields.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParamLayout {
+    pub len: usize,
+    pub blocks: Vec<ParamBlock>,
+}
+
+/// One block of a [`ParamLayout`].
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParamBlock {
+    pub name: String,
+    pub offset: usize,
+    pub len: usize,
+    pub doc: String,
+    /// Number of records, for a slotted block.
+    #[serde(default)]
+    pub slots: Option<usize>,
+    /// Length of one record, for a slotted block.
+    #[serde(default)]
+    pub stride: Option<usize>,
+    /// The fields of one record, offsets within the record, for a slotted block.
+    #[serde(default)]
+    pub fields: Option<Vec<ParamField>>,
+}
+
+/// A field of a slotted block's record.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParamField {
+    pub name: String,
+    pub offset: usize,
+    pub len: usize,
+    pub doc: String,
+}
+
+impl ParamLayout {
+    /// Checks that the blocks tile `0..len` in order, that each slotted block's fields tile its record and
+    /// its records tile the block, and that every name is a `snake_case` identifier used once.
+    fn validate(&self, robot: &str) -> Result<(), TapeError> {
+        let err = |what: String| invalid(format!("robot `{robot}`: params: {what}"));
+        let mut next = 0;
+        let mut names = Vec::new();
+        for b in &self.blocks {
+            if !is_snake_ident(&b.name) {
+                return Err(err(format!(
+                    "block name `{}` is not a snake_case identifier",
+                    b.name
+                )));
+            }
+            names.push(b.name.clone());
+            if b.offset != next || b.len == 0 {
+                return Err(err(format!(
+                    "block `{}` is at {}..{}, expected to start at {next} with a positive length",
+                    b.name,
+                    b.offset,
+                    b.offset + b.len
+                )));
+            }
+            next = b.offset + b.len;
+            match (b.slots, b.stride, &b.fields) {
+                (None, None, None) => {}
+                (Some(slots), Some(stride), Some(fields)) => {
+                    if slots * stride != b.len {
+                        return Err(err(format!(
+                            "block `{}`: {slots} slots × stride {stride} ≠ length {}",
+                            b.name, b.len
+                        )));
+                    }
+                    let mut within = 0;
+                    let mut field_names = Vec::new();
+                    for f in fields {
+                        if !is_snake_ident(&f.name) || f.offset != within || f.len == 0 {
+                            return Err(err(format!(
+                                "block `{}`: field `{}` at {}..{} does not continue the record at {within}",
+                                b.name,
+                                f.name,
+                                f.offset,
+                                f.offset + f.len
+                            )));
+                        }
+                        field_names.push(f.name.clone());
+                        within += f.len;
+                    }
+                    if within != stride {
+                        return Err(err(format!(
+                            "block `{}`: its fields cover {within} of a record of {stride}",
+                            b.name
+                        )));
+                    }
+                    field_names.sort_unstable();
+                    if let Some(w) = field_names.windows(2).find(|w| w[0] == w[1]) {
+                        return Err(err(format!(
+                            "block `{}`: field `{}` is defined twice",
+                            b.name, w[0]
+                        )));
+                    }
+                }
+                _ => {
+                    return Err(err(format!(
+                        "block `{}`: slots, stride and fields go together",
+                        b.name
+                    )));
+                }
+            }
+        }
+        if next != self.len {
+            return Err(err(format!(
+                "the blocks cover {next} of {} numbers",
+                self.len
+            )));
+        }
+        names.sort_unstable();
+        if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
+            return Err(err(format!("block `{}` is defined twice", w[0])));
+        }
+        Ok(())
+    }
 }
 
 /// A validated `index.json`.
@@ -149,6 +273,8 @@ struct RawRobot {
     file_fnv1a64: String,
     constants: Vec<Constant>,
     functions: Vec<String>,
+    #[serde(default)]
+    params: Option<ParamLayout>,
 }
 
 #[derive(Deserialize)]
@@ -545,12 +671,16 @@ impl Index {
                 }
                 function_names.push(f.clone());
             }
+            if let Some(params) = &r.params {
+                params.validate(&r.name)?;
+            }
             robots.push(Robot {
                 name: r.name,
                 file: r.file,
                 file_fnv1a64,
                 constants: r.constants,
                 functions: r.functions,
+                params: r.params,
             });
         }
         for names in [&mut constant_names, &mut function_names] {

@@ -45,6 +45,7 @@ fn render_writes_every_file_with_its_banner() {
             "src/math.rs",
             "src/toy_allops.rs",
             "src/toy_mixed.rs",
+            "src/toy_params.rs",
             "src/toy_rotation.rs",
             "tests/golden_toy_allops.rs",
             "tests/golden_toy_mixed.rs",

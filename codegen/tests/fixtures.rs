@@ -224,3 +224,54 @@ fn an_unlisted_tape_is_an_error() {
         "{message}"
     );
 }
+
+#[test]
+fn the_parameter_layout_becomes_named_constants() {
+    let files = surfnav_codegen::render(&fixtures(), &fixtures()).expect("render the fixtures");
+    let params = files
+        .get("src/toy_params.rs")
+        .expect("a params module for a robot with a layout");
+    for needle in [
+        "pub const LEN: usize = 9;",
+        "pub const GAIN: Range<usize> = 0..1;",
+        "pub mod obstacle {",
+        "pub const OFFSET: usize = 1;",
+        "pub const SLOTS: usize = 2;",
+        "pub const STRIDE: usize = 4;",
+        "pub const CENTER: Range<usize> = 0..3;",
+        "pub const ACTIVE: Range<usize> = 3..4;",
+    ] {
+        assert!(
+            params.contains(needle),
+            "src/toy_params.rs lacks `{needle}`:\n{params}"
+        );
+    }
+    assert!(
+        files
+            .get("src/lib.rs")
+            .unwrap()
+            .contains("pub mod toy_params;")
+    );
+}
+
+#[test]
+fn a_parameter_layout_with_a_gap_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    for entry in std::fs::read_dir(fixtures()).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            std::fs::copy(&path, dir.path().join(path.file_name().unwrap())).unwrap();
+        }
+    }
+    let index = dir.path().join("index.json");
+    let text = std::fs::read_to_string(&index).unwrap();
+    std::fs::write(&index, text.replace("\"offset\": 1,", "\"offset\": 2,")).unwrap();
+    let Err(error) = surfnav_codegen::load(dir.path()) else {
+        panic!("a layout with a gap must be refused");
+    };
+    let error = error.to_string();
+    assert!(
+        error.contains("block `obstacle`") && error.contains("expected to start at 1"),
+        "{error}"
+    );
+}

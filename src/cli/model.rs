@@ -45,8 +45,18 @@ pub(crate) fn run(args: &ModelArgs) -> Result<()> {
     let zeros = SVector::<f64, NQ>::zeros();
     let state = JointState {
         q: parse_joint_vector("--q", &args.q)?,
-        qd: args.qd.as_deref().map(|s| parse_joint_vector("--qd", s)).transpose()?.unwrap_or(zeros),
-        qdd: args.qdd.as_deref().map(|s| parse_joint_vector("--qdd", s)).transpose()?.unwrap_or(zeros),
+        qd: args
+            .qd
+            .as_deref()
+            .map(|s| parse_joint_vector("--qd", s))
+            .transpose()?
+            .unwrap_or(zeros),
+        qdd: args
+            .qdd
+            .as_deref()
+            .map(|s| parse_joint_vector("--qdd", s))
+            .transpose()?
+            .unwrap_or(zeros),
     };
     let terms = ModelTerms::evaluate(&robot, &arm, &state, args.rigid);
     let armature = robot.armature && !args.rigid;
@@ -112,14 +122,19 @@ fn parse_joint_vector(flag: &str, text: &str) -> Result<SVector<f64, NQ>> {
         })
         .collect::<Result<Vec<f64>>>()?;
     if values.len() != NQ {
-        bail!("{flag}: expected {NQ} comma-separated values, one per joint, got {}", values.len());
+        bail!(
+            "{flag}: expected {NQ} comma-separated values, one per joint, got {}",
+            values.len()
+        );
     }
     Ok(SVector::from_column_slice(&values))
 }
 
 /// A matrix as a list of rows, for JSON.
 fn rows<R: Dim, C: Dim, S: Storage<f64, R, C>>(m: &Matrix<f64, R, C, S>) -> Vec<Vec<f64>> {
-    m.row_iter().map(|row| row.iter().copied().collect()).collect()
+    m.row_iter()
+        .map(|row| row.iter().copied().collect())
+        .collect()
 }
 
 fn section<R: Dim, C: Dim, S: Storage<f64, R, C>>(
@@ -134,4 +149,3 @@ fn section<R: Dim, C: Dim, S: Storage<f64, R, C>>(
     }
     Ok(())
 }
-

@@ -10,7 +10,11 @@ use surfnav::robot::Robot;
 pub const NQ: usize = 6;
 
 pub fn puma_robot() -> Robot {
-    Robot::load(concat!(env!("CARGO_MANIFEST_DIR"), "/codegen/robots/puma560.toml")).expect("robot file")
+    Robot::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/codegen/robots/puma560.toml"
+    ))
+    .expect("robot file")
 }
 
 pub fn puma_arm() -> SerialArm<NQ> {
@@ -27,7 +31,11 @@ pub struct States {
 impl States {
     pub fn new(seed: u64) -> Self {
         let limits = puma_robot().joint_limits::<NQ>().expect("limits");
-        States { rng: Pcg64::seed_from_u64(seed), q_min: limits.q_min, q_max: limits.q_max }
+        States {
+            rng: Pcg64::seed_from_u64(seed),
+            q_min: limits.q_min,
+            q_max: limits.q_max,
+        }
     }
 
     pub fn q(&mut self) -> SVector<f64, NQ> {
@@ -48,5 +56,9 @@ pub fn rel_diff<R: Dim, C: Dim, S1: Storage<f64, R, C>, S2: Storage<f64, R, C>>(
 ) -> f64 {
     assert_eq!(a.shape(), reference.shape());
     let scale = reference.amax().max(1.0);
-    a.iter().zip(reference.iter()).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale
+    a.iter()
+        .zip(reference.iter())
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / scale
 }
