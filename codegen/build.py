@@ -3,7 +3,8 @@
     python3 codegen/build.py [--robots DIR] [--out-tapes DIR] [--out-c DIR]
 
 For every robot file `<DIR>/*.toml` (default codegen/robots) this builds the functions of codegen/README.md's
-table symbolically, as CasADi `SX` functions with common subexpressions eliminated, and writes
+table and the navigation functions of docs/navigation.md symbolically, as CasADi `SX` functions with common
+subexpressions eliminated, and writes
 
 - one tape per function, `<out-tapes>/<robot>_<function>.json` (default codegen/tapes), and the index
   `<out-tapes>/index.json`, for the Rust renderer (step 2);
@@ -17,6 +18,7 @@ has built.
 """
 
 import argparse
+import math
 import random
 import sys
 import tempfile
@@ -27,12 +29,16 @@ from pathlib import Path
 
 import casadi as ca
 
-from model import dynamics, kinematics
+from model import dynamics, kinematics, navigation
+from model.params import Layout, Params
 from model.robot import Robot, RobotFileError, load_robot
-from model.tape import Golden, Port, count_operations, dumps, evaluate, make_function, tape_text
+from model.tape import Golden, Port, count_operations, dumps, evaluate_finite, make_function, tape_text
 
 REPO = Path(__file__).resolve().parent.parent
 GOLDEN_COUNT = 20
+# The navigation functions' golden vectors: more of them, as they have more branches (masks, fmax, |·|).
+NAV_GOLDEN_COUNT = 50
+GOLDEN_ATTEMPTS = 100
 # Golden joint rates and accelerations: rad/s and rad/s², a range a controller can meet.
 QD_RANGE = (-2.0, 2.0)
 QDD_RANGE = (-5.0, 5.0)
@@ -49,13 +55,24 @@ class Input:
 
 @dataclass(frozen=True)
 class Spec:
-    """One function to generate: name, meaning, the model functions that build it, signature."""
+    """One function to generate: name, meaning, the model functions that build it, signature.
+
+    Golden vectors come from `sample(rng)`, every input's flat values, or None for a state to draw again;
+    by default each input is drawn on its own by its `Input.sample`.
+    """
 
     name: str
     doc: str
     sources: tuple[Callable, ...]
     inputs: tuple[Input, ...]
     outputs: tuple[Port, ...]
+    sample: Callable[[random.Random], list[list[float]] | None] | None = None
+    golden_count: int = GOLDEN_COUNT
+
+    def draw(self, rng: random.Random) -> list[list[float]] | None:
+        if self.sample is not None:
+            return self.sample(rng)
+        return [i.sample(rng) for i in self.inputs]
 
 
 @dataclass(frozen=True)
@@ -198,6 +215,454 @@ def robot_specs(robot: Robot) -> list[Spec]:
     ]
 
 
+# The navigation functions' golden vectors are drawn in one fixed test scenario: the paper's (§VI), written in
+# the robot's base frame, as the runtime fills the parameter vector. Values the paper does not give are ours,
+# marked so (DESIGN.md, "The paper's scenario" and "What a kinematic study of that scenario found").
+#
+# The PUMA's base sits at SCENARIO_BASE with yaw SCENARIO_BASE_YAW in the ellipsoid's (world) frame (ours, from
+# that study), so a world point x is Rz(yaw)ᵀ(x − b) in the base frame and a world rotation R is Rz(yaw)ᵀR.
+SCENARIO_BASE = (-0.049, 0.361, -1.004)
+SCENARIO_BASE_YAW = -1.363
+SCENARIO = {
+    # The surface: the paper's ellipsoid, centred at the world origin, axes along the world's.
+    "surface_center": (0.0, 0.0, 0.0),
+    "surface_axes": (0.5, 0.3, 0.2),
+    "surface_rpy": (0.0, 0.0, 0.0),
+    "delta": 0.02,  # ours (DESIGN.md's study)
+    "eps_perp": 5e-3,  # the paper's F^d/K_e = 5 N / 10³ N/m
+    "workspace_center": (0.0, 0.0, 0.0),  # ours
+    "workspace_radius": 1.0,  # ours: the arm reaches about 0.9 m from its shoulder
+    # Obstacles: the paper's centres; axes and orientations (rpy) ours.
+    "obstacles": (
+        ((-0.2, -0.5, 0.0), (0.06, 0.04, 0.05), (0.3, 0.0, 0.5)),
+        ((0.2, -0.4, -0.5), (0.08, 0.06, 0.05), (0.0, 0.4, -0.2)),
+    ),
+    # Bad regions: the paper's centres; radii ours.
+    "bad_regions": (((-0.25, 0.15, 0.14), 0.05), ((0.25, 0.15, 0.14), 0.05), ((-0.25, -0.15, -0.14), 0.05)),
+    # Factor scales, ours: each factor is tanh(1) ≈ 0.76 at u = s.
+    "scales": {
+        "obstacle": 1.0,
+        "surface": 1.0,
+        "bad_region": 1.0,
+        "joint_limit": 0.5,
+        "wrist": 0.1,
+        "elbow": 0.01,
+        "shoulder": 0.01,
+    },
+    # Targets: the paper's p_d1 = (0, 0, 0, 0, 0, 0) and p_d2, whose angles are read as ZYZ Euler angles with
+    # the first angle's quadrant restored, (π − 1.03, 0.50, −(π − 1.03)) (DESIGN.md); tracking holds R_d2.
+    "target_approach_position": (0.0, 0.0, 0.0),
+    "target_surface_position": (0.2475, -0.1475, -0.1375),
+    "target_surface_zyz": (math.pi - 1.03, 0.50, -(math.pi - 1.03)),
+    "weight_orientation": 0.3,  # ours (m²)
+    "weight_normal": 1.0,  # the paper's eq. (5)
+    "gain": 10.0,  # ours, every mode
+    "epsilon_tracking": 0.01,  # the paper's ε
+}
+# κ is drawn per golden vector, the same for the three modes: it is a runtime parameter, κ ≥ 2 in practice.
+KAPPA_RANGE = (2.0, 8.0)
+# Belt states (modes B and tracking) are drawn at h uniform in this fraction of (0, 2δ); the tracking
+# reference p_d lies on g′ within this distance (m) of the end effector, moving at up to V_D_MAX (m/s)
+# and accelerating at up to A_D_MAX (m/s²) per axis.
+BELT_FRACTION = (0.05, 0.95)
+P_D_OFFSET = 0.03
+V_D_MAX = 0.1
+A_D_MAX = 0.5
+# Projection of a random q onto a level set of h: Newton steps along ∇_q h, and its tolerance (m).
+PROJECTION_STEPS = 20
+PROJECTION_TOLERANCE = 1e-12
+
+
+Mat3 = tuple[tuple[float, float, float], ...]
+_IDENTITY: Mat3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+
+def _rz(angle: float) -> Mat3:
+    c, s = math.cos(angle), math.sin(angle)
+    return ((c, -s, 0.0), (s, c, 0.0), (0.0, 0.0, 1.0))
+
+
+def _ry(angle: float) -> Mat3:
+    c, s = math.cos(angle), math.sin(angle)
+    return ((c, 0.0, s), (0.0, 1.0, 0.0), (-s, 0.0, c))
+
+
+def _rx(angle: float) -> Mat3:
+    c, s = math.cos(angle), math.sin(angle)
+    return ((1.0, 0.0, 0.0), (0.0, c, -s), (0.0, s, c))
+
+
+def _matmul(a: Mat3, b: Mat3) -> Mat3:
+    return tuple(tuple(sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)) for i in range(3))
+
+
+def _transpose(a: Mat3) -> Mat3:
+    return tuple(tuple(a[j][i] for j in range(3)) for i in range(3))
+
+
+def _apply(a: Mat3, v) -> tuple[float, float, float]:
+    return tuple(sum(a[i][k] * v[k] for k in range(3)) for i in range(3))
+
+
+def _column_major(a: Mat3) -> list[float]:
+    return [a[i][j] for j in range(3) for i in range(3)]
+
+
+class Scenario:
+    """The test scenario in the robot's base frame, and the states its golden vectors are drawn at."""
+
+    def __init__(self, robot: Robot, layout: Layout):
+        self.robot = robot
+        self.layout = layout
+        to_base = _transpose(_rz(SCENARIO_BASE_YAW))
+
+        def point(x) -> tuple[float, float, float]:
+            return _apply(to_base, [x[i] - SCENARIO_BASE[i] for i in range(3)])
+
+        def rotation(r: Mat3) -> list[float]:
+            return _column_major(_matmul(to_base, r))
+
+        def rpy(angles) -> Mat3:
+            return _matmul(_rz(angles[2]), _matmul(_ry(angles[1]), _rx(angles[0])))
+
+        sc = SCENARIO
+        for key, capacity in (("obstacles", robot.capacities.obstacles), ("bad_regions", robot.capacities.bad_regions)):
+            if len(sc[key]) > capacity:
+                raise ValueError(
+                    f"{robot.name}: the test scenario has {len(sc[key])} {key}, the capacity is {capacity}"
+                )
+        self.surface_center = point(sc["surface_center"])
+        self.surface_rotation = _matmul(to_base, rpy(sc["surface_rpy"]))
+        self.surface_axes = sc["surface_axes"]
+        zero_rotation = [0.0] * 9
+        # Unused slots are left all zero, as a runtime fills them: zero axes and radii put infinities and
+        # NaNs in the masked factors, and the golden vectors check that none leaks out.
+        obstacles = [
+            {"center": point(c), "axes": a, "rotation": rotation(rpy(angles)), "active": 1.0}
+            for c, a, angles in sc["obstacles"]
+        ]
+        obstacles += [{"center": (0.0,) * 3, "axes": (0.0,) * 3, "rotation": zero_rotation, "active": 0.0}] * (
+            robot.capacities.obstacles - len(obstacles)
+        )
+        bad = [{"center": point(c), "radius": r, "active": 1.0} for c, r in sc["bad_regions"]]
+        bad += [{"center": (0.0,) * 3, "radius": 0.0, "active": 0.0}] * (robot.capacities.bad_regions - len(bad))
+        zyz = sc["target_surface_zyz"]
+        surface_target = _matmul(_rz(zyz[0]), _matmul(_ry(zyz[1]), _rz(zyz[2])))
+        self.values = {
+            "surface_center": self.surface_center,
+            "surface_axes": self.surface_axes,
+            "surface_rotation": _column_major(self.surface_rotation),
+            "delta": sc["delta"],
+            "eps_perp": sc["eps_perp"],
+            "workspace_center": point(sc["workspace_center"]),
+            "workspace_radius": sc["workspace_radius"],
+            "obstacle": obstacles,
+            "bad_region": bad,
+            **{f"scale_{name}": value for name, value in sc["scales"].items()},
+            "target_approach_position": point(sc["target_approach_position"]),
+            "target_approach_rotation": rotation(_IDENTITY),
+            "target_surface_position": point(sc["target_surface_position"]),
+            "target_surface_rotation": rotation(surface_target),
+            "tracking_rotation": rotation(surface_target),
+            "weight_orientation": sc["weight_orientation"],
+            "weight_normal": sc["weight_normal"],
+            **{f"gain_{mode}": sc["gain"] for mode in ("approach", "surface", "tracking")},
+            "epsilon_tracking": sc["epsilon_tracking"],
+        }
+
+        # Numeric helpers from the same symbolic model: h and p at q, ∇_q h, and every factor family.
+        q = ca.SX.sym("q", robot.nq)
+        params = Params(layout)
+        h, p = navigation.end_effector_and_belt_distance(robot, q, params)
+        self._belt = ca.Function("belt", [q, params.vector], [h, p, ca.gradient(h, q)])
+        m = navigation.monitor(robot, q, params)
+        f = m.factors
+        self._factors = ca.Function(
+            "factors",
+            [q, params.vector],
+            [ca.vertcat(f.obstacles, f.surface, f.bad_regions, f.singular, f.joint_limits), m.beta_0, m.beta_perp],
+        )
+
+    def params(self, rng: random.Random) -> list[float]:
+        kappa = rng.uniform(*KAPPA_RANGE)
+        return self.layout.pack(
+            {**self.values, "kappa_approach": kappa, "kappa_surface": kappa, "kappa_tracking": kappa}
+        )
+
+    def _clear(self, q: list[float], params: list[float]) -> tuple[bool, float, float]:
+        """Whether every factor family is positive at q (no contact, singularity or joint stop), and β₀, β⊥."""
+        families, beta_0, beta_perp = self._factors(q, params)
+        return bool(min(float(x) for x in families.nonzeros()) > 0.0), float(beta_0), float(beta_perp)
+
+    def _on_level(self, q: list[float], params: list[float], level: float) -> list[float] | None:
+        """q moved by Newton steps along ∇_q h until h = level, or None if it fails or leaves the joint limits."""
+        for _ in range(PROJECTION_STEPS):
+            h, _, grad = self._belt(q, params)
+            error, grad = float(h) - level, [float(g) for g in grad.nonzeros()]
+            if abs(error) < PROJECTION_TOLERANCE:
+                break
+            norm2 = sum(g * g for g in grad)
+            if not norm2 > 0.0:
+                return None
+            q = [qi - error * gi / norm2 for qi, gi in zip(q, grad)]
+        else:
+            return None
+        within = all(lo < qi < hi for qi, (lo, hi) in zip(q, (link.q_limits for link in self.robot.links)))
+        return q if within else None
+
+    def state(self, rng: random.Random, belt: bool) -> dict[str, list[float]] | None:
+        """A random state of mode Φ (free, outside the belt) or, with `belt`, of modes B and tracking (free, in
+        the belt); None when the draw is not such a state.
+
+        q is uniform within the joint limits (for a belt state, then moved onto h = uniform in BELT_FRACTION·2δ),
+        q̇ uniform in QD_RANGE, F_T = −λ·q̇·tanh(‖q̇‖)/‖q̇‖ with λ uniform in [0, 1] (at most the dissipative term of
+        §V-A), p_d on g′ near the end effector, ṗ_d, p̈_d uniform within V_D_MAX, A_D_MAX.
+        """
+        params = self.params(rng)
+        q = [rng.uniform(link.q_limits[0], link.q_limits[1]) for link in self.robot.links]
+        qd = [rng.uniform(*QD_RANGE) for _ in q]
+        speed = math.sqrt(sum(x * x for x in qd))
+        damping = rng.uniform(0.0, 1.0) * math.tanh(speed) / speed
+        delta = SCENARIO["delta"]
+        level = 2.0 * delta * rng.uniform(*BELT_FRACTION)
+        offset = [rng.uniform(-P_D_OFFSET, P_D_OFFSET) for _ in range(3)]
+        v_d = [rng.uniform(-V_D_MAX, V_D_MAX) for _ in range(3)]
+        a_d = [rng.uniform(-A_D_MAX, A_D_MAX) for _ in range(3)]
+        if belt:
+            q = self._on_level(q, params, level)
+            if q is None:
+                return None
+        h, p, _ = self._belt(q, params)
+        clear, beta_0, beta_perp = self._clear(q, params)
+        if not clear or (beta_perp <= 0.0 if belt else (beta_0 <= 0.0 or float(h) <= 2.0 * delta)):
+            return None
+        return {
+            "q": q,
+            "qd": qd,
+            "f_t": [-damping * x for x in qd],
+            "params": params,
+            "p_d": self._on_g_prime([float(x) + o for x, o in zip(p.nonzeros(), offset)]),
+            "v_d": v_d,
+            "a_d": a_d,
+        }
+
+    def _on_g_prime(self, x: list[float]) -> list[float]:
+        """x moved radially onto the ellipsoid g, then ε⊥ along its inward normal: a point of g′."""
+        r = self.surface_rotation
+        local = _apply(_transpose(r), [x[i] - self.surface_center[i] for i in range(3)])
+        a = self.surface_axes
+        on_g = [v / math.sqrt(sum((local[i] / a[i]) ** 2 for i in range(3))) for v in local]
+        gradient = [on_g[i] / (a[i] * a[i]) for i in range(3)]
+        norm = math.sqrt(sum(g * g for g in gradient))
+        inside = [on_g[i] - SCENARIO["eps_perp"] * gradient[i] / norm for i in range(3)]
+        return [c + d for c, d in zip(self.surface_center, _apply(r, inside))]
+
+
+def navigation_specs(robot: Robot, layout: Layout) -> list[Spec]:
+    """The navigation functions of docs/navigation.md for one robot, golden vectors from `Scenario`."""
+    n = robot.nq
+    params = Params(layout)
+    q, qd, f_t = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("f_t", n)
+    p_d, v_d, a_d = ca.SX.sym("p_d", 3), ca.SX.sym("v_d", 3), ca.SX.sym("a_d", 3)
+    scenario = Scenario(robot, layout)
+
+    ports = {
+        "q": Port("q", q, f"[{n}×1] joint angles q (rad)"),
+        "qd": Port("qd", qd, f"[{n}×1] joint rates q̇ (rad/s)"),
+        "f_t": Port(
+            "f_t",
+            f_t,
+            f"[{n}×1] the dissipative term F_T of §V-A, formed by the runtime from q̇ and h: "
+            "−q̇·tanh(‖q̇‖)/‖q̇‖ in I′ (h ≤ δ + ε⊥), 0 elsewhere",
+        ),
+        "params": Port(
+            "params",
+            params.vector,
+            f"[{layout.length}×1] the parameter vector of docs/navigation.md (scenario geometry in the base frame, "
+            "targets, weights, κ, gains); its layout is index.json's `params`",
+        ),
+        "p_d": Port("p_d", p_d, "[3×1] position reference p_d(t) of the tracking task (m, base frame)"),
+        "v_d": Port("v_d", v_d, "[3×1] its velocity ṗ_d(t) (m/s)"),
+        "a_d": Port("a_d", a_d, "[3×1] its acceleration p̈_d(t) (m/s²)"),
+    }
+
+    def sampler(names: tuple[str, ...], belt: bool | None):
+        """Draws the named inputs at a scenario state: belt or free, or either (None) with equal odds."""
+
+        def sample(rng: random.Random) -> list[list[float]] | None:
+            state = scenario.state(rng, rng.random() < 0.5 if belt is None else belt)
+            return None if state is None else [state[name] for name in names]
+
+        return sample
+
+    outputs_doc = {
+        "phi": "[1×1] φ ∈ [0, 1) (dimensionless), 0 at the target",
+        "grad": f"[{n}×1] ∇φ = ∂φ/∂q (1/rad)",
+        "f": f"[{n}×1] the vector field f, a joint-rate reference (rad/s)",
+        "df_dq_qd": f"[{n}×1] (∂f/∂q)q̇, the directional derivative of f along q̇ of the law (rad/s²)",
+        "h": "[1×1] the belt distance h at the end effector (m): 0 on β, δ on g′, 2δ on γ (§IV-B)",
+        "hess": f"[{n}×{n}] the Hessian ∇²φ (1/rad²), exactly symmetric; column-major",
+    }
+
+    approach = navigation.approach(robot, q, qd, f_t, params)
+    surface = navigation.surface_mode(robot, q, qd, f_t, params)
+    tracking = navigation.tracking(robot, q, qd, f_t, params, p_d, v_d, a_d)
+    monitor = navigation.monitor(robot, q, params)
+    h, p = navigation.end_effector_and_belt_distance(robot, q, params)
+
+    def mode_outputs(mode: navigation.Mode, law: str) -> tuple[Port, ...]:
+        """phi, grad, [phi_t], f, df_dq_qd, [df_dt], h: docs/navigation.md's order, tracking's extras in brackets."""
+        ports = [Port("phi", mode.phi, outputs_doc["phi"]), Port("grad", mode.grad, outputs_doc["grad"])]
+        if mode.phi_t is not None:
+            ports.append(
+                Port(
+                    "phi_t",
+                    mode.phi_t,
+                    "[1×1] φ_t = ∂φ_tr/∂t = ∇_{p_d}φ_tr·ṗ_d (1/s), the explicit time dependence of eq. (9)",
+                )
+            )
+        ports += [
+            Port("f", mode.f, outputs_doc["f"]),
+            Port("df_dq_qd", mode.df_dq_qd, f"{outputs_doc['df_dq_qd']} {law}"),
+        ]
+        if mode.df_dt is not None:
+            ports.append(
+                Port(
+                    "df_dt",
+                    mode.df_dt,
+                    f"[{n}×1] ∂f_tr/∂t, the derivative of f_tr along (ṗ_d, p̈_d) in (p_d, ṗ_d), of law (10) (rad/s²)",
+                )
+            )
+        return (*ports, Port("h", mode.h, outputs_doc["h"]))
+
+    common = (
+        "With every factor tanh-normalised and unused slots masked (docs/navigation.md), in the factored form "
+        "∇φ = (γ^κ + β)^(−1/κ−1)(β∇γ − (γ/κ)∇β)."
+    )
+    nav_sources = (navigation.navigation, navigation.factors, navigation.arm)
+    belt_sources = (*nav_sources, navigation.BeltModel)
+    field_inputs = ("q", "qd", "f_t", "params")
+
+    def spec(name, doc, sources, names, outputs, belt):
+        return Spec(
+            name,
+            doc,
+            sources,
+            tuple(Input(ports[n], None) for n in names),
+            outputs,
+            sampler(names, belt),
+            NAV_GOLDEN_COUNT,
+        )
+
+    hess_doc = outputs_doc["hess"]
+    return [
+        spec(
+            "nav_approach",
+            "Mode Φ (§III-C, §V-A): the navigation function φ_Φ of eq. (4), γ_Φ = ‖p − p_d1‖² + w_R·½‖R − R_d1‖²_F, "
+            "β = β₀·β_O·β_s·β_J, its gradient, the field f_Φ = −K_Φ(∇φ_Φ − F_T) of eq. (6) and (∂f_Φ/∂q)q̇ of law "
+            f"(8). {common}",
+            (*nav_sources, navigation.approach),
+            field_inputs,
+            mode_outputs(approach, "(8)"),
+            False,
+        ),
+        spec(
+            "nav_surface",
+            "Mode B (§IV-B, §V-A): φ_B of eq. (4) with γ_B of eq. (5), ‖p − p_d2‖² + w_h(h − δ)² + "
+            "w_R·½‖R − R_d2‖²_F, and β = β⊥·β_O·β_s·β_J, its gradient, the field f_B = −K_B(∇φ_B − F_T) of eq. "
+            f"(6) and (∂f_B/∂q)q̇ of law (8). {common}",
+            (*belt_sources, navigation.surface_mode),
+            field_inputs,
+            mode_outputs(surface, "(8)"),
+            True,
+        ),
+        spec(
+            "nav_tracking",
+            "Tracking (§V-B): φ_tr of eq. (9) along the reference p_d(t) (γ as eq. (5) with p_d(t) and R_tr held), "
+            "its gradient, φ_t, the field f_tr = −K_tr g − φ_t g/D (g = ∇φ_tr − F_T, D = max(‖g‖², ε²) − "
+            f"ε²σ(φ_t)σ(‖g‖²)) and (∂f_tr/∂q)q̇ and ∂f_tr/∂t of law (10). {common}",
+            (*belt_sources, navigation.tracking, navigation.tracking_field),
+            (*field_inputs, "p_d", "v_d", "a_d"),
+            mode_outputs(tracking, "(10)"),
+            True,
+        ),
+        spec(
+            "nav_approach_hessian",
+            "The Hessian ∇²φ_Φ of mode Φ's navigation function (eq. 4), for the saddle-point set P₁ of §V-B.",
+            (*nav_sources, navigation.approach, navigation.hessian),
+            ("q", "params"),
+            (Port("hess", approach.hess, hess_doc),),
+            False,
+        ),
+        spec(
+            "nav_surface_hessian",
+            "The Hessian ∇²φ_B of mode B's navigation function (eq. 4 with eq. 5), for the saddle-point set P₁ of "
+            "§V-B.",
+            (*belt_sources, navigation.surface_mode, navigation.hessian),
+            ("q", "params"),
+            (Port("hess", surface.hess, hess_doc),),
+            True,
+        ),
+        spec(
+            "nav_tracking_hessian",
+            "The Hessian ∇²φ_tr of the tracking navigation function (eq. 9) at the reference p_d, for the "
+            "saddle-point set P₁ of §V-B.",
+            (*belt_sources, navigation.tracking, navigation.hessian),
+            ("q", "params", "p_d"),
+            (Port("hess", tracking.hess, hess_doc),),
+            True,
+        ),
+        spec(
+            "belt_distance",
+            "The belt distance h of §IV-B at the end effector (0 on β, δ on g′, 2δ on γ), by unrolled Newton steps "
+            "on the ellipsoid's foot-point equation, and the end effector's position: what the runtime needs "
+            "before it can form F_T and pick the mode.",
+            (navigation.end_effector_and_belt_distance, navigation.belt_distance),
+            ("q", "params"),
+            (Port("h", h, outputs_doc["h"]), Port("p", p, "[3×1] end-effector position p (m, base frame)")),
+            None,
+        ),
+        spec(
+            "nav_factors",
+            "Each family's product of β factors (docs/navigation.md), β₀, β⊥ and h at q, for tests and monitoring: "
+            "every factor is tanh(u/s), 1 far from its obstacle, 0 on contact.",
+            (navigation.monitor, navigation.factors),
+            ("q", "params"),
+            (
+                Port(
+                    "beta_obstacles",
+                    monitor.factors.obstacles,
+                    "[1×1] product over obstacle slots and robot parts (spheres, end effector)",
+                ),
+                Port(
+                    "beta_surface",
+                    monitor.factors.surface,
+                    "[1×1] product over the robot spheres against the surface ellipsoid",
+                ),
+                Port(
+                    "beta_bad_regions",
+                    monitor.factors.bad_regions,
+                    "[1×1] product over bad-region slots (end effector)",
+                ),
+                Port(
+                    "beta_singular",
+                    monitor.factors.singular,
+                    "[1×1] wrist · elbow · shoulder singularity factors (§III-B)",
+                ),
+                Port("beta_joint_limits", monitor.factors.joint_limits, "[1×1] product over the joint-limit factors"),
+                Port("beta_0", monitor.beta_0, "[1×1] β₀ = 1 − ‖p − p₀‖²/r₀², the workspace of mode Φ (§III-C)"),
+                Port(
+                    "beta_perp",
+                    monitor.beta_perp,
+                    "[1×1] β⊥ = 1 − ((h − δ)/δ)², the belt of modes B and tracking (§IV-B)",
+                ),
+                Port("h", monitor.h, outputs_doc["h"]),
+            ),
+            None,
+        ),
+    ]
+
+
 def fnv1a64(data: bytes) -> str:
     """The 64-bit FNV-1a hash of `data`, as 16 lowercase hex digits."""
     h = 0xCBF29CE484222325
@@ -206,13 +671,23 @@ def fnv1a64(data: bytes) -> str:
     return f"{h:016x}"
 
 
-def golden_vectors(function: ca.Function, inputs: tuple[Input, ...]) -> list[Golden]:
-    """`GOLDEN_COUNT` evaluations at inputs drawn from a generator seeded by the function's name.
+def golden_vectors(function: ca.Function, spec: Spec) -> list[Golden]:
+    """`spec.golden_count` evaluations at inputs drawn from a generator seeded by the function's name.
 
-    crc32 rather than `hash()`, which Python salts per process, so that the vectors are the same every run.
+    crc32 rather than `hash()`, which Python salts per process, so that the vectors are the same every run. A
+    draw that the spec's sampler refuses, or where any output is not finite, is drawn again; a function that
+    cannot fill its quota within `GOLDEN_ATTEMPTS` draws per vector is an error.
     """
     rng = random.Random(zlib.crc32(function.name().encode()))
-    return [evaluate(function, [i.sample(rng) for i in inputs]) for _ in range(GOLDEN_COUNT)]
+    vectors: list[Golden] = []
+    for _ in range(GOLDEN_ATTEMPTS * spec.golden_count):
+        inputs = spec.draw(rng)
+        golden = None if inputs is None else evaluate_finite(function, inputs)
+        if golden is not None:
+            vectors.append(golden)
+            if len(vectors) == spec.golden_count:
+                return vectors
+    raise ValueError(f"{function.name()}: only {len(vectors)} of {spec.golden_count} golden vectors drawn")
 
 
 def casadi_c(function: ca.Function) -> dict[str, str]:
@@ -234,8 +709,9 @@ def repo_path(path: Path) -> str:
 def build_robot(path: Path) -> Generated:
     """Every tape and C file of one robot file, and its index entry."""
     robot = load_robot(path, repo_path(path))
+    layout = Layout.for_robot(robot)
     tapes, c_files, names = {}, {}, []
-    for spec in robot_specs(robot):
+    for spec in robot_specs(robot) + navigation_specs(robot, layout):
         inputs = tuple(i.port for i in spec.inputs)
         function = make_function(f"{robot.name}_{spec.name}", inputs, spec.outputs)
         names.append(function.name())
@@ -246,17 +722,30 @@ def build_robot(path: Path) -> Generated:
             doc=spec.doc,
             inputs=inputs,
             outputs=spec.outputs,
-            golden=golden_vectors(function, spec.inputs),
+            golden=golden_vectors(function, spec),
         )
         c_files.update(casadi_c(function))
         print(f"{function.name():32} {count_operations(function):6} ops")
-    constant = {"name": f"{robot.name.upper()}_NQ", "value": robot.nq, "doc": "number of joints"}
+    prefix = robot.name.upper()
+    constants = [
+        (f"{prefix}_NQ", robot.nq, "number of joints"),
+        (f"{prefix}_OBSTACLE_CAPACITY", robot.capacities.obstacles, "obstacle slots of the parameter vector"),
+        (f"{prefix}_BAD_REGION_CAPACITY", robot.capacities.bad_regions, "bad-region slots of the parameter vector"),
+        (f"{prefix}_NP", layout.length, "length of the navigation functions' parameter vector"),
+        (f"{prefix}_N_SPHERES", len(robot.spheres), "spheres of the robot's volume (robot file [[spheres]])"),
+    ]
+    description = layout.describe()
+    params = [
+        ("len", str(description["len"])),
+        ("blocks", _lines([dumps(block) for block in description["blocks"]], 8)),
+    ]
     entry = [
         ("name", dumps(robot.name)),
         ("file", dumps(repo_path(path))),
         ("file_fnv1a64", dumps(fnv1a64(path.read_bytes()))),
-        ("constants", _lines([dumps(constant)], 6)),
+        ("constants", _lines([dumps({"name": n, "value": v, "doc": d}) for n, v, d in constants], 6)),
         ("functions", _lines([dumps(n) for n in names], 6)),
+        ("params", _object(params, 6)),
     ]
     return Generated(tapes, c_files, _object(entry, 4))
 

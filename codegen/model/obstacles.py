@@ -18,12 +18,24 @@ from .params import BadRegion, Ellipsoid
 from .robot import Robot
 
 _E_Z: Vec3 = [0.0, 0.0, 1.0]
-# Twist angles closer than this to 0 or ±π/2 count as exact for the structural checks of `check_anthropomorphic`.
+# A twist angle closer than this to a multiple of π makes two joint axes parallel (`check_anthropomorphic`).
 _ANGLE_TOLERANCE = 1e-12
 
 
+def reciprocal(x: ca.SX) -> ca.SX:
+    """1/x, as a value that products keep: bit-identical to 1/x (halving a normal double is exact).
+
+    CasADi rewrites every product y·(1/x) into a division y/x when it builds it, and AD then spreads such
+    divisions through every derivative; a division costs about ten products at run time. A reciprocal written
+    0.5/(0.5·x) is not CasADi's 1/x node, so the products that use it stay products. For values that are not
+    differentiated (parameters, and the held coefficients of `navigation.BeltModel`): the derivative of a
+    reciprocal is a division anyway.
+    """
+    return 0.5 / (0.5 * x)
+
+
 def factor(u: Scalar, inverse_scale: Scalar) -> ca.SX:
-    """b(u, s) = tanh(u/s), with 1/s computed once per factor family (one product here, not a division)."""
+    """b(u, s) = tanh(u/s), computed tanh(u·(1/s)) with 1/s = `reciprocal(s)` once per factor family."""
     return ca.tanh(u * inverse_scale)
 
 
@@ -47,7 +59,7 @@ class EllipsoidMetric:
     """
 
     def __init__(self, ellipsoid: Ellipsoid):
-        inverse_axes = [1 / ellipsoid.axes[i] for i in range(3)]
+        inverse_axes = [reciprocal(ellipsoid.axes[i]) for i in range(3)]
         self.center: Vec3 = [ellipsoid.center[i] for i in range(3)]
         self.rows = [[inverse_axes[i] * ellipsoid.rotation[r, i] for r in range(3)] for i in range(3)]
         # max(1/a_i) equals 1/min(a_i) exactly (rounding is monotonic) and saves a division.
@@ -65,10 +77,9 @@ class EllipsoidMetric:
 
 
 def bad_region_clearance(p: Vec3, region: BadRegion) -> ca.SX:
-    """u = (‖p − b_k‖² − ρ_k²)/ρ_k² of the end effector at p and the bad region's sphere (b_k, ρ_k)."""
+    """u = ‖p − b_k‖²/ρ_k² − 1 of the end effector at p and the bad region's sphere (b_k, ρ_k)."""
     d = sub(p, [region.center[i] for i in range(3)])
-    radius2 = region.radius * region.radius
-    return (dot(d, d) - radius2) / radius2
+    return dot(d, d) * reciprocal(region.radius * region.radius) - 1
 
 
 def joint_limit_clearance(q: ca.SX, limits: tuple[float, float]) -> ca.SX:
@@ -81,13 +92,13 @@ def check_anthropomorphic(robot: Robot) -> None:
     """Refuse a robot that the three singularity factors do not describe.
 
     They are those of an anthropomorphic arm with a spherical wrist (docs/navigation.md): six joints, joints
-    2 and 3 parallel (α₂ = 0), the wrist axes meeting at one point, the wrist centre o₄ (a₄ = a₅ = d₅ = 0).
+    2 and 3 parallel (α₂ = 0 or π), the wrist axes meeting at one point, the wrist centre o₄ (a₄ = a₅ = d₅ = 0).
     """
     if robot.nq != 6:
         raise ValueError(f"{robot.name}: the singularity factors need 6 joints, the robot has {robot.nq}")
     links = robot.links
-    if abs(math.remainder(links[1].alpha, 2 * math.pi)) > _ANGLE_TOLERANCE:
-        raise ValueError(f"{robot.name}: the elbow factor needs joints 2 and 3 parallel (alpha of link 2 = 0)")
+    if abs(math.remainder(links[1].alpha, math.pi)) > _ANGLE_TOLERANCE:
+        raise ValueError(f"{robot.name}: the elbow factor needs joints 2 and 3 parallel (alpha of link 2 = 0 or π)")
     if links[3].a != 0.0 or links[4].a != 0.0 or links[4].d != 0.0:
         raise ValueError(f"{robot.name}: the wrist factors need a spherical wrist (a4 = a5 = d5 = 0)")
 
@@ -128,7 +139,7 @@ def elbow_singularity(joints: list[DHJoint]) -> Scalar:
 
 def shoulder_singularity(joints: list[DHJoint]) -> Scalar:
     """s_s² with s_s = (z₀ × z₁)·(o₄ − o₀) (§III-B): 0 with the wrist centre in the plane of z₀ and z₁ through
-    the shoulder, where joint 1 cannot move it across that plane.
+    o₀, where joints 1–3 all move it within the arm's plane and none along z₁.
 
     Written in frame 1's axes, z₀ = R₁ᵀe_z and z₁ = e_z are constants and o₄ − o₀ = R₁ᵀp₁ + p₂ + R₂(o₄ − o₂)
     depends on q₂, q₃ only.

@@ -69,7 +69,10 @@ class Sphere:
 
 @dataclass(frozen=True)
 class Capacities:
-    """Slots of the generated navigation functions' parameter vector (`[codegen]`, docs/navigation.md)."""
+    """Slots of the generated navigation functions' parameter vector (`[codegen]`, docs/navigation.md).
+
+    At least 1 each: an unused slot is masked, and the renderer refuses an empty block of the vector.
+    """
 
     obstacles: int
     bad_regions: int
@@ -222,7 +225,7 @@ def load_robot(path: Path, label: str | None = None) -> Robot:
         links=links,
         spheres=tuple(_read_sphere(t, len(links)) for t in top.tables("spheres")),
         capacities=Capacities(
-            obstacles=codegen.integer("obstacle_capacity", 0),
-            bad_regions=codegen.integer("bad_region_capacity", 0),
+            obstacles=codegen.integer("obstacle_capacity", 1),
+            bad_regions=codegen.integer("bad_region_capacity", 1),
         ),
     )

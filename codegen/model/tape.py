@@ -64,11 +64,19 @@ def count_operations(function: ca.Function) -> int:
 
 def evaluate(function: ca.Function, inputs: Sequence[Sequence[float]]) -> Golden:
     """Evaluate `function` with CasADi at flat column-major `inputs`; every value must come out finite."""
+    golden = evaluate_finite(function, inputs)
+    if golden is None:
+        raise ValueError(f"{function.name()}: non-finite golden value at inputs {inputs!r}")
+    return golden
+
+
+def evaluate_finite(function: ca.Function, inputs: Sequence[Sequence[float]]) -> Golden | None:
+    """Evaluate `function` with CasADi at flat column-major `inputs`; None if any input or output is not finite."""
     arguments = [ca.DM(list(values)).reshape(function.size_in(i)) for i, values in enumerate(inputs)]
     outputs = [_flat(v) for v in function.call(arguments)]
     for values in (*inputs, *outputs):
         if not all(math.isfinite(x) for x in values):
-            raise ValueError(f"{function.name()}: non-finite golden value at inputs {inputs!r}")
+            return None
     return Golden([[float(x) for x in v] for v in inputs], outputs)
 
 

@@ -39,7 +39,10 @@
 extern crate std;
 
 pub mod math;
+pub mod puma560_params;
 
+mod puma560_belt_distance;
+pub use puma560_belt_distance::*;
 mod puma560_coriolis;
 pub use puma560_coriolis::*;
 mod puma560_dynamics_set;
@@ -56,9 +59,31 @@ mod puma560_inverse_dynamics;
 pub use puma560_inverse_dynamics::*;
 mod puma560_jacobian;
 pub use puma560_jacobian::*;
+mod puma560_nav_approach;
+pub use puma560_nav_approach::*;
+mod puma560_nav_approach_hessian;
+pub use puma560_nav_approach_hessian::*;
+mod puma560_nav_factors;
+pub use puma560_nav_factors::*;
+mod puma560_nav_surface;
+pub use puma560_nav_surface::*;
+mod puma560_nav_surface_hessian;
+pub use puma560_nav_surface_hessian::*;
+mod puma560_nav_tracking;
+pub use puma560_nav_tracking::*;
+mod puma560_nav_tracking_hessian;
+pub use puma560_nav_tracking_hessian::*;
 
 /// number of joints
 pub const PUMA560_NQ: usize = 6;
+/// obstacle slots of the parameter vector
+pub const PUMA560_OBSTACLE_CAPACITY: usize = 4;
+/// bad-region slots of the parameter vector
+pub const PUMA560_BAD_REGION_CAPACITY: usize = 4;
+/// length of the navigation functions' parameter vector
+pub const PUMA560_NP: usize = 154;
+/// spheres of the robot's volume (robot file \[\[spheres\]\])
+pub const PUMA560_N_SPHERES: usize = 4;
 /// The 64-bit FNV-1a hash of `codegen/robots/puma560.toml`, the robot file the `puma560_*` functions were generated
 /// from: a file whose hash differs has changed since `make codegen`.
 pub const PUMA560_ROBOT_FILE_FNV1A64: u64 = 0xd477_4b01_8103_8234;

@@ -2,6 +2,72 @@
 //! The math functions the generated code calls: the inherent `f64` methods with the `std` feature, the
 //! `libm` crate without it. Only the functions some tape uses are here.
 
+/// Cosine.
+#[cfg(feature = "std")]
+#[inline(always)]
+#[must_use]
+pub fn cos(x: f64) -> f64 {
+    x.cos()
+}
+
+/// Cosine.
+#[cfg(not(feature = "std"))]
+#[inline(always)]
+#[must_use]
+pub fn cos(x: f64) -> f64 {
+    libm::cos(x)
+}
+
+/// Absolute value (a `core` method, exact).
+#[inline(always)]
+#[must_use]
+pub fn fabs(x: f64) -> f64 {
+    x.abs()
+}
+
+/// C's `fmax`: the larger argument, or the other one when one is NaN (a `core` method).
+#[inline(always)]
+#[must_use]
+pub fn fmax(x: f64, y: f64) -> f64 {
+    x.max(y)
+}
+
+/// C's `fmin`: the smaller argument, or the other one when one is NaN (a `core` method).
+#[inline(always)]
+#[must_use]
+pub fn fmin(x: f64, y: f64) -> f64 {
+    x.min(y)
+}
+
+/// `x` to the power `y`.
+#[cfg(feature = "std")]
+#[inline(always)]
+#[must_use]
+pub fn pow(x: f64, y: f64) -> f64 {
+    x.powf(y)
+}
+
+/// `x` to the power `y`.
+#[cfg(not(feature = "std"))]
+#[inline(always)]
+#[must_use]
+pub fn pow(x: f64, y: f64) -> f64 {
+    libm::pow(x, y)
+}
+
+/// CasADi's `sign`: -1 or 1, and `x` itself at ±0 and NaN (unlike `f64::signum`, which gives ±1 at ±0).
+#[inline(always)]
+#[must_use]
+pub fn sign(x: f64) -> f64 {
+    if x < 0.0 {
+        -1.0
+    } else if x > 0.0 {
+        1.0
+    } else {
+        x
+    }
+}
+
 /// Sine and cosine of one angle in one call, each equal to what `sin` and `cos` give.
 #[cfg(feature = "std")]
 #[inline(always)]
@@ -16,4 +82,36 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 #[must_use]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     libm::sincos(x)
+}
+
+/// Square root (correctly rounded).
+#[cfg(feature = "std")]
+#[inline(always)]
+#[must_use]
+pub fn sqrt(x: f64) -> f64 {
+    x.sqrt()
+}
+
+/// Square root (correctly rounded).
+#[cfg(not(feature = "std"))]
+#[inline(always)]
+#[must_use]
+pub fn sqrt(x: f64) -> f64 {
+    libm::sqrt(x)
+}
+
+/// Hyperbolic tangent.
+#[cfg(feature = "std")]
+#[inline(always)]
+#[must_use]
+pub fn tanh(x: f64) -> f64 {
+    x.tanh()
+}
+
+/// Hyperbolic tangent.
+#[cfg(not(feature = "std"))]
+#[inline(always)]
+#[must_use]
+pub fn tanh(x: f64) -> f64 {
+    libm::tanh(x)
 }
