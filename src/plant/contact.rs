@@ -1,0 +1,126 @@
+//! The contact of §IV-A: the surface g is a spring of stiffness K_e that pushes the end effector back along
+//! the outward normal N with force K_e·π, π the penetration of g.
+//!
+//! The plant is the truth, so π and N must be exact, not the controllers' fixed five Newton steps
+//! ([`Ellipsoid::signed_distance`], accurate in the belt only): [`penetration`] takes them from
+//! [`exact_distance`](crate::plant::exact_distance), the same foot-point equation solved to convergence
+//! (about 60 ns). Outside points cost one evaluation of the implicit function: no force.
+
+use nalgebra::{SVector, Vector3};
+
+use super::distance::{SurfaceDistance, exact_distance_local};
+use crate::surface::Ellipsoid;
+
+/// How far the end effector is inside the surface, and the outward unit normal at its foot point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Penetration {
+    /// π = −d ≥ 0, d the exact signed distance of the point to g (positive outside), m.
+    pub depth: f64,
+    /// Outward unit normal N of g at the foot point (base frame).
+    pub normal: Vector3<f64>,
+}
+
+/// The exact penetration of `p` (base frame, m) into `surface`: `None` when p is outside or on it.
+pub fn penetration(surface: &Ellipsoid, p: &Vector3<f64>) -> Option<Penetration> {
+    let x = surface.to_local(p);
+    let implicit = x.component_div(&surface.semi_axes()).norm_squared() - 1.0;
+    // NaN (a non-finite p) is no contact; the plant refuses non-finite states anyway.
+    if implicit >= 0.0 || implicit.is_nan() {
+        return None;
+    }
+    let SurfaceDistance {
+        signed_distance,
+        normal,
+    } = exact_distance_local(surface, &x, implicit);
+    // Inside, d ≤ 0; a point within rounding of the surface may come out as +1e-20: no negative depth.
+    Some(Penetration {
+        depth: (-signed_distance).max(0.0),
+        normal,
+    })
+}
+
+/// The contact state at one instant: penetration, normal and the normal force the surface exerts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactState {
+    /// π ≥ 0, m (0 out of contact).
+    pub penetration: f64,
+    /// Outward unit normal N at the foot point; zero out of contact.
+    pub normal: Vector3<f64>,
+    /// f_n ≥ 0, N: the surface pushes the end effector with f_n·N.
+    pub normal_force: f64,
+}
+
+impl ContactState {
+    /// No contact.
+    pub const NONE: ContactState = ContactState {
+        penetration: 0.0,
+        normal: Vector3::new(0.0, 0.0, 0.0),
+        normal_force: 0.0,
+    };
+
+    /// Whether the end effector is inside the surface.
+    pub fn in_contact(&self) -> bool {
+        self.penetration > 0.0
+    }
+
+    /// The force the end effector exerts on the surface, −f_n·N (N, base frame): the force part of eq. (1)'s
+    /// wrench F.
+    pub fn force(&self) -> Vector3<f64> {
+        -self.normal_force * self.normal
+    }
+
+    /// The wrench F = [−f_n·N; 0] of eq. (1), what a force sensor at the end effector reads: the force the
+    /// end effector exerts on the environment, and no moment (the spring acts at a point).
+    pub fn wrench(&self) -> SVector<f64, 6> {
+        let f = self.force();
+        SVector::<f64, 6>::new(f.x, f.y, f.z, 0.0, 0.0, 0.0)
+    }
+}
+
+/// The surface as the paper's spring (§IV-A), K_e from [`Ellipsoid::stiffness`], with an optional viscous
+/// term for a lossy contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactModel {
+    surface: Ellipsoid,
+    damping: f64,
+}
+
+impl ContactModel {
+    /// The spring of `surface`, plus `damping` (N·s/m, ≥ 0; 0 is the paper's pure spring). The damping force
+    /// is −damping·(N·ṗ) along N, and the total normal force is clamped at 0 (the surface pushes, never
+    /// pulls). Callers validate `damping` ([`super::PlantConfig`] does).
+    pub(crate) fn new(surface: Ellipsoid, damping: f64) -> Self {
+        ContactModel { surface, damping }
+    }
+
+    /// The surface.
+    pub fn surface(&self) -> &Ellipsoid {
+        &self.surface
+    }
+
+    /// Viscous damping, N·s/m.
+    pub fn damping(&self) -> f64 {
+        self.damping
+    }
+
+    /// The contact at end-effector position `p` (m) and velocity `v` (m/s), base frame: f_n = K_e·π for the
+    /// pure spring; with damping, f_n = max(0, K_e·π − c·N·v), since the penetration rate is π̇ = −N·v.
+    pub fn evaluate(&self, p: &Vector3<f64>, v: &Vector3<f64>) -> ContactState {
+        match penetration(&self.surface, p) {
+            None => ContactState::NONE,
+            Some(Penetration { depth, normal }) => {
+                let spring = self.surface.stiffness() * depth;
+                let normal_force = if self.damping > 0.0 {
+                    (spring - self.damping * normal.dot(v)).max(0.0)
+                } else {
+                    spring
+                };
+                ContactState {
+                    penetration: depth,
+                    normal,
+                    normal_force,
+                }
+            }
+        }
+    }
+}
