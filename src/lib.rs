@@ -6,3 +6,6 @@ pub mod kinematics;
 pub mod robot;
 pub mod model;
 pub mod surface;
+pub mod plant;
+pub mod monitor;
+pub mod navigation;

@@ -299,30 +299,61 @@ impl Ellipsoid {
     /// underestimated), but it has the right sign everywhere and, in the tests, puts every sampled point in the
     /// same [`Region`] as the exact distance does.
     pub fn signed_distance(&self, p: &Vector3<f64>) -> f64 {
-        // Plain arrays, operation for operation as in `codegen/model/surface.py`.
-        let x: [f64; 3] = self.to_local(p).into();
-        let a: [f64; 3] = self.semi_axes.into();
-        let a2 = a.map(|a_i| a_i * a_i);
-        let a_min2 = a2[0].min(a2[1]).min(a2[2]);
-        let ax = [a[0] * x[0], a[1] * x[1], a[2] * x[2]];
-        let floor = -NEWTON_FLOOR * a_min2;
-        let mut t = 0.0_f64;
-        for _ in 0..N_NEWTON {
-            // With qᵢ = t + aᵢ² and uᵢ = aᵢxᵢ/qᵢ: F = Σuᵢ² − 1 and −F′/2 = Σuᵢ²/qᵢ.
-            let q = a2.map(|a2_i| t + a2_i);
-            let u = [ax[0] / q[0], ax[1] / q[1], ax[2] / q[2]];
-            let u2 = u.map(|u_i| u_i * u_i);
-            let f = u2[0] + u2[1] + u2[2] - 1.0;
-            let half_slope = u2[0] / q[0] + u2[1] / q[1] + u2[2] / q[2];
-            // f64::max returns the floor when the step is NaN or −∞ (at the centre, F′ = 0), as CasADi's fmax.
-            t = (t + f / (2.0 * half_slope)).max(floor);
-        }
+        newton_foot(&self.semi_axes.into(), self.to_local(p).into()).distance
+    }
+}
+
+/// The result of [`newton_foot`]: the final Newton iterate and the signed distance it gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonFoot<T> {
+    /// The last iterate t of the foot-point parameter: the foot point is y = a²x/(t + a²) (componentwise).
+    pub parameter: T,
+    /// The signed distance d (m), positive outside: [`Ellipsoid::signed_distance`].
+    pub distance: T,
+}
+
+/// [`Ellipsoid::signed_distance`] of the local point `x` = Rᵀ(p − c) of an ellipsoid with semi-axes `a`, and
+/// its final Newton iterate, for any scalar: `f64` (bit-identical to the method, which calls it) or a
+/// forward-mode dual number of [`num_dual`], whose derivative parts are then the derivatives of the unrolled
+/// iteration (the navigation functions take them in closed form instead, from the iterate; its tests compare
+/// the two).
+///
+/// The floor t ≥ −[`NEWTON_FLOOR`]·a_min² is a branch on the real part: the iterate where it does not bind, the
+/// constant floor (derivative 0) where it does. That is f64::max for `f64` (NaN and −∞ steps included: both
+/// give the floor) and CasADi's fmax, derivative included, almost everywhere.
+pub fn newton_foot<T>(a: &[f64; 3], x: [T; 3]) -> NewtonFoot<T>
+where
+    T: num_dual::DualNum<Primitive = f64> + Copy,
+{
+    // Operation for operation as in `codegen/model/surface.py`.
+    let a2 = a.map(|a_i| a_i * a_i);
+    let a_min2 = a2[0].min(a2[1]).min(a2[2]);
+    let ax = [x[0] * a[0], x[1] * a[1], x[2] * a[2]];
+    let floor = -NEWTON_FLOOR * a_min2;
+    let mut t = T::zero();
+    for _ in 0..N_NEWTON {
+        // With qᵢ = t + aᵢ² and uᵢ = aᵢxᵢ/qᵢ: F = Σuᵢ² − 1 and −F′/2 = Σuᵢ²/qᵢ.
         let q = a2.map(|a2_i| t + a2_i);
-        let v = [x[0] / q[0], x[1] / q[1], x[2] / q[2]];
-        let w = [a[0] * v[0], a[1] * v[1], a[2] * v[2]];
-        let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-        let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-        t * ((v2 + CENTRE_REGULARISER) / (w2 + a_min2 * CENTRE_REGULARISER)).sqrt()
+        let u = [ax[0] / q[0], ax[1] / q[1], ax[2] / q[2]];
+        let u2 = u.map(|u_i| u_i * u_i);
+        let f = u2[0] + u2[1] + u2[2] - 1.0;
+        let half_slope = u2[0] / q[0] + u2[1] / q[1] + u2[2] / q[2];
+        let step = t + f / (half_slope * 2.0);
+        // `>=` is false for a NaN step (at the centre F′ = 0 and the step is −∞ or NaN): the floor, as f64::max.
+        t = if step.re() >= floor {
+            step
+        } else {
+            T::from(floor)
+        };
+    }
+    let q = a2.map(|a2_i| t + a2_i);
+    let v = [x[0] / q[0], x[1] / q[1], x[2] / q[2]];
+    let w = [v[0] * a[0], v[1] * a[1], v[2] * a[2]];
+    let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    NewtonFoot {
+        parameter: t,
+        distance: t * ((v2 + CENTRE_REGULARISER) / (w2 + a_min2 * CENTRE_REGULARISER)).sqrt(),
     }
 }
 

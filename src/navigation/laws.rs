@@ -1,0 +1,122 @@
+//! What the runtime computes around the navigation functions: the dissipative term F_T of eq. (6), an input of
+//! every field, and the saddle-point test of the set P₁ (§V-B), which gates the start of tracking.
+
+use nalgebra::{SMatrix, SVector, SymmetricEigen};
+
+use super::navigator::NQ;
+
+/// F_T of eq. (6) (§V-A): −q̇·tanh(‖q̇‖)/‖q̇‖ in I′ (h ≤ δ + ε⊥), 0 elsewhere (docs/navigation.md, "Fields and
+/// laws"). At q̇ = 0 the ratio tanh(‖q̇‖)/‖q̇‖ is its limit 1, so F_T = −q̇ = 0 there.
+///
+/// `qd`: joint rates (rad/s); `h`: the belt distance (m); `delta`, `eps_perp`: δ and ε⊥ (m).
+pub fn dissipative_force<const N: usize>(
+    qd: &SVector<f64, N>,
+    h: f64,
+    delta: f64,
+    eps_perp: f64,
+) -> SVector<f64, N> {
+    if h > delta + eps_perp {
+        return SVector::zeros();
+    }
+    let speed = qd.norm();
+    // tanh(x)/x rounds to 1 below x ≈ 2·10⁻⁸ and is 0/0 only at x = 0.
+    let ratio = if speed > 0.0 {
+        speed.tanh() / speed
+    } else {
+        1.0
+    };
+    -qd * ratio
+}
+
+/// The saddle-point test of §V-B at one configuration: the extreme eigenvalues of ∇²φ and the projection of
+/// ∇φ on the eigenvector of the smallest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SaddleTest {
+    /// λ_min of ∇²φ.
+    pub lambda_min: f64,
+    /// λ_max of ∇²φ.
+    pub lambda_max: f64,
+    /// |v̂_min · ∇φ|, with v̂_min the unit eigenvector of λ_min.
+    pub projection: f64,
+    /// Whether the configuration is in P₁: λ_min < 0 < λ_max and |v̂_min · ∇φ| ≤ ε₁.
+    pub in_p1: bool,
+}
+
+/// Whether (∇φ, ∇²φ) = (`grad`, `hessian`) is in P₁ = {λ_min < 0 < λ_max, |v̂_min · ∇φ| ≤ ε₁} (§V-B), the thin
+/// set around the initial conditions that lead to saddle points; ε₁ = `eps_1`.
+pub fn saddle_set_p1(
+    hessian: &SMatrix<f64, NQ, NQ>,
+    grad: &SVector<f64, NQ>,
+    eps_1: f64,
+) -> SaddleTest {
+    let eigen = SymmetricEigen::new(*hessian);
+    let (mut min, mut max) = (0, 0);
+    for (k, value) in eigen.eigenvalues.iter().enumerate() {
+        if *value < eigen.eigenvalues[min] {
+            min = k;
+        }
+        if *value > eigen.eigenvalues[max] {
+            max = k;
+        }
+    }
+    let (lambda_min, lambda_max) = (eigen.eigenvalues[min], eigen.eigenvalues[max]);
+    let projection = eigen.eigenvectors.column(min).dot(grad).abs();
+    SaddleTest {
+        lambda_min,
+        lambda_max,
+        projection,
+        in_p1: lambda_min < 0.0 && lambda_max > 0.0 && projection <= eps_1,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use nalgebra::{Matrix6, Vector6};
+
+    #[test]
+    fn dissipative_force_is_the_doc_formula_in_i_prime_only() {
+        let qd = Vector6::new(0.3, -1.2, 0.5, 0.0, 2.0, -0.1);
+        let (delta, eps) = (0.02, 0.005);
+        let inside = dissipative_force(&qd, delta + eps, delta, eps);
+        assert_relative_eq!(inside.norm(), qd.norm().tanh(), epsilon = 1e-15);
+        assert_relative_eq!(
+            inside.dot(&qd),
+            -qd.norm() * qd.norm().tanh(),
+            epsilon = 1e-14
+        );
+        assert_eq!(
+            dissipative_force(&qd, delta + eps + 1e-12, delta, eps),
+            Vector6::zeros()
+        );
+        assert_eq!(
+            dissipative_force(&Vector6::zeros(), 0.0, delta, eps),
+            Vector6::zeros()
+        );
+        let slow = Vector6::repeat(1e-12);
+        assert_eq!(dissipative_force(&slow, 0.0, delta, eps), -slow);
+    }
+
+    #[test]
+    fn p1_needs_a_saddle_and_a_small_projection() {
+        // A rotated diagonal: eigenvalues known, v̂_min the rotated e₂.
+        let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.2, 0.9);
+        let mut q = Matrix6::identity();
+        q.fixed_view_mut::<3, 3>(0, 0).copy_from(rotation.matrix());
+        let hessian = q
+            * Matrix6::from_diagonal(&Vector6::new(2.0, 1.0, -3.0, 0.5, 4.0, 1.5))
+            * q.transpose();
+        let v_min = q.column(2).into_owned();
+        let tangent = q.column(0).into_owned();
+        let test = saddle_set_p1(&hessian, &(tangent + v_min * 1e-4), 1e-3);
+        assert_relative_eq!(test.lambda_min, -3.0, epsilon = 1e-13);
+        assert_relative_eq!(test.lambda_max, 4.0, epsilon = 1e-13);
+        assert_relative_eq!(test.projection, 1e-4, epsilon = 1e-13);
+        assert!(test.in_p1);
+        assert!(!saddle_set_p1(&hessian, &(tangent + v_min * 1e-2), 1e-3).in_p1);
+        // A minimum is never in P₁.
+        let minimum = hessian + Matrix6::identity() * 3.5;
+        assert!(!saddle_set_p1(&minimum, &tangent, 1e-3).in_p1);
+    }
+}

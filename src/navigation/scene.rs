@@ -1,0 +1,248 @@
+//! [`NavScene`]: every number the navigation functions read besides the robot file, in the robot's base frame
+//! (docs/navigation.md, "Parameter vector": the same quantities, as typed fields).
+//!
+//! The runtime expresses the scenario (given in the world frame) in the base frame before it builds a scene;
+//! the generated functions receive the same numbers as their parameter vector.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::robot::RobotError;
+
+/// The three modes of the controller (paper §V): each has its own navigation function, field and gain.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// Mode Φ (§III-C): approach the surface from W_ext, β_ws = β₀, target p_d1 inside the surface.
+    Approach,
+    /// Mode B (§IV-B): in the belt, β_ws = β⊥, target p_d2 on g′.
+    Surface,
+    /// Tracking (§V-B): in the belt, β_ws = β⊥, target the reference p_d(t).
+    Tracking,
+}
+
+/// One value per [`Mode`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PerMode<T> {
+    /// Mode Φ.
+    pub approach: T,
+    /// Mode B.
+    pub surface: T,
+    /// Tracking.
+    pub tracking: T,
+}
+
+impl<T: Copy> PerMode<T> {
+    /// The same value for every mode.
+    pub fn all(value: T) -> Self {
+        PerMode {
+            approach: value,
+            surface: value,
+            tracking: value,
+        }
+    }
+
+    /// The value of `mode`.
+    pub fn get(&self, mode: Mode) -> T {
+        match mode {
+            Mode::Approach => self.approach,
+            Mode::Surface => self.surface,
+            Mode::Tracking => self.tracking,
+        }
+    }
+}
+
+/// An ellipsoid {c + R·A·x : ‖x‖ ≤ 1} with A = diag(axes): the surface of interest or an obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EllipsoidShape {
+    /// Centre c (m, base frame).
+    pub center: Vector3<f64>,
+    /// Semi-axes along the ellipsoid's local x, y, z (m, > 0).
+    pub axes: Vector3<f64>,
+    /// Orientation R, local → base frame (its columns are the local axes).
+    pub rotation: Matrix3<f64>,
+}
+
+/// A ball: a bad region on the surface (§IV-B), which the end effector must not enter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ball {
+    /// Centre b (m, base frame).
+    pub center: Vector3<f64>,
+    /// Radius ρ (m, > 0).
+    pub radius: f64,
+}
+
+/// The scale s of each factor family's b(u, s) = tanh(u/s) (docs/navigation.md, "Proximity factors").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FactorScales {
+    /// Robot parts against obstacles (dimensionless).
+    pub obstacle: f64,
+    /// Robot spheres against the surface ellipsoid (dimensionless).
+    pub surface: f64,
+    /// The end effector against bad regions (dimensionless).
+    pub bad_region: f64,
+    /// Joint limits (rad²).
+    pub joint_limit: f64,
+    /// Wrist singularity s_w² (dimensionless).
+    pub wrist: f64,
+    /// Elbow singularity s_e² (m²).
+    pub elbow: f64,
+    /// Shoulder singularity s_s² (m²).
+    pub shoulder: f64,
+}
+
+/// Everything the navigation functions read besides the robot file, in the robot's base frame; the blocks of
+/// docs/navigation.md's parameter vector, with obstacles and bad regions as lists of any length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NavScene {
+    /// The surface of interest (§II).
+    pub surface: EllipsoidShape,
+    /// δ, the belt's half-width (m): h = 0 on β, δ on g′, 2δ on γ (§IV-A).
+    pub delta: f64,
+    /// ε⊥ = F^d/K_e, the penetration at the desired force (m), 0 ≤ ε⊥ < δ (§IV-A).
+    pub eps_perp: f64,
+    /// Centre p₀ of the workspace sphere of β₀ (m, §III-C).
+    pub workspace_center: Vector3<f64>,
+    /// Radius r₀ of the workspace sphere (m, > 0).
+    pub workspace_radius: f64,
+    /// Workspace obstacles (§III-A): no robot sphere and not the end effector may touch them.
+    pub obstacles: Vec<EllipsoidShape>,
+    /// Bad regions on the surface (§IV-B): the end effector may not enter them.
+    pub bad_regions: Vec<Ball>,
+    /// The scale of each factor family.
+    pub scales: FactorScales,
+    /// p_d1, the target of mode Φ (m, eq. 4), inside the surface.
+    pub target_approach_position: Vector3<f64>,
+    /// R_d1, the end effector's orientation at p_d1.
+    pub target_approach_rotation: Matrix3<f64>,
+    /// p_d2, the target of mode B on g′ (m, eq. 5).
+    pub target_surface_position: Vector3<f64>,
+    /// R_d2, the end effector's orientation at p_d2.
+    pub target_surface_rotation: Matrix3<f64>,
+    /// R_tr, the orientation held while tracking (eq. 9).
+    pub tracking_rotation: Matrix3<f64>,
+    /// w_R, the weight of the orientation error 3 − tr(R_dᵀR) in γ (m², > 0).
+    pub weight_orientation: f64,
+    /// w_h, the weight of (h − δ)² in γ of modes B and tracking (dimensionless, > 0; eq. (5) has 1).
+    pub weight_normal: f64,
+    /// κ of each mode's φ (> 0; κ ≥ 2 in practice).
+    pub kappa: PerMode<f64>,
+    /// K, the gain of each mode's field (1/s, > 0).
+    pub gain: PerMode<f64>,
+    /// ε of sw(‖g‖², ε²) in f_tr (§V-B, > 0), in the units of ‖∇φ_tr‖.
+    pub epsilon_tracking: f64,
+}
+
+/// Why a robot or a scene cannot be given navigation functions. Each message is one line naming the field.
+#[derive(Debug, thiserror::Error)]
+pub enum NavigationError {
+    /// The robot file does not make a 6-joint arm.
+    #[error(transparent)]
+    Robot(#[from] RobotError),
+    /// The singularity factors do not describe this robot (docs/navigation.md: an anthropomorphic arm with a
+    /// spherical wrist).
+    #[error("{0}")]
+    NotAnthropomorphic(String),
+    /// A scene value is out of its range.
+    #[error("scene {field}: {message}")]
+    Scene {
+        /// The field (`obstacles[1].axes`).
+        field: String,
+        /// What is wrong with it, and the value found.
+        message: String,
+    },
+}
+
+impl NavScene {
+    /// Checks that every value is finite and every length, scale, weight, κ, gain and ε is positive; the
+    /// first failure is returned.
+    pub fn validate(&self) -> Result<(), NavigationError> {
+        check_ellipsoid("surface", &self.surface)?;
+        positive("delta", self.delta)?;
+        if !(self.eps_perp >= 0.0 && self.eps_perp < self.delta) {
+            return Err(scene_error(
+                "eps_perp",
+                format!(
+                    "must satisfy 0 <= eps_perp < delta = {}, got {}",
+                    self.delta, self.eps_perp
+                ),
+            ));
+        }
+        finite_all("workspace_center", self.workspace_center.as_slice())?;
+        positive("workspace_radius", self.workspace_radius)?;
+        for (k, obstacle) in self.obstacles.iter().enumerate() {
+            check_ellipsoid(&format!("obstacles[{k}]"), obstacle)?;
+        }
+        for (k, region) in self.bad_regions.iter().enumerate() {
+            finite_all(
+                &format!("bad_regions[{k}].center"),
+                region.center.as_slice(),
+            )?;
+            positive(&format!("bad_regions[{k}].radius"), region.radius)?;
+        }
+        let s = &self.scales;
+        for (name, value) in [
+            ("obstacle", s.obstacle),
+            ("surface", s.surface),
+            ("bad_region", s.bad_region),
+            ("joint_limit", s.joint_limit),
+            ("wrist", s.wrist),
+            ("elbow", s.elbow),
+            ("shoulder", s.shoulder),
+        ] {
+            positive(&format!("scales.{name}"), value)?;
+        }
+        for (name, value) in [
+            ("target_approach_position", &self.target_approach_position),
+            ("target_surface_position", &self.target_surface_position),
+        ] {
+            finite_all(name, value.as_slice())?;
+        }
+        for (name, value) in [
+            ("target_approach_rotation", &self.target_approach_rotation),
+            ("target_surface_rotation", &self.target_surface_rotation),
+            ("tracking_rotation", &self.tracking_rotation),
+        ] {
+            finite_all(name, value.as_slice())?;
+        }
+        positive("weight_orientation", self.weight_orientation)?;
+        positive("weight_normal", self.weight_normal)?;
+        for mode in [Mode::Approach, Mode::Surface, Mode::Tracking] {
+            positive(&format!("kappa.{mode:?}"), self.kappa.get(mode))?;
+            positive(&format!("gain.{mode:?}"), self.gain.get(mode))?;
+        }
+        positive("epsilon_tracking", self.epsilon_tracking)
+    }
+}
+
+fn scene_error(field: &str, message: String) -> NavigationError {
+    NavigationError::Scene {
+        field: field.to_owned(),
+        message,
+    }
+}
+
+fn positive(field: &str, value: f64) -> Result<(), NavigationError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(scene_error(
+            field,
+            format!("must be finite and > 0, got {value}"),
+        ))
+    }
+}
+
+fn finite_all(field: &str, values: &[f64]) -> Result<(), NavigationError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(v) => Err(scene_error(field, format!("must be finite, got {v}"))),
+        None => Ok(()),
+    }
+}
+
+fn check_ellipsoid(field: &str, e: &EllipsoidShape) -> Result<(), NavigationError> {
+    finite_all(&format!("{field}.center"), e.center.as_slice())?;
+    finite_all(&format!("{field}.rotation"), e.rotation.as_slice())?;
+    for a in e.axes.iter() {
+        positive(&format!("{field}.axes"), *a)?;
+    }
+    Ok(())
+}
