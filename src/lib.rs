@@ -9,3 +9,4 @@ pub mod surface;
 pub mod plant;
 pub mod monitor;
 pub mod navigation;
+pub mod log;
