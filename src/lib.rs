@@ -10,3 +10,8 @@ pub mod plant;
 pub mod monitor;
 pub mod navigation;
 pub mod log;
+pub mod report;
+pub mod ik;
+pub mod scenario;
+pub mod controller;
+pub mod simulation;

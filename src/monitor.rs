@@ -167,6 +167,9 @@ pub struct CollisionMonitor<const N: usize> {
     /// the end effector × every bad region.
     records: Vec<PairRecord>,
     exact_below: f64,
+    /// The smallest clearance of the last recorded step (exact, or a lower bound where the exact distance
+    /// was skipped).
+    last_step_minimum: f64,
     steps: u64,
     collisions: u64,
     first_collision: Option<(f64, Pair)>,
@@ -236,6 +239,7 @@ impl<const N: usize> CollisionMonitor<N> {
             centres: vec![Vector3::zeros(); spheres.len()],
             records,
             exact_below: DEFAULT_EXACT_BELOW,
+            last_step_minimum: f64::INFINITY,
             steps: 0,
             collisions: 0,
             first_collision: None,
@@ -278,6 +282,7 @@ impl<const N: usize> CollisionMonitor<N> {
         // Walk the records in the order `new` laid them out.
         let mut records = records.iter_mut();
         let mut first_hit = None;
+        let mut step_minimum = f64::INFINITY;
         let mut check = |record: &mut PairRecord, shape: &Shape, centre, radius| {
             let clearance = EllipsoidPair {
                 shape,
@@ -285,6 +290,7 @@ impl<const N: usize> CollisionMonitor<N> {
                 radius,
             }
             .step(record, t, *exact_below, exact_evaluations);
+            step_minimum = step_minimum.min(clearance);
             if clearance < 0.0 {
                 first_hit.get_or_insert(record.pair);
             }
@@ -299,12 +305,14 @@ impl<const N: usize> CollisionMonitor<N> {
         }
         for (region, record) in bad_regions.iter().zip(records) {
             let clearance = (ee - region.centre).norm() - region.radius;
+            step_minimum = step_minimum.min(clearance);
             update(record, clearance, t, true);
             if clearance < 0.0 {
                 first_hit.get_or_insert(record.pair);
             }
         }
         self.steps += 1;
+        self.last_step_minimum = step_minimum;
         if let Some(pair) = first_hit {
             self.collisions += 1;
             self.first_collision.get_or_insert((t, pair));
@@ -336,6 +344,12 @@ impl<const N: usize> CollisionMonitor<N> {
                     _ => Some((pair, m)),
                 },
             )
+    }
+
+    /// The smallest clearance of any pair at the last recorded step, m (∞ before the first): exact, or the
+    /// cheap lower bound where the step skipped the exact distance (module documentation).
+    pub fn last_step_minimum(&self) -> f64 {
+        self.last_step_minimum
     }
 
     /// Number of physics steps recorded.

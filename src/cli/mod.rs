@@ -1,6 +1,7 @@
 //! Subcommands of `surfnav`.
 
 mod model;
+mod run;
 
 use clap::{Parser, Subcommand};
 
@@ -14,12 +15,15 @@ pub(crate) struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run a scenario end to end (the paper's by default) and write its summary, log and figures.
+    Run(run::RunArgs),
     /// Print the robot model of eq. (1) at one joint state: pose, Jacobian, B, C(q, q̇)q̇, g and τ.
     Model(model::ModelArgs),
 }
 
 pub(crate) fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Run(args) => run::run(&args),
         Command::Model(args) => model::run(&args),
     }
 }

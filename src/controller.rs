@@ -1,0 +1,501 @@
+//! The switched integrator-backstepping controller of the paper's §V on the generated functions: modes Φ,
+//! B and tracking, their switching, the laws (8) and (10), and the inverse-dynamics torque with force
+//! measurement.
+//!
+//! One control period ([`Controller::step`]), for a measurement (t, q, q̇, F):
+//! 1. `puma560_dynamics_set`: B(q), C(q, q̇)q̇, g(q), the end-effector pose and J(q).
+//! 2. While tracking, the reference p_d(t), ṗ_d, p̈_d and F^d(t) ([`Trajectory::sample`]); ε⊥ = F^d/K_e is
+//!    written into the parameter vector, so that h, g′ and the belt follow the force profile.
+//! 3. `puma560_belt_distance`: h, which picks the region and the mode (module [`Switching`] below).
+//! 4. F_T of eq. (6) ([`dissipative_force`]): −q̇·tanh(‖q̇‖)/‖q̇‖ in I′, 0 elsewhere.
+//! 5. The mode's generated navigation function, given F_T/K as its input `f_t` (see "Dissipation"): φ,
+//!    ∇φ, the field f (f_tr for tracking) and (∂f/∂q)q̇ (and ∂f_tr/∂t).
+//! 6. The law, as docs/navigation.md writes it, with g = ∇φ − F_T/K:
+//!    u = −c(q̇ − f) + (∂f/∂q)q̇ − g (law (8), modes Φ and B),
+//!    u = −c(q̇ − f) + (∂f/∂q)q̇ + ∂f/∂t − g (law (10), tracking).
+//! 7. τ = B(q)u + C(q, q̇)q̇ + g(q) + Jᵀ(q)F with F the measured wrench (§V-A), then each joint saturated at
+//!    the robot file's `tau_max`.
+//!
+//! It records V = φ + ½‖q̇ − f‖² of the current mode each period ([`Status::lyapunov`]).
+//!
+//! # Switching (§V, DESIGN.md "Switching")
+//! - Φ → B when the end effector enters E ∪ I outside δE: 0 ≤ h ≤ (2 − ε_E)δ. (The kinematic study found
+//!   that handing over at the outer edge h = 2δ stalls, since β⊥ ≈ 0 there; at 1.5δ it works.)
+//! - B is kept while the end effector is in the belt, 0 ≤ h ≤ 2δ (its boundaries repel); should it leave,
+//!   the controller returns to Φ (and the run's summary counts a second switch).
+//! - B → tracking once B has converged (‖p − p_d2‖, the rotation angle to R_d2 and the measured normal
+//!   force's distance to F^d within the scenario's bounds for its hold time) and the state is outside P₁ (§V-B): λ_min < 0 < λ_max of ∇²φ_tr and
+//!   |v̂_min · ∇φ_tr| ≤ ε₁, with ε₁ = ½·min(ε₀, ‖∇φ_tr(q₀, t₀)‖) (Remark 1: ε₁ below ‖∇φ_tr‖ at the start,
+//!   so the start is not in the set P where LaSalle's argument ends).
+//!
+//! # Dissipation
+//! The generated fields are f = −K(∇φ − f_t) for their input f_t (docs/navigation.md). Fed with the paper's
+//! F_T they would scale the dissipative term by the field gain too, and in I′ (where the end effector
+//! presses on the surface, always, once in mode B) F_T ≈ −q̇ makes the fixed point q̇ = f of the field
+//! q̇ = −K∇φ/(1 + K): with K = 10 the arm moves eleven times slower than the gain asks, mode B takes 40 s
+//! and tracking cannot follow a moving reference at all (measured). The controller therefore passes
+//! f_t = F_T/K: the field is the paper's eq. (6), f = −(∇φ − F_T), with the gain on the navigation gradient
+//! only, f = −K∇φ + F_T (for tracking, −K∇φ + F_T plus the paper's feed-forward term along
+//! ∇φ − F_T/K). F_T/K is still dissipative, q̇·F_T/K ≤ 0, so the Lyapunov argument is the paper's:
+//! V̇ = −c‖q̇ − f‖² − K‖∇φ − F_T/K‖² + q̇·F_T/K ≤ 0 in modes Φ and B. In I′ the field's fixed point is then
+//! q̇ ≈ −(K/2)∇φ, and while tracking the dissipation caps the joint speed near K‖∇φ‖, which is what sets the
+//! tracking gain of the scenarios.
+//!
+//! # Faults
+//! A non-finite measurement, or a navigation function that is not finite (the state has left its domain,
+//! β < 0), gives the safe torque instead: gravity compensation and damping, τ = B(q)(−c q̇) + C + g
+//! (+ JᵀF with a finite F), at the last finite q and with q̇ = 0 if q̇ is not finite; [`Status::mode`] is
+//! then [`LoggedMode::Fault`]. No torque is ever non-finite.
+//!
+//! [`Controller::step`] allocates nothing: every quantity is a fixed-size array or nalgebra static matrix.
+
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use surfnav_generated as generated;
+use surfnav_generated::puma560_params as layout;
+
+use crate::ik::Pose;
+use crate::log::LoggedMode;
+use crate::model::NQ;
+use crate::monitor::BadRegion;
+use crate::navigation::params::NP;
+use crate::navigation::{Mode, PerMode, dissipative_force, saddle_set_p1};
+use crate::scenario::{Convergence, Scenario, Trajectory, angle_between};
+
+type Vec6 = SVector<f64, NQ>;
+type Mat6 = SMatrix<f64, NQ, NQ>;
+
+/// What the controller reads at the start of a control period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Time, s.
+    pub t: f64,
+    /// Joint angles, rad.
+    pub q: Vec6,
+    /// Joint rates, rad/s.
+    pub qd: Vec6,
+    /// The wrench F of eq. (1) the end effector exerts on the environment, [force; moment] (N, N·m, base
+    /// frame), as the force sensor reads it.
+    pub wrench: SVector<f64, 6>,
+}
+
+/// Joint torques for one control period, N·m: finite and within the robot file's `tau_max`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Torque(pub Vec6);
+
+/// What the controller did in its last period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Status {
+    /// The mode of the period, or [`LoggedMode::Fault`] when the safe torque was applied.
+    pub mode: LoggedMode,
+    /// The navigation mode the controller is in (also during a fault).
+    pub nav_mode: Mode,
+    /// Whether this period is the first of its navigation mode (V jumps at a switch).
+    pub switched: bool,
+    /// V = φ + ½‖q̇ − f‖² of the current mode (NaN during a fault).
+    pub lyapunov: f64,
+    /// φ of the current mode (NaN during a fault).
+    pub phi: f64,
+    /// h, m.
+    pub h: f64,
+    /// End-effector position, m (base frame).
+    pub position: Vector3<f64>,
+    /// End-effector orientation (base frame).
+    pub rotation: Matrix3<f64>,
+    /// The position steered to: p_d1, p_d2 or p_d(t), m (base frame).
+    pub reference: Vector3<f64>,
+    /// Whether the tracking reference is inside a bad region (false outside tracking).
+    pub reference_in_bad_region: bool,
+    /// Distance from the tracking reference to the nearest bad region's ball, m (∞ outside tracking or
+    /// without bad regions; negative inside one).
+    pub reference_bad_region_distance: f64,
+    /// F^d at this time, N.
+    pub desired_force: f64,
+    /// Whether F_T was nonzero (the end effector in I′).
+    pub dissipating: bool,
+    /// Whether some joint's torque was clipped at `tau_max`.
+    pub saturated: bool,
+}
+
+/// Times of the controller's events.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Events {
+    /// First switch Φ → B, s.
+    pub first_switch: Option<f64>,
+    /// Number of switches Φ → B.
+    pub switches: u32,
+    /// When mode B converged (the start of the hold that led to tracking, or that completed), s.
+    pub surface_converged: Option<f64>,
+    /// When the convergence of mode B had held for the hold time, s.
+    pub surface_done: Option<f64>,
+    /// When tracking started, s.
+    pub tracking_start: Option<f64>,
+    /// Periods spent waiting in B after convergence because the state was in P₁.
+    pub p1_waits: u64,
+    /// ε₁ of the saddle test at the start of tracking.
+    pub eps_1: Option<f64>,
+}
+
+/// The switched controller of one scenario (module documentation).
+#[derive(Debug, Clone)]
+pub struct Controller {
+    params: [f64; NP],
+    delta: f64,
+    eps_e: f64,
+    stiffness: f64,
+    c: PerMode<f64>,
+    gain: PerMode<f64>,
+    tau_max: [f64; NQ],
+    approach_target: Pose,
+    surface_target: Pose,
+    tracking: Option<Trajectory>,
+    /// F^d of modes Φ and B, N.
+    force: f64,
+    convergence: Convergence,
+    bad_regions: Vec<BadRegion>,
+    mode: Mode,
+    mode_start: f64,
+    fresh: bool,
+    converged_since: Option<f64>,
+    last_good_q: Vec6,
+    events: Events,
+    status: Status,
+}
+
+impl Controller {
+    /// The controller of `scenario`, starting in mode Φ at t = 0 with the arm at q(0).
+    pub fn new(scenario: &Scenario) -> Self {
+        let limits = scenario.arm.limits();
+        let force = scenario.force.desired();
+        Controller {
+            params: scenario.params.0,
+            delta: scenario.belt.delta(),
+            eps_e: scenario.belt.eps_e(),
+            stiffness: scenario.surface.stiffness(),
+            c: scenario.control.c,
+            gain: scenario.scene.gain,
+            tau_max: limits.tau_max,
+            approach_target: scenario.approach_target,
+            surface_target: scenario.surface_target,
+            tracking: scenario.tracking.as_ref().map(|t| t.trajectory.clone()),
+            force,
+            convergence: scenario.convergence,
+            bad_regions: scenario.bad_regions.clone(),
+            mode: Mode::Approach,
+            mode_start: 0.0,
+            fresh: true,
+            converged_since: None,
+            last_good_q: scenario.q0.q,
+            events: Events::default(),
+            status: Status {
+                mode: LoggedMode::Approach,
+                nav_mode: Mode::Approach,
+                switched: true,
+                lyapunov: f64::NAN,
+                phi: f64::NAN,
+                h: f64::NAN,
+                position: Vector3::zeros(),
+                rotation: Matrix3::identity(),
+                reference: scenario.approach_target.position,
+                reference_in_bad_region: false,
+                reference_bad_region_distance: f64::INFINITY,
+                desired_force: force,
+                dissipating: false,
+                saturated: false,
+            },
+        }
+    }
+
+    /// What the last period did.
+    pub fn status(&self) -> &Status {
+        &self.status
+    }
+
+    /// The events so far.
+    pub fn events(&self) -> &Events {
+        &self.events
+    }
+
+    /// The navigation mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// Whether the task is complete: tracking over (with its settle time `settle`, s) or, without tracking,
+    /// mode B converged for its hold time.
+    pub fn done(&self, t: f64, settle: f64) -> bool {
+        match (&self.tracking, self.events.tracking_start) {
+            (Some(tr), Some(start)) => t - start >= tr.duration() + settle,
+            (None, _) => self.events.surface_done.is_some(),
+            (Some(_), None) => false,
+        }
+    }
+
+    /// Time spent in the current mode, s.
+    pub fn time_in_mode(&self, t: f64) -> f64 {
+        t - self.mode_start
+    }
+
+    fn switch_to(&mut self, mode: Mode, t: f64) {
+        if mode == Mode::Surface && self.mode == Mode::Approach {
+            self.events.switches += 1;
+            self.events.first_switch.get_or_insert(t);
+        }
+        self.mode = mode;
+        self.mode_start = t;
+        self.fresh = true;
+        self.converged_since = None;
+    }
+
+    /// One control period: the torque for the measurement `m` (module documentation). Allocates nothing.
+    pub fn step(&mut self, m: &Measurement) -> Torque {
+        let finite = m.t.is_finite()
+            && m.q.iter().all(|x| x.is_finite())
+            && m.qd.iter().all(|x| x.is_finite())
+            && m.wrench.iter().all(|x| x.is_finite());
+        if !finite {
+            return self.safe_torque(m);
+        }
+        self.last_good_q = m.q;
+        let q: [f64; NQ] = m.q.into();
+        let qd: [f64; NQ] = m.qd.into();
+        let dynamics = generated::puma560_dynamics_set(&q, &qd);
+        let t_ee = &dynamics.t_ee;
+        let position = Vector3::new(t_ee[12], t_ee[13], t_ee[14]);
+        #[rustfmt::skip]
+        let rotation = Matrix3::new(
+            t_ee[0], t_ee[4], t_ee[8],
+            t_ee[1], t_ee[5], t_ee[9],
+            t_ee[2], t_ee[6], t_ee[10],
+        );
+
+        // The reference and ε⊥ of this period (the force profile moves g′ during tracking).
+        let reference = self.reference(m.t);
+        self.params[layout::EPS_PERP.start] = reference.force / self.stiffness;
+        let eps_perp = self.params[layout::EPS_PERP.start];
+
+        let h = generated::puma560_belt_distance(&q, &self.params).h[0];
+        self.switching(m, h, &position, &rotation);
+
+        // The generated fields are f = −K(∇φ − f_t) for their input f_t; with f_t = F_T/K the field is the
+        // paper's eq. (6) with the gain on the navigation gradient only, f = −K∇φ + F_T (module
+        // documentation, "Dissipation").
+        let f_t = dissipative_force(&m.qd, h, self.delta, eps_perp) / self.gain.get(self.mode);
+        let f_t_array: [f64; NQ] = f_t.into();
+        let (phi, f, u) = match self.mode {
+            Mode::Approach | Mode::Surface => {
+                let (phi, grad, f, df) = if self.mode == Mode::Approach {
+                    let o = generated::puma560_nav_approach(&q, &qd, &f_t_array, &self.params);
+                    (o.phi[0], o.grad, o.f, o.df_dq_qd)
+                } else {
+                    let o = generated::puma560_nav_surface(&q, &qd, &f_t_array, &self.params);
+                    (o.phi[0], o.grad, o.f, o.df_dq_qd)
+                };
+                let (f, g) = (Vec6::from(f), Vec6::from(grad) - f_t);
+                let c = self.c.get(self.mode);
+                // Law (8).
+                (phi, f, -c * (m.qd - f) + Vec6::from(df) - g)
+            }
+            Mode::Tracking => {
+                let o = generated::puma560_nav_tracking(
+                    &q,
+                    &qd,
+                    &f_t_array,
+                    &self.params,
+                    &reference.position.into(),
+                    &reference.velocity.into(),
+                    &reference.acceleration.into(),
+                );
+                let (f, g) = (Vec6::from(o.f), Vec6::from(o.grad) - f_t);
+                let c = self.c.tracking;
+                // Law (10).
+                (
+                    o.phi[0],
+                    f,
+                    -c * (m.qd - f) + Vec6::from(o.df_dq_qd) + Vec6::from(o.df_dt) - g,
+                )
+            }
+        };
+        let switched = std::mem::replace(&mut self.fresh, false);
+        let (in_region, region_distance) = self.bad_region_distance(&reference.position);
+        self.status = Status {
+            mode: logged(self.mode),
+            nav_mode: self.mode,
+            switched,
+            lyapunov: phi + 0.5 * (m.qd - f).norm_squared(),
+            phi,
+            h,
+            position,
+            rotation,
+            reference: reference.position,
+            reference_in_bad_region: in_region,
+            reference_bad_region_distance: region_distance,
+            desired_force: reference.force,
+            dissipating: f_t != Vec6::zeros(),
+            saturated: false,
+        };
+        if !(phi.is_finite() && u.iter().all(|x| x.is_finite())) {
+            return self.safe_torque(m);
+        }
+        // τ = B u + C q̇ + g + Jᵀ F.
+        let b = Mat6::from_column_slice(&dynamics.b);
+        let j = SMatrix::<f64, 6, NQ>::from_column_slice(&dynamics.j);
+        let tau = b * u + Vec6::from(dynamics.c) + Vec6::from(dynamics.g) + j.tr_mul(&m.wrench);
+        let (tau, saturated) = self.saturate(tau);
+        self.status.saturated = saturated;
+        Torque(tau)
+    }
+
+    /// The mode transitions of this period (module documentation).
+    fn switching(&mut self, m: &Measurement, h: f64, p: &Vector3<f64>, r: &Matrix3<f64>) {
+        let delta = self.delta;
+        let in_belt = (0.0..=2.0 * delta).contains(&h);
+        match self.mode {
+            Mode::Approach => {
+                if (0.0..=(2.0 - self.eps_e) * delta).contains(&h) {
+                    self.switch_to(Mode::Surface, m.t);
+                }
+            }
+            Mode::Surface | Mode::Tracking if !in_belt => self.switch_to(Mode::Approach, m.t),
+            Mode::Surface => {
+                let target = &self.surface_target;
+                let force = m.wrench.fixed_rows::<3>(0).norm();
+                let converged = (p - target.position).norm() <= self.convergence.position
+                    && angle_between(r, &target.rotation) <= self.convergence.orientation
+                    && (force - self.force).abs() <= self.convergence.force;
+                if !converged {
+                    self.converged_since = None;
+                    return;
+                }
+                let since = *self.converged_since.get_or_insert(m.t);
+                if m.t - since < self.convergence.hold {
+                    return;
+                }
+                self.events.surface_converged.get_or_insert(since);
+                self.events.surface_done.get_or_insert(m.t);
+                if self.tracking.is_some() {
+                    if self.in_p1(m, h) {
+                        self.events.p1_waits += 1;
+                    } else {
+                        self.switch_to(Mode::Tracking, m.t);
+                        self.events.tracking_start = Some(m.t);
+                    }
+                }
+            }
+            Mode::Tracking => {}
+        }
+    }
+
+    /// Whether the state is in P₁ of φ_tr at the start of tracking (§V-B, Remark 1); sets ε₁.
+    fn in_p1(&mut self, m: &Measurement, h: f64) -> bool {
+        let Some(trajectory) = &self.tracking else {
+            return false;
+        };
+        let r = trajectory.sample(0.0);
+        let q: [f64; NQ] = m.q.into();
+        let f_t: [f64; NQ] =
+            (dissipative_force(&m.qd, h, self.delta, self.params[layout::EPS_PERP.start])
+                / self.gain.tracking)
+                .into();
+        let o = generated::puma560_nav_tracking(
+            &q,
+            &m.qd.into(),
+            &f_t,
+            &self.params,
+            &r.position.into(),
+            &r.velocity.into(),
+            &r.acceleration.into(),
+        );
+        let grad = Vec6::from(o.grad);
+        let eps_1 = 0.5 * self.convergence.saddle_eps0.min(grad.norm());
+        let hessian = Mat6::from_column_slice(&generated::puma560_nav_tracking_hessian(
+            &q,
+            &self.params,
+            &r.position.into(),
+        ));
+        self.events.eps_1 = Some(eps_1);
+        saddle_set_p1(&hessian, &grad, eps_1).in_p1
+    }
+
+    /// The position reference of the current mode, its derivatives and F^d.
+    fn reference(&self, t: f64) -> crate::scenario::ReferenceSample {
+        let fixed = |position: Vector3<f64>, force: f64| crate::scenario::ReferenceSample {
+            position,
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+            force,
+        };
+        let force = self.force;
+        match (self.mode, &self.tracking, self.events.tracking_start) {
+            (Mode::Tracking, Some(tr), Some(start)) => tr.sample(t - start),
+            (Mode::Approach, ..) => fixed(self.approach_target.position, force),
+            _ => fixed(self.surface_target.position, force),
+        }
+    }
+
+    /// Whether `p` is inside a bad region, and its distance to the nearest one's ball (m).
+    fn bad_region_distance(&self, p: &Vector3<f64>) -> (bool, f64) {
+        if self.mode != Mode::Tracking {
+            return (false, f64::INFINITY);
+        }
+        let d = self
+            .bad_regions
+            .iter()
+            .map(|b| (p - b.centre).norm() - b.radius)
+            .fold(f64::INFINITY, f64::min);
+        (d < 0.0, d)
+    }
+
+    /// Each joint's torque clipped to ±tau_max; whether any was.
+    fn saturate(&self, tau: Vec6) -> (Vec6, bool) {
+        let mut saturated = false;
+        let clipped = Vec6::from_fn(|i, _| {
+            let limit = self.tau_max[i];
+            if tau[i].abs() > limit {
+                saturated = true;
+            }
+            tau[i].clamp(-limit, limit)
+        });
+        (clipped, saturated)
+    }
+
+    /// Gravity compensation and damping (module documentation, "Faults").
+    fn safe_torque(&mut self, m: &Measurement) -> Torque {
+        let q = if m.q.iter().all(|x| x.is_finite()) {
+            m.q
+        } else {
+            self.last_good_q
+        };
+        let qd = if m.qd.iter().all(|x| x.is_finite()) {
+            m.qd
+        } else {
+            Vec6::zeros()
+        };
+        let dynamics = generated::puma560_dynamics_set(&q.into(), &qd.into());
+        let b = Mat6::from_column_slice(&dynamics.b);
+        let mut tau =
+            b * (-self.c.get(self.mode) * qd) + Vec6::from(dynamics.c) + Vec6::from(dynamics.g);
+        if m.wrench.iter().all(|x| x.is_finite()) {
+            let j = SMatrix::<f64, 6, NQ>::from_column_slice(&dynamics.j);
+            tau += j.tr_mul(&m.wrench);
+        }
+        if !tau.iter().all(|x| x.is_finite()) {
+            // Only reachable if the model itself fails at a finite state: hold still, torque-free.
+            tau = Vec6::zeros();
+        }
+        let (tau, saturated) = self.saturate(tau);
+        self.status.mode = LoggedMode::Fault;
+        self.status.nav_mode = self.mode;
+        self.status.lyapunov = f64::NAN;
+        self.status.phi = f64::NAN;
+        self.status.saturated = saturated;
+        Torque(tau)
+    }
+}
+
+fn logged(mode: Mode) -> LoggedMode {
+    match mode {
+        Mode::Approach => LoggedMode::Approach,
+        Mode::Surface => LoggedMode::Surface,
+        Mode::Tracking => LoggedMode::Tracking,
+    }
+}

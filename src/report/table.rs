@@ -1,0 +1,120 @@
+//! The table `surfnav run` prints: the run's figures of merit, grouped by phase.
+
+use std::fmt::Write;
+
+use crate::log::Summary;
+
+/// A short, aligned table of the run: phase times, the end of mode B, the tracking statistics, the
+/// smallest clearance and its pair, collisions, Lyapunov increases and timing.
+///
+/// Small lengths are shown in millimetres (the summary.json keeps metres); a phase that never happened
+/// reads "never", a value that is not finite reads as such (`NaN`, `inf`).
+pub fn summary_table(summary: &Summary) -> String {
+    let a = &summary.approach;
+    let s = &summary.surface;
+    let t = &summary.tracking;
+    let switches = match a.switches {
+        1 => "1 switch".to_string(),
+        n => format!("{n} switches"),
+    };
+    let orientation = if s.final_orientation_error_rad.is_finite() {
+        format!(
+            "{:.4} rad ({:.2}°)",
+            s.final_orientation_error_rad,
+            s.final_orientation_error_rad.to_degrees()
+        )
+    } else {
+        s.final_orientation_error_rad.to_string()
+    };
+    let rows: [(&str, &str, String); 16] = [
+        (
+            "approach",
+            "switch Φ → B at",
+            format!("{} ({switches})", time(a.t_switch_s)),
+        ),
+        ("surface", "converged at", time(s.t_converged_s)),
+        ("", "final position error", mm(s.final_position_error_m)),
+        ("", "final orientation error", orientation),
+        (
+            "",
+            "final normal force",
+            number(s.final_normal_force_n, 3, "N"),
+        ),
+        ("tracking", "started at", time(t.t_start_s)),
+        (
+            "",
+            "max error outside bad regions",
+            mm(t.max_error_outside_bad_regions_m),
+        ),
+        ("", "RMS error", mm(t.rms_error_m)),
+        (
+            "",
+            "normal force RMS error",
+            number(t.normal_force_rms_error_n, 3, "N"),
+        ),
+        (
+            "",
+            "min bad-region clearance",
+            mm(t.min_bad_region_clearance_m),
+        ),
+        (
+            "safety",
+            "min clearance",
+            format!(
+                "{} ({})",
+                mm(summary.min_clearance_m),
+                summary.min_clearance_pair
+            ),
+        ),
+        (
+            "",
+            "collisions (physics steps)",
+            summary.collisions.to_string(),
+        ),
+        (
+            "",
+            "Lyapunov increases",
+            format!(
+                "{} (tolerance {:e})",
+                summary.lyapunov_increases, summary.lyapunov_tolerance
+            ),
+        ),
+        (
+            "timing",
+            "simulated time",
+            number(summary.sim_time_s, 3, "s"),
+        ),
+        ("", "wall time", number(summary.wall_time_s, 3, "s")),
+        (
+            "",
+            "real-time factor",
+            number(summary.real_time_factor, 2, "×"),
+        ),
+    ];
+    let mut table = String::new();
+    for (section, label, value) in rows {
+        // Widths count chars, not bytes, so Φ and → align like any letter.
+        let _ = writeln!(table, "{section:<10}{label:<31}{value}");
+    }
+    table
+}
+
+/// A time, s, or "never" for a phase that did not happen.
+fn time(t: Option<f64>) -> String {
+    t.map_or_else(|| "never".to_string(), |t| number(t, 3, "s"))
+}
+
+/// A length given in metres, shown in millimetres.
+fn mm(metres: f64) -> String {
+    number(metres * 1e3, 2, "mm")
+}
+
+/// `value` with `decimals` decimals and its unit; a non-finite value as itself, without unit.
+fn number(value: f64, decimals: usize, unit: &str) -> String {
+    if value.is_finite() {
+        let sep = if unit == "×" { "" } else { " " };
+        format!("{value:.decimals$}{sep}{unit}")
+    } else {
+        value.to_string()
+    }
+}

@@ -1,0 +1,272 @@
+//! The closed loop of one scenario: the [`Plant`] (the generated PUMA-560, RK4, the surface's spring), the
+//! [`Controller`] at the scenario's control rate with its torque held over each period (zero-order hold),
+//! and the [`CollisionMonitor`] at every physics step. It produces one [`LogRecord`] per control period, the
+//! run's [`Summary`] and the [`WorldGeometry`] (all in the world frame), and measures its own wall time.
+//!
+//! - Physics step: the scenario's `control.substeps` RK4 steps per period. The paper's scenario uses one,
+//!   a 1 ms step: the plant's test `one_substep_accuracy` measured 30 nm and 10 µN of error against eight
+//!   substeps at K_e = 10³ N/m, a thousandth of the force tolerance (±0.1 N), at half the cost of two.
+//! - The run ends when the task is done (tracking over plus its settle time; without tracking, mode B
+//!   converged for its hold time), or when mode Φ or B has lasted longer than its phase limit.
+//! - Lyapunov check: a control period in mode Φ or B, not the first of its mode, counts as an increase when
+//!   V rose by more than [`LYAPUNOV_TOLERANCE`]·max(1, V) from the previous period (see there).
+
+use std::time::Instant;
+
+use nalgebra::SVector;
+
+use crate::controller::{Controller, Events, Measurement};
+use crate::log::{
+    ApproachSummary, LogRecord, LoggedMode, Summary, SurfaceSummary, TrackingSummary,
+};
+use crate::model::NQ;
+use crate::monitor::{CollisionMonitor, MonitorError};
+use crate::navigation::Mode;
+use crate::plant::{
+    GeneratedPuma560, PhysicsObserver, PhysicsSample, Plant, PlantConfig, PlantDynamics, PlantError,
+};
+use crate::scenario::{Scenario, angle_between, rpy_of};
+
+/// The relative rise of V over one control period that counts as an increase in modes Φ and B.
+///
+/// In continuous time V̇ = −c‖q̇ − f‖² − K‖∇φ − F_T‖² + q̇·F_T ≤ 0 (docs/navigation.md). The discrete loop
+/// differs from it by the zero-order hold of τ over 1 ms and by the RK4 error of the plant: both are
+/// O(dt²) per period relative to the terms of V̇, and near convergence, where V̇ → 0 as fast as V, they can
+/// make V rise by rounding-level amounts. 10⁻⁹·max(1, V) is six orders of magnitude above the rounding of
+/// V (~10⁻¹⁵) and far below any rise the laws could produce if they were wrong.
+pub const LYAPUNOV_TOLERANCE: f64 = 1e-9;
+
+/// Why a run could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulationError {
+    /// The plant refused its configuration or diverged.
+    #[error("plant: {0}")]
+    Plant(#[from] PlantError),
+    /// The collision monitor could not be built from the robot's spheres and the scene.
+    #[error("collision monitor: {0}")]
+    Monitor(#[from] MonitorError),
+}
+
+/// What a run produces.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// One record per control period (world frame).
+    pub records: Vec<LogRecord>,
+    /// The figures of merit.
+    pub summary: Summary,
+    /// The scene in the world frame.
+    pub world: crate::log::WorldGeometry,
+    /// The controller's events (base-frame independent: times and counts).
+    pub events: Events,
+    /// The collision monitor at the end of the run (every pair's minimum).
+    pub monitor: CollisionMonitor<NQ>,
+}
+
+/// Passes every physics step to the monitor and keeps the period's smallest clearance.
+struct PeriodObserver<'a> {
+    monitor: &'a mut CollisionMonitor<NQ>,
+    minimum: f64,
+}
+
+impl PhysicsObserver<NQ> for PeriodObserver<'_> {
+    fn observe<D: PlantDynamics<NQ>>(&mut self, sample: &PhysicsSample<'_, D, NQ>) {
+        self.monitor.observe(sample);
+        self.minimum = self.minimum.min(self.monitor.last_step_minimum());
+    }
+}
+
+/// Running figures of the tracking phase.
+#[derive(Debug, Default)]
+struct TrackingFigures {
+    periods: u64,
+    squared_error: f64,
+    squared_force_error: f64,
+    max_error_judged: f64,
+    min_region_clearance: f64,
+    /// The last time the reference was within the exclusion margin of a bad region.
+    last_near_region: Option<f64>,
+}
+
+/// Runs `scenario` to its end (module documentation).
+pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
+    let dt = 1.0 / scenario.control.rate_hz;
+    let config = PlantConfig {
+        substeps: scenario.control.substeps,
+        surface: Some(scenario.surface),
+        contact_damping: 0.0,
+    };
+    let mut plant = Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config)?;
+    let mut monitor = CollisionMonitor::<NQ>::new(
+        &scenario.robot.spheres,
+        &scenario.obstacles,
+        &scenario.surface,
+        &scenario.bad_regions,
+    )?;
+    plant.observe(&mut monitor);
+    let mut controller = Controller::new(scenario);
+    let tracking = scenario.tracking.as_ref();
+    let settle = tracking.map_or(0.0, |t| t.settle);
+    let horizon = scenario.control.approach_max
+        + scenario.control.surface_max
+        + tracking.map_or(0.0, |t| t.trajectory.duration() + t.settle);
+    let mut records = Vec::with_capacity((horizon / dt).ceil() as usize + 1);
+
+    let p_d2_world = scenario.point_to_world(&scenario.surface_target.position);
+    let r_d2_world = scenario.rotation_to_world(&scenario.surface_target.rotation);
+    let mut end_of_surface = (f64::NAN, f64::NAN, f64::NAN);
+    let mut figures = TrackingFigures {
+        min_region_clearance: f64::INFINITY,
+        ..TrackingFigures::default()
+    };
+    let mut lyapunov_increases = 0;
+    let mut previous: Option<(Mode, f64)> = None;
+    let mut wrench = plant.measured_wrench();
+
+    let started = Instant::now();
+    loop {
+        let t = plant.t();
+        let measurement = Measurement {
+            t,
+            q: *plant.q(),
+            qd: *plant.qd(),
+            wrench,
+        };
+        let normal_force = plant.contact().normal_force;
+        let tau = controller.step(&measurement);
+        let status = *controller.status();
+        let mut observer = PeriodObserver {
+            monitor: &mut monitor,
+            minimum: f64::INFINITY,
+        };
+        wrench = plant.step_observed(&tau.0, dt, &mut observer)?;
+        let period_minimum = observer.minimum;
+
+        // V must not rise within mode Φ or B (the first period of a mode starts a new V).
+        let v = status.lyapunov;
+        if status.mode == LoggedMode::Fault {
+            previous = None;
+        } else {
+            if let Some((mode, v_before)) = previous
+                && mode == status.nav_mode
+                && mode != Mode::Tracking
+                && !status.switched
+                && v - v_before > LYAPUNOV_TOLERANCE * v_before.max(1.0)
+            {
+                lyapunov_increases += 1;
+            }
+            previous = Some((status.nav_mode, v));
+        }
+
+        let position = scenario.point_to_world(&status.position);
+        let rotation = scenario.rotation_to_world(&status.rotation);
+        let reference = scenario.point_to_world(&status.reference);
+        match status.mode {
+            LoggedMode::Surface => {
+                end_of_surface = (
+                    (position - p_d2_world).norm(),
+                    angle_between(&rotation, &r_d2_world),
+                    normal_force,
+                );
+            }
+            LoggedMode::Tracking => {
+                let error = (position - reference).norm();
+                figures.periods += 1;
+                figures.squared_error += error * error;
+                let force_error = normal_force - status.desired_force;
+                figures.squared_force_error += force_error * force_error;
+                let margin = tracking.map_or(0.0, |tr| tr.exclusion_margin);
+                if status.reference_bad_region_distance < margin {
+                    figures.last_near_region = Some(t);
+                }
+                let rejoin = tracking.map_or(0.0, |tr| tr.rejoin);
+                if figures
+                    .last_near_region
+                    .is_none_or(|last| t - last > rejoin)
+                {
+                    figures.max_error_judged = figures.max_error_judged.max(error);
+                }
+                let clearance = scenario
+                    .bad_regions
+                    .iter()
+                    .map(|b| (status.position - b.centre).norm() - b.radius)
+                    .fold(f64::INFINITY, f64::min);
+                figures.min_region_clearance = figures.min_region_clearance.min(clearance);
+            }
+            LoggedMode::Approach | LoggedMode::Fault => {}
+        }
+        records.push(LogRecord {
+            t,
+            mode: status.mode,
+            q: measurement.q.into(),
+            qd: measurement.qd.into(),
+            tau: tau.0.into(),
+            position: position.into(),
+            rpy: rpy_of(&rotation),
+            reference: reference.into(),
+            reference_in_bad_region: status.reference_in_bad_region,
+            normal_force,
+            desired_force: status.desired_force,
+            lyapunov: v,
+            min_clearance: period_minimum,
+        });
+
+        let t = plant.t();
+        let in_mode = controller.time_in_mode(t);
+        let timed_out = match controller.mode() {
+            Mode::Approach => in_mode > scenario.control.approach_max,
+            Mode::Surface => in_mode > scenario.control.surface_max,
+            Mode::Tracking => false,
+        };
+        if controller.done(t, settle) || timed_out || t > horizon {
+            break;
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+
+    let events = *controller.events();
+    let sim_time = plant.t();
+    let (pair, minimum) = monitor
+        .global_minimum()
+        .map_or((String::from("none"), f64::INFINITY), |(pair, m)| {
+            (pair.to_string(), m.clearance)
+        });
+    let periods = figures.periods.max(1) as f64;
+    let summary = Summary {
+        approach: ApproachSummary {
+            t_switch_s: events.first_switch,
+            switches: events.switches,
+        },
+        surface: SurfaceSummary {
+            t_converged_s: events.surface_converged,
+            final_position_error_m: end_of_surface.0,
+            final_orientation_error_rad: end_of_surface.1,
+            final_normal_force_n: end_of_surface.2,
+        },
+        tracking: TrackingSummary {
+            t_start_s: events.tracking_start,
+            max_error_outside_bad_regions_m: if figures.periods > 0 {
+                figures.max_error_judged
+            } else {
+                f64::NAN
+            },
+            rms_error_m: (figures.squared_error / periods).sqrt(),
+            normal_force_rms_error_n: (figures.squared_force_error / periods).sqrt(),
+            min_bad_region_clearance_m: figures.min_region_clearance,
+        },
+        min_clearance_m: minimum,
+        min_clearance_pair: pair,
+        collisions: monitor.collisions(),
+        lyapunov_increases,
+        lyapunov_tolerance: LYAPUNOV_TOLERANCE,
+        sim_time_s: sim_time,
+        wall_time_s: wall,
+        real_time_factor: sim_time / wall,
+    };
+    Ok(Run {
+        records,
+        summary,
+        world: scenario.world.clone(),
+        events,
+        monitor,
+    })
+}

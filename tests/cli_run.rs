@@ -1,0 +1,108 @@
+//! `surfnav run` end to end: the embedded paper scenario through the binary, and its errors.
+
+use std::process::Command;
+
+fn surfnav(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_surfnav"))
+        .args(args)
+        .output()
+        .expect("run surfnav")
+}
+
+#[test]
+fn the_paper_scenario_runs_and_writes_its_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("paper");
+    let output = surfnav(&["run", "--out", out.to_str().unwrap(), "--json"]);
+    assert!(
+        output.status.success(),
+        "surfnav run failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&output.stdout).expect("JSON summary on stdout");
+    let on_disk: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary, on_disk,
+        "the printed and the written summary differ"
+    );
+    for key in [
+        "/approach/t_switch_s",
+        "/surface/final_position_error_m",
+        "/surface/final_orientation_error_rad",
+        "/surface/final_normal_force_n",
+        "/tracking/max_error_outside_bad_regions_m",
+        "/tracking/rms_error_m",
+        "/tracking/normal_force_rms_error_n",
+        "/min_clearance_m",
+        "/collisions",
+        "/lyapunov_increases",
+        "/sim_time_s",
+        "/wall_time_s",
+        "/real_time_factor",
+    ] {
+        assert!(
+            summary.pointer(key).is_some_and(|v| !v.is_null()),
+            "summary.json lacks {key}"
+        );
+    }
+    assert_eq!(summary["collisions"], 0);
+    let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
+    assert!(log.lines().count() > 1000, "log.csv has too few rows");
+    for figure in [
+        "scene_3d",
+        "position",
+        "joints",
+        "tracking_error",
+        "normal_force",
+        "modes",
+        "lyapunov",
+    ] {
+        for ext in ["png", "svg"] {
+            let path = out.join(format!("{figure}.{ext}"));
+            assert!(
+                std::fs::metadata(&path).is_ok_and(|m| m.len() > 1000),
+                "{} missing or empty",
+                path.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn a_bad_scenario_is_a_one_line_error_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "this is = not [ a scenario").unwrap();
+    let out = dir.path().join("out");
+    for (args, needle) in [
+        (
+            vec![
+                "run",
+                "/nonexistent/scenario.toml",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "/nonexistent/scenario.toml",
+        ),
+        (
+            vec!["run", bad.to_str().unwrap(), "--out", out.to_str().unwrap()],
+            "bad.toml",
+        ),
+    ] {
+        let output = surfnav(&args);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(
+            stderr.trim_end().lines().count(),
+            1,
+            "{args:?}: not one line: {stderr}"
+        );
+        assert!(
+            stderr.contains(needle),
+            "{args:?}: `{stderr}` does not name `{needle}`"
+        );
+        assert!(!out.exists(), "{args:?}: wrote {}", out.display());
+    }
+}
