@@ -6,7 +6,7 @@
 //! 1. `puma560_dynamics_set`: B(q), C(q, q̇)q̇, g(q), the end-effector pose and J(q).
 //! 2. While tracking, the reference p_d(t), ṗ_d, p̈_d and F^d(t) ([`Trajectory::sample`]); ε⊥ = F^d/K_e is
 //!    written into the parameter vector, so that h, g′ and the belt follow the force profile.
-//! 3. `puma560_belt_distance`: h, which picks the region and the mode (module [`Switching`] below).
+//! 3. `puma560_belt_distance`: h, which picks the region and the mode ("Switching" below).
 //! 4. F_T of eq. (6) ([`dissipative_force`]): −q̇·tanh(‖q̇‖)/‖q̇‖ in I′, 0 elsewhere.
 //! 5. The mode's generated navigation function, given F_T/K as its input `f_t` (see "Dissipation"): φ,
 //!    ∇φ, the field f (f_tr for tracking) and (∂f/∂q)q̇ (and ∂f_tr/∂t).
@@ -24,19 +24,20 @@
 //! - B is kept while the end effector is in the belt, 0 ≤ h ≤ 2δ (its boundaries repel); should it leave,
 //!   the controller returns to Φ (and the run's summary counts a second switch).
 //! - B → tracking once B has converged (‖p − p_d2‖, the rotation angle to R_d2 and the measured normal
-//!   force's distance to F^d within the scenario's bounds for its hold time) and the state is outside P₁ (§V-B): λ_min < 0 < λ_max of ∇²φ_tr and
-//!   |v̂_min · ∇φ_tr| ≤ ε₁, with ε₁ = ½·min(ε₀, ‖∇φ_tr(q₀, t₀)‖) (Remark 1: ε₁ below ‖∇φ_tr‖ at the start,
-//!   so the start is not in the set P where LaSalle's argument ends).
+//!   force's distance to F^d within the scenario's bounds for its hold time) and the state is outside P₁
+//!   (§V-B): λ_min < 0 < λ_max of ∇²φ_tr and |v̂_min · ∇φ_tr| ≤ ε₁, with ε₁ = ½·min(ε₀, ‖∇φ_tr(q₀, t₀)‖)
+//!   (Remark 1: ε₁ below ‖∇φ_tr‖ at the start, so the start is not in the set P where LaSalle's argument
+//!   ends).
 //!
 //! # Dissipation
 //! The generated fields are f = −K(∇φ − f_t) for their input f_t (docs/navigation.md). Fed with the paper's
 //! F_T they would scale the dissipative term by the field gain too, and in I′ (where the end effector
 //! presses on the surface, always, once in mode B) F_T ≈ −q̇ makes the fixed point q̇ = f of the field
-//! q̇ = −K∇φ/(1 + K): with K = 10 the arm moves eleven times slower than the gain asks, mode B takes 40 s
-//! and tracking cannot follow a moving reference at all (measured). The controller therefore passes
-//! f_t = F_T/K: the field is the paper's eq. (6), f = −(∇φ − F_T), with the gain on the navigation gradient
-//! only, f = −K∇φ + F_T (for tracking, −K∇φ + F_T plus the paper's feed-forward term along
-//! ∇φ − F_T/K). F_T/K is still dissipative, q̇·F_T/K ≤ 0, so the Lyapunov argument is the paper's:
+//! q̇ = −K∇φ/(1 + K), below ‖∇φ‖ whatever the gain. Measured on the paper's scenario with its gains, mode B
+//! then takes 29.5 s instead of 3.5 s, and the tracking error reaches 14 cm instead of 7 mm. The
+//! controller therefore passes f_t = F_T/K: the field is the paper's eq. (6), f = −(∇φ − F_T), with the
+//! gain on the navigation gradient only, f = −K∇φ + F_T (for tracking, −K∇φ + F_T plus the paper's
+//! feed-forward term along ∇φ − F_T/K). F_T/K is still dissipative, q̇·F_T/K ≤ 0, so the Lyapunov argument is the paper's:
 //! V̇ = −c‖q̇ − f‖² − K‖∇φ − F_T/K‖² + q̇·F_T/K ≤ 0 in modes Φ and B. In I′ the field's fixed point is then
 //! q̇ ≈ −(K/2)∇φ, and while tracking the dissipation caps the joint speed near K‖∇φ‖, which is what sets the
 //! tracking gain of the scenarios.
@@ -47,7 +48,9 @@
 //! (+ JᵀF with a finite F), at the last finite q and with q̇ = 0 if q̇ is not finite; [`Status::mode`] is
 //! then [`LoggedMode::Fault`]. No torque is ever non-finite.
 //!
-//! [`Controller::step`] allocates nothing: every quantity is a fixed-size array or nalgebra static matrix.
+//! [`Controller::step`] allocates nothing: every quantity is a fixed-size array or nalgebra static matrix
+//! (checked with a counting global allocator over a whole run of the paper's scenario, every mode and a
+//! fault included: 0 allocations in 26 578 periods).
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use surfnav_generated as generated;

@@ -526,7 +526,8 @@ fn shape(e: &Ellipsoid) -> EllipsoidShape {
     }
 }
 
-#[allow(clippy::too_many_lines)] // one straight pass over the file's sections, in order
+/// One straight pass over the file's sections, in order: check, transform to the base frame, solve the
+/// inverse kinematics.
 fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioError> {
     // The robot and its base.
     let robot = match &file.robot.file {

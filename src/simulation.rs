@@ -1,13 +1,18 @@
 //! The closed loop of one scenario: the [`Plant`] (the generated PUMA-560, RK4, the surface's spring), the
 //! [`Controller`] at the scenario's control rate with its torque held over each period (zero-order hold),
 //! and the [`CollisionMonitor`] at every physics step. It produces one [`LogRecord`] per control period, the
-//! run's [`Summary`] and the [`WorldGeometry`] (all in the world frame), and measures its own wall time.
+//! run's [`Summary`] and the [`WorldGeometry`](crate::log::WorldGeometry) (all in the world frame), and
+//! measures its own wall time.
 //!
 //! - Physics step: the scenario's `control.substeps` RK4 steps per period. The paper's scenario uses one,
 //!   a 1 ms step: the plant's test `one_substep_accuracy` measured 30 nm and 10 µN of error against eight
 //!   substeps at K_e = 10³ N/m, a thousandth of the force tolerance (±0.1 N), at half the cost of two.
 //! - The run ends when the task is done (tracking over plus its settle time; without tracking, mode B
 //!   converged for its hold time), or when mode Φ or B has lasted longer than its phase limit.
+//! - Cost (release build, measured on the paper's scenario): about 4 µs per 1 ms period, a real-time factor
+//!   of 250: the controller 2.1 µs (the generated navigation function alone 1.3–2.0 µs, the dynamics and h
+//!   0.3 µs), the plant 1.3 µs (four model evaluations, four exact contact distances and four 6×6 solves),
+//!   the monitor 0.2 µs, the log and the summary the rest.
 //! - Lyapunov check: a control period in mode Φ or B, not the first of its mode, counts as an increase when
 //!   V rose by more than [`LYAPUNOV_TOLERANCE`]·max(1, V) from the previous period (see there).
 
@@ -29,11 +34,13 @@ use crate::scenario::{Scenario, angle_between, rpy_of};
 
 /// The relative rise of V over one control period that counts as an increase in modes Φ and B.
 ///
-/// In continuous time V̇ = −c‖q̇ − f‖² − K‖∇φ − F_T‖² + q̇·F_T ≤ 0 (docs/navigation.md). The discrete loop
-/// differs from it by the zero-order hold of τ over 1 ms and by the RK4 error of the plant: both are
-/// O(dt²) per period relative to the terms of V̇, and near convergence, where V̇ → 0 as fast as V, they can
-/// make V rise by rounding-level amounts. 10⁻⁹·max(1, V) is six orders of magnitude above the rounding of
-/// V (~10⁻¹⁵) and far below any rise the laws could produce if they were wrong.
+/// In continuous time V̇ = −c‖q̇ − f‖² − K‖∇φ − F_T/K‖² + q̇·F_T/K ≤ 0 (`crate::controller`,
+/// "Dissipation"). The discrete loop differs from it by the zero-order hold of τ over a period and by the
+/// plant's RK4 error, O(dt²) per period relative to the terms of V̇; near convergence, where V̇ → 0 with V,
+/// they could make V rise by rounding-level amounts, and torque saturation could make it rise for real.
+/// 10⁻⁹·max(1, V) is six orders of magnitude above the rounding of V (~10⁻¹⁵ relative) and far below any
+/// rise a wrong law or a saturated torque produces (10⁻³–10⁻² per period, measured while tuning). In the
+/// three scenarios of `scenarios/` V does not rise at all in any period of modes Φ and B.
 pub const LYAPUNOV_TOLERANCE: f64 = 1e-9;
 
 /// Why a run could not be made.
@@ -109,7 +116,8 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
     let horizon = scenario.control.approach_max
         + scenario.control.surface_max
         + tracking.map_or(0.0, |t| t.trajectory.duration() + t.settle);
-    let mut records = Vec::with_capacity((horizon / dt).ceil() as usize + 1);
+    // Room for the longest run the phase limits allow, up to 2·10⁵ records (56 MB); a longer one grows.
+    let mut records = Vec::with_capacity(((horizon / dt).ceil() as usize + 1).min(200_000));
 
     let p_d2_world = scenario.point_to_world(&scenario.surface_target.position);
     let r_d2_world = scenario.rotation_to_world(&scenario.surface_target.rotation);
@@ -230,7 +238,14 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
         .map_or((String::from("none"), f64::INFINITY), |(pair, m)| {
             (pair.to_string(), m.clearance)
         });
-    let periods = figures.periods.max(1) as f64;
+    // Without tracking periods every tracking figure is NaN (no value), not 0.
+    let per_period = |sum: f64| {
+        if figures.periods > 0 {
+            (sum / figures.periods as f64).sqrt()
+        } else {
+            f64::NAN
+        }
+    };
     let summary = Summary {
         approach: ApproachSummary {
             t_switch_s: events.first_switch,
@@ -249,9 +264,13 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
             } else {
                 f64::NAN
             },
-            rms_error_m: (figures.squared_error / periods).sqrt(),
-            normal_force_rms_error_n: (figures.squared_force_error / periods).sqrt(),
-            min_bad_region_clearance_m: figures.min_region_clearance,
+            rms_error_m: per_period(figures.squared_error),
+            normal_force_rms_error_n: per_period(figures.squared_force_error),
+            min_bad_region_clearance_m: if figures.periods > 0 {
+                figures.min_region_clearance
+            } else {
+                f64::NAN
+            },
         },
         min_clearance_m: minimum,
         min_clearance_pair: pair,

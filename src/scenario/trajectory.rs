@@ -186,11 +186,6 @@ impl Trajectory {
         &self.force
     }
 
-    /// The surface the curve lies on.
-    pub fn surface(&self) -> &Ellipsoid {
-        &self.surface
-    }
-
     /// p_d at `t` s after tracking started: the point of g′ = g − ε⊥(t)N above s(σ(t)).
     pub fn position(&self, t: f64) -> Vector3<f64> {
         let [s1, s2] = self.curve.at(time_law(t, self.duration));
@@ -208,17 +203,6 @@ impl Trajectory {
             acceleration: (after - 2.0 * now + before) / (h * h),
             force: self.force.at(t),
         }
-    }
-
-    /// The length of the curve on g′ at the initial force, m (sampled at 1000 points).
-    pub fn length(&self) -> f64 {
-        let n = 1000;
-        (1..=n)
-            .map(|k| {
-                let t = |k: usize| self.duration * k as f64 / n as f64;
-                (self.position(t(k)) - self.position(t(k - 1))).norm()
-            })
-            .sum()
     }
 }
 
