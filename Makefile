@@ -10,7 +10,7 @@ CARGO     ?= cargo
 # in one profile is faster on a 2-core machine than a debug and a release build.
 TEST_PROFILE ?= test-opt
 
-.PHONY: all codegen codegen-check render render-check test run bench lint clean-venv
+.PHONY: all codegen codegen-check render render-check test run figures bench lint clean-venv
 
 all: test
 
@@ -55,6 +55,13 @@ lint:
 ## run: the paper's scenario end to end.
 run:
 	$(CARGO) run --release -- run
+
+## figures: rerun the paper's scenario and refresh the figures the README shows.
+FIGURES := scene_3d scene_3d_surface position joints tracking_error normal_force
+figures:
+	$(CARGO) run --release -- run --out out/paper
+	mkdir -p docs/figures
+	for f in $(FIGURES); do cp out/paper/$$f.png docs/figures/; done
 
 bench:
 	$(CARGO) bench --workspace
