@@ -1,5 +1,6 @@
 //! surfnav: navigation functions, belt-zone vector fields and switched integrator-backstepping controllers
 //! that make a manipulator press on a curved surface with a chosen force while moving across it.
+#![forbid(unsafe_code)]
 pub mod arm;
 pub mod dynamics;
 pub mod kinematics;

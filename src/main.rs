@@ -1,4 +1,5 @@
 //! The `surfnav` command line.
+#![forbid(unsafe_code)]
 
 mod cli;
 

@@ -14,6 +14,7 @@
 //!    tape's golden inputs, and both must reproduce CasADi's golden outputs;
 //! 5. [`mod@render`] fills the askama templates of `codegen/templates/`, [`rustfmt`] formats the result, and
 //!    [`files`] writes it or compares it with what is on disk.
+#![forbid(unsafe_code)]
 
 pub mod error;
 pub mod files;

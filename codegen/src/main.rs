@@ -3,6 +3,7 @@
 //!
 //! Exit codes: 0 when done (or up to date), 1 when `check` finds a difference, 2 on any error (a bad tape,
 //! a file that cannot be read or written), which prints as one line naming the file.
+#![forbid(unsafe_code)]
 
 use std::path::PathBuf;
 use std::process::ExitCode;
