@@ -323,8 +323,10 @@ pub const fn fnv1a64(bytes: &[u8]) -> u64 {
     hash
 }
 
-fn parse_error(text: &str, error: &toml::de::Error) -> RobotError {
-    let (line, column) = match error.span() {
+/// The 1-based line and column (in characters) where a TOML error starts in `text`, (0, 0) when the parser
+/// gave no position: shared by every file surfnav reads (robot files, scenarios).
+pub(crate) fn toml_error_position(text: &str, error: &toml::de::Error) -> (usize, usize) {
+    match error.span() {
         Some(span) => {
             let before = &text[..span.start.min(text.len())];
             let line_start = before.rfind('\n').map_or(0, |k| k + 1);
@@ -334,7 +336,11 @@ fn parse_error(text: &str, error: &toml::de::Error) -> RobotError {
             )
         }
         None => (0, 0),
-    };
+    }
+}
+
+fn parse_error(text: &str, error: &toml::de::Error) -> RobotError {
+    let (line, column) = toml_error_position(text, error);
     RobotError::Parse {
         line,
         column,

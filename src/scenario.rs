@@ -405,17 +405,7 @@ impl Scenario {
 }
 
 fn parse_error(text: &str, error: &toml::de::Error) -> ScenarioError {
-    let (line, column) = match error.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line_start = before.rfind('\n').map_or(0, |k| k + 1);
-            (
-                before.matches('\n').count() + 1,
-                before[line_start..].chars().count() + 1,
-            )
-        }
-        None => (0, 0),
-    };
+    let (line, column) = crate::robot::toml_error_position(text, error);
     ScenarioError::Parse {
         line,
         column,
