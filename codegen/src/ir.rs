@@ -82,13 +82,31 @@ impl Stmt {
     }
 }
 
-/// A straight-line program: statements in order, then each output's elements (column-major).
+/// A run of statements executed only when `cond` is nonzero (`crate::guards`): a slot of the tape (an
+/// obstacle, a bad region) whose arithmetic is masked by `if_else_zero(cond, ·)` and therefore skipped when
+/// the slot is unused. When skipped, every variable in `escapes` (the block's definitions read after it) is
+/// 0.0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Block {
+    /// The condition, an input element (`params[k]`, a slot's `active` flag).
+    pub cond: Operand,
+    /// The statements `stmts[start..end]`.
+    pub start: usize,
+    pub end: usize,
+    /// The block's definitions that statements after it or outputs read, in order of definition.
+    pub escapes: Vec<Var>,
+}
+
+/// A straight-line program: statements in order, then each output's elements (column-major); some runs of
+/// statements may be guarded [`Block`]s.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Program {
     pub stmts: Vec<Stmt>,
     pub outputs: Vec<Vec<Operand>>,
     /// One more than the largest variable number in use: the next fresh variable.
     pub next_var: u32,
+    /// Guarded runs of `stmts`, disjoint and in order; empty until [`crate::guards::guard_slots`] runs.
+    pub blocks: Vec<Block>,
 }
 
 impl Program {
@@ -107,6 +125,7 @@ impl Program {
             stmts: Vec::new(),
             outputs: Vec::new(),
             next_var: 0,
+            blocks: Vec::new(),
         };
         for (index, ins) in tape.instructions.iter().enumerate() {
             let read = |w: usize, op: &str| {
@@ -170,7 +189,22 @@ impl Program {
         self.stmts.len()
     }
 
-    /// Evaluates the program at `inputs` (each flattened column-major) with the semantics of [`Op::eval`].
+    /// The number of operations inside guarded blocks, per condition (in order of first appearance).
+    #[must_use]
+    pub fn guarded_ops(&self) -> Vec<(Operand, usize)> {
+        let mut counts: Vec<(Operand, usize)> = Vec::new();
+        for b in &self.blocks {
+            let n = b.end - b.start;
+            match counts.iter_mut().find(|(c, _)| c.key() == b.cond.key()) {
+                Some((_, total)) => *total += n,
+                None => counts.push((b.cond, n)),
+            }
+        }
+        counts
+    }
+
+    /// Evaluates the program at `inputs` (each flattened column-major) with the semantics of [`Op::eval`];
+    /// a guarded block whose condition is 0 is skipped and its escaping variables are 0.
     ///
     /// # Panics
     ///
@@ -184,7 +218,20 @@ impl Program {
             Operand::Input { arg, nz } => inputs[arg][nz],
             Operand::Const(c) => c,
         };
-        for stmt in &self.stmts {
+        let mut blocks = self.blocks.iter().peekable();
+        let mut i = 0;
+        while i < self.stmts.len() {
+            if let Some(b) = blocks.next_if(|b| b.start == i) {
+                if value(&vars, b.cond) == 0.0 {
+                    for v in &b.escapes {
+                        vars.insert(*v, 0.0);
+                    }
+                    i = b.end;
+                    continue;
+                }
+            }
+            let stmt = &self.stmts[i];
+            i += 1;
             match stmt {
                 Stmt::Op { dst, op, args } => {
                     let x = value(&vars, args[0]);

@@ -11,13 +11,15 @@ use crate::ir::{Operand, Program, Stmt, Var};
 use crate::op::Op;
 
 /// Runs every pass: copy propagation, constant folding, power expansion, dead-code elimination, sin/cos
-/// fusion, then renumbers the variables densely in order of definition.
+/// fusion, guarded blocks for the tape's masked slots ([`crate::guards`]), then renumbers the variables
+/// densely in order of definition.
 pub fn optimise(program: &mut Program) {
     copy_propagation(program);
     constant_folding(program);
     expand_powers(program);
     dead_code_elimination(program);
     fuse_sin_cos(program);
+    crate::guards::guard_slots(program);
     renumber(program);
 }
 
@@ -279,6 +281,10 @@ pub fn renumber(program: &mut Program) {
         }
     }
     program.outputs.iter_mut().flatten().for_each(rename);
+    for block in &mut program.blocks {
+        rename(&mut block.cond);
+        block.escapes.iter_mut().for_each(|v| *v = names[v]);
+    }
     program.next_var = next;
 }
 
@@ -295,6 +301,7 @@ mod tests {
                 stmts: Vec::new(),
                 outputs: Vec::new(),
                 next_var: 0,
+                blocks: Vec::new(),
             })
         }
 

@@ -188,6 +188,37 @@ fn statement(tape: &Tape, stmt: &Stmt) -> String {
     }
 }
 
+/// The function body: one `let` per statement, each guarded block as
+/// `let (escapes…) = if cond != 0.0 { …; (escapes…) } else { (0.0, …) };` (`crate::guards`).
+fn body(tape: &Tape, program: &Program) -> Vec<String> {
+    let mut lines = Vec::with_capacity(program.stmts.len() + 4 * program.blocks.len());
+    let mut blocks = program.blocks.iter().peekable();
+    let mut i = 0;
+    while i < program.stmts.len() {
+        let Some(b) = blocks.next_if(|b| b.start == i) else {
+            lines.push(statement(tape, &program.stmts[i]));
+            i += 1;
+            continue;
+        };
+        let names: Vec<String> = b.escapes.iter().map(|v| format!("v{}", v.0)).collect();
+        let zeros = vec!["0.0"; names.len()].join(", ");
+        let (pattern, value, zero) = if let [one] = names.as_slice() {
+            (one.clone(), one.clone(), zeros)
+        } else {
+            let tuple = format!("({})", names.join(", "));
+            (tuple.clone(), tuple, format!("({zeros})"))
+        };
+        lines.push(format!(
+            "let {pattern} = if {} != 0.0 {{",
+            operand(tape, b.cond)
+        ));
+        lines.extend(program.stmts[b.start..b.end].iter().map(|s| statement(tape, s)));
+        lines.push(format!("{value}\n}} else {{\n{zero}\n}};"));
+        i = b.end;
+    }
+    lines
+}
+
 fn math_fns(program: &Program) -> impl Iterator<Item = MathFn> + '_ {
     program.stmts.iter().filter_map(|stmt| match stmt {
         Stmt::Op { op, .. } => op.math_fn(),
@@ -262,6 +293,19 @@ pub fn function_file(f: &Function) -> Result<String, askama::Error> {
         program.n_ops(),
         tape.n_ops
     );
+    let guarded = program.guarded_ops();
+    if !guarded.is_empty() {
+        let per_slot: Vec<String> = guarded
+            .iter()
+            .map(|(c, n)| format!("`{}`: {n}", operand(tape, *c)))
+            .collect();
+        let _ = write!(
+            doc,
+            " Of these, {} are skipped when their slot is unused (its `active` flag 0): {}.",
+            guarded.iter().map(|g| g.1).sum::<usize>(),
+            per_slot.join(", ")
+        );
+    }
 
     let used: BTreeSet<usize> = program
         .stmts
@@ -331,7 +375,7 @@ pub fn function_file(f: &Function) -> Result<String, askama::Error> {
         output_struct,
         uses_math: math_fns(program).next().is_some(),
         unused_inputs,
-        body: program.stmts.iter().map(|s| statement(tape, s)).collect(),
+        body: body(tape, program),
         result,
     }
     .render()
