@@ -212,7 +212,22 @@ fn body(tape: &Tape, program: &Program) -> Vec<String> {
             "let {pattern} = if {} != 0.0 {{",
             operand(tape, b.cond)
         ));
-        lines.extend(program.stmts[b.start..b.end].iter().map(|s| statement(tape, s)));
+        let inner = &program.stmts[b.start..b.end];
+        // A block whose one escape is its last statement ends with that statement's expression (not
+        // `let v = …; v`, which clippy flags).
+        let tail = match (inner.last(), b.escapes.as_slice()) {
+            (Some(Stmt::Op { dst, op, args }), [only]) if dst == only => {
+                let x = operand(tape, args[0]);
+                let y = args.get(1).map(|&a| operand(tape, a)).unwrap_or_default();
+                Some(op.rust(&x, &y))
+            }
+            _ => None,
+        };
+        let (inner, value) = match tail {
+            Some(expression) => (&inner[..inner.len() - 1], expression),
+            None => (inner, value),
+        };
+        lines.extend(inner.iter().map(|s| statement(tape, s)));
         lines.push(format!("{value}\n}} else {{\n{zero}\n}};"));
         i = b.end;
     }

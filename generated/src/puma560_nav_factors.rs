@@ -665,8 +665,7 @@ pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 154]) -> Puma560NavFacto
         let v616 = math::tanh(v615);
         let v617 = v590 * v616;
         let v618 = v617 - 1.0;
-        let v619 = if params[36] == 0.0 { 0.0 } else { v618 };
-        v619
+        if params[36] == 0.0 { 0.0 } else { v618 }
     } else {
         0.0
     };
@@ -833,8 +832,7 @@ pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 154]) -> Puma560NavFacto
         let v779 = math::tanh(v778);
         let v780 = v753 * v779;
         let v781 = v780 - 1.0;
-        let v782 = if params[52] == 0.0 { 0.0 } else { v781 };
-        v782
+        if params[52] == 0.0 { 0.0 } else { v781 }
     } else {
         0.0
     };
@@ -1002,8 +1000,7 @@ pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 154]) -> Puma560NavFacto
         let v943 = math::tanh(v942);
         let v944 = v917 * v943;
         let v945 = v944 - 1.0;
-        let v946 = if params[68] == 0.0 { 0.0 } else { v945 };
-        v946
+        if params[68] == 0.0 { 0.0 } else { v945 }
     } else {
         0.0
     };
@@ -1171,8 +1168,7 @@ pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 154]) -> Puma560NavFacto
         let v1107 = math::tanh(v1106);
         let v1108 = v1081 * v1107;
         let v1109 = v1108 - 1.0;
-        let v1110 = if params[84] == 0.0 { 0.0 } else { v1109 };
-        v1110
+        if params[84] == 0.0 { 0.0 } else { v1109 }
     } else {
         0.0
     };
@@ -1195,8 +1191,7 @@ pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 154]) -> Puma560NavFacto
         let v1126 = v1125 * v216;
         let v1127 = math::tanh(v1126);
         let v1128 = v1127 - 1.0;
-        let v1129 = if params[89] == 0.0 { 0.0 } else { v1128 };
-        v1129
+        if params[89] == 0.0 { 0.0 } else { v1128 }
     } else {
         0.0
     };
@@ -1218,8 +1213,7 @@ pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 154]) -> Puma560NavFacto
         let v1144 = v1143 * v216;
         let v1145 = math::tanh(v1144);
         let v1146 = v1145 - 1.0;
-        let v1147 = if params[94] == 0.0 { 0.0 } else { v1146 };
-        v1147
+        if params[94] == 0.0 { 0.0 } else { v1146 }
     } else {
         0.0
     };
@@ -1242,8 +1236,7 @@ pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 154]) -> Puma560NavFacto
         let v1163 = v1162 * v216;
         let v1164 = math::tanh(v1163);
         let v1165 = v1164 - 1.0;
-        let v1166 = if params[99] == 0.0 { 0.0 } else { v1165 };
-        v1166
+        if params[99] == 0.0 { 0.0 } else { v1165 }
     } else {
         0.0
     };
@@ -1266,8 +1259,7 @@ pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 154]) -> Puma560NavFacto
         let v1182 = v1181 * v216;
         let v1183 = math::tanh(v1182);
         let v1184 = v1183 - 1.0;
-        let v1185 = if params[104] == 0.0 { 0.0 } else { v1184 };
-        v1185
+        if params[104] == 0.0 { 0.0 } else { v1184 }
     } else {
         0.0
     };
