@@ -63,8 +63,30 @@ figures:
 	mkdir -p docs/figures
 	for f in $(FIGURES); do cp out/paper/$$f.png docs/figures/; done
 
-bench:
-	$(CARGO) bench --workspace
+## bench: generated vs hand-written vs CasADi's C (criterion: benches/dynamics.rs, benches/control_step.rs),
+## the latency of one control step (examples/latency.rs), the release build time of the generated crate and
+## the codegen time (into a temporary folder: the tree is untouched), written to BENCHMARKS.md.
+# Everything lands in cargo's target directory: criterion/, latency.json, bench-timings.json.
+BENCH_TARGET   = $(or $(CARGO_TARGET_DIR),target)
+BENCH_TIMINGS  = $(BENCH_TARGET)/bench-timings.json
+# Short but stable: each benchmark's median moves by a few per cent between runs with these.
+CRITERION_ARGS ?= --warm-up-time 1 --measurement-time 3
+bench: $(STAMP)
+	@mkdir -p $(BENCH_TARGET) && rm -f $(BENCH_TIMINGS) && touch $(BENCH_TARGET)/bench-start
+	$(CARGO) bench --features casadi-c --bench dynamics --bench control_step -- $(CRITERION_ARGS)
+	$(CARGO) run --release --features casadi-c --example latency -- --out $(BENCH_TARGET)/latency.json
+	$(CARGO) clean --release -p surfnav-generated
+	$(PYTHON) benches/report.py time --into $(BENCH_TIMINGS) generated_release_build -- \
+	  $(CARGO) build --release -p surfnav-generated
+	$(CARGO) build --quiet --profile $(TEST_PROFILE) -p surfnav-codegen
+	@tmp=$$(mktemp -d) && trap 'rm -rf "$$tmp"' EXIT && \
+	$(PYTHON) benches/report.py time --into $(BENCH_TIMINGS) codegen_build_py -- \
+	  $(PY) codegen/build.py --out-tapes "$$tmp/tapes" --out-c "$$tmp/casadi_c" && \
+	$(PYTHON) benches/report.py time --into $(BENCH_TIMINGS) codegen_render -- \
+	  $(CARGO) run --quiet --profile $(TEST_PROFILE) -p surfnav-codegen -- \
+	  render --tapes "$$tmp/tapes" --out "$$tmp/generated"
+	$(PYTHON) benches/report.py write --target $(BENCH_TARGET) --timings $(BENCH_TIMINGS) \
+	  --since $(BENCH_TARGET)/bench-start --criterion-args "$(CRITERION_ARGS)" --out BENCHMARKS.md
 
 clean-venv:
 	rm -rf $(VENV)

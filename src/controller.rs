@@ -24,7 +24,9 @@
 //! - B is kept while the end effector is in the belt, 0 ≤ h ≤ 2δ (its boundaries repel); should it leave,
 //!   the controller returns to Φ (and the run's summary counts a second switch).
 //! - B → tracking once B has converged (‖p − p_d2‖, the rotation angle to R_d2 and the measured normal
-//!   force's distance to F^d within the scenario's bounds for its hold time) and the state is outside P₁
+//!   force's distance to F^d within the scenario's bounds for its hold time; read through the low-pass of
+//!   `sensors.convergence_filter_s` if the scenario sets one, which measurement noise needs) and the state
+//!   is outside P₁
 //!   (§V-B): λ_min < 0 < λ_max of ∇²φ_tr and |v̂_min · ∇φ_tr| ≤ ε₁, with ε₁ = ½·min(ε₀, ‖∇φ_tr(q₀, t₀)‖)
 //!   (Remark 1: ε₁ below ‖∇φ_tr‖ at the start, so the start is not in the set P where LaSalle's argument
 //!   ends).
@@ -43,26 +45,61 @@
 //! tracking gain of the scenarios.
 //!
 //! # Faults
-//! A non-finite measurement, or a navigation function that is not finite (the state has left its domain,
-//! β < 0), gives the safe torque instead: gravity compensation and damping, τ = B(q)(−c q̇) + C + g
-//! (+ JᵀF with a finite F), at the last finite q and with q̇ = 0 if q̇ is not finite; [`Status::mode`] is
-//! then [`LoggedMode::Fault`]. No torque is ever non-finite.
+//! Each period the controller checks its measurement against the scenario's [`Sensors`] (the one
+//! definition of a valid reading: the joint limits widened by a margin, a multiple of qd_max, the force
+//! sensor's range) and reports what it found in [`Status::faults`]:
+//! - A non-finite t, q, q̇ or wrench ([`FaultSet::NON_FINITE`]), a q, q̇ or wrench outside its valid range
+//!   ([`FaultSet::OUT_OF_RANGE`]), or a navigation function or law that is not finite at a valid
+//!   measurement (the state has left φ's domain, β < 0: [`FaultSet::NAVIGATION`]) give the safe torque,
+//!   gravity compensation and damping, τ = B(q)(−c q̇) + C + g + JᵀF. Each reading that is not valid is
+//!   replaced, joint by joint: an angle by its last valid value moved on by the joint's valid rate (dead
+//!   reckoning: compensating gravity at a stale angle lets the arm sag in a long fault); a rate by the
+//!   difference of the joint's last two consecutive valid angles (as an encoder's rate is measured), or by
+//!   0 without them (a wild q̇ would make the damping wild); the wrench by the last valid one (which keeps
+//!   the contact where it was: without JᵀF the spring would push the end effector off the surface).
+//!   [`Status::mode`] is then [`LoggedMode::Fault`]; the law resumes with the first valid measurement. A
+//!   joint with neither a valid angle nor a valid rate is compensated at its last angle and may sag: the
+//!   safe torque bridges a fault, it cannot hold a blind joint for long.
+//! - A force-sensor dropout ([`Controller::step_without_wrench`]: no sample, [`FaultSet::WRENCH_DROPOUT`])
+//!   keeps the law, with the last valid wrench held in JᵀF. The law regulates the force through the
+//!   position, by pressing to g′ at ε⊥ = F^d/K_e (§IV-B): the measured wrench enters τ only to cancel the
+//!   contact's reaction, so a held one errs by how much the contact force changed since the last sample,
+//!   little while the end effector presses on the surface (the paper's run with dropouts of 0.5 s in mode B
+//!   and 1 s while tracking tracks as well as without them, `tests/faults.rs`). The safe torque would lose
+//!   more: gravity compensation without the contact's reaction lets the spring push the end effector out of
+//!   the belt, back to mode Φ. Only mode B's convergence test needs a fresh force: it does not pass without
+//!   one, so a dropout delays tracking rather than starting it on a stale force.
+//! - Time spent in the safe torque does not count, neither towards a mode's time limit
+//!   ([`Controller::time_in_mode`]) nor along the tracking reference, which waits where it was: a fault is
+//!   not mistaken for a stalled mode, and the end effector is not left behind by the reference. Mode B's
+//!   convergence hold restarts after a fault.
+//! - An actuator's torque limit is the plant's ([`crate::plant::Plant::set_actuator_limits`]): the
+//!   controller does not see it and keeps its law.
+//!
+//! No torque is ever non-finite.
 //!
 //! [`Controller::step`] allocates nothing: every quantity is a fixed-size array or nalgebra static matrix
 //! (checked with a counting global allocator over a whole run of the paper's scenario, every mode and a
 //! fault included: 0 allocations in 26 578 periods).
 
+#[cfg(feature = "casadi-c")]
+pub mod casadi;
+mod functions;
+
+pub use functions::{
+    BeltDistance, ControlFunctions, DynamicsSet, Generated, HandWritten, NavField, TrackingField,
+};
+
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
-use surfnav_generated as generated;
 use surfnav_generated::puma560_params as layout;
 
 use crate::ik::Pose;
-use crate::log::LoggedMode;
+use crate::log::{FaultSet, LoggedMode};
 use crate::model::NQ;
 use crate::monitor::BadRegion;
 use crate::navigation::params::NP;
 use crate::navigation::{Mode, PerMode, dissipative_force, saddle_set_p1};
-use crate::scenario::{Convergence, Scenario, Trajectory, angle_between};
+use crate::scenario::{Convergence, Scenario, Sensors, Trajectory, angle_between};
 
 type Vec6 = SVector<f64, NQ>;
 type Mat6 = SMatrix<f64, NQ, NQ>;
@@ -117,6 +154,8 @@ pub struct Status {
     pub dissipating: bool,
     /// Whether some joint's torque was clipped at `tau_max`.
     pub saturated: bool,
+    /// What was wrong with the measurement or the law this period (module documentation, "Faults").
+    pub faults: FaultSet,
 }
 
 /// Times of the controller's events.
@@ -138,9 +177,11 @@ pub struct Events {
     pub eps_1: Option<f64>,
 }
 
-/// The switched controller of one scenario (module documentation).
+/// The switched controller of one scenario (module documentation), on the functions `F`: the generated
+/// ones by default, or any other [`ControlFunctions`] (the hand-written reference, CasADi's C).
 #[derive(Debug, Clone)]
-pub struct Controller {
+pub struct Controller<F = Generated> {
+    functions: F,
     params: [f64; NP],
     delta: f64,
     eps_e: f64,
@@ -159,17 +200,41 @@ pub struct Controller {
     mode_start: f64,
     fresh: bool,
     converged_since: Option<f64>,
+    sensors: Sensors,
     last_good_q: Vec6,
+    /// The last period's measured (t, q).
+    previous_q: Option<(f64, Vec6)>,
+    /// The last valid wrench, held through a dropout or an invalid reading.
+    last_good_wrench: SVector<f64, 6>,
+    /// Time spent in the safe torque, s, up to the start of the current fault ...
+    fault_time: f64,
+    /// ... which started at this time, s.
+    fault_since: Option<f64>,
+    /// `fault_time` when the current mode started, and when tracking started.
+    fault_time_at_mode_start: f64,
+    fault_time_at_tracking_start: f64,
+    /// α of the convergence filter (0: none), and its state: p, R and the contact force.
+    smoothing: f64,
+    smoothed: Option<(Vector3<f64>, Matrix3<f64>, Vector3<f64>)>,
     events: Events,
     status: Status,
 }
 
-impl Controller {
-    /// The controller of `scenario`, starting in mode Φ at t = 0 with the arm at q(0).
+impl Controller<Generated> {
+    /// The controller of `scenario` on the generated functions, starting in mode Φ at t = 0 with the arm
+    /// at q(0).
     pub fn new(scenario: &Scenario) -> Self {
+        Controller::with_functions(scenario, Generated)
+    }
+}
+
+impl<F: ControlFunctions> Controller<F> {
+    /// The controller of `scenario` on `functions`, starting in mode Φ at t = 0 with the arm at q(0).
+    pub fn with_functions(scenario: &Scenario, functions: F) -> Self {
         let limits = scenario.arm.limits();
         let force = scenario.force.desired();
         Controller {
+            functions,
             params: scenario.params.0,
             delta: scenario.belt.delta(),
             eps_e: scenario.belt.eps_e(),
@@ -187,7 +252,21 @@ impl Controller {
             mode_start: 0.0,
             fresh: true,
             converged_since: None,
+            sensors: scenario.sensors,
             last_good_q: scenario.q0.q,
+            previous_q: None,
+            last_good_wrench: SVector::zeros(),
+            fault_time: 0.0,
+            fault_since: None,
+            fault_time_at_mode_start: 0.0,
+            fault_time_at_tracking_start: 0.0,
+            smoothing: if scenario.sensors.convergence_filter > 0.0 {
+                1.0 - (-1.0 / (scenario.control.rate_hz * scenario.sensors.convergence_filter))
+                    .exp()
+            } else {
+                0.0
+            },
+            smoothed: None,
             events: Events::default(),
             status: Status {
                 mode: LoggedMode::Approach,
@@ -204,6 +283,7 @@ impl Controller {
                 desired_force: force,
                 dissipating: false,
                 saturated: false,
+                faults: FaultSet::NONE,
             },
         }
     }
@@ -227,41 +307,113 @@ impl Controller {
     /// mode B converged for its hold time.
     pub fn done(&self, t: f64, settle: f64) -> bool {
         match (&self.tracking, self.events.tracking_start) {
-            (Some(tr), Some(start)) => t - start >= tr.duration() + settle,
+            (Some(tr), Some(start)) => {
+                t - start - self.fault_time_since(self.fault_time_at_tracking_start, t)
+                    >= tr.duration() + settle
+            }
             (None, _) => self.events.surface_done.is_some(),
             (Some(_), None) => false,
         }
     }
 
-    /// Time spent in the current mode, s.
+    /// Time spent in the current mode at time `t`, s, less the time in the safe torque (module
+    /// documentation, "Faults").
     pub fn time_in_mode(&self, t: f64) -> f64 {
-        t - self.mode_start
+        t - self.mode_start - self.fault_time_since(self.fault_time_at_mode_start, t)
+    }
+
+    /// Time in the safe torque at time `t` since the total was `mark`, s, the current fault included.
+    fn fault_time_since(&self, mark: f64, t: f64) -> f64 {
+        let ongoing = self.fault_since.map_or(0.0, |since| t - since);
+        self.fault_time + ongoing - mark
     }
 
     fn switch_to(&mut self, mode: Mode, t: f64) {
+        self.smoothed = None;
         if mode == Mode::Surface && self.mode == Mode::Approach {
             self.events.switches += 1;
             self.events.first_switch.get_or_insert(t);
         }
         self.mode = mode;
         self.mode_start = t;
+        self.fault_time_at_mode_start = self.fault_time;
         self.fresh = true;
         self.converged_since = None;
     }
 
     /// One control period: the torque for the measurement `m` (module documentation). Allocates nothing.
     pub fn step(&mut self, m: &Measurement) -> Torque {
-        let finite = m.t.is_finite()
-            && m.q.iter().all(|x| x.is_finite())
-            && m.qd.iter().all(|x| x.is_finite())
-            && m.wrench.iter().all(|x| x.is_finite());
-        if !finite {
-            return self.safe_torque(m);
+        self.step_sensed(m, true)
+    }
+
+    /// One control period in which the force sensor gave no sample: `m.wrench` is not read, the last valid
+    /// wrench is held (module documentation, "Faults"). Allocates nothing.
+    pub fn step_without_wrench(&mut self, m: &Measurement) -> Torque {
+        self.step_sensed(m, false)
+    }
+
+    fn step_sensed(&mut self, m: &Measurement, wrench_sampled: bool) -> Torque {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let (q_finite, qd_finite) = (finite(m.q.as_slice()), finite(m.qd.as_slice()));
+        let wrench_finite = !wrench_sampled || finite(m.wrench.as_slice());
+        let q_valid = self.sensors.q_valid(&m.q);
+        let qd_valid = self.sensors.qd_valid(&m.qd);
+        let wrench_valid = wrench_sampled && self.sensors.wrench_valid(&m.wrench);
+        let mut faults = FaultSet::NONE;
+        if !(m.t.is_finite() && q_finite && qd_finite && wrench_finite) {
+            faults |= FaultSet::NON_FINITE;
         }
-        self.last_good_q = m.q;
+        if (q_finite && !q_valid)
+            || (qd_finite && !qd_valid)
+            || (wrench_finite && wrench_sampled && !wrench_valid)
+        {
+            faults |= FaultSet::OUT_OF_RANGE;
+        }
+        if !wrench_sampled {
+            faults |= FaultSet::WRENCH_DROPOUT;
+        }
+        // The safe torque's readings, joint by joint (module documentation, "Faults").
+        let previous = self.previous_q.replace((m.t, m.q));
+        let sensors = self.sensors;
+        let mut qd_safe = Vec6::zeros();
+        for i in 0..NQ {
+            let angle_valid = sensors.q_joint_valid(i, m.q[i]);
+            let rate_valid = sensors.qd_joint_valid(i, m.qd[i]);
+            if angle_valid {
+                self.last_good_q[i] = m.q[i];
+            } else if let Some((t, _)) = previous
+                && rate_valid
+                && m.t > t
+            {
+                self.last_good_q[i] += m.qd[i] * (m.t - t);
+            }
+            qd_safe[i] = if rate_valid {
+                m.qd[i]
+            } else {
+                match previous {
+                    Some((t, q)) if angle_valid && sensors.q_joint_valid(i, q[i]) && m.t > t => {
+                        Some((m.q[i] - q[i]) / (m.t - t))
+                            .filter(|&rate| sensors.qd_joint_valid(i, rate))
+                            .unwrap_or(0.0)
+                    }
+                    _ => 0.0,
+                }
+            };
+        }
+        if wrench_valid {
+            self.last_good_wrench = m.wrench;
+        }
+        if !(m.t.is_finite() && q_valid && qd_valid && (wrench_valid || !wrench_sampled)) {
+            return self.safe_torque(m, faults, &qd_safe);
+        }
+        if let Some(since) = self.fault_since.take() {
+            // The first valid period after the safe torque: the fault's time is paused time.
+            self.fault_time += m.t - since;
+        }
+        let wrench = self.last_good_wrench;
         let q: [f64; NQ] = m.q.into();
         let qd: [f64; NQ] = m.qd.into();
-        let dynamics = generated::puma560_dynamics_set(&q, &qd);
+        let dynamics = self.functions.dynamics_set(&q, &qd);
         let t_ee = &dynamics.t_ee;
         let position = Vector3::new(t_ee[12], t_ee[13], t_ee[14]);
         #[rustfmt::skip]
@@ -276,8 +428,9 @@ impl Controller {
         self.params[layout::EPS_PERP.start] = reference.force / self.stiffness;
         let eps_perp = self.params[layout::EPS_PERP.start];
 
-        let h = generated::puma560_belt_distance(&q, &self.params).h[0];
-        self.switching(m, h, &position, &rotation);
+        let h = self.functions.belt_distance(&q, &self.params).h[0];
+        let fresh_force = wrench_sampled.then(|| wrench.fixed_rows::<3>(0).into_owned());
+        self.switching(m, h, fresh_force, &position, &rotation);
 
         // The generated fields are f = −K(∇φ − f_t) for their input f_t; with f_t = F_T/K the field is the
         // paper's eq. (6) with the gain on the navigation gradient only, f = −K∇φ + F_T (module
@@ -286,20 +439,21 @@ impl Controller {
         let f_t_array: [f64; NQ] = f_t.into();
         let (phi, f, u) = match self.mode {
             Mode::Approach | Mode::Surface => {
-                let (phi, grad, f, df) = if self.mode == Mode::Approach {
-                    let o = generated::puma560_nav_approach(&q, &qd, &f_t_array, &self.params);
-                    (o.phi[0], o.grad, o.f, o.df_dq_qd)
+                let o = if self.mode == Mode::Approach {
+                    self.functions
+                        .nav_approach(&q, &qd, &f_t_array, &self.params)
                 } else {
-                    let o = generated::puma560_nav_surface(&q, &qd, &f_t_array, &self.params);
-                    (o.phi[0], o.grad, o.f, o.df_dq_qd)
+                    self.functions
+                        .nav_surface(&q, &qd, &f_t_array, &self.params)
                 };
+                let (phi, grad, f, df) = (o.phi[0], o.grad, o.f, o.df_dq_qd);
                 let (f, g) = (Vec6::from(f), Vec6::from(grad) - f_t);
                 let c = self.c.get(self.mode);
                 // Law (8).
                 (phi, f, -c * (m.qd - f) + Vec6::from(df) - g)
             }
             Mode::Tracking => {
-                let o = generated::puma560_nav_tracking(
+                let o = self.functions.nav_tracking(
                     &q,
                     &qd,
                     &f_t_array,
@@ -335,21 +489,35 @@ impl Controller {
             desired_force: reference.force,
             dissipating: f_t != Vec6::zeros(),
             saturated: false,
+            faults,
         };
         if !(phi.is_finite() && u.iter().all(|x| x.is_finite())) {
-            return self.safe_torque(m);
+            return self.safe_torque(m, faults | FaultSet::NAVIGATION, &m.qd);
         }
         // τ = B u + C q̇ + g + Jᵀ F.
         let b = Mat6::from_column_slice(&dynamics.b);
         let j = SMatrix::<f64, 6, NQ>::from_column_slice(&dynamics.j);
-        let tau = b * u + Vec6::from(dynamics.c) + Vec6::from(dynamics.g) + j.tr_mul(&m.wrench);
+        let tau = b * u + Vec6::from(dynamics.c) + Vec6::from(dynamics.g) + j.tr_mul(&wrench);
+        if !tau.iter().all(|x| x.is_finite()) {
+            // Finite terms can still sum to ∞ − ∞ (q̇ near f64::MAX passes no range check of its own
+            // when the sensor limits are set that wide): never clip a NaN into the actuators.
+            return self.safe_torque(m, faults | FaultSet::NAVIGATION, &m.qd);
+        }
         let (tau, saturated) = self.saturate(tau);
         self.status.saturated = saturated;
         Torque(tau)
     }
 
-    /// The mode transitions of this period (module documentation).
-    fn switching(&mut self, m: &Measurement, h: f64, p: &Vector3<f64>, r: &Matrix3<f64>) {
+    /// The mode transitions of this period (module documentation); `force` is the measured contact force,
+    /// `None` in a dropout.
+    fn switching(
+        &mut self,
+        m: &Measurement,
+        h: f64,
+        force: Option<Vector3<f64>>,
+        p: &Vector3<f64>,
+        r: &Matrix3<f64>,
+    ) {
         let delta = self.delta;
         let in_belt = (0.0..=2.0 * delta).contains(&h);
         match self.mode {
@@ -360,11 +528,16 @@ impl Controller {
             }
             Mode::Surface | Mode::Tracking if !in_belt => self.switch_to(Mode::Approach, m.t),
             Mode::Surface => {
+                let Some(force) = force else {
+                    self.converged_since = None;
+                    self.smoothed = None;
+                    return;
+                };
+                let (p, r, force) = self.smooth(p, r, &force);
                 let target = &self.surface_target;
-                let force = m.wrench.fixed_rows::<3>(0).norm();
                 let converged = (p - target.position).norm() <= self.convergence.position
-                    && angle_between(r, &target.rotation) <= self.convergence.orientation
-                    && (force - self.force).abs() <= self.convergence.force;
+                    && angle_between(&r, &target.rotation) <= self.convergence.orientation
+                    && (force.norm() - self.force).abs() <= self.convergence.force;
                 if !converged {
                     self.converged_since = None;
                     return;
@@ -381,11 +554,33 @@ impl Controller {
                     } else {
                         self.switch_to(Mode::Tracking, m.t);
                         self.events.tracking_start = Some(m.t);
+                        self.fault_time_at_tracking_start = self.fault_time;
                     }
                 }
             }
             Mode::Tracking => {}
         }
+    }
+
+    /// The end-effector position, orientation and contact force through the convergence filter of
+    /// [`Sensors::convergence_filter`], x ← x + α(x_measured − x) with α = 1 − exp(−dt/τ), started at the
+    /// first measurement of mode B (and again after a fault or a dropout); the measured values without it.
+    fn smooth(
+        &mut self,
+        p: &Vector3<f64>,
+        r: &Matrix3<f64>,
+        force: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>, Vector3<f64>) {
+        if self.smoothing == 0.0 {
+            return (*p, *r, *force);
+        }
+        let a = self.smoothing;
+        let next = match self.smoothed {
+            None => (*p, *r, *force),
+            Some((sp, sr, sf)) => (sp + a * (p - sp), sr + a * (r - sr), sf + a * (force - sf)),
+        };
+        self.smoothed = Some(next);
+        next
     }
 
     /// Whether the state is in P₁ of φ_tr at the start of tracking (§V-B, Remark 1); sets ε₁.
@@ -399,7 +594,7 @@ impl Controller {
             (dissipative_force(&m.qd, h, self.delta, self.params[layout::EPS_PERP.start])
                 / self.gain.tracking)
                 .into();
-        let o = generated::puma560_nav_tracking(
+        let o = self.functions.nav_tracking(
             &q,
             &m.qd.into(),
             &f_t,
@@ -410,7 +605,7 @@ impl Controller {
         );
         let grad = Vec6::from(o.grad);
         let eps_1 = 0.5 * self.convergence.saddle_eps0.min(grad.norm());
-        let hessian = Mat6::from_column_slice(&generated::puma560_nav_tracking_hessian(
+        let hessian = Mat6::from_column_slice(&self.functions.nav_tracking_hessian(
             &q,
             &self.params,
             &r.position.into(),
@@ -429,7 +624,9 @@ impl Controller {
         };
         let force = self.force;
         match (self.mode, &self.tracking, self.events.tracking_start) {
-            (Mode::Tracking, Some(tr), Some(start)) => tr.sample(t - start),
+            (Mode::Tracking, Some(tr), Some(start)) => {
+                tr.sample(t - start - self.fault_time_since(self.fault_time_at_tracking_start, t))
+            }
             (Mode::Approach, ..) => fixed(self.approach_target.position, force),
             _ => fixed(self.surface_target.position, force),
         }
@@ -461,26 +658,22 @@ impl Controller {
         (clipped, saturated)
     }
 
-    /// Gravity compensation and damping (module documentation, "Faults").
-    fn safe_torque(&mut self, m: &Measurement) -> Torque {
-        let q = if m.q.iter().all(|x| x.is_finite()) {
-            m.q
-        } else {
-            self.last_good_q
-        };
-        let qd = if m.qd.iter().all(|x| x.is_finite()) {
-            m.qd
-        } else {
-            Vec6::zeros()
-        };
-        let dynamics = generated::puma560_dynamics_set(&q.into(), &qd.into());
-        let b = Mat6::from_column_slice(&dynamics.b);
-        let mut tau =
-            b * (-self.c.get(self.mode) * qd) + Vec6::from(dynamics.c) + Vec6::from(dynamics.g);
-        if m.wrench.iter().all(|x| x.is_finite()) {
-            let j = SMatrix::<f64, 6, NQ>::from_column_slice(&dynamics.j);
-            tau += j.tr_mul(&m.wrench);
+    /// Gravity compensation and damping (module documentation, "Faults"), at the last valid q and wrench
+    /// (the caller has kept them) and at the joint rates `qd`; reports `faults`.
+    fn safe_torque(&mut self, m: &Measurement, faults: FaultSet, qd: &Vec6) -> Torque {
+        if m.t.is_finite() {
+            self.fault_since.get_or_insert(m.t);
         }
+        self.converged_since = None;
+        self.smoothed = None;
+        let (q, qd) = (self.last_good_q, *qd);
+        let dynamics = self.functions.dynamics_set(&q.into(), &qd.into());
+        let b = Mat6::from_column_slice(&dynamics.b);
+        let j = SMatrix::<f64, 6, NQ>::from_column_slice(&dynamics.j);
+        let mut tau = b * (-self.c.get(self.mode) * qd)
+            + Vec6::from(dynamics.c)
+            + Vec6::from(dynamics.g)
+            + j.tr_mul(&self.last_good_wrench);
         if !tau.iter().all(|x| x.is_finite()) {
             // Only reachable if the model itself fails at a finite state: hold still, torque-free.
             tau = Vec6::zeros();
@@ -491,6 +684,7 @@ impl Controller {
         self.status.lyapunov = f64::NAN;
         self.status.phi = f64::NAN;
         self.status.saturated = saturated;
+        self.status.faults = faults;
         Torque(tau)
     }
 }

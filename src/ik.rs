@@ -81,16 +81,25 @@ impl Default for BranchCriteria {
     }
 }
 
-/// The residual e = [p_d − p; rotation vector of R_d·Rᵀ] at q.
-fn residual(arm: &SerialArm<NQ>, target: &Pose, q: &Q) -> (SVector<f64, 6>, SMatrix<f64, 6, NQ>) {
+/// The residual e = [p_d − p; rotation vector of R_d·Rᵀ] at q; None where it is not finite (a non-finite
+/// target, or a q that a step towards a huge one made NaN).
+fn residual(
+    arm: &SerialArm<NQ>,
+    target: &Pose,
+    q: &Q,
+) -> Option<(SVector<f64, 6>, SMatrix<f64, 6, NQ>)> {
     let (pose, jacobian) = arm.fk_jacobian(q);
     let dp = target.position - pose.translation.vector;
-    let dr = Rotation3::from_matrix(&(target.rotation * pose.rotation.matrix().transpose()))
-        .scaled_axis();
-    (
+    let r = target.rotation * pose.rotation.matrix().transpose();
+    // Rotation3::from_matrix iterates until it converges, which it never does on a NaN matrix.
+    if !dp.iter().chain(r.iter()).all(|x| x.is_finite()) {
+        return None;
+    }
+    let dr = Rotation3::from_matrix(&r).scaled_axis();
+    Some((
         SVector::<f64, 6>::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z),
         jacobian,
-    )
+    ))
 }
 
 /// Damped least squares from `seed`; the solution if it converged within the joint limits.
@@ -104,7 +113,7 @@ pub fn solve_from(arm: &SerialArm<NQ>, target: &Pose, seed: &Q) -> Option<Soluti
     let mut q = *seed;
     clamp(&mut q);
     for _ in 0..MAX_ITERATIONS {
-        let (e, j) = residual(arm, target, &q);
+        let (e, j) = residual(arm, target, &q)?;
         if e.fixed_rows::<3>(0).norm() < TOLERANCE && e.fixed_rows::<3>(3).norm() < TOLERANCE {
             return Some(assess(arm, q));
         }

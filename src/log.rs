@@ -32,20 +32,101 @@ impl LoggedMode {
     }
 }
 
-/// One control period of a run, at its start (the state the controller measured) with the torque it chose.
+/// The faults of one control period, a set of [`FaultSet::KINDS`] (`crate::controller`, "Faults").
+///
+/// # Example
+/// ```
+/// use surfnav::log::FaultSet;
+/// let seen = FaultSet::NON_FINITE | FaultSet::WRENCH_DROPOUT;
+/// assert!(seen.contains(FaultSet::WRENCH_DROPOUT) && !seen.contains(FaultSet::OUT_OF_RANGE));
+/// assert_eq!(seen.names().collect::<Vec<_>>(), ["non-finite", "wrench-dropout"]);
+/// assert!(FaultSet::NONE.is_empty());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct FaultSet(u8);
+
+impl FaultSet {
+    /// No fault.
+    pub const NONE: FaultSet = FaultSet(0);
+    /// A measured t, q, q̇ or wrench component was NaN or infinite: the safe torque.
+    pub const NON_FINITE: FaultSet = FaultSet(1);
+    /// A measured q, q̇ or wrench was outside its sensor's valid range (`[sensors]` of the scenario): the
+    /// safe torque.
+    pub const OUT_OF_RANGE: FaultSet = FaultSet(1 << 1);
+    /// The force sensor gave no sample: the controller held the last valid wrench and kept its law.
+    pub const WRENCH_DROPOUT: FaultSet = FaultSet(1 << 2);
+    /// The navigation function or the law was not finite at a valid measurement (the state left the
+    /// domain of φ, β < 0): the safe torque.
+    pub const NAVIGATION: FaultSet = FaultSet(1 << 3);
+    /// An actuator delivered less than the controller asked: the plant clipped the torque at a limit below
+    /// the robot file's `tau_max` (a drive's current limit).
+    pub const TORQUE_LIMIT: FaultSet = FaultSet(1 << 4);
+    /// Every kind with its name, in order.
+    pub const KINDS: [(FaultSet, &'static str); 5] = [
+        (FaultSet::NON_FINITE, "non-finite"),
+        (FaultSet::OUT_OF_RANGE, "out-of-range"),
+        (FaultSet::WRENCH_DROPOUT, "wrench-dropout"),
+        (FaultSet::NAVIGATION, "navigation"),
+        (FaultSet::TORQUE_LIMIT, "torque-limit"),
+    ];
+
+    /// Whether every kind of `other` is in the set.
+    pub fn contains(self, other: FaultSet) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// Whether the set has no fault.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The names of the kinds in the set, in the order of [`FaultSet::KINDS`].
+    pub fn names(self) -> impl Iterator<Item = &'static str> {
+        FaultSet::KINDS
+            .into_iter()
+            .filter(move |(kind, _)| self.contains(*kind))
+            .map(|(_, name)| name)
+    }
+}
+
+impl std::ops::BitOr for FaultSet {
+    type Output = FaultSet;
+    fn bitor(self, other: FaultSet) -> FaultSet {
+        FaultSet(self.0 | other.0)
+    }
+}
+
+impl std::ops::BitOrAssign for FaultSet {
+    fn bitor_assign(&mut self, other: FaultSet) {
+        self.0 |= other.0;
+    }
+}
+
+/// As the list of its kinds' names (`["non-finite", "wrench-dropout"]`).
+impl Serialize for FaultSet {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(self.names())
+    }
+}
+
+/// One control period of a run, at its start (the state the plant was in and the controller measured) with
+/// the torque it chose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LogRecord {
     /// Time, s.
     pub t: f64,
     /// The mode the controller was in.
     pub mode: LoggedMode,
-    /// Joint angles, rad.
+    /// Joint angles, rad: the plant's (the controller measured them with the scenario's noise or faults).
     pub q: [f64; 6],
-    /// Joint rates, rad/s.
+    /// Joint rates, rad/s: the plant's.
     pub qd: [f64; 6],
-    /// Applied joint torques (after saturation), N·m.
+    /// Joint torques the plant applied, N·m: the controller's (saturated at `tau_max`), clipped again by an
+    /// actuator limit of a torque-limit fault.
     pub tau: [f64; 6],
-    /// End-effector position, m (world frame).
+    /// The faults of this period (empty in a run without faults).
+    pub faults: FaultSet,
+    /// End-effector position, m (world frame): the plant's, not the one the controller measured.
     pub position: [f64; 3],
     /// End-effector orientation as roll, pitch, yaw, rad (world frame; R = Rz(yaw)·Ry(pitch)·Rx(roll)).
     pub rpy: [f64; 3],
@@ -78,16 +159,34 @@ pub struct Summary {
     pub min_clearance_pair: String,
     /// Physics steps with a negative clearance.
     pub collisions: u64,
-    /// Control periods in mode Φ or B where V rose by more than the tolerance below.
+    /// Control periods in mode Φ or B where V rose by more than the tolerance below (periods with a fault
+    /// that changed the torque, the safe torque or an actuator limit, are not judged).
     pub lyapunov_increases: u64,
     /// The tolerance on a rise of V over one control period, and why it is that.
     pub lyapunov_tolerance: f64,
+    /// The faults of the run.
+    pub faults: FaultSummary,
     /// Simulated time, s.
     pub sim_time_s: f64,
     /// Wall-clock time of the simulation loop, s.
     pub wall_time_s: f64,
     /// `sim_time_s / wall_time_s`.
     pub real_time_factor: f64,
+}
+
+/// What the faults of a run did (`crate::controller`, "Faults").
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct FaultSummary {
+    /// Control periods with any fault.
+    pub periods: u64,
+    /// Of those, periods in which the controller applied the safe torque ([`LoggedMode::Fault`]).
+    pub safe_torque_periods: u64,
+    /// Runs of consecutive periods with a fault.
+    pub episodes: u64,
+    /// Every kind seen.
+    pub kinds: FaultSet,
+    /// The start of the first fault, s (None without faults).
+    pub first_s: Option<f64>,
 }
 
 /// Mode Φ's figures.

@@ -27,4 +27,7 @@ pub use navigator::{
     BeltDistance, Factors, NQ, NavOutput, Navigator, SingularityMeasures, TrackingOutput,
 };
 pub use scalar::{Scalar, Vec3};
-pub use scene::{Ball, EllipsoidShape, FactorScales, Mode, NavScene, NavigationError, PerMode};
+pub use scene::{
+    Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, Mode, NavScene, NavigationError,
+    PerMode,
+};

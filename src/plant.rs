@@ -3,7 +3,9 @@
 //!
 //! - The controller runs at a fixed rate; [`Plant::step`] holds its torque τ constant over one control period
 //!   (zero-order hold) and integrates [`PlantConfig::substeps`] equal RK4 steps across it (the physics step).
-//!   τ is applied as given: saturation at the joint limits is the torque law's job, not the plant's.
+//!   τ is applied as given: saturation at the joint limits is the torque law's job, not the plant's. An
+//!   actuator limit below them ([`Plant::set_actuator_limits`], a drive's current limit: the scenario's
+//!   torque-limit fault) clips it, and the plant says so ([`Plant::clipped`]).
 //! - Contact ([`ContactModel`], [`penetration`]): with d the exact signed distance of the end effector p to g
 //!   (positive outside) and N the outward normal at its foot point, the penetration is π = max(0, −d) and the
 //!   surface pushes the end effector with K_e·π·N. Eq. (1)'s F is the wrench the end effector exerts on the
@@ -74,6 +76,14 @@ pub enum PlantError {
         q: Vec<f64>,
         /// Joint rates given, rad/s.
         qd: Vec<f64>,
+    },
+    /// An actuator limit is negative or NaN.
+    #[error("actuator limit of joint {joint} must be >= 0, got {value} N*m")]
+    ActuatorLimit {
+        /// 1-based joint number.
+        joint: usize,
+        /// The offending value.
+        value: f64,
     },
     /// A time given to [`Plant::set_state`] is not finite.
     #[error("plant time must be finite, got {0} s")]
@@ -175,6 +185,12 @@ pub struct Plant<D, const N: usize> {
     /// The contact at (q, q̇).
     contact_state: ContactState,
     physics_steps: u64,
+    /// |τ_i| the actuators deliver at most, N·m; `None`: τ as given.
+    actuator_limits: Option<SVector<f64, N>>,
+    /// The torque of the last step, after the actuator limits.
+    applied: SVector<f64, N>,
+    /// Whether an actuator limit clipped it.
+    clipped: bool,
 }
 
 impl<D: PlantDynamics<N>, const N: usize> Plant<D, N> {
@@ -208,7 +224,38 @@ impl<D: PlantDynamics<N>, const N: usize> Plant<D, N> {
             terms,
             contact_state,
             physics_steps: 0,
+            actuator_limits: None,
+            applied: SVector::zeros(),
+            clipped: false,
         })
+    }
+
+    /// Limits the torque each actuator delivers to |τ_i| ≤ `limits[i]` (N·m, ≥ 0; ∞ for none) from the next
+    /// step on, or lifts every limit (`None`).
+    pub fn set_actuator_limits(
+        &mut self,
+        limits: Option<SVector<f64, N>>,
+    ) -> Result<(), PlantError> {
+        if let Some(l) = &limits
+            && let Some((i, &value)) = l.iter().enumerate().find(|(_, v)| v.is_nan() || **v < 0.0)
+        {
+            return Err(PlantError::ActuatorLimit {
+                joint: i + 1,
+                value,
+            });
+        }
+        self.actuator_limits = limits;
+        Ok(())
+    }
+
+    /// The torque the last step applied (N·m): the one given, clipped at the actuator limits.
+    pub fn applied_torque(&self) -> &SVector<f64, N> {
+        &self.applied
+    }
+
+    /// Whether an actuator limit clipped the torque of the last step.
+    pub fn clipped(&self) -> bool {
+        self.clipped
     }
 
     /// Moves the plant to state (`t`, `q`, `qd`) (s, rad, rad/s).
@@ -258,6 +305,16 @@ impl<D: PlantDynamics<N>, const N: usize> Plant<D, N> {
                 t: self.t,
             });
         }
+        let (tau, clipped) = match &self.actuator_limits {
+            None => (*tau, false),
+            Some(limits) => {
+                let clipped = tau.iter().zip(limits.iter()).any(|(t, l)| t.abs() > *l);
+                (tau.zip_map(limits, |t, l| t.clamp(-l, l)), clipped)
+            }
+        };
+        self.applied = tau;
+        self.clipped = clipped;
+        let tau = &tau;
         let h = dt / self.substeps as f64;
         let t0 = self.t;
         for k in 1..=self.substeps {

@@ -23,6 +23,7 @@ mod csvlog;
 mod figures;
 mod scene;
 mod series;
+pub mod sweep;
 mod style;
 mod table;
 

@@ -6,11 +6,12 @@
 //! keeps the 64-bit FNV-1a hash of the file's bytes ([`fnv1a64`]) so that the runtime can tell whether the
 //! generated crate was built from the same file.
 
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Matrix3, SymmetricEigen};
 use serde::Deserialize;
+
+use crate::validate::{self, FieldError, TomlError, finite, finite_all, non_negative, positive};
 
 /// A robot file that could not be read, parsed or accepted; its message is one line naming the field.
 #[derive(Debug, thiserror::Error)]
@@ -32,15 +33,8 @@ pub enum RobotError {
         error: std::str::Utf8Error,
     },
     /// The text is not TOML, or does not have the robot file's keys and types (an unknown key included).
-    #[error("line {line}, column {column}: {message}")]
-    Parse {
-        /// 1-based line of the offending text (0 when the parser gave no position).
-        line: usize,
-        /// 1-based column, in characters.
-        column: usize,
-        /// The parser's message.
-        message: String,
-    },
+    #[error(transparent)]
+    Parse(#[from] TomlError),
     /// A value is out of its range.
     #[error("{field}: {message}")]
     Invalid {
@@ -131,7 +125,10 @@ pub struct CodegenConfig {
 
 impl Default for CodegenConfig {
     fn default() -> Self {
-        CodegenConfig { obstacle_capacity: 4, bad_region_capacity: 4 }
+        CodegenConfig {
+            obstacle_capacity: 4,
+            bad_region_capacity: 4,
+        }
     }
 }
 
@@ -195,7 +192,7 @@ pub struct JointLimits<const N: usize> {
 impl Robot {
     /// Parses and validates a robot file's text; `file_fnv1a64` is the hash of `text`'s bytes.
     pub fn from_toml_str(text: &str) -> Result<Robot, RobotError> {
-        let mut robot: Robot = toml::from_str(text).map_err(|e| parse_error(text, &e))?;
+        let mut robot: Robot = validate::from_toml(text)?;
         robot.file_fnv1a64 = fnv1a64(text.as_bytes());
         robot.validate()?;
         Ok(robot)
@@ -258,10 +255,7 @@ impl Robot {
         finite_all("tool.translation", &self.tool.translation)?;
         finite_all("tool.rpy", &self.tool.rpy)?;
         if self.links.is_empty() {
-            return Err(invalid(
-                "links",
-                format_args!("at least one [[links]] entry is required"),
-            ));
+            return Err(invalid("links", "at least one [[links]] entry is required"));
         }
         for (i, link) in self.links.iter().enumerate() {
             let field = |name: &str| format!("links[{i}].{name}");
@@ -284,7 +278,7 @@ impl Robot {
             if lo >= hi {
                 return Err(invalid(
                     &field("q_limits"),
-                    format_args!("lower must be < upper, got [{lo}, {hi}]"),
+                    format!("lower must be < upper, got [{lo}, {hi}]"),
                 ));
             }
             positive(&field("qd_max"), link.qd_max)?;
@@ -295,7 +289,11 @@ impl Robot {
             if sphere.link == 0 || sphere.link > self.links.len() {
                 return Err(invalid(
                     &field("link"),
-                    format_args!("must be a DH frame 1 … {}, got {}", self.links.len(), sphere.link),
+                    format!(
+                        "must be a DH frame 1 … {}, got {}",
+                        self.links.len(),
+                        sphere.link
+                    ),
                 ));
             }
             finite_all(&field("center"), &sphere.center)?;
@@ -323,73 +321,17 @@ pub const fn fnv1a64(bytes: &[u8]) -> u64 {
     hash
 }
 
-/// The 1-based line and column (in characters) where a TOML error starts in `text`, (0, 0) when the parser
-/// gave no position: shared by every file surfnav reads (robot files, scenarios).
-pub(crate) fn toml_error_position(text: &str, error: &toml::de::Error) -> (usize, usize) {
-    match error.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line_start = before.rfind('\n').map_or(0, |k| k + 1);
-            (
-                before.matches('\n').count() + 1,
-                before[line_start..].chars().count() + 1,
-            )
+impl From<FieldError> for RobotError {
+    fn from(error: FieldError) -> Self {
+        RobotError::Invalid {
+            field: error.field,
+            message: error.message,
         }
-        None => (0, 0),
     }
 }
 
-fn parse_error(text: &str, error: &toml::de::Error) -> RobotError {
-    let (line, column) = toml_error_position(text, error);
-    RobotError::Parse {
-        line,
-        column,
-        message: error.message().trim().replace('\n', " "),
-    }
-}
-
-fn invalid(field: &str, message: fmt::Arguments<'_>) -> RobotError {
-    RobotError::Invalid {
-        field: field.to_owned(),
-        message: message.to_string(),
-    }
-}
-
-fn finite(field: &str, value: f64) -> Result<(), RobotError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(invalid(field, format_args!("must be finite, got {value}")))
-    }
-}
-
-fn finite_all(field: &str, values: &[f64]) -> Result<(), RobotError> {
-    values
-        .iter()
-        .enumerate()
-        .try_for_each(|(k, &v)| finite(&format!("{field}[{k}]"), v))
-}
-
-fn non_negative(field: &str, value: f64) -> Result<(), RobotError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(
-            field,
-            format_args!("must be finite and ≥ 0, got {value}"),
-        ))
-    }
-}
-
-fn positive(field: &str, value: f64) -> Result<(), RobotError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(
-            field,
-            format_args!("must be finite and > 0, got {value}"),
-        ))
-    }
+fn invalid(field: &str, message: impl Into<String>) -> RobotError {
+    FieldError::new(field, message).into()
 }
 
 /// The inertia about the centre of mass must be positive semi-definite (its principal moments ≥ 0), up to
@@ -403,7 +345,7 @@ fn check_inertia(field: &str, link: &Link) -> Result<(), RobotError> {
     if smallest < -1e-12 * scale {
         return Err(invalid(
             field,
-            format_args!(
+            format!(
                 "must be positive semi-definite about the centre of mass, got principal moments \
                  [{:.3e}, {:.3e}, {:.3e}]",
                 eigenvalues[0], eigenvalues[1], eigenvalues[2]
@@ -496,20 +438,27 @@ mod tests {
     #[test]
     fn unknown_key_is_refused_with_its_line() {
         let message = error_of(&puma_with("mass = 17.4", "mass = 17.4\nmas = 1.0"));
-        assert!(message.contains("unknown field `mas`"), "{message}");
         let line = PUMA
             .lines()
             .position(|l| l.starts_with("mass = 17.4"))
             .unwrap()
             + 2;
-        assert!(message.starts_with(&format!("line {line}, ")), "{message}");
+        // Link 1 has mass 17.4: the key is named with its link, its line and column.
+        assert!(
+            message.starts_with("links[1].mas: unknown field `mas`"),
+            "{message}"
+        );
+        assert!(
+            message.ends_with(&format!("(line {line}, column 1)")),
+            "{message}"
+        );
     }
 
     #[test]
     fn negative_mass_is_refused() {
         assert_eq!(
             error_of(&puma_with("mass = 4.8", "mass = -1")),
-            "links[2].mass: must be finite and ≥ 0, got -1"
+            "links[2].mass: must be finite and >= 0, got -1"
         );
     }
 
@@ -533,7 +482,7 @@ mod tests {
         );
         assert_eq!(
             error_of(&puma_with("mass = 0.34", "mass = nan")),
-            "links[4].mass: must be finite and ≥ 0, got NaN"
+            "links[4].mass: must be finite and >= 0, got NaN"
         );
         let message = error_of(&puma_with(
             "gravity = [0.0, 0.0, -9.81]",
@@ -584,7 +533,11 @@ mod tests {
             message.contains("missing field `motor_inertia`"),
             "{message}"
         );
+        assert!(message.starts_with("links[3].motor_inertia: "), "{message}");
         let message = error_of(&puma_with("mass = 17.4", "mass = \"heavy\""));
-        assert!(message.contains("invalid type"), "{message}");
+        assert!(
+            message.starts_with("links[1].mass: invalid type"),
+            "{message}"
+        );
     }
 }

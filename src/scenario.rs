@@ -3,22 +3,41 @@
 //! and expressed once in the robot's base frame.
 //!
 //! The file is in the WORLD frame (the paper's, centred on its ellipsoid). [`Scenario::from_toml_str`]
-//! parses it (unknown keys are refused), checks every value's range (errors are one line naming the TOML
-//! field), and transforms everything to the robot's base frame once: the [`NavScene`] and parameter vector
+//! parses it and transforms everything to the robot's base frame once: the [`NavScene`] and parameter vector
 //! of the navigation functions, the plant's surface [`Ellipsoid`], the collision monitor's obstacles and
 //! bad regions, the targets and the tracking [`Trajectory`]. It solves the inverse kinematics of the start
-//! pose p(0) (choosing the branch together with the one at p_d2, [`crate::ik::choose_start`]) and checks that
-//! p_d2 and the whole tracking path are reachable within the joint limits, that p(0) is in W_ext and in free
-//! space and that p_d1 is inside the surface. [`Scenario::world`] keeps the world-frame geometry the figures
-//! draw.
+//! pose p(0) (choosing the branch together with the one at p_d2, [`crate::ik::choose_start`]).
+//! [`Scenario::world`] keeps the world-frame geometry the figures draw.
+//!
+//! Nothing runs on a scenario that fails a check; each failure is one line that names the TOML path of the
+//! field first (`navigation.kappa.surface: ...`), then the rule and the value found
+//! (`tests/scenarios/invalid/` has a file for each):
+//! - keys and types: unknown, missing or duplicate keys, wrong types, arrays of the wrong length (with the
+//!   line and column, [`crate::validate::TomlError`]);
+//! - values: every number finite (TOML writes `nan` and `inf`), sizes, stiffness, rates, gains, durations
+//!   and limits > 0, forces and margins ≥ 0, force-profile times increasing; the name a plain folder name;
+//! - the belt (§IV-A): 0 ≤ ε⊥ < δ for F^d and every profile value, 0 < 2δ < ρ_m (the message gives ρ_m),
+//!   0 < ε_E ≤ 1 − ε⊥/δ; κ ≥ 2 ([`crate::navigation::KAPPA_MIN`]);
+//! - geometry: bad regions on the surface; p(0) in W_ext and in the workspace sphere, p_d1 inside the
+//!   surface, p_d2 on g′ (within `convergence.position_m`); no target inside an obstacle, p_d2 in no bad
+//!   region; `tracking.to`/`via` on the surface, the reference never inside an obstacle and not ending in
+//!   a bad region (it may cross one, as the paper's does);
+//! - the arm: p(0), p_d2 and every sampled reference point reachable within the joint limits; the robot's
+//!   spheres clear of the obstacles and the surface (exact clearances, as the collision monitor counts
+//!   them) at q(0), at p_d2 and along the path, and q(0) in the free space of mode Φ;
+//! - the generated code: no more obstacles or bad regions than its capacities (the message says how to
+//!   regenerate); the robot file readable, valid and the one the code was generated from;
+//! - the run: at most [`MAX_PHYSICS_STEPS`] physics steps, a guard against a mistyped rate.
 //!
 //! The paper's scenario (§VI) is `scenarios/paper.toml`, embedded in the binary ([`PAPER_TOML`],
 //! [`Scenario::paper`]): every value the paper gives, and every value it leaves out marked as ours, with the
 //! reason, in its comments.
 
+mod disturbance;
 mod orientation;
 mod trajectory;
 
+pub use disturbance::{Disturbances, Fault, FaultKind, ModelError, Noise, Sensors, Signal};
 pub use orientation::{Orientation, OrientationFile, angle_between, rpy_of};
 pub use trajectory::{
     DIFFERENCE_STEP, ForceProfile, ParameterCurve, ReferenceSample, Trajectory, surface_parameters,
@@ -33,11 +52,16 @@ use crate::arm::SerialArm;
 use crate::ik::{self, BranchCriteria, Pose, Solution};
 use crate::log::{DrawnEllipsoid, WorldGeometry};
 use crate::model::{NQ, has_generated_code};
-use crate::monitor::BadRegion;
+use crate::monitor::{BadRegion, CollisionMonitor, Part, Target};
 use crate::navigation::params::NavParams;
-use crate::navigation::{Ball, EllipsoidShape, FactorScales, NavScene, PerMode};
+use crate::navigation::{
+    Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, NavScene, PerMode,
+};
 use crate::robot::{Robot, RobotError};
 use crate::surface::{BeltZone, Ellipsoid, SurfaceError};
+use crate::validate::{
+    self, FieldError, TomlError, at_least, finite_all, non_negative, positive, positive_all,
+};
 
 /// The paper's scenario (§VI), `scenarios/paper.toml`, embedded so that the binary runs it with no file.
 pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
@@ -47,6 +71,10 @@ const PUMA560_TOML: &str = include_str!("../codegen/robots/puma560.toml");
 
 /// Samples of the tracking path checked for reachability.
 const PATH_CHECKS: usize = 60;
+
+/// Most physics steps a run may take (its longest horizon × control rate × substeps): a guard against a
+/// mistyped rate or phase limit, which would otherwise run for hours. The paper's run takes 7·10⁴.
+pub const MAX_PHYSICS_STEPS: f64 = 1e8;
 
 /// A scenario that could not be read, parsed or accepted; its message is one line naming the field.
 #[derive(Debug, thiserror::Error)]
@@ -59,16 +87,10 @@ pub enum ScenarioError {
         /// What the operating system said.
         error: std::io::Error,
     },
-    /// The text is not TOML or does not have the scenario's keys and types (an unknown key included).
-    #[error("line {line}, column {column}: {message}")]
-    Parse {
-        /// 1-based line (0 when the parser gave no position).
-        line: usize,
-        /// 1-based column, in characters.
-        column: usize,
-        /// The parser's message.
-        message: String,
-    },
+    /// The text is not TOML or does not have the scenario's keys and types (an unknown, missing or duplicate
+    /// key, a wrong type, an array of the wrong length), with the key's TOML path and position.
+    #[error(transparent)]
+    Parse(#[from] TomlError),
     /// A value is out of its range, or the scene it makes is not usable.
     #[error("{field}: {message}")]
     Invalid {
@@ -97,6 +119,15 @@ fn invalid(field: &str, message: impl Into<String>) -> ScenarioError {
     }
 }
 
+impl From<FieldError> for ScenarioError {
+    fn from(error: FieldError) -> Self {
+        ScenarioError::Invalid {
+            field: error.field,
+            message: error.message,
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // The file, as serde reads it.
 
@@ -120,6 +151,10 @@ struct ScenarioFile {
     tracking: Option<TrackingSection>,
     phases: PhasesSection,
     convergence: ConvergenceSection,
+    #[serde(default)]
+    sensors: disturbance::SensorsFile,
+    #[serde(default)]
+    disturbances: disturbance::DisturbancesFile,
 }
 
 #[derive(Debug, Deserialize)]
@@ -358,6 +393,10 @@ pub struct Scenario {
     pub control: Control,
     /// Convergence of mode B.
     pub convergence: Convergence,
+    /// What the controller takes for a valid measurement (`[sensors]`).
+    pub sensors: Sensors,
+    /// Noise, model error and faults of the run (`[disturbances]`; none by default).
+    pub disturbances: Disturbances,
 }
 
 impl Scenario {
@@ -383,7 +422,7 @@ impl Scenario {
     /// Parses and checks a scenario's text; a relative robot file is taken from `dir` (the current folder
     /// when `None`).
     pub fn from_toml_str(text: &str, dir: Option<&Path>) -> Result<Scenario, ScenarioError> {
-        let file: ScenarioFile = toml::from_str(text).map_err(|e| parse_error(text, &e))?;
+        let file: ScenarioFile = validate::from_toml(text)?;
         build(file, dir)
     }
 
@@ -404,45 +443,114 @@ impl Scenario {
     }
 }
 
-fn parse_error(text: &str, error: &toml::de::Error) -> ScenarioError {
-    let (line, column) = crate::robot::toml_error_position(text, error);
-    ScenarioError::Parse {
-        line,
-        column,
-        message: error.message().trim().replace('\n', " "),
-    }
-}
-
 fn finite3(field: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(Vector3::from(v))
-    } else {
-        Err(invalid(field, format!("must be finite, got {v:?}")))
-    }
+    finite_all(field, &v)?;
+    Ok(Vector3::from(v))
 }
 
-fn positive(field: &str, v: f64) -> Result<f64, ScenarioError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(invalid(field, format!("must be finite and > 0, got {v}")))
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<f64, ScenarioError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(invalid(field, format!("must be finite and >= 0, got {v}")))
-    }
-}
-
-fn per_mode(field: &str, v: PerModeFile) -> Result<PerMode<f64>, ScenarioError> {
+/// One value per mode, each checked by `check` under its own TOML path (`navigation.gain.surface`).
+fn per_mode(
+    field: &str,
+    v: PerModeFile,
+    check: impl Fn(&str, f64) -> Result<f64, FieldError>,
+) -> Result<PerMode<f64>, ScenarioError> {
     Ok(PerMode {
-        approach: positive(&format!("{field}.approach"), v.approach)?,
-        surface: positive(&format!("{field}.surface"), v.surface)?,
-        tracking: positive(&format!("{field}.tracking"), v.tracking)?,
+        approach: check(&format!("{field}.approach"), v.approach)?,
+        surface: check(&format!("{field}.surface"), v.surface)?,
+        tracking: check(&format!("{field}.tracking"), v.tracking)?,
     })
+}
+
+/// The name is the report's folder (`out/<name>`): one plain path component, so that a typo cannot write
+/// elsewhere.
+fn check_name(name: &str) -> Result<(), ScenarioError> {
+    let plain = name
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
+    if name.is_empty() || !plain || name.starts_with('.') {
+        return Err(invalid(
+            "name",
+            format!(
+                "must be letters, digits, `_`, `-` and `.`, not starting with `.` (the report goes to \
+                 out/<name>), got {name:?}"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The first obstacle whose ellipsoid contains `p` (base frame).
+fn obstacle_containing(obstacles: &[Ellipsoid], p: &Vector3<f64>) -> Option<usize> {
+    obstacles.iter().position(|o| o.implicit(p) <= 0.0)
+}
+
+/// The first bad region whose ball contains `p` (base frame), with the distance to its centre.
+fn bad_region_containing(regions: &[BadRegion], p: &Vector3<f64>) -> Option<(usize, f64)> {
+    regions
+        .iter()
+        .map(|b| (p - b.centre).norm())
+        .enumerate()
+        .find(|&(k, d)| d <= regions[k].radius)
+}
+
+/// The TOML name of what a robot part touches.
+fn target_name(target: Target) -> String {
+    match target {
+        Target::Obstacle(k) => format!("obstacles[{k}]"),
+        Target::Surface => "the surface".to_owned(),
+        Target::BadRegion(k) => format!("bad_regions[{k}]"),
+    }
+}
+
+/// The robot's volume against the scene at configurations, by the collision monitor's exact clearances
+/// (the check the run itself counts collisions with).
+struct Contacts<'a> {
+    arm: &'a SerialArm<NQ>,
+    monitor: CollisionMonitor<NQ>,
+}
+
+impl<'a> Contacts<'a> {
+    fn new(
+        arm: &'a SerialArm<NQ>,
+        robot: &Robot,
+        obstacles: &[Ellipsoid],
+        surface: &Ellipsoid,
+        bad_regions: &[BadRegion],
+    ) -> Result<Self, ScenarioError> {
+        let monitor = CollisionMonitor::<NQ>::new(&robot.spheres, obstacles, surface, bad_regions)
+            .and_then(|m| m.with_exact_below(f64::INFINITY))
+            .map_err(|error| invalid("robot.file", error.to_string()))?;
+        Ok(Contacts { arm, monitor })
+    }
+
+    /// The first overlapping (part, target) pair at `q` among the targets `counted`, as "what touches what,
+    /// by how much".
+    fn first(
+        &self,
+        q: &nalgebra::SVector<f64, NQ>,
+        counted: impl Fn(Target) -> bool,
+    ) -> Option<String> {
+        let links = self.arm.frames(q);
+        let end_effector = self.arm.end_effector(q).translation.vector;
+        let mut monitor = self.monitor.clone();
+        monitor.record(0.0, &links, &end_effector);
+        monitor.pairs().iter().find_map(|record| {
+            let clearance = record.minimum?.clearance;
+            (clearance < 0.0 && counted(record.pair.target)).then(|| {
+                let part = match record.pair.part {
+                    Part::Sphere { index, link } => {
+                        format!("the robot's spheres[{index}] (link {link})")
+                    }
+                    Part::EndEffector => "the end effector".to_owned(),
+                };
+                format!(
+                    "{part} overlaps {} by {:.1} mm",
+                    target_name(record.pair.target),
+                    -clearance * 1e3
+                )
+            })
+        })
+    }
 }
 
 fn orientation(
@@ -481,13 +589,8 @@ fn ellipsoid_in_base(
     stiffness: f64,
 ) -> Result<(Ellipsoid, DrawnEllipsoid), ScenarioError> {
     let rpy = finite3(&format!("{field}.rpy"), rpy)?;
+    positive_all(&format!("{field}.semi_axes"), &axes)?;
     let axes = Vector3::from(axes);
-    if !axes.iter().all(|a| a.is_finite() && *a > 0.0) {
-        return Err(invalid(
-            &format!("{field}.semi_axes"),
-            format!("must be finite and > 0, got {:?}", <[f64; 3]>::from(axes)),
-        ));
-    }
     let world_rotation = *Rotation3::from_euler_angles(rpy.x, rpy.y, rpy.z).matrix();
     let base_rotation = base.rotation.matrix().transpose() * world_rotation;
     let center_base = base.inverse_transform_vector(&(center - base.translation.vector));
@@ -519,6 +622,7 @@ fn shape(e: &Ellipsoid) -> EllipsoidShape {
 /// One straight pass over the file's sections, in order: check, transform to the base frame, solve the
 /// inverse kinematics.
 fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioError> {
+    check_name(&file.name)?;
     // The robot and its base.
     let robot = match &file.robot.file {
         None => Robot::from_toml_str(PUMA560_TOML)?,
@@ -538,6 +642,8 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         ));
     }
     let arm = SerialArm::<NQ>::new(&robot)?;
+    let sensors = disturbance::sensors(&file.sensors, arm.limits())?;
+    let disturbances = disturbance::disturbances(&file.disturbances, arm.limits(), &sensors)?;
     let base_position = finite3("robot.base_position", file.robot.base_position)?;
     let base_rpy = finite3("robot.base_rpy", file.robot.base_rpy)?;
     let base = IsometryMatrix3::from_parts(
@@ -579,6 +685,19 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     for (k, b) in file.bad_regions.iter().enumerate() {
         let center = finite3(&format!("bad_regions[{k}].center"), b.center)?;
         let radius = positive(&format!("bad_regions[{k}].radius"), b.radius)?;
+        // §IV-B: a bad region is a patch of the surface; a ball that misses it (a sign typed wrong) would
+        // silently guard nothing.
+        let distance = surface.foot_point(&to_base(center)).signed_distance;
+        if distance.abs() > radius {
+            return Err(invalid(
+                &format!("bad_regions[{k}].center"),
+                format!(
+                    "a bad region must lie on the surface: its centre is {:.4} m {} it, more than its radius {radius} m",
+                    distance.abs(),
+                    if distance > 0.0 { "outside" } else { "inside" }
+                ),
+            ));
+        }
         bad_regions.push(BadRegion {
             centre: to_base(center),
             radius,
@@ -608,14 +727,46 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     };
     let delta = positive("belt.delta", file.belt.delta)?;
     let eps_e = positive("belt.eps_e", file.belt.eps_e)?;
+    // §IV-A: 0 ≤ ε⊥ < δ for every force the run asks for (ε⊥ = F/K_e), and 0 < 2δ < ρ_m.
+    let forces = std::iter::once(("force.desired".to_owned(), desired)).chain(
+        points
+            .iter()
+            .enumerate()
+            .map(|(k, &(_, f))| (format!("force.profile[{k}]"), f)),
+    );
+    for (field, f) in forces {
+        let eps_perp = f / stiffness;
+        if eps_perp >= delta {
+            return Err(invalid(
+                &field,
+                format!(
+                    "0 <= eps_perp < delta violated (§IV-A): eps_perp = F/K_e = {f} N / {stiffness} N/m = \
+                     {eps_perp:.4} m, not below belt.delta = {delta} m"
+                ),
+            ));
+        }
+    }
+    let rho_m = surface.rho_m();
+    if 2.0 * delta >= rho_m {
+        return Err(invalid(
+            "belt.delta",
+            format!(
+                "0 < 2*delta < rho_m violated (§IV-A): 2*delta = {} m, rho_m = {rho_m:.4} m (the smallest \
+                 principal radius of curvature of surface.semi_axes, a_min^2/a_max)",
+                2.0 * delta
+            ),
+        ));
+    }
     // The deepest ε⊥ of the profile must make a valid belt too (ε⊥ < δ, ε_E ≤ 1 − ε⊥/δ, accurate h).
     BeltZone::new(&surface, delta, force.max() / stiffness, eps_e).map_err(belt_error)?;
     let belt = BeltZone::new(&surface, delta, desired / stiffness, eps_e).map_err(belt_error)?;
 
     // Navigation.
     let n = &file.navigation;
-    let kappa = per_mode("navigation.kappa", n.kappa)?;
-    let gain = per_mode("navigation.gain", n.gain)?;
+    let kappa = per_mode("navigation.kappa", n.kappa, |field, k| {
+        at_least(field, k, KAPPA_MIN, KAPPA_MIN_REASON)
+    })?;
+    let gain = per_mode("navigation.gain", n.gain, positive)?;
     let sc = &n.scales;
     let scales = FactorScales {
         obstacle: positive("navigation.scales.obstacle", sc.obstacle)?,
@@ -641,8 +792,21 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         ))
     };
     let (start, start_world) = pose("targets.start", &t.start)?;
-    let (approach_target, _) = pose("targets.approach", &t.approach)?;
+    let (approach_target, approach_world) = pose("targets.approach", &t.approach)?;
     let (surface_target, _) = pose("targets.surface", &t.surface)?;
+    for (field, name, p) in [
+        ("targets.start.position", "p(0)", &start.position),
+        (
+            "targets.approach.position",
+            "p_d1",
+            &approach_target.position,
+        ),
+        ("targets.surface.position", "p_d2", &surface_target.position),
+    ] {
+        if let Some(k) = obstacle_containing(&obstacles, p) {
+            return Err(invalid(field, format!("{name} is inside obstacles[{k}]")));
+        }
+    }
     if surface.implicit(&approach_target.position) >= 0.0 {
         return Err(invalid(
             "targets.approach.position",
@@ -669,14 +833,48 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
             ),
         ));
     }
+    // Mode B converges to p_d2 within convergence.position_m while pressing with F^d, that is on g′.
+    let on_g_prime = positive("convergence.position_m", file.convergence.position_m)?;
+    let off_g_prime = h_target - delta;
+    if off_g_prime.abs() > on_g_prime {
+        return Err(invalid(
+            "targets.surface.position",
+            format!(
+                "p_d2 must be on g' (§IV-B: eps_perp = {:.4} m inside the surface, where the force is F^d) \
+                 within convergence.position_m = {on_g_prime} m, but it is {:.2} mm {} g'",
+                belt.eps_perp(),
+                off_g_prime.abs() * 1e3,
+                if off_g_prime > 0.0 {
+                    "outside"
+                } else {
+                    "inside"
+                }
+            ),
+        ));
+    }
+    if let Some((k, d)) = bad_region_containing(&bad_regions, &surface_target.position) {
+        return Err(invalid(
+            "targets.surface.position",
+            format!(
+                "p_d2 is inside bad_regions[{k}], {d:.4} m from its centre (radius {} m)",
+                bad_regions[k].radius
+            ),
+        ));
+    }
 
     let workspace_center = finite3("workspace.center", file.workspace.center)?;
     let workspace_radius = positive("workspace.radius", file.workspace.radius)?;
-    if (start_world - workspace_center).norm() >= workspace_radius {
-        return Err(invalid(
-            "workspace.radius",
-            "the workspace sphere of beta_0 must contain p(0)",
-        ));
+    for (name, p) in [("p(0)", start_world), ("p_d1", approach_world)] {
+        let distance = (p - workspace_center).norm();
+        if distance >= workspace_radius {
+            return Err(invalid(
+                "workspace.radius",
+                format!(
+                    "the workspace sphere of beta_0 (§III-C) must contain {name}, which is {distance:.4} m \
+                     from workspace.center"
+                ),
+            ));
+        }
     }
     let weight_orientation = positive("navigation.weight_orientation", n.weight_orientation)?;
     let weight_normal = positive("navigation.weight_normal", n.weight_normal)?;
@@ -692,12 +890,30 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
                 (rpy, zyz) => rotation_to_base(orientation("tracking", rpy, zyz)?),
             };
             let start_s = surface_parameters(&surface, &surface_target.position, 0.0);
+            // The path runs on g′ through the foot points of `via` and `to`: a point far from the surface
+            // is a typo, not a path.
+            let on_surface = |field: &str, v: [f64; 3]| -> Result<Vector3<f64>, ScenarioError> {
+                let p = finite3(field, v)?;
+                let distance = surface.foot_point(&to_base(p)).signed_distance;
+                if distance.abs() > delta {
+                    return Err(invalid(
+                        field,
+                        format!(
+                            "the trajectory would leave the surface: this point is {:.4} m {} it, more than \
+                             belt.delta = {delta} m (the path runs on g' through its foot point)",
+                            distance.abs(),
+                            if distance > 0.0 { "outside" } else { "inside" }
+                        ),
+                    ));
+                }
+                Ok(p)
+            };
             let via = tr
                 .via
-                .map(|v| finite3("tracking.via", v))
+                .map(|v| on_surface("tracking.via", v))
                 .transpose()?
                 .map(|v| surface_parameters(&surface, &to_base(v), start_s[0]));
-            let to = finite3("tracking.to", tr.to)?;
+            let to = on_surface("tracking.to", tr.to)?;
             let end = surface_parameters(&surface, &to_base(to), via.unwrap_or(start_s)[0]);
             let curve = ParameterCurve {
                 start: start_s,
@@ -717,6 +933,10 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
             })
         }
     };
+
+    if let Some(tr) = &tracking {
+        check_reference(tr, &obstacles, &bad_regions, &base)?;
+    }
 
     let scene = NavScene {
         surface: shape(&surface),
@@ -763,7 +983,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     // Rates and phases.
     let c = &file.control;
     let control = Control {
-        c: per_mode("control.c", c.c)?,
+        c: per_mode("control.c", c.c, positive)?,
         rate_hz: positive("control.rate_hz", c.rate_hz)?,
         substeps: if c.substeps >= 1 {
             c.substeps
@@ -781,20 +1001,90 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         hold: non_negative("convergence.hold_s", cv.hold_s)?,
         saddle_eps0: positive("convergence.saddle_eps0", cv.saddle_eps0)?,
     };
+    if convergence.hold >= control.surface_max {
+        return Err(invalid(
+            "convergence.hold_s",
+            format!(
+                "must be shorter than phases.surface_max_s = {} s, or mode B can never converge, got {} s",
+                control.surface_max, convergence.hold
+            ),
+        ));
+    }
+    // The horizon the simulation runs to at most (`simulation::run`).
+    let horizon = control.approach_max
+        + control.surface_max
+        + tracking
+            .as_ref()
+            .map_or(0.0, |tr| tr.trajectory.duration() + tr.settle);
+    let physics_steps = horizon * control.rate_hz * control.substeps as f64;
+    if physics_steps > MAX_PHYSICS_STEPS {
+        return Err(invalid(
+            "control.rate_hz",
+            format!(
+                "{} Hz x control.substeps = {} over the longest run ({horizon} s: phases.approach_max_s + \
+                 phases.surface_max_s + tracking.duration_s + tracking.settle_s) is {physics_steps:.2e} \
+                 physics steps, more than {MAX_PHYSICS_STEPS:.0e}: is one of them mistyped?",
+                control.rate_hz, control.substeps
+            ),
+        ));
+    }
 
-    // Inverse kinematics: q(0), reachability of p_d2 and of the tracking path.
-    let (q0, q_surface_target) =
-        ik::choose_start(&arm, &start, &surface_target, &BranchCriteria::default()).ok_or_else(
-            || {
-                invalid(
-                    "targets",
-                    "p(0) or p_d2 has no inverse-kinematics solution within the joint limits",
-                )
-            },
-        )?;
+    // Inverse kinematics: q(0), reachability of p_d2 and of the tracking path; the arm clear of everything
+    // at q(0), at p_d2 and along the path (bad regions excepted there: the path may cross one).
+    let (q0, q_surface_target) = ik::choose_start(
+        &arm,
+        &start,
+        &surface_target,
+        &BranchCriteria::default(),
+    )
+    .ok_or_else(|| {
+        let (field, name, pose) = if ik::solutions(&arm, &start).is_empty() {
+            ("targets.start", "p(0)", &start)
+        } else {
+            ("targets.surface", "p_d2", &surface_target)
+        };
+        invalid(
+            field,
+            format!(
+                "the arm cannot reach {name}: no inverse-kinematics solution within the joint \
+                         limits for this position and orientation ({:.3} m from the robot's base)",
+                pose.position.norm()
+            ),
+        )
+    })?;
+    let contacts = Contacts::new(&arm, &robot, &obstacles, &surface, &bad_regions)?;
+    if let Some(what) = contacts.first(&q0.q, |_| true) {
+        return Err(invalid(
+            "targets.start",
+            format!(
+                "the arm at q(0) = {} is in collision: {what}",
+                joints(&q0.q)
+            ),
+        ));
+    }
     check_free_space(&params, &q0)?;
+    if let Some(what) = contacts.first(&q_surface_target.q, |_| true) {
+        return Err(invalid(
+            "targets.surface",
+            format!(
+                "the arm at p_d2 (q = {}) is in collision: {what}",
+                joints(&q_surface_target.q)
+            ),
+        ));
+    }
     if let Some(tr) = &tracking {
-        check_path(&arm, tr, &q_surface_target, &base)?;
+        for (t, q) in check_path(&arm, tr, &q_surface_target, &base)? {
+            if let Some(what) = contacts.first(&q, |target| !matches!(target, Target::BadRegion(_)))
+            {
+                return Err(invalid(
+                    "tracking.to",
+                    format!(
+                        "the arm following the reference at t = {t:.2} s is in collision: {what} \
+                         (crossing a bad region is allowed, touching an obstacle or the surface is not)"
+                    ),
+                ));
+            }
+        }
     }
 
     let world = WorldGeometry {
@@ -803,7 +1093,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         bad_regions: drawn_regions,
         epsilon: tracking.as_ref().map_or(epsilon, |tr| tr.tolerance),
     };
-    Ok(Scenario {
+    let scenario = Scenario {
         name: file.name,
         description: file.description,
         robot,
@@ -825,7 +1115,14 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         tracking,
         control,
         convergence,
-    })
+        sensors,
+        disturbances,
+    };
+    // Each proximity factor on its own at q(0), as for a sweep's starts: a family's product can be positive
+    // with two of its factors negative.
+    let frames = crate::plant::PlantDynamics::frames(&crate::plant::GeneratedPuma560, &scenario.q0.q);
+    scenario.check_each_factor(&frames, &scenario.q0)?;
+    Ok(scenario)
 }
 
 /// q(0) must be in the free space of mode Φ: every factor family positive and β₀ > 0.
@@ -853,15 +1150,16 @@ fn check_free_space(params: &NavParams, q0: &Solution) -> Result<(), ScenarioErr
 }
 
 /// Every sampled reference point of the tracking path must be reachable with R_tr within the joint limits,
-/// by continuation from the branch at p_d2.
+/// by continuation from the branch at p_d2; the samples' times and configurations.
 fn check_path(
     arm: &SerialArm<NQ>,
     tracking: &Tracking,
     from: &Solution,
     base: &IsometryMatrix3<f64>,
-) -> Result<(), ScenarioError> {
+) -> Result<Vec<(f64, nalgebra::SVector<f64, NQ>)>, ScenarioError> {
     let trajectory = &tracking.trajectory;
     let mut q = from.q;
+    let mut samples = Vec::with_capacity(PATH_CHECKS + 1);
     for k in 0..=PATH_CHECKS {
         let t = trajectory.duration() * k as f64 / PATH_CHECKS as f64;
         let target = Pose {
@@ -869,7 +1167,10 @@ fn check_path(
             rotation: tracking.rotation,
         };
         match ik::solve_from(arm, &target, &q) {
-            Some(s) => q = s.q,
+            Some(s) => {
+                q = s.q;
+                samples.push((t, q));
+            }
             None => {
                 let world = base * nalgebra::Point3::from(target.position);
                 return Err(invalid(
@@ -883,7 +1184,296 @@ fn check_path(
             }
         }
     }
+    Ok(samples)
+}
+
+/// The reference p_d(t) must stay out of every obstacle, and must not end inside a bad region: the end
+/// effector goes round one the path crosses (as the paper's does), but could never reach an end inside one.
+fn check_reference(
+    tracking: &Tracking,
+    obstacles: &[Ellipsoid],
+    bad_regions: &[BadRegion],
+    base: &IsometryMatrix3<f64>,
+) -> Result<(), ScenarioError> {
+    let trajectory = &tracking.trajectory;
+    for k in 0..=PATH_CHECKS {
+        let t = trajectory.duration() * k as f64 / PATH_CHECKS as f64;
+        let p = trajectory.position(t);
+        if let Some(j) = obstacle_containing(obstacles, &p) {
+            let world = base * nalgebra::Point3::from(p);
+            return Err(invalid(
+                "tracking.to",
+                format!(
+                    "the reference at t = {t:.2} s, world ({:.3}, {:.3}, {:.3}) m, is inside obstacles[{j}]",
+                    world.x, world.y, world.z
+                ),
+            ));
+        }
+    }
+    let end = trajectory.position(trajectory.duration());
+    if let Some((j, d)) = bad_region_containing(bad_regions, &end) {
+        return Err(invalid(
+            "tracking.to",
+            format!(
+                "the trajectory ends inside bad_regions[{j}], {d:.4} m from its centre (radius {} m): it may \
+                 cross a bad region, not stop in one",
+                bad_regions[j].radius
+            ),
+        ));
+    }
     Ok(())
+}
+
+/// Joint angles for a message, rad.
+fn joints(q: &nalgebra::SVector<f64, NQ>) -> String {
+    let angles: Vec<String> = q.iter().map(|x| format!("{x:.3}")).collect();
+    format!("[{}]", angles.join(", "))
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Other starts and targets of the same scene (`surfnav sweep`, `surfnav run --start-from-sweep`): the checks
+// `build` makes of the file's p(0) and p_d2, made again of the new ones.
+
+impl Scenario {
+    /// The scenario started from the joint angles `q0` (rad) instead of the file's p(0) (which becomes the
+    /// pose at `q0`).
+    ///
+    /// Checked as the file's start is, each failure naming `targets.start`: `q0` finite and within the
+    /// joint limits; p(0) in W_ext (outside the surface, beyond the belt's handover) and inside the
+    /// workspace sphere of β₀; the arm in the free space of mode Φ (every factor family positive); and
+    /// every link sphere clear of the obstacles and the surface, by the collision monitor's exact
+    /// clearances, so that a run from here starts with no collision counted.
+    pub fn with_start(&self, q0: nalgebra::SVector<f64, NQ>) -> Result<Scenario, ScenarioError> {
+        use crate::plant::PlantDynamics;
+
+        const FIELD: &str = "targets.start";
+        let limits = self.arm.limits();
+        if let Some(i) = (0..NQ)
+            .find(|&i| !(q0[i].is_finite() && q0[i] >= limits.q_min[i] && q0[i] <= limits.q_max[i]))
+        {
+            return Err(invalid(
+                FIELD,
+                format!(
+                    "q{} = {} is not within its joint limits [{}, {}]",
+                    i + 1,
+                    q0[i],
+                    limits.q_min[i],
+                    limits.q_max[i]
+                ),
+            ));
+        }
+        let pose = self.arm.end_effector(&q0);
+        let start = Pose {
+            position: pose.translation.vector,
+            rotation: *pose.rotation.matrix(),
+        };
+        let h = self.belt.h_exact(&self.surface, &start.position);
+        if !self.belt.in_w_ext(h) {
+            return Err(invalid(
+                FIELD,
+                format!(
+                    "p(0) must be in W_ext, farther than (2 - eps_e)*delta = {:.4} m from beta, got h = {h:.4} m",
+                    (2.0 - self.belt.eps_e()) * self.belt.delta()
+                ),
+            ));
+        }
+        let from_centre = (start.position - self.scene.workspace_center).norm();
+        if from_centre >= self.scene.workspace_radius {
+            return Err(invalid(
+                FIELD,
+                format!(
+                    "p(0) is {from_centre:.4} m from the workspace centre, outside the sphere of beta_0 (radius {} m)",
+                    self.scene.workspace_radius
+                ),
+            ));
+        }
+        let q0 = ik::assess(&self.arm, q0);
+        check_free_space(&self.params, &q0)?;
+        let mut monitor = crate::monitor::CollisionMonitor::<NQ>::new(
+            &self.robot.spheres,
+            &self.obstacles,
+            &self.surface,
+            &self.bad_regions,
+        )
+        .map_err(|error| invalid("robot.file", error.to_string()))?;
+        let frames = crate::plant::GeneratedPuma560.frames(&q0.q);
+        self.check_each_factor(&frames, &q0)?;
+        monitor.record(0.0, &frames.links, &frames.end_effector.translation.vector);
+        if let Some((pair, m)) = monitor.global_minimum().filter(|(_, m)| m.clearance < 0.0) {
+            return Err(invalid(
+                FIELD,
+                format!(
+                    "the arm at q(0) = {:?} is in collision: {pair} clearance {:.4} m",
+                    q0.q.as_slice(),
+                    m.clearance
+                ),
+            ));
+        }
+        Ok(Scenario {
+            start,
+            q0,
+            ..self.clone()
+        })
+    }
+
+    /// Every proximity factor of β at a start on its own, not only each family's product: two factors of a
+    /// family below zero make a positive product (two link spheres inside the surface read as free space),
+    /// and the flow from there does not keep the arm out. The factors' arguments u of docs/navigation.md
+    /// ("Proximity factors"), each of which must be positive: every link sphere against every obstacle and
+    /// the surface, the end effector against every obstacle and bad region. (Joint limits are a product of
+    /// one factor per joint, within the limits by then; the singularity factors are squares.)
+    fn check_each_factor(
+        &self,
+        frames: &crate::plant::Frames<NQ>,
+        q0: &Solution,
+    ) -> Result<(), ScenarioError> {
+        // u = ‖A⁻¹Rᵀ(c − c_k)‖² − (1 + r/min(a))², the conservative ellipsoid factor.
+        let ellipsoid_u = |e: &Ellipsoid, c: &Vector3<f64>, r: f64| {
+            let a = e.semi_axes();
+            e.to_local(c).component_div(&a).norm_squared() - (1.0 + r / a.min()).powi(2)
+        };
+        let ee = frames.end_effector.translation.vector;
+        let spheres = self.robot.spheres.iter().enumerate().map(|(j, s)| {
+            let centre = (frames.links[s.link - 1] * nalgebra::Point3::from(s.center)).coords;
+            (format!("sphere {j}"), centre, s.radius, true)
+        });
+        let parts = spheres.chain(std::iter::once((
+            String::from("the end effector"),
+            ee,
+            0.0,
+            false,
+        )));
+        for (part, centre, radius, is_sphere) in parts {
+            let against = self
+                .obstacles
+                .iter()
+                .enumerate()
+                .map(|(k, o)| (format!("obstacle {k}"), ellipsoid_u(o, &centre, radius)))
+                .chain(is_sphere.then(|| {
+                    (
+                        String::from("the surface"),
+                        ellipsoid_u(&self.surface, &centre, radius),
+                    )
+                }));
+            for (what, u) in against {
+                if u.is_nan() || u <= 0.0 {
+                    return Err(invalid(
+                        "targets.start",
+                        format!(
+                            "the arm at q(0) = {:?} is outside the free space: {part}'s factor against {what} \
+                             has u = {u:.3e} <= 0",
+                            q0.q.as_slice()
+                        ),
+                    ));
+                }
+            }
+        }
+        for (k, b) in self.bad_regions.iter().enumerate() {
+            let u = (ee - b.centre).norm_squared() / (b.radius * b.radius) - 1.0;
+            if u.is_nan() || u <= 0.0 {
+                return Err(invalid(
+                    "targets.start",
+                    format!("the end effector at q(0) is inside bad region {k} (u = {u:.3e})"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The scenario with another surface target p_d2 (`target`, base frame) instead of the file's.
+    ///
+    /// Checked as the file's p_d2 is, each failure naming `targets.surface`: in the belt (0 < h < 2δ),
+    /// outside every bad region, and reachable: the branch at it is the solution closest to q(0) among those
+    /// keeping [`BranchCriteria::default`] (else the one farthest from the joint limits), as
+    /// [`ik::choose_start`] pairs them. The tracking path, if any, is rebuilt to start at the new p_d2 (its
+    /// `via` and `to` kept) and checked for reachability; if the file held p_d2's orientation while
+    /// tracking (no `tracking.rpy`/`zyz`), the new p_d2's orientation is held.
+    pub fn with_surface_target(&self, target: Pose) -> Result<Scenario, ScenarioError> {
+        const FIELD: &str = "targets.surface";
+        if !(target.position.iter().all(|x| x.is_finite())
+            && target.rotation.iter().all(|x| x.is_finite()))
+        {
+            return Err(invalid(FIELD, "p_d2 and R_d2 must be finite"));
+        }
+        let h = self.belt.h_exact(&self.surface, &target.position);
+        if !(h > 0.0 && h < 2.0 * self.belt.delta()) {
+            return Err(invalid(
+                FIELD,
+                format!(
+                    "p_d2 must be in the belt, 0 < h < 2*delta = {} m, got h = {h:.4} m",
+                    2.0 * self.belt.delta()
+                ),
+            ));
+        }
+        if let Some((k, b)) = self
+            .bad_regions
+            .iter()
+            .enumerate()
+            .find(|(_, b)| (target.position - b.centre).norm() <= b.radius)
+        {
+            return Err(invalid(
+                FIELD,
+                format!(
+                    "p_d2 is inside bad region {k} ({:.4} m from its centre, radius {} m)",
+                    (target.position - b.centre).norm(),
+                    b.radius
+                ),
+            ));
+        }
+        let criteria = BranchCriteria::default();
+        let solutions = ik::solutions(&self.arm, &target);
+        let good = |s: &&Solution| {
+            s.limit_margin >= criteria.limit_margin && s.sigma_min >= criteria.sigma_min
+        };
+        let distance = |s: &Solution| (s.q - self.q0.q).norm();
+        let branch = solutions
+            .iter()
+            .filter(good)
+            .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+            .or_else(|| {
+                solutions
+                    .iter()
+                    .max_by(|a, b| a.limit_margin.total_cmp(&b.limit_margin))
+            })
+            .copied()
+            .ok_or_else(|| {
+                invalid(
+                    FIELD,
+                    "p_d2 has no inverse-kinematics solution within the joint limits",
+                )
+            })?;
+
+        let mut scenario = self.clone();
+        if let Some(tracking) = &mut scenario.tracking {
+            if tracking.rotation == self.surface_target.rotation {
+                tracking.rotation = target.rotation;
+            }
+            let old = *tracking.trajectory.curve();
+            let start = surface_parameters(&self.surface, &target.position, old.start[0]);
+            // Each node's longitude within π of the one before, as `build` takes them.
+            let near = |s: [f64; 2], before: [f64; 2]| {
+                let turns = ((s[0] - before[0]) / std::f64::consts::TAU).round();
+                [s[0] - turns * std::f64::consts::TAU, s[1]]
+            };
+            let via = old.via.map(|v| near(v, start));
+            let end = near(old.end, via.unwrap_or(start));
+            tracking.trajectory = Trajectory::new(
+                self.surface,
+                ParameterCurve { start, via, end },
+                tracking.trajectory.duration(),
+                tracking.trajectory.force().clone(),
+            );
+            scenario.scene.tracking_rotation = tracking.rotation;
+            check_path(&self.arm, tracking, &branch, &self.base)?;
+        }
+        scenario.scene.target_surface_position = target.position;
+        scenario.scene.target_surface_rotation = target.rotation;
+        scenario.params = NavParams::from_scene(&scenario.scene)
+            .map_err(|error| invalid(FIELD, error.to_string()))?;
+        scenario.surface_target = target;
+        scenario.q_surface_target = branch;
+        Ok(scenario)
+    }
 }
 
 #[cfg(test)]

@@ -14,15 +14,35 @@
 //!   0.3 µs), the plant 1.3 µs (four model evaluations, four exact contact distances and four 6×6 solves),
 //!   the monitor 0.2 µs, the log and the summary the rest.
 //! - Lyapunov check: a control period in mode Φ or B, not the first of its mode, counts as an increase when
-//!   V rose by more than [`LYAPUNOV_TOLERANCE`]·max(1, V) from the previous period (see there).
+//!   V rose by more than [`LYAPUNOV_TOLERANCE`]·max(1, V) from the previous period (see there). A period
+//!   with a fault is not compared with the next: its torque was not the law's on a valid measurement.
+//!
+//! # Disturbances (`[disturbances]` of the scenario, [`Disturbances`])
+//! - Noise is added to the plant's q, q̇ and wrench before the controller reads them, from a PCG-64 seeded
+//!   with the scenario's seed: 18 standard normal draws per period, in the order q₁…q₆, q̇₁…q̇₆, f, m, drawn
+//!   whatever the deviations, so that changing one signal's deviation leaves the others' noise as it was.
+//! - A model error runs the plant on the hand-written model of the scaled robot
+//!   ([`ModelError::plant_robot`]); the controller keeps the generated, nominal one.
+//! - A fault active at a period's start (start ≤ t < start + duration) replaces a reading after the noise,
+//!   withholds the wrench (the controller's [`Controller::step_without_wrench`]), or sets the plant's
+//!   actuator limits for the period; the record and the summary's [`FaultSummary`] say what happened.
+//! - The log and the summary are the plant's truth: its q, q̇, the torque it applied, the end-effector pose
+//!   of its q (the controller's, from the measured q, only when the two are the same q) and its contact.
+//!
+//! Without disturbances the loop is the nominal one, bit for bit.
 
 use std::time::Instant;
 
-use nalgebra::SVector;
+use nalgebra::{Matrix3, SVector, Vector3};
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+use rand_pcg::Pcg64;
 
-use crate::controller::{Controller, Events, Measurement};
+use crate::arm::SerialArm;
+use crate::controller::{ControlFunctions, Controller, Events, Generated, Measurement};
 use crate::log::{
-    ApproachSummary, LogRecord, LoggedMode, Summary, SurfaceSummary, TrackingSummary,
+    ApproachSummary, FaultSet, FaultSummary, LogRecord, LoggedMode, Summary, SurfaceSummary,
+    TrackingSummary,
 };
 use crate::model::NQ;
 use crate::monitor::{CollisionMonitor, MonitorError};
@@ -30,7 +50,10 @@ use crate::navigation::Mode;
 use crate::plant::{
     GeneratedPuma560, PhysicsObserver, PhysicsSample, Plant, PlantConfig, PlantDynamics, PlantError,
 };
-use crate::scenario::{Scenario, angle_between, rpy_of};
+use crate::robot::RobotError;
+use crate::scenario::{
+    Disturbances, FaultKind, ModelError, Noise, Scenario, Signal, angle_between, rpy_of,
+};
 
 /// The relative rise of V over one control period that counts as an increase in modes Φ and B.
 ///
@@ -52,6 +75,9 @@ pub enum SimulationError {
     /// The collision monitor could not be built from the robot's spheres and the scene.
     #[error("collision monitor: {0}")]
     Monitor(#[from] MonitorError),
+    /// The plant's model of a model error could not be built.
+    #[error("plant model: {0}")]
+    PlantModel(#[from] RobotError),
 }
 
 /// What a run produces.
@@ -94,15 +120,104 @@ struct TrackingFigures {
     last_near_region: Option<f64>,
 }
 
-/// Runs `scenario` to its end (module documentation).
+/// Runs `scenario` to its end (module documentation), the controller on the generated functions.
 pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
+    run_with(scenario, Generated)
+}
+
+/// Gaussian measurement noise (module documentation, "Disturbances").
+struct NoiseSource {
+    noise: Noise,
+    rng: Pcg64,
+}
+
+impl NoiseSource {
+    fn new(noise: Noise) -> Self {
+        NoiseSource {
+            noise,
+            rng: Pcg64::seed_from_u64(noise.seed),
+        }
+    }
+
+    fn draw(&mut self) -> f64 {
+        StandardNormal.sample(&mut self.rng)
+    }
+
+    /// Adds one period's noise to `m`.
+    fn apply(&mut self, m: &mut Measurement) {
+        let n = self.noise;
+        for i in 0..NQ {
+            m.q[i] += n.q * self.draw();
+        }
+        for i in 0..NQ {
+            m.qd[i] += n.qd * self.draw();
+        }
+        for k in 0..6 {
+            m.wrench[k] += if k < 3 { n.force } else { n.moment } * self.draw();
+        }
+    }
+}
+
+/// What the faults active at time `t` do to the measurement `m`: whether the wrench is withheld, and the
+/// actuator limits (None: no limit).
+fn inject_faults(
+    disturbances: &Disturbances,
+    t: f64,
+    m: &mut Measurement,
+) -> (bool, Option<SVector<f64, NQ>>) {
+    let mut dropout = false;
+    let mut limits: Option<SVector<f64, NQ>> = None;
+    for fault in disturbances.faults.iter().filter(|f| f.active(t)) {
+        match fault.kind {
+            FaultKind::Reading {
+                signal,
+                index,
+                value,
+            } => match signal {
+                Signal::Q => m.q[index] = value,
+                Signal::Qd => m.qd[index] = value,
+                Signal::Wrench => m.wrench[index] = value,
+            },
+            FaultKind::WrenchDropout => dropout = true,
+            FaultKind::TorqueLimit { joint, limit } => {
+                let l = limits.get_or_insert_with(|| SVector::repeat(f64::INFINITY));
+                l[joint] = l[joint].min(limit);
+            }
+        }
+    }
+    (dropout, limits)
+}
+
+/// Runs `scenario` to its end with the controller on `functions` (the hand-written reference, say, to
+/// compare whole runs or time them).
+pub fn run_with<F: ControlFunctions>(
+    scenario: &Scenario,
+    functions: F,
+) -> Result<Run, SimulationError> {
+    match &scenario.disturbances.model_error {
+        None => run_on(scenario, functions, GeneratedPuma560),
+        Some(error) => run_on(scenario, functions, plant_model(scenario, error)?),
+    }
+}
+
+/// The plant's model under `error`: the hand-written arm of the scaled robot.
+fn plant_model(scenario: &Scenario, error: &ModelError) -> Result<SerialArm<NQ>, RobotError> {
+    SerialArm::new(&error.plant_robot(&scenario.robot))
+}
+
+/// The closed loop on the plant model `dynamics`.
+fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
+    scenario: &Scenario,
+    functions: F,
+    dynamics: D,
+) -> Result<Run, SimulationError> {
     let dt = 1.0 / scenario.control.rate_hz;
     let config = PlantConfig {
         substeps: scenario.control.substeps,
         surface: Some(scenario.surface),
         contact_damping: 0.0,
     };
-    let mut plant = Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config)?;
+    let mut plant = Plant::new(dynamics, scenario.q0.q, SVector::zeros(), config)?;
     let mut monitor = CollisionMonitor::<NQ>::new(
         &scenario.robot.spheres,
         &scenario.obstacles,
@@ -110,12 +225,16 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
         &scenario.bad_regions,
     )?;
     plant.observe(&mut monitor);
-    let mut controller = Controller::new(scenario);
+    let mut controller = Controller::with_functions(scenario, functions);
     let tracking = scenario.tracking.as_ref();
     let settle = tracking.map_or(0.0, |t| t.settle);
+    let disturbances = &scenario.disturbances;
+    // The controller does not count time in the safe torque (`crate::controller`, "Faults"): the faults'
+    // durations bound it.
     let horizon = scenario.control.approach_max
         + scenario.control.surface_max
-        + tracking.map_or(0.0, |t| t.trajectory.duration() + t.settle);
+        + tracking.map_or(0.0, |t| t.trajectory.duration() + t.settle)
+        + disturbances.faults.iter().map(|f| f.duration).sum::<f64>();
     // Room for the longest run the phase limits allow, up to 2·10⁵ records (56 MB); a longer one grows.
     let mut records = Vec::with_capacity(((horizon / dt).ceil() as usize + 1).min(200_000));
 
@@ -129,25 +248,64 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
     let mut lyapunov_increases = 0;
     let mut previous: Option<(Mode, f64)> = None;
     let mut wrench = plant.measured_wrench();
+    let mut noise = disturbances.noise.map(NoiseSource::new);
+    let mut faults = FaultSummary::default();
+    let mut in_fault = false;
 
     let started = Instant::now();
     loop {
         let t = plant.t();
-        let measurement = Measurement {
-            t,
-            q: *plant.q(),
-            qd: *plant.qd(),
-            wrench,
-        };
+        let (q, qd) = (*plant.q(), *plant.qd());
+        let mut measurement = Measurement { t, q, qd, wrench };
+        if let Some(noise) = &mut noise {
+            noise.apply(&mut measurement);
+        }
+        let mut dropout = false;
+        if !disturbances.faults.is_empty() {
+            let (withheld, limits) = inject_faults(disturbances, t, &mut measurement);
+            dropout = withheld;
+            plant.set_actuator_limits(limits)?;
+        }
         let normal_force = plant.contact().normal_force;
-        let tau = controller.step(&measurement);
+        let tau = if dropout {
+            controller.step_without_wrench(&measurement)
+        } else {
+            controller.step(&measurement)
+        };
         let status = *controller.status();
+        // The plant's end-effector pose: the controller's when it measured the plant's very q.
+        let (position_base, rotation_base): (Vector3<f64>, Matrix3<f64>) =
+            if status.mode != LoggedMode::Fault && measurement.q == q {
+                (status.position, status.rotation)
+            } else {
+                let pose = plant.dynamics().frames(&q).end_effector;
+                (pose.translation.vector, *pose.rotation.matrix())
+            };
         let mut observer = PeriodObserver {
             monitor: &mut monitor,
             minimum: f64::INFINITY,
         };
         wrench = plant.step_observed(&tau.0, dt, &mut observer)?;
         let period_minimum = observer.minimum;
+        let mut period_faults = status.faults;
+        let applied = if plant.clipped() {
+            period_faults |= FaultSet::TORQUE_LIMIT;
+            *plant.applied_torque()
+        } else {
+            tau.0
+        };
+        if !period_faults.is_empty() {
+            faults.periods += 1;
+            faults.kinds |= period_faults;
+            faults.first_s.get_or_insert(t);
+            if !in_fault {
+                faults.episodes += 1;
+            }
+            if status.mode == LoggedMode::Fault {
+                faults.safe_torque_periods += 1;
+            }
+        }
+        in_fault = !period_faults.is_empty();
 
         // V must not rise within mode Φ or B (the first period of a mode starts a new V).
         let v = status.lyapunov;
@@ -164,9 +322,13 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
             }
             previous = Some((status.nav_mode, v));
         }
+        if in_fault {
+            // This period's torque was not the law's on a valid measurement: V may rise over it.
+            previous = None;
+        }
 
-        let position = scenario.point_to_world(&status.position);
-        let rotation = scenario.rotation_to_world(&status.rotation);
+        let position = scenario.point_to_world(&position_base);
+        let rotation = scenario.rotation_to_world(&rotation_base);
         let reference = scenario.point_to_world(&status.reference);
         match status.mode {
             LoggedMode::Surface => {
@@ -196,7 +358,7 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
                 let clearance = scenario
                     .bad_regions
                     .iter()
-                    .map(|b| (status.position - b.centre).norm() - b.radius)
+                    .map(|b| (position_base - b.centre).norm() - b.radius)
                     .fold(f64::INFINITY, f64::min);
                 figures.min_region_clearance = figures.min_region_clearance.min(clearance);
             }
@@ -205,9 +367,10 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
         records.push(LogRecord {
             t,
             mode: status.mode,
-            q: measurement.q.into(),
-            qd: measurement.qd.into(),
-            tau: tau.0.into(),
+            q: q.into(),
+            qd: qd.into(),
+            tau: applied.into(),
+            faults: period_faults,
             position: position.into(),
             rpy: rpy_of(&rotation),
             reference: reference.into(),
@@ -277,6 +440,7 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
         collisions: monitor.collisions(),
         lyapunov_increases,
         lyapunov_tolerance: LYAPUNOV_TOLERANCE,
+        faults,
         sim_time_s: sim_time,
         wall_time_s: wall,
         real_time_factor: sim_time / wall,

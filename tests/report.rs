@@ -10,8 +10,8 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
 use surfnav::log::{
-    ApproachSummary, DrawnEllipsoid, LogRecord, LoggedMode, Summary, SurfaceSummary,
-    TrackingSummary, WorldGeometry,
+    ApproachSummary, DrawnEllipsoid, FaultSet, FaultSummary, LogRecord, LoggedMode, Summary,
+    SurfaceSummary, TrackingSummary, WorldGeometry,
 };
 use surfnav::report::{ReportError, summary_table, write_report};
 
@@ -136,6 +136,7 @@ fn run(hz: f64) -> Vec<LogRecord> {
                 q,
                 qd,
                 tau,
+                faults: FaultSet::NONE,
                 position,
                 rpy: [0.1 * t.sin(), 0.5, -1.0 + 0.01 * t],
                 reference,
@@ -173,6 +174,7 @@ fn summary() -> Summary {
         collisions: 0,
         lyapunov_increases: 2,
         lyapunov_tolerance: 1e-9,
+        faults: FaultSummary::default(),
         sim_time_s: 12.0,
         wall_time_s: 1.92,
         real_time_factor: 6.25,

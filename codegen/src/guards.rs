@@ -62,7 +62,8 @@ pub fn guard_slots(program: &mut Program) {
     let mask_of = |zero: &BTreeMap<Var, u64>, o: Operand| -> u64 {
         match o {
             Operand::Var(v) => zero.get(&v).copied().unwrap_or(0),
-            Operand::Const(c) if c == 0.0 => u64::MAX,
+            // ±0 both.
+            Operand::Const(0.0) => u64::MAX,
             Operand::Input { .. } => conditions
                 .iter()
                 .position(|c| c.key() == o.key())

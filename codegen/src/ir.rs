@@ -221,14 +221,14 @@ impl Program {
         let mut blocks = self.blocks.iter().peekable();
         let mut i = 0;
         while i < self.stmts.len() {
-            if let Some(b) = blocks.next_if(|b| b.start == i) {
-                if value(&vars, b.cond) == 0.0 {
-                    for v in &b.escapes {
-                        vars.insert(*v, 0.0);
-                    }
-                    i = b.end;
-                    continue;
+            if let Some(b) = blocks.next_if(|b| b.start == i)
+                && value(&vars, b.cond) == 0.0
+            {
+                for v in &b.escapes {
+                    vars.insert(*v, 0.0);
                 }
+                i = b.end;
+                continue;
             }
             let stmt = &self.stmts[i];
             i += 1;

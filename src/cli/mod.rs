@@ -2,6 +2,7 @@
 
 mod model;
 mod run;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -19,11 +20,14 @@ enum Command {
     Run(run::RunArgs),
     /// Print the robot model of eq. (1) at one joint state: pose, Jacobian, B, C(q, q̇)q̇, g and τ.
     Model(model::ModelArgs),
+    /// Run N random starts of a scenario in parallel: convergence rates, times, clearances, collisions.
+    Sweep(sweep::SweepArgs),
 }
 
 pub(crate) fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Model(args) => model::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
     }
 }

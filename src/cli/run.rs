@@ -9,6 +9,7 @@ use clap::Args;
 use surfnav::report::{summary_table, write_report};
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
+use surfnav::sweep::{Outcome, StartId, draw_start};
 
 #[derive(Debug, Args)]
 pub(crate) struct RunArgs {
@@ -20,24 +21,52 @@ pub(crate) struct RunArgs {
     /// Print the summary as JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Start from start K of the sweep with seed S (`surfnav sweep --seed S`), written S:K, instead of the
+    /// scenario's p(0).
+    #[arg(long, value_name = "S:K")]
+    start_from_sweep: Option<String>,
+    /// With --start-from-sweep: that start's random surface target too (a sweep with --random-targets).
+    #[arg(long, requires = "start_from_sweep")]
+    random_targets: bool,
 }
 
 pub(crate) fn run(args: &RunArgs) -> Result<()> {
+    // Checked before the scenario is read: a malformed id is the first error, whatever the file.
+    let start = args
+        .start_from_sweep
+        .as_deref()
+        .map(|s| s.parse::<StartId>().context("--start-from-sweep"))
+        .transpose()?;
     let scenario = match &args.scenario {
         Some(path) => Scenario::load(path)?,
         None => Scenario::paper().context("embedded paper scenario")?,
     };
+    let scenario = match start {
+        Some(id) => draw_start(&scenario, id, args.random_targets)?.scenario,
+        None => scenario,
+    };
     let result = simulation::run(&scenario)?;
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+    let out = args.out.clone().unwrap_or_else(|| {
+        let name = match start {
+            Some(id) => format!("{}-start-{}-{}", scenario.name, id.seed, id.index),
+            None => scenario.name.clone(),
+        };
+        PathBuf::from("out").join(name)
+    });
     let written = write_report(&out, &result.records, &result.summary, &result.world)?;
     let mut stdout = std::io::stdout().lock();
     if args.json {
         writeln!(stdout, "{}", serde_json::to_string_pretty(&result.summary)?)?;
     } else {
         writeln!(stdout, "scenario {}", scenario.name)?;
+        if let Some(id) = start {
+            writeln!(
+                stdout,
+                "sweep start {id}: q(0) = {:?} rad, outcome {}",
+                scenario.q0.q.as_slice(),
+                Outcome::of(&scenario, &result)
+            )?;
+        }
         write!(stdout, "{}", summary_table(&result.summary))?;
         writeln!(stdout, "wrote {} files to {}", written.len(), out.display())?;
     }

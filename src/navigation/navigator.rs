@@ -313,6 +313,12 @@ impl Navigator {
         })
     }
 
+    /// Sets ε⊥ (m), the depth of g′ (h = δ) below the surface: the controller moves it with the force
+    /// profile every period, ε⊥ = F^d/K_e (§V-A).
+    pub fn set_eps_perp(&mut self, eps_perp: f64) {
+        self.eps_perp = eps_perp;
+    }
+
     /// The arm the functions are built on.
     pub fn arm(&self) -> &SerialArm<NQ> {
         &self.arm

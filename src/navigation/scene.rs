@@ -7,6 +7,16 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::robot::RobotError;
+use crate::validate::{FieldError, at_least, finite_all, positive};
+
+/// The smallest κ of φ = γ_d/(γ_d^κ + β)^{1/κ} (eqs. 4, 9) accepted. The paper asks only κ > 0, but
+/// Koditschek and Rimon's φ is a navigation function only for κ large enough (with a small κ the obstacles'
+/// repulsion can make local minima); DESIGN.md and issue 6 set the floor at 2.
+pub const KAPPA_MIN: f64 = 2.0;
+
+/// Why κ has a floor, for error messages.
+pub const KAPPA_MIN_REASON: &str =
+    "Koditschek-Rimon: a smaller kappa lets the obstacles make local minima of phi";
 
 /// The three modes of the controller (paper §V): each has its own navigation function, field and gain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -123,7 +133,7 @@ pub struct NavScene {
     pub weight_orientation: f64,
     /// w_h, the weight of (h − δ)² in γ of modes B and tracking (dimensionless, > 0; eq. (5) has 1).
     pub weight_normal: f64,
-    /// κ of each mode's φ (> 0; κ ≥ 2 in practice).
+    /// κ of each mode's φ (≥ [`KAPPA_MIN`] = 2).
     pub kappa: PerMode<f64>,
     /// K, the gain of each mode's field (1/s, > 0).
     pub gain: PerMode<f64>,
@@ -152,8 +162,8 @@ pub enum NavigationError {
 }
 
 impl NavScene {
-    /// Checks that every value is finite and every length, scale, weight, κ, gain and ε is positive; the
-    /// first failure is returned.
+    /// Checks that every value is finite, every length, scale, weight, gain and ε positive, 0 ≤ ε⊥ < δ and
+    /// κ ≥ [`KAPPA_MIN`]; the first failure is returned.
     pub fn validate(&self) -> Result<(), NavigationError> {
         check_ellipsoid("surface", &self.surface)?;
         positive("delta", self.delta)?;
@@ -206,10 +216,16 @@ impl NavScene {
         positive("weight_orientation", self.weight_orientation)?;
         positive("weight_normal", self.weight_normal)?;
         for mode in [Mode::Approach, Mode::Surface, Mode::Tracking] {
-            positive(&format!("kappa.{mode:?}"), self.kappa.get(mode))?;
+            at_least(
+                &format!("kappa.{mode:?}"),
+                self.kappa.get(mode),
+                KAPPA_MIN,
+                KAPPA_MIN_REASON,
+            )?;
             positive(&format!("gain.{mode:?}"), self.gain.get(mode))?;
         }
-        positive("epsilon_tracking", self.epsilon_tracking)
+        positive("epsilon_tracking", self.epsilon_tracking)?;
+        Ok(())
     }
 }
 
@@ -220,21 +236,9 @@ fn scene_error(field: &str, message: String) -> NavigationError {
     }
 }
 
-fn positive(field: &str, value: f64) -> Result<(), NavigationError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(scene_error(
-            field,
-            format!("must be finite and > 0, got {value}"),
-        ))
-    }
-}
-
-fn finite_all(field: &str, values: &[f64]) -> Result<(), NavigationError> {
-    match values.iter().find(|v| !v.is_finite()) {
-        Some(v) => Err(scene_error(field, format!("must be finite, got {v}"))),
-        None => Ok(()),
+impl From<FieldError> for NavigationError {
+    fn from(error: FieldError) -> Self {
+        scene_error(&error.field, error.message)
     }
 }
 

@@ -5,7 +5,7 @@ use std::fmt::Write;
 use crate::log::Summary;
 
 /// A short, aligned table of the run: phase times, the end of mode B, the tracking statistics, the
-/// smallest clearance and its pair, collisions, Lyapunov increases and timing.
+/// smallest clearance and its pair, collisions, Lyapunov increases, faults and timing.
 ///
 /// Small lengths are shown in millimetres (the summary.json keeps metres); a phase that never happened
 /// reads "never", a value that is not finite reads as such (`NaN`, `inf`).
@@ -26,7 +26,20 @@ pub fn summary_table(summary: &Summary) -> String {
     } else {
         s.final_orientation_error_rad.to_string()
     };
-    let rows: [(&str, &str, String); 16] = [
+    let f = &summary.faults;
+    let faults = if f.periods == 0 {
+        "none".to_string()
+    } else {
+        format!(
+            "{} periods in {} episodes ({}), safe torque in {}, first at {}",
+            f.periods,
+            f.episodes,
+            f.kinds.names().collect::<Vec<_>>().join(", "),
+            f.safe_torque_periods,
+            time(f.first_s)
+        )
+    };
+    let rows: [(&str, &str, String); 17] = [
         (
             "approach",
             "switch Φ → B at",
@@ -79,6 +92,7 @@ pub fn summary_table(summary: &Summary) -> String {
                 summary.lyapunov_increases, summary.lyapunov_tolerance
             ),
         ),
+        ("", "faults (control periods)", faults),
         (
             "timing",
             "simulated time",

@@ -1,0 +1,254 @@
+//! The latency of one control step: 10⁶ timed [`Controller::step`](surfnav::controller::Controller::step)s
+//! per mode of the paper's scenario, on the generated functions and, with the feature `casadi-c`, on
+//! CasADi's own C code; p50, p99, p99.9 and the maximum of each, as a Markdown table on stdout and as JSON
+//! (`target/latency.json`, or `--out`).
+//!
+//! ```sh
+//! cargo run --release --example latency [--features casadi-c] -- [--steps N] [--out FILE]
+//! ```
+//!
+//! Each mode's controller is replayed on the run up to the mode and then steps through the run's own
+//! measurements of that mode, round and round (`benches/support/replay.rs`), so every timed step is a real
+//! period of the mode on a warm controller. Each step is timed alone with two `Instant::now()` calls; the
+//! timer's own cost, measured the same way around nothing, is reported beside it and is included in every
+//! figure (it is not subtracted: its own distribution has a tail too).
+//!
+//! An example rather than a criterion bench: criterion reports means of batches, never the tail of single
+//! calls, and a bench binary under `benches/` would be built and run by every `cargo bench`, for tens of
+//! seconds.
+
+#[path = "../benches/support/replay.rs"]
+mod replay;
+
+use std::hint::black_box;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use serde::Serialize;
+use surfnav::controller::{ControlFunctions, Generated};
+
+use replay::{MODES, Recording, mode_name};
+
+/// Times single control steps of the paper's scenario in each mode.
+#[derive(Debug, Parser)]
+#[command(about)]
+struct Args {
+    /// Control steps timed per mode and implementation.
+    #[arg(long, default_value_t = 1_000_000, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    steps: u64,
+    /// The JSON file to write (default: latency.json in $CARGO_TARGET_DIR, or in the workspace's target/).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+/// Order statistics of one set of timings, ns (nearest rank).
+#[derive(Debug, Clone, Copy, Serialize)]
+struct Percentiles {
+    p50_ns: u64,
+    p99_ns: u64,
+    p99_9_ns: u64,
+    max_ns: u64,
+    mean_ns: f64,
+}
+
+impl Percentiles {
+    fn of(mut ns: Vec<u64>) -> Self {
+        ns.sort_unstable();
+        let rank = |p: f64| ns[((p * ns.len() as f64).ceil() as usize).clamp(1, ns.len()) - 1];
+        Percentiles {
+            p50_ns: rank(0.5),
+            p99_ns: rank(0.99),
+            p99_9_ns: rank(0.999),
+            max_ns: ns[ns.len() - 1],
+            mean_ns: ns.iter().sum::<u64>() as f64 / ns.len() as f64,
+        }
+    }
+}
+
+/// The timings of one mode on one implementation.
+#[derive(Debug, Serialize)]
+struct ModeLatency {
+    mode: &'static str,
+    implementation: &'static str,
+    /// The distinct recorded periods the replay cycles through.
+    periods: usize,
+    steps: u64,
+    #[serde(flatten)]
+    percentiles: Percentiles,
+}
+
+/// What `--out` receives.
+#[derive(Debug, Serialize)]
+struct Report {
+    scenario: String,
+    steps_per_mode: u64,
+    /// Two back-to-back `Instant::now()` calls around nothing, timed as the steps are.
+    timer_overhead: Percentiles,
+    latencies: Vec<ModeLatency>,
+}
+
+/// `steps` timings of `f`, one call each, ns.
+fn time_each(steps: u64, mut f: impl FnMut()) -> Vec<u64> {
+    let mut ns = vec![0u64; steps as usize];
+    for slot in &mut ns {
+        let start = Instant::now();
+        f();
+        *slot = start.elapsed().as_nanos() as u64;
+    }
+    ns
+}
+
+fn time_modes<F: ControlFunctions>(
+    recording: &Recording,
+    implementation: &'static str,
+    steps: u64,
+    functions: impl Fn() -> Result<F>,
+    into: &mut Vec<ModeLatency>,
+) -> Result<()> {
+    for mode in MODES {
+        let context = || format!("{implementation}, mode {}", mode_name(mode));
+        let mut replay = recording.replay(mode, functions()?).with_context(context)?;
+        let periods = replay.check_cycle().with_context(context)?;
+        let ns = time_each(steps, || {
+            black_box(replay.step());
+        });
+        into.push(ModeLatency {
+            mode: mode_name(mode),
+            implementation,
+            periods,
+            steps,
+            percentiles: Percentiles::of(ns),
+        });
+    }
+    Ok(())
+}
+
+fn default_out() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map_or_else(
+            || Path::new(env!("CARGO_MANIFEST_DIR")).join("target"),
+            PathBuf::from,
+        )
+        .join("latency.json")
+}
+
+/// The output file, opened before the timing starts (a bad `--out` fails at once) as a temporary file
+/// beside its path, renamed onto the path once written: the path is never half-written.
+#[derive(Debug)]
+struct Output {
+    path: PathBuf,
+    tmp: PathBuf,
+    file: std::fs::File,
+}
+
+impl Output {
+    fn open(path: PathBuf) -> std::io::Result<Self> {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)?;
+        }
+        let mut tmp = path.clone().into_os_string();
+        tmp.push(".tmp");
+        let tmp = PathBuf::from(tmp);
+        let file = std::fs::File::create(&tmp)?;
+        Ok(Output { path, tmp, file })
+    }
+
+    fn commit(mut self, text: &str) -> std::io::Result<()> {
+        self.file.write_all(text.as_bytes())?;
+        self.file.sync_all()?;
+        std::fs::rename(&self.tmp, &self.path)
+    }
+}
+
+impl Drop for Output {
+    /// A run that failed leaves no temporary file behind (after a commit there is none to remove).
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.tmp);
+    }
+}
+
+fn markdown(report: &Report) -> String {
+    let mut s = String::from(
+        "| mode | implementation | periods | p50 (ns) | p99 (ns) | p99.9 (ns) | max (ns) | p99.9 / p50 |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for l in &report.latencies {
+        let p = &l.percentiles;
+        s += &format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {:.2} |\n",
+            l.mode,
+            l.implementation,
+            l.periods,
+            p.p50_ns,
+            p.p99_ns,
+            p.p99_9_ns,
+            p.max_ns,
+            p.p99_9_ns as f64 / p.p50_ns as f64
+        );
+    }
+    let t = &report.timer_overhead;
+    s += &format!(
+        "\n{} timed steps per row; the timer's own cost (two `Instant::now()`, included in every figure): \
+         p50 {} ns, p99 {} ns, p99.9 {} ns, max {} ns.\n",
+        report.steps_per_mode, t.p50_ns, t.p99_ns, t.p99_9_ns, t.max_ns
+    );
+    s
+}
+
+fn run(args: &Args, out: Output) -> Result<()> {
+    let recording = Recording::paper()?;
+    let timer_overhead = Percentiles::of(time_each(args.steps, || black_box(())));
+    let mut latencies = Vec::new();
+    time_modes(
+        &recording,
+        "generated",
+        args.steps,
+        || Ok(Generated),
+        &mut latencies,
+    )?;
+    #[cfg(feature = "casadi-c")]
+    time_modes(
+        &recording,
+        "casadi_c",
+        args.steps,
+        || surfnav::controller::casadi::CasadiC::new().context("CasADi's C code"),
+        &mut latencies,
+    )?;
+    let report = Report {
+        scenario: recording.scenario.name.clone(),
+        steps_per_mode: args.steps,
+        timer_overhead,
+        latencies,
+    };
+    print!("{}", markdown(&report));
+    let json = serde_json::to_string_pretty(&report)? + "\n";
+    let path = out.path.clone();
+    out.commit(&json)
+        .with_context(|| format!("writing {}", path.display()))?;
+    println!("\nwrote {}", path.display());
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let path = args.out.clone().unwrap_or_else(default_out);
+    // A bad --out is bad input (exit 2); a failure while timing is this program's (exit 1).
+    let out = match Output::open(path.clone()) {
+        Ok(out) => out,
+        Err(e) => {
+            eprintln!("error: --out {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    };
+    match run(&args, out) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,351 @@
+//! `surfnav sweep` end to end on a short scenario (`tests/scenarios/sweep_short.toml`): the files it
+//! writes, that `summary.json` agrees with `sweep.csv`, that the CSV does not depend on the number of
+//! threads, that `surfnav run --start-from-sweep S:K` reruns row K alone, and its argument errors.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const SCENARIO: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/scenarios/sweep_short.toml"
+);
+const N: usize = 8;
+/// A seed whose sweep has both starts that complete and starts that fail (1 and 7 of 8 with this scenario
+/// and controller), so that both kinds are checked and rerun. Should a change of the controller leave only
+/// one kind, choose another seed.
+const SEED: &str = "3";
+
+fn surfnav(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_surfnav"))
+        .args(args)
+        .output()
+        .expect("run surfnav")
+}
+
+fn succeeded(output: &Output, what: &str) {
+    assert!(
+        output.status.success(),
+        "{what} failed ({:?}): {}",
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
+/// Runs the sweep into `out` and returns its CSV as header → column, one map per row.
+fn sweep(out: &Path, threads: &str, extra: &[&str]) -> (String, Vec<BTreeMap<String, String>>) {
+    let n = N.to_string();
+    let mut args = vec![
+        "sweep",
+        SCENARIO,
+        "--n",
+        &n,
+        "--seed",
+        SEED,
+        "--threads",
+        threads,
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let output = surfnav(&args);
+    succeeded(&output, "surfnav sweep");
+    let text = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    let rows = reader
+        .records()
+        .map(|r| {
+            let r = r.expect("a CSV row");
+            assert_eq!(r.len(), header.len(), "row of the wrong width");
+            header
+                .iter()
+                .cloned()
+                .zip(r.iter().map(str::to_owned))
+                .collect()
+        })
+        .collect();
+    (text, rows)
+}
+
+fn time(row: &BTreeMap<String, String>, column: &str) -> Option<f64> {
+    let v = &row[column];
+    (!v.is_empty()).then(|| v.parse().unwrap_or_else(|_| panic!("{column} = {v:?}")))
+}
+
+/// The number at `path` (object keys, outermost first) of a JSON text as serde_json pretty-prints it, read
+/// with Rust's correctly rounded parser: serde_json's default one can be an ulp off, and these numbers are
+/// compared exactly. `None` for `null`. A one-key path must name a key that occurs once.
+fn json_number(text: &str, path: &[&str]) -> Option<f64> {
+    let mut rest = text;
+    for (i, key) in path.iter().enumerate() {
+        let needle = format!("\"{key}\": ");
+        if path.len() == 1 {
+            assert_eq!(rest.matches(&needle).count(), 1, "{key} is not unique");
+        }
+        let at = rest
+            .find(&needle)
+            .unwrap_or_else(|| panic!("no {key} in {text}"));
+        rest = &rest[at + needle.len()..];
+        if i + 1 < path.len() {
+            // The object the next key is in: up to its closing brace (these objects hold no others).
+            rest = &rest[..rest.find('}').expect("an object")];
+        }
+    }
+    let value = rest.split([',', '\n', '}']).next().unwrap().trim();
+    (value != "null").then(|| {
+        value
+            .parse()
+            .unwrap_or_else(|_| panic!("{path:?} = {value:?}"))
+    })
+}
+
+#[test]
+fn a_sweep_writes_its_report_independent_of_the_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let (one, out) = (dir.path().join("one"), dir.path().join("two"));
+    let (csv_one, rows) = sweep(&one, "1", &[]);
+    let (csv_two, _) = sweep(&out, "2", &[]);
+    assert_eq!(
+        csv_one, csv_two,
+        "sweep.csv differs between 1 and 2 threads"
+    );
+
+    for file in ["summary.json", "sweep.csv"] {
+        assert!(out.join(file).is_file(), "{file} missing");
+    }
+    for ext in ["png", "svg"] {
+        let path = out.join(format!("time_to_converge.{ext}"));
+        assert!(
+            std::fs::metadata(&path).is_ok_and(|m| m.len() > 1000),
+            "{} missing or empty",
+            path.display()
+        );
+    }
+    assert_eq!(rows.len(), N);
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row["k"], k.to_string());
+        assert_eq!(row["start"], format!("{SEED}:{k}"));
+        assert_eq!(row["collisions"], "0", "start {k} collided");
+        let clearance: f64 = row["min_clearance_m"].parse().unwrap();
+        assert!(clearance > 0.0, "start {k}: clearance {clearance}");
+    }
+    // Random starts: no two alike.
+    for a in 0..N {
+        for b in a + 1..N {
+            assert_ne!(rows[a]["q0_1_rad"], rows[b]["q0_1_rad"]);
+        }
+    }
+
+    // summary.json against the rows it summarises.
+    let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(summary["collisions"], 0);
+    assert_eq!(summary["options"]["n"], N);
+    let count =
+        |f: &dyn Fn(&BTreeMap<String, String>) -> bool| rows.iter().filter(|r| f(r)).count();
+    assert_eq!(
+        summary["reached_surface"]["count"],
+        count(&|r| time(r, "t_switch_s").is_some())
+    );
+    assert_eq!(
+        summary["converged"]["count"],
+        count(&|r| time(r, "t_converged_s").is_some())
+    );
+    assert_eq!(
+        summary["completed"]["count"],
+        count(&|r| r["outcome"] == "completed")
+    );
+    let failures: Vec<String> = rows
+        .iter()
+        .filter(|r| r["outcome"] != "completed")
+        .map(|r| r["start"].clone())
+        .collect();
+    assert_eq!(summary["failures"], serde_json::json!(failures));
+    let mut converge: Vec<f64> = rows
+        .iter()
+        .filter_map(|r| time(r, "t_converged_s"))
+        .collect();
+    converge.sort_by(f64::total_cmp);
+    if let Some(&max) = converge.last() {
+        assert_eq!(
+            json_number(&text, &["time_to_converge_s", "max"]),
+            Some(max)
+        );
+        let p50 = json_number(&text, &["time_to_converge_s", "p50"]).unwrap();
+        assert!(converge.contains(&p50) && p50 <= max);
+    }
+    let smallest = rows
+        .iter()
+        .map(|r| r["min_clearance_m"].parse::<f64>().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(
+        json_number(&text, &["min_clearance", "clearance_m"]),
+        Some(smallest)
+    );
+    // A run that completed had to reach the surface and converge first, in that order, and started in the
+    // singularity cell of the branch at p_d2 (the singularity factors keep every run in its cell).
+    for r in rows.iter().filter(|r| r["outcome"] == "completed") {
+        assert_eq!(
+            r["cell"], r["target_cell"],
+            "{} completed from another cell",
+            r["start"]
+        );
+        let (s, c, t) = (
+            time(r, "t_switch_s").unwrap(),
+            time(r, "t_converged_s").unwrap(),
+            time(r, "t_tracking_start_s").unwrap(),
+        );
+        assert!(0.0 < s && s < c && c < t, "{}: {s} {c} {t}", r["start"]);
+    }
+
+    // A failure and a completed start alone again.
+    let failed = rows.iter().find(|r| r["outcome"] != "completed");
+    let completed = rows.iter().find(|r| r["outcome"] == "completed");
+    let (Some(failed), Some(completed)) = (failed, completed) else {
+        panic!("seed {SEED} no longer gives both failed and completed starts: choose another");
+    };
+    rerun_matches(failed, dir.path().join("failed"), &[]);
+    rerun_matches(completed, dir.path().join("completed"), &[]);
+}
+
+/// `surfnav run --start-from-sweep S:K` gives row K's start, outcome and times.
+fn rerun_matches(row: &BTreeMap<String, String>, out: PathBuf, extra: &[&str]) {
+    let mut args = vec![
+        "run",
+        SCENARIO,
+        "--start-from-sweep",
+        &row["start"],
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let output = surfnav(&args);
+    succeeded(&output, "surfnav run --start-from-sweep");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.contains(&format!("sweep start {}: q(0) = ", row["start"]))
+            && stdout.contains(&format!("outcome {}\n", row["outcome"])),
+        "outcome {} not in: {stdout}",
+        row["outcome"]
+    );
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    for (key, column) in [
+        ("t_switch_s", "t_switch_s"),
+        ("t_converged_s", "t_converged_s"),
+        ("t_start_s", "t_tracking_start_s"),
+        ("sim_time_s", "sim_time_s"),
+        ("min_clearance_m", "min_clearance_m"),
+    ] {
+        assert_eq!(
+            json_number(&summary, &[key]),
+            time(row, column),
+            "{}: {column}",
+            row["start"]
+        );
+    }
+    // The log's first record is q(0).
+    let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
+    let mut reader = csv::Reader::from_reader(log.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let first = reader.records().next().unwrap().unwrap();
+    for j in 1..=6 {
+        let column = header
+            .iter()
+            .position(|h| h.starts_with(&format!("q{j}")))
+            .unwrap_or_else(|| panic!("no q{j} column in log.csv: {header:?}"));
+        let logged: f64 = first[column].parse().unwrap();
+        let swept: f64 = row[&format!("q0_{j}_rad")].parse().unwrap();
+        assert_eq!(logged, swept, "{}: q{j}(0)", row["start"]);
+    }
+}
+
+#[test]
+fn random_targets_are_drawn_per_start_and_rerun_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain = dir.path().join("plain");
+    let random = dir.path().join("random");
+    let (_, fixed) = sweep(&plain, "2", &[]);
+    let (_, rows) = sweep(&random, "2", &["--random-targets"]);
+    for (k, (a, b)) in fixed.iter().zip(&rows).enumerate() {
+        // The start is its own stream: the same q(0) with and without random targets.
+        for j in 1..=6 {
+            let c = format!("q0_{j}_rad");
+            assert_eq!(a[&c], b[&c], "start {k}: {c}");
+        }
+        assert_eq!(b["collisions"], "0", "start {k} collided");
+        assert_ne!(a["pd2_x_m"], b["pd2_x_m"], "start {k}: p_d2 not drawn");
+        let target_draws: u32 = b["target_draws"].parse().unwrap();
+        assert!(target_draws >= 1);
+    }
+    let row = rows
+        .iter()
+        .find(|r| r["outcome"] != "completed")
+        .unwrap_or(&rows[0]);
+    rerun_matches(row, dir.path().join("rerun"), &["--random-targets"]);
+}
+
+#[test]
+fn bad_arguments_are_one_line_errors_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let out_s = out.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["sweep", SCENARIO, "--n", "0", "--out", out_s], "--n"),
+        (
+            vec![
+                "sweep",
+                SCENARIO,
+                "--n",
+                "2",
+                "--threads",
+                "0",
+                "--out",
+                out_s,
+            ],
+            "--threads",
+        ),
+        (
+            vec!["run", SCENARIO, "--start-from-sweep", "1:x", "--out", out_s],
+            "--start-from-sweep",
+        ),
+        (
+            vec!["run", SCENARIO, "--start-from-sweep", "17", "--out", out_s],
+            "--start-from-sweep",
+        ),
+        (
+            vec!["run", SCENARIO, "--start-from-sweep=-1:3", "--out", out_s],
+            "--start-from-sweep",
+        ),
+        (
+            vec![
+                "sweep",
+                "/nonexistent/sweep.toml",
+                "--n",
+                "2",
+                "--out",
+                out_s,
+            ],
+            "/nonexistent/sweep.toml",
+        ),
+    ] {
+        let output = surfnav(&args);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(
+            stderr.trim_end().lines().count(),
+            1,
+            "{args:?}: not one line: {stderr}"
+        );
+        assert!(
+            stderr.contains(needle),
+            "{args:?}: `{stderr}` does not name `{needle}`"
+        );
+        assert!(!out.exists(), "{args:?}: wrote {}", out.display());
+    }
+}
