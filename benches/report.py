@@ -133,6 +133,36 @@ def read_criterion(target: Path, since: float | None) -> list[Bench]:
     return benches
 
 
+def read_skipped_ops() -> dict[str, dict[int, int]]:
+    """Per generated function, the ops each slot's `active` flag skips when 0 (`params[i]`: n of its doc
+    comment; the renderer's guarded blocks, codegen/src/guards.rs), by parameter index."""
+    skipped: dict[str, dict[int, int]] = {}
+    pattern = re.compile(r"/// Total ops: \d+[^\n]*?skipped[^\n]*?: ([^\n]*)\n(?:\s*///[^\n]*\n|\s*#\[.*\]\n)*\s*pub fn (\w+)")
+    for path in sorted((REPO / "generated" / "src").glob("*.rs")):
+        for slots, name in pattern.findall(path.read_text(encoding="utf-8")):
+            skipped[name] = {int(i): int(n) for i, n in re.findall(r"`params\[(\d+)\]`: (\d+)", slots)}
+    return skipped
+
+
+def unused_slot_flags(scenario: Path) -> list[int]:
+    """The parameter indices of the `active` flags the scenario leaves at 0: its obstacles and bad regions fill
+    the first slots of each family (src/navigation/params.rs), the rest are unused."""
+    try:
+        scene = tomllib.loads(scenario.read_text(encoding="utf-8"))
+        layout = json.loads((REPO / "codegen" / "tapes" / "index.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError) as error:
+        raise ReportError(f"{scenario}: {error}") from error
+    used = {"obstacle": len(scene.get("obstacles", [])), "bad_region": len(scene.get("bad_regions", []))}
+    flags = []
+    for block in layout["robots"][0]["params"]["blocks"]:
+        if block["name"] not in used:
+            continue
+        active = next(f for f in block["fields"] if f["name"] == "active")
+        for k in range(used[block["name"]], block["slots"]):
+            flags.append(block["offset"] + k * block["stride"] + active["offset"])
+    return flags
+
+
 def read_op_counts() -> dict[str, int]:
     """`Total ops: N` of every generated function, by name."""
     counts = {}
@@ -410,14 +440,24 @@ def cmd_write(args: argparse.Namespace) -> int:
         "per mode (src/controller.rs, steps 1–5; the Hessian of φ_tr only while mode B waits to start tracking):",
         "",
     ]
+    skipped = read_skipped_ops()
+    unused = unused_slot_flags(REPO / "scenarios" / "paper.toml")
     rows = []
     for mode, functions in STEP_FUNCTIONS.items():
         missing = [f for f in functions if f not in ops]
         if missing:
             raise ReportError(f"generated/src: no `Total ops` for {', '.join(missing)}")
         terms = " + ".join(f"{f.removeprefix('puma560_')} {ops[f]}" for f in functions)
-        rows.append([mode, terms, str(sum(ops[f] for f in functions))])
-    lines += table(["mode", "functions (ops)", "ops per step"], rows, "llr")
+        executed = sum(ops[f] - sum(skipped.get(f, {}).get(i, 0) for i in unused) for f in functions)
+        rows.append([mode, terms, str(sum(ops[f] for f in functions)), str(executed)])
+    lines += table(["mode", "functions (ops)", "ops per step", "run in the paper's scene"], rows, "llrr")
+    lines += [
+        "",
+        "The last column leaves out the guarded blocks of the obstacle and bad-region slots that "
+        "`scenarios/paper.toml` leaves unused (`params[i]` flags "
+        + ", ".join(str(i) for i in unused)
+        + "): the renderer puts each slot's arithmetic in a block that is skipped when its flag is 0.",
+    ]
     lines += ["", "Every generated function:", ""]
     lines += table(["function", "ops"], [[f"`{name}`", str(n)] for name, n in sorted(ops.items())], "lr")
     lines += [""]
