@@ -28,6 +28,6 @@ pub use navigator::{
 };
 pub use scalar::{Scalar, Vec3};
 pub use scene::{
-    Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, Mode, NavScene, NavigationError,
-    PerMode,
+    Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, Mode, NavScene,
+    NavigationError, PerMode,
 };

@@ -23,8 +23,8 @@ mod csvlog;
 mod figures;
 mod scene;
 mod series;
-pub mod sweep;
 mod style;
+pub mod sweep;
 mod table;
 
 use std::fs;

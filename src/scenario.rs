@@ -1120,7 +1120,8 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     };
     // Each proximity factor on its own at q(0), as for a sweep's starts: a family's product can be positive
     // with two of its factors negative.
-    let frames = crate::plant::PlantDynamics::frames(&crate::plant::GeneratedPuma560, &scenario.q0.q);
+    let frames =
+        crate::plant::PlantDynamics::frames(&crate::plant::GeneratedPuma560, &scenario.q0.q);
     scenario.check_each_factor(&frames, &scenario.q0)?;
     Ok(scenario)
 }

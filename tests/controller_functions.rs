@@ -33,7 +33,10 @@ fn paper_scenario_on_hand_written_functions_follows_the_generated_run() {
         }
     }
     eprintln!("largest |Δq| = {largest_q:e} rad, largest relative Δτ = {largest_tau:e}");
-    assert!(largest_q < 1e-10, "joint angles differ by {largest_q:e} rad");
+    assert!(
+        largest_q < 1e-10,
+        "joint angles differ by {largest_q:e} rad"
+    );
     assert!(
         largest_tau < 1e-8,
         "torques differ by {largest_tau:e} (relative)"

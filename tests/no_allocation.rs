@@ -49,7 +49,10 @@ fn controller_step_allocates_nothing_in_any_mode() {
     // The counter sees an allocation (else the assertion below could not fail).
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     drop(std::hint::black_box(Box::new([0_u8; 64])));
-    assert!(ALLOCATIONS.load(Ordering::Relaxed) > before, "the counting allocator is not in use");
+    assert!(
+        ALLOCATIONS.load(Ordering::Relaxed) > before,
+        "the counting allocator is not in use"
+    );
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios");
     let mut steps = [0_u64; 4];
     let mut allocations = [0_u64; 4];

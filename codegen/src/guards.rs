@@ -253,8 +253,10 @@ pub fn guard_slots(program: &mut Program) {
         }
         let mut escapes = Vec::new();
         for &i in &order[start..p] {
-            let read_after =
-                output_read[i] || readers[i].iter().any(|&r| position[r] >= p || position[r] < start);
+            let read_after = output_read[i]
+                || readers[i]
+                    .iter()
+                    .any(|&r| position[r] >= p || position[r] < start);
             if read_after {
                 escapes.extend(slots[i].as_ref().expect("present").defs());
             }
@@ -298,33 +300,7 @@ fn conditions(program: &Program) -> Vec<Operand> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn x(nz: usize) -> Operand {
-        Operand::Input { arg: 0, nz }
-    }
-
-    struct Builder(Program);
-
-    impl Builder {
-        fn new() -> Self {
-            Builder(Program {
-                stmts: Vec::new(),
-                outputs: Vec::new(),
-                next_var: 0,
-                blocks: Vec::new(),
-            })
-        }
-
-        fn op(&mut self, op: Op, args: &[Operand]) -> Operand {
-            let dst = self.0.fresh();
-            self.0.stmts.push(Stmt::Op {
-                dst,
-                op,
-                args: args.to_vec(),
-            });
-            Operand::Var(dst)
-        }
-    }
+    use crate::passes::tests::{Builder, x};
 
     /// Two masked slots (conditions x2 and x3) of a product, its derivative-like sum of masked terms, and
     /// an unmasked part; like `obstacles.masked` and what AD makes of it.

@@ -289,14 +289,14 @@ pub fn renumber(program: &mut Program) {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// Builds programs over one input `x` of three elements.
-    struct Builder(Program);
+    pub(crate) struct Builder(pub(crate) Program);
 
     impl Builder {
-        fn new() -> Self {
+        pub(crate) fn new() -> Self {
             Builder(Program {
                 stmts: Vec::new(),
                 outputs: Vec::new(),
@@ -305,7 +305,7 @@ mod tests {
             })
         }
 
-        fn op(&mut self, op: Op, args: &[Operand]) -> Operand {
+        pub(crate) fn op(&mut self, op: Op, args: &[Operand]) -> Operand {
             let dst = self.0.fresh();
             self.0.stmts.push(Stmt::Op {
                 dst,
@@ -315,13 +315,13 @@ mod tests {
             Operand::Var(dst)
         }
 
-        fn finish(mut self, outputs: &[Operand]) -> Program {
+        pub(crate) fn finish(mut self, outputs: &[Operand]) -> Program {
             self.0.outputs = vec![outputs.to_vec()];
             self.0
         }
     }
 
-    fn x(nz: usize) -> Operand {
+    pub(crate) fn x(nz: usize) -> Operand {
         Operand::Input { arg: 0, nz }
     }
 
