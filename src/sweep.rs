@@ -170,12 +170,21 @@ pub enum SweepError {
     },
 }
 
-/// Start `id` of the sweep of `scenario` (module documentation), with a random p_d2 if `random_targets`.
+/// Start `id` of the sweep of `scenario` (module documentation), with a random p_d2 if `random_targets`;
+/// with `in_target_cell`, only starts (and targets) whose q(0) is in the singularity cell of the branch at
+/// p_d2 ([`SingularityCell`]): the part of the free space where the navigation function can converge, and
+/// where the paper's "almost every initial condition" is to be checked.
 pub fn draw_start(
     scenario: &Scenario,
     id: StartId,
     random_targets: bool,
+    in_target_cell: bool,
 ) -> Result<DrawnStart, SweepError> {
+    let same_cell = |s: &Scenario| {
+        !in_target_cell
+            || SingularityCell::of(&s.arm, &s.q0.q)
+                == SingularityCell::of(&s.arm, &s.q_surface_target.q)
+    };
     let limits = scenario.arm.limits();
     let mut rng = start_rng(id, Stream::Start);
     let mut last = String::new();
@@ -186,10 +195,12 @@ pub fn draw_start(
             limits.q_min[i] + u * (limits.q_max[i] - limits.q_min[i])
         });
         match scenario.with_start(q) {
-            Ok(s) => {
+            // With random targets the cell is checked against the target drawn below.
+            Ok(s) if random_targets || same_cell(&s) => {
                 started = Some((s, draw));
                 break;
             }
+            Ok(_) => last = String::from("q(0) is outside the singularity cell of p_d2's branch"),
             Err(error) => last = error.to_string(),
         }
     }
@@ -221,6 +232,9 @@ pub fn draw_start(
             continue;
         }
         match started.with_surface_target(target) {
+            Ok(scenario) if !same_cell(&scenario) => {
+                last = String::from("q(0) is outside the singularity cell of p_d2's branch");
+            }
             Ok(scenario) => {
                 return Ok(DrawnStart {
                     id,
@@ -544,6 +558,8 @@ pub struct SweepOptions {
     pub seed: u64,
     /// Whether every start has its own random p_d2.
     pub random_targets: bool,
+    /// Whether starts are drawn only in the singularity cell of p_d2's branch ([`draw_start`]).
+    pub in_target_cell: bool,
     /// Threads of the pool; `None`: one per core.
     pub threads: Option<usize>,
 }
@@ -571,7 +587,8 @@ pub fn sweep(
                     seed: options.seed,
                     index,
                 };
-                let drawn = draw_start(scenario, id, options.random_targets)?;
+                let drawn =
+                    draw_start(scenario, id, options.random_targets, options.in_target_cell)?;
                 let result = StartResult::of(&drawn);
                 progress(&result);
                 Ok(result)
@@ -893,10 +910,11 @@ impl SweepReport {
                 format!(
                     "{n}, seed {}{}",
                     self.options.seed,
-                    if self.options.random_targets {
-                        ", random targets"
-                    } else {
-                        ""
+                    match (self.options.random_targets, self.options.in_target_cell) {
+                        (false, false) => "",
+                        (true, false) => ", random targets",
+                        (false, true) => ", in p_d2's singularity cell",
+                        (true, true) => ", random targets, in p_d2's singularity cell",
                     }
                 ),
             ),
@@ -974,10 +992,11 @@ impl SweepReport {
             out.push_str(&format!(
                 "failures ({}; rerun one with `surfnav run --start-from-sweep S:K{}`):\n",
                 s.failures.len(),
-                if self.options.random_targets {
-                    " --random-targets"
-                } else {
-                    ""
+                match (self.options.random_targets, self.options.in_target_cell) {
+                    (false, false) => "",
+                    (true, false) => " --random-targets",
+                    (false, true) => " --in-target-cell",
+                    (true, true) => " --random-targets --in-target-cell",
                 }
             ));
             out.push_str(&format!(
@@ -1118,13 +1137,13 @@ mod tests {
     #[test]
     fn an_accepted_start_passes_the_scenarios_checks_and_reaches_its_pose() {
         let scenario = Scenario::paper().unwrap();
-        let drawn = draw_start(&scenario, StartId { seed: 11, index: 4 }, false).unwrap();
+        let drawn = draw_start(&scenario, StartId { seed: 11, index: 4 }, false, false).unwrap();
         let s = &drawn.scenario;
         let p = s.arm.end_effector(&s.q0.q).translation.vector;
         assert!((p - s.start.position).norm() < 1e-12);
         assert!(s.belt.in_w_ext(s.belt.h_exact(&s.surface, &p)));
         // The same start again, from nothing but its id.
-        let again = draw_start(&scenario, drawn.id, false).unwrap();
+        let again = draw_start(&scenario, drawn.id, false, false).unwrap();
         assert_eq!(again.scenario.q0.q, s.q0.q);
         assert_eq!(again.start_draws, drawn.start_draws);
     }

@@ -291,6 +291,21 @@ fn random_targets_are_drawn_per_start_and_rerun_alone() {
 }
 
 #[test]
+fn starts_in_the_target_cell_are_all_in_it_and_rerun_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, rows) = sweep(&dir.path().join("cell"), "2", &["--in-target-cell"]);
+    for r in &rows {
+        assert_eq!(
+            r["cell"], r["target_cell"],
+            "{}: drawn outside p_d2's cell",
+            r["start"]
+        );
+        assert_eq!(r["collisions"], "0", "{} collided", r["start"]);
+    }
+    rerun_matches(&rows[0], dir.path().join("rerun"), &["--in-target-cell"]);
+}
+
+#[test]
 fn bad_arguments_are_one_line_errors_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");

@@ -28,6 +28,9 @@ pub(crate) struct RunArgs {
     /// With --start-from-sweep: that start's random surface target too (a sweep with --random-targets).
     #[arg(long, requires = "start_from_sweep")]
     random_targets: bool,
+    /// With --start-from-sweep: a sweep with --in-target-cell.
+    #[arg(long, requires = "start_from_sweep")]
+    in_target_cell: bool,
 }
 
 pub(crate) fn run(args: &RunArgs) -> Result<()> {
@@ -42,7 +45,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<()> {
         None => Scenario::paper().context("embedded paper scenario")?,
     };
     let scenario = match start {
-        Some(id) => draw_start(&scenario, id, args.random_targets)?.scenario,
+        Some(id) => draw_start(&scenario, id, args.random_targets, args.in_target_cell)?.scenario,
         None => scenario,
     };
     let result = simulation::run(&scenario)?;

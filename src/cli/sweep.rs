@@ -38,6 +38,10 @@ pub(crate) struct SweepArgs {
     /// Also draw each start's surface target p_d2 on the surface, outside the bad regions.
     #[arg(long)]
     random_targets: bool,
+    /// Draw only starts in the singularity cell of p_d2's branch: the part of the free space where the
+    /// navigation function can converge (a start in another cell never reaches p_d2).
+    #[arg(long)]
+    in_target_cell: bool,
     /// Worker threads [default: one per core].
     #[arg(long)]
     threads: Option<usize>,
@@ -58,6 +62,7 @@ pub(crate) fn run(args: &SweepArgs) -> Result<()> {
         n: args.n,
         seed: args.seed,
         random_targets: args.random_targets,
+        in_target_cell: args.in_target_cell,
         threads: args.threads,
     };
     // Hidden by indicatif itself when stderr is not a terminal.
