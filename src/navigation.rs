@@ -24,7 +24,8 @@ mod scene;
 pub use chain::{Frame, Poses};
 pub use laws::{SaddleTest, dissipative_force, saddle_set_p1};
 pub use navigator::{
-    BeltDistance, Factors, NQ, NavOutput, Navigator, SingularityMeasures, TrackingOutput,
+    Against, BeltDistance, Factors, NQ, NavOutput, Navigator, ProximityArgument, RobotPart,
+    SingularityMeasures, TrackingOutput,
 };
 pub use scalar::{Scalar, Vec3};
 pub use scene::{

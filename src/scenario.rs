@@ -55,7 +55,8 @@ use crate::model::{NQ, has_generated_code};
 use crate::monitor::{BadRegion, CollisionMonitor, Part, Target};
 use crate::navigation::params::NavParams;
 use crate::navigation::{
-    Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, NavScene, PerMode,
+    Against, Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, NavScene, Navigator,
+    PerMode, ProximityArgument,
 };
 use crate::robot::{Robot, RobotError};
 use crate::surface::{BeltZone, Ellipsoid, SurfaceError};
@@ -1120,9 +1121,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     };
     // Each proximity factor on its own at q(0), as for a sweep's starts: a family's product can be positive
     // with two of its factors negative.
-    let frames =
-        crate::plant::PlantDynamics::frames(&crate::plant::GeneratedPuma560, &scenario.q0.q);
-    scenario.check_each_factor(&frames, &scenario.q0)?;
+    scenario.check_each_factor(&scenario.q0)?;
     Ok(scenario)
 }
 
@@ -1297,8 +1296,8 @@ impl Scenario {
             &self.bad_regions,
         )
         .map_err(|error| invalid("robot.file", error.to_string()))?;
+        self.check_each_factor(&q0)?;
         let frames = crate::plant::GeneratedPuma560.frames(&q0.q);
-        self.check_each_factor(&frames, &q0)?;
         monitor.record(0.0, &frames.links, &frames.end_effector.translation.vector);
         if let Some((pair, m)) = monitor.global_minimum().filter(|(_, m)| m.clearance < 0.0) {
             return Err(invalid(
@@ -1320,62 +1319,27 @@ impl Scenario {
     /// Every proximity factor of β at a start on its own, not only each family's product: two factors of a
     /// family below zero make a positive product (two link spheres inside the surface read as free space),
     /// and the flow from there does not keep the arm out. The factors' arguments u of docs/navigation.md
-    /// ("Proximity factors"), each of which must be positive: every link sphere against every obstacle and
-    /// the surface, the end effector against every obstacle and bad region. (Joint limits are a product of
-    /// one factor per joint, within the limits by then; the singularity factors are squares.)
-    fn check_each_factor(
-        &self,
-        frames: &crate::plant::Frames<NQ>,
-        q0: &Solution,
-    ) -> Result<(), ScenarioError> {
-        // u = ‖A⁻¹Rᵀ(c − c_k)‖² − (1 + r/min(a))², the conservative ellipsoid factor.
-        let ellipsoid_u = |e: &Ellipsoid, c: &Vector3<f64>, r: f64| {
-            let a = e.semi_axes();
-            e.to_local(c).component_div(&a).norm_squared() - (1.0 + r / a.min()).powi(2)
-        };
-        let ee = frames.end_effector.translation.vector;
-        let spheres = self.robot.spheres.iter().enumerate().map(|(j, s)| {
-            let centre = (frames.links[s.link - 1] * nalgebra::Point3::from(s.center)).coords;
-            (format!("sphere {j}"), centre, s.radius, true)
-        });
-        let parts = spheres.chain(std::iter::once((
-            String::from("the end effector"),
-            ee,
-            0.0,
-            false,
-        )));
-        for (part, centre, radius, is_sphere) in parts {
-            let against = self
-                .obstacles
-                .iter()
-                .enumerate()
-                .map(|(k, o)| (format!("obstacle {k}"), ellipsoid_u(o, &centre, radius)))
-                .chain(is_sphere.then(|| {
-                    (
-                        String::from("the surface"),
-                        ellipsoid_u(&self.surface, &centre, radius),
-                    )
-                }));
-            for (what, u) in against {
-                if u.is_nan() || u <= 0.0 {
-                    return Err(invalid(
-                        "targets.start",
-                        format!(
-                            "the arm at q(0) = {:?} is outside the free space: {part}'s factor against {what} \
-                             has u = {u:.3e} <= 0",
-                            q0.q.as_slice()
-                        ),
-                    ));
-                }
-            }
-        }
-        for (k, b) in self.bad_regions.iter().enumerate() {
-            let u = (ee - b.centre).norm_squared() / (b.radius * b.radius) - 1.0;
+    /// ("Proximity factors", [`Navigator::proximity_arguments`]), each of which must be positive: every link
+    /// sphere against every obstacle and the surface, the end effector against every obstacle and bad
+    /// region. (Joint limits are a product of one factor per joint, within the limits by then; the
+    /// singularity factors are squares.)
+    fn check_each_factor(&self, q0: &Solution) -> Result<(), ScenarioError> {
+        // The robot and the scene passed these checks when the scenario was read.
+        let navigator = Navigator::new(&self.robot, &self.scene)
+            .map_err(|error| invalid("robot.file", error.to_string()))?;
+        for ProximityArgument { part, against, u } in navigator.proximity_arguments(&q0.q) {
             if u.is_nan() || u <= 0.0 {
-                return Err(invalid(
-                    "targets.start",
-                    format!("the end effector at q(0) is inside bad region {k} (u = {u:.3e})"),
-                ));
+                let message = match against {
+                    Against::BadRegion(k) => {
+                        format!("the end effector at q(0) is inside bad region {k} (u = {u:.3e})")
+                    }
+                    _ => format!(
+                        "the arm at q(0) = {:?} is outside the free space: {part}'s factor against \
+                         {against} has u = {u:.3e} <= 0",
+                        q0.q.as_slice()
+                    ),
+                };
+                return Err(invalid("targets.start", message));
             }
         }
         Ok(())

@@ -10,7 +10,9 @@
 
 use surfnav_casadi_c as casadi;
 
-use super::functions::{BeltDistance, ControlFunctions, DynamicsSet, NavField, TrackingField};
+use super::functions::{
+    BeltDistance, ControlFunctions, DynamicsSet, NavField, TrackingField, surface_field,
+};
 use crate::model::NQ;
 use crate::navigation::params::NP;
 
@@ -97,13 +99,7 @@ impl ControlFunctions for CasadiC {
     ) -> NavField {
         self.nav_surface
             .call(q, qd, f_t, params)
-            .map_or(NAV_FAILED, |o| NavField {
-                phi: o.phi,
-                grad: o.grad,
-                f: o.f,
-                df_dq_qd: o.df_dq_qd,
-                h: o.h,
-            })
+            .map_or(NAV_FAILED, surface_field)
     }
 
     #[inline]

@@ -27,6 +27,17 @@ pub type NavField = generated::Puma560NavApproachOutput;
 /// φ_tr, ∇φ_tr, φ_t, f_tr, (∂f_tr/∂q)q̇, ∂f_tr/∂t and h (the generated `puma560_nav_tracking`).
 pub type TrackingField = generated::Puma560NavTrackingOutput;
 
+/// `nav_surface`'s output as a [`NavField`]: the same fields as `nav_approach`'s.
+pub(super) fn surface_field(o: generated::Puma560NavSurfaceOutput) -> NavField {
+    NavField {
+        phi: o.phi,
+        grad: o.grad,
+        f: o.f,
+        df_dq_qd: o.df_dq_qd,
+        h: o.h,
+    }
+}
+
 /// What the switched controller evaluates in one period (src/controller.rs, steps 1–5). `params` is the
 /// navigation functions' parameter vector (layout `surfnav_generated::puma560_params`); `f_t` the
 /// dissipative input of the fields (F_T/K, see the controller's "Dissipation").
@@ -107,14 +118,7 @@ impl ControlFunctions for Generated {
         f_t: &[f64; NQ],
         params: &[f64; NP],
     ) -> NavField {
-        let o = generated::puma560_nav_surface(q, qd, f_t, params);
-        NavField {
-            phi: o.phi,
-            grad: o.grad,
-            f: o.f,
-            df_dq_qd: o.df_dq_qd,
-            h: o.h,
-        }
+        surface_field(generated::puma560_nav_surface(q, qd, f_t, params))
     }
 
     #[inline]

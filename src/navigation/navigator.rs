@@ -117,6 +117,57 @@ pub struct SingularityMeasures {
     pub shoulder: f64,
 }
 
+/// A part of the robot in a proximity factor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RobotPart {
+    /// The robot file's sphere j (0-based, in the file's order).
+    Sphere(usize),
+    /// The end effector, a point.
+    EndEffector,
+}
+
+/// What a proximity factor keeps a robot part away from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Against {
+    /// Obstacle k (0-based, in the scene's order).
+    Obstacle(usize),
+    /// The surface ellipsoid.
+    Surface,
+    /// Bad region k (0-based).
+    BadRegion(usize),
+}
+
+impl std::fmt::Display for RobotPart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RobotPart::Sphere(j) => write!(f, "sphere {j}"),
+            RobotPart::EndEffector => f.write_str("the end effector"),
+        }
+    }
+}
+
+impl std::fmt::Display for Against {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Against::Obstacle(k) => write!(f, "obstacle {k}"),
+            Against::Surface => f.write_str("the surface"),
+            Against::BadRegion(k) => write!(f, "bad region {k}"),
+        }
+    }
+}
+
+/// One proximity factor's argument u at a configuration ([`Navigator::proximity_arguments`]): positive
+/// clear, 0 on contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProximityArgument {
+    /// The robot part.
+    pub part: RobotPart,
+    /// What it is kept away from.
+    pub against: Against,
+    /// u of docs/navigation.md ("Proximity factors").
+    pub u: f64,
+}
+
 /// An ellipsoid prepared for the clearance u = ‖A⁻¹Rᵀ(x − c)‖² − (1 + r/min(a))² of every robot sphere.
 #[derive(Debug, Clone)]
 struct EllipsoidMetric {
@@ -476,6 +527,47 @@ impl Navigator {
             h: self.belt_h(&p),
             p: Vector3::from(p),
         }
+    }
+
+    /// The argument u of every ellipsoid and bad-region factor at q, each on its own (docs/navigation.md,
+    /// "Proximity factors"), in the order of the factors: each robot sphere against every obstacle then the
+    /// surface, then the end effector against every obstacle and every bad region. A family's product can
+    /// be positive with two of its factors negative; a start must have every u > 0.
+    pub fn proximity_arguments(&self, q: &SVector<f64, NQ>) -> Vec<ProximityArgument> {
+        let poses = self.arm.poses(&<[f64; NQ]>::from(*q));
+        let mut arguments = Vec::new();
+        for (j, (link, center)) in self.spheres.iter().enumerate() {
+            let c = poses.frames[*link - 1].point(center);
+            for (k, obstacle) in self.obstacles.iter().enumerate() {
+                arguments.push(ProximityArgument {
+                    part: RobotPart::Sphere(j),
+                    against: Against::Obstacle(k),
+                    u: obstacle.clearance(&c, obstacle.grown2[j]),
+                });
+            }
+            let m = &self.surface_metric;
+            arguments.push(ProximityArgument {
+                part: RobotPart::Sphere(j),
+                against: Against::Surface,
+                u: m.clearance(&c, m.grown2[j]),
+            });
+        }
+        let p = poses.end_effector.origin;
+        for (k, obstacle) in self.obstacles.iter().enumerate() {
+            arguments.push(ProximityArgument {
+                part: RobotPart::EndEffector,
+                against: Against::Obstacle(k),
+                u: obstacle.clearance(&p, 1.0),
+            });
+        }
+        for (k, region) in self.bad_regions.iter().enumerate() {
+            arguments.push(ProximityArgument {
+                part: RobotPart::EndEffector,
+                against: Against::BadRegion(k),
+                u: norm2(&sub_const(&p, &region.center)) * region.inverse_radius2 - 1.0,
+            });
+        }
+        arguments
     }
 
     /// s_w², s_e and s_s at q (docs/navigation.md, "Proximity factors").
@@ -903,5 +995,57 @@ mod tests {
         let p = navigator.belt_distance(&q).p;
         let u = ((p - Vector3::new(0.3, 0.1, 0.2)).norm_squared() / 0.05_f64.powi(2)) - 1.0;
         assert!((factors.bad_regions - u.tanh()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn proximity_arguments_multiply_into_the_factor_products() {
+        // The paper's scene, two obstacles and three bad regions: each family's factors, tanh(u/s) of the
+        // arguments one by one, multiply into the product the navigation functions use.
+        let scenario = crate::scenario::Scenario::paper().unwrap();
+        let navigator = Navigator::new(&scenario.robot, &scenario.scene).unwrap();
+        let s = &scenario.scene.scales;
+        for q in [
+            scenario.q0.q,
+            scenario.q_surface_target.q,
+            SVector::<f64, NQ>::from([0.3, 1.0, -2.0, 0.5, 0.8, 0.1]),
+        ] {
+            let arguments = navigator.proximity_arguments(&q);
+            let count =
+                |pick: fn(&Against) -> bool| arguments.iter().filter(|a| pick(&a.against)).count();
+            let spheres = scenario.robot.spheres.len();
+            assert_eq!(
+                count(|a| matches!(a, Against::Obstacle(_))),
+                2 * (spheres + 1)
+            );
+            assert_eq!(count(|a| matches!(a, Against::Surface)), spheres);
+            assert_eq!(count(|a| matches!(a, Against::BadRegion(_))), 3);
+            let product = |pick: fn(&Against) -> bool, scale: f64| {
+                arguments
+                    .iter()
+                    .filter(|a| pick(&a.against))
+                    .map(|a| (a.u / scale).tanh())
+                    .product::<f64>()
+            };
+            let factors = navigator.factors(&q);
+            for (got, want) in [
+                (
+                    product(|a| matches!(a, Against::Obstacle(_)), s.obstacle),
+                    factors.obstacles,
+                ),
+                (
+                    product(|a| matches!(a, Against::Surface), s.surface),
+                    factors.surface,
+                ),
+                (
+                    product(|a| matches!(a, Against::BadRegion(_)), s.bad_region),
+                    factors.bad_regions,
+                ),
+            ] {
+                assert!(
+                    (got - want).abs() <= 1e-14 * want.abs().max(1e-300),
+                    "{got} vs {want}"
+                );
+            }
+        }
     }
 }
