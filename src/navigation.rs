@@ -24,8 +24,8 @@ mod scene;
 pub use chain::{Frame, Poses};
 pub use laws::{SaddleTest, dissipative_force, saddle_set_p1};
 pub use navigator::{
-    Against, BeltDistance, Factors, NQ, NavOutput, Navigator, ProximityArgument, RobotPart,
-    SingularityMeasures, TrackingOutput,
+    BeltDistance, Factors, NQ, NavOutput, Navigator, ProximityArgument, SingularityMeasures,
+    TrackingOutput,
 };
 pub use scalar::{Scalar, Vec3};
 pub use scene::{

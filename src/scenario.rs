@@ -55,8 +55,8 @@ use crate::model::{NQ, has_generated_code};
 use crate::monitor::{BadRegion, CollisionMonitor, Part, Target};
 use crate::navigation::params::NavParams;
 use crate::navigation::{
-    Against, Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, NavScene, Navigator,
-    PerMode, ProximityArgument,
+    Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, NavScene, Navigator, PerMode,
+    ProximityArgument,
 };
 use crate::robot::{Robot, RobotError};
 use crate::surface::{BeltZone, Ellipsoid, SurfaceError};
@@ -1327,16 +1327,18 @@ impl Scenario {
         // The robot and the scene passed these checks when the scenario was read.
         let navigator = Navigator::new(&self.robot, &self.scene)
             .map_err(|error| invalid("robot.file", error.to_string()))?;
-        for ProximityArgument { part, against, u } in navigator.proximity_arguments(&q0.q) {
+        for ProximityArgument { pair, u } in navigator.proximity_arguments(&q0.q) {
             if u.is_nan() || u <= 0.0 {
-                let message = match against {
-                    Against::BadRegion(k) => {
+                let message = match pair.target {
+                    Target::BadRegion(k) => {
                         format!("the end effector at q(0) is inside bad region {k} (u = {u:.3e})")
                     }
                     _ => format!(
-                        "the arm at q(0) = {:?} is outside the free space: {part}'s factor against \
-                         {against} has u = {u:.3e} <= 0",
-                        q0.q.as_slice()
+                        "the arm at q(0) = {:?} is outside the free space: {}'s factor against {} \
+                         has u = {u:.3e} <= 0",
+                        q0.q.as_slice(),
+                        pair.part,
+                        pair.target
                     ),
                 };
                 return Err(invalid("targets.start", message));

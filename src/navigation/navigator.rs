@@ -32,6 +32,7 @@ use super::scalar::{
 };
 use super::scene::{EllipsoidShape, FactorScales, Mode, NavScene, NavigationError, PerMode};
 use crate::arm::SerialArm;
+use crate::monitor::{Pair, Part, Target};
 use crate::robot::Robot;
 use crate::surface::{CENTRE_REGULARISER, newton_foot};
 
@@ -117,53 +118,12 @@ pub struct SingularityMeasures {
     pub shoulder: f64,
 }
 
-/// A part of the robot in a proximity factor.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RobotPart {
-    /// The robot file's sphere j (0-based, in the file's order).
-    Sphere(usize),
-    /// The end effector, a point.
-    EndEffector,
-}
-
-/// What a proximity factor keeps a robot part away from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Against {
-    /// Obstacle k (0-based, in the scene's order).
-    Obstacle(usize),
-    /// The surface ellipsoid.
-    Surface,
-    /// Bad region k (0-based).
-    BadRegion(usize),
-}
-
-impl std::fmt::Display for RobotPart {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            RobotPart::Sphere(j) => write!(f, "sphere {j}"),
-            RobotPart::EndEffector => f.write_str("the end effector"),
-        }
-    }
-}
-
-impl std::fmt::Display for Against {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Against::Obstacle(k) => write!(f, "obstacle {k}"),
-            Against::Surface => f.write_str("the surface"),
-            Against::BadRegion(k) => write!(f, "bad region {k}"),
-        }
-    }
-}
-
 /// One proximity factor's argument u at a configuration ([`Navigator::proximity_arguments`]): positive
-/// clear, 0 on contact.
+/// clear, 0 on contact; for the pair the collision monitor names the same way.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProximityArgument {
-    /// The robot part.
-    pub part: RobotPart,
-    /// What it is kept away from.
-    pub against: Against,
+    /// The robot part and what it is kept away from.
+    pub pair: Pair,
     /// u of docs/navigation.md ("Proximity factors").
     pub u: f64,
 }
@@ -535,37 +495,33 @@ impl Navigator {
     /// be positive with two of its factors negative; a start must have every u > 0.
     pub fn proximity_arguments(&self, q: &SVector<f64, NQ>) -> Vec<ProximityArgument> {
         let poses = self.arm.poses(&<[f64; NQ]>::from(*q));
+        let argument = |part, target, u| ProximityArgument {
+            pair: Pair { part, target },
+            u,
+        };
         let mut arguments = Vec::new();
-        for (j, (link, center)) in self.spheres.iter().enumerate() {
+        for (index, (link, center)) in self.spheres.iter().enumerate() {
+            let part = Part::Sphere { index, link: *link };
             let c = poses.frames[*link - 1].point(center);
             for (k, obstacle) in self.obstacles.iter().enumerate() {
-                arguments.push(ProximityArgument {
-                    part: RobotPart::Sphere(j),
-                    against: Against::Obstacle(k),
-                    u: obstacle.clearance(&c, obstacle.grown2[j]),
-                });
+                let u = obstacle.clearance(&c, obstacle.grown2[index]);
+                arguments.push(argument(part, Target::Obstacle(k), u));
             }
             let m = &self.surface_metric;
-            arguments.push(ProximityArgument {
-                part: RobotPart::Sphere(j),
-                against: Against::Surface,
-                u: m.clearance(&c, m.grown2[j]),
-            });
+            arguments.push(argument(
+                part,
+                Target::Surface,
+                m.clearance(&c, m.grown2[index]),
+            ));
         }
         let p = poses.end_effector.origin;
         for (k, obstacle) in self.obstacles.iter().enumerate() {
-            arguments.push(ProximityArgument {
-                part: RobotPart::EndEffector,
-                against: Against::Obstacle(k),
-                u: obstacle.clearance(&p, 1.0),
-            });
+            let u = obstacle.clearance(&p, 1.0);
+            arguments.push(argument(Part::EndEffector, Target::Obstacle(k), u));
         }
         for (k, region) in self.bad_regions.iter().enumerate() {
-            arguments.push(ProximityArgument {
-                part: RobotPart::EndEffector,
-                against: Against::BadRegion(k),
-                u: norm2(&sub_const(&p, &region.center)) * region.inverse_radius2 - 1.0,
-            });
+            let u = norm2(&sub_const(&p, &region.center)) * region.inverse_radius2 - 1.0;
+            arguments.push(argument(Part::EndEffector, Target::BadRegion(k), u));
         }
         arguments
     }
@@ -1010,34 +966,35 @@ mod tests {
             SVector::<f64, NQ>::from([0.3, 1.0, -2.0, 0.5, 0.8, 0.1]),
         ] {
             let arguments = navigator.proximity_arguments(&q);
-            let count =
-                |pick: fn(&Against) -> bool| arguments.iter().filter(|a| pick(&a.against)).count();
+            let count = |pick: fn(&Target) -> bool| {
+                arguments.iter().filter(|a| pick(&a.pair.target)).count()
+            };
             let spheres = scenario.robot.spheres.len();
             assert_eq!(
-                count(|a| matches!(a, Against::Obstacle(_))),
+                count(|a| matches!(a, Target::Obstacle(_))),
                 2 * (spheres + 1)
             );
-            assert_eq!(count(|a| matches!(a, Against::Surface)), spheres);
-            assert_eq!(count(|a| matches!(a, Against::BadRegion(_))), 3);
-            let product = |pick: fn(&Against) -> bool, scale: f64| {
+            assert_eq!(count(|a| matches!(a, Target::Surface)), spheres);
+            assert_eq!(count(|a| matches!(a, Target::BadRegion(_))), 3);
+            let product = |pick: fn(&Target) -> bool, scale: f64| {
                 arguments
                     .iter()
-                    .filter(|a| pick(&a.against))
+                    .filter(|a| pick(&a.pair.target))
                     .map(|a| (a.u / scale).tanh())
                     .product::<f64>()
             };
             let factors = navigator.factors(&q);
             for (got, want) in [
                 (
-                    product(|a| matches!(a, Against::Obstacle(_)), s.obstacle),
+                    product(|a| matches!(a, Target::Obstacle(_)), s.obstacle),
                     factors.obstacles,
                 ),
                 (
-                    product(|a| matches!(a, Against::Surface), s.surface),
+                    product(|a| matches!(a, Target::Surface), s.surface),
                     factors.surface,
                 ),
                 (
-                    product(|a| matches!(a, Against::BadRegion(_)), s.bad_region),
+                    product(|a| matches!(a, Target::BadRegion(_)), s.bad_region),
                     factors.bad_regions,
                 ),
             ] {
