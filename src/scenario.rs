@@ -103,6 +103,15 @@ pub enum ScenarioError {
     /// The robot file could not be used.
     #[error("robot.file: {0}")]
     Robot(#[from] RobotError),
+    /// The start cannot finish its task: p_d2 has no usable inverse-kinematics solution in the singularity
+    /// cell of q(0) (no run leaves its cell, so the run is refused before it moves).
+    #[error("targets.start: q(0) is in singularity cell {cell}, where p_d2 has no usable solution: {reason}")]
+    Unreachable {
+        /// The cell of q(0), as the sweep writes it (`+-+`: shoulder, elbow, wrist signs).
+        cell: String,
+        /// Why no solution in that cell is usable (none exists, joint limits, collision, clearance).
+        reason: String,
+    },
     /// An error in a scenario file, with the file's path.
     #[error("{}: {error}", path.display())]
     InFile {
