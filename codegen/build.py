@@ -256,6 +256,11 @@ SCENARIO = {
     "target_surface_zyz": (math.pi - 1.03, 0.50, -(math.pi - 1.03)),
     "weight_orientation": 0.3,  # ours (m²)
     "weight_normal": 1.0,  # the paper's eq. (5)
+    # The joint-space term of γ_Φ and γ_B (ours): q* the paper's p_d2 branch, weights distinct per joint so
+    # that the golden vectors check each one's index.
+    "joint_target": (0.578, -0.472, 0.078, -0.150, 0.887, 0.910),
+    "weight_joint_approach": (0.05, 0.06, 0.07, 0.08, 0.09, 0.10),
+    "weight_joint_surface": (0.0, 0.0, 0.0, 0.02, 0.03, 0.04),
     "gain": 10.0,  # ours, every mode
     "epsilon_tracking": 0.01,  # the paper's ε
 }
@@ -366,6 +371,7 @@ class Scenario:
             "tracking_rotation": rotation(surface_target),
             "weight_orientation": sc["weight_orientation"],
             "weight_normal": sc["weight_normal"],
+            **{key: sc[key] for key in ("joint_target", "weight_joint_approach", "weight_joint_surface")},
             **{f"gain_{mode}": sc["gain"] for mode in ("approach", "surface", "tracking")},
             "epsilon_tracking": sc["epsilon_tracking"],
         }

@@ -85,6 +85,7 @@
 #[cfg(feature = "casadi-c")]
 pub mod casadi;
 mod functions;
+mod shaping;
 
 pub use functions::{
     BeltDistance, ControlFunctions, DynamicsSet, Generated, HandWritten, NavField, TrackingField,
@@ -188,6 +189,8 @@ pub struct Controller<F = Generated> {
     stiffness: f64,
     c: PerMode<f64>,
     gain: PerMode<f64>,
+    speed_limit: PerMode<f64>,
+    barrier: bool,
     tau_max: [f64; NQ],
     approach_target: Pose,
     surface_target: Pose,
@@ -241,6 +244,8 @@ impl<F: ControlFunctions> Controller<F> {
             stiffness: scenario.surface.stiffness(),
             c: scenario.control.c,
             gain: scenario.scene.gain,
+            speed_limit: scenario.control.speed_limit,
+            barrier: scenario.control.barrier,
             tau_max: limits.tau_max,
             approach_target: scenario.approach_target,
             surface_target: scenario.surface_target,
@@ -446,11 +451,26 @@ impl<F: ControlFunctions> Controller<F> {
                     self.functions
                         .nav_surface(&q, &qd, &f_t_array, &self.params)
                 };
-                let (phi, grad, f, df) = (o.phi[0], o.grad, o.f, o.df_dq_qd);
-                let (f, g) = (Vec6::from(f), Vec6::from(grad) - f_t);
+                let gain = self.gain.get(self.mode);
+                let (mut phi, mut grad) = (o.phi[0], Vec6::from(o.grad));
+                let (mut f0, mut df0) = (Vec6::from(o.f), Vec6::from(o.df_dq_qd));
+                if self.barrier {
+                    // φ ≥ 1 leaves NaN, which the check below turns into a navigation fault.
+                    (phi, grad, f0, df0) =
+                        shaping::log_barrier(phi, &grad, &df0, &m.qd, &f_t, gain)
+                            .unwrap_or((f64::NAN, grad, f0, df0));
+                }
+                let (f, df) = shaping::speed_bounded(
+                    &grad,
+                    &f0,
+                    &df0,
+                    gain,
+                    self.speed_limit.get(self.mode),
+                );
+                let g = grad - f_t;
                 let c = self.c.get(self.mode);
                 // Law (8).
-                (phi, f, -c * (m.qd - f) + Vec6::from(df) - g)
+                (phi, f, -c * (m.qd - f) + df - g)
             }
             Mode::Tracking => {
                 let o = self.functions.nav_tracking(
@@ -497,13 +517,15 @@ impl<F: ControlFunctions> Controller<F> {
         // τ = B u + C q̇ + g + Jᵀ F.
         let b = Mat6::from_column_slice(&dynamics.b);
         let j = SMatrix::<f64, 6, NQ>::from_column_slice(&dynamics.j);
-        let tau = b * u + Vec6::from(dynamics.c) + Vec6::from(dynamics.g) + j.tr_mul(&wrench);
-        if !tau.iter().all(|x| x.is_finite()) {
+        let bu = b * u;
+        let rest = Vec6::from(dynamics.c) + Vec6::from(dynamics.g) + j.tr_mul(&wrench);
+        if !(bu + rest).iter().all(|x| x.is_finite()) {
             // Finite terms can still sum to ∞ − ∞ (q̇ near f64::MAX passes no range check of its own
             // when the sensor limits are set that wide): never clip a NaN into the actuators.
             return self.safe_torque(m, faults | FaultSet::NAVIGATION, &m.qd);
         }
-        let (tau, saturated) = self.saturate(tau);
+        // Within tau_max by shortening B u as a whole (module documentation, "Torque limits").
+        let (tau, saturated) = shaping::scale_to_limits(&bu, &rest, &self.tau_max);
         self.status.saturated = saturated;
         Torque(tau)
     }

@@ -29,6 +29,6 @@ pub use navigator::{
 };
 pub use scalar::{Scalar, Vec3};
 pub use scene::{
-    Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, Mode, NavScene,
+    Ball, EllipsoidShape, FactorScales, JointTerm, KAPPA_MIN, KAPPA_MIN_REASON, Mode, NavScene,
     NavigationError, PerMode,
 };

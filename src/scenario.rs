@@ -54,7 +54,10 @@ use crate::log::{DrawnEllipsoid, WorldGeometry};
 use crate::model::{NQ, has_generated_code};
 use crate::monitor::{BadRegion, CollisionMonitor, Part, Target};
 use crate::navigation::params::NavParams;
+use crate::sweep::SingularityCell;
+use surfnav_generated::puma560_params as layout;
 use crate::navigation::{
+    JointTerm,
     Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, NavScene, Navigator, PerMode,
     ProximityArgument,
 };
@@ -251,6 +254,16 @@ struct NavigationSection {
     weight_normal: f64,
     epsilon: f64,
     scales: ScalesSection,
+    joint_weight: Option<JointWeightSection>,
+}
+
+/// `navigation.joint_weight`: w_q,i of the joint term of γ_Φ and γ_B, one per joint (absent: zeros, the
+/// paper's γ).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JointWeightSection {
+    approach: Vec<f64>,
+    surface: Vec<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -259,6 +272,16 @@ struct ControlSection {
     c: PerModeFile,
     rate_hz: f64,
     substeps: usize,
+    speed_limit: Option<SpeedLimitFile>,
+    barrier: Option<bool>,
+}
+
+/// `control.speed_limit`: v of the speed-bounded fields of modes Φ and B, rad/s.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SpeedLimitFile {
+    approach: f64,
+    surface: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -341,6 +364,12 @@ pub struct Control {
     pub approach_max: f64,
     /// Longest mode B may last (to convergence and, with tracking, the start of it), s.
     pub surface_max: f64,
+    /// v of the speed-bounded field f = −K·k·g of modes Φ and B (src/controller/shaping.rs), rad/s; ∞
+    /// (no `control.speed_limit`) is the paper's f = −K·g. Tracking is never bounded.
+    pub speed_limit: PerMode<f64>,
+    /// Whether modes Φ and B steer on the barrier P = −ln(1 − φ) instead of φ (src/controller/shaping.rs;
+    /// `control.barrier`, default false: the paper's φ).
+    pub barrier: bool,
 }
 
 /// When mode B has converged, and the saddle-point test's ε₀ (Remark 1).
@@ -391,8 +420,12 @@ pub struct Scenario {
     pub start: Pose,
     /// q(0), the chosen branch of p(0).
     pub q0: Solution,
-    /// The branch at p_d2 that q(0) was chosen with.
+    /// The branch at p_d2 that q(0) was chosen with: q* of the navigation functions' joint term, always in
+    /// q(0)'s singularity cell ([`Scenario::branch_in_cell`]).
     pub q_surface_target: Solution,
+    /// Every inverse-kinematics solution of p_d2 within the joint limits (the candidates for
+    /// `q_surface_target` when the start changes).
+    pub surface_target_solutions: Vec<Solution>,
     /// p_d1 and R_d1.
     pub approach_target: Pose,
     /// p_d2 and R_d2.
@@ -889,6 +922,33 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     let weight_orientation = positive("navigation.weight_orientation", n.weight_orientation)?;
     let weight_normal = positive("navigation.weight_normal", n.weight_normal)?;
     let epsilon = positive("navigation.epsilon", n.epsilon)?;
+    let joint_weights = |field: &str, w: Option<&Vec<f64>>| -> Result<[f64; NQ], ScenarioError> {
+        let Some(w) = w else {
+            return Ok([0.0; NQ]);
+        };
+        if w.len() != NQ {
+            return Err(invalid(
+                field,
+                format!("expected {NQ} weights, one per joint, got {}", w.len()),
+            ));
+        }
+        let mut out = [0.0; NQ];
+        for (i, x) in w.iter().enumerate() {
+            out[i] = non_negative(&format!("{field}[{i}]"), *x)?;
+        }
+        Ok(out)
+    };
+    let joint = JointTerm {
+        target: [0.0; NQ],
+        approach: joint_weights(
+            "navigation.joint_weight.approach",
+            n.joint_weight.as_ref().map(|j| &j.approach),
+        )?,
+        surface: joint_weights(
+            "navigation.joint_weight.surface",
+            n.joint_weight.as_ref().map(|j| &j.surface),
+        )?,
+    };
 
     // Tracking.
     let tracking = match &file.tracking {
@@ -975,6 +1035,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         kappa,
         gain,
         epsilon_tracking: epsilon,
+        joint,
     };
     scene
         .validate()
@@ -1002,6 +1063,15 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         },
         approach_max: positive("phases.approach_max_s", file.phases.approach_max_s)?,
         surface_max: positive("phases.surface_max_s", file.phases.surface_max_s)?,
+        speed_limit: match &c.speed_limit {
+            None => PerMode::all(f64::INFINITY),
+            Some(v) => PerMode {
+                approach: positive("control.speed_limit.approach", v.approach)?,
+                surface: positive("control.speed_limit.surface", v.surface)?,
+                tracking: f64::INFINITY,
+            },
+        },
+        barrier: c.barrier.unwrap_or(false),
     };
     let cv = &file.convergence;
     let convergence = Convergence {
@@ -1097,6 +1167,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         }
     }
 
+    let surface_target_solutions = ik::solutions(&arm, &surface_target);
     let world = WorldGeometry {
         surface: drawn_surface,
         obstacles: drawn_obstacles,
@@ -1120,6 +1191,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         start,
         q0,
         q_surface_target,
+        surface_target_solutions,
         approach_target,
         surface_target,
         tracking,
@@ -1131,6 +1203,9 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     // Each proximity factor on its own at q(0), as for a sweep's starts: a family's product can be positive
     // with two of its factors negative.
     scenario.check_each_factor(&scenario.q0)?;
+    let mut scenario = scenario;
+    let branch = scenario.branch_in_cell(&scenario.q0.q)?;
+    scenario.set_surface_branch(branch);
     Ok(scenario)
 }
 
@@ -1244,6 +1319,75 @@ fn joints(q: &nalgebra::SVector<f64, NQ>) -> String {
 // `build` makes of the file's p(0) and p_d2, made again of the new ones.
 
 impl Scenario {
+    /// The branch of p_d2 a run from `q0` can converge to: no run leaves its singularity cell (the
+    /// singularity factors vanish on the cell's boundary), so among p_d2's solutions in q0's cell, those
+    /// keeping [`BranchCriteria::default`] and clear of every obstacle and the surface, the closest to q0 in
+    /// joint space. [`ScenarioError::Unreachable`] (the cell and why) if there is none.
+    pub fn branch_in_cell(
+        &self,
+        q0: &nalgebra::SVector<f64, NQ>,
+    ) -> Result<Solution, ScenarioError> {
+        let cell = SingularityCell::of(&self.arm, q0);
+        let unreachable = |reason: String| ScenarioError::Unreachable {
+            cell: cell.to_string(),
+            reason,
+        };
+        let in_cell: Vec<&Solution> = self
+            .surface_target_solutions
+            .iter()
+            .filter(|s| SingularityCell::of(&self.arm, &s.q) == cell)
+            .collect();
+        if in_cell.is_empty() {
+            return Err(unreachable(format!(
+                "none of its {} solutions within the joint limits is in this cell",
+                self.surface_target_solutions.len()
+            )));
+        }
+        let criteria = BranchCriteria::default();
+        let good: Vec<&&Solution> = in_cell
+            .iter()
+            .filter(|s| s.limit_margin >= criteria.limit_margin && s.sigma_min >= criteria.sigma_min)
+            .collect();
+        let Some(worst) = good.is_empty().then(|| in_cell[0]) else {
+            let contacts = Contacts::new(
+                &self.arm,
+                &self.robot,
+                &self.obstacles,
+                &self.surface,
+                &self.bad_regions,
+            )?;
+            let mut last = String::new();
+            let mut free: Vec<Solution> = Vec::new();
+            for s in good {
+                match contacts.first(&s.q, |_| true) {
+                    Some(what) => last = what,
+                    None => free.push(**s),
+                }
+            }
+            let distance = |s: &Solution| (s.q - q0).norm();
+            return free
+                .into_iter()
+                .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+                .ok_or_else(|| unreachable(format!("the arm there is in collision: {last}")));
+        };
+        Err(unreachable(format!(
+            "its solution there, q = {}, is {:.3} rad from a joint limit (at least {} needed) or has a \
+             smallest singular value of {:.3} (at least {} needed)",
+            joints(&worst.q),
+            worst.limit_margin,
+            criteria.limit_margin,
+            worst.sigma_min,
+            criteria.sigma_min
+        )))
+    }
+
+    /// Makes `branch` the target's branch q*, the joint term's target in the parameter vector.
+    fn set_surface_branch(&mut self, branch: Solution) {
+        self.q_surface_target = branch;
+        self.scene.joint.target = branch.q.into();
+        self.params.0[layout::JOINT_TARGET].copy_from_slice(branch.q.as_slice());
+    }
+
     /// The scenario started from the joint angles `q0` (rad) instead of the file's p(0) (which becomes the
     /// pose at `q0`).
     ///
@@ -1318,11 +1462,14 @@ impl Scenario {
                 ),
             ));
         }
-        Ok(Scenario {
+        let branch = self.branch_in_cell(&q0.q)?;
+        let mut scenario = Scenario {
             start,
             q0,
             ..self.clone()
-        })
+        };
+        scenario.set_surface_branch(branch);
+        Ok(scenario)
     }
 
     /// Every proximity factor of β at a start on its own, not only each family's product: two factors of a
@@ -1359,9 +1506,8 @@ impl Scenario {
     /// The scenario with another surface target p_d2 (`target`, base frame) instead of the file's.
     ///
     /// Checked as the file's p_d2 is, each failure naming `targets.surface`: in the belt (0 < h < 2δ),
-    /// outside every bad region, and reachable: the branch at it is the solution closest to q(0) among those
-    /// keeping [`BranchCriteria::default`] (else the one farthest from the joint limits), as
-    /// [`ik::choose_start`] pairs them. The tracking path, if any, is rebuilt to start at the new p_d2 (its
+    /// outside every bad region, and reachable from q(0): the branch at it is
+    /// [`Scenario::branch_in_cell`]'s, in q(0)'s singularity cell. The tracking path, if any, is rebuilt to start at the new p_d2 (its
     /// `via` and `to` kept) and checked for reachability; if the file held p_d2's orientation while
     /// tracking (no `tracking.rpy`/`zyz`), the new p_d2's orientation is held.
     pub fn with_surface_target(&self, target: Pose) -> Result<Scenario, ScenarioError> {
@@ -1396,30 +1542,16 @@ impl Scenario {
                 ),
             ));
         }
-        let criteria = BranchCriteria::default();
         let solutions = ik::solutions(&self.arm, &target);
-        let good = |s: &&Solution| {
-            s.limit_margin >= criteria.limit_margin && s.sigma_min >= criteria.sigma_min
-        };
-        let distance = |s: &Solution| (s.q - self.q0.q).norm();
-        let branch = solutions
-            .iter()
-            .filter(good)
-            .min_by(|a, b| distance(a).total_cmp(&distance(b)))
-            .or_else(|| {
-                solutions
-                    .iter()
-                    .max_by(|a, b| a.limit_margin.total_cmp(&b.limit_margin))
-            })
-            .copied()
-            .ok_or_else(|| {
-                invalid(
-                    FIELD,
-                    "p_d2 has no inverse-kinematics solution within the joint limits",
-                )
-            })?;
-
+        if solutions.is_empty() {
+            return Err(invalid(
+                FIELD,
+                "p_d2 has no inverse-kinematics solution within the joint limits",
+            ));
+        }
         let mut scenario = self.clone();
+        scenario.surface_target_solutions = solutions;
+        let branch = scenario.branch_in_cell(&self.q0.q)?;
         if let Some(tracking) = &mut scenario.tracking {
             if tracking.rotation == self.surface_target.rotation {
                 tracking.rotation = target.rotation;
@@ -1447,7 +1579,7 @@ impl Scenario {
         scenario.params = NavParams::from_scene(&scenario.scene)
             .map_err(|error| invalid(FIELD, error.to_string()))?;
         scenario.surface_target = target;
-        scenario.q_surface_target = branch;
+        scenario.set_surface_branch(branch);
         Ok(scenario)
     }
 }

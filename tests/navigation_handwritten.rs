@@ -21,7 +21,8 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use surfnav::arm::SerialArm;
 use surfnav::navigation::{
-    Ball, EllipsoidShape, FactorScales, Mode, NQ, NavScene, Navigator, PerMode, dissipative_force,
+    Ball, EllipsoidShape, FactorScales, JointTerm, Mode, NQ, NavScene, Navigator, PerMode,
+    dissipative_force,
 };
 use surfnav::robot::Robot;
 use surfnav::surface::{BeltZone, Ellipsoid};
@@ -117,6 +118,12 @@ fn paper_scene(kappa: f64) -> NavScene {
         kappa: PerMode::all(kappa),
         gain: PerMode::all(10.0),
         epsilon_tracking: 0.01,
+        // Distinct weights per joint, so that a joint's index cannot be mixed up unnoticed.
+        joint: JointTerm {
+            target: [0.578, -0.472, 0.078, -0.150, 0.887, 0.910],
+            approach: [0.05, 0.06, 0.07, 0.08, 0.09, 0.10],
+            surface: [0.0, 0.0, 0.0, 0.02, 0.03, 0.04],
+        },
     }
 }
 
@@ -490,18 +497,25 @@ fn doc_phi(
     let r = ee.rotation.matrix();
     let e_r = |rd: &Matrix3<f64>| 3.0 - (rd.transpose() * r).trace();
     let beta_perp = 1.0 - ((h - scene.delta) / scene.delta).powi(2);
+    let joint = |w: &[f64; 6]| {
+        (0..6)
+            .map(|i| w[i] * (q[i] - scene.joint.target[i]).powi(2))
+            .sum::<f64>()
+    };
     let (beta_ws, gamma) = match mode {
         Mode::Approach => (
             (scene.workspace_radius.powi(2) - (p - scene.workspace_center).norm_squared())
                 / scene.workspace_radius.powi(2),
             (p - scene.target_approach_position).norm_squared()
-                + scene.weight_orientation * e_r(&scene.target_approach_rotation),
+                + scene.weight_orientation * e_r(&scene.target_approach_rotation)
+                + joint(&scene.joint.approach),
         ),
         Mode::Surface => (
             beta_perp,
             (p - scene.target_surface_position).norm_squared()
                 + scene.weight_normal * (h - scene.delta).powi(2)
-                + scene.weight_orientation * e_r(&scene.target_surface_rotation),
+                + scene.weight_orientation * e_r(&scene.target_surface_rotation)
+                + joint(&scene.joint.surface),
         ),
         Mode::Tracking => (
             beta_perp,
@@ -648,9 +662,10 @@ fn phi_rises_to_one_on_contact() {
         let mut previous = 0.0;
         for gap in [1e-4, 1e-6, 1e-8, 0.0] {
             let phi = navigator.phi(Mode::Approach, &at(lo * (1.0 - gap)), &Vector3::zeros());
-            // At the bisected contact β is ~10⁻¹⁷ and φ rounds to 1.
+            // At the bisected contact β is ~10⁻¹⁷ and φ rounds to 1 (within an ulp or two when γ is
+            // large: γ/(γ^κ)^(1/κ) is not exactly 1 in floating point).
             assert!(
-                phi > previous && phi <= 1.0,
+                phi > previous && phi <= 1.0 + 4.0 * f64::EPSILON,
                 "φ = {phi} at gap {gap}, before {previous}"
             );
             previous = phi;
@@ -686,6 +701,8 @@ fn phi_and_its_gradient_vanish_at_the_target() {
         for (mut scene, _, s) in sampler.states(mode, 10) {
             let ee = arm.end_effector(&s.q);
             let (p, r) = (ee.translation.vector, *ee.rotation.matrix());
+            // The joint term's target is the state's own branch.
+            scene.joint.target = s.q.into();
             match mode {
                 Mode::Approach => {
                     scene.target_approach_position = p;

@@ -83,11 +83,11 @@ CASADI_SYMBOL_EXPORT int puma560_belt_distance_casadi_int_size(void) { return (i
 CASADI_SYMBOL_EXPORT int puma560_belt_distance_casadi_real_size(void) { return (int) sizeof(casadi_real); }
 
 static const casadi_int casadi_s0[3] = {6, 1, 1};
-static const casadi_int casadi_s1[3] = {154, 1, 1};
+static const casadi_int casadi_s1[3] = {172, 1, 1};
 static const casadi_int casadi_s2[3] = {1, 1, 1};
 static const casadi_int casadi_s3[3] = {3, 1, 1};
 
-/* puma560_belt_distance:(q[6],params[154])->(h,p[3]) */
+/* puma560_belt_distance:(q[6],params[172])->(h,p[3]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;

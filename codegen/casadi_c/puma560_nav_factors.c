@@ -82,10 +82,10 @@ CASADI_SYMBOL_EXPORT int puma560_nav_factors_casadi_int_size(void) { return (int
 CASADI_SYMBOL_EXPORT int puma560_nav_factors_casadi_real_size(void) { return (int) sizeof(casadi_real); }
 
 static const casadi_int casadi_s0[3] = {6, 1, 1};
-static const casadi_int casadi_s1[3] = {154, 1, 1};
+static const casadi_int casadi_s1[3] = {172, 1, 1};
 static const casadi_int casadi_s2[3] = {1, 1, 1};
 
-/* puma560_nav_factors:(q[6],params[154])->(beta_obstacles,beta_surface,beta_bad_regions,beta_singular,beta_joint_limits,beta_0,beta_perp,h) */
+/* puma560_nav_factors:(q[6],params[172])->(beta_obstacles,beta_surface,beta_bad_regions,beta_singular,beta_joint_limits,beta_0,beta_perp,h) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;

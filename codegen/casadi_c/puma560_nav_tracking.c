@@ -96,11 +96,11 @@ CASADI_SYMBOL_EXPORT int puma560_nav_tracking_casadi_int_size(void) { return (in
 CASADI_SYMBOL_EXPORT int puma560_nav_tracking_casadi_real_size(void) { return (int) sizeof(casadi_real); }
 
 static const casadi_int casadi_s0[3] = {6, 1, 1};
-static const casadi_int casadi_s1[3] = {154, 1, 1};
+static const casadi_int casadi_s1[3] = {172, 1, 1};
 static const casadi_int casadi_s2[3] = {3, 1, 1};
 static const casadi_int casadi_s3[3] = {1, 1, 1};
 
-/* puma560_nav_tracking:(q[6],qd[6],f_t[6],params[154],p_d[3],v_d[3],a_d[3])->(phi,grad[6],phi_t,f[6],df_dq_qd[6],df_dt[6],h) */
+/* puma560_nav_tracking:(q[6],qd[6],f_t[6],params[172],p_d[3],v_d[3],a_d[3])->(phi,grad[6],phi_t,f[6],df_dq_qd[6],df_dt[6],h) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a000, a001, a002, a003, a004, a005, a006, a007, a008, a009, a010, a011;
   casadi_real a012, a013, a014, a015, a016, a017, a018, a019, a020, a021, a022, a023;
@@ -512,7 +512,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a081=(a069*a081);
   a081=(a065*a081);
   a020=(a020+a081);
-  a081=arg[3]? arg[3][149] : 0;
+  a081=arg[3]? arg[3][167] : 0;
   a096=pow(a020,a081);
   a070=(a069*a070);
   a070=(a069/a070);
@@ -2991,7 +2991,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a417=(a417-a407);
   a407=casadi_sq(a417);
   a408=(a408+a407);
-  a407=arg[3]? arg[3][153] : 0;
+  a407=arg[3]? arg[3][171] : 0;
   a407=casadi_sq(a407);
   a401=casadi_fmax(a408,a407);
   a400=casadi_fabs(a405);
@@ -3005,7 +3005,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a401=(a401+a362);
   a362=(a405/a401);
   a361=(a362*a350);
-  a352=arg[3]? arg[3][152] : 0;
+  a352=arg[3]? arg[3][170] : 0;
   a351=(a352*a350);
   a361=(a361-a351);
   if (res[3]!=0) res[3][0]=a361;

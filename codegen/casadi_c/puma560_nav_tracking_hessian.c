@@ -83,11 +83,11 @@ CASADI_SYMBOL_EXPORT int puma560_nav_tracking_hessian_casadi_int_size(void) { re
 CASADI_SYMBOL_EXPORT int puma560_nav_tracking_hessian_casadi_real_size(void) { return (int) sizeof(casadi_real); }
 
 static const casadi_int casadi_s0[3] = {6, 1, 1};
-static const casadi_int casadi_s1[3] = {154, 1, 1};
+static const casadi_int casadi_s1[3] = {172, 1, 1};
 static const casadi_int casadi_s2[3] = {3, 1, 1};
 static const casadi_int casadi_s3[3] = {6, 6, 1};
 
-/* puma560_nav_tracking_hessian:(q[6],params[154],p_d[3])->(hess[6x6]) */
+/* puma560_nav_tracking_hessian:(q[6],params[172],p_d[3])->(hess[6x6]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a000, a001, a002, a003, a004, a005, a006, a007, a008, a009, a010, a011;
   casadi_real a012, a013, a014, a015, a016, a017, a018, a019, a020, a021, a022, a023;
@@ -494,7 +494,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a086=(a070*a086);
   a086=(a068*a086);
   a020=(a020+a086);
-  a086=arg[1]? arg[1][149] : 0;
+  a086=arg[1]? arg[1][167] : 0;
   a107=pow(a020,a086);
   a075=(a070*a075);
   a075=(a070/a075);

@@ -231,11 +231,25 @@ def _position_error(p: Vec3, target: ca.SX) -> ca.SX:
     return d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
 
 
+def joint_error(q: ca.SX, params: Params, weights: str) -> ca.SX:
+    """Σ w_q,i (q_i − q*_i)², the joint-space distance to the target's branch q* in the start's cell
+    (docs/navigation.md, "Distance to the goal"): it pins the branch that e_R alone leaves open (q₆ and its 2π
+    copy give the same R), and with all weights set it makes mode Φ a joint-space approach."""
+    target, w = params.get("joint_target"), params.get(weights)
+    total = 0
+    for i in range(q.shape[0]):
+        d = q[i] - target[i]
+        total = total + w[i] * (d * d)
+    return total
+
+
 def gamma_approach(a: Arm, params: Params) -> ca.SX:
-    """γ_Φ = ‖p − p_d1‖² + w_R·e_R(R_d1) (eq. 4)."""
-    return _position_error(a.p, params.get("target_approach_position")) + params.get(
-        "weight_orientation"
-    ) * orientation_error(a.rotation, params.rotation("target_approach_rotation"))
+    """γ_Φ = ‖p − p_d1‖² + w_R·e_R(R_d1) + Σ w_q,i (q_i − q*_i)² (eq. 4; the joint term is ours)."""
+    return (
+        _position_error(a.p, params.get("target_approach_position"))
+        + params.get("weight_orientation") * orientation_error(a.rotation, params.rotation("target_approach_rotation"))
+        + joint_error(a.q, params, "weight_joint_approach")
+    )
 
 
 def gamma_surface(a: Arm, h: ca.SX, params: Params, position: ca.SX, rotation: ca.SX) -> ca.SX:
@@ -339,7 +353,7 @@ def surface_mode(robot: Robot, q, qd, f_t, params: Params) -> Mode:
     beta = beta_perp(belt.model, params) * factors(robot, a, params).common
     gamma = gamma_surface(
         a, belt.model, params, params.get("target_surface_position"), params.rotation("target_surface_rotation")
-    )
+    ) + joint_error(q, params, "weight_joint_surface")
     nav = navigation(gamma, beta, params.get("kappa_surface"), q)
     f = field(nav.grad, f_t, params.get("gain_surface"))
     phi, grad, f, df_dq_qd, hess = belt.resolve([nav.phi, nav.grad, f, ca.jtimes(f, q, qd), hessian(nav.grad, q)])

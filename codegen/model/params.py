@@ -58,7 +58,7 @@ def _single(name: str, length: int, doc: str) -> Block:
     return Block(name, (Field(name, length, doc),))
 
 
-def _blocks(obstacle_capacity: int, bad_region_capacity: int) -> tuple[Block, ...]:
+def _blocks(obstacle_capacity: int, bad_region_capacity: int, n: int) -> tuple[Block, ...]:
     """The blocks of docs/navigation.md's table, in its order; units and symbols as in that page."""
     return (
         _single("surface_center", 3, "centre c of the surface ellipsoid (m)"),
@@ -107,6 +107,17 @@ def _blocks(obstacle_capacity: int, bad_region_capacity: int) -> tuple[Block, ..
             "w_R, weight of the orientation error ½‖R − R_d‖²_F (= 3 − tr(R_dᵀR)) in γ (m², > 0)",
         ),
         _single("weight_normal", 1, "w_h, weight of (h − δ)² in γ of modes B and tracking (dimensionless, > 0)"),
+        _single("joint_target", n, "q*, the branch at (p_d2, R_d2) in the start's singularity cell (rad)"),
+        _single(
+            "weight_joint_approach",
+            n,
+            "w_q,i of Σ w_q,i (q_i − q*_i)² in γ_Φ, one per joint (m²/rad², ≥ 0; 0 is the paper's γ_Φ)",
+        ),
+        _single(
+            "weight_joint_surface",
+            n,
+            "w_q,i of Σ w_q,i (q_i − q*_i)² in γ_B, one per joint (m²/rad², ≥ 0; 0 is the paper's eq. 5)",
+        ),
         _single("kappa_approach", 1, "κ of φ_Φ (eq. 4, > 0; κ ≥ 2 in practice)"),
         _single("kappa_surface", 1, "κ of φ_B (eq. 4 with eq. 5, > 0)"),
         _single("kappa_tracking", 1, "κ of φ_tr (eq. 9, > 0)"),
@@ -125,7 +136,7 @@ class Layout:
 
     @staticmethod
     def for_robot(robot: Robot) -> "Layout":
-        return Layout(_blocks(robot.capacities.obstacles, robot.capacities.bad_regions))
+        return Layout(_blocks(robot.capacities.obstacles, robot.capacities.bad_regions, len(robot.links)))
 
     @property
     def length(self) -> int:

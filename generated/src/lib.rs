@@ -81,7 +81,7 @@ pub const PUMA560_OBSTACLE_CAPACITY: usize = 4;
 /// bad-region slots of the parameter vector
 pub const PUMA560_BAD_REGION_CAPACITY: usize = 4;
 /// length of the navigation functions' parameter vector
-pub const PUMA560_NP: usize = 154;
+pub const PUMA560_NP: usize = 172;
 /// spheres of the robot's volume (robot file \[\[spheres\]\])
 pub const PUMA560_N_SPHERES: usize = 4;
 /// The 64-bit FNV-1a hash of `codegen/robots/puma560.toml`, the robot file the `puma560_*` functions were generated

@@ -20,7 +20,7 @@ pub struct Puma560BeltDistanceOutput {
 /// # Inputs
 ///
 /// - `q` (`[6]`): \[6×1\] joint angles q (rad)
-/// - `params` (`[154]`): \[154×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
+/// - `params` (`[172]`): \[172×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
 ///
 /// # Outputs
 ///
@@ -29,7 +29,7 @@ pub struct Puma560BeltDistanceOutput {
 ///
 /// Total ops: 200 (the CasADi tape has `n_ops` = 203).
 #[must_use]
-pub fn puma560_belt_distance(q: &[f64; 6], params: &[f64; 154]) -> Puma560BeltDistanceOutput {
+pub fn puma560_belt_distance(q: &[f64; 6], params: &[f64; 172]) -> Puma560BeltDistanceOutput {
     let (v0, v1) = math::sin_cos(q[1]);
     let (v2, v3) = math::sin_cos(q[0]);
     let v4 = v1 * v3;

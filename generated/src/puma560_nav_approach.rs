@@ -28,7 +28,7 @@ pub struct Puma560NavApproachOutput {
 /// - `q` (`[6]`): \[6×1\] joint angles q (rad)
 /// - `qd` (`[6]`): \[6×1\] joint rates q̇ (rad/s)
 /// - `f_t` (`[6]`): \[6×1\] the dissipative term F_T of §V-A, formed by the runtime from q̇ and h: −q̇·tanh(‖q̇‖)/‖q̇‖ in I′ (h ≤ δ + ε⊥), 0 elsewhere
-/// - `params` (`[154]`): \[154×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
+/// - `params` (`[172]`): \[172×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
 ///
 /// # Outputs
 ///
@@ -38,13 +38,13 @@ pub struct Puma560NavApproachOutput {
 /// - `df_dq_qd` (`[6]`): \[6×1\] (∂f/∂q)q̇, the directional derivative of f along q̇ of the law (rad/s²) (8)
 /// - `h` (`[1]`): \[1×1\] the belt distance h at the end effector (m): 0 on β, δ on g′, 2δ on γ (§IV-B)
 ///
-/// Total ops: 5641 (the CasADi tape has `n_ops` = 5647). Of these, 2980 are skipped when their slot is unused (its `active` flag 0): `params[36]`: 673, `params[52]`: 673, `params[68]`: 674, `params[84]`: 674, `params[89]`: 71, `params[94]`: 71, `params[99]`: 72, `params[104]`: 72.
+/// Total ops: 5743 (the CasADi tape has `n_ops` = 5749). Of these, 2980 are skipped when their slot is unused (its `active` flag 0): `params[36]`: 673, `params[52]`: 673, `params[68]`: 674, `params[84]`: 674, `params[89]`: 71, `params[94]`: 71, `params[99]`: 72, `params[104]`: 72.
 #[must_use]
 pub fn puma560_nav_approach(
     q: &[f64; 6],
     qd: &[f64; 6],
     f_t: &[f64; 6],
-    params: &[f64; 154],
+    params: &[f64; 172],
 ) -> Puma560NavApproachOutput {
     let (v0, v1) = math::sin_cos(q[1]);
     let (v2, v3) = math::sin_cos(q[0]);
@@ -181,1392 +181,1446 @@ pub fn puma560_nav_approach(
     let v138 = 0.5 * v137;
     let v139 = params[145] * v138;
     let v140 = v55 + v139;
-    let v141 = math::pow(v140, params[147]);
-    let v142 = v20 - params[17];
-    let v143 = v142 * v142;
-    let v144 = v37 - params[18];
+    let v141 = q[0] - params[147];
+    let v142 = v141 * v141;
+    let v143 = params[153] * v142;
+    let v144 = q[1] - params[148];
     let v145 = v144 * v144;
-    let v146 = v143 + v145;
-    let v147 = v52 - params[19];
-    let v148 = v147 * v147;
-    let v149 = v146 + v148;
-    let v150 = params[20] * params[20];
-    let v151 = 0.5 * v150;
-    let v152 = 0.5 / v151;
-    let v153 = v149 * v152;
-    let v154 = 1.0 - v153;
-    let v155 = (-0.33) * v4;
-    let v156 = 0.15 * v2;
-    let v157 = v155 + v156;
-    let v158 = v5 + v157;
-    let v159 = (-0.33) * v23;
-    let v160 = 0.15 * v3;
-    let v161 = v159 - v160;
-    let v162 = v24 + v161;
-    let v163 = (-0.33) * v0;
-    let v164 = v42 + v163;
-    let v165 = 0.5 * params[105];
-    let v166 = 0.5 / v165;
-    let v167 = (-0.12) * v4;
-    let v168 = v167 + v156;
-    let v169 = v5 + v168;
-    let v170 = (-0.12) * v23;
-    let v171 = v170 - v160;
-    let v172 = v24 + v171;
-    let v173 = (-0.12) * v0;
-    let v174 = v42 + v173;
-    let v175 = 0.08 * v18;
-    let v176 = v15 - v175;
-    let v177 = 0.08 * v35;
-    let v178 = v32 - v177;
-    let v179 = 0.08 * v50;
-    let v180 = v47 + v179;
-    let v181 = 0.25 * v18;
-    let v182 = v15 - v181;
-    let v183 = 0.25 * v35;
-    let v184 = v32 - v183;
-    let v185 = 0.25 * v50;
-    let v186 = v47 + v185;
-    let v187 = 0.5 * params[3];
-    let v188 = 0.5 / v187;
-    let v189 = v188 * params[6];
-    let v190 = v158 - params[0];
-    let v191 = v189 * v190;
-    let v192 = v188 * params[7];
-    let v193 = v162 - params[1];
-    let v194 = v192 * v193;
-    let v195 = v191 + v194;
-    let v196 = v188 * params[8];
-    let v197 = v164 - params[2];
-    let v198 = v196 * v197;
-    let v199 = v195 + v198;
-    let v200 = v199 * v199;
-    let v201 = 0.5 * params[4];
-    let v202 = 0.5 / v201;
-    let v203 = v202 * params[9];
-    let v204 = v203 * v190;
-    let v205 = v202 * params[10];
-    let v206 = v205 * v193;
-    let v207 = v204 + v206;
-    let v208 = v202 * params[11];
-    let v209 = v208 * v197;
-    let v210 = v207 + v209;
-    let v211 = v210 * v210;
-    let v212 = v200 + v211;
-    let v213 = 0.5 * params[5];
-    let v214 = 0.5 / v213;
-    let v215 = v214 * params[12];
-    let v216 = v215 * v190;
-    let v217 = v214 * params[13];
-    let v218 = v217 * v193;
-    let v219 = v216 + v218;
-    let v220 = v214 * params[14];
-    let v221 = v220 * v197;
-    let v222 = v219 + v221;
-    let v223 = v222 * v222;
-    let v224 = v212 + v223;
-    let v225 = math::fmax(v188, v202);
-    let v226 = math::fmax(v225, v214);
-    let v227 = 0.09 * v226;
-    let v228 = 1.0 + v227;
-    let v229 = v228 * v228;
-    let v230 = v224 - v229;
-    let v231 = 0.5 * params[106];
-    let v232 = 0.5 / v231;
-    let v233 = v230 * v232;
-    let v234 = math::tanh(v233);
-    let v235 = v169 - params[0];
-    let v236 = v189 * v235;
-    let v237 = v172 - params[1];
-    let v238 = v192 * v237;
-    let v239 = v236 + v238;
-    let v240 = v174 - params[2];
-    let v241 = v196 * v240;
-    let v242 = v239 + v241;
-    let v243 = v242 * v242;
-    let v244 = v203 * v235;
-    let v245 = v205 * v237;
-    let v246 = v244 + v245;
-    let v247 = v208 * v240;
-    let v248 = v246 + v247;
-    let v249 = v248 * v248;
-    let v250 = v243 + v249;
-    let v251 = v215 * v235;
-    let v252 = v217 * v237;
-    let v253 = v251 + v252;
-    let v254 = v220 * v240;
-    let v255 = v253 + v254;
-    let v256 = v255 * v255;
-    let v257 = v250 + v256;
-    let v258 = v257 - v229;
-    let v259 = v258 * v232;
-    let v260 = math::tanh(v259);
-    let v261 = v234 * v260;
-    let v262 = v176 - params[0];
-    let v263 = v189 * v262;
-    let v264 = v178 - params[1];
-    let v265 = v192 * v264;
+    let v146 = params[154] * v145;
+    let v147 = v143 + v146;
+    let v148 = q[2] - params[149];
+    let v149 = v148 * v148;
+    let v150 = params[155] * v149;
+    let v151 = v147 + v150;
+    let v152 = q[3] - params[150];
+    let v153 = v152 * v152;
+    let v154 = params[156] * v153;
+    let v155 = v151 + v154;
+    let v156 = q[4] - params[151];
+    let v157 = v156 * v156;
+    let v158 = params[157] * v157;
+    let v159 = v155 + v158;
+    let v160 = q[5] - params[152];
+    let v161 = v160 * v160;
+    let v162 = params[158] * v161;
+    let v163 = v159 + v162;
+    let v164 = v140 + v163;
+    let v165 = math::pow(v164, params[165]);
+    let v166 = v20 - params[17];
+    let v167 = v166 * v166;
+    let v168 = v37 - params[18];
+    let v169 = v168 * v168;
+    let v170 = v167 + v169;
+    let v171 = v52 - params[19];
+    let v172 = v171 * v171;
+    let v173 = v170 + v172;
+    let v174 = params[20] * params[20];
+    let v175 = 0.5 * v174;
+    let v176 = 0.5 / v175;
+    let v177 = v173 * v176;
+    let v178 = 1.0 - v177;
+    let v179 = (-0.33) * v4;
+    let v180 = 0.15 * v2;
+    let v181 = v179 + v180;
+    let v182 = v5 + v181;
+    let v183 = (-0.33) * v23;
+    let v184 = 0.15 * v3;
+    let v185 = v183 - v184;
+    let v186 = v24 + v185;
+    let v187 = (-0.33) * v0;
+    let v188 = v42 + v187;
+    let v189 = 0.5 * params[105];
+    let v190 = 0.5 / v189;
+    let v191 = (-0.12) * v4;
+    let v192 = v191 + v180;
+    let v193 = v5 + v192;
+    let v194 = (-0.12) * v23;
+    let v195 = v194 - v184;
+    let v196 = v24 + v195;
+    let v197 = (-0.12) * v0;
+    let v198 = v42 + v197;
+    let v199 = 0.08 * v18;
+    let v200 = v15 - v199;
+    let v201 = 0.08 * v35;
+    let v202 = v32 - v201;
+    let v203 = 0.08 * v50;
+    let v204 = v47 + v203;
+    let v205 = 0.25 * v18;
+    let v206 = v15 - v205;
+    let v207 = 0.25 * v35;
+    let v208 = v32 - v207;
+    let v209 = 0.25 * v50;
+    let v210 = v47 + v209;
+    let v211 = 0.5 * params[3];
+    let v212 = 0.5 / v211;
+    let v213 = v212 * params[6];
+    let v214 = v182 - params[0];
+    let v215 = v213 * v214;
+    let v216 = v212 * params[7];
+    let v217 = v186 - params[1];
+    let v218 = v216 * v217;
+    let v219 = v215 + v218;
+    let v220 = v212 * params[8];
+    let v221 = v188 - params[2];
+    let v222 = v220 * v221;
+    let v223 = v219 + v222;
+    let v224 = v223 * v223;
+    let v225 = 0.5 * params[4];
+    let v226 = 0.5 / v225;
+    let v227 = v226 * params[9];
+    let v228 = v227 * v214;
+    let v229 = v226 * params[10];
+    let v230 = v229 * v217;
+    let v231 = v228 + v230;
+    let v232 = v226 * params[11];
+    let v233 = v232 * v221;
+    let v234 = v231 + v233;
+    let v235 = v234 * v234;
+    let v236 = v224 + v235;
+    let v237 = 0.5 * params[5];
+    let v238 = 0.5 / v237;
+    let v239 = v238 * params[12];
+    let v240 = v239 * v214;
+    let v241 = v238 * params[13];
+    let v242 = v241 * v217;
+    let v243 = v240 + v242;
+    let v244 = v238 * params[14];
+    let v245 = v244 * v221;
+    let v246 = v243 + v245;
+    let v247 = v246 * v246;
+    let v248 = v236 + v247;
+    let v249 = math::fmax(v212, v226);
+    let v250 = math::fmax(v249, v238);
+    let v251 = 0.09 * v250;
+    let v252 = 1.0 + v251;
+    let v253 = v252 * v252;
+    let v254 = v248 - v253;
+    let v255 = 0.5 * params[106];
+    let v256 = 0.5 / v255;
+    let v257 = v254 * v256;
+    let v258 = math::tanh(v257);
+    let v259 = v193 - params[0];
+    let v260 = v213 * v259;
+    let v261 = v196 - params[1];
+    let v262 = v216 * v261;
+    let v263 = v260 + v262;
+    let v264 = v198 - params[2];
+    let v265 = v220 * v264;
     let v266 = v263 + v265;
-    let v267 = v180 - params[2];
-    let v268 = v196 * v267;
-    let v269 = v266 + v268;
-    let v270 = v269 * v269;
-    let v271 = v203 * v262;
-    let v272 = v205 * v264;
-    let v273 = v271 + v272;
-    let v274 = v208 * v267;
-    let v275 = v273 + v274;
-    let v276 = v275 * v275;
-    let v277 = v270 + v276;
-    let v278 = v215 * v262;
-    let v279 = v217 * v264;
-    let v280 = v278 + v279;
-    let v281 = v220 * v267;
-    let v282 = v280 + v281;
-    let v283 = v282 * v282;
-    let v284 = v277 + v283;
-    let v285 = 0.07 * v226;
-    let v286 = 1.0 + v285;
-    let v287 = v286 * v286;
-    let v288 = v284 - v287;
-    let v289 = v288 * v232;
-    let v290 = math::tanh(v289);
-    let v291 = v261 * v290;
-    let v292 = v182 - params[0];
-    let v293 = v189 * v292;
-    let v294 = v184 - params[1];
-    let v295 = v192 * v294;
-    let v296 = v293 + v295;
-    let v297 = v186 - params[2];
-    let v298 = v196 * v297;
-    let v299 = v296 + v298;
+    let v267 = v266 * v266;
+    let v268 = v227 * v259;
+    let v269 = v229 * v261;
+    let v270 = v268 + v269;
+    let v271 = v232 * v264;
+    let v272 = v270 + v271;
+    let v273 = v272 * v272;
+    let v274 = v267 + v273;
+    let v275 = v239 * v259;
+    let v276 = v241 * v261;
+    let v277 = v275 + v276;
+    let v278 = v244 * v264;
+    let v279 = v277 + v278;
+    let v280 = v279 * v279;
+    let v281 = v274 + v280;
+    let v282 = v281 - v253;
+    let v283 = v282 * v256;
+    let v284 = math::tanh(v283);
+    let v285 = v258 * v284;
+    let v286 = v200 - params[0];
+    let v287 = v213 * v286;
+    let v288 = v202 - params[1];
+    let v289 = v216 * v288;
+    let v290 = v287 + v289;
+    let v291 = v204 - params[2];
+    let v292 = v220 * v291;
+    let v293 = v290 + v292;
+    let v294 = v293 * v293;
+    let v295 = v227 * v286;
+    let v296 = v229 * v288;
+    let v297 = v295 + v296;
+    let v298 = v232 * v291;
+    let v299 = v297 + v298;
     let v300 = v299 * v299;
-    let v301 = v203 * v292;
-    let v302 = v205 * v294;
-    let v303 = v301 + v302;
-    let v304 = v208 * v297;
-    let v305 = v303 + v304;
-    let v306 = v305 * v305;
-    let v307 = v300 + v306;
-    let v308 = v215 * v292;
-    let v309 = v217 * v294;
-    let v310 = v308 + v309;
-    let v311 = v220 * v297;
-    let v312 = v310 + v311;
-    let v313 = v312 * v312;
-    let v314 = v307 + v313;
-    let v315 = 0.06 * v226;
-    let v316 = 1.0 + v315;
-    let v317 = v316 * v316;
-    let v318 = v314 - v317;
-    let v319 = v318 * v232;
-    let v320 = math::tanh(v319);
-    let v321 = v291 * v320;
-    let v322 = 0.5 * params[107];
-    let v323 = 0.5 / v322;
-    let v324 = v59 * v59;
-    let v325 = 1.0 - v324;
-    let v326 = 0.5 * params[109];
-    let v327 = 0.5 / v326;
-    let v328 = v325 * v327;
-    let v329 = math::tanh(v328);
-    let v330 = 0.0203 * v6;
-    let v331 = 0.4318 * v7;
-    let v332 = v330 + v331;
-    let v333 = v332 * v332;
-    let v334 = 0.5 * params[110];
-    let v335 = 0.5 / v334;
-    let v336 = v333 * v335;
-    let v337 = math::tanh(v336);
-    let v338 = v329 * v337;
-    let v339 = 0.4318 * v1;
-    let v340 = 0.0203 * v7;
-    let v341 = (-0.4318) * v6;
-    let v342 = v340 + v341;
-    let v343 = v1 * v342;
-    let v344 = v0 * v332;
-    let v345 = v343 - v344;
-    let v346 = v339 + v345;
-    let v347 = v346 * v346;
-    let v348 = 0.5 * params[111];
-    let v349 = 0.5 / v348;
-    let v350 = v347 * v349;
-    let v351 = math::tanh(v350);
-    let v352 = v338 * v351;
-    let v353 = q[0] - (-2.792526803190927);
-    let v354 = 2.792526803190927 - q[0];
-    let v355 = v353 * v354;
-    let v356 = 0.5 * params[108];
-    let v357 = 0.5 / v356;
-    let v358 = v355 * v357;
-    let v359 = math::tanh(v358);
-    let v360 = q[1] - (-0.7853981633974483);
-    let v361 = 3.9269908169872414 - q[1];
-    let v362 = v360 * v361;
-    let v363 = v362 * v357;
-    let v364 = math::tanh(v363);
-    let v365 = v359 * v364;
-    let v366 = q[2] - (-3.9269908169872414);
-    let v367 = 0.7853981633974483 - q[2];
-    let v368 = v366 * v367;
-    let v369 = v368 * v357;
-    let v370 = math::tanh(v369);
-    let v371 = v365 * v370;
-    let v372 = q[3] - (-1.9198621771937625);
-    let v373 = 2.9670597283903604 - q[3];
-    let v374 = v372 * v373;
-    let v375 = v374 * v357;
-    let v376 = math::tanh(v375);
-    let v377 = v371 * v376;
-    let v378 = q[4] - (-1.7453292519943295);
-    let v379 = 1.7453292519943295 - q[4];
-    let v380 = v378 * v379;
-    let v381 = v380 * v357;
-    let v382 = math::tanh(v381);
-    let v383 = v377 * v382;
-    let v384 = q[5] - (-4.642575810304916);
-    let v385 = 4.642575810304916 - q[5];
+    let v301 = v294 + v300;
+    let v302 = v239 * v286;
+    let v303 = v241 * v288;
+    let v304 = v302 + v303;
+    let v305 = v244 * v291;
+    let v306 = v304 + v305;
+    let v307 = v306 * v306;
+    let v308 = v301 + v307;
+    let v309 = 0.07 * v250;
+    let v310 = 1.0 + v309;
+    let v311 = v310 * v310;
+    let v312 = v308 - v311;
+    let v313 = v312 * v256;
+    let v314 = math::tanh(v313);
+    let v315 = v285 * v314;
+    let v316 = v206 - params[0];
+    let v317 = v213 * v316;
+    let v318 = v208 - params[1];
+    let v319 = v216 * v318;
+    let v320 = v317 + v319;
+    let v321 = v210 - params[2];
+    let v322 = v220 * v321;
+    let v323 = v320 + v322;
+    let v324 = v323 * v323;
+    let v325 = v227 * v316;
+    let v326 = v229 * v318;
+    let v327 = v325 + v326;
+    let v328 = v232 * v321;
+    let v329 = v327 + v328;
+    let v330 = v329 * v329;
+    let v331 = v324 + v330;
+    let v332 = v239 * v316;
+    let v333 = v241 * v318;
+    let v334 = v332 + v333;
+    let v335 = v244 * v321;
+    let v336 = v334 + v335;
+    let v337 = v336 * v336;
+    let v338 = v331 + v337;
+    let v339 = 0.06 * v250;
+    let v340 = 1.0 + v339;
+    let v341 = v340 * v340;
+    let v342 = v338 - v341;
+    let v343 = v342 * v256;
+    let v344 = math::tanh(v343);
+    let v345 = v315 * v344;
+    let v346 = 0.5 * params[107];
+    let v347 = 0.5 / v346;
+    let v348 = v59 * v59;
+    let v349 = 1.0 - v348;
+    let v350 = 0.5 * params[109];
+    let v351 = 0.5 / v350;
+    let v352 = v349 * v351;
+    let v353 = math::tanh(v352);
+    let v354 = 0.0203 * v6;
+    let v355 = 0.4318 * v7;
+    let v356 = v354 + v355;
+    let v357 = v356 * v356;
+    let v358 = 0.5 * params[110];
+    let v359 = 0.5 / v358;
+    let v360 = v357 * v359;
+    let v361 = math::tanh(v360);
+    let v362 = v353 * v361;
+    let v363 = 0.4318 * v1;
+    let v364 = 0.0203 * v7;
+    let v365 = (-0.4318) * v6;
+    let v366 = v364 + v365;
+    let v367 = v1 * v366;
+    let v368 = v0 * v356;
+    let v369 = v367 - v368;
+    let v370 = v363 + v369;
+    let v371 = v370 * v370;
+    let v372 = 0.5 * params[111];
+    let v373 = 0.5 / v372;
+    let v374 = v371 * v373;
+    let v375 = math::tanh(v374);
+    let v376 = v362 * v375;
+    let v377 = q[0] - (-2.792526803190927);
+    let v378 = 2.792526803190927 - q[0];
+    let v379 = v377 * v378;
+    let v380 = 0.5 * params[108];
+    let v381 = 0.5 / v380;
+    let v382 = v379 * v381;
+    let v383 = math::tanh(v382);
+    let v384 = q[1] - (-0.7853981633974483);
+    let v385 = 3.9269908169872414 - q[1];
     let v386 = v384 * v385;
-    let v387 = v386 * v357;
+    let v387 = v386 * v381;
     let v388 = math::tanh(v387);
     let v389 = v383 * v388;
-    let v390 = 0.5 * params[147];
-    let v391 = 0.5 / v390;
-    let v392 = -v391;
-    let v393 = v359 * v359;
-    let v394 = 1.0 - v393;
-    let v395 = v140 * v391;
-    let v396 = v154 * v395;
-    let v397 = v389 * v396;
-    let v398 = v352 * v397;
-    let v399 = 2.0 * v255;
-    let v400 = v260 * v260;
-    let v401 = 1.0 - v400;
-    let v402 = 2.0 * v248;
-    let v403 = 2.0 * v242;
-    let v404 = 2.0 * v222;
-    let v405 = v234 * v234;
-    let v406 = 1.0 - v405;
-    let v407 = 2.0 * v210;
-    let v408 = 2.0 * v199;
-    let v409 = 2.0 * v105;
-    let v410 = 2.0 * v74;
-    let v411 = 2.0 * v123;
-    let v412 = 2.0 * v129;
-    let v413 = 2.0 * v312;
-    let v414 = v320 * v320;
-    let v415 = 1.0 - v414;
-    let v416 = 2.0 * v305;
-    let v417 = 2.0 * v299;
-    let v418 = 2.0 * v282;
-    let v419 = v290 * v290;
-    let v420 = 1.0 - v419;
-    let v421 = 2.0 * v275;
-    let v422 = 2.0 * v269;
-    let v423 = 2.0 * v88;
-    let v424 = 2.0 * v111;
-    let v425 = 2.0 * v144;
-    let v426 = 2.0 * v38;
-    let v427 = 2.0 * v142;
-    let v428 = 2.0 * v21;
-    let v429 = v364 * v364;
-    let v430 = 1.0 - v429;
-    let v431 = 2.0 * v346;
-    let v432 = v351 * v351;
-    let v433 = 1.0 - v432;
-    let v434 = 2.0 * v135;
-    let v435 = 2.0 * v117;
-    let v436 = 2.0 * v99;
-    let v437 = 2.0 * v147;
-    let v438 = 2.0 * v53;
-    let v439 = v370 * v370;
+    let v390 = q[2] - (-3.9269908169872414);
+    let v391 = 0.7853981633974483 - q[2];
+    let v392 = v390 * v391;
+    let v393 = v392 * v381;
+    let v394 = math::tanh(v393);
+    let v395 = v389 * v394;
+    let v396 = q[3] - (-1.9198621771937625);
+    let v397 = 2.9670597283903604 - q[3];
+    let v398 = v396 * v397;
+    let v399 = v398 * v381;
+    let v400 = math::tanh(v399);
+    let v401 = v395 * v400;
+    let v402 = q[4] - (-1.7453292519943295);
+    let v403 = 1.7453292519943295 - q[4];
+    let v404 = v402 * v403;
+    let v405 = v404 * v381;
+    let v406 = math::tanh(v405);
+    let v407 = v401 * v406;
+    let v408 = q[5] - (-4.642575810304916);
+    let v409 = 4.642575810304916 - q[5];
+    let v410 = v408 * v409;
+    let v411 = v410 * v381;
+    let v412 = math::tanh(v411);
+    let v413 = v407 * v412;
+    let v414 = 0.5 * params[165];
+    let v415 = 0.5 / v414;
+    let v416 = -v415;
+    let v417 = v383 * v383;
+    let v418 = 1.0 - v417;
+    let v419 = v164 * v415;
+    let v420 = v178 * v419;
+    let v421 = 2.0 * v141;
+    let v422 = v413 * v420;
+    let v423 = v376 * v422;
+    let v424 = 2.0 * v279;
+    let v425 = v284 * v284;
+    let v426 = 1.0 - v425;
+    let v427 = 2.0 * v272;
+    let v428 = 2.0 * v266;
+    let v429 = 2.0 * v246;
+    let v430 = v258 * v258;
+    let v431 = 1.0 - v430;
+    let v432 = 2.0 * v234;
+    let v433 = 2.0 * v223;
+    let v434 = 2.0 * v105;
+    let v435 = 2.0 * v74;
+    let v436 = 2.0 * v123;
+    let v437 = 2.0 * v129;
+    let v438 = 2.0 * v336;
+    let v439 = v344 * v344;
     let v440 = 1.0 - v439;
-    let v441 = 2.0 * v332;
-    let v442 = v337 * v337;
-    let v443 = 1.0 - v442;
-    let v444 = v376 * v376;
+    let v441 = 2.0 * v329;
+    let v442 = 2.0 * v323;
+    let v443 = 2.0 * v306;
+    let v444 = v314 * v314;
     let v445 = 1.0 - v444;
-    let v446 = v382 * v382;
-    let v447 = 1.0 - v446;
-    let v448 = 2.0 * v59;
-    let v449 = v329 * v329;
-    let v450 = 1.0 - v449;
-    let v451 = v388 * v388;
-    let v452 = 1.0 - v451;
-    let v453 = v361 * qd[1];
-    let v454 = v360 * qd[1];
-    let v455 = v453 - v454;
-    let v456 = v357 * v455;
-    let v457 = v430 * v456;
-    let v458 = v367 * qd[2];
-    let v459 = v366 * qd[2];
-    let v460 = v458 - v459;
-    let v461 = v357 * v460;
-    let v462 = v440 * v461;
-    let v463 = v373 * qd[3];
-    let v464 = v372 * qd[3];
-    let v465 = v463 - v464;
-    let v466 = v357 * v465;
-    let v467 = v445 * v466;
-    let v468 = v379 * qd[4];
-    let v469 = v378 * qd[4];
-    let v470 = v468 - v469;
-    let v471 = v357 * v470;
-    let v472 = v447 * v471;
-    let v473 = v385 * qd[5];
-    let v474 = v384 * qd[5];
-    let v475 = v473 - v474;
-    let v476 = v357 * v475;
-    let v477 = v452 * v476;
-    let v478 = v3 * qd[0];
-    let v479 = 0.15 * v478;
-    let v480 = v0 * qd[1];
-    let v481 = v3 * v480;
-    let v482 = v2 * qd[0];
-    let v483 = v1 * v482;
-    let v484 = v481 + v483;
-    let v485 = (-0.33) * v484;
-    let v486 = v479 - v485;
-    let v487 = 0.4318 * v484;
-    let v488 = v486 - v487;
-    let v489 = v1 * v478;
-    let v490 = v2 * v480;
-    let v491 = v489 - v490;
-    let v492 = 0.4318 * v491;
-    let v493 = (-0.33) * v491;
-    let v494 = 0.15 * v482;
-    let v495 = v493 + v494;
-    let v496 = v492 + v495;
-    let v497 = v1 * qd[1];
-    let v498 = 0.4318 * v497;
-    let v499 = (-0.33) * v497;
-    let v500 = v498 + v499;
-    let v501 = (-0.12) * v484;
-    let v502 = v479 - v501;
-    let v503 = v502 - v487;
-    let v504 = (-0.12) * v491;
-    let v505 = v504 + v494;
-    let v506 = v492 + v505;
-    let v507 = (-0.12) * v497;
-    let v508 = v498 + v507;
-    let v509 = 0.15005 * v478;
-    let v510 = v6 * qd[2];
-    let v511 = v4 * v510;
-    let v512 = v7 * v484;
-    let v513 = v511 + v512;
-    let v514 = v7 * qd[2];
-    let v515 = v9 * v514;
-    let v516 = v3 * v497;
-    let v517 = v0 * v482;
+    let v446 = 2.0 * v299;
+    let v447 = 2.0 * v293;
+    let v448 = 2.0 * v88;
+    let v449 = 2.0 * v111;
+    let v450 = 2.0 * v168;
+    let v451 = 2.0 * v38;
+    let v452 = 2.0 * v166;
+    let v453 = 2.0 * v21;
+    let v454 = v388 * v388;
+    let v455 = 1.0 - v454;
+    let v456 = 2.0 * v144;
+    let v457 = 2.0 * v370;
+    let v458 = v375 * v375;
+    let v459 = 1.0 - v458;
+    let v460 = 2.0 * v135;
+    let v461 = 2.0 * v117;
+    let v462 = 2.0 * v99;
+    let v463 = 2.0 * v171;
+    let v464 = 2.0 * v53;
+    let v465 = v394 * v394;
+    let v466 = 1.0 - v465;
+    let v467 = 2.0 * v148;
+    let v468 = 2.0 * v356;
+    let v469 = v361 * v361;
+    let v470 = 1.0 - v469;
+    let v471 = v400 * v400;
+    let v472 = 1.0 - v471;
+    let v473 = 2.0 * v152;
+    let v474 = v406 * v406;
+    let v475 = 1.0 - v474;
+    let v476 = 2.0 * v156;
+    let v477 = 2.0 * v59;
+    let v478 = v353 * v353;
+    let v479 = 1.0 - v478;
+    let v480 = v412 * v412;
+    let v481 = 1.0 - v480;
+    let v482 = 2.0 * v160;
+    let v483 = v385 * qd[1];
+    let v484 = v384 * qd[1];
+    let v485 = v483 - v484;
+    let v486 = v381 * v485;
+    let v487 = v455 * v486;
+    let v488 = v391 * qd[2];
+    let v489 = v390 * qd[2];
+    let v490 = v488 - v489;
+    let v491 = v381 * v490;
+    let v492 = v466 * v491;
+    let v493 = v397 * qd[3];
+    let v494 = v396 * qd[3];
+    let v495 = v493 - v494;
+    let v496 = v381 * v495;
+    let v497 = v472 * v496;
+    let v498 = v403 * qd[4];
+    let v499 = v402 * qd[4];
+    let v500 = v498 - v499;
+    let v501 = v381 * v500;
+    let v502 = v475 * v501;
+    let v503 = v409 * qd[5];
+    let v504 = v408 * qd[5];
+    let v505 = v503 - v504;
+    let v506 = v381 * v505;
+    let v507 = v481 * v506;
+    let v508 = v3 * qd[0];
+    let v509 = 0.15 * v508;
+    let v510 = v0 * qd[1];
+    let v511 = v3 * v510;
+    let v512 = v2 * qd[0];
+    let v513 = v1 * v512;
+    let v514 = v511 + v513;
+    let v515 = (-0.33) * v514;
+    let v516 = v509 - v515;
+    let v517 = 0.4318 * v514;
     let v518 = v516 - v517;
-    let v519 = v6 * v518;
-    let v520 = v515 + v519;
-    let v521 = v513 + v520;
-    let v522 = 0.0203 * v521;
-    let v523 = v509 - v522;
-    let v524 = v523 - v487;
-    let v525 = v7 * v518;
-    let v526 = v9 * v510;
-    let v527 = v525 - v526;
-    let v528 = v4 * v514;
-    let v529 = v6 * v484;
-    let v530 = v528 - v529;
-    let v531 = v527 + v530;
-    let v532 = 0.08 * v531;
-    let v533 = v524 - v532;
-    let v534 = v7 * v491;
-    let v535 = v23 * v510;
-    let v536 = v534 - v535;
-    let v537 = v26 * v514;
-    let v538 = v2 * v497;
-    let v539 = v0 * v478;
-    let v540 = v538 + v539;
-    let v541 = v6 * v540;
-    let v542 = v537 + v541;
-    let v543 = v536 - v542;
-    let v544 = 0.0203 * v543;
-    let v545 = 0.15005 * v482;
-    let v546 = v544 + v545;
-    let v547 = v492 + v546;
-    let v548 = v7 * v540;
-    let v549 = v26 * v510;
-    let v550 = v548 - v549;
-    let v551 = v23 * v514;
-    let v552 = v6 * v491;
-    let v553 = v551 + v552;
-    let v554 = v550 + v553;
-    let v555 = 0.08 * v554;
-    let v556 = v547 - v555;
-    let v557 = v7 * v497;
-    let v558 = v0 * v510;
-    let v559 = v557 - v558;
-    let v560 = v1 * v514;
-    let v561 = v6 * v480;
-    let v562 = v560 - v561;
-    let v563 = v559 + v562;
-    let v564 = 0.0203 * v563;
-    let v565 = v498 + v564;
-    let v566 = v1 * v510;
-    let v567 = v7 * v480;
-    let v568 = v566 + v567;
-    let v569 = v0 * v514;
-    let v570 = v6 * v497;
-    let v571 = v569 + v570;
-    let v572 = v568 + v571;
-    let v573 = 0.08 * v572;
-    let v574 = v565 - v573;
-    let v575 = 0.25 * v531;
-    let v576 = v524 - v575;
-    let v577 = 0.25 * v554;
-    let v578 = v547 - v577;
-    let v579 = 0.25 * v572;
-    let v580 = v565 - v579;
-    let v581 = 0.4318 * v531;
-    let v582 = v524 - v581;
-    let v583 = 0.4318 * v554;
-    let v584 = v547 - v583;
-    let v585 = 0.4318 * v572;
-    let v586 = v565 - v585;
-    let v587 = v189 * v488;
-    let v588 = v192 * v496;
-    let v589 = v587 + v588;
-    let v590 = v196 * v500;
-    let v591 = v589 + v590;
-    let v592 = v408 * v591;
-    let v593 = v203 * v488;
-    let v594 = v205 * v496;
-    let v595 = v593 + v594;
-    let v596 = v208 * v500;
-    let v597 = v595 + v596;
-    let v598 = v407 * v597;
-    let v599 = v592 + v598;
-    let v600 = v215 * v488;
-    let v601 = v217 * v496;
-    let v602 = v600 + v601;
-    let v603 = v220 * v500;
-    let v604 = v602 + v603;
-    let v605 = v404 * v604;
-    let v606 = v599 + v605;
-    let v607 = v232 * v606;
-    let v608 = v406 * v607;
-    let v609 = v260 * v608;
-    let v610 = v189 * v503;
-    let v611 = v192 * v506;
-    let v612 = v610 + v611;
-    let v613 = v196 * v508;
-    let v614 = v612 + v613;
-    let v615 = v403 * v614;
-    let v616 = v203 * v503;
-    let v617 = v205 * v506;
-    let v618 = v616 + v617;
-    let v619 = v208 * v508;
-    let v620 = v618 + v619;
-    let v621 = v402 * v620;
-    let v622 = v615 + v621;
-    let v623 = v215 * v503;
-    let v624 = v217 * v506;
+    let v519 = v1 * v508;
+    let v520 = v2 * v510;
+    let v521 = v519 - v520;
+    let v522 = 0.4318 * v521;
+    let v523 = (-0.33) * v521;
+    let v524 = 0.15 * v512;
+    let v525 = v523 + v524;
+    let v526 = v522 + v525;
+    let v527 = v1 * qd[1];
+    let v528 = 0.4318 * v527;
+    let v529 = (-0.33) * v527;
+    let v530 = v528 + v529;
+    let v531 = (-0.12) * v514;
+    let v532 = v509 - v531;
+    let v533 = v532 - v517;
+    let v534 = (-0.12) * v521;
+    let v535 = v534 + v524;
+    let v536 = v522 + v535;
+    let v537 = (-0.12) * v527;
+    let v538 = v528 + v537;
+    let v539 = 0.15005 * v508;
+    let v540 = v6 * qd[2];
+    let v541 = v4 * v540;
+    let v542 = v7 * v514;
+    let v543 = v541 + v542;
+    let v544 = v7 * qd[2];
+    let v545 = v9 * v544;
+    let v546 = v3 * v527;
+    let v547 = v0 * v512;
+    let v548 = v546 - v547;
+    let v549 = v6 * v548;
+    let v550 = v545 + v549;
+    let v551 = v543 + v550;
+    let v552 = 0.0203 * v551;
+    let v553 = v539 - v552;
+    let v554 = v553 - v517;
+    let v555 = v7 * v548;
+    let v556 = v9 * v540;
+    let v557 = v555 - v556;
+    let v558 = v4 * v544;
+    let v559 = v6 * v514;
+    let v560 = v558 - v559;
+    let v561 = v557 + v560;
+    let v562 = 0.08 * v561;
+    let v563 = v554 - v562;
+    let v564 = v7 * v521;
+    let v565 = v23 * v540;
+    let v566 = v564 - v565;
+    let v567 = v26 * v544;
+    let v568 = v2 * v527;
+    let v569 = v0 * v508;
+    let v570 = v568 + v569;
+    let v571 = v6 * v570;
+    let v572 = v567 + v571;
+    let v573 = v566 - v572;
+    let v574 = 0.0203 * v573;
+    let v575 = 0.15005 * v512;
+    let v576 = v574 + v575;
+    let v577 = v522 + v576;
+    let v578 = v7 * v570;
+    let v579 = v26 * v540;
+    let v580 = v578 - v579;
+    let v581 = v23 * v544;
+    let v582 = v6 * v521;
+    let v583 = v581 + v582;
+    let v584 = v580 + v583;
+    let v585 = 0.08 * v584;
+    let v586 = v577 - v585;
+    let v587 = v7 * v527;
+    let v588 = v0 * v540;
+    let v589 = v587 - v588;
+    let v590 = v1 * v544;
+    let v591 = v6 * v510;
+    let v592 = v590 - v591;
+    let v593 = v589 + v592;
+    let v594 = 0.0203 * v593;
+    let v595 = v528 + v594;
+    let v596 = v1 * v540;
+    let v597 = v7 * v510;
+    let v598 = v596 + v597;
+    let v599 = v0 * v544;
+    let v600 = v6 * v527;
+    let v601 = v599 + v600;
+    let v602 = v598 + v601;
+    let v603 = 0.08 * v602;
+    let v604 = v595 - v603;
+    let v605 = 0.25 * v561;
+    let v606 = v554 - v605;
+    let v607 = 0.25 * v584;
+    let v608 = v577 - v607;
+    let v609 = 0.25 * v602;
+    let v610 = v595 - v609;
+    let v611 = 0.4318 * v561;
+    let v612 = v554 - v611;
+    let v613 = 0.4318 * v584;
+    let v614 = v577 - v613;
+    let v615 = 0.4318 * v602;
+    let v616 = v595 - v615;
+    let v617 = v213 * v518;
+    let v618 = v216 * v526;
+    let v619 = v617 + v618;
+    let v620 = v220 * v530;
+    let v621 = v619 + v620;
+    let v622 = v433 * v621;
+    let v623 = v227 * v518;
+    let v624 = v229 * v526;
     let v625 = v623 + v624;
-    let v626 = v220 * v508;
+    let v626 = v232 * v530;
     let v627 = v625 + v626;
-    let v628 = v399 * v627;
+    let v628 = v432 * v627;
     let v629 = v622 + v628;
-    let v630 = v232 * v629;
-    let v631 = v401 * v630;
-    let v632 = v234 * v631;
-    let v633 = v609 + v632;
-    let v634 = v290 * v633;
-    let v635 = v189 * v533;
-    let v636 = v192 * v556;
-    let v637 = v635 + v636;
-    let v638 = v196 * v574;
-    let v639 = v637 + v638;
-    let v640 = v422 * v639;
-    let v641 = v203 * v533;
-    let v642 = v205 * v556;
-    let v643 = v641 + v642;
-    let v644 = v208 * v574;
-    let v645 = v643 + v644;
-    let v646 = v421 * v645;
-    let v647 = v640 + v646;
-    let v648 = v215 * v533;
-    let v649 = v217 * v556;
+    let v630 = v239 * v518;
+    let v631 = v241 * v526;
+    let v632 = v630 + v631;
+    let v633 = v244 * v530;
+    let v634 = v632 + v633;
+    let v635 = v429 * v634;
+    let v636 = v629 + v635;
+    let v637 = v256 * v636;
+    let v638 = v431 * v637;
+    let v639 = v284 * v638;
+    let v640 = v213 * v533;
+    let v641 = v216 * v536;
+    let v642 = v640 + v641;
+    let v643 = v220 * v538;
+    let v644 = v642 + v643;
+    let v645 = v428 * v644;
+    let v646 = v227 * v533;
+    let v647 = v229 * v536;
+    let v648 = v646 + v647;
+    let v649 = v232 * v538;
     let v650 = v648 + v649;
-    let v651 = v220 * v574;
-    let v652 = v650 + v651;
-    let v653 = v418 * v652;
-    let v654 = v647 + v653;
-    let v655 = v232 * v654;
-    let v656 = v420 * v655;
-    let v657 = v261 * v656;
-    let v658 = v634 + v657;
-    let v659 = v320 * v658;
-    let v660 = v189 * v576;
-    let v661 = v192 * v578;
-    let v662 = v660 + v661;
-    let v663 = v196 * v580;
-    let v664 = v662 + v663;
-    let v665 = v417 * v664;
-    let v666 = v203 * v576;
-    let v667 = v205 * v578;
-    let v668 = v666 + v667;
-    let v669 = v208 * v580;
-    let v670 = v668 + v669;
-    let v671 = v416 * v670;
-    let v672 = v665 + v671;
-    let v673 = v215 * v576;
-    let v674 = v217 * v578;
+    let v651 = v427 * v650;
+    let v652 = v645 + v651;
+    let v653 = v239 * v533;
+    let v654 = v241 * v536;
+    let v655 = v653 + v654;
+    let v656 = v244 * v538;
+    let v657 = v655 + v656;
+    let v658 = v424 * v657;
+    let v659 = v652 + v658;
+    let v660 = v256 * v659;
+    let v661 = v426 * v660;
+    let v662 = v258 * v661;
+    let v663 = v639 + v662;
+    let v664 = v314 * v663;
+    let v665 = v213 * v563;
+    let v666 = v216 * v586;
+    let v667 = v665 + v666;
+    let v668 = v220 * v604;
+    let v669 = v667 + v668;
+    let v670 = v447 * v669;
+    let v671 = v227 * v563;
+    let v672 = v229 * v586;
+    let v673 = v671 + v672;
+    let v674 = v232 * v604;
     let v675 = v673 + v674;
-    let v676 = v220 * v580;
-    let v677 = v675 + v676;
-    let v678 = v413 * v677;
-    let v679 = v672 + v678;
-    let v680 = v232 * v679;
-    let v681 = v415 * v680;
-    let v682 = v291 * v681;
-    let v683 = v659 + v682;
-    let v684 = v58 * qd[4];
-    let v685 = v448 * v684;
-    let v686 = v327 * v685;
-    let v687 = v450 * v686;
-    let v688 = v337 * v687;
-    let v689 = 0.0203 * v514;
-    let v690 = 0.4318 * v510;
-    let v691 = v689 - v690;
-    let v692 = v441 * v691;
-    let v693 = v335 * v692;
-    let v694 = v443 * v693;
-    let v695 = v329 * v694;
-    let v696 = v688 + v695;
-    let v697 = v351 * v696;
-    let v698 = (-0.4318) * v514;
-    let v699 = 0.0203 * v510;
-    let v700 = v698 - v699;
-    let v701 = v1 * v700;
-    let v702 = v342 * v480;
-    let v703 = v701 - v702;
-    let v704 = v332 * v497;
-    let v705 = v0 * v691;
-    let v706 = v704 + v705;
-    let v707 = v703 - v706;
-    let v708 = 0.4318 * v480;
-    let v709 = v707 - v708;
-    let v710 = v431 * v709;
-    let v711 = v349 * v710;
-    let v712 = v433 * v711;
-    let v713 = v338 * v712;
-    let v714 = v697 + v713;
-    let v715 = v428 * v582;
-    let v716 = v426 * v584;
-    let v717 = v715 + v716;
-    let v718 = v438 * v586;
-    let v719 = v717 + v718;
-    let v720 = v61 * v543;
-    let v721 = v60 * qd[3];
-    let v722 = v28 * v721;
-    let v723 = v720 - v722;
-    let v724 = v61 * qd[3];
-    let v725 = v3 * v724;
-    let v726 = v60 * v482;
-    let v727 = v725 - v726;
-    let v728 = v723 + v727;
-    let v729 = v59 * v728;
-    let v730 = v78 * v684;
-    let v731 = v729 - v730;
-    let v732 = v59 * qd[4];
-    let v733 = v35 * v732;
-    let v734 = v58 * v554;
-    let v735 = v733 + v734;
-    let v736 = v731 - v735;
-    let v737 = v57 * v736;
-    let v738 = v56 * qd[5];
-    let v739 = v81 * v738;
-    let v740 = v737 - v739;
-    let v741 = v57 * qd[5];
-    let v742 = v85 * v741;
-    let v743 = v3 * v721;
-    let v744 = v61 * v482;
-    let v745 = v743 + v744;
-    let v746 = v28 * v724;
-    let v747 = v60 * v543;
-    let v748 = v746 + v747;
-    let v749 = v745 + v748;
-    let v750 = v56 * v749;
-    let v751 = v742 - v750;
-    let v752 = v740 + v751;
-    let v753 = v423 * v752;
-    let v754 = v67 * v738;
-    let v755 = v64 * v684;
-    let v756 = v11 * v721;
-    let v757 = v61 * v521;
-    let v758 = v756 + v757;
-    let v759 = v2 * v724;
-    let v760 = v60 * v478;
-    let v761 = v759 + v760;
-    let v762 = v758 + v761;
-    let v763 = v59 * v762;
-    let v764 = v755 + v763;
-    let v765 = v18 * v732;
-    let v766 = v58 * v531;
-    let v767 = v765 + v766;
-    let v768 = v764 + v767;
-    let v769 = v57 * v768;
-    let v770 = v754 + v769;
-    let v771 = v71 * v741;
-    let v772 = v61 * v478;
-    let v773 = v2 * v721;
-    let v774 = v772 - v773;
-    let v775 = v11 * v724;
-    let v776 = v60 * v521;
-    let v777 = v775 - v776;
-    let v778 = v774 + v777;
-    let v779 = v56 * v778;
-    let v780 = v771 + v779;
-    let v781 = v770 + v780;
-    let v782 = v410 * v781;
-    let v783 = v753 - v782;
-    let v784 = v61 * v563;
-    let v785 = v45 * v721;
-    let v786 = v784 - v785;
-    let v787 = v59 * v786;
-    let v788 = v91 * v684;
-    let v789 = v787 - v788;
-    let v790 = v50 * v732;
-    let v791 = v58 * v572;
-    let v792 = v790 - v791;
-    let v793 = v789 + v792;
-    let v794 = v57 * v793;
-    let v795 = v94 * v738;
-    let v796 = v794 - v795;
-    let v797 = v96 * v741;
-    let v798 = v45 * v724;
-    let v799 = v60 * v563;
-    let v800 = v798 + v799;
-    let v801 = v56 * v800;
-    let v802 = v797 + v801;
-    let v803 = v796 - v802;
-    let v804 = v436 * v803;
-    let v805 = v783 + v804;
-    let v806 = v57 * v778;
-    let v807 = v71 * v738;
-    let v808 = v806 - v807;
-    let v809 = v67 * v741;
-    let v810 = v56 * v768;
-    let v811 = v809 - v810;
-    let v812 = v808 + v811;
-    let v813 = v409 * v812;
-    let v814 = v805 + v813;
-    let v815 = v85 * v738;
-    let v816 = v57 * v749;
-    let v817 = v815 + v816;
-    let v818 = v81 * v741;
-    let v819 = v56 * v736;
-    let v820 = v818 + v819;
-    let v821 = v817 + v820;
-    let v822 = v424 * v821;
-    let v823 = v814 - v822;
-    let v824 = v57 * v800;
-    let v825 = v96 * v738;
+    let v676 = v446 * v675;
+    let v677 = v670 + v676;
+    let v678 = v239 * v563;
+    let v679 = v241 * v586;
+    let v680 = v678 + v679;
+    let v681 = v244 * v604;
+    let v682 = v680 + v681;
+    let v683 = v443 * v682;
+    let v684 = v677 + v683;
+    let v685 = v256 * v684;
+    let v686 = v445 * v685;
+    let v687 = v285 * v686;
+    let v688 = v664 + v687;
+    let v689 = v344 * v688;
+    let v690 = v213 * v606;
+    let v691 = v216 * v608;
+    let v692 = v690 + v691;
+    let v693 = v220 * v610;
+    let v694 = v692 + v693;
+    let v695 = v442 * v694;
+    let v696 = v227 * v606;
+    let v697 = v229 * v608;
+    let v698 = v696 + v697;
+    let v699 = v232 * v610;
+    let v700 = v698 + v699;
+    let v701 = v441 * v700;
+    let v702 = v695 + v701;
+    let v703 = v239 * v606;
+    let v704 = v241 * v608;
+    let v705 = v703 + v704;
+    let v706 = v244 * v610;
+    let v707 = v705 + v706;
+    let v708 = v438 * v707;
+    let v709 = v702 + v708;
+    let v710 = v256 * v709;
+    let v711 = v440 * v710;
+    let v712 = v315 * v711;
+    let v713 = v689 + v712;
+    let v714 = v58 * qd[4];
+    let v715 = v477 * v714;
+    let v716 = v351 * v715;
+    let v717 = v479 * v716;
+    let v718 = v361 * v717;
+    let v719 = 0.0203 * v544;
+    let v720 = 0.4318 * v540;
+    let v721 = v719 - v720;
+    let v722 = v468 * v721;
+    let v723 = v359 * v722;
+    let v724 = v470 * v723;
+    let v725 = v353 * v724;
+    let v726 = v718 + v725;
+    let v727 = v375 * v726;
+    let v728 = (-0.4318) * v544;
+    let v729 = 0.0203 * v540;
+    let v730 = v728 - v729;
+    let v731 = v1 * v730;
+    let v732 = v366 * v510;
+    let v733 = v731 - v732;
+    let v734 = v356 * v527;
+    let v735 = v0 * v721;
+    let v736 = v734 + v735;
+    let v737 = v733 - v736;
+    let v738 = 0.4318 * v510;
+    let v739 = v737 - v738;
+    let v740 = v457 * v739;
+    let v741 = v373 * v740;
+    let v742 = v459 * v741;
+    let v743 = v362 * v742;
+    let v744 = v727 + v743;
+    let v745 = v453 * v612;
+    let v746 = v451 * v614;
+    let v747 = v745 + v746;
+    let v748 = v464 * v616;
+    let v749 = v747 + v748;
+    let v750 = v61 * v573;
+    let v751 = v60 * qd[3];
+    let v752 = v28 * v751;
+    let v753 = v750 - v752;
+    let v754 = v61 * qd[3];
+    let v755 = v3 * v754;
+    let v756 = v60 * v512;
+    let v757 = v755 - v756;
+    let v758 = v753 + v757;
+    let v759 = v59 * v758;
+    let v760 = v78 * v714;
+    let v761 = v759 - v760;
+    let v762 = v59 * qd[4];
+    let v763 = v35 * v762;
+    let v764 = v58 * v584;
+    let v765 = v763 + v764;
+    let v766 = v761 - v765;
+    let v767 = v57 * v766;
+    let v768 = v56 * qd[5];
+    let v769 = v81 * v768;
+    let v770 = v767 - v769;
+    let v771 = v57 * qd[5];
+    let v772 = v85 * v771;
+    let v773 = v3 * v751;
+    let v774 = v61 * v512;
+    let v775 = v773 + v774;
+    let v776 = v28 * v754;
+    let v777 = v60 * v573;
+    let v778 = v776 + v777;
+    let v779 = v775 + v778;
+    let v780 = v56 * v779;
+    let v781 = v772 - v780;
+    let v782 = v770 + v781;
+    let v783 = v448 * v782;
+    let v784 = v67 * v768;
+    let v785 = v64 * v714;
+    let v786 = v11 * v751;
+    let v787 = v61 * v551;
+    let v788 = v786 + v787;
+    let v789 = v2 * v754;
+    let v790 = v60 * v508;
+    let v791 = v789 + v790;
+    let v792 = v788 + v791;
+    let v793 = v59 * v792;
+    let v794 = v785 + v793;
+    let v795 = v18 * v762;
+    let v796 = v58 * v561;
+    let v797 = v795 + v796;
+    let v798 = v794 + v797;
+    let v799 = v57 * v798;
+    let v800 = v784 + v799;
+    let v801 = v71 * v771;
+    let v802 = v61 * v508;
+    let v803 = v2 * v751;
+    let v804 = v802 - v803;
+    let v805 = v11 * v754;
+    let v806 = v60 * v551;
+    let v807 = v805 - v806;
+    let v808 = v804 + v807;
+    let v809 = v56 * v808;
+    let v810 = v801 + v809;
+    let v811 = v800 + v810;
+    let v812 = v435 * v811;
+    let v813 = v783 - v812;
+    let v814 = v61 * v593;
+    let v815 = v45 * v751;
+    let v816 = v814 - v815;
+    let v817 = v59 * v816;
+    let v818 = v91 * v714;
+    let v819 = v817 - v818;
+    let v820 = v50 * v762;
+    let v821 = v58 * v602;
+    let v822 = v820 - v821;
+    let v823 = v819 + v822;
+    let v824 = v57 * v823;
+    let v825 = v94 * v768;
     let v826 = v824 - v825;
-    let v827 = v94 * v741;
-    let v828 = v56 * v793;
-    let v829 = v827 + v828;
-    let v830 = v826 + v829;
-    let v831 = v435 * v830;
-    let v832 = v823 + v831;
-    let v833 = v59 * v531;
-    let v834 = v18 * v684;
-    let v835 = v833 - v834;
-    let v836 = v64 * v732;
-    let v837 = v58 * v762;
+    let v827 = v96 * v771;
+    let v828 = v45 * v754;
+    let v829 = v60 * v593;
+    let v830 = v828 + v829;
+    let v831 = v56 * v830;
+    let v832 = v827 + v831;
+    let v833 = v826 - v832;
+    let v834 = v462 * v833;
+    let v835 = v813 + v834;
+    let v836 = v57 * v808;
+    let v837 = v71 * v768;
     let v838 = v836 - v837;
-    let v839 = v835 + v838;
-    let v840 = v411 * v839;
-    let v841 = v832 + v840;
-    let v842 = v59 * v554;
-    let v843 = v35 * v684;
-    let v844 = v842 - v843;
-    let v845 = v78 * v732;
-    let v846 = v58 * v728;
+    let v839 = v67 * v771;
+    let v840 = v56 * v798;
+    let v841 = v839 - v840;
+    let v842 = v838 + v841;
+    let v843 = v434 * v842;
+    let v844 = v835 + v843;
+    let v845 = v85 * v768;
+    let v846 = v57 * v779;
     let v847 = v845 + v846;
-    let v848 = v844 + v847;
-    let v849 = v412 * v848;
-    let v850 = v841 + v849;
-    let v851 = v50 * v684;
-    let v852 = v59 * v572;
-    let v853 = v851 + v852;
-    let v854 = v91 * v732;
-    let v855 = v58 * v786;
-    let v856 = v854 + v855;
-    let v857 = v853 + v856;
-    let v858 = v434 * v857;
-    let v859 = v850 - v858;
-    let v860 = 0.5 * v859;
-    let v861 = params[145] * v860;
-    let v862 = v719 + v861;
-    let v863 = v391 * v862;
-    let v864 = v154 * v863;
-    let v865 = v427 * v582;
-    let v866 = v425 * v584;
-    let v867 = v865 + v866;
-    let v868 = v437 * v586;
-    let v869 = v867 + v868;
-    let v870 = v152 * v869;
-    let v871 = v395 * v870;
-    let v872 = v864 - v871;
-    let v873 = 2.0 * v359;
-    let v874 = v354 * qd[0];
-    let v875 = v353 * qd[0];
-    let v876 = v874 - v875;
-    let v877 = v357 * v876;
-    let v878 = v394 * v877;
-    let v879 = v873 * v878;
-    let v880 = v397 * v714;
-    let v881 = v364 * v878;
-    let v882 = v359 * v457;
+    let v848 = v81 * v771;
+    let v849 = v56 * v766;
+    let v850 = v848 + v849;
+    let v851 = v847 + v850;
+    let v852 = v449 * v851;
+    let v853 = v844 - v852;
+    let v854 = v57 * v830;
+    let v855 = v96 * v768;
+    let v856 = v854 - v855;
+    let v857 = v94 * v771;
+    let v858 = v56 * v823;
+    let v859 = v857 + v858;
+    let v860 = v856 + v859;
+    let v861 = v461 * v860;
+    let v862 = v853 + v861;
+    let v863 = v59 * v561;
+    let v864 = v18 * v714;
+    let v865 = v863 - v864;
+    let v866 = v64 * v762;
+    let v867 = v58 * v792;
+    let v868 = v866 - v867;
+    let v869 = v865 + v868;
+    let v870 = v436 * v869;
+    let v871 = v862 + v870;
+    let v872 = v59 * v584;
+    let v873 = v35 * v714;
+    let v874 = v872 - v873;
+    let v875 = v78 * v762;
+    let v876 = v58 * v758;
+    let v877 = v875 + v876;
+    let v878 = v874 + v877;
+    let v879 = v437 * v878;
+    let v880 = v871 + v879;
+    let v881 = v50 * v714;
+    let v882 = v59 * v602;
     let v883 = v881 + v882;
-    let v884 = v370 * v883;
-    let v885 = v365 * v462;
+    let v884 = v91 * v762;
+    let v885 = v58 * v816;
     let v886 = v884 + v885;
-    let v887 = v376 * v886;
-    let v888 = v371 * v467;
-    let v889 = v887 + v888;
-    let v890 = v382 * v889;
-    let v891 = v377 * v472;
-    let v892 = v890 + v891;
-    let v893 = v388 * v892;
-    let v894 = v383 * v477;
-    let v895 = v893 + v894;
-    let v896 = v396 * v895;
-    let v897 = v389 * v872;
-    let v898 = v896 + v897;
-    let v899 = v352 * v898;
-    let v900 = v880 + v899;
-    let v901 = 2.0 * v627;
-    let v902 = 2.0 * v260;
-    let v903 = v902 * v631;
-    let v904 = 2.0 * v620;
-    let v905 = 2.0 * v614;
-    let v906 = 2.0 * v604;
-    let v907 = 2.0 * v234;
-    let v908 = v907 * v608;
-    let v909 = 2.0 * v597;
-    let v910 = 2.0 * v591;
-    let v911 = 2.0 * v812;
-    let v912 = -v781;
-    let v913 = 2.0 * v912;
-    let v914 = 2.0 * v839;
-    let v915 = 2.0 * v848;
-    let v916 = 2.0 * v677;
-    let v917 = 2.0 * v320;
-    let v918 = v917 * v681;
-    let v919 = 2.0 * v670;
-    let v920 = 2.0 * v664;
-    let v921 = 2.0 * v652;
-    let v922 = 2.0 * v290;
-    let v923 = v922 * v656;
-    let v924 = 2.0 * v645;
-    let v925 = 2.0 * v639;
-    let v926 = 2.0 * v752;
-    let v927 = -v821;
-    let v928 = 2.0 * v927;
-    let v929 = 2.0 * v584;
-    let v930 = 2.0 * v582;
-    let v931 = v391 + 1.0;
-    let v932 = -v931;
-    let v933 = params[147] - 1.0;
-    let v934 = math::pow(v140, v933);
-    let v935 = params[147] * v934;
-    let v936 = v935 * v862;
-    let v937 = 2.0 * v364;
-    let v938 = v937 * v457;
-    let v939 = 2.0 * v709;
-    let v940 = 2.0 * v351;
-    let v941 = v940 * v712;
-    let v942 = -v857;
-    let v943 = 2.0 * v942;
-    let v944 = 2.0 * v830;
-    let v945 = 2.0 * v803;
-    let v946 = 2.0 * v586;
-    let v947 = 2.0 * v370;
-    let v948 = v947 * v462;
-    let v949 = 2.0 * v691;
-    let v950 = 2.0 * v337;
-    let v951 = v950 * v694;
-    let v952 = 2.0 * v376;
-    let v953 = v952 * v467;
-    let v954 = 2.0 * v382;
-    let v955 = v954 * v472;
-    let v956 = -v684;
-    let v957 = 2.0 * v956;
-    let v958 = 2.0 * v329;
-    let v959 = v958 * v687;
-    let v960 = 2.0 * v388;
-    let v961 = v960 * v477;
-    let v962 = v20 - params[0];
-    let v963 = params[6] * v962;
-    let v964 = v37 - params[1];
-    let v965 = params[7] * v964;
-    let v966 = v963 + v965;
-    let v967 = v52 - params[2];
-    let v968 = params[8] * v967;
-    let v969 = v966 + v968;
-    let v970 = params[3] * v969;
-    let v971 = params[3] * params[3];
-    let v972 = v970 / v971;
-    let v973 = v972 * v972;
-    let v974 = params[9] * v962;
-    let v975 = params[10] * v964;
-    let v976 = v974 + v975;
-    let v977 = params[11] * v967;
-    let v978 = v976 + v977;
-    let v979 = params[4] * v978;
-    let v980 = params[4] * params[4];
-    let v981 = v979 / v980;
-    let v982 = v981 * v981;
-    let v983 = v973 + v982;
-    let v984 = params[12] * v962;
-    let v985 = params[13] * v964;
-    let v986 = v984 + v985;
-    let v987 = params[14] * v967;
-    let v988 = v986 + v987;
-    let v989 = params[5] * v988;
-    let v990 = params[5] * params[5];
-    let v991 = v989 / v990;
-    let v992 = v991 * v991;
-    let v993 = v983 + v992;
-    let v994 = v993 - 1.0;
-    let v995 = v973 / v971;
-    let v996 = v982 / v980;
-    let v997 = v995 + v996;
-    let v998 = v992 / v990;
-    let v999 = v997 + v998;
-    let v1000 = 2.0 * v999;
-    let v1001 = v994 / v1000;
-    let v1002 = math::fmin(v971, v980);
-    let v1003 = math::fmin(v1002, v990);
-    let v1004 = (-0.9) * v1003;
-    let v1005 = math::fmax(v1001, v1004);
-    let v1006 = v1005 + v971;
-    let v1007 = v970 / v1006;
-    let v1008 = v1007 * v1007;
-    let v1009 = v1005 + v980;
-    let v1010 = v979 / v1009;
-    let v1011 = v1010 * v1010;
-    let v1012 = v1008 + v1011;
-    let v1013 = v1005 + v990;
-    let v1014 = v989 / v1013;
-    let v1015 = v1014 * v1014;
-    let v1016 = v1012 + v1015;
-    let v1017 = v1016 - 1.0;
-    let v1018 = v1008 / v1006;
-    let v1019 = v1011 / v1009;
-    let v1020 = v1018 + v1019;
-    let v1021 = v1015 / v1013;
-    let v1022 = v1020 + v1021;
-    let v1023 = 2.0 * v1022;
-    let v1024 = v1017 / v1023;
-    let v1025 = v1005 + v1024;
-    let v1026 = math::fmax(v1025, v1004);
-    let v1027 = v1026 + v971;
-    let v1028 = v970 / v1027;
-    let v1029 = v1028 * v1028;
-    let v1030 = v1026 + v980;
-    let v1031 = v979 / v1030;
-    let v1032 = v1031 * v1031;
-    let v1033 = v1029 + v1032;
-    let v1034 = v1026 + v990;
-    let v1035 = v989 / v1034;
+    let v887 = v883 + v886;
+    let v888 = v460 * v887;
+    let v889 = v880 - v888;
+    let v890 = 0.5 * v889;
+    let v891 = params[145] * v890;
+    let v892 = v749 + v891;
+    let v893 = v421 * qd[0];
+    let v894 = params[153] * v893;
+    let v895 = v456 * qd[1];
+    let v896 = params[154] * v895;
+    let v897 = v894 + v896;
+    let v898 = v467 * qd[2];
+    let v899 = params[155] * v898;
+    let v900 = v897 + v899;
+    let v901 = v473 * qd[3];
+    let v902 = params[156] * v901;
+    let v903 = v900 + v902;
+    let v904 = v476 * qd[4];
+    let v905 = params[157] * v904;
+    let v906 = v903 + v905;
+    let v907 = v482 * qd[5];
+    let v908 = params[158] * v907;
+    let v909 = v906 + v908;
+    let v910 = v892 + v909;
+    let v911 = v415 * v910;
+    let v912 = v178 * v911;
+    let v913 = v452 * v612;
+    let v914 = v450 * v614;
+    let v915 = v913 + v914;
+    let v916 = v463 * v616;
+    let v917 = v915 + v916;
+    let v918 = v176 * v917;
+    let v919 = v419 * v918;
+    let v920 = v912 - v919;
+    let v921 = 2.0 * v383;
+    let v922 = v378 * qd[0];
+    let v923 = v377 * qd[0];
+    let v924 = v922 - v923;
+    let v925 = v381 * v924;
+    let v926 = v418 * v925;
+    let v927 = v921 * v926;
+    let v928 = 2.0 * qd[0];
+    let v929 = v388 * v926;
+    let v930 = v383 * v487;
+    let v931 = v929 + v930;
+    let v932 = v394 * v931;
+    let v933 = v389 * v492;
+    let v934 = v932 + v933;
+    let v935 = v400 * v934;
+    let v936 = v395 * v497;
+    let v937 = v935 + v936;
+    let v938 = v406 * v937;
+    let v939 = v401 * v502;
+    let v940 = v938 + v939;
+    let v941 = v412 * v940;
+    let v942 = v407 * v507;
+    let v943 = v941 + v942;
+    let v944 = v422 * v744;
+    let v945 = v420 * v943;
+    let v946 = v413 * v920;
+    let v947 = v945 + v946;
+    let v948 = v376 * v947;
+    let v949 = v944 + v948;
+    let v950 = 2.0 * v657;
+    let v951 = 2.0 * v284;
+    let v952 = v951 * v661;
+    let v953 = 2.0 * v650;
+    let v954 = 2.0 * v644;
+    let v955 = 2.0 * v634;
+    let v956 = 2.0 * v258;
+    let v957 = v956 * v638;
+    let v958 = 2.0 * v627;
+    let v959 = 2.0 * v621;
+    let v960 = 2.0 * v842;
+    let v961 = -v811;
+    let v962 = 2.0 * v961;
+    let v963 = 2.0 * v869;
+    let v964 = 2.0 * v878;
+    let v965 = 2.0 * v707;
+    let v966 = 2.0 * v344;
+    let v967 = v966 * v711;
+    let v968 = 2.0 * v700;
+    let v969 = 2.0 * v694;
+    let v970 = 2.0 * v682;
+    let v971 = 2.0 * v314;
+    let v972 = v971 * v686;
+    let v973 = 2.0 * v675;
+    let v974 = 2.0 * v669;
+    let v975 = 2.0 * v782;
+    let v976 = -v851;
+    let v977 = 2.0 * v976;
+    let v978 = 2.0 * v614;
+    let v979 = 2.0 * v612;
+    let v980 = v415 + 1.0;
+    let v981 = -v980;
+    let v982 = params[165] - 1.0;
+    let v983 = math::pow(v164, v982);
+    let v984 = params[165] * v983;
+    let v985 = v984 * v910;
+    let v986 = 2.0 * v388;
+    let v987 = v986 * v487;
+    let v988 = 2.0 * qd[1];
+    let v989 = 2.0 * v739;
+    let v990 = 2.0 * v375;
+    let v991 = v990 * v742;
+    let v992 = -v887;
+    let v993 = 2.0 * v992;
+    let v994 = 2.0 * v860;
+    let v995 = 2.0 * v833;
+    let v996 = 2.0 * v616;
+    let v997 = 2.0 * v394;
+    let v998 = v997 * v492;
+    let v999 = 2.0 * qd[2];
+    let v1000 = 2.0 * v721;
+    let v1001 = 2.0 * v361;
+    let v1002 = v1001 * v724;
+    let v1003 = 2.0 * v400;
+    let v1004 = v1003 * v497;
+    let v1005 = 2.0 * qd[3];
+    let v1006 = 2.0 * v406;
+    let v1007 = v1006 * v502;
+    let v1008 = 2.0 * qd[4];
+    let v1009 = -v714;
+    let v1010 = 2.0 * v1009;
+    let v1011 = 2.0 * v353;
+    let v1012 = v1011 * v717;
+    let v1013 = 2.0 * v412;
+    let v1014 = v1013 * v507;
+    let v1015 = 2.0 * qd[5];
+    let v1016 = v20 - params[0];
+    let v1017 = params[6] * v1016;
+    let v1018 = v37 - params[1];
+    let v1019 = params[7] * v1018;
+    let v1020 = v1017 + v1019;
+    let v1021 = v52 - params[2];
+    let v1022 = params[8] * v1021;
+    let v1023 = v1020 + v1022;
+    let v1024 = params[3] * v1023;
+    let v1025 = params[3] * params[3];
+    let v1026 = v1024 / v1025;
+    let v1027 = v1026 * v1026;
+    let v1028 = params[9] * v1016;
+    let v1029 = params[10] * v1018;
+    let v1030 = v1028 + v1029;
+    let v1031 = params[11] * v1021;
+    let v1032 = v1030 + v1031;
+    let v1033 = params[4] * v1032;
+    let v1034 = params[4] * params[4];
+    let v1035 = v1033 / v1034;
     let v1036 = v1035 * v1035;
-    let v1037 = v1033 + v1036;
-    let v1038 = v1037 - 1.0;
-    let v1039 = v1029 / v1027;
-    let v1040 = v1032 / v1030;
-    let v1041 = v1039 + v1040;
-    let v1042 = v1036 / v1034;
-    let v1043 = v1041 + v1042;
-    let v1044 = 2.0 * v1043;
-    let v1045 = v1038 / v1044;
-    let v1046 = v1026 + v1045;
-    let v1047 = math::fmax(v1046, v1004);
-    let v1048 = v1047 + v971;
-    let v1049 = v970 / v1048;
-    let v1050 = v1049 * v1049;
-    let v1051 = v1047 + v980;
-    let v1052 = v979 / v1051;
-    let v1053 = v1052 * v1052;
-    let v1054 = v1050 + v1053;
-    let v1055 = v1047 + v990;
-    let v1056 = v989 / v1055;
-    let v1057 = v1056 * v1056;
-    let v1058 = v1054 + v1057;
-    let v1059 = v1058 - 1.0;
-    let v1060 = v1050 / v1048;
-    let v1061 = v1053 / v1051;
-    let v1062 = v1060 + v1061;
-    let v1063 = v1057 / v1055;
-    let v1064 = v1062 + v1063;
-    let v1065 = 2.0 * v1064;
-    let v1066 = v1059 / v1065;
-    let v1067 = v1047 + v1066;
-    let v1068 = math::fmax(v1067, v1004);
-    let v1069 = v1068 + v971;
-    let v1070 = v970 / v1069;
-    let v1071 = v1070 * v1070;
-    let v1072 = v1068 + v980;
-    let v1073 = v979 / v1072;
-    let v1074 = v1073 * v1073;
-    let v1075 = v1071 + v1074;
-    let v1076 = v1068 + v990;
-    let v1077 = v989 / v1076;
-    let v1078 = v1077 * v1077;
-    let v1079 = v1075 + v1078;
-    let v1080 = v1079 - 1.0;
-    let v1081 = v1071 / v1069;
-    let v1082 = v1074 / v1072;
-    let v1083 = v1081 + v1082;
-    let v1084 = v1078 / v1076;
-    let v1085 = v1083 + v1084;
-    let v1086 = 2.0 * v1085;
-    let v1087 = v1080 / v1086;
-    let v1088 = v1068 + v1087;
-    let v1089 = math::fmax(v1088, v1004);
-    let v1090 = v1089 + v971;
-    let v1091 = v969 / v1090;
-    let v1092 = v1091 * v1091;
-    let v1093 = v1089 + v980;
-    let v1094 = v978 / v1093;
-    let v1095 = v1094 * v1094;
-    let v1096 = v1092 + v1095;
-    let v1097 = v1089 + v990;
-    let v1098 = v988 / v1097;
-    let v1099 = v1098 * v1098;
-    let v1100 = v1096 + v1099;
-    let v1101 = v1100 + 1e-200;
-    let v1102 = params[3] * v1091;
-    let v1103 = v1102 * v1102;
-    let v1104 = params[4] * v1094;
-    let v1105 = v1104 * v1104;
-    let v1106 = v1103 + v1105;
-    let v1107 = params[5] * v1098;
-    let v1108 = v1107 * v1107;
-    let v1109 = v1106 + v1108;
-    let v1110 = 1e-200 * v1003;
-    let v1111 = v1109 + v1110;
-    let v1112 = v1101 / v1111;
-    let v1113 = math::sqrt(v1112);
-    let v1114 = v1089 * v1113;
-    let v1115 = v1114 + params[15];
-    let v1116 = v1115 + params[16];
+    let v1037 = v1027 + v1036;
+    let v1038 = params[12] * v1016;
+    let v1039 = params[13] * v1018;
+    let v1040 = v1038 + v1039;
+    let v1041 = params[14] * v1021;
+    let v1042 = v1040 + v1041;
+    let v1043 = params[5] * v1042;
+    let v1044 = params[5] * params[5];
+    let v1045 = v1043 / v1044;
+    let v1046 = v1045 * v1045;
+    let v1047 = v1037 + v1046;
+    let v1048 = v1047 - 1.0;
+    let v1049 = v1027 / v1025;
+    let v1050 = v1036 / v1034;
+    let v1051 = v1049 + v1050;
+    let v1052 = v1046 / v1044;
+    let v1053 = v1051 + v1052;
+    let v1054 = 2.0 * v1053;
+    let v1055 = v1048 / v1054;
+    let v1056 = math::fmin(v1025, v1034);
+    let v1057 = math::fmin(v1056, v1044);
+    let v1058 = (-0.9) * v1057;
+    let v1059 = math::fmax(v1055, v1058);
+    let v1060 = v1059 + v1025;
+    let v1061 = v1024 / v1060;
+    let v1062 = v1061 * v1061;
+    let v1063 = v1059 + v1034;
+    let v1064 = v1033 / v1063;
+    let v1065 = v1064 * v1064;
+    let v1066 = v1062 + v1065;
+    let v1067 = v1059 + v1044;
+    let v1068 = v1043 / v1067;
+    let v1069 = v1068 * v1068;
+    let v1070 = v1066 + v1069;
+    let v1071 = v1070 - 1.0;
+    let v1072 = v1062 / v1060;
+    let v1073 = v1065 / v1063;
+    let v1074 = v1072 + v1073;
+    let v1075 = v1069 / v1067;
+    let v1076 = v1074 + v1075;
+    let v1077 = 2.0 * v1076;
+    let v1078 = v1071 / v1077;
+    let v1079 = v1059 + v1078;
+    let v1080 = math::fmax(v1079, v1058);
+    let v1081 = v1080 + v1025;
+    let v1082 = v1024 / v1081;
+    let v1083 = v1082 * v1082;
+    let v1084 = v1080 + v1034;
+    let v1085 = v1033 / v1084;
+    let v1086 = v1085 * v1085;
+    let v1087 = v1083 + v1086;
+    let v1088 = v1080 + v1044;
+    let v1089 = v1043 / v1088;
+    let v1090 = v1089 * v1089;
+    let v1091 = v1087 + v1090;
+    let v1092 = v1091 - 1.0;
+    let v1093 = v1083 / v1081;
+    let v1094 = v1086 / v1084;
+    let v1095 = v1093 + v1094;
+    let v1096 = v1090 / v1088;
+    let v1097 = v1095 + v1096;
+    let v1098 = 2.0 * v1097;
+    let v1099 = v1092 / v1098;
+    let v1100 = v1080 + v1099;
+    let v1101 = math::fmax(v1100, v1058);
+    let v1102 = v1101 + v1025;
+    let v1103 = v1024 / v1102;
+    let v1104 = v1103 * v1103;
+    let v1105 = v1101 + v1034;
+    let v1106 = v1033 / v1105;
+    let v1107 = v1106 * v1106;
+    let v1108 = v1104 + v1107;
+    let v1109 = v1101 + v1044;
+    let v1110 = v1043 / v1109;
+    let v1111 = v1110 * v1110;
+    let v1112 = v1108 + v1111;
+    let v1113 = v1112 - 1.0;
+    let v1114 = v1104 / v1102;
+    let v1115 = v1107 / v1105;
+    let v1116 = v1114 + v1115;
+    let v1117 = v1111 / v1109;
+    let v1118 = v1116 + v1117;
+    let v1119 = 2.0 * v1118;
+    let v1120 = v1113 / v1119;
+    let v1121 = v1101 + v1120;
+    let v1122 = math::fmax(v1121, v1058);
+    let v1123 = v1122 + v1025;
+    let v1124 = v1024 / v1123;
+    let v1125 = v1124 * v1124;
+    let v1126 = v1122 + v1034;
+    let v1127 = v1033 / v1126;
+    let v1128 = v1127 * v1127;
+    let v1129 = v1125 + v1128;
+    let v1130 = v1122 + v1044;
+    let v1131 = v1043 / v1130;
+    let v1132 = v1131 * v1131;
+    let v1133 = v1129 + v1132;
+    let v1134 = v1133 - 1.0;
+    let v1135 = v1125 / v1123;
+    let v1136 = v1128 / v1126;
+    let v1137 = v1135 + v1136;
+    let v1138 = v1132 / v1130;
+    let v1139 = v1137 + v1138;
+    let v1140 = 2.0 * v1139;
+    let v1141 = v1134 / v1140;
+    let v1142 = v1122 + v1141;
+    let v1143 = math::fmax(v1142, v1058);
+    let v1144 = v1143 + v1025;
+    let v1145 = v1023 / v1144;
+    let v1146 = v1145 * v1145;
+    let v1147 = v1143 + v1034;
+    let v1148 = v1032 / v1147;
+    let v1149 = v1148 * v1148;
+    let v1150 = v1146 + v1149;
+    let v1151 = v1143 + v1044;
+    let v1152 = v1042 / v1151;
+    let v1153 = v1152 * v1152;
+    let v1154 = v1150 + v1153;
+    let v1155 = v1154 + 1e-200;
+    let v1156 = params[3] * v1145;
+    let v1157 = v1156 * v1156;
+    let v1158 = params[4] * v1148;
+    let v1159 = v1158 * v1158;
+    let v1160 = v1157 + v1159;
+    let v1161 = params[5] * v1152;
+    let v1162 = v1161 * v1161;
+    let v1163 = v1160 + v1162;
+    let v1164 = 1e-200 * v1057;
+    let v1165 = v1163 + v1164;
+    let v1166 = v1155 / v1165;
+    let v1167 = math::sqrt(v1166);
+    let v1168 = v1143 * v1167;
+    let v1169 = v1168 + params[15];
+    let v1170 = v1169 + params[16];
     let (
-        v1119,
-        v1122,
-        v1126,
-        v1133,
-        v1135,
-        v1138,
-        v1145,
-        v1147,
-        v1150,
-        v1162,
-        v1188,
+        v1173,
+        v1176,
+        v1180,
+        v1187,
         v1189,
-        v1218,
-        v1219,
-        v1248,
-        v1249,
-        v1275,
-        v1278,
-        v1279,
-        v1281,
-        v1282,
-        v1283,
-        v1284,
-        v1286,
-        v1287,
-        v1288,
-        v1289,
-        v1291,
-        v1292,
-        v1293,
-        v1294,
-        v1296,
-        v1297,
-        v1298,
-        v1299,
-        v1301,
+        v1192,
+        v1199,
+        v1201,
+        v1204,
+        v1216,
+        v1242,
+        v1243,
+        v1272,
+        v1273,
         v1302,
         v1303,
-        v1325,
+        v1329,
+        v1332,
+        v1333,
+        v1335,
+        v1336,
+        v1337,
+        v1338,
+        v1340,
+        v1341,
+        v1342,
+        v1343,
+        v1345,
+        v1346,
+        v1347,
         v1348,
         v1350,
-        v1373,
-        v1375,
-        v1398,
-        v1400,
-        v1423,
-        v1425,
-        v1426,
-        v1428,
+        v1351,
+        v1352,
+        v1353,
+        v1355,
+        v1356,
+        v1357,
+        v1379,
+        v1402,
+        v1404,
+        v1427,
         v1429,
-        v1430,
-        v1431,
-        v1433,
-        v1434,
-        v1435,
-        v1436,
-        v1438,
-        v1439,
-        v1440,
-        v1441,
-        v1443,
-        v1444,
-        v1445,
-        v1446,
-        v1448,
-        v1449,
-        v1450,
+        v1452,
+        v1454,
+        v1477,
+        v1479,
+        v1480,
+        v1482,
+        v1483,
+        v1484,
+        v1485,
+        v1487,
+        v1488,
+        v1489,
+        v1490,
+        v1492,
+        v1493,
+        v1494,
+        v1495,
+        v1497,
+        v1498,
+        v1499,
+        v1500,
+        v1502,
+        v1503,
+        v1504,
     ) = if params[36] != 0.0 {
-        let v1117 = 0.5 * params[24];
-        let v1118 = 0.5 / v1117;
-        let v1119 = v1118 * params[27];
-        let v1120 = v158 - params[21];
-        let v1121 = v1119 * v1120;
-        let v1122 = v1118 * params[28];
-        let v1123 = v162 - params[22];
-        let v1124 = v1122 * v1123;
-        let v1125 = v1121 + v1124;
-        let v1126 = v1118 * params[29];
-        let v1127 = v164 - params[23];
-        let v1128 = v1126 * v1127;
-        let v1129 = v1125 + v1128;
-        let v1130 = v1129 * v1129;
-        let v1131 = 0.5 * params[25];
-        let v1132 = 0.5 / v1131;
-        let v1133 = v1132 * params[30];
-        let v1134 = v1133 * v1120;
-        let v1135 = v1132 * params[31];
-        let v1136 = v1135 * v1123;
-        let v1137 = v1134 + v1136;
-        let v1138 = v1132 * params[32];
-        let v1139 = v1138 * v1127;
-        let v1140 = v1137 + v1139;
-        let v1141 = v1140 * v1140;
-        let v1142 = v1130 + v1141;
-        let v1143 = 0.5 * params[26];
-        let v1144 = 0.5 / v1143;
-        let v1145 = v1144 * params[33];
-        let v1146 = v1145 * v1120;
-        let v1147 = v1144 * params[34];
-        let v1148 = v1147 * v1123;
-        let v1149 = v1146 + v1148;
-        let v1150 = v1144 * params[35];
-        let v1151 = v1150 * v1127;
-        let v1152 = v1149 + v1151;
-        let v1153 = v1152 * v1152;
-        let v1154 = v1142 + v1153;
-        let v1155 = math::fmax(v1118, v1132);
-        let v1156 = math::fmax(v1155, v1144);
-        let v1157 = 0.09 * v1156;
-        let v1158 = 1.0 + v1157;
-        let v1159 = v1158 * v1158;
-        let v1160 = v1154 - v1159;
-        let v1161 = v1160 * v166;
-        let v1162 = math::tanh(v1161);
-        let v1163 = v169 - params[21];
-        let v1164 = v1119 * v1163;
-        let v1165 = v172 - params[22];
-        let v1166 = v1122 * v1165;
-        let v1167 = v1164 + v1166;
-        let v1168 = v174 - params[23];
-        let v1169 = v1126 * v1168;
-        let v1170 = v1167 + v1169;
-        let v1171 = v1170 * v1170;
-        let v1172 = v1133 * v1163;
-        let v1173 = v1135 * v1165;
-        let v1174 = v1172 + v1173;
-        let v1175 = v1138 * v1168;
-        let v1176 = v1174 + v1175;
-        let v1177 = v1176 * v1176;
-        let v1178 = v1171 + v1177;
-        let v1179 = v1145 * v1163;
-        let v1180 = v1147 * v1165;
-        let v1181 = v1179 + v1180;
-        let v1182 = v1150 * v1168;
-        let v1183 = v1181 + v1182;
+        let v1171 = 0.5 * params[24];
+        let v1172 = 0.5 / v1171;
+        let v1173 = v1172 * params[27];
+        let v1174 = v182 - params[21];
+        let v1175 = v1173 * v1174;
+        let v1176 = v1172 * params[28];
+        let v1177 = v186 - params[22];
+        let v1178 = v1176 * v1177;
+        let v1179 = v1175 + v1178;
+        let v1180 = v1172 * params[29];
+        let v1181 = v188 - params[23];
+        let v1182 = v1180 * v1181;
+        let v1183 = v1179 + v1182;
         let v1184 = v1183 * v1183;
-        let v1185 = v1178 + v1184;
-        let v1186 = v1185 - v1159;
-        let v1187 = v1186 * v166;
-        let v1188 = math::tanh(v1187);
-        let v1189 = v1162 * v1188;
-        let v1190 = v176 - params[21];
-        let v1191 = v1119 * v1190;
-        let v1192 = v178 - params[22];
-        let v1193 = v1122 * v1192;
+        let v1185 = 0.5 * params[25];
+        let v1186 = 0.5 / v1185;
+        let v1187 = v1186 * params[30];
+        let v1188 = v1187 * v1174;
+        let v1189 = v1186 * params[31];
+        let v1190 = v1189 * v1177;
+        let v1191 = v1188 + v1190;
+        let v1192 = v1186 * params[32];
+        let v1193 = v1192 * v1181;
         let v1194 = v1191 + v1193;
-        let v1195 = v180 - params[23];
-        let v1196 = v1126 * v1195;
-        let v1197 = v1194 + v1196;
-        let v1198 = v1197 * v1197;
-        let v1199 = v1133 * v1190;
-        let v1200 = v1135 * v1192;
-        let v1201 = v1199 + v1200;
-        let v1202 = v1138 * v1195;
-        let v1203 = v1201 + v1202;
-        let v1204 = v1203 * v1203;
-        let v1205 = v1198 + v1204;
-        let v1206 = v1145 * v1190;
-        let v1207 = v1147 * v1192;
-        let v1208 = v1206 + v1207;
-        let v1209 = v1150 * v1195;
-        let v1210 = v1208 + v1209;
-        let v1211 = v1210 * v1210;
-        let v1212 = v1205 + v1211;
-        let v1213 = 0.07 * v1156;
-        let v1214 = 1.0 + v1213;
-        let v1215 = v1214 * v1214;
-        let v1216 = v1212 - v1215;
-        let v1217 = v1216 * v166;
-        let v1218 = math::tanh(v1217);
-        let v1219 = v1189 * v1218;
-        let v1220 = v182 - params[21];
-        let v1221 = v1119 * v1220;
-        let v1222 = v184 - params[22];
-        let v1223 = v1122 * v1222;
+        let v1195 = v1194 * v1194;
+        let v1196 = v1184 + v1195;
+        let v1197 = 0.5 * params[26];
+        let v1198 = 0.5 / v1197;
+        let v1199 = v1198 * params[33];
+        let v1200 = v1199 * v1174;
+        let v1201 = v1198 * params[34];
+        let v1202 = v1201 * v1177;
+        let v1203 = v1200 + v1202;
+        let v1204 = v1198 * params[35];
+        let v1205 = v1204 * v1181;
+        let v1206 = v1203 + v1205;
+        let v1207 = v1206 * v1206;
+        let v1208 = v1196 + v1207;
+        let v1209 = math::fmax(v1172, v1186);
+        let v1210 = math::fmax(v1209, v1198);
+        let v1211 = 0.09 * v1210;
+        let v1212 = 1.0 + v1211;
+        let v1213 = v1212 * v1212;
+        let v1214 = v1208 - v1213;
+        let v1215 = v1214 * v190;
+        let v1216 = math::tanh(v1215);
+        let v1217 = v193 - params[21];
+        let v1218 = v1173 * v1217;
+        let v1219 = v196 - params[22];
+        let v1220 = v1176 * v1219;
+        let v1221 = v1218 + v1220;
+        let v1222 = v198 - params[23];
+        let v1223 = v1180 * v1222;
         let v1224 = v1221 + v1223;
-        let v1225 = v186 - params[23];
-        let v1226 = v1126 * v1225;
-        let v1227 = v1224 + v1226;
-        let v1228 = v1227 * v1227;
-        let v1229 = v1133 * v1220;
-        let v1230 = v1135 * v1222;
-        let v1231 = v1229 + v1230;
-        let v1232 = v1138 * v1225;
-        let v1233 = v1231 + v1232;
-        let v1234 = v1233 * v1233;
-        let v1235 = v1228 + v1234;
-        let v1236 = v1145 * v1220;
-        let v1237 = v1147 * v1222;
-        let v1238 = v1236 + v1237;
-        let v1239 = v1150 * v1225;
-        let v1240 = v1238 + v1239;
-        let v1241 = v1240 * v1240;
-        let v1242 = v1235 + v1241;
-        let v1243 = 0.06 * v1156;
-        let v1244 = 1.0 + v1243;
-        let v1245 = v1244 * v1244;
-        let v1246 = v1242 - v1245;
-        let v1247 = v1246 * v166;
-        let v1248 = math::tanh(v1247);
-        let v1249 = v1219 * v1248;
-        let v1250 = v20 - params[21];
-        let v1251 = v1119 * v1250;
-        let v1252 = v37 - params[22];
-        let v1253 = v1122 * v1252;
-        let v1254 = v1251 + v1253;
-        let v1255 = v52 - params[23];
-        let v1256 = v1126 * v1255;
-        let v1257 = v1254 + v1256;
+        let v1225 = v1224 * v1224;
+        let v1226 = v1187 * v1217;
+        let v1227 = v1189 * v1219;
+        let v1228 = v1226 + v1227;
+        let v1229 = v1192 * v1222;
+        let v1230 = v1228 + v1229;
+        let v1231 = v1230 * v1230;
+        let v1232 = v1225 + v1231;
+        let v1233 = v1199 * v1217;
+        let v1234 = v1201 * v1219;
+        let v1235 = v1233 + v1234;
+        let v1236 = v1204 * v1222;
+        let v1237 = v1235 + v1236;
+        let v1238 = v1237 * v1237;
+        let v1239 = v1232 + v1238;
+        let v1240 = v1239 - v1213;
+        let v1241 = v1240 * v190;
+        let v1242 = math::tanh(v1241);
+        let v1243 = v1216 * v1242;
+        let v1244 = v200 - params[21];
+        let v1245 = v1173 * v1244;
+        let v1246 = v202 - params[22];
+        let v1247 = v1176 * v1246;
+        let v1248 = v1245 + v1247;
+        let v1249 = v204 - params[23];
+        let v1250 = v1180 * v1249;
+        let v1251 = v1248 + v1250;
+        let v1252 = v1251 * v1251;
+        let v1253 = v1187 * v1244;
+        let v1254 = v1189 * v1246;
+        let v1255 = v1253 + v1254;
+        let v1256 = v1192 * v1249;
+        let v1257 = v1255 + v1256;
         let v1258 = v1257 * v1257;
-        let v1259 = v1133 * v1250;
-        let v1260 = v1135 * v1252;
-        let v1261 = v1259 + v1260;
-        let v1262 = v1138 * v1255;
-        let v1263 = v1261 + v1262;
-        let v1264 = v1263 * v1263;
-        let v1265 = v1258 + v1264;
-        let v1266 = v1145 * v1250;
-        let v1267 = v1147 * v1252;
-        let v1268 = v1266 + v1267;
-        let v1269 = v1150 * v1255;
-        let v1270 = v1268 + v1269;
-        let v1271 = v1270 * v1270;
-        let v1272 = v1265 + v1271;
-        let v1273 = v1272 - 1.0;
-        let v1274 = v1273 * v166;
-        let v1275 = math::tanh(v1274);
-        let v1276 = v1249 * v1275;
-        let v1277 = v1276 - 1.0;
-        let v1278 = if params[36] == 0.0 { 0.0 } else { v1277 };
-        let v1279 = 2.0 * v1183;
-        let v1280 = v1188 * v1188;
-        let v1281 = 1.0 - v1280;
-        let v1282 = 2.0 * v1176;
-        let v1283 = 2.0 * v1170;
-        let v1284 = 2.0 * v1152;
-        let v1285 = v1162 * v1162;
-        let v1286 = 1.0 - v1285;
-        let v1287 = 2.0 * v1140;
-        let v1288 = 2.0 * v1129;
-        let v1289 = 2.0 * v1240;
-        let v1290 = v1248 * v1248;
-        let v1291 = 1.0 - v1290;
-        let v1292 = 2.0 * v1233;
-        let v1293 = 2.0 * v1227;
-        let v1294 = 2.0 * v1210;
-        let v1295 = v1218 * v1218;
-        let v1296 = 1.0 - v1295;
-        let v1297 = 2.0 * v1203;
-        let v1298 = 2.0 * v1197;
-        let v1299 = 2.0 * v1270;
-        let v1300 = v1275 * v1275;
-        let v1301 = 1.0 - v1300;
-        let v1302 = 2.0 * v1263;
-        let v1303 = 2.0 * v1257;
-        let v1304 = v1119 * v488;
-        let v1305 = v1122 * v496;
-        let v1306 = v1304 + v1305;
-        let v1307 = v1126 * v500;
-        let v1308 = v1306 + v1307;
-        let v1309 = v1288 * v1308;
-        let v1310 = v1133 * v488;
-        let v1311 = v1135 * v496;
-        let v1312 = v1310 + v1311;
-        let v1313 = v1138 * v500;
-        let v1314 = v1312 + v1313;
-        let v1315 = v1287 * v1314;
-        let v1316 = v1309 + v1315;
-        let v1317 = v1145 * v488;
-        let v1318 = v1147 * v496;
-        let v1319 = v1317 + v1318;
-        let v1320 = v1150 * v500;
-        let v1321 = v1319 + v1320;
-        let v1322 = v1284 * v1321;
-        let v1323 = v1316 + v1322;
-        let v1324 = v166 * v1323;
-        let v1325 = v1286 * v1324;
-        let v1326 = v1188 * v1325;
-        let v1327 = v1119 * v503;
-        let v1328 = v1122 * v506;
-        let v1329 = v1327 + v1328;
-        let v1330 = v1126 * v508;
-        let v1331 = v1329 + v1330;
-        let v1332 = v1283 * v1331;
-        let v1333 = v1133 * v503;
-        let v1334 = v1135 * v506;
-        let v1335 = v1333 + v1334;
-        let v1336 = v1138 * v508;
-        let v1337 = v1335 + v1336;
-        let v1338 = v1282 * v1337;
-        let v1339 = v1332 + v1338;
-        let v1340 = v1145 * v503;
-        let v1341 = v1147 * v506;
-        let v1342 = v1340 + v1341;
-        let v1343 = v1150 * v508;
-        let v1344 = v1342 + v1343;
-        let v1345 = v1279 * v1344;
-        let v1346 = v1339 + v1345;
-        let v1347 = v166 * v1346;
-        let v1348 = v1281 * v1347;
-        let v1349 = v1162 * v1348;
-        let v1350 = v1326 + v1349;
-        let v1351 = v1218 * v1350;
-        let v1352 = v1119 * v533;
-        let v1353 = v1122 * v556;
-        let v1354 = v1352 + v1353;
-        let v1355 = v1126 * v574;
-        let v1356 = v1354 + v1355;
-        let v1357 = v1298 * v1356;
-        let v1358 = v1133 * v533;
-        let v1359 = v1135 * v556;
+        let v1259 = v1252 + v1258;
+        let v1260 = v1199 * v1244;
+        let v1261 = v1201 * v1246;
+        let v1262 = v1260 + v1261;
+        let v1263 = v1204 * v1249;
+        let v1264 = v1262 + v1263;
+        let v1265 = v1264 * v1264;
+        let v1266 = v1259 + v1265;
+        let v1267 = 0.07 * v1210;
+        let v1268 = 1.0 + v1267;
+        let v1269 = v1268 * v1268;
+        let v1270 = v1266 - v1269;
+        let v1271 = v1270 * v190;
+        let v1272 = math::tanh(v1271);
+        let v1273 = v1243 * v1272;
+        let v1274 = v206 - params[21];
+        let v1275 = v1173 * v1274;
+        let v1276 = v208 - params[22];
+        let v1277 = v1176 * v1276;
+        let v1278 = v1275 + v1277;
+        let v1279 = v210 - params[23];
+        let v1280 = v1180 * v1279;
+        let v1281 = v1278 + v1280;
+        let v1282 = v1281 * v1281;
+        let v1283 = v1187 * v1274;
+        let v1284 = v1189 * v1276;
+        let v1285 = v1283 + v1284;
+        let v1286 = v1192 * v1279;
+        let v1287 = v1285 + v1286;
+        let v1288 = v1287 * v1287;
+        let v1289 = v1282 + v1288;
+        let v1290 = v1199 * v1274;
+        let v1291 = v1201 * v1276;
+        let v1292 = v1290 + v1291;
+        let v1293 = v1204 * v1279;
+        let v1294 = v1292 + v1293;
+        let v1295 = v1294 * v1294;
+        let v1296 = v1289 + v1295;
+        let v1297 = 0.06 * v1210;
+        let v1298 = 1.0 + v1297;
+        let v1299 = v1298 * v1298;
+        let v1300 = v1296 - v1299;
+        let v1301 = v1300 * v190;
+        let v1302 = math::tanh(v1301);
+        let v1303 = v1273 * v1302;
+        let v1304 = v20 - params[21];
+        let v1305 = v1173 * v1304;
+        let v1306 = v37 - params[22];
+        let v1307 = v1176 * v1306;
+        let v1308 = v1305 + v1307;
+        let v1309 = v52 - params[23];
+        let v1310 = v1180 * v1309;
+        let v1311 = v1308 + v1310;
+        let v1312 = v1311 * v1311;
+        let v1313 = v1187 * v1304;
+        let v1314 = v1189 * v1306;
+        let v1315 = v1313 + v1314;
+        let v1316 = v1192 * v1309;
+        let v1317 = v1315 + v1316;
+        let v1318 = v1317 * v1317;
+        let v1319 = v1312 + v1318;
+        let v1320 = v1199 * v1304;
+        let v1321 = v1201 * v1306;
+        let v1322 = v1320 + v1321;
+        let v1323 = v1204 * v1309;
+        let v1324 = v1322 + v1323;
+        let v1325 = v1324 * v1324;
+        let v1326 = v1319 + v1325;
+        let v1327 = v1326 - 1.0;
+        let v1328 = v1327 * v190;
+        let v1329 = math::tanh(v1328);
+        let v1330 = v1303 * v1329;
+        let v1331 = v1330 - 1.0;
+        let v1332 = if params[36] == 0.0 { 0.0 } else { v1331 };
+        let v1333 = 2.0 * v1237;
+        let v1334 = v1242 * v1242;
+        let v1335 = 1.0 - v1334;
+        let v1336 = 2.0 * v1230;
+        let v1337 = 2.0 * v1224;
+        let v1338 = 2.0 * v1206;
+        let v1339 = v1216 * v1216;
+        let v1340 = 1.0 - v1339;
+        let v1341 = 2.0 * v1194;
+        let v1342 = 2.0 * v1183;
+        let v1343 = 2.0 * v1294;
+        let v1344 = v1302 * v1302;
+        let v1345 = 1.0 - v1344;
+        let v1346 = 2.0 * v1287;
+        let v1347 = 2.0 * v1281;
+        let v1348 = 2.0 * v1264;
+        let v1349 = v1272 * v1272;
+        let v1350 = 1.0 - v1349;
+        let v1351 = 2.0 * v1257;
+        let v1352 = 2.0 * v1251;
+        let v1353 = 2.0 * v1324;
+        let v1354 = v1329 * v1329;
+        let v1355 = 1.0 - v1354;
+        let v1356 = 2.0 * v1317;
+        let v1357 = 2.0 * v1311;
+        let v1358 = v1173 * v518;
+        let v1359 = v1176 * v526;
         let v1360 = v1358 + v1359;
-        let v1361 = v1138 * v574;
+        let v1361 = v1180 * v530;
         let v1362 = v1360 + v1361;
-        let v1363 = v1297 * v1362;
-        let v1364 = v1357 + v1363;
-        let v1365 = v1145 * v533;
-        let v1366 = v1147 * v556;
-        let v1367 = v1365 + v1366;
-        let v1368 = v1150 * v574;
-        let v1369 = v1367 + v1368;
-        let v1370 = v1294 * v1369;
-        let v1371 = v1364 + v1370;
-        let v1372 = v166 * v1371;
-        let v1373 = v1296 * v1372;
-        let v1374 = v1189 * v1373;
-        let v1375 = v1351 + v1374;
-        let v1376 = v1248 * v1375;
-        let v1377 = v1119 * v576;
-        let v1378 = v1122 * v578;
-        let v1379 = v1377 + v1378;
-        let v1380 = v1126 * v580;
-        let v1381 = v1379 + v1380;
-        let v1382 = v1293 * v1381;
-        let v1383 = v1133 * v576;
-        let v1384 = v1135 * v578;
+        let v1363 = v1342 * v1362;
+        let v1364 = v1187 * v518;
+        let v1365 = v1189 * v526;
+        let v1366 = v1364 + v1365;
+        let v1367 = v1192 * v530;
+        let v1368 = v1366 + v1367;
+        let v1369 = v1341 * v1368;
+        let v1370 = v1363 + v1369;
+        let v1371 = v1199 * v518;
+        let v1372 = v1201 * v526;
+        let v1373 = v1371 + v1372;
+        let v1374 = v1204 * v530;
+        let v1375 = v1373 + v1374;
+        let v1376 = v1338 * v1375;
+        let v1377 = v1370 + v1376;
+        let v1378 = v190 * v1377;
+        let v1379 = v1340 * v1378;
+        let v1380 = v1242 * v1379;
+        let v1381 = v1173 * v533;
+        let v1382 = v1176 * v536;
+        let v1383 = v1381 + v1382;
+        let v1384 = v1180 * v538;
         let v1385 = v1383 + v1384;
-        let v1386 = v1138 * v580;
-        let v1387 = v1385 + v1386;
-        let v1388 = v1292 * v1387;
-        let v1389 = v1382 + v1388;
-        let v1390 = v1145 * v576;
-        let v1391 = v1147 * v578;
-        let v1392 = v1390 + v1391;
-        let v1393 = v1150 * v580;
-        let v1394 = v1392 + v1393;
-        let v1395 = v1289 * v1394;
-        let v1396 = v1389 + v1395;
-        let v1397 = v166 * v1396;
-        let v1398 = v1291 * v1397;
-        let v1399 = v1219 * v1398;
-        let v1400 = v1376 + v1399;
-        let v1401 = v1275 * v1400;
-        let v1402 = v1119 * v582;
-        let v1403 = v1122 * v584;
-        let v1404 = v1402 + v1403;
-        let v1405 = v1126 * v586;
-        let v1406 = v1404 + v1405;
-        let v1407 = v1303 * v1406;
-        let v1408 = v1133 * v582;
-        let v1409 = v1135 * v584;
+        let v1386 = v1337 * v1385;
+        let v1387 = v1187 * v533;
+        let v1388 = v1189 * v536;
+        let v1389 = v1387 + v1388;
+        let v1390 = v1192 * v538;
+        let v1391 = v1389 + v1390;
+        let v1392 = v1336 * v1391;
+        let v1393 = v1386 + v1392;
+        let v1394 = v1199 * v533;
+        let v1395 = v1201 * v536;
+        let v1396 = v1394 + v1395;
+        let v1397 = v1204 * v538;
+        let v1398 = v1396 + v1397;
+        let v1399 = v1333 * v1398;
+        let v1400 = v1393 + v1399;
+        let v1401 = v190 * v1400;
+        let v1402 = v1335 * v1401;
+        let v1403 = v1216 * v1402;
+        let v1404 = v1380 + v1403;
+        let v1405 = v1272 * v1404;
+        let v1406 = v1173 * v563;
+        let v1407 = v1176 * v586;
+        let v1408 = v1406 + v1407;
+        let v1409 = v1180 * v604;
         let v1410 = v1408 + v1409;
-        let v1411 = v1138 * v586;
-        let v1412 = v1410 + v1411;
-        let v1413 = v1302 * v1412;
-        let v1414 = v1407 + v1413;
-        let v1415 = v1145 * v582;
-        let v1416 = v1147 * v584;
-        let v1417 = v1415 + v1416;
-        let v1418 = v1150 * v586;
-        let v1419 = v1417 + v1418;
-        let v1420 = v1299 * v1419;
-        let v1421 = v1414 + v1420;
-        let v1422 = v166 * v1421;
-        let v1423 = v1301 * v1422;
-        let v1424 = v1249 * v1423;
-        let v1425 = v1401 + v1424;
-        let v1426 = 2.0 * v1344;
-        let v1427 = 2.0 * v1188;
-        let v1428 = v1427 * v1348;
-        let v1429 = 2.0 * v1337;
-        let v1430 = 2.0 * v1331;
-        let v1431 = 2.0 * v1321;
-        let v1432 = 2.0 * v1162;
-        let v1433 = v1432 * v1325;
-        let v1434 = 2.0 * v1314;
-        let v1435 = 2.0 * v1308;
-        let v1436 = 2.0 * v1394;
-        let v1437 = 2.0 * v1248;
-        let v1438 = v1437 * v1398;
-        let v1439 = 2.0 * v1387;
-        let v1440 = 2.0 * v1381;
-        let v1441 = 2.0 * v1369;
-        let v1442 = 2.0 * v1218;
-        let v1443 = v1442 * v1373;
-        let v1444 = 2.0 * v1362;
-        let v1445 = 2.0 * v1356;
-        let v1446 = 2.0 * v1419;
-        let v1447 = 2.0 * v1275;
-        let v1448 = v1447 * v1423;
-        let v1449 = 2.0 * v1412;
-        let v1450 = 2.0 * v1406;
+        let v1411 = v1352 * v1410;
+        let v1412 = v1187 * v563;
+        let v1413 = v1189 * v586;
+        let v1414 = v1412 + v1413;
+        let v1415 = v1192 * v604;
+        let v1416 = v1414 + v1415;
+        let v1417 = v1351 * v1416;
+        let v1418 = v1411 + v1417;
+        let v1419 = v1199 * v563;
+        let v1420 = v1201 * v586;
+        let v1421 = v1419 + v1420;
+        let v1422 = v1204 * v604;
+        let v1423 = v1421 + v1422;
+        let v1424 = v1348 * v1423;
+        let v1425 = v1418 + v1424;
+        let v1426 = v190 * v1425;
+        let v1427 = v1350 * v1426;
+        let v1428 = v1243 * v1427;
+        let v1429 = v1405 + v1428;
+        let v1430 = v1302 * v1429;
+        let v1431 = v1173 * v606;
+        let v1432 = v1176 * v608;
+        let v1433 = v1431 + v1432;
+        let v1434 = v1180 * v610;
+        let v1435 = v1433 + v1434;
+        let v1436 = v1347 * v1435;
+        let v1437 = v1187 * v606;
+        let v1438 = v1189 * v608;
+        let v1439 = v1437 + v1438;
+        let v1440 = v1192 * v610;
+        let v1441 = v1439 + v1440;
+        let v1442 = v1346 * v1441;
+        let v1443 = v1436 + v1442;
+        let v1444 = v1199 * v606;
+        let v1445 = v1201 * v608;
+        let v1446 = v1444 + v1445;
+        let v1447 = v1204 * v610;
+        let v1448 = v1446 + v1447;
+        let v1449 = v1343 * v1448;
+        let v1450 = v1443 + v1449;
+        let v1451 = v190 * v1450;
+        let v1452 = v1345 * v1451;
+        let v1453 = v1273 * v1452;
+        let v1454 = v1430 + v1453;
+        let v1455 = v1329 * v1454;
+        let v1456 = v1173 * v612;
+        let v1457 = v1176 * v614;
+        let v1458 = v1456 + v1457;
+        let v1459 = v1180 * v616;
+        let v1460 = v1458 + v1459;
+        let v1461 = v1357 * v1460;
+        let v1462 = v1187 * v612;
+        let v1463 = v1189 * v614;
+        let v1464 = v1462 + v1463;
+        let v1465 = v1192 * v616;
+        let v1466 = v1464 + v1465;
+        let v1467 = v1356 * v1466;
+        let v1468 = v1461 + v1467;
+        let v1469 = v1199 * v612;
+        let v1470 = v1201 * v614;
+        let v1471 = v1469 + v1470;
+        let v1472 = v1204 * v616;
+        let v1473 = v1471 + v1472;
+        let v1474 = v1353 * v1473;
+        let v1475 = v1468 + v1474;
+        let v1476 = v190 * v1475;
+        let v1477 = v1355 * v1476;
+        let v1478 = v1303 * v1477;
+        let v1479 = v1455 + v1478;
+        let v1480 = 2.0 * v1398;
+        let v1481 = 2.0 * v1242;
+        let v1482 = v1481 * v1402;
+        let v1483 = 2.0 * v1391;
+        let v1484 = 2.0 * v1385;
+        let v1485 = 2.0 * v1375;
+        let v1486 = 2.0 * v1216;
+        let v1487 = v1486 * v1379;
+        let v1488 = 2.0 * v1368;
+        let v1489 = 2.0 * v1362;
+        let v1490 = 2.0 * v1448;
+        let v1491 = 2.0 * v1302;
+        let v1492 = v1491 * v1452;
+        let v1493 = 2.0 * v1441;
+        let v1494 = 2.0 * v1435;
+        let v1495 = 2.0 * v1423;
+        let v1496 = 2.0 * v1272;
+        let v1497 = v1496 * v1427;
+        let v1498 = 2.0 * v1416;
+        let v1499 = 2.0 * v1410;
+        let v1500 = 2.0 * v1473;
+        let v1501 = 2.0 * v1329;
+        let v1502 = v1501 * v1477;
+        let v1503 = 2.0 * v1466;
+        let v1504 = 2.0 * v1460;
         (
-            v1119, v1122, v1126, v1133, v1135, v1138, v1145, v1147, v1150, v1162, v1188, v1189,
-            v1218, v1219, v1248, v1249, v1275, v1278, v1279, v1281, v1282, v1283, v1284, v1286,
-            v1287, v1288, v1289, v1291, v1292, v1293, v1294, v1296, v1297, v1298, v1299, v1301,
-            v1302, v1303, v1325, v1348, v1350, v1373, v1375, v1398, v1400, v1423, v1425, v1426,
-            v1428, v1429, v1430, v1431, v1433, v1434, v1435, v1436, v1438, v1439, v1440, v1441,
-            v1443, v1444, v1445, v1446, v1448, v1449, v1450,
+            v1173, v1176, v1180, v1187, v1189, v1192, v1199, v1201, v1204, v1216, v1242, v1243,
+            v1272, v1273, v1302, v1303, v1329, v1332, v1333, v1335, v1336, v1337, v1338, v1340,
+            v1341, v1342, v1343, v1345, v1346, v1347, v1348, v1350, v1351, v1352, v1353, v1355,
+            v1356, v1357, v1379, v1402, v1404, v1427, v1429, v1452, v1454, v1477, v1479, v1480,
+            v1482, v1483, v1484, v1485, v1487, v1488, v1489, v1490, v1492, v1493, v1494, v1495,
+            v1497, v1498, v1499, v1500, v1502, v1503, v1504,
         )
     } else {
         (
@@ -1576,420 +1630,420 @@ pub fn puma560_nav_approach(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v1451 = 1.0 + v1278;
+    let v1505 = 1.0 + v1332;
     let (
-        v1454,
-        v1457,
-        v1461,
-        v1468,
-        v1470,
-        v1473,
-        v1480,
-        v1482,
-        v1485,
-        v1497,
-        v1523,
+        v1508,
+        v1511,
+        v1515,
+        v1522,
         v1524,
-        v1553,
-        v1554,
-        v1583,
-        v1584,
-        v1610,
-        v1613,
-        v1614,
-        v1616,
-        v1617,
-        v1618,
-        v1619,
-        v1621,
-        v1622,
-        v1623,
-        v1624,
-        v1626,
-        v1627,
-        v1628,
-        v1629,
-        v1631,
-        v1632,
-        v1633,
-        v1634,
-        v1636,
+        v1527,
+        v1534,
+        v1536,
+        v1539,
+        v1551,
+        v1577,
+        v1578,
+        v1607,
+        v1608,
         v1637,
         v1638,
-        v1660,
+        v1664,
+        v1667,
+        v1668,
+        v1670,
+        v1671,
+        v1672,
+        v1673,
+        v1675,
+        v1676,
+        v1677,
+        v1678,
+        v1680,
+        v1681,
+        v1682,
         v1683,
         v1685,
-        v1708,
-        v1710,
-        v1733,
-        v1735,
-        v1758,
-        v1760,
+        v1686,
+        v1687,
+        v1688,
+        v1690,
+        v1691,
+        v1692,
+        v1714,
+        v1737,
+        v1739,
         v1762,
-        v1763,
-        v1765,
-        v1766,
-        v1767,
-        v1768,
-        v1770,
-        v1771,
-        v1772,
-        v1773,
-        v1775,
-        v1776,
-        v1777,
-        v1778,
-        v1780,
-        v1781,
-        v1782,
-        v1783,
-        v1785,
-        v1786,
+        v1764,
         v1787,
+        v1789,
+        v1812,
+        v1814,
+        v1816,
+        v1817,
+        v1819,
+        v1820,
+        v1821,
+        v1822,
+        v1824,
+        v1825,
+        v1826,
+        v1827,
+        v1829,
+        v1830,
+        v1831,
+        v1832,
+        v1834,
+        v1835,
+        v1836,
+        v1837,
+        v1839,
+        v1840,
+        v1841,
     ) = if params[52] != 0.0 {
-        let v1452 = 0.5 * params[40];
-        let v1453 = 0.5 / v1452;
-        let v1454 = v1453 * params[43];
-        let v1455 = v158 - params[37];
-        let v1456 = v1454 * v1455;
-        let v1457 = v1453 * params[44];
-        let v1458 = v162 - params[38];
-        let v1459 = v1457 * v1458;
-        let v1460 = v1456 + v1459;
-        let v1461 = v1453 * params[45];
-        let v1462 = v164 - params[39];
-        let v1463 = v1461 * v1462;
-        let v1464 = v1460 + v1463;
-        let v1465 = v1464 * v1464;
-        let v1466 = 0.5 * params[41];
-        let v1467 = 0.5 / v1466;
-        let v1468 = v1467 * params[46];
-        let v1469 = v1468 * v1455;
-        let v1470 = v1467 * params[47];
-        let v1471 = v1470 * v1458;
-        let v1472 = v1469 + v1471;
-        let v1473 = v1467 * params[48];
-        let v1474 = v1473 * v1462;
-        let v1475 = v1472 + v1474;
-        let v1476 = v1475 * v1475;
-        let v1477 = v1465 + v1476;
-        let v1478 = 0.5 * params[42];
-        let v1479 = 0.5 / v1478;
-        let v1480 = v1479 * params[49];
-        let v1481 = v1480 * v1455;
-        let v1482 = v1479 * params[50];
-        let v1483 = v1482 * v1458;
-        let v1484 = v1481 + v1483;
-        let v1485 = v1479 * params[51];
-        let v1486 = v1485 * v1462;
-        let v1487 = v1484 + v1486;
-        let v1488 = v1487 * v1487;
-        let v1489 = v1477 + v1488;
-        let v1490 = math::fmax(v1453, v1467);
-        let v1491 = math::fmax(v1490, v1479);
-        let v1492 = 0.09 * v1491;
-        let v1493 = 1.0 + v1492;
-        let v1494 = v1493 * v1493;
-        let v1495 = v1489 - v1494;
-        let v1496 = v1495 * v166;
-        let v1497 = math::tanh(v1496);
-        let v1498 = v169 - params[37];
-        let v1499 = v1454 * v1498;
-        let v1500 = v172 - params[38];
-        let v1501 = v1457 * v1500;
-        let v1502 = v1499 + v1501;
-        let v1503 = v174 - params[39];
-        let v1504 = v1461 * v1503;
-        let v1505 = v1502 + v1504;
-        let v1506 = v1505 * v1505;
-        let v1507 = v1468 * v1498;
-        let v1508 = v1470 * v1500;
-        let v1509 = v1507 + v1508;
-        let v1510 = v1473 * v1503;
-        let v1511 = v1509 + v1510;
-        let v1512 = v1511 * v1511;
-        let v1513 = v1506 + v1512;
-        let v1514 = v1480 * v1498;
-        let v1515 = v1482 * v1500;
-        let v1516 = v1514 + v1515;
-        let v1517 = v1485 * v1503;
-        let v1518 = v1516 + v1517;
+        let v1506 = 0.5 * params[40];
+        let v1507 = 0.5 / v1506;
+        let v1508 = v1507 * params[43];
+        let v1509 = v182 - params[37];
+        let v1510 = v1508 * v1509;
+        let v1511 = v1507 * params[44];
+        let v1512 = v186 - params[38];
+        let v1513 = v1511 * v1512;
+        let v1514 = v1510 + v1513;
+        let v1515 = v1507 * params[45];
+        let v1516 = v188 - params[39];
+        let v1517 = v1515 * v1516;
+        let v1518 = v1514 + v1517;
         let v1519 = v1518 * v1518;
-        let v1520 = v1513 + v1519;
-        let v1521 = v1520 - v1494;
-        let v1522 = v1521 * v166;
-        let v1523 = math::tanh(v1522);
-        let v1524 = v1497 * v1523;
-        let v1525 = v176 - params[37];
-        let v1526 = v1454 * v1525;
-        let v1527 = v178 - params[38];
-        let v1528 = v1457 * v1527;
+        let v1520 = 0.5 * params[41];
+        let v1521 = 0.5 / v1520;
+        let v1522 = v1521 * params[46];
+        let v1523 = v1522 * v1509;
+        let v1524 = v1521 * params[47];
+        let v1525 = v1524 * v1512;
+        let v1526 = v1523 + v1525;
+        let v1527 = v1521 * params[48];
+        let v1528 = v1527 * v1516;
         let v1529 = v1526 + v1528;
-        let v1530 = v180 - params[39];
-        let v1531 = v1461 * v1530;
-        let v1532 = v1529 + v1531;
-        let v1533 = v1532 * v1532;
-        let v1534 = v1468 * v1525;
-        let v1535 = v1470 * v1527;
-        let v1536 = v1534 + v1535;
-        let v1537 = v1473 * v1530;
-        let v1538 = v1536 + v1537;
-        let v1539 = v1538 * v1538;
-        let v1540 = v1533 + v1539;
-        let v1541 = v1480 * v1525;
-        let v1542 = v1482 * v1527;
-        let v1543 = v1541 + v1542;
-        let v1544 = v1485 * v1530;
-        let v1545 = v1543 + v1544;
-        let v1546 = v1545 * v1545;
-        let v1547 = v1540 + v1546;
-        let v1548 = 0.07 * v1491;
-        let v1549 = 1.0 + v1548;
-        let v1550 = v1549 * v1549;
-        let v1551 = v1547 - v1550;
-        let v1552 = v1551 * v166;
-        let v1553 = math::tanh(v1552);
-        let v1554 = v1524 * v1553;
-        let v1555 = v182 - params[37];
-        let v1556 = v1454 * v1555;
-        let v1557 = v184 - params[38];
-        let v1558 = v1457 * v1557;
+        let v1530 = v1529 * v1529;
+        let v1531 = v1519 + v1530;
+        let v1532 = 0.5 * params[42];
+        let v1533 = 0.5 / v1532;
+        let v1534 = v1533 * params[49];
+        let v1535 = v1534 * v1509;
+        let v1536 = v1533 * params[50];
+        let v1537 = v1536 * v1512;
+        let v1538 = v1535 + v1537;
+        let v1539 = v1533 * params[51];
+        let v1540 = v1539 * v1516;
+        let v1541 = v1538 + v1540;
+        let v1542 = v1541 * v1541;
+        let v1543 = v1531 + v1542;
+        let v1544 = math::fmax(v1507, v1521);
+        let v1545 = math::fmax(v1544, v1533);
+        let v1546 = 0.09 * v1545;
+        let v1547 = 1.0 + v1546;
+        let v1548 = v1547 * v1547;
+        let v1549 = v1543 - v1548;
+        let v1550 = v1549 * v190;
+        let v1551 = math::tanh(v1550);
+        let v1552 = v193 - params[37];
+        let v1553 = v1508 * v1552;
+        let v1554 = v196 - params[38];
+        let v1555 = v1511 * v1554;
+        let v1556 = v1553 + v1555;
+        let v1557 = v198 - params[39];
+        let v1558 = v1515 * v1557;
         let v1559 = v1556 + v1558;
-        let v1560 = v186 - params[39];
-        let v1561 = v1461 * v1560;
-        let v1562 = v1559 + v1561;
-        let v1563 = v1562 * v1562;
-        let v1564 = v1468 * v1555;
-        let v1565 = v1470 * v1557;
-        let v1566 = v1564 + v1565;
-        let v1567 = v1473 * v1560;
-        let v1568 = v1566 + v1567;
-        let v1569 = v1568 * v1568;
-        let v1570 = v1563 + v1569;
-        let v1571 = v1480 * v1555;
-        let v1572 = v1482 * v1557;
-        let v1573 = v1571 + v1572;
-        let v1574 = v1485 * v1560;
-        let v1575 = v1573 + v1574;
-        let v1576 = v1575 * v1575;
-        let v1577 = v1570 + v1576;
-        let v1578 = 0.06 * v1491;
-        let v1579 = 1.0 + v1578;
-        let v1580 = v1579 * v1579;
-        let v1581 = v1577 - v1580;
-        let v1582 = v1581 * v166;
-        let v1583 = math::tanh(v1582);
-        let v1584 = v1554 * v1583;
-        let v1585 = v20 - params[37];
-        let v1586 = v1454 * v1585;
-        let v1587 = v37 - params[38];
-        let v1588 = v1457 * v1587;
-        let v1589 = v1586 + v1588;
-        let v1590 = v52 - params[39];
-        let v1591 = v1461 * v1590;
-        let v1592 = v1589 + v1591;
+        let v1560 = v1559 * v1559;
+        let v1561 = v1522 * v1552;
+        let v1562 = v1524 * v1554;
+        let v1563 = v1561 + v1562;
+        let v1564 = v1527 * v1557;
+        let v1565 = v1563 + v1564;
+        let v1566 = v1565 * v1565;
+        let v1567 = v1560 + v1566;
+        let v1568 = v1534 * v1552;
+        let v1569 = v1536 * v1554;
+        let v1570 = v1568 + v1569;
+        let v1571 = v1539 * v1557;
+        let v1572 = v1570 + v1571;
+        let v1573 = v1572 * v1572;
+        let v1574 = v1567 + v1573;
+        let v1575 = v1574 - v1548;
+        let v1576 = v1575 * v190;
+        let v1577 = math::tanh(v1576);
+        let v1578 = v1551 * v1577;
+        let v1579 = v200 - params[37];
+        let v1580 = v1508 * v1579;
+        let v1581 = v202 - params[38];
+        let v1582 = v1511 * v1581;
+        let v1583 = v1580 + v1582;
+        let v1584 = v204 - params[39];
+        let v1585 = v1515 * v1584;
+        let v1586 = v1583 + v1585;
+        let v1587 = v1586 * v1586;
+        let v1588 = v1522 * v1579;
+        let v1589 = v1524 * v1581;
+        let v1590 = v1588 + v1589;
+        let v1591 = v1527 * v1584;
+        let v1592 = v1590 + v1591;
         let v1593 = v1592 * v1592;
-        let v1594 = v1468 * v1585;
-        let v1595 = v1470 * v1587;
-        let v1596 = v1594 + v1595;
-        let v1597 = v1473 * v1590;
-        let v1598 = v1596 + v1597;
-        let v1599 = v1598 * v1598;
-        let v1600 = v1593 + v1599;
-        let v1601 = v1480 * v1585;
-        let v1602 = v1482 * v1587;
-        let v1603 = v1601 + v1602;
-        let v1604 = v1485 * v1590;
-        let v1605 = v1603 + v1604;
-        let v1606 = v1605 * v1605;
-        let v1607 = v1600 + v1606;
-        let v1608 = v1607 - 1.0;
-        let v1609 = v1608 * v166;
-        let v1610 = math::tanh(v1609);
-        let v1611 = v1584 * v1610;
-        let v1612 = v1611 - 1.0;
-        let v1613 = if params[52] == 0.0 { 0.0 } else { v1612 };
-        let v1614 = 2.0 * v1518;
-        let v1615 = v1523 * v1523;
-        let v1616 = 1.0 - v1615;
-        let v1617 = 2.0 * v1511;
-        let v1618 = 2.0 * v1505;
-        let v1619 = 2.0 * v1487;
-        let v1620 = v1497 * v1497;
-        let v1621 = 1.0 - v1620;
-        let v1622 = 2.0 * v1475;
-        let v1623 = 2.0 * v1464;
-        let v1624 = 2.0 * v1575;
-        let v1625 = v1583 * v1583;
-        let v1626 = 1.0 - v1625;
-        let v1627 = 2.0 * v1568;
-        let v1628 = 2.0 * v1562;
-        let v1629 = 2.0 * v1545;
-        let v1630 = v1553 * v1553;
-        let v1631 = 1.0 - v1630;
-        let v1632 = 2.0 * v1538;
-        let v1633 = 2.0 * v1532;
-        let v1634 = 2.0 * v1605;
-        let v1635 = v1610 * v1610;
-        let v1636 = 1.0 - v1635;
-        let v1637 = 2.0 * v1598;
-        let v1638 = 2.0 * v1592;
-        let v1639 = v1454 * v488;
-        let v1640 = v1457 * v496;
-        let v1641 = v1639 + v1640;
-        let v1642 = v1461 * v500;
-        let v1643 = v1641 + v1642;
-        let v1644 = v1623 * v1643;
-        let v1645 = v1468 * v488;
-        let v1646 = v1470 * v496;
-        let v1647 = v1645 + v1646;
-        let v1648 = v1473 * v500;
-        let v1649 = v1647 + v1648;
-        let v1650 = v1622 * v1649;
-        let v1651 = v1644 + v1650;
-        let v1652 = v1480 * v488;
-        let v1653 = v1482 * v496;
-        let v1654 = v1652 + v1653;
-        let v1655 = v1485 * v500;
-        let v1656 = v1654 + v1655;
-        let v1657 = v1619 * v1656;
-        let v1658 = v1651 + v1657;
-        let v1659 = v166 * v1658;
-        let v1660 = v1621 * v1659;
-        let v1661 = v1523 * v1660;
-        let v1662 = v1454 * v503;
-        let v1663 = v1457 * v506;
-        let v1664 = v1662 + v1663;
-        let v1665 = v1461 * v508;
-        let v1666 = v1664 + v1665;
-        let v1667 = v1618 * v1666;
-        let v1668 = v1468 * v503;
-        let v1669 = v1470 * v506;
-        let v1670 = v1668 + v1669;
-        let v1671 = v1473 * v508;
-        let v1672 = v1670 + v1671;
-        let v1673 = v1617 * v1672;
-        let v1674 = v1667 + v1673;
-        let v1675 = v1480 * v503;
-        let v1676 = v1482 * v506;
-        let v1677 = v1675 + v1676;
-        let v1678 = v1485 * v508;
-        let v1679 = v1677 + v1678;
-        let v1680 = v1614 * v1679;
-        let v1681 = v1674 + v1680;
-        let v1682 = v166 * v1681;
-        let v1683 = v1616 * v1682;
-        let v1684 = v1497 * v1683;
-        let v1685 = v1661 + v1684;
-        let v1686 = v1553 * v1685;
-        let v1687 = v1454 * v533;
-        let v1688 = v1457 * v556;
-        let v1689 = v1687 + v1688;
-        let v1690 = v1461 * v574;
-        let v1691 = v1689 + v1690;
-        let v1692 = v1633 * v1691;
-        let v1693 = v1468 * v533;
-        let v1694 = v1470 * v556;
+        let v1594 = v1587 + v1593;
+        let v1595 = v1534 * v1579;
+        let v1596 = v1536 * v1581;
+        let v1597 = v1595 + v1596;
+        let v1598 = v1539 * v1584;
+        let v1599 = v1597 + v1598;
+        let v1600 = v1599 * v1599;
+        let v1601 = v1594 + v1600;
+        let v1602 = 0.07 * v1545;
+        let v1603 = 1.0 + v1602;
+        let v1604 = v1603 * v1603;
+        let v1605 = v1601 - v1604;
+        let v1606 = v1605 * v190;
+        let v1607 = math::tanh(v1606);
+        let v1608 = v1578 * v1607;
+        let v1609 = v206 - params[37];
+        let v1610 = v1508 * v1609;
+        let v1611 = v208 - params[38];
+        let v1612 = v1511 * v1611;
+        let v1613 = v1610 + v1612;
+        let v1614 = v210 - params[39];
+        let v1615 = v1515 * v1614;
+        let v1616 = v1613 + v1615;
+        let v1617 = v1616 * v1616;
+        let v1618 = v1522 * v1609;
+        let v1619 = v1524 * v1611;
+        let v1620 = v1618 + v1619;
+        let v1621 = v1527 * v1614;
+        let v1622 = v1620 + v1621;
+        let v1623 = v1622 * v1622;
+        let v1624 = v1617 + v1623;
+        let v1625 = v1534 * v1609;
+        let v1626 = v1536 * v1611;
+        let v1627 = v1625 + v1626;
+        let v1628 = v1539 * v1614;
+        let v1629 = v1627 + v1628;
+        let v1630 = v1629 * v1629;
+        let v1631 = v1624 + v1630;
+        let v1632 = 0.06 * v1545;
+        let v1633 = 1.0 + v1632;
+        let v1634 = v1633 * v1633;
+        let v1635 = v1631 - v1634;
+        let v1636 = v1635 * v190;
+        let v1637 = math::tanh(v1636);
+        let v1638 = v1608 * v1637;
+        let v1639 = v20 - params[37];
+        let v1640 = v1508 * v1639;
+        let v1641 = v37 - params[38];
+        let v1642 = v1511 * v1641;
+        let v1643 = v1640 + v1642;
+        let v1644 = v52 - params[39];
+        let v1645 = v1515 * v1644;
+        let v1646 = v1643 + v1645;
+        let v1647 = v1646 * v1646;
+        let v1648 = v1522 * v1639;
+        let v1649 = v1524 * v1641;
+        let v1650 = v1648 + v1649;
+        let v1651 = v1527 * v1644;
+        let v1652 = v1650 + v1651;
+        let v1653 = v1652 * v1652;
+        let v1654 = v1647 + v1653;
+        let v1655 = v1534 * v1639;
+        let v1656 = v1536 * v1641;
+        let v1657 = v1655 + v1656;
+        let v1658 = v1539 * v1644;
+        let v1659 = v1657 + v1658;
+        let v1660 = v1659 * v1659;
+        let v1661 = v1654 + v1660;
+        let v1662 = v1661 - 1.0;
+        let v1663 = v1662 * v190;
+        let v1664 = math::tanh(v1663);
+        let v1665 = v1638 * v1664;
+        let v1666 = v1665 - 1.0;
+        let v1667 = if params[52] == 0.0 { 0.0 } else { v1666 };
+        let v1668 = 2.0 * v1572;
+        let v1669 = v1577 * v1577;
+        let v1670 = 1.0 - v1669;
+        let v1671 = 2.0 * v1565;
+        let v1672 = 2.0 * v1559;
+        let v1673 = 2.0 * v1541;
+        let v1674 = v1551 * v1551;
+        let v1675 = 1.0 - v1674;
+        let v1676 = 2.0 * v1529;
+        let v1677 = 2.0 * v1518;
+        let v1678 = 2.0 * v1629;
+        let v1679 = v1637 * v1637;
+        let v1680 = 1.0 - v1679;
+        let v1681 = 2.0 * v1622;
+        let v1682 = 2.0 * v1616;
+        let v1683 = 2.0 * v1599;
+        let v1684 = v1607 * v1607;
+        let v1685 = 1.0 - v1684;
+        let v1686 = 2.0 * v1592;
+        let v1687 = 2.0 * v1586;
+        let v1688 = 2.0 * v1659;
+        let v1689 = v1664 * v1664;
+        let v1690 = 1.0 - v1689;
+        let v1691 = 2.0 * v1652;
+        let v1692 = 2.0 * v1646;
+        let v1693 = v1508 * v518;
+        let v1694 = v1511 * v526;
         let v1695 = v1693 + v1694;
-        let v1696 = v1473 * v574;
+        let v1696 = v1515 * v530;
         let v1697 = v1695 + v1696;
-        let v1698 = v1632 * v1697;
-        let v1699 = v1692 + v1698;
-        let v1700 = v1480 * v533;
-        let v1701 = v1482 * v556;
-        let v1702 = v1700 + v1701;
-        let v1703 = v1485 * v574;
-        let v1704 = v1702 + v1703;
-        let v1705 = v1629 * v1704;
-        let v1706 = v1699 + v1705;
-        let v1707 = v166 * v1706;
-        let v1708 = v1631 * v1707;
-        let v1709 = v1524 * v1708;
-        let v1710 = v1686 + v1709;
-        let v1711 = v1583 * v1710;
-        let v1712 = v1454 * v576;
-        let v1713 = v1457 * v578;
-        let v1714 = v1712 + v1713;
-        let v1715 = v1461 * v580;
-        let v1716 = v1714 + v1715;
-        let v1717 = v1628 * v1716;
-        let v1718 = v1468 * v576;
-        let v1719 = v1470 * v578;
+        let v1698 = v1677 * v1697;
+        let v1699 = v1522 * v518;
+        let v1700 = v1524 * v526;
+        let v1701 = v1699 + v1700;
+        let v1702 = v1527 * v530;
+        let v1703 = v1701 + v1702;
+        let v1704 = v1676 * v1703;
+        let v1705 = v1698 + v1704;
+        let v1706 = v1534 * v518;
+        let v1707 = v1536 * v526;
+        let v1708 = v1706 + v1707;
+        let v1709 = v1539 * v530;
+        let v1710 = v1708 + v1709;
+        let v1711 = v1673 * v1710;
+        let v1712 = v1705 + v1711;
+        let v1713 = v190 * v1712;
+        let v1714 = v1675 * v1713;
+        let v1715 = v1577 * v1714;
+        let v1716 = v1508 * v533;
+        let v1717 = v1511 * v536;
+        let v1718 = v1716 + v1717;
+        let v1719 = v1515 * v538;
         let v1720 = v1718 + v1719;
-        let v1721 = v1473 * v580;
-        let v1722 = v1720 + v1721;
-        let v1723 = v1627 * v1722;
-        let v1724 = v1717 + v1723;
-        let v1725 = v1480 * v576;
-        let v1726 = v1482 * v578;
-        let v1727 = v1725 + v1726;
-        let v1728 = v1485 * v580;
-        let v1729 = v1727 + v1728;
-        let v1730 = v1624 * v1729;
-        let v1731 = v1724 + v1730;
-        let v1732 = v166 * v1731;
-        let v1733 = v1626 * v1732;
-        let v1734 = v1554 * v1733;
-        let v1735 = v1711 + v1734;
-        let v1736 = v1610 * v1735;
-        let v1737 = v1454 * v582;
-        let v1738 = v1457 * v584;
-        let v1739 = v1737 + v1738;
-        let v1740 = v1461 * v586;
-        let v1741 = v1739 + v1740;
-        let v1742 = v1638 * v1741;
-        let v1743 = v1468 * v582;
-        let v1744 = v1470 * v584;
+        let v1721 = v1672 * v1720;
+        let v1722 = v1522 * v533;
+        let v1723 = v1524 * v536;
+        let v1724 = v1722 + v1723;
+        let v1725 = v1527 * v538;
+        let v1726 = v1724 + v1725;
+        let v1727 = v1671 * v1726;
+        let v1728 = v1721 + v1727;
+        let v1729 = v1534 * v533;
+        let v1730 = v1536 * v536;
+        let v1731 = v1729 + v1730;
+        let v1732 = v1539 * v538;
+        let v1733 = v1731 + v1732;
+        let v1734 = v1668 * v1733;
+        let v1735 = v1728 + v1734;
+        let v1736 = v190 * v1735;
+        let v1737 = v1670 * v1736;
+        let v1738 = v1551 * v1737;
+        let v1739 = v1715 + v1738;
+        let v1740 = v1607 * v1739;
+        let v1741 = v1508 * v563;
+        let v1742 = v1511 * v586;
+        let v1743 = v1741 + v1742;
+        let v1744 = v1515 * v604;
         let v1745 = v1743 + v1744;
-        let v1746 = v1473 * v586;
-        let v1747 = v1745 + v1746;
-        let v1748 = v1637 * v1747;
-        let v1749 = v1742 + v1748;
-        let v1750 = v1480 * v582;
-        let v1751 = v1482 * v584;
-        let v1752 = v1750 + v1751;
-        let v1753 = v1485 * v586;
-        let v1754 = v1752 + v1753;
-        let v1755 = v1634 * v1754;
-        let v1756 = v1749 + v1755;
-        let v1757 = v166 * v1756;
-        let v1758 = v1636 * v1757;
-        let v1759 = v1584 * v1758;
-        let v1760 = v1736 + v1759;
-        let v1761 = v1451 * v1760;
-        let v1762 = if params[52] == 0.0 { 0.0 } else { v1761 };
-        let v1763 = 2.0 * v1679;
-        let v1764 = 2.0 * v1523;
-        let v1765 = v1764 * v1683;
-        let v1766 = 2.0 * v1672;
-        let v1767 = 2.0 * v1666;
-        let v1768 = 2.0 * v1656;
-        let v1769 = 2.0 * v1497;
-        let v1770 = v1769 * v1660;
-        let v1771 = 2.0 * v1649;
-        let v1772 = 2.0 * v1643;
-        let v1773 = 2.0 * v1729;
-        let v1774 = 2.0 * v1583;
-        let v1775 = v1774 * v1733;
-        let v1776 = 2.0 * v1722;
-        let v1777 = 2.0 * v1716;
-        let v1778 = 2.0 * v1704;
-        let v1779 = 2.0 * v1553;
-        let v1780 = v1779 * v1708;
-        let v1781 = 2.0 * v1697;
-        let v1782 = 2.0 * v1691;
-        let v1783 = 2.0 * v1754;
-        let v1784 = 2.0 * v1610;
-        let v1785 = v1784 * v1758;
-        let v1786 = 2.0 * v1747;
-        let v1787 = 2.0 * v1741;
+        let v1746 = v1687 * v1745;
+        let v1747 = v1522 * v563;
+        let v1748 = v1524 * v586;
+        let v1749 = v1747 + v1748;
+        let v1750 = v1527 * v604;
+        let v1751 = v1749 + v1750;
+        let v1752 = v1686 * v1751;
+        let v1753 = v1746 + v1752;
+        let v1754 = v1534 * v563;
+        let v1755 = v1536 * v586;
+        let v1756 = v1754 + v1755;
+        let v1757 = v1539 * v604;
+        let v1758 = v1756 + v1757;
+        let v1759 = v1683 * v1758;
+        let v1760 = v1753 + v1759;
+        let v1761 = v190 * v1760;
+        let v1762 = v1685 * v1761;
+        let v1763 = v1578 * v1762;
+        let v1764 = v1740 + v1763;
+        let v1765 = v1637 * v1764;
+        let v1766 = v1508 * v606;
+        let v1767 = v1511 * v608;
+        let v1768 = v1766 + v1767;
+        let v1769 = v1515 * v610;
+        let v1770 = v1768 + v1769;
+        let v1771 = v1682 * v1770;
+        let v1772 = v1522 * v606;
+        let v1773 = v1524 * v608;
+        let v1774 = v1772 + v1773;
+        let v1775 = v1527 * v610;
+        let v1776 = v1774 + v1775;
+        let v1777 = v1681 * v1776;
+        let v1778 = v1771 + v1777;
+        let v1779 = v1534 * v606;
+        let v1780 = v1536 * v608;
+        let v1781 = v1779 + v1780;
+        let v1782 = v1539 * v610;
+        let v1783 = v1781 + v1782;
+        let v1784 = v1678 * v1783;
+        let v1785 = v1778 + v1784;
+        let v1786 = v190 * v1785;
+        let v1787 = v1680 * v1786;
+        let v1788 = v1608 * v1787;
+        let v1789 = v1765 + v1788;
+        let v1790 = v1664 * v1789;
+        let v1791 = v1508 * v612;
+        let v1792 = v1511 * v614;
+        let v1793 = v1791 + v1792;
+        let v1794 = v1515 * v616;
+        let v1795 = v1793 + v1794;
+        let v1796 = v1692 * v1795;
+        let v1797 = v1522 * v612;
+        let v1798 = v1524 * v614;
+        let v1799 = v1797 + v1798;
+        let v1800 = v1527 * v616;
+        let v1801 = v1799 + v1800;
+        let v1802 = v1691 * v1801;
+        let v1803 = v1796 + v1802;
+        let v1804 = v1534 * v612;
+        let v1805 = v1536 * v614;
+        let v1806 = v1804 + v1805;
+        let v1807 = v1539 * v616;
+        let v1808 = v1806 + v1807;
+        let v1809 = v1688 * v1808;
+        let v1810 = v1803 + v1809;
+        let v1811 = v190 * v1810;
+        let v1812 = v1690 * v1811;
+        let v1813 = v1638 * v1812;
+        let v1814 = v1790 + v1813;
+        let v1815 = v1505 * v1814;
+        let v1816 = if params[52] == 0.0 { 0.0 } else { v1815 };
+        let v1817 = 2.0 * v1733;
+        let v1818 = 2.0 * v1577;
+        let v1819 = v1818 * v1737;
+        let v1820 = 2.0 * v1726;
+        let v1821 = 2.0 * v1720;
+        let v1822 = 2.0 * v1710;
+        let v1823 = 2.0 * v1551;
+        let v1824 = v1823 * v1714;
+        let v1825 = 2.0 * v1703;
+        let v1826 = 2.0 * v1697;
+        let v1827 = 2.0 * v1783;
+        let v1828 = 2.0 * v1637;
+        let v1829 = v1828 * v1787;
+        let v1830 = 2.0 * v1776;
+        let v1831 = 2.0 * v1770;
+        let v1832 = 2.0 * v1758;
+        let v1833 = 2.0 * v1607;
+        let v1834 = v1833 * v1762;
+        let v1835 = 2.0 * v1751;
+        let v1836 = 2.0 * v1745;
+        let v1837 = 2.0 * v1808;
+        let v1838 = 2.0 * v1664;
+        let v1839 = v1838 * v1812;
+        let v1840 = 2.0 * v1801;
+        let v1841 = 2.0 * v1795;
         (
-            v1454, v1457, v1461, v1468, v1470, v1473, v1480, v1482, v1485, v1497, v1523, v1524,
-            v1553, v1554, v1583, v1584, v1610, v1613, v1614, v1616, v1617, v1618, v1619, v1621,
-            v1622, v1623, v1624, v1626, v1627, v1628, v1629, v1631, v1632, v1633, v1634, v1636,
-            v1637, v1638, v1660, v1683, v1685, v1708, v1710, v1733, v1735, v1758, v1760, v1762,
-            v1763, v1765, v1766, v1767, v1768, v1770, v1771, v1772, v1773, v1775, v1776, v1777,
-            v1778, v1780, v1781, v1782, v1783, v1785, v1786, v1787,
+            v1508, v1511, v1515, v1522, v1524, v1527, v1534, v1536, v1539, v1551, v1577, v1578,
+            v1607, v1608, v1637, v1638, v1664, v1667, v1668, v1670, v1671, v1672, v1673, v1675,
+            v1676, v1677, v1678, v1680, v1681, v1682, v1683, v1685, v1686, v1687, v1688, v1690,
+            v1691, v1692, v1714, v1737, v1739, v1762, v1764, v1787, v1789, v1812, v1814, v1816,
+            v1817, v1819, v1820, v1821, v1822, v1824, v1825, v1826, v1827, v1829, v1830, v1831,
+            v1832, v1834, v1835, v1836, v1837, v1839, v1840, v1841,
         )
     } else {
         (
@@ -1999,421 +2053,421 @@ pub fn puma560_nav_approach(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v1788 = 1.0 + v1613;
-    let v1789 = v1451 * v1788;
+    let v1842 = 1.0 + v1667;
+    let v1843 = v1505 * v1842;
     let (
-        v1792,
-        v1795,
-        v1799,
-        v1806,
-        v1808,
-        v1811,
-        v1818,
-        v1820,
-        v1823,
-        v1835,
-        v1861,
+        v1846,
+        v1849,
+        v1853,
+        v1860,
         v1862,
-        v1891,
-        v1892,
-        v1921,
-        v1922,
-        v1948,
-        v1951,
-        v1952,
-        v1954,
-        v1955,
-        v1956,
-        v1957,
-        v1959,
-        v1960,
-        v1961,
-        v1962,
-        v1964,
-        v1965,
-        v1966,
-        v1967,
-        v1969,
-        v1970,
-        v1971,
-        v1972,
-        v1974,
+        v1865,
+        v1872,
+        v1874,
+        v1877,
+        v1889,
+        v1915,
+        v1916,
+        v1945,
+        v1946,
         v1975,
         v1976,
-        v1998,
+        v2002,
+        v2005,
+        v2006,
+        v2008,
+        v2009,
+        v2010,
+        v2011,
+        v2013,
+        v2014,
+        v2015,
+        v2016,
+        v2018,
+        v2019,
+        v2020,
         v2021,
         v2023,
-        v2046,
-        v2048,
-        v2071,
-        v2073,
-        v2096,
-        v2098,
+        v2024,
+        v2025,
+        v2026,
+        v2028,
+        v2029,
+        v2030,
+        v2052,
+        v2075,
+        v2077,
         v2100,
-        v2101,
-        v2103,
-        v2104,
-        v2105,
-        v2106,
-        v2108,
-        v2109,
-        v2110,
-        v2111,
-        v2113,
-        v2114,
-        v2115,
-        v2116,
-        v2118,
-        v2119,
-        v2120,
-        v2121,
-        v2123,
-        v2124,
+        v2102,
         v2125,
+        v2127,
+        v2150,
+        v2152,
+        v2154,
+        v2155,
+        v2157,
+        v2158,
+        v2159,
+        v2160,
+        v2162,
+        v2163,
+        v2164,
+        v2165,
+        v2167,
+        v2168,
+        v2169,
+        v2170,
+        v2172,
+        v2173,
+        v2174,
+        v2175,
+        v2177,
+        v2178,
+        v2179,
     ) = if params[68] != 0.0 {
-        let v1790 = 0.5 * params[56];
-        let v1791 = 0.5 / v1790;
-        let v1792 = v1791 * params[59];
-        let v1793 = v158 - params[53];
-        let v1794 = v1792 * v1793;
-        let v1795 = v1791 * params[60];
-        let v1796 = v162 - params[54];
-        let v1797 = v1795 * v1796;
-        let v1798 = v1794 + v1797;
-        let v1799 = v1791 * params[61];
-        let v1800 = v164 - params[55];
-        let v1801 = v1799 * v1800;
-        let v1802 = v1798 + v1801;
-        let v1803 = v1802 * v1802;
-        let v1804 = 0.5 * params[57];
-        let v1805 = 0.5 / v1804;
-        let v1806 = v1805 * params[62];
-        let v1807 = v1806 * v1793;
-        let v1808 = v1805 * params[63];
-        let v1809 = v1808 * v1796;
-        let v1810 = v1807 + v1809;
-        let v1811 = v1805 * params[64];
-        let v1812 = v1811 * v1800;
-        let v1813 = v1810 + v1812;
-        let v1814 = v1813 * v1813;
-        let v1815 = v1803 + v1814;
-        let v1816 = 0.5 * params[58];
-        let v1817 = 0.5 / v1816;
-        let v1818 = v1817 * params[65];
-        let v1819 = v1818 * v1793;
-        let v1820 = v1817 * params[66];
-        let v1821 = v1820 * v1796;
-        let v1822 = v1819 + v1821;
-        let v1823 = v1817 * params[67];
-        let v1824 = v1823 * v1800;
-        let v1825 = v1822 + v1824;
-        let v1826 = v1825 * v1825;
-        let v1827 = v1815 + v1826;
-        let v1828 = math::fmax(v1791, v1805);
-        let v1829 = math::fmax(v1828, v1817);
-        let v1830 = 0.09 * v1829;
-        let v1831 = 1.0 + v1830;
-        let v1832 = v1831 * v1831;
-        let v1833 = v1827 - v1832;
-        let v1834 = v1833 * v166;
-        let v1835 = math::tanh(v1834);
-        let v1836 = v169 - params[53];
-        let v1837 = v1792 * v1836;
-        let v1838 = v172 - params[54];
-        let v1839 = v1795 * v1838;
-        let v1840 = v1837 + v1839;
-        let v1841 = v174 - params[55];
-        let v1842 = v1799 * v1841;
-        let v1843 = v1840 + v1842;
-        let v1844 = v1843 * v1843;
-        let v1845 = v1806 * v1836;
-        let v1846 = v1808 * v1838;
-        let v1847 = v1845 + v1846;
-        let v1848 = v1811 * v1841;
-        let v1849 = v1847 + v1848;
-        let v1850 = v1849 * v1849;
-        let v1851 = v1844 + v1850;
-        let v1852 = v1818 * v1836;
-        let v1853 = v1820 * v1838;
-        let v1854 = v1852 + v1853;
-        let v1855 = v1823 * v1841;
-        let v1856 = v1854 + v1855;
+        let v1844 = 0.5 * params[56];
+        let v1845 = 0.5 / v1844;
+        let v1846 = v1845 * params[59];
+        let v1847 = v182 - params[53];
+        let v1848 = v1846 * v1847;
+        let v1849 = v1845 * params[60];
+        let v1850 = v186 - params[54];
+        let v1851 = v1849 * v1850;
+        let v1852 = v1848 + v1851;
+        let v1853 = v1845 * params[61];
+        let v1854 = v188 - params[55];
+        let v1855 = v1853 * v1854;
+        let v1856 = v1852 + v1855;
         let v1857 = v1856 * v1856;
-        let v1858 = v1851 + v1857;
-        let v1859 = v1858 - v1832;
-        let v1860 = v1859 * v166;
-        let v1861 = math::tanh(v1860);
-        let v1862 = v1835 * v1861;
-        let v1863 = v176 - params[53];
-        let v1864 = v1792 * v1863;
-        let v1865 = v178 - params[54];
-        let v1866 = v1795 * v1865;
+        let v1858 = 0.5 * params[57];
+        let v1859 = 0.5 / v1858;
+        let v1860 = v1859 * params[62];
+        let v1861 = v1860 * v1847;
+        let v1862 = v1859 * params[63];
+        let v1863 = v1862 * v1850;
+        let v1864 = v1861 + v1863;
+        let v1865 = v1859 * params[64];
+        let v1866 = v1865 * v1854;
         let v1867 = v1864 + v1866;
-        let v1868 = v180 - params[55];
-        let v1869 = v1799 * v1868;
-        let v1870 = v1867 + v1869;
-        let v1871 = v1870 * v1870;
-        let v1872 = v1806 * v1863;
-        let v1873 = v1808 * v1865;
-        let v1874 = v1872 + v1873;
-        let v1875 = v1811 * v1868;
-        let v1876 = v1874 + v1875;
-        let v1877 = v1876 * v1876;
-        let v1878 = v1871 + v1877;
-        let v1879 = v1818 * v1863;
-        let v1880 = v1820 * v1865;
-        let v1881 = v1879 + v1880;
-        let v1882 = v1823 * v1868;
-        let v1883 = v1881 + v1882;
-        let v1884 = v1883 * v1883;
-        let v1885 = v1878 + v1884;
-        let v1886 = 0.07 * v1829;
-        let v1887 = 1.0 + v1886;
-        let v1888 = v1887 * v1887;
-        let v1889 = v1885 - v1888;
-        let v1890 = v1889 * v166;
-        let v1891 = math::tanh(v1890);
-        let v1892 = v1862 * v1891;
-        let v1893 = v182 - params[53];
-        let v1894 = v1792 * v1893;
-        let v1895 = v184 - params[54];
-        let v1896 = v1795 * v1895;
+        let v1868 = v1867 * v1867;
+        let v1869 = v1857 + v1868;
+        let v1870 = 0.5 * params[58];
+        let v1871 = 0.5 / v1870;
+        let v1872 = v1871 * params[65];
+        let v1873 = v1872 * v1847;
+        let v1874 = v1871 * params[66];
+        let v1875 = v1874 * v1850;
+        let v1876 = v1873 + v1875;
+        let v1877 = v1871 * params[67];
+        let v1878 = v1877 * v1854;
+        let v1879 = v1876 + v1878;
+        let v1880 = v1879 * v1879;
+        let v1881 = v1869 + v1880;
+        let v1882 = math::fmax(v1845, v1859);
+        let v1883 = math::fmax(v1882, v1871);
+        let v1884 = 0.09 * v1883;
+        let v1885 = 1.0 + v1884;
+        let v1886 = v1885 * v1885;
+        let v1887 = v1881 - v1886;
+        let v1888 = v1887 * v190;
+        let v1889 = math::tanh(v1888);
+        let v1890 = v193 - params[53];
+        let v1891 = v1846 * v1890;
+        let v1892 = v196 - params[54];
+        let v1893 = v1849 * v1892;
+        let v1894 = v1891 + v1893;
+        let v1895 = v198 - params[55];
+        let v1896 = v1853 * v1895;
         let v1897 = v1894 + v1896;
-        let v1898 = v186 - params[55];
-        let v1899 = v1799 * v1898;
-        let v1900 = v1897 + v1899;
-        let v1901 = v1900 * v1900;
-        let v1902 = v1806 * v1893;
-        let v1903 = v1808 * v1895;
-        let v1904 = v1902 + v1903;
-        let v1905 = v1811 * v1898;
-        let v1906 = v1904 + v1905;
-        let v1907 = v1906 * v1906;
-        let v1908 = v1901 + v1907;
-        let v1909 = v1818 * v1893;
-        let v1910 = v1820 * v1895;
-        let v1911 = v1909 + v1910;
-        let v1912 = v1823 * v1898;
-        let v1913 = v1911 + v1912;
-        let v1914 = v1913 * v1913;
-        let v1915 = v1908 + v1914;
-        let v1916 = 0.06 * v1829;
-        let v1917 = 1.0 + v1916;
-        let v1918 = v1917 * v1917;
-        let v1919 = v1915 - v1918;
-        let v1920 = v1919 * v166;
-        let v1921 = math::tanh(v1920);
-        let v1922 = v1892 * v1921;
-        let v1923 = v20 - params[53];
-        let v1924 = v1792 * v1923;
-        let v1925 = v37 - params[54];
-        let v1926 = v1795 * v1925;
-        let v1927 = v1924 + v1926;
-        let v1928 = v52 - params[55];
-        let v1929 = v1799 * v1928;
-        let v1930 = v1927 + v1929;
+        let v1898 = v1897 * v1897;
+        let v1899 = v1860 * v1890;
+        let v1900 = v1862 * v1892;
+        let v1901 = v1899 + v1900;
+        let v1902 = v1865 * v1895;
+        let v1903 = v1901 + v1902;
+        let v1904 = v1903 * v1903;
+        let v1905 = v1898 + v1904;
+        let v1906 = v1872 * v1890;
+        let v1907 = v1874 * v1892;
+        let v1908 = v1906 + v1907;
+        let v1909 = v1877 * v1895;
+        let v1910 = v1908 + v1909;
+        let v1911 = v1910 * v1910;
+        let v1912 = v1905 + v1911;
+        let v1913 = v1912 - v1886;
+        let v1914 = v1913 * v190;
+        let v1915 = math::tanh(v1914);
+        let v1916 = v1889 * v1915;
+        let v1917 = v200 - params[53];
+        let v1918 = v1846 * v1917;
+        let v1919 = v202 - params[54];
+        let v1920 = v1849 * v1919;
+        let v1921 = v1918 + v1920;
+        let v1922 = v204 - params[55];
+        let v1923 = v1853 * v1922;
+        let v1924 = v1921 + v1923;
+        let v1925 = v1924 * v1924;
+        let v1926 = v1860 * v1917;
+        let v1927 = v1862 * v1919;
+        let v1928 = v1926 + v1927;
+        let v1929 = v1865 * v1922;
+        let v1930 = v1928 + v1929;
         let v1931 = v1930 * v1930;
-        let v1932 = v1806 * v1923;
-        let v1933 = v1808 * v1925;
-        let v1934 = v1932 + v1933;
-        let v1935 = v1811 * v1928;
-        let v1936 = v1934 + v1935;
-        let v1937 = v1936 * v1936;
-        let v1938 = v1931 + v1937;
-        let v1939 = v1818 * v1923;
-        let v1940 = v1820 * v1925;
-        let v1941 = v1939 + v1940;
-        let v1942 = v1823 * v1928;
-        let v1943 = v1941 + v1942;
-        let v1944 = v1943 * v1943;
-        let v1945 = v1938 + v1944;
-        let v1946 = v1945 - 1.0;
-        let v1947 = v1946 * v166;
-        let v1948 = math::tanh(v1947);
-        let v1949 = v1922 * v1948;
-        let v1950 = v1949 - 1.0;
-        let v1951 = if params[68] == 0.0 { 0.0 } else { v1950 };
-        let v1952 = 2.0 * v1856;
-        let v1953 = v1861 * v1861;
-        let v1954 = 1.0 - v1953;
-        let v1955 = 2.0 * v1849;
-        let v1956 = 2.0 * v1843;
-        let v1957 = 2.0 * v1825;
-        let v1958 = v1835 * v1835;
-        let v1959 = 1.0 - v1958;
-        let v1960 = 2.0 * v1813;
-        let v1961 = 2.0 * v1802;
-        let v1962 = 2.0 * v1913;
-        let v1963 = v1921 * v1921;
-        let v1964 = 1.0 - v1963;
-        let v1965 = 2.0 * v1906;
-        let v1966 = 2.0 * v1900;
-        let v1967 = 2.0 * v1883;
-        let v1968 = v1891 * v1891;
-        let v1969 = 1.0 - v1968;
-        let v1970 = 2.0 * v1876;
-        let v1971 = 2.0 * v1870;
-        let v1972 = 2.0 * v1943;
-        let v1973 = v1948 * v1948;
-        let v1974 = 1.0 - v1973;
-        let v1975 = 2.0 * v1936;
-        let v1976 = 2.0 * v1930;
-        let v1977 = v1792 * v488;
-        let v1978 = v1795 * v496;
-        let v1979 = v1977 + v1978;
-        let v1980 = v1799 * v500;
-        let v1981 = v1979 + v1980;
-        let v1982 = v1961 * v1981;
-        let v1983 = v1806 * v488;
-        let v1984 = v1808 * v496;
-        let v1985 = v1983 + v1984;
-        let v1986 = v1811 * v500;
-        let v1987 = v1985 + v1986;
-        let v1988 = v1960 * v1987;
-        let v1989 = v1982 + v1988;
-        let v1990 = v1818 * v488;
-        let v1991 = v1820 * v496;
-        let v1992 = v1990 + v1991;
-        let v1993 = v1823 * v500;
-        let v1994 = v1992 + v1993;
-        let v1995 = v1957 * v1994;
-        let v1996 = v1989 + v1995;
-        let v1997 = v166 * v1996;
-        let v1998 = v1959 * v1997;
-        let v1999 = v1861 * v1998;
-        let v2000 = v1792 * v503;
-        let v2001 = v1795 * v506;
-        let v2002 = v2000 + v2001;
-        let v2003 = v1799 * v508;
-        let v2004 = v2002 + v2003;
-        let v2005 = v1956 * v2004;
-        let v2006 = v1806 * v503;
-        let v2007 = v1808 * v506;
-        let v2008 = v2006 + v2007;
-        let v2009 = v1811 * v508;
-        let v2010 = v2008 + v2009;
-        let v2011 = v1955 * v2010;
-        let v2012 = v2005 + v2011;
-        let v2013 = v1818 * v503;
-        let v2014 = v1820 * v506;
-        let v2015 = v2013 + v2014;
-        let v2016 = v1823 * v508;
-        let v2017 = v2015 + v2016;
-        let v2018 = v1952 * v2017;
-        let v2019 = v2012 + v2018;
-        let v2020 = v166 * v2019;
-        let v2021 = v1954 * v2020;
-        let v2022 = v1835 * v2021;
-        let v2023 = v1999 + v2022;
-        let v2024 = v1891 * v2023;
-        let v2025 = v1792 * v533;
-        let v2026 = v1795 * v556;
-        let v2027 = v2025 + v2026;
-        let v2028 = v1799 * v574;
-        let v2029 = v2027 + v2028;
-        let v2030 = v1971 * v2029;
-        let v2031 = v1806 * v533;
-        let v2032 = v1808 * v556;
+        let v1932 = v1925 + v1931;
+        let v1933 = v1872 * v1917;
+        let v1934 = v1874 * v1919;
+        let v1935 = v1933 + v1934;
+        let v1936 = v1877 * v1922;
+        let v1937 = v1935 + v1936;
+        let v1938 = v1937 * v1937;
+        let v1939 = v1932 + v1938;
+        let v1940 = 0.07 * v1883;
+        let v1941 = 1.0 + v1940;
+        let v1942 = v1941 * v1941;
+        let v1943 = v1939 - v1942;
+        let v1944 = v1943 * v190;
+        let v1945 = math::tanh(v1944);
+        let v1946 = v1916 * v1945;
+        let v1947 = v206 - params[53];
+        let v1948 = v1846 * v1947;
+        let v1949 = v208 - params[54];
+        let v1950 = v1849 * v1949;
+        let v1951 = v1948 + v1950;
+        let v1952 = v210 - params[55];
+        let v1953 = v1853 * v1952;
+        let v1954 = v1951 + v1953;
+        let v1955 = v1954 * v1954;
+        let v1956 = v1860 * v1947;
+        let v1957 = v1862 * v1949;
+        let v1958 = v1956 + v1957;
+        let v1959 = v1865 * v1952;
+        let v1960 = v1958 + v1959;
+        let v1961 = v1960 * v1960;
+        let v1962 = v1955 + v1961;
+        let v1963 = v1872 * v1947;
+        let v1964 = v1874 * v1949;
+        let v1965 = v1963 + v1964;
+        let v1966 = v1877 * v1952;
+        let v1967 = v1965 + v1966;
+        let v1968 = v1967 * v1967;
+        let v1969 = v1962 + v1968;
+        let v1970 = 0.06 * v1883;
+        let v1971 = 1.0 + v1970;
+        let v1972 = v1971 * v1971;
+        let v1973 = v1969 - v1972;
+        let v1974 = v1973 * v190;
+        let v1975 = math::tanh(v1974);
+        let v1976 = v1946 * v1975;
+        let v1977 = v20 - params[53];
+        let v1978 = v1846 * v1977;
+        let v1979 = v37 - params[54];
+        let v1980 = v1849 * v1979;
+        let v1981 = v1978 + v1980;
+        let v1982 = v52 - params[55];
+        let v1983 = v1853 * v1982;
+        let v1984 = v1981 + v1983;
+        let v1985 = v1984 * v1984;
+        let v1986 = v1860 * v1977;
+        let v1987 = v1862 * v1979;
+        let v1988 = v1986 + v1987;
+        let v1989 = v1865 * v1982;
+        let v1990 = v1988 + v1989;
+        let v1991 = v1990 * v1990;
+        let v1992 = v1985 + v1991;
+        let v1993 = v1872 * v1977;
+        let v1994 = v1874 * v1979;
+        let v1995 = v1993 + v1994;
+        let v1996 = v1877 * v1982;
+        let v1997 = v1995 + v1996;
+        let v1998 = v1997 * v1997;
+        let v1999 = v1992 + v1998;
+        let v2000 = v1999 - 1.0;
+        let v2001 = v2000 * v190;
+        let v2002 = math::tanh(v2001);
+        let v2003 = v1976 * v2002;
+        let v2004 = v2003 - 1.0;
+        let v2005 = if params[68] == 0.0 { 0.0 } else { v2004 };
+        let v2006 = 2.0 * v1910;
+        let v2007 = v1915 * v1915;
+        let v2008 = 1.0 - v2007;
+        let v2009 = 2.0 * v1903;
+        let v2010 = 2.0 * v1897;
+        let v2011 = 2.0 * v1879;
+        let v2012 = v1889 * v1889;
+        let v2013 = 1.0 - v2012;
+        let v2014 = 2.0 * v1867;
+        let v2015 = 2.0 * v1856;
+        let v2016 = 2.0 * v1967;
+        let v2017 = v1975 * v1975;
+        let v2018 = 1.0 - v2017;
+        let v2019 = 2.0 * v1960;
+        let v2020 = 2.0 * v1954;
+        let v2021 = 2.0 * v1937;
+        let v2022 = v1945 * v1945;
+        let v2023 = 1.0 - v2022;
+        let v2024 = 2.0 * v1930;
+        let v2025 = 2.0 * v1924;
+        let v2026 = 2.0 * v1997;
+        let v2027 = v2002 * v2002;
+        let v2028 = 1.0 - v2027;
+        let v2029 = 2.0 * v1990;
+        let v2030 = 2.0 * v1984;
+        let v2031 = v1846 * v518;
+        let v2032 = v1849 * v526;
         let v2033 = v2031 + v2032;
-        let v2034 = v1811 * v574;
+        let v2034 = v1853 * v530;
         let v2035 = v2033 + v2034;
-        let v2036 = v1970 * v2035;
-        let v2037 = v2030 + v2036;
-        let v2038 = v1818 * v533;
-        let v2039 = v1820 * v556;
-        let v2040 = v2038 + v2039;
-        let v2041 = v1823 * v574;
-        let v2042 = v2040 + v2041;
-        let v2043 = v1967 * v2042;
-        let v2044 = v2037 + v2043;
-        let v2045 = v166 * v2044;
-        let v2046 = v1969 * v2045;
-        let v2047 = v1862 * v2046;
-        let v2048 = v2024 + v2047;
-        let v2049 = v1921 * v2048;
-        let v2050 = v1792 * v576;
-        let v2051 = v1795 * v578;
-        let v2052 = v2050 + v2051;
-        let v2053 = v1799 * v580;
-        let v2054 = v2052 + v2053;
-        let v2055 = v1966 * v2054;
-        let v2056 = v1806 * v576;
-        let v2057 = v1808 * v578;
+        let v2036 = v2015 * v2035;
+        let v2037 = v1860 * v518;
+        let v2038 = v1862 * v526;
+        let v2039 = v2037 + v2038;
+        let v2040 = v1865 * v530;
+        let v2041 = v2039 + v2040;
+        let v2042 = v2014 * v2041;
+        let v2043 = v2036 + v2042;
+        let v2044 = v1872 * v518;
+        let v2045 = v1874 * v526;
+        let v2046 = v2044 + v2045;
+        let v2047 = v1877 * v530;
+        let v2048 = v2046 + v2047;
+        let v2049 = v2011 * v2048;
+        let v2050 = v2043 + v2049;
+        let v2051 = v190 * v2050;
+        let v2052 = v2013 * v2051;
+        let v2053 = v1915 * v2052;
+        let v2054 = v1846 * v533;
+        let v2055 = v1849 * v536;
+        let v2056 = v2054 + v2055;
+        let v2057 = v1853 * v538;
         let v2058 = v2056 + v2057;
-        let v2059 = v1811 * v580;
-        let v2060 = v2058 + v2059;
-        let v2061 = v1965 * v2060;
-        let v2062 = v2055 + v2061;
-        let v2063 = v1818 * v576;
-        let v2064 = v1820 * v578;
-        let v2065 = v2063 + v2064;
-        let v2066 = v1823 * v580;
-        let v2067 = v2065 + v2066;
-        let v2068 = v1962 * v2067;
-        let v2069 = v2062 + v2068;
-        let v2070 = v166 * v2069;
-        let v2071 = v1964 * v2070;
-        let v2072 = v1892 * v2071;
-        let v2073 = v2049 + v2072;
-        let v2074 = v1948 * v2073;
-        let v2075 = v1792 * v582;
-        let v2076 = v1795 * v584;
-        let v2077 = v2075 + v2076;
-        let v2078 = v1799 * v586;
-        let v2079 = v2077 + v2078;
-        let v2080 = v1976 * v2079;
-        let v2081 = v1806 * v582;
-        let v2082 = v1808 * v584;
+        let v2059 = v2010 * v2058;
+        let v2060 = v1860 * v533;
+        let v2061 = v1862 * v536;
+        let v2062 = v2060 + v2061;
+        let v2063 = v1865 * v538;
+        let v2064 = v2062 + v2063;
+        let v2065 = v2009 * v2064;
+        let v2066 = v2059 + v2065;
+        let v2067 = v1872 * v533;
+        let v2068 = v1874 * v536;
+        let v2069 = v2067 + v2068;
+        let v2070 = v1877 * v538;
+        let v2071 = v2069 + v2070;
+        let v2072 = v2006 * v2071;
+        let v2073 = v2066 + v2072;
+        let v2074 = v190 * v2073;
+        let v2075 = v2008 * v2074;
+        let v2076 = v1889 * v2075;
+        let v2077 = v2053 + v2076;
+        let v2078 = v1945 * v2077;
+        let v2079 = v1846 * v563;
+        let v2080 = v1849 * v586;
+        let v2081 = v2079 + v2080;
+        let v2082 = v1853 * v604;
         let v2083 = v2081 + v2082;
-        let v2084 = v1811 * v586;
-        let v2085 = v2083 + v2084;
-        let v2086 = v1975 * v2085;
-        let v2087 = v2080 + v2086;
-        let v2088 = v1818 * v582;
-        let v2089 = v1820 * v584;
-        let v2090 = v2088 + v2089;
-        let v2091 = v1823 * v586;
-        let v2092 = v2090 + v2091;
-        let v2093 = v1972 * v2092;
-        let v2094 = v2087 + v2093;
-        let v2095 = v166 * v2094;
-        let v2096 = v1974 * v2095;
-        let v2097 = v1922 * v2096;
-        let v2098 = v2074 + v2097;
-        let v2099 = v1789 * v2098;
-        let v2100 = if params[68] == 0.0 { 0.0 } else { v2099 };
-        let v2101 = 2.0 * v2017;
-        let v2102 = 2.0 * v1861;
-        let v2103 = v2102 * v2021;
-        let v2104 = 2.0 * v2010;
-        let v2105 = 2.0 * v2004;
-        let v2106 = 2.0 * v1994;
-        let v2107 = 2.0 * v1835;
-        let v2108 = v2107 * v1998;
-        let v2109 = 2.0 * v1987;
-        let v2110 = 2.0 * v1981;
-        let v2111 = 2.0 * v2067;
-        let v2112 = 2.0 * v1921;
-        let v2113 = v2112 * v2071;
-        let v2114 = 2.0 * v2060;
-        let v2115 = 2.0 * v2054;
-        let v2116 = 2.0 * v2042;
-        let v2117 = 2.0 * v1891;
-        let v2118 = v2117 * v2046;
-        let v2119 = 2.0 * v2035;
-        let v2120 = 2.0 * v2029;
-        let v2121 = 2.0 * v2092;
-        let v2122 = 2.0 * v1948;
-        let v2123 = v2122 * v2096;
-        let v2124 = 2.0 * v2085;
-        let v2125 = 2.0 * v2079;
+        let v2084 = v2025 * v2083;
+        let v2085 = v1860 * v563;
+        let v2086 = v1862 * v586;
+        let v2087 = v2085 + v2086;
+        let v2088 = v1865 * v604;
+        let v2089 = v2087 + v2088;
+        let v2090 = v2024 * v2089;
+        let v2091 = v2084 + v2090;
+        let v2092 = v1872 * v563;
+        let v2093 = v1874 * v586;
+        let v2094 = v2092 + v2093;
+        let v2095 = v1877 * v604;
+        let v2096 = v2094 + v2095;
+        let v2097 = v2021 * v2096;
+        let v2098 = v2091 + v2097;
+        let v2099 = v190 * v2098;
+        let v2100 = v2023 * v2099;
+        let v2101 = v1916 * v2100;
+        let v2102 = v2078 + v2101;
+        let v2103 = v1975 * v2102;
+        let v2104 = v1846 * v606;
+        let v2105 = v1849 * v608;
+        let v2106 = v2104 + v2105;
+        let v2107 = v1853 * v610;
+        let v2108 = v2106 + v2107;
+        let v2109 = v2020 * v2108;
+        let v2110 = v1860 * v606;
+        let v2111 = v1862 * v608;
+        let v2112 = v2110 + v2111;
+        let v2113 = v1865 * v610;
+        let v2114 = v2112 + v2113;
+        let v2115 = v2019 * v2114;
+        let v2116 = v2109 + v2115;
+        let v2117 = v1872 * v606;
+        let v2118 = v1874 * v608;
+        let v2119 = v2117 + v2118;
+        let v2120 = v1877 * v610;
+        let v2121 = v2119 + v2120;
+        let v2122 = v2016 * v2121;
+        let v2123 = v2116 + v2122;
+        let v2124 = v190 * v2123;
+        let v2125 = v2018 * v2124;
+        let v2126 = v1946 * v2125;
+        let v2127 = v2103 + v2126;
+        let v2128 = v2002 * v2127;
+        let v2129 = v1846 * v612;
+        let v2130 = v1849 * v614;
+        let v2131 = v2129 + v2130;
+        let v2132 = v1853 * v616;
+        let v2133 = v2131 + v2132;
+        let v2134 = v2030 * v2133;
+        let v2135 = v1860 * v612;
+        let v2136 = v1862 * v614;
+        let v2137 = v2135 + v2136;
+        let v2138 = v1865 * v616;
+        let v2139 = v2137 + v2138;
+        let v2140 = v2029 * v2139;
+        let v2141 = v2134 + v2140;
+        let v2142 = v1872 * v612;
+        let v2143 = v1874 * v614;
+        let v2144 = v2142 + v2143;
+        let v2145 = v1877 * v616;
+        let v2146 = v2144 + v2145;
+        let v2147 = v2026 * v2146;
+        let v2148 = v2141 + v2147;
+        let v2149 = v190 * v2148;
+        let v2150 = v2028 * v2149;
+        let v2151 = v1976 * v2150;
+        let v2152 = v2128 + v2151;
+        let v2153 = v1843 * v2152;
+        let v2154 = if params[68] == 0.0 { 0.0 } else { v2153 };
+        let v2155 = 2.0 * v2071;
+        let v2156 = 2.0 * v1915;
+        let v2157 = v2156 * v2075;
+        let v2158 = 2.0 * v2064;
+        let v2159 = 2.0 * v2058;
+        let v2160 = 2.0 * v2048;
+        let v2161 = 2.0 * v1889;
+        let v2162 = v2161 * v2052;
+        let v2163 = 2.0 * v2041;
+        let v2164 = 2.0 * v2035;
+        let v2165 = 2.0 * v2121;
+        let v2166 = 2.0 * v1975;
+        let v2167 = v2166 * v2125;
+        let v2168 = 2.0 * v2114;
+        let v2169 = 2.0 * v2108;
+        let v2170 = 2.0 * v2096;
+        let v2171 = 2.0 * v1945;
+        let v2172 = v2171 * v2100;
+        let v2173 = 2.0 * v2089;
+        let v2174 = 2.0 * v2083;
+        let v2175 = 2.0 * v2146;
+        let v2176 = 2.0 * v2002;
+        let v2177 = v2176 * v2150;
+        let v2178 = 2.0 * v2139;
+        let v2179 = 2.0 * v2133;
         (
-            v1792, v1795, v1799, v1806, v1808, v1811, v1818, v1820, v1823, v1835, v1861, v1862,
-            v1891, v1892, v1921, v1922, v1948, v1951, v1952, v1954, v1955, v1956, v1957, v1959,
-            v1960, v1961, v1962, v1964, v1965, v1966, v1967, v1969, v1970, v1971, v1972, v1974,
-            v1975, v1976, v1998, v2021, v2023, v2046, v2048, v2071, v2073, v2096, v2098, v2100,
-            v2101, v2103, v2104, v2105, v2106, v2108, v2109, v2110, v2111, v2113, v2114, v2115,
-            v2116, v2118, v2119, v2120, v2121, v2123, v2124, v2125,
+            v1846, v1849, v1853, v1860, v1862, v1865, v1872, v1874, v1877, v1889, v1915, v1916,
+            v1945, v1946, v1975, v1976, v2002, v2005, v2006, v2008, v2009, v2010, v2011, v2013,
+            v2014, v2015, v2016, v2018, v2019, v2020, v2021, v2023, v2024, v2025, v2026, v2028,
+            v2029, v2030, v2052, v2075, v2077, v2100, v2102, v2125, v2127, v2150, v2152, v2154,
+            v2155, v2157, v2158, v2159, v2160, v2162, v2163, v2164, v2165, v2167, v2168, v2169,
+            v2170, v2172, v2173, v2174, v2175, v2177, v2178, v2179,
         )
     } else {
         (
@@ -2423,421 +2477,421 @@ pub fn puma560_nav_approach(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v2126 = 1.0 + v1951;
-    let v2127 = v1789 * v2126;
+    let v2180 = 1.0 + v2005;
+    let v2181 = v1843 * v2180;
     let (
-        v2130,
-        v2133,
-        v2137,
-        v2144,
-        v2146,
-        v2149,
-        v2156,
-        v2158,
-        v2161,
-        v2173,
-        v2199,
+        v2184,
+        v2187,
+        v2191,
+        v2198,
         v2200,
-        v2229,
-        v2230,
-        v2259,
-        v2260,
-        v2286,
-        v2289,
-        v2290,
-        v2292,
-        v2293,
-        v2294,
-        v2295,
-        v2297,
-        v2298,
-        v2299,
-        v2300,
-        v2302,
-        v2303,
-        v2304,
-        v2305,
-        v2307,
-        v2308,
-        v2309,
-        v2310,
-        v2312,
+        v2203,
+        v2210,
+        v2212,
+        v2215,
+        v2227,
+        v2253,
+        v2254,
+        v2283,
+        v2284,
         v2313,
         v2314,
-        v2336,
+        v2340,
+        v2343,
+        v2344,
+        v2346,
+        v2347,
+        v2348,
+        v2349,
+        v2351,
+        v2352,
+        v2353,
+        v2354,
+        v2356,
+        v2357,
+        v2358,
         v2359,
         v2361,
-        v2384,
-        v2386,
-        v2409,
-        v2411,
-        v2434,
-        v2436,
+        v2362,
+        v2363,
+        v2364,
+        v2366,
+        v2367,
+        v2368,
+        v2390,
+        v2413,
+        v2415,
         v2438,
-        v2439,
-        v2441,
-        v2442,
-        v2443,
-        v2444,
-        v2446,
-        v2447,
-        v2448,
-        v2449,
-        v2451,
-        v2452,
-        v2453,
-        v2454,
-        v2456,
-        v2457,
-        v2458,
-        v2459,
-        v2461,
-        v2462,
+        v2440,
         v2463,
+        v2465,
+        v2488,
+        v2490,
+        v2492,
+        v2493,
+        v2495,
+        v2496,
+        v2497,
+        v2498,
+        v2500,
+        v2501,
+        v2502,
+        v2503,
+        v2505,
+        v2506,
+        v2507,
+        v2508,
+        v2510,
+        v2511,
+        v2512,
+        v2513,
+        v2515,
+        v2516,
+        v2517,
     ) = if params[84] != 0.0 {
-        let v2128 = 0.5 * params[72];
-        let v2129 = 0.5 / v2128;
-        let v2130 = v2129 * params[75];
-        let v2131 = v158 - params[69];
-        let v2132 = v2130 * v2131;
-        let v2133 = v2129 * params[76];
-        let v2134 = v162 - params[70];
-        let v2135 = v2133 * v2134;
-        let v2136 = v2132 + v2135;
-        let v2137 = v2129 * params[77];
-        let v2138 = v164 - params[71];
-        let v2139 = v2137 * v2138;
-        let v2140 = v2136 + v2139;
-        let v2141 = v2140 * v2140;
-        let v2142 = 0.5 * params[73];
-        let v2143 = 0.5 / v2142;
-        let v2144 = v2143 * params[78];
-        let v2145 = v2144 * v2131;
-        let v2146 = v2143 * params[79];
-        let v2147 = v2146 * v2134;
-        let v2148 = v2145 + v2147;
-        let v2149 = v2143 * params[80];
-        let v2150 = v2149 * v2138;
-        let v2151 = v2148 + v2150;
-        let v2152 = v2151 * v2151;
-        let v2153 = v2141 + v2152;
-        let v2154 = 0.5 * params[74];
-        let v2155 = 0.5 / v2154;
-        let v2156 = v2155 * params[81];
-        let v2157 = v2156 * v2131;
-        let v2158 = v2155 * params[82];
-        let v2159 = v2158 * v2134;
-        let v2160 = v2157 + v2159;
-        let v2161 = v2155 * params[83];
-        let v2162 = v2161 * v2138;
-        let v2163 = v2160 + v2162;
-        let v2164 = v2163 * v2163;
-        let v2165 = v2153 + v2164;
-        let v2166 = math::fmax(v2129, v2143);
-        let v2167 = math::fmax(v2166, v2155);
-        let v2168 = 0.09 * v2167;
-        let v2169 = 1.0 + v2168;
-        let v2170 = v2169 * v2169;
-        let v2171 = v2165 - v2170;
-        let v2172 = v2171 * v166;
-        let v2173 = math::tanh(v2172);
-        let v2174 = v169 - params[69];
-        let v2175 = v2130 * v2174;
-        let v2176 = v172 - params[70];
-        let v2177 = v2133 * v2176;
-        let v2178 = v2175 + v2177;
-        let v2179 = v174 - params[71];
-        let v2180 = v2137 * v2179;
-        let v2181 = v2178 + v2180;
-        let v2182 = v2181 * v2181;
-        let v2183 = v2144 * v2174;
-        let v2184 = v2146 * v2176;
-        let v2185 = v2183 + v2184;
-        let v2186 = v2149 * v2179;
-        let v2187 = v2185 + v2186;
-        let v2188 = v2187 * v2187;
-        let v2189 = v2182 + v2188;
-        let v2190 = v2156 * v2174;
-        let v2191 = v2158 * v2176;
-        let v2192 = v2190 + v2191;
-        let v2193 = v2161 * v2179;
-        let v2194 = v2192 + v2193;
+        let v2182 = 0.5 * params[72];
+        let v2183 = 0.5 / v2182;
+        let v2184 = v2183 * params[75];
+        let v2185 = v182 - params[69];
+        let v2186 = v2184 * v2185;
+        let v2187 = v2183 * params[76];
+        let v2188 = v186 - params[70];
+        let v2189 = v2187 * v2188;
+        let v2190 = v2186 + v2189;
+        let v2191 = v2183 * params[77];
+        let v2192 = v188 - params[71];
+        let v2193 = v2191 * v2192;
+        let v2194 = v2190 + v2193;
         let v2195 = v2194 * v2194;
-        let v2196 = v2189 + v2195;
-        let v2197 = v2196 - v2170;
-        let v2198 = v2197 * v166;
-        let v2199 = math::tanh(v2198);
-        let v2200 = v2173 * v2199;
-        let v2201 = v176 - params[69];
-        let v2202 = v2130 * v2201;
-        let v2203 = v178 - params[70];
-        let v2204 = v2133 * v2203;
+        let v2196 = 0.5 * params[73];
+        let v2197 = 0.5 / v2196;
+        let v2198 = v2197 * params[78];
+        let v2199 = v2198 * v2185;
+        let v2200 = v2197 * params[79];
+        let v2201 = v2200 * v2188;
+        let v2202 = v2199 + v2201;
+        let v2203 = v2197 * params[80];
+        let v2204 = v2203 * v2192;
         let v2205 = v2202 + v2204;
-        let v2206 = v180 - params[71];
-        let v2207 = v2137 * v2206;
-        let v2208 = v2205 + v2207;
-        let v2209 = v2208 * v2208;
-        let v2210 = v2144 * v2201;
-        let v2211 = v2146 * v2203;
-        let v2212 = v2210 + v2211;
-        let v2213 = v2149 * v2206;
-        let v2214 = v2212 + v2213;
-        let v2215 = v2214 * v2214;
-        let v2216 = v2209 + v2215;
-        let v2217 = v2156 * v2201;
-        let v2218 = v2158 * v2203;
-        let v2219 = v2217 + v2218;
-        let v2220 = v2161 * v2206;
-        let v2221 = v2219 + v2220;
-        let v2222 = v2221 * v2221;
-        let v2223 = v2216 + v2222;
-        let v2224 = 0.07 * v2167;
-        let v2225 = 1.0 + v2224;
-        let v2226 = v2225 * v2225;
-        let v2227 = v2223 - v2226;
-        let v2228 = v2227 * v166;
-        let v2229 = math::tanh(v2228);
-        let v2230 = v2200 * v2229;
-        let v2231 = v182 - params[69];
-        let v2232 = v2130 * v2231;
-        let v2233 = v184 - params[70];
-        let v2234 = v2133 * v2233;
+        let v2206 = v2205 * v2205;
+        let v2207 = v2195 + v2206;
+        let v2208 = 0.5 * params[74];
+        let v2209 = 0.5 / v2208;
+        let v2210 = v2209 * params[81];
+        let v2211 = v2210 * v2185;
+        let v2212 = v2209 * params[82];
+        let v2213 = v2212 * v2188;
+        let v2214 = v2211 + v2213;
+        let v2215 = v2209 * params[83];
+        let v2216 = v2215 * v2192;
+        let v2217 = v2214 + v2216;
+        let v2218 = v2217 * v2217;
+        let v2219 = v2207 + v2218;
+        let v2220 = math::fmax(v2183, v2197);
+        let v2221 = math::fmax(v2220, v2209);
+        let v2222 = 0.09 * v2221;
+        let v2223 = 1.0 + v2222;
+        let v2224 = v2223 * v2223;
+        let v2225 = v2219 - v2224;
+        let v2226 = v2225 * v190;
+        let v2227 = math::tanh(v2226);
+        let v2228 = v193 - params[69];
+        let v2229 = v2184 * v2228;
+        let v2230 = v196 - params[70];
+        let v2231 = v2187 * v2230;
+        let v2232 = v2229 + v2231;
+        let v2233 = v198 - params[71];
+        let v2234 = v2191 * v2233;
         let v2235 = v2232 + v2234;
-        let v2236 = v186 - params[71];
-        let v2237 = v2137 * v2236;
-        let v2238 = v2235 + v2237;
-        let v2239 = v2238 * v2238;
-        let v2240 = v2144 * v2231;
-        let v2241 = v2146 * v2233;
-        let v2242 = v2240 + v2241;
-        let v2243 = v2149 * v2236;
-        let v2244 = v2242 + v2243;
-        let v2245 = v2244 * v2244;
-        let v2246 = v2239 + v2245;
-        let v2247 = v2156 * v2231;
-        let v2248 = v2158 * v2233;
-        let v2249 = v2247 + v2248;
-        let v2250 = v2161 * v2236;
-        let v2251 = v2249 + v2250;
-        let v2252 = v2251 * v2251;
-        let v2253 = v2246 + v2252;
-        let v2254 = 0.06 * v2167;
-        let v2255 = 1.0 + v2254;
-        let v2256 = v2255 * v2255;
-        let v2257 = v2253 - v2256;
-        let v2258 = v2257 * v166;
-        let v2259 = math::tanh(v2258);
-        let v2260 = v2230 * v2259;
-        let v2261 = v20 - params[69];
-        let v2262 = v2130 * v2261;
-        let v2263 = v37 - params[70];
-        let v2264 = v2133 * v2263;
-        let v2265 = v2262 + v2264;
-        let v2266 = v52 - params[71];
-        let v2267 = v2137 * v2266;
-        let v2268 = v2265 + v2267;
+        let v2236 = v2235 * v2235;
+        let v2237 = v2198 * v2228;
+        let v2238 = v2200 * v2230;
+        let v2239 = v2237 + v2238;
+        let v2240 = v2203 * v2233;
+        let v2241 = v2239 + v2240;
+        let v2242 = v2241 * v2241;
+        let v2243 = v2236 + v2242;
+        let v2244 = v2210 * v2228;
+        let v2245 = v2212 * v2230;
+        let v2246 = v2244 + v2245;
+        let v2247 = v2215 * v2233;
+        let v2248 = v2246 + v2247;
+        let v2249 = v2248 * v2248;
+        let v2250 = v2243 + v2249;
+        let v2251 = v2250 - v2224;
+        let v2252 = v2251 * v190;
+        let v2253 = math::tanh(v2252);
+        let v2254 = v2227 * v2253;
+        let v2255 = v200 - params[69];
+        let v2256 = v2184 * v2255;
+        let v2257 = v202 - params[70];
+        let v2258 = v2187 * v2257;
+        let v2259 = v2256 + v2258;
+        let v2260 = v204 - params[71];
+        let v2261 = v2191 * v2260;
+        let v2262 = v2259 + v2261;
+        let v2263 = v2262 * v2262;
+        let v2264 = v2198 * v2255;
+        let v2265 = v2200 * v2257;
+        let v2266 = v2264 + v2265;
+        let v2267 = v2203 * v2260;
+        let v2268 = v2266 + v2267;
         let v2269 = v2268 * v2268;
-        let v2270 = v2144 * v2261;
-        let v2271 = v2146 * v2263;
-        let v2272 = v2270 + v2271;
-        let v2273 = v2149 * v2266;
-        let v2274 = v2272 + v2273;
-        let v2275 = v2274 * v2274;
-        let v2276 = v2269 + v2275;
-        let v2277 = v2156 * v2261;
-        let v2278 = v2158 * v2263;
-        let v2279 = v2277 + v2278;
-        let v2280 = v2161 * v2266;
-        let v2281 = v2279 + v2280;
-        let v2282 = v2281 * v2281;
-        let v2283 = v2276 + v2282;
-        let v2284 = v2283 - 1.0;
-        let v2285 = v2284 * v166;
-        let v2286 = math::tanh(v2285);
-        let v2287 = v2260 * v2286;
-        let v2288 = v2287 - 1.0;
-        let v2289 = if params[84] == 0.0 { 0.0 } else { v2288 };
-        let v2290 = 2.0 * v2194;
-        let v2291 = v2199 * v2199;
-        let v2292 = 1.0 - v2291;
-        let v2293 = 2.0 * v2187;
-        let v2294 = 2.0 * v2181;
-        let v2295 = 2.0 * v2163;
-        let v2296 = v2173 * v2173;
-        let v2297 = 1.0 - v2296;
-        let v2298 = 2.0 * v2151;
-        let v2299 = 2.0 * v2140;
-        let v2300 = 2.0 * v2251;
-        let v2301 = v2259 * v2259;
-        let v2302 = 1.0 - v2301;
-        let v2303 = 2.0 * v2244;
-        let v2304 = 2.0 * v2238;
-        let v2305 = 2.0 * v2221;
-        let v2306 = v2229 * v2229;
-        let v2307 = 1.0 - v2306;
-        let v2308 = 2.0 * v2214;
-        let v2309 = 2.0 * v2208;
-        let v2310 = 2.0 * v2281;
-        let v2311 = v2286 * v2286;
-        let v2312 = 1.0 - v2311;
-        let v2313 = 2.0 * v2274;
-        let v2314 = 2.0 * v2268;
-        let v2315 = v2130 * v488;
-        let v2316 = v2133 * v496;
-        let v2317 = v2315 + v2316;
-        let v2318 = v2137 * v500;
-        let v2319 = v2317 + v2318;
-        let v2320 = v2299 * v2319;
-        let v2321 = v2144 * v488;
-        let v2322 = v2146 * v496;
-        let v2323 = v2321 + v2322;
-        let v2324 = v2149 * v500;
-        let v2325 = v2323 + v2324;
-        let v2326 = v2298 * v2325;
-        let v2327 = v2320 + v2326;
-        let v2328 = v2156 * v488;
-        let v2329 = v2158 * v496;
-        let v2330 = v2328 + v2329;
-        let v2331 = v2161 * v500;
-        let v2332 = v2330 + v2331;
-        let v2333 = v2295 * v2332;
-        let v2334 = v2327 + v2333;
-        let v2335 = v166 * v2334;
-        let v2336 = v2297 * v2335;
-        let v2337 = v2199 * v2336;
-        let v2338 = v2130 * v503;
-        let v2339 = v2133 * v506;
-        let v2340 = v2338 + v2339;
-        let v2341 = v2137 * v508;
-        let v2342 = v2340 + v2341;
-        let v2343 = v2294 * v2342;
-        let v2344 = v2144 * v503;
-        let v2345 = v2146 * v506;
-        let v2346 = v2344 + v2345;
-        let v2347 = v2149 * v508;
-        let v2348 = v2346 + v2347;
-        let v2349 = v2293 * v2348;
-        let v2350 = v2343 + v2349;
-        let v2351 = v2156 * v503;
-        let v2352 = v2158 * v506;
-        let v2353 = v2351 + v2352;
-        let v2354 = v2161 * v508;
-        let v2355 = v2353 + v2354;
-        let v2356 = v2290 * v2355;
-        let v2357 = v2350 + v2356;
-        let v2358 = v166 * v2357;
-        let v2359 = v2292 * v2358;
-        let v2360 = v2173 * v2359;
-        let v2361 = v2337 + v2360;
-        let v2362 = v2229 * v2361;
-        let v2363 = v2130 * v533;
-        let v2364 = v2133 * v556;
-        let v2365 = v2363 + v2364;
-        let v2366 = v2137 * v574;
-        let v2367 = v2365 + v2366;
-        let v2368 = v2309 * v2367;
-        let v2369 = v2144 * v533;
-        let v2370 = v2146 * v556;
+        let v2270 = v2263 + v2269;
+        let v2271 = v2210 * v2255;
+        let v2272 = v2212 * v2257;
+        let v2273 = v2271 + v2272;
+        let v2274 = v2215 * v2260;
+        let v2275 = v2273 + v2274;
+        let v2276 = v2275 * v2275;
+        let v2277 = v2270 + v2276;
+        let v2278 = 0.07 * v2221;
+        let v2279 = 1.0 + v2278;
+        let v2280 = v2279 * v2279;
+        let v2281 = v2277 - v2280;
+        let v2282 = v2281 * v190;
+        let v2283 = math::tanh(v2282);
+        let v2284 = v2254 * v2283;
+        let v2285 = v206 - params[69];
+        let v2286 = v2184 * v2285;
+        let v2287 = v208 - params[70];
+        let v2288 = v2187 * v2287;
+        let v2289 = v2286 + v2288;
+        let v2290 = v210 - params[71];
+        let v2291 = v2191 * v2290;
+        let v2292 = v2289 + v2291;
+        let v2293 = v2292 * v2292;
+        let v2294 = v2198 * v2285;
+        let v2295 = v2200 * v2287;
+        let v2296 = v2294 + v2295;
+        let v2297 = v2203 * v2290;
+        let v2298 = v2296 + v2297;
+        let v2299 = v2298 * v2298;
+        let v2300 = v2293 + v2299;
+        let v2301 = v2210 * v2285;
+        let v2302 = v2212 * v2287;
+        let v2303 = v2301 + v2302;
+        let v2304 = v2215 * v2290;
+        let v2305 = v2303 + v2304;
+        let v2306 = v2305 * v2305;
+        let v2307 = v2300 + v2306;
+        let v2308 = 0.06 * v2221;
+        let v2309 = 1.0 + v2308;
+        let v2310 = v2309 * v2309;
+        let v2311 = v2307 - v2310;
+        let v2312 = v2311 * v190;
+        let v2313 = math::tanh(v2312);
+        let v2314 = v2284 * v2313;
+        let v2315 = v20 - params[69];
+        let v2316 = v2184 * v2315;
+        let v2317 = v37 - params[70];
+        let v2318 = v2187 * v2317;
+        let v2319 = v2316 + v2318;
+        let v2320 = v52 - params[71];
+        let v2321 = v2191 * v2320;
+        let v2322 = v2319 + v2321;
+        let v2323 = v2322 * v2322;
+        let v2324 = v2198 * v2315;
+        let v2325 = v2200 * v2317;
+        let v2326 = v2324 + v2325;
+        let v2327 = v2203 * v2320;
+        let v2328 = v2326 + v2327;
+        let v2329 = v2328 * v2328;
+        let v2330 = v2323 + v2329;
+        let v2331 = v2210 * v2315;
+        let v2332 = v2212 * v2317;
+        let v2333 = v2331 + v2332;
+        let v2334 = v2215 * v2320;
+        let v2335 = v2333 + v2334;
+        let v2336 = v2335 * v2335;
+        let v2337 = v2330 + v2336;
+        let v2338 = v2337 - 1.0;
+        let v2339 = v2338 * v190;
+        let v2340 = math::tanh(v2339);
+        let v2341 = v2314 * v2340;
+        let v2342 = v2341 - 1.0;
+        let v2343 = if params[84] == 0.0 { 0.0 } else { v2342 };
+        let v2344 = 2.0 * v2248;
+        let v2345 = v2253 * v2253;
+        let v2346 = 1.0 - v2345;
+        let v2347 = 2.0 * v2241;
+        let v2348 = 2.0 * v2235;
+        let v2349 = 2.0 * v2217;
+        let v2350 = v2227 * v2227;
+        let v2351 = 1.0 - v2350;
+        let v2352 = 2.0 * v2205;
+        let v2353 = 2.0 * v2194;
+        let v2354 = 2.0 * v2305;
+        let v2355 = v2313 * v2313;
+        let v2356 = 1.0 - v2355;
+        let v2357 = 2.0 * v2298;
+        let v2358 = 2.0 * v2292;
+        let v2359 = 2.0 * v2275;
+        let v2360 = v2283 * v2283;
+        let v2361 = 1.0 - v2360;
+        let v2362 = 2.0 * v2268;
+        let v2363 = 2.0 * v2262;
+        let v2364 = 2.0 * v2335;
+        let v2365 = v2340 * v2340;
+        let v2366 = 1.0 - v2365;
+        let v2367 = 2.0 * v2328;
+        let v2368 = 2.0 * v2322;
+        let v2369 = v2184 * v518;
+        let v2370 = v2187 * v526;
         let v2371 = v2369 + v2370;
-        let v2372 = v2149 * v574;
+        let v2372 = v2191 * v530;
         let v2373 = v2371 + v2372;
-        let v2374 = v2308 * v2373;
-        let v2375 = v2368 + v2374;
-        let v2376 = v2156 * v533;
-        let v2377 = v2158 * v556;
-        let v2378 = v2376 + v2377;
-        let v2379 = v2161 * v574;
-        let v2380 = v2378 + v2379;
-        let v2381 = v2305 * v2380;
-        let v2382 = v2375 + v2381;
-        let v2383 = v166 * v2382;
-        let v2384 = v2307 * v2383;
-        let v2385 = v2200 * v2384;
-        let v2386 = v2362 + v2385;
-        let v2387 = v2259 * v2386;
-        let v2388 = v2130 * v576;
-        let v2389 = v2133 * v578;
-        let v2390 = v2388 + v2389;
-        let v2391 = v2137 * v580;
-        let v2392 = v2390 + v2391;
-        let v2393 = v2304 * v2392;
-        let v2394 = v2144 * v576;
-        let v2395 = v2146 * v578;
+        let v2374 = v2353 * v2373;
+        let v2375 = v2198 * v518;
+        let v2376 = v2200 * v526;
+        let v2377 = v2375 + v2376;
+        let v2378 = v2203 * v530;
+        let v2379 = v2377 + v2378;
+        let v2380 = v2352 * v2379;
+        let v2381 = v2374 + v2380;
+        let v2382 = v2210 * v518;
+        let v2383 = v2212 * v526;
+        let v2384 = v2382 + v2383;
+        let v2385 = v2215 * v530;
+        let v2386 = v2384 + v2385;
+        let v2387 = v2349 * v2386;
+        let v2388 = v2381 + v2387;
+        let v2389 = v190 * v2388;
+        let v2390 = v2351 * v2389;
+        let v2391 = v2253 * v2390;
+        let v2392 = v2184 * v533;
+        let v2393 = v2187 * v536;
+        let v2394 = v2392 + v2393;
+        let v2395 = v2191 * v538;
         let v2396 = v2394 + v2395;
-        let v2397 = v2149 * v580;
-        let v2398 = v2396 + v2397;
-        let v2399 = v2303 * v2398;
-        let v2400 = v2393 + v2399;
-        let v2401 = v2156 * v576;
-        let v2402 = v2158 * v578;
-        let v2403 = v2401 + v2402;
-        let v2404 = v2161 * v580;
-        let v2405 = v2403 + v2404;
-        let v2406 = v2300 * v2405;
-        let v2407 = v2400 + v2406;
-        let v2408 = v166 * v2407;
-        let v2409 = v2302 * v2408;
-        let v2410 = v2230 * v2409;
-        let v2411 = v2387 + v2410;
-        let v2412 = v2286 * v2411;
-        let v2413 = v2130 * v582;
-        let v2414 = v2133 * v584;
-        let v2415 = v2413 + v2414;
-        let v2416 = v2137 * v586;
-        let v2417 = v2415 + v2416;
-        let v2418 = v2314 * v2417;
-        let v2419 = v2144 * v582;
-        let v2420 = v2146 * v584;
+        let v2397 = v2348 * v2396;
+        let v2398 = v2198 * v533;
+        let v2399 = v2200 * v536;
+        let v2400 = v2398 + v2399;
+        let v2401 = v2203 * v538;
+        let v2402 = v2400 + v2401;
+        let v2403 = v2347 * v2402;
+        let v2404 = v2397 + v2403;
+        let v2405 = v2210 * v533;
+        let v2406 = v2212 * v536;
+        let v2407 = v2405 + v2406;
+        let v2408 = v2215 * v538;
+        let v2409 = v2407 + v2408;
+        let v2410 = v2344 * v2409;
+        let v2411 = v2404 + v2410;
+        let v2412 = v190 * v2411;
+        let v2413 = v2346 * v2412;
+        let v2414 = v2227 * v2413;
+        let v2415 = v2391 + v2414;
+        let v2416 = v2283 * v2415;
+        let v2417 = v2184 * v563;
+        let v2418 = v2187 * v586;
+        let v2419 = v2417 + v2418;
+        let v2420 = v2191 * v604;
         let v2421 = v2419 + v2420;
-        let v2422 = v2149 * v586;
-        let v2423 = v2421 + v2422;
-        let v2424 = v2313 * v2423;
-        let v2425 = v2418 + v2424;
-        let v2426 = v2156 * v582;
-        let v2427 = v2158 * v584;
-        let v2428 = v2426 + v2427;
-        let v2429 = v2161 * v586;
-        let v2430 = v2428 + v2429;
-        let v2431 = v2310 * v2430;
-        let v2432 = v2425 + v2431;
-        let v2433 = v166 * v2432;
-        let v2434 = v2312 * v2433;
-        let v2435 = v2260 * v2434;
-        let v2436 = v2412 + v2435;
-        let v2437 = v2127 * v2436;
-        let v2438 = if params[84] == 0.0 { 0.0 } else { v2437 };
-        let v2439 = 2.0 * v2355;
-        let v2440 = 2.0 * v2199;
-        let v2441 = v2440 * v2359;
-        let v2442 = 2.0 * v2348;
-        let v2443 = 2.0 * v2342;
-        let v2444 = 2.0 * v2332;
-        let v2445 = 2.0 * v2173;
-        let v2446 = v2445 * v2336;
-        let v2447 = 2.0 * v2325;
-        let v2448 = 2.0 * v2319;
-        let v2449 = 2.0 * v2405;
-        let v2450 = 2.0 * v2259;
-        let v2451 = v2450 * v2409;
-        let v2452 = 2.0 * v2398;
-        let v2453 = 2.0 * v2392;
-        let v2454 = 2.0 * v2380;
-        let v2455 = 2.0 * v2229;
-        let v2456 = v2455 * v2384;
-        let v2457 = 2.0 * v2373;
-        let v2458 = 2.0 * v2367;
-        let v2459 = 2.0 * v2430;
-        let v2460 = 2.0 * v2286;
-        let v2461 = v2460 * v2434;
-        let v2462 = 2.0 * v2423;
-        let v2463 = 2.0 * v2417;
+        let v2422 = v2363 * v2421;
+        let v2423 = v2198 * v563;
+        let v2424 = v2200 * v586;
+        let v2425 = v2423 + v2424;
+        let v2426 = v2203 * v604;
+        let v2427 = v2425 + v2426;
+        let v2428 = v2362 * v2427;
+        let v2429 = v2422 + v2428;
+        let v2430 = v2210 * v563;
+        let v2431 = v2212 * v586;
+        let v2432 = v2430 + v2431;
+        let v2433 = v2215 * v604;
+        let v2434 = v2432 + v2433;
+        let v2435 = v2359 * v2434;
+        let v2436 = v2429 + v2435;
+        let v2437 = v190 * v2436;
+        let v2438 = v2361 * v2437;
+        let v2439 = v2254 * v2438;
+        let v2440 = v2416 + v2439;
+        let v2441 = v2313 * v2440;
+        let v2442 = v2184 * v606;
+        let v2443 = v2187 * v608;
+        let v2444 = v2442 + v2443;
+        let v2445 = v2191 * v610;
+        let v2446 = v2444 + v2445;
+        let v2447 = v2358 * v2446;
+        let v2448 = v2198 * v606;
+        let v2449 = v2200 * v608;
+        let v2450 = v2448 + v2449;
+        let v2451 = v2203 * v610;
+        let v2452 = v2450 + v2451;
+        let v2453 = v2357 * v2452;
+        let v2454 = v2447 + v2453;
+        let v2455 = v2210 * v606;
+        let v2456 = v2212 * v608;
+        let v2457 = v2455 + v2456;
+        let v2458 = v2215 * v610;
+        let v2459 = v2457 + v2458;
+        let v2460 = v2354 * v2459;
+        let v2461 = v2454 + v2460;
+        let v2462 = v190 * v2461;
+        let v2463 = v2356 * v2462;
+        let v2464 = v2284 * v2463;
+        let v2465 = v2441 + v2464;
+        let v2466 = v2340 * v2465;
+        let v2467 = v2184 * v612;
+        let v2468 = v2187 * v614;
+        let v2469 = v2467 + v2468;
+        let v2470 = v2191 * v616;
+        let v2471 = v2469 + v2470;
+        let v2472 = v2368 * v2471;
+        let v2473 = v2198 * v612;
+        let v2474 = v2200 * v614;
+        let v2475 = v2473 + v2474;
+        let v2476 = v2203 * v616;
+        let v2477 = v2475 + v2476;
+        let v2478 = v2367 * v2477;
+        let v2479 = v2472 + v2478;
+        let v2480 = v2210 * v612;
+        let v2481 = v2212 * v614;
+        let v2482 = v2480 + v2481;
+        let v2483 = v2215 * v616;
+        let v2484 = v2482 + v2483;
+        let v2485 = v2364 * v2484;
+        let v2486 = v2479 + v2485;
+        let v2487 = v190 * v2486;
+        let v2488 = v2366 * v2487;
+        let v2489 = v2314 * v2488;
+        let v2490 = v2466 + v2489;
+        let v2491 = v2181 * v2490;
+        let v2492 = if params[84] == 0.0 { 0.0 } else { v2491 };
+        let v2493 = 2.0 * v2409;
+        let v2494 = 2.0 * v2253;
+        let v2495 = v2494 * v2413;
+        let v2496 = 2.0 * v2402;
+        let v2497 = 2.0 * v2396;
+        let v2498 = 2.0 * v2386;
+        let v2499 = 2.0 * v2227;
+        let v2500 = v2499 * v2390;
+        let v2501 = 2.0 * v2379;
+        let v2502 = 2.0 * v2373;
+        let v2503 = 2.0 * v2459;
+        let v2504 = 2.0 * v2313;
+        let v2505 = v2504 * v2463;
+        let v2506 = 2.0 * v2452;
+        let v2507 = 2.0 * v2446;
+        let v2508 = 2.0 * v2434;
+        let v2509 = 2.0 * v2283;
+        let v2510 = v2509 * v2438;
+        let v2511 = 2.0 * v2427;
+        let v2512 = 2.0 * v2421;
+        let v2513 = 2.0 * v2484;
+        let v2514 = 2.0 * v2340;
+        let v2515 = v2514 * v2488;
+        let v2516 = 2.0 * v2477;
+        let v2517 = 2.0 * v2471;
         (
-            v2130, v2133, v2137, v2144, v2146, v2149, v2156, v2158, v2161, v2173, v2199, v2200,
-            v2229, v2230, v2259, v2260, v2286, v2289, v2290, v2292, v2293, v2294, v2295, v2297,
-            v2298, v2299, v2300, v2302, v2303, v2304, v2305, v2307, v2308, v2309, v2310, v2312,
-            v2313, v2314, v2336, v2359, v2361, v2384, v2386, v2409, v2411, v2434, v2436, v2438,
-            v2439, v2441, v2442, v2443, v2444, v2446, v2447, v2448, v2449, v2451, v2452, v2453,
-            v2454, v2456, v2457, v2458, v2459, v2461, v2462, v2463,
+            v2184, v2187, v2191, v2198, v2200, v2203, v2210, v2212, v2215, v2227, v2253, v2254,
+            v2283, v2284, v2313, v2314, v2340, v2343, v2344, v2346, v2347, v2348, v2349, v2351,
+            v2352, v2353, v2354, v2356, v2357, v2358, v2359, v2361, v2362, v2363, v2364, v2366,
+            v2367, v2368, v2390, v2413, v2415, v2438, v2440, v2463, v2465, v2488, v2490, v2492,
+            v2493, v2495, v2496, v2497, v2498, v2500, v2501, v2502, v2503, v2505, v2506, v2507,
+            v2508, v2510, v2511, v2512, v2513, v2515, v2516, v2517,
         )
     } else {
         (
@@ -2847,1398 +2901,1183 @@ pub fn puma560_nav_approach(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v2464 = 1.0 + v2289;
-    let v2465 = v2127 * v2464;
-    let v2466 = v2465 * v321;
-    let v2467 = v2466 * v398;
-    let v2468 = v2465 * v683;
-    let v2469 = v2466 * v900;
-    let (v2480, v2486, v2487, v2489, v2490, v2491, v2499, v2501) = if params[89] != 0.0 {
-        let v2470 = v20 - params[85];
-        let v2471 = v2470 * v2470;
-        let v2472 = v37 - params[86];
-        let v2473 = v2472 * v2472;
-        let v2474 = v2471 + v2473;
-        let v2475 = v52 - params[87];
-        let v2476 = v2475 * v2475;
-        let v2477 = v2474 + v2476;
-        let v2478 = params[88] * params[88];
-        let v2479 = 0.5 * v2478;
-        let v2480 = 0.5 / v2479;
-        let v2481 = v2477 * v2480;
-        let v2482 = v2481 - 1.0;
-        let v2483 = v2482 * v323;
-        let v2484 = math::tanh(v2483);
-        let v2485 = v2484 - 1.0;
-        let v2486 = if params[89] == 0.0 { 0.0 } else { v2485 };
-        let v2487 = 2.0 * v2472;
-        let v2488 = v2484 * v2484;
-        let v2489 = 1.0 - v2488;
-        let v2490 = 2.0 * v2470;
-        let v2491 = 2.0 * v2475;
-        let v2492 = v2490 * v582;
-        let v2493 = v2487 * v584;
-        let v2494 = v2492 + v2493;
-        let v2495 = v2491 * v586;
-        let v2496 = v2494 + v2495;
-        let v2497 = v2480 * v2496;
-        let v2498 = v323 * v2497;
-        let v2499 = v2489 * v2498;
-        let v2500 = 2.0 * v2484;
-        let v2501 = v2500 * v2499;
-        (v2480, v2486, v2487, v2489, v2490, v2491, v2499, v2501)
+    let v2518 = 1.0 + v2343;
+    let v2519 = v2181 * v2518;
+    let v2520 = v2519 * v345;
+    let v2521 = v2520 * v423;
+    let v2522 = v2519 * v713;
+    let v2523 = v2520 * v949;
+    let (v2534, v2540, v2541, v2543, v2544, v2545, v2553, v2555) = if params[89] != 0.0 {
+        let v2524 = v20 - params[85];
+        let v2525 = v2524 * v2524;
+        let v2526 = v37 - params[86];
+        let v2527 = v2526 * v2526;
+        let v2528 = v2525 + v2527;
+        let v2529 = v52 - params[87];
+        let v2530 = v2529 * v2529;
+        let v2531 = v2528 + v2530;
+        let v2532 = params[88] * params[88];
+        let v2533 = 0.5 * v2532;
+        let v2534 = 0.5 / v2533;
+        let v2535 = v2531 * v2534;
+        let v2536 = v2535 - 1.0;
+        let v2537 = v2536 * v347;
+        let v2538 = math::tanh(v2537);
+        let v2539 = v2538 - 1.0;
+        let v2540 = if params[89] == 0.0 { 0.0 } else { v2539 };
+        let v2541 = 2.0 * v2526;
+        let v2542 = v2538 * v2538;
+        let v2543 = 1.0 - v2542;
+        let v2544 = 2.0 * v2524;
+        let v2545 = 2.0 * v2529;
+        let v2546 = v2544 * v612;
+        let v2547 = v2541 * v614;
+        let v2548 = v2546 + v2547;
+        let v2549 = v2545 * v616;
+        let v2550 = v2548 + v2549;
+        let v2551 = v2534 * v2550;
+        let v2552 = v347 * v2551;
+        let v2553 = v2543 * v2552;
+        let v2554 = 2.0 * v2538;
+        let v2555 = v2554 * v2553;
+        (v2534, v2540, v2541, v2543, v2544, v2545, v2553, v2555)
     } else {
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v2502 = 1.0 + v2486;
-    let (v2513, v2519, v2520, v2522, v2523, v2524, v2532, v2534, v2536) = if params[94] != 0.0 {
-        let v2503 = v20 - params[90];
-        let v2504 = v2503 * v2503;
-        let v2505 = v37 - params[91];
-        let v2506 = v2505 * v2505;
-        let v2507 = v2504 + v2506;
-        let v2508 = v52 - params[92];
-        let v2509 = v2508 * v2508;
-        let v2510 = v2507 + v2509;
-        let v2511 = params[93] * params[93];
-        let v2512 = 0.5 * v2511;
-        let v2513 = 0.5 / v2512;
-        let v2514 = v2510 * v2513;
-        let v2515 = v2514 - 1.0;
-        let v2516 = v2515 * v323;
-        let v2517 = math::tanh(v2516);
-        let v2518 = v2517 - 1.0;
-        let v2519 = if params[94] == 0.0 { 0.0 } else { v2518 };
-        let v2520 = 2.0 * v2505;
-        let v2521 = v2517 * v2517;
-        let v2522 = 1.0 - v2521;
-        let v2523 = 2.0 * v2503;
-        let v2524 = 2.0 * v2508;
-        let v2525 = v2523 * v582;
-        let v2526 = v2520 * v584;
-        let v2527 = v2525 + v2526;
-        let v2528 = v2524 * v586;
-        let v2529 = v2527 + v2528;
-        let v2530 = v2513 * v2529;
-        let v2531 = v323 * v2530;
-        let v2532 = v2522 * v2531;
-        let v2533 = v2502 * v2532;
-        let v2534 = if params[94] == 0.0 { 0.0 } else { v2533 };
-        let v2535 = 2.0 * v2517;
-        let v2536 = v2535 * v2532;
+    let v2556 = 1.0 + v2540;
+    let (v2567, v2573, v2574, v2576, v2577, v2578, v2586, v2588, v2590) = if params[94] != 0.0 {
+        let v2557 = v20 - params[90];
+        let v2558 = v2557 * v2557;
+        let v2559 = v37 - params[91];
+        let v2560 = v2559 * v2559;
+        let v2561 = v2558 + v2560;
+        let v2562 = v52 - params[92];
+        let v2563 = v2562 * v2562;
+        let v2564 = v2561 + v2563;
+        let v2565 = params[93] * params[93];
+        let v2566 = 0.5 * v2565;
+        let v2567 = 0.5 / v2566;
+        let v2568 = v2564 * v2567;
+        let v2569 = v2568 - 1.0;
+        let v2570 = v2569 * v347;
+        let v2571 = math::tanh(v2570);
+        let v2572 = v2571 - 1.0;
+        let v2573 = if params[94] == 0.0 { 0.0 } else { v2572 };
+        let v2574 = 2.0 * v2559;
+        let v2575 = v2571 * v2571;
+        let v2576 = 1.0 - v2575;
+        let v2577 = 2.0 * v2557;
+        let v2578 = 2.0 * v2562;
+        let v2579 = v2577 * v612;
+        let v2580 = v2574 * v614;
+        let v2581 = v2579 + v2580;
+        let v2582 = v2578 * v616;
+        let v2583 = v2581 + v2582;
+        let v2584 = v2567 * v2583;
+        let v2585 = v347 * v2584;
+        let v2586 = v2576 * v2585;
+        let v2587 = v2556 * v2586;
+        let v2588 = if params[94] == 0.0 { 0.0 } else { v2587 };
+        let v2589 = 2.0 * v2571;
+        let v2590 = v2589 * v2586;
         (
-            v2513, v2519, v2520, v2522, v2523, v2524, v2532, v2534, v2536,
+            v2567, v2573, v2574, v2576, v2577, v2578, v2586, v2588, v2590,
         )
     } else {
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v2537 = 1.0 + v2519;
-    let v2538 = v2502 * v2537;
-    let (v2549, v2555, v2556, v2558, v2559, v2560, v2568, v2570, v2572) = if params[99] != 0.0 {
-        let v2539 = v20 - params[95];
-        let v2540 = v2539 * v2539;
-        let v2541 = v37 - params[96];
-        let v2542 = v2541 * v2541;
-        let v2543 = v2540 + v2542;
-        let v2544 = v52 - params[97];
-        let v2545 = v2544 * v2544;
-        let v2546 = v2543 + v2545;
-        let v2547 = params[98] * params[98];
-        let v2548 = 0.5 * v2547;
-        let v2549 = 0.5 / v2548;
-        let v2550 = v2546 * v2549;
-        let v2551 = v2550 - 1.0;
-        let v2552 = v2551 * v323;
-        let v2553 = math::tanh(v2552);
-        let v2554 = v2553 - 1.0;
-        let v2555 = if params[99] == 0.0 { 0.0 } else { v2554 };
-        let v2556 = 2.0 * v2541;
-        let v2557 = v2553 * v2553;
-        let v2558 = 1.0 - v2557;
-        let v2559 = 2.0 * v2539;
-        let v2560 = 2.0 * v2544;
-        let v2561 = v2559 * v582;
-        let v2562 = v2556 * v584;
-        let v2563 = v2561 + v2562;
-        let v2564 = v2560 * v586;
-        let v2565 = v2563 + v2564;
-        let v2566 = v2549 * v2565;
-        let v2567 = v323 * v2566;
-        let v2568 = v2558 * v2567;
-        let v2569 = v2538 * v2568;
-        let v2570 = if params[99] == 0.0 { 0.0 } else { v2569 };
-        let v2571 = 2.0 * v2553;
-        let v2572 = v2571 * v2568;
+    let v2591 = 1.0 + v2573;
+    let v2592 = v2556 * v2591;
+    let (v2603, v2609, v2610, v2612, v2613, v2614, v2622, v2624, v2626) = if params[99] != 0.0 {
+        let v2593 = v20 - params[95];
+        let v2594 = v2593 * v2593;
+        let v2595 = v37 - params[96];
+        let v2596 = v2595 * v2595;
+        let v2597 = v2594 + v2596;
+        let v2598 = v52 - params[97];
+        let v2599 = v2598 * v2598;
+        let v2600 = v2597 + v2599;
+        let v2601 = params[98] * params[98];
+        let v2602 = 0.5 * v2601;
+        let v2603 = 0.5 / v2602;
+        let v2604 = v2600 * v2603;
+        let v2605 = v2604 - 1.0;
+        let v2606 = v2605 * v347;
+        let v2607 = math::tanh(v2606);
+        let v2608 = v2607 - 1.0;
+        let v2609 = if params[99] == 0.0 { 0.0 } else { v2608 };
+        let v2610 = 2.0 * v2595;
+        let v2611 = v2607 * v2607;
+        let v2612 = 1.0 - v2611;
+        let v2613 = 2.0 * v2593;
+        let v2614 = 2.0 * v2598;
+        let v2615 = v2613 * v612;
+        let v2616 = v2610 * v614;
+        let v2617 = v2615 + v2616;
+        let v2618 = v2614 * v616;
+        let v2619 = v2617 + v2618;
+        let v2620 = v2603 * v2619;
+        let v2621 = v347 * v2620;
+        let v2622 = v2612 * v2621;
+        let v2623 = v2592 * v2622;
+        let v2624 = if params[99] == 0.0 { 0.0 } else { v2623 };
+        let v2625 = 2.0 * v2607;
+        let v2626 = v2625 * v2622;
         (
-            v2549, v2555, v2556, v2558, v2559, v2560, v2568, v2570, v2572,
+            v2603, v2609, v2610, v2612, v2613, v2614, v2622, v2624, v2626,
         )
     } else {
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v2573 = 1.0 + v2555;
-    let v2574 = v2538 * v2573;
+    let v2627 = 1.0 + v2609;
+    let v2628 = v2592 * v2627;
     let (
-        v2585,
-        v2591,
-        v2592,
-        v2594,
-        v2601,
-        v2602,
-        v2605,
-        v2606,
-        v2609,
-        v2619,
-        v2620,
-        v2623,
-        v2625,
-        v2626,
-        v2627,
+        v2639,
+        v2645,
+        v2646,
+        v2648,
+        v2655,
+        v2656,
+        v2659,
+        v2660,
+        v2663,
+        v2673,
+        v2674,
+        v2677,
+        v2679,
+        v2680,
+        v2681,
     ) = if params[104] != 0.0 {
-        let v2575 = v20 - params[100];
-        let v2576 = v2575 * v2575;
-        let v2577 = v37 - params[101];
-        let v2578 = v2577 * v2577;
-        let v2579 = v2576 + v2578;
-        let v2580 = v52 - params[102];
-        let v2581 = v2580 * v2580;
-        let v2582 = v2579 + v2581;
-        let v2583 = params[103] * params[103];
-        let v2584 = 0.5 * v2583;
-        let v2585 = 0.5 / v2584;
-        let v2586 = v2582 * v2585;
-        let v2587 = v2586 - 1.0;
-        let v2588 = v2587 * v323;
-        let v2589 = math::tanh(v2588);
-        let v2590 = v2589 - 1.0;
-        let v2591 = if params[104] == 0.0 { 0.0 } else { v2590 };
-        let v2592 = 2.0 * v2577;
-        let v2593 = v2589 * v2589;
-        let v2594 = 1.0 - v2593;
-        let v2595 = v2574 * v2467;
-        let v2596 = v2594 * v2595;
-        let v2597 = v323 * v2596;
-        let v2598 = v2585 * v2597;
-        let v2599 = v2592 * v2598;
-        let v2600 = -v2599;
-        let v2601 = if params[104] == 0.0 { 0.0 } else { v2600 };
-        let v2602 = 2.0 * v2575;
-        let v2603 = v2602 * v2598;
-        let v2604 = -v2603;
-        let v2605 = if params[104] == 0.0 { 0.0 } else { v2604 };
-        let v2606 = 2.0 * v2580;
-        let v2607 = v2606 * v2598;
-        let v2608 = -v2607;
-        let v2609 = if params[104] == 0.0 { 0.0 } else { v2608 };
-        let v2610 = v2602 * v582;
-        let v2611 = v2592 * v584;
-        let v2612 = v2610 + v2611;
-        let v2613 = v2606 * v586;
-        let v2614 = v2612 + v2613;
-        let v2615 = v2585 * v2614;
-        let v2616 = v323 * v2615;
-        let v2617 = v2594 * v2616;
-        let v2618 = v2574 * v2617;
-        let v2619 = if params[104] == 0.0 { 0.0 } else { v2618 };
-        let v2620 = v2598 * v929;
-        let v2621 = 2.0 * v2589;
-        let v2622 = v2621 * v2617;
-        let v2623 = v2595 * v2622;
-        let v2624 = v2467 * v2617;
-        let v2625 = if params[104] == 0.0 { 0.0 } else { v2624 };
-        let v2626 = v2598 * v930;
-        let v2627 = v2598 * v946;
+        let v2629 = v20 - params[100];
+        let v2630 = v2629 * v2629;
+        let v2631 = v37 - params[101];
+        let v2632 = v2631 * v2631;
+        let v2633 = v2630 + v2632;
+        let v2634 = v52 - params[102];
+        let v2635 = v2634 * v2634;
+        let v2636 = v2633 + v2635;
+        let v2637 = params[103] * params[103];
+        let v2638 = 0.5 * v2637;
+        let v2639 = 0.5 / v2638;
+        let v2640 = v2636 * v2639;
+        let v2641 = v2640 - 1.0;
+        let v2642 = v2641 * v347;
+        let v2643 = math::tanh(v2642);
+        let v2644 = v2643 - 1.0;
+        let v2645 = if params[104] == 0.0 { 0.0 } else { v2644 };
+        let v2646 = 2.0 * v2631;
+        let v2647 = v2643 * v2643;
+        let v2648 = 1.0 - v2647;
+        let v2649 = v2628 * v2521;
+        let v2650 = v2648 * v2649;
+        let v2651 = v347 * v2650;
+        let v2652 = v2639 * v2651;
+        let v2653 = v2646 * v2652;
+        let v2654 = -v2653;
+        let v2655 = if params[104] == 0.0 { 0.0 } else { v2654 };
+        let v2656 = 2.0 * v2629;
+        let v2657 = v2656 * v2652;
+        let v2658 = -v2657;
+        let v2659 = if params[104] == 0.0 { 0.0 } else { v2658 };
+        let v2660 = 2.0 * v2634;
+        let v2661 = v2660 * v2652;
+        let v2662 = -v2661;
+        let v2663 = if params[104] == 0.0 { 0.0 } else { v2662 };
+        let v2664 = v2656 * v612;
+        let v2665 = v2646 * v614;
+        let v2666 = v2664 + v2665;
+        let v2667 = v2660 * v616;
+        let v2668 = v2666 + v2667;
+        let v2669 = v2639 * v2668;
+        let v2670 = v347 * v2669;
+        let v2671 = v2648 * v2670;
+        let v2672 = v2628 * v2671;
+        let v2673 = if params[104] == 0.0 { 0.0 } else { v2672 };
+        let v2674 = v2652 * v978;
+        let v2675 = 2.0 * v2643;
+        let v2676 = v2675 * v2671;
+        let v2677 = v2649 * v2676;
+        let v2678 = v2521 * v2671;
+        let v2679 = if params[104] == 0.0 { 0.0 } else { v2678 };
+        let v2680 = v2652 * v979;
+        let v2681 = v2652 * v996;
         (
-            v2585, v2591, v2592, v2594, v2601, v2602, v2605, v2606, v2609, v2619, v2620, v2623,
-            v2625, v2626, v2627,
+            v2639, v2645, v2646, v2648, v2655, v2656, v2659, v2660, v2663, v2673, v2674, v2677,
+            v2679, v2680, v2681,
         )
     } else {
         (
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v2628 = 1.0 + v2591;
-    let v2629 = v2574 * v2628;
-    let v2630 = v2466 * v2629;
-    let v2631 = v2630 * v352;
-    let v2632 = v2631 * v389;
-    let v2633 = v154 * v2632;
-    let v2634 = v141 + v2633;
-    let v2635 = math::pow(v2634, v392);
-    let v2636 = v140 * v2635;
-    let v2637 = v2635 / v2634;
-    let v2638 = v2631 * v396;
-    let v2639 = v388 * v2638;
-    let v2640 = v382 * v2639;
-    let v2641 = v376 * v2640;
-    let v2642 = v370 * v2641;
-    let v2643 = v364 * v2642;
-    let v2644 = v394 * v2643;
-    let v2645 = v357 * v2644;
-    let v2646 = v353 * v2645;
-    let v2647 = v354 * v2645;
-    let v2648 = v2646 - v2647;
-    let v2649 = v2629 * v398;
-    let v2650 = v321 * v2649;
-    let v2651 = v2465 * v2649;
-    let v2652 = v320 * v2651;
-    let v2653 = v290 * v2652;
-    let v2654 = v234 * v2653;
-    let v2655 = v401 * v2654;
-    let v2656 = v232 * v2655;
-    let v2657 = v399 * v2656;
-    let v2658 = v215 * v2657;
-    let v2659 = v402 * v2656;
-    let v2660 = v203 * v2659;
-    let v2661 = v2658 + v2660;
-    let v2662 = v403 * v2656;
-    let v2663 = v189 * v2662;
-    let v2664 = v2661 + v2663;
-    let v2665 = v2464 * v2650;
-    let v2666 = v2126 * v2665;
-    let v2667 = v260 * v2653;
-    let v2668 = v406 * v2667;
-    let v2669 = v232 * v2668;
-    let v2670 = v404 * v2669;
-    let v2671 = v215 * v2670;
-    let v2672 = v407 * v2669;
-    let v2673 = v203 * v2672;
-    let v2674 = v2671 + v2673;
-    let v2675 = v408 * v2669;
-    let v2676 = v189 * v2675;
-    let v2677 = v2674 + v2676;
-    let v2678 = params[145] * v2633;
-    let v2679 = 0.5 * v2678;
-    let v2680 = v409 * v2679;
-    let v2681 = v57 * v2680;
-    let v2682 = v410 * v2679;
-    let v2683 = v56 * v2682;
-    let v2684 = v2681 - v2683;
-    let v2685 = v61 * v2684;
-    let v2686 = v411 * v2679;
-    let v2687 = v58 * v2686;
-    let v2688 = v56 * v2680;
-    let v2689 = v57 * v2682;
-    let v2690 = v2688 + v2689;
-    let v2691 = v59 * v2690;
-    let v2692 = v2687 + v2691;
-    let v2693 = v60 * v2692;
-    let v2694 = v412 * v2679;
-    let v2695 = v59 * v2694;
-    let v2696 = v291 * v2651;
-    let v2697 = v415 * v2696;
-    let v2698 = v232 * v2697;
-    let v2699 = v413 * v2698;
-    let v2700 = v217 * v2699;
-    let v2701 = v416 * v2698;
-    let v2702 = v205 * v2701;
-    let v2703 = v2700 + v2702;
-    let v2704 = v417 * v2698;
-    let v2705 = v192 * v2704;
-    let v2706 = v2703 + v2705;
-    let v2707 = v261 * v2652;
-    let v2708 = v420 * v2707;
-    let v2709 = v232 * v2708;
-    let v2710 = v418 * v2709;
-    let v2711 = v217 * v2710;
-    let v2712 = v421 * v2709;
-    let v2713 = v205 * v2712;
-    let v2714 = v2711 + v2713;
-    let v2715 = v422 * v2709;
-    let v2716 = v192 * v2715;
-    let v2717 = v2714 + v2716;
-    let v2718 = v423 * v2679;
-    let v2719 = v57 * v2718;
-    let v2720 = v424 * v2679;
-    let v2721 = v56 * v2720;
-    let v2722 = v2719 - v2721;
-    let v2723 = v58 * v2722;
-    let v2724 = v2628 * v2467;
-    let v2725 = v2573 * v2724;
-    let v2726 = v2632 * v395;
-    let v2727 = v152 * v2726;
-    let v2728 = v425 * v2727;
-    let v2729 = v426 * v2633;
-    let v2730 = v58 * v2694;
-    let v2731 = v59 * v2722;
-    let v2732 = v2730 + v2731;
-    let v2733 = v61 * v2732;
-    let v2734 = v57 * v2720;
-    let v2735 = v56 * v2718;
-    let v2736 = v2734 + v2735;
-    let v2737 = v60 * v2736;
-    let v2738 = v2733 - v2737;
-    let v2739 = v217 * v2657;
-    let v2740 = v205 * v2659;
-    let v2741 = v2739 + v2740;
-    let v2742 = v192 * v2662;
-    let v2743 = v2741 + v2742;
-    let v2744 = v217 * v2670;
-    let v2745 = v205 * v2672;
-    let v2746 = v2744 + v2745;
-    let v2747 = v192 * v2675;
-    let v2748 = v2746 + v2747;
-    let v2749 = v215 * v2699;
-    let v2750 = v203 * v2701;
-    let v2751 = v2749 + v2750;
-    let v2752 = v189 * v2704;
-    let v2753 = v2751 + v2752;
-    let v2754 = v215 * v2710;
-    let v2755 = v203 * v2712;
-    let v2756 = v2754 + v2755;
-    let v2757 = v189 * v2715;
-    let v2758 = v2756 + v2757;
-    let v2759 = v427 * v2727;
-    let v2760 = v428 * v2633;
-    let v2761 = v61 * v2736;
-    let v2762 = v60 * v2732;
-    let v2763 = v59 * v2686;
-    let v2764 = v58 * v2690;
-    let v2765 = v60 * v2684;
-    let v2766 = v61 * v2692;
-    let v2767 = v2765 + v2766;
-    let v2768 = v359 * v2642;
-    let v2769 = v430 * v2768;
-    let v2770 = v357 * v2769;
-    let v2771 = v360 * v2770;
-    let v2772 = v361 * v2770;
-    let v2773 = v2771 - v2772;
-    let v2774 = v220 * v2657;
-    let v2775 = v208 * v2659;
-    let v2776 = v2774 + v2775;
-    let v2777 = v196 * v2662;
-    let v2778 = v2776 + v2777;
-    let v2779 = v2630 * v397;
-    let v2780 = v338 * v2779;
-    let v2781 = v433 * v2780;
-    let v2782 = v349 * v2781;
-    let v2783 = v431 * v2782;
-    let v2784 = v332 * v2783;
-    let v2785 = v220 * v2670;
-    let v2786 = v208 * v2672;
-    let v2787 = v2785 + v2786;
-    let v2788 = v196 * v2675;
+    let v2682 = 1.0 + v2645;
+    let v2683 = v2628 * v2682;
+    let v2684 = v2520 * v2683;
+    let v2685 = v2684 * v376;
+    let v2686 = v2685 * v413;
+    let v2687 = v178 * v2686;
+    let v2688 = v165 + v2687;
+    let v2689 = math::pow(v2688, v416);
+    let v2690 = v164 * v2689;
+    let v2691 = v2689 / v2688;
+    let v2692 = v2685 * v420;
+    let v2693 = v412 * v2692;
+    let v2694 = v406 * v2693;
+    let v2695 = v400 * v2694;
+    let v2696 = v394 * v2695;
+    let v2697 = v388 * v2696;
+    let v2698 = v418 * v2697;
+    let v2699 = v381 * v2698;
+    let v2700 = v377 * v2699;
+    let v2701 = v378 * v2699;
+    let v2702 = v2700 - v2701;
+    let v2703 = params[153] * v2687;
+    let v2704 = v421 * v2703;
+    let v2705 = v2702 + v2704;
+    let v2706 = v2683 * v423;
+    let v2707 = v345 * v2706;
+    let v2708 = v2519 * v2706;
+    let v2709 = v344 * v2708;
+    let v2710 = v314 * v2709;
+    let v2711 = v258 * v2710;
+    let v2712 = v426 * v2711;
+    let v2713 = v256 * v2712;
+    let v2714 = v424 * v2713;
+    let v2715 = v239 * v2714;
+    let v2716 = v427 * v2713;
+    let v2717 = v227 * v2716;
+    let v2718 = v2715 + v2717;
+    let v2719 = v428 * v2713;
+    let v2720 = v213 * v2719;
+    let v2721 = v2718 + v2720;
+    let v2722 = v2518 * v2707;
+    let v2723 = v2180 * v2722;
+    let v2724 = v284 * v2710;
+    let v2725 = v431 * v2724;
+    let v2726 = v256 * v2725;
+    let v2727 = v429 * v2726;
+    let v2728 = v239 * v2727;
+    let v2729 = v432 * v2726;
+    let v2730 = v227 * v2729;
+    let v2731 = v2728 + v2730;
+    let v2732 = v433 * v2726;
+    let v2733 = v213 * v2732;
+    let v2734 = v2731 + v2733;
+    let v2735 = params[145] * v2687;
+    let v2736 = 0.5 * v2735;
+    let v2737 = v434 * v2736;
+    let v2738 = v57 * v2737;
+    let v2739 = v435 * v2736;
+    let v2740 = v56 * v2739;
+    let v2741 = v2738 - v2740;
+    let v2742 = v61 * v2741;
+    let v2743 = v436 * v2736;
+    let v2744 = v58 * v2743;
+    let v2745 = v56 * v2737;
+    let v2746 = v57 * v2739;
+    let v2747 = v2745 + v2746;
+    let v2748 = v59 * v2747;
+    let v2749 = v2744 + v2748;
+    let v2750 = v60 * v2749;
+    let v2751 = v437 * v2736;
+    let v2752 = v59 * v2751;
+    let v2753 = v315 * v2708;
+    let v2754 = v440 * v2753;
+    let v2755 = v256 * v2754;
+    let v2756 = v438 * v2755;
+    let v2757 = v241 * v2756;
+    let v2758 = v441 * v2755;
+    let v2759 = v229 * v2758;
+    let v2760 = v2757 + v2759;
+    let v2761 = v442 * v2755;
+    let v2762 = v216 * v2761;
+    let v2763 = v2760 + v2762;
+    let v2764 = v285 * v2709;
+    let v2765 = v445 * v2764;
+    let v2766 = v256 * v2765;
+    let v2767 = v443 * v2766;
+    let v2768 = v241 * v2767;
+    let v2769 = v446 * v2766;
+    let v2770 = v229 * v2769;
+    let v2771 = v2768 + v2770;
+    let v2772 = v447 * v2766;
+    let v2773 = v216 * v2772;
+    let v2774 = v2771 + v2773;
+    let v2775 = v448 * v2736;
+    let v2776 = v57 * v2775;
+    let v2777 = v449 * v2736;
+    let v2778 = v56 * v2777;
+    let v2779 = v2776 - v2778;
+    let v2780 = v58 * v2779;
+    let v2781 = v2682 * v2521;
+    let v2782 = v2627 * v2781;
+    let v2783 = v2686 * v419;
+    let v2784 = v176 * v2783;
+    let v2785 = v450 * v2784;
+    let v2786 = v451 * v2687;
+    let v2787 = v58 * v2751;
+    let v2788 = v59 * v2779;
     let v2789 = v2787 + v2788;
-    let v2790 = v220 * v2699;
-    let v2791 = v208 * v2701;
-    let v2792 = v2790 + v2791;
-    let v2793 = v196 * v2704;
-    let v2794 = v2792 + v2793;
-    let v2795 = v220 * v2710;
-    let v2796 = v208 * v2712;
-    let v2797 = v2795 + v2796;
-    let v2798 = v196 * v2715;
-    let v2799 = v2797 + v2798;
-    let v2800 = v434 * v2679;
-    let v2801 = v59 * v2800;
-    let v2802 = v435 * v2679;
-    let v2803 = v56 * v2802;
-    let v2804 = v436 * v2679;
-    let v2805 = v57 * v2804;
-    let v2806 = v2803 + v2805;
-    let v2807 = v58 * v2806;
-    let v2808 = v437 * v2727;
-    let v2809 = v438 * v2633;
-    let v2810 = v57 * v2802;
-    let v2811 = v56 * v2804;
-    let v2812 = v2810 - v2811;
-    let v2813 = v60 * v2812;
-    let v2814 = v59 * v2806;
-    let v2815 = v58 * v2800;
-    let v2816 = v2814 - v2815;
-    let v2817 = v61 * v2816;
-    let v2818 = v2813 + v2817;
-    let v2819 = v342 * v2783;
-    let v2820 = 0.4318 * v2783;
-    let v2821 = v2819 + v2820;
-    let v2822 = v365 * v2641;
-    let v2823 = v440 * v2822;
-    let v2824 = v357 * v2823;
-    let v2825 = v366 * v2824;
-    let v2826 = v367 * v2824;
-    let v2827 = v2825 - v2826;
-    let v2828 = v0 * v2783;
-    let v2829 = 0.0203 * v2828;
-    let v2830 = v1 * v2783;
-    let v2831 = (-0.4318) * v2830;
-    let v2832 = v2829 - v2831;
-    let v2833 = v351 * v2779;
-    let v2834 = v329 * v2833;
-    let v2835 = v443 * v2834;
-    let v2836 = v335 * v2835;
-    let v2837 = v441 * v2836;
-    let v2838 = 0.0203 * v2837;
-    let v2839 = v2832 - v2838;
-    let v2840 = 0.4318 * v2828;
-    let v2841 = 0.0203 * v2830;
-    let v2842 = v2840 - v2841;
-    let v2843 = 0.4318 * v2837;
-    let v2844 = v2842 - v2843;
-    let v2845 = v371 * v2640;
-    let v2846 = v445 * v2845;
-    let v2847 = v357 * v2846;
-    let v2848 = v372 * v2847;
-    let v2849 = v373 * v2847;
-    let v2850 = v2848 - v2849;
-    let v2851 = v45 * v2812;
-    let v2852 = v28 * v2736;
-    let v2853 = v2851 - v2852;
-    let v2854 = v3 * v2732;
-    let v2855 = v2853 + v2854;
-    let v2856 = v11 * v2684;
+    let v2790 = v61 * v2789;
+    let v2791 = v57 * v2777;
+    let v2792 = v56 * v2775;
+    let v2793 = v2791 + v2792;
+    let v2794 = v60 * v2793;
+    let v2795 = v2790 - v2794;
+    let v2796 = v241 * v2714;
+    let v2797 = v229 * v2716;
+    let v2798 = v2796 + v2797;
+    let v2799 = v216 * v2719;
+    let v2800 = v2798 + v2799;
+    let v2801 = v241 * v2727;
+    let v2802 = v229 * v2729;
+    let v2803 = v2801 + v2802;
+    let v2804 = v216 * v2732;
+    let v2805 = v2803 + v2804;
+    let v2806 = v239 * v2756;
+    let v2807 = v227 * v2758;
+    let v2808 = v2806 + v2807;
+    let v2809 = v213 * v2761;
+    let v2810 = v2808 + v2809;
+    let v2811 = v239 * v2767;
+    let v2812 = v227 * v2769;
+    let v2813 = v2811 + v2812;
+    let v2814 = v213 * v2772;
+    let v2815 = v2813 + v2814;
+    let v2816 = v452 * v2784;
+    let v2817 = v453 * v2687;
+    let v2818 = v61 * v2793;
+    let v2819 = v60 * v2789;
+    let v2820 = v59 * v2743;
+    let v2821 = v58 * v2747;
+    let v2822 = v60 * v2741;
+    let v2823 = v61 * v2749;
+    let v2824 = v2822 + v2823;
+    let v2825 = v383 * v2696;
+    let v2826 = v455 * v2825;
+    let v2827 = v381 * v2826;
+    let v2828 = v384 * v2827;
+    let v2829 = v385 * v2827;
+    let v2830 = v2828 - v2829;
+    let v2831 = params[154] * v2687;
+    let v2832 = v456 * v2831;
+    let v2833 = v2830 + v2832;
+    let v2834 = v244 * v2714;
+    let v2835 = v232 * v2716;
+    let v2836 = v2834 + v2835;
+    let v2837 = v220 * v2719;
+    let v2838 = v2836 + v2837;
+    let v2839 = v2684 * v422;
+    let v2840 = v362 * v2839;
+    let v2841 = v459 * v2840;
+    let v2842 = v373 * v2841;
+    let v2843 = v457 * v2842;
+    let v2844 = v356 * v2843;
+    let v2845 = v244 * v2727;
+    let v2846 = v232 * v2729;
+    let v2847 = v2845 + v2846;
+    let v2848 = v220 * v2732;
+    let v2849 = v2847 + v2848;
+    let v2850 = v244 * v2756;
+    let v2851 = v232 * v2758;
+    let v2852 = v2850 + v2851;
+    let v2853 = v220 * v2761;
+    let v2854 = v2852 + v2853;
+    let v2855 = v244 * v2767;
+    let v2856 = v232 * v2769;
     let v2857 = v2855 + v2856;
-    let v2858 = v2 * v2692;
-    let v2859 = v2857 - v2858;
-    let v2860 = v61 * v2859;
-    let v2861 = v2850 + v2860;
-    let v2862 = v45 * v2816;
-    let v2863 = v3 * v2736;
-    let v2864 = v2862 + v2863;
-    let v2865 = v28 * v2732;
-    let v2866 = v2864 + v2865;
-    let v2867 = v2 * v2684;
-    let v2868 = v2866 + v2867;
-    let v2869 = v11 * v2692;
-    let v2870 = v2868 + v2869;
-    let v2871 = v60 * v2870;
-    let v2872 = v2861 - v2871;
-    let v2873 = v2637 * v2872;
-    let v2874 = v377 * v2639;
-    let v2875 = v447 * v2874;
-    let v2876 = v357 * v2875;
-    let v2877 = v378 * v2876;
-    let v2878 = v379 * v2876;
-    let v2879 = v2877 - v2878;
-    let v2880 = v78 * v2694;
-    let v2881 = v91 * v2800;
-    let v2882 = v2880 - v2881;
-    let v2883 = v64 * v2686;
-    let v2884 = v2882 + v2883;
-    let v2885 = v50 * v2806;
-    let v2886 = v2884 + v2885;
-    let v2887 = v35 * v2722;
-    let v2888 = v2886 - v2887;
-    let v2889 = v18 * v2690;
-    let v2890 = v2888 - v2889;
-    let v2891 = v59 * v2890;
-    let v2892 = v2879 + v2891;
-    let v2893 = v50 * v2800;
-    let v2894 = v337 * v2833;
-    let v2895 = v450 * v2894;
-    let v2896 = v327 * v2895;
-    let v2897 = v448 * v2896;
-    let v2898 = v2893 + v2897;
-    let v2899 = v35 * v2694;
-    let v2900 = v2898 + v2899;
-    let v2901 = v18 * v2686;
-    let v2902 = v2900 + v2901;
-    let v2903 = v91 * v2806;
-    let v2904 = v2902 + v2903;
-    let v2905 = v78 * v2722;
-    let v2906 = v2904 + v2905;
-    let v2907 = v64 * v2690;
-    let v2908 = v2906 + v2907;
-    let v2909 = v58 * v2908;
-    let v2910 = v2892 - v2909;
-    let v2911 = v2637 * v2910;
-    let v2912 = v383 * v2638;
-    let v2913 = v452 * v2912;
-    let v2914 = v357 * v2913;
-    let v2915 = v384 * v2914;
-    let v2916 = v385 * v2914;
-    let v2917 = v2915 - v2916;
-    let v2918 = v94 * v2802;
-    let v2919 = v81 * v2720;
-    let v2920 = v2918 - v2919;
-    let v2921 = v67 * v2680;
-    let v2922 = v2920 + v2921;
-    let v2923 = v96 * v2804;
-    let v2924 = v2922 - v2923;
-    let v2925 = v85 * v2718;
-    let v2926 = v2924 + v2925;
-    let v2927 = v71 * v2682;
-    let v2928 = v2926 - v2927;
-    let v2929 = v57 * v2928;
-    let v2930 = v2917 + v2929;
-    let v2931 = v96 * v2802;
-    let v2932 = v85 * v2720;
-    let v2933 = v2931 + v2932;
-    let v2934 = v71 * v2680;
-    let v2935 = v2933 + v2934;
-    let v2936 = v94 * v2804;
-    let v2937 = v2935 + v2936;
-    let v2938 = v81 * v2718;
-    let v2939 = v2937 + v2938;
-    let v2940 = v67 * v2682;
-    let v2941 = v2939 + v2940;
-    let v2942 = v56 * v2941;
-    let v2943 = v2930 - v2942;
-    let v2944 = v2637 * v2943;
-    let v2945 = v2873 - f_t[3];
-    let v2946 = params[150] * v2945;
-    let v2947 = -v2946;
-    let v2948 = v2911 - f_t[4];
-    let v2949 = params[150] * v2948;
-    let v2950 = -v2949;
-    let v2951 = v2944 - f_t[5];
-    let v2952 = params[150] * v2951;
-    let v2953 = -v2952;
-    let v2954 = v2645 * qd[0];
-    let v2955 = v2642 * v457;
-    let v2956 = v2641 * v462;
-    let v2957 = v2640 * v467;
-    let v2958 = v2639 * v472;
-    let v2959 = v2638 * v477;
-    let v2960 = v2630 * v714;
-    let v2961 = v2631 * v872;
-    let v2962 = v2643 * v879;
-    let v2963 = v2649 * v683;
-    let v2964 = v2629 * v900;
-    let v2965 = v2656 * v901;
-    let v2966 = v2653 * v608;
-    let v2967 = v2652 * v656;
-    let v2968 = v2651 * v681;
-    let v2969 = v2654 * v903;
-    let v2970 = v2656 * v904;
-    let v2971 = v2656 * v905;
-    let v2972 = v2669 * v906;
-    let v2973 = v2653 * v631;
-    let v2974 = v2667 * v908;
-    let v2975 = v2669 * v909;
-    let v2976 = v2669 * v910;
-    let v2977 = v2679 * v911;
-    let v2978 = v2631 * v895;
-    let v2979 = v2632 * v870;
-    let v2980 = v2680 * v738;
-    let v2981 = v2682 * v741;
-    let v2982 = v2679 * v913;
-    let v2983 = v2684 * v721;
-    let v2984 = v2692 * v724;
-    let v2985 = v2686 * v732;
-    let v2986 = v2679 * v914;
-    let v2987 = v2680 * v741;
-    let v2988 = v2682 * v738;
-    let v2989 = v2690 * v684;
-    let v2990 = v2679 * v915;
-    let v2991 = v2694 * v684;
-    let v2992 = v2698 * v916;
-    let v2993 = v2651 * v658;
-    let v2994 = v2696 * v918;
-    let v2995 = v2698 * v919;
-    let v2996 = v2698 * v920;
-    let v2997 = v2709 * v921;
-    let v2998 = v2652 * v633;
-    let v2999 = v2707 * v923;
-    let v3000 = v2709 * v924;
-    let v3001 = v2709 * v925;
-    let v3002 = v2722 * v732;
-    let v3003 = v2679 * v926;
-    let v3004 = v2718 * v738;
-    let v3005 = v2720 * v741;
-    let v3006 = v2679 * v928;
-    let v3007 = v2727 * v929;
-    let v3008 = v2632 * v863;
-    let v3009 = v2633 * v929;
-    let v3010 = v2694 * v732;
-    let v3011 = v2722 * v684;
-    let v3012 = v2732 * v721;
-    let v3013 = v2736 * v724;
-    let v3014 = v2720 * v738;
-    let v3015 = v2718 * v741;
-    let v3016 = v2727 * v930;
-    let v3017 = v2633 * v930;
-    let v3018 = v2736 * v721;
-    let v3019 = v2732 * v724;
-    let v3020 = v2686 * v684;
-    let v3021 = v2690 * v732;
-    let v3022 = v2684 * v724;
-    let v3023 = v2692 * v721;
-    let v3024 = math::pow(v2634, v932);
-    let v3025 = v391 * v3024;
-    let v3026 = v2637 / v2634;
-    let v3027 = v2770 * qd[1];
-    let v3028 = v2642 * v878;
-    let v3029 = v2768 * v938;
-    let v3030 = v2783 * v691;
-    let v3031 = v2782 * v939;
-    let v3032 = v2779 * v696;
-    let v3033 = v2630 * v898;
-    let v3034 = v2780 * v941;
-    let v3035 = v2679 * v943;
-    let v3036 = v2800 * v684;
-    let v3037 = v2806 * v732;
-    let v3038 = v2802 * v741;
-    let v3039 = v2679 * v944;
-    let v3040 = v2679 * v945;
-    let v3041 = v2804 * v738;
-    let v3042 = v2727 * v946;
-    let v3043 = v2633 * v946;
-    let v3044 = v2812 * v724;
-    let v3045 = v2802 * v738;
-    let v3046 = v2804 * v741;
-    let v3047 = v2806 * v684;
-    let v3048 = v2800 * v732;
-    let v3049 = v2816 * v721;
-    let v3050 = v2783 * v700;
-    let v3051 = v2824 * qd[2];
-    let v3052 = v2641 * v883;
-    let v3053 = v2822 * v948;
-    let v3054 = v2783 * v497;
-    let v3055 = v2783 * v480;
-    let v3056 = v2836 * v949;
-    let v3057 = v2833 * v687;
-    let v3058 = v2779 * v712;
-    let v3059 = v2834 * v951;
-    let v3060 = v2847 * qd[3];
-    let v3061 = v2640 * v886;
-    let v3062 = v2845 * v953;
-    let v3063 = v2812 * v563;
-    let v3064 = v2736 * v543;
-    let v3065 = v2732 * v482;
-    let v3066 = v2684 * v521;
-    let v3067 = v2692 * v478;
-    let v3068 = v2859 * v721;
-    let v3069 = v2870 * v724;
-    let v3070 = v2816 * v563;
-    let v3071 = v2736 * v482;
-    let v3072 = v2732 * v543;
-    let v3073 = v2684 * v478;
-    let v3074 = v2692 * v521;
-    let v3075 = v2876 * qd[4];
-    let v3076 = v2639 * v889;
-    let v3077 = v2874 * v955;
-    let v3078 = v2694 * v728;
-    let v3079 = v2800 * v786;
-    let v3080 = v2686 * v762;
-    let v3081 = v2806 * v572;
-    let v3082 = v2722 * v554;
-    let v3083 = v2690 * v531;
-    let v3084 = v2890 * v684;
-    let v3085 = v2908 * v732;
-    let v3086 = v2800 * v572;
-    let v3087 = v2896 * v957;
-    let v3088 = v2833 * v694;
-    let v3089 = v2894 * v959;
-    let v3090 = v2694 * v554;
-    let v3091 = v2686 * v531;
-    let v3092 = v2806 * v786;
-    let v3093 = v2722 * v728;
-    let v3094 = v2690 * v762;
-    let v3095 = v2914 * qd[5];
-    let v3096 = v2638 * v892;
-    let v3097 = v2912 * v961;
-    let v3098 = v2802 * v793;
-    let v3099 = v2720 * v736;
-    let v3100 = v2680 * v768;
-    let v3101 = v2804 * v800;
-    let v3102 = v2718 * v749;
-    let v3103 = v2682 * v778;
-    let v3104 = v2928 * v738;
-    let v3105 = v2941 * v741;
-    let v3106 = v2802 * v800;
-    let v3107 = v2720 * v749;
-    let v3108 = v2680 * v778;
-    let v3109 = v2804 * v793;
-    let v3110 = v2718 * v736;
-    let v3111 = v2682 * v768;
+    let v2858 = v220 * v2772;
+    let v2859 = v2857 + v2858;
+    let v2860 = v460 * v2736;
+    let v2861 = v59 * v2860;
+    let v2862 = v461 * v2736;
+    let v2863 = v56 * v2862;
+    let v2864 = v462 * v2736;
+    let v2865 = v57 * v2864;
+    let v2866 = v2863 + v2865;
+    let v2867 = v58 * v2866;
+    let v2868 = v463 * v2784;
+    let v2869 = v464 * v2687;
+    let v2870 = v57 * v2862;
+    let v2871 = v56 * v2864;
+    let v2872 = v2870 - v2871;
+    let v2873 = v60 * v2872;
+    let v2874 = v59 * v2866;
+    let v2875 = v58 * v2860;
+    let v2876 = v2874 - v2875;
+    let v2877 = v61 * v2876;
+    let v2878 = v2873 + v2877;
+    let v2879 = v366 * v2843;
+    let v2880 = 0.4318 * v2843;
+    let v2881 = v2879 + v2880;
+    let v2882 = v389 * v2695;
+    let v2883 = v466 * v2882;
+    let v2884 = v381 * v2883;
+    let v2885 = v390 * v2884;
+    let v2886 = v391 * v2884;
+    let v2887 = v2885 - v2886;
+    let v2888 = params[155] * v2687;
+    let v2889 = v467 * v2888;
+    let v2890 = v2887 + v2889;
+    let v2891 = v0 * v2843;
+    let v2892 = 0.0203 * v2891;
+    let v2893 = v1 * v2843;
+    let v2894 = (-0.4318) * v2893;
+    let v2895 = v2892 - v2894;
+    let v2896 = v375 * v2839;
+    let v2897 = v353 * v2896;
+    let v2898 = v470 * v2897;
+    let v2899 = v359 * v2898;
+    let v2900 = v468 * v2899;
+    let v2901 = 0.0203 * v2900;
+    let v2902 = v2895 - v2901;
+    let v2903 = 0.4318 * v2891;
+    let v2904 = 0.0203 * v2893;
+    let v2905 = v2903 - v2904;
+    let v2906 = 0.4318 * v2900;
+    let v2907 = v2905 - v2906;
+    let v2908 = v395 * v2694;
+    let v2909 = v472 * v2908;
+    let v2910 = v381 * v2909;
+    let v2911 = v396 * v2910;
+    let v2912 = v397 * v2910;
+    let v2913 = v2911 - v2912;
+    let v2914 = params[156] * v2687;
+    let v2915 = v473 * v2914;
+    let v2916 = v2913 + v2915;
+    let v2917 = v45 * v2872;
+    let v2918 = v28 * v2793;
+    let v2919 = v2917 - v2918;
+    let v2920 = v3 * v2789;
+    let v2921 = v2919 + v2920;
+    let v2922 = v11 * v2741;
+    let v2923 = v2921 + v2922;
+    let v2924 = v2 * v2749;
+    let v2925 = v2923 - v2924;
+    let v2926 = v61 * v2925;
+    let v2927 = v2916 + v2926;
+    let v2928 = v45 * v2876;
+    let v2929 = v3 * v2793;
+    let v2930 = v2928 + v2929;
+    let v2931 = v28 * v2789;
+    let v2932 = v2930 + v2931;
+    let v2933 = v2 * v2741;
+    let v2934 = v2932 + v2933;
+    let v2935 = v11 * v2749;
+    let v2936 = v2934 + v2935;
+    let v2937 = v60 * v2936;
+    let v2938 = v2927 - v2937;
+    let v2939 = v2691 * v2938;
+    let v2940 = v401 * v2693;
+    let v2941 = v475 * v2940;
+    let v2942 = v381 * v2941;
+    let v2943 = v402 * v2942;
+    let v2944 = v403 * v2942;
+    let v2945 = v2943 - v2944;
+    let v2946 = params[157] * v2687;
+    let v2947 = v476 * v2946;
+    let v2948 = v2945 + v2947;
+    let v2949 = v78 * v2751;
+    let v2950 = v91 * v2860;
+    let v2951 = v2949 - v2950;
+    let v2952 = v64 * v2743;
+    let v2953 = v2951 + v2952;
+    let v2954 = v50 * v2866;
+    let v2955 = v2953 + v2954;
+    let v2956 = v35 * v2779;
+    let v2957 = v2955 - v2956;
+    let v2958 = v18 * v2747;
+    let v2959 = v2957 - v2958;
+    let v2960 = v59 * v2959;
+    let v2961 = v2948 + v2960;
+    let v2962 = v50 * v2860;
+    let v2963 = v361 * v2896;
+    let v2964 = v479 * v2963;
+    let v2965 = v351 * v2964;
+    let v2966 = v477 * v2965;
+    let v2967 = v2962 + v2966;
+    let v2968 = v35 * v2751;
+    let v2969 = v2967 + v2968;
+    let v2970 = v18 * v2743;
+    let v2971 = v2969 + v2970;
+    let v2972 = v91 * v2866;
+    let v2973 = v2971 + v2972;
+    let v2974 = v78 * v2779;
+    let v2975 = v2973 + v2974;
+    let v2976 = v64 * v2747;
+    let v2977 = v2975 + v2976;
+    let v2978 = v58 * v2977;
+    let v2979 = v2961 - v2978;
+    let v2980 = v2691 * v2979;
+    let v2981 = v407 * v2692;
+    let v2982 = v481 * v2981;
+    let v2983 = v381 * v2982;
+    let v2984 = v408 * v2983;
+    let v2985 = v409 * v2983;
+    let v2986 = v2984 - v2985;
+    let v2987 = params[158] * v2687;
+    let v2988 = v482 * v2987;
+    let v2989 = v2986 + v2988;
+    let v2990 = v94 * v2862;
+    let v2991 = v81 * v2777;
+    let v2992 = v2990 - v2991;
+    let v2993 = v67 * v2737;
+    let v2994 = v2992 + v2993;
+    let v2995 = v96 * v2864;
+    let v2996 = v2994 - v2995;
+    let v2997 = v85 * v2775;
+    let v2998 = v2996 + v2997;
+    let v2999 = v71 * v2739;
+    let v3000 = v2998 - v2999;
+    let v3001 = v57 * v3000;
+    let v3002 = v2989 + v3001;
+    let v3003 = v96 * v2862;
+    let v3004 = v85 * v2777;
+    let v3005 = v3003 + v3004;
+    let v3006 = v71 * v2737;
+    let v3007 = v3005 + v3006;
+    let v3008 = v94 * v2864;
+    let v3009 = v3007 + v3008;
+    let v3010 = v81 * v2775;
+    let v3011 = v3009 + v3010;
+    let v3012 = v67 * v2739;
+    let v3013 = v3011 + v3012;
+    let v3014 = v56 * v3013;
+    let v3015 = v3002 - v3014;
+    let v3016 = v2691 * v3015;
+    let v3017 = v2939 - f_t[3];
+    let v3018 = params[168] * v3017;
+    let v3019 = -v3018;
+    let v3020 = v2980 - f_t[4];
+    let v3021 = params[168] * v3020;
+    let v3022 = -v3021;
+    let v3023 = v3016 - f_t[5];
+    let v3024 = params[168] * v3023;
+    let v3025 = -v3024;
+    let v3026 = v2699 * qd[0];
+    let v3027 = v2696 * v487;
+    let v3028 = v2695 * v492;
+    let v3029 = v2694 * v497;
+    let v3030 = v2693 * v502;
+    let v3031 = v2692 * v507;
+    let v3032 = v2684 * v744;
+    let v3033 = v2685 * v920;
+    let v3034 = v2697 * v927;
+    let v3035 = v2703 * v928;
+    let v3036 = v2685 * v943;
+    let v3037 = v2686 * v918;
+    let v3038 = v2706 * v713;
+    let v3039 = v2683 * v949;
+    let v3040 = v2713 * v950;
+    let v3041 = v2710 * v638;
+    let v3042 = v2709 * v686;
+    let v3043 = v2708 * v711;
+    let v3044 = v2711 * v952;
+    let v3045 = v2713 * v953;
+    let v3046 = v2713 * v954;
+    let v3047 = v2726 * v955;
+    let v3048 = v2710 * v661;
+    let v3049 = v2724 * v957;
+    let v3050 = v2726 * v958;
+    let v3051 = v2726 * v959;
+    let v3052 = v2736 * v960;
+    let v3053 = v2737 * v768;
+    let v3054 = v2739 * v771;
+    let v3055 = v2736 * v962;
+    let v3056 = v2741 * v751;
+    let v3057 = v2749 * v754;
+    let v3058 = v2743 * v762;
+    let v3059 = v2736 * v963;
+    let v3060 = v2737 * v771;
+    let v3061 = v2739 * v768;
+    let v3062 = v2747 * v714;
+    let v3063 = v2736 * v964;
+    let v3064 = v2751 * v714;
+    let v3065 = v2755 * v965;
+    let v3066 = v2708 * v688;
+    let v3067 = v2753 * v967;
+    let v3068 = v2755 * v968;
+    let v3069 = v2755 * v969;
+    let v3070 = v2766 * v970;
+    let v3071 = v2709 * v663;
+    let v3072 = v2764 * v972;
+    let v3073 = v2766 * v973;
+    let v3074 = v2766 * v974;
+    let v3075 = v2779 * v762;
+    let v3076 = v2736 * v975;
+    let v3077 = v2775 * v768;
+    let v3078 = v2777 * v771;
+    let v3079 = v2736 * v977;
+    let v3080 = v2784 * v978;
+    let v3081 = v2686 * v911;
+    let v3082 = v2687 * v978;
+    let v3083 = v2751 * v762;
+    let v3084 = v2779 * v714;
+    let v3085 = v2789 * v751;
+    let v3086 = v2793 * v754;
+    let v3087 = v2777 * v768;
+    let v3088 = v2775 * v771;
+    let v3089 = v2784 * v979;
+    let v3090 = v2687 * v979;
+    let v3091 = v2793 * v751;
+    let v3092 = v2789 * v754;
+    let v3093 = v2743 * v714;
+    let v3094 = v2747 * v762;
+    let v3095 = v2741 * v754;
+    let v3096 = v2749 * v751;
+    let v3097 = math::pow(v2688, v981);
+    let v3098 = v415 * v3097;
+    let v3099 = v2691 / v2688;
+    let v3100 = v2827 * qd[1];
+    let v3101 = v2696 * v926;
+    let v3102 = v2825 * v987;
+    let v3103 = v2831 * v988;
+    let v3104 = v2843 * v721;
+    let v3105 = v2842 * v989;
+    let v3106 = v2839 * v726;
+    let v3107 = v2684 * v947;
+    let v3108 = v2840 * v991;
+    let v3109 = v2736 * v993;
+    let v3110 = v2860 * v714;
+    let v3111 = v2866 * v762;
+    let v3112 = v2862 * v771;
+    let v3113 = v2736 * v994;
+    let v3114 = v2736 * v995;
+    let v3115 = v2864 * v768;
+    let v3116 = v2784 * v996;
+    let v3117 = v2687 * v996;
+    let v3118 = v2872 * v754;
+    let v3119 = v2862 * v768;
+    let v3120 = v2864 * v771;
+    let v3121 = v2866 * v714;
+    let v3122 = v2860 * v762;
+    let v3123 = v2876 * v751;
+    let v3124 = v2843 * v730;
+    let v3125 = v2884 * qd[2];
+    let v3126 = v2695 * v931;
+    let v3127 = v2882 * v998;
+    let v3128 = v2888 * v999;
+    let v3129 = v2843 * v527;
+    let v3130 = v2843 * v510;
+    let v3131 = v2899 * v1000;
+    let v3132 = v2896 * v717;
+    let v3133 = v2839 * v742;
+    let v3134 = v2897 * v1002;
+    let v3135 = v2910 * qd[3];
+    let v3136 = v2694 * v934;
+    let v3137 = v2908 * v1004;
+    let v3138 = v2914 * v1005;
+    let v3139 = v2872 * v593;
+    let v3140 = v2793 * v573;
+    let v3141 = v2789 * v512;
+    let v3142 = v2741 * v551;
+    let v3143 = v2749 * v508;
+    let v3144 = v2925 * v751;
+    let v3145 = v2936 * v754;
+    let v3146 = v2876 * v593;
+    let v3147 = v2793 * v512;
+    let v3148 = v2789 * v573;
+    let v3149 = v2741 * v508;
+    let v3150 = v2749 * v551;
+    let v3151 = v2942 * qd[4];
+    let v3152 = v2693 * v937;
+    let v3153 = v2940 * v1007;
+    let v3154 = v2946 * v1008;
+    let v3155 = v2751 * v758;
+    let v3156 = v2860 * v816;
+    let v3157 = v2743 * v792;
+    let v3158 = v2866 * v602;
+    let v3159 = v2779 * v584;
+    let v3160 = v2747 * v561;
+    let v3161 = v2959 * v714;
+    let v3162 = v2977 * v762;
+    let v3163 = v2860 * v602;
+    let v3164 = v2965 * v1010;
+    let v3165 = v2896 * v724;
+    let v3166 = v2963 * v1012;
+    let v3167 = v2751 * v584;
+    let v3168 = v2743 * v561;
+    let v3169 = v2866 * v816;
+    let v3170 = v2779 * v758;
+    let v3171 = v2747 * v792;
+    let v3172 = v2983 * qd[5];
+    let v3173 = v2692 * v940;
+    let v3174 = v2981 * v1014;
+    let v3175 = v2987 * v1015;
+    let v3176 = v2862 * v823;
+    let v3177 = v2777 * v766;
+    let v3178 = v2737 * v798;
+    let v3179 = v2864 * v830;
+    let v3180 = v2775 * v779;
+    let v3181 = v2739 * v808;
+    let v3182 = v3000 * v768;
+    let v3183 = v3013 * v771;
+    let v3184 = v2862 * v830;
+    let v3185 = v2777 * v779;
+    let v3186 = v2737 * v808;
+    let v3187 = v2864 * v823;
+    let v3188 = v2775 * v766;
+    let v3189 = v2739 * v798;
     let (
-        v3128,
-        v3141,
-        v3154,
-        v3167,
-        v3180,
-        v3187,
-        v3194,
-        v3201,
-        v3208,
-        v3215,
-        v3222,
-        v3229,
-        v3236,
-        v3243,
-        v3250,
-        v3251,
-        v3252,
-        v3253,
-        v3254,
-        v3255,
-        v3256,
-        v3257,
+        v3206,
+        v3219,
+        v3232,
+        v3245,
         v3258,
-        v3260,
-        v3261,
-        v3262,
-        v3263,
-        v3264,
         v3265,
-        v3266,
-        v3267,
-        v3268,
-        v3269,
-        v3270,
-        v3271,
         v3272,
-        v3273,
-        v3274,
-        v3275,
-        v3276,
-        v3277,
-        v3278,
         v3279,
-        v3280,
-    ) = if params[84] != 0.0 {
-        let v3112 = v2127 * v2650;
-        let v3113 = v2286 * v3112;
-        let v3114 = v2259 * v3113;
-        let v3115 = v2229 * v3114;
-        let v3116 = v2173 * v3115;
-        let v3117 = v2292 * v3116;
-        let v3118 = v166 * v3117;
-        let v3119 = v2290 * v3118;
-        let v3120 = v2156 * v3119;
-        let v3121 = v2293 * v3118;
-        let v3122 = v2144 * v3121;
-        let v3123 = v3120 + v3122;
-        let v3124 = v2294 * v3118;
-        let v3125 = v2130 * v3124;
-        let v3126 = v3123 + v3125;
-        let v3127 = -v3126;
-        let v3128 = if params[84] == 0.0 { 0.0 } else { v3127 };
-        let v3129 = v2199 * v3115;
-        let v3130 = v2297 * v3129;
-        let v3131 = v166 * v3130;
-        let v3132 = v2295 * v3131;
-        let v3133 = v2156 * v3132;
-        let v3134 = v2298 * v3131;
-        let v3135 = v2144 * v3134;
-        let v3136 = v3133 + v3135;
-        let v3137 = v2299 * v3131;
-        let v3138 = v2130 * v3137;
-        let v3139 = v3136 + v3138;
-        let v3140 = -v3139;
-        let v3141 = if params[84] == 0.0 { 0.0 } else { v3140 };
-        let v3142 = v2230 * v3113;
-        let v3143 = v2302 * v3142;
-        let v3144 = v166 * v3143;
-        let v3145 = v2300 * v3144;
-        let v3146 = v2158 * v3145;
-        let v3147 = v2303 * v3144;
-        let v3148 = v2146 * v3147;
-        let v3149 = v3146 + v3148;
-        let v3150 = v2304 * v3144;
-        let v3151 = v2133 * v3150;
-        let v3152 = v3149 + v3151;
-        let v3153 = -v3152;
-        let v3154 = if params[84] == 0.0 { 0.0 } else { v3153 };
-        let v3155 = v2200 * v3114;
-        let v3156 = v2307 * v3155;
-        let v3157 = v166 * v3156;
-        let v3158 = v2305 * v3157;
-        let v3159 = v2158 * v3158;
-        let v3160 = v2308 * v3157;
-        let v3161 = v2146 * v3160;
-        let v3162 = v3159 + v3161;
-        let v3163 = v2309 * v3157;
-        let v3164 = v2133 * v3163;
-        let v3165 = v3162 + v3164;
-        let v3166 = -v3165;
-        let v3167 = if params[84] == 0.0 { 0.0 } else { v3166 };
-        let v3168 = v2260 * v3112;
-        let v3169 = v2312 * v3168;
-        let v3170 = v166 * v3169;
-        let v3171 = v2310 * v3170;
-        let v3172 = v2158 * v3171;
-        let v3173 = v2313 * v3170;
-        let v3174 = v2146 * v3173;
-        let v3175 = v3172 + v3174;
-        let v3176 = v2314 * v3170;
-        let v3177 = v2133 * v3176;
-        let v3178 = v3175 + v3177;
-        let v3179 = -v3178;
-        let v3180 = if params[84] == 0.0 { 0.0 } else { v3179 };
-        let v3181 = v2158 * v3119;
-        let v3182 = v2146 * v3121;
-        let v3183 = v3181 + v3182;
-        let v3184 = v2133 * v3124;
-        let v3185 = v3183 + v3184;
-        let v3186 = -v3185;
-        let v3187 = if params[84] == 0.0 { 0.0 } else { v3186 };
-        let v3188 = v2158 * v3132;
-        let v3189 = v2146 * v3134;
-        let v3190 = v3188 + v3189;
-        let v3191 = v2133 * v3137;
-        let v3192 = v3190 + v3191;
-        let v3193 = -v3192;
-        let v3194 = if params[84] == 0.0 { 0.0 } else { v3193 };
-        let v3195 = v2156 * v3145;
-        let v3196 = v2144 * v3147;
-        let v3197 = v3195 + v3196;
-        let v3198 = v2130 * v3150;
-        let v3199 = v3197 + v3198;
-        let v3200 = -v3199;
-        let v3201 = if params[84] == 0.0 { 0.0 } else { v3200 };
-        let v3202 = v2156 * v3158;
-        let v3203 = v2144 * v3160;
-        let v3204 = v3202 + v3203;
-        let v3205 = v2130 * v3163;
-        let v3206 = v3204 + v3205;
-        let v3207 = -v3206;
-        let v3208 = if params[84] == 0.0 { 0.0 } else { v3207 };
-        let v3209 = v2156 * v3171;
-        let v3210 = v2144 * v3173;
-        let v3211 = v3209 + v3210;
-        let v3212 = v2130 * v3176;
-        let v3213 = v3211 + v3212;
-        let v3214 = -v3213;
-        let v3215 = if params[84] == 0.0 { 0.0 } else { v3214 };
-        let v3216 = v2161 * v3119;
-        let v3217 = v2149 * v3121;
-        let v3218 = v3216 + v3217;
-        let v3219 = v2137 * v3124;
-        let v3220 = v3218 + v3219;
-        let v3221 = -v3220;
-        let v3222 = if params[84] == 0.0 { 0.0 } else { v3221 };
-        let v3223 = v2161 * v3132;
-        let v3224 = v2149 * v3134;
-        let v3225 = v3223 + v3224;
-        let v3226 = v2137 * v3137;
-        let v3227 = v3225 + v3226;
-        let v3228 = -v3227;
-        let v3229 = if params[84] == 0.0 { 0.0 } else { v3228 };
-        let v3230 = v2161 * v3145;
-        let v3231 = v2149 * v3147;
-        let v3232 = v3230 + v3231;
-        let v3233 = v2137 * v3150;
-        let v3234 = v3232 + v3233;
-        let v3235 = -v3234;
-        let v3236 = if params[84] == 0.0 { 0.0 } else { v3235 };
-        let v3237 = v2161 * v3158;
-        let v3238 = v2149 * v3160;
-        let v3239 = v3237 + v3238;
-        let v3240 = v2137 * v3163;
-        let v3241 = v3239 + v3240;
-        let v3242 = -v3241;
-        let v3243 = if params[84] == 0.0 { 0.0 } else { v3242 };
-        let v3244 = v2161 * v3171;
-        let v3245 = v2149 * v3173;
-        let v3246 = v3244 + v3245;
-        let v3247 = v2137 * v3176;
-        let v3248 = v3246 + v3247;
-        let v3249 = -v3248;
-        let v3250 = if params[84] == 0.0 { 0.0 } else { v3249 };
-        let v3251 = v3118 * v2439;
-        let v3252 = v3115 * v2336;
-        let v3253 = v3114 * v2384;
-        let v3254 = v3113 * v2409;
-        let v3255 = v3112 * v2434;
-        let v3256 = v3116 * v2441;
-        let v3257 = v3118 * v2442;
-        let v3258 = v3118 * v2443;
-        let v3259 = v2650 * v2436;
-        let v3260 = if params[84] == 0.0 { 0.0 } else { v3259 };
-        let v3261 = v3131 * v2444;
-        let v3262 = v3115 * v2359;
-        let v3263 = v3129 * v2446;
-        let v3264 = v3131 * v2447;
-        let v3265 = v3131 * v2448;
-        let v3266 = v3144 * v2449;
-        let v3267 = v3113 * v2386;
-        let v3268 = v3142 * v2451;
-        let v3269 = v3144 * v2452;
-        let v3270 = v3144 * v2453;
-        let v3271 = v3157 * v2454;
-        let v3272 = v3114 * v2361;
-        let v3273 = v3155 * v2456;
-        let v3274 = v3157 * v2457;
-        let v3275 = v3157 * v2458;
-        let v3276 = v3170 * v2459;
-        let v3277 = v3112 * v2411;
-        let v3278 = v3168 * v2461;
-        let v3279 = v3170 * v2462;
-        let v3280 = v3170 * v2463;
-        (
-            v3128, v3141, v3154, v3167, v3180, v3187, v3194, v3201, v3208, v3215, v3222, v3229,
-            v3236, v3243, v3250, v3251, v3252, v3253, v3254, v3255, v3256, v3257, v3258, v3260,
-            v3261, v3262, v3263, v3264, v3265, v3266, v3267, v3268, v3269, v3270, v3271, v3272,
-            v3273, v3274, v3275, v3276, v3277, v3278, v3279, v3280,
-        )
-    } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
-    };
-    let v3281 = v3128 - v2664;
-    let v3282 = v3141 - v2677;
-    let v3283 = v3154 - v2706;
-    let v3284 = v3167 - v2717;
-    let v3285 = v3187 - v2743;
-    let v3286 = v3194 - v2748;
-    let v3287 = v3201 - v2753;
-    let v3288 = v3208 - v2758;
-    let v3289 = v3222 - v2778;
-    let v3290 = v3229 - v2789;
-    let v3291 = v3236 - v2794;
-    let v3292 = v3243 - v2799;
-    let (
-        v3309,
-        v3322,
+        v3286,
+        v3293,
+        v3300,
+        v3307,
+        v3314,
+        v3321,
+        v3328,
+        v3329,
+        v3330,
+        v3331,
+        v3332,
+        v3333,
+        v3334,
         v3335,
+        v3336,
+        v3338,
+        v3339,
+        v3340,
+        v3341,
+        v3342,
+        v3343,
+        v3344,
+        v3345,
+        v3346,
+        v3347,
         v3348,
-        v3361,
-        v3368,
-        v3375,
-        v3382,
-        v3389,
-        v3396,
-        v3403,
-        v3410,
-        v3417,
-        v3424,
-        v3431,
-        v3432,
-        v3433,
-        v3434,
-        v3435,
-        v3436,
-        v3437,
-        v3438,
+        v3349,
+        v3350,
+        v3351,
+        v3352,
+        v3353,
+        v3354,
+        v3355,
+        v3356,
+        v3357,
+        v3358,
+    ) = if params[84] != 0.0 {
+        let v3190 = v2181 * v2707;
+        let v3191 = v2340 * v3190;
+        let v3192 = v2313 * v3191;
+        let v3193 = v2283 * v3192;
+        let v3194 = v2227 * v3193;
+        let v3195 = v2346 * v3194;
+        let v3196 = v190 * v3195;
+        let v3197 = v2344 * v3196;
+        let v3198 = v2210 * v3197;
+        let v3199 = v2347 * v3196;
+        let v3200 = v2198 * v3199;
+        let v3201 = v3198 + v3200;
+        let v3202 = v2348 * v3196;
+        let v3203 = v2184 * v3202;
+        let v3204 = v3201 + v3203;
+        let v3205 = -v3204;
+        let v3206 = if params[84] == 0.0 { 0.0 } else { v3205 };
+        let v3207 = v2253 * v3193;
+        let v3208 = v2351 * v3207;
+        let v3209 = v190 * v3208;
+        let v3210 = v2349 * v3209;
+        let v3211 = v2210 * v3210;
+        let v3212 = v2352 * v3209;
+        let v3213 = v2198 * v3212;
+        let v3214 = v3211 + v3213;
+        let v3215 = v2353 * v3209;
+        let v3216 = v2184 * v3215;
+        let v3217 = v3214 + v3216;
+        let v3218 = -v3217;
+        let v3219 = if params[84] == 0.0 { 0.0 } else { v3218 };
+        let v3220 = v2284 * v3191;
+        let v3221 = v2356 * v3220;
+        let v3222 = v190 * v3221;
+        let v3223 = v2354 * v3222;
+        let v3224 = v2212 * v3223;
+        let v3225 = v2357 * v3222;
+        let v3226 = v2200 * v3225;
+        let v3227 = v3224 + v3226;
+        let v3228 = v2358 * v3222;
+        let v3229 = v2187 * v3228;
+        let v3230 = v3227 + v3229;
+        let v3231 = -v3230;
+        let v3232 = if params[84] == 0.0 { 0.0 } else { v3231 };
+        let v3233 = v2254 * v3192;
+        let v3234 = v2361 * v3233;
+        let v3235 = v190 * v3234;
+        let v3236 = v2359 * v3235;
+        let v3237 = v2212 * v3236;
+        let v3238 = v2362 * v3235;
+        let v3239 = v2200 * v3238;
+        let v3240 = v3237 + v3239;
+        let v3241 = v2363 * v3235;
+        let v3242 = v2187 * v3241;
+        let v3243 = v3240 + v3242;
+        let v3244 = -v3243;
+        let v3245 = if params[84] == 0.0 { 0.0 } else { v3244 };
+        let v3246 = v2314 * v3190;
+        let v3247 = v2366 * v3246;
+        let v3248 = v190 * v3247;
+        let v3249 = v2364 * v3248;
+        let v3250 = v2212 * v3249;
+        let v3251 = v2367 * v3248;
+        let v3252 = v2200 * v3251;
+        let v3253 = v3250 + v3252;
+        let v3254 = v2368 * v3248;
+        let v3255 = v2187 * v3254;
+        let v3256 = v3253 + v3255;
+        let v3257 = -v3256;
+        let v3258 = if params[84] == 0.0 { 0.0 } else { v3257 };
+        let v3259 = v2212 * v3197;
+        let v3260 = v2200 * v3199;
+        let v3261 = v3259 + v3260;
+        let v3262 = v2187 * v3202;
+        let v3263 = v3261 + v3262;
+        let v3264 = -v3263;
+        let v3265 = if params[84] == 0.0 { 0.0 } else { v3264 };
+        let v3266 = v2212 * v3210;
+        let v3267 = v2200 * v3212;
+        let v3268 = v3266 + v3267;
+        let v3269 = v2187 * v3215;
+        let v3270 = v3268 + v3269;
+        let v3271 = -v3270;
+        let v3272 = if params[84] == 0.0 { 0.0 } else { v3271 };
+        let v3273 = v2210 * v3223;
+        let v3274 = v2198 * v3225;
+        let v3275 = v3273 + v3274;
+        let v3276 = v2184 * v3228;
+        let v3277 = v3275 + v3276;
+        let v3278 = -v3277;
+        let v3279 = if params[84] == 0.0 { 0.0 } else { v3278 };
+        let v3280 = v2210 * v3236;
+        let v3281 = v2198 * v3238;
+        let v3282 = v3280 + v3281;
+        let v3283 = v2184 * v3241;
+        let v3284 = v3282 + v3283;
+        let v3285 = -v3284;
+        let v3286 = if params[84] == 0.0 { 0.0 } else { v3285 };
+        let v3287 = v2210 * v3249;
+        let v3288 = v2198 * v3251;
+        let v3289 = v3287 + v3288;
+        let v3290 = v2184 * v3254;
+        let v3291 = v3289 + v3290;
+        let v3292 = -v3291;
+        let v3293 = if params[84] == 0.0 { 0.0 } else { v3292 };
+        let v3294 = v2215 * v3197;
+        let v3295 = v2203 * v3199;
+        let v3296 = v3294 + v3295;
+        let v3297 = v2191 * v3202;
+        let v3298 = v3296 + v3297;
+        let v3299 = -v3298;
+        let v3300 = if params[84] == 0.0 { 0.0 } else { v3299 };
+        let v3301 = v2215 * v3210;
+        let v3302 = v2203 * v3212;
+        let v3303 = v3301 + v3302;
+        let v3304 = v2191 * v3215;
+        let v3305 = v3303 + v3304;
+        let v3306 = -v3305;
+        let v3307 = if params[84] == 0.0 { 0.0 } else { v3306 };
+        let v3308 = v2215 * v3223;
+        let v3309 = v2203 * v3225;
+        let v3310 = v3308 + v3309;
+        let v3311 = v2191 * v3228;
+        let v3312 = v3310 + v3311;
+        let v3313 = -v3312;
+        let v3314 = if params[84] == 0.0 { 0.0 } else { v3313 };
+        let v3315 = v2215 * v3236;
+        let v3316 = v2203 * v3238;
+        let v3317 = v3315 + v3316;
+        let v3318 = v2191 * v3241;
+        let v3319 = v3317 + v3318;
+        let v3320 = -v3319;
+        let v3321 = if params[84] == 0.0 { 0.0 } else { v3320 };
+        let v3322 = v2215 * v3249;
+        let v3323 = v2203 * v3251;
+        let v3324 = v3322 + v3323;
+        let v3325 = v2191 * v3254;
+        let v3326 = v3324 + v3325;
+        let v3327 = -v3326;
+        let v3328 = if params[84] == 0.0 { 0.0 } else { v3327 };
+        let v3329 = v3196 * v2493;
+        let v3330 = v3193 * v2390;
+        let v3331 = v3192 * v2438;
+        let v3332 = v3191 * v2463;
+        let v3333 = v3190 * v2488;
+        let v3334 = v3194 * v2495;
+        let v3335 = v3196 * v2496;
+        let v3336 = v3196 * v2497;
+        let v3337 = v2707 * v2490;
+        let v3338 = if params[84] == 0.0 { 0.0 } else { v3337 };
+        let v3339 = v3209 * v2498;
+        let v3340 = v3193 * v2413;
+        let v3341 = v3207 * v2500;
+        let v3342 = v3209 * v2501;
+        let v3343 = v3209 * v2502;
+        let v3344 = v3222 * v2503;
+        let v3345 = v3191 * v2440;
+        let v3346 = v3220 * v2505;
+        let v3347 = v3222 * v2506;
+        let v3348 = v3222 * v2507;
+        let v3349 = v3235 * v2508;
+        let v3350 = v3192 * v2415;
+        let v3351 = v3233 * v2510;
+        let v3352 = v3235 * v2511;
+        let v3353 = v3235 * v2512;
+        let v3354 = v3248 * v2513;
+        let v3355 = v3190 * v2465;
+        let v3356 = v3246 * v2515;
+        let v3357 = v3248 * v2516;
+        let v3358 = v3248 * v2517;
+        (
+            v3206, v3219, v3232, v3245, v3258, v3265, v3272, v3279, v3286, v3293, v3300, v3307,
+            v3314, v3321, v3328, v3329, v3330, v3331, v3332, v3333, v3334, v3335, v3336, v3338,
+            v3339, v3340, v3341, v3342, v3343, v3344, v3345, v3346, v3347, v3348, v3349, v3350,
+            v3351, v3352, v3353, v3354, v3355, v3356, v3357, v3358,
+        )
+    } else {
+        (
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        )
+    };
+    let v3359 = v3206 - v2721;
+    let v3360 = v3219 - v2734;
+    let v3361 = v3232 - v2763;
+    let v3362 = v3245 - v2774;
+    let v3363 = v3265 - v2800;
+    let v3364 = v3272 - v2805;
+    let v3365 = v3279 - v2810;
+    let v3366 = v3286 - v2815;
+    let v3367 = v3300 - v2838;
+    let v3368 = v3307 - v2849;
+    let v3369 = v3314 - v2854;
+    let v3370 = v3321 - v2859;
+    let (
+        v3387,
+        v3400,
+        v3413,
+        v3426,
         v3439,
-        v3441,
-        v3442,
-        v3443,
-        v3444,
-        v3445,
         v3446,
-        v3447,
-        v3448,
-        v3449,
-        v3450,
-        v3451,
-        v3452,
         v3453,
-        v3454,
-        v3455,
-        v3456,
-        v3457,
-        v3458,
-        v3459,
         v3460,
-        v3461,
-    ) = if params[68] != 0.0 {
-        let v3293 = v1789 * v2665;
-        let v3294 = v1948 * v3293;
-        let v3295 = v1921 * v3294;
-        let v3296 = v1891 * v3295;
-        let v3297 = v1835 * v3296;
-        let v3298 = v1954 * v3297;
-        let v3299 = v166 * v3298;
-        let v3300 = v1952 * v3299;
-        let v3301 = v1818 * v3300;
-        let v3302 = v1955 * v3299;
-        let v3303 = v1806 * v3302;
-        let v3304 = v3301 + v3303;
-        let v3305 = v1956 * v3299;
-        let v3306 = v1792 * v3305;
-        let v3307 = v3304 + v3306;
-        let v3308 = -v3307;
-        let v3309 = if params[68] == 0.0 { 0.0 } else { v3308 };
-        let v3310 = v1861 * v3296;
-        let v3311 = v1959 * v3310;
-        let v3312 = v166 * v3311;
-        let v3313 = v1957 * v3312;
-        let v3314 = v1818 * v3313;
-        let v3315 = v1960 * v3312;
-        let v3316 = v1806 * v3315;
-        let v3317 = v3314 + v3316;
-        let v3318 = v1961 * v3312;
-        let v3319 = v1792 * v3318;
-        let v3320 = v3317 + v3319;
-        let v3321 = -v3320;
-        let v3322 = if params[68] == 0.0 { 0.0 } else { v3321 };
-        let v3323 = v1892 * v3294;
-        let v3324 = v1964 * v3323;
-        let v3325 = v166 * v3324;
-        let v3326 = v1962 * v3325;
-        let v3327 = v1820 * v3326;
-        let v3328 = v1965 * v3325;
-        let v3329 = v1808 * v3328;
-        let v3330 = v3327 + v3329;
-        let v3331 = v1966 * v3325;
-        let v3332 = v1795 * v3331;
-        let v3333 = v3330 + v3332;
-        let v3334 = -v3333;
-        let v3335 = if params[68] == 0.0 { 0.0 } else { v3334 };
-        let v3336 = v1862 * v3295;
-        let v3337 = v1969 * v3336;
-        let v3338 = v166 * v3337;
-        let v3339 = v1967 * v3338;
-        let v3340 = v1820 * v3339;
-        let v3341 = v1970 * v3338;
-        let v3342 = v1808 * v3341;
-        let v3343 = v3340 + v3342;
-        let v3344 = v1971 * v3338;
-        let v3345 = v1795 * v3344;
-        let v3346 = v3343 + v3345;
-        let v3347 = -v3346;
-        let v3348 = if params[68] == 0.0 { 0.0 } else { v3347 };
-        let v3349 = v1922 * v3293;
-        let v3350 = v1974 * v3349;
-        let v3351 = v166 * v3350;
-        let v3352 = v1972 * v3351;
-        let v3353 = v1820 * v3352;
-        let v3354 = v1975 * v3351;
-        let v3355 = v1808 * v3354;
-        let v3356 = v3353 + v3355;
-        let v3357 = v1976 * v3351;
-        let v3358 = v1795 * v3357;
-        let v3359 = v3356 + v3358;
-        let v3360 = -v3359;
-        let v3361 = if params[68] == 0.0 { 0.0 } else { v3360 };
-        let v3362 = v1820 * v3300;
-        let v3363 = v1808 * v3302;
-        let v3364 = v3362 + v3363;
-        let v3365 = v1795 * v3305;
-        let v3366 = v3364 + v3365;
-        let v3367 = -v3366;
-        let v3368 = if params[68] == 0.0 { 0.0 } else { v3367 };
-        let v3369 = v1820 * v3313;
-        let v3370 = v1808 * v3315;
-        let v3371 = v3369 + v3370;
-        let v3372 = v1795 * v3318;
-        let v3373 = v3371 + v3372;
-        let v3374 = -v3373;
-        let v3375 = if params[68] == 0.0 { 0.0 } else { v3374 };
-        let v3376 = v1818 * v3326;
-        let v3377 = v1806 * v3328;
-        let v3378 = v3376 + v3377;
-        let v3379 = v1792 * v3331;
-        let v3380 = v3378 + v3379;
-        let v3381 = -v3380;
-        let v3382 = if params[68] == 0.0 { 0.0 } else { v3381 };
-        let v3383 = v1818 * v3339;
-        let v3384 = v1806 * v3341;
-        let v3385 = v3383 + v3384;
-        let v3386 = v1792 * v3344;
-        let v3387 = v3385 + v3386;
-        let v3388 = -v3387;
-        let v3389 = if params[68] == 0.0 { 0.0 } else { v3388 };
-        let v3390 = v1818 * v3352;
-        let v3391 = v1806 * v3354;
-        let v3392 = v3390 + v3391;
-        let v3393 = v1792 * v3357;
-        let v3394 = v3392 + v3393;
-        let v3395 = -v3394;
-        let v3396 = if params[68] == 0.0 { 0.0 } else { v3395 };
-        let v3397 = v1823 * v3300;
-        let v3398 = v1811 * v3302;
-        let v3399 = v3397 + v3398;
-        let v3400 = v1799 * v3305;
-        let v3401 = v3399 + v3400;
-        let v3402 = -v3401;
-        let v3403 = if params[68] == 0.0 { 0.0 } else { v3402 };
-        let v3404 = v1823 * v3313;
-        let v3405 = v1811 * v3315;
-        let v3406 = v3404 + v3405;
-        let v3407 = v1799 * v3318;
-        let v3408 = v3406 + v3407;
-        let v3409 = -v3408;
-        let v3410 = if params[68] == 0.0 { 0.0 } else { v3409 };
-        let v3411 = v1823 * v3326;
-        let v3412 = v1811 * v3328;
-        let v3413 = v3411 + v3412;
-        let v3414 = v1799 * v3331;
-        let v3415 = v3413 + v3414;
-        let v3416 = -v3415;
-        let v3417 = if params[68] == 0.0 { 0.0 } else { v3416 };
-        let v3418 = v1823 * v3339;
-        let v3419 = v1811 * v3341;
-        let v3420 = v3418 + v3419;
-        let v3421 = v1799 * v3344;
-        let v3422 = v3420 + v3421;
-        let v3423 = -v3422;
-        let v3424 = if params[68] == 0.0 { 0.0 } else { v3423 };
-        let v3425 = v1823 * v3352;
-        let v3426 = v1811 * v3354;
-        let v3427 = v3425 + v3426;
-        let v3428 = v1799 * v3357;
-        let v3429 = v3427 + v3428;
-        let v3430 = -v3429;
-        let v3431 = if params[68] == 0.0 { 0.0 } else { v3430 };
-        let v3432 = v3299 * v2101;
-        let v3433 = v3296 * v1998;
-        let v3434 = v3295 * v2046;
-        let v3435 = v3294 * v2071;
-        let v3436 = v3293 * v2096;
-        let v3437 = v3297 * v2103;
-        let v3438 = v3299 * v2104;
-        let v3439 = v3299 * v2105;
-        let v3440 = v2665 * v2098;
-        let v3441 = if params[68] == 0.0 { 0.0 } else { v3440 };
-        let v3442 = v3312 * v2106;
-        let v3443 = v3296 * v2021;
-        let v3444 = v3310 * v2108;
-        let v3445 = v3312 * v2109;
-        let v3446 = v3312 * v2110;
-        let v3447 = v3325 * v2111;
-        let v3448 = v3294 * v2048;
-        let v3449 = v3323 * v2113;
-        let v3450 = v3325 * v2114;
-        let v3451 = v3325 * v2115;
-        let v3452 = v3338 * v2116;
-        let v3453 = v3295 * v2023;
-        let v3454 = v3336 * v2118;
-        let v3455 = v3338 * v2119;
-        let v3456 = v3338 * v2120;
-        let v3457 = v3351 * v2121;
-        let v3458 = v3293 * v2073;
-        let v3459 = v3349 * v2123;
-        let v3460 = v3351 * v2124;
-        let v3461 = v3351 * v2125;
-        (
-            v3309, v3322, v3335, v3348, v3361, v3368, v3375, v3382, v3389, v3396, v3403, v3410,
-            v3417, v3424, v3431, v3432, v3433, v3434, v3435, v3436, v3437, v3438, v3439, v3441,
-            v3442, v3443, v3444, v3445, v3446, v3447, v3448, v3449, v3450, v3451, v3452, v3453,
-            v3454, v3455, v3456, v3457, v3458, v3459, v3460, v3461,
-        )
-    } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
-    };
-    let v3462 = v3281 + v3309;
-    let v3463 = v3282 + v3322;
-    let v3464 = v3283 + v3335;
-    let v3465 = v3284 + v3348;
-    let v3466 = v3285 + v3368;
-    let v3467 = v3286 + v3375;
-    let v3468 = v3287 + v3382;
-    let v3469 = v3288 + v3389;
-    let v3470 = v3289 + v3403;
-    let v3471 = v3290 + v3410;
-    let v3472 = v3291 + v3417;
-    let v3473 = v3292 + v3424;
-    let (
-        v3490,
-        v3503,
+        v3467,
+        v3474,
+        v3481,
+        v3488,
+        v3495,
+        v3502,
+        v3509,
+        v3510,
+        v3511,
+        v3512,
+        v3513,
+        v3514,
+        v3515,
         v3516,
+        v3517,
+        v3519,
+        v3520,
+        v3521,
+        v3522,
+        v3523,
+        v3524,
+        v3525,
+        v3526,
+        v3527,
+        v3528,
         v3529,
-        v3542,
-        v3549,
-        v3556,
-        v3563,
-        v3570,
-        v3577,
-        v3584,
-        v3591,
-        v3598,
-        v3605,
-        v3612,
-        v3613,
-        v3614,
-        v3615,
-        v3616,
-        v3617,
-        v3618,
-        v3619,
-        v3620,
-        v3621,
-        v3622,
-        v3623,
-        v3624,
-        v3625,
-        v3626,
-        v3627,
-        v3628,
-        v3629,
-        v3630,
-        v3631,
-        v3632,
-        v3633,
-        v3634,
-        v3635,
-        v3636,
-        v3637,
-        v3638,
-        v3639,
-        v3640,
-        v3641,
-    ) = if params[52] != 0.0 {
-        let v3474 = v1451 * v2666;
-        let v3475 = v1610 * v3474;
-        let v3476 = v1583 * v3475;
-        let v3477 = v1553 * v3476;
-        let v3478 = v1497 * v3477;
-        let v3479 = v1616 * v3478;
-        let v3480 = v166 * v3479;
-        let v3481 = v1614 * v3480;
-        let v3482 = v1480 * v3481;
-        let v3483 = v1617 * v3480;
-        let v3484 = v1468 * v3483;
-        let v3485 = v3482 + v3484;
-        let v3486 = v1618 * v3480;
-        let v3487 = v1454 * v3486;
-        let v3488 = v3485 + v3487;
-        let v3489 = -v3488;
-        let v3490 = if params[52] == 0.0 { 0.0 } else { v3489 };
-        let v3491 = v1523 * v3477;
-        let v3492 = v1621 * v3491;
-        let v3493 = v166 * v3492;
-        let v3494 = v1619 * v3493;
-        let v3495 = v1480 * v3494;
-        let v3496 = v1622 * v3493;
-        let v3497 = v1468 * v3496;
-        let v3498 = v3495 + v3497;
-        let v3499 = v1623 * v3493;
-        let v3500 = v1454 * v3499;
-        let v3501 = v3498 + v3500;
-        let v3502 = -v3501;
-        let v3503 = if params[52] == 0.0 { 0.0 } else { v3502 };
-        let v3504 = v1554 * v3475;
-        let v3505 = v1626 * v3504;
-        let v3506 = v166 * v3505;
-        let v3507 = v1624 * v3506;
-        let v3508 = v1482 * v3507;
-        let v3509 = v1627 * v3506;
-        let v3510 = v1470 * v3509;
-        let v3511 = v3508 + v3510;
-        let v3512 = v1628 * v3506;
-        let v3513 = v1457 * v3512;
-        let v3514 = v3511 + v3513;
-        let v3515 = -v3514;
-        let v3516 = if params[52] == 0.0 { 0.0 } else { v3515 };
-        let v3517 = v1524 * v3476;
-        let v3518 = v1631 * v3517;
-        let v3519 = v166 * v3518;
-        let v3520 = v1629 * v3519;
-        let v3521 = v1482 * v3520;
-        let v3522 = v1632 * v3519;
-        let v3523 = v1470 * v3522;
-        let v3524 = v3521 + v3523;
-        let v3525 = v1633 * v3519;
-        let v3526 = v1457 * v3525;
-        let v3527 = v3524 + v3526;
-        let v3528 = -v3527;
-        let v3529 = if params[52] == 0.0 { 0.0 } else { v3528 };
-        let v3530 = v1584 * v3474;
-        let v3531 = v1636 * v3530;
-        let v3532 = v166 * v3531;
-        let v3533 = v1634 * v3532;
-        let v3534 = v1482 * v3533;
-        let v3535 = v1637 * v3532;
-        let v3536 = v1470 * v3535;
-        let v3537 = v3534 + v3536;
-        let v3538 = v1638 * v3532;
-        let v3539 = v1457 * v3538;
-        let v3540 = v3537 + v3539;
-        let v3541 = -v3540;
-        let v3542 = if params[52] == 0.0 { 0.0 } else { v3541 };
-        let v3543 = v1482 * v3481;
-        let v3544 = v1470 * v3483;
-        let v3545 = v3543 + v3544;
-        let v3546 = v1457 * v3486;
-        let v3547 = v3545 + v3546;
-        let v3548 = -v3547;
-        let v3549 = if params[52] == 0.0 { 0.0 } else { v3548 };
-        let v3550 = v1482 * v3494;
-        let v3551 = v1470 * v3496;
-        let v3552 = v3550 + v3551;
-        let v3553 = v1457 * v3499;
-        let v3554 = v3552 + v3553;
-        let v3555 = -v3554;
-        let v3556 = if params[52] == 0.0 { 0.0 } else { v3555 };
-        let v3557 = v1480 * v3507;
-        let v3558 = v1468 * v3509;
-        let v3559 = v3557 + v3558;
-        let v3560 = v1454 * v3512;
-        let v3561 = v3559 + v3560;
-        let v3562 = -v3561;
-        let v3563 = if params[52] == 0.0 { 0.0 } else { v3562 };
-        let v3564 = v1480 * v3520;
-        let v3565 = v1468 * v3522;
-        let v3566 = v3564 + v3565;
-        let v3567 = v1454 * v3525;
-        let v3568 = v3566 + v3567;
-        let v3569 = -v3568;
-        let v3570 = if params[52] == 0.0 { 0.0 } else { v3569 };
-        let v3571 = v1480 * v3533;
-        let v3572 = v1468 * v3535;
-        let v3573 = v3571 + v3572;
-        let v3574 = v1454 * v3538;
-        let v3575 = v3573 + v3574;
-        let v3576 = -v3575;
-        let v3577 = if params[52] == 0.0 { 0.0 } else { v3576 };
-        let v3578 = v1485 * v3481;
-        let v3579 = v1473 * v3483;
-        let v3580 = v3578 + v3579;
-        let v3581 = v1461 * v3486;
-        let v3582 = v3580 + v3581;
-        let v3583 = -v3582;
-        let v3584 = if params[52] == 0.0 { 0.0 } else { v3583 };
-        let v3585 = v1485 * v3494;
-        let v3586 = v1473 * v3496;
-        let v3587 = v3585 + v3586;
-        let v3588 = v1461 * v3499;
-        let v3589 = v3587 + v3588;
-        let v3590 = -v3589;
-        let v3591 = if params[52] == 0.0 { 0.0 } else { v3590 };
-        let v3592 = v1485 * v3507;
-        let v3593 = v1473 * v3509;
-        let v3594 = v3592 + v3593;
-        let v3595 = v1461 * v3512;
-        let v3596 = v3594 + v3595;
-        let v3597 = -v3596;
-        let v3598 = if params[52] == 0.0 { 0.0 } else { v3597 };
-        let v3599 = v1485 * v3520;
-        let v3600 = v1473 * v3522;
-        let v3601 = v3599 + v3600;
-        let v3602 = v1461 * v3525;
-        let v3603 = v3601 + v3602;
-        let v3604 = -v3603;
-        let v3605 = if params[52] == 0.0 { 0.0 } else { v3604 };
-        let v3606 = v1485 * v3533;
-        let v3607 = v1473 * v3535;
-        let v3608 = v3606 + v3607;
-        let v3609 = v1461 * v3538;
-        let v3610 = v3608 + v3609;
-        let v3611 = -v3610;
-        let v3612 = if params[52] == 0.0 { 0.0 } else { v3611 };
-        let v3613 = v3480 * v1763;
-        let v3614 = v3477 * v1660;
-        let v3615 = v3476 * v1708;
-        let v3616 = v3475 * v1733;
-        let v3617 = v3474 * v1758;
-        let v3618 = v3478 * v1765;
-        let v3619 = v3480 * v1766;
-        let v3620 = v3480 * v1767;
-        let v3621 = v2666 * v1760;
-        let v3622 = v3493 * v1768;
-        let v3623 = v3477 * v1683;
-        let v3624 = v3491 * v1770;
-        let v3625 = v3493 * v1771;
-        let v3626 = v3493 * v1772;
-        let v3627 = v3506 * v1773;
-        let v3628 = v3475 * v1710;
-        let v3629 = v3504 * v1775;
-        let v3630 = v3506 * v1776;
-        let v3631 = v3506 * v1777;
-        let v3632 = v3519 * v1778;
-        let v3633 = v3476 * v1685;
-        let v3634 = v3517 * v1780;
-        let v3635 = v3519 * v1781;
-        let v3636 = v3519 * v1782;
-        let v3637 = v3532 * v1783;
-        let v3638 = v3474 * v1735;
-        let v3639 = v3530 * v1785;
-        let v3640 = v3532 * v1786;
-        let v3641 = v3532 * v1787;
+        v3530,
+        v3531,
+        v3532,
+        v3533,
+        v3534,
+        v3535,
+        v3536,
+        v3537,
+        v3538,
+        v3539,
+    ) = if params[68] != 0.0 {
+        let v3371 = v1843 * v2722;
+        let v3372 = v2002 * v3371;
+        let v3373 = v1975 * v3372;
+        let v3374 = v1945 * v3373;
+        let v3375 = v1889 * v3374;
+        let v3376 = v2008 * v3375;
+        let v3377 = v190 * v3376;
+        let v3378 = v2006 * v3377;
+        let v3379 = v1872 * v3378;
+        let v3380 = v2009 * v3377;
+        let v3381 = v1860 * v3380;
+        let v3382 = v3379 + v3381;
+        let v3383 = v2010 * v3377;
+        let v3384 = v1846 * v3383;
+        let v3385 = v3382 + v3384;
+        let v3386 = -v3385;
+        let v3387 = if params[68] == 0.0 { 0.0 } else { v3386 };
+        let v3388 = v1915 * v3374;
+        let v3389 = v2013 * v3388;
+        let v3390 = v190 * v3389;
+        let v3391 = v2011 * v3390;
+        let v3392 = v1872 * v3391;
+        let v3393 = v2014 * v3390;
+        let v3394 = v1860 * v3393;
+        let v3395 = v3392 + v3394;
+        let v3396 = v2015 * v3390;
+        let v3397 = v1846 * v3396;
+        let v3398 = v3395 + v3397;
+        let v3399 = -v3398;
+        let v3400 = if params[68] == 0.0 { 0.0 } else { v3399 };
+        let v3401 = v1946 * v3372;
+        let v3402 = v2018 * v3401;
+        let v3403 = v190 * v3402;
+        let v3404 = v2016 * v3403;
+        let v3405 = v1874 * v3404;
+        let v3406 = v2019 * v3403;
+        let v3407 = v1862 * v3406;
+        let v3408 = v3405 + v3407;
+        let v3409 = v2020 * v3403;
+        let v3410 = v1849 * v3409;
+        let v3411 = v3408 + v3410;
+        let v3412 = -v3411;
+        let v3413 = if params[68] == 0.0 { 0.0 } else { v3412 };
+        let v3414 = v1916 * v3373;
+        let v3415 = v2023 * v3414;
+        let v3416 = v190 * v3415;
+        let v3417 = v2021 * v3416;
+        let v3418 = v1874 * v3417;
+        let v3419 = v2024 * v3416;
+        let v3420 = v1862 * v3419;
+        let v3421 = v3418 + v3420;
+        let v3422 = v2025 * v3416;
+        let v3423 = v1849 * v3422;
+        let v3424 = v3421 + v3423;
+        let v3425 = -v3424;
+        let v3426 = if params[68] == 0.0 { 0.0 } else { v3425 };
+        let v3427 = v1976 * v3371;
+        let v3428 = v2028 * v3427;
+        let v3429 = v190 * v3428;
+        let v3430 = v2026 * v3429;
+        let v3431 = v1874 * v3430;
+        let v3432 = v2029 * v3429;
+        let v3433 = v1862 * v3432;
+        let v3434 = v3431 + v3433;
+        let v3435 = v2030 * v3429;
+        let v3436 = v1849 * v3435;
+        let v3437 = v3434 + v3436;
+        let v3438 = -v3437;
+        let v3439 = if params[68] == 0.0 { 0.0 } else { v3438 };
+        let v3440 = v1874 * v3378;
+        let v3441 = v1862 * v3380;
+        let v3442 = v3440 + v3441;
+        let v3443 = v1849 * v3383;
+        let v3444 = v3442 + v3443;
+        let v3445 = -v3444;
+        let v3446 = if params[68] == 0.0 { 0.0 } else { v3445 };
+        let v3447 = v1874 * v3391;
+        let v3448 = v1862 * v3393;
+        let v3449 = v3447 + v3448;
+        let v3450 = v1849 * v3396;
+        let v3451 = v3449 + v3450;
+        let v3452 = -v3451;
+        let v3453 = if params[68] == 0.0 { 0.0 } else { v3452 };
+        let v3454 = v1872 * v3404;
+        let v3455 = v1860 * v3406;
+        let v3456 = v3454 + v3455;
+        let v3457 = v1846 * v3409;
+        let v3458 = v3456 + v3457;
+        let v3459 = -v3458;
+        let v3460 = if params[68] == 0.0 { 0.0 } else { v3459 };
+        let v3461 = v1872 * v3417;
+        let v3462 = v1860 * v3419;
+        let v3463 = v3461 + v3462;
+        let v3464 = v1846 * v3422;
+        let v3465 = v3463 + v3464;
+        let v3466 = -v3465;
+        let v3467 = if params[68] == 0.0 { 0.0 } else { v3466 };
+        let v3468 = v1872 * v3430;
+        let v3469 = v1860 * v3432;
+        let v3470 = v3468 + v3469;
+        let v3471 = v1846 * v3435;
+        let v3472 = v3470 + v3471;
+        let v3473 = -v3472;
+        let v3474 = if params[68] == 0.0 { 0.0 } else { v3473 };
+        let v3475 = v1877 * v3378;
+        let v3476 = v1865 * v3380;
+        let v3477 = v3475 + v3476;
+        let v3478 = v1853 * v3383;
+        let v3479 = v3477 + v3478;
+        let v3480 = -v3479;
+        let v3481 = if params[68] == 0.0 { 0.0 } else { v3480 };
+        let v3482 = v1877 * v3391;
+        let v3483 = v1865 * v3393;
+        let v3484 = v3482 + v3483;
+        let v3485 = v1853 * v3396;
+        let v3486 = v3484 + v3485;
+        let v3487 = -v3486;
+        let v3488 = if params[68] == 0.0 { 0.0 } else { v3487 };
+        let v3489 = v1877 * v3404;
+        let v3490 = v1865 * v3406;
+        let v3491 = v3489 + v3490;
+        let v3492 = v1853 * v3409;
+        let v3493 = v3491 + v3492;
+        let v3494 = -v3493;
+        let v3495 = if params[68] == 0.0 { 0.0 } else { v3494 };
+        let v3496 = v1877 * v3417;
+        let v3497 = v1865 * v3419;
+        let v3498 = v3496 + v3497;
+        let v3499 = v1853 * v3422;
+        let v3500 = v3498 + v3499;
+        let v3501 = -v3500;
+        let v3502 = if params[68] == 0.0 { 0.0 } else { v3501 };
+        let v3503 = v1877 * v3430;
+        let v3504 = v1865 * v3432;
+        let v3505 = v3503 + v3504;
+        let v3506 = v1853 * v3435;
+        let v3507 = v3505 + v3506;
+        let v3508 = -v3507;
+        let v3509 = if params[68] == 0.0 { 0.0 } else { v3508 };
+        let v3510 = v3377 * v2155;
+        let v3511 = v3374 * v2052;
+        let v3512 = v3373 * v2100;
+        let v3513 = v3372 * v2125;
+        let v3514 = v3371 * v2150;
+        let v3515 = v3375 * v2157;
+        let v3516 = v3377 * v2158;
+        let v3517 = v3377 * v2159;
+        let v3518 = v2722 * v2152;
+        let v3519 = if params[68] == 0.0 { 0.0 } else { v3518 };
+        let v3520 = v3390 * v2160;
+        let v3521 = v3374 * v2075;
+        let v3522 = v3388 * v2162;
+        let v3523 = v3390 * v2163;
+        let v3524 = v3390 * v2164;
+        let v3525 = v3403 * v2165;
+        let v3526 = v3372 * v2102;
+        let v3527 = v3401 * v2167;
+        let v3528 = v3403 * v2168;
+        let v3529 = v3403 * v2169;
+        let v3530 = v3416 * v2170;
+        let v3531 = v3373 * v2077;
+        let v3532 = v3414 * v2172;
+        let v3533 = v3416 * v2173;
+        let v3534 = v3416 * v2174;
+        let v3535 = v3429 * v2175;
+        let v3536 = v3371 * v2127;
+        let v3537 = v3427 * v2177;
+        let v3538 = v3429 * v2178;
+        let v3539 = v3429 * v2179;
         (
-            v3490, v3503, v3516, v3529, v3542, v3549, v3556, v3563, v3570, v3577, v3584, v3591,
-            v3598, v3605, v3612, v3613, v3614, v3615, v3616, v3617, v3618, v3619, v3620, v3621,
-            v3622, v3623, v3624, v3625, v3626, v3627, v3628, v3629, v3630, v3631, v3632, v3633,
-            v3634, v3635, v3636, v3637, v3638, v3639, v3640, v3641,
+            v3387, v3400, v3413, v3426, v3439, v3446, v3453, v3460, v3467, v3474, v3481, v3488,
+            v3495, v3502, v3509, v3510, v3511, v3512, v3513, v3514, v3515, v3516, v3517, v3519,
+            v3520, v3521, v3522, v3523, v3524, v3525, v3526, v3527, v3528, v3529, v3530, v3531,
+            v3532, v3533, v3534, v3535, v3536, v3537, v3538, v3539,
         )
     } else {
         (
@@ -4247,242 +4086,481 @@ pub fn puma560_nav_approach(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v3642 = v3462 + v3490;
-    let v3643 = v3463 + v3503;
-    let v3644 = v3464 + v3516;
-    let v3645 = v3465 + v3529;
-    let v3646 = v3466 + v3549;
-    let v3647 = v3467 + v3556;
-    let v3648 = v3468 + v3563;
-    let v3649 = v3469 + v3570;
-    let v3650 = v3470 + v3584;
-    let v3651 = v3471 + v3591;
-    let v3652 = v3472 + v3598;
-    let v3653 = v3473 + v3605;
+    let v3540 = v3359 + v3387;
+    let v3541 = v3360 + v3400;
+    let v3542 = v3361 + v3413;
+    let v3543 = v3362 + v3426;
+    let v3544 = v3363 + v3446;
+    let v3545 = v3364 + v3453;
+    let v3546 = v3365 + v3460;
+    let v3547 = v3366 + v3467;
+    let v3548 = v3367 + v3481;
+    let v3549 = v3368 + v3488;
+    let v3550 = v3369 + v3495;
+    let v3551 = v3370 + v3502;
     let (
-        v3670,
+        v3568,
+        v3581,
+        v3594,
+        v3607,
+        v3620,
+        v3627,
+        v3634,
+        v3641,
+        v3648,
+        v3655,
+        v3662,
+        v3669,
+        v3676,
         v3683,
+        v3690,
+        v3691,
+        v3692,
+        v3693,
+        v3694,
+        v3695,
         v3696,
+        v3697,
+        v3698,
+        v3699,
+        v3700,
+        v3701,
+        v3702,
+        v3703,
+        v3704,
+        v3705,
+        v3706,
+        v3707,
+        v3708,
         v3709,
-        v3722,
-        v3729,
-        v3736,
-        v3743,
-        v3750,
-        v3757,
-        v3764,
-        v3771,
-        v3778,
-        v3785,
-        v3792,
-        v3794,
-        v3795,
-        v3796,
-        v3797,
-        v3798,
-        v3799,
-        v3800,
-        v3801,
-        v3802,
-        v3803,
-        v3804,
-        v3805,
-        v3806,
-        v3807,
-        v3808,
-        v3809,
-        v3810,
-        v3811,
-        v3812,
-        v3813,
-        v3814,
-        v3815,
-        v3816,
-        v3817,
-        v3818,
-        v3819,
-        v3820,
-        v3821,
-        v3822,
-        v3823,
-        v3824,
-    ) = if params[36] != 0.0 {
-        let v3654 = v1788 * v2666;
-        let v3655 = v1275 * v3654;
-        let v3656 = v1248 * v3655;
-        let v3657 = v1218 * v3656;
-        let v3658 = v1162 * v3657;
-        let v3659 = v1281 * v3658;
-        let v3660 = v166 * v3659;
-        let v3661 = v1279 * v3660;
-        let v3662 = v1145 * v3661;
-        let v3663 = v1282 * v3660;
-        let v3664 = v1133 * v3663;
-        let v3665 = v3662 + v3664;
-        let v3666 = v1283 * v3660;
-        let v3667 = v1119 * v3666;
-        let v3668 = v3665 + v3667;
-        let v3669 = -v3668;
-        let v3670 = if params[36] == 0.0 { 0.0 } else { v3669 };
-        let v3671 = v1188 * v3657;
-        let v3672 = v1286 * v3671;
-        let v3673 = v166 * v3672;
-        let v3674 = v1284 * v3673;
-        let v3675 = v1145 * v3674;
-        let v3676 = v1287 * v3673;
-        let v3677 = v1133 * v3676;
-        let v3678 = v3675 + v3677;
-        let v3679 = v1288 * v3673;
-        let v3680 = v1119 * v3679;
-        let v3681 = v3678 + v3680;
+        v3710,
+        v3711,
+        v3712,
+        v3713,
+        v3714,
+        v3715,
+        v3716,
+        v3717,
+        v3718,
+        v3719,
+    ) = if params[52] != 0.0 {
+        let v3552 = v1505 * v2723;
+        let v3553 = v1664 * v3552;
+        let v3554 = v1637 * v3553;
+        let v3555 = v1607 * v3554;
+        let v3556 = v1551 * v3555;
+        let v3557 = v1670 * v3556;
+        let v3558 = v190 * v3557;
+        let v3559 = v1668 * v3558;
+        let v3560 = v1534 * v3559;
+        let v3561 = v1671 * v3558;
+        let v3562 = v1522 * v3561;
+        let v3563 = v3560 + v3562;
+        let v3564 = v1672 * v3558;
+        let v3565 = v1508 * v3564;
+        let v3566 = v3563 + v3565;
+        let v3567 = -v3566;
+        let v3568 = if params[52] == 0.0 { 0.0 } else { v3567 };
+        let v3569 = v1577 * v3555;
+        let v3570 = v1675 * v3569;
+        let v3571 = v190 * v3570;
+        let v3572 = v1673 * v3571;
+        let v3573 = v1534 * v3572;
+        let v3574 = v1676 * v3571;
+        let v3575 = v1522 * v3574;
+        let v3576 = v3573 + v3575;
+        let v3577 = v1677 * v3571;
+        let v3578 = v1508 * v3577;
+        let v3579 = v3576 + v3578;
+        let v3580 = -v3579;
+        let v3581 = if params[52] == 0.0 { 0.0 } else { v3580 };
+        let v3582 = v1608 * v3553;
+        let v3583 = v1680 * v3582;
+        let v3584 = v190 * v3583;
+        let v3585 = v1678 * v3584;
+        let v3586 = v1536 * v3585;
+        let v3587 = v1681 * v3584;
+        let v3588 = v1524 * v3587;
+        let v3589 = v3586 + v3588;
+        let v3590 = v1682 * v3584;
+        let v3591 = v1511 * v3590;
+        let v3592 = v3589 + v3591;
+        let v3593 = -v3592;
+        let v3594 = if params[52] == 0.0 { 0.0 } else { v3593 };
+        let v3595 = v1578 * v3554;
+        let v3596 = v1685 * v3595;
+        let v3597 = v190 * v3596;
+        let v3598 = v1683 * v3597;
+        let v3599 = v1536 * v3598;
+        let v3600 = v1686 * v3597;
+        let v3601 = v1524 * v3600;
+        let v3602 = v3599 + v3601;
+        let v3603 = v1687 * v3597;
+        let v3604 = v1511 * v3603;
+        let v3605 = v3602 + v3604;
+        let v3606 = -v3605;
+        let v3607 = if params[52] == 0.0 { 0.0 } else { v3606 };
+        let v3608 = v1638 * v3552;
+        let v3609 = v1690 * v3608;
+        let v3610 = v190 * v3609;
+        let v3611 = v1688 * v3610;
+        let v3612 = v1536 * v3611;
+        let v3613 = v1691 * v3610;
+        let v3614 = v1524 * v3613;
+        let v3615 = v3612 + v3614;
+        let v3616 = v1692 * v3610;
+        let v3617 = v1511 * v3616;
+        let v3618 = v3615 + v3617;
+        let v3619 = -v3618;
+        let v3620 = if params[52] == 0.0 { 0.0 } else { v3619 };
+        let v3621 = v1536 * v3559;
+        let v3622 = v1524 * v3561;
+        let v3623 = v3621 + v3622;
+        let v3624 = v1511 * v3564;
+        let v3625 = v3623 + v3624;
+        let v3626 = -v3625;
+        let v3627 = if params[52] == 0.0 { 0.0 } else { v3626 };
+        let v3628 = v1536 * v3572;
+        let v3629 = v1524 * v3574;
+        let v3630 = v3628 + v3629;
+        let v3631 = v1511 * v3577;
+        let v3632 = v3630 + v3631;
+        let v3633 = -v3632;
+        let v3634 = if params[52] == 0.0 { 0.0 } else { v3633 };
+        let v3635 = v1534 * v3585;
+        let v3636 = v1522 * v3587;
+        let v3637 = v3635 + v3636;
+        let v3638 = v1508 * v3590;
+        let v3639 = v3637 + v3638;
+        let v3640 = -v3639;
+        let v3641 = if params[52] == 0.0 { 0.0 } else { v3640 };
+        let v3642 = v1534 * v3598;
+        let v3643 = v1522 * v3600;
+        let v3644 = v3642 + v3643;
+        let v3645 = v1508 * v3603;
+        let v3646 = v3644 + v3645;
+        let v3647 = -v3646;
+        let v3648 = if params[52] == 0.0 { 0.0 } else { v3647 };
+        let v3649 = v1534 * v3611;
+        let v3650 = v1522 * v3613;
+        let v3651 = v3649 + v3650;
+        let v3652 = v1508 * v3616;
+        let v3653 = v3651 + v3652;
+        let v3654 = -v3653;
+        let v3655 = if params[52] == 0.0 { 0.0 } else { v3654 };
+        let v3656 = v1539 * v3559;
+        let v3657 = v1527 * v3561;
+        let v3658 = v3656 + v3657;
+        let v3659 = v1515 * v3564;
+        let v3660 = v3658 + v3659;
+        let v3661 = -v3660;
+        let v3662 = if params[52] == 0.0 { 0.0 } else { v3661 };
+        let v3663 = v1539 * v3572;
+        let v3664 = v1527 * v3574;
+        let v3665 = v3663 + v3664;
+        let v3666 = v1515 * v3577;
+        let v3667 = v3665 + v3666;
+        let v3668 = -v3667;
+        let v3669 = if params[52] == 0.0 { 0.0 } else { v3668 };
+        let v3670 = v1539 * v3585;
+        let v3671 = v1527 * v3587;
+        let v3672 = v3670 + v3671;
+        let v3673 = v1515 * v3590;
+        let v3674 = v3672 + v3673;
+        let v3675 = -v3674;
+        let v3676 = if params[52] == 0.0 { 0.0 } else { v3675 };
+        let v3677 = v1539 * v3598;
+        let v3678 = v1527 * v3600;
+        let v3679 = v3677 + v3678;
+        let v3680 = v1515 * v3603;
+        let v3681 = v3679 + v3680;
         let v3682 = -v3681;
-        let v3683 = if params[36] == 0.0 { 0.0 } else { v3682 };
-        let v3684 = v1219 * v3655;
-        let v3685 = v1291 * v3684;
-        let v3686 = v166 * v3685;
-        let v3687 = v1289 * v3686;
-        let v3688 = v1147 * v3687;
-        let v3689 = v1292 * v3686;
-        let v3690 = v1135 * v3689;
-        let v3691 = v3688 + v3690;
-        let v3692 = v1293 * v3686;
-        let v3693 = v1122 * v3692;
-        let v3694 = v3691 + v3693;
-        let v3695 = -v3694;
-        let v3696 = if params[36] == 0.0 { 0.0 } else { v3695 };
-        let v3697 = v1189 * v3656;
-        let v3698 = v1296 * v3697;
-        let v3699 = v166 * v3698;
-        let v3700 = v1294 * v3699;
-        let v3701 = v1147 * v3700;
-        let v3702 = v1297 * v3699;
-        let v3703 = v1135 * v3702;
-        let v3704 = v3701 + v3703;
-        let v3705 = v1298 * v3699;
-        let v3706 = v1122 * v3705;
-        let v3707 = v3704 + v3706;
-        let v3708 = -v3707;
-        let v3709 = if params[36] == 0.0 { 0.0 } else { v3708 };
-        let v3710 = v1249 * v3654;
-        let v3711 = v1301 * v3710;
-        let v3712 = v166 * v3711;
-        let v3713 = v1299 * v3712;
-        let v3714 = v1147 * v3713;
-        let v3715 = v1302 * v3712;
-        let v3716 = v1135 * v3715;
-        let v3717 = v3714 + v3716;
-        let v3718 = v1303 * v3712;
-        let v3719 = v1122 * v3718;
-        let v3720 = v3717 + v3719;
-        let v3721 = -v3720;
-        let v3722 = if params[36] == 0.0 { 0.0 } else { v3721 };
-        let v3723 = v1147 * v3661;
-        let v3724 = v1135 * v3663;
-        let v3725 = v3723 + v3724;
-        let v3726 = v1122 * v3666;
-        let v3727 = v3725 + v3726;
-        let v3728 = -v3727;
-        let v3729 = if params[36] == 0.0 { 0.0 } else { v3728 };
-        let v3730 = v1147 * v3674;
-        let v3731 = v1135 * v3676;
-        let v3732 = v3730 + v3731;
-        let v3733 = v1122 * v3679;
-        let v3734 = v3732 + v3733;
-        let v3735 = -v3734;
-        let v3736 = if params[36] == 0.0 { 0.0 } else { v3735 };
-        let v3737 = v1145 * v3687;
-        let v3738 = v1133 * v3689;
-        let v3739 = v3737 + v3738;
-        let v3740 = v1119 * v3692;
-        let v3741 = v3739 + v3740;
-        let v3742 = -v3741;
-        let v3743 = if params[36] == 0.0 { 0.0 } else { v3742 };
-        let v3744 = v1145 * v3700;
-        let v3745 = v1133 * v3702;
-        let v3746 = v3744 + v3745;
-        let v3747 = v1119 * v3705;
-        let v3748 = v3746 + v3747;
-        let v3749 = -v3748;
-        let v3750 = if params[36] == 0.0 { 0.0 } else { v3749 };
-        let v3751 = v1145 * v3713;
-        let v3752 = v1133 * v3715;
-        let v3753 = v3751 + v3752;
-        let v3754 = v1119 * v3718;
-        let v3755 = v3753 + v3754;
-        let v3756 = -v3755;
-        let v3757 = if params[36] == 0.0 { 0.0 } else { v3756 };
-        let v3758 = v1150 * v3661;
-        let v3759 = v1138 * v3663;
-        let v3760 = v3758 + v3759;
-        let v3761 = v1126 * v3666;
-        let v3762 = v3760 + v3761;
-        let v3763 = -v3762;
-        let v3764 = if params[36] == 0.0 { 0.0 } else { v3763 };
-        let v3765 = v1150 * v3674;
-        let v3766 = v1138 * v3676;
-        let v3767 = v3765 + v3766;
-        let v3768 = v1126 * v3679;
-        let v3769 = v3767 + v3768;
-        let v3770 = -v3769;
-        let v3771 = if params[36] == 0.0 { 0.0 } else { v3770 };
-        let v3772 = v1150 * v3687;
-        let v3773 = v1138 * v3689;
-        let v3774 = v3772 + v3773;
-        let v3775 = v1126 * v3692;
-        let v3776 = v3774 + v3775;
-        let v3777 = -v3776;
-        let v3778 = if params[36] == 0.0 { 0.0 } else { v3777 };
-        let v3779 = v1150 * v3700;
-        let v3780 = v1138 * v3702;
-        let v3781 = v3779 + v3780;
-        let v3782 = v1126 * v3705;
-        let v3783 = v3781 + v3782;
-        let v3784 = -v3783;
-        let v3785 = if params[36] == 0.0 { 0.0 } else { v3784 };
-        let v3786 = v1150 * v3713;
-        let v3787 = v1138 * v3715;
-        let v3788 = v3786 + v3787;
-        let v3789 = v1126 * v3718;
-        let v3790 = v3788 + v3789;
-        let v3791 = -v3790;
-        let v3792 = if params[36] == 0.0 { 0.0 } else { v3791 };
-        let v3793 = v1788 * v1425;
-        let v3794 = if params[36] == 0.0 { 0.0 } else { v3793 };
-        let v3795 = v2666 * v1425;
-        let v3796 = v3660 * v1426;
-        let v3797 = v3657 * v1325;
-        let v3798 = v3656 * v1373;
-        let v3799 = v3655 * v1398;
-        let v3800 = v3654 * v1423;
-        let v3801 = if params[52] == 0.0 { 0.0 } else { v3621 };
-        let v3802 = v3658 * v1428;
-        let v3803 = v3660 * v1429;
-        let v3804 = v3660 * v1430;
-        let v3805 = v3673 * v1431;
-        let v3806 = v3657 * v1348;
-        let v3807 = v3671 * v1433;
-        let v3808 = v3673 * v1434;
-        let v3809 = v3673 * v1435;
-        let v3810 = v3686 * v1436;
-        let v3811 = v3655 * v1375;
-        let v3812 = v3684 * v1438;
-        let v3813 = v3686 * v1439;
-        let v3814 = v3686 * v1440;
-        let v3815 = v3699 * v1441;
-        let v3816 = v3656 * v1350;
-        let v3817 = v3697 * v1443;
-        let v3818 = v3699 * v1444;
-        let v3819 = v3699 * v1445;
-        let v3820 = v3712 * v1446;
-        let v3821 = v3654 * v1400;
-        let v3822 = v3710 * v1448;
-        let v3823 = v3712 * v1449;
-        let v3824 = v3712 * v1450;
+        let v3683 = if params[52] == 0.0 { 0.0 } else { v3682 };
+        let v3684 = v1539 * v3611;
+        let v3685 = v1527 * v3613;
+        let v3686 = v3684 + v3685;
+        let v3687 = v1515 * v3616;
+        let v3688 = v3686 + v3687;
+        let v3689 = -v3688;
+        let v3690 = if params[52] == 0.0 { 0.0 } else { v3689 };
+        let v3691 = v3558 * v1817;
+        let v3692 = v3555 * v1714;
+        let v3693 = v3554 * v1762;
+        let v3694 = v3553 * v1787;
+        let v3695 = v3552 * v1812;
+        let v3696 = v3556 * v1819;
+        let v3697 = v3558 * v1820;
+        let v3698 = v3558 * v1821;
+        let v3699 = v2723 * v1814;
+        let v3700 = v3571 * v1822;
+        let v3701 = v3555 * v1737;
+        let v3702 = v3569 * v1824;
+        let v3703 = v3571 * v1825;
+        let v3704 = v3571 * v1826;
+        let v3705 = v3584 * v1827;
+        let v3706 = v3553 * v1764;
+        let v3707 = v3582 * v1829;
+        let v3708 = v3584 * v1830;
+        let v3709 = v3584 * v1831;
+        let v3710 = v3597 * v1832;
+        let v3711 = v3554 * v1739;
+        let v3712 = v3595 * v1834;
+        let v3713 = v3597 * v1835;
+        let v3714 = v3597 * v1836;
+        let v3715 = v3610 * v1837;
+        let v3716 = v3552 * v1789;
+        let v3717 = v3608 * v1839;
+        let v3718 = v3610 * v1840;
+        let v3719 = v3610 * v1841;
         (
-            v3670, v3683, v3696, v3709, v3722, v3729, v3736, v3743, v3750, v3757, v3764, v3771,
-            v3778, v3785, v3792, v3794, v3795, v3796, v3797, v3798, v3799, v3800, v3801, v3802,
-            v3803, v3804, v3805, v3806, v3807, v3808, v3809, v3810, v3811, v3812, v3813, v3814,
-            v3815, v3816, v3817, v3818, v3819, v3820, v3821, v3822, v3823, v3824,
+            v3568, v3581, v3594, v3607, v3620, v3627, v3634, v3641, v3648, v3655, v3662, v3669,
+            v3676, v3683, v3690, v3691, v3692, v3693, v3694, v3695, v3696, v3697, v3698, v3699,
+            v3700, v3701, v3702, v3703, v3704, v3705, v3706, v3707, v3708, v3709, v3710, v3711,
+            v3712, v3713, v3714, v3715, v3716, v3717, v3718, v3719,
+        )
+    } else {
+        (
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        )
+    };
+    let v3720 = v3540 + v3568;
+    let v3721 = v3541 + v3581;
+    let v3722 = v3542 + v3594;
+    let v3723 = v3543 + v3607;
+    let v3724 = v3544 + v3627;
+    let v3725 = v3545 + v3634;
+    let v3726 = v3546 + v3641;
+    let v3727 = v3547 + v3648;
+    let v3728 = v3548 + v3662;
+    let v3729 = v3549 + v3669;
+    let v3730 = v3550 + v3676;
+    let v3731 = v3551 + v3683;
+    let (
+        v3748,
+        v3761,
+        v3774,
+        v3787,
+        v3800,
+        v3807,
+        v3814,
+        v3821,
+        v3828,
+        v3835,
+        v3842,
+        v3849,
+        v3856,
+        v3863,
+        v3870,
+        v3872,
+        v3873,
+        v3874,
+        v3875,
+        v3876,
+        v3877,
+        v3878,
+        v3879,
+        v3880,
+        v3881,
+        v3882,
+        v3883,
+        v3884,
+        v3885,
+        v3886,
+        v3887,
+        v3888,
+        v3889,
+        v3890,
+        v3891,
+        v3892,
+        v3893,
+        v3894,
+        v3895,
+        v3896,
+        v3897,
+        v3898,
+        v3899,
+        v3900,
+        v3901,
+        v3902,
+    ) = if params[36] != 0.0 {
+        let v3732 = v1842 * v2723;
+        let v3733 = v1329 * v3732;
+        let v3734 = v1302 * v3733;
+        let v3735 = v1272 * v3734;
+        let v3736 = v1216 * v3735;
+        let v3737 = v1335 * v3736;
+        let v3738 = v190 * v3737;
+        let v3739 = v1333 * v3738;
+        let v3740 = v1199 * v3739;
+        let v3741 = v1336 * v3738;
+        let v3742 = v1187 * v3741;
+        let v3743 = v3740 + v3742;
+        let v3744 = v1337 * v3738;
+        let v3745 = v1173 * v3744;
+        let v3746 = v3743 + v3745;
+        let v3747 = -v3746;
+        let v3748 = if params[36] == 0.0 { 0.0 } else { v3747 };
+        let v3749 = v1242 * v3735;
+        let v3750 = v1340 * v3749;
+        let v3751 = v190 * v3750;
+        let v3752 = v1338 * v3751;
+        let v3753 = v1199 * v3752;
+        let v3754 = v1341 * v3751;
+        let v3755 = v1187 * v3754;
+        let v3756 = v3753 + v3755;
+        let v3757 = v1342 * v3751;
+        let v3758 = v1173 * v3757;
+        let v3759 = v3756 + v3758;
+        let v3760 = -v3759;
+        let v3761 = if params[36] == 0.0 { 0.0 } else { v3760 };
+        let v3762 = v1273 * v3733;
+        let v3763 = v1345 * v3762;
+        let v3764 = v190 * v3763;
+        let v3765 = v1343 * v3764;
+        let v3766 = v1201 * v3765;
+        let v3767 = v1346 * v3764;
+        let v3768 = v1189 * v3767;
+        let v3769 = v3766 + v3768;
+        let v3770 = v1347 * v3764;
+        let v3771 = v1176 * v3770;
+        let v3772 = v3769 + v3771;
+        let v3773 = -v3772;
+        let v3774 = if params[36] == 0.0 { 0.0 } else { v3773 };
+        let v3775 = v1243 * v3734;
+        let v3776 = v1350 * v3775;
+        let v3777 = v190 * v3776;
+        let v3778 = v1348 * v3777;
+        let v3779 = v1201 * v3778;
+        let v3780 = v1351 * v3777;
+        let v3781 = v1189 * v3780;
+        let v3782 = v3779 + v3781;
+        let v3783 = v1352 * v3777;
+        let v3784 = v1176 * v3783;
+        let v3785 = v3782 + v3784;
+        let v3786 = -v3785;
+        let v3787 = if params[36] == 0.0 { 0.0 } else { v3786 };
+        let v3788 = v1303 * v3732;
+        let v3789 = v1355 * v3788;
+        let v3790 = v190 * v3789;
+        let v3791 = v1353 * v3790;
+        let v3792 = v1201 * v3791;
+        let v3793 = v1356 * v3790;
+        let v3794 = v1189 * v3793;
+        let v3795 = v3792 + v3794;
+        let v3796 = v1357 * v3790;
+        let v3797 = v1176 * v3796;
+        let v3798 = v3795 + v3797;
+        let v3799 = -v3798;
+        let v3800 = if params[36] == 0.0 { 0.0 } else { v3799 };
+        let v3801 = v1201 * v3739;
+        let v3802 = v1189 * v3741;
+        let v3803 = v3801 + v3802;
+        let v3804 = v1176 * v3744;
+        let v3805 = v3803 + v3804;
+        let v3806 = -v3805;
+        let v3807 = if params[36] == 0.0 { 0.0 } else { v3806 };
+        let v3808 = v1201 * v3752;
+        let v3809 = v1189 * v3754;
+        let v3810 = v3808 + v3809;
+        let v3811 = v1176 * v3757;
+        let v3812 = v3810 + v3811;
+        let v3813 = -v3812;
+        let v3814 = if params[36] == 0.0 { 0.0 } else { v3813 };
+        let v3815 = v1199 * v3765;
+        let v3816 = v1187 * v3767;
+        let v3817 = v3815 + v3816;
+        let v3818 = v1173 * v3770;
+        let v3819 = v3817 + v3818;
+        let v3820 = -v3819;
+        let v3821 = if params[36] == 0.0 { 0.0 } else { v3820 };
+        let v3822 = v1199 * v3778;
+        let v3823 = v1187 * v3780;
+        let v3824 = v3822 + v3823;
+        let v3825 = v1173 * v3783;
+        let v3826 = v3824 + v3825;
+        let v3827 = -v3826;
+        let v3828 = if params[36] == 0.0 { 0.0 } else { v3827 };
+        let v3829 = v1199 * v3791;
+        let v3830 = v1187 * v3793;
+        let v3831 = v3829 + v3830;
+        let v3832 = v1173 * v3796;
+        let v3833 = v3831 + v3832;
+        let v3834 = -v3833;
+        let v3835 = if params[36] == 0.0 { 0.0 } else { v3834 };
+        let v3836 = v1204 * v3739;
+        let v3837 = v1192 * v3741;
+        let v3838 = v3836 + v3837;
+        let v3839 = v1180 * v3744;
+        let v3840 = v3838 + v3839;
+        let v3841 = -v3840;
+        let v3842 = if params[36] == 0.0 { 0.0 } else { v3841 };
+        let v3843 = v1204 * v3752;
+        let v3844 = v1192 * v3754;
+        let v3845 = v3843 + v3844;
+        let v3846 = v1180 * v3757;
+        let v3847 = v3845 + v3846;
+        let v3848 = -v3847;
+        let v3849 = if params[36] == 0.0 { 0.0 } else { v3848 };
+        let v3850 = v1204 * v3765;
+        let v3851 = v1192 * v3767;
+        let v3852 = v3850 + v3851;
+        let v3853 = v1180 * v3770;
+        let v3854 = v3852 + v3853;
+        let v3855 = -v3854;
+        let v3856 = if params[36] == 0.0 { 0.0 } else { v3855 };
+        let v3857 = v1204 * v3778;
+        let v3858 = v1192 * v3780;
+        let v3859 = v3857 + v3858;
+        let v3860 = v1180 * v3783;
+        let v3861 = v3859 + v3860;
+        let v3862 = -v3861;
+        let v3863 = if params[36] == 0.0 { 0.0 } else { v3862 };
+        let v3864 = v1204 * v3791;
+        let v3865 = v1192 * v3793;
+        let v3866 = v3864 + v3865;
+        let v3867 = v1180 * v3796;
+        let v3868 = v3866 + v3867;
+        let v3869 = -v3868;
+        let v3870 = if params[36] == 0.0 { 0.0 } else { v3869 };
+        let v3871 = v1842 * v1479;
+        let v3872 = if params[36] == 0.0 { 0.0 } else { v3871 };
+        let v3873 = v2723 * v1479;
+        let v3874 = v3738 * v1480;
+        let v3875 = v3735 * v1379;
+        let v3876 = v3734 * v1427;
+        let v3877 = v3733 * v1452;
+        let v3878 = v3732 * v1477;
+        let v3879 = if params[52] == 0.0 { 0.0 } else { v3699 };
+        let v3880 = v3736 * v1482;
+        let v3881 = v3738 * v1483;
+        let v3882 = v3738 * v1484;
+        let v3883 = v3751 * v1485;
+        let v3884 = v3735 * v1402;
+        let v3885 = v3749 * v1487;
+        let v3886 = v3751 * v1488;
+        let v3887 = v3751 * v1489;
+        let v3888 = v3764 * v1490;
+        let v3889 = v3733 * v1429;
+        let v3890 = v3762 * v1492;
+        let v3891 = v3764 * v1493;
+        let v3892 = v3764 * v1494;
+        let v3893 = v3777 * v1495;
+        let v3894 = v3734 * v1404;
+        let v3895 = v3775 * v1497;
+        let v3896 = v3777 * v1498;
+        let v3897 = v3777 * v1499;
+        let v3898 = v3790 * v1500;
+        let v3899 = v3732 * v1454;
+        let v3900 = v3788 * v1502;
+        let v3901 = v3790 * v1503;
+        let v3902 = v3790 * v1504;
+        (
+            v3748, v3761, v3774, v3787, v3800, v3807, v3814, v3821, v3828, v3835, v3842, v3849,
+            v3856, v3863, v3870, v3872, v3873, v3874, v3875, v3876, v3877, v3878, v3879, v3880,
+            v3881, v3882, v3883, v3884, v3885, v3886, v3887, v3888, v3889, v3890, v3891, v3892,
+            v3893, v3894, v3895, v3896, v3897, v3898, v3899, v3900, v3901, v3902,
         )
     } else {
         (
@@ -4491,1971 +4569,1995 @@ pub fn puma560_nav_approach(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v3825 = v3642 + v3670;
-    let v3826 = 0.15 * v3825;
-    let v3827 = v3643 + v3683;
-    let v3828 = 0.15 * v3827;
-    let v3829 = v3826 + v3828;
-    let v3830 = v3829 + v2685;
-    let v3831 = v3830 - v2693;
-    let v3832 = v3644 + v3696;
-    let v3833 = 0.25 * v3832;
-    let v3834 = v3645 + v3709;
-    let v3835 = 0.08 * v3834;
-    let v3836 = v3833 + v3835;
-    let v3837 = v2695 - v3836;
-    let v3838 = v3837 - v2723;
-    let v3839 = v3832 + v3834;
-    let v3840 = v3646 + v3729;
-    let v3841 = (-0.12) * v3840;
-    let v3842 = v3647 + v3736;
-    let v3843 = (-0.33) * v3842;
-    let v3844 = v3841 + v3843;
-    let v3845 = v3840 + v3842;
-    let v3846 = v3648 + v3743;
-    let v3847 = v3649 + v3750;
-    let v3848 = v3846 + v3847;
-    let v3849 = 0.15 * v3840;
-    let v3850 = 0.15 * v3842;
-    let v3851 = v3849 + v3850;
-    let v3852 = v2761 - v3851;
-    let v3853 = v3852 + v2762;
-    let v3854 = 0.25 * v3846;
-    let v3855 = 0.08 * v3847;
-    let v3856 = v3854 + v3855;
-    let v3857 = v2763 - v3856;
-    let v3858 = v3857 - v2764;
-    let v3859 = (-0.12) * v3825;
-    let v3860 = (-0.33) * v3827;
-    let v3861 = v3859 + v3860;
-    let v3862 = v3825 + v3827;
-    let v3863 = v3650 + v3764;
-    let v3864 = (-0.12) * v3863;
-    let v3865 = v3864 + v2784;
-    let v3866 = v3651 + v3771;
-    let v3867 = (-0.33) * v3866;
-    let v3868 = v3865 + v3867;
-    let v3869 = v3652 + v3778;
-    let v3870 = 0.25 * v3869;
-    let v3871 = v3653 + v3785;
-    let v3872 = 0.08 * v3871;
-    let v3873 = v3870 + v3872;
-    let v3874 = v3873 + v2801;
-    let v3875 = v3874 + v2807;
-    let v3876 = v3869 + v3871;
-    let v3877 = v3863 + v3866;
-    let v3878 = v3794 + v1762;
-    let v3879 = v2126 * v3878;
-    let v3880 = v3879 + v2100;
-    let v3881 = v2464 * v3880;
-    let v3882 = v3881 + v2438;
-    let v3883 = v321 * v3882;
-    let v3884 = v3883 + v2468;
-    let v3885 = v2629 * v3884;
-    let v3886 = v2649 * v3882;
-    let v3887 = v398 * v3884;
-    let v3888 = v3887 + v2469;
-    let v3889 = v2628 * v3888;
-    let v3890 = v2625 + v3889;
-    let v3891 = v2573 * v3890;
-    let (v3898, v3901, v3904, v3905, v3906, v3907, v3909, v3910, v3911) = if params[99] != 0.0 {
-        let v3892 = v2538 * v2724;
-        let v3893 = v2558 * v3892;
-        let v3894 = v323 * v3893;
-        let v3895 = v2549 * v3894;
-        let v3896 = v2556 * v3895;
-        let v3897 = -v3896;
-        let v3898 = if params[99] == 0.0 { 0.0 } else { v3897 };
-        let v3899 = v2559 * v3895;
-        let v3900 = -v3899;
-        let v3901 = if params[99] == 0.0 { 0.0 } else { v3900 };
-        let v3902 = v2560 * v3895;
-        let v3903 = -v3902;
-        let v3904 = if params[99] == 0.0 { 0.0 } else { v3903 };
-        let v3905 = v3895 * v929;
-        let v3906 = v2538 * v3890;
-        let v3907 = v3892 * v2572;
-        let v3908 = v2724 * v2568;
-        let v3909 = if params[99] == 0.0 { 0.0 } else { v3908 };
-        let v3910 = v3895 * v930;
-        let v3911 = v3895 * v946;
-        (
-            v3898, v3901, v3904, v3905, v3906, v3907, v3909, v3910, v3911,
-        )
-    } else {
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    };
-    let v3912 = v2601 + v3898;
-    let v3913 = v2605 + v3901;
-    let v3914 = v2609 + v3904;
-    let v3915 = v3909 + v3891;
-    let (v3922, v3925, v3928, v3929, v3930, v3931, v3932, v3933, v3934) = if params[94] != 0.0 {
-        let v3916 = v2502 * v2725;
-        let v3917 = v2522 * v3916;
-        let v3918 = v323 * v3917;
-        let v3919 = v2513 * v3918;
-        let v3920 = v2520 * v3919;
-        let v3921 = -v3920;
-        let v3922 = if params[94] == 0.0 { 0.0 } else { v3921 };
-        let v3923 = v2523 * v3919;
-        let v3924 = -v3923;
-        let v3925 = if params[94] == 0.0 { 0.0 } else { v3924 };
-        let v3926 = v2524 * v3919;
-        let v3927 = -v3926;
-        let v3928 = if params[94] == 0.0 { 0.0 } else { v3927 };
-        let v3929 = v3919 * v929;
-        let v3930 = v2502 * v3915;
-        let v3931 = v3916 * v2536;
-        let v3932 = v2725 * v2532;
-        let v3933 = v3919 * v930;
-        let v3934 = v3919 * v946;
-        (
-            v3922, v3925, v3928, v3929, v3930, v3931, v3932, v3933, v3934,
-        )
-    } else {
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    };
-    let v3935 = v3912 + v3922;
-    let v3936 = v3913 + v3925;
-    let v3937 = v3914 + v3928;
-    let (v3944, v3947, v3950, v3952, v3953, v3966, v3971, v3976) = if params[89] != 0.0 {
-        let v3938 = v2537 * v2725;
-        let v3939 = v2489 * v3938;
-        let v3940 = v323 * v3939;
-        let v3941 = v2480 * v3940;
-        let v3942 = v2487 * v3941;
-        let v3943 = -v3942;
-        let v3944 = if params[89] == 0.0 { 0.0 } else { v3943 };
-        let v3945 = v2490 * v3941;
-        let v3946 = -v3945;
-        let v3947 = if params[89] == 0.0 { 0.0 } else { v3946 };
-        let v3948 = v2491 * v3941;
-        let v3949 = -v3948;
-        let v3950 = if params[89] == 0.0 { 0.0 } else { v3949 };
-        let v3951 = v2537 * v2499;
-        let v3952 = if params[89] == 0.0 { 0.0 } else { v3951 };
-        let v3953 = v2725 * v2499;
-        let v3954 = v3941 * v929;
-        let v3955 = if params[94] == 0.0 { 0.0 } else { v3932 };
-        let v3956 = v2537 * v3915;
-        let v3957 = v3955 + v3956;
-        let v3958 = v2489 * v3957;
-        let v3959 = v3938 * v2501;
-        let v3960 = v3958 - v3959;
-        let v3961 = v323 * v3960;
-        let v3962 = v2480 * v3961;
-        let v3963 = v2487 * v3962;
-        let v3964 = v3954 + v3963;
-        let v3965 = -v3964;
-        let v3966 = if params[89] == 0.0 { 0.0 } else { v3965 };
-        let v3967 = v3941 * v930;
-        let v3968 = v2490 * v3962;
-        let v3969 = v3967 + v3968;
-        let v3970 = -v3969;
-        let v3971 = if params[89] == 0.0 { 0.0 } else { v3970 };
-        let v3972 = v3941 * v946;
-        let v3973 = v2491 * v3962;
-        let v3974 = v3972 + v3973;
+    let v3903 = v3720 + v3748;
+    let v3904 = 0.15 * v3903;
+    let v3905 = v3721 + v3761;
+    let v3906 = 0.15 * v3905;
+    let v3907 = v3904 + v3906;
+    let v3908 = v3907 + v2742;
+    let v3909 = v3908 - v2750;
+    let v3910 = v3722 + v3774;
+    let v3911 = 0.25 * v3910;
+    let v3912 = v3723 + v3787;
+    let v3913 = 0.08 * v3912;
+    let v3914 = v3911 + v3913;
+    let v3915 = v2752 - v3914;
+    let v3916 = v3915 - v2780;
+    let v3917 = v3910 + v3912;
+    let v3918 = v3724 + v3807;
+    let v3919 = (-0.12) * v3918;
+    let v3920 = v3725 + v3814;
+    let v3921 = (-0.33) * v3920;
+    let v3922 = v3919 + v3921;
+    let v3923 = v3918 + v3920;
+    let v3924 = v3726 + v3821;
+    let v3925 = v3727 + v3828;
+    let v3926 = v3924 + v3925;
+    let v3927 = 0.15 * v3918;
+    let v3928 = 0.15 * v3920;
+    let v3929 = v3927 + v3928;
+    let v3930 = v2818 - v3929;
+    let v3931 = v3930 + v2819;
+    let v3932 = 0.25 * v3924;
+    let v3933 = 0.08 * v3925;
+    let v3934 = v3932 + v3933;
+    let v3935 = v2820 - v3934;
+    let v3936 = v3935 - v2821;
+    let v3937 = (-0.12) * v3903;
+    let v3938 = (-0.33) * v3905;
+    let v3939 = v3937 + v3938;
+    let v3940 = v3903 + v3905;
+    let v3941 = v3728 + v3842;
+    let v3942 = (-0.12) * v3941;
+    let v3943 = v3942 + v2844;
+    let v3944 = v3729 + v3849;
+    let v3945 = (-0.33) * v3944;
+    let v3946 = v3943 + v3945;
+    let v3947 = v3730 + v3856;
+    let v3948 = 0.25 * v3947;
+    let v3949 = v3731 + v3863;
+    let v3950 = 0.08 * v3949;
+    let v3951 = v3948 + v3950;
+    let v3952 = v3951 + v2861;
+    let v3953 = v3952 + v2867;
+    let v3954 = v3947 + v3949;
+    let v3955 = v3941 + v3944;
+    let v3956 = v3872 + v1816;
+    let v3957 = v2180 * v3956;
+    let v3958 = v3957 + v2154;
+    let v3959 = v2518 * v3958;
+    let v3960 = v3959 + v2492;
+    let v3961 = v345 * v3960;
+    let v3962 = v3961 + v2522;
+    let v3963 = v2683 * v3962;
+    let v3964 = v2706 * v3960;
+    let v3965 = v423 * v3962;
+    let v3966 = v3965 + v2523;
+    let v3967 = v2682 * v3966;
+    let v3968 = v2679 + v3967;
+    let v3969 = v2627 * v3968;
+    let (v3976, v3979, v3982, v3983, v3984, v3985, v3987, v3988, v3989) = if params[99] != 0.0 {
+        let v3970 = v2592 * v2781;
+        let v3971 = v2612 * v3970;
+        let v3972 = v347 * v3971;
+        let v3973 = v2603 * v3972;
+        let v3974 = v2610 * v3973;
         let v3975 = -v3974;
-        let v3976 = if params[89] == 0.0 { 0.0 } else { v3975 };
-        (v3944, v3947, v3950, v3952, v3953, v3966, v3971, v3976)
+        let v3976 = if params[99] == 0.0 { 0.0 } else { v3975 };
+        let v3977 = v2613 * v3973;
+        let v3978 = -v3977;
+        let v3979 = if params[99] == 0.0 { 0.0 } else { v3978 };
+        let v3980 = v2614 * v3973;
+        let v3981 = -v3980;
+        let v3982 = if params[99] == 0.0 { 0.0 } else { v3981 };
+        let v3983 = v3973 * v978;
+        let v3984 = v2592 * v3968;
+        let v3985 = v3970 * v2626;
+        let v3986 = v2781 * v2622;
+        let v3987 = if params[99] == 0.0 { 0.0 } else { v3986 };
+        let v3988 = v3973 * v979;
+        let v3989 = v3973 * v996;
+        (
+            v3976, v3979, v3982, v3983, v3984, v3985, v3987, v3988, v3989,
+        )
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v3990 = v2655 + v3976;
+    let v3991 = v2659 + v3979;
+    let v3992 = v2663 + v3982;
+    let v3993 = v3987 + v3969;
+    let (v4000, v4003, v4006, v4007, v4008, v4009, v4010, v4011, v4012) = if params[94] != 0.0 {
+        let v3994 = v2556 * v2782;
+        let v3995 = v2576 * v3994;
+        let v3996 = v347 * v3995;
+        let v3997 = v2567 * v3996;
+        let v3998 = v2574 * v3997;
+        let v3999 = -v3998;
+        let v4000 = if params[94] == 0.0 { 0.0 } else { v3999 };
+        let v4001 = v2577 * v3997;
+        let v4002 = -v4001;
+        let v4003 = if params[94] == 0.0 { 0.0 } else { v4002 };
+        let v4004 = v2578 * v3997;
+        let v4005 = -v4004;
+        let v4006 = if params[94] == 0.0 { 0.0 } else { v4005 };
+        let v4007 = v3997 * v978;
+        let v4008 = v2556 * v3993;
+        let v4009 = v3994 * v2590;
+        let v4010 = v2782 * v2586;
+        let v4011 = v3997 * v979;
+        let v4012 = v3997 * v996;
+        (
+            v4000, v4003, v4006, v4007, v4008, v4009, v4010, v4011, v4012,
+        )
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v4013 = v3990 + v4000;
+    let v4014 = v3991 + v4003;
+    let v4015 = v3992 + v4006;
+    let (v4022, v4025, v4028, v4030, v4031, v4044, v4049, v4054) = if params[89] != 0.0 {
+        let v4016 = v2591 * v2782;
+        let v4017 = v2543 * v4016;
+        let v4018 = v347 * v4017;
+        let v4019 = v2534 * v4018;
+        let v4020 = v2541 * v4019;
+        let v4021 = -v4020;
+        let v4022 = if params[89] == 0.0 { 0.0 } else { v4021 };
+        let v4023 = v2544 * v4019;
+        let v4024 = -v4023;
+        let v4025 = if params[89] == 0.0 { 0.0 } else { v4024 };
+        let v4026 = v2545 * v4019;
+        let v4027 = -v4026;
+        let v4028 = if params[89] == 0.0 { 0.0 } else { v4027 };
+        let v4029 = v2591 * v2553;
+        let v4030 = if params[89] == 0.0 { 0.0 } else { v4029 };
+        let v4031 = v2782 * v2553;
+        let v4032 = v4019 * v978;
+        let v4033 = if params[94] == 0.0 { 0.0 } else { v4010 };
+        let v4034 = v2591 * v3993;
+        let v4035 = v4033 + v4034;
+        let v4036 = v2543 * v4035;
+        let v4037 = v4016 * v2555;
+        let v4038 = v4036 - v4037;
+        let v4039 = v347 * v4038;
+        let v4040 = v2534 * v4039;
+        let v4041 = v2541 * v4040;
+        let v4042 = v4032 + v4041;
+        let v4043 = -v4042;
+        let v4044 = if params[89] == 0.0 { 0.0 } else { v4043 };
+        let v4045 = v4019 * v979;
+        let v4046 = v2544 * v4040;
+        let v4047 = v4045 + v4046;
+        let v4048 = -v4047;
+        let v4049 = if params[89] == 0.0 { 0.0 } else { v4048 };
+        let v4050 = v4019 * v996;
+        let v4051 = v2545 * v4040;
+        let v4052 = v4050 + v4051;
+        let v4053 = -v4052;
+        let v4054 = if params[89] == 0.0 { 0.0 } else { v4053 };
+        (v4022, v4025, v4028, v4030, v4031, v4044, v4049, v4054)
     } else {
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v3977 = v3935 + v3944;
-    let v3978 = v3977 + v3180;
-    let v3979 = v3978 + v3361;
-    let v3980 = v3979 + v3542;
-    let v3981 = v3980 + v3722;
-    let v3982 = v3981 + v2728;
-    let v3983 = v3982 + v2729;
-    let v3984 = 0.4318 * v3983;
-    let v3985 = v3838 - v3984;
-    let v3986 = v7 * v3985;
-    let v3987 = v3839 + v3983;
-    let v3988 = 0.0203 * v3987;
-    let v3989 = v2738 + v3988;
-    let v3990 = v6 * v3989;
-    let v3991 = v3986 - v3990;
-    let v3992 = v0 * v3991;
-    let v3993 = v3831 + v3992;
-    let v3994 = v6 * v3985;
-    let v3995 = v3844 + v3994;
-    let v3996 = v7 * v3989;
-    let v3997 = v3995 + v3996;
-    let v3998 = v3845 + v3987;
-    let v3999 = 0.4318 * v3998;
-    let v4000 = v3997 + v3999;
-    let v4001 = v1 * v4000;
-    let v4002 = v3993 + v4001;
-    let v4003 = v3936 + v3947;
-    let v4004 = v4003 + v3215;
-    let v4005 = v4004 + v3396;
-    let v4006 = v4005 + v3577;
-    let v4007 = v4006 + v3757;
-    let v4008 = v4007 + v2759;
-    let v4009 = v4008 + v2760;
-    let v4010 = v3848 + v4009;
-    let v4011 = 0.15005 * v4010;
-    let v4012 = v4002 + v4011;
-    let v4013 = v3 * v4012;
-    let v4014 = v2648 + v4013;
-    let v4015 = 0.15005 * v3987;
-    let v4016 = v3853 - v4015;
-    let v4017 = 0.4318 * v4009;
-    let v4018 = v3858 - v4017;
-    let v4019 = v7 * v4018;
-    let v4020 = 0.0203 * v4010;
-    let v4021 = v2767 + v4020;
-    let v4022 = v6 * v4021;
-    let v4023 = v4019 - v4022;
-    let v4024 = v0 * v4023;
-    let v4025 = v4016 + v4024;
-    let v4026 = v6 * v4018;
-    let v4027 = v3861 + v4026;
-    let v4028 = v7 * v4021;
-    let v4029 = v4027 + v4028;
-    let v4030 = v3862 + v4010;
-    let v4031 = 0.4318 * v4030;
-    let v4032 = v4029 + v4031;
-    let v4033 = v1 * v4032;
-    let v4034 = v4025 + v4033;
-    let v4035 = v2 * v4034;
-    let v4036 = v4014 - v4035;
-    let v4037 = v2637 * v4036;
-    let v4038 = v3937 + v3950;
-    let v4039 = v4038 + v3250;
-    let v4040 = v4039 + v3431;
-    let v4041 = v4040 + v3612;
-    let v4042 = v4041 + v3792;
-    let v4043 = v4042 + v2808;
-    let v4044 = v4043 + v2809;
-    let v4045 = 0.4318 * v4044;
-    let v4046 = v3875 + v4045;
-    let v4047 = v6 * v4046;
-    let v4048 = v3868 - v4047;
-    let v4049 = v3876 + v4044;
-    let v4050 = 0.0203 * v4049;
-    let v4051 = v2818 + v4050;
-    let v4052 = v7 * v4051;
-    let v4053 = v4048 + v4052;
-    let v4054 = v3877 + v4049;
-    let v4055 = 0.4318 * v4054;
-    let v4056 = v4053 + v4055;
-    let v4057 = v2 * v3991;
-    let v4058 = v4056 + v4057;
-    let v4059 = v3 * v4023;
-    let v4060 = v4058 + v4059;
-    let v4061 = v1 * v4060;
-    let v4062 = v2773 + v4061;
-    let v4063 = v7 * v4046;
-    let v4064 = v4063 - v2821;
-    let v4065 = v6 * v4051;
-    let v4066 = v4064 + v4065;
-    let v4067 = v2 * v4000;
-    let v4068 = v4066 + v4067;
-    let v4069 = v3 * v4032;
-    let v4070 = v4068 + v4069;
-    let v4071 = v0 * v4070;
-    let v4072 = v4062 - v4071;
-    let v4073 = v2637 * v4072;
-    let v4074 = v0 * v4046;
-    let v4075 = v2839 - v4074;
-    let v4076 = v1 * v4051;
-    let v4077 = v4075 + v4076;
-    let v4078 = v23 * v3985;
-    let v4079 = v4077 + v4078;
-    let v4080 = v26 * v3989;
-    let v4081 = v4079 - v4080;
-    let v4082 = v4 * v4018;
-    let v4083 = v4081 + v4082;
-    let v4084 = v9 * v4021;
-    let v4085 = v4083 - v4084;
-    let v4086 = v7 * v4085;
-    let v4087 = v2827 + v4086;
-    let v4088 = v1 * v4046;
-    let v4089 = v2844 + v4088;
-    let v4090 = v0 * v4051;
-    let v4091 = v4089 + v4090;
-    let v4092 = v26 * v3985;
-    let v4093 = v4091 + v4092;
-    let v4094 = v23 * v3989;
-    let v4095 = v4093 + v4094;
-    let v4096 = v9 * v4018;
-    let v4097 = v4095 + v4096;
-    let v4098 = v4 * v4021;
-    let v4099 = v4097 + v4098;
+    let v4055 = v4013 + v4022;
+    let v4056 = v4055 + v3258;
+    let v4057 = v4056 + v3439;
+    let v4058 = v4057 + v3620;
+    let v4059 = v4058 + v3800;
+    let v4060 = v4059 + v2785;
+    let v4061 = v4060 + v2786;
+    let v4062 = 0.4318 * v4061;
+    let v4063 = v3916 - v4062;
+    let v4064 = v7 * v4063;
+    let v4065 = v3917 + v4061;
+    let v4066 = 0.0203 * v4065;
+    let v4067 = v2795 + v4066;
+    let v4068 = v6 * v4067;
+    let v4069 = v4064 - v4068;
+    let v4070 = v0 * v4069;
+    let v4071 = v3909 + v4070;
+    let v4072 = v6 * v4063;
+    let v4073 = v3922 + v4072;
+    let v4074 = v7 * v4067;
+    let v4075 = v4073 + v4074;
+    let v4076 = v3923 + v4065;
+    let v4077 = 0.4318 * v4076;
+    let v4078 = v4075 + v4077;
+    let v4079 = v1 * v4078;
+    let v4080 = v4071 + v4079;
+    let v4081 = v4014 + v4025;
+    let v4082 = v4081 + v3293;
+    let v4083 = v4082 + v3474;
+    let v4084 = v4083 + v3655;
+    let v4085 = v4084 + v3835;
+    let v4086 = v4085 + v2816;
+    let v4087 = v4086 + v2817;
+    let v4088 = v3926 + v4087;
+    let v4089 = 0.15005 * v4088;
+    let v4090 = v4080 + v4089;
+    let v4091 = v3 * v4090;
+    let v4092 = v2705 + v4091;
+    let v4093 = 0.15005 * v4065;
+    let v4094 = v3931 - v4093;
+    let v4095 = 0.4318 * v4087;
+    let v4096 = v3936 - v4095;
+    let v4097 = v7 * v4096;
+    let v4098 = 0.0203 * v4088;
+    let v4099 = v2824 + v4098;
     let v4100 = v6 * v4099;
-    let v4101 = v4087 - v4100;
-    let v4102 = v2637 * v4101;
-    let v4103 = v4037 - f_t[0];
-    let v4104 = params[150] * v4103;
-    let v4105 = -v4104;
-    let v4106 = v4073 - f_t[1];
-    let v4107 = params[150] * v4106;
-    let v4108 = -v4107;
-    let v4109 = v4102 - f_t[2];
-    let v4110 = params[150] * v4109;
-    let v4111 = -v4110;
-    let v4112 = v3952 + v2534;
-    let v4113 = v2573 * v4112;
-    let v4114 = v4113 + v2570;
-    let v4115 = v2628 * v4114;
-    let v4116 = v4115 + v2619;
-    let v4117 = v2466 * v4116;
-    let v4118 = v3885 + v4117;
-    let v4119 = v352 * v4118;
-    let v4120 = v4119 + v2960;
-    let v4121 = v396 * v4120;
-    let v4122 = v4121 + v2961;
-    let v4123 = v388 * v4122;
-    let v4124 = v2959 + v4123;
-    let v4125 = v382 * v4124;
-    let v4126 = v2958 + v4125;
-    let v4127 = v376 * v4126;
-    let v4128 = v2957 + v4127;
-    let v4129 = v370 * v4128;
-    let v4130 = v2956 + v4129;
-    let v4131 = v364 * v4130;
-    let v4132 = v2955 + v4131;
-    let v4133 = v394 * v4132;
-    let v4134 = v4133 - v2962;
-    let v4135 = v357 * v4134;
-    let v4136 = v353 * v4135;
-    let v4137 = v2954 + v4136;
-    let v4138 = v354 * v4135;
-    let v4139 = v4138 - v2954;
-    let v4140 = v4137 - v4139;
-    let v4141 = v398 * v4116;
-    let v4142 = v4141 + v2964;
-    let v4143 = v321 * v4142;
-    let v4144 = v2963 + v4143;
-    let v4145 = v2465 * v4142;
-    let v4146 = v3886 + v4145;
-    let v4147 = v320 * v4146;
-    let v4148 = v2968 + v4147;
-    let v4149 = v290 * v4148;
-    let v4150 = v2967 + v4149;
-    let v4151 = v234 * v4150;
-    let v4152 = v2966 + v4151;
-    let v4153 = v401 * v4152;
-    let v4154 = v4153 - v2969;
-    let v4155 = v232 * v4154;
-    let v4156 = v399 * v4155;
-    let v4157 = v2965 + v4156;
-    let v4158 = v215 * v4157;
-    let v4159 = v402 * v4155;
-    let v4160 = v2970 + v4159;
-    let v4161 = v203 * v4160;
-    let v4162 = v4158 + v4161;
-    let v4163 = v403 * v4155;
-    let v4164 = v2971 + v4163;
-    let v4165 = v189 * v4164;
-    let v4166 = v4162 + v4165;
-    let v4167 = v2464 * v4144;
-    let v4168 = v3260 + v4167;
-    let v4169 = v2126 * v4168;
-    let v4170 = v3441 + v4169;
-    let v4171 = v260 * v4150;
-    let v4172 = v2973 + v4171;
-    let v4173 = v406 * v4172;
-    let v4174 = v4173 - v2974;
-    let v4175 = v232 * v4174;
-    let v4176 = v404 * v4175;
-    let v4177 = v2972 + v4176;
-    let v4178 = v215 * v4177;
-    let v4179 = v407 * v4175;
-    let v4180 = v2975 + v4179;
-    let v4181 = v203 * v4180;
-    let v4182 = v4178 + v4181;
-    let v4183 = v408 * v4175;
-    let v4184 = v2976 + v4183;
-    let v4185 = v189 * v4184;
-    let v4186 = v4182 + v4185;
-    let v4187 = v389 * v4120;
-    let v4188 = v4187 + v2978;
-    let v4189 = v154 * v4188;
-    let v4190 = v4189 - v2979;
-    let v4191 = params[145] * v4190;
-    let v4192 = 0.5 * v4191;
-    let v4193 = v409 * v4192;
-    let v4194 = v2977 + v4193;
-    let v4195 = v57 * v4194;
-    let v4196 = v4195 - v2980;
-    let v4197 = v410 * v4192;
-    let v4198 = v2982 + v4197;
-    let v4199 = v56 * v4198;
-    let v4200 = v2981 + v4199;
-    let v4201 = v4196 - v4200;
-    let v4202 = v61 * v4201;
-    let v4203 = v4202 - v2983;
-    let v4204 = v411 * v4192;
-    let v4205 = v2986 + v4204;
-    let v4206 = v58 * v4205;
-    let v4207 = v2985 + v4206;
-    let v4208 = v56 * v4194;
-    let v4209 = v2987 + v4208;
-    let v4210 = v57 * v4198;
-    let v4211 = v4210 - v2988;
-    let v4212 = v4209 + v4211;
-    let v4213 = v59 * v4212;
-    let v4214 = v4213 - v2989;
-    let v4215 = v4207 + v4214;
-    let v4216 = v60 * v4215;
-    let v4217 = v2984 + v4216;
-    let v4218 = v3991 * v497;
-    let v4219 = v412 * v4192;
-    let v4220 = v2990 + v4219;
-    let v4221 = v59 * v4220;
-    let v4222 = v4221 - v2991;
-    let v4223 = v291 * v4146;
-    let v4224 = v2993 + v4223;
-    let v4225 = v415 * v4224;
-    let v4226 = v4225 - v2994;
-    let v4227 = v232 * v4226;
-    let v4228 = v413 * v4227;
-    let v4229 = v2992 + v4228;
-    let v4230 = v217 * v4229;
-    let v4231 = v416 * v4227;
-    let v4232 = v2995 + v4231;
-    let v4233 = v205 * v4232;
-    let v4234 = v4230 + v4233;
-    let v4235 = v417 * v4227;
-    let v4236 = v2996 + v4235;
-    let v4237 = v192 * v4236;
-    let v4238 = v4234 + v4237;
-    let v4239 = v261 * v4148;
-    let v4240 = v2998 + v4239;
-    let v4241 = v420 * v4240;
-    let v4242 = v4241 - v2999;
-    let v4243 = v232 * v4242;
-    let v4244 = v418 * v4243;
-    let v4245 = v2997 + v4244;
-    let v4246 = v217 * v4245;
-    let v4247 = v421 * v4243;
-    let v4248 = v3000 + v4247;
-    let v4249 = v205 * v4248;
-    let v4250 = v4246 + v4249;
-    let v4251 = v422 * v4243;
-    let v4252 = v3001 + v4251;
-    let v4253 = v192 * v4252;
-    let v4254 = v4250 + v4253;
-    let v4255 = v423 * v4192;
-    let v4256 = v3003 + v4255;
-    let v4257 = v57 * v4256;
-    let v4258 = v4257 - v3004;
-    let v4259 = v424 * v4192;
-    let v4260 = v3006 + v4259;
-    let v4261 = v56 * v4260;
-    let v4262 = v3005 + v4261;
-    let v4263 = v4258 - v4262;
-    let v4264 = v58 * v4263;
-    let v4265 = v3002 + v4264;
-    let v4266 = v395 * v4188;
-    let v4267 = v4266 + v3008;
-    let v4268 = v152 * v4267;
-    let v4269 = v425 * v4268;
-    let v4270 = v3007 + v4269;
-    let v4271 = v426 * v4190;
-    let v4272 = v3009 + v4271;
-    let v4273 = v3985 * v510;
-    let v4274 = v3989 * v514;
-    let v4275 = v58 * v4220;
-    let v4276 = v3010 + v4275;
-    let v4277 = v59 * v4263;
-    let v4278 = v4277 - v3011;
-    let v4279 = v4276 + v4278;
-    let v4280 = v61 * v4279;
-    let v4281 = v4280 - v3012;
-    let v4282 = v57 * v4260;
-    let v4283 = v4282 - v3014;
-    let v4284 = v56 * v4256;
-    let v4285 = v3015 + v4284;
-    let v4286 = v4283 + v4285;
-    let v4287 = v60 * v4286;
-    let v4288 = v3013 + v4287;
-    let v4289 = v4281 - v4288;
-    let v4290 = v217 * v4157;
-    let v4291 = v205 * v4160;
-    let v4292 = v4290 + v4291;
-    let v4293 = v192 * v4164;
-    let v4294 = v4292 + v4293;
-    let v4295 = v217 * v4177;
-    let v4296 = v205 * v4180;
-    let v4297 = v4295 + v4296;
-    let v4298 = v192 * v4184;
-    let v4299 = v4297 + v4298;
-    let v4300 = v3985 * v514;
-    let v4301 = v3989 * v510;
-    let v4302 = v4000 * v480;
-    let v4303 = v215 * v4229;
-    let v4304 = v203 * v4232;
-    let v4305 = v4303 + v4304;
-    let v4306 = v189 * v4236;
-    let v4307 = v4305 + v4306;
-    let v4308 = v215 * v4245;
-    let v4309 = v203 * v4248;
-    let v4310 = v4308 + v4309;
-    let v4311 = v189 * v4252;
-    let v4312 = v4310 + v4311;
-    let v4313 = v427 * v4268;
-    let v4314 = v3016 + v4313;
-    let v4315 = v428 * v4190;
-    let v4316 = v3017 + v4315;
-    let v4317 = v4012 * v482;
-    let v4318 = v4034 * v478;
-    let v4319 = v61 * v4286;
-    let v4320 = v4319 - v3018;
-    let v4321 = v60 * v4279;
-    let v4322 = v3019 + v4321;
-    let v4323 = v4023 * v497;
-    let v4324 = v59 * v4205;
-    let v4325 = v4324 - v3020;
-    let v4326 = v58 * v4212;
-    let v4327 = v3021 + v4326;
-    let v4328 = v4018 * v510;
-    let v4329 = v4021 * v514;
-    let v4330 = v60 * v4201;
-    let v4331 = v3022 + v4330;
-    let v4332 = v61 * v4215;
-    let v4333 = v4332 - v3023;
-    let v4334 = v4331 + v4333;
-    let v4335 = v4018 * v514;
-    let v4336 = v4021 * v510;
-    let v4337 = v4032 * v480;
-    let v4338 = v936 + v4190;
-    let v4339 = v3025 * v4338;
-    let v4340 = v4339 / v2634;
-    let v4341 = v3026 * v4338;
-    let v4342 = v4340 + v4341;
-    let v4343 = v4036 * v4342;
-    let v4344 = v359 * v4130;
-    let v4345 = v3028 + v4344;
-    let v4346 = v430 * v4345;
-    let v4347 = v4346 - v3029;
-    let v4348 = v357 * v4347;
-    let v4349 = v360 * v4348;
-    let v4350 = v3027 + v4349;
-    let v4351 = v361 * v4348;
-    let v4352 = v4351 - v3027;
-    let v4353 = v4350 - v4352;
-    let v4354 = v220 * v4157;
-    let v4355 = v208 * v4160;
-    let v4356 = v4354 + v4355;
-    let v4357 = v196 * v4164;
-    let v4358 = v4356 + v4357;
-    let v4359 = v397 * v4118;
-    let v4360 = v4359 + v3033;
-    let v4361 = v338 * v4360;
-    let v4362 = v3032 + v4361;
-    let v4363 = v433 * v4362;
-    let v4364 = v4363 - v3034;
-    let v4365 = v349 * v4364;
-    let v4366 = v431 * v4365;
-    let v4367 = v3031 + v4366;
-    let v4368 = v332 * v4367;
-    let v4369 = v3030 + v4368;
-    let v4370 = v220 * v4177;
-    let v4371 = v208 * v4180;
-    let v4372 = v4370 + v4371;
-    let v4373 = v196 * v4184;
+    let v4101 = v4097 - v4100;
+    let v4102 = v0 * v4101;
+    let v4103 = v4094 + v4102;
+    let v4104 = v6 * v4096;
+    let v4105 = v3939 + v4104;
+    let v4106 = v7 * v4099;
+    let v4107 = v4105 + v4106;
+    let v4108 = v3940 + v4088;
+    let v4109 = 0.4318 * v4108;
+    let v4110 = v4107 + v4109;
+    let v4111 = v1 * v4110;
+    let v4112 = v4103 + v4111;
+    let v4113 = v2 * v4112;
+    let v4114 = v4092 - v4113;
+    let v4115 = v2691 * v4114;
+    let v4116 = v4015 + v4028;
+    let v4117 = v4116 + v3328;
+    let v4118 = v4117 + v3509;
+    let v4119 = v4118 + v3690;
+    let v4120 = v4119 + v3870;
+    let v4121 = v4120 + v2868;
+    let v4122 = v4121 + v2869;
+    let v4123 = 0.4318 * v4122;
+    let v4124 = v3953 + v4123;
+    let v4125 = v6 * v4124;
+    let v4126 = v3946 - v4125;
+    let v4127 = v3954 + v4122;
+    let v4128 = 0.0203 * v4127;
+    let v4129 = v2878 + v4128;
+    let v4130 = v7 * v4129;
+    let v4131 = v4126 + v4130;
+    let v4132 = v3955 + v4127;
+    let v4133 = 0.4318 * v4132;
+    let v4134 = v4131 + v4133;
+    let v4135 = v2 * v4069;
+    let v4136 = v4134 + v4135;
+    let v4137 = v3 * v4101;
+    let v4138 = v4136 + v4137;
+    let v4139 = v1 * v4138;
+    let v4140 = v2833 + v4139;
+    let v4141 = v7 * v4124;
+    let v4142 = v4141 - v2881;
+    let v4143 = v6 * v4129;
+    let v4144 = v4142 + v4143;
+    let v4145 = v2 * v4078;
+    let v4146 = v4144 + v4145;
+    let v4147 = v3 * v4110;
+    let v4148 = v4146 + v4147;
+    let v4149 = v0 * v4148;
+    let v4150 = v4140 - v4149;
+    let v4151 = v2691 * v4150;
+    let v4152 = v0 * v4124;
+    let v4153 = v2902 - v4152;
+    let v4154 = v1 * v4129;
+    let v4155 = v4153 + v4154;
+    let v4156 = v23 * v4063;
+    let v4157 = v4155 + v4156;
+    let v4158 = v26 * v4067;
+    let v4159 = v4157 - v4158;
+    let v4160 = v4 * v4096;
+    let v4161 = v4159 + v4160;
+    let v4162 = v9 * v4099;
+    let v4163 = v4161 - v4162;
+    let v4164 = v7 * v4163;
+    let v4165 = v2890 + v4164;
+    let v4166 = v1 * v4124;
+    let v4167 = v2907 + v4166;
+    let v4168 = v0 * v4129;
+    let v4169 = v4167 + v4168;
+    let v4170 = v26 * v4063;
+    let v4171 = v4169 + v4170;
+    let v4172 = v23 * v4067;
+    let v4173 = v4171 + v4172;
+    let v4174 = v9 * v4096;
+    let v4175 = v4173 + v4174;
+    let v4176 = v4 * v4099;
+    let v4177 = v4175 + v4176;
+    let v4178 = v6 * v4177;
+    let v4179 = v4165 - v4178;
+    let v4180 = v2691 * v4179;
+    let v4181 = v4115 - f_t[0];
+    let v4182 = params[168] * v4181;
+    let v4183 = -v4182;
+    let v4184 = v4151 - f_t[1];
+    let v4185 = params[168] * v4184;
+    let v4186 = -v4185;
+    let v4187 = v4180 - f_t[2];
+    let v4188 = params[168] * v4187;
+    let v4189 = -v4188;
+    let v4190 = v4030 + v2588;
+    let v4191 = v2627 * v4190;
+    let v4192 = v4191 + v2624;
+    let v4193 = v2682 * v4192;
+    let v4194 = v4193 + v2673;
+    let v4195 = v2520 * v4194;
+    let v4196 = v3963 + v4195;
+    let v4197 = v376 * v4196;
+    let v4198 = v4197 + v3032;
+    let v4199 = v420 * v4198;
+    let v4200 = v4199 + v3033;
+    let v4201 = v412 * v4200;
+    let v4202 = v3031 + v4201;
+    let v4203 = v406 * v4202;
+    let v4204 = v3030 + v4203;
+    let v4205 = v400 * v4204;
+    let v4206 = v3029 + v4205;
+    let v4207 = v394 * v4206;
+    let v4208 = v3028 + v4207;
+    let v4209 = v388 * v4208;
+    let v4210 = v3027 + v4209;
+    let v4211 = v418 * v4210;
+    let v4212 = v4211 - v3034;
+    let v4213 = v381 * v4212;
+    let v4214 = v377 * v4213;
+    let v4215 = v3026 + v4214;
+    let v4216 = v378 * v4213;
+    let v4217 = v4216 - v3026;
+    let v4218 = v4215 - v4217;
+    let v4219 = v413 * v4198;
+    let v4220 = v4219 + v3036;
+    let v4221 = v178 * v4220;
+    let v4222 = v4221 - v3037;
+    let v4223 = params[153] * v4222;
+    let v4224 = v421 * v4223;
+    let v4225 = v3035 + v4224;
+    let v4226 = v4218 + v4225;
+    let v4227 = v423 * v4194;
+    let v4228 = v4227 + v3039;
+    let v4229 = v345 * v4228;
+    let v4230 = v3038 + v4229;
+    let v4231 = v2519 * v4228;
+    let v4232 = v3964 + v4231;
+    let v4233 = v344 * v4232;
+    let v4234 = v3043 + v4233;
+    let v4235 = v314 * v4234;
+    let v4236 = v3042 + v4235;
+    let v4237 = v258 * v4236;
+    let v4238 = v3041 + v4237;
+    let v4239 = v426 * v4238;
+    let v4240 = v4239 - v3044;
+    let v4241 = v256 * v4240;
+    let v4242 = v424 * v4241;
+    let v4243 = v3040 + v4242;
+    let v4244 = v239 * v4243;
+    let v4245 = v427 * v4241;
+    let v4246 = v3045 + v4245;
+    let v4247 = v227 * v4246;
+    let v4248 = v4244 + v4247;
+    let v4249 = v428 * v4241;
+    let v4250 = v3046 + v4249;
+    let v4251 = v213 * v4250;
+    let v4252 = v4248 + v4251;
+    let v4253 = v2518 * v4230;
+    let v4254 = v3338 + v4253;
+    let v4255 = v2180 * v4254;
+    let v4256 = v3519 + v4255;
+    let v4257 = v284 * v4236;
+    let v4258 = v3048 + v4257;
+    let v4259 = v431 * v4258;
+    let v4260 = v4259 - v3049;
+    let v4261 = v256 * v4260;
+    let v4262 = v429 * v4261;
+    let v4263 = v3047 + v4262;
+    let v4264 = v239 * v4263;
+    let v4265 = v432 * v4261;
+    let v4266 = v3050 + v4265;
+    let v4267 = v227 * v4266;
+    let v4268 = v4264 + v4267;
+    let v4269 = v433 * v4261;
+    let v4270 = v3051 + v4269;
+    let v4271 = v213 * v4270;
+    let v4272 = v4268 + v4271;
+    let v4273 = params[145] * v4222;
+    let v4274 = 0.5 * v4273;
+    let v4275 = v434 * v4274;
+    let v4276 = v3052 + v4275;
+    let v4277 = v57 * v4276;
+    let v4278 = v4277 - v3053;
+    let v4279 = v435 * v4274;
+    let v4280 = v3055 + v4279;
+    let v4281 = v56 * v4280;
+    let v4282 = v3054 + v4281;
+    let v4283 = v4278 - v4282;
+    let v4284 = v61 * v4283;
+    let v4285 = v4284 - v3056;
+    let v4286 = v436 * v4274;
+    let v4287 = v3059 + v4286;
+    let v4288 = v58 * v4287;
+    let v4289 = v3058 + v4288;
+    let v4290 = v56 * v4276;
+    let v4291 = v3060 + v4290;
+    let v4292 = v57 * v4280;
+    let v4293 = v4292 - v3061;
+    let v4294 = v4291 + v4293;
+    let v4295 = v59 * v4294;
+    let v4296 = v4295 - v3062;
+    let v4297 = v4289 + v4296;
+    let v4298 = v60 * v4297;
+    let v4299 = v3057 + v4298;
+    let v4300 = v4069 * v527;
+    let v4301 = v437 * v4274;
+    let v4302 = v3063 + v4301;
+    let v4303 = v59 * v4302;
+    let v4304 = v4303 - v3064;
+    let v4305 = v315 * v4232;
+    let v4306 = v3066 + v4305;
+    let v4307 = v440 * v4306;
+    let v4308 = v4307 - v3067;
+    let v4309 = v256 * v4308;
+    let v4310 = v438 * v4309;
+    let v4311 = v3065 + v4310;
+    let v4312 = v241 * v4311;
+    let v4313 = v441 * v4309;
+    let v4314 = v3068 + v4313;
+    let v4315 = v229 * v4314;
+    let v4316 = v4312 + v4315;
+    let v4317 = v442 * v4309;
+    let v4318 = v3069 + v4317;
+    let v4319 = v216 * v4318;
+    let v4320 = v4316 + v4319;
+    let v4321 = v285 * v4234;
+    let v4322 = v3071 + v4321;
+    let v4323 = v445 * v4322;
+    let v4324 = v4323 - v3072;
+    let v4325 = v256 * v4324;
+    let v4326 = v443 * v4325;
+    let v4327 = v3070 + v4326;
+    let v4328 = v241 * v4327;
+    let v4329 = v446 * v4325;
+    let v4330 = v3073 + v4329;
+    let v4331 = v229 * v4330;
+    let v4332 = v4328 + v4331;
+    let v4333 = v447 * v4325;
+    let v4334 = v3074 + v4333;
+    let v4335 = v216 * v4334;
+    let v4336 = v4332 + v4335;
+    let v4337 = v448 * v4274;
+    let v4338 = v3076 + v4337;
+    let v4339 = v57 * v4338;
+    let v4340 = v4339 - v3077;
+    let v4341 = v449 * v4274;
+    let v4342 = v3079 + v4341;
+    let v4343 = v56 * v4342;
+    let v4344 = v3078 + v4343;
+    let v4345 = v4340 - v4344;
+    let v4346 = v58 * v4345;
+    let v4347 = v3075 + v4346;
+    let v4348 = v419 * v4220;
+    let v4349 = v4348 + v3081;
+    let v4350 = v176 * v4349;
+    let v4351 = v450 * v4350;
+    let v4352 = v3080 + v4351;
+    let v4353 = v451 * v4222;
+    let v4354 = v3082 + v4353;
+    let v4355 = v4063 * v540;
+    let v4356 = v4067 * v544;
+    let v4357 = v58 * v4302;
+    let v4358 = v3083 + v4357;
+    let v4359 = v59 * v4345;
+    let v4360 = v4359 - v3084;
+    let v4361 = v4358 + v4360;
+    let v4362 = v61 * v4361;
+    let v4363 = v4362 - v3085;
+    let v4364 = v57 * v4342;
+    let v4365 = v4364 - v3087;
+    let v4366 = v56 * v4338;
+    let v4367 = v3088 + v4366;
+    let v4368 = v4365 + v4367;
+    let v4369 = v60 * v4368;
+    let v4370 = v3086 + v4369;
+    let v4371 = v4363 - v4370;
+    let v4372 = v241 * v4243;
+    let v4373 = v229 * v4246;
     let v4374 = v4372 + v4373;
-    let v4375 = v4046 * v514;
-    let v4376 = v220 * v4229;
-    let v4377 = v208 * v4232;
-    let v4378 = v4376 + v4377;
-    let v4379 = v196 * v4236;
-    let v4380 = v4378 + v4379;
-    let v4381 = v220 * v4245;
-    let v4382 = v208 * v4248;
-    let v4383 = v4381 + v4382;
-    let v4384 = v196 * v4252;
-    let v4385 = v4383 + v4384;
-    let v4386 = v434 * v4192;
-    let v4387 = v3035 + v4386;
-    let v4388 = v59 * v4387;
-    let v4389 = v4388 - v3036;
-    let v4390 = v435 * v4192;
-    let v4391 = v3039 + v4390;
-    let v4392 = v56 * v4391;
-    let v4393 = v3038 + v4392;
-    let v4394 = v436 * v4192;
-    let v4395 = v3040 + v4394;
-    let v4396 = v57 * v4395;
-    let v4397 = v4396 - v3041;
-    let v4398 = v4393 + v4397;
-    let v4399 = v58 * v4398;
-    let v4400 = v3037 + v4399;
-    let v4401 = v437 * v4268;
-    let v4402 = v3042 + v4401;
-    let v4403 = v438 * v4190;
-    let v4404 = v3043 + v4403;
-    let v4405 = v57 * v4391;
-    let v4406 = v4405 - v3045;
-    let v4407 = v56 * v4395;
-    let v4408 = v3046 + v4407;
-    let v4409 = v4406 - v4408;
-    let v4410 = v60 * v4409;
-    let v4411 = v3044 + v4410;
-    let v4412 = v59 * v4398;
-    let v4413 = v4412 - v3047;
-    let v4414 = v58 * v4387;
-    let v4415 = v3048 + v4414;
-    let v4416 = v4413 - v4415;
-    let v4417 = v61 * v4416;
-    let v4418 = v4417 - v3049;
-    let v4419 = v4411 + v4418;
-    let v4420 = v4051 * v510;
-    let v4421 = v3991 * v478;
-    let v4422 = v4023 * v482;
-    let v4423 = v4060 * v480;
-    let v4424 = v4070 * v497;
-    let v4425 = v4046 * v510;
-    let v4426 = v342 * v4367;
-    let v4427 = v3050 + v4426;
-    let v4428 = 0.4318 * v4367;
-    let v4429 = v4427 + v4428;
-    let v4430 = v4051 * v514;
-    let v4431 = v4000 * v478;
-    let v4432 = v4032 * v482;
-    let v4433 = v4072 * v4342;
-    let v4434 = v365 * v4128;
-    let v4435 = v3052 + v4434;
-    let v4436 = v440 * v4435;
-    let v4437 = v4436 - v3053;
-    let v4438 = v357 * v4437;
-    let v4439 = v366 * v4438;
-    let v4440 = v3051 + v4439;
-    let v4441 = v367 * v4438;
-    let v4442 = v4441 - v3051;
-    let v4443 = v4440 - v4442;
-    let v4444 = v0 * v4367;
-    let v4445 = v3054 + v4444;
-    let v4446 = 0.0203 * v4445;
-    let v4447 = v1 * v4367;
-    let v4448 = v4447 - v3055;
-    let v4449 = (-0.4318) * v4448;
-    let v4450 = v4446 - v4449;
-    let v4451 = v351 * v4360;
-    let v4452 = v3058 + v4451;
-    let v4453 = v329 * v4452;
-    let v4454 = v3057 + v4453;
-    let v4455 = v443 * v4454;
-    let v4456 = v4455 - v3059;
-    let v4457 = v335 * v4456;
-    let v4458 = v441 * v4457;
-    let v4459 = v3056 + v4458;
-    let v4460 = 0.0203 * v4459;
-    let v4461 = v4450 - v4460;
-    let v4462 = v4046 * v497;
-    let v4463 = v4051 * v480;
-    let v4464 = v3985 * v491;
-    let v4465 = v3989 * v540;
-    let v4466 = v4018 * v484;
-    let v4467 = v4021 * v518;
-    let v4468 = v4085 * v510;
-    let v4469 = v4099 * v514;
-    let v4470 = 0.4318 * v4445;
-    let v4471 = 0.0203 * v4448;
-    let v4472 = v4470 - v4471;
-    let v4473 = 0.4318 * v4459;
-    let v4474 = v4472 - v4473;
-    let v4475 = v4046 * v480;
-    let v4476 = v4051 * v497;
-    let v4477 = v3985 * v540;
-    let v4478 = v3989 * v491;
-    let v4479 = v4018 * v518;
-    let v4480 = v4021 * v484;
-    let v4481 = v4101 * v4342;
-    let v4482 = v371 * v4126;
-    let v4483 = v3061 + v4482;
-    let v4484 = v445 * v4483;
-    let v4485 = v4484 - v3062;
-    let v4486 = v357 * v4485;
-    let v4487 = v372 * v4486;
-    let v4488 = v3060 + v4487;
-    let v4489 = v373 * v4486;
-    let v4490 = v4489 - v3060;
-    let v4491 = v4488 - v4490;
-    let v4492 = v45 * v4409;
-    let v4493 = v3063 + v4492;
-    let v4494 = v28 * v4286;
-    let v4495 = v3064 + v4494;
-    let v4496 = v4493 - v4495;
-    let v4497 = v3 * v4279;
-    let v4498 = v4497 - v3065;
-    let v4499 = v4496 + v4498;
-    let v4500 = v11 * v4201;
-    let v4501 = v4500 - v3066;
-    let v4502 = v4499 + v4501;
-    let v4503 = v2 * v4215;
-    let v4504 = v3067 + v4503;
-    let v4505 = v4502 - v4504;
-    let v4506 = v61 * v4505;
-    let v4507 = v4506 - v3068;
-    let v4508 = v4491 + v4507;
-    let v4509 = v45 * v4416;
-    let v4510 = v3070 + v4509;
-    let v4511 = v3 * v4286;
-    let v4512 = v4511 - v3071;
-    let v4513 = v4510 + v4512;
-    let v4514 = v28 * v4279;
-    let v4515 = v3072 + v4514;
-    let v4516 = v4513 + v4515;
-    let v4517 = v2 * v4201;
-    let v4518 = v3073 + v4517;
-    let v4519 = v4516 + v4518;
-    let v4520 = v11 * v4215;
-    let v4521 = v4520 - v3074;
-    let v4522 = v4519 + v4521;
-    let v4523 = v60 * v4522;
-    let v4524 = v3069 + v4523;
-    let v4525 = v4508 - v4524;
-    let v4526 = v2637 * v4525;
-    let v4527 = v2872 * v4342;
-    let v4528 = v4526 - v4527;
-    let v4529 = params[150] * v4528;
-    let v4530 = -v4529;
-    let v4531 = v377 * v4124;
-    let v4532 = v3076 + v4531;
-    let v4533 = v447 * v4532;
-    let v4534 = v4533 - v3077;
-    let v4535 = v357 * v4534;
-    let v4536 = v378 * v4535;
-    let v4537 = v3075 + v4536;
-    let v4538 = v379 * v4535;
-    let v4539 = v4538 - v3075;
-    let v4540 = v4537 - v4539;
-    let v4541 = v78 * v4220;
-    let v4542 = v3078 + v4541;
-    let v4543 = v91 * v4387;
-    let v4544 = v3079 + v4543;
-    let v4545 = v4542 - v4544;
-    let v4546 = v64 * v4205;
-    let v4547 = v4546 - v3080;
-    let v4548 = v4545 + v4547;
-    let v4549 = v50 * v4398;
-    let v4550 = v4549 - v3081;
-    let v4551 = v4548 + v4550;
-    let v4552 = v35 * v4263;
-    let v4553 = v3082 + v4552;
-    let v4554 = v4551 - v4553;
-    let v4555 = v18 * v4212;
-    let v4556 = v3083 + v4555;
-    let v4557 = v4554 - v4556;
-    let v4558 = v59 * v4557;
-    let v4559 = v4558 - v3084;
-    let v4560 = v4540 + v4559;
-    let v4561 = v50 * v4387;
-    let v4562 = v4561 - v3086;
-    let v4563 = v337 * v4452;
-    let v4564 = v3088 + v4563;
-    let v4565 = v450 * v4564;
-    let v4566 = v4565 - v3089;
-    let v4567 = v327 * v4566;
-    let v4568 = v448 * v4567;
-    let v4569 = v3087 + v4568;
-    let v4570 = v4562 + v4569;
-    let v4571 = v35 * v4220;
-    let v4572 = v3090 + v4571;
-    let v4573 = v4570 + v4572;
-    let v4574 = v18 * v4205;
-    let v4575 = v3091 + v4574;
-    let v4576 = v4573 + v4575;
-    let v4577 = v91 * v4398;
-    let v4578 = v3092 + v4577;
-    let v4579 = v4576 + v4578;
-    let v4580 = v78 * v4263;
-    let v4581 = v3093 + v4580;
-    let v4582 = v4579 + v4581;
-    let v4583 = v64 * v4212;
-    let v4584 = v4583 - v3094;
-    let v4585 = v4582 + v4584;
-    let v4586 = v58 * v4585;
-    let v4587 = v3085 + v4586;
-    let v4588 = v4560 - v4587;
-    let v4589 = v2637 * v4588;
-    let v4590 = v2910 * v4342;
-    let v4591 = v4589 - v4590;
-    let v4592 = params[150] * v4591;
-    let v4593 = -v4592;
-    let v4594 = v383 * v4122;
-    let v4595 = v3096 + v4594;
-    let v4596 = v452 * v4595;
-    let v4597 = v4596 - v3097;
-    let v4598 = v357 * v4597;
-    let v4599 = v384 * v4598;
-    let v4600 = v3095 + v4599;
-    let v4601 = v385 * v4598;
-    let v4602 = v4601 - v3095;
-    let v4603 = v4600 - v4602;
-    let v4604 = v94 * v4391;
-    let v4605 = v3098 + v4604;
-    let v4606 = v81 * v4260;
-    let v4607 = v3099 + v4606;
-    let v4608 = v4605 - v4607;
-    let v4609 = v67 * v4194;
-    let v4610 = v4609 - v3100;
-    let v4611 = v4608 + v4610;
-    let v4612 = v96 * v4395;
-    let v4613 = v3101 + v4612;
-    let v4614 = v4611 - v4613;
-    let v4615 = v85 * v4256;
-    let v4616 = v4615 - v3102;
-    let v4617 = v4614 + v4616;
-    let v4618 = v71 * v4198;
-    let v4619 = v3103 + v4618;
-    let v4620 = v4617 - v4619;
-    let v4621 = v57 * v4620;
-    let v4622 = v4621 - v3104;
-    let v4623 = v4603 + v4622;
-    let v4624 = v96 * v4391;
-    let v4625 = v3106 + v4624;
-    let v4626 = v85 * v4260;
-    let v4627 = v4626 - v3107;
-    let v4628 = v4625 + v4627;
-    let v4629 = v71 * v4194;
-    let v4630 = v3108 + v4629;
-    let v4631 = v4628 + v4630;
-    let v4632 = v94 * v4395;
-    let v4633 = v3109 + v4632;
-    let v4634 = v4631 + v4633;
-    let v4635 = v81 * v4256;
-    let v4636 = v3110 + v4635;
-    let v4637 = v4634 + v4636;
-    let v4638 = v67 * v4198;
-    let v4639 = v4638 - v3111;
-    let v4640 = v4637 + v4639;
-    let v4641 = v56 * v4640;
-    let v4642 = v3105 + v4641;
-    let v4643 = v4623 - v4642;
-    let v4644 = v2637 * v4643;
-    let v4645 = v2943 * v4342;
-    let v4646 = v4644 - v4645;
-    let v4647 = params[150] * v4646;
-    let v4648 = -v4647;
+    let v4375 = v216 * v4250;
+    let v4376 = v4374 + v4375;
+    let v4377 = v241 * v4263;
+    let v4378 = v229 * v4266;
+    let v4379 = v4377 + v4378;
+    let v4380 = v216 * v4270;
+    let v4381 = v4379 + v4380;
+    let v4382 = v4063 * v544;
+    let v4383 = v4067 * v540;
+    let v4384 = v4078 * v510;
+    let v4385 = v239 * v4311;
+    let v4386 = v227 * v4314;
+    let v4387 = v4385 + v4386;
+    let v4388 = v213 * v4318;
+    let v4389 = v4387 + v4388;
+    let v4390 = v239 * v4327;
+    let v4391 = v227 * v4330;
+    let v4392 = v4390 + v4391;
+    let v4393 = v213 * v4334;
+    let v4394 = v4392 + v4393;
+    let v4395 = v452 * v4350;
+    let v4396 = v3089 + v4395;
+    let v4397 = v453 * v4222;
+    let v4398 = v3090 + v4397;
+    let v4399 = v4090 * v512;
+    let v4400 = v4112 * v508;
+    let v4401 = v61 * v4368;
+    let v4402 = v4401 - v3091;
+    let v4403 = v60 * v4361;
+    let v4404 = v3092 + v4403;
+    let v4405 = v4101 * v527;
+    let v4406 = v59 * v4287;
+    let v4407 = v4406 - v3093;
+    let v4408 = v58 * v4294;
+    let v4409 = v3094 + v4408;
+    let v4410 = v4096 * v540;
+    let v4411 = v4099 * v544;
+    let v4412 = v60 * v4283;
+    let v4413 = v3095 + v4412;
+    let v4414 = v61 * v4297;
+    let v4415 = v4414 - v3096;
+    let v4416 = v4413 + v4415;
+    let v4417 = v4096 * v544;
+    let v4418 = v4099 * v540;
+    let v4419 = v4110 * v510;
+    let v4420 = v985 + v4222;
+    let v4421 = v3098 * v4420;
+    let v4422 = v4421 / v2688;
+    let v4423 = v3099 * v4420;
+    let v4424 = v4422 + v4423;
+    let v4425 = v4114 * v4424;
+    let v4426 = v383 * v4208;
+    let v4427 = v3101 + v4426;
+    let v4428 = v455 * v4427;
+    let v4429 = v4428 - v3102;
+    let v4430 = v381 * v4429;
+    let v4431 = v384 * v4430;
+    let v4432 = v3100 + v4431;
+    let v4433 = v385 * v4430;
+    let v4434 = v4433 - v3100;
+    let v4435 = v4432 - v4434;
+    let v4436 = params[154] * v4222;
+    let v4437 = v456 * v4436;
+    let v4438 = v3103 + v4437;
+    let v4439 = v4435 + v4438;
+    let v4440 = v244 * v4243;
+    let v4441 = v232 * v4246;
+    let v4442 = v4440 + v4441;
+    let v4443 = v220 * v4250;
+    let v4444 = v4442 + v4443;
+    let v4445 = v422 * v4196;
+    let v4446 = v4445 + v3107;
+    let v4447 = v362 * v4446;
+    let v4448 = v3106 + v4447;
+    let v4449 = v459 * v4448;
+    let v4450 = v4449 - v3108;
+    let v4451 = v373 * v4450;
+    let v4452 = v457 * v4451;
+    let v4453 = v3105 + v4452;
+    let v4454 = v356 * v4453;
+    let v4455 = v3104 + v4454;
+    let v4456 = v244 * v4263;
+    let v4457 = v232 * v4266;
+    let v4458 = v4456 + v4457;
+    let v4459 = v220 * v4270;
+    let v4460 = v4458 + v4459;
+    let v4461 = v4124 * v544;
+    let v4462 = v244 * v4311;
+    let v4463 = v232 * v4314;
+    let v4464 = v4462 + v4463;
+    let v4465 = v220 * v4318;
+    let v4466 = v4464 + v4465;
+    let v4467 = v244 * v4327;
+    let v4468 = v232 * v4330;
+    let v4469 = v4467 + v4468;
+    let v4470 = v220 * v4334;
+    let v4471 = v4469 + v4470;
+    let v4472 = v460 * v4274;
+    let v4473 = v3109 + v4472;
+    let v4474 = v59 * v4473;
+    let v4475 = v4474 - v3110;
+    let v4476 = v461 * v4274;
+    let v4477 = v3113 + v4476;
+    let v4478 = v56 * v4477;
+    let v4479 = v3112 + v4478;
+    let v4480 = v462 * v4274;
+    let v4481 = v3114 + v4480;
+    let v4482 = v57 * v4481;
+    let v4483 = v4482 - v3115;
+    let v4484 = v4479 + v4483;
+    let v4485 = v58 * v4484;
+    let v4486 = v3111 + v4485;
+    let v4487 = v463 * v4350;
+    let v4488 = v3116 + v4487;
+    let v4489 = v464 * v4222;
+    let v4490 = v3117 + v4489;
+    let v4491 = v57 * v4477;
+    let v4492 = v4491 - v3119;
+    let v4493 = v56 * v4481;
+    let v4494 = v3120 + v4493;
+    let v4495 = v4492 - v4494;
+    let v4496 = v60 * v4495;
+    let v4497 = v3118 + v4496;
+    let v4498 = v59 * v4484;
+    let v4499 = v4498 - v3121;
+    let v4500 = v58 * v4473;
+    let v4501 = v3122 + v4500;
+    let v4502 = v4499 - v4501;
+    let v4503 = v61 * v4502;
+    let v4504 = v4503 - v3123;
+    let v4505 = v4497 + v4504;
+    let v4506 = v4129 * v540;
+    let v4507 = v4069 * v508;
+    let v4508 = v4101 * v512;
+    let v4509 = v4138 * v510;
+    let v4510 = v4148 * v527;
+    let v4511 = v4124 * v540;
+    let v4512 = v366 * v4453;
+    let v4513 = v3124 + v4512;
+    let v4514 = 0.4318 * v4453;
+    let v4515 = v4513 + v4514;
+    let v4516 = v4129 * v544;
+    let v4517 = v4078 * v508;
+    let v4518 = v4110 * v512;
+    let v4519 = v4150 * v4424;
+    let v4520 = v389 * v4206;
+    let v4521 = v3126 + v4520;
+    let v4522 = v466 * v4521;
+    let v4523 = v4522 - v3127;
+    let v4524 = v381 * v4523;
+    let v4525 = v390 * v4524;
+    let v4526 = v3125 + v4525;
+    let v4527 = v391 * v4524;
+    let v4528 = v4527 - v3125;
+    let v4529 = v4526 - v4528;
+    let v4530 = params[155] * v4222;
+    let v4531 = v467 * v4530;
+    let v4532 = v3128 + v4531;
+    let v4533 = v4529 + v4532;
+    let v4534 = v0 * v4453;
+    let v4535 = v3129 + v4534;
+    let v4536 = 0.0203 * v4535;
+    let v4537 = v1 * v4453;
+    let v4538 = v4537 - v3130;
+    let v4539 = (-0.4318) * v4538;
+    let v4540 = v4536 - v4539;
+    let v4541 = v375 * v4446;
+    let v4542 = v3133 + v4541;
+    let v4543 = v353 * v4542;
+    let v4544 = v3132 + v4543;
+    let v4545 = v470 * v4544;
+    let v4546 = v4545 - v3134;
+    let v4547 = v359 * v4546;
+    let v4548 = v468 * v4547;
+    let v4549 = v3131 + v4548;
+    let v4550 = 0.0203 * v4549;
+    let v4551 = v4540 - v4550;
+    let v4552 = v4124 * v527;
+    let v4553 = v4129 * v510;
+    let v4554 = v4063 * v521;
+    let v4555 = v4067 * v570;
+    let v4556 = v4096 * v514;
+    let v4557 = v4099 * v548;
+    let v4558 = v4163 * v540;
+    let v4559 = v4177 * v544;
+    let v4560 = 0.4318 * v4535;
+    let v4561 = 0.0203 * v4538;
+    let v4562 = v4560 - v4561;
+    let v4563 = 0.4318 * v4549;
+    let v4564 = v4562 - v4563;
+    let v4565 = v4124 * v510;
+    let v4566 = v4129 * v527;
+    let v4567 = v4063 * v570;
+    let v4568 = v4067 * v521;
+    let v4569 = v4096 * v548;
+    let v4570 = v4099 * v514;
+    let v4571 = v4179 * v4424;
+    let v4572 = v395 * v4204;
+    let v4573 = v3136 + v4572;
+    let v4574 = v472 * v4573;
+    let v4575 = v4574 - v3137;
+    let v4576 = v381 * v4575;
+    let v4577 = v396 * v4576;
+    let v4578 = v3135 + v4577;
+    let v4579 = v397 * v4576;
+    let v4580 = v4579 - v3135;
+    let v4581 = v4578 - v4580;
+    let v4582 = params[156] * v4222;
+    let v4583 = v473 * v4582;
+    let v4584 = v3138 + v4583;
+    let v4585 = v4581 + v4584;
+    let v4586 = v45 * v4495;
+    let v4587 = v3139 + v4586;
+    let v4588 = v28 * v4368;
+    let v4589 = v3140 + v4588;
+    let v4590 = v4587 - v4589;
+    let v4591 = v3 * v4361;
+    let v4592 = v4591 - v3141;
+    let v4593 = v4590 + v4592;
+    let v4594 = v11 * v4283;
+    let v4595 = v4594 - v3142;
+    let v4596 = v4593 + v4595;
+    let v4597 = v2 * v4297;
+    let v4598 = v3143 + v4597;
+    let v4599 = v4596 - v4598;
+    let v4600 = v61 * v4599;
+    let v4601 = v4600 - v3144;
+    let v4602 = v4585 + v4601;
+    let v4603 = v45 * v4502;
+    let v4604 = v3146 + v4603;
+    let v4605 = v3 * v4368;
+    let v4606 = v4605 - v3147;
+    let v4607 = v4604 + v4606;
+    let v4608 = v28 * v4361;
+    let v4609 = v3148 + v4608;
+    let v4610 = v4607 + v4609;
+    let v4611 = v2 * v4283;
+    let v4612 = v3149 + v4611;
+    let v4613 = v4610 + v4612;
+    let v4614 = v11 * v4297;
+    let v4615 = v4614 - v3150;
+    let v4616 = v4613 + v4615;
+    let v4617 = v60 * v4616;
+    let v4618 = v3145 + v4617;
+    let v4619 = v4602 - v4618;
+    let v4620 = v2691 * v4619;
+    let v4621 = v2938 * v4424;
+    let v4622 = v4620 - v4621;
+    let v4623 = params[168] * v4622;
+    let v4624 = -v4623;
+    let v4625 = v401 * v4202;
+    let v4626 = v3152 + v4625;
+    let v4627 = v475 * v4626;
+    let v4628 = v4627 - v3153;
+    let v4629 = v381 * v4628;
+    let v4630 = v402 * v4629;
+    let v4631 = v3151 + v4630;
+    let v4632 = v403 * v4629;
+    let v4633 = v4632 - v3151;
+    let v4634 = v4631 - v4633;
+    let v4635 = params[157] * v4222;
+    let v4636 = v476 * v4635;
+    let v4637 = v3154 + v4636;
+    let v4638 = v4634 + v4637;
+    let v4639 = v78 * v4302;
+    let v4640 = v3155 + v4639;
+    let v4641 = v91 * v4473;
+    let v4642 = v3156 + v4641;
+    let v4643 = v4640 - v4642;
+    let v4644 = v64 * v4287;
+    let v4645 = v4644 - v3157;
+    let v4646 = v4643 + v4645;
+    let v4647 = v50 * v4484;
+    let v4648 = v4647 - v3158;
+    let v4649 = v4646 + v4648;
+    let v4650 = v35 * v4345;
+    let v4651 = v3159 + v4650;
+    let v4652 = v4649 - v4651;
+    let v4653 = v18 * v4294;
+    let v4654 = v3160 + v4653;
+    let v4655 = v4652 - v4654;
+    let v4656 = v59 * v4655;
+    let v4657 = v4656 - v3161;
+    let v4658 = v4638 + v4657;
+    let v4659 = v50 * v4473;
+    let v4660 = v4659 - v3163;
+    let v4661 = v361 * v4542;
+    let v4662 = v3165 + v4661;
+    let v4663 = v479 * v4662;
+    let v4664 = v4663 - v3166;
+    let v4665 = v351 * v4664;
+    let v4666 = v477 * v4665;
+    let v4667 = v3164 + v4666;
+    let v4668 = v4660 + v4667;
+    let v4669 = v35 * v4302;
+    let v4670 = v3167 + v4669;
+    let v4671 = v4668 + v4670;
+    let v4672 = v18 * v4287;
+    let v4673 = v3168 + v4672;
+    let v4674 = v4671 + v4673;
+    let v4675 = v91 * v4484;
+    let v4676 = v3169 + v4675;
+    let v4677 = v4674 + v4676;
+    let v4678 = v78 * v4345;
+    let v4679 = v3170 + v4678;
+    let v4680 = v4677 + v4679;
+    let v4681 = v64 * v4294;
+    let v4682 = v4681 - v3171;
+    let v4683 = v4680 + v4682;
+    let v4684 = v58 * v4683;
+    let v4685 = v3162 + v4684;
+    let v4686 = v4658 - v4685;
+    let v4687 = v2691 * v4686;
+    let v4688 = v2979 * v4424;
+    let v4689 = v4687 - v4688;
+    let v4690 = params[168] * v4689;
+    let v4691 = -v4690;
+    let v4692 = v407 * v4200;
+    let v4693 = v3173 + v4692;
+    let v4694 = v481 * v4693;
+    let v4695 = v4694 - v3174;
+    let v4696 = v381 * v4695;
+    let v4697 = v408 * v4696;
+    let v4698 = v3172 + v4697;
+    let v4699 = v409 * v4696;
+    let v4700 = v4699 - v3172;
+    let v4701 = v4698 - v4700;
+    let v4702 = params[158] * v4222;
+    let v4703 = v482 * v4702;
+    let v4704 = v3175 + v4703;
+    let v4705 = v4701 + v4704;
+    let v4706 = v94 * v4477;
+    let v4707 = v3176 + v4706;
+    let v4708 = v81 * v4342;
+    let v4709 = v3177 + v4708;
+    let v4710 = v4707 - v4709;
+    let v4711 = v67 * v4276;
+    let v4712 = v4711 - v3178;
+    let v4713 = v4710 + v4712;
+    let v4714 = v96 * v4481;
+    let v4715 = v3179 + v4714;
+    let v4716 = v4713 - v4715;
+    let v4717 = v85 * v4338;
+    let v4718 = v4717 - v3180;
+    let v4719 = v4716 + v4718;
+    let v4720 = v71 * v4280;
+    let v4721 = v3181 + v4720;
+    let v4722 = v4719 - v4721;
+    let v4723 = v57 * v4722;
+    let v4724 = v4723 - v3182;
+    let v4725 = v4705 + v4724;
+    let v4726 = v96 * v4477;
+    let v4727 = v3184 + v4726;
+    let v4728 = v85 * v4342;
+    let v4729 = v4728 - v3185;
+    let v4730 = v4727 + v4729;
+    let v4731 = v71 * v4276;
+    let v4732 = v3186 + v4731;
+    let v4733 = v4730 + v4732;
+    let v4734 = v94 * v4481;
+    let v4735 = v3187 + v4734;
+    let v4736 = v4733 + v4735;
+    let v4737 = v81 * v4338;
+    let v4738 = v3188 + v4737;
+    let v4739 = v4736 + v4738;
+    let v4740 = v67 * v4280;
+    let v4741 = v4740 - v3189;
+    let v4742 = v4739 + v4741;
+    let v4743 = v56 * v4742;
+    let v4744 = v3183 + v4743;
+    let v4745 = v4725 - v4744;
+    let v4746 = v2691 * v4745;
+    let v4747 = v3015 * v4424;
+    let v4748 = v4746 - v4747;
+    let v4749 = params[168] * v4748;
+    let v4750 = -v4749;
     let (
-        v4675,
-        v4693,
-        v4711,
-        v4729,
-        v4747,
-        v4754,
-        v4761,
-        v4768,
-        v4775,
-        v4782,
-        v4789,
-        v4796,
-        v4803,
-        v4810,
-        v4817,
-    ) = if params[84] != 0.0 {
-        let v4649 = v2650 * v3880;
-        let v4650 = v2127 * v4144;
-        let v4651 = v4649 + v4650;
-        let v4652 = v2286 * v4651;
-        let v4653 = v3255 + v4652;
-        let v4654 = v2259 * v4653;
-        let v4655 = v3254 + v4654;
-        let v4656 = v2229 * v4655;
-        let v4657 = v3253 + v4656;
-        let v4658 = v2173 * v4657;
-        let v4659 = v3252 + v4658;
-        let v4660 = v2292 * v4659;
-        let v4661 = v4660 - v3256;
-        let v4662 = v166 * v4661;
-        let v4663 = v2290 * v4662;
-        let v4664 = v3251 + v4663;
-        let v4665 = v2156 * v4664;
-        let v4666 = v2293 * v4662;
-        let v4667 = v3257 + v4666;
-        let v4668 = v2144 * v4667;
-        let v4669 = v4665 + v4668;
-        let v4670 = v2294 * v4662;
-        let v4671 = v3258 + v4670;
-        let v4672 = v2130 * v4671;
-        let v4673 = v4669 + v4672;
-        let v4674 = -v4673;
-        let v4675 = if params[84] == 0.0 { 0.0 } else { v4674 };
-        let v4676 = v2199 * v4657;
-        let v4677 = v3262 + v4676;
-        let v4678 = v2297 * v4677;
-        let v4679 = v4678 - v3263;
-        let v4680 = v166 * v4679;
-        let v4681 = v2295 * v4680;
-        let v4682 = v3261 + v4681;
-        let v4683 = v2156 * v4682;
-        let v4684 = v2298 * v4680;
-        let v4685 = v3264 + v4684;
-        let v4686 = v2144 * v4685;
-        let v4687 = v4683 + v4686;
-        let v4688 = v2299 * v4680;
-        let v4689 = v3265 + v4688;
-        let v4690 = v2130 * v4689;
-        let v4691 = v4687 + v4690;
-        let v4692 = -v4691;
-        let v4693 = if params[84] == 0.0 { 0.0 } else { v4692 };
-        let v4694 = v2230 * v4653;
-        let v4695 = v3267 + v4694;
-        let v4696 = v2302 * v4695;
-        let v4697 = v4696 - v3268;
-        let v4698 = v166 * v4697;
-        let v4699 = v2300 * v4698;
-        let v4700 = v3266 + v4699;
-        let v4701 = v2158 * v4700;
-        let v4702 = v2303 * v4698;
-        let v4703 = v3269 + v4702;
-        let v4704 = v2146 * v4703;
-        let v4705 = v4701 + v4704;
-        let v4706 = v2304 * v4698;
-        let v4707 = v3270 + v4706;
-        let v4708 = v2133 * v4707;
-        let v4709 = v4705 + v4708;
-        let v4710 = -v4709;
-        let v4711 = if params[84] == 0.0 { 0.0 } else { v4710 };
-        let v4712 = v2200 * v4655;
-        let v4713 = v3272 + v4712;
-        let v4714 = v2307 * v4713;
-        let v4715 = v4714 - v3273;
-        let v4716 = v166 * v4715;
-        let v4717 = v2305 * v4716;
-        let v4718 = v3271 + v4717;
-        let v4719 = v2158 * v4718;
-        let v4720 = v2308 * v4716;
-        let v4721 = v3274 + v4720;
-        let v4722 = v2146 * v4721;
-        let v4723 = v4719 + v4722;
-        let v4724 = v2309 * v4716;
-        let v4725 = v3275 + v4724;
-        let v4726 = v2133 * v4725;
-        let v4727 = v4723 + v4726;
-        let v4728 = -v4727;
-        let v4729 = if params[84] == 0.0 { 0.0 } else { v4728 };
-        let v4730 = v2260 * v4651;
-        let v4731 = v3277 + v4730;
-        let v4732 = v2312 * v4731;
-        let v4733 = v4732 - v3278;
-        let v4734 = v166 * v4733;
-        let v4735 = v2310 * v4734;
-        let v4736 = v3276 + v4735;
-        let v4737 = v2158 * v4736;
-        let v4738 = v2313 * v4734;
-        let v4739 = v3279 + v4738;
-        let v4740 = v2146 * v4739;
-        let v4741 = v4737 + v4740;
-        let v4742 = v2314 * v4734;
-        let v4743 = v3280 + v4742;
-        let v4744 = v2133 * v4743;
-        let v4745 = v4741 + v4744;
-        let v4746 = -v4745;
-        let v4747 = if params[84] == 0.0 { 0.0 } else { v4746 };
-        let v4748 = v2158 * v4664;
-        let v4749 = v2146 * v4667;
-        let v4750 = v4748 + v4749;
-        let v4751 = v2133 * v4671;
-        let v4752 = v4750 + v4751;
-        let v4753 = -v4752;
-        let v4754 = if params[84] == 0.0 { 0.0 } else { v4753 };
-        let v4755 = v2158 * v4682;
-        let v4756 = v2146 * v4685;
-        let v4757 = v4755 + v4756;
-        let v4758 = v2133 * v4689;
-        let v4759 = v4757 + v4758;
-        let v4760 = -v4759;
-        let v4761 = if params[84] == 0.0 { 0.0 } else { v4760 };
-        let v4762 = v2156 * v4700;
-        let v4763 = v2144 * v4703;
-        let v4764 = v4762 + v4763;
-        let v4765 = v2130 * v4707;
-        let v4766 = v4764 + v4765;
-        let v4767 = -v4766;
-        let v4768 = if params[84] == 0.0 { 0.0 } else { v4767 };
-        let v4769 = v2156 * v4718;
-        let v4770 = v2144 * v4721;
-        let v4771 = v4769 + v4770;
-        let v4772 = v2130 * v4725;
-        let v4773 = v4771 + v4772;
-        let v4774 = -v4773;
-        let v4775 = if params[84] == 0.0 { 0.0 } else { v4774 };
-        let v4776 = v2156 * v4736;
-        let v4777 = v2144 * v4739;
-        let v4778 = v4776 + v4777;
-        let v4779 = v2130 * v4743;
-        let v4780 = v4778 + v4779;
-        let v4781 = -v4780;
-        let v4782 = if params[84] == 0.0 { 0.0 } else { v4781 };
-        let v4783 = v2161 * v4664;
-        let v4784 = v2149 * v4667;
-        let v4785 = v4783 + v4784;
-        let v4786 = v2137 * v4671;
-        let v4787 = v4785 + v4786;
-        let v4788 = -v4787;
-        let v4789 = if params[84] == 0.0 { 0.0 } else { v4788 };
-        let v4790 = v2161 * v4682;
-        let v4791 = v2149 * v4685;
-        let v4792 = v4790 + v4791;
-        let v4793 = v2137 * v4689;
-        let v4794 = v4792 + v4793;
-        let v4795 = -v4794;
-        let v4796 = if params[84] == 0.0 { 0.0 } else { v4795 };
-        let v4797 = v2161 * v4700;
-        let v4798 = v2149 * v4703;
-        let v4799 = v4797 + v4798;
-        let v4800 = v2137 * v4707;
-        let v4801 = v4799 + v4800;
-        let v4802 = -v4801;
-        let v4803 = if params[84] == 0.0 { 0.0 } else { v4802 };
-        let v4804 = v2161 * v4718;
-        let v4805 = v2149 * v4721;
-        let v4806 = v4804 + v4805;
-        let v4807 = v2137 * v4725;
-        let v4808 = v4806 + v4807;
-        let v4809 = -v4808;
-        let v4810 = if params[84] == 0.0 { 0.0 } else { v4809 };
-        let v4811 = v2161 * v4736;
-        let v4812 = v2149 * v4739;
-        let v4813 = v4811 + v4812;
-        let v4814 = v2137 * v4743;
-        let v4815 = v4813 + v4814;
-        let v4816 = -v4815;
-        let v4817 = if params[84] == 0.0 { 0.0 } else { v4816 };
-        (
-            v4675, v4693, v4711, v4729, v4747, v4754, v4761, v4768, v4775, v4782, v4789, v4796,
-            v4803, v4810, v4817,
-        )
-    } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
-    };
-    let v4818 = v4675 - v4166;
-    let v4819 = v4693 - v4186;
-    let v4820 = v4711 - v4238;
-    let v4821 = v4729 - v4254;
-    let v4822 = v4754 - v4294;
-    let v4823 = v4761 - v4299;
-    let v4824 = v4768 - v4307;
-    let v4825 = v4775 - v4312;
-    let v4826 = v4789 - v4358;
-    let v4827 = v4796 - v4374;
-    let v4828 = v4803 - v4380;
-    let v4829 = v4810 - v4385;
-    let (
+        v4777,
+        v4795,
+        v4813,
+        v4831,
+        v4849,
         v4856,
-        v4874,
-        v4892,
-        v4910,
-        v4928,
-        v4935,
-        v4942,
-        v4949,
-        v4956,
-        v4963,
-        v4970,
-        v4977,
-        v4984,
-        v4991,
-        v4998,
-    ) = if params[68] != 0.0 {
-        let v4830 = v2665 * v3878;
-        let v4831 = v1789 * v4168;
-        let v4832 = v4830 + v4831;
-        let v4833 = v1948 * v4832;
-        let v4834 = v3436 + v4833;
-        let v4835 = v1921 * v4834;
-        let v4836 = v3435 + v4835;
-        let v4837 = v1891 * v4836;
-        let v4838 = v3434 + v4837;
-        let v4839 = v1835 * v4838;
-        let v4840 = v3433 + v4839;
-        let v4841 = v1954 * v4840;
-        let v4842 = v4841 - v3437;
-        let v4843 = v166 * v4842;
-        let v4844 = v1952 * v4843;
-        let v4845 = v3432 + v4844;
-        let v4846 = v1818 * v4845;
-        let v4847 = v1955 * v4843;
-        let v4848 = v3438 + v4847;
-        let v4849 = v1806 * v4848;
-        let v4850 = v4846 + v4849;
-        let v4851 = v1956 * v4843;
-        let v4852 = v3439 + v4851;
-        let v4853 = v1792 * v4852;
-        let v4854 = v4850 + v4853;
+        v4863,
+        v4870,
+        v4877,
+        v4884,
+        v4891,
+        v4898,
+        v4905,
+        v4912,
+        v4919,
+    ) = if params[84] != 0.0 {
+        let v4751 = v2707 * v3958;
+        let v4752 = v2181 * v4230;
+        let v4753 = v4751 + v4752;
+        let v4754 = v2340 * v4753;
+        let v4755 = v3333 + v4754;
+        let v4756 = v2313 * v4755;
+        let v4757 = v3332 + v4756;
+        let v4758 = v2283 * v4757;
+        let v4759 = v3331 + v4758;
+        let v4760 = v2227 * v4759;
+        let v4761 = v3330 + v4760;
+        let v4762 = v2346 * v4761;
+        let v4763 = v4762 - v3334;
+        let v4764 = v190 * v4763;
+        let v4765 = v2344 * v4764;
+        let v4766 = v3329 + v4765;
+        let v4767 = v2210 * v4766;
+        let v4768 = v2347 * v4764;
+        let v4769 = v3335 + v4768;
+        let v4770 = v2198 * v4769;
+        let v4771 = v4767 + v4770;
+        let v4772 = v2348 * v4764;
+        let v4773 = v3336 + v4772;
+        let v4774 = v2184 * v4773;
+        let v4775 = v4771 + v4774;
+        let v4776 = -v4775;
+        let v4777 = if params[84] == 0.0 { 0.0 } else { v4776 };
+        let v4778 = v2253 * v4759;
+        let v4779 = v3340 + v4778;
+        let v4780 = v2351 * v4779;
+        let v4781 = v4780 - v3341;
+        let v4782 = v190 * v4781;
+        let v4783 = v2349 * v4782;
+        let v4784 = v3339 + v4783;
+        let v4785 = v2210 * v4784;
+        let v4786 = v2352 * v4782;
+        let v4787 = v3342 + v4786;
+        let v4788 = v2198 * v4787;
+        let v4789 = v4785 + v4788;
+        let v4790 = v2353 * v4782;
+        let v4791 = v3343 + v4790;
+        let v4792 = v2184 * v4791;
+        let v4793 = v4789 + v4792;
+        let v4794 = -v4793;
+        let v4795 = if params[84] == 0.0 { 0.0 } else { v4794 };
+        let v4796 = v2284 * v4755;
+        let v4797 = v3345 + v4796;
+        let v4798 = v2356 * v4797;
+        let v4799 = v4798 - v3346;
+        let v4800 = v190 * v4799;
+        let v4801 = v2354 * v4800;
+        let v4802 = v3344 + v4801;
+        let v4803 = v2212 * v4802;
+        let v4804 = v2357 * v4800;
+        let v4805 = v3347 + v4804;
+        let v4806 = v2200 * v4805;
+        let v4807 = v4803 + v4806;
+        let v4808 = v2358 * v4800;
+        let v4809 = v3348 + v4808;
+        let v4810 = v2187 * v4809;
+        let v4811 = v4807 + v4810;
+        let v4812 = -v4811;
+        let v4813 = if params[84] == 0.0 { 0.0 } else { v4812 };
+        let v4814 = v2254 * v4757;
+        let v4815 = v3350 + v4814;
+        let v4816 = v2361 * v4815;
+        let v4817 = v4816 - v3351;
+        let v4818 = v190 * v4817;
+        let v4819 = v2359 * v4818;
+        let v4820 = v3349 + v4819;
+        let v4821 = v2212 * v4820;
+        let v4822 = v2362 * v4818;
+        let v4823 = v3352 + v4822;
+        let v4824 = v2200 * v4823;
+        let v4825 = v4821 + v4824;
+        let v4826 = v2363 * v4818;
+        let v4827 = v3353 + v4826;
+        let v4828 = v2187 * v4827;
+        let v4829 = v4825 + v4828;
+        let v4830 = -v4829;
+        let v4831 = if params[84] == 0.0 { 0.0 } else { v4830 };
+        let v4832 = v2314 * v4753;
+        let v4833 = v3355 + v4832;
+        let v4834 = v2366 * v4833;
+        let v4835 = v4834 - v3356;
+        let v4836 = v190 * v4835;
+        let v4837 = v2364 * v4836;
+        let v4838 = v3354 + v4837;
+        let v4839 = v2212 * v4838;
+        let v4840 = v2367 * v4836;
+        let v4841 = v3357 + v4840;
+        let v4842 = v2200 * v4841;
+        let v4843 = v4839 + v4842;
+        let v4844 = v2368 * v4836;
+        let v4845 = v3358 + v4844;
+        let v4846 = v2187 * v4845;
+        let v4847 = v4843 + v4846;
+        let v4848 = -v4847;
+        let v4849 = if params[84] == 0.0 { 0.0 } else { v4848 };
+        let v4850 = v2212 * v4766;
+        let v4851 = v2200 * v4769;
+        let v4852 = v4850 + v4851;
+        let v4853 = v2187 * v4773;
+        let v4854 = v4852 + v4853;
         let v4855 = -v4854;
-        let v4856 = if params[68] == 0.0 { 0.0 } else { v4855 };
-        let v4857 = v1861 * v4838;
-        let v4858 = v3443 + v4857;
-        let v4859 = v1959 * v4858;
-        let v4860 = v4859 - v3444;
-        let v4861 = v166 * v4860;
-        let v4862 = v1957 * v4861;
-        let v4863 = v3442 + v4862;
-        let v4864 = v1818 * v4863;
-        let v4865 = v1960 * v4861;
-        let v4866 = v3445 + v4865;
-        let v4867 = v1806 * v4866;
-        let v4868 = v4864 + v4867;
-        let v4869 = v1961 * v4861;
-        let v4870 = v3446 + v4869;
-        let v4871 = v1792 * v4870;
-        let v4872 = v4868 + v4871;
-        let v4873 = -v4872;
-        let v4874 = if params[68] == 0.0 { 0.0 } else { v4873 };
-        let v4875 = v1892 * v4834;
-        let v4876 = v3448 + v4875;
-        let v4877 = v1964 * v4876;
-        let v4878 = v4877 - v3449;
-        let v4879 = v166 * v4878;
-        let v4880 = v1962 * v4879;
-        let v4881 = v3447 + v4880;
-        let v4882 = v1820 * v4881;
-        let v4883 = v1965 * v4879;
-        let v4884 = v3450 + v4883;
-        let v4885 = v1808 * v4884;
-        let v4886 = v4882 + v4885;
-        let v4887 = v1966 * v4879;
-        let v4888 = v3451 + v4887;
-        let v4889 = v1795 * v4888;
-        let v4890 = v4886 + v4889;
-        let v4891 = -v4890;
-        let v4892 = if params[68] == 0.0 { 0.0 } else { v4891 };
-        let v4893 = v1862 * v4836;
-        let v4894 = v3453 + v4893;
-        let v4895 = v1969 * v4894;
-        let v4896 = v4895 - v3454;
-        let v4897 = v166 * v4896;
-        let v4898 = v1967 * v4897;
-        let v4899 = v3452 + v4898;
-        let v4900 = v1820 * v4899;
-        let v4901 = v1970 * v4897;
-        let v4902 = v3455 + v4901;
-        let v4903 = v1808 * v4902;
-        let v4904 = v4900 + v4903;
-        let v4905 = v1971 * v4897;
-        let v4906 = v3456 + v4905;
-        let v4907 = v1795 * v4906;
-        let v4908 = v4904 + v4907;
-        let v4909 = -v4908;
-        let v4910 = if params[68] == 0.0 { 0.0 } else { v4909 };
-        let v4911 = v1922 * v4832;
-        let v4912 = v3458 + v4911;
-        let v4913 = v1974 * v4912;
-        let v4914 = v4913 - v3459;
-        let v4915 = v166 * v4914;
-        let v4916 = v1972 * v4915;
-        let v4917 = v3457 + v4916;
-        let v4918 = v1820 * v4917;
-        let v4919 = v1975 * v4915;
-        let v4920 = v3460 + v4919;
-        let v4921 = v1808 * v4920;
-        let v4922 = v4918 + v4921;
-        let v4923 = v1976 * v4915;
-        let v4924 = v3461 + v4923;
-        let v4925 = v1795 * v4924;
-        let v4926 = v4922 + v4925;
-        let v4927 = -v4926;
-        let v4928 = if params[68] == 0.0 { 0.0 } else { v4927 };
-        let v4929 = v1820 * v4845;
-        let v4930 = v1808 * v4848;
-        let v4931 = v4929 + v4930;
-        let v4932 = v1795 * v4852;
-        let v4933 = v4931 + v4932;
-        let v4934 = -v4933;
-        let v4935 = if params[68] == 0.0 { 0.0 } else { v4934 };
-        let v4936 = v1820 * v4863;
-        let v4937 = v1808 * v4866;
-        let v4938 = v4936 + v4937;
-        let v4939 = v1795 * v4870;
-        let v4940 = v4938 + v4939;
-        let v4941 = -v4940;
-        let v4942 = if params[68] == 0.0 { 0.0 } else { v4941 };
-        let v4943 = v1818 * v4881;
-        let v4944 = v1806 * v4884;
-        let v4945 = v4943 + v4944;
-        let v4946 = v1792 * v4888;
-        let v4947 = v4945 + v4946;
-        let v4948 = -v4947;
-        let v4949 = if params[68] == 0.0 { 0.0 } else { v4948 };
-        let v4950 = v1818 * v4899;
-        let v4951 = v1806 * v4902;
-        let v4952 = v4950 + v4951;
-        let v4953 = v1792 * v4906;
-        let v4954 = v4952 + v4953;
-        let v4955 = -v4954;
-        let v4956 = if params[68] == 0.0 { 0.0 } else { v4955 };
-        let v4957 = v1818 * v4917;
-        let v4958 = v1806 * v4920;
-        let v4959 = v4957 + v4958;
-        let v4960 = v1792 * v4924;
-        let v4961 = v4959 + v4960;
-        let v4962 = -v4961;
-        let v4963 = if params[68] == 0.0 { 0.0 } else { v4962 };
-        let v4964 = v1823 * v4845;
-        let v4965 = v1811 * v4848;
-        let v4966 = v4964 + v4965;
-        let v4967 = v1799 * v4852;
-        let v4968 = v4966 + v4967;
-        let v4969 = -v4968;
-        let v4970 = if params[68] == 0.0 { 0.0 } else { v4969 };
-        let v4971 = v1823 * v4863;
-        let v4972 = v1811 * v4866;
-        let v4973 = v4971 + v4972;
-        let v4974 = v1799 * v4870;
-        let v4975 = v4973 + v4974;
-        let v4976 = -v4975;
-        let v4977 = if params[68] == 0.0 { 0.0 } else { v4976 };
-        let v4978 = v1823 * v4881;
-        let v4979 = v1811 * v4884;
-        let v4980 = v4978 + v4979;
-        let v4981 = v1799 * v4888;
-        let v4982 = v4980 + v4981;
-        let v4983 = -v4982;
-        let v4984 = if params[68] == 0.0 { 0.0 } else { v4983 };
-        let v4985 = v1823 * v4899;
-        let v4986 = v1811 * v4902;
-        let v4987 = v4985 + v4986;
-        let v4988 = v1799 * v4906;
-        let v4989 = v4987 + v4988;
-        let v4990 = -v4989;
-        let v4991 = if params[68] == 0.0 { 0.0 } else { v4990 };
-        let v4992 = v1823 * v4917;
-        let v4993 = v1811 * v4920;
-        let v4994 = v4992 + v4993;
-        let v4995 = v1799 * v4924;
-        let v4996 = v4994 + v4995;
-        let v4997 = -v4996;
-        let v4998 = if params[68] == 0.0 { 0.0 } else { v4997 };
+        let v4856 = if params[84] == 0.0 { 0.0 } else { v4855 };
+        let v4857 = v2212 * v4784;
+        let v4858 = v2200 * v4787;
+        let v4859 = v4857 + v4858;
+        let v4860 = v2187 * v4791;
+        let v4861 = v4859 + v4860;
+        let v4862 = -v4861;
+        let v4863 = if params[84] == 0.0 { 0.0 } else { v4862 };
+        let v4864 = v2210 * v4802;
+        let v4865 = v2198 * v4805;
+        let v4866 = v4864 + v4865;
+        let v4867 = v2184 * v4809;
+        let v4868 = v4866 + v4867;
+        let v4869 = -v4868;
+        let v4870 = if params[84] == 0.0 { 0.0 } else { v4869 };
+        let v4871 = v2210 * v4820;
+        let v4872 = v2198 * v4823;
+        let v4873 = v4871 + v4872;
+        let v4874 = v2184 * v4827;
+        let v4875 = v4873 + v4874;
+        let v4876 = -v4875;
+        let v4877 = if params[84] == 0.0 { 0.0 } else { v4876 };
+        let v4878 = v2210 * v4838;
+        let v4879 = v2198 * v4841;
+        let v4880 = v4878 + v4879;
+        let v4881 = v2184 * v4845;
+        let v4882 = v4880 + v4881;
+        let v4883 = -v4882;
+        let v4884 = if params[84] == 0.0 { 0.0 } else { v4883 };
+        let v4885 = v2215 * v4766;
+        let v4886 = v2203 * v4769;
+        let v4887 = v4885 + v4886;
+        let v4888 = v2191 * v4773;
+        let v4889 = v4887 + v4888;
+        let v4890 = -v4889;
+        let v4891 = if params[84] == 0.0 { 0.0 } else { v4890 };
+        let v4892 = v2215 * v4784;
+        let v4893 = v2203 * v4787;
+        let v4894 = v4892 + v4893;
+        let v4895 = v2191 * v4791;
+        let v4896 = v4894 + v4895;
+        let v4897 = -v4896;
+        let v4898 = if params[84] == 0.0 { 0.0 } else { v4897 };
+        let v4899 = v2215 * v4802;
+        let v4900 = v2203 * v4805;
+        let v4901 = v4899 + v4900;
+        let v4902 = v2191 * v4809;
+        let v4903 = v4901 + v4902;
+        let v4904 = -v4903;
+        let v4905 = if params[84] == 0.0 { 0.0 } else { v4904 };
+        let v4906 = v2215 * v4820;
+        let v4907 = v2203 * v4823;
+        let v4908 = v4906 + v4907;
+        let v4909 = v2191 * v4827;
+        let v4910 = v4908 + v4909;
+        let v4911 = -v4910;
+        let v4912 = if params[84] == 0.0 { 0.0 } else { v4911 };
+        let v4913 = v2215 * v4838;
+        let v4914 = v2203 * v4841;
+        let v4915 = v4913 + v4914;
+        let v4916 = v2191 * v4845;
+        let v4917 = v4915 + v4916;
+        let v4918 = -v4917;
+        let v4919 = if params[84] == 0.0 { 0.0 } else { v4918 };
         (
-            v4856, v4874, v4892, v4910, v4928, v4935, v4942, v4949, v4956, v4963, v4970, v4977,
-            v4984, v4991, v4998,
+            v4777, v4795, v4813, v4831, v4849, v4856, v4863, v4870, v4877, v4884, v4891, v4898,
+            v4905, v4912, v4919,
         )
     } else {
         (
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v4999 = v4818 + v4856;
-    let v5000 = v4819 + v4874;
-    let v5001 = v4820 + v4892;
-    let v5002 = v4821 + v4910;
-    let v5003 = v4822 + v4935;
-    let v5004 = v4823 + v4942;
-    let v5005 = v4824 + v4949;
-    let v5006 = v4825 + v4956;
-    let v5007 = v4826 + v4970;
-    let v5008 = v4827 + v4977;
-    let v5009 = v4828 + v4984;
-    let v5010 = v4829 + v4991;
+    let v4920 = v4777 - v4252;
+    let v4921 = v4795 - v4272;
+    let v4922 = v4813 - v4320;
+    let v4923 = v4831 - v4336;
+    let v4924 = v4856 - v4376;
+    let v4925 = v4863 - v4381;
+    let v4926 = v4870 - v4389;
+    let v4927 = v4877 - v4394;
+    let v4928 = v4891 - v4444;
+    let v4929 = v4898 - v4460;
+    let v4930 = v4905 - v4466;
+    let v4931 = v4912 - v4471;
     let (
+        v4958,
+        v4976,
+        v4994,
+        v5012,
+        v5030,
         v5037,
-        v5055,
-        v5073,
-        v5091,
-        v5109,
-        v5116,
-        v5123,
-        v5130,
-        v5137,
-        v5144,
-        v5151,
-        v5158,
-        v5165,
-        v5172,
-        v5179,
-    ) = if params[52] != 0.0 {
-        let v5011 = if params[36] == 0.0 { 0.0 } else { v3795 };
-        let v5012 = v1451 * v4170;
-        let v5013 = v5011 + v5012;
-        let v5014 = v1610 * v5013;
-        let v5015 = v3617 + v5014;
-        let v5016 = v1583 * v5015;
-        let v5017 = v3616 + v5016;
-        let v5018 = v1553 * v5017;
-        let v5019 = v3615 + v5018;
-        let v5020 = v1497 * v5019;
-        let v5021 = v3614 + v5020;
-        let v5022 = v1616 * v5021;
-        let v5023 = v5022 - v3618;
-        let v5024 = v166 * v5023;
-        let v5025 = v1614 * v5024;
-        let v5026 = v3613 + v5025;
-        let v5027 = v1480 * v5026;
-        let v5028 = v1617 * v5024;
-        let v5029 = v3619 + v5028;
-        let v5030 = v1468 * v5029;
-        let v5031 = v5027 + v5030;
-        let v5032 = v1618 * v5024;
-        let v5033 = v3620 + v5032;
-        let v5034 = v1454 * v5033;
-        let v5035 = v5031 + v5034;
+        v5044,
+        v5051,
+        v5058,
+        v5065,
+        v5072,
+        v5079,
+        v5086,
+        v5093,
+        v5100,
+    ) = if params[68] != 0.0 {
+        let v4932 = v2722 * v3956;
+        let v4933 = v1843 * v4254;
+        let v4934 = v4932 + v4933;
+        let v4935 = v2002 * v4934;
+        let v4936 = v3514 + v4935;
+        let v4937 = v1975 * v4936;
+        let v4938 = v3513 + v4937;
+        let v4939 = v1945 * v4938;
+        let v4940 = v3512 + v4939;
+        let v4941 = v1889 * v4940;
+        let v4942 = v3511 + v4941;
+        let v4943 = v2008 * v4942;
+        let v4944 = v4943 - v3515;
+        let v4945 = v190 * v4944;
+        let v4946 = v2006 * v4945;
+        let v4947 = v3510 + v4946;
+        let v4948 = v1872 * v4947;
+        let v4949 = v2009 * v4945;
+        let v4950 = v3516 + v4949;
+        let v4951 = v1860 * v4950;
+        let v4952 = v4948 + v4951;
+        let v4953 = v2010 * v4945;
+        let v4954 = v3517 + v4953;
+        let v4955 = v1846 * v4954;
+        let v4956 = v4952 + v4955;
+        let v4957 = -v4956;
+        let v4958 = if params[68] == 0.0 { 0.0 } else { v4957 };
+        let v4959 = v1915 * v4940;
+        let v4960 = v3521 + v4959;
+        let v4961 = v2013 * v4960;
+        let v4962 = v4961 - v3522;
+        let v4963 = v190 * v4962;
+        let v4964 = v2011 * v4963;
+        let v4965 = v3520 + v4964;
+        let v4966 = v1872 * v4965;
+        let v4967 = v2014 * v4963;
+        let v4968 = v3523 + v4967;
+        let v4969 = v1860 * v4968;
+        let v4970 = v4966 + v4969;
+        let v4971 = v2015 * v4963;
+        let v4972 = v3524 + v4971;
+        let v4973 = v1846 * v4972;
+        let v4974 = v4970 + v4973;
+        let v4975 = -v4974;
+        let v4976 = if params[68] == 0.0 { 0.0 } else { v4975 };
+        let v4977 = v1946 * v4936;
+        let v4978 = v3526 + v4977;
+        let v4979 = v2018 * v4978;
+        let v4980 = v4979 - v3527;
+        let v4981 = v190 * v4980;
+        let v4982 = v2016 * v4981;
+        let v4983 = v3525 + v4982;
+        let v4984 = v1874 * v4983;
+        let v4985 = v2019 * v4981;
+        let v4986 = v3528 + v4985;
+        let v4987 = v1862 * v4986;
+        let v4988 = v4984 + v4987;
+        let v4989 = v2020 * v4981;
+        let v4990 = v3529 + v4989;
+        let v4991 = v1849 * v4990;
+        let v4992 = v4988 + v4991;
+        let v4993 = -v4992;
+        let v4994 = if params[68] == 0.0 { 0.0 } else { v4993 };
+        let v4995 = v1916 * v4938;
+        let v4996 = v3531 + v4995;
+        let v4997 = v2023 * v4996;
+        let v4998 = v4997 - v3532;
+        let v4999 = v190 * v4998;
+        let v5000 = v2021 * v4999;
+        let v5001 = v3530 + v5000;
+        let v5002 = v1874 * v5001;
+        let v5003 = v2024 * v4999;
+        let v5004 = v3533 + v5003;
+        let v5005 = v1862 * v5004;
+        let v5006 = v5002 + v5005;
+        let v5007 = v2025 * v4999;
+        let v5008 = v3534 + v5007;
+        let v5009 = v1849 * v5008;
+        let v5010 = v5006 + v5009;
+        let v5011 = -v5010;
+        let v5012 = if params[68] == 0.0 { 0.0 } else { v5011 };
+        let v5013 = v1976 * v4934;
+        let v5014 = v3536 + v5013;
+        let v5015 = v2028 * v5014;
+        let v5016 = v5015 - v3537;
+        let v5017 = v190 * v5016;
+        let v5018 = v2026 * v5017;
+        let v5019 = v3535 + v5018;
+        let v5020 = v1874 * v5019;
+        let v5021 = v2029 * v5017;
+        let v5022 = v3538 + v5021;
+        let v5023 = v1862 * v5022;
+        let v5024 = v5020 + v5023;
+        let v5025 = v2030 * v5017;
+        let v5026 = v3539 + v5025;
+        let v5027 = v1849 * v5026;
+        let v5028 = v5024 + v5027;
+        let v5029 = -v5028;
+        let v5030 = if params[68] == 0.0 { 0.0 } else { v5029 };
+        let v5031 = v1874 * v4947;
+        let v5032 = v1862 * v4950;
+        let v5033 = v5031 + v5032;
+        let v5034 = v1849 * v4954;
+        let v5035 = v5033 + v5034;
         let v5036 = -v5035;
-        let v5037 = if params[52] == 0.0 { 0.0 } else { v5036 };
-        let v5038 = v1523 * v5019;
-        let v5039 = v3623 + v5038;
-        let v5040 = v1621 * v5039;
-        let v5041 = v5040 - v3624;
-        let v5042 = v166 * v5041;
-        let v5043 = v1619 * v5042;
-        let v5044 = v3622 + v5043;
-        let v5045 = v1480 * v5044;
-        let v5046 = v1622 * v5042;
-        let v5047 = v3625 + v5046;
-        let v5048 = v1468 * v5047;
-        let v5049 = v5045 + v5048;
-        let v5050 = v1623 * v5042;
-        let v5051 = v3626 + v5050;
-        let v5052 = v1454 * v5051;
-        let v5053 = v5049 + v5052;
-        let v5054 = -v5053;
-        let v5055 = if params[52] == 0.0 { 0.0 } else { v5054 };
-        let v5056 = v1554 * v5015;
-        let v5057 = v3628 + v5056;
-        let v5058 = v1626 * v5057;
-        let v5059 = v5058 - v3629;
-        let v5060 = v166 * v5059;
-        let v5061 = v1624 * v5060;
-        let v5062 = v3627 + v5061;
-        let v5063 = v1482 * v5062;
-        let v5064 = v1627 * v5060;
-        let v5065 = v3630 + v5064;
-        let v5066 = v1470 * v5065;
-        let v5067 = v5063 + v5066;
-        let v5068 = v1628 * v5060;
-        let v5069 = v3631 + v5068;
-        let v5070 = v1457 * v5069;
-        let v5071 = v5067 + v5070;
-        let v5072 = -v5071;
-        let v5073 = if params[52] == 0.0 { 0.0 } else { v5072 };
-        let v5074 = v1524 * v5017;
-        let v5075 = v3633 + v5074;
-        let v5076 = v1631 * v5075;
-        let v5077 = v5076 - v3634;
-        let v5078 = v166 * v5077;
-        let v5079 = v1629 * v5078;
-        let v5080 = v3632 + v5079;
-        let v5081 = v1482 * v5080;
-        let v5082 = v1632 * v5078;
-        let v5083 = v3635 + v5082;
-        let v5084 = v1470 * v5083;
-        let v5085 = v5081 + v5084;
-        let v5086 = v1633 * v5078;
-        let v5087 = v3636 + v5086;
-        let v5088 = v1457 * v5087;
-        let v5089 = v5085 + v5088;
-        let v5090 = -v5089;
-        let v5091 = if params[52] == 0.0 { 0.0 } else { v5090 };
-        let v5092 = v1584 * v5013;
-        let v5093 = v3638 + v5092;
-        let v5094 = v1636 * v5093;
-        let v5095 = v5094 - v3639;
-        let v5096 = v166 * v5095;
-        let v5097 = v1634 * v5096;
-        let v5098 = v3637 + v5097;
-        let v5099 = v1482 * v5098;
-        let v5100 = v1637 * v5096;
-        let v5101 = v3640 + v5100;
-        let v5102 = v1470 * v5101;
-        let v5103 = v5099 + v5102;
-        let v5104 = v1638 * v5096;
-        let v5105 = v3641 + v5104;
-        let v5106 = v1457 * v5105;
-        let v5107 = v5103 + v5106;
-        let v5108 = -v5107;
-        let v5109 = if params[52] == 0.0 { 0.0 } else { v5108 };
-        let v5110 = v1482 * v5026;
-        let v5111 = v1470 * v5029;
-        let v5112 = v5110 + v5111;
-        let v5113 = v1457 * v5033;
-        let v5114 = v5112 + v5113;
-        let v5115 = -v5114;
-        let v5116 = if params[52] == 0.0 { 0.0 } else { v5115 };
-        let v5117 = v1482 * v5044;
-        let v5118 = v1470 * v5047;
-        let v5119 = v5117 + v5118;
-        let v5120 = v1457 * v5051;
-        let v5121 = v5119 + v5120;
-        let v5122 = -v5121;
-        let v5123 = if params[52] == 0.0 { 0.0 } else { v5122 };
-        let v5124 = v1480 * v5062;
-        let v5125 = v1468 * v5065;
-        let v5126 = v5124 + v5125;
-        let v5127 = v1454 * v5069;
-        let v5128 = v5126 + v5127;
-        let v5129 = -v5128;
-        let v5130 = if params[52] == 0.0 { 0.0 } else { v5129 };
-        let v5131 = v1480 * v5080;
-        let v5132 = v1468 * v5083;
-        let v5133 = v5131 + v5132;
-        let v5134 = v1454 * v5087;
-        let v5135 = v5133 + v5134;
-        let v5136 = -v5135;
-        let v5137 = if params[52] == 0.0 { 0.0 } else { v5136 };
-        let v5138 = v1480 * v5098;
-        let v5139 = v1468 * v5101;
-        let v5140 = v5138 + v5139;
-        let v5141 = v1454 * v5105;
-        let v5142 = v5140 + v5141;
-        let v5143 = -v5142;
-        let v5144 = if params[52] == 0.0 { 0.0 } else { v5143 };
-        let v5145 = v1485 * v5026;
-        let v5146 = v1473 * v5029;
-        let v5147 = v5145 + v5146;
-        let v5148 = v1461 * v5033;
-        let v5149 = v5147 + v5148;
-        let v5150 = -v5149;
-        let v5151 = if params[52] == 0.0 { 0.0 } else { v5150 };
-        let v5152 = v1485 * v5044;
-        let v5153 = v1473 * v5047;
-        let v5154 = v5152 + v5153;
-        let v5155 = v1461 * v5051;
-        let v5156 = v5154 + v5155;
-        let v5157 = -v5156;
-        let v5158 = if params[52] == 0.0 { 0.0 } else { v5157 };
-        let v5159 = v1485 * v5062;
-        let v5160 = v1473 * v5065;
-        let v5161 = v5159 + v5160;
-        let v5162 = v1461 * v5069;
-        let v5163 = v5161 + v5162;
-        let v5164 = -v5163;
-        let v5165 = if params[52] == 0.0 { 0.0 } else { v5164 };
-        let v5166 = v1485 * v5080;
-        let v5167 = v1473 * v5083;
-        let v5168 = v5166 + v5167;
-        let v5169 = v1461 * v5087;
-        let v5170 = v5168 + v5169;
-        let v5171 = -v5170;
-        let v5172 = if params[52] == 0.0 { 0.0 } else { v5171 };
-        let v5173 = v1485 * v5098;
-        let v5174 = v1473 * v5101;
-        let v5175 = v5173 + v5174;
-        let v5176 = v1461 * v5105;
-        let v5177 = v5175 + v5176;
-        let v5178 = -v5177;
-        let v5179 = if params[52] == 0.0 { 0.0 } else { v5178 };
+        let v5037 = if params[68] == 0.0 { 0.0 } else { v5036 };
+        let v5038 = v1874 * v4965;
+        let v5039 = v1862 * v4968;
+        let v5040 = v5038 + v5039;
+        let v5041 = v1849 * v4972;
+        let v5042 = v5040 + v5041;
+        let v5043 = -v5042;
+        let v5044 = if params[68] == 0.0 { 0.0 } else { v5043 };
+        let v5045 = v1872 * v4983;
+        let v5046 = v1860 * v4986;
+        let v5047 = v5045 + v5046;
+        let v5048 = v1846 * v4990;
+        let v5049 = v5047 + v5048;
+        let v5050 = -v5049;
+        let v5051 = if params[68] == 0.0 { 0.0 } else { v5050 };
+        let v5052 = v1872 * v5001;
+        let v5053 = v1860 * v5004;
+        let v5054 = v5052 + v5053;
+        let v5055 = v1846 * v5008;
+        let v5056 = v5054 + v5055;
+        let v5057 = -v5056;
+        let v5058 = if params[68] == 0.0 { 0.0 } else { v5057 };
+        let v5059 = v1872 * v5019;
+        let v5060 = v1860 * v5022;
+        let v5061 = v5059 + v5060;
+        let v5062 = v1846 * v5026;
+        let v5063 = v5061 + v5062;
+        let v5064 = -v5063;
+        let v5065 = if params[68] == 0.0 { 0.0 } else { v5064 };
+        let v5066 = v1877 * v4947;
+        let v5067 = v1865 * v4950;
+        let v5068 = v5066 + v5067;
+        let v5069 = v1853 * v4954;
+        let v5070 = v5068 + v5069;
+        let v5071 = -v5070;
+        let v5072 = if params[68] == 0.0 { 0.0 } else { v5071 };
+        let v5073 = v1877 * v4965;
+        let v5074 = v1865 * v4968;
+        let v5075 = v5073 + v5074;
+        let v5076 = v1853 * v4972;
+        let v5077 = v5075 + v5076;
+        let v5078 = -v5077;
+        let v5079 = if params[68] == 0.0 { 0.0 } else { v5078 };
+        let v5080 = v1877 * v4983;
+        let v5081 = v1865 * v4986;
+        let v5082 = v5080 + v5081;
+        let v5083 = v1853 * v4990;
+        let v5084 = v5082 + v5083;
+        let v5085 = -v5084;
+        let v5086 = if params[68] == 0.0 { 0.0 } else { v5085 };
+        let v5087 = v1877 * v5001;
+        let v5088 = v1865 * v5004;
+        let v5089 = v5087 + v5088;
+        let v5090 = v1853 * v5008;
+        let v5091 = v5089 + v5090;
+        let v5092 = -v5091;
+        let v5093 = if params[68] == 0.0 { 0.0 } else { v5092 };
+        let v5094 = v1877 * v5019;
+        let v5095 = v1865 * v5022;
+        let v5096 = v5094 + v5095;
+        let v5097 = v1853 * v5026;
+        let v5098 = v5096 + v5097;
+        let v5099 = -v5098;
+        let v5100 = if params[68] == 0.0 { 0.0 } else { v5099 };
         (
-            v5037, v5055, v5073, v5091, v5109, v5116, v5123, v5130, v5137, v5144, v5151, v5158,
-            v5165, v5172, v5179,
+            v4958, v4976, v4994, v5012, v5030, v5037, v5044, v5051, v5058, v5065, v5072, v5079,
+            v5086, v5093, v5100,
         )
     } else {
         (
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v5180 = v4999 + v5037;
-    let v5181 = v5000 + v5055;
-    let v5182 = v5001 + v5073;
-    let v5183 = v5002 + v5091;
-    let v5184 = v5003 + v5116;
-    let v5185 = v5004 + v5123;
-    let v5186 = v5005 + v5130;
-    let v5187 = v5006 + v5137;
-    let v5188 = v5007 + v5151;
-    let v5189 = v5008 + v5158;
-    let v5190 = v5009 + v5165;
-    let v5191 = v5010 + v5172;
+    let v5101 = v4920 + v4958;
+    let v5102 = v4921 + v4976;
+    let v5103 = v4922 + v4994;
+    let v5104 = v4923 + v5012;
+    let v5105 = v4924 + v5037;
+    let v5106 = v4925 + v5044;
+    let v5107 = v4926 + v5051;
+    let v5108 = v4927 + v5058;
+    let v5109 = v4928 + v5072;
+    let v5110 = v4929 + v5079;
+    let v5111 = v4930 + v5086;
+    let v5112 = v4931 + v5093;
     let (
-        v5217,
-        v5235,
+        v5139,
+        v5157,
+        v5175,
+        v5193,
+        v5211,
+        v5218,
+        v5225,
+        v5232,
+        v5239,
+        v5246,
         v5253,
-        v5271,
-        v5289,
-        v5296,
-        v5303,
-        v5310,
-        v5317,
-        v5324,
-        v5331,
-        v5338,
-        v5345,
-        v5352,
-        v5359,
-    ) = if params[36] != 0.0 {
-        let v5192 = v1788 * v4170;
-        let v5193 = v3801 + v5192;
-        let v5194 = v1275 * v5193;
-        let v5195 = v3800 + v5194;
-        let v5196 = v1248 * v5195;
-        let v5197 = v3799 + v5196;
-        let v5198 = v1218 * v5197;
-        let v5199 = v3798 + v5198;
-        let v5200 = v1162 * v5199;
-        let v5201 = v3797 + v5200;
-        let v5202 = v1281 * v5201;
-        let v5203 = v5202 - v3802;
-        let v5204 = v166 * v5203;
-        let v5205 = v1279 * v5204;
-        let v5206 = v3796 + v5205;
-        let v5207 = v1145 * v5206;
-        let v5208 = v1282 * v5204;
-        let v5209 = v3803 + v5208;
-        let v5210 = v1133 * v5209;
-        let v5211 = v5207 + v5210;
-        let v5212 = v1283 * v5204;
-        let v5213 = v3804 + v5212;
-        let v5214 = v1119 * v5213;
-        let v5215 = v5211 + v5214;
-        let v5216 = -v5215;
-        let v5217 = if params[36] == 0.0 { 0.0 } else { v5216 };
-        let v5218 = v1188 * v5199;
-        let v5219 = v3806 + v5218;
-        let v5220 = v1286 * v5219;
-        let v5221 = v5220 - v3807;
-        let v5222 = v166 * v5221;
-        let v5223 = v1284 * v5222;
-        let v5224 = v3805 + v5223;
-        let v5225 = v1145 * v5224;
-        let v5226 = v1287 * v5222;
-        let v5227 = v3808 + v5226;
-        let v5228 = v1133 * v5227;
-        let v5229 = v5225 + v5228;
-        let v5230 = v1288 * v5222;
-        let v5231 = v3809 + v5230;
-        let v5232 = v1119 * v5231;
-        let v5233 = v5229 + v5232;
-        let v5234 = -v5233;
-        let v5235 = if params[36] == 0.0 { 0.0 } else { v5234 };
-        let v5236 = v1219 * v5195;
-        let v5237 = v3811 + v5236;
-        let v5238 = v1291 * v5237;
-        let v5239 = v5238 - v3812;
-        let v5240 = v166 * v5239;
-        let v5241 = v1289 * v5240;
-        let v5242 = v3810 + v5241;
-        let v5243 = v1147 * v5242;
-        let v5244 = v1292 * v5240;
-        let v5245 = v3813 + v5244;
-        let v5246 = v1135 * v5245;
-        let v5247 = v5243 + v5246;
-        let v5248 = v1293 * v5240;
-        let v5249 = v3814 + v5248;
-        let v5250 = v1122 * v5249;
-        let v5251 = v5247 + v5250;
+        v5260,
+        v5267,
+        v5274,
+        v5281,
+    ) = if params[52] != 0.0 {
+        let v5113 = if params[36] == 0.0 { 0.0 } else { v3873 };
+        let v5114 = v1505 * v4256;
+        let v5115 = v5113 + v5114;
+        let v5116 = v1664 * v5115;
+        let v5117 = v3695 + v5116;
+        let v5118 = v1637 * v5117;
+        let v5119 = v3694 + v5118;
+        let v5120 = v1607 * v5119;
+        let v5121 = v3693 + v5120;
+        let v5122 = v1551 * v5121;
+        let v5123 = v3692 + v5122;
+        let v5124 = v1670 * v5123;
+        let v5125 = v5124 - v3696;
+        let v5126 = v190 * v5125;
+        let v5127 = v1668 * v5126;
+        let v5128 = v3691 + v5127;
+        let v5129 = v1534 * v5128;
+        let v5130 = v1671 * v5126;
+        let v5131 = v3697 + v5130;
+        let v5132 = v1522 * v5131;
+        let v5133 = v5129 + v5132;
+        let v5134 = v1672 * v5126;
+        let v5135 = v3698 + v5134;
+        let v5136 = v1508 * v5135;
+        let v5137 = v5133 + v5136;
+        let v5138 = -v5137;
+        let v5139 = if params[52] == 0.0 { 0.0 } else { v5138 };
+        let v5140 = v1577 * v5121;
+        let v5141 = v3701 + v5140;
+        let v5142 = v1675 * v5141;
+        let v5143 = v5142 - v3702;
+        let v5144 = v190 * v5143;
+        let v5145 = v1673 * v5144;
+        let v5146 = v3700 + v5145;
+        let v5147 = v1534 * v5146;
+        let v5148 = v1676 * v5144;
+        let v5149 = v3703 + v5148;
+        let v5150 = v1522 * v5149;
+        let v5151 = v5147 + v5150;
+        let v5152 = v1677 * v5144;
+        let v5153 = v3704 + v5152;
+        let v5154 = v1508 * v5153;
+        let v5155 = v5151 + v5154;
+        let v5156 = -v5155;
+        let v5157 = if params[52] == 0.0 { 0.0 } else { v5156 };
+        let v5158 = v1608 * v5117;
+        let v5159 = v3706 + v5158;
+        let v5160 = v1680 * v5159;
+        let v5161 = v5160 - v3707;
+        let v5162 = v190 * v5161;
+        let v5163 = v1678 * v5162;
+        let v5164 = v3705 + v5163;
+        let v5165 = v1536 * v5164;
+        let v5166 = v1681 * v5162;
+        let v5167 = v3708 + v5166;
+        let v5168 = v1524 * v5167;
+        let v5169 = v5165 + v5168;
+        let v5170 = v1682 * v5162;
+        let v5171 = v3709 + v5170;
+        let v5172 = v1511 * v5171;
+        let v5173 = v5169 + v5172;
+        let v5174 = -v5173;
+        let v5175 = if params[52] == 0.0 { 0.0 } else { v5174 };
+        let v5176 = v1578 * v5119;
+        let v5177 = v3711 + v5176;
+        let v5178 = v1685 * v5177;
+        let v5179 = v5178 - v3712;
+        let v5180 = v190 * v5179;
+        let v5181 = v1683 * v5180;
+        let v5182 = v3710 + v5181;
+        let v5183 = v1536 * v5182;
+        let v5184 = v1686 * v5180;
+        let v5185 = v3713 + v5184;
+        let v5186 = v1524 * v5185;
+        let v5187 = v5183 + v5186;
+        let v5188 = v1687 * v5180;
+        let v5189 = v3714 + v5188;
+        let v5190 = v1511 * v5189;
+        let v5191 = v5187 + v5190;
+        let v5192 = -v5191;
+        let v5193 = if params[52] == 0.0 { 0.0 } else { v5192 };
+        let v5194 = v1638 * v5115;
+        let v5195 = v3716 + v5194;
+        let v5196 = v1690 * v5195;
+        let v5197 = v5196 - v3717;
+        let v5198 = v190 * v5197;
+        let v5199 = v1688 * v5198;
+        let v5200 = v3715 + v5199;
+        let v5201 = v1536 * v5200;
+        let v5202 = v1691 * v5198;
+        let v5203 = v3718 + v5202;
+        let v5204 = v1524 * v5203;
+        let v5205 = v5201 + v5204;
+        let v5206 = v1692 * v5198;
+        let v5207 = v3719 + v5206;
+        let v5208 = v1511 * v5207;
+        let v5209 = v5205 + v5208;
+        let v5210 = -v5209;
+        let v5211 = if params[52] == 0.0 { 0.0 } else { v5210 };
+        let v5212 = v1536 * v5128;
+        let v5213 = v1524 * v5131;
+        let v5214 = v5212 + v5213;
+        let v5215 = v1511 * v5135;
+        let v5216 = v5214 + v5215;
+        let v5217 = -v5216;
+        let v5218 = if params[52] == 0.0 { 0.0 } else { v5217 };
+        let v5219 = v1536 * v5146;
+        let v5220 = v1524 * v5149;
+        let v5221 = v5219 + v5220;
+        let v5222 = v1511 * v5153;
+        let v5223 = v5221 + v5222;
+        let v5224 = -v5223;
+        let v5225 = if params[52] == 0.0 { 0.0 } else { v5224 };
+        let v5226 = v1534 * v5164;
+        let v5227 = v1522 * v5167;
+        let v5228 = v5226 + v5227;
+        let v5229 = v1508 * v5171;
+        let v5230 = v5228 + v5229;
+        let v5231 = -v5230;
+        let v5232 = if params[52] == 0.0 { 0.0 } else { v5231 };
+        let v5233 = v1534 * v5182;
+        let v5234 = v1522 * v5185;
+        let v5235 = v5233 + v5234;
+        let v5236 = v1508 * v5189;
+        let v5237 = v5235 + v5236;
+        let v5238 = -v5237;
+        let v5239 = if params[52] == 0.0 { 0.0 } else { v5238 };
+        let v5240 = v1534 * v5200;
+        let v5241 = v1522 * v5203;
+        let v5242 = v5240 + v5241;
+        let v5243 = v1508 * v5207;
+        let v5244 = v5242 + v5243;
+        let v5245 = -v5244;
+        let v5246 = if params[52] == 0.0 { 0.0 } else { v5245 };
+        let v5247 = v1539 * v5128;
+        let v5248 = v1527 * v5131;
+        let v5249 = v5247 + v5248;
+        let v5250 = v1515 * v5135;
+        let v5251 = v5249 + v5250;
         let v5252 = -v5251;
-        let v5253 = if params[36] == 0.0 { 0.0 } else { v5252 };
-        let v5254 = v1189 * v5197;
-        let v5255 = v3816 + v5254;
-        let v5256 = v1296 * v5255;
-        let v5257 = v5256 - v3817;
-        let v5258 = v166 * v5257;
-        let v5259 = v1294 * v5258;
-        let v5260 = v3815 + v5259;
-        let v5261 = v1147 * v5260;
-        let v5262 = v1297 * v5258;
-        let v5263 = v3818 + v5262;
-        let v5264 = v1135 * v5263;
-        let v5265 = v5261 + v5264;
-        let v5266 = v1298 * v5258;
-        let v5267 = v3819 + v5266;
-        let v5268 = v1122 * v5267;
-        let v5269 = v5265 + v5268;
-        let v5270 = -v5269;
-        let v5271 = if params[36] == 0.0 { 0.0 } else { v5270 };
-        let v5272 = v1249 * v5193;
-        let v5273 = v3821 + v5272;
-        let v5274 = v1301 * v5273;
-        let v5275 = v5274 - v3822;
-        let v5276 = v166 * v5275;
-        let v5277 = v1299 * v5276;
-        let v5278 = v3820 + v5277;
-        let v5279 = v1147 * v5278;
-        let v5280 = v1302 * v5276;
-        let v5281 = v3823 + v5280;
-        let v5282 = v1135 * v5281;
-        let v5283 = v5279 + v5282;
-        let v5284 = v1303 * v5276;
-        let v5285 = v3824 + v5284;
-        let v5286 = v1122 * v5285;
-        let v5287 = v5283 + v5286;
-        let v5288 = -v5287;
-        let v5289 = if params[36] == 0.0 { 0.0 } else { v5288 };
-        let v5290 = v1147 * v5206;
-        let v5291 = v1135 * v5209;
-        let v5292 = v5290 + v5291;
-        let v5293 = v1122 * v5213;
-        let v5294 = v5292 + v5293;
-        let v5295 = -v5294;
-        let v5296 = if params[36] == 0.0 { 0.0 } else { v5295 };
-        let v5297 = v1147 * v5224;
-        let v5298 = v1135 * v5227;
-        let v5299 = v5297 + v5298;
-        let v5300 = v1122 * v5231;
-        let v5301 = v5299 + v5300;
-        let v5302 = -v5301;
-        let v5303 = if params[36] == 0.0 { 0.0 } else { v5302 };
-        let v5304 = v1145 * v5242;
-        let v5305 = v1133 * v5245;
-        let v5306 = v5304 + v5305;
-        let v5307 = v1119 * v5249;
-        let v5308 = v5306 + v5307;
-        let v5309 = -v5308;
-        let v5310 = if params[36] == 0.0 { 0.0 } else { v5309 };
-        let v5311 = v1145 * v5260;
-        let v5312 = v1133 * v5263;
-        let v5313 = v5311 + v5312;
-        let v5314 = v1119 * v5267;
-        let v5315 = v5313 + v5314;
-        let v5316 = -v5315;
-        let v5317 = if params[36] == 0.0 { 0.0 } else { v5316 };
-        let v5318 = v1145 * v5278;
-        let v5319 = v1133 * v5281;
-        let v5320 = v5318 + v5319;
-        let v5321 = v1119 * v5285;
-        let v5322 = v5320 + v5321;
-        let v5323 = -v5322;
-        let v5324 = if params[36] == 0.0 { 0.0 } else { v5323 };
-        let v5325 = v1150 * v5206;
-        let v5326 = v1138 * v5209;
-        let v5327 = v5325 + v5326;
-        let v5328 = v1126 * v5213;
-        let v5329 = v5327 + v5328;
-        let v5330 = -v5329;
-        let v5331 = if params[36] == 0.0 { 0.0 } else { v5330 };
-        let v5332 = v1150 * v5224;
-        let v5333 = v1138 * v5227;
-        let v5334 = v5332 + v5333;
-        let v5335 = v1126 * v5231;
-        let v5336 = v5334 + v5335;
-        let v5337 = -v5336;
-        let v5338 = if params[36] == 0.0 { 0.0 } else { v5337 };
-        let v5339 = v1150 * v5242;
-        let v5340 = v1138 * v5245;
-        let v5341 = v5339 + v5340;
-        let v5342 = v1126 * v5249;
-        let v5343 = v5341 + v5342;
-        let v5344 = -v5343;
-        let v5345 = if params[36] == 0.0 { 0.0 } else { v5344 };
-        let v5346 = v1150 * v5260;
-        let v5347 = v1138 * v5263;
-        let v5348 = v5346 + v5347;
-        let v5349 = v1126 * v5267;
-        let v5350 = v5348 + v5349;
-        let v5351 = -v5350;
-        let v5352 = if params[36] == 0.0 { 0.0 } else { v5351 };
-        let v5353 = v1150 * v5278;
-        let v5354 = v1138 * v5281;
-        let v5355 = v5353 + v5354;
-        let v5356 = v1126 * v5285;
-        let v5357 = v5355 + v5356;
-        let v5358 = -v5357;
-        let v5359 = if params[36] == 0.0 { 0.0 } else { v5358 };
+        let v5253 = if params[52] == 0.0 { 0.0 } else { v5252 };
+        let v5254 = v1539 * v5146;
+        let v5255 = v1527 * v5149;
+        let v5256 = v5254 + v5255;
+        let v5257 = v1515 * v5153;
+        let v5258 = v5256 + v5257;
+        let v5259 = -v5258;
+        let v5260 = if params[52] == 0.0 { 0.0 } else { v5259 };
+        let v5261 = v1539 * v5164;
+        let v5262 = v1527 * v5167;
+        let v5263 = v5261 + v5262;
+        let v5264 = v1515 * v5171;
+        let v5265 = v5263 + v5264;
+        let v5266 = -v5265;
+        let v5267 = if params[52] == 0.0 { 0.0 } else { v5266 };
+        let v5268 = v1539 * v5182;
+        let v5269 = v1527 * v5185;
+        let v5270 = v5268 + v5269;
+        let v5271 = v1515 * v5189;
+        let v5272 = v5270 + v5271;
+        let v5273 = -v5272;
+        let v5274 = if params[52] == 0.0 { 0.0 } else { v5273 };
+        let v5275 = v1539 * v5200;
+        let v5276 = v1527 * v5203;
+        let v5277 = v5275 + v5276;
+        let v5278 = v1515 * v5207;
+        let v5279 = v5277 + v5278;
+        let v5280 = -v5279;
+        let v5281 = if params[52] == 0.0 { 0.0 } else { v5280 };
         (
-            v5217, v5235, v5253, v5271, v5289, v5296, v5303, v5310, v5317, v5324, v5331, v5338,
-            v5345, v5352, v5359,
+            v5139, v5157, v5175, v5193, v5211, v5218, v5225, v5232, v5239, v5246, v5253, v5260,
+            v5267, v5274, v5281,
         )
     } else {
         (
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v5360 = v5180 + v5217;
-    let v5361 = 0.15 * v5360;
-    let v5362 = v5181 + v5235;
-    let v5363 = 0.15 * v5362;
-    let v5364 = v5361 + v5363;
-    let v5365 = v5364 + v4203;
-    let v5366 = v5365 - v4217;
-    let v5367 = v5182 + v5253;
-    let v5368 = 0.25 * v5367;
-    let v5369 = v5183 + v5271;
-    let v5370 = 0.08 * v5369;
-    let v5371 = v5368 + v5370;
-    let v5372 = v4222 - v5371;
-    let v5373 = v5372 - v4265;
-    let v5374 = v5367 + v5369;
-    let v5375 = v5184 + v5296;
-    let v5376 = (-0.12) * v5375;
-    let v5377 = v5185 + v5303;
-    let v5378 = (-0.33) * v5377;
-    let v5379 = v5376 + v5378;
-    let v5380 = v5375 + v5377;
-    let v5381 = v5186 + v5310;
-    let v5382 = v5187 + v5317;
-    let v5383 = v5381 + v5382;
-    let v5384 = 0.15 * v5375;
-    let v5385 = 0.15 * v5377;
-    let v5386 = v5384 + v5385;
-    let v5387 = v4320 - v5386;
-    let v5388 = v5387 + v4322;
-    let v5389 = 0.25 * v5381;
-    let v5390 = 0.08 * v5382;
-    let v5391 = v5389 + v5390;
-    let v5392 = v4325 - v5391;
-    let v5393 = v5392 - v4327;
-    let v5394 = (-0.12) * v5360;
-    let v5395 = (-0.33) * v5362;
-    let v5396 = v5394 + v5395;
-    let v5397 = v5360 + v5362;
-    let v5398 = v5188 + v5331;
-    let v5399 = (-0.12) * v5398;
-    let v5400 = v5399 + v4369;
-    let v5401 = v5189 + v5338;
-    let v5402 = (-0.33) * v5401;
-    let v5403 = v5400 + v5402;
-    let v5404 = v5190 + v5345;
-    let v5405 = 0.25 * v5404;
-    let v5406 = v5191 + v5352;
-    let v5407 = 0.08 * v5406;
-    let v5408 = v5405 + v5407;
-    let v5409 = v5408 + v4389;
-    let v5410 = v5409 + v4400;
-    let v5411 = v5404 + v5406;
-    let v5412 = v5398 + v5401;
-    let (v5423, v5427, v5431) = if params[104] != 0.0 {
-        let v5413 = v2467 * v4114;
-        let v5414 = v2574 * v3888;
+    let v5282 = v5101 + v5139;
+    let v5283 = v5102 + v5157;
+    let v5284 = v5103 + v5175;
+    let v5285 = v5104 + v5193;
+    let v5286 = v5105 + v5218;
+    let v5287 = v5106 + v5225;
+    let v5288 = v5107 + v5232;
+    let v5289 = v5108 + v5239;
+    let v5290 = v5109 + v5253;
+    let v5291 = v5110 + v5260;
+    let v5292 = v5111 + v5267;
+    let v5293 = v5112 + v5274;
+    let (
+        v5319,
+        v5337,
+        v5355,
+        v5373,
+        v5391,
+        v5398,
+        v5405,
+        v5412,
+        v5419,
+        v5426,
+        v5433,
+        v5440,
+        v5447,
+        v5454,
+        v5461,
+    ) = if params[36] != 0.0 {
+        let v5294 = v1842 * v4256;
+        let v5295 = v3879 + v5294;
+        let v5296 = v1329 * v5295;
+        let v5297 = v3878 + v5296;
+        let v5298 = v1302 * v5297;
+        let v5299 = v3877 + v5298;
+        let v5300 = v1272 * v5299;
+        let v5301 = v3876 + v5300;
+        let v5302 = v1216 * v5301;
+        let v5303 = v3875 + v5302;
+        let v5304 = v1335 * v5303;
+        let v5305 = v5304 - v3880;
+        let v5306 = v190 * v5305;
+        let v5307 = v1333 * v5306;
+        let v5308 = v3874 + v5307;
+        let v5309 = v1199 * v5308;
+        let v5310 = v1336 * v5306;
+        let v5311 = v3881 + v5310;
+        let v5312 = v1187 * v5311;
+        let v5313 = v5309 + v5312;
+        let v5314 = v1337 * v5306;
+        let v5315 = v3882 + v5314;
+        let v5316 = v1173 * v5315;
+        let v5317 = v5313 + v5316;
+        let v5318 = -v5317;
+        let v5319 = if params[36] == 0.0 { 0.0 } else { v5318 };
+        let v5320 = v1242 * v5301;
+        let v5321 = v3884 + v5320;
+        let v5322 = v1340 * v5321;
+        let v5323 = v5322 - v3885;
+        let v5324 = v190 * v5323;
+        let v5325 = v1338 * v5324;
+        let v5326 = v3883 + v5325;
+        let v5327 = v1199 * v5326;
+        let v5328 = v1341 * v5324;
+        let v5329 = v3886 + v5328;
+        let v5330 = v1187 * v5329;
+        let v5331 = v5327 + v5330;
+        let v5332 = v1342 * v5324;
+        let v5333 = v3887 + v5332;
+        let v5334 = v1173 * v5333;
+        let v5335 = v5331 + v5334;
+        let v5336 = -v5335;
+        let v5337 = if params[36] == 0.0 { 0.0 } else { v5336 };
+        let v5338 = v1273 * v5297;
+        let v5339 = v3889 + v5338;
+        let v5340 = v1345 * v5339;
+        let v5341 = v5340 - v3890;
+        let v5342 = v190 * v5341;
+        let v5343 = v1343 * v5342;
+        let v5344 = v3888 + v5343;
+        let v5345 = v1201 * v5344;
+        let v5346 = v1346 * v5342;
+        let v5347 = v3891 + v5346;
+        let v5348 = v1189 * v5347;
+        let v5349 = v5345 + v5348;
+        let v5350 = v1347 * v5342;
+        let v5351 = v3892 + v5350;
+        let v5352 = v1176 * v5351;
+        let v5353 = v5349 + v5352;
+        let v5354 = -v5353;
+        let v5355 = if params[36] == 0.0 { 0.0 } else { v5354 };
+        let v5356 = v1243 * v5299;
+        let v5357 = v3894 + v5356;
+        let v5358 = v1350 * v5357;
+        let v5359 = v5358 - v3895;
+        let v5360 = v190 * v5359;
+        let v5361 = v1348 * v5360;
+        let v5362 = v3893 + v5361;
+        let v5363 = v1201 * v5362;
+        let v5364 = v1351 * v5360;
+        let v5365 = v3896 + v5364;
+        let v5366 = v1189 * v5365;
+        let v5367 = v5363 + v5366;
+        let v5368 = v1352 * v5360;
+        let v5369 = v3897 + v5368;
+        let v5370 = v1176 * v5369;
+        let v5371 = v5367 + v5370;
+        let v5372 = -v5371;
+        let v5373 = if params[36] == 0.0 { 0.0 } else { v5372 };
+        let v5374 = v1303 * v5295;
+        let v5375 = v3899 + v5374;
+        let v5376 = v1355 * v5375;
+        let v5377 = v5376 - v3900;
+        let v5378 = v190 * v5377;
+        let v5379 = v1353 * v5378;
+        let v5380 = v3898 + v5379;
+        let v5381 = v1201 * v5380;
+        let v5382 = v1356 * v5378;
+        let v5383 = v3901 + v5382;
+        let v5384 = v1189 * v5383;
+        let v5385 = v5381 + v5384;
+        let v5386 = v1357 * v5378;
+        let v5387 = v3902 + v5386;
+        let v5388 = v1176 * v5387;
+        let v5389 = v5385 + v5388;
+        let v5390 = -v5389;
+        let v5391 = if params[36] == 0.0 { 0.0 } else { v5390 };
+        let v5392 = v1201 * v5308;
+        let v5393 = v1189 * v5311;
+        let v5394 = v5392 + v5393;
+        let v5395 = v1176 * v5315;
+        let v5396 = v5394 + v5395;
+        let v5397 = -v5396;
+        let v5398 = if params[36] == 0.0 { 0.0 } else { v5397 };
+        let v5399 = v1201 * v5326;
+        let v5400 = v1189 * v5329;
+        let v5401 = v5399 + v5400;
+        let v5402 = v1176 * v5333;
+        let v5403 = v5401 + v5402;
+        let v5404 = -v5403;
+        let v5405 = if params[36] == 0.0 { 0.0 } else { v5404 };
+        let v5406 = v1199 * v5344;
+        let v5407 = v1187 * v5347;
+        let v5408 = v5406 + v5407;
+        let v5409 = v1173 * v5351;
+        let v5410 = v5408 + v5409;
+        let v5411 = -v5410;
+        let v5412 = if params[36] == 0.0 { 0.0 } else { v5411 };
+        let v5413 = v1199 * v5362;
+        let v5414 = v1187 * v5365;
         let v5415 = v5413 + v5414;
-        let v5416 = v2594 * v5415;
-        let v5417 = v5416 - v2623;
-        let v5418 = v323 * v5417;
-        let v5419 = v2585 * v5418;
-        let v5420 = v2592 * v5419;
-        let v5421 = v2620 + v5420;
-        let v5422 = -v5421;
-        let v5423 = if params[104] == 0.0 { 0.0 } else { v5422 };
-        let v5424 = v2602 * v5419;
-        let v5425 = v2626 + v5424;
-        let v5426 = -v5425;
-        let v5427 = if params[104] == 0.0 { 0.0 } else { v5426 };
-        let v5428 = v2606 * v5419;
-        let v5429 = v2627 + v5428;
-        let v5430 = -v5429;
-        let v5431 = if params[104] == 0.0 { 0.0 } else { v5430 };
-        (v5423, v5427, v5431)
+        let v5416 = v1173 * v5369;
+        let v5417 = v5415 + v5416;
+        let v5418 = -v5417;
+        let v5419 = if params[36] == 0.0 { 0.0 } else { v5418 };
+        let v5420 = v1199 * v5380;
+        let v5421 = v1187 * v5383;
+        let v5422 = v5420 + v5421;
+        let v5423 = v1173 * v5387;
+        let v5424 = v5422 + v5423;
+        let v5425 = -v5424;
+        let v5426 = if params[36] == 0.0 { 0.0 } else { v5425 };
+        let v5427 = v1204 * v5308;
+        let v5428 = v1192 * v5311;
+        let v5429 = v5427 + v5428;
+        let v5430 = v1180 * v5315;
+        let v5431 = v5429 + v5430;
+        let v5432 = -v5431;
+        let v5433 = if params[36] == 0.0 { 0.0 } else { v5432 };
+        let v5434 = v1204 * v5326;
+        let v5435 = v1192 * v5329;
+        let v5436 = v5434 + v5435;
+        let v5437 = v1180 * v5333;
+        let v5438 = v5436 + v5437;
+        let v5439 = -v5438;
+        let v5440 = if params[36] == 0.0 { 0.0 } else { v5439 };
+        let v5441 = v1204 * v5344;
+        let v5442 = v1192 * v5347;
+        let v5443 = v5441 + v5442;
+        let v5444 = v1180 * v5351;
+        let v5445 = v5443 + v5444;
+        let v5446 = -v5445;
+        let v5447 = if params[36] == 0.0 { 0.0 } else { v5446 };
+        let v5448 = v1204 * v5362;
+        let v5449 = v1192 * v5365;
+        let v5450 = v5448 + v5449;
+        let v5451 = v1180 * v5369;
+        let v5452 = v5450 + v5451;
+        let v5453 = -v5452;
+        let v5454 = if params[36] == 0.0 { 0.0 } else { v5453 };
+        let v5455 = v1204 * v5380;
+        let v5456 = v1192 * v5383;
+        let v5457 = v5455 + v5456;
+        let v5458 = v1180 * v5387;
+        let v5459 = v5457 + v5458;
+        let v5460 = -v5459;
+        let v5461 = if params[36] == 0.0 { 0.0 } else { v5460 };
+        (
+            v5319, v5337, v5355, v5373, v5391, v5398, v5405, v5412, v5419, v5426, v5433, v5440,
+            v5447, v5454, v5461,
+        )
+    } else {
+        (
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        )
+    };
+    let v5462 = v5282 + v5319;
+    let v5463 = 0.15 * v5462;
+    let v5464 = v5283 + v5337;
+    let v5465 = 0.15 * v5464;
+    let v5466 = v5463 + v5465;
+    let v5467 = v5466 + v4285;
+    let v5468 = v5467 - v4299;
+    let v5469 = v5284 + v5355;
+    let v5470 = 0.25 * v5469;
+    let v5471 = v5285 + v5373;
+    let v5472 = 0.08 * v5471;
+    let v5473 = v5470 + v5472;
+    let v5474 = v4304 - v5473;
+    let v5475 = v5474 - v4347;
+    let v5476 = v5469 + v5471;
+    let v5477 = v5286 + v5398;
+    let v5478 = (-0.12) * v5477;
+    let v5479 = v5287 + v5405;
+    let v5480 = (-0.33) * v5479;
+    let v5481 = v5478 + v5480;
+    let v5482 = v5477 + v5479;
+    let v5483 = v5288 + v5412;
+    let v5484 = v5289 + v5419;
+    let v5485 = v5483 + v5484;
+    let v5486 = 0.15 * v5477;
+    let v5487 = 0.15 * v5479;
+    let v5488 = v5486 + v5487;
+    let v5489 = v4402 - v5488;
+    let v5490 = v5489 + v4404;
+    let v5491 = 0.25 * v5483;
+    let v5492 = 0.08 * v5484;
+    let v5493 = v5491 + v5492;
+    let v5494 = v4407 - v5493;
+    let v5495 = v5494 - v4409;
+    let v5496 = (-0.12) * v5462;
+    let v5497 = (-0.33) * v5464;
+    let v5498 = v5496 + v5497;
+    let v5499 = v5462 + v5464;
+    let v5500 = v5290 + v5433;
+    let v5501 = (-0.12) * v5500;
+    let v5502 = v5501 + v4455;
+    let v5503 = v5291 + v5440;
+    let v5504 = (-0.33) * v5503;
+    let v5505 = v5502 + v5504;
+    let v5506 = v5292 + v5447;
+    let v5507 = 0.25 * v5506;
+    let v5508 = v5293 + v5454;
+    let v5509 = 0.08 * v5508;
+    let v5510 = v5507 + v5509;
+    let v5511 = v5510 + v4475;
+    let v5512 = v5511 + v4486;
+    let v5513 = v5506 + v5508;
+    let v5514 = v5500 + v5503;
+    let (v5525, v5529, v5533) = if params[104] != 0.0 {
+        let v5515 = v2521 * v4192;
+        let v5516 = v2628 * v3966;
+        let v5517 = v5515 + v5516;
+        let v5518 = v2648 * v5517;
+        let v5519 = v5518 - v2677;
+        let v5520 = v347 * v5519;
+        let v5521 = v2639 * v5520;
+        let v5522 = v2646 * v5521;
+        let v5523 = v2674 + v5522;
+        let v5524 = -v5523;
+        let v5525 = if params[104] == 0.0 { 0.0 } else { v5524 };
+        let v5526 = v2656 * v5521;
+        let v5527 = v2680 + v5526;
+        let v5528 = -v5527;
+        let v5529 = if params[104] == 0.0 { 0.0 } else { v5528 };
+        let v5530 = v2660 * v5521;
+        let v5531 = v2681 + v5530;
+        let v5532 = -v5531;
+        let v5533 = if params[104] == 0.0 { 0.0 } else { v5532 };
+        (v5525, v5529, v5533)
     } else {
         (0.0, 0.0, 0.0)
     };
-    let (v5441, v5445, v5449) = if params[99] != 0.0 {
-        let v5432 = v2724 * v4112;
-        let v5433 = v5432 + v3906;
-        let v5434 = v2558 * v5433;
-        let v5435 = v5434 - v3907;
-        let v5436 = v323 * v5435;
-        let v5437 = v2549 * v5436;
-        let v5438 = v2556 * v5437;
-        let v5439 = v3905 + v5438;
-        let v5440 = -v5439;
-        let v5441 = if params[99] == 0.0 { 0.0 } else { v5440 };
-        let v5442 = v2559 * v5437;
-        let v5443 = v3910 + v5442;
-        let v5444 = -v5443;
-        let v5445 = if params[99] == 0.0 { 0.0 } else { v5444 };
-        let v5446 = v2560 * v5437;
-        let v5447 = v3911 + v5446;
-        let v5448 = -v5447;
-        let v5449 = if params[99] == 0.0 { 0.0 } else { v5448 };
-        (v5441, v5445, v5449)
+    let (v5543, v5547, v5551) = if params[99] != 0.0 {
+        let v5534 = v2781 * v4190;
+        let v5535 = v5534 + v3984;
+        let v5536 = v2612 * v5535;
+        let v5537 = v5536 - v3985;
+        let v5538 = v347 * v5537;
+        let v5539 = v2603 * v5538;
+        let v5540 = v2610 * v5539;
+        let v5541 = v3983 + v5540;
+        let v5542 = -v5541;
+        let v5543 = if params[99] == 0.0 { 0.0 } else { v5542 };
+        let v5544 = v2613 * v5539;
+        let v5545 = v3988 + v5544;
+        let v5546 = -v5545;
+        let v5547 = if params[99] == 0.0 { 0.0 } else { v5546 };
+        let v5548 = v2614 * v5539;
+        let v5549 = v3989 + v5548;
+        let v5550 = -v5549;
+        let v5551 = if params[99] == 0.0 { 0.0 } else { v5550 };
+        (v5543, v5547, v5551)
     } else {
         (0.0, 0.0, 0.0)
     };
-    let v5450 = v5423 + v5441;
-    let v5451 = v5427 + v5445;
-    let v5452 = v5431 + v5449;
-    let (v5462, v5466, v5470) = if params[94] != 0.0 {
-        let v5453 = if params[89] == 0.0 { 0.0 } else { v3953 };
-        let v5454 = v5453 + v3930;
-        let v5455 = v2522 * v5454;
-        let v5456 = v5455 - v3931;
-        let v5457 = v323 * v5456;
-        let v5458 = v2513 * v5457;
-        let v5459 = v2520 * v5458;
-        let v5460 = v3929 + v5459;
-        let v5461 = -v5460;
-        let v5462 = if params[94] == 0.0 { 0.0 } else { v5461 };
-        let v5463 = v2523 * v5458;
-        let v5464 = v3933 + v5463;
-        let v5465 = -v5464;
-        let v5466 = if params[94] == 0.0 { 0.0 } else { v5465 };
-        let v5467 = v2524 * v5458;
-        let v5468 = v3934 + v5467;
-        let v5469 = -v5468;
-        let v5470 = if params[94] == 0.0 { 0.0 } else { v5469 };
-        (v5462, v5466, v5470)
+    let v5552 = v5525 + v5543;
+    let v5553 = v5529 + v5547;
+    let v5554 = v5533 + v5551;
+    let (v5564, v5568, v5572) = if params[94] != 0.0 {
+        let v5555 = if params[89] == 0.0 { 0.0 } else { v4031 };
+        let v5556 = v5555 + v4008;
+        let v5557 = v2576 * v5556;
+        let v5558 = v5557 - v4009;
+        let v5559 = v347 * v5558;
+        let v5560 = v2567 * v5559;
+        let v5561 = v2574 * v5560;
+        let v5562 = v4007 + v5561;
+        let v5563 = -v5562;
+        let v5564 = if params[94] == 0.0 { 0.0 } else { v5563 };
+        let v5565 = v2577 * v5560;
+        let v5566 = v4011 + v5565;
+        let v5567 = -v5566;
+        let v5568 = if params[94] == 0.0 { 0.0 } else { v5567 };
+        let v5569 = v2578 * v5560;
+        let v5570 = v4012 + v5569;
+        let v5571 = -v5570;
+        let v5572 = if params[94] == 0.0 { 0.0 } else { v5571 };
+        (v5564, v5568, v5572)
     } else {
         (0.0, 0.0, 0.0)
     };
-    let v5471 = v5450 + v5462;
-    let v5472 = v5471 + v3966;
-    let v5473 = v5472 + v4747;
-    let v5474 = v5473 + v4928;
-    let v5475 = v5474 + v5109;
-    let v5476 = v5475 + v5289;
-    let v5477 = v5476 + v4270;
-    let v5478 = v5477 + v4272;
-    let v5479 = 0.4318 * v5478;
-    let v5480 = v5373 - v5479;
-    let v5481 = v7 * v5480;
-    let v5482 = v5481 - v4273;
-    let v5483 = v5374 + v5478;
-    let v5484 = 0.0203 * v5483;
-    let v5485 = v4289 + v5484;
-    let v5486 = v6 * v5485;
-    let v5487 = v4274 + v5486;
-    let v5488 = v5482 - v5487;
-    let v5489 = v0 * v5488;
-    let v5490 = v4218 + v5489;
-    let v5491 = v5366 + v5490;
-    let v5492 = v6 * v5480;
-    let v5493 = v4300 + v5492;
-    let v5494 = v5379 + v5493;
-    let v5495 = v7 * v5485;
-    let v5496 = v5495 - v4301;
-    let v5497 = v5494 + v5496;
-    let v5498 = v5380 + v5483;
-    let v5499 = 0.4318 * v5498;
-    let v5500 = v5497 + v5499;
-    let v5501 = v1 * v5500;
-    let v5502 = v5501 - v4302;
-    let v5503 = v5491 + v5502;
-    let v5504 = v5451 + v5466;
-    let v5505 = v5504 + v3971;
-    let v5506 = v5505 + v4782;
-    let v5507 = v5506 + v4963;
-    let v5508 = v5507 + v5144;
-    let v5509 = v5508 + v5324;
-    let v5510 = v5509 + v4314;
-    let v5511 = v5510 + v4316;
-    let v5512 = v5383 + v5511;
-    let v5513 = 0.15005 * v5512;
-    let v5514 = v5503 + v5513;
-    let v5515 = v3 * v5514;
-    let v5516 = v5515 - v4317;
-    let v5517 = v4140 + v5516;
-    let v5518 = 0.15005 * v5483;
-    let v5519 = v5388 - v5518;
-    let v5520 = 0.4318 * v5511;
-    let v5521 = v5393 - v5520;
-    let v5522 = v7 * v5521;
-    let v5523 = v5522 - v4328;
-    let v5524 = 0.0203 * v5512;
-    let v5525 = v4334 + v5524;
-    let v5526 = v6 * v5525;
-    let v5527 = v4329 + v5526;
-    let v5528 = v5523 - v5527;
-    let v5529 = v0 * v5528;
-    let v5530 = v4323 + v5529;
-    let v5531 = v5519 + v5530;
-    let v5532 = v6 * v5521;
-    let v5533 = v4335 + v5532;
-    let v5534 = v5396 + v5533;
-    let v5535 = v7 * v5525;
-    let v5536 = v5535 - v4336;
-    let v5537 = v5534 + v5536;
-    let v5538 = v5397 + v5512;
-    let v5539 = 0.4318 * v5538;
-    let v5540 = v5537 + v5539;
-    let v5541 = v1 * v5540;
-    let v5542 = v5541 - v4337;
-    let v5543 = v5531 + v5542;
-    let v5544 = v2 * v5543;
-    let v5545 = v4318 + v5544;
-    let v5546 = v5517 - v5545;
-    let v5547 = v2637 * v5546;
-    let v5548 = v5547 - v4343;
-    let v5549 = params[150] * v5548;
-    let v5550 = -v5549;
-    let v5551 = v5452 + v5470;
-    let v5552 = v5551 + v3976;
-    let v5553 = v5552 + v4817;
-    let v5554 = v5553 + v4998;
-    let v5555 = v5554 + v5179;
-    let v5556 = v5555 + v5359;
-    let v5557 = v5556 + v4402;
-    let v5558 = v5557 + v4404;
-    let v5559 = 0.4318 * v5558;
-    let v5560 = v5410 + v5559;
-    let v5561 = v6 * v5560;
-    let v5562 = v4375 + v5561;
-    let v5563 = v5403 - v5562;
-    let v5564 = v5411 + v5558;
-    let v5565 = 0.0203 * v5564;
-    let v5566 = v4419 + v5565;
-    let v5567 = v7 * v5566;
-    let v5568 = v5567 - v4420;
-    let v5569 = v5563 + v5568;
-    let v5570 = v5412 + v5564;
-    let v5571 = 0.4318 * v5570;
-    let v5572 = v5569 + v5571;
-    let v5573 = v2 * v5488;
-    let v5574 = v4421 + v5573;
-    let v5575 = v5572 + v5574;
-    let v5576 = v3 * v5528;
-    let v5577 = v5576 - v4422;
-    let v5578 = v5575 + v5577;
-    let v5579 = v1 * v5578;
-    let v5580 = v5579 - v4423;
-    let v5581 = v4353 + v5580;
-    let v5582 = v7 * v5560;
-    let v5583 = v5582 - v4425;
-    let v5584 = v5583 - v4429;
-    let v5585 = v6 * v5566;
-    let v5586 = v4430 + v5585;
-    let v5587 = v5584 + v5586;
-    let v5588 = v2 * v5500;
-    let v5589 = v4431 + v5588;
-    let v5590 = v5587 + v5589;
-    let v5591 = v3 * v5540;
-    let v5592 = v5591 - v4432;
-    let v5593 = v5590 + v5592;
-    let v5594 = v0 * v5593;
-    let v5595 = v4424 + v5594;
-    let v5596 = v5581 - v5595;
-    let v5597 = v2637 * v5596;
-    let v5598 = v5597 - v4433;
-    let v5599 = params[150] * v5598;
-    let v5600 = -v5599;
-    let v5601 = v0 * v5560;
-    let v5602 = v4462 + v5601;
-    let v5603 = v4461 - v5602;
-    let v5604 = v1 * v5566;
-    let v5605 = v5604 - v4463;
-    let v5606 = v5603 + v5605;
-    let v5607 = v23 * v5480;
-    let v5608 = v4464 + v5607;
-    let v5609 = v5606 + v5608;
-    let v5610 = v26 * v5485;
-    let v5611 = v4465 + v5610;
-    let v5612 = v5609 - v5611;
-    let v5613 = v4 * v5521;
-    let v5614 = v5613 - v4466;
-    let v5615 = v5612 + v5614;
-    let v5616 = v9 * v5525;
-    let v5617 = v4467 + v5616;
-    let v5618 = v5615 - v5617;
-    let v5619 = v7 * v5618;
-    let v5620 = v5619 - v4468;
-    let v5621 = v4443 + v5620;
-    let v5622 = v1 * v5560;
-    let v5623 = v5622 - v4475;
-    let v5624 = v4474 + v5623;
-    let v5625 = v0 * v5566;
-    let v5626 = v4476 + v5625;
-    let v5627 = v5624 + v5626;
-    let v5628 = v26 * v5480;
-    let v5629 = v4477 + v5628;
-    let v5630 = v5627 + v5629;
-    let v5631 = v23 * v5485;
-    let v5632 = v4478 + v5631;
-    let v5633 = v5630 + v5632;
-    let v5634 = v9 * v5521;
-    let v5635 = v4479 + v5634;
-    let v5636 = v5633 + v5635;
-    let v5637 = v4 * v5525;
-    let v5638 = v5637 - v4480;
+    let v5573 = v5552 + v5564;
+    let v5574 = v5573 + v4044;
+    let v5575 = v5574 + v4849;
+    let v5576 = v5575 + v5030;
+    let v5577 = v5576 + v5211;
+    let v5578 = v5577 + v5391;
+    let v5579 = v5578 + v4352;
+    let v5580 = v5579 + v4354;
+    let v5581 = 0.4318 * v5580;
+    let v5582 = v5475 - v5581;
+    let v5583 = v7 * v5582;
+    let v5584 = v5583 - v4355;
+    let v5585 = v5476 + v5580;
+    let v5586 = 0.0203 * v5585;
+    let v5587 = v4371 + v5586;
+    let v5588 = v6 * v5587;
+    let v5589 = v4356 + v5588;
+    let v5590 = v5584 - v5589;
+    let v5591 = v0 * v5590;
+    let v5592 = v4300 + v5591;
+    let v5593 = v5468 + v5592;
+    let v5594 = v6 * v5582;
+    let v5595 = v4382 + v5594;
+    let v5596 = v5481 + v5595;
+    let v5597 = v7 * v5587;
+    let v5598 = v5597 - v4383;
+    let v5599 = v5596 + v5598;
+    let v5600 = v5482 + v5585;
+    let v5601 = 0.4318 * v5600;
+    let v5602 = v5599 + v5601;
+    let v5603 = v1 * v5602;
+    let v5604 = v5603 - v4384;
+    let v5605 = v5593 + v5604;
+    let v5606 = v5553 + v5568;
+    let v5607 = v5606 + v4049;
+    let v5608 = v5607 + v4884;
+    let v5609 = v5608 + v5065;
+    let v5610 = v5609 + v5246;
+    let v5611 = v5610 + v5426;
+    let v5612 = v5611 + v4396;
+    let v5613 = v5612 + v4398;
+    let v5614 = v5485 + v5613;
+    let v5615 = 0.15005 * v5614;
+    let v5616 = v5605 + v5615;
+    let v5617 = v3 * v5616;
+    let v5618 = v5617 - v4399;
+    let v5619 = v4226 + v5618;
+    let v5620 = 0.15005 * v5585;
+    let v5621 = v5490 - v5620;
+    let v5622 = 0.4318 * v5613;
+    let v5623 = v5495 - v5622;
+    let v5624 = v7 * v5623;
+    let v5625 = v5624 - v4410;
+    let v5626 = 0.0203 * v5614;
+    let v5627 = v4416 + v5626;
+    let v5628 = v6 * v5627;
+    let v5629 = v4411 + v5628;
+    let v5630 = v5625 - v5629;
+    let v5631 = v0 * v5630;
+    let v5632 = v4405 + v5631;
+    let v5633 = v5621 + v5632;
+    let v5634 = v6 * v5623;
+    let v5635 = v4417 + v5634;
+    let v5636 = v5498 + v5635;
+    let v5637 = v7 * v5627;
+    let v5638 = v5637 - v4418;
     let v5639 = v5636 + v5638;
-    let v5640 = v6 * v5639;
-    let v5641 = v4469 + v5640;
-    let v5642 = v5621 - v5641;
-    let v5643 = v2637 * v5642;
-    let v5644 = v5643 - v4481;
-    let v5645 = params[150] * v5644;
-    let v5646 = -v5645;
+    let v5640 = v5499 + v5614;
+    let v5641 = 0.4318 * v5640;
+    let v5642 = v5639 + v5641;
+    let v5643 = v1 * v5642;
+    let v5644 = v5643 - v4419;
+    let v5645 = v5633 + v5644;
+    let v5646 = v2 * v5645;
+    let v5647 = v4400 + v5646;
+    let v5648 = v5619 - v5647;
+    let v5649 = v2691 * v5648;
+    let v5650 = v5649 - v4425;
+    let v5651 = params[168] * v5650;
+    let v5652 = -v5651;
+    let v5653 = v5554 + v5572;
+    let v5654 = v5653 + v4054;
+    let v5655 = v5654 + v4919;
+    let v5656 = v5655 + v5100;
+    let v5657 = v5656 + v5281;
+    let v5658 = v5657 + v5461;
+    let v5659 = v5658 + v4488;
+    let v5660 = v5659 + v4490;
+    let v5661 = 0.4318 * v5660;
+    let v5662 = v5512 + v5661;
+    let v5663 = v6 * v5662;
+    let v5664 = v4461 + v5663;
+    let v5665 = v5505 - v5664;
+    let v5666 = v5513 + v5660;
+    let v5667 = 0.0203 * v5666;
+    let v5668 = v4505 + v5667;
+    let v5669 = v7 * v5668;
+    let v5670 = v5669 - v4506;
+    let v5671 = v5665 + v5670;
+    let v5672 = v5514 + v5666;
+    let v5673 = 0.4318 * v5672;
+    let v5674 = v5671 + v5673;
+    let v5675 = v2 * v5590;
+    let v5676 = v4507 + v5675;
+    let v5677 = v5674 + v5676;
+    let v5678 = v3 * v5630;
+    let v5679 = v5678 - v4508;
+    let v5680 = v5677 + v5679;
+    let v5681 = v1 * v5680;
+    let v5682 = v5681 - v4509;
+    let v5683 = v4439 + v5682;
+    let v5684 = v7 * v5662;
+    let v5685 = v5684 - v4511;
+    let v5686 = v5685 - v4515;
+    let v5687 = v6 * v5668;
+    let v5688 = v4516 + v5687;
+    let v5689 = v5686 + v5688;
+    let v5690 = v2 * v5602;
+    let v5691 = v4517 + v5690;
+    let v5692 = v5689 + v5691;
+    let v5693 = v3 * v5642;
+    let v5694 = v5693 - v4518;
+    let v5695 = v5692 + v5694;
+    let v5696 = v0 * v5695;
+    let v5697 = v4510 + v5696;
+    let v5698 = v5683 - v5697;
+    let v5699 = v2691 * v5698;
+    let v5700 = v5699 - v4519;
+    let v5701 = params[168] * v5700;
+    let v5702 = -v5701;
+    let v5703 = v0 * v5662;
+    let v5704 = v4552 + v5703;
+    let v5705 = v4551 - v5704;
+    let v5706 = v1 * v5668;
+    let v5707 = v5706 - v4553;
+    let v5708 = v5705 + v5707;
+    let v5709 = v23 * v5582;
+    let v5710 = v4554 + v5709;
+    let v5711 = v5708 + v5710;
+    let v5712 = v26 * v5587;
+    let v5713 = v4555 + v5712;
+    let v5714 = v5711 - v5713;
+    let v5715 = v4 * v5623;
+    let v5716 = v5715 - v4556;
+    let v5717 = v5714 + v5716;
+    let v5718 = v9 * v5627;
+    let v5719 = v4557 + v5718;
+    let v5720 = v5717 - v5719;
+    let v5721 = v7 * v5720;
+    let v5722 = v5721 - v4558;
+    let v5723 = v4533 + v5722;
+    let v5724 = v1 * v5662;
+    let v5725 = v5724 - v4565;
+    let v5726 = v4564 + v5725;
+    let v5727 = v0 * v5668;
+    let v5728 = v4566 + v5727;
+    let v5729 = v5726 + v5728;
+    let v5730 = v26 * v5582;
+    let v5731 = v4567 + v5730;
+    let v5732 = v5729 + v5731;
+    let v5733 = v23 * v5587;
+    let v5734 = v4568 + v5733;
+    let v5735 = v5732 + v5734;
+    let v5736 = v9 * v5623;
+    let v5737 = v4569 + v5736;
+    let v5738 = v5735 + v5737;
+    let v5739 = v4 * v5627;
+    let v5740 = v5739 - v4570;
+    let v5741 = v5738 + v5740;
+    let v5742 = v6 * v5741;
+    let v5743 = v4559 + v5742;
+    let v5744 = v5723 - v5743;
+    let v5745 = v2691 * v5744;
+    let v5746 = v5745 - v4571;
+    let v5747 = params[168] * v5746;
+    let v5748 = -v5747;
     Puma560NavApproachOutput {
-        phi: [v2636],
-        grad: [v4037, v4073, v4102, v2873, v2911, v2944],
-        f: [v4105, v4108, v4111, v2947, v2950, v2953],
-        df_dq_qd: [v5550, v5600, v5646, v4530, v4593, v4648],
-        h: [v1116],
+        phi: [v2690],
+        grad: [v4115, v4151, v4180, v2939, v2980, v3016],
+        f: [v4183, v4186, v4189, v3019, v3022, v3025],
+        df_dq_qd: [v5652, v5702, v5748, v4624, v4691, v4750],
+        h: [v1170],
     }
 }

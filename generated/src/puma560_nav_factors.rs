@@ -32,7 +32,7 @@ pub struct Puma560NavFactorsOutput {
 /// # Inputs
 ///
 /// - `q` (`[6]`): \[6×1\] joint angles q (rad)
-/// - `params` (`[154]`): \[154×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
+/// - `params` (`[172]`): \[172×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
 ///
 /// # Outputs
 ///
@@ -47,7 +47,7 @@ pub struct Puma560NavFactorsOutput {
 ///
 /// Total ops: 1185 (the CasADi tape has `n_ops` = 1188). Of these, 716 are skipped when their slot is unused (its `active` flag 0): `params[36]`: 162, `params[52]`: 162, `params[68]`: 162, `params[84]`: 162, `params[89]`: 17, `params[94]`: 17, `params[99]`: 17, `params[104]`: 17.
 #[must_use]
-pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 154]) -> Puma560NavFactorsOutput {
+pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 172]) -> Puma560NavFactorsOutput {
     let (v0, v1) = math::sin_cos(q[1]);
     let (v2, v3) = math::sin_cos(q[0]);
     let v4 = v1 * v3;

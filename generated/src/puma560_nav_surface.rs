@@ -28,7 +28,7 @@ pub struct Puma560NavSurfaceOutput {
 /// - `q` (`[6]`): \[6×1\] joint angles q (rad)
 /// - `qd` (`[6]`): \[6×1\] joint rates q̇ (rad/s)
 /// - `f_t` (`[6]`): \[6×1\] the dissipative term F_T of §V-A, formed by the runtime from q̇ and h: −q̇·tanh(‖q̇‖)/‖q̇‖ in I′ (h ≤ δ + ε⊥), 0 elsewhere
-/// - `params` (`[154]`): \[154×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
+/// - `params` (`[172]`): \[172×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
 ///
 /// # Outputs
 ///
@@ -38,13 +38,13 @@ pub struct Puma560NavSurfaceOutput {
 /// - `df_dq_qd` (`[6]`): \[6×1\] (∂f/∂q)q̇, the directional derivative of f along q̇ of the law (rad/s²) (8)
 /// - `h` (`[1]`): \[1×1\] the belt distance h at the end effector (m): 0 on β, δ on g′, 2δ on γ (§IV-B)
 ///
-/// Total ops: 5767 (the CasADi tape has `n_ops` = 5773). Of these, 2980 are skipped when their slot is unused (its `active` flag 0): `params[36]`: 673, `params[52]`: 673, `params[68]`: 674, `params[84]`: 674, `params[89]`: 71, `params[94]`: 71, `params[99]`: 72, `params[104]`: 72.
+/// Total ops: 5869 (the CasADi tape has `n_ops` = 5875). Of these, 2980 are skipped when their slot is unused (its `active` flag 0): `params[36]`: 673, `params[52]`: 673, `params[68]`: 674, `params[84]`: 674, `params[89]`: 71, `params[94]`: 71, `params[99]`: 72, `params[104]`: 72.
 #[must_use]
 pub fn puma560_nav_surface(
     q: &[f64; 6],
     qd: &[f64; 6],
     f_t: &[f64; 6],
-    params: &[f64; 154],
+    params: &[f64; 172],
 ) -> Puma560NavSurfaceOutput {
     let (v0, v1) = math::sin_cos(q[1]);
     let (v2, v3) = math::sin_cos(q[0]);
@@ -340,1309 +340,1363 @@ pub fn puma560_nav_surface(
     let v297 = 0.5 * v296;
     let v298 = params[145] * v297;
     let v299 = v214 + v298;
-    let v300 = math::pow(v299, params[148]);
-    let v301 = 0.5 * params[15];
-    let v302 = 0.5 / v301;
-    let v303 = v211 * v302;
+    let v300 = q[0] - params[147];
+    let v301 = v300 * v300;
+    let v302 = params[159] * v301;
+    let v303 = q[1] - params[148];
     let v304 = v303 * v303;
-    let v305 = 1.0 - v304;
-    let v306 = (-0.33) * v4;
-    let v307 = 0.15 * v2;
-    let v308 = v306 + v307;
-    let v309 = v5 + v308;
-    let v310 = (-0.33) * v23;
-    let v311 = 0.15 * v3;
-    let v312 = v310 - v311;
-    let v313 = v24 + v312;
-    let v314 = (-0.33) * v0;
-    let v315 = v42 + v314;
-    let v316 = 0.5 * params[105];
-    let v317 = 0.5 / v316;
-    let v318 = (-0.12) * v4;
-    let v319 = v318 + v307;
-    let v320 = v5 + v319;
-    let v321 = (-0.12) * v23;
-    let v322 = v321 - v311;
-    let v323 = v24 + v322;
-    let v324 = (-0.12) * v0;
-    let v325 = v42 + v324;
-    let v326 = 0.08 * v18;
-    let v327 = v15 - v326;
-    let v328 = 0.08 * v35;
-    let v329 = v32 - v328;
-    let v330 = 0.08 * v50;
-    let v331 = v47 + v330;
-    let v332 = 0.25 * v18;
-    let v333 = v15 - v332;
-    let v334 = 0.25 * v35;
-    let v335 = v32 - v334;
-    let v336 = 0.25 * v50;
-    let v337 = v47 + v336;
-    let v338 = 0.5 * params[3];
-    let v339 = 0.5 / v338;
-    let v340 = v339 * params[6];
-    let v341 = v309 - params[0];
-    let v342 = v340 * v341;
-    let v343 = v339 * params[7];
-    let v344 = v313 - params[1];
-    let v345 = v343 * v344;
-    let v346 = v342 + v345;
-    let v347 = v339 * params[8];
-    let v348 = v315 - params[2];
-    let v349 = v347 * v348;
-    let v350 = v346 + v349;
-    let v351 = v350 * v350;
-    let v352 = 0.5 * params[4];
-    let v353 = 0.5 / v352;
-    let v354 = v353 * params[9];
-    let v355 = v354 * v341;
-    let v356 = v353 * params[10];
-    let v357 = v356 * v344;
-    let v358 = v355 + v357;
-    let v359 = v353 * params[11];
-    let v360 = v359 * v348;
-    let v361 = v358 + v360;
-    let v362 = v361 * v361;
-    let v363 = v351 + v362;
-    let v364 = 0.5 * params[5];
-    let v365 = 0.5 / v364;
-    let v366 = v365 * params[12];
-    let v367 = v366 * v341;
-    let v368 = v365 * params[13];
-    let v369 = v368 * v344;
-    let v370 = v367 + v369;
-    let v371 = v365 * params[14];
-    let v372 = v371 * v348;
-    let v373 = v370 + v372;
-    let v374 = v373 * v373;
-    let v375 = v363 + v374;
-    let v376 = math::fmax(v339, v353);
-    let v377 = math::fmax(v376, v365);
-    let v378 = 0.09 * v377;
-    let v379 = 1.0 + v378;
-    let v380 = v379 * v379;
-    let v381 = v375 - v380;
-    let v382 = 0.5 * params[106];
-    let v383 = 0.5 / v382;
-    let v384 = v381 * v383;
-    let v385 = math::tanh(v384);
-    let v386 = v320 - params[0];
-    let v387 = v340 * v386;
-    let v388 = v323 - params[1];
-    let v389 = v343 * v388;
-    let v390 = v387 + v389;
-    let v391 = v325 - params[2];
-    let v392 = v347 * v391;
-    let v393 = v390 + v392;
-    let v394 = v393 * v393;
-    let v395 = v354 * v386;
-    let v396 = v356 * v388;
-    let v397 = v395 + v396;
-    let v398 = v359 * v391;
-    let v399 = v397 + v398;
-    let v400 = v399 * v399;
-    let v401 = v394 + v400;
-    let v402 = v366 * v386;
-    let v403 = v368 * v388;
-    let v404 = v402 + v403;
-    let v405 = v371 * v391;
-    let v406 = v404 + v405;
-    let v407 = v406 * v406;
-    let v408 = v401 + v407;
-    let v409 = v408 - v380;
-    let v410 = v409 * v383;
-    let v411 = math::tanh(v410);
-    let v412 = v385 * v411;
-    let v413 = v327 - params[0];
-    let v414 = v340 * v413;
-    let v415 = v329 - params[1];
-    let v416 = v343 * v415;
+    let v305 = params[160] * v304;
+    let v306 = v302 + v305;
+    let v307 = q[2] - params[149];
+    let v308 = v307 * v307;
+    let v309 = params[161] * v308;
+    let v310 = v306 + v309;
+    let v311 = q[3] - params[150];
+    let v312 = v311 * v311;
+    let v313 = params[162] * v312;
+    let v314 = v310 + v313;
+    let v315 = q[4] - params[151];
+    let v316 = v315 * v315;
+    let v317 = params[163] * v316;
+    let v318 = v314 + v317;
+    let v319 = q[5] - params[152];
+    let v320 = v319 * v319;
+    let v321 = params[164] * v320;
+    let v322 = v318 + v321;
+    let v323 = v299 + v322;
+    let v324 = math::pow(v323, params[166]);
+    let v325 = 0.5 * params[15];
+    let v326 = 0.5 / v325;
+    let v327 = v211 * v326;
+    let v328 = v327 * v327;
+    let v329 = 1.0 - v328;
+    let v330 = (-0.33) * v4;
+    let v331 = 0.15 * v2;
+    let v332 = v330 + v331;
+    let v333 = v5 + v332;
+    let v334 = (-0.33) * v23;
+    let v335 = 0.15 * v3;
+    let v336 = v334 - v335;
+    let v337 = v24 + v336;
+    let v338 = (-0.33) * v0;
+    let v339 = v42 + v338;
+    let v340 = 0.5 * params[105];
+    let v341 = 0.5 / v340;
+    let v342 = (-0.12) * v4;
+    let v343 = v342 + v331;
+    let v344 = v5 + v343;
+    let v345 = (-0.12) * v23;
+    let v346 = v345 - v335;
+    let v347 = v24 + v346;
+    let v348 = (-0.12) * v0;
+    let v349 = v42 + v348;
+    let v350 = 0.08 * v18;
+    let v351 = v15 - v350;
+    let v352 = 0.08 * v35;
+    let v353 = v32 - v352;
+    let v354 = 0.08 * v50;
+    let v355 = v47 + v354;
+    let v356 = 0.25 * v18;
+    let v357 = v15 - v356;
+    let v358 = 0.25 * v35;
+    let v359 = v32 - v358;
+    let v360 = 0.25 * v50;
+    let v361 = v47 + v360;
+    let v362 = 0.5 * params[3];
+    let v363 = 0.5 / v362;
+    let v364 = v363 * params[6];
+    let v365 = v333 - params[0];
+    let v366 = v364 * v365;
+    let v367 = v363 * params[7];
+    let v368 = v337 - params[1];
+    let v369 = v367 * v368;
+    let v370 = v366 + v369;
+    let v371 = v363 * params[8];
+    let v372 = v339 - params[2];
+    let v373 = v371 * v372;
+    let v374 = v370 + v373;
+    let v375 = v374 * v374;
+    let v376 = 0.5 * params[4];
+    let v377 = 0.5 / v376;
+    let v378 = v377 * params[9];
+    let v379 = v378 * v365;
+    let v380 = v377 * params[10];
+    let v381 = v380 * v368;
+    let v382 = v379 + v381;
+    let v383 = v377 * params[11];
+    let v384 = v383 * v372;
+    let v385 = v382 + v384;
+    let v386 = v385 * v385;
+    let v387 = v375 + v386;
+    let v388 = 0.5 * params[5];
+    let v389 = 0.5 / v388;
+    let v390 = v389 * params[12];
+    let v391 = v390 * v365;
+    let v392 = v389 * params[13];
+    let v393 = v392 * v368;
+    let v394 = v391 + v393;
+    let v395 = v389 * params[14];
+    let v396 = v395 * v372;
+    let v397 = v394 + v396;
+    let v398 = v397 * v397;
+    let v399 = v387 + v398;
+    let v400 = math::fmax(v363, v377);
+    let v401 = math::fmax(v400, v389);
+    let v402 = 0.09 * v401;
+    let v403 = 1.0 + v402;
+    let v404 = v403 * v403;
+    let v405 = v399 - v404;
+    let v406 = 0.5 * params[106];
+    let v407 = 0.5 / v406;
+    let v408 = v405 * v407;
+    let v409 = math::tanh(v408);
+    let v410 = v344 - params[0];
+    let v411 = v364 * v410;
+    let v412 = v347 - params[1];
+    let v413 = v367 * v412;
+    let v414 = v411 + v413;
+    let v415 = v349 - params[2];
+    let v416 = v371 * v415;
     let v417 = v414 + v416;
-    let v418 = v331 - params[2];
-    let v419 = v347 * v418;
-    let v420 = v417 + v419;
-    let v421 = v420 * v420;
-    let v422 = v354 * v413;
-    let v423 = v356 * v415;
-    let v424 = v422 + v423;
-    let v425 = v359 * v418;
-    let v426 = v424 + v425;
-    let v427 = v426 * v426;
-    let v428 = v421 + v427;
-    let v429 = v366 * v413;
-    let v430 = v368 * v415;
-    let v431 = v429 + v430;
-    let v432 = v371 * v418;
-    let v433 = v431 + v432;
-    let v434 = v433 * v433;
-    let v435 = v428 + v434;
-    let v436 = 0.07 * v377;
-    let v437 = 1.0 + v436;
-    let v438 = v437 * v437;
-    let v439 = v435 - v438;
-    let v440 = v439 * v383;
-    let v441 = math::tanh(v440);
-    let v442 = v412 * v441;
-    let v443 = v333 - params[0];
-    let v444 = v340 * v443;
-    let v445 = v335 - params[1];
-    let v446 = v343 * v445;
-    let v447 = v444 + v446;
-    let v448 = v337 - params[2];
-    let v449 = v347 * v448;
-    let v450 = v447 + v449;
+    let v418 = v417 * v417;
+    let v419 = v378 * v410;
+    let v420 = v380 * v412;
+    let v421 = v419 + v420;
+    let v422 = v383 * v415;
+    let v423 = v421 + v422;
+    let v424 = v423 * v423;
+    let v425 = v418 + v424;
+    let v426 = v390 * v410;
+    let v427 = v392 * v412;
+    let v428 = v426 + v427;
+    let v429 = v395 * v415;
+    let v430 = v428 + v429;
+    let v431 = v430 * v430;
+    let v432 = v425 + v431;
+    let v433 = v432 - v404;
+    let v434 = v433 * v407;
+    let v435 = math::tanh(v434);
+    let v436 = v409 * v435;
+    let v437 = v351 - params[0];
+    let v438 = v364 * v437;
+    let v439 = v353 - params[1];
+    let v440 = v367 * v439;
+    let v441 = v438 + v440;
+    let v442 = v355 - params[2];
+    let v443 = v371 * v442;
+    let v444 = v441 + v443;
+    let v445 = v444 * v444;
+    let v446 = v378 * v437;
+    let v447 = v380 * v439;
+    let v448 = v446 + v447;
+    let v449 = v383 * v442;
+    let v450 = v448 + v449;
     let v451 = v450 * v450;
-    let v452 = v354 * v443;
-    let v453 = v356 * v445;
-    let v454 = v452 + v453;
-    let v455 = v359 * v448;
-    let v456 = v454 + v455;
-    let v457 = v456 * v456;
-    let v458 = v451 + v457;
-    let v459 = v366 * v443;
-    let v460 = v368 * v445;
-    let v461 = v459 + v460;
-    let v462 = v371 * v448;
-    let v463 = v461 + v462;
-    let v464 = v463 * v463;
-    let v465 = v458 + v464;
-    let v466 = 0.06 * v377;
-    let v467 = 1.0 + v466;
-    let v468 = v467 * v467;
-    let v469 = v465 - v468;
-    let v470 = v469 * v383;
-    let v471 = math::tanh(v470);
-    let v472 = v442 * v471;
-    let v473 = 0.5 * params[107];
-    let v474 = 0.5 / v473;
-    let v475 = v218 * v218;
-    let v476 = 1.0 - v475;
-    let v477 = 0.5 * params[109];
-    let v478 = 0.5 / v477;
-    let v479 = v476 * v478;
-    let v480 = math::tanh(v479);
-    let v481 = 0.0203 * v6;
-    let v482 = 0.4318 * v7;
-    let v483 = v481 + v482;
-    let v484 = v483 * v483;
-    let v485 = 0.5 * params[110];
-    let v486 = 0.5 / v485;
-    let v487 = v484 * v486;
-    let v488 = math::tanh(v487);
-    let v489 = v480 * v488;
-    let v490 = 0.4318 * v1;
-    let v491 = 0.0203 * v7;
-    let v492 = (-0.4318) * v6;
-    let v493 = v491 + v492;
-    let v494 = v1 * v493;
-    let v495 = v0 * v483;
-    let v496 = v494 - v495;
-    let v497 = v490 + v496;
-    let v498 = v497 * v497;
-    let v499 = 0.5 * params[111];
-    let v500 = 0.5 / v499;
-    let v501 = v498 * v500;
-    let v502 = math::tanh(v501);
-    let v503 = v489 * v502;
-    let v504 = q[0] - (-2.792526803190927);
-    let v505 = 2.792526803190927 - q[0];
-    let v506 = v504 * v505;
-    let v507 = 0.5 * params[108];
-    let v508 = 0.5 / v507;
-    let v509 = v506 * v508;
-    let v510 = math::tanh(v509);
-    let v511 = q[1] - (-0.7853981633974483);
-    let v512 = 3.9269908169872414 - q[1];
-    let v513 = v511 * v512;
-    let v514 = v513 * v508;
-    let v515 = math::tanh(v514);
-    let v516 = v510 * v515;
-    let v517 = q[2] - (-3.9269908169872414);
-    let v518 = 0.7853981633974483 - q[2];
-    let v519 = v517 * v518;
-    let v520 = v519 * v508;
-    let v521 = math::tanh(v520);
-    let v522 = v516 * v521;
-    let v523 = q[3] - (-1.9198621771937625);
-    let v524 = 2.9670597283903604 - q[3];
-    let v525 = v523 * v524;
-    let v526 = v525 * v508;
-    let v527 = math::tanh(v526);
-    let v528 = v522 * v527;
-    let v529 = q[4] - (-1.7453292519943295);
-    let v530 = 1.7453292519943295 - q[4];
-    let v531 = v529 * v530;
-    let v532 = v531 * v508;
-    let v533 = math::tanh(v532);
-    let v534 = v528 * v533;
-    let v535 = q[5] - (-4.642575810304916);
-    let v536 = 4.642575810304916 - q[5];
+    let v452 = v445 + v451;
+    let v453 = v390 * v437;
+    let v454 = v392 * v439;
+    let v455 = v453 + v454;
+    let v456 = v395 * v442;
+    let v457 = v455 + v456;
+    let v458 = v457 * v457;
+    let v459 = v452 + v458;
+    let v460 = 0.07 * v401;
+    let v461 = 1.0 + v460;
+    let v462 = v461 * v461;
+    let v463 = v459 - v462;
+    let v464 = v463 * v407;
+    let v465 = math::tanh(v464);
+    let v466 = v436 * v465;
+    let v467 = v357 - params[0];
+    let v468 = v364 * v467;
+    let v469 = v359 - params[1];
+    let v470 = v367 * v469;
+    let v471 = v468 + v470;
+    let v472 = v361 - params[2];
+    let v473 = v371 * v472;
+    let v474 = v471 + v473;
+    let v475 = v474 * v474;
+    let v476 = v378 * v467;
+    let v477 = v380 * v469;
+    let v478 = v476 + v477;
+    let v479 = v383 * v472;
+    let v480 = v478 + v479;
+    let v481 = v480 * v480;
+    let v482 = v475 + v481;
+    let v483 = v390 * v467;
+    let v484 = v392 * v469;
+    let v485 = v483 + v484;
+    let v486 = v395 * v472;
+    let v487 = v485 + v486;
+    let v488 = v487 * v487;
+    let v489 = v482 + v488;
+    let v490 = 0.06 * v401;
+    let v491 = 1.0 + v490;
+    let v492 = v491 * v491;
+    let v493 = v489 - v492;
+    let v494 = v493 * v407;
+    let v495 = math::tanh(v494);
+    let v496 = v466 * v495;
+    let v497 = 0.5 * params[107];
+    let v498 = 0.5 / v497;
+    let v499 = v218 * v218;
+    let v500 = 1.0 - v499;
+    let v501 = 0.5 * params[109];
+    let v502 = 0.5 / v501;
+    let v503 = v500 * v502;
+    let v504 = math::tanh(v503);
+    let v505 = 0.0203 * v6;
+    let v506 = 0.4318 * v7;
+    let v507 = v505 + v506;
+    let v508 = v507 * v507;
+    let v509 = 0.5 * params[110];
+    let v510 = 0.5 / v509;
+    let v511 = v508 * v510;
+    let v512 = math::tanh(v511);
+    let v513 = v504 * v512;
+    let v514 = 0.4318 * v1;
+    let v515 = 0.0203 * v7;
+    let v516 = (-0.4318) * v6;
+    let v517 = v515 + v516;
+    let v518 = v1 * v517;
+    let v519 = v0 * v507;
+    let v520 = v518 - v519;
+    let v521 = v514 + v520;
+    let v522 = v521 * v521;
+    let v523 = 0.5 * params[111];
+    let v524 = 0.5 / v523;
+    let v525 = v522 * v524;
+    let v526 = math::tanh(v525);
+    let v527 = v513 * v526;
+    let v528 = q[0] - (-2.792526803190927);
+    let v529 = 2.792526803190927 - q[0];
+    let v530 = v528 * v529;
+    let v531 = 0.5 * params[108];
+    let v532 = 0.5 / v531;
+    let v533 = v530 * v532;
+    let v534 = math::tanh(v533);
+    let v535 = q[1] - (-0.7853981633974483);
+    let v536 = 3.9269908169872414 - q[1];
     let v537 = v535 * v536;
-    let v538 = v537 * v508;
+    let v538 = v537 * v532;
     let v539 = math::tanh(v538);
     let v540 = v534 * v539;
-    let v541 = 0.5 * params[148];
-    let v542 = 0.5 / v541;
-    let v543 = -v542;
-    let v544 = v510 * v510;
-    let v545 = 1.0 - v544;
-    let v546 = v299 * v542;
-    let v547 = v305 * v546;
-    let v548 = v540 * v547;
-    let v549 = v503 * v548;
-    let v550 = 2.0 * v406;
-    let v551 = v411 * v411;
-    let v552 = 1.0 - v551;
-    let v553 = 2.0 * v399;
-    let v554 = 2.0 * v393;
-    let v555 = 2.0 * v373;
-    let v556 = v385 * v385;
-    let v557 = 1.0 - v556;
-    let v558 = 2.0 * v361;
-    let v559 = 2.0 * v350;
-    let v560 = 2.0 * v264;
-    let v561 = 2.0 * v233;
-    let v562 = 2.0 * v282;
-    let v563 = 2.0 * v288;
-    let v564 = 2.0 * v463;
-    let v565 = v471 * v471;
-    let v566 = 1.0 - v565;
-    let v567 = 2.0 * v456;
-    let v568 = 2.0 * v450;
-    let v569 = 2.0 * v433;
-    let v570 = v441 * v441;
-    let v571 = 1.0 - v570;
-    let v572 = 2.0 * v426;
-    let v573 = 2.0 * v420;
-    let v574 = 2.0 * v247;
-    let v575 = 2.0 * v270;
-    let v576 = math::sqrt(v195);
-    let v577 = 0.5 * v576;
-    let v578 = 0.5 / v577;
-    let v579 = v185 * v578;
-    let v580 = params[7] * v579;
-    let v581 = v188 * v578;
-    let v582 = params[10] * v581;
-    let v583 = v580 + v582;
-    let v584 = v192 * v578;
-    let v585 = params[13] * v584;
-    let v586 = v583 + v585;
-    let v587 = 2.0 * v211;
-    let v588 = 2.0 * v303;
-    let v589 = 2.0 * v38;
-    let v590 = params[6] * v579;
-    let v591 = params[9] * v581;
-    let v592 = v590 + v591;
-    let v593 = params[12] * v584;
-    let v594 = v592 + v593;
-    let v595 = 2.0 * v21;
-    let v596 = v515 * v515;
-    let v597 = 1.0 - v596;
-    let v598 = 2.0 * v497;
-    let v599 = v502 * v502;
-    let v600 = 1.0 - v599;
-    let v601 = 2.0 * v294;
-    let v602 = 2.0 * v276;
-    let v603 = 2.0 * v258;
-    let v604 = params[8] * v579;
-    let v605 = params[11] * v581;
-    let v606 = v604 + v605;
-    let v607 = params[14] * v584;
-    let v608 = v606 + v607;
-    let v609 = 2.0 * v53;
-    let v610 = v521 * v521;
-    let v611 = 1.0 - v610;
-    let v612 = 2.0 * v483;
-    let v613 = v488 * v488;
-    let v614 = 1.0 - v613;
-    let v615 = v527 * v527;
-    let v616 = 1.0 - v615;
-    let v617 = v533 * v533;
-    let v618 = 1.0 - v617;
-    let v619 = 2.0 * v218;
-    let v620 = v480 * v480;
-    let v621 = 1.0 - v620;
-    let v622 = v539 * v539;
-    let v623 = 1.0 - v622;
-    let v624 = v512 * qd[1];
-    let v625 = v511 * qd[1];
-    let v626 = v624 - v625;
-    let v627 = v508 * v626;
-    let v628 = v597 * v627;
-    let v629 = v518 * qd[2];
-    let v630 = v517 * qd[2];
-    let v631 = v629 - v630;
-    let v632 = v508 * v631;
-    let v633 = v611 * v632;
-    let v634 = v524 * qd[3];
-    let v635 = v523 * qd[3];
-    let v636 = v634 - v635;
-    let v637 = v508 * v636;
-    let v638 = v616 * v637;
-    let v639 = v530 * qd[4];
-    let v640 = v529 * qd[4];
-    let v641 = v639 - v640;
-    let v642 = v508 * v641;
-    let v643 = v618 * v642;
-    let v644 = v536 * qd[5];
-    let v645 = v535 * qd[5];
-    let v646 = v644 - v645;
-    let v647 = v508 * v646;
-    let v648 = v623 * v647;
-    let v649 = v3 * qd[0];
-    let v650 = 0.15 * v649;
-    let v651 = v0 * qd[1];
-    let v652 = v3 * v651;
-    let v653 = v2 * qd[0];
-    let v654 = v1 * v653;
-    let v655 = v652 + v654;
-    let v656 = (-0.33) * v655;
-    let v657 = v650 - v656;
-    let v658 = 0.4318 * v655;
-    let v659 = v657 - v658;
-    let v660 = v1 * v649;
-    let v661 = v2 * v651;
-    let v662 = v660 - v661;
-    let v663 = 0.4318 * v662;
-    let v664 = (-0.33) * v662;
-    let v665 = 0.15 * v653;
-    let v666 = v664 + v665;
-    let v667 = v663 + v666;
-    let v668 = v1 * qd[1];
-    let v669 = 0.4318 * v668;
-    let v670 = (-0.33) * v668;
-    let v671 = v669 + v670;
-    let v672 = (-0.12) * v655;
-    let v673 = v650 - v672;
-    let v674 = v673 - v658;
-    let v675 = (-0.12) * v662;
-    let v676 = v675 + v665;
-    let v677 = v663 + v676;
-    let v678 = (-0.12) * v668;
-    let v679 = v669 + v678;
-    let v680 = 0.15005 * v649;
-    let v681 = v6 * qd[2];
-    let v682 = v4 * v681;
-    let v683 = v7 * v655;
-    let v684 = v682 + v683;
-    let v685 = v7 * qd[2];
-    let v686 = v9 * v685;
-    let v687 = v3 * v668;
-    let v688 = v0 * v653;
+    let v541 = q[2] - (-3.9269908169872414);
+    let v542 = 0.7853981633974483 - q[2];
+    let v543 = v541 * v542;
+    let v544 = v543 * v532;
+    let v545 = math::tanh(v544);
+    let v546 = v540 * v545;
+    let v547 = q[3] - (-1.9198621771937625);
+    let v548 = 2.9670597283903604 - q[3];
+    let v549 = v547 * v548;
+    let v550 = v549 * v532;
+    let v551 = math::tanh(v550);
+    let v552 = v546 * v551;
+    let v553 = q[4] - (-1.7453292519943295);
+    let v554 = 1.7453292519943295 - q[4];
+    let v555 = v553 * v554;
+    let v556 = v555 * v532;
+    let v557 = math::tanh(v556);
+    let v558 = v552 * v557;
+    let v559 = q[5] - (-4.642575810304916);
+    let v560 = 4.642575810304916 - q[5];
+    let v561 = v559 * v560;
+    let v562 = v561 * v532;
+    let v563 = math::tanh(v562);
+    let v564 = v558 * v563;
+    let v565 = 0.5 * params[166];
+    let v566 = 0.5 / v565;
+    let v567 = -v566;
+    let v568 = v534 * v534;
+    let v569 = 1.0 - v568;
+    let v570 = v323 * v566;
+    let v571 = v329 * v570;
+    let v572 = 2.0 * v300;
+    let v573 = v564 * v571;
+    let v574 = v527 * v573;
+    let v575 = 2.0 * v430;
+    let v576 = v435 * v435;
+    let v577 = 1.0 - v576;
+    let v578 = 2.0 * v423;
+    let v579 = 2.0 * v417;
+    let v580 = 2.0 * v397;
+    let v581 = v409 * v409;
+    let v582 = 1.0 - v581;
+    let v583 = 2.0 * v385;
+    let v584 = 2.0 * v374;
+    let v585 = 2.0 * v264;
+    let v586 = 2.0 * v233;
+    let v587 = 2.0 * v282;
+    let v588 = 2.0 * v288;
+    let v589 = 2.0 * v487;
+    let v590 = v495 * v495;
+    let v591 = 1.0 - v590;
+    let v592 = 2.0 * v480;
+    let v593 = 2.0 * v474;
+    let v594 = 2.0 * v457;
+    let v595 = v465 * v465;
+    let v596 = 1.0 - v595;
+    let v597 = 2.0 * v450;
+    let v598 = 2.0 * v444;
+    let v599 = 2.0 * v247;
+    let v600 = 2.0 * v270;
+    let v601 = math::sqrt(v195);
+    let v602 = 0.5 * v601;
+    let v603 = 0.5 / v602;
+    let v604 = v185 * v603;
+    let v605 = params[7] * v604;
+    let v606 = v188 * v603;
+    let v607 = params[10] * v606;
+    let v608 = v605 + v607;
+    let v609 = v192 * v603;
+    let v610 = params[13] * v609;
+    let v611 = v608 + v610;
+    let v612 = 2.0 * v211;
+    let v613 = 2.0 * v327;
+    let v614 = 2.0 * v38;
+    let v615 = params[6] * v604;
+    let v616 = params[9] * v606;
+    let v617 = v615 + v616;
+    let v618 = params[12] * v609;
+    let v619 = v617 + v618;
+    let v620 = 2.0 * v21;
+    let v621 = v539 * v539;
+    let v622 = 1.0 - v621;
+    let v623 = 2.0 * v303;
+    let v624 = 2.0 * v521;
+    let v625 = v526 * v526;
+    let v626 = 1.0 - v625;
+    let v627 = 2.0 * v294;
+    let v628 = 2.0 * v276;
+    let v629 = 2.0 * v258;
+    let v630 = params[8] * v604;
+    let v631 = params[11] * v606;
+    let v632 = v630 + v631;
+    let v633 = params[14] * v609;
+    let v634 = v632 + v633;
+    let v635 = 2.0 * v53;
+    let v636 = v545 * v545;
+    let v637 = 1.0 - v636;
+    let v638 = 2.0 * v307;
+    let v639 = 2.0 * v507;
+    let v640 = v512 * v512;
+    let v641 = 1.0 - v640;
+    let v642 = v551 * v551;
+    let v643 = 1.0 - v642;
+    let v644 = 2.0 * v311;
+    let v645 = v557 * v557;
+    let v646 = 1.0 - v645;
+    let v647 = 2.0 * v315;
+    let v648 = 2.0 * v218;
+    let v649 = v504 * v504;
+    let v650 = 1.0 - v649;
+    let v651 = v563 * v563;
+    let v652 = 1.0 - v651;
+    let v653 = 2.0 * v319;
+    let v654 = v536 * qd[1];
+    let v655 = v535 * qd[1];
+    let v656 = v654 - v655;
+    let v657 = v532 * v656;
+    let v658 = v622 * v657;
+    let v659 = v542 * qd[2];
+    let v660 = v541 * qd[2];
+    let v661 = v659 - v660;
+    let v662 = v532 * v661;
+    let v663 = v637 * v662;
+    let v664 = v548 * qd[3];
+    let v665 = v547 * qd[3];
+    let v666 = v664 - v665;
+    let v667 = v532 * v666;
+    let v668 = v643 * v667;
+    let v669 = v554 * qd[4];
+    let v670 = v553 * qd[4];
+    let v671 = v669 - v670;
+    let v672 = v532 * v671;
+    let v673 = v646 * v672;
+    let v674 = v560 * qd[5];
+    let v675 = v559 * qd[5];
+    let v676 = v674 - v675;
+    let v677 = v532 * v676;
+    let v678 = v652 * v677;
+    let v679 = v3 * qd[0];
+    let v680 = 0.15 * v679;
+    let v681 = v0 * qd[1];
+    let v682 = v3 * v681;
+    let v683 = v2 * qd[0];
+    let v684 = v1 * v683;
+    let v685 = v682 + v684;
+    let v686 = (-0.33) * v685;
+    let v687 = v680 - v686;
+    let v688 = 0.4318 * v685;
     let v689 = v687 - v688;
-    let v690 = v6 * v689;
-    let v691 = v686 + v690;
-    let v692 = v684 + v691;
-    let v693 = 0.0203 * v692;
-    let v694 = v680 - v693;
-    let v695 = v694 - v658;
-    let v696 = v7 * v689;
-    let v697 = v9 * v681;
-    let v698 = v696 - v697;
-    let v699 = v4 * v685;
-    let v700 = v6 * v655;
-    let v701 = v699 - v700;
-    let v702 = v698 + v701;
-    let v703 = 0.08 * v702;
-    let v704 = v695 - v703;
-    let v705 = v7 * v662;
-    let v706 = v23 * v681;
-    let v707 = v705 - v706;
-    let v708 = v26 * v685;
-    let v709 = v2 * v668;
-    let v710 = v0 * v649;
-    let v711 = v709 + v710;
-    let v712 = v6 * v711;
-    let v713 = v708 + v712;
-    let v714 = v707 - v713;
-    let v715 = 0.0203 * v714;
-    let v716 = 0.15005 * v653;
-    let v717 = v715 + v716;
-    let v718 = v663 + v717;
-    let v719 = v7 * v711;
-    let v720 = v26 * v681;
-    let v721 = v719 - v720;
-    let v722 = v23 * v685;
-    let v723 = v6 * v662;
-    let v724 = v722 + v723;
-    let v725 = v721 + v724;
-    let v726 = 0.08 * v725;
-    let v727 = v718 - v726;
-    let v728 = v7 * v668;
-    let v729 = v0 * v681;
-    let v730 = v728 - v729;
-    let v731 = v1 * v685;
-    let v732 = v6 * v651;
-    let v733 = v731 - v732;
-    let v734 = v730 + v733;
-    let v735 = 0.0203 * v734;
-    let v736 = v669 + v735;
-    let v737 = v1 * v681;
-    let v738 = v7 * v651;
-    let v739 = v737 + v738;
-    let v740 = v0 * v685;
-    let v741 = v6 * v668;
-    let v742 = v740 + v741;
-    let v743 = v739 + v742;
-    let v744 = 0.08 * v743;
-    let v745 = v736 - v744;
-    let v746 = 0.25 * v702;
-    let v747 = v695 - v746;
-    let v748 = 0.25 * v725;
-    let v749 = v718 - v748;
-    let v750 = 0.25 * v743;
-    let v751 = v736 - v750;
-    let v752 = 0.4318 * v702;
-    let v753 = v695 - v752;
-    let v754 = 0.4318 * v725;
-    let v755 = v718 - v754;
-    let v756 = 0.4318 * v743;
-    let v757 = v736 - v756;
-    let v758 = v340 * v659;
-    let v759 = v343 * v667;
-    let v760 = v758 + v759;
-    let v761 = v347 * v671;
-    let v762 = v760 + v761;
-    let v763 = v559 * v762;
-    let v764 = v354 * v659;
-    let v765 = v356 * v667;
-    let v766 = v764 + v765;
-    let v767 = v359 * v671;
-    let v768 = v766 + v767;
-    let v769 = v558 * v768;
-    let v770 = v763 + v769;
-    let v771 = v366 * v659;
-    let v772 = v368 * v667;
-    let v773 = v771 + v772;
-    let v774 = v371 * v671;
-    let v775 = v773 + v774;
-    let v776 = v555 * v775;
-    let v777 = v770 + v776;
-    let v778 = v383 * v777;
-    let v779 = v557 * v778;
-    let v780 = v411 * v779;
-    let v781 = v340 * v674;
-    let v782 = v343 * v677;
-    let v783 = v781 + v782;
-    let v784 = v347 * v679;
-    let v785 = v783 + v784;
-    let v786 = v554 * v785;
-    let v787 = v354 * v674;
-    let v788 = v356 * v677;
-    let v789 = v787 + v788;
-    let v790 = v359 * v679;
-    let v791 = v789 + v790;
-    let v792 = v553 * v791;
-    let v793 = v786 + v792;
-    let v794 = v366 * v674;
-    let v795 = v368 * v677;
+    let v690 = v1 * v679;
+    let v691 = v2 * v681;
+    let v692 = v690 - v691;
+    let v693 = 0.4318 * v692;
+    let v694 = (-0.33) * v692;
+    let v695 = 0.15 * v683;
+    let v696 = v694 + v695;
+    let v697 = v693 + v696;
+    let v698 = v1 * qd[1];
+    let v699 = 0.4318 * v698;
+    let v700 = (-0.33) * v698;
+    let v701 = v699 + v700;
+    let v702 = (-0.12) * v685;
+    let v703 = v680 - v702;
+    let v704 = v703 - v688;
+    let v705 = (-0.12) * v692;
+    let v706 = v705 + v695;
+    let v707 = v693 + v706;
+    let v708 = (-0.12) * v698;
+    let v709 = v699 + v708;
+    let v710 = 0.15005 * v679;
+    let v711 = v6 * qd[2];
+    let v712 = v4 * v711;
+    let v713 = v7 * v685;
+    let v714 = v712 + v713;
+    let v715 = v7 * qd[2];
+    let v716 = v9 * v715;
+    let v717 = v3 * v698;
+    let v718 = v0 * v683;
+    let v719 = v717 - v718;
+    let v720 = v6 * v719;
+    let v721 = v716 + v720;
+    let v722 = v714 + v721;
+    let v723 = 0.0203 * v722;
+    let v724 = v710 - v723;
+    let v725 = v724 - v688;
+    let v726 = v7 * v719;
+    let v727 = v9 * v711;
+    let v728 = v726 - v727;
+    let v729 = v4 * v715;
+    let v730 = v6 * v685;
+    let v731 = v729 - v730;
+    let v732 = v728 + v731;
+    let v733 = 0.08 * v732;
+    let v734 = v725 - v733;
+    let v735 = v7 * v692;
+    let v736 = v23 * v711;
+    let v737 = v735 - v736;
+    let v738 = v26 * v715;
+    let v739 = v2 * v698;
+    let v740 = v0 * v679;
+    let v741 = v739 + v740;
+    let v742 = v6 * v741;
+    let v743 = v738 + v742;
+    let v744 = v737 - v743;
+    let v745 = 0.0203 * v744;
+    let v746 = 0.15005 * v683;
+    let v747 = v745 + v746;
+    let v748 = v693 + v747;
+    let v749 = v7 * v741;
+    let v750 = v26 * v711;
+    let v751 = v749 - v750;
+    let v752 = v23 * v715;
+    let v753 = v6 * v692;
+    let v754 = v752 + v753;
+    let v755 = v751 + v754;
+    let v756 = 0.08 * v755;
+    let v757 = v748 - v756;
+    let v758 = v7 * v698;
+    let v759 = v0 * v711;
+    let v760 = v758 - v759;
+    let v761 = v1 * v715;
+    let v762 = v6 * v681;
+    let v763 = v761 - v762;
+    let v764 = v760 + v763;
+    let v765 = 0.0203 * v764;
+    let v766 = v699 + v765;
+    let v767 = v1 * v711;
+    let v768 = v7 * v681;
+    let v769 = v767 + v768;
+    let v770 = v0 * v715;
+    let v771 = v6 * v698;
+    let v772 = v770 + v771;
+    let v773 = v769 + v772;
+    let v774 = 0.08 * v773;
+    let v775 = v766 - v774;
+    let v776 = 0.25 * v732;
+    let v777 = v725 - v776;
+    let v778 = 0.25 * v755;
+    let v779 = v748 - v778;
+    let v780 = 0.25 * v773;
+    let v781 = v766 - v780;
+    let v782 = 0.4318 * v732;
+    let v783 = v725 - v782;
+    let v784 = 0.4318 * v755;
+    let v785 = v748 - v784;
+    let v786 = 0.4318 * v773;
+    let v787 = v766 - v786;
+    let v788 = v364 * v689;
+    let v789 = v367 * v697;
+    let v790 = v788 + v789;
+    let v791 = v371 * v701;
+    let v792 = v790 + v791;
+    let v793 = v584 * v792;
+    let v794 = v378 * v689;
+    let v795 = v380 * v697;
     let v796 = v794 + v795;
-    let v797 = v371 * v679;
+    let v797 = v383 * v701;
     let v798 = v796 + v797;
-    let v799 = v550 * v798;
+    let v799 = v583 * v798;
     let v800 = v793 + v799;
-    let v801 = v383 * v800;
-    let v802 = v552 * v801;
-    let v803 = v385 * v802;
-    let v804 = v780 + v803;
-    let v805 = v441 * v804;
-    let v806 = v340 * v704;
-    let v807 = v343 * v727;
-    let v808 = v806 + v807;
-    let v809 = v347 * v745;
-    let v810 = v808 + v809;
-    let v811 = v573 * v810;
-    let v812 = v354 * v704;
-    let v813 = v356 * v727;
-    let v814 = v812 + v813;
-    let v815 = v359 * v745;
-    let v816 = v814 + v815;
-    let v817 = v572 * v816;
-    let v818 = v811 + v817;
-    let v819 = v366 * v704;
-    let v820 = v368 * v727;
+    let v801 = v390 * v689;
+    let v802 = v392 * v697;
+    let v803 = v801 + v802;
+    let v804 = v395 * v701;
+    let v805 = v803 + v804;
+    let v806 = v580 * v805;
+    let v807 = v800 + v806;
+    let v808 = v407 * v807;
+    let v809 = v582 * v808;
+    let v810 = v435 * v809;
+    let v811 = v364 * v704;
+    let v812 = v367 * v707;
+    let v813 = v811 + v812;
+    let v814 = v371 * v709;
+    let v815 = v813 + v814;
+    let v816 = v579 * v815;
+    let v817 = v378 * v704;
+    let v818 = v380 * v707;
+    let v819 = v817 + v818;
+    let v820 = v383 * v709;
     let v821 = v819 + v820;
-    let v822 = v371 * v745;
-    let v823 = v821 + v822;
-    let v824 = v569 * v823;
-    let v825 = v818 + v824;
-    let v826 = v383 * v825;
-    let v827 = v571 * v826;
-    let v828 = v412 * v827;
-    let v829 = v805 + v828;
-    let v830 = v471 * v829;
-    let v831 = v340 * v747;
-    let v832 = v343 * v749;
-    let v833 = v831 + v832;
-    let v834 = v347 * v751;
-    let v835 = v833 + v834;
-    let v836 = v568 * v835;
-    let v837 = v354 * v747;
-    let v838 = v356 * v749;
-    let v839 = v837 + v838;
-    let v840 = v359 * v751;
-    let v841 = v839 + v840;
-    let v842 = v567 * v841;
-    let v843 = v836 + v842;
-    let v844 = v366 * v747;
-    let v845 = v368 * v749;
+    let v822 = v578 * v821;
+    let v823 = v816 + v822;
+    let v824 = v390 * v704;
+    let v825 = v392 * v707;
+    let v826 = v824 + v825;
+    let v827 = v395 * v709;
+    let v828 = v826 + v827;
+    let v829 = v575 * v828;
+    let v830 = v823 + v829;
+    let v831 = v407 * v830;
+    let v832 = v577 * v831;
+    let v833 = v409 * v832;
+    let v834 = v810 + v833;
+    let v835 = v465 * v834;
+    let v836 = v364 * v734;
+    let v837 = v367 * v757;
+    let v838 = v836 + v837;
+    let v839 = v371 * v775;
+    let v840 = v838 + v839;
+    let v841 = v598 * v840;
+    let v842 = v378 * v734;
+    let v843 = v380 * v757;
+    let v844 = v842 + v843;
+    let v845 = v383 * v775;
     let v846 = v844 + v845;
-    let v847 = v371 * v751;
-    let v848 = v846 + v847;
-    let v849 = v564 * v848;
-    let v850 = v843 + v849;
-    let v851 = v383 * v850;
-    let v852 = v566 * v851;
-    let v853 = v442 * v852;
-    let v854 = v830 + v853;
-    let v855 = v217 * qd[4];
-    let v856 = v619 * v855;
-    let v857 = v478 * v856;
-    let v858 = v621 * v857;
-    let v859 = v488 * v858;
-    let v860 = 0.0203 * v685;
-    let v861 = 0.4318 * v681;
-    let v862 = v860 - v861;
-    let v863 = v612 * v862;
-    let v864 = v486 * v863;
-    let v865 = v614 * v864;
-    let v866 = v480 * v865;
-    let v867 = v859 + v866;
-    let v868 = v502 * v867;
-    let v869 = (-0.4318) * v685;
-    let v870 = 0.0203 * v681;
-    let v871 = v869 - v870;
-    let v872 = v1 * v871;
-    let v873 = v493 * v651;
-    let v874 = v872 - v873;
-    let v875 = v483 * v668;
-    let v876 = v0 * v862;
-    let v877 = v875 + v876;
-    let v878 = v874 - v877;
-    let v879 = 0.4318 * v651;
-    let v880 = v878 - v879;
-    let v881 = v598 * v880;
-    let v882 = v500 * v881;
-    let v883 = v600 * v882;
-    let v884 = v489 * v883;
-    let v885 = v868 + v884;
-    let v886 = v595 * v753;
-    let v887 = v589 * v755;
-    let v888 = v886 + v887;
-    let v889 = v609 * v757;
-    let v890 = v888 + v889;
-    let v891 = v594 * v753;
-    let v892 = v586 * v755;
-    let v893 = v891 + v892;
-    let v894 = v608 * v757;
-    let v895 = v893 + v894;
-    let v896 = v587 * v895;
-    let v897 = params[146] * v896;
-    let v898 = v890 + v897;
-    let v899 = v220 * v714;
-    let v900 = v219 * qd[3];
-    let v901 = v28 * v900;
-    let v902 = v899 - v901;
-    let v903 = v220 * qd[3];
-    let v904 = v3 * v903;
-    let v905 = v219 * v653;
-    let v906 = v904 - v905;
-    let v907 = v902 + v906;
-    let v908 = v218 * v907;
-    let v909 = v237 * v855;
+    let v847 = v597 * v846;
+    let v848 = v841 + v847;
+    let v849 = v390 * v734;
+    let v850 = v392 * v757;
+    let v851 = v849 + v850;
+    let v852 = v395 * v775;
+    let v853 = v851 + v852;
+    let v854 = v594 * v853;
+    let v855 = v848 + v854;
+    let v856 = v407 * v855;
+    let v857 = v596 * v856;
+    let v858 = v436 * v857;
+    let v859 = v835 + v858;
+    let v860 = v495 * v859;
+    let v861 = v364 * v777;
+    let v862 = v367 * v779;
+    let v863 = v861 + v862;
+    let v864 = v371 * v781;
+    let v865 = v863 + v864;
+    let v866 = v593 * v865;
+    let v867 = v378 * v777;
+    let v868 = v380 * v779;
+    let v869 = v867 + v868;
+    let v870 = v383 * v781;
+    let v871 = v869 + v870;
+    let v872 = v592 * v871;
+    let v873 = v866 + v872;
+    let v874 = v390 * v777;
+    let v875 = v392 * v779;
+    let v876 = v874 + v875;
+    let v877 = v395 * v781;
+    let v878 = v876 + v877;
+    let v879 = v589 * v878;
+    let v880 = v873 + v879;
+    let v881 = v407 * v880;
+    let v882 = v591 * v881;
+    let v883 = v466 * v882;
+    let v884 = v860 + v883;
+    let v885 = v217 * qd[4];
+    let v886 = v648 * v885;
+    let v887 = v502 * v886;
+    let v888 = v650 * v887;
+    let v889 = v512 * v888;
+    let v890 = 0.0203 * v715;
+    let v891 = 0.4318 * v711;
+    let v892 = v890 - v891;
+    let v893 = v639 * v892;
+    let v894 = v510 * v893;
+    let v895 = v641 * v894;
+    let v896 = v504 * v895;
+    let v897 = v889 + v896;
+    let v898 = v526 * v897;
+    let v899 = (-0.4318) * v715;
+    let v900 = 0.0203 * v711;
+    let v901 = v899 - v900;
+    let v902 = v1 * v901;
+    let v903 = v517 * v681;
+    let v904 = v902 - v903;
+    let v905 = v507 * v698;
+    let v906 = v0 * v892;
+    let v907 = v905 + v906;
+    let v908 = v904 - v907;
+    let v909 = 0.4318 * v681;
     let v910 = v908 - v909;
-    let v911 = v218 * qd[4];
-    let v912 = v35 * v911;
-    let v913 = v217 * v725;
-    let v914 = v912 + v913;
-    let v915 = v910 - v914;
-    let v916 = v216 * v915;
-    let v917 = v215 * qd[5];
-    let v918 = v240 * v917;
-    let v919 = v916 - v918;
-    let v920 = v216 * qd[5];
-    let v921 = v244 * v920;
-    let v922 = v3 * v900;
-    let v923 = v220 * v653;
-    let v924 = v922 + v923;
-    let v925 = v28 * v903;
-    let v926 = v219 * v714;
-    let v927 = v925 + v926;
-    let v928 = v924 + v927;
-    let v929 = v215 * v928;
-    let v930 = v921 - v929;
-    let v931 = v919 + v930;
-    let v932 = v574 * v931;
-    let v933 = v226 * v917;
-    let v934 = v223 * v855;
-    let v935 = v11 * v900;
-    let v936 = v220 * v692;
-    let v937 = v935 + v936;
-    let v938 = v2 * v903;
-    let v939 = v219 * v649;
-    let v940 = v938 + v939;
-    let v941 = v937 + v940;
-    let v942 = v218 * v941;
-    let v943 = v934 + v942;
-    let v944 = v18 * v911;
-    let v945 = v217 * v702;
-    let v946 = v944 + v945;
-    let v947 = v943 + v946;
-    let v948 = v216 * v947;
-    let v949 = v933 + v948;
-    let v950 = v230 * v920;
-    let v951 = v220 * v649;
-    let v952 = v2 * v900;
-    let v953 = v951 - v952;
-    let v954 = v11 * v903;
-    let v955 = v219 * v692;
-    let v956 = v954 - v955;
-    let v957 = v953 + v956;
-    let v958 = v215 * v957;
-    let v959 = v950 + v958;
-    let v960 = v949 + v959;
-    let v961 = v561 * v960;
-    let v962 = v932 - v961;
-    let v963 = v220 * v734;
-    let v964 = v45 * v900;
-    let v965 = v963 - v964;
-    let v966 = v218 * v965;
-    let v967 = v250 * v855;
-    let v968 = v966 - v967;
-    let v969 = v50 * v911;
-    let v970 = v217 * v743;
-    let v971 = v969 - v970;
-    let v972 = v968 + v971;
-    let v973 = v216 * v972;
-    let v974 = v253 * v917;
-    let v975 = v973 - v974;
-    let v976 = v255 * v920;
-    let v977 = v45 * v903;
-    let v978 = v219 * v734;
-    let v979 = v977 + v978;
-    let v980 = v215 * v979;
-    let v981 = v976 + v980;
-    let v982 = v975 - v981;
-    let v983 = v603 * v982;
-    let v984 = v962 + v983;
-    let v985 = v216 * v957;
-    let v986 = v230 * v917;
-    let v987 = v985 - v986;
-    let v988 = v226 * v920;
-    let v989 = v215 * v947;
-    let v990 = v988 - v989;
-    let v991 = v987 + v990;
-    let v992 = v560 * v991;
-    let v993 = v984 + v992;
-    let v994 = v244 * v917;
-    let v995 = v216 * v928;
-    let v996 = v994 + v995;
-    let v997 = v240 * v920;
-    let v998 = v215 * v915;
-    let v999 = v997 + v998;
-    let v1000 = v996 + v999;
-    let v1001 = v575 * v1000;
-    let v1002 = v993 - v1001;
-    let v1003 = v216 * v979;
-    let v1004 = v255 * v917;
+    let v911 = v624 * v910;
+    let v912 = v524 * v911;
+    let v913 = v626 * v912;
+    let v914 = v513 * v913;
+    let v915 = v898 + v914;
+    let v916 = v620 * v783;
+    let v917 = v614 * v785;
+    let v918 = v916 + v917;
+    let v919 = v635 * v787;
+    let v920 = v918 + v919;
+    let v921 = v619 * v783;
+    let v922 = v611 * v785;
+    let v923 = v921 + v922;
+    let v924 = v634 * v787;
+    let v925 = v923 + v924;
+    let v926 = v612 * v925;
+    let v927 = params[146] * v926;
+    let v928 = v920 + v927;
+    let v929 = v220 * v744;
+    let v930 = v219 * qd[3];
+    let v931 = v28 * v930;
+    let v932 = v929 - v931;
+    let v933 = v220 * qd[3];
+    let v934 = v3 * v933;
+    let v935 = v219 * v683;
+    let v936 = v934 - v935;
+    let v937 = v932 + v936;
+    let v938 = v218 * v937;
+    let v939 = v237 * v885;
+    let v940 = v938 - v939;
+    let v941 = v218 * qd[4];
+    let v942 = v35 * v941;
+    let v943 = v217 * v755;
+    let v944 = v942 + v943;
+    let v945 = v940 - v944;
+    let v946 = v216 * v945;
+    let v947 = v215 * qd[5];
+    let v948 = v240 * v947;
+    let v949 = v946 - v948;
+    let v950 = v216 * qd[5];
+    let v951 = v244 * v950;
+    let v952 = v3 * v930;
+    let v953 = v220 * v683;
+    let v954 = v952 + v953;
+    let v955 = v28 * v933;
+    let v956 = v219 * v744;
+    let v957 = v955 + v956;
+    let v958 = v954 + v957;
+    let v959 = v215 * v958;
+    let v960 = v951 - v959;
+    let v961 = v949 + v960;
+    let v962 = v599 * v961;
+    let v963 = v226 * v947;
+    let v964 = v223 * v885;
+    let v965 = v11 * v930;
+    let v966 = v220 * v722;
+    let v967 = v965 + v966;
+    let v968 = v2 * v933;
+    let v969 = v219 * v679;
+    let v970 = v968 + v969;
+    let v971 = v967 + v970;
+    let v972 = v218 * v971;
+    let v973 = v964 + v972;
+    let v974 = v18 * v941;
+    let v975 = v217 * v732;
+    let v976 = v974 + v975;
+    let v977 = v973 + v976;
+    let v978 = v216 * v977;
+    let v979 = v963 + v978;
+    let v980 = v230 * v950;
+    let v981 = v220 * v679;
+    let v982 = v2 * v930;
+    let v983 = v981 - v982;
+    let v984 = v11 * v933;
+    let v985 = v219 * v722;
+    let v986 = v984 - v985;
+    let v987 = v983 + v986;
+    let v988 = v215 * v987;
+    let v989 = v980 + v988;
+    let v990 = v979 + v989;
+    let v991 = v586 * v990;
+    let v992 = v962 - v991;
+    let v993 = v220 * v764;
+    let v994 = v45 * v930;
+    let v995 = v993 - v994;
+    let v996 = v218 * v995;
+    let v997 = v250 * v885;
+    let v998 = v996 - v997;
+    let v999 = v50 * v941;
+    let v1000 = v217 * v773;
+    let v1001 = v999 - v1000;
+    let v1002 = v998 + v1001;
+    let v1003 = v216 * v1002;
+    let v1004 = v253 * v947;
     let v1005 = v1003 - v1004;
-    let v1006 = v253 * v920;
-    let v1007 = v215 * v972;
-    let v1008 = v1006 + v1007;
-    let v1009 = v1005 + v1008;
-    let v1010 = v602 * v1009;
-    let v1011 = v1002 + v1010;
-    let v1012 = v218 * v702;
-    let v1013 = v18 * v855;
-    let v1014 = v1012 - v1013;
-    let v1015 = v223 * v911;
-    let v1016 = v217 * v941;
+    let v1006 = v255 * v950;
+    let v1007 = v45 * v933;
+    let v1008 = v219 * v764;
+    let v1009 = v1007 + v1008;
+    let v1010 = v215 * v1009;
+    let v1011 = v1006 + v1010;
+    let v1012 = v1005 - v1011;
+    let v1013 = v629 * v1012;
+    let v1014 = v992 + v1013;
+    let v1015 = v216 * v987;
+    let v1016 = v230 * v947;
     let v1017 = v1015 - v1016;
-    let v1018 = v1014 + v1017;
-    let v1019 = v562 * v1018;
-    let v1020 = v1011 + v1019;
-    let v1021 = v218 * v725;
-    let v1022 = v35 * v855;
-    let v1023 = v1021 - v1022;
-    let v1024 = v237 * v911;
-    let v1025 = v217 * v907;
+    let v1018 = v226 * v950;
+    let v1019 = v215 * v977;
+    let v1020 = v1018 - v1019;
+    let v1021 = v1017 + v1020;
+    let v1022 = v585 * v1021;
+    let v1023 = v1014 + v1022;
+    let v1024 = v244 * v947;
+    let v1025 = v216 * v958;
     let v1026 = v1024 + v1025;
-    let v1027 = v1023 + v1026;
-    let v1028 = v563 * v1027;
-    let v1029 = v1020 + v1028;
-    let v1030 = v50 * v855;
-    let v1031 = v218 * v743;
-    let v1032 = v1030 + v1031;
-    let v1033 = v250 * v911;
-    let v1034 = v217 * v965;
-    let v1035 = v1033 + v1034;
-    let v1036 = v1032 + v1035;
-    let v1037 = v601 * v1036;
-    let v1038 = v1029 - v1037;
-    let v1039 = 0.5 * v1038;
-    let v1040 = params[145] * v1039;
-    let v1041 = v898 + v1040;
-    let v1042 = v542 * v1041;
-    let v1043 = v305 * v1042;
-    let v1044 = v302 * v895;
-    let v1045 = v588 * v1044;
-    let v1046 = v546 * v1045;
-    let v1047 = v1043 - v1046;
-    let v1048 = 2.0 * v510;
-    let v1049 = v505 * qd[0];
-    let v1050 = v504 * qd[0];
-    let v1051 = v1049 - v1050;
-    let v1052 = v508 * v1051;
-    let v1053 = v545 * v1052;
-    let v1054 = v1048 * v1053;
-    let v1055 = v548 * v885;
-    let v1056 = v515 * v1053;
-    let v1057 = v510 * v628;
-    let v1058 = v1056 + v1057;
-    let v1059 = v521 * v1058;
-    let v1060 = v516 * v633;
-    let v1061 = v1059 + v1060;
-    let v1062 = v527 * v1061;
-    let v1063 = v522 * v638;
-    let v1064 = v1062 + v1063;
-    let v1065 = v533 * v1064;
-    let v1066 = v528 * v643;
-    let v1067 = v1065 + v1066;
-    let v1068 = v539 * v1067;
-    let v1069 = v534 * v648;
-    let v1070 = v1068 + v1069;
-    let v1071 = v547 * v1070;
-    let v1072 = v540 * v1047;
-    let v1073 = v1071 + v1072;
-    let v1074 = v503 * v1073;
-    let v1075 = v1055 + v1074;
-    let v1076 = 2.0 * v798;
-    let v1077 = 2.0 * v411;
-    let v1078 = v1077 * v802;
-    let v1079 = 2.0 * v791;
-    let v1080 = 2.0 * v785;
-    let v1081 = 2.0 * v775;
-    let v1082 = 2.0 * v385;
-    let v1083 = v1082 * v779;
-    let v1084 = 2.0 * v768;
-    let v1085 = 2.0 * v762;
-    let v1086 = 2.0 * v991;
-    let v1087 = -v960;
-    let v1088 = 2.0 * v1087;
-    let v1089 = 2.0 * v1018;
-    let v1090 = 2.0 * v1027;
-    let v1091 = 2.0 * v848;
-    let v1092 = 2.0 * v471;
-    let v1093 = v1092 * v852;
-    let v1094 = 2.0 * v841;
-    let v1095 = 2.0 * v835;
-    let v1096 = 2.0 * v823;
-    let v1097 = 2.0 * v441;
-    let v1098 = v1097 * v827;
-    let v1099 = 2.0 * v816;
-    let v1100 = 2.0 * v810;
-    let v1101 = 2.0 * v931;
-    let v1102 = -v1000;
-    let v1103 = 2.0 * v1102;
-    let v1104 = 2.0 * v755;
-    let v1105 = 0.5 * v191;
-    let v1106 = 0.5 / v1105;
-    let v1107 = v192 * v1106;
-    let v1108 = v65 * v185;
-    let v1109 = 0.5 * v184;
-    let v1110 = 0.5 / v1109;
-    let v1111 = v185 * v1110;
-    let v1112 = v1108 * v1111;
-    let v1113 = v74 * v188;
-    let v1114 = 0.5 * v187;
-    let v1115 = 0.5 / v1114;
-    let v1116 = v188 * v1115;
-    let v1117 = v1113 * v1116;
-    let v1118 = v1112 + v1117;
-    let v1119 = v84 * v192;
-    let v1120 = v1119 * v1107;
-    let v1121 = v1118 + v1120;
-    let v1122 = v183 / v1121;
-    let v1123 = 0.5 * v578;
-    let v1124 = params[6] * v753;
-    let v1125 = params[7] * v755;
-    let v1126 = v1124 + v1125;
-    let v1127 = params[8] * v757;
-    let v1128 = v1126 + v1127;
-    let v1129 = v579 * v1128;
-    let v1130 = params[9] * v753;
-    let v1131 = params[10] * v755;
-    let v1132 = v1130 + v1131;
-    let v1133 = params[11] * v757;
-    let v1134 = v1132 + v1133;
-    let v1135 = v581 * v1134;
-    let v1136 = v1129 + v1135;
-    let v1137 = params[12] * v753;
-    let v1138 = params[13] * v755;
-    let v1139 = v1137 + v1138;
-    let v1140 = params[14] * v757;
-    let v1141 = v1139 + v1140;
-    let v1142 = v584 * v1141;
-    let v1143 = v1136 + v1142;
-    let v1144 = v579 * v1143;
-    let v1145 = v1128 - v1144;
-    let v1146 = v1111 * v1145;
-    let v1147 = v581 * v1143;
-    let v1148 = v1134 - v1147;
-    let v1149 = v1116 * v1148;
-    let v1150 = v1146 + v1149;
-    let v1151 = v584 * v1143;
-    let v1152 = v1141 - v1151;
-    let v1153 = v1107 * v1152;
-    let v1154 = v1150 + v1153;
-    let v1155 = 2.0 * v1154;
-    let v1156 = 2.0 * v1152;
-    let v1157 = 2.0 * v1148;
-    let v1158 = 2.0 * v1145;
-    let v1159 = 2.0 * v895;
-    let v1160 = 2.0 * v1044;
-    let v1161 = 2.0 * v753;
-    let v1162 = v542 + 1.0;
-    let v1163 = -v1162;
-    let v1164 = params[148] - 1.0;
-    let v1165 = math::pow(v299, v1164);
-    let v1166 = params[148] * v1165;
-    let v1167 = v1166 * v1041;
-    let v1168 = 2.0 * v515;
-    let v1169 = v1168 * v628;
-    let v1170 = 2.0 * v880;
-    let v1171 = 2.0 * v502;
-    let v1172 = v1171 * v883;
-    let v1173 = -v1036;
-    let v1174 = 2.0 * v1173;
-    let v1175 = 2.0 * v1009;
-    let v1176 = 2.0 * v982;
-    let v1177 = 2.0 * v757;
-    let v1178 = 2.0 * v521;
-    let v1179 = v1178 * v633;
-    let v1180 = 2.0 * v862;
-    let v1181 = 2.0 * v488;
-    let v1182 = v1181 * v865;
-    let v1183 = 2.0 * v527;
-    let v1184 = v1183 * v638;
-    let v1185 = 2.0 * v533;
-    let v1186 = v1185 * v643;
-    let v1187 = -v855;
-    let v1188 = 2.0 * v1187;
-    let v1189 = 2.0 * v480;
-    let v1190 = v1189 * v858;
-    let v1191 = 2.0 * v539;
-    let v1192 = v1191 * v648;
+    let v1027 = v240 * v950;
+    let v1028 = v215 * v945;
+    let v1029 = v1027 + v1028;
+    let v1030 = v1026 + v1029;
+    let v1031 = v600 * v1030;
+    let v1032 = v1023 - v1031;
+    let v1033 = v216 * v1009;
+    let v1034 = v255 * v947;
+    let v1035 = v1033 - v1034;
+    let v1036 = v253 * v950;
+    let v1037 = v215 * v1002;
+    let v1038 = v1036 + v1037;
+    let v1039 = v1035 + v1038;
+    let v1040 = v628 * v1039;
+    let v1041 = v1032 + v1040;
+    let v1042 = v218 * v732;
+    let v1043 = v18 * v885;
+    let v1044 = v1042 - v1043;
+    let v1045 = v223 * v941;
+    let v1046 = v217 * v971;
+    let v1047 = v1045 - v1046;
+    let v1048 = v1044 + v1047;
+    let v1049 = v587 * v1048;
+    let v1050 = v1041 + v1049;
+    let v1051 = v218 * v755;
+    let v1052 = v35 * v885;
+    let v1053 = v1051 - v1052;
+    let v1054 = v237 * v941;
+    let v1055 = v217 * v937;
+    let v1056 = v1054 + v1055;
+    let v1057 = v1053 + v1056;
+    let v1058 = v588 * v1057;
+    let v1059 = v1050 + v1058;
+    let v1060 = v50 * v885;
+    let v1061 = v218 * v773;
+    let v1062 = v1060 + v1061;
+    let v1063 = v250 * v941;
+    let v1064 = v217 * v995;
+    let v1065 = v1063 + v1064;
+    let v1066 = v1062 + v1065;
+    let v1067 = v627 * v1066;
+    let v1068 = v1059 - v1067;
+    let v1069 = 0.5 * v1068;
+    let v1070 = params[145] * v1069;
+    let v1071 = v928 + v1070;
+    let v1072 = v572 * qd[0];
+    let v1073 = params[159] * v1072;
+    let v1074 = v623 * qd[1];
+    let v1075 = params[160] * v1074;
+    let v1076 = v1073 + v1075;
+    let v1077 = v638 * qd[2];
+    let v1078 = params[161] * v1077;
+    let v1079 = v1076 + v1078;
+    let v1080 = v644 * qd[3];
+    let v1081 = params[162] * v1080;
+    let v1082 = v1079 + v1081;
+    let v1083 = v647 * qd[4];
+    let v1084 = params[163] * v1083;
+    let v1085 = v1082 + v1084;
+    let v1086 = v653 * qd[5];
+    let v1087 = params[164] * v1086;
+    let v1088 = v1085 + v1087;
+    let v1089 = v1071 + v1088;
+    let v1090 = v566 * v1089;
+    let v1091 = v329 * v1090;
+    let v1092 = v326 * v925;
+    let v1093 = v613 * v1092;
+    let v1094 = v570 * v1093;
+    let v1095 = v1091 - v1094;
+    let v1096 = 2.0 * v534;
+    let v1097 = v529 * qd[0];
+    let v1098 = v528 * qd[0];
+    let v1099 = v1097 - v1098;
+    let v1100 = v532 * v1099;
+    let v1101 = v569 * v1100;
+    let v1102 = v1096 * v1101;
+    let v1103 = 2.0 * qd[0];
+    let v1104 = v539 * v1101;
+    let v1105 = v534 * v658;
+    let v1106 = v1104 + v1105;
+    let v1107 = v545 * v1106;
+    let v1108 = v540 * v663;
+    let v1109 = v1107 + v1108;
+    let v1110 = v551 * v1109;
+    let v1111 = v546 * v668;
+    let v1112 = v1110 + v1111;
+    let v1113 = v557 * v1112;
+    let v1114 = v552 * v673;
+    let v1115 = v1113 + v1114;
+    let v1116 = v563 * v1115;
+    let v1117 = v558 * v678;
+    let v1118 = v1116 + v1117;
+    let v1119 = v573 * v915;
+    let v1120 = v571 * v1118;
+    let v1121 = v564 * v1095;
+    let v1122 = v1120 + v1121;
+    let v1123 = v527 * v1122;
+    let v1124 = v1119 + v1123;
+    let v1125 = 2.0 * v828;
+    let v1126 = 2.0 * v435;
+    let v1127 = v1126 * v832;
+    let v1128 = 2.0 * v821;
+    let v1129 = 2.0 * v815;
+    let v1130 = 2.0 * v805;
+    let v1131 = 2.0 * v409;
+    let v1132 = v1131 * v809;
+    let v1133 = 2.0 * v798;
+    let v1134 = 2.0 * v792;
+    let v1135 = 2.0 * v1021;
+    let v1136 = -v990;
+    let v1137 = 2.0 * v1136;
+    let v1138 = 2.0 * v1048;
+    let v1139 = 2.0 * v1057;
+    let v1140 = 2.0 * v878;
+    let v1141 = 2.0 * v495;
+    let v1142 = v1141 * v882;
+    let v1143 = 2.0 * v871;
+    let v1144 = 2.0 * v865;
+    let v1145 = 2.0 * v853;
+    let v1146 = 2.0 * v465;
+    let v1147 = v1146 * v857;
+    let v1148 = 2.0 * v846;
+    let v1149 = 2.0 * v840;
+    let v1150 = 2.0 * v961;
+    let v1151 = -v1030;
+    let v1152 = 2.0 * v1151;
+    let v1153 = 2.0 * v785;
+    let v1154 = 0.5 * v191;
+    let v1155 = 0.5 / v1154;
+    let v1156 = v192 * v1155;
+    let v1157 = v65 * v185;
+    let v1158 = 0.5 * v184;
+    let v1159 = 0.5 / v1158;
+    let v1160 = v185 * v1159;
+    let v1161 = v1157 * v1160;
+    let v1162 = v74 * v188;
+    let v1163 = 0.5 * v187;
+    let v1164 = 0.5 / v1163;
+    let v1165 = v188 * v1164;
+    let v1166 = v1162 * v1165;
+    let v1167 = v1161 + v1166;
+    let v1168 = v84 * v192;
+    let v1169 = v1168 * v1156;
+    let v1170 = v1167 + v1169;
+    let v1171 = v183 / v1170;
+    let v1172 = 0.5 * v603;
+    let v1173 = params[6] * v783;
+    let v1174 = params[7] * v785;
+    let v1175 = v1173 + v1174;
+    let v1176 = params[8] * v787;
+    let v1177 = v1175 + v1176;
+    let v1178 = v604 * v1177;
+    let v1179 = params[9] * v783;
+    let v1180 = params[10] * v785;
+    let v1181 = v1179 + v1180;
+    let v1182 = params[11] * v787;
+    let v1183 = v1181 + v1182;
+    let v1184 = v606 * v1183;
+    let v1185 = v1178 + v1184;
+    let v1186 = params[12] * v783;
+    let v1187 = params[13] * v785;
+    let v1188 = v1186 + v1187;
+    let v1189 = params[14] * v787;
+    let v1190 = v1188 + v1189;
+    let v1191 = v609 * v1190;
+    let v1192 = v1185 + v1191;
+    let v1193 = v604 * v1192;
+    let v1194 = v1177 - v1193;
+    let v1195 = v1160 * v1194;
+    let v1196 = v606 * v1192;
+    let v1197 = v1183 - v1196;
+    let v1198 = v1165 * v1197;
+    let v1199 = v1195 + v1198;
+    let v1200 = v609 * v1192;
+    let v1201 = v1190 - v1200;
+    let v1202 = v1156 * v1201;
+    let v1203 = v1199 + v1202;
+    let v1204 = 2.0 * v1203;
+    let v1205 = 2.0 * v1201;
+    let v1206 = 2.0 * v1197;
+    let v1207 = 2.0 * v1194;
+    let v1208 = 2.0 * v925;
+    let v1209 = 2.0 * v1092;
+    let v1210 = 2.0 * v783;
+    let v1211 = v566 + 1.0;
+    let v1212 = -v1211;
+    let v1213 = params[166] - 1.0;
+    let v1214 = math::pow(v323, v1213);
+    let v1215 = params[166] * v1214;
+    let v1216 = v1215 * v1089;
+    let v1217 = 2.0 * v539;
+    let v1218 = v1217 * v658;
+    let v1219 = 2.0 * qd[1];
+    let v1220 = 2.0 * v910;
+    let v1221 = 2.0 * v526;
+    let v1222 = v1221 * v913;
+    let v1223 = -v1066;
+    let v1224 = 2.0 * v1223;
+    let v1225 = 2.0 * v1039;
+    let v1226 = 2.0 * v1012;
+    let v1227 = 2.0 * v787;
+    let v1228 = 2.0 * v545;
+    let v1229 = v1228 * v663;
+    let v1230 = 2.0 * qd[2];
+    let v1231 = 2.0 * v892;
+    let v1232 = 2.0 * v512;
+    let v1233 = v1232 * v895;
+    let v1234 = 2.0 * v551;
+    let v1235 = v1234 * v668;
+    let v1236 = 2.0 * qd[3];
+    let v1237 = 2.0 * v557;
+    let v1238 = v1237 * v673;
+    let v1239 = 2.0 * qd[4];
+    let v1240 = -v885;
+    let v1241 = 2.0 * v1240;
+    let v1242 = 2.0 * v504;
+    let v1243 = v1242 * v888;
+    let v1244 = 2.0 * v563;
+    let v1245 = v1244 * v678;
+    let v1246 = 2.0 * qd[5];
     let (
-        v1195,
-        v1198,
-        v1202,
-        v1209,
-        v1211,
-        v1214,
-        v1221,
-        v1223,
-        v1226,
-        v1238,
-        v1264,
+        v1249,
+        v1252,
+        v1256,
+        v1263,
         v1265,
-        v1294,
-        v1295,
-        v1324,
-        v1325,
-        v1351,
-        v1354,
-        v1355,
-        v1357,
-        v1358,
-        v1359,
-        v1360,
-        v1362,
-        v1363,
-        v1364,
-        v1365,
-        v1367,
-        v1368,
-        v1369,
-        v1370,
-        v1372,
-        v1373,
-        v1374,
-        v1375,
-        v1377,
+        v1268,
+        v1275,
+        v1277,
+        v1280,
+        v1292,
+        v1318,
+        v1319,
+        v1348,
+        v1349,
         v1378,
         v1379,
-        v1401,
+        v1405,
+        v1408,
+        v1409,
+        v1411,
+        v1412,
+        v1413,
+        v1414,
+        v1416,
+        v1417,
+        v1418,
+        v1419,
+        v1421,
+        v1422,
+        v1423,
         v1424,
         v1426,
-        v1449,
-        v1451,
-        v1474,
-        v1476,
-        v1499,
-        v1501,
-        v1502,
-        v1504,
+        v1427,
+        v1428,
+        v1429,
+        v1431,
+        v1432,
+        v1433,
+        v1455,
+        v1478,
+        v1480,
+        v1503,
         v1505,
-        v1506,
-        v1507,
-        v1509,
-        v1510,
-        v1511,
-        v1512,
-        v1514,
-        v1515,
-        v1516,
-        v1517,
-        v1519,
-        v1520,
-        v1521,
-        v1522,
-        v1524,
-        v1525,
-        v1526,
+        v1528,
+        v1530,
+        v1553,
+        v1555,
+        v1556,
+        v1558,
+        v1559,
+        v1560,
+        v1561,
+        v1563,
+        v1564,
+        v1565,
+        v1566,
+        v1568,
+        v1569,
+        v1570,
+        v1571,
+        v1573,
+        v1574,
+        v1575,
+        v1576,
+        v1578,
+        v1579,
+        v1580,
     ) = if params[36] != 0.0 {
-        let v1193 = 0.5 * params[24];
-        let v1194 = 0.5 / v1193;
-        let v1195 = v1194 * params[27];
-        let v1196 = v309 - params[21];
-        let v1197 = v1195 * v1196;
-        let v1198 = v1194 * params[28];
-        let v1199 = v313 - params[22];
-        let v1200 = v1198 * v1199;
-        let v1201 = v1197 + v1200;
-        let v1202 = v1194 * params[29];
-        let v1203 = v315 - params[23];
-        let v1204 = v1202 * v1203;
-        let v1205 = v1201 + v1204;
-        let v1206 = v1205 * v1205;
-        let v1207 = 0.5 * params[25];
-        let v1208 = 0.5 / v1207;
-        let v1209 = v1208 * params[30];
-        let v1210 = v1209 * v1196;
-        let v1211 = v1208 * params[31];
-        let v1212 = v1211 * v1199;
-        let v1213 = v1210 + v1212;
-        let v1214 = v1208 * params[32];
-        let v1215 = v1214 * v1203;
-        let v1216 = v1213 + v1215;
-        let v1217 = v1216 * v1216;
-        let v1218 = v1206 + v1217;
-        let v1219 = 0.5 * params[26];
-        let v1220 = 0.5 / v1219;
-        let v1221 = v1220 * params[33];
-        let v1222 = v1221 * v1196;
-        let v1223 = v1220 * params[34];
-        let v1224 = v1223 * v1199;
-        let v1225 = v1222 + v1224;
-        let v1226 = v1220 * params[35];
-        let v1227 = v1226 * v1203;
-        let v1228 = v1225 + v1227;
-        let v1229 = v1228 * v1228;
-        let v1230 = v1218 + v1229;
-        let v1231 = math::fmax(v1194, v1208);
-        let v1232 = math::fmax(v1231, v1220);
-        let v1233 = 0.09 * v1232;
-        let v1234 = 1.0 + v1233;
-        let v1235 = v1234 * v1234;
-        let v1236 = v1230 - v1235;
-        let v1237 = v1236 * v317;
-        let v1238 = math::tanh(v1237);
-        let v1239 = v320 - params[21];
-        let v1240 = v1195 * v1239;
-        let v1241 = v323 - params[22];
-        let v1242 = v1198 * v1241;
-        let v1243 = v1240 + v1242;
-        let v1244 = v325 - params[23];
-        let v1245 = v1202 * v1244;
-        let v1246 = v1243 + v1245;
-        let v1247 = v1246 * v1246;
-        let v1248 = v1209 * v1239;
-        let v1249 = v1211 * v1241;
-        let v1250 = v1248 + v1249;
-        let v1251 = v1214 * v1244;
-        let v1252 = v1250 + v1251;
-        let v1253 = v1252 * v1252;
-        let v1254 = v1247 + v1253;
-        let v1255 = v1221 * v1239;
-        let v1256 = v1223 * v1241;
-        let v1257 = v1255 + v1256;
-        let v1258 = v1226 * v1244;
-        let v1259 = v1257 + v1258;
+        let v1247 = 0.5 * params[24];
+        let v1248 = 0.5 / v1247;
+        let v1249 = v1248 * params[27];
+        let v1250 = v333 - params[21];
+        let v1251 = v1249 * v1250;
+        let v1252 = v1248 * params[28];
+        let v1253 = v337 - params[22];
+        let v1254 = v1252 * v1253;
+        let v1255 = v1251 + v1254;
+        let v1256 = v1248 * params[29];
+        let v1257 = v339 - params[23];
+        let v1258 = v1256 * v1257;
+        let v1259 = v1255 + v1258;
         let v1260 = v1259 * v1259;
-        let v1261 = v1254 + v1260;
-        let v1262 = v1261 - v1235;
-        let v1263 = v1262 * v317;
-        let v1264 = math::tanh(v1263);
-        let v1265 = v1238 * v1264;
-        let v1266 = v327 - params[21];
-        let v1267 = v1195 * v1266;
-        let v1268 = v329 - params[22];
-        let v1269 = v1198 * v1268;
+        let v1261 = 0.5 * params[25];
+        let v1262 = 0.5 / v1261;
+        let v1263 = v1262 * params[30];
+        let v1264 = v1263 * v1250;
+        let v1265 = v1262 * params[31];
+        let v1266 = v1265 * v1253;
+        let v1267 = v1264 + v1266;
+        let v1268 = v1262 * params[32];
+        let v1269 = v1268 * v1257;
         let v1270 = v1267 + v1269;
-        let v1271 = v331 - params[23];
-        let v1272 = v1202 * v1271;
-        let v1273 = v1270 + v1272;
-        let v1274 = v1273 * v1273;
-        let v1275 = v1209 * v1266;
-        let v1276 = v1211 * v1268;
-        let v1277 = v1275 + v1276;
-        let v1278 = v1214 * v1271;
-        let v1279 = v1277 + v1278;
-        let v1280 = v1279 * v1279;
-        let v1281 = v1274 + v1280;
-        let v1282 = v1221 * v1266;
-        let v1283 = v1223 * v1268;
-        let v1284 = v1282 + v1283;
-        let v1285 = v1226 * v1271;
-        let v1286 = v1284 + v1285;
-        let v1287 = v1286 * v1286;
-        let v1288 = v1281 + v1287;
-        let v1289 = 0.07 * v1232;
-        let v1290 = 1.0 + v1289;
-        let v1291 = v1290 * v1290;
-        let v1292 = v1288 - v1291;
-        let v1293 = v1292 * v317;
-        let v1294 = math::tanh(v1293);
-        let v1295 = v1265 * v1294;
-        let v1296 = v333 - params[21];
-        let v1297 = v1195 * v1296;
-        let v1298 = v335 - params[22];
-        let v1299 = v1198 * v1298;
+        let v1271 = v1270 * v1270;
+        let v1272 = v1260 + v1271;
+        let v1273 = 0.5 * params[26];
+        let v1274 = 0.5 / v1273;
+        let v1275 = v1274 * params[33];
+        let v1276 = v1275 * v1250;
+        let v1277 = v1274 * params[34];
+        let v1278 = v1277 * v1253;
+        let v1279 = v1276 + v1278;
+        let v1280 = v1274 * params[35];
+        let v1281 = v1280 * v1257;
+        let v1282 = v1279 + v1281;
+        let v1283 = v1282 * v1282;
+        let v1284 = v1272 + v1283;
+        let v1285 = math::fmax(v1248, v1262);
+        let v1286 = math::fmax(v1285, v1274);
+        let v1287 = 0.09 * v1286;
+        let v1288 = 1.0 + v1287;
+        let v1289 = v1288 * v1288;
+        let v1290 = v1284 - v1289;
+        let v1291 = v1290 * v341;
+        let v1292 = math::tanh(v1291);
+        let v1293 = v344 - params[21];
+        let v1294 = v1249 * v1293;
+        let v1295 = v347 - params[22];
+        let v1296 = v1252 * v1295;
+        let v1297 = v1294 + v1296;
+        let v1298 = v349 - params[23];
+        let v1299 = v1256 * v1298;
         let v1300 = v1297 + v1299;
-        let v1301 = v337 - params[23];
-        let v1302 = v1202 * v1301;
-        let v1303 = v1300 + v1302;
-        let v1304 = v1303 * v1303;
-        let v1305 = v1209 * v1296;
-        let v1306 = v1211 * v1298;
-        let v1307 = v1305 + v1306;
-        let v1308 = v1214 * v1301;
-        let v1309 = v1307 + v1308;
-        let v1310 = v1309 * v1309;
-        let v1311 = v1304 + v1310;
-        let v1312 = v1221 * v1296;
-        let v1313 = v1223 * v1298;
-        let v1314 = v1312 + v1313;
-        let v1315 = v1226 * v1301;
-        let v1316 = v1314 + v1315;
-        let v1317 = v1316 * v1316;
-        let v1318 = v1311 + v1317;
-        let v1319 = 0.06 * v1232;
-        let v1320 = 1.0 + v1319;
-        let v1321 = v1320 * v1320;
-        let v1322 = v1318 - v1321;
-        let v1323 = v1322 * v317;
-        let v1324 = math::tanh(v1323);
-        let v1325 = v1295 * v1324;
-        let v1326 = v20 - params[21];
-        let v1327 = v1195 * v1326;
-        let v1328 = v37 - params[22];
-        let v1329 = v1198 * v1328;
-        let v1330 = v1327 + v1329;
-        let v1331 = v52 - params[23];
-        let v1332 = v1202 * v1331;
-        let v1333 = v1330 + v1332;
+        let v1301 = v1300 * v1300;
+        let v1302 = v1263 * v1293;
+        let v1303 = v1265 * v1295;
+        let v1304 = v1302 + v1303;
+        let v1305 = v1268 * v1298;
+        let v1306 = v1304 + v1305;
+        let v1307 = v1306 * v1306;
+        let v1308 = v1301 + v1307;
+        let v1309 = v1275 * v1293;
+        let v1310 = v1277 * v1295;
+        let v1311 = v1309 + v1310;
+        let v1312 = v1280 * v1298;
+        let v1313 = v1311 + v1312;
+        let v1314 = v1313 * v1313;
+        let v1315 = v1308 + v1314;
+        let v1316 = v1315 - v1289;
+        let v1317 = v1316 * v341;
+        let v1318 = math::tanh(v1317);
+        let v1319 = v1292 * v1318;
+        let v1320 = v351 - params[21];
+        let v1321 = v1249 * v1320;
+        let v1322 = v353 - params[22];
+        let v1323 = v1252 * v1322;
+        let v1324 = v1321 + v1323;
+        let v1325 = v355 - params[23];
+        let v1326 = v1256 * v1325;
+        let v1327 = v1324 + v1326;
+        let v1328 = v1327 * v1327;
+        let v1329 = v1263 * v1320;
+        let v1330 = v1265 * v1322;
+        let v1331 = v1329 + v1330;
+        let v1332 = v1268 * v1325;
+        let v1333 = v1331 + v1332;
         let v1334 = v1333 * v1333;
-        let v1335 = v1209 * v1326;
-        let v1336 = v1211 * v1328;
-        let v1337 = v1335 + v1336;
-        let v1338 = v1214 * v1331;
-        let v1339 = v1337 + v1338;
-        let v1340 = v1339 * v1339;
-        let v1341 = v1334 + v1340;
-        let v1342 = v1221 * v1326;
-        let v1343 = v1223 * v1328;
-        let v1344 = v1342 + v1343;
-        let v1345 = v1226 * v1331;
-        let v1346 = v1344 + v1345;
-        let v1347 = v1346 * v1346;
-        let v1348 = v1341 + v1347;
-        let v1349 = v1348 - 1.0;
-        let v1350 = v1349 * v317;
-        let v1351 = math::tanh(v1350);
-        let v1352 = v1325 * v1351;
-        let v1353 = v1352 - 1.0;
-        let v1354 = if params[36] == 0.0 { 0.0 } else { v1353 };
-        let v1355 = 2.0 * v1259;
-        let v1356 = v1264 * v1264;
-        let v1357 = 1.0 - v1356;
-        let v1358 = 2.0 * v1252;
-        let v1359 = 2.0 * v1246;
-        let v1360 = 2.0 * v1228;
-        let v1361 = v1238 * v1238;
-        let v1362 = 1.0 - v1361;
-        let v1363 = 2.0 * v1216;
-        let v1364 = 2.0 * v1205;
-        let v1365 = 2.0 * v1316;
-        let v1366 = v1324 * v1324;
-        let v1367 = 1.0 - v1366;
-        let v1368 = 2.0 * v1309;
-        let v1369 = 2.0 * v1303;
-        let v1370 = 2.0 * v1286;
-        let v1371 = v1294 * v1294;
-        let v1372 = 1.0 - v1371;
-        let v1373 = 2.0 * v1279;
-        let v1374 = 2.0 * v1273;
-        let v1375 = 2.0 * v1346;
-        let v1376 = v1351 * v1351;
-        let v1377 = 1.0 - v1376;
-        let v1378 = 2.0 * v1339;
-        let v1379 = 2.0 * v1333;
-        let v1380 = v1195 * v659;
-        let v1381 = v1198 * v667;
-        let v1382 = v1380 + v1381;
-        let v1383 = v1202 * v671;
-        let v1384 = v1382 + v1383;
-        let v1385 = v1364 * v1384;
-        let v1386 = v1209 * v659;
-        let v1387 = v1211 * v667;
-        let v1388 = v1386 + v1387;
-        let v1389 = v1214 * v671;
-        let v1390 = v1388 + v1389;
-        let v1391 = v1363 * v1390;
-        let v1392 = v1385 + v1391;
-        let v1393 = v1221 * v659;
-        let v1394 = v1223 * v667;
-        let v1395 = v1393 + v1394;
-        let v1396 = v1226 * v671;
-        let v1397 = v1395 + v1396;
-        let v1398 = v1360 * v1397;
-        let v1399 = v1392 + v1398;
-        let v1400 = v317 * v1399;
-        let v1401 = v1362 * v1400;
-        let v1402 = v1264 * v1401;
-        let v1403 = v1195 * v674;
-        let v1404 = v1198 * v677;
-        let v1405 = v1403 + v1404;
-        let v1406 = v1202 * v679;
-        let v1407 = v1405 + v1406;
-        let v1408 = v1359 * v1407;
-        let v1409 = v1209 * v674;
-        let v1410 = v1211 * v677;
-        let v1411 = v1409 + v1410;
-        let v1412 = v1214 * v679;
-        let v1413 = v1411 + v1412;
-        let v1414 = v1358 * v1413;
-        let v1415 = v1408 + v1414;
-        let v1416 = v1221 * v674;
-        let v1417 = v1223 * v677;
-        let v1418 = v1416 + v1417;
-        let v1419 = v1226 * v679;
-        let v1420 = v1418 + v1419;
-        let v1421 = v1355 * v1420;
-        let v1422 = v1415 + v1421;
-        let v1423 = v317 * v1422;
-        let v1424 = v1357 * v1423;
-        let v1425 = v1238 * v1424;
-        let v1426 = v1402 + v1425;
-        let v1427 = v1294 * v1426;
-        let v1428 = v1195 * v704;
-        let v1429 = v1198 * v727;
-        let v1430 = v1428 + v1429;
-        let v1431 = v1202 * v745;
-        let v1432 = v1430 + v1431;
-        let v1433 = v1374 * v1432;
-        let v1434 = v1209 * v704;
-        let v1435 = v1211 * v727;
+        let v1335 = v1328 + v1334;
+        let v1336 = v1275 * v1320;
+        let v1337 = v1277 * v1322;
+        let v1338 = v1336 + v1337;
+        let v1339 = v1280 * v1325;
+        let v1340 = v1338 + v1339;
+        let v1341 = v1340 * v1340;
+        let v1342 = v1335 + v1341;
+        let v1343 = 0.07 * v1286;
+        let v1344 = 1.0 + v1343;
+        let v1345 = v1344 * v1344;
+        let v1346 = v1342 - v1345;
+        let v1347 = v1346 * v341;
+        let v1348 = math::tanh(v1347);
+        let v1349 = v1319 * v1348;
+        let v1350 = v357 - params[21];
+        let v1351 = v1249 * v1350;
+        let v1352 = v359 - params[22];
+        let v1353 = v1252 * v1352;
+        let v1354 = v1351 + v1353;
+        let v1355 = v361 - params[23];
+        let v1356 = v1256 * v1355;
+        let v1357 = v1354 + v1356;
+        let v1358 = v1357 * v1357;
+        let v1359 = v1263 * v1350;
+        let v1360 = v1265 * v1352;
+        let v1361 = v1359 + v1360;
+        let v1362 = v1268 * v1355;
+        let v1363 = v1361 + v1362;
+        let v1364 = v1363 * v1363;
+        let v1365 = v1358 + v1364;
+        let v1366 = v1275 * v1350;
+        let v1367 = v1277 * v1352;
+        let v1368 = v1366 + v1367;
+        let v1369 = v1280 * v1355;
+        let v1370 = v1368 + v1369;
+        let v1371 = v1370 * v1370;
+        let v1372 = v1365 + v1371;
+        let v1373 = 0.06 * v1286;
+        let v1374 = 1.0 + v1373;
+        let v1375 = v1374 * v1374;
+        let v1376 = v1372 - v1375;
+        let v1377 = v1376 * v341;
+        let v1378 = math::tanh(v1377);
+        let v1379 = v1349 * v1378;
+        let v1380 = v20 - params[21];
+        let v1381 = v1249 * v1380;
+        let v1382 = v37 - params[22];
+        let v1383 = v1252 * v1382;
+        let v1384 = v1381 + v1383;
+        let v1385 = v52 - params[23];
+        let v1386 = v1256 * v1385;
+        let v1387 = v1384 + v1386;
+        let v1388 = v1387 * v1387;
+        let v1389 = v1263 * v1380;
+        let v1390 = v1265 * v1382;
+        let v1391 = v1389 + v1390;
+        let v1392 = v1268 * v1385;
+        let v1393 = v1391 + v1392;
+        let v1394 = v1393 * v1393;
+        let v1395 = v1388 + v1394;
+        let v1396 = v1275 * v1380;
+        let v1397 = v1277 * v1382;
+        let v1398 = v1396 + v1397;
+        let v1399 = v1280 * v1385;
+        let v1400 = v1398 + v1399;
+        let v1401 = v1400 * v1400;
+        let v1402 = v1395 + v1401;
+        let v1403 = v1402 - 1.0;
+        let v1404 = v1403 * v341;
+        let v1405 = math::tanh(v1404);
+        let v1406 = v1379 * v1405;
+        let v1407 = v1406 - 1.0;
+        let v1408 = if params[36] == 0.0 { 0.0 } else { v1407 };
+        let v1409 = 2.0 * v1313;
+        let v1410 = v1318 * v1318;
+        let v1411 = 1.0 - v1410;
+        let v1412 = 2.0 * v1306;
+        let v1413 = 2.0 * v1300;
+        let v1414 = 2.0 * v1282;
+        let v1415 = v1292 * v1292;
+        let v1416 = 1.0 - v1415;
+        let v1417 = 2.0 * v1270;
+        let v1418 = 2.0 * v1259;
+        let v1419 = 2.0 * v1370;
+        let v1420 = v1378 * v1378;
+        let v1421 = 1.0 - v1420;
+        let v1422 = 2.0 * v1363;
+        let v1423 = 2.0 * v1357;
+        let v1424 = 2.0 * v1340;
+        let v1425 = v1348 * v1348;
+        let v1426 = 1.0 - v1425;
+        let v1427 = 2.0 * v1333;
+        let v1428 = 2.0 * v1327;
+        let v1429 = 2.0 * v1400;
+        let v1430 = v1405 * v1405;
+        let v1431 = 1.0 - v1430;
+        let v1432 = 2.0 * v1393;
+        let v1433 = 2.0 * v1387;
+        let v1434 = v1249 * v689;
+        let v1435 = v1252 * v697;
         let v1436 = v1434 + v1435;
-        let v1437 = v1214 * v745;
+        let v1437 = v1256 * v701;
         let v1438 = v1436 + v1437;
-        let v1439 = v1373 * v1438;
-        let v1440 = v1433 + v1439;
-        let v1441 = v1221 * v704;
-        let v1442 = v1223 * v727;
-        let v1443 = v1441 + v1442;
-        let v1444 = v1226 * v745;
-        let v1445 = v1443 + v1444;
-        let v1446 = v1370 * v1445;
-        let v1447 = v1440 + v1446;
-        let v1448 = v317 * v1447;
-        let v1449 = v1372 * v1448;
-        let v1450 = v1265 * v1449;
-        let v1451 = v1427 + v1450;
-        let v1452 = v1324 * v1451;
-        let v1453 = v1195 * v747;
-        let v1454 = v1198 * v749;
-        let v1455 = v1453 + v1454;
-        let v1456 = v1202 * v751;
-        let v1457 = v1455 + v1456;
-        let v1458 = v1369 * v1457;
-        let v1459 = v1209 * v747;
-        let v1460 = v1211 * v749;
+        let v1439 = v1418 * v1438;
+        let v1440 = v1263 * v689;
+        let v1441 = v1265 * v697;
+        let v1442 = v1440 + v1441;
+        let v1443 = v1268 * v701;
+        let v1444 = v1442 + v1443;
+        let v1445 = v1417 * v1444;
+        let v1446 = v1439 + v1445;
+        let v1447 = v1275 * v689;
+        let v1448 = v1277 * v697;
+        let v1449 = v1447 + v1448;
+        let v1450 = v1280 * v701;
+        let v1451 = v1449 + v1450;
+        let v1452 = v1414 * v1451;
+        let v1453 = v1446 + v1452;
+        let v1454 = v341 * v1453;
+        let v1455 = v1416 * v1454;
+        let v1456 = v1318 * v1455;
+        let v1457 = v1249 * v704;
+        let v1458 = v1252 * v707;
+        let v1459 = v1457 + v1458;
+        let v1460 = v1256 * v709;
         let v1461 = v1459 + v1460;
-        let v1462 = v1214 * v751;
-        let v1463 = v1461 + v1462;
-        let v1464 = v1368 * v1463;
-        let v1465 = v1458 + v1464;
-        let v1466 = v1221 * v747;
-        let v1467 = v1223 * v749;
-        let v1468 = v1466 + v1467;
-        let v1469 = v1226 * v751;
-        let v1470 = v1468 + v1469;
-        let v1471 = v1365 * v1470;
-        let v1472 = v1465 + v1471;
-        let v1473 = v317 * v1472;
-        let v1474 = v1367 * v1473;
-        let v1475 = v1295 * v1474;
-        let v1476 = v1452 + v1475;
-        let v1477 = v1351 * v1476;
-        let v1478 = v1195 * v753;
-        let v1479 = v1198 * v755;
-        let v1480 = v1478 + v1479;
-        let v1481 = v1202 * v757;
-        let v1482 = v1480 + v1481;
-        let v1483 = v1379 * v1482;
-        let v1484 = v1209 * v753;
-        let v1485 = v1211 * v755;
+        let v1462 = v1413 * v1461;
+        let v1463 = v1263 * v704;
+        let v1464 = v1265 * v707;
+        let v1465 = v1463 + v1464;
+        let v1466 = v1268 * v709;
+        let v1467 = v1465 + v1466;
+        let v1468 = v1412 * v1467;
+        let v1469 = v1462 + v1468;
+        let v1470 = v1275 * v704;
+        let v1471 = v1277 * v707;
+        let v1472 = v1470 + v1471;
+        let v1473 = v1280 * v709;
+        let v1474 = v1472 + v1473;
+        let v1475 = v1409 * v1474;
+        let v1476 = v1469 + v1475;
+        let v1477 = v341 * v1476;
+        let v1478 = v1411 * v1477;
+        let v1479 = v1292 * v1478;
+        let v1480 = v1456 + v1479;
+        let v1481 = v1348 * v1480;
+        let v1482 = v1249 * v734;
+        let v1483 = v1252 * v757;
+        let v1484 = v1482 + v1483;
+        let v1485 = v1256 * v775;
         let v1486 = v1484 + v1485;
-        let v1487 = v1214 * v757;
-        let v1488 = v1486 + v1487;
-        let v1489 = v1378 * v1488;
-        let v1490 = v1483 + v1489;
-        let v1491 = v1221 * v753;
-        let v1492 = v1223 * v755;
-        let v1493 = v1491 + v1492;
-        let v1494 = v1226 * v757;
-        let v1495 = v1493 + v1494;
-        let v1496 = v1375 * v1495;
-        let v1497 = v1490 + v1496;
-        let v1498 = v317 * v1497;
-        let v1499 = v1377 * v1498;
-        let v1500 = v1325 * v1499;
-        let v1501 = v1477 + v1500;
-        let v1502 = 2.0 * v1420;
-        let v1503 = 2.0 * v1264;
-        let v1504 = v1503 * v1424;
-        let v1505 = 2.0 * v1413;
-        let v1506 = 2.0 * v1407;
-        let v1507 = 2.0 * v1397;
-        let v1508 = 2.0 * v1238;
-        let v1509 = v1508 * v1401;
-        let v1510 = 2.0 * v1390;
-        let v1511 = 2.0 * v1384;
-        let v1512 = 2.0 * v1470;
-        let v1513 = 2.0 * v1324;
-        let v1514 = v1513 * v1474;
-        let v1515 = 2.0 * v1463;
-        let v1516 = 2.0 * v1457;
-        let v1517 = 2.0 * v1445;
-        let v1518 = 2.0 * v1294;
-        let v1519 = v1518 * v1449;
-        let v1520 = 2.0 * v1438;
-        let v1521 = 2.0 * v1432;
-        let v1522 = 2.0 * v1495;
-        let v1523 = 2.0 * v1351;
-        let v1524 = v1523 * v1499;
-        let v1525 = 2.0 * v1488;
-        let v1526 = 2.0 * v1482;
+        let v1487 = v1428 * v1486;
+        let v1488 = v1263 * v734;
+        let v1489 = v1265 * v757;
+        let v1490 = v1488 + v1489;
+        let v1491 = v1268 * v775;
+        let v1492 = v1490 + v1491;
+        let v1493 = v1427 * v1492;
+        let v1494 = v1487 + v1493;
+        let v1495 = v1275 * v734;
+        let v1496 = v1277 * v757;
+        let v1497 = v1495 + v1496;
+        let v1498 = v1280 * v775;
+        let v1499 = v1497 + v1498;
+        let v1500 = v1424 * v1499;
+        let v1501 = v1494 + v1500;
+        let v1502 = v341 * v1501;
+        let v1503 = v1426 * v1502;
+        let v1504 = v1319 * v1503;
+        let v1505 = v1481 + v1504;
+        let v1506 = v1378 * v1505;
+        let v1507 = v1249 * v777;
+        let v1508 = v1252 * v779;
+        let v1509 = v1507 + v1508;
+        let v1510 = v1256 * v781;
+        let v1511 = v1509 + v1510;
+        let v1512 = v1423 * v1511;
+        let v1513 = v1263 * v777;
+        let v1514 = v1265 * v779;
+        let v1515 = v1513 + v1514;
+        let v1516 = v1268 * v781;
+        let v1517 = v1515 + v1516;
+        let v1518 = v1422 * v1517;
+        let v1519 = v1512 + v1518;
+        let v1520 = v1275 * v777;
+        let v1521 = v1277 * v779;
+        let v1522 = v1520 + v1521;
+        let v1523 = v1280 * v781;
+        let v1524 = v1522 + v1523;
+        let v1525 = v1419 * v1524;
+        let v1526 = v1519 + v1525;
+        let v1527 = v341 * v1526;
+        let v1528 = v1421 * v1527;
+        let v1529 = v1349 * v1528;
+        let v1530 = v1506 + v1529;
+        let v1531 = v1405 * v1530;
+        let v1532 = v1249 * v783;
+        let v1533 = v1252 * v785;
+        let v1534 = v1532 + v1533;
+        let v1535 = v1256 * v787;
+        let v1536 = v1534 + v1535;
+        let v1537 = v1433 * v1536;
+        let v1538 = v1263 * v783;
+        let v1539 = v1265 * v785;
+        let v1540 = v1538 + v1539;
+        let v1541 = v1268 * v787;
+        let v1542 = v1540 + v1541;
+        let v1543 = v1432 * v1542;
+        let v1544 = v1537 + v1543;
+        let v1545 = v1275 * v783;
+        let v1546 = v1277 * v785;
+        let v1547 = v1545 + v1546;
+        let v1548 = v1280 * v787;
+        let v1549 = v1547 + v1548;
+        let v1550 = v1429 * v1549;
+        let v1551 = v1544 + v1550;
+        let v1552 = v341 * v1551;
+        let v1553 = v1431 * v1552;
+        let v1554 = v1379 * v1553;
+        let v1555 = v1531 + v1554;
+        let v1556 = 2.0 * v1474;
+        let v1557 = 2.0 * v1318;
+        let v1558 = v1557 * v1478;
+        let v1559 = 2.0 * v1467;
+        let v1560 = 2.0 * v1461;
+        let v1561 = 2.0 * v1451;
+        let v1562 = 2.0 * v1292;
+        let v1563 = v1562 * v1455;
+        let v1564 = 2.0 * v1444;
+        let v1565 = 2.0 * v1438;
+        let v1566 = 2.0 * v1524;
+        let v1567 = 2.0 * v1378;
+        let v1568 = v1567 * v1528;
+        let v1569 = 2.0 * v1517;
+        let v1570 = 2.0 * v1511;
+        let v1571 = 2.0 * v1499;
+        let v1572 = 2.0 * v1348;
+        let v1573 = v1572 * v1503;
+        let v1574 = 2.0 * v1492;
+        let v1575 = 2.0 * v1486;
+        let v1576 = 2.0 * v1549;
+        let v1577 = 2.0 * v1405;
+        let v1578 = v1577 * v1553;
+        let v1579 = 2.0 * v1542;
+        let v1580 = 2.0 * v1536;
         (
-            v1195, v1198, v1202, v1209, v1211, v1214, v1221, v1223, v1226, v1238, v1264, v1265,
-            v1294, v1295, v1324, v1325, v1351, v1354, v1355, v1357, v1358, v1359, v1360, v1362,
-            v1363, v1364, v1365, v1367, v1368, v1369, v1370, v1372, v1373, v1374, v1375, v1377,
-            v1378, v1379, v1401, v1424, v1426, v1449, v1451, v1474, v1476, v1499, v1501, v1502,
-            v1504, v1505, v1506, v1507, v1509, v1510, v1511, v1512, v1514, v1515, v1516, v1517,
-            v1519, v1520, v1521, v1522, v1524, v1525, v1526,
+            v1249, v1252, v1256, v1263, v1265, v1268, v1275, v1277, v1280, v1292, v1318, v1319,
+            v1348, v1349, v1378, v1379, v1405, v1408, v1409, v1411, v1412, v1413, v1414, v1416,
+            v1417, v1418, v1419, v1421, v1422, v1423, v1424, v1426, v1427, v1428, v1429, v1431,
+            v1432, v1433, v1455, v1478, v1480, v1503, v1505, v1528, v1530, v1553, v1555, v1556,
+            v1558, v1559, v1560, v1561, v1563, v1564, v1565, v1566, v1568, v1569, v1570, v1571,
+            v1573, v1574, v1575, v1576, v1578, v1579, v1580,
         )
     } else {
         (
@@ -1652,420 +1706,420 @@ pub fn puma560_nav_surface(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v1527 = 1.0 + v1354;
+    let v1581 = 1.0 + v1408;
     let (
-        v1530,
-        v1533,
-        v1537,
-        v1544,
-        v1546,
-        v1549,
-        v1556,
-        v1558,
-        v1561,
-        v1573,
-        v1599,
+        v1584,
+        v1587,
+        v1591,
+        v1598,
         v1600,
-        v1629,
-        v1630,
-        v1659,
-        v1660,
-        v1686,
-        v1689,
-        v1690,
-        v1692,
-        v1693,
-        v1694,
-        v1695,
-        v1697,
-        v1698,
-        v1699,
-        v1700,
-        v1702,
-        v1703,
-        v1704,
-        v1705,
-        v1707,
-        v1708,
-        v1709,
-        v1710,
-        v1712,
+        v1603,
+        v1610,
+        v1612,
+        v1615,
+        v1627,
+        v1653,
+        v1654,
+        v1683,
+        v1684,
         v1713,
         v1714,
-        v1736,
+        v1740,
+        v1743,
+        v1744,
+        v1746,
+        v1747,
+        v1748,
+        v1749,
+        v1751,
+        v1752,
+        v1753,
+        v1754,
+        v1756,
+        v1757,
+        v1758,
         v1759,
         v1761,
-        v1784,
-        v1786,
-        v1809,
-        v1811,
-        v1834,
-        v1836,
+        v1762,
+        v1763,
+        v1764,
+        v1766,
+        v1767,
+        v1768,
+        v1790,
+        v1813,
+        v1815,
         v1838,
-        v1839,
-        v1841,
-        v1842,
-        v1843,
-        v1844,
-        v1846,
-        v1847,
-        v1848,
-        v1849,
-        v1851,
-        v1852,
-        v1853,
-        v1854,
-        v1856,
-        v1857,
-        v1858,
-        v1859,
-        v1861,
-        v1862,
+        v1840,
         v1863,
+        v1865,
+        v1888,
+        v1890,
+        v1892,
+        v1893,
+        v1895,
+        v1896,
+        v1897,
+        v1898,
+        v1900,
+        v1901,
+        v1902,
+        v1903,
+        v1905,
+        v1906,
+        v1907,
+        v1908,
+        v1910,
+        v1911,
+        v1912,
+        v1913,
+        v1915,
+        v1916,
+        v1917,
     ) = if params[52] != 0.0 {
-        let v1528 = 0.5 * params[40];
-        let v1529 = 0.5 / v1528;
-        let v1530 = v1529 * params[43];
-        let v1531 = v309 - params[37];
-        let v1532 = v1530 * v1531;
-        let v1533 = v1529 * params[44];
-        let v1534 = v313 - params[38];
-        let v1535 = v1533 * v1534;
-        let v1536 = v1532 + v1535;
-        let v1537 = v1529 * params[45];
-        let v1538 = v315 - params[39];
-        let v1539 = v1537 * v1538;
-        let v1540 = v1536 + v1539;
-        let v1541 = v1540 * v1540;
-        let v1542 = 0.5 * params[41];
-        let v1543 = 0.5 / v1542;
-        let v1544 = v1543 * params[46];
-        let v1545 = v1544 * v1531;
-        let v1546 = v1543 * params[47];
-        let v1547 = v1546 * v1534;
-        let v1548 = v1545 + v1547;
-        let v1549 = v1543 * params[48];
-        let v1550 = v1549 * v1538;
-        let v1551 = v1548 + v1550;
-        let v1552 = v1551 * v1551;
-        let v1553 = v1541 + v1552;
-        let v1554 = 0.5 * params[42];
-        let v1555 = 0.5 / v1554;
-        let v1556 = v1555 * params[49];
-        let v1557 = v1556 * v1531;
-        let v1558 = v1555 * params[50];
-        let v1559 = v1558 * v1534;
-        let v1560 = v1557 + v1559;
-        let v1561 = v1555 * params[51];
-        let v1562 = v1561 * v1538;
-        let v1563 = v1560 + v1562;
-        let v1564 = v1563 * v1563;
-        let v1565 = v1553 + v1564;
-        let v1566 = math::fmax(v1529, v1543);
-        let v1567 = math::fmax(v1566, v1555);
-        let v1568 = 0.09 * v1567;
-        let v1569 = 1.0 + v1568;
-        let v1570 = v1569 * v1569;
-        let v1571 = v1565 - v1570;
-        let v1572 = v1571 * v317;
-        let v1573 = math::tanh(v1572);
-        let v1574 = v320 - params[37];
-        let v1575 = v1530 * v1574;
-        let v1576 = v323 - params[38];
-        let v1577 = v1533 * v1576;
-        let v1578 = v1575 + v1577;
-        let v1579 = v325 - params[39];
-        let v1580 = v1537 * v1579;
-        let v1581 = v1578 + v1580;
-        let v1582 = v1581 * v1581;
-        let v1583 = v1544 * v1574;
-        let v1584 = v1546 * v1576;
-        let v1585 = v1583 + v1584;
-        let v1586 = v1549 * v1579;
-        let v1587 = v1585 + v1586;
-        let v1588 = v1587 * v1587;
-        let v1589 = v1582 + v1588;
-        let v1590 = v1556 * v1574;
-        let v1591 = v1558 * v1576;
-        let v1592 = v1590 + v1591;
-        let v1593 = v1561 * v1579;
-        let v1594 = v1592 + v1593;
+        let v1582 = 0.5 * params[40];
+        let v1583 = 0.5 / v1582;
+        let v1584 = v1583 * params[43];
+        let v1585 = v333 - params[37];
+        let v1586 = v1584 * v1585;
+        let v1587 = v1583 * params[44];
+        let v1588 = v337 - params[38];
+        let v1589 = v1587 * v1588;
+        let v1590 = v1586 + v1589;
+        let v1591 = v1583 * params[45];
+        let v1592 = v339 - params[39];
+        let v1593 = v1591 * v1592;
+        let v1594 = v1590 + v1593;
         let v1595 = v1594 * v1594;
-        let v1596 = v1589 + v1595;
-        let v1597 = v1596 - v1570;
-        let v1598 = v1597 * v317;
-        let v1599 = math::tanh(v1598);
-        let v1600 = v1573 * v1599;
-        let v1601 = v327 - params[37];
-        let v1602 = v1530 * v1601;
-        let v1603 = v329 - params[38];
-        let v1604 = v1533 * v1603;
+        let v1596 = 0.5 * params[41];
+        let v1597 = 0.5 / v1596;
+        let v1598 = v1597 * params[46];
+        let v1599 = v1598 * v1585;
+        let v1600 = v1597 * params[47];
+        let v1601 = v1600 * v1588;
+        let v1602 = v1599 + v1601;
+        let v1603 = v1597 * params[48];
+        let v1604 = v1603 * v1592;
         let v1605 = v1602 + v1604;
-        let v1606 = v331 - params[39];
-        let v1607 = v1537 * v1606;
-        let v1608 = v1605 + v1607;
-        let v1609 = v1608 * v1608;
-        let v1610 = v1544 * v1601;
-        let v1611 = v1546 * v1603;
-        let v1612 = v1610 + v1611;
-        let v1613 = v1549 * v1606;
-        let v1614 = v1612 + v1613;
-        let v1615 = v1614 * v1614;
-        let v1616 = v1609 + v1615;
-        let v1617 = v1556 * v1601;
-        let v1618 = v1558 * v1603;
-        let v1619 = v1617 + v1618;
-        let v1620 = v1561 * v1606;
-        let v1621 = v1619 + v1620;
-        let v1622 = v1621 * v1621;
-        let v1623 = v1616 + v1622;
-        let v1624 = 0.07 * v1567;
-        let v1625 = 1.0 + v1624;
-        let v1626 = v1625 * v1625;
-        let v1627 = v1623 - v1626;
-        let v1628 = v1627 * v317;
-        let v1629 = math::tanh(v1628);
-        let v1630 = v1600 * v1629;
-        let v1631 = v333 - params[37];
-        let v1632 = v1530 * v1631;
-        let v1633 = v335 - params[38];
-        let v1634 = v1533 * v1633;
+        let v1606 = v1605 * v1605;
+        let v1607 = v1595 + v1606;
+        let v1608 = 0.5 * params[42];
+        let v1609 = 0.5 / v1608;
+        let v1610 = v1609 * params[49];
+        let v1611 = v1610 * v1585;
+        let v1612 = v1609 * params[50];
+        let v1613 = v1612 * v1588;
+        let v1614 = v1611 + v1613;
+        let v1615 = v1609 * params[51];
+        let v1616 = v1615 * v1592;
+        let v1617 = v1614 + v1616;
+        let v1618 = v1617 * v1617;
+        let v1619 = v1607 + v1618;
+        let v1620 = math::fmax(v1583, v1597);
+        let v1621 = math::fmax(v1620, v1609);
+        let v1622 = 0.09 * v1621;
+        let v1623 = 1.0 + v1622;
+        let v1624 = v1623 * v1623;
+        let v1625 = v1619 - v1624;
+        let v1626 = v1625 * v341;
+        let v1627 = math::tanh(v1626);
+        let v1628 = v344 - params[37];
+        let v1629 = v1584 * v1628;
+        let v1630 = v347 - params[38];
+        let v1631 = v1587 * v1630;
+        let v1632 = v1629 + v1631;
+        let v1633 = v349 - params[39];
+        let v1634 = v1591 * v1633;
         let v1635 = v1632 + v1634;
-        let v1636 = v337 - params[39];
-        let v1637 = v1537 * v1636;
-        let v1638 = v1635 + v1637;
-        let v1639 = v1638 * v1638;
-        let v1640 = v1544 * v1631;
-        let v1641 = v1546 * v1633;
-        let v1642 = v1640 + v1641;
-        let v1643 = v1549 * v1636;
-        let v1644 = v1642 + v1643;
-        let v1645 = v1644 * v1644;
-        let v1646 = v1639 + v1645;
-        let v1647 = v1556 * v1631;
-        let v1648 = v1558 * v1633;
-        let v1649 = v1647 + v1648;
-        let v1650 = v1561 * v1636;
-        let v1651 = v1649 + v1650;
-        let v1652 = v1651 * v1651;
-        let v1653 = v1646 + v1652;
-        let v1654 = 0.06 * v1567;
-        let v1655 = 1.0 + v1654;
-        let v1656 = v1655 * v1655;
-        let v1657 = v1653 - v1656;
-        let v1658 = v1657 * v317;
-        let v1659 = math::tanh(v1658);
-        let v1660 = v1630 * v1659;
-        let v1661 = v20 - params[37];
-        let v1662 = v1530 * v1661;
-        let v1663 = v37 - params[38];
-        let v1664 = v1533 * v1663;
-        let v1665 = v1662 + v1664;
-        let v1666 = v52 - params[39];
-        let v1667 = v1537 * v1666;
-        let v1668 = v1665 + v1667;
+        let v1636 = v1635 * v1635;
+        let v1637 = v1598 * v1628;
+        let v1638 = v1600 * v1630;
+        let v1639 = v1637 + v1638;
+        let v1640 = v1603 * v1633;
+        let v1641 = v1639 + v1640;
+        let v1642 = v1641 * v1641;
+        let v1643 = v1636 + v1642;
+        let v1644 = v1610 * v1628;
+        let v1645 = v1612 * v1630;
+        let v1646 = v1644 + v1645;
+        let v1647 = v1615 * v1633;
+        let v1648 = v1646 + v1647;
+        let v1649 = v1648 * v1648;
+        let v1650 = v1643 + v1649;
+        let v1651 = v1650 - v1624;
+        let v1652 = v1651 * v341;
+        let v1653 = math::tanh(v1652);
+        let v1654 = v1627 * v1653;
+        let v1655 = v351 - params[37];
+        let v1656 = v1584 * v1655;
+        let v1657 = v353 - params[38];
+        let v1658 = v1587 * v1657;
+        let v1659 = v1656 + v1658;
+        let v1660 = v355 - params[39];
+        let v1661 = v1591 * v1660;
+        let v1662 = v1659 + v1661;
+        let v1663 = v1662 * v1662;
+        let v1664 = v1598 * v1655;
+        let v1665 = v1600 * v1657;
+        let v1666 = v1664 + v1665;
+        let v1667 = v1603 * v1660;
+        let v1668 = v1666 + v1667;
         let v1669 = v1668 * v1668;
-        let v1670 = v1544 * v1661;
-        let v1671 = v1546 * v1663;
-        let v1672 = v1670 + v1671;
-        let v1673 = v1549 * v1666;
-        let v1674 = v1672 + v1673;
-        let v1675 = v1674 * v1674;
-        let v1676 = v1669 + v1675;
-        let v1677 = v1556 * v1661;
-        let v1678 = v1558 * v1663;
-        let v1679 = v1677 + v1678;
-        let v1680 = v1561 * v1666;
-        let v1681 = v1679 + v1680;
-        let v1682 = v1681 * v1681;
-        let v1683 = v1676 + v1682;
-        let v1684 = v1683 - 1.0;
-        let v1685 = v1684 * v317;
-        let v1686 = math::tanh(v1685);
-        let v1687 = v1660 * v1686;
-        let v1688 = v1687 - 1.0;
-        let v1689 = if params[52] == 0.0 { 0.0 } else { v1688 };
-        let v1690 = 2.0 * v1594;
-        let v1691 = v1599 * v1599;
-        let v1692 = 1.0 - v1691;
-        let v1693 = 2.0 * v1587;
-        let v1694 = 2.0 * v1581;
-        let v1695 = 2.0 * v1563;
-        let v1696 = v1573 * v1573;
-        let v1697 = 1.0 - v1696;
-        let v1698 = 2.0 * v1551;
-        let v1699 = 2.0 * v1540;
-        let v1700 = 2.0 * v1651;
-        let v1701 = v1659 * v1659;
-        let v1702 = 1.0 - v1701;
-        let v1703 = 2.0 * v1644;
-        let v1704 = 2.0 * v1638;
-        let v1705 = 2.0 * v1621;
-        let v1706 = v1629 * v1629;
-        let v1707 = 1.0 - v1706;
-        let v1708 = 2.0 * v1614;
-        let v1709 = 2.0 * v1608;
-        let v1710 = 2.0 * v1681;
-        let v1711 = v1686 * v1686;
-        let v1712 = 1.0 - v1711;
-        let v1713 = 2.0 * v1674;
-        let v1714 = 2.0 * v1668;
-        let v1715 = v1530 * v659;
-        let v1716 = v1533 * v667;
-        let v1717 = v1715 + v1716;
-        let v1718 = v1537 * v671;
-        let v1719 = v1717 + v1718;
-        let v1720 = v1699 * v1719;
-        let v1721 = v1544 * v659;
-        let v1722 = v1546 * v667;
-        let v1723 = v1721 + v1722;
-        let v1724 = v1549 * v671;
-        let v1725 = v1723 + v1724;
-        let v1726 = v1698 * v1725;
-        let v1727 = v1720 + v1726;
-        let v1728 = v1556 * v659;
-        let v1729 = v1558 * v667;
-        let v1730 = v1728 + v1729;
-        let v1731 = v1561 * v671;
-        let v1732 = v1730 + v1731;
-        let v1733 = v1695 * v1732;
-        let v1734 = v1727 + v1733;
-        let v1735 = v317 * v1734;
-        let v1736 = v1697 * v1735;
-        let v1737 = v1599 * v1736;
-        let v1738 = v1530 * v674;
-        let v1739 = v1533 * v677;
-        let v1740 = v1738 + v1739;
-        let v1741 = v1537 * v679;
-        let v1742 = v1740 + v1741;
-        let v1743 = v1694 * v1742;
-        let v1744 = v1544 * v674;
-        let v1745 = v1546 * v677;
-        let v1746 = v1744 + v1745;
-        let v1747 = v1549 * v679;
-        let v1748 = v1746 + v1747;
-        let v1749 = v1693 * v1748;
-        let v1750 = v1743 + v1749;
-        let v1751 = v1556 * v674;
-        let v1752 = v1558 * v677;
-        let v1753 = v1751 + v1752;
-        let v1754 = v1561 * v679;
-        let v1755 = v1753 + v1754;
-        let v1756 = v1690 * v1755;
-        let v1757 = v1750 + v1756;
-        let v1758 = v317 * v1757;
-        let v1759 = v1692 * v1758;
-        let v1760 = v1573 * v1759;
-        let v1761 = v1737 + v1760;
-        let v1762 = v1629 * v1761;
-        let v1763 = v1530 * v704;
-        let v1764 = v1533 * v727;
-        let v1765 = v1763 + v1764;
-        let v1766 = v1537 * v745;
-        let v1767 = v1765 + v1766;
-        let v1768 = v1709 * v1767;
-        let v1769 = v1544 * v704;
-        let v1770 = v1546 * v727;
+        let v1670 = v1663 + v1669;
+        let v1671 = v1610 * v1655;
+        let v1672 = v1612 * v1657;
+        let v1673 = v1671 + v1672;
+        let v1674 = v1615 * v1660;
+        let v1675 = v1673 + v1674;
+        let v1676 = v1675 * v1675;
+        let v1677 = v1670 + v1676;
+        let v1678 = 0.07 * v1621;
+        let v1679 = 1.0 + v1678;
+        let v1680 = v1679 * v1679;
+        let v1681 = v1677 - v1680;
+        let v1682 = v1681 * v341;
+        let v1683 = math::tanh(v1682);
+        let v1684 = v1654 * v1683;
+        let v1685 = v357 - params[37];
+        let v1686 = v1584 * v1685;
+        let v1687 = v359 - params[38];
+        let v1688 = v1587 * v1687;
+        let v1689 = v1686 + v1688;
+        let v1690 = v361 - params[39];
+        let v1691 = v1591 * v1690;
+        let v1692 = v1689 + v1691;
+        let v1693 = v1692 * v1692;
+        let v1694 = v1598 * v1685;
+        let v1695 = v1600 * v1687;
+        let v1696 = v1694 + v1695;
+        let v1697 = v1603 * v1690;
+        let v1698 = v1696 + v1697;
+        let v1699 = v1698 * v1698;
+        let v1700 = v1693 + v1699;
+        let v1701 = v1610 * v1685;
+        let v1702 = v1612 * v1687;
+        let v1703 = v1701 + v1702;
+        let v1704 = v1615 * v1690;
+        let v1705 = v1703 + v1704;
+        let v1706 = v1705 * v1705;
+        let v1707 = v1700 + v1706;
+        let v1708 = 0.06 * v1621;
+        let v1709 = 1.0 + v1708;
+        let v1710 = v1709 * v1709;
+        let v1711 = v1707 - v1710;
+        let v1712 = v1711 * v341;
+        let v1713 = math::tanh(v1712);
+        let v1714 = v1684 * v1713;
+        let v1715 = v20 - params[37];
+        let v1716 = v1584 * v1715;
+        let v1717 = v37 - params[38];
+        let v1718 = v1587 * v1717;
+        let v1719 = v1716 + v1718;
+        let v1720 = v52 - params[39];
+        let v1721 = v1591 * v1720;
+        let v1722 = v1719 + v1721;
+        let v1723 = v1722 * v1722;
+        let v1724 = v1598 * v1715;
+        let v1725 = v1600 * v1717;
+        let v1726 = v1724 + v1725;
+        let v1727 = v1603 * v1720;
+        let v1728 = v1726 + v1727;
+        let v1729 = v1728 * v1728;
+        let v1730 = v1723 + v1729;
+        let v1731 = v1610 * v1715;
+        let v1732 = v1612 * v1717;
+        let v1733 = v1731 + v1732;
+        let v1734 = v1615 * v1720;
+        let v1735 = v1733 + v1734;
+        let v1736 = v1735 * v1735;
+        let v1737 = v1730 + v1736;
+        let v1738 = v1737 - 1.0;
+        let v1739 = v1738 * v341;
+        let v1740 = math::tanh(v1739);
+        let v1741 = v1714 * v1740;
+        let v1742 = v1741 - 1.0;
+        let v1743 = if params[52] == 0.0 { 0.0 } else { v1742 };
+        let v1744 = 2.0 * v1648;
+        let v1745 = v1653 * v1653;
+        let v1746 = 1.0 - v1745;
+        let v1747 = 2.0 * v1641;
+        let v1748 = 2.0 * v1635;
+        let v1749 = 2.0 * v1617;
+        let v1750 = v1627 * v1627;
+        let v1751 = 1.0 - v1750;
+        let v1752 = 2.0 * v1605;
+        let v1753 = 2.0 * v1594;
+        let v1754 = 2.0 * v1705;
+        let v1755 = v1713 * v1713;
+        let v1756 = 1.0 - v1755;
+        let v1757 = 2.0 * v1698;
+        let v1758 = 2.0 * v1692;
+        let v1759 = 2.0 * v1675;
+        let v1760 = v1683 * v1683;
+        let v1761 = 1.0 - v1760;
+        let v1762 = 2.0 * v1668;
+        let v1763 = 2.0 * v1662;
+        let v1764 = 2.0 * v1735;
+        let v1765 = v1740 * v1740;
+        let v1766 = 1.0 - v1765;
+        let v1767 = 2.0 * v1728;
+        let v1768 = 2.0 * v1722;
+        let v1769 = v1584 * v689;
+        let v1770 = v1587 * v697;
         let v1771 = v1769 + v1770;
-        let v1772 = v1549 * v745;
+        let v1772 = v1591 * v701;
         let v1773 = v1771 + v1772;
-        let v1774 = v1708 * v1773;
-        let v1775 = v1768 + v1774;
-        let v1776 = v1556 * v704;
-        let v1777 = v1558 * v727;
-        let v1778 = v1776 + v1777;
-        let v1779 = v1561 * v745;
-        let v1780 = v1778 + v1779;
-        let v1781 = v1705 * v1780;
-        let v1782 = v1775 + v1781;
-        let v1783 = v317 * v1782;
-        let v1784 = v1707 * v1783;
-        let v1785 = v1600 * v1784;
-        let v1786 = v1762 + v1785;
-        let v1787 = v1659 * v1786;
-        let v1788 = v1530 * v747;
-        let v1789 = v1533 * v749;
-        let v1790 = v1788 + v1789;
-        let v1791 = v1537 * v751;
-        let v1792 = v1790 + v1791;
-        let v1793 = v1704 * v1792;
-        let v1794 = v1544 * v747;
-        let v1795 = v1546 * v749;
+        let v1774 = v1753 * v1773;
+        let v1775 = v1598 * v689;
+        let v1776 = v1600 * v697;
+        let v1777 = v1775 + v1776;
+        let v1778 = v1603 * v701;
+        let v1779 = v1777 + v1778;
+        let v1780 = v1752 * v1779;
+        let v1781 = v1774 + v1780;
+        let v1782 = v1610 * v689;
+        let v1783 = v1612 * v697;
+        let v1784 = v1782 + v1783;
+        let v1785 = v1615 * v701;
+        let v1786 = v1784 + v1785;
+        let v1787 = v1749 * v1786;
+        let v1788 = v1781 + v1787;
+        let v1789 = v341 * v1788;
+        let v1790 = v1751 * v1789;
+        let v1791 = v1653 * v1790;
+        let v1792 = v1584 * v704;
+        let v1793 = v1587 * v707;
+        let v1794 = v1792 + v1793;
+        let v1795 = v1591 * v709;
         let v1796 = v1794 + v1795;
-        let v1797 = v1549 * v751;
-        let v1798 = v1796 + v1797;
-        let v1799 = v1703 * v1798;
-        let v1800 = v1793 + v1799;
-        let v1801 = v1556 * v747;
-        let v1802 = v1558 * v749;
-        let v1803 = v1801 + v1802;
-        let v1804 = v1561 * v751;
-        let v1805 = v1803 + v1804;
-        let v1806 = v1700 * v1805;
-        let v1807 = v1800 + v1806;
-        let v1808 = v317 * v1807;
-        let v1809 = v1702 * v1808;
-        let v1810 = v1630 * v1809;
-        let v1811 = v1787 + v1810;
-        let v1812 = v1686 * v1811;
-        let v1813 = v1530 * v753;
-        let v1814 = v1533 * v755;
-        let v1815 = v1813 + v1814;
-        let v1816 = v1537 * v757;
-        let v1817 = v1815 + v1816;
-        let v1818 = v1714 * v1817;
-        let v1819 = v1544 * v753;
-        let v1820 = v1546 * v755;
+        let v1797 = v1748 * v1796;
+        let v1798 = v1598 * v704;
+        let v1799 = v1600 * v707;
+        let v1800 = v1798 + v1799;
+        let v1801 = v1603 * v709;
+        let v1802 = v1800 + v1801;
+        let v1803 = v1747 * v1802;
+        let v1804 = v1797 + v1803;
+        let v1805 = v1610 * v704;
+        let v1806 = v1612 * v707;
+        let v1807 = v1805 + v1806;
+        let v1808 = v1615 * v709;
+        let v1809 = v1807 + v1808;
+        let v1810 = v1744 * v1809;
+        let v1811 = v1804 + v1810;
+        let v1812 = v341 * v1811;
+        let v1813 = v1746 * v1812;
+        let v1814 = v1627 * v1813;
+        let v1815 = v1791 + v1814;
+        let v1816 = v1683 * v1815;
+        let v1817 = v1584 * v734;
+        let v1818 = v1587 * v757;
+        let v1819 = v1817 + v1818;
+        let v1820 = v1591 * v775;
         let v1821 = v1819 + v1820;
-        let v1822 = v1549 * v757;
-        let v1823 = v1821 + v1822;
-        let v1824 = v1713 * v1823;
-        let v1825 = v1818 + v1824;
-        let v1826 = v1556 * v753;
-        let v1827 = v1558 * v755;
-        let v1828 = v1826 + v1827;
-        let v1829 = v1561 * v757;
-        let v1830 = v1828 + v1829;
-        let v1831 = v1710 * v1830;
-        let v1832 = v1825 + v1831;
-        let v1833 = v317 * v1832;
-        let v1834 = v1712 * v1833;
-        let v1835 = v1660 * v1834;
-        let v1836 = v1812 + v1835;
-        let v1837 = v1527 * v1836;
-        let v1838 = if params[52] == 0.0 { 0.0 } else { v1837 };
-        let v1839 = 2.0 * v1755;
-        let v1840 = 2.0 * v1599;
-        let v1841 = v1840 * v1759;
-        let v1842 = 2.0 * v1748;
-        let v1843 = 2.0 * v1742;
-        let v1844 = 2.0 * v1732;
-        let v1845 = 2.0 * v1573;
-        let v1846 = v1845 * v1736;
-        let v1847 = 2.0 * v1725;
-        let v1848 = 2.0 * v1719;
-        let v1849 = 2.0 * v1805;
-        let v1850 = 2.0 * v1659;
-        let v1851 = v1850 * v1809;
-        let v1852 = 2.0 * v1798;
-        let v1853 = 2.0 * v1792;
-        let v1854 = 2.0 * v1780;
-        let v1855 = 2.0 * v1629;
-        let v1856 = v1855 * v1784;
-        let v1857 = 2.0 * v1773;
-        let v1858 = 2.0 * v1767;
-        let v1859 = 2.0 * v1830;
-        let v1860 = 2.0 * v1686;
-        let v1861 = v1860 * v1834;
-        let v1862 = 2.0 * v1823;
-        let v1863 = 2.0 * v1817;
+        let v1822 = v1763 * v1821;
+        let v1823 = v1598 * v734;
+        let v1824 = v1600 * v757;
+        let v1825 = v1823 + v1824;
+        let v1826 = v1603 * v775;
+        let v1827 = v1825 + v1826;
+        let v1828 = v1762 * v1827;
+        let v1829 = v1822 + v1828;
+        let v1830 = v1610 * v734;
+        let v1831 = v1612 * v757;
+        let v1832 = v1830 + v1831;
+        let v1833 = v1615 * v775;
+        let v1834 = v1832 + v1833;
+        let v1835 = v1759 * v1834;
+        let v1836 = v1829 + v1835;
+        let v1837 = v341 * v1836;
+        let v1838 = v1761 * v1837;
+        let v1839 = v1654 * v1838;
+        let v1840 = v1816 + v1839;
+        let v1841 = v1713 * v1840;
+        let v1842 = v1584 * v777;
+        let v1843 = v1587 * v779;
+        let v1844 = v1842 + v1843;
+        let v1845 = v1591 * v781;
+        let v1846 = v1844 + v1845;
+        let v1847 = v1758 * v1846;
+        let v1848 = v1598 * v777;
+        let v1849 = v1600 * v779;
+        let v1850 = v1848 + v1849;
+        let v1851 = v1603 * v781;
+        let v1852 = v1850 + v1851;
+        let v1853 = v1757 * v1852;
+        let v1854 = v1847 + v1853;
+        let v1855 = v1610 * v777;
+        let v1856 = v1612 * v779;
+        let v1857 = v1855 + v1856;
+        let v1858 = v1615 * v781;
+        let v1859 = v1857 + v1858;
+        let v1860 = v1754 * v1859;
+        let v1861 = v1854 + v1860;
+        let v1862 = v341 * v1861;
+        let v1863 = v1756 * v1862;
+        let v1864 = v1684 * v1863;
+        let v1865 = v1841 + v1864;
+        let v1866 = v1740 * v1865;
+        let v1867 = v1584 * v783;
+        let v1868 = v1587 * v785;
+        let v1869 = v1867 + v1868;
+        let v1870 = v1591 * v787;
+        let v1871 = v1869 + v1870;
+        let v1872 = v1768 * v1871;
+        let v1873 = v1598 * v783;
+        let v1874 = v1600 * v785;
+        let v1875 = v1873 + v1874;
+        let v1876 = v1603 * v787;
+        let v1877 = v1875 + v1876;
+        let v1878 = v1767 * v1877;
+        let v1879 = v1872 + v1878;
+        let v1880 = v1610 * v783;
+        let v1881 = v1612 * v785;
+        let v1882 = v1880 + v1881;
+        let v1883 = v1615 * v787;
+        let v1884 = v1882 + v1883;
+        let v1885 = v1764 * v1884;
+        let v1886 = v1879 + v1885;
+        let v1887 = v341 * v1886;
+        let v1888 = v1766 * v1887;
+        let v1889 = v1714 * v1888;
+        let v1890 = v1866 + v1889;
+        let v1891 = v1581 * v1890;
+        let v1892 = if params[52] == 0.0 { 0.0 } else { v1891 };
+        let v1893 = 2.0 * v1809;
+        let v1894 = 2.0 * v1653;
+        let v1895 = v1894 * v1813;
+        let v1896 = 2.0 * v1802;
+        let v1897 = 2.0 * v1796;
+        let v1898 = 2.0 * v1786;
+        let v1899 = 2.0 * v1627;
+        let v1900 = v1899 * v1790;
+        let v1901 = 2.0 * v1779;
+        let v1902 = 2.0 * v1773;
+        let v1903 = 2.0 * v1859;
+        let v1904 = 2.0 * v1713;
+        let v1905 = v1904 * v1863;
+        let v1906 = 2.0 * v1852;
+        let v1907 = 2.0 * v1846;
+        let v1908 = 2.0 * v1834;
+        let v1909 = 2.0 * v1683;
+        let v1910 = v1909 * v1838;
+        let v1911 = 2.0 * v1827;
+        let v1912 = 2.0 * v1821;
+        let v1913 = 2.0 * v1884;
+        let v1914 = 2.0 * v1740;
+        let v1915 = v1914 * v1888;
+        let v1916 = 2.0 * v1877;
+        let v1917 = 2.0 * v1871;
         (
-            v1530, v1533, v1537, v1544, v1546, v1549, v1556, v1558, v1561, v1573, v1599, v1600,
-            v1629, v1630, v1659, v1660, v1686, v1689, v1690, v1692, v1693, v1694, v1695, v1697,
-            v1698, v1699, v1700, v1702, v1703, v1704, v1705, v1707, v1708, v1709, v1710, v1712,
-            v1713, v1714, v1736, v1759, v1761, v1784, v1786, v1809, v1811, v1834, v1836, v1838,
-            v1839, v1841, v1842, v1843, v1844, v1846, v1847, v1848, v1849, v1851, v1852, v1853,
-            v1854, v1856, v1857, v1858, v1859, v1861, v1862, v1863,
+            v1584, v1587, v1591, v1598, v1600, v1603, v1610, v1612, v1615, v1627, v1653, v1654,
+            v1683, v1684, v1713, v1714, v1740, v1743, v1744, v1746, v1747, v1748, v1749, v1751,
+            v1752, v1753, v1754, v1756, v1757, v1758, v1759, v1761, v1762, v1763, v1764, v1766,
+            v1767, v1768, v1790, v1813, v1815, v1838, v1840, v1863, v1865, v1888, v1890, v1892,
+            v1893, v1895, v1896, v1897, v1898, v1900, v1901, v1902, v1903, v1905, v1906, v1907,
+            v1908, v1910, v1911, v1912, v1913, v1915, v1916, v1917,
         )
     } else {
         (
@@ -2075,421 +2129,421 @@ pub fn puma560_nav_surface(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v1864 = 1.0 + v1689;
-    let v1865 = v1527 * v1864;
+    let v1918 = 1.0 + v1743;
+    let v1919 = v1581 * v1918;
     let (
-        v1868,
-        v1871,
-        v1875,
-        v1882,
-        v1884,
-        v1887,
-        v1894,
-        v1896,
-        v1899,
-        v1911,
-        v1937,
+        v1922,
+        v1925,
+        v1929,
+        v1936,
         v1938,
-        v1967,
-        v1968,
-        v1997,
-        v1998,
-        v2024,
-        v2027,
-        v2028,
-        v2030,
-        v2031,
-        v2032,
-        v2033,
-        v2035,
-        v2036,
-        v2037,
-        v2038,
-        v2040,
-        v2041,
-        v2042,
-        v2043,
-        v2045,
-        v2046,
-        v2047,
-        v2048,
-        v2050,
+        v1941,
+        v1948,
+        v1950,
+        v1953,
+        v1965,
+        v1991,
+        v1992,
+        v2021,
+        v2022,
         v2051,
         v2052,
-        v2074,
+        v2078,
+        v2081,
+        v2082,
+        v2084,
+        v2085,
+        v2086,
+        v2087,
+        v2089,
+        v2090,
+        v2091,
+        v2092,
+        v2094,
+        v2095,
+        v2096,
         v2097,
         v2099,
-        v2122,
-        v2124,
-        v2147,
-        v2149,
-        v2172,
-        v2174,
+        v2100,
+        v2101,
+        v2102,
+        v2104,
+        v2105,
+        v2106,
+        v2128,
+        v2151,
+        v2153,
         v2176,
-        v2177,
-        v2179,
-        v2180,
-        v2181,
-        v2182,
-        v2184,
-        v2185,
-        v2186,
-        v2187,
-        v2189,
-        v2190,
-        v2191,
-        v2192,
-        v2194,
-        v2195,
-        v2196,
-        v2197,
-        v2199,
-        v2200,
+        v2178,
         v2201,
+        v2203,
+        v2226,
+        v2228,
+        v2230,
+        v2231,
+        v2233,
+        v2234,
+        v2235,
+        v2236,
+        v2238,
+        v2239,
+        v2240,
+        v2241,
+        v2243,
+        v2244,
+        v2245,
+        v2246,
+        v2248,
+        v2249,
+        v2250,
+        v2251,
+        v2253,
+        v2254,
+        v2255,
     ) = if params[68] != 0.0 {
-        let v1866 = 0.5 * params[56];
-        let v1867 = 0.5 / v1866;
-        let v1868 = v1867 * params[59];
-        let v1869 = v309 - params[53];
-        let v1870 = v1868 * v1869;
-        let v1871 = v1867 * params[60];
-        let v1872 = v313 - params[54];
-        let v1873 = v1871 * v1872;
-        let v1874 = v1870 + v1873;
-        let v1875 = v1867 * params[61];
-        let v1876 = v315 - params[55];
-        let v1877 = v1875 * v1876;
-        let v1878 = v1874 + v1877;
-        let v1879 = v1878 * v1878;
-        let v1880 = 0.5 * params[57];
-        let v1881 = 0.5 / v1880;
-        let v1882 = v1881 * params[62];
-        let v1883 = v1882 * v1869;
-        let v1884 = v1881 * params[63];
-        let v1885 = v1884 * v1872;
-        let v1886 = v1883 + v1885;
-        let v1887 = v1881 * params[64];
-        let v1888 = v1887 * v1876;
-        let v1889 = v1886 + v1888;
-        let v1890 = v1889 * v1889;
-        let v1891 = v1879 + v1890;
-        let v1892 = 0.5 * params[58];
-        let v1893 = 0.5 / v1892;
-        let v1894 = v1893 * params[65];
-        let v1895 = v1894 * v1869;
-        let v1896 = v1893 * params[66];
-        let v1897 = v1896 * v1872;
-        let v1898 = v1895 + v1897;
-        let v1899 = v1893 * params[67];
-        let v1900 = v1899 * v1876;
-        let v1901 = v1898 + v1900;
-        let v1902 = v1901 * v1901;
-        let v1903 = v1891 + v1902;
-        let v1904 = math::fmax(v1867, v1881);
-        let v1905 = math::fmax(v1904, v1893);
-        let v1906 = 0.09 * v1905;
-        let v1907 = 1.0 + v1906;
-        let v1908 = v1907 * v1907;
-        let v1909 = v1903 - v1908;
-        let v1910 = v1909 * v317;
-        let v1911 = math::tanh(v1910);
-        let v1912 = v320 - params[53];
-        let v1913 = v1868 * v1912;
-        let v1914 = v323 - params[54];
-        let v1915 = v1871 * v1914;
-        let v1916 = v1913 + v1915;
-        let v1917 = v325 - params[55];
-        let v1918 = v1875 * v1917;
-        let v1919 = v1916 + v1918;
-        let v1920 = v1919 * v1919;
-        let v1921 = v1882 * v1912;
-        let v1922 = v1884 * v1914;
-        let v1923 = v1921 + v1922;
-        let v1924 = v1887 * v1917;
-        let v1925 = v1923 + v1924;
-        let v1926 = v1925 * v1925;
-        let v1927 = v1920 + v1926;
-        let v1928 = v1894 * v1912;
-        let v1929 = v1896 * v1914;
-        let v1930 = v1928 + v1929;
-        let v1931 = v1899 * v1917;
-        let v1932 = v1930 + v1931;
+        let v1920 = 0.5 * params[56];
+        let v1921 = 0.5 / v1920;
+        let v1922 = v1921 * params[59];
+        let v1923 = v333 - params[53];
+        let v1924 = v1922 * v1923;
+        let v1925 = v1921 * params[60];
+        let v1926 = v337 - params[54];
+        let v1927 = v1925 * v1926;
+        let v1928 = v1924 + v1927;
+        let v1929 = v1921 * params[61];
+        let v1930 = v339 - params[55];
+        let v1931 = v1929 * v1930;
+        let v1932 = v1928 + v1931;
         let v1933 = v1932 * v1932;
-        let v1934 = v1927 + v1933;
-        let v1935 = v1934 - v1908;
-        let v1936 = v1935 * v317;
-        let v1937 = math::tanh(v1936);
-        let v1938 = v1911 * v1937;
-        let v1939 = v327 - params[53];
-        let v1940 = v1868 * v1939;
-        let v1941 = v329 - params[54];
-        let v1942 = v1871 * v1941;
+        let v1934 = 0.5 * params[57];
+        let v1935 = 0.5 / v1934;
+        let v1936 = v1935 * params[62];
+        let v1937 = v1936 * v1923;
+        let v1938 = v1935 * params[63];
+        let v1939 = v1938 * v1926;
+        let v1940 = v1937 + v1939;
+        let v1941 = v1935 * params[64];
+        let v1942 = v1941 * v1930;
         let v1943 = v1940 + v1942;
-        let v1944 = v331 - params[55];
-        let v1945 = v1875 * v1944;
-        let v1946 = v1943 + v1945;
-        let v1947 = v1946 * v1946;
-        let v1948 = v1882 * v1939;
-        let v1949 = v1884 * v1941;
-        let v1950 = v1948 + v1949;
-        let v1951 = v1887 * v1944;
-        let v1952 = v1950 + v1951;
-        let v1953 = v1952 * v1952;
-        let v1954 = v1947 + v1953;
-        let v1955 = v1894 * v1939;
-        let v1956 = v1896 * v1941;
-        let v1957 = v1955 + v1956;
-        let v1958 = v1899 * v1944;
-        let v1959 = v1957 + v1958;
-        let v1960 = v1959 * v1959;
-        let v1961 = v1954 + v1960;
-        let v1962 = 0.07 * v1905;
-        let v1963 = 1.0 + v1962;
-        let v1964 = v1963 * v1963;
-        let v1965 = v1961 - v1964;
-        let v1966 = v1965 * v317;
-        let v1967 = math::tanh(v1966);
-        let v1968 = v1938 * v1967;
-        let v1969 = v333 - params[53];
-        let v1970 = v1868 * v1969;
-        let v1971 = v335 - params[54];
-        let v1972 = v1871 * v1971;
+        let v1944 = v1943 * v1943;
+        let v1945 = v1933 + v1944;
+        let v1946 = 0.5 * params[58];
+        let v1947 = 0.5 / v1946;
+        let v1948 = v1947 * params[65];
+        let v1949 = v1948 * v1923;
+        let v1950 = v1947 * params[66];
+        let v1951 = v1950 * v1926;
+        let v1952 = v1949 + v1951;
+        let v1953 = v1947 * params[67];
+        let v1954 = v1953 * v1930;
+        let v1955 = v1952 + v1954;
+        let v1956 = v1955 * v1955;
+        let v1957 = v1945 + v1956;
+        let v1958 = math::fmax(v1921, v1935);
+        let v1959 = math::fmax(v1958, v1947);
+        let v1960 = 0.09 * v1959;
+        let v1961 = 1.0 + v1960;
+        let v1962 = v1961 * v1961;
+        let v1963 = v1957 - v1962;
+        let v1964 = v1963 * v341;
+        let v1965 = math::tanh(v1964);
+        let v1966 = v344 - params[53];
+        let v1967 = v1922 * v1966;
+        let v1968 = v347 - params[54];
+        let v1969 = v1925 * v1968;
+        let v1970 = v1967 + v1969;
+        let v1971 = v349 - params[55];
+        let v1972 = v1929 * v1971;
         let v1973 = v1970 + v1972;
-        let v1974 = v337 - params[55];
-        let v1975 = v1875 * v1974;
-        let v1976 = v1973 + v1975;
-        let v1977 = v1976 * v1976;
-        let v1978 = v1882 * v1969;
-        let v1979 = v1884 * v1971;
-        let v1980 = v1978 + v1979;
-        let v1981 = v1887 * v1974;
-        let v1982 = v1980 + v1981;
-        let v1983 = v1982 * v1982;
-        let v1984 = v1977 + v1983;
-        let v1985 = v1894 * v1969;
-        let v1986 = v1896 * v1971;
-        let v1987 = v1985 + v1986;
-        let v1988 = v1899 * v1974;
-        let v1989 = v1987 + v1988;
-        let v1990 = v1989 * v1989;
-        let v1991 = v1984 + v1990;
-        let v1992 = 0.06 * v1905;
-        let v1993 = 1.0 + v1992;
-        let v1994 = v1993 * v1993;
-        let v1995 = v1991 - v1994;
-        let v1996 = v1995 * v317;
-        let v1997 = math::tanh(v1996);
-        let v1998 = v1968 * v1997;
-        let v1999 = v20 - params[53];
-        let v2000 = v1868 * v1999;
-        let v2001 = v37 - params[54];
-        let v2002 = v1871 * v2001;
-        let v2003 = v2000 + v2002;
-        let v2004 = v52 - params[55];
-        let v2005 = v1875 * v2004;
-        let v2006 = v2003 + v2005;
+        let v1974 = v1973 * v1973;
+        let v1975 = v1936 * v1966;
+        let v1976 = v1938 * v1968;
+        let v1977 = v1975 + v1976;
+        let v1978 = v1941 * v1971;
+        let v1979 = v1977 + v1978;
+        let v1980 = v1979 * v1979;
+        let v1981 = v1974 + v1980;
+        let v1982 = v1948 * v1966;
+        let v1983 = v1950 * v1968;
+        let v1984 = v1982 + v1983;
+        let v1985 = v1953 * v1971;
+        let v1986 = v1984 + v1985;
+        let v1987 = v1986 * v1986;
+        let v1988 = v1981 + v1987;
+        let v1989 = v1988 - v1962;
+        let v1990 = v1989 * v341;
+        let v1991 = math::tanh(v1990);
+        let v1992 = v1965 * v1991;
+        let v1993 = v351 - params[53];
+        let v1994 = v1922 * v1993;
+        let v1995 = v353 - params[54];
+        let v1996 = v1925 * v1995;
+        let v1997 = v1994 + v1996;
+        let v1998 = v355 - params[55];
+        let v1999 = v1929 * v1998;
+        let v2000 = v1997 + v1999;
+        let v2001 = v2000 * v2000;
+        let v2002 = v1936 * v1993;
+        let v2003 = v1938 * v1995;
+        let v2004 = v2002 + v2003;
+        let v2005 = v1941 * v1998;
+        let v2006 = v2004 + v2005;
         let v2007 = v2006 * v2006;
-        let v2008 = v1882 * v1999;
-        let v2009 = v1884 * v2001;
-        let v2010 = v2008 + v2009;
-        let v2011 = v1887 * v2004;
-        let v2012 = v2010 + v2011;
-        let v2013 = v2012 * v2012;
-        let v2014 = v2007 + v2013;
-        let v2015 = v1894 * v1999;
-        let v2016 = v1896 * v2001;
-        let v2017 = v2015 + v2016;
-        let v2018 = v1899 * v2004;
-        let v2019 = v2017 + v2018;
-        let v2020 = v2019 * v2019;
-        let v2021 = v2014 + v2020;
-        let v2022 = v2021 - 1.0;
-        let v2023 = v2022 * v317;
-        let v2024 = math::tanh(v2023);
-        let v2025 = v1998 * v2024;
-        let v2026 = v2025 - 1.0;
-        let v2027 = if params[68] == 0.0 { 0.0 } else { v2026 };
-        let v2028 = 2.0 * v1932;
-        let v2029 = v1937 * v1937;
-        let v2030 = 1.0 - v2029;
-        let v2031 = 2.0 * v1925;
-        let v2032 = 2.0 * v1919;
-        let v2033 = 2.0 * v1901;
-        let v2034 = v1911 * v1911;
-        let v2035 = 1.0 - v2034;
-        let v2036 = 2.0 * v1889;
-        let v2037 = 2.0 * v1878;
-        let v2038 = 2.0 * v1989;
-        let v2039 = v1997 * v1997;
-        let v2040 = 1.0 - v2039;
-        let v2041 = 2.0 * v1982;
-        let v2042 = 2.0 * v1976;
-        let v2043 = 2.0 * v1959;
-        let v2044 = v1967 * v1967;
-        let v2045 = 1.0 - v2044;
-        let v2046 = 2.0 * v1952;
-        let v2047 = 2.0 * v1946;
-        let v2048 = 2.0 * v2019;
-        let v2049 = v2024 * v2024;
-        let v2050 = 1.0 - v2049;
-        let v2051 = 2.0 * v2012;
-        let v2052 = 2.0 * v2006;
-        let v2053 = v1868 * v659;
-        let v2054 = v1871 * v667;
-        let v2055 = v2053 + v2054;
-        let v2056 = v1875 * v671;
-        let v2057 = v2055 + v2056;
-        let v2058 = v2037 * v2057;
-        let v2059 = v1882 * v659;
-        let v2060 = v1884 * v667;
-        let v2061 = v2059 + v2060;
-        let v2062 = v1887 * v671;
-        let v2063 = v2061 + v2062;
-        let v2064 = v2036 * v2063;
-        let v2065 = v2058 + v2064;
-        let v2066 = v1894 * v659;
-        let v2067 = v1896 * v667;
-        let v2068 = v2066 + v2067;
-        let v2069 = v1899 * v671;
-        let v2070 = v2068 + v2069;
-        let v2071 = v2033 * v2070;
-        let v2072 = v2065 + v2071;
-        let v2073 = v317 * v2072;
-        let v2074 = v2035 * v2073;
-        let v2075 = v1937 * v2074;
-        let v2076 = v1868 * v674;
-        let v2077 = v1871 * v677;
-        let v2078 = v2076 + v2077;
-        let v2079 = v1875 * v679;
-        let v2080 = v2078 + v2079;
-        let v2081 = v2032 * v2080;
-        let v2082 = v1882 * v674;
-        let v2083 = v1884 * v677;
-        let v2084 = v2082 + v2083;
-        let v2085 = v1887 * v679;
-        let v2086 = v2084 + v2085;
-        let v2087 = v2031 * v2086;
-        let v2088 = v2081 + v2087;
-        let v2089 = v1894 * v674;
-        let v2090 = v1896 * v677;
-        let v2091 = v2089 + v2090;
-        let v2092 = v1899 * v679;
-        let v2093 = v2091 + v2092;
-        let v2094 = v2028 * v2093;
-        let v2095 = v2088 + v2094;
-        let v2096 = v317 * v2095;
-        let v2097 = v2030 * v2096;
-        let v2098 = v1911 * v2097;
-        let v2099 = v2075 + v2098;
-        let v2100 = v1967 * v2099;
-        let v2101 = v1868 * v704;
-        let v2102 = v1871 * v727;
-        let v2103 = v2101 + v2102;
-        let v2104 = v1875 * v745;
-        let v2105 = v2103 + v2104;
-        let v2106 = v2047 * v2105;
-        let v2107 = v1882 * v704;
-        let v2108 = v1884 * v727;
+        let v2008 = v2001 + v2007;
+        let v2009 = v1948 * v1993;
+        let v2010 = v1950 * v1995;
+        let v2011 = v2009 + v2010;
+        let v2012 = v1953 * v1998;
+        let v2013 = v2011 + v2012;
+        let v2014 = v2013 * v2013;
+        let v2015 = v2008 + v2014;
+        let v2016 = 0.07 * v1959;
+        let v2017 = 1.0 + v2016;
+        let v2018 = v2017 * v2017;
+        let v2019 = v2015 - v2018;
+        let v2020 = v2019 * v341;
+        let v2021 = math::tanh(v2020);
+        let v2022 = v1992 * v2021;
+        let v2023 = v357 - params[53];
+        let v2024 = v1922 * v2023;
+        let v2025 = v359 - params[54];
+        let v2026 = v1925 * v2025;
+        let v2027 = v2024 + v2026;
+        let v2028 = v361 - params[55];
+        let v2029 = v1929 * v2028;
+        let v2030 = v2027 + v2029;
+        let v2031 = v2030 * v2030;
+        let v2032 = v1936 * v2023;
+        let v2033 = v1938 * v2025;
+        let v2034 = v2032 + v2033;
+        let v2035 = v1941 * v2028;
+        let v2036 = v2034 + v2035;
+        let v2037 = v2036 * v2036;
+        let v2038 = v2031 + v2037;
+        let v2039 = v1948 * v2023;
+        let v2040 = v1950 * v2025;
+        let v2041 = v2039 + v2040;
+        let v2042 = v1953 * v2028;
+        let v2043 = v2041 + v2042;
+        let v2044 = v2043 * v2043;
+        let v2045 = v2038 + v2044;
+        let v2046 = 0.06 * v1959;
+        let v2047 = 1.0 + v2046;
+        let v2048 = v2047 * v2047;
+        let v2049 = v2045 - v2048;
+        let v2050 = v2049 * v341;
+        let v2051 = math::tanh(v2050);
+        let v2052 = v2022 * v2051;
+        let v2053 = v20 - params[53];
+        let v2054 = v1922 * v2053;
+        let v2055 = v37 - params[54];
+        let v2056 = v1925 * v2055;
+        let v2057 = v2054 + v2056;
+        let v2058 = v52 - params[55];
+        let v2059 = v1929 * v2058;
+        let v2060 = v2057 + v2059;
+        let v2061 = v2060 * v2060;
+        let v2062 = v1936 * v2053;
+        let v2063 = v1938 * v2055;
+        let v2064 = v2062 + v2063;
+        let v2065 = v1941 * v2058;
+        let v2066 = v2064 + v2065;
+        let v2067 = v2066 * v2066;
+        let v2068 = v2061 + v2067;
+        let v2069 = v1948 * v2053;
+        let v2070 = v1950 * v2055;
+        let v2071 = v2069 + v2070;
+        let v2072 = v1953 * v2058;
+        let v2073 = v2071 + v2072;
+        let v2074 = v2073 * v2073;
+        let v2075 = v2068 + v2074;
+        let v2076 = v2075 - 1.0;
+        let v2077 = v2076 * v341;
+        let v2078 = math::tanh(v2077);
+        let v2079 = v2052 * v2078;
+        let v2080 = v2079 - 1.0;
+        let v2081 = if params[68] == 0.0 { 0.0 } else { v2080 };
+        let v2082 = 2.0 * v1986;
+        let v2083 = v1991 * v1991;
+        let v2084 = 1.0 - v2083;
+        let v2085 = 2.0 * v1979;
+        let v2086 = 2.0 * v1973;
+        let v2087 = 2.0 * v1955;
+        let v2088 = v1965 * v1965;
+        let v2089 = 1.0 - v2088;
+        let v2090 = 2.0 * v1943;
+        let v2091 = 2.0 * v1932;
+        let v2092 = 2.0 * v2043;
+        let v2093 = v2051 * v2051;
+        let v2094 = 1.0 - v2093;
+        let v2095 = 2.0 * v2036;
+        let v2096 = 2.0 * v2030;
+        let v2097 = 2.0 * v2013;
+        let v2098 = v2021 * v2021;
+        let v2099 = 1.0 - v2098;
+        let v2100 = 2.0 * v2006;
+        let v2101 = 2.0 * v2000;
+        let v2102 = 2.0 * v2073;
+        let v2103 = v2078 * v2078;
+        let v2104 = 1.0 - v2103;
+        let v2105 = 2.0 * v2066;
+        let v2106 = 2.0 * v2060;
+        let v2107 = v1922 * v689;
+        let v2108 = v1925 * v697;
         let v2109 = v2107 + v2108;
-        let v2110 = v1887 * v745;
+        let v2110 = v1929 * v701;
         let v2111 = v2109 + v2110;
-        let v2112 = v2046 * v2111;
-        let v2113 = v2106 + v2112;
-        let v2114 = v1894 * v704;
-        let v2115 = v1896 * v727;
-        let v2116 = v2114 + v2115;
-        let v2117 = v1899 * v745;
-        let v2118 = v2116 + v2117;
-        let v2119 = v2043 * v2118;
-        let v2120 = v2113 + v2119;
-        let v2121 = v317 * v2120;
-        let v2122 = v2045 * v2121;
-        let v2123 = v1938 * v2122;
-        let v2124 = v2100 + v2123;
-        let v2125 = v1997 * v2124;
-        let v2126 = v1868 * v747;
-        let v2127 = v1871 * v749;
-        let v2128 = v2126 + v2127;
-        let v2129 = v1875 * v751;
-        let v2130 = v2128 + v2129;
-        let v2131 = v2042 * v2130;
-        let v2132 = v1882 * v747;
-        let v2133 = v1884 * v749;
+        let v2112 = v2091 * v2111;
+        let v2113 = v1936 * v689;
+        let v2114 = v1938 * v697;
+        let v2115 = v2113 + v2114;
+        let v2116 = v1941 * v701;
+        let v2117 = v2115 + v2116;
+        let v2118 = v2090 * v2117;
+        let v2119 = v2112 + v2118;
+        let v2120 = v1948 * v689;
+        let v2121 = v1950 * v697;
+        let v2122 = v2120 + v2121;
+        let v2123 = v1953 * v701;
+        let v2124 = v2122 + v2123;
+        let v2125 = v2087 * v2124;
+        let v2126 = v2119 + v2125;
+        let v2127 = v341 * v2126;
+        let v2128 = v2089 * v2127;
+        let v2129 = v1991 * v2128;
+        let v2130 = v1922 * v704;
+        let v2131 = v1925 * v707;
+        let v2132 = v2130 + v2131;
+        let v2133 = v1929 * v709;
         let v2134 = v2132 + v2133;
-        let v2135 = v1887 * v751;
-        let v2136 = v2134 + v2135;
-        let v2137 = v2041 * v2136;
-        let v2138 = v2131 + v2137;
-        let v2139 = v1894 * v747;
-        let v2140 = v1896 * v749;
-        let v2141 = v2139 + v2140;
-        let v2142 = v1899 * v751;
-        let v2143 = v2141 + v2142;
-        let v2144 = v2038 * v2143;
-        let v2145 = v2138 + v2144;
-        let v2146 = v317 * v2145;
-        let v2147 = v2040 * v2146;
-        let v2148 = v1968 * v2147;
-        let v2149 = v2125 + v2148;
-        let v2150 = v2024 * v2149;
-        let v2151 = v1868 * v753;
-        let v2152 = v1871 * v755;
-        let v2153 = v2151 + v2152;
-        let v2154 = v1875 * v757;
-        let v2155 = v2153 + v2154;
-        let v2156 = v2052 * v2155;
-        let v2157 = v1882 * v753;
-        let v2158 = v1884 * v755;
+        let v2135 = v2086 * v2134;
+        let v2136 = v1936 * v704;
+        let v2137 = v1938 * v707;
+        let v2138 = v2136 + v2137;
+        let v2139 = v1941 * v709;
+        let v2140 = v2138 + v2139;
+        let v2141 = v2085 * v2140;
+        let v2142 = v2135 + v2141;
+        let v2143 = v1948 * v704;
+        let v2144 = v1950 * v707;
+        let v2145 = v2143 + v2144;
+        let v2146 = v1953 * v709;
+        let v2147 = v2145 + v2146;
+        let v2148 = v2082 * v2147;
+        let v2149 = v2142 + v2148;
+        let v2150 = v341 * v2149;
+        let v2151 = v2084 * v2150;
+        let v2152 = v1965 * v2151;
+        let v2153 = v2129 + v2152;
+        let v2154 = v2021 * v2153;
+        let v2155 = v1922 * v734;
+        let v2156 = v1925 * v757;
+        let v2157 = v2155 + v2156;
+        let v2158 = v1929 * v775;
         let v2159 = v2157 + v2158;
-        let v2160 = v1887 * v757;
-        let v2161 = v2159 + v2160;
-        let v2162 = v2051 * v2161;
-        let v2163 = v2156 + v2162;
-        let v2164 = v1894 * v753;
-        let v2165 = v1896 * v755;
-        let v2166 = v2164 + v2165;
-        let v2167 = v1899 * v757;
-        let v2168 = v2166 + v2167;
-        let v2169 = v2048 * v2168;
-        let v2170 = v2163 + v2169;
-        let v2171 = v317 * v2170;
-        let v2172 = v2050 * v2171;
-        let v2173 = v1998 * v2172;
-        let v2174 = v2150 + v2173;
-        let v2175 = v1865 * v2174;
-        let v2176 = if params[68] == 0.0 { 0.0 } else { v2175 };
-        let v2177 = 2.0 * v2093;
-        let v2178 = 2.0 * v1937;
-        let v2179 = v2178 * v2097;
-        let v2180 = 2.0 * v2086;
-        let v2181 = 2.0 * v2080;
-        let v2182 = 2.0 * v2070;
-        let v2183 = 2.0 * v1911;
-        let v2184 = v2183 * v2074;
-        let v2185 = 2.0 * v2063;
-        let v2186 = 2.0 * v2057;
-        let v2187 = 2.0 * v2143;
-        let v2188 = 2.0 * v1997;
-        let v2189 = v2188 * v2147;
-        let v2190 = 2.0 * v2136;
-        let v2191 = 2.0 * v2130;
-        let v2192 = 2.0 * v2118;
-        let v2193 = 2.0 * v1967;
-        let v2194 = v2193 * v2122;
-        let v2195 = 2.0 * v2111;
-        let v2196 = 2.0 * v2105;
-        let v2197 = 2.0 * v2168;
-        let v2198 = 2.0 * v2024;
-        let v2199 = v2198 * v2172;
-        let v2200 = 2.0 * v2161;
-        let v2201 = 2.0 * v2155;
+        let v2160 = v2101 * v2159;
+        let v2161 = v1936 * v734;
+        let v2162 = v1938 * v757;
+        let v2163 = v2161 + v2162;
+        let v2164 = v1941 * v775;
+        let v2165 = v2163 + v2164;
+        let v2166 = v2100 * v2165;
+        let v2167 = v2160 + v2166;
+        let v2168 = v1948 * v734;
+        let v2169 = v1950 * v757;
+        let v2170 = v2168 + v2169;
+        let v2171 = v1953 * v775;
+        let v2172 = v2170 + v2171;
+        let v2173 = v2097 * v2172;
+        let v2174 = v2167 + v2173;
+        let v2175 = v341 * v2174;
+        let v2176 = v2099 * v2175;
+        let v2177 = v1992 * v2176;
+        let v2178 = v2154 + v2177;
+        let v2179 = v2051 * v2178;
+        let v2180 = v1922 * v777;
+        let v2181 = v1925 * v779;
+        let v2182 = v2180 + v2181;
+        let v2183 = v1929 * v781;
+        let v2184 = v2182 + v2183;
+        let v2185 = v2096 * v2184;
+        let v2186 = v1936 * v777;
+        let v2187 = v1938 * v779;
+        let v2188 = v2186 + v2187;
+        let v2189 = v1941 * v781;
+        let v2190 = v2188 + v2189;
+        let v2191 = v2095 * v2190;
+        let v2192 = v2185 + v2191;
+        let v2193 = v1948 * v777;
+        let v2194 = v1950 * v779;
+        let v2195 = v2193 + v2194;
+        let v2196 = v1953 * v781;
+        let v2197 = v2195 + v2196;
+        let v2198 = v2092 * v2197;
+        let v2199 = v2192 + v2198;
+        let v2200 = v341 * v2199;
+        let v2201 = v2094 * v2200;
+        let v2202 = v2022 * v2201;
+        let v2203 = v2179 + v2202;
+        let v2204 = v2078 * v2203;
+        let v2205 = v1922 * v783;
+        let v2206 = v1925 * v785;
+        let v2207 = v2205 + v2206;
+        let v2208 = v1929 * v787;
+        let v2209 = v2207 + v2208;
+        let v2210 = v2106 * v2209;
+        let v2211 = v1936 * v783;
+        let v2212 = v1938 * v785;
+        let v2213 = v2211 + v2212;
+        let v2214 = v1941 * v787;
+        let v2215 = v2213 + v2214;
+        let v2216 = v2105 * v2215;
+        let v2217 = v2210 + v2216;
+        let v2218 = v1948 * v783;
+        let v2219 = v1950 * v785;
+        let v2220 = v2218 + v2219;
+        let v2221 = v1953 * v787;
+        let v2222 = v2220 + v2221;
+        let v2223 = v2102 * v2222;
+        let v2224 = v2217 + v2223;
+        let v2225 = v341 * v2224;
+        let v2226 = v2104 * v2225;
+        let v2227 = v2052 * v2226;
+        let v2228 = v2204 + v2227;
+        let v2229 = v1919 * v2228;
+        let v2230 = if params[68] == 0.0 { 0.0 } else { v2229 };
+        let v2231 = 2.0 * v2147;
+        let v2232 = 2.0 * v1991;
+        let v2233 = v2232 * v2151;
+        let v2234 = 2.0 * v2140;
+        let v2235 = 2.0 * v2134;
+        let v2236 = 2.0 * v2124;
+        let v2237 = 2.0 * v1965;
+        let v2238 = v2237 * v2128;
+        let v2239 = 2.0 * v2117;
+        let v2240 = 2.0 * v2111;
+        let v2241 = 2.0 * v2197;
+        let v2242 = 2.0 * v2051;
+        let v2243 = v2242 * v2201;
+        let v2244 = 2.0 * v2190;
+        let v2245 = 2.0 * v2184;
+        let v2246 = 2.0 * v2172;
+        let v2247 = 2.0 * v2021;
+        let v2248 = v2247 * v2176;
+        let v2249 = 2.0 * v2165;
+        let v2250 = 2.0 * v2159;
+        let v2251 = 2.0 * v2222;
+        let v2252 = 2.0 * v2078;
+        let v2253 = v2252 * v2226;
+        let v2254 = 2.0 * v2215;
+        let v2255 = 2.0 * v2209;
         (
-            v1868, v1871, v1875, v1882, v1884, v1887, v1894, v1896, v1899, v1911, v1937, v1938,
-            v1967, v1968, v1997, v1998, v2024, v2027, v2028, v2030, v2031, v2032, v2033, v2035,
-            v2036, v2037, v2038, v2040, v2041, v2042, v2043, v2045, v2046, v2047, v2048, v2050,
-            v2051, v2052, v2074, v2097, v2099, v2122, v2124, v2147, v2149, v2172, v2174, v2176,
-            v2177, v2179, v2180, v2181, v2182, v2184, v2185, v2186, v2187, v2189, v2190, v2191,
-            v2192, v2194, v2195, v2196, v2197, v2199, v2200, v2201,
+            v1922, v1925, v1929, v1936, v1938, v1941, v1948, v1950, v1953, v1965, v1991, v1992,
+            v2021, v2022, v2051, v2052, v2078, v2081, v2082, v2084, v2085, v2086, v2087, v2089,
+            v2090, v2091, v2092, v2094, v2095, v2096, v2097, v2099, v2100, v2101, v2102, v2104,
+            v2105, v2106, v2128, v2151, v2153, v2176, v2178, v2201, v2203, v2226, v2228, v2230,
+            v2231, v2233, v2234, v2235, v2236, v2238, v2239, v2240, v2241, v2243, v2244, v2245,
+            v2246, v2248, v2249, v2250, v2251, v2253, v2254, v2255,
         )
     } else {
         (
@@ -2499,421 +2553,421 @@ pub fn puma560_nav_surface(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v2202 = 1.0 + v2027;
-    let v2203 = v1865 * v2202;
+    let v2256 = 1.0 + v2081;
+    let v2257 = v1919 * v2256;
     let (
-        v2206,
-        v2209,
-        v2213,
-        v2220,
-        v2222,
-        v2225,
-        v2232,
-        v2234,
-        v2237,
-        v2249,
-        v2275,
+        v2260,
+        v2263,
+        v2267,
+        v2274,
         v2276,
-        v2305,
-        v2306,
-        v2335,
-        v2336,
-        v2362,
-        v2365,
-        v2366,
-        v2368,
-        v2369,
-        v2370,
-        v2371,
-        v2373,
-        v2374,
-        v2375,
-        v2376,
-        v2378,
-        v2379,
-        v2380,
-        v2381,
-        v2383,
-        v2384,
-        v2385,
-        v2386,
-        v2388,
+        v2279,
+        v2286,
+        v2288,
+        v2291,
+        v2303,
+        v2329,
+        v2330,
+        v2359,
+        v2360,
         v2389,
         v2390,
-        v2412,
+        v2416,
+        v2419,
+        v2420,
+        v2422,
+        v2423,
+        v2424,
+        v2425,
+        v2427,
+        v2428,
+        v2429,
+        v2430,
+        v2432,
+        v2433,
+        v2434,
         v2435,
         v2437,
-        v2460,
-        v2462,
-        v2485,
-        v2487,
-        v2510,
-        v2512,
+        v2438,
+        v2439,
+        v2440,
+        v2442,
+        v2443,
+        v2444,
+        v2466,
+        v2489,
+        v2491,
         v2514,
-        v2515,
-        v2517,
-        v2518,
-        v2519,
-        v2520,
-        v2522,
-        v2523,
-        v2524,
-        v2525,
-        v2527,
-        v2528,
-        v2529,
-        v2530,
-        v2532,
-        v2533,
-        v2534,
-        v2535,
-        v2537,
-        v2538,
+        v2516,
         v2539,
+        v2541,
+        v2564,
+        v2566,
+        v2568,
+        v2569,
+        v2571,
+        v2572,
+        v2573,
+        v2574,
+        v2576,
+        v2577,
+        v2578,
+        v2579,
+        v2581,
+        v2582,
+        v2583,
+        v2584,
+        v2586,
+        v2587,
+        v2588,
+        v2589,
+        v2591,
+        v2592,
+        v2593,
     ) = if params[84] != 0.0 {
-        let v2204 = 0.5 * params[72];
-        let v2205 = 0.5 / v2204;
-        let v2206 = v2205 * params[75];
-        let v2207 = v309 - params[69];
-        let v2208 = v2206 * v2207;
-        let v2209 = v2205 * params[76];
-        let v2210 = v313 - params[70];
-        let v2211 = v2209 * v2210;
-        let v2212 = v2208 + v2211;
-        let v2213 = v2205 * params[77];
-        let v2214 = v315 - params[71];
-        let v2215 = v2213 * v2214;
-        let v2216 = v2212 + v2215;
-        let v2217 = v2216 * v2216;
-        let v2218 = 0.5 * params[73];
-        let v2219 = 0.5 / v2218;
-        let v2220 = v2219 * params[78];
-        let v2221 = v2220 * v2207;
-        let v2222 = v2219 * params[79];
-        let v2223 = v2222 * v2210;
-        let v2224 = v2221 + v2223;
-        let v2225 = v2219 * params[80];
-        let v2226 = v2225 * v2214;
-        let v2227 = v2224 + v2226;
-        let v2228 = v2227 * v2227;
-        let v2229 = v2217 + v2228;
-        let v2230 = 0.5 * params[74];
-        let v2231 = 0.5 / v2230;
-        let v2232 = v2231 * params[81];
-        let v2233 = v2232 * v2207;
-        let v2234 = v2231 * params[82];
-        let v2235 = v2234 * v2210;
-        let v2236 = v2233 + v2235;
-        let v2237 = v2231 * params[83];
-        let v2238 = v2237 * v2214;
-        let v2239 = v2236 + v2238;
-        let v2240 = v2239 * v2239;
-        let v2241 = v2229 + v2240;
-        let v2242 = math::fmax(v2205, v2219);
-        let v2243 = math::fmax(v2242, v2231);
-        let v2244 = 0.09 * v2243;
-        let v2245 = 1.0 + v2244;
-        let v2246 = v2245 * v2245;
-        let v2247 = v2241 - v2246;
-        let v2248 = v2247 * v317;
-        let v2249 = math::tanh(v2248);
-        let v2250 = v320 - params[69];
-        let v2251 = v2206 * v2250;
-        let v2252 = v323 - params[70];
-        let v2253 = v2209 * v2252;
-        let v2254 = v2251 + v2253;
-        let v2255 = v325 - params[71];
-        let v2256 = v2213 * v2255;
-        let v2257 = v2254 + v2256;
-        let v2258 = v2257 * v2257;
-        let v2259 = v2220 * v2250;
-        let v2260 = v2222 * v2252;
-        let v2261 = v2259 + v2260;
-        let v2262 = v2225 * v2255;
-        let v2263 = v2261 + v2262;
-        let v2264 = v2263 * v2263;
-        let v2265 = v2258 + v2264;
-        let v2266 = v2232 * v2250;
-        let v2267 = v2234 * v2252;
-        let v2268 = v2266 + v2267;
-        let v2269 = v2237 * v2255;
-        let v2270 = v2268 + v2269;
+        let v2258 = 0.5 * params[72];
+        let v2259 = 0.5 / v2258;
+        let v2260 = v2259 * params[75];
+        let v2261 = v333 - params[69];
+        let v2262 = v2260 * v2261;
+        let v2263 = v2259 * params[76];
+        let v2264 = v337 - params[70];
+        let v2265 = v2263 * v2264;
+        let v2266 = v2262 + v2265;
+        let v2267 = v2259 * params[77];
+        let v2268 = v339 - params[71];
+        let v2269 = v2267 * v2268;
+        let v2270 = v2266 + v2269;
         let v2271 = v2270 * v2270;
-        let v2272 = v2265 + v2271;
-        let v2273 = v2272 - v2246;
-        let v2274 = v2273 * v317;
-        let v2275 = math::tanh(v2274);
-        let v2276 = v2249 * v2275;
-        let v2277 = v327 - params[69];
-        let v2278 = v2206 * v2277;
-        let v2279 = v329 - params[70];
-        let v2280 = v2209 * v2279;
+        let v2272 = 0.5 * params[73];
+        let v2273 = 0.5 / v2272;
+        let v2274 = v2273 * params[78];
+        let v2275 = v2274 * v2261;
+        let v2276 = v2273 * params[79];
+        let v2277 = v2276 * v2264;
+        let v2278 = v2275 + v2277;
+        let v2279 = v2273 * params[80];
+        let v2280 = v2279 * v2268;
         let v2281 = v2278 + v2280;
-        let v2282 = v331 - params[71];
-        let v2283 = v2213 * v2282;
-        let v2284 = v2281 + v2283;
-        let v2285 = v2284 * v2284;
-        let v2286 = v2220 * v2277;
-        let v2287 = v2222 * v2279;
-        let v2288 = v2286 + v2287;
-        let v2289 = v2225 * v2282;
-        let v2290 = v2288 + v2289;
-        let v2291 = v2290 * v2290;
-        let v2292 = v2285 + v2291;
-        let v2293 = v2232 * v2277;
-        let v2294 = v2234 * v2279;
-        let v2295 = v2293 + v2294;
-        let v2296 = v2237 * v2282;
-        let v2297 = v2295 + v2296;
-        let v2298 = v2297 * v2297;
-        let v2299 = v2292 + v2298;
-        let v2300 = 0.07 * v2243;
-        let v2301 = 1.0 + v2300;
-        let v2302 = v2301 * v2301;
-        let v2303 = v2299 - v2302;
-        let v2304 = v2303 * v317;
-        let v2305 = math::tanh(v2304);
-        let v2306 = v2276 * v2305;
-        let v2307 = v333 - params[69];
-        let v2308 = v2206 * v2307;
-        let v2309 = v335 - params[70];
-        let v2310 = v2209 * v2309;
+        let v2282 = v2281 * v2281;
+        let v2283 = v2271 + v2282;
+        let v2284 = 0.5 * params[74];
+        let v2285 = 0.5 / v2284;
+        let v2286 = v2285 * params[81];
+        let v2287 = v2286 * v2261;
+        let v2288 = v2285 * params[82];
+        let v2289 = v2288 * v2264;
+        let v2290 = v2287 + v2289;
+        let v2291 = v2285 * params[83];
+        let v2292 = v2291 * v2268;
+        let v2293 = v2290 + v2292;
+        let v2294 = v2293 * v2293;
+        let v2295 = v2283 + v2294;
+        let v2296 = math::fmax(v2259, v2273);
+        let v2297 = math::fmax(v2296, v2285);
+        let v2298 = 0.09 * v2297;
+        let v2299 = 1.0 + v2298;
+        let v2300 = v2299 * v2299;
+        let v2301 = v2295 - v2300;
+        let v2302 = v2301 * v341;
+        let v2303 = math::tanh(v2302);
+        let v2304 = v344 - params[69];
+        let v2305 = v2260 * v2304;
+        let v2306 = v347 - params[70];
+        let v2307 = v2263 * v2306;
+        let v2308 = v2305 + v2307;
+        let v2309 = v349 - params[71];
+        let v2310 = v2267 * v2309;
         let v2311 = v2308 + v2310;
-        let v2312 = v337 - params[71];
-        let v2313 = v2213 * v2312;
-        let v2314 = v2311 + v2313;
-        let v2315 = v2314 * v2314;
-        let v2316 = v2220 * v2307;
-        let v2317 = v2222 * v2309;
-        let v2318 = v2316 + v2317;
-        let v2319 = v2225 * v2312;
-        let v2320 = v2318 + v2319;
-        let v2321 = v2320 * v2320;
-        let v2322 = v2315 + v2321;
-        let v2323 = v2232 * v2307;
-        let v2324 = v2234 * v2309;
-        let v2325 = v2323 + v2324;
-        let v2326 = v2237 * v2312;
-        let v2327 = v2325 + v2326;
-        let v2328 = v2327 * v2327;
-        let v2329 = v2322 + v2328;
-        let v2330 = 0.06 * v2243;
-        let v2331 = 1.0 + v2330;
-        let v2332 = v2331 * v2331;
-        let v2333 = v2329 - v2332;
-        let v2334 = v2333 * v317;
-        let v2335 = math::tanh(v2334);
-        let v2336 = v2306 * v2335;
-        let v2337 = v20 - params[69];
-        let v2338 = v2206 * v2337;
-        let v2339 = v37 - params[70];
-        let v2340 = v2209 * v2339;
-        let v2341 = v2338 + v2340;
-        let v2342 = v52 - params[71];
-        let v2343 = v2213 * v2342;
-        let v2344 = v2341 + v2343;
+        let v2312 = v2311 * v2311;
+        let v2313 = v2274 * v2304;
+        let v2314 = v2276 * v2306;
+        let v2315 = v2313 + v2314;
+        let v2316 = v2279 * v2309;
+        let v2317 = v2315 + v2316;
+        let v2318 = v2317 * v2317;
+        let v2319 = v2312 + v2318;
+        let v2320 = v2286 * v2304;
+        let v2321 = v2288 * v2306;
+        let v2322 = v2320 + v2321;
+        let v2323 = v2291 * v2309;
+        let v2324 = v2322 + v2323;
+        let v2325 = v2324 * v2324;
+        let v2326 = v2319 + v2325;
+        let v2327 = v2326 - v2300;
+        let v2328 = v2327 * v341;
+        let v2329 = math::tanh(v2328);
+        let v2330 = v2303 * v2329;
+        let v2331 = v351 - params[69];
+        let v2332 = v2260 * v2331;
+        let v2333 = v353 - params[70];
+        let v2334 = v2263 * v2333;
+        let v2335 = v2332 + v2334;
+        let v2336 = v355 - params[71];
+        let v2337 = v2267 * v2336;
+        let v2338 = v2335 + v2337;
+        let v2339 = v2338 * v2338;
+        let v2340 = v2274 * v2331;
+        let v2341 = v2276 * v2333;
+        let v2342 = v2340 + v2341;
+        let v2343 = v2279 * v2336;
+        let v2344 = v2342 + v2343;
         let v2345 = v2344 * v2344;
-        let v2346 = v2220 * v2337;
-        let v2347 = v2222 * v2339;
-        let v2348 = v2346 + v2347;
-        let v2349 = v2225 * v2342;
-        let v2350 = v2348 + v2349;
-        let v2351 = v2350 * v2350;
-        let v2352 = v2345 + v2351;
-        let v2353 = v2232 * v2337;
-        let v2354 = v2234 * v2339;
-        let v2355 = v2353 + v2354;
-        let v2356 = v2237 * v2342;
-        let v2357 = v2355 + v2356;
-        let v2358 = v2357 * v2357;
-        let v2359 = v2352 + v2358;
-        let v2360 = v2359 - 1.0;
-        let v2361 = v2360 * v317;
-        let v2362 = math::tanh(v2361);
-        let v2363 = v2336 * v2362;
-        let v2364 = v2363 - 1.0;
-        let v2365 = if params[84] == 0.0 { 0.0 } else { v2364 };
-        let v2366 = 2.0 * v2270;
-        let v2367 = v2275 * v2275;
-        let v2368 = 1.0 - v2367;
-        let v2369 = 2.0 * v2263;
-        let v2370 = 2.0 * v2257;
-        let v2371 = 2.0 * v2239;
-        let v2372 = v2249 * v2249;
-        let v2373 = 1.0 - v2372;
-        let v2374 = 2.0 * v2227;
-        let v2375 = 2.0 * v2216;
-        let v2376 = 2.0 * v2327;
-        let v2377 = v2335 * v2335;
-        let v2378 = 1.0 - v2377;
-        let v2379 = 2.0 * v2320;
-        let v2380 = 2.0 * v2314;
-        let v2381 = 2.0 * v2297;
-        let v2382 = v2305 * v2305;
-        let v2383 = 1.0 - v2382;
-        let v2384 = 2.0 * v2290;
-        let v2385 = 2.0 * v2284;
-        let v2386 = 2.0 * v2357;
-        let v2387 = v2362 * v2362;
-        let v2388 = 1.0 - v2387;
-        let v2389 = 2.0 * v2350;
-        let v2390 = 2.0 * v2344;
-        let v2391 = v2206 * v659;
-        let v2392 = v2209 * v667;
-        let v2393 = v2391 + v2392;
-        let v2394 = v2213 * v671;
-        let v2395 = v2393 + v2394;
-        let v2396 = v2375 * v2395;
-        let v2397 = v2220 * v659;
-        let v2398 = v2222 * v667;
-        let v2399 = v2397 + v2398;
-        let v2400 = v2225 * v671;
-        let v2401 = v2399 + v2400;
-        let v2402 = v2374 * v2401;
-        let v2403 = v2396 + v2402;
-        let v2404 = v2232 * v659;
-        let v2405 = v2234 * v667;
-        let v2406 = v2404 + v2405;
-        let v2407 = v2237 * v671;
-        let v2408 = v2406 + v2407;
-        let v2409 = v2371 * v2408;
-        let v2410 = v2403 + v2409;
-        let v2411 = v317 * v2410;
-        let v2412 = v2373 * v2411;
-        let v2413 = v2275 * v2412;
-        let v2414 = v2206 * v674;
-        let v2415 = v2209 * v677;
-        let v2416 = v2414 + v2415;
-        let v2417 = v2213 * v679;
-        let v2418 = v2416 + v2417;
-        let v2419 = v2370 * v2418;
-        let v2420 = v2220 * v674;
-        let v2421 = v2222 * v677;
-        let v2422 = v2420 + v2421;
-        let v2423 = v2225 * v679;
-        let v2424 = v2422 + v2423;
-        let v2425 = v2369 * v2424;
-        let v2426 = v2419 + v2425;
-        let v2427 = v2232 * v674;
-        let v2428 = v2234 * v677;
-        let v2429 = v2427 + v2428;
-        let v2430 = v2237 * v679;
-        let v2431 = v2429 + v2430;
-        let v2432 = v2366 * v2431;
-        let v2433 = v2426 + v2432;
-        let v2434 = v317 * v2433;
-        let v2435 = v2368 * v2434;
-        let v2436 = v2249 * v2435;
-        let v2437 = v2413 + v2436;
-        let v2438 = v2305 * v2437;
-        let v2439 = v2206 * v704;
-        let v2440 = v2209 * v727;
-        let v2441 = v2439 + v2440;
-        let v2442 = v2213 * v745;
-        let v2443 = v2441 + v2442;
-        let v2444 = v2385 * v2443;
-        let v2445 = v2220 * v704;
-        let v2446 = v2222 * v727;
+        let v2346 = v2339 + v2345;
+        let v2347 = v2286 * v2331;
+        let v2348 = v2288 * v2333;
+        let v2349 = v2347 + v2348;
+        let v2350 = v2291 * v2336;
+        let v2351 = v2349 + v2350;
+        let v2352 = v2351 * v2351;
+        let v2353 = v2346 + v2352;
+        let v2354 = 0.07 * v2297;
+        let v2355 = 1.0 + v2354;
+        let v2356 = v2355 * v2355;
+        let v2357 = v2353 - v2356;
+        let v2358 = v2357 * v341;
+        let v2359 = math::tanh(v2358);
+        let v2360 = v2330 * v2359;
+        let v2361 = v357 - params[69];
+        let v2362 = v2260 * v2361;
+        let v2363 = v359 - params[70];
+        let v2364 = v2263 * v2363;
+        let v2365 = v2362 + v2364;
+        let v2366 = v361 - params[71];
+        let v2367 = v2267 * v2366;
+        let v2368 = v2365 + v2367;
+        let v2369 = v2368 * v2368;
+        let v2370 = v2274 * v2361;
+        let v2371 = v2276 * v2363;
+        let v2372 = v2370 + v2371;
+        let v2373 = v2279 * v2366;
+        let v2374 = v2372 + v2373;
+        let v2375 = v2374 * v2374;
+        let v2376 = v2369 + v2375;
+        let v2377 = v2286 * v2361;
+        let v2378 = v2288 * v2363;
+        let v2379 = v2377 + v2378;
+        let v2380 = v2291 * v2366;
+        let v2381 = v2379 + v2380;
+        let v2382 = v2381 * v2381;
+        let v2383 = v2376 + v2382;
+        let v2384 = 0.06 * v2297;
+        let v2385 = 1.0 + v2384;
+        let v2386 = v2385 * v2385;
+        let v2387 = v2383 - v2386;
+        let v2388 = v2387 * v341;
+        let v2389 = math::tanh(v2388);
+        let v2390 = v2360 * v2389;
+        let v2391 = v20 - params[69];
+        let v2392 = v2260 * v2391;
+        let v2393 = v37 - params[70];
+        let v2394 = v2263 * v2393;
+        let v2395 = v2392 + v2394;
+        let v2396 = v52 - params[71];
+        let v2397 = v2267 * v2396;
+        let v2398 = v2395 + v2397;
+        let v2399 = v2398 * v2398;
+        let v2400 = v2274 * v2391;
+        let v2401 = v2276 * v2393;
+        let v2402 = v2400 + v2401;
+        let v2403 = v2279 * v2396;
+        let v2404 = v2402 + v2403;
+        let v2405 = v2404 * v2404;
+        let v2406 = v2399 + v2405;
+        let v2407 = v2286 * v2391;
+        let v2408 = v2288 * v2393;
+        let v2409 = v2407 + v2408;
+        let v2410 = v2291 * v2396;
+        let v2411 = v2409 + v2410;
+        let v2412 = v2411 * v2411;
+        let v2413 = v2406 + v2412;
+        let v2414 = v2413 - 1.0;
+        let v2415 = v2414 * v341;
+        let v2416 = math::tanh(v2415);
+        let v2417 = v2390 * v2416;
+        let v2418 = v2417 - 1.0;
+        let v2419 = if params[84] == 0.0 { 0.0 } else { v2418 };
+        let v2420 = 2.0 * v2324;
+        let v2421 = v2329 * v2329;
+        let v2422 = 1.0 - v2421;
+        let v2423 = 2.0 * v2317;
+        let v2424 = 2.0 * v2311;
+        let v2425 = 2.0 * v2293;
+        let v2426 = v2303 * v2303;
+        let v2427 = 1.0 - v2426;
+        let v2428 = 2.0 * v2281;
+        let v2429 = 2.0 * v2270;
+        let v2430 = 2.0 * v2381;
+        let v2431 = v2389 * v2389;
+        let v2432 = 1.0 - v2431;
+        let v2433 = 2.0 * v2374;
+        let v2434 = 2.0 * v2368;
+        let v2435 = 2.0 * v2351;
+        let v2436 = v2359 * v2359;
+        let v2437 = 1.0 - v2436;
+        let v2438 = 2.0 * v2344;
+        let v2439 = 2.0 * v2338;
+        let v2440 = 2.0 * v2411;
+        let v2441 = v2416 * v2416;
+        let v2442 = 1.0 - v2441;
+        let v2443 = 2.0 * v2404;
+        let v2444 = 2.0 * v2398;
+        let v2445 = v2260 * v689;
+        let v2446 = v2263 * v697;
         let v2447 = v2445 + v2446;
-        let v2448 = v2225 * v745;
+        let v2448 = v2267 * v701;
         let v2449 = v2447 + v2448;
-        let v2450 = v2384 * v2449;
-        let v2451 = v2444 + v2450;
-        let v2452 = v2232 * v704;
-        let v2453 = v2234 * v727;
-        let v2454 = v2452 + v2453;
-        let v2455 = v2237 * v745;
-        let v2456 = v2454 + v2455;
-        let v2457 = v2381 * v2456;
-        let v2458 = v2451 + v2457;
-        let v2459 = v317 * v2458;
-        let v2460 = v2383 * v2459;
-        let v2461 = v2276 * v2460;
-        let v2462 = v2438 + v2461;
-        let v2463 = v2335 * v2462;
-        let v2464 = v2206 * v747;
-        let v2465 = v2209 * v749;
-        let v2466 = v2464 + v2465;
-        let v2467 = v2213 * v751;
-        let v2468 = v2466 + v2467;
-        let v2469 = v2380 * v2468;
-        let v2470 = v2220 * v747;
-        let v2471 = v2222 * v749;
+        let v2450 = v2429 * v2449;
+        let v2451 = v2274 * v689;
+        let v2452 = v2276 * v697;
+        let v2453 = v2451 + v2452;
+        let v2454 = v2279 * v701;
+        let v2455 = v2453 + v2454;
+        let v2456 = v2428 * v2455;
+        let v2457 = v2450 + v2456;
+        let v2458 = v2286 * v689;
+        let v2459 = v2288 * v697;
+        let v2460 = v2458 + v2459;
+        let v2461 = v2291 * v701;
+        let v2462 = v2460 + v2461;
+        let v2463 = v2425 * v2462;
+        let v2464 = v2457 + v2463;
+        let v2465 = v341 * v2464;
+        let v2466 = v2427 * v2465;
+        let v2467 = v2329 * v2466;
+        let v2468 = v2260 * v704;
+        let v2469 = v2263 * v707;
+        let v2470 = v2468 + v2469;
+        let v2471 = v2267 * v709;
         let v2472 = v2470 + v2471;
-        let v2473 = v2225 * v751;
-        let v2474 = v2472 + v2473;
-        let v2475 = v2379 * v2474;
-        let v2476 = v2469 + v2475;
-        let v2477 = v2232 * v747;
-        let v2478 = v2234 * v749;
-        let v2479 = v2477 + v2478;
-        let v2480 = v2237 * v751;
-        let v2481 = v2479 + v2480;
-        let v2482 = v2376 * v2481;
-        let v2483 = v2476 + v2482;
-        let v2484 = v317 * v2483;
-        let v2485 = v2378 * v2484;
-        let v2486 = v2306 * v2485;
-        let v2487 = v2463 + v2486;
-        let v2488 = v2362 * v2487;
-        let v2489 = v2206 * v753;
-        let v2490 = v2209 * v755;
-        let v2491 = v2489 + v2490;
-        let v2492 = v2213 * v757;
-        let v2493 = v2491 + v2492;
-        let v2494 = v2390 * v2493;
-        let v2495 = v2220 * v753;
-        let v2496 = v2222 * v755;
+        let v2473 = v2424 * v2472;
+        let v2474 = v2274 * v704;
+        let v2475 = v2276 * v707;
+        let v2476 = v2474 + v2475;
+        let v2477 = v2279 * v709;
+        let v2478 = v2476 + v2477;
+        let v2479 = v2423 * v2478;
+        let v2480 = v2473 + v2479;
+        let v2481 = v2286 * v704;
+        let v2482 = v2288 * v707;
+        let v2483 = v2481 + v2482;
+        let v2484 = v2291 * v709;
+        let v2485 = v2483 + v2484;
+        let v2486 = v2420 * v2485;
+        let v2487 = v2480 + v2486;
+        let v2488 = v341 * v2487;
+        let v2489 = v2422 * v2488;
+        let v2490 = v2303 * v2489;
+        let v2491 = v2467 + v2490;
+        let v2492 = v2359 * v2491;
+        let v2493 = v2260 * v734;
+        let v2494 = v2263 * v757;
+        let v2495 = v2493 + v2494;
+        let v2496 = v2267 * v775;
         let v2497 = v2495 + v2496;
-        let v2498 = v2225 * v757;
-        let v2499 = v2497 + v2498;
-        let v2500 = v2389 * v2499;
-        let v2501 = v2494 + v2500;
-        let v2502 = v2232 * v753;
-        let v2503 = v2234 * v755;
-        let v2504 = v2502 + v2503;
-        let v2505 = v2237 * v757;
-        let v2506 = v2504 + v2505;
-        let v2507 = v2386 * v2506;
-        let v2508 = v2501 + v2507;
-        let v2509 = v317 * v2508;
-        let v2510 = v2388 * v2509;
-        let v2511 = v2336 * v2510;
-        let v2512 = v2488 + v2511;
-        let v2513 = v2203 * v2512;
-        let v2514 = if params[84] == 0.0 { 0.0 } else { v2513 };
-        let v2515 = 2.0 * v2431;
-        let v2516 = 2.0 * v2275;
-        let v2517 = v2516 * v2435;
-        let v2518 = 2.0 * v2424;
-        let v2519 = 2.0 * v2418;
-        let v2520 = 2.0 * v2408;
-        let v2521 = 2.0 * v2249;
-        let v2522 = v2521 * v2412;
-        let v2523 = 2.0 * v2401;
-        let v2524 = 2.0 * v2395;
-        let v2525 = 2.0 * v2481;
-        let v2526 = 2.0 * v2335;
-        let v2527 = v2526 * v2485;
-        let v2528 = 2.0 * v2474;
-        let v2529 = 2.0 * v2468;
-        let v2530 = 2.0 * v2456;
-        let v2531 = 2.0 * v2305;
-        let v2532 = v2531 * v2460;
-        let v2533 = 2.0 * v2449;
-        let v2534 = 2.0 * v2443;
-        let v2535 = 2.0 * v2506;
-        let v2536 = 2.0 * v2362;
-        let v2537 = v2536 * v2510;
-        let v2538 = 2.0 * v2499;
-        let v2539 = 2.0 * v2493;
+        let v2498 = v2439 * v2497;
+        let v2499 = v2274 * v734;
+        let v2500 = v2276 * v757;
+        let v2501 = v2499 + v2500;
+        let v2502 = v2279 * v775;
+        let v2503 = v2501 + v2502;
+        let v2504 = v2438 * v2503;
+        let v2505 = v2498 + v2504;
+        let v2506 = v2286 * v734;
+        let v2507 = v2288 * v757;
+        let v2508 = v2506 + v2507;
+        let v2509 = v2291 * v775;
+        let v2510 = v2508 + v2509;
+        let v2511 = v2435 * v2510;
+        let v2512 = v2505 + v2511;
+        let v2513 = v341 * v2512;
+        let v2514 = v2437 * v2513;
+        let v2515 = v2330 * v2514;
+        let v2516 = v2492 + v2515;
+        let v2517 = v2389 * v2516;
+        let v2518 = v2260 * v777;
+        let v2519 = v2263 * v779;
+        let v2520 = v2518 + v2519;
+        let v2521 = v2267 * v781;
+        let v2522 = v2520 + v2521;
+        let v2523 = v2434 * v2522;
+        let v2524 = v2274 * v777;
+        let v2525 = v2276 * v779;
+        let v2526 = v2524 + v2525;
+        let v2527 = v2279 * v781;
+        let v2528 = v2526 + v2527;
+        let v2529 = v2433 * v2528;
+        let v2530 = v2523 + v2529;
+        let v2531 = v2286 * v777;
+        let v2532 = v2288 * v779;
+        let v2533 = v2531 + v2532;
+        let v2534 = v2291 * v781;
+        let v2535 = v2533 + v2534;
+        let v2536 = v2430 * v2535;
+        let v2537 = v2530 + v2536;
+        let v2538 = v341 * v2537;
+        let v2539 = v2432 * v2538;
+        let v2540 = v2360 * v2539;
+        let v2541 = v2517 + v2540;
+        let v2542 = v2416 * v2541;
+        let v2543 = v2260 * v783;
+        let v2544 = v2263 * v785;
+        let v2545 = v2543 + v2544;
+        let v2546 = v2267 * v787;
+        let v2547 = v2545 + v2546;
+        let v2548 = v2444 * v2547;
+        let v2549 = v2274 * v783;
+        let v2550 = v2276 * v785;
+        let v2551 = v2549 + v2550;
+        let v2552 = v2279 * v787;
+        let v2553 = v2551 + v2552;
+        let v2554 = v2443 * v2553;
+        let v2555 = v2548 + v2554;
+        let v2556 = v2286 * v783;
+        let v2557 = v2288 * v785;
+        let v2558 = v2556 + v2557;
+        let v2559 = v2291 * v787;
+        let v2560 = v2558 + v2559;
+        let v2561 = v2440 * v2560;
+        let v2562 = v2555 + v2561;
+        let v2563 = v341 * v2562;
+        let v2564 = v2442 * v2563;
+        let v2565 = v2390 * v2564;
+        let v2566 = v2542 + v2565;
+        let v2567 = v2257 * v2566;
+        let v2568 = if params[84] == 0.0 { 0.0 } else { v2567 };
+        let v2569 = 2.0 * v2485;
+        let v2570 = 2.0 * v2329;
+        let v2571 = v2570 * v2489;
+        let v2572 = 2.0 * v2478;
+        let v2573 = 2.0 * v2472;
+        let v2574 = 2.0 * v2462;
+        let v2575 = 2.0 * v2303;
+        let v2576 = v2575 * v2466;
+        let v2577 = 2.0 * v2455;
+        let v2578 = 2.0 * v2449;
+        let v2579 = 2.0 * v2535;
+        let v2580 = 2.0 * v2389;
+        let v2581 = v2580 * v2539;
+        let v2582 = 2.0 * v2528;
+        let v2583 = 2.0 * v2522;
+        let v2584 = 2.0 * v2510;
+        let v2585 = 2.0 * v2359;
+        let v2586 = v2585 * v2514;
+        let v2587 = 2.0 * v2503;
+        let v2588 = 2.0 * v2497;
+        let v2589 = 2.0 * v2560;
+        let v2590 = 2.0 * v2416;
+        let v2591 = v2590 * v2564;
+        let v2592 = 2.0 * v2553;
+        let v2593 = 2.0 * v2547;
         (
-            v2206, v2209, v2213, v2220, v2222, v2225, v2232, v2234, v2237, v2249, v2275, v2276,
-            v2305, v2306, v2335, v2336, v2362, v2365, v2366, v2368, v2369, v2370, v2371, v2373,
-            v2374, v2375, v2376, v2378, v2379, v2380, v2381, v2383, v2384, v2385, v2386, v2388,
-            v2389, v2390, v2412, v2435, v2437, v2460, v2462, v2485, v2487, v2510, v2512, v2514,
-            v2515, v2517, v2518, v2519, v2520, v2522, v2523, v2524, v2525, v2527, v2528, v2529,
-            v2530, v2532, v2533, v2534, v2535, v2537, v2538, v2539,
+            v2260, v2263, v2267, v2274, v2276, v2279, v2286, v2288, v2291, v2303, v2329, v2330,
+            v2359, v2360, v2389, v2390, v2416, v2419, v2420, v2422, v2423, v2424, v2425, v2427,
+            v2428, v2429, v2430, v2432, v2433, v2434, v2435, v2437, v2438, v2439, v2440, v2442,
+            v2443, v2444, v2466, v2489, v2491, v2514, v2516, v2539, v2541, v2564, v2566, v2568,
+            v2569, v2571, v2572, v2573, v2574, v2576, v2577, v2578, v2579, v2581, v2582, v2583,
+            v2584, v2586, v2587, v2588, v2589, v2591, v2592, v2593,
         )
     } else {
         (
@@ -2923,1442 +2977,1227 @@ pub fn puma560_nav_surface(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v2540 = 1.0 + v2365;
-    let v2541 = v2203 * v2540;
-    let v2542 = v2541 * v472;
-    let v2543 = v2542 * v549;
-    let v2544 = v2541 * v854;
-    let v2545 = v2542 * v1075;
-    let (v2556, v2562, v2563, v2565, v2566, v2567, v2575, v2577) = if params[89] != 0.0 {
-        let v2546 = v20 - params[85];
-        let v2547 = v2546 * v2546;
-        let v2548 = v37 - params[86];
-        let v2549 = v2548 * v2548;
-        let v2550 = v2547 + v2549;
-        let v2551 = v52 - params[87];
-        let v2552 = v2551 * v2551;
-        let v2553 = v2550 + v2552;
-        let v2554 = params[88] * params[88];
-        let v2555 = 0.5 * v2554;
-        let v2556 = 0.5 / v2555;
-        let v2557 = v2553 * v2556;
-        let v2558 = v2557 - 1.0;
-        let v2559 = v2558 * v474;
-        let v2560 = math::tanh(v2559);
-        let v2561 = v2560 - 1.0;
-        let v2562 = if params[89] == 0.0 { 0.0 } else { v2561 };
-        let v2563 = 2.0 * v2548;
-        let v2564 = v2560 * v2560;
-        let v2565 = 1.0 - v2564;
-        let v2566 = 2.0 * v2546;
-        let v2567 = 2.0 * v2551;
-        let v2568 = v2566 * v753;
-        let v2569 = v2563 * v755;
-        let v2570 = v2568 + v2569;
-        let v2571 = v2567 * v757;
-        let v2572 = v2570 + v2571;
-        let v2573 = v2556 * v2572;
-        let v2574 = v474 * v2573;
-        let v2575 = v2565 * v2574;
-        let v2576 = 2.0 * v2560;
-        let v2577 = v2576 * v2575;
-        (v2556, v2562, v2563, v2565, v2566, v2567, v2575, v2577)
+    let v2594 = 1.0 + v2419;
+    let v2595 = v2257 * v2594;
+    let v2596 = v2595 * v496;
+    let v2597 = v2596 * v574;
+    let v2598 = v2595 * v884;
+    let v2599 = v2596 * v1124;
+    let (v2610, v2616, v2617, v2619, v2620, v2621, v2629, v2631) = if params[89] != 0.0 {
+        let v2600 = v20 - params[85];
+        let v2601 = v2600 * v2600;
+        let v2602 = v37 - params[86];
+        let v2603 = v2602 * v2602;
+        let v2604 = v2601 + v2603;
+        let v2605 = v52 - params[87];
+        let v2606 = v2605 * v2605;
+        let v2607 = v2604 + v2606;
+        let v2608 = params[88] * params[88];
+        let v2609 = 0.5 * v2608;
+        let v2610 = 0.5 / v2609;
+        let v2611 = v2607 * v2610;
+        let v2612 = v2611 - 1.0;
+        let v2613 = v2612 * v498;
+        let v2614 = math::tanh(v2613);
+        let v2615 = v2614 - 1.0;
+        let v2616 = if params[89] == 0.0 { 0.0 } else { v2615 };
+        let v2617 = 2.0 * v2602;
+        let v2618 = v2614 * v2614;
+        let v2619 = 1.0 - v2618;
+        let v2620 = 2.0 * v2600;
+        let v2621 = 2.0 * v2605;
+        let v2622 = v2620 * v783;
+        let v2623 = v2617 * v785;
+        let v2624 = v2622 + v2623;
+        let v2625 = v2621 * v787;
+        let v2626 = v2624 + v2625;
+        let v2627 = v2610 * v2626;
+        let v2628 = v498 * v2627;
+        let v2629 = v2619 * v2628;
+        let v2630 = 2.0 * v2614;
+        let v2631 = v2630 * v2629;
+        (v2610, v2616, v2617, v2619, v2620, v2621, v2629, v2631)
     } else {
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v2578 = 1.0 + v2562;
-    let (v2589, v2595, v2596, v2598, v2599, v2600, v2608, v2610, v2612) = if params[94] != 0.0 {
-        let v2579 = v20 - params[90];
-        let v2580 = v2579 * v2579;
-        let v2581 = v37 - params[91];
-        let v2582 = v2581 * v2581;
-        let v2583 = v2580 + v2582;
-        let v2584 = v52 - params[92];
-        let v2585 = v2584 * v2584;
-        let v2586 = v2583 + v2585;
-        let v2587 = params[93] * params[93];
-        let v2588 = 0.5 * v2587;
-        let v2589 = 0.5 / v2588;
-        let v2590 = v2586 * v2589;
-        let v2591 = v2590 - 1.0;
-        let v2592 = v2591 * v474;
-        let v2593 = math::tanh(v2592);
-        let v2594 = v2593 - 1.0;
-        let v2595 = if params[94] == 0.0 { 0.0 } else { v2594 };
-        let v2596 = 2.0 * v2581;
-        let v2597 = v2593 * v2593;
-        let v2598 = 1.0 - v2597;
-        let v2599 = 2.0 * v2579;
-        let v2600 = 2.0 * v2584;
-        let v2601 = v2599 * v753;
-        let v2602 = v2596 * v755;
-        let v2603 = v2601 + v2602;
-        let v2604 = v2600 * v757;
-        let v2605 = v2603 + v2604;
-        let v2606 = v2589 * v2605;
-        let v2607 = v474 * v2606;
-        let v2608 = v2598 * v2607;
-        let v2609 = v2578 * v2608;
-        let v2610 = if params[94] == 0.0 { 0.0 } else { v2609 };
-        let v2611 = 2.0 * v2593;
-        let v2612 = v2611 * v2608;
+    let v2632 = 1.0 + v2616;
+    let (v2643, v2649, v2650, v2652, v2653, v2654, v2662, v2664, v2666) = if params[94] != 0.0 {
+        let v2633 = v20 - params[90];
+        let v2634 = v2633 * v2633;
+        let v2635 = v37 - params[91];
+        let v2636 = v2635 * v2635;
+        let v2637 = v2634 + v2636;
+        let v2638 = v52 - params[92];
+        let v2639 = v2638 * v2638;
+        let v2640 = v2637 + v2639;
+        let v2641 = params[93] * params[93];
+        let v2642 = 0.5 * v2641;
+        let v2643 = 0.5 / v2642;
+        let v2644 = v2640 * v2643;
+        let v2645 = v2644 - 1.0;
+        let v2646 = v2645 * v498;
+        let v2647 = math::tanh(v2646);
+        let v2648 = v2647 - 1.0;
+        let v2649 = if params[94] == 0.0 { 0.0 } else { v2648 };
+        let v2650 = 2.0 * v2635;
+        let v2651 = v2647 * v2647;
+        let v2652 = 1.0 - v2651;
+        let v2653 = 2.0 * v2633;
+        let v2654 = 2.0 * v2638;
+        let v2655 = v2653 * v783;
+        let v2656 = v2650 * v785;
+        let v2657 = v2655 + v2656;
+        let v2658 = v2654 * v787;
+        let v2659 = v2657 + v2658;
+        let v2660 = v2643 * v2659;
+        let v2661 = v498 * v2660;
+        let v2662 = v2652 * v2661;
+        let v2663 = v2632 * v2662;
+        let v2664 = if params[94] == 0.0 { 0.0 } else { v2663 };
+        let v2665 = 2.0 * v2647;
+        let v2666 = v2665 * v2662;
         (
-            v2589, v2595, v2596, v2598, v2599, v2600, v2608, v2610, v2612,
+            v2643, v2649, v2650, v2652, v2653, v2654, v2662, v2664, v2666,
         )
     } else {
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v2613 = 1.0 + v2595;
-    let v2614 = v2578 * v2613;
-    let (v2625, v2631, v2632, v2634, v2635, v2636, v2644, v2646, v2648) = if params[99] != 0.0 {
-        let v2615 = v20 - params[95];
-        let v2616 = v2615 * v2615;
-        let v2617 = v37 - params[96];
-        let v2618 = v2617 * v2617;
-        let v2619 = v2616 + v2618;
-        let v2620 = v52 - params[97];
-        let v2621 = v2620 * v2620;
-        let v2622 = v2619 + v2621;
-        let v2623 = params[98] * params[98];
-        let v2624 = 0.5 * v2623;
-        let v2625 = 0.5 / v2624;
-        let v2626 = v2622 * v2625;
-        let v2627 = v2626 - 1.0;
-        let v2628 = v2627 * v474;
-        let v2629 = math::tanh(v2628);
-        let v2630 = v2629 - 1.0;
-        let v2631 = if params[99] == 0.0 { 0.0 } else { v2630 };
-        let v2632 = 2.0 * v2617;
-        let v2633 = v2629 * v2629;
-        let v2634 = 1.0 - v2633;
-        let v2635 = 2.0 * v2615;
-        let v2636 = 2.0 * v2620;
-        let v2637 = v2635 * v753;
-        let v2638 = v2632 * v755;
-        let v2639 = v2637 + v2638;
-        let v2640 = v2636 * v757;
-        let v2641 = v2639 + v2640;
-        let v2642 = v2625 * v2641;
-        let v2643 = v474 * v2642;
-        let v2644 = v2634 * v2643;
-        let v2645 = v2614 * v2644;
-        let v2646 = if params[99] == 0.0 { 0.0 } else { v2645 };
-        let v2647 = 2.0 * v2629;
-        let v2648 = v2647 * v2644;
+    let v2667 = 1.0 + v2649;
+    let v2668 = v2632 * v2667;
+    let (v2679, v2685, v2686, v2688, v2689, v2690, v2698, v2700, v2702) = if params[99] != 0.0 {
+        let v2669 = v20 - params[95];
+        let v2670 = v2669 * v2669;
+        let v2671 = v37 - params[96];
+        let v2672 = v2671 * v2671;
+        let v2673 = v2670 + v2672;
+        let v2674 = v52 - params[97];
+        let v2675 = v2674 * v2674;
+        let v2676 = v2673 + v2675;
+        let v2677 = params[98] * params[98];
+        let v2678 = 0.5 * v2677;
+        let v2679 = 0.5 / v2678;
+        let v2680 = v2676 * v2679;
+        let v2681 = v2680 - 1.0;
+        let v2682 = v2681 * v498;
+        let v2683 = math::tanh(v2682);
+        let v2684 = v2683 - 1.0;
+        let v2685 = if params[99] == 0.0 { 0.0 } else { v2684 };
+        let v2686 = 2.0 * v2671;
+        let v2687 = v2683 * v2683;
+        let v2688 = 1.0 - v2687;
+        let v2689 = 2.0 * v2669;
+        let v2690 = 2.0 * v2674;
+        let v2691 = v2689 * v783;
+        let v2692 = v2686 * v785;
+        let v2693 = v2691 + v2692;
+        let v2694 = v2690 * v787;
+        let v2695 = v2693 + v2694;
+        let v2696 = v2679 * v2695;
+        let v2697 = v498 * v2696;
+        let v2698 = v2688 * v2697;
+        let v2699 = v2668 * v2698;
+        let v2700 = if params[99] == 0.0 { 0.0 } else { v2699 };
+        let v2701 = 2.0 * v2683;
+        let v2702 = v2701 * v2698;
         (
-            v2625, v2631, v2632, v2634, v2635, v2636, v2644, v2646, v2648,
+            v2679, v2685, v2686, v2688, v2689, v2690, v2698, v2700, v2702,
         )
     } else {
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v2649 = 1.0 + v2631;
-    let v2650 = v2614 * v2649;
+    let v2703 = 1.0 + v2685;
+    let v2704 = v2668 * v2703;
     let (
-        v2661,
-        v2667,
-        v2668,
-        v2670,
-        v2677,
-        v2678,
-        v2681,
-        v2682,
-        v2685,
-        v2695,
-        v2696,
-        v2699,
-        v2701,
-        v2702,
-        v2703,
+        v2715,
+        v2721,
+        v2722,
+        v2724,
+        v2731,
+        v2732,
+        v2735,
+        v2736,
+        v2739,
+        v2749,
+        v2750,
+        v2753,
+        v2755,
+        v2756,
+        v2757,
     ) = if params[104] != 0.0 {
-        let v2651 = v20 - params[100];
-        let v2652 = v2651 * v2651;
-        let v2653 = v37 - params[101];
-        let v2654 = v2653 * v2653;
-        let v2655 = v2652 + v2654;
-        let v2656 = v52 - params[102];
-        let v2657 = v2656 * v2656;
-        let v2658 = v2655 + v2657;
-        let v2659 = params[103] * params[103];
-        let v2660 = 0.5 * v2659;
-        let v2661 = 0.5 / v2660;
-        let v2662 = v2658 * v2661;
-        let v2663 = v2662 - 1.0;
-        let v2664 = v2663 * v474;
-        let v2665 = math::tanh(v2664);
-        let v2666 = v2665 - 1.0;
-        let v2667 = if params[104] == 0.0 { 0.0 } else { v2666 };
-        let v2668 = 2.0 * v2653;
-        let v2669 = v2665 * v2665;
-        let v2670 = 1.0 - v2669;
-        let v2671 = v2650 * v2543;
-        let v2672 = v2670 * v2671;
-        let v2673 = v474 * v2672;
-        let v2674 = v2661 * v2673;
-        let v2675 = v2668 * v2674;
-        let v2676 = -v2675;
-        let v2677 = if params[104] == 0.0 { 0.0 } else { v2676 };
-        let v2678 = 2.0 * v2651;
-        let v2679 = v2678 * v2674;
-        let v2680 = -v2679;
-        let v2681 = if params[104] == 0.0 { 0.0 } else { v2680 };
-        let v2682 = 2.0 * v2656;
-        let v2683 = v2682 * v2674;
-        let v2684 = -v2683;
-        let v2685 = if params[104] == 0.0 { 0.0 } else { v2684 };
-        let v2686 = v2678 * v753;
-        let v2687 = v2668 * v755;
-        let v2688 = v2686 + v2687;
-        let v2689 = v2682 * v757;
-        let v2690 = v2688 + v2689;
-        let v2691 = v2661 * v2690;
-        let v2692 = v474 * v2691;
-        let v2693 = v2670 * v2692;
-        let v2694 = v2650 * v2693;
-        let v2695 = if params[104] == 0.0 { 0.0 } else { v2694 };
-        let v2696 = v2674 * v1104;
-        let v2697 = 2.0 * v2665;
-        let v2698 = v2697 * v2693;
-        let v2699 = v2671 * v2698;
-        let v2700 = v2543 * v2693;
-        let v2701 = if params[104] == 0.0 { 0.0 } else { v2700 };
-        let v2702 = v2674 * v1161;
-        let v2703 = v2674 * v1177;
+        let v2705 = v20 - params[100];
+        let v2706 = v2705 * v2705;
+        let v2707 = v37 - params[101];
+        let v2708 = v2707 * v2707;
+        let v2709 = v2706 + v2708;
+        let v2710 = v52 - params[102];
+        let v2711 = v2710 * v2710;
+        let v2712 = v2709 + v2711;
+        let v2713 = params[103] * params[103];
+        let v2714 = 0.5 * v2713;
+        let v2715 = 0.5 / v2714;
+        let v2716 = v2712 * v2715;
+        let v2717 = v2716 - 1.0;
+        let v2718 = v2717 * v498;
+        let v2719 = math::tanh(v2718);
+        let v2720 = v2719 - 1.0;
+        let v2721 = if params[104] == 0.0 { 0.0 } else { v2720 };
+        let v2722 = 2.0 * v2707;
+        let v2723 = v2719 * v2719;
+        let v2724 = 1.0 - v2723;
+        let v2725 = v2704 * v2597;
+        let v2726 = v2724 * v2725;
+        let v2727 = v498 * v2726;
+        let v2728 = v2715 * v2727;
+        let v2729 = v2722 * v2728;
+        let v2730 = -v2729;
+        let v2731 = if params[104] == 0.0 { 0.0 } else { v2730 };
+        let v2732 = 2.0 * v2705;
+        let v2733 = v2732 * v2728;
+        let v2734 = -v2733;
+        let v2735 = if params[104] == 0.0 { 0.0 } else { v2734 };
+        let v2736 = 2.0 * v2710;
+        let v2737 = v2736 * v2728;
+        let v2738 = -v2737;
+        let v2739 = if params[104] == 0.0 { 0.0 } else { v2738 };
+        let v2740 = v2732 * v783;
+        let v2741 = v2722 * v785;
+        let v2742 = v2740 + v2741;
+        let v2743 = v2736 * v787;
+        let v2744 = v2742 + v2743;
+        let v2745 = v2715 * v2744;
+        let v2746 = v498 * v2745;
+        let v2747 = v2724 * v2746;
+        let v2748 = v2704 * v2747;
+        let v2749 = if params[104] == 0.0 { 0.0 } else { v2748 };
+        let v2750 = v2728 * v1153;
+        let v2751 = 2.0 * v2719;
+        let v2752 = v2751 * v2747;
+        let v2753 = v2725 * v2752;
+        let v2754 = v2597 * v2747;
+        let v2755 = if params[104] == 0.0 { 0.0 } else { v2754 };
+        let v2756 = v2728 * v1210;
+        let v2757 = v2728 * v1227;
         (
-            v2661, v2667, v2668, v2670, v2677, v2678, v2681, v2682, v2685, v2695, v2696, v2699,
-            v2701, v2702, v2703,
+            v2715, v2721, v2722, v2724, v2731, v2732, v2735, v2736, v2739, v2749, v2750, v2753,
+            v2755, v2756, v2757,
         )
     } else {
         (
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v2704 = 1.0 + v2667;
-    let v2705 = v2650 * v2704;
-    let v2706 = v2542 * v2705;
-    let v2707 = v2706 * v503;
-    let v2708 = v2707 * v540;
-    let v2709 = v305 * v2708;
-    let v2710 = v300 + v2709;
-    let v2711 = math::pow(v2710, v543);
-    let v2712 = v299 * v2711;
-    let v2713 = v2711 / v2710;
-    let v2714 = v2707 * v547;
-    let v2715 = v539 * v2714;
-    let v2716 = v533 * v2715;
-    let v2717 = v527 * v2716;
-    let v2718 = v521 * v2717;
-    let v2719 = v515 * v2718;
-    let v2720 = v545 * v2719;
-    let v2721 = v508 * v2720;
-    let v2722 = v504 * v2721;
-    let v2723 = v505 * v2721;
-    let v2724 = v2722 - v2723;
-    let v2725 = v2705 * v549;
-    let v2726 = v472 * v2725;
-    let v2727 = v2541 * v2725;
-    let v2728 = v471 * v2727;
-    let v2729 = v441 * v2728;
-    let v2730 = v385 * v2729;
-    let v2731 = v552 * v2730;
-    let v2732 = v383 * v2731;
-    let v2733 = v550 * v2732;
-    let v2734 = v366 * v2733;
-    let v2735 = v553 * v2732;
-    let v2736 = v354 * v2735;
-    let v2737 = v2734 + v2736;
-    let v2738 = v554 * v2732;
-    let v2739 = v340 * v2738;
-    let v2740 = v2737 + v2739;
-    let v2741 = v2540 * v2726;
-    let v2742 = v2202 * v2741;
-    let v2743 = v411 * v2729;
-    let v2744 = v557 * v2743;
-    let v2745 = v383 * v2744;
-    let v2746 = v555 * v2745;
-    let v2747 = v366 * v2746;
-    let v2748 = v558 * v2745;
-    let v2749 = v354 * v2748;
-    let v2750 = v2747 + v2749;
-    let v2751 = v559 * v2745;
-    let v2752 = v340 * v2751;
-    let v2753 = v2750 + v2752;
-    let v2754 = params[145] * v2709;
-    let v2755 = 0.5 * v2754;
-    let v2756 = v560 * v2755;
-    let v2757 = v216 * v2756;
-    let v2758 = v561 * v2755;
-    let v2759 = v215 * v2758;
-    let v2760 = v2757 - v2759;
-    let v2761 = v220 * v2760;
-    let v2762 = v562 * v2755;
-    let v2763 = v217 * v2762;
-    let v2764 = v215 * v2756;
-    let v2765 = v216 * v2758;
-    let v2766 = v2764 + v2765;
-    let v2767 = v218 * v2766;
-    let v2768 = v2763 + v2767;
-    let v2769 = v219 * v2768;
-    let v2770 = v563 * v2755;
-    let v2771 = v218 * v2770;
-    let v2772 = v442 * v2727;
-    let v2773 = v566 * v2772;
-    let v2774 = v383 * v2773;
-    let v2775 = v564 * v2774;
-    let v2776 = v368 * v2775;
-    let v2777 = v567 * v2774;
-    let v2778 = v356 * v2777;
-    let v2779 = v2776 + v2778;
-    let v2780 = v568 * v2774;
-    let v2781 = v343 * v2780;
-    let v2782 = v2779 + v2781;
-    let v2783 = v412 * v2728;
-    let v2784 = v571 * v2783;
-    let v2785 = v383 * v2784;
-    let v2786 = v569 * v2785;
-    let v2787 = v368 * v2786;
-    let v2788 = v572 * v2785;
-    let v2789 = v356 * v2788;
-    let v2790 = v2787 + v2789;
-    let v2791 = v573 * v2785;
-    let v2792 = v343 * v2791;
-    let v2793 = v2790 + v2792;
-    let v2794 = v574 * v2755;
-    let v2795 = v216 * v2794;
-    let v2796 = v575 * v2755;
-    let v2797 = v215 * v2796;
-    let v2798 = v2795 - v2797;
-    let v2799 = v217 * v2798;
-    let v2800 = v2704 * v2543;
-    let v2801 = v2649 * v2800;
-    let v2802 = params[146] * v2709;
-    let v2803 = v587 * v2802;
-    let v2804 = v2708 * v546;
-    let v2805 = v588 * v2804;
-    let v2806 = v302 * v2805;
-    let v2807 = v2803 + v2806;
-    let v2808 = v586 * v2807;
-    let v2809 = v589 * v2709;
-    let v2810 = v217 * v2770;
-    let v2811 = v218 * v2798;
-    let v2812 = v2810 + v2811;
-    let v2813 = v220 * v2812;
-    let v2814 = v216 * v2796;
-    let v2815 = v215 * v2794;
-    let v2816 = v2814 + v2815;
-    let v2817 = v219 * v2816;
-    let v2818 = v2813 - v2817;
-    let v2819 = v368 * v2733;
-    let v2820 = v356 * v2735;
-    let v2821 = v2819 + v2820;
-    let v2822 = v343 * v2738;
+    let v2758 = 1.0 + v2721;
+    let v2759 = v2704 * v2758;
+    let v2760 = v2596 * v2759;
+    let v2761 = v2760 * v527;
+    let v2762 = v2761 * v564;
+    let v2763 = v329 * v2762;
+    let v2764 = v324 + v2763;
+    let v2765 = math::pow(v2764, v567);
+    let v2766 = v323 * v2765;
+    let v2767 = v2765 / v2764;
+    let v2768 = v2761 * v571;
+    let v2769 = v563 * v2768;
+    let v2770 = v557 * v2769;
+    let v2771 = v551 * v2770;
+    let v2772 = v545 * v2771;
+    let v2773 = v539 * v2772;
+    let v2774 = v569 * v2773;
+    let v2775 = v532 * v2774;
+    let v2776 = v528 * v2775;
+    let v2777 = v529 * v2775;
+    let v2778 = v2776 - v2777;
+    let v2779 = params[159] * v2763;
+    let v2780 = v572 * v2779;
+    let v2781 = v2778 + v2780;
+    let v2782 = v2759 * v574;
+    let v2783 = v496 * v2782;
+    let v2784 = v2595 * v2782;
+    let v2785 = v495 * v2784;
+    let v2786 = v465 * v2785;
+    let v2787 = v409 * v2786;
+    let v2788 = v577 * v2787;
+    let v2789 = v407 * v2788;
+    let v2790 = v575 * v2789;
+    let v2791 = v390 * v2790;
+    let v2792 = v578 * v2789;
+    let v2793 = v378 * v2792;
+    let v2794 = v2791 + v2793;
+    let v2795 = v579 * v2789;
+    let v2796 = v364 * v2795;
+    let v2797 = v2794 + v2796;
+    let v2798 = v2594 * v2783;
+    let v2799 = v2256 * v2798;
+    let v2800 = v435 * v2786;
+    let v2801 = v582 * v2800;
+    let v2802 = v407 * v2801;
+    let v2803 = v580 * v2802;
+    let v2804 = v390 * v2803;
+    let v2805 = v583 * v2802;
+    let v2806 = v378 * v2805;
+    let v2807 = v2804 + v2806;
+    let v2808 = v584 * v2802;
+    let v2809 = v364 * v2808;
+    let v2810 = v2807 + v2809;
+    let v2811 = params[145] * v2763;
+    let v2812 = 0.5 * v2811;
+    let v2813 = v585 * v2812;
+    let v2814 = v216 * v2813;
+    let v2815 = v586 * v2812;
+    let v2816 = v215 * v2815;
+    let v2817 = v2814 - v2816;
+    let v2818 = v220 * v2817;
+    let v2819 = v587 * v2812;
+    let v2820 = v217 * v2819;
+    let v2821 = v215 * v2813;
+    let v2822 = v216 * v2815;
     let v2823 = v2821 + v2822;
-    let v2824 = v368 * v2746;
-    let v2825 = v356 * v2748;
-    let v2826 = v2824 + v2825;
-    let v2827 = v343 * v2751;
-    let v2828 = v2826 + v2827;
-    let v2829 = v366 * v2775;
-    let v2830 = v354 * v2777;
-    let v2831 = v2829 + v2830;
-    let v2832 = v340 * v2780;
-    let v2833 = v2831 + v2832;
-    let v2834 = v366 * v2786;
-    let v2835 = v354 * v2788;
-    let v2836 = v2834 + v2835;
-    let v2837 = v340 * v2791;
-    let v2838 = v2836 + v2837;
-    let v2839 = v594 * v2807;
-    let v2840 = v595 * v2709;
-    let v2841 = v220 * v2816;
-    let v2842 = v219 * v2812;
-    let v2843 = v218 * v2762;
-    let v2844 = v217 * v2766;
-    let v2845 = v219 * v2760;
-    let v2846 = v220 * v2768;
-    let v2847 = v2845 + v2846;
-    let v2848 = v510 * v2718;
-    let v2849 = v597 * v2848;
-    let v2850 = v508 * v2849;
-    let v2851 = v511 * v2850;
-    let v2852 = v512 * v2850;
-    let v2853 = v2851 - v2852;
-    let v2854 = v371 * v2733;
-    let v2855 = v359 * v2735;
-    let v2856 = v2854 + v2855;
-    let v2857 = v347 * v2738;
-    let v2858 = v2856 + v2857;
-    let v2859 = v2706 * v548;
-    let v2860 = v489 * v2859;
-    let v2861 = v600 * v2860;
-    let v2862 = v500 * v2861;
-    let v2863 = v598 * v2862;
-    let v2864 = v483 * v2863;
-    let v2865 = v371 * v2746;
-    let v2866 = v359 * v2748;
-    let v2867 = v2865 + v2866;
-    let v2868 = v347 * v2751;
+    let v2824 = v218 * v2823;
+    let v2825 = v2820 + v2824;
+    let v2826 = v219 * v2825;
+    let v2827 = v588 * v2812;
+    let v2828 = v218 * v2827;
+    let v2829 = v466 * v2784;
+    let v2830 = v591 * v2829;
+    let v2831 = v407 * v2830;
+    let v2832 = v589 * v2831;
+    let v2833 = v392 * v2832;
+    let v2834 = v592 * v2831;
+    let v2835 = v380 * v2834;
+    let v2836 = v2833 + v2835;
+    let v2837 = v593 * v2831;
+    let v2838 = v367 * v2837;
+    let v2839 = v2836 + v2838;
+    let v2840 = v436 * v2785;
+    let v2841 = v596 * v2840;
+    let v2842 = v407 * v2841;
+    let v2843 = v594 * v2842;
+    let v2844 = v392 * v2843;
+    let v2845 = v597 * v2842;
+    let v2846 = v380 * v2845;
+    let v2847 = v2844 + v2846;
+    let v2848 = v598 * v2842;
+    let v2849 = v367 * v2848;
+    let v2850 = v2847 + v2849;
+    let v2851 = v599 * v2812;
+    let v2852 = v216 * v2851;
+    let v2853 = v600 * v2812;
+    let v2854 = v215 * v2853;
+    let v2855 = v2852 - v2854;
+    let v2856 = v217 * v2855;
+    let v2857 = v2758 * v2597;
+    let v2858 = v2703 * v2857;
+    let v2859 = params[146] * v2763;
+    let v2860 = v612 * v2859;
+    let v2861 = v2762 * v570;
+    let v2862 = v613 * v2861;
+    let v2863 = v326 * v2862;
+    let v2864 = v2860 + v2863;
+    let v2865 = v611 * v2864;
+    let v2866 = v614 * v2763;
+    let v2867 = v217 * v2827;
+    let v2868 = v218 * v2855;
     let v2869 = v2867 + v2868;
-    let v2870 = v371 * v2775;
-    let v2871 = v359 * v2777;
-    let v2872 = v2870 + v2871;
-    let v2873 = v347 * v2780;
-    let v2874 = v2872 + v2873;
-    let v2875 = v371 * v2786;
-    let v2876 = v359 * v2788;
-    let v2877 = v2875 + v2876;
-    let v2878 = v347 * v2791;
-    let v2879 = v2877 + v2878;
-    let v2880 = v601 * v2755;
-    let v2881 = v218 * v2880;
-    let v2882 = v602 * v2755;
-    let v2883 = v215 * v2882;
-    let v2884 = v603 * v2755;
-    let v2885 = v216 * v2884;
-    let v2886 = v2883 + v2885;
-    let v2887 = v217 * v2886;
-    let v2888 = v608 * v2807;
-    let v2889 = v609 * v2709;
-    let v2890 = v216 * v2882;
-    let v2891 = v215 * v2884;
-    let v2892 = v2890 - v2891;
-    let v2893 = v219 * v2892;
-    let v2894 = v218 * v2886;
-    let v2895 = v217 * v2880;
-    let v2896 = v2894 - v2895;
-    let v2897 = v220 * v2896;
-    let v2898 = v2893 + v2897;
-    let v2899 = v493 * v2863;
-    let v2900 = 0.4318 * v2863;
-    let v2901 = v2899 + v2900;
-    let v2902 = v516 * v2717;
-    let v2903 = v611 * v2902;
-    let v2904 = v508 * v2903;
-    let v2905 = v517 * v2904;
-    let v2906 = v518 * v2904;
-    let v2907 = v2905 - v2906;
-    let v2908 = v0 * v2863;
-    let v2909 = 0.0203 * v2908;
-    let v2910 = v1 * v2863;
-    let v2911 = (-0.4318) * v2910;
-    let v2912 = v2909 - v2911;
-    let v2913 = v502 * v2859;
-    let v2914 = v480 * v2913;
-    let v2915 = v614 * v2914;
-    let v2916 = v486 * v2915;
-    let v2917 = v612 * v2916;
-    let v2918 = 0.0203 * v2917;
-    let v2919 = v2912 - v2918;
-    let v2920 = 0.4318 * v2908;
-    let v2921 = 0.0203 * v2910;
-    let v2922 = v2920 - v2921;
-    let v2923 = 0.4318 * v2917;
-    let v2924 = v2922 - v2923;
-    let v2925 = v522 * v2716;
-    let v2926 = v616 * v2925;
-    let v2927 = v508 * v2926;
-    let v2928 = v523 * v2927;
-    let v2929 = v524 * v2927;
-    let v2930 = v2928 - v2929;
-    let v2931 = v45 * v2892;
-    let v2932 = v28 * v2816;
-    let v2933 = v2931 - v2932;
-    let v2934 = v3 * v2812;
-    let v2935 = v2933 + v2934;
-    let v2936 = v11 * v2760;
+    let v2870 = v220 * v2869;
+    let v2871 = v216 * v2853;
+    let v2872 = v215 * v2851;
+    let v2873 = v2871 + v2872;
+    let v2874 = v219 * v2873;
+    let v2875 = v2870 - v2874;
+    let v2876 = v392 * v2790;
+    let v2877 = v380 * v2792;
+    let v2878 = v2876 + v2877;
+    let v2879 = v367 * v2795;
+    let v2880 = v2878 + v2879;
+    let v2881 = v392 * v2803;
+    let v2882 = v380 * v2805;
+    let v2883 = v2881 + v2882;
+    let v2884 = v367 * v2808;
+    let v2885 = v2883 + v2884;
+    let v2886 = v390 * v2832;
+    let v2887 = v378 * v2834;
+    let v2888 = v2886 + v2887;
+    let v2889 = v364 * v2837;
+    let v2890 = v2888 + v2889;
+    let v2891 = v390 * v2843;
+    let v2892 = v378 * v2845;
+    let v2893 = v2891 + v2892;
+    let v2894 = v364 * v2848;
+    let v2895 = v2893 + v2894;
+    let v2896 = v619 * v2864;
+    let v2897 = v620 * v2763;
+    let v2898 = v220 * v2873;
+    let v2899 = v219 * v2869;
+    let v2900 = v218 * v2819;
+    let v2901 = v217 * v2823;
+    let v2902 = v219 * v2817;
+    let v2903 = v220 * v2825;
+    let v2904 = v2902 + v2903;
+    let v2905 = v534 * v2772;
+    let v2906 = v622 * v2905;
+    let v2907 = v532 * v2906;
+    let v2908 = v535 * v2907;
+    let v2909 = v536 * v2907;
+    let v2910 = v2908 - v2909;
+    let v2911 = params[160] * v2763;
+    let v2912 = v623 * v2911;
+    let v2913 = v2910 + v2912;
+    let v2914 = v395 * v2790;
+    let v2915 = v383 * v2792;
+    let v2916 = v2914 + v2915;
+    let v2917 = v371 * v2795;
+    let v2918 = v2916 + v2917;
+    let v2919 = v2760 * v573;
+    let v2920 = v513 * v2919;
+    let v2921 = v626 * v2920;
+    let v2922 = v524 * v2921;
+    let v2923 = v624 * v2922;
+    let v2924 = v507 * v2923;
+    let v2925 = v395 * v2803;
+    let v2926 = v383 * v2805;
+    let v2927 = v2925 + v2926;
+    let v2928 = v371 * v2808;
+    let v2929 = v2927 + v2928;
+    let v2930 = v395 * v2832;
+    let v2931 = v383 * v2834;
+    let v2932 = v2930 + v2931;
+    let v2933 = v371 * v2837;
+    let v2934 = v2932 + v2933;
+    let v2935 = v395 * v2843;
+    let v2936 = v383 * v2845;
     let v2937 = v2935 + v2936;
-    let v2938 = v2 * v2768;
-    let v2939 = v2937 - v2938;
-    let v2940 = v220 * v2939;
-    let v2941 = v2930 + v2940;
-    let v2942 = v45 * v2896;
-    let v2943 = v3 * v2816;
-    let v2944 = v2942 + v2943;
-    let v2945 = v28 * v2812;
-    let v2946 = v2944 + v2945;
-    let v2947 = v2 * v2760;
-    let v2948 = v2946 + v2947;
-    let v2949 = v11 * v2768;
-    let v2950 = v2948 + v2949;
-    let v2951 = v219 * v2950;
-    let v2952 = v2941 - v2951;
-    let v2953 = v2713 * v2952;
-    let v2954 = v528 * v2715;
-    let v2955 = v618 * v2954;
-    let v2956 = v508 * v2955;
-    let v2957 = v529 * v2956;
-    let v2958 = v530 * v2956;
-    let v2959 = v2957 - v2958;
-    let v2960 = v237 * v2770;
-    let v2961 = v250 * v2880;
-    let v2962 = v2960 - v2961;
-    let v2963 = v223 * v2762;
-    let v2964 = v2962 + v2963;
-    let v2965 = v50 * v2886;
-    let v2966 = v2964 + v2965;
-    let v2967 = v35 * v2798;
-    let v2968 = v2966 - v2967;
-    let v2969 = v18 * v2766;
-    let v2970 = v2968 - v2969;
-    let v2971 = v218 * v2970;
-    let v2972 = v2959 + v2971;
-    let v2973 = v50 * v2880;
-    let v2974 = v488 * v2913;
-    let v2975 = v621 * v2974;
-    let v2976 = v478 * v2975;
-    let v2977 = v619 * v2976;
-    let v2978 = v2973 + v2977;
-    let v2979 = v35 * v2770;
-    let v2980 = v2978 + v2979;
-    let v2981 = v18 * v2762;
-    let v2982 = v2980 + v2981;
-    let v2983 = v250 * v2886;
-    let v2984 = v2982 + v2983;
-    let v2985 = v237 * v2798;
-    let v2986 = v2984 + v2985;
-    let v2987 = v223 * v2766;
-    let v2988 = v2986 + v2987;
-    let v2989 = v217 * v2988;
-    let v2990 = v2972 - v2989;
-    let v2991 = v2713 * v2990;
-    let v2992 = v534 * v2714;
-    let v2993 = v623 * v2992;
-    let v2994 = v508 * v2993;
-    let v2995 = v535 * v2994;
-    let v2996 = v536 * v2994;
-    let v2997 = v2995 - v2996;
-    let v2998 = v253 * v2882;
-    let v2999 = v240 * v2796;
-    let v3000 = v2998 - v2999;
-    let v3001 = v226 * v2756;
-    let v3002 = v3000 + v3001;
-    let v3003 = v255 * v2884;
-    let v3004 = v3002 - v3003;
-    let v3005 = v244 * v2794;
-    let v3006 = v3004 + v3005;
-    let v3007 = v230 * v2758;
-    let v3008 = v3006 - v3007;
-    let v3009 = v216 * v3008;
-    let v3010 = v2997 + v3009;
-    let v3011 = v255 * v2882;
-    let v3012 = v244 * v2796;
-    let v3013 = v3011 + v3012;
-    let v3014 = v230 * v2756;
-    let v3015 = v3013 + v3014;
-    let v3016 = v253 * v2884;
-    let v3017 = v3015 + v3016;
-    let v3018 = v240 * v2794;
-    let v3019 = v3017 + v3018;
-    let v3020 = v226 * v2758;
-    let v3021 = v3019 + v3020;
-    let v3022 = v215 * v3021;
-    let v3023 = v3010 - v3022;
-    let v3024 = v2713 * v3023;
-    let v3025 = v2953 - f_t[3];
-    let v3026 = params[151] * v3025;
-    let v3027 = -v3026;
-    let v3028 = v2991 - f_t[4];
-    let v3029 = params[151] * v3028;
-    let v3030 = -v3029;
-    let v3031 = v3024 - f_t[5];
-    let v3032 = params[151] * v3031;
-    let v3033 = -v3032;
-    let v3034 = v2721 * qd[0];
-    let v3035 = v2718 * v628;
-    let v3036 = v2717 * v633;
-    let v3037 = v2716 * v638;
-    let v3038 = v2715 * v643;
-    let v3039 = v2714 * v648;
-    let v3040 = v2706 * v885;
-    let v3041 = v2707 * v1047;
-    let v3042 = v2719 * v1054;
-    let v3043 = v2725 * v854;
-    let v3044 = v2705 * v1075;
-    let v3045 = v2732 * v1076;
-    let v3046 = v2729 * v779;
-    let v3047 = v2728 * v827;
-    let v3048 = v2727 * v852;
-    let v3049 = v2730 * v1078;
-    let v3050 = v2732 * v1079;
-    let v3051 = v2732 * v1080;
-    let v3052 = v2745 * v1081;
-    let v3053 = v2729 * v802;
-    let v3054 = v2743 * v1083;
-    let v3055 = v2745 * v1084;
-    let v3056 = v2745 * v1085;
-    let v3057 = v2755 * v1086;
-    let v3058 = v2707 * v1070;
-    let v3059 = v2708 * v1045;
-    let v3060 = v2756 * v917;
-    let v3061 = v2758 * v920;
-    let v3062 = v2755 * v1088;
-    let v3063 = v2760 * v900;
-    let v3064 = v2768 * v903;
-    let v3065 = v2762 * v911;
-    let v3066 = v2755 * v1089;
-    let v3067 = v2756 * v920;
-    let v3068 = v2758 * v917;
-    let v3069 = v2766 * v855;
-    let v3070 = v2755 * v1090;
-    let v3071 = v2770 * v855;
-    let v3072 = v2774 * v1091;
-    let v3073 = v2727 * v829;
-    let v3074 = v2772 * v1093;
-    let v3075 = v2774 * v1094;
-    let v3076 = v2774 * v1095;
-    let v3077 = v2785 * v1096;
-    let v3078 = v2728 * v804;
-    let v3079 = v2783 * v1098;
-    let v3080 = v2785 * v1099;
-    let v3081 = v2785 * v1100;
-    let v3082 = v2798 * v911;
-    let v3083 = v2755 * v1101;
-    let v3084 = v2794 * v917;
-    let v3085 = v2796 * v920;
-    let v3086 = v2755 * v1103;
-    let v3087 = v1123 * v2807;
-    let v3088 = v1122 * v3087;
-    let v3089 = v3088 * v1155;
-    let v3090 = v1107 * v3089;
-    let v3091 = v1106 * v3087;
-    let v3092 = v3091 * v1156;
-    let v3093 = v3090 + v3092;
-    let v3094 = v584 * v3093;
-    let v3095 = v1116 * v3089;
-    let v3096 = v1115 * v3087;
-    let v3097 = v3096 * v1157;
-    let v3098 = v3095 + v3097;
-    let v3099 = v581 * v3098;
-    let v3100 = v3094 + v3099;
-    let v3101 = v1111 * v3089;
-    let v3102 = v1110 * v3087;
-    let v3103 = v3102 * v1158;
-    let v3104 = v3101 + v3103;
-    let v3105 = v579 * v3104;
-    let v3106 = v3100 + v3105;
-    let v3107 = v584 * v3106;
-    let v3108 = v3093 - v3107;
-    let v3109 = params[13] * v3108;
-    let v3110 = v581 * v3106;
-    let v3111 = v3098 - v3110;
-    let v3112 = params[10] * v3111;
-    let v3113 = v3109 + v3112;
-    let v3114 = v579 * v3106;
-    let v3115 = v3104 - v3114;
-    let v3116 = params[7] * v3115;
-    let v3117 = v3113 + v3116;
-    let v3118 = v2802 * v1159;
-    let v3119 = v2804 * v1160;
-    let v3120 = v2708 * v1042;
-    let v3121 = v2709 * v1104;
-    let v3122 = v2770 * v911;
-    let v3123 = v2798 * v855;
-    let v3124 = v2812 * v900;
-    let v3125 = v2816 * v903;
-    let v3126 = v2796 * v917;
-    let v3127 = v2794 * v920;
-    let v3128 = params[12] * v3108;
-    let v3129 = params[9] * v3111;
-    let v3130 = v3128 + v3129;
-    let v3131 = params[6] * v3115;
-    let v3132 = v3130 + v3131;
-    let v3133 = v2709 * v1161;
-    let v3134 = v2816 * v900;
-    let v3135 = v2812 * v903;
-    let v3136 = v2762 * v855;
-    let v3137 = v2766 * v911;
-    let v3138 = v2760 * v903;
-    let v3139 = v2768 * v900;
-    let v3140 = math::pow(v2710, v1163);
-    let v3141 = v542 * v3140;
-    let v3142 = v2713 / v2710;
-    let v3143 = v2850 * qd[1];
-    let v3144 = v2718 * v1053;
-    let v3145 = v2848 * v1169;
-    let v3146 = v2863 * v862;
-    let v3147 = v2862 * v1170;
-    let v3148 = v2859 * v867;
-    let v3149 = v2706 * v1073;
-    let v3150 = v2860 * v1172;
-    let v3151 = v2755 * v1174;
-    let v3152 = v2880 * v855;
-    let v3153 = v2886 * v911;
-    let v3154 = v2882 * v920;
-    let v3155 = v2755 * v1175;
-    let v3156 = v2755 * v1176;
-    let v3157 = v2884 * v917;
-    let v3158 = params[14] * v3108;
-    let v3159 = params[11] * v3111;
-    let v3160 = v3158 + v3159;
-    let v3161 = params[8] * v3115;
-    let v3162 = v3160 + v3161;
-    let v3163 = v2709 * v1177;
-    let v3164 = v2892 * v903;
-    let v3165 = v2882 * v917;
-    let v3166 = v2884 * v920;
-    let v3167 = v2886 * v855;
-    let v3168 = v2880 * v911;
-    let v3169 = v2896 * v900;
-    let v3170 = v2863 * v871;
-    let v3171 = v2904 * qd[2];
-    let v3172 = v2717 * v1058;
-    let v3173 = v2902 * v1179;
-    let v3174 = v2863 * v668;
-    let v3175 = v2863 * v651;
-    let v3176 = v2916 * v1180;
-    let v3177 = v2913 * v858;
-    let v3178 = v2859 * v883;
-    let v3179 = v2914 * v1182;
-    let v3180 = v2927 * qd[3];
-    let v3181 = v2716 * v1061;
-    let v3182 = v2925 * v1184;
-    let v3183 = v2892 * v734;
-    let v3184 = v2816 * v714;
-    let v3185 = v2812 * v653;
-    let v3186 = v2760 * v692;
-    let v3187 = v2768 * v649;
-    let v3188 = v2939 * v900;
-    let v3189 = v2950 * v903;
-    let v3190 = v2896 * v734;
-    let v3191 = v2816 * v653;
-    let v3192 = v2812 * v714;
-    let v3193 = v2760 * v649;
-    let v3194 = v2768 * v692;
-    let v3195 = v2956 * qd[4];
-    let v3196 = v2715 * v1064;
-    let v3197 = v2954 * v1186;
-    let v3198 = v2770 * v907;
-    let v3199 = v2880 * v965;
-    let v3200 = v2762 * v941;
-    let v3201 = v2886 * v743;
-    let v3202 = v2798 * v725;
-    let v3203 = v2766 * v702;
-    let v3204 = v2970 * v855;
-    let v3205 = v2988 * v911;
-    let v3206 = v2880 * v743;
-    let v3207 = v2976 * v1188;
-    let v3208 = v2913 * v865;
-    let v3209 = v2974 * v1190;
-    let v3210 = v2770 * v725;
-    let v3211 = v2762 * v702;
-    let v3212 = v2886 * v965;
-    let v3213 = v2798 * v907;
-    let v3214 = v2766 * v941;
-    let v3215 = v2994 * qd[5];
-    let v3216 = v2714 * v1067;
-    let v3217 = v2992 * v1192;
-    let v3218 = v2882 * v972;
-    let v3219 = v2796 * v915;
-    let v3220 = v2756 * v947;
-    let v3221 = v2884 * v979;
-    let v3222 = v2794 * v928;
-    let v3223 = v2758 * v957;
-    let v3224 = v3008 * v917;
-    let v3225 = v3021 * v920;
-    let v3226 = v2882 * v979;
-    let v3227 = v2796 * v928;
-    let v3228 = v2756 * v957;
-    let v3229 = v2884 * v972;
-    let v3230 = v2794 * v915;
-    let v3231 = v2758 * v947;
+    let v2938 = v371 * v2848;
+    let v2939 = v2937 + v2938;
+    let v2940 = v627 * v2812;
+    let v2941 = v218 * v2940;
+    let v2942 = v628 * v2812;
+    let v2943 = v215 * v2942;
+    let v2944 = v629 * v2812;
+    let v2945 = v216 * v2944;
+    let v2946 = v2943 + v2945;
+    let v2947 = v217 * v2946;
+    let v2948 = v634 * v2864;
+    let v2949 = v635 * v2763;
+    let v2950 = v216 * v2942;
+    let v2951 = v215 * v2944;
+    let v2952 = v2950 - v2951;
+    let v2953 = v219 * v2952;
+    let v2954 = v218 * v2946;
+    let v2955 = v217 * v2940;
+    let v2956 = v2954 - v2955;
+    let v2957 = v220 * v2956;
+    let v2958 = v2953 + v2957;
+    let v2959 = v517 * v2923;
+    let v2960 = 0.4318 * v2923;
+    let v2961 = v2959 + v2960;
+    let v2962 = v540 * v2771;
+    let v2963 = v637 * v2962;
+    let v2964 = v532 * v2963;
+    let v2965 = v541 * v2964;
+    let v2966 = v542 * v2964;
+    let v2967 = v2965 - v2966;
+    let v2968 = params[161] * v2763;
+    let v2969 = v638 * v2968;
+    let v2970 = v2967 + v2969;
+    let v2971 = v0 * v2923;
+    let v2972 = 0.0203 * v2971;
+    let v2973 = v1 * v2923;
+    let v2974 = (-0.4318) * v2973;
+    let v2975 = v2972 - v2974;
+    let v2976 = v526 * v2919;
+    let v2977 = v504 * v2976;
+    let v2978 = v641 * v2977;
+    let v2979 = v510 * v2978;
+    let v2980 = v639 * v2979;
+    let v2981 = 0.0203 * v2980;
+    let v2982 = v2975 - v2981;
+    let v2983 = 0.4318 * v2971;
+    let v2984 = 0.0203 * v2973;
+    let v2985 = v2983 - v2984;
+    let v2986 = 0.4318 * v2980;
+    let v2987 = v2985 - v2986;
+    let v2988 = v546 * v2770;
+    let v2989 = v643 * v2988;
+    let v2990 = v532 * v2989;
+    let v2991 = v547 * v2990;
+    let v2992 = v548 * v2990;
+    let v2993 = v2991 - v2992;
+    let v2994 = params[162] * v2763;
+    let v2995 = v644 * v2994;
+    let v2996 = v2993 + v2995;
+    let v2997 = v45 * v2952;
+    let v2998 = v28 * v2873;
+    let v2999 = v2997 - v2998;
+    let v3000 = v3 * v2869;
+    let v3001 = v2999 + v3000;
+    let v3002 = v11 * v2817;
+    let v3003 = v3001 + v3002;
+    let v3004 = v2 * v2825;
+    let v3005 = v3003 - v3004;
+    let v3006 = v220 * v3005;
+    let v3007 = v2996 + v3006;
+    let v3008 = v45 * v2956;
+    let v3009 = v3 * v2873;
+    let v3010 = v3008 + v3009;
+    let v3011 = v28 * v2869;
+    let v3012 = v3010 + v3011;
+    let v3013 = v2 * v2817;
+    let v3014 = v3012 + v3013;
+    let v3015 = v11 * v2825;
+    let v3016 = v3014 + v3015;
+    let v3017 = v219 * v3016;
+    let v3018 = v3007 - v3017;
+    let v3019 = v2767 * v3018;
+    let v3020 = v552 * v2769;
+    let v3021 = v646 * v3020;
+    let v3022 = v532 * v3021;
+    let v3023 = v553 * v3022;
+    let v3024 = v554 * v3022;
+    let v3025 = v3023 - v3024;
+    let v3026 = params[163] * v2763;
+    let v3027 = v647 * v3026;
+    let v3028 = v3025 + v3027;
+    let v3029 = v237 * v2827;
+    let v3030 = v250 * v2940;
+    let v3031 = v3029 - v3030;
+    let v3032 = v223 * v2819;
+    let v3033 = v3031 + v3032;
+    let v3034 = v50 * v2946;
+    let v3035 = v3033 + v3034;
+    let v3036 = v35 * v2855;
+    let v3037 = v3035 - v3036;
+    let v3038 = v18 * v2823;
+    let v3039 = v3037 - v3038;
+    let v3040 = v218 * v3039;
+    let v3041 = v3028 + v3040;
+    let v3042 = v50 * v2940;
+    let v3043 = v512 * v2976;
+    let v3044 = v650 * v3043;
+    let v3045 = v502 * v3044;
+    let v3046 = v648 * v3045;
+    let v3047 = v3042 + v3046;
+    let v3048 = v35 * v2827;
+    let v3049 = v3047 + v3048;
+    let v3050 = v18 * v2819;
+    let v3051 = v3049 + v3050;
+    let v3052 = v250 * v2946;
+    let v3053 = v3051 + v3052;
+    let v3054 = v237 * v2855;
+    let v3055 = v3053 + v3054;
+    let v3056 = v223 * v2823;
+    let v3057 = v3055 + v3056;
+    let v3058 = v217 * v3057;
+    let v3059 = v3041 - v3058;
+    let v3060 = v2767 * v3059;
+    let v3061 = v558 * v2768;
+    let v3062 = v652 * v3061;
+    let v3063 = v532 * v3062;
+    let v3064 = v559 * v3063;
+    let v3065 = v560 * v3063;
+    let v3066 = v3064 - v3065;
+    let v3067 = params[164] * v2763;
+    let v3068 = v653 * v3067;
+    let v3069 = v3066 + v3068;
+    let v3070 = v253 * v2942;
+    let v3071 = v240 * v2853;
+    let v3072 = v3070 - v3071;
+    let v3073 = v226 * v2813;
+    let v3074 = v3072 + v3073;
+    let v3075 = v255 * v2944;
+    let v3076 = v3074 - v3075;
+    let v3077 = v244 * v2851;
+    let v3078 = v3076 + v3077;
+    let v3079 = v230 * v2815;
+    let v3080 = v3078 - v3079;
+    let v3081 = v216 * v3080;
+    let v3082 = v3069 + v3081;
+    let v3083 = v255 * v2942;
+    let v3084 = v244 * v2853;
+    let v3085 = v3083 + v3084;
+    let v3086 = v230 * v2813;
+    let v3087 = v3085 + v3086;
+    let v3088 = v253 * v2944;
+    let v3089 = v3087 + v3088;
+    let v3090 = v240 * v2851;
+    let v3091 = v3089 + v3090;
+    let v3092 = v226 * v2815;
+    let v3093 = v3091 + v3092;
+    let v3094 = v215 * v3093;
+    let v3095 = v3082 - v3094;
+    let v3096 = v2767 * v3095;
+    let v3097 = v3019 - f_t[3];
+    let v3098 = params[169] * v3097;
+    let v3099 = -v3098;
+    let v3100 = v3060 - f_t[4];
+    let v3101 = params[169] * v3100;
+    let v3102 = -v3101;
+    let v3103 = v3096 - f_t[5];
+    let v3104 = params[169] * v3103;
+    let v3105 = -v3104;
+    let v3106 = v2775 * qd[0];
+    let v3107 = v2772 * v658;
+    let v3108 = v2771 * v663;
+    let v3109 = v2770 * v668;
+    let v3110 = v2769 * v673;
+    let v3111 = v2768 * v678;
+    let v3112 = v2760 * v915;
+    let v3113 = v2761 * v1095;
+    let v3114 = v2773 * v1102;
+    let v3115 = v2779 * v1103;
+    let v3116 = v2761 * v1118;
+    let v3117 = v2762 * v1093;
+    let v3118 = v2782 * v884;
+    let v3119 = v2759 * v1124;
+    let v3120 = v2789 * v1125;
+    let v3121 = v2786 * v809;
+    let v3122 = v2785 * v857;
+    let v3123 = v2784 * v882;
+    let v3124 = v2787 * v1127;
+    let v3125 = v2789 * v1128;
+    let v3126 = v2789 * v1129;
+    let v3127 = v2802 * v1130;
+    let v3128 = v2786 * v832;
+    let v3129 = v2800 * v1132;
+    let v3130 = v2802 * v1133;
+    let v3131 = v2802 * v1134;
+    let v3132 = v2812 * v1135;
+    let v3133 = v2813 * v947;
+    let v3134 = v2815 * v950;
+    let v3135 = v2812 * v1137;
+    let v3136 = v2817 * v930;
+    let v3137 = v2825 * v933;
+    let v3138 = v2819 * v941;
+    let v3139 = v2812 * v1138;
+    let v3140 = v2813 * v950;
+    let v3141 = v2815 * v947;
+    let v3142 = v2823 * v885;
+    let v3143 = v2812 * v1139;
+    let v3144 = v2827 * v885;
+    let v3145 = v2831 * v1140;
+    let v3146 = v2784 * v859;
+    let v3147 = v2829 * v1142;
+    let v3148 = v2831 * v1143;
+    let v3149 = v2831 * v1144;
+    let v3150 = v2842 * v1145;
+    let v3151 = v2785 * v834;
+    let v3152 = v2840 * v1147;
+    let v3153 = v2842 * v1148;
+    let v3154 = v2842 * v1149;
+    let v3155 = v2855 * v941;
+    let v3156 = v2812 * v1150;
+    let v3157 = v2851 * v947;
+    let v3158 = v2853 * v950;
+    let v3159 = v2812 * v1152;
+    let v3160 = v1172 * v2864;
+    let v3161 = v1171 * v3160;
+    let v3162 = v3161 * v1204;
+    let v3163 = v1156 * v3162;
+    let v3164 = v1155 * v3160;
+    let v3165 = v3164 * v1205;
+    let v3166 = v3163 + v3165;
+    let v3167 = v609 * v3166;
+    let v3168 = v1165 * v3162;
+    let v3169 = v1164 * v3160;
+    let v3170 = v3169 * v1206;
+    let v3171 = v3168 + v3170;
+    let v3172 = v606 * v3171;
+    let v3173 = v3167 + v3172;
+    let v3174 = v1160 * v3162;
+    let v3175 = v1159 * v3160;
+    let v3176 = v3175 * v1207;
+    let v3177 = v3174 + v3176;
+    let v3178 = v604 * v3177;
+    let v3179 = v3173 + v3178;
+    let v3180 = v609 * v3179;
+    let v3181 = v3166 - v3180;
+    let v3182 = params[13] * v3181;
+    let v3183 = v606 * v3179;
+    let v3184 = v3171 - v3183;
+    let v3185 = params[10] * v3184;
+    let v3186 = v3182 + v3185;
+    let v3187 = v604 * v3179;
+    let v3188 = v3177 - v3187;
+    let v3189 = params[7] * v3188;
+    let v3190 = v3186 + v3189;
+    let v3191 = v2859 * v1208;
+    let v3192 = v2861 * v1209;
+    let v3193 = v2762 * v1090;
+    let v3194 = v2763 * v1153;
+    let v3195 = v2827 * v941;
+    let v3196 = v2855 * v885;
+    let v3197 = v2869 * v930;
+    let v3198 = v2873 * v933;
+    let v3199 = v2853 * v947;
+    let v3200 = v2851 * v950;
+    let v3201 = params[12] * v3181;
+    let v3202 = params[9] * v3184;
+    let v3203 = v3201 + v3202;
+    let v3204 = params[6] * v3188;
+    let v3205 = v3203 + v3204;
+    let v3206 = v2763 * v1210;
+    let v3207 = v2873 * v930;
+    let v3208 = v2869 * v933;
+    let v3209 = v2819 * v885;
+    let v3210 = v2823 * v941;
+    let v3211 = v2817 * v933;
+    let v3212 = v2825 * v930;
+    let v3213 = math::pow(v2764, v1212);
+    let v3214 = v566 * v3213;
+    let v3215 = v2767 / v2764;
+    let v3216 = v2907 * qd[1];
+    let v3217 = v2772 * v1101;
+    let v3218 = v2905 * v1218;
+    let v3219 = v2911 * v1219;
+    let v3220 = v2923 * v892;
+    let v3221 = v2922 * v1220;
+    let v3222 = v2919 * v897;
+    let v3223 = v2760 * v1122;
+    let v3224 = v2920 * v1222;
+    let v3225 = v2812 * v1224;
+    let v3226 = v2940 * v885;
+    let v3227 = v2946 * v941;
+    let v3228 = v2942 * v950;
+    let v3229 = v2812 * v1225;
+    let v3230 = v2812 * v1226;
+    let v3231 = v2944 * v947;
+    let v3232 = params[14] * v3181;
+    let v3233 = params[11] * v3184;
+    let v3234 = v3232 + v3233;
+    let v3235 = params[8] * v3188;
+    let v3236 = v3234 + v3235;
+    let v3237 = v2763 * v1227;
+    let v3238 = v2952 * v933;
+    let v3239 = v2942 * v947;
+    let v3240 = v2944 * v950;
+    let v3241 = v2946 * v885;
+    let v3242 = v2940 * v941;
+    let v3243 = v2956 * v930;
+    let v3244 = v2923 * v901;
+    let v3245 = v2964 * qd[2];
+    let v3246 = v2771 * v1106;
+    let v3247 = v2962 * v1229;
+    let v3248 = v2968 * v1230;
+    let v3249 = v2923 * v698;
+    let v3250 = v2923 * v681;
+    let v3251 = v2979 * v1231;
+    let v3252 = v2976 * v888;
+    let v3253 = v2919 * v913;
+    let v3254 = v2977 * v1233;
+    let v3255 = v2990 * qd[3];
+    let v3256 = v2770 * v1109;
+    let v3257 = v2988 * v1235;
+    let v3258 = v2994 * v1236;
+    let v3259 = v2952 * v764;
+    let v3260 = v2873 * v744;
+    let v3261 = v2869 * v683;
+    let v3262 = v2817 * v722;
+    let v3263 = v2825 * v679;
+    let v3264 = v3005 * v930;
+    let v3265 = v3016 * v933;
+    let v3266 = v2956 * v764;
+    let v3267 = v2873 * v683;
+    let v3268 = v2869 * v744;
+    let v3269 = v2817 * v679;
+    let v3270 = v2825 * v722;
+    let v3271 = v3022 * qd[4];
+    let v3272 = v2769 * v1112;
+    let v3273 = v3020 * v1238;
+    let v3274 = v3026 * v1239;
+    let v3275 = v2827 * v937;
+    let v3276 = v2940 * v995;
+    let v3277 = v2819 * v971;
+    let v3278 = v2946 * v773;
+    let v3279 = v2855 * v755;
+    let v3280 = v2823 * v732;
+    let v3281 = v3039 * v885;
+    let v3282 = v3057 * v941;
+    let v3283 = v2940 * v773;
+    let v3284 = v3045 * v1241;
+    let v3285 = v2976 * v895;
+    let v3286 = v3043 * v1243;
+    let v3287 = v2827 * v755;
+    let v3288 = v2819 * v732;
+    let v3289 = v2946 * v995;
+    let v3290 = v2855 * v937;
+    let v3291 = v2823 * v971;
+    let v3292 = v3063 * qd[5];
+    let v3293 = v2768 * v1115;
+    let v3294 = v3061 * v1245;
+    let v3295 = v3067 * v1246;
+    let v3296 = v2942 * v1002;
+    let v3297 = v2853 * v945;
+    let v3298 = v2813 * v977;
+    let v3299 = v2944 * v1009;
+    let v3300 = v2851 * v958;
+    let v3301 = v2815 * v987;
+    let v3302 = v3080 * v947;
+    let v3303 = v3093 * v950;
+    let v3304 = v2942 * v1009;
+    let v3305 = v2853 * v958;
+    let v3306 = v2813 * v987;
+    let v3307 = v2944 * v1002;
+    let v3308 = v2851 * v945;
+    let v3309 = v2815 * v977;
     let (
-        v3248,
-        v3261,
-        v3274,
-        v3287,
-        v3300,
-        v3307,
-        v3314,
-        v3321,
-        v3328,
-        v3335,
-        v3342,
-        v3349,
-        v3356,
-        v3363,
-        v3370,
-        v3371,
-        v3372,
-        v3373,
-        v3374,
-        v3375,
-        v3376,
-        v3377,
+        v3326,
+        v3339,
+        v3352,
+        v3365,
         v3378,
-        v3380,
-        v3381,
-        v3382,
-        v3383,
-        v3384,
         v3385,
-        v3386,
-        v3387,
-        v3388,
-        v3389,
-        v3390,
-        v3391,
         v3392,
-        v3393,
-        v3394,
-        v3395,
-        v3396,
-        v3397,
-        v3398,
         v3399,
-        v3400,
-    ) = if params[84] != 0.0 {
-        let v3232 = v2203 * v2726;
-        let v3233 = v2362 * v3232;
-        let v3234 = v2335 * v3233;
-        let v3235 = v2305 * v3234;
-        let v3236 = v2249 * v3235;
-        let v3237 = v2368 * v3236;
-        let v3238 = v317 * v3237;
-        let v3239 = v2366 * v3238;
-        let v3240 = v2232 * v3239;
-        let v3241 = v2369 * v3238;
-        let v3242 = v2220 * v3241;
-        let v3243 = v3240 + v3242;
-        let v3244 = v2370 * v3238;
-        let v3245 = v2206 * v3244;
-        let v3246 = v3243 + v3245;
-        let v3247 = -v3246;
-        let v3248 = if params[84] == 0.0 { 0.0 } else { v3247 };
-        let v3249 = v2275 * v3235;
-        let v3250 = v2373 * v3249;
-        let v3251 = v317 * v3250;
-        let v3252 = v2371 * v3251;
-        let v3253 = v2232 * v3252;
-        let v3254 = v2374 * v3251;
-        let v3255 = v2220 * v3254;
-        let v3256 = v3253 + v3255;
-        let v3257 = v2375 * v3251;
-        let v3258 = v2206 * v3257;
-        let v3259 = v3256 + v3258;
-        let v3260 = -v3259;
-        let v3261 = if params[84] == 0.0 { 0.0 } else { v3260 };
-        let v3262 = v2306 * v3233;
-        let v3263 = v2378 * v3262;
-        let v3264 = v317 * v3263;
-        let v3265 = v2376 * v3264;
-        let v3266 = v2234 * v3265;
-        let v3267 = v2379 * v3264;
-        let v3268 = v2222 * v3267;
-        let v3269 = v3266 + v3268;
-        let v3270 = v2380 * v3264;
-        let v3271 = v2209 * v3270;
-        let v3272 = v3269 + v3271;
-        let v3273 = -v3272;
-        let v3274 = if params[84] == 0.0 { 0.0 } else { v3273 };
-        let v3275 = v2276 * v3234;
-        let v3276 = v2383 * v3275;
-        let v3277 = v317 * v3276;
-        let v3278 = v2381 * v3277;
-        let v3279 = v2234 * v3278;
-        let v3280 = v2384 * v3277;
-        let v3281 = v2222 * v3280;
-        let v3282 = v3279 + v3281;
-        let v3283 = v2385 * v3277;
-        let v3284 = v2209 * v3283;
-        let v3285 = v3282 + v3284;
-        let v3286 = -v3285;
-        let v3287 = if params[84] == 0.0 { 0.0 } else { v3286 };
-        let v3288 = v2336 * v3232;
-        let v3289 = v2388 * v3288;
-        let v3290 = v317 * v3289;
-        let v3291 = v2386 * v3290;
-        let v3292 = v2234 * v3291;
-        let v3293 = v2389 * v3290;
-        let v3294 = v2222 * v3293;
-        let v3295 = v3292 + v3294;
-        let v3296 = v2390 * v3290;
-        let v3297 = v2209 * v3296;
-        let v3298 = v3295 + v3297;
-        let v3299 = -v3298;
-        let v3300 = if params[84] == 0.0 { 0.0 } else { v3299 };
-        let v3301 = v2234 * v3239;
-        let v3302 = v2222 * v3241;
-        let v3303 = v3301 + v3302;
-        let v3304 = v2209 * v3244;
-        let v3305 = v3303 + v3304;
-        let v3306 = -v3305;
-        let v3307 = if params[84] == 0.0 { 0.0 } else { v3306 };
-        let v3308 = v2234 * v3252;
-        let v3309 = v2222 * v3254;
-        let v3310 = v3308 + v3309;
-        let v3311 = v2209 * v3257;
-        let v3312 = v3310 + v3311;
-        let v3313 = -v3312;
-        let v3314 = if params[84] == 0.0 { 0.0 } else { v3313 };
-        let v3315 = v2232 * v3265;
-        let v3316 = v2220 * v3267;
-        let v3317 = v3315 + v3316;
-        let v3318 = v2206 * v3270;
-        let v3319 = v3317 + v3318;
-        let v3320 = -v3319;
-        let v3321 = if params[84] == 0.0 { 0.0 } else { v3320 };
-        let v3322 = v2232 * v3278;
-        let v3323 = v2220 * v3280;
-        let v3324 = v3322 + v3323;
-        let v3325 = v2206 * v3283;
-        let v3326 = v3324 + v3325;
-        let v3327 = -v3326;
-        let v3328 = if params[84] == 0.0 { 0.0 } else { v3327 };
-        let v3329 = v2232 * v3291;
-        let v3330 = v2220 * v3293;
-        let v3331 = v3329 + v3330;
-        let v3332 = v2206 * v3296;
-        let v3333 = v3331 + v3332;
-        let v3334 = -v3333;
-        let v3335 = if params[84] == 0.0 { 0.0 } else { v3334 };
-        let v3336 = v2237 * v3239;
-        let v3337 = v2225 * v3241;
-        let v3338 = v3336 + v3337;
-        let v3339 = v2213 * v3244;
-        let v3340 = v3338 + v3339;
-        let v3341 = -v3340;
-        let v3342 = if params[84] == 0.0 { 0.0 } else { v3341 };
-        let v3343 = v2237 * v3252;
-        let v3344 = v2225 * v3254;
-        let v3345 = v3343 + v3344;
-        let v3346 = v2213 * v3257;
-        let v3347 = v3345 + v3346;
-        let v3348 = -v3347;
-        let v3349 = if params[84] == 0.0 { 0.0 } else { v3348 };
-        let v3350 = v2237 * v3265;
-        let v3351 = v2225 * v3267;
-        let v3352 = v3350 + v3351;
-        let v3353 = v2213 * v3270;
-        let v3354 = v3352 + v3353;
-        let v3355 = -v3354;
-        let v3356 = if params[84] == 0.0 { 0.0 } else { v3355 };
-        let v3357 = v2237 * v3278;
-        let v3358 = v2225 * v3280;
-        let v3359 = v3357 + v3358;
-        let v3360 = v2213 * v3283;
-        let v3361 = v3359 + v3360;
-        let v3362 = -v3361;
-        let v3363 = if params[84] == 0.0 { 0.0 } else { v3362 };
-        let v3364 = v2237 * v3291;
-        let v3365 = v2225 * v3293;
-        let v3366 = v3364 + v3365;
-        let v3367 = v2213 * v3296;
-        let v3368 = v3366 + v3367;
-        let v3369 = -v3368;
-        let v3370 = if params[84] == 0.0 { 0.0 } else { v3369 };
-        let v3371 = v3238 * v2515;
-        let v3372 = v3235 * v2412;
-        let v3373 = v3234 * v2460;
-        let v3374 = v3233 * v2485;
-        let v3375 = v3232 * v2510;
-        let v3376 = v3236 * v2517;
-        let v3377 = v3238 * v2518;
-        let v3378 = v3238 * v2519;
-        let v3379 = v2726 * v2512;
-        let v3380 = if params[84] == 0.0 { 0.0 } else { v3379 };
-        let v3381 = v3251 * v2520;
-        let v3382 = v3235 * v2435;
-        let v3383 = v3249 * v2522;
-        let v3384 = v3251 * v2523;
-        let v3385 = v3251 * v2524;
-        let v3386 = v3264 * v2525;
-        let v3387 = v3233 * v2462;
-        let v3388 = v3262 * v2527;
-        let v3389 = v3264 * v2528;
-        let v3390 = v3264 * v2529;
-        let v3391 = v3277 * v2530;
-        let v3392 = v3234 * v2437;
-        let v3393 = v3275 * v2532;
-        let v3394 = v3277 * v2533;
-        let v3395 = v3277 * v2534;
-        let v3396 = v3290 * v2535;
-        let v3397 = v3232 * v2487;
-        let v3398 = v3288 * v2537;
-        let v3399 = v3290 * v2538;
-        let v3400 = v3290 * v2539;
-        (
-            v3248, v3261, v3274, v3287, v3300, v3307, v3314, v3321, v3328, v3335, v3342, v3349,
-            v3356, v3363, v3370, v3371, v3372, v3373, v3374, v3375, v3376, v3377, v3378, v3380,
-            v3381, v3382, v3383, v3384, v3385, v3386, v3387, v3388, v3389, v3390, v3391, v3392,
-            v3393, v3394, v3395, v3396, v3397, v3398, v3399, v3400,
-        )
-    } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
-    };
-    let v3401 = v3248 - v2740;
-    let v3402 = v3261 - v2753;
-    let v3403 = v3274 - v2782;
-    let v3404 = v3287 - v2793;
-    let v3405 = v3307 - v2823;
-    let v3406 = v3314 - v2828;
-    let v3407 = v3321 - v2833;
-    let v3408 = v3328 - v2838;
-    let v3409 = v3342 - v2858;
-    let v3410 = v3349 - v2869;
-    let v3411 = v3356 - v2874;
-    let v3412 = v3363 - v2879;
-    let (
-        v3429,
-        v3442,
+        v3406,
+        v3413,
+        v3420,
+        v3427,
+        v3434,
+        v3441,
+        v3448,
+        v3449,
+        v3450,
+        v3451,
+        v3452,
+        v3453,
+        v3454,
         v3455,
+        v3456,
+        v3458,
+        v3459,
+        v3460,
+        v3461,
+        v3462,
+        v3463,
+        v3464,
+        v3465,
+        v3466,
+        v3467,
         v3468,
-        v3481,
-        v3488,
-        v3495,
-        v3502,
-        v3509,
-        v3516,
-        v3523,
-        v3530,
-        v3537,
-        v3544,
-        v3551,
-        v3552,
-        v3553,
-        v3554,
-        v3555,
-        v3556,
-        v3557,
-        v3558,
+        v3469,
+        v3470,
+        v3471,
+        v3472,
+        v3473,
+        v3474,
+        v3475,
+        v3476,
+        v3477,
+        v3478,
+    ) = if params[84] != 0.0 {
+        let v3310 = v2257 * v2783;
+        let v3311 = v2416 * v3310;
+        let v3312 = v2389 * v3311;
+        let v3313 = v2359 * v3312;
+        let v3314 = v2303 * v3313;
+        let v3315 = v2422 * v3314;
+        let v3316 = v341 * v3315;
+        let v3317 = v2420 * v3316;
+        let v3318 = v2286 * v3317;
+        let v3319 = v2423 * v3316;
+        let v3320 = v2274 * v3319;
+        let v3321 = v3318 + v3320;
+        let v3322 = v2424 * v3316;
+        let v3323 = v2260 * v3322;
+        let v3324 = v3321 + v3323;
+        let v3325 = -v3324;
+        let v3326 = if params[84] == 0.0 { 0.0 } else { v3325 };
+        let v3327 = v2329 * v3313;
+        let v3328 = v2427 * v3327;
+        let v3329 = v341 * v3328;
+        let v3330 = v2425 * v3329;
+        let v3331 = v2286 * v3330;
+        let v3332 = v2428 * v3329;
+        let v3333 = v2274 * v3332;
+        let v3334 = v3331 + v3333;
+        let v3335 = v2429 * v3329;
+        let v3336 = v2260 * v3335;
+        let v3337 = v3334 + v3336;
+        let v3338 = -v3337;
+        let v3339 = if params[84] == 0.0 { 0.0 } else { v3338 };
+        let v3340 = v2360 * v3311;
+        let v3341 = v2432 * v3340;
+        let v3342 = v341 * v3341;
+        let v3343 = v2430 * v3342;
+        let v3344 = v2288 * v3343;
+        let v3345 = v2433 * v3342;
+        let v3346 = v2276 * v3345;
+        let v3347 = v3344 + v3346;
+        let v3348 = v2434 * v3342;
+        let v3349 = v2263 * v3348;
+        let v3350 = v3347 + v3349;
+        let v3351 = -v3350;
+        let v3352 = if params[84] == 0.0 { 0.0 } else { v3351 };
+        let v3353 = v2330 * v3312;
+        let v3354 = v2437 * v3353;
+        let v3355 = v341 * v3354;
+        let v3356 = v2435 * v3355;
+        let v3357 = v2288 * v3356;
+        let v3358 = v2438 * v3355;
+        let v3359 = v2276 * v3358;
+        let v3360 = v3357 + v3359;
+        let v3361 = v2439 * v3355;
+        let v3362 = v2263 * v3361;
+        let v3363 = v3360 + v3362;
+        let v3364 = -v3363;
+        let v3365 = if params[84] == 0.0 { 0.0 } else { v3364 };
+        let v3366 = v2390 * v3310;
+        let v3367 = v2442 * v3366;
+        let v3368 = v341 * v3367;
+        let v3369 = v2440 * v3368;
+        let v3370 = v2288 * v3369;
+        let v3371 = v2443 * v3368;
+        let v3372 = v2276 * v3371;
+        let v3373 = v3370 + v3372;
+        let v3374 = v2444 * v3368;
+        let v3375 = v2263 * v3374;
+        let v3376 = v3373 + v3375;
+        let v3377 = -v3376;
+        let v3378 = if params[84] == 0.0 { 0.0 } else { v3377 };
+        let v3379 = v2288 * v3317;
+        let v3380 = v2276 * v3319;
+        let v3381 = v3379 + v3380;
+        let v3382 = v2263 * v3322;
+        let v3383 = v3381 + v3382;
+        let v3384 = -v3383;
+        let v3385 = if params[84] == 0.0 { 0.0 } else { v3384 };
+        let v3386 = v2288 * v3330;
+        let v3387 = v2276 * v3332;
+        let v3388 = v3386 + v3387;
+        let v3389 = v2263 * v3335;
+        let v3390 = v3388 + v3389;
+        let v3391 = -v3390;
+        let v3392 = if params[84] == 0.0 { 0.0 } else { v3391 };
+        let v3393 = v2286 * v3343;
+        let v3394 = v2274 * v3345;
+        let v3395 = v3393 + v3394;
+        let v3396 = v2260 * v3348;
+        let v3397 = v3395 + v3396;
+        let v3398 = -v3397;
+        let v3399 = if params[84] == 0.0 { 0.0 } else { v3398 };
+        let v3400 = v2286 * v3356;
+        let v3401 = v2274 * v3358;
+        let v3402 = v3400 + v3401;
+        let v3403 = v2260 * v3361;
+        let v3404 = v3402 + v3403;
+        let v3405 = -v3404;
+        let v3406 = if params[84] == 0.0 { 0.0 } else { v3405 };
+        let v3407 = v2286 * v3369;
+        let v3408 = v2274 * v3371;
+        let v3409 = v3407 + v3408;
+        let v3410 = v2260 * v3374;
+        let v3411 = v3409 + v3410;
+        let v3412 = -v3411;
+        let v3413 = if params[84] == 0.0 { 0.0 } else { v3412 };
+        let v3414 = v2291 * v3317;
+        let v3415 = v2279 * v3319;
+        let v3416 = v3414 + v3415;
+        let v3417 = v2267 * v3322;
+        let v3418 = v3416 + v3417;
+        let v3419 = -v3418;
+        let v3420 = if params[84] == 0.0 { 0.0 } else { v3419 };
+        let v3421 = v2291 * v3330;
+        let v3422 = v2279 * v3332;
+        let v3423 = v3421 + v3422;
+        let v3424 = v2267 * v3335;
+        let v3425 = v3423 + v3424;
+        let v3426 = -v3425;
+        let v3427 = if params[84] == 0.0 { 0.0 } else { v3426 };
+        let v3428 = v2291 * v3343;
+        let v3429 = v2279 * v3345;
+        let v3430 = v3428 + v3429;
+        let v3431 = v2267 * v3348;
+        let v3432 = v3430 + v3431;
+        let v3433 = -v3432;
+        let v3434 = if params[84] == 0.0 { 0.0 } else { v3433 };
+        let v3435 = v2291 * v3356;
+        let v3436 = v2279 * v3358;
+        let v3437 = v3435 + v3436;
+        let v3438 = v2267 * v3361;
+        let v3439 = v3437 + v3438;
+        let v3440 = -v3439;
+        let v3441 = if params[84] == 0.0 { 0.0 } else { v3440 };
+        let v3442 = v2291 * v3369;
+        let v3443 = v2279 * v3371;
+        let v3444 = v3442 + v3443;
+        let v3445 = v2267 * v3374;
+        let v3446 = v3444 + v3445;
+        let v3447 = -v3446;
+        let v3448 = if params[84] == 0.0 { 0.0 } else { v3447 };
+        let v3449 = v3316 * v2569;
+        let v3450 = v3313 * v2466;
+        let v3451 = v3312 * v2514;
+        let v3452 = v3311 * v2539;
+        let v3453 = v3310 * v2564;
+        let v3454 = v3314 * v2571;
+        let v3455 = v3316 * v2572;
+        let v3456 = v3316 * v2573;
+        let v3457 = v2783 * v2566;
+        let v3458 = if params[84] == 0.0 { 0.0 } else { v3457 };
+        let v3459 = v3329 * v2574;
+        let v3460 = v3313 * v2489;
+        let v3461 = v3327 * v2576;
+        let v3462 = v3329 * v2577;
+        let v3463 = v3329 * v2578;
+        let v3464 = v3342 * v2579;
+        let v3465 = v3311 * v2516;
+        let v3466 = v3340 * v2581;
+        let v3467 = v3342 * v2582;
+        let v3468 = v3342 * v2583;
+        let v3469 = v3355 * v2584;
+        let v3470 = v3312 * v2491;
+        let v3471 = v3353 * v2586;
+        let v3472 = v3355 * v2587;
+        let v3473 = v3355 * v2588;
+        let v3474 = v3368 * v2589;
+        let v3475 = v3310 * v2541;
+        let v3476 = v3366 * v2591;
+        let v3477 = v3368 * v2592;
+        let v3478 = v3368 * v2593;
+        (
+            v3326, v3339, v3352, v3365, v3378, v3385, v3392, v3399, v3406, v3413, v3420, v3427,
+            v3434, v3441, v3448, v3449, v3450, v3451, v3452, v3453, v3454, v3455, v3456, v3458,
+            v3459, v3460, v3461, v3462, v3463, v3464, v3465, v3466, v3467, v3468, v3469, v3470,
+            v3471, v3472, v3473, v3474, v3475, v3476, v3477, v3478,
+        )
+    } else {
+        (
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        )
+    };
+    let v3479 = v3326 - v2797;
+    let v3480 = v3339 - v2810;
+    let v3481 = v3352 - v2839;
+    let v3482 = v3365 - v2850;
+    let v3483 = v3385 - v2880;
+    let v3484 = v3392 - v2885;
+    let v3485 = v3399 - v2890;
+    let v3486 = v3406 - v2895;
+    let v3487 = v3420 - v2918;
+    let v3488 = v3427 - v2929;
+    let v3489 = v3434 - v2934;
+    let v3490 = v3441 - v2939;
+    let (
+        v3507,
+        v3520,
+        v3533,
+        v3546,
         v3559,
-        v3561,
-        v3562,
-        v3563,
-        v3564,
-        v3565,
         v3566,
-        v3567,
-        v3568,
-        v3569,
-        v3570,
-        v3571,
-        v3572,
         v3573,
-        v3574,
-        v3575,
-        v3576,
-        v3577,
-        v3578,
-        v3579,
         v3580,
-        v3581,
-    ) = if params[68] != 0.0 {
-        let v3413 = v1865 * v2741;
-        let v3414 = v2024 * v3413;
-        let v3415 = v1997 * v3414;
-        let v3416 = v1967 * v3415;
-        let v3417 = v1911 * v3416;
-        let v3418 = v2030 * v3417;
-        let v3419 = v317 * v3418;
-        let v3420 = v2028 * v3419;
-        let v3421 = v1894 * v3420;
-        let v3422 = v2031 * v3419;
-        let v3423 = v1882 * v3422;
-        let v3424 = v3421 + v3423;
-        let v3425 = v2032 * v3419;
-        let v3426 = v1868 * v3425;
-        let v3427 = v3424 + v3426;
-        let v3428 = -v3427;
-        let v3429 = if params[68] == 0.0 { 0.0 } else { v3428 };
-        let v3430 = v1937 * v3416;
-        let v3431 = v2035 * v3430;
-        let v3432 = v317 * v3431;
-        let v3433 = v2033 * v3432;
-        let v3434 = v1894 * v3433;
-        let v3435 = v2036 * v3432;
-        let v3436 = v1882 * v3435;
-        let v3437 = v3434 + v3436;
-        let v3438 = v2037 * v3432;
-        let v3439 = v1868 * v3438;
-        let v3440 = v3437 + v3439;
-        let v3441 = -v3440;
-        let v3442 = if params[68] == 0.0 { 0.0 } else { v3441 };
-        let v3443 = v1968 * v3414;
-        let v3444 = v2040 * v3443;
-        let v3445 = v317 * v3444;
-        let v3446 = v2038 * v3445;
-        let v3447 = v1896 * v3446;
-        let v3448 = v2041 * v3445;
-        let v3449 = v1884 * v3448;
-        let v3450 = v3447 + v3449;
-        let v3451 = v2042 * v3445;
-        let v3452 = v1871 * v3451;
-        let v3453 = v3450 + v3452;
-        let v3454 = -v3453;
-        let v3455 = if params[68] == 0.0 { 0.0 } else { v3454 };
-        let v3456 = v1938 * v3415;
-        let v3457 = v2045 * v3456;
-        let v3458 = v317 * v3457;
-        let v3459 = v2043 * v3458;
-        let v3460 = v1896 * v3459;
-        let v3461 = v2046 * v3458;
-        let v3462 = v1884 * v3461;
-        let v3463 = v3460 + v3462;
-        let v3464 = v2047 * v3458;
-        let v3465 = v1871 * v3464;
-        let v3466 = v3463 + v3465;
-        let v3467 = -v3466;
-        let v3468 = if params[68] == 0.0 { 0.0 } else { v3467 };
-        let v3469 = v1998 * v3413;
-        let v3470 = v2050 * v3469;
-        let v3471 = v317 * v3470;
-        let v3472 = v2048 * v3471;
-        let v3473 = v1896 * v3472;
-        let v3474 = v2051 * v3471;
-        let v3475 = v1884 * v3474;
-        let v3476 = v3473 + v3475;
-        let v3477 = v2052 * v3471;
-        let v3478 = v1871 * v3477;
-        let v3479 = v3476 + v3478;
-        let v3480 = -v3479;
-        let v3481 = if params[68] == 0.0 { 0.0 } else { v3480 };
-        let v3482 = v1896 * v3420;
-        let v3483 = v1884 * v3422;
-        let v3484 = v3482 + v3483;
-        let v3485 = v1871 * v3425;
-        let v3486 = v3484 + v3485;
-        let v3487 = -v3486;
-        let v3488 = if params[68] == 0.0 { 0.0 } else { v3487 };
-        let v3489 = v1896 * v3433;
-        let v3490 = v1884 * v3435;
-        let v3491 = v3489 + v3490;
-        let v3492 = v1871 * v3438;
-        let v3493 = v3491 + v3492;
-        let v3494 = -v3493;
-        let v3495 = if params[68] == 0.0 { 0.0 } else { v3494 };
-        let v3496 = v1894 * v3446;
-        let v3497 = v1882 * v3448;
-        let v3498 = v3496 + v3497;
-        let v3499 = v1868 * v3451;
-        let v3500 = v3498 + v3499;
-        let v3501 = -v3500;
-        let v3502 = if params[68] == 0.0 { 0.0 } else { v3501 };
-        let v3503 = v1894 * v3459;
-        let v3504 = v1882 * v3461;
-        let v3505 = v3503 + v3504;
-        let v3506 = v1868 * v3464;
-        let v3507 = v3505 + v3506;
-        let v3508 = -v3507;
-        let v3509 = if params[68] == 0.0 { 0.0 } else { v3508 };
-        let v3510 = v1894 * v3472;
-        let v3511 = v1882 * v3474;
-        let v3512 = v3510 + v3511;
-        let v3513 = v1868 * v3477;
-        let v3514 = v3512 + v3513;
-        let v3515 = -v3514;
-        let v3516 = if params[68] == 0.0 { 0.0 } else { v3515 };
-        let v3517 = v1899 * v3420;
-        let v3518 = v1887 * v3422;
-        let v3519 = v3517 + v3518;
-        let v3520 = v1875 * v3425;
-        let v3521 = v3519 + v3520;
-        let v3522 = -v3521;
-        let v3523 = if params[68] == 0.0 { 0.0 } else { v3522 };
-        let v3524 = v1899 * v3433;
-        let v3525 = v1887 * v3435;
-        let v3526 = v3524 + v3525;
-        let v3527 = v1875 * v3438;
-        let v3528 = v3526 + v3527;
-        let v3529 = -v3528;
-        let v3530 = if params[68] == 0.0 { 0.0 } else { v3529 };
-        let v3531 = v1899 * v3446;
-        let v3532 = v1887 * v3448;
-        let v3533 = v3531 + v3532;
-        let v3534 = v1875 * v3451;
-        let v3535 = v3533 + v3534;
-        let v3536 = -v3535;
-        let v3537 = if params[68] == 0.0 { 0.0 } else { v3536 };
-        let v3538 = v1899 * v3459;
-        let v3539 = v1887 * v3461;
-        let v3540 = v3538 + v3539;
-        let v3541 = v1875 * v3464;
-        let v3542 = v3540 + v3541;
-        let v3543 = -v3542;
-        let v3544 = if params[68] == 0.0 { 0.0 } else { v3543 };
-        let v3545 = v1899 * v3472;
-        let v3546 = v1887 * v3474;
-        let v3547 = v3545 + v3546;
-        let v3548 = v1875 * v3477;
-        let v3549 = v3547 + v3548;
-        let v3550 = -v3549;
-        let v3551 = if params[68] == 0.0 { 0.0 } else { v3550 };
-        let v3552 = v3419 * v2177;
-        let v3553 = v3416 * v2074;
-        let v3554 = v3415 * v2122;
-        let v3555 = v3414 * v2147;
-        let v3556 = v3413 * v2172;
-        let v3557 = v3417 * v2179;
-        let v3558 = v3419 * v2180;
-        let v3559 = v3419 * v2181;
-        let v3560 = v2741 * v2174;
-        let v3561 = if params[68] == 0.0 { 0.0 } else { v3560 };
-        let v3562 = v3432 * v2182;
-        let v3563 = v3416 * v2097;
-        let v3564 = v3430 * v2184;
-        let v3565 = v3432 * v2185;
-        let v3566 = v3432 * v2186;
-        let v3567 = v3445 * v2187;
-        let v3568 = v3414 * v2124;
-        let v3569 = v3443 * v2189;
-        let v3570 = v3445 * v2190;
-        let v3571 = v3445 * v2191;
-        let v3572 = v3458 * v2192;
-        let v3573 = v3415 * v2099;
-        let v3574 = v3456 * v2194;
-        let v3575 = v3458 * v2195;
-        let v3576 = v3458 * v2196;
-        let v3577 = v3471 * v2197;
-        let v3578 = v3413 * v2149;
-        let v3579 = v3469 * v2199;
-        let v3580 = v3471 * v2200;
-        let v3581 = v3471 * v2201;
-        (
-            v3429, v3442, v3455, v3468, v3481, v3488, v3495, v3502, v3509, v3516, v3523, v3530,
-            v3537, v3544, v3551, v3552, v3553, v3554, v3555, v3556, v3557, v3558, v3559, v3561,
-            v3562, v3563, v3564, v3565, v3566, v3567, v3568, v3569, v3570, v3571, v3572, v3573,
-            v3574, v3575, v3576, v3577, v3578, v3579, v3580, v3581,
-        )
-    } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
-    };
-    let v3582 = v3401 + v3429;
-    let v3583 = v3402 + v3442;
-    let v3584 = v3403 + v3455;
-    let v3585 = v3404 + v3468;
-    let v3586 = v3405 + v3488;
-    let v3587 = v3406 + v3495;
-    let v3588 = v3407 + v3502;
-    let v3589 = v3408 + v3509;
-    let v3590 = v3409 + v3523;
-    let v3591 = v3410 + v3530;
-    let v3592 = v3411 + v3537;
-    let v3593 = v3412 + v3544;
-    let (
-        v3610,
-        v3623,
+        v3587,
+        v3594,
+        v3601,
+        v3608,
+        v3615,
+        v3622,
+        v3629,
+        v3630,
+        v3631,
+        v3632,
+        v3633,
+        v3634,
+        v3635,
         v3636,
+        v3637,
+        v3639,
+        v3640,
+        v3641,
+        v3642,
+        v3643,
+        v3644,
+        v3645,
+        v3646,
+        v3647,
+        v3648,
         v3649,
-        v3662,
-        v3669,
-        v3676,
-        v3683,
-        v3690,
-        v3697,
-        v3704,
-        v3711,
-        v3718,
-        v3725,
-        v3732,
-        v3733,
-        v3734,
-        v3735,
-        v3736,
-        v3737,
-        v3738,
-        v3739,
-        v3740,
-        v3741,
-        v3742,
-        v3743,
-        v3744,
-        v3745,
-        v3746,
-        v3747,
-        v3748,
-        v3749,
-        v3750,
-        v3751,
-        v3752,
-        v3753,
-        v3754,
-        v3755,
-        v3756,
-        v3757,
-        v3758,
-        v3759,
-        v3760,
-        v3761,
-    ) = if params[52] != 0.0 {
-        let v3594 = v1527 * v2742;
-        let v3595 = v1686 * v3594;
-        let v3596 = v1659 * v3595;
-        let v3597 = v1629 * v3596;
-        let v3598 = v1573 * v3597;
-        let v3599 = v1692 * v3598;
-        let v3600 = v317 * v3599;
-        let v3601 = v1690 * v3600;
-        let v3602 = v1556 * v3601;
-        let v3603 = v1693 * v3600;
-        let v3604 = v1544 * v3603;
-        let v3605 = v3602 + v3604;
-        let v3606 = v1694 * v3600;
-        let v3607 = v1530 * v3606;
-        let v3608 = v3605 + v3607;
-        let v3609 = -v3608;
-        let v3610 = if params[52] == 0.0 { 0.0 } else { v3609 };
-        let v3611 = v1599 * v3597;
-        let v3612 = v1697 * v3611;
-        let v3613 = v317 * v3612;
-        let v3614 = v1695 * v3613;
-        let v3615 = v1556 * v3614;
-        let v3616 = v1698 * v3613;
-        let v3617 = v1544 * v3616;
-        let v3618 = v3615 + v3617;
-        let v3619 = v1699 * v3613;
-        let v3620 = v1530 * v3619;
-        let v3621 = v3618 + v3620;
-        let v3622 = -v3621;
-        let v3623 = if params[52] == 0.0 { 0.0 } else { v3622 };
-        let v3624 = v1630 * v3595;
-        let v3625 = v1702 * v3624;
-        let v3626 = v317 * v3625;
-        let v3627 = v1700 * v3626;
-        let v3628 = v1558 * v3627;
-        let v3629 = v1703 * v3626;
-        let v3630 = v1546 * v3629;
-        let v3631 = v3628 + v3630;
-        let v3632 = v1704 * v3626;
-        let v3633 = v1533 * v3632;
-        let v3634 = v3631 + v3633;
-        let v3635 = -v3634;
-        let v3636 = if params[52] == 0.0 { 0.0 } else { v3635 };
-        let v3637 = v1600 * v3596;
-        let v3638 = v1707 * v3637;
-        let v3639 = v317 * v3638;
-        let v3640 = v1705 * v3639;
-        let v3641 = v1558 * v3640;
-        let v3642 = v1708 * v3639;
-        let v3643 = v1546 * v3642;
-        let v3644 = v3641 + v3643;
-        let v3645 = v1709 * v3639;
-        let v3646 = v1533 * v3645;
-        let v3647 = v3644 + v3646;
-        let v3648 = -v3647;
-        let v3649 = if params[52] == 0.0 { 0.0 } else { v3648 };
-        let v3650 = v1660 * v3594;
-        let v3651 = v1712 * v3650;
-        let v3652 = v317 * v3651;
-        let v3653 = v1710 * v3652;
-        let v3654 = v1558 * v3653;
-        let v3655 = v1713 * v3652;
-        let v3656 = v1546 * v3655;
-        let v3657 = v3654 + v3656;
-        let v3658 = v1714 * v3652;
-        let v3659 = v1533 * v3658;
-        let v3660 = v3657 + v3659;
-        let v3661 = -v3660;
-        let v3662 = if params[52] == 0.0 { 0.0 } else { v3661 };
-        let v3663 = v1558 * v3601;
-        let v3664 = v1546 * v3603;
-        let v3665 = v3663 + v3664;
-        let v3666 = v1533 * v3606;
-        let v3667 = v3665 + v3666;
-        let v3668 = -v3667;
-        let v3669 = if params[52] == 0.0 { 0.0 } else { v3668 };
-        let v3670 = v1558 * v3614;
-        let v3671 = v1546 * v3616;
-        let v3672 = v3670 + v3671;
-        let v3673 = v1533 * v3619;
-        let v3674 = v3672 + v3673;
-        let v3675 = -v3674;
-        let v3676 = if params[52] == 0.0 { 0.0 } else { v3675 };
-        let v3677 = v1556 * v3627;
-        let v3678 = v1544 * v3629;
-        let v3679 = v3677 + v3678;
-        let v3680 = v1530 * v3632;
-        let v3681 = v3679 + v3680;
-        let v3682 = -v3681;
-        let v3683 = if params[52] == 0.0 { 0.0 } else { v3682 };
-        let v3684 = v1556 * v3640;
-        let v3685 = v1544 * v3642;
-        let v3686 = v3684 + v3685;
-        let v3687 = v1530 * v3645;
-        let v3688 = v3686 + v3687;
-        let v3689 = -v3688;
-        let v3690 = if params[52] == 0.0 { 0.0 } else { v3689 };
-        let v3691 = v1556 * v3653;
-        let v3692 = v1544 * v3655;
-        let v3693 = v3691 + v3692;
-        let v3694 = v1530 * v3658;
-        let v3695 = v3693 + v3694;
-        let v3696 = -v3695;
-        let v3697 = if params[52] == 0.0 { 0.0 } else { v3696 };
-        let v3698 = v1561 * v3601;
-        let v3699 = v1549 * v3603;
-        let v3700 = v3698 + v3699;
-        let v3701 = v1537 * v3606;
-        let v3702 = v3700 + v3701;
-        let v3703 = -v3702;
-        let v3704 = if params[52] == 0.0 { 0.0 } else { v3703 };
-        let v3705 = v1561 * v3614;
-        let v3706 = v1549 * v3616;
-        let v3707 = v3705 + v3706;
-        let v3708 = v1537 * v3619;
-        let v3709 = v3707 + v3708;
-        let v3710 = -v3709;
-        let v3711 = if params[52] == 0.0 { 0.0 } else { v3710 };
-        let v3712 = v1561 * v3627;
-        let v3713 = v1549 * v3629;
-        let v3714 = v3712 + v3713;
-        let v3715 = v1537 * v3632;
-        let v3716 = v3714 + v3715;
-        let v3717 = -v3716;
-        let v3718 = if params[52] == 0.0 { 0.0 } else { v3717 };
-        let v3719 = v1561 * v3640;
-        let v3720 = v1549 * v3642;
-        let v3721 = v3719 + v3720;
-        let v3722 = v1537 * v3645;
-        let v3723 = v3721 + v3722;
-        let v3724 = -v3723;
-        let v3725 = if params[52] == 0.0 { 0.0 } else { v3724 };
-        let v3726 = v1561 * v3653;
-        let v3727 = v1549 * v3655;
-        let v3728 = v3726 + v3727;
-        let v3729 = v1537 * v3658;
-        let v3730 = v3728 + v3729;
-        let v3731 = -v3730;
-        let v3732 = if params[52] == 0.0 { 0.0 } else { v3731 };
-        let v3733 = v3600 * v1839;
-        let v3734 = v3597 * v1736;
-        let v3735 = v3596 * v1784;
-        let v3736 = v3595 * v1809;
-        let v3737 = v3594 * v1834;
-        let v3738 = v3598 * v1841;
-        let v3739 = v3600 * v1842;
-        let v3740 = v3600 * v1843;
-        let v3741 = v2742 * v1836;
-        let v3742 = v3613 * v1844;
-        let v3743 = v3597 * v1759;
-        let v3744 = v3611 * v1846;
-        let v3745 = v3613 * v1847;
-        let v3746 = v3613 * v1848;
-        let v3747 = v3626 * v1849;
-        let v3748 = v3595 * v1786;
-        let v3749 = v3624 * v1851;
-        let v3750 = v3626 * v1852;
-        let v3751 = v3626 * v1853;
-        let v3752 = v3639 * v1854;
-        let v3753 = v3596 * v1761;
-        let v3754 = v3637 * v1856;
-        let v3755 = v3639 * v1857;
-        let v3756 = v3639 * v1858;
-        let v3757 = v3652 * v1859;
-        let v3758 = v3594 * v1811;
-        let v3759 = v3650 * v1861;
-        let v3760 = v3652 * v1862;
-        let v3761 = v3652 * v1863;
+        v3650,
+        v3651,
+        v3652,
+        v3653,
+        v3654,
+        v3655,
+        v3656,
+        v3657,
+        v3658,
+        v3659,
+    ) = if params[68] != 0.0 {
+        let v3491 = v1919 * v2798;
+        let v3492 = v2078 * v3491;
+        let v3493 = v2051 * v3492;
+        let v3494 = v2021 * v3493;
+        let v3495 = v1965 * v3494;
+        let v3496 = v2084 * v3495;
+        let v3497 = v341 * v3496;
+        let v3498 = v2082 * v3497;
+        let v3499 = v1948 * v3498;
+        let v3500 = v2085 * v3497;
+        let v3501 = v1936 * v3500;
+        let v3502 = v3499 + v3501;
+        let v3503 = v2086 * v3497;
+        let v3504 = v1922 * v3503;
+        let v3505 = v3502 + v3504;
+        let v3506 = -v3505;
+        let v3507 = if params[68] == 0.0 { 0.0 } else { v3506 };
+        let v3508 = v1991 * v3494;
+        let v3509 = v2089 * v3508;
+        let v3510 = v341 * v3509;
+        let v3511 = v2087 * v3510;
+        let v3512 = v1948 * v3511;
+        let v3513 = v2090 * v3510;
+        let v3514 = v1936 * v3513;
+        let v3515 = v3512 + v3514;
+        let v3516 = v2091 * v3510;
+        let v3517 = v1922 * v3516;
+        let v3518 = v3515 + v3517;
+        let v3519 = -v3518;
+        let v3520 = if params[68] == 0.0 { 0.0 } else { v3519 };
+        let v3521 = v2022 * v3492;
+        let v3522 = v2094 * v3521;
+        let v3523 = v341 * v3522;
+        let v3524 = v2092 * v3523;
+        let v3525 = v1950 * v3524;
+        let v3526 = v2095 * v3523;
+        let v3527 = v1938 * v3526;
+        let v3528 = v3525 + v3527;
+        let v3529 = v2096 * v3523;
+        let v3530 = v1925 * v3529;
+        let v3531 = v3528 + v3530;
+        let v3532 = -v3531;
+        let v3533 = if params[68] == 0.0 { 0.0 } else { v3532 };
+        let v3534 = v1992 * v3493;
+        let v3535 = v2099 * v3534;
+        let v3536 = v341 * v3535;
+        let v3537 = v2097 * v3536;
+        let v3538 = v1950 * v3537;
+        let v3539 = v2100 * v3536;
+        let v3540 = v1938 * v3539;
+        let v3541 = v3538 + v3540;
+        let v3542 = v2101 * v3536;
+        let v3543 = v1925 * v3542;
+        let v3544 = v3541 + v3543;
+        let v3545 = -v3544;
+        let v3546 = if params[68] == 0.0 { 0.0 } else { v3545 };
+        let v3547 = v2052 * v3491;
+        let v3548 = v2104 * v3547;
+        let v3549 = v341 * v3548;
+        let v3550 = v2102 * v3549;
+        let v3551 = v1950 * v3550;
+        let v3552 = v2105 * v3549;
+        let v3553 = v1938 * v3552;
+        let v3554 = v3551 + v3553;
+        let v3555 = v2106 * v3549;
+        let v3556 = v1925 * v3555;
+        let v3557 = v3554 + v3556;
+        let v3558 = -v3557;
+        let v3559 = if params[68] == 0.0 { 0.0 } else { v3558 };
+        let v3560 = v1950 * v3498;
+        let v3561 = v1938 * v3500;
+        let v3562 = v3560 + v3561;
+        let v3563 = v1925 * v3503;
+        let v3564 = v3562 + v3563;
+        let v3565 = -v3564;
+        let v3566 = if params[68] == 0.0 { 0.0 } else { v3565 };
+        let v3567 = v1950 * v3511;
+        let v3568 = v1938 * v3513;
+        let v3569 = v3567 + v3568;
+        let v3570 = v1925 * v3516;
+        let v3571 = v3569 + v3570;
+        let v3572 = -v3571;
+        let v3573 = if params[68] == 0.0 { 0.0 } else { v3572 };
+        let v3574 = v1948 * v3524;
+        let v3575 = v1936 * v3526;
+        let v3576 = v3574 + v3575;
+        let v3577 = v1922 * v3529;
+        let v3578 = v3576 + v3577;
+        let v3579 = -v3578;
+        let v3580 = if params[68] == 0.0 { 0.0 } else { v3579 };
+        let v3581 = v1948 * v3537;
+        let v3582 = v1936 * v3539;
+        let v3583 = v3581 + v3582;
+        let v3584 = v1922 * v3542;
+        let v3585 = v3583 + v3584;
+        let v3586 = -v3585;
+        let v3587 = if params[68] == 0.0 { 0.0 } else { v3586 };
+        let v3588 = v1948 * v3550;
+        let v3589 = v1936 * v3552;
+        let v3590 = v3588 + v3589;
+        let v3591 = v1922 * v3555;
+        let v3592 = v3590 + v3591;
+        let v3593 = -v3592;
+        let v3594 = if params[68] == 0.0 { 0.0 } else { v3593 };
+        let v3595 = v1953 * v3498;
+        let v3596 = v1941 * v3500;
+        let v3597 = v3595 + v3596;
+        let v3598 = v1929 * v3503;
+        let v3599 = v3597 + v3598;
+        let v3600 = -v3599;
+        let v3601 = if params[68] == 0.0 { 0.0 } else { v3600 };
+        let v3602 = v1953 * v3511;
+        let v3603 = v1941 * v3513;
+        let v3604 = v3602 + v3603;
+        let v3605 = v1929 * v3516;
+        let v3606 = v3604 + v3605;
+        let v3607 = -v3606;
+        let v3608 = if params[68] == 0.0 { 0.0 } else { v3607 };
+        let v3609 = v1953 * v3524;
+        let v3610 = v1941 * v3526;
+        let v3611 = v3609 + v3610;
+        let v3612 = v1929 * v3529;
+        let v3613 = v3611 + v3612;
+        let v3614 = -v3613;
+        let v3615 = if params[68] == 0.0 { 0.0 } else { v3614 };
+        let v3616 = v1953 * v3537;
+        let v3617 = v1941 * v3539;
+        let v3618 = v3616 + v3617;
+        let v3619 = v1929 * v3542;
+        let v3620 = v3618 + v3619;
+        let v3621 = -v3620;
+        let v3622 = if params[68] == 0.0 { 0.0 } else { v3621 };
+        let v3623 = v1953 * v3550;
+        let v3624 = v1941 * v3552;
+        let v3625 = v3623 + v3624;
+        let v3626 = v1929 * v3555;
+        let v3627 = v3625 + v3626;
+        let v3628 = -v3627;
+        let v3629 = if params[68] == 0.0 { 0.0 } else { v3628 };
+        let v3630 = v3497 * v2231;
+        let v3631 = v3494 * v2128;
+        let v3632 = v3493 * v2176;
+        let v3633 = v3492 * v2201;
+        let v3634 = v3491 * v2226;
+        let v3635 = v3495 * v2233;
+        let v3636 = v3497 * v2234;
+        let v3637 = v3497 * v2235;
+        let v3638 = v2798 * v2228;
+        let v3639 = if params[68] == 0.0 { 0.0 } else { v3638 };
+        let v3640 = v3510 * v2236;
+        let v3641 = v3494 * v2151;
+        let v3642 = v3508 * v2238;
+        let v3643 = v3510 * v2239;
+        let v3644 = v3510 * v2240;
+        let v3645 = v3523 * v2241;
+        let v3646 = v3492 * v2178;
+        let v3647 = v3521 * v2243;
+        let v3648 = v3523 * v2244;
+        let v3649 = v3523 * v2245;
+        let v3650 = v3536 * v2246;
+        let v3651 = v3493 * v2153;
+        let v3652 = v3534 * v2248;
+        let v3653 = v3536 * v2249;
+        let v3654 = v3536 * v2250;
+        let v3655 = v3549 * v2251;
+        let v3656 = v3491 * v2203;
+        let v3657 = v3547 * v2253;
+        let v3658 = v3549 * v2254;
+        let v3659 = v3549 * v2255;
         (
-            v3610, v3623, v3636, v3649, v3662, v3669, v3676, v3683, v3690, v3697, v3704, v3711,
-            v3718, v3725, v3732, v3733, v3734, v3735, v3736, v3737, v3738, v3739, v3740, v3741,
-            v3742, v3743, v3744, v3745, v3746, v3747, v3748, v3749, v3750, v3751, v3752, v3753,
-            v3754, v3755, v3756, v3757, v3758, v3759, v3760, v3761,
+            v3507, v3520, v3533, v3546, v3559, v3566, v3573, v3580, v3587, v3594, v3601, v3608,
+            v3615, v3622, v3629, v3630, v3631, v3632, v3633, v3634, v3635, v3636, v3637, v3639,
+            v3640, v3641, v3642, v3643, v3644, v3645, v3646, v3647, v3648, v3649, v3650, v3651,
+            v3652, v3653, v3654, v3655, v3656, v3657, v3658, v3659,
         )
     } else {
         (
@@ -4367,242 +4206,481 @@ pub fn puma560_nav_surface(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v3762 = v3582 + v3610;
-    let v3763 = v3583 + v3623;
-    let v3764 = v3584 + v3636;
-    let v3765 = v3585 + v3649;
-    let v3766 = v3586 + v3669;
-    let v3767 = v3587 + v3676;
-    let v3768 = v3588 + v3683;
-    let v3769 = v3589 + v3690;
-    let v3770 = v3590 + v3704;
-    let v3771 = v3591 + v3711;
-    let v3772 = v3592 + v3718;
-    let v3773 = v3593 + v3725;
+    let v3660 = v3479 + v3507;
+    let v3661 = v3480 + v3520;
+    let v3662 = v3481 + v3533;
+    let v3663 = v3482 + v3546;
+    let v3664 = v3483 + v3566;
+    let v3665 = v3484 + v3573;
+    let v3666 = v3485 + v3580;
+    let v3667 = v3486 + v3587;
+    let v3668 = v3487 + v3601;
+    let v3669 = v3488 + v3608;
+    let v3670 = v3489 + v3615;
+    let v3671 = v3490 + v3622;
     let (
-        v3790,
+        v3688,
+        v3701,
+        v3714,
+        v3727,
+        v3740,
+        v3747,
+        v3754,
+        v3761,
+        v3768,
+        v3775,
+        v3782,
+        v3789,
+        v3796,
         v3803,
+        v3810,
+        v3811,
+        v3812,
+        v3813,
+        v3814,
+        v3815,
         v3816,
+        v3817,
+        v3818,
+        v3819,
+        v3820,
+        v3821,
+        v3822,
+        v3823,
+        v3824,
+        v3825,
+        v3826,
+        v3827,
+        v3828,
         v3829,
-        v3842,
-        v3849,
-        v3856,
-        v3863,
-        v3870,
-        v3877,
-        v3884,
-        v3891,
-        v3898,
-        v3905,
-        v3912,
-        v3914,
-        v3915,
-        v3916,
-        v3917,
-        v3918,
-        v3919,
-        v3920,
-        v3921,
-        v3922,
-        v3923,
-        v3924,
-        v3925,
-        v3926,
-        v3927,
-        v3928,
-        v3929,
-        v3930,
-        v3931,
-        v3932,
-        v3933,
-        v3934,
-        v3935,
-        v3936,
-        v3937,
-        v3938,
-        v3939,
-        v3940,
-        v3941,
-        v3942,
-        v3943,
-        v3944,
-    ) = if params[36] != 0.0 {
-        let v3774 = v1864 * v2742;
-        let v3775 = v1351 * v3774;
-        let v3776 = v1324 * v3775;
-        let v3777 = v1294 * v3776;
-        let v3778 = v1238 * v3777;
-        let v3779 = v1357 * v3778;
-        let v3780 = v317 * v3779;
-        let v3781 = v1355 * v3780;
-        let v3782 = v1221 * v3781;
-        let v3783 = v1358 * v3780;
-        let v3784 = v1209 * v3783;
-        let v3785 = v3782 + v3784;
-        let v3786 = v1359 * v3780;
-        let v3787 = v1195 * v3786;
-        let v3788 = v3785 + v3787;
-        let v3789 = -v3788;
-        let v3790 = if params[36] == 0.0 { 0.0 } else { v3789 };
-        let v3791 = v1264 * v3777;
-        let v3792 = v1362 * v3791;
-        let v3793 = v317 * v3792;
-        let v3794 = v1360 * v3793;
-        let v3795 = v1221 * v3794;
-        let v3796 = v1363 * v3793;
-        let v3797 = v1209 * v3796;
-        let v3798 = v3795 + v3797;
-        let v3799 = v1364 * v3793;
-        let v3800 = v1195 * v3799;
-        let v3801 = v3798 + v3800;
+        v3830,
+        v3831,
+        v3832,
+        v3833,
+        v3834,
+        v3835,
+        v3836,
+        v3837,
+        v3838,
+        v3839,
+    ) = if params[52] != 0.0 {
+        let v3672 = v1581 * v2799;
+        let v3673 = v1740 * v3672;
+        let v3674 = v1713 * v3673;
+        let v3675 = v1683 * v3674;
+        let v3676 = v1627 * v3675;
+        let v3677 = v1746 * v3676;
+        let v3678 = v341 * v3677;
+        let v3679 = v1744 * v3678;
+        let v3680 = v1610 * v3679;
+        let v3681 = v1747 * v3678;
+        let v3682 = v1598 * v3681;
+        let v3683 = v3680 + v3682;
+        let v3684 = v1748 * v3678;
+        let v3685 = v1584 * v3684;
+        let v3686 = v3683 + v3685;
+        let v3687 = -v3686;
+        let v3688 = if params[52] == 0.0 { 0.0 } else { v3687 };
+        let v3689 = v1653 * v3675;
+        let v3690 = v1751 * v3689;
+        let v3691 = v341 * v3690;
+        let v3692 = v1749 * v3691;
+        let v3693 = v1610 * v3692;
+        let v3694 = v1752 * v3691;
+        let v3695 = v1598 * v3694;
+        let v3696 = v3693 + v3695;
+        let v3697 = v1753 * v3691;
+        let v3698 = v1584 * v3697;
+        let v3699 = v3696 + v3698;
+        let v3700 = -v3699;
+        let v3701 = if params[52] == 0.0 { 0.0 } else { v3700 };
+        let v3702 = v1684 * v3673;
+        let v3703 = v1756 * v3702;
+        let v3704 = v341 * v3703;
+        let v3705 = v1754 * v3704;
+        let v3706 = v1612 * v3705;
+        let v3707 = v1757 * v3704;
+        let v3708 = v1600 * v3707;
+        let v3709 = v3706 + v3708;
+        let v3710 = v1758 * v3704;
+        let v3711 = v1587 * v3710;
+        let v3712 = v3709 + v3711;
+        let v3713 = -v3712;
+        let v3714 = if params[52] == 0.0 { 0.0 } else { v3713 };
+        let v3715 = v1654 * v3674;
+        let v3716 = v1761 * v3715;
+        let v3717 = v341 * v3716;
+        let v3718 = v1759 * v3717;
+        let v3719 = v1612 * v3718;
+        let v3720 = v1762 * v3717;
+        let v3721 = v1600 * v3720;
+        let v3722 = v3719 + v3721;
+        let v3723 = v1763 * v3717;
+        let v3724 = v1587 * v3723;
+        let v3725 = v3722 + v3724;
+        let v3726 = -v3725;
+        let v3727 = if params[52] == 0.0 { 0.0 } else { v3726 };
+        let v3728 = v1714 * v3672;
+        let v3729 = v1766 * v3728;
+        let v3730 = v341 * v3729;
+        let v3731 = v1764 * v3730;
+        let v3732 = v1612 * v3731;
+        let v3733 = v1767 * v3730;
+        let v3734 = v1600 * v3733;
+        let v3735 = v3732 + v3734;
+        let v3736 = v1768 * v3730;
+        let v3737 = v1587 * v3736;
+        let v3738 = v3735 + v3737;
+        let v3739 = -v3738;
+        let v3740 = if params[52] == 0.0 { 0.0 } else { v3739 };
+        let v3741 = v1612 * v3679;
+        let v3742 = v1600 * v3681;
+        let v3743 = v3741 + v3742;
+        let v3744 = v1587 * v3684;
+        let v3745 = v3743 + v3744;
+        let v3746 = -v3745;
+        let v3747 = if params[52] == 0.0 { 0.0 } else { v3746 };
+        let v3748 = v1612 * v3692;
+        let v3749 = v1600 * v3694;
+        let v3750 = v3748 + v3749;
+        let v3751 = v1587 * v3697;
+        let v3752 = v3750 + v3751;
+        let v3753 = -v3752;
+        let v3754 = if params[52] == 0.0 { 0.0 } else { v3753 };
+        let v3755 = v1610 * v3705;
+        let v3756 = v1598 * v3707;
+        let v3757 = v3755 + v3756;
+        let v3758 = v1584 * v3710;
+        let v3759 = v3757 + v3758;
+        let v3760 = -v3759;
+        let v3761 = if params[52] == 0.0 { 0.0 } else { v3760 };
+        let v3762 = v1610 * v3718;
+        let v3763 = v1598 * v3720;
+        let v3764 = v3762 + v3763;
+        let v3765 = v1584 * v3723;
+        let v3766 = v3764 + v3765;
+        let v3767 = -v3766;
+        let v3768 = if params[52] == 0.0 { 0.0 } else { v3767 };
+        let v3769 = v1610 * v3731;
+        let v3770 = v1598 * v3733;
+        let v3771 = v3769 + v3770;
+        let v3772 = v1584 * v3736;
+        let v3773 = v3771 + v3772;
+        let v3774 = -v3773;
+        let v3775 = if params[52] == 0.0 { 0.0 } else { v3774 };
+        let v3776 = v1615 * v3679;
+        let v3777 = v1603 * v3681;
+        let v3778 = v3776 + v3777;
+        let v3779 = v1591 * v3684;
+        let v3780 = v3778 + v3779;
+        let v3781 = -v3780;
+        let v3782 = if params[52] == 0.0 { 0.0 } else { v3781 };
+        let v3783 = v1615 * v3692;
+        let v3784 = v1603 * v3694;
+        let v3785 = v3783 + v3784;
+        let v3786 = v1591 * v3697;
+        let v3787 = v3785 + v3786;
+        let v3788 = -v3787;
+        let v3789 = if params[52] == 0.0 { 0.0 } else { v3788 };
+        let v3790 = v1615 * v3705;
+        let v3791 = v1603 * v3707;
+        let v3792 = v3790 + v3791;
+        let v3793 = v1591 * v3710;
+        let v3794 = v3792 + v3793;
+        let v3795 = -v3794;
+        let v3796 = if params[52] == 0.0 { 0.0 } else { v3795 };
+        let v3797 = v1615 * v3718;
+        let v3798 = v1603 * v3720;
+        let v3799 = v3797 + v3798;
+        let v3800 = v1591 * v3723;
+        let v3801 = v3799 + v3800;
         let v3802 = -v3801;
-        let v3803 = if params[36] == 0.0 { 0.0 } else { v3802 };
-        let v3804 = v1295 * v3775;
-        let v3805 = v1367 * v3804;
-        let v3806 = v317 * v3805;
-        let v3807 = v1365 * v3806;
-        let v3808 = v1223 * v3807;
-        let v3809 = v1368 * v3806;
-        let v3810 = v1211 * v3809;
-        let v3811 = v3808 + v3810;
-        let v3812 = v1369 * v3806;
-        let v3813 = v1198 * v3812;
-        let v3814 = v3811 + v3813;
-        let v3815 = -v3814;
-        let v3816 = if params[36] == 0.0 { 0.0 } else { v3815 };
-        let v3817 = v1265 * v3776;
-        let v3818 = v1372 * v3817;
-        let v3819 = v317 * v3818;
-        let v3820 = v1370 * v3819;
-        let v3821 = v1223 * v3820;
-        let v3822 = v1373 * v3819;
-        let v3823 = v1211 * v3822;
-        let v3824 = v3821 + v3823;
-        let v3825 = v1374 * v3819;
-        let v3826 = v1198 * v3825;
-        let v3827 = v3824 + v3826;
-        let v3828 = -v3827;
-        let v3829 = if params[36] == 0.0 { 0.0 } else { v3828 };
-        let v3830 = v1325 * v3774;
-        let v3831 = v1377 * v3830;
-        let v3832 = v317 * v3831;
-        let v3833 = v1375 * v3832;
-        let v3834 = v1223 * v3833;
-        let v3835 = v1378 * v3832;
-        let v3836 = v1211 * v3835;
-        let v3837 = v3834 + v3836;
-        let v3838 = v1379 * v3832;
-        let v3839 = v1198 * v3838;
-        let v3840 = v3837 + v3839;
-        let v3841 = -v3840;
-        let v3842 = if params[36] == 0.0 { 0.0 } else { v3841 };
-        let v3843 = v1223 * v3781;
-        let v3844 = v1211 * v3783;
-        let v3845 = v3843 + v3844;
-        let v3846 = v1198 * v3786;
-        let v3847 = v3845 + v3846;
-        let v3848 = -v3847;
-        let v3849 = if params[36] == 0.0 { 0.0 } else { v3848 };
-        let v3850 = v1223 * v3794;
-        let v3851 = v1211 * v3796;
-        let v3852 = v3850 + v3851;
-        let v3853 = v1198 * v3799;
-        let v3854 = v3852 + v3853;
-        let v3855 = -v3854;
-        let v3856 = if params[36] == 0.0 { 0.0 } else { v3855 };
-        let v3857 = v1221 * v3807;
-        let v3858 = v1209 * v3809;
-        let v3859 = v3857 + v3858;
-        let v3860 = v1195 * v3812;
-        let v3861 = v3859 + v3860;
-        let v3862 = -v3861;
-        let v3863 = if params[36] == 0.0 { 0.0 } else { v3862 };
-        let v3864 = v1221 * v3820;
-        let v3865 = v1209 * v3822;
-        let v3866 = v3864 + v3865;
-        let v3867 = v1195 * v3825;
-        let v3868 = v3866 + v3867;
-        let v3869 = -v3868;
-        let v3870 = if params[36] == 0.0 { 0.0 } else { v3869 };
-        let v3871 = v1221 * v3833;
-        let v3872 = v1209 * v3835;
-        let v3873 = v3871 + v3872;
-        let v3874 = v1195 * v3838;
-        let v3875 = v3873 + v3874;
-        let v3876 = -v3875;
-        let v3877 = if params[36] == 0.0 { 0.0 } else { v3876 };
-        let v3878 = v1226 * v3781;
-        let v3879 = v1214 * v3783;
-        let v3880 = v3878 + v3879;
-        let v3881 = v1202 * v3786;
-        let v3882 = v3880 + v3881;
-        let v3883 = -v3882;
-        let v3884 = if params[36] == 0.0 { 0.0 } else { v3883 };
-        let v3885 = v1226 * v3794;
-        let v3886 = v1214 * v3796;
-        let v3887 = v3885 + v3886;
-        let v3888 = v1202 * v3799;
-        let v3889 = v3887 + v3888;
-        let v3890 = -v3889;
-        let v3891 = if params[36] == 0.0 { 0.0 } else { v3890 };
-        let v3892 = v1226 * v3807;
-        let v3893 = v1214 * v3809;
-        let v3894 = v3892 + v3893;
-        let v3895 = v1202 * v3812;
-        let v3896 = v3894 + v3895;
-        let v3897 = -v3896;
-        let v3898 = if params[36] == 0.0 { 0.0 } else { v3897 };
-        let v3899 = v1226 * v3820;
-        let v3900 = v1214 * v3822;
-        let v3901 = v3899 + v3900;
-        let v3902 = v1202 * v3825;
-        let v3903 = v3901 + v3902;
-        let v3904 = -v3903;
-        let v3905 = if params[36] == 0.0 { 0.0 } else { v3904 };
-        let v3906 = v1226 * v3833;
-        let v3907 = v1214 * v3835;
-        let v3908 = v3906 + v3907;
-        let v3909 = v1202 * v3838;
-        let v3910 = v3908 + v3909;
-        let v3911 = -v3910;
-        let v3912 = if params[36] == 0.0 { 0.0 } else { v3911 };
-        let v3913 = v1864 * v1501;
-        let v3914 = if params[36] == 0.0 { 0.0 } else { v3913 };
-        let v3915 = v2742 * v1501;
-        let v3916 = v3780 * v1502;
-        let v3917 = v3777 * v1401;
-        let v3918 = v3776 * v1449;
-        let v3919 = v3775 * v1474;
-        let v3920 = v3774 * v1499;
-        let v3921 = if params[52] == 0.0 { 0.0 } else { v3741 };
-        let v3922 = v3778 * v1504;
-        let v3923 = v3780 * v1505;
-        let v3924 = v3780 * v1506;
-        let v3925 = v3793 * v1507;
-        let v3926 = v3777 * v1424;
-        let v3927 = v3791 * v1509;
-        let v3928 = v3793 * v1510;
-        let v3929 = v3793 * v1511;
-        let v3930 = v3806 * v1512;
-        let v3931 = v3775 * v1451;
-        let v3932 = v3804 * v1514;
-        let v3933 = v3806 * v1515;
-        let v3934 = v3806 * v1516;
-        let v3935 = v3819 * v1517;
-        let v3936 = v3776 * v1426;
-        let v3937 = v3817 * v1519;
-        let v3938 = v3819 * v1520;
-        let v3939 = v3819 * v1521;
-        let v3940 = v3832 * v1522;
-        let v3941 = v3774 * v1476;
-        let v3942 = v3830 * v1524;
-        let v3943 = v3832 * v1525;
-        let v3944 = v3832 * v1526;
+        let v3803 = if params[52] == 0.0 { 0.0 } else { v3802 };
+        let v3804 = v1615 * v3731;
+        let v3805 = v1603 * v3733;
+        let v3806 = v3804 + v3805;
+        let v3807 = v1591 * v3736;
+        let v3808 = v3806 + v3807;
+        let v3809 = -v3808;
+        let v3810 = if params[52] == 0.0 { 0.0 } else { v3809 };
+        let v3811 = v3678 * v1893;
+        let v3812 = v3675 * v1790;
+        let v3813 = v3674 * v1838;
+        let v3814 = v3673 * v1863;
+        let v3815 = v3672 * v1888;
+        let v3816 = v3676 * v1895;
+        let v3817 = v3678 * v1896;
+        let v3818 = v3678 * v1897;
+        let v3819 = v2799 * v1890;
+        let v3820 = v3691 * v1898;
+        let v3821 = v3675 * v1813;
+        let v3822 = v3689 * v1900;
+        let v3823 = v3691 * v1901;
+        let v3824 = v3691 * v1902;
+        let v3825 = v3704 * v1903;
+        let v3826 = v3673 * v1840;
+        let v3827 = v3702 * v1905;
+        let v3828 = v3704 * v1906;
+        let v3829 = v3704 * v1907;
+        let v3830 = v3717 * v1908;
+        let v3831 = v3674 * v1815;
+        let v3832 = v3715 * v1910;
+        let v3833 = v3717 * v1911;
+        let v3834 = v3717 * v1912;
+        let v3835 = v3730 * v1913;
+        let v3836 = v3672 * v1865;
+        let v3837 = v3728 * v1915;
+        let v3838 = v3730 * v1916;
+        let v3839 = v3730 * v1917;
         (
-            v3790, v3803, v3816, v3829, v3842, v3849, v3856, v3863, v3870, v3877, v3884, v3891,
-            v3898, v3905, v3912, v3914, v3915, v3916, v3917, v3918, v3919, v3920, v3921, v3922,
-            v3923, v3924, v3925, v3926, v3927, v3928, v3929, v3930, v3931, v3932, v3933, v3934,
-            v3935, v3936, v3937, v3938, v3939, v3940, v3941, v3942, v3943, v3944,
+            v3688, v3701, v3714, v3727, v3740, v3747, v3754, v3761, v3768, v3775, v3782, v3789,
+            v3796, v3803, v3810, v3811, v3812, v3813, v3814, v3815, v3816, v3817, v3818, v3819,
+            v3820, v3821, v3822, v3823, v3824, v3825, v3826, v3827, v3828, v3829, v3830, v3831,
+            v3832, v3833, v3834, v3835, v3836, v3837, v3838, v3839,
+        )
+    } else {
+        (
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        )
+    };
+    let v3840 = v3660 + v3688;
+    let v3841 = v3661 + v3701;
+    let v3842 = v3662 + v3714;
+    let v3843 = v3663 + v3727;
+    let v3844 = v3664 + v3747;
+    let v3845 = v3665 + v3754;
+    let v3846 = v3666 + v3761;
+    let v3847 = v3667 + v3768;
+    let v3848 = v3668 + v3782;
+    let v3849 = v3669 + v3789;
+    let v3850 = v3670 + v3796;
+    let v3851 = v3671 + v3803;
+    let (
+        v3868,
+        v3881,
+        v3894,
+        v3907,
+        v3920,
+        v3927,
+        v3934,
+        v3941,
+        v3948,
+        v3955,
+        v3962,
+        v3969,
+        v3976,
+        v3983,
+        v3990,
+        v3992,
+        v3993,
+        v3994,
+        v3995,
+        v3996,
+        v3997,
+        v3998,
+        v3999,
+        v4000,
+        v4001,
+        v4002,
+        v4003,
+        v4004,
+        v4005,
+        v4006,
+        v4007,
+        v4008,
+        v4009,
+        v4010,
+        v4011,
+        v4012,
+        v4013,
+        v4014,
+        v4015,
+        v4016,
+        v4017,
+        v4018,
+        v4019,
+        v4020,
+        v4021,
+        v4022,
+    ) = if params[36] != 0.0 {
+        let v3852 = v1918 * v2799;
+        let v3853 = v1405 * v3852;
+        let v3854 = v1378 * v3853;
+        let v3855 = v1348 * v3854;
+        let v3856 = v1292 * v3855;
+        let v3857 = v1411 * v3856;
+        let v3858 = v341 * v3857;
+        let v3859 = v1409 * v3858;
+        let v3860 = v1275 * v3859;
+        let v3861 = v1412 * v3858;
+        let v3862 = v1263 * v3861;
+        let v3863 = v3860 + v3862;
+        let v3864 = v1413 * v3858;
+        let v3865 = v1249 * v3864;
+        let v3866 = v3863 + v3865;
+        let v3867 = -v3866;
+        let v3868 = if params[36] == 0.0 { 0.0 } else { v3867 };
+        let v3869 = v1318 * v3855;
+        let v3870 = v1416 * v3869;
+        let v3871 = v341 * v3870;
+        let v3872 = v1414 * v3871;
+        let v3873 = v1275 * v3872;
+        let v3874 = v1417 * v3871;
+        let v3875 = v1263 * v3874;
+        let v3876 = v3873 + v3875;
+        let v3877 = v1418 * v3871;
+        let v3878 = v1249 * v3877;
+        let v3879 = v3876 + v3878;
+        let v3880 = -v3879;
+        let v3881 = if params[36] == 0.0 { 0.0 } else { v3880 };
+        let v3882 = v1349 * v3853;
+        let v3883 = v1421 * v3882;
+        let v3884 = v341 * v3883;
+        let v3885 = v1419 * v3884;
+        let v3886 = v1277 * v3885;
+        let v3887 = v1422 * v3884;
+        let v3888 = v1265 * v3887;
+        let v3889 = v3886 + v3888;
+        let v3890 = v1423 * v3884;
+        let v3891 = v1252 * v3890;
+        let v3892 = v3889 + v3891;
+        let v3893 = -v3892;
+        let v3894 = if params[36] == 0.0 { 0.0 } else { v3893 };
+        let v3895 = v1319 * v3854;
+        let v3896 = v1426 * v3895;
+        let v3897 = v341 * v3896;
+        let v3898 = v1424 * v3897;
+        let v3899 = v1277 * v3898;
+        let v3900 = v1427 * v3897;
+        let v3901 = v1265 * v3900;
+        let v3902 = v3899 + v3901;
+        let v3903 = v1428 * v3897;
+        let v3904 = v1252 * v3903;
+        let v3905 = v3902 + v3904;
+        let v3906 = -v3905;
+        let v3907 = if params[36] == 0.0 { 0.0 } else { v3906 };
+        let v3908 = v1379 * v3852;
+        let v3909 = v1431 * v3908;
+        let v3910 = v341 * v3909;
+        let v3911 = v1429 * v3910;
+        let v3912 = v1277 * v3911;
+        let v3913 = v1432 * v3910;
+        let v3914 = v1265 * v3913;
+        let v3915 = v3912 + v3914;
+        let v3916 = v1433 * v3910;
+        let v3917 = v1252 * v3916;
+        let v3918 = v3915 + v3917;
+        let v3919 = -v3918;
+        let v3920 = if params[36] == 0.0 { 0.0 } else { v3919 };
+        let v3921 = v1277 * v3859;
+        let v3922 = v1265 * v3861;
+        let v3923 = v3921 + v3922;
+        let v3924 = v1252 * v3864;
+        let v3925 = v3923 + v3924;
+        let v3926 = -v3925;
+        let v3927 = if params[36] == 0.0 { 0.0 } else { v3926 };
+        let v3928 = v1277 * v3872;
+        let v3929 = v1265 * v3874;
+        let v3930 = v3928 + v3929;
+        let v3931 = v1252 * v3877;
+        let v3932 = v3930 + v3931;
+        let v3933 = -v3932;
+        let v3934 = if params[36] == 0.0 { 0.0 } else { v3933 };
+        let v3935 = v1275 * v3885;
+        let v3936 = v1263 * v3887;
+        let v3937 = v3935 + v3936;
+        let v3938 = v1249 * v3890;
+        let v3939 = v3937 + v3938;
+        let v3940 = -v3939;
+        let v3941 = if params[36] == 0.0 { 0.0 } else { v3940 };
+        let v3942 = v1275 * v3898;
+        let v3943 = v1263 * v3900;
+        let v3944 = v3942 + v3943;
+        let v3945 = v1249 * v3903;
+        let v3946 = v3944 + v3945;
+        let v3947 = -v3946;
+        let v3948 = if params[36] == 0.0 { 0.0 } else { v3947 };
+        let v3949 = v1275 * v3911;
+        let v3950 = v1263 * v3913;
+        let v3951 = v3949 + v3950;
+        let v3952 = v1249 * v3916;
+        let v3953 = v3951 + v3952;
+        let v3954 = -v3953;
+        let v3955 = if params[36] == 0.0 { 0.0 } else { v3954 };
+        let v3956 = v1280 * v3859;
+        let v3957 = v1268 * v3861;
+        let v3958 = v3956 + v3957;
+        let v3959 = v1256 * v3864;
+        let v3960 = v3958 + v3959;
+        let v3961 = -v3960;
+        let v3962 = if params[36] == 0.0 { 0.0 } else { v3961 };
+        let v3963 = v1280 * v3872;
+        let v3964 = v1268 * v3874;
+        let v3965 = v3963 + v3964;
+        let v3966 = v1256 * v3877;
+        let v3967 = v3965 + v3966;
+        let v3968 = -v3967;
+        let v3969 = if params[36] == 0.0 { 0.0 } else { v3968 };
+        let v3970 = v1280 * v3885;
+        let v3971 = v1268 * v3887;
+        let v3972 = v3970 + v3971;
+        let v3973 = v1256 * v3890;
+        let v3974 = v3972 + v3973;
+        let v3975 = -v3974;
+        let v3976 = if params[36] == 0.0 { 0.0 } else { v3975 };
+        let v3977 = v1280 * v3898;
+        let v3978 = v1268 * v3900;
+        let v3979 = v3977 + v3978;
+        let v3980 = v1256 * v3903;
+        let v3981 = v3979 + v3980;
+        let v3982 = -v3981;
+        let v3983 = if params[36] == 0.0 { 0.0 } else { v3982 };
+        let v3984 = v1280 * v3911;
+        let v3985 = v1268 * v3913;
+        let v3986 = v3984 + v3985;
+        let v3987 = v1256 * v3916;
+        let v3988 = v3986 + v3987;
+        let v3989 = -v3988;
+        let v3990 = if params[36] == 0.0 { 0.0 } else { v3989 };
+        let v3991 = v1918 * v1555;
+        let v3992 = if params[36] == 0.0 { 0.0 } else { v3991 };
+        let v3993 = v2799 * v1555;
+        let v3994 = v3858 * v1556;
+        let v3995 = v3855 * v1455;
+        let v3996 = v3854 * v1503;
+        let v3997 = v3853 * v1528;
+        let v3998 = v3852 * v1553;
+        let v3999 = if params[52] == 0.0 { 0.0 } else { v3819 };
+        let v4000 = v3856 * v1558;
+        let v4001 = v3858 * v1559;
+        let v4002 = v3858 * v1560;
+        let v4003 = v3871 * v1561;
+        let v4004 = v3855 * v1478;
+        let v4005 = v3869 * v1563;
+        let v4006 = v3871 * v1564;
+        let v4007 = v3871 * v1565;
+        let v4008 = v3884 * v1566;
+        let v4009 = v3853 * v1505;
+        let v4010 = v3882 * v1568;
+        let v4011 = v3884 * v1569;
+        let v4012 = v3884 * v1570;
+        let v4013 = v3897 * v1571;
+        let v4014 = v3854 * v1480;
+        let v4015 = v3895 * v1573;
+        let v4016 = v3897 * v1574;
+        let v4017 = v3897 * v1575;
+        let v4018 = v3910 * v1576;
+        let v4019 = v3852 * v1530;
+        let v4020 = v3908 * v1578;
+        let v4021 = v3910 * v1579;
+        let v4022 = v3910 * v1580;
+        (
+            v3868, v3881, v3894, v3907, v3920, v3927, v3934, v3941, v3948, v3955, v3962, v3969,
+            v3976, v3983, v3990, v3992, v3993, v3994, v3995, v3996, v3997, v3998, v3999, v4000,
+            v4001, v4002, v4003, v4004, v4005, v4006, v4007, v4008, v4009, v4010, v4011, v4012,
+            v4013, v4014, v4015, v4016, v4017, v4018, v4019, v4020, v4021, v4022,
         )
     } else {
         (
@@ -4611,1977 +4689,2001 @@ pub fn puma560_nav_surface(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v3945 = v3762 + v3790;
-    let v3946 = 0.15 * v3945;
-    let v3947 = v3763 + v3803;
-    let v3948 = 0.15 * v3947;
-    let v3949 = v3946 + v3948;
-    let v3950 = v3949 + v2761;
-    let v3951 = v3950 - v2769;
-    let v3952 = v3764 + v3816;
-    let v3953 = 0.25 * v3952;
-    let v3954 = v3765 + v3829;
-    let v3955 = 0.08 * v3954;
-    let v3956 = v3953 + v3955;
-    let v3957 = v2771 - v3956;
-    let v3958 = v3957 - v2799;
-    let v3959 = v3952 + v3954;
-    let v3960 = v3766 + v3849;
-    let v3961 = (-0.12) * v3960;
-    let v3962 = v3767 + v3856;
-    let v3963 = (-0.33) * v3962;
-    let v3964 = v3961 + v3963;
-    let v3965 = v3960 + v3962;
-    let v3966 = v3768 + v3863;
-    let v3967 = v3769 + v3870;
-    let v3968 = v3966 + v3967;
-    let v3969 = 0.15 * v3960;
-    let v3970 = 0.15 * v3962;
-    let v3971 = v3969 + v3970;
-    let v3972 = v2841 - v3971;
-    let v3973 = v3972 + v2842;
-    let v3974 = 0.25 * v3966;
-    let v3975 = 0.08 * v3967;
-    let v3976 = v3974 + v3975;
-    let v3977 = v2843 - v3976;
-    let v3978 = v3977 - v2844;
-    let v3979 = (-0.12) * v3945;
-    let v3980 = (-0.33) * v3947;
-    let v3981 = v3979 + v3980;
-    let v3982 = v3945 + v3947;
-    let v3983 = v3770 + v3884;
-    let v3984 = (-0.12) * v3983;
-    let v3985 = v3984 + v2864;
-    let v3986 = v3771 + v3891;
-    let v3987 = (-0.33) * v3986;
-    let v3988 = v3985 + v3987;
-    let v3989 = v3772 + v3898;
-    let v3990 = 0.25 * v3989;
-    let v3991 = v3773 + v3905;
-    let v3992 = 0.08 * v3991;
-    let v3993 = v3990 + v3992;
-    let v3994 = v3993 + v2881;
-    let v3995 = v3994 + v2887;
-    let v3996 = v3989 + v3991;
-    let v3997 = v3983 + v3986;
-    let v3998 = v3914 + v1838;
-    let v3999 = v2202 * v3998;
-    let v4000 = v3999 + v2176;
-    let v4001 = v2540 * v4000;
-    let v4002 = v4001 + v2514;
-    let v4003 = v472 * v4002;
-    let v4004 = v4003 + v2544;
-    let v4005 = v2705 * v4004;
-    let v4006 = v2725 * v4002;
-    let v4007 = v549 * v4004;
-    let v4008 = v4007 + v2545;
-    let v4009 = v2704 * v4008;
-    let v4010 = v2701 + v4009;
-    let v4011 = v2649 * v4010;
-    let (v4018, v4021, v4024, v4025, v4026, v4027, v4029, v4030, v4031) = if params[99] != 0.0 {
-        let v4012 = v2614 * v2800;
-        let v4013 = v2634 * v4012;
-        let v4014 = v474 * v4013;
-        let v4015 = v2625 * v4014;
-        let v4016 = v2632 * v4015;
-        let v4017 = -v4016;
-        let v4018 = if params[99] == 0.0 { 0.0 } else { v4017 };
-        let v4019 = v2635 * v4015;
-        let v4020 = -v4019;
-        let v4021 = if params[99] == 0.0 { 0.0 } else { v4020 };
-        let v4022 = v2636 * v4015;
-        let v4023 = -v4022;
-        let v4024 = if params[99] == 0.0 { 0.0 } else { v4023 };
-        let v4025 = v4015 * v1104;
-        let v4026 = v2614 * v4010;
-        let v4027 = v4012 * v2648;
-        let v4028 = v2800 * v2644;
-        let v4029 = if params[99] == 0.0 { 0.0 } else { v4028 };
-        let v4030 = v4015 * v1161;
-        let v4031 = v4015 * v1177;
-        (
-            v4018, v4021, v4024, v4025, v4026, v4027, v4029, v4030, v4031,
-        )
-    } else {
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    };
-    let v4032 = v2677 + v4018;
-    let v4033 = v2681 + v4021;
-    let v4034 = v2685 + v4024;
-    let v4035 = v4029 + v4011;
-    let (v4042, v4045, v4048, v4049, v4050, v4051, v4052, v4053, v4054) = if params[94] != 0.0 {
-        let v4036 = v2578 * v2801;
-        let v4037 = v2598 * v4036;
-        let v4038 = v474 * v4037;
-        let v4039 = v2589 * v4038;
-        let v4040 = v2596 * v4039;
-        let v4041 = -v4040;
-        let v4042 = if params[94] == 0.0 { 0.0 } else { v4041 };
-        let v4043 = v2599 * v4039;
-        let v4044 = -v4043;
-        let v4045 = if params[94] == 0.0 { 0.0 } else { v4044 };
-        let v4046 = v2600 * v4039;
-        let v4047 = -v4046;
-        let v4048 = if params[94] == 0.0 { 0.0 } else { v4047 };
-        let v4049 = v4039 * v1104;
-        let v4050 = v2578 * v4035;
-        let v4051 = v4036 * v2612;
-        let v4052 = v2801 * v2608;
-        let v4053 = v4039 * v1161;
-        let v4054 = v4039 * v1177;
-        (
-            v4042, v4045, v4048, v4049, v4050, v4051, v4052, v4053, v4054,
-        )
-    } else {
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    };
-    let v4055 = v4032 + v4042;
-    let v4056 = v4033 + v4045;
-    let v4057 = v4034 + v4048;
-    let (v4064, v4067, v4070, v4072, v4073, v4086, v4091, v4096) = if params[89] != 0.0 {
-        let v4058 = v2613 * v2801;
-        let v4059 = v2565 * v4058;
-        let v4060 = v474 * v4059;
-        let v4061 = v2556 * v4060;
-        let v4062 = v2563 * v4061;
-        let v4063 = -v4062;
-        let v4064 = if params[89] == 0.0 { 0.0 } else { v4063 };
-        let v4065 = v2566 * v4061;
-        let v4066 = -v4065;
-        let v4067 = if params[89] == 0.0 { 0.0 } else { v4066 };
-        let v4068 = v2567 * v4061;
-        let v4069 = -v4068;
-        let v4070 = if params[89] == 0.0 { 0.0 } else { v4069 };
-        let v4071 = v2613 * v2575;
-        let v4072 = if params[89] == 0.0 { 0.0 } else { v4071 };
-        let v4073 = v2801 * v2575;
-        let v4074 = v4061 * v1104;
-        let v4075 = if params[94] == 0.0 { 0.0 } else { v4052 };
-        let v4076 = v2613 * v4035;
-        let v4077 = v4075 + v4076;
-        let v4078 = v2565 * v4077;
-        let v4079 = v4058 * v2577;
-        let v4080 = v4078 - v4079;
-        let v4081 = v474 * v4080;
-        let v4082 = v2556 * v4081;
-        let v4083 = v2563 * v4082;
-        let v4084 = v4074 + v4083;
-        let v4085 = -v4084;
-        let v4086 = if params[89] == 0.0 { 0.0 } else { v4085 };
-        let v4087 = v4061 * v1161;
-        let v4088 = v2566 * v4082;
-        let v4089 = v4087 + v4088;
-        let v4090 = -v4089;
-        let v4091 = if params[89] == 0.0 { 0.0 } else { v4090 };
-        let v4092 = v4061 * v1177;
-        let v4093 = v2567 * v4082;
-        let v4094 = v4092 + v4093;
+    let v4023 = v3840 + v3868;
+    let v4024 = 0.15 * v4023;
+    let v4025 = v3841 + v3881;
+    let v4026 = 0.15 * v4025;
+    let v4027 = v4024 + v4026;
+    let v4028 = v4027 + v2818;
+    let v4029 = v4028 - v2826;
+    let v4030 = v3842 + v3894;
+    let v4031 = 0.25 * v4030;
+    let v4032 = v3843 + v3907;
+    let v4033 = 0.08 * v4032;
+    let v4034 = v4031 + v4033;
+    let v4035 = v2828 - v4034;
+    let v4036 = v4035 - v2856;
+    let v4037 = v4030 + v4032;
+    let v4038 = v3844 + v3927;
+    let v4039 = (-0.12) * v4038;
+    let v4040 = v3845 + v3934;
+    let v4041 = (-0.33) * v4040;
+    let v4042 = v4039 + v4041;
+    let v4043 = v4038 + v4040;
+    let v4044 = v3846 + v3941;
+    let v4045 = v3847 + v3948;
+    let v4046 = v4044 + v4045;
+    let v4047 = 0.15 * v4038;
+    let v4048 = 0.15 * v4040;
+    let v4049 = v4047 + v4048;
+    let v4050 = v2898 - v4049;
+    let v4051 = v4050 + v2899;
+    let v4052 = 0.25 * v4044;
+    let v4053 = 0.08 * v4045;
+    let v4054 = v4052 + v4053;
+    let v4055 = v2900 - v4054;
+    let v4056 = v4055 - v2901;
+    let v4057 = (-0.12) * v4023;
+    let v4058 = (-0.33) * v4025;
+    let v4059 = v4057 + v4058;
+    let v4060 = v4023 + v4025;
+    let v4061 = v3848 + v3962;
+    let v4062 = (-0.12) * v4061;
+    let v4063 = v4062 + v2924;
+    let v4064 = v3849 + v3969;
+    let v4065 = (-0.33) * v4064;
+    let v4066 = v4063 + v4065;
+    let v4067 = v3850 + v3976;
+    let v4068 = 0.25 * v4067;
+    let v4069 = v3851 + v3983;
+    let v4070 = 0.08 * v4069;
+    let v4071 = v4068 + v4070;
+    let v4072 = v4071 + v2941;
+    let v4073 = v4072 + v2947;
+    let v4074 = v4067 + v4069;
+    let v4075 = v4061 + v4064;
+    let v4076 = v3992 + v1892;
+    let v4077 = v2256 * v4076;
+    let v4078 = v4077 + v2230;
+    let v4079 = v2594 * v4078;
+    let v4080 = v4079 + v2568;
+    let v4081 = v496 * v4080;
+    let v4082 = v4081 + v2598;
+    let v4083 = v2759 * v4082;
+    let v4084 = v2782 * v4080;
+    let v4085 = v574 * v4082;
+    let v4086 = v4085 + v2599;
+    let v4087 = v2758 * v4086;
+    let v4088 = v2755 + v4087;
+    let v4089 = v2703 * v4088;
+    let (v4096, v4099, v4102, v4103, v4104, v4105, v4107, v4108, v4109) = if params[99] != 0.0 {
+        let v4090 = v2668 * v2857;
+        let v4091 = v2688 * v4090;
+        let v4092 = v498 * v4091;
+        let v4093 = v2679 * v4092;
+        let v4094 = v2686 * v4093;
         let v4095 = -v4094;
-        let v4096 = if params[89] == 0.0 { 0.0 } else { v4095 };
-        (v4064, v4067, v4070, v4072, v4073, v4086, v4091, v4096)
+        let v4096 = if params[99] == 0.0 { 0.0 } else { v4095 };
+        let v4097 = v2689 * v4093;
+        let v4098 = -v4097;
+        let v4099 = if params[99] == 0.0 { 0.0 } else { v4098 };
+        let v4100 = v2690 * v4093;
+        let v4101 = -v4100;
+        let v4102 = if params[99] == 0.0 { 0.0 } else { v4101 };
+        let v4103 = v4093 * v1153;
+        let v4104 = v2668 * v4088;
+        let v4105 = v4090 * v2702;
+        let v4106 = v2857 * v2698;
+        let v4107 = if params[99] == 0.0 { 0.0 } else { v4106 };
+        let v4108 = v4093 * v1210;
+        let v4109 = v4093 * v1227;
+        (
+            v4096, v4099, v4102, v4103, v4104, v4105, v4107, v4108, v4109,
+        )
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v4110 = v2731 + v4096;
+    let v4111 = v2735 + v4099;
+    let v4112 = v2739 + v4102;
+    let v4113 = v4107 + v4089;
+    let (v4120, v4123, v4126, v4127, v4128, v4129, v4130, v4131, v4132) = if params[94] != 0.0 {
+        let v4114 = v2632 * v2858;
+        let v4115 = v2652 * v4114;
+        let v4116 = v498 * v4115;
+        let v4117 = v2643 * v4116;
+        let v4118 = v2650 * v4117;
+        let v4119 = -v4118;
+        let v4120 = if params[94] == 0.0 { 0.0 } else { v4119 };
+        let v4121 = v2653 * v4117;
+        let v4122 = -v4121;
+        let v4123 = if params[94] == 0.0 { 0.0 } else { v4122 };
+        let v4124 = v2654 * v4117;
+        let v4125 = -v4124;
+        let v4126 = if params[94] == 0.0 { 0.0 } else { v4125 };
+        let v4127 = v4117 * v1153;
+        let v4128 = v2632 * v4113;
+        let v4129 = v4114 * v2666;
+        let v4130 = v2858 * v2662;
+        let v4131 = v4117 * v1210;
+        let v4132 = v4117 * v1227;
+        (
+            v4120, v4123, v4126, v4127, v4128, v4129, v4130, v4131, v4132,
+        )
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v4133 = v4110 + v4120;
+    let v4134 = v4111 + v4123;
+    let v4135 = v4112 + v4126;
+    let (v4142, v4145, v4148, v4150, v4151, v4164, v4169, v4174) = if params[89] != 0.0 {
+        let v4136 = v2667 * v2858;
+        let v4137 = v2619 * v4136;
+        let v4138 = v498 * v4137;
+        let v4139 = v2610 * v4138;
+        let v4140 = v2617 * v4139;
+        let v4141 = -v4140;
+        let v4142 = if params[89] == 0.0 { 0.0 } else { v4141 };
+        let v4143 = v2620 * v4139;
+        let v4144 = -v4143;
+        let v4145 = if params[89] == 0.0 { 0.0 } else { v4144 };
+        let v4146 = v2621 * v4139;
+        let v4147 = -v4146;
+        let v4148 = if params[89] == 0.0 { 0.0 } else { v4147 };
+        let v4149 = v2667 * v2629;
+        let v4150 = if params[89] == 0.0 { 0.0 } else { v4149 };
+        let v4151 = v2858 * v2629;
+        let v4152 = v4139 * v1153;
+        let v4153 = if params[94] == 0.0 { 0.0 } else { v4130 };
+        let v4154 = v2667 * v4113;
+        let v4155 = v4153 + v4154;
+        let v4156 = v2619 * v4155;
+        let v4157 = v4136 * v2631;
+        let v4158 = v4156 - v4157;
+        let v4159 = v498 * v4158;
+        let v4160 = v2610 * v4159;
+        let v4161 = v2617 * v4160;
+        let v4162 = v4152 + v4161;
+        let v4163 = -v4162;
+        let v4164 = if params[89] == 0.0 { 0.0 } else { v4163 };
+        let v4165 = v4139 * v1210;
+        let v4166 = v2620 * v4160;
+        let v4167 = v4165 + v4166;
+        let v4168 = -v4167;
+        let v4169 = if params[89] == 0.0 { 0.0 } else { v4168 };
+        let v4170 = v4139 * v1227;
+        let v4171 = v2621 * v4160;
+        let v4172 = v4170 + v4171;
+        let v4173 = -v4172;
+        let v4174 = if params[89] == 0.0 { 0.0 } else { v4173 };
+        (v4142, v4145, v4148, v4150, v4151, v4164, v4169, v4174)
     } else {
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v4097 = v4055 + v4064;
-    let v4098 = v4097 + v3300;
-    let v4099 = v4098 + v3481;
-    let v4100 = v4099 + v3662;
-    let v4101 = v4100 + v3842;
-    let v4102 = v4101 + v2808;
-    let v4103 = v4102 + v2809;
-    let v4104 = 0.4318 * v4103;
-    let v4105 = v3958 - v4104;
-    let v4106 = v7 * v4105;
-    let v4107 = v3959 + v4103;
-    let v4108 = 0.0203 * v4107;
-    let v4109 = v2818 + v4108;
-    let v4110 = v6 * v4109;
-    let v4111 = v4106 - v4110;
-    let v4112 = v0 * v4111;
-    let v4113 = v3951 + v4112;
-    let v4114 = v6 * v4105;
-    let v4115 = v3964 + v4114;
-    let v4116 = v7 * v4109;
-    let v4117 = v4115 + v4116;
-    let v4118 = v3965 + v4107;
-    let v4119 = 0.4318 * v4118;
-    let v4120 = v4117 + v4119;
-    let v4121 = v1 * v4120;
-    let v4122 = v4113 + v4121;
-    let v4123 = v4056 + v4067;
-    let v4124 = v4123 + v3335;
-    let v4125 = v4124 + v3516;
-    let v4126 = v4125 + v3697;
-    let v4127 = v4126 + v3877;
-    let v4128 = v4127 + v2839;
-    let v4129 = v4128 + v2840;
-    let v4130 = v3968 + v4129;
-    let v4131 = 0.15005 * v4130;
-    let v4132 = v4122 + v4131;
-    let v4133 = v3 * v4132;
-    let v4134 = v2724 + v4133;
-    let v4135 = 0.15005 * v4107;
-    let v4136 = v3973 - v4135;
-    let v4137 = 0.4318 * v4129;
-    let v4138 = v3978 - v4137;
-    let v4139 = v7 * v4138;
-    let v4140 = 0.0203 * v4130;
-    let v4141 = v2847 + v4140;
-    let v4142 = v6 * v4141;
-    let v4143 = v4139 - v4142;
-    let v4144 = v0 * v4143;
-    let v4145 = v4136 + v4144;
-    let v4146 = v6 * v4138;
-    let v4147 = v3981 + v4146;
-    let v4148 = v7 * v4141;
-    let v4149 = v4147 + v4148;
-    let v4150 = v3982 + v4130;
-    let v4151 = 0.4318 * v4150;
-    let v4152 = v4149 + v4151;
-    let v4153 = v1 * v4152;
-    let v4154 = v4145 + v4153;
-    let v4155 = v2 * v4154;
-    let v4156 = v4134 - v4155;
-    let v4157 = v2713 * v4156;
-    let v4158 = v4057 + v4070;
-    let v4159 = v4158 + v3370;
-    let v4160 = v4159 + v3551;
-    let v4161 = v4160 + v3732;
-    let v4162 = v4161 + v3912;
-    let v4163 = v4162 + v2888;
-    let v4164 = v4163 + v2889;
-    let v4165 = 0.4318 * v4164;
-    let v4166 = v3995 + v4165;
-    let v4167 = v6 * v4166;
-    let v4168 = v3988 - v4167;
-    let v4169 = v3996 + v4164;
-    let v4170 = 0.0203 * v4169;
-    let v4171 = v2898 + v4170;
-    let v4172 = v7 * v4171;
-    let v4173 = v4168 + v4172;
-    let v4174 = v3997 + v4169;
-    let v4175 = 0.4318 * v4174;
-    let v4176 = v4173 + v4175;
-    let v4177 = v2 * v4111;
-    let v4178 = v4176 + v4177;
-    let v4179 = v3 * v4143;
-    let v4180 = v4178 + v4179;
-    let v4181 = v1 * v4180;
-    let v4182 = v2853 + v4181;
-    let v4183 = v7 * v4166;
-    let v4184 = v4183 - v2901;
-    let v4185 = v6 * v4171;
-    let v4186 = v4184 + v4185;
-    let v4187 = v2 * v4120;
-    let v4188 = v4186 + v4187;
-    let v4189 = v3 * v4152;
-    let v4190 = v4188 + v4189;
-    let v4191 = v0 * v4190;
-    let v4192 = v4182 - v4191;
-    let v4193 = v2713 * v4192;
-    let v4194 = v0 * v4166;
-    let v4195 = v2919 - v4194;
-    let v4196 = v1 * v4171;
-    let v4197 = v4195 + v4196;
-    let v4198 = v23 * v4105;
-    let v4199 = v4197 + v4198;
-    let v4200 = v26 * v4109;
-    let v4201 = v4199 - v4200;
-    let v4202 = v4 * v4138;
-    let v4203 = v4201 + v4202;
-    let v4204 = v9 * v4141;
-    let v4205 = v4203 - v4204;
-    let v4206 = v7 * v4205;
-    let v4207 = v2907 + v4206;
-    let v4208 = v1 * v4166;
-    let v4209 = v2924 + v4208;
-    let v4210 = v0 * v4171;
-    let v4211 = v4209 + v4210;
-    let v4212 = v26 * v4105;
-    let v4213 = v4211 + v4212;
-    let v4214 = v23 * v4109;
-    let v4215 = v4213 + v4214;
-    let v4216 = v9 * v4138;
-    let v4217 = v4215 + v4216;
-    let v4218 = v4 * v4141;
-    let v4219 = v4217 + v4218;
+    let v4175 = v4133 + v4142;
+    let v4176 = v4175 + v3378;
+    let v4177 = v4176 + v3559;
+    let v4178 = v4177 + v3740;
+    let v4179 = v4178 + v3920;
+    let v4180 = v4179 + v2865;
+    let v4181 = v4180 + v2866;
+    let v4182 = 0.4318 * v4181;
+    let v4183 = v4036 - v4182;
+    let v4184 = v7 * v4183;
+    let v4185 = v4037 + v4181;
+    let v4186 = 0.0203 * v4185;
+    let v4187 = v2875 + v4186;
+    let v4188 = v6 * v4187;
+    let v4189 = v4184 - v4188;
+    let v4190 = v0 * v4189;
+    let v4191 = v4029 + v4190;
+    let v4192 = v6 * v4183;
+    let v4193 = v4042 + v4192;
+    let v4194 = v7 * v4187;
+    let v4195 = v4193 + v4194;
+    let v4196 = v4043 + v4185;
+    let v4197 = 0.4318 * v4196;
+    let v4198 = v4195 + v4197;
+    let v4199 = v1 * v4198;
+    let v4200 = v4191 + v4199;
+    let v4201 = v4134 + v4145;
+    let v4202 = v4201 + v3413;
+    let v4203 = v4202 + v3594;
+    let v4204 = v4203 + v3775;
+    let v4205 = v4204 + v3955;
+    let v4206 = v4205 + v2896;
+    let v4207 = v4206 + v2897;
+    let v4208 = v4046 + v4207;
+    let v4209 = 0.15005 * v4208;
+    let v4210 = v4200 + v4209;
+    let v4211 = v3 * v4210;
+    let v4212 = v2781 + v4211;
+    let v4213 = 0.15005 * v4185;
+    let v4214 = v4051 - v4213;
+    let v4215 = 0.4318 * v4207;
+    let v4216 = v4056 - v4215;
+    let v4217 = v7 * v4216;
+    let v4218 = 0.0203 * v4208;
+    let v4219 = v2904 + v4218;
     let v4220 = v6 * v4219;
-    let v4221 = v4207 - v4220;
-    let v4222 = v2713 * v4221;
-    let v4223 = v4157 - f_t[0];
-    let v4224 = params[151] * v4223;
-    let v4225 = -v4224;
-    let v4226 = v4193 - f_t[1];
-    let v4227 = params[151] * v4226;
-    let v4228 = -v4227;
-    let v4229 = v4222 - f_t[2];
-    let v4230 = params[151] * v4229;
-    let v4231 = -v4230;
-    let v4232 = v4072 + v2610;
-    let v4233 = v2649 * v4232;
-    let v4234 = v4233 + v2646;
-    let v4235 = v2704 * v4234;
-    let v4236 = v4235 + v2695;
-    let v4237 = v2542 * v4236;
-    let v4238 = v4005 + v4237;
-    let v4239 = v503 * v4238;
-    let v4240 = v4239 + v3040;
-    let v4241 = v547 * v4240;
-    let v4242 = v4241 + v3041;
-    let v4243 = v539 * v4242;
-    let v4244 = v3039 + v4243;
-    let v4245 = v533 * v4244;
-    let v4246 = v3038 + v4245;
-    let v4247 = v527 * v4246;
-    let v4248 = v3037 + v4247;
-    let v4249 = v521 * v4248;
-    let v4250 = v3036 + v4249;
-    let v4251 = v515 * v4250;
-    let v4252 = v3035 + v4251;
-    let v4253 = v545 * v4252;
-    let v4254 = v4253 - v3042;
-    let v4255 = v508 * v4254;
-    let v4256 = v504 * v4255;
-    let v4257 = v3034 + v4256;
-    let v4258 = v505 * v4255;
-    let v4259 = v4258 - v3034;
-    let v4260 = v4257 - v4259;
-    let v4261 = v549 * v4236;
-    let v4262 = v4261 + v3044;
-    let v4263 = v472 * v4262;
-    let v4264 = v3043 + v4263;
-    let v4265 = v2541 * v4262;
-    let v4266 = v4006 + v4265;
-    let v4267 = v471 * v4266;
-    let v4268 = v3048 + v4267;
-    let v4269 = v441 * v4268;
-    let v4270 = v3047 + v4269;
-    let v4271 = v385 * v4270;
-    let v4272 = v3046 + v4271;
-    let v4273 = v552 * v4272;
-    let v4274 = v4273 - v3049;
-    let v4275 = v383 * v4274;
-    let v4276 = v550 * v4275;
-    let v4277 = v3045 + v4276;
-    let v4278 = v366 * v4277;
-    let v4279 = v553 * v4275;
-    let v4280 = v3050 + v4279;
-    let v4281 = v354 * v4280;
-    let v4282 = v4278 + v4281;
-    let v4283 = v554 * v4275;
-    let v4284 = v3051 + v4283;
-    let v4285 = v340 * v4284;
-    let v4286 = v4282 + v4285;
-    let v4287 = v2540 * v4264;
-    let v4288 = v3380 + v4287;
-    let v4289 = v2202 * v4288;
-    let v4290 = v3561 + v4289;
-    let v4291 = v411 * v4270;
-    let v4292 = v3053 + v4291;
-    let v4293 = v557 * v4292;
-    let v4294 = v4293 - v3054;
-    let v4295 = v383 * v4294;
-    let v4296 = v555 * v4295;
-    let v4297 = v3052 + v4296;
-    let v4298 = v366 * v4297;
-    let v4299 = v558 * v4295;
-    let v4300 = v3055 + v4299;
-    let v4301 = v354 * v4300;
-    let v4302 = v4298 + v4301;
-    let v4303 = v559 * v4295;
-    let v4304 = v3056 + v4303;
-    let v4305 = v340 * v4304;
-    let v4306 = v4302 + v4305;
-    let v4307 = v540 * v4240;
-    let v4308 = v4307 + v3058;
-    let v4309 = v305 * v4308;
-    let v4310 = v4309 - v3059;
-    let v4311 = params[145] * v4310;
-    let v4312 = 0.5 * v4311;
-    let v4313 = v560 * v4312;
-    let v4314 = v3057 + v4313;
-    let v4315 = v216 * v4314;
-    let v4316 = v4315 - v3060;
-    let v4317 = v561 * v4312;
-    let v4318 = v3062 + v4317;
-    let v4319 = v215 * v4318;
-    let v4320 = v3061 + v4319;
-    let v4321 = v4316 - v4320;
-    let v4322 = v220 * v4321;
-    let v4323 = v4322 - v3063;
-    let v4324 = v562 * v4312;
-    let v4325 = v3066 + v4324;
-    let v4326 = v217 * v4325;
-    let v4327 = v3065 + v4326;
-    let v4328 = v215 * v4314;
-    let v4329 = v3067 + v4328;
-    let v4330 = v216 * v4318;
-    let v4331 = v4330 - v3068;
-    let v4332 = v4329 + v4331;
-    let v4333 = v218 * v4332;
-    let v4334 = v4333 - v3069;
-    let v4335 = v4327 + v4334;
-    let v4336 = v219 * v4335;
-    let v4337 = v3064 + v4336;
-    let v4338 = v4111 * v668;
-    let v4339 = v563 * v4312;
-    let v4340 = v3070 + v4339;
-    let v4341 = v218 * v4340;
-    let v4342 = v4341 - v3071;
-    let v4343 = v442 * v4266;
-    let v4344 = v3073 + v4343;
-    let v4345 = v566 * v4344;
-    let v4346 = v4345 - v3074;
-    let v4347 = v383 * v4346;
-    let v4348 = v564 * v4347;
-    let v4349 = v3072 + v4348;
-    let v4350 = v368 * v4349;
-    let v4351 = v567 * v4347;
-    let v4352 = v3075 + v4351;
-    let v4353 = v356 * v4352;
-    let v4354 = v4350 + v4353;
-    let v4355 = v568 * v4347;
-    let v4356 = v3076 + v4355;
-    let v4357 = v343 * v4356;
-    let v4358 = v4354 + v4357;
-    let v4359 = v412 * v4268;
-    let v4360 = v3078 + v4359;
-    let v4361 = v571 * v4360;
-    let v4362 = v4361 - v3079;
-    let v4363 = v383 * v4362;
-    let v4364 = v569 * v4363;
-    let v4365 = v3077 + v4364;
-    let v4366 = v368 * v4365;
-    let v4367 = v572 * v4363;
-    let v4368 = v3080 + v4367;
-    let v4369 = v356 * v4368;
-    let v4370 = v4366 + v4369;
-    let v4371 = v573 * v4363;
-    let v4372 = v3081 + v4371;
-    let v4373 = v343 * v4372;
-    let v4374 = v4370 + v4373;
-    let v4375 = v574 * v4312;
-    let v4376 = v3083 + v4375;
-    let v4377 = v216 * v4376;
-    let v4378 = v4377 - v3084;
-    let v4379 = v575 * v4312;
-    let v4380 = v3086 + v4379;
-    let v4381 = v215 * v4380;
-    let v4382 = v3085 + v4381;
-    let v4383 = v4378 - v4382;
-    let v4384 = v217 * v4383;
-    let v4385 = v3082 + v4384;
-    let v4386 = params[146] * v4310;
-    let v4387 = v587 * v4386;
-    let v4388 = v3118 + v4387;
-    let v4389 = v546 * v4308;
-    let v4390 = v4389 + v3120;
-    let v4391 = v588 * v4390;
-    let v4392 = v3119 + v4391;
-    let v4393 = v302 * v4392;
-    let v4394 = v4388 + v4393;
-    let v4395 = v586 * v4394;
-    let v4396 = v3117 + v4395;
-    let v4397 = v589 * v4310;
-    let v4398 = v3121 + v4397;
-    let v4399 = v4105 * v681;
-    let v4400 = v4109 * v685;
-    let v4401 = v217 * v4340;
-    let v4402 = v3122 + v4401;
-    let v4403 = v218 * v4383;
-    let v4404 = v4403 - v3123;
-    let v4405 = v4402 + v4404;
-    let v4406 = v220 * v4405;
-    let v4407 = v4406 - v3124;
-    let v4408 = v216 * v4380;
-    let v4409 = v4408 - v3126;
-    let v4410 = v215 * v4376;
-    let v4411 = v3127 + v4410;
-    let v4412 = v4409 + v4411;
-    let v4413 = v219 * v4412;
-    let v4414 = v3125 + v4413;
-    let v4415 = v4407 - v4414;
-    let v4416 = v368 * v4277;
-    let v4417 = v356 * v4280;
-    let v4418 = v4416 + v4417;
-    let v4419 = v343 * v4284;
-    let v4420 = v4418 + v4419;
-    let v4421 = v368 * v4297;
-    let v4422 = v356 * v4300;
-    let v4423 = v4421 + v4422;
-    let v4424 = v343 * v4304;
-    let v4425 = v4423 + v4424;
-    let v4426 = v4105 * v685;
-    let v4427 = v4109 * v681;
-    let v4428 = v4120 * v651;
-    let v4429 = v366 * v4349;
-    let v4430 = v354 * v4352;
-    let v4431 = v4429 + v4430;
-    let v4432 = v340 * v4356;
-    let v4433 = v4431 + v4432;
-    let v4434 = v366 * v4365;
-    let v4435 = v354 * v4368;
-    let v4436 = v4434 + v4435;
-    let v4437 = v340 * v4372;
-    let v4438 = v4436 + v4437;
-    let v4439 = v594 * v4394;
-    let v4440 = v3132 + v4439;
-    let v4441 = v595 * v4310;
-    let v4442 = v3133 + v4441;
-    let v4443 = v4132 * v653;
-    let v4444 = v4154 * v649;
-    let v4445 = v220 * v4412;
-    let v4446 = v4445 - v3134;
-    let v4447 = v219 * v4405;
-    let v4448 = v3135 + v4447;
-    let v4449 = v4143 * v668;
-    let v4450 = v218 * v4325;
-    let v4451 = v4450 - v3136;
-    let v4452 = v217 * v4332;
-    let v4453 = v3137 + v4452;
-    let v4454 = v4138 * v681;
-    let v4455 = v4141 * v685;
-    let v4456 = v219 * v4321;
-    let v4457 = v3138 + v4456;
-    let v4458 = v220 * v4335;
-    let v4459 = v4458 - v3139;
-    let v4460 = v4457 + v4459;
-    let v4461 = v4138 * v685;
-    let v4462 = v4141 * v681;
-    let v4463 = v4152 * v651;
-    let v4464 = v1167 + v4310;
-    let v4465 = v3141 * v4464;
-    let v4466 = v4465 / v2710;
-    let v4467 = v3142 * v4464;
-    let v4468 = v4466 + v4467;
-    let v4469 = v4156 * v4468;
-    let v4470 = v510 * v4250;
-    let v4471 = v3144 + v4470;
-    let v4472 = v597 * v4471;
-    let v4473 = v4472 - v3145;
-    let v4474 = v508 * v4473;
-    let v4475 = v511 * v4474;
-    let v4476 = v3143 + v4475;
-    let v4477 = v512 * v4474;
-    let v4478 = v4477 - v3143;
-    let v4479 = v4476 - v4478;
-    let v4480 = v371 * v4277;
-    let v4481 = v359 * v4280;
-    let v4482 = v4480 + v4481;
-    let v4483 = v347 * v4284;
-    let v4484 = v4482 + v4483;
-    let v4485 = v548 * v4238;
-    let v4486 = v4485 + v3149;
-    let v4487 = v489 * v4486;
-    let v4488 = v3148 + v4487;
-    let v4489 = v600 * v4488;
-    let v4490 = v4489 - v3150;
-    let v4491 = v500 * v4490;
-    let v4492 = v598 * v4491;
-    let v4493 = v3147 + v4492;
-    let v4494 = v483 * v4493;
-    let v4495 = v3146 + v4494;
-    let v4496 = v371 * v4297;
-    let v4497 = v359 * v4300;
-    let v4498 = v4496 + v4497;
-    let v4499 = v347 * v4304;
+    let v4221 = v4217 - v4220;
+    let v4222 = v0 * v4221;
+    let v4223 = v4214 + v4222;
+    let v4224 = v6 * v4216;
+    let v4225 = v4059 + v4224;
+    let v4226 = v7 * v4219;
+    let v4227 = v4225 + v4226;
+    let v4228 = v4060 + v4208;
+    let v4229 = 0.4318 * v4228;
+    let v4230 = v4227 + v4229;
+    let v4231 = v1 * v4230;
+    let v4232 = v4223 + v4231;
+    let v4233 = v2 * v4232;
+    let v4234 = v4212 - v4233;
+    let v4235 = v2767 * v4234;
+    let v4236 = v4135 + v4148;
+    let v4237 = v4236 + v3448;
+    let v4238 = v4237 + v3629;
+    let v4239 = v4238 + v3810;
+    let v4240 = v4239 + v3990;
+    let v4241 = v4240 + v2948;
+    let v4242 = v4241 + v2949;
+    let v4243 = 0.4318 * v4242;
+    let v4244 = v4073 + v4243;
+    let v4245 = v6 * v4244;
+    let v4246 = v4066 - v4245;
+    let v4247 = v4074 + v4242;
+    let v4248 = 0.0203 * v4247;
+    let v4249 = v2958 + v4248;
+    let v4250 = v7 * v4249;
+    let v4251 = v4246 + v4250;
+    let v4252 = v4075 + v4247;
+    let v4253 = 0.4318 * v4252;
+    let v4254 = v4251 + v4253;
+    let v4255 = v2 * v4189;
+    let v4256 = v4254 + v4255;
+    let v4257 = v3 * v4221;
+    let v4258 = v4256 + v4257;
+    let v4259 = v1 * v4258;
+    let v4260 = v2913 + v4259;
+    let v4261 = v7 * v4244;
+    let v4262 = v4261 - v2961;
+    let v4263 = v6 * v4249;
+    let v4264 = v4262 + v4263;
+    let v4265 = v2 * v4198;
+    let v4266 = v4264 + v4265;
+    let v4267 = v3 * v4230;
+    let v4268 = v4266 + v4267;
+    let v4269 = v0 * v4268;
+    let v4270 = v4260 - v4269;
+    let v4271 = v2767 * v4270;
+    let v4272 = v0 * v4244;
+    let v4273 = v2982 - v4272;
+    let v4274 = v1 * v4249;
+    let v4275 = v4273 + v4274;
+    let v4276 = v23 * v4183;
+    let v4277 = v4275 + v4276;
+    let v4278 = v26 * v4187;
+    let v4279 = v4277 - v4278;
+    let v4280 = v4 * v4216;
+    let v4281 = v4279 + v4280;
+    let v4282 = v9 * v4219;
+    let v4283 = v4281 - v4282;
+    let v4284 = v7 * v4283;
+    let v4285 = v2970 + v4284;
+    let v4286 = v1 * v4244;
+    let v4287 = v2987 + v4286;
+    let v4288 = v0 * v4249;
+    let v4289 = v4287 + v4288;
+    let v4290 = v26 * v4183;
+    let v4291 = v4289 + v4290;
+    let v4292 = v23 * v4187;
+    let v4293 = v4291 + v4292;
+    let v4294 = v9 * v4216;
+    let v4295 = v4293 + v4294;
+    let v4296 = v4 * v4219;
+    let v4297 = v4295 + v4296;
+    let v4298 = v6 * v4297;
+    let v4299 = v4285 - v4298;
+    let v4300 = v2767 * v4299;
+    let v4301 = v4235 - f_t[0];
+    let v4302 = params[169] * v4301;
+    let v4303 = -v4302;
+    let v4304 = v4271 - f_t[1];
+    let v4305 = params[169] * v4304;
+    let v4306 = -v4305;
+    let v4307 = v4300 - f_t[2];
+    let v4308 = params[169] * v4307;
+    let v4309 = -v4308;
+    let v4310 = v4150 + v2664;
+    let v4311 = v2703 * v4310;
+    let v4312 = v4311 + v2700;
+    let v4313 = v2758 * v4312;
+    let v4314 = v4313 + v2749;
+    let v4315 = v2596 * v4314;
+    let v4316 = v4083 + v4315;
+    let v4317 = v527 * v4316;
+    let v4318 = v4317 + v3112;
+    let v4319 = v571 * v4318;
+    let v4320 = v4319 + v3113;
+    let v4321 = v563 * v4320;
+    let v4322 = v3111 + v4321;
+    let v4323 = v557 * v4322;
+    let v4324 = v3110 + v4323;
+    let v4325 = v551 * v4324;
+    let v4326 = v3109 + v4325;
+    let v4327 = v545 * v4326;
+    let v4328 = v3108 + v4327;
+    let v4329 = v539 * v4328;
+    let v4330 = v3107 + v4329;
+    let v4331 = v569 * v4330;
+    let v4332 = v4331 - v3114;
+    let v4333 = v532 * v4332;
+    let v4334 = v528 * v4333;
+    let v4335 = v3106 + v4334;
+    let v4336 = v529 * v4333;
+    let v4337 = v4336 - v3106;
+    let v4338 = v4335 - v4337;
+    let v4339 = v564 * v4318;
+    let v4340 = v4339 + v3116;
+    let v4341 = v329 * v4340;
+    let v4342 = v4341 - v3117;
+    let v4343 = params[159] * v4342;
+    let v4344 = v572 * v4343;
+    let v4345 = v3115 + v4344;
+    let v4346 = v4338 + v4345;
+    let v4347 = v574 * v4314;
+    let v4348 = v4347 + v3119;
+    let v4349 = v496 * v4348;
+    let v4350 = v3118 + v4349;
+    let v4351 = v2595 * v4348;
+    let v4352 = v4084 + v4351;
+    let v4353 = v495 * v4352;
+    let v4354 = v3123 + v4353;
+    let v4355 = v465 * v4354;
+    let v4356 = v3122 + v4355;
+    let v4357 = v409 * v4356;
+    let v4358 = v3121 + v4357;
+    let v4359 = v577 * v4358;
+    let v4360 = v4359 - v3124;
+    let v4361 = v407 * v4360;
+    let v4362 = v575 * v4361;
+    let v4363 = v3120 + v4362;
+    let v4364 = v390 * v4363;
+    let v4365 = v578 * v4361;
+    let v4366 = v3125 + v4365;
+    let v4367 = v378 * v4366;
+    let v4368 = v4364 + v4367;
+    let v4369 = v579 * v4361;
+    let v4370 = v3126 + v4369;
+    let v4371 = v364 * v4370;
+    let v4372 = v4368 + v4371;
+    let v4373 = v2594 * v4350;
+    let v4374 = v3458 + v4373;
+    let v4375 = v2256 * v4374;
+    let v4376 = v3639 + v4375;
+    let v4377 = v435 * v4356;
+    let v4378 = v3128 + v4377;
+    let v4379 = v582 * v4378;
+    let v4380 = v4379 - v3129;
+    let v4381 = v407 * v4380;
+    let v4382 = v580 * v4381;
+    let v4383 = v3127 + v4382;
+    let v4384 = v390 * v4383;
+    let v4385 = v583 * v4381;
+    let v4386 = v3130 + v4385;
+    let v4387 = v378 * v4386;
+    let v4388 = v4384 + v4387;
+    let v4389 = v584 * v4381;
+    let v4390 = v3131 + v4389;
+    let v4391 = v364 * v4390;
+    let v4392 = v4388 + v4391;
+    let v4393 = params[145] * v4342;
+    let v4394 = 0.5 * v4393;
+    let v4395 = v585 * v4394;
+    let v4396 = v3132 + v4395;
+    let v4397 = v216 * v4396;
+    let v4398 = v4397 - v3133;
+    let v4399 = v586 * v4394;
+    let v4400 = v3135 + v4399;
+    let v4401 = v215 * v4400;
+    let v4402 = v3134 + v4401;
+    let v4403 = v4398 - v4402;
+    let v4404 = v220 * v4403;
+    let v4405 = v4404 - v3136;
+    let v4406 = v587 * v4394;
+    let v4407 = v3139 + v4406;
+    let v4408 = v217 * v4407;
+    let v4409 = v3138 + v4408;
+    let v4410 = v215 * v4396;
+    let v4411 = v3140 + v4410;
+    let v4412 = v216 * v4400;
+    let v4413 = v4412 - v3141;
+    let v4414 = v4411 + v4413;
+    let v4415 = v218 * v4414;
+    let v4416 = v4415 - v3142;
+    let v4417 = v4409 + v4416;
+    let v4418 = v219 * v4417;
+    let v4419 = v3137 + v4418;
+    let v4420 = v4189 * v698;
+    let v4421 = v588 * v4394;
+    let v4422 = v3143 + v4421;
+    let v4423 = v218 * v4422;
+    let v4424 = v4423 - v3144;
+    let v4425 = v466 * v4352;
+    let v4426 = v3146 + v4425;
+    let v4427 = v591 * v4426;
+    let v4428 = v4427 - v3147;
+    let v4429 = v407 * v4428;
+    let v4430 = v589 * v4429;
+    let v4431 = v3145 + v4430;
+    let v4432 = v392 * v4431;
+    let v4433 = v592 * v4429;
+    let v4434 = v3148 + v4433;
+    let v4435 = v380 * v4434;
+    let v4436 = v4432 + v4435;
+    let v4437 = v593 * v4429;
+    let v4438 = v3149 + v4437;
+    let v4439 = v367 * v4438;
+    let v4440 = v4436 + v4439;
+    let v4441 = v436 * v4354;
+    let v4442 = v3151 + v4441;
+    let v4443 = v596 * v4442;
+    let v4444 = v4443 - v3152;
+    let v4445 = v407 * v4444;
+    let v4446 = v594 * v4445;
+    let v4447 = v3150 + v4446;
+    let v4448 = v392 * v4447;
+    let v4449 = v597 * v4445;
+    let v4450 = v3153 + v4449;
+    let v4451 = v380 * v4450;
+    let v4452 = v4448 + v4451;
+    let v4453 = v598 * v4445;
+    let v4454 = v3154 + v4453;
+    let v4455 = v367 * v4454;
+    let v4456 = v4452 + v4455;
+    let v4457 = v599 * v4394;
+    let v4458 = v3156 + v4457;
+    let v4459 = v216 * v4458;
+    let v4460 = v4459 - v3157;
+    let v4461 = v600 * v4394;
+    let v4462 = v3159 + v4461;
+    let v4463 = v215 * v4462;
+    let v4464 = v3158 + v4463;
+    let v4465 = v4460 - v4464;
+    let v4466 = v217 * v4465;
+    let v4467 = v3155 + v4466;
+    let v4468 = params[146] * v4342;
+    let v4469 = v612 * v4468;
+    let v4470 = v3191 + v4469;
+    let v4471 = v570 * v4340;
+    let v4472 = v4471 + v3193;
+    let v4473 = v613 * v4472;
+    let v4474 = v3192 + v4473;
+    let v4475 = v326 * v4474;
+    let v4476 = v4470 + v4475;
+    let v4477 = v611 * v4476;
+    let v4478 = v3190 + v4477;
+    let v4479 = v614 * v4342;
+    let v4480 = v3194 + v4479;
+    let v4481 = v4183 * v711;
+    let v4482 = v4187 * v715;
+    let v4483 = v217 * v4422;
+    let v4484 = v3195 + v4483;
+    let v4485 = v218 * v4465;
+    let v4486 = v4485 - v3196;
+    let v4487 = v4484 + v4486;
+    let v4488 = v220 * v4487;
+    let v4489 = v4488 - v3197;
+    let v4490 = v216 * v4462;
+    let v4491 = v4490 - v3199;
+    let v4492 = v215 * v4458;
+    let v4493 = v3200 + v4492;
+    let v4494 = v4491 + v4493;
+    let v4495 = v219 * v4494;
+    let v4496 = v3198 + v4495;
+    let v4497 = v4489 - v4496;
+    let v4498 = v392 * v4363;
+    let v4499 = v380 * v4366;
     let v4500 = v4498 + v4499;
-    let v4501 = v4166 * v685;
-    let v4502 = v371 * v4349;
-    let v4503 = v359 * v4352;
-    let v4504 = v4502 + v4503;
-    let v4505 = v347 * v4356;
-    let v4506 = v4504 + v4505;
-    let v4507 = v371 * v4365;
-    let v4508 = v359 * v4368;
-    let v4509 = v4507 + v4508;
-    let v4510 = v347 * v4372;
-    let v4511 = v4509 + v4510;
-    let v4512 = v601 * v4312;
-    let v4513 = v3151 + v4512;
-    let v4514 = v218 * v4513;
-    let v4515 = v4514 - v3152;
-    let v4516 = v602 * v4312;
-    let v4517 = v3155 + v4516;
-    let v4518 = v215 * v4517;
-    let v4519 = v3154 + v4518;
-    let v4520 = v603 * v4312;
-    let v4521 = v3156 + v4520;
-    let v4522 = v216 * v4521;
-    let v4523 = v4522 - v3157;
-    let v4524 = v4519 + v4523;
-    let v4525 = v217 * v4524;
-    let v4526 = v3153 + v4525;
-    let v4527 = v608 * v4394;
-    let v4528 = v3162 + v4527;
-    let v4529 = v609 * v4310;
-    let v4530 = v3163 + v4529;
-    let v4531 = v216 * v4517;
-    let v4532 = v4531 - v3165;
-    let v4533 = v215 * v4521;
-    let v4534 = v3166 + v4533;
-    let v4535 = v4532 - v4534;
-    let v4536 = v219 * v4535;
-    let v4537 = v3164 + v4536;
-    let v4538 = v218 * v4524;
-    let v4539 = v4538 - v3167;
-    let v4540 = v217 * v4513;
-    let v4541 = v3168 + v4540;
-    let v4542 = v4539 - v4541;
-    let v4543 = v220 * v4542;
-    let v4544 = v4543 - v3169;
-    let v4545 = v4537 + v4544;
-    let v4546 = v4171 * v681;
-    let v4547 = v4111 * v649;
-    let v4548 = v4143 * v653;
-    let v4549 = v4180 * v651;
-    let v4550 = v4190 * v668;
-    let v4551 = v4166 * v681;
-    let v4552 = v493 * v4493;
-    let v4553 = v3170 + v4552;
-    let v4554 = 0.4318 * v4493;
-    let v4555 = v4553 + v4554;
-    let v4556 = v4171 * v685;
-    let v4557 = v4120 * v649;
-    let v4558 = v4152 * v653;
-    let v4559 = v4192 * v4468;
-    let v4560 = v516 * v4248;
-    let v4561 = v3172 + v4560;
-    let v4562 = v611 * v4561;
-    let v4563 = v4562 - v3173;
-    let v4564 = v508 * v4563;
-    let v4565 = v517 * v4564;
-    let v4566 = v3171 + v4565;
-    let v4567 = v518 * v4564;
-    let v4568 = v4567 - v3171;
-    let v4569 = v4566 - v4568;
-    let v4570 = v0 * v4493;
-    let v4571 = v3174 + v4570;
-    let v4572 = 0.0203 * v4571;
-    let v4573 = v1 * v4493;
-    let v4574 = v4573 - v3175;
-    let v4575 = (-0.4318) * v4574;
-    let v4576 = v4572 - v4575;
-    let v4577 = v502 * v4486;
-    let v4578 = v3178 + v4577;
-    let v4579 = v480 * v4578;
-    let v4580 = v3177 + v4579;
-    let v4581 = v614 * v4580;
-    let v4582 = v4581 - v3179;
-    let v4583 = v486 * v4582;
-    let v4584 = v612 * v4583;
-    let v4585 = v3176 + v4584;
-    let v4586 = 0.0203 * v4585;
-    let v4587 = v4576 - v4586;
-    let v4588 = v4166 * v668;
-    let v4589 = v4171 * v651;
-    let v4590 = v4105 * v662;
-    let v4591 = v4109 * v711;
-    let v4592 = v4138 * v655;
-    let v4593 = v4141 * v689;
-    let v4594 = v4205 * v681;
-    let v4595 = v4219 * v685;
-    let v4596 = 0.4318 * v4571;
-    let v4597 = 0.0203 * v4574;
-    let v4598 = v4596 - v4597;
-    let v4599 = 0.4318 * v4585;
-    let v4600 = v4598 - v4599;
-    let v4601 = v4166 * v651;
-    let v4602 = v4171 * v668;
-    let v4603 = v4105 * v711;
-    let v4604 = v4109 * v662;
-    let v4605 = v4138 * v689;
-    let v4606 = v4141 * v655;
-    let v4607 = v4221 * v4468;
-    let v4608 = v522 * v4246;
-    let v4609 = v3181 + v4608;
-    let v4610 = v616 * v4609;
-    let v4611 = v4610 - v3182;
-    let v4612 = v508 * v4611;
-    let v4613 = v523 * v4612;
-    let v4614 = v3180 + v4613;
-    let v4615 = v524 * v4612;
-    let v4616 = v4615 - v3180;
-    let v4617 = v4614 - v4616;
-    let v4618 = v45 * v4535;
-    let v4619 = v3183 + v4618;
-    let v4620 = v28 * v4412;
-    let v4621 = v3184 + v4620;
-    let v4622 = v4619 - v4621;
-    let v4623 = v3 * v4405;
-    let v4624 = v4623 - v3185;
-    let v4625 = v4622 + v4624;
-    let v4626 = v11 * v4321;
-    let v4627 = v4626 - v3186;
-    let v4628 = v4625 + v4627;
-    let v4629 = v2 * v4335;
-    let v4630 = v3187 + v4629;
-    let v4631 = v4628 - v4630;
-    let v4632 = v220 * v4631;
-    let v4633 = v4632 - v3188;
-    let v4634 = v4617 + v4633;
-    let v4635 = v45 * v4542;
-    let v4636 = v3190 + v4635;
-    let v4637 = v3 * v4412;
-    let v4638 = v4637 - v3191;
-    let v4639 = v4636 + v4638;
-    let v4640 = v28 * v4405;
-    let v4641 = v3192 + v4640;
-    let v4642 = v4639 + v4641;
-    let v4643 = v2 * v4321;
-    let v4644 = v3193 + v4643;
-    let v4645 = v4642 + v4644;
-    let v4646 = v11 * v4335;
-    let v4647 = v4646 - v3194;
-    let v4648 = v4645 + v4647;
-    let v4649 = v219 * v4648;
-    let v4650 = v3189 + v4649;
-    let v4651 = v4634 - v4650;
-    let v4652 = v2713 * v4651;
-    let v4653 = v2952 * v4468;
-    let v4654 = v4652 - v4653;
-    let v4655 = params[151] * v4654;
-    let v4656 = -v4655;
-    let v4657 = v528 * v4244;
-    let v4658 = v3196 + v4657;
-    let v4659 = v618 * v4658;
-    let v4660 = v4659 - v3197;
-    let v4661 = v508 * v4660;
-    let v4662 = v529 * v4661;
-    let v4663 = v3195 + v4662;
-    let v4664 = v530 * v4661;
-    let v4665 = v4664 - v3195;
-    let v4666 = v4663 - v4665;
-    let v4667 = v237 * v4340;
-    let v4668 = v3198 + v4667;
-    let v4669 = v250 * v4513;
-    let v4670 = v3199 + v4669;
-    let v4671 = v4668 - v4670;
-    let v4672 = v223 * v4325;
-    let v4673 = v4672 - v3200;
-    let v4674 = v4671 + v4673;
-    let v4675 = v50 * v4524;
-    let v4676 = v4675 - v3201;
-    let v4677 = v4674 + v4676;
-    let v4678 = v35 * v4383;
-    let v4679 = v3202 + v4678;
-    let v4680 = v4677 - v4679;
-    let v4681 = v18 * v4332;
-    let v4682 = v3203 + v4681;
-    let v4683 = v4680 - v4682;
-    let v4684 = v218 * v4683;
-    let v4685 = v4684 - v3204;
-    let v4686 = v4666 + v4685;
-    let v4687 = v50 * v4513;
-    let v4688 = v4687 - v3206;
-    let v4689 = v488 * v4578;
-    let v4690 = v3208 + v4689;
-    let v4691 = v621 * v4690;
-    let v4692 = v4691 - v3209;
-    let v4693 = v478 * v4692;
-    let v4694 = v619 * v4693;
-    let v4695 = v3207 + v4694;
-    let v4696 = v4688 + v4695;
-    let v4697 = v35 * v4340;
-    let v4698 = v3210 + v4697;
-    let v4699 = v4696 + v4698;
-    let v4700 = v18 * v4325;
-    let v4701 = v3211 + v4700;
-    let v4702 = v4699 + v4701;
-    let v4703 = v250 * v4524;
-    let v4704 = v3212 + v4703;
-    let v4705 = v4702 + v4704;
-    let v4706 = v237 * v4383;
-    let v4707 = v3213 + v4706;
-    let v4708 = v4705 + v4707;
-    let v4709 = v223 * v4332;
-    let v4710 = v4709 - v3214;
-    let v4711 = v4708 + v4710;
-    let v4712 = v217 * v4711;
-    let v4713 = v3205 + v4712;
-    let v4714 = v4686 - v4713;
-    let v4715 = v2713 * v4714;
-    let v4716 = v2990 * v4468;
-    let v4717 = v4715 - v4716;
-    let v4718 = params[151] * v4717;
-    let v4719 = -v4718;
-    let v4720 = v534 * v4242;
-    let v4721 = v3216 + v4720;
-    let v4722 = v623 * v4721;
-    let v4723 = v4722 - v3217;
-    let v4724 = v508 * v4723;
-    let v4725 = v535 * v4724;
-    let v4726 = v3215 + v4725;
-    let v4727 = v536 * v4724;
-    let v4728 = v4727 - v3215;
-    let v4729 = v4726 - v4728;
-    let v4730 = v253 * v4517;
-    let v4731 = v3218 + v4730;
-    let v4732 = v240 * v4380;
-    let v4733 = v3219 + v4732;
-    let v4734 = v4731 - v4733;
-    let v4735 = v226 * v4314;
-    let v4736 = v4735 - v3220;
-    let v4737 = v4734 + v4736;
-    let v4738 = v255 * v4521;
-    let v4739 = v3221 + v4738;
-    let v4740 = v4737 - v4739;
-    let v4741 = v244 * v4376;
-    let v4742 = v4741 - v3222;
-    let v4743 = v4740 + v4742;
-    let v4744 = v230 * v4318;
-    let v4745 = v3223 + v4744;
-    let v4746 = v4743 - v4745;
-    let v4747 = v216 * v4746;
-    let v4748 = v4747 - v3224;
-    let v4749 = v4729 + v4748;
-    let v4750 = v255 * v4517;
-    let v4751 = v3226 + v4750;
-    let v4752 = v244 * v4380;
-    let v4753 = v4752 - v3227;
-    let v4754 = v4751 + v4753;
-    let v4755 = v230 * v4314;
-    let v4756 = v3228 + v4755;
-    let v4757 = v4754 + v4756;
-    let v4758 = v253 * v4521;
-    let v4759 = v3229 + v4758;
-    let v4760 = v4757 + v4759;
-    let v4761 = v240 * v4376;
-    let v4762 = v3230 + v4761;
-    let v4763 = v4760 + v4762;
-    let v4764 = v226 * v4318;
-    let v4765 = v4764 - v3231;
-    let v4766 = v4763 + v4765;
-    let v4767 = v215 * v4766;
-    let v4768 = v3225 + v4767;
-    let v4769 = v4749 - v4768;
-    let v4770 = v2713 * v4769;
-    let v4771 = v3023 * v4468;
-    let v4772 = v4770 - v4771;
-    let v4773 = params[151] * v4772;
-    let v4774 = -v4773;
+    let v4501 = v367 * v4370;
+    let v4502 = v4500 + v4501;
+    let v4503 = v392 * v4383;
+    let v4504 = v380 * v4386;
+    let v4505 = v4503 + v4504;
+    let v4506 = v367 * v4390;
+    let v4507 = v4505 + v4506;
+    let v4508 = v4183 * v715;
+    let v4509 = v4187 * v711;
+    let v4510 = v4198 * v681;
+    let v4511 = v390 * v4431;
+    let v4512 = v378 * v4434;
+    let v4513 = v4511 + v4512;
+    let v4514 = v364 * v4438;
+    let v4515 = v4513 + v4514;
+    let v4516 = v390 * v4447;
+    let v4517 = v378 * v4450;
+    let v4518 = v4516 + v4517;
+    let v4519 = v364 * v4454;
+    let v4520 = v4518 + v4519;
+    let v4521 = v619 * v4476;
+    let v4522 = v3205 + v4521;
+    let v4523 = v620 * v4342;
+    let v4524 = v3206 + v4523;
+    let v4525 = v4210 * v683;
+    let v4526 = v4232 * v679;
+    let v4527 = v220 * v4494;
+    let v4528 = v4527 - v3207;
+    let v4529 = v219 * v4487;
+    let v4530 = v3208 + v4529;
+    let v4531 = v4221 * v698;
+    let v4532 = v218 * v4407;
+    let v4533 = v4532 - v3209;
+    let v4534 = v217 * v4414;
+    let v4535 = v3210 + v4534;
+    let v4536 = v4216 * v711;
+    let v4537 = v4219 * v715;
+    let v4538 = v219 * v4403;
+    let v4539 = v3211 + v4538;
+    let v4540 = v220 * v4417;
+    let v4541 = v4540 - v3212;
+    let v4542 = v4539 + v4541;
+    let v4543 = v4216 * v715;
+    let v4544 = v4219 * v711;
+    let v4545 = v4230 * v681;
+    let v4546 = v1216 + v4342;
+    let v4547 = v3214 * v4546;
+    let v4548 = v4547 / v2764;
+    let v4549 = v3215 * v4546;
+    let v4550 = v4548 + v4549;
+    let v4551 = v4234 * v4550;
+    let v4552 = v534 * v4328;
+    let v4553 = v3217 + v4552;
+    let v4554 = v622 * v4553;
+    let v4555 = v4554 - v3218;
+    let v4556 = v532 * v4555;
+    let v4557 = v535 * v4556;
+    let v4558 = v3216 + v4557;
+    let v4559 = v536 * v4556;
+    let v4560 = v4559 - v3216;
+    let v4561 = v4558 - v4560;
+    let v4562 = params[160] * v4342;
+    let v4563 = v623 * v4562;
+    let v4564 = v3219 + v4563;
+    let v4565 = v4561 + v4564;
+    let v4566 = v395 * v4363;
+    let v4567 = v383 * v4366;
+    let v4568 = v4566 + v4567;
+    let v4569 = v371 * v4370;
+    let v4570 = v4568 + v4569;
+    let v4571 = v573 * v4316;
+    let v4572 = v4571 + v3223;
+    let v4573 = v513 * v4572;
+    let v4574 = v3222 + v4573;
+    let v4575 = v626 * v4574;
+    let v4576 = v4575 - v3224;
+    let v4577 = v524 * v4576;
+    let v4578 = v624 * v4577;
+    let v4579 = v3221 + v4578;
+    let v4580 = v507 * v4579;
+    let v4581 = v3220 + v4580;
+    let v4582 = v395 * v4383;
+    let v4583 = v383 * v4386;
+    let v4584 = v4582 + v4583;
+    let v4585 = v371 * v4390;
+    let v4586 = v4584 + v4585;
+    let v4587 = v4244 * v715;
+    let v4588 = v395 * v4431;
+    let v4589 = v383 * v4434;
+    let v4590 = v4588 + v4589;
+    let v4591 = v371 * v4438;
+    let v4592 = v4590 + v4591;
+    let v4593 = v395 * v4447;
+    let v4594 = v383 * v4450;
+    let v4595 = v4593 + v4594;
+    let v4596 = v371 * v4454;
+    let v4597 = v4595 + v4596;
+    let v4598 = v627 * v4394;
+    let v4599 = v3225 + v4598;
+    let v4600 = v218 * v4599;
+    let v4601 = v4600 - v3226;
+    let v4602 = v628 * v4394;
+    let v4603 = v3229 + v4602;
+    let v4604 = v215 * v4603;
+    let v4605 = v3228 + v4604;
+    let v4606 = v629 * v4394;
+    let v4607 = v3230 + v4606;
+    let v4608 = v216 * v4607;
+    let v4609 = v4608 - v3231;
+    let v4610 = v4605 + v4609;
+    let v4611 = v217 * v4610;
+    let v4612 = v3227 + v4611;
+    let v4613 = v634 * v4476;
+    let v4614 = v3236 + v4613;
+    let v4615 = v635 * v4342;
+    let v4616 = v3237 + v4615;
+    let v4617 = v216 * v4603;
+    let v4618 = v4617 - v3239;
+    let v4619 = v215 * v4607;
+    let v4620 = v3240 + v4619;
+    let v4621 = v4618 - v4620;
+    let v4622 = v219 * v4621;
+    let v4623 = v3238 + v4622;
+    let v4624 = v218 * v4610;
+    let v4625 = v4624 - v3241;
+    let v4626 = v217 * v4599;
+    let v4627 = v3242 + v4626;
+    let v4628 = v4625 - v4627;
+    let v4629 = v220 * v4628;
+    let v4630 = v4629 - v3243;
+    let v4631 = v4623 + v4630;
+    let v4632 = v4249 * v711;
+    let v4633 = v4189 * v679;
+    let v4634 = v4221 * v683;
+    let v4635 = v4258 * v681;
+    let v4636 = v4268 * v698;
+    let v4637 = v4244 * v711;
+    let v4638 = v517 * v4579;
+    let v4639 = v3244 + v4638;
+    let v4640 = 0.4318 * v4579;
+    let v4641 = v4639 + v4640;
+    let v4642 = v4249 * v715;
+    let v4643 = v4198 * v679;
+    let v4644 = v4230 * v683;
+    let v4645 = v4270 * v4550;
+    let v4646 = v540 * v4326;
+    let v4647 = v3246 + v4646;
+    let v4648 = v637 * v4647;
+    let v4649 = v4648 - v3247;
+    let v4650 = v532 * v4649;
+    let v4651 = v541 * v4650;
+    let v4652 = v3245 + v4651;
+    let v4653 = v542 * v4650;
+    let v4654 = v4653 - v3245;
+    let v4655 = v4652 - v4654;
+    let v4656 = params[161] * v4342;
+    let v4657 = v638 * v4656;
+    let v4658 = v3248 + v4657;
+    let v4659 = v4655 + v4658;
+    let v4660 = v0 * v4579;
+    let v4661 = v3249 + v4660;
+    let v4662 = 0.0203 * v4661;
+    let v4663 = v1 * v4579;
+    let v4664 = v4663 - v3250;
+    let v4665 = (-0.4318) * v4664;
+    let v4666 = v4662 - v4665;
+    let v4667 = v526 * v4572;
+    let v4668 = v3253 + v4667;
+    let v4669 = v504 * v4668;
+    let v4670 = v3252 + v4669;
+    let v4671 = v641 * v4670;
+    let v4672 = v4671 - v3254;
+    let v4673 = v510 * v4672;
+    let v4674 = v639 * v4673;
+    let v4675 = v3251 + v4674;
+    let v4676 = 0.0203 * v4675;
+    let v4677 = v4666 - v4676;
+    let v4678 = v4244 * v698;
+    let v4679 = v4249 * v681;
+    let v4680 = v4183 * v692;
+    let v4681 = v4187 * v741;
+    let v4682 = v4216 * v685;
+    let v4683 = v4219 * v719;
+    let v4684 = v4283 * v711;
+    let v4685 = v4297 * v715;
+    let v4686 = 0.4318 * v4661;
+    let v4687 = 0.0203 * v4664;
+    let v4688 = v4686 - v4687;
+    let v4689 = 0.4318 * v4675;
+    let v4690 = v4688 - v4689;
+    let v4691 = v4244 * v681;
+    let v4692 = v4249 * v698;
+    let v4693 = v4183 * v741;
+    let v4694 = v4187 * v692;
+    let v4695 = v4216 * v719;
+    let v4696 = v4219 * v685;
+    let v4697 = v4299 * v4550;
+    let v4698 = v546 * v4324;
+    let v4699 = v3256 + v4698;
+    let v4700 = v643 * v4699;
+    let v4701 = v4700 - v3257;
+    let v4702 = v532 * v4701;
+    let v4703 = v547 * v4702;
+    let v4704 = v3255 + v4703;
+    let v4705 = v548 * v4702;
+    let v4706 = v4705 - v3255;
+    let v4707 = v4704 - v4706;
+    let v4708 = params[162] * v4342;
+    let v4709 = v644 * v4708;
+    let v4710 = v3258 + v4709;
+    let v4711 = v4707 + v4710;
+    let v4712 = v45 * v4621;
+    let v4713 = v3259 + v4712;
+    let v4714 = v28 * v4494;
+    let v4715 = v3260 + v4714;
+    let v4716 = v4713 - v4715;
+    let v4717 = v3 * v4487;
+    let v4718 = v4717 - v3261;
+    let v4719 = v4716 + v4718;
+    let v4720 = v11 * v4403;
+    let v4721 = v4720 - v3262;
+    let v4722 = v4719 + v4721;
+    let v4723 = v2 * v4417;
+    let v4724 = v3263 + v4723;
+    let v4725 = v4722 - v4724;
+    let v4726 = v220 * v4725;
+    let v4727 = v4726 - v3264;
+    let v4728 = v4711 + v4727;
+    let v4729 = v45 * v4628;
+    let v4730 = v3266 + v4729;
+    let v4731 = v3 * v4494;
+    let v4732 = v4731 - v3267;
+    let v4733 = v4730 + v4732;
+    let v4734 = v28 * v4487;
+    let v4735 = v3268 + v4734;
+    let v4736 = v4733 + v4735;
+    let v4737 = v2 * v4403;
+    let v4738 = v3269 + v4737;
+    let v4739 = v4736 + v4738;
+    let v4740 = v11 * v4417;
+    let v4741 = v4740 - v3270;
+    let v4742 = v4739 + v4741;
+    let v4743 = v219 * v4742;
+    let v4744 = v3265 + v4743;
+    let v4745 = v4728 - v4744;
+    let v4746 = v2767 * v4745;
+    let v4747 = v3018 * v4550;
+    let v4748 = v4746 - v4747;
+    let v4749 = params[169] * v4748;
+    let v4750 = -v4749;
+    let v4751 = v552 * v4322;
+    let v4752 = v3272 + v4751;
+    let v4753 = v646 * v4752;
+    let v4754 = v4753 - v3273;
+    let v4755 = v532 * v4754;
+    let v4756 = v553 * v4755;
+    let v4757 = v3271 + v4756;
+    let v4758 = v554 * v4755;
+    let v4759 = v4758 - v3271;
+    let v4760 = v4757 - v4759;
+    let v4761 = params[163] * v4342;
+    let v4762 = v647 * v4761;
+    let v4763 = v3274 + v4762;
+    let v4764 = v4760 + v4763;
+    let v4765 = v237 * v4422;
+    let v4766 = v3275 + v4765;
+    let v4767 = v250 * v4599;
+    let v4768 = v3276 + v4767;
+    let v4769 = v4766 - v4768;
+    let v4770 = v223 * v4407;
+    let v4771 = v4770 - v3277;
+    let v4772 = v4769 + v4771;
+    let v4773 = v50 * v4610;
+    let v4774 = v4773 - v3278;
+    let v4775 = v4772 + v4774;
+    let v4776 = v35 * v4465;
+    let v4777 = v3279 + v4776;
+    let v4778 = v4775 - v4777;
+    let v4779 = v18 * v4414;
+    let v4780 = v3280 + v4779;
+    let v4781 = v4778 - v4780;
+    let v4782 = v218 * v4781;
+    let v4783 = v4782 - v3281;
+    let v4784 = v4764 + v4783;
+    let v4785 = v50 * v4599;
+    let v4786 = v4785 - v3283;
+    let v4787 = v512 * v4668;
+    let v4788 = v3285 + v4787;
+    let v4789 = v650 * v4788;
+    let v4790 = v4789 - v3286;
+    let v4791 = v502 * v4790;
+    let v4792 = v648 * v4791;
+    let v4793 = v3284 + v4792;
+    let v4794 = v4786 + v4793;
+    let v4795 = v35 * v4422;
+    let v4796 = v3287 + v4795;
+    let v4797 = v4794 + v4796;
+    let v4798 = v18 * v4407;
+    let v4799 = v3288 + v4798;
+    let v4800 = v4797 + v4799;
+    let v4801 = v250 * v4610;
+    let v4802 = v3289 + v4801;
+    let v4803 = v4800 + v4802;
+    let v4804 = v237 * v4465;
+    let v4805 = v3290 + v4804;
+    let v4806 = v4803 + v4805;
+    let v4807 = v223 * v4414;
+    let v4808 = v4807 - v3291;
+    let v4809 = v4806 + v4808;
+    let v4810 = v217 * v4809;
+    let v4811 = v3282 + v4810;
+    let v4812 = v4784 - v4811;
+    let v4813 = v2767 * v4812;
+    let v4814 = v3059 * v4550;
+    let v4815 = v4813 - v4814;
+    let v4816 = params[169] * v4815;
+    let v4817 = -v4816;
+    let v4818 = v558 * v4320;
+    let v4819 = v3293 + v4818;
+    let v4820 = v652 * v4819;
+    let v4821 = v4820 - v3294;
+    let v4822 = v532 * v4821;
+    let v4823 = v559 * v4822;
+    let v4824 = v3292 + v4823;
+    let v4825 = v560 * v4822;
+    let v4826 = v4825 - v3292;
+    let v4827 = v4824 - v4826;
+    let v4828 = params[164] * v4342;
+    let v4829 = v653 * v4828;
+    let v4830 = v3295 + v4829;
+    let v4831 = v4827 + v4830;
+    let v4832 = v253 * v4603;
+    let v4833 = v3296 + v4832;
+    let v4834 = v240 * v4462;
+    let v4835 = v3297 + v4834;
+    let v4836 = v4833 - v4835;
+    let v4837 = v226 * v4396;
+    let v4838 = v4837 - v3298;
+    let v4839 = v4836 + v4838;
+    let v4840 = v255 * v4607;
+    let v4841 = v3299 + v4840;
+    let v4842 = v4839 - v4841;
+    let v4843 = v244 * v4458;
+    let v4844 = v4843 - v3300;
+    let v4845 = v4842 + v4844;
+    let v4846 = v230 * v4400;
+    let v4847 = v3301 + v4846;
+    let v4848 = v4845 - v4847;
+    let v4849 = v216 * v4848;
+    let v4850 = v4849 - v3302;
+    let v4851 = v4831 + v4850;
+    let v4852 = v255 * v4603;
+    let v4853 = v3304 + v4852;
+    let v4854 = v244 * v4462;
+    let v4855 = v4854 - v3305;
+    let v4856 = v4853 + v4855;
+    let v4857 = v230 * v4396;
+    let v4858 = v3306 + v4857;
+    let v4859 = v4856 + v4858;
+    let v4860 = v253 * v4607;
+    let v4861 = v3307 + v4860;
+    let v4862 = v4859 + v4861;
+    let v4863 = v240 * v4458;
+    let v4864 = v3308 + v4863;
+    let v4865 = v4862 + v4864;
+    let v4866 = v226 * v4400;
+    let v4867 = v4866 - v3309;
+    let v4868 = v4865 + v4867;
+    let v4869 = v215 * v4868;
+    let v4870 = v3303 + v4869;
+    let v4871 = v4851 - v4870;
+    let v4872 = v2767 * v4871;
+    let v4873 = v3095 * v4550;
+    let v4874 = v4872 - v4873;
+    let v4875 = params[169] * v4874;
+    let v4876 = -v4875;
     let (
-        v4801,
-        v4819,
-        v4837,
-        v4855,
-        v4873,
-        v4880,
-        v4887,
-        v4894,
-        v4901,
-        v4908,
-        v4915,
-        v4922,
-        v4929,
-        v4936,
-        v4943,
-    ) = if params[84] != 0.0 {
-        let v4775 = v2726 * v4000;
-        let v4776 = v2203 * v4264;
-        let v4777 = v4775 + v4776;
-        let v4778 = v2362 * v4777;
-        let v4779 = v3375 + v4778;
-        let v4780 = v2335 * v4779;
-        let v4781 = v3374 + v4780;
-        let v4782 = v2305 * v4781;
-        let v4783 = v3373 + v4782;
-        let v4784 = v2249 * v4783;
-        let v4785 = v3372 + v4784;
-        let v4786 = v2368 * v4785;
-        let v4787 = v4786 - v3376;
-        let v4788 = v317 * v4787;
-        let v4789 = v2366 * v4788;
-        let v4790 = v3371 + v4789;
-        let v4791 = v2232 * v4790;
-        let v4792 = v2369 * v4788;
-        let v4793 = v3377 + v4792;
-        let v4794 = v2220 * v4793;
-        let v4795 = v4791 + v4794;
-        let v4796 = v2370 * v4788;
-        let v4797 = v3378 + v4796;
-        let v4798 = v2206 * v4797;
-        let v4799 = v4795 + v4798;
-        let v4800 = -v4799;
-        let v4801 = if params[84] == 0.0 { 0.0 } else { v4800 };
-        let v4802 = v2275 * v4783;
-        let v4803 = v3382 + v4802;
-        let v4804 = v2373 * v4803;
-        let v4805 = v4804 - v3383;
-        let v4806 = v317 * v4805;
-        let v4807 = v2371 * v4806;
-        let v4808 = v3381 + v4807;
-        let v4809 = v2232 * v4808;
-        let v4810 = v2374 * v4806;
-        let v4811 = v3384 + v4810;
-        let v4812 = v2220 * v4811;
-        let v4813 = v4809 + v4812;
-        let v4814 = v2375 * v4806;
-        let v4815 = v3385 + v4814;
-        let v4816 = v2206 * v4815;
-        let v4817 = v4813 + v4816;
-        let v4818 = -v4817;
-        let v4819 = if params[84] == 0.0 { 0.0 } else { v4818 };
-        let v4820 = v2306 * v4779;
-        let v4821 = v3387 + v4820;
-        let v4822 = v2378 * v4821;
-        let v4823 = v4822 - v3388;
-        let v4824 = v317 * v4823;
-        let v4825 = v2376 * v4824;
-        let v4826 = v3386 + v4825;
-        let v4827 = v2234 * v4826;
-        let v4828 = v2379 * v4824;
-        let v4829 = v3389 + v4828;
-        let v4830 = v2222 * v4829;
-        let v4831 = v4827 + v4830;
-        let v4832 = v2380 * v4824;
-        let v4833 = v3390 + v4832;
-        let v4834 = v2209 * v4833;
-        let v4835 = v4831 + v4834;
-        let v4836 = -v4835;
-        let v4837 = if params[84] == 0.0 { 0.0 } else { v4836 };
-        let v4838 = v2276 * v4781;
-        let v4839 = v3392 + v4838;
-        let v4840 = v2383 * v4839;
-        let v4841 = v4840 - v3393;
-        let v4842 = v317 * v4841;
-        let v4843 = v2381 * v4842;
-        let v4844 = v3391 + v4843;
-        let v4845 = v2234 * v4844;
-        let v4846 = v2384 * v4842;
-        let v4847 = v3394 + v4846;
-        let v4848 = v2222 * v4847;
-        let v4849 = v4845 + v4848;
-        let v4850 = v2385 * v4842;
-        let v4851 = v3395 + v4850;
-        let v4852 = v2209 * v4851;
-        let v4853 = v4849 + v4852;
-        let v4854 = -v4853;
-        let v4855 = if params[84] == 0.0 { 0.0 } else { v4854 };
-        let v4856 = v2336 * v4777;
-        let v4857 = v3397 + v4856;
-        let v4858 = v2388 * v4857;
-        let v4859 = v4858 - v3398;
-        let v4860 = v317 * v4859;
-        let v4861 = v2386 * v4860;
-        let v4862 = v3396 + v4861;
-        let v4863 = v2234 * v4862;
-        let v4864 = v2389 * v4860;
-        let v4865 = v3399 + v4864;
-        let v4866 = v2222 * v4865;
-        let v4867 = v4863 + v4866;
-        let v4868 = v2390 * v4860;
-        let v4869 = v3400 + v4868;
-        let v4870 = v2209 * v4869;
-        let v4871 = v4867 + v4870;
-        let v4872 = -v4871;
-        let v4873 = if params[84] == 0.0 { 0.0 } else { v4872 };
-        let v4874 = v2234 * v4790;
-        let v4875 = v2222 * v4793;
-        let v4876 = v4874 + v4875;
-        let v4877 = v2209 * v4797;
-        let v4878 = v4876 + v4877;
-        let v4879 = -v4878;
-        let v4880 = if params[84] == 0.0 { 0.0 } else { v4879 };
-        let v4881 = v2234 * v4808;
-        let v4882 = v2222 * v4811;
-        let v4883 = v4881 + v4882;
-        let v4884 = v2209 * v4815;
-        let v4885 = v4883 + v4884;
-        let v4886 = -v4885;
-        let v4887 = if params[84] == 0.0 { 0.0 } else { v4886 };
-        let v4888 = v2232 * v4826;
-        let v4889 = v2220 * v4829;
-        let v4890 = v4888 + v4889;
-        let v4891 = v2206 * v4833;
-        let v4892 = v4890 + v4891;
-        let v4893 = -v4892;
-        let v4894 = if params[84] == 0.0 { 0.0 } else { v4893 };
-        let v4895 = v2232 * v4844;
-        let v4896 = v2220 * v4847;
-        let v4897 = v4895 + v4896;
-        let v4898 = v2206 * v4851;
-        let v4899 = v4897 + v4898;
-        let v4900 = -v4899;
-        let v4901 = if params[84] == 0.0 { 0.0 } else { v4900 };
-        let v4902 = v2232 * v4862;
-        let v4903 = v2220 * v4865;
-        let v4904 = v4902 + v4903;
-        let v4905 = v2206 * v4869;
-        let v4906 = v4904 + v4905;
-        let v4907 = -v4906;
-        let v4908 = if params[84] == 0.0 { 0.0 } else { v4907 };
-        let v4909 = v2237 * v4790;
-        let v4910 = v2225 * v4793;
-        let v4911 = v4909 + v4910;
-        let v4912 = v2213 * v4797;
-        let v4913 = v4911 + v4912;
-        let v4914 = -v4913;
-        let v4915 = if params[84] == 0.0 { 0.0 } else { v4914 };
-        let v4916 = v2237 * v4808;
-        let v4917 = v2225 * v4811;
-        let v4918 = v4916 + v4917;
-        let v4919 = v2213 * v4815;
-        let v4920 = v4918 + v4919;
-        let v4921 = -v4920;
-        let v4922 = if params[84] == 0.0 { 0.0 } else { v4921 };
-        let v4923 = v2237 * v4826;
-        let v4924 = v2225 * v4829;
-        let v4925 = v4923 + v4924;
-        let v4926 = v2213 * v4833;
-        let v4927 = v4925 + v4926;
-        let v4928 = -v4927;
-        let v4929 = if params[84] == 0.0 { 0.0 } else { v4928 };
-        let v4930 = v2237 * v4844;
-        let v4931 = v2225 * v4847;
-        let v4932 = v4930 + v4931;
-        let v4933 = v2213 * v4851;
-        let v4934 = v4932 + v4933;
-        let v4935 = -v4934;
-        let v4936 = if params[84] == 0.0 { 0.0 } else { v4935 };
-        let v4937 = v2237 * v4862;
-        let v4938 = v2225 * v4865;
-        let v4939 = v4937 + v4938;
-        let v4940 = v2213 * v4869;
-        let v4941 = v4939 + v4940;
-        let v4942 = -v4941;
-        let v4943 = if params[84] == 0.0 { 0.0 } else { v4942 };
-        (
-            v4801, v4819, v4837, v4855, v4873, v4880, v4887, v4894, v4901, v4908, v4915, v4922,
-            v4929, v4936, v4943,
-        )
-    } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
-    };
-    let v4944 = v4801 - v4286;
-    let v4945 = v4819 - v4306;
-    let v4946 = v4837 - v4358;
-    let v4947 = v4855 - v4374;
-    let v4948 = v4880 - v4420;
-    let v4949 = v4887 - v4425;
-    let v4950 = v4894 - v4433;
-    let v4951 = v4901 - v4438;
-    let v4952 = v4915 - v4484;
-    let v4953 = v4922 - v4500;
-    let v4954 = v4929 - v4506;
-    let v4955 = v4936 - v4511;
-    let (
+        v4903,
+        v4921,
+        v4939,
+        v4957,
+        v4975,
         v4982,
-        v5000,
-        v5018,
-        v5036,
-        v5054,
-        v5061,
-        v5068,
-        v5075,
-        v5082,
-        v5089,
-        v5096,
-        v5103,
-        v5110,
-        v5117,
-        v5124,
-    ) = if params[68] != 0.0 {
-        let v4956 = v2741 * v3998;
-        let v4957 = v1865 * v4288;
-        let v4958 = v4956 + v4957;
-        let v4959 = v2024 * v4958;
-        let v4960 = v3556 + v4959;
-        let v4961 = v1997 * v4960;
-        let v4962 = v3555 + v4961;
-        let v4963 = v1967 * v4962;
-        let v4964 = v3554 + v4963;
-        let v4965 = v1911 * v4964;
-        let v4966 = v3553 + v4965;
-        let v4967 = v2030 * v4966;
-        let v4968 = v4967 - v3557;
-        let v4969 = v317 * v4968;
-        let v4970 = v2028 * v4969;
-        let v4971 = v3552 + v4970;
-        let v4972 = v1894 * v4971;
-        let v4973 = v2031 * v4969;
-        let v4974 = v3558 + v4973;
-        let v4975 = v1882 * v4974;
-        let v4976 = v4972 + v4975;
-        let v4977 = v2032 * v4969;
-        let v4978 = v3559 + v4977;
-        let v4979 = v1868 * v4978;
-        let v4980 = v4976 + v4979;
+        v4989,
+        v4996,
+        v5003,
+        v5010,
+        v5017,
+        v5024,
+        v5031,
+        v5038,
+        v5045,
+    ) = if params[84] != 0.0 {
+        let v4877 = v2783 * v4078;
+        let v4878 = v2257 * v4350;
+        let v4879 = v4877 + v4878;
+        let v4880 = v2416 * v4879;
+        let v4881 = v3453 + v4880;
+        let v4882 = v2389 * v4881;
+        let v4883 = v3452 + v4882;
+        let v4884 = v2359 * v4883;
+        let v4885 = v3451 + v4884;
+        let v4886 = v2303 * v4885;
+        let v4887 = v3450 + v4886;
+        let v4888 = v2422 * v4887;
+        let v4889 = v4888 - v3454;
+        let v4890 = v341 * v4889;
+        let v4891 = v2420 * v4890;
+        let v4892 = v3449 + v4891;
+        let v4893 = v2286 * v4892;
+        let v4894 = v2423 * v4890;
+        let v4895 = v3455 + v4894;
+        let v4896 = v2274 * v4895;
+        let v4897 = v4893 + v4896;
+        let v4898 = v2424 * v4890;
+        let v4899 = v3456 + v4898;
+        let v4900 = v2260 * v4899;
+        let v4901 = v4897 + v4900;
+        let v4902 = -v4901;
+        let v4903 = if params[84] == 0.0 { 0.0 } else { v4902 };
+        let v4904 = v2329 * v4885;
+        let v4905 = v3460 + v4904;
+        let v4906 = v2427 * v4905;
+        let v4907 = v4906 - v3461;
+        let v4908 = v341 * v4907;
+        let v4909 = v2425 * v4908;
+        let v4910 = v3459 + v4909;
+        let v4911 = v2286 * v4910;
+        let v4912 = v2428 * v4908;
+        let v4913 = v3462 + v4912;
+        let v4914 = v2274 * v4913;
+        let v4915 = v4911 + v4914;
+        let v4916 = v2429 * v4908;
+        let v4917 = v3463 + v4916;
+        let v4918 = v2260 * v4917;
+        let v4919 = v4915 + v4918;
+        let v4920 = -v4919;
+        let v4921 = if params[84] == 0.0 { 0.0 } else { v4920 };
+        let v4922 = v2360 * v4881;
+        let v4923 = v3465 + v4922;
+        let v4924 = v2432 * v4923;
+        let v4925 = v4924 - v3466;
+        let v4926 = v341 * v4925;
+        let v4927 = v2430 * v4926;
+        let v4928 = v3464 + v4927;
+        let v4929 = v2288 * v4928;
+        let v4930 = v2433 * v4926;
+        let v4931 = v3467 + v4930;
+        let v4932 = v2276 * v4931;
+        let v4933 = v4929 + v4932;
+        let v4934 = v2434 * v4926;
+        let v4935 = v3468 + v4934;
+        let v4936 = v2263 * v4935;
+        let v4937 = v4933 + v4936;
+        let v4938 = -v4937;
+        let v4939 = if params[84] == 0.0 { 0.0 } else { v4938 };
+        let v4940 = v2330 * v4883;
+        let v4941 = v3470 + v4940;
+        let v4942 = v2437 * v4941;
+        let v4943 = v4942 - v3471;
+        let v4944 = v341 * v4943;
+        let v4945 = v2435 * v4944;
+        let v4946 = v3469 + v4945;
+        let v4947 = v2288 * v4946;
+        let v4948 = v2438 * v4944;
+        let v4949 = v3472 + v4948;
+        let v4950 = v2276 * v4949;
+        let v4951 = v4947 + v4950;
+        let v4952 = v2439 * v4944;
+        let v4953 = v3473 + v4952;
+        let v4954 = v2263 * v4953;
+        let v4955 = v4951 + v4954;
+        let v4956 = -v4955;
+        let v4957 = if params[84] == 0.0 { 0.0 } else { v4956 };
+        let v4958 = v2390 * v4879;
+        let v4959 = v3475 + v4958;
+        let v4960 = v2442 * v4959;
+        let v4961 = v4960 - v3476;
+        let v4962 = v341 * v4961;
+        let v4963 = v2440 * v4962;
+        let v4964 = v3474 + v4963;
+        let v4965 = v2288 * v4964;
+        let v4966 = v2443 * v4962;
+        let v4967 = v3477 + v4966;
+        let v4968 = v2276 * v4967;
+        let v4969 = v4965 + v4968;
+        let v4970 = v2444 * v4962;
+        let v4971 = v3478 + v4970;
+        let v4972 = v2263 * v4971;
+        let v4973 = v4969 + v4972;
+        let v4974 = -v4973;
+        let v4975 = if params[84] == 0.0 { 0.0 } else { v4974 };
+        let v4976 = v2288 * v4892;
+        let v4977 = v2276 * v4895;
+        let v4978 = v4976 + v4977;
+        let v4979 = v2263 * v4899;
+        let v4980 = v4978 + v4979;
         let v4981 = -v4980;
-        let v4982 = if params[68] == 0.0 { 0.0 } else { v4981 };
-        let v4983 = v1937 * v4964;
-        let v4984 = v3563 + v4983;
-        let v4985 = v2035 * v4984;
-        let v4986 = v4985 - v3564;
-        let v4987 = v317 * v4986;
-        let v4988 = v2033 * v4987;
-        let v4989 = v3562 + v4988;
-        let v4990 = v1894 * v4989;
-        let v4991 = v2036 * v4987;
-        let v4992 = v3565 + v4991;
-        let v4993 = v1882 * v4992;
-        let v4994 = v4990 + v4993;
-        let v4995 = v2037 * v4987;
-        let v4996 = v3566 + v4995;
-        let v4997 = v1868 * v4996;
-        let v4998 = v4994 + v4997;
-        let v4999 = -v4998;
-        let v5000 = if params[68] == 0.0 { 0.0 } else { v4999 };
-        let v5001 = v1968 * v4960;
-        let v5002 = v3568 + v5001;
-        let v5003 = v2040 * v5002;
-        let v5004 = v5003 - v3569;
-        let v5005 = v317 * v5004;
-        let v5006 = v2038 * v5005;
-        let v5007 = v3567 + v5006;
-        let v5008 = v1896 * v5007;
-        let v5009 = v2041 * v5005;
-        let v5010 = v3570 + v5009;
-        let v5011 = v1884 * v5010;
-        let v5012 = v5008 + v5011;
-        let v5013 = v2042 * v5005;
-        let v5014 = v3571 + v5013;
-        let v5015 = v1871 * v5014;
-        let v5016 = v5012 + v5015;
-        let v5017 = -v5016;
-        let v5018 = if params[68] == 0.0 { 0.0 } else { v5017 };
-        let v5019 = v1938 * v4962;
-        let v5020 = v3573 + v5019;
-        let v5021 = v2045 * v5020;
-        let v5022 = v5021 - v3574;
-        let v5023 = v317 * v5022;
-        let v5024 = v2043 * v5023;
-        let v5025 = v3572 + v5024;
-        let v5026 = v1896 * v5025;
-        let v5027 = v2046 * v5023;
-        let v5028 = v3575 + v5027;
-        let v5029 = v1884 * v5028;
-        let v5030 = v5026 + v5029;
-        let v5031 = v2047 * v5023;
-        let v5032 = v3576 + v5031;
-        let v5033 = v1871 * v5032;
-        let v5034 = v5030 + v5033;
-        let v5035 = -v5034;
-        let v5036 = if params[68] == 0.0 { 0.0 } else { v5035 };
-        let v5037 = v1998 * v4958;
-        let v5038 = v3578 + v5037;
-        let v5039 = v2050 * v5038;
-        let v5040 = v5039 - v3579;
-        let v5041 = v317 * v5040;
-        let v5042 = v2048 * v5041;
-        let v5043 = v3577 + v5042;
-        let v5044 = v1896 * v5043;
-        let v5045 = v2051 * v5041;
-        let v5046 = v3580 + v5045;
-        let v5047 = v1884 * v5046;
-        let v5048 = v5044 + v5047;
-        let v5049 = v2052 * v5041;
-        let v5050 = v3581 + v5049;
-        let v5051 = v1871 * v5050;
-        let v5052 = v5048 + v5051;
-        let v5053 = -v5052;
-        let v5054 = if params[68] == 0.0 { 0.0 } else { v5053 };
-        let v5055 = v1896 * v4971;
-        let v5056 = v1884 * v4974;
-        let v5057 = v5055 + v5056;
-        let v5058 = v1871 * v4978;
-        let v5059 = v5057 + v5058;
-        let v5060 = -v5059;
-        let v5061 = if params[68] == 0.0 { 0.0 } else { v5060 };
-        let v5062 = v1896 * v4989;
-        let v5063 = v1884 * v4992;
-        let v5064 = v5062 + v5063;
-        let v5065 = v1871 * v4996;
-        let v5066 = v5064 + v5065;
-        let v5067 = -v5066;
-        let v5068 = if params[68] == 0.0 { 0.0 } else { v5067 };
-        let v5069 = v1894 * v5007;
-        let v5070 = v1882 * v5010;
-        let v5071 = v5069 + v5070;
-        let v5072 = v1868 * v5014;
-        let v5073 = v5071 + v5072;
-        let v5074 = -v5073;
-        let v5075 = if params[68] == 0.0 { 0.0 } else { v5074 };
-        let v5076 = v1894 * v5025;
-        let v5077 = v1882 * v5028;
-        let v5078 = v5076 + v5077;
-        let v5079 = v1868 * v5032;
-        let v5080 = v5078 + v5079;
-        let v5081 = -v5080;
-        let v5082 = if params[68] == 0.0 { 0.0 } else { v5081 };
-        let v5083 = v1894 * v5043;
-        let v5084 = v1882 * v5046;
-        let v5085 = v5083 + v5084;
-        let v5086 = v1868 * v5050;
-        let v5087 = v5085 + v5086;
-        let v5088 = -v5087;
-        let v5089 = if params[68] == 0.0 { 0.0 } else { v5088 };
-        let v5090 = v1899 * v4971;
-        let v5091 = v1887 * v4974;
-        let v5092 = v5090 + v5091;
-        let v5093 = v1875 * v4978;
-        let v5094 = v5092 + v5093;
-        let v5095 = -v5094;
-        let v5096 = if params[68] == 0.0 { 0.0 } else { v5095 };
-        let v5097 = v1899 * v4989;
-        let v5098 = v1887 * v4992;
-        let v5099 = v5097 + v5098;
-        let v5100 = v1875 * v4996;
-        let v5101 = v5099 + v5100;
-        let v5102 = -v5101;
-        let v5103 = if params[68] == 0.0 { 0.0 } else { v5102 };
-        let v5104 = v1899 * v5007;
-        let v5105 = v1887 * v5010;
-        let v5106 = v5104 + v5105;
-        let v5107 = v1875 * v5014;
-        let v5108 = v5106 + v5107;
-        let v5109 = -v5108;
-        let v5110 = if params[68] == 0.0 { 0.0 } else { v5109 };
-        let v5111 = v1899 * v5025;
-        let v5112 = v1887 * v5028;
-        let v5113 = v5111 + v5112;
-        let v5114 = v1875 * v5032;
-        let v5115 = v5113 + v5114;
-        let v5116 = -v5115;
-        let v5117 = if params[68] == 0.0 { 0.0 } else { v5116 };
-        let v5118 = v1899 * v5043;
-        let v5119 = v1887 * v5046;
-        let v5120 = v5118 + v5119;
-        let v5121 = v1875 * v5050;
-        let v5122 = v5120 + v5121;
-        let v5123 = -v5122;
-        let v5124 = if params[68] == 0.0 { 0.0 } else { v5123 };
+        let v4982 = if params[84] == 0.0 { 0.0 } else { v4981 };
+        let v4983 = v2288 * v4910;
+        let v4984 = v2276 * v4913;
+        let v4985 = v4983 + v4984;
+        let v4986 = v2263 * v4917;
+        let v4987 = v4985 + v4986;
+        let v4988 = -v4987;
+        let v4989 = if params[84] == 0.0 { 0.0 } else { v4988 };
+        let v4990 = v2286 * v4928;
+        let v4991 = v2274 * v4931;
+        let v4992 = v4990 + v4991;
+        let v4993 = v2260 * v4935;
+        let v4994 = v4992 + v4993;
+        let v4995 = -v4994;
+        let v4996 = if params[84] == 0.0 { 0.0 } else { v4995 };
+        let v4997 = v2286 * v4946;
+        let v4998 = v2274 * v4949;
+        let v4999 = v4997 + v4998;
+        let v5000 = v2260 * v4953;
+        let v5001 = v4999 + v5000;
+        let v5002 = -v5001;
+        let v5003 = if params[84] == 0.0 { 0.0 } else { v5002 };
+        let v5004 = v2286 * v4964;
+        let v5005 = v2274 * v4967;
+        let v5006 = v5004 + v5005;
+        let v5007 = v2260 * v4971;
+        let v5008 = v5006 + v5007;
+        let v5009 = -v5008;
+        let v5010 = if params[84] == 0.0 { 0.0 } else { v5009 };
+        let v5011 = v2291 * v4892;
+        let v5012 = v2279 * v4895;
+        let v5013 = v5011 + v5012;
+        let v5014 = v2267 * v4899;
+        let v5015 = v5013 + v5014;
+        let v5016 = -v5015;
+        let v5017 = if params[84] == 0.0 { 0.0 } else { v5016 };
+        let v5018 = v2291 * v4910;
+        let v5019 = v2279 * v4913;
+        let v5020 = v5018 + v5019;
+        let v5021 = v2267 * v4917;
+        let v5022 = v5020 + v5021;
+        let v5023 = -v5022;
+        let v5024 = if params[84] == 0.0 { 0.0 } else { v5023 };
+        let v5025 = v2291 * v4928;
+        let v5026 = v2279 * v4931;
+        let v5027 = v5025 + v5026;
+        let v5028 = v2267 * v4935;
+        let v5029 = v5027 + v5028;
+        let v5030 = -v5029;
+        let v5031 = if params[84] == 0.0 { 0.0 } else { v5030 };
+        let v5032 = v2291 * v4946;
+        let v5033 = v2279 * v4949;
+        let v5034 = v5032 + v5033;
+        let v5035 = v2267 * v4953;
+        let v5036 = v5034 + v5035;
+        let v5037 = -v5036;
+        let v5038 = if params[84] == 0.0 { 0.0 } else { v5037 };
+        let v5039 = v2291 * v4964;
+        let v5040 = v2279 * v4967;
+        let v5041 = v5039 + v5040;
+        let v5042 = v2267 * v4971;
+        let v5043 = v5041 + v5042;
+        let v5044 = -v5043;
+        let v5045 = if params[84] == 0.0 { 0.0 } else { v5044 };
         (
-            v4982, v5000, v5018, v5036, v5054, v5061, v5068, v5075, v5082, v5089, v5096, v5103,
-            v5110, v5117, v5124,
+            v4903, v4921, v4939, v4957, v4975, v4982, v4989, v4996, v5003, v5010, v5017, v5024,
+            v5031, v5038, v5045,
         )
     } else {
         (
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v5125 = v4944 + v4982;
-    let v5126 = v4945 + v5000;
-    let v5127 = v4946 + v5018;
-    let v5128 = v4947 + v5036;
-    let v5129 = v4948 + v5061;
-    let v5130 = v4949 + v5068;
-    let v5131 = v4950 + v5075;
-    let v5132 = v4951 + v5082;
-    let v5133 = v4952 + v5096;
-    let v5134 = v4953 + v5103;
-    let v5135 = v4954 + v5110;
-    let v5136 = v4955 + v5117;
+    let v5046 = v4903 - v4372;
+    let v5047 = v4921 - v4392;
+    let v5048 = v4939 - v4440;
+    let v5049 = v4957 - v4456;
+    let v5050 = v4982 - v4502;
+    let v5051 = v4989 - v4507;
+    let v5052 = v4996 - v4515;
+    let v5053 = v5003 - v4520;
+    let v5054 = v5017 - v4570;
+    let v5055 = v5024 - v4586;
+    let v5056 = v5031 - v4592;
+    let v5057 = v5038 - v4597;
     let (
+        v5084,
+        v5102,
+        v5120,
+        v5138,
+        v5156,
         v5163,
-        v5181,
-        v5199,
-        v5217,
-        v5235,
-        v5242,
-        v5249,
-        v5256,
-        v5263,
-        v5270,
-        v5277,
-        v5284,
-        v5291,
-        v5298,
-        v5305,
-    ) = if params[52] != 0.0 {
-        let v5137 = if params[36] == 0.0 { 0.0 } else { v3915 };
-        let v5138 = v1527 * v4290;
-        let v5139 = v5137 + v5138;
-        let v5140 = v1686 * v5139;
-        let v5141 = v3737 + v5140;
-        let v5142 = v1659 * v5141;
-        let v5143 = v3736 + v5142;
-        let v5144 = v1629 * v5143;
-        let v5145 = v3735 + v5144;
-        let v5146 = v1573 * v5145;
-        let v5147 = v3734 + v5146;
-        let v5148 = v1692 * v5147;
-        let v5149 = v5148 - v3738;
-        let v5150 = v317 * v5149;
-        let v5151 = v1690 * v5150;
-        let v5152 = v3733 + v5151;
-        let v5153 = v1556 * v5152;
-        let v5154 = v1693 * v5150;
-        let v5155 = v3739 + v5154;
-        let v5156 = v1544 * v5155;
-        let v5157 = v5153 + v5156;
-        let v5158 = v1694 * v5150;
-        let v5159 = v3740 + v5158;
-        let v5160 = v1530 * v5159;
-        let v5161 = v5157 + v5160;
+        v5170,
+        v5177,
+        v5184,
+        v5191,
+        v5198,
+        v5205,
+        v5212,
+        v5219,
+        v5226,
+    ) = if params[68] != 0.0 {
+        let v5058 = v2798 * v4076;
+        let v5059 = v1919 * v4374;
+        let v5060 = v5058 + v5059;
+        let v5061 = v2078 * v5060;
+        let v5062 = v3634 + v5061;
+        let v5063 = v2051 * v5062;
+        let v5064 = v3633 + v5063;
+        let v5065 = v2021 * v5064;
+        let v5066 = v3632 + v5065;
+        let v5067 = v1965 * v5066;
+        let v5068 = v3631 + v5067;
+        let v5069 = v2084 * v5068;
+        let v5070 = v5069 - v3635;
+        let v5071 = v341 * v5070;
+        let v5072 = v2082 * v5071;
+        let v5073 = v3630 + v5072;
+        let v5074 = v1948 * v5073;
+        let v5075 = v2085 * v5071;
+        let v5076 = v3636 + v5075;
+        let v5077 = v1936 * v5076;
+        let v5078 = v5074 + v5077;
+        let v5079 = v2086 * v5071;
+        let v5080 = v3637 + v5079;
+        let v5081 = v1922 * v5080;
+        let v5082 = v5078 + v5081;
+        let v5083 = -v5082;
+        let v5084 = if params[68] == 0.0 { 0.0 } else { v5083 };
+        let v5085 = v1991 * v5066;
+        let v5086 = v3641 + v5085;
+        let v5087 = v2089 * v5086;
+        let v5088 = v5087 - v3642;
+        let v5089 = v341 * v5088;
+        let v5090 = v2087 * v5089;
+        let v5091 = v3640 + v5090;
+        let v5092 = v1948 * v5091;
+        let v5093 = v2090 * v5089;
+        let v5094 = v3643 + v5093;
+        let v5095 = v1936 * v5094;
+        let v5096 = v5092 + v5095;
+        let v5097 = v2091 * v5089;
+        let v5098 = v3644 + v5097;
+        let v5099 = v1922 * v5098;
+        let v5100 = v5096 + v5099;
+        let v5101 = -v5100;
+        let v5102 = if params[68] == 0.0 { 0.0 } else { v5101 };
+        let v5103 = v2022 * v5062;
+        let v5104 = v3646 + v5103;
+        let v5105 = v2094 * v5104;
+        let v5106 = v5105 - v3647;
+        let v5107 = v341 * v5106;
+        let v5108 = v2092 * v5107;
+        let v5109 = v3645 + v5108;
+        let v5110 = v1950 * v5109;
+        let v5111 = v2095 * v5107;
+        let v5112 = v3648 + v5111;
+        let v5113 = v1938 * v5112;
+        let v5114 = v5110 + v5113;
+        let v5115 = v2096 * v5107;
+        let v5116 = v3649 + v5115;
+        let v5117 = v1925 * v5116;
+        let v5118 = v5114 + v5117;
+        let v5119 = -v5118;
+        let v5120 = if params[68] == 0.0 { 0.0 } else { v5119 };
+        let v5121 = v1992 * v5064;
+        let v5122 = v3651 + v5121;
+        let v5123 = v2099 * v5122;
+        let v5124 = v5123 - v3652;
+        let v5125 = v341 * v5124;
+        let v5126 = v2097 * v5125;
+        let v5127 = v3650 + v5126;
+        let v5128 = v1950 * v5127;
+        let v5129 = v2100 * v5125;
+        let v5130 = v3653 + v5129;
+        let v5131 = v1938 * v5130;
+        let v5132 = v5128 + v5131;
+        let v5133 = v2101 * v5125;
+        let v5134 = v3654 + v5133;
+        let v5135 = v1925 * v5134;
+        let v5136 = v5132 + v5135;
+        let v5137 = -v5136;
+        let v5138 = if params[68] == 0.0 { 0.0 } else { v5137 };
+        let v5139 = v2052 * v5060;
+        let v5140 = v3656 + v5139;
+        let v5141 = v2104 * v5140;
+        let v5142 = v5141 - v3657;
+        let v5143 = v341 * v5142;
+        let v5144 = v2102 * v5143;
+        let v5145 = v3655 + v5144;
+        let v5146 = v1950 * v5145;
+        let v5147 = v2105 * v5143;
+        let v5148 = v3658 + v5147;
+        let v5149 = v1938 * v5148;
+        let v5150 = v5146 + v5149;
+        let v5151 = v2106 * v5143;
+        let v5152 = v3659 + v5151;
+        let v5153 = v1925 * v5152;
+        let v5154 = v5150 + v5153;
+        let v5155 = -v5154;
+        let v5156 = if params[68] == 0.0 { 0.0 } else { v5155 };
+        let v5157 = v1950 * v5073;
+        let v5158 = v1938 * v5076;
+        let v5159 = v5157 + v5158;
+        let v5160 = v1925 * v5080;
+        let v5161 = v5159 + v5160;
         let v5162 = -v5161;
-        let v5163 = if params[52] == 0.0 { 0.0 } else { v5162 };
-        let v5164 = v1599 * v5145;
-        let v5165 = v3743 + v5164;
-        let v5166 = v1697 * v5165;
-        let v5167 = v5166 - v3744;
-        let v5168 = v317 * v5167;
-        let v5169 = v1695 * v5168;
-        let v5170 = v3742 + v5169;
-        let v5171 = v1556 * v5170;
-        let v5172 = v1698 * v5168;
-        let v5173 = v3745 + v5172;
-        let v5174 = v1544 * v5173;
-        let v5175 = v5171 + v5174;
-        let v5176 = v1699 * v5168;
-        let v5177 = v3746 + v5176;
-        let v5178 = v1530 * v5177;
-        let v5179 = v5175 + v5178;
-        let v5180 = -v5179;
-        let v5181 = if params[52] == 0.0 { 0.0 } else { v5180 };
-        let v5182 = v1630 * v5141;
-        let v5183 = v3748 + v5182;
-        let v5184 = v1702 * v5183;
-        let v5185 = v5184 - v3749;
-        let v5186 = v317 * v5185;
-        let v5187 = v1700 * v5186;
-        let v5188 = v3747 + v5187;
-        let v5189 = v1558 * v5188;
-        let v5190 = v1703 * v5186;
-        let v5191 = v3750 + v5190;
-        let v5192 = v1546 * v5191;
-        let v5193 = v5189 + v5192;
-        let v5194 = v1704 * v5186;
-        let v5195 = v3751 + v5194;
-        let v5196 = v1533 * v5195;
-        let v5197 = v5193 + v5196;
-        let v5198 = -v5197;
-        let v5199 = if params[52] == 0.0 { 0.0 } else { v5198 };
-        let v5200 = v1600 * v5143;
-        let v5201 = v3753 + v5200;
-        let v5202 = v1707 * v5201;
-        let v5203 = v5202 - v3754;
-        let v5204 = v317 * v5203;
-        let v5205 = v1705 * v5204;
-        let v5206 = v3752 + v5205;
-        let v5207 = v1558 * v5206;
-        let v5208 = v1708 * v5204;
-        let v5209 = v3755 + v5208;
-        let v5210 = v1546 * v5209;
-        let v5211 = v5207 + v5210;
-        let v5212 = v1709 * v5204;
-        let v5213 = v3756 + v5212;
-        let v5214 = v1533 * v5213;
-        let v5215 = v5211 + v5214;
-        let v5216 = -v5215;
-        let v5217 = if params[52] == 0.0 { 0.0 } else { v5216 };
-        let v5218 = v1660 * v5139;
-        let v5219 = v3758 + v5218;
-        let v5220 = v1712 * v5219;
-        let v5221 = v5220 - v3759;
-        let v5222 = v317 * v5221;
-        let v5223 = v1710 * v5222;
-        let v5224 = v3757 + v5223;
-        let v5225 = v1558 * v5224;
-        let v5226 = v1713 * v5222;
-        let v5227 = v3760 + v5226;
-        let v5228 = v1546 * v5227;
-        let v5229 = v5225 + v5228;
-        let v5230 = v1714 * v5222;
-        let v5231 = v3761 + v5230;
-        let v5232 = v1533 * v5231;
-        let v5233 = v5229 + v5232;
-        let v5234 = -v5233;
-        let v5235 = if params[52] == 0.0 { 0.0 } else { v5234 };
-        let v5236 = v1558 * v5152;
-        let v5237 = v1546 * v5155;
-        let v5238 = v5236 + v5237;
-        let v5239 = v1533 * v5159;
-        let v5240 = v5238 + v5239;
-        let v5241 = -v5240;
-        let v5242 = if params[52] == 0.0 { 0.0 } else { v5241 };
-        let v5243 = v1558 * v5170;
-        let v5244 = v1546 * v5173;
-        let v5245 = v5243 + v5244;
-        let v5246 = v1533 * v5177;
-        let v5247 = v5245 + v5246;
-        let v5248 = -v5247;
-        let v5249 = if params[52] == 0.0 { 0.0 } else { v5248 };
-        let v5250 = v1556 * v5188;
-        let v5251 = v1544 * v5191;
-        let v5252 = v5250 + v5251;
-        let v5253 = v1530 * v5195;
-        let v5254 = v5252 + v5253;
-        let v5255 = -v5254;
-        let v5256 = if params[52] == 0.0 { 0.0 } else { v5255 };
-        let v5257 = v1556 * v5206;
-        let v5258 = v1544 * v5209;
-        let v5259 = v5257 + v5258;
-        let v5260 = v1530 * v5213;
-        let v5261 = v5259 + v5260;
-        let v5262 = -v5261;
-        let v5263 = if params[52] == 0.0 { 0.0 } else { v5262 };
-        let v5264 = v1556 * v5224;
-        let v5265 = v1544 * v5227;
-        let v5266 = v5264 + v5265;
-        let v5267 = v1530 * v5231;
-        let v5268 = v5266 + v5267;
-        let v5269 = -v5268;
-        let v5270 = if params[52] == 0.0 { 0.0 } else { v5269 };
-        let v5271 = v1561 * v5152;
-        let v5272 = v1549 * v5155;
-        let v5273 = v5271 + v5272;
-        let v5274 = v1537 * v5159;
-        let v5275 = v5273 + v5274;
-        let v5276 = -v5275;
-        let v5277 = if params[52] == 0.0 { 0.0 } else { v5276 };
-        let v5278 = v1561 * v5170;
-        let v5279 = v1549 * v5173;
-        let v5280 = v5278 + v5279;
-        let v5281 = v1537 * v5177;
-        let v5282 = v5280 + v5281;
-        let v5283 = -v5282;
-        let v5284 = if params[52] == 0.0 { 0.0 } else { v5283 };
-        let v5285 = v1561 * v5188;
-        let v5286 = v1549 * v5191;
-        let v5287 = v5285 + v5286;
-        let v5288 = v1537 * v5195;
-        let v5289 = v5287 + v5288;
-        let v5290 = -v5289;
-        let v5291 = if params[52] == 0.0 { 0.0 } else { v5290 };
-        let v5292 = v1561 * v5206;
-        let v5293 = v1549 * v5209;
-        let v5294 = v5292 + v5293;
-        let v5295 = v1537 * v5213;
-        let v5296 = v5294 + v5295;
-        let v5297 = -v5296;
-        let v5298 = if params[52] == 0.0 { 0.0 } else { v5297 };
-        let v5299 = v1561 * v5224;
-        let v5300 = v1549 * v5227;
-        let v5301 = v5299 + v5300;
-        let v5302 = v1537 * v5231;
-        let v5303 = v5301 + v5302;
-        let v5304 = -v5303;
-        let v5305 = if params[52] == 0.0 { 0.0 } else { v5304 };
+        let v5163 = if params[68] == 0.0 { 0.0 } else { v5162 };
+        let v5164 = v1950 * v5091;
+        let v5165 = v1938 * v5094;
+        let v5166 = v5164 + v5165;
+        let v5167 = v1925 * v5098;
+        let v5168 = v5166 + v5167;
+        let v5169 = -v5168;
+        let v5170 = if params[68] == 0.0 { 0.0 } else { v5169 };
+        let v5171 = v1948 * v5109;
+        let v5172 = v1936 * v5112;
+        let v5173 = v5171 + v5172;
+        let v5174 = v1922 * v5116;
+        let v5175 = v5173 + v5174;
+        let v5176 = -v5175;
+        let v5177 = if params[68] == 0.0 { 0.0 } else { v5176 };
+        let v5178 = v1948 * v5127;
+        let v5179 = v1936 * v5130;
+        let v5180 = v5178 + v5179;
+        let v5181 = v1922 * v5134;
+        let v5182 = v5180 + v5181;
+        let v5183 = -v5182;
+        let v5184 = if params[68] == 0.0 { 0.0 } else { v5183 };
+        let v5185 = v1948 * v5145;
+        let v5186 = v1936 * v5148;
+        let v5187 = v5185 + v5186;
+        let v5188 = v1922 * v5152;
+        let v5189 = v5187 + v5188;
+        let v5190 = -v5189;
+        let v5191 = if params[68] == 0.0 { 0.0 } else { v5190 };
+        let v5192 = v1953 * v5073;
+        let v5193 = v1941 * v5076;
+        let v5194 = v5192 + v5193;
+        let v5195 = v1929 * v5080;
+        let v5196 = v5194 + v5195;
+        let v5197 = -v5196;
+        let v5198 = if params[68] == 0.0 { 0.0 } else { v5197 };
+        let v5199 = v1953 * v5091;
+        let v5200 = v1941 * v5094;
+        let v5201 = v5199 + v5200;
+        let v5202 = v1929 * v5098;
+        let v5203 = v5201 + v5202;
+        let v5204 = -v5203;
+        let v5205 = if params[68] == 0.0 { 0.0 } else { v5204 };
+        let v5206 = v1953 * v5109;
+        let v5207 = v1941 * v5112;
+        let v5208 = v5206 + v5207;
+        let v5209 = v1929 * v5116;
+        let v5210 = v5208 + v5209;
+        let v5211 = -v5210;
+        let v5212 = if params[68] == 0.0 { 0.0 } else { v5211 };
+        let v5213 = v1953 * v5127;
+        let v5214 = v1941 * v5130;
+        let v5215 = v5213 + v5214;
+        let v5216 = v1929 * v5134;
+        let v5217 = v5215 + v5216;
+        let v5218 = -v5217;
+        let v5219 = if params[68] == 0.0 { 0.0 } else { v5218 };
+        let v5220 = v1953 * v5145;
+        let v5221 = v1941 * v5148;
+        let v5222 = v5220 + v5221;
+        let v5223 = v1929 * v5152;
+        let v5224 = v5222 + v5223;
+        let v5225 = -v5224;
+        let v5226 = if params[68] == 0.0 { 0.0 } else { v5225 };
         (
-            v5163, v5181, v5199, v5217, v5235, v5242, v5249, v5256, v5263, v5270, v5277, v5284,
-            v5291, v5298, v5305,
+            v5084, v5102, v5120, v5138, v5156, v5163, v5170, v5177, v5184, v5191, v5198, v5205,
+            v5212, v5219, v5226,
         )
     } else {
         (
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v5306 = v5125 + v5163;
-    let v5307 = v5126 + v5181;
-    let v5308 = v5127 + v5199;
-    let v5309 = v5128 + v5217;
-    let v5310 = v5129 + v5242;
-    let v5311 = v5130 + v5249;
-    let v5312 = v5131 + v5256;
-    let v5313 = v5132 + v5263;
-    let v5314 = v5133 + v5277;
-    let v5315 = v5134 + v5284;
-    let v5316 = v5135 + v5291;
-    let v5317 = v5136 + v5298;
+    let v5227 = v5046 + v5084;
+    let v5228 = v5047 + v5102;
+    let v5229 = v5048 + v5120;
+    let v5230 = v5049 + v5138;
+    let v5231 = v5050 + v5163;
+    let v5232 = v5051 + v5170;
+    let v5233 = v5052 + v5177;
+    let v5234 = v5053 + v5184;
+    let v5235 = v5054 + v5198;
+    let v5236 = v5055 + v5205;
+    let v5237 = v5056 + v5212;
+    let v5238 = v5057 + v5219;
     let (
-        v5343,
-        v5361,
+        v5265,
+        v5283,
+        v5301,
+        v5319,
+        v5337,
+        v5344,
+        v5351,
+        v5358,
+        v5365,
+        v5372,
         v5379,
-        v5397,
-        v5415,
-        v5422,
-        v5429,
-        v5436,
-        v5443,
-        v5450,
-        v5457,
-        v5464,
-        v5471,
-        v5478,
-        v5485,
-    ) = if params[36] != 0.0 {
-        let v5318 = v1864 * v4290;
-        let v5319 = v3921 + v5318;
-        let v5320 = v1351 * v5319;
-        let v5321 = v3920 + v5320;
-        let v5322 = v1324 * v5321;
-        let v5323 = v3919 + v5322;
-        let v5324 = v1294 * v5323;
-        let v5325 = v3918 + v5324;
-        let v5326 = v1238 * v5325;
-        let v5327 = v3917 + v5326;
-        let v5328 = v1357 * v5327;
-        let v5329 = v5328 - v3922;
-        let v5330 = v317 * v5329;
-        let v5331 = v1355 * v5330;
-        let v5332 = v3916 + v5331;
-        let v5333 = v1221 * v5332;
-        let v5334 = v1358 * v5330;
-        let v5335 = v3923 + v5334;
-        let v5336 = v1209 * v5335;
-        let v5337 = v5333 + v5336;
-        let v5338 = v1359 * v5330;
-        let v5339 = v3924 + v5338;
-        let v5340 = v1195 * v5339;
-        let v5341 = v5337 + v5340;
-        let v5342 = -v5341;
-        let v5343 = if params[36] == 0.0 { 0.0 } else { v5342 };
-        let v5344 = v1264 * v5325;
-        let v5345 = v3926 + v5344;
-        let v5346 = v1362 * v5345;
-        let v5347 = v5346 - v3927;
-        let v5348 = v317 * v5347;
-        let v5349 = v1360 * v5348;
-        let v5350 = v3925 + v5349;
-        let v5351 = v1221 * v5350;
-        let v5352 = v1363 * v5348;
-        let v5353 = v3928 + v5352;
-        let v5354 = v1209 * v5353;
-        let v5355 = v5351 + v5354;
-        let v5356 = v1364 * v5348;
-        let v5357 = v3929 + v5356;
-        let v5358 = v1195 * v5357;
-        let v5359 = v5355 + v5358;
-        let v5360 = -v5359;
-        let v5361 = if params[36] == 0.0 { 0.0 } else { v5360 };
-        let v5362 = v1295 * v5321;
-        let v5363 = v3931 + v5362;
-        let v5364 = v1367 * v5363;
-        let v5365 = v5364 - v3932;
-        let v5366 = v317 * v5365;
-        let v5367 = v1365 * v5366;
-        let v5368 = v3930 + v5367;
-        let v5369 = v1223 * v5368;
-        let v5370 = v1368 * v5366;
-        let v5371 = v3933 + v5370;
-        let v5372 = v1211 * v5371;
-        let v5373 = v5369 + v5372;
-        let v5374 = v1369 * v5366;
-        let v5375 = v3934 + v5374;
-        let v5376 = v1198 * v5375;
-        let v5377 = v5373 + v5376;
+        v5386,
+        v5393,
+        v5400,
+        v5407,
+    ) = if params[52] != 0.0 {
+        let v5239 = if params[36] == 0.0 { 0.0 } else { v3993 };
+        let v5240 = v1581 * v4376;
+        let v5241 = v5239 + v5240;
+        let v5242 = v1740 * v5241;
+        let v5243 = v3815 + v5242;
+        let v5244 = v1713 * v5243;
+        let v5245 = v3814 + v5244;
+        let v5246 = v1683 * v5245;
+        let v5247 = v3813 + v5246;
+        let v5248 = v1627 * v5247;
+        let v5249 = v3812 + v5248;
+        let v5250 = v1746 * v5249;
+        let v5251 = v5250 - v3816;
+        let v5252 = v341 * v5251;
+        let v5253 = v1744 * v5252;
+        let v5254 = v3811 + v5253;
+        let v5255 = v1610 * v5254;
+        let v5256 = v1747 * v5252;
+        let v5257 = v3817 + v5256;
+        let v5258 = v1598 * v5257;
+        let v5259 = v5255 + v5258;
+        let v5260 = v1748 * v5252;
+        let v5261 = v3818 + v5260;
+        let v5262 = v1584 * v5261;
+        let v5263 = v5259 + v5262;
+        let v5264 = -v5263;
+        let v5265 = if params[52] == 0.0 { 0.0 } else { v5264 };
+        let v5266 = v1653 * v5247;
+        let v5267 = v3821 + v5266;
+        let v5268 = v1751 * v5267;
+        let v5269 = v5268 - v3822;
+        let v5270 = v341 * v5269;
+        let v5271 = v1749 * v5270;
+        let v5272 = v3820 + v5271;
+        let v5273 = v1610 * v5272;
+        let v5274 = v1752 * v5270;
+        let v5275 = v3823 + v5274;
+        let v5276 = v1598 * v5275;
+        let v5277 = v5273 + v5276;
+        let v5278 = v1753 * v5270;
+        let v5279 = v3824 + v5278;
+        let v5280 = v1584 * v5279;
+        let v5281 = v5277 + v5280;
+        let v5282 = -v5281;
+        let v5283 = if params[52] == 0.0 { 0.0 } else { v5282 };
+        let v5284 = v1684 * v5243;
+        let v5285 = v3826 + v5284;
+        let v5286 = v1756 * v5285;
+        let v5287 = v5286 - v3827;
+        let v5288 = v341 * v5287;
+        let v5289 = v1754 * v5288;
+        let v5290 = v3825 + v5289;
+        let v5291 = v1612 * v5290;
+        let v5292 = v1757 * v5288;
+        let v5293 = v3828 + v5292;
+        let v5294 = v1600 * v5293;
+        let v5295 = v5291 + v5294;
+        let v5296 = v1758 * v5288;
+        let v5297 = v3829 + v5296;
+        let v5298 = v1587 * v5297;
+        let v5299 = v5295 + v5298;
+        let v5300 = -v5299;
+        let v5301 = if params[52] == 0.0 { 0.0 } else { v5300 };
+        let v5302 = v1654 * v5245;
+        let v5303 = v3831 + v5302;
+        let v5304 = v1761 * v5303;
+        let v5305 = v5304 - v3832;
+        let v5306 = v341 * v5305;
+        let v5307 = v1759 * v5306;
+        let v5308 = v3830 + v5307;
+        let v5309 = v1612 * v5308;
+        let v5310 = v1762 * v5306;
+        let v5311 = v3833 + v5310;
+        let v5312 = v1600 * v5311;
+        let v5313 = v5309 + v5312;
+        let v5314 = v1763 * v5306;
+        let v5315 = v3834 + v5314;
+        let v5316 = v1587 * v5315;
+        let v5317 = v5313 + v5316;
+        let v5318 = -v5317;
+        let v5319 = if params[52] == 0.0 { 0.0 } else { v5318 };
+        let v5320 = v1714 * v5241;
+        let v5321 = v3836 + v5320;
+        let v5322 = v1766 * v5321;
+        let v5323 = v5322 - v3837;
+        let v5324 = v341 * v5323;
+        let v5325 = v1764 * v5324;
+        let v5326 = v3835 + v5325;
+        let v5327 = v1612 * v5326;
+        let v5328 = v1767 * v5324;
+        let v5329 = v3838 + v5328;
+        let v5330 = v1600 * v5329;
+        let v5331 = v5327 + v5330;
+        let v5332 = v1768 * v5324;
+        let v5333 = v3839 + v5332;
+        let v5334 = v1587 * v5333;
+        let v5335 = v5331 + v5334;
+        let v5336 = -v5335;
+        let v5337 = if params[52] == 0.0 { 0.0 } else { v5336 };
+        let v5338 = v1612 * v5254;
+        let v5339 = v1600 * v5257;
+        let v5340 = v5338 + v5339;
+        let v5341 = v1587 * v5261;
+        let v5342 = v5340 + v5341;
+        let v5343 = -v5342;
+        let v5344 = if params[52] == 0.0 { 0.0 } else { v5343 };
+        let v5345 = v1612 * v5272;
+        let v5346 = v1600 * v5275;
+        let v5347 = v5345 + v5346;
+        let v5348 = v1587 * v5279;
+        let v5349 = v5347 + v5348;
+        let v5350 = -v5349;
+        let v5351 = if params[52] == 0.0 { 0.0 } else { v5350 };
+        let v5352 = v1610 * v5290;
+        let v5353 = v1598 * v5293;
+        let v5354 = v5352 + v5353;
+        let v5355 = v1584 * v5297;
+        let v5356 = v5354 + v5355;
+        let v5357 = -v5356;
+        let v5358 = if params[52] == 0.0 { 0.0 } else { v5357 };
+        let v5359 = v1610 * v5308;
+        let v5360 = v1598 * v5311;
+        let v5361 = v5359 + v5360;
+        let v5362 = v1584 * v5315;
+        let v5363 = v5361 + v5362;
+        let v5364 = -v5363;
+        let v5365 = if params[52] == 0.0 { 0.0 } else { v5364 };
+        let v5366 = v1610 * v5326;
+        let v5367 = v1598 * v5329;
+        let v5368 = v5366 + v5367;
+        let v5369 = v1584 * v5333;
+        let v5370 = v5368 + v5369;
+        let v5371 = -v5370;
+        let v5372 = if params[52] == 0.0 { 0.0 } else { v5371 };
+        let v5373 = v1615 * v5254;
+        let v5374 = v1603 * v5257;
+        let v5375 = v5373 + v5374;
+        let v5376 = v1591 * v5261;
+        let v5377 = v5375 + v5376;
         let v5378 = -v5377;
-        let v5379 = if params[36] == 0.0 { 0.0 } else { v5378 };
-        let v5380 = v1265 * v5323;
-        let v5381 = v3936 + v5380;
-        let v5382 = v1372 * v5381;
-        let v5383 = v5382 - v3937;
-        let v5384 = v317 * v5383;
-        let v5385 = v1370 * v5384;
-        let v5386 = v3935 + v5385;
-        let v5387 = v1223 * v5386;
-        let v5388 = v1373 * v5384;
-        let v5389 = v3938 + v5388;
-        let v5390 = v1211 * v5389;
-        let v5391 = v5387 + v5390;
-        let v5392 = v1374 * v5384;
-        let v5393 = v3939 + v5392;
-        let v5394 = v1198 * v5393;
-        let v5395 = v5391 + v5394;
-        let v5396 = -v5395;
-        let v5397 = if params[36] == 0.0 { 0.0 } else { v5396 };
-        let v5398 = v1325 * v5319;
-        let v5399 = v3941 + v5398;
-        let v5400 = v1377 * v5399;
-        let v5401 = v5400 - v3942;
-        let v5402 = v317 * v5401;
-        let v5403 = v1375 * v5402;
-        let v5404 = v3940 + v5403;
-        let v5405 = v1223 * v5404;
-        let v5406 = v1378 * v5402;
-        let v5407 = v3943 + v5406;
-        let v5408 = v1211 * v5407;
-        let v5409 = v5405 + v5408;
-        let v5410 = v1379 * v5402;
-        let v5411 = v3944 + v5410;
-        let v5412 = v1198 * v5411;
-        let v5413 = v5409 + v5412;
-        let v5414 = -v5413;
-        let v5415 = if params[36] == 0.0 { 0.0 } else { v5414 };
-        let v5416 = v1223 * v5332;
-        let v5417 = v1211 * v5335;
-        let v5418 = v5416 + v5417;
-        let v5419 = v1198 * v5339;
-        let v5420 = v5418 + v5419;
-        let v5421 = -v5420;
-        let v5422 = if params[36] == 0.0 { 0.0 } else { v5421 };
-        let v5423 = v1223 * v5350;
-        let v5424 = v1211 * v5353;
-        let v5425 = v5423 + v5424;
-        let v5426 = v1198 * v5357;
-        let v5427 = v5425 + v5426;
-        let v5428 = -v5427;
-        let v5429 = if params[36] == 0.0 { 0.0 } else { v5428 };
-        let v5430 = v1221 * v5368;
-        let v5431 = v1209 * v5371;
-        let v5432 = v5430 + v5431;
-        let v5433 = v1195 * v5375;
-        let v5434 = v5432 + v5433;
-        let v5435 = -v5434;
-        let v5436 = if params[36] == 0.0 { 0.0 } else { v5435 };
-        let v5437 = v1221 * v5386;
-        let v5438 = v1209 * v5389;
-        let v5439 = v5437 + v5438;
-        let v5440 = v1195 * v5393;
-        let v5441 = v5439 + v5440;
-        let v5442 = -v5441;
-        let v5443 = if params[36] == 0.0 { 0.0 } else { v5442 };
-        let v5444 = v1221 * v5404;
-        let v5445 = v1209 * v5407;
-        let v5446 = v5444 + v5445;
-        let v5447 = v1195 * v5411;
-        let v5448 = v5446 + v5447;
-        let v5449 = -v5448;
-        let v5450 = if params[36] == 0.0 { 0.0 } else { v5449 };
-        let v5451 = v1226 * v5332;
-        let v5452 = v1214 * v5335;
-        let v5453 = v5451 + v5452;
-        let v5454 = v1202 * v5339;
-        let v5455 = v5453 + v5454;
-        let v5456 = -v5455;
-        let v5457 = if params[36] == 0.0 { 0.0 } else { v5456 };
-        let v5458 = v1226 * v5350;
-        let v5459 = v1214 * v5353;
-        let v5460 = v5458 + v5459;
-        let v5461 = v1202 * v5357;
-        let v5462 = v5460 + v5461;
-        let v5463 = -v5462;
-        let v5464 = if params[36] == 0.0 { 0.0 } else { v5463 };
-        let v5465 = v1226 * v5368;
-        let v5466 = v1214 * v5371;
-        let v5467 = v5465 + v5466;
-        let v5468 = v1202 * v5375;
-        let v5469 = v5467 + v5468;
-        let v5470 = -v5469;
-        let v5471 = if params[36] == 0.0 { 0.0 } else { v5470 };
-        let v5472 = v1226 * v5386;
-        let v5473 = v1214 * v5389;
-        let v5474 = v5472 + v5473;
-        let v5475 = v1202 * v5393;
-        let v5476 = v5474 + v5475;
-        let v5477 = -v5476;
-        let v5478 = if params[36] == 0.0 { 0.0 } else { v5477 };
-        let v5479 = v1226 * v5404;
-        let v5480 = v1214 * v5407;
-        let v5481 = v5479 + v5480;
-        let v5482 = v1202 * v5411;
-        let v5483 = v5481 + v5482;
-        let v5484 = -v5483;
-        let v5485 = if params[36] == 0.0 { 0.0 } else { v5484 };
+        let v5379 = if params[52] == 0.0 { 0.0 } else { v5378 };
+        let v5380 = v1615 * v5272;
+        let v5381 = v1603 * v5275;
+        let v5382 = v5380 + v5381;
+        let v5383 = v1591 * v5279;
+        let v5384 = v5382 + v5383;
+        let v5385 = -v5384;
+        let v5386 = if params[52] == 0.0 { 0.0 } else { v5385 };
+        let v5387 = v1615 * v5290;
+        let v5388 = v1603 * v5293;
+        let v5389 = v5387 + v5388;
+        let v5390 = v1591 * v5297;
+        let v5391 = v5389 + v5390;
+        let v5392 = -v5391;
+        let v5393 = if params[52] == 0.0 { 0.0 } else { v5392 };
+        let v5394 = v1615 * v5308;
+        let v5395 = v1603 * v5311;
+        let v5396 = v5394 + v5395;
+        let v5397 = v1591 * v5315;
+        let v5398 = v5396 + v5397;
+        let v5399 = -v5398;
+        let v5400 = if params[52] == 0.0 { 0.0 } else { v5399 };
+        let v5401 = v1615 * v5326;
+        let v5402 = v1603 * v5329;
+        let v5403 = v5401 + v5402;
+        let v5404 = v1591 * v5333;
+        let v5405 = v5403 + v5404;
+        let v5406 = -v5405;
+        let v5407 = if params[52] == 0.0 { 0.0 } else { v5406 };
         (
-            v5343, v5361, v5379, v5397, v5415, v5422, v5429, v5436, v5443, v5450, v5457, v5464,
-            v5471, v5478, v5485,
+            v5265, v5283, v5301, v5319, v5337, v5344, v5351, v5358, v5365, v5372, v5379, v5386,
+            v5393, v5400, v5407,
         )
     } else {
         (
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v5486 = v5306 + v5343;
-    let v5487 = 0.15 * v5486;
-    let v5488 = v5307 + v5361;
-    let v5489 = 0.15 * v5488;
-    let v5490 = v5487 + v5489;
-    let v5491 = v5490 + v4323;
-    let v5492 = v5491 - v4337;
-    let v5493 = v5308 + v5379;
-    let v5494 = 0.25 * v5493;
-    let v5495 = v5309 + v5397;
-    let v5496 = 0.08 * v5495;
-    let v5497 = v5494 + v5496;
-    let v5498 = v4342 - v5497;
-    let v5499 = v5498 - v4385;
-    let v5500 = v5493 + v5495;
-    let v5501 = v5310 + v5422;
-    let v5502 = (-0.12) * v5501;
-    let v5503 = v5311 + v5429;
-    let v5504 = (-0.33) * v5503;
-    let v5505 = v5502 + v5504;
-    let v5506 = v5501 + v5503;
-    let v5507 = v5312 + v5436;
-    let v5508 = v5313 + v5443;
-    let v5509 = v5507 + v5508;
-    let v5510 = 0.15 * v5501;
-    let v5511 = 0.15 * v5503;
-    let v5512 = v5510 + v5511;
-    let v5513 = v4446 - v5512;
-    let v5514 = v5513 + v4448;
-    let v5515 = 0.25 * v5507;
-    let v5516 = 0.08 * v5508;
-    let v5517 = v5515 + v5516;
-    let v5518 = v4451 - v5517;
-    let v5519 = v5518 - v4453;
-    let v5520 = (-0.12) * v5486;
-    let v5521 = (-0.33) * v5488;
-    let v5522 = v5520 + v5521;
-    let v5523 = v5486 + v5488;
-    let v5524 = v5314 + v5457;
-    let v5525 = (-0.12) * v5524;
-    let v5526 = v5525 + v4495;
-    let v5527 = v5315 + v5464;
-    let v5528 = (-0.33) * v5527;
-    let v5529 = v5526 + v5528;
-    let v5530 = v5316 + v5471;
-    let v5531 = 0.25 * v5530;
-    let v5532 = v5317 + v5478;
-    let v5533 = 0.08 * v5532;
-    let v5534 = v5531 + v5533;
-    let v5535 = v5534 + v4515;
-    let v5536 = v5535 + v4526;
-    let v5537 = v5530 + v5532;
-    let v5538 = v5524 + v5527;
-    let (v5549, v5553, v5557) = if params[104] != 0.0 {
-        let v5539 = v2543 * v4234;
-        let v5540 = v2650 * v4008;
+    let v5408 = v5227 + v5265;
+    let v5409 = v5228 + v5283;
+    let v5410 = v5229 + v5301;
+    let v5411 = v5230 + v5319;
+    let v5412 = v5231 + v5344;
+    let v5413 = v5232 + v5351;
+    let v5414 = v5233 + v5358;
+    let v5415 = v5234 + v5365;
+    let v5416 = v5235 + v5379;
+    let v5417 = v5236 + v5386;
+    let v5418 = v5237 + v5393;
+    let v5419 = v5238 + v5400;
+    let (
+        v5445,
+        v5463,
+        v5481,
+        v5499,
+        v5517,
+        v5524,
+        v5531,
+        v5538,
+        v5545,
+        v5552,
+        v5559,
+        v5566,
+        v5573,
+        v5580,
+        v5587,
+    ) = if params[36] != 0.0 {
+        let v5420 = v1918 * v4376;
+        let v5421 = v3999 + v5420;
+        let v5422 = v1405 * v5421;
+        let v5423 = v3998 + v5422;
+        let v5424 = v1378 * v5423;
+        let v5425 = v3997 + v5424;
+        let v5426 = v1348 * v5425;
+        let v5427 = v3996 + v5426;
+        let v5428 = v1292 * v5427;
+        let v5429 = v3995 + v5428;
+        let v5430 = v1411 * v5429;
+        let v5431 = v5430 - v4000;
+        let v5432 = v341 * v5431;
+        let v5433 = v1409 * v5432;
+        let v5434 = v3994 + v5433;
+        let v5435 = v1275 * v5434;
+        let v5436 = v1412 * v5432;
+        let v5437 = v4001 + v5436;
+        let v5438 = v1263 * v5437;
+        let v5439 = v5435 + v5438;
+        let v5440 = v1413 * v5432;
+        let v5441 = v4002 + v5440;
+        let v5442 = v1249 * v5441;
+        let v5443 = v5439 + v5442;
+        let v5444 = -v5443;
+        let v5445 = if params[36] == 0.0 { 0.0 } else { v5444 };
+        let v5446 = v1318 * v5427;
+        let v5447 = v4004 + v5446;
+        let v5448 = v1416 * v5447;
+        let v5449 = v5448 - v4005;
+        let v5450 = v341 * v5449;
+        let v5451 = v1414 * v5450;
+        let v5452 = v4003 + v5451;
+        let v5453 = v1275 * v5452;
+        let v5454 = v1417 * v5450;
+        let v5455 = v4006 + v5454;
+        let v5456 = v1263 * v5455;
+        let v5457 = v5453 + v5456;
+        let v5458 = v1418 * v5450;
+        let v5459 = v4007 + v5458;
+        let v5460 = v1249 * v5459;
+        let v5461 = v5457 + v5460;
+        let v5462 = -v5461;
+        let v5463 = if params[36] == 0.0 { 0.0 } else { v5462 };
+        let v5464 = v1349 * v5423;
+        let v5465 = v4009 + v5464;
+        let v5466 = v1421 * v5465;
+        let v5467 = v5466 - v4010;
+        let v5468 = v341 * v5467;
+        let v5469 = v1419 * v5468;
+        let v5470 = v4008 + v5469;
+        let v5471 = v1277 * v5470;
+        let v5472 = v1422 * v5468;
+        let v5473 = v4011 + v5472;
+        let v5474 = v1265 * v5473;
+        let v5475 = v5471 + v5474;
+        let v5476 = v1423 * v5468;
+        let v5477 = v4012 + v5476;
+        let v5478 = v1252 * v5477;
+        let v5479 = v5475 + v5478;
+        let v5480 = -v5479;
+        let v5481 = if params[36] == 0.0 { 0.0 } else { v5480 };
+        let v5482 = v1319 * v5425;
+        let v5483 = v4014 + v5482;
+        let v5484 = v1426 * v5483;
+        let v5485 = v5484 - v4015;
+        let v5486 = v341 * v5485;
+        let v5487 = v1424 * v5486;
+        let v5488 = v4013 + v5487;
+        let v5489 = v1277 * v5488;
+        let v5490 = v1427 * v5486;
+        let v5491 = v4016 + v5490;
+        let v5492 = v1265 * v5491;
+        let v5493 = v5489 + v5492;
+        let v5494 = v1428 * v5486;
+        let v5495 = v4017 + v5494;
+        let v5496 = v1252 * v5495;
+        let v5497 = v5493 + v5496;
+        let v5498 = -v5497;
+        let v5499 = if params[36] == 0.0 { 0.0 } else { v5498 };
+        let v5500 = v1379 * v5421;
+        let v5501 = v4019 + v5500;
+        let v5502 = v1431 * v5501;
+        let v5503 = v5502 - v4020;
+        let v5504 = v341 * v5503;
+        let v5505 = v1429 * v5504;
+        let v5506 = v4018 + v5505;
+        let v5507 = v1277 * v5506;
+        let v5508 = v1432 * v5504;
+        let v5509 = v4021 + v5508;
+        let v5510 = v1265 * v5509;
+        let v5511 = v5507 + v5510;
+        let v5512 = v1433 * v5504;
+        let v5513 = v4022 + v5512;
+        let v5514 = v1252 * v5513;
+        let v5515 = v5511 + v5514;
+        let v5516 = -v5515;
+        let v5517 = if params[36] == 0.0 { 0.0 } else { v5516 };
+        let v5518 = v1277 * v5434;
+        let v5519 = v1265 * v5437;
+        let v5520 = v5518 + v5519;
+        let v5521 = v1252 * v5441;
+        let v5522 = v5520 + v5521;
+        let v5523 = -v5522;
+        let v5524 = if params[36] == 0.0 { 0.0 } else { v5523 };
+        let v5525 = v1277 * v5452;
+        let v5526 = v1265 * v5455;
+        let v5527 = v5525 + v5526;
+        let v5528 = v1252 * v5459;
+        let v5529 = v5527 + v5528;
+        let v5530 = -v5529;
+        let v5531 = if params[36] == 0.0 { 0.0 } else { v5530 };
+        let v5532 = v1275 * v5470;
+        let v5533 = v1263 * v5473;
+        let v5534 = v5532 + v5533;
+        let v5535 = v1249 * v5477;
+        let v5536 = v5534 + v5535;
+        let v5537 = -v5536;
+        let v5538 = if params[36] == 0.0 { 0.0 } else { v5537 };
+        let v5539 = v1275 * v5488;
+        let v5540 = v1263 * v5491;
         let v5541 = v5539 + v5540;
-        let v5542 = v2670 * v5541;
-        let v5543 = v5542 - v2699;
-        let v5544 = v474 * v5543;
-        let v5545 = v2661 * v5544;
-        let v5546 = v2668 * v5545;
-        let v5547 = v2696 + v5546;
-        let v5548 = -v5547;
-        let v5549 = if params[104] == 0.0 { 0.0 } else { v5548 };
-        let v5550 = v2678 * v5545;
-        let v5551 = v2702 + v5550;
-        let v5552 = -v5551;
-        let v5553 = if params[104] == 0.0 { 0.0 } else { v5552 };
-        let v5554 = v2682 * v5545;
-        let v5555 = v2703 + v5554;
-        let v5556 = -v5555;
-        let v5557 = if params[104] == 0.0 { 0.0 } else { v5556 };
-        (v5549, v5553, v5557)
+        let v5542 = v1249 * v5495;
+        let v5543 = v5541 + v5542;
+        let v5544 = -v5543;
+        let v5545 = if params[36] == 0.0 { 0.0 } else { v5544 };
+        let v5546 = v1275 * v5506;
+        let v5547 = v1263 * v5509;
+        let v5548 = v5546 + v5547;
+        let v5549 = v1249 * v5513;
+        let v5550 = v5548 + v5549;
+        let v5551 = -v5550;
+        let v5552 = if params[36] == 0.0 { 0.0 } else { v5551 };
+        let v5553 = v1280 * v5434;
+        let v5554 = v1268 * v5437;
+        let v5555 = v5553 + v5554;
+        let v5556 = v1256 * v5441;
+        let v5557 = v5555 + v5556;
+        let v5558 = -v5557;
+        let v5559 = if params[36] == 0.0 { 0.0 } else { v5558 };
+        let v5560 = v1280 * v5452;
+        let v5561 = v1268 * v5455;
+        let v5562 = v5560 + v5561;
+        let v5563 = v1256 * v5459;
+        let v5564 = v5562 + v5563;
+        let v5565 = -v5564;
+        let v5566 = if params[36] == 0.0 { 0.0 } else { v5565 };
+        let v5567 = v1280 * v5470;
+        let v5568 = v1268 * v5473;
+        let v5569 = v5567 + v5568;
+        let v5570 = v1256 * v5477;
+        let v5571 = v5569 + v5570;
+        let v5572 = -v5571;
+        let v5573 = if params[36] == 0.0 { 0.0 } else { v5572 };
+        let v5574 = v1280 * v5488;
+        let v5575 = v1268 * v5491;
+        let v5576 = v5574 + v5575;
+        let v5577 = v1256 * v5495;
+        let v5578 = v5576 + v5577;
+        let v5579 = -v5578;
+        let v5580 = if params[36] == 0.0 { 0.0 } else { v5579 };
+        let v5581 = v1280 * v5506;
+        let v5582 = v1268 * v5509;
+        let v5583 = v5581 + v5582;
+        let v5584 = v1256 * v5513;
+        let v5585 = v5583 + v5584;
+        let v5586 = -v5585;
+        let v5587 = if params[36] == 0.0 { 0.0 } else { v5586 };
+        (
+            v5445, v5463, v5481, v5499, v5517, v5524, v5531, v5538, v5545, v5552, v5559, v5566,
+            v5573, v5580, v5587,
+        )
+    } else {
+        (
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        )
+    };
+    let v5588 = v5408 + v5445;
+    let v5589 = 0.15 * v5588;
+    let v5590 = v5409 + v5463;
+    let v5591 = 0.15 * v5590;
+    let v5592 = v5589 + v5591;
+    let v5593 = v5592 + v4405;
+    let v5594 = v5593 - v4419;
+    let v5595 = v5410 + v5481;
+    let v5596 = 0.25 * v5595;
+    let v5597 = v5411 + v5499;
+    let v5598 = 0.08 * v5597;
+    let v5599 = v5596 + v5598;
+    let v5600 = v4424 - v5599;
+    let v5601 = v5600 - v4467;
+    let v5602 = v5595 + v5597;
+    let v5603 = v5412 + v5524;
+    let v5604 = (-0.12) * v5603;
+    let v5605 = v5413 + v5531;
+    let v5606 = (-0.33) * v5605;
+    let v5607 = v5604 + v5606;
+    let v5608 = v5603 + v5605;
+    let v5609 = v5414 + v5538;
+    let v5610 = v5415 + v5545;
+    let v5611 = v5609 + v5610;
+    let v5612 = 0.15 * v5603;
+    let v5613 = 0.15 * v5605;
+    let v5614 = v5612 + v5613;
+    let v5615 = v4528 - v5614;
+    let v5616 = v5615 + v4530;
+    let v5617 = 0.25 * v5609;
+    let v5618 = 0.08 * v5610;
+    let v5619 = v5617 + v5618;
+    let v5620 = v4533 - v5619;
+    let v5621 = v5620 - v4535;
+    let v5622 = (-0.12) * v5588;
+    let v5623 = (-0.33) * v5590;
+    let v5624 = v5622 + v5623;
+    let v5625 = v5588 + v5590;
+    let v5626 = v5416 + v5559;
+    let v5627 = (-0.12) * v5626;
+    let v5628 = v5627 + v4581;
+    let v5629 = v5417 + v5566;
+    let v5630 = (-0.33) * v5629;
+    let v5631 = v5628 + v5630;
+    let v5632 = v5418 + v5573;
+    let v5633 = 0.25 * v5632;
+    let v5634 = v5419 + v5580;
+    let v5635 = 0.08 * v5634;
+    let v5636 = v5633 + v5635;
+    let v5637 = v5636 + v4601;
+    let v5638 = v5637 + v4612;
+    let v5639 = v5632 + v5634;
+    let v5640 = v5626 + v5629;
+    let (v5651, v5655, v5659) = if params[104] != 0.0 {
+        let v5641 = v2597 * v4312;
+        let v5642 = v2704 * v4086;
+        let v5643 = v5641 + v5642;
+        let v5644 = v2724 * v5643;
+        let v5645 = v5644 - v2753;
+        let v5646 = v498 * v5645;
+        let v5647 = v2715 * v5646;
+        let v5648 = v2722 * v5647;
+        let v5649 = v2750 + v5648;
+        let v5650 = -v5649;
+        let v5651 = if params[104] == 0.0 { 0.0 } else { v5650 };
+        let v5652 = v2732 * v5647;
+        let v5653 = v2756 + v5652;
+        let v5654 = -v5653;
+        let v5655 = if params[104] == 0.0 { 0.0 } else { v5654 };
+        let v5656 = v2736 * v5647;
+        let v5657 = v2757 + v5656;
+        let v5658 = -v5657;
+        let v5659 = if params[104] == 0.0 { 0.0 } else { v5658 };
+        (v5651, v5655, v5659)
     } else {
         (0.0, 0.0, 0.0)
     };
-    let (v5567, v5571, v5575) = if params[99] != 0.0 {
-        let v5558 = v2800 * v4232;
-        let v5559 = v5558 + v4026;
-        let v5560 = v2634 * v5559;
-        let v5561 = v5560 - v4027;
-        let v5562 = v474 * v5561;
-        let v5563 = v2625 * v5562;
-        let v5564 = v2632 * v5563;
-        let v5565 = v4025 + v5564;
-        let v5566 = -v5565;
-        let v5567 = if params[99] == 0.0 { 0.0 } else { v5566 };
-        let v5568 = v2635 * v5563;
-        let v5569 = v4030 + v5568;
-        let v5570 = -v5569;
-        let v5571 = if params[99] == 0.0 { 0.0 } else { v5570 };
-        let v5572 = v2636 * v5563;
-        let v5573 = v4031 + v5572;
-        let v5574 = -v5573;
-        let v5575 = if params[99] == 0.0 { 0.0 } else { v5574 };
-        (v5567, v5571, v5575)
+    let (v5669, v5673, v5677) = if params[99] != 0.0 {
+        let v5660 = v2857 * v4310;
+        let v5661 = v5660 + v4104;
+        let v5662 = v2688 * v5661;
+        let v5663 = v5662 - v4105;
+        let v5664 = v498 * v5663;
+        let v5665 = v2679 * v5664;
+        let v5666 = v2686 * v5665;
+        let v5667 = v4103 + v5666;
+        let v5668 = -v5667;
+        let v5669 = if params[99] == 0.0 { 0.0 } else { v5668 };
+        let v5670 = v2689 * v5665;
+        let v5671 = v4108 + v5670;
+        let v5672 = -v5671;
+        let v5673 = if params[99] == 0.0 { 0.0 } else { v5672 };
+        let v5674 = v2690 * v5665;
+        let v5675 = v4109 + v5674;
+        let v5676 = -v5675;
+        let v5677 = if params[99] == 0.0 { 0.0 } else { v5676 };
+        (v5669, v5673, v5677)
     } else {
         (0.0, 0.0, 0.0)
     };
-    let v5576 = v5549 + v5567;
-    let v5577 = v5553 + v5571;
-    let v5578 = v5557 + v5575;
-    let (v5588, v5592, v5596) = if params[94] != 0.0 {
-        let v5579 = if params[89] == 0.0 { 0.0 } else { v4073 };
-        let v5580 = v5579 + v4050;
-        let v5581 = v2598 * v5580;
-        let v5582 = v5581 - v4051;
-        let v5583 = v474 * v5582;
-        let v5584 = v2589 * v5583;
-        let v5585 = v2596 * v5584;
-        let v5586 = v4049 + v5585;
-        let v5587 = -v5586;
-        let v5588 = if params[94] == 0.0 { 0.0 } else { v5587 };
-        let v5589 = v2599 * v5584;
-        let v5590 = v4053 + v5589;
-        let v5591 = -v5590;
-        let v5592 = if params[94] == 0.0 { 0.0 } else { v5591 };
-        let v5593 = v2600 * v5584;
-        let v5594 = v4054 + v5593;
-        let v5595 = -v5594;
-        let v5596 = if params[94] == 0.0 { 0.0 } else { v5595 };
-        (v5588, v5592, v5596)
+    let v5678 = v5651 + v5669;
+    let v5679 = v5655 + v5673;
+    let v5680 = v5659 + v5677;
+    let (v5690, v5694, v5698) = if params[94] != 0.0 {
+        let v5681 = if params[89] == 0.0 { 0.0 } else { v4151 };
+        let v5682 = v5681 + v4128;
+        let v5683 = v2652 * v5682;
+        let v5684 = v5683 - v4129;
+        let v5685 = v498 * v5684;
+        let v5686 = v2643 * v5685;
+        let v5687 = v2650 * v5686;
+        let v5688 = v4127 + v5687;
+        let v5689 = -v5688;
+        let v5690 = if params[94] == 0.0 { 0.0 } else { v5689 };
+        let v5691 = v2653 * v5686;
+        let v5692 = v4131 + v5691;
+        let v5693 = -v5692;
+        let v5694 = if params[94] == 0.0 { 0.0 } else { v5693 };
+        let v5695 = v2654 * v5686;
+        let v5696 = v4132 + v5695;
+        let v5697 = -v5696;
+        let v5698 = if params[94] == 0.0 { 0.0 } else { v5697 };
+        (v5690, v5694, v5698)
     } else {
         (0.0, 0.0, 0.0)
     };
-    let v5597 = v5576 + v5588;
-    let v5598 = v5597 + v4086;
-    let v5599 = v5598 + v4873;
-    let v5600 = v5599 + v5054;
-    let v5601 = v5600 + v5235;
-    let v5602 = v5601 + v5415;
-    let v5603 = v5602 + v4396;
-    let v5604 = v5603 + v4398;
-    let v5605 = 0.4318 * v5604;
-    let v5606 = v5499 - v5605;
-    let v5607 = v7 * v5606;
-    let v5608 = v5607 - v4399;
-    let v5609 = v5500 + v5604;
-    let v5610 = 0.0203 * v5609;
-    let v5611 = v4415 + v5610;
-    let v5612 = v6 * v5611;
-    let v5613 = v4400 + v5612;
-    let v5614 = v5608 - v5613;
-    let v5615 = v0 * v5614;
-    let v5616 = v4338 + v5615;
-    let v5617 = v5492 + v5616;
-    let v5618 = v6 * v5606;
-    let v5619 = v4426 + v5618;
-    let v5620 = v5505 + v5619;
-    let v5621 = v7 * v5611;
-    let v5622 = v5621 - v4427;
-    let v5623 = v5620 + v5622;
-    let v5624 = v5506 + v5609;
-    let v5625 = 0.4318 * v5624;
-    let v5626 = v5623 + v5625;
-    let v5627 = v1 * v5626;
-    let v5628 = v5627 - v4428;
-    let v5629 = v5617 + v5628;
-    let v5630 = v5577 + v5592;
-    let v5631 = v5630 + v4091;
-    let v5632 = v5631 + v4908;
-    let v5633 = v5632 + v5089;
-    let v5634 = v5633 + v5270;
-    let v5635 = v5634 + v5450;
-    let v5636 = v5635 + v4440;
-    let v5637 = v5636 + v4442;
-    let v5638 = v5509 + v5637;
-    let v5639 = 0.15005 * v5638;
-    let v5640 = v5629 + v5639;
-    let v5641 = v3 * v5640;
-    let v5642 = v5641 - v4443;
-    let v5643 = v4260 + v5642;
-    let v5644 = 0.15005 * v5609;
-    let v5645 = v5514 - v5644;
-    let v5646 = 0.4318 * v5637;
-    let v5647 = v5519 - v5646;
-    let v5648 = v7 * v5647;
-    let v5649 = v5648 - v4454;
-    let v5650 = 0.0203 * v5638;
-    let v5651 = v4460 + v5650;
-    let v5652 = v6 * v5651;
-    let v5653 = v4455 + v5652;
-    let v5654 = v5649 - v5653;
-    let v5655 = v0 * v5654;
-    let v5656 = v4449 + v5655;
-    let v5657 = v5645 + v5656;
-    let v5658 = v6 * v5647;
-    let v5659 = v4461 + v5658;
-    let v5660 = v5522 + v5659;
-    let v5661 = v7 * v5651;
-    let v5662 = v5661 - v4462;
-    let v5663 = v5660 + v5662;
-    let v5664 = v5523 + v5638;
-    let v5665 = 0.4318 * v5664;
-    let v5666 = v5663 + v5665;
-    let v5667 = v1 * v5666;
-    let v5668 = v5667 - v4463;
-    let v5669 = v5657 + v5668;
-    let v5670 = v2 * v5669;
-    let v5671 = v4444 + v5670;
-    let v5672 = v5643 - v5671;
-    let v5673 = v2713 * v5672;
-    let v5674 = v5673 - v4469;
-    let v5675 = params[151] * v5674;
-    let v5676 = -v5675;
-    let v5677 = v5578 + v5596;
-    let v5678 = v5677 + v4096;
-    let v5679 = v5678 + v4943;
-    let v5680 = v5679 + v5124;
-    let v5681 = v5680 + v5305;
-    let v5682 = v5681 + v5485;
-    let v5683 = v5682 + v4528;
-    let v5684 = v5683 + v4530;
-    let v5685 = 0.4318 * v5684;
-    let v5686 = v5536 + v5685;
-    let v5687 = v6 * v5686;
-    let v5688 = v4501 + v5687;
-    let v5689 = v5529 - v5688;
-    let v5690 = v5537 + v5684;
-    let v5691 = 0.0203 * v5690;
-    let v5692 = v4545 + v5691;
-    let v5693 = v7 * v5692;
-    let v5694 = v5693 - v4546;
-    let v5695 = v5689 + v5694;
-    let v5696 = v5538 + v5690;
-    let v5697 = 0.4318 * v5696;
-    let v5698 = v5695 + v5697;
-    let v5699 = v2 * v5614;
-    let v5700 = v4547 + v5699;
-    let v5701 = v5698 + v5700;
-    let v5702 = v3 * v5654;
-    let v5703 = v5702 - v4548;
-    let v5704 = v5701 + v5703;
-    let v5705 = v1 * v5704;
-    let v5706 = v5705 - v4549;
-    let v5707 = v4479 + v5706;
-    let v5708 = v7 * v5686;
-    let v5709 = v5708 - v4551;
-    let v5710 = v5709 - v4555;
-    let v5711 = v6 * v5692;
-    let v5712 = v4556 + v5711;
-    let v5713 = v5710 + v5712;
-    let v5714 = v2 * v5626;
-    let v5715 = v4557 + v5714;
-    let v5716 = v5713 + v5715;
-    let v5717 = v3 * v5666;
-    let v5718 = v5717 - v4558;
-    let v5719 = v5716 + v5718;
-    let v5720 = v0 * v5719;
-    let v5721 = v4550 + v5720;
-    let v5722 = v5707 - v5721;
-    let v5723 = v2713 * v5722;
-    let v5724 = v5723 - v4559;
-    let v5725 = params[151] * v5724;
-    let v5726 = -v5725;
-    let v5727 = v0 * v5686;
-    let v5728 = v4588 + v5727;
-    let v5729 = v4587 - v5728;
-    let v5730 = v1 * v5692;
-    let v5731 = v5730 - v4589;
-    let v5732 = v5729 + v5731;
-    let v5733 = v23 * v5606;
-    let v5734 = v4590 + v5733;
-    let v5735 = v5732 + v5734;
-    let v5736 = v26 * v5611;
-    let v5737 = v4591 + v5736;
-    let v5738 = v5735 - v5737;
-    let v5739 = v4 * v5647;
-    let v5740 = v5739 - v4592;
-    let v5741 = v5738 + v5740;
-    let v5742 = v9 * v5651;
-    let v5743 = v4593 + v5742;
-    let v5744 = v5741 - v5743;
-    let v5745 = v7 * v5744;
-    let v5746 = v5745 - v4594;
-    let v5747 = v4569 + v5746;
-    let v5748 = v1 * v5686;
-    let v5749 = v5748 - v4601;
-    let v5750 = v4600 + v5749;
-    let v5751 = v0 * v5692;
-    let v5752 = v4602 + v5751;
-    let v5753 = v5750 + v5752;
-    let v5754 = v26 * v5606;
-    let v5755 = v4603 + v5754;
-    let v5756 = v5753 + v5755;
-    let v5757 = v23 * v5611;
-    let v5758 = v4604 + v5757;
-    let v5759 = v5756 + v5758;
-    let v5760 = v9 * v5647;
-    let v5761 = v4605 + v5760;
-    let v5762 = v5759 + v5761;
-    let v5763 = v4 * v5651;
-    let v5764 = v5763 - v4606;
+    let v5699 = v5678 + v5690;
+    let v5700 = v5699 + v4164;
+    let v5701 = v5700 + v4975;
+    let v5702 = v5701 + v5156;
+    let v5703 = v5702 + v5337;
+    let v5704 = v5703 + v5517;
+    let v5705 = v5704 + v4478;
+    let v5706 = v5705 + v4480;
+    let v5707 = 0.4318 * v5706;
+    let v5708 = v5601 - v5707;
+    let v5709 = v7 * v5708;
+    let v5710 = v5709 - v4481;
+    let v5711 = v5602 + v5706;
+    let v5712 = 0.0203 * v5711;
+    let v5713 = v4497 + v5712;
+    let v5714 = v6 * v5713;
+    let v5715 = v4482 + v5714;
+    let v5716 = v5710 - v5715;
+    let v5717 = v0 * v5716;
+    let v5718 = v4420 + v5717;
+    let v5719 = v5594 + v5718;
+    let v5720 = v6 * v5708;
+    let v5721 = v4508 + v5720;
+    let v5722 = v5607 + v5721;
+    let v5723 = v7 * v5713;
+    let v5724 = v5723 - v4509;
+    let v5725 = v5722 + v5724;
+    let v5726 = v5608 + v5711;
+    let v5727 = 0.4318 * v5726;
+    let v5728 = v5725 + v5727;
+    let v5729 = v1 * v5728;
+    let v5730 = v5729 - v4510;
+    let v5731 = v5719 + v5730;
+    let v5732 = v5679 + v5694;
+    let v5733 = v5732 + v4169;
+    let v5734 = v5733 + v5010;
+    let v5735 = v5734 + v5191;
+    let v5736 = v5735 + v5372;
+    let v5737 = v5736 + v5552;
+    let v5738 = v5737 + v4522;
+    let v5739 = v5738 + v4524;
+    let v5740 = v5611 + v5739;
+    let v5741 = 0.15005 * v5740;
+    let v5742 = v5731 + v5741;
+    let v5743 = v3 * v5742;
+    let v5744 = v5743 - v4525;
+    let v5745 = v4346 + v5744;
+    let v5746 = 0.15005 * v5711;
+    let v5747 = v5616 - v5746;
+    let v5748 = 0.4318 * v5739;
+    let v5749 = v5621 - v5748;
+    let v5750 = v7 * v5749;
+    let v5751 = v5750 - v4536;
+    let v5752 = 0.0203 * v5740;
+    let v5753 = v4542 + v5752;
+    let v5754 = v6 * v5753;
+    let v5755 = v4537 + v5754;
+    let v5756 = v5751 - v5755;
+    let v5757 = v0 * v5756;
+    let v5758 = v4531 + v5757;
+    let v5759 = v5747 + v5758;
+    let v5760 = v6 * v5749;
+    let v5761 = v4543 + v5760;
+    let v5762 = v5624 + v5761;
+    let v5763 = v7 * v5753;
+    let v5764 = v5763 - v4544;
     let v5765 = v5762 + v5764;
-    let v5766 = v6 * v5765;
-    let v5767 = v4595 + v5766;
-    let v5768 = v5747 - v5767;
-    let v5769 = v2713 * v5768;
-    let v5770 = v5769 - v4607;
-    let v5771 = params[151] * v5770;
-    let v5772 = -v5771;
+    let v5766 = v5625 + v5740;
+    let v5767 = 0.4318 * v5766;
+    let v5768 = v5765 + v5767;
+    let v5769 = v1 * v5768;
+    let v5770 = v5769 - v4545;
+    let v5771 = v5759 + v5770;
+    let v5772 = v2 * v5771;
+    let v5773 = v4526 + v5772;
+    let v5774 = v5745 - v5773;
+    let v5775 = v2767 * v5774;
+    let v5776 = v5775 - v4551;
+    let v5777 = params[169] * v5776;
+    let v5778 = -v5777;
+    let v5779 = v5680 + v5698;
+    let v5780 = v5779 + v4174;
+    let v5781 = v5780 + v5045;
+    let v5782 = v5781 + v5226;
+    let v5783 = v5782 + v5407;
+    let v5784 = v5783 + v5587;
+    let v5785 = v5784 + v4614;
+    let v5786 = v5785 + v4616;
+    let v5787 = 0.4318 * v5786;
+    let v5788 = v5638 + v5787;
+    let v5789 = v6 * v5788;
+    let v5790 = v4587 + v5789;
+    let v5791 = v5631 - v5790;
+    let v5792 = v5639 + v5786;
+    let v5793 = 0.0203 * v5792;
+    let v5794 = v4631 + v5793;
+    let v5795 = v7 * v5794;
+    let v5796 = v5795 - v4632;
+    let v5797 = v5791 + v5796;
+    let v5798 = v5640 + v5792;
+    let v5799 = 0.4318 * v5798;
+    let v5800 = v5797 + v5799;
+    let v5801 = v2 * v5716;
+    let v5802 = v4633 + v5801;
+    let v5803 = v5800 + v5802;
+    let v5804 = v3 * v5756;
+    let v5805 = v5804 - v4634;
+    let v5806 = v5803 + v5805;
+    let v5807 = v1 * v5806;
+    let v5808 = v5807 - v4635;
+    let v5809 = v4565 + v5808;
+    let v5810 = v7 * v5788;
+    let v5811 = v5810 - v4637;
+    let v5812 = v5811 - v4641;
+    let v5813 = v6 * v5794;
+    let v5814 = v4642 + v5813;
+    let v5815 = v5812 + v5814;
+    let v5816 = v2 * v5728;
+    let v5817 = v4643 + v5816;
+    let v5818 = v5815 + v5817;
+    let v5819 = v3 * v5768;
+    let v5820 = v5819 - v4644;
+    let v5821 = v5818 + v5820;
+    let v5822 = v0 * v5821;
+    let v5823 = v4636 + v5822;
+    let v5824 = v5809 - v5823;
+    let v5825 = v2767 * v5824;
+    let v5826 = v5825 - v4645;
+    let v5827 = params[169] * v5826;
+    let v5828 = -v5827;
+    let v5829 = v0 * v5788;
+    let v5830 = v4678 + v5829;
+    let v5831 = v4677 - v5830;
+    let v5832 = v1 * v5794;
+    let v5833 = v5832 - v4679;
+    let v5834 = v5831 + v5833;
+    let v5835 = v23 * v5708;
+    let v5836 = v4680 + v5835;
+    let v5837 = v5834 + v5836;
+    let v5838 = v26 * v5713;
+    let v5839 = v4681 + v5838;
+    let v5840 = v5837 - v5839;
+    let v5841 = v4 * v5749;
+    let v5842 = v5841 - v4682;
+    let v5843 = v5840 + v5842;
+    let v5844 = v9 * v5753;
+    let v5845 = v4683 + v5844;
+    let v5846 = v5843 - v5845;
+    let v5847 = v7 * v5846;
+    let v5848 = v5847 - v4684;
+    let v5849 = v4659 + v5848;
+    let v5850 = v1 * v5788;
+    let v5851 = v5850 - v4691;
+    let v5852 = v4690 + v5851;
+    let v5853 = v0 * v5794;
+    let v5854 = v4692 + v5853;
+    let v5855 = v5852 + v5854;
+    let v5856 = v26 * v5708;
+    let v5857 = v4693 + v5856;
+    let v5858 = v5855 + v5857;
+    let v5859 = v23 * v5713;
+    let v5860 = v4694 + v5859;
+    let v5861 = v5858 + v5860;
+    let v5862 = v9 * v5749;
+    let v5863 = v4695 + v5862;
+    let v5864 = v5861 + v5863;
+    let v5865 = v4 * v5753;
+    let v5866 = v5865 - v4696;
+    let v5867 = v5864 + v5866;
+    let v5868 = v6 * v5867;
+    let v5869 = v4685 + v5868;
+    let v5870 = v5849 - v5869;
+    let v5871 = v2767 * v5870;
+    let v5872 = v5871 - v4697;
+    let v5873 = params[169] * v5872;
+    let v5874 = -v5873;
     Puma560NavSurfaceOutput {
-        phi: [v2712],
-        grad: [v4157, v4193, v4222, v2953, v2991, v3024],
-        f: [v4225, v4228, v4231, v3027, v3030, v3033],
-        df_dq_qd: [v5676, v5726, v5772, v4656, v4719, v4774],
+        phi: [v2766],
+        grad: [v4235, v4271, v4300, v3019, v3060, v3096],
+        f: [v4303, v4306, v4309, v3099, v3102, v3105],
+        df_dq_qd: [v5778, v5828, v5874, v4750, v4817, v4876],
         h: [v210],
     }
 }

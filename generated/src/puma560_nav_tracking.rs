@@ -32,7 +32,7 @@ pub struct Puma560NavTrackingOutput {
 /// - `q` (`[6]`): \[6×1\] joint angles q (rad)
 /// - `qd` (`[6]`): \[6×1\] joint rates q̇ (rad/s)
 /// - `f_t` (`[6]`): \[6×1\] the dissipative term F_T of §V-A, formed by the runtime from q̇ and h: −q̇·tanh(‖q̇‖)/‖q̇‖ in I′ (h ≤ δ + ε⊥), 0 elsewhere
-/// - `params` (`[154]`): \[154×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
+/// - `params` (`[172]`): \[172×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
 /// - `p_d` (`[3]`): \[3×1\] position reference p_d(t) of the tracking task (m, base frame)
 /// - `v_d` (`[3]`): \[3×1\] its velocity ṗ_d(t) (m/s)
 /// - `a_d` (`[3]`): \[3×1\] its acceleration p̈_d(t) (m/s²)
@@ -53,7 +53,7 @@ pub fn puma560_nav_tracking(
     q: &[f64; 6],
     qd: &[f64; 6],
     f_t: &[f64; 6],
-    params: &[f64; 154],
+    params: &[f64; 172],
     p_d: &[f64; 3],
     v_d: &[f64; 3],
     a_d: &[f64; 3],
@@ -352,7 +352,7 @@ pub fn puma560_nav_tracking(
     let v297 = 0.5 * v296;
     let v298 = params[145] * v297;
     let v299 = v214 + v298;
-    let v300 = math::pow(v299, params[149]);
+    let v300 = math::pow(v299, params[167]);
     let v301 = 0.5 * params[15];
     let v302 = 0.5 / v301;
     let v303 = v211 * v302;
@@ -593,7 +593,7 @@ pub fn puma560_nav_tracking(
     let v538 = v537 * v508;
     let v539 = math::tanh(v538);
     let v540 = v534 * v539;
-    let v541 = 0.5 * params[149];
+    let v541 = 0.5 * params[167];
     let v542 = 0.5 / v541;
     let v543 = -v542;
     let v544 = v510 * v510;
@@ -681,7 +681,7 @@ pub fn puma560_nav_tracking(
     let v626 = v624 + v625;
     let v627 = v609 * v_d[2];
     let v628 = v626 + v627;
-    let v629 = params[153] * params[153];
+    let v629 = params[171] * params[171];
     let v630 = v3 * qd[0];
     let v631 = 0.15 * v630;
     let v632 = v0 * qd[1];
@@ -973,9 +973,9 @@ pub fn puma560_nav_tracking(
     let v918 = v588 * v917;
     let v919 = v542 + 1.0;
     let v920 = -v919;
-    let v921 = params[149] - 1.0;
+    let v921 = params[167] - 1.0;
     let v922 = math::pow(v299, v921);
-    let v923 = params[149] * v922;
+    let v923 = params[167] * v922;
     let v924 = v595 * v734;
     let v925 = v589 * v736;
     let v926 = v924 + v925;
@@ -3526,9 +3526,9 @@ pub fn puma560_nav_tracking(
     let v3079 = 1.0 + v3078;
     let v3080 = v3070 / v3079;
     let v3081 = v629 * v3080;
-    let v3082 = params[152] * v3072;
-    let v3083 = params[152] * v3074;
-    let v3084 = params[152] * v3076;
+    let v3082 = params[170] * v3072;
+    let v3083 = params[170] * v3074;
+    let v3084 = params[170] * v3076;
     let v3085 = v2750 * v866;
     let v3086 = v2751 * v911;
     let v3087 = v2752 * v918;
@@ -3933,9 +3933,9 @@ pub fn puma560_nav_tracking(
     let v3486 = v3287 * v3485;
     let v3487 = v3484 - v3486;
     let v3488 = v629 * v3487;
-    let v3489 = params[152] * v3456;
-    let v3490 = params[152] * v3472;
-    let v3491 = params[152] * v3482;
+    let v3489 = params[170] * v3456;
+    let v3490 = params[170] * v3472;
+    let v3491 = params[170] * v3482;
     let (
         v3508,
         v3521,
@@ -5888,13 +5888,13 @@ pub fn puma560_nav_tracking(
     let v5110 = v5105 + v5109;
     let v5111 = v3070 / v5110;
     let v5112 = v5111 * v5094;
-    let v5113 = params[152] * v5094;
+    let v5113 = params[170] * v5094;
     let v5114 = v5112 - v5113;
     let v5115 = v5111 * v5096;
-    let v5116 = params[152] * v5096;
+    let v5116 = params[170] * v5096;
     let v5117 = v5115 - v5116;
     let v5118 = v5111 * v5099;
-    let v5119 = params[152] * v5099;
+    let v5119 = params[170] * v5099;
     let v5120 = v5118 - v5119;
     let v5121 = v5111 * v3072;
     let v5122 = v5121 - v3082;
@@ -6465,11 +6465,11 @@ pub fn puma560_nav_tracking(
     let v5687 = v5108 / v5107;
     let v5688 = math::sign(v5104);
     let v5689 = v5111 * v5563;
-    let v5690 = params[152] * v5563;
+    let v5690 = params[170] * v5563;
     let v5691 = v5111 * v5625;
-    let v5692 = params[152] * v5625;
+    let v5692 = params[170] * v5625;
     let v5693 = v5111 * v5679;
-    let v5694 = params[152] * v5679;
+    let v5694 = params[170] * v5679;
     let v5695 = v3296 / v5110;
     let v5696 = v5027 * v3292;
     let v5697 = v4916 + v4963;
@@ -6622,17 +6622,17 @@ pub fn puma560_nav_tracking(
     let v5844 = v5094 * v5843;
     let v5845 = v5111 * v5756;
     let v5846 = v5844 + v5845;
-    let v5847 = params[152] * v5756;
+    let v5847 = params[170] * v5756;
     let v5848 = v5846 - v5847;
     let v5849 = v5096 * v5843;
     let v5850 = v5111 * v5794;
     let v5851 = v5849 + v5850;
-    let v5852 = params[152] * v5794;
+    let v5852 = params[170] * v5794;
     let v5853 = v5851 - v5852;
     let v5854 = v5099 * v5843;
     let v5855 = v5111 * v5827;
     let v5856 = v5854 + v5855;
-    let v5857 = params[152] * v5827;
+    let v5857 = params[170] * v5827;
     let v5858 = v5856 - v5857;
     let v5859 = v3072 * v5843;
     let v5860 = v5111 * v3456;
@@ -7778,17 +7778,17 @@ pub fn puma560_nav_tracking(
     let v6881 = v5094 * v6880;
     let v6882 = v5111 * v6770;
     let v6883 = v6881 + v6882;
-    let v6884 = params[152] * v6770;
+    let v6884 = params[170] * v6770;
     let v6885 = v6883 - v6884;
     let v6886 = v5096 * v6880;
     let v6887 = v5111 * v6819;
     let v6888 = v6886 + v6887;
-    let v6889 = params[152] * v6819;
+    let v6889 = params[170] * v6819;
     let v6890 = v6888 - v6889;
     let v6891 = v5099 * v6880;
     let v6892 = v5111 * v6865;
     let v6893 = v6891 + v6892;
-    let v6894 = params[152] * v6865;
+    let v6894 = params[170] * v6865;
     let v6895 = v6893 - v6894;
     let v6896 = v3072 * v6880;
     let v6897 = v6896 + v5689;

@@ -10,7 +10,7 @@ use crate::math;
 /// # Inputs
 ///
 /// - `q` (`[6]`): \[6×1\] joint angles q (rad)
-/// - `params` (`[154]`): \[154×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
+/// - `params` (`[172]`): \[172×1\] the parameter vector of docs/navigation.md (scenario geometry in the base frame, targets, weights, κ, gains); its layout is index.json's `params`
 /// - `p_d` (`[3]`): \[3×1\] position reference p_d(t) of the tracking task (m, base frame)
 ///
 /// # Outputs
@@ -21,7 +21,7 @@ use crate::math;
 #[must_use]
 pub fn puma560_nav_tracking_hessian(
     q: &[f64; 6],
-    params: &[f64; 154],
+    params: &[f64; 172],
     p_d: &[f64; 3],
 ) -> [f64; 36] {
     let (v0, v1) = math::sin_cos(q[1]);
@@ -318,7 +318,7 @@ pub fn puma560_nav_tracking_hessian(
     let v297 = 0.5 * v296;
     let v298 = params[145] * v297;
     let v299 = v214 + v298;
-    let v300 = math::pow(v299, params[149]);
+    let v300 = math::pow(v299, params[167]);
     let v301 = 0.5 * params[15];
     let v302 = 0.5 / v301;
     let v303 = v211 * v302;
@@ -559,7 +559,7 @@ pub fn puma560_nav_tracking_hessian(
     let v538 = v537 * v508;
     let v539 = math::tanh(v538);
     let v540 = v534 * v539;
-    let v541 = 0.5 * params[149];
+    let v541 = 0.5 * params[167];
     let v542 = 0.5 / v541;
     let v543 = -v542;
     let v544 = v510 * v510;
@@ -836,9 +836,9 @@ pub fn puma560_nav_tracking_hessian(
     let v815 = 2.0 * v558;
     let v816 = v542 + 1.0;
     let v817 = -v816;
-    let v818 = params[149] - 1.0;
+    let v818 = params[167] - 1.0;
     let v819 = math::pow(v299, v818);
-    let v820 = params[149] * v819;
+    let v820 = params[167] * v819;
     let v821 = v820 * v713;
     let v822 = v515 * v515;
     let v823 = 1.0 - v822;

@@ -11,7 +11,7 @@
 use core::ops::Range;
 
 /// Length of the vector.
-pub const LEN: usize = 154;
+pub const LEN: usize = 172;
 
 /// centre c of the surface ellipsoid (m)
 pub const SURFACE_CENTER: Range<usize> = 0..3;
@@ -114,23 +114,32 @@ pub const WEIGHT_ORIENTATION: Range<usize> = 145..146;
 /// w_h, weight of (h − δ)² in γ of modes B and tracking (dimensionless, > 0)
 pub const WEIGHT_NORMAL: Range<usize> = 146..147;
 
+/// q*, the branch at (p_d2, R_d2) in the start's singularity cell (rad)
+pub const JOINT_TARGET: Range<usize> = 147..153;
+
+/// w_q,i of Σ w_q,i (q_i − q*_i)² in γ_Φ, one per joint (m²/rad², ≥ 0; 0 is the paper's γ_Φ)
+pub const WEIGHT_JOINT_APPROACH: Range<usize> = 153..159;
+
+/// w_q,i of Σ w_q,i (q_i − q*_i)² in γ_B, one per joint (m²/rad², ≥ 0; 0 is the paper's eq. 5)
+pub const WEIGHT_JOINT_SURFACE: Range<usize> = 159..165;
+
 /// κ of φ_Φ (eq. 4, > 0; κ ≥ 2 in practice)
-pub const KAPPA_APPROACH: Range<usize> = 147..148;
+pub const KAPPA_APPROACH: Range<usize> = 165..166;
 
 /// κ of φ_B (eq. 4 with eq. 5, > 0)
-pub const KAPPA_SURFACE: Range<usize> = 148..149;
+pub const KAPPA_SURFACE: Range<usize> = 166..167;
 
 /// κ of φ_tr (eq. 9, > 0)
-pub const KAPPA_TRACKING: Range<usize> = 149..150;
+pub const KAPPA_TRACKING: Range<usize> = 167..168;
 
 /// K_Φ, gain of the field f_Φ = −K_Φ(∇φ_Φ − F_T) (1/s, > 0)
-pub const GAIN_APPROACH: Range<usize> = 150..151;
+pub const GAIN_APPROACH: Range<usize> = 168..169;
 
 /// K_B, gain of the field f_B = −K_B(∇φ_B − F_T) (1/s, > 0)
-pub const GAIN_SURFACE: Range<usize> = 151..152;
+pub const GAIN_SURFACE: Range<usize> = 169..170;
 
 /// K_tr, gain of the field f_tr (1/s, > 0)
-pub const GAIN_TRACKING: Range<usize> = 152..153;
+pub const GAIN_TRACKING: Range<usize> = 170..171;
 
 /// ε of sw(‖g‖², ε²) in f_tr (§V-B, > 0), in the units of ‖∇φ_tr‖
-pub const EPSILON_TRACKING: Range<usize> = 153..154;
+pub const EPSILON_TRACKING: Range<usize> = 171..172;

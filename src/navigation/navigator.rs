@@ -30,7 +30,9 @@ use super::chain::Poses;
 use super::scalar::{
     Scalar, Vec3, abs, cross, dot, floor_at, mat_vec_const, norm2, powf, sub, sub_const, tanh,
 };
-use super::scene::{EllipsoidShape, FactorScales, Mode, NavScene, NavigationError, PerMode};
+use super::scene::{
+    EllipsoidShape, FactorScales, JointTerm, Mode, NavScene, NavigationError, PerMode,
+};
 use crate::arm::SerialArm;
 use crate::monitor::{Pair, Part, Target};
 use crate::robot::Robot;
@@ -221,6 +223,7 @@ struct Terms<T> {
 ///     tracking_rotation: Matrix3::identity(),
 ///     weight_orientation: 0.3, weight_normal: 1.0,
 ///     kappa: PerMode::all(4.0), gain: PerMode::all(10.0), epsilon_tracking: 0.01,
+///     joint: JointTerm::default(),
 /// };
 /// let navigator = Navigator::new(&robot, &scene).unwrap();
 /// let q = SVector::<f64, 6>::from([0.3, 1.0, -2.0, 0.5, 0.8, 0.1]);
@@ -259,6 +262,7 @@ pub struct Navigator {
     kappa: PerMode<f64>,
     gain: PerMode<f64>,
     epsilon_tracking: f64,
+    joint: JointTerm,
 }
 
 impl Navigator {
@@ -321,6 +325,7 @@ impl Navigator {
             kappa: scene.kappa,
             gain: scene.gain,
             epsilon_tracking: scene.epsilon_tracking,
+            joint: scene.joint,
         })
     }
 
@@ -603,17 +608,31 @@ impl Navigator {
         let orientation = squares * 0.5 * self.weight_orientation;
         let position = norm2(&sub(&p, target));
         let common = products.common();
+        // Σ w_q,i (q_i − q*_i)² (docs/navigation.md, "Distance to the goal"); none while tracking.
+        let joint = |weights: &[f64; NQ]| {
+            let mut total = T::zero();
+            for i in 0..NQ {
+                let d = q[i] - self.joint.target[i];
+                total += d * d * weights[i];
+            }
+            total
+        };
         match mode {
             Mode::Approach => Terms {
-                gamma: position + orientation,
+                gamma: position + orientation + joint(&self.joint.approach),
                 beta: self.beta_0(&p) * common,
                 h: self.belt_h(&p.map(|c| c.re())),
             },
             Mode::Surface | Mode::Tracking => {
                 let h = self.belt_h(&p);
                 let normal = h - self.delta;
+                let joint = if mode == Mode::Surface {
+                    joint(&self.joint.surface)
+                } else {
+                    T::zero()
+                };
                 Terms {
-                    gamma: position + normal * normal * self.weight_normal + orientation,
+                    gamma: position + normal * normal * self.weight_normal + orientation + joint,
                     beta: self.beta_perp(h) * common,
                     h: h.re(),
                 }
@@ -859,6 +878,7 @@ mod tests {
             kappa: PerMode::all(4.0),
             gain: PerMode::all(10.0),
             epsilon_tracking: 0.01,
+            joint: JointTerm::default(),
         }
     }
 

@@ -166,6 +166,9 @@ impl NavParams {
             layout::TRACKING_ROTATION,
             scene.tracking_rotation.as_slice(),
         );
+        put(&mut p, layout::JOINT_TARGET, &scene.joint.target);
+        put(&mut p, layout::WEIGHT_JOINT_APPROACH, &scene.joint.approach);
+        put(&mut p, layout::WEIGHT_JOINT_SURFACE, &scene.joint.surface);
         Ok(NavParams(p))
     }
 
@@ -246,6 +249,11 @@ impl NavParams {
                 tracking: one(layout::GAIN_TRACKING),
             },
             epsilon_tracking: one(layout::EPSILON_TRACKING),
+            joint: super::scene::JointTerm {
+                target: p[layout::JOINT_TARGET].try_into().expect("n joint angles"),
+                approach: p[layout::WEIGHT_JOINT_APPROACH].try_into().expect("n weights"),
+                surface: p[layout::WEIGHT_JOINT_SURFACE].try_into().expect("n weights"),
+            },
         }
     }
 }

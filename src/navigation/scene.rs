@@ -6,8 +6,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::model::NQ;
 use crate::robot::RobotError;
-use crate::validate::{FieldError, at_least, finite_all, positive};
+use crate::validate::{FieldError, at_least, finite_all, non_negative, positive};
 
 /// The smallest κ of φ = γ_d/(γ_d^κ + β)^{1/κ} (eqs. 4, 9) accepted. The paper asks only κ > 0, but
 /// Koditschek and Rimon's φ is a navigation function only for κ large enough (with a small κ the obstacles'
@@ -139,6 +140,20 @@ pub struct NavScene {
     pub gain: PerMode<f64>,
     /// ε of sw(‖g‖², ε²) in f_tr (§V-B, > 0), in the units of ‖∇φ_tr‖.
     pub epsilon_tracking: f64,
+    /// The joint-space term Σ w_q,i (q_i − q*_i)² of γ_Φ and γ_B (docs/navigation.md, "Distance to the
+    /// goal"); all weights 0 is the paper's γ.
+    pub joint: JointTerm,
+}
+
+/// The joint-space term of γ_Φ and γ_B: the target's branch q* and one weight per joint and mode.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JointTerm {
+    /// q*, the branch at (p_d2, R_d2) in the start's singularity cell (rad).
+    pub target: [f64; NQ],
+    /// w_q,i of γ_Φ (m²/rad², ≥ 0).
+    pub approach: [f64; NQ],
+    /// w_q,i of γ_B (m²/rad², ≥ 0).
+    pub surface: [f64; NQ],
 }
 
 /// Why a robot or a scene cannot be given navigation functions. Each message is one line naming the field.
@@ -215,6 +230,15 @@ impl NavScene {
         }
         positive("weight_orientation", self.weight_orientation)?;
         positive("weight_normal", self.weight_normal)?;
+        finite_all("joint.target", &self.joint.target)?;
+        for (name, weights) in [
+            ("joint.approach", &self.joint.approach),
+            ("joint.surface", &self.joint.surface),
+        ] {
+            for (i, w) in weights.iter().enumerate() {
+                non_negative(&format!("{name}[{i}]"), *w)?;
+            }
+        }
         for mode in [Mode::Approach, Mode::Surface, Mode::Tracking] {
             at_least(
                 &format!("kappa.{mode:?}"),

@@ -1,0 +1,169 @@
+//! What the controller does with the generated fields of modes Φ and B before law (8) uses them, and with
+//! the torque after it: the speed-bounded field and the torque scaled as a whole (docs/navigation.md,
+//! "Speed-bounded fields" and "Torque limits").
+
+use nalgebra::SVector;
+
+use crate::model::NQ;
+
+type Vec6 = SVector<f64, NQ>;
+
+/// The logarithmic barrier P = −ln(1 − φ) of a navigation function φ, with ∇P and the generated field and
+/// its directional derivative rebuilt on it: f₀ = −K(∇P − f_t) and
+///
+/// (∂f₀/∂q)q̇ = −K(Ψ′ ∇²φ q̇ + Ψ″ (∇φ·q̇) ∇φ),  Ψ′ = 1/(1 − φ), Ψ″ = 1/(1 − φ)²,
+///
+/// from φ, ∇φ and the generated (∂f/∂q)q̇ = −K ∇²φ q̇. P has φ's critical points (Ψ is increasing), equals φ
+/// to first order at the target, and is infinite where φ = 1 (on every obstacle, joint limit and singularity,
+/// and the belt's edges in mode B): V = P + ½‖q̇ − f‖² is finite at any start and non-increasing, so P, hence
+/// φ < 1 and β > 0, is kept from every start, not only those with V(0) < 1. Far from the target, where φ ≈ 1,
+/// ∇P ≈ ∇ ln(γ^κ/β) is of order κ/√γ instead of φ's vanishing gradient. `None` where φ ≥ 1.
+pub(crate) fn log_barrier(
+    phi: f64,
+    grad: &Vec6,
+    df0: &Vec6,
+    qd: &Vec6,
+    f_t: &Vec6,
+    gain: f64,
+) -> Option<(f64, Vec6, Vec6, Vec6)> {
+    let gap = 1.0 - phi;
+    if !(gap > 0.0) {
+        return None;
+    }
+    let d1 = 1.0 / gap;
+    let grad_p = grad * d1;
+    let f0 = (grad_p - f_t) * (-gain);
+    let df0 = df0 * d1 - grad * (gain * d1 * d1 * grad.dot(qd));
+    Some((-gap.ln(), grad_p, f0, df0))
+}
+
+/// The speed-bounded field f = −K·k(‖∇φ‖)·g with k(n) = (1 + (K n / v)²)^(−1/2), and its directional
+/// derivative (∂f/∂q)q̇, from the generated field f₀ = −K·g and (∂f₀/∂q)q̇ = −K·∇²φ·q̇.
+///
+/// ‖K k ∇φ‖ < v everywhere, and k → 1 where K‖∇φ‖ ≪ v (near the target, where the field is the paper's).
+/// k depends on q through ‖∇φ‖ alone, n ṅ = ∇φ·∇²φ q̇ = −∇φ·(∂f₀/∂q)q̇ / K, so that
+///
+/// (∂f/∂q)q̇ = k (∂f₀/∂q)q̇ + (K/v²) k³ (∇φ·(∂f₀/∂q)q̇) f₀
+///
+/// exactly, with no division by ‖∇φ‖. Law (8) with this f and the same −g keeps
+/// V̇ = −c‖q̇ − f‖² − K k ‖g‖² + q̇·F_T/K ≤ 0. v = ∞ returns f₀ unchanged.
+pub(crate) fn speed_bounded(
+    grad: &Vec6,
+    f0: &Vec6,
+    df0: &Vec6,
+    gain: f64,
+    limit: f64,
+) -> (Vec6, Vec6) {
+    if !limit.is_finite() {
+        return (*f0, *df0);
+    }
+    let r = gain * grad.norm() / limit;
+    let k = 1.0 / (1.0 + r * r).sqrt();
+    let f = f0 * k;
+    let df = df0 * k + f0 * (gain / (limit * limit) * k * k * k * grad.dot(df0));
+    (f, df)
+}
+
+/// τ = α·B u + (C q̇ + g + JᵀF) with the largest α ∈ [0, 1] that keeps every joint within `tau_max`: the
+/// acceleration is shortened, never turned (per-joint clipping turns B u, and with it the direction the
+/// law steers in). If the rest alone exceeds a joint's limit, α = 0 and that joint is clipped. Whether α < 1.
+pub(crate) fn scale_to_limits(bu: &Vec6, rest: &Vec6, tau_max: &[f64; NQ]) -> (Vec6, bool) {
+    let mut alpha: f64 = 1.0;
+    for i in 0..NQ {
+        let (a, b, limit) = (bu[i], rest[i], tau_max[i]);
+        if (a + b).abs() <= limit {
+            continue;
+        }
+        // |α a + b| ≤ limit for α in [(−limit − b)/a, (limit − b)/a] (a ≠ 0 here, or |b| > limit).
+        let bound = if b.abs() >= limit {
+            0.0
+        } else if a > 0.0 {
+            (limit - b) / a
+        } else {
+            (-limit - b) / a
+        };
+        alpha = alpha.min(bound.max(0.0));
+    }
+    let tau = Vec6::from_fn(|i, _| {
+        let limit = tau_max[i];
+        (alpha * bu[i] + rest[i]).clamp(-limit, limit)
+    });
+    (tau, alpha < 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bounded_field_is_below_its_limit_and_its_derivative_matches_differences() {
+        // f₀(q) = −K∇φ for φ = ½ qᵀ A q: ∇φ = A q, (∂f₀/∂q)q̇ = −K A q̇.
+        let a = nalgebra::SMatrix::<f64, NQ, NQ>::from_fn(|i, j| {
+            if i == j { 2.0 + i as f64 } else { 0.1 * (i + j) as f64 }
+        });
+        let (gain, limit) = (30.0, 1.5);
+        let qd = Vec6::from([0.3, -0.2, 0.5, 0.1, -0.4, 0.2]);
+        let field = |q: &Vec6| {
+            let grad = a * q;
+            speed_bounded(&grad, &(-gain * grad), &(-gain * a * qd), gain, limit)
+        };
+        for scale in [1e-3, 0.05, 1.0] {
+            let q = Vec6::from([0.2, -0.1, 0.4, 0.3, -0.2, 0.1]) * scale;
+            let (f, df) = field(&q);
+            assert!(f.norm() < limit);
+            let h = 1e-6;
+            let numeric = (field(&(q + qd * h)).0 - field(&(q - qd * h)).0) / (2.0 * h);
+            assert!((df - numeric).norm() < 1e-6 * (1.0 + df.norm()), "{df} vs {numeric}");
+        }
+        // Near the target the field is the paper's.
+        let q = Vec6::repeat(1e-6);
+        let (f, _) = field(&q);
+        assert!((f + gain * a * q).norm() < 1e-9 * f.norm());
+    }
+
+    #[test]
+    fn the_barrier_field_is_the_field_of_minus_log_one_minus_phi() {
+        // φ(q) = ½ qᵀ A q < 1 near 0: P = −ln(1 − φ), ∇P = A q/(1 − φ); check (∂f₀/∂q)q̇ by differences.
+        let a = nalgebra::SMatrix::<f64, NQ, NQ>::from_fn(|i, j| {
+            if i == j { 1.0 + 0.3 * i as f64 } else { 0.05 }
+        });
+        let (gain, qd, f_t) = (3.0, Vec6::from([0.3, -0.2, 0.5, 0.1, -0.4, 0.2]), Vec6::repeat(0.01));
+        let at = |q: &Vec6| {
+            let phi = 0.5 * q.dot(&(a * q));
+            log_barrier(phi, &(a * q), &(-gain * a * qd), &qd, &f_t, gain).unwrap()
+        };
+        let q = Vec6::from([0.2, -0.1, 0.4, 0.3, -0.2, 0.1]);
+        let (p, grad_p, f0, df0) = at(&q);
+        let phi = 0.5 * q.dot(&(a * q));
+        assert!((p + (1.0 - phi).ln()).abs() < 1e-15);
+        assert!((f0 + gain * (grad_p - f_t)).norm() < 1e-14);
+        let h = 1e-6;
+        let numeric = (at(&(q + qd * h)).2 - at(&(q - qd * h)).2) / (2.0 * h);
+        assert!((df0 - numeric).norm() < 1e-7 * df0.norm(), "{df0} vs {numeric}");
+        let numeric_grad = Vec6::from_fn(|i, _| {
+            let e = Vec6::from_fn(|j, _| if i == j { h } else { 0.0 });
+            (at(&(q + e)).0 - at(&(q - e)).0) / (2.0 * h)
+        });
+        assert!((grad_p - numeric_grad).norm() < 1e-8);
+        assert!(log_barrier(1.0, &q, &q, &qd, &f_t, gain).is_none());
+    }
+
+    #[test]
+    fn scaling_keeps_the_direction_and_the_limits() {
+        let tau_max = [10.0; NQ];
+        let bu = Vec6::from([30.0, -5.0, 0.0, 2.0, 0.0, 1.0]);
+        let rest = Vec6::from([1.0, 0.0, 3.0, 0.0, 0.0, 0.0]);
+        let (tau, scaled) = scale_to_limits(&bu, &rest, &tau_max);
+        assert!(scaled);
+        assert!((tau[0] - 10.0).abs() < 1e-12);
+        let alpha = (tau[0] - rest[0]) / bu[0];
+        assert!((tau - (bu * alpha + rest)).norm() < 1e-12);
+        let (tau, scaled) = scale_to_limits(&(bu * 0.1), &rest, &tau_max);
+        assert!(!scaled);
+        assert_eq!(tau, bu * 0.1 + rest);
+        // Gravity alone beyond the limit: no acceleration, that joint clipped.
+        let (tau, scaled) = scale_to_limits(&bu, &Vec6::from([0.0, 12.0, 0.0, 0.0, 0.0, 0.0]), &tau_max);
+        assert!(scaled);
+        assert_eq!(tau, Vec6::from([0.0, 10.0, 0.0, 0.0, 0.0, 0.0]));
+    }
+}
