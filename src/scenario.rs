@@ -33,6 +33,7 @@
 //! [`Scenario::paper`]): every value the paper gives, and every value it leaves out marked as ours, with the
 //! reason, in its comments.
 
+mod component;
 mod disturbance;
 mod orientation;
 mod trajectory;
@@ -1320,7 +1321,8 @@ fn joints(q: &nalgebra::SVector<f64, NQ>) -> String {
 
 impl Scenario {
     /// The branch of p_d2 a run from `q0` can converge to: no run leaves its singularity cell (the
-    /// singularity factors vanish on the cell's boundary), so among p_d2's solutions in q0's cell, those
+    /// singularity factors vanish on the cell's boundary), so among p_d2's solutions in the connected part
+    /// of q0's cell that holds q0 (src/scenario/component.rs), those
     /// keeping [`BranchCriteria::default`] and clear of every obstacle and the surface, the closest to q0 in
     /// joint space. [`ScenarioError::Unreachable`] (the cell and why) if there is none.
     pub fn branch_in_cell(
@@ -1341,6 +1343,16 @@ impl Scenario {
             return Err(unreachable(format!(
                 "none of its {} solutions within the joint limits is in this cell",
                 self.surface_target_solutions.len()
+            )));
+        }
+        let in_cell: Vec<&Solution> = in_cell
+            .into_iter()
+            .filter(|s| component::connected(&self.arm, q0, &s.q))
+            .collect();
+        if in_cell.is_empty() {
+            return Err(unreachable(String::from(
+                "q(0) is in a part of the cell that the shoulder and elbow singularities separate from \
+                 p_d2's solutions there (q2, q3 of one part cannot reach the other's)",
             )));
         }
         let criteria = BranchCriteria::default();

@@ -120,6 +120,43 @@ struct TrackingFigures {
     last_near_region: Option<f64>,
 }
 
+/// A phase may run past its limit (`phases.*_max_s`) while it makes progress, up to this many times the
+/// limit: a start is not cut off while it still moves towards its target, and a run still ends.
+pub const PROGRESS_CAP: f64 = 4.0;
+
+/// The window over which progress is judged, s, and the fall of V over it that counts as progress
+/// (relative to max(1, V)).
+pub const PROGRESS_WINDOW: f64 = 1.0;
+/// See [`PROGRESS_WINDOW`].
+pub const PROGRESS_FALL: f64 = 1e-4;
+
+/// Whether a mode still makes progress: V, sampled every [`PROGRESS_WINDOW`] of the mode's time, fell by
+/// more than [`PROGRESS_FALL`]·max(1, V) over the last window (V is the mode's Lyapunov function, so it
+/// falls while the arm moves towards the target and stays put at an equilibrium).
+#[derive(Debug, Clone, Copy, Default)]
+struct Progress {
+    /// The mode's time and V at the start of the current window, and the fall over the last one.
+    sample: Option<(f64, f64)>,
+    fell: Option<f64>,
+}
+
+impl Progress {
+    fn progressing(&mut self, in_mode: f64, v: f64) -> bool {
+        if !v.is_finite() {
+            return true;
+        }
+        match self.sample {
+            None => self.sample = Some((in_mode, v)),
+            Some((t0, v0)) if in_mode - t0 >= PROGRESS_WINDOW => {
+                self.fell = Some((v0 - v) / v0.abs().max(1.0));
+                self.sample = Some((in_mode, v));
+            }
+            Some(_) => {}
+        }
+        self.fell.is_none_or(|fell| fell > PROGRESS_FALL)
+    }
+}
+
 /// Runs `scenario` to its end (module documentation), the controller on the generated functions.
 pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
     run_with(scenario, Generated)
@@ -231,8 +268,7 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
     let disturbances = &scenario.disturbances;
     // The controller does not count time in the safe torque (`crate::controller`, "Faults"): the faults'
     // durations bound it.
-    let horizon = scenario.control.approach_max
-        + scenario.control.surface_max
+    let horizon = PROGRESS_CAP * (scenario.control.approach_max + scenario.control.surface_max)
         + tracking.map_or(0.0, |t| t.trajectory.duration() + t.settle)
         + disturbances.faults.iter().map(|f| f.duration).sum::<f64>();
     // Room for the longest run the phase limits allow, up to 2·10⁵ records (56 MB); a longer one grows.
@@ -246,7 +282,8 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
         ..TrackingFigures::default()
     };
     let mut lyapunov_increases = 0;
-    let mut previous: Option<(Mode, f64)> = None;
+    let mut previous: Option<(Mode, f64, bool)> = None;
+    let mut progress = Progress::default();
     let mut wrench = plant.measured_wrench();
     let mut noise = disturbances.noise.map(NoiseSource::new);
     let mut faults = FaultSummary::default();
@@ -312,15 +349,18 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
         if status.mode == LoggedMode::Fault {
             previous = None;
         } else {
-            if let Some((mode, v_before)) = previous
+            // F_T switching on or off (the end effector crossing into or out of I′) changes the field, and
+            // V with it, as a mode switch does: the paper's F_T is discontinuous there.
+            if let Some((mode, v_before, dissipating)) = previous
                 && mode == status.nav_mode
                 && mode != Mode::Tracking
                 && !status.switched
+                && dissipating == status.dissipating
                 && v - v_before > LYAPUNOV_TOLERANCE * v_before.max(1.0)
             {
                 lyapunov_increases += 1;
             }
-            previous = Some((status.nav_mode, v));
+            previous = Some((status.nav_mode, v, status.dissipating));
         }
         if in_fault {
             // This period's torque was not the law's on a valid measurement: V may rise over it.
@@ -383,11 +423,20 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
 
         let t = plant.t();
         let in_mode = controller.time_in_mode(t);
-        let timed_out = match controller.mode() {
-            Mode::Approach => in_mode > scenario.control.approach_max,
-            Mode::Surface => in_mode > scenario.control.surface_max,
-            Mode::Tracking => false,
+        if status.switched {
+            progress = Progress::default();
+        }
+        let progressing = progress.progressing(in_mode, v);
+        let limit = match controller.mode() {
+            Mode::Approach => Some(scenario.control.approach_max),
+            Mode::Surface => Some(scenario.control.surface_max),
+            Mode::Tracking => None,
         };
+        // A phase ends at its limit only once it has stopped making progress, and at PROGRESS_CAP times
+        // the limit whatever it does.
+        let timed_out = limit.is_some_and(|limit| {
+            in_mode > PROGRESS_CAP * limit || (in_mode > limit && !progressing)
+        });
         if controller.done(t, settle) || timed_out || t > horizon {
             break;
         }
