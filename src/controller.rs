@@ -460,7 +460,7 @@ impl<F: ControlFunctions> Controller<F> {
                         shaping::log_barrier(phi, &grad, &df0, &m.qd, &f_t, gain)
                             .unwrap_or((f64::NAN, grad, f0, df0));
                 }
-                let (f, df) = shaping::speed_bounded(
+                let (f, df, k) = shaping::speed_bounded(
                     &grad,
                     &f0,
                     &df0,
@@ -469,8 +469,10 @@ impl<F: ControlFunctions> Controller<F> {
                 );
                 let g = grad - f_t;
                 let c = self.c.get(self.mode);
-                // Law (8).
-                (phi, f, -c * (m.qd - f) + df - g)
+                // Law (8), with the ḟ term of F_T(q̇) the paper drops where the barrier is on.
+                let r = -c * (m.qd - f) + df - g;
+                let dissipating = self.barrier && f_t != Vec6::zeros();
+                (phi, f, shaping::through_dissipation(&r, &m.qd, k, dissipating))
             }
             Mode::Tracking => {
                 let o = self.functions.nav_tracking(
