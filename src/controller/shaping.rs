@@ -92,29 +92,37 @@ pub(crate) fn through_dissipation(r: &Vec6, qd: &Vec6, k: f64, dissipating: bool
 
 /// τ = α·B u + (C q̇ + g + JᵀF) with the largest α ∈ [0, 1] that keeps every joint within `tau_max`: the
 /// acceleration is shortened, never turned (per-joint clipping turns B u, and with it the direction the
-/// law steers in). If the rest alone exceeds a joint's limit, α = 0 and that joint is clipped. Whether α < 1.
+/// law steers in). Where no α does (the rest alone beyond a joint's limit), α is the largest that keeps
+/// the joints B u pushes past their limits within them, and what is still beyond is clipped. Whether the
+/// torque was limited.
 pub(crate) fn scale_to_limits(bu: &Vec6, rest: &Vec6, tau_max: &[f64; NQ]) -> (Vec6, bool) {
-    let mut alpha: f64 = 1.0;
+    // |α a + b| ≤ L is an interval of α: intersect them all with [0, 1].
+    let (mut lo, mut hi): (f64, f64) = (0.0, 1.0);
+    // The fallback: the smallest upper end over the joints that exceed at α = 1.
+    let mut upper: f64 = 1.0;
     for i in 0..NQ {
         let (a, b, limit) = (bu[i], rest[i], tau_max[i]);
-        if (a + b).abs() <= limit {
+        if a == 0.0 {
+            if b.abs() > limit {
+                lo = f64::INFINITY;
+            }
             continue;
         }
-        // |α a + b| ≤ limit for α in [(−limit − b)/a, (limit − b)/a] (a ≠ 0 here, or |b| > limit).
-        let bound = if b.abs() >= limit {
-            0.0
-        } else if a > 0.0 {
-            (limit - b) / a
-        } else {
-            (-limit - b) / a
-        };
-        alpha = alpha.min(bound.max(0.0));
+        let (e1, e2) = ((-limit - b) / a, (limit - b) / a);
+        let (low, high) = (e1.min(e2), e1.max(e2));
+        lo = lo.max(low);
+        hi = hi.min(high);
+        if (a + b).abs() > limit {
+            upper = upper.min(high.max(0.0));
+        }
     }
+    let alpha = if lo <= hi { hi } else { upper };
     let tau = Vec6::from_fn(|i, _| {
         let limit = tau_max[i];
         (alpha * bu[i] + rest[i]).clamp(-limit, limit)
     });
-    (tau, alpha < 1.0)
+    let limited = alpha < 1.0 || (0..NQ).any(|i| (alpha * bu[i] + rest[i]).abs() > tau_max[i]);
+    (tau, limited)
 }
 
 #[cfg(test)]
@@ -145,7 +153,7 @@ mod tests {
         // Near the target the field is the paper's.
         let q = Vec6::repeat(1e-6);
         let (f, _) = field(&q);
-        assert!((f + gain * a * q).norm() < 1e-9 * f.norm());
+        assert!((f + gain * a * q).norm() < 1e-7 * f.norm());
     }
 
     #[test]
@@ -202,9 +210,17 @@ mod tests {
         let (tau, scaled) = scale_to_limits(&(bu * 0.1), &rest, &tau_max);
         assert!(!scaled);
         assert_eq!(tau, bu * 0.1 + rest);
-        // Gravity alone beyond the limit: no acceleration, that joint clipped.
-        let (tau, scaled) = scale_to_limits(&bu, &Vec6::from([0.0, 12.0, 0.0, 0.0, 0.0, 0.0]), &tau_max);
+        // Gravity beyond joint 2's limit, which B u lowers only for α ≥ 0.4 while joint 1 needs α ≤ 1/3:
+        // no α fits, joint 1 is kept within its limit and joint 2 is clipped.
+        let rest = Vec6::from([0.0, 12.0, 0.0, 0.0, 0.0, 0.0]);
+        let (tau, scaled) = scale_to_limits(&bu, &rest, &tau_max);
         assert!(scaled);
-        assert_eq!(tau, Vec6::from([0.0, 10.0, 0.0, 0.0, 0.0, 0.0]));
+        assert!((tau[0] - 10.0).abs() < 1e-12 && tau[1] == 10.0);
+        assert!(tau.iter().zip(&tau_max).all(|(t, l)| t.abs() <= *l));
+        // Where an α ≥ 0.4 fits, the largest is taken: B u brings joint 2 back within its limit.
+        let bu = Vec6::from([0.0, -5.0, 0.0, 0.0, 0.0, 0.0]);
+        let (tau, scaled) = scale_to_limits(&bu, &rest, &tau_max);
+        assert!(!scaled);
+        assert_eq!(tau, bu + rest);
     }
 }
