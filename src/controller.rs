@@ -456,23 +456,23 @@ impl<F: ControlFunctions> Controller<F> {
                 let (mut f0, mut df0) = (Vec6::from(o.f), Vec6::from(o.df_dq_qd));
                 if self.barrier {
                     // φ ≥ 1 leaves NaN, which the check below turns into a navigation fault.
-                    (phi, grad, f0, df0) =
-                        shaping::log_barrier(phi, &grad, &df0, &m.qd, &f_t, gain)
-                            .unwrap_or((f64::NAN, grad, f0, df0));
+                    (phi, grad, f0, df0) = shaping::log_barrier(
+                        phi, &grad, &df0, &m.qd, &f_t, gain,
+                    )
+                    .unwrap_or((f64::NAN, grad, f0, df0));
                 }
-                let (f, df, k) = shaping::speed_bounded(
-                    &grad,
-                    &f0,
-                    &df0,
-                    gain,
-                    self.speed_limit.get(self.mode),
-                );
+                let (f, df, k) =
+                    shaping::speed_bounded(&grad, &f0, &df0, gain, self.speed_limit.get(self.mode));
                 let g = grad - f_t;
                 let c = self.c.get(self.mode);
                 // Law (8), with the ḟ term of F_T(q̇) the paper drops where the barrier is on.
                 let r = -c * (m.qd - f) + df - g;
                 let dissipating = self.barrier && f_t != Vec6::zeros();
-                (phi, f, shaping::through_dissipation(&r, &m.qd, k, dissipating))
+                (
+                    phi,
+                    f,
+                    shaping::through_dissipation(&r, &m.qd, k, dissipating),
+                )
             }
             Mode::Tracking => {
                 let o = self.functions.nav_tracking(

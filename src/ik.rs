@@ -195,15 +195,15 @@ pub fn solutions(arm: &SerialArm<NQ>, target: &Pose) -> Vec<Solution> {
 
 /// The start branch q(0) for `start` and the branch at `goal` (module documentation): the closest pair in
 /// joint space among those meeting `criteria`, else (no such pair) the pair whose worse member has the
-/// largest limit margin. `None` if either pose has no solution within the limits.
+/// largest limit margin. `goals` are the goal's [`solutions`] (the caller keeps them). `None` if either
+/// pose has no solution within the limits.
 pub fn choose_start(
     arm: &SerialArm<NQ>,
     start: &Pose,
-    goal: &Pose,
+    goals: &[Solution],
     criteria: &BranchCriteria,
 ) -> Option<(Solution, Solution)> {
     let starts = solutions(arm, start);
-    let goals = solutions(arm, goal);
     let good =
         |s: &Solution| s.limit_margin >= criteria.limit_margin && s.sigma_min >= criteria.sigma_min;
     let pairs = || {
@@ -267,7 +267,7 @@ mod tests {
         let (s, g) = choose_start(
             &arm,
             &pose([0.3, 0.6, -2.2, 0.4, 0.9, 1.0]),
-            &pose([0.5, 0.7, -2.0, 0.3, 1.1, 1.2]),
+            &solutions(&arm, &pose([0.5, 0.7, -2.0, 0.3, 1.1, 1.2])),
             &BranchCriteria::default(),
         )
         .unwrap();

@@ -55,18 +55,17 @@ use crate::log::{DrawnEllipsoid, WorldGeometry};
 use crate::model::{NQ, has_generated_code};
 use crate::monitor::{BadRegion, CollisionMonitor, Part, Target};
 use crate::navigation::params::NavParams;
-use crate::sweep::SingularityCell;
-use surfnav_generated::puma560_params as layout;
 use crate::navigation::{
-    JointTerm,
-    Ball, EllipsoidShape, FactorScales, KAPPA_MIN, KAPPA_MIN_REASON, NavScene, Navigator, PerMode,
-    ProximityArgument,
+    Ball, EllipsoidShape, FactorScales, JointTerm, KAPPA_MIN, KAPPA_MIN_REASON, NavScene,
+    Navigator, PerMode, ProximityArgument,
 };
 use crate::robot::{Robot, RobotError};
 use crate::surface::{BeltZone, Ellipsoid, SurfaceError};
+use crate::sweep::SingularityCell;
 use crate::validate::{
     self, FieldError, TomlError, at_least, finite_all, non_negative, positive, positive_all,
 };
+use surfnav_generated::puma560_params as layout;
 
 /// The paper's scenario (§VI), `scenarios/paper.toml`, embedded so that the binary runs it with no file.
 pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
@@ -109,7 +108,9 @@ pub enum ScenarioError {
     Robot(#[from] RobotError),
     /// The start cannot finish its task: p_d2 has no usable inverse-kinematics solution in the singularity
     /// cell of q(0) (no run leaves its cell, so the run is refused before it moves).
-    #[error("targets.start: q(0) is in singularity cell {cell}, where p_d2 has no usable solution: {reason}")]
+    #[error(
+        "targets.start: q(0) is in singularity cell {cell}, where p_d2 has no usable solution: {reason}"
+    )]
     Unreachable {
         /// The cell of q(0), as the sweep writes it (`+-+`: shoulder, elbow, wrist signs).
         cell: String,
@@ -1112,10 +1113,11 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
 
     // Inverse kinematics: q(0), reachability of p_d2 and of the tracking path; the arm clear of everything
     // at q(0), at p_d2 and along the path (bad regions excepted there: the path may cross one).
-    let (q0, q_surface_target) = ik::choose_start(
+    let surface_target_solutions = ik::solutions(&arm, &surface_target);
+    let (q0, nearest_target) = ik::choose_start(
         &arm,
         &start,
-        &surface_target,
+        &surface_target_solutions,
         &BranchCriteria::default(),
     )
     .ok_or_else(|| {
@@ -1144,15 +1146,17 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         ));
     }
     check_free_space(&params, &q0)?;
-    if let Some(what) = contacts.first(&q_surface_target.q, |_| true) {
+    if let Some(what) = contacts.first(&nearest_target.q, |_| true) {
         return Err(invalid(
             "targets.surface",
             format!(
                 "the arm at p_d2 (q = {}) is in collision: {what}",
-                joints(&q_surface_target.q)
+                joints(&nearest_target.q)
             ),
         ));
     }
+    // The branch the run steers to, which the path is checked from.
+    let q_surface_target = branch_in_cell(&arm, &contacts, &surface_target_solutions, &q0.q)?;
     if let Some(tr) = &tracking {
         for (t, q) in check_path(&arm, tr, &q_surface_target, &base)? {
             if let Some(what) = contacts.first(&q, |target| !matches!(target, Target::BadRegion(_)))
@@ -1168,14 +1172,13 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         }
     }
 
-    let surface_target_solutions = ik::solutions(&arm, &surface_target);
     let world = WorldGeometry {
         surface: drawn_surface,
         obstacles: drawn_obstacles,
         bad_regions: drawn_regions,
         epsilon: tracking.as_ref().map_or(epsilon, |tr| tr.tolerance),
     };
-    let scenario = Scenario {
+    let mut scenario = Scenario {
         name: file.name,
         description: file.description,
         robot,
@@ -1204,10 +1207,75 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     // Each proximity factor on its own at q(0), as for a sweep's starts: a family's product can be positive
     // with two of its factors negative.
     scenario.check_each_factor(&scenario.q0)?;
-    let mut scenario = scenario;
-    let branch = scenario.branch_in_cell(&scenario.q0.q)?;
-    scenario.set_surface_branch(branch);
+    scenario.set_surface_branch(q_surface_target);
     Ok(scenario)
+}
+
+/// The branch of p_d2, among its `solutions`, that a run from `q0` can converge to: no run leaves its
+/// singularity cell (the singularity factors vanish on the cell's boundary), so among the solutions in the
+/// connected part of q0's cell that holds q0 (src/scenario/component.rs), those keeping
+/// [`BranchCriteria::default`] and clear of every obstacle and the surface, the closest to q0 in joint
+/// space. [`ScenarioError::Unreachable`] (the cell and why) if there is none.
+fn branch_in_cell(
+    arm: &SerialArm<NQ>,
+    contacts: &Contacts<'_>,
+    solutions: &[Solution],
+    q0: &nalgebra::SVector<f64, NQ>,
+) -> Result<Solution, ScenarioError> {
+    let cell = SingularityCell::of(arm, q0);
+    let unreachable = |reason: String| ScenarioError::Unreachable {
+        cell: cell.to_string(),
+        reason,
+    };
+    let in_cell: Vec<&Solution> = solutions
+        .iter()
+        .filter(|s| SingularityCell::of(arm, &s.q) == cell)
+        .collect();
+    if in_cell.is_empty() {
+        return Err(unreachable(format!(
+            "none of its {} solutions within the joint limits is in this cell",
+            solutions.len()
+        )));
+    }
+    let connected: Vec<&Solution> = in_cell
+        .into_iter()
+        .filter(|s| component::connected(arm, q0, &s.q))
+        .collect();
+    let Some(&first) = connected.first() else {
+        return Err(unreachable(String::from(
+            "q(0) is in a part of the cell that the shoulder and elbow singularities separate from \
+             p_d2's solutions there (q2, q3 of one part cannot reach the other's)",
+        )));
+    };
+    let criteria = BranchCriteria::default();
+    let good: Vec<&Solution> = connected
+        .into_iter()
+        .filter(|s| s.limit_margin >= criteria.limit_margin && s.sigma_min >= criteria.sigma_min)
+        .collect();
+    if good.is_empty() {
+        return Err(unreachable(format!(
+            "its solution there, q = {}, is {:.3} rad from a joint limit (at least {} needed) or has a \
+             smallest singular value of {:.3} (at least {} needed)",
+            joints(&first.q),
+            first.limit_margin,
+            criteria.limit_margin,
+            first.sigma_min,
+            criteria.sigma_min
+        )));
+    }
+    let mut last = String::new();
+    let distance = |s: &Solution| (s.q - q0).norm();
+    good.into_iter()
+        .filter(|s| match contacts.first(&s.q, |_| true) {
+            Some(what) => {
+                last = what;
+                false
+            }
+            None => true,
+        })
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .copied()
+        .ok_or_else(|| unreachable(format!("the arm there is in collision: {last}")))
 }
 
 /// q(0) must be in the free space of mode Φ: every factor family positive and β₀ > 0.
@@ -1320,77 +1388,20 @@ fn joints(q: &nalgebra::SVector<f64, NQ>) -> String {
 // `build` makes of the file's p(0) and p_d2, made again of the new ones.
 
 impl Scenario {
-    /// The branch of p_d2 a run from `q0` can converge to: no run leaves its singularity cell (the
-    /// singularity factors vanish on the cell's boundary), so among p_d2's solutions in the connected part
-    /// of q0's cell that holds q0 (src/scenario/component.rs), those
-    /// keeping [`BranchCriteria::default`] and clear of every obstacle and the surface, the closest to q0 in
-    /// joint space. [`ScenarioError::Unreachable`] (the cell and why) if there is none.
+    /// The branch of p_d2 a run from `q0` can converge to ([`branch_in_cell`], against this scenario's
+    /// obstacles and surface).
     pub fn branch_in_cell(
         &self,
         q0: &nalgebra::SVector<f64, NQ>,
     ) -> Result<Solution, ScenarioError> {
-        let cell = SingularityCell::of(&self.arm, q0);
-        let unreachable = |reason: String| ScenarioError::Unreachable {
-            cell: cell.to_string(),
-            reason,
-        };
-        let in_cell: Vec<&Solution> = self
-            .surface_target_solutions
-            .iter()
-            .filter(|s| SingularityCell::of(&self.arm, &s.q) == cell)
-            .collect();
-        if in_cell.is_empty() {
-            return Err(unreachable(format!(
-                "none of its {} solutions within the joint limits is in this cell",
-                self.surface_target_solutions.len()
-            )));
-        }
-        let in_cell: Vec<&Solution> = in_cell
-            .into_iter()
-            .filter(|s| component::connected(&self.arm, q0, &s.q))
-            .collect();
-        if in_cell.is_empty() {
-            return Err(unreachable(String::from(
-                "q(0) is in a part of the cell that the shoulder and elbow singularities separate from \
-                 p_d2's solutions there (q2, q3 of one part cannot reach the other's)",
-            )));
-        }
-        let criteria = BranchCriteria::default();
-        let good: Vec<&&Solution> = in_cell
-            .iter()
-            .filter(|s| s.limit_margin >= criteria.limit_margin && s.sigma_min >= criteria.sigma_min)
-            .collect();
-        let Some(worst) = good.is_empty().then(|| in_cell[0]) else {
-            let contacts = Contacts::new(
-                &self.arm,
-                &self.robot,
-                &self.obstacles,
-                &self.surface,
-                &self.bad_regions,
-            )?;
-            let mut last = String::new();
-            let mut free: Vec<Solution> = Vec::new();
-            for s in good {
-                match contacts.first(&s.q, |_| true) {
-                    Some(what) => last = what,
-                    None => free.push(**s),
-                }
-            }
-            let distance = |s: &Solution| (s.q - q0).norm();
-            return free
-                .into_iter()
-                .min_by(|a, b| distance(a).total_cmp(&distance(b)))
-                .ok_or_else(|| unreachable(format!("the arm there is in collision: {last}")));
-        };
-        Err(unreachable(format!(
-            "its solution there, q = {}, is {:.3} rad from a joint limit (at least {} needed) or has a \
-             smallest singular value of {:.3} (at least {} needed)",
-            joints(&worst.q),
-            worst.limit_margin,
-            criteria.limit_margin,
-            worst.sigma_min,
-            criteria.sigma_min
-        )))
+        let contacts = Contacts::new(
+            &self.arm,
+            &self.robot,
+            &self.obstacles,
+            &self.surface,
+            &self.bad_regions,
+        )?;
+        branch_in_cell(&self.arm, &contacts, &self.surface_target_solutions, q0)
     }
 
     /// Makes `branch` the target's branch q*, the joint term's target in the parameter vector.

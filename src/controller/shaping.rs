@@ -76,15 +76,12 @@ pub(crate) fn through_dissipation(r: &Vec6, qd: &Vec6, k: f64, dissipating: bool
         return *r;
     }
     let n = qd.norm();
-    let (a, sech2) = if n > 1e-8 {
-        let t = n.tanh();
-        (t / n, 1.0 - t * t)
-    } else {
-        (1.0, 1.0)
-    };
     if n <= 1e-8 {
+        // a = tanh(n)/n and sech²(n) are both 1 to rounding: I − M = (1 + k) I.
         return r / (1.0 + k);
     }
+    let t = n.tanh();
+    let (a, sech2) = (t / n, 1.0 - t * t);
     let unit = qd / n;
     let along = unit * unit.dot(r);
     (r - along) / (1.0 + k * a) + along / (1.0 + k * sech2)
@@ -133,7 +130,11 @@ mod tests {
     fn the_bounded_field_is_below_its_limit_and_its_derivative_matches_differences() {
         // f₀(q) = −K∇φ for φ = ½ qᵀ A q: ∇φ = A q, (∂f₀/∂q)q̇ = −K A q̇.
         let a = nalgebra::SMatrix::<f64, NQ, NQ>::from_fn(|i, j| {
-            if i == j { 2.0 + i as f64 } else { 0.1 * (i + j) as f64 }
+            if i == j {
+                2.0 + i as f64
+            } else {
+                0.1 * (i + j) as f64
+            }
         });
         let (gain, limit) = (30.0, 1.5);
         let qd = Vec6::from([0.3, -0.2, 0.5, 0.1, -0.4, 0.2]);
@@ -148,7 +149,10 @@ mod tests {
             assert!(f.norm() < limit);
             let h = 1e-6;
             let numeric = (field(&(q + qd * h)).0 - field(&(q - qd * h)).0) / (2.0 * h);
-            assert!((df - numeric).norm() < 1e-6 * (1.0 + df.norm()), "{df} vs {numeric}");
+            assert!(
+                (df - numeric).norm() < 1e-6 * (1.0 + df.norm()),
+                "{df} vs {numeric}"
+            );
         }
         // Near the target the field is the paper's.
         let q = Vec6::repeat(1e-6);
@@ -162,7 +166,11 @@ mod tests {
         let a = nalgebra::SMatrix::<f64, NQ, NQ>::from_fn(|i, j| {
             if i == j { 1.0 + 0.3 * i as f64 } else { 0.05 }
         });
-        let (gain, qd, f_t) = (3.0, Vec6::from([0.3, -0.2, 0.5, 0.1, -0.4, 0.2]), Vec6::repeat(0.01));
+        let (gain, qd, f_t) = (
+            3.0,
+            Vec6::from([0.3, -0.2, 0.5, 0.1, -0.4, 0.2]),
+            Vec6::repeat(0.01),
+        );
         let at = |q: &Vec6| {
             let phi = 0.5 * q.dot(&(a * q));
             log_barrier(phi, &(a * q), &(-gain * a * qd), &qd, &f_t, gain).unwrap()
@@ -174,7 +182,10 @@ mod tests {
         assert!((f0 + gain * (grad_p - f_t)).norm() < 1e-14);
         let h = 1e-6;
         let numeric = (at(&(q + qd * h)).2 - at(&(q - qd * h)).2) / (2.0 * h);
-        assert!((df0 - numeric).norm() < 1e-7 * df0.norm(), "{df0} vs {numeric}");
+        assert!(
+            (df0 - numeric).norm() < 1e-7 * df0.norm(),
+            "{df0} vs {numeric}"
+        );
         let numeric_grad = Vec6::from_fn(|i, _| {
             let e = Vec6::from_fn(|j, _| if i == j { h } else { 0.0 });
             (at(&(q + e)).0 - at(&(q - e)).0) / (2.0 * h)

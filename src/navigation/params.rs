@@ -251,8 +251,12 @@ impl NavParams {
             epsilon_tracking: one(layout::EPSILON_TRACKING),
             joint: super::scene::JointTerm {
                 target: p[layout::JOINT_TARGET].try_into().expect("n joint angles"),
-                approach: p[layout::WEIGHT_JOINT_APPROACH].try_into().expect("n weights"),
-                surface: p[layout::WEIGHT_JOINT_SURFACE].try_into().expect("n weights"),
+                approach: p[layout::WEIGHT_JOINT_APPROACH]
+                    .try_into()
+                    .expect("n weights"),
+                surface: p[layout::WEIGHT_JOINT_SURFACE]
+                    .try_into()
+                    .expect("n weights"),
             },
         }
     }

@@ -27,7 +27,10 @@ type Q = SVector<f64, NQ>;
 pub(super) fn connected(arm: &SerialArm<NQ>, a: &Q, b: &Q) -> bool {
     let limits = arm.limits();
     let cell = SingularityCell::of(arm, a);
-    let (lo, hi) = ([limits.q_min[1], limits.q_min[2]], [limits.q_max[1], limits.q_max[2]]);
+    let (lo, hi) = (
+        [limits.q_min[1], limits.q_min[2]],
+        [limits.q_max[1], limits.q_max[2]],
+    );
     let coordinate = |k: usize, i: usize| lo[k] + (hi[k] - lo[k]) * i as f64 / (GRID - 1) as f64;
     let index = |k: usize, v: f64| {
         (((v - lo[k]) / (hi[k] - lo[k])) * (GRID - 1) as f64)
