@@ -191,6 +191,7 @@ pub struct Controller<F = Generated> {
     gain: PerMode<f64>,
     speed_limit: PerMode<f64>,
     barrier: bool,
+    potential_weight: f64,
     tau_max: [f64; NQ],
     approach_target: Pose,
     surface_target: Pose,
@@ -246,6 +247,7 @@ impl<F: ControlFunctions> Controller<F> {
             gain: scenario.scene.gain,
             speed_limit: scenario.control.speed_limit,
             barrier: scenario.control.barrier,
+            potential_weight: scenario.control.potential_weight,
             tau_max: limits.tau_max,
             approach_target: scenario.approach_target,
             surface_target: scenario.surface_target,
@@ -442,7 +444,8 @@ impl<F: ControlFunctions> Controller<F> {
         // documentation, "Dissipation").
         let f_t = dissipative_force(&m.qd, h, self.delta, eps_perp) / self.gain.get(self.mode);
         let f_t_array: [f64; NQ] = f_t.into();
-        let (phi, f, u) = match self.mode {
+        // φ (P with the barrier), the potential part of V, the field and u.
+        let (phi, potential, f, u) = match self.mode {
             Mode::Approach | Mode::Surface => {
                 let o = if self.mode == Mode::Approach {
                     self.functions
@@ -461,18 +464,13 @@ impl<F: ControlFunctions> Controller<F> {
                     )
                     .unwrap_or((f64::NAN, grad, f0, df0));
                 }
-                let (f, df, k) =
+                let (f, df) =
                     shaping::speed_bounded(&grad, &f0, &df0, gain, self.speed_limit.get(self.mode));
                 let g = grad - f_t;
                 let c = self.c.get(self.mode);
-                // Law (8), with the ḟ term of F_T(q̇) the paper drops where the barrier is on.
-                let r = -c * (m.qd - f) + df - g;
-                let dissipating = self.barrier && f_t != Vec6::zeros();
-                (
-                    phi,
-                    f,
-                    shaping::through_dissipation(&r, &m.qd, k, dissipating),
-                )
+                // Law (8) for V = λP + ½‖q̇ − f‖² (docs/navigation.md, "The potential's weight").
+                let lambda = self.potential_weight;
+                (phi, lambda * phi, f, -c * (m.qd - f) + df - g * lambda)
             }
             Mode::Tracking => {
                 let o = self.functions.nav_tracking(
@@ -489,6 +487,7 @@ impl<F: ControlFunctions> Controller<F> {
                 // Law (10).
                 (
                     o.phi[0],
+                    o.phi[0],
                     f,
                     -c * (m.qd - f) + Vec6::from(o.df_dq_qd) + Vec6::from(o.df_dt) - g,
                 )
@@ -500,7 +499,7 @@ impl<F: ControlFunctions> Controller<F> {
             mode: logged(self.mode),
             nav_mode: self.mode,
             switched,
-            lyapunov: phi + 0.5 * (m.qd - f).norm_squared(),
+            lyapunov: potential + 0.5 * (m.qd - f).norm_squared(),
             phi,
             h,
             position,

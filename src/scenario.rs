@@ -276,6 +276,7 @@ struct ControlSection {
     substeps: usize,
     speed_limit: Option<SpeedLimitFile>,
     barrier: Option<bool>,
+    potential_weight: Option<f64>,
 }
 
 /// `control.speed_limit`: v of the speed-bounded fields of modes Φ and B, rad/s.
@@ -372,6 +373,9 @@ pub struct Control {
     /// Whether modes Φ and B steer on the barrier P = −ln(1 − φ) instead of φ (src/controller/shaping.rs;
     /// `control.barrier`, default false: the paper's φ).
     pub barrier: bool,
+    /// λ of V = λP + ½‖q̇ − f‖² in modes Φ and B, and of the −λg term of law (8) that goes with it
+    /// (`control.potential_weight`, > 0, default 1: the paper's V).
+    pub potential_weight: f64,
 }
 
 /// When mode B has converged, and the saddle-point test's ε₀ (Remark 1).
@@ -1074,6 +1078,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
             },
         },
         barrier: c.barrier.unwrap_or(false),
+        potential_weight: positive("control.potential_weight", c.potential_weight.unwrap_or(1.0))?,
     };
     let cv = &file.convergence;
     let convergence = Convergence {
@@ -1405,10 +1410,32 @@ impl Scenario {
     }
 
     /// Makes `branch` the target's branch q*, the joint term's target in the parameter vector.
+    ///
+    /// With a joint term in γ_Φ, mode Φ's Cartesian target is the program's instead of the file's p_d1
+    /// (docs/navigation.md, "The joint term"): p_d2 moved δ along the inward normal, onto β, with R_d2.
+    /// The file's p_d1 (the ellipsoid's centre in the paper) pulls across the whole surface against the
+    /// joint term, and their compromise can lie outside the belt (on `scenarios/other_target.toml` the
+    /// approach stopped 2.6 cm short of it); p_d2 itself leaves no margin (a 10 % mass error stopped the
+    /// arm 1.9 cm below it, above the switching level). Between q* on g′ and a point δ beyond it, the
+    /// minimum of γ_Φ is inside the belt.
     fn set_surface_branch(&mut self, branch: Solution) {
         self.q_surface_target = branch;
         self.scene.joint.target = branch.q.into();
         self.params.0[layout::JOINT_TARGET].copy_from_slice(branch.q.as_slice());
+        if self.scene.joint.approach.iter().any(|&w| w > 0.0) {
+            let p = self.surface_target.position;
+            let inward = -self.surface.normal_at(&p).unwrap_or_else(Vector3::zeros);
+            self.approach_target = Pose {
+                position: p + inward * self.belt.delta(),
+                rotation: self.surface_target.rotation,
+            };
+            self.scene.target_approach_position = self.approach_target.position;
+            self.scene.target_approach_rotation = self.surface_target.rotation;
+            self.params.0[layout::TARGET_APPROACH_POSITION]
+                .copy_from_slice(self.approach_target.position.as_slice());
+            self.params.0[layout::TARGET_APPROACH_ROTATION]
+                .copy_from_slice(self.surface_target.rotation.as_slice());
+        }
     }
 
     /// The scenario started from the joint angles `q0` (rad) instead of the file's p(0) (which becomes the

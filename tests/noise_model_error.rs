@@ -330,8 +330,9 @@ fn ten_percent_heavier_or_lighter_links_keep_tracking_within_bounds() {
                 clearance: 0.5e-3,
             },
         );
-        // The offset is the model error's, not a slow convergence: mode B held it for 2 s.
-        assert!(run.summary.surface.final_position_error_m > 5e-3);
+        // The offset is the model error's, not a slow convergence: mode B held it for 2 s, beyond twice
+        // the paper's 1 mm bound (the joint term of γ_B stiffens the field, which shrinks the offset).
+        assert!(run.summary.surface.final_position_error_m > 2e-3);
     }
 }
 

@@ -46,45 +46,22 @@ pub(crate) fn log_barrier(
 /// (∂f/∂q)q̇ = k (∂f₀/∂q)q̇ + (K/v²) k³ (∇φ·(∂f₀/∂q)q̇) f₀
 ///
 /// exactly, with no division by ‖∇φ‖. Law (8) with this f and the same −g keeps
-/// V̇ = −c‖q̇ − f‖² − K k ‖g‖² + q̇·F_T/K ≤ 0. v = ∞ returns f₀ unchanged. Also returns k, the factor F_T
-/// has in f (for [`through_dissipation`]).
+/// V̇ = −c‖q̇ − f‖² − K k ‖g‖² + q̇·F_T/K ≤ 0. v = ∞ returns f₀ unchanged.
 pub(crate) fn speed_bounded(
     grad: &Vec6,
     f0: &Vec6,
     df0: &Vec6,
     gain: f64,
     limit: f64,
-) -> (Vec6, Vec6, f64) {
+) -> (Vec6, Vec6) {
     if !limit.is_finite() {
-        return (*f0, *df0, 1.0);
+        return (*f0, *df0);
     }
     let r = gain * grad.norm() / limit;
     let k = 1.0 / (1.0 + r * r).sqrt();
     let f = f0 * k;
     let df = df0 * k + f0 * (gain / (limit * limit) * k * k * k * grad.dot(df0));
-    (f, df, k)
-}
-
-/// The law's u with the whole ḟ: f holds k·F_T(q̇), so ḟ = (∂f/∂q)q̇ + M q̈ with M = k ∂F_T/∂q̇, a term the
-/// paper's law (8) drops. With q̈ = u the law u = r + M u (r the rest of law (8)) is solved exactly:
-/// F_T = −q̇ tanh(n)/n (n = ‖q̇‖) has ∂F_T/∂q̇ = −a I − b q̂q̂ᵀ, a = tanh(n)/n, b = sech²(n) − a, so
-/// I − M = (1 + k a)(I − q̂q̂ᵀ) + (1 + k sech² n) q̂q̂ᵀ, positive definite, and
-/// u = r_⊥/(1 + k a) + r_∥/(1 + k sech² n). Then V̇ ≤ 0 holds in I′ as everywhere else. Outside I′
-/// (`dissipating` false) u = r.
-pub(crate) fn through_dissipation(r: &Vec6, qd: &Vec6, k: f64, dissipating: bool) -> Vec6 {
-    if !dissipating {
-        return *r;
-    }
-    let n = qd.norm();
-    if n <= 1e-8 {
-        // a = tanh(n)/n and sech²(n) are both 1 to rounding: I − M = (1 + k) I.
-        return r / (1.0 + k);
-    }
-    let t = n.tanh();
-    let (a, sech2) = (t / n, 1.0 - t * t);
-    let unit = qd / n;
-    let along = unit * unit.dot(r);
-    (r - along) / (1.0 + k * a) + along / (1.0 + k * sech2)
+    (f, df)
 }
 
 /// τ = α·B u + (C q̇ + g + JᵀF) with the largest α ∈ [0, 1] that keeps every joint within `tau_max`: the
@@ -140,8 +117,7 @@ mod tests {
         let qd = Vec6::from([0.3, -0.2, 0.5, 0.1, -0.4, 0.2]);
         let field = |q: &Vec6| {
             let grad = a * q;
-            let (f, df, _) = speed_bounded(&grad, &(-gain * grad), &(-gain * a * qd), gain, limit);
-            (f, df)
+            speed_bounded(&grad, &(-gain * grad), &(-gain * a * qd), gain, limit)
         };
         for scale in [1e-3, 0.05, 1.0] {
             let q = Vec6::from([0.2, -0.1, 0.4, 0.3, -0.2, 0.1]) * scale;
@@ -192,20 +168,6 @@ mod tests {
         });
         assert!((grad_p - numeric_grad).norm() < 1e-8);
         assert!(log_barrier(1.0, &q, &q, &qd, &f_t, gain).is_none());
-    }
-
-    #[test]
-    fn the_law_solved_through_the_dissipation_satisfies_u_equals_r_plus_m_u() {
-        let qd = Vec6::from([0.3, -0.2, 0.5, 0.1, -0.4, 0.2]);
-        let r = Vec6::from([1.0, 2.0, -0.5, 0.3, 0.0, -1.0]);
-        let k = 0.7;
-        let u = through_dissipation(&r, &qd, k, true);
-        // M u by differences of F_T along u.
-        let f_t = |v: &Vec6| -v * (v.norm().tanh() / v.norm());
-        let h = 1e-6;
-        let m_u = (f_t(&(qd + u * h)) - f_t(&(qd - u * h))) / (2.0 * h) * k;
-        assert!((u - (r + m_u)).norm() < 1e-8, "{u} vs {}", r + m_u);
-        assert_eq!(through_dissipation(&r, &qd, k, false), r);
     }
 
     #[test]
