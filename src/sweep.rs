@@ -16,19 +16,24 @@
 //!   make a positive product: before that check, starts with two link spheres just inside the surface's
 //!   conservative bound were accepted and the flow pushed the forearm 74 mm into the surface), and every
 //!   link sphere clear of the obstacles and the surface by the collision monitor. At most
-//!   [`MAX_START_DRAWS`] draws.
+//!   [`MAX_START_DRAWS`] draws. A q(0) that with_start refuses because p_d2 has no usable solution in its
+//!   singularity cell ([`ScenarioError::Unreachable`]) is not redrawn but recorded as refused, a start
+//!   that cannot finish before it moves ([`refusal`]), unless the sweep draws only in p_d2's cell.
 //! - With random targets, p_d2 is then drawn uniformly by area on the surface g (rejection on the area
 //!   element of the ellipsoid's parametrisation by the unit sphere), lifted to g′ = g − ε⊥N, at least
 //!   [`TARGET_CLEARANCE`] from every bad region; R_d2 puts the tool axis (the end effector's z) along −N,
 //!   as the paper's p_d2 does, turned about it by a uniform angle. [`Scenario::with_surface_target`] checks
 //!   it (belt, bad regions, inverse kinematics and, with tracking, the path from it) and a refused one is
-//!   redrawn, at most [`MAX_TARGET_DRAWS`] times. The approach target p_d1 stays the scenario's: it is
+//!   redrawn (an unreachable one refused as above), at most [`MAX_TARGET_DRAWS`] times. The approach target p_d1 stays the scenario's: it is
 //!   inside the surface, and mode Φ only has to reach the belt. The targets' generator is a separate
 //!   stream, so start k is the same with and without random targets.
 //!
 //! # Outcomes
 //! A start that does not complete its task is a failure of the claim, not an error of the sweep
-//! ([`Outcome`]); collisions are counted apart, since the claim is that there are none.
+//! ([`Outcome`]), and [`Cause::of`] says why from what the run recorded; collisions are counted apart,
+//! since the claim is that there are none. A start that cannot run (no acceptable q(0) or p_d2 within the
+//! draws allowed, or refused) is neither: it is a row of `sweep.csv` with its own outcome and message, and
+//! the rates leave it out (they are of the runnable starts).
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -43,8 +48,9 @@ use serde::Serialize;
 
 use crate::arm::SerialArm;
 use crate::ik::Pose;
+use crate::log::{FaultSet, LogRecord, WorldGeometry};
 use crate::model::NQ;
-use crate::scenario::{Scenario, rpy_of};
+use crate::scenario::{Scenario, ScenarioError, rpy_of};
 use crate::simulation::{self, Run};
 
 /// Draws of q(0) per start before the sweep gives up on the scenario.
@@ -147,6 +153,34 @@ pub struct DrawnStart {
     pub target_draws: u32,
 }
 
+/// A start the sweep records without running it ([`Outcome::StartRefused`], [`Outcome::TargetRefused`] or
+/// [`Outcome::Refused`]): one start's bad luck or a refused cell, not the end of the sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnrunStart {
+    /// The start.
+    pub id: StartId,
+    /// Why it did not run (one of the three outcomes above).
+    pub outcome: Outcome,
+    /// Draws of q(0) made.
+    pub start_draws: u32,
+    /// Draws of p_d2 made (0 without random targets).
+    pub target_draws: u32,
+    /// The q(0) that was refused ([`Outcome::Refused`]) or accepted before every p_d2 draw failed
+    /// ([`Outcome::TargetRefused`]); `None` when no q(0) was acceptable.
+    pub q0: Option<SVector<f64, NQ>>,
+    /// What was wrong, one line: the last refusal, or the reason a refused start's cell has no solution.
+    pub message: String,
+}
+
+/// A start of a sweep: one to run, or one recorded without running.
+#[derive(Debug, Clone)]
+pub enum Drawn {
+    /// A start to run.
+    Run(Box<DrawnStart>),
+    /// A start recorded without running.
+    Unrun(UnrunStart),
+}
+
 /// Why a sweep could not run. Each message is one line.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
@@ -156,34 +190,82 @@ pub enum SweepError {
     /// The thread pool could not be made.
     #[error("--threads: {0}")]
     Threads(String),
-    /// No acceptable q(0) or p_d2 within the draws allowed: the scenario leaves (almost) no room.
-    #[error("start {id}: no acceptable {what} in {draws} draws; the last was refused with: {last}")]
-    Draw {
-        /// The start.
-        id: StartId,
-        /// "q(0)" or "p_d2".
-        what: &'static str,
-        /// Draws made.
-        draws: u32,
-        /// The last refusal.
-        last: String,
-    },
+    /// A start that cannot run ([`draw_start`]; the sweep records such a start instead, [`draw`]).
+    #[error("start {}: {}", .0.id, unrun_message(.0))]
+    NotRun(Box<UnrunStart>),
+}
+
+/// The line that says why `start` did not run.
+fn unrun_message(start: &UnrunStart) -> String {
+    match start.outcome {
+        Outcome::Refused => format!(
+            "refused before it moves, q(0) is in a singularity cell where p_d2 has no usable solution: {}",
+            start.message
+        ),
+        _ => start.message.clone(),
+    }
+}
+
+/// What the sweep does with a q(0) or p_d2 that the scenario refused.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Refusal {
+    /// Draw again: the draw is not a start (in collision, outside W_ext, p_d2 off the belt, ...). The
+    /// refusal, one line, for the message should every draw fail.
+    Redraw(String),
+    /// Record the start as refused ([`Outcome::Refused`]) without drawing again: q(0) is a start, but p_d2
+    /// has no usable solution in its singularity cell ([`ScenarioError::Unreachable`]), so no run from it
+    /// can reach p_d2. The reason, one line.
+    Refuse(String),
+}
+
+/// How the sweep treats `error`, a refusal of a drawn q(0) ([`Scenario::with_start`]) or p_d2
+/// ([`Scenario::with_surface_target`]): [`ScenarioError::Unreachable`] refuses the start, unless the sweep
+/// draws only in p_d2's cell (`in_target_cell`), where it draws again as for any other refusal.
+pub fn refusal(error: &ScenarioError, in_target_cell: bool) -> Refusal {
+    match error {
+        ScenarioError::Unreachable { reason, .. } if !in_target_cell => {
+            Refusal::Refuse(reason.clone())
+        }
+        _ => Refusal::Redraw(error.to_string()),
+    }
 }
 
 /// Start `id` of the sweep of `scenario` (module documentation), with a random p_d2 if `random_targets`;
 /// with `in_target_cell`, only starts (and targets) whose q(0) is in the singularity cell of the branch at
 /// p_d2 ([`SingularityCell`]): the part of the free space where the navigation function can converge, and
-/// where the paper's "almost every initial condition" is to be checked.
+/// where the paper's "almost every initial condition" is to be checked. A start that cannot run is an
+/// error here (`surfnav run --start-from-sweep`); [`draw`] returns it as a start to record.
 pub fn draw_start(
     scenario: &Scenario,
     id: StartId,
     random_targets: bool,
     in_target_cell: bool,
 ) -> Result<DrawnStart, SweepError> {
+    match draw(scenario, id, random_targets, in_target_cell) {
+        Drawn::Run(start) => Ok(*start),
+        Drawn::Unrun(start) => Err(SweepError::NotRun(Box::new(start))),
+    }
+}
+
+/// Start `id` of the sweep, as [`draw_start`] draws it, or the start the sweep records without running:
+/// [`Outcome::StartRefused`] when no q(0) was accepted in [`MAX_START_DRAWS`] draws,
+/// [`Outcome::TargetRefused`] when no p_d2 was in [`MAX_TARGET_DRAWS`], [`Outcome::Refused`] when
+/// [`refusal`] refuses q(0) or p_d2.
+pub fn draw(scenario: &Scenario, id: StartId, random_targets: bool, in_target_cell: bool) -> Drawn {
     let same_cell = |s: &Scenario| {
         !in_target_cell
             || SingularityCell::of(&s.arm, &s.q0.q)
                 == SingularityCell::of(&s.arm, &s.q_surface_target.q)
+    };
+    let unrun = |outcome, start_draws, target_draws, q0, message| {
+        Drawn::Unrun(UnrunStart {
+            id,
+            outcome,
+            start_draws,
+            target_draws,
+            q0,
+            message,
+        })
     };
     let limits = scenario.arm.limits();
     let mut rng = start_rng(id, Stream::Start);
@@ -201,25 +283,34 @@ pub fn draw_start(
                 break;
             }
             Ok(_) => last = String::from("q(0) is outside the singularity cell of p_d2's branch"),
-            Err(error) => last = error.to_string(),
+            Err(error) => match refusal(&error, in_target_cell) {
+                Refusal::Redraw(why) => last = why,
+                Refusal::Refuse(reason) => {
+                    return unrun(Outcome::Refused, draw, 0, Some(q), reason);
+                }
+            },
         }
     }
     let Some((started, start_draws)) = started else {
-        return Err(SweepError::Draw {
-            id,
-            what: "q(0)",
-            draws: MAX_START_DRAWS,
-            last,
-        });
+        return unrun(
+            Outcome::StartRefused,
+            MAX_START_DRAWS,
+            0,
+            None,
+            format!(
+                "no acceptable q(0) in {MAX_START_DRAWS} draws; the last was refused with: {last}"
+            ),
+        );
     };
     if !random_targets {
-        return Ok(DrawnStart {
+        return Drawn::Run(Box::new(DrawnStart {
             id,
             scenario: started,
             start_draws,
             target_draws: 0,
-        });
+        }));
     }
+    let q0 = started.q0.q;
     let mut rng = start_rng(id, Stream::Target);
     for draw in 1..=MAX_TARGET_DRAWS {
         let target = random_surface_target(&started, &mut rng);
@@ -236,22 +327,30 @@ pub fn draw_start(
                 last = String::from("q(0) is outside the singularity cell of p_d2's branch");
             }
             Ok(scenario) => {
-                return Ok(DrawnStart {
+                return Drawn::Run(Box::new(DrawnStart {
                     id,
                     scenario,
                     start_draws,
                     target_draws: draw,
-                });
+                }));
             }
-            Err(error) => last = error.to_string(),
+            Err(error) => match refusal(&error, in_target_cell) {
+                Refusal::Redraw(why) => last = why,
+                Refusal::Refuse(reason) => {
+                    return unrun(Outcome::Refused, start_draws, draw, Some(q0), reason);
+                }
+            },
         }
     }
-    Err(SweepError::Draw {
-        id,
-        what: "p_d2",
-        draws: MAX_TARGET_DRAWS,
-        last,
-    })
+    unrun(
+        Outcome::TargetRefused,
+        start_draws,
+        MAX_TARGET_DRAWS,
+        Some(q0),
+        format!(
+            "no acceptable p_d2 in {MAX_TARGET_DRAWS} draws; the last was refused with: {last}"
+        ),
+    )
 }
 
 /// A pose on g′ drawn uniformly by the area of g, with the tool axis along −N (module documentation).
@@ -331,10 +430,19 @@ impl fmt::Display for SingularityCell {
     }
 }
 
-/// How a start ended, in the order a run gets through its task.
+/// How a start ended: first the three ways a start is recorded without running (not failures of the
+/// controller, and not counted in the completion rates), then the runs' in the order a run gets through its
+/// task.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Outcome {
+    /// No q(0) was accepted within [`MAX_START_DRAWS`] draws.
+    StartRefused,
+    /// No p_d2 was accepted within [`MAX_TARGET_DRAWS`] draws (random targets).
+    TargetRefused,
+    /// q(0) was drawn, but p_d2 has no usable solution in its singularity cell ([`refusal`]): refused
+    /// before it moves.
+    Refused,
     /// The simulation stopped with an error (the plant diverged): no figures beyond that point.
     Error,
     /// Some physics step had a negative clearance (whatever the task did).
@@ -351,8 +459,11 @@ pub enum Outcome {
 }
 
 impl Outcome {
-    /// Every outcome, worst first.
-    pub const ALL: [Outcome; 6] = [
+    /// Every outcome: the starts not run, then the runs worst first.
+    pub const ALL: [Outcome; 9] = [
+        Outcome::StartRefused,
+        Outcome::TargetRefused,
+        Outcome::Refused,
         Outcome::Error,
         Outcome::Collision,
         Outcome::NoContact,
@@ -364,6 +475,9 @@ impl Outcome {
     /// The name in tables and in `sweep.csv`.
     pub fn name(self) -> &'static str {
         match self {
+            Outcome::StartRefused => "start-refused",
+            Outcome::TargetRefused => "target-refused",
+            Outcome::Refused => "refused",
             Outcome::Error => "error",
             Outcome::Collision => "collision",
             Outcome::NoContact => "no-contact",
@@ -371,6 +485,15 @@ impl Outcome {
             Outcome::Incomplete => "incomplete",
             Outcome::Completed => "completed",
         }
+    }
+
+    /// Whether the start ran (every outcome but the three refusals): the runnable starts, the
+    /// denominator of the completion rates.
+    pub fn ran(self) -> bool {
+        !matches!(
+            self,
+            Outcome::StartRefused | Outcome::TargetRefused | Outcome::Refused
+        )
     }
 
     /// The outcome of `run` of `scenario`. "Completed" is the test the simulation's loop ends on
@@ -404,7 +527,137 @@ impl fmt::Display for Outcome {
     }
 }
 
-/// What one start of a sweep gave.
+/// The share of the periods of a run's last [`SATURATION_WINDOW_S`] with saturated torque from which a
+/// failure counts as [`Cause::TorqueSaturation`]: a fifth of the time, far more than the isolated periods
+/// of a hard start, and the law's guarantees assume unbounded torque.
+pub const SATURATION_SHARE: f64 = 0.2;
+
+/// The end of a run over which [`SATURATION_SHARE`] is judged, s.
+pub const SATURATION_WINDOW_S: f64 = 1.0;
+
+/// How close to a joint limit (rad) a run that ended at rest must be for [`Cause::JointLimitEquilibrium`]:
+/// about 6°, where the limit factor of φ (scale 0.5 in the paper's scenario) is well below 1.
+pub const LIMIT_MARGIN: f64 = 0.1;
+
+/// Why a start did not complete, from what its run recorded ([`Cause::of`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Cause {
+    /// Not run: no acceptable q(0) ([`Outcome::StartRefused`]).
+    StartRefused,
+    /// Not run: no acceptable p_d2 ([`Outcome::TargetRefused`]).
+    TargetRefused,
+    /// Not run: p_d2 unreachable in q(0)'s cell ([`Outcome::Refused`]).
+    Refused,
+    /// The simulation stopped with an error.
+    Error,
+    /// A physics step had a negative clearance.
+    Collision,
+    /// Mode B converged but tracking never started: the state stayed in the saddle test's P₁.
+    Saddle,
+    /// The torque was saturated for at least [`SATURATION_SHARE`] of the last [`SATURATION_WINDOW_S`].
+    TorqueSaturation,
+    /// Ended at rest with a joint within [`LIMIT_MARGIN`] of its limit: held by the limit factor.
+    JointLimitEquilibrium,
+    /// Ended at rest away from every joint limit: a spurious equilibrium of φ.
+    NoProgress,
+    /// The phase limit stopped the run while the joints still moved.
+    StillMoving,
+}
+
+impl Cause {
+    /// Every cause: those of the starts not run, then those of the runs.
+    pub const ALL: [Cause; 10] = [
+        Cause::StartRefused,
+        Cause::TargetRefused,
+        Cause::Refused,
+        Cause::Error,
+        Cause::Collision,
+        Cause::Saddle,
+        Cause::TorqueSaturation,
+        Cause::JointLimitEquilibrium,
+        Cause::NoProgress,
+        Cause::StillMoving,
+    ];
+
+    /// The name in tables, `sweep.csv` and `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Cause::StartRefused => "start-refused",
+            Cause::TargetRefused => "target-refused",
+            Cause::Refused => "refused",
+            Cause::Error => "error",
+            Cause::Collision => "collision",
+            Cause::Saddle => "saddle",
+            Cause::TorqueSaturation => "torque-saturation",
+            Cause::JointLimitEquilibrium => "joint-limit-equilibrium",
+            Cause::NoProgress => "no-progress",
+            Cause::StillMoving => "still-moving",
+        }
+    }
+
+    /// Why `start` did not complete; `None` if it did. The first rule that holds:
+    /// 1. a start not run: its outcome (`start-refused`, `target-refused`, `refused`);
+    /// 2. a simulation error: `error`; a collision: `collision` (whatever else happened);
+    /// 3. mode B converged, tracking never started and the controller waited in P₁
+    ///    ([`StartResult::p1_waits`] > 0): `saddle`;
+    /// 4. saturated torque in at least [`SATURATION_SHARE`] of the periods of the last
+    ///    [`SATURATION_WINDOW_S`] ([`StartResult::end_saturated_share`]): `torque-saturation`;
+    /// 5. at rest at the end (every |q̇ᵢ| < [`AT_REST`]): `joint-limit-equilibrium` if a joint is within
+    ///    [`LIMIT_MARGIN`] of a limit, else `no-progress`;
+    /// 6. otherwise `still-moving`.
+    pub fn of(start: &StartResult) -> Option<Cause> {
+        Some(match start.outcome {
+            Outcome::Completed => return None,
+            Outcome::StartRefused => Cause::StartRefused,
+            Outcome::TargetRefused => Cause::TargetRefused,
+            Outcome::Refused => Cause::Refused,
+            Outcome::Error => Cause::Error,
+            Outcome::Collision => Cause::Collision,
+            Outcome::Incomplete if start.t_tracking_start_s.is_none() && start.p1_waits > 0 => {
+                Cause::Saddle
+            }
+            _ if start.end_saturated_share >= SATURATION_SHARE => Cause::TorqueSaturation,
+            _ if start.end_joint_speed_rad_s < AT_REST => {
+                if start.end_limit_margin_rad < LIMIT_MARGIN {
+                    Cause::JointLimitEquilibrium
+                } else {
+                    Cause::NoProgress
+                }
+            }
+            _ => Cause::StillMoving,
+        })
+    }
+}
+
+impl fmt::Display for Cause {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Whether the torque of `record` was saturated: some joint at its `tau_max` (the controller clips there,
+/// so the logged torque is exactly ±tau_max), or clipped below it by an actuator's torque-limit fault.
+pub fn saturated(record: &LogRecord, tau_max: &[f64; NQ]) -> bool {
+    record.faults.contains(FaultSet::TORQUE_LIMIT)
+        || record.tau.iter().zip(tau_max).any(|(t, m)| t.abs() >= *m)
+}
+
+/// The periods of `records` with saturated torque ([`saturated`]), and their share of the periods in the
+/// last `window` s of the run (NaN without records).
+pub fn saturation(records: &[LogRecord], tau_max: &[f64; NQ], window: f64) -> (u64, f64) {
+    let total = records.iter().filter(|r| saturated(r, tau_max)).count() as u64;
+    let Some(last) = records.last() else {
+        return (0, f64::NAN);
+    };
+    let end: Vec<&LogRecord> = records.iter().filter(|r| r.t >= last.t - window).collect();
+    let share =
+        end.iter().filter(|r| saturated(r, tau_max)).count() as f64 / end.len().max(1) as f64;
+    (total, share)
+}
+
+/// What one start of a sweep gave. Values a start did not get (one not run, a phase that never happened)
+/// are NaN here and empty in `sweep.csv`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StartResult {
     /// The start.
@@ -421,12 +674,14 @@ pub struct StartResult {
     pub surface_target: [f64; 3],
     /// R_d2 as roll, pitch, yaw, rad (world frame).
     pub surface_target_rpy: [f64; 3],
-    /// The singularity cell of q(0).
-    pub cell: SingularityCell,
-    /// The singularity cell of the branch at p_d2 the scenario chose.
-    pub target_cell: SingularityCell,
+    /// The singularity cell of q(0) (`None` without a q(0)).
+    pub cell: Option<SingularityCell>,
+    /// The singularity cell of the branch at p_d2 the scenario chose (`None` without a p_d2).
+    pub target_cell: Option<SingularityCell>,
     /// How it ended.
     pub outcome: Outcome,
+    /// Why it did not complete ([`Cause::of`]); `None` if it did.
+    pub cause: Option<Cause>,
     /// The first switch Φ → B, s.
     pub t_switch_s: Option<f64>,
     /// When mode B converged, s: the time to converge.
@@ -455,8 +710,8 @@ pub struct StartResult {
     /// The largest joint speed |q̇ᵢ| at the end of the run, rad/s: about 0 for a run that ended at rest (an
     /// equilibrium, or a joint held at its limit), larger for one that was still on its way.
     pub end_joint_speed_rad_s: f64,
-    /// The joint closest to one of its limits at the end of the run (1-based) and its distance to it, rad:
-    /// a run held at rest with a margin near 0 is held by that joint's limit factor.
+    /// The joint closest to one of its limits at the end of the run (1-based; 0 without a run) and its
+    /// distance to it, rad: a run held at rest with a margin near 0 is held by that joint's limit factor.
     pub end_limit_joint: usize,
     /// See [`end_limit_joint`](Self::end_limit_joint).
     pub end_limit_margin_rad: f64,
@@ -464,33 +719,39 @@ pub struct StartResult {
     pub collisions: u64,
     /// Control periods of modes Φ and B where V rose beyond the simulation's tolerance.
     pub lyapunov_increases: u64,
-    /// The simulation's error, for [`Outcome::Error`].
+    /// Control periods with saturated torque ([`saturated`]).
+    pub saturated_periods: u64,
+    /// The share of the periods of the last [`SATURATION_WINDOW_S`] with saturated torque.
+    pub end_saturated_share: f64,
+    /// Control periods mode B waited after converging because the state was in the saddle test's P₁.
+    pub p1_waits: u64,
+    /// The simulation's error ([`Outcome::Error`]), or why a start was not run.
     pub error: Option<String>,
     /// Wall time of the run, s (not in `sweep.csv`, which is the same on every machine).
     pub wall_time_s: f64,
 }
 
 impl StartResult {
-    /// Whether the start failed the task (every outcome but [`Outcome::Completed`]).
+    /// Whether the start ran and failed the task (every outcome but [`Outcome::Completed`] and the
+    /// three refusals, which are no failure of the controller).
     pub fn failed(&self) -> bool {
-        self.outcome != Outcome::Completed
+        self.outcome.ran() && self.outcome != Outcome::Completed
     }
 
-    /// Runs the drawn start and records what it gave.
-    pub fn of(drawn: &DrawnStart) -> StartResult {
-        let s = &drawn.scenario;
-        let world = |p: &Vector3<f64>| -> [f64; 3] { s.point_to_world(p).into() };
-        let mut result = StartResult {
-            id: drawn.id,
-            start_draws: drawn.start_draws,
-            target_draws: drawn.target_draws,
-            q0: s.q0.q.into(),
-            start_position: world(&s.start.position),
-            surface_target: world(&s.surface_target.position),
-            surface_target_rpy: rpy_of(&s.rotation_to_world(&s.surface_target.rotation)),
-            cell: SingularityCell::of(&s.arm, &s.q0.q),
-            target_cell: SingularityCell::of(&s.arm, &s.q_surface_target.q),
-            outcome: Outcome::Error,
+    /// A start with nothing recorded yet: no q(0), no run (outcome `outcome`).
+    fn blank(id: StartId, outcome: Outcome) -> StartResult {
+        StartResult {
+            id,
+            start_draws: 0,
+            target_draws: 0,
+            q0: [f64::NAN; NQ],
+            start_position: [f64::NAN; 3],
+            surface_target: [f64::NAN; 3],
+            surface_target_rpy: [f64::NAN; 3],
+            cell: None,
+            target_cell: None,
+            outcome,
+            cause: None,
             t_switch_s: None,
             t_converged_s: None,
             t_tracking_start_s: None,
@@ -508,9 +769,50 @@ impl StartResult {
             end_limit_margin_rad: f64::NAN,
             collisions: 0,
             lyapunov_increases: 0,
+            saturated_periods: 0,
+            end_saturated_share: f64::NAN,
+            p1_waits: 0,
             error: None,
             wall_time_s: 0.0,
-        };
+        }
+    }
+
+    /// The row of a start not run, of the sweep of `scenario` (module documentation): q(0), p(0) and its
+    /// cell if it had one, the scenario's p_d2 unless the targets were random (none was accepted then).
+    pub fn unrun(scenario: &Scenario, start: &UnrunStart, random_targets: bool) -> StartResult {
+        let mut result = StartResult::blank(start.id, start.outcome);
+        result.start_draws = start.start_draws;
+        result.target_draws = start.target_draws;
+        if let Some(q) = &start.q0 {
+            result.q0 = (*q).into();
+            let p = scenario.arm.end_effector(q).translation.vector;
+            result.start_position = scenario.point_to_world(&p).into();
+            result.cell = Some(SingularityCell::of(&scenario.arm, q));
+        }
+        if !random_targets {
+            let s = scenario;
+            result.surface_target = s.point_to_world(&s.surface_target.position).into();
+            result.surface_target_rpy = rpy_of(&s.rotation_to_world(&s.surface_target.rotation));
+            result.target_cell = Some(SingularityCell::of(&s.arm, &s.q_surface_target.q));
+        }
+        result.cause = Cause::of(&result);
+        result.error = Some(start.message.clone());
+        result
+    }
+
+    /// Runs the drawn start and records what it gave.
+    pub fn of(drawn: &DrawnStart) -> StartResult {
+        let s = &drawn.scenario;
+        let world = |p: &Vector3<f64>| -> [f64; 3] { s.point_to_world(p).into() };
+        let mut result = StartResult::blank(drawn.id, Outcome::Error);
+        result.start_draws = drawn.start_draws;
+        result.target_draws = drawn.target_draws;
+        result.q0 = s.q0.q.into();
+        result.start_position = world(&s.start.position);
+        result.surface_target = world(&s.surface_target.position);
+        result.surface_target_rpy = rpy_of(&s.rotation_to_world(&s.surface_target.rotation));
+        result.cell = Some(SingularityCell::of(&s.arm, &s.q0.q));
+        result.target_cell = Some(SingularityCell::of(&s.arm, &s.q_surface_target.q));
         let started = Instant::now();
         match simulation::run(s) {
             Ok(run) => {
@@ -529,11 +831,14 @@ impl StartResult {
                 result.min_clearance_pair.clone_from(&m.min_clearance_pair);
                 result.collisions = m.collisions;
                 result.lyapunov_increases = m.lyapunov_increases;
+                result.p1_waits = run.events.p1_waits;
+                let limits = s.arm.limits();
+                (result.saturated_periods, result.end_saturated_share) =
+                    saturation(&run.records, &limits.tau_max, SATURATION_WINDOW_S);
                 if let Some(last) = run.records.last() {
                     let p = s.point_to_base(&Vector3::from(last.position));
                     result.end_surface_distance_m = s.surface.foot_point(&p).signed_distance;
                     result.end_joint_speed_rad_s = last.qd.iter().fold(0.0, |m, v| m.max(v.abs()));
-                    let limits = s.arm.limits();
                     let margin =
                         |i: usize| (last.q[i] - limits.q_min[i]).min(limits.q_max[i] - last.q[i]);
                     if let Some(i) = (0..NQ).min_by(|&a, &b| margin(a).total_cmp(&margin(b))) {
@@ -544,6 +849,7 @@ impl StartResult {
             }
             Err(error) => result.error = Some(error.to_string()),
         }
+        result.cause = Cause::of(&result);
         result.wall_time_s = started.elapsed().as_secs_f64();
         result
     }
@@ -565,7 +871,8 @@ pub struct SweepOptions {
 }
 
 /// Runs the sweep (module documentation): starts 0 … N−1 in parallel, `progress` called once per finished
-/// start (from the worker threads, in no particular order). The results are in index order.
+/// start (from the worker threads, in no particular order). The results are in index order. A start that
+/// cannot run is a row of its own ([`draw`]), never the end of the sweep.
 pub fn sweep(
     scenario: &Scenario,
     options: &SweepOptions,
@@ -587,21 +894,32 @@ pub fn sweep(
                     seed: options.seed,
                     index,
                 };
-                let drawn =
-                    draw_start(scenario, id, options.random_targets, options.in_target_cell)?;
-                let result = StartResult::of(&drawn);
+                let result =
+                    match draw(scenario, id, options.random_targets, options.in_target_cell) {
+                        Drawn::Run(drawn) => StartResult::of(&drawn),
+                        Drawn::Unrun(start) => {
+                            StartResult::unrun(scenario, &start, options.random_targets)
+                        }
+                    };
                 progress(&result);
-                Ok(result)
+                result
             })
-            .collect::<Result<Vec<_>, SweepError>>()
-    })?;
+            .collect::<Vec<_>>()
+    });
     Ok(SweepReport {
         scenario: scenario.name.clone(),
+        scenario_file: None,
         options: SweepOptions {
             threads: Some(pool.current_num_threads()),
             ..*options
         },
         tolerance: scenario.tracking.as_ref().map(|t| t.tolerance),
+        world: scenario.world.clone(),
+        surface_target: (!options.random_targets).then(|| {
+            scenario
+                .point_to_world(&scenario.surface_target.position)
+                .into()
+        }),
         results,
         wall_time_s: started.elapsed().as_secs_f64(),
     })
@@ -612,22 +930,29 @@ pub fn sweep(
 pub struct SweepReport {
     /// The scenario's name.
     pub scenario: String,
+    /// The scenario file as given on the command line (`None`: the embedded paper scenario), for the
+    /// commands that rerun a start.
+    pub scenario_file: Option<String>,
     /// The options, with the number of threads the pool had.
     pub options: SweepOptions,
     /// The tracking tolerance ε, m, if the scenario tracks.
     pub tolerance: Option<f64>,
+    /// The scene in the world frame (the figure of the starts draws the surface, obstacles and bad regions).
+    pub world: WorldGeometry,
+    /// The scenario's p_d2, m (world frame); `None` with random targets.
+    pub surface_target: Option<[f64; 3]>,
     /// One result per start, in index order.
     pub results: Vec<StartResult>,
     /// Wall time of the whole sweep, s.
     pub wall_time_s: f64,
 }
 
-/// A count out of the sweep's starts.
+/// A count out of the sweep's runnable starts (those not refused: [`Outcome::ran`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Rate {
     /// How many starts.
     pub count: usize,
-    /// count / N.
+    /// count / the runnable starts (NaN, `null` in JSON, when none ran).
     pub fraction: f64,
 }
 
@@ -677,18 +1002,52 @@ pub struct SmallestClearance {
     pub pair: String,
 }
 
-/// The sweep's figures (`summary.json`).
+/// How many starts had one [`Cause`], and the first of them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CauseCount {
+    /// How many starts.
+    pub count: usize,
+    /// The one of lowest index (`S:K`), to rerun with `surfnav run --start-from-sweep`.
+    pub example: String,
+}
+
+/// The starts whose q(0) is in one singularity cell.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CellCount {
+    /// The cell (`+-+`: shoulder, elbow, wrist signs).
+    pub cell: String,
+    /// Starts with q(0) in it.
+    pub starts: usize,
+    /// Of those, refused before they moved ([`Outcome::Refused`]) or without a p_d2
+    /// ([`Outcome::TargetRefused`]).
+    pub refused: usize,
+    /// Of those, the runnable ones.
+    pub runnable: usize,
+    /// Of the runnable, those that completed the task.
+    pub completed: usize,
+    /// completed / runnable (NaN, `null` in JSON, when none ran).
+    pub completed_fraction: f64,
+}
+
+/// The sweep's figures (`summary.json`). The rates count the runnable starts only: a start not run
+/// ([`Outcome::ran`]) is reported apart, not as a failure of the controller.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SweepStats {
     /// The scenario's name.
     pub scenario: String,
+    /// The scenario file given to the sweep (`null`: the embedded paper scenario).
+    pub scenario_file: Option<String>,
     /// What ran.
     pub options: SweepOptions,
+    /// Starts that ran: N minus those not run.
+    pub runnable: usize,
+    /// Starts not run (refused, start-refused, target-refused; by outcome in `outcomes`).
+    pub not_run: usize,
     /// Starts that reached the belt (a switch Φ → B).
     pub reached_surface: Rate,
     /// Starts whose mode B converged to p_d2.
     pub converged: Rate,
-    /// Starts that completed the task (tracking included).
+    /// Starts that completed the task (tracking included): completed of runnable.
     pub completed: Rate,
     /// Starts whose q(0) is in the singularity cell of the branch at p_d2 ([`SingularityCell`]): the only
     /// ones that can converge.
@@ -700,6 +1059,12 @@ pub struct SweepStats {
     pub tracked_within_tolerance: Option<Rate>,
     /// How many starts ended each way.
     pub outcomes: BTreeMap<Outcome, usize>,
+    /// Why the starts that did not complete did not ([`Cause::of`]), with the first start of each.
+    pub causes: BTreeMap<Cause, CauseCount>,
+    /// The singularity cell of the scenario's p_d2 (`null` with random targets).
+    pub surface_target_cell: Option<String>,
+    /// The starts per singularity cell of q(0), all eight cells from `+++` to `---`.
+    pub cells: Vec<CellCount>,
     /// Time to reach the belt (the first switch), s, over the starts that did.
     pub time_to_surface_s: Option<Percentiles>,
     /// Time to converge (mode B converged), s, over the starts that did.
@@ -712,7 +1077,11 @@ pub struct SweepStats {
     pub collided: Vec<String>,
     /// Periods of modes Φ and B where V rose beyond the simulation's tolerance, over all starts.
     pub lyapunov_increases: u64,
-    /// The starts that did not complete (`S:K`), in index order.
+    /// Control periods with saturated torque ([`saturated`]), over all starts.
+    pub torque_saturation_periods: u64,
+    /// The starts that had any.
+    pub saturated_starts: usize,
+    /// The runnable starts that did not complete (`S:K`), in index order.
     pub failures: Vec<String>,
     /// Failures that ended at rest (every |q̇ᵢ| below [`AT_REST`]): held at an equilibrium short of the
     /// task, rather than still on their way when the phase limit stopped them.
@@ -726,7 +1095,7 @@ pub struct SweepStats {
 }
 
 /// The columns of `sweep.csv`, in order.
-pub const CSV_HEADER: [&str; 41] = [
+pub const CSV_HEADER: [&str; 45] = [
     "k",
     "seed",
     "start",
@@ -750,6 +1119,7 @@ pub const CSV_HEADER: [&str; 41] = [
     "cell",
     "target_cell",
     "outcome",
+    "cause",
     "t_switch_s",
     "t_converged_s",
     "t_tracking_start_s",
@@ -767,27 +1137,95 @@ pub const CSV_HEADER: [&str; 41] = [
     "end_limit_margin_rad",
     "collisions",
     "lyapunov_increases",
+    "saturated_periods",
+    "end_saturated_share",
+    "p1_waits",
     "error",
 ];
 
+/// The eight singularity cells, `+++` first and `---` last.
+pub fn all_cells() -> [SingularityCell; 8] {
+    std::array::from_fn(|i| SingularityCell([i & 4 == 0, i & 2 == 0, i & 1 == 0]))
+}
+
+/// The `--random-targets` and `--in-target-cell` flags of a sweep's options, each with a leading space,
+/// as a command that reruns one of its starts needs them.
+pub fn rerun_flags(options: &SweepOptions) -> &'static str {
+    match (options.random_targets, options.in_target_cell) {
+        (false, false) => "",
+        (true, false) => " --random-targets",
+        (false, true) => " --in-target-cell",
+        (true, true) => " --random-targets --in-target-cell",
+    }
+}
+
+/// `value` with `decimals` decimals, or `–` when it is not finite (a value a start did not get).
+pub fn fixed(value: f64, decimals: usize) -> String {
+    if value.is_finite() {
+        // + 0.0 turns −0.0 (the sum of no values) into 0.0.
+        format!("{:.decimals$}", value + 0.0)
+    } else {
+        String::from("–")
+    }
+}
+
+/// A fraction as a percentage with one decimal, or `–` when it is not finite (a rate of no starts).
+pub fn percent(fraction: f64) -> String {
+    if fraction.is_finite() {
+        format!("{:.1} %", 100.0 * fraction)
+    } else {
+        String::from("–")
+    }
+}
+
 impl SweepReport {
-    /// The starts that did not complete, in index order.
+    /// The starts that ran and did not complete, in index order.
     pub fn failures(&self) -> impl Iterator<Item = &StartResult> {
         self.results.iter().filter(|r| r.failed())
     }
 
     /// The sweep's figures.
     pub fn stats(&self) -> SweepStats {
-        let r = &self.results;
+        let all = &self.results;
+        let r: Vec<&StartResult> = all.iter().filter(|x| x.outcome.ran()).collect();
+        let ratio = |count: usize, of: usize| count as f64 / of as f64;
         let rate = |count: usize| Rate {
             count,
-            fraction: count as f64 / r.len() as f64,
+            fraction: ratio(count, r.len()),
         };
         let count = |f: &dyn Fn(&StartResult) -> bool| r.iter().filter(|x| f(x)).count();
         let mut outcomes = BTreeMap::new();
-        for x in r {
+        let mut causes: BTreeMap<Cause, CauseCount> = BTreeMap::new();
+        for x in all {
             *outcomes.entry(x.outcome).or_insert(0) += 1;
+            if let Some(cause) = x.cause {
+                causes
+                    .entry(cause)
+                    .or_insert_with(|| CauseCount {
+                        count: 0,
+                        example: x.id.to_string(),
+                    })
+                    .count += 1;
+            }
         }
+        let cells = all_cells()
+            .into_iter()
+            .map(|cell| {
+                let of_cell = || all.iter().filter(move |x| x.cell == Some(cell));
+                let runnable = of_cell().filter(|x| x.outcome.ran()).count();
+                let completed = of_cell()
+                    .filter(|x| x.outcome == Outcome::Completed)
+                    .count();
+                CellCount {
+                    cell: cell.to_string(),
+                    starts: of_cell().count(),
+                    refused: of_cell().filter(|x| !x.outcome.ran()).count(),
+                    runnable,
+                    completed,
+                    completed_fraction: ratio(completed, runnable),
+                }
+            })
+            .collect();
         let min_clearance = r
             .iter()
             .filter(|x| !x.min_clearance_m.is_nan())
@@ -797,20 +1235,28 @@ impl SweepReport {
                 start: x.id.to_string(),
                 pair: x.min_clearance_pair.clone(),
             });
-        let draws: u64 = r.iter().map(|x| u64::from(x.start_draws)).sum();
-        let in_cell = count(&|x| x.cell == x.target_cell);
-        let completed_in_cell =
-            count(&|x| x.cell == x.target_cell && x.outcome == Outcome::Completed);
+        // Every draw of q(0) counts, the fruitless ones of a start-refused start too.
+        let draws: u64 = all.iter().map(|x| u64::from(x.start_draws)).sum();
+        let with_start = all
+            .iter()
+            .filter(|x| x.outcome != Outcome::StartRefused)
+            .count();
+        let in_cell = |x: &StartResult| x.cell.is_some() && x.cell == x.target_cell;
+        let in_cell_count = count(&in_cell);
+        let completed_in_cell = count(&|x| in_cell(x) && x.outcome == Outcome::Completed);
         SweepStats {
             scenario: self.scenario.clone(),
+            scenario_file: self.scenario_file.clone(),
             options: self.options,
+            runnable: r.len(),
+            not_run: all.len() - r.len(),
             reached_surface: rate(count(&|x| x.t_switch_s.is_some())),
             converged: rate(count(&|x| x.t_converged_s.is_some())),
             completed: rate(count(&|x| x.outcome == Outcome::Completed)),
-            in_target_cell: rate(in_cell),
+            in_target_cell: rate(in_cell_count),
             completed_in_target_cell: Rate {
                 count: completed_in_cell,
-                fraction: completed_in_cell as f64 / in_cell as f64,
+                fraction: ratio(completed_in_cell, in_cell_count),
             },
             tracked_within_tolerance: self.tolerance.map(|eps| {
                 rate(count(&|x| {
@@ -818,6 +1264,15 @@ impl SweepReport {
                 }))
             }),
             outcomes,
+            causes,
+            surface_target_cell: if self.options.random_targets {
+                None
+            } else {
+                all.iter()
+                    .find_map(|x| x.target_cell)
+                    .map(|c| c.to_string())
+            },
+            cells,
             time_to_surface_s: Percentiles::of(r.iter().filter_map(|x| x.t_switch_s)),
             time_to_converge_s: Percentiles::of(r.iter().filter_map(|x| x.t_converged_s)),
             min_clearance,
@@ -828,24 +1283,35 @@ impl SweepReport {
                 .map(|x| x.id.to_string())
                 .collect(),
             lyapunov_increases: r.iter().map(|x| x.lyapunov_increases).sum(),
+            torque_saturation_periods: r.iter().map(|x| x.saturated_periods).sum(),
+            saturated_starts: count(&|x| x.saturated_periods > 0),
             failures: self.failures().map(|x| x.id.to_string()).collect(),
             failures_at_rest: self
                 .failures()
                 .filter(|x| x.end_joint_speed_rad_s < AT_REST)
                 .count(),
-            start_acceptance: r.len() as f64 / draws as f64,
-            sim_time_s: r.iter().map(|x| x.sim_time_s).sum(),
+            start_acceptance: ratio(with_start, draws as usize),
+            // + 0.0: the sum of no values is −0.0.
+            sim_time_s: r.iter().map(|x| x.sim_time_s).sum::<f64>() + 0.0,
             wall_time_s: self.wall_time_s,
         }
     }
 
     /// `sweep.csv`: [`CSV_HEADER`], then one row per start in index order. Numbers are written in Rust's
-    /// shortest form that reads back to the same f64; an absent time is empty. Nothing in it depends on
-    /// the machine's speed or the number of threads.
+    /// shortest form that reads back to the same f64; a value the start did not get (NaN, an absent time,
+    /// cell or cause) is empty. Nothing in it depends on the machine's speed or the number of threads.
     pub fn csv(&self) -> Result<String, String> {
         let mut writer = csv::Writer::from_writer(Vec::new());
         writer.write_record(CSV_HEADER).map_err(|e| e.to_string())?;
-        let opt = |v: Option<f64>| v.map_or_else(String::new, |x| x.to_string());
+        let num = |v: f64| {
+            if v.is_nan() {
+                String::new()
+            } else {
+                v.to_string()
+            }
+        };
+        let opt = |v: Option<f64>| v.map_or_else(String::new, num);
+        let text = |v: Option<String>| v.unwrap_or_default();
         for x in &self.results {
             let mut row: Vec<String> = vec![
                 x.id.index.to_string(),
@@ -854,31 +1320,35 @@ impl SweepReport {
                 x.start_draws.to_string(),
                 x.target_draws.to_string(),
             ];
-            row.extend(x.q0.iter().map(f64::to_string));
-            row.extend(x.start_position.iter().map(f64::to_string));
-            row.extend(x.surface_target.iter().map(f64::to_string));
-            row.extend(x.surface_target_rpy.iter().map(f64::to_string));
+            row.extend(x.q0.iter().copied().map(num));
+            row.extend(x.start_position.iter().copied().map(num));
+            row.extend(x.surface_target.iter().copied().map(num));
+            row.extend(x.surface_target_rpy.iter().copied().map(num));
             row.extend([
-                x.cell.to_string(),
-                x.target_cell.to_string(),
+                text(x.cell.map(|c| c.to_string())),
+                text(x.target_cell.map(|c| c.to_string())),
                 x.outcome.name().to_owned(),
+                text(x.cause.map(|c| c.name().to_owned())),
                 opt(x.t_switch_s),
                 opt(x.t_converged_s),
                 opt(x.t_tracking_start_s),
                 x.sim_time_s.to_string(),
                 x.switches.to_string(),
-                x.final_position_error_m.to_string(),
-                x.final_orientation_error_rad.to_string(),
-                x.final_normal_force_n.to_string(),
-                x.tracking_max_error_m.to_string(),
-                x.min_clearance_m.to_string(),
+                num(x.final_position_error_m),
+                num(x.final_orientation_error_rad),
+                num(x.final_normal_force_n),
+                num(x.tracking_max_error_m),
+                num(x.min_clearance_m),
                 x.min_clearance_pair.clone(),
-                x.end_surface_distance_m.to_string(),
-                x.end_joint_speed_rad_s.to_string(),
-                x.end_limit_joint.to_string(),
-                x.end_limit_margin_rad.to_string(),
+                num(x.end_surface_distance_m),
+                num(x.end_joint_speed_rad_s),
+                text((x.end_limit_joint > 0).then(|| x.end_limit_joint.to_string())),
+                num(x.end_limit_margin_rad),
                 x.collisions.to_string(),
                 x.lyapunov_increases.to_string(),
+                x.saturated_periods.to_string(),
+                num(x.end_saturated_share),
+                x.p1_waits.to_string(),
                 x.error.clone().unwrap_or_default(),
             ]);
             writer.write_record(&row).map_err(|e| e.to_string())?;
@@ -887,22 +1357,37 @@ impl SweepReport {
         String::from_utf8(bytes).map_err(|e| e.to_string())
     }
 
-    /// The table `surfnav sweep` prints.
+    /// The table `surfnav sweep` prints. A value no start had reads `–`, never NaN.
     pub fn table(&self) -> String {
         let s = self.stats();
         let n = self.results.len();
-        let rate = |r: &Rate| format!("{:.1} % ({} of {n})", 100.0 * r.fraction, r.count);
+        let runnable = s.runnable;
+        let rate = |r: &Rate| {
+            format!(
+                "{} ({} of {runnable} runnable)",
+                percent(r.fraction),
+                r.count
+            )
+        };
         let percentiles = |p: &Option<Percentiles>| {
             p.map_or_else(
                 || "none".to_owned(),
                 |p| {
                     format!(
-                        "p50 {:.3} s, p90 {:.3} s, p99 {:.3} s, max {:.3} s",
-                        p.p50, p.p90, p.p99, p.max
+                        "p50 {} s, p90 {} s, p99 {} s, max {} s",
+                        fixed(p.p50, 3),
+                        fixed(p.p90, 3),
+                        fixed(p.p99, 3),
+                        fixed(p.max, 3)
                     )
                 },
             )
         };
+        let not_run = Outcome::ALL
+            .iter()
+            .filter(|o| !o.ran())
+            .filter_map(|o| s.outcomes.get(o).map(|c| format!("{c} {o}")))
+            .collect::<Vec<_>>();
         let mut rows: Vec<(&str, String)> = vec![
             ("scenario", self.scenario.clone()),
             (
@@ -918,15 +1403,27 @@ impl SweepReport {
                     }
                 ),
             ),
+            (
+                "runnable starts",
+                if not_run.is_empty() {
+                    format!("{runnable} of {n}")
+                } else {
+                    format!(
+                        "{runnable} of {n}; not run: {} (not failures of the controller, left out of \
+                         every rate below)",
+                        not_run.join(", ")
+                    )
+                },
+            ),
             ("reached the surface (Φ → B)", rate(&s.reached_surface)),
             ("converged to p_d2 (mode B)", rate(&s.converged)),
             ("completed the task", rate(&s.completed)),
             (
                 "in p_d2's singularity cell",
                 format!(
-                    "{}, of which {:.1} % completed",
+                    "{}, of which {} completed",
                     rate(&s.in_target_cell),
-                    100.0 * s.completed_in_target_cell.fraction
+                    percent(s.completed_in_target_cell.fraction)
                 ),
             ),
         ];
@@ -942,8 +1439,24 @@ impl SweepReport {
             .filter_map(|o| s.outcomes.get(o).map(|c| format!("{o} {c}")))
             .collect::<Vec<_>>()
             .join(", ");
+        let causes = Cause::ALL
+            .iter()
+            .filter_map(|c| {
+                s.causes
+                    .get(c)
+                    .map(|k| format!("{c} {} (e.g. {})", k.count, k.example))
+            })
+            .collect::<Vec<_>>();
         rows.extend([
             ("outcomes", outcomes),
+            (
+                "causes",
+                if causes.is_empty() {
+                    "none".to_owned()
+                } else {
+                    causes.join(", ")
+                },
+            ),
             (
                 "time to reach the surface",
                 percentiles(&s.time_to_surface_s),
@@ -955,8 +1468,8 @@ impl SweepReport {
                     || "none".to_owned(),
                     |c| {
                         format!(
-                            "{:.2} mm ({}, start {})",
-                            c.clearance_m * 1e3,
+                            "{} mm ({}, start {})",
+                            fixed(c.clearance_m * 1e3, 2),
                             c.pair,
                             c.start
                         )
@@ -967,17 +1480,24 @@ impl SweepReport {
                 "collisions (physics steps)",
                 format!("{} in {} starts", s.collisions, s.collided.len()),
             ),
+            (
+                "torque-saturation periods",
+                format!(
+                    "{} in {} starts",
+                    s.torque_saturation_periods, s.saturated_starts
+                ),
+            ),
             ("Lyapunov increases", s.lyapunov_increases.to_string()),
             (
                 "start acceptance",
-                format!("{:.1} % of the joint box", 100.0 * s.start_acceptance),
+                format!("{} of the joint box", percent(s.start_acceptance)),
             ),
             (
                 "time",
                 format!(
-                    "{:.1} s simulated in {:.1} s wall on {} threads",
-                    s.sim_time_s,
-                    s.wall_time_s,
+                    "{} s simulated in {} s wall on {} threads",
+                    fixed(s.sim_time_s, 1),
+                    fixed(s.wall_time_s, 1),
                     self.options.threads.unwrap_or(0)
                 ),
             ),
@@ -988,38 +1508,52 @@ impl SweepReport {
             let pad = width - label.chars().count();
             out.push_str(&format!("{label}{}  {value}\n", " ".repeat(pad)));
         }
+        if !self.options.in_target_cell {
+            out.push_str(&format!(
+                "by q(0)'s singularity cell (shoulder, elbow, wrist signs; p_d2's: {}); refused: not run, \
+                 left out of the completion rate:\n  cell    starts  refused  completed of runnable\n",
+                s.surface_target_cell.as_deref().unwrap_or("random")
+            ));
+            for c in &s.cells {
+                out.push_str(&format!(
+                    "  {}  {:>8}  {:>7}  {} ({} of {})\n",
+                    c.cell,
+                    c.starts,
+                    c.refused,
+                    percent(c.completed_fraction),
+                    c.completed,
+                    c.runnable
+                ));
+            }
+        }
         if !s.failures.is_empty() {
             out.push_str(&format!(
                 "failures ({}; rerun one with `surfnav run --start-from-sweep S:K{}`):\n",
                 s.failures.len(),
-                match (self.options.random_targets, self.options.in_target_cell) {
-                    (false, false) => "",
-                    (true, false) => " --random-targets",
-                    (false, true) => " --in-target-cell",
-                    (true, true) => " --random-targets --in-target-cell",
-                }
+                rerun_flags(&self.options)
             ));
             out.push_str(&format!(
-                "  {} of them ended at rest (|q̇| < {AT_REST} rad/s). Start, outcome, q(0) in p_d2's \
+                "  {} of them ended at rest (|q̇| < {AT_REST} rad/s). Start, outcome, cause, q(0) in p_d2's \
                  singularity cell or not, and at the end: distance to g, largest joint speed, the joint \
                  nearest its limit, ‖p − p_d2‖ (mode B)\n",
                 s.failures_at_rest
             ));
             for x in self.failures() {
-                let from_target = if x.final_position_error_m.is_finite() {
-                    format!("{:8.1} mm", x.final_position_error_m * 1e3)
-                } else {
-                    String::from("       –")
-                };
                 out.push_str(&format!(
-                    "  {:<10} {:<14} cell {} {:>8.1} mm {:>7.3} rad/s  q{} {:.3} rad from its limit {from_target}\n",
+                    "  {:<10} {:<14} {:<23} cell {} {:>8} mm {:>7} rad/s  q{} {} rad from its limit {:>8} mm\n",
                     x.id.to_string(),
                     x.outcome.name(),
-                    if x.cell == x.target_cell { "same " } else { "other" },
-                    x.end_surface_distance_m * 1e3,
-                    x.end_joint_speed_rad_s,
+                    x.cause.map_or("", Cause::name),
+                    if x.cell.is_some() && x.cell == x.target_cell {
+                        "same "
+                    } else {
+                        "other"
+                    },
+                    fixed(x.end_surface_distance_m * 1e3, 1),
+                    fixed(x.end_joint_speed_rad_s, 3),
                     x.end_limit_joint,
-                    x.end_limit_margin_rad,
+                    fixed(x.end_limit_margin_rad, 3),
+                    fixed(x.final_position_error_m * 1e3, 1),
                 ));
             }
         }
@@ -1146,5 +1680,304 @@ mod tests {
         let again = draw_start(&scenario, drawn.id, false, false).unwrap();
         assert_eq!(again.scenario.q0.q, s.q0.q);
         assert_eq!(again.start_draws, drawn.start_draws);
+    }
+
+    #[test]
+    fn an_unreachable_start_is_refused_unless_drawn_in_the_target_cell() {
+        let unreachable = ScenarioError::Unreachable {
+            cell: String::from("+-+"),
+            reason: String::from("every solution in the cell is beyond q5's limit"),
+        };
+        assert_eq!(
+            refusal(&unreachable, false),
+            Refusal::Refuse(String::from(
+                "every solution in the cell is beyond q5's limit"
+            ))
+        );
+        assert!(matches!(refusal(&unreachable, true), Refusal::Redraw(_)));
+        // Any other refusal (a collision at q(0), p(0) outside W_ext, ...) is redrawn, with its message.
+        let collision = ScenarioError::Invalid {
+            field: String::from("targets.start"),
+            message: String::from("sphere 2 (link 3) is in collision with obstacle 1"),
+        };
+        for in_target_cell in [false, true] {
+            assert_eq!(
+                refusal(&collision, in_target_cell),
+                Refusal::Redraw(collision.to_string())
+            );
+        }
+    }
+
+    #[test]
+    fn a_start_not_run_is_an_error_of_one_line_for_a_rerun() {
+        let start = UnrunStart {
+            id: StartId { seed: 4, index: 2 },
+            outcome: Outcome::Refused,
+            start_draws: 3,
+            target_draws: 0,
+            q0: Some(SVector::zeros()),
+            message: String::from("no solution in the cell"),
+        };
+        let message = SweepError::NotRun(Box::new(start)).to_string();
+        assert!(
+            message.starts_with("start 4:2: refused before it moves"),
+            "{message}"
+        );
+        assert!(message.ends_with(": no solution in the cell") && !message.contains('\n'));
+    }
+
+    /// A run that ended with `outcome`, at rest at 0.5 rad from every limit, without saturation.
+    fn ran(index: u64, outcome: Outcome) -> StartResult {
+        let mut r = StartResult::blank(StartId { seed: 1, index }, outcome);
+        r.start_draws = 2;
+        r.q0 = [0.1; NQ];
+        r.start_position = [0.3, -0.4, 0.1];
+        r.cell = Some(SingularityCell([true, false, true]));
+        r.target_cell = r.cell;
+        r.sim_time_s = 5.0;
+        r.min_clearance_m = 0.01 + index as f64 * 1e-3;
+        r.min_clearance_pair = String::from("end effector – surface");
+        r.end_joint_speed_rad_s = 1e-5;
+        r.end_limit_joint = 3;
+        r.end_limit_margin_rad = 0.5;
+        r.end_saturated_share = 0.0;
+        r
+    }
+
+    #[test]
+    fn failure_causes_follow_the_documented_rules_in_order() {
+        let cause = |r: &StartResult| Cause::of(r);
+        assert_eq!(cause(&ran(0, Outcome::Completed)), None);
+        for (outcome, expected) in [
+            (Outcome::StartRefused, Cause::StartRefused),
+            (Outcome::TargetRefused, Cause::TargetRefused),
+            (Outcome::Refused, Cause::Refused),
+            (Outcome::Error, Cause::Error),
+            (Outcome::Collision, Cause::Collision),
+        ] {
+            let mut r = ran(0, outcome);
+            // Whatever else the run did: these come first.
+            r.end_saturated_share = 1.0;
+            r.p1_waits = 10;
+            assert_eq!(cause(&r), Some(expected), "{outcome}");
+        }
+        // Converged, never tracked, waited in P₁: a saddle, even if saturated.
+        let mut saddle = ran(0, Outcome::Incomplete);
+        saddle.t_converged_s = Some(4.0);
+        saddle.p1_waits = 300;
+        saddle.end_saturated_share = 1.0;
+        assert_eq!(cause(&saddle), Some(Cause::Saddle));
+        // Tracking started: no saddle, whatever P₁ did before.
+        saddle.t_tracking_start_s = Some(4.5);
+        saddle.end_saturated_share = 0.0;
+        assert_eq!(cause(&saddle), Some(Cause::NoProgress));
+
+        let mut r = ran(0, Outcome::NotConverged);
+        r.end_joint_speed_rad_s = 0.5;
+        assert_eq!(cause(&r), Some(Cause::StillMoving));
+        r.end_saturated_share = SATURATION_SHARE;
+        assert_eq!(cause(&r), Some(Cause::TorqueSaturation));
+        r.end_saturated_share = SATURATION_SHARE * 0.99;
+        r.end_joint_speed_rad_s = AT_REST * 0.5;
+        assert_eq!(cause(&r), Some(Cause::NoProgress));
+        r.end_limit_margin_rad = LIMIT_MARGIN * 0.5;
+        assert_eq!(cause(&r), Some(Cause::JointLimitEquilibrium));
+        // Moving near a limit is still moving.
+        r.end_joint_speed_rad_s = AT_REST * 2.0;
+        assert_eq!(cause(&r), Some(Cause::StillMoving));
+        // A run of no record (NaN speed) cannot be at rest.
+        let mut r = ran(0, Outcome::NoContact);
+        r.end_joint_speed_rad_s = f64::NAN;
+        assert_eq!(cause(&r), Some(Cause::StillMoving));
+    }
+
+    fn record(t: f64, tau: [f64; NQ], faults: FaultSet) -> LogRecord {
+        LogRecord {
+            t,
+            mode: crate::log::LoggedMode::Approach,
+            q: [0.0; 6],
+            qd: [0.0; 6],
+            tau,
+            faults,
+            position: [0.0; 3],
+            rpy: [0.0; 3],
+            reference: [0.0; 3],
+            reference_in_bad_region: false,
+            normal_force: 0.0,
+            desired_force: 0.0,
+            lyapunov: 0.0,
+            min_clearance: 1.0,
+        }
+    }
+
+    #[test]
+    fn saturation_counts_torques_at_the_limit_and_the_share_of_the_last_window() {
+        let tau_max = [10.0; NQ];
+        let at_limit = {
+            let mut tau = [1.0; NQ];
+            tau[4] = -10.0;
+            tau
+        };
+        assert!(saturated(&record(0.0, at_limit, FaultSet::NONE), &tau_max));
+        assert!(!saturated(
+            &record(0.0, [9.99; NQ], FaultSet::NONE),
+            &tau_max
+        ));
+        // An actuator's limit clips below tau_max: saturated too.
+        assert!(saturated(
+            &record(0.0, [3.0; NQ], FaultSet::TORQUE_LIMIT),
+            &tau_max
+        ));
+        // 3 s at 100 Hz: saturated in the first second and in the last 0.25 s.
+        let records: Vec<LogRecord> = (0..300)
+            .map(|k| {
+                let t = f64::from(k) * 0.01;
+                let tau = if t < 1.0 || t > 2.745 {
+                    at_limit
+                } else {
+                    [0.0; NQ]
+                };
+                record(t, tau, FaultSet::NONE)
+            })
+            .collect();
+        let (periods, share) = saturation(&records, &tau_max, 1.0);
+        assert_eq!(periods, 100 + 25);
+        // The last second is t ≥ 1.99: 100 periods, 25 saturated.
+        assert!((share - 25.0 / 100.0).abs() < 1e-12, "{share}");
+        let (periods, share) = saturation(&[], &tau_max, 1.0);
+        assert_eq!(periods, 0);
+        assert!(share.is_nan());
+    }
+
+    fn report(results: Vec<StartResult>, in_target_cell: bool) -> SweepReport {
+        let scenario = Scenario::paper().unwrap();
+        SweepReport {
+            scenario: String::from("test"),
+            scenario_file: Some(String::from("scenarios/test.toml")),
+            options: SweepOptions {
+                n: results.len() as u64,
+                seed: 1,
+                random_targets: false,
+                in_target_cell,
+                threads: Some(1),
+            },
+            tolerance: Some(0.01),
+            world: scenario.world.clone(),
+            surface_target: Some([0.25, -0.15, -0.14]),
+            results,
+            wall_time_s: 1.0,
+        }
+    }
+
+    #[test]
+    fn starts_not_run_are_counted_apart_and_out_of_the_rates() {
+        let mut results = Vec::new();
+        let mut completed = ran(0, Outcome::Completed);
+        completed.t_switch_s = Some(1.0);
+        completed.t_converged_s = Some(3.0);
+        completed.final_position_error_m = 5e-4;
+        completed.tracking_max_error_m = 0.002;
+        results.push(completed);
+        let mut moving = ran(1, Outcome::NoContact);
+        moving.end_joint_speed_rad_s = 0.3;
+        moving.saturated_periods = 40;
+        moving.cause = Cause::of(&moving);
+        results.push(moving);
+        let mut at_rest = ran(2, Outcome::NotConverged);
+        at_rest.t_switch_s = Some(2.0);
+        at_rest.cause = Cause::of(&at_rest);
+        results.push(at_rest);
+        // Refused in another cell, and one with no acceptable q(0) at all.
+        let mut refused = StartResult::blank(StartId { seed: 1, index: 3 }, Outcome::Refused);
+        refused.cell = Some(SingularityCell([false, true, true]));
+        refused.start_draws = 3;
+        refused.cause = Cause::of(&refused);
+        refused.error = Some(String::from("no solution in the cell"));
+        results.push(refused);
+        let mut none = StartResult::blank(StartId { seed: 1, index: 4 }, Outcome::StartRefused);
+        none.start_draws = MAX_START_DRAWS;
+        none.cause = Cause::of(&none);
+        results.push(none);
+        let sweep = report(results, false);
+        let s = sweep.stats();
+
+        assert_eq!((s.runnable, s.not_run), (3, 2));
+        assert_eq!(s.completed.count, 1);
+        assert!((s.completed.fraction - 1.0 / 3.0).abs() < 1e-12);
+        assert!((s.reached_surface.fraction - 2.0 / 3.0).abs() < 1e-12);
+        assert_eq!(s.failures, ["1:1", "1:2"]);
+        assert_eq!(s.failures_at_rest, 1);
+        assert_eq!((s.torque_saturation_periods, s.saturated_starts), (40, 1));
+        let causes: Vec<(Cause, usize, &str)> = s
+            .causes
+            .iter()
+            .map(|(c, k)| (*c, k.count, k.example.as_str()))
+            .collect();
+        assert_eq!(
+            causes,
+            [
+                (Cause::StartRefused, 1, "1:4"),
+                (Cause::Refused, 1, "1:3"),
+                (Cause::NoProgress, 1, "1:2"),
+                (Cause::StillMoving, 1, "1:1"),
+            ]
+        );
+        // All eight cells, in order; the refused start in its own, the start-refused one in none.
+        let cells: Vec<(&str, usize, usize, usize)> = s
+            .cells
+            .iter()
+            .map(|c| (c.cell.as_str(), c.starts, c.refused, c.completed))
+            .collect();
+        assert_eq!(cells.len(), 8);
+        assert_eq!((cells[0].0, cells[7].0), ("+++", "---"));
+        assert!(cells.contains(&("+-+", 3, 0, 1)));
+        assert!(cells.contains(&("-++", 1, 1, 0)));
+        let empty = s.cells.iter().find(|c| c.cell == "+++").unwrap();
+        assert!(empty.completed_fraction.is_nan());
+        // 4 of the 5 starts had a q(0), in 2 + 2 + 2 + 3 + 10 000 draws.
+        assert!((s.start_acceptance - 4.0 / f64::from(6 + 3 + MAX_START_DRAWS)).abs() < 1e-15);
+
+        // The CSV: a cause column, empty cells rather than NaN.
+        let csv = sweep.csv().unwrap();
+        assert!(!csv.contains("NaN"), "{csv}");
+        let mut reader = csv::Reader::from_reader(csv.as_bytes());
+        let header = reader.headers().unwrap().clone();
+        let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+        let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+        assert_eq!(&rows[0][column("cause")], "");
+        assert_eq!(&rows[1][column("cause")], "still-moving");
+        assert_eq!(&rows[1][column("saturated_periods")], "40");
+        assert_eq!(&rows[3][column("outcome")], "refused");
+        assert_eq!(&rows[3][column("cell")], "-++");
+        assert_eq!(&rows[3][column("error")], "no solution in the cell");
+        assert_eq!(&rows[4][column("cell")], "");
+        assert_eq!(&rows[4][column("q0_1_rad")], "");
+
+        // The table: no NaN, the starts not run said apart, the per-cell table.
+        let table = sweep.table();
+        assert!(!table.contains("NaN"), "{table}");
+        assert!(
+            table.contains("3 of 5; not run: 1 start-refused, 1 refused"),
+            "{table}"
+        );
+        assert!(table.contains("33.3 % (1 of 3 runnable)"), "{table}");
+        assert!(
+            table.contains("  -++         1        1  – (0 of 0)"),
+            "{table}"
+        );
+        assert!(table.contains("still-moving 1 (e.g. 1:1)"), "{table}");
+        // Without a run at all, every rate reads –.
+        let nothing = report(
+            vec![StartResult::blank(
+                StartId { seed: 1, index: 0 },
+                Outcome::TargetRefused,
+            )],
+            true,
+        );
+        let table = nothing.table();
+        assert!(
+            !table.contains("NaN") && table.contains("– (0 of 0 runnable)"),
+            "{table}"
+        );
     }
 }

@@ -542,8 +542,17 @@ fn non_finite_values_do_not_break_the_report() {
     let csv = fs::read_to_string(dir.path().join("log.csv")).unwrap();
     assert!(csv.contains("NaN") && csv.contains("-inf"));
     assert_eq!(csv.lines().count(), records.len() + 1);
+    // The table says `–` for a value that is not finite, never `NaN` or `inf`.
     let table = summary_table(&summary);
-    assert!(table.contains("NaN") && table.contains("inf"), "{table}");
+    assert!(!table.contains("NaN") && !table.contains("inf"), "{table}");
+    assert!(
+        table.contains("min bad-region clearance       –\n"),
+        "{table}"
+    );
+    assert!(
+        table.contains("real-time factor               –\n"),
+        "{table}"
+    );
 }
 
 #[test]
@@ -651,4 +660,45 @@ fn the_summary_table_is_aligned_and_says_what_happened() {
     never.tracking.t_start_s = None;
     let table = summary_table(&never);
     assert!(table.contains("never (0 switches)"), "{table}");
+}
+
+#[test]
+fn phases_that_never_came_read_as_dashes_not_nan() {
+    // A run that never reached the surface: what `simulation::run` leaves in the summary then.
+    let mut summary = summary();
+    summary.approach = ApproachSummary {
+        t_switch_s: None,
+        switches: 0,
+    };
+    summary.surface = SurfaceSummary {
+        t_converged_s: None,
+        final_position_error_m: f64::NAN,
+        final_orientation_error_rad: f64::NAN,
+        final_normal_force_n: f64::NAN,
+    };
+    summary.tracking = TrackingSummary {
+        t_start_s: None,
+        max_error_outside_bad_regions_m: f64::NAN,
+        rms_error_m: f64::NAN,
+        normal_force_rms_error_n: f64::NAN,
+        min_bad_region_clearance_m: f64::NAN,
+    };
+    let table = summary_table(&summary);
+    assert!(!table.contains("NaN"), "{table}");
+    for label in [
+        "final position error",
+        "final orientation error",
+        "final normal force",
+        "max error outside bad regions",
+        "RMS error",
+        "normal force RMS error",
+        "min bad-region clearance",
+    ] {
+        let line = table
+            .lines()
+            .find(|l| l.contains(label))
+            .unwrap_or_else(|| panic!("no {label} in {table}"));
+        assert!(line.trim_end().ends_with('–'), "{line}");
+    }
+    assert!(table.contains("never"), "{table}");
 }

@@ -1,6 +1,8 @@
 //! `surfnav sweep`: N random starts of a scenario (the paper's by default) run in parallel, with a progress
-//! bar; prints the convergence rates, time-to-converge percentiles, the smallest clearance, collisions and
-//! the failing starts, and writes `summary.json`, `sweep.csv` and the histogram figure.
+//! bar; prints the convergence rates, time-to-converge percentiles, the smallest clearance, collisions,
+//! the failure causes and the failing starts, and writes `summary.json`, `sweep.csv`, the histogram and the
+//! figure of the starts by outcome. A start that cannot run (no acceptable q(0) or p_d2, or refused) is a
+//! row of its own, not an error of the sweep.
 //!
 //! Exit codes: 0 when no start collided (failures to converge are results, listed, not errors); 1 when
 //! some start collided (the claim of collision avoidance failed; everything is still written); 2 when the
@@ -32,7 +34,7 @@ pub(crate) struct SweepArgs {
     /// --start-from-sweep S:K`.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Folder for summary.json, sweep.csv and the figure [default: out/sweep-<scenario name>].
+    /// Folder for summary.json, sweep.csv and the figures [default: out/sweep-<scenario name>].
     #[arg(long)]
     out: Option<PathBuf>,
     /// Also draw each start's surface target p_d2 on the surface, outside the bad regions.
@@ -75,15 +77,23 @@ pub(crate) fn run(args: &SweepArgs) -> Result<()> {
         .progress_chars("=> "),
     );
     let failures = std::sync::atomic::AtomicU64::new(0);
+    let not_run = std::sync::atomic::AtomicU64::new(0);
     let report = sweep(&scenario, &options, &|result| {
+        use std::sync::atomic::Ordering::Relaxed;
         if result.failed() {
-            let f = failures.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            bar.set_message(format!("({f} failed)"));
+            failures.fetch_add(1, Relaxed);
+        } else if !result.outcome.ran() {
+            not_run.fetch_add(1, Relaxed);
+        }
+        let (f, r) = (failures.load(Relaxed), not_run.load(Relaxed));
+        if f + r > 0 {
+            bar.set_message(format!("({f} failed, {r} not run)"));
         }
         bar.inc(1);
     });
     bar.finish_and_clear();
-    let report = report?;
+    let mut report = report?;
+    report.scenario_file = args.scenario.as_ref().map(|p| p.display().to_string());
 
     let out = args
         .out

@@ -8,7 +8,8 @@ use crate::log::Summary;
 /// smallest clearance and its pair, collisions, Lyapunov increases, faults and timing.
 ///
 /// Small lengths are shown in millimetres (the summary.json keeps metres); a phase that never happened
-/// reads "never", a value that is not finite reads as such (`NaN`, `inf`).
+/// reads "never", and a value that is not finite (the NaN or infinity of a figure whose phase never came)
+/// reads `–`, never `NaN`.
 pub fn summary_table(summary: &Summary) -> String {
     let a = &summary.approach;
     let s = &summary.surface;
@@ -24,7 +25,7 @@ pub fn summary_table(summary: &Summary) -> String {
             s.final_orientation_error_rad.to_degrees()
         )
     } else {
-        s.final_orientation_error_rad.to_string()
+        MISSING.to_string()
     };
     let f = &summary.faults;
     let faults = if f.periods == 0 {
@@ -123,12 +124,15 @@ fn mm(metres: f64) -> String {
     number(metres * 1e3, 2, "mm")
 }
 
-/// `value` with `decimals` decimals and its unit; a non-finite value as itself, without unit.
+/// What a value that is not finite reads as.
+const MISSING: &str = "–";
+
+/// `value` with `decimals` decimals and its unit; a non-finite value as [`MISSING`], without unit.
 fn number(value: f64, decimals: usize, unit: &str) -> String {
     if value.is_finite() {
         let sep = if unit == "×" { "" } else { " " };
         format!("{value:.decimals$}{sep}{unit}")
     } else {
-        value.to_string()
+        MISSING.to_string()
     }
 }
