@@ -1,6 +1,8 @@
 //! `surfnav sweep` end to end on a short scenario (`tests/scenarios/sweep_short.toml`): the files it
 //! writes, that `summary.json` agrees with `sweep.csv`, that the CSV does not depend on the number of
-//! threads, that `surfnav run --start-from-sweep S:K` reruns row K alone, and its argument errors.
+//! threads, that `surfnav run --start-from-sweep S:K` reruns row K alone, that no table prints `NaN`, and
+//! its argument errors; and on `tests/scenarios/sweep_no_targets.toml`, where no random target can be
+//! drawn, that such starts are rows of their own rather than the end of the sweep.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -9,6 +11,11 @@ use std::process::{Command, Output};
 const SCENARIO: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/tests/scenarios/sweep_short.toml"
+);
+/// A scenario whose one bad region leaves no random target 2 cm clear of it (its comments say how).
+const NO_TARGETS: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/scenarios/sweep_no_targets.toml"
 );
 const N: usize = 8;
 /// A seed whose sweep has both starts that complete and starts that fail (1 and 7 of 8 with this scenario
@@ -32,25 +39,33 @@ fn succeeded(output: &Output, what: &str) {
     );
 }
 
-/// Runs the sweep into `out` and returns its CSV as header → column, one map per row.
+/// Runs the sweep of the short scenario into `out` and returns its CSV as header → column, one map per
+/// row.
 fn sweep(out: &Path, threads: &str, extra: &[&str]) -> (String, Vec<BTreeMap<String, String>>) {
-    let n = N.to_string();
-    let mut args = vec![
-        "sweep",
-        SCENARIO,
-        "--n",
-        &n,
-        "--seed",
-        SEED,
-        "--threads",
-        threads,
-        "--out",
-        out.to_str().unwrap(),
-    ];
+    let mut args = vec!["--seed", SEED, "--threads", threads];
+    args.extend_from_slice(extra);
+    let (text, rows, _) = sweep_of(SCENARIO, N, out, &args);
+    (text, rows)
+}
+
+/// Runs `surfnav sweep scenario --n n --out out` with `extra`, checks that it succeeded, printed no `NaN`
+/// and wrote a CSV with a cause column and no `NaN`, and returns the CSV, its rows (header → column) and
+/// what it printed.
+fn sweep_of(
+    scenario: &str,
+    n: usize,
+    out: &Path,
+    extra: &[&str],
+) -> (String, Vec<BTreeMap<String, String>>, String) {
+    let n = n.to_string();
+    let mut args = vec!["sweep", scenario, "--n", &n, "--out", out.to_str().unwrap()];
     args.extend_from_slice(extra);
     let output = surfnav(&args);
     succeeded(&output, "surfnav sweep");
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(!stdout.contains("NaN"), "`NaN` printed: {stdout}");
     let text = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    assert!(!text.contains("NaN"), "`NaN` in sweep.csv: {text}");
     let mut reader = csv::Reader::from_reader(text.as_bytes());
     let header: Vec<String> = reader
         .headers()
@@ -70,7 +85,11 @@ fn sweep(out: &Path, threads: &str, extra: &[&str]) -> (String, Vec<BTreeMap<Str
                 .collect()
         })
         .collect();
-    (text, rows)
+    assert!(
+        header.iter().any(|h| h == "cause"),
+        "no cause column: {header:?}"
+    );
+    (text, rows, stdout)
 }
 
 fn time(row: &BTreeMap<String, String>, column: &str) -> Option<f64> {
@@ -119,8 +138,11 @@ fn a_sweep_writes_its_report_independent_of_the_thread_count() {
     for file in ["summary.json", "sweep.csv"] {
         assert!(out.join(file).is_file(), "{file} missing");
     }
-    for ext in ["png", "svg"] {
-        let path = out.join(format!("time_to_converge.{ext}"));
+    for (figure, ext) in ["time_to_converge", "success_by_start"]
+        .into_iter()
+        .flat_map(|f| ["png", "svg"].map(|e| (f, e)))
+    {
+        let path = out.join(format!("{figure}.{ext}"));
         assert!(
             std::fs::metadata(&path).is_ok_and(|m| m.len() > 1000),
             "{} missing or empty",
@@ -167,6 +189,37 @@ fn a_sweep_writes_its_report_independent_of_the_thread_count() {
         .map(|r| r["start"].clone())
         .collect();
     assert_eq!(summary["failures"], serde_json::json!(failures));
+    // Every failure has a cause, a completed start none, and summary.json counts them with an example.
+    let mut causes: BTreeMap<String, usize> = BTreeMap::new();
+    for r in &rows {
+        assert_eq!(
+            r["cause"].is_empty(),
+            r["outcome"] == "completed",
+            "{}: outcome {}, cause {:?}",
+            r["start"],
+            r["outcome"],
+            r["cause"]
+        );
+        if !r["cause"].is_empty() {
+            *causes.entry(r["cause"].clone()).or_default() += 1;
+        }
+    }
+    for (cause, count) in &causes {
+        assert_eq!(summary["causes"][cause]["count"], *count, "{cause}");
+        let example = summary["causes"][cause]["example"].as_str().unwrap();
+        assert!(
+            rows.iter()
+                .any(|r| r["start"] == example && &r["cause"] == cause)
+        );
+    }
+    assert_eq!(summary["runnable"], N);
+    assert_eq!(
+        summary["torque_saturation_periods"],
+        rows.iter()
+            .map(|r| r["saturated_periods"].parse::<u64>().unwrap())
+            .sum::<u64>()
+    );
+    assert_eq!(summary["cells"].as_array().map(Vec::len), Some(8));
     let mut converge: Vec<f64> = rows
         .iter()
         .filter_map(|r| time(r, "t_converged_s"))
@@ -228,6 +281,7 @@ fn rerun_matches(row: &BTreeMap<String, String>, out: PathBuf, extra: &[&str]) {
     let output = surfnav(&args);
     succeeded(&output, "surfnav run --start-from-sweep");
     let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(!stdout.contains("NaN"), "`NaN` printed: {stdout}");
     assert!(
         stdout.contains(&format!("sweep start {}: q(0) = ", row["start"]))
             && stdout.contains(&format!("outcome {}\n", row["outcome"])),
@@ -303,6 +357,59 @@ fn starts_in_the_target_cell_are_all_in_it_and_rerun_alone() {
         assert_eq!(r["collisions"], "0", "{} collided", r["start"]);
     }
     rerun_matches(&rows[0], dir.path().join("rerun"), &["--in-target-cell"]);
+}
+
+#[test]
+fn starts_without_an_acceptable_target_are_rows_not_the_end_of_the_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("no-targets");
+    let (_, rows, stdout) = sweep_of(NO_TARGETS, 3, &out, &["--random-targets"]);
+    assert_eq!(rows.len(), 3);
+    for (k, r) in rows.iter().enumerate() {
+        assert_eq!(r["start"], format!("1:{k}"));
+        assert_eq!(r["outcome"], "target-refused");
+        assert_eq!(r["cause"], "target-refused");
+        assert_eq!(r["target_draws"], "1000");
+        assert!(
+            r["error"].starts_with("no acceptable p_d2 in 1000 draws"),
+            "{}",
+            r["error"]
+        );
+        // The start itself was drawn: q(0), p(0) and its cell are there; no target, no run.
+        assert!(r["q0_1_rad"].parse::<f64>().is_ok() && !r["cell"].is_empty());
+        assert_eq!((r["pd2_x_m"].as_str(), r["t_switch_s"].as_str()), ("", ""));
+    }
+    assert!(
+        stdout.contains("0 of 3; not run: 3 target-refused"),
+        "{stdout}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["runnable"], 0);
+    assert_eq!(summary["not_run"], 3);
+    assert_eq!(summary["outcomes"]["target-refused"], 3);
+    assert_eq!(summary["causes"]["target-refused"]["count"], 3);
+    assert_eq!(summary["causes"]["target-refused"]["example"], "1:0");
+    assert_eq!(summary["failures"], serde_json::json!([]));
+    assert_eq!(summary["completed"]["fraction"], serde_json::Value::Null);
+
+    // Rerunning such a start alone is a one-line error that says why.
+    let output = surfnav(&[
+        "run",
+        NO_TARGETS,
+        "--start-from-sweep",
+        "1:0",
+        "--random-targets",
+        "--out",
+        dir.path().join("rerun").to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("start 1:0: no acceptable p_d2 in 1000 draws"),
+        "{stderr}"
+    );
 }
 
 #[test]
