@@ -10,7 +10,7 @@ CARGO     ?= cargo
 # in one profile is faster on a 2-core machine than a debug and a release build.
 TEST_PROFILE ?= test-opt
 
-.PHONY: all codegen codegen-check render render-check test run figures bench lint clean-venv
+.PHONY: all codegen codegen-check render render-check test run figures bench sweep lint clean-venv
 
 all: test
 
@@ -87,6 +87,35 @@ bench: $(STAMP)
 	  render --tapes "$$tmp/tapes" --out "$$tmp/generated"
 	$(PYTHON) benches/report.py write --target $(BENCH_TARGET) --timings $(BENCH_TIMINGS) \
 	  --since $(BENCH_TARGET)/bench-start --criterion-args "$(CRITERION_ARGS)" --out BENCHMARKS.md
+
+## sweep: the convergence sweeps of SWEEP.md, SWEEP_N starts each (seed SWEEP_SEED), with the release binary,
+## each into out/sweep-<name>/; then benches/sweep_report.py writes SWEEP.md from their summary.json and copies
+## each figure of the starts (success_by_start.png) to docs/figures/sweep-<name>.png. Try it small first:
+## `make sweep SWEEP_N=40`. A start in a cell where no random target is reachable costs up to 1000 inverse
+## kinematics draws (some 40 s of CPU) before it is recorded target-refused: the random-target sweep is by far
+## the slowest. Each sweep's table is kept in out/sweep-<name>.txt. A sweep in which some start collided exits
+## 1 with everything written: a result for the page, not an error of make.
+SWEEP_N    ?= 10000
+SWEEP_SEED ?= 1
+SWEEP_OUT  ?= out
+SWEEP_BIN   = $(BENCH_TARGET)/release/surfnav
+# name, then the arguments: the scenario (none: the paper's, embedded) and the flags.
+SWEEPS = "paper-cell --in-target-cell" \
+         "paper-cell-random --in-target-cell --random-targets" \
+         "paper-all-cells" \
+         "other-target-cell scenarios/other_target.toml --in-target-cell" \
+         "moved-obstacles-cell scenarios/moved_obstacles.toml --in-target-cell"
+sweep:
+	$(CARGO) build --release
+	@mkdir -p $(SWEEP_OUT) && set -e; dirs=; for spec in $(SWEEPS); do \
+	  set -- $$spec; name=$$1; shift; dirs="$$dirs $(SWEEP_OUT)/sweep-$$name"; \
+	  echo "surfnav sweep $$* --n $(SWEEP_N) --seed $(SWEEP_SEED) --out $(SWEEP_OUT)/sweep-$$name"; \
+	  code=0; $(SWEEP_BIN) sweep "$$@" --n $(SWEEP_N) --seed $(SWEEP_SEED) --out $(SWEEP_OUT)/sweep-$$name \
+	    > $(SWEEP_OUT)/sweep-$$name.txt || code=$$?; \
+	  head -n 24 $(SWEEP_OUT)/sweep-$$name.txt; \
+	  if [ $$code -gt 1 ]; then exit $$code; fi; \
+	done; \
+	$(PYTHON) benches/sweep_report.py --out SWEEP.md --figures docs/figures $$dirs
 
 clean-venv:
 	rm -rf $(VENV)
