@@ -93,24 +93,26 @@ bench: $(STAMP)
 ## each figure of the starts (success_by_start.png) to docs/figures/sweep-<name>.png. Try it small first:
 ## `make sweep SWEEP_N=40`. A start in a cell where no random target is reachable costs up to 1000 inverse
 ## kinematics draws (some 40 s of CPU) before it is recorded target-refused: the random-target sweep is by far
-## the slowest. Each sweep's table is kept in out/sweep-<name>.txt. A sweep in which some start collided exits
+## the slowest (30 % of its starts were target-refused at N = 40, some 10 min on 2 cores), so its N is
+## SWEEP_RANDOM_N, SWEEP_N unless given. Each sweep's table is kept in out/sweep-<name>.txt. A sweep in which some start collided exits
 ## 1 with everything written: a result for the page, not an error of make.
 SWEEP_N    ?= 10000
+SWEEP_RANDOM_N ?= $(SWEEP_N)
 SWEEP_SEED ?= 1
 SWEEP_OUT  ?= out
 SWEEP_BIN   = $(BENCH_TARGET)/release/surfnav
-# name, then the arguments: the scenario (none: the paper's, embedded) and the flags.
-SWEEPS = "paper-cell --in-target-cell" \
-         "paper-cell-random --in-target-cell --random-targets" \
-         "paper-all-cells" \
-         "other-target-cell scenarios/other_target.toml --in-target-cell" \
-         "moved-obstacles-cell scenarios/moved_obstacles.toml --in-target-cell"
+# name, N, then the arguments: the scenario (none: the paper's, embedded) and the flags.
+SWEEPS = "paper-cell $(SWEEP_N) --in-target-cell" \
+         "paper-cell-random $(SWEEP_RANDOM_N) --in-target-cell --random-targets" \
+         "paper-all-cells $(SWEEP_N)" \
+         "other-target-cell $(SWEEP_N) scenarios/other_target.toml --in-target-cell" \
+         "moved-obstacles-cell $(SWEEP_N) scenarios/moved_obstacles.toml --in-target-cell"
 sweep:
 	$(CARGO) build --release
 	@mkdir -p $(SWEEP_OUT) && set -e; dirs=; for spec in $(SWEEPS); do \
-	  set -- $$spec; name=$$1; shift; dirs="$$dirs $(SWEEP_OUT)/sweep-$$name"; \
-	  echo "surfnav sweep $$* --n $(SWEEP_N) --seed $(SWEEP_SEED) --out $(SWEEP_OUT)/sweep-$$name"; \
-	  code=0; $(SWEEP_BIN) sweep "$$@" --n $(SWEEP_N) --seed $(SWEEP_SEED) --out $(SWEEP_OUT)/sweep-$$name \
+	  set -- $$spec; name=$$1; n=$$2; shift 2; dirs="$$dirs $(SWEEP_OUT)/sweep-$$name"; \
+	  echo "surfnav sweep $$* --n $$n --seed $(SWEEP_SEED) --out $(SWEEP_OUT)/sweep-$$name"; \
+	  code=0; $(SWEEP_BIN) sweep "$$@" --n $$n --seed $(SWEEP_SEED) --out $(SWEEP_OUT)/sweep-$$name \
 	    > $(SWEEP_OUT)/sweep-$$name.txt || code=$$?; \
 	  head -n 24 $(SWEEP_OUT)/sweep-$$name.txt; \
 	  if [ $$code -gt 1 ]; then exit $$code; fi; \
