@@ -1832,7 +1832,7 @@ mod tests {
         let records: Vec<LogRecord> = (0..300)
             .map(|k| {
                 let t = f64::from(k) * 0.01;
-                let tau = if t < 1.0 || t > 2.745 {
+                let tau = if !(100..275).contains(&k) {
                     at_limit
                 } else {
                     [0.0; NQ]
