@@ -1446,7 +1446,21 @@ impl Scenario {
     /// workspace sphere of β₀; the arm in the free space of mode Φ (every factor family positive); and
     /// every link sphere clear of the obstacles and the surface, by the collision monitor's exact
     /// clearances, so that a run from here starts with no collision counted.
+    /// Then p_d2's branch in q(0)'s cell ([`Scenario::branch_in_cell`]), or [`ScenarioError::Unreachable`].
     pub fn with_start(&self, q0: nalgebra::SVector<f64, NQ>) -> Result<Scenario, ScenarioError> {
+        let mut scenario = self.with_start_before_target(q0)?;
+        let branch = scenario.branch_in_cell(&scenario.q0.q)?;
+        scenario.set_surface_branch(branch);
+        Ok(scenario)
+    }
+
+    /// [`Scenario::with_start`] without its last check, p_d2's branch in q(0)'s cell: for a caller that
+    /// gives the scenario its own p_d2 next ([`Scenario::with_surface_target`], which picks the branch
+    /// then). Until then the scenario's branch is the file's, which may not be in q(0)'s cell.
+    pub fn with_start_before_target(
+        &self,
+        q0: nalgebra::SVector<f64, NQ>,
+    ) -> Result<Scenario, ScenarioError> {
         use crate::plant::PlantDynamics;
 
         const FIELD: &str = "targets.start";
@@ -1512,14 +1526,11 @@ impl Scenario {
                 ),
             ));
         }
-        let branch = self.branch_in_cell(&q0.q)?;
-        let mut scenario = Scenario {
+        Ok(Scenario {
             start,
             q0,
             ..self.clone()
-        };
-        scenario.set_surface_branch(branch);
-        Ok(scenario)
+        })
     }
 
     /// Every proximity factor of β at a start on its own, not only each family's product: two factors of a

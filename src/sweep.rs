@@ -23,10 +23,11 @@
 //!   element of the ellipsoid's parametrisation by the unit sphere), lifted to g′ = g − ε⊥N, at least
 //!   [`TARGET_CLEARANCE`] from every bad region; R_d2 puts the tool axis (the end effector's z) along −N,
 //!   as the paper's p_d2 does, turned about it by a uniform angle. [`Scenario::with_surface_target`] checks
-//!   it (belt, bad regions, inverse kinematics and, with tracking, the path from it) and a refused one is
-//!   redrawn (an unreachable one refused as above), at most [`MAX_TARGET_DRAWS`] times. The approach target p_d1 stays the scenario's: it is
-//!   inside the surface, and mode Φ only has to reach the belt. The targets' generator is a separate
-//!   stream, so start k is the same with and without random targets.
+//!   it (belt, bad regions, inverse kinematics in q(0)'s cell and, with tracking, the path from it) and a
+//!   refused one is redrawn, at most [`MAX_TARGET_DRAWS`] times, and at most [`MAX_OUT_OF_CELL`] times out
+//!   of reach of q(0)'s cell: then the start is recorded as target-refused. (q(0) is checked then with
+//!   [`Scenario::with_start_before_target`], not against the file's p_d2.) The targets' generator is a
+//!   separate stream, so start k is the same with and without random targets.
 //!
 //! # Outcomes
 //! A start that does not complete its task is a failure of the claim, not an error of the sweep
@@ -59,6 +60,11 @@ pub const MAX_START_DRAWS: u32 = 10_000;
 /// Draws of p_d2 per start (with random targets) before the sweep gives up on the scenario. Each refused
 /// draw that gets as far as the inverse kinematics costs some milliseconds, hence fewer than for q(0).
 pub const MAX_TARGET_DRAWS: u32 = 1_000;
+
+/// Random targets out of reach of q(0)'s singularity cell ([`ScenarioError::Unreachable`]) after which a
+/// start is recorded as [`Outcome::TargetRefused`]: in a cell that no point of the surface can be reached
+/// from, each of [`MAX_TARGET_DRAWS`] draws would cost an inverse-kinematics solve.
+pub const MAX_OUT_OF_CELL: u32 = 50;
 
 /// The smallest distance of a random p_d2 from a bad region's ball, m. At 2 cm from a ball of the paper's
 /// radius (5 cm) the bad region's factor tanh(‖p − b‖²/ρ² − 1) is 0.74: the target is not pressed against a
@@ -276,7 +282,12 @@ pub fn draw(scenario: &Scenario, id: StartId, random_targets: bool, in_target_ce
             let u: f64 = rng.random();
             limits.q_min[i] + u * (limits.q_max[i] - limits.q_min[i])
         });
-        match scenario.with_start(q) {
+        let checked = if random_targets {
+            scenario.with_start_before_target(q)
+        } else {
+            scenario.with_start(q)
+        };
+        match checked {
             // With random targets the cell is checked against the target drawn below.
             Ok(s) if random_targets || same_cell(&s) => {
                 started = Some((s, draw));
@@ -312,6 +323,7 @@ pub fn draw(scenario: &Scenario, id: StartId, random_targets: bool, in_target_ce
     }
     let q0 = started.q0.q;
     let mut rng = start_rng(id, Stream::Target);
+    let mut out_of_cell = 0;
     for draw in 1..=MAX_TARGET_DRAWS {
         let target = random_surface_target(&started, &mut rng);
         let clear = started
@@ -334,12 +346,25 @@ pub fn draw(scenario: &Scenario, id: StartId, random_targets: bool, in_target_ce
                     target_draws: draw,
                 }));
             }
-            Err(error) => match refusal(&error, in_target_cell) {
-                Refusal::Redraw(why) => last = why,
-                Refusal::Refuse(reason) => {
-                    return unrun(Outcome::Refused, start_draws, draw, Some(q0), reason);
+            // One target out of reach of q(0)'s cell says little of the next: draw again, up to
+            // MAX_OUT_OF_CELL such targets (each costs an inverse-kinematics solve).
+            Err(error @ ScenarioError::Unreachable { .. }) => {
+                out_of_cell += 1;
+                if out_of_cell >= MAX_OUT_OF_CELL {
+                    return unrun(
+                        Outcome::TargetRefused,
+                        start_draws,
+                        draw,
+                        Some(q0),
+                        format!(
+                            "no acceptable p_d2 in {draw} draws: {MAX_OUT_OF_CELL} had no usable \
+                             solution in q(0)'s cell; the last: {error}"
+                        ),
+                    );
                 }
-            },
+                last = error.to_string();
+            }
+            Err(error) => last = error.to_string(),
         }
     }
     unrun(
@@ -1671,13 +1696,14 @@ mod tests {
     #[test]
     fn an_accepted_start_passes_the_scenarios_checks_and_reaches_its_pose() {
         let scenario = Scenario::paper().unwrap();
-        let drawn = draw_start(&scenario, StartId { seed: 11, index: 4 }, false, false).unwrap();
+        // In the target's cell: from elsewhere a start may be refused, and this one is about acceptance.
+        let drawn = draw_start(&scenario, StartId { seed: 11, index: 4 }, false, true).unwrap();
         let s = &drawn.scenario;
         let p = s.arm.end_effector(&s.q0.q).translation.vector;
         assert!((p - s.start.position).norm() < 1e-12);
         assert!(s.belt.in_w_ext(s.belt.h_exact(&s.surface, &p)));
         // The same start again, from nothing but its id.
-        let again = draw_start(&scenario, drawn.id, false, false).unwrap();
+        let again = draw_start(&scenario, drawn.id, false, true).unwrap();
         assert_eq!(again.scenario.q0.q, s.q0.q);
         assert_eq!(again.start_draws, drawn.start_draws);
     }

@@ -153,6 +153,14 @@ fn a_sweep_writes_its_report_independent_of_the_thread_count() {
     for (k, row) in rows.iter().enumerate() {
         assert_eq!(row["k"], k.to_string());
         assert_eq!(row["start"], format!("{SEED}:{k}"));
+        if row["outcome"] == "refused" {
+            // Refused before it moves: the reason, and no run.
+            assert!(
+                !row["error"].is_empty() && row["t_switch_s"].is_empty(),
+                "start {k}"
+            );
+            continue;
+        }
         assert_eq!(row["collisions"], "0", "start {k} collided");
         let clearance: f64 = row["min_clearance_m"].parse().unwrap();
         assert!(clearance > 0.0, "start {k}: clearance {clearance}");
@@ -185,7 +193,10 @@ fn a_sweep_writes_its_report_independent_of_the_thread_count() {
     );
     let failures: Vec<String> = rows
         .iter()
-        .filter(|r| r["outcome"] != "completed")
+        .filter(|r| {
+            !["completed", "refused", "start-refused", "target-refused"]
+                .contains(&r["outcome"].as_str())
+        })
         .map(|r| r["start"].clone())
         .collect();
     assert_eq!(summary["failures"], serde_json::json!(failures));
@@ -212,10 +223,16 @@ fn a_sweep_writes_its_report_independent_of_the_thread_count() {
                 .any(|r| r["start"] == example && &r["cause"] == cause)
         );
     }
-    assert_eq!(summary["runnable"], N);
+    let not_run = ["refused", "start-refused", "target-refused"];
+    let runnable: Vec<_> = rows
+        .iter()
+        .filter(|r| !not_run.contains(&r["outcome"].as_str()))
+        .collect();
+    assert_eq!(summary["runnable"], runnable.len());
     assert_eq!(
         summary["torque_saturation_periods"],
-        rows.iter()
+        runnable
+            .iter()
             .map(|r| r["saturated_periods"].parse::<u64>().unwrap())
             .sum::<u64>()
     );
@@ -233,7 +250,7 @@ fn a_sweep_writes_its_report_independent_of_the_thread_count() {
         let p50 = json_number(&text, &["time_to_converge_s", "p50"]).unwrap();
         assert!(converge.contains(&p50) && p50 <= max);
     }
-    let smallest = rows
+    let smallest = runnable
         .iter()
         .map(|r| r["min_clearance_m"].parse::<f64>().unwrap())
         .fold(f64::INFINITY, f64::min);
@@ -258,7 +275,7 @@ fn a_sweep_writes_its_report_independent_of_the_thread_count() {
     }
 
     // A failure and a completed start alone again.
-    let failed = rows.iter().find(|r| r["outcome"] != "completed");
+    let failed = runnable.iter().find(|r| r["outcome"] != "completed");
     let completed = rows.iter().find(|r| r["outcome"] == "completed");
     // Since the barrier and the joint term, a short sweep may have no failure: rerun one if there is.
     let completed = completed.expect("no start of the sweep completed");
@@ -338,10 +355,16 @@ fn random_targets_are_drawn_per_start_and_rerun_alone() {
         let target_draws: u32 = b["target_draws"].parse().unwrap();
         assert!(target_draws >= 1);
     }
-    let row = rows
+    // A start that ran (not one recorded without a target), a failed one if there is.
+    let ran: Vec<_> = rows
+        .iter()
+        .filter(|r| r["outcome"] != "target-refused")
+        .collect();
+    let row = ran
         .iter()
         .find(|r| r["outcome"] != "completed")
-        .unwrap_or(&rows[0]);
+        .or(ran.first())
+        .expect("no start of the random-target sweep ran");
     rerun_matches(row, dir.path().join("rerun"), &["--random-targets"]);
 }
 
