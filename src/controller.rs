@@ -10,15 +10,17 @@
 //! 4. F_T of eq. (6) ([`dissipative_force`]): −q̇·tanh(‖q̇‖)/‖q̇‖ in I′, 0 elsewhere.
 //! 5. The mode's generated navigation function, given F_T/K as its input `f_t` (see "Dissipation"): φ,
 //!    ∇φ, the field f (f_tr for tracking) and (∂f/∂q)q̇ (and ∂f_tr/∂t).
-//! 6. The law, as docs/navigation.md writes it, with g = ∇φ − F_T/K:
-//!    u = −c(q̇ − f) + (∂f/∂q)q̇ − g (law (8), modes Φ and B),
+//! 6. The law, as docs/navigation.md writes it, with g = ∇φ − F_T/K (in modes Φ and B on the barrier P and
+//!    the speed-bounded field when the scenario sets them, [`shaping`]):
+//!    u = M⁻¹((∂f/∂q)q̇ − λg) − c(q̇ − f), M = I − k ∂F_T/∂q̇ (law (8) with ḟ's term through F_T(q̇),
+//!    modes Φ and B; M = I outside I′),
 //!    u = −c(q̇ − f) + (∂f/∂q)q̇ + ∂f/∂t − g (law (10), tracking).
-//! 7. τ = B(q)u + C(q, q̇)q̇ + g(q) + Jᵀ(q)F with F the measured wrench (§V-A), then each joint saturated at
-//!    the robot file's `tau_max`.
+//! 7. τ = α B(q)u + C(q, q̇)q̇ + g(q) + Jᵀ(q)F with F the measured wrench (§V-A) and the largest α ∈ [0, 1]
+//!    that keeps every joint within the robot file's `tau_max`.
 //!
-//! It records V = φ + ½‖q̇ − f‖² of the current mode each period ([`Status::lyapunov`]).
+//! It records V = λP + ½‖q̇ − f‖² of the current mode each period ([`Status::lyapunov`]).
 //!
-//! # Switching (§V, DESIGN.md "Switching")
+//! # Switching (§V)
 //! - Φ → B when the end effector enters E ∪ I outside δE: 0 ≤ h ≤ (2 − ε_E)δ. (The kinematic study found
 //!   that handing over at the outer edge h = 2δ stalls, since β⊥ ≈ 0 there; at 1.5δ it works.)
 //! - B is kept while the end effector is in the belt, 0 ≤ h ≤ 2δ (its boundaries repel); should it leave,
@@ -99,7 +101,7 @@ use crate::log::{FaultSet, LoggedMode};
 use crate::model::NQ;
 use crate::monitor::BadRegion;
 use crate::navigation::params::NP;
-use crate::navigation::{Mode, PerMode, dissipative_force, saddle_set_p1};
+use crate::navigation::{Mode, PerMode, dissipative_force, dissipative_jacobian, saddle_set_p1};
 use crate::scenario::{Convergence, Scenario, Sensors, Trajectory, angle_between};
 
 type Vec6 = SVector<f64, NQ>;
@@ -464,13 +466,24 @@ impl<F: ControlFunctions> Controller<F> {
                     )
                     .unwrap_or((f64::NAN, grad, f0, df0));
                 }
-                let (f, df) =
+                let (f, df, k) =
                     shaping::speed_bounded(&grad, &f0, &df0, gain, self.speed_limit.get(self.mode));
                 let g = grad - f_t;
                 let c = self.c.get(self.mode);
-                // Law (8) for V = λP + ½‖q̇ − f‖² (docs/navigation.md, "The potential's weight").
+                // Law (8) for V = λP + ½‖q̇ − f‖², with ḟ's term through F_T(q̇) (docs/navigation.md,
+                // "The potential's weight" and "ḟ and F_T").
                 let lambda = self.potential_weight;
-                (phi, lambda * phi, f, -c * (m.qd - f) + df - g * lambda)
+                let dissipation = dissipative_jacobian(&m.qd, h, self.delta, eps_perp);
+                let u = shaping::law_through_dissipation(
+                    &df,
+                    &g,
+                    &(m.qd - f),
+                    k,
+                    &dissipation,
+                    lambda,
+                    c,
+                );
+                (phi, lambda * phi, f, u)
             }
             Mode::Tracking => {
                 let o = self.functions.nav_tracking(

@@ -2,7 +2,7 @@
 //! the contract for every formula): φ, ∇φ, the vector fields and the derivatives the control laws (8) and (10)
 //! need, the Hessian for the saddle-point set P₁, and the factors of β for monitoring.
 //!
-//! They are what a careful engineer writes without a code generator (DESIGN.md, "Hand-written version"): each
+//! They are what a careful engineer writes without a code generator: each
 //! formula once, over a [`Scalar`] that is `f64` or a forward-mode dual number of `num_dual`, so the
 //! derivatives come from the same expressions as the values. They are the reference the generated
 //! `surfnav-generated` functions must equal and the baseline they must beat.
@@ -10,7 +10,7 @@
 //! - [`NavScene`]: the scene in the robot's base frame; [`Mode`].
 //! - [`Navigator`]: the functions of one robot in one scene ([`NavOutput`], [`TrackingOutput`], [`Factors`],
 //!   [`BeltDistance`]).
-//! - [`dissipative_force`] (F_T of eq. (6)) and [`saddle_set_p1`] (§V-B).
+//! - [`dissipative_force`] (F_T of eq. (6)), its Jacobian [`dissipative_jacobian`], and [`saddle_set_p1`] (§V-B).
 //! - [`Frame`], [`Poses`] and [`SerialArm::poses`](crate::arm::SerialArm::poses): forward kinematics over any
 //!   scalar.
 
@@ -22,7 +22,7 @@ mod scalar;
 mod scene;
 
 pub use chain::{Frame, Poses};
-pub use laws::{SaddleTest, dissipative_force, saddle_set_p1};
+pub use laws::{SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1};
 pub use navigator::{
     BeltDistance, Factors, NQ, NavOutput, Navigator, ProximityArgument, SingularityMeasures,
     TrackingOutput,

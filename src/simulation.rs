@@ -15,7 +15,9 @@
 //!   the monitor 0.2 µs, the log and the summary the rest.
 //! - Lyapunov check: a control period in mode Φ or B, not the first of its mode, counts as an increase when
 //!   V rose by more than [`LYAPUNOV_TOLERANCE`]·max(1, V) from the previous period (see there). A period
-//!   with a fault is not compared with the next: its torque was not the law's on a valid measurement.
+//!   with a fault, or whose torque was shortened to tau_max, is not compared with the next: its torque was
+//!   not the law's on a valid measurement (V̇ ≤ 0 holds only while the torque is within its limits); the
+//!   sweeps count the saturated periods on their own.
 //!
 //! # Disturbances (`[disturbances]` of the scenario, [`Disturbances`])
 //! - Noise is added to the plant's q, q̇ and wrench before the controller reads them, from a PCG-64 seeded
@@ -362,8 +364,10 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
             }
             previous = Some((status.nav_mode, v, status.dissipating));
         }
-        if in_fault {
-            // This period's torque was not the law's on a valid measurement: V may rise over it.
+        if in_fault || status.saturated {
+            // This period's torque was not the law's on a valid measurement, or was the law's shortened to
+            // tau_max (V̇ ≤ 0 holds only while it is not): V may rise over it. The summary counts those
+            // periods (`saturated_periods`).
             previous = None;
         }
 

@@ -56,9 +56,12 @@ fn controller_step_allocates_nothing_in_any_mode() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios");
     let mut steps = [0_u64; 4];
     let mut allocations = [0_u64; 4];
-    // Three rounds: mode B converges in about a second on each scenario, and the check wants 10⁴ steps
-    // of each mode.
-    for _ in 0..3 {
+    // Rounds until modes Φ and B have 10⁴ steps each (B converges in about a second on each scenario),
+    // at most eight.
+    for _ in 0..8 {
+        if steps[0] >= 10_000 && steps[1] >= 10_000 {
+            break;
+        }
         for name in ["paper", "other_target", "moved_obstacles"] {
             let scenario = Scenario::load(format!("{dir}/{name}.toml")).expect("scenario");
             let dt = 1.0 / scenario.control.rate_hz;

@@ -2,11 +2,12 @@
 //! the torque after it: the speed-bounded field and the torque scaled as a whole (docs/navigation.md,
 //! "Speed-bounded fields" and "Torque limits").
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 use crate::model::NQ;
 
 type Vec6 = SVector<f64, NQ>;
+type Mat6 = SMatrix<f64, NQ, NQ>;
 
 /// The logarithmic barrier P = −ln(1 − φ) of a navigation function φ, with ∇P and the generated field and
 /// its directional derivative rebuilt on it: f₀ = −K(∇P − f_t) and
@@ -27,7 +28,7 @@ pub(crate) fn log_barrier(
     gain: f64,
 ) -> Option<(f64, Vec6, Vec6, Vec6)> {
     let gap = 1.0 - phi;
-    if !(gap > 0.0) {
+    if gap.is_nan() || gap <= 0.0 {
         return None;
     }
     let d1 = 1.0 / gap;
@@ -46,22 +47,54 @@ pub(crate) fn log_barrier(
 /// (∂f/∂q)q̇ = k (∂f₀/∂q)q̇ + (K/v²) k³ (∇φ·(∂f₀/∂q)q̇) f₀
 ///
 /// exactly, with no division by ‖∇φ‖. Law (8) with this f and the same −g keeps
-/// V̇ = −c‖q̇ − f‖² − K k ‖g‖² + q̇·F_T/K ≤ 0. v = ∞ returns f₀ unchanged.
+/// V̇ = −c‖q̇ − f‖² − K k ‖g‖² + q̇·F_T/K ≤ 0. v = ∞ returns f₀ unchanged (k = 1). Returns (f, (∂f/∂q)q̇, k).
 pub(crate) fn speed_bounded(
     grad: &Vec6,
     f0: &Vec6,
     df0: &Vec6,
     gain: f64,
     limit: f64,
-) -> (Vec6, Vec6) {
+) -> (Vec6, Vec6, f64) {
     if !limit.is_finite() {
-        return (*f0, *df0);
+        return (*f0, *df0, 1.0);
     }
     let r = gain * grad.norm() / limit;
     let k = 1.0 / (1.0 + r * r).sqrt();
     let f = f0 * k;
     let df = df0 * k + f0 * (gain / (limit * limit) * k * k * k * grad.dot(df0));
-    (f, df)
+    (f, df, k)
+}
+
+/// Law (8) for V = λP + ½‖q̇ − f‖² with the field's dependence on q̇ kept: f holds k·F_T(q̇), so
+/// ḟ = (∂f/∂q)q̇ + k (∂F_T/∂q̇) q̈, and the paper's law, which drops the second term, lets V rise while the
+/// arm decelerates in I′. With M = I − k ∂F_T/∂q̇ (symmetric, M ≥ I: −∂F_T/∂q̇ is the Hessian of the convex
+/// ln cosh ‖q̇‖),
+///
+/// u = M⁻¹ ((∂f/∂q)q̇ − λg) − c (q̇ − f)
+///
+/// gives q̈ − ḟ = −λg − c M (q̇ − f), so V̇ = λq̇·F_T/K − λKk‖g‖² − c (q̇ − f)·M(q̇ − f) ≤ 0 exactly. Only
+/// the terms that ḟ's q̈ multiplies are divided by M: the damping −c(q̇ − f) is the paper's, so the law's
+/// stiffness at rest (which sets mode B's offset under a model error) is the paper's to within λ.
+/// `dissipation` is ∂F_T/∂q̇ (zero outside I′, where the law is the paper's).
+pub(crate) fn law_through_dissipation(
+    df: &Vec6,
+    g: &Vec6,
+    s: &Vec6,
+    k: f64,
+    dissipation: &Mat6,
+    lambda: f64,
+    c: f64,
+) -> Vec6 {
+    let drive = df - g * lambda;
+    if dissipation.iter().all(|&a| a == 0.0) {
+        return drive - s * c;
+    }
+    let m = Mat6::identity() - dissipation * k;
+    // M ≥ I: Cholesky cannot fail on a finite M; a NaN in it makes the law NaN, a navigation fault.
+    let solved = m
+        .cholesky()
+        .map_or(Vec6::repeat(f64::NAN), |m| m.solve(&drive));
+    solved - s * c
 }
 
 /// τ = α·B u + (C q̇ + g + JᵀF) with the largest α ∈ [0, 1] that keeps every joint within `tau_max`: the
@@ -117,7 +150,8 @@ mod tests {
         let qd = Vec6::from([0.3, -0.2, 0.5, 0.1, -0.4, 0.2]);
         let field = |q: &Vec6| {
             let grad = a * q;
-            speed_bounded(&grad, &(-gain * grad), &(-gain * a * qd), gain, limit)
+            let (f, df, _) = speed_bounded(&grad, &(-gain * grad), &(-gain * a * qd), gain, limit);
+            (f, df)
         };
         for scale in [1e-3, 0.05, 1.0] {
             let q = Vec6::from([0.2, -0.1, 0.4, 0.3, -0.2, 0.1]) * scale;

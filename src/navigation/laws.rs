@@ -28,6 +28,31 @@ pub fn dissipative_force<const N: usize>(
     -qd * ratio
 }
 
+/// ∂F_T/∂q̇ in I′, the Jacobian of [`dissipative_force`]: F_T = −∇Ψ(q̇) for Ψ = ln cosh ‖q̇‖, so
+///
+/// ∂F_T/∂q̇ = −(ψ(r) I + (ψ′(r)/r) q̇ q̇ᵀ),  ψ(r) = tanh(r)/r,  ψ′(r)/r = (r sech²r − tanh r)/r³,  r = ‖q̇‖,
+///
+/// symmetric and negative definite (Ψ is convex), −I at q̇ = 0; zero outside I′. Below r = 10⁻³ ψ and ψ′/r
+/// are their series 1 − r²/3 and −2/3 + 8r²/15 (the closed form cancels to r³ there).
+pub fn dissipative_jacobian<const N: usize>(
+    qd: &SVector<f64, N>,
+    h: f64,
+    delta: f64,
+    eps_perp: f64,
+) -> SMatrix<f64, N, N> {
+    if h > delta + eps_perp {
+        return SMatrix::zeros();
+    }
+    let r = qd.norm();
+    let (psi, dpsi_over_r) = if r < 1e-3 {
+        (1.0 - r * r / 3.0, -2.0 / 3.0 + 8.0 * r * r / 15.0)
+    } else {
+        let t = r.tanh();
+        (t / r, (r * (1.0 - t * t) - t) / (r * r * r))
+    };
+    -(SMatrix::identity() * psi + qd * qd.transpose() * dpsi_over_r)
+}
+
 /// The saddle-point test of §V-B at one configuration: the extreme eigenvalues of ∇²φ and the projection of
 /// ∇φ on the eigenvector of the smallest.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,6 +121,35 @@ mod tests {
         );
         let slow = Vector6::repeat(1e-12);
         assert_eq!(dissipative_force(&slow, 0.0, delta, eps), -slow);
+    }
+
+    #[test]
+    fn dissipative_jacobian_matches_differences_and_is_negative_definite() {
+        let (delta, eps) = (0.02, 0.005);
+        let d = 1e-6;
+        // Both sides of the series' threshold, and fast.
+        for scale in [1e-5, 9e-4, 1.1e-3, 0.3, 2.0] {
+            let qd = Vector6::new(0.3, -1.2, 0.5, 0.0, 2.0, -0.1) * scale;
+            let a = dissipative_jacobian(&qd, 0.0, delta, eps);
+            let numeric = Matrix6::from_fn(|i, j| {
+                let e = Vector6::from_fn(|k, _| if k == j { d * scale } else { 0.0 });
+                (dissipative_force(&(qd + e), 0.0, delta, eps)[i]
+                    - dissipative_force(&(qd - e), 0.0, delta, eps)[i])
+                    / (2.0 * d * scale)
+            });
+            assert!((a - numeric).norm() < 1e-7, "{scale}: {a} vs {numeric}");
+            assert_eq!(a, a.transpose());
+            let eigen = a.symmetric_eigenvalues();
+            assert!(eigen.iter().all(|&l| (-1.0..0.0).contains(&l)), "{eigen}");
+        }
+        assert_eq!(
+            dissipative_jacobian(&Vector6::repeat(0.1), delta + eps + 1e-12, delta, eps),
+            Matrix6::zeros()
+        );
+        assert_eq!(
+            dissipative_jacobian(&Vector6::zeros(), 0.0, delta, eps),
+            -Matrix6::identity()
+        );
     }
 
     #[test]
