@@ -217,7 +217,7 @@ def robot_specs(robot: Robot) -> list[Spec]:
 
 # The navigation functions' golden vectors are drawn in one fixed test scenario: the paper's (§VI), written in
 # the robot's base frame, as the runtime fills the parameter vector. Values the paper does not give are ours,
-# marked so (DESIGN.md, "The paper's scenario" and "What a kinematic study of that scenario found").
+# marked so (what our kinematic study of the scene chose).
 #
 # The PUMA's base sits at SCENARIO_BASE with yaw SCENARIO_BASE_YAW in the ellipsoid's (world) frame (ours, from
 # that study), so a world point x is Rz(yaw)ᵀ(x − b) in the base frame and a world rotation R is Rz(yaw)ᵀR.
@@ -228,7 +228,7 @@ SCENARIO = {
     "surface_center": (0.0, 0.0, 0.0),
     "surface_axes": (0.5, 0.3, 0.2),
     "surface_rpy": (0.0, 0.0, 0.0),
-    "delta": 0.02,  # ours (DESIGN.md's study)
+    "delta": 0.02,  # ours (our kinematic study)
     "eps_perp": 5e-3,  # the paper's F^d/K_e = 5 N / 10³ N/m
     "workspace_center": (0.0, 0.0, 0.0),  # ours
     "workspace_radius": 1.0,  # ours: the arm reaches about 0.9 m from its shoulder
@@ -250,7 +250,7 @@ SCENARIO = {
         "shoulder": 0.01,
     },
     # Targets: the paper's p_d1 = (0, 0, 0, 0, 0, 0) and p_d2, whose angles are read as ZYZ Euler angles with
-    # the first angle's quadrant restored, (π − 1.03, 0.50, −(π − 1.03)) (DESIGN.md); tracking holds R_d2.
+    # the first angle's quadrant restored, (π − 1.03, 0.50, −(π − 1.03)); tracking holds R_d2.
     "target_approach_position": (0.0, 0.0, 0.0),
     "target_surface_position": (0.2475, -0.1475, -0.1375),
     "target_surface_zyz": (math.pi - 1.03, 0.50, -(math.pi - 1.03)),

@@ -2,7 +2,7 @@
 //! squares from many seeds, every solution inside the joint limits, and the choice of one branch.
 //!
 //! A scenario gives the start as a pose p(0) (§VI); the plant needs q(0). The choice among the arm's
-//! branches matters (DESIGN.md, "What a kinematic study of that scenario found"): from the branch with
+//! branches matters: from the branch with
 //! q₆ = −3.05 the flow drove q₆ into its −4.64 rad limit, while q₆ + 2π worked. So [`choose_start`] takes
 //! the start branch and the branch at the surface target p_d2 together: among the pairs whose every joint
 //! keeps a margin from its limits and whose Jacobian keeps a smallest singular value above a floor, it takes

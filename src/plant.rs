@@ -1,5 +1,5 @@
 //! The simulated robot: the paper's eq. (1), B(q)q̈ + C(q, q̇) + g(q) + Jᵀ(q)F = τ, integrated by classical
-//! RK4, with the surface g as the spring of §IV-A (DESIGN.md, "Plant").
+//! RK4, with the surface g as the spring of §IV-A.
 //!
 //! - The controller runs at a fixed rate; [`Plant::step`] holds its torque τ constant over one control period
 //!   (zero-order hold) and integrates [`PlantConfig::substeps`] equal RK4 steps across it (the physics step).

@@ -1,5 +1,5 @@
 //! The surface of interest and the distance h that the navigation functions stand on (paper §II, §IV-A,
-//! §IV-B; DESIGN.md, "The method in code": Surface, h(p), Regions).
+//! §IV-B: Surface, h(p), Regions).
 //!
 //! The surface is an ellipsoid with centre c, semi-axes a = (a₁, a₂, a₃) > 0 and orientation R (roll-pitch-yaw,
 //! R = Rz(yaw)·Ry(pitch)·Rx(roll)); a point p has local coordinates x = Rᵀ(p − c). It is described three ways:

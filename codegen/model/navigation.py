@@ -2,7 +2,7 @@
 laws need (paper §III-C, §IV-B, §V; docs/navigation.md is the contract for every formula here).
 
     φ = γ / (γ^κ + β)^(1/κ)                               eq. (4), eq. (9)
-    ∇φ = (γ^κ + β)^(−1/κ − 1) · (β∇γ − (γ/κ)∇β)           the κ-th powers cancel (DESIGN.md, "Numerics")
+    ∇φ = (γ^κ + β)^(−1/κ − 1) · (β∇γ − (γ/κ)∇β)           the κ-th powers cancel
 
 φ is never differentiated as written: ∇φ is assembled from ∇γ and ∇β in the factored form, which stays finite
 and accurate for large κ and at the target (γ = 0, where γ^κ = pow(0, κ) = 0). The two gradients come from one

@@ -2,7 +2,7 @@
 limits (paper §III-A, §III-B, §IV-B; docs/navigation.md, "Proximity factors").
 
 Every factor is b(u, s) = tanh(u/s): u = 0 on contact, u > 0 clear, s > 0 a scale, so that each factor is about
-1 away from its obstacle and a product of many of them does not flatten φ (DESIGN.md, "Numerics"). This
+1 away from its obstacle and a product of many of them does not flatten φ. This
 module builds the clearances u and the factors; `navigation` multiplies them into the β of each mode.
 
 Scalars and 3-vectors are those of `kinematics` (CasADi `SX` or exact `float`, vectors as lists), so that the

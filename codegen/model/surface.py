@@ -1,4 +1,4 @@
-"""Surface geometry for code generation (paper §II, §IV-A, §IV-B; DESIGN.md, "The method in code").
+"""Surface geometry for code generation (paper §II, §IV-A, §IV-B).
 
 The surface is an ellipsoid with centre ``c``, semi-axes ``a`` and orientation ``rot`` (a 3×3 rotation whose
 columns are the local axes; ``rotation_rpy`` builds it from roll-pitch-yaw as Rz(yaw)·Ry(pitch)·Rx(roll)).

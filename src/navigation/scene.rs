@@ -12,7 +12,7 @@ use crate::validate::{FieldError, at_least, finite_all, non_negative, positive};
 
 /// The smallest κ of φ = γ_d/(γ_d^κ + β)^{1/κ} (eqs. 4, 9) accepted. The paper asks only κ > 0, but
 /// Koditschek and Rimon's φ is a navigation function only for κ large enough (with a small κ the obstacles'
-/// repulsion can make local minima); DESIGN.md and issue 6 set the floor at 2.
+/// repulsion can make local minima); the floor is 2.
 pub const KAPPA_MIN: f64 = 2.0;
 
 /// Why κ has a floor, for error messages.
