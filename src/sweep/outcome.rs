@@ -1,0 +1,275 @@
+//! What became of a start: its singularity cell, its [`Outcome`] and the [`Cause`] of a failure.
+
+use super::*;
+use crate::arm::SerialArm;
+use crate::log::{FaultSet, LogRecord};
+use crate::model::NQ;
+use crate::scenario::Scenario;
+use crate::simulation::Run;
+use nalgebra::{SVector, Vector3};
+use serde::Serialize;
+use std::fmt;
+
+/// Which of the arm's eight singularity cells a configuration is in: the signs (shoulder, elbow, wrist) of
+/// the three factors of det J (docs/navigation.md, "Proximity factors"), s_s = (z₀ × z₁)·(o₄ − o₀),
+/// s_e = ((o₂ − o₁) × (o₄ − o₂))·z₁ and s̃_w = (z₃ × z₅)·z₄, `true` for positive.
+///
+/// The singularity factors of β vanish wherever one of them does, so no run leaves its cell: a start can
+/// converge only if it is in the cell of the branch at p_d2 (the left or right arm, elbow up or down, wrist
+/// flipped or not). A sweep reports which starts were.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct SingularityCell(pub [bool; 3]);
+
+impl SingularityCell {
+    /// The cell of `q` (rad) for `arm`, an anthropomorphic arm with a spherical wrist (the PUMA).
+    pub fn of(arm: &SerialArm<NQ>, q: &SVector<f64, NQ>) -> SingularityCell {
+        let frames = arm.frames(q);
+        let o = |i: usize| frames[i - 1].translation.vector;
+        let z = |i: usize| {
+            if i == 0 {
+                Vector3::z()
+            } else {
+                frames[i - 1].rotation.matrix().column(2).into_owned()
+            }
+        };
+        let shoulder = z(0).cross(&z(1)).dot(&o(4));
+        let elbow = (o(2) - o(1)).cross(&(o(4) - o(2))).dot(&z(1));
+        let wrist = z(3).cross(&z(5)).dot(&z(4));
+        SingularityCell([shoulder > 0.0, elbow > 0.0, wrist > 0.0])
+    }
+}
+
+impl fmt::Display for SingularityCell {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for positive in self.0 {
+            f.write_str(if positive { "+" } else { "-" })?;
+        }
+        Ok(())
+    }
+}
+
+/// How a start ended: first the three ways a start is recorded without running (not failures of the
+/// controller, and not counted in the completion rates), then the runs' in the order a run gets through its
+/// task.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Outcome {
+    /// No q(0) was accepted within [`MAX_START_DRAWS`] draws.
+    StartRefused,
+    /// No p_d2 was accepted within [`MAX_TARGET_DRAWS`] draws (random targets).
+    TargetRefused,
+    /// q(0) was drawn, but p_d2 has no usable solution in its singularity cell ([`refusal`]): refused
+    /// before it moves.
+    Refused,
+    /// The simulation stopped with an error (the plant diverged): no figures beyond that point.
+    Error,
+    /// Some physics step had a negative clearance (whatever the task did).
+    Collision,
+    /// Mode Φ never reached the belt within its phase limit.
+    NoContact,
+    /// Mode B started but did not converge within its phase limit.
+    NotConverged,
+    /// Mode B converged, but the task did not run to its end (tracking not started or not finished).
+    Incomplete,
+    /// The task ran to its end: tracking over and settled, or (without tracking) mode B converged for its
+    /// hold time.
+    Completed,
+}
+
+impl Outcome {
+    /// Every outcome: the starts not run, then the runs worst first.
+    pub const ALL: [Outcome; 9] = [
+        Outcome::StartRefused,
+        Outcome::TargetRefused,
+        Outcome::Refused,
+        Outcome::Error,
+        Outcome::Collision,
+        Outcome::NoContact,
+        Outcome::NotConverged,
+        Outcome::Incomplete,
+        Outcome::Completed,
+    ];
+
+    /// The name in tables and in `sweep.csv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::StartRefused => "start-refused",
+            Outcome::TargetRefused => "target-refused",
+            Outcome::Refused => "refused",
+            Outcome::Error => "error",
+            Outcome::Collision => "collision",
+            Outcome::NoContact => "no-contact",
+            Outcome::NotConverged => "not-converged",
+            Outcome::Incomplete => "incomplete",
+            Outcome::Completed => "completed",
+        }
+    }
+
+    /// Whether the start ran (every outcome but the three refusals): the runnable starts, the
+    /// denominator of the completion rates.
+    pub fn ran(self) -> bool {
+        !matches!(
+            self,
+            Outcome::StartRefused | Outcome::TargetRefused | Outcome::Refused
+        )
+    }
+
+    /// The outcome of `run` of `scenario`. "Completed" is the test the simulation's loop ends on
+    /// ([`crate::controller::Controller::done`]) applied to the run's events and end time.
+    pub fn of(scenario: &Scenario, run: &Run) -> Outcome {
+        let events = &run.events;
+        let completed = match (&scenario.tracking, events.tracking_start) {
+            (Some(tr), Some(start)) => {
+                run.summary.sim_time_s - start >= tr.trajectory.duration() + tr.settle
+            }
+            (None, _) => events.surface_done.is_some(),
+            (Some(_), None) => false,
+        };
+        if run.summary.collisions > 0 {
+            Outcome::Collision
+        } else if completed {
+            Outcome::Completed
+        } else if events.surface_converged.is_some() {
+            Outcome::Incomplete
+        } else if events.first_switch.is_some() {
+            Outcome::NotConverged
+        } else {
+            Outcome::NoContact
+        }
+    }
+}
+
+impl fmt::Display for Outcome {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The share of the periods of a run's last [`SATURATION_WINDOW_S`] with saturated torque from which a
+/// failure counts as [`Cause::TorqueSaturation`]: a fifth of the time, far more than the isolated periods
+/// of a hard start, and the law's guarantees assume unbounded torque.
+pub const SATURATION_SHARE: f64 = 0.2;
+
+/// The end of a run over which [`SATURATION_SHARE`] is judged, s.
+pub const SATURATION_WINDOW_S: f64 = 1.0;
+
+/// How close to a joint limit (rad) a run that ended at rest must be for [`Cause::JointLimitEquilibrium`]:
+/// about 6°, where the limit factor of φ (scale 0.5 in the paper's scenario) is well below 1.
+pub const LIMIT_MARGIN: f64 = 0.1;
+
+/// Why a start did not complete, from what its run recorded ([`Cause::of`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Cause {
+    /// Not run: no acceptable q(0) ([`Outcome::StartRefused`]).
+    StartRefused,
+    /// Not run: no acceptable p_d2 ([`Outcome::TargetRefused`]).
+    TargetRefused,
+    /// Not run: p_d2 unreachable in q(0)'s cell ([`Outcome::Refused`]).
+    Refused,
+    /// The simulation stopped with an error.
+    Error,
+    /// A physics step had a negative clearance.
+    Collision,
+    /// Mode B converged but tracking never started: the state stayed in the saddle test's P₁.
+    Saddle,
+    /// The torque was saturated for at least [`SATURATION_SHARE`] of the last [`SATURATION_WINDOW_S`].
+    TorqueSaturation,
+    /// Ended at rest with a joint within [`LIMIT_MARGIN`] of its limit: held by the limit factor.
+    JointLimitEquilibrium,
+    /// Ended at rest away from every joint limit: a spurious equilibrium of φ.
+    NoProgress,
+    /// The phase limit stopped the run while the joints still moved.
+    StillMoving,
+}
+
+impl Cause {
+    /// Every cause: those of the starts not run, then those of the runs.
+    pub const ALL: [Cause; 10] = [
+        Cause::StartRefused,
+        Cause::TargetRefused,
+        Cause::Refused,
+        Cause::Error,
+        Cause::Collision,
+        Cause::Saddle,
+        Cause::TorqueSaturation,
+        Cause::JointLimitEquilibrium,
+        Cause::NoProgress,
+        Cause::StillMoving,
+    ];
+
+    /// The name in tables, `sweep.csv` and `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Cause::StartRefused => "start-refused",
+            Cause::TargetRefused => "target-refused",
+            Cause::Refused => "refused",
+            Cause::Error => "error",
+            Cause::Collision => "collision",
+            Cause::Saddle => "saddle",
+            Cause::TorqueSaturation => "torque-saturation",
+            Cause::JointLimitEquilibrium => "joint-limit-equilibrium",
+            Cause::NoProgress => "no-progress",
+            Cause::StillMoving => "still-moving",
+        }
+    }
+
+    /// Why `start` did not complete; `None` if it did. The first rule that holds:
+    /// 1. a start not run: its outcome (`start-refused`, `target-refused`, `refused`);
+    /// 2. a simulation error: `error`; a collision: `collision` (whatever else happened);
+    /// 3. mode B converged, tracking never started and the controller waited in P₁
+    ///    ([`StartResult::p1_waits`] > 0): `saddle`;
+    /// 4. saturated torque in at least [`SATURATION_SHARE`] of the periods of the last
+    ///    [`SATURATION_WINDOW_S`] ([`StartResult::end_saturated_share`]): `torque-saturation`;
+    /// 5. at rest at the end (every |q̇ᵢ| < [`AT_REST`]): `joint-limit-equilibrium` if a joint is within
+    ///    [`LIMIT_MARGIN`] of a limit, else `no-progress`;
+    /// 6. otherwise `still-moving`.
+    pub fn of(start: &StartResult) -> Option<Cause> {
+        Some(match start.outcome {
+            Outcome::Completed => return None,
+            Outcome::StartRefused => Cause::StartRefused,
+            Outcome::TargetRefused => Cause::TargetRefused,
+            Outcome::Refused => Cause::Refused,
+            Outcome::Error => Cause::Error,
+            Outcome::Collision => Cause::Collision,
+            Outcome::Incomplete if start.t_tracking_start_s.is_none() && start.p1_waits > 0 => {
+                Cause::Saddle
+            }
+            _ if start.end_saturated_share >= SATURATION_SHARE => Cause::TorqueSaturation,
+            _ if start.end_joint_speed_rad_s < AT_REST => {
+                if start.end_limit_margin_rad < LIMIT_MARGIN {
+                    Cause::JointLimitEquilibrium
+                } else {
+                    Cause::NoProgress
+                }
+            }
+            _ => Cause::StillMoving,
+        })
+    }
+}
+
+impl fmt::Display for Cause {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Whether the torque of `record` was saturated: some joint at its `tau_max` (the controller clips there,
+/// so the logged torque is exactly ±tau_max), or clipped below it by an actuator's torque-limit fault.
+pub fn saturated(record: &LogRecord, tau_max: &[f64; NQ]) -> bool {
+    record.faults.contains(FaultSet::TORQUE_LIMIT)
+        || record.tau.iter().zip(tau_max).any(|(t, m)| t.abs() >= *m)
+}
+
+/// The periods of `records` with saturated torque ([`saturated`]), and their share of the periods in the
+/// last `window` s of the run (NaN without records).
+pub fn saturation(records: &[LogRecord], tau_max: &[f64; NQ], window: f64) -> (u64, f64) {
+    let total = records.iter().filter(|r| saturated(r, tau_max)).count() as u64;
+    let Some(last) = records.last() else {
+        return (0, f64::NAN);
+    };
+    let end: Vec<&LogRecord> = records.iter().filter(|r| r.t >= last.t - window).collect();
+    let share =
+        end.iter().filter(|r| saturated(r, tau_max)).count() as f64 / end.len().max(1) as f64;
+    (total, share)
+}
