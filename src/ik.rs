@@ -16,7 +16,7 @@
 //!   range exceeds 2π (the PUMA's q₆), each solution's copies at q_i ± 2π within the limits, which are other
 //!   branches with the same pose.
 
-use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3};
 
 use crate::arm::SerialArm;
 
@@ -91,15 +91,33 @@ fn residual(
     let (pose, jacobian) = arm.fk_jacobian(q);
     let dp = target.position - pose.translation.vector;
     let r = target.rotation * pose.rotation.matrix().transpose();
-    // Rotation3::from_matrix iterates until it converges, which it never does on a NaN matrix.
     if !dp.iter().chain(r.iter()).all(|x| x.is_finite()) {
         return None;
     }
-    let dr = Rotation3::from_matrix(&r).scaled_axis();
+    let dr = rotation_vector(&r);
     Some((
         SVector::<f64, 6>::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z),
         jacobian,
     ))
+}
+
+/// The rotation vector θ·n of a rotation matrix (orthonormal to rounding, as R_d·Rᵀ is), through its unit
+/// quaternion (w, v) = (cos θ/2, sin θ/2·n): θ·n = 2·atan2(‖v‖, w)·v/‖v‖ with w ≥ 0, accurate at every
+/// angle. Rotation3::from_matrix re-orthonormalises by iterating to convergence (60 % of a sweep's target
+/// draws went there), and Rotation3's own angle is an acos, NaN where rounding puts the trace above 3.
+fn rotation_vector(r: &Matrix3<f64>) -> SVector<f64, 3> {
+    let quaternion = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r));
+    let (w, v) = if quaternion.w < 0.0 {
+        (-quaternion.w, -quaternion.imag())
+    } else {
+        (quaternion.w, quaternion.imag())
+    };
+    let s = v.norm();
+    if s > 0.0 {
+        v * (2.0 * s.atan2(w) / s)
+    } else {
+        SVector::zeros()
+    }
 }
 
 /// Damped least squares from `seed`; the solution if it converged within the joint limits.

@@ -1161,20 +1161,11 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         ));
     }
     // The branch the run steers to, which the path is checked from.
-    let q_surface_target = branch_in_cell(&arm, &contacts, &surface_target_solutions, &q0.q)?;
+    let q_surface_target =
+        branch_in_cell(&arm, &contacts, &params, &surface_target_solutions, &q0.q)?;
     if let Some(tr) = &tracking {
-        for (t, q) in check_path(&arm, tr, &q_surface_target, &base)? {
-            if let Some(what) = contacts.first(&q, |target| !matches!(target, Target::BadRegion(_)))
-            {
-                return Err(invalid(
-                    "tracking.to",
-                    format!(
-                        "the arm following the reference at t = {t:.2} s is in collision: {what} \
-                         (crossing a bad region is allowed, touching an obstacle or the surface is not)"
-                    ),
-                ));
-            }
-        }
+        let samples = check_path(&arm, tr, &q_surface_target, &base)?;
+        check_path_clear(&contacts, &params, &samples)?;
     }
 
     let world = WorldGeometry {
@@ -1219,11 +1210,12 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
 /// The branch of p_d2, among its `solutions`, that a run from `q0` can converge to: no run leaves its
 /// singularity cell (the singularity factors vanish on the cell's boundary), so among the solutions in the
 /// connected part of q0's cell that holds q0 (src/scenario/component.rs), those keeping
-/// [`BranchCriteria::default`] and clear of every obstacle and the surface, the closest to q0 in joint
-/// space. [`ScenarioError::Unreachable`] (the cell and why) if there is none.
+/// [`BranchCriteria::default`], clear of every obstacle and the surface, and with every factor family of β
+/// positive, the closest to q0 in joint space. [`ScenarioError::Unreachable`] (the cell and why) if there is none.
 fn branch_in_cell(
     arm: &SerialArm<NQ>,
     contacts: &Contacts<'_>,
+    params: &NavParams,
     solutions: &[Solution],
     q0: &nalgebra::SVector<f64, NQ>,
 ) -> Result<Solution, ScenarioError> {
@@ -1269,37 +1261,89 @@ fn branch_in_cell(
         )));
     }
     let mut last = String::new();
-    let distance = |s: &Solution| (s.q - q0).norm();
-    good.into_iter()
-        .filter(|s| match contacts.first(&s.q, |_| true) {
-            Some(what) => {
-                last = what;
-                false
-            }
-            None => true,
-        })
-        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
-        .copied()
-        .ok_or_else(|| unreachable(format!("the arm there is in collision: {last}")))
+    let mut best: Option<&Solution> = None;
+    for s in good {
+        if let Some(what) = contacts.first(&s.q, |_| true) {
+            last = format!("the arm there is in collision: {what}");
+            continue;
+        }
+        // φ must be defined at its own minimum: a link sphere inside the surface's conservative bound
+        // makes a factor negative at q*, and the flow stops short of it (random targets on the PUMA's far
+        // side, where the forearm lies along the ellipsoid, stalled 15–35 mm off the surface).
+        if let Some((name, value)) = touched_factor(params, &s.q, true) {
+            last = format!(
+                "the navigation function's {name} factor is not positive at its solution there, q = {} \
+                 (beta = {value:.3e})",
+                joints(&s.q)
+            );
+            continue;
+        }
+        if best.is_none_or(|b| (s.q - q0).norm() < (b.q - q0).norm()) {
+            best = Some(s);
+        }
+    }
+    best.copied().ok_or_else(|| unreachable(last))
 }
 
-/// q(0) must be in the free space of mode Φ: every factor family positive and β₀ > 0.
-fn check_free_space(params: &NavParams, q0: &Solution) -> Result<(), ScenarioError> {
-    let f = surfnav_generated::puma560_nav_factors(&q0.q.into(), &params.0);
-    for (name, value) in [
+/// The first factor family of β (and β₀) that is not positive at q, with its value: `None` where q is in
+/// the free space of the navigation functions. `bad_regions`: whether the bad regions' family counts (the
+/// tracking reference may cross a bad region).
+fn touched_factor(
+    params: &NavParams,
+    q: &nalgebra::SVector<f64, NQ>,
+    bad_regions: bool,
+) -> Option<(&'static str, f64)> {
+    let f = surfnav_generated::puma560_nav_factors(&(*q).into(), &params.0);
+    [
         ("obstacles", f.beta_obstacles[0]),
         ("surface", f.beta_surface[0]),
         ("bad regions", f.beta_bad_regions[0]),
         ("singularities", f.beta_singular[0]),
         ("joint limits", f.beta_joint_limits[0]),
         ("workspace sphere", f.beta_0[0]),
-    ] {
-        if value.is_nan() || value <= 0.0 {
+    ]
+    .into_iter()
+    .filter(|(name, _)| bad_regions || *name != "bad regions")
+    .find(|(_, value)| value.is_nan() || *value <= 0.0)
+}
+
+/// q(0) must be in the free space of mode Φ: every factor family positive and β₀ > 0.
+fn check_free_space(params: &NavParams, q0: &Solution) -> Result<(), ScenarioError> {
+    match touched_factor(params, &q0.q, true) {
+        Some((name, value)) => Err(invalid(
+            "targets.start",
+            format!(
+                "the arm at q(0) = {:?} touches the {name} (beta = {value:.3e})",
+                q0.q.as_slice()
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The arm along the tracking path's samples ([`check_path`]) must be clear of the obstacles and the surface,
+/// and every factor family of β but the bad regions' positive (φ_tr is not defined where one is not).
+fn check_path_clear(
+    contacts: &Contacts<'_>,
+    params: &NavParams,
+    samples: &[(f64, nalgebra::SVector<f64, NQ>)],
+) -> Result<(), ScenarioError> {
+    for (t, q) in samples {
+        if let Some(what) = contacts.first(q, |target| !matches!(target, Target::BadRegion(_))) {
             return Err(invalid(
-                "targets.start",
+                "tracking.to",
                 format!(
-                    "the arm at q(0) = {:?} touches the {name} (beta = {value:.3e})",
-                    q0.q.as_slice()
+                    "the arm following the reference at t = {t:.2} s is in collision: {what} \
+                     (crossing a bad region is allowed, touching an obstacle or the surface is not)"
+                ),
+            ));
+        }
+        if let Some((name, value)) = touched_factor(params, q, false) {
+            return Err(invalid(
+                "tracking.to",
+                format!(
+                    "the arm following the reference at t = {t:.2} s leaves the navigation function's \
+                     free space: its {name} factor is {value:.3e}"
                 ),
             ));
         }
@@ -1406,7 +1450,13 @@ impl Scenario {
             &self.surface,
             &self.bad_regions,
         )?;
-        branch_in_cell(&self.arm, &contacts, &self.surface_target_solutions, q0)
+        branch_in_cell(
+            &self.arm,
+            &contacts,
+            &self.params,
+            &self.surface_target_solutions,
+            q0,
+        )
     }
 
     /// Makes `branch` the target's branch q*, the joint term's target in the parameter vector.
@@ -1633,7 +1683,15 @@ impl Scenario {
                 tracking.trajectory.force().clone(),
             );
             scenario.scene.tracking_rotation = tracking.rotation;
-            check_path(&self.arm, tracking, &branch, &self.base)?;
+            let samples = check_path(&self.arm, tracking, &branch, &self.base)?;
+            let contacts = Contacts::new(
+                &self.arm,
+                &self.robot,
+                &self.obstacles,
+                &self.surface,
+                &self.bad_regions,
+            )?;
+            check_path_clear(&contacts, &self.params, &samples)?;
         }
         scenario.scene.target_surface_position = target.position;
         scenario.scene.target_surface_rotation = target.rotation;
