@@ -4,7 +4,7 @@
     sweep_report.py [--out SWEEP.md] [--figures docs/figures] DIR...
 
 Each DIR is the output folder of one `surfnav sweep` (out/sweep-<name>/). From its summary.json (the sweep's
-SweepStats, src/sweep.rs) the page has one section per sweep, in the order given: the command, N, seed, wall
+SweepStats, src/sweep/report.rs) the page has one section per sweep, in the order given: the command, N, seed, wall
 time, the completion rate (of the runnable starts: those refused before they ran are counted apart), reached
 the surface, converged, time to converge p50/p90/p99, the smallest clearance and its pair, collisions,
 torque-saturation periods, Lyapunov increases, the per-cell table (a sweep over every cell), and the failure
@@ -38,7 +38,7 @@ from report import (  # noqa: E402
     write_atomically,
 )
 
-# What each cause means (src/sweep.rs, `Cause::of`: the first rule that holds), in the page's order.
+# What each cause means (src/sweep/outcome.rs, `Cause::of`: the first rule that holds), in the page's order.
 CAUSES = {
     "collision": "a physics step had a negative clearance",
     "error": "the simulation stopped with an error (the plant diverged)",
@@ -191,7 +191,7 @@ def section(directory: Path, summary: dict, figures: Path, out: Path) -> list[st
         lines += table(["cell", "starts", "refused", "runnable", "completed of runnable"], cell_rows, "lrrrr")
 
     causes = summary["causes"]
-    lines += ["", "Why the starts that did not complete did not (first rule that holds, `Cause::of` in src/sweep.rs):", ""]
+    lines += ["", "Why the starts that did not complete did not (first rule that holds, `Cause::of` in src/sweep/outcome.rs):", ""]
     if causes:
         cause_rows = []
         for name in [*CAUSES, *sorted(set(causes) - set(CAUSES))]:

@@ -86,8 +86,11 @@
 
 #[cfg(feature = "casadi-c")]
 pub mod casadi;
+mod force;
 mod functions;
 mod shaping;
+
+use force::ForceLoop;
 
 pub use functions::{
     BeltDistance, ControlFunctions, DynamicsSet, Generated, HandWritten, NavField, TrackingField,
@@ -103,6 +106,7 @@ use crate::monitor::BadRegion;
 use crate::navigation::params::NP;
 use crate::navigation::{Mode, PerMode, dissipative_force, dissipative_jacobian, saddle_set_p1};
 use crate::scenario::{Convergence, Scenario, Sensors, Trajectory, angle_between};
+use crate::surface::Ellipsoid;
 
 type Vec6 = SVector<f64, NQ>;
 type Mat6 = SMatrix<f64, NQ, NQ>;
@@ -155,6 +159,8 @@ pub struct Status {
     pub desired_force: f64,
     /// Whether F_T was nonzero (the end effector in I′).
     pub dissipating: bool,
+    /// Whether the force loop moved ε⊥ this period (φ, and V with it, changed with its target).
+    pub adapted: bool,
     /// Whether some joint's torque was clipped at `tau_max`.
     pub saturated: bool,
     /// What was wrong with the measurement or the law this period (module documentation, "Faults").
@@ -189,6 +195,13 @@ pub struct Controller<F = Generated> {
     delta: f64,
     eps_e: f64,
     stiffness: f64,
+    /// The surface, for the normal along which the force is measured and g′ moves.
+    surface: Ellipsoid,
+    /// The force loop (`force.feedback_gain`) and the control period it integrates over, s.
+    force_loop: ForceLoop,
+    period: f64,
+    /// The outward normal at p_d2, along which the force loop moves it.
+    normal_d2: Vector3<f64>,
     c: PerMode<f64>,
     gain: PerMode<f64>,
     speed_limit: PerMode<f64>,
@@ -245,6 +258,18 @@ impl<F: ControlFunctions> Controller<F> {
             delta: scenario.belt.delta(),
             eps_e: scenario.belt.eps_e(),
             stiffness: scenario.surface.stiffness(),
+            surface: scenario.surface,
+            // −δ/4 ≤ ε⊥ ≤ 3δ/4 keeps g within the belt with a margin (docs/navigation.md, "Force feedback").
+            force_loop: ForceLoop::new(
+                scenario.force_feedback_gain,
+                -0.25 * scenario.belt.delta(),
+                0.75 * scenario.belt.delta(),
+            ),
+            period: 1.0 / scenario.control.rate_hz,
+            normal_d2: scenario
+                .surface
+                .normal_at(&scenario.surface_target.position)
+                .unwrap_or_else(Vector3::zeros),
             c: scenario.control.c,
             gain: scenario.scene.gain,
             speed_limit: scenario.control.speed_limit,
@@ -291,6 +316,7 @@ impl<F: ControlFunctions> Controller<F> {
                 reference_bad_region_distance: f64::INFINITY,
                 desired_force: force,
                 dissipating: false,
+                adapted: false,
                 saturated: false,
                 faults: FaultSet::NONE,
             },
@@ -432,10 +458,32 @@ impl<F: ControlFunctions> Controller<F> {
             t_ee[2], t_ee[6], t_ee[10],
         );
 
-        // The reference and ε⊥ of this period (the force profile moves g′ during tracking).
-        let reference = self.reference(m.t);
-        self.params[layout::EPS_PERP.start] = reference.force / self.stiffness;
-        let eps_perp = self.params[layout::EPS_PERP.start];
+        // The reference and ε⊥ of this period (the force profile moves g′ during tracking, and the force
+        // loop with it: "Force feedback" in docs/navigation.md).
+        let mut reference = self.reference(m.t);
+        let in_contact = self.mode != Mode::Approach && self.status.dissipating;
+        let normal_force = (wrench_sampled && in_contact)
+            .then(|| self.surface.normal_at(&position))
+            .flatten()
+            .map(|n| -n.dot(&wrench.fixed_rows::<3>(0)));
+        let (eps_perp, adapted) =
+            self.force_loop
+                .depth(reference.force, self.stiffness, normal_force, self.period);
+        self.params[layout::EPS_PERP.start] = eps_perp;
+        if self.force_loop.on() {
+            let offset = self.force_loop.offset();
+            let p_d2 = self.surface_target.position - self.normal_d2 * offset;
+            self.params[layout::TARGET_SURFACE_POSITION].copy_from_slice(p_d2.as_slice());
+            match self.mode {
+                Mode::Surface => reference.position = p_d2,
+                Mode::Tracking => {
+                    if let Some(n) = self.surface.normal_at(&reference.position) {
+                        reference.position -= n * offset;
+                    }
+                }
+                Mode::Approach => {}
+            }
+        }
 
         let h = self.functions.belt_distance(&q, &self.params).h[0];
         let fresh_force = wrench_sampled.then(|| wrench.fixed_rows::<3>(0).into_owned());
@@ -522,6 +570,7 @@ impl<F: ControlFunctions> Controller<F> {
             reference_bad_region_distance: region_distance,
             desired_force: reference.force,
             dissipating: f_t != Vec6::zeros(),
+            adapted,
             saturated: false,
             faults,
         };
@@ -571,7 +620,8 @@ impl<F: ControlFunctions> Controller<F> {
                 };
                 let (p, r, force) = self.smooth(p, r, &force);
                 let target = &self.surface_target;
-                let converged = (p - target.position).norm() <= self.convergence.position
+                let p_d2 = target.position - self.normal_d2 * self.force_loop.offset();
+                let converged = (p - p_d2).norm() <= self.convergence.position
                     && angle_between(&r, &target.rotation) <= self.convergence.orientation
                     && (force.norm() - self.force).abs() <= self.convergence.force;
                 if !converged {

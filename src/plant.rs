@@ -11,11 +11,12 @@
 //!   surface pushes the end effector with K_e·π·N. Eq. (1)'s F is the wrench the end effector exerts on the
 //!   environment, so F = [−K_e·π·N; 0]: the force sensor's reading, [`Plant::measured_wrench`]. An optional
 //!   viscous term ([`PlantConfig::contact_damping`], default 0, the paper's pure spring) makes the contact
-//!   lossy.
+//!   lossy, and Coulomb friction ([`PlantConfig::contact_friction`], default 0) opposes sliding, smoothed at
+//!   low speed ([`FRICTION_SMOOTHING_SPEED`]).
 //! - A [`PhysicsObserver`] (the [`CollisionMonitor`]) sees the state after every physics step, not only every
 //!   control period.
 //!
-//! Everything is in the robot's base frame. The model has no joint stops and no friction.
+//! Everything is in the robot's base frame. The model has no joint stops and no joint friction.
 //!
 //! Cost: per physics step, four evaluations of the model ([`PlantDynamics::terms`]) and four 6×6 Cholesky
 //! solves. The terms at the end state of a step are kept: they are the next step's first RK4 stage (they do
@@ -26,7 +27,7 @@ mod contact;
 mod distance;
 mod dynamics;
 
-pub use contact::{ContactModel, ContactState, Penetration, penetration};
+pub use contact::{ContactModel, ContactState, FRICTION_SMOOTHING_SPEED, Penetration, penetration};
 pub use distance::{MAX_NEWTON, SurfaceDistance, exact_distance};
 pub use dynamics::{DynamicsTerms, Frames, GeneratedPuma560, PlantDynamics};
 
@@ -48,6 +49,8 @@ pub struct PlantConfig {
     pub surface: Option<Ellipsoid>,
     /// Viscous damping of the contact, N·s/m (≥ 0; 0 is the paper's pure spring).
     pub contact_damping: f64,
+    /// Coulomb friction coefficient along the surface (≥ 0; 0 is the paper's frictionless contact).
+    pub contact_friction: f64,
 }
 
 impl Default for PlantConfig {
@@ -56,6 +59,7 @@ impl Default for PlantConfig {
             substeps: DEFAULT_SUBSTEPS,
             surface: None,
             contact_damping: 0.0,
+            contact_friction: 0.0,
         }
     }
 }
@@ -69,6 +73,9 @@ pub enum PlantError {
     /// The contact damping is negative or not finite.
     #[error("plant contact_damping must be finite and >= 0, got {0} N*s/m")]
     Damping(f64),
+    /// The friction coefficient was negative or not finite.
+    #[error("plant contact_friction must be finite and >= 0, got {0}")]
+    Friction(f64),
     /// A state had a non-finite entry.
     #[error("plant state must be finite, got q = {q:?}, qd = {qd:?}")]
     State {
@@ -208,11 +215,15 @@ impl<D: PlantDynamics<N>, const N: usize> Plant<D, N> {
         if !(damping.is_finite() && damping >= 0.0) {
             return Err(PlantError::Damping(damping));
         }
+        let friction = config.contact_friction;
+        if !(friction.is_finite() && friction >= 0.0) {
+            return Err(PlantError::Friction(friction));
+        }
         check_state(&q, &qd)?;
         let terms = dynamics.terms(&q, &qd);
         let contact = config
             .surface
-            .map(|surface| ContactModel::new(surface, damping));
+            .map(|surface| ContactModel::new(surface, damping, friction));
         let contact_state = contact_at(contact.as_ref(), &terms, &qd);
         Ok(Plant {
             dynamics,
@@ -443,7 +454,7 @@ fn acceleration<const N: usize>(
 }
 
 /// The contact at a state whose terms are `terms` (the end-effector velocity J_v·q̇ matters only with
-/// damping).
+/// damping or friction).
 fn contact_at<const N: usize>(
     contact: Option<&ContactModel>,
     terms: &DynamicsTerms<N>,
@@ -452,7 +463,7 @@ fn contact_at<const N: usize>(
     match contact {
         None => ContactState::NONE,
         Some(model) => {
-            let velocity = if model.damping() > 0.0 {
+            let velocity = if model.needs_velocity() {
                 terms.jacobian.fixed_rows::<3>(0) * qd
             } else {
                 nalgebra::Vector3::zeros()

@@ -38,7 +38,9 @@ mod disturbance;
 mod orientation;
 mod trajectory;
 
-pub use disturbance::{Disturbances, Fault, FaultKind, ModelError, Noise, Sensors, Signal};
+pub use disturbance::{
+    ContactError, Disturbances, Fault, FaultKind, ModelError, Noise, Sensors, Signal,
+};
 pub use orientation::{Orientation, OrientationFile, angle_between, rpy_of};
 pub use trajectory::{
     DIFFERENCE_STEP, ForceProfile, ParameterCurve, ReferenceSample, Trajectory, surface_parameters,
@@ -211,6 +213,7 @@ struct ForceSection {
     desired: f64,
     #[serde(default)]
     profile: Vec<[f64; 2]>,
+    feedback_gain: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -422,6 +425,8 @@ pub struct Scenario {
     pub bad_regions: Vec<BadRegion>,
     /// F^d over time.
     pub force: ForceProfile,
+    /// k_F of the force loop, 1/s (`force.feedback_gain`; 0, the default: off, the paper's ε⊥ = F^d/K_e).
+    pub force_feedback_gain: f64,
     /// The start pose p(0).
     pub start: Pose,
     /// q(0), the chosen branch of p(0).
@@ -774,6 +779,10 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     } else {
         ForceProfile::piecewise(desired, &points)
     };
+    let force_feedback_gain = non_negative(
+        "force.feedback_gain",
+        file.force.feedback_gain.unwrap_or(0.0),
+    )?;
     let delta = positive("belt.delta", file.belt.delta)?;
     let eps_e = positive("belt.eps_e", file.belt.eps_e)?;
     // §IV-A: 0 ≤ ε⊥ < δ for every force the run asks for (ε⊥ = F/K_e), and 0 < 2δ < ρ_m.
@@ -1078,7 +1087,10 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
             },
         },
         barrier: c.barrier.unwrap_or(false),
-        potential_weight: positive("control.potential_weight", c.potential_weight.unwrap_or(1.0))?,
+        potential_weight: positive(
+            "control.potential_weight",
+            c.potential_weight.unwrap_or(1.0),
+        )?,
     };
     let cv = &file.convergence;
     let convergence = Convergence {
@@ -1188,6 +1200,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         obstacles,
         bad_regions,
         force,
+        force_feedback_gain,
         start,
         q0,
         q_surface_target,

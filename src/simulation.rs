@@ -80,6 +80,9 @@ pub enum SimulationError {
     /// The plant's model of a model error could not be built.
     #[error("plant model: {0}")]
     PlantModel(#[from] RobotError),
+    /// The plant's contact of `[disturbances.contact]` could not be built.
+    #[error("disturbances.contact: {0}")]
+    Contact(String),
 }
 
 /// What a run produces.
@@ -251,10 +254,20 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
     dynamics: D,
 ) -> Result<Run, SimulationError> {
     let dt = 1.0 / scenario.control.rate_hz;
+    // The plant's contact: the scenario's spring, or `[disturbances.contact]`'s (the controller keeps K_e).
+    let contact = scenario.disturbances.contact;
+    let surface = match contact {
+        Some(c) => scenario
+            .surface
+            .with_stiffness(c.stiffness_scale * scenario.surface.stiffness())
+            .map_err(|error| SimulationError::Contact(error.to_string()))?,
+        None => scenario.surface,
+    };
     let config = PlantConfig {
         substeps: scenario.control.substeps,
-        surface: Some(scenario.surface),
-        contact_damping: 0.0,
+        surface: Some(surface),
+        contact_damping: contact.map_or(0.0, |c| c.damping),
+        contact_friction: contact.map_or(0.0, |c| c.friction),
     };
     let mut plant = Plant::new(dynamics, scenario.q0.q, SVector::zeros(), config)?;
     let mut monitor = CollisionMonitor::<NQ>::new(
@@ -276,7 +289,6 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
     // Room for the longest run the phase limits allow, up to 2·10⁵ records (56 MB); a longer one grows.
     let mut records = Vec::with_capacity(((horizon / dt).ceil() as usize + 1).min(200_000));
 
-    let p_d2_world = scenario.point_to_world(&scenario.surface_target.position);
     let r_d2_world = scenario.rotation_to_world(&scenario.surface_target.rotation);
     let mut end_of_surface = (f64::NAN, f64::NAN, f64::NAN);
     let mut figures = TrackingFigures {
@@ -364,10 +376,11 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
             }
             previous = Some((status.nav_mode, v, status.dissipating));
         }
-        if in_fault || status.saturated {
+        if in_fault || status.saturated || status.adapted {
             // This period's torque was not the law's on a valid measurement, or was the law's shortened to
             // tau_max (V̇ ≤ 0 holds only while it is not): V may rise over it. The summary counts those
-            // periods (`saturated_periods`).
+            // periods (`saturated_periods`). With force feedback, ε⊥ moved: V is another function now
+            // (V̇ ≤ 0 holds for a frozen ε⊥).
             previous = None;
         }
 
@@ -376,8 +389,9 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
         let reference = scenario.point_to_world(&status.reference);
         match status.mode {
             LoggedMode::Surface => {
+                // p_d2 as the controller steered to it: the file's, moved along N by the force loop.
                 end_of_surface = (
-                    (position - p_d2_world).norm(),
+                    (position - reference).norm(),
                     angle_between(&rotation, &r_d2_world),
                     normal_force,
                 );

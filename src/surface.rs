@@ -190,6 +190,15 @@ impl Ellipsoid {
         self.stiffness
     }
 
+    /// The same surface with stiffness `stiffness` (N/m, positive and finite): the plant's, when it differs
+    /// from the K_e the controller believes (`[disturbances.contact] stiffness_scale`).
+    pub fn with_stiffness(&self, stiffness: f64) -> Result<Self, SurfaceError> {
+        if !(stiffness.is_finite() && stiffness > 0.0) {
+            return Err(SurfaceError::Stiffness(stiffness));
+        }
+        Ok(Self { stiffness, ..*self })
+    }
+
     /// Local coordinates x = Rᵀ(p − c).
     pub fn to_local(&self, p: &Vector3<f64>) -> Vector3<f64> {
         self.rotation.tr_mul(&(p - self.centre))

@@ -373,6 +373,7 @@ fn controller_in_mode_b() -> (Controller, Measurement, Plant<GeneratedPuma560, 6
         substeps: scenario.control.substeps,
         surface: Some(scenario.surface),
         contact_damping: 0.0,
+        contact_friction: 0.0,
     };
     let mut plant =
         Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config).expect("plant");
@@ -473,6 +474,7 @@ fn an_actuator_limit_clips_the_torque_the_plant_integrates() {
         substeps: 2,
         surface: Some(scenario.surface),
         contact_damping: 0.0,
+        contact_friction: 0.0,
     };
     let q = scenario.q0.q;
     let qd = SVector::from([0.3, -0.2, 0.1, 0.5, -0.4, 0.2]);

@@ -69,6 +69,7 @@ fn controller_step_allocates_nothing_in_any_mode() {
                 substeps: scenario.control.substeps,
                 surface: Some(scenario.surface),
                 contact_damping: 0.0,
+                contact_friction: 0.0,
             };
             let mut plant = Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config)
                 .expect("plant");

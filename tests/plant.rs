@@ -559,6 +559,7 @@ fn invalid_input_is_refused_and_leaves_the_state_alone() {
     assert!(matches!(
         bad(PlantConfig {
             contact_damping: -1.0,
+            contact_friction: 0.0,
             ..PlantConfig::default()
         }),
         PlantError::Damping(_)
@@ -596,6 +597,7 @@ fn contact_damping_dissipates_and_never_pulls() {
     let config = PlantConfig {
         surface: Some(surface),
         contact_damping: 2000.0,
+        contact_friction: 0.0,
         ..PlantConfig::default()
     };
     let mut plant = Plant::new(generated(), q0, V6::zeros(), config).unwrap();

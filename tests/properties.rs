@@ -449,6 +449,7 @@ static SNAPSHOTS: LazyLock<Vec<Snapshot>> = LazyLock::new(|| {
         substeps: scenario.control.substeps,
         surface: Some(scenario.surface),
         contact_damping: 0.0,
+        contact_friction: 0.0,
     };
     let mut plant =
         Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config).expect("plant");

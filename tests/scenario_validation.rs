@@ -284,6 +284,16 @@ const CASES: &[Case] = &[
         &["robots/no_such_robot.toml", "No such file"],
     ),
     case(
+        "contact_zero_stiffness_scale",
+        "disturbances.contact.stiffness_scale",
+        &["got 0"],
+    ),
+    case(
+        "negative_feedback_gain",
+        "force.feedback_gain",
+        &["got -1"],
+    ),
+    case(
         "robot_file_does_not_parse",
         "robot.file",
         &[

@@ -39,7 +39,8 @@ pub fn penetration(surface: &Ellipsoid, p: &Vector3<f64>) -> Option<Penetration>
     })
 }
 
-/// The contact state at one instant: penetration, normal and the normal force the surface exerts.
+/// The contact state at one instant: penetration, normal, the normal force the surface exerts and its
+/// friction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactState {
     /// π ≥ 0, m (0 out of contact).
@@ -48,6 +49,8 @@ pub struct ContactState {
     pub normal: Vector3<f64>,
     /// f_n ≥ 0, N: the surface pushes the end effector with f_n·N.
     pub normal_force: f64,
+    /// The friction force the surface exerts on the end effector, tangent to it, N (zero without friction).
+    pub friction: Vector3<f64>,
 }
 
 impl ContactState {
@@ -56,6 +59,7 @@ impl ContactState {
         penetration: 0.0,
         normal: Vector3::new(0.0, 0.0, 0.0),
         normal_force: 0.0,
+        friction: Vector3::new(0.0, 0.0, 0.0),
     };
 
     /// Whether the end effector is inside the surface.
@@ -63,34 +67,45 @@ impl ContactState {
         self.penetration > 0.0
     }
 
-    /// The force the end effector exerts on the surface, −f_n·N (N, base frame): the force part of eq. (1)'s
-    /// wrench F.
+    /// The force the end effector exerts on the surface, −(f_n·N + f_t) (N, base frame): the force part of
+    /// eq. (1)'s wrench F.
     pub fn force(&self) -> Vector3<f64> {
-        -self.normal_force * self.normal
+        -(self.normal_force * self.normal + self.friction)
     }
 
-    /// The wrench F = [−f_n·N; 0] of eq. (1), what a force sensor at the end effector reads: the force the
-    /// end effector exerts on the environment, and no moment (the spring acts at a point).
+    /// The wrench F = [−(f_n·N + f_t); 0] of eq. (1), what a force sensor at the end effector reads: the
+    /// force the end effector exerts on the environment, and no moment (the contact acts at a point).
     pub fn wrench(&self) -> SVector<f64, 6> {
         let f = self.force();
         SVector::<f64, 6>::new(f.x, f.y, f.z, 0.0, 0.0, 0.0)
     }
 }
 
+/// The speed along the surface below which Coulomb friction is smoothed, m/s: f_t = −μ f_n v_t /
+/// √(‖v_t‖² + v_s²) is μ f_n within 0.5 % above 10 v_s and vanishes at rest, so the plant's right-hand side
+/// stays continuous for RK4. 1 mm/s is a tenth of the paper's slowest tracking speeds.
+pub const FRICTION_SMOOTHING_SPEED: f64 = 1e-3;
+
 /// The surface as the paper's spring (§IV-A), K_e from [`Ellipsoid::stiffness`], with an optional viscous
-/// term for a lossy contact.
+/// term for a lossy contact and optional Coulomb friction along the surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactModel {
     surface: Ellipsoid,
     damping: f64,
+    friction: f64,
 }
 
 impl ContactModel {
-    /// The spring of `surface`, plus `damping` (N·s/m, ≥ 0; 0 is the paper's pure spring). The damping force
-    /// is −damping·(N·ṗ) along N, and the total normal force is clamped at 0 (the surface pushes, never
-    /// pulls). Callers validate `damping` ([`super::PlantConfig`] does).
-    pub(crate) fn new(surface: Ellipsoid, damping: f64) -> Self {
-        ContactModel { surface, damping }
+    /// The spring of `surface`, plus `damping` (N·s/m, ≥ 0; 0 is the paper's pure spring) and the friction
+    /// coefficient `friction` (≥ 0). The damping force is −damping·(N·ṗ) along N, and the total normal force
+    /// is clamped at 0 (the surface pushes, never pulls); friction opposes the velocity along the surface,
+    /// smoothed below [`FRICTION_SMOOTHING_SPEED`]. Callers validate both ([`super::PlantConfig`] does).
+    pub(crate) fn new(surface: Ellipsoid, damping: f64, friction: f64) -> Self {
+        ContactModel {
+            surface,
+            damping,
+            friction,
+        }
     }
 
     /// The surface.
@@ -103,8 +118,19 @@ impl ContactModel {
         self.damping
     }
 
+    /// The Coulomb friction coefficient μ.
+    pub fn friction(&self) -> f64 {
+        self.friction
+    }
+
+    /// Whether the contact force depends on the end effector's velocity (damping or friction).
+    pub fn needs_velocity(&self) -> bool {
+        self.damping > 0.0 || self.friction > 0.0
+    }
+
     /// The contact at end-effector position `p` (m) and velocity `v` (m/s), base frame: f_n = K_e·π for the
-    /// pure spring; with damping, f_n = max(0, K_e·π − c·N·v), since the penetration rate is π̇ = −N·v.
+    /// pure spring; with damping, f_n = max(0, K_e·π − c·N·v), since the penetration rate is π̇ = −N·v; with
+    /// friction, f_t = −μ f_n v_t/√(‖v_t‖² + v_s²), v_t = v − (N·v)N.
     pub fn evaluate(&self, p: &Vector3<f64>, v: &Vector3<f64>) -> ContactState {
         match penetration(&self.surface, p) {
             None => ContactState::NONE,
@@ -115,12 +141,65 @@ impl ContactModel {
                 } else {
                     spring
                 };
+                let friction = if self.friction > 0.0 {
+                    let tangential = v - normal * normal.dot(v);
+                    let speed = (tangential.norm_squared()
+                        + FRICTION_SMOOTHING_SPEED * FRICTION_SMOOTHING_SPEED)
+                        .sqrt();
+                    tangential * (-self.friction * normal_force / speed)
+                } else {
+                    Vector3::zeros()
+                };
                 ContactState {
                     penetration: depth,
                     normal,
                     normal_force,
+                    friction,
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn friction_opposes_sliding_within_the_coulomb_bound_and_vanishes_at_rest() {
+        let surface = Ellipsoid::new(
+            Vector3::zeros(),
+            Vector3::new(0.5, 0.3, 0.2),
+            Vector3::zeros(),
+            1e4,
+        )
+        .unwrap();
+        let model = ContactModel::new(surface, 0.0, 0.3);
+        // 1 mm inside the top of the ellipsoid, where N = +z.
+        let p = Vector3::new(0.0, 0.0, 0.199);
+        for v in [
+            Vector3::new(0.05, 0.0, -0.01),
+            Vector3::new(0.0, -1e-4, 0.0),
+            Vector3::new(0.02, 0.03, 0.0),
+        ] {
+            let c = model.evaluate(&p, &v);
+            assert!((c.normal_force - 10.0).abs() < 1e-9, "{}", c.normal_force);
+            assert!(c.friction.dot(&c.normal).abs() < 1e-12);
+            assert!(c.friction.dot(&v) < 0.0);
+            assert!(c.friction.norm() <= 0.3 * c.normal_force);
+            // Far above the smoothing speed, Coulomb's μ f_n.
+            let sliding = (v - c.normal * c.normal.dot(&v)).norm();
+            if sliding > 10.0 * FRICTION_SMOOTHING_SPEED {
+                assert!(c.friction.norm() > 0.995 * 0.3 * c.normal_force);
+            }
+            // The sensor reads the reaction: −(f_n N + f_t).
+            assert_eq!(c.force(), -(c.normal * c.normal_force + c.friction));
+        }
+        assert_eq!(model.evaluate(&p, &Vector3::zeros()).friction, Vector3::zeros());
+        let frictionless = ContactModel::new(surface, 0.0, 0.0);
+        assert_eq!(
+            frictionless.evaluate(&p, &Vector3::new(0.05, 0.0, 0.0)).friction,
+            Vector3::zeros()
+        );
     }
 }

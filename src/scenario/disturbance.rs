@@ -21,6 +21,11 @@
 //! [disturbances.model_error] # the plant's link i has (1 + f_i)·mass and (1 + f_i)·inertia, same centre
 //! mass_fraction = [0.1, -0.1, 0.1, -0.1, 0.1, -0.1]   # of mass; the controller keeps the robot file's
 //!
+//! [disturbances.contact]     # the plant's contact; the controller keeps the spring of [surface]
+//! stiffness_scale = 2.0      # the plant's K_e over the scenario's (default 1)
+//! damping = 50.0             # N·s/m along the normal (default 0)
+//! friction = 0.3             # Coulomb coefficient along the surface, smoothed below 1 mm/s (default 0)
+//!
 //! [[disturbances.faults]]
 //! kind = "non-finite"        # non-finite | out-of-range | wrench-dropout | torque-limit
 //! start_s = 3.0
@@ -79,6 +84,7 @@ pub(crate) struct SensorsFile {
 pub(crate) struct DisturbancesFile {
     noise: Option<NoiseFile>,
     model_error: Option<ModelErrorFile>,
+    contact: Option<ContactFile>,
     #[serde(default)]
     faults: Vec<FaultFile>,
 }
@@ -91,6 +97,14 @@ struct NoiseFile {
     qd_rad_s: f64,
     force_n: f64,
     moment_nm: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ContactFile {
+    stiffness_scale: Option<f64>,
+    damping: Option<f64>,
+    friction: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -198,6 +212,19 @@ pub struct Noise {
     pub moment: f64,
 }
 
+/// A contact that differs from the controller's spring (`[disturbances.contact]`): the controller keeps
+/// believing the scenario's K_e and knows nothing of damping or friction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactError {
+    /// The plant's stiffness over the scenario's K_e (> 0; default 1).
+    pub stiffness_scale: f64,
+    /// Viscous damping along the normal, N·s/m (≥ 0; default 0).
+    pub damping: f64,
+    /// Coulomb friction coefficient along the surface (≥ 0; default 0), smoothed at low speed
+    /// ([`crate::plant::FRICTION_SMOOTHING_SPEED`]).
+    pub friction: f64,
+}
+
 /// A plant whose links are heavier or lighter than the controller's model (`[disturbances.model_error]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelError {
@@ -283,14 +310,19 @@ pub struct Disturbances {
     pub noise: Option<Noise>,
     /// The plant's model error.
     pub model_error: Option<ModelError>,
+    /// The plant's contact, where it differs from the controller's spring.
+    pub contact: Option<ContactError>,
     /// Faults, in the file's order.
     pub faults: Vec<Fault>,
 }
 
 impl Disturbances {
-    /// Whether the run is the nominal one: no noise, no model error, no fault.
+    /// Whether the run is the nominal one: no noise, no model error, no contact error, no fault.
     pub fn is_none(&self) -> bool {
-        self.noise.is_none() && self.model_error.is_none() && self.faults.is_empty()
+        self.noise.is_none()
+            && self.model_error.is_none()
+            && self.contact.is_none()
+            && self.faults.is_empty()
     }
 }
 
@@ -363,9 +395,21 @@ pub(crate) fn disturbances(
         .enumerate()
         .map(|(k, f)| fault(&format!("disturbances.faults[{k}]"), f, limits, sensors))
         .collect::<Result<_, _>>()?;
+    let contact = match &file.contact {
+        None => None,
+        Some(c) => Some(ContactError {
+            stiffness_scale: positive(
+                "disturbances.contact.stiffness_scale",
+                c.stiffness_scale.unwrap_or(1.0),
+            )?,
+            damping: non_negative("disturbances.contact.damping", c.damping.unwrap_or(0.0))?,
+            friction: non_negative("disturbances.contact.friction", c.friction.unwrap_or(0.0))?,
+        }),
+    };
     Ok(Disturbances {
         noise,
         model_error,
+        contact,
         faults,
     })
 }

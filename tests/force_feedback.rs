@@ -1,0 +1,134 @@
+//! The force loop (`force.feedback_gain`, docs/navigation.md "Force feedback") on stiff and uncertain
+//! surfaces: the paper's scenario with K_e = 10³, 10⁴ and 10⁵ N/m (p_d2 moved onto the new g′), each on the
+//! nominal plant, on a plant 0.5× and 2× as stiff as the controller believes (`[disturbances.contact]
+//! stiffness_scale`) and with Coulomb friction 0.3; and the paper's pure penetration control (gain 0),
+//! which the loop must leave as it was.
+
+use nalgebra::Vector3;
+use surfnav::log::Summary;
+use surfnav::scenario::{PAPER_TOML, Scenario};
+use surfnav::simulation;
+
+/// The loop's gain of the runs here, 1/s: at 50 the loop oscillated on the 2× stiffer plant at 10³ N/m
+/// (its gain is k_F times the stiffness ratio), at 5 mode B at 10³ N/m on the 0.5× plant had not converged
+/// after 40 s.
+const GAIN: f64 = 20.0;
+
+/// The paper's file with surface stiffness `k_e`, p_d2 moved along the normal onto g′ = g − (F^d/K_e)N, the
+/// force loop's `gain`, and `contact` as the body of `[disturbances.contact]` (empty: none).
+fn variant(k_e: f64, gain: f64, contact: &str) -> Scenario {
+    // p_d2 of the file is on g′ at ε⊥ = 5 N / 10³ N/m; N is the ellipsoid's normal there (world frame,
+    // axes 0.5, 0.3, 0.2 about the origin).
+    let p = Vector3::new(0.2475, -0.1475, -0.1375);
+    let n = p.component_div(&Vector3::new(0.25, 0.09, 0.04)).normalize();
+    let moved = p + n * (5.0 / 1e3 - 5.0 / k_e);
+    let mut text = PAPER_TOML
+        .replace(
+            "stiffness = 1000.0              # paper: K_e = 10³ N/m",
+            &format!("stiffness = {k_e:.1}"),
+        )
+        .replace(
+            "surface = { position = [0.2475, -0.1475, -0.1375]",
+            &format!(
+                "surface = {{ position = [{:.12}, {:.12}, {:.12}]",
+                moved.x, moved.y, moved.z
+            ),
+        )
+        .replace(
+            "desired = 5.0                   # paper",
+            &format!("feedback_gain = {gain:.1}\ndesired = 5.0                   # paper"),
+        );
+    if !contact.is_empty() {
+        text.push_str(&format!("\n[disturbances.contact]\n{contact}\n"));
+    }
+    Scenario::from_toml_str(&text, None).unwrap_or_else(|e| panic!("K_e {k_e}, {contact}: {e}"))
+}
+
+fn summary(scenario: &Scenario) -> Summary {
+    simulation::run(scenario)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .summary
+}
+
+#[test]
+fn the_force_holds_on_stiff_and_mismatched_surfaces() {
+    let contacts = [
+        "",
+        "stiffness_scale = 0.5",
+        "stiffness_scale = 2.0",
+        "friction = 0.3",
+    ];
+    let mut table = Vec::new();
+    for k_e in [1e3, 1e4, 1e5] {
+        for contact in contacts {
+            let s = summary(&variant(k_e, GAIN, contact));
+            let case = format!(
+                "K_e {k_e:.0e} N/m, {}",
+                if contact.is_empty() {
+                    "nominal"
+                } else {
+                    contact
+                }
+            );
+            table.push(format!(
+                "{case}: B {:.3} N, tracking force RMS {:.3} N, max error {:.2} mm",
+                s.surface.final_normal_force_n,
+                s.tracking.normal_force_rms_error_n,
+                1e3 * s.tracking.max_error_outside_bad_regions_m
+            ));
+            assert!(
+                s.surface.t_converged_s.is_some(),
+                "{case}: mode B did not converge"
+            );
+            assert!(
+                (s.surface.final_normal_force_n - 5.0).abs() <= 0.1,
+                "{case}: B's force {}",
+                s.surface.final_normal_force_n
+            );
+            assert!(s.tracking.max_error_outside_bad_regions_m <= 0.01, "{case}");
+            assert_eq!(s.collisions, 0, "{case}");
+            // The 0.1 N while tracking holds up to 10⁴ N/m. At 10⁵ the detour round bad region
+            // Og3 leaves normal errors of tens of µm the loop cannot follow (0.6–0.7 N RMS measured, nearly
+            // all of it within the detour): a bound on what holds, not the target.
+            let bound = if k_e < 1e5 { 0.1 } else { 1.0 };
+            assert!(
+                s.tracking.normal_force_rms_error_n <= bound,
+                "{case}: tracking force RMS {}",
+                s.tracking.normal_force_rms_error_n
+            );
+        }
+    }
+    println!("{}", table.join("\n"));
+}
+
+#[test]
+fn without_the_loop_a_stiffer_surface_takes_the_force_with_it() {
+    // The paper's control presses to ε⊥ = F^d/K_e: on a plant twice as stiff, twice the force.
+    let s = summary(&variant(1e4, 0.0, "stiffness_scale = 2.0"));
+    assert!(
+        (s.surface.final_normal_force_n - 10.0).abs() < 0.5,
+        "{}",
+        s.surface.final_normal_force_n
+    );
+    assert!(s.surface.t_converged_s.is_none());
+}
+
+#[test]
+fn gain_zero_is_the_papers_control_bit_for_bit() {
+    let paper = Scenario::from_toml_str(PAPER_TOML, None).expect("paper");
+    let off = variant(1e3, 0.0, "");
+    let (a, b) = (
+        simulation::run(&paper).unwrap(),
+        simulation::run(&off).unwrap(),
+    );
+    assert_eq!(a.records.len(), b.records.len());
+    assert!(
+        a.records
+            .iter()
+            .zip(&b.records)
+            .all(|(x, y)| x.q == y.q && x.tau == y.tau)
+    );
+    // A nominal plant under the loop: the same task, the force at least as close.
+    let on = summary(&variant(1e3, GAIN, ""));
+    assert!(on.tracking.normal_force_rms_error_n <= a.summary.tracking.normal_force_rms_error_n);
+}
