@@ -132,3 +132,56 @@ fn gain_zero_is_the_papers_control_bit_for_bit() {
     let on = summary(&variant(1e3, GAIN, ""));
     assert!(on.tracking.normal_force_rms_error_n <= a.summary.tracking.normal_force_rms_error_n);
 }
+
+/// RMS over the tracking phase of the commanded torque's change from one period to the next, N·m (all
+/// joints): what chatter of the force loop would raise.
+fn torque_change_rms(run: &simulation::Run) -> f64 {
+    let tracking: Vec<_> = run
+        .records
+        .iter()
+        .filter(|r| r.mode == surfnav::log::LoggedMode::Tracking)
+        .collect();
+    let sum: f64 = tracking
+        .windows(2)
+        .map(|w| {
+            (0..6)
+                .map(|i| (w[1].tau[i] - w[0].tau[i]).powi(2))
+                .sum::<f64>()
+        })
+        .sum();
+    (sum / (tracking.len() - 1) as f64).sqrt()
+}
+
+#[test]
+fn under_wrench_noise_the_loop_does_not_chatter() {
+    // The noise of tests/scenarios/noise/noise.toml (0.2 N on the wrench), with and without the loop.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/scenarios/noise/noise.toml"
+    );
+    let text = std::fs::read_to_string(path).expect("noise scenario");
+    let with = |gain: f64| {
+        let text = text.replace(
+            "desired = 5.0                   # paper",
+            &format!("feedback_gain = {gain:.1}\ndesired = 5.0                   # paper"),
+        );
+        assert_ne!(text, std::fs::read_to_string(path).unwrap());
+        let scenario = Scenario::from_toml_str(&text, None).unwrap_or_else(|e| panic!("{e}"));
+        simulation::run(&scenario).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (off, on) = (with(0.0), with(GAIN));
+    let (d_off, d_on) = (torque_change_rms(&off), torque_change_rms(&on));
+    let (f_off, f_on) = (
+        off.summary.tracking.normal_force_rms_error_n,
+        on.summary.tracking.normal_force_rms_error_n,
+    );
+    println!(
+        "noise: torque change RMS {d_off:.4} N·m off, {d_on:.4} N·m on; force RMS error {f_off:.3} N off, \
+         {f_on:.3} N on"
+    );
+    // The loop integrates the noise: 0.2 N moves ε⊥ by k_F·0.2 N/K_e·dt = 4 µm per period at k_F = 20 1/s,
+    // K_e = 10³ N/m. The torque's change per period must stay that of the noise on q and q̇ (measured:
+    // 54.7 N·m RMS without the loop, 54.6 with it), within 5 %.
+    assert!(d_on <= 1.05 * d_off, "{d_on} vs {d_off}");
+    assert!(f_on <= 0.1, "{f_on}");
+}
