@@ -91,9 +91,9 @@ bench: $(STAMP)
 ## sweep: the convergence sweeps of SWEEP.md, SWEEP_N starts each (seed SWEEP_SEED), with the release binary,
 ## each into out/sweep-<name>/; then benches/sweep_report.py writes SWEEP.md from their summary.json and copies
 ## each figure of the starts (success_by_start.png) to docs/figures/sweep-<name>.png. Try it small first:
-## `make sweep SWEEP_N=40`. A start in a cell where no random target is reachable costs up to 1000 inverse
-## kinematics draws (some 40 s of CPU) before it is recorded target-refused: the random-target sweep is by far
-## the slowest (30 % of its starts were target-refused at N = 40, some 10 min on 2 cores), so its N is
+## `make sweep SWEEP_N=40`. A start in a cell where no random target is reachable costs up to 50 inverse
+## kinematics solves before it is recorded target-refused: the random-target sweep is the slowest (about half
+## its starts are target-refused; 0.35 s of wall time per start on 2 cores, an hour for 10⁴), so its N is
 ## SWEEP_RANDOM_N, SWEEP_N unless given. Each sweep's table is kept in out/sweep-<name>.txt. A sweep in which some start collided exits
 ## 1 with everything written: a result for the page, not an error of make.
 SWEEP_N    ?= 10000
