@@ -197,8 +197,10 @@ pub struct Controller<F = Generated> {
     stiffness: f64,
     /// The surface, for the normal along which the force is measured and g′ moves.
     surface: Ellipsoid,
-    /// The force loop (`force.feedback_gain`) and the control period it integrates over, s.
+    /// The force loop, its gain per mode (`force.feedback_gain`, 1/s) and the control period it integrates
+    /// over, s.
     force_loop: ForceLoop,
+    force_gain: PerMode<f64>,
     period: f64,
     /// The outward normal at p_d2, along which the force loop moves it.
     normal_d2: Vector3<f64>,
@@ -260,11 +262,8 @@ impl<F: ControlFunctions> Controller<F> {
             stiffness: scenario.surface.stiffness(),
             surface: scenario.surface,
             // −δ/4 ≤ ε⊥ ≤ 3δ/4 keeps g within the belt with a margin (docs/navigation.md, "Force feedback").
-            force_loop: ForceLoop::new(
-                scenario.force_feedback_gain,
-                -0.25 * scenario.belt.delta(),
-                0.75 * scenario.belt.delta(),
-            ),
+            force_loop: ForceLoop::new(-0.25 * scenario.belt.delta(), 0.75 * scenario.belt.delta()),
+            force_gain: scenario.force_feedback_gain,
             period: 1.0 / scenario.control.rate_hz,
             normal_d2: scenario
                 .surface
@@ -466,11 +465,15 @@ impl<F: ControlFunctions> Controller<F> {
             .then(|| self.surface.normal_at(&position))
             .flatten()
             .map(|n| -n.dot(&wrench.fixed_rows::<3>(0)));
-        let (eps_perp, adapted) =
-            self.force_loop
-                .depth(reference.force, self.stiffness, normal_force, self.period);
+        let (eps_perp, adapted) = self.force_loop.depth(
+            reference.force,
+            self.stiffness,
+            normal_force,
+            self.force_gain.get(self.mode),
+            self.period,
+        );
         self.params[layout::EPS_PERP.start] = eps_perp;
-        if self.force_loop.on() {
+        if self.force_gain.surface > 0.0 || self.force_gain.tracking > 0.0 {
             let offset = self.force_loop.offset();
             let p_d2 = self.surface_target.position - self.normal_d2 * offset;
             self.params[layout::TARGET_SURFACE_POSITION].copy_from_slice(p_d2.as_slice());

@@ -213,7 +213,14 @@ struct ForceSection {
     desired: f64,
     #[serde(default)]
     profile: Vec<[f64; 2]>,
-    feedback_gain: Option<f64>,
+    feedback_gain: Option<ForceGainFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ForceGainFile {
+    surface: f64,
+    tracking: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -425,8 +432,9 @@ pub struct Scenario {
     pub bad_regions: Vec<BadRegion>,
     /// F^d over time.
     pub force: ForceProfile,
-    /// k_F of the force loop, 1/s (`force.feedback_gain`; 0, the default: off, the paper's ε⊥ = F^d/K_e).
-    pub force_feedback_gain: f64,
+    /// k_F of the force loop in modes B and tracking, 1/s (`force.feedback_gain = { surface, tracking }`;
+    /// absent: zeros, off, the paper's ε⊥ = F^d/K_e). Mode Φ never adapts ε⊥.
+    pub force_feedback_gain: PerMode<f64>,
     /// The start pose p(0).
     pub start: Pose,
     /// q(0), the chosen branch of p(0).
@@ -779,10 +787,14 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     } else {
         ForceProfile::piecewise(desired, &points)
     };
-    let force_feedback_gain = non_negative(
-        "force.feedback_gain",
-        file.force.feedback_gain.unwrap_or(0.0),
-    )?;
+    let force_feedback_gain = match &file.force.feedback_gain {
+        None => PerMode::all(0.0),
+        Some(g) => PerMode {
+            approach: 0.0,
+            surface: non_negative("force.feedback_gain.surface", g.surface)?,
+            tracking: non_negative("force.feedback_gain.tracking", g.tracking)?,
+        },
+    };
     let delta = positive("belt.delta", file.belt.delta)?;
     let eps_e = positive("belt.eps_e", file.belt.eps_e)?;
     // §IV-A: 0 ≤ ε⊥ < δ for every force the run asks for (ε⊥ = F/K_e), and 0 < 2δ < ρ_m.

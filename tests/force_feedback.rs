@@ -9,14 +9,16 @@ use surfnav::log::Summary;
 use surfnav::scenario::{PAPER_TOML, Scenario};
 use surfnav::simulation;
 
-/// The loop's gain of the runs here, 1/s: at 50 the loop oscillated on the 2× stiffer plant at 10³ N/m
-/// (its gain is k_F times the stiffness ratio), at 5 mode B at 10³ N/m on the 0.5× plant had not converged
-/// after 40 s.
-const GAIN: f64 = 20.0;
+/// The loop's gains of the runs here, 1/s, in mode B and while tracking. The loop's rate is k_F times the
+/// stiffness ratio: mode B at 50 oscillated on the 2× stiffer plant at 10³ N/m, and at 5 had not converged
+/// on the 0.5× plant after 40 s; tracking at 200 oscillated on the 2× plants, at 20 left 0.7 N RMS at 10⁵.
+const GAIN: (f64, f64) = (20.0, 100.0);
+/// The loop off: the paper's control.
+const OFF: (f64, f64) = (0.0, 0.0);
 
 /// The paper's file with surface stiffness `k_e`, p_d2 moved along the normal onto g′ = g − (F^d/K_e)N, the
-/// force loop's `gain`, and `contact` as the body of `[disturbances.contact]` (empty: none).
-fn variant(k_e: f64, gain: f64, contact: &str) -> Scenario {
+/// force loop's gains (mode B, tracking), and `contact` as the body of `[disturbances.contact]` (empty: none).
+fn variant(k_e: f64, gain: (f64, f64), contact: &str) -> Scenario {
     // p_d2 of the file is on g′ at ε⊥ = 5 N / 10³ N/m; N is the ellipsoid's normal there (world frame,
     // axes 0.5, 0.3, 0.2 about the origin).
     let p = Vector3::new(0.2475, -0.1475, -0.1375);
@@ -36,7 +38,10 @@ fn variant(k_e: f64, gain: f64, contact: &str) -> Scenario {
         )
         .replace(
             "desired = 5.0                   # paper",
-            &format!("feedback_gain = {gain:.1}\ndesired = 5.0                   # paper"),
+            &format!(
+                "feedback_gain = {{ surface = {:.1}, tracking = {:.1} }}\ndesired = 5.0                   # paper",
+                gain.0, gain.1
+            ),
         );
     if !contact.is_empty() {
         text.push_str(&format!("\n[disturbances.contact]\n{contact}\n"));
@@ -88,9 +93,9 @@ fn the_force_holds_on_stiff_and_mismatched_surfaces() {
             assert!(s.tracking.max_error_outside_bad_regions_m <= 0.01, "{case}");
             assert_eq!(s.collisions, 0, "{case}");
             // The issue's 0.1 N while tracking holds up to 10⁴ N/m. At 10⁵ the detour round bad region
-            // Og3 leaves normal errors of tens of µm the loop cannot follow (0.6–0.7 N RMS measured, nearly
-            // all of it within the detour): a bound on what holds, not the target.
-            let bound = if k_e < 1e5 { 0.1 } else { 1.0 };
+            // Og3 leaves normal errors of some µm the loop cannot follow (nearly all of the error is within
+            // the detour): a bound on what holds, not the target.
+            let bound = if k_e < 1e5 { 0.1 } else { 0.25 };
             assert!(
                 s.tracking.normal_force_rms_error_n <= bound,
                 "{case}: tracking force RMS {}",
@@ -104,7 +109,7 @@ fn the_force_holds_on_stiff_and_mismatched_surfaces() {
 #[test]
 fn without_the_loop_a_stiffer_surface_takes_the_force_with_it() {
     // The paper's control presses to ε⊥ = F^d/K_e: on a plant twice as stiff, twice the force.
-    let s = summary(&variant(1e4, 0.0, "stiffness_scale = 2.0"));
+    let s = summary(&variant(1e4, OFF, "stiffness_scale = 2.0"));
     assert!(
         (s.surface.final_normal_force_n - 10.0).abs() < 0.5,
         "{}",
@@ -116,7 +121,7 @@ fn without_the_loop_a_stiffer_surface_takes_the_force_with_it() {
 #[test]
 fn gain_zero_is_the_papers_control_bit_for_bit() {
     let paper = Scenario::from_toml_str(PAPER_TOML, None).expect("paper");
-    let off = variant(1e3, 0.0, "");
+    let off = variant(1e3, OFF, "");
     let (a, b) = (
         simulation::run(&paper).unwrap(),
         simulation::run(&off).unwrap(),
@@ -160,16 +165,19 @@ fn under_wrench_noise_the_loop_does_not_chatter() {
         "/tests/scenarios/noise/noise.toml"
     );
     let text = std::fs::read_to_string(path).expect("noise scenario");
-    let with = |gain: f64| {
+    let with = |gain: (f64, f64)| {
         let text = text.replace(
             "desired = 5.0                   # paper",
-            &format!("feedback_gain = {gain:.1}\ndesired = 5.0                   # paper"),
+            &format!(
+                "feedback_gain = {{ surface = {:.1}, tracking = {:.1} }}\ndesired = 5.0                   # paper",
+                gain.0, gain.1
+            ),
         );
         assert_ne!(text, std::fs::read_to_string(path).unwrap());
         let scenario = Scenario::from_toml_str(&text, None).unwrap_or_else(|e| panic!("{e}"));
         simulation::run(&scenario).unwrap_or_else(|e| panic!("{e}"))
     };
-    let (off, on) = (with(0.0), with(GAIN));
+    let (off, on) = (with(OFF), with(GAIN));
     let (d_off, d_on) = (torque_change_rms(&off), torque_change_rms(&on));
     let (f_off, f_on) = (
         off.summary.tracking.normal_force_rms_error_n,
@@ -179,9 +187,9 @@ fn under_wrench_noise_the_loop_does_not_chatter() {
         "noise: torque change RMS {d_off:.4} N·m off, {d_on:.4} N·m on; force RMS error {f_off:.3} N off, \
          {f_on:.3} N on"
     );
-    // The loop integrates the noise: 0.2 N moves ε⊥ by k_F·0.2 N/K_e·dt = 4 µm per period at k_F = 20 1/s,
-    // K_e = 10³ N/m. The torque's change per period must stay that of the noise on q and q̇ (measured:
-    // 54.7 N·m RMS without the loop, 54.6 with it), within 5 %.
+    // The loop integrates the noise: 0.2 N moves ε⊥ by k_F·0.2 N/K_e·dt = 20 µm per period while tracking
+    // (k_F = 100 1/s, K_e = 10³ N/m). The torque's change per period must stay that of the noise on q and q̇,
+    // within 5 %.
     assert!(d_on <= 1.05 * d_off, "{d_on} vs {d_off}");
     assert!(f_on <= 0.1, "{f_on}");
 }

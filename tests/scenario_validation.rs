@@ -290,7 +290,7 @@ const CASES: &[Case] = &[
     ),
     case(
         "negative_feedback_gain",
-        "force.feedback_gain",
+        "force.feedback_gain.surface",
         &["got -1"],
     ),
     case(

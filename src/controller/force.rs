@@ -9,11 +9,9 @@
 //! g′, the belt, p_d2 and the tracking reference move with ε⊥ along the normal; the navigation functions,
 //! the modes and their switching are the paper's for every frozen ε⊥.
 
-/// The force loop's gain and bound, and its state Δε.
+/// The force loop's bounds and its state Δε (its gain k_F is the caller's, per mode).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct ForceLoop {
-    /// k_F, 1/s (0: off, the paper's ε⊥ = F^d/K_e).
-    gain: f64,
     /// ε⊥'s bounds [ε_min, ε_max], m.
     min_depth: f64,
     max_depth: f64,
@@ -22,37 +20,32 @@ pub(crate) struct ForceLoop {
 }
 
 impl ForceLoop {
-    /// A loop with gain `gain` (1/s, ≥ 0) and `min_depth` ≤ ε⊥ ≤ `max_depth` (m), at Δε = 0.
-    pub(crate) fn new(gain: f64, min_depth: f64, max_depth: f64) -> Self {
+    /// A loop with `min_depth` ≤ ε⊥ ≤ `max_depth` (m), at Δε = 0.
+    pub(crate) fn new(min_depth: f64, max_depth: f64) -> Self {
         ForceLoop {
-            gain,
             min_depth,
             max_depth,
             offset: 0.0,
         }
     }
 
-    /// Whether the loop adapts ε⊥ at all.
-    pub(crate) fn on(&self) -> bool {
-        self.gain > 0.0
-    }
-
     /// ε⊥ of this period for F^d = `desired` (N) on a surface believed of stiffness `stiffness` (N/m), after
-    /// one step of `dt` s of the integral when `normal_force` (the measured f_n, N) is given; and whether Δε
-    /// moved.
+    /// one step of `dt` s of the integral with gain `gain` (k_F, 1/s) when `normal_force` (the measured f_n,
+    /// N) is given; and whether Δε moved.
     pub(crate) fn depth(
         &mut self,
         desired: f64,
         stiffness: f64,
         normal_force: Option<f64>,
+        gain: f64,
         dt: f64,
     ) -> (f64, bool) {
         let nominal = desired / stiffness;
         let before = self.offset;
         if let Some(f_n) = normal_force.filter(|f| f.is_finite())
-            && self.on()
+            && gain > 0.0
         {
-            self.offset += dt * self.gain * (desired - f_n) / stiffness;
+            self.offset += dt * gain * (desired - f_n) / stiffness;
         }
         // Anti-windup: the state itself stays where ε⊥ is within its bounds.
         self.offset = self
@@ -76,10 +69,11 @@ mod tests {
         // A surface twice as stiff as believed, the end effector exactly at ε⊥ (a perfect position loop):
         // f_n = 2 K_e ε⊥ converges to F^d, ε⊥ to F^d/(2 K_e).
         let (k_e, desired, dt) = (1e4, 5.0, 1e-3);
-        let mut force = ForceLoop::new(5.0, -0.001, 0.01);
+        let mut force = ForceLoop::new(-0.001, 0.01);
+        let gain = 5.0;
         let mut eps = desired / k_e;
         for _ in 0..5000 {
-            eps = force.depth(desired, k_e, Some(2.0 * k_e * eps), dt).0;
+            eps = force.depth(desired, k_e, Some(2.0 * k_e * eps), gain, dt).0;
         }
         assert!(
             (2.0 * k_e * eps - desired).abs() < 1e-6,
@@ -89,23 +83,23 @@ mod tests {
         assert!((force.offset() + desired / (2.0 * k_e)).abs() < 1e-9);
         // No contact force at all: ε⊥ deepens to its bound and stays there.
         for _ in 0..100_000 {
-            eps = force.depth(desired, k_e, Some(0.0), dt).0;
+            eps = force.depth(desired, k_e, Some(0.0), gain, dt).0;
         }
         assert_eq!(eps, 0.01);
         // Far too much force: ε⊥ stops at its lower bound, and leaves it at once when the force falls.
         for _ in 0..100_000 {
-            eps = force.depth(desired, k_e, Some(1e3), dt).0;
+            eps = force.depth(desired, k_e, Some(1e3), gain, dt).0;
         }
         assert!((eps + 0.001).abs() < 1e-15, "{eps}");
-        let (eps, moved) = force.depth(desired, k_e, Some(0.0), dt);
+        let (eps, moved) = force.depth(desired, k_e, Some(0.0), gain, dt);
         assert!(eps > -0.001 && moved);
         // Without a reading, or off, nothing moves.
         let before = force.offset();
-        assert!(!force.depth(desired, k_e, None, dt).1);
+        assert!(!force.depth(desired, k_e, None, gain, dt).1);
         assert_eq!(force.offset(), before);
-        let mut off = ForceLoop::new(0.0, -0.001, 0.01);
+        let mut off = ForceLoop::new(-0.001, 0.01);
         assert_eq!(
-            off.depth(desired, k_e, Some(0.0), dt),
+            off.depth(desired, k_e, Some(0.0), 0.0, dt),
             (desired / k_e, false)
         );
     }
