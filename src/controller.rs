@@ -475,7 +475,7 @@ impl<F: ControlFunctions> Controller<F> {
         self.params[layout::EPS_PERP.start] = eps_perp;
         if self.force_gain.surface > 0.0 || self.force_gain.tracking > 0.0 {
             let offset = self.force_loop.offset();
-            let p_d2 = self.surface_target.position - self.normal_d2 * offset;
+            let p_d2 = self.surface_target_position();
             self.params[layout::TARGET_SURFACE_POSITION].copy_from_slice(p_d2.as_slice());
             match self.mode {
                 Mode::Surface => reference.position = p_d2,
@@ -623,8 +623,8 @@ impl<F: ControlFunctions> Controller<F> {
                 };
                 let (p, r, force) = self.smooth(p, r, &force);
                 let target = &self.surface_target;
-                let p_d2 = target.position - self.normal_d2 * self.force_loop.offset();
-                let converged = (p - p_d2).norm() <= self.convergence.position
+                let converged = (p - self.surface_target_position()).norm()
+                    <= self.convergence.position
                     && angle_between(&r, &target.rotation) <= self.convergence.orientation
                     && (force.norm() - self.force).abs() <= self.convergence.force;
                 if !converged {
@@ -719,6 +719,11 @@ impl<F: ControlFunctions> Controller<F> {
             (Mode::Approach, ..) => fixed(self.approach_target.position, force),
             _ => fixed(self.surface_target.position, force),
         }
+    }
+
+    /// p_d2 as mode B steers to it: the scenario's, moved along N by the force loop's Δε.
+    fn surface_target_position(&self) -> Vector3<f64> {
+        self.surface_target.position - self.normal_d2 * self.force_loop.offset()
     }
 
     /// Whether `p` is inside a bad region, and its distance to the nearest one's ball (m).

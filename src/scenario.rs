@@ -1468,19 +1468,23 @@ impl Scenario {
         &self,
         q0: &nalgebra::SVector<f64, NQ>,
     ) -> Result<Solution, ScenarioError> {
-        let contacts = Contacts::new(
+        branch_in_cell(
+            &self.arm,
+            &self.contacts()?,
+            &self.params,
+            &self.surface_target_solutions,
+            q0,
+        )
+    }
+
+    /// The collision checks of this scenario's arm against its obstacles, surface and bad regions.
+    fn contacts(&self) -> Result<Contacts<'_>, ScenarioError> {
+        Contacts::new(
             &self.arm,
             &self.robot,
             &self.obstacles,
             &self.surface,
             &self.bad_regions,
-        )?;
-        branch_in_cell(
-            &self.arm,
-            &contacts,
-            &self.params,
-            &self.surface_target_solutions,
-            q0,
         )
     }
 
@@ -1687,7 +1691,15 @@ impl Scenario {
         }
         let mut scenario = self.clone();
         scenario.surface_target_solutions = solutions;
-        let branch = scenario.branch_in_cell(&self.q0.q)?;
+        // One set of collision checks for the branch and the path (the geometry is this scenario's).
+        let contacts = self.contacts()?;
+        let branch = branch_in_cell(
+            &self.arm,
+            &contacts,
+            &self.params,
+            &scenario.surface_target_solutions,
+            &self.q0.q,
+        )?;
         if let Some(tracking) = &mut scenario.tracking {
             if tracking.rotation == self.surface_target.rotation {
                 tracking.rotation = target.rotation;
@@ -1709,13 +1721,6 @@ impl Scenario {
             );
             scenario.scene.tracking_rotation = tracking.rotation;
             let samples = check_path(&self.arm, tracking, &branch, &self.base)?;
-            let contacts = Contacts::new(
-                &self.arm,
-                &self.robot,
-                &self.obstacles,
-                &self.surface,
-                &self.bad_regions,
-            )?;
             check_path_clear(&contacts, &self.params, &samples)?;
         }
         scenario.scene.target_surface_position = target.position;
