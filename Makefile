@@ -56,12 +56,15 @@ lint:
 run:
 	$(CARGO) run --release -- run
 
-## figures: rerun the paper's scenario and refresh the figures the README shows.
+## figures: rerun the paper's scenario and the force loop's stiffness cases (examples/force_stiffness.rs),
+## and refresh the figures the README shows.
 FIGURES := scene_3d scene_3d_surface position joints tracking_error normal_force
 figures:
 	$(CARGO) run --release -- run --out out/paper
+	$(CARGO) run --release --example force_stiffness -- out/force_stiffness
 	mkdir -p docs/figures
 	for f in $(FIGURES); do cp out/paper/$$f.png docs/figures/; done
+	cp out/force_stiffness/force_stiffness.png docs/figures/
 
 ## bench: generated vs hand-written vs CasADi's C (criterion: benches/dynamics.rs, benches/control_step.rs),
 ## the latency of one control step (examples/latency.rs), the release build time of the generated crate and
@@ -106,7 +109,8 @@ SWEEPS = "paper-cell $(SWEEP_N) --in-target-cell" \
          "paper-cell-random $(SWEEP_RANDOM_N) --in-target-cell --random-targets" \
          "paper-all-cells $(SWEEP_N)" \
          "other-target-cell $(SWEEP_N) scenarios/other_target.toml --in-target-cell" \
-         "moved-obstacles-cell $(SWEEP_N) scenarios/moved_obstacles.toml --in-target-cell"
+         "moved-obstacles-cell $(SWEEP_N) scenarios/moved_obstacles.toml --in-target-cell" \
+         "stiff-surface-cell $(SWEEP_N) scenarios/stiff_surface.toml --in-target-cell"
 sweep:
 	$(CARGO) build --release
 	@mkdir -p $(SWEEP_OUT) && set -e; dirs=; for spec in $(SWEEPS); do \

@@ -90,7 +90,7 @@ mod force;
 mod functions;
 mod shaping;
 
-use force::ForceLoop;
+use force::{ForceLoop, Reading};
 
 pub use functions::{
     BeltDistance, ControlFunctions, DynamicsSet, Generated, HandWritten, NavField, TrackingField,
@@ -460,15 +460,17 @@ impl<F: ControlFunctions> Controller<F> {
         // The reference and ε⊥ of this period (the force profile moves g′ during tracking, and the force
         // loop with it: "Force feedback" in docs/navigation.md).
         let mut reference = self.reference(m.t);
-        let in_contact = self.mode != Mode::Approach && self.status.dissipating;
-        let normal_force = (wrench_sampled && in_contact)
-            .then(|| self.surface.normal_at(&position))
-            .flatten()
-            .map(|n| -n.dot(&wrench.fixed_rows::<3>(0)));
+        let reading = match self.surface.normal_at(&position) {
+            _ if !wrench_sampled || self.mode == Mode::Approach => Reading::Hold,
+            Some(n) if self.status.dissipating => {
+                Reading::Contact(-n.dot(&wrench.fixed_rows::<3>(0)))
+            }
+            _ => Reading::Free,
+        };
         let (eps_perp, adapted) = self.force_loop.depth(
             reference.force,
             self.stiffness,
-            normal_force,
+            reading,
             self.force_gain.get(self.mode),
             self.period,
         );

@@ -222,6 +222,9 @@ pub struct TrackingSummary {
     pub rms_error_m: f64,
     /// The RMS of (normal force − F^d) while tracking, N.
     pub normal_force_rms_error_n: f64,
+    /// The RMS of (normal force − F^d) over the periods where the position error is judged too (the
+    /// reference outside every bad region, after the margin and the rejoin time), N.
+    pub normal_force_rms_error_outside_bad_regions_n: f64,
     /// The smallest distance from the end effector to a bad region while tracking, m (> 0: it stayed out).
     pub min_bad_region_clearance_m: f64,
 }

@@ -114,6 +114,33 @@ pub fn write_report(
     Ok(written)
 }
 
+/// One panel of [`write_force_comparison`]: its title, and each run's label and records.
+#[derive(Debug, Clone)]
+pub struct ForcePanel<'a> {
+    /// The panel's title.
+    pub title: &'a str,
+    /// Each run's label and records.
+    pub runs: Vec<(&'a str, &'a [LogRecord])>,
+}
+
+/// Writes `NAME.png` and `NAME.svg` into `dir` (created if missing): the normal force of several runs against
+/// time, one panel per group (its title, then each run's label and records), F^d dashed. Returns the
+/// files written; every file is written whole or not at all, as by [`write_report`].
+pub fn write_force_comparison(
+    dir: &Path,
+    name: &str,
+    groups: &[ForcePanel<'_>],
+) -> Result<Vec<PathBuf>, ReportError> {
+    fs::create_dir_all(dir).map_err(|error| ReportError::CreateDir {
+        dir: dir.to_path_buf(),
+        error,
+    })?;
+    style::register_fonts();
+    let mut written = Vec::new();
+    emit(dir, name, &figures::force_panels(groups), &mut written)?;
+    Ok(written)
+}
+
 /// Draws one figure as `NAME.png` and `NAME.svg` in `dir`, appending the paths to `written`.
 fn emit<F: style::Figure>(
     dir: &Path,

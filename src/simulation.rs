@@ -119,6 +119,9 @@ struct TrackingFigures {
     periods: u64,
     squared_error: f64,
     squared_force_error: f64,
+    /// Periods and the sum of squared force errors where the position error is judged too.
+    periods_judged: u64,
+    squared_force_error_judged: f64,
     max_error_judged: f64,
     min_region_clearance: f64,
     /// The last time the reference was within the exclusion margin of a bad region.
@@ -412,6 +415,8 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
                     .is_none_or(|last| t - last > rejoin)
                 {
                     figures.max_error_judged = figures.max_error_judged.max(error);
+                    figures.periods_judged += 1;
+                    figures.squared_force_error_judged += force_error * force_error;
                 }
                 let clearance = scenario
                     .bad_regions
@@ -496,6 +501,11 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
             },
             rms_error_m: per_period(figures.squared_error),
             normal_force_rms_error_n: per_period(figures.squared_force_error),
+            normal_force_rms_error_outside_bad_regions_n: if figures.periods_judged > 0 {
+                (figures.squared_force_error_judged / figures.periods_judged as f64).sqrt()
+            } else {
+                f64::NAN
+            },
             min_bad_region_clearance_m: if figures.periods > 0 {
                 figures.min_region_clearance
             } else {

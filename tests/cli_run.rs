@@ -35,6 +35,7 @@ fn the_paper_scenario_runs_and_writes_its_report() {
         "/tracking/max_error_outside_bad_regions_m",
         "/tracking/rms_error_m",
         "/tracking/normal_force_rms_error_n",
+        "/tracking/normal_force_rms_error_outside_bad_regions_n",
         "/min_clearance_m",
         "/collisions",
         "/lyapunov_increases",

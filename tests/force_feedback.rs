@@ -4,7 +4,10 @@
 //! stiffness_scale`) and with Coulomb friction 0.3; and the paper's pure penetration control (gain 0),
 //! which the loop must leave as it was.
 
-use nalgebra::Vector3;
+#[path = "support/stiffness.rs"]
+mod stiffness;
+
+use stiffness::{variant, with_gain};
 use surfnav::log::Summary;
 use surfnav::scenario::{PAPER_TOML, Scenario};
 use surfnav::simulation;
@@ -15,39 +18,6 @@ use surfnav::simulation;
 const GAIN: (f64, f64) = (20.0, 100.0);
 /// The loop off: the paper's control.
 const OFF: (f64, f64) = (0.0, 0.0);
-
-/// The paper's file with surface stiffness `k_e`, p_d2 moved along the normal onto g′ = g − (F^d/K_e)N, the
-/// force loop's gains (mode B, tracking), and `contact` as the body of `[disturbances.contact]` (empty: none).
-fn variant(k_e: f64, gain: (f64, f64), contact: &str) -> Scenario {
-    // p_d2 of the file is on g′ at ε⊥ = 5 N / 10³ N/m; N is the ellipsoid's normal there (world frame,
-    // axes 0.5, 0.3, 0.2 about the origin).
-    let p = Vector3::new(0.2475, -0.1475, -0.1375);
-    let n = p.component_div(&Vector3::new(0.25, 0.09, 0.04)).normalize();
-    let moved = p + n * (5.0 / 1e3 - 5.0 / k_e);
-    let mut text = PAPER_TOML
-        .replace(
-            "stiffness = 1000.0              # paper: K_e = 10³ N/m",
-            &format!("stiffness = {k_e:.1}"),
-        )
-        .replace(
-            "surface = { position = [0.2475, -0.1475, -0.1375]",
-            &format!(
-                "surface = {{ position = [{:.12}, {:.12}, {:.12}]",
-                moved.x, moved.y, moved.z
-            ),
-        )
-        .replace(
-            "desired = 5.0                   # paper",
-            &format!(
-                "feedback_gain = {{ surface = {:.1}, tracking = {:.1} }}\ndesired = 5.0                   # paper",
-                gain.0, gain.1
-            ),
-        );
-    if !contact.is_empty() {
-        text.push_str(&format!("\n[disturbances.contact]\n{contact}\n"));
-    }
-    Scenario::from_toml_str(&text, None).unwrap_or_else(|e| panic!("K_e {k_e}, {contact}: {e}"))
-}
 
 fn summary(scenario: &Scenario) -> Summary {
     simulation::run(scenario)
@@ -76,9 +46,10 @@ fn the_force_holds_on_stiff_and_mismatched_surfaces() {
                 }
             );
             table.push(format!(
-                "{case}: B {:.3} N, tracking force RMS {:.3} N, max error {:.2} mm",
+                "{case}: B {:.3} N, tracking force RMS {:.3} N ({:.3} N outside bad regions), max error {:.2} mm",
                 s.surface.final_normal_force_n,
                 s.tracking.normal_force_rms_error_n,
+                s.tracking.normal_force_rms_error_outside_bad_regions_n,
                 1e3 * s.tracking.max_error_outside_bad_regions_m
             ));
             assert!(
@@ -92,9 +63,15 @@ fn the_force_holds_on_stiff_and_mismatched_surfaces() {
             );
             assert!(s.tracking.max_error_outside_bad_regions_m <= 0.01, "{case}");
             assert_eq!(s.collisions, 0, "{case}");
-            // The 0.1 N while tracking holds up to 10⁴ N/m. At 10⁵ the detour round bad region
-            // Og3 leaves normal errors of some µm the loop cannot follow (nearly all of the error is within
-            // the detour): a bound on what holds, not the target.
+            // Outside bad regions (where the position error is judged) the force holds within 0.1 N RMS
+            // at every stiffness. Over the whole phase too up to 10⁴ N/m; at 10⁵ the detour round bad
+            // region Og3 adds normal errors of some µm (its ball's barrier pushes partly along N): a bound
+            // on what holds there, not the target (docs/navigation.md, "What it reaches").
+            let outside = s.tracking.normal_force_rms_error_outside_bad_regions_n;
+            assert!(
+                outside <= 0.1,
+                "{case}: tracking force RMS outside bad regions {outside}"
+            );
             let bound = if k_e < 1e5 { 0.1 } else { 0.25 };
             assert!(
                 s.tracking.normal_force_rms_error_n <= bound,
@@ -166,14 +143,7 @@ fn under_wrench_noise_the_loop_does_not_chatter() {
     );
     let text = std::fs::read_to_string(path).expect("noise scenario");
     let with = |gain: (f64, f64)| {
-        let text = text.replace(
-            "desired = 5.0                   # paper",
-            &format!(
-                "feedback_gain = {{ surface = {:.1}, tracking = {:.1} }}\ndesired = 5.0                   # paper",
-                gain.0, gain.1
-            ),
-        );
-        assert_ne!(text, std::fs::read_to_string(path).unwrap());
+        let text = with_gain(&text, gain);
         let scenario = Scenario::from_toml_str(&text, None).unwrap_or_else(|e| panic!("{e}"));
         simulation::run(&scenario).unwrap_or_else(|e| panic!("{e}"))
     };

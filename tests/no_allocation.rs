@@ -62,7 +62,7 @@ fn controller_step_allocates_nothing_in_any_mode() {
         if steps[0] >= 10_000 && steps[1] >= 10_000 {
             break;
         }
-        for name in ["paper", "other_target", "moved_obstacles"] {
+        for name in ["paper", "other_target", "moved_obstacles", "stiff_surface"] {
             let scenario = Scenario::load(format!("{dir}/{name}.toml")).expect("scenario");
             let dt = 1.0 / scenario.control.rate_hz;
             let config = PlantConfig {

@@ -13,7 +13,9 @@ use surfnav::log::{
     ApproachSummary, DrawnEllipsoid, FaultSet, FaultSummary, LogRecord, LoggedMode, Summary,
     SurfaceSummary, TrackingSummary, WorldGeometry,
 };
-use surfnav::report::{ReportError, summary_table, write_report};
+use surfnav::report::{
+    ForcePanel, ReportError, summary_table, write_force_comparison, write_report,
+};
 
 const FIGURES: [&str; 8] = [
     "scene_3d",
@@ -167,6 +169,7 @@ fn summary() -> Summary {
             max_error_outside_bad_regions_m: 3.2e-3,
             rms_error_m: 1.1e-3,
             normal_force_rms_error_n: 0.21,
+            normal_force_rms_error_outside_bad_regions_n: 0.07,
             min_bad_region_clearance_m: 0.0045,
         },
         min_clearance_m: 0.0123,
@@ -449,6 +452,10 @@ fn summary_json_parses_back_with_every_key() {
         ("/tracking/max_error_outside_bad_regions_m", 3.2e-3),
         ("/tracking/rms_error_m", 1.1e-3),
         ("/tracking/normal_force_rms_error_n", 0.21),
+        (
+            "/tracking/normal_force_rms_error_outside_bad_regions_n",
+            0.07,
+        ),
         ("/min_clearance_m", 0.0123),
         ("/collisions", 0.0),
         ("/lyapunov_increases", 2.0),
@@ -681,6 +688,7 @@ fn phases_that_never_came_read_as_dashes_not_nan() {
         max_error_outside_bad_regions_m: f64::NAN,
         rms_error_m: f64::NAN,
         normal_force_rms_error_n: f64::NAN,
+        normal_force_rms_error_outside_bad_regions_n: f64::NAN,
         min_bad_region_clearance_m: f64::NAN,
     };
     let table = summary_table(&summary);
@@ -701,4 +709,38 @@ fn phases_that_never_came_read_as_dashes_not_nan() {
         assert!(line.trim_end().ends_with('–'), "{line}");
     }
     assert!(table.contains("never"), "{table}");
+}
+
+#[test]
+fn the_force_comparison_is_two_whole_images() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (run(20.0), run(50.0));
+    let groups = [
+        ForcePanel {
+            title: "first",
+            runs: vec![("20 Hz", a.as_slice()), ("50 Hz", b.as_slice())],
+        },
+        ForcePanel {
+            title: "empty",
+            runs: vec![("none", &a[..0])],
+        },
+    ];
+    let files = write_force_comparison(dir.path(), "force", &groups).unwrap();
+    let names: Vec<_> = files
+        .iter()
+        .map(|f| f.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["force.png", "force.svg"]);
+    let png = fs::read(&files[0]).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let svg = fs::read_to_string(&files[1]).unwrap();
+    // Both panels' titles and every run's label are drawn.
+    for text in ["first", "empty", "20 Hz", "50 Hz", "none"] {
+        assert!(svg.contains(text), "{text} missing");
+    }
+    // Under a regular file: the directory error, naming it.
+    let file = dir.path().join("file");
+    fs::write(&file, "x").unwrap();
+    let error = write_force_comparison(&file.join("out"), "force", &groups).unwrap_err();
+    assert!(matches!(error, ReportError::CreateDir { .. }), "{error:?}");
 }

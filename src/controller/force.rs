@@ -6,8 +6,22 @@
 //! wrench is read, and ε⊥ kept within [ε_min, ε_max]: at a bound Δε stops (anti-windup by clamping the
 //! state). ε_min < 0 is allowed: g′ then lies outside g, where the position loop's own inward offset
 //! presses (on a surface of 10⁵ N/m, a 25 µm offset is 2.5 N).
+//! Out of contact (in modes B and tracking, a fresh wrench read) a lifted g′ (Δε < 0) sinks back towards
+//! F^d/K_e at the rate of f_n = 0, and no further: after an overshoot lifts the end effector off, the
+//! loop would otherwise stay frozen with g′ outside g, and the end effector at rest in the air.
 //! g′, the belt, p_d2 and the tracking reference move with ε⊥ along the normal; the navigation functions,
 //! the modes and their switching are the paper's for every frozen ε⊥.
+
+/// What the force sensor says this period, for the loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Reading {
+    /// In contact (I′), with a fresh wrench: the measured normal force f_n, N.
+    Contact(f64),
+    /// In mode B or tracking out of contact, with a fresh wrench: f_n = 0.
+    Free,
+    /// No fresh wrench, or in mode Φ: the loop holds.
+    Hold,
+}
 
 /// The force loop's bounds and its state Δε (its gain k_F is the caller's, per mode).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,22 +44,28 @@ impl ForceLoop {
     }
 
     /// ε⊥ of this period for F^d = `desired` (N) on a surface believed of stiffness `stiffness` (N/m), after
-    /// one step of `dt` s of the integral with gain `gain` (k_F, 1/s) when `normal_force` (the measured f_n,
-    /// N) is given; and whether Δε moved.
+    /// one step of `dt` s of the integral with gain `gain` (k_F, 1/s) on `reading`; and whether Δε moved.
     pub(crate) fn depth(
         &mut self,
         desired: f64,
         stiffness: f64,
-        normal_force: Option<f64>,
+        reading: Reading,
         gain: f64,
         dt: f64,
     ) -> (f64, bool) {
         let nominal = desired / stiffness;
         let before = self.offset;
-        if let Some(f_n) = normal_force.filter(|f| f.is_finite())
-            && gain > 0.0
-        {
-            self.offset += dt * gain * (desired - f_n) / stiffness;
+        if gain > 0.0 {
+            match reading {
+                Reading::Contact(f_n) if f_n.is_finite() => {
+                    self.offset += dt * gain * (desired - f_n) / stiffness;
+                }
+                // Only back towards the paper's g′: out of contact the loop must not wind up.
+                Reading::Free if self.offset < 0.0 => {
+                    self.offset = (self.offset + dt * gain * desired / stiffness).min(0.0);
+                }
+                _ => {}
+            }
         }
         // Anti-windup: the state itself stays where ε⊥ is within its bounds.
         self.offset = self
@@ -73,7 +93,9 @@ mod tests {
         let gain = 5.0;
         let mut eps = desired / k_e;
         for _ in 0..5000 {
-            eps = force.depth(desired, k_e, Some(2.0 * k_e * eps), gain, dt).0;
+            eps = force
+                .depth(desired, k_e, Reading::Contact(2.0 * k_e * eps), gain, dt)
+                .0;
         }
         assert!(
             (2.0 * k_e * eps - desired).abs() < 1e-6,
@@ -83,23 +105,37 @@ mod tests {
         assert!((force.offset() + desired / (2.0 * k_e)).abs() < 1e-9);
         // No contact force at all: ε⊥ deepens to its bound and stays there.
         for _ in 0..100_000 {
-            eps = force.depth(desired, k_e, Some(0.0), gain, dt).0;
+            eps = force.depth(desired, k_e, Reading::Contact(0.0), gain, dt).0;
         }
         assert_eq!(eps, 0.01);
         // Far too much force: ε⊥ stops at its lower bound, and leaves it at once when the force falls.
         for _ in 0..100_000 {
-            eps = force.depth(desired, k_e, Some(1e3), gain, dt).0;
+            eps = force.depth(desired, k_e, Reading::Contact(1e3), gain, dt).0;
         }
         assert!((eps + 0.001).abs() < 1e-15, "{eps}");
-        let (eps, moved) = force.depth(desired, k_e, Some(0.0), gain, dt);
+        let (eps, moved) = force.depth(desired, k_e, Reading::Contact(0.0), gain, dt);
         assert!(eps > -0.001 && moved);
         // Without a reading, or off, nothing moves.
         let before = force.offset();
-        assert!(!force.depth(desired, k_e, None, gain, dt).1);
+        assert!(!force.depth(desired, k_e, Reading::Hold, gain, dt).1);
         assert_eq!(force.offset(), before);
+        // Lifted off (Δε < 0) and out of contact: g′ sinks back to F^d/K_e and stops there.
+        let mut lifted = ForceLoop::new(-0.001, 0.01);
+        for _ in 0..100_000 {
+            lifted.depth(desired, k_e, Reading::Contact(1e3), gain, dt);
+        }
+        assert!(lifted.offset() < 0.0);
+        let mut steps = 0;
+        while lifted.depth(desired, k_e, Reading::Free, gain, dt).1 {
+            steps += 1;
+        }
+        assert_eq!(lifted.offset(), 0.0);
+        // (ε_min − F^d/K_e) / (k_F F^d/K_e dt) = 1.5 mm / 2.5 µm: 600 periods.
+        assert!((599..=601).contains(&steps), "{steps}");
+        assert!(!lifted.depth(desired, k_e, Reading::Free, gain, dt).1);
         let mut off = ForceLoop::new(-0.001, 0.01);
         assert_eq!(
-            off.depth(desired, k_e, Some(0.0), 0.0, dt),
+            off.depth(desired, k_e, Reading::Contact(0.0), 0.0, dt),
             (desired / k_e, false)
         );
     }

@@ -497,3 +497,58 @@ fn lyapunov(records: &[LogRecord], x_range: Range<f64>) -> TimeChart {
     }
     chart
 }
+
+/// Panels of time charts stacked top to bottom, one figure.
+pub(super) struct Panels(Vec<TimeChart>);
+
+impl Figure for Panels {
+    fn size(&self) -> (u32, u32) {
+        (SIZE.0, 420 * self.0.len().max(1) as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+        root.fill(&WHITE)?;
+        for (chart, area) in self.0.iter().zip(root.split_evenly((self.0.len(), 1))) {
+            chart.draw(&area)?;
+        }
+        Ok(())
+    }
+}
+
+/// The normal force of several runs against time, one panel per group of runs (title, then each run's
+/// label and records), with F^d of each group's first run dashed.
+pub(super) fn force_panels(groups: &[super::ForcePanel<'_>]) -> Panels {
+    let charts = groups
+        .iter()
+        .map(|super::ForcePanel { title, runs }| {
+            let times = runs
+                .iter()
+                .flat_map(|(_, records)| records.iter().map(|r| r.t));
+            let x_range = padded_range(times, 0.0);
+            let mut lines: Vec<Line> = runs
+                .iter()
+                .enumerate()
+                .map(|(k, (label, records))| Line {
+                    label: label.to_string(),
+                    color: PAPER[k % PAPER.len()],
+                    dashed: false,
+                    segments: decimate(records.iter().map(|r| (r.t, r.normal_force)), MAX_POINTS),
+                })
+                .collect();
+            if let Some((_, records)) = runs.first() {
+                lines.push(Line {
+                    label: "desired force F\u{1d48}".to_string(),
+                    color: RGBColor(60, 60, 60),
+                    dashed: true,
+                    segments: decimate(records.iter().map(|r| (r.t, r.desired_force)), MAX_POINTS),
+                });
+            }
+            let mut chart = TimeChart::new(title, "normal force (N)", x_range, lines);
+            if runs.iter().all(|(_, records)| records.is_empty()) {
+                chart.note = Some(NO_RECORDS.to_string());
+            }
+            chart
+        })
+        .collect();
+    Panels(charts)
+}

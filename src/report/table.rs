@@ -40,7 +40,7 @@ pub fn summary_table(summary: &Summary) -> String {
             time(f.first_s)
         )
     };
-    let rows: [(&str, &str, String); 17] = [
+    let rows: [(&str, &str, String); 18] = [
         (
             "approach",
             "switch Φ → B at",
@@ -65,6 +65,11 @@ pub fn summary_table(summary: &Summary) -> String {
             "",
             "normal force RMS error",
             number(t.normal_force_rms_error_n, 3, "N"),
+        ),
+        (
+            "",
+            "force RMS outside bad regions",
+            number(t.normal_force_rms_error_outside_bad_regions_n, 3, "N"),
         ),
         (
             "",
