@@ -44,13 +44,17 @@ codegen-check: $(STAMP)
 render-check:
 	$(CARGO) run --quiet --profile $(TEST_PROFILE) -p surfnav-codegen -- check --tapes codegen/tapes --out generated
 
-## test: the drift check, every test of the workspace, and a no_std build of the generated crate.
+## test: the drift check, every test of the workspace, no_std builds of the generated crate and of the control
+## core, and the embedding example (a configuration made in code, run in a 1 kHz loop against the plant).
 test: codegen-check
 	$(CARGO) test --workspace --profile $(TEST_PROFILE)
 	$(CARGO) build -p surfnav-generated --no-default-features --profile $(TEST_PROFILE)
+	$(CARGO) build -p surfnav --lib --no-default-features --profile $(TEST_PROFILE)
+	$(CARGO) run --quiet -p surfnav --example embed --profile $(TEST_PROFILE)
 
 lint:
 	$(CARGO) clippy --workspace --all-targets --profile $(TEST_PROFILE) -- -D warnings
+	$(CARGO) clippy -p surfnav --lib --no-default-features --profile $(TEST_PROFILE) -- -D warnings
 
 ## run: the paper's scenario end to end.
 run:

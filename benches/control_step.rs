@@ -1,4 +1,4 @@
-//! The whole control step, [`Controller::step`](surfnav::controller::Controller::step) (measurement in,
+//! The whole control step, [`Controller::step`](surfnav::control::Controller::step) (measurement in,
 //! torque out), in each mode of the paper's scenario, on the generated functions, the hand-written
 //! nalgebra version and, with the feature `casadi-c`, CasADi's own C code, side by side; and the paper's
 //! scenario end to end (`cargo bench --features casadi-c --bench control_step`).
@@ -19,7 +19,7 @@ use criterion::measurement::WallTime;
 use criterion::{
     BatchSize, BenchmarkGroup, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
-use surfnav::controller::{ControlFunctions, Generated, HandWritten};
+use surfnav::control::{ControlFunctions, Generated, HandWritten};
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
 
@@ -30,8 +30,8 @@ fn hand_written(scenario: &Scenario) -> HandWritten {
 }
 
 #[cfg(feature = "casadi-c")]
-fn casadi_c() -> surfnav::controller::casadi::CasadiC {
-    surfnav::controller::casadi::CasadiC::new()
+fn casadi_c() -> surfnav::control::casadi::CasadiC {
+    surfnav::control::casadi::CasadiC::new()
         .expect("CasADi's C code with the generated signatures")
 }
 

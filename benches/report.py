@@ -36,7 +36,7 @@ REPO = Path(__file__).resolve().parent.parent
 # The implementations a bench name ends with, in table order, and their column titles.
 IMPLEMENTATIONS = {"generated": "generated", "hand_written": "hand-written", "casadi_c": "CasADi-C"}
 
-# The generated functions one control step evaluates in each mode (src/controller.rs, steps 1–5): the
+# The generated functions one control step evaluates in each mode (src/control/mod.rs, steps 1–5): the
 # dynamics set, h, and the mode's navigation function. The Hessian of φ_tr is evaluated only while mode B
 # waits to start tracking (the saddle test P₁), not per step.
 STEP_FUNCTIONS = {
@@ -437,7 +437,7 @@ def cmd_write(args: argparse.Namespace) -> int:
         "## Generated code size and build cost",
         "",
         "Operations per generated function (`Total ops: N` of its doc comment) that one control step evaluates, "
-        "per mode (src/controller.rs, steps 1–5; the Hessian of φ_tr only while mode B waits to start tracking):",
+        "per mode (src/control/mod.rs, steps 1–5; the Hessian of φ_tr only while mode B waits to start tracking):",
         "",
     ]
     skipped = read_skipped_ops()

@@ -737,6 +737,11 @@ def build_robot(path: Path) -> Generated:
         (f"{prefix}_NQ", robot.nq, "number of joints"),
         (f"{prefix}_OBSTACLE_CAPACITY", robot.capacities.obstacles, "obstacle slots of the parameter vector"),
         (f"{prefix}_BAD_REGION_CAPACITY", robot.capacities.bad_regions, "bad-region slots of the parameter vector"),
+        (
+            f"{prefix}_FORCE_PROFILE_CAPACITY",
+            robot.capacities.force_profile_points,
+            "points of a tracking force profile the controller holds",
+        ),
         (f"{prefix}_NP", layout.length, "length of the navigation functions' parameter vector"),
         (f"{prefix}_N_SPHERES", len(robot.spheres), "spheres of the robot's volume (robot file [[spheres]])"),
     ]

@@ -1,4 +1,4 @@
-//! The latency of one control step: 10⁶ timed [`Controller::step`](surfnav::controller::Controller::step)s
+//! The latency of one control step: 10⁶ timed [`Controller::step`](surfnav::control::Controller::step)s
 //! per mode of the paper's scenario, on the generated functions and, with the feature `casadi-c`, on
 //! CasADi's own C code; p50, p99, p99.9 and the maximum of each, as a Markdown table on stdout and as JSON
 //! (`target/latency.json`, or `--out`).
@@ -29,7 +29,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Parser;
 use serde::Serialize;
-use surfnav::controller::{ControlFunctions, Generated};
+use surfnav::control::{ControlFunctions, Generated};
 
 use replay::{MODES, Recording, mode_name};
 
@@ -215,7 +215,7 @@ fn run(args: &Args, out: Output) -> Result<()> {
         &recording,
         "casadi_c",
         args.steps,
-        || surfnav::controller::casadi::CasadiC::new().context("CasADi's C code"),
+        || surfnav::control::casadi::CasadiC::new().context("CasADi's C code"),
         &mut latencies,
     )?;
     let report = Report {

@@ -16,7 +16,7 @@
 //!   range exceeds 2π (the PUMA's q₆), each solution's copies at q_i ± 2π within the limits, which are other
 //!   branches with the same pose.
 
-use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion};
 
 use crate::arm::SerialArm;
 
@@ -41,14 +41,7 @@ pub const TOLERANCE: f64 = 1e-11;
 /// Seeds per solve.
 pub const SEEDS: usize = 96;
 
-/// A pose to reach: position (m) and orientation (rotation matrix), in the robot's base frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
-    /// End-effector position, m.
-    pub position: Vector3<f64>,
-    /// End-effector orientation, local → base.
-    pub rotation: Matrix3<f64>,
-}
+pub use crate::control::Pose;
 
 /// One solution and how good a configuration it is.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -244,6 +237,7 @@ pub fn choose_start(
 mod tests {
     use super::*;
     use crate::robot::Robot;
+    use nalgebra::Vector3;
 
     fn arm() -> SerialArm<NQ> {
         let robot = Robot::from_toml_str(include_str!("../codegen/robots/puma560.toml")).unwrap();

@@ -36,14 +36,7 @@ use crate::surface::Ellipsoid;
 /// Clearance (m) under which the monitor computes exact ellipsoid distances.
 pub const DEFAULT_EXACT_BELOW: f64 = 0.05;
 
-/// A bad region on the surface (paper §III, §VI): a ball the end effector must stay out of.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BadRegion {
-    /// Centre, base frame, m.
-    pub centre: Vector3<f64>,
-    /// Radius, m.
-    pub radius: f64,
-}
+pub use crate::control::BadRegion;
 
 /// A part of the robot's volume.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -15,14 +15,13 @@
 //!   scalar.
 
 mod chain;
-mod laws;
 mod navigator;
 pub mod params;
 mod scalar;
 mod scene;
 
+pub use crate::control::{SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1};
 pub use chain::{Frame, Poses};
-pub use laws::{SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1};
 pub use navigator::{
     BeltDistance, Factors, NQ, NavOutput, Navigator, ProximityArgument, SingularityMeasures,
     TrackingOutput,

@@ -121,6 +121,8 @@ pub struct CodegenConfig {
     pub obstacle_capacity: usize,
     /// Slots for bad regions on the surface.
     pub bad_region_capacity: usize,
+    /// Points of a tracking force profile the controller holds (its arrays are fixed).
+    pub force_profile_capacity: usize,
 }
 
 impl Default for CodegenConfig {
@@ -128,6 +130,7 @@ impl Default for CodegenConfig {
         CodegenConfig {
             obstacle_capacity: 4,
             bad_region_capacity: 4,
+            force_profile_capacity: 16,
         }
     }
 }
@@ -189,7 +192,15 @@ pub struct JointLimits<const N: usize> {
     pub tau_max: [f64; N],
 }
 
+/// The robot file the generated code is built from (`codegen/robots/puma560.toml`), embedded.
+pub const PUMA560_TOML: &str = include_str!("../codegen/robots/puma560.toml");
+
 impl Robot {
+    /// The PUMA-560 the generated code is built from ([`PUMA560_TOML`]).
+    pub fn puma560() -> Result<Robot, RobotError> {
+        Robot::from_toml_str(PUMA560_TOML)
+    }
+
     /// Parses and validates a robot file's text; `file_fnv1a64` is the hash of `text`'s bytes.
     pub fn from_toml_str(text: &str) -> Result<Robot, RobotError> {
         let mut robot: Robot = validate::from_toml(text)?;

@@ -36,15 +36,14 @@
 mod component;
 mod disturbance;
 mod orientation;
-mod trajectory;
 
+pub use crate::control::{
+    DIFFERENCE_STEP, ForceProfile, ParameterCurve, ReferenceSample, Trajectory, surface_parameters,
+};
 pub use disturbance::{
     ContactError, Disturbances, Fault, FaultKind, ModelError, Noise, Sensors, Signal,
 };
 pub use orientation::{Orientation, OrientationFile, angle_between, rpy_of};
-pub use trajectory::{
-    DIFFERENCE_STEP, ForceProfile, ParameterCurve, ReferenceSample, Trajectory, surface_parameters,
-};
 
 use std::path::{Path, PathBuf};
 
@@ -71,9 +70,6 @@ use surfnav_generated::puma560_params as layout;
 
 /// The paper's scenario (§VI), `scenarios/paper.toml`, embedded so that the binary runs it with no file.
 pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
-
-/// The robot file the generated code is built from, the default robot of a scenario.
-const PUMA560_TOML: &str = include_str!("../codegen/robots/puma560.toml");
 
 /// Samples of the tracking path checked for reachability.
 const PATH_CHECKS: usize = 60;
@@ -377,10 +373,10 @@ pub struct Control {
     pub approach_max: f64,
     /// Longest mode B may last (to convergence and, with tracking, the start of it), s.
     pub surface_max: f64,
-    /// v of the speed-bounded field f = −K·k·g of modes Φ and B (src/controller/shaping.rs), rad/s; ∞
+    /// v of the speed-bounded field f = −K·k·g of modes Φ and B (src/control/shaping.rs), rad/s; ∞
     /// (no `control.speed_limit`) is the paper's f = −K·g. Tracking is never bounded.
     pub speed_limit: PerMode<f64>,
-    /// Whether modes Φ and B steer on the barrier P = −ln(1 − φ) instead of φ (src/controller/shaping.rs;
+    /// Whether modes Φ and B steer on the barrier P = −ln(1 − φ) instead of φ (src/control/shaping.rs;
     /// `control.barrier`, default false: the paper's φ).
     pub barrier: bool,
     /// λ of V = λP + ½‖q̇ − f‖² in modes Φ and B, and of the −λg term of law (8) that goes with it
@@ -388,20 +384,7 @@ pub struct Control {
     pub potential_weight: f64,
 }
 
-/// When mode B has converged, and the saddle-point test's ε₀ (Remark 1).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Convergence {
-    /// ‖p − p_d2‖ bound, m.
-    pub position: f64,
-    /// Rotation angle between R and R_d2 bound, rad.
-    pub orientation: f64,
-    /// |measured normal force − F^d| bound, N.
-    pub force: f64,
-    /// How long both must hold, s.
-    pub hold: f64,
-    /// ε₀ of Remark 1: ε₁ = ½·min(ε₀, ‖∇φ_tr(q₀, t₀)‖).
-    pub saddle_eps0: f64,
-}
+pub use crate::control::Convergence;
 
 /// A checked scenario, everything but [`Scenario::world`] in the robot's base frame.
 #[derive(Debug, Clone)]
@@ -687,7 +670,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
     check_name(&file.name)?;
     // The robot and its base.
     let robot = match &file.robot.file {
-        None => Robot::from_toml_str(PUMA560_TOML)?,
+        None => Robot::puma560()?,
         Some(path) => {
             let full = dir.map_or_else(|| path.clone(), |d| d.join(path));
             Robot::load(&full)?
@@ -786,6 +769,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
         ForceProfile::constant(desired)
     } else {
         ForceProfile::piecewise(desired, &points)
+            .map_err(|e| invalid("force.profile", e.to_string()))?
     };
     let force_feedback_gain = match &file.force.feedback_gain {
         None => PerMode::all(0.0),
@@ -1018,7 +1002,7 @@ fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioErr
                 end,
             };
             Some(Tracking {
-                trajectory: Trajectory::new(surface, curve, duration, force.clone()),
+                trajectory: Trajectory::new(surface, curve, duration, force),
                 rotation,
                 tolerance: positive("tracking.tolerance_m", tr.tolerance_m)?,
                 exclusion_margin: non_negative(
@@ -1717,7 +1701,7 @@ impl Scenario {
                 self.surface,
                 ParameterCurve { start, via, end },
                 tracking.trajectory.duration(),
-                tracking.trajectory.force().clone(),
+                *tracking.trajectory.force(),
             );
             scenario.scene.tracking_rotation = tracking.rotation;
             let samples = check_path(&self.arm, tracking, &branch, &self.base)?;

@@ -41,7 +41,7 @@ use rand_distr::{Distribution, StandardNormal};
 use rand_pcg::Pcg64;
 
 use crate::arm::SerialArm;
-use crate::controller::{ControlFunctions, Controller, Events, Generated, Measurement};
+use crate::control::{ControlFunctions, Controller, Events, Generated, Measurement};
 use crate::log::{
     ApproachSummary, FaultSet, FaultSummary, LogRecord, LoggedMode, Summary, SurfaceSummary,
     TrackingSummary,
@@ -59,7 +59,7 @@ use crate::scenario::{
 
 /// The relative rise of V over one control period that counts as an increase in modes Φ and B.
 ///
-/// In continuous time V̇ = −c‖q̇ − f‖² − K‖∇φ − F_T/K‖² + q̇·F_T/K ≤ 0 (`crate::controller`,
+/// In continuous time V̇ = −c‖q̇ − f‖² − K‖∇φ − F_T/K‖² + q̇·F_T/K ≤ 0 (`crate::control`,
 /// "Dissipation"). The discrete loop differs from it by the zero-order hold of τ over a period and by the
 /// plant's RK4 error, O(dt²) per period relative to the terms of V̇; near convergence, where V̇ → 0 with V,
 /// they could make V rise by rounding-level amounts, and torque saturation could make it rise for real.
@@ -280,11 +280,11 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
         &scenario.bad_regions,
     )?;
     plant.observe(&mut monitor);
-    let mut controller = Controller::with_functions(scenario, functions);
+    let mut controller = Controller::from_scenario_with(scenario, functions);
     let tracking = scenario.tracking.as_ref();
     let settle = tracking.map_or(0.0, |t| t.settle);
     let disturbances = &scenario.disturbances;
-    // The controller does not count time in the safe torque (`crate::controller`, "Faults"): the faults'
+    // The controller does not count time in the safe torque (`crate::control`, "Faults"): the faults'
     // durations bound it.
     let horizon = PROGRESS_CAP * (scenario.control.approach_max + scenario.control.surface_max)
         + tracking.map_or(0.0, |t| t.trajectory.duration() + t.settle)

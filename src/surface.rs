@@ -22,8 +22,12 @@ mod eberly;
 
 pub use belt::{BeltZone, H_TOLERANCE, Region};
 
+use core::ops::{Add, Div, Mul, Sub};
+
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use nalgebra::{ComplexField, RealField};
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use thiserror::Error;
 
 /// Number of unrolled Newton steps in [`Ellipsoid::signed_distance`] (and `N_NEWTON` in
 /// `codegen/model/surface.py`).
@@ -52,25 +56,42 @@ pub const NEWTON_FLOOR: f64 = 0.9;
 pub const CENTRE_REGULARISER: f64 = 1e-200;
 
 /// Why a surface or a belt was refused. Each message is one line and names the offending field.
-#[derive(Debug, Clone, PartialEq, Error)]
+/// (Its messages need `std`; without it, `Debug`.)
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "std", derive(thiserror::Error))]
 pub enum SurfaceError {
     /// The centre has a non-finite coordinate.
-    #[error("surface centre must be finite, got {0:?}")]
+    #[cfg_attr(feature = "std", error("surface centre must be finite, got {0:?}"))]
     Centre([f64; 3]),
     /// A semi-axis is not positive and finite.
-    #[error("surface semi_axes must be positive and finite, got {0:?}")]
+    #[cfg_attr(
+        feature = "std",
+        error("surface semi_axes must be positive and finite, got {0:?}")
+    )]
     SemiAxes([f64; 3]),
     /// An orientation angle is not finite.
-    #[error("surface rpy (roll, pitch, yaw) must be finite, got {0:?}")]
+    #[cfg_attr(
+        feature = "std",
+        error("surface rpy (roll, pitch, yaw) must be finite, got {0:?}")
+    )]
     Rpy([f64; 3]),
     /// The stiffness K_e is not positive and finite.
-    #[error("surface stiffness K_e must be positive and finite, got {0} N/m")]
+    #[cfg_attr(
+        feature = "std",
+        error("surface stiffness K_e must be positive and finite, got {0} N/m")
+    )]
     Stiffness(f64),
     /// δ is not positive and finite.
-    #[error("belt delta must be positive and finite, got {0} m")]
+    #[cfg_attr(
+        feature = "std",
+        error("belt delta must be positive and finite, got {0} m")
+    )]
     Delta(f64),
     /// ε⊥ is outside [0, δ).
-    #[error("belt eps_perp must satisfy 0 <= eps_perp < delta = {delta} m, got {eps_perp} m")]
+    #[cfg_attr(
+        feature = "std",
+        error("belt eps_perp must satisfy 0 <= eps_perp < delta = {delta} m, got {eps_perp} m")
+    )]
     EpsPerp {
         /// The offending ε⊥ (m).
         eps_perp: f64,
@@ -78,11 +99,17 @@ pub enum SurfaceError {
         delta: f64,
     },
     /// The desired force F^d is not non-negative and finite.
-    #[error("desired force must be non-negative and finite, got {0} N")]
+    #[cfg_attr(
+        feature = "std",
+        error("desired force must be non-negative and finite, got {0} N")
+    )]
     Force(f64),
     /// 2δ ≥ ρ_m: the offset surfaces would fold over (§II, §IV-A).
-    #[error(
-        "belt delta too large: 2*delta = {two_delta} m must be below rho_m = {rho_m} m (the surface's smallest principal radius of curvature, a_min^2/a_max)"
+    #[cfg_attr(
+        feature = "std",
+        error(
+            "belt delta too large: 2*delta = {two_delta} m must be below rho_m = {rho_m} m (the surface's smallest principal radius of curvature, a_min^2/a_max)"
+        )
     )]
     BeltTooWide {
         /// 2δ (m).
@@ -91,8 +118,11 @@ pub enum SurfaceError {
         rho_m: f64,
     },
     /// ε_E is outside (0, 1 − ε⊥/δ].
-    #[error(
-        "belt eps_e must satisfy 0 < eps_e <= 1 - eps_perp/delta = {max} (so that the outer sliver lies outside the surface), got {eps_e}"
+    #[cfg_attr(
+        feature = "std",
+        error(
+            "belt eps_e must satisfy 0 < eps_e <= 1 - eps_perp/delta = {max} (so that the outer sliver lies outside the surface), got {eps_e}"
+        )
     )]
     EpsE {
         /// The offending ε_E.
@@ -101,8 +131,11 @@ pub enum SurfaceError {
         max: f64,
     },
     /// The Newton h is not accurate enough in this belt.
-    #[error(
-        "belt delta, eps_perp too deep for the {N_NEWTON}-step Newton h: error {error:.3e} m exceeds {tolerance:.3e} m ({H_TOLERANCE}*delta) at depth (delta+eps_perp)/rho_m = {depth_ratio:.3}; make the belt shallower or raise N_NEWTON in src/surface.rs and codegen/model/surface.py"
+    #[cfg_attr(
+        feature = "std",
+        error(
+            "belt delta, eps_perp too deep for the {N_NEWTON}-step Newton h: error {error:.3e} m exceeds {tolerance:.3e} m ({H_TOLERANCE}*delta) at depth (delta+eps_perp)/rho_m = {depth_ratio:.3}; make the belt shallower or raise N_NEWTON in src/surface.rs and codegen/model/surface.py"
+        )
     )]
     HInaccurate {
         /// Largest sampled |h error| (m).
@@ -312,6 +345,51 @@ impl Ellipsoid {
     }
 }
 
+/// The scalar of [`newton_foot`]: `f64`, or (with `std`) any forward-mode dual number of `num_dual`.
+pub trait NewtonScalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+{
+    /// The real part.
+    fn real(&self) -> f64;
+    /// The constant `x` (derivative parts 0).
+    fn constant(x: f64) -> Self;
+    /// √self.
+    fn root(self) -> Self;
+}
+
+#[cfg(feature = "std")]
+impl<T: num_dual::DualNum<Primitive = f64> + Copy> NewtonScalar for T {
+    fn real(&self) -> f64 {
+        self.re()
+    }
+    fn constant(x: f64) -> Self {
+        T::from(x)
+    }
+    fn root(self) -> Self {
+        self.sqrt()
+    }
+}
+
+#[cfg(not(feature = "std"))]
+impl NewtonScalar for f64 {
+    fn real(&self) -> f64 {
+        *self
+    }
+    fn constant(x: f64) -> Self {
+        x
+    }
+    fn root(self) -> Self {
+        libm::sqrt(self)
+    }
+}
+
 /// The result of [`newton_foot`]: the final Newton iterate and the signed distance it gives.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonFoot<T> {
@@ -330,16 +408,13 @@ pub struct NewtonFoot<T> {
 /// The floor t ≥ −[`NEWTON_FLOOR`]·a_min² is a branch on the real part: the iterate where it does not bind, the
 /// constant floor (derivative 0) where it does. That is f64::max for `f64` (NaN and −∞ steps included: both
 /// give the floor) and CasADi's fmax, derivative included, almost everywhere.
-pub fn newton_foot<T>(a: &[f64; 3], x: [T; 3]) -> NewtonFoot<T>
-where
-    T: num_dual::DualNum<Primitive = f64> + Copy,
-{
+pub fn newton_foot<T: NewtonScalar>(a: &[f64; 3], x: [T; 3]) -> NewtonFoot<T> {
     // Operation for operation as in `codegen/model/surface.py`.
     let a2 = a.map(|a_i| a_i * a_i);
     let a_min2 = a2[0].min(a2[1]).min(a2[2]);
     let ax = [x[0] * a[0], x[1] * a[1], x[2] * a[2]];
     let floor = -NEWTON_FLOOR * a_min2;
-    let mut t = T::zero();
+    let mut t = T::constant(0.0);
     for _ in 0..N_NEWTON {
         // With qᵢ = t + aᵢ² and uᵢ = aᵢxᵢ/qᵢ: F = Σuᵢ² − 1 and −F′/2 = Σuᵢ²/qᵢ.
         let q = a2.map(|a2_i| t + a2_i);
@@ -349,10 +424,10 @@ where
         let half_slope = u2[0] / q[0] + u2[1] / q[1] + u2[2] / q[2];
         let step = t + f / (half_slope * 2.0);
         // `>=` is false for a NaN step (at the centre F′ = 0 and the step is −∞ or NaN): the floor, as f64::max.
-        t = if step.re() >= floor {
+        t = if step.real() >= floor {
             step
         } else {
-            T::from(floor)
+            T::constant(floor)
         };
     }
     let q = a2.map(|a2_i| t + a2_i);
@@ -362,7 +437,7 @@ where
     let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
     NewtonFoot {
         parameter: t,
-        distance: t * ((v2 + CENTRE_REGULARISER) / (w2 + a_min2 * CENTRE_REGULARISER)).sqrt(),
+        distance: t * ((v2 + CENTRE_REGULARISER) / (w2 + a_min2 * CENTRE_REGULARISER)).root(),
     }
 }
 

@@ -2,7 +2,7 @@
 //! run with the controller on the generated code and on the hand-written nalgebra/num-dual version
 //! ([`HandWritten`]) must give the same trajectory, up to rounding amplified by the dynamics.
 
-use surfnav::controller::HandWritten;
+use surfnav::control::HandWritten;
 use surfnav::log::LoggedMode;
 use surfnav::scenario::Scenario;
 use surfnav::simulation::{run, run_with};

@@ -11,7 +11,7 @@
 use std::sync::LazyLock;
 
 use nalgebra::SVector;
-use surfnav::controller::{Controller, Measurement};
+use surfnav::control::{Controller, Measurement};
 use surfnav::log::{FaultSet, LogRecord, LoggedMode};
 use surfnav::plant::{GeneratedPuma560, Plant, PlantConfig};
 use surfnav::scenario::{Fault, FaultKind, Scenario, Signal};
@@ -377,7 +377,7 @@ fn controller_in_mode_b() -> (Controller, Measurement, Plant<GeneratedPuma560, 6
     };
     let mut plant =
         Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config).expect("plant");
-    let mut controller = Controller::new(scenario);
+    let mut controller = Controller::from_scenario(scenario);
     let mut wrench = plant.measured_wrench();
     loop {
         let m = Measurement {

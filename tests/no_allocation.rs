@@ -11,7 +11,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::SVector;
-use surfnav::controller::{Controller, Measurement};
+use surfnav::control::{Controller, Measurement};
 use surfnav::log::LoggedMode;
 use surfnav::plant::{GeneratedPuma560, Plant, PlantConfig};
 use surfnav::scenario::Scenario;
@@ -73,7 +73,7 @@ fn controller_step_allocates_nothing_in_any_mode() {
             };
             let mut plant = Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config)
                 .expect("plant");
-            let mut controller = Controller::new(&scenario);
+            let mut controller = Controller::from_scenario(&scenario);
             let mut wrench = plant.measured_wrench();
             let horizon = scenario.control.approach_max
                 + scenario.control.surface_max

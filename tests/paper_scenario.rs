@@ -10,7 +10,7 @@
 //! allocator needs `unsafe`, which the workspace forbids.)
 
 use nalgebra::SVector;
-use surfnav::controller::{Controller, Measurement};
+use surfnav::control::{Controller, Measurement};
 use surfnav::log::LoggedMode;
 use surfnav::scenario::Scenario;
 use surfnav::simulation::{self, Run};
@@ -235,7 +235,7 @@ fn stiff_surface_meets_every_bound() {
 #[test]
 fn faults_give_a_finite_safe_torque() {
     let scenario = Scenario::paper().expect("the embedded paper scenario");
-    let mut controller = Controller::new(&scenario);
+    let mut controller = Controller::from_scenario(&scenario);
     let m = Measurement {
         t: 0.0,
         q: scenario.q0.q,

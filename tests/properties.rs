@@ -27,7 +27,7 @@ use proptest::collection::vec;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseResult, TestRunner};
 use surfnav::arm::SerialArm;
-use surfnav::controller::{Controller, Measurement};
+use surfnav::control::{Controller, Measurement};
 use surfnav::ik::{self, Pose};
 use surfnav::log::LoggedMode;
 use surfnav::navigation::params::NP;
@@ -453,7 +453,7 @@ static SNAPSHOTS: LazyLock<Vec<Snapshot>> = LazyLock::new(|| {
     };
     let mut plant =
         Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config).expect("plant");
-    let mut controller = Controller::new(scenario);
+    let mut controller = Controller::from_scenario(scenario);
     let mut wrench = plant.measured_wrench();
     let horizon = scenario.control.approach_max + scenario.control.surface_max + 2.0;
     let settled = |mode| match mode {

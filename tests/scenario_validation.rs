@@ -294,6 +294,11 @@ const CASES: &[Case] = &[
         &["got -1"],
     ),
     case(
+        "force_profile_over_capacity",
+        "force.profile",
+        &["17 force-profile points", "holds 16", "codegen.force_profile_capacity"],
+    ),
+    case(
         "robot_file_does_not_parse",
         "robot.file",
         &[

@@ -21,7 +21,7 @@ use std::ops::Range;
 
 use anyhow::{Context, Result, bail, ensure};
 use nalgebra::{SVector, Vector6};
-use surfnav::controller::{ControlFunctions, Controller, Measurement, Torque};
+use surfnav::control::{ControlFunctions, Controller, Measurement, Torque};
 use surfnav::log::LoggedMode;
 use surfnav::navigation::Mode;
 use surfnav::plant::{GeneratedPuma560, Plant, PlantConfig};
@@ -101,7 +101,7 @@ impl Recording {
             });
         }
         let recording = Recording { scenario, periods };
-        let mut controller = Controller::new(&recording.scenario);
+        let mut controller = Controller::from_scenario(&recording.scenario);
         for (i, p) in recording.periods.iter().enumerate() {
             let tau = controller.step(&p.measurement);
             ensure!(
@@ -143,7 +143,7 @@ impl Recording {
             range.len(),
             mode_name(mode)
         );
-        let mut controller = Controller::with_functions(&self.scenario, functions);
+        let mut controller = Controller::from_scenario_with(&self.scenario, functions);
         for p in &self.periods[..=range.start] {
             controller.step(&p.measurement);
         }

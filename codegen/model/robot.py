@@ -76,6 +76,8 @@ class Capacities:
 
     obstacles: int
     bad_regions: int
+    # Points of a tracking force profile the runtime holds (fixed arrays; not part of the parameter vector).
+    force_profile_points: int
 
 
 @dataclass(frozen=True)
@@ -227,5 +229,6 @@ def load_robot(path: Path, label: str | None = None) -> Robot:
         capacities=Capacities(
             obstacles=codegen.integer("obstacle_capacity", 1),
             bad_regions=codegen.integer("bad_region_capacity", 1),
+            force_profile_points=codegen.integer("force_profile_capacity", 2),
         ),
     )

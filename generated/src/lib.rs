@@ -80,10 +80,12 @@ pub const PUMA560_NQ: usize = 6;
 pub const PUMA560_OBSTACLE_CAPACITY: usize = 4;
 /// bad-region slots of the parameter vector
 pub const PUMA560_BAD_REGION_CAPACITY: usize = 4;
+/// points of a tracking force profile the controller holds
+pub const PUMA560_FORCE_PROFILE_CAPACITY: usize = 16;
 /// length of the navigation functions' parameter vector
 pub const PUMA560_NP: usize = 172;
 /// spheres of the robot's volume (robot file \[\[spheres\]\])
 pub const PUMA560_N_SPHERES: usize = 4;
 /// The 64-bit FNV-1a hash of `codegen/robots/puma560.toml`, the robot file the `puma560_*` functions were generated
 /// from: a file whose hash differs has changed since `make codegen`.
-pub const PUMA560_ROBOT_FILE_FNV1A64: u64 = 0xd477_4b01_8103_8234;
+pub const PUMA560_ROBOT_FILE_FNV1A64: u64 = 0xfa34_c3e0_7fad_4930;

@@ -11,9 +11,6 @@ use surfnav::arm::SerialArm;
 use surfnav::model::{Implementation, JointState, ModelTerms, NQ};
 use surfnav::robot::Robot;
 
-/// The robot file the generated crate is built from, embedded so that the binary runs from anywhere.
-const PUMA560_TOML: &str = include_str!("../../codegen/robots/puma560.toml");
-
 #[derive(Debug, Args)]
 pub(crate) struct ModelArgs {
     /// Joint angles q, rad, comma-separated (one per joint), in the robot's own base frame.
@@ -39,7 +36,7 @@ pub(crate) struct ModelArgs {
 pub(crate) fn run(args: &ModelArgs) -> Result<()> {
     let robot = match &args.robot {
         Some(path) => Robot::load(path)?,
-        None => Robot::from_toml_str(PUMA560_TOML).context("embedded robot file")?,
+        None => Robot::puma560().context("embedded robot file")?,
     };
     let arm = SerialArm::<NQ>::new(&robot)?;
     let zeros = SVector::<f64, NQ>::zeros();

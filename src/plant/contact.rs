@@ -195,10 +195,15 @@ mod tests {
             // The sensor reads the reaction: −(f_n N + f_t).
             assert_eq!(c.force(), -(c.normal * c.normal_force + c.friction));
         }
-        assert_eq!(model.evaluate(&p, &Vector3::zeros()).friction, Vector3::zeros());
+        assert_eq!(
+            model.evaluate(&p, &Vector3::zeros()).friction,
+            Vector3::zeros()
+        );
         let frictionless = ContactModel::new(surface, 0.0, 0.0);
         assert_eq!(
-            frictionless.evaluate(&p, &Vector3::new(0.05, 0.0, 0.0)).friction,
+            frictionless
+                .evaluate(&p, &Vector3::new(0.05, 0.0, 0.0))
+                .friction,
             Vector3::zeros()
         );
     }

@@ -57,7 +57,6 @@
 //!   applies): the log and the summary keep the plant's true state, so the acceptance numbers are those of
 //!   the arm, not of its sensors.
 
-use nalgebra::SVector;
 use serde::Deserialize;
 
 use crate::model::NQ;
@@ -149,52 +148,7 @@ struct FaultFile {
 // ---------------------------------------------------------------------------------------------------------
 // The checked values.
 
-/// What the controller takes for a valid measurement (`[sensors]`; module documentation).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sensors {
-    /// Lower joint limits minus the margin, rad.
-    pub q_min: [f64; NQ],
-    /// Upper joint limits plus the margin, rad.
-    pub q_max: [f64; NQ],
-    /// Largest valid |q̇_i|: qd_factor·qd_max_i, rad/s.
-    pub qd_max: [f64; NQ],
-    /// Largest valid ‖f‖ of the wrench's force, N.
-    pub force_range: f64,
-    /// Largest valid ‖m‖ of the wrench's moment, N·m.
-    pub moment_range: f64,
-    /// Time constant of the first-order low-pass through which mode B's convergence test reads the
-    /// position error, the orientation error and the normal force, s (0: the raw values, every period).
-    pub convergence_filter: f64,
-}
-
-impl Sensors {
-    /// Whether the measured angle `q` (rad) of joint `i` (0-based) is within its widened limits (NaN is
-    /// not).
-    pub fn q_joint_valid(&self, i: usize, q: f64) -> bool {
-        q >= self.q_min[i] && q <= self.q_max[i]
-    }
-
-    /// Whether the measured rate `qd` (rad/s) of joint `i` (0-based) is within its valid range (NaN is not).
-    pub fn qd_joint_valid(&self, i: usize, qd: f64) -> bool {
-        qd.abs() <= self.qd_max[i]
-    }
-
-    /// Whether every measured joint angle is within its widened limits.
-    pub fn q_valid(&self, q: &SVector<f64, NQ>) -> bool {
-        (0..NQ).all(|i| self.q_joint_valid(i, q[i]))
-    }
-
-    /// Whether every measured joint rate is within its valid range.
-    pub fn qd_valid(&self, qd: &SVector<f64, NQ>) -> bool {
-        (0..NQ).all(|i| self.qd_joint_valid(i, qd[i]))
-    }
-
-    /// Whether the measured wrench [force; moment] is within the sensor's range (NaN is not).
-    pub fn wrench_valid(&self, wrench: &SVector<f64, 6>) -> bool {
-        let (f, m) = (wrench.fixed_rows::<3>(0), wrench.fixed_rows::<3>(3));
-        f.norm() <= self.force_range && m.norm() <= self.moment_range
-    }
-}
+pub use crate::control::Sensors;
 
 /// Zero-mean Gaussian noise on the measurement, independent per component and control period
 /// (`[disturbances.noise]`).
@@ -587,6 +541,7 @@ fn check_out_of_range(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::SVector;
 
     fn limits() -> JointLimits<NQ> {
         JointLimits {

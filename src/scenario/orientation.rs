@@ -63,12 +63,7 @@ pub fn rpy_of(rotation: &Matrix3<f64>) -> [f64; 3] {
     [roll, pitch, yaw]
 }
 
-/// The rotation angle between two rotations, rad: the angle of R_aᵀR_b, from its trace (clamped against
-/// rounding), in [0, π].
-pub fn angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
-    let cos = ((a.transpose() * b).trace() - 1.0) / 2.0;
-    cos.clamp(-1.0, 1.0).acos()
-}
+pub use crate::control::angle_between;
 
 #[cfg(test)]
 mod tests {

@@ -21,8 +21,11 @@
 //! in no mode. The partition into [`Region`]s refines all of these sets.
 
 use super::{Ellipsoid, SurfaceError};
+use core::f64::consts::PI;
 use nalgebra::Vector3;
-use std::f64::consts::PI;
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use nalgebra::{ComplexField, RealField};
 
 /// Largest |h error| of the Newton h that [`BeltZone::new`] accepts in the belt, relative to δ: 10⁻⁶·δ, that is
 /// 2·10⁻⁸ m for δ = 0.02 m, or 2·10⁻⁵ N of force at K_e = 10³ N/m.

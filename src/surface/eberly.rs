@@ -13,6 +13,9 @@
 //! cannot resolve (ulp(1) ≈ 10⁻¹⁶), so x₂ = y₂/σ came out wrong by a factor of order one; σ resolves it.
 
 use nalgebra::Vector3;
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use nalgebra::{ComplexField, RealField};
 
 /// More than enough halvings to shrink any bracket of doubles to adjacent numbers (53 bits of mantissa and
 /// 1074 binary orders of magnitude below 1); the loop ends far earlier, when the midpoint equals an end point.
@@ -22,7 +25,14 @@ const MAX_BISECTIONS: usize = 1200;
 pub(super) fn closest_point(a: &Vector3<f64>, x: &Vector3<f64>) -> Vector3<f64> {
     // Sort the axes by decreasing length, and reflect the point into the first octant.
     let mut order = [0, 1, 2];
-    order.sort_by(|&i, &j| a[j].total_cmp(&a[i]));
+    // A stable insertion sort (what `sort_by` did; slices sort only with `std`): ties keep their order.
+    for i in 1..3 {
+        let mut k = i;
+        while k > 0 && a[order[k]].total_cmp(&a[order[k - 1]]).is_gt() {
+            order.swap(k, k - 1);
+            k -= 1;
+        }
+    }
     let e = order.map(|i| a[i]);
     let y = order.map(|i| x[i].abs());
     let z = closest_point_sorted(e, y);
@@ -111,7 +121,7 @@ fn closest_point_ellipse(e: [f64; 2], y: [f64; 2]) -> [f64; 2] {
 /// The root σ̄ > 0 of Σ (rᵢzᵢ/(σ − 1 + rᵢ))² − 1, with r_last = 1 and `g` its value at σ = 1 (Eberly's `GetRoot`
 /// in σ = s + 1).
 fn root<const N: usize>(r: [f64; N], z: [f64; N], g: f64) -> f64 {
-    let n: [f64; N] = std::array::from_fn(|i| r[i] * z[i]);
+    let n: [f64; N] = core::array::from_fn(|i| r[i] * z[i]);
     let shift = r.map(|ri| ri - 1.0);
     // At σ = z_last the last term alone is 1, so the function is ≥ 0 there; at the upper end it is ≤ 0.
     let upper = if g < 0.0 { 1.0 } else { robust_length(&n) };

@@ -115,7 +115,7 @@ impl Outcome {
     }
 
     /// The outcome of `run` of `scenario`. "Completed" is the test the simulation's loop ends on
-    /// ([`crate::controller::Controller::done`]) applied to the run's events and end time.
+    /// ([`crate::control::Controller::done`]) applied to the run's events and end time.
     pub fn of(scenario: &Scenario, run: &Run) -> Outcome {
         let events = &run.events;
         let completed = match (&scenario.tracking, events.tracking_start) {

@@ -13,8 +13,7 @@ use surfnav_casadi_c as casadi;
 use super::functions::{
     BeltDistance, ControlFunctions, DynamicsSet, NavField, TrackingField, surface_field,
 };
-use crate::model::NQ;
-use crate::navigation::params::NP;
+use super::{NP, NQ};
 
 /// The functions of one control period in CasADi's C: one checked wrapper each.
 ///

@@ -1,111 +1,20 @@
-//! The switched integrator-backstepping controller of the paper's §V on the generated functions: modes Φ,
-//! B and tracking, their switching, the laws (8) and (10), and the inverse-dynamics torque with force
-//! measurement.
-//!
-//! One control period ([`Controller::step`]), for a measurement (t, q, q̇, F):
-//! 1. `puma560_dynamics_set`: B(q), C(q, q̇)q̇, g(q), the end-effector pose and J(q).
-//! 2. While tracking, the reference p_d(t), ṗ_d, p̈_d and F^d(t) ([`Trajectory::sample`]); ε⊥ = F^d/K_e is
-//!    written into the parameter vector, so that h, g′ and the belt follow the force profile.
-//! 3. `puma560_belt_distance`: h, which picks the region and the mode ("Switching" below).
-//! 4. F_T of eq. (6) ([`dissipative_force`]): −q̇·tanh(‖q̇‖)/‖q̇‖ in I′, 0 elsewhere.
-//! 5. The mode's generated navigation function, given F_T/K as its input `f_t` (see "Dissipation"): φ,
-//!    ∇φ, the field f (f_tr for tracking) and (∂f/∂q)q̇ (and ∂f_tr/∂t).
-//! 6. The law, as docs/navigation.md writes it, with g = ∇φ − F_T/K (in modes Φ and B on the barrier P and
-//!    the speed-bounded field when the scenario sets them, [`shaping`]):
-//!    u = M⁻¹((∂f/∂q)q̇ − λg) − c(q̇ − f), M = I − k ∂F_T/∂q̇ (law (8) with ḟ's term through F_T(q̇),
-//!    modes Φ and B; M = I outside I′),
-//!    u = −c(q̇ − f) + (∂f/∂q)q̇ + ∂f/∂t − g (law (10), tracking).
-//! 7. τ = α B(q)u + C(q, q̇)q̇ + g(q) + Jᵀ(q)F with F the measured wrench (§V-A) and the largest α ∈ [0, 1]
-//!    that keeps every joint within the robot file's `tau_max`.
-//!
-//! It records V = λP + ½‖q̇ − f‖² of the current mode each period ([`Status::lyapunov`]).
-//!
-//! # Switching (§V)
-//! - Φ → B when the end effector enters E ∪ I outside δE: 0 ≤ h ≤ (2 − ε_E)δ. (The kinematic study found
-//!   that handing over at the outer edge h = 2δ stalls, since β⊥ ≈ 0 there; at 1.5δ it works.)
-//! - B is kept while the end effector is in the belt, 0 ≤ h ≤ 2δ (its boundaries repel); should it leave,
-//!   the controller returns to Φ (and the run's summary counts a second switch).
-//! - B → tracking once B has converged (‖p − p_d2‖, the rotation angle to R_d2 and the measured normal
-//!   force's distance to F^d within the scenario's bounds for its hold time; read through the low-pass of
-//!   `sensors.convergence_filter_s` if the scenario sets one, which measurement noise needs) and the state
-//!   is outside P₁
-//!   (§V-B): λ_min < 0 < λ_max of ∇²φ_tr and |v̂_min · ∇φ_tr| ≤ ε₁, with ε₁ = ½·min(ε₀, ‖∇φ_tr(q₀, t₀)‖)
-//!   (Remark 1: ε₁ below ‖∇φ_tr‖ at the start, so the start is not in the set P where LaSalle's argument
-//!   ends).
-//!
-//! # Dissipation
-//! The generated fields are f = −K(∇φ − f_t) for their input f_t (docs/navigation.md). Fed with the paper's
-//! F_T they would scale the dissipative term by the field gain too, and in I′ (where the end effector
-//! presses on the surface, always, once in mode B) F_T ≈ −q̇ makes the fixed point q̇ = f of the field
-//! q̇ = −K∇φ/(1 + K), below ‖∇φ‖ whatever the gain. Measured on the paper's scenario with its gains, mode B
-//! then takes 29.5 s instead of 3.5 s, and the tracking error reaches 14 cm instead of 7 mm. The
-//! controller therefore passes f_t = F_T/K: the field is the paper's eq. (6), f = −(∇φ − F_T), with the
-//! gain on the navigation gradient only, f = −K∇φ + F_T (for tracking, −K∇φ + F_T plus the paper's
-//! feed-forward term along ∇φ − F_T/K). F_T/K is still dissipative, q̇·F_T/K ≤ 0, so the Lyapunov argument is the paper's:
-//! V̇ = −c‖q̇ − f‖² − K‖∇φ − F_T/K‖² + q̇·F_T/K ≤ 0 in modes Φ and B. In I′ the field's fixed point is then
-//! q̇ ≈ −(K/2)∇φ, and while tracking the dissipation caps the joint speed near K‖∇φ‖, which is what sets the
-//! tracking gain of the scenarios.
-//!
-//! # Faults
-//! Each period the controller checks its measurement against the scenario's [`Sensors`] (the one
-//! definition of a valid reading: the joint limits widened by a margin, a multiple of qd_max, the force
-//! sensor's range) and reports what it found in [`Status::faults`]:
-//! - A non-finite t, q, q̇ or wrench ([`FaultSet::NON_FINITE`]), a q, q̇ or wrench outside its valid range
-//!   ([`FaultSet::OUT_OF_RANGE`]), or a navigation function or law that is not finite at a valid
-//!   measurement (the state has left φ's domain, β < 0: [`FaultSet::NAVIGATION`]) give the safe torque,
-//!   gravity compensation and damping, τ = B(q)(−c q̇) + C + g + JᵀF. Each reading that is not valid is
-//!   replaced, joint by joint: an angle by its last valid value moved on by the joint's valid rate (dead
-//!   reckoning: compensating gravity at a stale angle lets the arm sag in a long fault); a rate by the
-//!   difference of the joint's last two consecutive valid angles (as an encoder's rate is measured), or by
-//!   0 without them (a wild q̇ would make the damping wild); the wrench by the last valid one (which keeps
-//!   the contact where it was: without JᵀF the spring would push the end effector off the surface).
-//!   [`Status::mode`] is then [`LoggedMode::Fault`]; the law resumes with the first valid measurement. A
-//!   joint with neither a valid angle nor a valid rate is compensated at its last angle and may sag: the
-//!   safe torque bridges a fault, it cannot hold a blind joint for long.
-//! - A force-sensor dropout ([`Controller::step_without_wrench`]: no sample, [`FaultSet::WRENCH_DROPOUT`])
-//!   keeps the law, with the last valid wrench held in JᵀF. The law regulates the force through the
-//!   position, by pressing to g′ at ε⊥ = F^d/K_e (§IV-B): the measured wrench enters τ only to cancel the
-//!   contact's reaction, so a held one errs by how much the contact force changed since the last sample,
-//!   little while the end effector presses on the surface (the paper's run with dropouts of 0.5 s in mode B
-//!   and 1 s while tracking tracks as well as without them, `tests/faults.rs`). The safe torque would lose
-//!   more: gravity compensation without the contact's reaction lets the spring push the end effector out of
-//!   the belt, back to mode Φ. Only mode B's convergence test needs a fresh force: it does not pass without
-//!   one, so a dropout delays tracking rather than starting it on a stale force.
-//! - Time spent in the safe torque does not count, neither towards a mode's time limit
-//!   ([`Controller::time_in_mode`]) nor along the tracking reference, which waits where it was: a fault is
-//!   not mistaken for a stalled mode, and the end effector is not left behind by the reference. Mode B's
-//!   convergence hold restarts after a fault.
-//! - An actuator's torque limit is the plant's ([`crate::plant::Plant::set_actuator_limits`]): the
-//!   controller does not see it and keeps its law.
-//!
-//! No torque is ever non-finite.
-//!
-//! [`Controller::step`] allocates nothing: every quantity is a fixed-size array or nalgebra static matrix
-//! (checked with a counting global allocator over a whole run of the paper's scenario, every mode and a
-//! fault included: 0 allocations in 26 578 periods).
+//! The switched controller itself: [`Controller`] and what it reads and reports each period (the module
+//! documentation of [`crate::control`] says what one period does).
 
-#[cfg(feature = "casadi-c")]
-pub mod casadi;
-mod force;
-mod functions;
-mod shaping;
-
-use force::{ForceLoop, Reading};
-
-pub use functions::{
-    BeltDistance, ControlFunctions, DynamicsSet, Generated, HandWritten, NavField, TrackingField,
-};
-
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use nalgebra::ComplexField;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use surfnav_generated::puma560_params as layout;
 
-use crate::ik::Pose;
-use crate::log::{FaultSet, LoggedMode};
-use crate::model::NQ;
-use crate::monitor::BadRegion;
-use crate::navigation::params::NP;
-use crate::navigation::{Mode, PerMode, dissipative_force, dissipative_jacobian, saddle_set_p1};
-use crate::scenario::{Convergence, Scenario, Sensors, Trajectory, angle_between};
+use super::config::{BadRegions, ConfigError, ControllerConfig};
+use super::force::{ForceLoop, Reading};
+use super::functions::{ControlFunctions, Generated};
+use super::laws::{dissipative_force, dissipative_jacobian, saddle_set_p1};
+use super::shaping;
+use super::trajectory::{ReferenceSample, Trajectory};
+use super::types::{Convergence, Pose, Sensors, angle_between};
+use super::{FaultSet, LoggedMode, Mode, NP, NQ, PerMode};
 use crate::surface::Ellipsoid;
 
 type Vec6 = SVector<f64, NQ>;
@@ -216,7 +125,7 @@ pub struct Controller<F = Generated> {
     /// F^d of modes Φ and B, N.
     force: f64,
     convergence: Convergence,
-    bad_regions: Vec<BadRegion>,
+    bad_regions: BadRegions,
     mode: Mode,
     mode_start: f64,
     fresh: bool,
@@ -242,60 +151,102 @@ pub struct Controller<F = Generated> {
 }
 
 impl Controller<Generated> {
-    /// The controller of `scenario` on the generated functions, starting in mode Φ at t = 0 with the arm
-    /// at q(0).
-    pub fn new(scenario: &Scenario) -> Self {
-        Controller::with_functions(scenario, Generated)
+    /// The controller of `config` on the generated functions, starting in mode Φ at t = 0 with the arm at
+    /// `config.q0`; the configuration's first invalid value as the error.
+    ///
+    /// The three calls of a user's own loop (`cargo run --example embed` runs one against the plant):
+    /// ```
+    /// use surfnav::control::{Controller, ControllerConfig, Measurement};
+    /// # let scenario = surfnav::scenario::Scenario::paper().unwrap();
+    /// # let config = ControllerConfig::from_scenario(&scenario);
+    /// // 1. Once: the controller of a configuration (from a scenario, or filled in by hand).
+    /// let mut controller = Controller::new(&config)?;
+    /// // 2. Every period: the measured time, joint angles and rates, and the wrench, in ...
+    /// let m = Measurement {
+    ///     t: 0.0,
+    ///     q: config.q0.into(),
+    ///     qd: nalgebra::SVector::zeros(),
+    ///     wrench: nalgebra::SVector::zeros(),
+    /// };
+    /// // ... and the joint torques out (N·m, finite and within tau_max).
+    /// let tau = controller.step(&m);
+    /// assert!(tau.0.iter().all(|t| t.is_finite()));
+    /// // 3. When it is done: mode B converged and the tracking reference run through.
+    /// let finished = controller.done(m.t, 1.0);
+    /// # assert!(!finished);
+    /// # Ok::<(), surfnav::control::ConfigError>(())
+    /// ```
+    pub fn new(config: &ControllerConfig) -> Result<Self, ConfigError> {
+        Controller::with_functions(config, Generated)
+    }
+}
+
+#[cfg(feature = "std")]
+impl Controller<Generated> {
+    /// The controller of a checked `scenario` on the generated functions.
+    pub fn from_scenario(scenario: &crate::scenario::Scenario) -> Self {
+        Controller::from_config(&ControllerConfig::from_scenario(scenario), Generated)
     }
 }
 
 impl<F: ControlFunctions> Controller<F> {
-    /// The controller of `scenario` on `functions`, starting in mode Φ at t = 0 with the arm at q(0).
-    pub fn with_functions(scenario: &Scenario, functions: F) -> Self {
-        let limits = scenario.arm.limits();
-        let force = scenario.force.desired();
+    /// The controller of `config` on `functions`, starting in mode Φ at t = 0 with the arm at
+    /// `config.q0`; the configuration's first invalid value as the error.
+    pub fn with_functions(config: &ControllerConfig, functions: F) -> Result<Self, ConfigError> {
+        config.validate()?;
+        Ok(Controller::from_config(config, functions))
+    }
+
+    /// The controller of a checked scenario on `functions`.
+    #[cfg(feature = "std")]
+    pub fn from_scenario_with(scenario: &crate::scenario::Scenario, functions: F) -> Self {
+        Controller::from_config(&ControllerConfig::from_scenario(scenario), functions)
+    }
+
+    /// The controller of a configuration already validated.
+    fn from_config(config: &ControllerConfig, functions: F) -> Self {
+        let delta = config.delta();
         Controller {
             functions,
-            params: scenario.params.0,
-            delta: scenario.belt.delta(),
-            eps_e: scenario.belt.eps_e(),
-            stiffness: scenario.surface.stiffness(),
-            surface: scenario.surface,
+            params: config.params,
+            delta,
+            eps_e: config.eps_e,
+            stiffness: config.surface.stiffness(),
+            surface: config.surface,
             // −δ/4 ≤ ε⊥ ≤ 3δ/4 keeps g within the belt with a margin (docs/navigation.md, "Force feedback").
-            force_loop: ForceLoop::new(-0.25 * scenario.belt.delta(), 0.75 * scenario.belt.delta()),
-            force_gain: scenario.force_feedback_gain,
-            period: 1.0 / scenario.control.rate_hz,
-            normal_d2: scenario
+            force_loop: ForceLoop::new(-0.25 * delta, 0.75 * delta),
+            force_gain: config.force_feedback_gain,
+            period: 1.0 / config.rate_hz,
+            normal_d2: config
                 .surface
-                .normal_at(&scenario.surface_target.position)
+                .normal_at(&config.surface_target.position)
                 .unwrap_or_else(Vector3::zeros),
-            c: scenario.control.c,
-            gain: scenario.scene.gain,
-            speed_limit: scenario.control.speed_limit,
-            barrier: scenario.control.barrier,
-            potential_weight: scenario.control.potential_weight,
-            tau_max: limits.tau_max,
-            approach_target: scenario.approach_target,
-            surface_target: scenario.surface_target,
-            tracking: scenario.tracking.as_ref().map(|t| t.trajectory.clone()),
-            force,
-            convergence: scenario.convergence,
-            bad_regions: scenario.bad_regions.clone(),
+            c: config.c,
+            gain: config.gain(),
+            speed_limit: config.speed_limit,
+            barrier: config.barrier,
+            potential_weight: config.potential_weight,
+            tau_max: config.tau_max,
+            approach_target: config.approach_target,
+            surface_target: config.surface_target,
+            tracking: config.tracking,
+            force: config.force,
+            convergence: config.convergence,
+            bad_regions: config.bad_regions,
             mode: Mode::Approach,
             mode_start: 0.0,
             fresh: true,
             converged_since: None,
-            sensors: scenario.sensors,
-            last_good_q: scenario.q0.q,
+            sensors: config.sensors,
+            last_good_q: config.q0.into(),
             previous_q: None,
             last_good_wrench: SVector::zeros(),
             fault_time: 0.0,
             fault_since: None,
             fault_time_at_mode_start: 0.0,
             fault_time_at_tracking_start: 0.0,
-            smoothing: if scenario.sensors.convergence_filter > 0.0 {
-                1.0 - (-1.0 / (scenario.control.rate_hz * scenario.sensors.convergence_filter))
-                    .exp()
+            smoothing: if config.sensors.convergence_filter > 0.0 {
+                1.0 - (-1.0 / (config.rate_hz * config.sensors.convergence_filter)).exp()
             } else {
                 0.0
             },
@@ -310,10 +261,10 @@ impl<F: ControlFunctions> Controller<F> {
                 h: f64::NAN,
                 position: Vector3::zeros(),
                 rotation: Matrix3::identity(),
-                reference: scenario.approach_target.position,
+                reference: config.approach_target.position,
                 reference_in_bad_region: false,
                 reference_bad_region_distance: f64::INFINITY,
-                desired_force: force,
+                desired_force: config.force,
                 dissipating: false,
                 adapted: false,
                 saturated: false,
@@ -559,7 +510,7 @@ impl<F: ControlFunctions> Controller<F> {
                 )
             }
         };
-        let switched = std::mem::replace(&mut self.fresh, false);
+        let switched = core::mem::replace(&mut self.fresh, false);
         let (in_region, region_distance) = self.bad_region_distance(&reference.position);
         self.status = Status {
             mode: logged(self.mode),
@@ -706,8 +657,8 @@ impl<F: ControlFunctions> Controller<F> {
     }
 
     /// The position reference of the current mode, its derivatives and F^d.
-    fn reference(&self, t: f64) -> crate::scenario::ReferenceSample {
-        let fixed = |position: Vector3<f64>, force: f64| crate::scenario::ReferenceSample {
+    fn reference(&self, t: f64) -> ReferenceSample {
+        let fixed = |position: Vector3<f64>, force: f64| ReferenceSample {
             position,
             velocity: Vector3::zeros(),
             acceleration: Vector3::zeros(),
@@ -735,6 +686,7 @@ impl<F: ControlFunctions> Controller<F> {
         }
         let d = self
             .bad_regions
+            .as_slice()
             .iter()
             .map(|b| (p - b.centre).norm() - b.radius)
             .fold(f64::INFINITY, f64::min);

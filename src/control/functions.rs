@@ -1,21 +1,15 @@
 //! The functions one control period evaluates, behind one trait, so that the same switched controller runs
 //! on the generated code ([`Generated`], what a user links), on the hand-written nalgebra version
-//! ([`HandWritten`], the reference the generated code is checked and benchmarked against), and on CasADi's
+//! (`HandWritten`, with `std`, the reference the generated code is checked and benchmarked against), and on CasADi's
 //! own C code (the bench-only crate `surfnav-casadi-c`, feature `casadi-c`).
 //!
 //! The inputs and outputs are the generated functions' own: flat arrays and the `#[repr(C)]` output
 //! structs of `surfnav-generated`, column-major. The methods take `&mut self` because an implementation
 //! may own work arrays (CasADi's C) or per-call state (ε⊥ of the hand-written navigator); none allocates.
 
-use nalgebra::{SVector, Vector3};
 use surfnav_generated as generated;
-use surfnav_generated::puma560_params as layout;
 
-use crate::arm::SerialArm;
-use crate::model::NQ;
-use crate::navigation::params::NP;
-use crate::navigation::{NavOutput, NavScene, NavigationError, Navigator};
-use crate::robot::Robot;
+use super::{NP, NQ};
 
 /// B(q), C(q, q̇)q̇, g(q), the end-effector pose and J(q) (the generated `puma560_dynamics_set`).
 pub type DynamicsSet = generated::Puma560DynamicsSetOutput;
@@ -38,7 +32,7 @@ pub(super) fn surface_field(o: generated::Puma560NavSurfaceOutput) -> NavField {
     }
 }
 
-/// What the switched controller evaluates in one period (src/controller.rs, steps 1–5). `params` is the
+/// What the switched controller evaluates in one period (src/control/controller.rs, steps 1–5). `params` is the
 /// navigation functions' parameter vector (layout `surfnav_generated::puma560_params`); `f_t` the
 /// dissipative input of the fields (F_T/K, see the controller's "Dissipation").
 pub trait ControlFunctions {
@@ -143,135 +137,5 @@ impl ControlFunctions for Generated {
         p_d: &[f64; 3],
     ) -> [f64; NQ * NQ] {
         generated::puma560_nav_tracking_hessian(q, params, p_d)
-    }
-}
-
-/// The hand-written nalgebra version: [`SerialArm`]'s FK, Jacobian, CRBA and RNEA and the forward-mode
-/// [`Navigator`], prepared once from the robot file and the scene.
-///
-/// Of `params` it reads only ε⊥ (the controller writes F^d/K_e there every period, so that g′ follows the
-/// force profile); every other scene value is the one it was built with, which is the scenario's, the
-/// same numbers the controller's parameter vector holds ([`crate::navigation::params::NavParams`]).
-#[derive(Debug, Clone)]
-pub struct HandWritten {
-    arm: SerialArm<NQ>,
-    navigator: Navigator,
-}
-
-impl HandWritten {
-    /// The hand-written functions of `robot` in `scene`.
-    pub fn new(robot: &Robot, scene: &NavScene) -> Result<Self, NavigationError> {
-        Ok(HandWritten {
-            arm: SerialArm::new(robot)?,
-            navigator: Navigator::new(robot, scene)?,
-        })
-    }
-
-    fn follow_eps_perp(&mut self, params: &[f64; NP]) {
-        self.navigator.set_eps_perp(params[layout::EPS_PERP.start]);
-    }
-}
-
-fn nav_field(o: NavOutput) -> NavField {
-    NavField {
-        phi: [o.phi],
-        grad: o.grad.into(),
-        f: o.f.into(),
-        df_dq_qd: o.df_dq_qd.into(),
-        h: [o.h],
-    }
-}
-
-impl ControlFunctions for HandWritten {
-    fn dynamics_set(&mut self, q: &[f64; NQ], qd: &[f64; NQ]) -> DynamicsSet {
-        let (q, qd) = (SVector::from(*q), SVector::from(*qd));
-        let (pose, j) = self.arm.fk_jacobian(&q);
-        let t_ee = pose.to_homogeneous();
-        DynamicsSet {
-            b: self.arm.crba(&q).as_slice().try_into().expect("6×6"),
-            c: self.arm.coriolis(&q, &qd).into(),
-            g: self.arm.gravity(&q).into(),
-            t_ee: t_ee.as_slice().try_into().expect("4×4"),
-            j: j.as_slice().try_into().expect("6×6"),
-        }
-    }
-
-    fn belt_distance(&mut self, q: &[f64; NQ], params: &[f64; NP]) -> BeltDistance {
-        self.follow_eps_perp(params);
-        let b = self.navigator.belt_distance(&SVector::from(*q));
-        BeltDistance {
-            h: [b.h],
-            p: b.p.into(),
-        }
-    }
-
-    fn nav_approach(
-        &mut self,
-        q: &[f64; NQ],
-        qd: &[f64; NQ],
-        f_t: &[f64; NQ],
-        params: &[f64; NP],
-    ) -> NavField {
-        self.follow_eps_perp(params);
-        let (q, qd, f_t) = (SVector::from(*q), SVector::from(*qd), SVector::from(*f_t));
-        nav_field(self.navigator.approach(&q, &qd, &f_t))
-    }
-
-    fn nav_surface(
-        &mut self,
-        q: &[f64; NQ],
-        qd: &[f64; NQ],
-        f_t: &[f64; NQ],
-        params: &[f64; NP],
-    ) -> NavField {
-        self.follow_eps_perp(params);
-        let (q, qd, f_t) = (SVector::from(*q), SVector::from(*qd), SVector::from(*f_t));
-        nav_field(self.navigator.surface(&q, &qd, &f_t))
-    }
-
-    fn nav_tracking(
-        &mut self,
-        q: &[f64; NQ],
-        qd: &[f64; NQ],
-        f_t: &[f64; NQ],
-        params: &[f64; NP],
-        p_d: &[f64; 3],
-        v_d: &[f64; 3],
-        a_d: &[f64; 3],
-    ) -> TrackingField {
-        self.follow_eps_perp(params);
-        let (q, qd, f_t) = (SVector::from(*q), SVector::from(*qd), SVector::from(*f_t));
-        let o = self.navigator.tracking(
-            &q,
-            &qd,
-            &f_t,
-            &Vector3::from(*p_d),
-            &Vector3::from(*v_d),
-            &Vector3::from(*a_d),
-        );
-        TrackingField {
-            phi: [o.phi],
-            grad: o.grad.into(),
-            phi_t: [o.phi_t],
-            f: o.f.into(),
-            df_dq_qd: o.df_dq_qd.into(),
-            df_dt: o.df_dt.into(),
-            h: [o.h],
-        }
-    }
-
-    fn nav_tracking_hessian(
-        &mut self,
-        q: &[f64; NQ],
-        params: &[f64; NP],
-        p_d: &[f64; 3],
-    ) -> [f64; NQ * NQ] {
-        self.follow_eps_perp(params);
-        let h = self.navigator.hessian(
-            crate::navigation::Mode::Tracking,
-            &SVector::from(*q),
-            &Vector3::from(*p_d),
-        );
-        h.as_slice().try_into().expect("6×6")
     }
 }

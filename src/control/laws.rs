@@ -1,9 +1,12 @@
 //! What the runtime computes around the navigation functions: the dissipative term F_T of eq. (6), an input of
 //! every field, and the saddle-point test of the set P₁ (§V-B), which gates the start of tracking.
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use nalgebra::{ComplexField, RealField};
 use nalgebra::{SMatrix, SVector, SymmetricEigen};
 
-use super::navigator::NQ;
+use super::NQ;
 
 /// F_T of eq. (6) (§V-A): −q̇·tanh(‖q̇‖)/‖q̇‖ in I′ (h ≤ δ + ε⊥), 0 elsewhere (docs/navigation.md, "Fields and
 /// laws"). At q̇ = 0 the ratio tanh(‖q̇‖)/‖q̇‖ is its limit 1, so F_T = −q̇ = 0 there.

@@ -13,44 +13,64 @@
 //! Nothing here allocates: the controller samples the reference every control period.
 
 use nalgebra::Vector3;
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use nalgebra::{ComplexField, RealField};
 
+use super::ConfigError;
 use crate::surface::Ellipsoid;
 
 /// Step of the central differences for ṗ_d and p̈_d, s.
 pub const DIFFERENCE_STEP: f64 = 1e-3;
 
+/// Points a [`ForceProfile`] holds at most: the generated crate's capacity (robot file
+/// `codegen.force_profile_capacity`).
+pub const FORCE_PROFILE_CAPACITY: usize = surfnav_generated::PUMA560_FORCE_PROFILE_CAPACITY;
+
 /// The desired normal force F^d over time (§IV-A): constant before tracking, then piecewise linear in the
-/// time since tracking started, held at its last value.
-#[derive(Debug, Clone, PartialEq)]
+/// time since tracking started, held at its last value. At most [`FORCE_PROFILE_CAPACITY`] points, in a
+/// fixed array.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForceProfile {
     /// F^d before tracking and at its start, N.
     desired: f64,
-    /// (time since tracking started, s; F^d, N), strictly increasing times, the first at 0 s.
-    points: Vec<(f64, f64)>,
+    /// (time since tracking started, s; F^d, N), strictly increasing times, the first at 0 s; the first
+    /// `len` are used.
+    points: [(f64, f64); FORCE_PROFILE_CAPACITY],
+    len: usize,
 }
 
 impl ForceProfile {
     /// A constant F^d = `desired` (N).
     pub fn constant(desired: f64) -> Self {
+        let mut points = [(0.0, 0.0); FORCE_PROFILE_CAPACITY];
+        points[0] = (0.0, desired);
         ForceProfile {
             desired,
-            points: vec![(0.0, desired)],
+            points,
+            len: 1,
         }
     }
 
     /// F^d = `desired` before tracking, then the piecewise-linear `points` (s since tracking started, N);
     /// (0, desired) is put first if the first point is later. Callers check that times increase strictly
-    /// from ≥ 0 and that forces are finite and ≥ 0.
-    pub(super) fn piecewise(desired: f64, points: &[(f64, f64)]) -> Self {
-        let mut all = Vec::with_capacity(points.len() + 1);
-        if points.first().is_none_or(|p| p.0 > 0.0) {
-            all.push((0.0, desired));
+    /// from ≥ 0 and that forces are finite and ≥ 0; more points than [`FORCE_PROFILE_CAPACITY`] (counting
+    /// the one put first) are refused.
+    pub fn piecewise(desired: f64, points: &[(f64, f64)]) -> Result<Self, ConfigError> {
+        let mut profile = ForceProfile::constant(desired);
+        let lead = usize::from(points.first().is_none_or(|p| p.0 > 0.0));
+        let len = lead + points.len();
+        if len > FORCE_PROFILE_CAPACITY {
+            return Err(ConfigError::Capacity {
+                what: "force-profile points",
+                key: "force_profile_capacity",
+                found: len,
+                capacity: FORCE_PROFILE_CAPACITY,
+            });
         }
-        all.extend_from_slice(points);
-        ForceProfile {
-            desired,
-            points: all,
-        }
+        profile.points[lead..len].copy_from_slice(points);
+        profile.len = len;
+        Ok(profile)
     }
 
     /// F^d before tracking (the force of mode B), N.
@@ -60,17 +80,20 @@ impl ForceProfile {
 
     /// The largest F^d of the profile, N (it sets the deepest ε⊥ the belt must allow).
     pub fn max(&self) -> f64 {
-        self.points.iter().map(|p| p.1).fold(self.desired, f64::max)
+        self.points()
+            .iter()
+            .map(|p| p.1)
+            .fold(self.desired, f64::max)
     }
 
     /// The profile's points (s since tracking started, N).
     pub fn points(&self) -> &[(f64, f64)] {
-        &self.points
+        &self.points[..self.len]
     }
 
     /// F^d at `t` s after tracking started (N); t < 0 gives the first point's value.
     pub fn at(&self, t: f64) -> f64 {
-        let points = &self.points;
+        let points = self.points();
         let Some(&(_, first)) = points.first() else {
             return self.desired;
         };
@@ -123,8 +146,8 @@ pub fn surface_parameters(surface: &Ellipsoid, p: &Vector3<f64>, near: f64) -> [
     let a = surface.semi_axes();
     let s2 = (foot.z / a.z).clamp(-1.0, 1.0).asin();
     let s1 = (foot.y / a.y).atan2(foot.x / a.x);
-    let turns = ((near - s1) / std::f64::consts::TAU).round();
-    [s1 + turns * std::f64::consts::TAU, s2]
+    let turns = ((near - s1) / core::f64::consts::TAU).round();
+    [s1 + turns * core::f64::consts::TAU, s2]
 }
 
 /// The quintic time law σ(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on τ = t/T clamped to [0, 1].
@@ -134,7 +157,7 @@ fn time_law(t: f64, duration: f64) -> f64 {
 }
 
 /// The tracking reference of one run, in the frame of its `surface` (the robot's base frame at run time).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Trajectory {
     surface: Ellipsoid,
     curve: ParameterCurve,
@@ -223,7 +246,7 @@ mod tests {
 
     #[test]
     fn force_profile_interpolates_and_holds() {
-        let f = ForceProfile::piecewise(5.0, &[(2.0, 7.0), (4.0, 7.0), (6.0, 4.0)]);
+        let f = ForceProfile::piecewise(5.0, &[(2.0, 7.0), (4.0, 7.0), (6.0, 4.0)]).unwrap();
         assert_eq!(f.at(-1.0), 5.0);
         assert_eq!(f.at(0.0), 5.0);
         assert_relative_eq!(f.at(1.0), 6.0);
@@ -232,6 +255,19 @@ mod tests {
         assert_eq!(f.at(100.0), 4.0);
         assert_eq!(f.max(), 7.0);
         assert_eq!(ForceProfile::constant(5.0).at(3.0), 5.0);
+        assert_eq!(f.points().len(), 4);
+        // The capacity holds, the lead point (0, F^d) included; one more is refused, naming it.
+        let full: Vec<(f64, f64)> = (1..FORCE_PROFILE_CAPACITY).map(|k| (k as f64, 5.0)).collect();
+        assert_eq!(
+            ForceProfile::piecewise(5.0, &full).unwrap().points().len(),
+            FORCE_PROFILE_CAPACITY
+        );
+        let over: Vec<(f64, f64)> = (1..=FORCE_PROFILE_CAPACITY).map(|k| (k as f64, 5.0)).collect();
+        let error = ForceProfile::piecewise(5.0, &over).unwrap_err().to_string();
+        assert!(
+            error.contains("force-profile points") && error.contains("force_profile_capacity"),
+            "{error}"
+        );
     }
 
     #[test]
@@ -276,6 +312,6 @@ mod tests {
         assert_relative_eq!(s2, -0.7, epsilon = 1e-12);
         // Unwrapped towards `near`.
         let [s1, _] = surface_parameters(&e, &e.point(3.0, 0.1), -3.0);
-        assert_relative_eq!(s1, 3.0 - std::f64::consts::TAU, epsilon = 1e-12);
+        assert_relative_eq!(s1, 3.0 - core::f64::consts::TAU, epsilon = 1e-12);
     }
 }

@@ -2,9 +2,12 @@
 //! the torque after it: the speed-bounded field and the torque scaled as a whole (docs/navigation.md,
 //! "Speed-bounded fields" and "Torque limits").
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use nalgebra::{ComplexField, RealField};
 use nalgebra::{SMatrix, SVector};
 
-use crate::model::NQ;
+use super::NQ;
 
 type Vec6 = SVector<f64, NQ>;
 type Mat6 = SMatrix<f64, NQ, NQ>;

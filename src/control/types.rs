@@ -1,0 +1,97 @@
+//! The values the controller is configured with that are not numbers of the parameter vector: targets,
+//! bad regions, mode B's convergence test and what counts as a valid measurement. All in the robot's base
+//! frame.
+
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use nalgebra::{ComplexField, RealField};
+use nalgebra::{Matrix3, SVector, Vector3};
+
+use super::NQ;
+
+/// A pose to reach: position (m) and orientation (rotation matrix), in the robot's base frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// End-effector position, m.
+    pub position: Vector3<f64>,
+    /// End-effector orientation, local → base.
+    pub rotation: Matrix3<f64>,
+}
+
+/// A bad region on the surface (paper §III, §VI): a ball the end effector must stay out of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BadRegion {
+    /// Centre, base frame, m.
+    pub centre: Vector3<f64>,
+    /// Radius, m.
+    pub radius: f64,
+}
+
+/// When mode B has converged, and the saddle-point test's ε₀ (Remark 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Convergence {
+    /// ‖p − p_d2‖ bound, m.
+    pub position: f64,
+    /// Rotation angle between R and R_d2 bound, rad.
+    pub orientation: f64,
+    /// |measured normal force − F^d| bound, N.
+    pub force: f64,
+    /// How long both must hold, s.
+    pub hold: f64,
+    /// ε₀ of Remark 1: ε₁ = ½·min(ε₀, ‖∇φ_tr(q₀, t₀)‖).
+    pub saddle_eps0: f64,
+}
+
+/// What the controller takes for a valid measurement (a scenario's `[sensors]`, checked by `crate::scenario`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensors {
+    /// Lower joint limits minus the margin, rad.
+    pub q_min: [f64; NQ],
+    /// Upper joint limits plus the margin, rad.
+    pub q_max: [f64; NQ],
+    /// Largest valid |q̇_i|: qd_factor·qd_max_i, rad/s.
+    pub qd_max: [f64; NQ],
+    /// Largest valid ‖f‖ of the wrench's force, N.
+    pub force_range: f64,
+    /// Largest valid ‖m‖ of the wrench's moment, N·m.
+    pub moment_range: f64,
+    /// Time constant of the first-order low-pass through which mode B's convergence test reads the
+    /// position error, the orientation error and the normal force, s (0: the raw values, every period).
+    pub convergence_filter: f64,
+}
+
+impl Sensors {
+    /// Whether the measured angle `q` (rad) of joint `i` (0-based) is within its widened limits (NaN is
+    /// not).
+    pub fn q_joint_valid(&self, i: usize, q: f64) -> bool {
+        q >= self.q_min[i] && q <= self.q_max[i]
+    }
+
+    /// Whether the measured rate `qd` (rad/s) of joint `i` (0-based) is within its valid range (NaN is not).
+    pub fn qd_joint_valid(&self, i: usize, qd: f64) -> bool {
+        qd.abs() <= self.qd_max[i]
+    }
+
+    /// Whether every measured joint angle is within its widened limits.
+    pub fn q_valid(&self, q: &SVector<f64, NQ>) -> bool {
+        (0..NQ).all(|i| self.q_joint_valid(i, q[i]))
+    }
+
+    /// Whether every measured joint rate is within its valid range.
+    pub fn qd_valid(&self, qd: &SVector<f64, NQ>) -> bool {
+        (0..NQ).all(|i| self.qd_joint_valid(i, qd[i]))
+    }
+
+    /// Whether the measured wrench [force; moment] is within the sensor's range (NaN is not).
+    pub fn wrench_valid(&self, wrench: &SVector<f64, 6>) -> bool {
+        let (f, m) = (wrench.fixed_rows::<3>(0), wrench.fixed_rows::<3>(3));
+        f.norm() <= self.force_range && m.norm() <= self.moment_range
+    }
+}
+
+/// The rotation angle between two rotations, rad: the angle of R_aᵀR_b, from its trace (clamped against
+/// rounding), in [0, π].
+pub fn angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
+    let cos = ((a.transpose() * b).trace() - 1.0) / 2.0;
+    cos.clamp(-1.0, 1.0).acos()
+}
