@@ -22,6 +22,7 @@ import math
 import random
 import sys
 import tempfile
+import tomllib
 import zlib
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -29,7 +30,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from model import dynamics, kinematics, navigation
+from model import dynamics, kinematics, navigation, surface
 from model.params import Layout, Params
 from model.robot import Robot, RobotFileError, load_robot
 from model.tape import Golden, Port, count_operations, dumps, evaluate_finite, make_function, tape_text
@@ -219,51 +220,47 @@ def robot_specs(robot: Robot) -> list[Spec]:
 # the robot's base frame, as the runtime fills the parameter vector. Values the paper does not give are ours,
 # marked so (what our kinematic study of the scene chose).
 #
-# The PUMA's base sits at SCENARIO_BASE with yaw SCENARIO_BASE_YAW in the ellipsoid's (world) frame (ours, from
-# that study), so a world point x is Rz(yaw)ᵀ(x − b) in the base frame and a world rotation R is Rz(yaw)ᵀR.
-SCENARIO_BASE = (-0.049, 0.361, -1.004)
-SCENARIO_BASE_YAW = -1.363
-SCENARIO = {
-    # The surface: the paper's ellipsoid, centred at the world origin, axes along the world's.
-    "surface_center": (0.0, 0.0, 0.0),
-    "surface_axes": (0.5, 0.3, 0.2),
-    "surface_rpy": (0.0, 0.0, 0.0),
-    "delta": 0.02,  # ours (our kinematic study)
-    "eps_perp": 5e-3,  # the paper's F^d/K_e = 5 N / 10³ N/m
-    "workspace_center": (0.0, 0.0, 0.0),  # ours
-    "workspace_radius": 1.0,  # ours: the arm reaches about 0.9 m from its shoulder
-    # Obstacles: the paper's centres; axes and orientations (rpy) ours.
-    "obstacles": (
-        ((-0.2, -0.5, 0.0), (0.06, 0.04, 0.05), (0.3, 0.0, 0.5)),
-        ((0.2, -0.4, -0.5), (0.08, 0.06, 0.05), (0.0, 0.4, -0.2)),
-    ),
-    # Bad regions: the paper's centres; radii ours.
-    "bad_regions": (((-0.25, 0.15, 0.14), 0.05), ((0.25, 0.15, 0.14), 0.05), ((-0.25, -0.15, -0.14), 0.05)),
-    # Factor scales, ours: each factor is tanh(1) ≈ 0.76 at u = s.
-    "scales": {
-        "obstacle": 1.0,
-        "surface": 1.0,
-        "bad_region": 1.0,
-        "joint_limit": 0.5,
-        "wrist": 0.1,
-        "elbow": 0.01,
-        "shoulder": 0.01,
-    },
-    # Targets: the paper's p_d1 = (0, 0, 0, 0, 0, 0) and p_d2, whose angles are read as ZYZ Euler angles with
-    # the first angle's quadrant restored, (π − 1.03, 0.50, −(π − 1.03)); tracking holds R_d2.
-    "target_approach_position": (0.0, 0.0, 0.0),
-    "target_surface_position": (0.2475, -0.1475, -0.1375),
-    "target_surface_zyz": (math.pi - 1.03, 0.50, -(math.pi - 1.03)),
-    "weight_orientation": 0.3,  # ours (m²)
-    "weight_normal": 1.0,  # the paper's eq. (5)
-    # The joint-space term of γ_Φ and γ_B (ours): q* the paper's p_d2 branch, weights distinct per joint so
-    # that the golden vectors check each one's index.
-    "joint_target": (0.578, -0.472, 0.078, -0.150, 0.887, 0.910),
-    "weight_joint_approach": (0.05, 0.06, 0.07, 0.08, 0.09, 0.10),
-    "weight_joint_surface": (0.0, 0.0, 0.0, 0.02, 0.03, 0.04),
-    "gain": 10.0,  # ours, every mode
-    "epsilon_tracking": 0.01,  # the paper's ε
-}
+# The test scene of the golden vectors: the geometry, targets and scales of the paper's scenario, read from
+# scenarios/paper.toml (world frame) so that they are written once; the weights and gains are the test's own
+# (below), chosen to exercise every index rather than to steer well.
+PAPER_SCENARIO = tomllib.loads((Path(__file__).resolve().parent.parent / "scenarios" / "paper.toml").read_text())
+
+
+def _paper_scene(paper: dict) -> tuple[tuple[float, float, float], float, dict]:
+    """The base position and yaw of the robot in the world frame, and the test scene (world frame)."""
+    robot, surface = paper["robot"], paper["surface"]
+    if robot["base_rpy"][0] != 0.0 or robot["base_rpy"][1] != 0.0:
+        raise ValueError("scenarios/paper.toml: the test scene expects a base turned about z only")
+    scene = {
+        "surface_center": tuple(surface["center"]),
+        "surface_axes": tuple(surface["semi_axes"]),
+        "surface_rpy": tuple(surface["rpy"]),
+        "delta": paper["belt"]["delta"],
+        "eps_perp": paper["force"]["desired"] / surface["stiffness"],
+        "workspace_center": tuple(paper["workspace"]["center"]),
+        "workspace_radius": paper["workspace"]["radius"],
+        "obstacles": tuple(
+            (tuple(o["center"]), tuple(o["semi_axes"]), tuple(o["rpy"])) for o in paper["obstacles"]
+        ),
+        "bad_regions": tuple((tuple(b["center"]), b["radius"]) for b in paper["bad_regions"]),
+        "scales": dict(paper["navigation"]["scales"]),
+        "target_approach_position": tuple(paper["targets"]["approach"]["position"]),
+        "target_surface_position": tuple(paper["targets"]["surface"]["position"]),
+        "target_surface_zyz": tuple(paper["targets"]["surface"]["zyz"]),
+        "weight_orientation": paper["navigation"]["weight_orientation"],
+        # The test's own: the paper's eq. (5) weight; q* near the paper's p_d2 branch with weights distinct
+        # per joint, so that the golden vectors check each one's index; one gain for every mode.
+        "weight_normal": 1.0,
+        "joint_target": (0.578, -0.472, 0.078, -0.150, 0.887, 0.910),
+        "weight_joint_approach": (0.05, 0.06, 0.07, 0.08, 0.09, 0.10),
+        "weight_joint_surface": (0.0, 0.0, 0.0, 0.02, 0.03, 0.04),
+        "gain": 10.0,
+        "epsilon_tracking": paper["navigation"]["epsilon"],
+    }
+    return tuple(robot["base_position"]), robot["base_rpy"][2], scene
+
+
+SCENARIO_BASE, SCENARIO_BASE_YAW, SCENARIO = _paper_scene(PAPER_SCENARIO)
 # κ is drawn per golden vector, the same for the three modes: it is a runtime parameter, κ ≥ 2 in practice.
 KAPPA_RANGE = (2.0, 8.0)
 # Belt states (modes B and tracking) are drawn at h uniform in this fraction of (0, 2δ); the tracking
@@ -783,6 +780,30 @@ def replace_outputs(folder: Path, suffixes: tuple[str, ...], files: dict[str, st
         (folder / name).write_text(text, encoding="utf-8", newline="\n")
 
 
+def model_constants() -> list[dict]:
+    """The model's own numbers the runtime needs too, written once here: the generated crate exports them."""
+    return [
+        {
+            "name": "N_NEWTON",
+            "type": "usize",
+            "value": surface.N_NEWTON,
+            "doc": "Newton steps of the belt distance h (codegen/model/surface.py)",
+        },
+        {
+            "name": "NEWTON_FLOOR",
+            "type": "f64",
+            "value": surface.NEWTON_FLOOR,
+            "doc": "floor of the Newton iterate, t >= -NEWTON_FLOOR * a_min^2 (codegen/model/surface.py)",
+        },
+        {
+            "name": "CENTRE_REGULARISER",
+            "type": "f64",
+            "value": surface.CENTRE_REGULARISER,
+            "doc": "the isotropic term that keeps h finite at the ellipsoid's centre (codegen/model/surface.py)",
+        },
+    ]
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--robots", type=Path, default=REPO / "codegen/robots", help="folder of robot files (*.toml)")
@@ -804,6 +825,7 @@ def main(argv: list[str] | None = None) -> int:
     index = [
         ("format", dumps("surfnav-index-1")),
         ("casadi_version", dumps(ca.__version__)),
+        ("model_constants", _lines([dumps(c) for c in model_constants()], 2)),
         ("robots", _lines([r.index_entry for r in robots], 2)),
     ]
     tapes["index.json"] = _object(index, 0) + "\n"

@@ -10,8 +10,8 @@
 //!   into g). The end effector is exempt: it must touch the surface;
 //! - end effector – bad region: ‖p − c‖ − r.
 //!
-//! The exact ellipsoid distance is the plant's [`exact_distance`] (Newton's method on the foot-point equation
-//! to convergence, with Eberly's bisection as the fallback; about 60 ns near an ellipsoid, exact to
+//! The exact ellipsoid distance is [`exact_distance`] of `crate::surface` (Newton's method on the foot-point
+//! equation to convergence, with Eberly's bisection as the fallback; about 60 ns near an ellipsoid, exact to
 //! rounding). Since the monitor runs every physics step for every pair, it first takes a cheap lower bound of
 //! the distance, L = max(a_min·(k − 1), ‖x‖ − a_max) with x the centre in the ellipsoid's frame and k = ‖x/a‖
 //! ≥ 1 (outside): ‖y/a‖ is a norm no larger than ‖y‖/a_min, and the ellipsoid lies in the ball of radius
@@ -29,73 +29,15 @@ use std::fmt;
 
 use nalgebra::{IsometryMatrix3, Point3, Vector3};
 
-use crate::plant::exact_distance;
 use crate::robot::Sphere;
-use crate::surface::Ellipsoid;
+use crate::surface::{Ellipsoid, exact_distance};
 
 /// Clearance (m) under which the monitor computes exact ellipsoid distances.
 pub const DEFAULT_EXACT_BELOW: f64 = 0.05;
 
 pub use crate::control::BadRegion;
-
-/// A part of the robot's volume.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Part {
-    /// The robot file's `spheres[index]`, fixed to DH frame `link`.
-    Sphere {
-        /// Index in the robot file's spheres, 0-based.
-        index: usize,
-        /// DH frame it is fixed to, 1 … n.
-        link: usize,
-    },
-    /// The end effector, a point.
-    EndEffector,
-}
-
-/// What a part keeps clear of.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Target {
-    /// Workspace obstacle `i` (0-based).
-    Obstacle(usize),
-    /// The surface g (for link spheres only).
-    Surface,
-    /// Bad region `i` (0-based; for the end effector only).
-    BadRegion(usize),
-}
-
-/// A monitored (part, target) pair.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct Pair {
-    /// The robot part.
-    pub part: Part,
-    /// What it must not touch.
-    pub target: Target,
-}
-
-impl fmt::Display for Part {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Part::Sphere { index, link } => write!(f, "sphere {index} (link {link})"),
-            Part::EndEffector => write!(f, "end effector"),
-        }
-    }
-}
-
-impl fmt::Display for Target {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Target::Obstacle(i) => write!(f, "obstacle {i}"),
-            Target::Surface => write!(f, "surface"),
-            Target::BadRegion(i) => write!(f, "bad region {i}"),
-        }
-    }
-}
-
-impl fmt::Display for Pair {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} – {}", self.part, self.target)
-    }
-}
+// The monitored pairs are the navigation's: the same pairs as the proximity factors of β.
+pub use crate::navigation::{Pair, Part, Target};
 
 /// The smallest clearance a pair has had.
 #[derive(Debug, Clone, Copy, PartialEq)]

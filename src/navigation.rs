@@ -10,12 +10,15 @@
 //! - [`NavScene`]: the scene in the robot's base frame; [`Mode`].
 //! - [`Navigator`]: the functions of one robot in one scene ([`NavOutput`], [`TrackingOutput`], [`Factors`],
 //!   [`BeltDistance`]).
+//! - [`Pair`] ([`Part`], [`Target`]): the (robot part, scene object) pairs of the proximity factors, which the
+//!   collision monitor reports the same way.
 //! - [`dissipative_force`] (F_T of eq. (6)), its Jacobian [`dissipative_jacobian`], and [`saddle_set_p1`] (§V-B).
 //! - [`Frame`], [`Poses`] and [`SerialArm::poses`](crate::arm::SerialArm::poses): forward kinematics over any
 //!   scalar.
 
 mod chain;
 mod navigator;
+mod pairs;
 pub mod params;
 mod scalar;
 mod scene;
@@ -26,6 +29,7 @@ pub use navigator::{
     BeltDistance, Factors, NQ, NavOutput, Navigator, ProximityArgument, SingularityMeasures,
     TrackingOutput,
 };
+pub use pairs::{Pair, Part, Target};
 pub use scalar::{Scalar, Vec3};
 pub use scene::{
     Ball, EllipsoidShape, FactorScales, JointTerm, KAPPA_MIN, KAPPA_MIN_REASON, Mode, NavScene,

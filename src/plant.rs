@@ -24,11 +24,9 @@
 //! allocates.
 
 mod contact;
-mod distance;
 mod dynamics;
 
 pub use contact::{ContactModel, ContactState, FRICTION_SMOOTHING_SPEED, Penetration, penetration};
-pub use distance::{MAX_NEWTON, SurfaceDistance, exact_distance};
 pub use dynamics::{DynamicsTerms, Frames, GeneratedPuma560, PlantDynamics};
 
 use nalgebra::SVector;

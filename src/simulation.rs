@@ -128,9 +128,7 @@ struct TrackingFigures {
     last_near_region: Option<f64>,
 }
 
-/// A phase may run past its limit (`phases.*_max_s`) while it makes progress, up to this many times the
-/// limit: a start is not cut off while it still moves towards its target, and a run still ends.
-pub const PROGRESS_CAP: f64 = 4.0;
+pub use crate::scenario::PROGRESS_CAP;
 
 /// The window over which progress is judged, s, and the fall of V over it that counts as progress
 /// (relative to max(1, V)).
@@ -284,11 +282,7 @@ fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
     let tracking = scenario.tracking.as_ref();
     let settle = tracking.map_or(0.0, |t| t.settle);
     let disturbances = &scenario.disturbances;
-    // The controller does not count time in the safe torque (`crate::control`, "Faults"): the faults'
-    // durations bound it.
-    let horizon = PROGRESS_CAP * (scenario.control.approach_max + scenario.control.surface_max)
-        + tracking.map_or(0.0, |t| t.trajectory.duration() + t.settle)
-        + disturbances.faults.iter().map(|f| f.duration).sum::<f64>();
+    let horizon = scenario.horizon();
     // Room for the longest run the phase limits allow, up to 2·10⁵ records (56 MB); a longer one grows.
     let mut records = Vec::with_capacity(((horizon / dt).ceil() as usize + 1).min(200_000));
 

@@ -18,9 +18,14 @@
 //! §IV-A/§V-A ([`Region`]).
 
 mod belt;
+mod distance;
 mod eberly;
 
 pub use belt::{BeltZone, H_TOLERANCE, Region};
+// For the plant's contact, which has already computed the local coordinates and F(0) (std only).
+#[cfg(feature = "std")]
+pub(crate) use distance::exact_distance_local;
+pub use distance::{MAX_NEWTON, SurfaceDistance, exact_distance};
 
 use core::ops::{Add, Div, Mul, Sub};
 
@@ -29,13 +34,13 @@ use core::ops::{Add, Div, Mul, Sub};
 use nalgebra::{ComplexField, RealField};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-/// Number of unrolled Newton steps in [`Ellipsoid::signed_distance`] (and `N_NEWTON` in
-/// `codegen/model/surface.py`).
+/// Number of unrolled Newton steps in [`Ellipsoid::signed_distance`]: `N_NEWTON` of
+/// `codegen/model/surface.py`, through the generated crate (one source for the model and the runtime).
 ///
 /// The smallest count that meets |h error| < 10⁻⁹·δ over the whole belt of the paper's scenario (§VI, with our
 /// δ = 0.02 m): measured over the belt, 3 steps leave 2·10⁻⁴·δ, 4 steps 8·10⁻⁹·δ, 5 steps 10⁻¹⁴·δ (rounding).
 /// The slow part is the first step from t = 0 for inside points, which overshoots far to the left of the root.
-pub const N_NEWTON: usize = 5;
+pub const N_NEWTON: usize = surfnav_generated::N_NEWTON;
 
 /// Safeguard of the Newton iteration: every iterate is kept at t ≥ −`NEWTON_FLOOR`·a_min².
 ///
@@ -48,12 +53,12 @@ pub const N_NEWTON: usize = 5;
 /// (|foot/a²| ≥ 1/a_max), so the floor only cuts off roots of belt points if (δ + ε⊥)/ρ_m ≥ 0.9, which the
 /// accuracy check of [`BeltZone::new`] refuses. A hard max is enough: where it does not bind it changes nothing,
 /// not even derivatives.
-pub const NEWTON_FLOOR: f64 = 0.9;
+pub const NEWTON_FLOOR: f64 = surfnav_generated::NEWTON_FLOOR;
 
 /// A tiny isotropic term in the final ratio of [`Ellipsoid::signed_distance`], so that the centre, where the
 /// ratio is 0/0, gets d = −NEWTON_FLOOR·a_min (deep inside) instead of NaN. At 10⁻²⁰⁰ it changes nothing at any
 /// point farther than ~10⁻¹⁰⁰ m from the centre.
-pub const CENTRE_REGULARISER: f64 = 1e-200;
+pub const CENTRE_REGULARISER: f64 = surfnav_generated::CENTRE_REGULARISER;
 
 /// Why a surface or a belt was refused. Each message is one line and names the offending field.
 /// (Its messages need `std`; without it, `Debug`.)

@@ -75,12 +75,7 @@ fn controller_step_allocates_nothing_in_any_mode() {
                 .expect("plant");
             let mut controller = Controller::from_scenario(&scenario);
             let mut wrench = plant.measured_wrench();
-            let horizon = scenario.control.approach_max
-                + scenario.control.surface_max
-                + scenario
-                    .tracking
-                    .as_ref()
-                    .map_or(0.0, |t| t.trajectory.duration() + t.settle);
+            let horizon = scenario.horizon();
             while plant.t() < horizon {
                 let m = Measurement {
                     t: plant.t(),

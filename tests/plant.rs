@@ -18,10 +18,10 @@ use surfnav::arm::SerialArm;
 use surfnav::monitor::{BadRegion, CollisionMonitor, DEFAULT_EXACT_BELOW, Pair, Part, Target};
 use surfnav::plant::{
     GeneratedPuma560, PhysicsObserver, PhysicsSample, Plant, PlantConfig, PlantDynamics,
-    PlantError, exact_distance, penetration,
+    PlantError, penetration,
 };
 use surfnav::robot::{Robot, Sphere};
-use surfnav::surface::Ellipsoid;
+use surfnav::surface::{Ellipsoid, exact_distance};
 
 type V6 = SVector<f64, NQ>;
 

@@ -107,7 +107,7 @@ const CASES: &[Case] = &[
     case(
         "rate_typo",
         "control.rate_hz",
-        &["1000000000 Hz", "6.60e10 physics steps", "mistyped"],
+        &["1000000000 Hz", "2.01e11 physics steps", "mistyped"],
     ),
     case(
         "hold_longer_than_phase",

@@ -9,8 +9,9 @@ and builds an expression of the same kind, so that any geometric parameter can b
 scenario's geometry is a parameter vector. No function branches on a value.
 
 ``signed_distance`` and ``h`` are the same computation as ``Ellipsoid::signed_distance`` and ``BeltZone::h`` in
-``src/surface.rs`` (operation for operation); ``N_NEWTON``, ``NEWTON_FLOOR`` and ``CENTRE_REGULARISER`` must
-equal the Rust constants of the same names (a Rust test reads them from this file). The reasons for each
+``src/surface.rs`` (operation for operation); ``N_NEWTON``, ``NEWTON_FLOOR`` and ``CENTRE_REGULARISER`` are
+written only here: ``codegen/build.py`` exports them through the generated crate, whose constants the Rust
+runtime uses. The reasons for each
 choice are documented there; in short:
 
 - d is found by ``N_NEWTON`` unrolled Newton steps from t = 0 on the foot-point equation

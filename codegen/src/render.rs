@@ -513,6 +513,8 @@ struct LibFile<'a> {
     modules: Vec<&'a str>,
     /// `<robot>_params` modules, one per robot with a parameter layout.
     param_modules: Vec<String>,
+    /// `(doc lines, name, type, literal)` of the model's own constants.
+    model_constants: Vec<(Vec<String>, String, String, String)>,
     robots: Vec<RobotConstants>,
 }
 
@@ -558,10 +560,23 @@ pub fn lib_file(index: &Index, functions: &[Function]) -> Result<String, askama:
         .filter(|r| r.params.is_some())
         .map(|r| format!("{}_params", r.name))
         .collect();
+    let model_constants = index
+        .model_constants
+        .iter()
+        .map(|c| {
+            (
+                doc_comment(&escape_brackets(&c.doc)),
+                c.name.clone(),
+                c.rust_type.clone(),
+                c.literal(),
+            )
+        })
+        .collect();
     LibFile {
         casadi_version: &index.casadi_version,
         modules,
         param_modules,
+        model_constants,
         robots,
     }
     .render()

@@ -258,10 +258,56 @@ impl ParamLayout {
     }
 }
 
+/// A number of the model that the runtime needs too (`N_NEWTON = 5`), exported by the generated crate so
+/// that it is written once, in the model script.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelConstant {
+    pub name: String,
+    /// `usize` or `f64`.
+    #[serde(rename = "type")]
+    pub rust_type: String,
+    pub value: serde_json::Number,
+    pub doc: String,
+}
+
+impl ModelConstant {
+    /// The value as a Rust literal of its type: an integer, or the shortest round-trip `f64`.
+    pub fn literal(&self) -> String {
+        match self.rust_type.as_str() {
+            "usize" => self.value.to_string(),
+            _ => format!("{:?}", self.value.as_f64().unwrap_or(f64::NAN)),
+        }
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        if !is_upper_ident(&self.name) {
+            return Err(format!(
+                "model constant `{}` is not an UPPER_SNAKE_CASE name",
+                self.name
+            ));
+        }
+        let ok = match self.rust_type.as_str() {
+            "usize" => self.value.is_u64(),
+            "f64" => self.value.as_f64().is_some_and(f64::is_finite),
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(format!(
+                "model constant `{}`: {} is not a {} (usize or finite f64)",
+                self.name, self.value, self.rust_type
+            ))
+        }
+    }
+}
+
 /// A validated `index.json`.
 #[derive(Clone, Debug)]
 pub struct Index {
     pub casadi_version: String,
+    pub model_constants: Vec<ModelConstant>,
     pub robots: Vec<Robot>,
 }
 
@@ -282,6 +328,8 @@ struct RawRobot {
 struct RawIndex {
     format: String,
     casadi_version: String,
+    #[serde(default)]
+    model_constants: Vec<ModelConstant>,
     robots: Vec<RawRobot>,
 }
 
@@ -683,6 +731,10 @@ impl Index {
                 params: r.params,
             });
         }
+        for c in &raw.model_constants {
+            c.validate().map_err(invalid)?;
+            constant_names.push(c.name.clone());
+        }
         for names in [&mut constant_names, &mut function_names] {
             names.sort_unstable();
             if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
@@ -691,6 +743,7 @@ impl Index {
         }
         Ok(Index {
             casadi_version: raw.casadi_version,
+            model_constants: raw.model_constants,
             robots,
         })
     }
@@ -797,5 +850,29 @@ mod tests {
                 .to_string()
                 .contains("16 hex digits")
         );
+        // Model constants: a usize and an f64 as Rust literals; a float where an integer belongs is refused.
+        let with = |constants: &str| {
+            format!(
+                r#"{{"format": "surfnav-index-1", "casadi_version": "3.8.2", "model_constants": [{constants}],
+                "robots": []}}"#
+            )
+        };
+        let index = Index::parse(&with(
+            r#"{"name": "N_STEPS", "type": "usize", "value": 5, "doc": "d"},
+               {"name": "TINY", "type": "f64", "value": 1e-200, "doc": "d"}"#,
+        ))
+        .unwrap();
+        let literals: Vec<String> = index
+            .model_constants
+            .iter()
+            .map(ModelConstant::literal)
+            .collect();
+        assert_eq!(literals, ["5", "1e-200"]);
+        let error = Index::parse(&with(
+            r#"{"name": "N", "type": "usize", "value": 0.5, "doc": "d"}"#,
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(error.contains("model constant `N`"), "{error}");
     }
 }

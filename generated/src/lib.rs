@@ -74,6 +74,13 @@ pub use puma560_nav_tracking::*;
 mod puma560_nav_tracking_hessian;
 pub use puma560_nav_tracking_hessian::*;
 
+/// Newton steps of the belt distance h (codegen/model/surface.py)
+pub const N_NEWTON: usize = 5;
+/// floor of the Newton iterate, t >= -NEWTON_FLOOR * a_min^2 (codegen/model/surface.py)
+pub const NEWTON_FLOOR: f64 = 0.9;
+/// the isotropic term that keeps h finite at the ellipsoid's centre (codegen/model/surface.py)
+pub const CENTRE_REGULARISER: f64 = 1e-200;
+
 /// number of joints
 pub const PUMA560_NQ: usize = 6;
 /// obstacle slots of the parameter vector

@@ -17,8 +17,8 @@ use super::types::{Convergence, Pose, Sensors, angle_between};
 use super::{FaultSet, LoggedMode, Mode, NP, NQ, PerMode};
 use crate::surface::Ellipsoid;
 
-type Vec6 = SVector<f64, NQ>;
-type Mat6 = SMatrix<f64, NQ, NQ>;
+pub(super) type Vec6 = SVector<f64, NQ>;
+pub(super) type Mat6 = SMatrix<f64, NQ, NQ>;
 
 /// What the controller reads at the start of a control period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -99,55 +99,55 @@ pub struct Events {
 /// ones by default, or any other [`ControlFunctions`] (the hand-written reference, CasADi's C).
 #[derive(Debug, Clone)]
 pub struct Controller<F = Generated> {
-    functions: F,
-    params: [f64; NP],
-    delta: f64,
-    eps_e: f64,
-    stiffness: f64,
+    pub(super) functions: F,
+    pub(super) params: [f64; NP],
+    pub(super) delta: f64,
+    pub(super) eps_e: f64,
+    pub(super) stiffness: f64,
     /// The surface, for the normal along which the force is measured and g′ moves.
-    surface: Ellipsoid,
+    pub(super) surface: Ellipsoid,
     /// The force loop, its gain per mode (`force.feedback_gain`, 1/s) and the control period it integrates
     /// over, s.
-    force_loop: ForceLoop,
-    force_gain: PerMode<f64>,
-    period: f64,
+    pub(super) force_loop: ForceLoop,
+    pub(super) force_gain: PerMode<f64>,
+    pub(super) period: f64,
     /// The outward normal at p_d2, along which the force loop moves it.
-    normal_d2: Vector3<f64>,
-    c: PerMode<f64>,
-    gain: PerMode<f64>,
-    speed_limit: PerMode<f64>,
-    barrier: bool,
-    potential_weight: f64,
-    tau_max: [f64; NQ],
-    approach_target: Pose,
-    surface_target: Pose,
-    tracking: Option<Trajectory>,
+    pub(super) normal_d2: Vector3<f64>,
+    pub(super) c: PerMode<f64>,
+    pub(super) gain: PerMode<f64>,
+    pub(super) speed_limit: PerMode<f64>,
+    pub(super) barrier: bool,
+    pub(super) potential_weight: f64,
+    pub(super) tau_max: [f64; NQ],
+    pub(super) approach_target: Pose,
+    pub(super) surface_target: Pose,
+    pub(super) tracking: Option<Trajectory>,
     /// F^d of modes Φ and B, N.
-    force: f64,
-    convergence: Convergence,
-    bad_regions: BadRegions,
-    mode: Mode,
-    mode_start: f64,
-    fresh: bool,
-    converged_since: Option<f64>,
-    sensors: Sensors,
-    last_good_q: Vec6,
+    pub(super) force: f64,
+    pub(super) convergence: Convergence,
+    pub(super) bad_regions: BadRegions,
+    pub(super) mode: Mode,
+    pub(super) mode_start: f64,
+    pub(super) fresh: bool,
+    pub(super) converged_since: Option<f64>,
+    pub(super) sensors: Sensors,
+    pub(super) last_good_q: Vec6,
     /// The last period's measured (t, q).
-    previous_q: Option<(f64, Vec6)>,
+    pub(super) previous_q: Option<(f64, Vec6)>,
     /// The last valid wrench, held through a dropout or an invalid reading.
-    last_good_wrench: SVector<f64, 6>,
+    pub(super) last_good_wrench: SVector<f64, 6>,
     /// Time spent in the safe torque, s, up to the start of the current fault ...
-    fault_time: f64,
+    pub(super) fault_time: f64,
     /// ... which started at this time, s.
-    fault_since: Option<f64>,
+    pub(super) fault_since: Option<f64>,
     /// `fault_time` when the current mode started, and when tracking started.
-    fault_time_at_mode_start: f64,
-    fault_time_at_tracking_start: f64,
+    pub(super) fault_time_at_mode_start: f64,
+    pub(super) fault_time_at_tracking_start: f64,
     /// α of the convergence filter (0: none), and its state: p, R and the contact force.
-    smoothing: f64,
-    smoothed: Option<(Vector3<f64>, Matrix3<f64>, Vector3<f64>)>,
-    events: Events,
-    status: Status,
+    pub(super) smoothing: f64,
+    pub(super) smoothed: Option<(Vector3<f64>, Matrix3<f64>, Vector3<f64>)>,
+    pub(super) events: Events,
+    pub(super) status: Status,
 }
 
 impl Controller<Generated> {
@@ -338,57 +338,8 @@ impl<F: ControlFunctions> Controller<F> {
     }
 
     fn step_sensed(&mut self, m: &Measurement, wrench_sampled: bool) -> Torque {
-        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        let (q_finite, qd_finite) = (finite(m.q.as_slice()), finite(m.qd.as_slice()));
-        let wrench_finite = !wrench_sampled || finite(m.wrench.as_slice());
-        let q_valid = self.sensors.q_valid(&m.q);
-        let qd_valid = self.sensors.qd_valid(&m.qd);
-        let wrench_valid = wrench_sampled && self.sensors.wrench_valid(&m.wrench);
-        let mut faults = FaultSet::NONE;
-        if !(m.t.is_finite() && q_finite && qd_finite && wrench_finite) {
-            faults |= FaultSet::NON_FINITE;
-        }
-        if (q_finite && !q_valid)
-            || (qd_finite && !qd_valid)
-            || (wrench_finite && wrench_sampled && !wrench_valid)
-        {
-            faults |= FaultSet::OUT_OF_RANGE;
-        }
-        if !wrench_sampled {
-            faults |= FaultSet::WRENCH_DROPOUT;
-        }
-        // The safe torque's readings, joint by joint (module documentation, "Faults").
-        let previous = self.previous_q.replace((m.t, m.q));
-        let sensors = self.sensors;
-        let mut qd_safe = Vec6::zeros();
-        for i in 0..NQ {
-            let angle_valid = sensors.q_joint_valid(i, m.q[i]);
-            let rate_valid = sensors.qd_joint_valid(i, m.qd[i]);
-            if angle_valid {
-                self.last_good_q[i] = m.q[i];
-            } else if let Some((t, _)) = previous
-                && rate_valid
-                && m.t > t
-            {
-                self.last_good_q[i] += m.qd[i] * (m.t - t);
-            }
-            qd_safe[i] = if rate_valid {
-                m.qd[i]
-            } else {
-                match previous {
-                    Some((t, q)) if angle_valid && sensors.q_joint_valid(i, q[i]) && m.t > t => {
-                        Some((m.q[i] - q[i]) / (m.t - t))
-                            .filter(|&rate| sensors.qd_joint_valid(i, rate))
-                            .unwrap_or(0.0)
-                    }
-                    _ => 0.0,
-                }
-            };
-        }
-        if wrench_valid {
-            self.last_good_wrench = m.wrench;
-        }
-        if !(m.t.is_finite() && q_valid && qd_valid && (wrench_valid || !wrench_sampled)) {
+        let (faults, qd_safe, valid) = self.check_measurement(m, wrench_sampled);
+        if !valid {
             return self.safe_torque(m, faults, &qd_safe);
         }
         if let Some(since) = self.fault_since.take() {
@@ -408,39 +359,8 @@ impl<F: ControlFunctions> Controller<F> {
             t_ee[2], t_ee[6], t_ee[10],
         );
 
-        // The reference and ε⊥ of this period (the force profile moves g′ during tracking, and the force
-        // loop with it: "Force feedback" in docs/navigation.md).
-        let mut reference = self.reference(m.t);
-        let reading = match self.surface.normal_at(&position) {
-            _ if !wrench_sampled || self.mode == Mode::Approach => Reading::Hold,
-            Some(n) if self.status.dissipating => {
-                Reading::Contact(-n.dot(&wrench.fixed_rows::<3>(0)))
-            }
-            _ => Reading::Free,
-        };
-        let (eps_perp, adapted) = self.force_loop.depth(
-            reference.force,
-            self.stiffness,
-            reading,
-            self.force_gain.get(self.mode),
-            self.period,
-        );
-        self.params[layout::EPS_PERP.start] = eps_perp;
-        if self.force_gain.surface > 0.0 || self.force_gain.tracking > 0.0 {
-            let offset = self.force_loop.offset();
-            let p_d2 = self.surface_target_position();
-            self.params[layout::TARGET_SURFACE_POSITION].copy_from_slice(p_d2.as_slice());
-            match self.mode {
-                Mode::Surface => reference.position = p_d2,
-                Mode::Tracking => {
-                    if let Some(n) = self.surface.normal_at(&reference.position) {
-                        reference.position -= n * offset;
-                    }
-                }
-                Mode::Approach => {}
-            }
-        }
-
+        let (reference, eps_perp, adapted) =
+            self.reference_and_depth(m.t, &position, wrench_sampled);
         let h = self.functions.belt_distance(&q, &self.params).h[0];
         let fresh_force = wrench_sampled.then(|| wrench.fixed_rows::<3>(0).into_owned());
         self.switching(m, h, fresh_force, &position, &rotation);
@@ -449,66 +369,9 @@ impl<F: ControlFunctions> Controller<F> {
         // paper's eq. (6) with the gain on the navigation gradient only, f = −K∇φ + F_T (module
         // documentation, "Dissipation").
         let f_t = dissipative_force(&m.qd, h, self.delta, eps_perp) / self.gain.get(self.mode);
-        let f_t_array: [f64; NQ] = f_t.into();
-        // φ (P with the barrier), the potential part of V, the field and u.
         let (phi, potential, f, u) = match self.mode {
-            Mode::Approach | Mode::Surface => {
-                let o = if self.mode == Mode::Approach {
-                    self.functions
-                        .nav_approach(&q, &qd, &f_t_array, &self.params)
-                } else {
-                    self.functions
-                        .nav_surface(&q, &qd, &f_t_array, &self.params)
-                };
-                let gain = self.gain.get(self.mode);
-                let (mut phi, mut grad) = (o.phi[0], Vec6::from(o.grad));
-                let (mut f0, mut df0) = (Vec6::from(o.f), Vec6::from(o.df_dq_qd));
-                if self.barrier {
-                    // φ ≥ 1 leaves NaN, which the check below turns into a navigation fault.
-                    (phi, grad, f0, df0) = shaping::log_barrier(
-                        phi, &grad, &df0, &m.qd, &f_t, gain,
-                    )
-                    .unwrap_or((f64::NAN, grad, f0, df0));
-                }
-                let (f, df, k) =
-                    shaping::speed_bounded(&grad, &f0, &df0, gain, self.speed_limit.get(self.mode));
-                let g = grad - f_t;
-                let c = self.c.get(self.mode);
-                // Law (8) for V = λP + ½‖q̇ − f‖², with ḟ's term through F_T(q̇) (docs/navigation.md,
-                // "The potential's weight" and "ḟ and F_T").
-                let lambda = self.potential_weight;
-                let dissipation = dissipative_jacobian(&m.qd, h, self.delta, eps_perp);
-                let u = shaping::law_through_dissipation(
-                    &df,
-                    &g,
-                    &(m.qd - f),
-                    k,
-                    &dissipation,
-                    lambda,
-                    c,
-                );
-                (phi, lambda * phi, f, u)
-            }
-            Mode::Tracking => {
-                let o = self.functions.nav_tracking(
-                    &q,
-                    &qd,
-                    &f_t_array,
-                    &self.params,
-                    &reference.position.into(),
-                    &reference.velocity.into(),
-                    &reference.acceleration.into(),
-                );
-                let (f, g) = (Vec6::from(o.f), Vec6::from(o.grad) - f_t);
-                let c = self.c.tracking;
-                // Law (10).
-                (
-                    o.phi[0],
-                    o.phi[0],
-                    f,
-                    -c * (m.qd - f) + Vec6::from(o.df_dq_qd) + Vec6::from(o.df_dt) - g,
-                )
-            }
+            Mode::Approach | Mode::Surface => self.law_8(m, h, eps_perp, &f_t),
+            Mode::Tracking => self.law_10(m, &reference, &f_t),
         };
         let switched = core::mem::replace(&mut self.fresh, false);
         let (in_region, region_distance) = self.bad_region_distance(&reference.position);
@@ -547,6 +410,115 @@ impl<F: ControlFunctions> Controller<F> {
         let (tau, saturated) = shaping::scale_to_limits(&bu, &rest, &self.tau_max);
         self.status.saturated = saturated;
         Torque(tau)
+    }
+
+    /// The reference of this period and ε⊥ after one step of the force loop (the force profile moves g′
+    /// during tracking, and the force loop with it: "Force feedback" in docs/navigation.md), written into
+    /// the parameter vector; and whether the loop moved ε⊥.
+    fn reference_and_depth(
+        &mut self,
+        t: f64,
+        position: &Vector3<f64>,
+        wrench_sampled: bool,
+    ) -> (ReferenceSample, f64, bool) {
+        let mut reference = self.reference(t);
+        let wrench = self.last_good_wrench;
+        let reading = match self.surface.normal_at(position) {
+            _ if !wrench_sampled || self.mode == Mode::Approach => Reading::Hold,
+            Some(n) if self.status.dissipating => {
+                Reading::Contact(-n.dot(&wrench.fixed_rows::<3>(0)))
+            }
+            _ => Reading::Free,
+        };
+        let (eps_perp, adapted) = self.force_loop.depth(
+            reference.force,
+            self.stiffness,
+            reading,
+            self.force_gain.get(self.mode),
+            self.period,
+        );
+        self.params[layout::EPS_PERP.start] = eps_perp;
+        if self.force_gain.surface > 0.0 || self.force_gain.tracking > 0.0 {
+            let offset = self.force_loop.offset();
+            let p_d2 = self.surface_target_position();
+            self.params[layout::TARGET_SURFACE_POSITION].copy_from_slice(p_d2.as_slice());
+            match self.mode {
+                Mode::Surface => reference.position = p_d2,
+                Mode::Tracking => {
+                    if let Some(n) = self.surface.normal_at(&reference.position) {
+                        reference.position -= n * offset;
+                    }
+                }
+                Mode::Approach => {}
+            }
+        }
+        (reference, eps_perp, adapted)
+    }
+
+    /// Law (8) of modes Φ and B for V = λP + ½‖q̇ − f‖², with ḟ's term through F_T(q̇) (docs/navigation.md,
+    /// "The potential's weight" and "ḟ and F_T"), on the barrier and the speed-bounded field when set:
+    /// φ (P with the barrier), λφ, the field f and u.
+    fn law_8(
+        &mut self,
+        m: &Measurement,
+        h: f64,
+        eps_perp: f64,
+        f_t: &Vec6,
+    ) -> (f64, f64, Vec6, Vec6) {
+        let (q, qd, f_t_array): ([f64; NQ], [f64; NQ], [f64; NQ]) =
+            (m.q.into(), m.qd.into(), (*f_t).into());
+        let o = if self.mode == Mode::Approach {
+            self.functions
+                .nav_approach(&q, &qd, &f_t_array, &self.params)
+        } else {
+            self.functions
+                .nav_surface(&q, &qd, &f_t_array, &self.params)
+        };
+        let gain = self.gain.get(self.mode);
+        let (mut phi, mut grad) = (o.phi[0], Vec6::from(o.grad));
+        let (mut f0, mut df0) = (Vec6::from(o.f), Vec6::from(o.df_dq_qd));
+        if self.barrier {
+            // φ ≥ 1 leaves NaN, which the caller turns into a navigation fault.
+            (phi, grad, f0, df0) = shaping::log_barrier(phi, &grad, &df0, &m.qd, f_t, gain)
+                .unwrap_or((f64::NAN, grad, f0, df0));
+        }
+        let (f, df, k) =
+            shaping::speed_bounded(&grad, &f0, &df0, gain, self.speed_limit.get(self.mode));
+        let g = grad - f_t;
+        let lambda = self.potential_weight;
+        let dissipation = dissipative_jacobian(&m.qd, h, self.delta, eps_perp);
+        let u = shaping::law_through_dissipation(
+            &df,
+            &g,
+            &(m.qd - f),
+            k,
+            &dissipation,
+            lambda,
+            self.c.get(self.mode),
+        );
+        (phi, lambda * phi, f, u)
+    }
+
+    /// Law (10) of tracking, u = −c(q̇ − f) + (∂f/∂q)q̇ + ∂f/∂t − g at `reference`: φ_tr (twice: it is
+    /// V's potential part), the field f_tr and u.
+    fn law_10(
+        &mut self,
+        m: &Measurement,
+        reference: &ReferenceSample,
+        f_t: &Vec6,
+    ) -> (f64, f64, Vec6, Vec6) {
+        let o = self.functions.nav_tracking(
+            &m.q.into(),
+            &m.qd.into(),
+            &(*f_t).into(),
+            &self.params,
+            &reference.position.into(),
+            &reference.velocity.into(),
+            &reference.acceleration.into(),
+        );
+        let (f, g) = (Vec6::from(o.f), Vec6::from(o.grad) - f_t);
+        let u = -self.c.tracking * (m.qd - f) + Vec6::from(o.df_dq_qd) + Vec6::from(o.df_dt) - g;
+        (o.phi[0], o.phi[0], f, u)
     }
 
     /// The mode transitions of this period (module documentation); `force` is the measured contact force,
@@ -691,49 +663,6 @@ impl<F: ControlFunctions> Controller<F> {
             .map(|b| (p - b.centre).norm() - b.radius)
             .fold(f64::INFINITY, f64::min);
         (d < 0.0, d)
-    }
-
-    /// Each joint's torque clipped to ±tau_max; whether any was.
-    fn saturate(&self, tau: Vec6) -> (Vec6, bool) {
-        let mut saturated = false;
-        let clipped = Vec6::from_fn(|i, _| {
-            let limit = self.tau_max[i];
-            if tau[i].abs() > limit {
-                saturated = true;
-            }
-            tau[i].clamp(-limit, limit)
-        });
-        (clipped, saturated)
-    }
-
-    /// Gravity compensation and damping (module documentation, "Faults"), at the last valid q and wrench
-    /// (the caller has kept them) and at the joint rates `qd`; reports `faults`.
-    fn safe_torque(&mut self, m: &Measurement, faults: FaultSet, qd: &Vec6) -> Torque {
-        if m.t.is_finite() {
-            self.fault_since.get_or_insert(m.t);
-        }
-        self.converged_since = None;
-        self.smoothed = None;
-        let (q, qd) = (self.last_good_q, *qd);
-        let dynamics = self.functions.dynamics_set(&q.into(), &qd.into());
-        let b = Mat6::from_column_slice(&dynamics.b);
-        let j = SMatrix::<f64, 6, NQ>::from_column_slice(&dynamics.j);
-        let mut tau = b * (-self.c.get(self.mode) * qd)
-            + Vec6::from(dynamics.c)
-            + Vec6::from(dynamics.g)
-            + j.tr_mul(&self.last_good_wrench);
-        if !tau.iter().all(|x| x.is_finite()) {
-            // Only reachable if the model itself fails at a finite state: hold still, torque-free.
-            tau = Vec6::zeros();
-        }
-        let (tau, saturated) = self.saturate(tau);
-        self.status.mode = LoggedMode::Fault;
-        self.status.nav_mode = self.mode;
-        self.status.lyapunov = f64::NAN;
-        self.status.phi = f64::NAN;
-        self.status.saturated = saturated;
-        self.status.faults = faults;
-        Torque(tau)
     }
 }
 

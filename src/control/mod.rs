@@ -96,6 +96,7 @@
 pub mod casadi;
 mod config;
 mod controller;
+mod faults;
 mod force;
 mod functions;
 #[cfg(feature = "std")]

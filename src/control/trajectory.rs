@@ -257,12 +257,16 @@ mod tests {
         assert_eq!(ForceProfile::constant(5.0).at(3.0), 5.0);
         assert_eq!(f.points().len(), 4);
         // The capacity holds, the lead point (0, F^d) included; one more is refused, naming it.
-        let full: Vec<(f64, f64)> = (1..FORCE_PROFILE_CAPACITY).map(|k| (k as f64, 5.0)).collect();
+        let full: Vec<(f64, f64)> = (1..FORCE_PROFILE_CAPACITY)
+            .map(|k| (k as f64, 5.0))
+            .collect();
         assert_eq!(
             ForceProfile::piecewise(5.0, &full).unwrap().points().len(),
             FORCE_PROFILE_CAPACITY
         );
-        let over: Vec<(f64, f64)> = (1..=FORCE_PROFILE_CAPACITY).map(|k| (k as f64, 5.0)).collect();
+        let over: Vec<(f64, f64)> = (1..=FORCE_PROFILE_CAPACITY)
+            .map(|k| (k as f64, 5.0))
+            .collect();
         let error = ForceProfile::piecewise(5.0, &over).unwrap_err().to_string();
         assert!(
             error.contains("force-profile points") && error.contains("force_profile_capacity"),

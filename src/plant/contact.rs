@@ -3,13 +3,12 @@
 //!
 //! The plant is the truth, so π and N must be exact, not the controllers' fixed five Newton steps
 //! ([`Ellipsoid::signed_distance`], accurate in the belt only): [`penetration`] takes them from
-//! [`exact_distance`](crate::plant::exact_distance), the same foot-point equation solved to convergence
+//! [`exact_distance`](crate::surface::exact_distance), the same foot-point equation solved to convergence
 //! (about 60 ns). Outside points cost one evaluation of the implicit function: no force.
 
 use nalgebra::{SVector, Vector3};
 
-use super::distance::{SurfaceDistance, exact_distance_local};
-use crate::surface::Ellipsoid;
+use crate::surface::{Ellipsoid, SurfaceDistance, exact_distance_local};
 
 /// How far the end effector is inside the surface, and the outward unit normal at its foot point.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -368,74 +368,19 @@ pub(crate) fn disturbances(
     })
 }
 
-/// One checked fault; `field` is its TOML path.
+/// One checked fault; `field` is its TOML path. Every key the kind reads must be there, and no other (a
+/// typo in the kind must not silently drop a fault).
 fn fault(
     field: &str,
     f: &FaultFile,
     limits: &JointLimits<NQ>,
     sensors: &Sensors,
 ) -> Result<Fault, FieldError> {
-    let name = f.kind.name();
-    let at = |key: &str| format!("{field}.{key}");
-    let start = non_negative(&at("start_s"), f.start_s)?;
-    let duration = positive(&at("duration_s"), f.duration_s)?;
-    // A key the kind does not read is refused, so that a typo in the kind does not silently drop a fault.
-    let unused = |key: &str, present: bool| -> Result<(), FieldError> {
-        if present {
-            Err(FieldError::new(
-                at(key),
-                format!("is not used by a fault of kind \"{name}\""),
-            ))
-        } else {
-            Ok(())
-        }
-    };
-    let required = |key: &str| FieldError::new(field, format!("a \"{name}\" fault needs `{key}`"));
-    let one_based = |key: &str, value: usize, n: usize| -> Result<usize, FieldError> {
-        if (1..=n).contains(&value) {
-            Ok(value - 1)
-        } else {
-            Err(FieldError::new(
-                at(key),
-                format!("must be 1 to {n}, got {value}"),
-            ))
-        }
-    };
+    let keys = FaultKeys { field, file: f };
+    let start = non_negative(&keys.at("start_s"), f.start_s)?;
+    let duration = positive(&keys.at("duration_s"), f.duration_s)?;
     let kind = match f.kind {
-        FaultKindFile::NonFinite | FaultKindFile::OutOfRange => {
-            unused("tau_max_nm", f.tau_max_nm.is_some())?;
-            let signal = f.signal.ok_or_else(|| required("signal"))?;
-            let index = match signal {
-                Signal::Q | Signal::Qd => {
-                    unused("component", f.component.is_some())?;
-                    one_based("joint", f.joint.ok_or_else(|| required("joint"))?, NQ)?
-                }
-                Signal::Wrench => {
-                    unused("joint", f.joint.is_some())?;
-                    one_based(
-                        "component",
-                        f.component.ok_or_else(|| required("component"))?,
-                        6,
-                    )?
-                }
-            };
-            let value = f.value.ok_or_else(|| required("value"))?;
-            if f.kind == FaultKindFile::NonFinite {
-                if value.is_finite() {
-                    return Err(FieldError::new(
-                        at("value"),
-                        format!("a \"non-finite\" fault reads nan, inf or -inf, got {value}"),
-                    ));
-                }
-            } else {
-                check_out_of_range(&at("value"), signal, index, value, limits, sensors)?;
-            }
-            FaultKind::Reading {
-                signal,
-                index,
-                value,
-            }
-        }
+        FaultKindFile::NonFinite | FaultKindFile::OutOfRange => reading(&keys, limits, sensors)?,
         FaultKindFile::WrenchDropout => {
             for (key, present) in [
                 ("signal", f.signal.is_some()),
@@ -444,41 +389,138 @@ fn fault(
                 ("value", f.value.is_some()),
                 ("tau_max_nm", f.tau_max_nm.is_some()),
             ] {
-                unused(key, present)?;
+                keys.unused(key, present)?;
             }
             FaultKind::WrenchDropout
         }
-        FaultKindFile::TorqueLimit => {
-            for (key, present) in [
-                ("signal", f.signal.is_some()),
-                ("component", f.component.is_some()),
-                ("value", f.value.is_some()),
-            ] {
-                unused(key, present)?;
-            }
-            let joint = one_based("joint", f.joint.ok_or_else(|| required("joint"))?, NQ)?;
-            let limit = non_negative(
-                &at("tau_max_nm"),
-                f.tau_max_nm.ok_or_else(|| required("tau_max_nm"))?,
-            )?;
-            if limit >= limits.tau_max[joint] {
-                return Err(FieldError::new(
-                    at("tau_max_nm"),
-                    format!(
-                        "must be below joint {}'s tau_max = {} N*m (the torque law saturates there), got {limit}",
-                        joint + 1,
-                        limits.tau_max[joint]
-                    ),
-                ));
-            }
-            FaultKind::TorqueLimit { joint, limit }
-        }
+        FaultKindFile::TorqueLimit => torque_limit(&keys, limits)?,
     };
     Ok(Fault {
         kind,
         start,
         duration,
     })
+}
+
+/// The keys of one fault, for the messages about them.
+struct FaultKeys<'a> {
+    /// The fault's TOML path.
+    field: &'a str,
+    /// The fault as written.
+    file: &'a FaultFile,
+}
+
+impl FaultKeys<'_> {
+    /// The TOML path of `key`.
+    fn at(&self, key: &str) -> String {
+        format!("{}.{key}", self.field)
+    }
+
+    /// A key the kind does not read must be absent.
+    fn unused(&self, key: &str, present: bool) -> Result<(), FieldError> {
+        if present {
+            Err(FieldError::new(
+                self.at(key),
+                format!(
+                    "is not used by a fault of kind \"{}\"",
+                    self.file.kind.name()
+                ),
+            ))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// A key the kind reads is missing.
+    fn required(&self, key: &str) -> FieldError {
+        FieldError::new(
+            self.field,
+            format!("a \"{}\" fault needs `{key}`", self.file.kind.name()),
+        )
+    }
+
+    /// A one-based index `value` of `key` must be 1 to `n`; the zero-based index.
+    fn one_based(&self, key: &str, value: usize, n: usize) -> Result<usize, FieldError> {
+        if (1..=n).contains(&value) {
+            Ok(value - 1)
+        } else {
+            Err(FieldError::new(
+                self.at(key),
+                format!("must be 1 to {n}, got {value}"),
+            ))
+        }
+    }
+}
+
+/// A "non-finite" or "out-of-range" reading: a signal, its joint (q, qd) or wrench component, and a value
+/// that is not finite, or finite and out of the valid range ([`check_out_of_range`]).
+fn reading(
+    keys: &FaultKeys<'_>,
+    limits: &JointLimits<NQ>,
+    sensors: &Sensors,
+) -> Result<FaultKind, FieldError> {
+    let f = keys.file;
+    keys.unused("tau_max_nm", f.tau_max_nm.is_some())?;
+    let signal = f.signal.ok_or_else(|| keys.required("signal"))?;
+    let index = match signal {
+        Signal::Q | Signal::Qd => {
+            keys.unused("component", f.component.is_some())?;
+            keys.one_based("joint", f.joint.ok_or_else(|| keys.required("joint"))?, NQ)?
+        }
+        Signal::Wrench => {
+            keys.unused("joint", f.joint.is_some())?;
+            keys.one_based(
+                "component",
+                f.component.ok_or_else(|| keys.required("component"))?,
+                6,
+            )?
+        }
+    };
+    let value = f.value.ok_or_else(|| keys.required("value"))?;
+    if f.kind == FaultKindFile::NonFinite {
+        if value.is_finite() {
+            return Err(FieldError::new(
+                keys.at("value"),
+                format!("a \"non-finite\" fault reads nan, inf or -inf, got {value}"),
+            ));
+        }
+    } else {
+        check_out_of_range(&keys.at("value"), signal, index, value, limits, sensors)?;
+    }
+    Ok(FaultKind::Reading {
+        signal,
+        index,
+        value,
+    })
+}
+
+/// A "torque-limit" fault: a joint and a limit ≥ 0 below the joint's tau_max (where the torque law
+/// saturates anyway).
+fn torque_limit(keys: &FaultKeys<'_>, limits: &JointLimits<NQ>) -> Result<FaultKind, FieldError> {
+    let f = keys.file;
+    for (key, present) in [
+        ("signal", f.signal.is_some()),
+        ("component", f.component.is_some()),
+        ("value", f.value.is_some()),
+    ] {
+        keys.unused(key, present)?;
+    }
+    let joint = keys.one_based("joint", f.joint.ok_or_else(|| keys.required("joint"))?, NQ)?;
+    let limit = non_negative(
+        &keys.at("tau_max_nm"),
+        f.tau_max_nm.ok_or_else(|| keys.required("tau_max_nm"))?,
+    )?;
+    if limit >= limits.tau_max[joint] {
+        return Err(FieldError::new(
+            keys.at("tau_max_nm"),
+            format!(
+                "must be below joint {}'s tau_max = {} N*m (the torque law saturates there), got {limit}",
+                joint + 1,
+                limits.tau_max[joint]
+            ),
+        ));
+    }
+    Ok(FaultKind::TorqueLimit { joint, limit })
 }
 
 /// An "out-of-range" reading must be finite and outside the valid range, or the controller could not tell

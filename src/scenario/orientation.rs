@@ -56,6 +56,24 @@ impl Orientation {
     }
 }
 
+/// The rotation of a table with `rpy` and `zyz` keys at `field` (a target, `tracking`): exactly one of
+/// them, its angles finite.
+pub(super) fn rotation(
+    field: &str,
+    rpy: Option<[f64; 3]>,
+    zyz: Option<[f64; 3]>,
+) -> Result<Matrix3<f64>, super::ScenarioError> {
+    Orientation::from_file(&OrientationFile { rpy, zyz }, field)
+        .map(|o| o.rotation())
+        .map_err(|message| super::ScenarioError::Invalid {
+            field: field.to_owned(),
+            message: message
+                .strip_prefix(&format!("{field}: "))
+                .unwrap_or(&message)
+                .to_owned(),
+        })
+}
+
 /// (roll, pitch, yaw) of a rotation matrix, R = Rz(yaw)·Ry(pitch)·Rx(roll), as [`crate::log::LogRecord`]
 /// writes orientations.
 pub fn rpy_of(rotation: &Matrix3<f64>) -> [f64; 3] {

@@ -18,8 +18,11 @@
 //! ([`Ellipsoid::foot_point`]), exact everywhere.
 
 use nalgebra::Vector3;
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use nalgebra::{ComplexField, RealField};
 
-use crate::surface::Ellipsoid;
+use super::Ellipsoid;
 
 /// Newton iterations before [`exact_distance`] gives up and calls Eberly's bisection. A penetration of
 /// 0.75·ρ_m converges in at most 9 (module documentation); the limit only matters for degenerate or far
@@ -45,7 +48,7 @@ pub fn exact_distance(surface: &Ellipsoid, p: &Vector3<f64>) -> SurfaceDistance 
 
 /// [`exact_distance`] for the local coordinates `x` of a point where the implicit function F(0) is
 /// `implicit`.
-pub(super) fn exact_distance_local(
+pub(crate) fn exact_distance_local(
     surface: &Ellipsoid,
     x: &Vector3<f64>,
     implicit: f64,

@@ -1,0 +1,115 @@
+//! The controller's measurement checks and its safe torque (module documentation of [`crate::control`],
+//! "Faults").
+
+use nalgebra::SMatrix;
+
+use super::controller::{Controller, Mat6, Measurement, Torque, Vec6};
+use super::functions::ControlFunctions;
+use super::{FaultSet, LoggedMode, NQ};
+
+impl<F: ControlFunctions> Controller<F> {
+    /// Checks `m` against the sensors' ranges (module documentation, "Faults"): the faults found, the
+    /// safe torque's joint rates, and whether the law may run. Keeps the last valid angles (dead-reckoned)
+    /// and wrench.
+    pub(super) fn check_measurement(
+        &mut self,
+        m: &Measurement,
+        wrench_sampled: bool,
+    ) -> (FaultSet, Vec6, bool) {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let (q_finite, qd_finite) = (finite(m.q.as_slice()), finite(m.qd.as_slice()));
+        let wrench_finite = !wrench_sampled || finite(m.wrench.as_slice());
+        let q_valid = self.sensors.q_valid(&m.q);
+        let qd_valid = self.sensors.qd_valid(&m.qd);
+        let wrench_valid = wrench_sampled && self.sensors.wrench_valid(&m.wrench);
+        let mut faults = FaultSet::NONE;
+        if !(m.t.is_finite() && q_finite && qd_finite && wrench_finite) {
+            faults |= FaultSet::NON_FINITE;
+        }
+        if (q_finite && !q_valid)
+            || (qd_finite && !qd_valid)
+            || (wrench_finite && wrench_sampled && !wrench_valid)
+        {
+            faults |= FaultSet::OUT_OF_RANGE;
+        }
+        if !wrench_sampled {
+            faults |= FaultSet::WRENCH_DROPOUT;
+        }
+        // The safe torque's readings, joint by joint (module documentation, "Faults").
+        let previous = self.previous_q.replace((m.t, m.q));
+        let sensors = self.sensors;
+        let mut qd_safe = Vec6::zeros();
+        for i in 0..NQ {
+            let angle_valid = sensors.q_joint_valid(i, m.q[i]);
+            let rate_valid = sensors.qd_joint_valid(i, m.qd[i]);
+            if angle_valid {
+                self.last_good_q[i] = m.q[i];
+            } else if let Some((t, _)) = previous
+                && rate_valid
+                && m.t > t
+            {
+                self.last_good_q[i] += m.qd[i] * (m.t - t);
+            }
+            qd_safe[i] = if rate_valid {
+                m.qd[i]
+            } else {
+                match previous {
+                    Some((t, q)) if angle_valid && sensors.q_joint_valid(i, q[i]) && m.t > t => {
+                        Some((m.q[i] - q[i]) / (m.t - t))
+                            .filter(|&rate| sensors.qd_joint_valid(i, rate))
+                            .unwrap_or(0.0)
+                    }
+                    _ => 0.0,
+                }
+            };
+        }
+        if wrench_valid {
+            self.last_good_wrench = m.wrench;
+        }
+        let valid = m.t.is_finite() && q_valid && qd_valid && (wrench_valid || !wrench_sampled);
+        (faults, qd_safe, valid)
+    }
+
+    /// Each joint's torque clipped to ±tau_max; whether any was.
+    pub(super) fn saturate(&self, tau: Vec6) -> (Vec6, bool) {
+        let mut saturated = false;
+        let clipped = Vec6::from_fn(|i, _| {
+            let limit = self.tau_max[i];
+            if tau[i].abs() > limit {
+                saturated = true;
+            }
+            tau[i].clamp(-limit, limit)
+        });
+        (clipped, saturated)
+    }
+
+    /// Gravity compensation and damping (module documentation, "Faults"), at the last valid q and wrench
+    /// (the caller has kept them) and at the joint rates `qd`; reports `faults`.
+    pub(super) fn safe_torque(&mut self, m: &Measurement, faults: FaultSet, qd: &Vec6) -> Torque {
+        if m.t.is_finite() {
+            self.fault_since.get_or_insert(m.t);
+        }
+        self.converged_since = None;
+        self.smoothed = None;
+        let (q, qd) = (self.last_good_q, *qd);
+        let dynamics = self.functions.dynamics_set(&q.into(), &qd.into());
+        let b = Mat6::from_column_slice(&dynamics.b);
+        let j = SMatrix::<f64, 6, NQ>::from_column_slice(&dynamics.j);
+        let mut tau = b * (-self.c.get(self.mode) * qd)
+            + Vec6::from(dynamics.c)
+            + Vec6::from(dynamics.g)
+            + j.tr_mul(&self.last_good_wrench);
+        if !tau.iter().all(|x| x.is_finite()) {
+            // Only reachable if the model itself fails at a finite state: hold still, torque-free.
+            tau = Vec6::zeros();
+        }
+        let (tau, saturated) = self.saturate(tau);
+        self.status.mode = LoggedMode::Fault;
+        self.status.nav_mode = self.mode;
+        self.status.lyapunov = f64::NAN;
+        self.status.phi = f64::NAN;
+        self.status.saturated = saturated;
+        self.status.faults = faults;
+        Torque(tau)
+    }
+}

@@ -1,0 +1,102 @@
+//! The arm against the scene at a configuration: the collision monitor's overlaps ([`Contacts`]) and the
+//! navigation functions' factor families ([`touched_factor`]), for the checks of q(0), p_d2 and the path.
+
+use nalgebra::SVector;
+
+use super::{ScenarioError, invalid};
+use crate::arm::SerialArm;
+use crate::model::NQ;
+use crate::monitor::{BadRegion, CollisionMonitor, Part, Target};
+use crate::navigation::params::NavParams;
+use crate::robot::Robot;
+use crate::surface::Ellipsoid;
+
+/// The robot's volume against the scene at configurations, by the collision monitor's exact clearances
+/// (the check the run itself counts collisions with).
+pub(super) struct Contacts<'a> {
+    /// The arm whose configurations are checked.
+    pub arm: &'a SerialArm<NQ>,
+    monitor: CollisionMonitor<NQ>,
+}
+
+impl<'a> Contacts<'a> {
+    /// The monitor of `robot`'s spheres and `arm`'s end effector against the scene, every clearance exact.
+    pub(super) fn new(
+        arm: &'a SerialArm<NQ>,
+        robot: &Robot,
+        obstacles: &[Ellipsoid],
+        surface: &Ellipsoid,
+        bad_regions: &[BadRegion],
+    ) -> Result<Self, ScenarioError> {
+        let monitor = CollisionMonitor::<NQ>::new(&robot.spheres, obstacles, surface, bad_regions)
+            .and_then(|m| m.with_exact_below(f64::INFINITY))
+            .map_err(|error| invalid("robot.file", error.to_string()))?;
+        Ok(Contacts { arm, monitor })
+    }
+
+    /// The first overlapping (part, target) pair at `q` among the targets `counted`, as "what touches what,
+    /// by how much".
+    pub(super) fn first(
+        &self,
+        q: &SVector<f64, NQ>,
+        counted: impl Fn(Target) -> bool,
+    ) -> Option<String> {
+        let links = self.arm.frames(q);
+        let end_effector = self.arm.end_effector(q).translation.vector;
+        let mut monitor = self.monitor.clone();
+        monitor.record(0.0, &links, &end_effector);
+        monitor.pairs().iter().find_map(|record| {
+            let clearance = record.minimum?.clearance;
+            (clearance < 0.0 && counted(record.pair.target)).then(|| {
+                let part = match record.pair.part {
+                    Part::Sphere { index, link } => {
+                        format!("the robot's spheres[{index}] (link {link})")
+                    }
+                    Part::EndEffector => "the end effector".to_owned(),
+                };
+                format!(
+                    "{part} overlaps {} by {:.1} mm",
+                    target_name(record.pair.target),
+                    -clearance * 1e3
+                )
+            })
+        })
+    }
+}
+
+/// The TOML name of what a robot part touches.
+fn target_name(target: Target) -> String {
+    match target {
+        Target::Obstacle(k) => format!("obstacles[{k}]"),
+        Target::Surface => "the surface".to_owned(),
+        Target::BadRegion(k) => format!("bad_regions[{k}]"),
+    }
+}
+
+/// The first factor family of β (and β₀) that is not positive at q, with its value: `None` where q is in
+/// the free space of the navigation functions. `bad_regions`: whether the bad regions' family counts (the
+/// tracking reference may cross a bad region).
+pub(super) fn touched_factor(
+    params: &NavParams,
+    q: &SVector<f64, NQ>,
+    bad_regions: bool,
+) -> Option<(&'static str, f64)> {
+    let f = surfnav_generated::puma560_nav_factors(&(*q).into(), &params.0);
+    [
+        ("obstacles", f.beta_obstacles[0]),
+        ("surface", f.beta_surface[0]),
+        ("bad regions", f.beta_bad_regions[0]),
+        ("singularities", f.beta_singular[0]),
+        ("joint limits", f.beta_joint_limits[0]),
+        ("workspace sphere", f.beta_0[0]),
+    ]
+    .into_iter()
+    .filter(|(name, _)| bad_regions || *name != "bad regions")
+    .find(|(_, value)| value.is_nan() || *value <= 0.0)
+}
+
+/// Joint angles for a message, rad.
+pub(super) fn joints(q: &SVector<f64, NQ>) -> String {
+    let angles: Vec<String> = q.iter().map(|x| format!("{x:.3}")).collect();
+    format!("[{}]", angles.join(", "))
+}
