@@ -3,8 +3,8 @@
 
 use std::ops::Range;
 
-use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, SegmentValue, ValueFormatter};
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 
 use super::series::{MAX_POINTS, Segments, decimate, drawable, intervals, padded_range};
@@ -77,6 +77,8 @@ impl TimeChart {
         }
     }
 
+    /// Draws the chart on `root`, `y_spec` its y axis (linear or logarithmic): the mesh, then the switches,
+    /// shading, band and lines, the note and the legend.
     fn draw_on<DB, Y>(&self, root: &DrawingArea<DB, Shift>, y_spec: Y) -> Result<(), DrawError>
     where
         DB: DrawingBackend,
@@ -100,7 +102,34 @@ impl TimeChart {
             .light_line_style(RGBColor(240, 240, 240))
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()?;
+        self.draw_switches(&mut chart)?;
+        self.draw_shading(&mut chart)?;
+        self.draw_band(&mut chart)?;
+        self.draw_lines(&mut chart)?;
+        if let Some(note) = &self.note {
+            draw_note(root, note)?;
+        }
+        if self.lines.iter().any(|l| !l.segments.is_empty())
+            || self.shading.is_some()
+            || self.band.is_some()
+        {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .label_font((FONT, TICK_SIZE))
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(150, 150, 150))
+                .draw()?;
+        }
+        Ok(())
+    }
 
+    /// The mode switches: grey dashed verticals across the y range.
+    fn draw_switches<DB, CT>(&self, chart: &mut ChartContext<'_, DB, CT>) -> Result<(), DrawError>
+    where
+        DB: DrawingBackend,
+        CT: CoordTranslate<From = (f64, f64)>,
+    {
         let (y_lo, y_hi) = (self.y_range.start, self.y_range.end);
         for &t in &self.switches {
             let grey = RGBColor(140, 140, 140);
@@ -111,43 +140,73 @@ impl TimeChart {
                 grey.stroke_width(1),
             ))?;
         }
-        if let Some(shading) = &self.shading {
-            let color = shading.color;
-            let fill = color.mix(0.15).filled();
-            let mut first = true;
-            for &(t0, t1) in &shading.spans {
-                let drawn = chart.draw_series(std::iter::once(Rectangle::new(
-                    [(t0, y_lo), (t1, y_hi)],
-                    fill,
-                )))?;
-                if std::mem::take(&mut first) {
-                    drawn.label(&shading.label).legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 6), (x + 20, y + 6)], color.mix(0.3).filled())
-                    });
-                }
-            }
-        }
-        if let Some(band) = &self.band {
-            let (x0, x1) = (self.x_range.start, self.x_range.end);
-            let grey = RGBColor(120, 120, 120);
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(x0, band.lo), (x1, band.hi)],
-                    grey.mix(0.12).filled(),
-                )))?
-                .label(&band.label)
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 6), (x + 20, y + 6)], grey.mix(0.3).filled())
+        Ok(())
+    }
+
+    /// The shaded time intervals, if any, across the y range, with one legend entry.
+    fn draw_shading<DB, CT>(&self, chart: &mut ChartContext<'_, DB, CT>) -> Result<(), DrawError>
+    where
+        DB: DrawingBackend,
+        CT: CoordTranslate<From = (f64, f64)>,
+    {
+        let Some(shading) = &self.shading else {
+            return Ok(());
+        };
+        let (y_lo, y_hi) = (self.y_range.start, self.y_range.end);
+        let color = shading.color;
+        let fill = color.mix(0.15).filled();
+        let mut first = true;
+        for &(t0, t1) in &shading.spans {
+            let drawn = chart.draw_series(std::iter::once(Rectangle::new(
+                [(t0, y_lo), (t1, y_hi)],
+                fill,
+            )))?;
+            if std::mem::take(&mut first) {
+                drawn.label(&shading.label).legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 20, y + 6)], color.mix(0.3).filled())
                 });
-            for level in [band.lo, band.hi] {
-                chart.draw_series(DashedLineSeries::new(
-                    [(x0, level), (x1, level)],
-                    8,
-                    5,
-                    grey.stroke_width(1),
-                ))?;
             }
         }
+        Ok(())
+    }
+
+    /// The horizontal band, if any: shaded across the x range, its edges dashed.
+    fn draw_band<DB, CT>(&self, chart: &mut ChartContext<'_, DB, CT>) -> Result<(), DrawError>
+    where
+        DB: DrawingBackend,
+        CT: CoordTranslate<From = (f64, f64)>,
+    {
+        let Some(band) = &self.band else {
+            return Ok(());
+        };
+        let (x0, x1) = (self.x_range.start, self.x_range.end);
+        let grey = RGBColor(120, 120, 120);
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(x0, band.lo), (x1, band.hi)],
+                grey.mix(0.12).filled(),
+            )))?
+            .label(&band.label)
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 6), (x + 20, y + 6)], grey.mix(0.3).filled())
+            });
+        for level in [band.lo, band.hi] {
+            chart.draw_series(DashedLineSeries::new(
+                [(x0, level), (x1, level)],
+                8,
+                5,
+                grey.stroke_width(1),
+            ))?;
+        }
+        Ok(())
+    }
+
+    /// The lines, solid or dashed, each with one legend entry.
+    fn draw_lines<DB, CT>(&self, chart: &mut ChartContext<'_, DB, CT>) -> Result<(), DrawError>
+    where
+        DB: DrawingBackend,
+        CT: CoordTranslate<From = (f64, f64)>,
+    {
         for line in &self.lines {
             let style = line.color.stroke_width(if line.dashed { 1 } else { 2 });
             let mut first = true;
@@ -170,21 +229,6 @@ impl TimeChart {
                     });
                 }
             }
-        }
-        if let Some(note) = &self.note {
-            draw_note(root, note)?;
-        }
-        if self.lines.iter().any(|l| !l.segments.is_empty())
-            || self.shading.is_some()
-            || self.band.is_some()
-        {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .label_font((FONT, TICK_SIZE))
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(150, 150, 150))
-                .draw()?;
         }
         Ok(())
     }
@@ -280,7 +324,36 @@ pub(super) struct Figures {
 const NO_RECORDS: &str = "(no records in this run)";
 
 impl Figures {
+    /// The charts against time of a run's `records` (`geometry` gives the tracking tolerance ε).
     pub(super) fn new(records: &[LogRecord], geometry: &WorldGeometry) -> Self {
+        let run = Run::of(records);
+        let mut lyapunov = lyapunov(records, run.x_range.clone());
+        lyapunov.note.clone_from(&run.note);
+        lyapunov.switches.clone_from(&run.switches);
+        Figures {
+            position: run.position(),
+            joints: run.joints(),
+            tracking_error: tracking_error(records, geometry.epsilon),
+            normal_force: run.normal_force(),
+            modes: run.modes(),
+            lyapunov,
+        }
+    }
+}
+
+/// What the charts of one run over its whole time share: its records and their times, the time axis, the
+/// note for a run without records, and the times of its mode switches.
+struct Run<'a> {
+    records: &'a [LogRecord],
+    times: Vec<f64>,
+    x_range: Range<f64>,
+    note: Option<String>,
+    switches: Vec<f64>,
+}
+
+impl<'a> Run<'a> {
+    /// The shared parts of the charts of `records`.
+    fn of(records: &'a [LogRecord]) -> Self {
         let times: Vec<f64> = records.iter().map(|r| r.t).collect();
         let x_range = padded_range(times.iter().copied(), 0.0);
         let note = records.is_empty().then(|| NO_RECORDS.to_string());
@@ -290,87 +363,94 @@ impl Figures {
             .map(|w| w[1].t)
             .filter(|&t| drawable(t))
             .collect();
-        let line =
-            |label: &str, color: RGBColor, dashed: bool, value: &dyn Fn(&LogRecord) -> f64| Line {
-                label: label.to_string(),
-                color,
-                dashed,
-                segments: decimate(records.iter().map(|r| (r.t, value(r))), MAX_POINTS),
-            };
+        Run {
+            records,
+            times,
+            x_range,
+            note,
+            switches,
+        }
+    }
 
-        // Fig. 7, with the reference the controller steers to, dashed, in the same colours.
+    /// One line: `value` of every record against time, decimated.
+    fn line(
+        &self,
+        label: &str,
+        color: RGBColor,
+        dashed: bool,
+        value: &dyn Fn(&LogRecord) -> f64,
+    ) -> Line {
+        Line {
+            label: label.to_string(),
+            color,
+            dashed,
+            segments: decimate(self.records.iter().map(|r| (r.t, value(r))), MAX_POINTS),
+        }
+    }
+
+    /// A time chart of `lines` over the whole run, with the run's note and switches.
+    fn chart(&self, title: &str, y_label: &str, lines: Vec<Line>) -> TimeChart {
+        let mut chart = TimeChart::new(title, y_label, self.x_range.clone(), lines);
+        chart.note.clone_from(&self.note);
+        chart.switches.clone_from(&self.switches);
+        chart
+    }
+
+    /// Fig. 7, with the reference the controller steers to, dashed, in the same colours.
+    fn position(&self) -> TimeChart {
         let axes = ["x", "y", "z"];
         let mut lines: Vec<Line> = (0..3)
-            .map(|k| line(axes[k], PAPER[k], false, &|r: &LogRecord| r.position[k]))
+            .map(|k| self.line(axes[k], PAPER[k], false, &|r: &LogRecord| r.position[k]))
             .collect();
         lines.extend((0..3).map(|k| {
-            line(
+            self.line(
                 &format!("{} reference", axes[k]),
                 PAPER[k],
                 true,
                 &|r: &LogRecord| r.reference[k],
             )
         }));
-        let mut position = TimeChart::new(
-            "End-effector position (world frame)",
-            "position (m)",
-            x_range.clone(),
-            lines,
-        );
-        position.note.clone_from(&note);
-        position.switches.clone_from(&switches);
+        self.chart("End-effector position (world frame)", "position (m)", lines)
+    }
 
-        // Fig. 8.
+    /// Fig. 8.
+    fn joints(&self) -> TimeChart {
         let lines = (0..6)
             .map(|k| {
-                line(&format!("q{}", k + 1), PAPER[k], false, &|r: &LogRecord| {
+                self.line(&format!("q{}", k + 1), PAPER[k], false, &|r: &LogRecord| {
                     r.q[k]
                 })
             })
             .collect();
-        let mut joints = TimeChart::new("Joint angles", "angle (rad)", x_range.clone(), lines);
-        joints.note.clone_from(&note);
-        joints.switches.clone_from(&switches);
+        self.chart("Joint angles", "angle (rad)", lines)
+    }
 
-        let tracking_error = tracking_error(records, geometry.epsilon);
-
+    /// The normal force against F^d, dashed.
+    fn normal_force(&self) -> TimeChart {
         let lines = vec![
-            line("normal force F", PAPER[0], false, &|r: &LogRecord| {
+            self.line("normal force F", PAPER[0], false, &|r: &LogRecord| {
                 r.normal_force
             }),
-            line(
+            self.line(
                 "desired force F\u{1d48}",
                 PAPER[1],
                 true,
                 &|r: &LogRecord| r.desired_force,
             ),
         ];
-        let mut normal_force =
-            TimeChart::new("Normal contact force", "force (N)", x_range.clone(), lines);
-        normal_force.note.clone_from(&note);
-        normal_force.switches.clone_from(&switches);
+        self.chart("Normal contact force", "force (N)", lines)
+    }
 
+    /// The mode timeline.
+    fn modes(&self) -> ModeChart {
         let spans = MODES
             .iter()
-            .map(|&mode| intervals(&times, |i| records[i].mode == mode))
+            .map(|&mode| intervals(&self.times, |i| self.records[i].mode == mode))
             .collect();
-        let modes = ModeChart {
-            x_range: x_range.clone(),
+        ModeChart {
+            x_range: self.x_range.clone(),
             spans,
-            note: note.clone(),
-        };
-
-        let mut lyapunov = lyapunov(records, x_range);
-        lyapunov.note = note;
-        lyapunov.switches = switches;
-
-        Figures {
-            position,
-            joints,
-            tracking_error,
-            normal_force,
-            modes,
-            lyapunov,
+            note: self.note.clone(),
         }
     }
 }

@@ -58,6 +58,11 @@ impl Bounds {
         })))
     }
 
+    /// The box of a scene with nothing drawable: ±1 m on each axis.
+    fn fallback() -> Self {
+        Bounds([(-1.0, 1.0); 3])
+    }
+
     fn span(&self, k: usize) -> f64 {
         self.0[k].1 - self.0[k].0
     }
@@ -154,7 +159,44 @@ pub(super) struct Scenes {
 }
 
 impl Scenes {
+    /// The overall and the zoomed view of a run's `records` in the scene `geometry`.
     pub(super) fn new(records: &[LogRecord], geometry: &WorldGeometry) -> Self {
+        let content = Content::of(records, geometry);
+        Scenes {
+            overall: content.view(
+                "Scene: surface, obstacles and end-effector path",
+                content.overall_bounds(),
+                &content.surface,
+                0.6,
+                0.35,
+            ),
+            surface: content.view(
+                "On the surface (zoomed): path, reference and bad regions",
+                content.zoomed_bounds(geometry),
+                &content.dense_surface,
+                0.6,
+                0.25,
+            ),
+        }
+    }
+}
+
+/// What the views show, in the world frame and not yet clipped to a view's box.
+struct Content {
+    surface: Vec<Polyline>,
+    /// The surface with a denser mesh, for the zoomed view.
+    dense_surface: Vec<Polyline>,
+    obstacles: Vec<Polyline>,
+    bad_regions: Vec<(Point, f64)>,
+    path: Vec<(LoggedMode, Polyline)>,
+    reference: Vec<Polyline>,
+    marks: Vec<(String, Point)>,
+    note: Option<String>,
+}
+
+impl Content {
+    /// The wireframes, bad regions, path, reference and marks of a run.
+    fn of(records: &[LogRecord], geometry: &WorldGeometry) -> Self {
         let surface = wireframe(&geometry.surface, 11, 16);
         // Zoomed in, a denser mesh: only a piece of the surface is in view, and it should still read as one.
         let dense_surface = wireframe(&geometry.surface, 35, 48);
@@ -180,77 +222,87 @@ impl Scenes {
         let note = records
             .is_empty()
             .then(|| "(no records in this run)".to_string());
+        Content {
+            surface,
+            dense_surface,
+            obstacles,
+            bad_regions,
+            path,
+            reference,
+            marks,
+            note,
+        }
+    }
 
-        let everything = surface
+    /// The box of the overall view: around everything there is to draw.
+    fn overall_bounds(&self) -> Bounds {
+        let everything = self
+            .surface
             .iter()
-            .chain(&obstacles)
-            .chain(path.iter().map(|(_, line)| line))
-            .chain(&reference)
+            .chain(&self.obstacles)
+            .chain(self.path.iter().map(|(_, line)| line))
+            .chain(&self.reference)
             .flatten()
             .copied()
-            .chain(marks.iter().map(|m| m.1))
+            .chain(self.marks.iter().map(|m| m.1))
             .chain(
-                bad_regions
+                self.bad_regions
                     .iter()
                     .flat_map(|(c, r)| [c.map(|v| v - r), c.map(|v| v + r)]),
             );
-        let fallback = || Bounds([(-1.0, 1.0); 3]);
-        let overall = Bounds::around(everything, 0.02, 0.2).unwrap_or_else(fallback);
+        Bounds::around(everything, 0.02, 0.2).unwrap_or_else(Bounds::fallback)
+    }
 
-        // The zoomed view: where the end effector moves on the surface (modes B and tracking) and the
-        // reference it tracks; the whole surface if it never got there.
-        let on_surface = path
+    /// The box of the zoomed view: where the end effector moves on the surface (modes B and tracking)
+    /// and the reference it tracks; the whole surface if it never got there.
+    fn zoomed_bounds(&self, geometry: &WorldGeometry) -> Bounds {
+        let on_surface = self
+            .path
             .iter()
             .filter(|(mode, _)| matches!(mode, LoggedMode::Surface | LoggedMode::Tracking))
             .flat_map(|(_, line)| line)
-            .chain(reference.iter().flatten())
+            .chain(self.reference.iter().flatten())
             .copied();
-        let zoomed = Bounds::around(on_surface, 0.12, 0.35).unwrap_or_else(|| {
+        Bounds::around(on_surface, 0.12, 0.35).unwrap_or_else(|| {
             let s = &geometry.surface;
             let h = half_extents(s);
             let corners =
                 [-1.0, 1.0].map(|sign| std::array::from_fn(|k| s.center[k] + sign * h[k]));
-            Bounds::around(corners, 0.05, 0.0).unwrap_or_else(fallback)
-        });
+            Bounds::around(corners, 0.05, 0.0).unwrap_or_else(Bounds::fallback)
+        })
+    }
 
-        let view =
-            |title: &str, bounds: Bounds, surface: &[Polyline], yaw: f64, pitch: f64| Scene {
-                title: title.to_string(),
-                bounds,
-                yaw,
-                pitch,
-                surface: surface.iter().flat_map(|l| bounds.clip(l)).collect(),
-                obstacles: obstacles.iter().flat_map(|l| bounds.clip(l)).collect(),
-                bad_regions: bad_regions.clone(),
-                path: path
-                    .iter()
-                    .flat_map(|(mode, l)| {
-                        bounds.clip(l).into_iter().map(move |piece| (*mode, piece))
-                    })
-                    .collect(),
-                reference: reference.iter().flat_map(|l| bounds.clip(l)).collect(),
-                marks: marks
-                    .iter()
-                    .filter(|m| bounds.contains(&m.1))
-                    .cloned()
-                    .collect(),
-                note: note.clone(),
-            };
-        Scenes {
-            overall: view(
-                "Scene: surface, obstacles and end-effector path",
-                overall,
-                &surface,
-                0.6,
-                0.35,
-            ),
-            surface: view(
-                "On the surface (zoomed): path, reference and bad regions",
-                zoomed,
-                &dense_surface,
-                0.6,
-                0.25,
-            ),
+    /// One view: everything clipped to `bounds`, with `surface` as the surface's mesh, seen from `yaw`
+    /// and `pitch`.
+    fn view(
+        &self,
+        title: &str,
+        bounds: Bounds,
+        surface: &[Polyline],
+        yaw: f64,
+        pitch: f64,
+    ) -> Scene {
+        Scene {
+            title: title.to_string(),
+            bounds,
+            yaw,
+            pitch,
+            surface: surface.iter().flat_map(|l| bounds.clip(l)).collect(),
+            obstacles: self.obstacles.iter().flat_map(|l| bounds.clip(l)).collect(),
+            bad_regions: self.bad_regions.clone(),
+            path: self
+                .path
+                .iter()
+                .flat_map(|(mode, l)| bounds.clip(l).into_iter().map(move |piece| (*mode, piece)))
+                .collect(),
+            reference: self.reference.iter().flat_map(|l| bounds.clip(l)).collect(),
+            marks: self
+                .marks
+                .iter()
+                .filter(|m| bounds.contains(&m.1))
+                .cloned()
+                .collect(),
+            note: self.note.clone(),
         }
     }
 }
@@ -363,6 +415,30 @@ impl Figure for Scene {
             .caption(&self.title, (FONT, TITLE_SIZE))
             .margin(20)
             .build_cartesian_3d(lo[0]..hi[0], lo[1]..hi[1], lo[2]..hi[2])?;
+        self.fit_view(&mut chart, lo, hi);
+        draw_axes(&mut chart, lo, hi)?;
+        self.draw_wireframes(&mut chart)?;
+        self.draw_bad_regions(&mut chart)?;
+        self.draw_path(&mut chart)?;
+        self.draw_marks(&mut chart)?;
+        if let Some(note) = &self.note {
+            draw_note(root, note)?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font((FONT, TICK_SIZE))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(150, 150, 150))
+            .draw()?;
+        Ok(())
+    }
+}
+
+impl Scene {
+    /// Gives each axis a length on screen proportional to its span, then sets the view, scaled so that the
+    /// box (`lo`–`hi`, chart coordinates) fills the plotting area.
+    fn fit_view<DB: DrawingBackend>(&self, chart: &mut SceneChart<'_, DB>, lo: Point, hi: Point) {
         // Each axis as long on screen as its span asks (the longest as long as plotters' default, 4/5 of
         // the plotting area's smaller side), then the view (setting the pixel range resets it).
         let (area_x, area_y) = chart.plotting_area().get_pixel_range();
@@ -394,47 +470,36 @@ impl Figure for Scene {
             f64::from(area_y.end - area_y.start - 120) / f64::from((max.1 - min.1).max(1)),
         );
         chart.with_projection(view(fits.clamp(0.3, 3.0)));
-        let metres = |v: &f64| tick(*v);
-        let negated = |v: &f64| tick(-v);
-        chart
-            .configure_axes()
-            .label_style((FONT, TICK_SIZE))
-            .x_formatter(&metres)
-            .y_formatter(&metres)
-            .z_formatter(&negated)
-            .light_grid_style(RGBColor(238, 238, 238))
-            .bold_grid_style(RGBColor(215, 215, 215))
-            .max_light_lines(2)
-            .draw()?;
-        draw_axis_names(&chart, lo, hi)?;
+    }
 
+    /// The obstacles' and the surface's wireframes, with a legend entry each.
+    fn draw_wireframes<DB: DrawingBackend>(
+        &self,
+        chart: &mut SceneChart<'_, DB>,
+    ) -> Result<(), DrawError> {
         let grey = RGBColor(150, 150, 150);
-        let mut first = true;
-        for line in &self.obstacles {
-            let drawn = chart.draw_series(LineSeries::new(
-                line.iter().map(to_chart),
-                grey.stroke_width(1),
-            ))?;
-            if std::mem::take(&mut first) {
-                drawn
-                    .label("obstacles")
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
-            }
-        }
+        draw_wireframe(
+            chart,
+            &self.obstacles,
+            grey.stroke_width(1),
+            "obstacles",
+            grey,
+        )?;
         let teal = RGBColor(40, 120, 160);
-        let mut first = true;
-        for line in &self.surface {
-            let drawn = chart.draw_series(LineSeries::new(
-                line.iter().map(to_chart),
-                teal.mix(0.55).stroke_width(1),
-            ))?;
-            if std::mem::take(&mut first) {
-                drawn
-                    .label("surface")
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], teal));
-            }
-        }
+        draw_wireframe(
+            chart,
+            &self.surface,
+            teal.mix(0.55).stroke_width(1),
+            "surface",
+            teal,
+        )
+    }
 
+    /// The bad regions in the box, each a disc with a rim, with one legend entry.
+    fn draw_bad_regions<DB: DrawingBackend>(
+        &self,
+        chart: &mut SceneChart<'_, DB>,
+    ) -> Result<(), DrawError> {
         // Bad regions: a sphere projects to a disc; its radius on screen is the largest projected length of
         // a radius, tried along a few directions.
         let mut first = true;
@@ -473,7 +538,14 @@ impl Figure for Scene {
                     .legend(|(x, y)| Circle::new((x + 10, y), 6, BAD_REGION.mix(0.6).filled()));
             }
         }
+        Ok(())
+    }
 
+    /// The path, one colour and legend entry per mode, then the tracking reference over it, dashed.
+    fn draw_path<DB: DrawingBackend>(
+        &self,
+        chart: &mut SceneChart<'_, DB>,
+    ) -> Result<(), DrawError> {
         for mode in MODES {
             let color = mode_color(mode);
             let mut first = true;
@@ -507,6 +579,14 @@ impl Figure for Scene {
                 });
             }
         }
+        Ok(())
+    }
+
+    /// The marked points: a cross and the point's name.
+    fn draw_marks<DB: DrawingBackend>(
+        &self,
+        chart: &mut SceneChart<'_, DB>,
+    ) -> Result<(), DrawError> {
         let mark_style = (FONT, TICK_SIZE).into_font();
         for (name, at) in &self.marks {
             let p = to_chart(at);
@@ -514,19 +594,49 @@ impl Figure for Scene {
                 + Cross::new((0, 0), 6, BLACK.stroke_width(2))
                 + Text::new(name.clone(), (8, -18), mark_style.clone())])?;
         }
-
-        if let Some(note) = &self.note {
-            draw_note(root, note)?;
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font((FONT, TICK_SIZE))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(150, 150, 150))
-            .draw()?;
         Ok(())
     }
+}
+
+/// The wireframe `lines` in `style`, with one legend entry `label`, a line of colour `legend`.
+fn draw_wireframe<DB: DrawingBackend>(
+    chart: &mut SceneChart<'_, DB>,
+    lines: &[Polyline],
+    style: ShapeStyle,
+    label: &str,
+    legend: RGBColor,
+) -> Result<(), DrawError> {
+    let mut first = true;
+    for line in lines {
+        let drawn = chart.draw_series(LineSeries::new(line.iter().map(to_chart), style))?;
+        if std::mem::take(&mut first) {
+            drawn
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], legend));
+        }
+    }
+    Ok(())
+}
+
+/// The axes: ticks in metres (the depth axis's negated back to world y), the grid, and the axis names.
+fn draw_axes<DB: DrawingBackend>(
+    chart: &mut SceneChart<'_, DB>,
+    lo: Point,
+    hi: Point,
+) -> Result<(), DrawError> {
+    let metres = |v: &f64| tick(*v);
+    let negated = |v: &f64| tick(-v);
+    chart
+        .configure_axes()
+        .label_style((FONT, TICK_SIZE))
+        .x_formatter(&metres)
+        .y_formatter(&metres)
+        .z_formatter(&negated)
+        .light_grid_style(RGBColor(238, 238, 238))
+        .bold_grid_style(RGBColor(215, 215, 215))
+        .max_light_lines(2)
+        .draw()?;
+    draw_axis_names(chart, lo, hi)
 }
 
 /// A tick label, m, with two decimals and without the "-0.00" that rounding a tiny negative gives.

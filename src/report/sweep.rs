@@ -7,6 +7,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -137,6 +138,31 @@ impl Histogram {
             percentiles: stats.time_to_converge_s,
         }
     }
+
+    /// Each sample's bars, with a legend entry each.
+    fn draw_bars<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>) -> Result<(), DrawError> {
+        for sample in &self.samples {
+            let color = sample.color;
+            let bars = sample
+                .counts
+                .iter()
+                .zip(self.edges.windows(2))
+                .filter(|(c, _)| **c > 0)
+                .map(|(c, e)| {
+                    Rectangle::new(
+                        [(e[0], 0.0), (e[1], f64::from(*c))],
+                        color.mix(0.45).filled(),
+                    )
+                });
+            chart
+                .draw_series(bars)?
+                .label(&sample.label)
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 20, y + 6)], color.mix(0.45).filled())
+                });
+        }
+        Ok(())
+    }
 }
 
 impl Figure for Histogram {
@@ -176,54 +202,9 @@ impl Figure for Histogram {
             .light_line_style(RGBColor(240, 240, 240))
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()?;
-        for sample in &self.samples {
-            let color = sample.color;
-            let bars = sample
-                .counts
-                .iter()
-                .zip(self.edges.windows(2))
-                .filter(|(c, _)| **c > 0)
-                .map(|(c, e)| {
-                    Rectangle::new(
-                        [(e[0], 0.0), (e[1], f64::from(*c))],
-                        color.mix(0.45).filled(),
-                    )
-                });
-            chart
-                .draw_series(bars)?
-                .label(&sample.label)
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 6), (x + 20, y + 6)], color.mix(0.45).filled())
-                });
-        }
+        self.draw_bars(&mut chart)?;
         if let Some(p) = self.percentiles {
-            let grey = RGBColor(60, 60, 60);
-            // Labels one below the other, so that close percentiles stay readable, and below the legend.
-            for (row, (name, t)) in [("p50", p.p50), ("p90", p.p90), ("p99", p.p99)]
-                .into_iter()
-                .enumerate()
-            {
-                chart.draw_series(DashedLineSeries::new(
-                    [(t, 0.0), (t, y_max)],
-                    6,
-                    4,
-                    grey.stroke_width(1),
-                ))?;
-                // Right of its line, or left of it in the last fifth of the axis, where it would be cut.
-                let anchor = if t > x0 + 0.8 * (x1 - x0) {
-                    HPos::Right
-                } else {
-                    HPos::Left
-                };
-                let style = TextStyle::from((FONT, TICK_SIZE).into_font())
-                    .color(&grey)
-                    .pos(Pos::new(anchor, VPos::Top));
-                chart.draw_series(std::iter::once(Text::new(
-                    format!(" {name} {t:.2} s "),
-                    (t, y_max * (0.85 - 0.06 * row as f64)),
-                    style,
-                )))?;
-            }
+            draw_percentiles(&mut chart, &p, (x0, x1), y_max)?;
         }
         chart
             .configure_series_labels()
@@ -235,6 +216,47 @@ impl Figure for Histogram {
         Ok(())
     }
 }
+
+/// The percentiles `p` of the time to converge: dashed verticals up to `y_max`, each labelled, on the x
+/// range `x0`–`x1`.
+fn draw_percentiles<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    p: &Percentiles,
+    (x0, x1): (f64, f64),
+    y_max: f64,
+) -> Result<(), DrawError> {
+    let grey = RGBColor(60, 60, 60);
+    // Labels one below the other, so that close percentiles stay readable, and below the legend.
+    for (row, (name, t)) in [("p50", p.p50), ("p90", p.p90), ("p99", p.p99)]
+        .into_iter()
+        .enumerate()
+    {
+        chart.draw_series(DashedLineSeries::new(
+            [(t, 0.0), (t, y_max)],
+            6,
+            4,
+            grey.stroke_width(1),
+        ))?;
+        // Right of its line, or left of it in the last fifth of the axis, where it would be cut.
+        let anchor = if t > x0 + 0.8 * (x1 - x0) {
+            HPos::Right
+        } else {
+            HPos::Left
+        };
+        let style = TextStyle::from((FONT, TICK_SIZE).into_font())
+            .color(&grey)
+            .pos(Pos::new(anchor, VPos::Top));
+        chart.draw_series(std::iter::once(Text::new(
+            format!(" {name} {t:.2} s "),
+            (t, y_max * (0.85 - 0.06 * row as f64)),
+            style,
+        )))?;
+    }
+    Ok(())
+}
+
+/// A chart of the sweep's figures: a plane, in seconds or metres.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// One kind of start in the figure of the starts: completed, or one cause.
 struct Class {
@@ -403,6 +425,67 @@ impl StartsFigure {
             (cv - dv / 2.0, cv + dv / 2.0),
         )
     }
+
+    /// Panel `panel` on `area`: its outlines, the starts as dots of radius `dot` px, the scenario's p_d2,
+    /// and in the second panel the legend.
+    fn draw_panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        panel: usize,
+        aspect: f64,
+        dot: i32,
+    ) -> Result<(), DrawError> {
+        let (i, j, x_desc, y_desc) = PANELS[panel];
+        let ((u0, u1), (v0, v1)) = self.ranges(panel, aspect);
+        let mut chart = ChartBuilder::on(area)
+            .margin(16)
+            .x_label_area_size(56)
+            .y_label_area_size(80)
+            .build_cartesian_2d(u0..u1, v0..v1)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .axis_desc_style((FONT, LABEL_SIZE))
+            .label_style((FONT, TICK_SIZE))
+            .max_light_lines(4)
+            .light_line_style(RGBColor(240, 240, 240))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .draw()?;
+        for (line, color) in &self.outlines[panel] {
+            chart.draw_series(LineSeries::new(line.iter().copied(), color.stroke_width(1)))?;
+        }
+        for class in &self.classes {
+            let color = class.color;
+            let drawn = chart.draw_series(
+                class
+                    .points
+                    .iter()
+                    .map(|p| Circle::new((p[i], p[j]), dot, color.mix(0.7).filled())),
+            )?;
+            if panel == 1 {
+                drawn
+                    .label(&class.label)
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+            }
+        }
+        if let Some(p) = self.target {
+            let mark = EmptyElement::at((p[i], p[j]))
+                + Cross::new((0, 0), 7, BLACK.stroke_width(2))
+                + Text::new("p_d2", (8, -18), (FONT, TICK_SIZE).into_font());
+            chart.draw_series(std::iter::once(mark))?;
+        }
+        if panel == 1 {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .label_font((FONT, TICK_SIZE))
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(200, 200, 200))
+                .draw()?;
+        }
+        Ok(())
+    }
 }
 
 impl Figure for StartsFigure {
@@ -426,55 +509,7 @@ impl Figure for StartsFigure {
             4
         };
         for (panel, area) in panels.iter().enumerate() {
-            let (i, j, x_desc, y_desc) = PANELS[panel];
-            let ((u0, u1), (v0, v1)) = self.ranges(panel, aspect);
-            let mut chart = ChartBuilder::on(area)
-                .margin(16)
-                .x_label_area_size(56)
-                .y_label_area_size(80)
-                .build_cartesian_2d(u0..u1, v0..v1)?;
-            chart
-                .configure_mesh()
-                .x_desc(x_desc)
-                .y_desc(y_desc)
-                .axis_desc_style((FONT, LABEL_SIZE))
-                .label_style((FONT, TICK_SIZE))
-                .max_light_lines(4)
-                .light_line_style(RGBColor(240, 240, 240))
-                .bold_line_style(RGBColor(215, 215, 215))
-                .draw()?;
-            for (line, color) in &self.outlines[panel] {
-                chart.draw_series(LineSeries::new(line.iter().copied(), color.stroke_width(1)))?;
-            }
-            for class in &self.classes {
-                let color = class.color;
-                let drawn = chart.draw_series(
-                    class
-                        .points
-                        .iter()
-                        .map(|p| Circle::new((p[i], p[j]), dot, color.mix(0.7).filled())),
-                )?;
-                if panel == 1 {
-                    drawn
-                        .label(&class.label)
-                        .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
-                }
-            }
-            if let Some(p) = self.target {
-                let mark = EmptyElement::at((p[i], p[j]))
-                    + Cross::new((0, 0), 7, BLACK.stroke_width(2))
-                    + Text::new("p_d2", (8, -18), (FONT, TICK_SIZE).into_font());
-                chart.draw_series(std::iter::once(mark))?;
-            }
-            if panel == 1 {
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .label_font((FONT, TICK_SIZE))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(RGBColor(200, 200, 200))
-                    .draw()?;
-            }
+            self.draw_panel(area, panel, aspect, dot)?;
         }
         if self.undrawn > 0 {
             let style = TextStyle::from((FONT, TICK_SIZE).into_font())

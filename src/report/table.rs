@@ -11,13 +11,40 @@ use crate::log::Summary;
 /// reads "never", and a value that is not finite (the NaN or infinity of a figure whose phase never came)
 /// reads `–`, never `NaN`.
 pub fn summary_table(summary: &Summary) -> String {
+    let rows = approach_rows(summary)
+        .into_iter()
+        .chain(surface_rows(summary))
+        .chain(tracking_rows(summary))
+        .chain(safety_rows(summary))
+        .chain(timing_rows(summary));
+    let mut table = String::new();
+    for (section, label, value) in rows {
+        // Widths count chars, not bytes, so Φ and → align like any letter.
+        let _ = writeln!(table, "{section:<10}{label:<31}{value}");
+    }
+    table
+}
+
+/// A row of the table: its section (on the section's first row only), its label and its value.
+type Row = (&'static str, &'static str, String);
+
+/// The approach section: when mode Φ switched to B, and how many switches there were.
+fn approach_rows(summary: &Summary) -> [Row; 1] {
     let a = &summary.approach;
-    let s = &summary.surface;
-    let t = &summary.tracking;
     let switches = match a.switches {
         1 => "1 switch".to_string(),
         n => format!("{n} switches"),
     };
+    [(
+        "approach",
+        "switch Φ → B at",
+        format!("{} ({switches})", time(a.t_switch_s)),
+    )]
+}
+
+/// The surface section: when mode B converged, and its final errors and force.
+fn surface_rows(summary: &Summary) -> [Row; 4] {
+    let s = &summary.surface;
     let orientation = if s.final_orientation_error_rad.is_finite() {
         format!(
             "{:.4} rad ({:.2}°)",
@@ -27,25 +54,7 @@ pub fn summary_table(summary: &Summary) -> String {
     } else {
         MISSING.to_string()
     };
-    let f = &summary.faults;
-    let faults = if f.periods == 0 {
-        "none".to_string()
-    } else {
-        format!(
-            "{} periods in {} episodes ({}), safe torque in {}, first at {}",
-            f.periods,
-            f.episodes,
-            f.kinds.names().collect::<Vec<_>>().join(", "),
-            f.safe_torque_periods,
-            time(f.first_s)
-        )
-    };
-    let rows: [(&str, &str, String); 18] = [
-        (
-            "approach",
-            "switch Φ → B at",
-            format!("{} ({switches})", time(a.t_switch_s)),
-        ),
+    [
         ("surface", "converged at", time(s.t_converged_s)),
         ("", "final position error", mm(s.final_position_error_m)),
         ("", "final orientation error", orientation),
@@ -54,6 +63,13 @@ pub fn summary_table(summary: &Summary) -> String {
             "final normal force",
             number(s.final_normal_force_n, 3, "N"),
         ),
+    ]
+}
+
+/// The tracking section: when it started, its errors, force errors and bad-region clearance.
+fn tracking_rows(summary: &Summary) -> [Row; 6] {
+    let t = &summary.tracking;
+    [
         ("tracking", "started at", time(t.t_start_s)),
         (
             "",
@@ -76,6 +92,25 @@ pub fn summary_table(summary: &Summary) -> String {
             "min bad-region clearance",
             mm(t.min_bad_region_clearance_m),
         ),
+    ]
+}
+
+/// The safety section: the smallest clearance and its pair, collisions, Lyapunov increases and faults.
+fn safety_rows(summary: &Summary) -> [Row; 4] {
+    let f = &summary.faults;
+    let faults = if f.periods == 0 {
+        "none".to_string()
+    } else {
+        format!(
+            "{} periods in {} episodes ({}), safe torque in {}, first at {}",
+            f.periods,
+            f.episodes,
+            f.kinds.names().collect::<Vec<_>>().join(", "),
+            f.safe_torque_periods,
+            time(f.first_s)
+        )
+    };
+    [
         (
             "safety",
             "min clearance",
@@ -99,6 +134,12 @@ pub fn summary_table(summary: &Summary) -> String {
             ),
         ),
         ("", "faults (control periods)", faults),
+    ]
+}
+
+/// The timing section: simulated time, wall time and the real-time factor.
+fn timing_rows(summary: &Summary) -> [Row; 3] {
+    [
         (
             "timing",
             "simulated time",
@@ -110,13 +151,7 @@ pub fn summary_table(summary: &Summary) -> String {
             "real-time factor",
             number(summary.real_time_factor, 2, "×"),
         ),
-    ];
-    let mut table = String::new();
-    for (section, label, value) in rows {
-        // Widths count chars, not bytes, so Φ and → align like any letter.
-        let _ = writeln!(table, "{section:<10}{label:<31}{value}");
-    }
-    table
+    ]
 }
 
 /// A time, s, or "never" for a phase that did not happen.

@@ -214,25 +214,49 @@ pub fn draw_start(
 /// [`Outcome::TargetRefused`] when no p_d2 was in [`MAX_TARGET_DRAWS`], [`Outcome::Refused`] when
 /// [`refusal`] refuses q(0) or p_d2.
 pub fn draw(scenario: &Scenario, id: StartId, random_targets: bool, in_target_cell: bool) -> Drawn {
-    let same_cell = |s: &Scenario| {
-        !in_target_cell
-            || SingularityCell::of(&s.arm, &s.q0.q)
-                == SingularityCell::of(&s.arm, &s.q_surface_target.q)
+    let (started, start_draws) = match draw_q0(scenario, id, random_targets, in_target_cell) {
+        Ok(started) => started,
+        Err(unrun) => return Drawn::Unrun(unrun),
     };
-    let unrun = |outcome, start_draws, target_draws, q0, message| {
-        Drawn::Unrun(UnrunStart {
+    if !random_targets {
+        return Drawn::Run(Box::new(DrawnStart {
             id,
-            outcome,
+            scenario: started,
             start_draws,
-            target_draws,
-            q0,
-            message,
-        })
+            target_draws: 0,
+        }));
+    }
+    draw_target(&started, id, start_draws, in_target_cell)
+}
+
+/// Whether `s` may be a start: always, unless the sweep draws only in p_d2's cell (`in_target_cell`),
+/// where q(0) must be in the singularity cell of the branch at p_d2.
+fn in_cell(s: &Scenario, in_target_cell: bool) -> bool {
+    !in_target_cell
+        || SingularityCell::of(&s.arm, &s.q0.q)
+            == SingularityCell::of(&s.arm, &s.q_surface_target.q)
+}
+
+/// The q(0) of start `id` (its [`Stream::Start`]) and the draws it took, checked by [`Scenario::with_start`]
+/// (by [`Scenario::with_start_before_target`] with `random_targets`: its cell is checked with the target);
+/// or the start recorded without running, when q(0) is refused or none is accepted.
+fn draw_q0(
+    scenario: &Scenario,
+    id: StartId,
+    random_targets: bool,
+    in_target_cell: bool,
+) -> Result<(Scenario, u32), UnrunStart> {
+    let unrun = |outcome, start_draws, q0, message| UnrunStart {
+        id,
+        outcome,
+        start_draws,
+        target_draws: 0,
+        q0,
+        message,
     };
     let limits = scenario.arm.limits();
     let mut rng = start_rng(id, Stream::Start);
     let mut last = String::new();
-    let mut started = None;
     for draw in 1..=MAX_START_DRAWS {
         let q = SVector::<f64, NQ>::from_fn(|i, _| {
             let u: f64 = rng.random();
@@ -244,44 +268,43 @@ pub fn draw(scenario: &Scenario, id: StartId, random_targets: bool, in_target_ce
             scenario.with_start(q)
         };
         match checked {
-            // With random targets the cell is checked against the target drawn below.
-            Ok(s) if random_targets || same_cell(&s) => {
-                started = Some((s, draw));
-                break;
-            }
+            // With random targets the cell is checked against the target drawn later.
+            Ok(s) if random_targets || in_cell(&s, in_target_cell) => return Ok((s, draw)),
             Ok(_) => last = String::from("q(0) is outside the singularity cell of p_d2's branch"),
             Err(error) => match refusal(&error, in_target_cell) {
                 Refusal::Redraw(why) => last = why,
                 Refusal::Refuse(reason) => {
-                    return unrun(Outcome::Refused, draw, 0, Some(q), reason);
+                    return Err(unrun(Outcome::Refused, draw, Some(q), reason));
                 }
             },
         }
     }
-    let Some((started, start_draws)) = started else {
-        return unrun(
-            Outcome::StartRefused,
-            MAX_START_DRAWS,
-            0,
-            None,
-            format!(
-                "no acceptable q(0) in {MAX_START_DRAWS} draws; the last was refused with: {last}"
-            ),
-        );
-    };
-    if !random_targets {
-        return Drawn::Run(Box::new(DrawnStart {
+    Err(unrun(
+        Outcome::StartRefused,
+        MAX_START_DRAWS,
+        None,
+        format!("no acceptable q(0) in {MAX_START_DRAWS} draws; the last was refused with: {last}"),
+    ))
+}
+
+/// The random p_d2 of start `id` (from its [`Stream::Target`]) for `started`, the scenario of its q(0)
+/// after `start_draws` draws: the start to run, or the start recorded as target-refused.
+fn draw_target(started: &Scenario, id: StartId, start_draws: u32, in_target_cell: bool) -> Drawn {
+    let unrun = |target_draws, message| {
+        Drawn::Unrun(UnrunStart {
             id,
-            scenario: started,
+            outcome: Outcome::TargetRefused,
             start_draws,
-            target_draws: 0,
-        }));
-    }
-    let q0 = started.q0.q;
+            target_draws,
+            q0: Some(started.q0.q),
+            message,
+        })
+    };
     let mut rng = start_rng(id, Stream::Target);
     let mut out_of_cell = 0;
+    let mut last = String::new();
     for draw in 1..=MAX_TARGET_DRAWS {
-        let target = random_surface_target(&started, &mut rng);
+        let target = random_surface_target(started, &mut rng);
         let clear = started
             .bad_regions
             .iter()
@@ -291,7 +314,7 @@ pub fn draw(scenario: &Scenario, id: StartId, random_targets: bool, in_target_ce
             continue;
         }
         match started.with_surface_target(target) {
-            Ok(scenario) if !same_cell(&scenario) => {
+            Ok(scenario) if !in_cell(&scenario, in_target_cell) => {
                 last = String::from("q(0) is outside the singularity cell of p_d2's branch");
             }
             Ok(scenario) => {
@@ -308,10 +331,7 @@ pub fn draw(scenario: &Scenario, id: StartId, random_targets: bool, in_target_ce
                 out_of_cell += 1;
                 if out_of_cell >= MAX_OUT_OF_CELL {
                     return unrun(
-                        Outcome::TargetRefused,
-                        start_draws,
                         draw,
-                        Some(q0),
                         format!(
                             "no acceptable p_d2 in {draw} draws: {MAX_OUT_OF_CELL} had no usable \
                              solution in q(0)'s cell; the last: {error}"
@@ -324,10 +344,7 @@ pub fn draw(scenario: &Scenario, id: StartId, random_targets: bool, in_target_ce
         }
     }
     unrun(
-        Outcome::TargetRefused,
-        start_draws,
         MAX_TARGET_DRAWS,
-        Some(q0),
         format!(
             "no acceptable p_d2 in {MAX_TARGET_DRAWS} draws; the last was refused with: {last}"
         ),

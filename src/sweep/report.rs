@@ -267,81 +267,22 @@ impl SweepReport {
     /// The sweep's figures.
     pub fn stats(&self) -> SweepStats {
         let all = &self.results;
-        let r: Vec<&StartResult> = all.iter().filter(|x| x.outcome.ran()).collect();
-        let ratio = |count: usize, of: usize| count as f64 / of as f64;
-        let rate = |count: usize| Rate {
-            count,
-            fraction: ratio(count, r.len()),
-        };
-        let count = |f: &dyn Fn(&StartResult) -> bool| r.iter().filter(|x| f(x)).count();
-        let mut outcomes = BTreeMap::new();
-        let mut causes: BTreeMap<Cause, CauseCount> = BTreeMap::new();
-        for x in all {
-            *outcomes.entry(x.outcome).or_insert(0) += 1;
-            if let Some(cause) = x.cause {
-                causes
-                    .entry(cause)
-                    .or_insert_with(|| CauseCount {
-                        count: 0,
-                        example: x.id.to_string(),
-                    })
-                    .count += 1;
-            }
-        }
-        let cells = all_cells()
-            .into_iter()
-            .map(|cell| {
-                let of_cell = || all.iter().filter(move |x| x.cell == Some(cell));
-                let runnable = of_cell().filter(|x| x.outcome.ran()).count();
-                let completed = of_cell()
-                    .filter(|x| x.outcome == Outcome::Completed)
-                    .count();
-                CellCount {
-                    cell: cell.to_string(),
-                    starts: of_cell().count(),
-                    refused: of_cell().filter(|x| !x.outcome.ran()).count(),
-                    runnable,
-                    completed,
-                    completed_fraction: ratio(completed, runnable),
-                }
-            })
-            .collect();
-        let min_clearance = r
-            .iter()
-            .filter(|x| !x.min_clearance_m.is_nan())
-            .min_by(|a, b| a.min_clearance_m.total_cmp(&b.min_clearance_m))
-            .map(|x| SmallestClearance {
-                clearance_m: x.min_clearance_m,
-                start: x.id.to_string(),
-                pair: x.min_clearance_pair.clone(),
-            });
-        // Every draw of q(0) counts, the fruitless ones of a start-refused start too.
-        let draws: u64 = all.iter().map(|x| u64::from(x.start_draws)).sum();
-        let with_start = all
-            .iter()
-            .filter(|x| x.outcome != Outcome::StartRefused)
-            .count();
-        let in_cell = |x: &StartResult| x.cell.is_some() && x.cell == x.target_cell;
-        let in_cell_count = count(&in_cell);
-        let completed_in_cell = count(&|x| in_cell(x) && x.outcome == Outcome::Completed);
+        let ran = Ran(all.iter().filter(|x| x.outcome.ran()).collect());
+        let (outcomes, causes) = outcome_counts(all);
+        let r = &ran.0;
         SweepStats {
             scenario: self.scenario.clone(),
             scenario_file: self.scenario_file.clone(),
             options: self.options,
             runnable: r.len(),
             not_run: all.len() - r.len(),
-            reached_surface: rate(count(&|x| x.t_switch_s.is_some())),
-            converged: rate(count(&|x| x.t_converged_s.is_some())),
-            completed: rate(count(&|x| x.outcome == Outcome::Completed)),
-            in_target_cell: rate(in_cell_count),
-            completed_in_target_cell: Rate {
-                count: completed_in_cell,
-                fraction: ratio(completed_in_cell, in_cell_count),
-            },
+            reached_surface: ran.rate(|x| x.t_switch_s.is_some()),
+            converged: ran.rate(|x| x.t_converged_s.is_some()),
+            completed: ran.rate(|x| x.outcome == Outcome::Completed),
+            in_target_cell: ran.rate(in_target_cell),
+            completed_in_target_cell: ran.completed_in_target_cell(),
             tracked_within_tolerance: self.tolerance.map(|eps| {
-                rate(count(&|x| {
-                    x.outcome == Outcome::Completed && x.tracking_max_error_m <= eps
-                }))
+                ran.rate(|x| x.outcome == Outcome::Completed && x.tracking_max_error_m <= eps)
             }),
             outcomes,
             causes,
@@ -352,10 +293,10 @@ impl SweepReport {
                     .find_map(|x| x.target_cell)
                     .map(|c| c.to_string())
             },
-            cells,
+            cells: cell_counts(all),
             time_to_surface_s: Percentiles::of(r.iter().filter_map(|x| x.t_switch_s)),
             time_to_converge_s: Percentiles::of(r.iter().filter_map(|x| x.t_converged_s)),
-            min_clearance,
+            min_clearance: smallest_clearance(r),
             collisions: r.iter().map(|x| x.collisions).sum(),
             collided: r
                 .iter()
@@ -364,16 +305,118 @@ impl SweepReport {
                 .collect(),
             lyapunov_increases: r.iter().map(|x| x.lyapunov_increases).sum(),
             torque_saturation_periods: r.iter().map(|x| x.saturated_periods).sum(),
-            saturated_starts: count(&|x| x.saturated_periods > 0),
+            saturated_starts: ran.count(|x| x.saturated_periods > 0),
             failures: self.failures().map(|x| x.id.to_string()).collect(),
             failures_at_rest: self
                 .failures()
                 .filter(|x| x.end_joint_speed_rad_s < AT_REST)
                 .count(),
-            start_acceptance: ratio(with_start, draws as usize),
+            start_acceptance: start_acceptance(all),
             // + 0.0: the sum of no values is −0.0.
             sim_time_s: r.iter().map(|x| x.sim_time_s).sum::<f64>() + 0.0,
             wall_time_s: self.wall_time_s,
         }
     }
+}
+
+/// `count / of`, NaN when `of` is 0.
+fn ratio(count: usize, of: usize) -> f64 {
+    count as f64 / of as f64
+}
+
+/// The runnable starts of a sweep ([`Outcome::ran`]), which the rates are of.
+struct Ran<'a>(Vec<&'a StartResult>);
+
+impl Ran<'_> {
+    /// How many runnable starts `f` holds for.
+    fn count(&self, f: impl Fn(&StartResult) -> bool) -> usize {
+        self.0.iter().filter(|x| f(x)).count()
+    }
+
+    /// The runnable starts `f` holds for, as a rate of the runnable starts.
+    fn rate(&self, f: impl Fn(&StartResult) -> bool) -> Rate {
+        let count = self.count(f);
+        Rate {
+            count,
+            fraction: ratio(count, self.0.len()),
+        }
+    }
+
+    /// The runnable starts in p_d2's singularity cell that completed, as a rate of those in the cell.
+    fn completed_in_target_cell(&self) -> Rate {
+        let count = self.count(|x| in_target_cell(x) && x.outcome == Outcome::Completed);
+        Rate {
+            count,
+            fraction: ratio(count, self.count(in_target_cell)),
+        }
+    }
+}
+
+/// Whether the start's q(0) is in the singularity cell of the branch at its p_d2.
+fn in_target_cell(x: &StartResult) -> bool {
+    x.cell.is_some() && x.cell == x.target_cell
+}
+
+/// How many starts ended each way, and how many had each cause with the first of them.
+fn outcome_counts(all: &[StartResult]) -> (BTreeMap<Outcome, usize>, BTreeMap<Cause, CauseCount>) {
+    let mut outcomes = BTreeMap::new();
+    let mut causes: BTreeMap<Cause, CauseCount> = BTreeMap::new();
+    for x in all {
+        *outcomes.entry(x.outcome).or_insert(0) += 1;
+        if let Some(cause) = x.cause {
+            causes
+                .entry(cause)
+                .or_insert_with(|| CauseCount {
+                    count: 0,
+                    example: x.id.to_string(),
+                })
+                .count += 1;
+        }
+    }
+    (outcomes, causes)
+}
+
+/// The starts per singularity cell of q(0), all eight cells from `+++` to `---`.
+fn cell_counts(all: &[StartResult]) -> Vec<CellCount> {
+    all_cells()
+        .into_iter()
+        .map(|cell| {
+            let of_cell = || all.iter().filter(move |x| x.cell == Some(cell));
+            let runnable = of_cell().filter(|x| x.outcome.ran()).count();
+            let completed = of_cell()
+                .filter(|x| x.outcome == Outcome::Completed)
+                .count();
+            CellCount {
+                cell: cell.to_string(),
+                starts: of_cell().count(),
+                refused: of_cell().filter(|x| !x.outcome.ran()).count(),
+                runnable,
+                completed,
+                completed_fraction: ratio(completed, runnable),
+            }
+        })
+        .collect()
+}
+
+/// The smallest clearance of the runnable starts `r`, and where it was.
+fn smallest_clearance(r: &[&StartResult]) -> Option<SmallestClearance> {
+    r.iter()
+        .filter(|x| !x.min_clearance_m.is_nan())
+        .min_by(|a, b| a.min_clearance_m.total_cmp(&b.min_clearance_m))
+        .map(|x| SmallestClearance {
+            clearance_m: x.min_clearance_m,
+            start: x.id.to_string(),
+            pair: x.min_clearance_pair.clone(),
+        })
+}
+
+/// Accepted q(0) per draw of q(0), over all starts.
+fn start_acceptance(all: &[StartResult]) -> f64 {
+    // Every draw of q(0) counts, the fruitless ones of a start-refused start too.
+    let draws: u64 = all.iter().map(|x| u64::from(x.start_draws)).sum();
+    let with_start = all
+        .iter()
+        .filter(|x| x.outcome != Outcome::StartRefused)
+        .count();
+    ratio(with_start, draws as usize)
 }

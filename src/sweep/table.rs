@@ -66,29 +66,23 @@ impl SweepReport {
     /// The table `surfnav sweep` prints. A value no start had reads `–`, never NaN.
     pub fn table(&self) -> String {
         let s = self.stats();
+        let mut rows = self.head_rows(&s);
+        rows.extend(self.tail_rows(&s));
+        let mut out = aligned(&rows);
+        if !self.options.in_target_cell {
+            out.push_str(&cells_section(&s));
+        }
+        if !s.failures.is_empty() {
+            out.push_str(&self.failures_section(&s));
+        }
+        out
+    }
+
+    /// The table's first rows: the scenario, the starts and the rates.
+    fn head_rows(&self, s: &SweepStats) -> Vec<(&'static str, String)> {
         let n = self.results.len();
         let runnable = s.runnable;
-        let rate = |r: &Rate| {
-            format!(
-                "{} ({} of {runnable} runnable)",
-                percent(r.fraction),
-                r.count
-            )
-        };
-        let percentiles = |p: &Option<Percentiles>| {
-            p.map_or_else(
-                || "none".to_owned(),
-                |p| {
-                    format!(
-                        "p50 {} s, p90 {} s, p99 {} s, max {} s",
-                        fixed(p.p50, 3),
-                        fixed(p.p90, 3),
-                        fixed(p.p99, 3),
-                        fixed(p.max, 3)
-                    )
-                },
-            )
-        };
+        let rate = |r: &Rate| rate_text(r, runnable);
         let not_run = Outcome::ALL
             .iter()
             .filter(|o| !o.ran())
@@ -139,6 +133,11 @@ impl SweepReport {
                 format!("{} (ε = {} mm)", rate(t), eps * 1e3),
             ));
         }
+        rows
+    }
+
+    /// The table's last rows: outcomes, causes, times, clearance, collisions, saturation and the run time.
+    fn tail_rows(&self, s: &SweepStats) -> Vec<(&'static str, String)> {
         let outcomes = Outcome::ALL
             .iter()
             .rev()
@@ -153,7 +152,7 @@ impl SweepReport {
                     .map(|k| format!("{c} {} (e.g. {})", k.count, k.example))
             })
             .collect::<Vec<_>>();
-        rows.extend([
+        vec![
             ("outcomes", outcomes),
             (
                 "causes",
@@ -165,23 +164,10 @@ impl SweepReport {
             ),
             (
                 "time to reach the surface",
-                percentiles(&s.time_to_surface_s),
+                percentiles_text(&s.time_to_surface_s),
             ),
-            ("time to converge", percentiles(&s.time_to_converge_s)),
-            (
-                "min clearance",
-                s.min_clearance.as_ref().map_or_else(
-                    || "none".to_owned(),
-                    |c| {
-                        format!(
-                            "{} mm ({}, start {})",
-                            fixed(c.clearance_m * 1e3, 2),
-                            c.pair,
-                            c.start
-                        )
-                    },
-                ),
-            ),
+            ("time to converge", percentiles_text(&s.time_to_converge_s)),
+            ("min clearance", clearance_text(&s.min_clearance)),
             (
                 "collisions (physics steps)",
                 format!("{} in {} starts", s.collisions, s.collided.len()),
@@ -207,62 +193,112 @@ impl SweepReport {
                     self.options.threads.unwrap_or(0)
                 ),
             ),
-        ]);
-        let width = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
-        let mut out = String::new();
-        for (label, value) in rows {
-            let pad = width - label.chars().count();
-            out.push_str(&format!("{label}{}  {value}\n", " ".repeat(pad)));
-        }
-        if !self.options.in_target_cell {
+        ]
+    }
+
+    /// The failures' part of the table: a header, then one line per failure at the end of its run.
+    fn failures_section(&self, s: &SweepStats) -> String {
+        let mut out = format!(
+            "failures ({}; rerun one with `surfnav run --start-from-sweep S:K{}`):\n",
+            s.failures.len(),
+            rerun_flags(&self.options)
+        );
+        out.push_str(&format!(
+            "  {} of them ended at rest (|q̇| < {AT_REST} rad/s). Start, outcome, cause, q(0) in p_d2's \
+             singularity cell or not, and at the end: distance to g, largest joint speed, the joint \
+             nearest its limit, ‖p − p_d2‖ (mode B)\n",
+            s.failures_at_rest
+        ));
+        for x in self.failures() {
             out.push_str(&format!(
-                "by q(0)'s singularity cell (shoulder, elbow, wrist signs; p_d2's: {}); refused: not run, \
-                 left out of the completion rate:\n  cell    starts  refused  completed of runnable\n",
-                s.surface_target_cell.as_deref().unwrap_or("random")
+                "  {:<10} {:<14} {:<23} cell {} {:>8} mm {:>7} rad/s  q{} {} rad from its limit {:>8} mm\n",
+                x.id.to_string(),
+                x.outcome.name(),
+                x.cause.map_or("", Cause::name),
+                if x.cell.is_some() && x.cell == x.target_cell {
+                    "same "
+                } else {
+                    "other"
+                },
+                fixed(x.end_surface_distance_m * 1e3, 1),
+                fixed(x.end_joint_speed_rad_s, 3),
+                x.end_limit_joint,
+                fixed(x.end_limit_margin_rad, 3),
+                fixed(x.final_position_error_m * 1e3, 1),
             ));
-            for c in &s.cells {
-                out.push_str(&format!(
-                    "  {}  {:>8}  {:>7}  {} ({} of {})\n",
-                    c.cell,
-                    c.starts,
-                    c.refused,
-                    percent(c.completed_fraction),
-                    c.completed,
-                    c.runnable
-                ));
-            }
-        }
-        if !s.failures.is_empty() {
-            out.push_str(&format!(
-                "failures ({}; rerun one with `surfnav run --start-from-sweep S:K{}`):\n",
-                s.failures.len(),
-                rerun_flags(&self.options)
-            ));
-            out.push_str(&format!(
-                "  {} of them ended at rest (|q̇| < {AT_REST} rad/s). Start, outcome, cause, q(0) in p_d2's \
-                 singularity cell or not, and at the end: distance to g, largest joint speed, the joint \
-                 nearest its limit, ‖p − p_d2‖ (mode B)\n",
-                s.failures_at_rest
-            ));
-            for x in self.failures() {
-                out.push_str(&format!(
-                    "  {:<10} {:<14} {:<23} cell {} {:>8} mm {:>7} rad/s  q{} {} rad from its limit {:>8} mm\n",
-                    x.id.to_string(),
-                    x.outcome.name(),
-                    x.cause.map_or("", Cause::name),
-                    if x.cell.is_some() && x.cell == x.target_cell {
-                        "same "
-                    } else {
-                        "other"
-                    },
-                    fixed(x.end_surface_distance_m * 1e3, 1),
-                    fixed(x.end_joint_speed_rad_s, 3),
-                    x.end_limit_joint,
-                    fixed(x.end_limit_margin_rad, 3),
-                    fixed(x.final_position_error_m * 1e3, 1),
-                ));
-            }
         }
         out
     }
+}
+
+/// A rate as the table writes it: the percentage, then the count of the runnable starts.
+fn rate_text(r: &Rate, runnable: usize) -> String {
+    format!(
+        "{} ({} of {runnable} runnable)",
+        percent(r.fraction),
+        r.count
+    )
+}
+
+/// Percentiles of a time as the table writes them, or `none` when no start had the time.
+fn percentiles_text(p: &Option<Percentiles>) -> String {
+    p.map_or_else(
+        || "none".to_owned(),
+        |p| {
+            format!(
+                "p50 {} s, p90 {} s, p99 {} s, max {} s",
+                fixed(p.p50, 3),
+                fixed(p.p90, 3),
+                fixed(p.p99, 3),
+                fixed(p.max, 3)
+            )
+        },
+    )
+}
+
+/// The smallest clearance as the table writes it: millimetres, the pair and the start, or `none`.
+fn clearance_text(c: &Option<SmallestClearance>) -> String {
+    c.as_ref().map_or_else(
+        || "none".to_owned(),
+        |c| {
+            format!(
+                "{} mm ({}, start {})",
+                fixed(c.clearance_m * 1e3, 2),
+                c.pair,
+                c.start
+            )
+        },
+    )
+}
+
+/// The rows as lines, each label padded to the longest so that the values line up.
+fn aligned(rows: &[(&str, String)]) -> String {
+    let width = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
+    let mut out = String::new();
+    for (label, value) in rows {
+        let pad = width - label.chars().count();
+        out.push_str(&format!("{label}{}  {value}\n", " ".repeat(pad)));
+    }
+    out
+}
+
+/// The part of the table by q(0)'s singularity cell: a header, then one line per cell.
+fn cells_section(s: &SweepStats) -> String {
+    let mut out = format!(
+        "by q(0)'s singularity cell (shoulder, elbow, wrist signs; p_d2's: {}); refused: not run, \
+         left out of the completion rate:\n  cell    starts  refused  completed of runnable\n",
+        s.surface_target_cell.as_deref().unwrap_or("random")
+    );
+    for c in &s.cells {
+        out.push_str(&format!(
+            "  {}  {:>8}  {:>7}  {} ({} of {})\n",
+            c.cell,
+            c.starts,
+            c.refused,
+            percent(c.completed_fraction),
+            c.completed,
+            c.runnable
+        ));
+    }
+    out
 }

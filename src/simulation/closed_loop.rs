@@ -1,0 +1,243 @@
+//! The loop of one run, one control period at a time (module documentation of [`crate::simulation`]).
+
+use nalgebra::{Matrix3, SVector, Vector3};
+
+use super::disturbances::{NoiseSource, inject_faults, plant_config};
+use super::figures::Figures;
+use super::lyapunov::LyapunovCheck;
+use super::stop::StopRule;
+use super::{Run, SimulationError};
+use crate::control::{ControlFunctions, Controller, Measurement, Status};
+use crate::log::{FaultSet, LogRecord, LoggedMode};
+use crate::model::NQ;
+use crate::monitor::CollisionMonitor;
+use crate::plant::{PhysicsObserver, PhysicsSample, Plant, PlantDynamics};
+use crate::scenario::{Scenario, rpy_of};
+
+/// Passes every physics step to the monitor and keeps the period's smallest clearance.
+struct PeriodObserver<'a> {
+    monitor: &'a mut CollisionMonitor<NQ>,
+    minimum: f64,
+}
+
+impl PhysicsObserver<NQ> for PeriodObserver<'_> {
+    fn observe<D: PlantDynamics<NQ>>(&mut self, sample: &PhysicsSample<'_, D, NQ>) {
+        self.monitor.observe(sample);
+        self.minimum = self.minimum.min(self.monitor.last_step_minimum());
+    }
+}
+
+/// What one control period was, in the plant's truth (the log's, [`crate::simulation`], "Disturbances").
+#[derive(Debug)]
+pub(super) struct Period {
+    /// The period's start, s.
+    pub(super) t: f64,
+    /// The plant's q and q̇ at its start.
+    pub(super) q: SVector<f64, NQ>,
+    pub(super) qd: SVector<f64, NQ>,
+    /// The controller's status after its step.
+    pub(super) status: Status,
+    /// The contact's normal force at its start, N.
+    pub(super) normal_force: f64,
+    /// The plant's end-effector position, base frame, m.
+    pub(super) position_base: Vector3<f64>,
+    /// The plant's end-effector position (m), orientation and the controller's reference (m), world frame.
+    pub(super) position: Vector3<f64>,
+    pub(super) rotation: Matrix3<f64>,
+    pub(super) reference: Vector3<f64>,
+    /// The torque the plant applied, N·m.
+    pub(super) applied: SVector<f64, NQ>,
+    /// The measurement's and the law's faults, and the actuators' torque limit.
+    pub(super) faults: FaultSet,
+    /// The smallest clearance over the period's physics steps, m.
+    pub(super) min_clearance: f64,
+}
+
+/// The plant, monitor and controller of one run, and what the run has gathered so far.
+pub(super) struct ClosedLoop<'s, F, D> {
+    scenario: &'s Scenario,
+    /// The control period, s.
+    dt: f64,
+    plant: Plant<D, NQ>,
+    monitor: CollisionMonitor<NQ>,
+    controller: Controller<F>,
+    /// The wrench the sensor read at the end of the last period: the next period's reading.
+    wrench: SVector<f64, 6>,
+    noise: Option<NoiseSource>,
+    stop: StopRule,
+    lyapunov: LyapunovCheck,
+    figures: Figures,
+    records: Vec<LogRecord>,
+}
+
+impl<'s, F: ControlFunctions, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D> {
+    /// The plant (on `dynamics`, with the scenario's contact) at q(0) at rest, the monitor watching it, the
+    /// controller on `functions`, and nothing gathered yet.
+    pub(super) fn new(
+        scenario: &'s Scenario,
+        functions: F,
+        dynamics: D,
+    ) -> Result<Self, SimulationError> {
+        let dt = 1.0 / scenario.control.rate_hz;
+        let config = plant_config(scenario)?;
+        let plant = Plant::new(dynamics, scenario.q0.q, SVector::zeros(), config)?;
+        let mut monitor = CollisionMonitor::<NQ>::new(
+            &scenario.robot.spheres,
+            &scenario.obstacles,
+            &scenario.surface,
+            &scenario.bad_regions,
+        )?;
+        plant.observe(&mut monitor);
+        let stop = StopRule::new(scenario);
+        // Room for the longest run the phase limits allow, up to 2·10⁵ records (56 MB); a longer one grows.
+        let records = Vec::with_capacity(((stop.horizon() / dt).ceil() as usize + 1).min(200_000));
+        Ok(ClosedLoop {
+            scenario,
+            dt,
+            wrench: plant.measured_wrench(),
+            plant,
+            monitor,
+            controller: Controller::from_scenario_with(scenario, functions),
+            noise: scenario.disturbances.noise.map(NoiseSource::new),
+            stop,
+            lyapunov: LyapunovCheck::default(),
+            figures: Figures::new(scenario),
+            records,
+        })
+    }
+
+    /// Runs one control period: measure, control, step the plant, check V, record; returns whether the
+    /// run ends with it.
+    pub(super) fn period(&mut self) -> Result<bool, SimulationError> {
+        let t = self.plant.t();
+        let (q, qd) = (*self.plant.q(), *self.plant.qd());
+        let (measurement, dropout) = self.measure(t, q, qd)?;
+        let normal_force = self.plant.contact().normal_force;
+        let tau = if dropout {
+            self.controller.step_without_wrench(&measurement)
+        } else {
+            self.controller.step(&measurement)
+        };
+        let status = *self.controller.status();
+        let (position_base, rotation_base) = self.plant_pose(&status, &measurement, &q);
+        let min_clearance = self.step_plant(&tau.0)?;
+        let mut faults = status.faults;
+        let applied = if self.plant.clipped() {
+            faults |= FaultSet::TORQUE_LIMIT;
+            *self.plant.applied_torque()
+        } else {
+            tau.0
+        };
+        self.figures.count_faults(t, faults, status.mode);
+        self.lyapunov.check(&status, self.figures.in_fault());
+        let scenario = self.scenario;
+        self.record(Period {
+            t,
+            q,
+            qd,
+            status,
+            normal_force,
+            position_base,
+            position: scenario.point_to_world(&position_base),
+            rotation: scenario.rotation_to_world(&rotation_base),
+            reference: scenario.point_to_world(&status.reference),
+            applied,
+            faults,
+            min_clearance,
+        });
+        Ok(self.stop.stops(&self.controller, self.plant.t(), &status))
+    }
+
+    /// The controller's reading at the period's start `t`: the plant's `q`, `q̇` and last wrench, with the
+    /// noise and the faults active at `t`; and whether the wrench is withheld. Sets the plant's actuator
+    /// limits of the faults for the period.
+    fn measure(
+        &mut self,
+        t: f64,
+        q: SVector<f64, NQ>,
+        qd: SVector<f64, NQ>,
+    ) -> Result<(Measurement, bool), SimulationError> {
+        let wrench = self.wrench;
+        let mut measurement = Measurement { t, q, qd, wrench };
+        if let Some(noise) = &mut self.noise {
+            noise.apply(&mut measurement);
+        }
+        let mut dropout = false;
+        let disturbances = &self.scenario.disturbances;
+        // Without faults the plant keeps no limits, as it was built.
+        if !disturbances.faults.is_empty() {
+            let (withheld, limits) = inject_faults(disturbances, t, &mut measurement);
+            dropout = withheld;
+            self.plant.set_actuator_limits(limits)?;
+        }
+        Ok((measurement, dropout))
+    }
+
+    /// The end-effector pose of the plant's `q` (base frame): the controller's when it measured that very
+    /// q, which saves a forward kinematics.
+    fn plant_pose(
+        &self,
+        status: &Status,
+        measurement: &Measurement,
+        q: &SVector<f64, NQ>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
+        if status.mode != LoggedMode::Fault && measurement.q == *q {
+            (status.position, status.rotation)
+        } else {
+            let pose = self.plant.dynamics().frames(q).end_effector;
+            (pose.translation.vector, *pose.rotation.matrix())
+        }
+    }
+
+    /// Steps the plant over one period under `tau` (held), the monitor at every physics step; keeps the
+    /// wrench the sensor reads at the end and returns the period's smallest clearance, m.
+    fn step_plant(&mut self, tau: &SVector<f64, NQ>) -> Result<f64, SimulationError> {
+        let mut observer = PeriodObserver {
+            monitor: &mut self.monitor,
+            minimum: f64::INFINITY,
+        };
+        self.wrench = self.plant.step_observed(tau, self.dt, &mut observer)?;
+        Ok(observer.minimum)
+    }
+
+    /// Adds the period `p` to the running figures and its record to the log.
+    fn record(&mut self, p: Period) {
+        self.figures.add(self.scenario, &p);
+        self.records.push(LogRecord {
+            t: p.t,
+            mode: p.status.mode,
+            q: p.q.into(),
+            qd: p.qd.into(),
+            tau: p.applied.into(),
+            faults: p.faults,
+            position: p.position.into(),
+            rpy: rpy_of(&p.rotation),
+            reference: p.reference.into(),
+            reference_in_bad_region: p.status.reference_in_bad_region,
+            normal_force: p.normal_force,
+            desired_force: p.status.desired_force,
+            lyapunov: p.status.lyapunov,
+            min_clearance: p.min_clearance,
+        });
+    }
+
+    /// The run: its records, its summary (the loop's wall time `wall`, s), the world, the controller's
+    /// events and the monitor.
+    pub(super) fn finish(self, wall: f64) -> Run {
+        let events = *self.controller.events();
+        let summary = self.figures.summary(
+            &events,
+            &self.monitor,
+            self.lyapunov.increases(),
+            self.plant.t(),
+            wall,
+        );
+        Run {
+            records: self.records,
+            summary,
+            world: self.scenario.world.clone(),
+            events,
+            monitor: self.monitor,
+        }
+    }
+}
