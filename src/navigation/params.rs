@@ -53,122 +53,11 @@ impl NavParams {
             layout::bad_region::SLOTS,
         )?;
         let mut p = [0.0; NP];
-        put(
-            &mut p,
-            layout::SURFACE_CENTER,
-            scene.surface.center.as_slice(),
-        );
-        put(&mut p, layout::SURFACE_AXES, scene.surface.axes.as_slice());
-        put(
-            &mut p,
-            layout::SURFACE_ROTATION,
-            scene.surface.rotation.as_slice(),
-        );
-        put(&mut p, layout::DELTA, &[scene.delta]);
-        put(&mut p, layout::EPS_PERP, &[scene.eps_perp]);
-        put(
-            &mut p,
-            layout::WORKSPACE_CENTER,
-            scene.workspace_center.as_slice(),
-        );
-        put(&mut p, layout::WORKSPACE_RADIUS, &[scene.workspace_radius]);
-        let unit = EllipsoidShape {
-            center: Vector3::zeros(),
-            axes: Vector3::repeat(1.0),
-            rotation: Matrix3::identity(),
-        };
-        for k in 0..layout::obstacle::SLOTS {
-            let (shape, active) = scene.obstacles.get(k).map_or((&unit, 0.0), |o| (o, 1.0));
-            let slot = |field: Range<usize>| {
-                record(layout::obstacle::OFFSET, layout::obstacle::STRIDE, k, field)
-            };
-            put(
-                &mut p,
-                slot(layout::obstacle::CENTER),
-                shape.center.as_slice(),
-            );
-            put(&mut p, slot(layout::obstacle::AXES), shape.axes.as_slice());
-            put(
-                &mut p,
-                slot(layout::obstacle::ROTATION),
-                shape.rotation.as_slice(),
-            );
-            put(&mut p, slot(layout::obstacle::ACTIVE), &[active]);
-        }
-        let unit_ball = Ball {
-            center: Vector3::zeros(),
-            radius: 1.0,
-        };
-        for k in 0..layout::bad_region::SLOTS {
-            let (ball, active) = scene
-                .bad_regions
-                .get(k)
-                .map_or((&unit_ball, 0.0), |b| (b, 1.0));
-            let slot = |field: Range<usize>| {
-                record(
-                    layout::bad_region::OFFSET,
-                    layout::bad_region::STRIDE,
-                    k,
-                    field,
-                )
-            };
-            put(
-                &mut p,
-                slot(layout::bad_region::CENTER),
-                ball.center.as_slice(),
-            );
-            put(&mut p, slot(layout::bad_region::RADIUS), &[ball.radius]);
-            put(&mut p, slot(layout::bad_region::ACTIVE), &[active]);
-        }
-        let s = &scene.scales;
-        for (range, value) in [
-            (layout::SCALE_OBSTACLE, s.obstacle),
-            (layout::SCALE_SURFACE, s.surface),
-            (layout::SCALE_BAD_REGION, s.bad_region),
-            (layout::SCALE_JOINT_LIMIT, s.joint_limit),
-            (layout::SCALE_WRIST, s.wrist),
-            (layout::SCALE_ELBOW, s.elbow),
-            (layout::SCALE_SHOULDER, s.shoulder),
-            (layout::WEIGHT_ORIENTATION, scene.weight_orientation),
-            (layout::WEIGHT_NORMAL, scene.weight_normal),
-            (layout::KAPPA_APPROACH, scene.kappa.approach),
-            (layout::KAPPA_SURFACE, scene.kappa.surface),
-            (layout::KAPPA_TRACKING, scene.kappa.tracking),
-            (layout::GAIN_APPROACH, scene.gain.approach),
-            (layout::GAIN_SURFACE, scene.gain.surface),
-            (layout::GAIN_TRACKING, scene.gain.tracking),
-            (layout::EPSILON_TRACKING, scene.epsilon_tracking),
-        ] {
-            put(&mut p, range, &[value]);
-        }
-        put(
-            &mut p,
-            layout::TARGET_APPROACH_POSITION,
-            scene.target_approach_position.as_slice(),
-        );
-        put(
-            &mut p,
-            layout::TARGET_APPROACH_ROTATION,
-            scene.target_approach_rotation.as_slice(),
-        );
-        put(
-            &mut p,
-            layout::TARGET_SURFACE_POSITION,
-            scene.target_surface_position.as_slice(),
-        );
-        put(
-            &mut p,
-            layout::TARGET_SURFACE_ROTATION,
-            scene.target_surface_rotation.as_slice(),
-        );
-        put(
-            &mut p,
-            layout::TRACKING_ROTATION,
-            scene.tracking_rotation.as_slice(),
-        );
-        put(&mut p, layout::JOINT_TARGET, &scene.joint.target);
-        put(&mut p, layout::WEIGHT_JOINT_APPROACH, &scene.joint.approach);
-        put(&mut p, layout::WEIGHT_JOINT_SURFACE, &scene.joint.surface);
+        put_geometry(&mut p, scene);
+        put_obstacles(&mut p, scene);
+        put_bad_regions(&mut p, scene);
+        put_weights(&mut p, scene);
+        put_targets(&mut p, scene);
         Ok(NavParams(p))
     }
 
@@ -260,6 +149,130 @@ impl NavParams {
             },
         }
     }
+}
+
+/// The surface, the belt (δ, ε⊥) and the workspace sphere.
+fn put_geometry(p: &mut [f64; NP], scene: &NavScene) {
+    put(p, layout::SURFACE_CENTER, scene.surface.center.as_slice());
+    put(p, layout::SURFACE_AXES, scene.surface.axes.as_slice());
+    put(
+        p,
+        layout::SURFACE_ROTATION,
+        scene.surface.rotation.as_slice(),
+    );
+    put(p, layout::DELTA, &[scene.delta]);
+    put(p, layout::EPS_PERP, &[scene.eps_perp]);
+    put(
+        p,
+        layout::WORKSPACE_CENTER,
+        scene.workspace_center.as_slice(),
+    );
+    put(p, layout::WORKSPACE_RADIUS, &[scene.workspace_radius]);
+}
+
+/// The obstacle slots: the scene's obstacles, then masked unit shapes.
+fn put_obstacles(p: &mut [f64; NP], scene: &NavScene) {
+    let unit = EllipsoidShape {
+        center: Vector3::zeros(),
+        axes: Vector3::repeat(1.0),
+        rotation: Matrix3::identity(),
+    };
+    for k in 0..layout::obstacle::SLOTS {
+        let (shape, active) = scene.obstacles.get(k).map_or((&unit, 0.0), |o| (o, 1.0));
+        let slot = |field: Range<usize>| {
+            record(layout::obstacle::OFFSET, layout::obstacle::STRIDE, k, field)
+        };
+        put(p, slot(layout::obstacle::CENTER), shape.center.as_slice());
+        put(p, slot(layout::obstacle::AXES), shape.axes.as_slice());
+        put(
+            p,
+            slot(layout::obstacle::ROTATION),
+            shape.rotation.as_slice(),
+        );
+        put(p, slot(layout::obstacle::ACTIVE), &[active]);
+    }
+}
+
+/// The bad-region slots: the scene's balls, then masked unit balls.
+fn put_bad_regions(p: &mut [f64; NP], scene: &NavScene) {
+    let unit_ball = Ball {
+        center: Vector3::zeros(),
+        radius: 1.0,
+    };
+    for k in 0..layout::bad_region::SLOTS {
+        let (ball, active) = scene
+            .bad_regions
+            .get(k)
+            .map_or((&unit_ball, 0.0), |b| (b, 1.0));
+        let slot = |field: Range<usize>| {
+            record(
+                layout::bad_region::OFFSET,
+                layout::bad_region::STRIDE,
+                k,
+                field,
+            )
+        };
+        put(p, slot(layout::bad_region::CENTER), ball.center.as_slice());
+        put(p, slot(layout::bad_region::RADIUS), &[ball.radius]);
+        put(p, slot(layout::bad_region::ACTIVE), &[active]);
+    }
+}
+
+/// The factor scales, the weights of γ, κ, the field gains and ε.
+fn put_weights(p: &mut [f64; NP], scene: &NavScene) {
+    let s = &scene.scales;
+    for (range, value) in [
+        (layout::SCALE_OBSTACLE, s.obstacle),
+        (layout::SCALE_SURFACE, s.surface),
+        (layout::SCALE_BAD_REGION, s.bad_region),
+        (layout::SCALE_JOINT_LIMIT, s.joint_limit),
+        (layout::SCALE_WRIST, s.wrist),
+        (layout::SCALE_ELBOW, s.elbow),
+        (layout::SCALE_SHOULDER, s.shoulder),
+        (layout::WEIGHT_ORIENTATION, scene.weight_orientation),
+        (layout::WEIGHT_NORMAL, scene.weight_normal),
+        (layout::KAPPA_APPROACH, scene.kappa.approach),
+        (layout::KAPPA_SURFACE, scene.kappa.surface),
+        (layout::KAPPA_TRACKING, scene.kappa.tracking),
+        (layout::GAIN_APPROACH, scene.gain.approach),
+        (layout::GAIN_SURFACE, scene.gain.surface),
+        (layout::GAIN_TRACKING, scene.gain.tracking),
+        (layout::EPSILON_TRACKING, scene.epsilon_tracking),
+    ] {
+        put(p, range, &[value]);
+    }
+}
+
+/// The targets of φ (p_d1, R_d1, p_d2, R_d2, R_tr) and the joint term.
+fn put_targets(p: &mut [f64; NP], scene: &NavScene) {
+    put(
+        p,
+        layout::TARGET_APPROACH_POSITION,
+        scene.target_approach_position.as_slice(),
+    );
+    put(
+        p,
+        layout::TARGET_APPROACH_ROTATION,
+        scene.target_approach_rotation.as_slice(),
+    );
+    put(
+        p,
+        layout::TARGET_SURFACE_POSITION,
+        scene.target_surface_position.as_slice(),
+    );
+    put(
+        p,
+        layout::TARGET_SURFACE_ROTATION,
+        scene.target_surface_rotation.as_slice(),
+    );
+    put(
+        p,
+        layout::TRACKING_ROTATION,
+        scene.tracking_rotation.as_slice(),
+    );
+    put(p, layout::JOINT_TARGET, &scene.joint.target);
+    put(p, layout::WEIGHT_JOINT_APPROACH, &scene.joint.approach);
+    put(p, layout::WEIGHT_JOINT_SURFACE, &scene.joint.surface);
 }
 
 fn check_capacity(
