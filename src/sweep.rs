@@ -47,6 +47,7 @@ mod draw;
 mod outcome;
 mod report;
 mod result;
+mod shard;
 mod table;
 #[cfg(test)]
 mod tests;
@@ -55,6 +56,7 @@ pub use draw::*;
 pub use outcome::*;
 pub use report::*;
 pub use result::*;
+pub use shard::*;
 
 /// What a sweep runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -82,13 +84,24 @@ pub fn sweep(
     if options.n == 0 {
         return Err(SweepError::NoStarts);
     }
+    sweep_range(scenario, options, 0..options.n, progress)
+}
+
+/// Runs starts `range` of the sweep (of N = `options.n` starts), as [`sweep`] runs them all: the results
+/// are the same rows, in index order.
+pub fn sweep_range(
+    scenario: &Scenario,
+    options: &SweepOptions,
+    range: std::ops::Range<u64>,
+    progress: &(dyn Fn(&StartResult) + Sync),
+) -> Result<SweepReport, SweepError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads.unwrap_or(0))
         .build()
         .map_err(|error| SweepError::Threads(error.to_string()))?;
     let started = Instant::now();
     let results = pool.install(|| {
-        (0..options.n)
+        range
             .into_par_iter()
             .map(|index| {
                 let id = StartId {
@@ -107,13 +120,30 @@ pub fn sweep(
             })
             .collect::<Vec<_>>()
     });
-    Ok(SweepReport {
+    let options = SweepOptions {
+        threads: Some(pool.current_num_threads()),
+        ..*options
+    };
+    Ok(report_of(
+        scenario,
+        &options,
+        results,
+        started.elapsed().as_secs_f64(),
+    ))
+}
+
+/// The report of the sweep of `scenario` with `options` (as they are written) whose starts gave `results`
+/// in `wall_time_s`.
+pub fn report_of(
+    scenario: &Scenario,
+    options: &SweepOptions,
+    results: Vec<StartResult>,
+    wall_time_s: f64,
+) -> SweepReport {
+    SweepReport {
         scenario: scenario.name.clone(),
         scenario_file: None,
-        options: SweepOptions {
-            threads: Some(pool.current_num_threads()),
-            ..*options
-        },
+        options: *options,
         tolerance: scenario.tracking.as_ref().map(|t| t.tolerance),
         world: scenario.world.clone(),
         surface_target: (!options.random_targets).then(|| {
@@ -122,6 +152,6 @@ pub fn sweep(
                 .into()
         }),
         results,
-        wall_time_s: started.elapsed().as_secs_f64(),
-    })
+        wall_time_s,
+    }
 }

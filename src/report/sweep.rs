@@ -14,7 +14,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::style::{DrawError, FONT, Figure, LABEL_SIZE, TICK_SIZE, TITLE_SIZE, draw_note};
 use super::{ReportError, atomic, emit, style};
 use crate::log::DrawnEllipsoid;
-use crate::sweep::{Cause, Percentiles, SweepReport, SweepStats, rerun_flags};
+use crate::sweep::{
+    Cause, MANIFEST, Percentiles, ROWS, ShardManifest, SweepReport, SweepStats, rerun_flags,
+};
 
 const SIZE: (u32, u32) = (1200, 700);
 
@@ -59,6 +61,41 @@ pub fn write_sweep_report(dir: &Path, sweep: &SweepReport) -> Result<Vec<PathBuf
         &StartsFigure::new(sweep),
         &mut written,
     )?;
+    Ok(written)
+}
+
+/// Writes shard `manifest.shard` of a sweep (`surfnav sweep --shard`, [`crate::sweep::sweep_shard`]) into
+/// `dir` (created if missing) and returns the files written: its rows, `sweep.csv`, then its manifest,
+/// `shard.json`, last, so that a shard killed before the end has none. A manifest already in `dir` is
+/// removed first: a rerun killed half way does not leave the old one beside new rows.
+pub fn write_shard_report(
+    dir: &Path,
+    shard: &SweepReport,
+    manifest: &ShardManifest,
+) -> Result<Vec<PathBuf>, ReportError> {
+    fs::create_dir_all(dir).map_err(|error| ReportError::CreateDir {
+        dir: dir.to_path_buf(),
+        error,
+    })?;
+    let path = dir.join(MANIFEST);
+    match fs::remove_file(&path) {
+        Err(error) if error.kind() != std::io::ErrorKind::NotFound => {
+            return Err(ReportError::Write { path, error });
+        }
+        _ => {}
+    }
+    let mut written = Vec::new();
+    let rows = dir.join(ROWS);
+    let csv = shard.csv().map_err(|message| ReportError::Render {
+        path: rows.clone(),
+        message,
+    })?;
+    written.push(atomic::write(&rows, csv.as_bytes())?);
+    let json = serde_json::to_vec_pretty(manifest).map_err(|e| ReportError::Render {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    written.push(atomic::write(&path, &json)?);
     Ok(written)
 }
 

@@ -7,60 +7,7 @@ impl SweepReport {
     /// shortest form that reads back to the same f64; a value the start did not get (NaN, an absent time,
     /// cell or cause) is empty. Nothing in it depends on the machine's speed or the number of threads.
     pub fn csv(&self) -> Result<String, String> {
-        let mut writer = csv::Writer::from_writer(Vec::new());
-        writer.write_record(CSV_HEADER).map_err(|e| e.to_string())?;
-        let num = |v: f64| {
-            if v.is_nan() {
-                String::new()
-            } else {
-                v.to_string()
-            }
-        };
-        let opt = |v: Option<f64>| v.map_or_else(String::new, num);
-        let text = |v: Option<String>| v.unwrap_or_default();
-        for x in &self.results {
-            let mut row: Vec<String> = vec![
-                x.id.index.to_string(),
-                x.id.seed.to_string(),
-                x.id.to_string(),
-                x.start_draws.to_string(),
-                x.target_draws.to_string(),
-            ];
-            row.extend(x.q0.iter().copied().map(num));
-            row.extend(x.start_position.iter().copied().map(num));
-            row.extend(x.surface_target.iter().copied().map(num));
-            row.extend(x.surface_target_rpy.iter().copied().map(num));
-            row.extend([
-                text(x.cell.map(|c| c.to_string())),
-                text(x.target_cell.map(|c| c.to_string())),
-                x.outcome.name().to_owned(),
-                text(x.cause.map(|c| c.name().to_owned())),
-                opt(x.t_switch_s),
-                opt(x.t_converged_s),
-                opt(x.t_tracking_start_s),
-                x.sim_time_s.to_string(),
-                x.switches.to_string(),
-                num(x.final_position_error_m),
-                num(x.final_orientation_error_rad),
-                num(x.final_normal_force_n),
-                num(x.tracking_max_error_m),
-                num(x.min_clearance_m),
-                x.min_clearance_pair.clone(),
-                num(x.end_surface_distance_m),
-                num(x.end_joint_speed_rad_s),
-                text((x.end_limit_joint > 0).then(|| x.end_limit_joint.to_string())),
-                num(x.end_limit_margin_rad),
-                x.collisions.to_string(),
-                x.lyapunov_increases.to_string(),
-                x.saturated_periods.to_string(),
-                num(x.end_saturated_share),
-                x.p1_waits.to_string(),
-                x.error.clone().unwrap_or_default(),
-            ]);
-            writer.write_record(&row).map_err(|e| e.to_string())?;
-        }
-        let bytes = writer.into_inner().map_err(|e| e.to_string())?;
-        String::from_utf8(bytes).map_err(|e| e.to_string())
+        csv_of(&self.results)
     }
 
     /// The table `surfnav sweep` prints. A value no start had reads `–`, never NaN.
@@ -301,4 +248,62 @@ fn cells_section(s: &SweepStats) -> String {
         ));
     }
     out
+}
+
+/// The rows `results` as `sweep.csv` ([`SweepReport::csv`]).
+pub(super) fn csv_of(results: &[StartResult]) -> Result<String, String> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    writer.write_record(CSV_HEADER).map_err(|e| e.to_string())?;
+    let num = |v: f64| {
+        if v.is_nan() {
+            String::new()
+        } else {
+            v.to_string()
+        }
+    };
+    let opt = |v: Option<f64>| v.map_or_else(String::new, num);
+    let text = |v: Option<String>| v.unwrap_or_default();
+    for x in results {
+        let mut row: Vec<String> = vec![
+            x.id.index.to_string(),
+            x.id.seed.to_string(),
+            x.id.to_string(),
+            x.start_draws.to_string(),
+            x.target_draws.to_string(),
+        ];
+        row.extend(x.q0.iter().copied().map(num));
+        row.extend(x.start_position.iter().copied().map(num));
+        row.extend(x.surface_target.iter().copied().map(num));
+        row.extend(x.surface_target_rpy.iter().copied().map(num));
+        row.extend([
+            text(x.cell.map(|c| c.to_string())),
+            text(x.target_cell.map(|c| c.to_string())),
+            x.outcome.name().to_owned(),
+            text(x.cause.map(|c| c.name().to_owned())),
+            opt(x.t_switch_s),
+            opt(x.t_converged_s),
+            opt(x.t_tracking_start_s),
+            x.sim_time_s.to_string(),
+            x.switches.to_string(),
+            num(x.final_position_error_m),
+            num(x.final_orientation_error_rad),
+            num(x.final_normal_force_n),
+            num(x.tracking_max_error_m),
+            num(x.min_clearance_m),
+            x.min_clearance_pair.clone(),
+            num(x.end_surface_distance_m),
+            num(x.end_joint_speed_rad_s),
+            text((x.end_limit_joint > 0).then(|| x.end_limit_joint.to_string())),
+            num(x.end_limit_margin_rad),
+            x.collisions.to_string(),
+            x.lyapunov_increases.to_string(),
+            x.saturated_periods.to_string(),
+            num(x.end_saturated_share),
+            x.p1_waits.to_string(),
+            x.error.clone().unwrap_or_default(),
+        ]);
+        writer.write_record(&row).map_err(|e| e.to_string())?;
+    }
+    let bytes = writer.into_inner().map_err(|e| e.to_string())?;
+    String::from_utf8(bytes).map_err(|e| e.to_string())
 }
