@@ -4,6 +4,10 @@
 //! its argument errors; and on `tests/scenarios/sweep_no_targets.toml`, where no random target can be
 //! drawn, that such starts are rows of their own rather than the end of the sweep.
 
+#[path = "support/cli.rs"]
+mod cli;
+
+use cli::succeeded;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -28,15 +32,6 @@ fn surfnav(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("run surfnav")
-}
-
-fn succeeded(output: &Output, what: &str) {
-    assert!(
-        output.status.success(),
-        "{what} failed ({:?}): {}",
-        output.status.code(),
-        String::from_utf8_lossy(&output.stderr)
-    );
 }
 
 /// Runs the sweep of the short scenario into `out` and returns its CSV as header → column, one map per

@@ -4,6 +4,10 @@
 //! refuses a missing shard, a doubled one, one of another seed and one without its manifest, each in one
 //! line naming it; the Slurm array variables select the shard; a bad `--shard` is an error of exit code 2.
 
+#[path = "support/cli.rs"]
+mod cli;
+
+use cli::{succeeded, summary_without_wall_time as summary};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -30,15 +34,6 @@ fn surfnav(args: &[&str], env: &[(&str, &str)]) -> Output {
     }
     command.args(args).envs(env.iter().copied());
     command.output().expect("run surfnav")
-}
-
-fn succeeded(output: &Output, what: &str) {
-    assert!(
-        output.status.success(),
-        "{what} failed ({:?}): {}",
-        output.status.code(),
-        String::from_utf8_lossy(&output.stderr)
-    );
 }
 
 /// The sweep of the short scenario with seed `seed` into `out`, with `extra` flags and `env`.
@@ -77,19 +72,6 @@ fn refused(output: &Output, names: &[&str]) -> String {
         assert!(stderr.contains(name), "`{name}` not named: {stderr}");
     }
     stderr
-}
-
-/// summary.json without its wall time.
-fn summary(dir: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
-    let mut value: serde_json::Value = serde_json::from_str(&text).expect("JSON");
-    let wall = value
-        .as_object_mut()
-        .unwrap()
-        .remove("wall_time_s")
-        .expect("wall_time_s");
-    assert!(wall.as_f64().is_some_and(|w| w >= 0.0));
-    value
 }
 
 fn files(dir: &Path) -> Vec<String> {

@@ -4,6 +4,10 @@
 //! byte for byte the unsharded sweep's and the merged summary.json equals its (rates included) but for the
 //! wall time.
 
+#[path = "support/cli.rs"]
+mod cli;
+
+use cli::{succeeded, summary_without_wall_time as summary};
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -30,27 +34,6 @@ fn bash(script: &str, env: &[(&str, &str)]) -> Output {
     }
     command.envs(env.iter().copied());
     command.output().expect("run bash")
-}
-
-fn succeeded(output: &Output, what: &str) {
-    assert!(
-        output.status.success(),
-        "{what} failed ({:?}): {}",
-        output.status.code(),
-        String::from_utf8_lossy(&output.stderr)
-    );
-}
-
-/// summary.json without its wall time (the merge's is the sum of the shards').
-fn summary(dir: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
-    let mut value: serde_json::Value = serde_json::from_str(&text).expect("JSON");
-    value
-        .as_object_mut()
-        .unwrap()
-        .remove("wall_time_s")
-        .expect("wall_time_s");
-    value
 }
 
 #[test]

@@ -423,12 +423,16 @@ impl<F: ControlFunctions> Controller<F> {
     ) -> (ReferenceSample, f64, bool) {
         let mut reference = self.reference(t);
         let wrench = self.last_good_wrench;
-        let reading = match self.surface.normal_at(position) {
-            _ if !wrench_sampled || self.mode == Mode::Approach => Reading::Hold,
-            Some(n) if self.status.dissipating => {
-                Reading::Contact(-n.dot(&wrench.fixed_rows::<3>(0)))
+        // The normal only when the loop reads the force (not in mode Φ, not in a dropout).
+        let reading = if !wrench_sampled || self.mode == Mode::Approach {
+            Reading::Hold
+        } else {
+            match self.surface.normal_at(position) {
+                Some(n) if self.status.dissipating => {
+                    Reading::Contact(-n.dot(&wrench.fixed_rows::<3>(0)))
+                }
+                _ => Reading::Free,
             }
-            _ => Reading::Free,
         };
         let (eps_perp, adapted) = self.force_loop.depth(
             reference.force,
