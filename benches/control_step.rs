@@ -19,7 +19,8 @@ use criterion::measurement::WallTime;
 use criterion::{
     BatchSize, BenchmarkGroup, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
-use surfnav::control::{ControlFunctions, Generated, HandWritten};
+use surfnav::control::{ControlFunctions, HandWritten};
+use surfnav::robots::{Generated, NP, NQ};
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
 
@@ -30,13 +31,12 @@ fn hand_written(scenario: &Scenario) -> HandWritten {
 }
 
 #[cfg(feature = "casadi-c")]
-fn casadi_c() -> surfnav::control::casadi::CasadiC {
-    surfnav::control::casadi::CasadiC::new()
-        .expect("CasADi's C code with the generated signatures")
+fn casadi_c() -> surfnav::robots::casadi::CasadiC {
+    surfnav::robots::casadi::CasadiC::new().expect("CasADi's C code with the generated signatures")
 }
 
 /// Benches `replay` as `name`, after one checked cycle through its periods (which also warms it up).
-fn bench_replay<F: ControlFunctions>(
+fn bench_replay<F: ControlFunctions<NQ, NP>>(
     group: &mut BenchmarkGroup<'_, WallTime>,
     name: &str,
     replay: anyhow::Result<ModeReplay<'_, F>>,
@@ -53,7 +53,11 @@ fn control_step(c: &mut Criterion) {
     let scenario = &recording.scenario;
     for mode in MODES {
         let mut group = c.benchmark_group(format!("control_step_{}", mode_name(mode)));
-        bench_replay(&mut group, "generated", recording.replay(mode, Generated));
+        bench_replay(
+            &mut group,
+            "generated",
+            recording.replay(mode, Generated::default()),
+        );
         bench_replay(
             &mut group,
             "hand_written",
@@ -67,7 +71,7 @@ fn control_step(c: &mut Criterion) {
 
 /// Times whole runs of `scenario` on `functions` (fresh copies of `prototype`), with the run's simulated
 /// time in µs as the throughput.
-fn bench_run<F: ControlFunctions + Clone>(
+fn bench_run<F: ControlFunctions<NQ, NP> + Clone>(
     group: &mut BenchmarkGroup<'_, WallTime>,
     name: &str,
     scenario: &Scenario,
@@ -93,7 +97,7 @@ fn paper_scenario(c: &mut Criterion) {
     group.sampling_mode(SamplingMode::Flat);
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(5));
-    bench_run(&mut group, "generated", &scenario, Generated);
+    bench_run(&mut group, "generated", &scenario, Generated::default());
     bench_run(
         &mut group,
         "hand_written",

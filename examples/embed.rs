@@ -14,15 +14,17 @@ use std::error::Error;
 use nalgebra::{Matrix3, Rotation3, SVector, Vector3};
 use surfnav::arm::SerialArm;
 use surfnav::control::{
-    BadRegions, Controller, ControllerConfig, Convergence, ForceProfile, LoggedMode, Measurement,
+    Controller, ControllerConfig, Convergence, ForceProfile, LoggedMode, Measurement,
     ParameterCurve, PerMode, Pose, Sensors, Trajectory, surface_parameters,
 };
 use surfnav::ik;
 use surfnav::navigation::params::NavParams;
 use surfnav::navigation::{EllipsoidShape, FactorScales, JointTerm, NavScene};
-use surfnav::plant::{GeneratedPuma560, Plant, PlantConfig};
+use surfnav::plant::{Plant, PlantConfig};
 use surfnav::robot::Robot;
+use surfnav::robots::GeneratedArm;
 use surfnav::surface::Ellipsoid;
+use surfnav_generated::Puma560;
 
 /// The control rate, Hz.
 const RATE_HZ: f64 = 1000.0;
@@ -30,7 +32,7 @@ const RATE_HZ: f64 = 1000.0;
 fn main() -> Result<(), Box<dyn Error>> {
     // The robot the generated code is built for, and where its base stands in the cell (the cell frame is
     // the one the fixture was measured in).
-    let robot = Robot::puma560()?;
+    let robot = Robot::embedded()?;
     let arm = SerialArm::<6>::new(&robot)?;
     let base_rotation = Rotation3::from_axis_angle(&Vector3::z_axis(), -1.363);
     let base_position = Vector3::new(-0.049, 0.361, -1.004);
@@ -166,7 +168,6 @@ fn main() -> Result<(), Box<dyn Error>> {
             hold: 0.1,
             saddle_eps0: 0.1,
         },
-        bad_regions: BadRegions::NONE,
         sensors: Sensors {
             q_min: limits.q_min.map(|q| q - 0.05),
             q_max: limits.q_max.map(|q| q + 0.05),
@@ -178,11 +179,11 @@ fn main() -> Result<(), Box<dyn Error>> {
         q0,
     };
 
-    // 1. Once: the controller (it checks the configuration).
-    let mut controller = Controller::new(&config)?;
+    // 1. Once: the controller on the robot's generated functions (it checks the configuration).
+    let mut controller = Controller::new(&config, Puma560)?;
     // The plant stands in for the arm: its drives take τ, its encoders and force sensor give the rest.
     let mut plant = Plant::new(
-        GeneratedPuma560,
+        GeneratedArm::new(),
         SVector::from(q0),
         SVector::zeros(),
         PlantConfig {

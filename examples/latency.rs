@@ -29,7 +29,8 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Parser;
 use serde::Serialize;
-use surfnav::control::{ControlFunctions, Generated};
+use surfnav::control::ControlFunctions;
+use surfnav::robots::{Generated, NP, NQ};
 
 use replay::{MODES, Recording, mode_name};
 
@@ -102,7 +103,7 @@ fn time_each(steps: u64, mut f: impl FnMut()) -> Vec<u64> {
     ns
 }
 
-fn time_modes<F: ControlFunctions>(
+fn time_modes<F: ControlFunctions<NQ, NP>>(
     recording: &Recording,
     implementation: &'static str,
     steps: u64,
@@ -207,7 +208,7 @@ fn run(args: &Args, out: Output) -> Result<()> {
         &recording,
         "generated",
         args.steps,
-        || Ok(Generated),
+        || Ok(Generated::default()),
         &mut latencies,
     )?;
     #[cfg(feature = "casadi-c")]
@@ -215,7 +216,7 @@ fn run(args: &Args, out: Output) -> Result<()> {
         &recording,
         "casadi_c",
         args.steps,
-        || surfnav::control::casadi::CasadiC::new().context("CasADi's C code"),
+        || surfnav::robots::casadi::CasadiC::new().context("CasADi's C code"),
         &mut latencies,
     )?;
     let report = Report {

@@ -125,7 +125,7 @@ impl DhLink {
 /// # Example
 /// ```
 /// use surfnav::{arm::SerialArm, robot::Robot};
-/// let robot = Robot::load(concat!(env!("CARGO_MANIFEST_DIR"), "/codegen/robots/puma560.toml")).unwrap();
+/// let robot = Robot::embedded().unwrap();
 /// let arm = SerialArm::<6>::new(&robot).unwrap();
 /// assert!(arm.armature());
 /// assert!(!arm.with_armature(false).armature());
@@ -217,13 +217,13 @@ pub(crate) mod test_support {
     use crate::robot::Robot;
 
     pub(crate) fn puma() -> SerialArm<6> {
-        let robot = Robot::from_toml_str(include_str!("../codegen/robots/puma560.toml")).unwrap();
+        let robot = Robot::from_toml_str(crate::robots::ROBOT_TOML).unwrap();
         SerialArm::new(&robot).unwrap()
     }
 
     /// The PUMA with a tool that is neither a pure translation nor a pure rotation, so that tests see it.
     pub(crate) fn puma_with_tool() -> SerialArm<6> {
-        let text = include_str!("../codegen/robots/puma560.toml").replacen(
+        let text = crate::robots::ROBOT_TOML.replacen(
             "translation = [0.0, 0.0, 0.0]\nrpy = [0.0, 0.0, 0.0]",
             "translation = [0.01, -0.02, 0.1]\nrpy = [0.3, -0.5, 1.1]",
             1,

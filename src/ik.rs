@@ -240,7 +240,7 @@ mod tests {
     use nalgebra::Vector3;
 
     fn arm() -> SerialArm<NQ> {
-        let robot = Robot::from_toml_str(include_str!("../codegen/robots/puma560.toml")).unwrap();
+        let robot = Robot::from_toml_str(crate::robots::ROBOT_TOML).unwrap();
         SerialArm::new(&robot).unwrap()
     }
 

@@ -137,7 +137,7 @@ mod tests {
 
     /// The PUMA's DH table straight from its robot file (not through `DhLink`), chained as 4×4 products.
     fn puma_matrices(q: &SVector<f64, 6>) -> Vec<Matrix4<f64>> {
-        let robot = Robot::from_toml_str(include_str!("../codegen/robots/puma560.toml")).unwrap();
+        let robot = Robot::from_toml_str(crate::robots::ROBOT_TOML).unwrap();
         let mut t = Matrix4::identity();
         robot
             .links

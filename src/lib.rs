@@ -4,6 +4,7 @@
 //! The layers, from what a real-time loop links to what a person runs:
 //! - control core ([`control`], [`surface`]): the switched controller on the generated functions; builds
 //!   without `std` and without an allocator (`--no-default-features`);
+//! - the robot the std layers run (`robots`: the PUMA-560's glue, the one place that names it);
 //! - reference model (`arm`, `kinematics`, `dynamics`, `navigation`, `robot`, `model`, `ik`): the
 //!   hand-written nalgebra version the generated code is checked against;
 //! - simulation (`plant`, `monitor`, `simulation`): the arm in contact with the surface, and its collisions;
@@ -37,6 +38,8 @@ pub mod plant;
 pub mod report;
 #[cfg(feature = "std")]
 pub mod robot;
+#[cfg(feature = "std")]
+pub mod robots;
 #[cfg(feature = "std")]
 pub mod scenario;
 #[cfg(feature = "std")]

@@ -6,11 +6,15 @@
 use nalgebra::{Matrix4, SMatrix, SVector};
 use serde::Serialize;
 
+use surfnav_generated::GeneratedRobot;
+
 use crate::arm::SerialArm;
+use crate::control::matrix;
 use crate::robot::Robot;
+use crate::robots::{Generated, NP};
 
 /// Number of joints of the arms surfnav is built for (the generated PUMA-560's).
-pub const NQ: usize = surfnav_generated::PUMA560_NQ;
+pub use crate::robots::NQ;
 
 /// Which implementation computed a [`ModelTerms`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -43,7 +47,8 @@ pub struct ModelTerms {
 
 /// Whether `robot` is the robot file the generated crate was built from (same name and same bytes).
 pub fn has_generated_code(robot: &Robot) -> bool {
-    robot.name == "puma560" && robot.file_fnv1a64 == surfnav_generated::PUMA560_ROBOT_FILE_FNV1A64
+    robot.name == crate::robots::NAME
+        && robot.file_fnv1a64 == <Generated as GeneratedRobot<NQ, NP>>::ROBOT_FILE_FNV1A64
 }
 
 impl ModelTerms {
@@ -73,17 +78,18 @@ impl ModelTerms {
         }
     }
 
-    /// The terms from the generated PUMA-560 functions (armature as its robot file says).
+    /// The terms from the generated functions of [`crate::robots::Generated`] (armature as its robot file
+    /// says).
     pub fn generated(state: &JointState) -> ModelTerms {
         let (q, qd, qdd) = (state.q.into(), state.qd.into(), state.qdd.into());
         ModelTerms {
             implementation: Implementation::Generated,
-            pose: Matrix4::from_column_slice(&surfnav_generated::puma560_fk(&q)),
-            jacobian: SMatrix::from_column_slice(&surfnav_generated::puma560_jacobian(&q)),
-            inertia: SMatrix::from_column_slice(&surfnav_generated::puma560_inertia(&q)),
-            coriolis: SVector::from(surfnav_generated::puma560_coriolis(&q, &qd)),
-            gravity: SVector::from(surfnav_generated::puma560_gravity(&q)),
-            tau: SVector::from(surfnav_generated::puma560_inverse_dynamics(&q, &qd, &qdd)),
+            pose: matrix(Generated::fk(&q)),
+            jacobian: matrix(Generated::jacobian(&q)),
+            inertia: matrix(Generated::inertia(&q)),
+            coriolis: SVector::from(Generated::coriolis(&q, &qd)),
+            gravity: SVector::from(Generated::gravity(&q)),
+            tau: SVector::from(Generated::inverse_dynamics(&q, &qd, &qdd)),
         }
     }
 

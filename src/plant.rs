@@ -27,7 +27,7 @@ mod contact;
 mod dynamics;
 
 pub use contact::{ContactModel, ContactState, FRICTION_SMOOTHING_SPEED, Penetration, penetration};
-pub use dynamics::{DynamicsTerms, Frames, GeneratedPuma560, PlantDynamics};
+pub use dynamics::{DynamicsTerms, Frames, GeneratedModel, PlantDynamics};
 
 use nalgebra::SVector;
 

@@ -65,7 +65,7 @@ pub enum RobotError {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Robot {
-    /// Short identifier (`puma560`), the prefix of the generated functions.
+    /// Short identifier (`puma560`, say), the prefix of the generated functions.
     pub name: String,
     /// One line for people.
     pub description: String,
@@ -192,13 +192,10 @@ pub struct JointLimits<const N: usize> {
     pub tau_max: [f64; N],
 }
 
-/// The robot file the generated code is built from (`codegen/robots/puma560.toml`), embedded.
-pub const PUMA560_TOML: &str = include_str!("../codegen/robots/puma560.toml");
-
 impl Robot {
-    /// The PUMA-560 the generated code is built from ([`PUMA560_TOML`]).
-    pub fn puma560() -> Result<Robot, RobotError> {
-        Robot::from_toml_str(PUMA560_TOML)
+    /// The robot the generated code of the std layers is built from ([`crate::robots::ROBOT_TOML`]).
+    pub fn embedded() -> Result<Robot, RobotError> {
+        Robot::from_toml_str(crate::robots::ROBOT_TOML)
     }
 
     /// Parses and validates a robot file's text; `file_fnv1a64` is the hash of `text`'s bytes.
@@ -370,13 +367,13 @@ fn check_inertia(field: &str, link: &Link) -> Result<(), RobotError> {
 mod tests {
     use super::*;
 
-    const PUMA: &str = include_str!("../codegen/robots/puma560.toml");
+    const PUMA: &str = crate::robots::ROBOT_TOML;
 
     /// The PUMA file with the first occurrence of `from` replaced by `to` (which must exist).
     fn puma_with(from: &str, to: &str) -> String {
         assert!(
             PUMA.contains(from),
-            "test fixture: {from:?} not in puma560.toml"
+            "test fixture: {from:?} not in the robot file"
         );
         PUMA.replacen(from, to, 1)
     }
@@ -395,7 +392,7 @@ mod tests {
     #[test]
     fn puma_file_parses_and_validates() {
         let robot = Robot::from_toml_str(PUMA).unwrap();
-        assert_eq!(robot.name, "puma560");
+        assert_eq!(robot.name, crate::robots::NAME);
         assert_eq!(robot.dof(), 6);
         assert!(robot.armature);
         assert_eq!(robot.gravity, [0.0, 0.0, -9.81]);

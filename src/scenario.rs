@@ -77,11 +77,11 @@ use crate::monitor::BadRegion;
 use crate::navigation::params::NavParams;
 use crate::navigation::{NavScene, PerMode};
 use crate::robot::{Robot, RobotError};
+use crate::robots::layout;
 use crate::surface::{BeltZone, Ellipsoid};
 use crate::validate::{self, FieldError, TomlError};
 use contacts::Contacts;
 use start::StartScene;
-use surfnav_generated::puma560_params as layout;
 
 /// The paper's scenario (§VI), `scenarios/paper.toml`, embedded so that the binary runs it with no file.
 pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
@@ -265,7 +265,7 @@ pub struct Scenario {
     /// Convergence of mode B.
     pub convergence: Convergence,
     /// What the controller takes for a valid measurement (`[sensors]`).
-    pub sensors: Sensors,
+    pub sensors: Sensors<NQ>,
     /// Noise, model error and faults of the run (`[disturbances]`; none by default).
     pub disturbances: Disturbances,
 }

@@ -48,12 +48,12 @@ mod stop;
 use std::time::Instant;
 
 use crate::arm::SerialArm;
-use crate::control::{ControlFunctions, Events, Generated};
+use crate::control::{ControlFunctions, Events};
 use crate::log::{LogRecord, Summary};
-use crate::model::NQ;
 use crate::monitor::{CollisionMonitor, MonitorError};
-use crate::plant::{GeneratedPuma560, PlantDynamics, PlantError};
+use crate::plant::{PlantDynamics, PlantError};
 use crate::robot::RobotError;
+use crate::robots::{Generated, GeneratedArm, NP, NQ};
 use crate::scenario::{ModelError, Scenario};
 
 use closed_loop::ClosedLoop;
@@ -111,17 +111,17 @@ pub const PROGRESS_FALL: f64 = 1e-4;
 
 /// Runs `scenario` to its end (module documentation), the controller on the generated functions.
 pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
-    run_with(scenario, Generated)
+    run_with(scenario, Generated::default())
 }
 
 /// Runs `scenario` to its end with the controller on `functions` (the hand-written reference, say, to
 /// compare whole runs or time them).
-pub fn run_with<F: ControlFunctions>(
+pub fn run_with<F: ControlFunctions<NQ, NP>>(
     scenario: &Scenario,
     functions: F,
 ) -> Result<Run, SimulationError> {
     match &scenario.disturbances.model_error {
-        None => run_on(scenario, functions, GeneratedPuma560),
+        None => run_on(scenario, functions, GeneratedArm::new()),
         Some(error) => run_on(scenario, functions, plant_model(scenario, error)?),
     }
 }
@@ -133,7 +133,7 @@ fn plant_model(scenario: &Scenario, error: &ModelError) -> Result<SerialArm<NQ>,
 
 /// The closed loop on the plant model `dynamics`: set up, run period by period until the stop rule ends it,
 /// and gather the records and the summary.
-fn run_on<F: ControlFunctions, D: PlantDynamics<NQ>>(
+fn run_on<F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>>(
     scenario: &Scenario,
     functions: F,
     dynamics: D,

@@ -1,12 +1,11 @@
 //! `ControllerConfig`: the scenario's configuration passes its own checks, every field a user fills in
-//! by hand is refused out of range with one line naming it, capacities are refused naming the robot
-//! file's key, and the controller runs the same from a configuration as from the scenario.
+//! by hand is refused out of range with one line naming it, a parameter vector of another robot's length
+//! is refused, the bad regions the controller reads are the scenario's, and the controller runs the same
+//! from a configuration as from the scenario.
 
-use nalgebra::{SVector, Vector3};
-use surfnav::control::{
-    BAD_REGION_CAPACITY, BadRegion, BadRegions, ConfigError, Controller, ControllerConfig,
-    Measurement,
-};
+use nalgebra::SVector;
+use surfnav::control::{ParamLayout, bad_regions};
+use surfnav::robots::{Controller, ControllerConfig, Generated, Measurement};
 use surfnav::scenario::Scenario;
 
 /// A change of one field.
@@ -20,9 +19,13 @@ fn paper() -> ControllerConfig {
 fn refused(edit: impl Fn(&mut ControllerConfig)) -> String {
     let mut config = paper();
     edit(&mut config);
-    let error = Controller::new(&config).expect_err("the configuration was accepted");
+    let error =
+        Controller::new(&config, Generated::default()).expect_err("the configuration was accepted");
     // `validate` is the check `new` makes (compared as text: a NaN value is not equal to itself).
-    assert_eq!(config.validate().unwrap_err().to_string(), error.to_string());
+    assert_eq!(
+        config.validate::<Generated>().unwrap_err().to_string(),
+        error.to_string()
+    );
     error.to_string()
 }
 
@@ -30,14 +33,17 @@ fn refused(edit: impl Fn(&mut ControllerConfig)) -> String {
 fn the_scenarios_configuration_is_valid_and_holds_its_numbers() {
     let scenario = Scenario::paper().unwrap();
     let config = paper();
-    assert_eq!(config.validate(), Ok(()));
+    assert_eq!(config.validate::<Generated>(), Ok(()));
     assert_eq!(config.params, scenario.params.0);
-    assert_eq!(config.delta(), scenario.belt.delta());
-    assert_eq!(config.gain(), scenario.scene.gain);
-    assert_eq!(
-        config.bad_regions.as_slice(),
-        scenario.bad_regions.as_slice()
-    );
+    assert_eq!(config.delta::<Generated>(), scenario.belt.delta());
+    assert_eq!(config.gain::<Generated>(), scenario.scene.gain);
+    // The controller reads the bad regions from the parameter vector: they are the scenario's.
+    let read: Vec<_> = bad_regions::<Generated>(&config.params).collect();
+    assert!(!read.is_empty());
+    assert_eq!(read.len(), scenario.bad_regions.len());
+    for (a, b) in read.iter().zip(&scenario.bad_regions) {
+        assert!((a.centre - b.centre).norm() < 1e-15 && (a.radius - b.radius).abs() < 1e-15);
+    }
     assert_eq!(config.q0, <[f64; 6]>::from(scenario.q0.q));
 }
 
@@ -89,29 +95,41 @@ fn each_field_out_of_range_is_one_line_naming_it() {
 }
 
 #[test]
-fn more_bad_regions_than_the_generated_slots_are_refused_naming_the_key() {
-    let region = BadRegion {
-        centre: Vector3::zeros(),
-        radius: 0.05,
+fn a_parameter_vector_of_another_length_is_refused() {
+    let paper = paper();
+    let mut params = [0.0; 100];
+    params.copy_from_slice(&paper.params[..100]);
+    let short = surfnav::control::ControllerConfig::<6, 100> {
+        params,
+        surface: paper.surface,
+        eps_e: paper.eps_e,
+        rate_hz: paper.rate_hz,
+        c: paper.c,
+        speed_limit: paper.speed_limit,
+        barrier: paper.barrier,
+        potential_weight: paper.potential_weight,
+        tau_max: paper.tau_max,
+        approach_target: paper.approach_target,
+        surface_target: paper.surface_target,
+        tracking: paper.tracking,
+        force: paper.force,
+        force_feedback_gain: paper.force_feedback_gain,
+        convergence: paper.convergence,
+        sensors: paper.sensors,
+        q0: paper.q0,
     };
-    let fits = vec![region; BAD_REGION_CAPACITY];
-    assert_eq!(BadRegions::new(&fits).unwrap().as_slice(), fits.as_slice());
-    let over = vec![region; BAD_REGION_CAPACITY + 1];
-    let error = BadRegions::new(&over).unwrap_err();
-    assert!(
-        matches!(error, ConfigError::Capacity { found, .. } if found == BAD_REGION_CAPACITY + 1)
-    );
-    assert!(
-        error.to_string().contains("codegen.bad_region_capacity"),
-        "{error}"
+    assert_ne!(100, <Generated as ParamLayout>::LEN);
+    assert_eq!(
+        short.validate::<Generated>().unwrap_err().to_string(),
+        "params: must be of the robot's length, got 100"
     );
 }
 
 #[test]
 fn a_configuration_drives_the_controller_as_its_scenario_does() {
     let scenario = Scenario::paper().unwrap();
-    let mut from_scenario = Controller::from_scenario(&scenario);
-    let mut from_config = Controller::new(&paper()).unwrap();
+    let mut from_scenario = Controller::from_scenario(&scenario, Generated::default());
+    let mut from_config = Controller::new(&paper(), Generated::default()).unwrap();
     let mut qd = SVector::zeros();
     for k in 0..200 {
         qd[k % 6] = 1e-3 * k as f64;

@@ -11,9 +11,9 @@
 use std::sync::LazyLock;
 
 use nalgebra::SVector;
-use surfnav::control::{Controller, Measurement};
 use surfnav::log::{FaultSet, LogRecord, LoggedMode};
-use surfnav::plant::{GeneratedPuma560, Plant, PlantConfig};
+use surfnav::plant::{Plant, PlantConfig};
+use surfnav::robots::{Controller, Generated, GeneratedArm, Measurement};
 use surfnav::scenario::{Fault, FaultKind, Scenario, Signal};
 use surfnav::simulation::{self, Run};
 
@@ -366,7 +366,7 @@ fn time_in_the_safe_torque_does_not_count_towards_a_phase_limit() {
 
 /// A measurement of the paper's closed loop in mode B, 1 s after the switch, with the controller that
 /// took it.
-fn controller_in_mode_b() -> (Controller, Measurement, Plant<GeneratedPuma560, 6>) {
+fn controller_in_mode_b() -> (Controller, Measurement, Plant<GeneratedArm, 6>) {
     let scenario = &*PAPER;
     let dt = 1.0 / scenario.control.rate_hz;
     let config = PlantConfig {
@@ -376,8 +376,8 @@ fn controller_in_mode_b() -> (Controller, Measurement, Plant<GeneratedPuma560, 6
         contact_friction: 0.0,
     };
     let mut plant =
-        Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config).expect("plant");
-    let mut controller = Controller::from_scenario(scenario);
+        Plant::new(GeneratedArm::new(), scenario.q0.q, SVector::zeros(), config).expect("plant");
+    let mut controller = Controller::from_scenario(scenario, Generated::default());
     let mut wrench = plant.measured_wrench();
     loop {
         let m = Measurement {
@@ -480,9 +480,9 @@ fn an_actuator_limit_clips_the_torque_the_plant_integrates() {
     let qd = SVector::from([0.3, -0.2, 0.1, 0.5, -0.4, 0.2]);
     let tau = SVector::from([20.0, -60.0, 30.0, -5.0, 4.0, -3.0]);
     let limits = SVector::from([f64::INFINITY, 40.0, 30.0, 1.0, f64::INFINITY, 0.0]);
-    let mut limited = Plant::new(GeneratedPuma560, q, qd, config).unwrap();
+    let mut limited = Plant::new(GeneratedArm::new(), q, qd, config).unwrap();
     limited.set_actuator_limits(Some(limits)).unwrap();
-    let mut clipped_by_hand = Plant::new(GeneratedPuma560, q, qd, config).unwrap();
+    let mut clipped_by_hand = Plant::new(GeneratedArm::new(), q, qd, config).unwrap();
     let by_hand = SVector::from([20.0, -40.0, 30.0, -1.0, 4.0, 0.0]);
     for _ in 0..20 {
         limited.step(&tau, 1e-3).unwrap();

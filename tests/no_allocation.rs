@@ -11,9 +11,9 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::SVector;
-use surfnav::control::{Controller, Measurement};
 use surfnav::log::LoggedMode;
-use surfnav::plant::{GeneratedPuma560, Plant, PlantConfig};
+use surfnav::plant::{Plant, PlantConfig};
+use surfnav::robots::{Controller, Generated, GeneratedArm, Measurement};
 use surfnav::scenario::Scenario;
 
 struct Counting;
@@ -71,9 +71,10 @@ fn controller_step_allocates_nothing_in_any_mode() {
                 contact_damping: 0.0,
                 contact_friction: 0.0,
             };
-            let mut plant = Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config)
-                .expect("plant");
-            let mut controller = Controller::from_scenario(&scenario);
+            let mut plant =
+                Plant::new(GeneratedArm::new(), scenario.q0.q, SVector::zeros(), config)
+                    .expect("plant");
+            let mut controller = Controller::from_scenario(&scenario, Generated::default());
             let mut wrench = plant.measured_wrench();
             let horizon = scenario.horizon();
             while plant.t() < horizon {

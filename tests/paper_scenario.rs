@@ -10,8 +10,8 @@
 //! allocator needs `unsafe`, which the workspace forbids.)
 
 use nalgebra::SVector;
-use surfnav::control::{Controller, Measurement};
 use surfnav::log::LoggedMode;
+use surfnav::robots::{Controller, Generated, Measurement};
 use surfnav::scenario::Scenario;
 use surfnav::simulation::{self, Run};
 
@@ -235,7 +235,7 @@ fn stiff_surface_meets_every_bound() {
 #[test]
 fn faults_give_a_finite_safe_torque() {
     let scenario = Scenario::paper().expect("the embedded paper scenario");
-    let mut controller = Controller::from_scenario(&scenario);
+    let mut controller = Controller::from_scenario(&scenario, Generated::default());
     let m = Measurement {
         t: 0.0,
         q: scenario.q0.q,

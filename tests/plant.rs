@@ -17,10 +17,10 @@ use rand_pcg::Pcg64;
 use surfnav::arm::SerialArm;
 use surfnav::monitor::{BadRegion, CollisionMonitor, DEFAULT_EXACT_BELOW, Pair, Part, Target};
 use surfnav::plant::{
-    GeneratedPuma560, PhysicsObserver, PhysicsSample, Plant, PlantConfig, PlantDynamics,
-    PlantError, penetration,
+    PhysicsObserver, PhysicsSample, Plant, PlantConfig, PlantDynamics, PlantError, penetration,
 };
 use surfnav::robot::{Robot, Sphere};
+use surfnav::robots::GeneratedArm;
 use surfnav::surface::{Ellipsoid, exact_distance};
 
 type V6 = SVector<f64, NQ>;
@@ -30,8 +30,8 @@ const DT: f64 = 1e-3;
 const K_E: f64 = 1e3;
 const SEMI_AXES: [f64; 3] = [0.5, 0.3, 0.2];
 
-fn generated() -> GeneratedPuma560 {
-    GeneratedPuma560::for_robot(&puma_robot()).expect("the robot file has generated code")
+fn generated() -> GeneratedArm {
+    GeneratedArm::for_robot(&puma_robot()).expect("the robot file has generated code")
 }
 
 fn v6(values: [f64; NQ]) -> V6 {
@@ -249,7 +249,7 @@ fn energy_drift(
         ..PlantConfig::default()
     };
     let mut plant = Plant::new(generated(), q0, V6::zeros(), config).unwrap();
-    let energy = |plant: &Plant<GeneratedPuma560, NQ>| {
+    let energy = |plant: &Plant<GeneratedArm, NQ>| {
         let (q, qd) = (plant.q(), plant.qd());
         let spring = surface.map_or(0.0, |s| {
             spring_energy(&s, &arm.end_effector(q).translation.vector)
@@ -603,7 +603,7 @@ fn contact_damping_dissipates_and_never_pulls() {
     let mut plant = Plant::new(generated(), q0, V6::zeros(), config).unwrap();
     let mut forces = Forces(0.0, 0);
     let robot = puma_robot();
-    let energy = |plant: &Plant<GeneratedPuma560, NQ>| {
+    let energy = |plant: &Plant<GeneratedArm, NQ>| {
         let (q, qd) = (plant.q(), plant.qd());
         kinetic_energy(&arm, q, qd)
             + potential_energy(&robot, &arm, q)

@@ -27,13 +27,13 @@ use proptest::collection::vec;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseResult, TestRunner};
 use surfnav::arm::SerialArm;
-use surfnav::control::{Controller, Measurement};
 use surfnav::ik::{self, Pose};
 use surfnav::log::LoggedMode;
 use surfnav::navigation::params::NP;
 use surfnav::navigation::{Mode, NavOutput, Navigator};
-use surfnav::plant::{GeneratedPuma560, Plant, PlantConfig};
+use surfnav::plant::{Plant, PlantConfig};
 use surfnav::robot::{JointLimits, Robot};
+use surfnav::robots::{Controller, Generated, GeneratedArm, Measurement};
 use surfnav::scenario::{PAPER_TOML, Scenario, ScenarioError};
 use surfnav_generated as generated;
 
@@ -452,8 +452,8 @@ static SNAPSHOTS: LazyLock<Vec<Snapshot>> = LazyLock::new(|| {
         contact_friction: 0.0,
     };
     let mut plant =
-        Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config).expect("plant");
-    let mut controller = Controller::from_scenario(scenario);
+        Plant::new(GeneratedArm::new(), scenario.q0.q, SVector::zeros(), config).expect("plant");
+    let mut controller = Controller::from_scenario(scenario, Generated::default());
     let mut wrench = plant.measured_wrench();
     let horizon = scenario.control.approach_max + scenario.control.surface_max + 2.0;
     let settled = |mode| match mode {

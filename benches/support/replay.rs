@@ -21,10 +21,11 @@ use std::ops::Range;
 
 use anyhow::{Context, Result, bail, ensure};
 use nalgebra::{SVector, Vector6};
-use surfnav::control::{ControlFunctions, Controller, Measurement, Torque};
+use surfnav::control::{ControlFunctions, Torque};
 use surfnav::log::LoggedMode;
 use surfnav::navigation::Mode;
-use surfnav::plant::{GeneratedPuma560, Plant, PlantConfig};
+use surfnav::plant::{Plant, PlantConfig};
+use surfnav::robots::{Controller, Generated, GeneratedArm, Measurement, NP, NQ};
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
 
@@ -81,7 +82,7 @@ impl Recording {
             contact_damping: 0.0,
             contact_friction: 0.0,
         };
-        let mut plant = Plant::new(GeneratedPuma560, scenario.q0.q, SVector::zeros(), config)
+        let mut plant = Plant::new(GeneratedArm::new(), scenario.q0.q, SVector::zeros(), config)
             .context("the plant")?;
         let mut periods = Vec::with_capacity(run.records.len());
         for r in &run.records {
@@ -101,7 +102,7 @@ impl Recording {
             });
         }
         let recording = Recording { scenario, periods };
-        let mut controller = Controller::from_scenario(&recording.scenario);
+        let mut controller = Controller::from_scenario(&recording.scenario, Generated::default());
         for (i, p) in recording.periods.iter().enumerate() {
             let tau = controller.step(&p.measurement);
             ensure!(
@@ -131,7 +132,7 @@ impl Recording {
 
     /// A controller on `functions` in `mode`: replayed on the recording up to and including the first
     /// period of `mode`, with the mode's other periods to step through.
-    pub(crate) fn replay<F: ControlFunctions>(
+    pub(crate) fn replay<F: ControlFunctions<NQ, NP>>(
         &self,
         mode: Mode,
         functions: F,
@@ -143,7 +144,7 @@ impl Recording {
             range.len(),
             mode_name(mode)
         );
-        let mut controller = Controller::from_scenario_with(&self.scenario, functions);
+        let mut controller = Controller::from_scenario(&self.scenario, functions);
         for p in &self.periods[..=range.start] {
             controller.step(&p.measurement);
         }
@@ -172,10 +173,10 @@ pub(crate) struct ModeReplay<'a, F> {
     next: usize,
 }
 
-impl<F: ControlFunctions> ModeReplay<'_, F> {
+impl<F: ControlFunctions<NQ, NP>> ModeReplay<'_, F> {
     /// One control period: [`Controller::step`] on the next recorded measurement of the mode.
     #[inline]
-    pub(crate) fn step(&mut self) -> Torque {
+    pub(crate) fn step(&mut self) -> Torque<NQ> {
         let m = &self.periods[self.next].measurement;
         self.next += 1;
         if self.next == self.periods.len() {

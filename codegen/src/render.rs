@@ -94,7 +94,7 @@ pub fn escape_brackets(text: &str) -> String {
 }
 
 /// `///` lines of a doc comment (`///` alone for an empty line, no trailing spaces).
-fn doc_comment(text: &str) -> Vec<String> {
+pub(crate) fn doc_comment(text: &str) -> Vec<String> {
     text.lines()
         .map(|line| {
             let line = line.trim_end();
@@ -516,6 +516,8 @@ struct LibFile<'a> {
     /// `(doc lines, name, type, literal)` of the model's own constants.
     model_constants: Vec<(Vec<String>, String, String, String)>,
     robots: Vec<RobotConstants>,
+    /// `(<robot>_robot, unit type)` of each robot that implements the generic traits.
+    robot_types: Vec<(String, String)>,
 }
 
 /// A 64-bit hash as a hex literal in groups of four digits: `0xcbf2_9ce4_8422_2325`.
@@ -578,43 +580,34 @@ pub fn lib_file(index: &Index, functions: &[Function]) -> Result<String, askama:
         param_modules,
         model_constants,
         robots,
+        robot_types: crate::render_robot::generic_robots(index)
+            .map(|r| {
+                (
+                    format!("{}_robot", r.name),
+                    crate::render_robot::type_name(&r.name),
+                )
+            })
+            .collect(),
     }
     .render()
 }
 
 /// A block of a parameter layout, as `params.rs.jinja` prints it.
-struct ParamBlockItem {
-    name: String,
-    const_name: String,
-    doc: Vec<String>,
+pub(crate) struct ParamBlockItem {
+    pub(crate) name: String,
+    pub(crate) const_name: String,
+    pub(crate) doc: Vec<String>,
     start: usize,
     end: usize,
     slots: usize,
     stride: usize,
     /// `(doc lines, NAME, start, end)` within a record; empty for a plain block.
-    fields: Vec<(Vec<String>, String, usize, usize)>,
+    pub(crate) fields: Vec<(Vec<String>, String, usize, usize)>,
 }
 
-#[derive(Template)]
-#[template(path = "params.rs.jinja", escape = "none")]
-struct ParamsFile<'a> {
-    casadi_version: &'a str,
-    robot: &'a str,
-    len: usize,
-    blocks: Vec<ParamBlockItem>,
-}
-
-/// Renders `src/<robot>_params.rs` (before rustfmt), the named layout of a robot's parameter vector.
-///
-/// # Errors
-///
-/// A template error, which would be a bug of the template.
-pub fn params_file(
-    index: &Index,
-    robot: &str,
-    layout: &crate::tape::ParamLayout,
-) -> Result<String, askama::Error> {
-    let blocks = layout
+/// The blocks of a parameter layout, as the templates print them.
+pub(crate) fn param_blocks(layout: &crate::tape::ParamLayout) -> Vec<ParamBlockItem> {
+    layout
         .blocks
         .iter()
         .map(|b| ParamBlockItem {
@@ -639,7 +632,29 @@ pub fn params_file(
                 })
                 .collect(),
         })
-        .collect();
+        .collect()
+}
+
+#[derive(Template)]
+#[template(path = "params.rs.jinja", escape = "none")]
+struct ParamsFile<'a> {
+    casadi_version: &'a str,
+    robot: &'a str,
+    len: usize,
+    blocks: Vec<ParamBlockItem>,
+}
+
+/// Renders `src/<robot>_params.rs` (before rustfmt), the named layout of a robot's parameter vector.
+///
+/// # Errors
+///
+/// A template error, which would be a bug of the template.
+pub fn params_file(
+    index: &Index,
+    robot: &str,
+    layout: &crate::tape::ParamLayout,
+) -> Result<String, askama::Error> {
+    let blocks = param_blocks(layout);
     ParamsFile {
         casadi_version: &index.casadi_version,
         robot,

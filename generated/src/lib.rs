@@ -40,6 +40,11 @@ extern crate std;
 
 pub mod math;
 pub mod puma560_params;
+pub mod traits;
+pub use traits::{ControlFunctions, FORCE_PROFILE_CAPACITY, GeneratedRobot, ParamLayout};
+
+mod puma560_robot;
+pub use puma560_robot::Puma560;
 
 mod puma560_belt_distance;
 pub use puma560_belt_distance::*;

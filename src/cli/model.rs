@@ -36,7 +36,7 @@ pub(crate) struct ModelArgs {
 pub(crate) fn run(args: &ModelArgs) -> Result<()> {
     let robot = match &args.robot {
         Some(path) => Robot::load(path)?,
-        None => Robot::puma560().context("embedded robot file")?,
+        None => Robot::embedded().context("embedded robot file")?,
     };
     let arm = SerialArm::<NQ>::new(&robot)?;
     let zeros = SVector::<f64, NQ>::zeros();

@@ -5,17 +5,11 @@
 
 use core::fmt;
 
-use nalgebra::Vector3;
-use surfnav_generated::puma560_params as layout;
-
+use super::PerMode;
+use super::functions::ParamLayout;
 use super::trajectory::Trajectory;
-use super::types::{BadRegion, Convergence, Pose, Sensors};
-use super::{NP, NQ, PerMode};
+use super::types::{Convergence, Pose, Sensors};
 use crate::surface::Ellipsoid;
-
-/// Bad regions a configuration holds at most: the generated crate's slots (robot file
-/// `codegen.bad_region_capacity`).
-pub const BAD_REGION_CAPACITY: usize = surfnav_generated::PUMA560_BAD_REGION_CAPACITY;
 
 /// Why a configuration cannot be used: one line, naming the field or the capacity.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,8 +46,8 @@ impl fmt::Display for ConfigError {
                 capacity,
             } => write!(
                 f,
-                "{found} {what}, but the generated puma560 controller holds {capacity}: raise \
-                 `codegen.{key}` in codegen/robots/puma560.toml and run `make codegen`"
+                "{found} {what}, but the generated controller holds {capacity}: raise \
+                 `codegen.{key}` in the robot file and run `make codegen`"
             ),
             ConfigError::Invalid { field, rule, value } => {
                 write!(f, "{field}: must be {rule}, got {value}")
@@ -64,51 +58,12 @@ impl fmt::Display for ConfigError {
 
 impl core::error::Error for ConfigError {}
 
-/// The bad regions of a configuration, in a fixed array of [`BAD_REGION_CAPACITY`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BadRegions {
-    regions: [BadRegion; BAD_REGION_CAPACITY],
-    len: usize,
-}
-
-impl BadRegions {
-    /// No bad region.
-    pub const NONE: BadRegions = BadRegions {
-        regions: [BadRegion {
-            centre: Vector3::new(0.0, 0.0, 0.0),
-            radius: 0.0,
-        }; BAD_REGION_CAPACITY],
-        len: 0,
-    };
-
-    /// `regions`, or the capacity error if there are more than [`BAD_REGION_CAPACITY`].
-    pub fn new(regions: &[BadRegion]) -> Result<Self, ConfigError> {
-        if regions.len() > BAD_REGION_CAPACITY {
-            return Err(ConfigError::Capacity {
-                what: "bad regions",
-                key: "bad_region_capacity",
-                found: regions.len(),
-                capacity: BAD_REGION_CAPACITY,
-            });
-        }
-        let mut held = BadRegions::NONE;
-        held.regions[..regions.len()].copy_from_slice(regions);
-        held.len = regions.len();
-        Ok(held)
-    }
-
-    /// The regions.
-    pub fn as_slice(&self) -> &[BadRegion] {
-        &self.regions[..self.len]
-    }
-}
-
 /// Everything the switched controller reads (module documentation of [`crate::control`]), in the robot's
-/// base frame.
+/// base frame, for a robot of `NQ` joints whose navigation functions take `NP` parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControllerConfig {
-    /// The navigation functions' parameter vector (layout `surfnav_generated::puma560_params`): the scene,
-    /// the targets of φ, δ, κ and each field's gain K, which the controller reads from here.
+pub struct ControllerConfig<const NQ: usize, const NP: usize> {
+    /// The navigation functions' parameter vector (the robot's [`ParamLayout`]): the scene, the targets
+    /// of φ, δ, κ and each field's gain K, and the bad regions, which the controller reads from here.
     pub params: [f64; NP],
     /// The surface of interest; its stiffness is the K_e the controller believes.
     pub surface: Ellipsoid,
@@ -138,10 +93,8 @@ pub struct ControllerConfig {
     pub force_feedback_gain: PerMode<f64>,
     /// When mode B has converged.
     pub convergence: Convergence,
-    /// The bad regions (for the status; the navigation functions read them from `params`).
-    pub bad_regions: BadRegions,
     /// What counts as a valid measurement.
-    pub sensors: Sensors,
+    pub sensors: Sensors<NQ>,
     /// The joint angles at the start, rad: the safe torque's angles until a valid one is read.
     pub q0: [f64; NQ],
 }
@@ -173,25 +126,43 @@ fn non_negative(field: &'static str, value: f64) -> Result<(), ConfigError> {
     )
 }
 
-impl ControllerConfig {
-    /// δ, the belt's half-width, m (from `params`).
-    pub fn delta(&self) -> f64 {
-        self.params[layout::DELTA.start]
+/// `tau_max[i]`, as a field name.
+const TAU: [&str; 12] = [
+    "tau_max[0]",
+    "tau_max[1]",
+    "tau_max[2]",
+    "tau_max[3]",
+    "tau_max[4]",
+    "tau_max[5]",
+    "tau_max[6]",
+    "tau_max[7]",
+    "tau_max[8]",
+    "tau_max[9]",
+    "tau_max[10]",
+    "tau_max[11]",
+];
+
+impl<const NQ: usize, const NP: usize> ControllerConfig<NQ, NP> {
+    /// δ, the belt's half-width, m (from `params`, of layout `L`).
+    pub fn delta<L: ParamLayout>(&self) -> f64 {
+        self.params[L::DELTA.start]
     }
 
-    /// K of each mode's field, 1/s (from `params`).
-    pub fn gain(&self) -> PerMode<f64> {
+    /// K of each mode's field, 1/s (from `params`, of layout `L`).
+    pub fn gain<L: ParamLayout>(&self) -> PerMode<f64> {
         PerMode {
-            approach: self.params[layout::GAIN_APPROACH.start],
-            surface: self.params[layout::GAIN_SURFACE.start],
-            tracking: self.params[layout::GAIN_TRACKING.start],
+            approach: self.params[L::GAIN_APPROACH.start],
+            surface: self.params[L::GAIN_SURFACE.start],
+            tracking: self.params[L::GAIN_TRACKING.start],
         }
     }
 
     /// Checks every value the controller reads against the rules a scenario file is held to (the
     /// parameter vector finite, δ, K, c, the rate, λ, the torque limits and the convergence bounds > 0,
-    /// forces and gains ≥ 0, 0 < ε_E ≤ 1); the first failure, naming its field.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    /// forces and gains ≥ 0, 0 < ε_E ≤ 1), reading `params` with layout `L` (the robot's: `NP` must be
+    /// `L::LEN`); the first failure, naming its field.
+    pub fn validate<L: ParamLayout>(&self) -> Result<(), ConfigError> {
+        check(NP == L::LEN, "params", "of the robot's length", NP as f64)?;
         if let Some(&bad) = self.params.iter().find(|x| !x.is_finite()) {
             return Err(ConfigError::Invalid {
                 field: "params",
@@ -199,8 +170,8 @@ impl ControllerConfig {
                 value: bad,
             });
         }
-        positive("params.delta", self.delta())?;
-        let gain = self.gain();
+        positive("params.delta", self.delta::<L>())?;
+        let gain = self.gain::<L>();
         positive("params.gain_approach", gain.approach)?;
         positive("params.gain_surface", gain.surface)?;
         positive("params.gain_tracking", gain.tracking)?;
@@ -221,16 +192,8 @@ impl ControllerConfig {
             check(v > 0.0, field, "> 0 (infinity: no bound)", v)?;
         }
         positive("potential_weight", self.potential_weight)?;
-        const TAU: [&str; 6] = [
-            "tau_max[0]",
-            "tau_max[1]",
-            "tau_max[2]",
-            "tau_max[3]",
-            "tau_max[4]",
-            "tau_max[5]",
-        ];
-        for (field, &v) in TAU.iter().zip(&self.tau_max) {
-            positive(field, v)?;
+        for (i, &v) in self.tau_max.iter().enumerate() {
+            positive(TAU.get(i).copied().unwrap_or("tau_max"), v)?;
         }
         non_negative("force", self.force)?;
         non_negative(
@@ -258,9 +221,9 @@ impl ControllerConfig {
 }
 
 #[cfg(feature = "std")]
-impl ControllerConfig {
+impl ControllerConfig<{ crate::robots::NQ }, { crate::robots::NP }> {
     /// The configuration of a checked scenario: its parameter vector, surface, gains, limits, targets,
-    /// tracking reference, force, convergence test, bad regions and sensors.
+    /// tracking reference, force, convergence test and sensors.
     pub fn from_scenario(scenario: &crate::scenario::Scenario) -> Self {
         ControllerConfig {
             params: scenario.params.0,
@@ -278,9 +241,6 @@ impl ControllerConfig {
             force: scenario.force.desired(),
             force_feedback_gain: scenario.force_feedback_gain,
             convergence: scenario.convergence,
-            bad_regions: BadRegions::new(&scenario.bad_regions).expect(
-                "a checked scenario has no more bad regions than the generated code has slots",
-            ),
             sensors: scenario.sensors,
             q0: scenario.q0.q.into(),
         }

@@ -4,31 +4,29 @@
 #[cfg(not(feature = "std"))]
 #[allow(unused_imports)]
 use nalgebra::ComplexField;
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
-use surfnav_generated::puma560_params as layout;
+use nalgebra::{Matrix3, SVector, Vector3};
 
-use super::config::{BadRegions, ConfigError, ControllerConfig};
+use super::config::{ConfigError, ControllerConfig};
 use super::force::{ForceLoop, Reading};
-use super::functions::{ControlFunctions, Generated};
+use super::functions::{ControlFunctions, ParamLayout, matrix, pose_parts};
 use super::laws::{dissipative_force, dissipative_jacobian, saddle_set_p1};
 use super::shaping;
 use super::trajectory::{ReferenceSample, Trajectory};
-use super::types::{Convergence, Pose, Sensors, angle_between};
-use super::{FaultSet, LoggedMode, Mode, NP, NQ, PerMode};
+use super::types::{
+    Convergence, JointMatrix, JointVector, Pose, Sensors, angle_between, bad_regions,
+};
+use super::{FaultSet, LoggedMode, Mode, PerMode};
 use crate::surface::Ellipsoid;
-
-pub(super) type Vec6 = SVector<f64, NQ>;
-pub(super) type Mat6 = SMatrix<f64, NQ, NQ>;
 
 /// What the controller reads at the start of a control period.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Measurement {
+pub struct Measurement<const NQ: usize> {
     /// Time, s.
     pub t: f64,
     /// Joint angles, rad.
-    pub q: Vec6,
+    pub q: JointVector<NQ>,
     /// Joint rates, rad/s.
-    pub qd: Vec6,
+    pub qd: JointVector<NQ>,
     /// The wrench F of eq. (1) the end effector exerts on the environment, [force; moment] (N, N·m, base
     /// frame), as the force sensor reads it.
     pub wrench: SVector<f64, 6>,
@@ -36,7 +34,7 @@ pub struct Measurement {
 
 /// Joint torques for one control period, N·m: finite and within the robot file's `tau_max`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Torque(pub Vec6);
+pub struct Torque<const NQ: usize>(pub JointVector<NQ>);
 
 /// What the controller did in its last period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,10 +93,11 @@ pub struct Events {
     pub eps_1: Option<f64>,
 }
 
-/// The switched controller of one scenario (module documentation), on the functions `F`: the generated
-/// ones by default, or any other [`ControlFunctions`] (the hand-written reference, CasADi's C).
+/// The switched controller of one scenario (module documentation) for a robot of `NQ` joints, on the
+/// functions `F`: a generated robot's (`surfnav_generated::Puma560`, say), or any other
+/// [`ControlFunctions`] of the same dimensions (the hand-written reference, CasADi's C).
 #[derive(Debug, Clone)]
-pub struct Controller<F = Generated> {
+pub struct Controller<F, const NQ: usize, const NP: usize> {
     pub(super) functions: F,
     pub(super) params: [f64; NP],
     pub(super) delta: f64,
@@ -125,15 +124,14 @@ pub struct Controller<F = Generated> {
     /// F^d of modes Φ and B, N.
     pub(super) force: f64,
     pub(super) convergence: Convergence,
-    pub(super) bad_regions: BadRegions,
     pub(super) mode: Mode,
     pub(super) mode_start: f64,
     pub(super) fresh: bool,
     pub(super) converged_since: Option<f64>,
-    pub(super) sensors: Sensors,
-    pub(super) last_good_q: Vec6,
+    pub(super) sensors: Sensors<NQ>,
+    pub(super) last_good_q: JointVector<NQ>,
     /// The last period's measured (t, q).
-    pub(super) previous_q: Option<(f64, Vec6)>,
+    pub(super) previous_q: Option<(f64, JointVector<NQ>)>,
     /// The last valid wrench, held through a dropout or an invalid reading.
     pub(super) last_good_wrench: SVector<f64, 6>,
     /// Time spent in the safe torque, s, up to the start of the current fault ...
@@ -150,17 +148,19 @@ pub struct Controller<F = Generated> {
     pub(super) status: Status,
 }
 
-impl Controller<Generated> {
-    /// The controller of `config` on the generated functions, starting in mode Φ at t = 0 with the arm at
+impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F, NQ, NP> {
+    /// The controller of `config` on `functions`, starting in mode Φ at t = 0 with the arm at
     /// `config.q0`; the configuration's first invalid value as the error.
     ///
     /// The three calls of a user's own loop (`cargo run --example embed` runs one against the plant):
     /// ```
     /// use surfnav::control::{Controller, ControllerConfig, Measurement};
+    /// use surfnav_generated::Puma560;
     /// # let scenario = surfnav::scenario::Scenario::paper().unwrap();
     /// # let config = ControllerConfig::from_scenario(&scenario);
-    /// // 1. Once: the controller of a configuration (from a scenario, or filled in by hand).
-    /// let mut controller = Controller::new(&config)?;
+    /// // 1. Once: the controller of a configuration (from a scenario, or filled in by hand) on the
+    /// //    robot's generated functions.
+    /// let mut controller = Controller::new(&config, Puma560)?;
     /// // 2. Every period: the measured time, joint angles and rates, and the wrench, in ...
     /// let m = Measurement {
     ///     t: 0.0,
@@ -176,36 +176,14 @@ impl Controller<Generated> {
     /// # assert!(!finished);
     /// # Ok::<(), surfnav::control::ConfigError>(())
     /// ```
-    pub fn new(config: &ControllerConfig) -> Result<Self, ConfigError> {
-        Controller::with_functions(config, Generated)
-    }
-}
-
-#[cfg(feature = "std")]
-impl Controller<Generated> {
-    /// The controller of a checked `scenario` on the generated functions.
-    pub fn from_scenario(scenario: &crate::scenario::Scenario) -> Self {
-        Controller::from_config(&ControllerConfig::from_scenario(scenario), Generated)
-    }
-}
-
-impl<F: ControlFunctions> Controller<F> {
-    /// The controller of `config` on `functions`, starting in mode Φ at t = 0 with the arm at
-    /// `config.q0`; the configuration's first invalid value as the error.
-    pub fn with_functions(config: &ControllerConfig, functions: F) -> Result<Self, ConfigError> {
-        config.validate()?;
+    pub fn new(config: &ControllerConfig<NQ, NP>, functions: F) -> Result<Self, ConfigError> {
+        config.validate::<F::Robot>()?;
         Ok(Controller::from_config(config, functions))
     }
 
-    /// The controller of a checked scenario on `functions`.
-    #[cfg(feature = "std")]
-    pub fn from_scenario_with(scenario: &crate::scenario::Scenario, functions: F) -> Self {
-        Controller::from_config(&ControllerConfig::from_scenario(scenario), functions)
-    }
-
     /// The controller of a configuration already validated.
-    fn from_config(config: &ControllerConfig, functions: F) -> Self {
-        let delta = config.delta();
+    fn from_config(config: &ControllerConfig<NQ, NP>, functions: F) -> Self {
+        let delta = config.delta::<F::Robot>();
         Controller {
             functions,
             params: config.params,
@@ -222,7 +200,7 @@ impl<F: ControlFunctions> Controller<F> {
                 .normal_at(&config.surface_target.position)
                 .unwrap_or_else(Vector3::zeros),
             c: config.c,
-            gain: config.gain(),
+            gain: config.gain::<F::Robot>(),
             speed_limit: config.speed_limit,
             barrier: config.barrier,
             potential_weight: config.potential_weight,
@@ -232,7 +210,6 @@ impl<F: ControlFunctions> Controller<F> {
             tracking: config.tracking,
             force: config.force,
             convergence: config.convergence,
-            bad_regions: config.bad_regions,
             mode: Mode::Approach,
             mode_start: 0.0,
             fresh: true,
@@ -327,17 +304,17 @@ impl<F: ControlFunctions> Controller<F> {
     }
 
     /// One control period: the torque for the measurement `m` (module documentation). Allocates nothing.
-    pub fn step(&mut self, m: &Measurement) -> Torque {
+    pub fn step(&mut self, m: &Measurement<NQ>) -> Torque<NQ> {
         self.step_sensed(m, true)
     }
 
     /// One control period in which the force sensor gave no sample: `m.wrench` is not read, the last valid
     /// wrench is held (module documentation, "Faults"). Allocates nothing.
-    pub fn step_without_wrench(&mut self, m: &Measurement) -> Torque {
+    pub fn step_without_wrench(&mut self, m: &Measurement<NQ>) -> Torque<NQ> {
         self.step_sensed(m, false)
     }
 
-    fn step_sensed(&mut self, m: &Measurement, wrench_sampled: bool) -> Torque {
+    fn step_sensed(&mut self, m: &Measurement<NQ>, wrench_sampled: bool) -> Torque<NQ> {
         let (faults, qd_safe, valid) = self.check_measurement(m, wrench_sampled);
         if !valid {
             return self.safe_torque(m, faults, &qd_safe);
@@ -350,18 +327,11 @@ impl<F: ControlFunctions> Controller<F> {
         let q: [f64; NQ] = m.q.into();
         let qd: [f64; NQ] = m.qd.into();
         let dynamics = self.functions.dynamics_set(&q, &qd);
-        let t_ee = &dynamics.t_ee;
-        let position = Vector3::new(t_ee[12], t_ee[13], t_ee[14]);
-        #[rustfmt::skip]
-        let rotation = Matrix3::new(
-            t_ee[0], t_ee[4], t_ee[8],
-            t_ee[1], t_ee[5], t_ee[9],
-            t_ee[2], t_ee[6], t_ee[10],
-        );
+        let (position, rotation) = pose_parts(&dynamics.t_ee);
 
         let (reference, eps_perp, adapted) =
             self.reference_and_depth(m.t, &position, wrench_sampled);
-        let h = self.functions.belt_distance(&q, &self.params).h[0];
+        let h = self.functions.belt_distance(&q, &self.params).h;
         let fresh_force = wrench_sampled.then(|| wrench.fixed_rows::<3>(0).into_owned());
         self.switching(m, h, fresh_force, &position, &rotation);
 
@@ -388,7 +358,7 @@ impl<F: ControlFunctions> Controller<F> {
             reference_in_bad_region: in_region,
             reference_bad_region_distance: region_distance,
             desired_force: reference.force,
-            dissipating: f_t != Vec6::zeros(),
+            dissipating: f_t != JointVector::<NQ>::zeros(),
             adapted,
             saturated: false,
             faults,
@@ -397,10 +367,10 @@ impl<F: ControlFunctions> Controller<F> {
             return self.safe_torque(m, faults | FaultSet::NAVIGATION, &m.qd);
         }
         // τ = B u + C q̇ + g + Jᵀ F.
-        let b = Mat6::from_column_slice(&dynamics.b);
-        let j = SMatrix::<f64, 6, NQ>::from_column_slice(&dynamics.j);
+        let (b, j) = (matrix(dynamics.b), matrix(dynamics.j));
         let bu = b * u;
-        let rest = Vec6::from(dynamics.c) + Vec6::from(dynamics.g) + j.tr_mul(&wrench);
+        let rest =
+            JointVector::from(dynamics.c) + JointVector::from(dynamics.g) + j.tr_mul(&wrench);
         if !(bu + rest).iter().all(|x| x.is_finite()) {
             // Finite terms can still sum to ∞ − ∞ (q̇ near f64::MAX passes no range check of its own
             // when the sensor limits are set that wide): never clip a NaN into the actuators.
@@ -441,11 +411,12 @@ impl<F: ControlFunctions> Controller<F> {
             self.force_gain.get(self.mode),
             self.period,
         );
-        self.params[layout::EPS_PERP.start] = eps_perp;
+        self.params[<F::Robot as ParamLayout>::EPS_PERP.start] = eps_perp;
         if self.force_gain.surface > 0.0 || self.force_gain.tracking > 0.0 {
             let offset = self.force_loop.offset();
             let p_d2 = self.surface_target_position();
-            self.params[layout::TARGET_SURFACE_POSITION].copy_from_slice(p_d2.as_slice());
+            self.params[<F::Robot as ParamLayout>::TARGET_SURFACE_POSITION]
+                .copy_from_slice(p_d2.as_slice());
             match self.mode {
                 Mode::Surface => reference.position = p_d2,
                 Mode::Tracking => {
@@ -464,11 +435,11 @@ impl<F: ControlFunctions> Controller<F> {
     /// φ (P with the barrier), λφ, the field f and u.
     fn law_8(
         &mut self,
-        m: &Measurement,
+        m: &Measurement<NQ>,
         h: f64,
         eps_perp: f64,
-        f_t: &Vec6,
-    ) -> (f64, f64, Vec6, Vec6) {
+        f_t: &JointVector<NQ>,
+    ) -> (f64, f64, JointVector<NQ>, JointVector<NQ>) {
         let (q, qd, f_t_array): ([f64; NQ], [f64; NQ], [f64; NQ]) =
             (m.q.into(), m.qd.into(), (*f_t).into());
         let o = if self.mode == Mode::Approach {
@@ -479,8 +450,8 @@ impl<F: ControlFunctions> Controller<F> {
                 .nav_surface(&q, &qd, &f_t_array, &self.params)
         };
         let gain = self.gain.get(self.mode);
-        let (mut phi, mut grad) = (o.phi[0], Vec6::from(o.grad));
-        let (mut f0, mut df0) = (Vec6::from(o.f), Vec6::from(o.df_dq_qd));
+        let (mut phi, mut grad) = (o.phi, JointVector::from(o.grad));
+        let (mut f0, mut df0) = (JointVector::from(o.f), JointVector::from(o.df_dq_qd));
         if self.barrier {
             // φ ≥ 1 leaves NaN, which the caller turns into a navigation fault.
             (phi, grad, f0, df0) = shaping::log_barrier(phi, &grad, &df0, &m.qd, f_t, gain)
@@ -507,10 +478,10 @@ impl<F: ControlFunctions> Controller<F> {
     /// V's potential part), the field f_tr and u.
     fn law_10(
         &mut self,
-        m: &Measurement,
+        m: &Measurement<NQ>,
         reference: &ReferenceSample,
-        f_t: &Vec6,
-    ) -> (f64, f64, Vec6, Vec6) {
+        f_t: &JointVector<NQ>,
+    ) -> (f64, f64, JointVector<NQ>, JointVector<NQ>) {
         let o = self.functions.nav_tracking(
             &m.q.into(),
             &m.qd.into(),
@@ -520,16 +491,19 @@ impl<F: ControlFunctions> Controller<F> {
             &reference.velocity.into(),
             &reference.acceleration.into(),
         );
-        let (f, g) = (Vec6::from(o.f), Vec6::from(o.grad) - f_t);
-        let u = -self.c.tracking * (m.qd - f) + Vec6::from(o.df_dq_qd) + Vec6::from(o.df_dt) - g;
-        (o.phi[0], o.phi[0], f, u)
+        let (f, g) = (JointVector::from(o.f), JointVector::from(o.grad) - f_t);
+        let u = -self.c.tracking * (m.qd - f)
+            + JointVector::from(o.df_dq_qd)
+            + JointVector::from(o.df_dt)
+            - g;
+        (o.phi, o.phi, f, u)
     }
 
     /// The mode transitions of this period (module documentation); `force` is the measured contact force,
     /// `None` in a dropout.
     fn switching(
         &mut self,
-        m: &Measurement,
+        m: &Measurement<NQ>,
         h: f64,
         force: Option<Vector3<f64>>,
         p: &Vector3<f64>,
@@ -602,16 +576,19 @@ impl<F: ControlFunctions> Controller<F> {
     }
 
     /// Whether the state is in P₁ of φ_tr at the start of tracking (§V-B, Remark 1); sets ε₁.
-    fn in_p1(&mut self, m: &Measurement, h: f64) -> bool {
+    fn in_p1(&mut self, m: &Measurement<NQ>, h: f64) -> bool {
         let Some(trajectory) = &self.tracking else {
             return false;
         };
         let r = trajectory.sample(0.0);
         let q: [f64; NQ] = m.q.into();
-        let f_t: [f64; NQ] =
-            (dissipative_force(&m.qd, h, self.delta, self.params[layout::EPS_PERP.start])
-                / self.gain.tracking)
-                .into();
+        let f_t: [f64; NQ] = (dissipative_force(
+            &m.qd,
+            h,
+            self.delta,
+            self.params[<F::Robot as ParamLayout>::EPS_PERP.start],
+        ) / self.gain.tracking)
+            .into();
         let o = self.functions.nav_tracking(
             &q,
             &m.qd.into(),
@@ -621,9 +598,9 @@ impl<F: ControlFunctions> Controller<F> {
             &r.velocity.into(),
             &r.acceleration.into(),
         );
-        let grad = Vec6::from(o.grad);
+        let grad = JointVector::from(o.grad);
         let eps_1 = 0.5 * self.convergence.saddle_eps0.min(grad.norm());
-        let hessian = Mat6::from_column_slice(&self.functions.nav_tracking_hessian(
+        let hessian: JointMatrix<NQ> = matrix(self.functions.nav_tracking_hessian(
             &q,
             &self.params,
             &r.position.into(),
@@ -660,13 +637,21 @@ impl<F: ControlFunctions> Controller<F> {
         if self.mode != Mode::Tracking {
             return (false, f64::INFINITY);
         }
-        let d = self
-            .bad_regions
-            .as_slice()
-            .iter()
+        let d = bad_regions::<F::Robot>(&self.params)
             .map(|b| (p - b.centre).norm() - b.radius)
             .fold(f64::INFINITY, f64::min);
         (d < 0.0, d)
+    }
+}
+
+/// The scenario files describe the robot of [`crate::robots`], the one the std layers run.
+#[cfg(feature = "std")]
+impl<F: ControlFunctions<{ crate::robots::NQ }, { crate::robots::NP }>>
+    Controller<F, { crate::robots::NQ }, { crate::robots::NP }>
+{
+    /// The controller of a checked scenario on `functions`.
+    pub fn from_scenario(scenario: &crate::scenario::Scenario, functions: F) -> Self {
+        Controller::from_config(&ControllerConfig::from_scenario(scenario), functions)
     }
 }
 

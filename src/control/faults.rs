@@ -1,21 +1,19 @@
 //! The controller's measurement checks and its safe torque (module documentation of [`crate::control`],
 //! "Faults").
 
-use nalgebra::SMatrix;
+use super::controller::{Controller, Measurement, Torque};
+use super::functions::{ControlFunctions, matrix};
+use super::{FaultSet, JointVector, LoggedMode};
 
-use super::controller::{Controller, Mat6, Measurement, Torque, Vec6};
-use super::functions::ControlFunctions;
-use super::{FaultSet, LoggedMode, NQ};
-
-impl<F: ControlFunctions> Controller<F> {
+impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F, NQ, NP> {
     /// Checks `m` against the sensors' ranges (module documentation, "Faults"): the faults found, the
     /// safe torque's joint rates, and whether the law may run. Keeps the last valid angles (dead-reckoned)
     /// and wrench.
     pub(super) fn check_measurement(
         &mut self,
-        m: &Measurement,
+        m: &Measurement<NQ>,
         wrench_sampled: bool,
-    ) -> (FaultSet, Vec6, bool) {
+    ) -> (FaultSet, JointVector<NQ>, bool) {
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         let (q_finite, qd_finite) = (finite(m.q.as_slice()), finite(m.qd.as_slice()));
         let wrench_finite = !wrench_sampled || finite(m.wrench.as_slice());
@@ -38,7 +36,7 @@ impl<F: ControlFunctions> Controller<F> {
         // The safe torque's readings, joint by joint (module documentation, "Faults").
         let previous = self.previous_q.replace((m.t, m.q));
         let sensors = self.sensors;
-        let mut qd_safe = Vec6::zeros();
+        let mut qd_safe = JointVector::<NQ>::zeros();
         for i in 0..NQ {
             let angle_valid = sensors.q_joint_valid(i, m.q[i]);
             let rate_valid = sensors.qd_joint_valid(i, m.qd[i]);
@@ -71,9 +69,9 @@ impl<F: ControlFunctions> Controller<F> {
     }
 
     /// Each joint's torque clipped to ±tau_max; whether any was.
-    pub(super) fn saturate(&self, tau: Vec6) -> (Vec6, bool) {
+    pub(super) fn saturate(&self, tau: JointVector<NQ>) -> (JointVector<NQ>, bool) {
         let mut saturated = false;
-        let clipped = Vec6::from_fn(|i, _| {
+        let clipped = JointVector::<NQ>::from_fn(|i, _| {
             let limit = self.tau_max[i];
             if tau[i].abs() > limit {
                 saturated = true;
@@ -85,7 +83,12 @@ impl<F: ControlFunctions> Controller<F> {
 
     /// Gravity compensation and damping (module documentation, "Faults"), at the last valid q and wrench
     /// (the caller has kept them) and at the joint rates `qd`; reports `faults`.
-    pub(super) fn safe_torque(&mut self, m: &Measurement, faults: FaultSet, qd: &Vec6) -> Torque {
+    pub(super) fn safe_torque(
+        &mut self,
+        m: &Measurement<NQ>,
+        faults: FaultSet,
+        qd: &JointVector<NQ>,
+    ) -> Torque<NQ> {
         if m.t.is_finite() {
             self.fault_since.get_or_insert(m.t);
         }
@@ -93,15 +96,14 @@ impl<F: ControlFunctions> Controller<F> {
         self.smoothed = None;
         let (q, qd) = (self.last_good_q, *qd);
         let dynamics = self.functions.dynamics_set(&q.into(), &qd.into());
-        let b = Mat6::from_column_slice(&dynamics.b);
-        let j = SMatrix::<f64, 6, NQ>::from_column_slice(&dynamics.j);
+        let (b, j) = (matrix(dynamics.b), matrix(dynamics.j));
         let mut tau = b * (-self.c.get(self.mode) * qd)
-            + Vec6::from(dynamics.c)
-            + Vec6::from(dynamics.g)
+            + JointVector::<NQ>::from(dynamics.c)
+            + JointVector::<NQ>::from(dynamics.g)
             + j.tr_mul(&self.last_good_wrench);
         if !tau.iter().all(|x| x.is_finite()) {
             // Only reachable if the model itself fails at a finite state: hold still, torque-free.
-            tau = Vec6::zeros();
+            tau = JointVector::<NQ>::zeros();
         }
         let (tau, saturated) = self.saturate(tau);
         self.status.mode = LoggedMode::Fault;

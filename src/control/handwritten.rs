@@ -2,13 +2,15 @@
 //! generated code is checked and benchmarked against.
 
 use nalgebra::{SVector, Vector3};
-use surfnav_generated::puma560_params as layout;
 
-use super::functions::{BeltDistance, ControlFunctions, DynamicsSet, NavField, TrackingField};
-use super::{NP, NQ};
+use super::functions::{
+    BeltDistance, ControlFunctions, DynamicsSet, NavField, ParamLayout, TrackingField,
+    matrix_columns,
+};
 use crate::arm::SerialArm;
 use crate::navigation::{NavOutput, NavScene, NavigationError, Navigator};
 use crate::robot::Robot;
+use crate::robots::{Generated, NP, NQ};
 
 /// The hand-written nalgebra version: [`SerialArm`]'s FK, Jacobian, CRBA and RNEA and the forward-mode
 /// [`Navigator`], prepared once from the robot file and the scene.
@@ -32,31 +34,36 @@ impl HandWritten {
     }
 
     fn follow_eps_perp(&mut self, params: &[f64; NP]) {
-        self.navigator.set_eps_perp(params[layout::EPS_PERP.start]);
+        self.navigator
+            .set_eps_perp(params[<Generated as ParamLayout>::EPS_PERP.start]);
     }
 }
 
-fn nav_field(o: NavOutput) -> NavField {
+fn nav_field(o: NavOutput) -> NavField<NQ> {
     NavField {
-        phi: [o.phi],
+        phi: o.phi,
         grad: o.grad.into(),
         f: o.f.into(),
         df_dq_qd: o.df_dq_qd.into(),
-        h: [o.h],
+        h: o.h,
     }
 }
 
-impl ControlFunctions for HandWritten {
-    fn dynamics_set(&mut self, q: &[f64; NQ], qd: &[f64; NQ]) -> DynamicsSet {
+/// The hand-written functions follow the parameter layout and the dimensions of the generated robot the
+/// std layers run (the navigator is written for its joint count).
+impl ControlFunctions<NQ, NP> for HandWritten {
+    type Robot = Generated;
+
+    fn dynamics_set(&mut self, q: &[f64; NQ], qd: &[f64; NQ]) -> DynamicsSet<NQ> {
         let (q, qd) = (SVector::from(*q), SVector::from(*qd));
         let (pose, j) = self.arm.fk_jacobian(&q);
         let t_ee = pose.to_homogeneous();
         DynamicsSet {
-            b: self.arm.crba(&q).as_slice().try_into().expect("6×6"),
+            b: matrix_columns(&self.arm.crba(&q)),
             c: self.arm.coriolis(&q, &qd).into(),
             g: self.arm.gravity(&q).into(),
-            t_ee: t_ee.as_slice().try_into().expect("4×4"),
-            j: j.as_slice().try_into().expect("6×6"),
+            t_ee: matrix_columns(&t_ee),
+            j: matrix_columns(&j),
         }
     }
 
@@ -64,7 +71,7 @@ impl ControlFunctions for HandWritten {
         self.follow_eps_perp(params);
         let b = self.navigator.belt_distance(&SVector::from(*q));
         BeltDistance {
-            h: [b.h],
+            h: b.h,
             p: b.p.into(),
         }
     }
@@ -75,7 +82,7 @@ impl ControlFunctions for HandWritten {
         qd: &[f64; NQ],
         f_t: &[f64; NQ],
         params: &[f64; NP],
-    ) -> NavField {
+    ) -> NavField<NQ> {
         self.follow_eps_perp(params);
         let (q, qd, f_t) = (SVector::from(*q), SVector::from(*qd), SVector::from(*f_t));
         nav_field(self.navigator.approach(&q, &qd, &f_t))
@@ -87,7 +94,7 @@ impl ControlFunctions for HandWritten {
         qd: &[f64; NQ],
         f_t: &[f64; NQ],
         params: &[f64; NP],
-    ) -> NavField {
+    ) -> NavField<NQ> {
         self.follow_eps_perp(params);
         let (q, qd, f_t) = (SVector::from(*q), SVector::from(*qd), SVector::from(*f_t));
         nav_field(self.navigator.surface(&q, &qd, &f_t))
@@ -102,7 +109,7 @@ impl ControlFunctions for HandWritten {
         p_d: &[f64; 3],
         v_d: &[f64; 3],
         a_d: &[f64; 3],
-    ) -> TrackingField {
+    ) -> TrackingField<NQ> {
         self.follow_eps_perp(params);
         let (q, qd, f_t) = (SVector::from(*q), SVector::from(*qd), SVector::from(*f_t));
         let o = self.navigator.tracking(
@@ -114,13 +121,13 @@ impl ControlFunctions for HandWritten {
             &Vector3::from(*a_d),
         );
         TrackingField {
-            phi: [o.phi],
+            phi: o.phi,
             grad: o.grad.into(),
-            phi_t: [o.phi_t],
+            phi_t: o.phi_t,
             f: o.f.into(),
             df_dq_qd: o.df_dq_qd.into(),
             df_dt: o.df_dt.into(),
-            h: [o.h],
+            h: o.h,
         }
     }
 
@@ -129,13 +136,13 @@ impl ControlFunctions for HandWritten {
         q: &[f64; NQ],
         params: &[f64; NP],
         p_d: &[f64; 3],
-    ) -> [f64; NQ * NQ] {
+    ) -> [[f64; NQ]; NQ] {
         self.follow_eps_perp(params);
         let h = self.navigator.hessian(
             super::Mode::Tracking,
             &SVector::from(*q),
             &Vector3::from(*p_d),
         );
-        h.as_slice().try_into().expect("6×6")
+        matrix_columns(&h)
     }
 }

@@ -4,9 +4,7 @@
 #[cfg(not(feature = "std"))]
 #[allow(unused_imports)]
 use nalgebra::{ComplexField, RealField};
-use nalgebra::{SMatrix, SVector, SymmetricEigen};
-
-use super::NQ;
+use nalgebra::{SMatrix, SVector};
 
 /// F_T of eq. (6) (§V-A): −q̇·tanh(‖q̇‖)/‖q̇‖ in I′ (h ≤ δ + ε⊥), 0 elsewhere (docs/navigation.md, "Fields and
 /// laws"). At q̇ = 0 the ratio tanh(‖q̇‖)/‖q̇‖ is its limit 1, so F_T = −q̇ = 0 there.
@@ -72,29 +70,79 @@ pub struct SaddleTest {
 
 /// Whether (∇φ, ∇²φ) = (`grad`, `hessian`) is in P₁ = {λ_min < 0 < λ_max, |v̂_min · ∇φ| ≤ ε₁} (§V-B), the thin
 /// set around the initial conditions that lead to saddle points; ε₁ = `eps_1`.
-pub fn saddle_set_p1(
-    hessian: &SMatrix<f64, NQ, NQ>,
-    grad: &SVector<f64, NQ>,
+pub fn saddle_set_p1<const N: usize>(
+    hessian: &SMatrix<f64, N, N>,
+    grad: &SVector<f64, N>,
     eps_1: f64,
 ) -> SaddleTest {
-    let eigen = SymmetricEigen::new(*hessian);
+    let (values, vectors) = symmetric_eigen(hessian);
     let (mut min, mut max) = (0, 0);
-    for (k, value) in eigen.eigenvalues.iter().enumerate() {
-        if *value < eigen.eigenvalues[min] {
+    for (k, value) in values.iter().enumerate() {
+        if *value < values[min] {
             min = k;
         }
-        if *value > eigen.eigenvalues[max] {
+        if *value > values[max] {
             max = k;
         }
     }
-    let (lambda_min, lambda_max) = (eigen.eigenvalues[min], eigen.eigenvalues[max]);
-    let projection = eigen.eigenvectors.column(min).dot(grad).abs();
+    let (lambda_min, lambda_max) = (values[min], values[max]);
+    let projection = vectors.column(min).dot(grad).abs();
     SaddleTest {
         lambda_min,
         lambda_max,
         projection,
         in_p1: lambda_min < 0.0 && lambda_max > 0.0 && projection <= eps_1,
     }
+}
+
+/// Eigenvalues and unit eigenvectors (columns) of the symmetric part of `a`, by cyclic Jacobi rotations
+/// (Golub & Van Loan, §8.5): for any `N`, where nalgebra's `SymmetricEigen` needs the dimension's
+/// type-level arithmetic that a const-generic controller cannot name. Sweeps until the off-diagonal part
+/// is below 10⁻³⁰ of the norm (quadratic convergence: a handful of sweeps at N = 6), at most 50.
+pub fn symmetric_eigen<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+    let mut a = (a + a.transpose()) * 0.5;
+    let mut v = SMatrix::<f64, N, N>::identity();
+    let scale = a.norm_squared();
+    for _ in 0..50 {
+        let off: f64 = (0..N)
+            .flat_map(|p| (0..N).filter(move |&q| q != p).map(move |q| (p, q)))
+            .map(|(p, q)| a[(p, q)] * a[(p, q)])
+            .sum();
+        // NaN entries end the sweeps too (`off <= …` is false for NaN, so test the converse).
+        if off.is_nan() || off <= 1e-30 * scale {
+            break;
+        }
+        for p in 0..N {
+            for q in p + 1..N {
+                if a[(p, q)] == 0.0 {
+                    continue;
+                }
+                // The rotation that zeroes a_pq: tan θ = t, the smaller root of t² + 2τt − 1 = 0.
+                let tau = (a[(q, q)] - a[(p, p)]) / (2.0 * a[(p, q)]);
+                let t = tau.signum() / (tau.abs() + (1.0 + tau * tau).sqrt());
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = t * c;
+                for k in 0..N {
+                    let (akp, akq) = (a[(k, p)], a[(k, q)]);
+                    a[(k, p)] = c * akp - s * akq;
+                    a[(k, q)] = s * akp + c * akq;
+                }
+                for k in 0..N {
+                    let (apk, aqk) = (a[(p, k)], a[(q, k)]);
+                    a[(p, k)] = c * apk - s * aqk;
+                    a[(q, k)] = s * apk + c * aqk;
+                }
+                for k in 0..N {
+                    let (vkp, vkq) = (v[(k, p)], v[(k, q)]);
+                    v[(k, p)] = c * vkp - s * vkq;
+                    v[(k, q)] = s * vkp + c * vkq;
+                }
+            }
+        }
+    }
+    (a.diagonal(), v)
 }
 
 #[cfg(test)]
@@ -175,5 +223,36 @@ mod tests {
         // A minimum is never in P₁.
         let minimum = hessian + Matrix6::identity() * 3.5;
         assert!(!saddle_set_p1(&minimum, &tangent, 1e-3).in_p1);
+    }
+
+    #[test]
+    fn jacobi_agrees_with_nalgebra_symmetric_eigen() {
+        for seed in 0..20u32 {
+            let x = |i: usize, j: usize| {
+                let v = f64::from(seed) * 0.37 + (i * 7 + j * 3) as f64 * 0.61;
+                v.sin() * 3.0
+            };
+            let m = Matrix6::from_fn(|i, j| x(i.min(j), i.max(j)));
+            let (values, vectors) = symmetric_eigen(&m);
+            let reference = nalgebra::SymmetricEigen::new(m);
+            let mut ours: Vec<f64> = values.iter().copied().collect();
+            let mut theirs: Vec<f64> = reference.eigenvalues.iter().copied().collect();
+            ours.sort_by(f64::total_cmp);
+            theirs.sort_by(f64::total_cmp);
+            for (a, b) in ours.iter().zip(&theirs) {
+                assert_relative_eq!(a, b, epsilon = 1e-12 * m.norm());
+            }
+            // A V = V Λ with V orthonormal.
+            assert_relative_eq!(
+                m * vectors,
+                vectors * Matrix6::from_diagonal(&values),
+                epsilon = 1e-11 * m.norm()
+            );
+            assert_relative_eq!(
+                vectors.transpose() * vectors,
+                Matrix6::identity(),
+                epsilon = 1e-12
+            );
+        }
     }
 }

@@ -3,10 +3,10 @@
 //! measurement.
 //!
 //! One control period ([`Controller::step`]), for a measurement (t, q, q̇, F):
-//! 1. `puma560_dynamics_set`: B(q), C(q, q̇)q̇, g(q), the end-effector pose and J(q).
+//! 1. `dynamics_set` (the robot's `<robot>_dynamics_set`): B(q), C(q, q̇)q̇, g(q), the end-effector pose and J(q).
 //! 2. While tracking, the reference p_d(t), ṗ_d, p̈_d and F^d(t) ([`Trajectory::sample`]); ε⊥ = F^d/K_e is
 //!    written into the parameter vector, so that h, g′ and the belt follow the force profile.
-//! 3. `puma560_belt_distance`: h, which picks the region and the mode ("Switching" below).
+//! 3. `belt_distance`: h, which picks the region and the mode ("Switching" below).
 //! 4. F_T of eq. (6) ([`dissipative_force`]): −q̇·tanh(‖q̇‖)/‖q̇‖ in I′, 0 elsewhere.
 //! 5. The mode's generated navigation function, given F_T/K as its input `f_t` (see "Dissipation"): φ,
 //!    ∇φ, the field f (f_tr for tracking) and (∂f/∂q)q̇ (and ∂f_tr/∂t).
@@ -92,8 +92,6 @@
 //! [`ControllerConfig`] holds everything the controller reads; with `std` it is made from a checked
 //! scenario (`ControllerConfig::from_scenario`), or by hand.
 
-#[cfg(feature = "casadi-c")]
-pub mod casadi;
 mod config;
 mod controller;
 mod faults;
@@ -108,23 +106,23 @@ mod status;
 mod trajectory;
 mod types;
 
-pub use config::{BAD_REGION_CAPACITY, BadRegions, ConfigError, ControllerConfig};
+pub use config::{ConfigError, ControllerConfig};
 pub use controller::{Controller, Events, Measurement, Status, Torque};
 pub use functions::{
-    BeltDistance, ControlFunctions, DynamicsSet, Generated, NavField, TrackingField,
+    BeltDistance, ControlFunctions, DynamicsSet, Frames, GeneratedRobot, NavFactors, NavField,
+    ParamLayout, Slots, TrackingField, matrix, matrix_columns, pose_parts, vector,
 };
 #[cfg(feature = "std")]
 pub use handwritten::HandWritten;
-pub use laws::{SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1};
+pub use laws::{
+    SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1, symmetric_eigen,
+};
 pub use mode::{Mode, PerMode};
 pub use status::{FaultSet, LoggedMode};
 pub use trajectory::{
     DIFFERENCE_STEP, FORCE_PROFILE_CAPACITY, ForceProfile, ParameterCurve, ReferenceSample,
     Trajectory, surface_parameters,
 };
-pub use types::{BadRegion, Convergence, Pose, Sensors, angle_between};
-
-/// Joints of the robot the generated functions are built for.
-pub const NQ: usize = surfnav_generated::PUMA560_NQ;
-/// Length of the navigation functions' parameter vector (layout `surfnav_generated::puma560_params`).
-pub const NP: usize = surfnav_generated::puma560_params::LEN;
+pub use types::{
+    BadRegion, Convergence, JointMatrix, JointVector, Pose, Sensors, angle_between, bad_regions,
+};

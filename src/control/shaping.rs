@@ -7,10 +7,8 @@
 use nalgebra::{ComplexField, RealField};
 use nalgebra::{SMatrix, SVector};
 
-use super::NQ;
-
-type Vec6 = SVector<f64, NQ>;
-type Mat6 = SMatrix<f64, NQ, NQ>;
+/// P, ∇P, f₀ and (∂f₀/∂q)q̇ on the barrier.
+type Barrier<const N: usize> = (f64, SVector<f64, N>, SVector<f64, N>, SVector<f64, N>);
 
 /// The logarithmic barrier P = −ln(1 − φ) of a navigation function φ, with ∇P and the generated field and
 /// its directional derivative rebuilt on it: f₀ = −K(∇P − f_t) and
@@ -22,14 +20,14 @@ type Mat6 = SMatrix<f64, NQ, NQ>;
 /// and the belt's edges in mode B): V = P + ½‖q̇ − f‖² is finite at any start and non-increasing, so P, hence
 /// φ < 1 and β > 0, is kept from every start, not only those with V(0) < 1. Far from the target, where φ ≈ 1,
 /// ∇P ≈ ∇ ln(γ^κ/β) is of order κ/√γ instead of φ's vanishing gradient. `None` where φ ≥ 1.
-pub(crate) fn log_barrier(
+pub(crate) fn log_barrier<const N: usize>(
     phi: f64,
-    grad: &Vec6,
-    df0: &Vec6,
-    qd: &Vec6,
-    f_t: &Vec6,
+    grad: &SVector<f64, N>,
+    df0: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+    f_t: &SVector<f64, N>,
     gain: f64,
-) -> Option<(f64, Vec6, Vec6, Vec6)> {
+) -> Option<Barrier<N>> {
     let gap = 1.0 - phi;
     if gap.is_nan() || gap <= 0.0 {
         return None;
@@ -51,13 +49,13 @@ pub(crate) fn log_barrier(
 ///
 /// exactly, with no division by ‖∇φ‖. Law (8) with this f and the same −g keeps
 /// V̇ = −c‖q̇ − f‖² − K k ‖g‖² + q̇·F_T/K ≤ 0. v = ∞ returns f₀ unchanged (k = 1). Returns (f, (∂f/∂q)q̇, k).
-pub(crate) fn speed_bounded(
-    grad: &Vec6,
-    f0: &Vec6,
-    df0: &Vec6,
+pub(crate) fn speed_bounded<const N: usize>(
+    grad: &SVector<f64, N>,
+    f0: &SVector<f64, N>,
+    df0: &SVector<f64, N>,
     gain: f64,
     limit: f64,
-) -> (Vec6, Vec6, f64) {
+) -> (SVector<f64, N>, SVector<f64, N>, f64) {
     if !limit.is_finite() {
         return (*f0, *df0, 1.0);
     }
@@ -79,24 +77,24 @@ pub(crate) fn speed_bounded(
 /// the terms that ḟ's q̈ multiplies are divided by M: the damping −c(q̇ − f) is the paper's, so the law's
 /// stiffness at rest (which sets mode B's offset under a model error) is the paper's to within λ.
 /// `dissipation` is ∂F_T/∂q̇ (zero outside I′, where the law is the paper's).
-pub(crate) fn law_through_dissipation(
-    df: &Vec6,
-    g: &Vec6,
-    s: &Vec6,
+pub(crate) fn law_through_dissipation<const N: usize>(
+    df: &SVector<f64, N>,
+    g: &SVector<f64, N>,
+    s: &SVector<f64, N>,
     k: f64,
-    dissipation: &Mat6,
+    dissipation: &SMatrix<f64, N, N>,
     lambda: f64,
     c: f64,
-) -> Vec6 {
+) -> SVector<f64, N> {
     let drive = df - g * lambda;
     if dissipation.iter().all(|&a| a == 0.0) {
         return drive - s * c;
     }
-    let m = Mat6::identity() - dissipation * k;
+    let m = SMatrix::<f64, N, N>::identity() - dissipation * k;
     // M ≥ I: Cholesky cannot fail on a finite M; a NaN in it makes the law NaN, a navigation fault.
     let solved = m
         .cholesky()
-        .map_or(Vec6::repeat(f64::NAN), |m| m.solve(&drive));
+        .map_or(SVector::<f64, N>::repeat(f64::NAN), |m| m.solve(&drive));
     solved - s * c
 }
 
@@ -105,12 +103,16 @@ pub(crate) fn law_through_dissipation(
 /// law steers in). Where no α does (the rest alone beyond a joint's limit), α is the largest that keeps
 /// the joints B u pushes past their limits within them, and what is still beyond is clipped. Whether the
 /// torque was limited.
-pub(crate) fn scale_to_limits(bu: &Vec6, rest: &Vec6, tau_max: &[f64; NQ]) -> (Vec6, bool) {
+pub(crate) fn scale_to_limits<const N: usize>(
+    bu: &SVector<f64, N>,
+    rest: &SVector<f64, N>,
+    tau_max: &[f64; N],
+) -> (SVector<f64, N>, bool) {
     // |α a + b| ≤ L is an interval of α: intersect them all with [0, 1].
     let (mut lo, mut hi): (f64, f64) = (0.0, 1.0);
     // The fallback: the smallest upper end over the joints that exceed at α = 1.
     let mut upper: f64 = 1.0;
-    for i in 0..NQ {
+    for i in 0..N {
         let (a, b, limit) = (bu[i], rest[i], tau_max[i]);
         if a == 0.0 {
             if b.abs() > limit {
@@ -127,17 +129,20 @@ pub(crate) fn scale_to_limits(bu: &Vec6, rest: &Vec6, tau_max: &[f64; NQ]) -> (V
         }
     }
     let alpha = if lo <= hi { hi } else { upper };
-    let tau = Vec6::from_fn(|i, _| {
+    let tau = SVector::<f64, N>::from_fn(|i, _| {
         let limit = tau_max[i];
         (alpha * bu[i] + rest[i]).clamp(-limit, limit)
     });
-    let limited = alpha < 1.0 || (0..NQ).any(|i| (alpha * bu[i] + rest[i]).abs() > tau_max[i]);
+    let limited = alpha < 1.0 || (0..N).any(|i| (alpha * bu[i] + rest[i]).abs() > tau_max[i]);
     (tau, limited)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const NQ: usize = 6;
+    type Vec6 = SVector<f64, NQ>;
 
     #[test]
     fn the_bounded_field_is_below_its_limit_and_its_derivative_matches_differences() {

@@ -25,7 +25,7 @@ pub const DIFFERENCE_STEP: f64 = 1e-3;
 
 /// Points a [`ForceProfile`] holds at most: the generated crate's capacity (robot file
 /// `codegen.force_profile_capacity`).
-pub const FORCE_PROFILE_CAPACITY: usize = surfnav_generated::PUMA560_FORCE_PROFILE_CAPACITY;
+pub const FORCE_PROFILE_CAPACITY: usize = surfnav_generated::FORCE_PROFILE_CAPACITY;
 
 /// The desired normal force F^d over time (§IV-A): constant before tracking, then piecewise linear in the
 /// time since tracking started, held at its last value. At most [`FORCE_PROFILE_CAPACITY`] points, in a

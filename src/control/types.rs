@@ -5,9 +5,14 @@
 #[cfg(not(feature = "std"))]
 #[allow(unused_imports)]
 use nalgebra::{ComplexField, RealField};
-use nalgebra::{Matrix3, SVector, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-use super::NQ;
+use super::ParamLayout;
+
+/// A joint-space vector of a robot of `NQ` joints (q, q̇, τ).
+pub type JointVector<const NQ: usize> = SVector<f64, NQ>;
+/// A joint-space matrix of a robot of `NQ` joints (B(q), ∂F_T/∂q̇).
+pub type JointMatrix<const NQ: usize> = SMatrix<f64, NQ, NQ>;
 
 /// A pose to reach: position (m) and orientation (rotation matrix), in the robot's base frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,6 +32,18 @@ pub struct BadRegion {
     pub radius: f64,
 }
 
+/// The active bad regions of a parameter vector of layout `L` (their centres and radii, as the
+/// navigation functions read them): the one place they are kept.
+pub fn bad_regions<L: ParamLayout>(params: &[f64]) -> impl Iterator<Item = BadRegion> + '_ {
+    (0..L::BAD_REGION.slots).filter_map(move |k| {
+        let field = |f| &params[L::BAD_REGION.field(k, f)];
+        (field(L::BAD_REGION_ACTIVE)[0] != 0.0).then(|| BadRegion {
+            centre: Vector3::from_column_slice(field(L::BAD_REGION_CENTER)),
+            radius: field(L::BAD_REGION_RADIUS)[0],
+        })
+    })
+}
+
 /// When mode B has converged, and the saddle-point test's ε₀ (Remark 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Convergence {
@@ -44,7 +61,7 @@ pub struct Convergence {
 
 /// What the controller takes for a valid measurement (a scenario's `[sensors]`, checked by `crate::scenario`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sensors {
+pub struct Sensors<const NQ: usize> {
     /// Lower joint limits minus the margin, rad.
     pub q_min: [f64; NQ],
     /// Upper joint limits plus the margin, rad.
@@ -60,7 +77,7 @@ pub struct Sensors {
     pub convergence_filter: f64,
 }
 
-impl Sensors {
+impl<const NQ: usize> Sensors<NQ> {
     /// Whether the measured angle `q` (rad) of joint `i` (0-based) is within its widened limits (NaN is
     /// not).
     pub fn q_joint_valid(&self, i: usize, q: f64) -> bool {

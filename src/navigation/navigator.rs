@@ -104,7 +104,7 @@ struct BadRegionMetric {
 /// ```
 /// # use surfnav::navigation::*;
 /// # use nalgebra::{Matrix3, SVector, Vector3};
-/// let robot = surfnav::robot::Robot::load(concat!(env!("CARGO_MANIFEST_DIR"), "/codegen/robots/puma560.toml"))
+/// let robot = surfnav::robot::Robot::embedded()
 ///     .unwrap();
 /// let scene = NavScene {
 ///     surface: EllipsoidShape { center: Vector3::new(0.4, 0.0, 0.3), axes: Vector3::new(0.5, 0.3, 0.2),

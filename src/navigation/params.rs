@@ -1,14 +1,14 @@
 //! The bridge between a [`NavScene`] and the runtime parameter vector of the generated navigation
 //! functions (docs/navigation.md, "Parameter vector").
 //!
-//! Every number is placed through the named ranges of `surfnav_generated::puma560_params`, which the
+//! Every number is placed through the named ranges of [`crate::robots::layout`], which the
 //! renderer makes from the model script's layout: nothing here knows an offset, so a layout change in
 //! `codegen/model/params.py` is a compile error or a test failure, never a silent misreading.
 
 use core::ops::Range;
 
+use crate::robots::layout;
 use nalgebra::{Matrix3, Vector3};
-use surfnav_generated::puma560_params as layout;
 
 use super::scene::{Ball, EllipsoidShape, FactorScales, NavScene, PerMode};
 
@@ -18,8 +18,8 @@ pub const NP: usize = layout::LEN;
 /// A scene that does not fit the generated functions' capacities.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "the scene has {found} {what}, but the generated puma560 functions have {capacity} slots: raise \
-     `codegen.{key}` in codegen/robots/puma560.toml and run `make codegen`"
+    "the scene has {found} {what}, but the generated functions have {capacity} slots: raise \
+     `codegen.{key}` in the robot file and run `make codegen`"
 )]
 pub struct CapacityError {
     /// What overflowed (`obstacles`, `bad regions`).
@@ -32,7 +32,7 @@ pub struct CapacityError {
     pub capacity: usize,
 }
 
-/// The parameter vector of a scene: what the generated `puma560_nav_*` functions take as `params`.
+/// The parameter vector of a scene: what the generated `nav_*` functions take as `params`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NavParams(pub [f64; NP]);
 

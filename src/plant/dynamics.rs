@@ -1,12 +1,13 @@
 //! [`PlantDynamics`]: what the plant needs from a robot model at one state, with two implementations, the
-//! generated PUMA-560 ([`GeneratedPuma560`], the fast nominal plant) and the hand-written [`SerialArm`] (any
+//! generated robot ([`GeneratedModel`], the fast nominal plant) and the hand-written [`SerialArm`] (any
 //! robot file, so a plant whose masses differ from the controller's model is a `SerialArm` built from a
 //! perturbed [`Robot`]).
 
-use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, SMatrix, SVector, Translation3, Vector3};
+use nalgebra::{IsometryMatrix3, Rotation3, SMatrix, SVector, Translation3, Vector3};
+use surfnav_generated::GeneratedRobot;
 
 use crate::arm::SerialArm;
-use crate::model::has_generated_code;
+use crate::control::{matrix, pose_parts};
 use crate::robot::Robot;
 
 /// The terms of the paper's eq. (1), B(q)q̈ + C(q, q̇) + g(q) + Jᵀ(q)F = τ, at one state, and the end
@@ -134,52 +135,53 @@ pub trait PlantDynamics<const N: usize> {
     }
 }
 
-/// The generated PUMA-560 (`surfnav_generated::puma560_dynamics_set` and `puma560_frames`): one flat,
-/// allocation-free call gives B, C, g, the end-effector pose and the Jacobian with shared subexpressions. It
-/// bakes in the robot file it was generated from (armature on); [`GeneratedPuma560::for_robot`] checks that a
-/// robot is that file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct GeneratedPuma560;
+/// A generated robot `R` (its `dynamics_set` and `frames`): one flat, allocation-free call gives B, C, g,
+/// the end-effector pose and the Jacobian with shared subexpressions. It bakes in the robot file it was
+/// generated from (armature on); [`GeneratedModel::for_robot`] checks that a robot is that file.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct GeneratedModel<R, const NQ: usize, const NP: usize>(pub R);
 
-impl GeneratedPuma560 {
+impl<R: GeneratedRobot<NQ, NP>, const NQ: usize, const NP: usize> GeneratedModel<R, NQ, NP> {
+    /// The generated model of `R`.
+    pub fn new() -> Self {
+        GeneratedModel(R::default())
+    }
+
     /// The generated model if `robot` is the very file it was generated from (same name and FNV-1a hash), so
     /// that the plant never silently integrates a model other than the one the caller loaded.
     pub fn for_robot(robot: &Robot) -> Option<Self> {
-        has_generated_code(robot).then_some(GeneratedPuma560)
+        (robot.name == R::NAME && robot.file_fnv1a64 == R::ROBOT_FILE_FNV1A64).then(Self::new)
     }
 }
 
-/// A rigid transform from a column-major homogeneous 4×4 of the generated code.
-fn isometry_from_column_major(m: &[f64; 16]) -> IsometryMatrix3<f64> {
-    #[rustfmt::skip]
-    let rotation = Matrix3::new(
-        m[0], m[4], m[8],
-        m[1], m[5], m[9],
-        m[2], m[6], m[10],
-    );
+/// A rigid transform from a homogeneous 4×4 of the generated code.
+fn isometry(t: &[[f64; 4]; 4]) -> IsometryMatrix3<f64> {
+    let (position, rotation) = pose_parts(t);
     IsometryMatrix3::from_parts(
-        Translation3::new(m[12], m[13], m[14]),
+        Translation3::from(position),
         Rotation3::from_matrix_unchecked(rotation),
     )
 }
 
-impl PlantDynamics<{ surfnav_generated::PUMA560_NQ }> for GeneratedPuma560 {
-    fn terms(&self, q: &SVector<f64, 6>, qd: &SVector<f64, 6>) -> DynamicsTerms<6> {
-        let out = surfnav_generated::puma560_dynamics_set(&(*q).into(), &(*qd).into());
+impl<R: GeneratedRobot<NQ, NP>, const NQ: usize, const NP: usize> PlantDynamics<NQ>
+    for GeneratedModel<R, NQ, NP>
+{
+    fn terms(&self, q: &SVector<f64, NQ>, qd: &SVector<f64, NQ>) -> DynamicsTerms<NQ> {
+        let mut robot = self.0;
+        let out = robot.dynamics_set(&(*q).into(), &(*qd).into());
         DynamicsTerms {
-            inertia: SMatrix::from_column_slice(&out.b),
+            inertia: matrix(out.b),
             bias: SVector::from(out.c) + SVector::from(out.g),
-            ee_position: Vector3::new(out.t_ee[12], out.t_ee[13], out.t_ee[14]),
-            jacobian: SMatrix::from_column_slice(&out.j),
+            ee_position: pose_parts(&out.t_ee).0,
+            jacobian: matrix(out.j),
         }
     }
 
-    fn frames(&self, q: &SVector<f64, 6>) -> Frames<6> {
-        let out = surfnav_generated::puma560_frames(&(*q).into());
+    fn frames(&self, q: &SVector<f64, NQ>) -> Frames<NQ> {
+        let out = R::frames(&(*q).into());
         Frames {
-            links: [out.t1, out.t2, out.t3, out.t4, out.t5, out.t6]
-                .map(|t| isometry_from_column_major(&t)),
-            end_effector: isometry_from_column_major(&out.t_ee),
+            links: out.links.map(|t| isometry(&t)),
+            end_effector: isometry(&out.t_ee),
         }
     }
 }

@@ -36,7 +36,7 @@ pub(super) fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, 
 struct Read {
     robot: Robot,
     arm: SerialArm<NQ>,
-    sensors: Sensors,
+    sensors: Sensors<NQ>,
     disturbances: Disturbances,
     base: IsometryMatrix3<f64>,
     geometry: Geometry,

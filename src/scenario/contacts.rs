@@ -5,10 +5,13 @@ use nalgebra::SVector;
 
 use super::{ScenarioError, invalid};
 use crate::arm::SerialArm;
+use surfnav_generated::GeneratedRobot;
+
 use crate::model::NQ;
 use crate::monitor::{BadRegion, CollisionMonitor, Part, Target};
 use crate::navigation::params::NavParams;
 use crate::robot::Robot;
+use crate::robots::Generated;
 use crate::surface::Ellipsoid;
 
 /// The robot's volume against the scene at configurations, by the collision monitor's exact clearances
@@ -81,14 +84,14 @@ pub(super) fn touched_factor(
     q: &SVector<f64, NQ>,
     bad_regions: bool,
 ) -> Option<(&'static str, f64)> {
-    let f = surfnav_generated::puma560_nav_factors(&(*q).into(), &params.0);
+    let f = Generated::nav_factors(&(*q).into(), &params.0);
     [
-        ("obstacles", f.beta_obstacles[0]),
-        ("surface", f.beta_surface[0]),
-        ("bad regions", f.beta_bad_regions[0]),
-        ("singularities", f.beta_singular[0]),
-        ("joint limits", f.beta_joint_limits[0]),
-        ("workspace sphere", f.beta_0[0]),
+        ("obstacles", f.beta_obstacles),
+        ("surface", f.beta_surface),
+        ("bad regions", f.beta_bad_regions),
+        ("singularities", f.beta_singular),
+        ("joint limits", f.beta_joint_limits),
+        ("workspace sphere", f.beta_0),
     ]
     .into_iter()
     .filter(|(name, _)| bad_regions || *name != "bad regions")

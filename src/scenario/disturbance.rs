@@ -284,7 +284,10 @@ impl Disturbances {
 // Checks.
 
 /// The checked `[sensors]` of a robot with joint limits `limits`.
-pub(crate) fn sensors(file: &SensorsFile, limits: &JointLimits<NQ>) -> Result<Sensors, FieldError> {
+pub(crate) fn sensors(
+    file: &SensorsFile,
+    limits: &JointLimits<NQ>,
+) -> Result<Sensors<NQ>, FieldError> {
     let margin = non_negative("sensors.q_margin_rad", file.q_margin_rad.unwrap_or(0.05))?;
     let factor = file.qd_factor.unwrap_or(2.0);
     if !(factor.is_finite() && factor >= 1.0) {
@@ -313,7 +316,7 @@ pub(crate) fn sensors(file: &SensorsFile, limits: &JointLimits<NQ>) -> Result<Se
 pub(crate) fn disturbances(
     file: &DisturbancesFile,
     limits: &JointLimits<NQ>,
-    sensors: &Sensors,
+    sensors: &Sensors<NQ>,
 ) -> Result<Disturbances, FieldError> {
     let noise = match &file.noise {
         None => None,
@@ -374,7 +377,7 @@ fn fault(
     field: &str,
     f: &FaultFile,
     limits: &JointLimits<NQ>,
-    sensors: &Sensors,
+    sensors: &Sensors<NQ>,
 ) -> Result<Fault, FieldError> {
     let keys = FaultKeys { field, file: f };
     let start = non_negative(&keys.at("start_s"), f.start_s)?;
@@ -457,7 +460,7 @@ impl FaultKeys<'_> {
 fn reading(
     keys: &FaultKeys<'_>,
     limits: &JointLimits<NQ>,
-    sensors: &Sensors,
+    sensors: &Sensors<NQ>,
 ) -> Result<FaultKind, FieldError> {
     let f = keys.file;
     keys.unused("tau_max_nm", f.tau_max_nm.is_some())?;
@@ -531,7 +534,7 @@ fn check_out_of_range(
     index: usize,
     value: f64,
     limits: &JointLimits<NQ>,
-    sensors: &Sensors,
+    sensors: &Sensors<NQ>,
 ) -> Result<(), FieldError> {
     if !value.is_finite() {
         return Err(FieldError::new(
@@ -594,7 +597,7 @@ mod tests {
         }
     }
 
-    fn parse(text: &str) -> Result<(Sensors, Disturbances), String> {
+    fn parse(text: &str) -> Result<(Sensors<NQ>, Disturbances), String> {
         #[derive(Deserialize)]
         #[serde(deny_unknown_fields)]
         struct File {
@@ -775,8 +778,7 @@ mod tests {
 
     #[test]
     fn the_plant_robot_scales_mass_and_inertia_and_keeps_the_centre_of_mass() {
-        let robot =
-            Robot::from_toml_str(include_str!("../../codegen/robots/puma560.toml")).unwrap();
+        let robot = Robot::from_toml_str(crate::robots::ROBOT_TOML).unwrap();
         let error = ModelError {
             mass_fraction: [0.1, -0.1, 0.2, 0.0, 0.5, -0.5],
         };

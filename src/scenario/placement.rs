@@ -19,7 +19,7 @@ pub(super) fn robot(
     dir: Option<&Path>,
 ) -> Result<(Robot, SerialArm<NQ>), ScenarioError> {
     let robot = match &section.file {
-        None => Robot::puma560()?,
+        None => Robot::embedded()?,
         Some(path) => {
             let full = dir.map_or_else(|| path.clone(), |d| d.join(path));
             Robot::load(&full)?
@@ -30,8 +30,9 @@ pub(super) fn robot(
             "robot.file",
             format!(
                 "robot `{}` is not the file the generated code was built from \
-                 (codegen/robots/puma560.toml); run `make codegen` for it",
-                robot.name
+                 (robot `{}`); run `make codegen` for it",
+                robot.name,
+                crate::robots::NAME
             ),
         ));
     }

@@ -9,9 +9,9 @@ use super::stop::StopRule;
 use super::{Run, SimulationError};
 use crate::control::{ControlFunctions, Controller, Measurement, Status};
 use crate::log::{FaultSet, LogRecord, LoggedMode};
-use crate::model::NQ;
 use crate::monitor::CollisionMonitor;
 use crate::plant::{PhysicsObserver, PhysicsSample, Plant, PlantDynamics};
+use crate::robots::{NP, NQ};
 use crate::scenario::{Scenario, rpy_of};
 
 /// Passes every physics step to the monitor and keeps the period's smallest clearance.
@@ -60,7 +60,7 @@ pub(super) struct ClosedLoop<'s, F, D> {
     dt: f64,
     plant: Plant<D, NQ>,
     monitor: CollisionMonitor<NQ>,
-    controller: Controller<F>,
+    controller: Controller<F, NQ, NP>,
     /// The wrench the sensor read at the end of the last period: the next period's reading.
     wrench: SVector<f64, 6>,
     noise: Option<NoiseSource>,
@@ -70,7 +70,7 @@ pub(super) struct ClosedLoop<'s, F, D> {
     records: Vec<LogRecord>,
 }
 
-impl<'s, F: ControlFunctions, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D> {
+impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D> {
     /// The plant (on `dynamics`, with the scenario's contact) at q(0) at rest, the monitor watching it, the
     /// controller on `functions`, and nothing gathered yet.
     pub(super) fn new(
@@ -97,7 +97,7 @@ impl<'s, F: ControlFunctions, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D> {
             wrench: plant.measured_wrench(),
             plant,
             monitor,
-            controller: Controller::from_scenario_with(scenario, functions),
+            controller: Controller::from_scenario(scenario, functions),
             noise: scenario.disturbances.noise.map(NoiseSource::new),
             stop,
             lyapunov: LyapunovCheck::default(),
@@ -156,7 +156,7 @@ impl<'s, F: ControlFunctions, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D> {
         t: f64,
         q: SVector<f64, NQ>,
         qd: SVector<f64, NQ>,
-    ) -> Result<(Measurement, bool), SimulationError> {
+    ) -> Result<(Measurement<NQ>, bool), SimulationError> {
         let wrench = self.wrench;
         let mut measurement = Measurement { t, q, qd, wrench };
         if let Some(noise) = &mut self.noise {
@@ -178,7 +178,7 @@ impl<'s, F: ControlFunctions, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D> {
     fn plant_pose(
         &self,
         status: &Status,
-        measurement: &Measurement,
+        measurement: &Measurement<NQ>,
         q: &SVector<f64, NQ>,
     ) -> (Vector3<f64>, Matrix3<f64>) {
         if status.mode != LoggedMode::Fault && measurement.q == *q {

@@ -53,7 +53,7 @@ impl NoiseSource {
     }
 
     /// Adds one period's noise to `m`.
-    pub(super) fn apply(&mut self, m: &mut Measurement) {
+    pub(super) fn apply(&mut self, m: &mut Measurement<NQ>) {
         let n = self.noise;
         for i in 0..NQ {
             m.q[i] += n.q * self.draw();
@@ -72,7 +72,7 @@ impl NoiseSource {
 pub(super) fn inject_faults(
     disturbances: &Disturbances,
     t: f64,
-    m: &mut Measurement,
+    m: &mut Measurement<NQ>,
 ) -> (bool, Option<SVector<f64, NQ>>) {
     let mut dropout = false;
     let mut limits: Option<SVector<f64, NQ>> = None;

@@ -4,6 +4,7 @@
 use super::{PROGRESS_CAP, PROGRESS_FALL, PROGRESS_WINDOW};
 use crate::control::{ControlFunctions, Controller, Status};
 use crate::navigation::Mode;
+use crate::robots::{NP, NQ};
 use crate::scenario::Scenario;
 
 /// Whether a mode still makes progress: V, sampled every [`PROGRESS_WINDOW`] of the mode's time, fell by
@@ -66,9 +67,9 @@ impl StopRule {
     }
 
     /// Whether the run ends at time `t`, after a period whose status was `status`.
-    pub(super) fn stops<F: ControlFunctions>(
+    pub(super) fn stops<F: ControlFunctions<NQ, NP>>(
         &mut self,
-        controller: &Controller<F>,
+        controller: &Controller<F, NQ, NP>,
         t: f64,
         status: &Status,
     ) -> bool {

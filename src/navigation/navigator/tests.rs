@@ -13,7 +13,7 @@ use crate::surface::{Ellipsoid, newton_foot};
 type X = Dual2Vec<f64, Const<3>>;
 
 fn robot() -> Robot {
-    Robot::from_toml_str(include_str!("../../../codegen/robots/puma560.toml")).unwrap()
+    Robot::from_toml_str(crate::robots::ROBOT_TOML).unwrap()
 }
 
 fn scene(surface: EllipsoidShape) -> NavScene {

@@ -10,10 +10,11 @@
 
 use surfnav_casadi_c as casadi;
 
-use super::functions::{
-    BeltDistance, ControlFunctions, DynamicsSet, NavField, TrackingField, surface_field,
+use surfnav_generated::traits::{
+    BeltDistance, ControlFunctions, DynamicsSet, NavField, TrackingField, columns,
 };
-use super::{NP, NQ};
+
+use super::{Generated, NP, NQ};
 
 /// The functions of one control period in CasADi's C: one checked wrapper each.
 ///
@@ -47,32 +48,60 @@ impl CasadiC {
 const NAN: f64 = f64::NAN;
 
 /// The outputs of a failed mode Φ or B evaluation (module documentation).
-const NAV_FAILED: NavField = NavField {
-    phi: [NAN],
+const NAV_FAILED: NavField<NQ> = NavField {
+    phi: NAN,
     grad: [NAN; NQ],
     f: [NAN; NQ],
     df_dq_qd: [NAN; NQ],
-    h: [NAN],
+    h: NAN,
 };
 
-impl ControlFunctions for CasadiC {
+/// A field of mode Φ or B from the C outputs' fields (`nav_approach`'s and `nav_surface`'s are alike).
+macro_rules! nav_field {
+    ($o:expr) => {{
+        let o = $o;
+        NavField {
+            phi: o.phi[0],
+            grad: o.grad,
+            f: o.f,
+            df_dq_qd: o.df_dq_qd,
+            h: o.h[0],
+        }
+    }};
+}
+
+impl ControlFunctions<NQ, NP> for CasadiC {
+    type Robot = Generated;
+
     #[inline]
-    fn dynamics_set(&mut self, q: &[f64; NQ], qd: &[f64; NQ]) -> DynamicsSet {
-        self.dynamics_set.call(q, qd).unwrap_or(DynamicsSet {
-            b: [NAN; NQ * NQ],
-            c: [NAN; NQ],
-            g: [NAN; NQ],
-            t_ee: [NAN; 16],
-            j: [NAN; 6 * NQ],
-        })
+    fn dynamics_set(&mut self, q: &[f64; NQ], qd: &[f64; NQ]) -> DynamicsSet<NQ> {
+        self.dynamics_set.call(q, qd).map_or(
+            DynamicsSet {
+                b: [[NAN; NQ]; NQ],
+                c: [NAN; NQ],
+                g: [NAN; NQ],
+                t_ee: [[NAN; 4]; 4],
+                j: [[NAN; 6]; NQ],
+            },
+            |o| DynamicsSet {
+                b: columns(o.b),
+                c: o.c,
+                g: o.g,
+                t_ee: columns(o.t_ee),
+                j: columns(o.j),
+            },
+        )
     }
 
     #[inline]
     fn belt_distance(&mut self, q: &[f64; NQ], params: &[f64; NP]) -> BeltDistance {
-        self.belt_distance.call(q, params).unwrap_or(BeltDistance {
-            h: [NAN],
-            p: [NAN; 3],
-        })
+        self.belt_distance.call(q, params).map_or(
+            BeltDistance {
+                h: NAN,
+                p: [NAN; 3],
+            },
+            |o| BeltDistance { h: o.h[0], p: o.p },
+        )
     }
 
     #[inline]
@@ -82,10 +111,10 @@ impl ControlFunctions for CasadiC {
         qd: &[f64; NQ],
         f_t: &[f64; NQ],
         params: &[f64; NP],
-    ) -> NavField {
+    ) -> NavField<NQ> {
         self.nav_approach
             .call(q, qd, f_t, params)
-            .unwrap_or(NAV_FAILED)
+            .map_or(NAV_FAILED, |o| nav_field!(o))
     }
 
     #[inline]
@@ -95,10 +124,10 @@ impl ControlFunctions for CasadiC {
         qd: &[f64; NQ],
         f_t: &[f64; NQ],
         params: &[f64; NP],
-    ) -> NavField {
+    ) -> NavField<NQ> {
         self.nav_surface
             .call(q, qd, f_t, params)
-            .map_or(NAV_FAILED, surface_field)
+            .map_or(NAV_FAILED, |o| nav_field!(o))
     }
 
     #[inline]
@@ -111,18 +140,29 @@ impl ControlFunctions for CasadiC {
         p_d: &[f64; 3],
         v_d: &[f64; 3],
         a_d: &[f64; 3],
-    ) -> TrackingField {
+    ) -> TrackingField<NQ> {
         self.nav_tracking
             .call(q, qd, f_t, params, p_d, v_d, a_d)
-            .unwrap_or(TrackingField {
-                phi: [NAN],
-                grad: [NAN; NQ],
-                phi_t: [NAN],
-                f: [NAN; NQ],
-                df_dq_qd: [NAN; NQ],
-                df_dt: [NAN; NQ],
-                h: [NAN],
-            })
+            .map_or(
+                TrackingField {
+                    phi: NAN,
+                    grad: [NAN; NQ],
+                    phi_t: NAN,
+                    f: [NAN; NQ],
+                    df_dq_qd: [NAN; NQ],
+                    df_dt: [NAN; NQ],
+                    h: NAN,
+                },
+                |o| TrackingField {
+                    phi: o.phi[0],
+                    grad: o.grad,
+                    phi_t: o.phi_t[0],
+                    f: o.f,
+                    df_dq_qd: o.df_dq_qd,
+                    df_dt: o.df_dt,
+                    h: o.h[0],
+                },
+            )
     }
 
     #[inline]
@@ -131,9 +171,9 @@ impl ControlFunctions for CasadiC {
         q: &[f64; NQ],
         params: &[f64; NP],
         p_d: &[f64; 3],
-    ) -> [f64; NQ * NQ] {
+    ) -> [[f64; NQ]; NQ] {
         self.nav_tracking_hessian
             .call(q, params, p_d)
-            .unwrap_or([NAN; NQ * NQ])
+            .map_or([[NAN; NQ]; NQ], columns)
     }
 }
