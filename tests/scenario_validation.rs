@@ -296,7 +296,11 @@ const CASES: &[Case] = &[
     case(
         "force_profile_over_capacity",
         "force.profile",
-        &["17 force-profile points", "holds 16", "codegen.force_profile_capacity"],
+        &[
+            "17 force-profile points",
+            "holds 16",
+            "codegen.force_profile_capacity",
+        ],
     ),
     case(
         "robot_file_does_not_parse",
