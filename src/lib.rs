@@ -10,6 +10,8 @@
 //! - simulation (`plant`, `monitor`, `simulation`): the arm in contact with the surface, and its collisions;
 //! - scenario (`scenario`, `validate`): the TOML files, checked and expressed in the base frame;
 //! - I/O (`log`, `report`, `sweep`): what a run writes, and many runs.
+//!
+//! `docs/design.md` describes the pipeline, the layers, the parameter vector and the numerical choices.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 

@@ -1,7 +1,7 @@
 //! The robot the std layers (scenario files, the simulator, the sweep and the CLI) run, named once: the
 //! PUMA-560's glue. The control core ([`crate::control`]) is generic over the robot
 //! (`surfnav_generated::GeneratedRobot`); what reads a scenario file fixes it here, so that a second robot
-//! is a second set of these names, not an edit across `src/`.
+//! is a second set of these names, not an edit across `src/` (docs/design.md, "Layers of `src/`").
 
 use surfnav_generated::GeneratedRobot;
 

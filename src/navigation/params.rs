@@ -1,6 +1,7 @@
 //! The bridge between a [`NavScene`] and the runtime parameter vector of the generated navigation
 //! functions (docs/navigation.md, "Parameter vector").
 //!
+//! The vector's role and the choices behind it: docs/design.md, "The parameter vector".
 //! Every number is placed through the named ranges of [`crate::robots::layout`], which the
 //! renderer makes from the model script's layout: nothing here knows an offset, so a layout change in
 //! `codegen/model/params.py` is a compile error or a test failure, never a silent misreading.
