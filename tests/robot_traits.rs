@@ -8,7 +8,9 @@ mod common;
 
 use common::{NQ, States, puma_arm, puma_robot, rel_diff};
 use nalgebra::{Matrix4, SMatrix, SVector};
-use surfnav::control::{ControlFunctions, GeneratedRobot, HandWritten, ParamLayout, matrix};
+use surfnav::control::{
+    ControlFunctions, DynamicsView, GeneratedRobot, HandWritten, ParamLayout, matrix,
+};
 use surfnav::scenario::Scenario;
 use surfnav_generated::{self as generated, Puma560, puma560_params as layout};
 
@@ -23,18 +25,15 @@ fn the_trait_outputs_are_the_flat_functions_outputs() {
     for _ in 0..50 {
         let (q, qd, f_t) = (states.q(), states.uniform(2.0), states.uniform(0.5));
         let (q, qd, f_t): ([f64; NQ], [f64; NQ], [f64; NQ]) = (q.into(), qd.into(), f_t.into());
+        // The dynamics set is the flat function's own output, read in place through `DynamicsView`.
         let d = robot.dynamics_set(&q, &qd);
         let flat = generated::puma560_dynamics_set(&q, &qd);
+        assert_eq!(d, flat);
         assert_eq!(
-            matrix(d.b),
-            SMatrix::<f64, NQ, NQ>::from_column_slice(&flat.b)
+            (d.b(), d.j(), d.t_ee()),
+            (&flat.b[..], &flat.j[..], &flat.t_ee[..])
         );
-        assert_eq!(
-            matrix(d.j),
-            SMatrix::<f64, 6, NQ>::from_column_slice(&flat.j)
-        );
-        assert_eq!(matrix(d.t_ee), Matrix4::from_column_slice(&flat.t_ee));
-        assert_eq!((d.c, d.g), (flat.c, flat.g));
+        assert_eq!((d.c(), d.g()), (&flat.c, &flat.g));
         assert_eq!(
             matrix(Puma560::fk(&q)),
             Matrix4::from_column_slice(&generated::puma560_fk(&q))
@@ -113,9 +112,15 @@ fn the_hand_written_reference_implements_the_same_trait() {
             generated_robot.dynamics_set(&q, &qd),
             hand.dynamics_set(&q, &qd),
         );
-        assert!(rel_diff(&matrix(a.b), &matrix(b.b)) < 1e-10);
-        assert!(rel_diff(&matrix(a.j), &matrix(b.j)) < 1e-10);
-        assert!(rel_diff(&matrix(a.t_ee), &matrix(b.t_ee)) < 1e-10);
+        let m = |x: &[f64]| SMatrix::<f64, 6, 6>::from_column_slice(x);
+        assert!(rel_diff(&m(a.b()), &m(b.b())) < 1e-10);
+        assert!(rel_diff(&m(a.j()), &m(b.j())) < 1e-10);
+        assert!(
+            rel_diff(
+                &Matrix4::from_column_slice(a.t_ee()),
+                &Matrix4::from_column_slice(b.t_ee())
+            ) < 1e-10
+        );
         let (ha, hb) = (
             generated_robot.belt_distance(&q, &params).h,
             hand.belt_distance(&q, &params).h,

@@ -44,6 +44,8 @@ struct RobotFile<'a> {
     nq: u64,
     np: usize,
     hash_name: String,
+    /// The output struct of `<robot>_dynamics_set`.
+    dynamics_output: String,
     links: Vec<String>,
     blocks: Vec<ParamBlockItem>,
 }
@@ -155,6 +157,10 @@ pub fn robot_file(index: &Index, robot: &Robot) -> Option<Result<String, askama:
             nq,
             np: layout.len,
             hash_name: format!("{}_ROBOT_FILE_FNV1A64", robot.name.to_uppercase()),
+            dynamics_output: crate::render::output_struct_name(&format!(
+                "{}_dynamics_set",
+                robot.name
+            )),
             links: (1..=nq).map(|i| format!("t{i}")).collect(),
             blocks: param_blocks(layout),
         }

@@ -58,6 +58,45 @@ pub struct DynamicsSet<const NQ: usize> {
     pub j: [[f64; 6]; NQ],
 }
 
+/// Read access to what `dynamics_set` returns, whatever its storage: a robot's own flat output struct (no
+/// copy between the generated function and the controller) or a [`DynamicsSet`]. Matrices are column-major
+/// slices: B is `NQ × NQ`, the pose `4 × 4`, J `6 × NQ`.
+pub trait DynamicsView<const NQ: usize> {
+    /// B(q), column-major, `NQ * NQ` numbers.
+    fn b(&self) -> &[f64];
+    /// C(q, q̇)q̇.
+    fn c(&self) -> &[f64; NQ];
+    /// g(q).
+    fn g(&self) -> &[f64; NQ];
+    /// The end-effector pose, homogeneous 4×4, column-major, 16 numbers.
+    fn t_ee(&self) -> &[f64];
+    /// J(q), column-major, `6 * NQ` numbers.
+    fn j(&self) -> &[f64];
+}
+
+impl<const NQ: usize> DynamicsView<NQ> for DynamicsSet<NQ> {
+    #[inline]
+    fn b(&self) -> &[f64] {
+        self.b.as_flattened()
+    }
+    #[inline]
+    fn c(&self) -> &[f64; NQ] {
+        &self.c
+    }
+    #[inline]
+    fn g(&self) -> &[f64; NQ] {
+        &self.g
+    }
+    #[inline]
+    fn t_ee(&self) -> &[f64] {
+        self.t_ee.as_flattened()
+    }
+    #[inline]
+    fn j(&self) -> &[f64] {
+        self.j.as_flattened()
+    }
+}
+
 /// The belt distance h and the end effector's position (`<robot>_belt_distance`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BeltDistance {
@@ -138,8 +177,10 @@ pub struct Frames<const NQ: usize> {
 pub trait ControlFunctions<const NQ: usize, const NP: usize> {
     /// The robot whose parameter layout and dimensions these functions follow.
     type Robot: GeneratedRobot<NQ, NP>;
+    /// What [`ControlFunctions::dynamics_set`] returns.
+    type Dynamics: DynamicsView<NQ>;
     /// B(q), C(q, q̇)q̇, g(q), the end-effector pose and J(q).
-    fn dynamics_set(&mut self, q: &[f64; NQ], qd: &[f64; NQ]) -> DynamicsSet<NQ>;
+    fn dynamics_set(&mut self, q: &[f64; NQ], qd: &[f64; NQ]) -> Self::Dynamics;
     /// The belt distance h and the end effector's position.
     fn belt_distance(&mut self, q: &[f64; NQ], params: &[f64; NP]) -> BeltDistance;
     /// Mode Φ: φ_Φ, its gradient, f_Φ and (∂f_Φ/∂q)q̇.

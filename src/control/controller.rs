@@ -8,7 +8,9 @@ use nalgebra::{Matrix3, SVector, Vector3};
 
 use super::config::{ConfigError, ControllerConfig};
 use super::force::{ForceLoop, Reading};
-use super::functions::{ControlFunctions, ParamLayout, matrix, pose_parts};
+use nalgebra::SMatrix;
+
+use super::functions::{ControlFunctions, DynamicsView, ParamLayout, matrix, pose_parts};
 use super::laws::{dissipative_force, dissipative_jacobian, saddle_set_p1};
 use super::shaping;
 use super::trajectory::{ReferenceSample, Trajectory};
@@ -327,7 +329,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let q: [f64; NQ] = m.q.into();
         let qd: [f64; NQ] = m.qd.into();
         let dynamics = self.functions.dynamics_set(&q, &qd);
-        let (position, rotation) = pose_parts(&dynamics.t_ee);
+        let (position, rotation) = pose_parts(dynamics.t_ee());
 
         let (reference, eps_perp, adapted) =
             self.reference_and_depth(m.t, &position, wrench_sampled);
@@ -367,10 +369,11 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             return self.safe_torque(m, faults | FaultSet::NAVIGATION, &m.qd);
         }
         // τ = B u + C q̇ + g + Jᵀ F.
-        let (b, j) = (matrix(dynamics.b), matrix(dynamics.j));
+        let b = SMatrix::<f64, NQ, NQ>::from_column_slice(dynamics.b());
+        let j = SMatrix::<f64, 6, NQ>::from_column_slice(dynamics.j());
         let bu = b * u;
         let rest =
-            JointVector::from(dynamics.c) + JointVector::from(dynamics.g) + j.tr_mul(&wrench);
+            JointVector::from(*dynamics.c()) + JointVector::from(*dynamics.g()) + j.tr_mul(&wrench);
         if !(bu + rest).iter().all(|x| x.is_finite()) {
             // Finite terms can still sum to ∞ − ∞ (q̇ near f64::MAX passes no range check of its own
             // when the sensor limits are set that wide): never clip a NaN into the actuators.
@@ -576,6 +579,9 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
     }
 
     /// Whether the state is in P₁ of φ_tr at the start of tracking (§V-B, Remark 1); sets ε₁.
+    // Once per switch B → tracking: inlined into the period, its eigen-sweeps cost every period a few per
+    // cent of the control step (measured with examples/latency).
+    #[inline(never)]
     fn in_p1(&mut self, m: &Measurement<NQ>, h: f64) -> bool {
         let Some(trajectory) = &self.tracking else {
             return false;

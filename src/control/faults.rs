@@ -2,7 +2,9 @@
 //! "Faults").
 
 use super::controller::{Controller, Measurement, Torque};
-use super::functions::{ControlFunctions, matrix};
+use nalgebra::SMatrix;
+
+use super::functions::{ControlFunctions, DynamicsView};
 use super::{FaultSet, JointVector, LoggedMode};
 
 impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F, NQ, NP> {
@@ -96,10 +98,11 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         self.smoothed = None;
         let (q, qd) = (self.last_good_q, *qd);
         let dynamics = self.functions.dynamics_set(&q.into(), &qd.into());
-        let (b, j) = (matrix(dynamics.b), matrix(dynamics.j));
+        let b = SMatrix::<f64, NQ, NQ>::from_column_slice(dynamics.b());
+        let j = SMatrix::<f64, 6, NQ>::from_column_slice(dynamics.j());
         let mut tau = b * (-self.c.get(self.mode) * qd)
-            + JointVector::<NQ>::from(dynamics.c)
-            + JointVector::<NQ>::from(dynamics.g)
+            + JointVector::<NQ>::from(*dynamics.c())
+            + JointVector::<NQ>::from(*dynamics.g())
             + j.tr_mul(&self.last_good_wrench);
         if !tau.iter().all(|x| x.is_finite()) {
             // Only reachable if the model itself fails at a finite state: hold still, torque-free.

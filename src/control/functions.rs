@@ -12,7 +12,7 @@
 use nalgebra::{ArrayStorage, Matrix3, SMatrix, SVector, Vector3};
 
 pub use surfnav_generated::traits::{
-    BeltDistance, DynamicsSet, Frames, NavFactors, NavField, Slots, TrackingField,
+    BeltDistance, DynamicsSet, DynamicsView, Frames, NavFactors, NavField, Slots, TrackingField,
 };
 pub use surfnav_generated::{ControlFunctions, GeneratedRobot, ParamLayout};
 
@@ -28,11 +28,17 @@ pub fn matrix_columns<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) ->
     m.data.0
 }
 
-/// The position and the rotation of a homogeneous 4×4 pose of the generated functions.
+/// The position and the rotation of a homogeneous 4×4 pose of the generated functions, column-major
+/// (16 numbers: `DynamicsView::t_ee`, or `as_flattened` of an array of columns).
 #[inline]
-pub fn pose_parts(t: &[[f64; 4]; 4]) -> (Vector3<f64>, Matrix3<f64>) {
-    let rotation = Matrix3::from_fn(|r, c| t[c][r]);
-    (Vector3::new(t[3][0], t[3][1], t[3][2]), rotation)
+pub fn pose_parts(t: &[f64]) -> (Vector3<f64>, Matrix3<f64>) {
+    #[rustfmt::skip]
+    let rotation = Matrix3::new(
+        t[0], t[4], t[8],
+        t[1], t[5], t[9],
+        t[2], t[6], t[10],
+    );
+    (Vector3::new(t[12], t[13], t[14]), rotation)
 }
 
 /// A joint-space vector of the generated functions' outputs as a nalgebra vector.

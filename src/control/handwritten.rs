@@ -53,6 +53,7 @@ fn nav_field(o: NavOutput) -> NavField<NQ> {
 /// std layers run (the navigator is written for its joint count).
 impl ControlFunctions<NQ, NP> for HandWritten {
     type Robot = Generated;
+    type Dynamics = DynamicsSet<NQ>;
 
     fn dynamics_set(&mut self, q: &[f64; NQ], qd: &[f64; NQ]) -> DynamicsSet<NQ> {
         let (q, qd) = (SVector::from(*q), SVector::from(*qd));

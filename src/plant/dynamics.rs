@@ -7,7 +7,7 @@ use nalgebra::{IsometryMatrix3, Rotation3, SMatrix, SVector, Translation3, Vecto
 use surfnav_generated::GeneratedRobot;
 
 use crate::arm::SerialArm;
-use crate::control::{matrix, pose_parts};
+use crate::control::{DynamicsView, pose_parts};
 use crate::robot::Robot;
 
 /// The terms of the paper's eq. (1), B(q)q̈ + C(q, q̇) + g(q) + Jᵀ(q)F = τ, at one state, and the end
@@ -156,7 +156,7 @@ impl<R: GeneratedRobot<NQ, NP>, const NQ: usize, const NP: usize> GeneratedModel
 
 /// A rigid transform from a homogeneous 4×4 of the generated code.
 fn isometry(t: &[[f64; 4]; 4]) -> IsometryMatrix3<f64> {
-    let (position, rotation) = pose_parts(t);
+    let (position, rotation) = pose_parts(t.as_flattened());
     IsometryMatrix3::from_parts(
         Translation3::from(position),
         Rotation3::from_matrix_unchecked(rotation),
@@ -170,10 +170,10 @@ impl<R: GeneratedRobot<NQ, NP>, const NQ: usize, const NP: usize> PlantDynamics<
         let mut robot = self.0;
         let out = robot.dynamics_set(&(*q).into(), &(*qd).into());
         DynamicsTerms {
-            inertia: matrix(out.b),
-            bias: SVector::from(out.c) + SVector::from(out.g),
-            ee_position: pose_parts(&out.t_ee).0,
-            jacobian: matrix(out.j),
+            inertia: SMatrix::from_column_slice(out.b()),
+            bias: SVector::from(*out.c()) + SVector::from(*out.g()),
+            ee_position: pose_parts(out.t_ee()).0,
+            jacobian: SMatrix::from_column_slice(out.j()),
         }
     }
 

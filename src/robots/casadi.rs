@@ -10,9 +10,8 @@
 
 use surfnav_casadi_c as casadi;
 
-use surfnav_generated::traits::{
-    BeltDistance, ControlFunctions, DynamicsSet, NavField, TrackingField, columns,
-};
+use surfnav_generated::Puma560DynamicsSetOutput;
+use surfnav_generated::traits::{BeltDistance, ControlFunctions, NavField, TrackingField, columns};
 
 use super::{Generated, NP, NQ};
 
@@ -72,25 +71,19 @@ macro_rules! nav_field {
 
 impl ControlFunctions<NQ, NP> for CasadiC {
     type Robot = Generated;
+    type Dynamics = Puma560DynamicsSetOutput;
 
     #[inline]
-    fn dynamics_set(&mut self, q: &[f64; NQ], qd: &[f64; NQ]) -> DynamicsSet<NQ> {
-        self.dynamics_set.call(q, qd).map_or(
-            DynamicsSet {
-                b: [[NAN; NQ]; NQ],
+    fn dynamics_set(&mut self, q: &[f64; NQ], qd: &[f64; NQ]) -> Puma560DynamicsSetOutput {
+        self.dynamics_set
+            .call(q, qd)
+            .unwrap_or(Puma560DynamicsSetOutput {
+                b: [NAN; NQ * NQ],
                 c: [NAN; NQ],
                 g: [NAN; NQ],
-                t_ee: [[NAN; 4]; 4],
-                j: [[NAN; 6]; NQ],
-            },
-            |o| DynamicsSet {
-                b: columns(o.b),
-                c: o.c,
-                g: o.g,
-                t_ee: columns(o.t_ee),
-                j: columns(o.j),
-            },
-        )
+                t_ee: [NAN; 16],
+                j: [NAN; 6 * NQ],
+            })
     }
 
     #[inline]
