@@ -51,6 +51,36 @@ test: codegen-check
 	$(CARGO) build -p surfnav-generated --no-default-features --profile $(TEST_PROFILE)
 	$(CARGO) build -p surfnav --lib --no-default-features --profile $(TEST_PROFILE)
 	$(CARGO) run --quiet -p surfnav --example embed --profile $(TEST_PROFILE)
+	$(MAKE) --no-print-directory python-test
+
+## python-test: the Python package (python/: PyO3, maturin, an abi3 wheel), built and installed into $(VENV)
+## by python-install, then its pytest tests (python/tests/), which check it against the `surfnav` binary of
+## `cargo test --workspace` (built here if it is not: a no-op within `make test`).
+## python-install: the wheel, built in $(TEST_PROFILE) into the shared target directory (it reuses the registry
+## crates `cargo test` compiled; surfnav itself is compiled once more: python/Cargo.toml), installed into $(VENV).
+.PHONY: python-install python-test python-example
+PY_STAMP   := $(VENV)/.python-requirements-installed
+PY_TARGET   = $(abspath $(BENCH_TARGET))
+PY_WHEELS   = $(PY_TARGET)/python-wheel
+$(PY_STAMP): python/requirements.txt $(STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r python/requirements.txt
+	@touch $@
+
+python-install: $(PY_STAMP)
+	rm -rf $(PY_WHEELS)
+	CARGO_TARGET_DIR=$(PY_TARGET) $(VENV)/bin/maturin build --quiet --profile $(TEST_PROFILE) \
+	  --manifest-path python/Cargo.toml --interpreter $(PY) --out $(PY_WHEELS)
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --force-reinstall $(PY_WHEELS)/surfnav-*.whl
+
+python-test: python-install
+	$(CARGO) test --quiet --workspace --profile $(TEST_PROFILE) --no-run
+	SURFNAV_BIN=$(PY_TARGET)/$(TEST_PROFILE)/surfnav $(VENV)/bin/pytest -q python/tests
+
+## python-example: the README's figures drawn with matplotlib from `surfnav.run` (examples/python/figures.py,
+## its pinned matplotlib in examples/python/requirements.txt) into out/python-figures/.
+python-example: python-install
+	$(PY) -m pip install --quiet --disable-pip-version-check -r examples/python/requirements.txt
+	$(PY) examples/python/figures.py out/python-figures
 
 lint:
 	$(CARGO) clippy --workspace --all-targets --profile $(TEST_PROFILE) -- -D warnings
