@@ -96,7 +96,7 @@ pub struct Events {
 }
 
 /// The switched controller of one scenario (module documentation) for a robot of `NQ` joints, on the
-/// functions `F`: a generated robot's (`surfnav_generated::Puma560`, say), or any other
+/// functions `F`: a generated robot's (its unit type in `surfnav-generated`), or any other
 /// [`ControlFunctions`] of the same dimensions (the hand-written reference, CasADi's C).
 #[derive(Debug, Clone)]
 pub struct Controller<F, const NQ: usize, const NP: usize> {
@@ -157,12 +157,12 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
     /// The three calls of a user's own loop (`cargo run --example embed` runs one against the plant):
     /// ```
     /// use surfnav::control::{Controller, ControllerConfig, Measurement};
-    /// use surfnav_generated::Puma560;
+    /// use surfnav::robots::Generated; // the generated robot the scenario files describe
     /// # let scenario = surfnav::scenario::Scenario::paper().unwrap();
     /// # let config = ControllerConfig::from_scenario(&scenario);
     /// // 1. Once: the controller of a configuration (from a scenario, or filled in by hand) on the
     /// //    robot's generated functions.
-    /// let mut controller = Controller::new(&config, Puma560)?;
+    /// let mut controller = Controller::new(&config, Generated::default())?;
     /// // 2. Every period: the measured time, joint angles and rates, and the wrench, in ...
     /// let m = Measurement {
     ///     t: 0.0,

@@ -1,6 +1,6 @@
 //! The functions one control period evaluates, behind one trait of the generated crate
 //! ([`ControlFunctions`]), so that the same switched controller runs on any generated robot (its unit
-//! type, e.g. `surfnav_generated::Puma560`, what a user links), on the hand-written nalgebra version
+//! type in `surfnav-generated`, what a user links), on the hand-written nalgebra version
 //! (`HandWritten`, with `std`, the reference the generated code is checked and benchmarked against), and on
 //! CasADi's own C code (the bench-only crate `surfnav-casadi-c`, feature `casadi-c`).
 //!
