@@ -25,6 +25,15 @@ codegen: $(STAMP)
 	$(PY) codegen/build.py
 	$(MAKE) --no-print-directory render
 
+## joints-fixture: the general-joint PUMA's tapes (tests/data/puma560_joints.toml) that
+## codegen/tests/general_joints.rs checks against the DH PUMA's; only those three are kept.
+JOINTS_FIXTURE := $(addprefix codegen/tests/general_joints/puma560_joints_,fk.json inertia.json inverse_dynamics.json)
+.PHONY: joints-fixture
+joints-fixture: $(STAMP)
+	@tmp=$$(mktemp -d) && trap 'rm -rf "$$tmp"' EXIT && \
+	$(PY) codegen/build.py --robots tests/data --out-tapes "$$tmp/tapes" --out-c "$$tmp/c" && \
+	for f in $(JOINTS_FIXTURE); do cp "$$tmp/tapes/$$(basename $$f)" "$$f"; done
+
 ## render: only the Rust half (tapes → generated/), no Python needed.
 render:
 	$(CARGO) run --quiet --profile $(TEST_PROFILE) -p surfnav-codegen -- render --tapes codegen/tapes --out generated
@@ -37,7 +46,13 @@ codegen-check: $(STAMP)
 	  echo "codegen/tapes or codegen/casadi_c is not up to date with codegen/robots and codegen/model: run \`make codegen\` and commit the result"; \
 	  exit 1; \
 	fi
-	@echo "codegen-check: codegen/tapes and codegen/casadi_c are up to date"
+	@tmp=$$(mktemp -d) && trap 'rm -rf "$$tmp"' EXIT && \
+	$(PY) codegen/build.py --robots tests/data --out-tapes "$$tmp/tapes" --out-c "$$tmp/c" >/dev/null && \
+	for f in $(JOINTS_FIXTURE); do \
+	  diff -u "$$f" "$$tmp/tapes/$$(basename $$f)" || { \
+	    echo "$$f is not up to date with codegen/model: run \`make joints-fixture\` and commit the result"; exit 1; }; \
+	done
+	@echo "codegen-check: codegen/tapes, codegen/casadi_c and the general-joint fixture tapes are up to date"
 	$(MAKE) --no-print-directory render-check
 
 ## render-check: the Rust half of codegen-check (generated/ against the committed tapes).

@@ -99,15 +99,43 @@ def robot_specs(robot: Robot) -> list[Spec]:
     q, qd, qdd = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("qdd", n)
     qd_list, qdd_list, zeros = [qd[i] for i in range(n)], [qdd[i] for i in range(n)], [0.0] * n
 
-    joints = kinematics.dh_joints(robot, q)
-    poses = kinematics.frame_poses(joints)
-    ee = kinematics.end_effector_pose(robot, poses[-1])
+    # A robot file in DH form uses the DH-specialised model; one with general (URDF) joints the general one,
+    # with g(q) from Newton–Euler at q̇ = q̈ = 0. `sources` names the model functions each output comes from.
+    dh = robot.is_dh
+    if dh:
+        joints = kinematics.dh_joints(robot, q)
+        poses = kinematics.frame_poses(joints)
+        ee = kinematics.end_effector_pose(robot, poses[-1])
+        jacobian = kinematics.columns_matrix(kinematics.geometric_jacobian(poses, ee[1]))
+        inertia = kinematics.columns_matrix(dynamics.inertia_matrix(robot, joints))
+        coriolis = ca.vertcat(*dynamics.newton_euler(robot, joints, qd_list, zeros, gravity=False))
+        gravity = ca.vertcat(*dynamics.gravity_torque(robot, poses, joints))
+        tau = ca.vertcat(*dynamics.newton_euler(robot, joints, qd_list, qdd_list, gravity=True))
+    else:
+        joints = kinematics.general_joints(robot, q)
+        poses = kinematics.frame_poses(joints)
+        ee = kinematics.end_effector_pose(robot, poses[-1])
+        jacobian = kinematics.columns_matrix(kinematics.general_jacobian(poses, joints, ee[1]))
+        inertia = kinematics.columns_matrix(dynamics.general_inertia_matrix(robot, joints))
+        coriolis = ca.vertcat(*dynamics.general_newton_euler(robot, joints, qd_list, zeros, gravity=False))
+        gravity = ca.vertcat(*dynamics.general_newton_euler(robot, joints, zeros, zeros, gravity=True))
+        tau = ca.vertcat(*dynamics.general_newton_euler(robot, joints, qd_list, qdd_list, gravity=True))
     t_ee = kinematics.pose_matrix(ee)
-    jacobian = kinematics.columns_matrix(kinematics.geometric_jacobian(poses, ee[1]))
-    inertia = kinematics.columns_matrix(dynamics.inertia_matrix(robot, joints))
-    coriolis = ca.vertcat(*dynamics.newton_euler(robot, joints, qd_list, zeros, gravity=False))
-    gravity = ca.vertcat(*dynamics.gravity_torque(robot, poses, joints))
-    tau = ca.vertcat(*dynamics.newton_euler(robot, joints, qd_list, qdd_list, gravity=True))
+    general_source = {
+        kinematics.frame_poses: kinematics.GeneralJoint,
+        kinematics.geometric_jacobian: kinematics.general_jacobian,
+        dynamics.inertia_matrix: dynamics.general_inertia_matrix,
+        dynamics.newton_euler: dynamics.general_newton_euler,
+        dynamics.gravity_torque: dynamics.general_newton_euler,
+    }
+
+    def sources(*functions: Callable) -> tuple:
+        if dh:
+            return functions
+        mapped = [general_source.get(f, f) for f in functions]
+        return tuple(f for k, f in enumerate(mapped) if f not in mapped[:k])
+
+    frame_name = "DH frame" if dh else "link frame"
 
     limits = [link.q_limits for link in robot.links]
     q_in = Input(
@@ -123,7 +151,9 @@ def robot_specs(robot: Robot) -> list[Spec]:
     )
 
     pose_doc = "rotation block and translation (m) in the base frame, last row (0, 0, 0, 1), column-major"
-    t_ee_out = Port("t_ee", t_ee, f"[4×4] end-effector pose: the last DH frame times the tool transform; {pose_doc}")
+    t_ee_out = Port(
+        "t_ee", t_ee, f"[4×4] end-effector pose: the last {frame_name} times the tool transform; {pose_doc}"
+    )
     j_out = Port(
         "j",
         jacobian,
@@ -135,7 +165,7 @@ def robot_specs(robot: Robot) -> list[Spec]:
     c_out = Port("c", coriolis, f"[{n}×1] Coriolis and centrifugal torques C(q, q̇) of eq. (1), that is C(q, q̇)q̇ (N·m)")
     g_out = Port("g", gravity, f"[{n}×1] gravity torques g(q) of eq. (1) (N·m), gravity {list(robot.gravity)} m/s²")
     frame_outs = tuple(
-        Port(f"t{i + 1}", kinematics.pose_matrix(pose), f"[4×4] pose of DH frame {i + 1}: {pose_doc}")
+        Port(f"t{i + 1}", kinematics.pose_matrix(pose), f"[4×4] pose of {frame_name} {i + 1}: {pose_doc}")
         for i, pose in enumerate(poses)
     )
 
@@ -143,16 +173,22 @@ def robot_specs(robot: Robot) -> list[Spec]:
     return [
         Spec(
             "frames",
-            "Poses of every DH frame and of the end effector in the base frame: standard Denavit–Hartenberg, "
-            "T_i = T_{i-1} Rz(q_i + offset) Tz(d) Tx(a) Rx(α), end effector = T_n × tool.",
-            (kinematics.frame_poses, kinematics.end_effector_pose),
+            (
+                "Poses of every DH frame and of the end effector in the base frame: standard Denavit–Hartenberg, "
+                "T_i = T_{i-1} Rz(q_i + offset) Tz(d) Tx(a) Rx(α), end effector = T_n × tool."
+                if dh
+                else "Poses of every link frame and of the end effector in the base frame: general joints (URDF), "
+                "T_i = T_{i-1} T_origin,i Rot(axis_i, q_i), end effector = T_n × tool."
+            ),
+            sources(kinematics.frame_poses, kinematics.end_effector_pose),
             (q_in,),
             (*frame_outs, t_ee_out),
         ),
         Spec(
             "fk",
-            "Forward kinematics: the end effector's pose T_n × tool in the base frame (standard DH).",
-            (kinematics.frame_poses, kinematics.end_effector_pose),
+            "Forward kinematics: the end effector's pose T_n × tool in the base frame "
+            f"({'standard DH' if dh else 'general joints'}).",
+            sources(kinematics.frame_poses, kinematics.end_effector_pose),
             (q_in,),
             (t_ee_out,),
         ),
@@ -160,7 +196,7 @@ def robot_specs(robot: Robot) -> list[Spec]:
             "jacobian",
             "Geometric Jacobian J(q) of the end effector in the base frame, rows [v; ω] (ṗ = J_v q̇, ω = J_ω q̇), "
             f"the J of Jᵀ(q)F in {eq1}.",
-            (kinematics.frame_poses, kinematics.end_effector_pose, kinematics.geometric_jacobian),
+            sources(kinematics.frame_poses, kinematics.end_effector_pose, kinematics.geometric_jacobian),
             (q_in,),
             (j_out,),
         ),
@@ -168,7 +204,7 @@ def robot_specs(robot: Robot) -> list[Spec]:
             "inertia",
             f"Inertia matrix B(q) of {eq1}{armature}: by the composite-rigid-body algorithm, independently of "
             "the Newton–Euler terms, and exactly symmetric.",
-            (dynamics.inertia_matrix,),
+            sources(dynamics.inertia_matrix),
             (q_in,),
             (b_out,),
         ),
@@ -176,16 +212,21 @@ def robot_specs(robot: Robot) -> list[Spec]:
             "coriolis",
             f"Coriolis and centrifugal torques C(q, q̇) of {eq1} (the vector C(q, q̇)q̇ in matrix notation), by "
             "recursive Newton–Euler with q̈ = 0 and no gravity.",
-            (dynamics.newton_euler,),
+            sources(dynamics.newton_euler),
             (q_in, qd_in),
             (c_out,),
         ),
         Spec(
             "gravity",
-            f"Gravity torques g(q) of {eq1}, where the paper writes gr(q): for each joint, the torque that holds "
-            "the bodies beyond it against gravity, from their composite first moments (equal to Newton–Euler at "
-            "q̇ = q̈ = 0, computed independently of it).",
-            (kinematics.frame_poses, dynamics.gravity_torque),
+            (
+                f"Gravity torques g(q) of {eq1}, where the paper writes gr(q): for each joint, the torque that holds "
+                "the bodies beyond it against gravity, from their composite first moments (equal to Newton–Euler at "
+                "q̇ = q̈ = 0, computed independently of it)."
+                if dh
+                else f"Gravity torques g(q) of {eq1}, where the paper writes gr(q): for each joint, the torque that "
+                "holds the bodies beyond it against gravity, by recursive Newton–Euler at q̇ = q̈ = 0."
+            ),
+            sources(kinematics.frame_poses, dynamics.gravity_torque),
             (q_in,),
             (g_out,),
         ),
@@ -193,7 +234,7 @@ def robot_specs(robot: Robot) -> list[Spec]:
             "inverse_dynamics",
             f"Inverse dynamics τ = B(q)q̈ + C(q, q̇) + g(q): {eq1} with no external wrench (F = 0), by recursive "
             f"Newton–Euler in link frames{', armature included' if robot.armature else ''}.",
-            (dynamics.newton_euler,),
+            sources(dynamics.newton_euler),
             (q_in, qd_in, qdd_in),
             (Port("tau", tau, f"[{n}×1] joint torques τ (N·m)"),),
         ),
@@ -202,7 +243,7 @@ def robot_specs(robot: Robot) -> list[Spec]:
             "Everything one step of the inverse-dynamics control law τ = B(q)u + C(q, q̇) + g(q) + Jᵀ(q)F "
             f"(section V) needs: the terms B, C, g of {eq1}, the end-effector pose and its Jacobian, with common "
             "subexpressions shared across all of them.",
-            (
+            sources(
                 dynamics.inertia_matrix,
                 dynamics.newton_euler,
                 dynamics.gravity_torque,
@@ -712,9 +753,18 @@ def repo_path(path: Path) -> str:
 def build_robot(path: Path) -> Generated:
     """Every tape and C file of one robot file, and its index entry."""
     robot = load_robot(path, repo_path(path))
-    layout = Layout.for_robot(robot)
+    specs = robot_specs(robot)
+    layout = None
+    if robot.is_dh:
+        layout = Layout.for_robot(robot)
+        specs += navigation_specs(robot, layout)
+    else:
+        print(
+            f"{robot.name}: general joints: kinematics and dynamics functions only; the navigation functions and "
+            "their parameter layout are skipped (their singularity factors are closed forms of a DH table)"
+        )
     tapes, c_files, names = {}, {}, []
-    for spec in robot_specs(robot) + navigation_specs(robot, layout):
+    for spec in specs:
         inputs = tuple(i.port for i in spec.inputs)
         function = make_function(f"{robot.name}_{spec.name}", inputs, spec.outputs)
         names.append(function.name())
@@ -739,22 +789,24 @@ def build_robot(path: Path) -> Generated:
             robot.capacities.force_profile_points,
             "points of a tracking force profile the controller holds",
         ),
-        (f"{prefix}_NP", layout.length, "length of the navigation functions' parameter vector"),
+        (f"{prefix}_NP", layout.length if layout else None, "length of the navigation functions' parameter vector"),
         (f"{prefix}_N_SPHERES", len(robot.spheres), "spheres of the robot's volume (robot file [[spheres]])"),
     ]
-    description = layout.describe()
-    params = [
-        ("len", str(description["len"])),
-        ("blocks", _lines([dumps(block) for block in description["blocks"]], 8)),
-    ]
+    constants = [c for c in constants if c[1] is not None]
     entry = [
         ("name", dumps(robot.name)),
         ("file", dumps(repo_path(path))),
         ("file_fnv1a64", dumps(fnv1a64(path.read_bytes()))),
         ("constants", _lines([dumps({"name": n, "value": v, "doc": d}) for n, v, d in constants], 6)),
         ("functions", _lines([dumps(n) for n in names], 6)),
-        ("params", _object(params, 6)),
     ]
+    if layout is not None:
+        description = layout.describe()
+        params = [
+            ("len", str(description["len"])),
+            ("blocks", _lines([dumps(block) for block in description["blocks"]], 8)),
+        ]
+        entry.append(("params", _object(params, 6)))
     return Generated(tapes, c_files, _object(entry, 4))
 
 

@@ -23,7 +23,7 @@
 
 use nalgebra::{Cholesky, Matrix3, SMatrix, SVector, Vector3};
 
-use crate::arm::{DhRotation, SerialArm};
+use crate::arm::{LinkRotation, SerialArm};
 
 impl<const N: usize> SerialArm<N> {
     /// Inverse dynamics τ = B(q)·q̈ + C(q, q̇) + g(q), the left side of eq. (1) without the contact term
@@ -100,13 +100,13 @@ impl<const N: usize> SerialArm<N> {
 
     /// The DH rotations of every joint at `q`.
     #[inline(always)]
-    fn rotations(&self, q: &SVector<f64, N>) -> [DhRotation; N] {
+    fn rotations(&self, q: &SVector<f64, N>) -> [LinkRotation; N] {
         std::array::from_fn(|i| self.links[i].rotation(q[i]))
     }
 
     /// CRBA (Featherstone 2008, Table 6.2) in DH link frames, with the armature when it is on.
     #[inline(always)]
-    fn composite_rigid_body(&self, rotations: &[DhRotation; N]) -> SMatrix<f64, N, N> {
+    fn composite_rigid_body(&self, rotations: &[LinkRotation; N]) -> SMatrix<f64, N, N> {
         let mut b = SMatrix::<f64, N, N>::zeros();
         // Composite body of links i..N, in frame i, about its origin: mass, first moment, inertia.
         let mut mass = 0.0;
@@ -162,7 +162,7 @@ impl<const N: usize> SerialArm<N> {
     #[inline(always)]
     fn newton_euler<const MOTION: bool>(
         &self,
-        rotations: &[DhRotation; N],
+        rotations: &[LinkRotation; N],
         qd: &SVector<f64, N>,
         qdd: &SVector<f64, N>,
         base_acceleration: &Vector3<f64>,
@@ -178,7 +178,21 @@ impl<const N: usize> SerialArm<N> {
         for i in 0..N {
             let link = &self.links[i];
             let rotation = &rotations[i];
-            if MOTION {
+            if let Some(g) = &link.general {
+                // URDF joint: its axis passes through O_i, so O_i moves with link i−1; in frame i−1 the
+                // axis is `axis_parent`.
+                if MOTION {
+                    let p = &g.origin_translation;
+                    let a = accel + omega_dot.cross(p) + omega.cross(&omega.cross(p));
+                    let u = &g.axis_parent;
+                    let wd = omega_dot + qdd[i] * u + qd[i] * omega.cross(u);
+                    omega = rotation.apply_transpose(&(omega + qd[i] * u));
+                    omega_dot = rotation.apply_transpose(&wd);
+                    accel = rotation.apply_transpose(&a);
+                } else {
+                    accel = rotation.apply_transpose(&accel);
+                }
+            } else if MOTION {
                 // In frame i−1 the joint axis is z = [0, 0, 1]; ω_{i−1} × z = [ω_y, −ω_x, 0].
                 let w = Vector3::new(omega.x, omega.y, omega.z + qd[i]);
                 let wd = Vector3::new(
@@ -192,13 +206,16 @@ impl<const N: usize> SerialArm<N> {
                 accel = rotation.apply_transpose(&accel)
                     + omega_dot.cross(r)
                     + omega.cross(&omega.cross(r));
+            } else {
+                accel = rotation.apply_transpose(&accel);
+            }
+            if MOTION {
                 let h = &link.first_moment;
                 let i_omega = link.inertia_origin * omega;
                 forces[i] = link.mass * accel + omega_dot.cross(h) + omega.cross(&omega.cross(h));
                 moments[i] =
                     link.inertia_origin * omega_dot + omega.cross(&i_omega) + h.cross(&accel);
             } else {
-                accel = rotation.apply_transpose(&accel);
                 forces[i] = link.mass * accel;
                 moments[i] = link.first_moment.cross(&accel);
             }
@@ -215,8 +232,15 @@ impl<const N: usize> SerialArm<N> {
                 moment = rotations[i + 1].apply(&moment);
             }
             force += forces[i];
-            moment += moments[i] + link.origin_step.cross(&force);
-            tau[i] = moment.dot(&link.axis);
+            if link.general.is_some() {
+                // The axis passes through O_i: read τ there, then carry the moment to O_{i−1}.
+                moment += moments[i];
+                tau[i] = moment.dot(&link.axis);
+                moment += link.origin_step(&rotations[i]).cross(&force);
+            } else {
+                moment += moments[i] + link.origin_step.cross(&force);
+                tau[i] = moment.dot(&link.axis);
+            }
         }
         tau
     }
@@ -224,7 +248,7 @@ impl<const N: usize> SerialArm<N> {
 
 /// `R·I·Rᵀ` for a symmetric `I`.
 #[inline(always)]
-fn rotate_symmetric(rotation: &DhRotation, inertia: &Matrix3<f64>) -> Matrix3<f64> {
+fn rotate_symmetric(rotation: &LinkRotation, inertia: &Matrix3<f64>) -> Matrix3<f64> {
     // A = R·I column by column; R·I·Rᵀ = (R·Aᵀ)ᵀ = R·Aᵀ, since the result is symmetric.
     let a = Matrix3::from_columns(&[
         rotation.apply(&inertia.column(0).into_owned()),

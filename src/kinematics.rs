@@ -1,5 +1,5 @@
-//! Hand-written forward kinematics and geometric Jacobian of a [`SerialArm`] (standard DH, revolute
-//! joints), the reference for the generated `<robot>_frames`, `<robot>_fk` and `<robot>_jacobian`.
+//! Hand-written forward kinematics and geometric Jacobian of a [`SerialArm`] (revolute joints, standard DH
+//! or general URDF joints: a fixed origin, then the rotation about the joint's axis), the reference for the generated `<robot>_frames`, `<robot>_fk` and `<robot>_jacobian`.
 //!
 //! Frames are chained as a 3×3 rotation and a translation, never as 4×4 products: appending
 //! `Rz(θ)·Tz(d)·Tx(a)·Rx(α)` to a pose is two plane rotations of its columns and two scaled additions.
@@ -29,9 +29,24 @@ impl Pose {
         p: Vector3::new(0.0, 0.0, 0.0),
     };
 
-    /// `self · Rz(q + offset)·Tz(d)·Tx(a)·Rx(α)`.
+    /// `R·v` for a vector `v` given in this pose's axes.
+    #[inline(always)]
+    fn mul(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        v.x * self.x + v.y * self.y + v.z * self.z
+    }
+
+    /// `self · Rz(q + offset)·Tz(d)·Tx(a)·Rx(α)`, or for a general joint `self · origin · Rot(axis, q)`.
     #[inline(always)]
     fn then(&self, link: &DhLink, q: f64) -> Pose {
+        if let Some(g) = &link.general {
+            let m = g.origin_rotation * g.joint_rotation(q);
+            return Pose {
+                x: self.mul(&m.column(0).into_owned()),
+                y: self.mul(&m.column(1).into_owned()),
+                z: self.mul(&m.column(2).into_owned()),
+                p: self.p + self.mul(&g.origin_translation),
+            };
+        }
         let (s, c) = (q + link.offset).sin_cos();
         let (ca, sa) = (link.cos_alpha, link.sin_alpha);
         // Rz(θ) turns the x and y columns; Tz(d) then Tx(a) move along the old z and the new x;
@@ -55,8 +70,9 @@ impl Pose {
 }
 
 impl<const N: usize> SerialArm<N> {
-    /// Pose of every DH frame in the base frame: element i is frame i+1, `T₀,ᵢ₊₁ = ∏ₖ Rz(qₖ + offsetₖ)·
-    /// Tz(dₖ)·Tx(aₖ)·Rx(αₖ)` (Siciliano et al. eq. 2.50–2.52).
+    /// Pose of every link frame in the base frame: element i is frame i+1, `T₀,ᵢ₊₁ = ∏ₖ Rz(qₖ + offsetₖ)·
+    /// Tz(dₖ)·Tx(aₖ)·Rx(αₖ)` for DH links (Siciliano et al. eq. 2.50–2.52), `origin_k·Rot(axis_k, q_k)` for
+    /// general joints.
     ///
     /// `q`: joint angles, rad, `[N]`. Returns `N` rigid transforms (m, rad); the last one is the last DH
     /// frame, without the tool.
@@ -92,14 +108,19 @@ impl<const N: usize> SerialArm<N> {
 
     /// [`end_effector`](Self::end_effector) and [`jacobian`](Self::jacobian) from one pass of the chain.
     pub fn fk_jacobian(&self, q: &SVector<f64, N>) -> (IsometryMatrix3<f64>, SMatrix<f64, 6, N>) {
-        // Axis z_{i−1} and origin p_{i−1} of the frame before each joint.
+        // Each joint's axis and a point on it: for DH, z_{i−1} and p_{i−1} of the frame before the joint;
+        // for a general joint, the axis in frame i and frame i's origin (the joint frame's).
         let mut axes = [Vector3::zeros(); N];
         let mut origins = [Vector3::zeros(); N];
         let mut pose = Pose::IDENTITY;
         for i in 0..N {
-            axes[i] = pose.z;
-            origins[i] = pose.p;
-            pose = pose.then(&self.links[i], q[i]);
+            let link = &self.links[i];
+            let before = pose;
+            pose = pose.then(link, q[i]);
+            (axes[i], origins[i]) = match &link.general {
+                None => (before.z, before.p),
+                Some(g) => (pose.mul(&g.axis), pose.p),
+            };
         }
         let end = pose.isometry() * self.tool;
         let p_e = end.translation.vector;
@@ -144,7 +165,12 @@ mod tests {
             .iter()
             .zip(q.iter())
             .map(|(link, &qi)| {
-                t *= dh_matrix(link.a, link.d, link.alpha, qi + link.offset);
+                t *= dh_matrix(
+                    link.a.unwrap(),
+                    link.d.unwrap(),
+                    link.alpha.unwrap(),
+                    qi + link.offset.unwrap(),
+                );
                 t
             })
             .collect()

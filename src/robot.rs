@@ -1,5 +1,6 @@
-//! The robot file: a serial manipulator's standard Denavit–Hartenberg table, inertial parameters, motor
-//! armature and joint limits, read from TOML (`codegen/robots/*.toml`).
+//! The robot file: a serial manipulator's joints (a standard Denavit–Hartenberg table, or general joints as
+//! URDF writes them: a fixed origin, then the rotation about an axis), inertial parameters, motor armature
+//! and joint limits, read from TOML (`codegen/robots/*.toml`; the two forms: `codegen/README.md`).
 //!
 //! The file is the single source of truth: the CasADi model (`codegen/build.py`) and this runtime both read
 //! it, and its header comments define the conventions (frames, units, inertia order). [`Robot::load`]
@@ -73,12 +74,12 @@ pub struct Robot {
     pub gravity: [f64; 3],
     /// Whether the motor armature G²·Jm is added to the diagonal of B(q) (and G²·Jm·q̈ to τ).
     pub armature: bool,
-    /// Last DH frame → end effector (tool centre point); identity when the file has no `[tool]`.
+    /// Last link frame → end effector (tool centre point); identity when the file has no `[tool]`.
     #[serde(default)]
     pub tool: Tool,
     /// One entry per joint, from the base outwards.
     pub links: Vec<Link>,
-    /// The robot's volume for the obstacle functions (paper section III-A): spheres fixed to DH frames.
+    /// The robot's volume for the obstacle functions (paper section III-A): spheres fixed to link frames.
     #[serde(default)]
     pub spheres: Vec<Sphere>,
     /// Choices the code generator makes for this robot.
@@ -89,22 +90,22 @@ pub struct Robot {
     pub file_fnv1a64: u64,
 }
 
-/// Transform from the last DH frame to the end effector: rotation `Rz(yaw)·Ry(pitch)·Rx(roll)`, then
-/// `translation`, expressed in the last DH frame.
+/// Transform from the last link frame to the end effector: rotation `Rz(yaw)·Ry(pitch)·Rx(roll)`, then
+/// `translation`, expressed in the last link frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Tool {
-    /// Position of the tool centre point in the last DH frame, m.
+    /// Position of the tool centre point in the last link frame, m.
     pub translation: [f64; 3],
     /// `[roll, pitch, yaw]`, rad: rotation `Rz(yaw)·Ry(pitch)·Rx(roll)` about the last frame's axes.
     pub rpy: [f64; 3],
 }
 
-/// A sphere of the robot's volume, fixed to one DH frame.
+/// A sphere of the robot's volume, fixed to one link frame.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Sphere {
-    /// Index of the DH frame it is fixed to: 1 … n (0 is the base, which does not move).
+    /// Index of the link frame it is fixed to: 1 … n (0 is the base, which does not move).
     pub link: usize,
     /// Centre in that frame, m.
     pub center: [f64; 3],
@@ -135,19 +136,42 @@ impl Default for CodegenConfig {
     }
 }
 
-/// One revolute joint and the link it moves: link i's frame follows joint i, and its transform from frame
-/// i−1 is `Rz(q_i + offset)·Tz(d)·Tx(a)·Rx(alpha)` (standard DH).
+/// One revolute joint and the link it moves, written in one of two forms (the file says which by its keys):
+///
+/// - standard DH, keys `a, d, alpha, offset`: link i's frame follows joint i, and its transform from frame
+///   i−1 is `Rz(q_i + offset)·Tz(d)·Tx(a)·Rx(alpha)`;
+/// - a general joint as URDF and Pinocchio write it, keys `origin_xyz, origin_rpy, axis`: a fixed `origin`
+///   from the previous link's frame (translation `origin_xyz`, then rotation `Rz(yaw)·Ry(pitch)·Rx(roll)` of
+///   `origin_rpy = [roll, pitch, yaw]`), then the rotation by q_i about the unit `axis` (in the frame after
+///   the origin). The link's frame is the frame after that rotation.
+///
+/// Either way `com`, `inertia` and the spheres on the link are in the link's frame. [`Link::joint`] gives
+/// the form; [`Robot::validate`] refuses a link that mixes the two or has neither.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Link {
-    /// Link length, m (along x_i).
-    pub a: f64,
-    /// Link offset, m (along z_{i−1}).
-    pub d: f64,
-    /// Link twist, rad (about x_i).
-    pub alpha: f64,
-    /// Joint angle offset, rad: the DH angle is `q_i + offset`.
-    pub offset: f64,
+    /// DH link length, m (along x_i).
+    #[serde(default)]
+    pub a: Option<f64>,
+    /// DH link offset, m (along z_{i−1}).
+    #[serde(default)]
+    pub d: Option<f64>,
+    /// DH link twist, rad (about x_i).
+    #[serde(default)]
+    pub alpha: Option<f64>,
+    /// DH joint angle offset, rad: the DH angle is `q_i + offset`.
+    #[serde(default)]
+    pub offset: Option<f64>,
+    /// General joint: origin of the joint frame in the previous link's frame, m.
+    #[serde(default)]
+    pub origin_xyz: Option<[f64; 3]>,
+    /// General joint: `[roll, pitch, yaw]` of the joint frame in the previous link's frame, rad (URDF's
+    /// `Rz(yaw)·Ry(pitch)·Rx(roll)`).
+    #[serde(default)]
+    pub origin_rpy: Option<[f64; 3]>,
+    /// General joint: unit rotation axis in the joint frame.
+    #[serde(default)]
+    pub axis: Option<[f64; 3]>,
     /// Link mass, kg.
     pub mass: f64,
     /// Centre of mass in the link's frame, m.
@@ -166,7 +190,81 @@ pub struct Link {
     pub tau_max: f64,
 }
 
+/// The joint of a [`Link`], in the form its robot file writes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Joint {
+    /// Standard DH: `Rz(q + offset)·Tz(d)·Tx(a)·Rx(alpha)`.
+    Dh {
+        /// Link length, m.
+        a: f64,
+        /// Link offset, m.
+        d: f64,
+        /// Link twist, rad.
+        alpha: f64,
+        /// Joint angle offset, rad.
+        offset: f64,
+    },
+    /// URDF joint: origin `Tr(origin_xyz)·Rz(yaw)·Ry(pitch)·Rx(roll)`, then rotation by q about `axis`.
+    General {
+        /// Origin translation, m.
+        origin_xyz: [f64; 3],
+        /// Origin `[roll, pitch, yaw]`, rad.
+        origin_rpy: [f64; 3],
+        /// Unit rotation axis in the joint frame.
+        axis: [f64; 3],
+    },
+}
+
+/// The DH keys and the general-joint keys of a `[[links]]` entry.
+const DH_KEYS: [&str; 4] = ["a", "d", "alpha", "offset"];
+const JOINT_KEYS: [&str; 3] = ["origin_xyz", "origin_rpy", "axis"];
+
+/// How far from 1 the norm of a general joint's `axis` may be (rounding of the written digits).
+pub const AXIS_NORM_TOLERANCE: f64 = 1e-9;
+
 impl Link {
+    /// The link's joint; `None` for a link that [`Robot::validate`] refuses (both forms, or neither, or one
+    /// incomplete).
+    pub fn joint(&self) -> Option<Joint> {
+        match (self.a, self.d, self.alpha, self.offset) {
+            (Some(a), Some(d), Some(alpha), Some(offset)) if !self.has_joint_key() => {
+                Some(Joint::Dh {
+                    a,
+                    d,
+                    alpha,
+                    offset,
+                })
+            }
+            (None, None, None, None) => Some(Joint::General {
+                origin_xyz: self.origin_xyz?,
+                origin_rpy: self.origin_rpy?,
+                axis: self.axis?,
+            }),
+            _ => None,
+        }
+    }
+
+    /// Whether the link is written in the DH form (every `[[links]]` of the PUMA-560's file is).
+    pub fn is_dh(&self) -> bool {
+        matches!(self.joint(), Some(Joint::Dh { .. }))
+    }
+
+    fn dh_present(&self) -> [bool; 4] {
+        [self.a, self.d, self.alpha, self.offset].map(|v| v.is_some())
+    }
+
+    fn joint_present(&self) -> [bool; 3] {
+        [
+            self.origin_xyz.is_some(),
+            self.origin_rpy.is_some(),
+            self.axis.is_some(),
+        ]
+    }
+
+    fn has_joint_key(&self) -> bool {
+        self.joint_present().contains(&true)
+    }
+
     /// Motor armature reflected to the joint side, G²·Jm, kg·m².
     pub fn armature_inertia(&self) -> f64 {
         self.gear_ratio * self.gear_ratio * self.motor_inertia
@@ -267,14 +365,7 @@ impl Robot {
         }
         for (i, link) in self.links.iter().enumerate() {
             let field = |name: &str| format!("links[{i}].{name}");
-            for (name, value) in [
-                ("a", link.a),
-                ("d", link.d),
-                ("alpha", link.alpha),
-                ("offset", link.offset),
-            ] {
-                finite(&field(name), value)?;
-            }
+            check_joint(i, link)?;
             non_negative(&field("mass"), link.mass)?;
             finite_all(&field("com"), &link.com)?;
             finite_all(&field("inertia"), &link.inertia)?;
@@ -291,6 +382,18 @@ impl Robot {
             }
             positive(&field("qd_max"), link.qd_max)?;
             positive(&field("tau_max"), link.tau_max)?;
+        }
+        let first_is_dh = self.links[0].is_dh();
+        if let Some(i) = self.links.iter().position(|l| l.is_dh() != first_is_dh) {
+            let forms = |dh: bool| if dh { "DH" } else { "a general joint" };
+            return Err(invalid(
+                &format!("links[{i}]"),
+                format!(
+                    "is {} but links[0] is {}: every link uses the same form",
+                    forms(!first_is_dh),
+                    forms(first_is_dh)
+                ),
+            ));
         }
         for (i, sphere) in self.spheres.iter().enumerate() {
             let field = |name: &str| format!("spheres[{i}].{name}");
@@ -340,6 +443,88 @@ impl From<FieldError> for RobotError {
 
 fn invalid(field: &str, message: impl Into<String>) -> RobotError {
     FieldError::new(field, message).into()
+}
+
+/// Exactly one of the two joint forms, complete; finite values; a unit general axis.
+fn check_joint(i: usize, link: &Link) -> Result<(), RobotError> {
+    let field = |name: &str| format!("links[{i}].{name}");
+    let dh = link.dh_present();
+    let general = link.joint_present();
+    let first = |keys: &[&'static str], present: &[bool]| {
+        keys.iter().zip(present).find(|(_, p)| **p).map(|(k, _)| *k)
+    };
+    match (first(&DH_KEYS, &dh), first(&JOINT_KEYS, &general)) {
+        (Some(d), Some(g)) => {
+            return Err(invalid(
+                &field(g),
+                format!(
+                    "a link is either DH (a, d, alpha, offset) or a general joint (origin_xyz, origin_rpy, \
+                     axis), this one also has the DH key `{d}`"
+                ),
+            ));
+        }
+        (None, None) => {
+            return Err(invalid(
+                &format!("links[{i}]"),
+                "needs either the DH keys a, d, alpha, offset or the joint keys origin_xyz, origin_rpy, axis",
+            ));
+        }
+        _ => {}
+    }
+    if let Some(k) = DH_KEYS
+        .iter()
+        .zip(dh)
+        .find(|(_, p)| !p)
+        .filter(|_| dh.contains(&true))
+    {
+        return Err(invalid(
+            &field(k.0),
+            "missing (a DH link needs a, d, alpha and offset)",
+        ));
+    }
+    if let Some(k) = JOINT_KEYS
+        .iter()
+        .zip(general)
+        .find(|(_, p)| !p)
+        .filter(|_| general.contains(&true))
+    {
+        return Err(invalid(
+            &field(k.0),
+            "missing (a general joint needs origin_xyz, origin_rpy and axis)",
+        ));
+    }
+    match link.joint() {
+        Some(Joint::Dh {
+            a,
+            d,
+            alpha,
+            offset,
+        }) => {
+            for (name, value) in [("a", a), ("d", d), ("alpha", alpha), ("offset", offset)] {
+                finite(&field(name), value)?;
+            }
+        }
+        Some(Joint::General {
+            origin_xyz,
+            origin_rpy,
+            axis,
+        }) => {
+            finite_all(&field("origin_xyz"), &origin_xyz)?;
+            finite_all(&field("origin_rpy"), &origin_rpy)?;
+            finite_all(&field("axis"), &axis)?;
+            let norm = nalgebra::Vector3::from(axis).norm();
+            if (norm - 1.0).abs() > AXIS_NORM_TOLERANCE {
+                return Err(invalid(
+                    &field("axis"),
+                    format!(
+                        "must be a unit vector (norm within {AXIS_NORM_TOLERANCE:e} of 1), got norm {norm}"
+                    ),
+                ));
+            }
+        }
+        None => unreachable!("the checks above leave exactly one complete form"),
+    }
+    Ok(())
 }
 
 /// The inertia about the centre of mass must be positive semi-definite (its principal moments ≥ 0), up to
@@ -396,7 +581,7 @@ mod tests {
         assert_eq!(robot.dof(), 6);
         assert!(robot.armature);
         assert_eq!(robot.gravity, [0.0, 0.0, -9.81]);
-        assert_eq!(robot.links[1].a, 0.4318);
+        assert_eq!(robot.links[1].a, Some(0.4318));
         assert_eq!(robot.links[2].com, [-0.0203, -0.0141, 0.070]);
         // G²·Jm of joint 1: 62.6111² · 200e-6.
         approx::assert_relative_eq!(
@@ -529,6 +714,99 @@ mod tests {
         assert!(
             message.starts_with("links[2].inertia: must be positive semi-definite"),
             "{message}"
+        );
+    }
+
+    /// The PUMA written with general joints (the test fixture of tests/general_joints.rs).
+    const JOINTS: &str = include_str!("../tests/data/puma560_joints.toml");
+    /// The first link's joint keys in that file.
+    const FIRST_JOINT: &str =
+        "origin_xyz = [0.0, 0.0, 0.0]\norigin_rpy = [0.0, 0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\n";
+
+    /// The general-joint file with the first occurrence of `from` replaced by `to` (which must exist).
+    fn joints_with(from: &str, to: &str) -> String {
+        assert!(
+            JOINTS.contains(from),
+            "test fixture: {from:?} not in the joints file"
+        );
+        JOINTS.replacen(from, to, 1)
+    }
+
+    #[test]
+    fn general_joint_links_parse() {
+        let robot = Robot::from_toml_str(JOINTS).unwrap();
+        assert_eq!(
+            robot.links[0].joint(),
+            Some(Joint::General {
+                origin_xyz: [0.0; 3],
+                origin_rpy: [0.0; 3],
+                axis: [0.0, 0.0, 1.0]
+            })
+        );
+        assert!(robot.links.iter().all(|l| !l.is_dh()));
+        assert!(Robot::embedded().unwrap().links.iter().all(Link::is_dh));
+    }
+
+    #[test]
+    fn mixed_or_missing_joint_forms_are_refused() {
+        let message = error_of(&joints_with(
+            FIRST_JOINT,
+            &format!("{FIRST_JOINT}offset = 0.0\n"),
+        ));
+        assert!(
+            message.starts_with("links[0].origin_xyz: a link is either DH"),
+            "{message}"
+        );
+        assert!(
+            message.ends_with("also has the DH key `offset`"),
+            "{message}"
+        );
+        assert_eq!(
+            error_of(&joints_with(FIRST_JOINT, "")),
+            "links[0]: needs either the DH keys a, d, alpha, offset or the joint keys origin_xyz, \
+             origin_rpy, axis"
+        );
+        assert_eq!(
+            error_of(&joints_with("axis = [0.0, 0.0, 1.0]\n", "")),
+            "links[0].axis: missing (a general joint needs origin_xyz, origin_rpy and axis)"
+        );
+        assert_eq!(
+            error_of(&puma_with("offset = 0.0\n", "")),
+            "links[0].offset: missing (a DH link needs a, d, alpha and offset)"
+        );
+        // One form per file: the PUMA's first DH row written as a general joint.
+        let start = PUMA.find("a = 0.0\nd = 0.67183 ").unwrap();
+        let end = start + PUMA[start..].find("mass = 0.0").unwrap();
+        let mixed = format!("{}{FIRST_JOINT}{}", &PUMA[..start], &PUMA[end..]);
+        assert_eq!(
+            error_of(&mixed),
+            "links[1]: is DH but links[0] is a general joint: every link uses the same form"
+        );
+    }
+
+    #[test]
+    fn non_unit_or_non_finite_axis_is_refused() {
+        let message = error_of(&joints_with(
+            "axis = [0.0, 0.0, 1.0]",
+            "axis = [0.0, 0.0, 1.01]",
+        ));
+        assert!(
+            message.starts_with("links[0].axis: must be a unit vector"),
+            "{message}"
+        );
+        assert!(
+            Robot::from_toml_str(&joints_with(
+                "axis = [0.0, 0.0, 1.0]",
+                "axis = [0.6, 0.0, 0.8]"
+            ))
+            .is_ok()
+        );
+        assert_eq!(
+            error_of(&joints_with(
+                "origin_rpy = [0.0, 0.0, 0.0]",
+                "origin_rpy = [0.0, nan, 0.0]"
+            )),
+            "links[0].origin_rpy[1]: must be finite, got NaN"
         );
     }
 

@@ -306,3 +306,89 @@ def newton_euler(
         if i > 0:
             child_force, child_moment = joint.rotate(force), joint.rotate(moment)
     return tau
+
+
+# General joints (URDF's convention, `kinematics.GeneralJoint`): the same three algorithms written for any
+# joint axis through frame i's own origin, with full 3×3 rotations. The DH functions above keep their
+# Rz/Rx-specialised forms, which general joints cannot use.
+
+
+def _rotate_sym(r: Rot3, m: Sym3) -> Sym3:
+    """R M Rᵀ for a rotation R (by columns) and a symmetric M: (R M Rᵀ)_ab = Σ_c R_ac (M Rᵀ)_cb."""
+    m_rt = [[lincomb((m[_SYM[c, d]], r[d][b]) for d in range(3)) for b in range(3)] for c in range(3)]
+    return tuple(lincomb((r[c][a], m_rt[c][b]) for c in range(3)) for a, b in _SYM_PAIRS)
+
+
+def _general_composites(robot: Robot, joints: list) -> list[Composite]:
+    """For each joint i, the composite of bodies i…n about frame i's origin (on joint i's axis), in frame i."""
+    composites: list[Composite] = [None] * robot.nq
+    child = None
+    for i in reversed(range(robot.nq)):
+        bodies = Composite.of_link(robot.links[i])
+        if child is not None:
+            # The child's composite, from frame i+1's axes to frame i's, then about o_i: o_{i+1} − o_i = p_o.
+            joint = joints[i + 1]
+            rotated = Composite(child.mass, joint.rotate(child.first_moment), _rotate_sym(joint.rotation, child.inertia))
+            bodies = bodies + rotated.shifted(joint.origin)
+        composites[i] = child = bodies
+    return composites
+
+
+def general_inertia_matrix(robot: Robot, joints: list) -> list[list[Scalar]]:
+    """B(q) of eq. (1) (kg·m²) for general joints, by the composite-rigid-body algorithm (Featherstone §6.2).
+
+    A unit rate of joint i turns the composite of bodies i…n about the axis u_i through o_i: momentum
+    (I_i u_i, u_i × h_i) about o_i, carried down the chain; its moment along joint j's axis is B_ji.
+    """
+    n = robot.nq
+    b = [[0.0] * n for _ in range(n)]
+    for i, bodies in enumerate(_general_composites(robot, joints)):
+        u = joints[i].axis
+        moment = _sym_vec(bodies.inertia, u)
+        force = cross(u, bodies.first_moment)
+        b[i][i] = plus(dot(moment, u), robot.links[i].armature if robot.armature else 0.0)
+        for j in reversed(range(i)):
+            child = joints[j + 1]
+            force = child.rotate(force)
+            moment = add(child.rotate(moment), cross(child.origin, force))
+            b[j][i] = b[i][j] = dot(moment, joints[j].axis)
+    return b
+
+
+def general_newton_euler(robot: Robot, joints: list, qd: list[Scalar], qdd: list[Scalar], gravity: bool) -> list[Scalar]:
+    """τ (N·m) for general joints by the recursive Newton–Euler algorithm in link frames (Siciliano et al.
+    §7.5), moments about each frame's origin, which lies on its joint's axis; as `newton_euler` otherwise."""
+    n = robot.nq
+    w: Vec3 = ORIGIN
+    wd: Vec3 = ORIGIN
+    acc: Vec3 = [0.0 - g for g in robot.gravity] if gravity else ORIGIN
+    wrenches = []
+    for i, (link, joint) in enumerate(zip(robot.links, joints)):
+        # In frame i-1: o_i is fixed to link i-1; joint i adds q̇ u and q̈ u + q̇ ω × u, u its axis there.
+        p, u = joint.origin, joint.axis_parent
+        acc = joint.rotate_back(add(acc, add(cross(wd, p), cross(w, cross(w, p)))))
+        wd = joint.rotate_back(add(wd, add(scale(qdd[i], u), scale(qd[i], cross(w, u)))))
+        w = joint.rotate_back(add(w, scale(qd[i], u)))
+        spin = Spin(w)
+        h = scale(link.mass, list(link.com))
+        inertia = _inertia_about_origin(link)
+        force = add(scale(link.mass, acc), add(cross(wd, h), spin.double_cross(h)))
+        moment = add(add(_sym_vec(inertia, wd), spin.gyroscopic(inertia)), cross(h, acc))
+        wrenches.append((force, moment))
+
+    tau = [0.0] * n
+    child_force: Vec3 = ORIGIN
+    child_moment: Vec3 = ORIGIN
+    for i in reversed(range(n)):
+        force, moment = wrenches[i]
+        force = add(force, child_force)
+        moment = add(moment, child_moment)
+        tau[i] = dot(moment, joints[i].axis)
+        if robot.armature:
+            tau[i] = plus(tau[i], mul(robot.links[i].armature, qdd[i]))
+        if i > 0:
+            # Into frame i-1's axes, about o_{i-1}: o_i − o_{i-1} = p_o of joint i.
+            joint = joints[i]
+            child_force = joint.rotate(force)
+            child_moment = add(joint.rotate(moment), cross(joint.origin, child_force))
+    return tau

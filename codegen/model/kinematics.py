@@ -1,4 +1,5 @@
-"""Forward kinematics and geometric Jacobian of a serial arm, standard Denavit–Hartenberg convention.
+"""Forward kinematics and geometric Jacobian of a serial arm, standard Denavit–Hartenberg convention, and
+(`GeneralJoint`, `general_jacobian`) of one with general joints, URDF's convention: origin, then rotation.
 
 Frame i follows joint i: T_i = T_{i-1} · Rz(q_i + offset) Tz(d) Tx(a) Rx(alpha) (Siciliano, Sciavicco, Villani,
 Oriolo, "Robotics: Modelling, Planning and Control", Springer 2009, §2.8.2), with the base frame T_0 = I, and
@@ -211,6 +212,64 @@ class DHJoint:
         )
         position = add(p, add(scale(self.a, m0), scale(self.d, r[2])))
         return rotation, position
+
+
+class GeneralJoint:
+    """A general joint, URDF's convention: frame i is frame i-1 times the fixed origin (R_o, p_o) times the
+    rotation by q_i about the unit axis u, R_i = R_o Rot(u, q_i), p_i = p_o.
+
+    Rot(u, q) = cos q 1 + sin q [u]× + (1 − cos q) u uᵀ (Rodrigues), its constant parts folded as floats, so
+    an axis along x, y or z costs no more than DH's Rz. The axis passes through frame i's origin, not frame
+    i-1's as in DH: the dynamics of such a robot use the `general_*` functions of `dynamics`.
+    """
+
+    def __init__(self, link: Link, q: ca.SX):
+        self.cos = ca.cos(q)
+        self.sin = ca.sin(q)
+        u = list(link.axis)
+        self.axis: Vec3 = u
+        self.origin_rotation = rpy_rotation(*link.origin_rpy)
+        self.origin: Vec3 = list(link.origin_xyz)
+        self.axis_parent: Vec3 = mat_vec(self.origin_rotation, u)
+        skew = ((0.0, u[2], -u[1]), (-u[2], 0.0, u[0]), (u[1], -u[0], 0.0))  # skew[j][r] = ([u]×)_rj
+        columns = []
+        for j in range(3):
+            column = []
+            for r in range(3):
+                uu = u[r] * u[j]
+                # u_r u_j + (δ_rj − u_r u_j) c + ([u]×)_rj s: the constant apart, so that zeros fold.
+                constant = uu
+                cos_coefficient = (1.0 if r == j else 0.0) - uu
+                column.append(plus(constant, lincomb([(cos_coefficient, self.cos), (skew[j][r], self.sin)])))
+            columns.append(column)
+        self.rotation: Rot3 = mat_mat(self.origin_rotation, tuple(columns))
+
+    def rotate(self, v: Vec3) -> Vec3:
+        """R_i v: a vector in frame i's axes expressed in frame i-1's."""
+        return mat_vec(self.rotation, v)
+
+    def rotate_back(self, v: Vec3) -> Vec3:
+        """R_iᵀ v: a vector in frame i-1's axes expressed in frame i's."""
+        return [dot(column, v) for column in self.rotation]
+
+    def compose(self, r: Rot3, p: Vec3) -> tuple[Rot3, Vec3]:
+        """The pose (R_{i-1} R_i, p_{i-1} + R_{i-1} p_o) of frame i from the pose (R_{i-1}, p_{i-1})."""
+        return mat_mat(r, self.rotation), add(p, mat_vec(r, self.origin))
+
+
+def general_joints(robot: Robot, q: ca.SX) -> list[GeneralJoint]:
+    """One `GeneralJoint` per link of a robot file written with general joints (no link in DH form)."""
+    return [GeneralJoint(link, q[i]) for i, link in enumerate(robot.links)]
+
+
+def general_jacobian(poses: list[tuple[Rot3, Vec3]], joints: list[GeneralJoint], p_ee: Vec3) -> list[list[Scalar]]:
+    """The geometric Jacobian for general joints: column i is [a_i × (p_e − o_i); a_i], a_i = R_{0i} u_i the
+    axis in the base frame and o_i the origin of frame i, which lies on it."""
+    columns = []
+    for (r, p), joint in zip(poses, joints):
+        axis = mat_vec(r, joint.axis)
+        columns.append(cross(axis, sub(p_ee, p)) + axis)
+    return columns
 
 
 def dh_joints(robot: Robot, q: ca.SX) -> list[DHJoint]:

@@ -96,6 +96,8 @@ def check_anthropomorphic(robot: Robot) -> None:
     """
     if robot.nq != 6:
         raise ValueError(f"{robot.name}: the singularity factors need 6 joints, the robot has {robot.nq}")
+    if not robot.is_dh:
+        raise ValueError(f"{robot.name}: the singularity factors need a DH robot file (a, d, alpha, offset per link)")
     links = robot.links
     if abs(math.remainder(links[1].alpha, math.pi)) > _ANGLE_TOLERANCE:
         raise ValueError(f"{robot.name}: the elbow factor needs joints 2 and 3 parallel (alpha of link 2 = 0 or π)")

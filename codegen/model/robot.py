@@ -23,23 +23,35 @@ class RobotFileError(ValueError):
 
 @dataclass(frozen=True)
 class Link:
-    """One link of a serial chain and the revolute joint that moves it, standard DH convention.
+    """One link of a serial chain and the revolute joint that moves it, in one of two forms.
 
-    Frame i follows joint i; its transform from frame i-1 is Rz(q_i + offset) Tz(d) Tx(a) Rx(alpha).
+    Standard DH (`a`, `d`, `alpha`, `offset` set; the joint fields None): frame i follows joint i; its transform
+    from frame i-1 is Rz(q_i + offset) Tz(d) Tx(a) Rx(alpha).
+    A general joint, URDF's convention (`origin_xyz`, `origin_rpy`, `axis` set; the DH fields None): the fixed
+    origin Tr(xyz) Rz(yaw) Ry(pitch) Rx(roll) from frame i-1, then the rotation by q_i about the unit `axis`
+    (in the frame after the origin); frame i is the frame after that rotation.
     `com` is the centre of mass in frame i, `inertia` = (Ixx, Iyy, Izz, Ixy, Iyz, Ixz) about the centre of mass
     in frame i's axes; SI units throughout (m, rad, kg, kg·m²).
     """
 
-    a: float
-    d: float
-    alpha: float
-    offset: float
+    a: float | None
+    d: float | None
+    alpha: float | None
+    offset: float | None
     mass: float
     com: tuple[float, float, float]
     inertia: tuple[float, float, float, float, float, float]
     motor_inertia: float
     gear_ratio: float
     q_limits: tuple[float, float]
+    origin_xyz: tuple[float, float, float] | None = None
+    origin_rpy: tuple[float, float, float] | None = None
+    axis: tuple[float, float, float] | None = None
+
+    @property
+    def is_dh(self) -> bool:
+        """Whether the link is written as a DH row (every link of the PUMA-560's file is)."""
+        return self.axis is None
 
     @property
     def armature(self) -> float:
@@ -49,7 +61,7 @@ class Link:
 
 @dataclass(frozen=True)
 class Tool:
-    """Pose of the end effector in the last DH frame: a translation (m) and roll-pitch-yaw angles (rad)."""
+    """Pose of the end effector in the last link frame: a translation (m) and roll-pitch-yaw angles (rad)."""
 
     translation: tuple[float, float, float]
     rpy: tuple[float, float, float]
@@ -57,7 +69,7 @@ class Tool:
 
 @dataclass(frozen=True)
 class Sphere:
-    """A sphere of the robot's volume for the obstacle functions (paper §III-A), fixed to one DH frame.
+    """A sphere of the robot's volume for the obstacle functions (paper §III-A), fixed to one link frame.
 
     `link` is the frame's index, 1 … n (the base, frame 0, does not move); `center` is in that frame (m).
     """
@@ -97,6 +109,11 @@ class Robot:
         """Number of joints."""
         return len(self.links)
 
+    @property
+    def is_dh(self) -> bool:
+        """Whether every link is a DH row: the navigation functions' singularity factors need it."""
+        return all(link.is_dh for link in self.links)
+
 
 class _Table:
     """A TOML table being read, with the dotted path of the field names for error messages."""
@@ -108,6 +125,13 @@ class _Table:
 
     def error(self, key: str, message: str) -> RobotFileError:
         return RobotFileError(f"{self._file}: {self._where}{key}: {message}")
+
+    def error_here(self, message: str) -> RobotFileError:
+        """An error about the table itself (`links[2]: …`)."""
+        return RobotFileError(f"{self._file}: {self._where.rstrip('.')}: {message}")
+
+    def has(self, key: str) -> bool:
+        return key in self._table
 
     def _get(self, key: str):
         if key not in self._table:
@@ -169,7 +193,46 @@ class _Table:
         return [_Table(self._file, v, f"{self._where}{key}[{i}].") for i, v in enumerate(value)]
 
 
+_DH_KEYS = ("a", "d", "alpha", "offset")
+_JOINT_KEYS = ("origin_xyz", "origin_rpy", "axis")
+# How far from 1 the norm of a general joint's axis may be (rounding of the written digits); as src/robot.rs.
+AXIS_NORM_TOLERANCE = 1e-9
+
+
+def _read_joint(t: _Table) -> dict:
+    """The DH or the general-joint fields of a link, exactly one form, complete (as src/robot.rs checks)."""
+    dh = [k for k in _DH_KEYS if t.has(k)]
+    general = [k for k in _JOINT_KEYS if t.has(k)]
+    if dh and general:
+        raise t.error(
+            general[0],
+            "a link is either DH (a, d, alpha, offset) or a general joint (origin_xyz, origin_rpy, axis), "
+            f"this one also has the DH key `{dh[0]}`",
+        )
+    if not dh and not general:
+        raise t.error_here("needs either the DH keys a, d, alpha, offset or the joint keys origin_xyz, origin_rpy, axis")
+    if dh:
+        for k in _DH_KEYS:
+            if not t.has(k):
+                raise t.error(k, "missing (a DH link needs a, d, alpha and offset)")
+        return {k: t.number(k) for k in _DH_KEYS}
+    for k in _JOINT_KEYS:
+        if not t.has(k):
+            raise t.error(k, "missing (a general joint needs origin_xyz, origin_rpy and axis)")
+    axis = t.numbers("axis", 3)
+    norm = math.sqrt(sum(x * x for x in axis))
+    if abs(norm - 1.0) > AXIS_NORM_TOLERANCE:
+        raise t.error("axis", f"must be a unit vector (norm within 1e-9 of 1), got norm {norm!r}")
+    return {
+        **{k: None for k in _DH_KEYS},
+        "origin_xyz": t.numbers("origin_xyz", 3),
+        "origin_rpy": t.numbers("origin_rpy", 3),
+        "axis": axis,
+    }
+
+
 def _read_link(t: _Table) -> Link:
+    joint = _read_joint(t)
     inertia = t.numbers("inertia", 6)
     if min(inertia[:3]) < 0.0:
         raise t.error("inertia", f"the moments Ixx, Iyy, Izz must not be negative, got {inertia[:3]!r}")
@@ -177,10 +240,7 @@ def _read_link(t: _Table) -> Link:
     if not lower < upper:
         raise t.error("q_limits", f"expected [lower, upper] with lower < upper, got {[lower, upper]!r}")
     return Link(
-        a=t.number("a"),
-        d=t.number("d"),
-        alpha=t.number("alpha"),
-        offset=t.number("offset"),
+        **joint,
         mass=t.number("mass", minimum=0.0),
         com=t.numbers("com", 3),
         inertia=inertia,
@@ -218,6 +278,13 @@ def load_robot(path: Path, label: str | None = None) -> Robot:
         raise top.error("name", f"{name!r} differs from the file name {path.name!r}")
     tool = top.table("tool")
     links = tuple(_read_link(t) for t in top.tables("links"))
+    for i, link in enumerate(links):
+        if link.is_dh != links[0].is_dh:
+            forms = ("a general joint", "DH")
+            raise top.error(
+                f"links[{i}]",
+                f"is {forms[link.is_dh]} but links[0] is {forms[links[0].is_dh]}: every link uses the same form",
+            )
     codegen = top.table("codegen")
     return Robot(
         name=name,

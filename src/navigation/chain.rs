@@ -35,9 +35,30 @@ impl<T: Scalar> Frame<T> {
         }
     }
 
-    /// `self · Rz(q + offset)·Tz(d)·Tx(a)·Rx(α)`, the next DH frame (Siciliano et al. eq. 2.52).
+    /// `self · Rz(q + offset)·Tz(d)·Tx(a)·Rx(α)`, the next DH frame (Siciliano et al. eq. 2.52), or for a
+    /// general joint `self · origin · Rot(axis, q)`.
     #[inline(always)]
     fn then(&self, link: &DhLink, q: T) -> Self {
+        if let Some(g) = &link.general {
+            // URDF joint: the constant origin, then Rodrigues' rotation c·1 + s·[u]× + (1 − c)·u·uᵀ.
+            let f = self.compose(&g.origin_rotation, &g.origin_translation.into());
+            let (s, c) = q.sin_cos();
+            let (k, u) = (T::one() - c, &g.axis);
+            let skew = u.cross_matrix();
+            let m = |r: usize, j: usize| {
+                let v = k * (u[r] * u[j]) + s * skew[(r, j)];
+                if r == j { v + c } else { v }
+            };
+            let column = |j: usize| -> Vec3<T> {
+                std::array::from_fn(|n| f.x[n] * m(0, j) + f.y[n] * m(1, j) + f.z[n] * m(2, j))
+            };
+            return Frame {
+                x: column(0),
+                y: column(1),
+                z: column(2),
+                origin: f.origin,
+            };
+        }
         let (s, c) = (q + link.offset).sin_cos();
         let (ca, sa) = (link.cos_alpha, link.sin_alpha);
         // Rz(θ) turns the x and y columns; Tz(d) then Tx(a) move along the old z and the new x; Rx(α) turns

@@ -198,7 +198,11 @@ impl Navigator {
                 shoulder: 1.0 / s.shoulder,
             },
             joint_limits: std::array::from_fn(|i| links[i].q_limits),
-            inverse_upper_arm: 1.0 / links[1].a.hypot(links[1].d),
+            inverse_upper_arm: 1.0
+                / links[1]
+                    .a
+                    .unwrap_or_default()
+                    .hypot(links[1].d.unwrap_or_default()),
             surface_center: scene.surface.center.into(),
             surface_to_local: std::array::from_fn(|i| {
                 std::array::from_fn(|r| scene.surface.rotation[(r, i)])
@@ -248,12 +252,18 @@ fn check_anthropomorphic(robot: &Robot) -> Result<(), NavigationError> {
             robot.name
         )))
     };
+    if !links.iter().all(crate::robot::Link::is_dh) {
+        return refuse(
+            "the singularity factors need a robot file in DH form (every link a, d, alpha, offset)",
+        );
+    }
+    // DH from here on: the check above makes every `unwrap_or_default` a no-op.
     let tau = std::f64::consts::TAU;
-    let alpha = links[1].alpha;
+    let alpha = links[1].alpha.unwrap_or_default();
     if (alpha - tau * (alpha / tau).round()).abs() > ANGLE_TOLERANCE {
         return refuse("the elbow factor needs joints 2 and 3 parallel (alpha of link 2 = 0)");
     }
-    if links[3].a != 0.0 || links[4].a != 0.0 || links[4].d != 0.0 {
+    if links[3].a != Some(0.0) || links[4].a != Some(0.0) || links[4].d != Some(0.0) {
         return refuse("the wrist factors need a spherical wrist (a4 = a5 = d5 = 0)");
     }
     Ok(())
