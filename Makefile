@@ -34,6 +34,16 @@ joints-fixture: $(STAMP)
 	$(PY) codegen/build.py --robots tests/data --out-tapes "$$tmp/tapes" --out-c "$$tmp/c" && \
 	for f in $(JOINTS_FIXTURE); do cp "$$tmp/tapes/$$(basename $$f)" "$$f"; done
 
+## robot: a robot file from a URDF's chain, codegen/robots/$(NAME).toml (codegen/urdf_import.py; codegen/README.md,
+## "From a URDF"): `make robot URDF=arm.urdf BASE=base_link TIP=tool0 [SIDE=arm_side.toml] [NAME=arm]`. NAME
+## defaults to the URDF's robot name. Then `make codegen` generates its functions.
+.PHONY: robot
+robot: $(STAMP)
+	@test -n "$(URDF)" -a -n "$(BASE)" -a -n "$(TIP)" || \
+	  { echo "usage: make robot URDF=file.urdf BASE=link TIP=link [SIDE=side.toml] [NAME=name]"; exit 2; }
+	$(PY) codegen/urdf_import.py "$(URDF)" --base "$(BASE)" --tip "$(TIP)" \
+	  $(if $(SIDE),--side "$(SIDE)") $(if $(NAME),--name "$(NAME)" --out "codegen/robots/$(NAME).toml")
+
 ## render: only the Rust half (tapes → generated/), no Python needed.
 render:
 	$(CARGO) run --quiet --profile $(TEST_PROFILE) -p surfnav-codegen -- render --tapes codegen/tapes --out generated
