@@ -77,6 +77,7 @@ test: codegen-check
 	$(CARGO) build -p surfnav --lib --no-default-features --profile $(TEST_PROFILE)
 	$(CARGO) run --quiet -p surfnav --example embed --profile $(TEST_PROFILE)
 	$(MAKE) --no-print-directory python-test
+	$(MAKE) --no-print-directory pinocchio-test
 
 ## python-test: the Python package (python/: PyO3, maturin, an abi3 wheel), built and installed into $(VENV)
 ## by python-install, then its pytest tests (python/tests/), which check it against the `surfnav` binary of
@@ -100,6 +101,18 @@ python-install: $(PY_STAMP)
 python-test: python-install
 	$(CARGO) test --quiet --workspace --profile $(TEST_PROFILE) --no-run
 	SURFNAV_BIN=$(PY_TARGET)/$(TEST_PROFILE)/surfnav $(VENV)/bin/pytest -q python/tests
+
+## pinocchio-test: the UR5 imported from its URDF against Pinocchio on the same URDF (tests/pinocchio/,
+## Pinocchio pinned in tests/pinocchio/requirements.txt, installed into $(VENV); pytest from python-install's).
+.PHONY: pinocchio-test
+PIN_STAMP := $(VENV)/.pinocchio-requirements-installed
+$(PIN_STAMP): tests/pinocchio/requirements.txt $(PY_STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r tests/pinocchio/requirements.txt
+	@touch $@
+
+pinocchio-test: $(PIN_STAMP)
+	$(CARGO) build --quiet --profile $(TEST_PROFILE) --bin surfnav
+	SURFNAV_BIN=$(PY_TARGET)/$(TEST_PROFILE)/surfnav $(VENV)/bin/pytest -q -s tests/pinocchio
 
 ## python-example: the README's figures drawn with matplotlib from `surfnav.run` (examples/python/figures.py,
 ## its pinned matplotlib in examples/python/requirements.txt) into out/python-figures/.

@@ -78,6 +78,22 @@ mod puma560_nav_tracking;
 pub use puma560_nav_tracking::*;
 mod puma560_nav_tracking_hessian;
 pub use puma560_nav_tracking_hessian::*;
+mod ur5_coriolis;
+pub use ur5_coriolis::*;
+mod ur5_dynamics_set;
+pub use ur5_dynamics_set::*;
+mod ur5_fk;
+pub use ur5_fk::*;
+mod ur5_frames;
+pub use ur5_frames::*;
+mod ur5_gravity;
+pub use ur5_gravity::*;
+mod ur5_inertia;
+pub use ur5_inertia::*;
+mod ur5_inverse_dynamics;
+pub use ur5_inverse_dynamics::*;
+mod ur5_jacobian;
+pub use ur5_jacobian::*;
 
 /// Newton steps of the belt distance h (codegen/model/surface.py)
 pub const N_NEWTON: usize = 5;
@@ -101,3 +117,17 @@ pub const PUMA560_N_SPHERES: usize = 4;
 /// The 64-bit FNV-1a hash of `codegen/robots/puma560.toml`, the robot file the `puma560_*` functions were generated
 /// from: a file whose hash differs has changed since `make codegen`.
 pub const PUMA560_ROBOT_FILE_FNV1A64: u64 = 0xfa34_c3e0_7fad_4930;
+
+/// number of joints
+pub const UR5_NQ: usize = 6;
+/// obstacle slots of the parameter vector
+pub const UR5_OBSTACLE_CAPACITY: usize = 4;
+/// bad-region slots of the parameter vector
+pub const UR5_BAD_REGION_CAPACITY: usize = 4;
+/// points of a tracking force profile the controller holds
+pub const UR5_FORCE_PROFILE_CAPACITY: usize = 16;
+/// spheres of the robot's volume (robot file \[\[spheres\]\])
+pub const UR5_N_SPHERES: usize = 6;
+/// The 64-bit FNV-1a hash of `codegen/robots/ur5.toml`, the robot file the `ur5_*` functions were generated
+/// from: a file whose hash differs has changed since `make codegen`.
+pub const UR5_ROBOT_FILE_FNV1A64: u64 = 0x71b7_1ab5_b282_ecc4;

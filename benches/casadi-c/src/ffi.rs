@@ -135,6 +135,14 @@ casadi_symbols!(
     puma560_nav_surface_hessian,
     puma560_nav_tracking,
     puma560_nav_tracking_hessian,
+    ur5_coriolis,
+    ur5_dynamics_set,
+    ur5_fk,
+    ur5_frames,
+    ur5_gravity,
+    ur5_inertia,
+    ur5_inverse_dynamics,
+    ur5_jacobian,
 );
 
 /// One input or output of a function as a wrapper expects it: its name and its dense shape.

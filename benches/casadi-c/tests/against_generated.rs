@@ -104,6 +104,14 @@ fn cases() -> Vec<Case> {
             }
         ),
         case!(Puma560NavTrackingHessian = puma560_nav_tracking_hessian(q, params, p_d) -> hess),
+        case!(Ur5Coriolis = ur5_coriolis(q, qd) -> c),
+        case!(Ur5DynamicsSet = ur5_dynamics_set(q, qd) -> { b, c, g, t_ee, j }),
+        case!(Ur5Fk = ur5_fk(q) -> t_ee),
+        case!(Ur5Frames = ur5_frames(q) -> { t1, t2, t3, t4, t5, t6, t_ee }),
+        case!(Ur5Gravity = ur5_gravity(q) -> g),
+        case!(Ur5Inertia = ur5_inertia(q) -> b),
+        case!(Ur5InverseDynamics = ur5_inverse_dynamics(q, qd, qdd) -> tau),
+        case!(Ur5Jacobian = ur5_jacobian(q) -> j),
     ]
 }
 
