@@ -6,12 +6,12 @@
 use nalgebra::{Matrix4, SMatrix, SVector};
 use serde::Serialize;
 
-use surfnav_generated::GeneratedRobot;
+use surfnav_generated::GeneratedDynamics;
 
 use crate::arm::SerialArm;
 use crate::control::matrix;
 use crate::robot::Robot;
-use crate::robots::{Generated, NP};
+use crate::robots::Generated;
 
 /// Number of joints of the arms surfnav is built for (the generated PUMA-560's).
 pub use crate::robots::NQ;
@@ -45,10 +45,15 @@ pub struct ModelTerms {
     pub tau: SVector<f64, NQ>,
 }
 
-/// Whether `robot` is the robot file the generated crate was built from (same name and same bytes).
+/// Whether `robot` is the robot file the std layers' generated code (navigation functions included) was
+/// built from (same name and same bytes).
 pub fn has_generated_code(robot: &Robot) -> bool {
-    robot.name == crate::robots::NAME
-        && robot.file_fnv1a64 == <Generated as GeneratedRobot<NQ, NP>>::ROBOT_FILE_FNV1A64
+    is_generated::<Generated>(robot)
+}
+
+/// Whether `robot` is the robot file `R` was generated from (same name and same bytes).
+pub fn is_generated<R: GeneratedDynamics<NQ>>(robot: &Robot) -> bool {
+    robot.name == R::NAME && robot.file_fnv1a64 == R::ROBOT_FILE_FNV1A64
 }
 
 impl ModelTerms {
@@ -63,8 +68,7 @@ impl ModelTerms {
         state: &JointState,
         rigid: bool,
     ) -> ModelTerms {
-        if has_generated_code(robot) {
-            let mut terms = Self::generated(state);
+        if let Some(mut terms) = crate::robots::generated_model_terms(robot, state) {
             if rigid && robot.armature {
                 let armature = arm.armature_inertia();
                 for i in 0..NQ {
@@ -78,18 +82,17 @@ impl ModelTerms {
         }
     }
 
-    /// The terms from the generated functions of [`crate::robots::Generated`] (armature as its robot file
-    /// says).
-    pub fn generated(state: &JointState) -> ModelTerms {
+    /// The terms from the generated functions of `R` (armature as its robot file says).
+    pub fn generated<R: GeneratedDynamics<NQ>>(state: &JointState) -> ModelTerms {
         let (q, qd, qdd) = (state.q.into(), state.qd.into(), state.qdd.into());
         ModelTerms {
             implementation: Implementation::Generated,
-            pose: matrix(Generated::fk(&q)),
-            jacobian: matrix(Generated::jacobian(&q)),
-            inertia: matrix(Generated::inertia(&q)),
-            coriolis: SVector::from(Generated::coriolis(&q, &qd)),
-            gravity: SVector::from(Generated::gravity(&q)),
-            tau: SVector::from(Generated::inverse_dynamics(&q, &qd, &qdd)),
+            pose: matrix(R::fk(&q)),
+            jacobian: matrix(R::jacobian(&q)),
+            inertia: matrix(R::inertia(&q)),
+            coriolis: SVector::from(R::coriolis(&q, &qd)),
+            gravity: SVector::from(R::gravity(&q)),
+            tau: SVector::from(R::inverse_dynamics(&q, &qd, &qdd)),
         }
     }
 

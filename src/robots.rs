@@ -3,7 +3,10 @@
 //! (`surfnav_generated::GeneratedRobot`); what reads a scenario file fixes it here, so that a second robot
 //! is a second set of these names, not an edit across `src/` (docs/design.md, "Layers of `src/`").
 
-use surfnav_generated::GeneratedRobot;
+use surfnav_generated::GeneratedDynamics;
+
+use crate::model::{JointState, ModelTerms, is_generated};
+use crate::robot::Robot;
 
 #[cfg(feature = "casadi-c")]
 pub mod casadi;
@@ -27,7 +30,17 @@ pub use surfnav_generated::puma560_params as layout;
 pub const ROBOT_TOML: &str = include_str!("../codegen/robots/puma560.toml");
 
 /// The name of [`Generated`]'s robot file (`name` in it).
-pub const NAME: &str = <Generated as GeneratedRobot<NQ, NP>>::NAME;
+pub const NAME: &str = <Generated as GeneratedDynamics<NQ>>::NAME;
+
+/// The terms of eq. (1) from the generated code of whichever generated robot `robot` is (the std layers'
+/// robot, or one with kinematics and dynamics only, such as the UR5 imported from its URDF); `None` for a
+/// robot file with no generated code, or changed since `make codegen`.
+pub fn generated_model_terms(robot: &Robot, state: &JointState) -> Option<ModelTerms> {
+    fn terms<R: GeneratedDynamics<NQ>>(robot: &Robot, state: &JointState) -> Option<ModelTerms> {
+        is_generated::<R>(robot).then(|| ModelTerms::generated::<R>(state))
+    }
+    terms::<Generated>(robot, state).or_else(|| terms::<surfnav_generated::Ur5>(robot, state))
+}
 
 /// The switched controller for [`Generated`]'s dimensions, on the functions `F` (the generated ones by
 /// default).

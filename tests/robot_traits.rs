@@ -9,7 +9,8 @@ mod common;
 use common::{NQ, States, puma_arm, puma_robot, rel_diff};
 use nalgebra::{Matrix4, SMatrix, SVector};
 use surfnav::control::{
-    ControlFunctions, DynamicsView, GeneratedRobot, HandWritten, ParamLayout, matrix,
+    ControlFunctions, DynamicsView, GeneratedDynamics, GeneratedRobot, HandWritten, ParamLayout,
+    matrix,
 };
 use surfnav::scenario::Scenario;
 use surfnav_generated::{self as generated, Puma560, puma560_params as layout};
@@ -91,9 +92,9 @@ fn the_layout_constants_are_the_params_modules() {
         slots.field(k, <Puma560 as ParamLayout>::BAD_REGION_RADIUS),
         start + layout::bad_region::RADIUS.start..start + layout::bad_region::RADIUS.end
     );
-    assert_eq!(<Puma560 as GeneratedRobot<NQ, NP>>::NAME, puma_robot().name);
+    assert_eq!(<Puma560 as GeneratedDynamics<NQ>>::NAME, puma_robot().name);
     assert_eq!(
-        <Puma560 as GeneratedRobot<NQ, NP>>::ROBOT_FILE_FNV1A64,
+        <Puma560 as GeneratedDynamics<NQ>>::ROBOT_FILE_FNV1A64,
         puma_robot().file_fnv1a64
     );
 }

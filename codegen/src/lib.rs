@@ -237,7 +237,7 @@ pub fn render(tapes: &Path, rustfmt_dir: &Path) -> Result<Files, Error> {
         let (file, text) = rust("src/traits.rs".to_owned(), result)?;
         files.insert(file, text);
     }
-    for robot in render_robot::generic_robots(&index) {
+    for robot in render_robot::typed_robots(&index) {
         if let Some(result) = render_robot::robot_file(&index, robot) {
             let (file, text) = rust(format!("src/{}_robot.rs", robot.name), result)?;
             files.insert(file, text);

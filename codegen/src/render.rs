@@ -580,7 +580,7 @@ pub fn lib_file(index: &Index, functions: &[Function]) -> Result<String, askama:
         param_modules,
         model_constants,
         robots,
-        robot_types: crate::render_robot::generic_robots(index)
+        robot_types: crate::render_robot::typed_robots(index)
             .map(|r| {
                 (
                     format!("{}_robot", r.name),

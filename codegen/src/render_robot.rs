@@ -7,14 +7,10 @@ use askama::Template;
 use crate::render::{ParamBlockItem, param_blocks};
 use crate::tape::{Index, Robot};
 
-/// The functions a robot's unit type forwards to, without the `<robot>_` prefix: every one must be generated.
-pub const ROBOT_FUNCTIONS: [&str; 14] = [
+/// The functions of `GeneratedDynamics`, without the `<robot>_` prefix: a robot with all of them gets a
+/// unit type.
+pub const DYNAMICS_FUNCTIONS: [&str; 8] = [
     "dynamics_set",
-    "belt_distance",
-    "nav_approach",
-    "nav_surface",
-    "nav_tracking",
-    "nav_tracking_hessian",
     "fk",
     "jacobian",
     "inertia",
@@ -22,6 +18,16 @@ pub const ROBOT_FUNCTIONS: [&str; 14] = [
     "gravity",
     "inverse_dynamics",
     "frames",
+];
+
+/// The further functions of `ControlFunctions` and `GeneratedRobot`: with them and a parameter layout, the
+/// unit type implements those too.
+pub const NAVIGATION_FUNCTIONS: [&str; 6] = [
+    "belt_distance",
+    "nav_approach",
+    "nav_surface",
+    "nav_tracking",
+    "nav_tracking_hessian",
     "nav_factors",
 ];
 
@@ -44,22 +50,39 @@ struct RobotFile<'a> {
     nq: u64,
     np: usize,
     hash_name: String,
+    /// Whether the robot has navigation functions and a layout (the traits beyond `GeneratedDynamics`).
+    navigation: bool,
     /// The output struct of `<robot>_dynamics_set`.
     dynamics_output: String,
     links: Vec<String>,
     blocks: Vec<ParamBlockItem>,
 }
 
-/// The robots that get a unit type: those with a parameter layout, a joint count and every function of
-/// [`ROBOT_FUNCTIONS`] (a partial robot, such as a test fixture's, keeps its flat functions only).
+/// Whether `robot` has every function of `functions`.
+fn has_all(robot: &Robot, functions: &[&str]) -> bool {
+    functions
+        .iter()
+        .all(|f| robot.functions.contains(&format!("{}_{f}", robot.name)))
+}
+
+/// The robots that get a unit type: those with a joint count and every function of [`DYNAMICS_FUNCTIONS`]
+/// (a partial robot, such as a test fixture's, keeps its flat functions only).
+pub fn typed_robots(index: &Index) -> impl Iterator<Item = &Robot> {
+    index
+        .robots
+        .iter()
+        .filter(|r| nq(r).is_ok() && has_all(r, &DYNAMICS_FUNCTIONS))
+}
+
+/// Whether a typed robot also implements the navigation traits: a parameter layout and every function of
+/// [`NAVIGATION_FUNCTIONS`].
+fn navigates(robot: &Robot) -> bool {
+    robot.params.is_some() && has_all(robot, &NAVIGATION_FUNCTIONS)
+}
+
+/// The typed robots that implement `GeneratedRobot` too.
 pub fn generic_robots(index: &Index) -> impl Iterator<Item = &Robot> {
-    index.robots.iter().filter(|r| {
-        r.params.is_some()
-            && nq(r).is_ok()
-            && ROBOT_FUNCTIONS
-                .iter()
-                .all(|f| r.functions.contains(&format!("{}_{f}", r.name)))
-    })
+    typed_robots(index).filter(|r| navigates(r))
 }
 
 /// `Puma560` for `puma560`, `Ur5` for `ur5`.
@@ -116,18 +139,23 @@ fn nq(robot: &Robot) -> Result<u64, String> {
         .ok_or_else(|| format!("robot `{}` has no constant `{name}`", robot.name))
 }
 
-/// Renders `src/traits.rs` (before rustfmt), or `None` when no robot has a parameter layout.
+/// Renders `src/traits.rs` (before rustfmt), or `None` when no robot has a unit type.
 ///
 /// # Errors
 ///
 /// A template error, which would be a bug of the template.
 pub fn traits_file(index: &Index) -> Option<Result<String, askama::Error>> {
-    let layout = generic_robots(index).next()?.params.as_ref()?;
+    typed_robots(index).next()?;
+    let blocks = generic_robots(index)
+        .next()
+        .and_then(|r| r.params.as_ref())
+        .map(param_blocks)
+        .unwrap_or_default();
     Some(
         TraitsFile {
             casadi_version: &index.casadi_version,
-            blocks: param_blocks(layout),
-            force_profile_capacity: generic_robots(index)
+            blocks,
+            force_profile_capacity: typed_robots(index)
                 .filter_map(|r| {
                     let name = format!("{}_FORCE_PROFILE_CAPACITY", r.name.to_uppercase());
                     r.constants.iter().find(|c| c.name == name).map(|c| c.value)
@@ -139,15 +167,16 @@ pub fn traits_file(index: &Index) -> Option<Result<String, askama::Error>> {
     )
 }
 
-/// Renders `src/<robot>_robot.rs` (before rustfmt), or `None` for a robot without a parameter layout or
-/// joint count (which [`check`] refuses).
+/// Renders `src/<robot>_robot.rs` (before rustfmt) of a robot of [`typed_robots`], or `None` for a robot
+/// without a joint count.
 ///
 /// # Errors
 ///
 /// A template error, which would be a bug of the template.
 pub fn robot_file(index: &Index, robot: &Robot) -> Option<Result<String, askama::Error>> {
-    let layout = robot.params.as_ref()?;
     let nq = nq(robot).ok()?;
+    let navigation = navigates(robot);
+    let layout = robot.params.as_ref().filter(|_| navigation);
     Some(
         RobotFile {
             casadi_version: &index.casadi_version,
@@ -155,14 +184,15 @@ pub fn robot_file(index: &Index, robot: &Robot) -> Option<Result<String, askama:
             ty: type_name(&robot.name),
             file: &robot.file,
             nq,
-            np: layout.len,
+            np: layout.map_or(0, |l| l.len),
             hash_name: format!("{}_ROBOT_FILE_FNV1A64", robot.name.to_uppercase()),
+            navigation,
             dynamics_output: crate::render::output_struct_name(&format!(
                 "{}_dynamics_set",
                 robot.name
             )),
             links: (1..=nq).map(|i| format!("t{i}")).collect(),
-            blocks: param_blocks(layout),
+            blocks: layout.map(param_blocks).unwrap_or_default(),
         }
         .render(),
     )
@@ -175,8 +205,9 @@ mod tests {
 
     /// A robot with every trait function, `NQ` and one plain block named `block`.
     fn robot(name: &str, block: &str, all_functions: bool) -> Robot {
-        let mut functions: Vec<String> = ROBOT_FUNCTIONS
+        let mut functions: Vec<String> = DYNAMICS_FUNCTIONS
             .iter()
+            .chain(&NAVIGATION_FUNCTIONS)
             .map(|f| format!("{name}_{f}"))
             .collect();
         if !all_functions {
@@ -217,12 +248,20 @@ mod tests {
 
     #[test]
     fn a_robot_without_every_function_keeps_its_flat_functions_only() {
+        let mut dynamics_only = robot("dyn", "delta", true);
+        dynamics_only.params = None;
+        dynamics_only
+            .functions
+            .retain(|f| !f.contains("nav_") && !f.contains("belt"));
         let index = index(vec![
             robot("arm", "delta", true),
             robot("toy", "delta", false),
+            dynamics_only,
         ]);
         let names: Vec<&str> = generic_robots(&index).map(|r| r.name.as_str()).collect();
         assert_eq!(names, ["arm"]);
+        let typed: Vec<&str> = typed_robots(&index).map(|r| r.name.as_str()).collect();
+        assert_eq!(typed, ["arm", "dyn"]);
         assert_eq!(type_name("ur5"), "Ur5");
         assert_eq!(type_name("puma560"), "Puma560");
     }

@@ -41,10 +41,14 @@ extern crate std;
 pub mod math;
 pub mod puma560_params;
 pub mod traits;
-pub use traits::{ControlFunctions, FORCE_PROFILE_CAPACITY, GeneratedRobot, ParamLayout};
+pub use traits::{
+    ControlFunctions, FORCE_PROFILE_CAPACITY, GeneratedDynamics, GeneratedRobot, ParamLayout,
+};
 
 mod puma560_robot;
 pub use puma560_robot::Puma560;
+mod ur5_robot;
+pub use ur5_robot::Ur5;
 
 mod puma560_belt_distance;
 pub use puma560_belt_distance::*;

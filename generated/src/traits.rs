@@ -11,8 +11,9 @@
 //!   [`ControlFunctions::Robot`] whose layout and dimensions they follow.
 //! - [`ParamLayout`]: where each block of the parameter vector sits, the same names for every robot (the
 //!   model script defines them once), the offsets and capacities the robot's own.
-//! - [`GeneratedRobot`]: the layout, the rest of the generated functions (kinematics, dynamics terms,
-//!   frames, the β factors), the robot's name and the hash of the robot file it came from.
+//! - [`GeneratedDynamics`]: the kinematics and dynamics (pose, J, B, C q̇, g, τ, frames), the robot's
+//!   name and the hash of the robot file it came from; every generated robot has them.
+//! - [`GeneratedRobot`]: all of the above and the β factors, for a robot with navigation functions.
 //!
 //! Matrices are arrays of columns (`[[f64; ROWS]; COLS]`, column-major like the flat functions, and the
 //! layout of nalgebra's `ArrayStorage`).
@@ -309,8 +310,15 @@ pub trait ParamLayout {
 
 /// A robot of this crate: its dimensions, its parameter layout, and every generated function of it.
 pub trait GeneratedRobot<const NQ: usize, const NP: usize>:
-    ControlFunctions<NQ, NP> + ParamLayout + Copy + Default + core::fmt::Debug
+    GeneratedDynamics<NQ> + ControlFunctions<NQ, NP> + ParamLayout
 {
+    /// Each family's product of β factors, β₀, β⊥ and h at q.
+    fn nav_factors(q: &[f64; NQ], params: &[f64; NP]) -> NavFactors;
+}
+
+/// A robot's generated kinematics and dynamics: every generated robot has them, also one without
+/// navigation functions yet (a general-joint robot file).
+pub trait GeneratedDynamics<const NQ: usize>: Copy + Default + core::fmt::Debug {
     /// Short identifier of the robot file, the prefix of its flat functions.
     const NAME: &'static str;
     /// The 64-bit FNV-1a hash of the robot file the functions were generated from.
@@ -329,8 +337,6 @@ pub trait GeneratedRobot<const NQ: usize, const NP: usize>:
     fn inverse_dynamics(q: &[f64; NQ], qd: &[f64; NQ], qdd: &[f64; NQ]) -> [f64; NQ];
     /// The pose of every joint frame and of the end effector.
     fn frames(q: &[f64; NQ]) -> Frames<NQ>;
-    /// Each family's product of β factors, β₀, β⊥ and h at q.
-    fn nav_factors(q: &[f64; NQ], params: &[f64; NP]) -> NavFactors;
 }
 
 /// A flat column-major array (the flat functions' matrices) as an array of `C` columns of `R` rows.

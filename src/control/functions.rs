@@ -14,7 +14,7 @@ use nalgebra::{ArrayStorage, Matrix3, SMatrix, SVector, Vector3};
 pub use surfnav_generated::traits::{
     BeltDistance, DynamicsSet, DynamicsView, Frames, NavFactors, NavField, Slots, TrackingField,
 };
-pub use surfnav_generated::{ControlFunctions, GeneratedRobot, ParamLayout};
+pub use surfnav_generated::{ControlFunctions, GeneratedDynamics, GeneratedRobot, ParamLayout};
 
 /// A matrix of the generated functions' outputs (an array of columns) as a nalgebra matrix.
 #[inline]

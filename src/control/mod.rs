@@ -109,8 +109,9 @@ mod types;
 pub use config::{ConfigError, ControllerConfig};
 pub use controller::{Controller, Events, Measurement, Status, Torque};
 pub use functions::{
-    BeltDistance, ControlFunctions, DynamicsSet, DynamicsView, Frames, GeneratedRobot, NavFactors,
-    NavField, ParamLayout, Slots, TrackingField, matrix, matrix_columns, pose_parts, vector,
+    BeltDistance, ControlFunctions, DynamicsSet, DynamicsView, Frames, GeneratedDynamics,
+    GeneratedRobot, NavFactors, NavField, ParamLayout, Slots, TrackingField, matrix,
+    matrix_columns, pose_parts, vector,
 };
 #[cfg(feature = "std")]
 pub use handwritten::HandWritten;

@@ -3,8 +3,8 @@ against Pinocchio loading the same URDF: the end-effector pose, the Jacobian (wo
 frame), B (CRBA), C(q, q̇)q̇ (non-linear effects minus gravity), g and τ (RNEA), on 100 seeded states.
 
 Pinocchio is an independent implementation (its own URDF parser, spatial algebra and algorithms); surfnav's
-side is `surfnav model --robot codegen/robots/ur5.toml --json`, the hand-written model of the imported file
-(a robot in general-joint form has no generated navigation code yet, so `model` evaluates it by hand).
+side is `surfnav model --robot codegen/robots/ur5.toml --json`, which evaluates the UR5's generated functions
+(`implementation` is checked). tests/generated_ur5.rs checks those against the hand-written model.
 """
 
 import json
@@ -55,6 +55,7 @@ def test_the_imported_ur5_agrees_with_pinocchio():
         qdd = rng.uniform(-5.0, 5.0, 6)
         ours = surfnav_model(q, qd, qdd)
         assert not ours["armature"]
+        assert ours["implementation"] == "generated", ours["implementation"]
 
         pin.forwardKinematics(model, data, q)
         pin.updateFramePlacements(model, data)
