@@ -48,11 +48,11 @@ pub struct ModelTerms {
 /// Whether `robot` is the robot file the std layers' generated code (navigation functions included) was
 /// built from (same name and same bytes).
 pub fn has_generated_code(robot: &Robot) -> bool {
-    is_generated::<Generated>(robot)
+    is_generated::<Generated, NQ>(robot)
 }
 
 /// Whether `robot` is the robot file `R` was generated from (same name and same bytes).
-pub fn is_generated<R: GeneratedDynamics<NQ>>(robot: &Robot) -> bool {
+pub fn is_generated<R: GeneratedDynamics<N>, const N: usize>(robot: &Robot) -> bool {
     robot.name == R::NAME && robot.file_fnv1a64 == R::ROBOT_FILE_FNV1A64
 }
 

@@ -37,7 +37,7 @@ pub const NAME: &str = <Generated as GeneratedDynamics<NQ>>::NAME;
 /// robot file with no generated code, or changed since `make codegen`.
 pub fn generated_model_terms(robot: &Robot, state: &JointState) -> Option<ModelTerms> {
     fn terms<R: GeneratedDynamics<NQ>>(robot: &Robot, state: &JointState) -> Option<ModelTerms> {
-        is_generated::<R>(robot).then(|| ModelTerms::generated::<R>(state))
+        is_generated::<R, NQ>(robot).then(|| ModelTerms::generated::<R>(state))
     }
     terms::<Generated>(robot, state).or_else(|| terms::<surfnav_generated::Ur5>(robot, state))
 }

@@ -105,7 +105,14 @@ pub(crate) fn model<'py>(
         tau.push(&terms.tau.into());
     }
     if n == 0 {
-        implementation = if surfnav::model::has_generated_code(&robot) {
+        // No state to evaluate: the implementation `evaluate` would choose (any robot with generated
+        // kinematics and dynamics, not only the scenario files' robot).
+        let zero = JointState {
+            q: SVector::zeros(),
+            qd: SVector::zeros(),
+            qdd: SVector::zeros(),
+        };
+        implementation = if surfnav::robots::generated_model_terms(&robot, &zero).is_some() {
             Implementation::Generated
         } else {
             Implementation::HandWritten

@@ -9,7 +9,7 @@
 //! parameter layout ([`ParamLayout`]) the functions read. The outputs are arrays, matrices as arrays of
 //! columns; the helpers below turn them into nalgebra's static matrices without a copy of their layout.
 
-use nalgebra::{ArrayStorage, Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{ArrayStorage, Matrix3, SMatrix, Vector3};
 
 pub use surfnav_generated::traits::{
     BeltDistance, DynamicsSet, DynamicsView, Frames, NavFactors, NavField, Slots, TrackingField,
@@ -39,10 +39,4 @@ pub fn pose_parts(t: &[f64]) -> (Vector3<f64>, Matrix3<f64>) {
         t[2], t[6], t[10],
     );
     (Vector3::new(t[12], t[13], t[14]), rotation)
-}
-
-/// A joint-space vector of the generated functions' outputs as a nalgebra vector.
-#[inline]
-pub fn vector<const N: usize>(v: [f64; N]) -> SVector<f64, N> {
-    SVector::from(v)
 }

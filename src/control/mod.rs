@@ -111,7 +111,7 @@ pub use controller::{Controller, Events, Measurement, Status, Torque};
 pub use functions::{
     BeltDistance, ControlFunctions, DynamicsSet, DynamicsView, Frames, GeneratedDynamics,
     GeneratedRobot, NavFactors, NavField, ParamLayout, Slots, TrackingField, matrix,
-    matrix_columns, pose_parts, vector,
+    matrix_columns, pose_parts,
 };
 #[cfg(feature = "std")]
 pub use handwritten::HandWritten;

@@ -8,6 +8,7 @@ use surfnav_generated::GeneratedRobot;
 
 use crate::arm::SerialArm;
 use crate::control::{DynamicsView, pose_parts};
+use crate::model::is_generated;
 use crate::robot::Robot;
 
 /// The terms of the paper's eq. (1), B(q)q̈ + C(q, q̇) + g(q) + Jᵀ(q)F = τ, at one state, and the end
@@ -150,7 +151,7 @@ impl<R: GeneratedRobot<NQ, NP>, const NQ: usize, const NP: usize> GeneratedModel
     /// The generated model if `robot` is the very file it was generated from (same name and FNV-1a hash), so
     /// that the plant never silently integrates a model other than the one the caller loaded.
     pub fn for_robot(robot: &Robot) -> Option<Self> {
-        (robot.name == R::NAME && robot.file_fnv1a64 == R::ROBOT_FILE_FNV1A64).then(Self::new)
+        is_generated::<R, NQ>(robot).then(Self::new)
     }
 }
 
