@@ -20,6 +20,8 @@ type Group = Vec<(&'static str, Vec<LogRecord>)>;
 
 /// The gains of `tests/force_feedback.rs` (mode B, tracking), 1/s.
 const GAIN: (f64, f64) = (20.0, 100.0);
+/// The reference's speed near bad regions of `tests/force_feedback.rs`.
+const SPEED: f64 = 0.2;
 
 fn main() -> ExitCode {
     let dir = PathBuf::from(
@@ -41,7 +43,7 @@ fn main() -> ExitCode {
     for (k_e, name) in [(1e3, "10³"), (1e4, "10⁴"), (1e5, "10⁵")] {
         let mut group: Group = Vec::new();
         for (label, gain, contact) in cases {
-            let run = match simulation::run(&stiffness::variant(k_e, gain, contact)) {
+            let run = match simulation::run(&stiffness::variant(k_e, gain, SPEED, contact)) {
                 Ok(run) => run,
                 Err(e) => {
                     eprintln!("error: K_e {k_e:.0e} N/m, {label}: {e}");

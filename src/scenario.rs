@@ -95,11 +95,13 @@ pub const MAX_PHYSICS_STEPS: f64 = 1e8;
 pub const PROGRESS_CAP: f64 = 4.0;
 
 /// The longest a run lasts, s: each phase up to [`PROGRESS_CAP`] times its limit, the tracking reference
-/// and its settle time, and `fault_time` s in the safe torque (which no phase counts, `crate::control`,
-/// "Faults").
+/// (all of it at its slowest pace, `tracking.slow_near_bad_regions`) and its settle time, and
+/// `fault_time` s in the safe torque (which no phase counts, `crate::control`, "Faults").
 pub(crate) fn run_horizon(control: &Control, tracking: Option<&Tracking>, fault_time: f64) -> f64 {
+    let reference =
+        |t: &Tracking| t.trajectory.duration() / t.trajectory.slowdown().map_or(1.0, |s| s.speed);
     PROGRESS_CAP * (control.approach_max + control.surface_max)
-        + tracking.map_or(0.0, |t| t.trajectory.duration() + t.settle)
+        + tracking.map_or(0.0, |t| reference(t) + t.settle)
         + fault_time
 }
 

@@ -16,6 +16,11 @@ use surfnav::simulation;
 /// stiffness ratio: mode B at 50 oscillated on the 2× stiffer plant at 10³ N/m, and at 5 had not converged
 /// on the 0.5× plant after 40 s; tracking at 200 oscillated on the 2× plants, at 20 left 0.7 N RMS at 10⁵.
 const GAIN: (f64, f64) = (20.0, 100.0);
+/// The reference's speed near bad regions (`tracking.slow_near_bad_regions`, within 5 cm of a ball), as a
+/// fraction of its time law: at 1 (the paper's) the reference ran on through Og3 while the end effector
+/// stopped at its ball, then chased it round at 20 cm/s, 0.32 N RMS on the 2× plant at 10⁵ N/m; at 0.3,
+/// 0.098 N; at 0.2, 0.071 N; at 0.15, 0.059 N, the run 15 s longer.
+const SPEED: f64 = 0.2;
 /// The loop off: the paper's control.
 const OFF: (f64, f64) = (0.0, 0.0);
 
@@ -36,7 +41,7 @@ fn the_force_holds_on_stiff_and_mismatched_surfaces() {
     let mut table = Vec::new();
     for k_e in [1e3, 1e4, 1e5] {
         for contact in contacts {
-            let s = summary(&variant(k_e, GAIN, contact));
+            let s = summary(&variant(k_e, GAIN, SPEED, contact));
             let case = format!(
                 "K_e {k_e:.0e} N/m, {}",
                 if contact.is_empty() {
@@ -63,18 +68,15 @@ fn the_force_holds_on_stiff_and_mismatched_surfaces() {
             );
             assert!(s.tracking.max_error_outside_bad_regions_m <= 0.01, "{case}");
             assert_eq!(s.collisions, 0, "{case}");
-            // Outside bad regions (where the position error is judged) the force holds within 0.1 N RMS
-            // at every stiffness. Over the whole phase too up to 10⁴ N/m; at 10⁵ the detour round bad
-            // region Og3 adds normal errors of some µm (its ball's barrier pushes partly along N): a bound
-            // on what holds there, not the target (docs/navigation.md, "What it reaches").
+            // Over the whole phase, the detour round bad region Og3 included, and outside bad regions
+            // (where the position error is judged).
             let outside = s.tracking.normal_force_rms_error_outside_bad_regions_n;
             assert!(
                 outside <= 0.1,
                 "{case}: tracking force RMS outside bad regions {outside}"
             );
-            let bound = if k_e < 1e5 { 0.1 } else { 0.25 };
             assert!(
-                s.tracking.normal_force_rms_error_n <= bound,
+                s.tracking.normal_force_rms_error_n <= 0.1,
                 "{case}: tracking force RMS {}",
                 s.tracking.normal_force_rms_error_n
             );
@@ -84,9 +86,27 @@ fn the_force_holds_on_stiff_and_mismatched_surfaces() {
 }
 
 #[test]
+fn the_stiffness_estimate_keeps_the_loop_stable_on_a_plant_four_times_as_stiff() {
+    // At 4 × 10⁵ N/m a loop dividing by the believed K_e runs at 4 k_F = 400 1/s, past the position loop's
+    // bandwidth: it oscillated (1.2 N RMS while tracking). Dividing by K̂ it runs at k_F.
+    let s = summary(&variant(1e5, GAIN, SPEED, "stiffness_scale = 4.0"));
+    assert!(
+        (s.surface.final_normal_force_n - 5.0).abs() <= 0.1,
+        "{}",
+        s.surface.final_normal_force_n
+    );
+    assert!(
+        s.tracking.normal_force_rms_error_n <= 0.2,
+        "{}",
+        s.tracking.normal_force_rms_error_n
+    );
+    assert_eq!(s.collisions, 0);
+}
+
+#[test]
 fn without_the_loop_a_stiffer_surface_takes_the_force_with_it() {
     // The paper's control presses to ε⊥ = F^d/K_e: on a plant twice as stiff, twice the force.
-    let s = summary(&variant(1e4, OFF, "stiffness_scale = 2.0"));
+    let s = summary(&variant(1e4, OFF, 1.0, "stiffness_scale = 2.0"));
     assert!(
         (s.surface.final_normal_force_n - 10.0).abs() < 0.5,
         "{}",
@@ -98,7 +118,7 @@ fn without_the_loop_a_stiffer_surface_takes_the_force_with_it() {
 #[test]
 fn gain_zero_is_the_papers_control_bit_for_bit() {
     let paper = Scenario::from_toml_str(PAPER_TOML, None).expect("paper");
-    let off = variant(1e3, OFF, "");
+    let off = variant(1e3, OFF, 1.0, "");
     let (a, b) = (
         simulation::run(&paper).unwrap(),
         simulation::run(&off).unwrap(),
@@ -111,7 +131,7 @@ fn gain_zero_is_the_papers_control_bit_for_bit() {
             .all(|(x, y)| x.q == y.q && x.tau == y.tau)
     );
     // A nominal plant under the loop: the same task, the force at least as close.
-    let on = summary(&variant(1e3, GAIN, ""));
+    let on = summary(&variant(1e3, GAIN, 1.0, ""));
     assert!(on.tracking.normal_force_rms_error_n <= a.summary.tracking.normal_force_rms_error_n);
 }
 

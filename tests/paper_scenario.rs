@@ -213,8 +213,9 @@ fn moved_obstacles_meet_every_bound() {
 
 #[test]
 fn stiff_surface_meets_every_bound() {
-    // K_e = 10⁵ N/m with the force loop on: the paper's bounds, and F^d within 0.1 N where the position
-    // error is judged (tests/force_feedback.rs covers the mismatched plants).
+    // K_e = 10⁵ N/m with the force loop on and the reference paced near bad regions: the paper's bounds,
+    // and F^d within 0.1 N RMS over the whole tracking phase and where the position error is judged
+    // (tests/force_feedback.rs covers the mismatched plants).
     // V rises in one period, at first contact (t = 3.833 s, +1.5 %): the law cancels the contact's
     // reaction with the wrench of the period before, and on 10⁵ N/m the force rises 100 times as fast as
     // on the paper's surface.
@@ -229,6 +230,8 @@ fn stiff_surface_meets_every_bound() {
         outside <= 0.1,
         "force RMS error outside bad regions {outside} N"
     );
+    let whole = run.summary.tracking.normal_force_rms_error_n;
+    assert!(whole <= 0.1, "force RMS error while tracking {whole} N");
     assert!((run.summary.surface.final_normal_force_n - 5.0).abs() <= 0.1);
 }
 

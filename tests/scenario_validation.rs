@@ -294,6 +294,16 @@ const CASES: &[Case] = &[
         &["got -1"],
     ),
     case(
+        "slowdown_speed_above_one",
+        "tracking.slow_near_bad_regions.speed",
+        &["must be in (0, 1]", "got 1.5"],
+    ),
+    case(
+        "slowdown_zero_distance",
+        "tracking.slow_near_bad_regions.within_m",
+        &["got 0"],
+    ),
+    case(
         "force_profile_over_capacity",
         "force.profile",
         &[

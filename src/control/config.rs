@@ -215,6 +215,15 @@ impl<const NQ: usize, const NP: usize> ControllerConfig<NQ, NP> {
         )?;
         if let Some(tr) = &self.tracking {
             positive("tracking.duration", tr.duration())?;
+            if let Some(s) = tr.slowdown() {
+                check(
+                    s.speed > 0.0 && s.speed <= 1.0,
+                    "tracking.slowdown.speed",
+                    "in (0, 1]",
+                    s.speed,
+                )?;
+                positive("tracking.slowdown.within", s.within)?;
+            }
         }
         Ok(())
     }

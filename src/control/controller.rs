@@ -12,6 +12,7 @@ use nalgebra::SMatrix;
 
 use super::functions::{ControlFunctions, DynamicsView, ParamLayout, matrix, pose_parts};
 use super::laws::{dissipative_force, dissipative_jacobian, saddle_set_p1};
+use super::pacing::ReferenceClock;
 use super::shaping;
 use super::trajectory::{ReferenceSample, Trajectory};
 use super::types::{
@@ -143,6 +144,8 @@ pub struct Controller<F, const NQ: usize, const NP: usize> {
     /// `fault_time` when the current mode started, and when tracking started.
     pub(super) fault_time_at_mode_start: f64,
     pub(super) fault_time_at_tracking_start: f64,
+    /// The tracking reference's clock, paced near bad regions (`tracking.slow_near_bad_regions`).
+    pub(super) clock: ReferenceClock,
     /// α of the convergence filter (0: none), and its state: p, R and the contact force.
     pub(super) smoothing: f64,
     pub(super) smoothed: Option<(Vector3<f64>, Matrix3<f64>, Vector3<f64>)>,
@@ -194,6 +197,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             stiffness: config.surface.stiffness(),
             surface: config.surface,
             // −δ/4 ≤ ε⊥ ≤ 3δ/4 keeps g within the belt with a margin (docs/navigation.md, "Force feedback").
+            clock: ReferenceClock::new(),
             force_loop: ForceLoop::new(-0.25 * delta, 0.75 * delta),
             force_gain: config.force_feedback_gain,
             period: 1.0 / config.rate_hz,
@@ -272,7 +276,8 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
     pub fn done(&self, t: f64, settle: f64) -> bool {
         match (&self.tracking, self.events.tracking_start) {
             (Some(tr), Some(start)) => {
-                t - start - self.fault_time_since(self.fault_time_at_tracking_start, t)
+                self.clock
+                    .time(t - start - self.fault_time_since(self.fault_time_at_tracking_start, t))
                     >= tr.duration() + settle
             }
             (None, _) => self.events.surface_done.is_some(),
@@ -334,6 +339,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let (reference, eps_perp, adapted) =
             self.reference_and_depth(m.t, &position, wrench_sampled);
         let h = self.functions.belt_distance(&q, &self.params).h;
+        self.observe_stiffness(h, eps_perp, reference.force, wrench_sampled, &position);
         let fresh_force = wrench_sampled.then(|| wrench.fixed_rows::<3>(0).into_owned());
         self.switching(m, h, fresh_force, &position, &rotation);
 
@@ -431,6 +437,26 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             }
         }
         (reference, eps_perp, adapted)
+    }
+
+    /// K̂'s reading of this period while the force loop is on, in contact, with a fresh wrench: f_n at the
+    /// penetration d = δ + ε⊥ − h (h = d(p) + δ + ε⊥ inside g, "Force feedback" in docs/navigation.md).
+    fn observe_stiffness(
+        &mut self,
+        h: f64,
+        eps_perp: f64,
+        desired: f64,
+        wrench_sampled: bool,
+        position: &Vector3<f64>,
+    ) {
+        if !wrench_sampled || self.mode == Mode::Approach || self.force_gain.get(self.mode) <= 0.0 {
+            return;
+        }
+        if let (Some(n), true) = (self.surface.normal_at(position), self.status.dissipating) {
+            let f_n = -n.dot(&self.last_good_wrench.fixed_rows::<3>(0));
+            self.force_loop
+                .observe(f_n, self.delta + eps_perp - h, desired, self.period);
+        }
     }
 
     /// Law (8) of modes Φ and B for V = λP + ½‖q̇ − f‖², with ḟ's term through F_T(q̇) (docs/navigation.md,
@@ -549,6 +575,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
                     } else {
                         self.switch_to(Mode::Tracking, m.t);
                         self.events.tracking_start = Some(m.t);
+                        self.clock = ReferenceClock::new();
                         self.fault_time_at_tracking_start = self.fault_time;
                     }
                 }
@@ -616,7 +643,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
     }
 
     /// The position reference of the current mode, its derivatives and F^d.
-    fn reference(&self, t: f64) -> ReferenceSample {
+    fn reference(&mut self, t: f64) -> ReferenceSample {
         let fixed = |position: Vector3<f64>, force: f64| ReferenceSample {
             position,
             velocity: Vector3::zeros(),
@@ -626,7 +653,16 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let force = self.force;
         match (self.mode, &self.tracking, self.events.tracking_start) {
             (Mode::Tracking, Some(tr), Some(start)) => {
-                tr.sample(t - start - self.fault_time_since(self.fault_time_at_tracking_start, t))
+                let elapsed =
+                    t - start - self.fault_time_since(self.fault_time_at_tracking_start, t);
+                let sample = tr.sample(self.clock.advance(elapsed));
+                match tr.slowdown() {
+                    Some(slowdown) => {
+                        self.clock
+                            .pace(slowdown, sample, bad_regions::<F::Robot>(&self.params))
+                    }
+                    None => sample,
+                }
             }
             (Mode::Approach, ..) => fixed(self.approach_target.position, force),
             _ => fixed(self.surface_target.position, force),

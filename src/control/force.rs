@@ -2,9 +2,12 @@
 //! the paper fixes at F^d/K_e, becomes a state adapted from the measured normal force, so that the force
 //! holds when K_e is not the surface's true stiffness or the position loop leaves a normal offset.
 //!
-//! ε⊥ = F^d/K_e + Δε, with Δε̇ = k_F (F^d − f_n)/K_e while the end effector is in contact (I′) and a fresh
+//! ε⊥ = F^d/K_e + Δε, with Δε̇ = k_F (F^d − f_n)/K̂ while the end effector is in contact (I′) and a fresh
 //! wrench is read, and ε⊥ kept within [ε_min, ε_max]: at a bound Δε stops (anti-windup by clamping the
-//! state). ε_min < 0 is allowed: g′ then lies outside g, where the position loop's own inward offset
+//! state). K̂ is the contact stiffness fitted to f_n against the penetration the kinematics give (K_e
+//! before the first reading), so that the loop's rate is k_F on a surface of any stiffness: dividing by
+//! the believed K_e, a surface s times as stiff made it s·k_F, past the position loop's bandwidth at
+//! s = 4. ε_min < 0 is allowed: g′ then lies outside g, where the position loop's own inward offset
 //! presses (on a surface of 10⁵ N/m, a 25 µm offset is 2.5 N).
 //! Out of contact (in modes B and tracking, a fresh wrench read) a lifted g′ (Δε < 0) sinks back towards
 //! F^d/K_e at the rate of f_n = 0, and no further: after an overshoot lifts the end effector off, the
@@ -23,7 +26,19 @@ pub(crate) enum Reading {
     Hold,
 }
 
-/// The force loop's bounds and its state Δε (its gain k_F is the caller's, per mode).
+/// Time constant of the contact-stiffness estimate, s: slower than the position loop's normal response
+/// (tens of ms), so that a transient of the penetration does not move the loop's gain, and fast next to a
+/// mode's duration.
+const STIFFNESS_TIME_CONSTANT_S: f64 = 0.1;
+/// The estimate reads only forces above this fraction of F^d: near first contact f_n/penetration is all
+/// noise and damping.
+const STIFFNESS_MIN_FORCE_FRACTION: f64 = 0.2;
+/// The estimate stays within this factor of the believed K_e either way: it scales the loop's gain, and a
+/// wild reading must not make the loop stall or jump.
+const STIFFNESS_RANGE: f64 = 8.0;
+
+/// The force loop's bounds, its state Δε and its estimate of the contact stiffness (its gain k_F is the
+/// caller's, per mode).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct ForceLoop {
     /// ε⊥'s bounds [ε_min, ε_max], m.
@@ -31,6 +46,10 @@ pub(crate) struct ForceLoop {
     max_depth: f64,
     /// Δε, m.
     offset: f64,
+    /// Exponentially weighted Σ f_n·d and Σ d² of the contact stiffness's least-squares fit (f_n = K d,
+    /// d the penetration); both 0 until the first reading.
+    force_depth: f64,
+    depth_squared: f64,
 }
 
 impl ForceLoop {
@@ -40,11 +59,41 @@ impl ForceLoop {
             min_depth,
             max_depth,
             offset: 0.0,
+            force_depth: 0.0,
+            depth_squared: 0.0,
         }
+    }
+
+    /// K̂, the contact stiffness the loop divides by (N/m): the least-squares fit of f_n = K d over the
+    /// readings of the last ~0.1 s, within [K_e/8, 8K_e] of the believed `stiffness`; `stiffness` itself
+    /// before any reading.
+    pub(crate) fn stiffness(&self, stiffness: f64) -> f64 {
+        if self.depth_squared > 0.0 {
+            (self.force_depth / self.depth_squared)
+                .clamp(stiffness / STIFFNESS_RANGE, stiffness * STIFFNESS_RANGE)
+        } else {
+            stiffness
+        }
+    }
+
+    /// One period's reading for K̂: the measured normal force `f_n` (N) at penetration `depth` (m, the end
+    /// effector's depth inside g from the kinematics), for F^d = `desired` (N). Readings of little force or
+    /// no depth are skipped.
+    pub(crate) fn observe(&mut self, f_n: f64, depth: f64, desired: f64, dt: f64) {
+        if !(f_n.is_finite() && depth.is_finite())
+            || f_n < STIFFNESS_MIN_FORCE_FRACTION * desired
+            || depth <= 0.0
+        {
+            return;
+        }
+        let w = (dt / STIFFNESS_TIME_CONSTANT_S).min(1.0);
+        self.force_depth += w * (f_n * depth - self.force_depth);
+        self.depth_squared += w * (depth * depth - self.depth_squared);
     }
 
     /// ε⊥ of this period for F^d = `desired` (N) on a surface believed of stiffness `stiffness` (N/m), after
     /// one step of `dt` s of the integral with gain `gain` (k_F, 1/s) on `reading`; and whether Δε moved.
+    /// The integral divides by K̂ (`Self::stiffness`), so that its rate is k_F on any surface.
     pub(crate) fn depth(
         &mut self,
         desired: f64,
@@ -58,7 +107,7 @@ impl ForceLoop {
         if gain > 0.0 {
             match reading {
                 Reading::Contact(f_n) if f_n.is_finite() => {
-                    self.offset += dt * gain * (desired - f_n) / stiffness;
+                    self.offset += dt * gain * (desired - f_n) / self.stiffness(stiffness);
                 }
                 // Only back towards the paper's g′: out of contact the loop must not wind up.
                 Reading::Free if self.offset < 0.0 => {
@@ -83,6 +132,41 @@ impl ForceLoop {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_estimate_fits_the_true_stiffness_and_sets_the_loops_rate() {
+        // A plant 4× as stiff as believed, the end effector exactly at ε⊥: K̂ = 4K_e from readings, and the
+        // force error then falls at the rate k_F (not 4k_F) per second.
+        let (k_e, desired, dt, gain) = (1e5, 5.0, 1e-3, 20.0);
+        let mut force = ForceLoop::new(-0.005, 0.015);
+        assert_eq!(force.stiffness(k_e), k_e);
+        // The loop's own ε⊥ = F^d/K_e: f_n = 4F^d there.
+        let mut eps = force.depth(desired, k_e, Reading::Hold, gain, dt).0;
+        for _ in 0..1000 {
+            force.observe(4.0 * k_e * eps, eps, desired, dt);
+        }
+        assert!((force.stiffness(k_e) / (4.0 * k_e) - 1.0).abs() < 1e-12);
+        let error = |eps: f64| 4.0 * k_e * eps - desired;
+        let before = error(eps);
+        for _ in 0..50 {
+            force.observe(4.0 * k_e * eps, eps, desired, dt);
+            let reading = Reading::Contact(4.0 * k_e * eps);
+            eps = force.depth(desired, k_e, reading, gain, dt).0;
+        }
+        // 50 ms at k_F = 20 1/s: e^(−1) of the error, to the first-order step's rounding.
+        let ratio = error(eps) / before;
+        assert!((ratio - (1.0 - gain * dt).powi(50)).abs() < 1e-9, "{ratio}");
+        // Readings of little force or none, or no depth, leave it; a wild one is clamped to 8K_e.
+        let k = force.stiffness(k_e);
+        force.observe(0.1 * desired, 1e-6, desired, dt);
+        force.observe(desired, 0.0, desired, dt);
+        force.observe(f64::NAN, 1e-5, desired, dt);
+        assert_eq!(force.stiffness(k_e), k);
+        for _ in 0..10_000 {
+            force.observe(1e3, 1e-6, desired, dt);
+        }
+        assert_eq!(force.stiffness(k_e), 8.0 * k_e);
+    }
 
     #[test]
     fn the_integral_finds_the_true_stiffness_and_stops_at_its_bounds() {

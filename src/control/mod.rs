@@ -101,6 +101,7 @@ mod functions;
 mod handwritten;
 mod laws;
 mod mode;
+mod pacing;
 mod shaping;
 mod status;
 mod trajectory;
@@ -119,6 +120,7 @@ pub use laws::{
     SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1, symmetric_eigen,
 };
 pub use mode::{Mode, PerMode};
+pub use pacing::Slowdown;
 pub use status::{FaultSet, LoggedMode};
 pub use trajectory::{
     DIFFERENCE_STEP, FORCE_PROFILE_CAPACITY, ForceProfile, ParameterCurve, ReferenceSample,

@@ -18,6 +18,8 @@ use nalgebra::Vector3;
 use nalgebra::{ComplexField, RealField};
 
 use super::ConfigError;
+use super::pacing::Slowdown;
+use super::types::BadRegion;
 use crate::surface::Ellipsoid;
 
 /// Step of the central differences for ṗ_d and p̈_d, s.
@@ -163,6 +165,7 @@ pub struct Trajectory {
     curve: ParameterCurve,
     duration: f64,
     force: ForceProfile,
+    slowdown: Option<Slowdown>,
 }
 
 /// The reference at one time: p_d, ṗ_d, p̈_d, and F^d.
@@ -191,7 +194,39 @@ impl Trajectory {
             curve,
             duration,
             force,
+            slowdown: None,
         }
+    }
+
+    /// The same reference, paced near bad regions by `slowdown` (`None`: the time law alone).
+    #[must_use]
+    pub fn with_slowdown(self, slowdown: Option<Slowdown>) -> Self {
+        Trajectory { slowdown, ..self }
+    }
+
+    /// How the reference slows near bad regions, if it does.
+    pub fn slowdown(&self) -> Option<&Slowdown> {
+        self.slowdown.as_ref()
+    }
+
+    /// An upper bound on the time the paced reference takes to its end among `regions`, s: ∫₀^T dτ/σ
+    /// (`crate::control` pacing), σ taken at the slower end of each of 2000 steps; the time law's duration
+    /// without a slowdown.
+    pub fn paced_duration(&self, regions: &[BadRegion]) -> f64 {
+        let Some(slowdown) = &self.slowdown else {
+            return self.duration;
+        };
+        const STEPS: usize = 2000;
+        let sigma = |k: usize| {
+            let p = self.position(self.duration * k as f64 / STEPS as f64);
+            let d = regions
+                .iter()
+                .map(|b| (p - b.centre).norm() - b.radius)
+                .fold(f64::INFINITY, f64::min);
+            slowdown.rate(d).0
+        };
+        let dt = self.duration / STEPS as f64;
+        (0..STEPS).map(|k| dt / sigma(k).min(sigma(k + 1))).sum()
     }
 
     /// Time from start to stop, s.

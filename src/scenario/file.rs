@@ -188,6 +188,14 @@ pub(super) struct TrackingSection {
     pub(super) exclusion_margin_m: f64,
     pub(super) rejoin_s: f64,
     pub(super) settle_s: f64,
+    pub(super) slow_near_bad_regions: Option<SlowdownSection>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SlowdownSection {
+    pub(super) speed: f64,
+    pub(super) within_m: f64,
 }
 
 #[derive(Debug, Deserialize)]

@@ -78,7 +78,7 @@ fn check_physics_steps(
             "control.rate_hz",
             format!(
                 "{} Hz x control.substeps = {} over the longest run ({horizon} s: {PROGRESS_CAP} x \
-                 (phases.approach_max_s + phases.surface_max_s) + tracking.duration_s + tracking.settle_s) is {physics_steps:.2e} \
+                 (phases.approach_max_s + phases.surface_max_s) + tracking.duration_s (over the slowest pace) + tracking.settle_s) is {physics_steps:.2e} \
                  physics steps, more than {MAX_PHYSICS_STEPS:.0e}: is one of them mistyped?",
                 control.rate_hz, control.substeps
             ),

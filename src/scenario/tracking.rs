@@ -4,13 +4,13 @@
 use nalgebra::{IsometryMatrix3, Matrix3, SVector, Vector3};
 
 use super::contacts::{Contacts, touched_factor};
-use super::file::{TrackingSection, finite3};
+use super::file::{SlowdownSection, TrackingSection, finite3};
 use super::geometry::{Geometry, bad_region_containing, obstacle_containing};
 use super::orientation::rotation;
 use super::placement::{point_to_base, rotation_to_base};
 use super::{ScenarioError, Tracking, invalid};
 use crate::arm::SerialArm;
-use crate::control::{ForceProfile, ParameterCurve, Trajectory, surface_parameters};
+use crate::control::{ForceProfile, ParameterCurve, Slowdown, Trajectory, surface_parameters};
 use crate::ik::{self, Pose, Solution};
 use crate::model::NQ;
 use crate::monitor::{BadRegion, Target};
@@ -49,7 +49,12 @@ pub(super) fn read(
     let end = surface_parameters(surface, &to, via.unwrap_or(start)[0]);
     let curve = ParameterCurve { start, via, end };
     let tracking = Tracking {
-        trajectory: Trajectory::new(*surface, curve, duration, force),
+        trajectory: Trajectory::new(*surface, curve, duration, force).with_slowdown(
+            tr.slow_near_bad_regions
+                .as_ref()
+                .map(slowdown)
+                .transpose()?,
+        ),
         rotation,
         tolerance: positive("tracking.tolerance_m", tr.tolerance_m)?,
         exclusion_margin: non_negative("tracking.exclusion_margin_m", tr.exclusion_margin_m)?,
@@ -58,6 +63,24 @@ pub(super) fn read(
     };
     check_reference(&tracking, &geometry.obstacles, &geometry.bad_regions, base)?;
     Ok(tracking)
+}
+
+/// `tracking.slow_near_bad_regions`: σ_min in (0, 1], d₀ > 0.
+fn slowdown(s: &SlowdownSection) -> Result<Slowdown, ScenarioError> {
+    let field = "tracking.slow_near_bad_regions";
+    if !(s.speed > 0.0 && s.speed <= 1.0) {
+        return Err(invalid(
+            &format!("{field}.speed"),
+            format!(
+                "must be in (0, 1] (a fraction of the time law's speed), got {}",
+                s.speed
+            ),
+        ));
+    }
+    Ok(Slowdown {
+        speed: s.speed,
+        within: positive(&format!("{field}.within_m"), s.within_m)?,
+    })
 }
 
 /// A node of the path (`via`, `to`; world frame) must be within δ of the surface: the path runs on g′
@@ -106,7 +129,8 @@ pub(super) fn retarget(tracking: &mut Tracking, surface: &Ellipsoid, from: &Pose
         ParameterCurve { start, via, end },
         tracking.trajectory.duration(),
         *tracking.trajectory.force(),
-    );
+    )
+    .with_slowdown(tracking.trajectory.slowdown().copied());
 }
 
 /// The reference p_d(t) must stay out of every obstacle, and must not end inside a bad region: the end

@@ -8,9 +8,10 @@ use nalgebra::Vector3;
 use surfnav::scenario::{PAPER_TOML, Scenario};
 
 /// The paper's file with surface stiffness `k_e`, p_d2 moved along the normal onto g′ = g − (F^d/K_e)N, the
-/// force loop's gains `gain` (mode B, tracking; 0: the paper's control) and `contact` as the body of
-/// `[disturbances.contact]` (empty: none).
-pub(crate) fn variant(k_e: f64, gain: (f64, f64), contact: &str) -> Scenario {
+/// force loop's gains `gain` (mode B, tracking; 0: the paper's control), the reference slowed near bad
+/// regions to `speed` (1: the paper's time law) and `contact` as the body of `[disturbances.contact]`
+/// (empty: none).
+pub(crate) fn variant(k_e: f64, gain: (f64, f64), speed: f64, contact: &str) -> Scenario {
     // p_d2 of the file is on g′ at ε⊥ = 5 N / 10³ N/m; N is the ellipsoid's normal there (world frame,
     // axes 0.5, 0.3, 0.2 about the origin).
     let p = Vector3::new(0.2475, -0.1475, -0.1375);
@@ -30,6 +31,7 @@ pub(crate) fn variant(k_e: f64, gain: (f64, f64), contact: &str) -> Scenario {
         ),
     );
     text = with_gain(&text, gain);
+    text = with_slowdown(&text, speed);
     if !contact.is_empty() {
         text.push_str(&format!("\n[disturbances.contact]\n{contact}\n"));
     }
@@ -44,6 +46,21 @@ pub(crate) fn with_gain(text: &str, gain: (f64, f64)) -> String {
         &format!(
             "feedback_gain = {{ surface = {:.1}, tracking = {:.1} }}\ndesired = 5.0                   # paper",
             gain.0, gain.1
+        ),
+    )
+}
+
+/// `text` (a copy of the paper's file) with `tracking.slow_near_bad_regions = { speed, within_m = 0.05 }`
+/// (`scenarios/stiff_surface.toml`'s d₀); unchanged for `speed` = 1.
+pub(crate) fn with_slowdown(text: &str, speed: f64) -> String {
+    if speed == 1.0 {
+        return text.to_string();
+    }
+    replaced(
+        text,
+        "settle_s = 1.0                  # ours",
+        &format!(
+            "slow_near_bad_regions = {{ speed = {speed:.3}, within_m = 0.05 }}\nsettle_s = 1.0 # ours"
         ),
     )
 }
