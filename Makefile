@@ -197,3 +197,12 @@ sweep:
 
 clean-venv:
 	rm -rf $(VENV)
+
+## profile: where the time of a control step (per mode) and of a simulated run goes (benches/profile.py:
+## `perf record` with DWARF call graphs over examples/profile.rs), into $(BENCH_TARGET)/profile.md and .json,
+## which `make bench` puts into BENCHMARKS.md. Needs perf (Debian's linux-perf).
+.PHONY: profile
+profile:
+	@command -v perf >/dev/null || { echo "make profile: perf not found (Debian: apt-get install linux-perf)"; exit 2; }
+	$(CARGO) build --release --example profile
+	$(PYTHON) benches/profile.py --binary $(BENCH_TARGET)/release/examples/profile --target $(BENCH_TARGET)
