@@ -755,13 +755,13 @@ def build_robot(path: Path) -> Generated:
     robot = load_robot(path, repo_path(path))
     specs = robot_specs(robot)
     layout = None
-    if robot.is_dh:
+    if robot.navigates:
         layout = Layout.for_robot(robot)
         specs += navigation_specs(robot, layout)
     else:
         print(
-            f"{robot.name}: general joints: kinematics and dynamics functions only; the navigation functions and "
-            "their parameter layout are skipped (their singularity factors are closed forms of a DH table)"
+            f"{robot.name}: general joints without a [singularities] table: kinematics and dynamics functions "
+            "only; the navigation functions and their parameter layout are skipped (docs/singularities.md)"
         )
     tapes, c_files, names = {}, {}, []
     for spec in specs:

@@ -31,6 +31,10 @@ What URDF does not carry comes from the optional side file (TOML; codegen/README
     link = "<link name>"
     center = [x, y, z]               # in that link's frame, m
     radius = 0.05
+    [singularities]                  # optional: the three singularities by joint name (docs/singularities.md);
+    wrist = { axes = [j, j], sign_axis = j }     # without it a general-joint robot gets no navigation functions
+    elbow = { points = [j, j, j], axis = j }
+    shoulder = { axes = [j, j], point = j }
     [codegen]                        # default: the PUMA-560's 4, 4, 16
     obstacle_capacity = 4
     bad_region_capacity = 4
@@ -56,13 +60,14 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from model.robot import RobotFileError, load_robot  # noqa: E402
+from urdf_singularities import singularities_lines  # noqa: E402
 
 # The side file's defaults (module docstring; codegen/README.md).
 DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
 DEFAULT_SPHERE_RADIUS = 0.05
 DEFAULT_CAPACITIES = {"obstacle_capacity": 4, "bad_region_capacity": 4, "force_profile_capacity": 16}
 _NAME = re.compile(r"[a-z][a-z0-9_]*")
-_SIDE_KEYS = {"armature", "gravity", "joints", "spheres", "codegen"}
+_SIDE_KEYS = {"armature", "gravity", "joints", "spheres", "codegen", "singularities"}
 _SIDE_JOINT_KEYS = {"motor_inertia", "gear_ratio", "q_limits", "qd_max", "tau_max"}
 
 
@@ -407,7 +412,9 @@ def build(urdf_path: Path, base: str, tip: str, side_path: Path | None, name: st
         ]
     for index, center, radius in spheres:
         out += ["", "[[spheres]]", f"link = {index}", f"center = {v(center)}", f"radius = {radius!r}"]
-    out += ["", "[codegen]", *[f"{k} = {codegen[k]}" for k in DEFAULT_CAPACITIES], ""]
+    out += ["", "[codegen]", *[f"{k} = {codegen[k]}" for k in DEFAULT_CAPACITIES]]
+    numbers = {link["joint"]: i for i, link in enumerate(links, start=1)}
+    out += [*singularities_lines(side.get("singularities"), numbers, f"{side_label}: singularities", ImportError_), ""]
     for n in notes:
         print(f"urdf_import: note: {n}", file=sys.stderr)
     return "\n".join(out)

@@ -22,6 +22,7 @@ mod pairs;
 pub mod params;
 mod scalar;
 mod scene;
+mod singularities;
 
 pub use crate::control::{SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1};
 pub use chain::{Frame, Poses};

@@ -14,6 +14,11 @@ use serde::Deserialize;
 
 use crate::validate::{self, FieldError, TomlError, finite, finite_all, non_negative, positive};
 
+mod singularities;
+pub use singularities::{
+    ElbowSingularity, ShoulderSingularity, SingularityTable, WristSingularity,
+};
+
 /// A robot file that could not be read, parsed or accepted; its message is one line naming the field.
 #[derive(Debug, thiserror::Error)]
 pub enum RobotError {
@@ -85,6 +90,11 @@ pub struct Robot {
     /// Choices the code generator makes for this robot.
     #[serde(default)]
     pub codegen: CodegenConfig,
+    /// The three singularities as geometry on the joints (docs/singularities.md); `None`: a DH file's
+    /// anthropomorphic closed forms ([`SingularityTable::ANTHROPOMORPHIC`]), no navigation functions for a
+    /// general-joint file.
+    #[serde(default)]
+    pub singularities: Option<SingularityTable>,
     /// 64-bit FNV-1a hash of the TOML text's bytes (the file's bytes, for [`Robot::load`]).
     #[serde(skip)]
     pub file_fnv1a64: u64,
@@ -409,6 +419,9 @@ impl Robot {
             }
             finite_all(&field("center"), &sphere.center)?;
             positive(&field("radius"), sphere.radius)?;
+        }
+        if let Some(table) = &self.singularities {
+            table.validate(self.links.len())?;
         }
         Ok(())
     }

@@ -163,6 +163,9 @@ fn imported_urdf_has_the_joints_files_parameters() {
             w("motor, limits")
         );
     }
+    // The side file's table by joint name, written by number (docs/singularities.md).
+    assert_eq!(imported.singularities, reference.singularities);
+    assert!(imported.singularities.is_some());
     assert_eq!(imported.spheres.len(), reference.spheres.len());
     for (a, b) in imported.spheres.iter().zip(&reference.spheres) {
         assert_eq!((a.link, a.radius), (b.link, b.radius));
@@ -287,4 +290,39 @@ fn a_continuous_joint_needs_limits_from_the_side_file() {
     assert_eq!(robot.spheres.len(), 2);
     assert_eq!(robot.links[1].origin_xyz, Some([0.0, 0.0, 0.3]));
     assert_eq!(robot.links[1].axis, Some([0.0, 1.0, 0.0]));
+}
+
+#[test]
+fn a_bad_singularity_table_in_the_side_file_is_refused_by_key() {
+    let table = |wrist: &str| {
+        format!(
+            "[[spheres]]\nlink = \"a\"\ncenter = [0.0, 0.0, 0.0]\nradius = 0.05\n\
+             [singularities]\nwrist = {wrist}\nelbow = {{ points = [\"first\", \"second\", \"first\"], axis = \"first\" }}\n\
+             shoulder = {{ axes = [\"first\", \"second\"], point = \"second\" }}\n"
+        )
+    };
+    // A joint name the chain does not have: the importer's own error.
+    let side = table("{ axes = [\"first\", \"third\"], sign_axis = \"second\" }");
+    let Some((output, dir, _)) = import_two("revolute", Some(&side)) else {
+        return;
+    };
+    assert_refused(
+        &output,
+        dir.path(),
+        &["singularities.wrist.axes", "'third'", "not a movable joint"],
+    );
+    // Names that exist, but the elbow's three points name a joint twice (two joints only): refused by
+    // codegen/model/robot.py's check of the written file, naming the key.
+    let side = table("{ axes = [\"first\", \"second\"], sign_axis = \"second\" }");
+    let Some((output, dir, _)) = import_two("revolute", Some(&side)) else {
+        return;
+    };
+    assert_refused(
+        &output,
+        dir.path(),
+        &[
+            "singularities.elbow.points",
+            "3 different joint numbers 1 … 2",
+        ],
+    );
 }

@@ -39,6 +39,9 @@ fn main() {
         // CasADi's entry points all take (arg, res, iw, w, mem) whether they use them or not: the
         // unused-parameter warnings of -Wextra would be printed for every function of every file.
         .flag_if_supported("-Wno-unused-parameter")
+        // The UR5's Hessians are one function of 20 000 operations: gcc's variable tracking for their line
+        // tables gives up on them with a note per file. Debug info only; the code is the same.
+        .flag_if_supported("-fno-var-tracking-assignments")
         // cc keeps frame pointers whenever the profile has debug info (the release and bench profiles have
         // line tables), which costs the C a register; rustc omits them on this target either way.
         .force_frame_pointer(false)

@@ -6,7 +6,9 @@
   dynamics (recursive Newton–Euler);
 - `surface`: the surface ellipsoid and the belt distance h;
 - `params`: the layout of the navigation functions' runtime parameter vector;
-- `obstacles`: the proximity factors of β (obstacles, surface, bad regions, singularities, joint limits);
+- `obstacles`: the proximity factors of β (obstacles, surface, bad regions, singularities, joint limits), and
+  the anthropomorphic closed forms of the singularity measures for a DH file without `[singularities]`;
+- `singularities`: the singularity measures of a robot file's `[singularities]` table, any arm;
 - `navigation`: the navigation functions of the three modes, their gradients, fields and derivatives;
 - `tape`: writes a CasADi `Function` as a `surfnav-tape-1` JSON tape.
 

@@ -17,11 +17,12 @@ unrolled Newton iteration.
 """
 
 from dataclasses import dataclass
+from functools import partial
 
 import casadi as ca
 
-from . import obstacles, surface
-from .kinematics import Rot3, Vec3, dh_joints, end_effector_pose, frame_poses, sub
+from . import obstacles, singularities, surface
+from .kinematics import Rot3, Vec3, dh_joints, end_effector_pose, frame_poses, general_joints, sub
 from .obstacles import EllipsoidMetric, factor, masked, reciprocal
 from .params import Params
 from .robot import Robot
@@ -39,22 +40,32 @@ class Arm:
 
 
 def arm(robot: Robot, q: ca.SX) -> Arm:
-    """End-effector pose, robot-sphere centres and the squared singularity measures (s_w², s_e², s_s²) at q."""
-    obstacles.check_anthropomorphic(robot)
-    joints = dh_joints(robot, q)
-    poses = frame_poses(joints)
-    rotation, p = end_effector_pose(robot, poses[-1])
-    return Arm(
-        q,
-        p,
-        rotation,
-        obstacles.sphere_centers(robot, poses),
-        (
+    """End-effector pose, robot-sphere centres and the squared singularity measures (s_w², s_e², s_s²) at q.
+
+    With a `[singularities]` table the measures are its definitions (`singularities`, any robot); a DH file
+    without one gets the anthropomorphic closed forms of `obstacles`, computed in link frames.
+    """
+    if robot.singularities is None:
+        obstacles.check_anthropomorphic(robot)
+        joints = dh_joints(robot, q)
+        poses = frame_poses(joints)
+        singular = (
             obstacles.wrist_singularity(joints),
             obstacles.elbow_singularity(joints),
             obstacles.shoulder_singularity(joints),
-        ),
-    )
+        )
+    else:
+        poses = link_poses(robot, q)
+        length = singularities.elbow_length(robot, partial(link_poses, robot))
+        singular = singularities.measures(robot, poses, length).squared
+    rotation, p = end_effector_pose(robot, poses[-1])
+    return Arm(q, p, rotation, obstacles.sphere_centers(robot, poses), singular)
+
+
+def link_poses(robot: Robot, q: ca.SX):
+    """Poses of link frames 1 … n in the base frame, DH or general joints."""
+    joints = dh_joints(robot, q) if robot.is_dh else general_joints(robot, q)
+    return frame_poses(joints)
 
 
 @dataclass(frozen=True)

@@ -89,15 +89,18 @@ def joint_limit_clearance(q: ca.SX, limits: tuple[float, float]) -> ca.SX:
 
 
 def check_anthropomorphic(robot: Robot) -> None:
-    """Refuse a robot that the three singularity factors do not describe.
+    """Refuse a robot without a `[singularities]` table that the closed-form singularity factors do not describe.
 
-    They are those of an anthropomorphic arm with a spherical wrist (docs/navigation.md): six joints, joints
+    They are those of an anthropomorphic arm with a spherical wrist (docs/singularities.md): six joints, joints
     2 and 3 parallel (α₂ = 0 or π), the wrist axes meeting at one point, the wrist centre o₄ (a₄ = a₅ = d₅ = 0).
+    Any other arm needs the table.
     """
     if robot.nq != 6:
         raise ValueError(f"{robot.name}: the singularity factors need 6 joints, the robot has {robot.nq}")
     if not robot.is_dh:
-        raise ValueError(f"{robot.name}: the singularity factors need a DH robot file (a, d, alpha, offset per link)")
+        raise ValueError(
+            f"{robot.name}: a general-joint robot file needs a [singularities] table (docs/singularities.md)"
+        )
     links = robot.links
     if abs(math.remainder(links[1].alpha, math.pi)) > _ANGLE_TOLERANCE:
         raise ValueError(f"{robot.name}: the elbow factor needs joints 2 and 3 parallel (alpha of link 2 = 0 or π)")
@@ -125,15 +128,18 @@ def wrist_singularity(joints: list[DHJoint]) -> ca.SX:
 
 
 def elbow_singularity(joints: list[DHJoint]) -> Scalar:
-    """s_e² with s_e = ((o₂ − o₁) × (o₄ − o₂))·z₁ / ‖o₂ − o₁‖ (§III-B): 0 with the arm stretched or folded.
+    """s_e² with s_e = ((o₂ − o₁) × (o₄ − o₂))·z₁ / L (§III-B): 0 with the arm stretched or folded.
 
     A triple product does not depend on the axes it is written in: in frame 2's axes o₂ − o₁ = R₂ᵀp₂ and z₁ are
-    constants and o₄ − o₂ depends on q₃ alone, so s_e = k·(o₄ − o₂) with k = (z₁ × (o₂ − o₁))/‖o₂ − o₁‖ a
-    constant vector, and ‖o₂ − o₁‖ = √(a₂² + d₂²) is a DH constant.
+    constants and o₄ − o₂ depends on q₃ alone, so s_e = k·(o₄ − o₂) with k = (z₁ × (o₂ − o₁))/L a constant
+    vector. L = ‖z₁ × (o₂ − o₁)‖ = |a₂|, the distance between the parallel axes z₁ and z₂, is the `[singularities]`
+    table's elbow length (docs/singularities.md); it is ‖o₂ − o₁‖ when d₂ = 0, as for the PUMA.
     """
     upper_arm = joints[1].origin_in_link()
     z1 = [0.0, joints[1].sin_alpha, joints[1].cos_alpha]
-    length = math.hypot(joints[1].a, joints[1].d)
+    length = abs(joints[1].a)
+    if length == 0.0:
+        raise ValueError("the elbow factor needs a2 ≠ 0 (joints 2 and 3 on one line), or a [singularities] table")
     k = [x / length for x in cross(z1, upper_arm)]
     s = dot(k, _elbow_to_wrist(joints))
     return s * s

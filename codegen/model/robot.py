@@ -93,6 +93,26 @@ class Capacities:
 
 
 @dataclass(frozen=True)
+class Singularities:
+    """The `[singularities]` table: the three ways det J vanishes, as geometry on the joints (docs/singularities.md).
+
+    Joints are numbered 1 … n. a_j is joint j's unit axis and o_j "the point of joint j", the frame origin on
+    that axis (a general joint's own frame; DH frame j−1), both in the base frame:
+    - wrist: s_w² = ‖a_i × a_j‖² for `wrist_axes` (i, j), signed s̃_w = (a_i × a_j)·a_k, k = `wrist_sign_axis`;
+    - elbow: s_e = ((o_b − o_a) × (o_c − o_b))·a_k / L for `elbow_points` (a, b, c), k = `elbow_axis`,
+      L = ‖a_k × (o_b − o_a)‖ at q = 0;
+    - shoulder: s_s = (a_i × a_j)·(o_p − o_i) for `shoulder_axes` (i, j), p = `shoulder_point`.
+    """
+
+    wrist_axes: tuple[int, int]
+    wrist_sign_axis: int
+    elbow_points: tuple[int, int, int]
+    elbow_axis: int
+    shoulder_axes: tuple[int, int]
+    shoulder_point: int
+
+
+@dataclass(frozen=True)
 class Robot:
     """A serial manipulator with revolute joints, as its robot file describes it."""
 
@@ -103,6 +123,8 @@ class Robot:
     links: tuple[Link, ...]
     spheres: tuple[Sphere, ...]
     capacities: Capacities
+    # None: no [singularities] table (a DH file then uses the anthropomorphic closed forms).
+    singularities: Singularities | None = None
 
     @property
     def nq(self) -> int:
@@ -111,8 +133,14 @@ class Robot:
 
     @property
     def is_dh(self) -> bool:
-        """Whether every link is a DH row: the navigation functions' singularity factors need it."""
+        """Whether every link is a DH row (the closed-form singularity factors need it)."""
         return all(link.is_dh for link in self.links)
+
+    @property
+    def navigates(self) -> bool:
+        """Whether the navigation functions can be built: a `[singularities]` table, or a DH file (whose
+        anthropomorphic closed forms `obstacles.check_anthropomorphic` then checks)."""
+        return self.singularities is not None or self.is_dh
 
 
 class _Table:
@@ -179,6 +207,23 @@ class _Table:
         if not isinstance(value, str):
             raise self.error(key, f"expected a string, got {value!r}")
         return value
+
+    def keys(self) -> list[str]:
+        return list(self._table)
+
+    def joints(self, key: str, count: int, n: int) -> tuple[int, ...]:
+        """`count` different joint numbers 1 … n (a single integer when count is 1)."""
+        value = self._get(key)
+        values = [value] if count == 1 else value
+        what = "a joint number" if count == 1 else f"an array of {count} different joint numbers"
+        if (
+            not isinstance(values, list)
+            or len(values) != count
+            or any(isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= n for v in values)
+            or len(set(values)) != count
+        ):
+            raise self.error(key, f"expected {what} 1 … {n}, got {value!r}")
+        return tuple(values)
 
     def table(self, key: str) -> "_Table":
         value = self._get(key)
@@ -259,6 +304,42 @@ def _read_sphere(t: _Table, n: int) -> Sphere:
     return Sphere(link=link, center=t.numbers("center", 3), radius=radius)
 
 
+# The keys of each `[singularities]` entry (docs/singularities.md); as src/robot/singularities.rs.
+_SINGULARITY_KEYS = {"wrist": ("axes", "sign_axis"), "elbow": ("points", "axis"), "shoulder": ("axes", "point")}
+
+
+def _read_singularities(top: _Table, n: int) -> Singularities | None:
+    """The optional `[singularities]` table: exactly wrist, elbow and shoulder, each with exactly its keys."""
+    if not top.has("singularities"):
+        return None
+    table = top.table("singularities")
+    entries = {}
+    for name, keys in _SINGULARITY_KEYS.items():
+        entry = table.table(name)
+        for key in entry.keys():
+            if key not in keys:
+                raise entry.error(key, f"unknown key (expected {' and '.join(keys)})")
+        entries[name] = entry
+    for key in table.keys():
+        if key not in _SINGULARITY_KEYS:
+            raise table.error(key, "unknown key (expected wrist, elbow and shoulder)")
+    wrist, elbow, shoulder = entries["wrist"], entries["elbow"], entries["shoulder"]
+    table = Singularities(
+        wrist_axes=wrist.joints("axes", 2, n),
+        wrist_sign_axis=wrist.joints("sign_axis", 1, n)[0],
+        elbow_points=elbow.joints("points", 3, n),
+        elbow_axis=elbow.joints("axis", 1, n)[0],
+        shoulder_axes=shoulder.joints("axes", 2, n),
+        shoulder_point=shoulder.joints("point", 1, n)[0],
+    )
+    # Measures that vanish at every q: (a_i × a_j)·a_i = 0, and o_p − o_i = 0.
+    if table.wrist_sign_axis in table.wrist_axes:
+        raise wrist.error("sign_axis", f"must be another joint than axes {list(table.wrist_axes)!r}")
+    if table.shoulder_point == table.shoulder_axes[0]:
+        raise shoulder.error("point", f"must be another joint than axes[0] = {table.shoulder_axes[0]}")
+    return table
+
+
 def load_robot(path: Path, label: str | None = None) -> Robot:
     """Read and check the robot file at `path`; error messages name it `label` (default: `path`).
 
@@ -298,4 +379,5 @@ def load_robot(path: Path, label: str | None = None) -> Robot:
             bad_regions=codegen.integer("bad_region_capacity", 1),
             force_profile_points=codegen.integer("force_profile_capacity", 2),
         ),
+        singularities=_read_singularities(top, len(links)),
     )

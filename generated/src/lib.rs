@@ -41,6 +41,7 @@ extern crate std;
 pub mod math;
 pub mod puma560_params;
 pub mod traits;
+pub mod ur5_params;
 pub use traits::{
     ControlFunctions, FORCE_PROFILE_CAPACITY, GeneratedDynamics, GeneratedRobot, ParamLayout,
 };
@@ -82,6 +83,8 @@ mod puma560_nav_tracking;
 pub use puma560_nav_tracking::*;
 mod puma560_nav_tracking_hessian;
 pub use puma560_nav_tracking_hessian::*;
+mod ur5_belt_distance;
+pub use ur5_belt_distance::*;
 mod ur5_coriolis;
 pub use ur5_coriolis::*;
 mod ur5_dynamics_set;
@@ -98,6 +101,20 @@ mod ur5_inverse_dynamics;
 pub use ur5_inverse_dynamics::*;
 mod ur5_jacobian;
 pub use ur5_jacobian::*;
+mod ur5_nav_approach;
+pub use ur5_nav_approach::*;
+mod ur5_nav_approach_hessian;
+pub use ur5_nav_approach_hessian::*;
+mod ur5_nav_factors;
+pub use ur5_nav_factors::*;
+mod ur5_nav_surface;
+pub use ur5_nav_surface::*;
+mod ur5_nav_surface_hessian;
+pub use ur5_nav_surface_hessian::*;
+mod ur5_nav_tracking;
+pub use ur5_nav_tracking::*;
+mod ur5_nav_tracking_hessian;
+pub use ur5_nav_tracking_hessian::*;
 
 /// Newton steps of the belt distance h (codegen/model/surface.py)
 pub const N_NEWTON: usize = 5;
@@ -130,8 +147,10 @@ pub const UR5_OBSTACLE_CAPACITY: usize = 4;
 pub const UR5_BAD_REGION_CAPACITY: usize = 4;
 /// points of a tracking force profile the controller holds
 pub const UR5_FORCE_PROFILE_CAPACITY: usize = 16;
+/// length of the navigation functions' parameter vector
+pub const UR5_NP: usize = 172;
 /// spheres of the robot's volume (robot file \[\[spheres\]\])
-pub const UR5_N_SPHERES: usize = 6;
+pub const UR5_N_SPHERES: usize = 13;
 /// The 64-bit FNV-1a hash of `codegen/robots/ur5.toml`, the robot file the `ur5_*` functions were generated
 /// from: a file whose hash differs has changed since `make codegen`.
-pub const UR5_ROBOT_FILE_FNV1A64: u64 = 0x71b7_1ab5_b282_ecc4;
+pub const UR5_ROBOT_FILE_FNV1A64: u64 = 0x881d_7654_fa29_204f;

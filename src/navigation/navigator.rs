@@ -43,14 +43,12 @@ pub use outputs::{
 
 use super::scalar::{Scalar, Vec3, mat_vec_const, norm2, sub_const};
 use super::scene::{EllipsoidShape, FactorScales, JointTerm, NavScene, NavigationError, PerMode};
+use super::singularities::Singularities;
 use crate::arm::SerialArm;
 use crate::robot::Robot;
 
-/// Number of joints: the singularity factors are the PUMA's (an anthropomorphic arm with a spherical wrist).
+/// Number of joints of the robots the navigation functions are written for (the PUMA-560, the UR5).
 pub const NQ: usize = 6;
-
-/// Twist angles closer than this to 0 (mod 2π) count as 0 in the structural check of [`Navigator::new`].
-const ANGLE_TOLERANCE: f64 = 1e-12;
 
 /// An ellipsoid prepared for the clearance u = ‖A⁻¹Rᵀ(x − c)‖² − (1 + r/min(a))² of every robot sphere.
 #[derive(Debug, Clone)]
@@ -138,8 +136,8 @@ pub struct Navigator {
     /// 1/s of each factor family.
     inverse_scales: FactorScales,
     joint_limits: [[f64; 2]; NQ],
-    /// 1/‖o₂ − o₁‖ = 1/√(a₂² + d₂²), a DH constant.
-    inverse_upper_arm: f64,
+    /// The singularity measures of the robot file's table (docs/singularities.md).
+    singularities: Singularities<NQ>,
     surface_center: [f64; 3],
     /// Rows of Rᵀ of the surface: x = Rᵀ(p − c).
     surface_to_local: [[f64; 3]; 3],
@@ -162,12 +160,13 @@ pub struct Navigator {
 }
 
 impl Navigator {
-    /// Prepares the navigation functions of `robot` in `scene`; an error if the robot is not a 6-joint
-    /// anthropomorphic arm with a spherical wrist (joints 2 and 3 parallel, a₄ = a₅ = d₅ = 0: the singularity
-    /// factors are its) or a scene value is out of range ([`NavScene::validate`]).
+    /// Prepares the navigation functions of `robot` in `scene`; an error if the robot has not 6 joints, has
+    /// no `[singularities]` table and is not a DH anthropomorphic arm with a spherical wrist (whose closed
+    /// forms it then gets: joints 2 and 3 parallel, a₄ = a₅ = d₅ = 0), or a scene value is out of range
+    /// ([`NavScene::validate`]).
     pub fn new(robot: &Robot, scene: &NavScene) -> Result<Self, NavigationError> {
         let arm = SerialArm::<NQ>::new(robot)?;
-        check_anthropomorphic(robot)?;
+        let singularities = Singularities::new(robot, &arm)?;
         scene.validate()?;
         let s = &scene.scales;
         let links = &robot.links;
@@ -198,11 +197,7 @@ impl Navigator {
                 shoulder: 1.0 / s.shoulder,
             },
             joint_limits: std::array::from_fn(|i| links[i].q_limits),
-            inverse_upper_arm: 1.0
-                / links[1]
-                    .a
-                    .unwrap_or_default()
-                    .hypot(links[1].d.unwrap_or_default()),
+            singularities,
             surface_center: scene.surface.center.into(),
             surface_to_local: std::array::from_fn(|i| {
                 std::array::from_fn(|r| scene.surface.rotation[(r, i)])
@@ -239,32 +234,4 @@ impl Navigator {
     pub fn arm(&self) -> &SerialArm<NQ> {
         &self.arm
     }
-}
-
-/// Refuses a robot that the singularity factors do not describe: 6 joints, joints 2 and 3 parallel (α₂ = 0),
-/// the wrist axes meeting at the wrist centre o₄ (a₄ = a₅ = d₅ = 0). As `check_anthropomorphic` in
-/// `codegen/model/obstacles.py`.
-fn check_anthropomorphic(robot: &Robot) -> Result<(), NavigationError> {
-    let links = &robot.links;
-    let refuse = |why: &str| {
-        Err(NavigationError::NotAnthropomorphic(format!(
-            "{}: {why}",
-            robot.name
-        )))
-    };
-    if !links.iter().all(crate::robot::Link::is_dh) {
-        return refuse(
-            "the singularity factors need a robot file in DH form (every link a, d, alpha, offset)",
-        );
-    }
-    // DH from here on: the check above makes every `unwrap_or_default` a no-op.
-    let tau = std::f64::consts::TAU;
-    let alpha = links[1].alpha.unwrap_or_default();
-    if (alpha - tau * (alpha / tau).round()).abs() > ANGLE_TOLERANCE {
-        return refuse("the elbow factor needs joints 2 and 3 parallel (alpha of link 2 = 0)");
-    }
-    if links[3].a != Some(0.0) || links[4].a != Some(0.0) || links[4].d != Some(0.0) {
-        return refuse("the wrist factors need a spherical wrist (a4 = a5 = d5 = 0)");
-    }
-    Ok(())
 }

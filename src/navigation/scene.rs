@@ -122,8 +122,8 @@ pub enum NavigationError {
     /// The robot file does not make a 6-joint arm.
     #[error(transparent)]
     Robot(#[from] RobotError),
-    /// The singularity factors do not describe this robot (docs/navigation.md: an anthropomorphic arm with a
-    /// spherical wrist).
+    /// The robot has no singularity model: no `[singularities]` table and not a DH anthropomorphic arm with a
+    /// spherical wrist, or a table whose elbow length is 0 (docs/singularities.md).
     #[error("{0}")]
     NotAnthropomorphic(String),
     /// A scene value is out of its range.

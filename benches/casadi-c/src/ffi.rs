@@ -135,6 +135,7 @@ casadi_symbols!(
     puma560_nav_surface_hessian,
     puma560_nav_tracking,
     puma560_nav_tracking_hessian,
+    ur5_belt_distance,
     ur5_coriolis,
     ur5_dynamics_set,
     ur5_fk,
@@ -143,6 +144,13 @@ casadi_symbols!(
     ur5_inertia,
     ur5_inverse_dynamics,
     ur5_jacobian,
+    ur5_nav_approach,
+    ur5_nav_approach_hessian,
+    ur5_nav_factors,
+    ur5_nav_surface,
+    ur5_nav_surface_hessian,
+    ur5_nav_tracking,
+    ur5_nav_tracking_hessian,
 );
 
 /// One input or output of a function as a wrapper expects it: its name and its dense shape.

@@ -251,62 +251,6 @@ wrapper!(
     ) -> hess: [NQ, NQ]
 );
 
-/// Joints of the UR5 (codegen/robots/ur5.toml, imported from its URDF).
-const UR5_NQ: usize = surfnav_generated::UR5_NQ;
-
-wrapper!(
-    /// The UR5's Coriolis and centrifugal torques C(q, q̇)q̇.
-    Ur5Coriolis = ur5_coriolis(q: [UR5_NQ, 1], qd: [UR5_NQ, 1]) -> c: [UR5_NQ, 1]
-);
-
-wrapper!(
-    /// The UR5's B(q), C(q, q̇)q̇, g(q), end-effector pose and Jacobian.
-    Ur5DynamicsSet = ur5_dynamics_set(q: [UR5_NQ, 1], qd: [UR5_NQ, 1])
-        -> Ur5DynamicsSetOutput {
-            b: [UR5_NQ, UR5_NQ],
-            c: [UR5_NQ, 1],
-            g: [UR5_NQ, 1],
-            t_ee: [4, 4],
-            j: [6, UR5_NQ],
-        }
-);
-
-wrapper!(
-    /// The UR5's forward kinematics.
-    Ur5Fk = ur5_fk(q: [UR5_NQ, 1]) -> t_ee: [4, 4]
-);
-
-wrapper!(
-    /// The pose of every UR5 joint frame and of the end effector.
-    Ur5Frames = ur5_frames(q: [UR5_NQ, 1])
-        -> Ur5FramesOutput {
-            t1: [4, 4],
-            t2: [4, 4],
-            t3: [4, 4],
-            t4: [4, 4],
-            t5: [4, 4],
-            t6: [4, 4],
-            t_ee: [4, 4],
-        }
-);
-
-wrapper!(
-    /// The UR5's gravity torques g(q).
-    Ur5Gravity = ur5_gravity(q: [UR5_NQ, 1]) -> g: [UR5_NQ, 1]
-);
-
-wrapper!(
-    /// The UR5's inertia matrix B(q).
-    Ur5Inertia = ur5_inertia(q: [UR5_NQ, 1]) -> b: [UR5_NQ, UR5_NQ]
-);
-
-wrapper!(
-    /// The UR5's inverse dynamics τ = B q̈ + C q̇ + g.
-    Ur5InverseDynamics = ur5_inverse_dynamics(q: [UR5_NQ, 1], qd: [UR5_NQ, 1], qdd: [UR5_NQ, 1])
-        -> tau: [UR5_NQ, 1]
-);
-
-wrapper!(
-    /// The UR5's geometric Jacobian.
-    Ur5Jacobian = ur5_jacobian(q: [UR5_NQ, 1]) -> j: [6, UR5_NQ]
-);
+// The UR5's wrappers, after the macro they use.
+mod ur5;
+pub use ur5::*;

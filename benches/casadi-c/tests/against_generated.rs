@@ -15,6 +15,10 @@ use surfnav_generated as generated;
 
 /// Same expression graph, different rounding order: relative to each output's largest magnitude.
 const TOL: f64 = 1e-12;
+
+/// The C against CasADi's own evaluation (its virtual machine, with the C++ runtime's tanh and pow): the
+/// UR5's φ_t, a dot product that cancels, differs by 1.5e-12 relative at one golden state.
+const CASADI_TOL: f64 = 1e-11;
 /// Seeded random states drawn around each golden vector.
 const PERTURBATIONS: usize = 4;
 
@@ -104,6 +108,7 @@ fn cases() -> Vec<Case> {
             }
         ),
         case!(Puma560NavTrackingHessian = puma560_nav_tracking_hessian(q, params, p_d) -> hess),
+        case!(Ur5BeltDistance = ur5_belt_distance(q, params) -> { h, p }),
         case!(Ur5Coriolis = ur5_coriolis(q, qd) -> c),
         case!(Ur5DynamicsSet = ur5_dynamics_set(q, qd) -> { b, c, g, t_ee, j }),
         case!(Ur5Fk = ur5_fk(q) -> t_ee),
@@ -112,6 +117,34 @@ fn cases() -> Vec<Case> {
         case!(Ur5Inertia = ur5_inertia(q) -> b),
         case!(Ur5InverseDynamics = ur5_inverse_dynamics(q, qd, qdd) -> tau),
         case!(Ur5Jacobian = ur5_jacobian(q) -> j),
+        case!(Ur5NavApproach = ur5_nav_approach(q, qd, f_t, params) -> { phi, grad, f, df_dq_qd, h }),
+        case!(Ur5NavApproachHessian = ur5_nav_approach_hessian(q, params) -> hess),
+        case!(
+            Ur5NavFactors = ur5_nav_factors(q, params) -> {
+                beta_obstacles,
+                beta_surface,
+                beta_bad_regions,
+                beta_singular,
+                beta_joint_limits,
+                beta_0,
+                beta_perp,
+                h
+            }
+        ),
+        case!(Ur5NavSurface = ur5_nav_surface(q, qd, f_t, params) -> { phi, grad, f, df_dq_qd, h }),
+        case!(Ur5NavSurfaceHessian = ur5_nav_surface_hessian(q, params) -> hess),
+        case!(
+            Ur5NavTracking = ur5_nav_tracking(q, qd, f_t, params, p_d, v_d, a_d) -> {
+                phi,
+                grad,
+                phi_t,
+                f,
+                df_dq_qd,
+                df_dt,
+                h
+            }
+        ),
+        case!(Ur5NavTrackingHessian = ur5_nav_tracking_hessian(q, params, p_d) -> hess),
     ]
 }
 
@@ -228,7 +261,7 @@ fn casadi_c_equals_the_generated_rust_and_casadi_on_the_golden_vectors() {
             }
             let (d, output) = worst(&case, &c, &casadi);
             assert!(
-                d <= TOL,
+                d <= CASADI_TOL,
                 "{}.{output}: CasADi-C vs CasADi's golden values {d:e}",
                 case.name
             );

@@ -7,7 +7,7 @@ use nalgebra::SVector;
 use super::{Factors, NQ, Navigator, ProximityArgument, SingularityMeasures};
 use crate::navigation::chain::Poses;
 use crate::navigation::pairs::{Pair, Part, Target};
-use crate::navigation::scalar::{Scalar, Vec3, cross, dot, norm2, sub, sub_const, tanh};
+use crate::navigation::scalar::{Scalar, Vec3, norm2, sub_const, tanh};
 
 /// The product of each factor family.
 #[derive(Debug, Clone, Copy)]
@@ -83,15 +83,24 @@ impl Navigator {
         arguments
     }
 
-    /// s_w², s_e and s_s at q (docs/navigation.md, "Proximity factors").
+    /// s_w², s̃_w, s_e and s_s at q (docs/singularities.md).
     pub fn singularity_measures(&self, q: &SVector<f64, NQ>) -> SingularityMeasures {
-        let [wrist_squared, elbow, shoulder] =
-            self.singular(&self.arm.poses(&<[f64; NQ]>::from(*q)));
+        let m = self
+            .singularities
+            .measures(&self.arm.poses(&<[f64; NQ]>::from(*q)));
         SingularityMeasures {
-            wrist_squared,
-            elbow,
-            shoulder,
+            wrist_squared: m.wrist_squared,
+            wrist: m.wrist,
+            elbow: m.elbow,
+            shoulder: m.shoulder,
         }
+    }
+
+    /// The singularity cell of q: the signs of (s_s, s_e, s̃_w), `true` for positive (docs/singularities.md);
+    /// no run of the controller leaves it, since the singularity factors vanish on its boundary.
+    pub fn singularity_cell(&self, q: &SVector<f64, NQ>) -> [bool; 3] {
+        let m = self.singularity_measures(q);
+        [m.shoulder > 0.0, m.elbow > 0.0, m.wrist > 0.0]
     }
 
     /// β₀ = (r₀² − ‖p − p₀‖²)/r₀² (§III-C).
@@ -105,16 +114,10 @@ impl Navigator {
         -(e * e) + 1.0
     }
 
-    /// [s_w², s_e, s_s] (§III-B), from the frames' axes and origins.
+    /// [s_w², s_e, s_s] (§III-B) of the robot's singularity table (docs/singularities.md).
     fn singular<T: Scalar>(&self, poses: &Poses<T, NQ>) -> [T; 3] {
-        let [f1, f2, f3, f4, f5, _] = &poses.frames;
-        let wrist = norm2(&cross(&f3.z, &f5.z));
-        let upper_arm = sub(&f2.origin, &f1.origin);
-        let elbow =
-            dot(&cross(&upper_arm, &sub(&f4.origin, &f2.origin)), &f1.z) * self.inverse_upper_arm;
-        // z₀ = e_z and o₀ = 0, so s_s = (−z₁,y, z₁,x, 0)·o₄.
-        let shoulder = f4.origin[1] * f1.z[0] - f4.origin[0] * f1.z[1];
-        [wrist, elbow, shoulder]
+        let m = self.singularities.measures(poses);
+        [m.wrist_squared, m.elbow, m.shoulder]
     }
 
     /// The product of each factor family b(u, s) = tanh(u/s) (docs/navigation.md, "Proximity factors").

@@ -69,15 +69,17 @@ pub struct BeltDistance {
     pub p: Vector3<f64>,
 }
 
-/// The singularity measures of docs/navigation.md at a configuration, the u of the singularity factors being
-/// their squares.
+/// The singularity measures of the robot's `[singularities]` table at a configuration (docs/singularities.md;
+/// the PUMA's in the comments), the u of the singularity factors being s_w², s_e², s_s².
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SingularityMeasures {
-    /// s_w² = ‖z₃ × z₅‖² (sin²q₅ for the PUMA).
+    /// s_w² = ‖a_i × a_j‖² (‖z₃ × z₅‖² = sin²q₅ for the PUMA).
     pub wrist_squared: f64,
-    /// s_e = ((o₂ − o₁) × (o₄ − o₂))·z₁/‖o₂ − o₁‖ (m).
+    /// s̃_w = (a_i × a_j)·a_k, ±s_w, the wrist's sign for the singularity cell ((z₃ × z₅)·z₄ for the PUMA).
+    pub wrist: f64,
+    /// s_e = ((o_b − o_a) × (o_c − o_b))·a_k / L (m; ((o₂ − o₁) × (o₄ − o₂))·z₁/‖o₂ − o₁‖ for the PUMA).
     pub elbow: f64,
-    /// s_s = (z₀ × z₁)·(o₄ − o₀) (m).
+    /// s_s = (a_i × a_j)·(o_p − o_i) (m; (z₀ × z₁)·(o₄ − o₀) for the PUMA).
     pub shoulder: f64,
 }
 

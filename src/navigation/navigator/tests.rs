@@ -194,22 +194,26 @@ fn proximity_arguments_multiply_into_the_factor_products() {
 }
 
 #[test]
-fn a_robot_with_general_joints_is_refused() {
-    // The singularity factors are closed forms of a DH table: the PUMA written as general joints has the same
-    // physics but no DH table to read them from.
+fn a_robot_with_general_joints_needs_a_singularity_table() {
+    // The PUMA written as general joints navigates with its `[singularities]` table, and is refused
+    // without it: no DH table to read the closed forms from (docs/singularities.md).
     let text = include_str!("../../../tests/data/puma560_joints.toml");
-    let joints = Robot::from_toml_str(text).unwrap();
     let shape = EllipsoidShape {
         center: Vector3::new(0.5, 0.0, 0.2),
         axes: Vector3::new(0.3, 0.2, 0.1),
         rotation: Matrix3::identity(),
     };
-    let message = Navigator::new(&joints, &scene(shape))
+    let with_table = Robot::from_toml_str(text).unwrap();
+    assert!(with_table.singularities.is_some());
+    assert!(Navigator::new(&with_table, &scene(shape)).is_ok());
+    let start = text.find("\n[singularities]").expect("the table");
+    let without = Robot::from_toml_str(&text[..start]).unwrap();
+    let message = Navigator::new(&without, &scene(shape))
         .err()
         .unwrap()
         .to_string();
     assert!(
-        message.contains("need a robot file in DH form"),
+        message.contains("needs a [singularities] table"),
         "{message}"
     );
     assert!(Navigator::new(&robot(), &scene(shape)).is_ok());
