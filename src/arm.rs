@@ -5,6 +5,7 @@
 
 use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, SVector, Translation3, Vector3};
 
+use crate::navigation::Singularities;
 use crate::robot::{Joint, JointLimits, Robot, RobotError};
 
 /// The rotation `R = Rz(θ)·Rx(α)` of one DH transform (frame i in frame i−1), kept as its four sines and
@@ -246,6 +247,9 @@ pub struct SerialArm<const N: usize> {
     pub(crate) armature_inertia: SVector<f64, N>,
     limits: JointLimits<N>,
     file_fnv1a64: u64,
+    /// The robot file's singularity measures (docs/singularities.md); `None` for a robot they do not
+    /// describe (a general-joint file without a table, a DH arm that is not anthropomorphic).
+    singularities: Option<Singularities<N>>,
 }
 
 impl<const N: usize> SerialArm<N> {
@@ -262,7 +266,7 @@ impl<const N: usize> SerialArm<N> {
             Translation3::from(robot.tool.translation),
             Rotation3::from_euler_angles(roll, pitch, yaw),
         );
-        Ok(SerialArm {
+        let mut arm = SerialArm {
             links,
             tool,
             base_acceleration: -Vector3::from(robot.gravity),
@@ -270,7 +274,15 @@ impl<const N: usize> SerialArm<N> {
             armature_inertia: SVector::from_fn(|i, _| robot.links[i].armature_inertia()),
             limits,
             file_fnv1a64: robot.file_fnv1a64,
-        })
+            singularities: None,
+        };
+        arm.singularities = Singularities::new(robot, &arm).ok();
+        Ok(arm)
+    }
+
+    /// The robot file's singularity measures, if it has them.
+    pub(crate) fn singularities(&self) -> Option<&Singularities<N>> {
+        self.singularities.as_ref()
     }
 
     /// The same arm with the motor armature G²·Jm switched on or off (the CLI's `--rigid` switches it off).

@@ -205,18 +205,23 @@ pub fn solutions(arm: &SerialArm<NQ>, target: &Pose) -> Vec<Solution> {
 }
 
 /// The start branch q(0) for `start` and the branch at `goal` (module documentation): the closest pair in
-/// joint space among those meeting `criteria`, else (no such pair) the pair whose worse member has the
-/// largest limit margin. `goals` are the goal's [`solutions`] (the caller keeps them). `None` if either
-/// pose has no solution within the limits.
+/// joint space among those meeting `criteria` and `admissible` (the caller's test of a configuration: the
+/// arm clear of the scene, say), else (no such pair) the pair whose worse member has the largest limit
+/// margin. `goals` are the goal's [`solutions`] (the caller keeps them). `None` if either pose has no
+/// solution within the limits.
 pub fn choose_start(
     arm: &SerialArm<NQ>,
     start: &Pose,
     goals: &[Solution],
     criteria: &BranchCriteria,
+    admissible: impl Fn(&Q) -> bool,
 ) -> Option<(Solution, Solution)> {
     let starts = solutions(arm, start);
-    let good =
-        |s: &Solution| s.limit_margin >= criteria.limit_margin && s.sigma_min >= criteria.sigma_min;
+    let good = |s: &Solution| {
+        s.limit_margin >= criteria.limit_margin
+            && s.sigma_min >= criteria.sigma_min
+            && admissible(&s.q)
+    };
     let pairs = || {
         starts
             .iter()
@@ -281,6 +286,7 @@ mod tests {
             &pose([0.3, 0.6, -2.2, 0.4, 0.9, 1.0]),
             &solutions(&arm, &pose([0.5, 0.7, -2.0, 0.3, 1.1, 1.2])),
             &BranchCriteria::default(),
+            |_| true,
         )
         .unwrap();
         assert!((s.q - g.q).norm() < 1.0, "{} vs {}", s.q, g.q);

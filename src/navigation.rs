@@ -23,6 +23,7 @@ pub mod params;
 mod scalar;
 mod scene;
 mod singularities;
+pub(crate) use singularities::Singularities;
 
 pub use crate::control::{SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1};
 pub use chain::{Frame, Poses};

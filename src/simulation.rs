@@ -51,10 +51,12 @@ use crate::arm::SerialArm;
 use crate::control::{ControlFunctions, Events};
 use crate::log::{LogRecord, Summary};
 use crate::monitor::{CollisionMonitor, MonitorError};
+use crate::plant::GeneratedModel;
 use crate::plant::{PlantDynamics, PlantError};
 use crate::robot::RobotError;
-use crate::robots::{Generated, GeneratedArm, NP, NQ};
+use crate::robots::{NP, NQ, Visit, Which};
 use crate::scenario::{ModelError, Scenario};
+use surfnav_generated::{GeneratedDynamics, GeneratedRobot};
 
 use closed_loop::ClosedLoop;
 
@@ -84,6 +86,16 @@ pub enum SimulationError {
     /// The plant's contact of `[disturbances.contact]` could not be built.
     #[error("disturbances.contact: {0}")]
     Contact(String),
+    /// The controller's functions are another robot's than the scenario's.
+    #[error(
+        "robot.file: the scenario's robot is `{scenario}`, the controller's functions are `{functions}`'s"
+    )]
+    OtherRobot {
+        /// The scenario's robot file's name.
+        scenario: String,
+        /// The robot the functions follow.
+        functions: &'static str,
+    },
 }
 
 /// What a run produces.
@@ -109,19 +121,45 @@ pub const PROGRESS_WINDOW: f64 = 1.0;
 /// See [`PROGRESS_WINDOW`].
 pub const PROGRESS_FALL: f64 = 1e-4;
 
-/// Runs `scenario` to its end (module documentation), the controller on the generated functions.
+/// Runs `scenario` to its end (module documentation), the controller on the generated functions of its
+/// robot.
 pub fn run(scenario: &Scenario) -> Result<Run, SimulationError> {
-    run_with(scenario, Generated::default())
+    struct Generated<'a>(&'a Scenario);
+    impl Visit for Generated<'_> {
+        type Output = Result<Run, SimulationError>;
+        fn visit<R: GeneratedRobot<NQ, NP, Robot = R>>(self) -> Self::Output {
+            run_with(self.0, R::default())
+        }
+    }
+    let Some(robot) = Which::of(&scenario.robot) else {
+        return Err(SimulationError::OtherRobot {
+            scenario: scenario.robot.name.clone(),
+            functions: "no generated robot",
+        });
+    };
+    robot.visit(Generated(scenario))
 }
 
 /// Runs `scenario` to its end with the controller on `functions` (the hand-written reference, say, to
-/// compare whole runs or time them).
+/// compare whole runs or time them), which must follow the scenario's robot; the plant is that robot's
+/// generated model (or the hand-written one of a model error).
 pub fn run_with<F: ControlFunctions<NQ, NP>>(
     scenario: &Scenario,
     functions: F,
 ) -> Result<Run, SimulationError> {
+    let robot = <F::Robot as GeneratedDynamics<NQ>>::NAME;
+    if robot != scenario.robot.name {
+        return Err(SimulationError::OtherRobot {
+            scenario: scenario.robot.name.clone(),
+            functions: robot,
+        });
+    }
     match &scenario.disturbances.model_error {
-        None => run_on(scenario, functions, GeneratedArm::new()),
+        None => run_on(
+            scenario,
+            functions,
+            GeneratedModel::<F::Robot, NQ, NP>::new(),
+        ),
         Some(error) => run_on(scenario, functions, plant_model(scenario, error)?),
     }
 }

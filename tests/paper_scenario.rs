@@ -187,6 +187,17 @@ fn another_target_meets_every_bound() {
 }
 
 #[test]
+fn the_ur5_scenario_meets_every_bound() {
+    // A second robot, imported from its URDF, on its own generated functions (surfnav::robots::Which).
+    let scenario = scenario_file("ur5_melon.toml");
+    assert_eq!(scenario.robot.name, "ur5");
+    let run = run(&scenario);
+    assert_acceptance(&scenario, &run);
+    let force = run.summary.tracking.normal_force_rms_error_n;
+    assert!(force <= 0.1, "tracking force RMS error {force} N");
+}
+
+#[test]
 fn moved_obstacles_meet_every_bound() {
     let scenario = scenario_file("moved_obstacles.toml");
     let run = run(&scenario);

@@ -325,7 +325,7 @@ const CASES: &[Case] = &[
         "robot_file_not_generated",
         "robot.file",
         &[
-            "not the file the generated code was built from",
+            "none of the files the navigation functions were generated from (puma560, ur5)",
             "make codegen",
         ],
     ),

@@ -518,6 +518,8 @@ struct LibFile<'a> {
     robots: Vec<RobotConstants>,
     /// `(<robot>_robot, unit type)` of each robot that implements the generic traits.
     robot_types: Vec<(String, String)>,
+    /// The unit types of the robots with navigation functions (`GeneratedRobot`).
+    navigating_types: Vec<String>,
 }
 
 /// A 64-bit hash as a hex literal in groups of four digits: `0xcbf2_9ce4_8422_2325`.
@@ -587,6 +589,9 @@ pub fn lib_file(index: &Index, functions: &[Function]) -> Result<String, askama:
                     crate::render_robot::type_name(&r.name),
                 )
             })
+            .collect(),
+        navigating_types: crate::render_robot::generic_robots(index)
+            .map(|r| crate::render_robot::type_name(&r.name))
             .collect(),
     }
     .render()

@@ -154,3 +154,13 @@ pub const UR5_N_SPHERES: usize = 13;
 /// The 64-bit FNV-1a hash of `codegen/robots/ur5.toml`, the robot file the `ur5_*` functions were generated
 /// from: a file whose hash differs has changed since `make codegen`.
 pub const UR5_ROBOT_FILE_FNV1A64: u64 = 0x881d_7654_fa29_204f;
+
+/// `$m!(A, B, …)` with the unit types of every robot that has navigation functions (each implements
+/// [`GeneratedRobot`]): a runtime dispatches over them without naming them, so a robot added by
+/// `make codegen` is one it runs.
+#[macro_export]
+macro_rules! with_navigating_robots {
+    ($m:ident) => {
+        $m!(Puma560, Ur5);
+    };
+}

@@ -37,7 +37,7 @@ pub(crate) struct Measures<T> {
 }
 
 /// A robot's singularity table with its constants: each general joint's axis in its frame and 1/L.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Singularities<const N: usize> {
     table: SingularityTable,
     /// `Some(axes)` for general joints (axis j in link frame j), `None` for DH (z_{j−1}).

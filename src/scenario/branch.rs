@@ -38,6 +38,7 @@ pub(super) fn solve(
     let surface_target_solutions = ik::solutions(arm, &targets.surface);
     let (q0, nearest_target) = choose_start(
         arm,
+        s.contacts,
         &targets.start,
         &targets.surface,
         &surface_target_solutions,
@@ -66,29 +67,39 @@ pub(super) fn solve(
 }
 
 /// q(0) for p(0) = `start`, with the branch at p_d2 = `surface_target` among its `solutions` that it was
-/// chosen with ([`ik::choose_start`]). Both poses must have a solution within the joint limits; the error
+/// chosen with ([`ik::choose_start`]), among the branches clear of the scene. Both poses must have a
+/// solution within the joint limits; the error
 /// names the one that has none.
 fn choose_start(
     arm: &SerialArm<NQ>,
+    contacts: &Contacts<'_>,
     start: &Pose,
     surface_target: &Pose,
     solutions: &[Solution],
 ) -> Result<(Solution, Solution), ScenarioError> {
-    ik::choose_start(arm, start, solutions, &BranchCriteria::default()).ok_or_else(|| {
-        let (field, name, pose) = if ik::solutions(arm, start).is_empty() {
-            ("targets.start", "p(0)", start)
-        } else {
-            ("targets.surface", "p_d2", surface_target)
-        };
-        invalid(
-            field,
-            format!(
-                "the arm cannot reach {name}: no inverse-kinematics solution within the joint \
+    // Branches where the arm touches the scene are not candidates: the start's check would refuse them.
+    // Without a clear pair the choice is made among them all, so that the checks after it name what
+    // touches what at the closest pair.
+    let clear = |q: &SVector<f64, NQ>| contacts.first(q, |_| true).is_none();
+    let criteria = BranchCriteria::default();
+    ik::choose_start(arm, start, solutions, &criteria, clear)
+        .filter(|(s, g)| clear(&s.q) && clear(&g.q))
+        .or_else(|| ik::choose_start(arm, start, solutions, &criteria, |_| true))
+        .ok_or_else(|| {
+            let (field, name, pose) = if ik::solutions(arm, start).is_empty() {
+                ("targets.start", "p(0)", start)
+            } else {
+                ("targets.surface", "p_d2", surface_target)
+            };
+            invalid(
+                field,
+                format!(
+                    "the arm cannot reach {name}: no inverse-kinematics solution within the joint \
                  limits for this position and orientation ({:.3} m from the robot's base)",
-                pose.position.norm()
-            ),
-        )
-    })
+                    pose.position.norm()
+                ),
+            )
+        })
 }
 
 /// The branch of p_d2, among its `solutions`, that a run from `q0` can converge to: no run leaves its
@@ -154,7 +165,7 @@ pub(super) fn branch_in_cell(
         // φ must be defined at its own minimum: a link sphere inside the surface's conservative bound
         // makes a factor negative at q*, and the flow stops short of it (random targets on the PUMA's far
         // side, where the forearm lies along the ellipsoid, stalled 15–35 mm off the surface).
-        if let Some((name, value)) = touched_factor(params, &s.q, true) {
+        if let Some((name, value)) = touched_factor(contacts, params, &s.q, true) {
             last = format!(
                 "the navigation function's {name} factor is not positive at its solution there, q = {} \
                  (beta = {value:.3e})",

@@ -5,13 +5,12 @@ use nalgebra::SVector;
 
 use super::{ScenarioError, invalid};
 use crate::arm::SerialArm;
-use surfnav_generated::GeneratedRobot;
 
 use crate::model::NQ;
 use crate::monitor::{BadRegion, CollisionMonitor, Part, Target};
 use crate::navigation::params::NavParams;
 use crate::robot::Robot;
-use crate::robots::Generated;
+use crate::robots::Which;
 use crate::surface::Ellipsoid;
 
 /// The robot's volume against the scene at configurations, by the collision monitor's exact clearances
@@ -20,6 +19,8 @@ pub(super) struct Contacts<'a> {
     /// The arm whose configurations are checked.
     pub arm: &'a SerialArm<NQ>,
     monitor: CollisionMonitor<NQ>,
+    /// The generated robot whose navigation functions judge the factors.
+    robot: Which,
 }
 
 impl<'a> Contacts<'a> {
@@ -34,7 +35,20 @@ impl<'a> Contacts<'a> {
         let monitor = CollisionMonitor::<NQ>::new(&robot.spheres, obstacles, surface, bad_regions)
             .and_then(|m| m.with_exact_below(f64::INFINITY))
             .map_err(|error| invalid("robot.file", error.to_string()))?;
-        Ok(Contacts { arm, monitor })
+        let robot = Which::of(robot).ok_or_else(|| {
+            invalid(
+                "robot.file",
+                format!(
+                    "robot `{}` has no generated navigation functions",
+                    robot.name
+                ),
+            )
+        })?;
+        Ok(Contacts {
+            arm,
+            monitor,
+            robot,
+        })
     }
 
     /// The first overlapping (part, target) pair at `q` among the targets `counted`, as "what touches what,
@@ -80,11 +94,12 @@ fn target_name(target: Target) -> String {
 /// the free space of the navigation functions. `bad_regions`: whether the bad regions' family counts (the
 /// tracking reference may cross a bad region).
 pub(super) fn touched_factor(
+    contacts: &Contacts<'_>,
     params: &NavParams,
     q: &SVector<f64, NQ>,
     bad_regions: bool,
 ) -> Option<(&'static str, f64)> {
-    let f = Generated::nav_factors(&(*q).into(), &params.0);
+    let f = contacts.robot.nav_factors(&(*q).into(), &params.0);
     [
         ("obstacles", f.beta_obstacles),
         ("surface", f.beta_surface),

@@ -1,4 +1,4 @@
-//! The robot and its base placement: the robot file (the one the generated code was built from), its
+//! The robot and its base placement: the robot file (one the generated code was built from), its
 //! hand-written arm, and the world ← base isometry every world-frame value of the file goes through.
 
 use std::path::Path;
@@ -8,11 +8,12 @@ use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 use super::file::{RobotSection, finite3};
 use super::{ScenarioError, invalid};
 use crate::arm::SerialArm;
-use crate::model::{NQ, has_generated_code};
+use crate::model::NQ;
 use crate::robot::Robot;
+use crate::robots::Which;
 
 /// The robot of `robot.file` (relative to `dir`; the embedded PUMA-560 when absent) and its arm. The robot
-/// must be the one the generated code was built from: the navigation functions and the plant are compiled
+/// must be one the generated code was built from ([`Which`]): the navigation functions and the plant are compiled
 /// for it.
 pub(super) fn robot(
     section: &RobotSection,
@@ -25,14 +26,15 @@ pub(super) fn robot(
             Robot::load(&full)?
         }
     };
-    if !has_generated_code(&robot) {
+    if Which::of(&robot).is_none() {
+        let names: Vec<&str> = Which::ALL.iter().map(|w| w.name()).collect();
         return Err(invalid(
             "robot.file",
             format!(
-                "robot `{}` is not the file the generated code was built from \
-                 (robot `{}`); run `make codegen` for it",
+                "robot `{}` is none of the files the navigation functions were generated from \
+                 ({}); run `make codegen` for it",
                 robot.name,
-                crate::robots::NAME
+                names.join(", ")
             ),
         ));
     }

@@ -74,7 +74,7 @@ pub(super) fn check_start(
             format!("the arm at q(0) = {} is in collision: {what}", joints(q0)),
         ));
     }
-    check_free_space(s.params, q0)?;
+    check_free_space(&s.contacts, s.params, q0)?;
     check_each_factor(s.robot, s.scene, q0)
 }
 
@@ -102,8 +102,12 @@ pub(super) fn check_joint_limits(
 }
 
 /// q(0) must be in the free space of mode Φ: every factor family positive and β₀ > 0.
-fn check_free_space(params: &NavParams, q0: &SVector<f64, NQ>) -> Result<(), ScenarioError> {
-    match touched_factor(params, q0, true) {
+fn check_free_space(
+    contacts: &Contacts<'_>,
+    params: &NavParams,
+    q0: &SVector<f64, NQ>,
+) -> Result<(), ScenarioError> {
+    match touched_factor(contacts, params, q0, true) {
         Some((name, value)) => Err(invalid(
             "targets.start",
             format!(

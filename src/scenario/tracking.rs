@@ -225,7 +225,7 @@ pub(super) fn check_path_clear(
                 ),
             ));
         }
-        if let Some((name, value)) = touched_factor(params, q, false) {
+        if let Some((name, value)) = touched_factor(contacts, params, q, false) {
             return Err(invalid(
                 "tracking.to",
                 format!(

@@ -21,8 +21,13 @@ use std::fmt;
 pub struct SingularityCell(pub [bool; 3]);
 
 impl SingularityCell {
-    /// The cell of `q` (rad) for `arm`, an anthropomorphic arm with a spherical wrist (the PUMA).
+    /// The cell of `q` (rad) for `arm`: the signs of its robot file's measures (s_s, s_e, s̃_w)
+    /// (docs/singularities.md), or, for a robot without them, the anthropomorphic arm's closed forms.
     pub fn of(arm: &SerialArm<NQ>, q: &SVector<f64, NQ>) -> SingularityCell {
+        if let Some(singularities) = arm.singularities() {
+            let m = singularities.measures(&arm.poses(&(*q).into()));
+            return SingularityCell([m.shoulder > 0.0, m.elbow > 0.0, m.wrist > 0.0]);
+        }
         let frames = arm.frames(q);
         let o = |i: usize| frames[i - 1].translation.vector;
         let z = |i: usize| {
