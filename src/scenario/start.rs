@@ -74,7 +74,7 @@ pub(super) fn check_start(
             format!("the arm at q(0) = {} is in collision: {what}", joints(q0)),
         ));
     }
-    check_free_space(&s.contacts, s.params, q0)?;
+    check_free_space(s.contacts, s.params, q0)?;
     check_each_factor(s.robot, s.scene, q0)
 }
 
