@@ -71,13 +71,18 @@ render-check:
 
 ## test: the drift check, every test of the workspace, no_std builds of the generated crate and of the control
 ## core, and the embedding example (a configuration made in code, run in a 1 kHz loop against the plant).
+## The Pinocchio peer (surfnav-pinocchio) is left out of the workspace run: it builds only against pip's pin,
+## which pinocchio-test installs; pinocchio-bench-test runs its tests last.
+# Every workspace crate but the Pinocchio peer, which needs SURFNAV_PINOCCHIO_PREFIX (pinocchio-bench-test).
+WORKSPACE := --workspace --exclude surfnav-pinocchio
 test: codegen-check
-	$(CARGO) test --workspace --profile $(TEST_PROFILE)
+	$(CARGO) test $(WORKSPACE) --profile $(TEST_PROFILE)
 	$(CARGO) build -p surfnav-generated --no-default-features --profile $(TEST_PROFILE)
 	$(CARGO) build -p surfnav --lib --no-default-features --profile $(TEST_PROFILE)
 	$(CARGO) run --quiet -p surfnav --example embed --profile $(TEST_PROFILE)
 	$(MAKE) --no-print-directory python-test
 	$(MAKE) --no-print-directory pinocchio-test
+	$(MAKE) --no-print-directory pinocchio-bench-test
 
 ## python-test: the Python package (python/: PyO3, maturin, an abi3 wheel), built and installed into $(VENV)
 ## by python-install, then its pytest tests (python/tests/), which check it against the `surfnav` binary of
@@ -99,7 +104,7 @@ python-install: $(PY_STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --force-reinstall $(PY_WHEELS)/surfnav-*.whl
 
 python-test: python-install
-	$(CARGO) test --quiet --workspace --profile $(TEST_PROFILE) --no-run
+	$(CARGO) test --quiet $(WORKSPACE) --profile $(TEST_PROFILE) --no-run
 	SURFNAV_BIN=$(PY_TARGET)/$(TEST_PROFILE)/surfnav $(VENV)/bin/pytest -q python/tests
 
 ## pinocchio-test: the UR5 imported from its URDF against Pinocchio on the same URDF (tests/pinocchio/,
@@ -114,6 +119,50 @@ pinocchio-test: $(PIN_STAMP)
 	$(CARGO) build --quiet --profile $(TEST_PROFILE) --bin surfnav
 	SURFNAV_BIN=$(PY_TARGET)/$(TEST_PROFILE)/surfnav $(VENV)/bin/pytest -q -s tests/pinocchio
 
+## pinocchio-bench-test: the benchmark peer (crate surfnav-pinocchio: Pinocchio's C++ behind a shim, compiled
+## against pip's pin in $(VENV)) against the generated functions of the UR5 and the PUMA-560, 200 seeded
+## states each, to 1e-12 (benches/pinocchio/tests/). The shim's headers come from benches/pinocchio/requirements.txt.
+## Every cargo command that builds the workspace needs SURFNAV_PINOCCHIO_PREFIX (benches/pinocchio/build.rs).
+.PHONY: pinocchio-bench-test
+PIN_BENCH_STAMP := $(VENV)/.pinocchio-bench-requirements-installed
+$(PIN_BENCH_STAMP): benches/pinocchio/requirements.txt $(PIN_STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r benches/pinocchio/requirements.txt
+	@touch $@
+# Evaluated when a recipe runs, after the stamp has made the venv.
+PIN_PREFIX = $(shell $(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/cmeel.prefix
+
+pinocchio-bench-test: $(PIN_BENCH_STAMP)
+	SURFNAV_PINOCCHIO_PREFIX=$(PIN_PREFIX) $(CARGO) test --profile $(TEST_PROFILE) -p surfnav-pinocchio -- --nocapture
+
+## pinocchio-cppadcg-bench: Pinocchio's CppADCodeGen path against plain Pinocchio, on the UR5 and the PUMA-560
+## (benches/pinocchio/cppadcg/cppadcg_bench.cpp): each function of benches/dynamics.rs traced, its C compiled
+## with -O3, checked equal to plain Pinocchio to 1e-12, both timed; the medians into
+## $(BENCH_TARGET)/pinocchio-cppadcg-<robot>.json. Not in `make test` or `make bench`: the host program is a
+## heavy compile (minutes, GBs of memory).
+.PHONY: pinocchio-cppadcg-bench
+PIN_CG_STAMP := $(VENV)/.pinocchio-cppadcg-requirements-installed
+$(PIN_CG_STAMP): benches/pinocchio/cppadcg/requirements.txt $(PIN_BENCH_STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r benches/pinocchio/cppadcg/requirements.txt
+	@touch $@
+PIN_CG_DIR  = $(abspath $(BENCH_TARGET))/pinocchio-cppadcg
+# The flags of benches/pinocchio/build.rs: -O3, the baseline target, NDEBUG, pinocchio's cmake definitions
+# (and quiet about its headers' deprecations).
+PIN_CG_CXXFLAGS = -O3 -DNDEBUG -std=c++17 -Wno-deprecated-declarations -I$(PIN_PREFIX)/include -I$(PIN_PREFIX)/include/eigen3 \
+  -I$(PIN_PREFIX)/include/urdfdom_headers -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 \
+  -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS -DBOOST_FUSION_INVOKE_MAX_ARITY=12 -DPINOCCHIO_WITH_URDFDOM
+# G²·Jm per joint if the robot file turns the armature on, else 0 (what the generated B includes).
+PIN_ARMATURE = $(shell $(PY) -c 'import sys, tomllib; r = tomllib.load(open(sys.argv[1], "rb")); \
+  print(",".join(str(l["gear_ratio"] ** 2 * l["motor_inertia"] if r["armature"] else 0.0) for l in r["links"]))' $(1))
+pinocchio-cppadcg-bench: $(PIN_CG_STAMP)
+	@mkdir -p $(PIN_CG_DIR)
+	$(PYTHON) benches/report.py time --into $(BENCH_TIMINGS) pinocchio_cppadcg_host_build -- \
+	  c++ $(PIN_CG_CXXFLAGS) benches/pinocchio/cppadcg/cppadcg_bench.cpp -o $(PIN_CG_DIR)/cppadcg_bench \
+	  -L$(PIN_PREFIX)/lib -Wl,-rpath,$(PIN_PREFIX)/lib -lpinocchio_parsers -lpinocchio_default -lcppad_lib -ldl
+	$(PIN_CG_DIR)/cppadcg_bench ur5 $(abspath codegen/robots/urdf/ur5_robot.urdf) tool0 \
+	  $(call PIN_ARMATURE,codegen/robots/ur5.toml) $(PIN_CG_DIR) $(abspath $(BENCH_TARGET))/pinocchio-cppadcg-ur5.json
+	$(PIN_CG_DIR)/cppadcg_bench puma560 $(abspath tests/data/puma560.urdf) link6 \
+	  $(call PIN_ARMATURE,codegen/robots/puma560.toml) $(PIN_CG_DIR) $(abspath $(BENCH_TARGET))/pinocchio-cppadcg-puma560.json
+
 ## python-example: the README's figures drawn with matplotlib from `surfnav.run` (examples/python/figures.py,
 ## its pinned matplotlib in examples/python/requirements.txt) into out/python-figures/.
 python-example: python-install
@@ -121,7 +170,7 @@ python-example: python-install
 	$(PY) examples/python/figures.py out/python-figures
 
 lint:
-	$(CARGO) clippy --workspace --all-targets --profile $(TEST_PROFILE) -- -D warnings
+	$(CARGO) clippy $(WORKSPACE) --all-targets --profile $(TEST_PROFILE) -- -D warnings
 	$(CARGO) clippy -p surfnav --lib --no-default-features --profile $(TEST_PROFILE) -- -D warnings
 
 ## run: the paper's scenario end to end.
@@ -138,18 +187,21 @@ figures:
 	for f in $(FIGURES); do cp out/paper/$$f.png docs/figures/; done
 	cp out/force_stiffness/force_stiffness.png docs/figures/
 
-## bench: generated vs hand-written vs CasADi's C (criterion: benches/dynamics.rs, benches/control_step.rs),
-## the latency of one control step (examples/latency.rs), the release build time of the generated crate and
+## bench: generated vs hand-written vs CasADi's C vs Pinocchio (criterion: benches/dynamics.rs, benches/control_step.rs),
+## the latency of one control step (examples/latency.rs), its profile (make profile; skipped without perf), the
+## release build time of the generated crate and
 ## the codegen time (into a temporary folder: the tree is untouched), written to BENCHMARKS.md.
 # Everything lands in cargo's target directory: criterion/, latency.json, bench-timings.json.
 BENCH_TARGET   = $(or $(CARGO_TARGET_DIR),target)
 BENCH_TIMINGS  = $(BENCH_TARGET)/bench-timings.json
 # Short but stable: each benchmark's median moves by a few per cent between runs with these.
 CRITERION_ARGS ?= --warm-up-time 1 --measurement-time 3
-bench: $(STAMP)
-	@mkdir -p $(BENCH_TARGET) && rm -f $(BENCH_TIMINGS) && touch $(BENCH_TARGET)/bench-start
-	$(CARGO) bench --features casadi-c --bench dynamics --bench control_step -- $(CRITERION_ARGS)
+bench: $(STAMP) $(PIN_BENCH_STAMP)
+	@mkdir -p $(BENCH_TARGET) && rm -f $(BENCH_TIMINGS) $(BENCH_TARGET)/profile.md && touch $(BENCH_TARGET)/bench-start
+	SURFNAV_PINOCCHIO_PREFIX=$(PIN_PREFIX) $(CARGO) bench --features casadi-c,pinocchio \
+	  --bench dynamics --bench control_step -- $(CRITERION_ARGS)
 	$(CARGO) run --release --features casadi-c --example latency -- --out $(BENCH_TARGET)/latency.json
+	-$(MAKE) --no-print-directory profile
 	$(CARGO) clean --release -p surfnav-generated
 	$(PYTHON) benches/report.py time --into $(BENCH_TIMINGS) generated_release_build -- \
 	  $(CARGO) build --release -p surfnav-generated
@@ -182,7 +234,8 @@ SWEEPS = "paper-cell $(SWEEP_N) --in-target-cell" \
          "paper-all-cells $(SWEEP_N)" \
          "other-target-cell $(SWEEP_N) scenarios/other_target.toml --in-target-cell" \
          "moved-obstacles-cell $(SWEEP_N) scenarios/moved_obstacles.toml --in-target-cell" \
-         "stiff-surface-cell $(SWEEP_N) scenarios/stiff_surface.toml --in-target-cell"
+         "stiff-surface-cell $(SWEEP_N) scenarios/stiff_surface.toml --in-target-cell" \
+         "ur5-melon-cell $(SWEEP_N) scenarios/ur5_melon.toml --in-target-cell"
 sweep:
 	$(CARGO) build --release
 	@mkdir -p $(SWEEP_OUT) && set -e; dirs=; for spec in $(SWEEPS); do \

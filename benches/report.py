@@ -7,7 +7,7 @@
 `write` reads criterion's results (DIR/criterion/**/new/{benchmark,estimates}.json: the median is
 `median.point_estimate`, ns), the latency example's DIR/latency.json, the timings FILE that `time` wrote and
 the `Total ops: N` line of every generated function (generated/src/*.rs), and writes one Markdown page: the
-medians with the ratios hand-written / generated and CasADi-C / generated, the latency table, the machine,
+medians with the ratios hand-written / generated, CasADi-C / generated and Pinocchio / generated, the latency table, the machine,
 the toolchain and flags, the op counts of one control step per mode, the build and codegen times, and the
 issue's targets, met or not. With --since, criterion results older than the file STAMP (left by earlier
 runs) are ignored.
@@ -34,7 +34,14 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 
 # The implementations a bench name ends with, in table order, and their column titles.
-IMPLEMENTATIONS = {"generated": "generated", "hand_written": "hand-written", "casadi_c": "CasADi-C"}
+IMPLEMENTATIONS = {
+    "generated": "generated",
+    "hand_written": "hand-written",
+    "casadi_c": "CasADi-C",
+    "pinocchio": "Pinocchio",
+}
+# The columns of ratios to the generated code, in table order.
+RATIOS = ["hand_written", "casadi_c", "pinocchio"]
 
 # The generated functions one control step evaluates in each mode (src/control/mod.rs, steps 1–5): the
 # dynamics set, h, and the mode's navigation function. The Hessian of φ_tr is evaluated only while mode B
@@ -254,7 +261,8 @@ class Results:
 
 
 def dynamics_set_subject(results: Results) -> str | None:
-    return next((s for s in results.medians if s.endswith("dynamics_set")), None)
+    """The PUMA-560's dynamics set (the paper's robot; the UR5's is a row of the table only)."""
+    return "puma560/dynamics_set" if "puma560/dynamics_set" in results.medians else None
 
 
 def targets(results: Results, latency: dict | None) -> list[Target]:
@@ -350,14 +358,21 @@ def cmd_write(args: argparse.Namespace) -> int:
         + ("" if rustflags else " (none: target-cpu is the default x86-64)"),
         "- CasADi's C: `-O3`, no `-march`, no `-ffast-math` (`benches/casadi-c/build.rs`): the same baseline "
         "target as the Rust",
+        f"- Pinocchio 4.1.0 (pip `pin`, C++): its algorithms compiled from its headers into the shim of "
+        f"`benches/pinocchio/` with the same flags and `-DNDEBUG` ({run_text(['c++', '--version']).splitlines()[0]}), "
+        "the URDF of each robot loaded once, `pinocchio::Data` reused (`benches/pinocchio/build.rs`)",
         f"- criterion 0.8, arguments `{args.criterion_args or '(its defaults)'}`",
         "",
         "## Medians",
         "",
         "Criterion's median time per call. The control-step rows are `Controller::step` (measurement in, torque "
         "out) on a controller already in the mode, stepping through the paper's run's own measurements of that "
-        "mode (`benches/control_step.rs`); the `puma560/*` rows are single functions on seeded inputs "
-        "(`benches/dynamics.rs`). Ratios above 1 mean the generated Rust is faster.",
+        "mode (`benches/control_step.rs`); the `puma560/*` and `ur5/*` rows are single functions on seeded inputs "
+        "(`benches/dynamics.rs`; hand-written: the nalgebra reference model of the robot file). Pinocchio runs on "
+        "the robot's URDF (`tests/data/puma560.urdf`, `codegen/robots/urdf/ur5_robot.urdf`) with the robot "
+        "file's armature, checked equal to the generated functions to 1e-12 before timing; its `coriolis` is "
+        "`nonLinearEffects` of the model without gravity, its `dynamics_set` one call of the shim (B, C q̇, g, the "
+        "pose and J). Ratios above 1 mean the generated Rust is faster.",
         "",
     ]
     rows = []
@@ -368,12 +383,12 @@ def cmd_write(args: argparse.Namespace) -> int:
         rows.append(
             [f"`{subject}`"]
             + [fmt_time(m[i]) for i in IMPLEMENTATIONS]
-            + [fmt_ratio(m["hand_written"], m["generated"]), fmt_ratio(m["casadi_c"], m["generated"])]
+            + [fmt_ratio(m[i], m["generated"]) for i in RATIOS]
         )
     lines += table(
-        ["benchmark", *IMPLEMENTATIONS.values(), "hand-written / generated", "CasADi-C / generated"],
+        ["benchmark", *IMPLEMENTATIONS.values(), *(f"{IMPLEMENTATIONS[i]} / generated" for i in RATIOS)],
         rows,
-        "lrrrrr",
+        "l" + "r" * (len(IMPLEMENTATIONS) + len(RATIOS)),
     )
     scenario = results.medians.get("paper_scenario", {})
     if scenario:
@@ -400,6 +415,8 @@ def cmd_write(args: argparse.Namespace) -> int:
             )
         header = ["implementation", "simulated time", "wall time (median)", "simulated s per wall s"]
         lines += table(header, rows, "lrrr")
+
+    lines += cppadcg_section(target, results)
 
     lines += ["", "## Latency of one control step", ""]
     if latency:
@@ -431,6 +448,13 @@ def cmd_write(args: argparse.Namespace) -> int:
         lines += table(header, rows, "llrrrrrrr")
     else:
         lines.append(f"Not measured: no {latency_path}.")
+
+    profile_path = target / "profile.md"
+    lines += [""]
+    if profile_path.exists():
+        lines += profile_path.read_text().rstrip("\n").splitlines()
+    else:
+        lines += ["## Profile", "", f"Not measured: no {profile_path} (`make profile`)."]
 
     lines += [
         "",
@@ -488,6 +512,46 @@ def cmd_write(args: argparse.Namespace) -> int:
     write_atomically(Path(args.out), "\n".join(lines))
     print(f"report.py: wrote {args.out}")
     return 0
+
+
+def cppadcg_section(target: Path, results: Results) -> list[str]:
+    """Pinocchio's CppADCodeGen path, if `make pinocchio-cppadcg-bench` left its JSON files in the target
+    directory: its own run (a C++ timing loop, not criterion), so its time is named and its ratio to the
+    generated code uses this page's criterion medians."""
+    files = sorted(target.glob("pinocchio-cppadcg-*.json"))
+    if not files:
+        return []
+    when = max(f.stat().st_mtime for f in files)
+    stamp = datetime.datetime.fromtimestamp(when).astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    lines = [
+        "",
+        "### Pinocchio's CppADCodeGen path",
+        "",
+        f"`make pinocchio-cppadcg-bench` (its own target, not part of `make bench`; measured {stamp}): each "
+        "function traced with Pinocchio's CppAD scalar, its C code compiled by CppADCodeGen with `-O3` (no "
+        "`-march`, not Pinocchio's default `-Ofast`) and called through CppADCodeGen's model interface, checked "
+        "equal to plain Pinocchio to 1e-12 (`benches/pinocchio/cppadcg/cppadcg_bench.cpp`). Its times are the "
+        "median of 31 batches of 2000 calls in one C++ loop, plain Pinocchio timed the same way beside it; the "
+        "last column divides by this page's criterion median of the generated function.",
+        "",
+    ]
+    rows = []
+    for path in files:
+        run = load_json(path, "cppadcg")
+        for function, r in run["functions"].items():
+            subject = f"{run['robot']}/{function}"
+            generated = results.median(subject, "generated")
+            rows.append(
+                [
+                    f"`{subject}`",
+                    fmt_time(r["plain_ns"]),
+                    fmt_time(r["codegen_ns"]),
+                    f"{r['max_difference']:.0e}",
+                    fmt_ratio(r["codegen_ns"], generated),
+                ]
+            )
+    header = ["function", "Pinocchio", "CppADCodeGen", "max difference", "CppADCodeGen / generated"]
+    return lines + table(header, rows, "lrrrr")
 
 
 def fmt_s(seconds: float | None) -> str:
