@@ -6,8 +6,10 @@
 //!
 //! With d the reference's distance to the nearest ball and x = clamp(d/d₀, 0, 1):
 //!
-//!     σ(d) = σ_min + (1 − σ_min)·x²(3 − 2x),   τ̇ = σ,
-//!     ṗ_d = σ p′(τ),   p̈_d = σ² p″(τ) + σ̇ p′(τ),   σ̇ = σ′(d)·(∇d · ṗ_d),
+//! ```text
+//! σ(d) = σ_min + (1 − σ_min)·x²(3 − 2x),   τ̇ = σ,
+//! ṗ_d = σ p′(τ),   p̈_d = σ² p″(τ) + σ̇ p′(τ),   σ̇ = σ′(d)·(∇d · ṗ_d),
+//! ```
 //!
 //! p′, p″ the trajectory's derivatives in its own time. σ is C¹ in d, so p̈_d stays bounded.
 
