@@ -157,6 +157,8 @@ def markdown(result: dict) -> str:
     lines += ["| share of a simulated run of the paper's scenario | |", "|---|---|"]
     lines += [f"| {k} | {v:.1f} % |" for k, v in run["parts_percent"].items()]
     lines += [f"| of all these: libm | {run['libm_percent']:.1f} % |", ""]
+    lines += ["Each row is inclusive (the code and all it calls), sampled: rows of code that call one another "
+              "can overlap by a point or so, and the rest is what they leave, floored at 0.", ""]
     return "\n".join(lines)
 
 
