@@ -4,8 +4,9 @@
 
 mod common;
 
+use common::{a3, a6, fd_close, golden};
+
 use nalgebra::{SMatrix, SVector, Vector3};
-use serde::Deserialize;
 use surfnav::navigation::params::{NP, NavParams};
 use surfnav::navigation::{Mode, Navigator};
 use surfnav_generated as generated;
@@ -16,37 +17,6 @@ type Mat6 = SMatrix<f64, 6, 6>;
 /// Hand-written (dual numbers through 5 Newton steps) vs generated (CasADi reverse mode with h's
 /// derivatives in closed form): the same functions, differentiated two ways.
 const TOL: f64 = 1e-10;
-
-#[derive(Deserialize)]
-struct Tape {
-    golden: Vec<Golden>,
-}
-
-#[derive(Deserialize)]
-struct Golden {
-    inputs: Vec<Vec<f64>>,
-    outputs: Vec<Vec<f64>>,
-}
-
-fn golden(name: &str) -> Vec<Golden> {
-    let path = format!("{}/codegen/tapes/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    let tape: Tape =
-        serde_json::from_str(&std::fs::read_to_string(&path).expect("tape")).expect("tape JSON");
-    assert!(
-        tape.golden.len() >= 50,
-        "{name}: only {} golden vectors",
-        tape.golden.len()
-    );
-    tape.golden
-}
-
-fn a6(v: &[f64]) -> [f64; 6] {
-    v.try_into().expect("6 values")
-}
-
-fn a3(v: &[f64]) -> [f64; 3] {
-    v.try_into().expect("3 values")
-}
 
 fn params(v: &[f64]) -> NavParams {
     NavParams(v.try_into().expect("a parameter vector"))
@@ -291,19 +261,6 @@ fn golden_states(name: &str) -> Vec<([f64; 6], [f64; 6], NavParams)> {
         .iter()
         .map(|g| (a6(&g.inputs[0]), a6(&g.inputs[1]), params(&g.inputs[3])))
         .collect()
-}
-
-fn fd_close(what: &str, analytic: &[f64], numeric: &[f64]) {
-    let scale = analytic
-        .iter()
-        .chain(numeric)
-        .fold(1e-3_f64, |m, x| m.max(x.abs()));
-    for (i, (a, n)) in analytic.iter().zip(numeric).enumerate() {
-        assert!(
-            (a - n).abs() <= 1e-6 * scale,
-            "{what}[{i}]: analytic {a} vs finite differences {n} (scale {scale})"
-        );
-    }
 }
 
 #[test]

@@ -5,8 +5,9 @@
 
 mod common;
 
+use common::{a3, a6, fd_close, golden};
+
 use nalgebra::{SMatrix, SVector, Vector3};
-use serde::Deserialize;
 use surfnav::navigation::params::NavParams;
 use surfnav::navigation::{Mode, Navigator};
 use surfnav::robot::Robot;
@@ -20,32 +21,6 @@ const NP: usize = generated::UR5_NP;
 /// in reverse mode with h's derivatives in closed form (tests/navigation_generated.rs allows 1e-10); measured
 /// here: 8e-14 (modes Φ, B), 7e-13 (tracking), 4e-14 (Hessians, factors, h).
 const TOL: f64 = 1e-12;
-
-#[derive(Deserialize)]
-struct Tape {
-    golden: Vec<Golden>,
-}
-
-#[derive(Deserialize)]
-struct Golden {
-    inputs: Vec<Vec<f64>>,
-    outputs: Vec<Vec<f64>>,
-}
-
-fn golden(name: &str) -> Vec<Golden> {
-    let path = format!("{}/codegen/tapes/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    let tape: Tape = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    assert!(tape.golden.len() >= 50, "{name}: {}", tape.golden.len());
-    tape.golden
-}
-
-fn a6(v: &[f64]) -> [f64; 6] {
-    v.try_into().unwrap()
-}
-
-fn a3(v: &[f64]) -> [f64; 3] {
-    v.try_into().unwrap()
-}
 
 fn params(v: &[f64]) -> [f64; NP] {
     v.try_into().unwrap()
@@ -287,19 +262,6 @@ fn hessians_factors_and_belt_distance_equal_hand_written_and_casadi() {
         );
     }
     report("UR5 Hessians, factors, belt distance");
-}
-
-fn fd_close(what: &str, analytic: &[f64], numeric: &[f64]) {
-    let scale = analytic
-        .iter()
-        .chain(numeric)
-        .fold(1e-3_f64, |m, x| m.max(x.abs()));
-    for (i, (a, n)) in analytic.iter().zip(numeric).enumerate() {
-        assert!(
-            (a - n).abs() <= 1e-6 * scale,
-            "{what}[{i}]: analytic {a} vs finite differences {n} (scale {scale})"
-        );
-    }
 }
 
 #[test]

@@ -10,10 +10,11 @@
 
 mod common;
 
+use common::golden;
+
 use nalgebra::{SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use serde::Deserialize;
 use surfnav::arm::SerialArm;
 use surfnav::navigation::params::NavParams;
 use surfnav::navigation::{NavScene, Navigator};
@@ -27,24 +28,6 @@ const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn load(path: &str) -> Robot {
     Robot::load(format!("{ROOT}/{path}")).expect(path)
-}
-
-#[derive(Deserialize)]
-struct Tape {
-    golden: Vec<Golden>,
-}
-
-#[derive(Deserialize)]
-struct Golden {
-    inputs: Vec<Vec<f64>>,
-    outputs: Vec<Vec<f64>>,
-}
-
-fn golden(name: &str) -> Vec<Golden> {
-    let text = std::fs::read_to_string(format!("{ROOT}/codegen/tapes/{name}.json")).expect("tape");
-    serde_json::from_str::<Tape>(&text)
-        .expect("tape JSON")
-        .golden
 }
 
 /// The golden vectors' scene (the paper's, in the base frame): its scales are all the measures need.

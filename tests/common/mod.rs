@@ -1,4 +1,5 @@
-//! Helpers shared by the integration tests: the PUMA-560 robot file, seeded random states, tolerances.
+//! Helpers shared by the integration tests: the PUMA-560 robot file, seeded random states, tolerances, the
+//! golden vectors of the committed tapes and a finite-difference comparison.
 #![allow(dead_code, unreachable_pub)]
 
 use nalgebra::{Dim, Matrix, SVector, Storage};
@@ -61,4 +62,50 @@ pub fn rel_diff<R: Dim, C: Dim, S1: Storage<f64, R, C>, S2: Storage<f64, R, C>>(
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f64::max)
         / scale
+}
+
+/// One golden vector of a tape: the inputs CasADi evaluated the function at and its outputs.
+#[derive(serde::Deserialize)]
+pub struct Golden {
+    pub inputs: Vec<Vec<f64>>,
+    pub outputs: Vec<Vec<f64>>,
+}
+
+/// The golden vectors of `codegen/tapes/<name>.json` (at least 50).
+pub fn golden(name: &str) -> Vec<Golden> {
+    #[derive(serde::Deserialize)]
+    struct Tape {
+        golden: Vec<Golden>,
+    }
+    let path = format!("{}/codegen/tapes/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let tape: Tape =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("tape")).expect("tape JSON");
+    assert!(
+        tape.golden.len() >= 50,
+        "{name}: only {} golden vectors",
+        tape.golden.len()
+    );
+    tape.golden
+}
+
+pub fn a6(v: &[f64]) -> [f64; 6] {
+    v.try_into().expect("6 values")
+}
+
+pub fn a3(v: &[f64]) -> [f64; 3] {
+    v.try_into().expect("3 values")
+}
+
+/// `analytic` against `numeric` (finite differences) within 1e-6 of the larger magnitude (at least 1e-3).
+pub fn fd_close(what: &str, analytic: &[f64], numeric: &[f64]) {
+    let scale = analytic
+        .iter()
+        .chain(numeric)
+        .fold(1e-3_f64, |m, x| m.max(x.abs()));
+    for (i, (a, n)) in analytic.iter().zip(numeric).enumerate() {
+        assert!(
+            (a - n).abs() <= 1e-6 * scale,
+            "{what}[{i}]: analytic {a} vs finite differences {n} (scale {scale})"
+        );
+    }
 }
