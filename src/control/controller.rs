@@ -336,10 +336,17 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let dynamics = self.functions.dynamics_set(&q, &qd);
         let (position, rotation) = pose_parts(dynamics.t_ee());
 
-        let (reference, eps_perp, adapted) =
+        let (reference, eps_perp, adapted, reading) =
             self.reference_and_depth(m.t, &position, wrench_sampled);
         let h = self.functions.belt_distance(&q, &self.params).h;
-        self.observe_stiffness(h, eps_perp, reference.force, wrench_sampled, &position);
+        // K̂'s reading while the loop is on: f_n at the penetration d = δ + ε⊥ − h (h = d(p) + δ + ε⊥
+        // inside g, "Force feedback" in docs/navigation.md).
+        if let Reading::Contact(f_n) = reading
+            && self.force_gain.get(self.mode) > 0.0
+        {
+            self.force_loop
+                .observe(f_n, self.delta + eps_perp - h, reference.force, self.period);
+        }
         let fresh_force = wrench_sampled.then(|| wrench.fixed_rows::<3>(0).into_owned());
         self.switching(m, h, fresh_force, &position, &rotation);
 
@@ -393,13 +400,13 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
 
     /// The reference of this period and ε⊥ after one step of the force loop (the force profile moves g′
     /// during tracking, and the force loop with it: "Force feedback" in docs/navigation.md), written into
-    /// the parameter vector; and whether the loop moved ε⊥.
+    /// the parameter vector; whether the loop moved ε⊥; and what it read.
     fn reference_and_depth(
         &mut self,
         t: f64,
         position: &Vector3<f64>,
         wrench_sampled: bool,
-    ) -> (ReferenceSample, f64, bool) {
+    ) -> (ReferenceSample, f64, bool, Reading) {
         let mut reference = self.reference(t);
         let wrench = self.last_good_wrench;
         // The normal only when the loop reads the force (not in mode Φ, not in a dropout).
@@ -436,27 +443,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
                 Mode::Approach => {}
             }
         }
-        (reference, eps_perp, adapted)
-    }
-
-    /// K̂'s reading of this period while the force loop is on, in contact, with a fresh wrench: f_n at the
-    /// penetration d = δ + ε⊥ − h (h = d(p) + δ + ε⊥ inside g, "Force feedback" in docs/navigation.md).
-    fn observe_stiffness(
-        &mut self,
-        h: f64,
-        eps_perp: f64,
-        desired: f64,
-        wrench_sampled: bool,
-        position: &Vector3<f64>,
-    ) {
-        if !wrench_sampled || self.mode == Mode::Approach || self.force_gain.get(self.mode) <= 0.0 {
-            return;
-        }
-        if let (Some(n), true) = (self.surface.normal_at(position), self.status.dissipating) {
-            let f_n = -n.dot(&self.last_good_wrench.fixed_rows::<3>(0));
-            self.force_loop
-                .observe(f_n, self.delta + eps_perp - h, desired, self.period);
-        }
+        (reference, eps_perp, adapted, reading)
     }
 
     /// Law (8) of modes Φ and B for V = λP + ½‖q̇ − f‖², with ḟ's term through F_T(q̇) (docs/navigation.md,
