@@ -239,7 +239,7 @@ impl<const N: usize> CollisionMonitor<N> {
             check(record, surface, centre, radius);
         }
         for (region, record) in bad_regions.iter().zip(records) {
-            let clearance = (ee - region.centre).norm() - region.radius;
+            let clearance = region.distance(ee);
             step_minimum = step_minimum.min(clearance);
             update(record, clearance, t, true);
             if clearance < 0.0 {

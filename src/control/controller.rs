@@ -667,7 +667,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             return (false, f64::INFINITY);
         }
         let d = bad_regions::<F::Robot>(&self.params)
-            .map(|b| (p - b.centre).norm() - b.radius)
+            .map(|b| b.distance(p))
             .fold(f64::INFINITY, f64::min);
         (d < 0.0, d)
     }

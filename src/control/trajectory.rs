@@ -221,12 +221,20 @@ impl Trajectory {
             let p = self.position(self.duration * k as f64 / STEPS as f64);
             let d = regions
                 .iter()
-                .map(|b| (p - b.centre).norm() - b.radius)
+                .map(|b| b.distance(&p))
                 .fold(f64::INFINITY, f64::min);
             slowdown.rate(d).0
         };
         let dt = self.duration / STEPS as f64;
-        (0..STEPS).map(|k| dt / sigma(k).min(sigma(k + 1))).sum()
+        let mut before = sigma(0);
+        (1..=STEPS)
+            .map(|k| {
+                let after = sigma(k);
+                let slower = before.min(after);
+                before = after;
+                dt / slower
+            })
+            .sum()
     }
 
     /// Time from start to stop, s.

@@ -32,6 +32,13 @@ pub struct BadRegion {
     pub radius: f64,
 }
 
+impl BadRegion {
+    /// The distance of `p` (base frame) to the ball, m: negative inside it.
+    pub fn distance(&self, p: &Vector3<f64>) -> f64 {
+        (p - self.centre).norm() - self.radius
+    }
+}
+
 /// The active bad regions of a parameter vector of layout `L` (their centres and radii, as the
 /// navigation functions read them): the one place they are kept.
 pub fn bad_regions<L: ParamLayout>(params: &[f64]) -> impl Iterator<Item = BadRegion> + '_ {

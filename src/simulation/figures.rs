@@ -65,7 +65,7 @@ impl TrackingFigures {
         let clearance = scenario
             .bad_regions
             .iter()
-            .map(|b| (p.position_base - b.centre).norm() - b.radius)
+            .map(|b| b.distance(&p.position_base))
             .fold(f64::INFINITY, f64::min);
         self.min_region_clearance = self.min_region_clearance.min(clearance);
     }

@@ -308,7 +308,7 @@ fn draw_target(started: &Scenario, id: StartId, start_draws: u32, in_target_cell
         let clear = started
             .bad_regions
             .iter()
-            .all(|b| (target.position - b.centre).norm() - b.radius >= TARGET_CLEARANCE);
+            .all(|b| b.distance(&target.position) >= TARGET_CLEARANCE);
         if !clear {
             last = format!("p_d2 closer than {TARGET_CLEARANCE} m to a bad region");
             continue;
