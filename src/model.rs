@@ -11,7 +11,6 @@ use surfnav_generated::GeneratedDynamics;
 use crate::arm::SerialArm;
 use crate::control::matrix;
 use crate::robot::Robot;
-use crate::robots::Generated;
 
 /// Number of joints of the arms surfnav is built for (the generated PUMA-560's).
 pub use crate::robots::NQ;
@@ -43,12 +42,6 @@ pub struct ModelTerms {
     pub gravity: SVector<f64, NQ>,
     /// Inverse dynamics τ = B(q)q̈ + C(q, q̇)q̇ + g(q).
     pub tau: SVector<f64, NQ>,
-}
-
-/// Whether `robot` is the robot file the std layers' generated code (navigation functions included) was
-/// built from (same name and same bytes).
-pub fn has_generated_code(robot: &Robot) -> bool {
-    is_generated::<Generated, NQ>(robot)
 }
 
 /// Whether `robot` is the robot file `R` was generated from (same name and same bytes).

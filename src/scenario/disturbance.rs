@@ -797,6 +797,6 @@ mod tests {
             assert_eq!(a.motor_inertia, b.motor_inertia);
         }
         assert!(plant.validate().is_ok());
-        assert!(!crate::model::has_generated_code(&plant));
+        assert_eq!(crate::robots::Which::of(&plant), None);
     }
 }
