@@ -236,17 +236,23 @@ SWEEPS = "paper-cell $(SWEEP_N) --in-target-cell" \
          "moved-obstacles-cell $(SWEEP_N) scenarios/moved_obstacles.toml --in-target-cell" \
          "stiff-surface-cell $(SWEEP_N) scenarios/stiff_surface.toml --in-target-cell" \
          "ur5-melon-cell $(SWEEP_N) scenarios/ur5_melon.toml --in-target-cell"
+# SWEEP_ONLY: names of SWEEPS to rerun (e.g. `make sweep SWEEP_ONLY="ur5-melon-cell"`); the page keeps the
+# other sweeps' sections as they were, each with the commit it ran at.
+SWEEP_ONLY ?=
 sweep:
 	$(CARGO) build --release
 	@mkdir -p $(SWEEP_OUT) && set -e; dirs=; for spec in $(SWEEPS); do \
-	  set -- $$spec; name=$$1; n=$$2; shift 2; dirs="$$dirs $(SWEEP_OUT)/sweep-$$name"; \
+	  set -- $$spec; name=$$1; n=$$2; shift 2; \
+	  if [ -n "$(SWEEP_ONLY)" ] && ! echo " $(SWEEP_ONLY) " | grep -q " $$name "; then continue; fi; \
+	  dirs="$$dirs $(SWEEP_OUT)/sweep-$$name"; \
 	  echo "surfnav sweep $$* --n $$n --seed $(SWEEP_SEED) --out $(SWEEP_OUT)/sweep-$$name"; \
 	  code=0; $(SWEEP_BIN) sweep "$$@" --n $$n --seed $(SWEEP_SEED) --out $(SWEEP_OUT)/sweep-$$name \
 	    > $(SWEEP_OUT)/sweep-$$name.txt || code=$$?; \
 	  head -n 24 $(SWEEP_OUT)/sweep-$$name.txt; \
 	  if [ $$code -gt 1 ]; then exit $$code; fi; \
 	done; \
-	$(PYTHON) benches/sweep_report.py --out SWEEP.md --figures docs/figures $$dirs
+	if [ -z "$$dirs" ]; then echo "make sweep: SWEEP_ONLY names none of SWEEPS: $(SWEEP_ONLY)"; exit 2; fi; \
+	$(PYTHON) benches/sweep_report.py --out SWEEP.md --figures docs/figures $(if $(SWEEP_ONLY),--keep-others) $$dirs
 
 clean-venv:
 	rm -rf $(VENV)

@@ -12,6 +12,9 @@ causes with their counts and, for each, one start with the command that reruns i
 the starts by outcome (DIR/success_by_start.png) is copied to the --figures folder as <DIR name>.png, which
 the page shows. The machine (CPU, logical CPUs, load) and the git commit head the page, as in BENCHMARKS.md.
 
+With --keep-others the sections of the earlier page for the sweeps not given are kept as they are, with the
+commit they ran at (`make sweep SWEEP_ONLY=…`).
+
 Errors are one line on stderr naming what is wrong, with exit code 2; the output is written through a
 temporary file, so it is never half-written.
 """
@@ -118,7 +121,7 @@ def rerun(summary: dict, start: str) -> str:
 # --- one sweep -------------------------------------------------------------------------------------------
 
 
-def section(directory: Path, summary: dict, figures: Path, out: Path) -> list[str]:
+def section(directory: Path, summary: dict, figures: Path, out: Path, run: str) -> list[str]:
     options = summary["options"]
     runnable = summary["runnable"]
     n = options["n"]
@@ -128,7 +131,7 @@ def section(directory: Path, summary: dict, figures: Path, out: Path) -> list[st
         f"surfnav sweep{scenario_arg(summary)} --n {n} --seed {options['seed']}{flags(options)} "
         f"--out {directory.as_posix()}"
     )
-    lines = [f"## {title(summary)}", "", f"`{command}`", ""]
+    lines = [f"## {title(summary)}", "", f"`{command}`", "", f"{run}.", ""]
 
     t = summary.get("time_to_converge_s")
     converge = (
@@ -232,6 +235,33 @@ def section(directory: Path, summary: dict, figures: Path, out: Path) -> list[st
 # --- the page -------------------------------------------------------------------------------------------
 
 
+def kept_sections(page: Path) -> tuple[list[tuple[str, list[str]]], dict[str, str]]:
+    """The sweep sections of an earlier page, in its order, each with its own "Run … at commit …" line (a
+    page written before sections had one gets the page's), and its "Sweeps on this page" lines by title."""
+    try:
+        text = page.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        return [], {}
+    except OSError as e:
+        raise ReportError(f"{page}: {e.strerror}") from e
+    page_run = next((line.rstrip(".") for line in text.splitlines() if line.startswith("Run ")), None)
+    sections: list[tuple[str, list[str]]] = []
+    listed: dict[str, str] = {}
+    for line in text.splitlines():
+        if line.startswith("## "):
+            sections.append((line[3:], [line]))
+        elif sections:
+            sections[-1][1].append(line)
+        if line.startswith("- ") and line.endswith(" completed") and ": " in line:
+            listed[line[2:].rsplit(": ", 1)[0]] = line
+    sections = [(t, body) for t, body in sections if t not in ("Machine", "How to read it")]
+    for _, body in sections:
+        if page_run and not any(line.startswith("Run ") for line in body):
+            # The heading, a blank line, the command, a blank line: the run's line goes after them.
+            body[4:4] = [f"{page_run}.", ""]
+    return sections, listed
+
+
 def cmd_write(args: argparse.Namespace) -> int:
     if not args.dirs:
         raise ReportError("no sweep folder given")
@@ -240,13 +270,14 @@ def cmd_write(args: argparse.Namespace) -> int:
     summaries = [(Path(d), load_summary(Path(d))) for d in args.dirs]
     commit = run_text(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"])
     dirty = run_text(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no"])
+    now = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    run = f"Run {now} at commit `{commit}`" + (" (with uncommitted changes)" if dirty else "")
     lines = [
         "# Convergence sweeps",
         "",
         "Written by `make sweep` (`benches/sweep_report.py`); rerun it to refresh this page, do not edit it by hand.",
-        f"Run {datetime.datetime.now().astimezone().strftime('%Y-%m-%d %H:%M %Z')} at commit `{commit}`"
-        + (" (with uncommitted changes)" if dirty else "")
-        + ".",
+        f"Page written {now}; each sweep's section names the commit it ran at (`make sweep SWEEP_ONLY=…` "
+        "reruns some sweeps and keeps the others' sections).",
         "",
         "## Machine",
         "",
@@ -264,12 +295,27 @@ def cmd_write(args: argparse.Namespace) -> int:
         "the runnable starts. Start `S:K` reruns alone with the command given.",
         "",
     ]
+    new = {title(s): (d, s) for d, s in summaries}
+    kept, listed = kept_sections(out) if args.keep_others else ([], {})
+    # The earlier page's order, its sections rerun here replaced; the sweeps new to it after them.
+    order = [t for t, _ in kept] + [t for t in new if t not in dict(kept)]
+    bodies = dict(kept)
     lines += ["Sweeps on this page:", ""]
-    lines += [f"- {title(s)}: {pct(s['completed'].get('fraction'))} completed" for _, s in summaries]
+    for t in order:
+        if t in new:
+            lines.append(f"- {t}: {pct(new[t][1]['completed'].get('fraction'))} completed")
+        elif t in listed:
+            lines.append(listed[t])
     lines.append("")
-    for directory, summary in summaries:
-        lines += section(directory, summary, figures, out)
-    write_atomically(out, "\n".join(lines))
+    for t in order:
+        if t in new:
+            directory, summary = new[t]
+            lines += section(directory, summary, figures, out, run)
+        else:
+            lines += bodies[t]
+    while lines and lines[-1] == "":
+        lines.pop()
+    write_atomically(out, "\n".join(lines) + "\n")
     print(f"sweep_report.py: wrote {out}")
     return 0
 
@@ -279,6 +325,11 @@ def main() -> int:
     parser.add_argument("dirs", nargs="*", metavar="DIR", help="a sweep's output folder (summary.json in it)")
     parser.add_argument("--out", default=str(REPO / "SWEEP.md"))
     parser.add_argument("--figures", default=str(REPO / "docs" / "figures"), help="where the figures are copied")
+    parser.add_argument(
+        "--keep-others",
+        action="store_true",
+        help="keep the sections of --out's earlier page for the sweeps not given (a partial refresh)",
+    )
     args = parser.parse_args()
     try:
         return cmd_write(args)

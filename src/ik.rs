@@ -12,9 +12,11 @@
 //! - Damped least squares: Δq = Jᵀ(JJᵀ + λ²I)⁻¹e with e = [p_d − p; θ·k] (θ·k the rotation vector of
 //!   R_d·Rᵀ, exact, not the small-angle cross-product form), the step capped at [`MAX_STEP`] rad and q
 //!   clamped to the limits after each step: a solution that converges lies within them.
-//! - Seeds: a Halton sequence over the joint box (deterministic, evenly spread); then for every joint whose
-//!   range exceeds 2π (the PUMA's q₆), each solution's copies at q_i ± 2π within the limits, which are other
-//!   branches with the same pose.
+//! - Seeds: a Halton sequence over the joint box (deterministic, evenly spread); then, for the joints whose
+//!   range exceeds 2π (the PUMA's q₄ and q₆, every joint of the UR5), each solution's copies at every
+//!   combination of q_i + 2πk within the limits, which are other branches with the same pose.
+
+use std::f64::consts::TAU;
 
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion};
 
@@ -189,16 +191,29 @@ pub fn solutions(arm: &SerialArm<NQ>, target: &Pose) -> Vec<Solution> {
             add(s, &mut found);
         }
     }
+    // Every combination of copies: on an arm whose joints all span 4π (the UR5) a branch has up to 2⁶
+    // copies, and the one a start can reach may differ from a found solution in several joints.
     let originals = found.clone();
     for s in originals {
-        for i in 0..NQ {
-            for shift in [-std::f64::consts::TAU, std::f64::consts::TAU] {
-                let mut q = s.q;
-                q[i] += shift;
-                if q[i] >= limits.q_min[i] && q[i] <= limits.q_max[i] {
-                    add(assess(arm, q), &mut found);
-                }
-            }
+        let values: Vec<Vec<f64>> = (0..NQ)
+            .map(|i| {
+                let (lo, hi) = (limits.q_min[i], limits.q_max[i]);
+                let lowest = s.q[i] - TAU * ((s.q[i] - lo) / TAU).floor();
+                (0..)
+                    .map(|k| lowest + TAU * k as f64)
+                    .take_while(|&v| v <= hi)
+                    .collect()
+            })
+            .collect();
+        let mut index = [0usize; NQ];
+        loop {
+            let q = Q::from_fn(|i, _| values[i][index[i]]);
+            add(assess(arm, q), &mut found);
+            let Some(i) = (0..NQ).find(|&i| index[i] + 1 < values[i].len()) else {
+                break;
+            };
+            index[i] += 1;
+            index[..i].fill(0);
         }
     }
     found
@@ -290,6 +305,43 @@ mod tests {
         )
         .unwrap();
         assert!((s.q - g.q).norm() < 1.0, "{} vs {}", s.q, g.q);
+    }
+
+    #[test]
+    fn every_combination_of_2pi_copies_is_a_solution() {
+        // Five of the UR5's joints span 4π (the elbow 2π): a solution has a copy for every choice of q_i or
+        // q_i ± 2π within the limits, several joints at once.
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/codegen/robots/ur5.toml");
+        let ur5 = SerialArm::new(&Robot::load(path).unwrap()).unwrap();
+        let q = Q::from([0.5, -1.4, 1.6, -1.77, -1.57, 0.3]);
+        let pose = ur5.end_effector(&q);
+        let target = Pose {
+            position: pose.translation.vector,
+            rotation: *pose.rotation.matrix(),
+        };
+        let found = solutions(&ur5, &target);
+        let has = |q: &Q| found.iter().any(|s| (s.q - q).amax() < 1e-8);
+        assert!(has(&q));
+        let limits = ur5.limits();
+        let mut copies = 0;
+        for mask in 0..64u32 {
+            let copy = Q::from_fn(|i, _| {
+                let shift = if mask & (1 << i) != 0 { TAU } else { 0.0 };
+                q[i] - shift * q[i].signum()
+            });
+            if (0..NQ).all(|i| copy[i] >= limits.q_min[i] && copy[i] <= limits.q_max[i]) {
+                assert!(has(&copy), "copy {mask:06b} missing: {copy}");
+                copies += 1;
+            }
+        }
+        assert_eq!(
+            copies, 32,
+            "q₁, q₂, q₄, q₅, q₆ each have one copy within ±2π"
+        );
+        for s in &found {
+            let p = ur5.end_effector(&s.q);
+            assert!((p.translation.vector - target.position).norm() < 1e-10);
+        }
     }
 
     #[test]

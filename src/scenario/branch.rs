@@ -119,7 +119,7 @@ pub(super) fn branch_in_cell(
         cell: cell.to_string(),
         reason,
     };
-    let in_cell: Vec<&Solution> = solutions
+    let mut in_cell: Vec<&Solution> = solutions
         .iter()
         .filter(|s| SingularityCell::of(arm, &s.q) == cell)
         .collect();
@@ -129,23 +129,46 @@ pub(super) fn branch_in_cell(
             solutions.len()
         )));
     }
-    let connected: Vec<&Solution> = in_cell
-        .into_iter()
-        .filter(|s| component::connected(arm, q0, &s.q))
-        .collect();
-    let Some(&first) = connected.first() else {
+    // Closest first: the first that passes every test is the branch, and the part's floods are made only
+    // for candidates nearer than it.
+    in_cell.sort_by(|a, b| (a.q - q0).norm().total_cmp(&(b.q - q0).norm()));
+    let part = component::CellPart::new(arm, q0);
+    let criteria = BranchCriteria::default();
+    let mut closest_connected: Option<&Solution> = None;
+    let mut last: Option<String> = None;
+    for s in in_cell {
+        if !part.holds(&s.q) {
+            continue;
+        }
+        closest_connected.get_or_insert(s);
+        if s.limit_margin < criteria.limit_margin || s.sigma_min < criteria.sigma_min {
+            continue;
+        }
+        if let Some(what) = contacts.first(&s.q, |_| true) {
+            last = Some(format!("the arm there is in collision: {what}"));
+            continue;
+        }
+        // φ must be defined at its own minimum: a link sphere inside the surface's conservative bound
+        // makes a factor negative at q*, and the flow stops short of it (random targets on the PUMA's far
+        // side, where the forearm lies along the ellipsoid, stalled 15–35 mm off the surface).
+        if let Some((name, value)) = touched_factor(contacts, params, &s.q, true) {
+            last = Some(format!(
+                "the navigation function's {name} factor is not positive at its solution there, q = {} \
+                 (beta = {value:.3e})",
+                joints(&s.q)
+            ));
+            continue;
+        }
+        return Ok(*s);
+    }
+    let Some(first) = closest_connected else {
         return Err(unreachable(String::from(
-            "q(0) is in a part of the cell that the shoulder and elbow singularities separate from \
-             p_d2's solutions there (q2, q3 of one part cannot reach the other's)",
+            "q(0) is in a part of the cell that the singularities separate from p_d2's solutions there \
+             (no path of the joints from one part to the other keeps the cell's signs)",
         )));
     };
-    let criteria = BranchCriteria::default();
-    let good: Vec<&Solution> = connected
-        .into_iter()
-        .filter(|s| s.limit_margin >= criteria.limit_margin && s.sigma_min >= criteria.sigma_min)
-        .collect();
-    if good.is_empty() {
-        return Err(unreachable(format!(
+    Err(unreachable(last.unwrap_or_else(|| {
+        format!(
             "its solution there, q = {}, is {:.3} rad from a joint limit (at least {} needed) or has a \
              smallest singular value of {:.3} (at least {} needed)",
             joints(&first.q),
@@ -153,29 +176,6 @@ pub(super) fn branch_in_cell(
             criteria.limit_margin,
             first.sigma_min,
             criteria.sigma_min
-        )));
-    }
-    let mut last = String::new();
-    let mut best: Option<&Solution> = None;
-    for s in good {
-        if let Some(what) = contacts.first(&s.q, |_| true) {
-            last = format!("the arm there is in collision: {what}");
-            continue;
-        }
-        // φ must be defined at its own minimum: a link sphere inside the surface's conservative bound
-        // makes a factor negative at q*, and the flow stops short of it (random targets on the PUMA's far
-        // side, where the forearm lies along the ellipsoid, stalled 15–35 mm off the surface).
-        if let Some((name, value)) = touched_factor(contacts, params, &s.q, true) {
-            last = format!(
-                "the navigation function's {name} factor is not positive at its solution there, q = {} \
-                 (beta = {value:.3e})",
-                joints(&s.q)
-            );
-            continue;
-        }
-        if best.is_none_or(|b| (s.q - q0).norm() < (b.q - q0).norm()) {
-            best = Some(s);
-        }
-    }
-    best.copied().ok_or_else(|| unreachable(last))
+        )
+    })))
 }

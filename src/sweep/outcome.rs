@@ -24,9 +24,14 @@ impl SingularityCell {
     /// The cell of `q` (rad) for `arm`: the signs of its robot file's measures (s_s, s_e, s̃_w)
     /// (docs/singularities.md), or, for a robot without them, the anthropomorphic arm's closed forms.
     pub fn of(arm: &SerialArm<NQ>, q: &SVector<f64, NQ>) -> SingularityCell {
+        SingularityCell(Self::measures(arm, q).map(|m| m > 0.0))
+    }
+
+    /// The measures whose signs are the cell, (s_s, s_e, s̃_w) at `q` ([`SingularityCell::of`]).
+    pub fn measures(arm: &SerialArm<NQ>, q: &SVector<f64, NQ>) -> [f64; 3] {
         if let Some(singularities) = arm.singularities() {
             let m = singularities.measures(&arm.poses(&(*q).into()));
-            return SingularityCell([m.shoulder > 0.0, m.elbow > 0.0, m.wrist > 0.0]);
+            return [m.shoulder, m.elbow, m.wrist];
         }
         let frames = arm.frames(q);
         let o = |i: usize| frames[i - 1].translation.vector;
@@ -40,7 +45,7 @@ impl SingularityCell {
         let shoulder = z(0).cross(&z(1)).dot(&o(4));
         let elbow = (o(2) - o(1)).cross(&(o(4) - o(2))).dot(&z(1));
         let wrist = z(3).cross(&z(5)).dot(&z(4));
-        SingularityCell([shoulder > 0.0, elbow > 0.0, wrist > 0.0])
+        [shoulder, elbow, wrist]
     }
 }
 
