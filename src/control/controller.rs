@@ -10,8 +10,10 @@ use super::config::{ConfigError, ControllerConfig};
 use super::force::{ForceLoop, Reading};
 use nalgebra::SMatrix;
 
-use super::functions::{ControlFunctions, DynamicsView, ParamLayout, matrix, pose_parts};
-use super::laws::{dissipative_force, dissipative_jacobian, saddle_set_p1};
+use super::functions::{
+    ControlFunctions, DynamicsView, NavField, ParamLayout, TrackingField, matrix, pose_parts,
+};
+use super::laws::{Dissipation, dissipative_force, saddle_set_p1};
 use super::pacing::ReferenceClock;
 use super::shaping;
 use super::trajectory::{ReferenceSample, Trajectory};
@@ -20,6 +22,22 @@ use super::types::{
 };
 use super::{FaultSet, LoggedMode, Mode, PerMode};
 use crate::surface::Ellipsoid;
+
+/// A mode's generated navigation function at one state: modes Φ and B, or tracking.
+enum ModeField<const NQ: usize> {
+    Field(NavField<NQ>),
+    Tracking(TrackingField<NQ>),
+}
+
+impl<const NQ: usize> ModeField<NQ> {
+    /// The belt distance h at the state.
+    fn h(&self) -> f64 {
+        match self {
+            ModeField::Field(o) => o.h,
+            ModeField::Tracking(o) => o.h,
+        }
+    }
+}
 
 /// What the controller reads at the start of a control period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -338,7 +356,12 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
 
         let (reference, eps_perp, adapted, reading) =
             self.reference_and_depth(m.t, &position, wrench_sampled);
-        let h = self.functions.belt_distance(&q, &self.params).h;
+        // The mode's navigation function first, with F_T as if h were last period's: its h is what
+        // `belt_distance` gives (the same formula of q and the parameters, equal to the bit), which picks
+        // the mode and F_T. Only a period whose mode or F_T differ from the guess evaluates it again.
+        let f_t_guess = self.field_input(&m.qd, self.status.h, eps_perp);
+        let (guess_mode, guess) = (self.mode, self.field(m, &f_t_guess, &reference));
+        let h = guess.h();
         // K̂'s reading while the loop is on: f_n at the penetration d = δ + ε⊥ − h (h = d(p) + δ + ε⊥
         // inside g, "Force feedback" in docs/navigation.md).
         if let Reading::Contact(f_n) = reading
@@ -350,13 +373,20 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let fresh_force = wrench_sampled.then(|| wrench.fixed_rows::<3>(0).into_owned());
         self.switching(m, h, fresh_force, &position, &rotation);
 
-        // The generated fields are f = −K(∇φ − f_t) for their input f_t; with f_t = F_T/K the field is the
-        // paper's eq. (6) with the gain on the navigation gradient only, f = −K∇φ + F_T (module
-        // documentation, "Dissipation").
-        let f_t = dissipative_force(&m.qd, h, self.delta, eps_perp) / self.gain.get(self.mode);
-        let (phi, potential, f, u) = match self.mode {
-            Mode::Approach | Mode::Surface => self.law_8(m, h, eps_perp, &f_t),
-            Mode::Tracking => self.law_10(m, &reference, &f_t),
+        let f_t = self.field_input(&m.qd, h, eps_perp);
+        let same = |a: &JointVector<NQ>, b: &JointVector<NQ>| {
+            a.iter()
+                .zip(b.iter())
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        };
+        let field = if self.mode == guess_mode && same(&f_t, &f_t_guess) {
+            guess
+        } else {
+            self.field(m, &f_t, &reference)
+        };
+        let (phi, potential, f, u) = match field {
+            ModeField::Field(o) => self.law_8(m, h, eps_perp, &f_t, &o),
+            ModeField::Tracking(o) => self.law_10(m, &f_t, &o),
         };
         let switched = core::mem::replace(&mut self.fresh, false);
         let (in_region, region_distance) = self.bad_region_distance(&reference.position);
@@ -446,25 +476,53 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         (reference, eps_perp, adapted, reading)
     }
 
-    /// Law (8) of modes Φ and B for V = λP + ½‖q̇ − f‖², with ḟ's term through F_T(q̇) (docs/navigation.md,
-    /// "The potential's weight" and "ḟ and F_T"), on the barrier and the speed-bounded field when set:
-    /// φ (P with the barrier), λφ, the field f and u.
-    fn law_8(
+    /// The generated fields' input f_t = F_T/K of the current mode at belt distance `h`: the field is then
+    /// f = −K∇φ + F_T, the paper's eq. (6) with the gain on the navigation gradient only (module
+    /// documentation, "Dissipation").
+    fn field_input(&self, qd: &JointVector<NQ>, h: f64, eps_perp: f64) -> JointVector<NQ> {
+        dissipative_force(qd, h, self.delta, eps_perp) / self.gain.get(self.mode)
+    }
+
+    /// The current mode's generated navigation function at the measurement, with input `f_t` (tracking at
+    /// `reference`).
+    fn field(
         &mut self,
+        m: &Measurement<NQ>,
+        f_t: &JointVector<NQ>,
+        reference: &ReferenceSample,
+    ) -> ModeField<NQ> {
+        let (q, qd, f_t): ([f64; NQ], [f64; NQ], [f64; NQ]) =
+            (m.q.into(), m.qd.into(), (*f_t).into());
+        match self.mode {
+            Mode::Approach => {
+                ModeField::Field(self.functions.nav_approach(&q, &qd, &f_t, &self.params))
+            }
+            Mode::Surface => {
+                ModeField::Field(self.functions.nav_surface(&q, &qd, &f_t, &self.params))
+            }
+            Mode::Tracking => ModeField::Tracking(self.functions.nav_tracking(
+                &q,
+                &qd,
+                &f_t,
+                &self.params,
+                &reference.position.into(),
+                &reference.velocity.into(),
+                &reference.acceleration.into(),
+            )),
+        }
+    }
+
+    /// Law (8) of modes Φ and B for V = λP + ½‖q̇ − f‖², with ḟ's term through F_T(q̇) (docs/navigation.md,
+    /// "The potential's weight" and "ḟ and F_T"), on the barrier and the speed-bounded field when set, from
+    /// the mode's navigation function `o`: φ (P with the barrier), λφ, the field f and u.
+    fn law_8(
+        &self,
         m: &Measurement<NQ>,
         h: f64,
         eps_perp: f64,
         f_t: &JointVector<NQ>,
+        o: &NavField<NQ>,
     ) -> (f64, f64, JointVector<NQ>, JointVector<NQ>) {
-        let (q, qd, f_t_array): ([f64; NQ], [f64; NQ], [f64; NQ]) =
-            (m.q.into(), m.qd.into(), (*f_t).into());
-        let o = if self.mode == Mode::Approach {
-            self.functions
-                .nav_approach(&q, &qd, &f_t_array, &self.params)
-        } else {
-            self.functions
-                .nav_surface(&q, &qd, &f_t_array, &self.params)
-        };
         let gain = self.gain.get(self.mode);
         let (mut phi, mut grad) = (o.phi, JointVector::from(o.grad));
         let (mut f0, mut df0) = (JointVector::from(o.f), JointVector::from(o.df_dq_qd));
@@ -477,36 +535,27 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             shaping::speed_bounded(&grad, &f0, &df0, gain, self.speed_limit.get(self.mode));
         let g = grad - f_t;
         let lambda = self.potential_weight;
-        let dissipation = dissipative_jacobian(&m.qd, h, self.delta, eps_perp);
+        let dissipation = Dissipation::at(&m.qd, h, self.delta, eps_perp);
         let u = shaping::law_through_dissipation(
             &df,
             &g,
             &(m.qd - f),
             k,
-            &dissipation,
+            dissipation.as_ref(),
             lambda,
             self.c.get(self.mode),
         );
         (phi, lambda * phi, f, u)
     }
 
-    /// Law (10) of tracking, u = −c(q̇ − f) + (∂f/∂q)q̇ + ∂f/∂t − g at `reference`: φ_tr (twice: it is
-    /// V's potential part), the field f_tr and u.
+    /// Law (10) of tracking, u = −c(q̇ − f) + (∂f/∂q)q̇ + ∂f/∂t − g, from φ_tr's function `o` at the
+    /// period's reference: φ_tr (twice: it is V's potential part), the field f_tr and u.
     fn law_10(
-        &mut self,
+        &self,
         m: &Measurement<NQ>,
-        reference: &ReferenceSample,
         f_t: &JointVector<NQ>,
+        o: &TrackingField<NQ>,
     ) -> (f64, f64, JointVector<NQ>, JointVector<NQ>) {
-        let o = self.functions.nav_tracking(
-            &m.q.into(),
-            &m.qd.into(),
-            &(*f_t).into(),
-            &self.params,
-            &reference.position.into(),
-            &reference.velocity.into(),
-            &reference.acceleration.into(),
-        );
         let (f, g) = (JointVector::from(o.f), JointVector::from(o.grad) - f_t);
         let u = -self.c.tracking * (m.qd - f)
             + JointVector::from(o.df_dq_qd)

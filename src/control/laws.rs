@@ -41,17 +41,49 @@ pub fn dissipative_jacobian<const N: usize>(
     delta: f64,
     eps_perp: f64,
 ) -> SMatrix<f64, N, N> {
-    if h > delta + eps_perp {
-        return SMatrix::zeros();
+    Dissipation::at(qd, h, delta, eps_perp).map_or_else(SMatrix::zeros, |d| d.matrix())
+}
+
+/// [`dissipative_jacobian`] in I′ as its two scalars: ∂F_T/∂q̇ = −(ψ I + c q̇ q̇ᵀ), c = ψ′(r)/r.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dissipation<const N: usize> {
+    qd: SVector<f64, N>,
+    psi: f64,
+    c: f64,
+}
+
+impl<const N: usize> Dissipation<N> {
+    /// ∂F_T/∂q̇ at `qd` in I′ (h ≤ δ + ε⊥), `None` outside it (where it is zero).
+    pub fn at(qd: &SVector<f64, N>, h: f64, delta: f64, eps_perp: f64) -> Option<Self> {
+        if h > delta + eps_perp {
+            return None;
+        }
+        let r = qd.norm();
+        let (psi, c) = if r < 1e-3 {
+            (1.0 - r * r / 3.0, -2.0 / 3.0 + 8.0 * r * r / 15.0)
+        } else {
+            let t = r.tanh();
+            (t / r, (r * (1.0 - t * t) - t) / (r * r * r))
+        };
+        Some(Dissipation { qd: *qd, psi, c })
     }
-    let r = qd.norm();
-    let (psi, dpsi_over_r) = if r < 1e-3 {
-        (1.0 - r * r / 3.0, -2.0 / 3.0 + 8.0 * r * r / 15.0)
-    } else {
-        let t = r.tanh();
-        (t / r, (r * (1.0 - t * t) - t) / (r * r * r))
-    };
-    -(SMatrix::identity() * psi + qd * qd.transpose() * dpsi_over_r)
+
+    /// The matrix −(ψ I + c q̇ q̇ᵀ).
+    pub fn matrix(&self) -> SMatrix<f64, N, N> {
+        -(SMatrix::identity() * self.psi + self.qd * self.qd.transpose() * self.c)
+    }
+
+    /// M⁻¹y for M = I − k ∂F_T/∂q̇ = a I + k c q̇ q̇ᵀ, a = 1 + kψ (k ≥ 0), by Sherman–Morrison:
+    ///
+    /// M⁻¹y = (y − (k c / (a + k c r²)) (q̇·y) q̇) / a,  a + k c r² = 1 + k sech²r > 0,
+    ///
+    /// since ψ + r ψ′ = (r ψ)′ = sech² r. No factorisation: M is the identity plus a rank-one term.
+    pub fn solve(&self, k: f64, y: &SVector<f64, N>) -> SVector<f64, N> {
+        let a = 1.0 + k * self.psi;
+        let kc = k * self.c;
+        let denominator = a + kc * self.qd.norm_squared();
+        (y - self.qd * (kc / denominator * self.qd.dot(y))) / a
+    }
 }
 
 /// The saddle-point test of §V-B at one configuration: the extreme eigenvalues of ∇²φ and the projection of

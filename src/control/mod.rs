@@ -6,10 +6,15 @@
 //! 1. `dynamics_set` (the robot's `<robot>_dynamics_set`): B(q), C(q, q̇)q̇, g(q), the end-effector pose and J(q).
 //! 2. While tracking, the reference p_d(t), ṗ_d, p̈_d and F^d(t) ([`Trajectory::sample`]); ε⊥ = F^d/K_e is
 //!    written into the parameter vector, so that h, g′ and the belt follow the force profile.
-//! 3. `belt_distance`: h, which picks the region and the mode ("Switching" below).
-//! 4. F_T of eq. (6) ([`dissipative_force`]): −q̇·tanh(‖q̇‖)/‖q̇‖ in I′, 0 elsewhere.
-//! 5. The mode's generated navigation function, given F_T/K as its input `f_t` (see "Dissipation"): φ,
-//!    ∇φ, the field f (f_tr for tracking) and (∂f/∂q)q̇ (and ∂f_tr/∂t).
+//! 3. The mode's generated navigation function, given F_T/K as its input `f_t` (see "Dissipation"): φ,
+//!    ∇φ, the field f (f_tr for tracking) and (∂f/∂q)q̇ (and ∂f_tr/∂t), and the belt distance h, which
+//!    picks the region and the mode ("Switching" below). F_T of eq. (6) ([`dissipative_force`]),
+//!    −q̇·tanh(‖q̇‖)/‖q̇‖ in I′ and 0 elsewhere, depends on h: the function is evaluated with the region of
+//!    last period's h, and again, with this period's mode and F_T, only when they differ from that guess.
+//!    Its h equals `belt_distance`'s to the bit (one formula of q and the parameters), so the control is
+//!    that of evaluating h first, without the cost of a second forward kinematics.
+//! 4. The mode transitions with h; F_T/K of the mode after them.
+//! 5. The navigation function's outputs of the mode after the transitions.
 //! 6. The law, as docs/navigation.md writes it, with g = ∇φ − F_T/K (in modes Φ and B on the barrier P and
 //!    the speed-bounded field when the scenario sets them, [`shaping`]):
 //!    u = M⁻¹((∂f/∂q)q̇ − λg) − c(q̇ − f), M = I − k ∂F_T/∂q̇ (law (8) with ḟ's term through F_T(q̇),
@@ -117,7 +122,8 @@ pub use functions::{
 #[cfg(feature = "std")]
 pub use handwritten::HandWritten;
 pub use laws::{
-    SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1, symmetric_eigen,
+    Dissipation, SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1,
+    symmetric_eigen,
 };
 pub use mode::{Mode, PerMode};
 pub use pacing::Slowdown;

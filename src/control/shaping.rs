@@ -2,10 +2,12 @@
 //! the torque after it: the speed-bounded field and the torque scaled as a whole (docs/navigation.md,
 //! "Speed-bounded fields" and "Torque limits").
 
+use nalgebra::SVector;
 #[cfg(not(feature = "std"))]
 #[allow(unused_imports)]
 use nalgebra::{ComplexField, RealField};
-use nalgebra::{SMatrix, SVector};
+
+use super::laws::Dissipation;
 
 /// P, ∇P, f₀ and (∂f₀/∂q)q̇ on the barrier.
 type Barrier<const N: usize> = (f64, SVector<f64, N>, SVector<f64, N>, SVector<f64, N>);
@@ -76,26 +78,22 @@ pub(crate) fn speed_bounded<const N: usize>(
 /// gives q̈ − ḟ = −λg − c M (q̇ − f), so V̇ = λq̇·F_T/K − λKk‖g‖² − c (q̇ − f)·M(q̇ − f) ≤ 0 exactly. Only
 /// the terms that ḟ's q̈ multiplies are divided by M: the damping −c(q̇ − f) is the paper's, so the law's
 /// stiffness at rest (which sets mode B's offset under a model error) is the paper's to within λ.
-/// `dissipation` is ∂F_T/∂q̇ (zero outside I′, where the law is the paper's).
+/// `dissipation` is ∂F_T/∂q̇ (`None` outside I′, where it is zero and the law is the paper's); M⁻¹ is its
+/// closed form ([`Dissipation::solve`]).
 pub(crate) fn law_through_dissipation<const N: usize>(
     df: &SVector<f64, N>,
     g: &SVector<f64, N>,
     s: &SVector<f64, N>,
     k: f64,
-    dissipation: &SMatrix<f64, N, N>,
+    dissipation: Option<&Dissipation<N>>,
     lambda: f64,
     c: f64,
 ) -> SVector<f64, N> {
     let drive = df - g * lambda;
-    if dissipation.iter().all(|&a| a == 0.0) {
-        return drive - s * c;
+    match dissipation {
+        None => drive - s * c,
+        Some(d) => d.solve(k, &drive) - s * c,
     }
-    let m = SMatrix::<f64, N, N>::identity() - dissipation * k;
-    // M ≥ I: Cholesky cannot fail on a finite M; a NaN in it makes the law NaN, a navigation fault.
-    let solved = m
-        .cholesky()
-        .map_or(SVector::<f64, N>::repeat(f64::NAN), |m| m.solve(&drive));
-    solved - s * c
 }
 
 /// τ = α·B u + (C q̇ + g + JᵀF) with the largest α ∈ [0, 1] that keeps every joint within `tau_max`: the
@@ -140,6 +138,7 @@ pub(crate) fn scale_to_limits<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::SMatrix;
 
     const NQ: usize = 6;
     type Vec6 = SVector<f64, NQ>;
@@ -210,6 +209,28 @@ mod tests {
         });
         assert!((grad_p - numeric_grad).norm() < 1e-8);
         assert!(log_barrier(1.0, &q, &q, &qd, &f_t, gain).is_none());
+    }
+
+    #[test]
+    fn the_closed_form_inverse_of_m_equals_a_cholesky_solve() {
+        // M = I − k ∂F_T/∂q̇ solved by Cholesky on the explicit matrix, at slow (series branch), usual and
+        // fast joint rates.
+        let (drive, s) = (
+            Vec6::from([0.4, -1.2, 0.3, 2.0, -0.7, 0.05]),
+            Vec6::from([0.1, 0.2, -0.3, 0.0, 0.5, -0.1]),
+        );
+        for (scale, k) in [(1e-4, 1.0), (0.3, 0.7), (1.0, 1.0), (8.0, 0.2)] {
+            let qd = Vec6::from([0.3, -0.2, 0.5, 0.1, -0.4, 0.2]) * scale;
+            let d = Dissipation::at(&qd, 0.0, 0.01, 0.005).unwrap();
+            let m = SMatrix::<f64, NQ, NQ>::identity() - d.matrix() * k;
+            let expected = m.cholesky().unwrap().solve(&(drive * 1.0)) - s * 3.0;
+            let u = law_through_dissipation(&drive, &Vec6::zeros(), &s, k, Some(&d), 0.1, 3.0);
+            assert!(
+                (u - expected).norm() < 1e-14 * expected.norm(),
+                "{u} vs {expected}"
+            );
+        }
+        assert!(Dissipation::at(&Vec6::repeat(0.1), 0.02, 0.01, 0.005).is_none());
     }
 
     #[test]
