@@ -1,6 +1,9 @@
 //! Helpers shared by the integration tests: the PUMA-560 robot file, seeded random states, tolerances, the
-//! golden vectors of the committed tapes and a finite-difference comparison.
+//! golden vectors of the committed tapes and a finite-difference comparison; `navigation` holds the
+//! navigation tests every robot runs.
 #![allow(dead_code, unreachable_pub)]
+
+pub mod navigation;
 
 use nalgebra::{Dim, Matrix, SVector, Storage};
 use rand::{Rng, SeedableRng};
