@@ -1,9 +1,10 @@
 //! One typed wrapper per CasADi C function, with the signature and the output type of the generated Rust
-//! function of the same name (`surfnav_generated::puma560_*`), so that a benchmark or a test calls both the
-//! same way.
+//! function of the same name (`surfnav_generated::puma560_*`, `ur5_*`), so that a benchmark or a test calls
+//! both the same way. Every robot has the same sixteen functions: [`robot_wrappers!`] declares them from the
+//! robot's names, once for every robot.
 
 use crate::ffi::{self, CasadiError, CasadiFunction, Port};
-use surfnav_generated::{self as generated, PUMA560_NP, PUMA560_NQ};
+use surfnav_generated::{self as generated, PUMA560_NP, PUMA560_NQ, UR5_NP, UR5_NQ};
 
 /// Defines the wrapper `$wrapper` of the C function `$name`, whose inputs and outputs are dense matrices of
 /// the given `[rows, cols]`: a single output is returned as an array, several as the generated struct
@@ -96,161 +97,160 @@ macro_rules! wrapper {
     };
 }
 
-const NQ: usize = PUMA560_NQ;
-const NP: usize = PUMA560_NP;
+/// The sixteen wrappers of one robot's functions ([`wrapper!`]), from the robot's name (for the docs), its
+/// joint count and parameter-vector length, and the names of each wrapper, C function and output struct.
+macro_rules! robot_wrappers {
+    ($robot:literal, nq = $nq:expr, np = $np:expr, {
+        $belt:ident = $belt_fn:ident -> $belt_out:ident,
+        $coriolis:ident = $coriolis_fn:ident,
+        $dynamics:ident = $dynamics_fn:ident -> $dynamics_out:ident,
+        $fk:ident = $fk_fn:ident,
+        $frames:ident = $frames_fn:ident -> $frames_out:ident,
+        $gravity:ident = $gravity_fn:ident,
+        $inertia:ident = $inertia_fn:ident,
+        $inverse:ident = $inverse_fn:ident,
+        $jacobian:ident = $jacobian_fn:ident,
+        $approach:ident = $approach_fn:ident -> $approach_out:ident,
+        $approach_hessian:ident = $approach_hessian_fn:ident,
+        $factors:ident = $factors_fn:ident -> $factors_out:ident,
+        $surface:ident = $surface_fn:ident -> $surface_out:ident,
+        $surface_hessian:ident = $surface_hessian_fn:ident,
+        $tracking:ident = $tracking_fn:ident -> $tracking_out:ident,
+        $tracking_hessian:ident = $tracking_hessian_fn:ident $(,)?
+    }) => {
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s belt distance h of §IV-B at the end effector (0 on β, δ on g′, 2δ on γ) and its position.")]
+            $belt = $belt_fn(q: [$nq, 1], params: [$np, 1]) -> $belt_out { h: [1, 1], p: [3, 1] }
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s Coriolis and centrifugal torques C(q, q̇)q̇ of eq. (1).")]
+            $coriolis = $coriolis_fn(q: [$nq, 1], qd: [$nq, 1]) -> c: [$nq, 1]
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s B(q), C(q, q̇)q̇, g(q) of eq. (1), end-effector pose and Jacobian: one control step's dynamics.")]
+            $dynamics = $dynamics_fn(q: [$nq, 1], qd: [$nq, 1])
+                -> $dynamics_out { b: [$nq, $nq], c: [$nq, 1], g: [$nq, 1], t_ee: [4, 4], j: [6, $nq] }
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s forward kinematics: the end effector's pose in the base frame.")]
+            $fk = $fk_fn(q: [$nq, 1]) -> t_ee: [4, 4]
+        );
+        wrapper!(
+            #[doc = concat!("The pose of every ", $robot, " joint frame and of the end effector in the base frame.")]
+            $frames = $frames_fn(q: [$nq, 1]) -> $frames_out {
+                t1: [4, 4], t2: [4, 4], t3: [4, 4], t4: [4, 4], t5: [4, 4], t6: [4, 4], t_ee: [4, 4],
+            }
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s gravity torques g(q) of eq. (1).")]
+            $gravity = $gravity_fn(q: [$nq, 1]) -> g: [$nq, 1]
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s inertia matrix B(q) of eq. (1).")]
+            $inertia = $inertia_fn(q: [$nq, 1]) -> b: [$nq, $nq]
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s inverse dynamics τ(q, q̇, q̈) of eq. (1).")]
+            $inverse = $inverse_fn(q: [$nq, 1], qd: [$nq, 1], qdd: [$nq, 1]) -> tau: [$nq, 1]
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s geometric Jacobian of the end effector (base frame, rows [v; ω]).")]
+            $jacobian = $jacobian_fn(q: [$nq, 1]) -> j: [6, $nq]
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s mode Φ: φ_Φ of eq. (4), its gradient, the field f_Φ of eq. (6) and (∂f_Φ/∂q)q̇ of law (8).")]
+            $approach = $approach_fn(q: [$nq, 1], qd: [$nq, 1], f_t: [$nq, 1], params: [$np, 1])
+                -> $approach_out { phi: [1, 1], grad: [$nq, 1], f: [$nq, 1], df_dq_qd: [$nq, 1], h: [1, 1] }
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s Hessian ∇²φ_Φ (eq. 4), for the saddle-point set P₁ of §V-B.")]
+            $approach_hessian = $approach_hessian_fn(q: [$nq, 1], params: [$np, 1]) -> hess: [$nq, $nq]
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s product of β factors per family, β₀, β⊥ and h at q.")]
+            $factors = $factors_fn(q: [$nq, 1], params: [$np, 1]) -> $factors_out {
+                beta_obstacles: [1, 1],
+                beta_surface: [1, 1],
+                beta_bad_regions: [1, 1],
+                beta_singular: [1, 1],
+                beta_joint_limits: [1, 1],
+                beta_0: [1, 1],
+                beta_perp: [1, 1],
+                h: [1, 1],
+            }
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s mode B: φ_B of eq. (4) with eq. (5), its gradient, the field f_B of eq. (6) and (∂f_B/∂q)q̇ of law (8).")]
+            $surface = $surface_fn(q: [$nq, 1], qd: [$nq, 1], f_t: [$nq, 1], params: [$np, 1])
+                -> $surface_out { phi: [1, 1], grad: [$nq, 1], f: [$nq, 1], df_dq_qd: [$nq, 1], h: [1, 1] }
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s Hessian ∇²φ_B (eq. 4 with eq. 5), for the saddle-point set P₁ of §V-B.")]
+            $surface_hessian = $surface_hessian_fn(q: [$nq, 1], params: [$np, 1]) -> hess: [$nq, $nq]
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s tracking: φ_tr of eq. (9), its gradient, φ_t, the field f_tr, (∂f_tr/∂q)q̇ and ∂f_tr/∂t of law (10).")]
+            $tracking = $tracking_fn(
+                q: [$nq, 1],
+                qd: [$nq, 1],
+                f_t: [$nq, 1],
+                params: [$np, 1],
+                p_d: [3, 1],
+                v_d: [3, 1],
+                a_d: [3, 1],
+            ) -> $tracking_out {
+                phi: [1, 1],
+                grad: [$nq, 1],
+                phi_t: [1, 1],
+                f: [$nq, 1],
+                df_dq_qd: [$nq, 1],
+                df_dt: [$nq, 1],
+                h: [1, 1],
+            }
+        );
+        wrapper!(
+            #[doc = concat!("The ", $robot, "'s Hessian ∇²φ_tr (eq. 9) at the reference p_d, for the saddle-point set P₁ of §V-B.")]
+            $tracking_hessian = $tracking_hessian_fn(q: [$nq, 1], params: [$np, 1], p_d: [3, 1])
+                -> hess: [$nq, $nq]
+        );
+    };
+}
 
-wrapper!(
-    /// The belt distance h of §IV-B at the end effector (0 on β, δ on g′, 2δ on γ) and its position.
-    Puma560BeltDistance = puma560_belt_distance(q: [NQ, 1], params: [NP, 1])
-        -> Puma560BeltDistanceOutput { h: [1, 1], p: [3, 1] }
-);
+robot_wrappers!("PUMA-560", nq = PUMA560_NQ, np = PUMA560_NP, {
+    Puma560BeltDistance = puma560_belt_distance -> Puma560BeltDistanceOutput,
+    Puma560Coriolis = puma560_coriolis,
+    Puma560DynamicsSet = puma560_dynamics_set -> Puma560DynamicsSetOutput,
+    Puma560Fk = puma560_fk,
+    Puma560Frames = puma560_frames -> Puma560FramesOutput,
+    Puma560Gravity = puma560_gravity,
+    Puma560Inertia = puma560_inertia,
+    Puma560InverseDynamics = puma560_inverse_dynamics,
+    Puma560Jacobian = puma560_jacobian,
+    Puma560NavApproach = puma560_nav_approach -> Puma560NavApproachOutput,
+    Puma560NavApproachHessian = puma560_nav_approach_hessian,
+    Puma560NavFactors = puma560_nav_factors -> Puma560NavFactorsOutput,
+    Puma560NavSurface = puma560_nav_surface -> Puma560NavSurfaceOutput,
+    Puma560NavSurfaceHessian = puma560_nav_surface_hessian,
+    Puma560NavTracking = puma560_nav_tracking -> Puma560NavTrackingOutput,
+    Puma560NavTrackingHessian = puma560_nav_tracking_hessian,
+});
 
-wrapper!(
-    /// The Coriolis and centrifugal torques C(q, q̇)q̇ of eq. (1).
-    Puma560Coriolis = puma560_coriolis(q: [NQ, 1], qd: [NQ, 1]) -> c: [NQ, 1]
-);
-
-wrapper!(
-    /// B(q), C(q, q̇)q̇, g(q) of eq. (1), the end-effector pose and its Jacobian: one control step's dynamics.
-    Puma560DynamicsSet = puma560_dynamics_set(q: [NQ, 1], qd: [NQ, 1])
-        -> Puma560DynamicsSetOutput {
-            b: [NQ, NQ],
-            c: [NQ, 1],
-            g: [NQ, 1],
-            t_ee: [4, 4],
-            j: [6, NQ],
-        }
-);
-
-wrapper!(
-    /// Forward kinematics: the end effector's pose in the base frame.
-    Puma560Fk = puma560_fk(q: [NQ, 1]) -> t_ee: [4, 4]
-);
-
-wrapper!(
-    /// The pose of every DH frame and of the end effector in the base frame.
-    Puma560Frames = puma560_frames(q: [NQ, 1])
-        -> Puma560FramesOutput {
-            t1: [4, 4],
-            t2: [4, 4],
-            t3: [4, 4],
-            t4: [4, 4],
-            t5: [4, 4],
-            t6: [4, 4],
-            t_ee: [4, 4],
-        }
-);
-
-wrapper!(
-    /// The gravity torques g(q) of eq. (1).
-    Puma560Gravity = puma560_gravity(q: [NQ, 1]) -> g: [NQ, 1]
-);
-
-wrapper!(
-    /// The inertia matrix B(q) of eq. (1).
-    Puma560Inertia = puma560_inertia(q: [NQ, 1]) -> b: [NQ, NQ]
-);
-
-wrapper!(
-    /// The inverse dynamics τ(q, q̇, q̈) of eq. (1).
-    Puma560InverseDynamics = puma560_inverse_dynamics(q: [NQ, 1], qd: [NQ, 1], qdd: [NQ, 1])
-        -> tau: [NQ, 1]
-);
-
-wrapper!(
-    /// The geometric Jacobian of the end effector (base frame, rows [v; ω]).
-    Puma560Jacobian = puma560_jacobian(q: [NQ, 1]) -> j: [6, NQ]
-);
-
-wrapper!(
-    /// Mode Φ: φ_Φ of eq. (4), its gradient, the field f_Φ of eq. (6) and (∂f_Φ/∂q)q̇ of law (8).
-    Puma560NavApproach = puma560_nav_approach(
-        q: [NQ, 1],
-        qd: [NQ, 1],
-        f_t: [NQ, 1],
-        params: [NP, 1],
-    ) -> Puma560NavApproachOutput {
-        phi: [1, 1],
-        grad: [NQ, 1],
-        f: [NQ, 1],
-        df_dq_qd: [NQ, 1],
-        h: [1, 1],
-    }
-);
-
-wrapper!(
-    /// The Hessian ∇²φ_Φ (eq. 4), for the saddle-point set P₁ of §V-B.
-    Puma560NavApproachHessian = puma560_nav_approach_hessian(q: [NQ, 1], params: [NP, 1])
-        -> hess: [NQ, NQ]
-);
-
-wrapper!(
-    /// Each family's product of β factors, β₀, β⊥ and h at q.
-    Puma560NavFactors = puma560_nav_factors(q: [NQ, 1], params: [NP, 1])
-        -> Puma560NavFactorsOutput {
-            beta_obstacles: [1, 1],
-            beta_surface: [1, 1],
-            beta_bad_regions: [1, 1],
-            beta_singular: [1, 1],
-            beta_joint_limits: [1, 1],
-            beta_0: [1, 1],
-            beta_perp: [1, 1],
-            h: [1, 1],
-        }
-);
-
-wrapper!(
-    /// Mode B: φ_B of eq. (4) with eq. (5), its gradient, the field f_B of eq. (6) and (∂f_B/∂q)q̇ of law (8).
-    Puma560NavSurface = puma560_nav_surface(
-        q: [NQ, 1],
-        qd: [NQ, 1],
-        f_t: [NQ, 1],
-        params: [NP, 1],
-    ) -> Puma560NavSurfaceOutput {
-        phi: [1, 1],
-        grad: [NQ, 1],
-        f: [NQ, 1],
-        df_dq_qd: [NQ, 1],
-        h: [1, 1],
-    }
-);
-
-wrapper!(
-    /// The Hessian ∇²φ_B (eq. 4 with eq. 5), for the saddle-point set P₁ of §V-B.
-    Puma560NavSurfaceHessian = puma560_nav_surface_hessian(q: [NQ, 1], params: [NP, 1])
-        -> hess: [NQ, NQ]
-);
-
-wrapper!(
-    /// Tracking: φ_tr of eq. (9), its gradient, φ_t, the field f_tr, (∂f_tr/∂q)q̇ and ∂f_tr/∂t of law (10).
-    Puma560NavTracking = puma560_nav_tracking(
-        q: [NQ, 1],
-        qd: [NQ, 1],
-        f_t: [NQ, 1],
-        params: [NP, 1],
-        p_d: [3, 1],
-        v_d: [3, 1],
-        a_d: [3, 1],
-    ) -> Puma560NavTrackingOutput {
-        phi: [1, 1],
-        grad: [NQ, 1],
-        phi_t: [1, 1],
-        f: [NQ, 1],
-        df_dq_qd: [NQ, 1],
-        df_dt: [NQ, 1],
-        h: [1, 1],
-    }
-);
-
-wrapper!(
-    /// The Hessian ∇²φ_tr (eq. 9) at the reference p_d, for the saddle-point set P₁ of §V-B.
-    Puma560NavTrackingHessian = puma560_nav_tracking_hessian(
-        q: [NQ, 1],
-        params: [NP, 1],
-        p_d: [3, 1],
-    ) -> hess: [NQ, NQ]
-);
-
-// The UR5's wrappers, after the macro they use.
-mod ur5;
-pub use ur5::*;
+// The UR5 (codegen/robots/ur5.toml, imported from its URDF).
+robot_wrappers!("UR5", nq = UR5_NQ, np = UR5_NP, {
+    Ur5BeltDistance = ur5_belt_distance -> Ur5BeltDistanceOutput,
+    Ur5Coriolis = ur5_coriolis,
+    Ur5DynamicsSet = ur5_dynamics_set -> Ur5DynamicsSetOutput,
+    Ur5Fk = ur5_fk,
+    Ur5Frames = ur5_frames -> Ur5FramesOutput,
+    Ur5Gravity = ur5_gravity,
+    Ur5Inertia = ur5_inertia,
+    Ur5InverseDynamics = ur5_inverse_dynamics,
+    Ur5Jacobian = ur5_jacobian,
+    Ur5NavApproach = ur5_nav_approach -> Ur5NavApproachOutput,
+    Ur5NavApproachHessian = ur5_nav_approach_hessian,
+    Ur5NavFactors = ur5_nav_factors -> Ur5NavFactorsOutput,
+    Ur5NavSurface = ur5_nav_surface -> Ur5NavSurfaceOutput,
+    Ur5NavSurfaceHessian = ur5_nav_surface_hessian,
+    Ur5NavTracking = ur5_nav_tracking -> Ur5NavTrackingOutput,
+    Ur5NavTrackingHessian = ur5_nav_tracking_hessian,
+});
