@@ -84,12 +84,11 @@ def profile_step(binary: Path, mode: str, work: Path, ns_per_division: float, st
     parts = {
         "navigation function": inclusive(shares, rf"puma560_nav_{mode}::puma560_nav_{mode}$"),
         "dynamics set": inclusive(shares, r"puma560_dynamics_set::puma560_dynamics_set$"),
-        "belt distance": inclusive(shares, r"puma560_belt_distance::puma560_belt_distance$"),
         "reference p_d(t)": inclusive(shares, r"Trajectory::sample$"),
     }
     parts = {k: 100.0 * v / total for k, v in parts.items()}
     parts["law, switching, force loop, limits"] = max(0.0, 100.0 - sum(parts.values()))
-    counts = {f: op_counts(f) for f in (f"puma560_nav_{mode}", "puma560_dynamics_set", "puma560_belt_distance")}
+    counts = {f: op_counts(f) for f in (f"puma560_nav_{mode}", "puma560_dynamics_set")}
     divisions = sum(c["divisions"] for c in counts.values())
     result = {
         "mode": mode,

@@ -44,12 +44,13 @@ IMPLEMENTATIONS = {
 RATIOS = ["hand_written", "casadi_c", "pinocchio"]
 
 # The generated functions one control step evaluates in each mode (src/control/mod.rs, steps 1–5): the
-# dynamics set, h, and the mode's navigation function. The Hessian of φ_tr is evaluated only while mode B
+# dynamics set and the mode's navigation function, whose h picks the mode (it is evaluated a second time
+# only in a period whose h changes the mode or F_T). The Hessian of φ_tr is evaluated only while mode B
 # waits to start tracking (the saddle test P₁), not per step.
 STEP_FUNCTIONS = {
-    "approach": ["puma560_dynamics_set", "puma560_belt_distance", "puma560_nav_approach"],
-    "surface": ["puma560_dynamics_set", "puma560_belt_distance", "puma560_nav_surface"],
-    "tracking": ["puma560_dynamics_set", "puma560_belt_distance", "puma560_nav_tracking"],
+    "approach": ["puma560_dynamics_set", "puma560_nav_approach"],
+    "surface": ["puma560_dynamics_set", "puma560_nav_surface"],
+    "tracking": ["puma560_dynamics_set", "puma560_nav_tracking"],
 }
 MODES = list(STEP_FUNCTIONS)
 
