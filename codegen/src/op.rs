@@ -318,6 +318,19 @@ pub enum MathFn {
     Tanh,
 }
 
+/// The body of `tanh` ([`MathFn::Tanh`]): above |x| = 0.55 the result is above ½, so 1 − 2/(e^{2|x|} + 1)
+/// loses nothing to the subtraction; beyond 19.1, tanh rounds to ±1; NaN falls through to expm1.
+const TANH_STD: &str = "let a = x.abs();\n    \
+    let t = if a > 19.1 {\n        1.0\n    } else if a > 0.55 {\n        \
+    1.0 - 2.0 / ((2.0 * a).exp() + 1.0)\n    } else {\n        \
+    let e = (2.0 * a).exp_m1();\n        e / (e + 2.0)\n    };\n    t.copysign(x)";
+
+/// [`TANH_STD`] on `libm`.
+const TANH_LIBM: &str = "let a = libm::fabs(x);\n    \
+    let t = if a > 19.1 {\n        1.0\n    } else if a > 0.55 {\n        \
+    1.0 - 2.0 / (libm::exp(2.0 * a) + 1.0)\n    } else {\n        \
+    let e = libm::expm1(2.0 * a);\n        e / (e + 2.0)\n    };\n    libm::copysign(t, x)";
+
 /// How a [`MathFn`] is computed.
 #[derive(Clone, Copy, Debug)]
 pub enum MathImpl {
@@ -607,10 +620,11 @@ impl MathFn {
             MathFn::Tanh => (
                 "tanh",
                 1,
-                "Hyperbolic tangent.",
+                "Hyperbolic tangent, ±(1 − 2/(e^{2|x|} + 1)) above |x| = 0.55 (one `exp`; libm's `tanh` \
+                 calls `expm1` everywhere), libm's e/(e + 2), e = expm1(2|x|), below: within 3 ulp of libm.",
                 Dispatch {
-                    std: "x.tanh()",
-                    libm: "libm::tanh(x)",
+                    std: TANH_STD,
+                    libm: TANH_LIBM,
                 },
             ),
         }
