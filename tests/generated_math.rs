@@ -30,13 +30,7 @@ fn tanh_is_within_three_ulp_of_libm() {
         }
     }
     assert!(worst <= 3, "{worst} ulp at {at}");
-    for x in [
-        0.55,
-        19.1,
-        19.06,
-        0.549_999_999_999_999_9,
-        19.100_000_000_000_001,
-    ] {
+    for x in [0.55, 19.1, 19.06, 0.55_f64.next_down(), 19.1_f64.next_up()] {
         for x in [x, -x] {
             assert!(ulps(math::tanh(x), x.tanh()) <= 3, "at {x}");
         }
