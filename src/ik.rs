@@ -65,6 +65,13 @@ pub struct BranchCriteria {
     pub sigma_min: f64,
 }
 
+impl BranchCriteria {
+    /// Whether `s` keeps the margin from every joint limit and the floor on σ_min.
+    pub fn admits(&self, s: &Solution) -> bool {
+        s.limit_margin >= self.limit_margin && s.sigma_min >= self.sigma_min
+    }
+}
+
 impl Default for BranchCriteria {
     /// 0.2 rad from every limit (11°), σ_min ≥ 0.02 (the study's p(0), near full stretch, has a smallest
     /// position singular value of 0.079).
@@ -232,11 +239,7 @@ pub fn choose_start(
     admissible: impl Fn(&Q) -> bool,
 ) -> Option<(Solution, Solution)> {
     let starts = solutions(arm, start);
-    let good = |s: &Solution| {
-        s.limit_margin >= criteria.limit_margin
-            && s.sigma_min >= criteria.sigma_min
-            && admissible(&s.q)
-    };
+    let good = |s: &Solution| criteria.admits(s) && admissible(&s.q);
     let pairs = || {
         starts
             .iter()

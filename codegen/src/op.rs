@@ -368,6 +368,13 @@ impl MathFn {
         self.spec().3
     }
 
+    /// Whether the wrapper is `#[inline(always)]`: all but `tanh`, whose branches, inlined into the largest
+    /// generated functions, made rustc 1.95 overflow its stack (it is `#[inline(never)]`).
+    #[must_use]
+    pub fn inlined(self) -> bool {
+        self != MathFn::Tanh
+    }
+
     /// The wrapper's return type.
     #[must_use]
     pub fn ret(self) -> &'static str {

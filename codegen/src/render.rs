@@ -679,8 +679,7 @@ struct MathItem {
     std: &'static str,
     /// The body without `std`, when it differs.
     libm: Option<&'static str>,
-    /// `always`, or `never` for a body with branches: inlined into the largest generated functions,
-    /// `tanh`'s made rustc 1.95 overflow its stack.
+    /// `always`, or `never` where [`MathFn::inlined`] says so.
     inline: &'static str,
 }
 
@@ -719,7 +718,7 @@ pub fn math_file(index: &Index, functions: &[Function]) -> Result<String, askama
                 ret: m.ret(),
                 std,
                 libm,
-                inline: if m == MathFn::Tanh { "never" } else { "always" },
+                inline: if m.inlined() { "always" } else { "never" },
             }
         })
         .collect();

@@ -141,7 +141,7 @@ pub(super) fn branch_in_cell(
             continue;
         }
         closest_connected.get_or_insert(s);
-        if s.limit_margin < criteria.limit_margin || s.sigma_min < criteria.sigma_min {
+        if !criteria.admits(s) {
             continue;
         }
         if let Some(what) = contacts.first(&s.q, |_| true) {
