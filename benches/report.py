@@ -60,6 +60,11 @@ CASADI_RATIO_MIN = 1.25  # CasADi-C / generated, control step and dynamics set
 DYNAMICS_SET_MAX_NS = 300.0
 CONTROL_STEP_MAX_NS = 1000.0
 TAIL_RATIO_MAX = 3.0  # p99.9 / p50 of one control step
+# The issue's targets (issue 13), checked on the same numbers.
+CASADI_STEP_RATIO_MIN = 2.0  # CasADi-C / generated, control step
+PINOCCHIO_RATIO_MIN = 5.0  # Pinocchio / generated, dynamics set
+CPPADCG_RATIO_MIN = 2.5  # Pinocchio's CppADCodeGen / generated, dynamics set
+REAL_TIME_MIN = 1000.0  # simulated s per wall s, the paper's scenario
 
 
 class ReportError(Exception):
@@ -264,6 +269,55 @@ class Results:
 def dynamics_set_subject(results: Results) -> str | None:
     """The PUMA-560's dynamics set (the paper's robot; the UR5's is a row of the table only)."""
     return "puma560/dynamics_set" if "puma560/dynamics_set" in results.medians else None
+
+
+def issue_13_targets(results: Results, latency: dict | None, target: Path) -> list[Target]:
+    """Issue 13's targets: the control step against CasADi's C, the dynamics set against Pinocchio and its
+    CppADCodeGen path (each robot), the paper's scenario in real time; the step's p50 and tail are the rows
+    above."""
+    out = []
+
+    def ratio(name: str, num: float | None, den: float | None, minimum: float) -> None:
+        if num is None or den is None:
+            out.append(Target(name, "–", None))
+        else:
+            out.append(Target(name, f"{num / den:.2f}×", num / den >= minimum))
+
+    for mode in MODES:
+        subject = f"control_step_{mode}"
+        ratio(
+            f"control step ({mode}): CasADi-C / generated ≥ {CASADI_STEP_RATIO_MIN:g}",
+            results.median(subject, "casadi_c"),
+            results.median(subject, "generated"),
+            CASADI_STEP_RATIO_MIN,
+        )
+    cppadcg = {}
+    for path in sorted(target.glob("pinocchio-cppadcg-*.json")):
+        run = load_json(path, "cppadcg")
+        cppadcg[run["robot"]] = run["functions"].get("dynamics_set", {}).get("codegen_ns")
+    for robot in ("puma560", "ur5"):
+        subject = f"{robot}/dynamics_set"
+        generated = results.median(subject, "generated")
+        ratio(
+            f"dynamics set ({robot}): Pinocchio / generated ≥ {PINOCCHIO_RATIO_MIN:g}",
+            results.median(subject, "pinocchio"),
+            generated,
+            PINOCCHIO_RATIO_MIN,
+        )
+        ratio(
+            f"dynamics set ({robot}): Pinocchio's CppADCodeGen / generated ≥ {CPPADCG_RATIO_MIN:g}",
+            cppadcg.get(robot),
+            generated,
+            CPPADCG_RATIO_MIN,
+        )
+    run = results.medians.get("paper_scenario", {}).get("generated")
+    name = f"the paper's scenario (generated) ≥ {REAL_TIME_MIN:g}× real time"
+    if run is None or not run.throughput_elements:
+        out.append(Target(name, "–", None))
+    else:
+        speed = (run.throughput_elements / 1e6) / (run.median_ns / 1e9)
+        out.append(Target(name, f"{speed:.0f}×", speed >= REAL_TIME_MIN))
+    return out
 
 
 def targets(results: Results, latency: dict | None) -> list[Target]:
@@ -475,13 +529,16 @@ def cmd_write(args: argparse.Namespace) -> int:
         terms = " + ".join(f"{f.removeprefix('puma560_')} {ops[f]}" for f in functions)
         executed = sum(ops[f] - sum(skipped.get(f, {}).get(i, 0) for i in unused) for f in functions)
         rows.append([mode, terms, str(sum(ops[f] for f in functions)), str(executed)])
-    lines += table(["mode", "functions (ops)", "ops per step", "run in the paper's scene"], rows, "llrr")
+    lines += table(["mode", "functions (ops)", "ops per step", "run in the paper's scene, at most"], rows, "llrr")
     lines += [
         "",
         "The last column leaves out the guarded blocks of the obstacle and bad-region slots that "
         "`scenarios/paper.toml` leaves unused (`params[i]` flags "
         + ", ".join(str(i) for i in unused)
-        + "): the renderer puts each slot's arithmetic in a block that is skipped when its flag is 0.",
+        + "): the renderer puts each slot's arithmetic in a block that is skipped when its flag is 0. It is an "
+        "upper bound: within a used slot, the share of each far-field factor (a robot part against an obstacle, "
+        "the end effector against a bad region) is skipped as well while the factor is saturated, its tanh "
+        "exactly 1, as most are in the paper's run; the column counts them as run.",
     ]
     lines += ["", "Every generated function:", ""]
     lines += table(["function", "ops"], [[f"`{name}`", str(n)] for name, n in sorted(ops.items())], "lr")
@@ -502,8 +559,9 @@ def cmd_write(args: argparse.Namespace) -> int:
     ]
     lines += table(["build step", "wall time"], rows, "lr")
 
-    lines += ["", "## Targets (issue 5)", ""]
-    lines += table(["target", "measured", "verdict"], [t.row() for t in targets(results, latency)], "lrl")
+    lines += ["", "## Targets (issues 5 and 13)", ""]
+    every = targets(results, latency) + issue_13_targets(results, latency, target)
+    lines += table(["target", "measured", "verdict"], [t.row() for t in every], "lrl")
     lines += [
         "",
         "Zero allocations per control step is asserted, not measured: `tests/no_allocation.rs` (in `make test`) "

@@ -304,6 +304,10 @@ def _paper_scene(paper: dict) -> tuple[tuple[float, float, float], float, dict]:
 SCENARIO_BASE, SCENARIO_BASE_YAW, SCENARIO = _paper_scene(PAPER_SCENARIO)
 # κ is drawn per golden vector, the same for the three modes: it is a runtime parameter, κ ≥ 2 in practice.
 KAPPA_RANGE = (2.0, 8.0)
+# The far-field scales of a golden vector: the scene's own (most robot parts far enough from the obstacles and
+# bad regions that their factors are saturated), or up to this many times larger (most of them not), so that
+# the golden vectors check both sides of the renderer's saturation blocks.
+FAR_SCALE_FACTOR = (1.0, 30.0)
 # Belt states (modes B and tracking) are drawn at h uniform in this fraction of (0, 2δ); the tracking
 # reference p_d lies on g′ within this distance (m) of the end effector, moving at up to V_D_MAX (m/s)
 # and accelerating at up to A_D_MAX (m/s²) per axis.
@@ -429,8 +433,10 @@ class Scenario:
 
     def params(self, rng: random.Random) -> list[float]:
         kappa = rng.uniform(*KAPPA_RANGE)
+        far = rng.uniform(*FAR_SCALE_FACTOR) if rng.random() < 0.5 else 1.0
+        scales = {key: far * self.values[key] for key in ("scale_obstacle", "scale_bad_region")}
         return self.layout.pack(
-            {**self.values, "kappa_approach": kappa, "kappa_surface": kappa, "kappa_tracking": kappa}
+            {**self.values, **scales, "kappa_approach": kappa, "kappa_surface": kappa, "kappa_tracking": kappa}
         )
 
     def _clear(self, q: list[float], params: list[float]) -> tuple[bool, float, float]:

@@ -23,7 +23,7 @@ import casadi as ca
 
 from . import obstacles, singularities, surface
 from .kinematics import Rot3, Vec3, dh_joints, end_effector_pose, frame_poses, general_joints, sub
-from .obstacles import EllipsoidMetric, factor, masked, reciprocal
+from .obstacles import EllipsoidMetric, factor, far_factor, masked, reciprocal
 from .params import Params
 from .robot import Robot
 
@@ -105,7 +105,7 @@ def factors(robot: Robot, a: Arm, params: Params) -> Factors:
         metric = EllipsoidMetric(obstacle.ellipsoid)
         slot = 1
         for center, radius in parts:
-            slot = slot * factor(metric.clearance(center, radius), inverse["obstacle"])
+            slot = slot * far_factor(metric.clearance(center, radius), inverse["obstacle"], obstacle.active)
         obstacle_product = obstacle_product * masked(obstacle.active, slot)
 
     metric = EllipsoidMetric(params.surface)
@@ -115,7 +115,7 @@ def factors(robot: Robot, a: Arm, params: Params) -> Factors:
 
     bad_product = 1
     for region in params.bad_regions:
-        bad = factor(obstacles.bad_region_clearance(a.p, region), inverse["bad_region"])
+        bad = far_factor(obstacles.bad_region_clearance(a.p, region), inverse["bad_region"], region.active)
         bad_product = bad_product * masked(region.active, bad)
 
     singular = 1

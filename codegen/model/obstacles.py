@@ -39,6 +39,26 @@ def factor(u: Scalar, inverse_scale: Scalar) -> ca.SX:
     return ca.tanh(u * inverse_scale)
 
 
+# tanh(x) rounds to exactly 1 for x ≥ 19.1 (1 − tanh x ≈ 2e^(−2x) < 2⁻⁵⁴, half an ulp below 1); from here on a
+# factor is 1 and its every derivative is 0, with a margin.
+TANH_SATURATION = 20.0
+
+
+def far_factor(u: Scalar, inverse_scale: Scalar, active: ca.SX) -> ca.SX:
+    """b(u, s) = tanh(u/s) of a far-field family (obstacles, bad regions), as
+    if_else(active ∧ u/s < `TANH_SATURATION`, tanh(u/s), 1).
+
+    Beyond the saturation the factor is exactly 1 and its derivatives exactly 0, so the value is that of
+    `factor`, bit for bit (up to the sign of a zero). The condition lets the renderer skip the factor's
+    tanh and its share of every derivative when the part is far from the obstacle, as it is most of the time
+    (`crate::guards` of the renderer). It carries the slot's `active` flag so that it is 0 in an unused
+    slot, whose arithmetic the renderer skips as a whole.
+    """
+    x = u * inverse_scale
+    near = ca.logic_and(active, x < TANH_SATURATION)
+    return ca.if_else(near, ca.tanh(x), 1)
+
+
 def masked(active: ca.SX, b: ca.SX) -> ca.SX:
     """1 + if_else_zero(active, b − 1): b for a used slot, exactly 1 for an unused one.
 

@@ -82,14 +82,17 @@ impl Stmt {
     }
 }
 
-/// A run of statements executed only when `cond` is nonzero (`crate::guards`): a slot of the tape (an
-/// obstacle, a bad region) whose arithmetic is masked by `if_else_zero(cond, ·)` and therefore skipped when
-/// the slot is unused. When skipped, every variable in `escapes` (the block's definitions read after it) is
-/// 0.0.
+/// A run of statements executed only when `cond` is nonzero (`crate::guards`): the arithmetic masked by
+/// `if_else_zero(cond, ·)`, skipped when the mask is 0: a slot of the tape (an obstacle, a bad region) that
+/// is unused, or a far-field factor that is saturated. When skipped, every variable in `escapes` (the
+/// block's definitions read after it) is 0.0.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Block {
-    /// The condition, an input element (`params[k]`, a slot's `active` flag).
+    /// The condition: an input element (`params[k]`, a slot's `active` flag) or a computed value.
     pub cond: Operand,
+    /// The input condition that is 0 whenever `cond` is (a factor's slot), if any: the block is skipped
+    /// with that slot too. `None` for a block of an input condition.
+    pub inside: Option<Operand>,
     /// The statements `stmts[start..end]`.
     pub start: usize,
     pub end: usize,
@@ -189,18 +192,43 @@ impl Program {
         self.stmts.len()
     }
 
-    /// The number of operations inside guarded blocks, per condition (in order of first appearance).
+    /// The number of operations skipped when an input condition is 0, per input condition (in order of
+    /// first appearance): its own blocks' and those of the computed conditions inside it.
     #[must_use]
     pub fn guarded_ops(&self) -> Vec<(Operand, usize)> {
         let mut counts: Vec<(Operand, usize)> = Vec::new();
         for b in &self.blocks {
+            let Some(input) = b
+                .inside
+                .or(matches!(b.cond, Operand::Input { .. }).then_some(b.cond))
+            else {
+                continue;
+            };
             let n = b.end - b.start;
-            match counts.iter_mut().find(|(c, _)| c.key() == b.cond.key()) {
+            match counts.iter_mut().find(|(c, _)| c.key() == input.key()) {
                 Some((_, total)) => *total += n,
-                None => counts.push((b.cond, n)),
+                None => counts.push((input, n)),
             }
         }
         counts
+    }
+
+    /// The computed conditions' blocks: how many distinct conditions, and their operations in all.
+    #[must_use]
+    pub fn computed_guards(&self) -> (usize, usize) {
+        let mut conditions: Vec<(u8, u64, u64)> = Vec::new();
+        let mut ops = 0;
+        for b in self
+            .blocks
+            .iter()
+            .filter(|b| matches!(b.cond, Operand::Var(_)))
+        {
+            if !conditions.contains(&b.cond.key()) {
+                conditions.push(b.cond.key());
+            }
+            ops += b.end - b.start;
+        }
+        (conditions.len(), ops)
     }
 
     /// Evaluates the program at `inputs` (each flattened column-major) with the semantics of [`Op::eval`];

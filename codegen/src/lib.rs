@@ -10,7 +10,8 @@
 //!    constant is an error naming the file, never skipped;
 //! 2. [`ir`] lowers the tape to SSA form, one statement per operation;
 //! 3. [`passes`] optimises it (copy propagation, constant folding, small powers, dead code, `sin_cos`) and
-//!    [`guards`] puts the arithmetic of each masked slot in a block that is skipped when the slot is unused;
+//!    [`guards`] puts the arithmetic of each masked slot in a block that is skipped when the slot is unused,
+//!    and that of each far-field factor in one skipped while the factor is saturated;
 //! 4. before rendering, [`interp`] runs the raw tape and [`ir::Program::eval`] the optimised program at the
 //!    tape's golden inputs, and both must reproduce CasADi's golden outputs;
 //! 5. [`mod@render`] fills the askama templates of `codegen/templates/`, [`rustfmt`] formats the result, and

@@ -283,6 +283,7 @@ pub fn renumber(program: &mut Program) {
     program.outputs.iter_mut().flatten().for_each(rename);
     for block in &mut program.blocks {
         rename(&mut block.cond);
+        block.inside.iter_mut().for_each(rename);
         block.escapes.iter_mut().for_each(|v| *v = names[v]);
     }
     program.next_var = next;

@@ -321,6 +321,14 @@ pub fn function_file(f: &Function) -> Result<String, askama::Error> {
             per_slot.join(", ")
         );
     }
+    let (conditions, computed) = program.computed_guards();
+    if conditions > 0 {
+        let _ = write!(
+            doc,
+            " {computed} of them, in {conditions} blocks of a far-field factor each, are also skipped while \
+             that factor is saturated (its tanh exactly 1: the robot part far from the obstacle or bad region)."
+        );
+    }
 
     let used: BTreeSet<usize> = program
         .stmts

@@ -45,7 +45,7 @@ pub struct Puma560NavFactorsOutput {
 /// - `beta_perp` (`[1]`): \[1×1\] β⊥ = 1 − ((h − δ)/δ)², the belt of modes B and tracking (§IV-B)
 /// - `h` (`[1]`): \[1×1\] the belt distance h at the end effector (m): 0 on β, δ on g′, 2δ on γ (§IV-B)
 ///
-/// Total ops: 1185 (the CasADi tape has `n_ops` = 1188). Of these, 716 are skipped when their slot is unused (its `active` flag 0): `params[36]`: 162, `params[52]`: 162, `params[68]`: 162, `params[84]`: 162, `params[89]`: 17, `params[94]`: 17, `params[99]`: 17, `params[104]`: 17.
+/// Total ops: 1329 (the CasADi tape has `n_ops` = 1332). Of these, 860 are skipped when their slot is unused (its `active` flag 0): `params[36]`: 192, `params[52]`: 192, `params[68]`: 192, `params[84]`: 192, `params[89]`: 23, `params[94]`: 23, `params[99]`: 23, `params[104]`: 23.
 #[must_use]
 pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 172]) -> Puma560NavFactorsOutput {
     let (v0, v1) = math::sin_cos(q[1]);
@@ -503,7 +503,7 @@ pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 172]) -> Puma560NavFacto
     let v455 = v452 * v454;
     let v456 = v455 * v455;
     let v457 = 1.0 - v456;
-    let v619 = if params[36] != 0.0 {
+    let v649 = if params[36] != 0.0 {
         let v458 = 0.5 * params[24];
         let v459 = 0.5 / v458;
         let v460 = v459 * params[27];
@@ -549,726 +549,966 @@ pub fn puma560_nav_factors(q: &[f64; 6], params: &[f64; 172]) -> Puma560NavFacto
         let v500 = v499 * v499;
         let v501 = v495 - v500;
         let v502 = v501 * v21;
-        let v503 = math::tanh(v502);
-        let v504 = v24 - params[21];
-        let v505 = v460 * v504;
-        let v506 = v27 - params[22];
-        let v507 = v463 * v506;
-        let v508 = v505 + v507;
-        let v509 = v29 - params[23];
-        let v510 = v467 * v509;
-        let v511 = v508 + v510;
-        let v512 = v511 * v511;
-        let v513 = v474 * v504;
-        let v514 = v476 * v506;
-        let v515 = v513 + v514;
-        let v516 = v479 * v509;
-        let v517 = v515 + v516;
+        let v503 = if v502 < 20.0 { 1.0 } else { 0.0 };
+        let v504 = if params[36] != 0.0 && v503 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v505 = math::tanh(v502);
+        let v506 = if v504 == 0.0 { 0.0 } else { v505 };
+        let v507 = if v504 == 0.0 { 1.0 } else { 0.0 };
+        let v508 = if v507 == 0.0 { 0.0 } else { 1.0 };
+        let v509 = v506 + v508;
+        let v510 = v24 - params[21];
+        let v511 = v460 * v510;
+        let v512 = v27 - params[22];
+        let v513 = v463 * v512;
+        let v514 = v511 + v513;
+        let v515 = v29 - params[23];
+        let v516 = v467 * v515;
+        let v517 = v514 + v516;
         let v518 = v517 * v517;
-        let v519 = v512 + v518;
-        let v520 = v486 * v504;
-        let v521 = v488 * v506;
-        let v522 = v520 + v521;
-        let v523 = v491 * v509;
-        let v524 = v522 + v523;
-        let v525 = v524 * v524;
-        let v526 = v519 + v525;
-        let v527 = v526 - v500;
-        let v528 = v527 * v21;
-        let v529 = math::tanh(v528);
-        let v530 = v503 * v529;
-        let v531 = v44 - params[21];
-        let v532 = v460 * v531;
-        let v533 = v57 - params[22];
-        let v534 = v463 * v533;
-        let v535 = v532 + v534;
-        let v536 = v67 - params[23];
-        let v537 = v467 * v536;
-        let v538 = v535 + v537;
-        let v539 = v538 * v538;
-        let v540 = v474 * v531;
-        let v541 = v476 * v533;
-        let v542 = v540 + v541;
-        let v543 = v479 * v536;
-        let v544 = v542 + v543;
-        let v545 = v544 * v544;
-        let v546 = v539 + v545;
-        let v547 = v486 * v531;
-        let v548 = v488 * v533;
-        let v549 = v547 + v548;
-        let v550 = v491 * v536;
-        let v551 = v549 + v550;
-        let v552 = v551 * v551;
-        let v553 = v546 + v552;
-        let v554 = 0.07 * v497;
-        let v555 = 1.0 + v554;
-        let v556 = v555 * v555;
-        let v557 = v553 - v556;
-        let v558 = v557 * v21;
-        let v559 = math::tanh(v558);
-        let v560 = v530 * v559;
-        let v561 = v69 - params[21];
-        let v562 = v460 * v561;
-        let v563 = v71 - params[22];
-        let v564 = v463 * v563;
-        let v565 = v562 + v564;
-        let v566 = v73 - params[23];
-        let v567 = v467 * v566;
-        let v568 = v565 + v567;
-        let v569 = v568 * v568;
-        let v570 = v474 * v561;
-        let v571 = v476 * v563;
-        let v572 = v570 + v571;
-        let v573 = v479 * v566;
-        let v574 = v572 + v573;
-        let v575 = v574 * v574;
-        let v576 = v569 + v575;
-        let v577 = v486 * v561;
-        let v578 = v488 * v563;
-        let v579 = v577 + v578;
-        let v580 = v491 * v566;
-        let v581 = v579 + v580;
-        let v582 = v581 * v581;
-        let v583 = v576 + v582;
-        let v584 = 0.06 * v497;
-        let v585 = 1.0 + v584;
-        let v586 = v585 * v585;
-        let v587 = v583 - v586;
-        let v588 = v587 * v21;
-        let v589 = math::tanh(v588);
-        let v590 = v560 * v589;
-        let v591 = v75 - params[21];
-        let v592 = v460 * v591;
-        let v593 = v77 - params[22];
-        let v594 = v463 * v593;
-        let v595 = v592 + v594;
-        let v596 = v79 - params[23];
-        let v597 = v467 * v596;
-        let v598 = v595 + v597;
-        let v599 = v598 * v598;
-        let v600 = v474 * v591;
-        let v601 = v476 * v593;
-        let v602 = v600 + v601;
-        let v603 = v479 * v596;
-        let v604 = v602 + v603;
-        let v605 = v604 * v604;
-        let v606 = v599 + v605;
-        let v607 = v486 * v591;
-        let v608 = v488 * v593;
-        let v609 = v607 + v608;
-        let v610 = v491 * v596;
-        let v611 = v609 + v610;
-        let v612 = v611 * v611;
-        let v613 = v606 + v612;
-        let v614 = v613 - 1.0;
-        let v615 = v614 * v21;
-        let v616 = math::tanh(v615);
-        let v617 = v590 * v616;
-        let v618 = v617 - 1.0;
-        if params[36] == 0.0 { 0.0 } else { v618 }
+        let v519 = v474 * v510;
+        let v520 = v476 * v512;
+        let v521 = v519 + v520;
+        let v522 = v479 * v515;
+        let v523 = v521 + v522;
+        let v524 = v523 * v523;
+        let v525 = v518 + v524;
+        let v526 = v486 * v510;
+        let v527 = v488 * v512;
+        let v528 = v526 + v527;
+        let v529 = v491 * v515;
+        let v530 = v528 + v529;
+        let v531 = v530 * v530;
+        let v532 = v525 + v531;
+        let v533 = v532 - v500;
+        let v534 = v533 * v21;
+        let v535 = if v534 < 20.0 { 1.0 } else { 0.0 };
+        let v536 = if params[36] != 0.0 && v535 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v537 = math::tanh(v534);
+        let v538 = if v536 == 0.0 { 0.0 } else { v537 };
+        let v539 = if v536 == 0.0 { 1.0 } else { 0.0 };
+        let v540 = if v539 == 0.0 { 0.0 } else { 1.0 };
+        let v541 = v538 + v540;
+        let v542 = v509 * v541;
+        let v543 = v44 - params[21];
+        let v544 = v460 * v543;
+        let v545 = v57 - params[22];
+        let v546 = v463 * v545;
+        let v547 = v544 + v546;
+        let v548 = v67 - params[23];
+        let v549 = v467 * v548;
+        let v550 = v547 + v549;
+        let v551 = v550 * v550;
+        let v552 = v474 * v543;
+        let v553 = v476 * v545;
+        let v554 = v552 + v553;
+        let v555 = v479 * v548;
+        let v556 = v554 + v555;
+        let v557 = v556 * v556;
+        let v558 = v551 + v557;
+        let v559 = v486 * v543;
+        let v560 = v488 * v545;
+        let v561 = v559 + v560;
+        let v562 = v491 * v548;
+        let v563 = v561 + v562;
+        let v564 = v563 * v563;
+        let v565 = v558 + v564;
+        let v566 = 0.07 * v497;
+        let v567 = 1.0 + v566;
+        let v568 = v567 * v567;
+        let v569 = v565 - v568;
+        let v570 = v569 * v21;
+        let v571 = if v570 < 20.0 { 1.0 } else { 0.0 };
+        let v572 = if params[36] != 0.0 && v571 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v573 = math::tanh(v570);
+        let v574 = if v572 == 0.0 { 0.0 } else { v573 };
+        let v575 = if v572 == 0.0 { 1.0 } else { 0.0 };
+        let v576 = if v575 == 0.0 { 0.0 } else { 1.0 };
+        let v577 = v574 + v576;
+        let v578 = v542 * v577;
+        let v579 = v69 - params[21];
+        let v580 = v460 * v579;
+        let v581 = v71 - params[22];
+        let v582 = v463 * v581;
+        let v583 = v580 + v582;
+        let v584 = v73 - params[23];
+        let v585 = v467 * v584;
+        let v586 = v583 + v585;
+        let v587 = v586 * v586;
+        let v588 = v474 * v579;
+        let v589 = v476 * v581;
+        let v590 = v588 + v589;
+        let v591 = v479 * v584;
+        let v592 = v590 + v591;
+        let v593 = v592 * v592;
+        let v594 = v587 + v593;
+        let v595 = v486 * v579;
+        let v596 = v488 * v581;
+        let v597 = v595 + v596;
+        let v598 = v491 * v584;
+        let v599 = v597 + v598;
+        let v600 = v599 * v599;
+        let v601 = v594 + v600;
+        let v602 = 0.06 * v497;
+        let v603 = 1.0 + v602;
+        let v604 = v603 * v603;
+        let v605 = v601 - v604;
+        let v606 = v605 * v21;
+        let v607 = if v606 < 20.0 { 1.0 } else { 0.0 };
+        let v608 = if params[36] != 0.0 && v607 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v609 = math::tanh(v606);
+        let v610 = if v608 == 0.0 { 0.0 } else { v609 };
+        let v611 = if v608 == 0.0 { 1.0 } else { 0.0 };
+        let v612 = if v611 == 0.0 { 0.0 } else { 1.0 };
+        let v613 = v610 + v612;
+        let v614 = v578 * v613;
+        let v615 = v75 - params[21];
+        let v616 = v460 * v615;
+        let v617 = v77 - params[22];
+        let v618 = v463 * v617;
+        let v619 = v616 + v618;
+        let v620 = v79 - params[23];
+        let v621 = v467 * v620;
+        let v622 = v619 + v621;
+        let v623 = v622 * v622;
+        let v624 = v474 * v615;
+        let v625 = v476 * v617;
+        let v626 = v624 + v625;
+        let v627 = v479 * v620;
+        let v628 = v626 + v627;
+        let v629 = v628 * v628;
+        let v630 = v623 + v629;
+        let v631 = v486 * v615;
+        let v632 = v488 * v617;
+        let v633 = v631 + v632;
+        let v634 = v491 * v620;
+        let v635 = v633 + v634;
+        let v636 = v635 * v635;
+        let v637 = v630 + v636;
+        let v638 = v637 - 1.0;
+        let v639 = v638 * v21;
+        let v640 = if v639 < 20.0 { 1.0 } else { 0.0 };
+        let v641 = if params[36] != 0.0 && v640 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v642 = math::tanh(v639);
+        let v643 = if v641 == 0.0 { 0.0 } else { v642 };
+        let v644 = if v641 == 0.0 { 1.0 } else { 0.0 };
+        let v645 = if v644 == 0.0 { 0.0 } else { 1.0 };
+        let v646 = v643 + v645;
+        let v647 = v614 * v646;
+        let v648 = v647 - 1.0;
+        if params[36] == 0.0 { 0.0 } else { v648 }
     } else {
         0.0
     };
-    let v620 = 1.0 + v619;
-    let v782 = if params[52] != 0.0 {
-        let v621 = 0.5 * params[40];
-        let v622 = 0.5 / v621;
-        let v623 = v622 * params[43];
-        let v624 = v9 - params[37];
-        let v625 = v623 * v624;
-        let v626 = v622 * params[44];
-        let v627 = v15 - params[38];
-        let v628 = v626 * v627;
-        let v629 = v625 + v628;
-        let v630 = v622 * params[45];
-        let v631 = v19 - params[39];
-        let v632 = v630 * v631;
-        let v633 = v629 + v632;
-        let v634 = v633 * v633;
-        let v635 = 0.5 * params[41];
-        let v636 = 0.5 / v635;
-        let v637 = v636 * params[46];
-        let v638 = v637 * v624;
-        let v639 = v636 * params[47];
-        let v640 = v639 * v627;
-        let v641 = v638 + v640;
-        let v642 = v636 * params[48];
-        let v643 = v642 * v631;
-        let v644 = v641 + v643;
-        let v645 = v644 * v644;
-        let v646 = v634 + v645;
-        let v647 = 0.5 * params[42];
-        let v648 = 0.5 / v647;
-        let v649 = v648 * params[49];
-        let v650 = v649 * v624;
-        let v651 = v648 * params[50];
-        let v652 = v651 * v627;
-        let v653 = v650 + v652;
-        let v654 = v648 * params[51];
-        let v655 = v654 * v631;
-        let v656 = v653 + v655;
-        let v657 = v656 * v656;
-        let v658 = v646 + v657;
-        let v659 = math::fmax(v622, v636);
-        let v660 = math::fmax(v659, v648);
-        let v661 = 0.09 * v660;
-        let v662 = 1.0 + v661;
-        let v663 = v662 * v662;
-        let v664 = v658 - v663;
-        let v665 = v664 * v21;
-        let v666 = math::tanh(v665);
-        let v667 = v24 - params[37];
-        let v668 = v623 * v667;
-        let v669 = v27 - params[38];
-        let v670 = v626 * v669;
+    let v650 = 1.0 + v649;
+    let v842 = if params[52] != 0.0 {
+        let v651 = 0.5 * params[40];
+        let v652 = 0.5 / v651;
+        let v653 = v652 * params[43];
+        let v654 = v9 - params[37];
+        let v655 = v653 * v654;
+        let v656 = v652 * params[44];
+        let v657 = v15 - params[38];
+        let v658 = v656 * v657;
+        let v659 = v655 + v658;
+        let v660 = v652 * params[45];
+        let v661 = v19 - params[39];
+        let v662 = v660 * v661;
+        let v663 = v659 + v662;
+        let v664 = v663 * v663;
+        let v665 = 0.5 * params[41];
+        let v666 = 0.5 / v665;
+        let v667 = v666 * params[46];
+        let v668 = v667 * v654;
+        let v669 = v666 * params[47];
+        let v670 = v669 * v657;
         let v671 = v668 + v670;
-        let v672 = v29 - params[39];
-        let v673 = v630 * v672;
+        let v672 = v666 * params[48];
+        let v673 = v672 * v661;
         let v674 = v671 + v673;
         let v675 = v674 * v674;
-        let v676 = v637 * v667;
-        let v677 = v639 * v669;
-        let v678 = v676 + v677;
-        let v679 = v642 * v672;
-        let v680 = v678 + v679;
-        let v681 = v680 * v680;
-        let v682 = v675 + v681;
-        let v683 = v649 * v667;
-        let v684 = v651 * v669;
-        let v685 = v683 + v684;
-        let v686 = v654 * v672;
-        let v687 = v685 + v686;
-        let v688 = v687 * v687;
-        let v689 = v682 + v688;
-        let v690 = v689 - v663;
-        let v691 = v690 * v21;
-        let v692 = math::tanh(v691);
-        let v693 = v666 * v692;
-        let v694 = v44 - params[37];
-        let v695 = v623 * v694;
-        let v696 = v57 - params[38];
-        let v697 = v626 * v696;
-        let v698 = v695 + v697;
-        let v699 = v67 - params[39];
-        let v700 = v630 * v699;
-        let v701 = v698 + v700;
-        let v702 = v701 * v701;
-        let v703 = v637 * v694;
-        let v704 = v639 * v696;
-        let v705 = v703 + v704;
-        let v706 = v642 * v699;
-        let v707 = v705 + v706;
-        let v708 = v707 * v707;
-        let v709 = v702 + v708;
-        let v710 = v649 * v694;
-        let v711 = v651 * v696;
-        let v712 = v710 + v711;
-        let v713 = v654 * v699;
+        let v676 = v664 + v675;
+        let v677 = 0.5 * params[42];
+        let v678 = 0.5 / v677;
+        let v679 = v678 * params[49];
+        let v680 = v679 * v654;
+        let v681 = v678 * params[50];
+        let v682 = v681 * v657;
+        let v683 = v680 + v682;
+        let v684 = v678 * params[51];
+        let v685 = v684 * v661;
+        let v686 = v683 + v685;
+        let v687 = v686 * v686;
+        let v688 = v676 + v687;
+        let v689 = math::fmax(v652, v666);
+        let v690 = math::fmax(v689, v678);
+        let v691 = 0.09 * v690;
+        let v692 = 1.0 + v691;
+        let v693 = v692 * v692;
+        let v694 = v688 - v693;
+        let v695 = v694 * v21;
+        let v696 = if v695 < 20.0 { 1.0 } else { 0.0 };
+        let v697 = if params[52] != 0.0 && v696 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v698 = math::tanh(v695);
+        let v699 = if v697 == 0.0 { 0.0 } else { v698 };
+        let v700 = if v697 == 0.0 { 1.0 } else { 0.0 };
+        let v701 = if v700 == 0.0 { 0.0 } else { 1.0 };
+        let v702 = v699 + v701;
+        let v703 = v24 - params[37];
+        let v704 = v653 * v703;
+        let v705 = v27 - params[38];
+        let v706 = v656 * v705;
+        let v707 = v704 + v706;
+        let v708 = v29 - params[39];
+        let v709 = v660 * v708;
+        let v710 = v707 + v709;
+        let v711 = v710 * v710;
+        let v712 = v667 * v703;
+        let v713 = v669 * v705;
         let v714 = v712 + v713;
-        let v715 = v714 * v714;
-        let v716 = v709 + v715;
-        let v717 = 0.07 * v660;
-        let v718 = 1.0 + v717;
-        let v719 = v718 * v718;
-        let v720 = v716 - v719;
-        let v721 = v720 * v21;
-        let v722 = math::tanh(v721);
-        let v723 = v693 * v722;
-        let v724 = v69 - params[37];
-        let v725 = v623 * v724;
-        let v726 = v71 - params[38];
-        let v727 = v626 * v726;
-        let v728 = v725 + v727;
-        let v729 = v73 - params[39];
-        let v730 = v630 * v729;
-        let v731 = v728 + v730;
-        let v732 = v731 * v731;
-        let v733 = v637 * v724;
-        let v734 = v639 * v726;
-        let v735 = v733 + v734;
-        let v736 = v642 * v729;
-        let v737 = v735 + v736;
-        let v738 = v737 * v737;
-        let v739 = v732 + v738;
-        let v740 = v649 * v724;
-        let v741 = v651 * v726;
-        let v742 = v740 + v741;
-        let v743 = v654 * v729;
-        let v744 = v742 + v743;
-        let v745 = v744 * v744;
-        let v746 = v739 + v745;
-        let v747 = 0.06 * v660;
-        let v748 = 1.0 + v747;
-        let v749 = v748 * v748;
-        let v750 = v746 - v749;
-        let v751 = v750 * v21;
-        let v752 = math::tanh(v751);
-        let v753 = v723 * v752;
-        let v754 = v75 - params[37];
-        let v755 = v623 * v754;
-        let v756 = v77 - params[38];
-        let v757 = v626 * v756;
-        let v758 = v755 + v757;
-        let v759 = v79 - params[39];
-        let v760 = v630 * v759;
-        let v761 = v758 + v760;
-        let v762 = v761 * v761;
-        let v763 = v637 * v754;
-        let v764 = v639 * v756;
-        let v765 = v763 + v764;
-        let v766 = v642 * v759;
-        let v767 = v765 + v766;
-        let v768 = v767 * v767;
-        let v769 = v762 + v768;
-        let v770 = v649 * v754;
-        let v771 = v651 * v756;
-        let v772 = v770 + v771;
-        let v773 = v654 * v759;
-        let v774 = v772 + v773;
-        let v775 = v774 * v774;
-        let v776 = v769 + v775;
-        let v777 = v776 - 1.0;
-        let v778 = v777 * v21;
-        let v779 = math::tanh(v778);
-        let v780 = v753 * v779;
-        let v781 = v780 - 1.0;
-        if params[52] == 0.0 { 0.0 } else { v781 }
+        let v715 = v672 * v708;
+        let v716 = v714 + v715;
+        let v717 = v716 * v716;
+        let v718 = v711 + v717;
+        let v719 = v679 * v703;
+        let v720 = v681 * v705;
+        let v721 = v719 + v720;
+        let v722 = v684 * v708;
+        let v723 = v721 + v722;
+        let v724 = v723 * v723;
+        let v725 = v718 + v724;
+        let v726 = v725 - v693;
+        let v727 = v726 * v21;
+        let v728 = if v727 < 20.0 { 1.0 } else { 0.0 };
+        let v729 = if params[52] != 0.0 && v728 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v730 = math::tanh(v727);
+        let v731 = if v729 == 0.0 { 0.0 } else { v730 };
+        let v732 = if v729 == 0.0 { 1.0 } else { 0.0 };
+        let v733 = if v732 == 0.0 { 0.0 } else { 1.0 };
+        let v734 = v731 + v733;
+        let v735 = v702 * v734;
+        let v736 = v44 - params[37];
+        let v737 = v653 * v736;
+        let v738 = v57 - params[38];
+        let v739 = v656 * v738;
+        let v740 = v737 + v739;
+        let v741 = v67 - params[39];
+        let v742 = v660 * v741;
+        let v743 = v740 + v742;
+        let v744 = v743 * v743;
+        let v745 = v667 * v736;
+        let v746 = v669 * v738;
+        let v747 = v745 + v746;
+        let v748 = v672 * v741;
+        let v749 = v747 + v748;
+        let v750 = v749 * v749;
+        let v751 = v744 + v750;
+        let v752 = v679 * v736;
+        let v753 = v681 * v738;
+        let v754 = v752 + v753;
+        let v755 = v684 * v741;
+        let v756 = v754 + v755;
+        let v757 = v756 * v756;
+        let v758 = v751 + v757;
+        let v759 = 0.07 * v690;
+        let v760 = 1.0 + v759;
+        let v761 = v760 * v760;
+        let v762 = v758 - v761;
+        let v763 = v762 * v21;
+        let v764 = if v763 < 20.0 { 1.0 } else { 0.0 };
+        let v765 = if params[52] != 0.0 && v764 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v766 = math::tanh(v763);
+        let v767 = if v765 == 0.0 { 0.0 } else { v766 };
+        let v768 = if v765 == 0.0 { 1.0 } else { 0.0 };
+        let v769 = if v768 == 0.0 { 0.0 } else { 1.0 };
+        let v770 = v767 + v769;
+        let v771 = v735 * v770;
+        let v772 = v69 - params[37];
+        let v773 = v653 * v772;
+        let v774 = v71 - params[38];
+        let v775 = v656 * v774;
+        let v776 = v773 + v775;
+        let v777 = v73 - params[39];
+        let v778 = v660 * v777;
+        let v779 = v776 + v778;
+        let v780 = v779 * v779;
+        let v781 = v667 * v772;
+        let v782 = v669 * v774;
+        let v783 = v781 + v782;
+        let v784 = v672 * v777;
+        let v785 = v783 + v784;
+        let v786 = v785 * v785;
+        let v787 = v780 + v786;
+        let v788 = v679 * v772;
+        let v789 = v681 * v774;
+        let v790 = v788 + v789;
+        let v791 = v684 * v777;
+        let v792 = v790 + v791;
+        let v793 = v792 * v792;
+        let v794 = v787 + v793;
+        let v795 = 0.06 * v690;
+        let v796 = 1.0 + v795;
+        let v797 = v796 * v796;
+        let v798 = v794 - v797;
+        let v799 = v798 * v21;
+        let v800 = if v799 < 20.0 { 1.0 } else { 0.0 };
+        let v801 = if params[52] != 0.0 && v800 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v802 = math::tanh(v799);
+        let v803 = if v801 == 0.0 { 0.0 } else { v802 };
+        let v804 = if v801 == 0.0 { 1.0 } else { 0.0 };
+        let v805 = if v804 == 0.0 { 0.0 } else { 1.0 };
+        let v806 = v803 + v805;
+        let v807 = v771 * v806;
+        let v808 = v75 - params[37];
+        let v809 = v653 * v808;
+        let v810 = v77 - params[38];
+        let v811 = v656 * v810;
+        let v812 = v809 + v811;
+        let v813 = v79 - params[39];
+        let v814 = v660 * v813;
+        let v815 = v812 + v814;
+        let v816 = v815 * v815;
+        let v817 = v667 * v808;
+        let v818 = v669 * v810;
+        let v819 = v817 + v818;
+        let v820 = v672 * v813;
+        let v821 = v819 + v820;
+        let v822 = v821 * v821;
+        let v823 = v816 + v822;
+        let v824 = v679 * v808;
+        let v825 = v681 * v810;
+        let v826 = v824 + v825;
+        let v827 = v684 * v813;
+        let v828 = v826 + v827;
+        let v829 = v828 * v828;
+        let v830 = v823 + v829;
+        let v831 = v830 - 1.0;
+        let v832 = v831 * v21;
+        let v833 = if v832 < 20.0 { 1.0 } else { 0.0 };
+        let v834 = if params[52] != 0.0 && v833 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v835 = math::tanh(v832);
+        let v836 = if v834 == 0.0 { 0.0 } else { v835 };
+        let v837 = if v834 == 0.0 { 1.0 } else { 0.0 };
+        let v838 = if v837 == 0.0 { 0.0 } else { 1.0 };
+        let v839 = v836 + v838;
+        let v840 = v807 * v839;
+        let v841 = v840 - 1.0;
+        if params[52] == 0.0 { 0.0 } else { v841 }
     } else {
         0.0
     };
-    let v783 = 1.0 + v782;
-    let v784 = v620 * v783;
-    let v946 = if params[68] != 0.0 {
-        let v785 = 0.5 * params[56];
-        let v786 = 0.5 / v785;
-        let v787 = v786 * params[59];
-        let v788 = v9 - params[53];
-        let v789 = v787 * v788;
-        let v790 = v786 * params[60];
-        let v791 = v15 - params[54];
-        let v792 = v790 * v791;
-        let v793 = v789 + v792;
-        let v794 = v786 * params[61];
-        let v795 = v19 - params[55];
-        let v796 = v794 * v795;
-        let v797 = v793 + v796;
-        let v798 = v797 * v797;
-        let v799 = 0.5 * params[57];
-        let v800 = 0.5 / v799;
-        let v801 = v800 * params[62];
-        let v802 = v801 * v788;
-        let v803 = v800 * params[63];
-        let v804 = v803 * v791;
-        let v805 = v802 + v804;
-        let v806 = v800 * params[64];
-        let v807 = v806 * v795;
-        let v808 = v805 + v807;
-        let v809 = v808 * v808;
-        let v810 = v798 + v809;
-        let v811 = 0.5 * params[58];
-        let v812 = 0.5 / v811;
-        let v813 = v812 * params[65];
-        let v814 = v813 * v788;
-        let v815 = v812 * params[66];
-        let v816 = v815 * v791;
-        let v817 = v814 + v816;
-        let v818 = v812 * params[67];
-        let v819 = v818 * v795;
-        let v820 = v817 + v819;
-        let v821 = v820 * v820;
-        let v822 = v810 + v821;
-        let v823 = math::fmax(v786, v800);
-        let v824 = math::fmax(v823, v812);
-        let v825 = 0.09 * v824;
-        let v826 = 1.0 + v825;
-        let v827 = v826 * v826;
-        let v828 = v822 - v827;
-        let v829 = v828 * v21;
-        let v830 = math::tanh(v829);
-        let v831 = v24 - params[53];
-        let v832 = v787 * v831;
-        let v833 = v27 - params[54];
-        let v834 = v790 * v833;
-        let v835 = v832 + v834;
-        let v836 = v29 - params[55];
-        let v837 = v794 * v836;
-        let v838 = v835 + v837;
-        let v839 = v838 * v838;
-        let v840 = v801 * v831;
-        let v841 = v803 * v833;
-        let v842 = v840 + v841;
-        let v843 = v806 * v836;
-        let v844 = v842 + v843;
-        let v845 = v844 * v844;
-        let v846 = v839 + v845;
-        let v847 = v813 * v831;
-        let v848 = v815 * v833;
-        let v849 = v847 + v848;
-        let v850 = v818 * v836;
-        let v851 = v849 + v850;
-        let v852 = v851 * v851;
-        let v853 = v846 + v852;
-        let v854 = v853 - v827;
-        let v855 = v854 * v21;
-        let v856 = math::tanh(v855);
-        let v857 = v830 * v856;
-        let v858 = v44 - params[53];
-        let v859 = v787 * v858;
-        let v860 = v57 - params[54];
-        let v861 = v790 * v860;
-        let v862 = v859 + v861;
-        let v863 = v67 - params[55];
-        let v864 = v794 * v863;
+    let v843 = 1.0 + v842;
+    let v844 = v650 * v843;
+    let v1036 = if params[68] != 0.0 {
+        let v845 = 0.5 * params[56];
+        let v846 = 0.5 / v845;
+        let v847 = v846 * params[59];
+        let v848 = v9 - params[53];
+        let v849 = v847 * v848;
+        let v850 = v846 * params[60];
+        let v851 = v15 - params[54];
+        let v852 = v850 * v851;
+        let v853 = v849 + v852;
+        let v854 = v846 * params[61];
+        let v855 = v19 - params[55];
+        let v856 = v854 * v855;
+        let v857 = v853 + v856;
+        let v858 = v857 * v857;
+        let v859 = 0.5 * params[57];
+        let v860 = 0.5 / v859;
+        let v861 = v860 * params[62];
+        let v862 = v861 * v848;
+        let v863 = v860 * params[63];
+        let v864 = v863 * v851;
         let v865 = v862 + v864;
-        let v866 = v865 * v865;
-        let v867 = v801 * v858;
-        let v868 = v803 * v860;
-        let v869 = v867 + v868;
-        let v870 = v806 * v863;
-        let v871 = v869 + v870;
-        let v872 = v871 * v871;
-        let v873 = v866 + v872;
-        let v874 = v813 * v858;
-        let v875 = v815 * v860;
-        let v876 = v874 + v875;
-        let v877 = v818 * v863;
-        let v878 = v876 + v877;
-        let v879 = v878 * v878;
-        let v880 = v873 + v879;
-        let v881 = 0.07 * v824;
-        let v882 = 1.0 + v881;
-        let v883 = v882 * v882;
-        let v884 = v880 - v883;
-        let v885 = v884 * v21;
-        let v886 = math::tanh(v885);
-        let v887 = v857 * v886;
-        let v888 = v69 - params[53];
-        let v889 = v787 * v888;
-        let v890 = v71 - params[54];
-        let v891 = v790 * v890;
-        let v892 = v889 + v891;
-        let v893 = v73 - params[55];
-        let v894 = v794 * v893;
-        let v895 = v892 + v894;
-        let v896 = v895 * v895;
-        let v897 = v801 * v888;
-        let v898 = v803 * v890;
-        let v899 = v897 + v898;
-        let v900 = v806 * v893;
-        let v901 = v899 + v900;
-        let v902 = v901 * v901;
-        let v903 = v896 + v902;
-        let v904 = v813 * v888;
-        let v905 = v815 * v890;
-        let v906 = v904 + v905;
-        let v907 = v818 * v893;
+        let v866 = v860 * params[64];
+        let v867 = v866 * v855;
+        let v868 = v865 + v867;
+        let v869 = v868 * v868;
+        let v870 = v858 + v869;
+        let v871 = 0.5 * params[58];
+        let v872 = 0.5 / v871;
+        let v873 = v872 * params[65];
+        let v874 = v873 * v848;
+        let v875 = v872 * params[66];
+        let v876 = v875 * v851;
+        let v877 = v874 + v876;
+        let v878 = v872 * params[67];
+        let v879 = v878 * v855;
+        let v880 = v877 + v879;
+        let v881 = v880 * v880;
+        let v882 = v870 + v881;
+        let v883 = math::fmax(v846, v860);
+        let v884 = math::fmax(v883, v872);
+        let v885 = 0.09 * v884;
+        let v886 = 1.0 + v885;
+        let v887 = v886 * v886;
+        let v888 = v882 - v887;
+        let v889 = v888 * v21;
+        let v890 = if v889 < 20.0 { 1.0 } else { 0.0 };
+        let v891 = if params[68] != 0.0 && v890 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v892 = math::tanh(v889);
+        let v893 = if v891 == 0.0 { 0.0 } else { v892 };
+        let v894 = if v891 == 0.0 { 1.0 } else { 0.0 };
+        let v895 = if v894 == 0.0 { 0.0 } else { 1.0 };
+        let v896 = v893 + v895;
+        let v897 = v24 - params[53];
+        let v898 = v847 * v897;
+        let v899 = v27 - params[54];
+        let v900 = v850 * v899;
+        let v901 = v898 + v900;
+        let v902 = v29 - params[55];
+        let v903 = v854 * v902;
+        let v904 = v901 + v903;
+        let v905 = v904 * v904;
+        let v906 = v861 * v897;
+        let v907 = v863 * v899;
         let v908 = v906 + v907;
-        let v909 = v908 * v908;
-        let v910 = v903 + v909;
-        let v911 = 0.06 * v824;
-        let v912 = 1.0 + v911;
-        let v913 = v912 * v912;
-        let v914 = v910 - v913;
-        let v915 = v914 * v21;
-        let v916 = math::tanh(v915);
-        let v917 = v887 * v916;
-        let v918 = v75 - params[53];
-        let v919 = v787 * v918;
-        let v920 = v77 - params[54];
-        let v921 = v790 * v920;
-        let v922 = v919 + v921;
-        let v923 = v79 - params[55];
-        let v924 = v794 * v923;
-        let v925 = v922 + v924;
-        let v926 = v925 * v925;
-        let v927 = v801 * v918;
-        let v928 = v803 * v920;
-        let v929 = v927 + v928;
-        let v930 = v806 * v923;
-        let v931 = v929 + v930;
-        let v932 = v931 * v931;
-        let v933 = v926 + v932;
-        let v934 = v813 * v918;
-        let v935 = v815 * v920;
-        let v936 = v934 + v935;
-        let v937 = v818 * v923;
-        let v938 = v936 + v937;
-        let v939 = v938 * v938;
-        let v940 = v933 + v939;
-        let v941 = v940 - 1.0;
-        let v942 = v941 * v21;
-        let v943 = math::tanh(v942);
-        let v944 = v917 * v943;
-        let v945 = v944 - 1.0;
-        if params[68] == 0.0 { 0.0 } else { v945 }
-    } else {
-        0.0
-    };
-    let v947 = 1.0 + v946;
-    let v948 = v784 * v947;
-    let v1110 = if params[84] != 0.0 {
-        let v949 = 0.5 * params[72];
-        let v950 = 0.5 / v949;
-        let v951 = v950 * params[75];
-        let v952 = v9 - params[69];
-        let v953 = v951 * v952;
-        let v954 = v950 * params[76];
-        let v955 = v15 - params[70];
-        let v956 = v954 * v955;
-        let v957 = v953 + v956;
-        let v958 = v950 * params[77];
-        let v959 = v19 - params[71];
-        let v960 = v958 * v959;
-        let v961 = v957 + v960;
-        let v962 = v961 * v961;
-        let v963 = 0.5 * params[73];
-        let v964 = 0.5 / v963;
-        let v965 = v964 * params[78];
-        let v966 = v965 * v952;
-        let v967 = v964 * params[79];
-        let v968 = v967 * v955;
-        let v969 = v966 + v968;
-        let v970 = v964 * params[80];
-        let v971 = v970 * v959;
-        let v972 = v969 + v971;
-        let v973 = v972 * v972;
-        let v974 = v962 + v973;
-        let v975 = 0.5 * params[74];
-        let v976 = 0.5 / v975;
-        let v977 = v976 * params[81];
-        let v978 = v977 * v952;
-        let v979 = v976 * params[82];
-        let v980 = v979 * v955;
-        let v981 = v978 + v980;
-        let v982 = v976 * params[83];
-        let v983 = v982 * v959;
-        let v984 = v981 + v983;
-        let v985 = v984 * v984;
-        let v986 = v974 + v985;
-        let v987 = math::fmax(v950, v964);
-        let v988 = math::fmax(v987, v976);
-        let v989 = 0.09 * v988;
+        let v909 = v866 * v902;
+        let v910 = v908 + v909;
+        let v911 = v910 * v910;
+        let v912 = v905 + v911;
+        let v913 = v873 * v897;
+        let v914 = v875 * v899;
+        let v915 = v913 + v914;
+        let v916 = v878 * v902;
+        let v917 = v915 + v916;
+        let v918 = v917 * v917;
+        let v919 = v912 + v918;
+        let v920 = v919 - v887;
+        let v921 = v920 * v21;
+        let v922 = if v921 < 20.0 { 1.0 } else { 0.0 };
+        let v923 = if params[68] != 0.0 && v922 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v924 = math::tanh(v921);
+        let v925 = if v923 == 0.0 { 0.0 } else { v924 };
+        let v926 = if v923 == 0.0 { 1.0 } else { 0.0 };
+        let v927 = if v926 == 0.0 { 0.0 } else { 1.0 };
+        let v928 = v925 + v927;
+        let v929 = v896 * v928;
+        let v930 = v44 - params[53];
+        let v931 = v847 * v930;
+        let v932 = v57 - params[54];
+        let v933 = v850 * v932;
+        let v934 = v931 + v933;
+        let v935 = v67 - params[55];
+        let v936 = v854 * v935;
+        let v937 = v934 + v936;
+        let v938 = v937 * v937;
+        let v939 = v861 * v930;
+        let v940 = v863 * v932;
+        let v941 = v939 + v940;
+        let v942 = v866 * v935;
+        let v943 = v941 + v942;
+        let v944 = v943 * v943;
+        let v945 = v938 + v944;
+        let v946 = v873 * v930;
+        let v947 = v875 * v932;
+        let v948 = v946 + v947;
+        let v949 = v878 * v935;
+        let v950 = v948 + v949;
+        let v951 = v950 * v950;
+        let v952 = v945 + v951;
+        let v953 = 0.07 * v884;
+        let v954 = 1.0 + v953;
+        let v955 = v954 * v954;
+        let v956 = v952 - v955;
+        let v957 = v956 * v21;
+        let v958 = if v957 < 20.0 { 1.0 } else { 0.0 };
+        let v959 = if params[68] != 0.0 && v958 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v960 = math::tanh(v957);
+        let v961 = if v959 == 0.0 { 0.0 } else { v960 };
+        let v962 = if v959 == 0.0 { 1.0 } else { 0.0 };
+        let v963 = if v962 == 0.0 { 0.0 } else { 1.0 };
+        let v964 = v961 + v963;
+        let v965 = v929 * v964;
+        let v966 = v69 - params[53];
+        let v967 = v847 * v966;
+        let v968 = v71 - params[54];
+        let v969 = v850 * v968;
+        let v970 = v967 + v969;
+        let v971 = v73 - params[55];
+        let v972 = v854 * v971;
+        let v973 = v970 + v972;
+        let v974 = v973 * v973;
+        let v975 = v861 * v966;
+        let v976 = v863 * v968;
+        let v977 = v975 + v976;
+        let v978 = v866 * v971;
+        let v979 = v977 + v978;
+        let v980 = v979 * v979;
+        let v981 = v974 + v980;
+        let v982 = v873 * v966;
+        let v983 = v875 * v968;
+        let v984 = v982 + v983;
+        let v985 = v878 * v971;
+        let v986 = v984 + v985;
+        let v987 = v986 * v986;
+        let v988 = v981 + v987;
+        let v989 = 0.06 * v884;
         let v990 = 1.0 + v989;
         let v991 = v990 * v990;
-        let v992 = v986 - v991;
+        let v992 = v988 - v991;
         let v993 = v992 * v21;
-        let v994 = math::tanh(v993);
-        let v995 = v24 - params[69];
-        let v996 = v951 * v995;
-        let v997 = v27 - params[70];
-        let v998 = v954 * v997;
-        let v999 = v996 + v998;
-        let v1000 = v29 - params[71];
-        let v1001 = v958 * v1000;
-        let v1002 = v999 + v1001;
-        let v1003 = v1002 * v1002;
-        let v1004 = v965 * v995;
-        let v1005 = v967 * v997;
-        let v1006 = v1004 + v1005;
-        let v1007 = v970 * v1000;
-        let v1008 = v1006 + v1007;
-        let v1009 = v1008 * v1008;
-        let v1010 = v1003 + v1009;
-        let v1011 = v977 * v995;
-        let v1012 = v979 * v997;
+        let v994 = if v993 < 20.0 { 1.0 } else { 0.0 };
+        let v995 = if params[68] != 0.0 && v994 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v996 = math::tanh(v993);
+        let v997 = if v995 == 0.0 { 0.0 } else { v996 };
+        let v998 = if v995 == 0.0 { 1.0 } else { 0.0 };
+        let v999 = if v998 == 0.0 { 0.0 } else { 1.0 };
+        let v1000 = v997 + v999;
+        let v1001 = v965 * v1000;
+        let v1002 = v75 - params[53];
+        let v1003 = v847 * v1002;
+        let v1004 = v77 - params[54];
+        let v1005 = v850 * v1004;
+        let v1006 = v1003 + v1005;
+        let v1007 = v79 - params[55];
+        let v1008 = v854 * v1007;
+        let v1009 = v1006 + v1008;
+        let v1010 = v1009 * v1009;
+        let v1011 = v861 * v1002;
+        let v1012 = v863 * v1004;
         let v1013 = v1011 + v1012;
-        let v1014 = v982 * v1000;
+        let v1014 = v866 * v1007;
         let v1015 = v1013 + v1014;
         let v1016 = v1015 * v1015;
         let v1017 = v1010 + v1016;
-        let v1018 = v1017 - v991;
-        let v1019 = v1018 * v21;
-        let v1020 = math::tanh(v1019);
-        let v1021 = v994 * v1020;
-        let v1022 = v44 - params[69];
-        let v1023 = v951 * v1022;
-        let v1024 = v57 - params[70];
-        let v1025 = v954 * v1024;
-        let v1026 = v1023 + v1025;
-        let v1027 = v67 - params[71];
-        let v1028 = v958 * v1027;
-        let v1029 = v1026 + v1028;
-        let v1030 = v1029 * v1029;
-        let v1031 = v965 * v1022;
-        let v1032 = v967 * v1024;
-        let v1033 = v1031 + v1032;
-        let v1034 = v970 * v1027;
-        let v1035 = v1033 + v1034;
-        let v1036 = v1035 * v1035;
-        let v1037 = v1030 + v1036;
-        let v1038 = v977 * v1022;
-        let v1039 = v979 * v1024;
-        let v1040 = v1038 + v1039;
-        let v1041 = v982 * v1027;
-        let v1042 = v1040 + v1041;
-        let v1043 = v1042 * v1042;
-        let v1044 = v1037 + v1043;
-        let v1045 = 0.07 * v988;
-        let v1046 = 1.0 + v1045;
-        let v1047 = v1046 * v1046;
-        let v1048 = v1044 - v1047;
-        let v1049 = v1048 * v21;
-        let v1050 = math::tanh(v1049);
-        let v1051 = v1021 * v1050;
-        let v1052 = v69 - params[69];
-        let v1053 = v951 * v1052;
-        let v1054 = v71 - params[70];
-        let v1055 = v954 * v1054;
-        let v1056 = v1053 + v1055;
-        let v1057 = v73 - params[71];
-        let v1058 = v958 * v1057;
+        let v1018 = v873 * v1002;
+        let v1019 = v875 * v1004;
+        let v1020 = v1018 + v1019;
+        let v1021 = v878 * v1007;
+        let v1022 = v1020 + v1021;
+        let v1023 = v1022 * v1022;
+        let v1024 = v1017 + v1023;
+        let v1025 = v1024 - 1.0;
+        let v1026 = v1025 * v21;
+        let v1027 = if v1026 < 20.0 { 1.0 } else { 0.0 };
+        let v1028 = if params[68] != 0.0 && v1027 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1029 = math::tanh(v1026);
+        let v1030 = if v1028 == 0.0 { 0.0 } else { v1029 };
+        let v1031 = if v1028 == 0.0 { 1.0 } else { 0.0 };
+        let v1032 = if v1031 == 0.0 { 0.0 } else { 1.0 };
+        let v1033 = v1030 + v1032;
+        let v1034 = v1001 * v1033;
+        let v1035 = v1034 - 1.0;
+        if params[68] == 0.0 { 0.0 } else { v1035 }
+    } else {
+        0.0
+    };
+    let v1037 = 1.0 + v1036;
+    let v1038 = v844 * v1037;
+    let v1230 = if params[84] != 0.0 {
+        let v1039 = 0.5 * params[72];
+        let v1040 = 0.5 / v1039;
+        let v1041 = v1040 * params[75];
+        let v1042 = v9 - params[69];
+        let v1043 = v1041 * v1042;
+        let v1044 = v1040 * params[76];
+        let v1045 = v15 - params[70];
+        let v1046 = v1044 * v1045;
+        let v1047 = v1043 + v1046;
+        let v1048 = v1040 * params[77];
+        let v1049 = v19 - params[71];
+        let v1050 = v1048 * v1049;
+        let v1051 = v1047 + v1050;
+        let v1052 = v1051 * v1051;
+        let v1053 = 0.5 * params[73];
+        let v1054 = 0.5 / v1053;
+        let v1055 = v1054 * params[78];
+        let v1056 = v1055 * v1042;
+        let v1057 = v1054 * params[79];
+        let v1058 = v1057 * v1045;
         let v1059 = v1056 + v1058;
-        let v1060 = v1059 * v1059;
-        let v1061 = v965 * v1052;
-        let v1062 = v967 * v1054;
-        let v1063 = v1061 + v1062;
-        let v1064 = v970 * v1057;
-        let v1065 = v1063 + v1064;
-        let v1066 = v1065 * v1065;
-        let v1067 = v1060 + v1066;
-        let v1068 = v977 * v1052;
-        let v1069 = v979 * v1054;
-        let v1070 = v1068 + v1069;
-        let v1071 = v982 * v1057;
-        let v1072 = v1070 + v1071;
-        let v1073 = v1072 * v1072;
-        let v1074 = v1067 + v1073;
-        let v1075 = 0.06 * v988;
-        let v1076 = 1.0 + v1075;
-        let v1077 = v1076 * v1076;
-        let v1078 = v1074 - v1077;
-        let v1079 = v1078 * v21;
-        let v1080 = math::tanh(v1079);
-        let v1081 = v1051 * v1080;
-        let v1082 = v75 - params[69];
-        let v1083 = v951 * v1082;
-        let v1084 = v77 - params[70];
-        let v1085 = v954 * v1084;
-        let v1086 = v1083 + v1085;
-        let v1087 = v79 - params[71];
-        let v1088 = v958 * v1087;
-        let v1089 = v1086 + v1088;
-        let v1090 = v1089 * v1089;
-        let v1091 = v965 * v1082;
-        let v1092 = v967 * v1084;
-        let v1093 = v1091 + v1092;
-        let v1094 = v970 * v1087;
-        let v1095 = v1093 + v1094;
-        let v1096 = v1095 * v1095;
-        let v1097 = v1090 + v1096;
-        let v1098 = v977 * v1082;
-        let v1099 = v979 * v1084;
-        let v1100 = v1098 + v1099;
-        let v1101 = v982 * v1087;
+        let v1060 = v1054 * params[80];
+        let v1061 = v1060 * v1049;
+        let v1062 = v1059 + v1061;
+        let v1063 = v1062 * v1062;
+        let v1064 = v1052 + v1063;
+        let v1065 = 0.5 * params[74];
+        let v1066 = 0.5 / v1065;
+        let v1067 = v1066 * params[81];
+        let v1068 = v1067 * v1042;
+        let v1069 = v1066 * params[82];
+        let v1070 = v1069 * v1045;
+        let v1071 = v1068 + v1070;
+        let v1072 = v1066 * params[83];
+        let v1073 = v1072 * v1049;
+        let v1074 = v1071 + v1073;
+        let v1075 = v1074 * v1074;
+        let v1076 = v1064 + v1075;
+        let v1077 = math::fmax(v1040, v1054);
+        let v1078 = math::fmax(v1077, v1066);
+        let v1079 = 0.09 * v1078;
+        let v1080 = 1.0 + v1079;
+        let v1081 = v1080 * v1080;
+        let v1082 = v1076 - v1081;
+        let v1083 = v1082 * v21;
+        let v1084 = if v1083 < 20.0 { 1.0 } else { 0.0 };
+        let v1085 = if params[84] != 0.0 && v1084 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1086 = math::tanh(v1083);
+        let v1087 = if v1085 == 0.0 { 0.0 } else { v1086 };
+        let v1088 = if v1085 == 0.0 { 1.0 } else { 0.0 };
+        let v1089 = if v1088 == 0.0 { 0.0 } else { 1.0 };
+        let v1090 = v1087 + v1089;
+        let v1091 = v24 - params[69];
+        let v1092 = v1041 * v1091;
+        let v1093 = v27 - params[70];
+        let v1094 = v1044 * v1093;
+        let v1095 = v1092 + v1094;
+        let v1096 = v29 - params[71];
+        let v1097 = v1048 * v1096;
+        let v1098 = v1095 + v1097;
+        let v1099 = v1098 * v1098;
+        let v1100 = v1055 * v1091;
+        let v1101 = v1057 * v1093;
         let v1102 = v1100 + v1101;
-        let v1103 = v1102 * v1102;
-        let v1104 = v1097 + v1103;
-        let v1105 = v1104 - 1.0;
-        let v1106 = v1105 * v21;
-        let v1107 = math::tanh(v1106);
-        let v1108 = v1081 * v1107;
-        let v1109 = v1108 - 1.0;
-        if params[84] == 0.0 { 0.0 } else { v1109 }
-    } else {
-        0.0
-    };
-    let v1111 = 1.0 + v1110;
-    let v1112 = v948 * v1111;
-    let v1129 = if params[89] != 0.0 {
-        let v1113 = v75 - params[85];
-        let v1114 = v1113 * v1113;
-        let v1115 = v77 - params[86];
-        let v1116 = v1115 * v1115;
-        let v1117 = v1114 + v1116;
-        let v1118 = v79 - params[87];
-        let v1119 = v1118 * v1118;
-        let v1120 = v1117 + v1119;
-        let v1121 = params[88] * params[88];
-        let v1122 = 0.5 * v1121;
-        let v1123 = 0.5 / v1122;
-        let v1124 = v1120 * v1123;
-        let v1125 = v1124 - 1.0;
-        let v1126 = v1125 * v216;
-        let v1127 = math::tanh(v1126);
-        let v1128 = v1127 - 1.0;
-        if params[89] == 0.0 { 0.0 } else { v1128 }
-    } else {
-        0.0
-    };
-    let v1130 = 1.0 + v1129;
-    let v1147 = if params[94] != 0.0 {
-        let v1131 = v75 - params[90];
+        let v1103 = v1060 * v1096;
+        let v1104 = v1102 + v1103;
+        let v1105 = v1104 * v1104;
+        let v1106 = v1099 + v1105;
+        let v1107 = v1067 * v1091;
+        let v1108 = v1069 * v1093;
+        let v1109 = v1107 + v1108;
+        let v1110 = v1072 * v1096;
+        let v1111 = v1109 + v1110;
+        let v1112 = v1111 * v1111;
+        let v1113 = v1106 + v1112;
+        let v1114 = v1113 - v1081;
+        let v1115 = v1114 * v21;
+        let v1116 = if v1115 < 20.0 { 1.0 } else { 0.0 };
+        let v1117 = if params[84] != 0.0 && v1116 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1118 = math::tanh(v1115);
+        let v1119 = if v1117 == 0.0 { 0.0 } else { v1118 };
+        let v1120 = if v1117 == 0.0 { 1.0 } else { 0.0 };
+        let v1121 = if v1120 == 0.0 { 0.0 } else { 1.0 };
+        let v1122 = v1119 + v1121;
+        let v1123 = v1090 * v1122;
+        let v1124 = v44 - params[69];
+        let v1125 = v1041 * v1124;
+        let v1126 = v57 - params[70];
+        let v1127 = v1044 * v1126;
+        let v1128 = v1125 + v1127;
+        let v1129 = v67 - params[71];
+        let v1130 = v1048 * v1129;
+        let v1131 = v1128 + v1130;
         let v1132 = v1131 * v1131;
-        let v1133 = v77 - params[91];
-        let v1134 = v1133 * v1133;
-        let v1135 = v1132 + v1134;
-        let v1136 = v79 - params[92];
-        let v1137 = v1136 * v1136;
-        let v1138 = v1135 + v1137;
-        let v1139 = params[93] * params[93];
-        let v1140 = 0.5 * v1139;
-        let v1141 = 0.5 / v1140;
-        let v1142 = v1138 * v1141;
-        let v1143 = v1142 - 1.0;
-        let v1144 = v1143 * v216;
-        let v1145 = math::tanh(v1144);
-        let v1146 = v1145 - 1.0;
-        if params[94] == 0.0 { 0.0 } else { v1146 }
+        let v1133 = v1055 * v1124;
+        let v1134 = v1057 * v1126;
+        let v1135 = v1133 + v1134;
+        let v1136 = v1060 * v1129;
+        let v1137 = v1135 + v1136;
+        let v1138 = v1137 * v1137;
+        let v1139 = v1132 + v1138;
+        let v1140 = v1067 * v1124;
+        let v1141 = v1069 * v1126;
+        let v1142 = v1140 + v1141;
+        let v1143 = v1072 * v1129;
+        let v1144 = v1142 + v1143;
+        let v1145 = v1144 * v1144;
+        let v1146 = v1139 + v1145;
+        let v1147 = 0.07 * v1078;
+        let v1148 = 1.0 + v1147;
+        let v1149 = v1148 * v1148;
+        let v1150 = v1146 - v1149;
+        let v1151 = v1150 * v21;
+        let v1152 = if v1151 < 20.0 { 1.0 } else { 0.0 };
+        let v1153 = if params[84] != 0.0 && v1152 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1154 = math::tanh(v1151);
+        let v1155 = if v1153 == 0.0 { 0.0 } else { v1154 };
+        let v1156 = if v1153 == 0.0 { 1.0 } else { 0.0 };
+        let v1157 = if v1156 == 0.0 { 0.0 } else { 1.0 };
+        let v1158 = v1155 + v1157;
+        let v1159 = v1123 * v1158;
+        let v1160 = v69 - params[69];
+        let v1161 = v1041 * v1160;
+        let v1162 = v71 - params[70];
+        let v1163 = v1044 * v1162;
+        let v1164 = v1161 + v1163;
+        let v1165 = v73 - params[71];
+        let v1166 = v1048 * v1165;
+        let v1167 = v1164 + v1166;
+        let v1168 = v1167 * v1167;
+        let v1169 = v1055 * v1160;
+        let v1170 = v1057 * v1162;
+        let v1171 = v1169 + v1170;
+        let v1172 = v1060 * v1165;
+        let v1173 = v1171 + v1172;
+        let v1174 = v1173 * v1173;
+        let v1175 = v1168 + v1174;
+        let v1176 = v1067 * v1160;
+        let v1177 = v1069 * v1162;
+        let v1178 = v1176 + v1177;
+        let v1179 = v1072 * v1165;
+        let v1180 = v1178 + v1179;
+        let v1181 = v1180 * v1180;
+        let v1182 = v1175 + v1181;
+        let v1183 = 0.06 * v1078;
+        let v1184 = 1.0 + v1183;
+        let v1185 = v1184 * v1184;
+        let v1186 = v1182 - v1185;
+        let v1187 = v1186 * v21;
+        let v1188 = if v1187 < 20.0 { 1.0 } else { 0.0 };
+        let v1189 = if params[84] != 0.0 && v1188 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1190 = math::tanh(v1187);
+        let v1191 = if v1189 == 0.0 { 0.0 } else { v1190 };
+        let v1192 = if v1189 == 0.0 { 1.0 } else { 0.0 };
+        let v1193 = if v1192 == 0.0 { 0.0 } else { 1.0 };
+        let v1194 = v1191 + v1193;
+        let v1195 = v1159 * v1194;
+        let v1196 = v75 - params[69];
+        let v1197 = v1041 * v1196;
+        let v1198 = v77 - params[70];
+        let v1199 = v1044 * v1198;
+        let v1200 = v1197 + v1199;
+        let v1201 = v79 - params[71];
+        let v1202 = v1048 * v1201;
+        let v1203 = v1200 + v1202;
+        let v1204 = v1203 * v1203;
+        let v1205 = v1055 * v1196;
+        let v1206 = v1057 * v1198;
+        let v1207 = v1205 + v1206;
+        let v1208 = v1060 * v1201;
+        let v1209 = v1207 + v1208;
+        let v1210 = v1209 * v1209;
+        let v1211 = v1204 + v1210;
+        let v1212 = v1067 * v1196;
+        let v1213 = v1069 * v1198;
+        let v1214 = v1212 + v1213;
+        let v1215 = v1072 * v1201;
+        let v1216 = v1214 + v1215;
+        let v1217 = v1216 * v1216;
+        let v1218 = v1211 + v1217;
+        let v1219 = v1218 - 1.0;
+        let v1220 = v1219 * v21;
+        let v1221 = if v1220 < 20.0 { 1.0 } else { 0.0 };
+        let v1222 = if params[84] != 0.0 && v1221 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1223 = math::tanh(v1220);
+        let v1224 = if v1222 == 0.0 { 0.0 } else { v1223 };
+        let v1225 = if v1222 == 0.0 { 1.0 } else { 0.0 };
+        let v1226 = if v1225 == 0.0 { 0.0 } else { 1.0 };
+        let v1227 = v1224 + v1226;
+        let v1228 = v1195 * v1227;
+        let v1229 = v1228 - 1.0;
+        if params[84] == 0.0 { 0.0 } else { v1229 }
     } else {
         0.0
     };
-    let v1148 = 1.0 + v1147;
-    let v1149 = v1130 * v1148;
-    let v1166 = if params[99] != 0.0 {
-        let v1150 = v75 - params[95];
-        let v1151 = v1150 * v1150;
-        let v1152 = v77 - params[96];
-        let v1153 = v1152 * v1152;
-        let v1154 = v1151 + v1153;
-        let v1155 = v79 - params[97];
-        let v1156 = v1155 * v1155;
-        let v1157 = v1154 + v1156;
-        let v1158 = params[98] * params[98];
-        let v1159 = 0.5 * v1158;
-        let v1160 = 0.5 / v1159;
-        let v1161 = v1157 * v1160;
-        let v1162 = v1161 - 1.0;
-        let v1163 = v1162 * v216;
-        let v1164 = math::tanh(v1163);
-        let v1165 = v1164 - 1.0;
-        if params[99] == 0.0 { 0.0 } else { v1165 }
+    let v1231 = 1.0 + v1230;
+    let v1232 = v1038 * v1231;
+    let v1255 = if params[89] != 0.0 {
+        let v1233 = v75 - params[85];
+        let v1234 = v1233 * v1233;
+        let v1235 = v77 - params[86];
+        let v1236 = v1235 * v1235;
+        let v1237 = v1234 + v1236;
+        let v1238 = v79 - params[87];
+        let v1239 = v1238 * v1238;
+        let v1240 = v1237 + v1239;
+        let v1241 = params[88] * params[88];
+        let v1242 = 0.5 * v1241;
+        let v1243 = 0.5 / v1242;
+        let v1244 = v1240 * v1243;
+        let v1245 = v1244 - 1.0;
+        let v1246 = v1245 * v216;
+        let v1247 = if v1246 < 20.0 { 1.0 } else { 0.0 };
+        let v1248 = if params[89] != 0.0 && v1247 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1249 = math::tanh(v1246);
+        let v1250 = if v1248 == 0.0 { 0.0 } else { v1249 };
+        let v1251 = if v1248 == 0.0 { 1.0 } else { 0.0 };
+        let v1252 = if v1251 == 0.0 { 0.0 } else { 1.0 };
+        let v1253 = v1250 + v1252;
+        let v1254 = v1253 - 1.0;
+        if params[89] == 0.0 { 0.0 } else { v1254 }
     } else {
         0.0
     };
-    let v1167 = 1.0 + v1166;
-    let v1168 = v1149 * v1167;
-    let v1185 = if params[104] != 0.0 {
-        let v1169 = v75 - params[100];
-        let v1170 = v1169 * v1169;
-        let v1171 = v77 - params[101];
-        let v1172 = v1171 * v1171;
-        let v1173 = v1170 + v1172;
-        let v1174 = v79 - params[102];
-        let v1175 = v1174 * v1174;
-        let v1176 = v1173 + v1175;
-        let v1177 = params[103] * params[103];
-        let v1178 = 0.5 * v1177;
-        let v1179 = 0.5 / v1178;
-        let v1180 = v1176 * v1179;
-        let v1181 = v1180 - 1.0;
-        let v1182 = v1181 * v216;
-        let v1183 = math::tanh(v1182);
-        let v1184 = v1183 - 1.0;
-        if params[104] == 0.0 { 0.0 } else { v1184 }
+    let v1256 = 1.0 + v1255;
+    let v1279 = if params[94] != 0.0 {
+        let v1257 = v75 - params[90];
+        let v1258 = v1257 * v1257;
+        let v1259 = v77 - params[91];
+        let v1260 = v1259 * v1259;
+        let v1261 = v1258 + v1260;
+        let v1262 = v79 - params[92];
+        let v1263 = v1262 * v1262;
+        let v1264 = v1261 + v1263;
+        let v1265 = params[93] * params[93];
+        let v1266 = 0.5 * v1265;
+        let v1267 = 0.5 / v1266;
+        let v1268 = v1264 * v1267;
+        let v1269 = v1268 - 1.0;
+        let v1270 = v1269 * v216;
+        let v1271 = if v1270 < 20.0 { 1.0 } else { 0.0 };
+        let v1272 = if params[94] != 0.0 && v1271 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1273 = math::tanh(v1270);
+        let v1274 = if v1272 == 0.0 { 0.0 } else { v1273 };
+        let v1275 = if v1272 == 0.0 { 1.0 } else { 0.0 };
+        let v1276 = if v1275 == 0.0 { 0.0 } else { 1.0 };
+        let v1277 = v1274 + v1276;
+        let v1278 = v1277 - 1.0;
+        if params[94] == 0.0 { 0.0 } else { v1278 }
     } else {
         0.0
     };
-    let v1186 = 1.0 + v1185;
-    let v1187 = v1168 * v1186;
+    let v1280 = 1.0 + v1279;
+    let v1281 = v1256 * v1280;
+    let v1304 = if params[99] != 0.0 {
+        let v1282 = v75 - params[95];
+        let v1283 = v1282 * v1282;
+        let v1284 = v77 - params[96];
+        let v1285 = v1284 * v1284;
+        let v1286 = v1283 + v1285;
+        let v1287 = v79 - params[97];
+        let v1288 = v1287 * v1287;
+        let v1289 = v1286 + v1288;
+        let v1290 = params[98] * params[98];
+        let v1291 = 0.5 * v1290;
+        let v1292 = 0.5 / v1291;
+        let v1293 = v1289 * v1292;
+        let v1294 = v1293 - 1.0;
+        let v1295 = v1294 * v216;
+        let v1296 = if v1295 < 20.0 { 1.0 } else { 0.0 };
+        let v1297 = if params[99] != 0.0 && v1296 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1298 = math::tanh(v1295);
+        let v1299 = if v1297 == 0.0 { 0.0 } else { v1298 };
+        let v1300 = if v1297 == 0.0 { 1.0 } else { 0.0 };
+        let v1301 = if v1300 == 0.0 { 0.0 } else { 1.0 };
+        let v1302 = v1299 + v1301;
+        let v1303 = v1302 - 1.0;
+        if params[99] == 0.0 { 0.0 } else { v1303 }
+    } else {
+        0.0
+    };
+    let v1305 = 1.0 + v1304;
+    let v1306 = v1281 * v1305;
+    let v1329 = if params[104] != 0.0 {
+        let v1307 = v75 - params[100];
+        let v1308 = v1307 * v1307;
+        let v1309 = v77 - params[101];
+        let v1310 = v1309 * v1309;
+        let v1311 = v1308 + v1310;
+        let v1312 = v79 - params[102];
+        let v1313 = v1312 * v1312;
+        let v1314 = v1311 + v1313;
+        let v1315 = params[103] * params[103];
+        let v1316 = 0.5 * v1315;
+        let v1317 = 0.5 / v1316;
+        let v1318 = v1314 * v1317;
+        let v1319 = v1318 - 1.0;
+        let v1320 = v1319 * v216;
+        let v1321 = if v1320 < 20.0 { 1.0 } else { 0.0 };
+        let v1322 = if params[104] != 0.0 && v1321 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1323 = math::tanh(v1320);
+        let v1324 = if v1322 == 0.0 { 0.0 } else { v1323 };
+        let v1325 = if v1322 == 0.0 { 1.0 } else { 0.0 };
+        let v1326 = if v1325 == 0.0 { 0.0 } else { 1.0 };
+        let v1327 = v1324 + v1326;
+        let v1328 = v1327 - 1.0;
+        if params[104] == 0.0 { 0.0 } else { v1328 }
+    } else {
+        0.0
+    };
+    let v1330 = 1.0 + v1329;
+    let v1331 = v1306 * v1330;
     Puma560NavFactorsOutput {
-        beta_obstacles: [v1112],
+        beta_obstacles: [v1232],
         beta_surface: [v214],
-        beta_bad_regions: [v1187],
+        beta_bad_regions: [v1331],
         beta_singular: [v246],
         beta_joint_limits: [v283],
         beta_0: [v296],

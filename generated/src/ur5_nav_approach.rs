@@ -38,7 +38,7 @@ pub struct Ur5NavApproachOutput {
 /// - `df_dq_qd` (`[6]`): \[6×1\] (∂f/∂q)q̇, the directional derivative of f along q̇ of the law (rad/s²) (8)
 /// - `h` (`[1]`): \[1×1\] the belt distance h at the end effector (m): 0 on β, δ on g′, 2δ on γ (§IV-B)
 ///
-/// Total ops: 11394 (the CasADi tape has `n_ops` = 11400). Of these, 7128 are skipped when their slot is unused (its `active` flag 0): `params[36]`: 1710, `params[52]`: 1710, `params[68]`: 1711, `params[84]`: 1711, `params[89]`: 71, `params[94]`: 71, `params[99]`: 72, `params[104]`: 72.
+/// Total ops: 12202 (the CasADi tape has `n_ops` = 12208). Of these, 7936 are skipped when their slot is unused (its `active` flag 0): `params[36]`: 1898, `params[52]`: 1898, `params[68]`: 1899, `params[84]`: 1899, `params[89]`: 85, `params[94]`: 85, `params[99]`: 86, `params[104]`: 86. 5754 of them, in 56 blocks of a far-field factor each, are also skipped while that factor is saturated (its tanh exactly 1: the robot part far from the obstacle or bad region).
 #[must_use]
 pub fn ur5_nav_approach(
     q: &[f64; 6],
@@ -880,56 +880,56 @@ pub fn ur5_nav_approach(
     let v837 = v835 - v836;
     let v838 = v671 * v837;
     let v839 = v813 * v838;
-    let v840 = v1 * qd[1];
-    let v841 = 4.8965888601467475e-12 * v840;
-    let v842 = v0 * qd[1];
-    let v843 = v841 - v842;
-    let v844 = v5 * v843;
-    let v845 = v4 * qd[0];
-    let v846 = v3 * v845;
-    let v847 = v844 - v846;
-    let v848 = 0.106 * v847;
-    let v849 = v5 * qd[0];
-    let v850 = 0.13585 * v849;
-    let v851 = v848 - v850;
-    let v852 = v4 * v843;
-    let v853 = v3 * v849;
-    let v854 = v852 + v853;
-    let v855 = 0.106 * v854;
-    let v856 = 0.13585 * v845;
-    let v857 = v855 - v856;
-    let v858 = 4.8965888601467475e-12 * v842;
-    let v859 = v858 + v840;
+    let v840 = v4 * qd[0];
+    let v841 = 0.13585 * v840;
+    let v842 = v5 * qd[0];
+    let v843 = 0.13585 * v842;
+    let v844 = v1 * qd[1];
+    let v845 = 4.8965888601467475e-12 * v844;
+    let v846 = v0 * qd[1];
+    let v847 = v845 - v846;
+    let v848 = v5 * v847;
+    let v849 = v3 * v840;
+    let v850 = v848 - v849;
+    let v851 = 0.106 * v850;
+    let v852 = v851 - v843;
+    let v853 = v4 * v847;
+    let v854 = v3 * v842;
+    let v855 = v853 + v854;
+    let v856 = 0.106 * v855;
+    let v857 = v856 - v841;
+    let v858 = 4.8965888601467475e-12 * v846;
+    let v859 = v858 + v844;
     let v860 = 0.106 * v859;
-    let v861 = 0.2125 * v847;
-    let v862 = v861 - v850;
-    let v863 = 0.2125 * v854;
-    let v864 = v863 - v856;
+    let v861 = 0.2125 * v850;
+    let v862 = v861 - v843;
+    let v863 = 0.2125 * v855;
+    let v864 = v863 - v841;
     let v865 = 0.2125 * v859;
-    let v866 = 0.319 * v847;
-    let v867 = v866 - v850;
-    let v868 = 0.319 * v854;
-    let v869 = v868 - v856;
+    let v866 = 0.319 * v850;
+    let v867 = v866 - v843;
+    let v868 = 0.319 * v855;
+    let v869 = v868 - v841;
     let v870 = 0.319 * v859;
-    let v871 = 0.425 * v847;
-    let v872 = v871 - v850;
-    let v873 = 0.425 * v854;
-    let v874 = v873 - v856;
+    let v871 = 0.425 * v850;
+    let v872 = v871 - v843;
+    let v873 = 0.425 * v855;
+    let v874 = v873 - v841;
     let v875 = 0.425 * v859;
-    let v876 = (-0.1197) * v849;
+    let v876 = (-0.1197) * v842;
     let v877 = v871 - v876;
-    let v878 = v877 - v850;
-    let v879 = (-0.1197) * v845;
+    let v878 = v877 - v843;
+    let v879 = (-0.1197) * v840;
     let v880 = v873 - v879;
-    let v881 = v880 - v856;
+    let v881 = v880 - v841;
     let v882 = v13 * qd[2];
     let v883 = v16 * v882;
     let v884 = v5 * v859;
-    let v885 = v15 * v845;
+    let v885 = v15 * v840;
     let v886 = v884 + v885;
     let v887 = v12 * v886;
     let v888 = v883 - v887;
-    let v889 = v13 * v847;
+    let v889 = v13 * v850;
     let v890 = v12 * qd[2];
     let v891 = v6 * v890;
     let v892 = v889 - v891;
@@ -937,12 +937,12 @@ pub fn ur5_nav_approach(
     let v894 = 0.1 * v893;
     let v895 = v878 + v894;
     let v896 = v57 * v882;
-    let v897 = v15 * v849;
+    let v897 = v15 * v842;
     let v898 = v4 * v859;
     let v899 = v897 - v898;
     let v900 = v12 * v899;
     let v901 = v896 + v900;
-    let v902 = v13 * v854;
+    let v902 = v13 * v855;
     let v903 = v53 * v890;
     let v904 = v902 - v903;
     let v905 = v901 + v904;
@@ -952,7 +952,7 @@ pub fn ur5_nav_approach(
     let v909 = v13 * v859;
     let v910 = v908 + v909;
     let v911 = v87 * v882;
-    let v912 = v12 * v843;
+    let v912 = v12 * v847;
     let v913 = v911 + v912;
     let v914 = v910 + v913;
     let v915 = 0.1 * v914;
@@ -975,9 +975,9 @@ pub fn ur5_nav_approach(
     let v932 = v881 + v931;
     let v933 = 0.39225 * v914;
     let v934 = v875 + v933;
-    let v935 = 0.093 * v849;
+    let v935 = 0.093 * v842;
     let v936 = v930 - v935;
-    let v937 = 0.093 * v845;
+    let v937 = 0.093 * v840;
     let v938 = v932 - v937;
     let v939 = v25 * qd[3];
     let v940 = 4.8965888601467475e-12 * v939;
@@ -988,7 +988,7 @@ pub fn ur5_nav_approach(
     let v945 = v13 * v886;
     let v946 = v944 + v945;
     let v947 = v6 * v882;
-    let v948 = v12 * v847;
+    let v948 = v12 * v850;
     let v949 = v947 + v948;
     let v950 = v946 + v949;
     let v951 = v27 * v950;
@@ -1006,7 +1006,7 @@ pub fn ur5_nav_approach(
     let v963 = v57 * v890;
     let v964 = v962 - v963;
     let v965 = v53 * v882;
-    let v966 = v12 * v854;
+    let v966 = v12 * v855;
     let v967 = v965 + v966;
     let v968 = v964 - v967;
     let v969 = v27 * v968;
@@ -1021,7 +1021,7 @@ pub fn ur5_nav_approach(
     let v978 = v33 * v914;
     let v979 = v977 + v978;
     let v980 = v95 * v942;
-    let v981 = v13 * v843;
+    let v981 = v13 * v847;
     let v982 = v87 * v890;
     let v983 = v981 - v982;
     let v984 = v15 * v882;
@@ -1044,7 +1044,7 @@ pub fn ur5_nav_approach(
     let v1001 = v997 + v1000;
     let v1002 = v38 * v1001;
     let v1003 = v994 - v1002;
-    let v1004 = v39 * v849;
+    let v1004 = v39 * v842;
     let v1005 = v38 * qd[4];
     let v1006 = v4 * v1005;
     let v1007 = v1004 - v1006;
@@ -1052,7 +1052,7 @@ pub fn ur5_nav_approach(
     let v1009 = 0.0823 * v1008;
     let v1010 = v960 - v1009;
     let v1011 = v5 * v1005;
-    let v1012 = v39 * v845;
+    let v1012 = v39 * v840;
     let v1013 = v1011 + v1012;
     let v1014 = v76 * v993;
     let v1015 = v33 * v968;
@@ -1079,20 +1079,20 @@ pub fn ur5_nav_approach(
     let v1036 = v1027 + v1035;
     let v1037 = 0.0823 * v1036;
     let v1038 = v1037 - v992;
-    let v1039 = v261 * v851;
+    let v1039 = v261 * v852;
     let v1040 = v263 * v857;
     let v1041 = v1039 + v1040;
     let v1042 = v258 * v860;
     let v1043 = v1041 - v1042;
     let v1044 = v781 * v1043;
-    let v1045 = v272 * v851;
+    let v1045 = v272 * v852;
     let v1046 = v274 * v857;
     let v1047 = v1045 + v1046;
     let v1048 = v270 * v860;
     let v1049 = v1047 - v1048;
     let v1050 = v780 * v1049;
     let v1051 = v1044 + v1050;
-    let v1052 = v284 * v851;
+    let v1052 = v284 * v852;
     let v1053 = v286 * v857;
     let v1054 = v1052 + v1053;
     let v1055 = v282 * v860;
@@ -1102,17 +1102,17 @@ pub fn ur5_nav_approach(
     let v1059 = v299 * v1058;
     let v1060 = v779 * v1059;
     let v1061 = v324 * v1060;
-    let v1062 = v263 * v856;
-    let v1063 = v261 * v850;
+    let v1062 = v263 * v841;
+    let v1063 = v261 * v843;
     let v1064 = v1062 + v1063;
     let v1065 = v793 * v1064;
-    let v1066 = v274 * v856;
-    let v1067 = v272 * v850;
+    let v1066 = v274 * v841;
+    let v1067 = v272 * v843;
     let v1068 = v1066 + v1067;
     let v1069 = v792 * v1068;
     let v1070 = v1065 + v1069;
-    let v1071 = v286 * v856;
-    let v1072 = v284 * v850;
+    let v1071 = v286 * v841;
+    let v1072 = v284 * v843;
     let v1073 = v1071 + v1072;
     let v1074 = v789 * v1073;
     let v1075 = v1070 + v1074;
@@ -1366,18 +1366,18 @@ pub fn ur5_nav_approach(
     let v1323 = v595 * v1322;
     let v1324 = v1300 + v1323;
     let v1325 = v5 * v1036;
-    let v1326 = v103 * v845;
+    let v1326 = v103 * v840;
     let v1327 = v1325 - v1326;
     let v1328 = v794 * v1327;
-    let v1329 = v103 * v849;
+    let v1329 = v103 * v842;
     let v1330 = v4 * v1036;
     let v1331 = v1329 + v1330;
     let v1332 = v722 * v1331;
     let v1333 = v1328 + v1332;
     let v1334 = v5 * v1008;
-    let v1335 = v46 * v845;
+    let v1335 = v46 * v840;
     let v1336 = v1334 - v1335;
-    let v1337 = v78 * v849;
+    let v1337 = v78 * v842;
     let v1338 = v4 * v1024;
     let v1339 = v1337 - v1338;
     let v1340 = v1336 - v1339;
@@ -1394,7 +1394,7 @@ pub fn ur5_nav_approach(
     let v1351 = v1349 - v1350;
     let v1352 = v1348 - v1351;
     let v1353 = v5 * v1352;
-    let v1354 = v644 * v845;
+    let v1354 = v644 * v840;
     let v1355 = v1353 - v1354;
     let v1356 = v90 * v880;
     let v1357 = v55 * v933;
@@ -1404,7 +1404,7 @@ pub fn ur5_nav_approach(
     let v1361 = v1359 - v1360;
     let v1362 = v1358 - v1361;
     let v1363 = v4 * v1362;
-    let v1364 = v648 * v849;
+    let v1364 = v648 * v842;
     let v1365 = v1363 + v1364;
     let v1366 = v1355 - v1365;
     let v1367 = 2.3529411764705883 * v1366;
@@ -1415,9 +1415,9 @@ pub fn ur5_nav_approach(
     let v1372 = v1345 + v1371;
     let v1373 = v665 * v1372;
     let v1374 = v5 * v960;
-    let v1375 = v37 * v845;
+    let v1375 = v37 * v840;
     let v1376 = v1374 - v1375;
-    let v1377 = v72 * v849;
+    let v1377 = v72 * v842;
     let v1378 = v4 * v976;
     let v1379 = v1377 + v1378;
     let v1380 = v1376 + v1379;
@@ -1435,7 +1435,7 @@ pub fn ur5_nav_approach(
     let v1392 = v76 * v1005;
     let v1393 = v1391 - v1392;
     let v1394 = v5 * v993;
-    let v1395 = v38 * v845;
+    let v1395 = v38 * v840;
     let v1396 = v1394 - v1395;
     let v1397 = v1393 + v1396;
     let v1398 = v110 * v1397;
@@ -1453,7 +1453,7 @@ pub fn ur5_nav_approach(
     let v1410 = v39 * v1001;
     let v1411 = v1409 + v1410;
     let v1412 = v4 * v993;
-    let v1413 = v38 * v849;
+    let v1413 = v38 * v842;
     let v1414 = v1412 + v1413;
     let v1415 = v1411 + v1414;
     let v1416 = v110 * v1415;
@@ -1856,161 +1856,91 @@ pub fn ur5_nav_approach(
         v1832,
         v1834,
         v1836,
-        v1849,
+        v1855,
+        v1861,
+        v1866,
         v1872,
+        v1876,
+        v1878,
+        v1880,
+        v1888,
+        v1894,
         v1901,
-        v1902,
-        v1928,
-        v1929,
+        v1908,
+        v1910,
+        v1912,
+        v1920,
+        v1926,
+        v1933,
+        v1937,
+        v1939,
+        v1941,
+        v1949,
         v1955,
-        v1956,
-        v1982,
-        v1983,
+        v1962,
+        v1966,
+        v1968,
+        v1970,
+        v1978,
+        v1984,
+        v1991,
+        v1995,
+        v1997,
+        v1999,
         v2005,
-        v2006,
-        v2035,
-        v2036,
-        v2062,
-        v2063,
-        v2089,
-        v2090,
-        v2119,
-        v2120,
+        v2010,
+        v2016,
+        v2020,
+        v2022,
+        v2024,
+        v2032,
+        v2038,
+        v2045,
+        v2052,
+        v2054,
+        v2056,
+        v2064,
+        v2070,
+        v2077,
+        v2081,
+        v2083,
+        v2085,
+        v2093,
+        v2099,
+        v2106,
+        v2110,
+        v2112,
+        v2114,
+        v2122,
+        v2128,
+        v2135,
         v2142,
-        v2143,
-        v2172,
-        v2173,
+        v2144,
+        v2146,
+        v2152,
+        v2157,
+        v2163,
+        v2167,
+        v2169,
+        v2171,
+        v2179,
+        v2185,
+        v2192,
         v2199,
-        v2202,
+        v2201,
         v2203,
-        v2205,
-        v2206,
-        v2207,
-        v2208,
-        v2210,
         v2211,
-        v2212,
-        v2213,
-        v2215,
-        v2216,
         v2217,
-        v2218,
-        v2220,
-        v2221,
-        v2222,
-        v2223,
-        v2225,
-        v2226,
-        v2227,
+        v2224,
         v2228,
         v2230,
-        v2231,
         v2232,
         v2233,
+        v2234,
         v2235,
         v2236,
         v2237,
         v2238,
-        v2240,
-        v2241,
-        v2242,
-        v2243,
-        v2245,
-        v2246,
-        v2247,
-        v2248,
-        v2250,
-        v2251,
-        v2252,
-        v2253,
-        v2255,
-        v2256,
-        v2257,
-        v2258,
-        v2260,
-        v2261,
-        v2262,
-        v2263,
-        v2265,
-        v2266,
-        v2267,
-        v2289,
-        v2307,
-        v2309,
-        v2332,
-        v2334,
-        v2357,
-        v2359,
-        v2382,
-        v2384,
-        v2404,
-        v2406,
-        v2429,
-        v2431,
-        v2454,
-        v2456,
-        v2479,
-        v2481,
-        v2504,
-        v2506,
-        v2526,
-        v2528,
-        v2551,
-        v2553,
-        v2576,
-        v2578,
-        v2579,
-        v2581,
-        v2582,
-        v2583,
-        v2584,
-        v2586,
-        v2587,
-        v2588,
-        v2589,
-        v2591,
-        v2592,
-        v2593,
-        v2594,
-        v2596,
-        v2597,
-        v2598,
-        v2599,
-        v2601,
-        v2602,
-        v2603,
-        v2604,
-        v2606,
-        v2607,
-        v2608,
-        v2609,
-        v2611,
-        v2612,
-        v2613,
-        v2614,
-        v2616,
-        v2617,
-        v2618,
-        v2619,
-        v2621,
-        v2622,
-        v2623,
-        v2624,
-        v2626,
-        v2627,
-        v2628,
-        v2629,
-        v2631,
-        v2632,
-        v2633,
-        v2634,
-        v2636,
-        v2637,
-        v2638,
-        v2640,
-        v2642,
-        v2644,
-        v2646,
     ) = if params[36] != 0.0 {
         let v1806 = 0.5 * params[24];
         let v1807 = 0.5 / v1806;
@@ -2055,819 +1985,461 @@ pub fn ur5_nav_approach(
         let v1846 = v1845 * v1845;
         let v1847 = v1841 - v1846;
         let v1848 = v1847 * v217;
-        let v1849 = math::tanh(v1848);
-        let v1850 = v51 - params[22];
-        let v1851 = v1813 * v1850;
-        let v1852 = v10 + params[21];
-        let v1853 = v1811 * v1852;
-        let v1854 = v1851 - v1853;
-        let v1855 = v1854 + v1810;
-        let v1856 = v1855 * v1855;
-        let v1857 = v1824 * v1850;
-        let v1858 = v1822 * v1852;
-        let v1859 = v1857 - v1858;
-        let v1860 = v1859 + v1821;
-        let v1861 = v1860 * v1860;
-        let v1862 = v1856 + v1861;
-        let v1863 = v1836 * v1850;
-        let v1864 = v1834 * v1852;
+        let v1849 = if v1848 < 20.0 { 1.0 } else { 0.0 };
+        let v1850 = if params[36] != 0.0 && v1849 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1851 = math::tanh(v1848);
+        let v1852 = if v1850 == 0.0 { 0.0 } else { v1851 };
+        let v1853 = if v1850 == 0.0 { 1.0 } else { 0.0 };
+        let v1854 = if v1853 == 0.0 { 0.0 } else { 1.0 };
+        let v1855 = v1852 + v1854;
+        let v1856 = v51 - params[22];
+        let v1857 = v1813 * v1856;
+        let v1858 = v10 + params[21];
+        let v1859 = v1811 * v1858;
+        let v1860 = v1857 - v1859;
+        let v1861 = v1860 + v1810;
+        let v1862 = v1861 * v1861;
+        let v1863 = v1824 * v1856;
+        let v1864 = v1822 * v1858;
         let v1865 = v1863 - v1864;
-        let v1866 = v1865 + v1833;
+        let v1866 = v1865 + v1821;
         let v1867 = v1866 * v1866;
         let v1868 = v1862 + v1867;
-        let v1869 = v1868 - v1846;
-        let v1870 = v1869 * v217;
-        let v1871 = math::tanh(v1870);
-        let v1872 = v1849 * v1871;
-        let v1873 = v219 - params[21];
-        let v1874 = v1811 * v1873;
-        let v1875 = v221 - params[22];
-        let v1876 = v1813 * v1875;
-        let v1877 = v1874 + v1876;
-        let v1878 = v223 - params[23];
-        let v1879 = v1808 * v1878;
-        let v1880 = v1877 + v1879;
-        let v1881 = v1880 * v1880;
-        let v1882 = v1822 * v1873;
-        let v1883 = v1824 * v1875;
-        let v1884 = v1882 + v1883;
-        let v1885 = v1820 * v1878;
-        let v1886 = v1884 + v1885;
-        let v1887 = v1886 * v1886;
-        let v1888 = v1881 + v1887;
-        let v1889 = v1834 * v1873;
-        let v1890 = v1836 * v1875;
-        let v1891 = v1889 + v1890;
-        let v1892 = v1832 * v1878;
-        let v1893 = v1891 + v1892;
-        let v1894 = v1893 * v1893;
-        let v1895 = v1888 + v1894;
-        let v1896 = 0.065 * v1843;
-        let v1897 = 1.0 + v1896;
-        let v1898 = v1897 * v1897;
-        let v1899 = v1895 - v1898;
-        let v1900 = v1899 * v217;
-        let v1901 = math::tanh(v1900);
-        let v1902 = v1872 * v1901;
-        let v1903 = v225 - params[21];
-        let v1904 = v1811 * v1903;
-        let v1905 = v227 - params[22];
-        let v1906 = v1813 * v1905;
-        let v1907 = v1904 + v1906;
-        let v1908 = v229 - params[23];
-        let v1909 = v1808 * v1908;
-        let v1910 = v1907 + v1909;
-        let v1911 = v1910 * v1910;
-        let v1912 = v1822 * v1903;
-        let v1913 = v1824 * v1905;
-        let v1914 = v1912 + v1913;
-        let v1915 = v1820 * v1908;
-        let v1916 = v1914 + v1915;
-        let v1917 = v1916 * v1916;
-        let v1918 = v1911 + v1917;
-        let v1919 = v1834 * v1903;
-        let v1920 = v1836 * v1905;
-        let v1921 = v1919 + v1920;
-        let v1922 = v1832 * v1908;
-        let v1923 = v1921 + v1922;
-        let v1924 = v1923 * v1923;
-        let v1925 = v1918 + v1924;
-        let v1926 = v1925 - v1898;
-        let v1927 = v1926 * v217;
-        let v1928 = math::tanh(v1927);
-        let v1929 = v1902 * v1928;
-        let v1930 = v231 - params[21];
-        let v1931 = v1811 * v1930;
-        let v1932 = v233 - params[22];
-        let v1933 = v1813 * v1932;
-        let v1934 = v1931 + v1933;
-        let v1935 = v235 - params[23];
-        let v1936 = v1808 * v1935;
-        let v1937 = v1934 + v1936;
-        let v1938 = v1937 * v1937;
-        let v1939 = v1822 * v1930;
-        let v1940 = v1824 * v1932;
-        let v1941 = v1939 + v1940;
-        let v1942 = v1820 * v1935;
-        let v1943 = v1941 + v1942;
-        let v1944 = v1943 * v1943;
-        let v1945 = v1938 + v1944;
-        let v1946 = v1834 * v1930;
-        let v1947 = v1836 * v1932;
-        let v1948 = v1946 + v1947;
-        let v1949 = v1832 * v1935;
-        let v1950 = v1948 + v1949;
-        let v1951 = v1950 * v1950;
-        let v1952 = v1945 + v1951;
-        let v1953 = v1952 - v1898;
-        let v1954 = v1953 * v217;
-        let v1955 = math::tanh(v1954);
-        let v1956 = v1929 * v1955;
-        let v1957 = v236 - params[21];
-        let v1958 = v1811 * v1957;
-        let v1959 = v237 - params[22];
-        let v1960 = v1813 * v1959;
-        let v1961 = v1958 + v1960;
-        let v1962 = v85 - params[23];
-        let v1963 = v1808 * v1962;
-        let v1964 = v1961 + v1963;
-        let v1965 = v1964 * v1964;
-        let v1966 = v1822 * v1957;
-        let v1967 = v1824 * v1959;
-        let v1968 = v1966 + v1967;
-        let v1969 = v1820 * v1962;
-        let v1970 = v1968 + v1969;
-        let v1971 = v1970 * v1970;
-        let v1972 = v1965 + v1971;
-        let v1973 = v1834 * v1957;
-        let v1974 = v1836 * v1959;
-        let v1975 = v1973 + v1974;
-        let v1976 = v1832 * v1962;
-        let v1977 = v1975 + v1976;
-        let v1978 = v1977 * v1977;
-        let v1979 = v1972 + v1978;
-        let v1980 = v1979 - v1898;
-        let v1981 = v1980 * v217;
-        let v1982 = math::tanh(v1981);
-        let v1983 = v1956 * v1982;
-        let v1984 = v11 - params[21];
-        let v1985 = v1811 * v1984;
-        let v1986 = v56 - params[22];
-        let v1987 = v1813 * v1986;
-        let v1988 = v1985 + v1987;
-        let v1989 = v1988 + v1963;
-        let v1990 = v1989 * v1989;
-        let v1991 = v1822 * v1984;
-        let v1992 = v1824 * v1986;
-        let v1993 = v1991 + v1992;
-        let v1994 = v1993 + v1969;
-        let v1995 = v1994 * v1994;
-        let v1996 = v1990 + v1995;
-        let v1997 = v1834 * v1984;
-        let v1998 = v1836 * v1986;
-        let v1999 = v1997 + v1998;
-        let v2000 = v1999 + v1976;
-        let v2001 = v2000 * v2000;
-        let v2002 = v1996 + v2001;
-        let v2003 = v2002 - v1898;
-        let v2004 = v2003 * v217;
-        let v2005 = math::tanh(v2004);
-        let v2006 = v1983 * v2005;
-        let v2007 = v239 - params[21];
-        let v2008 = v1811 * v2007;
-        let v2009 = v241 - params[22];
-        let v2010 = v1813 * v2009;
-        let v2011 = v2008 + v2010;
-        let v2012 = v243 - params[23];
-        let v2013 = v1808 * v2012;
-        let v2014 = v2011 + v2013;
-        let v2015 = v2014 * v2014;
-        let v2016 = v1822 * v2007;
-        let v2017 = v1824 * v2009;
-        let v2018 = v2016 + v2017;
-        let v2019 = v1820 * v2012;
-        let v2020 = v2018 + v2019;
-        let v2021 = v2020 * v2020;
-        let v2022 = v2015 + v2021;
-        let v2023 = v1834 * v2007;
-        let v2024 = v1836 * v2009;
-        let v2025 = v2023 + v2024;
-        let v2026 = v1832 * v2012;
-        let v2027 = v2025 + v2026;
-        let v2028 = v2027 * v2027;
-        let v2029 = v2022 + v2028;
-        let v2030 = 0.055 * v1843;
-        let v2031 = 1.0 + v2030;
-        let v2032 = v2031 * v2031;
-        let v2033 = v2029 - v2032;
-        let v2034 = v2033 * v217;
-        let v2035 = math::tanh(v2034);
-        let v2036 = v2006 * v2035;
-        let v2037 = v245 - params[21];
-        let v2038 = v1811 * v2037;
-        let v2039 = v247 - params[22];
-        let v2040 = v1813 * v2039;
-        let v2041 = v2038 + v2040;
-        let v2042 = v249 - params[23];
-        let v2043 = v1808 * v2042;
-        let v2044 = v2041 + v2043;
-        let v2045 = v2044 * v2044;
-        let v2046 = v1822 * v2037;
-        let v2047 = v1824 * v2039;
-        let v2048 = v2046 + v2047;
-        let v2049 = v1820 * v2042;
-        let v2050 = v2048 + v2049;
-        let v2051 = v2050 * v2050;
-        let v2052 = v2045 + v2051;
-        let v2053 = v1834 * v2037;
-        let v2054 = v1836 * v2039;
-        let v2055 = v2053 + v2054;
-        let v2056 = v1832 * v2042;
-        let v2057 = v2055 + v2056;
-        let v2058 = v2057 * v2057;
-        let v2059 = v2052 + v2058;
-        let v2060 = v2059 - v2032;
-        let v2061 = v2060 * v217;
-        let v2062 = math::tanh(v2061);
-        let v2063 = v2036 * v2062;
-        let v2064 = v251 - params[21];
-        let v2065 = v1811 * v2064;
-        let v2066 = v253 - params[22];
-        let v2067 = v1813 * v2066;
-        let v2068 = v2065 + v2067;
-        let v2069 = v255 - params[23];
-        let v2070 = v1808 * v2069;
-        let v2071 = v2068 + v2070;
-        let v2072 = v2071 * v2071;
-        let v2073 = v1822 * v2064;
-        let v2074 = v1824 * v2066;
+        let v1869 = v1836 * v1856;
+        let v1870 = v1834 * v1858;
+        let v1871 = v1869 - v1870;
+        let v1872 = v1871 + v1833;
+        let v1873 = v1872 * v1872;
+        let v1874 = v1868 + v1873;
+        let v1875 = v1874 - v1846;
+        let v1876 = v1875 * v217;
+        let v1877 = if v1876 < 20.0 { 1.0 } else { 0.0 };
+        let v1878 = if params[36] != 0.0 && v1877 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1879 = if v1878 == 0.0 { 1.0 } else { 0.0 };
+        let v1880 = if v1879 == 0.0 { 0.0 } else { 1.0 };
+        let v1881 = v219 - params[21];
+        let v1882 = v1811 * v1881;
+        let v1883 = v221 - params[22];
+        let v1884 = v1813 * v1883;
+        let v1885 = v1882 + v1884;
+        let v1886 = v223 - params[23];
+        let v1887 = v1808 * v1886;
+        let v1888 = v1885 + v1887;
+        let v1889 = v1888 * v1888;
+        let v1890 = v1822 * v1881;
+        let v1891 = v1824 * v1883;
+        let v1892 = v1890 + v1891;
+        let v1893 = v1820 * v1886;
+        let v1894 = v1892 + v1893;
+        let v1895 = v1894 * v1894;
+        let v1896 = v1889 + v1895;
+        let v1897 = v1834 * v1881;
+        let v1898 = v1836 * v1883;
+        let v1899 = v1897 + v1898;
+        let v1900 = v1832 * v1886;
+        let v1901 = v1899 + v1900;
+        let v1902 = v1901 * v1901;
+        let v1903 = v1896 + v1902;
+        let v1904 = 0.065 * v1843;
+        let v1905 = 1.0 + v1904;
+        let v1906 = v1905 * v1905;
+        let v1907 = v1903 - v1906;
+        let v1908 = v1907 * v217;
+        let v1909 = if v1908 < 20.0 { 1.0 } else { 0.0 };
+        let v1910 = if params[36] != 0.0 && v1909 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1911 = if v1910 == 0.0 { 1.0 } else { 0.0 };
+        let v1912 = if v1911 == 0.0 { 0.0 } else { 1.0 };
+        let v1913 = v225 - params[21];
+        let v1914 = v1811 * v1913;
+        let v1915 = v227 - params[22];
+        let v1916 = v1813 * v1915;
+        let v1917 = v1914 + v1916;
+        let v1918 = v229 - params[23];
+        let v1919 = v1808 * v1918;
+        let v1920 = v1917 + v1919;
+        let v1921 = v1920 * v1920;
+        let v1922 = v1822 * v1913;
+        let v1923 = v1824 * v1915;
+        let v1924 = v1922 + v1923;
+        let v1925 = v1820 * v1918;
+        let v1926 = v1924 + v1925;
+        let v1927 = v1926 * v1926;
+        let v1928 = v1921 + v1927;
+        let v1929 = v1834 * v1913;
+        let v1930 = v1836 * v1915;
+        let v1931 = v1929 + v1930;
+        let v1932 = v1832 * v1918;
+        let v1933 = v1931 + v1932;
+        let v1934 = v1933 * v1933;
+        let v1935 = v1928 + v1934;
+        let v1936 = v1935 - v1906;
+        let v1937 = v1936 * v217;
+        let v1938 = if v1937 < 20.0 { 1.0 } else { 0.0 };
+        let v1939 = if params[36] != 0.0 && v1938 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1940 = if v1939 == 0.0 { 1.0 } else { 0.0 };
+        let v1941 = if v1940 == 0.0 { 0.0 } else { 1.0 };
+        let v1942 = v231 - params[21];
+        let v1943 = v1811 * v1942;
+        let v1944 = v233 - params[22];
+        let v1945 = v1813 * v1944;
+        let v1946 = v1943 + v1945;
+        let v1947 = v235 - params[23];
+        let v1948 = v1808 * v1947;
+        let v1949 = v1946 + v1948;
+        let v1950 = v1949 * v1949;
+        let v1951 = v1822 * v1942;
+        let v1952 = v1824 * v1944;
+        let v1953 = v1951 + v1952;
+        let v1954 = v1820 * v1947;
+        let v1955 = v1953 + v1954;
+        let v1956 = v1955 * v1955;
+        let v1957 = v1950 + v1956;
+        let v1958 = v1834 * v1942;
+        let v1959 = v1836 * v1944;
+        let v1960 = v1958 + v1959;
+        let v1961 = v1832 * v1947;
+        let v1962 = v1960 + v1961;
+        let v1963 = v1962 * v1962;
+        let v1964 = v1957 + v1963;
+        let v1965 = v1964 - v1906;
+        let v1966 = v1965 * v217;
+        let v1967 = if v1966 < 20.0 { 1.0 } else { 0.0 };
+        let v1968 = if params[36] != 0.0 && v1967 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1969 = if v1968 == 0.0 { 1.0 } else { 0.0 };
+        let v1970 = if v1969 == 0.0 { 0.0 } else { 1.0 };
+        let v1971 = v236 - params[21];
+        let v1972 = v1811 * v1971;
+        let v1973 = v237 - params[22];
+        let v1974 = v1813 * v1973;
+        let v1975 = v1972 + v1974;
+        let v1976 = v85 - params[23];
+        let v1977 = v1808 * v1976;
+        let v1978 = v1975 + v1977;
+        let v1979 = v1978 * v1978;
+        let v1980 = v1822 * v1971;
+        let v1981 = v1824 * v1973;
+        let v1982 = v1980 + v1981;
+        let v1983 = v1820 * v1976;
+        let v1984 = v1982 + v1983;
+        let v1985 = v1984 * v1984;
+        let v1986 = v1979 + v1985;
+        let v1987 = v1834 * v1971;
+        let v1988 = v1836 * v1973;
+        let v1989 = v1987 + v1988;
+        let v1990 = v1832 * v1976;
+        let v1991 = v1989 + v1990;
+        let v1992 = v1991 * v1991;
+        let v1993 = v1986 + v1992;
+        let v1994 = v1993 - v1906;
+        let v1995 = v1994 * v217;
+        let v1996 = if v1995 < 20.0 { 1.0 } else { 0.0 };
+        let v1997 = if params[36] != 0.0 && v1996 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v1998 = if v1997 == 0.0 { 1.0 } else { 0.0 };
+        let v1999 = if v1998 == 0.0 { 0.0 } else { 1.0 };
+        let v2000 = v11 - params[21];
+        let v2001 = v1811 * v2000;
+        let v2002 = v56 - params[22];
+        let v2003 = v1813 * v2002;
+        let v2004 = v2001 + v2003;
+        let v2005 = v2004 + v1977;
+        let v2006 = v2005 * v2005;
+        let v2007 = v1822 * v2000;
+        let v2008 = v1824 * v2002;
+        let v2009 = v2007 + v2008;
+        let v2010 = v2009 + v1983;
+        let v2011 = v2010 * v2010;
+        let v2012 = v2006 + v2011;
+        let v2013 = v1834 * v2000;
+        let v2014 = v1836 * v2002;
+        let v2015 = v2013 + v2014;
+        let v2016 = v2015 + v1990;
+        let v2017 = v2016 * v2016;
+        let v2018 = v2012 + v2017;
+        let v2019 = v2018 - v1906;
+        let v2020 = v2019 * v217;
+        let v2021 = if v2020 < 20.0 { 1.0 } else { 0.0 };
+        let v2022 = if params[36] != 0.0 && v2021 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2023 = if v2022 == 0.0 { 1.0 } else { 0.0 };
+        let v2024 = if v2023 == 0.0 { 0.0 } else { 1.0 };
+        let v2025 = v239 - params[21];
+        let v2026 = v1811 * v2025;
+        let v2027 = v241 - params[22];
+        let v2028 = v1813 * v2027;
+        let v2029 = v2026 + v2028;
+        let v2030 = v243 - params[23];
+        let v2031 = v1808 * v2030;
+        let v2032 = v2029 + v2031;
+        let v2033 = v2032 * v2032;
+        let v2034 = v1822 * v2025;
+        let v2035 = v1824 * v2027;
+        let v2036 = v2034 + v2035;
+        let v2037 = v1820 * v2030;
+        let v2038 = v2036 + v2037;
+        let v2039 = v2038 * v2038;
+        let v2040 = v2033 + v2039;
+        let v2041 = v1834 * v2025;
+        let v2042 = v1836 * v2027;
+        let v2043 = v2041 + v2042;
+        let v2044 = v1832 * v2030;
+        let v2045 = v2043 + v2044;
+        let v2046 = v2045 * v2045;
+        let v2047 = v2040 + v2046;
+        let v2048 = 0.055 * v1843;
+        let v2049 = 1.0 + v2048;
+        let v2050 = v2049 * v2049;
+        let v2051 = v2047 - v2050;
+        let v2052 = v2051 * v217;
+        let v2053 = if v2052 < 20.0 { 1.0 } else { 0.0 };
+        let v2054 = if params[36] != 0.0 && v2053 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2055 = if v2054 == 0.0 { 1.0 } else { 0.0 };
+        let v2056 = if v2055 == 0.0 { 0.0 } else { 1.0 };
+        let v2057 = v245 - params[21];
+        let v2058 = v1811 * v2057;
+        let v2059 = v247 - params[22];
+        let v2060 = v1813 * v2059;
+        let v2061 = v2058 + v2060;
+        let v2062 = v249 - params[23];
+        let v2063 = v1808 * v2062;
+        let v2064 = v2061 + v2063;
+        let v2065 = v2064 * v2064;
+        let v2066 = v1822 * v2057;
+        let v2067 = v1824 * v2059;
+        let v2068 = v2066 + v2067;
+        let v2069 = v1820 * v2062;
+        let v2070 = v2068 + v2069;
+        let v2071 = v2070 * v2070;
+        let v2072 = v2065 + v2071;
+        let v2073 = v1834 * v2057;
+        let v2074 = v1836 * v2059;
         let v2075 = v2073 + v2074;
-        let v2076 = v1820 * v2069;
+        let v2076 = v1832 * v2062;
         let v2077 = v2075 + v2076;
         let v2078 = v2077 * v2077;
         let v2079 = v2072 + v2078;
-        let v2080 = v1834 * v2064;
-        let v2081 = v1836 * v2066;
-        let v2082 = v2080 + v2081;
-        let v2083 = v1832 * v2069;
-        let v2084 = v2082 + v2083;
-        let v2085 = v2084 * v2084;
-        let v2086 = v2079 + v2085;
-        let v2087 = v2086 - v2032;
-        let v2088 = v2087 * v217;
-        let v2089 = math::tanh(v2088);
-        let v2090 = v2063 * v2089;
-        let v2091 = v21 - params[21];
-        let v2092 = v1811 * v2091;
-        let v2093 = v62 - params[22];
-        let v2094 = v1813 * v2093;
-        let v2095 = v2092 + v2094;
-        let v2096 = v91 - params[23];
-        let v2097 = v1808 * v2096;
-        let v2098 = v2095 + v2097;
-        let v2099 = v2098 * v2098;
-        let v2100 = v1822 * v2091;
-        let v2101 = v1824 * v2093;
-        let v2102 = v2100 + v2101;
-        let v2103 = v1820 * v2096;
+        let v2080 = v2079 - v2050;
+        let v2081 = v2080 * v217;
+        let v2082 = if v2081 < 20.0 { 1.0 } else { 0.0 };
+        let v2083 = if params[36] != 0.0 && v2082 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2084 = if v2083 == 0.0 { 1.0 } else { 0.0 };
+        let v2085 = if v2084 == 0.0 { 0.0 } else { 1.0 };
+        let v2086 = v251 - params[21];
+        let v2087 = v1811 * v2086;
+        let v2088 = v253 - params[22];
+        let v2089 = v1813 * v2088;
+        let v2090 = v2087 + v2089;
+        let v2091 = v255 - params[23];
+        let v2092 = v1808 * v2091;
+        let v2093 = v2090 + v2092;
+        let v2094 = v2093 * v2093;
+        let v2095 = v1822 * v2086;
+        let v2096 = v1824 * v2088;
+        let v2097 = v2095 + v2096;
+        let v2098 = v1820 * v2091;
+        let v2099 = v2097 + v2098;
+        let v2100 = v2099 * v2099;
+        let v2101 = v2094 + v2100;
+        let v2102 = v1834 * v2086;
+        let v2103 = v1836 * v2088;
         let v2104 = v2102 + v2103;
-        let v2105 = v2104 * v2104;
-        let v2106 = v2099 + v2105;
-        let v2107 = v1834 * v2091;
-        let v2108 = v1836 * v2093;
-        let v2109 = v2107 + v2108;
-        let v2110 = v1832 * v2096;
-        let v2111 = v2109 + v2110;
-        let v2112 = v2111 * v2111;
-        let v2113 = v2106 + v2112;
-        let v2114 = 0.05 * v1843;
-        let v2115 = 1.0 + v2114;
-        let v2116 = v2115 * v2115;
-        let v2117 = v2113 - v2116;
-        let v2118 = v2117 * v217;
-        let v2119 = math::tanh(v2118);
-        let v2120 = v2090 * v2119;
-        let v2121 = v23 - params[21];
-        let v2122 = v1811 * v2121;
-        let v2123 = v64 - params[22];
-        let v2124 = v1813 * v2123;
-        let v2125 = v2122 + v2124;
-        let v2126 = v2125 + v2097;
-        let v2127 = v2126 * v2126;
-        let v2128 = v1822 * v2121;
-        let v2129 = v1824 * v2123;
-        let v2130 = v2128 + v2129;
-        let v2131 = v2130 + v2103;
-        let v2132 = v2131 * v2131;
-        let v2133 = v2127 + v2132;
-        let v2134 = v1834 * v2121;
-        let v2135 = v1836 * v2123;
-        let v2136 = v2134 + v2135;
-        let v2137 = v2136 + v2110;
-        let v2138 = v2137 * v2137;
-        let v2139 = v2133 + v2138;
-        let v2140 = v2139 - v2116;
-        let v2141 = v2140 * v217;
-        let v2142 = math::tanh(v2141);
-        let v2143 = v2120 * v2142;
-        let v2144 = v37 - params[21];
-        let v2145 = v1811 * v2144;
-        let v2146 = v72 - params[22];
-        let v2147 = v1813 * v2146;
-        let v2148 = v2145 + v2147;
-        let v2149 = v99 - params[23];
-        let v2150 = v1808 * v2149;
+        let v2105 = v1832 * v2091;
+        let v2106 = v2104 + v2105;
+        let v2107 = v2106 * v2106;
+        let v2108 = v2101 + v2107;
+        let v2109 = v2108 - v2050;
+        let v2110 = v2109 * v217;
+        let v2111 = if v2110 < 20.0 { 1.0 } else { 0.0 };
+        let v2112 = if params[36] != 0.0 && v2111 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2113 = if v2112 == 0.0 { 1.0 } else { 0.0 };
+        let v2114 = if v2113 == 0.0 { 0.0 } else { 1.0 };
+        let v2115 = v21 - params[21];
+        let v2116 = v1811 * v2115;
+        let v2117 = v62 - params[22];
+        let v2118 = v1813 * v2117;
+        let v2119 = v2116 + v2118;
+        let v2120 = v91 - params[23];
+        let v2121 = v1808 * v2120;
+        let v2122 = v2119 + v2121;
+        let v2123 = v2122 * v2122;
+        let v2124 = v1822 * v2115;
+        let v2125 = v1824 * v2117;
+        let v2126 = v2124 + v2125;
+        let v2127 = v1820 * v2120;
+        let v2128 = v2126 + v2127;
+        let v2129 = v2128 * v2128;
+        let v2130 = v2123 + v2129;
+        let v2131 = v1834 * v2115;
+        let v2132 = v1836 * v2117;
+        let v2133 = v2131 + v2132;
+        let v2134 = v1832 * v2120;
+        let v2135 = v2133 + v2134;
+        let v2136 = v2135 * v2135;
+        let v2137 = v2130 + v2136;
+        let v2138 = 0.05 * v1843;
+        let v2139 = 1.0 + v2138;
+        let v2140 = v2139 * v2139;
+        let v2141 = v2137 - v2140;
+        let v2142 = v2141 * v217;
+        let v2143 = if v2142 < 20.0 { 1.0 } else { 0.0 };
+        let v2144 = if params[36] != 0.0 && v2143 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2145 = if v2144 == 0.0 { 1.0 } else { 0.0 };
+        let v2146 = if v2145 == 0.0 { 0.0 } else { 1.0 };
+        let v2147 = v23 - params[21];
+        let v2148 = v1811 * v2147;
+        let v2149 = v64 - params[22];
+        let v2150 = v1813 * v2149;
         let v2151 = v2148 + v2150;
-        let v2152 = v2151 * v2151;
-        let v2153 = v1822 * v2144;
-        let v2154 = v1824 * v2146;
-        let v2155 = v2153 + v2154;
-        let v2156 = v1820 * v2149;
-        let v2157 = v2155 + v2156;
+        let v2152 = v2151 + v2121;
+        let v2153 = v2152 * v2152;
+        let v2154 = v1822 * v2147;
+        let v2155 = v1824 * v2149;
+        let v2156 = v2154 + v2155;
+        let v2157 = v2156 + v2127;
         let v2158 = v2157 * v2157;
-        let v2159 = v2152 + v2158;
-        let v2160 = v1834 * v2144;
-        let v2161 = v1836 * v2146;
+        let v2159 = v2153 + v2158;
+        let v2160 = v1834 * v2147;
+        let v2161 = v1836 * v2149;
         let v2162 = v2160 + v2161;
-        let v2163 = v1832 * v2149;
-        let v2164 = v2162 + v2163;
-        let v2165 = v2164 * v2164;
-        let v2166 = v2159 + v2165;
-        let v2167 = 0.045 * v1843;
-        let v2168 = 1.0 + v2167;
-        let v2169 = v2168 * v2168;
-        let v2170 = v2166 - v2169;
-        let v2171 = v2170 * v217;
-        let v2172 = math::tanh(v2171);
-        let v2173 = v2143 * v2172;
-        let v2174 = v48 - params[21];
-        let v2175 = v1811 * v2174;
-        let v2176 = v80 - params[22];
-        let v2177 = v1813 * v2176;
-        let v2178 = v2175 + v2177;
-        let v2179 = v105 - params[23];
-        let v2180 = v1808 * v2179;
-        let v2181 = v2178 + v2180;
-        let v2182 = v2181 * v2181;
-        let v2183 = v1822 * v2174;
-        let v2184 = v1824 * v2176;
+        let v2163 = v2162 + v2134;
+        let v2164 = v2163 * v2163;
+        let v2165 = v2159 + v2164;
+        let v2166 = v2165 - v2140;
+        let v2167 = v2166 * v217;
+        let v2168 = if v2167 < 20.0 { 1.0 } else { 0.0 };
+        let v2169 = if params[36] != 0.0 && v2168 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2170 = if v2169 == 0.0 { 1.0 } else { 0.0 };
+        let v2171 = if v2170 == 0.0 { 0.0 } else { 1.0 };
+        let v2172 = v37 - params[21];
+        let v2173 = v1811 * v2172;
+        let v2174 = v72 - params[22];
+        let v2175 = v1813 * v2174;
+        let v2176 = v2173 + v2175;
+        let v2177 = v99 - params[23];
+        let v2178 = v1808 * v2177;
+        let v2179 = v2176 + v2178;
+        let v2180 = v2179 * v2179;
+        let v2181 = v1822 * v2172;
+        let v2182 = v1824 * v2174;
+        let v2183 = v2181 + v2182;
+        let v2184 = v1820 * v2177;
         let v2185 = v2183 + v2184;
-        let v2186 = v1820 * v2179;
-        let v2187 = v2185 + v2186;
-        let v2188 = v2187 * v2187;
-        let v2189 = v2182 + v2188;
-        let v2190 = v1834 * v2174;
-        let v2191 = v1836 * v2176;
+        let v2186 = v2185 * v2185;
+        let v2187 = v2180 + v2186;
+        let v2188 = v1834 * v2172;
+        let v2189 = v1836 * v2174;
+        let v2190 = v2188 + v2189;
+        let v2191 = v1832 * v2177;
         let v2192 = v2190 + v2191;
-        let v2193 = v1832 * v2179;
-        let v2194 = v2192 + v2193;
-        let v2195 = v2194 * v2194;
-        let v2196 = v2189 + v2195;
-        let v2197 = v2196 - 1.0;
-        let v2198 = v2197 * v217;
-        let v2199 = math::tanh(v2198);
-        let v2200 = v2173 * v2199;
-        let v2201 = v2200 - 1.0;
-        let v2202 = if params[36] == 0.0 { 0.0 } else { v2201 };
-        let v2203 = 2.0 * v2194;
-        let v2204 = v2199 * v2199;
-        let v2205 = 1.0 - v2204;
-        let v2206 = 2.0 * v2187;
-        let v2207 = 2.0 * v2181;
-        let v2208 = 2.0 * v2164;
-        let v2209 = v2172 * v2172;
-        let v2210 = 1.0 - v2209;
-        let v2211 = 2.0 * v2157;
-        let v2212 = 2.0 * v2151;
-        let v2213 = 2.0 * v2084;
-        let v2214 = v2089 * v2089;
-        let v2215 = 1.0 - v2214;
-        let v2216 = 2.0 * v2077;
-        let v2217 = 2.0 * v2071;
-        let v2218 = 2.0 * v2057;
-        let v2219 = v2062 * v2062;
-        let v2220 = 1.0 - v2219;
-        let v2221 = 2.0 * v2050;
-        let v2222 = 2.0 * v2044;
-        let v2223 = 2.0 * v2027;
-        let v2224 = v2035 * v2035;
-        let v2225 = 1.0 - v2224;
-        let v2226 = 2.0 * v2020;
-        let v2227 = 2.0 * v2014;
-        let v2228 = 2.0 * v2111;
-        let v2229 = v2119 * v2119;
-        let v2230 = 1.0 - v2229;
-        let v2231 = 2.0 * v2104;
-        let v2232 = 2.0 * v2098;
-        let v2233 = 2.0 * v2137;
-        let v2234 = v2142 * v2142;
-        let v2235 = 1.0 - v2234;
-        let v2236 = 2.0 * v2131;
-        let v2237 = 2.0 * v2126;
-        let v2238 = 2.0 * v1977;
-        let v2239 = v1982 * v1982;
-        let v2240 = 1.0 - v2239;
-        let v2241 = 2.0 * v1970;
-        let v2242 = 2.0 * v1964;
-        let v2243 = 2.0 * v1950;
-        let v2244 = v1955 * v1955;
-        let v2245 = 1.0 - v2244;
-        let v2246 = 2.0 * v1943;
-        let v2247 = 2.0 * v1937;
-        let v2248 = 2.0 * v1923;
-        let v2249 = v1928 * v1928;
-        let v2250 = 1.0 - v2249;
-        let v2251 = 2.0 * v1916;
-        let v2252 = 2.0 * v1910;
-        let v2253 = 2.0 * v1893;
-        let v2254 = v1901 * v1901;
-        let v2255 = 1.0 - v2254;
-        let v2256 = 2.0 * v1886;
-        let v2257 = 2.0 * v1880;
-        let v2258 = 2.0 * v2000;
-        let v2259 = v2005 * v2005;
-        let v2260 = 1.0 - v2259;
-        let v2261 = 2.0 * v1994;
-        let v2262 = 2.0 * v1989;
-        let v2263 = 2.0 * v1866;
-        let v2264 = v1871 * v1871;
-        let v2265 = 1.0 - v2264;
-        let v2266 = 2.0 * v1860;
-        let v2267 = 2.0 * v1855;
-        let v2268 = v1811 * v851;
-        let v2269 = v1813 * v857;
-        let v2270 = v2268 + v2269;
-        let v2271 = v1808 * v860;
-        let v2272 = v2270 - v2271;
-        let v2273 = v2257 * v2272;
-        let v2274 = v1822 * v851;
-        let v2275 = v1824 * v857;
-        let v2276 = v2274 + v2275;
-        let v2277 = v1820 * v860;
-        let v2278 = v2276 - v2277;
-        let v2279 = v2256 * v2278;
-        let v2280 = v2273 + v2279;
-        let v2281 = v1834 * v851;
-        let v2282 = v1836 * v857;
-        let v2283 = v2281 + v2282;
-        let v2284 = v1832 * v860;
-        let v2285 = v2283 - v2284;
-        let v2286 = v2253 * v2285;
-        let v2287 = v2280 + v2286;
-        let v2288 = v217 * v2287;
-        let v2289 = v2255 * v2288;
-        let v2290 = v1872 * v2289;
-        let v2291 = v1813 * v856;
-        let v2292 = v1811 * v850;
-        let v2293 = v2291 + v2292;
-        let v2294 = v2267 * v2293;
-        let v2295 = v1824 * v856;
-        let v2296 = v1822 * v850;
-        let v2297 = v2295 + v2296;
-        let v2298 = v2266 * v2297;
-        let v2299 = v2294 + v2298;
-        let v2300 = v1836 * v856;
-        let v2301 = v1834 * v850;
-        let v2302 = v2300 + v2301;
-        let v2303 = v2263 * v2302;
-        let v2304 = v2299 + v2303;
-        let v2305 = v217 * v2304;
-        let v2306 = v2265 * v2305;
-        let v2307 = v1849 * v2306;
-        let v2308 = v1901 * v2307;
-        let v2309 = v2290 - v2308;
-        let v2310 = v1928 * v2309;
-        let v2311 = v1811 * v862;
-        let v2312 = v1813 * v864;
-        let v2313 = v2311 + v2312;
-        let v2314 = v1808 * v865;
-        let v2315 = v2313 - v2314;
-        let v2316 = v2252 * v2315;
-        let v2317 = v1822 * v862;
-        let v2318 = v1824 * v864;
-        let v2319 = v2317 + v2318;
-        let v2320 = v1820 * v865;
-        let v2321 = v2319 - v2320;
-        let v2322 = v2251 * v2321;
-        let v2323 = v2316 + v2322;
-        let v2324 = v1834 * v862;
-        let v2325 = v1836 * v864;
-        let v2326 = v2324 + v2325;
-        let v2327 = v1832 * v865;
-        let v2328 = v2326 - v2327;
-        let v2329 = v2248 * v2328;
-        let v2330 = v2323 + v2329;
-        let v2331 = v217 * v2330;
-        let v2332 = v2250 * v2331;
-        let v2333 = v1902 * v2332;
-        let v2334 = v2310 + v2333;
-        let v2335 = v1955 * v2334;
-        let v2336 = v1811 * v867;
-        let v2337 = v1813 * v869;
-        let v2338 = v2336 + v2337;
-        let v2339 = v1808 * v870;
-        let v2340 = v2338 - v2339;
-        let v2341 = v2247 * v2340;
-        let v2342 = v1822 * v867;
-        let v2343 = v1824 * v869;
-        let v2344 = v2342 + v2343;
-        let v2345 = v1820 * v870;
-        let v2346 = v2344 - v2345;
-        let v2347 = v2246 * v2346;
-        let v2348 = v2341 + v2347;
-        let v2349 = v1834 * v867;
-        let v2350 = v1836 * v869;
-        let v2351 = v2349 + v2350;
-        let v2352 = v1832 * v870;
-        let v2353 = v2351 - v2352;
-        let v2354 = v2243 * v2353;
-        let v2355 = v2348 + v2354;
-        let v2356 = v217 * v2355;
-        let v2357 = v2245 * v2356;
-        let v2358 = v1929 * v2357;
-        let v2359 = v2335 + v2358;
-        let v2360 = v1982 * v2359;
-        let v2361 = v1811 * v872;
-        let v2362 = v1813 * v874;
-        let v2363 = v2361 + v2362;
-        let v2364 = v1808 * v875;
-        let v2365 = v2363 - v2364;
-        let v2366 = v2242 * v2365;
-        let v2367 = v1822 * v872;
-        let v2368 = v1824 * v874;
-        let v2369 = v2367 + v2368;
-        let v2370 = v1820 * v875;
-        let v2371 = v2369 - v2370;
-        let v2372 = v2241 * v2371;
-        let v2373 = v2366 + v2372;
-        let v2374 = v1834 * v872;
-        let v2375 = v1836 * v874;
-        let v2376 = v2374 + v2375;
-        let v2377 = v1832 * v875;
-        let v2378 = v2376 - v2377;
-        let v2379 = v2238 * v2378;
-        let v2380 = v2373 + v2379;
-        let v2381 = v217 * v2380;
-        let v2382 = v2240 * v2381;
-        let v2383 = v1956 * v2382;
-        let v2384 = v2360 + v2383;
-        let v2385 = v2005 * v2384;
-        let v2386 = v1811 * v878;
-        let v2387 = v1813 * v881;
-        let v2388 = v2386 + v2387;
-        let v2389 = v2388 - v2364;
-        let v2390 = v2262 * v2389;
-        let v2391 = v1822 * v878;
-        let v2392 = v1824 * v881;
-        let v2393 = v2391 + v2392;
-        let v2394 = v2393 - v2370;
-        let v2395 = v2261 * v2394;
-        let v2396 = v2390 + v2395;
-        let v2397 = v1834 * v878;
-        let v2398 = v1836 * v881;
-        let v2399 = v2397 + v2398;
-        let v2400 = v2399 - v2377;
-        let v2401 = v2258 * v2400;
-        let v2402 = v2396 + v2401;
-        let v2403 = v217 * v2402;
-        let v2404 = v2260 * v2403;
-        let v2405 = v1983 * v2404;
-        let v2406 = v2385 + v2405;
-        let v2407 = v2035 * v2406;
-        let v2408 = v1811 * v895;
-        let v2409 = v1813 * v907;
-        let v2410 = v2408 + v2409;
-        let v2411 = v1808 * v916;
-        let v2412 = v2410 - v2411;
-        let v2413 = v2227 * v2412;
-        let v2414 = v1822 * v895;
-        let v2415 = v1824 * v907;
-        let v2416 = v2414 + v2415;
-        let v2417 = v1820 * v916;
-        let v2418 = v2416 - v2417;
-        let v2419 = v2226 * v2418;
-        let v2420 = v2413 + v2419;
-        let v2421 = v1834 * v895;
-        let v2422 = v1836 * v907;
-        let v2423 = v2421 + v2422;
-        let v2424 = v1832 * v916;
-        let v2425 = v2423 - v2424;
-        let v2426 = v2223 * v2425;
-        let v2427 = v2420 + v2426;
-        let v2428 = v217 * v2427;
-        let v2429 = v2225 * v2428;
-        let v2430 = v2006 * v2429;
-        let v2431 = v2407 + v2430;
-        let v2432 = v2062 * v2431;
-        let v2433 = v1811 * v918;
-        let v2434 = v1813 * v920;
-        let v2435 = v2433 + v2434;
-        let v2436 = v1808 * v922;
-        let v2437 = v2435 - v2436;
-        let v2438 = v2222 * v2437;
-        let v2439 = v1822 * v918;
-        let v2440 = v1824 * v920;
-        let v2441 = v2439 + v2440;
-        let v2442 = v1820 * v922;
-        let v2443 = v2441 - v2442;
-        let v2444 = v2221 * v2443;
-        let v2445 = v2438 + v2444;
-        let v2446 = v1834 * v918;
-        let v2447 = v1836 * v920;
-        let v2448 = v2446 + v2447;
-        let v2449 = v1832 * v922;
-        let v2450 = v2448 - v2449;
-        let v2451 = v2218 * v2450;
-        let v2452 = v2445 + v2451;
-        let v2453 = v217 * v2452;
-        let v2454 = v2220 * v2453;
-        let v2455 = v2036 * v2454;
-        let v2456 = v2432 + v2455;
-        let v2457 = v2089 * v2456;
-        let v2458 = v1811 * v924;
-        let v2459 = v1813 * v926;
-        let v2460 = v2458 + v2459;
-        let v2461 = v1808 * v928;
-        let v2462 = v2460 - v2461;
-        let v2463 = v2217 * v2462;
-        let v2464 = v1822 * v924;
-        let v2465 = v1824 * v926;
-        let v2466 = v2464 + v2465;
-        let v2467 = v1820 * v928;
-        let v2468 = v2466 - v2467;
-        let v2469 = v2216 * v2468;
-        let v2470 = v2463 + v2469;
-        let v2471 = v1834 * v924;
-        let v2472 = v1836 * v926;
-        let v2473 = v2471 + v2472;
-        let v2474 = v1832 * v928;
-        let v2475 = v2473 - v2474;
-        let v2476 = v2213 * v2475;
-        let v2477 = v2470 + v2476;
-        let v2478 = v217 * v2477;
-        let v2479 = v2215 * v2478;
-        let v2480 = v2063 * v2479;
-        let v2481 = v2457 + v2480;
-        let v2482 = v2119 * v2481;
-        let v2483 = v1811 * v930;
-        let v2484 = v1813 * v932;
-        let v2485 = v2483 + v2484;
-        let v2486 = v1808 * v934;
-        let v2487 = v2485 - v2486;
-        let v2488 = v2232 * v2487;
-        let v2489 = v1822 * v930;
-        let v2490 = v1824 * v932;
-        let v2491 = v2489 + v2490;
-        let v2492 = v1820 * v934;
-        let v2493 = v2491 - v2492;
-        let v2494 = v2231 * v2493;
-        let v2495 = v2488 + v2494;
-        let v2496 = v1834 * v930;
-        let v2497 = v1836 * v932;
-        let v2498 = v2496 + v2497;
-        let v2499 = v1832 * v934;
-        let v2500 = v2498 - v2499;
-        let v2501 = v2228 * v2500;
-        let v2502 = v2495 + v2501;
-        let v2503 = v217 * v2502;
-        let v2504 = v2230 * v2503;
-        let v2505 = v2090 * v2504;
-        let v2506 = v2482 + v2505;
-        let v2507 = v2142 * v2506;
-        let v2508 = v1811 * v936;
-        let v2509 = v1813 * v938;
-        let v2510 = v2508 + v2509;
-        let v2511 = v2510 - v2486;
-        let v2512 = v2237 * v2511;
-        let v2513 = v1822 * v936;
-        let v2514 = v1824 * v938;
-        let v2515 = v2513 + v2514;
-        let v2516 = v2515 - v2492;
-        let v2517 = v2236 * v2516;
-        let v2518 = v2512 + v2517;
-        let v2519 = v1834 * v936;
-        let v2520 = v1836 * v938;
-        let v2521 = v2519 + v2520;
-        let v2522 = v2521 - v2499;
-        let v2523 = v2233 * v2522;
-        let v2524 = v2518 + v2523;
-        let v2525 = v217 * v2524;
-        let v2526 = v2235 * v2525;
-        let v2527 = v2120 * v2526;
-        let v2528 = v2507 + v2527;
-        let v2529 = v2172 * v2528;
-        let v2530 = v1811 * v960;
-        let v2531 = v1813 * v976;
-        let v2532 = v2530 + v2531;
-        let v2533 = v1808 * v992;
-        let v2534 = v2532 - v2533;
-        let v2535 = v2212 * v2534;
-        let v2536 = v1822 * v960;
-        let v2537 = v1824 * v976;
-        let v2538 = v2536 + v2537;
-        let v2539 = v1820 * v992;
-        let v2540 = v2538 - v2539;
-        let v2541 = v2211 * v2540;
-        let v2542 = v2535 + v2541;
-        let v2543 = v1834 * v960;
-        let v2544 = v1836 * v976;
-        let v2545 = v2543 + v2544;
-        let v2546 = v1832 * v992;
-        let v2547 = v2545 - v2546;
-        let v2548 = v2208 * v2547;
-        let v2549 = v2542 + v2548;
-        let v2550 = v217 * v2549;
-        let v2551 = v2210 * v2550;
-        let v2552 = v2143 * v2551;
-        let v2553 = v2529 + v2552;
-        let v2554 = v2199 * v2553;
-        let v2555 = v1811 * v1010;
-        let v2556 = v1813 * v1026;
-        let v2557 = v2555 + v2556;
-        let v2558 = v1808 * v1038;
-        let v2559 = v2557 + v2558;
-        let v2560 = v2207 * v2559;
-        let v2561 = v1822 * v1010;
-        let v2562 = v1824 * v1026;
-        let v2563 = v2561 + v2562;
-        let v2564 = v1820 * v1038;
-        let v2565 = v2563 + v2564;
-        let v2566 = v2206 * v2565;
-        let v2567 = v2560 + v2566;
-        let v2568 = v1834 * v1010;
-        let v2569 = v1836 * v1026;
-        let v2570 = v2568 + v2569;
-        let v2571 = v1832 * v1038;
-        let v2572 = v2570 + v2571;
-        let v2573 = v2203 * v2572;
-        let v2574 = v2567 + v2573;
-        let v2575 = v217 * v2574;
-        let v2576 = v2205 * v2575;
-        let v2577 = v2173 * v2576;
-        let v2578 = v2554 + v2577;
-        let v2579 = 2.0 * v2572;
-        let v2580 = 2.0 * v2199;
-        let v2581 = v2580 * v2576;
-        let v2582 = 2.0 * v2565;
-        let v2583 = 2.0 * v2559;
-        let v2584 = 2.0 * v2547;
-        let v2585 = 2.0 * v2172;
-        let v2586 = v2585 * v2551;
-        let v2587 = 2.0 * v2540;
-        let v2588 = 2.0 * v2534;
-        let v2589 = 2.0 * v2475;
-        let v2590 = 2.0 * v2089;
-        let v2591 = v2590 * v2479;
-        let v2592 = 2.0 * v2468;
-        let v2593 = 2.0 * v2462;
-        let v2594 = 2.0 * v2450;
-        let v2595 = 2.0 * v2062;
-        let v2596 = v2595 * v2454;
-        let v2597 = 2.0 * v2443;
-        let v2598 = 2.0 * v2437;
-        let v2599 = 2.0 * v2425;
-        let v2600 = 2.0 * v2035;
-        let v2601 = v2600 * v2429;
-        let v2602 = 2.0 * v2418;
-        let v2603 = 2.0 * v2412;
-        let v2604 = 2.0 * v2500;
-        let v2605 = 2.0 * v2119;
-        let v2606 = v2605 * v2504;
-        let v2607 = 2.0 * v2493;
-        let v2608 = 2.0 * v2487;
-        let v2609 = 2.0 * v2522;
-        let v2610 = 2.0 * v2142;
-        let v2611 = v2610 * v2526;
-        let v2612 = 2.0 * v2516;
-        let v2613 = 2.0 * v2511;
-        let v2614 = 2.0 * v2378;
-        let v2615 = 2.0 * v1982;
-        let v2616 = v2615 * v2382;
-        let v2617 = 2.0 * v2371;
-        let v2618 = 2.0 * v2365;
-        let v2619 = 2.0 * v2353;
-        let v2620 = 2.0 * v1955;
-        let v2621 = v2620 * v2357;
-        let v2622 = 2.0 * v2346;
-        let v2623 = 2.0 * v2340;
-        let v2624 = 2.0 * v2328;
-        let v2625 = 2.0 * v1928;
-        let v2626 = v2625 * v2332;
-        let v2627 = 2.0 * v2321;
-        let v2628 = 2.0 * v2315;
-        let v2629 = 2.0 * v2285;
-        let v2630 = 2.0 * v1901;
-        let v2631 = v2630 * v2289;
-        let v2632 = 2.0 * v2278;
-        let v2633 = 2.0 * v2272;
-        let v2634 = 2.0 * v2400;
-        let v2635 = 2.0 * v2005;
-        let v2636 = v2635 * v2404;
-        let v2637 = 2.0 * v2394;
-        let v2638 = 2.0 * v2389;
-        let v2639 = -v2302;
-        let v2640 = 2.0 * v2639;
-        let v2641 = 2.0 * v1871;
-        let v2642 = v2641 * v2306;
-        let v2643 = -v2297;
-        let v2644 = 2.0 * v2643;
-        let v2645 = -v2293;
-        let v2646 = 2.0 * v2645;
+        let v2193 = v2192 * v2192;
+        let v2194 = v2187 + v2193;
+        let v2195 = 0.045 * v1843;
+        let v2196 = 1.0 + v2195;
+        let v2197 = v2196 * v2196;
+        let v2198 = v2194 - v2197;
+        let v2199 = v2198 * v217;
+        let v2200 = if v2199 < 20.0 { 1.0 } else { 0.0 };
+        let v2201 = if params[36] != 0.0 && v2200 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2202 = if v2201 == 0.0 { 1.0 } else { 0.0 };
+        let v2203 = if v2202 == 0.0 { 0.0 } else { 1.0 };
+        let v2204 = v48 - params[21];
+        let v2205 = v1811 * v2204;
+        let v2206 = v80 - params[22];
+        let v2207 = v1813 * v2206;
+        let v2208 = v2205 + v2207;
+        let v2209 = v105 - params[23];
+        let v2210 = v1808 * v2209;
+        let v2211 = v2208 + v2210;
+        let v2212 = v2211 * v2211;
+        let v2213 = v1822 * v2204;
+        let v2214 = v1824 * v2206;
+        let v2215 = v2213 + v2214;
+        let v2216 = v1820 * v2209;
+        let v2217 = v2215 + v2216;
+        let v2218 = v2217 * v2217;
+        let v2219 = v2212 + v2218;
+        let v2220 = v1834 * v2204;
+        let v2221 = v1836 * v2206;
+        let v2222 = v2220 + v2221;
+        let v2223 = v1832 * v2209;
+        let v2224 = v2222 + v2223;
+        let v2225 = v2224 * v2224;
+        let v2226 = v2219 + v2225;
+        let v2227 = v2226 - 1.0;
+        let v2228 = v2227 * v217;
+        let v2229 = if v2228 < 20.0 { 1.0 } else { 0.0 };
+        let v2230 = if params[36] != 0.0 && v2229 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2231 = if v2230 == 0.0 { 1.0 } else { 0.0 };
+        let v2232 = if v2231 == 0.0 { 0.0 } else { 1.0 };
+        let v2233 = v1808 * v875;
+        let v2234 = v1820 * v875;
+        let v2235 = v1832 * v875;
+        let v2236 = v1808 * v934;
+        let v2237 = v1820 * v934;
+        let v2238 = v1832 * v934;
         (
-            v1808, v1811, v1813, v1820, v1822, v1824, v1832, v1834, v1836, v1849, v1872, v1901,
-            v1902, v1928, v1929, v1955, v1956, v1982, v1983, v2005, v2006, v2035, v2036, v2062,
-            v2063, v2089, v2090, v2119, v2120, v2142, v2143, v2172, v2173, v2199, v2202, v2203,
-            v2205, v2206, v2207, v2208, v2210, v2211, v2212, v2213, v2215, v2216, v2217, v2218,
-            v2220, v2221, v2222, v2223, v2225, v2226, v2227, v2228, v2230, v2231, v2232, v2233,
-            v2235, v2236, v2237, v2238, v2240, v2241, v2242, v2243, v2245, v2246, v2247, v2248,
-            v2250, v2251, v2252, v2253, v2255, v2256, v2257, v2258, v2260, v2261, v2262, v2263,
-            v2265, v2266, v2267, v2289, v2307, v2309, v2332, v2334, v2357, v2359, v2382, v2384,
-            v2404, v2406, v2429, v2431, v2454, v2456, v2479, v2481, v2504, v2506, v2526, v2528,
-            v2551, v2553, v2576, v2578, v2579, v2581, v2582, v2583, v2584, v2586, v2587, v2588,
-            v2589, v2591, v2592, v2593, v2594, v2596, v2597, v2598, v2599, v2601, v2602, v2603,
-            v2604, v2606, v2607, v2608, v2609, v2611, v2612, v2613, v2614, v2616, v2617, v2618,
-            v2619, v2621, v2622, v2623, v2624, v2626, v2627, v2628, v2629, v2631, v2632, v2633,
-            v2634, v2636, v2637, v2638, v2640, v2642, v2644, v2646,
+            v1808, v1811, v1813, v1820, v1822, v1824, v1832, v1834, v1836, v1855, v1861, v1866,
+            v1872, v1876, v1878, v1880, v1888, v1894, v1901, v1908, v1910, v1912, v1920, v1926,
+            v1933, v1937, v1939, v1941, v1949, v1955, v1962, v1966, v1968, v1970, v1978, v1984,
+            v1991, v1995, v1997, v1999, v2005, v2010, v2016, v2020, v2022, v2024, v2032, v2038,
+            v2045, v2052, v2054, v2056, v2064, v2070, v2077, v2081, v2083, v2085, v2093, v2099,
+            v2106, v2110, v2112, v2114, v2122, v2128, v2135, v2142, v2144, v2146, v2152, v2157,
+            v2163, v2167, v2169, v2171, v2179, v2185, v2192, v2199, v2201, v2203, v2211, v2217,
+            v2224, v2228, v2230, v2232, v2233, v2234, v2235, v2236, v2237, v2238,
         )
     } else {
         (
@@ -2876,1039 +2448,1251 @@ pub fn ur5_nav_approach(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v2647 = 1.0 + v2202;
+    let (v2240, v2241, v2243, v2244, v2245, v2262, v2264, v2266, v2268, v2270) = if v1878 != 0.0 {
+        let v2239 = math::tanh(v1876);
+        let v2240 = if v1878 == 0.0 { 0.0 } else { v2239 };
+        let v2241 = 2.0 * v1872;
+        let v2242 = v2239 * v2239;
+        let v2243 = 1.0 - v2242;
+        let v2244 = 2.0 * v1866;
+        let v2245 = 2.0 * v1861;
+        let v2246 = v1813 * v841;
+        let v2247 = v1811 * v843;
+        let v2248 = v2246 + v2247;
+        let v2249 = v2245 * v2248;
+        let v2250 = v1824 * v841;
+        let v2251 = v1822 * v843;
+        let v2252 = v2250 + v2251;
+        let v2253 = v2244 * v2252;
+        let v2254 = v2249 + v2253;
+        let v2255 = v1836 * v841;
+        let v2256 = v1834 * v843;
+        let v2257 = v2255 + v2256;
+        let v2258 = v2241 * v2257;
+        let v2259 = v2254 + v2258;
+        let v2260 = v217 * v2259;
+        let v2261 = v2243 * v2260;
+        let v2262 = v1855 * v2261;
+        let v2263 = -v2257;
+        let v2264 = 2.0 * v2263;
+        let v2265 = 2.0 * v2239;
+        let v2266 = v2265 * v2261;
+        let v2267 = -v2252;
+        let v2268 = 2.0 * v2267;
+        let v2269 = -v2248;
+        let v2270 = 2.0 * v2269;
+        (
+            v2240, v2241, v2243, v2244, v2245, v2262, v2264, v2266, v2268, v2270,
+        )
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v2272 = if params[36] != 0.0 {
+        let v2271 = v2240 + v1880;
+        v1855 * v2271
+    } else {
+        0.0
+    };
+    let (v2274, v2275, v2277, v2278, v2279, v2301, v2303, v2304, v2306, v2307, v2308) =
+        if v1910 != 0.0 {
+            let v2273 = math::tanh(v1908);
+            let v2274 = if v1910 == 0.0 { 0.0 } else { v2273 };
+            let v2275 = 2.0 * v1901;
+            let v2276 = v2273 * v2273;
+            let v2277 = 1.0 - v2276;
+            let v2278 = 2.0 * v1894;
+            let v2279 = 2.0 * v1888;
+            let v2280 = v1811 * v852;
+            let v2281 = v1813 * v857;
+            let v2282 = v2280 + v2281;
+            let v2283 = v1808 * v860;
+            let v2284 = v2282 - v2283;
+            let v2285 = v2279 * v2284;
+            let v2286 = v1822 * v852;
+            let v2287 = v1824 * v857;
+            let v2288 = v2286 + v2287;
+            let v2289 = v1820 * v860;
+            let v2290 = v2288 - v2289;
+            let v2291 = v2278 * v2290;
+            let v2292 = v2285 + v2291;
+            let v2293 = v1834 * v852;
+            let v2294 = v1836 * v857;
+            let v2295 = v2293 + v2294;
+            let v2296 = v1832 * v860;
+            let v2297 = v2295 - v2296;
+            let v2298 = v2275 * v2297;
+            let v2299 = v2292 + v2298;
+            let v2300 = v217 * v2299;
+            let v2301 = v2277 * v2300;
+            let v2302 = v2272 * v2301;
+            let v2303 = if v1910 == 0.0 { 0.0 } else { v2302 };
+            let v2304 = 2.0 * v2297;
+            let v2305 = 2.0 * v2273;
+            let v2306 = v2305 * v2301;
+            let v2307 = 2.0 * v2290;
+            let v2308 = 2.0 * v2284;
+            (
+                v2274, v2275, v2277, v2278, v2279, v2301, v2303, v2304, v2306, v2307, v2308,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2309, v2310) = if params[36] != 0.0 {
+        let v2309 = v2274 + v1912;
+        let v2310 = v2272 * v2309;
+        (v2309, v2310)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2312, v2313, v2315, v2316, v2317, v2339, v2341, v2342, v2344, v2345, v2346) =
+        if v1939 != 0.0 {
+            let v2311 = math::tanh(v1937);
+            let v2312 = if v1939 == 0.0 { 0.0 } else { v2311 };
+            let v2313 = 2.0 * v1933;
+            let v2314 = v2311 * v2311;
+            let v2315 = 1.0 - v2314;
+            let v2316 = 2.0 * v1926;
+            let v2317 = 2.0 * v1920;
+            let v2318 = v1811 * v862;
+            let v2319 = v1813 * v864;
+            let v2320 = v2318 + v2319;
+            let v2321 = v1808 * v865;
+            let v2322 = v2320 - v2321;
+            let v2323 = v2317 * v2322;
+            let v2324 = v1822 * v862;
+            let v2325 = v1824 * v864;
+            let v2326 = v2324 + v2325;
+            let v2327 = v1820 * v865;
+            let v2328 = v2326 - v2327;
+            let v2329 = v2316 * v2328;
+            let v2330 = v2323 + v2329;
+            let v2331 = v1834 * v862;
+            let v2332 = v1836 * v864;
+            let v2333 = v2331 + v2332;
+            let v2334 = v1832 * v865;
+            let v2335 = v2333 - v2334;
+            let v2336 = v2313 * v2335;
+            let v2337 = v2330 + v2336;
+            let v2338 = v217 * v2337;
+            let v2339 = v2315 * v2338;
+            let v2340 = v2310 * v2339;
+            let v2341 = if v1939 == 0.0 { 0.0 } else { v2340 };
+            let v2342 = 2.0 * v2335;
+            let v2343 = 2.0 * v2311;
+            let v2344 = v2343 * v2339;
+            let v2345 = 2.0 * v2328;
+            let v2346 = 2.0 * v2322;
+            (
+                v2312, v2313, v2315, v2316, v2317, v2339, v2341, v2342, v2344, v2345, v2346,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2347, v2348) = if params[36] != 0.0 {
+        let v2347 = v2312 + v1941;
+        let v2348 = v2310 * v2347;
+        (v2347, v2348)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2350, v2351, v2353, v2354, v2355, v2377, v2379, v2380, v2382, v2383, v2384) =
+        if v1968 != 0.0 {
+            let v2349 = math::tanh(v1966);
+            let v2350 = if v1968 == 0.0 { 0.0 } else { v2349 };
+            let v2351 = 2.0 * v1962;
+            let v2352 = v2349 * v2349;
+            let v2353 = 1.0 - v2352;
+            let v2354 = 2.0 * v1955;
+            let v2355 = 2.0 * v1949;
+            let v2356 = v1811 * v867;
+            let v2357 = v1813 * v869;
+            let v2358 = v2356 + v2357;
+            let v2359 = v1808 * v870;
+            let v2360 = v2358 - v2359;
+            let v2361 = v2355 * v2360;
+            let v2362 = v1822 * v867;
+            let v2363 = v1824 * v869;
+            let v2364 = v2362 + v2363;
+            let v2365 = v1820 * v870;
+            let v2366 = v2364 - v2365;
+            let v2367 = v2354 * v2366;
+            let v2368 = v2361 + v2367;
+            let v2369 = v1834 * v867;
+            let v2370 = v1836 * v869;
+            let v2371 = v2369 + v2370;
+            let v2372 = v1832 * v870;
+            let v2373 = v2371 - v2372;
+            let v2374 = v2351 * v2373;
+            let v2375 = v2368 + v2374;
+            let v2376 = v217 * v2375;
+            let v2377 = v2353 * v2376;
+            let v2378 = v2348 * v2377;
+            let v2379 = if v1968 == 0.0 { 0.0 } else { v2378 };
+            let v2380 = 2.0 * v2373;
+            let v2381 = 2.0 * v2349;
+            let v2382 = v2381 * v2377;
+            let v2383 = 2.0 * v2366;
+            let v2384 = 2.0 * v2360;
+            (
+                v2350, v2351, v2353, v2354, v2355, v2377, v2379, v2380, v2382, v2383, v2384,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2385, v2386) = if params[36] != 0.0 {
+        let v2385 = v2350 + v1970;
+        let v2386 = v2348 * v2385;
+        (v2385, v2386)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2388, v2389, v2391, v2392, v2393, v2412, v2414, v2415, v2417, v2418, v2419) =
+        if v1997 != 0.0 {
+            let v2387 = math::tanh(v1995);
+            let v2388 = if v1997 == 0.0 { 0.0 } else { v2387 };
+            let v2389 = 2.0 * v1991;
+            let v2390 = v2387 * v2387;
+            let v2391 = 1.0 - v2390;
+            let v2392 = 2.0 * v1984;
+            let v2393 = 2.0 * v1978;
+            let v2394 = v1811 * v872;
+            let v2395 = v1813 * v874;
+            let v2396 = v2394 + v2395;
+            let v2397 = v2396 - v2233;
+            let v2398 = v2393 * v2397;
+            let v2399 = v1822 * v872;
+            let v2400 = v1824 * v874;
+            let v2401 = v2399 + v2400;
+            let v2402 = v2401 - v2234;
+            let v2403 = v2392 * v2402;
+            let v2404 = v2398 + v2403;
+            let v2405 = v1834 * v872;
+            let v2406 = v1836 * v874;
+            let v2407 = v2405 + v2406;
+            let v2408 = v2407 - v2235;
+            let v2409 = v2389 * v2408;
+            let v2410 = v2404 + v2409;
+            let v2411 = v217 * v2410;
+            let v2412 = v2391 * v2411;
+            let v2413 = v2386 * v2412;
+            let v2414 = if v1997 == 0.0 { 0.0 } else { v2413 };
+            let v2415 = 2.0 * v2408;
+            let v2416 = 2.0 * v2387;
+            let v2417 = v2416 * v2412;
+            let v2418 = 2.0 * v2402;
+            let v2419 = 2.0 * v2397;
+            (
+                v2388, v2389, v2391, v2392, v2393, v2412, v2414, v2415, v2417, v2418, v2419,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2420, v2421) = if params[36] != 0.0 {
+        let v2420 = v2388 + v1999;
+        let v2421 = v2386 * v2420;
+        (v2420, v2421)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2423, v2424, v2426, v2427, v2428, v2447, v2449, v2450, v2452, v2453, v2454) =
+        if v2022 != 0.0 {
+            let v2422 = math::tanh(v2020);
+            let v2423 = if v2022 == 0.0 { 0.0 } else { v2422 };
+            let v2424 = 2.0 * v2016;
+            let v2425 = v2422 * v2422;
+            let v2426 = 1.0 - v2425;
+            let v2427 = 2.0 * v2010;
+            let v2428 = 2.0 * v2005;
+            let v2429 = v1811 * v878;
+            let v2430 = v1813 * v881;
+            let v2431 = v2429 + v2430;
+            let v2432 = v2431 - v2233;
+            let v2433 = v2428 * v2432;
+            let v2434 = v1822 * v878;
+            let v2435 = v1824 * v881;
+            let v2436 = v2434 + v2435;
+            let v2437 = v2436 - v2234;
+            let v2438 = v2427 * v2437;
+            let v2439 = v2433 + v2438;
+            let v2440 = v1834 * v878;
+            let v2441 = v1836 * v881;
+            let v2442 = v2440 + v2441;
+            let v2443 = v2442 - v2235;
+            let v2444 = v2424 * v2443;
+            let v2445 = v2439 + v2444;
+            let v2446 = v217 * v2445;
+            let v2447 = v2426 * v2446;
+            let v2448 = v2421 * v2447;
+            let v2449 = if v2022 == 0.0 { 0.0 } else { v2448 };
+            let v2450 = 2.0 * v2443;
+            let v2451 = 2.0 * v2422;
+            let v2452 = v2451 * v2447;
+            let v2453 = 2.0 * v2437;
+            let v2454 = 2.0 * v2432;
+            (
+                v2423, v2424, v2426, v2427, v2428, v2447, v2449, v2450, v2452, v2453, v2454,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2455, v2456) = if params[36] != 0.0 {
+        let v2455 = v2423 + v2024;
+        let v2456 = v2421 * v2455;
+        (v2455, v2456)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2458, v2459, v2461, v2462, v2463, v2485, v2487, v2488, v2490, v2491, v2492) =
+        if v2054 != 0.0 {
+            let v2457 = math::tanh(v2052);
+            let v2458 = if v2054 == 0.0 { 0.0 } else { v2457 };
+            let v2459 = 2.0 * v2045;
+            let v2460 = v2457 * v2457;
+            let v2461 = 1.0 - v2460;
+            let v2462 = 2.0 * v2038;
+            let v2463 = 2.0 * v2032;
+            let v2464 = v1811 * v895;
+            let v2465 = v1813 * v907;
+            let v2466 = v2464 + v2465;
+            let v2467 = v1808 * v916;
+            let v2468 = v2466 - v2467;
+            let v2469 = v2463 * v2468;
+            let v2470 = v1822 * v895;
+            let v2471 = v1824 * v907;
+            let v2472 = v2470 + v2471;
+            let v2473 = v1820 * v916;
+            let v2474 = v2472 - v2473;
+            let v2475 = v2462 * v2474;
+            let v2476 = v2469 + v2475;
+            let v2477 = v1834 * v895;
+            let v2478 = v1836 * v907;
+            let v2479 = v2477 + v2478;
+            let v2480 = v1832 * v916;
+            let v2481 = v2479 - v2480;
+            let v2482 = v2459 * v2481;
+            let v2483 = v2476 + v2482;
+            let v2484 = v217 * v2483;
+            let v2485 = v2461 * v2484;
+            let v2486 = v2456 * v2485;
+            let v2487 = if v2054 == 0.0 { 0.0 } else { v2486 };
+            let v2488 = 2.0 * v2481;
+            let v2489 = 2.0 * v2457;
+            let v2490 = v2489 * v2485;
+            let v2491 = 2.0 * v2474;
+            let v2492 = 2.0 * v2468;
+            (
+                v2458, v2459, v2461, v2462, v2463, v2485, v2487, v2488, v2490, v2491, v2492,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2493, v2494) = if params[36] != 0.0 {
+        let v2493 = v2458 + v2056;
+        let v2494 = v2456 * v2493;
+        (v2493, v2494)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2496, v2497, v2499, v2500, v2501, v2523, v2525, v2526, v2528, v2529, v2530) =
+        if v2083 != 0.0 {
+            let v2495 = math::tanh(v2081);
+            let v2496 = if v2083 == 0.0 { 0.0 } else { v2495 };
+            let v2497 = 2.0 * v2077;
+            let v2498 = v2495 * v2495;
+            let v2499 = 1.0 - v2498;
+            let v2500 = 2.0 * v2070;
+            let v2501 = 2.0 * v2064;
+            let v2502 = v1811 * v918;
+            let v2503 = v1813 * v920;
+            let v2504 = v2502 + v2503;
+            let v2505 = v1808 * v922;
+            let v2506 = v2504 - v2505;
+            let v2507 = v2501 * v2506;
+            let v2508 = v1822 * v918;
+            let v2509 = v1824 * v920;
+            let v2510 = v2508 + v2509;
+            let v2511 = v1820 * v922;
+            let v2512 = v2510 - v2511;
+            let v2513 = v2500 * v2512;
+            let v2514 = v2507 + v2513;
+            let v2515 = v1834 * v918;
+            let v2516 = v1836 * v920;
+            let v2517 = v2515 + v2516;
+            let v2518 = v1832 * v922;
+            let v2519 = v2517 - v2518;
+            let v2520 = v2497 * v2519;
+            let v2521 = v2514 + v2520;
+            let v2522 = v217 * v2521;
+            let v2523 = v2499 * v2522;
+            let v2524 = v2494 * v2523;
+            let v2525 = if v2083 == 0.0 { 0.0 } else { v2524 };
+            let v2526 = 2.0 * v2519;
+            let v2527 = 2.0 * v2495;
+            let v2528 = v2527 * v2523;
+            let v2529 = 2.0 * v2512;
+            let v2530 = 2.0 * v2506;
+            (
+                v2496, v2497, v2499, v2500, v2501, v2523, v2525, v2526, v2528, v2529, v2530,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2531, v2532) = if params[36] != 0.0 {
+        let v2531 = v2496 + v2085;
+        let v2532 = v2494 * v2531;
+        (v2531, v2532)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2534, v2535, v2537, v2538, v2539, v2561, v2563, v2564, v2566, v2567, v2568) =
+        if v2112 != 0.0 {
+            let v2533 = math::tanh(v2110);
+            let v2534 = if v2112 == 0.0 { 0.0 } else { v2533 };
+            let v2535 = 2.0 * v2106;
+            let v2536 = v2533 * v2533;
+            let v2537 = 1.0 - v2536;
+            let v2538 = 2.0 * v2099;
+            let v2539 = 2.0 * v2093;
+            let v2540 = v1811 * v924;
+            let v2541 = v1813 * v926;
+            let v2542 = v2540 + v2541;
+            let v2543 = v1808 * v928;
+            let v2544 = v2542 - v2543;
+            let v2545 = v2539 * v2544;
+            let v2546 = v1822 * v924;
+            let v2547 = v1824 * v926;
+            let v2548 = v2546 + v2547;
+            let v2549 = v1820 * v928;
+            let v2550 = v2548 - v2549;
+            let v2551 = v2538 * v2550;
+            let v2552 = v2545 + v2551;
+            let v2553 = v1834 * v924;
+            let v2554 = v1836 * v926;
+            let v2555 = v2553 + v2554;
+            let v2556 = v1832 * v928;
+            let v2557 = v2555 - v2556;
+            let v2558 = v2535 * v2557;
+            let v2559 = v2552 + v2558;
+            let v2560 = v217 * v2559;
+            let v2561 = v2537 * v2560;
+            let v2562 = v2532 * v2561;
+            let v2563 = if v2112 == 0.0 { 0.0 } else { v2562 };
+            let v2564 = 2.0 * v2557;
+            let v2565 = 2.0 * v2533;
+            let v2566 = v2565 * v2561;
+            let v2567 = 2.0 * v2550;
+            let v2568 = 2.0 * v2544;
+            (
+                v2534, v2535, v2537, v2538, v2539, v2561, v2563, v2564, v2566, v2567, v2568,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2569, v2570) = if params[36] != 0.0 {
+        let v2569 = v2534 + v2114;
+        let v2570 = v2532 * v2569;
+        (v2569, v2570)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2572, v2573, v2575, v2576, v2577, v2596, v2598, v2599, v2601, v2602, v2603) =
+        if v2144 != 0.0 {
+            let v2571 = math::tanh(v2142);
+            let v2572 = if v2144 == 0.0 { 0.0 } else { v2571 };
+            let v2573 = 2.0 * v2135;
+            let v2574 = v2571 * v2571;
+            let v2575 = 1.0 - v2574;
+            let v2576 = 2.0 * v2128;
+            let v2577 = 2.0 * v2122;
+            let v2578 = v1811 * v930;
+            let v2579 = v1813 * v932;
+            let v2580 = v2578 + v2579;
+            let v2581 = v2580 - v2236;
+            let v2582 = v2577 * v2581;
+            let v2583 = v1822 * v930;
+            let v2584 = v1824 * v932;
+            let v2585 = v2583 + v2584;
+            let v2586 = v2585 - v2237;
+            let v2587 = v2576 * v2586;
+            let v2588 = v2582 + v2587;
+            let v2589 = v1834 * v930;
+            let v2590 = v1836 * v932;
+            let v2591 = v2589 + v2590;
+            let v2592 = v2591 - v2238;
+            let v2593 = v2573 * v2592;
+            let v2594 = v2588 + v2593;
+            let v2595 = v217 * v2594;
+            let v2596 = v2575 * v2595;
+            let v2597 = v2570 * v2596;
+            let v2598 = if v2144 == 0.0 { 0.0 } else { v2597 };
+            let v2599 = 2.0 * v2592;
+            let v2600 = 2.0 * v2571;
+            let v2601 = v2600 * v2596;
+            let v2602 = 2.0 * v2586;
+            let v2603 = 2.0 * v2581;
+            (
+                v2572, v2573, v2575, v2576, v2577, v2596, v2598, v2599, v2601, v2602, v2603,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2604, v2605) = if params[36] != 0.0 {
+        let v2604 = v2572 + v2146;
+        let v2605 = v2570 * v2604;
+        (v2604, v2605)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2607, v2608, v2610, v2611, v2612, v2631, v2633, v2634, v2636, v2637, v2638) =
+        if v2169 != 0.0 {
+            let v2606 = math::tanh(v2167);
+            let v2607 = if v2169 == 0.0 { 0.0 } else { v2606 };
+            let v2608 = 2.0 * v2163;
+            let v2609 = v2606 * v2606;
+            let v2610 = 1.0 - v2609;
+            let v2611 = 2.0 * v2157;
+            let v2612 = 2.0 * v2152;
+            let v2613 = v1811 * v936;
+            let v2614 = v1813 * v938;
+            let v2615 = v2613 + v2614;
+            let v2616 = v2615 - v2236;
+            let v2617 = v2612 * v2616;
+            let v2618 = v1822 * v936;
+            let v2619 = v1824 * v938;
+            let v2620 = v2618 + v2619;
+            let v2621 = v2620 - v2237;
+            let v2622 = v2611 * v2621;
+            let v2623 = v2617 + v2622;
+            let v2624 = v1834 * v936;
+            let v2625 = v1836 * v938;
+            let v2626 = v2624 + v2625;
+            let v2627 = v2626 - v2238;
+            let v2628 = v2608 * v2627;
+            let v2629 = v2623 + v2628;
+            let v2630 = v217 * v2629;
+            let v2631 = v2610 * v2630;
+            let v2632 = v2605 * v2631;
+            let v2633 = if v2169 == 0.0 { 0.0 } else { v2632 };
+            let v2634 = 2.0 * v2627;
+            let v2635 = 2.0 * v2606;
+            let v2636 = v2635 * v2631;
+            let v2637 = 2.0 * v2621;
+            let v2638 = 2.0 * v2616;
+            (
+                v2607, v2608, v2610, v2611, v2612, v2631, v2633, v2634, v2636, v2637, v2638,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2639, v2640) = if params[36] != 0.0 {
+        let v2639 = v2607 + v2171;
+        let v2640 = v2605 * v2639;
+        (v2639, v2640)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2642, v2643, v2645, v2646, v2647, v2669, v2671, v2672, v2674, v2675, v2676) =
+        if v2201 != 0.0 {
+            let v2641 = math::tanh(v2199);
+            let v2642 = if v2201 == 0.0 { 0.0 } else { v2641 };
+            let v2643 = 2.0 * v2192;
+            let v2644 = v2641 * v2641;
+            let v2645 = 1.0 - v2644;
+            let v2646 = 2.0 * v2185;
+            let v2647 = 2.0 * v2179;
+            let v2648 = v1811 * v960;
+            let v2649 = v1813 * v976;
+            let v2650 = v2648 + v2649;
+            let v2651 = v1808 * v992;
+            let v2652 = v2650 - v2651;
+            let v2653 = v2647 * v2652;
+            let v2654 = v1822 * v960;
+            let v2655 = v1824 * v976;
+            let v2656 = v2654 + v2655;
+            let v2657 = v1820 * v992;
+            let v2658 = v2656 - v2657;
+            let v2659 = v2646 * v2658;
+            let v2660 = v2653 + v2659;
+            let v2661 = v1834 * v960;
+            let v2662 = v1836 * v976;
+            let v2663 = v2661 + v2662;
+            let v2664 = v1832 * v992;
+            let v2665 = v2663 - v2664;
+            let v2666 = v2643 * v2665;
+            let v2667 = v2660 + v2666;
+            let v2668 = v217 * v2667;
+            let v2669 = v2645 * v2668;
+            let v2670 = v2640 * v2669;
+            let v2671 = if v2201 == 0.0 { 0.0 } else { v2670 };
+            let v2672 = 2.0 * v2665;
+            let v2673 = 2.0 * v2641;
+            let v2674 = v2673 * v2669;
+            let v2675 = 2.0 * v2658;
+            let v2676 = 2.0 * v2652;
+            (
+                v2642, v2643, v2645, v2646, v2647, v2669, v2671, v2672, v2674, v2675, v2676,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2677, v2678) = if params[36] != 0.0 {
+        let v2677 = v2642 + v2203;
+        let v2678 = v2640 * v2677;
+        (v2677, v2678)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v2680, v2681, v2683, v2684, v2685, v2707, v2709, v2710, v2712, v2713, v2714) =
+        if v2230 != 0.0 {
+            let v2679 = math::tanh(v2228);
+            let v2680 = if v2230 == 0.0 { 0.0 } else { v2679 };
+            let v2681 = 2.0 * v2224;
+            let v2682 = v2679 * v2679;
+            let v2683 = 1.0 - v2682;
+            let v2684 = 2.0 * v2217;
+            let v2685 = 2.0 * v2211;
+            let v2686 = v1811 * v1010;
+            let v2687 = v1813 * v1026;
+            let v2688 = v2686 + v2687;
+            let v2689 = v1808 * v1038;
+            let v2690 = v2688 + v2689;
+            let v2691 = v2685 * v2690;
+            let v2692 = v1822 * v1010;
+            let v2693 = v1824 * v1026;
+            let v2694 = v2692 + v2693;
+            let v2695 = v1820 * v1038;
+            let v2696 = v2694 + v2695;
+            let v2697 = v2684 * v2696;
+            let v2698 = v2691 + v2697;
+            let v2699 = v1834 * v1010;
+            let v2700 = v1836 * v1026;
+            let v2701 = v2699 + v2700;
+            let v2702 = v1832 * v1038;
+            let v2703 = v2701 + v2702;
+            let v2704 = v2681 * v2703;
+            let v2705 = v2698 + v2704;
+            let v2706 = v217 * v2705;
+            let v2707 = v2683 * v2706;
+            let v2708 = v2678 * v2707;
+            let v2709 = if v2230 == 0.0 { 0.0 } else { v2708 };
+            let v2710 = 2.0 * v2703;
+            let v2711 = 2.0 * v2679;
+            let v2712 = v2711 * v2707;
+            let v2713 = 2.0 * v2696;
+            let v2714 = 2.0 * v2690;
+            (
+                v2680, v2681, v2683, v2684, v2685, v2707, v2709, v2710, v2712, v2713, v2714,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v2715, v2718) = if params[36] != 0.0 {
+        let v2715 = v2680 + v2232;
+        let v2716 = v2678 * v2715;
+        let v2717 = v2716 - 1.0;
+        let v2718 = if params[36] == 0.0 { 0.0 } else { v2717 };
+        (v2715, v2718)
+    } else {
+        (0.0, 0.0)
+    };
+    let v2719 = 1.0 + v2718;
     let (
-        v2650,
-        v2653,
-        v2655,
-        v2662,
-        v2664,
-        v2666,
-        v2674,
-        v2676,
-        v2678,
-        v2691,
-        v2714,
-        v2743,
-        v2744,
-        v2770,
-        v2771,
-        v2797,
-        v2798,
+        v2722,
+        v2725,
+        v2727,
+        v2734,
+        v2736,
+        v2738,
+        v2746,
+        v2748,
+        v2750,
+        v2769,
+        v2775,
+        v2780,
+        v2786,
+        v2790,
+        v2792,
+        v2794,
+        v2802,
+        v2808,
+        v2815,
+        v2822,
         v2824,
-        v2825,
+        v2826,
+        v2834,
+        v2840,
         v2847,
-        v2848,
-        v2877,
-        v2878,
-        v2904,
+        v2851,
+        v2853,
+        v2855,
+        v2863,
+        v2869,
+        v2876,
+        v2880,
+        v2882,
+        v2884,
+        v2892,
+        v2898,
         v2905,
-        v2931,
-        v2932,
-        v2961,
-        v2962,
+        v2909,
+        v2911,
+        v2913,
+        v2919,
+        v2924,
+        v2930,
+        v2934,
+        v2936,
+        v2938,
+        v2946,
+        v2952,
+        v2959,
+        v2966,
+        v2968,
+        v2970,
+        v2978,
         v2984,
-        v2985,
-        v3014,
-        v3015,
-        v3041,
-        v3044,
-        v3045,
-        v3047,
-        v3048,
+        v2991,
+        v2995,
+        v2997,
+        v2999,
+        v3007,
+        v3013,
+        v3020,
+        v3024,
+        v3026,
+        v3028,
+        v3036,
+        v3042,
         v3049,
-        v3050,
-        v3052,
-        v3053,
-        v3054,
-        v3055,
-        v3057,
+        v3056,
         v3058,
-        v3059,
         v3060,
-        v3062,
-        v3063,
-        v3064,
-        v3065,
-        v3067,
-        v3068,
-        v3069,
-        v3070,
-        v3072,
-        v3073,
-        v3074,
-        v3075,
+        v3066,
+        v3071,
         v3077,
-        v3078,
-        v3079,
-        v3080,
-        v3082,
+        v3081,
         v3083,
-        v3084,
         v3085,
-        v3087,
-        v3088,
-        v3089,
-        v3090,
-        v3092,
         v3093,
-        v3094,
-        v3095,
-        v3097,
-        v3098,
         v3099,
-        v3100,
-        v3102,
-        v3103,
-        v3104,
-        v3105,
-        v3107,
-        v3108,
-        v3109,
+        v3106,
+        v3113,
+        v3115,
+        v3117,
+        v3125,
         v3131,
+        v3138,
+        v3142,
+        v3144,
+        v3146,
+        v3147,
+        v3148,
         v3149,
+        v3150,
         v3151,
-        v3174,
-        v3176,
-        v3199,
-        v3201,
-        v3224,
-        v3226,
-        v3246,
-        v3248,
-        v3271,
-        v3273,
-        v3296,
-        v3298,
-        v3321,
-        v3323,
-        v3346,
-        v3348,
-        v3368,
-        v3370,
-        v3393,
-        v3395,
-        v3418,
-        v3420,
-        v3422,
-        v3423,
-        v3425,
-        v3426,
-        v3427,
-        v3428,
-        v3430,
-        v3431,
-        v3432,
-        v3433,
-        v3435,
-        v3436,
-        v3437,
-        v3438,
-        v3440,
-        v3441,
-        v3442,
-        v3443,
-        v3445,
-        v3446,
-        v3447,
-        v3448,
-        v3450,
-        v3451,
-        v3452,
-        v3453,
-        v3455,
-        v3456,
-        v3457,
-        v3458,
-        v3460,
-        v3461,
-        v3462,
-        v3463,
-        v3465,
-        v3466,
-        v3467,
-        v3468,
-        v3470,
-        v3471,
-        v3472,
-        v3473,
-        v3475,
-        v3476,
-        v3477,
-        v3478,
-        v3480,
-        v3481,
-        v3482,
-        v3484,
-        v3486,
-        v3488,
-        v3490,
+        v3152,
     ) = if params[52] != 0.0 {
-        let v2648 = 0.5 * params[40];
-        let v2649 = 0.5 / v2648;
-        let v2650 = v2649 * params[45];
-        let v2651 = 0.089159 - params[39];
-        let v2652 = v2650 * v2651;
-        let v2653 = v2649 * params[43];
-        let v2654 = v2653 * params[37];
-        let v2655 = v2649 * params[44];
-        let v2656 = v2655 * params[38];
-        let v2657 = v2654 + v2656;
-        let v2658 = v2652 - v2657;
-        let v2659 = v2658 * v2658;
-        let v2660 = 0.5 * params[41];
-        let v2661 = 0.5 / v2660;
-        let v2662 = v2661 * params[48];
-        let v2663 = v2662 * v2651;
-        let v2664 = v2661 * params[46];
-        let v2665 = v2664 * params[37];
-        let v2666 = v2661 * params[47];
-        let v2667 = v2666 * params[38];
-        let v2668 = v2665 + v2667;
-        let v2669 = v2663 - v2668;
-        let v2670 = v2669 * v2669;
-        let v2671 = v2659 + v2670;
-        let v2672 = 0.5 * params[42];
-        let v2673 = 0.5 / v2672;
-        let v2674 = v2673 * params[51];
-        let v2675 = v2674 * v2651;
-        let v2676 = v2673 * params[49];
-        let v2677 = v2676 * params[37];
-        let v2678 = v2673 * params[50];
-        let v2679 = v2678 * params[38];
-        let v2680 = v2677 + v2679;
-        let v2681 = v2675 - v2680;
-        let v2682 = v2681 * v2681;
-        let v2683 = v2671 + v2682;
-        let v2684 = math::fmax(v2649, v2661);
-        let v2685 = math::fmax(v2684, v2673);
-        let v2686 = 0.075 * v2685;
-        let v2687 = 1.0 + v2686;
-        let v2688 = v2687 * v2687;
-        let v2689 = v2683 - v2688;
-        let v2690 = v2689 * v217;
-        let v2691 = math::tanh(v2690);
-        let v2692 = v51 - params[38];
-        let v2693 = v2655 * v2692;
-        let v2694 = v10 + params[37];
-        let v2695 = v2653 * v2694;
-        let v2696 = v2693 - v2695;
-        let v2697 = v2696 + v2652;
-        let v2698 = v2697 * v2697;
-        let v2699 = v2666 * v2692;
-        let v2700 = v2664 * v2694;
-        let v2701 = v2699 - v2700;
-        let v2702 = v2701 + v2663;
-        let v2703 = v2702 * v2702;
-        let v2704 = v2698 + v2703;
-        let v2705 = v2678 * v2692;
-        let v2706 = v2676 * v2694;
-        let v2707 = v2705 - v2706;
-        let v2708 = v2707 + v2675;
-        let v2709 = v2708 * v2708;
-        let v2710 = v2704 + v2709;
-        let v2711 = v2710 - v2688;
-        let v2712 = v2711 * v217;
-        let v2713 = math::tanh(v2712);
-        let v2714 = v2691 * v2713;
-        let v2715 = v219 - params[37];
-        let v2716 = v2653 * v2715;
-        let v2717 = v221 - params[38];
-        let v2718 = v2655 * v2717;
-        let v2719 = v2716 + v2718;
-        let v2720 = v223 - params[39];
-        let v2721 = v2650 * v2720;
-        let v2722 = v2719 + v2721;
-        let v2723 = v2722 * v2722;
-        let v2724 = v2664 * v2715;
-        let v2725 = v2666 * v2717;
-        let v2726 = v2724 + v2725;
-        let v2727 = v2662 * v2720;
-        let v2728 = v2726 + v2727;
-        let v2729 = v2728 * v2728;
-        let v2730 = v2723 + v2729;
-        let v2731 = v2676 * v2715;
-        let v2732 = v2678 * v2717;
-        let v2733 = v2731 + v2732;
-        let v2734 = v2674 * v2720;
-        let v2735 = v2733 + v2734;
-        let v2736 = v2735 * v2735;
-        let v2737 = v2730 + v2736;
-        let v2738 = 0.065 * v2685;
-        let v2739 = 1.0 + v2738;
-        let v2740 = v2739 * v2739;
-        let v2741 = v2737 - v2740;
-        let v2742 = v2741 * v217;
-        let v2743 = math::tanh(v2742);
-        let v2744 = v2714 * v2743;
-        let v2745 = v225 - params[37];
-        let v2746 = v2653 * v2745;
-        let v2747 = v227 - params[38];
-        let v2748 = v2655 * v2747;
-        let v2749 = v2746 + v2748;
-        let v2750 = v229 - params[39];
-        let v2751 = v2650 * v2750;
+        let v2720 = 0.5 * params[40];
+        let v2721 = 0.5 / v2720;
+        let v2722 = v2721 * params[45];
+        let v2723 = 0.089159 - params[39];
+        let v2724 = v2722 * v2723;
+        let v2725 = v2721 * params[43];
+        let v2726 = v2725 * params[37];
+        let v2727 = v2721 * params[44];
+        let v2728 = v2727 * params[38];
+        let v2729 = v2726 + v2728;
+        let v2730 = v2724 - v2729;
+        let v2731 = v2730 * v2730;
+        let v2732 = 0.5 * params[41];
+        let v2733 = 0.5 / v2732;
+        let v2734 = v2733 * params[48];
+        let v2735 = v2734 * v2723;
+        let v2736 = v2733 * params[46];
+        let v2737 = v2736 * params[37];
+        let v2738 = v2733 * params[47];
+        let v2739 = v2738 * params[38];
+        let v2740 = v2737 + v2739;
+        let v2741 = v2735 - v2740;
+        let v2742 = v2741 * v2741;
+        let v2743 = v2731 + v2742;
+        let v2744 = 0.5 * params[42];
+        let v2745 = 0.5 / v2744;
+        let v2746 = v2745 * params[51];
+        let v2747 = v2746 * v2723;
+        let v2748 = v2745 * params[49];
+        let v2749 = v2748 * params[37];
+        let v2750 = v2745 * params[50];
+        let v2751 = v2750 * params[38];
         let v2752 = v2749 + v2751;
-        let v2753 = v2752 * v2752;
-        let v2754 = v2664 * v2745;
-        let v2755 = v2666 * v2747;
-        let v2756 = v2754 + v2755;
-        let v2757 = v2662 * v2750;
-        let v2758 = v2756 + v2757;
-        let v2759 = v2758 * v2758;
-        let v2760 = v2753 + v2759;
-        let v2761 = v2676 * v2745;
-        let v2762 = v2678 * v2747;
-        let v2763 = v2761 + v2762;
-        let v2764 = v2674 * v2750;
-        let v2765 = v2763 + v2764;
-        let v2766 = v2765 * v2765;
-        let v2767 = v2760 + v2766;
-        let v2768 = v2767 - v2740;
-        let v2769 = v2768 * v217;
-        let v2770 = math::tanh(v2769);
-        let v2771 = v2744 * v2770;
-        let v2772 = v231 - params[37];
-        let v2773 = v2653 * v2772;
-        let v2774 = v233 - params[38];
-        let v2775 = v2655 * v2774;
-        let v2776 = v2773 + v2775;
-        let v2777 = v235 - params[39];
-        let v2778 = v2650 * v2777;
-        let v2779 = v2776 + v2778;
-        let v2780 = v2779 * v2779;
-        let v2781 = v2664 * v2772;
-        let v2782 = v2666 * v2774;
-        let v2783 = v2781 + v2782;
-        let v2784 = v2662 * v2777;
-        let v2785 = v2783 + v2784;
-        let v2786 = v2785 * v2785;
-        let v2787 = v2780 + v2786;
-        let v2788 = v2676 * v2772;
-        let v2789 = v2678 * v2774;
-        let v2790 = v2788 + v2789;
-        let v2791 = v2674 * v2777;
-        let v2792 = v2790 + v2791;
-        let v2793 = v2792 * v2792;
-        let v2794 = v2787 + v2793;
-        let v2795 = v2794 - v2740;
-        let v2796 = v2795 * v217;
-        let v2797 = math::tanh(v2796);
-        let v2798 = v2771 * v2797;
-        let v2799 = v236 - params[37];
-        let v2800 = v2653 * v2799;
-        let v2801 = v237 - params[38];
-        let v2802 = v2655 * v2801;
-        let v2803 = v2800 + v2802;
-        let v2804 = v85 - params[39];
-        let v2805 = v2650 * v2804;
-        let v2806 = v2803 + v2805;
-        let v2807 = v2806 * v2806;
-        let v2808 = v2664 * v2799;
-        let v2809 = v2666 * v2801;
-        let v2810 = v2808 + v2809;
-        let v2811 = v2662 * v2804;
-        let v2812 = v2810 + v2811;
-        let v2813 = v2812 * v2812;
-        let v2814 = v2807 + v2813;
-        let v2815 = v2676 * v2799;
-        let v2816 = v2678 * v2801;
-        let v2817 = v2815 + v2816;
-        let v2818 = v2674 * v2804;
-        let v2819 = v2817 + v2818;
+        let v2753 = v2747 - v2752;
+        let v2754 = v2753 * v2753;
+        let v2755 = v2743 + v2754;
+        let v2756 = math::fmax(v2721, v2733);
+        let v2757 = math::fmax(v2756, v2745);
+        let v2758 = 0.075 * v2757;
+        let v2759 = 1.0 + v2758;
+        let v2760 = v2759 * v2759;
+        let v2761 = v2755 - v2760;
+        let v2762 = v2761 * v217;
+        let v2763 = if v2762 < 20.0 { 1.0 } else { 0.0 };
+        let v2764 = if params[52] != 0.0 && v2763 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2765 = math::tanh(v2762);
+        let v2766 = if v2764 == 0.0 { 0.0 } else { v2765 };
+        let v2767 = if v2764 == 0.0 { 1.0 } else { 0.0 };
+        let v2768 = if v2767 == 0.0 { 0.0 } else { 1.0 };
+        let v2769 = v2766 + v2768;
+        let v2770 = v51 - params[38];
+        let v2771 = v2727 * v2770;
+        let v2772 = v10 + params[37];
+        let v2773 = v2725 * v2772;
+        let v2774 = v2771 - v2773;
+        let v2775 = v2774 + v2724;
+        let v2776 = v2775 * v2775;
+        let v2777 = v2738 * v2770;
+        let v2778 = v2736 * v2772;
+        let v2779 = v2777 - v2778;
+        let v2780 = v2779 + v2735;
+        let v2781 = v2780 * v2780;
+        let v2782 = v2776 + v2781;
+        let v2783 = v2750 * v2770;
+        let v2784 = v2748 * v2772;
+        let v2785 = v2783 - v2784;
+        let v2786 = v2785 + v2747;
+        let v2787 = v2786 * v2786;
+        let v2788 = v2782 + v2787;
+        let v2789 = v2788 - v2760;
+        let v2790 = v2789 * v217;
+        let v2791 = if v2790 < 20.0 { 1.0 } else { 0.0 };
+        let v2792 = if params[52] != 0.0 && v2791 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2793 = if v2792 == 0.0 { 1.0 } else { 0.0 };
+        let v2794 = if v2793 == 0.0 { 0.0 } else { 1.0 };
+        let v2795 = v219 - params[37];
+        let v2796 = v2725 * v2795;
+        let v2797 = v221 - params[38];
+        let v2798 = v2727 * v2797;
+        let v2799 = v2796 + v2798;
+        let v2800 = v223 - params[39];
+        let v2801 = v2722 * v2800;
+        let v2802 = v2799 + v2801;
+        let v2803 = v2802 * v2802;
+        let v2804 = v2736 * v2795;
+        let v2805 = v2738 * v2797;
+        let v2806 = v2804 + v2805;
+        let v2807 = v2734 * v2800;
+        let v2808 = v2806 + v2807;
+        let v2809 = v2808 * v2808;
+        let v2810 = v2803 + v2809;
+        let v2811 = v2748 * v2795;
+        let v2812 = v2750 * v2797;
+        let v2813 = v2811 + v2812;
+        let v2814 = v2746 * v2800;
+        let v2815 = v2813 + v2814;
+        let v2816 = v2815 * v2815;
+        let v2817 = v2810 + v2816;
+        let v2818 = 0.065 * v2757;
+        let v2819 = 1.0 + v2818;
         let v2820 = v2819 * v2819;
-        let v2821 = v2814 + v2820;
-        let v2822 = v2821 - v2740;
-        let v2823 = v2822 * v217;
-        let v2824 = math::tanh(v2823);
-        let v2825 = v2798 * v2824;
-        let v2826 = v11 - params[37];
-        let v2827 = v2653 * v2826;
-        let v2828 = v56 - params[38];
-        let v2829 = v2655 * v2828;
-        let v2830 = v2827 + v2829;
-        let v2831 = v2830 + v2805;
-        let v2832 = v2831 * v2831;
-        let v2833 = v2664 * v2826;
-        let v2834 = v2666 * v2828;
-        let v2835 = v2833 + v2834;
-        let v2836 = v2835 + v2811;
-        let v2837 = v2836 * v2836;
-        let v2838 = v2832 + v2837;
-        let v2839 = v2676 * v2826;
-        let v2840 = v2678 * v2828;
-        let v2841 = v2839 + v2840;
-        let v2842 = v2841 + v2818;
-        let v2843 = v2842 * v2842;
-        let v2844 = v2838 + v2843;
-        let v2845 = v2844 - v2740;
-        let v2846 = v2845 * v217;
-        let v2847 = math::tanh(v2846);
-        let v2848 = v2825 * v2847;
-        let v2849 = v239 - params[37];
-        let v2850 = v2653 * v2849;
-        let v2851 = v241 - params[38];
-        let v2852 = v2655 * v2851;
-        let v2853 = v2850 + v2852;
-        let v2854 = v243 - params[39];
-        let v2855 = v2650 * v2854;
-        let v2856 = v2853 + v2855;
-        let v2857 = v2856 * v2856;
-        let v2858 = v2664 * v2849;
-        let v2859 = v2666 * v2851;
-        let v2860 = v2858 + v2859;
-        let v2861 = v2662 * v2854;
-        let v2862 = v2860 + v2861;
-        let v2863 = v2862 * v2862;
-        let v2864 = v2857 + v2863;
-        let v2865 = v2676 * v2849;
-        let v2866 = v2678 * v2851;
+        let v2821 = v2817 - v2820;
+        let v2822 = v2821 * v217;
+        let v2823 = if v2822 < 20.0 { 1.0 } else { 0.0 };
+        let v2824 = if params[52] != 0.0 && v2823 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2825 = if v2824 == 0.0 { 1.0 } else { 0.0 };
+        let v2826 = if v2825 == 0.0 { 0.0 } else { 1.0 };
+        let v2827 = v225 - params[37];
+        let v2828 = v2725 * v2827;
+        let v2829 = v227 - params[38];
+        let v2830 = v2727 * v2829;
+        let v2831 = v2828 + v2830;
+        let v2832 = v229 - params[39];
+        let v2833 = v2722 * v2832;
+        let v2834 = v2831 + v2833;
+        let v2835 = v2834 * v2834;
+        let v2836 = v2736 * v2827;
+        let v2837 = v2738 * v2829;
+        let v2838 = v2836 + v2837;
+        let v2839 = v2734 * v2832;
+        let v2840 = v2838 + v2839;
+        let v2841 = v2840 * v2840;
+        let v2842 = v2835 + v2841;
+        let v2843 = v2748 * v2827;
+        let v2844 = v2750 * v2829;
+        let v2845 = v2843 + v2844;
+        let v2846 = v2746 * v2832;
+        let v2847 = v2845 + v2846;
+        let v2848 = v2847 * v2847;
+        let v2849 = v2842 + v2848;
+        let v2850 = v2849 - v2820;
+        let v2851 = v2850 * v217;
+        let v2852 = if v2851 < 20.0 { 1.0 } else { 0.0 };
+        let v2853 = if params[52] != 0.0 && v2852 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2854 = if v2853 == 0.0 { 1.0 } else { 0.0 };
+        let v2855 = if v2854 == 0.0 { 0.0 } else { 1.0 };
+        let v2856 = v231 - params[37];
+        let v2857 = v2725 * v2856;
+        let v2858 = v233 - params[38];
+        let v2859 = v2727 * v2858;
+        let v2860 = v2857 + v2859;
+        let v2861 = v235 - params[39];
+        let v2862 = v2722 * v2861;
+        let v2863 = v2860 + v2862;
+        let v2864 = v2863 * v2863;
+        let v2865 = v2736 * v2856;
+        let v2866 = v2738 * v2858;
         let v2867 = v2865 + v2866;
-        let v2868 = v2674 * v2854;
+        let v2868 = v2734 * v2861;
         let v2869 = v2867 + v2868;
         let v2870 = v2869 * v2869;
         let v2871 = v2864 + v2870;
-        let v2872 = 0.055 * v2685;
-        let v2873 = 1.0 + v2872;
-        let v2874 = v2873 * v2873;
-        let v2875 = v2871 - v2874;
-        let v2876 = v2875 * v217;
-        let v2877 = math::tanh(v2876);
-        let v2878 = v2848 * v2877;
-        let v2879 = v245 - params[37];
-        let v2880 = v2653 * v2879;
-        let v2881 = v247 - params[38];
-        let v2882 = v2655 * v2881;
-        let v2883 = v2880 + v2882;
-        let v2884 = v249 - params[39];
-        let v2885 = v2650 * v2884;
-        let v2886 = v2883 + v2885;
-        let v2887 = v2886 * v2886;
-        let v2888 = v2664 * v2879;
-        let v2889 = v2666 * v2881;
-        let v2890 = v2888 + v2889;
-        let v2891 = v2662 * v2884;
-        let v2892 = v2890 + v2891;
+        let v2872 = v2748 * v2856;
+        let v2873 = v2750 * v2858;
+        let v2874 = v2872 + v2873;
+        let v2875 = v2746 * v2861;
+        let v2876 = v2874 + v2875;
+        let v2877 = v2876 * v2876;
+        let v2878 = v2871 + v2877;
+        let v2879 = v2878 - v2820;
+        let v2880 = v2879 * v217;
+        let v2881 = if v2880 < 20.0 { 1.0 } else { 0.0 };
+        let v2882 = if params[52] != 0.0 && v2881 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2883 = if v2882 == 0.0 { 1.0 } else { 0.0 };
+        let v2884 = if v2883 == 0.0 { 0.0 } else { 1.0 };
+        let v2885 = v236 - params[37];
+        let v2886 = v2725 * v2885;
+        let v2887 = v237 - params[38];
+        let v2888 = v2727 * v2887;
+        let v2889 = v2886 + v2888;
+        let v2890 = v85 - params[39];
+        let v2891 = v2722 * v2890;
+        let v2892 = v2889 + v2891;
         let v2893 = v2892 * v2892;
-        let v2894 = v2887 + v2893;
-        let v2895 = v2676 * v2879;
-        let v2896 = v2678 * v2881;
-        let v2897 = v2895 + v2896;
-        let v2898 = v2674 * v2884;
-        let v2899 = v2897 + v2898;
-        let v2900 = v2899 * v2899;
-        let v2901 = v2894 + v2900;
-        let v2902 = v2901 - v2874;
-        let v2903 = v2902 * v217;
-        let v2904 = math::tanh(v2903);
-        let v2905 = v2878 * v2904;
-        let v2906 = v251 - params[37];
-        let v2907 = v2653 * v2906;
-        let v2908 = v253 - params[38];
-        let v2909 = v2655 * v2908;
-        let v2910 = v2907 + v2909;
-        let v2911 = v255 - params[39];
-        let v2912 = v2650 * v2911;
-        let v2913 = v2910 + v2912;
-        let v2914 = v2913 * v2913;
-        let v2915 = v2664 * v2906;
-        let v2916 = v2666 * v2908;
-        let v2917 = v2915 + v2916;
-        let v2918 = v2662 * v2911;
-        let v2919 = v2917 + v2918;
+        let v2894 = v2736 * v2885;
+        let v2895 = v2738 * v2887;
+        let v2896 = v2894 + v2895;
+        let v2897 = v2734 * v2890;
+        let v2898 = v2896 + v2897;
+        let v2899 = v2898 * v2898;
+        let v2900 = v2893 + v2899;
+        let v2901 = v2748 * v2885;
+        let v2902 = v2750 * v2887;
+        let v2903 = v2901 + v2902;
+        let v2904 = v2746 * v2890;
+        let v2905 = v2903 + v2904;
+        let v2906 = v2905 * v2905;
+        let v2907 = v2900 + v2906;
+        let v2908 = v2907 - v2820;
+        let v2909 = v2908 * v217;
+        let v2910 = if v2909 < 20.0 { 1.0 } else { 0.0 };
+        let v2911 = if params[52] != 0.0 && v2910 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2912 = if v2911 == 0.0 { 1.0 } else { 0.0 };
+        let v2913 = if v2912 == 0.0 { 0.0 } else { 1.0 };
+        let v2914 = v11 - params[37];
+        let v2915 = v2725 * v2914;
+        let v2916 = v56 - params[38];
+        let v2917 = v2727 * v2916;
+        let v2918 = v2915 + v2917;
+        let v2919 = v2918 + v2891;
         let v2920 = v2919 * v2919;
-        let v2921 = v2914 + v2920;
-        let v2922 = v2676 * v2906;
-        let v2923 = v2678 * v2908;
-        let v2924 = v2922 + v2923;
-        let v2925 = v2674 * v2911;
-        let v2926 = v2924 + v2925;
-        let v2927 = v2926 * v2926;
-        let v2928 = v2921 + v2927;
-        let v2929 = v2928 - v2874;
-        let v2930 = v2929 * v217;
-        let v2931 = math::tanh(v2930);
-        let v2932 = v2905 * v2931;
-        let v2933 = v21 - params[37];
-        let v2934 = v2653 * v2933;
-        let v2935 = v62 - params[38];
-        let v2936 = v2655 * v2935;
-        let v2937 = v2934 + v2936;
-        let v2938 = v91 - params[39];
-        let v2939 = v2650 * v2938;
-        let v2940 = v2937 + v2939;
-        let v2941 = v2940 * v2940;
-        let v2942 = v2664 * v2933;
-        let v2943 = v2666 * v2935;
-        let v2944 = v2942 + v2943;
-        let v2945 = v2662 * v2938;
-        let v2946 = v2944 + v2945;
+        let v2921 = v2736 * v2914;
+        let v2922 = v2738 * v2916;
+        let v2923 = v2921 + v2922;
+        let v2924 = v2923 + v2897;
+        let v2925 = v2924 * v2924;
+        let v2926 = v2920 + v2925;
+        let v2927 = v2748 * v2914;
+        let v2928 = v2750 * v2916;
+        let v2929 = v2927 + v2928;
+        let v2930 = v2929 + v2904;
+        let v2931 = v2930 * v2930;
+        let v2932 = v2926 + v2931;
+        let v2933 = v2932 - v2820;
+        let v2934 = v2933 * v217;
+        let v2935 = if v2934 < 20.0 { 1.0 } else { 0.0 };
+        let v2936 = if params[52] != 0.0 && v2935 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2937 = if v2936 == 0.0 { 1.0 } else { 0.0 };
+        let v2938 = if v2937 == 0.0 { 0.0 } else { 1.0 };
+        let v2939 = v239 - params[37];
+        let v2940 = v2725 * v2939;
+        let v2941 = v241 - params[38];
+        let v2942 = v2727 * v2941;
+        let v2943 = v2940 + v2942;
+        let v2944 = v243 - params[39];
+        let v2945 = v2722 * v2944;
+        let v2946 = v2943 + v2945;
         let v2947 = v2946 * v2946;
-        let v2948 = v2941 + v2947;
-        let v2949 = v2676 * v2933;
-        let v2950 = v2678 * v2935;
-        let v2951 = v2949 + v2950;
-        let v2952 = v2674 * v2938;
-        let v2953 = v2951 + v2952;
-        let v2954 = v2953 * v2953;
-        let v2955 = v2948 + v2954;
-        let v2956 = 0.05 * v2685;
-        let v2957 = 1.0 + v2956;
-        let v2958 = v2957 * v2957;
-        let v2959 = v2955 - v2958;
-        let v2960 = v2959 * v217;
-        let v2961 = math::tanh(v2960);
-        let v2962 = v2932 * v2961;
-        let v2963 = v23 - params[37];
-        let v2964 = v2653 * v2963;
-        let v2965 = v64 - params[38];
-        let v2966 = v2655 * v2965;
-        let v2967 = v2964 + v2966;
-        let v2968 = v2967 + v2939;
-        let v2969 = v2968 * v2968;
-        let v2970 = v2664 * v2963;
-        let v2971 = v2666 * v2965;
-        let v2972 = v2970 + v2971;
-        let v2973 = v2972 + v2945;
-        let v2974 = v2973 * v2973;
-        let v2975 = v2969 + v2974;
-        let v2976 = v2676 * v2963;
-        let v2977 = v2678 * v2965;
-        let v2978 = v2976 + v2977;
-        let v2979 = v2978 + v2952;
-        let v2980 = v2979 * v2979;
-        let v2981 = v2975 + v2980;
-        let v2982 = v2981 - v2958;
-        let v2983 = v2982 * v217;
-        let v2984 = math::tanh(v2983);
-        let v2985 = v2962 * v2984;
-        let v2986 = v37 - params[37];
-        let v2987 = v2653 * v2986;
-        let v2988 = v72 - params[38];
-        let v2989 = v2655 * v2988;
-        let v2990 = v2987 + v2989;
-        let v2991 = v99 - params[39];
-        let v2992 = v2650 * v2991;
-        let v2993 = v2990 + v2992;
-        let v2994 = v2993 * v2993;
-        let v2995 = v2664 * v2986;
-        let v2996 = v2666 * v2988;
-        let v2997 = v2995 + v2996;
-        let v2998 = v2662 * v2991;
-        let v2999 = v2997 + v2998;
-        let v3000 = v2999 * v2999;
-        let v3001 = v2994 + v3000;
-        let v3002 = v2676 * v2986;
-        let v3003 = v2678 * v2988;
-        let v3004 = v3002 + v3003;
-        let v3005 = v2674 * v2991;
-        let v3006 = v3004 + v3005;
-        let v3007 = v3006 * v3006;
-        let v3008 = v3001 + v3007;
-        let v3009 = 0.045 * v2685;
-        let v3010 = 1.0 + v3009;
-        let v3011 = v3010 * v3010;
-        let v3012 = v3008 - v3011;
-        let v3013 = v3012 * v217;
-        let v3014 = math::tanh(v3013);
-        let v3015 = v2985 * v3014;
-        let v3016 = v48 - params[37];
-        let v3017 = v2653 * v3016;
-        let v3018 = v80 - params[38];
-        let v3019 = v2655 * v3018;
-        let v3020 = v3017 + v3019;
-        let v3021 = v105 - params[39];
-        let v3022 = v2650 * v3021;
-        let v3023 = v3020 + v3022;
-        let v3024 = v3023 * v3023;
-        let v3025 = v2664 * v3016;
-        let v3026 = v2666 * v3018;
-        let v3027 = v3025 + v3026;
-        let v3028 = v2662 * v3021;
-        let v3029 = v3027 + v3028;
-        let v3030 = v3029 * v3029;
-        let v3031 = v3024 + v3030;
-        let v3032 = v2676 * v3016;
-        let v3033 = v2678 * v3018;
-        let v3034 = v3032 + v3033;
-        let v3035 = v2674 * v3021;
-        let v3036 = v3034 + v3035;
+        let v2948 = v2736 * v2939;
+        let v2949 = v2738 * v2941;
+        let v2950 = v2948 + v2949;
+        let v2951 = v2734 * v2944;
+        let v2952 = v2950 + v2951;
+        let v2953 = v2952 * v2952;
+        let v2954 = v2947 + v2953;
+        let v2955 = v2748 * v2939;
+        let v2956 = v2750 * v2941;
+        let v2957 = v2955 + v2956;
+        let v2958 = v2746 * v2944;
+        let v2959 = v2957 + v2958;
+        let v2960 = v2959 * v2959;
+        let v2961 = v2954 + v2960;
+        let v2962 = 0.055 * v2757;
+        let v2963 = 1.0 + v2962;
+        let v2964 = v2963 * v2963;
+        let v2965 = v2961 - v2964;
+        let v2966 = v2965 * v217;
+        let v2967 = if v2966 < 20.0 { 1.0 } else { 0.0 };
+        let v2968 = if params[52] != 0.0 && v2967 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2969 = if v2968 == 0.0 { 1.0 } else { 0.0 };
+        let v2970 = if v2969 == 0.0 { 0.0 } else { 1.0 };
+        let v2971 = v245 - params[37];
+        let v2972 = v2725 * v2971;
+        let v2973 = v247 - params[38];
+        let v2974 = v2727 * v2973;
+        let v2975 = v2972 + v2974;
+        let v2976 = v249 - params[39];
+        let v2977 = v2722 * v2976;
+        let v2978 = v2975 + v2977;
+        let v2979 = v2978 * v2978;
+        let v2980 = v2736 * v2971;
+        let v2981 = v2738 * v2973;
+        let v2982 = v2980 + v2981;
+        let v2983 = v2734 * v2976;
+        let v2984 = v2982 + v2983;
+        let v2985 = v2984 * v2984;
+        let v2986 = v2979 + v2985;
+        let v2987 = v2748 * v2971;
+        let v2988 = v2750 * v2973;
+        let v2989 = v2987 + v2988;
+        let v2990 = v2746 * v2976;
+        let v2991 = v2989 + v2990;
+        let v2992 = v2991 * v2991;
+        let v2993 = v2986 + v2992;
+        let v2994 = v2993 - v2964;
+        let v2995 = v2994 * v217;
+        let v2996 = if v2995 < 20.0 { 1.0 } else { 0.0 };
+        let v2997 = if params[52] != 0.0 && v2996 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v2998 = if v2997 == 0.0 { 1.0 } else { 0.0 };
+        let v2999 = if v2998 == 0.0 { 0.0 } else { 1.0 };
+        let v3000 = v251 - params[37];
+        let v3001 = v2725 * v3000;
+        let v3002 = v253 - params[38];
+        let v3003 = v2727 * v3002;
+        let v3004 = v3001 + v3003;
+        let v3005 = v255 - params[39];
+        let v3006 = v2722 * v3005;
+        let v3007 = v3004 + v3006;
+        let v3008 = v3007 * v3007;
+        let v3009 = v2736 * v3000;
+        let v3010 = v2738 * v3002;
+        let v3011 = v3009 + v3010;
+        let v3012 = v2734 * v3005;
+        let v3013 = v3011 + v3012;
+        let v3014 = v3013 * v3013;
+        let v3015 = v3008 + v3014;
+        let v3016 = v2748 * v3000;
+        let v3017 = v2750 * v3002;
+        let v3018 = v3016 + v3017;
+        let v3019 = v2746 * v3005;
+        let v3020 = v3018 + v3019;
+        let v3021 = v3020 * v3020;
+        let v3022 = v3015 + v3021;
+        let v3023 = v3022 - v2964;
+        let v3024 = v3023 * v217;
+        let v3025 = if v3024 < 20.0 { 1.0 } else { 0.0 };
+        let v3026 = if params[52] != 0.0 && v3025 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3027 = if v3026 == 0.0 { 1.0 } else { 0.0 };
+        let v3028 = if v3027 == 0.0 { 0.0 } else { 1.0 };
+        let v3029 = v21 - params[37];
+        let v3030 = v2725 * v3029;
+        let v3031 = v62 - params[38];
+        let v3032 = v2727 * v3031;
+        let v3033 = v3030 + v3032;
+        let v3034 = v91 - params[39];
+        let v3035 = v2722 * v3034;
+        let v3036 = v3033 + v3035;
         let v3037 = v3036 * v3036;
-        let v3038 = v3031 + v3037;
-        let v3039 = v3038 - 1.0;
-        let v3040 = v3039 * v217;
-        let v3041 = math::tanh(v3040);
-        let v3042 = v3015 * v3041;
-        let v3043 = v3042 - 1.0;
-        let v3044 = if params[52] == 0.0 { 0.0 } else { v3043 };
-        let v3045 = 2.0 * v3036;
-        let v3046 = v3041 * v3041;
-        let v3047 = 1.0 - v3046;
-        let v3048 = 2.0 * v3029;
-        let v3049 = 2.0 * v3023;
-        let v3050 = 2.0 * v3006;
-        let v3051 = v3014 * v3014;
-        let v3052 = 1.0 - v3051;
-        let v3053 = 2.0 * v2999;
-        let v3054 = 2.0 * v2993;
-        let v3055 = 2.0 * v2926;
-        let v3056 = v2931 * v2931;
-        let v3057 = 1.0 - v3056;
-        let v3058 = 2.0 * v2919;
-        let v3059 = 2.0 * v2913;
-        let v3060 = 2.0 * v2899;
-        let v3061 = v2904 * v2904;
-        let v3062 = 1.0 - v3061;
-        let v3063 = 2.0 * v2892;
-        let v3064 = 2.0 * v2886;
-        let v3065 = 2.0 * v2869;
-        let v3066 = v2877 * v2877;
-        let v3067 = 1.0 - v3066;
-        let v3068 = 2.0 * v2862;
-        let v3069 = 2.0 * v2856;
-        let v3070 = 2.0 * v2953;
-        let v3071 = v2961 * v2961;
-        let v3072 = 1.0 - v3071;
-        let v3073 = 2.0 * v2946;
-        let v3074 = 2.0 * v2940;
-        let v3075 = 2.0 * v2979;
-        let v3076 = v2984 * v2984;
-        let v3077 = 1.0 - v3076;
-        let v3078 = 2.0 * v2973;
-        let v3079 = 2.0 * v2968;
-        let v3080 = 2.0 * v2819;
-        let v3081 = v2824 * v2824;
-        let v3082 = 1.0 - v3081;
-        let v3083 = 2.0 * v2812;
-        let v3084 = 2.0 * v2806;
-        let v3085 = 2.0 * v2792;
-        let v3086 = v2797 * v2797;
-        let v3087 = 1.0 - v3086;
-        let v3088 = 2.0 * v2785;
-        let v3089 = 2.0 * v2779;
-        let v3090 = 2.0 * v2765;
-        let v3091 = v2770 * v2770;
-        let v3092 = 1.0 - v3091;
-        let v3093 = 2.0 * v2758;
-        let v3094 = 2.0 * v2752;
-        let v3095 = 2.0 * v2735;
-        let v3096 = v2743 * v2743;
-        let v3097 = 1.0 - v3096;
-        let v3098 = 2.0 * v2728;
-        let v3099 = 2.0 * v2722;
-        let v3100 = 2.0 * v2842;
-        let v3101 = v2847 * v2847;
-        let v3102 = 1.0 - v3101;
-        let v3103 = 2.0 * v2836;
-        let v3104 = 2.0 * v2831;
-        let v3105 = 2.0 * v2708;
-        let v3106 = v2713 * v2713;
-        let v3107 = 1.0 - v3106;
-        let v3108 = 2.0 * v2702;
-        let v3109 = 2.0 * v2697;
-        let v3110 = v2653 * v851;
-        let v3111 = v2655 * v857;
-        let v3112 = v3110 + v3111;
-        let v3113 = v2650 * v860;
-        let v3114 = v3112 - v3113;
-        let v3115 = v3099 * v3114;
-        let v3116 = v2664 * v851;
-        let v3117 = v2666 * v857;
-        let v3118 = v3116 + v3117;
-        let v3119 = v2662 * v860;
-        let v3120 = v3118 - v3119;
-        let v3121 = v3098 * v3120;
-        let v3122 = v3115 + v3121;
-        let v3123 = v2676 * v851;
-        let v3124 = v2678 * v857;
-        let v3125 = v3123 + v3124;
-        let v3126 = v2674 * v860;
-        let v3127 = v3125 - v3126;
-        let v3128 = v3095 * v3127;
-        let v3129 = v3122 + v3128;
-        let v3130 = v217 * v3129;
-        let v3131 = v3097 * v3130;
-        let v3132 = v2714 * v3131;
-        let v3133 = v2655 * v856;
-        let v3134 = v2653 * v850;
-        let v3135 = v3133 + v3134;
-        let v3136 = v3109 * v3135;
-        let v3137 = v2666 * v856;
-        let v3138 = v2664 * v850;
-        let v3139 = v3137 + v3138;
-        let v3140 = v3108 * v3139;
-        let v3141 = v3136 + v3140;
-        let v3142 = v2678 * v856;
-        let v3143 = v2676 * v850;
-        let v3144 = v3142 + v3143;
-        let v3145 = v3105 * v3144;
-        let v3146 = v3141 + v3145;
-        let v3147 = v217 * v3146;
-        let v3148 = v3107 * v3147;
-        let v3149 = v2691 * v3148;
-        let v3150 = v2743 * v3149;
-        let v3151 = v3132 - v3150;
-        let v3152 = v2770 * v3151;
-        let v3153 = v2653 * v862;
-        let v3154 = v2655 * v864;
-        let v3155 = v3153 + v3154;
-        let v3156 = v2650 * v865;
-        let v3157 = v3155 - v3156;
-        let v3158 = v3094 * v3157;
-        let v3159 = v2664 * v862;
-        let v3160 = v2666 * v864;
-        let v3161 = v3159 + v3160;
-        let v3162 = v2662 * v865;
-        let v3163 = v3161 - v3162;
-        let v3164 = v3093 * v3163;
-        let v3165 = v3158 + v3164;
-        let v3166 = v2676 * v862;
-        let v3167 = v2678 * v864;
-        let v3168 = v3166 + v3167;
-        let v3169 = v2674 * v865;
-        let v3170 = v3168 - v3169;
-        let v3171 = v3090 * v3170;
-        let v3172 = v3165 + v3171;
-        let v3173 = v217 * v3172;
-        let v3174 = v3092 * v3173;
-        let v3175 = v2744 * v3174;
-        let v3176 = v3152 + v3175;
-        let v3177 = v2797 * v3176;
-        let v3178 = v2653 * v867;
-        let v3179 = v2655 * v869;
-        let v3180 = v3178 + v3179;
-        let v3181 = v2650 * v870;
-        let v3182 = v3180 - v3181;
-        let v3183 = v3089 * v3182;
-        let v3184 = v2664 * v867;
-        let v3185 = v2666 * v869;
-        let v3186 = v3184 + v3185;
-        let v3187 = v2662 * v870;
-        let v3188 = v3186 - v3187;
-        let v3189 = v3088 * v3188;
-        let v3190 = v3183 + v3189;
-        let v3191 = v2676 * v867;
-        let v3192 = v2678 * v869;
-        let v3193 = v3191 + v3192;
-        let v3194 = v2674 * v870;
-        let v3195 = v3193 - v3194;
-        let v3196 = v3085 * v3195;
-        let v3197 = v3190 + v3196;
-        let v3198 = v217 * v3197;
-        let v3199 = v3087 * v3198;
-        let v3200 = v2771 * v3199;
-        let v3201 = v3177 + v3200;
-        let v3202 = v2824 * v3201;
-        let v3203 = v2653 * v872;
-        let v3204 = v2655 * v874;
-        let v3205 = v3203 + v3204;
-        let v3206 = v2650 * v875;
-        let v3207 = v3205 - v3206;
-        let v3208 = v3084 * v3207;
-        let v3209 = v2664 * v872;
-        let v3210 = v2666 * v874;
-        let v3211 = v3209 + v3210;
-        let v3212 = v2662 * v875;
-        let v3213 = v3211 - v3212;
-        let v3214 = v3083 * v3213;
-        let v3215 = v3208 + v3214;
-        let v3216 = v2676 * v872;
-        let v3217 = v2678 * v874;
-        let v3218 = v3216 + v3217;
-        let v3219 = v2674 * v875;
-        let v3220 = v3218 - v3219;
-        let v3221 = v3080 * v3220;
-        let v3222 = v3215 + v3221;
-        let v3223 = v217 * v3222;
-        let v3224 = v3082 * v3223;
-        let v3225 = v2798 * v3224;
-        let v3226 = v3202 + v3225;
-        let v3227 = v2847 * v3226;
-        let v3228 = v2653 * v878;
-        let v3229 = v2655 * v881;
-        let v3230 = v3228 + v3229;
-        let v3231 = v3230 - v3206;
-        let v3232 = v3104 * v3231;
-        let v3233 = v2664 * v878;
-        let v3234 = v2666 * v881;
-        let v3235 = v3233 + v3234;
-        let v3236 = v3235 - v3212;
-        let v3237 = v3103 * v3236;
-        let v3238 = v3232 + v3237;
-        let v3239 = v2676 * v878;
-        let v3240 = v2678 * v881;
-        let v3241 = v3239 + v3240;
-        let v3242 = v3241 - v3219;
-        let v3243 = v3100 * v3242;
-        let v3244 = v3238 + v3243;
-        let v3245 = v217 * v3244;
-        let v3246 = v3102 * v3245;
-        let v3247 = v2825 * v3246;
-        let v3248 = v3227 + v3247;
-        let v3249 = v2877 * v3248;
-        let v3250 = v2653 * v895;
-        let v3251 = v2655 * v907;
-        let v3252 = v3250 + v3251;
-        let v3253 = v2650 * v916;
-        let v3254 = v3252 - v3253;
-        let v3255 = v3069 * v3254;
-        let v3256 = v2664 * v895;
-        let v3257 = v2666 * v907;
-        let v3258 = v3256 + v3257;
-        let v3259 = v2662 * v916;
-        let v3260 = v3258 - v3259;
-        let v3261 = v3068 * v3260;
-        let v3262 = v3255 + v3261;
-        let v3263 = v2676 * v895;
-        let v3264 = v2678 * v907;
-        let v3265 = v3263 + v3264;
-        let v3266 = v2674 * v916;
-        let v3267 = v3265 - v3266;
-        let v3268 = v3065 * v3267;
-        let v3269 = v3262 + v3268;
-        let v3270 = v217 * v3269;
-        let v3271 = v3067 * v3270;
-        let v3272 = v2848 * v3271;
-        let v3273 = v3249 + v3272;
-        let v3274 = v2904 * v3273;
-        let v3275 = v2653 * v918;
-        let v3276 = v2655 * v920;
-        let v3277 = v3275 + v3276;
-        let v3278 = v2650 * v922;
-        let v3279 = v3277 - v3278;
-        let v3280 = v3064 * v3279;
-        let v3281 = v2664 * v918;
-        let v3282 = v2666 * v920;
-        let v3283 = v3281 + v3282;
-        let v3284 = v2662 * v922;
-        let v3285 = v3283 - v3284;
-        let v3286 = v3063 * v3285;
-        let v3287 = v3280 + v3286;
-        let v3288 = v2676 * v918;
-        let v3289 = v2678 * v920;
-        let v3290 = v3288 + v3289;
-        let v3291 = v2674 * v922;
-        let v3292 = v3290 - v3291;
-        let v3293 = v3060 * v3292;
-        let v3294 = v3287 + v3293;
-        let v3295 = v217 * v3294;
-        let v3296 = v3062 * v3295;
-        let v3297 = v2878 * v3296;
-        let v3298 = v3274 + v3297;
-        let v3299 = v2931 * v3298;
-        let v3300 = v2653 * v924;
-        let v3301 = v2655 * v926;
-        let v3302 = v3300 + v3301;
-        let v3303 = v2650 * v928;
-        let v3304 = v3302 - v3303;
-        let v3305 = v3059 * v3304;
-        let v3306 = v2664 * v924;
-        let v3307 = v2666 * v926;
-        let v3308 = v3306 + v3307;
-        let v3309 = v2662 * v928;
-        let v3310 = v3308 - v3309;
-        let v3311 = v3058 * v3310;
-        let v3312 = v3305 + v3311;
-        let v3313 = v2676 * v924;
-        let v3314 = v2678 * v926;
-        let v3315 = v3313 + v3314;
-        let v3316 = v2674 * v928;
-        let v3317 = v3315 - v3316;
-        let v3318 = v3055 * v3317;
-        let v3319 = v3312 + v3318;
-        let v3320 = v217 * v3319;
-        let v3321 = v3057 * v3320;
-        let v3322 = v2905 * v3321;
-        let v3323 = v3299 + v3322;
-        let v3324 = v2961 * v3323;
-        let v3325 = v2653 * v930;
-        let v3326 = v2655 * v932;
-        let v3327 = v3325 + v3326;
-        let v3328 = v2650 * v934;
-        let v3329 = v3327 - v3328;
-        let v3330 = v3074 * v3329;
-        let v3331 = v2664 * v930;
-        let v3332 = v2666 * v932;
-        let v3333 = v3331 + v3332;
-        let v3334 = v2662 * v934;
-        let v3335 = v3333 - v3334;
-        let v3336 = v3073 * v3335;
-        let v3337 = v3330 + v3336;
-        let v3338 = v2676 * v930;
-        let v3339 = v2678 * v932;
-        let v3340 = v3338 + v3339;
-        let v3341 = v2674 * v934;
-        let v3342 = v3340 - v3341;
-        let v3343 = v3070 * v3342;
-        let v3344 = v3337 + v3343;
-        let v3345 = v217 * v3344;
-        let v3346 = v3072 * v3345;
-        let v3347 = v2932 * v3346;
-        let v3348 = v3324 + v3347;
-        let v3349 = v2984 * v3348;
-        let v3350 = v2653 * v936;
-        let v3351 = v2655 * v938;
-        let v3352 = v3350 + v3351;
-        let v3353 = v3352 - v3328;
-        let v3354 = v3079 * v3353;
-        let v3355 = v2664 * v936;
-        let v3356 = v2666 * v938;
-        let v3357 = v3355 + v3356;
-        let v3358 = v3357 - v3334;
-        let v3359 = v3078 * v3358;
-        let v3360 = v3354 + v3359;
-        let v3361 = v2676 * v936;
-        let v3362 = v2678 * v938;
-        let v3363 = v3361 + v3362;
-        let v3364 = v3363 - v3341;
-        let v3365 = v3075 * v3364;
-        let v3366 = v3360 + v3365;
-        let v3367 = v217 * v3366;
-        let v3368 = v3077 * v3367;
-        let v3369 = v2962 * v3368;
-        let v3370 = v3349 + v3369;
-        let v3371 = v3014 * v3370;
-        let v3372 = v2653 * v960;
-        let v3373 = v2655 * v976;
-        let v3374 = v3372 + v3373;
-        let v3375 = v2650 * v992;
-        let v3376 = v3374 - v3375;
-        let v3377 = v3054 * v3376;
-        let v3378 = v2664 * v960;
-        let v3379 = v2666 * v976;
-        let v3380 = v3378 + v3379;
-        let v3381 = v2662 * v992;
-        let v3382 = v3380 - v3381;
-        let v3383 = v3053 * v3382;
-        let v3384 = v3377 + v3383;
-        let v3385 = v2676 * v960;
-        let v3386 = v2678 * v976;
-        let v3387 = v3385 + v3386;
-        let v3388 = v2674 * v992;
-        let v3389 = v3387 - v3388;
-        let v3390 = v3050 * v3389;
-        let v3391 = v3384 + v3390;
-        let v3392 = v217 * v3391;
-        let v3393 = v3052 * v3392;
-        let v3394 = v2985 * v3393;
-        let v3395 = v3371 + v3394;
-        let v3396 = v3041 * v3395;
-        let v3397 = v2653 * v1010;
-        let v3398 = v2655 * v1026;
-        let v3399 = v3397 + v3398;
-        let v3400 = v2650 * v1038;
-        let v3401 = v3399 + v3400;
-        let v3402 = v3049 * v3401;
-        let v3403 = v2664 * v1010;
-        let v3404 = v2666 * v1026;
-        let v3405 = v3403 + v3404;
-        let v3406 = v2662 * v1038;
-        let v3407 = v3405 + v3406;
-        let v3408 = v3048 * v3407;
-        let v3409 = v3402 + v3408;
-        let v3410 = v2676 * v1010;
-        let v3411 = v2678 * v1026;
-        let v3412 = v3410 + v3411;
-        let v3413 = v2674 * v1038;
-        let v3414 = v3412 + v3413;
-        let v3415 = v3045 * v3414;
-        let v3416 = v3409 + v3415;
-        let v3417 = v217 * v3416;
-        let v3418 = v3047 * v3417;
-        let v3419 = v3015 * v3418;
-        let v3420 = v3396 + v3419;
-        let v3421 = v2647 * v3420;
-        let v3422 = if params[52] == 0.0 { 0.0 } else { v3421 };
-        let v3423 = 2.0 * v3414;
-        let v3424 = 2.0 * v3041;
-        let v3425 = v3424 * v3418;
-        let v3426 = 2.0 * v3407;
-        let v3427 = 2.0 * v3401;
-        let v3428 = 2.0 * v3389;
-        let v3429 = 2.0 * v3014;
-        let v3430 = v3429 * v3393;
-        let v3431 = 2.0 * v3382;
-        let v3432 = 2.0 * v3376;
-        let v3433 = 2.0 * v3317;
-        let v3434 = 2.0 * v2931;
-        let v3435 = v3434 * v3321;
-        let v3436 = 2.0 * v3310;
-        let v3437 = 2.0 * v3304;
-        let v3438 = 2.0 * v3292;
-        let v3439 = 2.0 * v2904;
-        let v3440 = v3439 * v3296;
-        let v3441 = 2.0 * v3285;
-        let v3442 = 2.0 * v3279;
-        let v3443 = 2.0 * v3267;
-        let v3444 = 2.0 * v2877;
-        let v3445 = v3444 * v3271;
-        let v3446 = 2.0 * v3260;
-        let v3447 = 2.0 * v3254;
-        let v3448 = 2.0 * v3342;
-        let v3449 = 2.0 * v2961;
-        let v3450 = v3449 * v3346;
-        let v3451 = 2.0 * v3335;
-        let v3452 = 2.0 * v3329;
-        let v3453 = 2.0 * v3364;
-        let v3454 = 2.0 * v2984;
-        let v3455 = v3454 * v3368;
-        let v3456 = 2.0 * v3358;
-        let v3457 = 2.0 * v3353;
-        let v3458 = 2.0 * v3220;
-        let v3459 = 2.0 * v2824;
-        let v3460 = v3459 * v3224;
-        let v3461 = 2.0 * v3213;
-        let v3462 = 2.0 * v3207;
-        let v3463 = 2.0 * v3195;
-        let v3464 = 2.0 * v2797;
-        let v3465 = v3464 * v3199;
-        let v3466 = 2.0 * v3188;
-        let v3467 = 2.0 * v3182;
-        let v3468 = 2.0 * v3170;
-        let v3469 = 2.0 * v2770;
-        let v3470 = v3469 * v3174;
-        let v3471 = 2.0 * v3163;
-        let v3472 = 2.0 * v3157;
-        let v3473 = 2.0 * v3127;
-        let v3474 = 2.0 * v2743;
-        let v3475 = v3474 * v3131;
-        let v3476 = 2.0 * v3120;
-        let v3477 = 2.0 * v3114;
-        let v3478 = 2.0 * v3242;
-        let v3479 = 2.0 * v2847;
-        let v3480 = v3479 * v3246;
-        let v3481 = 2.0 * v3236;
-        let v3482 = 2.0 * v3231;
-        let v3483 = -v3144;
-        let v3484 = 2.0 * v3483;
-        let v3485 = 2.0 * v2713;
-        let v3486 = v3485 * v3148;
-        let v3487 = -v3139;
-        let v3488 = 2.0 * v3487;
-        let v3489 = -v3135;
-        let v3490 = 2.0 * v3489;
+        let v3038 = v2736 * v3029;
+        let v3039 = v2738 * v3031;
+        let v3040 = v3038 + v3039;
+        let v3041 = v2734 * v3034;
+        let v3042 = v3040 + v3041;
+        let v3043 = v3042 * v3042;
+        let v3044 = v3037 + v3043;
+        let v3045 = v2748 * v3029;
+        let v3046 = v2750 * v3031;
+        let v3047 = v3045 + v3046;
+        let v3048 = v2746 * v3034;
+        let v3049 = v3047 + v3048;
+        let v3050 = v3049 * v3049;
+        let v3051 = v3044 + v3050;
+        let v3052 = 0.05 * v2757;
+        let v3053 = 1.0 + v3052;
+        let v3054 = v3053 * v3053;
+        let v3055 = v3051 - v3054;
+        let v3056 = v3055 * v217;
+        let v3057 = if v3056 < 20.0 { 1.0 } else { 0.0 };
+        let v3058 = if params[52] != 0.0 && v3057 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3059 = if v3058 == 0.0 { 1.0 } else { 0.0 };
+        let v3060 = if v3059 == 0.0 { 0.0 } else { 1.0 };
+        let v3061 = v23 - params[37];
+        let v3062 = v2725 * v3061;
+        let v3063 = v64 - params[38];
+        let v3064 = v2727 * v3063;
+        let v3065 = v3062 + v3064;
+        let v3066 = v3065 + v3035;
+        let v3067 = v3066 * v3066;
+        let v3068 = v2736 * v3061;
+        let v3069 = v2738 * v3063;
+        let v3070 = v3068 + v3069;
+        let v3071 = v3070 + v3041;
+        let v3072 = v3071 * v3071;
+        let v3073 = v3067 + v3072;
+        let v3074 = v2748 * v3061;
+        let v3075 = v2750 * v3063;
+        let v3076 = v3074 + v3075;
+        let v3077 = v3076 + v3048;
+        let v3078 = v3077 * v3077;
+        let v3079 = v3073 + v3078;
+        let v3080 = v3079 - v3054;
+        let v3081 = v3080 * v217;
+        let v3082 = if v3081 < 20.0 { 1.0 } else { 0.0 };
+        let v3083 = if params[52] != 0.0 && v3082 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3084 = if v3083 == 0.0 { 1.0 } else { 0.0 };
+        let v3085 = if v3084 == 0.0 { 0.0 } else { 1.0 };
+        let v3086 = v37 - params[37];
+        let v3087 = v2725 * v3086;
+        let v3088 = v72 - params[38];
+        let v3089 = v2727 * v3088;
+        let v3090 = v3087 + v3089;
+        let v3091 = v99 - params[39];
+        let v3092 = v2722 * v3091;
+        let v3093 = v3090 + v3092;
+        let v3094 = v3093 * v3093;
+        let v3095 = v2736 * v3086;
+        let v3096 = v2738 * v3088;
+        let v3097 = v3095 + v3096;
+        let v3098 = v2734 * v3091;
+        let v3099 = v3097 + v3098;
+        let v3100 = v3099 * v3099;
+        let v3101 = v3094 + v3100;
+        let v3102 = v2748 * v3086;
+        let v3103 = v2750 * v3088;
+        let v3104 = v3102 + v3103;
+        let v3105 = v2746 * v3091;
+        let v3106 = v3104 + v3105;
+        let v3107 = v3106 * v3106;
+        let v3108 = v3101 + v3107;
+        let v3109 = 0.045 * v2757;
+        let v3110 = 1.0 + v3109;
+        let v3111 = v3110 * v3110;
+        let v3112 = v3108 - v3111;
+        let v3113 = v3112 * v217;
+        let v3114 = if v3113 < 20.0 { 1.0 } else { 0.0 };
+        let v3115 = if params[52] != 0.0 && v3114 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3116 = if v3115 == 0.0 { 1.0 } else { 0.0 };
+        let v3117 = if v3116 == 0.0 { 0.0 } else { 1.0 };
+        let v3118 = v48 - params[37];
+        let v3119 = v2725 * v3118;
+        let v3120 = v80 - params[38];
+        let v3121 = v2727 * v3120;
+        let v3122 = v3119 + v3121;
+        let v3123 = v105 - params[39];
+        let v3124 = v2722 * v3123;
+        let v3125 = v3122 + v3124;
+        let v3126 = v3125 * v3125;
+        let v3127 = v2736 * v3118;
+        let v3128 = v2738 * v3120;
+        let v3129 = v3127 + v3128;
+        let v3130 = v2734 * v3123;
+        let v3131 = v3129 + v3130;
+        let v3132 = v3131 * v3131;
+        let v3133 = v3126 + v3132;
+        let v3134 = v2748 * v3118;
+        let v3135 = v2750 * v3120;
+        let v3136 = v3134 + v3135;
+        let v3137 = v2746 * v3123;
+        let v3138 = v3136 + v3137;
+        let v3139 = v3138 * v3138;
+        let v3140 = v3133 + v3139;
+        let v3141 = v3140 - 1.0;
+        let v3142 = v3141 * v217;
+        let v3143 = if v3142 < 20.0 { 1.0 } else { 0.0 };
+        let v3144 = if params[52] != 0.0 && v3143 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3145 = if v3144 == 0.0 { 1.0 } else { 0.0 };
+        let v3146 = if v3145 == 0.0 { 0.0 } else { 1.0 };
+        let v3147 = v2722 * v875;
+        let v3148 = v2734 * v875;
+        let v3149 = v2746 * v875;
+        let v3150 = v2722 * v934;
+        let v3151 = v2734 * v934;
+        let v3152 = v2746 * v934;
         (
-            v2650, v2653, v2655, v2662, v2664, v2666, v2674, v2676, v2678, v2691, v2714, v2743,
-            v2744, v2770, v2771, v2797, v2798, v2824, v2825, v2847, v2848, v2877, v2878, v2904,
-            v2905, v2931, v2932, v2961, v2962, v2984, v2985, v3014, v3015, v3041, v3044, v3045,
-            v3047, v3048, v3049, v3050, v3052, v3053, v3054, v3055, v3057, v3058, v3059, v3060,
-            v3062, v3063, v3064, v3065, v3067, v3068, v3069, v3070, v3072, v3073, v3074, v3075,
-            v3077, v3078, v3079, v3080, v3082, v3083, v3084, v3085, v3087, v3088, v3089, v3090,
-            v3092, v3093, v3094, v3095, v3097, v3098, v3099, v3100, v3102, v3103, v3104, v3105,
-            v3107, v3108, v3109, v3131, v3149, v3151, v3174, v3176, v3199, v3201, v3224, v3226,
-            v3246, v3248, v3271, v3273, v3296, v3298, v3321, v3323, v3346, v3348, v3368, v3370,
-            v3393, v3395, v3418, v3420, v3422, v3423, v3425, v3426, v3427, v3428, v3430, v3431,
-            v3432, v3433, v3435, v3436, v3437, v3438, v3440, v3441, v3442, v3443, v3445, v3446,
-            v3447, v3448, v3450, v3451, v3452, v3453, v3455, v3456, v3457, v3458, v3460, v3461,
-            v3462, v3463, v3465, v3466, v3467, v3468, v3470, v3471, v3472, v3473, v3475, v3476,
-            v3477, v3478, v3480, v3481, v3482, v3484, v3486, v3488, v3490,
+            v2722, v2725, v2727, v2734, v2736, v2738, v2746, v2748, v2750, v2769, v2775, v2780,
+            v2786, v2790, v2792, v2794, v2802, v2808, v2815, v2822, v2824, v2826, v2834, v2840,
+            v2847, v2851, v2853, v2855, v2863, v2869, v2876, v2880, v2882, v2884, v2892, v2898,
+            v2905, v2909, v2911, v2913, v2919, v2924, v2930, v2934, v2936, v2938, v2946, v2952,
+            v2959, v2966, v2968, v2970, v2978, v2984, v2991, v2995, v2997, v2999, v3007, v3013,
+            v3020, v3024, v3026, v3028, v3036, v3042, v3049, v3056, v3058, v3060, v3066, v3071,
+            v3077, v3081, v3083, v3085, v3093, v3099, v3106, v3113, v3115, v3117, v3125, v3131,
+            v3138, v3142, v3144, v3146, v3147, v3148, v3149, v3150, v3151, v3152,
         )
     } else {
         (
@@ -3917,3648 +3701,2506 @@ pub fn ur5_nav_approach(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v3491 = 1.0 + v3044;
-    let v3492 = v2647 * v3491;
+    let (v3154, v3155, v3157, v3158, v3159, v3176, v3178, v3180, v3182, v3184) = if v2792 != 0.0 {
+        let v3153 = math::tanh(v2790);
+        let v3154 = if v2792 == 0.0 { 0.0 } else { v3153 };
+        let v3155 = 2.0 * v2786;
+        let v3156 = v3153 * v3153;
+        let v3157 = 1.0 - v3156;
+        let v3158 = 2.0 * v2780;
+        let v3159 = 2.0 * v2775;
+        let v3160 = v2727 * v841;
+        let v3161 = v2725 * v843;
+        let v3162 = v3160 + v3161;
+        let v3163 = v3159 * v3162;
+        let v3164 = v2738 * v841;
+        let v3165 = v2736 * v843;
+        let v3166 = v3164 + v3165;
+        let v3167 = v3158 * v3166;
+        let v3168 = v3163 + v3167;
+        let v3169 = v2750 * v841;
+        let v3170 = v2748 * v843;
+        let v3171 = v3169 + v3170;
+        let v3172 = v3155 * v3171;
+        let v3173 = v3168 + v3172;
+        let v3174 = v217 * v3173;
+        let v3175 = v3157 * v3174;
+        let v3176 = v2769 * v3175;
+        let v3177 = -v3171;
+        let v3178 = 2.0 * v3177;
+        let v3179 = 2.0 * v3153;
+        let v3180 = v3179 * v3175;
+        let v3181 = -v3166;
+        let v3182 = 2.0 * v3181;
+        let v3183 = -v3162;
+        let v3184 = 2.0 * v3183;
+        (
+            v3154, v3155, v3157, v3158, v3159, v3176, v3178, v3180, v3182, v3184,
+        )
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v3186 = if params[52] != 0.0 {
+        let v3185 = v3154 + v2794;
+        v2769 * v3185
+    } else {
+        0.0
+    };
+    let (v3188, v3189, v3191, v3192, v3193, v3215, v3217, v3218, v3220, v3221, v3222) =
+        if v2824 != 0.0 {
+            let v3187 = math::tanh(v2822);
+            let v3188 = if v2824 == 0.0 { 0.0 } else { v3187 };
+            let v3189 = 2.0 * v2815;
+            let v3190 = v3187 * v3187;
+            let v3191 = 1.0 - v3190;
+            let v3192 = 2.0 * v2808;
+            let v3193 = 2.0 * v2802;
+            let v3194 = v2725 * v852;
+            let v3195 = v2727 * v857;
+            let v3196 = v3194 + v3195;
+            let v3197 = v2722 * v860;
+            let v3198 = v3196 - v3197;
+            let v3199 = v3193 * v3198;
+            let v3200 = v2736 * v852;
+            let v3201 = v2738 * v857;
+            let v3202 = v3200 + v3201;
+            let v3203 = v2734 * v860;
+            let v3204 = v3202 - v3203;
+            let v3205 = v3192 * v3204;
+            let v3206 = v3199 + v3205;
+            let v3207 = v2748 * v852;
+            let v3208 = v2750 * v857;
+            let v3209 = v3207 + v3208;
+            let v3210 = v2746 * v860;
+            let v3211 = v3209 - v3210;
+            let v3212 = v3189 * v3211;
+            let v3213 = v3206 + v3212;
+            let v3214 = v217 * v3213;
+            let v3215 = v3191 * v3214;
+            let v3216 = v3186 * v3215;
+            let v3217 = if v2824 == 0.0 { 0.0 } else { v3216 };
+            let v3218 = 2.0 * v3211;
+            let v3219 = 2.0 * v3187;
+            let v3220 = v3219 * v3215;
+            let v3221 = 2.0 * v3204;
+            let v3222 = 2.0 * v3198;
+            (
+                v3188, v3189, v3191, v3192, v3193, v3215, v3217, v3218, v3220, v3221, v3222,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3223, v3224) = if params[52] != 0.0 {
+        let v3223 = v3188 + v2826;
+        let v3224 = v3186 * v3223;
+        (v3223, v3224)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3226, v3227, v3229, v3230, v3231, v3253, v3255, v3256, v3258, v3259, v3260) =
+        if v2853 != 0.0 {
+            let v3225 = math::tanh(v2851);
+            let v3226 = if v2853 == 0.0 { 0.0 } else { v3225 };
+            let v3227 = 2.0 * v2847;
+            let v3228 = v3225 * v3225;
+            let v3229 = 1.0 - v3228;
+            let v3230 = 2.0 * v2840;
+            let v3231 = 2.0 * v2834;
+            let v3232 = v2725 * v862;
+            let v3233 = v2727 * v864;
+            let v3234 = v3232 + v3233;
+            let v3235 = v2722 * v865;
+            let v3236 = v3234 - v3235;
+            let v3237 = v3231 * v3236;
+            let v3238 = v2736 * v862;
+            let v3239 = v2738 * v864;
+            let v3240 = v3238 + v3239;
+            let v3241 = v2734 * v865;
+            let v3242 = v3240 - v3241;
+            let v3243 = v3230 * v3242;
+            let v3244 = v3237 + v3243;
+            let v3245 = v2748 * v862;
+            let v3246 = v2750 * v864;
+            let v3247 = v3245 + v3246;
+            let v3248 = v2746 * v865;
+            let v3249 = v3247 - v3248;
+            let v3250 = v3227 * v3249;
+            let v3251 = v3244 + v3250;
+            let v3252 = v217 * v3251;
+            let v3253 = v3229 * v3252;
+            let v3254 = v3224 * v3253;
+            let v3255 = if v2853 == 0.0 { 0.0 } else { v3254 };
+            let v3256 = 2.0 * v3249;
+            let v3257 = 2.0 * v3225;
+            let v3258 = v3257 * v3253;
+            let v3259 = 2.0 * v3242;
+            let v3260 = 2.0 * v3236;
+            (
+                v3226, v3227, v3229, v3230, v3231, v3253, v3255, v3256, v3258, v3259, v3260,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3261, v3262) = if params[52] != 0.0 {
+        let v3261 = v3226 + v2855;
+        let v3262 = v3224 * v3261;
+        (v3261, v3262)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3264, v3265, v3267, v3268, v3269, v3291, v3293, v3294, v3296, v3297, v3298) =
+        if v2882 != 0.0 {
+            let v3263 = math::tanh(v2880);
+            let v3264 = if v2882 == 0.0 { 0.0 } else { v3263 };
+            let v3265 = 2.0 * v2876;
+            let v3266 = v3263 * v3263;
+            let v3267 = 1.0 - v3266;
+            let v3268 = 2.0 * v2869;
+            let v3269 = 2.0 * v2863;
+            let v3270 = v2725 * v867;
+            let v3271 = v2727 * v869;
+            let v3272 = v3270 + v3271;
+            let v3273 = v2722 * v870;
+            let v3274 = v3272 - v3273;
+            let v3275 = v3269 * v3274;
+            let v3276 = v2736 * v867;
+            let v3277 = v2738 * v869;
+            let v3278 = v3276 + v3277;
+            let v3279 = v2734 * v870;
+            let v3280 = v3278 - v3279;
+            let v3281 = v3268 * v3280;
+            let v3282 = v3275 + v3281;
+            let v3283 = v2748 * v867;
+            let v3284 = v2750 * v869;
+            let v3285 = v3283 + v3284;
+            let v3286 = v2746 * v870;
+            let v3287 = v3285 - v3286;
+            let v3288 = v3265 * v3287;
+            let v3289 = v3282 + v3288;
+            let v3290 = v217 * v3289;
+            let v3291 = v3267 * v3290;
+            let v3292 = v3262 * v3291;
+            let v3293 = if v2882 == 0.0 { 0.0 } else { v3292 };
+            let v3294 = 2.0 * v3287;
+            let v3295 = 2.0 * v3263;
+            let v3296 = v3295 * v3291;
+            let v3297 = 2.0 * v3280;
+            let v3298 = 2.0 * v3274;
+            (
+                v3264, v3265, v3267, v3268, v3269, v3291, v3293, v3294, v3296, v3297, v3298,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3299, v3300) = if params[52] != 0.0 {
+        let v3299 = v3264 + v2884;
+        let v3300 = v3262 * v3299;
+        (v3299, v3300)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3302, v3303, v3305, v3306, v3307, v3326, v3328, v3329, v3331, v3332, v3333) =
+        if v2911 != 0.0 {
+            let v3301 = math::tanh(v2909);
+            let v3302 = if v2911 == 0.0 { 0.0 } else { v3301 };
+            let v3303 = 2.0 * v2905;
+            let v3304 = v3301 * v3301;
+            let v3305 = 1.0 - v3304;
+            let v3306 = 2.0 * v2898;
+            let v3307 = 2.0 * v2892;
+            let v3308 = v2725 * v872;
+            let v3309 = v2727 * v874;
+            let v3310 = v3308 + v3309;
+            let v3311 = v3310 - v3147;
+            let v3312 = v3307 * v3311;
+            let v3313 = v2736 * v872;
+            let v3314 = v2738 * v874;
+            let v3315 = v3313 + v3314;
+            let v3316 = v3315 - v3148;
+            let v3317 = v3306 * v3316;
+            let v3318 = v3312 + v3317;
+            let v3319 = v2748 * v872;
+            let v3320 = v2750 * v874;
+            let v3321 = v3319 + v3320;
+            let v3322 = v3321 - v3149;
+            let v3323 = v3303 * v3322;
+            let v3324 = v3318 + v3323;
+            let v3325 = v217 * v3324;
+            let v3326 = v3305 * v3325;
+            let v3327 = v3300 * v3326;
+            let v3328 = if v2911 == 0.0 { 0.0 } else { v3327 };
+            let v3329 = 2.0 * v3322;
+            let v3330 = 2.0 * v3301;
+            let v3331 = v3330 * v3326;
+            let v3332 = 2.0 * v3316;
+            let v3333 = 2.0 * v3311;
+            (
+                v3302, v3303, v3305, v3306, v3307, v3326, v3328, v3329, v3331, v3332, v3333,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3334, v3335) = if params[52] != 0.0 {
+        let v3334 = v3302 + v2913;
+        let v3335 = v3300 * v3334;
+        (v3334, v3335)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3337, v3338, v3340, v3341, v3342, v3361, v3363, v3364, v3366, v3367, v3368) =
+        if v2936 != 0.0 {
+            let v3336 = math::tanh(v2934);
+            let v3337 = if v2936 == 0.0 { 0.0 } else { v3336 };
+            let v3338 = 2.0 * v2930;
+            let v3339 = v3336 * v3336;
+            let v3340 = 1.0 - v3339;
+            let v3341 = 2.0 * v2924;
+            let v3342 = 2.0 * v2919;
+            let v3343 = v2725 * v878;
+            let v3344 = v2727 * v881;
+            let v3345 = v3343 + v3344;
+            let v3346 = v3345 - v3147;
+            let v3347 = v3342 * v3346;
+            let v3348 = v2736 * v878;
+            let v3349 = v2738 * v881;
+            let v3350 = v3348 + v3349;
+            let v3351 = v3350 - v3148;
+            let v3352 = v3341 * v3351;
+            let v3353 = v3347 + v3352;
+            let v3354 = v2748 * v878;
+            let v3355 = v2750 * v881;
+            let v3356 = v3354 + v3355;
+            let v3357 = v3356 - v3149;
+            let v3358 = v3338 * v3357;
+            let v3359 = v3353 + v3358;
+            let v3360 = v217 * v3359;
+            let v3361 = v3340 * v3360;
+            let v3362 = v3335 * v3361;
+            let v3363 = if v2936 == 0.0 { 0.0 } else { v3362 };
+            let v3364 = 2.0 * v3357;
+            let v3365 = 2.0 * v3336;
+            let v3366 = v3365 * v3361;
+            let v3367 = 2.0 * v3351;
+            let v3368 = 2.0 * v3346;
+            (
+                v3337, v3338, v3340, v3341, v3342, v3361, v3363, v3364, v3366, v3367, v3368,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3369, v3370) = if params[52] != 0.0 {
+        let v3369 = v3337 + v2938;
+        let v3370 = v3335 * v3369;
+        (v3369, v3370)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3372, v3373, v3375, v3376, v3377, v3399, v3401, v3402, v3404, v3405, v3406) =
+        if v2968 != 0.0 {
+            let v3371 = math::tanh(v2966);
+            let v3372 = if v2968 == 0.0 { 0.0 } else { v3371 };
+            let v3373 = 2.0 * v2959;
+            let v3374 = v3371 * v3371;
+            let v3375 = 1.0 - v3374;
+            let v3376 = 2.0 * v2952;
+            let v3377 = 2.0 * v2946;
+            let v3378 = v2725 * v895;
+            let v3379 = v2727 * v907;
+            let v3380 = v3378 + v3379;
+            let v3381 = v2722 * v916;
+            let v3382 = v3380 - v3381;
+            let v3383 = v3377 * v3382;
+            let v3384 = v2736 * v895;
+            let v3385 = v2738 * v907;
+            let v3386 = v3384 + v3385;
+            let v3387 = v2734 * v916;
+            let v3388 = v3386 - v3387;
+            let v3389 = v3376 * v3388;
+            let v3390 = v3383 + v3389;
+            let v3391 = v2748 * v895;
+            let v3392 = v2750 * v907;
+            let v3393 = v3391 + v3392;
+            let v3394 = v2746 * v916;
+            let v3395 = v3393 - v3394;
+            let v3396 = v3373 * v3395;
+            let v3397 = v3390 + v3396;
+            let v3398 = v217 * v3397;
+            let v3399 = v3375 * v3398;
+            let v3400 = v3370 * v3399;
+            let v3401 = if v2968 == 0.0 { 0.0 } else { v3400 };
+            let v3402 = 2.0 * v3395;
+            let v3403 = 2.0 * v3371;
+            let v3404 = v3403 * v3399;
+            let v3405 = 2.0 * v3388;
+            let v3406 = 2.0 * v3382;
+            (
+                v3372, v3373, v3375, v3376, v3377, v3399, v3401, v3402, v3404, v3405, v3406,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3407, v3408) = if params[52] != 0.0 {
+        let v3407 = v3372 + v2970;
+        let v3408 = v3370 * v3407;
+        (v3407, v3408)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3410, v3411, v3413, v3414, v3415, v3437, v3439, v3440, v3442, v3443, v3444) =
+        if v2997 != 0.0 {
+            let v3409 = math::tanh(v2995);
+            let v3410 = if v2997 == 0.0 { 0.0 } else { v3409 };
+            let v3411 = 2.0 * v2991;
+            let v3412 = v3409 * v3409;
+            let v3413 = 1.0 - v3412;
+            let v3414 = 2.0 * v2984;
+            let v3415 = 2.0 * v2978;
+            let v3416 = v2725 * v918;
+            let v3417 = v2727 * v920;
+            let v3418 = v3416 + v3417;
+            let v3419 = v2722 * v922;
+            let v3420 = v3418 - v3419;
+            let v3421 = v3415 * v3420;
+            let v3422 = v2736 * v918;
+            let v3423 = v2738 * v920;
+            let v3424 = v3422 + v3423;
+            let v3425 = v2734 * v922;
+            let v3426 = v3424 - v3425;
+            let v3427 = v3414 * v3426;
+            let v3428 = v3421 + v3427;
+            let v3429 = v2748 * v918;
+            let v3430 = v2750 * v920;
+            let v3431 = v3429 + v3430;
+            let v3432 = v2746 * v922;
+            let v3433 = v3431 - v3432;
+            let v3434 = v3411 * v3433;
+            let v3435 = v3428 + v3434;
+            let v3436 = v217 * v3435;
+            let v3437 = v3413 * v3436;
+            let v3438 = v3408 * v3437;
+            let v3439 = if v2997 == 0.0 { 0.0 } else { v3438 };
+            let v3440 = 2.0 * v3433;
+            let v3441 = 2.0 * v3409;
+            let v3442 = v3441 * v3437;
+            let v3443 = 2.0 * v3426;
+            let v3444 = 2.0 * v3420;
+            (
+                v3410, v3411, v3413, v3414, v3415, v3437, v3439, v3440, v3442, v3443, v3444,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3445, v3446) = if params[52] != 0.0 {
+        let v3445 = v3410 + v2999;
+        let v3446 = v3408 * v3445;
+        (v3445, v3446)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3448, v3449, v3451, v3452, v3453, v3475, v3477, v3478, v3480, v3481, v3482) =
+        if v3026 != 0.0 {
+            let v3447 = math::tanh(v3024);
+            let v3448 = if v3026 == 0.0 { 0.0 } else { v3447 };
+            let v3449 = 2.0 * v3020;
+            let v3450 = v3447 * v3447;
+            let v3451 = 1.0 - v3450;
+            let v3452 = 2.0 * v3013;
+            let v3453 = 2.0 * v3007;
+            let v3454 = v2725 * v924;
+            let v3455 = v2727 * v926;
+            let v3456 = v3454 + v3455;
+            let v3457 = v2722 * v928;
+            let v3458 = v3456 - v3457;
+            let v3459 = v3453 * v3458;
+            let v3460 = v2736 * v924;
+            let v3461 = v2738 * v926;
+            let v3462 = v3460 + v3461;
+            let v3463 = v2734 * v928;
+            let v3464 = v3462 - v3463;
+            let v3465 = v3452 * v3464;
+            let v3466 = v3459 + v3465;
+            let v3467 = v2748 * v924;
+            let v3468 = v2750 * v926;
+            let v3469 = v3467 + v3468;
+            let v3470 = v2746 * v928;
+            let v3471 = v3469 - v3470;
+            let v3472 = v3449 * v3471;
+            let v3473 = v3466 + v3472;
+            let v3474 = v217 * v3473;
+            let v3475 = v3451 * v3474;
+            let v3476 = v3446 * v3475;
+            let v3477 = if v3026 == 0.0 { 0.0 } else { v3476 };
+            let v3478 = 2.0 * v3471;
+            let v3479 = 2.0 * v3447;
+            let v3480 = v3479 * v3475;
+            let v3481 = 2.0 * v3464;
+            let v3482 = 2.0 * v3458;
+            (
+                v3448, v3449, v3451, v3452, v3453, v3475, v3477, v3478, v3480, v3481, v3482,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3483, v3484) = if params[52] != 0.0 {
+        let v3483 = v3448 + v3028;
+        let v3484 = v3446 * v3483;
+        (v3483, v3484)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3486, v3487, v3489, v3490, v3491, v3510, v3512, v3513, v3515, v3516, v3517) =
+        if v3058 != 0.0 {
+            let v3485 = math::tanh(v3056);
+            let v3486 = if v3058 == 0.0 { 0.0 } else { v3485 };
+            let v3487 = 2.0 * v3049;
+            let v3488 = v3485 * v3485;
+            let v3489 = 1.0 - v3488;
+            let v3490 = 2.0 * v3042;
+            let v3491 = 2.0 * v3036;
+            let v3492 = v2725 * v930;
+            let v3493 = v2727 * v932;
+            let v3494 = v3492 + v3493;
+            let v3495 = v3494 - v3150;
+            let v3496 = v3491 * v3495;
+            let v3497 = v2736 * v930;
+            let v3498 = v2738 * v932;
+            let v3499 = v3497 + v3498;
+            let v3500 = v3499 - v3151;
+            let v3501 = v3490 * v3500;
+            let v3502 = v3496 + v3501;
+            let v3503 = v2748 * v930;
+            let v3504 = v2750 * v932;
+            let v3505 = v3503 + v3504;
+            let v3506 = v3505 - v3152;
+            let v3507 = v3487 * v3506;
+            let v3508 = v3502 + v3507;
+            let v3509 = v217 * v3508;
+            let v3510 = v3489 * v3509;
+            let v3511 = v3484 * v3510;
+            let v3512 = if v3058 == 0.0 { 0.0 } else { v3511 };
+            let v3513 = 2.0 * v3506;
+            let v3514 = 2.0 * v3485;
+            let v3515 = v3514 * v3510;
+            let v3516 = 2.0 * v3500;
+            let v3517 = 2.0 * v3495;
+            (
+                v3486, v3487, v3489, v3490, v3491, v3510, v3512, v3513, v3515, v3516, v3517,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3518, v3519) = if params[52] != 0.0 {
+        let v3518 = v3486 + v3060;
+        let v3519 = v3484 * v3518;
+        (v3518, v3519)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3521, v3522, v3524, v3525, v3526, v3545, v3547, v3548, v3550, v3551, v3552) =
+        if v3083 != 0.0 {
+            let v3520 = math::tanh(v3081);
+            let v3521 = if v3083 == 0.0 { 0.0 } else { v3520 };
+            let v3522 = 2.0 * v3077;
+            let v3523 = v3520 * v3520;
+            let v3524 = 1.0 - v3523;
+            let v3525 = 2.0 * v3071;
+            let v3526 = 2.0 * v3066;
+            let v3527 = v2725 * v936;
+            let v3528 = v2727 * v938;
+            let v3529 = v3527 + v3528;
+            let v3530 = v3529 - v3150;
+            let v3531 = v3526 * v3530;
+            let v3532 = v2736 * v936;
+            let v3533 = v2738 * v938;
+            let v3534 = v3532 + v3533;
+            let v3535 = v3534 - v3151;
+            let v3536 = v3525 * v3535;
+            let v3537 = v3531 + v3536;
+            let v3538 = v2748 * v936;
+            let v3539 = v2750 * v938;
+            let v3540 = v3538 + v3539;
+            let v3541 = v3540 - v3152;
+            let v3542 = v3522 * v3541;
+            let v3543 = v3537 + v3542;
+            let v3544 = v217 * v3543;
+            let v3545 = v3524 * v3544;
+            let v3546 = v3519 * v3545;
+            let v3547 = if v3083 == 0.0 { 0.0 } else { v3546 };
+            let v3548 = 2.0 * v3541;
+            let v3549 = 2.0 * v3520;
+            let v3550 = v3549 * v3545;
+            let v3551 = 2.0 * v3535;
+            let v3552 = 2.0 * v3530;
+            (
+                v3521, v3522, v3524, v3525, v3526, v3545, v3547, v3548, v3550, v3551, v3552,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3553, v3554) = if params[52] != 0.0 {
+        let v3553 = v3521 + v3085;
+        let v3554 = v3519 * v3553;
+        (v3553, v3554)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3556, v3557, v3559, v3560, v3561, v3583, v3585, v3586, v3588, v3589, v3590) =
+        if v3115 != 0.0 {
+            let v3555 = math::tanh(v3113);
+            let v3556 = if v3115 == 0.0 { 0.0 } else { v3555 };
+            let v3557 = 2.0 * v3106;
+            let v3558 = v3555 * v3555;
+            let v3559 = 1.0 - v3558;
+            let v3560 = 2.0 * v3099;
+            let v3561 = 2.0 * v3093;
+            let v3562 = v2725 * v960;
+            let v3563 = v2727 * v976;
+            let v3564 = v3562 + v3563;
+            let v3565 = v2722 * v992;
+            let v3566 = v3564 - v3565;
+            let v3567 = v3561 * v3566;
+            let v3568 = v2736 * v960;
+            let v3569 = v2738 * v976;
+            let v3570 = v3568 + v3569;
+            let v3571 = v2734 * v992;
+            let v3572 = v3570 - v3571;
+            let v3573 = v3560 * v3572;
+            let v3574 = v3567 + v3573;
+            let v3575 = v2748 * v960;
+            let v3576 = v2750 * v976;
+            let v3577 = v3575 + v3576;
+            let v3578 = v2746 * v992;
+            let v3579 = v3577 - v3578;
+            let v3580 = v3557 * v3579;
+            let v3581 = v3574 + v3580;
+            let v3582 = v217 * v3581;
+            let v3583 = v3559 * v3582;
+            let v3584 = v3554 * v3583;
+            let v3585 = if v3115 == 0.0 { 0.0 } else { v3584 };
+            let v3586 = 2.0 * v3579;
+            let v3587 = 2.0 * v3555;
+            let v3588 = v3587 * v3583;
+            let v3589 = 2.0 * v3572;
+            let v3590 = 2.0 * v3566;
+            (
+                v3556, v3557, v3559, v3560, v3561, v3583, v3585, v3586, v3588, v3589, v3590,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3591, v3592) = if params[52] != 0.0 {
+        let v3591 = v3556 + v3117;
+        let v3592 = v3554 * v3591;
+        (v3591, v3592)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v3594, v3595, v3597, v3598, v3599, v3621, v3623, v3624, v3626, v3627, v3628) =
+        if v3144 != 0.0 {
+            let v3593 = math::tanh(v3142);
+            let v3594 = if v3144 == 0.0 { 0.0 } else { v3593 };
+            let v3595 = 2.0 * v3138;
+            let v3596 = v3593 * v3593;
+            let v3597 = 1.0 - v3596;
+            let v3598 = 2.0 * v3131;
+            let v3599 = 2.0 * v3125;
+            let v3600 = v2725 * v1010;
+            let v3601 = v2727 * v1026;
+            let v3602 = v3600 + v3601;
+            let v3603 = v2722 * v1038;
+            let v3604 = v3602 + v3603;
+            let v3605 = v3599 * v3604;
+            let v3606 = v2736 * v1010;
+            let v3607 = v2738 * v1026;
+            let v3608 = v3606 + v3607;
+            let v3609 = v2734 * v1038;
+            let v3610 = v3608 + v3609;
+            let v3611 = v3598 * v3610;
+            let v3612 = v3605 + v3611;
+            let v3613 = v2748 * v1010;
+            let v3614 = v2750 * v1026;
+            let v3615 = v3613 + v3614;
+            let v3616 = v2746 * v1038;
+            let v3617 = v3615 + v3616;
+            let v3618 = v3595 * v3617;
+            let v3619 = v3612 + v3618;
+            let v3620 = v217 * v3619;
+            let v3621 = v3597 * v3620;
+            let v3622 = v3592 * v3621;
+            let v3623 = if v3144 == 0.0 { 0.0 } else { v3622 };
+            let v3624 = 2.0 * v3617;
+            let v3625 = 2.0 * v3593;
+            let v3626 = v3625 * v3621;
+            let v3627 = 2.0 * v3610;
+            let v3628 = 2.0 * v3604;
+            (
+                v3594, v3595, v3597, v3598, v3599, v3621, v3623, v3624, v3626, v3627, v3628,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v3629, v3632) = if params[52] != 0.0 {
+        let v3629 = v3594 + v3146;
+        let v3630 = v3592 * v3629;
+        let v3631 = v3630 - 1.0;
+        let v3632 = if params[52] == 0.0 { 0.0 } else { v3631 };
+        (v3629, v3632)
+    } else {
+        (0.0, 0.0)
+    };
+    let v3633 = 1.0 + v3632;
+    let v3634 = v2719 * v3633;
     let (
-        v3495,
-        v3498,
-        v3500,
-        v3507,
-        v3509,
-        v3511,
-        v3519,
-        v3521,
-        v3523,
-        v3536,
-        v3559,
-        v3588,
-        v3589,
-        v3615,
-        v3616,
+        v3637,
+        v3640,
         v3642,
-        v3643,
-        v3669,
-        v3670,
-        v3692,
-        v3693,
-        v3722,
+        v3649,
+        v3651,
+        v3653,
+        v3661,
+        v3663,
+        v3665,
+        v3684,
+        v3690,
+        v3695,
+        v3701,
+        v3705,
+        v3707,
+        v3709,
+        v3717,
         v3723,
+        v3730,
+        v3737,
+        v3739,
+        v3741,
         v3749,
-        v3750,
-        v3776,
-        v3777,
-        v3806,
+        v3755,
+        v3762,
+        v3766,
+        v3768,
+        v3770,
+        v3778,
+        v3784,
+        v3791,
+        v3795,
+        v3797,
+        v3799,
         v3807,
-        v3829,
-        v3830,
-        v3859,
-        v3860,
-        v3886,
-        v3889,
-        v3890,
-        v3892,
+        v3813,
+        v3820,
+        v3824,
+        v3826,
+        v3828,
+        v3834,
+        v3839,
+        v3845,
+        v3849,
+        v3851,
+        v3853,
+        v3861,
+        v3867,
+        v3874,
+        v3881,
+        v3883,
+        v3885,
         v3893,
-        v3894,
-        v3895,
-        v3897,
-        v3898,
         v3899,
-        v3900,
-        v3902,
-        v3903,
-        v3904,
-        v3905,
-        v3907,
-        v3908,
-        v3909,
+        v3906,
         v3910,
         v3912,
-        v3913,
         v3914,
-        v3915,
-        v3917,
-        v3918,
-        v3919,
-        v3920,
         v3922,
-        v3923,
-        v3924,
-        v3925,
-        v3927,
         v3928,
-        v3929,
-        v3930,
-        v3932,
-        v3933,
-        v3934,
         v3935,
-        v3937,
-        v3938,
         v3939,
-        v3940,
-        v3942,
+        v3941,
         v3943,
-        v3944,
-        v3945,
-        v3947,
-        v3948,
-        v3949,
-        v3950,
-        v3952,
-        v3953,
-        v3954,
-        v3976,
-        v3994,
+        v3951,
+        v3957,
+        v3964,
+        v3971,
+        v3973,
+        v3975,
+        v3981,
+        v3986,
+        v3992,
         v3996,
-        v4019,
+        v3998,
+        v4000,
+        v4008,
+        v4014,
         v4021,
-        v4044,
+        v4028,
+        v4030,
+        v4032,
+        v4040,
         v4046,
-        v4069,
-        v4071,
-        v4091,
-        v4093,
-        v4116,
-        v4118,
-        v4141,
-        v4143,
-        v4166,
-        v4168,
-        v4191,
-        v4193,
-        v4213,
-        v4215,
-        v4238,
-        v4240,
-        v4263,
-        v4265,
-        v4267,
-        v4268,
-        v4270,
-        v4271,
-        v4272,
-        v4273,
-        v4275,
-        v4276,
-        v4277,
-        v4278,
-        v4280,
-        v4281,
-        v4282,
-        v4283,
-        v4285,
-        v4286,
-        v4287,
-        v4288,
-        v4290,
-        v4291,
-        v4292,
-        v4293,
-        v4295,
-        v4296,
-        v4297,
-        v4298,
-        v4300,
-        v4301,
-        v4302,
-        v4303,
-        v4305,
-        v4306,
-        v4307,
-        v4308,
-        v4310,
-        v4311,
-        v4312,
-        v4313,
-        v4315,
-        v4316,
-        v4317,
-        v4318,
-        v4320,
-        v4321,
-        v4322,
-        v4323,
-        v4325,
-        v4326,
-        v4327,
-        v4329,
-        v4331,
-        v4333,
-        v4335,
+        v4053,
+        v4057,
+        v4059,
+        v4061,
+        v4062,
+        v4063,
+        v4064,
+        v4065,
+        v4066,
+        v4067,
     ) = if params[68] != 0.0 {
-        let v3493 = 0.5 * params[56];
-        let v3494 = 0.5 / v3493;
-        let v3495 = v3494 * params[61];
-        let v3496 = 0.089159 - params[55];
-        let v3497 = v3495 * v3496;
-        let v3498 = v3494 * params[59];
-        let v3499 = v3498 * params[53];
-        let v3500 = v3494 * params[60];
-        let v3501 = v3500 * params[54];
-        let v3502 = v3499 + v3501;
-        let v3503 = v3497 - v3502;
-        let v3504 = v3503 * v3503;
-        let v3505 = 0.5 * params[57];
-        let v3506 = 0.5 / v3505;
-        let v3507 = v3506 * params[64];
-        let v3508 = v3507 * v3496;
-        let v3509 = v3506 * params[62];
-        let v3510 = v3509 * params[53];
-        let v3511 = v3506 * params[63];
-        let v3512 = v3511 * params[54];
-        let v3513 = v3510 + v3512;
-        let v3514 = v3508 - v3513;
-        let v3515 = v3514 * v3514;
-        let v3516 = v3504 + v3515;
-        let v3517 = 0.5 * params[58];
-        let v3518 = 0.5 / v3517;
-        let v3519 = v3518 * params[67];
-        let v3520 = v3519 * v3496;
-        let v3521 = v3518 * params[65];
-        let v3522 = v3521 * params[53];
-        let v3523 = v3518 * params[66];
-        let v3524 = v3523 * params[54];
-        let v3525 = v3522 + v3524;
-        let v3526 = v3520 - v3525;
-        let v3527 = v3526 * v3526;
-        let v3528 = v3516 + v3527;
-        let v3529 = math::fmax(v3494, v3506);
-        let v3530 = math::fmax(v3529, v3518);
-        let v3531 = 0.075 * v3530;
-        let v3532 = 1.0 + v3531;
-        let v3533 = v3532 * v3532;
-        let v3534 = v3528 - v3533;
-        let v3535 = v3534 * v217;
-        let v3536 = math::tanh(v3535);
-        let v3537 = v51 - params[54];
-        let v3538 = v3500 * v3537;
-        let v3539 = v10 + params[53];
-        let v3540 = v3498 * v3539;
-        let v3541 = v3538 - v3540;
-        let v3542 = v3541 + v3497;
-        let v3543 = v3542 * v3542;
-        let v3544 = v3511 * v3537;
-        let v3545 = v3509 * v3539;
-        let v3546 = v3544 - v3545;
-        let v3547 = v3546 + v3508;
-        let v3548 = v3547 * v3547;
-        let v3549 = v3543 + v3548;
-        let v3550 = v3523 * v3537;
-        let v3551 = v3521 * v3539;
-        let v3552 = v3550 - v3551;
-        let v3553 = v3552 + v3520;
-        let v3554 = v3553 * v3553;
-        let v3555 = v3549 + v3554;
-        let v3556 = v3555 - v3533;
-        let v3557 = v3556 * v217;
-        let v3558 = math::tanh(v3557);
-        let v3559 = v3536 * v3558;
-        let v3560 = v219 - params[53];
-        let v3561 = v3498 * v3560;
-        let v3562 = v221 - params[54];
-        let v3563 = v3500 * v3562;
-        let v3564 = v3561 + v3563;
-        let v3565 = v223 - params[55];
-        let v3566 = v3495 * v3565;
-        let v3567 = v3564 + v3566;
-        let v3568 = v3567 * v3567;
-        let v3569 = v3509 * v3560;
-        let v3570 = v3511 * v3562;
-        let v3571 = v3569 + v3570;
-        let v3572 = v3507 * v3565;
-        let v3573 = v3571 + v3572;
-        let v3574 = v3573 * v3573;
-        let v3575 = v3568 + v3574;
-        let v3576 = v3521 * v3560;
-        let v3577 = v3523 * v3562;
-        let v3578 = v3576 + v3577;
-        let v3579 = v3519 * v3565;
-        let v3580 = v3578 + v3579;
-        let v3581 = v3580 * v3580;
-        let v3582 = v3575 + v3581;
-        let v3583 = 0.065 * v3530;
-        let v3584 = 1.0 + v3583;
-        let v3585 = v3584 * v3584;
-        let v3586 = v3582 - v3585;
-        let v3587 = v3586 * v217;
-        let v3588 = math::tanh(v3587);
-        let v3589 = v3559 * v3588;
-        let v3590 = v225 - params[53];
-        let v3591 = v3498 * v3590;
-        let v3592 = v227 - params[54];
-        let v3593 = v3500 * v3592;
-        let v3594 = v3591 + v3593;
-        let v3595 = v229 - params[55];
-        let v3596 = v3495 * v3595;
-        let v3597 = v3594 + v3596;
-        let v3598 = v3597 * v3597;
-        let v3599 = v3509 * v3590;
-        let v3600 = v3511 * v3592;
-        let v3601 = v3599 + v3600;
-        let v3602 = v3507 * v3595;
-        let v3603 = v3601 + v3602;
-        let v3604 = v3603 * v3603;
-        let v3605 = v3598 + v3604;
-        let v3606 = v3521 * v3590;
-        let v3607 = v3523 * v3592;
-        let v3608 = v3606 + v3607;
-        let v3609 = v3519 * v3595;
-        let v3610 = v3608 + v3609;
-        let v3611 = v3610 * v3610;
-        let v3612 = v3605 + v3611;
-        let v3613 = v3612 - v3585;
-        let v3614 = v3613 * v217;
-        let v3615 = math::tanh(v3614);
-        let v3616 = v3589 * v3615;
-        let v3617 = v231 - params[53];
-        let v3618 = v3498 * v3617;
-        let v3619 = v233 - params[54];
-        let v3620 = v3500 * v3619;
-        let v3621 = v3618 + v3620;
-        let v3622 = v235 - params[55];
-        let v3623 = v3495 * v3622;
-        let v3624 = v3621 + v3623;
-        let v3625 = v3624 * v3624;
-        let v3626 = v3509 * v3617;
-        let v3627 = v3511 * v3619;
-        let v3628 = v3626 + v3627;
-        let v3629 = v3507 * v3622;
-        let v3630 = v3628 + v3629;
-        let v3631 = v3630 * v3630;
-        let v3632 = v3625 + v3631;
-        let v3633 = v3521 * v3617;
-        let v3634 = v3523 * v3619;
-        let v3635 = v3633 + v3634;
-        let v3636 = v3519 * v3622;
-        let v3637 = v3635 + v3636;
-        let v3638 = v3637 * v3637;
-        let v3639 = v3632 + v3638;
-        let v3640 = v3639 - v3585;
-        let v3641 = v3640 * v217;
-        let v3642 = math::tanh(v3641);
-        let v3643 = v3616 * v3642;
-        let v3644 = v236 - params[53];
-        let v3645 = v3498 * v3644;
-        let v3646 = v237 - params[54];
-        let v3647 = v3500 * v3646;
-        let v3648 = v3645 + v3647;
-        let v3649 = v85 - params[55];
-        let v3650 = v3495 * v3649;
-        let v3651 = v3648 + v3650;
-        let v3652 = v3651 * v3651;
-        let v3653 = v3509 * v3644;
-        let v3654 = v3511 * v3646;
-        let v3655 = v3653 + v3654;
-        let v3656 = v3507 * v3649;
-        let v3657 = v3655 + v3656;
-        let v3658 = v3657 * v3657;
-        let v3659 = v3652 + v3658;
-        let v3660 = v3521 * v3644;
-        let v3661 = v3523 * v3646;
-        let v3662 = v3660 + v3661;
-        let v3663 = v3519 * v3649;
-        let v3664 = v3662 + v3663;
-        let v3665 = v3664 * v3664;
-        let v3666 = v3659 + v3665;
-        let v3667 = v3666 - v3585;
-        let v3668 = v3667 * v217;
-        let v3669 = math::tanh(v3668);
-        let v3670 = v3643 * v3669;
-        let v3671 = v11 - params[53];
-        let v3672 = v3498 * v3671;
-        let v3673 = v56 - params[54];
-        let v3674 = v3500 * v3673;
-        let v3675 = v3672 + v3674;
-        let v3676 = v3675 + v3650;
-        let v3677 = v3676 * v3676;
-        let v3678 = v3509 * v3671;
-        let v3679 = v3511 * v3673;
-        let v3680 = v3678 + v3679;
-        let v3681 = v3680 + v3656;
-        let v3682 = v3681 * v3681;
-        let v3683 = v3677 + v3682;
-        let v3684 = v3521 * v3671;
-        let v3685 = v3523 * v3673;
-        let v3686 = v3684 + v3685;
-        let v3687 = v3686 + v3663;
-        let v3688 = v3687 * v3687;
-        let v3689 = v3683 + v3688;
-        let v3690 = v3689 - v3585;
-        let v3691 = v3690 * v217;
-        let v3692 = math::tanh(v3691);
-        let v3693 = v3670 * v3692;
-        let v3694 = v239 - params[53];
-        let v3695 = v3498 * v3694;
-        let v3696 = v241 - params[54];
-        let v3697 = v3500 * v3696;
-        let v3698 = v3695 + v3697;
-        let v3699 = v243 - params[55];
-        let v3700 = v3495 * v3699;
-        let v3701 = v3698 + v3700;
+        let v3635 = 0.5 * params[56];
+        let v3636 = 0.5 / v3635;
+        let v3637 = v3636 * params[61];
+        let v3638 = 0.089159 - params[55];
+        let v3639 = v3637 * v3638;
+        let v3640 = v3636 * params[59];
+        let v3641 = v3640 * params[53];
+        let v3642 = v3636 * params[60];
+        let v3643 = v3642 * params[54];
+        let v3644 = v3641 + v3643;
+        let v3645 = v3639 - v3644;
+        let v3646 = v3645 * v3645;
+        let v3647 = 0.5 * params[57];
+        let v3648 = 0.5 / v3647;
+        let v3649 = v3648 * params[64];
+        let v3650 = v3649 * v3638;
+        let v3651 = v3648 * params[62];
+        let v3652 = v3651 * params[53];
+        let v3653 = v3648 * params[63];
+        let v3654 = v3653 * params[54];
+        let v3655 = v3652 + v3654;
+        let v3656 = v3650 - v3655;
+        let v3657 = v3656 * v3656;
+        let v3658 = v3646 + v3657;
+        let v3659 = 0.5 * params[58];
+        let v3660 = 0.5 / v3659;
+        let v3661 = v3660 * params[67];
+        let v3662 = v3661 * v3638;
+        let v3663 = v3660 * params[65];
+        let v3664 = v3663 * params[53];
+        let v3665 = v3660 * params[66];
+        let v3666 = v3665 * params[54];
+        let v3667 = v3664 + v3666;
+        let v3668 = v3662 - v3667;
+        let v3669 = v3668 * v3668;
+        let v3670 = v3658 + v3669;
+        let v3671 = math::fmax(v3636, v3648);
+        let v3672 = math::fmax(v3671, v3660);
+        let v3673 = 0.075 * v3672;
+        let v3674 = 1.0 + v3673;
+        let v3675 = v3674 * v3674;
+        let v3676 = v3670 - v3675;
+        let v3677 = v3676 * v217;
+        let v3678 = if v3677 < 20.0 { 1.0 } else { 0.0 };
+        let v3679 = if params[68] != 0.0 && v3678 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3680 = math::tanh(v3677);
+        let v3681 = if v3679 == 0.0 { 0.0 } else { v3680 };
+        let v3682 = if v3679 == 0.0 { 1.0 } else { 0.0 };
+        let v3683 = if v3682 == 0.0 { 0.0 } else { 1.0 };
+        let v3684 = v3681 + v3683;
+        let v3685 = v51 - params[54];
+        let v3686 = v3642 * v3685;
+        let v3687 = v10 + params[53];
+        let v3688 = v3640 * v3687;
+        let v3689 = v3686 - v3688;
+        let v3690 = v3689 + v3639;
+        let v3691 = v3690 * v3690;
+        let v3692 = v3653 * v3685;
+        let v3693 = v3651 * v3687;
+        let v3694 = v3692 - v3693;
+        let v3695 = v3694 + v3650;
+        let v3696 = v3695 * v3695;
+        let v3697 = v3691 + v3696;
+        let v3698 = v3665 * v3685;
+        let v3699 = v3663 * v3687;
+        let v3700 = v3698 - v3699;
+        let v3701 = v3700 + v3662;
         let v3702 = v3701 * v3701;
-        let v3703 = v3509 * v3694;
-        let v3704 = v3511 * v3696;
-        let v3705 = v3703 + v3704;
-        let v3706 = v3507 * v3699;
-        let v3707 = v3705 + v3706;
-        let v3708 = v3707 * v3707;
-        let v3709 = v3702 + v3708;
-        let v3710 = v3521 * v3694;
-        let v3711 = v3523 * v3696;
-        let v3712 = v3710 + v3711;
-        let v3713 = v3519 * v3699;
-        let v3714 = v3712 + v3713;
-        let v3715 = v3714 * v3714;
-        let v3716 = v3709 + v3715;
-        let v3717 = 0.055 * v3530;
-        let v3718 = 1.0 + v3717;
-        let v3719 = v3718 * v3718;
-        let v3720 = v3716 - v3719;
-        let v3721 = v3720 * v217;
-        let v3722 = math::tanh(v3721);
-        let v3723 = v3693 * v3722;
-        let v3724 = v245 - params[53];
-        let v3725 = v3498 * v3724;
-        let v3726 = v247 - params[54];
-        let v3727 = v3500 * v3726;
-        let v3728 = v3725 + v3727;
-        let v3729 = v249 - params[55];
-        let v3730 = v3495 * v3729;
-        let v3731 = v3728 + v3730;
-        let v3732 = v3731 * v3731;
-        let v3733 = v3509 * v3724;
-        let v3734 = v3511 * v3726;
-        let v3735 = v3733 + v3734;
-        let v3736 = v3507 * v3729;
-        let v3737 = v3735 + v3736;
-        let v3738 = v3737 * v3737;
-        let v3739 = v3732 + v3738;
-        let v3740 = v3521 * v3724;
-        let v3741 = v3523 * v3726;
-        let v3742 = v3740 + v3741;
-        let v3743 = v3519 * v3729;
-        let v3744 = v3742 + v3743;
-        let v3745 = v3744 * v3744;
-        let v3746 = v3739 + v3745;
-        let v3747 = v3746 - v3719;
-        let v3748 = v3747 * v217;
-        let v3749 = math::tanh(v3748);
-        let v3750 = v3723 * v3749;
-        let v3751 = v251 - params[53];
-        let v3752 = v3498 * v3751;
-        let v3753 = v253 - params[54];
-        let v3754 = v3500 * v3753;
-        let v3755 = v3752 + v3754;
-        let v3756 = v255 - params[55];
-        let v3757 = v3495 * v3756;
-        let v3758 = v3755 + v3757;
-        let v3759 = v3758 * v3758;
-        let v3760 = v3509 * v3751;
-        let v3761 = v3511 * v3753;
+        let v3703 = v3697 + v3702;
+        let v3704 = v3703 - v3675;
+        let v3705 = v3704 * v217;
+        let v3706 = if v3705 < 20.0 { 1.0 } else { 0.0 };
+        let v3707 = if params[68] != 0.0 && v3706 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3708 = if v3707 == 0.0 { 1.0 } else { 0.0 };
+        let v3709 = if v3708 == 0.0 { 0.0 } else { 1.0 };
+        let v3710 = v219 - params[53];
+        let v3711 = v3640 * v3710;
+        let v3712 = v221 - params[54];
+        let v3713 = v3642 * v3712;
+        let v3714 = v3711 + v3713;
+        let v3715 = v223 - params[55];
+        let v3716 = v3637 * v3715;
+        let v3717 = v3714 + v3716;
+        let v3718 = v3717 * v3717;
+        let v3719 = v3651 * v3710;
+        let v3720 = v3653 * v3712;
+        let v3721 = v3719 + v3720;
+        let v3722 = v3649 * v3715;
+        let v3723 = v3721 + v3722;
+        let v3724 = v3723 * v3723;
+        let v3725 = v3718 + v3724;
+        let v3726 = v3663 * v3710;
+        let v3727 = v3665 * v3712;
+        let v3728 = v3726 + v3727;
+        let v3729 = v3661 * v3715;
+        let v3730 = v3728 + v3729;
+        let v3731 = v3730 * v3730;
+        let v3732 = v3725 + v3731;
+        let v3733 = 0.065 * v3672;
+        let v3734 = 1.0 + v3733;
+        let v3735 = v3734 * v3734;
+        let v3736 = v3732 - v3735;
+        let v3737 = v3736 * v217;
+        let v3738 = if v3737 < 20.0 { 1.0 } else { 0.0 };
+        let v3739 = if params[68] != 0.0 && v3738 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3740 = if v3739 == 0.0 { 1.0 } else { 0.0 };
+        let v3741 = if v3740 == 0.0 { 0.0 } else { 1.0 };
+        let v3742 = v225 - params[53];
+        let v3743 = v3640 * v3742;
+        let v3744 = v227 - params[54];
+        let v3745 = v3642 * v3744;
+        let v3746 = v3743 + v3745;
+        let v3747 = v229 - params[55];
+        let v3748 = v3637 * v3747;
+        let v3749 = v3746 + v3748;
+        let v3750 = v3749 * v3749;
+        let v3751 = v3651 * v3742;
+        let v3752 = v3653 * v3744;
+        let v3753 = v3751 + v3752;
+        let v3754 = v3649 * v3747;
+        let v3755 = v3753 + v3754;
+        let v3756 = v3755 * v3755;
+        let v3757 = v3750 + v3756;
+        let v3758 = v3663 * v3742;
+        let v3759 = v3665 * v3744;
+        let v3760 = v3758 + v3759;
+        let v3761 = v3661 * v3747;
         let v3762 = v3760 + v3761;
-        let v3763 = v3507 * v3756;
-        let v3764 = v3762 + v3763;
-        let v3765 = v3764 * v3764;
-        let v3766 = v3759 + v3765;
-        let v3767 = v3521 * v3751;
-        let v3768 = v3523 * v3753;
-        let v3769 = v3767 + v3768;
-        let v3770 = v3519 * v3756;
-        let v3771 = v3769 + v3770;
-        let v3772 = v3771 * v3771;
-        let v3773 = v3766 + v3772;
-        let v3774 = v3773 - v3719;
-        let v3775 = v3774 * v217;
-        let v3776 = math::tanh(v3775);
-        let v3777 = v3750 * v3776;
-        let v3778 = v21 - params[53];
-        let v3779 = v3498 * v3778;
-        let v3780 = v62 - params[54];
-        let v3781 = v3500 * v3780;
-        let v3782 = v3779 + v3781;
-        let v3783 = v91 - params[55];
-        let v3784 = v3495 * v3783;
-        let v3785 = v3782 + v3784;
-        let v3786 = v3785 * v3785;
-        let v3787 = v3509 * v3778;
-        let v3788 = v3511 * v3780;
+        let v3763 = v3762 * v3762;
+        let v3764 = v3757 + v3763;
+        let v3765 = v3764 - v3735;
+        let v3766 = v3765 * v217;
+        let v3767 = if v3766 < 20.0 { 1.0 } else { 0.0 };
+        let v3768 = if params[68] != 0.0 && v3767 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3769 = if v3768 == 0.0 { 1.0 } else { 0.0 };
+        let v3770 = if v3769 == 0.0 { 0.0 } else { 1.0 };
+        let v3771 = v231 - params[53];
+        let v3772 = v3640 * v3771;
+        let v3773 = v233 - params[54];
+        let v3774 = v3642 * v3773;
+        let v3775 = v3772 + v3774;
+        let v3776 = v235 - params[55];
+        let v3777 = v3637 * v3776;
+        let v3778 = v3775 + v3777;
+        let v3779 = v3778 * v3778;
+        let v3780 = v3651 * v3771;
+        let v3781 = v3653 * v3773;
+        let v3782 = v3780 + v3781;
+        let v3783 = v3649 * v3776;
+        let v3784 = v3782 + v3783;
+        let v3785 = v3784 * v3784;
+        let v3786 = v3779 + v3785;
+        let v3787 = v3663 * v3771;
+        let v3788 = v3665 * v3773;
         let v3789 = v3787 + v3788;
-        let v3790 = v3507 * v3783;
+        let v3790 = v3661 * v3776;
         let v3791 = v3789 + v3790;
         let v3792 = v3791 * v3791;
         let v3793 = v3786 + v3792;
-        let v3794 = v3521 * v3778;
-        let v3795 = v3523 * v3780;
-        let v3796 = v3794 + v3795;
-        let v3797 = v3519 * v3783;
-        let v3798 = v3796 + v3797;
-        let v3799 = v3798 * v3798;
-        let v3800 = v3793 + v3799;
-        let v3801 = 0.05 * v3530;
-        let v3802 = 1.0 + v3801;
-        let v3803 = v3802 * v3802;
-        let v3804 = v3800 - v3803;
-        let v3805 = v3804 * v217;
-        let v3806 = math::tanh(v3805);
-        let v3807 = v3777 * v3806;
-        let v3808 = v23 - params[53];
-        let v3809 = v3498 * v3808;
-        let v3810 = v64 - params[54];
-        let v3811 = v3500 * v3810;
-        let v3812 = v3809 + v3811;
-        let v3813 = v3812 + v3784;
+        let v3794 = v3793 - v3735;
+        let v3795 = v3794 * v217;
+        let v3796 = if v3795 < 20.0 { 1.0 } else { 0.0 };
+        let v3797 = if params[68] != 0.0 && v3796 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3798 = if v3797 == 0.0 { 1.0 } else { 0.0 };
+        let v3799 = if v3798 == 0.0 { 0.0 } else { 1.0 };
+        let v3800 = v236 - params[53];
+        let v3801 = v3640 * v3800;
+        let v3802 = v237 - params[54];
+        let v3803 = v3642 * v3802;
+        let v3804 = v3801 + v3803;
+        let v3805 = v85 - params[55];
+        let v3806 = v3637 * v3805;
+        let v3807 = v3804 + v3806;
+        let v3808 = v3807 * v3807;
+        let v3809 = v3651 * v3800;
+        let v3810 = v3653 * v3802;
+        let v3811 = v3809 + v3810;
+        let v3812 = v3649 * v3805;
+        let v3813 = v3811 + v3812;
         let v3814 = v3813 * v3813;
-        let v3815 = v3509 * v3808;
-        let v3816 = v3511 * v3810;
-        let v3817 = v3815 + v3816;
-        let v3818 = v3817 + v3790;
-        let v3819 = v3818 * v3818;
-        let v3820 = v3814 + v3819;
-        let v3821 = v3521 * v3808;
-        let v3822 = v3523 * v3810;
-        let v3823 = v3821 + v3822;
-        let v3824 = v3823 + v3797;
-        let v3825 = v3824 * v3824;
-        let v3826 = v3820 + v3825;
-        let v3827 = v3826 - v3803;
-        let v3828 = v3827 * v217;
-        let v3829 = math::tanh(v3828);
-        let v3830 = v3807 * v3829;
-        let v3831 = v37 - params[53];
-        let v3832 = v3498 * v3831;
-        let v3833 = v72 - params[54];
-        let v3834 = v3500 * v3833;
-        let v3835 = v3832 + v3834;
-        let v3836 = v99 - params[55];
-        let v3837 = v3495 * v3836;
-        let v3838 = v3835 + v3837;
-        let v3839 = v3838 * v3838;
-        let v3840 = v3509 * v3831;
-        let v3841 = v3511 * v3833;
-        let v3842 = v3840 + v3841;
-        let v3843 = v3507 * v3836;
+        let v3815 = v3808 + v3814;
+        let v3816 = v3663 * v3800;
+        let v3817 = v3665 * v3802;
+        let v3818 = v3816 + v3817;
+        let v3819 = v3661 * v3805;
+        let v3820 = v3818 + v3819;
+        let v3821 = v3820 * v3820;
+        let v3822 = v3815 + v3821;
+        let v3823 = v3822 - v3735;
+        let v3824 = v3823 * v217;
+        let v3825 = if v3824 < 20.0 { 1.0 } else { 0.0 };
+        let v3826 = if params[68] != 0.0 && v3825 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3827 = if v3826 == 0.0 { 1.0 } else { 0.0 };
+        let v3828 = if v3827 == 0.0 { 0.0 } else { 1.0 };
+        let v3829 = v11 - params[53];
+        let v3830 = v3640 * v3829;
+        let v3831 = v56 - params[54];
+        let v3832 = v3642 * v3831;
+        let v3833 = v3830 + v3832;
+        let v3834 = v3833 + v3806;
+        let v3835 = v3834 * v3834;
+        let v3836 = v3651 * v3829;
+        let v3837 = v3653 * v3831;
+        let v3838 = v3836 + v3837;
+        let v3839 = v3838 + v3812;
+        let v3840 = v3839 * v3839;
+        let v3841 = v3835 + v3840;
+        let v3842 = v3663 * v3829;
+        let v3843 = v3665 * v3831;
         let v3844 = v3842 + v3843;
-        let v3845 = v3844 * v3844;
-        let v3846 = v3839 + v3845;
-        let v3847 = v3521 * v3831;
-        let v3848 = v3523 * v3833;
-        let v3849 = v3847 + v3848;
-        let v3850 = v3519 * v3836;
-        let v3851 = v3849 + v3850;
-        let v3852 = v3851 * v3851;
-        let v3853 = v3846 + v3852;
-        let v3854 = 0.045 * v3530;
-        let v3855 = 1.0 + v3854;
-        let v3856 = v3855 * v3855;
-        let v3857 = v3853 - v3856;
-        let v3858 = v3857 * v217;
-        let v3859 = math::tanh(v3858);
-        let v3860 = v3830 * v3859;
-        let v3861 = v48 - params[53];
-        let v3862 = v3498 * v3861;
-        let v3863 = v80 - params[54];
-        let v3864 = v3500 * v3863;
-        let v3865 = v3862 + v3864;
-        let v3866 = v105 - params[55];
-        let v3867 = v3495 * v3866;
-        let v3868 = v3865 + v3867;
-        let v3869 = v3868 * v3868;
-        let v3870 = v3509 * v3861;
-        let v3871 = v3511 * v3863;
+        let v3845 = v3844 + v3819;
+        let v3846 = v3845 * v3845;
+        let v3847 = v3841 + v3846;
+        let v3848 = v3847 - v3735;
+        let v3849 = v3848 * v217;
+        let v3850 = if v3849 < 20.0 { 1.0 } else { 0.0 };
+        let v3851 = if params[68] != 0.0 && v3850 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3852 = if v3851 == 0.0 { 1.0 } else { 0.0 };
+        let v3853 = if v3852 == 0.0 { 0.0 } else { 1.0 };
+        let v3854 = v239 - params[53];
+        let v3855 = v3640 * v3854;
+        let v3856 = v241 - params[54];
+        let v3857 = v3642 * v3856;
+        let v3858 = v3855 + v3857;
+        let v3859 = v243 - params[55];
+        let v3860 = v3637 * v3859;
+        let v3861 = v3858 + v3860;
+        let v3862 = v3861 * v3861;
+        let v3863 = v3651 * v3854;
+        let v3864 = v3653 * v3856;
+        let v3865 = v3863 + v3864;
+        let v3866 = v3649 * v3859;
+        let v3867 = v3865 + v3866;
+        let v3868 = v3867 * v3867;
+        let v3869 = v3862 + v3868;
+        let v3870 = v3663 * v3854;
+        let v3871 = v3665 * v3856;
         let v3872 = v3870 + v3871;
-        let v3873 = v3507 * v3866;
+        let v3873 = v3661 * v3859;
         let v3874 = v3872 + v3873;
         let v3875 = v3874 * v3874;
         let v3876 = v3869 + v3875;
-        let v3877 = v3521 * v3861;
-        let v3878 = v3523 * v3863;
-        let v3879 = v3877 + v3878;
-        let v3880 = v3519 * v3866;
-        let v3881 = v3879 + v3880;
-        let v3882 = v3881 * v3881;
-        let v3883 = v3876 + v3882;
-        let v3884 = v3883 - 1.0;
-        let v3885 = v3884 * v217;
-        let v3886 = math::tanh(v3885);
-        let v3887 = v3860 * v3886;
-        let v3888 = v3887 - 1.0;
-        let v3889 = if params[68] == 0.0 { 0.0 } else { v3888 };
-        let v3890 = 2.0 * v3881;
-        let v3891 = v3886 * v3886;
-        let v3892 = 1.0 - v3891;
-        let v3893 = 2.0 * v3874;
-        let v3894 = 2.0 * v3868;
-        let v3895 = 2.0 * v3851;
-        let v3896 = v3859 * v3859;
-        let v3897 = 1.0 - v3896;
-        let v3898 = 2.0 * v3844;
-        let v3899 = 2.0 * v3838;
-        let v3900 = 2.0 * v3771;
-        let v3901 = v3776 * v3776;
-        let v3902 = 1.0 - v3901;
-        let v3903 = 2.0 * v3764;
-        let v3904 = 2.0 * v3758;
-        let v3905 = 2.0 * v3744;
-        let v3906 = v3749 * v3749;
-        let v3907 = 1.0 - v3906;
-        let v3908 = 2.0 * v3737;
-        let v3909 = 2.0 * v3731;
-        let v3910 = 2.0 * v3714;
-        let v3911 = v3722 * v3722;
-        let v3912 = 1.0 - v3911;
-        let v3913 = 2.0 * v3707;
-        let v3914 = 2.0 * v3701;
-        let v3915 = 2.0 * v3798;
-        let v3916 = v3806 * v3806;
-        let v3917 = 1.0 - v3916;
-        let v3918 = 2.0 * v3791;
-        let v3919 = 2.0 * v3785;
-        let v3920 = 2.0 * v3824;
-        let v3921 = v3829 * v3829;
-        let v3922 = 1.0 - v3921;
-        let v3923 = 2.0 * v3818;
-        let v3924 = 2.0 * v3813;
-        let v3925 = 2.0 * v3664;
-        let v3926 = v3669 * v3669;
-        let v3927 = 1.0 - v3926;
-        let v3928 = 2.0 * v3657;
-        let v3929 = 2.0 * v3651;
-        let v3930 = 2.0 * v3637;
-        let v3931 = v3642 * v3642;
-        let v3932 = 1.0 - v3931;
-        let v3933 = 2.0 * v3630;
-        let v3934 = 2.0 * v3624;
-        let v3935 = 2.0 * v3610;
-        let v3936 = v3615 * v3615;
-        let v3937 = 1.0 - v3936;
-        let v3938 = 2.0 * v3603;
-        let v3939 = 2.0 * v3597;
-        let v3940 = 2.0 * v3580;
-        let v3941 = v3588 * v3588;
-        let v3942 = 1.0 - v3941;
-        let v3943 = 2.0 * v3573;
-        let v3944 = 2.0 * v3567;
-        let v3945 = 2.0 * v3687;
-        let v3946 = v3692 * v3692;
-        let v3947 = 1.0 - v3946;
-        let v3948 = 2.0 * v3681;
-        let v3949 = 2.0 * v3676;
-        let v3950 = 2.0 * v3553;
-        let v3951 = v3558 * v3558;
-        let v3952 = 1.0 - v3951;
-        let v3953 = 2.0 * v3547;
-        let v3954 = 2.0 * v3542;
-        let v3955 = v3498 * v851;
-        let v3956 = v3500 * v857;
+        let v3877 = 0.055 * v3672;
+        let v3878 = 1.0 + v3877;
+        let v3879 = v3878 * v3878;
+        let v3880 = v3876 - v3879;
+        let v3881 = v3880 * v217;
+        let v3882 = if v3881 < 20.0 { 1.0 } else { 0.0 };
+        let v3883 = if params[68] != 0.0 && v3882 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3884 = if v3883 == 0.0 { 1.0 } else { 0.0 };
+        let v3885 = if v3884 == 0.0 { 0.0 } else { 1.0 };
+        let v3886 = v245 - params[53];
+        let v3887 = v3640 * v3886;
+        let v3888 = v247 - params[54];
+        let v3889 = v3642 * v3888;
+        let v3890 = v3887 + v3889;
+        let v3891 = v249 - params[55];
+        let v3892 = v3637 * v3891;
+        let v3893 = v3890 + v3892;
+        let v3894 = v3893 * v3893;
+        let v3895 = v3651 * v3886;
+        let v3896 = v3653 * v3888;
+        let v3897 = v3895 + v3896;
+        let v3898 = v3649 * v3891;
+        let v3899 = v3897 + v3898;
+        let v3900 = v3899 * v3899;
+        let v3901 = v3894 + v3900;
+        let v3902 = v3663 * v3886;
+        let v3903 = v3665 * v3888;
+        let v3904 = v3902 + v3903;
+        let v3905 = v3661 * v3891;
+        let v3906 = v3904 + v3905;
+        let v3907 = v3906 * v3906;
+        let v3908 = v3901 + v3907;
+        let v3909 = v3908 - v3879;
+        let v3910 = v3909 * v217;
+        let v3911 = if v3910 < 20.0 { 1.0 } else { 0.0 };
+        let v3912 = if params[68] != 0.0 && v3911 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3913 = if v3912 == 0.0 { 1.0 } else { 0.0 };
+        let v3914 = if v3913 == 0.0 { 0.0 } else { 1.0 };
+        let v3915 = v251 - params[53];
+        let v3916 = v3640 * v3915;
+        let v3917 = v253 - params[54];
+        let v3918 = v3642 * v3917;
+        let v3919 = v3916 + v3918;
+        let v3920 = v255 - params[55];
+        let v3921 = v3637 * v3920;
+        let v3922 = v3919 + v3921;
+        let v3923 = v3922 * v3922;
+        let v3924 = v3651 * v3915;
+        let v3925 = v3653 * v3917;
+        let v3926 = v3924 + v3925;
+        let v3927 = v3649 * v3920;
+        let v3928 = v3926 + v3927;
+        let v3929 = v3928 * v3928;
+        let v3930 = v3923 + v3929;
+        let v3931 = v3663 * v3915;
+        let v3932 = v3665 * v3917;
+        let v3933 = v3931 + v3932;
+        let v3934 = v3661 * v3920;
+        let v3935 = v3933 + v3934;
+        let v3936 = v3935 * v3935;
+        let v3937 = v3930 + v3936;
+        let v3938 = v3937 - v3879;
+        let v3939 = v3938 * v217;
+        let v3940 = if v3939 < 20.0 { 1.0 } else { 0.0 };
+        let v3941 = if params[68] != 0.0 && v3940 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3942 = if v3941 == 0.0 { 1.0 } else { 0.0 };
+        let v3943 = if v3942 == 0.0 { 0.0 } else { 1.0 };
+        let v3944 = v21 - params[53];
+        let v3945 = v3640 * v3944;
+        let v3946 = v62 - params[54];
+        let v3947 = v3642 * v3946;
+        let v3948 = v3945 + v3947;
+        let v3949 = v91 - params[55];
+        let v3950 = v3637 * v3949;
+        let v3951 = v3948 + v3950;
+        let v3952 = v3951 * v3951;
+        let v3953 = v3651 * v3944;
+        let v3954 = v3653 * v3946;
+        let v3955 = v3953 + v3954;
+        let v3956 = v3649 * v3949;
         let v3957 = v3955 + v3956;
-        let v3958 = v3495 * v860;
-        let v3959 = v3957 - v3958;
-        let v3960 = v3944 * v3959;
-        let v3961 = v3509 * v851;
-        let v3962 = v3511 * v857;
-        let v3963 = v3961 + v3962;
-        let v3964 = v3507 * v860;
-        let v3965 = v3963 - v3964;
-        let v3966 = v3943 * v3965;
-        let v3967 = v3960 + v3966;
-        let v3968 = v3521 * v851;
-        let v3969 = v3523 * v857;
-        let v3970 = v3968 + v3969;
-        let v3971 = v3519 * v860;
-        let v3972 = v3970 - v3971;
-        let v3973 = v3940 * v3972;
-        let v3974 = v3967 + v3973;
-        let v3975 = v217 * v3974;
-        let v3976 = v3942 * v3975;
-        let v3977 = v3559 * v3976;
-        let v3978 = v3500 * v856;
-        let v3979 = v3498 * v850;
-        let v3980 = v3978 + v3979;
-        let v3981 = v3954 * v3980;
-        let v3982 = v3511 * v856;
-        let v3983 = v3509 * v850;
-        let v3984 = v3982 + v3983;
-        let v3985 = v3953 * v3984;
-        let v3986 = v3981 + v3985;
-        let v3987 = v3523 * v856;
-        let v3988 = v3521 * v850;
-        let v3989 = v3987 + v3988;
-        let v3990 = v3950 * v3989;
-        let v3991 = v3986 + v3990;
-        let v3992 = v217 * v3991;
-        let v3993 = v3952 * v3992;
-        let v3994 = v3536 * v3993;
-        let v3995 = v3588 * v3994;
-        let v3996 = v3977 - v3995;
-        let v3997 = v3615 * v3996;
-        let v3998 = v3498 * v862;
-        let v3999 = v3500 * v864;
-        let v4000 = v3998 + v3999;
-        let v4001 = v3495 * v865;
-        let v4002 = v4000 - v4001;
-        let v4003 = v3939 * v4002;
-        let v4004 = v3509 * v862;
-        let v4005 = v3511 * v864;
-        let v4006 = v4004 + v4005;
-        let v4007 = v3507 * v865;
-        let v4008 = v4006 - v4007;
-        let v4009 = v3938 * v4008;
-        let v4010 = v4003 + v4009;
-        let v4011 = v3521 * v862;
-        let v4012 = v3523 * v864;
-        let v4013 = v4011 + v4012;
-        let v4014 = v3519 * v865;
-        let v4015 = v4013 - v4014;
-        let v4016 = v3935 * v4015;
-        let v4017 = v4010 + v4016;
-        let v4018 = v217 * v4017;
-        let v4019 = v3937 * v4018;
-        let v4020 = v3589 * v4019;
-        let v4021 = v3997 + v4020;
-        let v4022 = v3642 * v4021;
-        let v4023 = v3498 * v867;
-        let v4024 = v3500 * v869;
-        let v4025 = v4023 + v4024;
-        let v4026 = v3495 * v870;
-        let v4027 = v4025 - v4026;
-        let v4028 = v3934 * v4027;
-        let v4029 = v3509 * v867;
-        let v4030 = v3511 * v869;
-        let v4031 = v4029 + v4030;
-        let v4032 = v3507 * v870;
-        let v4033 = v4031 - v4032;
-        let v4034 = v3933 * v4033;
-        let v4035 = v4028 + v4034;
-        let v4036 = v3521 * v867;
-        let v4037 = v3523 * v869;
-        let v4038 = v4036 + v4037;
-        let v4039 = v3519 * v870;
-        let v4040 = v4038 - v4039;
-        let v4041 = v3930 * v4040;
-        let v4042 = v4035 + v4041;
-        let v4043 = v217 * v4042;
-        let v4044 = v3932 * v4043;
-        let v4045 = v3616 * v4044;
-        let v4046 = v4022 + v4045;
-        let v4047 = v3669 * v4046;
-        let v4048 = v3498 * v872;
-        let v4049 = v3500 * v874;
-        let v4050 = v4048 + v4049;
-        let v4051 = v3495 * v875;
-        let v4052 = v4050 - v4051;
-        let v4053 = v3929 * v4052;
-        let v4054 = v3509 * v872;
-        let v4055 = v3511 * v874;
-        let v4056 = v4054 + v4055;
-        let v4057 = v3507 * v875;
-        let v4058 = v4056 - v4057;
-        let v4059 = v3928 * v4058;
-        let v4060 = v4053 + v4059;
-        let v4061 = v3521 * v872;
-        let v4062 = v3523 * v874;
-        let v4063 = v4061 + v4062;
-        let v4064 = v3519 * v875;
-        let v4065 = v4063 - v4064;
-        let v4066 = v3925 * v4065;
-        let v4067 = v4060 + v4066;
-        let v4068 = v217 * v4067;
-        let v4069 = v3927 * v4068;
-        let v4070 = v3643 * v4069;
-        let v4071 = v4047 + v4070;
-        let v4072 = v3692 * v4071;
-        let v4073 = v3498 * v878;
-        let v4074 = v3500 * v881;
-        let v4075 = v4073 + v4074;
-        let v4076 = v4075 - v4051;
-        let v4077 = v3949 * v4076;
-        let v4078 = v3509 * v878;
-        let v4079 = v3511 * v881;
-        let v4080 = v4078 + v4079;
-        let v4081 = v4080 - v4057;
-        let v4082 = v3948 * v4081;
-        let v4083 = v4077 + v4082;
-        let v4084 = v3521 * v878;
-        let v4085 = v3523 * v881;
+        let v3958 = v3957 * v3957;
+        let v3959 = v3952 + v3958;
+        let v3960 = v3663 * v3944;
+        let v3961 = v3665 * v3946;
+        let v3962 = v3960 + v3961;
+        let v3963 = v3661 * v3949;
+        let v3964 = v3962 + v3963;
+        let v3965 = v3964 * v3964;
+        let v3966 = v3959 + v3965;
+        let v3967 = 0.05 * v3672;
+        let v3968 = 1.0 + v3967;
+        let v3969 = v3968 * v3968;
+        let v3970 = v3966 - v3969;
+        let v3971 = v3970 * v217;
+        let v3972 = if v3971 < 20.0 { 1.0 } else { 0.0 };
+        let v3973 = if params[68] != 0.0 && v3972 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3974 = if v3973 == 0.0 { 1.0 } else { 0.0 };
+        let v3975 = if v3974 == 0.0 { 0.0 } else { 1.0 };
+        let v3976 = v23 - params[53];
+        let v3977 = v3640 * v3976;
+        let v3978 = v64 - params[54];
+        let v3979 = v3642 * v3978;
+        let v3980 = v3977 + v3979;
+        let v3981 = v3980 + v3950;
+        let v3982 = v3981 * v3981;
+        let v3983 = v3651 * v3976;
+        let v3984 = v3653 * v3978;
+        let v3985 = v3983 + v3984;
+        let v3986 = v3985 + v3956;
+        let v3987 = v3986 * v3986;
+        let v3988 = v3982 + v3987;
+        let v3989 = v3663 * v3976;
+        let v3990 = v3665 * v3978;
+        let v3991 = v3989 + v3990;
+        let v3992 = v3991 + v3963;
+        let v3993 = v3992 * v3992;
+        let v3994 = v3988 + v3993;
+        let v3995 = v3994 - v3969;
+        let v3996 = v3995 * v217;
+        let v3997 = if v3996 < 20.0 { 1.0 } else { 0.0 };
+        let v3998 = if params[68] != 0.0 && v3997 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v3999 = if v3998 == 0.0 { 1.0 } else { 0.0 };
+        let v4000 = if v3999 == 0.0 { 0.0 } else { 1.0 };
+        let v4001 = v37 - params[53];
+        let v4002 = v3640 * v4001;
+        let v4003 = v72 - params[54];
+        let v4004 = v3642 * v4003;
+        let v4005 = v4002 + v4004;
+        let v4006 = v99 - params[55];
+        let v4007 = v3637 * v4006;
+        let v4008 = v4005 + v4007;
+        let v4009 = v4008 * v4008;
+        let v4010 = v3651 * v4001;
+        let v4011 = v3653 * v4003;
+        let v4012 = v4010 + v4011;
+        let v4013 = v3649 * v4006;
+        let v4014 = v4012 + v4013;
+        let v4015 = v4014 * v4014;
+        let v4016 = v4009 + v4015;
+        let v4017 = v3663 * v4001;
+        let v4018 = v3665 * v4003;
+        let v4019 = v4017 + v4018;
+        let v4020 = v3661 * v4006;
+        let v4021 = v4019 + v4020;
+        let v4022 = v4021 * v4021;
+        let v4023 = v4016 + v4022;
+        let v4024 = 0.045 * v3672;
+        let v4025 = 1.0 + v4024;
+        let v4026 = v4025 * v4025;
+        let v4027 = v4023 - v4026;
+        let v4028 = v4027 * v217;
+        let v4029 = if v4028 < 20.0 { 1.0 } else { 0.0 };
+        let v4030 = if params[68] != 0.0 && v4029 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4031 = if v4030 == 0.0 { 1.0 } else { 0.0 };
+        let v4032 = if v4031 == 0.0 { 0.0 } else { 1.0 };
+        let v4033 = v48 - params[53];
+        let v4034 = v3640 * v4033;
+        let v4035 = v80 - params[54];
+        let v4036 = v3642 * v4035;
+        let v4037 = v4034 + v4036;
+        let v4038 = v105 - params[55];
+        let v4039 = v3637 * v4038;
+        let v4040 = v4037 + v4039;
+        let v4041 = v4040 * v4040;
+        let v4042 = v3651 * v4033;
+        let v4043 = v3653 * v4035;
+        let v4044 = v4042 + v4043;
+        let v4045 = v3649 * v4038;
+        let v4046 = v4044 + v4045;
+        let v4047 = v4046 * v4046;
+        let v4048 = v4041 + v4047;
+        let v4049 = v3663 * v4033;
+        let v4050 = v3665 * v4035;
+        let v4051 = v4049 + v4050;
+        let v4052 = v3661 * v4038;
+        let v4053 = v4051 + v4052;
+        let v4054 = v4053 * v4053;
+        let v4055 = v4048 + v4054;
+        let v4056 = v4055 - 1.0;
+        let v4057 = v4056 * v217;
+        let v4058 = if v4057 < 20.0 { 1.0 } else { 0.0 };
+        let v4059 = if params[68] != 0.0 && v4058 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4060 = if v4059 == 0.0 { 1.0 } else { 0.0 };
+        let v4061 = if v4060 == 0.0 { 0.0 } else { 1.0 };
+        let v4062 = v3637 * v875;
+        let v4063 = v3649 * v875;
+        let v4064 = v3661 * v875;
+        let v4065 = v3637 * v934;
+        let v4066 = v3649 * v934;
+        let v4067 = v3661 * v934;
+        (
+            v3637, v3640, v3642, v3649, v3651, v3653, v3661, v3663, v3665, v3684, v3690, v3695,
+            v3701, v3705, v3707, v3709, v3717, v3723, v3730, v3737, v3739, v3741, v3749, v3755,
+            v3762, v3766, v3768, v3770, v3778, v3784, v3791, v3795, v3797, v3799, v3807, v3813,
+            v3820, v3824, v3826, v3828, v3834, v3839, v3845, v3849, v3851, v3853, v3861, v3867,
+            v3874, v3881, v3883, v3885, v3893, v3899, v3906, v3910, v3912, v3914, v3922, v3928,
+            v3935, v3939, v3941, v3943, v3951, v3957, v3964, v3971, v3973, v3975, v3981, v3986,
+            v3992, v3996, v3998, v4000, v4008, v4014, v4021, v4028, v4030, v4032, v4040, v4046,
+            v4053, v4057, v4059, v4061, v4062, v4063, v4064, v4065, v4066, v4067,
+        )
+    } else {
+        (
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        )
+    };
+    let (v4069, v4070, v4072, v4073, v4074, v4091, v4093, v4095, v4097, v4099) = if v3707 != 0.0 {
+        let v4068 = math::tanh(v3705);
+        let v4069 = if v3707 == 0.0 { 0.0 } else { v4068 };
+        let v4070 = 2.0 * v3701;
+        let v4071 = v4068 * v4068;
+        let v4072 = 1.0 - v4071;
+        let v4073 = 2.0 * v3695;
+        let v4074 = 2.0 * v3690;
+        let v4075 = v3642 * v841;
+        let v4076 = v3640 * v843;
+        let v4077 = v4075 + v4076;
+        let v4078 = v4074 * v4077;
+        let v4079 = v3653 * v841;
+        let v4080 = v3651 * v843;
+        let v4081 = v4079 + v4080;
+        let v4082 = v4073 * v4081;
+        let v4083 = v4078 + v4082;
+        let v4084 = v3665 * v841;
+        let v4085 = v3663 * v843;
         let v4086 = v4084 + v4085;
-        let v4087 = v4086 - v4064;
-        let v4088 = v3945 * v4087;
-        let v4089 = v4083 + v4088;
-        let v4090 = v217 * v4089;
-        let v4091 = v3947 * v4090;
-        let v4092 = v3670 * v4091;
-        let v4093 = v4072 + v4092;
-        let v4094 = v3722 * v4093;
-        let v4095 = v3498 * v895;
-        let v4096 = v3500 * v907;
-        let v4097 = v4095 + v4096;
-        let v4098 = v3495 * v916;
-        let v4099 = v4097 - v4098;
-        let v4100 = v3914 * v4099;
-        let v4101 = v3509 * v895;
-        let v4102 = v3511 * v907;
-        let v4103 = v4101 + v4102;
-        let v4104 = v3507 * v916;
-        let v4105 = v4103 - v4104;
-        let v4106 = v3913 * v4105;
-        let v4107 = v4100 + v4106;
-        let v4108 = v3521 * v895;
-        let v4109 = v3523 * v907;
-        let v4110 = v4108 + v4109;
-        let v4111 = v3519 * v916;
-        let v4112 = v4110 - v4111;
-        let v4113 = v3910 * v4112;
-        let v4114 = v4107 + v4113;
-        let v4115 = v217 * v4114;
-        let v4116 = v3912 * v4115;
-        let v4117 = v3693 * v4116;
-        let v4118 = v4094 + v4117;
-        let v4119 = v3749 * v4118;
-        let v4120 = v3498 * v918;
-        let v4121 = v3500 * v920;
-        let v4122 = v4120 + v4121;
-        let v4123 = v3495 * v922;
-        let v4124 = v4122 - v4123;
-        let v4125 = v3909 * v4124;
-        let v4126 = v3509 * v918;
-        let v4127 = v3511 * v920;
-        let v4128 = v4126 + v4127;
-        let v4129 = v3507 * v922;
-        let v4130 = v4128 - v4129;
-        let v4131 = v3908 * v4130;
-        let v4132 = v4125 + v4131;
-        let v4133 = v3521 * v918;
-        let v4134 = v3523 * v920;
-        let v4135 = v4133 + v4134;
-        let v4136 = v3519 * v922;
-        let v4137 = v4135 - v4136;
-        let v4138 = v3905 * v4137;
-        let v4139 = v4132 + v4138;
-        let v4140 = v217 * v4139;
-        let v4141 = v3907 * v4140;
-        let v4142 = v3723 * v4141;
-        let v4143 = v4119 + v4142;
-        let v4144 = v3776 * v4143;
-        let v4145 = v3498 * v924;
-        let v4146 = v3500 * v926;
-        let v4147 = v4145 + v4146;
-        let v4148 = v3495 * v928;
-        let v4149 = v4147 - v4148;
-        let v4150 = v3904 * v4149;
-        let v4151 = v3509 * v924;
-        let v4152 = v3511 * v926;
-        let v4153 = v4151 + v4152;
-        let v4154 = v3507 * v928;
-        let v4155 = v4153 - v4154;
-        let v4156 = v3903 * v4155;
-        let v4157 = v4150 + v4156;
-        let v4158 = v3521 * v924;
-        let v4159 = v3523 * v926;
-        let v4160 = v4158 + v4159;
-        let v4161 = v3519 * v928;
-        let v4162 = v4160 - v4161;
-        let v4163 = v3900 * v4162;
-        let v4164 = v4157 + v4163;
-        let v4165 = v217 * v4164;
-        let v4166 = v3902 * v4165;
-        let v4167 = v3750 * v4166;
-        let v4168 = v4144 + v4167;
-        let v4169 = v3806 * v4168;
-        let v4170 = v3498 * v930;
-        let v4171 = v3500 * v932;
-        let v4172 = v4170 + v4171;
-        let v4173 = v3495 * v934;
-        let v4174 = v4172 - v4173;
-        let v4175 = v3919 * v4174;
-        let v4176 = v3509 * v930;
-        let v4177 = v3511 * v932;
-        let v4178 = v4176 + v4177;
-        let v4179 = v3507 * v934;
-        let v4180 = v4178 - v4179;
-        let v4181 = v3918 * v4180;
-        let v4182 = v4175 + v4181;
-        let v4183 = v3521 * v930;
-        let v4184 = v3523 * v932;
-        let v4185 = v4183 + v4184;
-        let v4186 = v3519 * v934;
-        let v4187 = v4185 - v4186;
-        let v4188 = v3915 * v4187;
-        let v4189 = v4182 + v4188;
-        let v4190 = v217 * v4189;
-        let v4191 = v3917 * v4190;
-        let v4192 = v3777 * v4191;
-        let v4193 = v4169 + v4192;
-        let v4194 = v3829 * v4193;
-        let v4195 = v3498 * v936;
-        let v4196 = v3500 * v938;
-        let v4197 = v4195 + v4196;
-        let v4198 = v4197 - v4173;
-        let v4199 = v3924 * v4198;
-        let v4200 = v3509 * v936;
-        let v4201 = v3511 * v938;
-        let v4202 = v4200 + v4201;
-        let v4203 = v4202 - v4179;
-        let v4204 = v3923 * v4203;
-        let v4205 = v4199 + v4204;
-        let v4206 = v3521 * v936;
-        let v4207 = v3523 * v938;
-        let v4208 = v4206 + v4207;
-        let v4209 = v4208 - v4186;
-        let v4210 = v3920 * v4209;
-        let v4211 = v4205 + v4210;
-        let v4212 = v217 * v4211;
-        let v4213 = v3922 * v4212;
-        let v4214 = v3807 * v4213;
-        let v4215 = v4194 + v4214;
-        let v4216 = v3859 * v4215;
-        let v4217 = v3498 * v960;
-        let v4218 = v3500 * v976;
-        let v4219 = v4217 + v4218;
-        let v4220 = v3495 * v992;
-        let v4221 = v4219 - v4220;
-        let v4222 = v3899 * v4221;
-        let v4223 = v3509 * v960;
-        let v4224 = v3511 * v976;
-        let v4225 = v4223 + v4224;
-        let v4226 = v3507 * v992;
-        let v4227 = v4225 - v4226;
-        let v4228 = v3898 * v4227;
-        let v4229 = v4222 + v4228;
-        let v4230 = v3521 * v960;
-        let v4231 = v3523 * v976;
-        let v4232 = v4230 + v4231;
-        let v4233 = v3519 * v992;
-        let v4234 = v4232 - v4233;
-        let v4235 = v3895 * v4234;
-        let v4236 = v4229 + v4235;
-        let v4237 = v217 * v4236;
-        let v4238 = v3897 * v4237;
-        let v4239 = v3830 * v4238;
-        let v4240 = v4216 + v4239;
-        let v4241 = v3886 * v4240;
-        let v4242 = v3498 * v1010;
-        let v4243 = v3500 * v1026;
-        let v4244 = v4242 + v4243;
-        let v4245 = v3495 * v1038;
-        let v4246 = v4244 + v4245;
-        let v4247 = v3894 * v4246;
-        let v4248 = v3509 * v1010;
-        let v4249 = v3511 * v1026;
-        let v4250 = v4248 + v4249;
-        let v4251 = v3507 * v1038;
-        let v4252 = v4250 + v4251;
-        let v4253 = v3893 * v4252;
-        let v4254 = v4247 + v4253;
-        let v4255 = v3521 * v1010;
-        let v4256 = v3523 * v1026;
-        let v4257 = v4255 + v4256;
-        let v4258 = v3519 * v1038;
-        let v4259 = v4257 + v4258;
-        let v4260 = v3890 * v4259;
-        let v4261 = v4254 + v4260;
-        let v4262 = v217 * v4261;
-        let v4263 = v3892 * v4262;
-        let v4264 = v3860 * v4263;
-        let v4265 = v4241 + v4264;
-        let v4266 = v3492 * v4265;
-        let v4267 = if params[68] == 0.0 { 0.0 } else { v4266 };
-        let v4268 = 2.0 * v4259;
-        let v4269 = 2.0 * v3886;
-        let v4270 = v4269 * v4263;
-        let v4271 = 2.0 * v4252;
-        let v4272 = 2.0 * v4246;
-        let v4273 = 2.0 * v4234;
-        let v4274 = 2.0 * v3859;
-        let v4275 = v4274 * v4238;
-        let v4276 = 2.0 * v4227;
-        let v4277 = 2.0 * v4221;
-        let v4278 = 2.0 * v4162;
-        let v4279 = 2.0 * v3776;
-        let v4280 = v4279 * v4166;
-        let v4281 = 2.0 * v4155;
-        let v4282 = 2.0 * v4149;
-        let v4283 = 2.0 * v4137;
-        let v4284 = 2.0 * v3749;
-        let v4285 = v4284 * v4141;
-        let v4286 = 2.0 * v4130;
-        let v4287 = 2.0 * v4124;
-        let v4288 = 2.0 * v4112;
-        let v4289 = 2.0 * v3722;
-        let v4290 = v4289 * v4116;
-        let v4291 = 2.0 * v4105;
-        let v4292 = 2.0 * v4099;
-        let v4293 = 2.0 * v4187;
-        let v4294 = 2.0 * v3806;
-        let v4295 = v4294 * v4191;
-        let v4296 = 2.0 * v4180;
-        let v4297 = 2.0 * v4174;
-        let v4298 = 2.0 * v4209;
-        let v4299 = 2.0 * v3829;
-        let v4300 = v4299 * v4213;
-        let v4301 = 2.0 * v4203;
-        let v4302 = 2.0 * v4198;
-        let v4303 = 2.0 * v4065;
-        let v4304 = 2.0 * v3669;
-        let v4305 = v4304 * v4069;
-        let v4306 = 2.0 * v4058;
-        let v4307 = 2.0 * v4052;
-        let v4308 = 2.0 * v4040;
-        let v4309 = 2.0 * v3642;
-        let v4310 = v4309 * v4044;
-        let v4311 = 2.0 * v4033;
-        let v4312 = 2.0 * v4027;
-        let v4313 = 2.0 * v4015;
-        let v4314 = 2.0 * v3615;
-        let v4315 = v4314 * v4019;
-        let v4316 = 2.0 * v4008;
-        let v4317 = 2.0 * v4002;
-        let v4318 = 2.0 * v3972;
-        let v4319 = 2.0 * v3588;
-        let v4320 = v4319 * v3976;
-        let v4321 = 2.0 * v3965;
-        let v4322 = 2.0 * v3959;
-        let v4323 = 2.0 * v4087;
-        let v4324 = 2.0 * v3692;
-        let v4325 = v4324 * v4091;
-        let v4326 = 2.0 * v4081;
-        let v4327 = 2.0 * v4076;
-        let v4328 = -v3989;
-        let v4329 = 2.0 * v4328;
-        let v4330 = 2.0 * v3558;
-        let v4331 = v4330 * v3993;
-        let v4332 = -v3984;
-        let v4333 = 2.0 * v4332;
-        let v4334 = -v3980;
-        let v4335 = 2.0 * v4334;
+        let v4087 = v4070 * v4086;
+        let v4088 = v4083 + v4087;
+        let v4089 = v217 * v4088;
+        let v4090 = v4072 * v4089;
+        let v4091 = v3684 * v4090;
+        let v4092 = -v4086;
+        let v4093 = 2.0 * v4092;
+        let v4094 = 2.0 * v4068;
+        let v4095 = v4094 * v4090;
+        let v4096 = -v4081;
+        let v4097 = 2.0 * v4096;
+        let v4098 = -v4077;
+        let v4099 = 2.0 * v4098;
         (
-            v3495, v3498, v3500, v3507, v3509, v3511, v3519, v3521, v3523, v3536, v3559, v3588,
-            v3589, v3615, v3616, v3642, v3643, v3669, v3670, v3692, v3693, v3722, v3723, v3749,
-            v3750, v3776, v3777, v3806, v3807, v3829, v3830, v3859, v3860, v3886, v3889, v3890,
-            v3892, v3893, v3894, v3895, v3897, v3898, v3899, v3900, v3902, v3903, v3904, v3905,
-            v3907, v3908, v3909, v3910, v3912, v3913, v3914, v3915, v3917, v3918, v3919, v3920,
-            v3922, v3923, v3924, v3925, v3927, v3928, v3929, v3930, v3932, v3933, v3934, v3935,
-            v3937, v3938, v3939, v3940, v3942, v3943, v3944, v3945, v3947, v3948, v3949, v3950,
-            v3952, v3953, v3954, v3976, v3994, v3996, v4019, v4021, v4044, v4046, v4069, v4071,
-            v4091, v4093, v4116, v4118, v4141, v4143, v4166, v4168, v4191, v4193, v4213, v4215,
-            v4238, v4240, v4263, v4265, v4267, v4268, v4270, v4271, v4272, v4273, v4275, v4276,
-            v4277, v4278, v4280, v4281, v4282, v4283, v4285, v4286, v4287, v4288, v4290, v4291,
-            v4292, v4293, v4295, v4296, v4297, v4298, v4300, v4301, v4302, v4303, v4305, v4306,
-            v4307, v4308, v4310, v4311, v4312, v4313, v4315, v4316, v4317, v4318, v4320, v4321,
-            v4322, v4323, v4325, v4326, v4327, v4329, v4331, v4333, v4335,
+            v4069, v4070, v4072, v4073, v4074, v4091, v4093, v4095, v4097, v4099,
         )
     } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v4336 = 1.0 + v3889;
-    let v4337 = v3492 * v4336;
-    let (
-        v4340,
-        v4343,
-        v4345,
-        v4352,
-        v4354,
-        v4356,
-        v4364,
-        v4366,
-        v4368,
-        v4381,
-        v4404,
-        v4433,
-        v4434,
-        v4460,
-        v4461,
-        v4487,
-        v4488,
-        v4514,
-        v4515,
-        v4537,
-        v4538,
-        v4567,
-        v4568,
-        v4594,
-        v4595,
-        v4621,
-        v4622,
-        v4651,
-        v4652,
-        v4674,
-        v4675,
-        v4704,
-        v4705,
-        v4731,
-        v4734,
-        v4735,
-        v4737,
-        v4738,
-        v4739,
-        v4740,
-        v4742,
-        v4743,
-        v4744,
-        v4745,
-        v4747,
-        v4748,
-        v4749,
-        v4750,
-        v4752,
-        v4753,
-        v4754,
-        v4755,
-        v4757,
-        v4758,
-        v4759,
-        v4760,
-        v4762,
-        v4763,
-        v4764,
-        v4765,
-        v4767,
-        v4768,
-        v4769,
-        v4770,
-        v4772,
-        v4773,
-        v4774,
-        v4775,
-        v4777,
-        v4778,
-        v4779,
-        v4780,
-        v4782,
-        v4783,
-        v4784,
-        v4785,
-        v4787,
-        v4788,
-        v4789,
-        v4790,
-        v4792,
-        v4793,
-        v4794,
-        v4795,
-        v4797,
-        v4798,
-        v4799,
-        v4821,
-        v4839,
-        v4841,
-        v4864,
-        v4866,
-        v4889,
-        v4891,
-        v4914,
-        v4916,
-        v4936,
-        v4938,
-        v4961,
-        v4963,
-        v4986,
-        v4988,
-        v5011,
-        v5013,
-        v5036,
-        v5038,
-        v5058,
-        v5060,
-        v5083,
-        v5085,
-        v5108,
-        v5110,
-        v5112,
-        v5113,
-        v5115,
-        v5116,
-        v5117,
-        v5118,
-        v5120,
-        v5121,
-        v5122,
-        v5123,
-        v5125,
-        v5126,
-        v5127,
-        v5128,
-        v5130,
-        v5131,
-        v5132,
-        v5133,
-        v5135,
-        v5136,
-        v5137,
-        v5138,
-        v5140,
-        v5141,
-        v5142,
-        v5143,
-        v5145,
-        v5146,
-        v5147,
-        v5148,
-        v5150,
-        v5151,
-        v5152,
-        v5153,
-        v5155,
-        v5156,
-        v5157,
-        v5158,
-        v5160,
-        v5161,
-        v5162,
-        v5163,
-        v5165,
-        v5166,
-        v5167,
-        v5168,
-        v5170,
-        v5171,
-        v5172,
-        v5174,
-        v5176,
-        v5178,
-        v5180,
-    ) = if params[84] != 0.0 {
-        let v4338 = 0.5 * params[72];
-        let v4339 = 0.5 / v4338;
-        let v4340 = v4339 * params[77];
-        let v4341 = 0.089159 - params[71];
-        let v4342 = v4340 * v4341;
-        let v4343 = v4339 * params[75];
-        let v4344 = v4343 * params[69];
-        let v4345 = v4339 * params[76];
-        let v4346 = v4345 * params[70];
-        let v4347 = v4344 + v4346;
-        let v4348 = v4342 - v4347;
-        let v4349 = v4348 * v4348;
-        let v4350 = 0.5 * params[73];
-        let v4351 = 0.5 / v4350;
-        let v4352 = v4351 * params[80];
-        let v4353 = v4352 * v4341;
-        let v4354 = v4351 * params[78];
-        let v4355 = v4354 * params[69];
-        let v4356 = v4351 * params[79];
-        let v4357 = v4356 * params[70];
-        let v4358 = v4355 + v4357;
-        let v4359 = v4353 - v4358;
-        let v4360 = v4359 * v4359;
-        let v4361 = v4349 + v4360;
-        let v4362 = 0.5 * params[74];
-        let v4363 = 0.5 / v4362;
-        let v4364 = v4363 * params[83];
-        let v4365 = v4364 * v4341;
-        let v4366 = v4363 * params[81];
-        let v4367 = v4366 * params[69];
-        let v4368 = v4363 * params[82];
-        let v4369 = v4368 * params[70];
-        let v4370 = v4367 + v4369;
-        let v4371 = v4365 - v4370;
-        let v4372 = v4371 * v4371;
-        let v4373 = v4361 + v4372;
-        let v4374 = math::fmax(v4339, v4351);
-        let v4375 = math::fmax(v4374, v4363);
-        let v4376 = 0.075 * v4375;
-        let v4377 = 1.0 + v4376;
-        let v4378 = v4377 * v4377;
-        let v4379 = v4373 - v4378;
-        let v4380 = v4379 * v217;
-        let v4381 = math::tanh(v4380);
-        let v4382 = v51 - params[70];
-        let v4383 = v4345 * v4382;
-        let v4384 = v10 + params[69];
-        let v4385 = v4343 * v4384;
-        let v4386 = v4383 - v4385;
-        let v4387 = v4386 + v4342;
-        let v4388 = v4387 * v4387;
-        let v4389 = v4356 * v4382;
-        let v4390 = v4354 * v4384;
-        let v4391 = v4389 - v4390;
-        let v4392 = v4391 + v4353;
-        let v4393 = v4392 * v4392;
-        let v4394 = v4388 + v4393;
-        let v4395 = v4368 * v4382;
-        let v4396 = v4366 * v4384;
-        let v4397 = v4395 - v4396;
-        let v4398 = v4397 + v4365;
-        let v4399 = v4398 * v4398;
-        let v4400 = v4394 + v4399;
-        let v4401 = v4400 - v4378;
-        let v4402 = v4401 * v217;
-        let v4403 = math::tanh(v4402);
-        let v4404 = v4381 * v4403;
-        let v4405 = v219 - params[69];
-        let v4406 = v4343 * v4405;
-        let v4407 = v221 - params[70];
-        let v4408 = v4345 * v4407;
-        let v4409 = v4406 + v4408;
-        let v4410 = v223 - params[71];
-        let v4411 = v4340 * v4410;
-        let v4412 = v4409 + v4411;
-        let v4413 = v4412 * v4412;
-        let v4414 = v4354 * v4405;
-        let v4415 = v4356 * v4407;
-        let v4416 = v4414 + v4415;
-        let v4417 = v4352 * v4410;
-        let v4418 = v4416 + v4417;
-        let v4419 = v4418 * v4418;
-        let v4420 = v4413 + v4419;
-        let v4421 = v4366 * v4405;
-        let v4422 = v4368 * v4407;
-        let v4423 = v4421 + v4422;
-        let v4424 = v4364 * v4410;
-        let v4425 = v4423 + v4424;
-        let v4426 = v4425 * v4425;
-        let v4427 = v4420 + v4426;
-        let v4428 = 0.065 * v4375;
-        let v4429 = 1.0 + v4428;
-        let v4430 = v4429 * v4429;
-        let v4431 = v4427 - v4430;
-        let v4432 = v4431 * v217;
-        let v4433 = math::tanh(v4432);
-        let v4434 = v4404 * v4433;
-        let v4435 = v225 - params[69];
-        let v4436 = v4343 * v4435;
-        let v4437 = v227 - params[70];
-        let v4438 = v4345 * v4437;
-        let v4439 = v4436 + v4438;
-        let v4440 = v229 - params[71];
-        let v4441 = v4340 * v4440;
-        let v4442 = v4439 + v4441;
-        let v4443 = v4442 * v4442;
-        let v4444 = v4354 * v4435;
-        let v4445 = v4356 * v4437;
-        let v4446 = v4444 + v4445;
-        let v4447 = v4352 * v4440;
-        let v4448 = v4446 + v4447;
-        let v4449 = v4448 * v4448;
-        let v4450 = v4443 + v4449;
-        let v4451 = v4366 * v4435;
-        let v4452 = v4368 * v4437;
-        let v4453 = v4451 + v4452;
-        let v4454 = v4364 * v4440;
-        let v4455 = v4453 + v4454;
-        let v4456 = v4455 * v4455;
-        let v4457 = v4450 + v4456;
-        let v4458 = v4457 - v4430;
-        let v4459 = v4458 * v217;
-        let v4460 = math::tanh(v4459);
-        let v4461 = v4434 * v4460;
-        let v4462 = v231 - params[69];
-        let v4463 = v4343 * v4462;
-        let v4464 = v233 - params[70];
-        let v4465 = v4345 * v4464;
-        let v4466 = v4463 + v4465;
-        let v4467 = v235 - params[71];
-        let v4468 = v4340 * v4467;
-        let v4469 = v4466 + v4468;
-        let v4470 = v4469 * v4469;
-        let v4471 = v4354 * v4462;
-        let v4472 = v4356 * v4464;
-        let v4473 = v4471 + v4472;
-        let v4474 = v4352 * v4467;
-        let v4475 = v4473 + v4474;
-        let v4476 = v4475 * v4475;
-        let v4477 = v4470 + v4476;
-        let v4478 = v4366 * v4462;
-        let v4479 = v4368 * v4464;
-        let v4480 = v4478 + v4479;
-        let v4481 = v4364 * v4467;
-        let v4482 = v4480 + v4481;
-        let v4483 = v4482 * v4482;
-        let v4484 = v4477 + v4483;
-        let v4485 = v4484 - v4430;
-        let v4486 = v4485 * v217;
-        let v4487 = math::tanh(v4486);
-        let v4488 = v4461 * v4487;
-        let v4489 = v236 - params[69];
-        let v4490 = v4343 * v4489;
-        let v4491 = v237 - params[70];
-        let v4492 = v4345 * v4491;
-        let v4493 = v4490 + v4492;
-        let v4494 = v85 - params[71];
-        let v4495 = v4340 * v4494;
-        let v4496 = v4493 + v4495;
-        let v4497 = v4496 * v4496;
-        let v4498 = v4354 * v4489;
-        let v4499 = v4356 * v4491;
-        let v4500 = v4498 + v4499;
-        let v4501 = v4352 * v4494;
-        let v4502 = v4500 + v4501;
-        let v4503 = v4502 * v4502;
-        let v4504 = v4497 + v4503;
-        let v4505 = v4366 * v4489;
-        let v4506 = v4368 * v4491;
-        let v4507 = v4505 + v4506;
-        let v4508 = v4364 * v4494;
-        let v4509 = v4507 + v4508;
-        let v4510 = v4509 * v4509;
-        let v4511 = v4504 + v4510;
-        let v4512 = v4511 - v4430;
-        let v4513 = v4512 * v217;
-        let v4514 = math::tanh(v4513);
-        let v4515 = v4488 * v4514;
-        let v4516 = v11 - params[69];
-        let v4517 = v4343 * v4516;
-        let v4518 = v56 - params[70];
-        let v4519 = v4345 * v4518;
-        let v4520 = v4517 + v4519;
-        let v4521 = v4520 + v4495;
-        let v4522 = v4521 * v4521;
-        let v4523 = v4354 * v4516;
-        let v4524 = v4356 * v4518;
-        let v4525 = v4523 + v4524;
-        let v4526 = v4525 + v4501;
-        let v4527 = v4526 * v4526;
-        let v4528 = v4522 + v4527;
-        let v4529 = v4366 * v4516;
-        let v4530 = v4368 * v4518;
-        let v4531 = v4529 + v4530;
-        let v4532 = v4531 + v4508;
-        let v4533 = v4532 * v4532;
-        let v4534 = v4528 + v4533;
-        let v4535 = v4534 - v4430;
-        let v4536 = v4535 * v217;
-        let v4537 = math::tanh(v4536);
-        let v4538 = v4515 * v4537;
-        let v4539 = v239 - params[69];
-        let v4540 = v4343 * v4539;
-        let v4541 = v241 - params[70];
-        let v4542 = v4345 * v4541;
-        let v4543 = v4540 + v4542;
-        let v4544 = v243 - params[71];
-        let v4545 = v4340 * v4544;
-        let v4546 = v4543 + v4545;
-        let v4547 = v4546 * v4546;
-        let v4548 = v4354 * v4539;
-        let v4549 = v4356 * v4541;
-        let v4550 = v4548 + v4549;
-        let v4551 = v4352 * v4544;
-        let v4552 = v4550 + v4551;
-        let v4553 = v4552 * v4552;
-        let v4554 = v4547 + v4553;
-        let v4555 = v4366 * v4539;
-        let v4556 = v4368 * v4541;
-        let v4557 = v4555 + v4556;
-        let v4558 = v4364 * v4544;
-        let v4559 = v4557 + v4558;
-        let v4560 = v4559 * v4559;
-        let v4561 = v4554 + v4560;
-        let v4562 = 0.055 * v4375;
-        let v4563 = 1.0 + v4562;
-        let v4564 = v4563 * v4563;
-        let v4565 = v4561 - v4564;
-        let v4566 = v4565 * v217;
-        let v4567 = math::tanh(v4566);
-        let v4568 = v4538 * v4567;
-        let v4569 = v245 - params[69];
-        let v4570 = v4343 * v4569;
-        let v4571 = v247 - params[70];
-        let v4572 = v4345 * v4571;
-        let v4573 = v4570 + v4572;
-        let v4574 = v249 - params[71];
-        let v4575 = v4340 * v4574;
-        let v4576 = v4573 + v4575;
-        let v4577 = v4576 * v4576;
-        let v4578 = v4354 * v4569;
-        let v4579 = v4356 * v4571;
-        let v4580 = v4578 + v4579;
-        let v4581 = v4352 * v4574;
-        let v4582 = v4580 + v4581;
-        let v4583 = v4582 * v4582;
-        let v4584 = v4577 + v4583;
-        let v4585 = v4366 * v4569;
-        let v4586 = v4368 * v4571;
-        let v4587 = v4585 + v4586;
-        let v4588 = v4364 * v4574;
-        let v4589 = v4587 + v4588;
-        let v4590 = v4589 * v4589;
-        let v4591 = v4584 + v4590;
-        let v4592 = v4591 - v4564;
-        let v4593 = v4592 * v217;
-        let v4594 = math::tanh(v4593);
-        let v4595 = v4568 * v4594;
-        let v4596 = v251 - params[69];
-        let v4597 = v4343 * v4596;
-        let v4598 = v253 - params[70];
-        let v4599 = v4345 * v4598;
-        let v4600 = v4597 + v4599;
-        let v4601 = v255 - params[71];
-        let v4602 = v4340 * v4601;
-        let v4603 = v4600 + v4602;
-        let v4604 = v4603 * v4603;
-        let v4605 = v4354 * v4596;
-        let v4606 = v4356 * v4598;
-        let v4607 = v4605 + v4606;
-        let v4608 = v4352 * v4601;
-        let v4609 = v4607 + v4608;
-        let v4610 = v4609 * v4609;
-        let v4611 = v4604 + v4610;
-        let v4612 = v4366 * v4596;
-        let v4613 = v4368 * v4598;
-        let v4614 = v4612 + v4613;
-        let v4615 = v4364 * v4601;
-        let v4616 = v4614 + v4615;
-        let v4617 = v4616 * v4616;
-        let v4618 = v4611 + v4617;
-        let v4619 = v4618 - v4564;
-        let v4620 = v4619 * v217;
-        let v4621 = math::tanh(v4620);
-        let v4622 = v4595 * v4621;
-        let v4623 = v21 - params[69];
-        let v4624 = v4343 * v4623;
-        let v4625 = v62 - params[70];
-        let v4626 = v4345 * v4625;
-        let v4627 = v4624 + v4626;
-        let v4628 = v91 - params[71];
-        let v4629 = v4340 * v4628;
-        let v4630 = v4627 + v4629;
-        let v4631 = v4630 * v4630;
-        let v4632 = v4354 * v4623;
-        let v4633 = v4356 * v4625;
-        let v4634 = v4632 + v4633;
-        let v4635 = v4352 * v4628;
-        let v4636 = v4634 + v4635;
-        let v4637 = v4636 * v4636;
-        let v4638 = v4631 + v4637;
-        let v4639 = v4366 * v4623;
-        let v4640 = v4368 * v4625;
-        let v4641 = v4639 + v4640;
-        let v4642 = v4364 * v4628;
-        let v4643 = v4641 + v4642;
-        let v4644 = v4643 * v4643;
-        let v4645 = v4638 + v4644;
-        let v4646 = 0.05 * v4375;
-        let v4647 = 1.0 + v4646;
-        let v4648 = v4647 * v4647;
-        let v4649 = v4645 - v4648;
-        let v4650 = v4649 * v217;
-        let v4651 = math::tanh(v4650);
-        let v4652 = v4622 * v4651;
-        let v4653 = v23 - params[69];
-        let v4654 = v4343 * v4653;
-        let v4655 = v64 - params[70];
-        let v4656 = v4345 * v4655;
-        let v4657 = v4654 + v4656;
-        let v4658 = v4657 + v4629;
-        let v4659 = v4658 * v4658;
-        let v4660 = v4354 * v4653;
-        let v4661 = v4356 * v4655;
-        let v4662 = v4660 + v4661;
-        let v4663 = v4662 + v4635;
-        let v4664 = v4663 * v4663;
-        let v4665 = v4659 + v4664;
-        let v4666 = v4366 * v4653;
-        let v4667 = v4368 * v4655;
-        let v4668 = v4666 + v4667;
-        let v4669 = v4668 + v4642;
-        let v4670 = v4669 * v4669;
-        let v4671 = v4665 + v4670;
-        let v4672 = v4671 - v4648;
-        let v4673 = v4672 * v217;
-        let v4674 = math::tanh(v4673);
-        let v4675 = v4652 * v4674;
-        let v4676 = v37 - params[69];
-        let v4677 = v4343 * v4676;
-        let v4678 = v72 - params[70];
-        let v4679 = v4345 * v4678;
-        let v4680 = v4677 + v4679;
-        let v4681 = v99 - params[71];
-        let v4682 = v4340 * v4681;
-        let v4683 = v4680 + v4682;
-        let v4684 = v4683 * v4683;
-        let v4685 = v4354 * v4676;
-        let v4686 = v4356 * v4678;
-        let v4687 = v4685 + v4686;
-        let v4688 = v4352 * v4681;
-        let v4689 = v4687 + v4688;
-        let v4690 = v4689 * v4689;
-        let v4691 = v4684 + v4690;
-        let v4692 = v4366 * v4676;
-        let v4693 = v4368 * v4678;
-        let v4694 = v4692 + v4693;
-        let v4695 = v4364 * v4681;
-        let v4696 = v4694 + v4695;
-        let v4697 = v4696 * v4696;
-        let v4698 = v4691 + v4697;
-        let v4699 = 0.045 * v4375;
-        let v4700 = 1.0 + v4699;
-        let v4701 = v4700 * v4700;
-        let v4702 = v4698 - v4701;
-        let v4703 = v4702 * v217;
-        let v4704 = math::tanh(v4703);
-        let v4705 = v4675 * v4704;
-        let v4706 = v48 - params[69];
-        let v4707 = v4343 * v4706;
-        let v4708 = v80 - params[70];
-        let v4709 = v4345 * v4708;
-        let v4710 = v4707 + v4709;
-        let v4711 = v105 - params[71];
-        let v4712 = v4340 * v4711;
-        let v4713 = v4710 + v4712;
-        let v4714 = v4713 * v4713;
-        let v4715 = v4354 * v4706;
-        let v4716 = v4356 * v4708;
-        let v4717 = v4715 + v4716;
-        let v4718 = v4352 * v4711;
-        let v4719 = v4717 + v4718;
-        let v4720 = v4719 * v4719;
-        let v4721 = v4714 + v4720;
-        let v4722 = v4366 * v4706;
-        let v4723 = v4368 * v4708;
-        let v4724 = v4722 + v4723;
-        let v4725 = v4364 * v4711;
-        let v4726 = v4724 + v4725;
-        let v4727 = v4726 * v4726;
-        let v4728 = v4721 + v4727;
-        let v4729 = v4728 - 1.0;
-        let v4730 = v4729 * v217;
-        let v4731 = math::tanh(v4730);
-        let v4732 = v4705 * v4731;
-        let v4733 = v4732 - 1.0;
-        let v4734 = if params[84] == 0.0 { 0.0 } else { v4733 };
-        let v4735 = 2.0 * v4726;
-        let v4736 = v4731 * v4731;
-        let v4737 = 1.0 - v4736;
-        let v4738 = 2.0 * v4719;
-        let v4739 = 2.0 * v4713;
-        let v4740 = 2.0 * v4696;
-        let v4741 = v4704 * v4704;
-        let v4742 = 1.0 - v4741;
-        let v4743 = 2.0 * v4689;
-        let v4744 = 2.0 * v4683;
-        let v4745 = 2.0 * v4616;
-        let v4746 = v4621 * v4621;
-        let v4747 = 1.0 - v4746;
-        let v4748 = 2.0 * v4609;
-        let v4749 = 2.0 * v4603;
-        let v4750 = 2.0 * v4589;
-        let v4751 = v4594 * v4594;
-        let v4752 = 1.0 - v4751;
-        let v4753 = 2.0 * v4582;
-        let v4754 = 2.0 * v4576;
-        let v4755 = 2.0 * v4559;
-        let v4756 = v4567 * v4567;
-        let v4757 = 1.0 - v4756;
-        let v4758 = 2.0 * v4552;
-        let v4759 = 2.0 * v4546;
-        let v4760 = 2.0 * v4643;
-        let v4761 = v4651 * v4651;
-        let v4762 = 1.0 - v4761;
-        let v4763 = 2.0 * v4636;
-        let v4764 = 2.0 * v4630;
-        let v4765 = 2.0 * v4669;
-        let v4766 = v4674 * v4674;
-        let v4767 = 1.0 - v4766;
-        let v4768 = 2.0 * v4663;
-        let v4769 = 2.0 * v4658;
-        let v4770 = 2.0 * v4509;
-        let v4771 = v4514 * v4514;
-        let v4772 = 1.0 - v4771;
-        let v4773 = 2.0 * v4502;
-        let v4774 = 2.0 * v4496;
-        let v4775 = 2.0 * v4482;
-        let v4776 = v4487 * v4487;
-        let v4777 = 1.0 - v4776;
-        let v4778 = 2.0 * v4475;
-        let v4779 = 2.0 * v4469;
-        let v4780 = 2.0 * v4455;
-        let v4781 = v4460 * v4460;
-        let v4782 = 1.0 - v4781;
-        let v4783 = 2.0 * v4448;
-        let v4784 = 2.0 * v4442;
-        let v4785 = 2.0 * v4425;
-        let v4786 = v4433 * v4433;
-        let v4787 = 1.0 - v4786;
-        let v4788 = 2.0 * v4418;
-        let v4789 = 2.0 * v4412;
-        let v4790 = 2.0 * v4532;
-        let v4791 = v4537 * v4537;
-        let v4792 = 1.0 - v4791;
-        let v4793 = 2.0 * v4526;
-        let v4794 = 2.0 * v4521;
-        let v4795 = 2.0 * v4398;
-        let v4796 = v4403 * v4403;
-        let v4797 = 1.0 - v4796;
-        let v4798 = 2.0 * v4392;
-        let v4799 = 2.0 * v4387;
-        let v4800 = v4343 * v851;
-        let v4801 = v4345 * v857;
-        let v4802 = v4800 + v4801;
-        let v4803 = v4340 * v860;
-        let v4804 = v4802 - v4803;
-        let v4805 = v4789 * v4804;
-        let v4806 = v4354 * v851;
-        let v4807 = v4356 * v857;
-        let v4808 = v4806 + v4807;
-        let v4809 = v4352 * v860;
-        let v4810 = v4808 - v4809;
-        let v4811 = v4788 * v4810;
-        let v4812 = v4805 + v4811;
-        let v4813 = v4366 * v851;
-        let v4814 = v4368 * v857;
-        let v4815 = v4813 + v4814;
-        let v4816 = v4364 * v860;
-        let v4817 = v4815 - v4816;
-        let v4818 = v4785 * v4817;
-        let v4819 = v4812 + v4818;
-        let v4820 = v217 * v4819;
-        let v4821 = v4787 * v4820;
-        let v4822 = v4404 * v4821;
-        let v4823 = v4345 * v856;
-        let v4824 = v4343 * v850;
-        let v4825 = v4823 + v4824;
-        let v4826 = v4799 * v4825;
-        let v4827 = v4356 * v856;
-        let v4828 = v4354 * v850;
-        let v4829 = v4827 + v4828;
-        let v4830 = v4798 * v4829;
-        let v4831 = v4826 + v4830;
-        let v4832 = v4368 * v856;
-        let v4833 = v4366 * v850;
-        let v4834 = v4832 + v4833;
-        let v4835 = v4795 * v4834;
-        let v4836 = v4831 + v4835;
-        let v4837 = v217 * v4836;
-        let v4838 = v4797 * v4837;
-        let v4839 = v4381 * v4838;
-        let v4840 = v4433 * v4839;
-        let v4841 = v4822 - v4840;
-        let v4842 = v4460 * v4841;
-        let v4843 = v4343 * v862;
-        let v4844 = v4345 * v864;
-        let v4845 = v4843 + v4844;
-        let v4846 = v4340 * v865;
-        let v4847 = v4845 - v4846;
-        let v4848 = v4784 * v4847;
-        let v4849 = v4354 * v862;
-        let v4850 = v4356 * v864;
-        let v4851 = v4849 + v4850;
-        let v4852 = v4352 * v865;
-        let v4853 = v4851 - v4852;
-        let v4854 = v4783 * v4853;
-        let v4855 = v4848 + v4854;
-        let v4856 = v4366 * v862;
-        let v4857 = v4368 * v864;
-        let v4858 = v4856 + v4857;
-        let v4859 = v4364 * v865;
-        let v4860 = v4858 - v4859;
-        let v4861 = v4780 * v4860;
-        let v4862 = v4855 + v4861;
-        let v4863 = v217 * v4862;
-        let v4864 = v4782 * v4863;
-        let v4865 = v4434 * v4864;
-        let v4866 = v4842 + v4865;
-        let v4867 = v4487 * v4866;
-        let v4868 = v4343 * v867;
-        let v4869 = v4345 * v869;
-        let v4870 = v4868 + v4869;
-        let v4871 = v4340 * v870;
-        let v4872 = v4870 - v4871;
-        let v4873 = v4779 * v4872;
-        let v4874 = v4354 * v867;
-        let v4875 = v4356 * v869;
-        let v4876 = v4874 + v4875;
-        let v4877 = v4352 * v870;
-        let v4878 = v4876 - v4877;
-        let v4879 = v4778 * v4878;
-        let v4880 = v4873 + v4879;
-        let v4881 = v4366 * v867;
-        let v4882 = v4368 * v869;
-        let v4883 = v4881 + v4882;
-        let v4884 = v4364 * v870;
-        let v4885 = v4883 - v4884;
-        let v4886 = v4775 * v4885;
-        let v4887 = v4880 + v4886;
-        let v4888 = v217 * v4887;
-        let v4889 = v4777 * v4888;
-        let v4890 = v4461 * v4889;
-        let v4891 = v4867 + v4890;
-        let v4892 = v4514 * v4891;
-        let v4893 = v4343 * v872;
-        let v4894 = v4345 * v874;
-        let v4895 = v4893 + v4894;
-        let v4896 = v4340 * v875;
-        let v4897 = v4895 - v4896;
-        let v4898 = v4774 * v4897;
-        let v4899 = v4354 * v872;
-        let v4900 = v4356 * v874;
-        let v4901 = v4899 + v4900;
-        let v4902 = v4352 * v875;
-        let v4903 = v4901 - v4902;
-        let v4904 = v4773 * v4903;
-        let v4905 = v4898 + v4904;
-        let v4906 = v4366 * v872;
-        let v4907 = v4368 * v874;
-        let v4908 = v4906 + v4907;
-        let v4909 = v4364 * v875;
-        let v4910 = v4908 - v4909;
-        let v4911 = v4770 * v4910;
-        let v4912 = v4905 + v4911;
-        let v4913 = v217 * v4912;
-        let v4914 = v4772 * v4913;
-        let v4915 = v4488 * v4914;
-        let v4916 = v4892 + v4915;
-        let v4917 = v4537 * v4916;
-        let v4918 = v4343 * v878;
-        let v4919 = v4345 * v881;
-        let v4920 = v4918 + v4919;
-        let v4921 = v4920 - v4896;
-        let v4922 = v4794 * v4921;
-        let v4923 = v4354 * v878;
-        let v4924 = v4356 * v881;
-        let v4925 = v4923 + v4924;
-        let v4926 = v4925 - v4902;
-        let v4927 = v4793 * v4926;
-        let v4928 = v4922 + v4927;
-        let v4929 = v4366 * v878;
-        let v4930 = v4368 * v881;
-        let v4931 = v4929 + v4930;
-        let v4932 = v4931 - v4909;
-        let v4933 = v4790 * v4932;
-        let v4934 = v4928 + v4933;
-        let v4935 = v217 * v4934;
-        let v4936 = v4792 * v4935;
-        let v4937 = v4515 * v4936;
-        let v4938 = v4917 + v4937;
-        let v4939 = v4567 * v4938;
-        let v4940 = v4343 * v895;
-        let v4941 = v4345 * v907;
-        let v4942 = v4940 + v4941;
-        let v4943 = v4340 * v916;
-        let v4944 = v4942 - v4943;
-        let v4945 = v4759 * v4944;
-        let v4946 = v4354 * v895;
-        let v4947 = v4356 * v907;
-        let v4948 = v4946 + v4947;
-        let v4949 = v4352 * v916;
-        let v4950 = v4948 - v4949;
-        let v4951 = v4758 * v4950;
-        let v4952 = v4945 + v4951;
-        let v4953 = v4366 * v895;
-        let v4954 = v4368 * v907;
-        let v4955 = v4953 + v4954;
-        let v4956 = v4364 * v916;
-        let v4957 = v4955 - v4956;
-        let v4958 = v4755 * v4957;
-        let v4959 = v4952 + v4958;
-        let v4960 = v217 * v4959;
-        let v4961 = v4757 * v4960;
-        let v4962 = v4538 * v4961;
-        let v4963 = v4939 + v4962;
-        let v4964 = v4594 * v4963;
-        let v4965 = v4343 * v918;
-        let v4966 = v4345 * v920;
-        let v4967 = v4965 + v4966;
-        let v4968 = v4340 * v922;
-        let v4969 = v4967 - v4968;
-        let v4970 = v4754 * v4969;
-        let v4971 = v4354 * v918;
-        let v4972 = v4356 * v920;
-        let v4973 = v4971 + v4972;
-        let v4974 = v4352 * v922;
-        let v4975 = v4973 - v4974;
-        let v4976 = v4753 * v4975;
-        let v4977 = v4970 + v4976;
-        let v4978 = v4366 * v918;
-        let v4979 = v4368 * v920;
-        let v4980 = v4978 + v4979;
-        let v4981 = v4364 * v922;
-        let v4982 = v4980 - v4981;
-        let v4983 = v4750 * v4982;
-        let v4984 = v4977 + v4983;
-        let v4985 = v217 * v4984;
-        let v4986 = v4752 * v4985;
-        let v4987 = v4568 * v4986;
-        let v4988 = v4964 + v4987;
-        let v4989 = v4621 * v4988;
-        let v4990 = v4343 * v924;
-        let v4991 = v4345 * v926;
-        let v4992 = v4990 + v4991;
-        let v4993 = v4340 * v928;
-        let v4994 = v4992 - v4993;
-        let v4995 = v4749 * v4994;
-        let v4996 = v4354 * v924;
-        let v4997 = v4356 * v926;
-        let v4998 = v4996 + v4997;
-        let v4999 = v4352 * v928;
-        let v5000 = v4998 - v4999;
-        let v5001 = v4748 * v5000;
-        let v5002 = v4995 + v5001;
-        let v5003 = v4366 * v924;
-        let v5004 = v4368 * v926;
-        let v5005 = v5003 + v5004;
-        let v5006 = v4364 * v928;
-        let v5007 = v5005 - v5006;
-        let v5008 = v4745 * v5007;
-        let v5009 = v5002 + v5008;
-        let v5010 = v217 * v5009;
-        let v5011 = v4747 * v5010;
-        let v5012 = v4595 * v5011;
-        let v5013 = v4989 + v5012;
-        let v5014 = v4651 * v5013;
-        let v5015 = v4343 * v930;
-        let v5016 = v4345 * v932;
-        let v5017 = v5015 + v5016;
-        let v5018 = v4340 * v934;
-        let v5019 = v5017 - v5018;
-        let v5020 = v4764 * v5019;
-        let v5021 = v4354 * v930;
-        let v5022 = v4356 * v932;
-        let v5023 = v5021 + v5022;
-        let v5024 = v4352 * v934;
-        let v5025 = v5023 - v5024;
-        let v5026 = v4763 * v5025;
-        let v5027 = v5020 + v5026;
-        let v5028 = v4366 * v930;
-        let v5029 = v4368 * v932;
-        let v5030 = v5028 + v5029;
-        let v5031 = v4364 * v934;
-        let v5032 = v5030 - v5031;
-        let v5033 = v4760 * v5032;
-        let v5034 = v5027 + v5033;
-        let v5035 = v217 * v5034;
-        let v5036 = v4762 * v5035;
-        let v5037 = v4622 * v5036;
-        let v5038 = v5014 + v5037;
-        let v5039 = v4674 * v5038;
-        let v5040 = v4343 * v936;
-        let v5041 = v4345 * v938;
-        let v5042 = v5040 + v5041;
-        let v5043 = v5042 - v5018;
-        let v5044 = v4769 * v5043;
-        let v5045 = v4354 * v936;
-        let v5046 = v4356 * v938;
-        let v5047 = v5045 + v5046;
-        let v5048 = v5047 - v5024;
-        let v5049 = v4768 * v5048;
-        let v5050 = v5044 + v5049;
-        let v5051 = v4366 * v936;
-        let v5052 = v4368 * v938;
-        let v5053 = v5051 + v5052;
-        let v5054 = v5053 - v5031;
-        let v5055 = v4765 * v5054;
-        let v5056 = v5050 + v5055;
-        let v5057 = v217 * v5056;
-        let v5058 = v4767 * v5057;
-        let v5059 = v4652 * v5058;
-        let v5060 = v5039 + v5059;
-        let v5061 = v4704 * v5060;
-        let v5062 = v4343 * v960;
-        let v5063 = v4345 * v976;
-        let v5064 = v5062 + v5063;
-        let v5065 = v4340 * v992;
-        let v5066 = v5064 - v5065;
-        let v5067 = v4744 * v5066;
-        let v5068 = v4354 * v960;
-        let v5069 = v4356 * v976;
-        let v5070 = v5068 + v5069;
-        let v5071 = v4352 * v992;
-        let v5072 = v5070 - v5071;
-        let v5073 = v4743 * v5072;
-        let v5074 = v5067 + v5073;
-        let v5075 = v4366 * v960;
-        let v5076 = v4368 * v976;
-        let v5077 = v5075 + v5076;
-        let v5078 = v4364 * v992;
-        let v5079 = v5077 - v5078;
-        let v5080 = v4740 * v5079;
-        let v5081 = v5074 + v5080;
-        let v5082 = v217 * v5081;
-        let v5083 = v4742 * v5082;
-        let v5084 = v4675 * v5083;
-        let v5085 = v5061 + v5084;
-        let v5086 = v4731 * v5085;
-        let v5087 = v4343 * v1010;
-        let v5088 = v4345 * v1026;
-        let v5089 = v5087 + v5088;
-        let v5090 = v4340 * v1038;
-        let v5091 = v5089 + v5090;
-        let v5092 = v4739 * v5091;
-        let v5093 = v4354 * v1010;
-        let v5094 = v4356 * v1026;
-        let v5095 = v5093 + v5094;
-        let v5096 = v4352 * v1038;
-        let v5097 = v5095 + v5096;
-        let v5098 = v4738 * v5097;
-        let v5099 = v5092 + v5098;
-        let v5100 = v4366 * v1010;
-        let v5101 = v4368 * v1026;
-        let v5102 = v5100 + v5101;
-        let v5103 = v4364 * v1038;
-        let v5104 = v5102 + v5103;
-        let v5105 = v4735 * v5104;
-        let v5106 = v5099 + v5105;
-        let v5107 = v217 * v5106;
-        let v5108 = v4737 * v5107;
-        let v5109 = v4705 * v5108;
-        let v5110 = v5086 + v5109;
-        let v5111 = v4337 * v5110;
-        let v5112 = if params[84] == 0.0 { 0.0 } else { v5111 };
-        let v5113 = 2.0 * v5104;
-        let v5114 = 2.0 * v4731;
-        let v5115 = v5114 * v5108;
-        let v5116 = 2.0 * v5097;
-        let v5117 = 2.0 * v5091;
-        let v5118 = 2.0 * v5079;
-        let v5119 = 2.0 * v4704;
-        let v5120 = v5119 * v5083;
-        let v5121 = 2.0 * v5072;
-        let v5122 = 2.0 * v5066;
-        let v5123 = 2.0 * v5007;
-        let v5124 = 2.0 * v4621;
-        let v5125 = v5124 * v5011;
-        let v5126 = 2.0 * v5000;
-        let v5127 = 2.0 * v4994;
-        let v5128 = 2.0 * v4982;
-        let v5129 = 2.0 * v4594;
-        let v5130 = v5129 * v4986;
-        let v5131 = 2.0 * v4975;
-        let v5132 = 2.0 * v4969;
-        let v5133 = 2.0 * v4957;
-        let v5134 = 2.0 * v4567;
-        let v5135 = v5134 * v4961;
-        let v5136 = 2.0 * v4950;
-        let v5137 = 2.0 * v4944;
-        let v5138 = 2.0 * v5032;
-        let v5139 = 2.0 * v4651;
-        let v5140 = v5139 * v5036;
-        let v5141 = 2.0 * v5025;
-        let v5142 = 2.0 * v5019;
-        let v5143 = 2.0 * v5054;
-        let v5144 = 2.0 * v4674;
-        let v5145 = v5144 * v5058;
-        let v5146 = 2.0 * v5048;
-        let v5147 = 2.0 * v5043;
-        let v5148 = 2.0 * v4910;
-        let v5149 = 2.0 * v4514;
-        let v5150 = v5149 * v4914;
-        let v5151 = 2.0 * v4903;
-        let v5152 = 2.0 * v4897;
-        let v5153 = 2.0 * v4885;
-        let v5154 = 2.0 * v4487;
-        let v5155 = v5154 * v4889;
-        let v5156 = 2.0 * v4878;
-        let v5157 = 2.0 * v4872;
-        let v5158 = 2.0 * v4860;
-        let v5159 = 2.0 * v4460;
-        let v5160 = v5159 * v4864;
-        let v5161 = 2.0 * v4853;
-        let v5162 = 2.0 * v4847;
-        let v5163 = 2.0 * v4817;
-        let v5164 = 2.0 * v4433;
-        let v5165 = v5164 * v4821;
-        let v5166 = 2.0 * v4810;
-        let v5167 = 2.0 * v4804;
-        let v5168 = 2.0 * v4932;
-        let v5169 = 2.0 * v4537;
-        let v5170 = v5169 * v4936;
-        let v5171 = 2.0 * v4926;
-        let v5172 = 2.0 * v4921;
-        let v5173 = -v4834;
-        let v5174 = 2.0 * v5173;
-        let v5175 = 2.0 * v4403;
-        let v5176 = v5175 * v4838;
-        let v5177 = -v4829;
-        let v5178 = 2.0 * v5177;
-        let v5179 = -v4825;
-        let v5180 = 2.0 * v5179;
-        (
-            v4340, v4343, v4345, v4352, v4354, v4356, v4364, v4366, v4368, v4381, v4404, v4433,
-            v4434, v4460, v4461, v4487, v4488, v4514, v4515, v4537, v4538, v4567, v4568, v4594,
-            v4595, v4621, v4622, v4651, v4652, v4674, v4675, v4704, v4705, v4731, v4734, v4735,
-            v4737, v4738, v4739, v4740, v4742, v4743, v4744, v4745, v4747, v4748, v4749, v4750,
-            v4752, v4753, v4754, v4755, v4757, v4758, v4759, v4760, v4762, v4763, v4764, v4765,
-            v4767, v4768, v4769, v4770, v4772, v4773, v4774, v4775, v4777, v4778, v4779, v4780,
-            v4782, v4783, v4784, v4785, v4787, v4788, v4789, v4790, v4792, v4793, v4794, v4795,
-            v4797, v4798, v4799, v4821, v4839, v4841, v4864, v4866, v4889, v4891, v4914, v4916,
-            v4936, v4938, v4961, v4963, v4986, v4988, v5011, v5013, v5036, v5038, v5058, v5060,
-            v5083, v5085, v5108, v5110, v5112, v5113, v5115, v5116, v5117, v5118, v5120, v5121,
-            v5122, v5123, v5125, v5126, v5127, v5128, v5130, v5131, v5132, v5133, v5135, v5136,
-            v5137, v5138, v5140, v5141, v5142, v5143, v5145, v5146, v5147, v5148, v5150, v5151,
-            v5152, v5153, v5155, v5156, v5157, v5158, v5160, v5161, v5162, v5163, v5165, v5166,
-            v5167, v5168, v5170, v5171, v5172, v5174, v5176, v5178, v5180,
-        )
+    let v4101 = if params[68] != 0.0 {
+        let v4100 = v4069 + v3709;
+        v3684 * v4100
     } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
+        0.0
     };
-    let v5181 = 1.0 + v4734;
-    let v5182 = v4337 * v5181;
-    let v5183 = v5182 * v625;
-    let v5184 = v5183 * v729;
-    let v5185 = v5182 * v1324;
-    let v5186 = v5183 * v1560;
-    let (v5197, v5203, v5204, v5206, v5207, v5208, v5216, v5218) = if params[89] != 0.0 {
-        let v5187 = v48 - params[85];
-        let v5188 = v5187 * v5187;
-        let v5189 = v80 - params[86];
-        let v5190 = v5189 * v5189;
-        let v5191 = v5188 + v5190;
-        let v5192 = v105 - params[87];
-        let v5193 = v5192 * v5192;
-        let v5194 = v5191 + v5193;
-        let v5195 = params[88] * params[88];
-        let v5196 = 0.5 * v5195;
-        let v5197 = 0.5 / v5196;
-        let v5198 = v5194 * v5197;
-        let v5199 = v5198 - 1.0;
-        let v5200 = v5199 * v627;
-        let v5201 = math::tanh(v5200);
-        let v5202 = v5201 - 1.0;
-        let v5203 = if params[89] == 0.0 { 0.0 } else { v5202 };
-        let v5204 = 2.0 * v5189;
-        let v5205 = v5201 * v5201;
-        let v5206 = 1.0 - v5205;
-        let v5207 = 2.0 * v5187;
-        let v5208 = 2.0 * v5192;
-        let v5209 = v5207 * v1010;
-        let v5210 = v5204 * v1026;
-        let v5211 = v5209 + v5210;
-        let v5212 = v5208 * v1038;
-        let v5213 = v5211 + v5212;
-        let v5214 = v5197 * v5213;
-        let v5215 = v627 * v5214;
-        let v5216 = v5206 * v5215;
-        let v5217 = 2.0 * v5201;
-        let v5218 = v5217 * v5216;
-        (v5197, v5203, v5204, v5206, v5207, v5208, v5216, v5218)
-    } else {
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    };
-    let v5219 = 1.0 + v5203;
-    let (v5230, v5236, v5237, v5239, v5240, v5241, v5249, v5251, v5253) = if params[94] != 0.0 {
-        let v5220 = v48 - params[90];
-        let v5221 = v5220 * v5220;
-        let v5222 = v80 - params[91];
-        let v5223 = v5222 * v5222;
-        let v5224 = v5221 + v5223;
-        let v5225 = v105 - params[92];
-        let v5226 = v5225 * v5225;
-        let v5227 = v5224 + v5226;
-        let v5228 = params[93] * params[93];
-        let v5229 = 0.5 * v5228;
-        let v5230 = 0.5 / v5229;
-        let v5231 = v5227 * v5230;
-        let v5232 = v5231 - 1.0;
-        let v5233 = v5232 * v627;
-        let v5234 = math::tanh(v5233);
-        let v5235 = v5234 - 1.0;
-        let v5236 = if params[94] == 0.0 { 0.0 } else { v5235 };
-        let v5237 = 2.0 * v5222;
-        let v5238 = v5234 * v5234;
-        let v5239 = 1.0 - v5238;
-        let v5240 = 2.0 * v5220;
-        let v5241 = 2.0 * v5225;
-        let v5242 = v5240 * v1010;
-        let v5243 = v5237 * v1026;
-        let v5244 = v5242 + v5243;
-        let v5245 = v5241 * v1038;
-        let v5246 = v5244 + v5245;
-        let v5247 = v5230 * v5246;
-        let v5248 = v627 * v5247;
-        let v5249 = v5239 * v5248;
-        let v5250 = v5219 * v5249;
-        let v5251 = if params[94] == 0.0 { 0.0 } else { v5250 };
-        let v5252 = 2.0 * v5234;
-        let v5253 = v5252 * v5249;
-        (
-            v5230, v5236, v5237, v5239, v5240, v5241, v5249, v5251, v5253,
-        )
-    } else {
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    };
-    let v5254 = 1.0 + v5236;
-    let v5255 = v5219 * v5254;
-    let (v5266, v5272, v5273, v5275, v5276, v5277, v5285, v5287, v5289) = if params[99] != 0.0 {
-        let v5256 = v48 - params[95];
-        let v5257 = v5256 * v5256;
-        let v5258 = v80 - params[96];
-        let v5259 = v5258 * v5258;
-        let v5260 = v5257 + v5259;
-        let v5261 = v105 - params[97];
-        let v5262 = v5261 * v5261;
-        let v5263 = v5260 + v5262;
-        let v5264 = params[98] * params[98];
-        let v5265 = 0.5 * v5264;
-        let v5266 = 0.5 / v5265;
-        let v5267 = v5263 * v5266;
-        let v5268 = v5267 - 1.0;
-        let v5269 = v5268 * v627;
-        let v5270 = math::tanh(v5269);
-        let v5271 = v5270 - 1.0;
-        let v5272 = if params[99] == 0.0 { 0.0 } else { v5271 };
-        let v5273 = 2.0 * v5258;
-        let v5274 = v5270 * v5270;
-        let v5275 = 1.0 - v5274;
-        let v5276 = 2.0 * v5256;
-        let v5277 = 2.0 * v5261;
-        let v5278 = v5276 * v1010;
-        let v5279 = v5273 * v1026;
-        let v5280 = v5278 + v5279;
-        let v5281 = v5277 * v1038;
-        let v5282 = v5280 + v5281;
-        let v5283 = v5266 * v5282;
-        let v5284 = v627 * v5283;
-        let v5285 = v5275 * v5284;
-        let v5286 = v5255 * v5285;
-        let v5287 = if params[99] == 0.0 { 0.0 } else { v5286 };
-        let v5288 = 2.0 * v5270;
-        let v5289 = v5288 * v5285;
-        (
-            v5266, v5272, v5273, v5275, v5276, v5277, v5285, v5287, v5289,
-        )
-    } else {
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    };
-    let v5290 = 1.0 + v5272;
-    let v5291 = v5255 * v5290;
-    let (
-        v5302,
-        v5308,
-        v5309,
-        v5311,
-        v5318,
-        v5319,
-        v5322,
-        v5323,
-        v5326,
-        v5336,
-        v5337,
-        v5340,
-        v5342,
-        v5343,
-        v5344,
-    ) = if params[104] != 0.0 {
-        let v5292 = v48 - params[100];
-        let v5293 = v5292 * v5292;
-        let v5294 = v80 - params[101];
-        let v5295 = v5294 * v5294;
-        let v5296 = v5293 + v5295;
-        let v5297 = v105 - params[102];
-        let v5298 = v5297 * v5297;
-        let v5299 = v5296 + v5298;
-        let v5300 = params[103] * params[103];
-        let v5301 = 0.5 * v5300;
-        let v5302 = 0.5 / v5301;
-        let v5303 = v5299 * v5302;
-        let v5304 = v5303 - 1.0;
-        let v5305 = v5304 * v627;
-        let v5306 = math::tanh(v5305);
-        let v5307 = v5306 - 1.0;
-        let v5308 = if params[104] == 0.0 { 0.0 } else { v5307 };
-        let v5309 = 2.0 * v5294;
-        let v5310 = v5306 * v5306;
-        let v5311 = 1.0 - v5310;
-        let v5312 = v5291 * v5184;
-        let v5313 = v5311 * v5312;
-        let v5314 = v627 * v5313;
-        let v5315 = v5302 * v5314;
-        let v5316 = v5309 * v5315;
-        let v5317 = -v5316;
-        let v5318 = if params[104] == 0.0 { 0.0 } else { v5317 };
-        let v5319 = 2.0 * v5292;
-        let v5320 = v5319 * v5315;
-        let v5321 = -v5320;
-        let v5322 = if params[104] == 0.0 { 0.0 } else { v5321 };
-        let v5323 = 2.0 * v5297;
-        let v5324 = v5323 * v5315;
-        let v5325 = -v5324;
-        let v5326 = if params[104] == 0.0 { 0.0 } else { v5325 };
-        let v5327 = v5319 * v1010;
-        let v5328 = v5309 * v1026;
-        let v5329 = v5327 + v5328;
-        let v5330 = v5323 * v1038;
-        let v5331 = v5329 + v5330;
-        let v5332 = v5302 * v5331;
-        let v5333 = v627 * v5332;
-        let v5334 = v5311 * v5333;
-        let v5335 = v5291 * v5334;
-        let v5336 = if params[104] == 0.0 { 0.0 } else { v5335 };
-        let v5337 = v5315 * v1557;
-        let v5338 = 2.0 * v5306;
-        let v5339 = v5338 * v5334;
-        let v5340 = v5312 * v5339;
-        let v5341 = v5184 * v5334;
-        let v5342 = if params[104] == 0.0 { 0.0 } else { v5341 };
-        let v5343 = v5315 * v1616;
-        let v5344 = v5315 * v1638;
-        (
-            v5302, v5308, v5309, v5311, v5318, v5319, v5322, v5323, v5326, v5336, v5337, v5340,
-            v5342, v5343, v5344,
-        )
-    } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
-    };
-    let v5345 = 1.0 + v5308;
-    let v5346 = v5291 * v5345;
-    let v5347 = v5183 * v5346;
-    let v5348 = v5347 * v666;
-    let v5349 = v5348 * v703;
-    let v5350 = v215 * v5349;
-    let v5351 = v202 + v5350;
-    let v5352 = math::pow(v5351, v706);
-    let v5353 = v201 * v5352;
-    let v5354 = v5352 / v5351;
-    let v5355 = v5348 * v710;
-    let v5356 = v702 * v5355;
-    let v5357 = v696 * v5356;
-    let v5358 = v690 * v5357;
-    let v5359 = v684 * v5358;
-    let v5360 = v678 * v5359;
-    let v5361 = v708 * v5360;
-    let v5362 = v671 * v5361;
-    let v5363 = v667 * v5362;
-    let v5364 = v668 * v5362;
-    let v5365 = v5363 - v5364;
-    let v5366 = params[153] * v5350;
-    let v5367 = v711 * v5366;
-    let v5368 = v5365 + v5367;
-    let v5369 = v5347 * v715;
-    let v5370 = v665 * v5369;
-    let v5371 = v641 * v5370;
-    let v5372 = v714 * v5371;
-    let v5373 = v654 * v5372;
-    let v5374 = v712 * v5373;
-    let v5375 = 2.3529411764705883 * v5374;
-    let v5376 = v648 * v5375;
-    let v5377 = v657 * v5369;
-    let v5378 = v718 * v5377;
-    let v5379 = v663 * v5378;
-    let v5380 = v716 * v5379;
-    let v5381 = v72 * v5380;
-    let v5382 = v5376 - v5381;
-    let v5383 = v656 * v5370;
-    let v5384 = v721 * v5383;
-    let v5385 = v639 * v5384;
-    let v5386 = v719 * v5385;
-    let v5387 = v78 * v5386;
-    let v5388 = v5382 + v5387;
-    let v5389 = v722 * v5385;
-    let v5390 = v103 * v5389;
-    let v5391 = v5388 - v5390;
-    let v5392 = params[145] * v5350;
-    let v5393 = 0.5 * v5392;
-    let v5394 = v723 * v5393;
-    let v5395 = 4.8965888601467475e-12 * v5394;
-    let v5396 = v724 * v5393;
-    let v5397 = v5395 + v5396;
-    let v5398 = v109 * v5397;
-    let v5399 = v725 * v5393;
-    let v5400 = v110 * v5399;
-    let v5401 = v5398 + v5400;
-    let v5402 = v38 * v5401;
-    let v5403 = v5391 - v5402;
-    let v5404 = v726 * v5393;
-    let v5405 = 4.8965888601467475e-12 * v5404;
-    let v5406 = v727 * v5393;
-    let v5407 = v5405 - v5406;
-    let v5408 = v109 * v5407;
-    let v5409 = v728 * v5393;
-    let v5410 = v110 * v5409;
-    let v5411 = v5408 + v5410;
-    let v5412 = v39 * v5411;
-    let v5413 = v4 * v5386;
-    let v5414 = v5404 + v5413;
-    let v5415 = 4.8965888601467475e-12 * v5406;
-    let v5416 = v5414 + v5415;
-    let v5417 = v5345 * v5184;
-    let v5418 = v5290 * v5417;
-    let v5419 = v5346 * v729;
-    let v5420 = v625 * v5419;
-    let v5421 = v5181 * v5420;
-    let v5422 = v4336 * v5421;
-    let v5423 = v5349 * v709;
-    let v5424 = v213 * v5423;
-    let v5425 = v730 * v5424;
-    let v5426 = v731 * v5350;
-    let v5427 = v110 * v5407;
-    let v5428 = v109 * v5409;
-    let v5429 = v5427 - v5428;
-    let v5430 = v4 * v5380;
-    let v5431 = v5182 * v5419;
-    let v5432 = v595 * v5431;
-    let v5433 = v734 * v5432;
-    let v5434 = v299 * v5433;
-    let v5435 = v732 * v5434;
-    let v5436 = v286 * v5435;
-    let v5437 = v735 * v5434;
-    let v5438 = v274 * v5437;
-    let v5439 = v5436 + v5438;
-    let v5440 = v736 * v5434;
-    let v5441 = v263 * v5440;
-    let v5442 = v5439 + v5441;
-    let v5443 = v5430 + v5442;
-    let v5444 = v624 * v5431;
-    let v5445 = v594 * v5444;
-    let v5446 = v571 * v5445;
-    let v5447 = v515 * v5446;
-    let v5448 = v739 * v5447;
-    let v5449 = v299 * v5448;
-    let v5450 = v737 * v5449;
-    let v5451 = v286 * v5450;
-    let v5452 = v740 * v5449;
-    let v5453 = v274 * v5452;
-    let v5454 = v5451 + v5453;
-    let v5455 = v741 * v5449;
-    let v5456 = v263 * v5455;
-    let v5457 = v5454 + v5456;
-    let v5458 = v541 * v5446;
-    let v5459 = v488 * v5458;
-    let v5460 = v744 * v5459;
-    let v5461 = v299 * v5460;
-    let v5462 = v742 * v5461;
-    let v5463 = v286 * v5462;
-    let v5464 = v745 * v5461;
-    let v5465 = v274 * v5464;
-    let v5466 = v5463 + v5465;
-    let v5467 = v746 * v5461;
-    let v5468 = v263 * v5467;
-    let v5469 = v5466 + v5468;
-    let v5470 = v514 * v5458;
-    let v5471 = v458 * v5470;
-    let v5472 = v749 * v5471;
-    let v5473 = v299 * v5472;
-    let v5474 = v747 * v5473;
-    let v5475 = v286 * v5474;
-    let v5476 = v750 * v5473;
-    let v5477 = v274 * v5476;
-    let v5478 = v5475 + v5477;
-    let v5479 = v751 * v5473;
-    let v5480 = v263 * v5479;
-    let v5481 = v5478 + v5480;
-    let v5482 = v542 * v5445;
-    let v5483 = v754 * v5482;
-    let v5484 = v299 * v5483;
-    let v5485 = v752 * v5484;
-    let v5486 = v286 * v5485;
-    let v5487 = v755 * v5484;
-    let v5488 = v274 * v5487;
-    let v5489 = v5486 + v5488;
-    let v5490 = v756 * v5484;
-    let v5491 = v263 * v5490;
-    let v5492 = v5489 + v5491;
-    let v5493 = v572 * v5444;
-    let v5494 = v759 * v5493;
-    let v5495 = v299 * v5494;
-    let v5496 = v757 * v5495;
-    let v5497 = v286 * v5496;
-    let v5498 = v760 * v5495;
-    let v5499 = v274 * v5498;
-    let v5500 = v5497 + v5499;
-    let v5501 = v761 * v5495;
-    let v5502 = v263 * v5501;
-    let v5503 = v5500 + v5502;
-    let v5504 = v4 * v5375;
-    let v5505 = v84 * v5504;
-    let v5506 = v487 * v5470;
-    let v5507 = v457 * v5506;
-    let v5508 = v408 * v5507;
-    let v5509 = v764 * v5508;
-    let v5510 = v299 * v5509;
-    let v5511 = v762 * v5510;
-    let v5512 = v286 * v5511;
-    let v5513 = v765 * v5510;
-    let v5514 = v274 * v5513;
-    let v5515 = v5512 + v5514;
-    let v5516 = v766 * v5510;
-    let v5517 = v263 * v5516;
-    let v5518 = v5515 + v5517;
-    let v5519 = v434 * v5507;
-    let v5520 = v381 * v5519;
-    let v5521 = v769 * v5520;
-    let v5522 = v299 * v5521;
-    let v5523 = v767 * v5522;
-    let v5524 = v286 * v5523;
-    let v5525 = v770 * v5522;
-    let v5526 = v274 * v5525;
-    let v5527 = v5524 + v5526;
-    let v5528 = v771 * v5522;
-    let v5529 = v263 * v5528;
-    let v5530 = v5527 + v5529;
-    let v5531 = v407 * v5519;
-    let v5532 = v354 * v5531;
-    let v5533 = v774 * v5532;
-    let v5534 = v299 * v5533;
-    let v5535 = v772 * v5534;
-    let v5536 = v286 * v5535;
-    let v5537 = v775 * v5534;
-    let v5538 = v274 * v5537;
-    let v5539 = v5536 + v5538;
-    let v5540 = v776 * v5534;
-    let v5541 = v263 * v5540;
-    let v5542 = v5539 + v5541;
-    let v5543 = v380 * v5531;
-    let v5544 = v324 * v5543;
-    let v5545 = v779 * v5544;
-    let v5546 = v299 * v5545;
-    let v5547 = v777 * v5546;
-    let v5548 = v286 * v5547;
-    let v5549 = v780 * v5546;
-    let v5550 = v274 * v5549;
-    let v5551 = v5548 + v5550;
-    let v5552 = v781 * v5546;
-    let v5553 = v263 * v5552;
-    let v5554 = v5551 + v5553;
-    let v5555 = v435 * v5506;
-    let v5556 = v784 * v5555;
-    let v5557 = v299 * v5556;
-    let v5558 = v782 * v5557;
-    let v5559 = v286 * v5558;
-    let v5560 = v785 * v5557;
-    let v5561 = v274 * v5560;
-    let v5562 = v5559 + v5561;
-    let v5563 = v786 * v5557;
-    let v5564 = v263 * v5563;
-    let v5565 = v5562 + v5564;
-    let v5566 = v90 * v5504;
-    let v5567 = 4.8965888601467475e-12 * v5396;
-    let v5568 = v5 * v5386;
-    let v5569 = v5568 + v5394;
-    let v5570 = v5567 - v5569;
-    let v5571 = v787 * v5424;
-    let v5572 = v788 * v5350;
-    let v5573 = v284 * v5496;
-    let v5574 = v272 * v5498;
-    let v5575 = v5573 + v5574;
-    let v5576 = v261 * v5501;
-    let v5577 = v5575 + v5576;
-    let v5578 = v5 * v5380;
-    let v5579 = v284 * v5435;
-    let v5580 = v272 * v5437;
-    let v5581 = v5579 + v5580;
-    let v5582 = v261 * v5440;
-    let v5583 = v5581 + v5582;
-    let v5584 = v5578 + v5583;
-    let v5585 = v353 * v5543;
-    let v5586 = v301 * v5585;
-    let v5587 = v791 * v5586;
-    let v5588 = v299 * v5587;
-    let v5589 = v789 * v5588;
-    let v5590 = v284 * v5589;
-    let v5591 = v792 * v5588;
-    let v5592 = v272 * v5591;
-    let v5593 = v5590 + v5592;
-    let v5594 = v793 * v5588;
-    let v5595 = v261 * v5594;
-    let v5596 = v5593 + v5595;
-    let v5597 = v284 * v5511;
-    let v5598 = v272 * v5513;
-    let v5599 = v5597 + v5598;
-    let v5600 = v261 * v5516;
-    let v5601 = v5599 + v5600;
-    let v5602 = v284 * v5523;
-    let v5603 = v272 * v5525;
-    let v5604 = v5602 + v5603;
-    let v5605 = v261 * v5528;
-    let v5606 = v5604 + v5605;
-    let v5607 = v284 * v5535;
-    let v5608 = v272 * v5537;
-    let v5609 = v5607 + v5608;
-    let v5610 = v261 * v5540;
-    let v5611 = v5609 + v5610;
-    let v5612 = v284 * v5547;
-    let v5613 = v272 * v5549;
-    let v5614 = v5612 + v5613;
-    let v5615 = v261 * v5552;
-    let v5616 = v5614 + v5615;
-    let v5617 = v284 * v5558;
-    let v5618 = v272 * v5560;
-    let v5619 = v5617 + v5618;
-    let v5620 = v261 * v5563;
-    let v5621 = v5619 + v5620;
-    let v5622 = v284 * v5450;
-    let v5623 = v272 * v5452;
-    let v5624 = v5622 + v5623;
-    let v5625 = v261 * v5455;
-    let v5626 = v5624 + v5625;
-    let v5627 = v284 * v5462;
-    let v5628 = v272 * v5464;
-    let v5629 = v5627 + v5628;
-    let v5630 = v261 * v5467;
-    let v5631 = v5629 + v5630;
-    let v5632 = v284 * v5474;
-    let v5633 = v272 * v5476;
-    let v5634 = v5632 + v5633;
-    let v5635 = v261 * v5479;
-    let v5636 = v5634 + v5635;
-    let v5637 = v284 * v5485;
-    let v5638 = v272 * v5487;
-    let v5639 = v5637 + v5638;
-    let v5640 = v261 * v5490;
-    let v5641 = v5639 + v5640;
-    let v5642 = v5 * v5375;
-    let v5643 = v90 * v5642;
-    let v5644 = v38 * v5411;
-    let v5645 = v37 * v5380;
-    let v5646 = v644 * v5375;
-    let v5647 = v5645 + v5646;
-    let v5648 = v46 * v5386;
-    let v5649 = v5647 + v5648;
-    let v5650 = v794 * v5385;
-    let v5651 = v103 * v5650;
-    let v5652 = v5649 + v5651;
-    let v5653 = v5644 - v5652;
-    let v5654 = v286 * v5589;
-    let v5655 = v274 * v5591;
-    let v5656 = v5654 + v5655;
-    let v5657 = v263 * v5594;
-    let v5658 = v5656 + v5657;
-    let v5659 = v39 * v5401;
-    let v5660 = v110 * v5397;
-    let v5661 = v109 * v5399;
-    let v5662 = v5660 - v5661;
-    let v5663 = v84 * v5642;
-    let v5664 = v673 * v5359;
-    let v5665 = v796 * v5664;
-    let v5666 = v671 * v5665;
-    let v5667 = v674 * v5666;
-    let v5668 = v675 * v5666;
-    let v5669 = v5667 - v5668;
-    let v5670 = params[154] * v5350;
-    let v5671 = v797 * v5670;
-    let v5672 = v5669 + v5671;
-    let v5673 = v798 * v5393;
-    let v5674 = v799 * v5393;
-    let v5675 = 4.8965888601467475e-12 * v5674;
-    let v5676 = v5673 - v5675;
-    let v5677 = v109 * v5676;
-    let v5678 = v800 * v5393;
-    let v5679 = v110 * v5678;
-    let v5680 = v5677 + v5679;
-    let v5681 = v39 * v5680;
-    let v5682 = v4 * v5389;
-    let v5683 = v5 * v5650;
-    let v5684 = v5682 + v5683;
-    let v5685 = v5674 - v5684;
-    let v5686 = 4.8965888601467475e-12 * v5673;
-    let v5687 = v5685 + v5686;
-    let v5688 = v801 * v5424;
-    let v5689 = v802 * v5350;
-    let v5690 = v5675 - v5673;
-    let v5691 = v110 * v5690;
-    let v5692 = v109 * v5678;
-    let v5693 = v5691 + v5692;
-    let v5694 = v282 * v5435;
-    let v5695 = v270 * v5437;
-    let v5696 = v5694 + v5695;
-    let v5697 = v258 * v5440;
-    let v5698 = v5696 + v5697;
-    let v5699 = v282 * v5450;
-    let v5700 = v270 * v5452;
-    let v5701 = v5699 + v5700;
-    let v5702 = v258 * v5455;
-    let v5703 = v5701 + v5702;
-    let v5704 = v282 * v5462;
-    let v5705 = v270 * v5464;
-    let v5706 = v5704 + v5705;
-    let v5707 = v258 * v5467;
-    let v5708 = v5706 + v5707;
-    let v5709 = v282 * v5474;
-    let v5710 = v270 * v5476;
-    let v5711 = v5709 + v5710;
-    let v5712 = v258 * v5479;
-    let v5713 = v5711 + v5712;
-    let v5714 = v282 * v5496;
-    let v5715 = v270 * v5498;
-    let v5716 = v5714 + v5715;
-    let v5717 = v258 * v5501;
-    let v5718 = v5716 + v5717;
-    let v5719 = v282 * v5485;
-    let v5720 = v270 * v5487;
-    let v5721 = v5719 + v5720;
-    let v5722 = v258 * v5490;
-    let v5723 = v5721 + v5722;
-    let v5724 = v5718 + v5723;
-    let v5725 = v55 * v5504;
-    let v5726 = v9 * v5642;
-    let v5727 = v5725 + v5726;
-    let v5728 = v282 * v5511;
-    let v5729 = v270 * v5513;
-    let v5730 = v5728 + v5729;
-    let v5731 = v258 * v5516;
-    let v5732 = v5730 + v5731;
-    let v5733 = v282 * v5523;
-    let v5734 = v270 * v5525;
-    let v5735 = v5733 + v5734;
-    let v5736 = v258 * v5528;
-    let v5737 = v5735 + v5736;
-    let v5738 = v282 * v5535;
-    let v5739 = v270 * v5537;
-    let v5740 = v5738 + v5739;
-    let v5741 = v258 * v5540;
-    let v5742 = v5740 + v5741;
-    let v5743 = v282 * v5547;
-    let v5744 = v270 * v5549;
-    let v5745 = v5743 + v5744;
-    let v5746 = v258 * v5552;
-    let v5747 = v5745 + v5746;
-    let v5748 = v282 * v5558;
-    let v5749 = v270 * v5560;
-    let v5750 = v5748 + v5749;
-    let v5751 = v258 * v5563;
-    let v5752 = v5750 + v5751;
-    let v5753 = v61 * v5504;
-    let v5754 = v20 * v5642;
-    let v5755 = v5753 + v5754;
-    let v5756 = v679 * v5358;
-    let v5757 = v804 * v5756;
-    let v5758 = v671 * v5757;
-    let v5759 = v680 * v5758;
-    let v5760 = v681 * v5758;
-    let v5761 = v5759 - v5760;
-    let v5762 = params[155] * v5350;
-    let v5763 = v805 * v5762;
-    let v5764 = v5761 + v5763;
-    let v5765 = v685 * v5357;
-    let v5766 = v807 * v5765;
-    let v5767 = v671 * v5766;
-    let v5768 = v686 * v5767;
-    let v5769 = v687 * v5767;
-    let v5770 = v5768 - v5769;
-    let v5771 = params[156] * v5350;
-    let v5772 = v808 * v5771;
-    let v5773 = v5770 + v5772;
-    let v5774 = v691 * v5356;
-    let v5775 = v810 * v5774;
-    let v5776 = v671 * v5775;
-    let v5777 = v692 * v5776;
-    let v5778 = v693 * v5776;
-    let v5779 = v5777 - v5778;
-    let v5780 = params[157] * v5350;
-    let v5781 = v811 * v5780;
-    let v5782 = v5779 + v5781;
-    let v5783 = v102 * v5680;
-    let v5784 = v76 * v5411;
-    let v5785 = v5783 + v5784;
-    let v5786 = v43 * v5401;
-    let v5787 = v5785 + v5786;
-    let v5788 = v5 * v5411;
-    let v5789 = v4 * v5401;
-    let v5790 = v5788 - v5789;
-    let v5791 = v697 * v5355;
-    let v5792 = v813 * v5791;
-    let v5793 = v671 * v5792;
-    let v5794 = v698 * v5793;
-    let v5795 = v699 * v5793;
-    let v5796 = v5794 - v5795;
-    let v5797 = params[158] * v5350;
-    let v5798 = v814 * v5797;
-    let v5799 = v5796 + v5798;
-    let v5800 = v128 * v5676;
-    let v5801 = v121 * v5407;
-    let v5802 = v5800 + v5801;
-    let v5803 = v113 * v5397;
-    let v5804 = v5802 + v5803;
-    let v5805 = v97 * v5678;
-    let v5806 = v5804 + v5805;
-    let v5807 = v70 * v5409;
-    let v5808 = v5806 - v5807;
-    let v5809 = v35 * v5399;
-    let v5810 = v5808 - v5809;
-    let v5811 = v110 * v5810;
-    let v5812 = v5799 + v5811;
-    let v5813 = v97 * v5690;
-    let v5814 = v70 * v5407;
-    let v5815 = v5813 + v5814;
-    let v5816 = v35 * v5397;
-    let v5817 = v5815 + v5816;
-    let v5818 = v128 * v5678;
-    let v5819 = v5817 + v5818;
-    let v5820 = v121 * v5409;
-    let v5821 = v5819 + v5820;
-    let v5822 = v113 * v5399;
-    let v5823 = v5821 + v5822;
-    let v5824 = v109 * v5823;
-    let v5825 = v5812 - v5824;
-    let v5826 = v5354 * v5825;
-    let v5827 = v5826 - f_t[5];
-    let v5828 = params[168] * v5827;
-    let v5829 = -v5828;
-    let v5830 = v5362 * qd[0];
-    let v5831 = v5359 * v819;
-    let v5832 = v5358 * v824;
-    let v5833 = v5357 * v829;
-    let v5834 = v5356 * v834;
-    let v5835 = v5355 * v839;
-    let v5836 = v5347 * v1385;
-    let v5837 = v5348 * v1512;
-    let v5838 = v5360 * v1519;
-    let v5839 = v5366 * v1520;
-    let v5840 = v5348 * v1535;
-    let v5841 = v5349 * v1510;
-    let v5842 = v5375 * v1362;
-    let v5843 = v5373 * v1536;
-    let v5844 = v5370 * v1344;
-    let v5845 = v5369 * v1383;
-    let v5846 = v5347 * v1539;
-    let v5847 = v5371 * v1541;
-    let v5848 = v5380 * v976;
-    let v5849 = v5379 * v1542;
-    let v5850 = v5369 * v1372;
-    let v5851 = v5377 * v1544;
-    let v5852 = v5385 * v1545;
-    let v5853 = v5370 * v1370;
-    let v5854 = v5383 * v1547;
-    let v5855 = v5386 * v1024;
-    let v5856 = v5389 * v1036;
-    let v5857 = v5385 * v1548;
-    let v5858 = v5401 * v993;
-    let v5859 = v5397 * v1402;
-    let v5860 = v5393 * v1549;
-    let v5861 = v5393 * v1550;
-    let v5862 = v5393 * v1552;
-    let v5863 = v5399 * v1399;
-    let v5864 = v5407 * v1402;
-    let v5865 = v5393 * v1553;
-    let v5866 = v5393 * v1555;
-    let v5867 = v5393 * v1556;
-    let v5868 = v5409 * v1399;
-    let v5869 = v5411 * v1005;
-    let v5870 = v5386 * v849;
-    let v5871 = v5419 * v1324;
-    let v5872 = v5346 * v1560;
-    let v5873 = v5424 * v1557;
-    let v5874 = v5349 * v1503;
-    let v5875 = v5350 * v1557;
-    let v5876 = v5407 * v1399;
-    let v5877 = v5409 * v1402;
-    let v5878 = v5380 * v849;
-    let v5879 = v5434 * v1561;
-    let v5880 = v5431 * v1299;
-    let v5881 = v5432 * v1563;
-    let v5882 = v5434 * v1564;
-    let v5883 = v5434 * v1565;
-    let v5884 = v5449 * v1566;
-    let v5885 = v5446 * v1227;
-    let v5886 = v5445 * v1275;
-    let v5887 = v5444 * v1297;
-    let v5888 = v5431 * v1322;
-    let v5889 = v5447 * v1568;
-    let v5890 = v5449 * v1569;
-    let v5891 = v5449 * v1570;
-    let v5892 = v5461 * v1571;
-    let v5893 = v5458 * v1202;
-    let v5894 = v5446 * v1250;
-    let v5895 = v5459 * v1573;
-    let v5896 = v5461 * v1574;
-    let v5897 = v5461 * v1575;
-    let v5898 = v5473 * v1576;
-    let v5899 = v5470 * v1177;
-    let v5900 = v5458 * v1225;
-    let v5901 = v5471 * v1578;
-    let v5902 = v5473 * v1579;
-    let v5903 = v5473 * v1580;
-    let v5904 = v5484 * v1581;
-    let v5905 = v5445 * v1252;
-    let v5906 = v5482 * v1583;
-    let v5907 = v5484 * v1584;
-    let v5908 = v5484 * v1585;
-    let v5909 = v5495 * v1586;
-    let v5910 = v5444 * v1277;
-    let v5911 = v5493 * v1588;
-    let v5912 = v5495 * v1589;
-    let v5913 = v5495 * v1590;
-    let v5914 = v5375 * v849;
-    let v5915 = v5504 * v875;
-    let v5916 = v5510 * v1591;
-    let v5917 = v5507 * v1130;
-    let v5918 = v5506 * v1175;
-    let v5919 = v5470 * v1200;
-    let v5920 = v5508 * v1593;
-    let v5921 = v5510 * v1594;
-    let v5922 = v5510 * v1595;
-    let v5923 = v5522 * v1596;
-    let v5924 = v5519 * v1105;
-    let v5925 = v5507 * v1153;
-    let v5926 = v5520 * v1598;
-    let v5927 = v5522 * v1599;
-    let v5928 = v5522 * v1600;
-    let v5929 = v5534 * v1601;
-    let v5930 = v5531 * v1080;
-    let v5931 = v5519 * v1128;
-    let v5932 = v5532 * v1603;
-    let v5933 = v5534 * v1604;
-    let v5934 = v5534 * v1605;
-    let v5935 = v5546 * v1606;
-    let v5936 = v5531 * v1103;
-    let v5937 = v5543 * v1078;
-    let v5938 = v5544 * v1608;
-    let v5939 = v5546 * v1609;
-    let v5940 = v5546 * v1610;
-    let v5941 = v5557 * v1611;
-    let v5942 = v5506 * v1155;
-    let v5943 = v5555 * v1613;
-    let v5944 = v5557 * v1614;
-    let v5945 = v5557 * v1615;
-    let v5946 = v5504 * v933;
-    let v5947 = v5386 * v845;
-    let v5948 = v5424 * v1616;
-    let v5949 = v5350 * v1616;
-    let v5950 = v5380 * v845;
-    let v5951 = v5588 * v1618;
-    let v5952 = v5586 * v1620;
-    let v5953 = v5543 * v1060;
-    let v5954 = v5588 * v1622;
-    let v5955 = v5588 * v1624;
-    let v5956 = v5375 * v845;
-    let v5957 = v5642 * v933;
-    let v5958 = v5411 * v993;
-    let v5959 = v5380 * v960;
-    let v5960 = v5375 * v1352;
-    let v5961 = v5386 * v1008;
-    let v5962 = v5650 * v1036;
-    let v5963 = v5385 * v1625;
-    let v5964 = v5401 * v1005;
-    let v5965 = v5397 * v1399;
-    let v5966 = v5399 * v1402;
-    let v5967 = v5642 * v875;
-    let v5968 = math::pow(v5351, v1627);
-    let v5969 = v705 * v5968;
-    let v5970 = v5354 / v5351;
-    let v5971 = v5666 * qd[1];
-    let v5972 = v5359 * v1518;
-    let v5973 = v5664 * v1633;
-    let v5974 = v5670 * v1634;
-    let v5975 = v5676 * v1402;
-    let v5976 = v5393 * v1635;
-    let v5977 = v5393 * v1636;
-    let v5978 = v5393 * v1637;
-    let v5979 = v5678 * v1399;
-    let v5980 = v5680 * v1005;
-    let v5981 = v5389 * v849;
-    let v5982 = v5650 * v845;
-    let v5983 = v5424 * v1638;
-    let v5984 = v5350 * v1638;
-    let v5985 = v5690 * v1399;
-    let v5986 = v5678 * v1402;
-    let v5987 = v5504 * v880;
-    let v5988 = v5642 * v877;
-    let v5989 = v5504 * v931;
-    let v5990 = v5642 * v929;
-    let v5991 = v5758 * qd[2];
-    let v5992 = v5358 * v1523;
-    let v5993 = v5756 * v1640;
-    let v5994 = v5762 * v1641;
-    let v5995 = v5767 * qd[3];
-    let v5996 = v5357 * v1526;
-    let v5997 = v5765 * v1643;
-    let v5998 = v5771 * v1644;
-    let v5999 = v5776 * qd[4];
-    let v6000 = v5356 * v1529;
-    let v6001 = v5774 * v1646;
-    let v6002 = v5780 * v1647;
-    let v6003 = v5680 * v1034;
-    let v6004 = v5411 * v1021;
-    let v6005 = v5401 * v1001;
-    let v6006 = v5411 * v845;
-    let v6007 = v5401 * v849;
-    let v6008 = v5793 * qd[5];
-    let v6009 = v5355 * v1532;
-    let v6010 = v5791 * v1649;
-    let v6011 = v5797 * v1650;
-    let v6012 = v5676 * v1426;
-    let v6013 = v5407 * v1397;
-    let v6014 = v5397 * v1415;
-    let v6015 = v5678 * v990;
-    let v6016 = v5409 * v974;
-    let v6017 = v5399 * v958;
-    let v6018 = v5810 * v1399;
-    let v6019 = v5823 * v1402;
-    let v6020 = v5690 * v990;
-    let v6021 = v5407 * v974;
-    let v6022 = v5397 * v958;
-    let v6023 = v5678 * v1426;
-    let v6024 = v5409 * v1397;
-    let v6025 = v5399 * v1415;
-    let (v6032, v6035, v6038, v6039, v6040, v6042, v6043, v6044) = if params[99] != 0.0 {
-        let v6026 = v5255 * v5417;
-        let v6027 = v5275 * v6026;
-        let v6028 = v627 * v6027;
-        let v6029 = v5266 * v6028;
-        let v6030 = v5273 * v6029;
-        let v6031 = -v6030;
-        let v6032 = if params[99] == 0.0 { 0.0 } else { v6031 };
-        let v6033 = v5276 * v6029;
-        let v6034 = -v6033;
-        let v6035 = if params[99] == 0.0 { 0.0 } else { v6034 };
-        let v6036 = v5277 * v6029;
-        let v6037 = -v6036;
-        let v6038 = if params[99] == 0.0 { 0.0 } else { v6037 };
-        let v6039 = v6029 * v1557;
-        let v6040 = v6026 * v5289;
-        let v6041 = v5417 * v5285;
-        let v6042 = if params[99] == 0.0 { 0.0 } else { v6041 };
-        let v6043 = v6029 * v1616;
-        let v6044 = v6029 * v1638;
-        (v6032, v6035, v6038, v6039, v6040, v6042, v6043, v6044)
-    } else {
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    };
-    let v6045 = v5318 + v6032;
-    let v6046 = v5322 + v6035;
-    let v6047 = v5326 + v6038;
-    let (v6054, v6057, v6060, v6061, v6062, v6063, v6064, v6065) = if params[94] != 0.0 {
-        let v6048 = v5219 * v5418;
-        let v6049 = v5239 * v6048;
-        let v6050 = v627 * v6049;
-        let v6051 = v5230 * v6050;
-        let v6052 = v5237 * v6051;
-        let v6053 = -v6052;
-        let v6054 = if params[94] == 0.0 { 0.0 } else { v6053 };
-        let v6055 = v5240 * v6051;
-        let v6056 = -v6055;
-        let v6057 = if params[94] == 0.0 { 0.0 } else { v6056 };
-        let v6058 = v5241 * v6051;
-        let v6059 = -v6058;
-        let v6060 = if params[94] == 0.0 { 0.0 } else { v6059 };
-        let v6061 = v6051 * v1557;
-        let v6062 = v6048 * v5253;
-        let v6063 = v5418 * v5249;
-        let v6064 = v6051 * v1616;
-        let v6065 = v6051 * v1638;
-        (v6054, v6057, v6060, v6061, v6062, v6063, v6064, v6065)
-    } else {
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    };
-    let v6066 = v6045 + v6054;
-    let v6067 = v6046 + v6057;
-    let v6068 = v6047 + v6060;
-    let (v6075, v6078, v6081, v6083, v6084, v6085, v6086, v6087, v6088, v6089) =
-        if params[89] != 0.0 {
-            let v6069 = v5254 * v5418;
-            let v6070 = v5206 * v6069;
-            let v6071 = v627 * v6070;
-            let v6072 = v5197 * v6071;
-            let v6073 = v5204 * v6072;
-            let v6074 = -v6073;
-            let v6075 = if params[89] == 0.0 { 0.0 } else { v6074 };
-            let v6076 = v5207 * v6072;
-            let v6077 = -v6076;
-            let v6078 = if params[89] == 0.0 { 0.0 } else { v6077 };
-            let v6079 = v5208 * v6072;
-            let v6080 = -v6079;
-            let v6081 = if params[89] == 0.0 { 0.0 } else { v6080 };
-            let v6082 = v5254 * v5216;
-            let v6083 = if params[89] == 0.0 { 0.0 } else { v6082 };
-            let v6084 = v5418 * v5216;
-            let v6085 = v6072 * v1557;
-            let v6086 = if params[94] == 0.0 { 0.0 } else { v6063 };
-            let v6087 = v6069 * v5218;
-            let v6088 = v6072 * v1616;
-            let v6089 = v6072 * v1638;
+    let (v4103, v4104, v4106, v4107, v4108, v4130, v4132, v4133, v4135, v4136, v4137) =
+        if v3739 != 0.0 {
+            let v4102 = math::tanh(v3737);
+            let v4103 = if v3739 == 0.0 { 0.0 } else { v4102 };
+            let v4104 = 2.0 * v3730;
+            let v4105 = v4102 * v4102;
+            let v4106 = 1.0 - v4105;
+            let v4107 = 2.0 * v3723;
+            let v4108 = 2.0 * v3717;
+            let v4109 = v3640 * v852;
+            let v4110 = v3642 * v857;
+            let v4111 = v4109 + v4110;
+            let v4112 = v3637 * v860;
+            let v4113 = v4111 - v4112;
+            let v4114 = v4108 * v4113;
+            let v4115 = v3651 * v852;
+            let v4116 = v3653 * v857;
+            let v4117 = v4115 + v4116;
+            let v4118 = v3649 * v860;
+            let v4119 = v4117 - v4118;
+            let v4120 = v4107 * v4119;
+            let v4121 = v4114 + v4120;
+            let v4122 = v3663 * v852;
+            let v4123 = v3665 * v857;
+            let v4124 = v4122 + v4123;
+            let v4125 = v3661 * v860;
+            let v4126 = v4124 - v4125;
+            let v4127 = v4104 * v4126;
+            let v4128 = v4121 + v4127;
+            let v4129 = v217 * v4128;
+            let v4130 = v4106 * v4129;
+            let v4131 = v4101 * v4130;
+            let v4132 = if v3739 == 0.0 { 0.0 } else { v4131 };
+            let v4133 = 2.0 * v4126;
+            let v4134 = 2.0 * v4102;
+            let v4135 = v4134 * v4130;
+            let v4136 = 2.0 * v4119;
+            let v4137 = 2.0 * v4113;
             (
-                v6075, v6078, v6081, v6083, v6084, v6085, v6086, v6087, v6088, v6089,
+                v4103, v4104, v4106, v4107, v4108, v4130, v4132, v4133, v4135, v4136, v4137,
             )
         } else {
-            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         };
-    let v6090 = v6066 + v6075;
-    let v6091 = v6067 + v6078;
-    let v6092 = v6068 + v6081;
-    let v6093 = v6083 + v5251;
-    let v6094 = v5290 * v6093;
-    let v6095 = v6094 + v5287;
-    let v6096 = v5345 * v6095;
-    let v6097 = v6096 + v5336;
-    let v6098 = v5183 * v6097;
-    let v6099 = v729 * v6097;
-    let v6100 = v6099 + v5872;
-    let v6101 = v625 * v6100;
-    let v6102 = v5871 + v6101;
-    let v6103 = v5181 * v6102;
-    let v6104 = v5182 * v6100;
+    let (v4138, v4139) = if params[68] != 0.0 {
+        let v4138 = v4103 + v3741;
+        let v4139 = v4101 * v4138;
+        (v4138, v4139)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4141, v4142, v4144, v4145, v4146, v4168, v4170, v4171, v4173, v4174, v4175) =
+        if v3768 != 0.0 {
+            let v4140 = math::tanh(v3766);
+            let v4141 = if v3768 == 0.0 { 0.0 } else { v4140 };
+            let v4142 = 2.0 * v3762;
+            let v4143 = v4140 * v4140;
+            let v4144 = 1.0 - v4143;
+            let v4145 = 2.0 * v3755;
+            let v4146 = 2.0 * v3749;
+            let v4147 = v3640 * v862;
+            let v4148 = v3642 * v864;
+            let v4149 = v4147 + v4148;
+            let v4150 = v3637 * v865;
+            let v4151 = v4149 - v4150;
+            let v4152 = v4146 * v4151;
+            let v4153 = v3651 * v862;
+            let v4154 = v3653 * v864;
+            let v4155 = v4153 + v4154;
+            let v4156 = v3649 * v865;
+            let v4157 = v4155 - v4156;
+            let v4158 = v4145 * v4157;
+            let v4159 = v4152 + v4158;
+            let v4160 = v3663 * v862;
+            let v4161 = v3665 * v864;
+            let v4162 = v4160 + v4161;
+            let v4163 = v3661 * v865;
+            let v4164 = v4162 - v4163;
+            let v4165 = v4142 * v4164;
+            let v4166 = v4159 + v4165;
+            let v4167 = v217 * v4166;
+            let v4168 = v4144 * v4167;
+            let v4169 = v4139 * v4168;
+            let v4170 = if v3768 == 0.0 { 0.0 } else { v4169 };
+            let v4171 = 2.0 * v4164;
+            let v4172 = 2.0 * v4140;
+            let v4173 = v4172 * v4168;
+            let v4174 = 2.0 * v4157;
+            let v4175 = 2.0 * v4151;
+            (
+                v4141, v4142, v4144, v4145, v4146, v4168, v4170, v4171, v4173, v4174, v4175,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4176, v4177) = if params[68] != 0.0 {
+        let v4176 = v4141 + v3770;
+        let v4177 = v4139 * v4176;
+        (v4176, v4177)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4179, v4180, v4182, v4183, v4184, v4206, v4208, v4209, v4211, v4212, v4213) =
+        if v3797 != 0.0 {
+            let v4178 = math::tanh(v3795);
+            let v4179 = if v3797 == 0.0 { 0.0 } else { v4178 };
+            let v4180 = 2.0 * v3791;
+            let v4181 = v4178 * v4178;
+            let v4182 = 1.0 - v4181;
+            let v4183 = 2.0 * v3784;
+            let v4184 = 2.0 * v3778;
+            let v4185 = v3640 * v867;
+            let v4186 = v3642 * v869;
+            let v4187 = v4185 + v4186;
+            let v4188 = v3637 * v870;
+            let v4189 = v4187 - v4188;
+            let v4190 = v4184 * v4189;
+            let v4191 = v3651 * v867;
+            let v4192 = v3653 * v869;
+            let v4193 = v4191 + v4192;
+            let v4194 = v3649 * v870;
+            let v4195 = v4193 - v4194;
+            let v4196 = v4183 * v4195;
+            let v4197 = v4190 + v4196;
+            let v4198 = v3663 * v867;
+            let v4199 = v3665 * v869;
+            let v4200 = v4198 + v4199;
+            let v4201 = v3661 * v870;
+            let v4202 = v4200 - v4201;
+            let v4203 = v4180 * v4202;
+            let v4204 = v4197 + v4203;
+            let v4205 = v217 * v4204;
+            let v4206 = v4182 * v4205;
+            let v4207 = v4177 * v4206;
+            let v4208 = if v3797 == 0.0 { 0.0 } else { v4207 };
+            let v4209 = 2.0 * v4202;
+            let v4210 = 2.0 * v4178;
+            let v4211 = v4210 * v4206;
+            let v4212 = 2.0 * v4195;
+            let v4213 = 2.0 * v4189;
+            (
+                v4179, v4180, v4182, v4183, v4184, v4206, v4208, v4209, v4211, v4212, v4213,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4214, v4215) = if params[68] != 0.0 {
+        let v4214 = v4179 + v3799;
+        let v4215 = v4177 * v4214;
+        (v4214, v4215)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4217, v4218, v4220, v4221, v4222, v4241, v4243, v4244, v4246, v4247, v4248) =
+        if v3826 != 0.0 {
+            let v4216 = math::tanh(v3824);
+            let v4217 = if v3826 == 0.0 { 0.0 } else { v4216 };
+            let v4218 = 2.0 * v3820;
+            let v4219 = v4216 * v4216;
+            let v4220 = 1.0 - v4219;
+            let v4221 = 2.0 * v3813;
+            let v4222 = 2.0 * v3807;
+            let v4223 = v3640 * v872;
+            let v4224 = v3642 * v874;
+            let v4225 = v4223 + v4224;
+            let v4226 = v4225 - v4062;
+            let v4227 = v4222 * v4226;
+            let v4228 = v3651 * v872;
+            let v4229 = v3653 * v874;
+            let v4230 = v4228 + v4229;
+            let v4231 = v4230 - v4063;
+            let v4232 = v4221 * v4231;
+            let v4233 = v4227 + v4232;
+            let v4234 = v3663 * v872;
+            let v4235 = v3665 * v874;
+            let v4236 = v4234 + v4235;
+            let v4237 = v4236 - v4064;
+            let v4238 = v4218 * v4237;
+            let v4239 = v4233 + v4238;
+            let v4240 = v217 * v4239;
+            let v4241 = v4220 * v4240;
+            let v4242 = v4215 * v4241;
+            let v4243 = if v3826 == 0.0 { 0.0 } else { v4242 };
+            let v4244 = 2.0 * v4237;
+            let v4245 = 2.0 * v4216;
+            let v4246 = v4245 * v4241;
+            let v4247 = 2.0 * v4231;
+            let v4248 = 2.0 * v4226;
+            (
+                v4217, v4218, v4220, v4221, v4222, v4241, v4243, v4244, v4246, v4247, v4248,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4249, v4250) = if params[68] != 0.0 {
+        let v4249 = v4217 + v3828;
+        let v4250 = v4215 * v4249;
+        (v4249, v4250)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4252, v4253, v4255, v4256, v4257, v4276, v4278, v4279, v4281, v4282, v4283) =
+        if v3851 != 0.0 {
+            let v4251 = math::tanh(v3849);
+            let v4252 = if v3851 == 0.0 { 0.0 } else { v4251 };
+            let v4253 = 2.0 * v3845;
+            let v4254 = v4251 * v4251;
+            let v4255 = 1.0 - v4254;
+            let v4256 = 2.0 * v3839;
+            let v4257 = 2.0 * v3834;
+            let v4258 = v3640 * v878;
+            let v4259 = v3642 * v881;
+            let v4260 = v4258 + v4259;
+            let v4261 = v4260 - v4062;
+            let v4262 = v4257 * v4261;
+            let v4263 = v3651 * v878;
+            let v4264 = v3653 * v881;
+            let v4265 = v4263 + v4264;
+            let v4266 = v4265 - v4063;
+            let v4267 = v4256 * v4266;
+            let v4268 = v4262 + v4267;
+            let v4269 = v3663 * v878;
+            let v4270 = v3665 * v881;
+            let v4271 = v4269 + v4270;
+            let v4272 = v4271 - v4064;
+            let v4273 = v4253 * v4272;
+            let v4274 = v4268 + v4273;
+            let v4275 = v217 * v4274;
+            let v4276 = v4255 * v4275;
+            let v4277 = v4250 * v4276;
+            let v4278 = if v3851 == 0.0 { 0.0 } else { v4277 };
+            let v4279 = 2.0 * v4272;
+            let v4280 = 2.0 * v4251;
+            let v4281 = v4280 * v4276;
+            let v4282 = 2.0 * v4266;
+            let v4283 = 2.0 * v4261;
+            (
+                v4252, v4253, v4255, v4256, v4257, v4276, v4278, v4279, v4281, v4282, v4283,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4284, v4285) = if params[68] != 0.0 {
+        let v4284 = v4252 + v3853;
+        let v4285 = v4250 * v4284;
+        (v4284, v4285)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4287, v4288, v4290, v4291, v4292, v4314, v4316, v4317, v4319, v4320, v4321) =
+        if v3883 != 0.0 {
+            let v4286 = math::tanh(v3881);
+            let v4287 = if v3883 == 0.0 { 0.0 } else { v4286 };
+            let v4288 = 2.0 * v3874;
+            let v4289 = v4286 * v4286;
+            let v4290 = 1.0 - v4289;
+            let v4291 = 2.0 * v3867;
+            let v4292 = 2.0 * v3861;
+            let v4293 = v3640 * v895;
+            let v4294 = v3642 * v907;
+            let v4295 = v4293 + v4294;
+            let v4296 = v3637 * v916;
+            let v4297 = v4295 - v4296;
+            let v4298 = v4292 * v4297;
+            let v4299 = v3651 * v895;
+            let v4300 = v3653 * v907;
+            let v4301 = v4299 + v4300;
+            let v4302 = v3649 * v916;
+            let v4303 = v4301 - v4302;
+            let v4304 = v4291 * v4303;
+            let v4305 = v4298 + v4304;
+            let v4306 = v3663 * v895;
+            let v4307 = v3665 * v907;
+            let v4308 = v4306 + v4307;
+            let v4309 = v3661 * v916;
+            let v4310 = v4308 - v4309;
+            let v4311 = v4288 * v4310;
+            let v4312 = v4305 + v4311;
+            let v4313 = v217 * v4312;
+            let v4314 = v4290 * v4313;
+            let v4315 = v4285 * v4314;
+            let v4316 = if v3883 == 0.0 { 0.0 } else { v4315 };
+            let v4317 = 2.0 * v4310;
+            let v4318 = 2.0 * v4286;
+            let v4319 = v4318 * v4314;
+            let v4320 = 2.0 * v4303;
+            let v4321 = 2.0 * v4297;
+            (
+                v4287, v4288, v4290, v4291, v4292, v4314, v4316, v4317, v4319, v4320, v4321,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4322, v4323) = if params[68] != 0.0 {
+        let v4322 = v4287 + v3885;
+        let v4323 = v4285 * v4322;
+        (v4322, v4323)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4325, v4326, v4328, v4329, v4330, v4352, v4354, v4355, v4357, v4358, v4359) =
+        if v3912 != 0.0 {
+            let v4324 = math::tanh(v3910);
+            let v4325 = if v3912 == 0.0 { 0.0 } else { v4324 };
+            let v4326 = 2.0 * v3906;
+            let v4327 = v4324 * v4324;
+            let v4328 = 1.0 - v4327;
+            let v4329 = 2.0 * v3899;
+            let v4330 = 2.0 * v3893;
+            let v4331 = v3640 * v918;
+            let v4332 = v3642 * v920;
+            let v4333 = v4331 + v4332;
+            let v4334 = v3637 * v922;
+            let v4335 = v4333 - v4334;
+            let v4336 = v4330 * v4335;
+            let v4337 = v3651 * v918;
+            let v4338 = v3653 * v920;
+            let v4339 = v4337 + v4338;
+            let v4340 = v3649 * v922;
+            let v4341 = v4339 - v4340;
+            let v4342 = v4329 * v4341;
+            let v4343 = v4336 + v4342;
+            let v4344 = v3663 * v918;
+            let v4345 = v3665 * v920;
+            let v4346 = v4344 + v4345;
+            let v4347 = v3661 * v922;
+            let v4348 = v4346 - v4347;
+            let v4349 = v4326 * v4348;
+            let v4350 = v4343 + v4349;
+            let v4351 = v217 * v4350;
+            let v4352 = v4328 * v4351;
+            let v4353 = v4323 * v4352;
+            let v4354 = if v3912 == 0.0 { 0.0 } else { v4353 };
+            let v4355 = 2.0 * v4348;
+            let v4356 = 2.0 * v4324;
+            let v4357 = v4356 * v4352;
+            let v4358 = 2.0 * v4341;
+            let v4359 = 2.0 * v4335;
+            (
+                v4325, v4326, v4328, v4329, v4330, v4352, v4354, v4355, v4357, v4358, v4359,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4360, v4361) = if params[68] != 0.0 {
+        let v4360 = v4325 + v3914;
+        let v4361 = v4323 * v4360;
+        (v4360, v4361)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4363, v4364, v4366, v4367, v4368, v4390, v4392, v4393, v4395, v4396, v4397) =
+        if v3941 != 0.0 {
+            let v4362 = math::tanh(v3939);
+            let v4363 = if v3941 == 0.0 { 0.0 } else { v4362 };
+            let v4364 = 2.0 * v3935;
+            let v4365 = v4362 * v4362;
+            let v4366 = 1.0 - v4365;
+            let v4367 = 2.0 * v3928;
+            let v4368 = 2.0 * v3922;
+            let v4369 = v3640 * v924;
+            let v4370 = v3642 * v926;
+            let v4371 = v4369 + v4370;
+            let v4372 = v3637 * v928;
+            let v4373 = v4371 - v4372;
+            let v4374 = v4368 * v4373;
+            let v4375 = v3651 * v924;
+            let v4376 = v3653 * v926;
+            let v4377 = v4375 + v4376;
+            let v4378 = v3649 * v928;
+            let v4379 = v4377 - v4378;
+            let v4380 = v4367 * v4379;
+            let v4381 = v4374 + v4380;
+            let v4382 = v3663 * v924;
+            let v4383 = v3665 * v926;
+            let v4384 = v4382 + v4383;
+            let v4385 = v3661 * v928;
+            let v4386 = v4384 - v4385;
+            let v4387 = v4364 * v4386;
+            let v4388 = v4381 + v4387;
+            let v4389 = v217 * v4388;
+            let v4390 = v4366 * v4389;
+            let v4391 = v4361 * v4390;
+            let v4392 = if v3941 == 0.0 { 0.0 } else { v4391 };
+            let v4393 = 2.0 * v4386;
+            let v4394 = 2.0 * v4362;
+            let v4395 = v4394 * v4390;
+            let v4396 = 2.0 * v4379;
+            let v4397 = 2.0 * v4373;
+            (
+                v4363, v4364, v4366, v4367, v4368, v4390, v4392, v4393, v4395, v4396, v4397,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4398, v4399) = if params[68] != 0.0 {
+        let v4398 = v4363 + v3943;
+        let v4399 = v4361 * v4398;
+        (v4398, v4399)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4401, v4402, v4404, v4405, v4406, v4425, v4427, v4428, v4430, v4431, v4432) =
+        if v3973 != 0.0 {
+            let v4400 = math::tanh(v3971);
+            let v4401 = if v3973 == 0.0 { 0.0 } else { v4400 };
+            let v4402 = 2.0 * v3964;
+            let v4403 = v4400 * v4400;
+            let v4404 = 1.0 - v4403;
+            let v4405 = 2.0 * v3957;
+            let v4406 = 2.0 * v3951;
+            let v4407 = v3640 * v930;
+            let v4408 = v3642 * v932;
+            let v4409 = v4407 + v4408;
+            let v4410 = v4409 - v4065;
+            let v4411 = v4406 * v4410;
+            let v4412 = v3651 * v930;
+            let v4413 = v3653 * v932;
+            let v4414 = v4412 + v4413;
+            let v4415 = v4414 - v4066;
+            let v4416 = v4405 * v4415;
+            let v4417 = v4411 + v4416;
+            let v4418 = v3663 * v930;
+            let v4419 = v3665 * v932;
+            let v4420 = v4418 + v4419;
+            let v4421 = v4420 - v4067;
+            let v4422 = v4402 * v4421;
+            let v4423 = v4417 + v4422;
+            let v4424 = v217 * v4423;
+            let v4425 = v4404 * v4424;
+            let v4426 = v4399 * v4425;
+            let v4427 = if v3973 == 0.0 { 0.0 } else { v4426 };
+            let v4428 = 2.0 * v4421;
+            let v4429 = 2.0 * v4400;
+            let v4430 = v4429 * v4425;
+            let v4431 = 2.0 * v4415;
+            let v4432 = 2.0 * v4410;
+            (
+                v4401, v4402, v4404, v4405, v4406, v4425, v4427, v4428, v4430, v4431, v4432,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4433, v4434) = if params[68] != 0.0 {
+        let v4433 = v4401 + v3975;
+        let v4434 = v4399 * v4433;
+        (v4433, v4434)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4436, v4437, v4439, v4440, v4441, v4460, v4462, v4463, v4465, v4466, v4467) =
+        if v3998 != 0.0 {
+            let v4435 = math::tanh(v3996);
+            let v4436 = if v3998 == 0.0 { 0.0 } else { v4435 };
+            let v4437 = 2.0 * v3992;
+            let v4438 = v4435 * v4435;
+            let v4439 = 1.0 - v4438;
+            let v4440 = 2.0 * v3986;
+            let v4441 = 2.0 * v3981;
+            let v4442 = v3640 * v936;
+            let v4443 = v3642 * v938;
+            let v4444 = v4442 + v4443;
+            let v4445 = v4444 - v4065;
+            let v4446 = v4441 * v4445;
+            let v4447 = v3651 * v936;
+            let v4448 = v3653 * v938;
+            let v4449 = v4447 + v4448;
+            let v4450 = v4449 - v4066;
+            let v4451 = v4440 * v4450;
+            let v4452 = v4446 + v4451;
+            let v4453 = v3663 * v936;
+            let v4454 = v3665 * v938;
+            let v4455 = v4453 + v4454;
+            let v4456 = v4455 - v4067;
+            let v4457 = v4437 * v4456;
+            let v4458 = v4452 + v4457;
+            let v4459 = v217 * v4458;
+            let v4460 = v4439 * v4459;
+            let v4461 = v4434 * v4460;
+            let v4462 = if v3998 == 0.0 { 0.0 } else { v4461 };
+            let v4463 = 2.0 * v4456;
+            let v4464 = 2.0 * v4435;
+            let v4465 = v4464 * v4460;
+            let v4466 = 2.0 * v4450;
+            let v4467 = 2.0 * v4445;
+            (
+                v4436, v4437, v4439, v4440, v4441, v4460, v4462, v4463, v4465, v4466, v4467,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4468, v4469) = if params[68] != 0.0 {
+        let v4468 = v4436 + v4000;
+        let v4469 = v4434 * v4468;
+        (v4468, v4469)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4471, v4472, v4474, v4475, v4476, v4498, v4500, v4501, v4503, v4504, v4505) =
+        if v4030 != 0.0 {
+            let v4470 = math::tanh(v4028);
+            let v4471 = if v4030 == 0.0 { 0.0 } else { v4470 };
+            let v4472 = 2.0 * v4021;
+            let v4473 = v4470 * v4470;
+            let v4474 = 1.0 - v4473;
+            let v4475 = 2.0 * v4014;
+            let v4476 = 2.0 * v4008;
+            let v4477 = v3640 * v960;
+            let v4478 = v3642 * v976;
+            let v4479 = v4477 + v4478;
+            let v4480 = v3637 * v992;
+            let v4481 = v4479 - v4480;
+            let v4482 = v4476 * v4481;
+            let v4483 = v3651 * v960;
+            let v4484 = v3653 * v976;
+            let v4485 = v4483 + v4484;
+            let v4486 = v3649 * v992;
+            let v4487 = v4485 - v4486;
+            let v4488 = v4475 * v4487;
+            let v4489 = v4482 + v4488;
+            let v4490 = v3663 * v960;
+            let v4491 = v3665 * v976;
+            let v4492 = v4490 + v4491;
+            let v4493 = v3661 * v992;
+            let v4494 = v4492 - v4493;
+            let v4495 = v4472 * v4494;
+            let v4496 = v4489 + v4495;
+            let v4497 = v217 * v4496;
+            let v4498 = v4474 * v4497;
+            let v4499 = v4469 * v4498;
+            let v4500 = if v4030 == 0.0 { 0.0 } else { v4499 };
+            let v4501 = 2.0 * v4494;
+            let v4502 = 2.0 * v4470;
+            let v4503 = v4502 * v4498;
+            let v4504 = 2.0 * v4487;
+            let v4505 = 2.0 * v4481;
+            (
+                v4471, v4472, v4474, v4475, v4476, v4498, v4500, v4501, v4503, v4504, v4505,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4506, v4507) = if params[68] != 0.0 {
+        let v4506 = v4471 + v4032;
+        let v4507 = v4469 * v4506;
+        (v4506, v4507)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v4509, v4510, v4512, v4513, v4514, v4536, v4538, v4539, v4541, v4542, v4543) =
+        if v4059 != 0.0 {
+            let v4508 = math::tanh(v4057);
+            let v4509 = if v4059 == 0.0 { 0.0 } else { v4508 };
+            let v4510 = 2.0 * v4053;
+            let v4511 = v4508 * v4508;
+            let v4512 = 1.0 - v4511;
+            let v4513 = 2.0 * v4046;
+            let v4514 = 2.0 * v4040;
+            let v4515 = v3640 * v1010;
+            let v4516 = v3642 * v1026;
+            let v4517 = v4515 + v4516;
+            let v4518 = v3637 * v1038;
+            let v4519 = v4517 + v4518;
+            let v4520 = v4514 * v4519;
+            let v4521 = v3651 * v1010;
+            let v4522 = v3653 * v1026;
+            let v4523 = v4521 + v4522;
+            let v4524 = v3649 * v1038;
+            let v4525 = v4523 + v4524;
+            let v4526 = v4513 * v4525;
+            let v4527 = v4520 + v4526;
+            let v4528 = v3663 * v1010;
+            let v4529 = v3665 * v1026;
+            let v4530 = v4528 + v4529;
+            let v4531 = v3661 * v1038;
+            let v4532 = v4530 + v4531;
+            let v4533 = v4510 * v4532;
+            let v4534 = v4527 + v4533;
+            let v4535 = v217 * v4534;
+            let v4536 = v4512 * v4535;
+            let v4537 = v4507 * v4536;
+            let v4538 = if v4059 == 0.0 { 0.0 } else { v4537 };
+            let v4539 = 2.0 * v4532;
+            let v4540 = 2.0 * v4508;
+            let v4541 = v4540 * v4536;
+            let v4542 = 2.0 * v4525;
+            let v4543 = 2.0 * v4519;
+            (
+                v4509, v4510, v4512, v4513, v4514, v4536, v4538, v4539, v4541, v4542, v4543,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v4544, v4547) = if params[68] != 0.0 {
+        let v4544 = v4509 + v4061;
+        let v4545 = v4507 * v4544;
+        let v4546 = v4545 - 1.0;
+        let v4547 = if params[68] == 0.0 { 0.0 } else { v4546 };
+        (v4544, v4547)
+    } else {
+        (0.0, 0.0)
+    };
+    let v4548 = 1.0 + v4547;
+    let v4549 = v3634 * v4548;
     let (
-        v6118,
-        v6132,
-        v6148,
-        v6162,
-        v6176,
-        v6189,
-        v6202,
-        v6217,
-        v6231,
-        v6245,
-        v6259,
-        v6272,
-        v6279,
-        v6286,
-        v6293,
-        v6306,
-        v6313,
-        v6320,
-        v6327,
-        v6334,
-        v6341,
-        v6348,
-        v6355,
-        v6362,
-        v6369,
-        v6376,
-        v6383,
-        v6390,
-        v6397,
-        v6404,
-        v6411,
-        v6418,
-        v6425,
-        v6432,
-        v6439,
-        v6446,
-        v6453,
-        v6460,
-        v6461,
-        v6462,
-        v6463,
-        v6464,
-        v6465,
-        v6466,
-        v6468,
-        v6469,
-        v6470,
-        v6471,
-        v6472,
-        v6473,
-        v6474,
-        v6475,
-        v6476,
-        v6477,
-        v6478,
-        v6479,
-        v6480,
-        v6481,
-        v6482,
-        v6483,
-        v6484,
-        v6485,
-        v6486,
-        v6487,
-        v6488,
-        v6489,
-        v6490,
-        v6491,
-        v6492,
-        v6493,
-        v6494,
-        v6495,
-        v6496,
-        v6497,
-        v6498,
-        v6499,
-        v6500,
-        v6501,
-        v6502,
-        v6503,
-        v6504,
-        v6505,
-        v6506,
-        v6507,
-        v6508,
-        v6509,
-        v6510,
-        v6511,
-        v6512,
-        v6513,
-        v6514,
-        v6515,
-        v6516,
-        v6517,
-        v6518,
-        v6519,
-        v6520,
-        v6521,
-        v6522,
-        v6523,
-        v6524,
-        v6525,
-        v6526,
-        v6527,
-        v6528,
-        v6529,
-        v6530,
-        v6531,
-        v6532,
-        v6533,
-        v6534,
-        v6535,
-        v6536,
-        v6537,
-        v6538,
-        v6539,
+        v4552,
+        v4555,
+        v4557,
+        v4564,
+        v4566,
+        v4568,
+        v4576,
+        v4578,
+        v4580,
+        v4599,
+        v4605,
+        v4610,
+        v4616,
+        v4620,
+        v4622,
+        v4624,
+        v4632,
+        v4638,
+        v4645,
+        v4652,
+        v4654,
+        v4656,
+        v4664,
+        v4670,
+        v4677,
+        v4681,
+        v4683,
+        v4685,
+        v4693,
+        v4699,
+        v4706,
+        v4710,
+        v4712,
+        v4714,
+        v4722,
+        v4728,
+        v4735,
+        v4739,
+        v4741,
+        v4743,
+        v4749,
+        v4754,
+        v4760,
+        v4764,
+        v4766,
+        v4768,
+        v4776,
+        v4782,
+        v4789,
+        v4796,
+        v4798,
+        v4800,
+        v4808,
+        v4814,
+        v4821,
+        v4825,
+        v4827,
+        v4829,
+        v4837,
+        v4843,
+        v4850,
+        v4854,
+        v4856,
+        v4858,
+        v4866,
+        v4872,
+        v4879,
+        v4886,
+        v4888,
+        v4890,
+        v4896,
+        v4901,
+        v4907,
+        v4911,
+        v4913,
+        v4915,
+        v4923,
+        v4929,
+        v4936,
+        v4943,
+        v4945,
+        v4947,
+        v4955,
+        v4961,
+        v4968,
+        v4972,
+        v4974,
+        v4976,
+        v4977,
+        v4978,
+        v4979,
+        v4980,
+        v4981,
+        v4982,
     ) = if params[84] != 0.0 {
-        let v6105 = v4337 * v5420;
-        let v6106 = v4705 * v6105;
-        let v6107 = v4737 * v6106;
-        let v6108 = v217 * v6107;
-        let v6109 = v4735 * v6108;
-        let v6110 = v4368 * v6109;
-        let v6111 = v4738 * v6108;
-        let v6112 = v4356 * v6111;
-        let v6113 = v6110 + v6112;
-        let v6114 = v4739 * v6108;
-        let v6115 = v4345 * v6114;
-        let v6116 = v6113 + v6115;
-        let v6117 = -v6116;
-        let v6118 = if params[84] == 0.0 { 0.0 } else { v6117 };
-        let v6119 = v4731 * v6105;
-        let v6120 = v4675 * v6119;
-        let v6121 = v4742 * v6120;
-        let v6122 = v217 * v6121;
-        let v6123 = v4740 * v6122;
-        let v6124 = v4368 * v6123;
-        let v6125 = v4743 * v6122;
-        let v6126 = v4356 * v6125;
-        let v6127 = v6124 + v6126;
-        let v6128 = v4744 * v6122;
-        let v6129 = v4345 * v6128;
-        let v6130 = v6127 + v6129;
-        let v6131 = -v6130;
-        let v6132 = if params[84] == 0.0 { 0.0 } else { v6131 };
-        let v6133 = v4704 * v6119;
-        let v6134 = v4674 * v6133;
-        let v6135 = v4651 * v6134;
-        let v6136 = v4595 * v6135;
-        let v6137 = v4747 * v6136;
-        let v6138 = v217 * v6137;
-        let v6139 = v4745 * v6138;
-        let v6140 = v4368 * v6139;
-        let v6141 = v4748 * v6138;
-        let v6142 = v4356 * v6141;
-        let v6143 = v6140 + v6142;
-        let v6144 = v4749 * v6138;
-        let v6145 = v4345 * v6144;
-        let v6146 = v6143 + v6145;
-        let v6147 = -v6146;
-        let v6148 = if params[84] == 0.0 { 0.0 } else { v6147 };
-        let v6149 = v4621 * v6135;
-        let v6150 = v4568 * v6149;
-        let v6151 = v4752 * v6150;
-        let v6152 = v217 * v6151;
-        let v6153 = v4750 * v6152;
-        let v6154 = v4368 * v6153;
-        let v6155 = v4753 * v6152;
-        let v6156 = v4356 * v6155;
-        let v6157 = v6154 + v6156;
-        let v6158 = v4754 * v6152;
-        let v6159 = v4345 * v6158;
-        let v6160 = v6157 + v6159;
-        let v6161 = -v6160;
-        let v6162 = if params[84] == 0.0 { 0.0 } else { v6161 };
-        let v6163 = v4594 * v6149;
-        let v6164 = v4538 * v6163;
-        let v6165 = v4757 * v6164;
-        let v6166 = v217 * v6165;
-        let v6167 = v4755 * v6166;
-        let v6168 = v4368 * v6167;
-        let v6169 = v4758 * v6166;
-        let v6170 = v4356 * v6169;
-        let v6171 = v6168 + v6170;
-        let v6172 = v4759 * v6166;
-        let v6173 = v4345 * v6172;
-        let v6174 = v6171 + v6173;
-        let v6175 = -v6174;
-        let v6176 = if params[84] == 0.0 { 0.0 } else { v6175 };
-        let v6177 = v4622 * v6134;
-        let v6178 = v4762 * v6177;
-        let v6179 = v217 * v6178;
-        let v6180 = v4760 * v6179;
-        let v6181 = v4368 * v6180;
-        let v6182 = v4763 * v6179;
-        let v6183 = v4356 * v6182;
-        let v6184 = v6181 + v6183;
-        let v6185 = v4764 * v6179;
-        let v6186 = v4345 * v6185;
-        let v6187 = v6184 + v6186;
-        let v6188 = -v6187;
-        let v6189 = if params[84] == 0.0 { 0.0 } else { v6188 };
-        let v6190 = v4652 * v6133;
-        let v6191 = v4767 * v6190;
-        let v6192 = v217 * v6191;
-        let v6193 = v4765 * v6192;
-        let v6194 = v4368 * v6193;
-        let v6195 = v4768 * v6192;
-        let v6196 = v4356 * v6195;
-        let v6197 = v6194 + v6196;
-        let v6198 = v4769 * v6192;
-        let v6199 = v4345 * v6198;
-        let v6200 = v6197 + v6199;
-        let v6201 = -v6200;
-        let v6202 = if params[84] == 0.0 { 0.0 } else { v6201 };
-        let v6203 = v4567 * v6163;
-        let v6204 = v4537 * v6203;
-        let v6205 = v4488 * v6204;
-        let v6206 = v4772 * v6205;
-        let v6207 = v217 * v6206;
-        let v6208 = v4770 * v6207;
-        let v6209 = v4368 * v6208;
-        let v6210 = v4773 * v6207;
-        let v6211 = v4356 * v6210;
-        let v6212 = v6209 + v6211;
-        let v6213 = v4774 * v6207;
-        let v6214 = v4345 * v6213;
-        let v6215 = v6212 + v6214;
-        let v6216 = -v6215;
-        let v6217 = if params[84] == 0.0 { 0.0 } else { v6216 };
-        let v6218 = v4514 * v6204;
-        let v6219 = v4461 * v6218;
-        let v6220 = v4777 * v6219;
-        let v6221 = v217 * v6220;
-        let v6222 = v4775 * v6221;
-        let v6223 = v4368 * v6222;
-        let v6224 = v4778 * v6221;
-        let v6225 = v4356 * v6224;
-        let v6226 = v6223 + v6225;
-        let v6227 = v4779 * v6221;
-        let v6228 = v4345 * v6227;
-        let v6229 = v6226 + v6228;
-        let v6230 = -v6229;
-        let v6231 = if params[84] == 0.0 { 0.0 } else { v6230 };
-        let v6232 = v4487 * v6218;
-        let v6233 = v4434 * v6232;
-        let v6234 = v4782 * v6233;
-        let v6235 = v217 * v6234;
-        let v6236 = v4780 * v6235;
-        let v6237 = v4368 * v6236;
-        let v6238 = v4783 * v6235;
-        let v6239 = v4356 * v6238;
-        let v6240 = v6237 + v6239;
-        let v6241 = v4784 * v6235;
-        let v6242 = v4345 * v6241;
-        let v6243 = v6240 + v6242;
-        let v6244 = -v6243;
-        let v6245 = if params[84] == 0.0 { 0.0 } else { v6244 };
-        let v6246 = v4460 * v6232;
-        let v6247 = v4404 * v6246;
-        let v6248 = v4787 * v6247;
-        let v6249 = v217 * v6248;
-        let v6250 = v4785 * v6249;
-        let v6251 = v4368 * v6250;
-        let v6252 = v4788 * v6249;
-        let v6253 = v4356 * v6252;
-        let v6254 = v6251 + v6253;
-        let v6255 = v4789 * v6249;
-        let v6256 = v4345 * v6255;
-        let v6257 = v6254 + v6256;
-        let v6258 = -v6257;
-        let v6259 = if params[84] == 0.0 { 0.0 } else { v6258 };
-        let v6260 = v4515 * v6203;
-        let v6261 = v4792 * v6260;
-        let v6262 = v217 * v6261;
-        let v6263 = v4790 * v6262;
-        let v6264 = v4368 * v6263;
-        let v6265 = v4793 * v6262;
-        let v6266 = v4356 * v6265;
-        let v6267 = v6264 + v6266;
-        let v6268 = v4794 * v6262;
-        let v6269 = v4345 * v6268;
-        let v6270 = v6267 + v6269;
-        let v6271 = -v6270;
-        let v6272 = if params[84] == 0.0 { 0.0 } else { v6271 };
-        let v6273 = v4366 * v6109;
-        let v6274 = v4354 * v6111;
-        let v6275 = v6273 + v6274;
-        let v6276 = v4343 * v6114;
-        let v6277 = v6275 + v6276;
-        let v6278 = -v6277;
-        let v6279 = if params[84] == 0.0 { 0.0 } else { v6278 };
-        let v6280 = v4366 * v6193;
-        let v6281 = v4354 * v6195;
-        let v6282 = v6280 + v6281;
-        let v6283 = v4343 * v6198;
-        let v6284 = v6282 + v6283;
-        let v6285 = -v6284;
-        let v6286 = if params[84] == 0.0 { 0.0 } else { v6285 };
-        let v6287 = v4366 * v6123;
-        let v6288 = v4354 * v6125;
-        let v6289 = v6287 + v6288;
-        let v6290 = v4343 * v6128;
-        let v6291 = v6289 + v6290;
-        let v6292 = -v6291;
-        let v6293 = if params[84] == 0.0 { 0.0 } else { v6292 };
-        let v6294 = v4433 * v6246;
-        let v6295 = v4381 * v6294;
-        let v6296 = v4797 * v6295;
-        let v6297 = v217 * v6296;
-        let v6298 = v4795 * v6297;
-        let v6299 = v4366 * v6298;
-        let v6300 = v4798 * v6297;
-        let v6301 = v4354 * v6300;
-        let v6302 = v6299 + v6301;
-        let v6303 = v4799 * v6297;
-        let v6304 = v4343 * v6303;
-        let v6305 = v6302 + v6304;
-        let v6306 = if params[84] == 0.0 { 0.0 } else { v6305 };
-        let v6307 = v4366 * v6208;
-        let v6308 = v4354 * v6210;
-        let v6309 = v6307 + v6308;
-        let v6310 = v4343 * v6213;
-        let v6311 = v6309 + v6310;
-        let v6312 = -v6311;
-        let v6313 = if params[84] == 0.0 { 0.0 } else { v6312 };
-        let v6314 = v4366 * v6222;
-        let v6315 = v4354 * v6224;
-        let v6316 = v6314 + v6315;
-        let v6317 = v4343 * v6227;
-        let v6318 = v6316 + v6317;
-        let v6319 = -v6318;
-        let v6320 = if params[84] == 0.0 { 0.0 } else { v6319 };
-        let v6321 = v4366 * v6236;
-        let v6322 = v4354 * v6238;
-        let v6323 = v6321 + v6322;
-        let v6324 = v4343 * v6241;
-        let v6325 = v6323 + v6324;
-        let v6326 = -v6325;
-        let v6327 = if params[84] == 0.0 { 0.0 } else { v6326 };
-        let v6328 = v4366 * v6250;
-        let v6329 = v4354 * v6252;
-        let v6330 = v6328 + v6329;
-        let v6331 = v4343 * v6255;
-        let v6332 = v6330 + v6331;
-        let v6333 = -v6332;
-        let v6334 = if params[84] == 0.0 { 0.0 } else { v6333 };
-        let v6335 = v4366 * v6263;
-        let v6336 = v4354 * v6265;
-        let v6337 = v6335 + v6336;
-        let v6338 = v4343 * v6268;
-        let v6339 = v6337 + v6338;
-        let v6340 = -v6339;
-        let v6341 = if params[84] == 0.0 { 0.0 } else { v6340 };
-        let v6342 = v4366 * v6139;
-        let v6343 = v4354 * v6141;
-        let v6344 = v6342 + v6343;
-        let v6345 = v4343 * v6144;
-        let v6346 = v6344 + v6345;
-        let v6347 = -v6346;
-        let v6348 = if params[84] == 0.0 { 0.0 } else { v6347 };
-        let v6349 = v4366 * v6153;
-        let v6350 = v4354 * v6155;
-        let v6351 = v6349 + v6350;
-        let v6352 = v4343 * v6158;
-        let v6353 = v6351 + v6352;
-        let v6354 = -v6353;
-        let v6355 = if params[84] == 0.0 { 0.0 } else { v6354 };
-        let v6356 = v4366 * v6167;
-        let v6357 = v4354 * v6169;
-        let v6358 = v6356 + v6357;
-        let v6359 = v4343 * v6172;
-        let v6360 = v6358 + v6359;
-        let v6361 = -v6360;
-        let v6362 = if params[84] == 0.0 { 0.0 } else { v6361 };
-        let v6363 = v4366 * v6180;
-        let v6364 = v4354 * v6182;
-        let v6365 = v6363 + v6364;
-        let v6366 = v4343 * v6185;
-        let v6367 = v6365 + v6366;
-        let v6368 = -v6367;
-        let v6369 = if params[84] == 0.0 { 0.0 } else { v6368 };
-        let v6370 = v4368 * v6298;
-        let v6371 = v4356 * v6300;
-        let v6372 = v6370 + v6371;
-        let v6373 = v4345 * v6303;
-        let v6374 = v6372 + v6373;
-        let v6375 = -v6374;
-        let v6376 = if params[84] == 0.0 { 0.0 } else { v6375 };
-        let v6377 = v4364 * v6109;
-        let v6378 = v4352 * v6111;
-        let v6379 = v6377 + v6378;
-        let v6380 = v4340 * v6114;
-        let v6381 = v6379 + v6380;
-        let v6382 = -v6381;
-        let v6383 = if params[84] == 0.0 { 0.0 } else { v6382 };
-        let v6384 = v4364 * v6123;
-        let v6385 = v4352 * v6125;
-        let v6386 = v6384 + v6385;
-        let v6387 = v4340 * v6128;
-        let v6388 = v6386 + v6387;
-        let v6389 = -v6388;
-        let v6390 = if params[84] == 0.0 { 0.0 } else { v6389 };
-        let v6391 = v4364 * v6139;
-        let v6392 = v4352 * v6141;
-        let v6393 = v6391 + v6392;
-        let v6394 = v4340 * v6144;
-        let v6395 = v6393 + v6394;
-        let v6396 = -v6395;
-        let v6397 = if params[84] == 0.0 { 0.0 } else { v6396 };
-        let v6398 = v4364 * v6153;
-        let v6399 = v4352 * v6155;
-        let v6400 = v6398 + v6399;
-        let v6401 = v4340 * v6158;
-        let v6402 = v6400 + v6401;
-        let v6403 = -v6402;
-        let v6404 = if params[84] == 0.0 { 0.0 } else { v6403 };
-        let v6405 = v4364 * v6167;
-        let v6406 = v4352 * v6169;
-        let v6407 = v6405 + v6406;
-        let v6408 = v4340 * v6172;
-        let v6409 = v6407 + v6408;
-        let v6410 = -v6409;
-        let v6411 = if params[84] == 0.0 { 0.0 } else { v6410 };
-        let v6412 = v4364 * v6193;
-        let v6413 = v4352 * v6195;
-        let v6414 = v6412 + v6413;
-        let v6415 = v4340 * v6198;
-        let v6416 = v6414 + v6415;
-        let v6417 = -v6416;
-        let v6418 = if params[84] == 0.0 { 0.0 } else { v6417 };
-        let v6419 = v4364 * v6180;
-        let v6420 = v4352 * v6182;
-        let v6421 = v6419 + v6420;
-        let v6422 = v4340 * v6185;
-        let v6423 = v6421 + v6422;
-        let v6424 = -v6423;
-        let v6425 = if params[84] == 0.0 { 0.0 } else { v6424 };
-        let v6426 = v4364 * v6208;
-        let v6427 = v4352 * v6210;
-        let v6428 = v6426 + v6427;
-        let v6429 = v4340 * v6213;
-        let v6430 = v6428 + v6429;
-        let v6431 = -v6430;
-        let v6432 = if params[84] == 0.0 { 0.0 } else { v6431 };
-        let v6433 = v4364 * v6222;
-        let v6434 = v4352 * v6224;
-        let v6435 = v6433 + v6434;
-        let v6436 = v4340 * v6227;
-        let v6437 = v6435 + v6436;
-        let v6438 = -v6437;
-        let v6439 = if params[84] == 0.0 { 0.0 } else { v6438 };
-        let v6440 = v4364 * v6236;
-        let v6441 = v4352 * v6238;
-        let v6442 = v6440 + v6441;
-        let v6443 = v4340 * v6241;
-        let v6444 = v6442 + v6443;
-        let v6445 = -v6444;
-        let v6446 = if params[84] == 0.0 { 0.0 } else { v6445 };
-        let v6447 = v4364 * v6250;
-        let v6448 = v4352 * v6252;
-        let v6449 = v6447 + v6448;
-        let v6450 = v4340 * v6255;
-        let v6451 = v6449 + v6450;
-        let v6452 = -v6451;
-        let v6453 = if params[84] == 0.0 { 0.0 } else { v6452 };
-        let v6454 = v4364 * v6263;
-        let v6455 = v4352 * v6265;
-        let v6456 = v6454 + v6455;
-        let v6457 = v4340 * v6268;
-        let v6458 = v6456 + v6457;
-        let v6459 = -v6458;
-        let v6460 = if params[84] == 0.0 { 0.0 } else { v6459 };
-        let v6461 = v6108 * v5113;
-        let v6462 = v6105 * v5085;
-        let v6463 = v4337 * v6102;
-        let v6464 = v6106 * v5115;
-        let v6465 = v6108 * v5116;
-        let v6466 = v6108 * v5117;
-        let v6467 = v5420 * v5110;
-        let v6468 = if params[84] == 0.0 { 0.0 } else { v6467 };
-        let v6469 = v6122 * v5118;
-        let v6470 = v6119 * v5060;
-        let v6471 = v6105 * v5108;
-        let v6472 = v6120 * v5120;
-        let v6473 = v6122 * v5121;
-        let v6474 = v6122 * v5122;
-        let v6475 = v6138 * v5123;
-        let v6476 = v6135 * v4988;
-        let v6477 = v6134 * v5036;
-        let v6478 = v6133 * v5058;
-        let v6479 = v6119 * v5083;
-        let v6480 = v6136 * v5125;
-        let v6481 = v6138 * v5126;
-        let v6482 = v6138 * v5127;
-        let v6483 = v6152 * v5128;
-        let v6484 = v6149 * v4963;
-        let v6485 = v6135 * v5011;
-        let v6486 = v6150 * v5130;
-        let v6487 = v6152 * v5131;
-        let v6488 = v6152 * v5132;
-        let v6489 = v6166 * v5133;
-        let v6490 = v6163 * v4938;
-        let v6491 = v6149 * v4986;
-        let v6492 = v6164 * v5135;
-        let v6493 = v6166 * v5136;
-        let v6494 = v6166 * v5137;
-        let v6495 = v6179 * v5138;
-        let v6496 = v6134 * v5013;
-        let v6497 = v6177 * v5140;
-        let v6498 = v6179 * v5141;
-        let v6499 = v6179 * v5142;
-        let v6500 = v6192 * v5143;
-        let v6501 = v6133 * v5038;
-        let v6502 = v6190 * v5145;
-        let v6503 = v6192 * v5146;
-        let v6504 = v6192 * v5147;
-        let v6505 = v6207 * v5148;
-        let v6506 = v6204 * v4891;
-        let v6507 = v6203 * v4936;
-        let v6508 = v6163 * v4961;
-        let v6509 = v6205 * v5150;
-        let v6510 = v6207 * v5151;
-        let v6511 = v6207 * v5152;
-        let v6512 = v6221 * v5153;
-        let v6513 = v6218 * v4866;
-        let v6514 = v6204 * v4914;
-        let v6515 = v6219 * v5155;
-        let v6516 = v6221 * v5156;
-        let v6517 = v6221 * v5157;
-        let v6518 = v6235 * v5158;
-        let v6519 = v6232 * v4841;
-        let v6520 = v6218 * v4889;
-        let v6521 = v6233 * v5160;
-        let v6522 = v6235 * v5161;
-        let v6523 = v6235 * v5162;
-        let v6524 = v6249 * v5163;
-        let v6525 = v6232 * v4864;
-        let v6526 = v6246 * v4839;
-        let v6527 = v6247 * v5165;
-        let v6528 = v6249 * v5166;
-        let v6529 = v6249 * v5167;
-        let v6530 = v6262 * v5168;
-        let v6531 = v6203 * v4916;
-        let v6532 = v6260 * v5170;
-        let v6533 = v6262 * v5171;
-        let v6534 = v6262 * v5172;
-        let v6535 = v6297 * v5174;
-        let v6536 = v6295 * v5176;
-        let v6537 = v6246 * v4821;
-        let v6538 = v6297 * v5178;
-        let v6539 = v6297 * v5180;
+        let v4550 = 0.5 * params[72];
+        let v4551 = 0.5 / v4550;
+        let v4552 = v4551 * params[77];
+        let v4553 = 0.089159 - params[71];
+        let v4554 = v4552 * v4553;
+        let v4555 = v4551 * params[75];
+        let v4556 = v4555 * params[69];
+        let v4557 = v4551 * params[76];
+        let v4558 = v4557 * params[70];
+        let v4559 = v4556 + v4558;
+        let v4560 = v4554 - v4559;
+        let v4561 = v4560 * v4560;
+        let v4562 = 0.5 * params[73];
+        let v4563 = 0.5 / v4562;
+        let v4564 = v4563 * params[80];
+        let v4565 = v4564 * v4553;
+        let v4566 = v4563 * params[78];
+        let v4567 = v4566 * params[69];
+        let v4568 = v4563 * params[79];
+        let v4569 = v4568 * params[70];
+        let v4570 = v4567 + v4569;
+        let v4571 = v4565 - v4570;
+        let v4572 = v4571 * v4571;
+        let v4573 = v4561 + v4572;
+        let v4574 = 0.5 * params[74];
+        let v4575 = 0.5 / v4574;
+        let v4576 = v4575 * params[83];
+        let v4577 = v4576 * v4553;
+        let v4578 = v4575 * params[81];
+        let v4579 = v4578 * params[69];
+        let v4580 = v4575 * params[82];
+        let v4581 = v4580 * params[70];
+        let v4582 = v4579 + v4581;
+        let v4583 = v4577 - v4582;
+        let v4584 = v4583 * v4583;
+        let v4585 = v4573 + v4584;
+        let v4586 = math::fmax(v4551, v4563);
+        let v4587 = math::fmax(v4586, v4575);
+        let v4588 = 0.075 * v4587;
+        let v4589 = 1.0 + v4588;
+        let v4590 = v4589 * v4589;
+        let v4591 = v4585 - v4590;
+        let v4592 = v4591 * v217;
+        let v4593 = if v4592 < 20.0 { 1.0 } else { 0.0 };
+        let v4594 = if params[84] != 0.0 && v4593 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4595 = math::tanh(v4592);
+        let v4596 = if v4594 == 0.0 { 0.0 } else { v4595 };
+        let v4597 = if v4594 == 0.0 { 1.0 } else { 0.0 };
+        let v4598 = if v4597 == 0.0 { 0.0 } else { 1.0 };
+        let v4599 = v4596 + v4598;
+        let v4600 = v51 - params[70];
+        let v4601 = v4557 * v4600;
+        let v4602 = v10 + params[69];
+        let v4603 = v4555 * v4602;
+        let v4604 = v4601 - v4603;
+        let v4605 = v4604 + v4554;
+        let v4606 = v4605 * v4605;
+        let v4607 = v4568 * v4600;
+        let v4608 = v4566 * v4602;
+        let v4609 = v4607 - v4608;
+        let v4610 = v4609 + v4565;
+        let v4611 = v4610 * v4610;
+        let v4612 = v4606 + v4611;
+        let v4613 = v4580 * v4600;
+        let v4614 = v4578 * v4602;
+        let v4615 = v4613 - v4614;
+        let v4616 = v4615 + v4577;
+        let v4617 = v4616 * v4616;
+        let v4618 = v4612 + v4617;
+        let v4619 = v4618 - v4590;
+        let v4620 = v4619 * v217;
+        let v4621 = if v4620 < 20.0 { 1.0 } else { 0.0 };
+        let v4622 = if params[84] != 0.0 && v4621 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4623 = if v4622 == 0.0 { 1.0 } else { 0.0 };
+        let v4624 = if v4623 == 0.0 { 0.0 } else { 1.0 };
+        let v4625 = v219 - params[69];
+        let v4626 = v4555 * v4625;
+        let v4627 = v221 - params[70];
+        let v4628 = v4557 * v4627;
+        let v4629 = v4626 + v4628;
+        let v4630 = v223 - params[71];
+        let v4631 = v4552 * v4630;
+        let v4632 = v4629 + v4631;
+        let v4633 = v4632 * v4632;
+        let v4634 = v4566 * v4625;
+        let v4635 = v4568 * v4627;
+        let v4636 = v4634 + v4635;
+        let v4637 = v4564 * v4630;
+        let v4638 = v4636 + v4637;
+        let v4639 = v4638 * v4638;
+        let v4640 = v4633 + v4639;
+        let v4641 = v4578 * v4625;
+        let v4642 = v4580 * v4627;
+        let v4643 = v4641 + v4642;
+        let v4644 = v4576 * v4630;
+        let v4645 = v4643 + v4644;
+        let v4646 = v4645 * v4645;
+        let v4647 = v4640 + v4646;
+        let v4648 = 0.065 * v4587;
+        let v4649 = 1.0 + v4648;
+        let v4650 = v4649 * v4649;
+        let v4651 = v4647 - v4650;
+        let v4652 = v4651 * v217;
+        let v4653 = if v4652 < 20.0 { 1.0 } else { 0.0 };
+        let v4654 = if params[84] != 0.0 && v4653 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4655 = if v4654 == 0.0 { 1.0 } else { 0.0 };
+        let v4656 = if v4655 == 0.0 { 0.0 } else { 1.0 };
+        let v4657 = v225 - params[69];
+        let v4658 = v4555 * v4657;
+        let v4659 = v227 - params[70];
+        let v4660 = v4557 * v4659;
+        let v4661 = v4658 + v4660;
+        let v4662 = v229 - params[71];
+        let v4663 = v4552 * v4662;
+        let v4664 = v4661 + v4663;
+        let v4665 = v4664 * v4664;
+        let v4666 = v4566 * v4657;
+        let v4667 = v4568 * v4659;
+        let v4668 = v4666 + v4667;
+        let v4669 = v4564 * v4662;
+        let v4670 = v4668 + v4669;
+        let v4671 = v4670 * v4670;
+        let v4672 = v4665 + v4671;
+        let v4673 = v4578 * v4657;
+        let v4674 = v4580 * v4659;
+        let v4675 = v4673 + v4674;
+        let v4676 = v4576 * v4662;
+        let v4677 = v4675 + v4676;
+        let v4678 = v4677 * v4677;
+        let v4679 = v4672 + v4678;
+        let v4680 = v4679 - v4650;
+        let v4681 = v4680 * v217;
+        let v4682 = if v4681 < 20.0 { 1.0 } else { 0.0 };
+        let v4683 = if params[84] != 0.0 && v4682 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4684 = if v4683 == 0.0 { 1.0 } else { 0.0 };
+        let v4685 = if v4684 == 0.0 { 0.0 } else { 1.0 };
+        let v4686 = v231 - params[69];
+        let v4687 = v4555 * v4686;
+        let v4688 = v233 - params[70];
+        let v4689 = v4557 * v4688;
+        let v4690 = v4687 + v4689;
+        let v4691 = v235 - params[71];
+        let v4692 = v4552 * v4691;
+        let v4693 = v4690 + v4692;
+        let v4694 = v4693 * v4693;
+        let v4695 = v4566 * v4686;
+        let v4696 = v4568 * v4688;
+        let v4697 = v4695 + v4696;
+        let v4698 = v4564 * v4691;
+        let v4699 = v4697 + v4698;
+        let v4700 = v4699 * v4699;
+        let v4701 = v4694 + v4700;
+        let v4702 = v4578 * v4686;
+        let v4703 = v4580 * v4688;
+        let v4704 = v4702 + v4703;
+        let v4705 = v4576 * v4691;
+        let v4706 = v4704 + v4705;
+        let v4707 = v4706 * v4706;
+        let v4708 = v4701 + v4707;
+        let v4709 = v4708 - v4650;
+        let v4710 = v4709 * v217;
+        let v4711 = if v4710 < 20.0 { 1.0 } else { 0.0 };
+        let v4712 = if params[84] != 0.0 && v4711 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4713 = if v4712 == 0.0 { 1.0 } else { 0.0 };
+        let v4714 = if v4713 == 0.0 { 0.0 } else { 1.0 };
+        let v4715 = v236 - params[69];
+        let v4716 = v4555 * v4715;
+        let v4717 = v237 - params[70];
+        let v4718 = v4557 * v4717;
+        let v4719 = v4716 + v4718;
+        let v4720 = v85 - params[71];
+        let v4721 = v4552 * v4720;
+        let v4722 = v4719 + v4721;
+        let v4723 = v4722 * v4722;
+        let v4724 = v4566 * v4715;
+        let v4725 = v4568 * v4717;
+        let v4726 = v4724 + v4725;
+        let v4727 = v4564 * v4720;
+        let v4728 = v4726 + v4727;
+        let v4729 = v4728 * v4728;
+        let v4730 = v4723 + v4729;
+        let v4731 = v4578 * v4715;
+        let v4732 = v4580 * v4717;
+        let v4733 = v4731 + v4732;
+        let v4734 = v4576 * v4720;
+        let v4735 = v4733 + v4734;
+        let v4736 = v4735 * v4735;
+        let v4737 = v4730 + v4736;
+        let v4738 = v4737 - v4650;
+        let v4739 = v4738 * v217;
+        let v4740 = if v4739 < 20.0 { 1.0 } else { 0.0 };
+        let v4741 = if params[84] != 0.0 && v4740 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4742 = if v4741 == 0.0 { 1.0 } else { 0.0 };
+        let v4743 = if v4742 == 0.0 { 0.0 } else { 1.0 };
+        let v4744 = v11 - params[69];
+        let v4745 = v4555 * v4744;
+        let v4746 = v56 - params[70];
+        let v4747 = v4557 * v4746;
+        let v4748 = v4745 + v4747;
+        let v4749 = v4748 + v4721;
+        let v4750 = v4749 * v4749;
+        let v4751 = v4566 * v4744;
+        let v4752 = v4568 * v4746;
+        let v4753 = v4751 + v4752;
+        let v4754 = v4753 + v4727;
+        let v4755 = v4754 * v4754;
+        let v4756 = v4750 + v4755;
+        let v4757 = v4578 * v4744;
+        let v4758 = v4580 * v4746;
+        let v4759 = v4757 + v4758;
+        let v4760 = v4759 + v4734;
+        let v4761 = v4760 * v4760;
+        let v4762 = v4756 + v4761;
+        let v4763 = v4762 - v4650;
+        let v4764 = v4763 * v217;
+        let v4765 = if v4764 < 20.0 { 1.0 } else { 0.0 };
+        let v4766 = if params[84] != 0.0 && v4765 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4767 = if v4766 == 0.0 { 1.0 } else { 0.0 };
+        let v4768 = if v4767 == 0.0 { 0.0 } else { 1.0 };
+        let v4769 = v239 - params[69];
+        let v4770 = v4555 * v4769;
+        let v4771 = v241 - params[70];
+        let v4772 = v4557 * v4771;
+        let v4773 = v4770 + v4772;
+        let v4774 = v243 - params[71];
+        let v4775 = v4552 * v4774;
+        let v4776 = v4773 + v4775;
+        let v4777 = v4776 * v4776;
+        let v4778 = v4566 * v4769;
+        let v4779 = v4568 * v4771;
+        let v4780 = v4778 + v4779;
+        let v4781 = v4564 * v4774;
+        let v4782 = v4780 + v4781;
+        let v4783 = v4782 * v4782;
+        let v4784 = v4777 + v4783;
+        let v4785 = v4578 * v4769;
+        let v4786 = v4580 * v4771;
+        let v4787 = v4785 + v4786;
+        let v4788 = v4576 * v4774;
+        let v4789 = v4787 + v4788;
+        let v4790 = v4789 * v4789;
+        let v4791 = v4784 + v4790;
+        let v4792 = 0.055 * v4587;
+        let v4793 = 1.0 + v4792;
+        let v4794 = v4793 * v4793;
+        let v4795 = v4791 - v4794;
+        let v4796 = v4795 * v217;
+        let v4797 = if v4796 < 20.0 { 1.0 } else { 0.0 };
+        let v4798 = if params[84] != 0.0 && v4797 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4799 = if v4798 == 0.0 { 1.0 } else { 0.0 };
+        let v4800 = if v4799 == 0.0 { 0.0 } else { 1.0 };
+        let v4801 = v245 - params[69];
+        let v4802 = v4555 * v4801;
+        let v4803 = v247 - params[70];
+        let v4804 = v4557 * v4803;
+        let v4805 = v4802 + v4804;
+        let v4806 = v249 - params[71];
+        let v4807 = v4552 * v4806;
+        let v4808 = v4805 + v4807;
+        let v4809 = v4808 * v4808;
+        let v4810 = v4566 * v4801;
+        let v4811 = v4568 * v4803;
+        let v4812 = v4810 + v4811;
+        let v4813 = v4564 * v4806;
+        let v4814 = v4812 + v4813;
+        let v4815 = v4814 * v4814;
+        let v4816 = v4809 + v4815;
+        let v4817 = v4578 * v4801;
+        let v4818 = v4580 * v4803;
+        let v4819 = v4817 + v4818;
+        let v4820 = v4576 * v4806;
+        let v4821 = v4819 + v4820;
+        let v4822 = v4821 * v4821;
+        let v4823 = v4816 + v4822;
+        let v4824 = v4823 - v4794;
+        let v4825 = v4824 * v217;
+        let v4826 = if v4825 < 20.0 { 1.0 } else { 0.0 };
+        let v4827 = if params[84] != 0.0 && v4826 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4828 = if v4827 == 0.0 { 1.0 } else { 0.0 };
+        let v4829 = if v4828 == 0.0 { 0.0 } else { 1.0 };
+        let v4830 = v251 - params[69];
+        let v4831 = v4555 * v4830;
+        let v4832 = v253 - params[70];
+        let v4833 = v4557 * v4832;
+        let v4834 = v4831 + v4833;
+        let v4835 = v255 - params[71];
+        let v4836 = v4552 * v4835;
+        let v4837 = v4834 + v4836;
+        let v4838 = v4837 * v4837;
+        let v4839 = v4566 * v4830;
+        let v4840 = v4568 * v4832;
+        let v4841 = v4839 + v4840;
+        let v4842 = v4564 * v4835;
+        let v4843 = v4841 + v4842;
+        let v4844 = v4843 * v4843;
+        let v4845 = v4838 + v4844;
+        let v4846 = v4578 * v4830;
+        let v4847 = v4580 * v4832;
+        let v4848 = v4846 + v4847;
+        let v4849 = v4576 * v4835;
+        let v4850 = v4848 + v4849;
+        let v4851 = v4850 * v4850;
+        let v4852 = v4845 + v4851;
+        let v4853 = v4852 - v4794;
+        let v4854 = v4853 * v217;
+        let v4855 = if v4854 < 20.0 { 1.0 } else { 0.0 };
+        let v4856 = if params[84] != 0.0 && v4855 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4857 = if v4856 == 0.0 { 1.0 } else { 0.0 };
+        let v4858 = if v4857 == 0.0 { 0.0 } else { 1.0 };
+        let v4859 = v21 - params[69];
+        let v4860 = v4555 * v4859;
+        let v4861 = v62 - params[70];
+        let v4862 = v4557 * v4861;
+        let v4863 = v4860 + v4862;
+        let v4864 = v91 - params[71];
+        let v4865 = v4552 * v4864;
+        let v4866 = v4863 + v4865;
+        let v4867 = v4866 * v4866;
+        let v4868 = v4566 * v4859;
+        let v4869 = v4568 * v4861;
+        let v4870 = v4868 + v4869;
+        let v4871 = v4564 * v4864;
+        let v4872 = v4870 + v4871;
+        let v4873 = v4872 * v4872;
+        let v4874 = v4867 + v4873;
+        let v4875 = v4578 * v4859;
+        let v4876 = v4580 * v4861;
+        let v4877 = v4875 + v4876;
+        let v4878 = v4576 * v4864;
+        let v4879 = v4877 + v4878;
+        let v4880 = v4879 * v4879;
+        let v4881 = v4874 + v4880;
+        let v4882 = 0.05 * v4587;
+        let v4883 = 1.0 + v4882;
+        let v4884 = v4883 * v4883;
+        let v4885 = v4881 - v4884;
+        let v4886 = v4885 * v217;
+        let v4887 = if v4886 < 20.0 { 1.0 } else { 0.0 };
+        let v4888 = if params[84] != 0.0 && v4887 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4889 = if v4888 == 0.0 { 1.0 } else { 0.0 };
+        let v4890 = if v4889 == 0.0 { 0.0 } else { 1.0 };
+        let v4891 = v23 - params[69];
+        let v4892 = v4555 * v4891;
+        let v4893 = v64 - params[70];
+        let v4894 = v4557 * v4893;
+        let v4895 = v4892 + v4894;
+        let v4896 = v4895 + v4865;
+        let v4897 = v4896 * v4896;
+        let v4898 = v4566 * v4891;
+        let v4899 = v4568 * v4893;
+        let v4900 = v4898 + v4899;
+        let v4901 = v4900 + v4871;
+        let v4902 = v4901 * v4901;
+        let v4903 = v4897 + v4902;
+        let v4904 = v4578 * v4891;
+        let v4905 = v4580 * v4893;
+        let v4906 = v4904 + v4905;
+        let v4907 = v4906 + v4878;
+        let v4908 = v4907 * v4907;
+        let v4909 = v4903 + v4908;
+        let v4910 = v4909 - v4884;
+        let v4911 = v4910 * v217;
+        let v4912 = if v4911 < 20.0 { 1.0 } else { 0.0 };
+        let v4913 = if params[84] != 0.0 && v4912 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4914 = if v4913 == 0.0 { 1.0 } else { 0.0 };
+        let v4915 = if v4914 == 0.0 { 0.0 } else { 1.0 };
+        let v4916 = v37 - params[69];
+        let v4917 = v4555 * v4916;
+        let v4918 = v72 - params[70];
+        let v4919 = v4557 * v4918;
+        let v4920 = v4917 + v4919;
+        let v4921 = v99 - params[71];
+        let v4922 = v4552 * v4921;
+        let v4923 = v4920 + v4922;
+        let v4924 = v4923 * v4923;
+        let v4925 = v4566 * v4916;
+        let v4926 = v4568 * v4918;
+        let v4927 = v4925 + v4926;
+        let v4928 = v4564 * v4921;
+        let v4929 = v4927 + v4928;
+        let v4930 = v4929 * v4929;
+        let v4931 = v4924 + v4930;
+        let v4932 = v4578 * v4916;
+        let v4933 = v4580 * v4918;
+        let v4934 = v4932 + v4933;
+        let v4935 = v4576 * v4921;
+        let v4936 = v4934 + v4935;
+        let v4937 = v4936 * v4936;
+        let v4938 = v4931 + v4937;
+        let v4939 = 0.045 * v4587;
+        let v4940 = 1.0 + v4939;
+        let v4941 = v4940 * v4940;
+        let v4942 = v4938 - v4941;
+        let v4943 = v4942 * v217;
+        let v4944 = if v4943 < 20.0 { 1.0 } else { 0.0 };
+        let v4945 = if params[84] != 0.0 && v4944 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4946 = if v4945 == 0.0 { 1.0 } else { 0.0 };
+        let v4947 = if v4946 == 0.0 { 0.0 } else { 1.0 };
+        let v4948 = v48 - params[69];
+        let v4949 = v4555 * v4948;
+        let v4950 = v80 - params[70];
+        let v4951 = v4557 * v4950;
+        let v4952 = v4949 + v4951;
+        let v4953 = v105 - params[71];
+        let v4954 = v4552 * v4953;
+        let v4955 = v4952 + v4954;
+        let v4956 = v4955 * v4955;
+        let v4957 = v4566 * v4948;
+        let v4958 = v4568 * v4950;
+        let v4959 = v4957 + v4958;
+        let v4960 = v4564 * v4953;
+        let v4961 = v4959 + v4960;
+        let v4962 = v4961 * v4961;
+        let v4963 = v4956 + v4962;
+        let v4964 = v4578 * v4948;
+        let v4965 = v4580 * v4950;
+        let v4966 = v4964 + v4965;
+        let v4967 = v4576 * v4953;
+        let v4968 = v4966 + v4967;
+        let v4969 = v4968 * v4968;
+        let v4970 = v4963 + v4969;
+        let v4971 = v4970 - 1.0;
+        let v4972 = v4971 * v217;
+        let v4973 = if v4972 < 20.0 { 1.0 } else { 0.0 };
+        let v4974 = if params[84] != 0.0 && v4973 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v4975 = if v4974 == 0.0 { 1.0 } else { 0.0 };
+        let v4976 = if v4975 == 0.0 { 0.0 } else { 1.0 };
+        let v4977 = v4552 * v875;
+        let v4978 = v4564 * v875;
+        let v4979 = v4576 * v875;
+        let v4980 = v4552 * v934;
+        let v4981 = v4564 * v934;
+        let v4982 = v4576 * v934;
         (
-            v6118, v6132, v6148, v6162, v6176, v6189, v6202, v6217, v6231, v6245, v6259, v6272,
-            v6279, v6286, v6293, v6306, v6313, v6320, v6327, v6334, v6341, v6348, v6355, v6362,
-            v6369, v6376, v6383, v6390, v6397, v6404, v6411, v6418, v6425, v6432, v6439, v6446,
-            v6453, v6460, v6461, v6462, v6463, v6464, v6465, v6466, v6468, v6469, v6470, v6471,
-            v6472, v6473, v6474, v6475, v6476, v6477, v6478, v6479, v6480, v6481, v6482, v6483,
-            v6484, v6485, v6486, v6487, v6488, v6489, v6490, v6491, v6492, v6493, v6494, v6495,
-            v6496, v6497, v6498, v6499, v6500, v6501, v6502, v6503, v6504, v6505, v6506, v6507,
-            v6508, v6509, v6510, v6511, v6512, v6513, v6514, v6515, v6516, v6517, v6518, v6519,
-            v6520, v6521, v6522, v6523, v6524, v6525, v6526, v6527, v6528, v6529, v6530, v6531,
-            v6532, v6533, v6534, v6535, v6536, v6537, v6538, v6539,
+            v4552, v4555, v4557, v4564, v4566, v4568, v4576, v4578, v4580, v4599, v4605, v4610,
+            v4616, v4620, v4622, v4624, v4632, v4638, v4645, v4652, v4654, v4656, v4664, v4670,
+            v4677, v4681, v4683, v4685, v4693, v4699, v4706, v4710, v4712, v4714, v4722, v4728,
+            v4735, v4739, v4741, v4743, v4749, v4754, v4760, v4764, v4766, v4768, v4776, v4782,
+            v4789, v4796, v4798, v4800, v4808, v4814, v4821, v4825, v4827, v4829, v4837, v4843,
+            v4850, v4854, v4856, v4858, v4866, v4872, v4879, v4886, v4888, v4890, v4896, v4901,
+            v4907, v4911, v4913, v4915, v4923, v4929, v4936, v4943, v4945, v4947, v4955, v4961,
+            v4968, v4972, v4974, v4976, v4977, v4978, v4979, v4980, v4981, v4982,
         )
     } else {
         (
@@ -7567,5434 +6209,8221 @@ pub fn ur5_nav_approach(
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        )
+    };
+    let (v4984, v4985, v4987, v4988, v4989, v5006, v5008, v5010, v5012, v5014) = if v4622 != 0.0 {
+        let v4983 = math::tanh(v4620);
+        let v4984 = if v4622 == 0.0 { 0.0 } else { v4983 };
+        let v4985 = 2.0 * v4616;
+        let v4986 = v4983 * v4983;
+        let v4987 = 1.0 - v4986;
+        let v4988 = 2.0 * v4610;
+        let v4989 = 2.0 * v4605;
+        let v4990 = v4557 * v841;
+        let v4991 = v4555 * v843;
+        let v4992 = v4990 + v4991;
+        let v4993 = v4989 * v4992;
+        let v4994 = v4568 * v841;
+        let v4995 = v4566 * v843;
+        let v4996 = v4994 + v4995;
+        let v4997 = v4988 * v4996;
+        let v4998 = v4993 + v4997;
+        let v4999 = v4580 * v841;
+        let v5000 = v4578 * v843;
+        let v5001 = v4999 + v5000;
+        let v5002 = v4985 * v5001;
+        let v5003 = v4998 + v5002;
+        let v5004 = v217 * v5003;
+        let v5005 = v4987 * v5004;
+        let v5006 = v4599 * v5005;
+        let v5007 = -v5001;
+        let v5008 = 2.0 * v5007;
+        let v5009 = 2.0 * v4983;
+        let v5010 = v5009 * v5005;
+        let v5011 = -v4996;
+        let v5012 = 2.0 * v5011;
+        let v5013 = -v4992;
+        let v5014 = 2.0 * v5013;
+        (
+            v4984, v4985, v4987, v4988, v4989, v5006, v5008, v5010, v5012, v5014,
+        )
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v5016 = if params[84] != 0.0 {
+        let v5015 = v4984 + v4624;
+        v4599 * v5015
+    } else {
+        0.0
+    };
+    let (v5018, v5019, v5021, v5022, v5023, v5045, v5047, v5048, v5050, v5051, v5052) =
+        if v4654 != 0.0 {
+            let v5017 = math::tanh(v4652);
+            let v5018 = if v4654 == 0.0 { 0.0 } else { v5017 };
+            let v5019 = 2.0 * v4645;
+            let v5020 = v5017 * v5017;
+            let v5021 = 1.0 - v5020;
+            let v5022 = 2.0 * v4638;
+            let v5023 = 2.0 * v4632;
+            let v5024 = v4555 * v852;
+            let v5025 = v4557 * v857;
+            let v5026 = v5024 + v5025;
+            let v5027 = v4552 * v860;
+            let v5028 = v5026 - v5027;
+            let v5029 = v5023 * v5028;
+            let v5030 = v4566 * v852;
+            let v5031 = v4568 * v857;
+            let v5032 = v5030 + v5031;
+            let v5033 = v4564 * v860;
+            let v5034 = v5032 - v5033;
+            let v5035 = v5022 * v5034;
+            let v5036 = v5029 + v5035;
+            let v5037 = v4578 * v852;
+            let v5038 = v4580 * v857;
+            let v5039 = v5037 + v5038;
+            let v5040 = v4576 * v860;
+            let v5041 = v5039 - v5040;
+            let v5042 = v5019 * v5041;
+            let v5043 = v5036 + v5042;
+            let v5044 = v217 * v5043;
+            let v5045 = v5021 * v5044;
+            let v5046 = v5016 * v5045;
+            let v5047 = if v4654 == 0.0 { 0.0 } else { v5046 };
+            let v5048 = 2.0 * v5041;
+            let v5049 = 2.0 * v5017;
+            let v5050 = v5049 * v5045;
+            let v5051 = 2.0 * v5034;
+            let v5052 = 2.0 * v5028;
+            (
+                v5018, v5019, v5021, v5022, v5023, v5045, v5047, v5048, v5050, v5051, v5052,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5053, v5054) = if params[84] != 0.0 {
+        let v5053 = v5018 + v4656;
+        let v5054 = v5016 * v5053;
+        (v5053, v5054)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5056, v5057, v5059, v5060, v5061, v5083, v5085, v5086, v5088, v5089, v5090) =
+        if v4683 != 0.0 {
+            let v5055 = math::tanh(v4681);
+            let v5056 = if v4683 == 0.0 { 0.0 } else { v5055 };
+            let v5057 = 2.0 * v4677;
+            let v5058 = v5055 * v5055;
+            let v5059 = 1.0 - v5058;
+            let v5060 = 2.0 * v4670;
+            let v5061 = 2.0 * v4664;
+            let v5062 = v4555 * v862;
+            let v5063 = v4557 * v864;
+            let v5064 = v5062 + v5063;
+            let v5065 = v4552 * v865;
+            let v5066 = v5064 - v5065;
+            let v5067 = v5061 * v5066;
+            let v5068 = v4566 * v862;
+            let v5069 = v4568 * v864;
+            let v5070 = v5068 + v5069;
+            let v5071 = v4564 * v865;
+            let v5072 = v5070 - v5071;
+            let v5073 = v5060 * v5072;
+            let v5074 = v5067 + v5073;
+            let v5075 = v4578 * v862;
+            let v5076 = v4580 * v864;
+            let v5077 = v5075 + v5076;
+            let v5078 = v4576 * v865;
+            let v5079 = v5077 - v5078;
+            let v5080 = v5057 * v5079;
+            let v5081 = v5074 + v5080;
+            let v5082 = v217 * v5081;
+            let v5083 = v5059 * v5082;
+            let v5084 = v5054 * v5083;
+            let v5085 = if v4683 == 0.0 { 0.0 } else { v5084 };
+            let v5086 = 2.0 * v5079;
+            let v5087 = 2.0 * v5055;
+            let v5088 = v5087 * v5083;
+            let v5089 = 2.0 * v5072;
+            let v5090 = 2.0 * v5066;
+            (
+                v5056, v5057, v5059, v5060, v5061, v5083, v5085, v5086, v5088, v5089, v5090,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5091, v5092) = if params[84] != 0.0 {
+        let v5091 = v5056 + v4685;
+        let v5092 = v5054 * v5091;
+        (v5091, v5092)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5094, v5095, v5097, v5098, v5099, v5121, v5123, v5124, v5126, v5127, v5128) =
+        if v4712 != 0.0 {
+            let v5093 = math::tanh(v4710);
+            let v5094 = if v4712 == 0.0 { 0.0 } else { v5093 };
+            let v5095 = 2.0 * v4706;
+            let v5096 = v5093 * v5093;
+            let v5097 = 1.0 - v5096;
+            let v5098 = 2.0 * v4699;
+            let v5099 = 2.0 * v4693;
+            let v5100 = v4555 * v867;
+            let v5101 = v4557 * v869;
+            let v5102 = v5100 + v5101;
+            let v5103 = v4552 * v870;
+            let v5104 = v5102 - v5103;
+            let v5105 = v5099 * v5104;
+            let v5106 = v4566 * v867;
+            let v5107 = v4568 * v869;
+            let v5108 = v5106 + v5107;
+            let v5109 = v4564 * v870;
+            let v5110 = v5108 - v5109;
+            let v5111 = v5098 * v5110;
+            let v5112 = v5105 + v5111;
+            let v5113 = v4578 * v867;
+            let v5114 = v4580 * v869;
+            let v5115 = v5113 + v5114;
+            let v5116 = v4576 * v870;
+            let v5117 = v5115 - v5116;
+            let v5118 = v5095 * v5117;
+            let v5119 = v5112 + v5118;
+            let v5120 = v217 * v5119;
+            let v5121 = v5097 * v5120;
+            let v5122 = v5092 * v5121;
+            let v5123 = if v4712 == 0.0 { 0.0 } else { v5122 };
+            let v5124 = 2.0 * v5117;
+            let v5125 = 2.0 * v5093;
+            let v5126 = v5125 * v5121;
+            let v5127 = 2.0 * v5110;
+            let v5128 = 2.0 * v5104;
+            (
+                v5094, v5095, v5097, v5098, v5099, v5121, v5123, v5124, v5126, v5127, v5128,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5129, v5130) = if params[84] != 0.0 {
+        let v5129 = v5094 + v4714;
+        let v5130 = v5092 * v5129;
+        (v5129, v5130)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5132, v5133, v5135, v5136, v5137, v5156, v5158, v5159, v5161, v5162, v5163) =
+        if v4741 != 0.0 {
+            let v5131 = math::tanh(v4739);
+            let v5132 = if v4741 == 0.0 { 0.0 } else { v5131 };
+            let v5133 = 2.0 * v4735;
+            let v5134 = v5131 * v5131;
+            let v5135 = 1.0 - v5134;
+            let v5136 = 2.0 * v4728;
+            let v5137 = 2.0 * v4722;
+            let v5138 = v4555 * v872;
+            let v5139 = v4557 * v874;
+            let v5140 = v5138 + v5139;
+            let v5141 = v5140 - v4977;
+            let v5142 = v5137 * v5141;
+            let v5143 = v4566 * v872;
+            let v5144 = v4568 * v874;
+            let v5145 = v5143 + v5144;
+            let v5146 = v5145 - v4978;
+            let v5147 = v5136 * v5146;
+            let v5148 = v5142 + v5147;
+            let v5149 = v4578 * v872;
+            let v5150 = v4580 * v874;
+            let v5151 = v5149 + v5150;
+            let v5152 = v5151 - v4979;
+            let v5153 = v5133 * v5152;
+            let v5154 = v5148 + v5153;
+            let v5155 = v217 * v5154;
+            let v5156 = v5135 * v5155;
+            let v5157 = v5130 * v5156;
+            let v5158 = if v4741 == 0.0 { 0.0 } else { v5157 };
+            let v5159 = 2.0 * v5152;
+            let v5160 = 2.0 * v5131;
+            let v5161 = v5160 * v5156;
+            let v5162 = 2.0 * v5146;
+            let v5163 = 2.0 * v5141;
+            (
+                v5132, v5133, v5135, v5136, v5137, v5156, v5158, v5159, v5161, v5162, v5163,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5164, v5165) = if params[84] != 0.0 {
+        let v5164 = v5132 + v4743;
+        let v5165 = v5130 * v5164;
+        (v5164, v5165)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5167, v5168, v5170, v5171, v5172, v5191, v5193, v5194, v5196, v5197, v5198) =
+        if v4766 != 0.0 {
+            let v5166 = math::tanh(v4764);
+            let v5167 = if v4766 == 0.0 { 0.0 } else { v5166 };
+            let v5168 = 2.0 * v4760;
+            let v5169 = v5166 * v5166;
+            let v5170 = 1.0 - v5169;
+            let v5171 = 2.0 * v4754;
+            let v5172 = 2.0 * v4749;
+            let v5173 = v4555 * v878;
+            let v5174 = v4557 * v881;
+            let v5175 = v5173 + v5174;
+            let v5176 = v5175 - v4977;
+            let v5177 = v5172 * v5176;
+            let v5178 = v4566 * v878;
+            let v5179 = v4568 * v881;
+            let v5180 = v5178 + v5179;
+            let v5181 = v5180 - v4978;
+            let v5182 = v5171 * v5181;
+            let v5183 = v5177 + v5182;
+            let v5184 = v4578 * v878;
+            let v5185 = v4580 * v881;
+            let v5186 = v5184 + v5185;
+            let v5187 = v5186 - v4979;
+            let v5188 = v5168 * v5187;
+            let v5189 = v5183 + v5188;
+            let v5190 = v217 * v5189;
+            let v5191 = v5170 * v5190;
+            let v5192 = v5165 * v5191;
+            let v5193 = if v4766 == 0.0 { 0.0 } else { v5192 };
+            let v5194 = 2.0 * v5187;
+            let v5195 = 2.0 * v5166;
+            let v5196 = v5195 * v5191;
+            let v5197 = 2.0 * v5181;
+            let v5198 = 2.0 * v5176;
+            (
+                v5167, v5168, v5170, v5171, v5172, v5191, v5193, v5194, v5196, v5197, v5198,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5199, v5200) = if params[84] != 0.0 {
+        let v5199 = v5167 + v4768;
+        let v5200 = v5165 * v5199;
+        (v5199, v5200)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5202, v5203, v5205, v5206, v5207, v5229, v5231, v5232, v5234, v5235, v5236) =
+        if v4798 != 0.0 {
+            let v5201 = math::tanh(v4796);
+            let v5202 = if v4798 == 0.0 { 0.0 } else { v5201 };
+            let v5203 = 2.0 * v4789;
+            let v5204 = v5201 * v5201;
+            let v5205 = 1.0 - v5204;
+            let v5206 = 2.0 * v4782;
+            let v5207 = 2.0 * v4776;
+            let v5208 = v4555 * v895;
+            let v5209 = v4557 * v907;
+            let v5210 = v5208 + v5209;
+            let v5211 = v4552 * v916;
+            let v5212 = v5210 - v5211;
+            let v5213 = v5207 * v5212;
+            let v5214 = v4566 * v895;
+            let v5215 = v4568 * v907;
+            let v5216 = v5214 + v5215;
+            let v5217 = v4564 * v916;
+            let v5218 = v5216 - v5217;
+            let v5219 = v5206 * v5218;
+            let v5220 = v5213 + v5219;
+            let v5221 = v4578 * v895;
+            let v5222 = v4580 * v907;
+            let v5223 = v5221 + v5222;
+            let v5224 = v4576 * v916;
+            let v5225 = v5223 - v5224;
+            let v5226 = v5203 * v5225;
+            let v5227 = v5220 + v5226;
+            let v5228 = v217 * v5227;
+            let v5229 = v5205 * v5228;
+            let v5230 = v5200 * v5229;
+            let v5231 = if v4798 == 0.0 { 0.0 } else { v5230 };
+            let v5232 = 2.0 * v5225;
+            let v5233 = 2.0 * v5201;
+            let v5234 = v5233 * v5229;
+            let v5235 = 2.0 * v5218;
+            let v5236 = 2.0 * v5212;
+            (
+                v5202, v5203, v5205, v5206, v5207, v5229, v5231, v5232, v5234, v5235, v5236,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5237, v5238) = if params[84] != 0.0 {
+        let v5237 = v5202 + v4800;
+        let v5238 = v5200 * v5237;
+        (v5237, v5238)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5240, v5241, v5243, v5244, v5245, v5267, v5269, v5270, v5272, v5273, v5274) =
+        if v4827 != 0.0 {
+            let v5239 = math::tanh(v4825);
+            let v5240 = if v4827 == 0.0 { 0.0 } else { v5239 };
+            let v5241 = 2.0 * v4821;
+            let v5242 = v5239 * v5239;
+            let v5243 = 1.0 - v5242;
+            let v5244 = 2.0 * v4814;
+            let v5245 = 2.0 * v4808;
+            let v5246 = v4555 * v918;
+            let v5247 = v4557 * v920;
+            let v5248 = v5246 + v5247;
+            let v5249 = v4552 * v922;
+            let v5250 = v5248 - v5249;
+            let v5251 = v5245 * v5250;
+            let v5252 = v4566 * v918;
+            let v5253 = v4568 * v920;
+            let v5254 = v5252 + v5253;
+            let v5255 = v4564 * v922;
+            let v5256 = v5254 - v5255;
+            let v5257 = v5244 * v5256;
+            let v5258 = v5251 + v5257;
+            let v5259 = v4578 * v918;
+            let v5260 = v4580 * v920;
+            let v5261 = v5259 + v5260;
+            let v5262 = v4576 * v922;
+            let v5263 = v5261 - v5262;
+            let v5264 = v5241 * v5263;
+            let v5265 = v5258 + v5264;
+            let v5266 = v217 * v5265;
+            let v5267 = v5243 * v5266;
+            let v5268 = v5238 * v5267;
+            let v5269 = if v4827 == 0.0 { 0.0 } else { v5268 };
+            let v5270 = 2.0 * v5263;
+            let v5271 = 2.0 * v5239;
+            let v5272 = v5271 * v5267;
+            let v5273 = 2.0 * v5256;
+            let v5274 = 2.0 * v5250;
+            (
+                v5240, v5241, v5243, v5244, v5245, v5267, v5269, v5270, v5272, v5273, v5274,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5275, v5276) = if params[84] != 0.0 {
+        let v5275 = v5240 + v4829;
+        let v5276 = v5238 * v5275;
+        (v5275, v5276)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5278, v5279, v5281, v5282, v5283, v5305, v5307, v5308, v5310, v5311, v5312) =
+        if v4856 != 0.0 {
+            let v5277 = math::tanh(v4854);
+            let v5278 = if v4856 == 0.0 { 0.0 } else { v5277 };
+            let v5279 = 2.0 * v4850;
+            let v5280 = v5277 * v5277;
+            let v5281 = 1.0 - v5280;
+            let v5282 = 2.0 * v4843;
+            let v5283 = 2.0 * v4837;
+            let v5284 = v4555 * v924;
+            let v5285 = v4557 * v926;
+            let v5286 = v5284 + v5285;
+            let v5287 = v4552 * v928;
+            let v5288 = v5286 - v5287;
+            let v5289 = v5283 * v5288;
+            let v5290 = v4566 * v924;
+            let v5291 = v4568 * v926;
+            let v5292 = v5290 + v5291;
+            let v5293 = v4564 * v928;
+            let v5294 = v5292 - v5293;
+            let v5295 = v5282 * v5294;
+            let v5296 = v5289 + v5295;
+            let v5297 = v4578 * v924;
+            let v5298 = v4580 * v926;
+            let v5299 = v5297 + v5298;
+            let v5300 = v4576 * v928;
+            let v5301 = v5299 - v5300;
+            let v5302 = v5279 * v5301;
+            let v5303 = v5296 + v5302;
+            let v5304 = v217 * v5303;
+            let v5305 = v5281 * v5304;
+            let v5306 = v5276 * v5305;
+            let v5307 = if v4856 == 0.0 { 0.0 } else { v5306 };
+            let v5308 = 2.0 * v5301;
+            let v5309 = 2.0 * v5277;
+            let v5310 = v5309 * v5305;
+            let v5311 = 2.0 * v5294;
+            let v5312 = 2.0 * v5288;
+            (
+                v5278, v5279, v5281, v5282, v5283, v5305, v5307, v5308, v5310, v5311, v5312,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5313, v5314) = if params[84] != 0.0 {
+        let v5313 = v5278 + v4858;
+        let v5314 = v5276 * v5313;
+        (v5313, v5314)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5316, v5317, v5319, v5320, v5321, v5340, v5342, v5343, v5345, v5346, v5347) =
+        if v4888 != 0.0 {
+            let v5315 = math::tanh(v4886);
+            let v5316 = if v4888 == 0.0 { 0.0 } else { v5315 };
+            let v5317 = 2.0 * v4879;
+            let v5318 = v5315 * v5315;
+            let v5319 = 1.0 - v5318;
+            let v5320 = 2.0 * v4872;
+            let v5321 = 2.0 * v4866;
+            let v5322 = v4555 * v930;
+            let v5323 = v4557 * v932;
+            let v5324 = v5322 + v5323;
+            let v5325 = v5324 - v4980;
+            let v5326 = v5321 * v5325;
+            let v5327 = v4566 * v930;
+            let v5328 = v4568 * v932;
+            let v5329 = v5327 + v5328;
+            let v5330 = v5329 - v4981;
+            let v5331 = v5320 * v5330;
+            let v5332 = v5326 + v5331;
+            let v5333 = v4578 * v930;
+            let v5334 = v4580 * v932;
+            let v5335 = v5333 + v5334;
+            let v5336 = v5335 - v4982;
+            let v5337 = v5317 * v5336;
+            let v5338 = v5332 + v5337;
+            let v5339 = v217 * v5338;
+            let v5340 = v5319 * v5339;
+            let v5341 = v5314 * v5340;
+            let v5342 = if v4888 == 0.0 { 0.0 } else { v5341 };
+            let v5343 = 2.0 * v5336;
+            let v5344 = 2.0 * v5315;
+            let v5345 = v5344 * v5340;
+            let v5346 = 2.0 * v5330;
+            let v5347 = 2.0 * v5325;
+            (
+                v5316, v5317, v5319, v5320, v5321, v5340, v5342, v5343, v5345, v5346, v5347,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5348, v5349) = if params[84] != 0.0 {
+        let v5348 = v5316 + v4890;
+        let v5349 = v5314 * v5348;
+        (v5348, v5349)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5351, v5352, v5354, v5355, v5356, v5375, v5377, v5378, v5380, v5381, v5382) =
+        if v4913 != 0.0 {
+            let v5350 = math::tanh(v4911);
+            let v5351 = if v4913 == 0.0 { 0.0 } else { v5350 };
+            let v5352 = 2.0 * v4907;
+            let v5353 = v5350 * v5350;
+            let v5354 = 1.0 - v5353;
+            let v5355 = 2.0 * v4901;
+            let v5356 = 2.0 * v4896;
+            let v5357 = v4555 * v936;
+            let v5358 = v4557 * v938;
+            let v5359 = v5357 + v5358;
+            let v5360 = v5359 - v4980;
+            let v5361 = v5356 * v5360;
+            let v5362 = v4566 * v936;
+            let v5363 = v4568 * v938;
+            let v5364 = v5362 + v5363;
+            let v5365 = v5364 - v4981;
+            let v5366 = v5355 * v5365;
+            let v5367 = v5361 + v5366;
+            let v5368 = v4578 * v936;
+            let v5369 = v4580 * v938;
+            let v5370 = v5368 + v5369;
+            let v5371 = v5370 - v4982;
+            let v5372 = v5352 * v5371;
+            let v5373 = v5367 + v5372;
+            let v5374 = v217 * v5373;
+            let v5375 = v5354 * v5374;
+            let v5376 = v5349 * v5375;
+            let v5377 = if v4913 == 0.0 { 0.0 } else { v5376 };
+            let v5378 = 2.0 * v5371;
+            let v5379 = 2.0 * v5350;
+            let v5380 = v5379 * v5375;
+            let v5381 = 2.0 * v5365;
+            let v5382 = 2.0 * v5360;
+            (
+                v5351, v5352, v5354, v5355, v5356, v5375, v5377, v5378, v5380, v5381, v5382,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5383, v5384) = if params[84] != 0.0 {
+        let v5383 = v5351 + v4915;
+        let v5384 = v5349 * v5383;
+        (v5383, v5384)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5386, v5387, v5389, v5390, v5391, v5413, v5415, v5416, v5418, v5419, v5420) =
+        if v4945 != 0.0 {
+            let v5385 = math::tanh(v4943);
+            let v5386 = if v4945 == 0.0 { 0.0 } else { v5385 };
+            let v5387 = 2.0 * v4936;
+            let v5388 = v5385 * v5385;
+            let v5389 = 1.0 - v5388;
+            let v5390 = 2.0 * v4929;
+            let v5391 = 2.0 * v4923;
+            let v5392 = v4555 * v960;
+            let v5393 = v4557 * v976;
+            let v5394 = v5392 + v5393;
+            let v5395 = v4552 * v992;
+            let v5396 = v5394 - v5395;
+            let v5397 = v5391 * v5396;
+            let v5398 = v4566 * v960;
+            let v5399 = v4568 * v976;
+            let v5400 = v5398 + v5399;
+            let v5401 = v4564 * v992;
+            let v5402 = v5400 - v5401;
+            let v5403 = v5390 * v5402;
+            let v5404 = v5397 + v5403;
+            let v5405 = v4578 * v960;
+            let v5406 = v4580 * v976;
+            let v5407 = v5405 + v5406;
+            let v5408 = v4576 * v992;
+            let v5409 = v5407 - v5408;
+            let v5410 = v5387 * v5409;
+            let v5411 = v5404 + v5410;
+            let v5412 = v217 * v5411;
+            let v5413 = v5389 * v5412;
+            let v5414 = v5384 * v5413;
+            let v5415 = if v4945 == 0.0 { 0.0 } else { v5414 };
+            let v5416 = 2.0 * v5409;
+            let v5417 = 2.0 * v5385;
+            let v5418 = v5417 * v5413;
+            let v5419 = 2.0 * v5402;
+            let v5420 = 2.0 * v5396;
+            (
+                v5386, v5387, v5389, v5390, v5391, v5413, v5415, v5416, v5418, v5419, v5420,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5421, v5422) = if params[84] != 0.0 {
+        let v5421 = v5386 + v4947;
+        let v5422 = v5384 * v5421;
+        (v5421, v5422)
+    } else {
+        (0.0, 0.0)
+    };
+    let (v5424, v5425, v5427, v5428, v5429, v5451, v5453, v5454, v5456, v5457, v5458) =
+        if v4974 != 0.0 {
+            let v5423 = math::tanh(v4972);
+            let v5424 = if v4974 == 0.0 { 0.0 } else { v5423 };
+            let v5425 = 2.0 * v4968;
+            let v5426 = v5423 * v5423;
+            let v5427 = 1.0 - v5426;
+            let v5428 = 2.0 * v4961;
+            let v5429 = 2.0 * v4955;
+            let v5430 = v4555 * v1010;
+            let v5431 = v4557 * v1026;
+            let v5432 = v5430 + v5431;
+            let v5433 = v4552 * v1038;
+            let v5434 = v5432 + v5433;
+            let v5435 = v5429 * v5434;
+            let v5436 = v4566 * v1010;
+            let v5437 = v4568 * v1026;
+            let v5438 = v5436 + v5437;
+            let v5439 = v4564 * v1038;
+            let v5440 = v5438 + v5439;
+            let v5441 = v5428 * v5440;
+            let v5442 = v5435 + v5441;
+            let v5443 = v4578 * v1010;
+            let v5444 = v4580 * v1026;
+            let v5445 = v5443 + v5444;
+            let v5446 = v4576 * v1038;
+            let v5447 = v5445 + v5446;
+            let v5448 = v5425 * v5447;
+            let v5449 = v5442 + v5448;
+            let v5450 = v217 * v5449;
+            let v5451 = v5427 * v5450;
+            let v5452 = v5422 * v5451;
+            let v5453 = if v4974 == 0.0 { 0.0 } else { v5452 };
+            let v5454 = 2.0 * v5447;
+            let v5455 = 2.0 * v5423;
+            let v5456 = v5455 * v5451;
+            let v5457 = 2.0 * v5440;
+            let v5458 = 2.0 * v5434;
+            (
+                v5424, v5425, v5427, v5428, v5429, v5451, v5453, v5454, v5456, v5457, v5458,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v5459, v5462) = if params[84] != 0.0 {
+        let v5459 = v5424 + v4976;
+        let v5460 = v5422 * v5459;
+        let v5461 = v5460 - 1.0;
+        let v5462 = if params[84] == 0.0 { 0.0 } else { v5461 };
+        (v5459, v5462)
+    } else {
+        (0.0, 0.0)
+    };
+    let v5463 = 1.0 + v5462;
+    let v5464 = v4549 * v5463;
+    let v5465 = v5464 * v625;
+    let v5466 = v5465 * v729;
+    let v5467 = v5464 * v1324;
+    let v5468 = v5465 * v1560;
+    let (v5469, v5471, v5474, v5479, v5482, v5484, v5486) = if params[89] != 0.0 {
+        let v5469 = v48 - params[85];
+        let v5470 = v5469 * v5469;
+        let v5471 = v80 - params[86];
+        let v5472 = v5471 * v5471;
+        let v5473 = v5470 + v5472;
+        let v5474 = v105 - params[87];
+        let v5475 = v5474 * v5474;
+        let v5476 = v5473 + v5475;
+        let v5477 = params[88] * params[88];
+        let v5478 = 0.5 * v5477;
+        let v5479 = 0.5 / v5478;
+        let v5480 = v5476 * v5479;
+        let v5481 = v5480 - 1.0;
+        let v5482 = v5481 * v627;
+        let v5483 = if v5482 < 20.0 { 1.0 } else { 0.0 };
+        let v5484 = if params[89] != 0.0 && v5483 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v5485 = if v5484 == 0.0 { 1.0 } else { 0.0 };
+        let v5486 = if v5485 == 0.0 { 0.0 } else { 1.0 };
+        (v5469, v5471, v5474, v5479, v5482, v5484, v5486)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let (v5488, v5489, v5491, v5492, v5493, v5501, v5503) = if v5484 != 0.0 {
+        let v5487 = math::tanh(v5482);
+        let v5488 = if v5484 == 0.0 { 0.0 } else { v5487 };
+        let v5489 = 2.0 * v5471;
+        let v5490 = v5487 * v5487;
+        let v5491 = 1.0 - v5490;
+        let v5492 = 2.0 * v5469;
+        let v5493 = 2.0 * v5474;
+        let v5494 = v5492 * v1010;
+        let v5495 = v5489 * v1026;
+        let v5496 = v5494 + v5495;
+        let v5497 = v5493 * v1038;
+        let v5498 = v5496 + v5497;
+        let v5499 = v5479 * v5498;
+        let v5500 = v627 * v5499;
+        let v5501 = v5491 * v5500;
+        let v5502 = 2.0 * v5487;
+        let v5503 = v5502 * v5501;
+        (v5488, v5489, v5491, v5492, v5493, v5501, v5503)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v5506 = if params[89] != 0.0 {
+        let v5504 = v5488 + v5486;
+        let v5505 = v5504 - 1.0;
+        if params[89] == 0.0 { 0.0 } else { v5505 }
+    } else {
+        0.0
+    };
+    let v5507 = 1.0 + v5506;
+    let (v5508, v5510, v5513, v5518, v5521, v5523, v5525) = if params[94] != 0.0 {
+        let v5508 = v48 - params[90];
+        let v5509 = v5508 * v5508;
+        let v5510 = v80 - params[91];
+        let v5511 = v5510 * v5510;
+        let v5512 = v5509 + v5511;
+        let v5513 = v105 - params[92];
+        let v5514 = v5513 * v5513;
+        let v5515 = v5512 + v5514;
+        let v5516 = params[93] * params[93];
+        let v5517 = 0.5 * v5516;
+        let v5518 = 0.5 / v5517;
+        let v5519 = v5515 * v5518;
+        let v5520 = v5519 - 1.0;
+        let v5521 = v5520 * v627;
+        let v5522 = if v5521 < 20.0 { 1.0 } else { 0.0 };
+        let v5523 = if params[94] != 0.0 && v5522 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v5524 = if v5523 == 0.0 { 1.0 } else { 0.0 };
+        let v5525 = if v5524 == 0.0 { 0.0 } else { 1.0 };
+        (v5508, v5510, v5513, v5518, v5521, v5523, v5525)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let (v5527, v5528, v5530, v5531, v5532, v5540, v5543, v5545) = if v5523 != 0.0 {
+        let v5526 = math::tanh(v5521);
+        let v5527 = if v5523 == 0.0 { 0.0 } else { v5526 };
+        let v5528 = 2.0 * v5510;
+        let v5529 = v5526 * v5526;
+        let v5530 = 1.0 - v5529;
+        let v5531 = 2.0 * v5508;
+        let v5532 = 2.0 * v5513;
+        let v5533 = v5531 * v1010;
+        let v5534 = v5528 * v1026;
+        let v5535 = v5533 + v5534;
+        let v5536 = v5532 * v1038;
+        let v5537 = v5535 + v5536;
+        let v5538 = v5518 * v5537;
+        let v5539 = v627 * v5538;
+        let v5540 = v5530 * v5539;
+        let v5541 = v5507 * v5540;
+        let v5542 = if v5523 == 0.0 { 0.0 } else { v5541 };
+        let v5543 = if params[94] == 0.0 { 0.0 } else { v5542 };
+        let v5544 = 2.0 * v5526;
+        let v5545 = v5544 * v5540;
+        (v5527, v5528, v5530, v5531, v5532, v5540, v5543, v5545)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v5548 = if params[94] != 0.0 {
+        let v5546 = v5527 + v5525;
+        let v5547 = v5546 - 1.0;
+        if params[94] == 0.0 { 0.0 } else { v5547 }
+    } else {
+        0.0
+    };
+    let v5549 = 1.0 + v5548;
+    let v5550 = v5507 * v5549;
+    let (v5551, v5553, v5556, v5561, v5564, v5566, v5568) = if params[99] != 0.0 {
+        let v5551 = v48 - params[95];
+        let v5552 = v5551 * v5551;
+        let v5553 = v80 - params[96];
+        let v5554 = v5553 * v5553;
+        let v5555 = v5552 + v5554;
+        let v5556 = v105 - params[97];
+        let v5557 = v5556 * v5556;
+        let v5558 = v5555 + v5557;
+        let v5559 = params[98] * params[98];
+        let v5560 = 0.5 * v5559;
+        let v5561 = 0.5 / v5560;
+        let v5562 = v5558 * v5561;
+        let v5563 = v5562 - 1.0;
+        let v5564 = v5563 * v627;
+        let v5565 = if v5564 < 20.0 { 1.0 } else { 0.0 };
+        let v5566 = if params[99] != 0.0 && v5565 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v5567 = if v5566 == 0.0 { 1.0 } else { 0.0 };
+        let v5568 = if v5567 == 0.0 { 0.0 } else { 1.0 };
+        (v5551, v5553, v5556, v5561, v5564, v5566, v5568)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let (v5570, v5571, v5573, v5574, v5575, v5583, v5586, v5588) = if v5566 != 0.0 {
+        let v5569 = math::tanh(v5564);
+        let v5570 = if v5566 == 0.0 { 0.0 } else { v5569 };
+        let v5571 = 2.0 * v5553;
+        let v5572 = v5569 * v5569;
+        let v5573 = 1.0 - v5572;
+        let v5574 = 2.0 * v5551;
+        let v5575 = 2.0 * v5556;
+        let v5576 = v5574 * v1010;
+        let v5577 = v5571 * v1026;
+        let v5578 = v5576 + v5577;
+        let v5579 = v5575 * v1038;
+        let v5580 = v5578 + v5579;
+        let v5581 = v5561 * v5580;
+        let v5582 = v627 * v5581;
+        let v5583 = v5573 * v5582;
+        let v5584 = v5550 * v5583;
+        let v5585 = if v5566 == 0.0 { 0.0 } else { v5584 };
+        let v5586 = if params[99] == 0.0 { 0.0 } else { v5585 };
+        let v5587 = 2.0 * v5569;
+        let v5588 = v5587 * v5583;
+        (v5570, v5571, v5573, v5574, v5575, v5583, v5586, v5588)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v5591 = if params[99] != 0.0 {
+        let v5589 = v5570 + v5568;
+        let v5590 = v5589 - 1.0;
+        if params[99] == 0.0 { 0.0 } else { v5590 }
+    } else {
+        0.0
+    };
+    let v5592 = 1.0 + v5591;
+    let v5593 = v5550 * v5592;
+    let (v5594, v5596, v5599, v5604, v5607, v5609, v5611) = if params[104] != 0.0 {
+        let v5594 = v48 - params[100];
+        let v5595 = v5594 * v5594;
+        let v5596 = v80 - params[101];
+        let v5597 = v5596 * v5596;
+        let v5598 = v5595 + v5597;
+        let v5599 = v105 - params[102];
+        let v5600 = v5599 * v5599;
+        let v5601 = v5598 + v5600;
+        let v5602 = params[103] * params[103];
+        let v5603 = 0.5 * v5602;
+        let v5604 = 0.5 / v5603;
+        let v5605 = v5601 * v5604;
+        let v5606 = v5605 - 1.0;
+        let v5607 = v5606 * v627;
+        let v5608 = if v5607 < 20.0 { 1.0 } else { 0.0 };
+        let v5609 = if params[104] != 0.0 && v5608 != 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let v5610 = if v5609 == 0.0 { 1.0 } else { 0.0 };
+        let v5611 = if v5610 == 0.0 { 0.0 } else { 1.0 };
+        (v5594, v5596, v5599, v5604, v5607, v5609, v5611)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let (
+        v5613,
+        v5614,
+        v5616,
+        v5624,
+        v5625,
+        v5629,
+        v5630,
+        v5634,
+        v5645,
+        v5646,
+        v5649,
+        v5652,
+        v5653,
+        v5654,
+    ) = if v5609 != 0.0 {
+        let v5612 = math::tanh(v5607);
+        let v5613 = if v5609 == 0.0 { 0.0 } else { v5612 };
+        let v5614 = 2.0 * v5596;
+        let v5615 = v5612 * v5612;
+        let v5616 = 1.0 - v5615;
+        let v5617 = v5593 * v5466;
+        let v5618 = v5616 * v5617;
+        let v5619 = v627 * v5618;
+        let v5620 = v5604 * v5619;
+        let v5621 = v5614 * v5620;
+        let v5622 = -v5621;
+        let v5623 = if params[104] == 0.0 { 0.0 } else { v5622 };
+        let v5624 = if v5609 == 0.0 { 0.0 } else { v5623 };
+        let v5625 = 2.0 * v5594;
+        let v5626 = v5625 * v5620;
+        let v5627 = -v5626;
+        let v5628 = if params[104] == 0.0 { 0.0 } else { v5627 };
+        let v5629 = if v5609 == 0.0 { 0.0 } else { v5628 };
+        let v5630 = 2.0 * v5599;
+        let v5631 = v5630 * v5620;
+        let v5632 = -v5631;
+        let v5633 = if params[104] == 0.0 { 0.0 } else { v5632 };
+        let v5634 = if v5609 == 0.0 { 0.0 } else { v5633 };
+        let v5635 = v5625 * v1010;
+        let v5636 = v5614 * v1026;
+        let v5637 = v5635 + v5636;
+        let v5638 = v5630 * v1038;
+        let v5639 = v5637 + v5638;
+        let v5640 = v5604 * v5639;
+        let v5641 = v627 * v5640;
+        let v5642 = v5616 * v5641;
+        let v5643 = v5593 * v5642;
+        let v5644 = if v5609 == 0.0 { 0.0 } else { v5643 };
+        let v5645 = if params[104] == 0.0 { 0.0 } else { v5644 };
+        let v5646 = v5620 * v1557;
+        let v5647 = 2.0 * v5612;
+        let v5648 = v5647 * v5642;
+        let v5649 = v5617 * v5648;
+        let v5650 = v5466 * v5642;
+        let v5651 = if v5609 == 0.0 { 0.0 } else { v5650 };
+        let v5652 = if params[104] == 0.0 { 0.0 } else { v5651 };
+        let v5653 = v5620 * v1616;
+        let v5654 = v5620 * v1638;
+        (
+            v5613, v5614, v5616, v5624, v5625, v5629, v5630, v5634, v5645, v5646, v5649, v5652,
+            v5653, v5654,
+        )
+    } else {
+        (
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v6540 = v6090 + v6118;
-    let v6541 = v6132 - v5443;
-    let v6542 = v6148 - v5457;
-    let v6543 = v6162 - v5469;
-    let v6544 = v6176 - v5481;
-    let v6545 = v6189 - v5492;
-    let v6546 = v6202 - v5503;
-    let v6547 = v6217 - v5518;
-    let v6548 = v6231 - v5530;
-    let v6549 = v6245 - v5542;
-    let v6550 = v6259 - v5554;
-    let v6551 = v6272 - v5565;
-    let v6552 = v6091 + v6279;
-    let v6553 = v6286 - v5577;
-    let v6554 = v6293 - v5584;
-    let v6555 = v6306 + v5596;
-    let v6556 = v6313 - v5601;
-    let v6557 = v6320 - v5606;
-    let v6558 = v6327 - v5611;
-    let v6559 = v6334 - v5616;
-    let v6560 = v6341 - v5621;
-    let v6561 = v6348 - v5626;
-    let v6562 = v6355 - v5631;
-    let v6563 = v6362 - v5636;
-    let v6564 = v6369 - v5641;
-    let v6565 = v6376 - v5658;
-    let v6566 = v6092 + v6383;
-    let v6567 = v6390 - v5698;
-    let v6568 = v6397 - v5703;
-    let v6569 = v6404 - v5708;
-    let v6570 = v6411 - v5713;
-    let v6571 = v6418 - v5724;
-    let v6572 = v6571 + v6425;
-    let v6573 = v6432 - v5732;
-    let v6574 = v6439 - v5737;
-    let v6575 = v6446 - v5742;
-    let v6576 = v6453 - v5747;
-    let v6577 = v6460 - v5752;
-    let v6578 = v6468 + v6103;
-    let v6579 = v4336 * v6578;
-    let (
-        v6593,
-        v6607,
-        v6623,
-        v6637,
-        v6651,
-        v6664,
-        v6677,
-        v6692,
-        v6706,
-        v6720,
-        v6734,
-        v6747,
-        v6754,
-        v6761,
-        v6768,
-        v6781,
-        v6788,
-        v6795,
-        v6802,
-        v6809,
-        v6816,
-        v6823,
-        v6830,
-        v6837,
-        v6844,
-        v6851,
-        v6858,
-        v6865,
-        v6872,
-        v6879,
-        v6886,
-        v6893,
-        v6900,
-        v6907,
-        v6914,
-        v6921,
-        v6928,
-        v6935,
-        v6936,
-        v6937,
-        v6938,
-        v6939,
-        v6940,
-        v6941,
-        v6943,
-        v6944,
-        v6945,
-        v6946,
-        v6947,
-        v6948,
-        v6949,
-        v6950,
-        v6951,
-        v6952,
-        v6953,
-        v6954,
-        v6955,
-        v6956,
-        v6957,
-        v6958,
-        v6959,
-        v6960,
-        v6961,
-        v6962,
-        v6963,
-        v6964,
-        v6965,
-        v6966,
-        v6967,
-        v6968,
-        v6969,
-        v6970,
-        v6971,
-        v6972,
-        v6973,
-        v6974,
-        v6975,
-        v6976,
-        v6977,
-        v6978,
-        v6979,
-        v6980,
-        v6981,
-        v6982,
-        v6983,
-        v6984,
-        v6985,
-        v6986,
-        v6987,
-        v6988,
-        v6989,
-        v6990,
-        v6991,
-        v6992,
-        v6993,
-        v6994,
-        v6995,
-        v6996,
-        v6997,
-        v6998,
-        v6999,
-        v7000,
-        v7001,
-        v7002,
-        v7003,
-        v7004,
-        v7005,
-        v7006,
-        v7007,
-        v7008,
-        v7009,
-        v7010,
-        v7011,
-        v7012,
-        v7013,
-        v7014,
-    ) = if params[68] != 0.0 {
-        let v6580 = v3492 * v5421;
-        let v6581 = v3860 * v6580;
-        let v6582 = v3892 * v6581;
-        let v6583 = v217 * v6582;
-        let v6584 = v3890 * v6583;
-        let v6585 = v3523 * v6584;
-        let v6586 = v3893 * v6583;
-        let v6587 = v3511 * v6586;
-        let v6588 = v6585 + v6587;
-        let v6589 = v3894 * v6583;
-        let v6590 = v3500 * v6589;
-        let v6591 = v6588 + v6590;
-        let v6592 = -v6591;
-        let v6593 = if params[68] == 0.0 { 0.0 } else { v6592 };
-        let v6594 = v3886 * v6580;
-        let v6595 = v3830 * v6594;
-        let v6596 = v3897 * v6595;
-        let v6597 = v217 * v6596;
-        let v6598 = v3895 * v6597;
-        let v6599 = v3523 * v6598;
-        let v6600 = v3898 * v6597;
-        let v6601 = v3511 * v6600;
-        let v6602 = v6599 + v6601;
-        let v6603 = v3899 * v6597;
-        let v6604 = v3500 * v6603;
-        let v6605 = v6602 + v6604;
-        let v6606 = -v6605;
-        let v6607 = if params[68] == 0.0 { 0.0 } else { v6606 };
-        let v6608 = v3859 * v6594;
-        let v6609 = v3829 * v6608;
-        let v6610 = v3806 * v6609;
-        let v6611 = v3750 * v6610;
-        let v6612 = v3902 * v6611;
-        let v6613 = v217 * v6612;
-        let v6614 = v3900 * v6613;
-        let v6615 = v3523 * v6614;
-        let v6616 = v3903 * v6613;
-        let v6617 = v3511 * v6616;
-        let v6618 = v6615 + v6617;
-        let v6619 = v3904 * v6613;
-        let v6620 = v3500 * v6619;
-        let v6621 = v6618 + v6620;
-        let v6622 = -v6621;
-        let v6623 = if params[68] == 0.0 { 0.0 } else { v6622 };
-        let v6624 = v3776 * v6610;
-        let v6625 = v3723 * v6624;
-        let v6626 = v3907 * v6625;
-        let v6627 = v217 * v6626;
-        let v6628 = v3905 * v6627;
-        let v6629 = v3523 * v6628;
-        let v6630 = v3908 * v6627;
-        let v6631 = v3511 * v6630;
-        let v6632 = v6629 + v6631;
-        let v6633 = v3909 * v6627;
-        let v6634 = v3500 * v6633;
-        let v6635 = v6632 + v6634;
-        let v6636 = -v6635;
-        let v6637 = if params[68] == 0.0 { 0.0 } else { v6636 };
-        let v6638 = v3749 * v6624;
-        let v6639 = v3693 * v6638;
-        let v6640 = v3912 * v6639;
-        let v6641 = v217 * v6640;
-        let v6642 = v3910 * v6641;
-        let v6643 = v3523 * v6642;
-        let v6644 = v3913 * v6641;
-        let v6645 = v3511 * v6644;
-        let v6646 = v6643 + v6645;
-        let v6647 = v3914 * v6641;
-        let v6648 = v3500 * v6647;
-        let v6649 = v6646 + v6648;
-        let v6650 = -v6649;
-        let v6651 = if params[68] == 0.0 { 0.0 } else { v6650 };
-        let v6652 = v3777 * v6609;
-        let v6653 = v3917 * v6652;
-        let v6654 = v217 * v6653;
-        let v6655 = v3915 * v6654;
-        let v6656 = v3523 * v6655;
-        let v6657 = v3918 * v6654;
-        let v6658 = v3511 * v6657;
-        let v6659 = v6656 + v6658;
-        let v6660 = v3919 * v6654;
-        let v6661 = v3500 * v6660;
-        let v6662 = v6659 + v6661;
-        let v6663 = -v6662;
-        let v6664 = if params[68] == 0.0 { 0.0 } else { v6663 };
-        let v6665 = v3807 * v6608;
-        let v6666 = v3922 * v6665;
-        let v6667 = v217 * v6666;
-        let v6668 = v3920 * v6667;
-        let v6669 = v3523 * v6668;
-        let v6670 = v3923 * v6667;
-        let v6671 = v3511 * v6670;
-        let v6672 = v6669 + v6671;
-        let v6673 = v3924 * v6667;
-        let v6674 = v3500 * v6673;
-        let v6675 = v6672 + v6674;
-        let v6676 = -v6675;
-        let v6677 = if params[68] == 0.0 { 0.0 } else { v6676 };
-        let v6678 = v3722 * v6638;
-        let v6679 = v3692 * v6678;
-        let v6680 = v3643 * v6679;
-        let v6681 = v3927 * v6680;
-        let v6682 = v217 * v6681;
-        let v6683 = v3925 * v6682;
-        let v6684 = v3523 * v6683;
-        let v6685 = v3928 * v6682;
-        let v6686 = v3511 * v6685;
-        let v6687 = v6684 + v6686;
-        let v6688 = v3929 * v6682;
-        let v6689 = v3500 * v6688;
-        let v6690 = v6687 + v6689;
-        let v6691 = -v6690;
-        let v6692 = if params[68] == 0.0 { 0.0 } else { v6691 };
-        let v6693 = v3669 * v6679;
-        let v6694 = v3616 * v6693;
-        let v6695 = v3932 * v6694;
-        let v6696 = v217 * v6695;
-        let v6697 = v3930 * v6696;
-        let v6698 = v3523 * v6697;
-        let v6699 = v3933 * v6696;
-        let v6700 = v3511 * v6699;
-        let v6701 = v6698 + v6700;
-        let v6702 = v3934 * v6696;
-        let v6703 = v3500 * v6702;
-        let v6704 = v6701 + v6703;
-        let v6705 = -v6704;
-        let v6706 = if params[68] == 0.0 { 0.0 } else { v6705 };
-        let v6707 = v3642 * v6693;
-        let v6708 = v3589 * v6707;
-        let v6709 = v3937 * v6708;
-        let v6710 = v217 * v6709;
-        let v6711 = v3935 * v6710;
-        let v6712 = v3523 * v6711;
-        let v6713 = v3938 * v6710;
-        let v6714 = v3511 * v6713;
-        let v6715 = v6712 + v6714;
-        let v6716 = v3939 * v6710;
-        let v6717 = v3500 * v6716;
-        let v6718 = v6715 + v6717;
-        let v6719 = -v6718;
-        let v6720 = if params[68] == 0.0 { 0.0 } else { v6719 };
-        let v6721 = v3615 * v6707;
-        let v6722 = v3559 * v6721;
-        let v6723 = v3942 * v6722;
-        let v6724 = v217 * v6723;
-        let v6725 = v3940 * v6724;
-        let v6726 = v3523 * v6725;
-        let v6727 = v3943 * v6724;
-        let v6728 = v3511 * v6727;
-        let v6729 = v6726 + v6728;
-        let v6730 = v3944 * v6724;
-        let v6731 = v3500 * v6730;
-        let v6732 = v6729 + v6731;
-        let v6733 = -v6732;
-        let v6734 = if params[68] == 0.0 { 0.0 } else { v6733 };
-        let v6735 = v3670 * v6678;
-        let v6736 = v3947 * v6735;
-        let v6737 = v217 * v6736;
-        let v6738 = v3945 * v6737;
-        let v6739 = v3523 * v6738;
-        let v6740 = v3948 * v6737;
-        let v6741 = v3511 * v6740;
-        let v6742 = v6739 + v6741;
-        let v6743 = v3949 * v6737;
-        let v6744 = v3500 * v6743;
-        let v6745 = v6742 + v6744;
-        let v6746 = -v6745;
-        let v6747 = if params[68] == 0.0 { 0.0 } else { v6746 };
-        let v6748 = v3521 * v6584;
-        let v6749 = v3509 * v6586;
-        let v6750 = v6748 + v6749;
-        let v6751 = v3498 * v6589;
-        let v6752 = v6750 + v6751;
-        let v6753 = -v6752;
-        let v6754 = if params[68] == 0.0 { 0.0 } else { v6753 };
-        let v6755 = v3521 * v6668;
-        let v6756 = v3509 * v6670;
-        let v6757 = v6755 + v6756;
-        let v6758 = v3498 * v6673;
-        let v6759 = v6757 + v6758;
-        let v6760 = -v6759;
-        let v6761 = if params[68] == 0.0 { 0.0 } else { v6760 };
-        let v6762 = v3521 * v6598;
-        let v6763 = v3509 * v6600;
-        let v6764 = v6762 + v6763;
-        let v6765 = v3498 * v6603;
-        let v6766 = v6764 + v6765;
-        let v6767 = -v6766;
-        let v6768 = if params[68] == 0.0 { 0.0 } else { v6767 };
-        let v6769 = v3588 * v6721;
-        let v6770 = v3536 * v6769;
-        let v6771 = v3952 * v6770;
-        let v6772 = v217 * v6771;
-        let v6773 = v3950 * v6772;
-        let v6774 = v3521 * v6773;
-        let v6775 = v3953 * v6772;
-        let v6776 = v3509 * v6775;
-        let v6777 = v6774 + v6776;
-        let v6778 = v3954 * v6772;
-        let v6779 = v3498 * v6778;
-        let v6780 = v6777 + v6779;
-        let v6781 = if params[68] == 0.0 { 0.0 } else { v6780 };
-        let v6782 = v3521 * v6683;
-        let v6783 = v3509 * v6685;
-        let v6784 = v6782 + v6783;
-        let v6785 = v3498 * v6688;
-        let v6786 = v6784 + v6785;
-        let v6787 = -v6786;
-        let v6788 = if params[68] == 0.0 { 0.0 } else { v6787 };
-        let v6789 = v3521 * v6697;
-        let v6790 = v3509 * v6699;
-        let v6791 = v6789 + v6790;
-        let v6792 = v3498 * v6702;
-        let v6793 = v6791 + v6792;
-        let v6794 = -v6793;
-        let v6795 = if params[68] == 0.0 { 0.0 } else { v6794 };
-        let v6796 = v3521 * v6711;
-        let v6797 = v3509 * v6713;
-        let v6798 = v6796 + v6797;
-        let v6799 = v3498 * v6716;
-        let v6800 = v6798 + v6799;
-        let v6801 = -v6800;
-        let v6802 = if params[68] == 0.0 { 0.0 } else { v6801 };
-        let v6803 = v3521 * v6725;
-        let v6804 = v3509 * v6727;
-        let v6805 = v6803 + v6804;
-        let v6806 = v3498 * v6730;
-        let v6807 = v6805 + v6806;
-        let v6808 = -v6807;
-        let v6809 = if params[68] == 0.0 { 0.0 } else { v6808 };
-        let v6810 = v3521 * v6738;
-        let v6811 = v3509 * v6740;
+    let v5657 = if params[104] != 0.0 {
+        let v5655 = v5613 + v5611;
+        let v5656 = v5655 - 1.0;
+        if params[104] == 0.0 { 0.0 } else { v5656 }
+    } else {
+        0.0
+    };
+    let v5658 = 1.0 + v5657;
+    let v5659 = v5593 * v5658;
+    let v5660 = v5465 * v5659;
+    let v5661 = v5660 * v666;
+    let v5662 = v5661 * v703;
+    let v5663 = v215 * v5662;
+    let v5664 = v202 + v5663;
+    let v5665 = math::pow(v5664, v706);
+    let v5666 = v201 * v5665;
+    let v5667 = v5665 / v5664;
+    let v5668 = v5661 * v710;
+    let v5669 = v702 * v5668;
+    let v5670 = v696 * v5669;
+    let v5671 = v690 * v5670;
+    let v5672 = v684 * v5671;
+    let v5673 = v678 * v5672;
+    let v5674 = v708 * v5673;
+    let v5675 = v671 * v5674;
+    let v5676 = v667 * v5675;
+    let v5677 = v668 * v5675;
+    let v5678 = v5676 - v5677;
+    let v5679 = params[153] * v5663;
+    let v5680 = v711 * v5679;
+    let v5681 = v5678 + v5680;
+    let v5682 = v5660 * v715;
+    let v5683 = v665 * v5682;
+    let v5684 = v641 * v5683;
+    let v5685 = v714 * v5684;
+    let v5686 = v654 * v5685;
+    let v5687 = v712 * v5686;
+    let v5688 = 2.3529411764705883 * v5687;
+    let v5689 = v648 * v5688;
+    let v5690 = v657 * v5682;
+    let v5691 = v718 * v5690;
+    let v5692 = v663 * v5691;
+    let v5693 = v716 * v5692;
+    let v5694 = v72 * v5693;
+    let v5695 = v5689 - v5694;
+    let v5696 = v656 * v5683;
+    let v5697 = v721 * v5696;
+    let v5698 = v639 * v5697;
+    let v5699 = v719 * v5698;
+    let v5700 = v78 * v5699;
+    let v5701 = v5695 + v5700;
+    let v5702 = v722 * v5698;
+    let v5703 = v103 * v5702;
+    let v5704 = v5701 - v5703;
+    let v5705 = params[145] * v5663;
+    let v5706 = 0.5 * v5705;
+    let v5707 = v723 * v5706;
+    let v5708 = 4.8965888601467475e-12 * v5707;
+    let v5709 = v724 * v5706;
+    let v5710 = v5708 + v5709;
+    let v5711 = v109 * v5710;
+    let v5712 = v725 * v5706;
+    let v5713 = v110 * v5712;
+    let v5714 = v5711 + v5713;
+    let v5715 = v38 * v5714;
+    let v5716 = v5704 - v5715;
+    let v5717 = v726 * v5706;
+    let v5718 = 4.8965888601467475e-12 * v5717;
+    let v5719 = v727 * v5706;
+    let v5720 = v5718 - v5719;
+    let v5721 = v109 * v5720;
+    let v5722 = v728 * v5706;
+    let v5723 = v110 * v5722;
+    let v5724 = v5721 + v5723;
+    let v5725 = v39 * v5724;
+    let v5726 = v4 * v5699;
+    let v5727 = v5717 + v5726;
+    let v5728 = 4.8965888601467475e-12 * v5719;
+    let v5729 = v5727 + v5728;
+    let v5730 = v5658 * v5466;
+    let v5731 = v5592 * v5730;
+    let v5732 = v5659 * v729;
+    let v5733 = v625 * v5732;
+    let v5734 = v5463 * v5733;
+    let v5735 = v4548 * v5734;
+    let v5736 = v5662 * v709;
+    let v5737 = v213 * v5736;
+    let v5738 = v730 * v5737;
+    let v5739 = v731 * v5663;
+    let v5740 = v110 * v5720;
+    let v5741 = v109 * v5722;
+    let v5742 = v5740 - v5741;
+    let v5743 = v4 * v5693;
+    let v5744 = v5464 * v5732;
+    let v5745 = v595 * v5744;
+    let v5746 = v734 * v5745;
+    let v5747 = v299 * v5746;
+    let v5748 = v732 * v5747;
+    let v5749 = v286 * v5748;
+    let v5750 = v735 * v5747;
+    let v5751 = v274 * v5750;
+    let v5752 = v5749 + v5751;
+    let v5753 = v736 * v5747;
+    let v5754 = v263 * v5753;
+    let v5755 = v5752 + v5754;
+    let v5756 = v5743 + v5755;
+    let v5757 = v624 * v5744;
+    let v5758 = v594 * v5757;
+    let v5759 = v571 * v5758;
+    let v5760 = v515 * v5759;
+    let v5761 = v739 * v5760;
+    let v5762 = v299 * v5761;
+    let v5763 = v737 * v5762;
+    let v5764 = v286 * v5763;
+    let v5765 = v740 * v5762;
+    let v5766 = v274 * v5765;
+    let v5767 = v5764 + v5766;
+    let v5768 = v741 * v5762;
+    let v5769 = v263 * v5768;
+    let v5770 = v5767 + v5769;
+    let v5771 = v541 * v5759;
+    let v5772 = v488 * v5771;
+    let v5773 = v744 * v5772;
+    let v5774 = v299 * v5773;
+    let v5775 = v742 * v5774;
+    let v5776 = v286 * v5775;
+    let v5777 = v745 * v5774;
+    let v5778 = v274 * v5777;
+    let v5779 = v5776 + v5778;
+    let v5780 = v746 * v5774;
+    let v5781 = v263 * v5780;
+    let v5782 = v5779 + v5781;
+    let v5783 = v514 * v5771;
+    let v5784 = v458 * v5783;
+    let v5785 = v749 * v5784;
+    let v5786 = v299 * v5785;
+    let v5787 = v747 * v5786;
+    let v5788 = v286 * v5787;
+    let v5789 = v750 * v5786;
+    let v5790 = v274 * v5789;
+    let v5791 = v5788 + v5790;
+    let v5792 = v751 * v5786;
+    let v5793 = v263 * v5792;
+    let v5794 = v5791 + v5793;
+    let v5795 = v542 * v5758;
+    let v5796 = v754 * v5795;
+    let v5797 = v299 * v5796;
+    let v5798 = v752 * v5797;
+    let v5799 = v286 * v5798;
+    let v5800 = v755 * v5797;
+    let v5801 = v274 * v5800;
+    let v5802 = v5799 + v5801;
+    let v5803 = v756 * v5797;
+    let v5804 = v263 * v5803;
+    let v5805 = v5802 + v5804;
+    let v5806 = v572 * v5757;
+    let v5807 = v759 * v5806;
+    let v5808 = v299 * v5807;
+    let v5809 = v757 * v5808;
+    let v5810 = v286 * v5809;
+    let v5811 = v760 * v5808;
+    let v5812 = v274 * v5811;
+    let v5813 = v5810 + v5812;
+    let v5814 = v761 * v5808;
+    let v5815 = v263 * v5814;
+    let v5816 = v5813 + v5815;
+    let v5817 = v4 * v5688;
+    let v5818 = v84 * v5817;
+    let v5819 = v487 * v5783;
+    let v5820 = v457 * v5819;
+    let v5821 = v408 * v5820;
+    let v5822 = v764 * v5821;
+    let v5823 = v299 * v5822;
+    let v5824 = v762 * v5823;
+    let v5825 = v286 * v5824;
+    let v5826 = v765 * v5823;
+    let v5827 = v274 * v5826;
+    let v5828 = v5825 + v5827;
+    let v5829 = v766 * v5823;
+    let v5830 = v263 * v5829;
+    let v5831 = v5828 + v5830;
+    let v5832 = v434 * v5820;
+    let v5833 = v381 * v5832;
+    let v5834 = v769 * v5833;
+    let v5835 = v299 * v5834;
+    let v5836 = v767 * v5835;
+    let v5837 = v286 * v5836;
+    let v5838 = v770 * v5835;
+    let v5839 = v274 * v5838;
+    let v5840 = v5837 + v5839;
+    let v5841 = v771 * v5835;
+    let v5842 = v263 * v5841;
+    let v5843 = v5840 + v5842;
+    let v5844 = v407 * v5832;
+    let v5845 = v354 * v5844;
+    let v5846 = v774 * v5845;
+    let v5847 = v299 * v5846;
+    let v5848 = v772 * v5847;
+    let v5849 = v286 * v5848;
+    let v5850 = v775 * v5847;
+    let v5851 = v274 * v5850;
+    let v5852 = v5849 + v5851;
+    let v5853 = v776 * v5847;
+    let v5854 = v263 * v5853;
+    let v5855 = v5852 + v5854;
+    let v5856 = v380 * v5844;
+    let v5857 = v324 * v5856;
+    let v5858 = v779 * v5857;
+    let v5859 = v299 * v5858;
+    let v5860 = v777 * v5859;
+    let v5861 = v286 * v5860;
+    let v5862 = v780 * v5859;
+    let v5863 = v274 * v5862;
+    let v5864 = v5861 + v5863;
+    let v5865 = v781 * v5859;
+    let v5866 = v263 * v5865;
+    let v5867 = v5864 + v5866;
+    let v5868 = v435 * v5819;
+    let v5869 = v784 * v5868;
+    let v5870 = v299 * v5869;
+    let v5871 = v782 * v5870;
+    let v5872 = v286 * v5871;
+    let v5873 = v785 * v5870;
+    let v5874 = v274 * v5873;
+    let v5875 = v5872 + v5874;
+    let v5876 = v786 * v5870;
+    let v5877 = v263 * v5876;
+    let v5878 = v5875 + v5877;
+    let v5879 = v90 * v5817;
+    let v5880 = 4.8965888601467475e-12 * v5709;
+    let v5881 = v5 * v5699;
+    let v5882 = v5881 + v5707;
+    let v5883 = v5880 - v5882;
+    let v5884 = v787 * v5737;
+    let v5885 = v788 * v5663;
+    let v5886 = v284 * v5809;
+    let v5887 = v272 * v5811;
+    let v5888 = v5886 + v5887;
+    let v5889 = v261 * v5814;
+    let v5890 = v5888 + v5889;
+    let v5891 = v5 * v5693;
+    let v5892 = v284 * v5748;
+    let v5893 = v272 * v5750;
+    let v5894 = v5892 + v5893;
+    let v5895 = v261 * v5753;
+    let v5896 = v5894 + v5895;
+    let v5897 = v5891 + v5896;
+    let v5898 = v353 * v5856;
+    let v5899 = v301 * v5898;
+    let v5900 = v791 * v5899;
+    let v5901 = v299 * v5900;
+    let v5902 = v789 * v5901;
+    let v5903 = v284 * v5902;
+    let v5904 = v792 * v5901;
+    let v5905 = v272 * v5904;
+    let v5906 = v5903 + v5905;
+    let v5907 = v793 * v5901;
+    let v5908 = v261 * v5907;
+    let v5909 = v5906 + v5908;
+    let v5910 = v284 * v5824;
+    let v5911 = v272 * v5826;
+    let v5912 = v5910 + v5911;
+    let v5913 = v261 * v5829;
+    let v5914 = v5912 + v5913;
+    let v5915 = v284 * v5836;
+    let v5916 = v272 * v5838;
+    let v5917 = v5915 + v5916;
+    let v5918 = v261 * v5841;
+    let v5919 = v5917 + v5918;
+    let v5920 = v284 * v5848;
+    let v5921 = v272 * v5850;
+    let v5922 = v5920 + v5921;
+    let v5923 = v261 * v5853;
+    let v5924 = v5922 + v5923;
+    let v5925 = v284 * v5860;
+    let v5926 = v272 * v5862;
+    let v5927 = v5925 + v5926;
+    let v5928 = v261 * v5865;
+    let v5929 = v5927 + v5928;
+    let v5930 = v284 * v5871;
+    let v5931 = v272 * v5873;
+    let v5932 = v5930 + v5931;
+    let v5933 = v261 * v5876;
+    let v5934 = v5932 + v5933;
+    let v5935 = v284 * v5763;
+    let v5936 = v272 * v5765;
+    let v5937 = v5935 + v5936;
+    let v5938 = v261 * v5768;
+    let v5939 = v5937 + v5938;
+    let v5940 = v284 * v5775;
+    let v5941 = v272 * v5777;
+    let v5942 = v5940 + v5941;
+    let v5943 = v261 * v5780;
+    let v5944 = v5942 + v5943;
+    let v5945 = v284 * v5787;
+    let v5946 = v272 * v5789;
+    let v5947 = v5945 + v5946;
+    let v5948 = v261 * v5792;
+    let v5949 = v5947 + v5948;
+    let v5950 = v284 * v5798;
+    let v5951 = v272 * v5800;
+    let v5952 = v5950 + v5951;
+    let v5953 = v261 * v5803;
+    let v5954 = v5952 + v5953;
+    let v5955 = v5 * v5688;
+    let v5956 = v90 * v5955;
+    let v5957 = v38 * v5724;
+    let v5958 = v37 * v5693;
+    let v5959 = v644 * v5688;
+    let v5960 = v5958 + v5959;
+    let v5961 = v46 * v5699;
+    let v5962 = v5960 + v5961;
+    let v5963 = v794 * v5698;
+    let v5964 = v103 * v5963;
+    let v5965 = v5962 + v5964;
+    let v5966 = v5957 - v5965;
+    let v5967 = v286 * v5902;
+    let v5968 = v274 * v5904;
+    let v5969 = v5967 + v5968;
+    let v5970 = v263 * v5907;
+    let v5971 = v5969 + v5970;
+    let v5972 = v39 * v5714;
+    let v5973 = v110 * v5710;
+    let v5974 = v109 * v5712;
+    let v5975 = v5973 - v5974;
+    let v5976 = v84 * v5955;
+    let v5977 = v673 * v5672;
+    let v5978 = v796 * v5977;
+    let v5979 = v671 * v5978;
+    let v5980 = v674 * v5979;
+    let v5981 = v675 * v5979;
+    let v5982 = v5980 - v5981;
+    let v5983 = params[154] * v5663;
+    let v5984 = v797 * v5983;
+    let v5985 = v5982 + v5984;
+    let v5986 = v798 * v5706;
+    let v5987 = v799 * v5706;
+    let v5988 = 4.8965888601467475e-12 * v5987;
+    let v5989 = v5986 - v5988;
+    let v5990 = v109 * v5989;
+    let v5991 = v800 * v5706;
+    let v5992 = v110 * v5991;
+    let v5993 = v5990 + v5992;
+    let v5994 = v39 * v5993;
+    let v5995 = v4 * v5702;
+    let v5996 = v5 * v5963;
+    let v5997 = v5995 + v5996;
+    let v5998 = v5987 - v5997;
+    let v5999 = 4.8965888601467475e-12 * v5986;
+    let v6000 = v5998 + v5999;
+    let v6001 = v801 * v5737;
+    let v6002 = v802 * v5663;
+    let v6003 = v5988 - v5986;
+    let v6004 = v110 * v6003;
+    let v6005 = v109 * v5991;
+    let v6006 = v6004 + v6005;
+    let v6007 = v282 * v5748;
+    let v6008 = v270 * v5750;
+    let v6009 = v6007 + v6008;
+    let v6010 = v258 * v5753;
+    let v6011 = v6009 + v6010;
+    let v6012 = v282 * v5763;
+    let v6013 = v270 * v5765;
+    let v6014 = v6012 + v6013;
+    let v6015 = v258 * v5768;
+    let v6016 = v6014 + v6015;
+    let v6017 = v282 * v5775;
+    let v6018 = v270 * v5777;
+    let v6019 = v6017 + v6018;
+    let v6020 = v258 * v5780;
+    let v6021 = v6019 + v6020;
+    let v6022 = v282 * v5787;
+    let v6023 = v270 * v5789;
+    let v6024 = v6022 + v6023;
+    let v6025 = v258 * v5792;
+    let v6026 = v6024 + v6025;
+    let v6027 = v282 * v5809;
+    let v6028 = v270 * v5811;
+    let v6029 = v6027 + v6028;
+    let v6030 = v258 * v5814;
+    let v6031 = v6029 + v6030;
+    let v6032 = v282 * v5798;
+    let v6033 = v270 * v5800;
+    let v6034 = v6032 + v6033;
+    let v6035 = v258 * v5803;
+    let v6036 = v6034 + v6035;
+    let v6037 = v6031 + v6036;
+    let v6038 = v55 * v5817;
+    let v6039 = v9 * v5955;
+    let v6040 = v6038 + v6039;
+    let v6041 = v282 * v5824;
+    let v6042 = v270 * v5826;
+    let v6043 = v6041 + v6042;
+    let v6044 = v258 * v5829;
+    let v6045 = v6043 + v6044;
+    let v6046 = v282 * v5836;
+    let v6047 = v270 * v5838;
+    let v6048 = v6046 + v6047;
+    let v6049 = v258 * v5841;
+    let v6050 = v6048 + v6049;
+    let v6051 = v282 * v5848;
+    let v6052 = v270 * v5850;
+    let v6053 = v6051 + v6052;
+    let v6054 = v258 * v5853;
+    let v6055 = v6053 + v6054;
+    let v6056 = v282 * v5860;
+    let v6057 = v270 * v5862;
+    let v6058 = v6056 + v6057;
+    let v6059 = v258 * v5865;
+    let v6060 = v6058 + v6059;
+    let v6061 = v282 * v5871;
+    let v6062 = v270 * v5873;
+    let v6063 = v6061 + v6062;
+    let v6064 = v258 * v5876;
+    let v6065 = v6063 + v6064;
+    let v6066 = v61 * v5817;
+    let v6067 = v20 * v5955;
+    let v6068 = v6066 + v6067;
+    let v6069 = v679 * v5671;
+    let v6070 = v804 * v6069;
+    let v6071 = v671 * v6070;
+    let v6072 = v680 * v6071;
+    let v6073 = v681 * v6071;
+    let v6074 = v6072 - v6073;
+    let v6075 = params[155] * v5663;
+    let v6076 = v805 * v6075;
+    let v6077 = v6074 + v6076;
+    let v6078 = v685 * v5670;
+    let v6079 = v807 * v6078;
+    let v6080 = v671 * v6079;
+    let v6081 = v686 * v6080;
+    let v6082 = v687 * v6080;
+    let v6083 = v6081 - v6082;
+    let v6084 = params[156] * v5663;
+    let v6085 = v808 * v6084;
+    let v6086 = v6083 + v6085;
+    let v6087 = v691 * v5669;
+    let v6088 = v810 * v6087;
+    let v6089 = v671 * v6088;
+    let v6090 = v692 * v6089;
+    let v6091 = v693 * v6089;
+    let v6092 = v6090 - v6091;
+    let v6093 = params[157] * v5663;
+    let v6094 = v811 * v6093;
+    let v6095 = v6092 + v6094;
+    let v6096 = v102 * v5993;
+    let v6097 = v76 * v5724;
+    let v6098 = v6096 + v6097;
+    let v6099 = v43 * v5714;
+    let v6100 = v6098 + v6099;
+    let v6101 = v5 * v5724;
+    let v6102 = v4 * v5714;
+    let v6103 = v6101 - v6102;
+    let v6104 = v697 * v5668;
+    let v6105 = v813 * v6104;
+    let v6106 = v671 * v6105;
+    let v6107 = v698 * v6106;
+    let v6108 = v699 * v6106;
+    let v6109 = v6107 - v6108;
+    let v6110 = params[158] * v5663;
+    let v6111 = v814 * v6110;
+    let v6112 = v6109 + v6111;
+    let v6113 = v128 * v5989;
+    let v6114 = v121 * v5720;
+    let v6115 = v6113 + v6114;
+    let v6116 = v113 * v5710;
+    let v6117 = v6115 + v6116;
+    let v6118 = v97 * v5991;
+    let v6119 = v6117 + v6118;
+    let v6120 = v70 * v5722;
+    let v6121 = v6119 - v6120;
+    let v6122 = v35 * v5712;
+    let v6123 = v6121 - v6122;
+    let v6124 = v110 * v6123;
+    let v6125 = v6112 + v6124;
+    let v6126 = v97 * v6003;
+    let v6127 = v70 * v5720;
+    let v6128 = v6126 + v6127;
+    let v6129 = v35 * v5710;
+    let v6130 = v6128 + v6129;
+    let v6131 = v128 * v5991;
+    let v6132 = v6130 + v6131;
+    let v6133 = v121 * v5722;
+    let v6134 = v6132 + v6133;
+    let v6135 = v113 * v5712;
+    let v6136 = v6134 + v6135;
+    let v6137 = v109 * v6136;
+    let v6138 = v6125 - v6137;
+    let v6139 = v5667 * v6138;
+    let v6140 = v6139 - f_t[5];
+    let v6141 = params[168] * v6140;
+    let v6142 = -v6141;
+    let v6143 = v5675 * qd[0];
+    let v6144 = v5672 * v819;
+    let v6145 = v5671 * v824;
+    let v6146 = v5670 * v829;
+    let v6147 = v5669 * v834;
+    let v6148 = v5668 * v839;
+    let v6149 = v5660 * v1385;
+    let v6150 = v5661 * v1512;
+    let v6151 = v5673 * v1519;
+    let v6152 = v5679 * v1520;
+    let v6153 = v5661 * v1535;
+    let v6154 = v5662 * v1510;
+    let v6155 = v5688 * v1362;
+    let v6156 = v5686 * v1536;
+    let v6157 = v5683 * v1344;
+    let v6158 = v5682 * v1383;
+    let v6159 = v5660 * v1539;
+    let v6160 = v5684 * v1541;
+    let v6161 = v5693 * v976;
+    let v6162 = v5692 * v1542;
+    let v6163 = v5682 * v1372;
+    let v6164 = v5690 * v1544;
+    let v6165 = v5698 * v1545;
+    let v6166 = v5683 * v1370;
+    let v6167 = v5696 * v1547;
+    let v6168 = v5699 * v1024;
+    let v6169 = v5702 * v1036;
+    let v6170 = v5698 * v1548;
+    let v6171 = v5714 * v993;
+    let v6172 = v5710 * v1402;
+    let v6173 = v5706 * v1549;
+    let v6174 = v5706 * v1550;
+    let v6175 = v5706 * v1552;
+    let v6176 = v5712 * v1399;
+    let v6177 = v5720 * v1402;
+    let v6178 = v5706 * v1553;
+    let v6179 = v5706 * v1555;
+    let v6180 = v5706 * v1556;
+    let v6181 = v5722 * v1399;
+    let v6182 = v5724 * v1005;
+    let v6183 = v5699 * v842;
+    let v6184 = v5732 * v1324;
+    let v6185 = v5659 * v1560;
+    let v6186 = v5737 * v1557;
+    let v6187 = v5662 * v1503;
+    let v6188 = v5663 * v1557;
+    let v6189 = v5720 * v1399;
+    let v6190 = v5722 * v1402;
+    let v6191 = v5693 * v842;
+    let v6192 = v5747 * v1561;
+    let v6193 = v5744 * v1299;
+    let v6194 = v5745 * v1563;
+    let v6195 = v5747 * v1564;
+    let v6196 = v5747 * v1565;
+    let v6197 = v5762 * v1566;
+    let v6198 = v5759 * v1227;
+    let v6199 = v5758 * v1275;
+    let v6200 = v5757 * v1297;
+    let v6201 = v5744 * v1322;
+    let v6202 = v5760 * v1568;
+    let v6203 = v5762 * v1569;
+    let v6204 = v5762 * v1570;
+    let v6205 = v5774 * v1571;
+    let v6206 = v5771 * v1202;
+    let v6207 = v5759 * v1250;
+    let v6208 = v5772 * v1573;
+    let v6209 = v5774 * v1574;
+    let v6210 = v5774 * v1575;
+    let v6211 = v5786 * v1576;
+    let v6212 = v5783 * v1177;
+    let v6213 = v5771 * v1225;
+    let v6214 = v5784 * v1578;
+    let v6215 = v5786 * v1579;
+    let v6216 = v5786 * v1580;
+    let v6217 = v5797 * v1581;
+    let v6218 = v5758 * v1252;
+    let v6219 = v5795 * v1583;
+    let v6220 = v5797 * v1584;
+    let v6221 = v5797 * v1585;
+    let v6222 = v5808 * v1586;
+    let v6223 = v5757 * v1277;
+    let v6224 = v5806 * v1588;
+    let v6225 = v5808 * v1589;
+    let v6226 = v5808 * v1590;
+    let v6227 = v5688 * v842;
+    let v6228 = v5817 * v875;
+    let v6229 = v5823 * v1591;
+    let v6230 = v5820 * v1130;
+    let v6231 = v5819 * v1175;
+    let v6232 = v5783 * v1200;
+    let v6233 = v5821 * v1593;
+    let v6234 = v5823 * v1594;
+    let v6235 = v5823 * v1595;
+    let v6236 = v5835 * v1596;
+    let v6237 = v5832 * v1105;
+    let v6238 = v5820 * v1153;
+    let v6239 = v5833 * v1598;
+    let v6240 = v5835 * v1599;
+    let v6241 = v5835 * v1600;
+    let v6242 = v5847 * v1601;
+    let v6243 = v5844 * v1080;
+    let v6244 = v5832 * v1128;
+    let v6245 = v5845 * v1603;
+    let v6246 = v5847 * v1604;
+    let v6247 = v5847 * v1605;
+    let v6248 = v5859 * v1606;
+    let v6249 = v5844 * v1103;
+    let v6250 = v5856 * v1078;
+    let v6251 = v5857 * v1608;
+    let v6252 = v5859 * v1609;
+    let v6253 = v5859 * v1610;
+    let v6254 = v5870 * v1611;
+    let v6255 = v5819 * v1155;
+    let v6256 = v5868 * v1613;
+    let v6257 = v5870 * v1614;
+    let v6258 = v5870 * v1615;
+    let v6259 = v5817 * v933;
+    let v6260 = v5699 * v840;
+    let v6261 = v5737 * v1616;
+    let v6262 = v5663 * v1616;
+    let v6263 = v5693 * v840;
+    let v6264 = v5901 * v1618;
+    let v6265 = v5899 * v1620;
+    let v6266 = v5856 * v1060;
+    let v6267 = v5901 * v1622;
+    let v6268 = v5901 * v1624;
+    let v6269 = v5688 * v840;
+    let v6270 = v5955 * v933;
+    let v6271 = v5724 * v993;
+    let v6272 = v5693 * v960;
+    let v6273 = v5688 * v1352;
+    let v6274 = v5699 * v1008;
+    let v6275 = v5963 * v1036;
+    let v6276 = v5698 * v1625;
+    let v6277 = v5714 * v1005;
+    let v6278 = v5710 * v1399;
+    let v6279 = v5712 * v1402;
+    let v6280 = v5955 * v875;
+    let v6281 = math::pow(v5664, v1627);
+    let v6282 = v705 * v6281;
+    let v6283 = v5667 / v5664;
+    let v6284 = v5979 * qd[1];
+    let v6285 = v5672 * v1518;
+    let v6286 = v5977 * v1633;
+    let v6287 = v5983 * v1634;
+    let v6288 = v5989 * v1402;
+    let v6289 = v5706 * v1635;
+    let v6290 = v5706 * v1636;
+    let v6291 = v5706 * v1637;
+    let v6292 = v5991 * v1399;
+    let v6293 = v5993 * v1005;
+    let v6294 = v5702 * v842;
+    let v6295 = v5963 * v840;
+    let v6296 = v5737 * v1638;
+    let v6297 = v5663 * v1638;
+    let v6298 = v6003 * v1399;
+    let v6299 = v5991 * v1402;
+    let v6300 = v5817 * v880;
+    let v6301 = v5955 * v877;
+    let v6302 = v5817 * v931;
+    let v6303 = v5955 * v929;
+    let v6304 = v6071 * qd[2];
+    let v6305 = v5671 * v1523;
+    let v6306 = v6069 * v1640;
+    let v6307 = v6075 * v1641;
+    let v6308 = v6080 * qd[3];
+    let v6309 = v5670 * v1526;
+    let v6310 = v6078 * v1643;
+    let v6311 = v6084 * v1644;
+    let v6312 = v6089 * qd[4];
+    let v6313 = v5669 * v1529;
+    let v6314 = v6087 * v1646;
+    let v6315 = v6093 * v1647;
+    let v6316 = v5993 * v1034;
+    let v6317 = v5724 * v1021;
+    let v6318 = v5714 * v1001;
+    let v6319 = v5724 * v840;
+    let v6320 = v5714 * v842;
+    let v6321 = v6106 * qd[5];
+    let v6322 = v5668 * v1532;
+    let v6323 = v6104 * v1649;
+    let v6324 = v6110 * v1650;
+    let v6325 = v5989 * v1426;
+    let v6326 = v5720 * v1397;
+    let v6327 = v5710 * v1415;
+    let v6328 = v5991 * v990;
+    let v6329 = v5722 * v974;
+    let v6330 = v5712 * v958;
+    let v6331 = v6123 * v1399;
+    let v6332 = v6136 * v1402;
+    let v6333 = v6003 * v990;
+    let v6334 = v5720 * v974;
+    let v6335 = v5710 * v958;
+    let v6336 = v5991 * v1426;
+    let v6337 = v5722 * v1397;
+    let v6338 = v5712 * v1415;
+    let (v6346, v6350, v6354, v6355, v6356, v6359, v6360, v6361) = if v5566 != 0.0 {
+        let v6339 = v5550 * v5730;
+        let v6340 = v5573 * v6339;
+        let v6341 = v627 * v6340;
+        let v6342 = v5561 * v6341;
+        let v6343 = v5571 * v6342;
+        let v6344 = -v6343;
+        let v6345 = if params[99] == 0.0 { 0.0 } else { v6344 };
+        let v6346 = if v5566 == 0.0 { 0.0 } else { v6345 };
+        let v6347 = v5574 * v6342;
+        let v6348 = -v6347;
+        let v6349 = if params[99] == 0.0 { 0.0 } else { v6348 };
+        let v6350 = if v5566 == 0.0 { 0.0 } else { v6349 };
+        let v6351 = v5575 * v6342;
+        let v6352 = -v6351;
+        let v6353 = if params[99] == 0.0 { 0.0 } else { v6352 };
+        let v6354 = if v5566 == 0.0 { 0.0 } else { v6353 };
+        let v6355 = v6342 * v1557;
+        let v6356 = v6339 * v5588;
+        let v6357 = v5730 * v5583;
+        let v6358 = if v5566 == 0.0 { 0.0 } else { v6357 };
+        let v6359 = if params[99] == 0.0 { 0.0 } else { v6358 };
+        let v6360 = v6342 * v1616;
+        let v6361 = v6342 * v1638;
+        (v6346, v6350, v6354, v6355, v6356, v6359, v6360, v6361)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6362 = v5624 + v6346;
+    let v6363 = v5629 + v6350;
+    let v6364 = v5634 + v6354;
+    let (v6372, v6376, v6380, v6381, v6382, v6383, v6384, v6385) = if v5523 != 0.0 {
+        let v6365 = v5507 * v5731;
+        let v6366 = v5530 * v6365;
+        let v6367 = v627 * v6366;
+        let v6368 = v5518 * v6367;
+        let v6369 = v5528 * v6368;
+        let v6370 = -v6369;
+        let v6371 = if params[94] == 0.0 { 0.0 } else { v6370 };
+        let v6372 = if v5523 == 0.0 { 0.0 } else { v6371 };
+        let v6373 = v5531 * v6368;
+        let v6374 = -v6373;
+        let v6375 = if params[94] == 0.0 { 0.0 } else { v6374 };
+        let v6376 = if v5523 == 0.0 { 0.0 } else { v6375 };
+        let v6377 = v5532 * v6368;
+        let v6378 = -v6377;
+        let v6379 = if params[94] == 0.0 { 0.0 } else { v6378 };
+        let v6380 = if v5523 == 0.0 { 0.0 } else { v6379 };
+        let v6381 = v6368 * v1557;
+        let v6382 = v6365 * v5545;
+        let v6383 = v5731 * v5540;
+        let v6384 = v6368 * v1616;
+        let v6385 = v6368 * v1638;
+        (v6372, v6376, v6380, v6381, v6382, v6383, v6384, v6385)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6386 = v6362 + v6372;
+    let v6387 = v6363 + v6376;
+    let v6388 = v6364 + v6380;
+    let (v6396, v6400, v6404, v6407, v6408, v6409, v6411, v6412, v6413, v6414) = if v5484 != 0.0 {
+        let v6389 = v5549 * v5731;
+        let v6390 = v5491 * v6389;
+        let v6391 = v627 * v6390;
+        let v6392 = v5479 * v6391;
+        let v6393 = v5489 * v6392;
+        let v6394 = -v6393;
+        let v6395 = if params[89] == 0.0 { 0.0 } else { v6394 };
+        let v6396 = if v5484 == 0.0 { 0.0 } else { v6395 };
+        let v6397 = v5492 * v6392;
+        let v6398 = -v6397;
+        let v6399 = if params[89] == 0.0 { 0.0 } else { v6398 };
+        let v6400 = if v5484 == 0.0 { 0.0 } else { v6399 };
+        let v6401 = v5493 * v6392;
+        let v6402 = -v6401;
+        let v6403 = if params[89] == 0.0 { 0.0 } else { v6402 };
+        let v6404 = if v5484 == 0.0 { 0.0 } else { v6403 };
+        let v6405 = v5549 * v5501;
+        let v6406 = if v5484 == 0.0 { 0.0 } else { v6405 };
+        let v6407 = if params[89] == 0.0 { 0.0 } else { v6406 };
+        let v6408 = v5731 * v5501;
+        let v6409 = v6392 * v1557;
+        let v6410 = if v5523 == 0.0 { 0.0 } else { v6383 };
+        let v6411 = if params[94] == 0.0 { 0.0 } else { v6410 };
+        let v6412 = v6389 * v5503;
+        let v6413 = v6392 * v1616;
+        let v6414 = v6392 * v1638;
+        (
+            v6396, v6400, v6404, v6407, v6408, v6409, v6411, v6412, v6413, v6414,
+        )
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6415 = v6386 + v6396;
+    let v6416 = v6387 + v6400;
+    let v6417 = v6388 + v6404;
+    let v6418 = v6407 + v5543;
+    let v6419 = v5592 * v6418;
+    let v6420 = v6419 + v5586;
+    let v6421 = v5658 * v6420;
+    let v6422 = v6421 + v5645;
+    let v6423 = v5465 * v6422;
+    let v6424 = v729 * v6422;
+    let v6425 = v6424 + v6185;
+    let v6426 = v625 * v6425;
+    let v6427 = v6184 + v6426;
+    let v6428 = v5463 * v6427;
+    let v6429 = v5464 * v6425;
+    let (v6430, v6431, v6432, v6433, v6434, v6435, v6436, v6437, v6438, v6439, v6440, v6441, v6442) =
+        if params[84] != 0.0 {
+            let v6430 = v4549 * v5733;
+            let v6431 = v5459 * v6430;
+            let v6432 = v5421 * v6431;
+            let v6433 = v5383 * v6432;
+            let v6434 = v5348 * v6433;
+            let v6435 = v5313 * v6434;
+            let v6436 = v5275 * v6435;
+            let v6437 = v5237 * v6436;
+            let v6438 = v5199 * v6437;
+            let v6439 = v5164 * v6438;
+            let v6440 = v5129 * v6439;
+            let v6441 = v5091 * v6440;
+            let v6442 = v4549 * v6427;
+            (
+                v6430, v6431, v6432, v6433, v6434, v6435, v6436, v6437, v6438, v6439, v6440, v6441,
+                v6442,
+            )
+        } else {
+            (
+                0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            )
+        };
+    let (v6456, v6464, v6472, v6473, v6474, v6475, v6476, v6478) = if v4974 != 0.0 {
+        let v6443 = v5422 * v6430;
+        let v6444 = v5427 * v6443;
+        let v6445 = v217 * v6444;
+        let v6446 = v5425 * v6445;
+        let v6447 = v4580 * v6446;
+        let v6448 = v5428 * v6445;
+        let v6449 = v4568 * v6448;
+        let v6450 = v6447 + v6449;
+        let v6451 = v5429 * v6445;
+        let v6452 = v4557 * v6451;
+        let v6453 = v6450 + v6452;
+        let v6454 = -v6453;
+        let v6455 = if params[84] == 0.0 { 0.0 } else { v6454 };
+        let v6456 = if v4974 == 0.0 { 0.0 } else { v6455 };
+        let v6457 = v4578 * v6446;
+        let v6458 = v4566 * v6448;
+        let v6459 = v6457 + v6458;
+        let v6460 = v4555 * v6451;
+        let v6461 = v6459 + v6460;
+        let v6462 = -v6461;
+        let v6463 = if params[84] == 0.0 { 0.0 } else { v6462 };
+        let v6464 = if v4974 == 0.0 { 0.0 } else { v6463 };
+        let v6465 = v4576 * v6446;
+        let v6466 = v4564 * v6448;
+        let v6467 = v6465 + v6466;
+        let v6468 = v4552 * v6451;
+        let v6469 = v6467 + v6468;
+        let v6470 = -v6469;
+        let v6471 = if params[84] == 0.0 { 0.0 } else { v6470 };
+        let v6472 = if v4974 == 0.0 { 0.0 } else { v6471 };
+        let v6473 = v6445 * v5454;
+        let v6474 = v6443 * v5456;
+        let v6475 = v6445 * v5457;
+        let v6476 = v6445 * v5458;
+        let v6477 = v6430 * v5451;
+        let v6478 = if v4974 == 0.0 { 0.0 } else { v6477 };
+        (v6456, v6464, v6472, v6473, v6474, v6475, v6476, v6478)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6479 = v6415 + v6456;
+    let v6480 = v6416 + v6464;
+    let v6481 = v6417 + v6472;
+    let (v6482, v6483, v6484, v6485, v6486, v6487, v6488, v6489, v6490, v6491, v6492, v6493) =
+        if params[68] != 0.0 {
+            let v6482 = v3634 * v5734;
+            let v6483 = v4544 * v6482;
+            let v6484 = v4506 * v6483;
+            let v6485 = v4468 * v6484;
+            let v6486 = v4433 * v6485;
+            let v6487 = v4398 * v6486;
+            let v6488 = v4360 * v6487;
+            let v6489 = v4322 * v6488;
+            let v6490 = v4284 * v6489;
+            let v6491 = v4249 * v6490;
+            let v6492 = v4214 * v6491;
+            let v6493 = v4176 * v6492;
+            (
+                v6482, v6483, v6484, v6485, v6486, v6487, v6488, v6489, v6490, v6491, v6492, v6493,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v6507, v6515, v6523, v6524, v6525, v6526, v6527, v6529) = if v4059 != 0.0 {
+        let v6494 = v4507 * v6482;
+        let v6495 = v4512 * v6494;
+        let v6496 = v217 * v6495;
+        let v6497 = v4510 * v6496;
+        let v6498 = v3665 * v6497;
+        let v6499 = v4513 * v6496;
+        let v6500 = v3653 * v6499;
+        let v6501 = v6498 + v6500;
+        let v6502 = v4514 * v6496;
+        let v6503 = v3642 * v6502;
+        let v6504 = v6501 + v6503;
+        let v6505 = -v6504;
+        let v6506 = if params[68] == 0.0 { 0.0 } else { v6505 };
+        let v6507 = if v4059 == 0.0 { 0.0 } else { v6506 };
+        let v6508 = v3663 * v6497;
+        let v6509 = v3651 * v6499;
+        let v6510 = v6508 + v6509;
+        let v6511 = v3640 * v6502;
+        let v6512 = v6510 + v6511;
+        let v6513 = -v6512;
+        let v6514 = if params[68] == 0.0 { 0.0 } else { v6513 };
+        let v6515 = if v4059 == 0.0 { 0.0 } else { v6514 };
+        let v6516 = v3661 * v6497;
+        let v6517 = v3649 * v6499;
+        let v6518 = v6516 + v6517;
+        let v6519 = v3637 * v6502;
+        let v6520 = v6518 + v6519;
+        let v6521 = -v6520;
+        let v6522 = if params[68] == 0.0 { 0.0 } else { v6521 };
+        let v6523 = if v4059 == 0.0 { 0.0 } else { v6522 };
+        let v6524 = v6496 * v4539;
+        let v6525 = v6494 * v4541;
+        let v6526 = v6496 * v4542;
+        let v6527 = v6496 * v4543;
+        let v6528 = v6482 * v4536;
+        let v6529 = if v4059 == 0.0 { 0.0 } else { v6528 };
+        (v6507, v6515, v6523, v6524, v6525, v6526, v6527, v6529)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6530 = v6479 + v6507;
+    let v6531 = v6480 + v6515;
+    let v6532 = v6481 + v6523;
+    let (v6533, v6534, v6535, v6536, v6537, v6538, v6539, v6540, v6541, v6542, v6543, v6544) =
+        if params[52] != 0.0 {
+            let v6533 = v2719 * v5735;
+            let v6534 = v3629 * v6533;
+            let v6535 = v3591 * v6534;
+            let v6536 = v3553 * v6535;
+            let v6537 = v3518 * v6536;
+            let v6538 = v3483 * v6537;
+            let v6539 = v3445 * v6538;
+            let v6540 = v3407 * v6539;
+            let v6541 = v3369 * v6540;
+            let v6542 = v3334 * v6541;
+            let v6543 = v3299 * v6542;
+            let v6544 = v3261 * v6543;
+            (
+                v6533, v6534, v6535, v6536, v6537, v6538, v6539, v6540, v6541, v6542, v6543, v6544,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v6558, v6566, v6574, v6575, v6576, v6577, v6578, v6580) = if v3144 != 0.0 {
+        let v6545 = v3592 * v6533;
+        let v6546 = v3597 * v6545;
+        let v6547 = v217 * v6546;
+        let v6548 = v3595 * v6547;
+        let v6549 = v2750 * v6548;
+        let v6550 = v3598 * v6547;
+        let v6551 = v2738 * v6550;
+        let v6552 = v6549 + v6551;
+        let v6553 = v3599 * v6547;
+        let v6554 = v2727 * v6553;
+        let v6555 = v6552 + v6554;
+        let v6556 = -v6555;
+        let v6557 = if params[52] == 0.0 { 0.0 } else { v6556 };
+        let v6558 = if v3144 == 0.0 { 0.0 } else { v6557 };
+        let v6559 = v2748 * v6548;
+        let v6560 = v2736 * v6550;
+        let v6561 = v6559 + v6560;
+        let v6562 = v2725 * v6553;
+        let v6563 = v6561 + v6562;
+        let v6564 = -v6563;
+        let v6565 = if params[52] == 0.0 { 0.0 } else { v6564 };
+        let v6566 = if v3144 == 0.0 { 0.0 } else { v6565 };
+        let v6567 = v2746 * v6548;
+        let v6568 = v2734 * v6550;
+        let v6569 = v6567 + v6568;
+        let v6570 = v2722 * v6553;
+        let v6571 = v6569 + v6570;
+        let v6572 = -v6571;
+        let v6573 = if params[52] == 0.0 { 0.0 } else { v6572 };
+        let v6574 = if v3144 == 0.0 { 0.0 } else { v6573 };
+        let v6575 = v6547 * v3624;
+        let v6576 = v6545 * v3626;
+        let v6577 = v6547 * v3627;
+        let v6578 = v6547 * v3628;
+        let v6579 = v6533 * v3621;
+        let v6580 = if v3144 == 0.0 { 0.0 } else { v6579 };
+        (v6558, v6566, v6574, v6575, v6576, v6577, v6578, v6580)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6581 = v6530 + v6558;
+    let v6582 = v6531 + v6566;
+    let v6583 = v6532 + v6574;
+    let (v6584, v6585, v6586, v6587, v6588, v6589, v6590, v6591, v6592, v6593, v6594, v6595) =
+        if params[36] != 0.0 {
+            let v6584 = v3633 * v5735;
+            let v6585 = v2715 * v6584;
+            let v6586 = v2677 * v6585;
+            let v6587 = v2639 * v6586;
+            let v6588 = v2604 * v6587;
+            let v6589 = v2569 * v6588;
+            let v6590 = v2531 * v6589;
+            let v6591 = v2493 * v6590;
+            let v6592 = v2455 * v6591;
+            let v6593 = v2420 * v6592;
+            let v6594 = v2385 * v6593;
+            let v6595 = v2347 * v6594;
+            (
+                v6584, v6585, v6586, v6587, v6588, v6589, v6590, v6591, v6592, v6593, v6594, v6595,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v6609, v6617, v6625, v6626, v6627, v6628, v6629, v6631) = if v2230 != 0.0 {
+        let v6596 = v2678 * v6584;
+        let v6597 = v2683 * v6596;
+        let v6598 = v217 * v6597;
+        let v6599 = v2681 * v6598;
+        let v6600 = v1836 * v6599;
+        let v6601 = v2684 * v6598;
+        let v6602 = v1824 * v6601;
+        let v6603 = v6600 + v6602;
+        let v6604 = v2685 * v6598;
+        let v6605 = v1813 * v6604;
+        let v6606 = v6603 + v6605;
+        let v6607 = -v6606;
+        let v6608 = if params[36] == 0.0 { 0.0 } else { v6607 };
+        let v6609 = if v2230 == 0.0 { 0.0 } else { v6608 };
+        let v6610 = v1834 * v6599;
+        let v6611 = v1822 * v6601;
+        let v6612 = v6610 + v6611;
+        let v6613 = v1811 * v6604;
+        let v6614 = v6612 + v6613;
+        let v6615 = -v6614;
+        let v6616 = if params[36] == 0.0 { 0.0 } else { v6615 };
+        let v6617 = if v2230 == 0.0 { 0.0 } else { v6616 };
+        let v6618 = v1832 * v6599;
+        let v6619 = v1820 * v6601;
+        let v6620 = v6618 + v6619;
+        let v6621 = v1808 * v6604;
+        let v6622 = v6620 + v6621;
+        let v6623 = -v6622;
+        let v6624 = if params[36] == 0.0 { 0.0 } else { v6623 };
+        let v6625 = if v2230 == 0.0 { 0.0 } else { v6624 };
+        let v6626 = v6598 * v2710;
+        let v6627 = v6596 * v2712;
+        let v6628 = v6598 * v2713;
+        let v6629 = v6598 * v2714;
+        let v6630 = v6584 * v2707;
+        let v6631 = if v2230 == 0.0 { 0.0 } else { v6630 };
+        (v6609, v6617, v6625, v6626, v6627, v6628, v6629, v6631)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6632 = v6581 + v6609;
+    let v6633 = v6632 + v5738;
+    let v6634 = v6633 + v5739;
+    let v6635 = 0.0823 * v6634;
+    let v6636 = v5729 + v6635;
+    let v6637 = v38 * v6636;
+    let v6638 = v5725 - v6637;
+    let v6639 = v33 * v6638;
+    let v6640 = v41 * v6638;
+    let v6641 = v6582 + v6617;
+    let v6642 = v6641 + v5884;
+    let v6643 = v6642 + v5885;
+    let v6644 = 0.0823 * v6643;
+    let v6645 = v5883 - v6644;
+    let v6646 = v39 * v6645;
+    let v6647 = v39 * v6636;
+    let v6648 = v5966 + v6647;
+    let v6649 = v38 * v6645;
+    let v6650 = v5972 + v6649;
+    let v6651 = v33 * v6650;
+    let v6652 = v41 * v6650;
+    let v6653 = v6583 + v6625;
+    let v6654 = v6653 + v6001;
+    let v6655 = v6654 + v6002;
+    let v6656 = 0.0823 * v6655;
+    let v6657 = v6000 + v6656;
+    let v6658 = v38 * v6657;
+    let v6659 = v5994 + v6658;
+    let v6660 = v33 * v6659;
+    let v6661 = v41 * v6659;
+    let v6662 = v89 * v6659;
+    let v6663 = v60 * v6638;
+    let v6664 = v6662 - v6663;
+    let v6665 = v19 * v6650;
+    let v6666 = v6664 - v6665;
+    let v6667 = v95 * v6659;
+    let v6668 = v67 * v6638;
+    let v6669 = v6667 + v6668;
+    let v6670 = v30 * v6650;
+    let v6671 = v6669 + v6670;
+    let v6672 = 4.8965888601467475e-12 * v6671;
+    let v6673 = v6666 + v6672;
+    let v6674 = 4.8965888601467475e-12 * v6666;
+    let v6675 = v6674 - v6671;
+    let v6676 = v5 * v6636;
+    let v6677 = v6100 + v6676;
+    let v6678 = v4 * v6645;
+    let v6679 = v6677 + v6678;
+    let v6680 = v38 * v6679;
+    let v6681 = v6095 - v6680;
+    let v6682 = v102 * v6657;
+    let v6683 = v6103 + v6682;
+    let v6684 = v76 * v6636;
+    let v6685 = v6683 - v6684;
+    let v6686 = v43 * v6645;
+    let v6687 = v6685 + v6686;
+    let v6688 = v39 * v6687;
+    let v6689 = v6681 + v6688;
+    let v6690 = v5667 * v6689;
+    let v6691 = v6690 - f_t[4];
+    let v6692 = params[168] * v6691;
+    let v6693 = -v6692;
+    let v6694 = v6636 * v993;
+    let v6695 = v6638 * v955;
+    let v6696 = v6638 * v942;
+    let v6697 = v6645 * v1005;
+    let v6698 = v6636 * v1005;
+    let v6699 = v6645 * v993;
+    let v6700 = v6650 * v955;
+    let v6701 = v6650 * v942;
+    let v6702 = v6657 * v993;
+    let v6703 = v6659 * v955;
+    let v6704 = v6659 * v942;
+    let v6705 = v6659 * v914;
+    let v6706 = v6638 * v905;
+    let v6707 = v6650 * v893;
+    let v6708 = v6659 * v987;
+    let v6709 = v6638 * v968;
+    let v6710 = v6650 * v950;
+    let v6711 = v6679 * v993;
+    let v6712 = v6636 * v840;
+    let v6713 = v6645 * v842;
+    let v6714 = v6657 * v1034;
+    let v6715 = v6636 * v1021;
+    let v6716 = v6645 * v1001;
+    let v6717 = v6687 * v1005;
+    let (v6731, v6739, v6747, v6748, v6749, v6750, v6751, v6753) = if v4945 != 0.0 {
+        let v6718 = v5384 * v6431;
+        let v6719 = v5389 * v6718;
+        let v6720 = v217 * v6719;
+        let v6721 = v5387 * v6720;
+        let v6722 = v4580 * v6721;
+        let v6723 = v5390 * v6720;
+        let v6724 = v4568 * v6723;
+        let v6725 = v6722 + v6724;
+        let v6726 = v5391 * v6720;
+        let v6727 = v4557 * v6726;
+        let v6728 = v6725 + v6727;
+        let v6729 = -v6728;
+        let v6730 = if params[84] == 0.0 { 0.0 } else { v6729 };
+        let v6731 = if v4945 == 0.0 { 0.0 } else { v6730 };
+        let v6732 = v4578 * v6721;
+        let v6733 = v4566 * v6723;
+        let v6734 = v6732 + v6733;
+        let v6735 = v4555 * v6726;
+        let v6736 = v6734 + v6735;
+        let v6737 = -v6736;
+        let v6738 = if params[84] == 0.0 { 0.0 } else { v6737 };
+        let v6739 = if v4945 == 0.0 { 0.0 } else { v6738 };
+        let v6740 = v4576 * v6721;
+        let v6741 = v4564 * v6723;
+        let v6742 = v6740 + v6741;
+        let v6743 = v4552 * v6726;
+        let v6744 = v6742 + v6743;
+        let v6745 = -v6744;
+        let v6746 = if params[84] == 0.0 { 0.0 } else { v6745 };
+        let v6747 = if v4945 == 0.0 { 0.0 } else { v6746 };
+        let v6748 = v6720 * v5416;
+        let v6749 = v6718 * v5418;
+        let v6750 = v6720 * v5419;
+        let v6751 = v6720 * v5420;
+        let v6752 = v6431 * v5413;
+        let v6753 = if v4945 == 0.0 { 0.0 } else { v6752 };
+        (v6731, v6739, v6747, v6748, v6749, v6750, v6751, v6753)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6754 = v6731 - v5756;
+    let v6755 = v6739 - v5897;
+    let v6756 = v6747 - v6011;
+    let (v6770, v6778, v6786, v6787, v6788, v6789, v6790, v6792) = if v4030 != 0.0 {
+        let v6757 = v4469 * v6483;
+        let v6758 = v4474 * v6757;
+        let v6759 = v217 * v6758;
+        let v6760 = v4472 * v6759;
+        let v6761 = v3665 * v6760;
+        let v6762 = v4475 * v6759;
+        let v6763 = v3653 * v6762;
+        let v6764 = v6761 + v6763;
+        let v6765 = v4476 * v6759;
+        let v6766 = v3642 * v6765;
+        let v6767 = v6764 + v6766;
+        let v6768 = -v6767;
+        let v6769 = if params[68] == 0.0 { 0.0 } else { v6768 };
+        let v6770 = if v4030 == 0.0 { 0.0 } else { v6769 };
+        let v6771 = v3663 * v6760;
+        let v6772 = v3651 * v6762;
+        let v6773 = v6771 + v6772;
+        let v6774 = v3640 * v6765;
+        let v6775 = v6773 + v6774;
+        let v6776 = -v6775;
+        let v6777 = if params[68] == 0.0 { 0.0 } else { v6776 };
+        let v6778 = if v4030 == 0.0 { 0.0 } else { v6777 };
+        let v6779 = v3661 * v6760;
+        let v6780 = v3649 * v6762;
+        let v6781 = v6779 + v6780;
+        let v6782 = v3637 * v6765;
+        let v6783 = v6781 + v6782;
+        let v6784 = -v6783;
+        let v6785 = if params[68] == 0.0 { 0.0 } else { v6784 };
+        let v6786 = if v4030 == 0.0 { 0.0 } else { v6785 };
+        let v6787 = v6759 * v4501;
+        let v6788 = v6757 * v4503;
+        let v6789 = v6759 * v4504;
+        let v6790 = v6759 * v4505;
+        let v6791 = v6483 * v4498;
+        let v6792 = if v4030 == 0.0 { 0.0 } else { v6791 };
+        (v6770, v6778, v6786, v6787, v6788, v6789, v6790, v6792)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6793 = v6754 + v6770;
+    let v6794 = v6755 + v6778;
+    let v6795 = v6756 + v6786;
+    let (v6809, v6817, v6825, v6826, v6827, v6828, v6829, v6831) = if v3115 != 0.0 {
+        let v6796 = v3554 * v6534;
+        let v6797 = v3559 * v6796;
+        let v6798 = v217 * v6797;
+        let v6799 = v3557 * v6798;
+        let v6800 = v2750 * v6799;
+        let v6801 = v3560 * v6798;
+        let v6802 = v2738 * v6801;
+        let v6803 = v6800 + v6802;
+        let v6804 = v3561 * v6798;
+        let v6805 = v2727 * v6804;
+        let v6806 = v6803 + v6805;
+        let v6807 = -v6806;
+        let v6808 = if params[52] == 0.0 { 0.0 } else { v6807 };
+        let v6809 = if v3115 == 0.0 { 0.0 } else { v6808 };
+        let v6810 = v2748 * v6799;
+        let v6811 = v2736 * v6801;
         let v6812 = v6810 + v6811;
-        let v6813 = v3498 * v6743;
+        let v6813 = v2725 * v6804;
         let v6814 = v6812 + v6813;
         let v6815 = -v6814;
-        let v6816 = if params[68] == 0.0 { 0.0 } else { v6815 };
-        let v6817 = v3521 * v6614;
-        let v6818 = v3509 * v6616;
-        let v6819 = v6817 + v6818;
-        let v6820 = v3498 * v6619;
-        let v6821 = v6819 + v6820;
-        let v6822 = -v6821;
-        let v6823 = if params[68] == 0.0 { 0.0 } else { v6822 };
-        let v6824 = v3521 * v6628;
-        let v6825 = v3509 * v6630;
-        let v6826 = v6824 + v6825;
-        let v6827 = v3498 * v6633;
-        let v6828 = v6826 + v6827;
-        let v6829 = -v6828;
-        let v6830 = if params[68] == 0.0 { 0.0 } else { v6829 };
-        let v6831 = v3521 * v6642;
-        let v6832 = v3509 * v6644;
-        let v6833 = v6831 + v6832;
-        let v6834 = v3498 * v6647;
-        let v6835 = v6833 + v6834;
-        let v6836 = -v6835;
-        let v6837 = if params[68] == 0.0 { 0.0 } else { v6836 };
-        let v6838 = v3521 * v6655;
-        let v6839 = v3509 * v6657;
-        let v6840 = v6838 + v6839;
-        let v6841 = v3498 * v6660;
-        let v6842 = v6840 + v6841;
-        let v6843 = -v6842;
-        let v6844 = if params[68] == 0.0 { 0.0 } else { v6843 };
-        let v6845 = v3523 * v6773;
-        let v6846 = v3511 * v6775;
-        let v6847 = v6845 + v6846;
-        let v6848 = v3500 * v6778;
-        let v6849 = v6847 + v6848;
-        let v6850 = -v6849;
-        let v6851 = if params[68] == 0.0 { 0.0 } else { v6850 };
-        let v6852 = v3519 * v6584;
-        let v6853 = v3507 * v6586;
-        let v6854 = v6852 + v6853;
-        let v6855 = v3495 * v6589;
-        let v6856 = v6854 + v6855;
-        let v6857 = -v6856;
-        let v6858 = if params[68] == 0.0 { 0.0 } else { v6857 };
-        let v6859 = v3519 * v6598;
-        let v6860 = v3507 * v6600;
-        let v6861 = v6859 + v6860;
-        let v6862 = v3495 * v6603;
-        let v6863 = v6861 + v6862;
-        let v6864 = -v6863;
-        let v6865 = if params[68] == 0.0 { 0.0 } else { v6864 };
-        let v6866 = v3519 * v6614;
-        let v6867 = v3507 * v6616;
-        let v6868 = v6866 + v6867;
-        let v6869 = v3495 * v6619;
-        let v6870 = v6868 + v6869;
-        let v6871 = -v6870;
-        let v6872 = if params[68] == 0.0 { 0.0 } else { v6871 };
-        let v6873 = v3519 * v6628;
-        let v6874 = v3507 * v6630;
-        let v6875 = v6873 + v6874;
-        let v6876 = v3495 * v6633;
-        let v6877 = v6875 + v6876;
-        let v6878 = -v6877;
-        let v6879 = if params[68] == 0.0 { 0.0 } else { v6878 };
-        let v6880 = v3519 * v6642;
-        let v6881 = v3507 * v6644;
-        let v6882 = v6880 + v6881;
-        let v6883 = v3495 * v6647;
-        let v6884 = v6882 + v6883;
-        let v6885 = -v6884;
-        let v6886 = if params[68] == 0.0 { 0.0 } else { v6885 };
-        let v6887 = v3519 * v6668;
-        let v6888 = v3507 * v6670;
-        let v6889 = v6887 + v6888;
-        let v6890 = v3495 * v6673;
-        let v6891 = v6889 + v6890;
-        let v6892 = -v6891;
-        let v6893 = if params[68] == 0.0 { 0.0 } else { v6892 };
-        let v6894 = v3519 * v6655;
-        let v6895 = v3507 * v6657;
-        let v6896 = v6894 + v6895;
-        let v6897 = v3495 * v6660;
-        let v6898 = v6896 + v6897;
-        let v6899 = -v6898;
-        let v6900 = if params[68] == 0.0 { 0.0 } else { v6899 };
-        let v6901 = v3519 * v6683;
-        let v6902 = v3507 * v6685;
-        let v6903 = v6901 + v6902;
-        let v6904 = v3495 * v6688;
-        let v6905 = v6903 + v6904;
-        let v6906 = -v6905;
-        let v6907 = if params[68] == 0.0 { 0.0 } else { v6906 };
-        let v6908 = v3519 * v6697;
-        let v6909 = v3507 * v6699;
-        let v6910 = v6908 + v6909;
-        let v6911 = v3495 * v6702;
-        let v6912 = v6910 + v6911;
-        let v6913 = -v6912;
-        let v6914 = if params[68] == 0.0 { 0.0 } else { v6913 };
-        let v6915 = v3519 * v6711;
-        let v6916 = v3507 * v6713;
-        let v6917 = v6915 + v6916;
-        let v6918 = v3495 * v6716;
-        let v6919 = v6917 + v6918;
-        let v6920 = -v6919;
-        let v6921 = if params[68] == 0.0 { 0.0 } else { v6920 };
-        let v6922 = v3519 * v6725;
-        let v6923 = v3507 * v6727;
-        let v6924 = v6922 + v6923;
-        let v6925 = v3495 * v6730;
-        let v6926 = v6924 + v6925;
-        let v6927 = -v6926;
-        let v6928 = if params[68] == 0.0 { 0.0 } else { v6927 };
-        let v6929 = v3519 * v6738;
-        let v6930 = v3507 * v6740;
-        let v6931 = v6929 + v6930;
-        let v6932 = v3495 * v6743;
-        let v6933 = v6931 + v6932;
-        let v6934 = -v6933;
-        let v6935 = if params[68] == 0.0 { 0.0 } else { v6934 };
-        let v6936 = v6583 * v4268;
-        let v6937 = v6580 * v4240;
-        let v6938 = v3492 * v6578;
-        let v6939 = v6581 * v4270;
-        let v6940 = v6583 * v4271;
-        let v6941 = v6583 * v4272;
-        let v6942 = v5421 * v4265;
-        let v6943 = if params[68] == 0.0 { 0.0 } else { v6942 };
-        let v6944 = v6597 * v4273;
-        let v6945 = v6594 * v4215;
-        let v6946 = v6580 * v4263;
-        let v6947 = v6595 * v4275;
-        let v6948 = v6597 * v4276;
-        let v6949 = v6597 * v4277;
-        let v6950 = v6613 * v4278;
-        let v6951 = v6610 * v4143;
-        let v6952 = v6609 * v4191;
-        let v6953 = v6608 * v4213;
-        let v6954 = v6594 * v4238;
-        let v6955 = v6611 * v4280;
-        let v6956 = v6613 * v4281;
-        let v6957 = v6613 * v4282;
-        let v6958 = v6627 * v4283;
-        let v6959 = v6624 * v4118;
-        let v6960 = v6610 * v4166;
-        let v6961 = v6625 * v4285;
-        let v6962 = v6627 * v4286;
-        let v6963 = v6627 * v4287;
-        let v6964 = v6641 * v4288;
-        let v6965 = v6638 * v4093;
-        let v6966 = v6624 * v4141;
-        let v6967 = v6639 * v4290;
-        let v6968 = v6641 * v4291;
-        let v6969 = v6641 * v4292;
-        let v6970 = v6654 * v4293;
-        let v6971 = v6609 * v4168;
-        let v6972 = v6652 * v4295;
-        let v6973 = v6654 * v4296;
-        let v6974 = v6654 * v4297;
-        let v6975 = v6667 * v4298;
-        let v6976 = v6608 * v4193;
-        let v6977 = v6665 * v4300;
-        let v6978 = v6667 * v4301;
-        let v6979 = v6667 * v4302;
-        let v6980 = v6682 * v4303;
-        let v6981 = v6679 * v4046;
-        let v6982 = v6678 * v4091;
-        let v6983 = v6638 * v4116;
-        let v6984 = v6680 * v4305;
-        let v6985 = v6682 * v4306;
-        let v6986 = v6682 * v4307;
-        let v6987 = v6696 * v4308;
-        let v6988 = v6693 * v4021;
-        let v6989 = v6679 * v4069;
-        let v6990 = v6694 * v4310;
-        let v6991 = v6696 * v4311;
-        let v6992 = v6696 * v4312;
-        let v6993 = v6710 * v4313;
-        let v6994 = v6707 * v3996;
-        let v6995 = v6693 * v4044;
-        let v6996 = v6708 * v4315;
-        let v6997 = v6710 * v4316;
-        let v6998 = v6710 * v4317;
-        let v6999 = v6724 * v4318;
-        let v7000 = v6707 * v4019;
-        let v7001 = v6721 * v3994;
-        let v7002 = v6722 * v4320;
-        let v7003 = v6724 * v4321;
-        let v7004 = v6724 * v4322;
-        let v7005 = v6737 * v4323;
-        let v7006 = v6678 * v4071;
-        let v7007 = v6735 * v4325;
-        let v7008 = v6737 * v4326;
-        let v7009 = v6737 * v4327;
-        let v7010 = v6772 * v4329;
-        let v7011 = v6770 * v4331;
-        let v7012 = v6721 * v3976;
-        let v7013 = v6772 * v4333;
-        let v7014 = v6772 * v4335;
-        (
-            v6593, v6607, v6623, v6637, v6651, v6664, v6677, v6692, v6706, v6720, v6734, v6747,
-            v6754, v6761, v6768, v6781, v6788, v6795, v6802, v6809, v6816, v6823, v6830, v6837,
-            v6844, v6851, v6858, v6865, v6872, v6879, v6886, v6893, v6900, v6907, v6914, v6921,
-            v6928, v6935, v6936, v6937, v6938, v6939, v6940, v6941, v6943, v6944, v6945, v6946,
-            v6947, v6948, v6949, v6950, v6951, v6952, v6953, v6954, v6955, v6956, v6957, v6958,
-            v6959, v6960, v6961, v6962, v6963, v6964, v6965, v6966, v6967, v6968, v6969, v6970,
-            v6971, v6972, v6973, v6974, v6975, v6976, v6977, v6978, v6979, v6980, v6981, v6982,
-            v6983, v6984, v6985, v6986, v6987, v6988, v6989, v6990, v6991, v6992, v6993, v6994,
-            v6995, v6996, v6997, v6998, v6999, v7000, v7001, v7002, v7003, v7004, v7005, v7006,
-            v7007, v7008, v7009, v7010, v7011, v7012, v7013, v7014,
-        )
+        let v6816 = if params[52] == 0.0 { 0.0 } else { v6815 };
+        let v6817 = if v3115 == 0.0 { 0.0 } else { v6816 };
+        let v6818 = v2746 * v6799;
+        let v6819 = v2734 * v6801;
+        let v6820 = v6818 + v6819;
+        let v6821 = v2722 * v6804;
+        let v6822 = v6820 + v6821;
+        let v6823 = -v6822;
+        let v6824 = if params[52] == 0.0 { 0.0 } else { v6823 };
+        let v6825 = if v3115 == 0.0 { 0.0 } else { v6824 };
+        let v6826 = v6798 * v3586;
+        let v6827 = v6796 * v3588;
+        let v6828 = v6798 * v3589;
+        let v6829 = v6798 * v3590;
+        let v6830 = v6534 * v3583;
+        let v6831 = if v3115 == 0.0 { 0.0 } else { v6830 };
+        (v6809, v6817, v6825, v6826, v6827, v6828, v6829, v6831)
     } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v7015 = v6540 + v6593;
-    let v7016 = v6541 + v6607;
-    let v7017 = v6542 + v6623;
-    let v7018 = v6543 + v6637;
-    let v7019 = v6544 + v6651;
-    let v7020 = v6545 + v6664;
-    let v7021 = v6546 + v6677;
-    let v7022 = v6547 + v6692;
-    let v7023 = v6548 + v6706;
-    let v7024 = v6549 + v6720;
-    let v7025 = v6550 + v6734;
-    let v7026 = v6551 + v6747;
-    let v7027 = v6552 + v6754;
-    let v7028 = v6553 + v6761;
-    let v7029 = v6554 + v6768;
-    let v7030 = v6555 + v6781;
-    let v7031 = v6556 + v6788;
-    let v7032 = v6557 + v6795;
-    let v7033 = v6558 + v6802;
-    let v7034 = v6559 + v6809;
-    let v7035 = v6560 + v6816;
-    let v7036 = v6561 + v6823;
-    let v7037 = v6562 + v6830;
-    let v7038 = v6563 + v6837;
-    let v7039 = v6564 + v6844;
-    let v7040 = v6565 + v6851;
-    let v7041 = v6566 + v6858;
-    let v7042 = v6567 + v6865;
-    let v7043 = v6568 + v6872;
-    let v7044 = v6569 + v6879;
-    let v7045 = v6570 + v6886;
-    let v7046 = v6572 + v6893;
-    let v7047 = v7046 + v6900;
-    let v7048 = v6573 + v6907;
-    let v7049 = v6574 + v6914;
-    let v7050 = v6575 + v6921;
-    let v7051 = v6576 + v6928;
-    let v7052 = v6577 + v6935;
-    let v7053 = v6943 + v6579;
-    let (
-        v7067,
-        v7081,
-        v7097,
-        v7111,
-        v7125,
-        v7138,
-        v7151,
-        v7166,
-        v7180,
-        v7194,
-        v7208,
-        v7221,
-        v7228,
-        v7235,
-        v7242,
-        v7255,
-        v7262,
-        v7269,
-        v7276,
-        v7283,
-        v7290,
-        v7297,
-        v7304,
-        v7311,
-        v7318,
-        v7325,
-        v7332,
-        v7339,
-        v7346,
-        v7353,
-        v7360,
-        v7367,
-        v7374,
-        v7381,
-        v7388,
-        v7395,
-        v7402,
-        v7409,
-        v7410,
-        v7411,
-        v7412,
-        v7413,
-        v7414,
-        v7415,
-        v7416,
-        v7417,
-        v7418,
-        v7419,
-        v7420,
-        v7421,
-        v7422,
-        v7423,
-        v7424,
-        v7425,
-        v7426,
-        v7427,
-        v7428,
-        v7429,
-        v7430,
-        v7431,
-        v7432,
-        v7433,
-        v7434,
-        v7435,
-        v7436,
-        v7437,
-        v7438,
-        v7439,
-        v7440,
-        v7441,
-        v7442,
-        v7443,
-        v7444,
-        v7445,
-        v7446,
-        v7447,
-        v7448,
-        v7449,
-        v7450,
-        v7451,
-        v7452,
-        v7453,
-        v7454,
-        v7455,
-        v7456,
-        v7457,
-        v7458,
-        v7459,
-        v7460,
-        v7461,
-        v7462,
-        v7463,
-        v7464,
-        v7465,
-        v7466,
-        v7467,
-        v7468,
-        v7469,
-        v7470,
-        v7471,
-        v7472,
-        v7473,
-        v7474,
-        v7475,
-        v7476,
-        v7477,
-        v7478,
-        v7479,
-        v7480,
-        v7481,
-        v7482,
-        v7483,
-        v7484,
-        v7485,
-        v7486,
-        v7487,
-    ) = if params[52] != 0.0 {
-        let v7054 = v2647 * v5422;
-        let v7055 = v3015 * v7054;
-        let v7056 = v3047 * v7055;
-        let v7057 = v217 * v7056;
-        let v7058 = v3045 * v7057;
-        let v7059 = v2678 * v7058;
-        let v7060 = v3048 * v7057;
-        let v7061 = v2666 * v7060;
-        let v7062 = v7059 + v7061;
-        let v7063 = v3049 * v7057;
-        let v7064 = v2655 * v7063;
-        let v7065 = v7062 + v7064;
-        let v7066 = -v7065;
-        let v7067 = if params[52] == 0.0 { 0.0 } else { v7066 };
-        let v7068 = v3041 * v7054;
-        let v7069 = v2985 * v7068;
-        let v7070 = v3052 * v7069;
-        let v7071 = v217 * v7070;
-        let v7072 = v3050 * v7071;
-        let v7073 = v2678 * v7072;
-        let v7074 = v3053 * v7071;
-        let v7075 = v2666 * v7074;
-        let v7076 = v7073 + v7075;
-        let v7077 = v3054 * v7071;
-        let v7078 = v2655 * v7077;
-        let v7079 = v7076 + v7078;
-        let v7080 = -v7079;
-        let v7081 = if params[52] == 0.0 { 0.0 } else { v7080 };
-        let v7082 = v3014 * v7068;
-        let v7083 = v2984 * v7082;
-        let v7084 = v2961 * v7083;
-        let v7085 = v2905 * v7084;
-        let v7086 = v3057 * v7085;
-        let v7087 = v217 * v7086;
-        let v7088 = v3055 * v7087;
-        let v7089 = v2678 * v7088;
-        let v7090 = v3058 * v7087;
-        let v7091 = v2666 * v7090;
-        let v7092 = v7089 + v7091;
-        let v7093 = v3059 * v7087;
-        let v7094 = v2655 * v7093;
-        let v7095 = v7092 + v7094;
-        let v7096 = -v7095;
-        let v7097 = if params[52] == 0.0 { 0.0 } else { v7096 };
-        let v7098 = v2931 * v7084;
-        let v7099 = v2878 * v7098;
-        let v7100 = v3062 * v7099;
-        let v7101 = v217 * v7100;
-        let v7102 = v3060 * v7101;
-        let v7103 = v2678 * v7102;
-        let v7104 = v3063 * v7101;
-        let v7105 = v2666 * v7104;
-        let v7106 = v7103 + v7105;
-        let v7107 = v3064 * v7101;
-        let v7108 = v2655 * v7107;
-        let v7109 = v7106 + v7108;
-        let v7110 = -v7109;
-        let v7111 = if params[52] == 0.0 { 0.0 } else { v7110 };
-        let v7112 = v2904 * v7098;
-        let v7113 = v2848 * v7112;
-        let v7114 = v3067 * v7113;
+    let v6832 = v6793 + v6809;
+    let v6833 = v6794 + v6817;
+    let v6834 = v6795 + v6825;
+    let (v6848, v6856, v6864, v6865, v6866, v6867, v6868, v6870) = if v2201 != 0.0 {
+        let v6835 = v2640 * v6585;
+        let v6836 = v2645 * v6835;
+        let v6837 = v217 * v6836;
+        let v6838 = v2643 * v6837;
+        let v6839 = v1836 * v6838;
+        let v6840 = v2646 * v6837;
+        let v6841 = v1824 * v6840;
+        let v6842 = v6839 + v6841;
+        let v6843 = v2647 * v6837;
+        let v6844 = v1813 * v6843;
+        let v6845 = v6842 + v6844;
+        let v6846 = -v6845;
+        let v6847 = if params[36] == 0.0 { 0.0 } else { v6846 };
+        let v6848 = if v2201 == 0.0 { 0.0 } else { v6847 };
+        let v6849 = v1834 * v6838;
+        let v6850 = v1822 * v6840;
+        let v6851 = v6849 + v6850;
+        let v6852 = v1811 * v6843;
+        let v6853 = v6851 + v6852;
+        let v6854 = -v6853;
+        let v6855 = if params[36] == 0.0 { 0.0 } else { v6854 };
+        let v6856 = if v2201 == 0.0 { 0.0 } else { v6855 };
+        let v6857 = v1832 * v6838;
+        let v6858 = v1820 * v6840;
+        let v6859 = v6857 + v6858;
+        let v6860 = v1808 * v6843;
+        let v6861 = v6859 + v6860;
+        let v6862 = -v6861;
+        let v6863 = if params[36] == 0.0 { 0.0 } else { v6862 };
+        let v6864 = if v2201 == 0.0 { 0.0 } else { v6863 };
+        let v6865 = v6837 * v2672;
+        let v6866 = v6835 * v2674;
+        let v6867 = v6837 * v2675;
+        let v6868 = v6837 * v2676;
+        let v6869 = v6585 * v2669;
+        let v6870 = if v2201 == 0.0 { 0.0 } else { v6869 };
+        (v6848, v6856, v6864, v6865, v6866, v6867, v6868, v6870)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6871 = v6832 + v6848;
+    let v6872 = v6871 + v6634;
+    let v6873 = 0.09465 * v6872;
+    let v6874 = v5742 + v6873;
+    let v6875 = v27 * v6874;
+    let v6876 = v6639 + v6875;
+    let v6877 = v13 * v6876;
+    let v6878 = v33 * v6874;
+    let v6879 = v12 * v6876;
+    let v6880 = v6833 + v6856;
+    let v6881 = v6880 + v6643;
+    let v6882 = 0.09465 * v6881;
+    let v6883 = v5975 + v6882;
+    let v6884 = v27 * v6883;
+    let v6885 = v6651 + v6884;
+    let v6886 = v13 * v6885;
+    let v6887 = v33 * v6883;
+    let v6888 = v12 * v6885;
+    let v6889 = v6834 + v6864;
+    let v6890 = v6889 + v6655;
+    let v6891 = 0.09465 * v6890;
+    let v6892 = v6006 + v6891;
+    let v6893 = v27 * v6892;
+    let v6894 = v6660 - v6893;
+    let v6895 = v13 * v6894;
+    let v6896 = v33 * v6892;
+    let v6897 = v12 * v6894;
+    let v6898 = v87 * v6894;
+    let v6899 = v57 * v6876;
+    let v6900 = v16 * v6885;
+    let v6901 = v15 * v6894;
+    let v6902 = v53 * v6876;
+    let v6903 = v6 * v6885;
+    let v6904 = v89 * v6892;
+    let v6905 = v60 * v6874;
+    let v6906 = v6904 + v6905;
+    let v6907 = v19 * v6883;
+    let v6908 = v6906 + v6907;
+    let v6909 = 4.8965888601467475e-12 * v6908;
+    let v6910 = v6673 + v6909;
+    let v6911 = v67 * v6874;
+    let v6912 = v95 * v6892;
+    let v6913 = v6911 - v6912;
+    let v6914 = v30 * v6883;
+    let v6915 = v6913 + v6914;
+    let v6916 = v6910 + v6915;
+    let v6917 = v24 * v6916;
+    let v6918 = v6086 - v6917;
+    let v6919 = v6675 - v6908;
+    let v6920 = 4.8965888601467475e-12 * v6915;
+    let v6921 = v6919 + v6920;
+    let v6922 = v25 * v6921;
+    let v6923 = v6918 + v6922;
+    let v6924 = v5667 * v6923;
+    let v6925 = v6924 - f_t[3];
+    let v6926 = params[168] * v6925;
+    let v6927 = -v6926;
+    let v6928 = v6874 * v942;
+    let v6929 = v6876 * v890;
+    let v6930 = v6874 * v955;
+    let v6931 = v6876 * v882;
+    let v6932 = v6883 * v942;
+    let v6933 = v6885 * v890;
+    let v6934 = v6883 * v955;
+    let v6935 = v6885 * v882;
+    let v6936 = v6892 * v942;
+    let v6937 = v6894 * v890;
+    let v6938 = v6892 * v955;
+    let v6939 = v6894 * v882;
+    let v6940 = v6894 * v847;
+    let v6941 = v6876 * v899;
+    let v6942 = v6885 * v886;
+    let v6943 = v6894 * v859;
+    let v6944 = v6876 * v855;
+    let v6945 = v6885 * v850;
+    let v6946 = v6916 * v939;
+    let v6947 = v6892 * v914;
+    let v6948 = v6874 * v905;
+    let v6949 = v6883 * v893;
+    let v6950 = v6874 * v968;
+    let v6951 = v6892 * v987;
+    let v6952 = v6883 * v950;
+    let v6953 = v6921 * v941;
+    let (v6967, v6975, v6983, v6984, v6985, v6986, v6987, v6989) = if v4856 != 0.0 {
+        let v6954 = v5276 * v6434;
+        let v6955 = v5281 * v6954;
+        let v6956 = v217 * v6955;
+        let v6957 = v5279 * v6956;
+        let v6958 = v4580 * v6957;
+        let v6959 = v5282 * v6956;
+        let v6960 = v4568 * v6959;
+        let v6961 = v6958 + v6960;
+        let v6962 = v5283 * v6956;
+        let v6963 = v4557 * v6962;
+        let v6964 = v6961 + v6963;
+        let v6965 = -v6964;
+        let v6966 = if params[84] == 0.0 { 0.0 } else { v6965 };
+        let v6967 = if v4856 == 0.0 { 0.0 } else { v6966 };
+        let v6968 = v4578 * v6957;
+        let v6969 = v4566 * v6959;
+        let v6970 = v6968 + v6969;
+        let v6971 = v4555 * v6962;
+        let v6972 = v6970 + v6971;
+        let v6973 = -v6972;
+        let v6974 = if params[84] == 0.0 { 0.0 } else { v6973 };
+        let v6975 = if v4856 == 0.0 { 0.0 } else { v6974 };
+        let v6976 = v4576 * v6957;
+        let v6977 = v4564 * v6959;
+        let v6978 = v6976 + v6977;
+        let v6979 = v4552 * v6962;
+        let v6980 = v6978 + v6979;
+        let v6981 = -v6980;
+        let v6982 = if params[84] == 0.0 { 0.0 } else { v6981 };
+        let v6983 = if v4856 == 0.0 { 0.0 } else { v6982 };
+        let v6984 = v6956 * v5308;
+        let v6985 = v6954 * v5310;
+        let v6986 = v6956 * v5311;
+        let v6987 = v6956 * v5312;
+        let v6988 = v6434 * v5305;
+        let v6989 = if v4856 == 0.0 { 0.0 } else { v6988 };
+        (v6967, v6975, v6983, v6984, v6985, v6986, v6987, v6989)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v6990 = v6967 - v5770;
+    let v6991 = v6975 - v5939;
+    let v6992 = v6983 - v6016;
+    let (v7006, v7014, v7022, v7023, v7024, v7025, v7026, v7028) = if v3941 != 0.0 {
+        let v6993 = v4361 * v6486;
+        let v6994 = v4366 * v6993;
+        let v6995 = v217 * v6994;
+        let v6996 = v4364 * v6995;
+        let v6997 = v3665 * v6996;
+        let v6998 = v4367 * v6995;
+        let v6999 = v3653 * v6998;
+        let v7000 = v6997 + v6999;
+        let v7001 = v4368 * v6995;
+        let v7002 = v3642 * v7001;
+        let v7003 = v7000 + v7002;
+        let v7004 = -v7003;
+        let v7005 = if params[68] == 0.0 { 0.0 } else { v7004 };
+        let v7006 = if v3941 == 0.0 { 0.0 } else { v7005 };
+        let v7007 = v3663 * v6996;
+        let v7008 = v3651 * v6998;
+        let v7009 = v7007 + v7008;
+        let v7010 = v3640 * v7001;
+        let v7011 = v7009 + v7010;
+        let v7012 = -v7011;
+        let v7013 = if params[68] == 0.0 { 0.0 } else { v7012 };
+        let v7014 = if v3941 == 0.0 { 0.0 } else { v7013 };
+        let v7015 = v3661 * v6996;
+        let v7016 = v3649 * v6998;
+        let v7017 = v7015 + v7016;
+        let v7018 = v3637 * v7001;
+        let v7019 = v7017 + v7018;
+        let v7020 = -v7019;
+        let v7021 = if params[68] == 0.0 { 0.0 } else { v7020 };
+        let v7022 = if v3941 == 0.0 { 0.0 } else { v7021 };
+        let v7023 = v6995 * v4393;
+        let v7024 = v6993 * v4395;
+        let v7025 = v6995 * v4396;
+        let v7026 = v6995 * v4397;
+        let v7027 = v6486 * v4390;
+        let v7028 = if v3941 == 0.0 { 0.0 } else { v7027 };
+        (v7006, v7014, v7022, v7023, v7024, v7025, v7026, v7028)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7029 = v6990 + v7006;
+    let v7030 = v6991 + v7014;
+    let v7031 = v6992 + v7022;
+    let (v7045, v7053, v7061, v7062, v7063, v7064, v7065, v7067) = if v3026 != 0.0 {
+        let v7032 = v3446 * v6537;
+        let v7033 = v3451 * v7032;
+        let v7034 = v217 * v7033;
+        let v7035 = v3449 * v7034;
+        let v7036 = v2750 * v7035;
+        let v7037 = v3452 * v7034;
+        let v7038 = v2738 * v7037;
+        let v7039 = v7036 + v7038;
+        let v7040 = v3453 * v7034;
+        let v7041 = v2727 * v7040;
+        let v7042 = v7039 + v7041;
+        let v7043 = -v7042;
+        let v7044 = if params[52] == 0.0 { 0.0 } else { v7043 };
+        let v7045 = if v3026 == 0.0 { 0.0 } else { v7044 };
+        let v7046 = v2748 * v7035;
+        let v7047 = v2736 * v7037;
+        let v7048 = v7046 + v7047;
+        let v7049 = v2725 * v7040;
+        let v7050 = v7048 + v7049;
+        let v7051 = -v7050;
+        let v7052 = if params[52] == 0.0 { 0.0 } else { v7051 };
+        let v7053 = if v3026 == 0.0 { 0.0 } else { v7052 };
+        let v7054 = v2746 * v7035;
+        let v7055 = v2734 * v7037;
+        let v7056 = v7054 + v7055;
+        let v7057 = v2722 * v7040;
+        let v7058 = v7056 + v7057;
+        let v7059 = -v7058;
+        let v7060 = if params[52] == 0.0 { 0.0 } else { v7059 };
+        let v7061 = if v3026 == 0.0 { 0.0 } else { v7060 };
+        let v7062 = v7034 * v3478;
+        let v7063 = v7032 * v3480;
+        let v7064 = v7034 * v3481;
+        let v7065 = v7034 * v3482;
+        let v7066 = v6537 * v3475;
+        let v7067 = if v3026 == 0.0 { 0.0 } else { v7066 };
+        (v7045, v7053, v7061, v7062, v7063, v7064, v7065, v7067)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7068 = v7029 + v7045;
+    let v7069 = v7030 + v7053;
+    let v7070 = v7031 + v7061;
+    let (v7084, v7092, v7100, v7101, v7102, v7103, v7104, v7106) = if v2112 != 0.0 {
+        let v7071 = v2532 * v6588;
+        let v7072 = v2537 * v7071;
+        let v7073 = v217 * v7072;
+        let v7074 = v2535 * v7073;
+        let v7075 = v1836 * v7074;
+        let v7076 = v2538 * v7073;
+        let v7077 = v1824 * v7076;
+        let v7078 = v7075 + v7077;
+        let v7079 = v2539 * v7073;
+        let v7080 = v1813 * v7079;
+        let v7081 = v7078 + v7080;
+        let v7082 = -v7081;
+        let v7083 = if params[36] == 0.0 { 0.0 } else { v7082 };
+        let v7084 = if v2112 == 0.0 { 0.0 } else { v7083 };
+        let v7085 = v1834 * v7074;
+        let v7086 = v1822 * v7076;
+        let v7087 = v7085 + v7086;
+        let v7088 = v1811 * v7079;
+        let v7089 = v7087 + v7088;
+        let v7090 = -v7089;
+        let v7091 = if params[36] == 0.0 { 0.0 } else { v7090 };
+        let v7092 = if v2112 == 0.0 { 0.0 } else { v7091 };
+        let v7093 = v1832 * v7074;
+        let v7094 = v1820 * v7076;
+        let v7095 = v7093 + v7094;
+        let v7096 = v1808 * v7079;
+        let v7097 = v7095 + v7096;
+        let v7098 = -v7097;
+        let v7099 = if params[36] == 0.0 { 0.0 } else { v7098 };
+        let v7100 = if v2112 == 0.0 { 0.0 } else { v7099 };
+        let v7101 = v7073 * v2564;
+        let v7102 = v7071 * v2566;
+        let v7103 = v7073 * v2567;
+        let v7104 = v7073 * v2568;
+        let v7105 = v6588 * v2561;
+        let v7106 = if v2112 == 0.0 { 0.0 } else { v7105 };
+        (v7084, v7092, v7100, v7101, v7102, v7103, v7104, v7106)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7107 = v7068 + v7084;
+    let v7108 = 0.3 * v7107;
+    let v7109 = v7069 + v7092;
+    let v7110 = 0.3 * v7109;
+    let v7111 = v7070 + v7100;
+    let v7112 = 0.3 * v7111;
+    let (v7126, v7134, v7142, v7143, v7144, v7145, v7146, v7148) = if v4827 != 0.0 {
+        let v7113 = v5238 * v6435;
+        let v7114 = v5243 * v7113;
         let v7115 = v217 * v7114;
-        let v7116 = v3065 * v7115;
-        let v7117 = v2678 * v7116;
-        let v7118 = v3068 * v7115;
-        let v7119 = v2666 * v7118;
+        let v7116 = v5241 * v7115;
+        let v7117 = v4580 * v7116;
+        let v7118 = v5244 * v7115;
+        let v7119 = v4568 * v7118;
         let v7120 = v7117 + v7119;
-        let v7121 = v3069 * v7115;
-        let v7122 = v2655 * v7121;
+        let v7121 = v5245 * v7115;
+        let v7122 = v4557 * v7121;
         let v7123 = v7120 + v7122;
         let v7124 = -v7123;
-        let v7125 = if params[52] == 0.0 { 0.0 } else { v7124 };
-        let v7126 = v2932 * v7083;
-        let v7127 = v3072 * v7126;
-        let v7128 = v217 * v7127;
-        let v7129 = v3070 * v7128;
-        let v7130 = v2678 * v7129;
-        let v7131 = v3073 * v7128;
-        let v7132 = v2666 * v7131;
-        let v7133 = v7130 + v7132;
-        let v7134 = v3074 * v7128;
-        let v7135 = v2655 * v7134;
-        let v7136 = v7133 + v7135;
-        let v7137 = -v7136;
-        let v7138 = if params[52] == 0.0 { 0.0 } else { v7137 };
-        let v7139 = v2962 * v7082;
-        let v7140 = v3077 * v7139;
-        let v7141 = v217 * v7140;
-        let v7142 = v3075 * v7141;
-        let v7143 = v2678 * v7142;
-        let v7144 = v3078 * v7141;
-        let v7145 = v2666 * v7144;
-        let v7146 = v7143 + v7145;
-        let v7147 = v3079 * v7141;
-        let v7148 = v2655 * v7147;
-        let v7149 = v7146 + v7148;
-        let v7150 = -v7149;
-        let v7151 = if params[52] == 0.0 { 0.0 } else { v7150 };
-        let v7152 = v2877 * v7112;
-        let v7153 = v2847 * v7152;
-        let v7154 = v2798 * v7153;
-        let v7155 = v3082 * v7154;
-        let v7156 = v217 * v7155;
-        let v7157 = v3080 * v7156;
-        let v7158 = v2678 * v7157;
-        let v7159 = v3083 * v7156;
-        let v7160 = v2666 * v7159;
-        let v7161 = v7158 + v7160;
-        let v7162 = v3084 * v7156;
-        let v7163 = v2655 * v7162;
-        let v7164 = v7161 + v7163;
-        let v7165 = -v7164;
-        let v7166 = if params[52] == 0.0 { 0.0 } else { v7165 };
-        let v7167 = v2824 * v7153;
-        let v7168 = v2771 * v7167;
-        let v7169 = v3087 * v7168;
-        let v7170 = v217 * v7169;
-        let v7171 = v3085 * v7170;
-        let v7172 = v2678 * v7171;
-        let v7173 = v3088 * v7170;
-        let v7174 = v2666 * v7173;
-        let v7175 = v7172 + v7174;
-        let v7176 = v3089 * v7170;
-        let v7177 = v2655 * v7176;
-        let v7178 = v7175 + v7177;
+        let v7125 = if params[84] == 0.0 { 0.0 } else { v7124 };
+        let v7126 = if v4827 == 0.0 { 0.0 } else { v7125 };
+        let v7127 = v4578 * v7116;
+        let v7128 = v4566 * v7118;
+        let v7129 = v7127 + v7128;
+        let v7130 = v4555 * v7121;
+        let v7131 = v7129 + v7130;
+        let v7132 = -v7131;
+        let v7133 = if params[84] == 0.0 { 0.0 } else { v7132 };
+        let v7134 = if v4827 == 0.0 { 0.0 } else { v7133 };
+        let v7135 = v4576 * v7116;
+        let v7136 = v4564 * v7118;
+        let v7137 = v7135 + v7136;
+        let v7138 = v4552 * v7121;
+        let v7139 = v7137 + v7138;
+        let v7140 = -v7139;
+        let v7141 = if params[84] == 0.0 { 0.0 } else { v7140 };
+        let v7142 = if v4827 == 0.0 { 0.0 } else { v7141 };
+        let v7143 = v7115 * v5270;
+        let v7144 = v7113 * v5272;
+        let v7145 = v7115 * v5273;
+        let v7146 = v7115 * v5274;
+        let v7147 = v6435 * v5267;
+        let v7148 = if v4827 == 0.0 { 0.0 } else { v7147 };
+        (v7126, v7134, v7142, v7143, v7144, v7145, v7146, v7148)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7149 = v7126 - v5782;
+    let v7150 = v7134 - v5944;
+    let v7151 = v7142 - v6021;
+    let (v7165, v7173, v7181, v7182, v7183, v7184, v7185, v7187) = if v3912 != 0.0 {
+        let v7152 = v4323 * v6487;
+        let v7153 = v4328 * v7152;
+        let v7154 = v217 * v7153;
+        let v7155 = v4326 * v7154;
+        let v7156 = v3665 * v7155;
+        let v7157 = v4329 * v7154;
+        let v7158 = v3653 * v7157;
+        let v7159 = v7156 + v7158;
+        let v7160 = v4330 * v7154;
+        let v7161 = v3642 * v7160;
+        let v7162 = v7159 + v7161;
+        let v7163 = -v7162;
+        let v7164 = if params[68] == 0.0 { 0.0 } else { v7163 };
+        let v7165 = if v3912 == 0.0 { 0.0 } else { v7164 };
+        let v7166 = v3663 * v7155;
+        let v7167 = v3651 * v7157;
+        let v7168 = v7166 + v7167;
+        let v7169 = v3640 * v7160;
+        let v7170 = v7168 + v7169;
+        let v7171 = -v7170;
+        let v7172 = if params[68] == 0.0 { 0.0 } else { v7171 };
+        let v7173 = if v3912 == 0.0 { 0.0 } else { v7172 };
+        let v7174 = v3661 * v7155;
+        let v7175 = v3649 * v7157;
+        let v7176 = v7174 + v7175;
+        let v7177 = v3637 * v7160;
+        let v7178 = v7176 + v7177;
         let v7179 = -v7178;
-        let v7180 = if params[52] == 0.0 { 0.0 } else { v7179 };
-        let v7181 = v2797 * v7167;
-        let v7182 = v2744 * v7181;
-        let v7183 = v3092 * v7182;
-        let v7184 = v217 * v7183;
-        let v7185 = v3090 * v7184;
-        let v7186 = v2678 * v7185;
-        let v7187 = v3093 * v7184;
-        let v7188 = v2666 * v7187;
-        let v7189 = v7186 + v7188;
-        let v7190 = v3094 * v7184;
-        let v7191 = v2655 * v7190;
-        let v7192 = v7189 + v7191;
-        let v7193 = -v7192;
-        let v7194 = if params[52] == 0.0 { 0.0 } else { v7193 };
-        let v7195 = v2770 * v7181;
-        let v7196 = v2714 * v7195;
-        let v7197 = v3097 * v7196;
-        let v7198 = v217 * v7197;
-        let v7199 = v3095 * v7198;
-        let v7200 = v2678 * v7199;
-        let v7201 = v3098 * v7198;
-        let v7202 = v2666 * v7201;
-        let v7203 = v7200 + v7202;
-        let v7204 = v3099 * v7198;
-        let v7205 = v2655 * v7204;
-        let v7206 = v7203 + v7205;
-        let v7207 = -v7206;
-        let v7208 = if params[52] == 0.0 { 0.0 } else { v7207 };
-        let v7209 = v2825 * v7152;
-        let v7210 = v3102 * v7209;
-        let v7211 = v217 * v7210;
-        let v7212 = v3100 * v7211;
-        let v7213 = v2678 * v7212;
-        let v7214 = v3103 * v7211;
-        let v7215 = v2666 * v7214;
-        let v7216 = v7213 + v7215;
-        let v7217 = v3104 * v7211;
-        let v7218 = v2655 * v7217;
-        let v7219 = v7216 + v7218;
-        let v7220 = -v7219;
-        let v7221 = if params[52] == 0.0 { 0.0 } else { v7220 };
-        let v7222 = v2676 * v7058;
-        let v7223 = v2664 * v7060;
-        let v7224 = v7222 + v7223;
-        let v7225 = v2653 * v7063;
-        let v7226 = v7224 + v7225;
-        let v7227 = -v7226;
-        let v7228 = if params[52] == 0.0 { 0.0 } else { v7227 };
-        let v7229 = v2676 * v7142;
-        let v7230 = v2664 * v7144;
-        let v7231 = v7229 + v7230;
-        let v7232 = v2653 * v7147;
-        let v7233 = v7231 + v7232;
-        let v7234 = -v7233;
-        let v7235 = if params[52] == 0.0 { 0.0 } else { v7234 };
-        let v7236 = v2676 * v7072;
-        let v7237 = v2664 * v7074;
-        let v7238 = v7236 + v7237;
-        let v7239 = v2653 * v7077;
-        let v7240 = v7238 + v7239;
+        let v7180 = if params[68] == 0.0 { 0.0 } else { v7179 };
+        let v7181 = if v3912 == 0.0 { 0.0 } else { v7180 };
+        let v7182 = v7154 * v4355;
+        let v7183 = v7152 * v4357;
+        let v7184 = v7154 * v4358;
+        let v7185 = v7154 * v4359;
+        let v7186 = v6487 * v4352;
+        let v7187 = if v3912 == 0.0 { 0.0 } else { v7186 };
+        (v7165, v7173, v7181, v7182, v7183, v7184, v7185, v7187)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7188 = v7149 + v7165;
+    let v7189 = v7150 + v7173;
+    let v7190 = v7151 + v7181;
+    let (v7204, v7212, v7220, v7221, v7222, v7223, v7224, v7226) = if v2997 != 0.0 {
+        let v7191 = v3408 * v6538;
+        let v7192 = v3413 * v7191;
+        let v7193 = v217 * v7192;
+        let v7194 = v3411 * v7193;
+        let v7195 = v2750 * v7194;
+        let v7196 = v3414 * v7193;
+        let v7197 = v2738 * v7196;
+        let v7198 = v7195 + v7197;
+        let v7199 = v3415 * v7193;
+        let v7200 = v2727 * v7199;
+        let v7201 = v7198 + v7200;
+        let v7202 = -v7201;
+        let v7203 = if params[52] == 0.0 { 0.0 } else { v7202 };
+        let v7204 = if v2997 == 0.0 { 0.0 } else { v7203 };
+        let v7205 = v2748 * v7194;
+        let v7206 = v2736 * v7196;
+        let v7207 = v7205 + v7206;
+        let v7208 = v2725 * v7199;
+        let v7209 = v7207 + v7208;
+        let v7210 = -v7209;
+        let v7211 = if params[52] == 0.0 { 0.0 } else { v7210 };
+        let v7212 = if v2997 == 0.0 { 0.0 } else { v7211 };
+        let v7213 = v2746 * v7194;
+        let v7214 = v2734 * v7196;
+        let v7215 = v7213 + v7214;
+        let v7216 = v2722 * v7199;
+        let v7217 = v7215 + v7216;
+        let v7218 = -v7217;
+        let v7219 = if params[52] == 0.0 { 0.0 } else { v7218 };
+        let v7220 = if v2997 == 0.0 { 0.0 } else { v7219 };
+        let v7221 = v7193 * v3440;
+        let v7222 = v7191 * v3442;
+        let v7223 = v7193 * v3443;
+        let v7224 = v7193 * v3444;
+        let v7225 = v6538 * v3437;
+        let v7226 = if v2997 == 0.0 { 0.0 } else { v7225 };
+        (v7204, v7212, v7220, v7221, v7222, v7223, v7224, v7226)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7227 = v7188 + v7204;
+    let v7228 = v7189 + v7212;
+    let v7229 = v7190 + v7220;
+    let (v7243, v7251, v7259, v7260, v7261, v7262, v7263, v7265) = if v2083 != 0.0 {
+        let v7230 = v2494 * v6589;
+        let v7231 = v2499 * v7230;
+        let v7232 = v217 * v7231;
+        let v7233 = v2497 * v7232;
+        let v7234 = v1836 * v7233;
+        let v7235 = v2500 * v7232;
+        let v7236 = v1824 * v7235;
+        let v7237 = v7234 + v7236;
+        let v7238 = v2501 * v7232;
+        let v7239 = v1813 * v7238;
+        let v7240 = v7237 + v7239;
         let v7241 = -v7240;
-        let v7242 = if params[52] == 0.0 { 0.0 } else { v7241 };
-        let v7243 = v2743 * v7195;
-        let v7244 = v2691 * v7243;
-        let v7245 = v3107 * v7244;
-        let v7246 = v217 * v7245;
-        let v7247 = v3105 * v7246;
-        let v7248 = v2676 * v7247;
-        let v7249 = v3108 * v7246;
-        let v7250 = v2664 * v7249;
-        let v7251 = v7248 + v7250;
-        let v7252 = v3109 * v7246;
-        let v7253 = v2653 * v7252;
-        let v7254 = v7251 + v7253;
-        let v7255 = if params[52] == 0.0 { 0.0 } else { v7254 };
-        let v7256 = v2676 * v7157;
-        let v7257 = v2664 * v7159;
-        let v7258 = v7256 + v7257;
-        let v7259 = v2653 * v7162;
-        let v7260 = v7258 + v7259;
-        let v7261 = -v7260;
-        let v7262 = if params[52] == 0.0 { 0.0 } else { v7261 };
-        let v7263 = v2676 * v7171;
-        let v7264 = v2664 * v7173;
-        let v7265 = v7263 + v7264;
-        let v7266 = v2653 * v7176;
-        let v7267 = v7265 + v7266;
-        let v7268 = -v7267;
-        let v7269 = if params[52] == 0.0 { 0.0 } else { v7268 };
-        let v7270 = v2676 * v7185;
-        let v7271 = v2664 * v7187;
-        let v7272 = v7270 + v7271;
-        let v7273 = v2653 * v7190;
-        let v7274 = v7272 + v7273;
-        let v7275 = -v7274;
-        let v7276 = if params[52] == 0.0 { 0.0 } else { v7275 };
-        let v7277 = v2676 * v7199;
-        let v7278 = v2664 * v7201;
-        let v7279 = v7277 + v7278;
-        let v7280 = v2653 * v7204;
-        let v7281 = v7279 + v7280;
-        let v7282 = -v7281;
-        let v7283 = if params[52] == 0.0 { 0.0 } else { v7282 };
-        let v7284 = v2676 * v7212;
-        let v7285 = v2664 * v7214;
-        let v7286 = v7284 + v7285;
-        let v7287 = v2653 * v7217;
-        let v7288 = v7286 + v7287;
-        let v7289 = -v7288;
-        let v7290 = if params[52] == 0.0 { 0.0 } else { v7289 };
-        let v7291 = v2676 * v7088;
-        let v7292 = v2664 * v7090;
+        let v7242 = if params[36] == 0.0 { 0.0 } else { v7241 };
+        let v7243 = if v2083 == 0.0 { 0.0 } else { v7242 };
+        let v7244 = v1834 * v7233;
+        let v7245 = v1822 * v7235;
+        let v7246 = v7244 + v7245;
+        let v7247 = v1811 * v7238;
+        let v7248 = v7246 + v7247;
+        let v7249 = -v7248;
+        let v7250 = if params[36] == 0.0 { 0.0 } else { v7249 };
+        let v7251 = if v2083 == 0.0 { 0.0 } else { v7250 };
+        let v7252 = v1832 * v7233;
+        let v7253 = v1820 * v7235;
+        let v7254 = v7252 + v7253;
+        let v7255 = v1808 * v7238;
+        let v7256 = v7254 + v7255;
+        let v7257 = -v7256;
+        let v7258 = if params[36] == 0.0 { 0.0 } else { v7257 };
+        let v7259 = if v2083 == 0.0 { 0.0 } else { v7258 };
+        let v7260 = v7232 * v2526;
+        let v7261 = v7230 * v2528;
+        let v7262 = v7232 * v2529;
+        let v7263 = v7232 * v2530;
+        let v7264 = v6589 * v2523;
+        let v7265 = if v2083 == 0.0 { 0.0 } else { v7264 };
+        (v7243, v7251, v7259, v7260, v7261, v7262, v7263, v7265)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7266 = v7227 + v7243;
+    let v7267 = 0.2 * v7266;
+    let v7268 = v7108 + v7267;
+    let v7269 = v7228 + v7251;
+    let v7270 = 0.2 * v7269;
+    let v7271 = v7110 + v7270;
+    let v7272 = v7229 + v7259;
+    let v7273 = 0.2 * v7272;
+    let v7274 = v7112 + v7273;
+    let (v7288, v7296, v7304, v7305, v7306, v7307, v7308, v7310) = if v4798 != 0.0 {
+        let v7275 = v5200 * v6436;
+        let v7276 = v5205 * v7275;
+        let v7277 = v217 * v7276;
+        let v7278 = v5203 * v7277;
+        let v7279 = v4580 * v7278;
+        let v7280 = v5206 * v7277;
+        let v7281 = v4568 * v7280;
+        let v7282 = v7279 + v7281;
+        let v7283 = v5207 * v7277;
+        let v7284 = v4557 * v7283;
+        let v7285 = v7282 + v7284;
+        let v7286 = -v7285;
+        let v7287 = if params[84] == 0.0 { 0.0 } else { v7286 };
+        let v7288 = if v4798 == 0.0 { 0.0 } else { v7287 };
+        let v7289 = v4578 * v7278;
+        let v7290 = v4566 * v7280;
+        let v7291 = v7289 + v7290;
+        let v7292 = v4555 * v7283;
         let v7293 = v7291 + v7292;
-        let v7294 = v2653 * v7093;
-        let v7295 = v7293 + v7294;
-        let v7296 = -v7295;
-        let v7297 = if params[52] == 0.0 { 0.0 } else { v7296 };
-        let v7298 = v2676 * v7102;
-        let v7299 = v2664 * v7104;
-        let v7300 = v7298 + v7299;
-        let v7301 = v2653 * v7107;
-        let v7302 = v7300 + v7301;
-        let v7303 = -v7302;
-        let v7304 = if params[52] == 0.0 { 0.0 } else { v7303 };
-        let v7305 = v2676 * v7116;
-        let v7306 = v2664 * v7118;
-        let v7307 = v7305 + v7306;
-        let v7308 = v2653 * v7121;
-        let v7309 = v7307 + v7308;
-        let v7310 = -v7309;
-        let v7311 = if params[52] == 0.0 { 0.0 } else { v7310 };
-        let v7312 = v2676 * v7129;
-        let v7313 = v2664 * v7131;
-        let v7314 = v7312 + v7313;
-        let v7315 = v2653 * v7134;
-        let v7316 = v7314 + v7315;
-        let v7317 = -v7316;
-        let v7318 = if params[52] == 0.0 { 0.0 } else { v7317 };
-        let v7319 = v2678 * v7247;
-        let v7320 = v2666 * v7249;
-        let v7321 = v7319 + v7320;
-        let v7322 = v2655 * v7252;
-        let v7323 = v7321 + v7322;
-        let v7324 = -v7323;
-        let v7325 = if params[52] == 0.0 { 0.0 } else { v7324 };
-        let v7326 = v2674 * v7058;
-        let v7327 = v2662 * v7060;
-        let v7328 = v7326 + v7327;
-        let v7329 = v2650 * v7063;
+        let v7294 = -v7293;
+        let v7295 = if params[84] == 0.0 { 0.0 } else { v7294 };
+        let v7296 = if v4798 == 0.0 { 0.0 } else { v7295 };
+        let v7297 = v4576 * v7278;
+        let v7298 = v4564 * v7280;
+        let v7299 = v7297 + v7298;
+        let v7300 = v4552 * v7283;
+        let v7301 = v7299 + v7300;
+        let v7302 = -v7301;
+        let v7303 = if params[84] == 0.0 { 0.0 } else { v7302 };
+        let v7304 = if v4798 == 0.0 { 0.0 } else { v7303 };
+        let v7305 = v7277 * v5232;
+        let v7306 = v7275 * v5234;
+        let v7307 = v7277 * v5235;
+        let v7308 = v7277 * v5236;
+        let v7309 = v6436 * v5229;
+        let v7310 = if v4798 == 0.0 { 0.0 } else { v7309 };
+        (v7288, v7296, v7304, v7305, v7306, v7307, v7308, v7310)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7311 = v7288 - v5794;
+    let v7312 = v7296 - v5949;
+    let v7313 = v7304 - v6026;
+    let (v7327, v7335, v7343, v7344, v7345, v7346, v7347, v7349) = if v3883 != 0.0 {
+        let v7314 = v4285 * v6488;
+        let v7315 = v4290 * v7314;
+        let v7316 = v217 * v7315;
+        let v7317 = v4288 * v7316;
+        let v7318 = v3665 * v7317;
+        let v7319 = v4291 * v7316;
+        let v7320 = v3653 * v7319;
+        let v7321 = v7318 + v7320;
+        let v7322 = v4292 * v7316;
+        let v7323 = v3642 * v7322;
+        let v7324 = v7321 + v7323;
+        let v7325 = -v7324;
+        let v7326 = if params[68] == 0.0 { 0.0 } else { v7325 };
+        let v7327 = if v3883 == 0.0 { 0.0 } else { v7326 };
+        let v7328 = v3663 * v7317;
+        let v7329 = v3651 * v7319;
         let v7330 = v7328 + v7329;
-        let v7331 = -v7330;
-        let v7332 = if params[52] == 0.0 { 0.0 } else { v7331 };
-        let v7333 = v2674 * v7072;
-        let v7334 = v2662 * v7074;
-        let v7335 = v7333 + v7334;
-        let v7336 = v2650 * v7077;
-        let v7337 = v7335 + v7336;
-        let v7338 = -v7337;
-        let v7339 = if params[52] == 0.0 { 0.0 } else { v7338 };
-        let v7340 = v2674 * v7088;
-        let v7341 = v2662 * v7090;
-        let v7342 = v7340 + v7341;
-        let v7343 = v2650 * v7093;
-        let v7344 = v7342 + v7343;
-        let v7345 = -v7344;
-        let v7346 = if params[52] == 0.0 { 0.0 } else { v7345 };
-        let v7347 = v2674 * v7102;
-        let v7348 = v2662 * v7104;
-        let v7349 = v7347 + v7348;
-        let v7350 = v2650 * v7107;
-        let v7351 = v7349 + v7350;
-        let v7352 = -v7351;
-        let v7353 = if params[52] == 0.0 { 0.0 } else { v7352 };
-        let v7354 = v2674 * v7116;
-        let v7355 = v2662 * v7118;
-        let v7356 = v7354 + v7355;
-        let v7357 = v2650 * v7121;
-        let v7358 = v7356 + v7357;
-        let v7359 = -v7358;
-        let v7360 = if params[52] == 0.0 { 0.0 } else { v7359 };
-        let v7361 = v2674 * v7142;
-        let v7362 = v2662 * v7144;
-        let v7363 = v7361 + v7362;
-        let v7364 = v2650 * v7147;
-        let v7365 = v7363 + v7364;
-        let v7366 = -v7365;
-        let v7367 = if params[52] == 0.0 { 0.0 } else { v7366 };
-        let v7368 = v2674 * v7129;
-        let v7369 = v2662 * v7131;
-        let v7370 = v7368 + v7369;
-        let v7371 = v2650 * v7134;
-        let v7372 = v7370 + v7371;
-        let v7373 = -v7372;
-        let v7374 = if params[52] == 0.0 { 0.0 } else { v7373 };
-        let v7375 = v2674 * v7157;
-        let v7376 = v2662 * v7159;
+        let v7331 = v3640 * v7322;
+        let v7332 = v7330 + v7331;
+        let v7333 = -v7332;
+        let v7334 = if params[68] == 0.0 { 0.0 } else { v7333 };
+        let v7335 = if v3883 == 0.0 { 0.0 } else { v7334 };
+        let v7336 = v3661 * v7317;
+        let v7337 = v3649 * v7319;
+        let v7338 = v7336 + v7337;
+        let v7339 = v3637 * v7322;
+        let v7340 = v7338 + v7339;
+        let v7341 = -v7340;
+        let v7342 = if params[68] == 0.0 { 0.0 } else { v7341 };
+        let v7343 = if v3883 == 0.0 { 0.0 } else { v7342 };
+        let v7344 = v7316 * v4317;
+        let v7345 = v7314 * v4319;
+        let v7346 = v7316 * v4320;
+        let v7347 = v7316 * v4321;
+        let v7348 = v6488 * v4314;
+        let v7349 = if v3883 == 0.0 { 0.0 } else { v7348 };
+        (v7327, v7335, v7343, v7344, v7345, v7346, v7347, v7349)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7350 = v7311 + v7327;
+    let v7351 = v7312 + v7335;
+    let v7352 = v7313 + v7343;
+    let (v7366, v7374, v7382, v7383, v7384, v7385, v7386, v7388) = if v2968 != 0.0 {
+        let v7353 = v3370 * v6539;
+        let v7354 = v3375 * v7353;
+        let v7355 = v217 * v7354;
+        let v7356 = v3373 * v7355;
+        let v7357 = v2750 * v7356;
+        let v7358 = v3376 * v7355;
+        let v7359 = v2738 * v7358;
+        let v7360 = v7357 + v7359;
+        let v7361 = v3377 * v7355;
+        let v7362 = v2727 * v7361;
+        let v7363 = v7360 + v7362;
+        let v7364 = -v7363;
+        let v7365 = if params[52] == 0.0 { 0.0 } else { v7364 };
+        let v7366 = if v2968 == 0.0 { 0.0 } else { v7365 };
+        let v7367 = v2748 * v7356;
+        let v7368 = v2736 * v7358;
+        let v7369 = v7367 + v7368;
+        let v7370 = v2725 * v7361;
+        let v7371 = v7369 + v7370;
+        let v7372 = -v7371;
+        let v7373 = if params[52] == 0.0 { 0.0 } else { v7372 };
+        let v7374 = if v2968 == 0.0 { 0.0 } else { v7373 };
+        let v7375 = v2746 * v7356;
+        let v7376 = v2734 * v7358;
         let v7377 = v7375 + v7376;
-        let v7378 = v2650 * v7162;
+        let v7378 = v2722 * v7361;
         let v7379 = v7377 + v7378;
         let v7380 = -v7379;
         let v7381 = if params[52] == 0.0 { 0.0 } else { v7380 };
-        let v7382 = v2674 * v7171;
-        let v7383 = v2662 * v7173;
-        let v7384 = v7382 + v7383;
-        let v7385 = v2650 * v7176;
-        let v7386 = v7384 + v7385;
-        let v7387 = -v7386;
-        let v7388 = if params[52] == 0.0 { 0.0 } else { v7387 };
-        let v7389 = v2674 * v7185;
-        let v7390 = v2662 * v7187;
-        let v7391 = v7389 + v7390;
-        let v7392 = v2650 * v7190;
-        let v7393 = v7391 + v7392;
-        let v7394 = -v7393;
-        let v7395 = if params[52] == 0.0 { 0.0 } else { v7394 };
-        let v7396 = v2674 * v7199;
-        let v7397 = v2662 * v7201;
-        let v7398 = v7396 + v7397;
-        let v7399 = v2650 * v7204;
-        let v7400 = v7398 + v7399;
-        let v7401 = -v7400;
-        let v7402 = if params[52] == 0.0 { 0.0 } else { v7401 };
-        let v7403 = v2674 * v7212;
-        let v7404 = v2662 * v7214;
-        let v7405 = v7403 + v7404;
-        let v7406 = v2650 * v7217;
-        let v7407 = v7405 + v7406;
-        let v7408 = -v7407;
-        let v7409 = if params[52] == 0.0 { 0.0 } else { v7408 };
-        let v7410 = v7057 * v3423;
-        let v7411 = v7054 * v3395;
-        let v7412 = v2647 * v7053;
-        let v7413 = v7055 * v3425;
-        let v7414 = v7057 * v3426;
-        let v7415 = v7057 * v3427;
-        let v7416 = v5422 * v3420;
-        let v7417 = v7071 * v3428;
-        let v7418 = v7068 * v3370;
-        let v7419 = v7054 * v3418;
-        let v7420 = v7069 * v3430;
-        let v7421 = v7071 * v3431;
-        let v7422 = v7071 * v3432;
-        let v7423 = v7087 * v3433;
-        let v7424 = v7084 * v3298;
-        let v7425 = v7083 * v3346;
-        let v7426 = v7082 * v3368;
-        let v7427 = v7068 * v3393;
-        let v7428 = v7085 * v3435;
-        let v7429 = v7087 * v3436;
-        let v7430 = v7087 * v3437;
-        let v7431 = v7101 * v3438;
-        let v7432 = v7098 * v3273;
-        let v7433 = v7084 * v3321;
-        let v7434 = v7099 * v3440;
-        let v7435 = v7101 * v3441;
-        let v7436 = v7101 * v3442;
-        let v7437 = v7115 * v3443;
-        let v7438 = v7112 * v3248;
-        let v7439 = v7098 * v3296;
-        let v7440 = v7113 * v3445;
-        let v7441 = v7115 * v3446;
-        let v7442 = v7115 * v3447;
-        let v7443 = v7128 * v3448;
-        let v7444 = v7083 * v3323;
-        let v7445 = v7126 * v3450;
-        let v7446 = v7128 * v3451;
-        let v7447 = v7128 * v3452;
-        let v7448 = v7141 * v3453;
-        let v7449 = v7082 * v3348;
-        let v7450 = v7139 * v3455;
-        let v7451 = v7141 * v3456;
-        let v7452 = v7141 * v3457;
-        let v7453 = v7156 * v3458;
-        let v7454 = v7153 * v3201;
-        let v7455 = v7152 * v3246;
-        let v7456 = v7112 * v3271;
-        let v7457 = v7154 * v3460;
-        let v7458 = v7156 * v3461;
-        let v7459 = v7156 * v3462;
-        let v7460 = v7170 * v3463;
-        let v7461 = v7167 * v3176;
-        let v7462 = v7153 * v3224;
-        let v7463 = v7168 * v3465;
-        let v7464 = v7170 * v3466;
-        let v7465 = v7170 * v3467;
-        let v7466 = v7184 * v3468;
-        let v7467 = v7181 * v3151;
-        let v7468 = v7167 * v3199;
-        let v7469 = v7182 * v3470;
-        let v7470 = v7184 * v3471;
-        let v7471 = v7184 * v3472;
-        let v7472 = v7198 * v3473;
-        let v7473 = v7181 * v3174;
-        let v7474 = v7195 * v3149;
-        let v7475 = v7196 * v3475;
-        let v7476 = v7198 * v3476;
-        let v7477 = v7198 * v3477;
-        let v7478 = v7211 * v3478;
-        let v7479 = v7152 * v3226;
-        let v7480 = v7209 * v3480;
-        let v7481 = v7211 * v3481;
-        let v7482 = v7211 * v3482;
-        let v7483 = v7246 * v3484;
-        let v7484 = v7244 * v3486;
-        let v7485 = v7195 * v3131;
-        let v7486 = v7246 * v3488;
-        let v7487 = v7246 * v3490;
-        (
-            v7067, v7081, v7097, v7111, v7125, v7138, v7151, v7166, v7180, v7194, v7208, v7221,
-            v7228, v7235, v7242, v7255, v7262, v7269, v7276, v7283, v7290, v7297, v7304, v7311,
-            v7318, v7325, v7332, v7339, v7346, v7353, v7360, v7367, v7374, v7381, v7388, v7395,
-            v7402, v7409, v7410, v7411, v7412, v7413, v7414, v7415, v7416, v7417, v7418, v7419,
-            v7420, v7421, v7422, v7423, v7424, v7425, v7426, v7427, v7428, v7429, v7430, v7431,
-            v7432, v7433, v7434, v7435, v7436, v7437, v7438, v7439, v7440, v7441, v7442, v7443,
-            v7444, v7445, v7446, v7447, v7448, v7449, v7450, v7451, v7452, v7453, v7454, v7455,
-            v7456, v7457, v7458, v7459, v7460, v7461, v7462, v7463, v7464, v7465, v7466, v7467,
-            v7468, v7469, v7470, v7471, v7472, v7473, v7474, v7475, v7476, v7477, v7478, v7479,
-            v7480, v7481, v7482, v7483, v7484, v7485, v7486, v7487,
-        )
+        let v7382 = if v2968 == 0.0 { 0.0 } else { v7381 };
+        let v7383 = v7355 * v3402;
+        let v7384 = v7353 * v3404;
+        let v7385 = v7355 * v3405;
+        let v7386 = v7355 * v3406;
+        let v7387 = v6539 * v3399;
+        let v7388 = if v2968 == 0.0 { 0.0 } else { v7387 };
+        (v7366, v7374, v7382, v7383, v7384, v7385, v7386, v7388)
     } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        )
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v7488 = v7015 + v7067;
-    let v7489 = v7016 + v7081;
-    let v7490 = v7017 + v7097;
-    let v7491 = v7018 + v7111;
-    let v7492 = v7019 + v7125;
-    let v7493 = v7020 + v7138;
-    let v7494 = v7021 + v7151;
-    let v7495 = v7022 + v7166;
-    let v7496 = v7023 + v7180;
-    let v7497 = v7024 + v7194;
-    let v7498 = v7025 + v7208;
-    let v7499 = v7026 + v7221;
-    let v7500 = v7027 + v7228;
-    let v7501 = v7028 + v7235;
-    let v7502 = v7029 + v7242;
-    let v7503 = v7030 + v7255;
-    let v7504 = v7031 + v7262;
-    let v7505 = v7032 + v7269;
-    let v7506 = v7033 + v7276;
-    let v7507 = v7034 + v7283;
-    let v7508 = v7035 + v7290;
-    let v7509 = v7036 + v7297;
-    let v7510 = v7037 + v7304;
-    let v7511 = v7038 + v7311;
-    let v7512 = v7039 + v7318;
-    let v7513 = v7040 + v7325;
-    let v7514 = v7041 + v7332;
-    let v7515 = v7042 + v7339;
-    let v7516 = v7043 + v7346;
-    let v7517 = v7044 + v7353;
-    let v7518 = v7045 + v7360;
-    let v7519 = v7047 + v7367;
-    let v7520 = v7519 + v7374;
-    let v7521 = v7048 + v7381;
-    let v7522 = v7049 + v7388;
-    let v7523 = v7050 + v7395;
-    let v7524 = v7051 + v7402;
-    let v7525 = v7052 + v7409;
-    let (
-        v7539,
-        v7553,
-        v7569,
-        v7583,
-        v7597,
-        v7610,
-        v7623,
-        v7638,
-        v7652,
-        v7666,
-        v7680,
-        v7693,
-        v7700,
-        v7707,
-        v7714,
-        v7721,
-        v7728,
-        v7735,
-        v7742,
-        v7755,
-        v7762,
-        v7769,
-        v7776,
-        v7783,
-        v7790,
-        v7797,
-        v7804,
-        v7811,
-        v7818,
-        v7825,
-        v7832,
-        v7839,
-        v7846,
-        v7853,
-        v7860,
-        v7867,
-        v7874,
-        v7881,
-        v7883,
-        v7884,
-        v7910,
-        v7936,
-        v7968,
-        v7994,
-        v8020,
-        v8043,
-        v8066,
-        v8095,
-        v8121,
-        v8147,
-        v8173,
-        v8196,
-        v8203,
-        v8210,
-        v8217,
-        v8224,
-        v8231,
-        v8238,
-        v8245,
-        v8268,
-        v8275,
-        v8282,
-        v8289,
-        v8296,
-        v8303,
-        v8310,
-        v8317,
-        v8324,
-        v8331,
-        v8338,
-        v8345,
-        v8352,
-        v8359,
-        v8366,
-        v8373,
-        v8380,
-        v8387,
-        v8394,
-    ) = if params[36] != 0.0 {
-        let v7526 = v3491 * v5422;
-        let v7527 = v2173 * v7526;
-        let v7528 = v2205 * v7527;
-        let v7529 = v217 * v7528;
-        let v7530 = v2203 * v7529;
-        let v7531 = v1836 * v7530;
-        let v7532 = v2206 * v7529;
-        let v7533 = v1824 * v7532;
-        let v7534 = v7531 + v7533;
-        let v7535 = v2207 * v7529;
-        let v7536 = v1813 * v7535;
-        let v7537 = v7534 + v7536;
+    let v7389 = v7350 + v7366;
+    let v7390 = v7351 + v7374;
+    let v7391 = v7352 + v7382;
+    let (v7405, v7413, v7421, v7422, v7423, v7424, v7425, v7427) = if v2054 != 0.0 {
+        let v7392 = v2456 * v6590;
+        let v7393 = v2461 * v7392;
+        let v7394 = v217 * v7393;
+        let v7395 = v2459 * v7394;
+        let v7396 = v1836 * v7395;
+        let v7397 = v2462 * v7394;
+        let v7398 = v1824 * v7397;
+        let v7399 = v7396 + v7398;
+        let v7400 = v2463 * v7394;
+        let v7401 = v1813 * v7400;
+        let v7402 = v7399 + v7401;
+        let v7403 = -v7402;
+        let v7404 = if params[36] == 0.0 { 0.0 } else { v7403 };
+        let v7405 = if v2054 == 0.0 { 0.0 } else { v7404 };
+        let v7406 = v1834 * v7395;
+        let v7407 = v1822 * v7397;
+        let v7408 = v7406 + v7407;
+        let v7409 = v1811 * v7400;
+        let v7410 = v7408 + v7409;
+        let v7411 = -v7410;
+        let v7412 = if params[36] == 0.0 { 0.0 } else { v7411 };
+        let v7413 = if v2054 == 0.0 { 0.0 } else { v7412 };
+        let v7414 = v1832 * v7395;
+        let v7415 = v1820 * v7397;
+        let v7416 = v7414 + v7415;
+        let v7417 = v1808 * v7400;
+        let v7418 = v7416 + v7417;
+        let v7419 = -v7418;
+        let v7420 = if params[36] == 0.0 { 0.0 } else { v7419 };
+        let v7421 = if v2054 == 0.0 { 0.0 } else { v7420 };
+        let v7422 = v7394 * v2488;
+        let v7423 = v7392 * v2490;
+        let v7424 = v7394 * v2491;
+        let v7425 = v7394 * v2492;
+        let v7426 = v6590 * v2485;
+        let v7427 = if v2054 == 0.0 { 0.0 } else { v7426 };
+        (v7405, v7413, v7421, v7422, v7423, v7424, v7425, v7427)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7428 = v7389 + v7405;
+    let v7429 = 0.1 * v7428;
+    let v7430 = v7268 + v7429;
+    let v7431 = v7430 - v6640;
+    let v7432 = v7431 + v6878;
+    let v7433 = v7390 + v7413;
+    let v7434 = 0.1 * v7433;
+    let v7435 = v7271 + v7434;
+    let v7436 = v7435 - v6652;
+    let v7437 = v7436 + v6887;
+    let v7438 = v7391 + v7421;
+    let v7439 = 0.1 * v7438;
+    let v7440 = v7274 + v7439;
+    let v7441 = v7440 + v6661;
+    let v7442 = v7441 + v6896;
+    let (v7456, v7464, v7472, v7474, v7475, v7476, v7477, v7478) = if v4888 != 0.0 {
+        let v7443 = v5314 * v6433;
+        let v7444 = v5319 * v7443;
+        let v7445 = v217 * v7444;
+        let v7446 = v5317 * v7445;
+        let v7447 = v4580 * v7446;
+        let v7448 = v5320 * v7445;
+        let v7449 = v4568 * v7448;
+        let v7450 = v7447 + v7449;
+        let v7451 = v5321 * v7445;
+        let v7452 = v4557 * v7451;
+        let v7453 = v7450 + v7452;
+        let v7454 = -v7453;
+        let v7455 = if params[84] == 0.0 { 0.0 } else { v7454 };
+        let v7456 = if v4888 == 0.0 { 0.0 } else { v7455 };
+        let v7457 = v4578 * v7446;
+        let v7458 = v4566 * v7448;
+        let v7459 = v7457 + v7458;
+        let v7460 = v4555 * v7451;
+        let v7461 = v7459 + v7460;
+        let v7462 = -v7461;
+        let v7463 = if params[84] == 0.0 { 0.0 } else { v7462 };
+        let v7464 = if v4888 == 0.0 { 0.0 } else { v7463 };
+        let v7465 = v4576 * v7446;
+        let v7466 = v4564 * v7448;
+        let v7467 = v7465 + v7466;
+        let v7468 = v4552 * v7451;
+        let v7469 = v7467 + v7468;
+        let v7470 = -v7469;
+        let v7471 = if params[84] == 0.0 { 0.0 } else { v7470 };
+        let v7472 = if v4888 == 0.0 { 0.0 } else { v7471 };
+        let v7473 = v6433 * v5340;
+        let v7474 = if v4888 == 0.0 { 0.0 } else { v7473 };
+        let v7475 = v7445 * v5343;
+        let v7476 = v7443 * v5345;
+        let v7477 = v7445 * v5346;
+        let v7478 = v7445 * v5347;
+        (v7456, v7464, v7472, v7474, v7475, v7476, v7477, v7478)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7479 = v7456 - v5805;
+    let v7480 = v7464 - v5954;
+    let (v7494, v7502, v7510, v7512, v7513, v7514, v7515, v7516) = if v3973 != 0.0 {
+        let v7481 = v4399 * v6485;
+        let v7482 = v4404 * v7481;
+        let v7483 = v217 * v7482;
+        let v7484 = v4402 * v7483;
+        let v7485 = v3665 * v7484;
+        let v7486 = v4405 * v7483;
+        let v7487 = v3653 * v7486;
+        let v7488 = v7485 + v7487;
+        let v7489 = v4406 * v7483;
+        let v7490 = v3642 * v7489;
+        let v7491 = v7488 + v7490;
+        let v7492 = -v7491;
+        let v7493 = if params[68] == 0.0 { 0.0 } else { v7492 };
+        let v7494 = if v3973 == 0.0 { 0.0 } else { v7493 };
+        let v7495 = v3663 * v7484;
+        let v7496 = v3651 * v7486;
+        let v7497 = v7495 + v7496;
+        let v7498 = v3640 * v7489;
+        let v7499 = v7497 + v7498;
+        let v7500 = -v7499;
+        let v7501 = if params[68] == 0.0 { 0.0 } else { v7500 };
+        let v7502 = if v3973 == 0.0 { 0.0 } else { v7501 };
+        let v7503 = v3661 * v7484;
+        let v7504 = v3649 * v7486;
+        let v7505 = v7503 + v7504;
+        let v7506 = v3637 * v7489;
+        let v7507 = v7505 + v7506;
+        let v7508 = -v7507;
+        let v7509 = if params[68] == 0.0 { 0.0 } else { v7508 };
+        let v7510 = if v3973 == 0.0 { 0.0 } else { v7509 };
+        let v7511 = v6485 * v4425;
+        let v7512 = if v3973 == 0.0 { 0.0 } else { v7511 };
+        let v7513 = v7483 * v4428;
+        let v7514 = v7481 * v4430;
+        let v7515 = v7483 * v4431;
+        let v7516 = v7483 * v4432;
+        (v7494, v7502, v7510, v7512, v7513, v7514, v7515, v7516)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7517 = v7479 + v7494;
+    let v7518 = v7480 + v7502;
+    let (v7532, v7540, v7548, v7550, v7551, v7552, v7553, v7554) = if v3058 != 0.0 {
+        let v7519 = v3484 * v6536;
+        let v7520 = v3489 * v7519;
+        let v7521 = v217 * v7520;
+        let v7522 = v3487 * v7521;
+        let v7523 = v2750 * v7522;
+        let v7524 = v3490 * v7521;
+        let v7525 = v2738 * v7524;
+        let v7526 = v7523 + v7525;
+        let v7527 = v3491 * v7521;
+        let v7528 = v2727 * v7527;
+        let v7529 = v7526 + v7528;
+        let v7530 = -v7529;
+        let v7531 = if params[52] == 0.0 { 0.0 } else { v7530 };
+        let v7532 = if v3058 == 0.0 { 0.0 } else { v7531 };
+        let v7533 = v2748 * v7522;
+        let v7534 = v2736 * v7524;
+        let v7535 = v7533 + v7534;
+        let v7536 = v2725 * v7527;
+        let v7537 = v7535 + v7536;
         let v7538 = -v7537;
-        let v7539 = if params[36] == 0.0 { 0.0 } else { v7538 };
-        let v7540 = v2199 * v7526;
-        let v7541 = v2143 * v7540;
-        let v7542 = v2210 * v7541;
-        let v7543 = v217 * v7542;
-        let v7544 = v2208 * v7543;
-        let v7545 = v1836 * v7544;
-        let v7546 = v2211 * v7543;
-        let v7547 = v1824 * v7546;
-        let v7548 = v7545 + v7547;
-        let v7549 = v2212 * v7543;
-        let v7550 = v1813 * v7549;
-        let v7551 = v7548 + v7550;
-        let v7552 = -v7551;
-        let v7553 = if params[36] == 0.0 { 0.0 } else { v7552 };
-        let v7554 = v2172 * v7540;
-        let v7555 = v2142 * v7554;
-        let v7556 = v2119 * v7555;
-        let v7557 = v2063 * v7556;
-        let v7558 = v2215 * v7557;
+        let v7539 = if params[52] == 0.0 { 0.0 } else { v7538 };
+        let v7540 = if v3058 == 0.0 { 0.0 } else { v7539 };
+        let v7541 = v2746 * v7522;
+        let v7542 = v2734 * v7524;
+        let v7543 = v7541 + v7542;
+        let v7544 = v2722 * v7527;
+        let v7545 = v7543 + v7544;
+        let v7546 = -v7545;
+        let v7547 = if params[52] == 0.0 { 0.0 } else { v7546 };
+        let v7548 = if v3058 == 0.0 { 0.0 } else { v7547 };
+        let v7549 = v6536 * v3510;
+        let v7550 = if v3058 == 0.0 { 0.0 } else { v7549 };
+        let v7551 = v7521 * v3513;
+        let v7552 = v7519 * v3515;
+        let v7553 = v7521 * v3516;
+        let v7554 = v7521 * v3517;
+        (v7532, v7540, v7548, v7550, v7551, v7552, v7553, v7554)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7555 = v7517 + v7532;
+    let v7556 = v7518 + v7540;
+    let (v7570, v7578, v7586, v7588, v7589, v7590, v7591, v7592) = if v2144 != 0.0 {
+        let v7557 = v2570 * v6587;
+        let v7558 = v2575 * v7557;
         let v7559 = v217 * v7558;
-        let v7560 = v2213 * v7559;
+        let v7560 = v2573 * v7559;
         let v7561 = v1836 * v7560;
-        let v7562 = v2216 * v7559;
+        let v7562 = v2576 * v7559;
         let v7563 = v1824 * v7562;
         let v7564 = v7561 + v7563;
-        let v7565 = v2217 * v7559;
+        let v7565 = v2577 * v7559;
         let v7566 = v1813 * v7565;
         let v7567 = v7564 + v7566;
         let v7568 = -v7567;
         let v7569 = if params[36] == 0.0 { 0.0 } else { v7568 };
-        let v7570 = v2089 * v7556;
-        let v7571 = v2036 * v7570;
-        let v7572 = v2220 * v7571;
-        let v7573 = v217 * v7572;
-        let v7574 = v2218 * v7573;
-        let v7575 = v1836 * v7574;
-        let v7576 = v2221 * v7573;
-        let v7577 = v1824 * v7576;
-        let v7578 = v7575 + v7577;
-        let v7579 = v2222 * v7573;
-        let v7580 = v1813 * v7579;
-        let v7581 = v7578 + v7580;
-        let v7582 = -v7581;
-        let v7583 = if params[36] == 0.0 { 0.0 } else { v7582 };
-        let v7584 = v2062 * v7570;
-        let v7585 = v2006 * v7584;
-        let v7586 = v2225 * v7585;
-        let v7587 = v217 * v7586;
-        let v7588 = v2223 * v7587;
-        let v7589 = v1836 * v7588;
-        let v7590 = v2226 * v7587;
-        let v7591 = v1824 * v7590;
-        let v7592 = v7589 + v7591;
-        let v7593 = v2227 * v7587;
-        let v7594 = v1813 * v7593;
-        let v7595 = v7592 + v7594;
-        let v7596 = -v7595;
-        let v7597 = if params[36] == 0.0 { 0.0 } else { v7596 };
-        let v7598 = v2090 * v7555;
-        let v7599 = v2230 * v7598;
-        let v7600 = v217 * v7599;
-        let v7601 = v2228 * v7600;
-        let v7602 = v1836 * v7601;
-        let v7603 = v2231 * v7600;
-        let v7604 = v1824 * v7603;
+        let v7570 = if v2144 == 0.0 { 0.0 } else { v7569 };
+        let v7571 = v1834 * v7560;
+        let v7572 = v1822 * v7562;
+        let v7573 = v7571 + v7572;
+        let v7574 = v1811 * v7565;
+        let v7575 = v7573 + v7574;
+        let v7576 = -v7575;
+        let v7577 = if params[36] == 0.0 { 0.0 } else { v7576 };
+        let v7578 = if v2144 == 0.0 { 0.0 } else { v7577 };
+        let v7579 = v1832 * v7560;
+        let v7580 = v1820 * v7562;
+        let v7581 = v7579 + v7580;
+        let v7582 = v1808 * v7565;
+        let v7583 = v7581 + v7582;
+        let v7584 = -v7583;
+        let v7585 = if params[36] == 0.0 { 0.0 } else { v7584 };
+        let v7586 = if v2144 == 0.0 { 0.0 } else { v7585 };
+        let v7587 = v6587 * v2596;
+        let v7588 = if v2144 == 0.0 { 0.0 } else { v7587 };
+        let v7589 = v7559 * v2599;
+        let v7590 = v7557 * v2601;
+        let v7591 = v7559 * v2602;
+        let v7592 = v7559 * v2603;
+        (v7570, v7578, v7586, v7588, v7589, v7590, v7591, v7592)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7593 = v7555 + v7570;
+    let v7594 = v7556 + v7578;
+    let (v7608, v7616, v7624, v7626, v7627, v7628, v7629, v7630) = if v4913 != 0.0 {
+        let v7595 = v5349 * v6432;
+        let v7596 = v5354 * v7595;
+        let v7597 = v217 * v7596;
+        let v7598 = v5352 * v7597;
+        let v7599 = v4580 * v7598;
+        let v7600 = v5355 * v7597;
+        let v7601 = v4568 * v7600;
+        let v7602 = v7599 + v7601;
+        let v7603 = v5356 * v7597;
+        let v7604 = v4557 * v7603;
         let v7605 = v7602 + v7604;
-        let v7606 = v2232 * v7600;
-        let v7607 = v1813 * v7606;
-        let v7608 = v7605 + v7607;
-        let v7609 = -v7608;
-        let v7610 = if params[36] == 0.0 { 0.0 } else { v7609 };
-        let v7611 = v2120 * v7554;
-        let v7612 = v2235 * v7611;
-        let v7613 = v217 * v7612;
-        let v7614 = v2233 * v7613;
-        let v7615 = v1836 * v7614;
-        let v7616 = v2236 * v7613;
-        let v7617 = v1824 * v7616;
-        let v7618 = v7615 + v7617;
-        let v7619 = v2237 * v7613;
-        let v7620 = v1813 * v7619;
-        let v7621 = v7618 + v7620;
+        let v7606 = -v7605;
+        let v7607 = if params[84] == 0.0 { 0.0 } else { v7606 };
+        let v7608 = if v4913 == 0.0 { 0.0 } else { v7607 };
+        let v7609 = v4578 * v7598;
+        let v7610 = v4566 * v7600;
+        let v7611 = v7609 + v7610;
+        let v7612 = v4555 * v7603;
+        let v7613 = v7611 + v7612;
+        let v7614 = -v7613;
+        let v7615 = if params[84] == 0.0 { 0.0 } else { v7614 };
+        let v7616 = if v4913 == 0.0 { 0.0 } else { v7615 };
+        let v7617 = v4576 * v7598;
+        let v7618 = v4564 * v7600;
+        let v7619 = v7617 + v7618;
+        let v7620 = v4552 * v7603;
+        let v7621 = v7619 + v7620;
         let v7622 = -v7621;
-        let v7623 = if params[36] == 0.0 { 0.0 } else { v7622 };
-        let v7624 = v2035 * v7584;
-        let v7625 = v2005 * v7624;
-        let v7626 = v1956 * v7625;
-        let v7627 = v2240 * v7626;
-        let v7628 = v217 * v7627;
-        let v7629 = v2238 * v7628;
-        let v7630 = v1836 * v7629;
-        let v7631 = v2241 * v7628;
-        let v7632 = v1824 * v7631;
-        let v7633 = v7630 + v7632;
-        let v7634 = v2242 * v7628;
-        let v7635 = v1813 * v7634;
-        let v7636 = v7633 + v7635;
-        let v7637 = -v7636;
-        let v7638 = if params[36] == 0.0 { 0.0 } else { v7637 };
-        let v7639 = v1982 * v7625;
-        let v7640 = v1929 * v7639;
-        let v7641 = v2245 * v7640;
-        let v7642 = v217 * v7641;
-        let v7643 = v2243 * v7642;
-        let v7644 = v1836 * v7643;
-        let v7645 = v2246 * v7642;
-        let v7646 = v1824 * v7645;
-        let v7647 = v7644 + v7646;
-        let v7648 = v2247 * v7642;
-        let v7649 = v1813 * v7648;
-        let v7650 = v7647 + v7649;
-        let v7651 = -v7650;
-        let v7652 = if params[36] == 0.0 { 0.0 } else { v7651 };
-        let v7653 = v1955 * v7639;
-        let v7654 = v1902 * v7653;
-        let v7655 = v2250 * v7654;
-        let v7656 = v217 * v7655;
-        let v7657 = v2248 * v7656;
-        let v7658 = v1836 * v7657;
-        let v7659 = v2251 * v7656;
-        let v7660 = v1824 * v7659;
-        let v7661 = v7658 + v7660;
-        let v7662 = v2252 * v7656;
-        let v7663 = v1813 * v7662;
-        let v7664 = v7661 + v7663;
-        let v7665 = -v7664;
-        let v7666 = if params[36] == 0.0 { 0.0 } else { v7665 };
-        let v7667 = v1928 * v7653;
-        let v7668 = v1872 * v7667;
-        let v7669 = v2255 * v7668;
-        let v7670 = v217 * v7669;
-        let v7671 = v2253 * v7670;
-        let v7672 = v1836 * v7671;
-        let v7673 = v2256 * v7670;
-        let v7674 = v1824 * v7673;
-        let v7675 = v7672 + v7674;
-        let v7676 = v2257 * v7670;
-        let v7677 = v1813 * v7676;
-        let v7678 = v7675 + v7677;
-        let v7679 = -v7678;
-        let v7680 = if params[36] == 0.0 { 0.0 } else { v7679 };
-        let v7681 = v1983 * v7624;
-        let v7682 = v2260 * v7681;
-        let v7683 = v217 * v7682;
-        let v7684 = v2258 * v7683;
-        let v7685 = v1836 * v7684;
-        let v7686 = v2261 * v7683;
-        let v7687 = v1824 * v7686;
-        let v7688 = v7685 + v7687;
-        let v7689 = v2262 * v7683;
-        let v7690 = v1813 * v7689;
-        let v7691 = v7688 + v7690;
-        let v7692 = -v7691;
-        let v7693 = if params[36] == 0.0 { 0.0 } else { v7692 };
-        let v7694 = v1834 * v7530;
-        let v7695 = v1822 * v7532;
-        let v7696 = v7694 + v7695;
-        let v7697 = v1811 * v7535;
-        let v7698 = v7696 + v7697;
-        let v7699 = -v7698;
-        let v7700 = if params[36] == 0.0 { 0.0 } else { v7699 };
-        let v7701 = v1834 * v7614;
-        let v7702 = v1822 * v7616;
-        let v7703 = v7701 + v7702;
-        let v7704 = v1811 * v7619;
-        let v7705 = v7703 + v7704;
-        let v7706 = -v7705;
-        let v7707 = if params[36] == 0.0 { 0.0 } else { v7706 };
-        let v7708 = v1834 * v7544;
-        let v7709 = v1822 * v7546;
-        let v7710 = v7708 + v7709;
-        let v7711 = v1811 * v7549;
-        let v7712 = v7710 + v7711;
-        let v7713 = -v7712;
-        let v7714 = if params[36] == 0.0 { 0.0 } else { v7713 };
-        let v7715 = v1834 * v7629;
-        let v7716 = v1822 * v7631;
-        let v7717 = v7715 + v7716;
-        let v7718 = v1811 * v7634;
-        let v7719 = v7717 + v7718;
-        let v7720 = -v7719;
-        let v7721 = if params[36] == 0.0 { 0.0 } else { v7720 };
-        let v7722 = v1834 * v7643;
-        let v7723 = v1822 * v7645;
-        let v7724 = v7722 + v7723;
-        let v7725 = v1811 * v7648;
-        let v7726 = v7724 + v7725;
-        let v7727 = -v7726;
-        let v7728 = if params[36] == 0.0 { 0.0 } else { v7727 };
-        let v7729 = v1834 * v7657;
-        let v7730 = v1822 * v7659;
+        let v7623 = if params[84] == 0.0 { 0.0 } else { v7622 };
+        let v7624 = if v4913 == 0.0 { 0.0 } else { v7623 };
+        let v7625 = v6432 * v5375;
+        let v7626 = if v4913 == 0.0 { 0.0 } else { v7625 };
+        let v7627 = v7597 * v5378;
+        let v7628 = v7595 * v5380;
+        let v7629 = v7597 * v5381;
+        let v7630 = v7597 * v5382;
+        (v7608, v7616, v7624, v7626, v7627, v7628, v7629, v7630)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7631 = v7608 - v5816;
+    let v7632 = v7616 - v5890;
+    let v7633 = v7624 - v6037;
+    let v7634 = v7633 + v7472;
+    let (v7648, v7656, v7664, v7666, v7667, v7668, v7669, v7670) = if v3998 != 0.0 {
+        let v7635 = v4434 * v6484;
+        let v7636 = v4439 * v7635;
+        let v7637 = v217 * v7636;
+        let v7638 = v4437 * v7637;
+        let v7639 = v3665 * v7638;
+        let v7640 = v4440 * v7637;
+        let v7641 = v3653 * v7640;
+        let v7642 = v7639 + v7641;
+        let v7643 = v4441 * v7637;
+        let v7644 = v3642 * v7643;
+        let v7645 = v7642 + v7644;
+        let v7646 = -v7645;
+        let v7647 = if params[68] == 0.0 { 0.0 } else { v7646 };
+        let v7648 = if v3998 == 0.0 { 0.0 } else { v7647 };
+        let v7649 = v3663 * v7638;
+        let v7650 = v3651 * v7640;
+        let v7651 = v7649 + v7650;
+        let v7652 = v3640 * v7643;
+        let v7653 = v7651 + v7652;
+        let v7654 = -v7653;
+        let v7655 = if params[68] == 0.0 { 0.0 } else { v7654 };
+        let v7656 = if v3998 == 0.0 { 0.0 } else { v7655 };
+        let v7657 = v3661 * v7638;
+        let v7658 = v3649 * v7640;
+        let v7659 = v7657 + v7658;
+        let v7660 = v3637 * v7643;
+        let v7661 = v7659 + v7660;
+        let v7662 = -v7661;
+        let v7663 = if params[68] == 0.0 { 0.0 } else { v7662 };
+        let v7664 = if v3998 == 0.0 { 0.0 } else { v7663 };
+        let v7665 = v6484 * v4460;
+        let v7666 = if v3998 == 0.0 { 0.0 } else { v7665 };
+        let v7667 = v7637 * v4463;
+        let v7668 = v7635 * v4465;
+        let v7669 = v7637 * v4466;
+        let v7670 = v7637 * v4467;
+        (v7648, v7656, v7664, v7666, v7667, v7668, v7669, v7670)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7671 = v7631 + v7648;
+    let v7672 = v7632 + v7656;
+    let v7673 = v7634 + v7664;
+    let v7674 = v7673 + v7510;
+    let (v7688, v7696, v7704, v7706, v7707, v7708, v7709, v7710) = if v3083 != 0.0 {
+        let v7675 = v3519 * v6535;
+        let v7676 = v3524 * v7675;
+        let v7677 = v217 * v7676;
+        let v7678 = v3522 * v7677;
+        let v7679 = v2750 * v7678;
+        let v7680 = v3525 * v7677;
+        let v7681 = v2738 * v7680;
+        let v7682 = v7679 + v7681;
+        let v7683 = v3526 * v7677;
+        let v7684 = v2727 * v7683;
+        let v7685 = v7682 + v7684;
+        let v7686 = -v7685;
+        let v7687 = if params[52] == 0.0 { 0.0 } else { v7686 };
+        let v7688 = if v3083 == 0.0 { 0.0 } else { v7687 };
+        let v7689 = v2748 * v7678;
+        let v7690 = v2736 * v7680;
+        let v7691 = v7689 + v7690;
+        let v7692 = v2725 * v7683;
+        let v7693 = v7691 + v7692;
+        let v7694 = -v7693;
+        let v7695 = if params[52] == 0.0 { 0.0 } else { v7694 };
+        let v7696 = if v3083 == 0.0 { 0.0 } else { v7695 };
+        let v7697 = v2746 * v7678;
+        let v7698 = v2734 * v7680;
+        let v7699 = v7697 + v7698;
+        let v7700 = v2722 * v7683;
+        let v7701 = v7699 + v7700;
+        let v7702 = -v7701;
+        let v7703 = if params[52] == 0.0 { 0.0 } else { v7702 };
+        let v7704 = if v3083 == 0.0 { 0.0 } else { v7703 };
+        let v7705 = v6535 * v3545;
+        let v7706 = if v3083 == 0.0 { 0.0 } else { v7705 };
+        let v7707 = v7677 * v3548;
+        let v7708 = v7675 * v3550;
+        let v7709 = v7677 * v3551;
+        let v7710 = v7677 * v3552;
+        (v7688, v7696, v7704, v7706, v7707, v7708, v7709, v7710)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7711 = v7671 + v7688;
+    let v7712 = v7672 + v7696;
+    let v7713 = v7674 + v7704;
+    let v7714 = v7713 + v7548;
+    let (v7728, v7736, v7744, v7746, v7747, v7748, v7749, v7750) = if v2169 != 0.0 {
+        let v7715 = v2605 * v6586;
+        let v7716 = v2610 * v7715;
+        let v7717 = v217 * v7716;
+        let v7718 = v2608 * v7717;
+        let v7719 = v1836 * v7718;
+        let v7720 = v2611 * v7717;
+        let v7721 = v1824 * v7720;
+        let v7722 = v7719 + v7721;
+        let v7723 = v2612 * v7717;
+        let v7724 = v1813 * v7723;
+        let v7725 = v7722 + v7724;
+        let v7726 = -v7725;
+        let v7727 = if params[36] == 0.0 { 0.0 } else { v7726 };
+        let v7728 = if v2169 == 0.0 { 0.0 } else { v7727 };
+        let v7729 = v1834 * v7718;
+        let v7730 = v1822 * v7720;
         let v7731 = v7729 + v7730;
-        let v7732 = v1811 * v7662;
+        let v7732 = v1811 * v7723;
         let v7733 = v7731 + v7732;
         let v7734 = -v7733;
         let v7735 = if params[36] == 0.0 { 0.0 } else { v7734 };
-        let v7736 = v1834 * v7671;
-        let v7737 = v1822 * v7673;
-        let v7738 = v7736 + v7737;
-        let v7739 = v1811 * v7676;
-        let v7740 = v7738 + v7739;
-        let v7741 = -v7740;
-        let v7742 = if params[36] == 0.0 { 0.0 } else { v7741 };
-        let v7743 = v1901 * v7667;
-        let v7744 = v1849 * v7743;
-        let v7745 = v2265 * v7744;
-        let v7746 = v217 * v7745;
-        let v7747 = v2263 * v7746;
-        let v7748 = v1834 * v7747;
-        let v7749 = v2266 * v7746;
-        let v7750 = v1822 * v7749;
-        let v7751 = v7748 + v7750;
-        let v7752 = v2267 * v7746;
-        let v7753 = v1811 * v7752;
-        let v7754 = v7751 + v7753;
-        let v7755 = if params[36] == 0.0 { 0.0 } else { v7754 };
-        let v7756 = v1834 * v7560;
-        let v7757 = v1822 * v7562;
-        let v7758 = v7756 + v7757;
-        let v7759 = v1811 * v7565;
-        let v7760 = v7758 + v7759;
-        let v7761 = -v7760;
-        let v7762 = if params[36] == 0.0 { 0.0 } else { v7761 };
-        let v7763 = v1834 * v7574;
-        let v7764 = v1822 * v7576;
-        let v7765 = v7763 + v7764;
-        let v7766 = v1811 * v7579;
-        let v7767 = v7765 + v7766;
-        let v7768 = -v7767;
-        let v7769 = if params[36] == 0.0 { 0.0 } else { v7768 };
-        let v7770 = v1834 * v7588;
-        let v7771 = v1822 * v7590;
-        let v7772 = v7770 + v7771;
-        let v7773 = v1811 * v7593;
-        let v7774 = v7772 + v7773;
-        let v7775 = -v7774;
-        let v7776 = if params[36] == 0.0 { 0.0 } else { v7775 };
-        let v7777 = v1834 * v7684;
-        let v7778 = v1822 * v7686;
-        let v7779 = v7777 + v7778;
-        let v7780 = v1811 * v7689;
-        let v7781 = v7779 + v7780;
-        let v7782 = -v7781;
-        let v7783 = if params[36] == 0.0 { 0.0 } else { v7782 };
-        let v7784 = v1834 * v7601;
-        let v7785 = v1822 * v7603;
-        let v7786 = v7784 + v7785;
-        let v7787 = v1811 * v7606;
-        let v7788 = v7786 + v7787;
-        let v7789 = -v7788;
-        let v7790 = if params[36] == 0.0 { 0.0 } else { v7789 };
-        let v7791 = v1836 * v7747;
-        let v7792 = v1824 * v7749;
-        let v7793 = v7791 + v7792;
-        let v7794 = v1813 * v7752;
-        let v7795 = v7793 + v7794;
-        let v7796 = -v7795;
-        let v7797 = if params[36] == 0.0 { 0.0 } else { v7796 };
-        let v7798 = v1832 * v7530;
-        let v7799 = v1820 * v7532;
-        let v7800 = v7798 + v7799;
-        let v7801 = v1808 * v7535;
-        let v7802 = v7800 + v7801;
-        let v7803 = -v7802;
-        let v7804 = if params[36] == 0.0 { 0.0 } else { v7803 };
-        let v7805 = v1832 * v7544;
-        let v7806 = v1820 * v7546;
-        let v7807 = v7805 + v7806;
-        let v7808 = v1808 * v7549;
-        let v7809 = v7807 + v7808;
-        let v7810 = -v7809;
-        let v7811 = if params[36] == 0.0 { 0.0 } else { v7810 };
-        let v7812 = v1832 * v7560;
-        let v7813 = v1820 * v7562;
-        let v7814 = v7812 + v7813;
-        let v7815 = v1808 * v7565;
-        let v7816 = v7814 + v7815;
-        let v7817 = -v7816;
-        let v7818 = if params[36] == 0.0 { 0.0 } else { v7817 };
-        let v7819 = v1832 * v7574;
-        let v7820 = v1820 * v7576;
-        let v7821 = v7819 + v7820;
-        let v7822 = v1808 * v7579;
-        let v7823 = v7821 + v7822;
-        let v7824 = -v7823;
-        let v7825 = if params[36] == 0.0 { 0.0 } else { v7824 };
-        let v7826 = v1832 * v7588;
-        let v7827 = v1820 * v7590;
-        let v7828 = v7826 + v7827;
-        let v7829 = v1808 * v7593;
-        let v7830 = v7828 + v7829;
-        let v7831 = -v7830;
-        let v7832 = if params[36] == 0.0 { 0.0 } else { v7831 };
-        let v7833 = v1832 * v7614;
-        let v7834 = v1820 * v7616;
-        let v7835 = v7833 + v7834;
-        let v7836 = v1808 * v7619;
-        let v7837 = v7835 + v7836;
-        let v7838 = -v7837;
-        let v7839 = if params[36] == 0.0 { 0.0 } else { v7838 };
-        let v7840 = v1832 * v7601;
-        let v7841 = v1820 * v7603;
-        let v7842 = v7840 + v7841;
-        let v7843 = v1808 * v7606;
-        let v7844 = v7842 + v7843;
-        let v7845 = -v7844;
-        let v7846 = if params[36] == 0.0 { 0.0 } else { v7845 };
-        let v7847 = v1832 * v7629;
-        let v7848 = v1820 * v7631;
+        let v7736 = if v2169 == 0.0 { 0.0 } else { v7735 };
+        let v7737 = v1832 * v7718;
+        let v7738 = v1820 * v7720;
+        let v7739 = v7737 + v7738;
+        let v7740 = v1808 * v7723;
+        let v7741 = v7739 + v7740;
+        let v7742 = -v7741;
+        let v7743 = if params[36] == 0.0 { 0.0 } else { v7742 };
+        let v7744 = if v2169 == 0.0 { 0.0 } else { v7743 };
+        let v7745 = v6586 * v2631;
+        let v7746 = if v2169 == 0.0 { 0.0 } else { v7745 };
+        let v7747 = v7717 * v2634;
+        let v7748 = v7715 * v2636;
+        let v7749 = v7717 * v2637;
+        let v7750 = v7717 * v2638;
+        (v7728, v7736, v7744, v7746, v7747, v7748, v7749, v7750)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7751 = v7711 + v7728;
+    let v7752 = v7751 + v6872;
+    let v7753 = v7593 + v7752;
+    let v7754 = v7753 - v5818;
+    let v7755 = 0.39225 * v7754;
+    let v7756 = v7432 + v7755;
+    let v7757 = v12 * v7756;
+    let v7758 = v6877 + v7757;
+    let v7759 = v15 * v7758;
+    let v7760 = v5716 + v7759;
+    let v7761 = v13 * v7756;
+    let v7762 = v7712 + v7736;
+    let v7763 = v7762 + v6881;
+    let v7764 = 0.093 * v7763;
+    let v7765 = v7594 + v7763;
+    let v7766 = 0.093 * v7752;
+    let v7767 = v6648 + v7766;
+    let v7768 = v7765 - v5976;
+    let v7769 = 0.39225 * v7768;
+    let v7770 = v7437 + v7769;
+    let v7771 = v12 * v7770;
+    let v7772 = v6886 + v7771;
+    let v7773 = v15 * v7772;
+    let v7774 = v13 * v7770;
+    let v7775 = v7714 + v7744;
+    let v7776 = v7775 + v7586;
+    let v7777 = v7776 + v6890;
+    let v7778 = v7777 + v6040;
+    let v7779 = 0.39225 * v7778;
+    let v7780 = v7442 + v7779;
+    let v7781 = v12 * v7780;
+    let v7782 = v6895 - v7781;
+    let v7783 = v13 * v7780;
+    let v7784 = v4 * v7758;
+    let v7785 = v5 * v7772;
+    let v7786 = v7784 + v7785;
+    let v7787 = 4.8965888601467475e-12 * v7786;
+    let v7788 = 4.8965888601467475e-12 * v7782;
+    let v7789 = v15 * v7780;
+    let v7790 = v6898 + v7789;
+    let v7791 = v7790 + v6899;
+    let v7792 = v53 * v7756;
+    let v7793 = v7791 + v7792;
+    let v7794 = v7793 + v6900;
+    let v7795 = v6 * v7770;
+    let v7796 = v7794 + v7795;
+    let v7797 = v12 * v7796;
+    let v7798 = v6077 - v7797;
+    let v7799 = v87 * v7780;
+    let v7800 = v6901 - v7799;
+    let v7801 = v7800 - v6902;
+    let v7802 = v57 * v7756;
+    let v7803 = v7801 + v7802;
+    let v7804 = v7803 - v6903;
+    let v7805 = v16 * v7770;
+    let v7806 = v7804 + v7805;
+    let v7807 = v13 * v7806;
+    let v7808 = v7798 + v7807;
+    let v7809 = v5667 * v7808;
+    let v7810 = v7809 - f_t[2];
+    let v7811 = params[168] * v7810;
+    let v7812 = -v7811;
+    let v7813 = v7756 * v882;
+    let v7814 = v7758 * v859;
+    let v7815 = v7756 * v890;
+    let v7816 = v7770 * v882;
+    let v7817 = v7772 * v859;
+    let v7818 = v7770 * v890;
+    let v7819 = v7780 * v882;
+    let v7820 = v7780 * v890;
+    let v7821 = v7758 * v842;
+    let v7822 = v7772 * v840;
+    let v7823 = v7796 * v882;
+    let v7824 = v7780 * v859;
+    let v7825 = v7756 * v855;
+    let v7826 = v7770 * v850;
+    let v7827 = v7780 * v847;
+    let v7828 = v7756 * v899;
+    let v7829 = v7770 * v886;
+    let v7830 = v7806 * v890;
+    let (v7844, v7852, v7860, v7861, v7862, v7863, v7864, v7866) = if v4741 != 0.0 {
+        let v7831 = v5130 * v6438;
+        let v7832 = v5135 * v7831;
+        let v7833 = v217 * v7832;
+        let v7834 = v5133 * v7833;
+        let v7835 = v4580 * v7834;
+        let v7836 = v5136 * v7833;
+        let v7837 = v4568 * v7836;
+        let v7838 = v7835 + v7837;
+        let v7839 = v5137 * v7833;
+        let v7840 = v4557 * v7839;
+        let v7841 = v7838 + v7840;
+        let v7842 = -v7841;
+        let v7843 = if params[84] == 0.0 { 0.0 } else { v7842 };
+        let v7844 = if v4741 == 0.0 { 0.0 } else { v7843 };
+        let v7845 = v4578 * v7834;
+        let v7846 = v4566 * v7836;
+        let v7847 = v7845 + v7846;
+        let v7848 = v4555 * v7839;
         let v7849 = v7847 + v7848;
-        let v7850 = v1808 * v7634;
-        let v7851 = v7849 + v7850;
-        let v7852 = -v7851;
-        let v7853 = if params[36] == 0.0 { 0.0 } else { v7852 };
-        let v7854 = v1832 * v7643;
-        let v7855 = v1820 * v7645;
-        let v7856 = v7854 + v7855;
-        let v7857 = v1808 * v7648;
-        let v7858 = v7856 + v7857;
-        let v7859 = -v7858;
-        let v7860 = if params[36] == 0.0 { 0.0 } else { v7859 };
-        let v7861 = v1832 * v7657;
-        let v7862 = v1820 * v7659;
-        let v7863 = v7861 + v7862;
-        let v7864 = v1808 * v7662;
-        let v7865 = v7863 + v7864;
-        let v7866 = -v7865;
-        let v7867 = if params[36] == 0.0 { 0.0 } else { v7866 };
-        let v7868 = v1832 * v7671;
-        let v7869 = v1820 * v7673;
-        let v7870 = v7868 + v7869;
-        let v7871 = v1808 * v7676;
-        let v7872 = v7870 + v7871;
-        let v7873 = -v7872;
-        let v7874 = if params[36] == 0.0 { 0.0 } else { v7873 };
-        let v7875 = v1832 * v7684;
-        let v7876 = v1820 * v7686;
-        let v7877 = v7875 + v7876;
-        let v7878 = v1808 * v7689;
-        let v7879 = v7877 + v7878;
-        let v7880 = -v7879;
-        let v7881 = if params[36] == 0.0 { 0.0 } else { v7880 };
-        let v7882 = v3491 * v2578;
-        let v7883 = if params[36] == 0.0 { 0.0 } else { v7882 };
-        let v7884 = v5422 * v2578;
-        let v7885 = v7529 * v2579;
-        let v7886 = v7526 * v2553;
-        let v7887 = if params[52] == 0.0 { 0.0 } else { v7416 };
-        let v7888 = v3491 * v7053;
-        let v7889 = v7887 + v7888;
-        let v7890 = v2173 * v7889;
-        let v7891 = v7886 + v7890;
-        let v7892 = v2205 * v7891;
-        let v7893 = v7527 * v2581;
-        let v7894 = v7892 - v7893;
-        let v7895 = v217 * v7894;
-        let v7896 = v2203 * v7895;
-        let v7897 = v7885 + v7896;
-        let v7898 = v1836 * v7897;
-        let v7899 = v7529 * v2582;
-        let v7900 = v2206 * v7895;
-        let v7901 = v7899 + v7900;
-        let v7902 = v1824 * v7901;
-        let v7903 = v7898 + v7902;
-        let v7904 = v7529 * v2583;
-        let v7905 = v2207 * v7895;
-        let v7906 = v7904 + v7905;
-        let v7907 = v1813 * v7906;
-        let v7908 = v7903 + v7907;
-        let v7909 = -v7908;
-        let v7910 = if params[36] == 0.0 { 0.0 } else { v7909 };
-        let v7911 = v7543 * v2584;
-        let v7912 = v7540 * v2528;
-        let v7913 = v7526 * v2576;
-        let v7914 = v2199 * v7889;
-        let v7915 = v7913 + v7914;
-        let v7916 = v2143 * v7915;
-        let v7917 = v7912 + v7916;
-        let v7918 = v2210 * v7917;
-        let v7919 = v7541 * v2586;
-        let v7920 = v7918 - v7919;
-        let v7921 = v217 * v7920;
-        let v7922 = v2208 * v7921;
-        let v7923 = v7911 + v7922;
-        let v7924 = v1836 * v7923;
-        let v7925 = v7543 * v2587;
-        let v7926 = v2211 * v7921;
+        let v7850 = -v7849;
+        let v7851 = if params[84] == 0.0 { 0.0 } else { v7850 };
+        let v7852 = if v4741 == 0.0 { 0.0 } else { v7851 };
+        let v7853 = v4576 * v7834;
+        let v7854 = v4564 * v7836;
+        let v7855 = v7853 + v7854;
+        let v7856 = v4552 * v7839;
+        let v7857 = v7855 + v7856;
+        let v7858 = -v7857;
+        let v7859 = if params[84] == 0.0 { 0.0 } else { v7858 };
+        let v7860 = if v4741 == 0.0 { 0.0 } else { v7859 };
+        let v7861 = v7833 * v5159;
+        let v7862 = v7831 * v5161;
+        let v7863 = v7833 * v5162;
+        let v7864 = v7833 * v5163;
+        let v7865 = v6438 * v5156;
+        let v7866 = if v4741 == 0.0 { 0.0 } else { v7865 };
+        (v7844, v7852, v7860, v7861, v7862, v7863, v7864, v7866)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7867 = v7844 - v5831;
+    let v7868 = v7852 - v5914;
+    let v7869 = v7860 - v6045;
+    let (v7883, v7891, v7899, v7900, v7901, v7902, v7903, v7905) = if v3826 != 0.0 {
+        let v7870 = v4215 * v6490;
+        let v7871 = v4220 * v7870;
+        let v7872 = v217 * v7871;
+        let v7873 = v4218 * v7872;
+        let v7874 = v3665 * v7873;
+        let v7875 = v4221 * v7872;
+        let v7876 = v3653 * v7875;
+        let v7877 = v7874 + v7876;
+        let v7878 = v4222 * v7872;
+        let v7879 = v3642 * v7878;
+        let v7880 = v7877 + v7879;
+        let v7881 = -v7880;
+        let v7882 = if params[68] == 0.0 { 0.0 } else { v7881 };
+        let v7883 = if v3826 == 0.0 { 0.0 } else { v7882 };
+        let v7884 = v3663 * v7873;
+        let v7885 = v3651 * v7875;
+        let v7886 = v7884 + v7885;
+        let v7887 = v3640 * v7878;
+        let v7888 = v7886 + v7887;
+        let v7889 = -v7888;
+        let v7890 = if params[68] == 0.0 { 0.0 } else { v7889 };
+        let v7891 = if v3826 == 0.0 { 0.0 } else { v7890 };
+        let v7892 = v3661 * v7873;
+        let v7893 = v3649 * v7875;
+        let v7894 = v7892 + v7893;
+        let v7895 = v3637 * v7878;
+        let v7896 = v7894 + v7895;
+        let v7897 = -v7896;
+        let v7898 = if params[68] == 0.0 { 0.0 } else { v7897 };
+        let v7899 = if v3826 == 0.0 { 0.0 } else { v7898 };
+        let v7900 = v7872 * v4244;
+        let v7901 = v7870 * v4246;
+        let v7902 = v7872 * v4247;
+        let v7903 = v7872 * v4248;
+        let v7904 = v6490 * v4241;
+        let v7905 = if v3826 == 0.0 { 0.0 } else { v7904 };
+        (v7883, v7891, v7899, v7900, v7901, v7902, v7903, v7905)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7906 = v7867 + v7883;
+    let v7907 = v7868 + v7891;
+    let v7908 = v7869 + v7899;
+    let (v7922, v7930, v7938, v7939, v7940, v7941, v7942, v7944) = if v2911 != 0.0 {
+        let v7909 = v3300 * v6541;
+        let v7910 = v3305 * v7909;
+        let v7911 = v217 * v7910;
+        let v7912 = v3303 * v7911;
+        let v7913 = v2750 * v7912;
+        let v7914 = v3306 * v7911;
+        let v7915 = v2738 * v7914;
+        let v7916 = v7913 + v7915;
+        let v7917 = v3307 * v7911;
+        let v7918 = v2727 * v7917;
+        let v7919 = v7916 + v7918;
+        let v7920 = -v7919;
+        let v7921 = if params[52] == 0.0 { 0.0 } else { v7920 };
+        let v7922 = if v2911 == 0.0 { 0.0 } else { v7921 };
+        let v7923 = v2748 * v7912;
+        let v7924 = v2736 * v7914;
+        let v7925 = v7923 + v7924;
+        let v7926 = v2725 * v7917;
         let v7927 = v7925 + v7926;
-        let v7928 = v1824 * v7927;
-        let v7929 = v7924 + v7928;
-        let v7930 = v7543 * v2588;
-        let v7931 = v2212 * v7921;
-        let v7932 = v7930 + v7931;
-        let v7933 = v1813 * v7932;
-        let v7934 = v7929 + v7933;
-        let v7935 = -v7934;
-        let v7936 = if params[36] == 0.0 { 0.0 } else { v7935 };
-        let v7937 = v7559 * v2589;
-        let v7938 = v7556 * v2456;
-        let v7939 = v7555 * v2504;
-        let v7940 = v7554 * v2526;
-        let v7941 = v7540 * v2551;
-        let v7942 = v2172 * v7915;
-        let v7943 = v7941 + v7942;
-        let v7944 = v2142 * v7943;
-        let v7945 = v7940 + v7944;
-        let v7946 = v2119 * v7945;
-        let v7947 = v7939 + v7946;
-        let v7948 = v2063 * v7947;
-        let v7949 = v7938 + v7948;
-        let v7950 = v2215 * v7949;
-        let v7951 = v7557 * v2591;
-        let v7952 = v7950 - v7951;
-        let v7953 = v217 * v7952;
-        let v7954 = v2213 * v7953;
-        let v7955 = v7937 + v7954;
-        let v7956 = v1836 * v7955;
-        let v7957 = v7559 * v2592;
-        let v7958 = v2216 * v7953;
-        let v7959 = v7957 + v7958;
-        let v7960 = v1824 * v7959;
-        let v7961 = v7956 + v7960;
-        let v7962 = v7559 * v2593;
-        let v7963 = v2217 * v7953;
+        let v7928 = -v7927;
+        let v7929 = if params[52] == 0.0 { 0.0 } else { v7928 };
+        let v7930 = if v2911 == 0.0 { 0.0 } else { v7929 };
+        let v7931 = v2746 * v7912;
+        let v7932 = v2734 * v7914;
+        let v7933 = v7931 + v7932;
+        let v7934 = v2722 * v7917;
+        let v7935 = v7933 + v7934;
+        let v7936 = -v7935;
+        let v7937 = if params[52] == 0.0 { 0.0 } else { v7936 };
+        let v7938 = if v2911 == 0.0 { 0.0 } else { v7937 };
+        let v7939 = v7911 * v3329;
+        let v7940 = v7909 * v3331;
+        let v7941 = v7911 * v3332;
+        let v7942 = v7911 * v3333;
+        let v7943 = v6541 * v3326;
+        let v7944 = if v2911 == 0.0 { 0.0 } else { v7943 };
+        (v7922, v7930, v7938, v7939, v7940, v7941, v7942, v7944)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7945 = v7906 + v7922;
+    let v7946 = v7907 + v7930;
+    let v7947 = v7908 + v7938;
+    let (v7961, v7969, v7977, v7978, v7979, v7980, v7981, v7983) = if v1997 != 0.0 {
+        let v7948 = v2386 * v6592;
+        let v7949 = v2391 * v7948;
+        let v7950 = v217 * v7949;
+        let v7951 = v2389 * v7950;
+        let v7952 = v1836 * v7951;
+        let v7953 = v2392 * v7950;
+        let v7954 = v1824 * v7953;
+        let v7955 = v7952 + v7954;
+        let v7956 = v2393 * v7950;
+        let v7957 = v1813 * v7956;
+        let v7958 = v7955 + v7957;
+        let v7959 = -v7958;
+        let v7960 = if params[36] == 0.0 { 0.0 } else { v7959 };
+        let v7961 = if v1997 == 0.0 { 0.0 } else { v7960 };
+        let v7962 = v1834 * v7951;
+        let v7963 = v1822 * v7953;
         let v7964 = v7962 + v7963;
-        let v7965 = v1813 * v7964;
-        let v7966 = v7961 + v7965;
+        let v7965 = v1811 * v7956;
+        let v7966 = v7964 + v7965;
         let v7967 = -v7966;
         let v7968 = if params[36] == 0.0 { 0.0 } else { v7967 };
-        let v7969 = v7573 * v2594;
-        let v7970 = v7570 * v2431;
-        let v7971 = v7556 * v2479;
-        let v7972 = v2089 * v7947;
-        let v7973 = v7971 + v7972;
-        let v7974 = v2036 * v7973;
-        let v7975 = v7970 + v7974;
-        let v7976 = v2220 * v7975;
-        let v7977 = v7571 * v2596;
-        let v7978 = v7976 - v7977;
-        let v7979 = v217 * v7978;
-        let v7980 = v2218 * v7979;
-        let v7981 = v7969 + v7980;
-        let v7982 = v1836 * v7981;
-        let v7983 = v7573 * v2597;
-        let v7984 = v2221 * v7979;
-        let v7985 = v7983 + v7984;
-        let v7986 = v1824 * v7985;
-        let v7987 = v7982 + v7986;
-        let v7988 = v7573 * v2598;
-        let v7989 = v2222 * v7979;
-        let v7990 = v7988 + v7989;
-        let v7991 = v1813 * v7990;
-        let v7992 = v7987 + v7991;
-        let v7993 = -v7992;
-        let v7994 = if params[36] == 0.0 { 0.0 } else { v7993 };
-        let v7995 = v7587 * v2599;
-        let v7996 = v7584 * v2406;
-        let v7997 = v7570 * v2454;
-        let v7998 = v2062 * v7973;
-        let v7999 = v7997 + v7998;
-        let v8000 = v2006 * v7999;
-        let v8001 = v7996 + v8000;
-        let v8002 = v2225 * v8001;
-        let v8003 = v7585 * v2601;
-        let v8004 = v8002 - v8003;
-        let v8005 = v217 * v8004;
-        let v8006 = v2223 * v8005;
-        let v8007 = v7995 + v8006;
-        let v8008 = v1836 * v8007;
-        let v8009 = v7587 * v2602;
-        let v8010 = v2226 * v8005;
-        let v8011 = v8009 + v8010;
-        let v8012 = v1824 * v8011;
-        let v8013 = v8008 + v8012;
-        let v8014 = v7587 * v2603;
-        let v8015 = v2227 * v8005;
+        let v7969 = if v1997 == 0.0 { 0.0 } else { v7968 };
+        let v7970 = v1832 * v7951;
+        let v7971 = v1820 * v7953;
+        let v7972 = v7970 + v7971;
+        let v7973 = v1808 * v7956;
+        let v7974 = v7972 + v7973;
+        let v7975 = -v7974;
+        let v7976 = if params[36] == 0.0 { 0.0 } else { v7975 };
+        let v7977 = if v1997 == 0.0 { 0.0 } else { v7976 };
+        let v7978 = v7950 * v2415;
+        let v7979 = v7948 * v2417;
+        let v7980 = v7950 * v2418;
+        let v7981 = v7950 * v2419;
+        let v7982 = v6592 * v2412;
+        let v7983 = if v1997 == 0.0 { 0.0 } else { v7982 };
+        (v7961, v7969, v7977, v7978, v7979, v7980, v7981, v7983)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v7984 = v7945 + v7961;
+    let v7985 = 0.425 * v7984;
+    let v7986 = v7946 + v7969;
+    let v7987 = 0.425 * v7986;
+    let v7988 = v7947 + v7977;
+    let v7989 = 0.425 * v7988;
+    let (v8003, v8011, v8019, v8020, v8021, v8022, v8023, v8025) = if v4712 != 0.0 {
+        let v7990 = v5092 * v6439;
+        let v7991 = v5097 * v7990;
+        let v7992 = v217 * v7991;
+        let v7993 = v5095 * v7992;
+        let v7994 = v4580 * v7993;
+        let v7995 = v5098 * v7992;
+        let v7996 = v4568 * v7995;
+        let v7997 = v7994 + v7996;
+        let v7998 = v5099 * v7992;
+        let v7999 = v4557 * v7998;
+        let v8000 = v7997 + v7999;
+        let v8001 = -v8000;
+        let v8002 = if params[84] == 0.0 { 0.0 } else { v8001 };
+        let v8003 = if v4712 == 0.0 { 0.0 } else { v8002 };
+        let v8004 = v4578 * v7993;
+        let v8005 = v4566 * v7995;
+        let v8006 = v8004 + v8005;
+        let v8007 = v4555 * v7998;
+        let v8008 = v8006 + v8007;
+        let v8009 = -v8008;
+        let v8010 = if params[84] == 0.0 { 0.0 } else { v8009 };
+        let v8011 = if v4712 == 0.0 { 0.0 } else { v8010 };
+        let v8012 = v4576 * v7993;
+        let v8013 = v4564 * v7995;
+        let v8014 = v8012 + v8013;
+        let v8015 = v4552 * v7998;
         let v8016 = v8014 + v8015;
-        let v8017 = v1813 * v8016;
-        let v8018 = v8013 + v8017;
-        let v8019 = -v8018;
-        let v8020 = if params[36] == 0.0 { 0.0 } else { v8019 };
-        let v8021 = v7600 * v2604;
-        let v8022 = v7555 * v2481;
-        let v8023 = v2090 * v7945;
-        let v8024 = v8022 + v8023;
-        let v8025 = v2230 * v8024;
-        let v8026 = v7598 * v2606;
-        let v8027 = v8025 - v8026;
-        let v8028 = v217 * v8027;
-        let v8029 = v2228 * v8028;
-        let v8030 = v8021 + v8029;
-        let v8031 = v1836 * v8030;
-        let v8032 = v7600 * v2607;
-        let v8033 = v2231 * v8028;
-        let v8034 = v8032 + v8033;
-        let v8035 = v1824 * v8034;
-        let v8036 = v8031 + v8035;
-        let v8037 = v7600 * v2608;
-        let v8038 = v2232 * v8028;
-        let v8039 = v8037 + v8038;
-        let v8040 = v1813 * v8039;
-        let v8041 = v8036 + v8040;
-        let v8042 = -v8041;
-        let v8043 = if params[36] == 0.0 { 0.0 } else { v8042 };
-        let v8044 = v7613 * v2609;
-        let v8045 = v7554 * v2506;
-        let v8046 = v2120 * v7943;
+        let v8017 = -v8016;
+        let v8018 = if params[84] == 0.0 { 0.0 } else { v8017 };
+        let v8019 = if v4712 == 0.0 { 0.0 } else { v8018 };
+        let v8020 = v7992 * v5124;
+        let v8021 = v7990 * v5126;
+        let v8022 = v7992 * v5127;
+        let v8023 = v7992 * v5128;
+        let v8024 = v6439 * v5121;
+        let v8025 = if v4712 == 0.0 { 0.0 } else { v8024 };
+        (v8003, v8011, v8019, v8020, v8021, v8022, v8023, v8025)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8026 = v8003 - v5843;
+    let v8027 = v8011 - v5919;
+    let v8028 = v8019 - v6050;
+    let (v8042, v8050, v8058, v8059, v8060, v8061, v8062, v8064) = if v3797 != 0.0 {
+        let v8029 = v4177 * v6491;
+        let v8030 = v4182 * v8029;
+        let v8031 = v217 * v8030;
+        let v8032 = v4180 * v8031;
+        let v8033 = v3665 * v8032;
+        let v8034 = v4183 * v8031;
+        let v8035 = v3653 * v8034;
+        let v8036 = v8033 + v8035;
+        let v8037 = v4184 * v8031;
+        let v8038 = v3642 * v8037;
+        let v8039 = v8036 + v8038;
+        let v8040 = -v8039;
+        let v8041 = if params[68] == 0.0 { 0.0 } else { v8040 };
+        let v8042 = if v3797 == 0.0 { 0.0 } else { v8041 };
+        let v8043 = v3663 * v8032;
+        let v8044 = v3651 * v8034;
+        let v8045 = v8043 + v8044;
+        let v8046 = v3640 * v8037;
         let v8047 = v8045 + v8046;
-        let v8048 = v2235 * v8047;
-        let v8049 = v7611 * v2611;
-        let v8050 = v8048 - v8049;
-        let v8051 = v217 * v8050;
-        let v8052 = v2233 * v8051;
-        let v8053 = v8044 + v8052;
-        let v8054 = v1836 * v8053;
-        let v8055 = v7613 * v2612;
-        let v8056 = v2236 * v8051;
-        let v8057 = v8055 + v8056;
-        let v8058 = v1824 * v8057;
-        let v8059 = v8054 + v8058;
-        let v8060 = v7613 * v2613;
-        let v8061 = v2237 * v8051;
-        let v8062 = v8060 + v8061;
-        let v8063 = v1813 * v8062;
-        let v8064 = v8059 + v8063;
-        let v8065 = -v8064;
-        let v8066 = if params[36] == 0.0 { 0.0 } else { v8065 };
-        let v8067 = v7628 * v2614;
-        let v8068 = v7625 * v2359;
-        let v8069 = v7624 * v2404;
-        let v8070 = v7584 * v2429;
-        let v8071 = v2035 * v7999;
-        let v8072 = v8070 + v8071;
-        let v8073 = v2005 * v8072;
-        let v8074 = v8069 + v8073;
-        let v8075 = v1956 * v8074;
-        let v8076 = v8068 + v8075;
-        let v8077 = v2240 * v8076;
-        let v8078 = v7626 * v2616;
-        let v8079 = v8077 - v8078;
-        let v8080 = v217 * v8079;
-        let v8081 = v2238 * v8080;
-        let v8082 = v8067 + v8081;
-        let v8083 = v1836 * v8082;
-        let v8084 = v7628 * v2617;
-        let v8085 = v2241 * v8080;
+        let v8048 = -v8047;
+        let v8049 = if params[68] == 0.0 { 0.0 } else { v8048 };
+        let v8050 = if v3797 == 0.0 { 0.0 } else { v8049 };
+        let v8051 = v3661 * v8032;
+        let v8052 = v3649 * v8034;
+        let v8053 = v8051 + v8052;
+        let v8054 = v3637 * v8037;
+        let v8055 = v8053 + v8054;
+        let v8056 = -v8055;
+        let v8057 = if params[68] == 0.0 { 0.0 } else { v8056 };
+        let v8058 = if v3797 == 0.0 { 0.0 } else { v8057 };
+        let v8059 = v8031 * v4209;
+        let v8060 = v8029 * v4211;
+        let v8061 = v8031 * v4212;
+        let v8062 = v8031 * v4213;
+        let v8063 = v6491 * v4206;
+        let v8064 = if v3797 == 0.0 { 0.0 } else { v8063 };
+        (v8042, v8050, v8058, v8059, v8060, v8061, v8062, v8064)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8065 = v8026 + v8042;
+    let v8066 = v8027 + v8050;
+    let v8067 = v8028 + v8058;
+    let (v8081, v8089, v8097, v8098, v8099, v8100, v8101, v8103) = if v2882 != 0.0 {
+        let v8068 = v3262 * v6542;
+        let v8069 = v3267 * v8068;
+        let v8070 = v217 * v8069;
+        let v8071 = v3265 * v8070;
+        let v8072 = v2750 * v8071;
+        let v8073 = v3268 * v8070;
+        let v8074 = v2738 * v8073;
+        let v8075 = v8072 + v8074;
+        let v8076 = v3269 * v8070;
+        let v8077 = v2727 * v8076;
+        let v8078 = v8075 + v8077;
+        let v8079 = -v8078;
+        let v8080 = if params[52] == 0.0 { 0.0 } else { v8079 };
+        let v8081 = if v2882 == 0.0 { 0.0 } else { v8080 };
+        let v8082 = v2748 * v8071;
+        let v8083 = v2736 * v8073;
+        let v8084 = v8082 + v8083;
+        let v8085 = v2725 * v8076;
         let v8086 = v8084 + v8085;
-        let v8087 = v1824 * v8086;
-        let v8088 = v8083 + v8087;
-        let v8089 = v7628 * v2618;
-        let v8090 = v2242 * v8080;
-        let v8091 = v8089 + v8090;
-        let v8092 = v1813 * v8091;
-        let v8093 = v8088 + v8092;
-        let v8094 = -v8093;
-        let v8095 = if params[36] == 0.0 { 0.0 } else { v8094 };
-        let v8096 = v7642 * v2619;
-        let v8097 = v7639 * v2334;
-        let v8098 = v7625 * v2382;
-        let v8099 = v1982 * v8074;
-        let v8100 = v8098 + v8099;
-        let v8101 = v1929 * v8100;
-        let v8102 = v8097 + v8101;
-        let v8103 = v2245 * v8102;
-        let v8104 = v7640 * v2621;
-        let v8105 = v8103 - v8104;
-        let v8106 = v217 * v8105;
-        let v8107 = v2243 * v8106;
-        let v8108 = v8096 + v8107;
-        let v8109 = v1836 * v8108;
-        let v8110 = v7642 * v2622;
-        let v8111 = v2246 * v8106;
-        let v8112 = v8110 + v8111;
+        let v8087 = -v8086;
+        let v8088 = if params[52] == 0.0 { 0.0 } else { v8087 };
+        let v8089 = if v2882 == 0.0 { 0.0 } else { v8088 };
+        let v8090 = v2746 * v8071;
+        let v8091 = v2734 * v8073;
+        let v8092 = v8090 + v8091;
+        let v8093 = v2722 * v8076;
+        let v8094 = v8092 + v8093;
+        let v8095 = -v8094;
+        let v8096 = if params[52] == 0.0 { 0.0 } else { v8095 };
+        let v8097 = if v2882 == 0.0 { 0.0 } else { v8096 };
+        let v8098 = v8070 * v3294;
+        let v8099 = v8068 * v3296;
+        let v8100 = v8070 * v3297;
+        let v8101 = v8070 * v3298;
+        let v8102 = v6542 * v3291;
+        let v8103 = if v2882 == 0.0 { 0.0 } else { v8102 };
+        (v8081, v8089, v8097, v8098, v8099, v8100, v8101, v8103)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8104 = v8065 + v8081;
+    let v8105 = v8066 + v8089;
+    let v8106 = v8067 + v8097;
+    let (v8120, v8128, v8136, v8137, v8138, v8139, v8140, v8142) = if v1968 != 0.0 {
+        let v8107 = v2348 * v6593;
+        let v8108 = v2353 * v8107;
+        let v8109 = v217 * v8108;
+        let v8110 = v2351 * v8109;
+        let v8111 = v1836 * v8110;
+        let v8112 = v2354 * v8109;
         let v8113 = v1824 * v8112;
-        let v8114 = v8109 + v8113;
-        let v8115 = v7642 * v2623;
-        let v8116 = v2247 * v8106;
-        let v8117 = v8115 + v8116;
-        let v8118 = v1813 * v8117;
-        let v8119 = v8114 + v8118;
-        let v8120 = -v8119;
-        let v8121 = if params[36] == 0.0 { 0.0 } else { v8120 };
-        let v8122 = v7656 * v2624;
-        let v8123 = v7653 * v2309;
-        let v8124 = v7639 * v2357;
-        let v8125 = v1955 * v8100;
-        let v8126 = v8124 + v8125;
-        let v8127 = v1902 * v8126;
-        let v8128 = v8123 + v8127;
-        let v8129 = v2250 * v8128;
-        let v8130 = v7654 * v2626;
-        let v8131 = v8129 - v8130;
-        let v8132 = v217 * v8131;
-        let v8133 = v2248 * v8132;
-        let v8134 = v8122 + v8133;
-        let v8135 = v1836 * v8134;
-        let v8136 = v7656 * v2627;
-        let v8137 = v2251 * v8132;
-        let v8138 = v8136 + v8137;
-        let v8139 = v1824 * v8138;
-        let v8140 = v8135 + v8139;
-        let v8141 = v7656 * v2628;
-        let v8142 = v2252 * v8132;
-        let v8143 = v8141 + v8142;
-        let v8144 = v1813 * v8143;
-        let v8145 = v8140 + v8144;
-        let v8146 = -v8145;
-        let v8147 = if params[36] == 0.0 { 0.0 } else { v8146 };
-        let v8148 = v7670 * v2629;
-        let v8149 = v7653 * v2332;
-        let v8150 = v1928 * v8126;
-        let v8151 = v8149 + v8150;
-        let v8152 = v1872 * v8151;
-        let v8153 = v7667 * v2307;
-        let v8154 = v8152 - v8153;
-        let v8155 = v2255 * v8154;
-        let v8156 = v7668 * v2631;
-        let v8157 = v8155 - v8156;
-        let v8158 = v217 * v8157;
-        let v8159 = v2253 * v8158;
-        let v8160 = v8148 + v8159;
-        let v8161 = v1836 * v8160;
-        let v8162 = v7670 * v2632;
-        let v8163 = v2256 * v8158;
-        let v8164 = v8162 + v8163;
-        let v8165 = v1824 * v8164;
-        let v8166 = v8161 + v8165;
-        let v8167 = v7670 * v2633;
-        let v8168 = v2257 * v8158;
-        let v8169 = v8167 + v8168;
-        let v8170 = v1813 * v8169;
-        let v8171 = v8166 + v8170;
-        let v8172 = -v8171;
-        let v8173 = if params[36] == 0.0 { 0.0 } else { v8172 };
-        let v8174 = v7683 * v2634;
-        let v8175 = v7624 * v2384;
-        let v8176 = v1983 * v8072;
-        let v8177 = v8175 + v8176;
-        let v8178 = v2260 * v8177;
-        let v8179 = v7681 * v2636;
-        let v8180 = v8178 - v8179;
-        let v8181 = v217 * v8180;
-        let v8182 = v2258 * v8181;
-        let v8183 = v8174 + v8182;
-        let v8184 = v1836 * v8183;
-        let v8185 = v7683 * v2637;
-        let v8186 = v2261 * v8181;
-        let v8187 = v8185 + v8186;
-        let v8188 = v1824 * v8187;
-        let v8189 = v8184 + v8188;
-        let v8190 = v7683 * v2638;
-        let v8191 = v2262 * v8181;
-        let v8192 = v8190 + v8191;
-        let v8193 = v1813 * v8192;
-        let v8194 = v8189 + v8193;
-        let v8195 = -v8194;
-        let v8196 = if params[36] == 0.0 { 0.0 } else { v8195 };
-        let v8197 = v1834 * v7897;
-        let v8198 = v1822 * v7901;
-        let v8199 = v8197 + v8198;
-        let v8200 = v1811 * v7906;
-        let v8201 = v8199 + v8200;
+        let v8114 = v8111 + v8113;
+        let v8115 = v2355 * v8109;
+        let v8116 = v1813 * v8115;
+        let v8117 = v8114 + v8116;
+        let v8118 = -v8117;
+        let v8119 = if params[36] == 0.0 { 0.0 } else { v8118 };
+        let v8120 = if v1968 == 0.0 { 0.0 } else { v8119 };
+        let v8121 = v1834 * v8110;
+        let v8122 = v1822 * v8112;
+        let v8123 = v8121 + v8122;
+        let v8124 = v1811 * v8115;
+        let v8125 = v8123 + v8124;
+        let v8126 = -v8125;
+        let v8127 = if params[36] == 0.0 { 0.0 } else { v8126 };
+        let v8128 = if v1968 == 0.0 { 0.0 } else { v8127 };
+        let v8129 = v1832 * v8110;
+        let v8130 = v1820 * v8112;
+        let v8131 = v8129 + v8130;
+        let v8132 = v1808 * v8115;
+        let v8133 = v8131 + v8132;
+        let v8134 = -v8133;
+        let v8135 = if params[36] == 0.0 { 0.0 } else { v8134 };
+        let v8136 = if v1968 == 0.0 { 0.0 } else { v8135 };
+        let v8137 = v8109 * v2380;
+        let v8138 = v8107 * v2382;
+        let v8139 = v8109 * v2383;
+        let v8140 = v8109 * v2384;
+        let v8141 = v6593 * v2377;
+        let v8142 = if v1968 == 0.0 { 0.0 } else { v8141 };
+        (v8120, v8128, v8136, v8137, v8138, v8139, v8140, v8142)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8143 = v8104 + v8120;
+    let v8144 = 0.319 * v8143;
+    let v8145 = v7985 + v8144;
+    let v8146 = v8105 + v8128;
+    let v8147 = 0.319 * v8146;
+    let v8148 = v7987 + v8147;
+    let v8149 = v8106 + v8136;
+    let v8150 = 0.319 * v8149;
+    let v8151 = v7989 + v8150;
+    let (v8165, v8173, v8181, v8182, v8183, v8184, v8185, v8187) = if v4683 != 0.0 {
+        let v8152 = v5054 * v6440;
+        let v8153 = v5059 * v8152;
+        let v8154 = v217 * v8153;
+        let v8155 = v5057 * v8154;
+        let v8156 = v4580 * v8155;
+        let v8157 = v5060 * v8154;
+        let v8158 = v4568 * v8157;
+        let v8159 = v8156 + v8158;
+        let v8160 = v5061 * v8154;
+        let v8161 = v4557 * v8160;
+        let v8162 = v8159 + v8161;
+        let v8163 = -v8162;
+        let v8164 = if params[84] == 0.0 { 0.0 } else { v8163 };
+        let v8165 = if v4683 == 0.0 { 0.0 } else { v8164 };
+        let v8166 = v4578 * v8155;
+        let v8167 = v4566 * v8157;
+        let v8168 = v8166 + v8167;
+        let v8169 = v4555 * v8160;
+        let v8170 = v8168 + v8169;
+        let v8171 = -v8170;
+        let v8172 = if params[84] == 0.0 { 0.0 } else { v8171 };
+        let v8173 = if v4683 == 0.0 { 0.0 } else { v8172 };
+        let v8174 = v4576 * v8155;
+        let v8175 = v4564 * v8157;
+        let v8176 = v8174 + v8175;
+        let v8177 = v4552 * v8160;
+        let v8178 = v8176 + v8177;
+        let v8179 = -v8178;
+        let v8180 = if params[84] == 0.0 { 0.0 } else { v8179 };
+        let v8181 = if v4683 == 0.0 { 0.0 } else { v8180 };
+        let v8182 = v8154 * v5086;
+        let v8183 = v8152 * v5088;
+        let v8184 = v8154 * v5089;
+        let v8185 = v8154 * v5090;
+        let v8186 = v6440 * v5083;
+        let v8187 = if v4683 == 0.0 { 0.0 } else { v8186 };
+        (v8165, v8173, v8181, v8182, v8183, v8184, v8185, v8187)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8188 = v8165 - v5855;
+    let v8189 = v8173 - v5924;
+    let v8190 = v8181 - v6055;
+    let (v8204, v8212, v8220, v8221, v8222, v8223, v8224, v8226) = if v3768 != 0.0 {
+        let v8191 = v4139 * v6492;
+        let v8192 = v4144 * v8191;
+        let v8193 = v217 * v8192;
+        let v8194 = v4142 * v8193;
+        let v8195 = v3665 * v8194;
+        let v8196 = v4145 * v8193;
+        let v8197 = v3653 * v8196;
+        let v8198 = v8195 + v8197;
+        let v8199 = v4146 * v8193;
+        let v8200 = v3642 * v8199;
+        let v8201 = v8198 + v8200;
         let v8202 = -v8201;
-        let v8203 = if params[36] == 0.0 { 0.0 } else { v8202 };
-        let v8204 = v1834 * v8053;
-        let v8205 = v1822 * v8057;
-        let v8206 = v8204 + v8205;
-        let v8207 = v1811 * v8062;
-        let v8208 = v8206 + v8207;
-        let v8209 = -v8208;
-        let v8210 = if params[36] == 0.0 { 0.0 } else { v8209 };
-        let v8211 = v1834 * v7923;
-        let v8212 = v1822 * v7927;
-        let v8213 = v8211 + v8212;
-        let v8214 = v1811 * v7932;
+        let v8203 = if params[68] == 0.0 { 0.0 } else { v8202 };
+        let v8204 = if v3768 == 0.0 { 0.0 } else { v8203 };
+        let v8205 = v3663 * v8194;
+        let v8206 = v3651 * v8196;
+        let v8207 = v8205 + v8206;
+        let v8208 = v3640 * v8199;
+        let v8209 = v8207 + v8208;
+        let v8210 = -v8209;
+        let v8211 = if params[68] == 0.0 { 0.0 } else { v8210 };
+        let v8212 = if v3768 == 0.0 { 0.0 } else { v8211 };
+        let v8213 = v3661 * v8194;
+        let v8214 = v3649 * v8196;
         let v8215 = v8213 + v8214;
-        let v8216 = -v8215;
-        let v8217 = if params[36] == 0.0 { 0.0 } else { v8216 };
-        let v8218 = v1834 * v8082;
-        let v8219 = v1822 * v8086;
-        let v8220 = v8218 + v8219;
-        let v8221 = v1811 * v8091;
-        let v8222 = v8220 + v8221;
-        let v8223 = -v8222;
-        let v8224 = if params[36] == 0.0 { 0.0 } else { v8223 };
-        let v8225 = v1834 * v8108;
-        let v8226 = v1822 * v8112;
-        let v8227 = v8225 + v8226;
-        let v8228 = v1811 * v8117;
-        let v8229 = v8227 + v8228;
-        let v8230 = -v8229;
-        let v8231 = if params[36] == 0.0 { 0.0 } else { v8230 };
-        let v8232 = v1834 * v8134;
-        let v8233 = v1822 * v8138;
-        let v8234 = v8232 + v8233;
-        let v8235 = v1811 * v8143;
-        let v8236 = v8234 + v8235;
-        let v8237 = -v8236;
-        let v8238 = if params[36] == 0.0 { 0.0 } else { v8237 };
-        let v8239 = v1834 * v8160;
-        let v8240 = v1822 * v8164;
-        let v8241 = v8239 + v8240;
-        let v8242 = v1811 * v8169;
-        let v8243 = v8241 + v8242;
-        let v8244 = -v8243;
-        let v8245 = if params[36] == 0.0 { 0.0 } else { v8244 };
-        let v8246 = v7746 * v2640;
-        let v8247 = v7744 * v2642;
-        let v8248 = v7667 * v2289;
-        let v8249 = v1901 * v8151;
-        let v8250 = v8248 + v8249;
-        let v8251 = v1849 * v8250;
-        let v8252 = v2265 * v8251;
-        let v8253 = v8247 + v8252;
-        let v8254 = v217 * v8253;
-        let v8255 = v2263 * v8254;
-        let v8256 = v8246 + v8255;
-        let v8257 = v1834 * v8256;
-        let v8258 = v7746 * v2644;
-        let v8259 = v2266 * v8254;
-        let v8260 = v8258 + v8259;
-        let v8261 = v1822 * v8260;
-        let v8262 = v8257 + v8261;
-        let v8263 = v7746 * v2646;
-        let v8264 = v2267 * v8254;
-        let v8265 = v8263 + v8264;
-        let v8266 = v1811 * v8265;
-        let v8267 = v8262 + v8266;
-        let v8268 = if params[36] == 0.0 { 0.0 } else { v8267 };
-        let v8269 = v1834 * v7955;
-        let v8270 = v1822 * v7959;
-        let v8271 = v8269 + v8270;
-        let v8272 = v1811 * v7964;
-        let v8273 = v8271 + v8272;
-        let v8274 = -v8273;
-        let v8275 = if params[36] == 0.0 { 0.0 } else { v8274 };
-        let v8276 = v1834 * v7981;
-        let v8277 = v1822 * v7985;
-        let v8278 = v8276 + v8277;
-        let v8279 = v1811 * v7990;
-        let v8280 = v8278 + v8279;
-        let v8281 = -v8280;
-        let v8282 = if params[36] == 0.0 { 0.0 } else { v8281 };
-        let v8283 = v1834 * v8007;
-        let v8284 = v1822 * v8011;
+        let v8216 = v3637 * v8199;
+        let v8217 = v8215 + v8216;
+        let v8218 = -v8217;
+        let v8219 = if params[68] == 0.0 { 0.0 } else { v8218 };
+        let v8220 = if v3768 == 0.0 { 0.0 } else { v8219 };
+        let v8221 = v8193 * v4171;
+        let v8222 = v8191 * v4173;
+        let v8223 = v8193 * v4174;
+        let v8224 = v8193 * v4175;
+        let v8225 = v6492 * v4168;
+        let v8226 = if v3768 == 0.0 { 0.0 } else { v8225 };
+        (v8204, v8212, v8220, v8221, v8222, v8223, v8224, v8226)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8227 = v8188 + v8204;
+    let v8228 = v8189 + v8212;
+    let v8229 = v8190 + v8220;
+    let (v8243, v8251, v8259, v8260, v8261, v8262, v8263, v8265) = if v2853 != 0.0 {
+        let v8230 = v3224 * v6543;
+        let v8231 = v3229 * v8230;
+        let v8232 = v217 * v8231;
+        let v8233 = v3227 * v8232;
+        let v8234 = v2750 * v8233;
+        let v8235 = v3230 * v8232;
+        let v8236 = v2738 * v8235;
+        let v8237 = v8234 + v8236;
+        let v8238 = v3231 * v8232;
+        let v8239 = v2727 * v8238;
+        let v8240 = v8237 + v8239;
+        let v8241 = -v8240;
+        let v8242 = if params[52] == 0.0 { 0.0 } else { v8241 };
+        let v8243 = if v2853 == 0.0 { 0.0 } else { v8242 };
+        let v8244 = v2748 * v8233;
+        let v8245 = v2736 * v8235;
+        let v8246 = v8244 + v8245;
+        let v8247 = v2725 * v8238;
+        let v8248 = v8246 + v8247;
+        let v8249 = -v8248;
+        let v8250 = if params[52] == 0.0 { 0.0 } else { v8249 };
+        let v8251 = if v2853 == 0.0 { 0.0 } else { v8250 };
+        let v8252 = v2746 * v8233;
+        let v8253 = v2734 * v8235;
+        let v8254 = v8252 + v8253;
+        let v8255 = v2722 * v8238;
+        let v8256 = v8254 + v8255;
+        let v8257 = -v8256;
+        let v8258 = if params[52] == 0.0 { 0.0 } else { v8257 };
+        let v8259 = if v2853 == 0.0 { 0.0 } else { v8258 };
+        let v8260 = v8232 * v3256;
+        let v8261 = v8230 * v3258;
+        let v8262 = v8232 * v3259;
+        let v8263 = v8232 * v3260;
+        let v8264 = v6543 * v3253;
+        let v8265 = if v2853 == 0.0 { 0.0 } else { v8264 };
+        (v8243, v8251, v8259, v8260, v8261, v8262, v8263, v8265)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8266 = v8227 + v8243;
+    let v8267 = v8228 + v8251;
+    let v8268 = v8229 + v8259;
+    let (v8282, v8290, v8298, v8299, v8300, v8301, v8302, v8304) = if v1939 != 0.0 {
+        let v8269 = v2310 * v6594;
+        let v8270 = v2315 * v8269;
+        let v8271 = v217 * v8270;
+        let v8272 = v2313 * v8271;
+        let v8273 = v1836 * v8272;
+        let v8274 = v2316 * v8271;
+        let v8275 = v1824 * v8274;
+        let v8276 = v8273 + v8275;
+        let v8277 = v2317 * v8271;
+        let v8278 = v1813 * v8277;
+        let v8279 = v8276 + v8278;
+        let v8280 = -v8279;
+        let v8281 = if params[36] == 0.0 { 0.0 } else { v8280 };
+        let v8282 = if v1939 == 0.0 { 0.0 } else { v8281 };
+        let v8283 = v1834 * v8272;
+        let v8284 = v1822 * v8274;
         let v8285 = v8283 + v8284;
-        let v8286 = v1811 * v8016;
+        let v8286 = v1811 * v8277;
         let v8287 = v8285 + v8286;
         let v8288 = -v8287;
         let v8289 = if params[36] == 0.0 { 0.0 } else { v8288 };
-        let v8290 = v1834 * v8183;
-        let v8291 = v1822 * v8187;
-        let v8292 = v8290 + v8291;
-        let v8293 = v1811 * v8192;
-        let v8294 = v8292 + v8293;
-        let v8295 = -v8294;
-        let v8296 = if params[36] == 0.0 { 0.0 } else { v8295 };
-        let v8297 = v1834 * v8030;
-        let v8298 = v1822 * v8034;
-        let v8299 = v8297 + v8298;
-        let v8300 = v1811 * v8039;
-        let v8301 = v8299 + v8300;
-        let v8302 = -v8301;
-        let v8303 = if params[36] == 0.0 { 0.0 } else { v8302 };
-        let v8304 = v1836 * v8256;
-        let v8305 = v1824 * v8260;
-        let v8306 = v8304 + v8305;
-        let v8307 = v1813 * v8265;
-        let v8308 = v8306 + v8307;
-        let v8309 = -v8308;
-        let v8310 = if params[36] == 0.0 { 0.0 } else { v8309 };
-        let v8311 = v1832 * v7897;
-        let v8312 = v1820 * v7901;
-        let v8313 = v8311 + v8312;
-        let v8314 = v1808 * v7906;
-        let v8315 = v8313 + v8314;
-        let v8316 = -v8315;
-        let v8317 = if params[36] == 0.0 { 0.0 } else { v8316 };
-        let v8318 = v1832 * v7923;
-        let v8319 = v1820 * v7927;
-        let v8320 = v8318 + v8319;
-        let v8321 = v1808 * v7932;
-        let v8322 = v8320 + v8321;
-        let v8323 = -v8322;
-        let v8324 = if params[36] == 0.0 { 0.0 } else { v8323 };
-        let v8325 = v1832 * v7955;
-        let v8326 = v1820 * v7959;
-        let v8327 = v8325 + v8326;
-        let v8328 = v1808 * v7964;
-        let v8329 = v8327 + v8328;
-        let v8330 = -v8329;
-        let v8331 = if params[36] == 0.0 { 0.0 } else { v8330 };
-        let v8332 = v1832 * v7981;
-        let v8333 = v1820 * v7985;
-        let v8334 = v8332 + v8333;
-        let v8335 = v1808 * v7990;
-        let v8336 = v8334 + v8335;
-        let v8337 = -v8336;
-        let v8338 = if params[36] == 0.0 { 0.0 } else { v8337 };
-        let v8339 = v1832 * v8007;
-        let v8340 = v1820 * v8011;
-        let v8341 = v8339 + v8340;
-        let v8342 = v1808 * v8016;
-        let v8343 = v8341 + v8342;
-        let v8344 = -v8343;
-        let v8345 = if params[36] == 0.0 { 0.0 } else { v8344 };
-        let v8346 = v1832 * v8053;
-        let v8347 = v1820 * v8057;
-        let v8348 = v8346 + v8347;
-        let v8349 = v1808 * v8062;
-        let v8350 = v8348 + v8349;
-        let v8351 = -v8350;
-        let v8352 = if params[36] == 0.0 { 0.0 } else { v8351 };
-        let v8353 = v1832 * v8030;
-        let v8354 = v1820 * v8034;
-        let v8355 = v8353 + v8354;
-        let v8356 = v1808 * v8039;
-        let v8357 = v8355 + v8356;
-        let v8358 = -v8357;
-        let v8359 = if params[36] == 0.0 { 0.0 } else { v8358 };
-        let v8360 = v1832 * v8082;
-        let v8361 = v1820 * v8086;
-        let v8362 = v8360 + v8361;
-        let v8363 = v1808 * v8091;
-        let v8364 = v8362 + v8363;
-        let v8365 = -v8364;
-        let v8366 = if params[36] == 0.0 { 0.0 } else { v8365 };
-        let v8367 = v1832 * v8108;
-        let v8368 = v1820 * v8112;
-        let v8369 = v8367 + v8368;
-        let v8370 = v1808 * v8117;
-        let v8371 = v8369 + v8370;
-        let v8372 = -v8371;
-        let v8373 = if params[36] == 0.0 { 0.0 } else { v8372 };
-        let v8374 = v1832 * v8134;
-        let v8375 = v1820 * v8138;
+        let v8290 = if v1939 == 0.0 { 0.0 } else { v8289 };
+        let v8291 = v1832 * v8272;
+        let v8292 = v1820 * v8274;
+        let v8293 = v8291 + v8292;
+        let v8294 = v1808 * v8277;
+        let v8295 = v8293 + v8294;
+        let v8296 = -v8295;
+        let v8297 = if params[36] == 0.0 { 0.0 } else { v8296 };
+        let v8298 = if v1939 == 0.0 { 0.0 } else { v8297 };
+        let v8299 = v8271 * v2342;
+        let v8300 = v8269 * v2344;
+        let v8301 = v8271 * v2345;
+        let v8302 = v8271 * v2346;
+        let v8303 = v6594 * v2339;
+        let v8304 = if v1939 == 0.0 { 0.0 } else { v8303 };
+        (v8282, v8290, v8298, v8299, v8300, v8301, v8302, v8304)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8305 = v8266 + v8282;
+    let v8306 = 0.2125 * v8305;
+    let v8307 = v8145 + v8306;
+    let v8308 = v8267 + v8290;
+    let v8309 = 0.2125 * v8308;
+    let v8310 = v8148 + v8309;
+    let v8311 = v8268 + v8298;
+    let v8312 = 0.2125 * v8311;
+    let v8313 = v8151 + v8312;
+    let (v8327, v8335, v8343, v8344, v8345, v8346, v8347, v8348) = if v4654 != 0.0 {
+        let v8314 = v5016 * v6441;
+        let v8315 = v5021 * v8314;
+        let v8316 = v217 * v8315;
+        let v8317 = v5019 * v8316;
+        let v8318 = v4580 * v8317;
+        let v8319 = v5022 * v8316;
+        let v8320 = v4568 * v8319;
+        let v8321 = v8318 + v8320;
+        let v8322 = v5023 * v8316;
+        let v8323 = v4557 * v8322;
+        let v8324 = v8321 + v8323;
+        let v8325 = -v8324;
+        let v8326 = if params[84] == 0.0 { 0.0 } else { v8325 };
+        let v8327 = if v4654 == 0.0 { 0.0 } else { v8326 };
+        let v8328 = v4578 * v8317;
+        let v8329 = v4566 * v8319;
+        let v8330 = v8328 + v8329;
+        let v8331 = v4555 * v8322;
+        let v8332 = v8330 + v8331;
+        let v8333 = -v8332;
+        let v8334 = if params[84] == 0.0 { 0.0 } else { v8333 };
+        let v8335 = if v4654 == 0.0 { 0.0 } else { v8334 };
+        let v8336 = v4576 * v8317;
+        let v8337 = v4564 * v8319;
+        let v8338 = v8336 + v8337;
+        let v8339 = v4552 * v8322;
+        let v8340 = v8338 + v8339;
+        let v8341 = -v8340;
+        let v8342 = if params[84] == 0.0 { 0.0 } else { v8341 };
+        let v8343 = if v4654 == 0.0 { 0.0 } else { v8342 };
+        let v8344 = v8316 * v5048;
+        let v8345 = v8314 * v5050;
+        let v8346 = v8316 * v5051;
+        let v8347 = v8316 * v5052;
+        let v8348 = v6441 * v5045;
+        (v8327, v8335, v8343, v8344, v8345, v8346, v8347, v8348)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8349 = v8327 - v5867;
+    let v8350 = v8335 - v5929;
+    let v8351 = v8343 - v6060;
+    let (v8365, v8373, v8381, v8382, v8383, v8384, v8385, v8386) = if v3739 != 0.0 {
+        let v8352 = v4101 * v6493;
+        let v8353 = v4106 * v8352;
+        let v8354 = v217 * v8353;
+        let v8355 = v4104 * v8354;
+        let v8356 = v3665 * v8355;
+        let v8357 = v4107 * v8354;
+        let v8358 = v3653 * v8357;
+        let v8359 = v8356 + v8358;
+        let v8360 = v4108 * v8354;
+        let v8361 = v3642 * v8360;
+        let v8362 = v8359 + v8361;
+        let v8363 = -v8362;
+        let v8364 = if params[68] == 0.0 { 0.0 } else { v8363 };
+        let v8365 = if v3739 == 0.0 { 0.0 } else { v8364 };
+        let v8366 = v3663 * v8355;
+        let v8367 = v3651 * v8357;
+        let v8368 = v8366 + v8367;
+        let v8369 = v3640 * v8360;
+        let v8370 = v8368 + v8369;
+        let v8371 = -v8370;
+        let v8372 = if params[68] == 0.0 { 0.0 } else { v8371 };
+        let v8373 = if v3739 == 0.0 { 0.0 } else { v8372 };
+        let v8374 = v3661 * v8355;
+        let v8375 = v3649 * v8357;
         let v8376 = v8374 + v8375;
-        let v8377 = v1808 * v8143;
+        let v8377 = v3637 * v8360;
         let v8378 = v8376 + v8377;
         let v8379 = -v8378;
-        let v8380 = if params[36] == 0.0 { 0.0 } else { v8379 };
-        let v8381 = v1832 * v8160;
-        let v8382 = v1820 * v8164;
-        let v8383 = v8381 + v8382;
-        let v8384 = v1808 * v8169;
-        let v8385 = v8383 + v8384;
-        let v8386 = -v8385;
-        let v8387 = if params[36] == 0.0 { 0.0 } else { v8386 };
-        let v8388 = v1832 * v8183;
-        let v8389 = v1820 * v8187;
-        let v8390 = v8388 + v8389;
-        let v8391 = v1808 * v8192;
-        let v8392 = v8390 + v8391;
-        let v8393 = -v8392;
-        let v8394 = if params[36] == 0.0 { 0.0 } else { v8393 };
+        let v8380 = if params[68] == 0.0 { 0.0 } else { v8379 };
+        let v8381 = if v3739 == 0.0 { 0.0 } else { v8380 };
+        let v8382 = v8354 * v4133;
+        let v8383 = v8352 * v4135;
+        let v8384 = v8354 * v4136;
+        let v8385 = v8354 * v4137;
+        let v8386 = v6493 * v4130;
+        (v8365, v8373, v8381, v8382, v8383, v8384, v8385, v8386)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8387 = v8349 + v8365;
+    let v8388 = v8350 + v8373;
+    let v8389 = v8351 + v8381;
+    let (v8403, v8411, v8419, v8420, v8421, v8422, v8423, v8424) = if v2824 != 0.0 {
+        let v8390 = v3186 * v6544;
+        let v8391 = v3191 * v8390;
+        let v8392 = v217 * v8391;
+        let v8393 = v3189 * v8392;
+        let v8394 = v2750 * v8393;
+        let v8395 = v3192 * v8392;
+        let v8396 = v2738 * v8395;
+        let v8397 = v8394 + v8396;
+        let v8398 = v3193 * v8392;
+        let v8399 = v2727 * v8398;
+        let v8400 = v8397 + v8399;
+        let v8401 = -v8400;
+        let v8402 = if params[52] == 0.0 { 0.0 } else { v8401 };
+        let v8403 = if v2824 == 0.0 { 0.0 } else { v8402 };
+        let v8404 = v2748 * v8393;
+        let v8405 = v2736 * v8395;
+        let v8406 = v8404 + v8405;
+        let v8407 = v2725 * v8398;
+        let v8408 = v8406 + v8407;
+        let v8409 = -v8408;
+        let v8410 = if params[52] == 0.0 { 0.0 } else { v8409 };
+        let v8411 = if v2824 == 0.0 { 0.0 } else { v8410 };
+        let v8412 = v2746 * v8393;
+        let v8413 = v2734 * v8395;
+        let v8414 = v8412 + v8413;
+        let v8415 = v2722 * v8398;
+        let v8416 = v8414 + v8415;
+        let v8417 = -v8416;
+        let v8418 = if params[52] == 0.0 { 0.0 } else { v8417 };
+        let v8419 = if v2824 == 0.0 { 0.0 } else { v8418 };
+        let v8420 = v8392 * v3218;
+        let v8421 = v8390 * v3220;
+        let v8422 = v8392 * v3221;
+        let v8423 = v8392 * v3222;
+        let v8424 = v6544 * v3215;
+        (v8403, v8411, v8419, v8420, v8421, v8422, v8423, v8424)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8425 = v8387 + v8403;
+    let v8426 = v8388 + v8411;
+    let v8427 = v8389 + v8419;
+    let (v8441, v8449, v8457, v8458, v8459, v8460, v8461, v8462) = if v1910 != 0.0 {
+        let v8428 = v2272 * v6595;
+        let v8429 = v2277 * v8428;
+        let v8430 = v217 * v8429;
+        let v8431 = v2275 * v8430;
+        let v8432 = v1836 * v8431;
+        let v8433 = v2278 * v8430;
+        let v8434 = v1824 * v8433;
+        let v8435 = v8432 + v8434;
+        let v8436 = v2279 * v8430;
+        let v8437 = v1813 * v8436;
+        let v8438 = v8435 + v8437;
+        let v8439 = -v8438;
+        let v8440 = if params[36] == 0.0 { 0.0 } else { v8439 };
+        let v8441 = if v1910 == 0.0 { 0.0 } else { v8440 };
+        let v8442 = v1834 * v8431;
+        let v8443 = v1822 * v8433;
+        let v8444 = v8442 + v8443;
+        let v8445 = v1811 * v8436;
+        let v8446 = v8444 + v8445;
+        let v8447 = -v8446;
+        let v8448 = if params[36] == 0.0 { 0.0 } else { v8447 };
+        let v8449 = if v1910 == 0.0 { 0.0 } else { v8448 };
+        let v8450 = v1832 * v8431;
+        let v8451 = v1820 * v8433;
+        let v8452 = v8450 + v8451;
+        let v8453 = v1808 * v8436;
+        let v8454 = v8452 + v8453;
+        let v8455 = -v8454;
+        let v8456 = if params[36] == 0.0 { 0.0 } else { v8455 };
+        let v8457 = if v1910 == 0.0 { 0.0 } else { v8456 };
+        let v8458 = v8430 * v2304;
+        let v8459 = v8428 * v2306;
+        let v8460 = v8430 * v2307;
+        let v8461 = v8430 * v2308;
+        let v8462 = v6595 * v2301;
+        (v8441, v8449, v8457, v8458, v8459, v8460, v8461, v8462)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8463 = v8425 + v8441;
+    let v8464 = 0.106 * v8463;
+    let v8465 = v8307 + v8464;
+    let v8466 = v8465 - v6879;
+    let v8467 = v8466 + v7761;
+    let v8468 = v8426 + v8449;
+    let v8469 = 0.106 * v8468;
+    let v8470 = v8310 + v8469;
+    let v8471 = v8470 - v6888;
+    let v8472 = v8471 + v7774;
+    let v8473 = v8427 + v8457;
+    let v8474 = 0.106 * v8473;
+    let v8475 = v8313 + v8474;
+    let v8476 = v8475 + v6897;
+    let v8477 = v8476 + v7783;
+    let (v8491, v8499, v8507, v8509, v8510, v8511, v8512, v8513) = if v4766 != 0.0 {
+        let v8478 = v5165 * v6437;
+        let v8479 = v5170 * v8478;
+        let v8480 = v217 * v8479;
+        let v8481 = v5168 * v8480;
+        let v8482 = v4580 * v8481;
+        let v8483 = v5171 * v8480;
+        let v8484 = v4568 * v8483;
+        let v8485 = v8482 + v8484;
+        let v8486 = v5172 * v8480;
+        let v8487 = v4557 * v8486;
+        let v8488 = v8485 + v8487;
+        let v8489 = -v8488;
+        let v8490 = if params[84] == 0.0 { 0.0 } else { v8489 };
+        let v8491 = if v4766 == 0.0 { 0.0 } else { v8490 };
+        let v8492 = v4578 * v8481;
+        let v8493 = v4566 * v8483;
+        let v8494 = v8492 + v8493;
+        let v8495 = v4555 * v8486;
+        let v8496 = v8494 + v8495;
+        let v8497 = -v8496;
+        let v8498 = if params[84] == 0.0 { 0.0 } else { v8497 };
+        let v8499 = if v4766 == 0.0 { 0.0 } else { v8498 };
+        let v8500 = v4576 * v8481;
+        let v8501 = v4564 * v8483;
+        let v8502 = v8500 + v8501;
+        let v8503 = v4552 * v8486;
+        let v8504 = v8502 + v8503;
+        let v8505 = -v8504;
+        let v8506 = if params[84] == 0.0 { 0.0 } else { v8505 };
+        let v8507 = if v4766 == 0.0 { 0.0 } else { v8506 };
+        let v8508 = v6437 * v5191;
+        let v8509 = if v4766 == 0.0 { 0.0 } else { v8508 };
+        let v8510 = v8480 * v5194;
+        let v8511 = v8478 * v5196;
+        let v8512 = v8480 * v5197;
+        let v8513 = v8480 * v5198;
+        (v8491, v8499, v8507, v8509, v8510, v8511, v8512, v8513)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8514 = v8491 - v5878;
+    let v8515 = v8499 - v5934;
+    let v8516 = v8507 - v6065;
+    let (v8530, v8538, v8546, v8548, v8549, v8550, v8551, v8552) = if v3851 != 0.0 {
+        let v8517 = v4250 * v6489;
+        let v8518 = v4255 * v8517;
+        let v8519 = v217 * v8518;
+        let v8520 = v4253 * v8519;
+        let v8521 = v3665 * v8520;
+        let v8522 = v4256 * v8519;
+        let v8523 = v3653 * v8522;
+        let v8524 = v8521 + v8523;
+        let v8525 = v4257 * v8519;
+        let v8526 = v3642 * v8525;
+        let v8527 = v8524 + v8526;
+        let v8528 = -v8527;
+        let v8529 = if params[68] == 0.0 { 0.0 } else { v8528 };
+        let v8530 = if v3851 == 0.0 { 0.0 } else { v8529 };
+        let v8531 = v3663 * v8520;
+        let v8532 = v3651 * v8522;
+        let v8533 = v8531 + v8532;
+        let v8534 = v3640 * v8525;
+        let v8535 = v8533 + v8534;
+        let v8536 = -v8535;
+        let v8537 = if params[68] == 0.0 { 0.0 } else { v8536 };
+        let v8538 = if v3851 == 0.0 { 0.0 } else { v8537 };
+        let v8539 = v3661 * v8520;
+        let v8540 = v3649 * v8522;
+        let v8541 = v8539 + v8540;
+        let v8542 = v3637 * v8525;
+        let v8543 = v8541 + v8542;
+        let v8544 = -v8543;
+        let v8545 = if params[68] == 0.0 { 0.0 } else { v8544 };
+        let v8546 = if v3851 == 0.0 { 0.0 } else { v8545 };
+        let v8547 = v6489 * v4276;
+        let v8548 = if v3851 == 0.0 { 0.0 } else { v8547 };
+        let v8549 = v8519 * v4279;
+        let v8550 = v8517 * v4281;
+        let v8551 = v8519 * v4282;
+        let v8552 = v8519 * v4283;
+        (v8530, v8538, v8546, v8548, v8549, v8550, v8551, v8552)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8553 = v8514 + v8530;
+    let v8554 = v8515 + v8538;
+    let v8555 = v8516 + v8546;
+    let (v8569, v8577, v8585, v8587, v8588, v8589, v8590, v8591) = if v2936 != 0.0 {
+        let v8556 = v3335 * v6540;
+        let v8557 = v3340 * v8556;
+        let v8558 = v217 * v8557;
+        let v8559 = v3338 * v8558;
+        let v8560 = v2750 * v8559;
+        let v8561 = v3341 * v8558;
+        let v8562 = v2738 * v8561;
+        let v8563 = v8560 + v8562;
+        let v8564 = v3342 * v8558;
+        let v8565 = v2727 * v8564;
+        let v8566 = v8563 + v8565;
+        let v8567 = -v8566;
+        let v8568 = if params[52] == 0.0 { 0.0 } else { v8567 };
+        let v8569 = if v2936 == 0.0 { 0.0 } else { v8568 };
+        let v8570 = v2748 * v8559;
+        let v8571 = v2736 * v8561;
+        let v8572 = v8570 + v8571;
+        let v8573 = v2725 * v8564;
+        let v8574 = v8572 + v8573;
+        let v8575 = -v8574;
+        let v8576 = if params[52] == 0.0 { 0.0 } else { v8575 };
+        let v8577 = if v2936 == 0.0 { 0.0 } else { v8576 };
+        let v8578 = v2746 * v8559;
+        let v8579 = v2734 * v8561;
+        let v8580 = v8578 + v8579;
+        let v8581 = v2722 * v8564;
+        let v8582 = v8580 + v8581;
+        let v8583 = -v8582;
+        let v8584 = if params[52] == 0.0 { 0.0 } else { v8583 };
+        let v8585 = if v2936 == 0.0 { 0.0 } else { v8584 };
+        let v8586 = v6540 * v3361;
+        let v8587 = if v2936 == 0.0 { 0.0 } else { v8586 };
+        let v8588 = v8558 * v3364;
+        let v8589 = v8556 * v3366;
+        let v8590 = v8558 * v3367;
+        let v8591 = v8558 * v3368;
+        (v8569, v8577, v8585, v8587, v8588, v8589, v8590, v8591)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8592 = v8553 + v8569;
+    let v8593 = v8592 + v7107;
+    let v8594 = v8593 + v7266;
+    let v8595 = v8594 + v7428;
+    let v8596 = v8554 + v8577;
+    let v8597 = v8596 + v7109;
+    let v8598 = v8597 + v7269;
+    let v8599 = v8598 + v7433;
+    let v8600 = v8555 + v8585;
+    let v8601 = v8600 + v7111;
+    let v8602 = v8601 + v7272;
+    let v8603 = v8602 + v7438;
+    let (v8617, v8625, v8633, v8635, v8636, v8637, v8638, v8639) = if v2022 != 0.0 {
+        let v8604 = v2421 * v6591;
+        let v8605 = v2426 * v8604;
+        let v8606 = v217 * v8605;
+        let v8607 = v2424 * v8606;
+        let v8608 = v1836 * v8607;
+        let v8609 = v2427 * v8606;
+        let v8610 = v1824 * v8609;
+        let v8611 = v8608 + v8610;
+        let v8612 = v2428 * v8606;
+        let v8613 = v1813 * v8612;
+        let v8614 = v8611 + v8613;
+        let v8615 = -v8614;
+        let v8616 = if params[36] == 0.0 { 0.0 } else { v8615 };
+        let v8617 = if v2022 == 0.0 { 0.0 } else { v8616 };
+        let v8618 = v1834 * v8607;
+        let v8619 = v1822 * v8609;
+        let v8620 = v8618 + v8619;
+        let v8621 = v1811 * v8612;
+        let v8622 = v8620 + v8621;
+        let v8623 = -v8622;
+        let v8624 = if params[36] == 0.0 { 0.0 } else { v8623 };
+        let v8625 = if v2022 == 0.0 { 0.0 } else { v8624 };
+        let v8626 = v1832 * v8607;
+        let v8627 = v1820 * v8609;
+        let v8628 = v8626 + v8627;
+        let v8629 = v1808 * v8612;
+        let v8630 = v8628 + v8629;
+        let v8631 = -v8630;
+        let v8632 = if params[36] == 0.0 { 0.0 } else { v8631 };
+        let v8633 = if v2022 == 0.0 { 0.0 } else { v8632 };
+        let v8634 = v6591 * v2447;
+        let v8635 = if v2022 == 0.0 { 0.0 } else { v8634 };
+        let v8636 = v8606 * v2450;
+        let v8637 = v8604 * v2452;
+        let v8638 = v8606 * v2453;
+        let v8639 = v8606 * v2454;
+        (v8617, v8625, v8633, v8635, v8636, v8637, v8638, v8639)
+    } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8640 = v8595 + v8617;
+    let v8641 = v8640 + v7753;
+    let v8642 = v8641 + v5879;
+    let v8643 = 0.425 * v8642;
+    let v8644 = v8467 + v8643;
+    let v8645 = v3 * v8644;
+    let v8646 = v7760 + v8645;
+    let v8647 = v8646 + v6646;
+    let v8648 = v8647 - v7764;
+    let v8649 = v8599 + v8625;
+    let v8650 = v8649 + v7765;
+    let v8651 = v8650 + v5956;
+    let v8652 = (-0.1197) * v8651;
+    let v8653 = (-0.1197) * v8642;
+    let v8654 = v7767 + v8653;
+    let v8655 = 0.425 * v8651;
+    let v8656 = v8472 + v8655;
+    let v8657 = v3 * v8656;
+    let v8658 = v8603 + v8633;
+    let v8659 = v8658 + v7777;
+    let v8660 = v8659 - v6068;
+    let v8661 = 0.425 * v8660;
+    let v8662 = v8477 + v8661;
+    let v8663 = 4.8965888601467475e-12 * v8662;
+    let v8664 = v7782 + v8663;
+    let v8665 = v8664 + v7787;
+    let v8666 = v4 * v8644;
+    let v8667 = v5 * v8656;
+    let v8668 = v8666 + v8667;
+    let v8669 = v8665 + v8668;
+    let v8670 = v0 * v8669;
+    let v8671 = v5985 - v8670;
+    let v8672 = v7788 - v8662;
+    let v8673 = v8672 - v7786;
+    let v8674 = 4.8965888601467475e-12 * v8668;
+    let v8675 = v8673 + v8674;
+    let v8676 = v1 * v8675;
+    let v8677 = v8671 + v8676;
+    let v8678 = v5667 * v8677;
+    let v8679 = v8678 - f_t[1];
+    let v8680 = params[168] * v8679;
+    let v8681 = -v8680;
+    let v8682 = v8644 * v847;
+    let v8683 = v8656 * v847;
+    let v8684 = v8669 * v844;
+    let v8685 = v8644 * v842;
+    let v8686 = v8656 * v840;
+    let v8687 = v8675 * v846;
+    let (v8701, v8709, v8712, v8714, v8715, v8716, v8717, v8718, v8719) = if v4622 != 0.0 {
+        let v8688 = v5053 * v6441;
+        let v8689 = v4599 * v8688;
+        let v8690 = v4987 * v8689;
+        let v8691 = v217 * v8690;
+        let v8692 = v4985 * v8691;
+        let v8693 = v4578 * v8692;
+        let v8694 = v4988 * v8691;
+        let v8695 = v4566 * v8694;
+        let v8696 = v8693 + v8695;
+        let v8697 = v4989 * v8691;
+        let v8698 = v4555 * v8697;
+        let v8699 = v8696 + v8698;
+        let v8700 = if params[84] == 0.0 { 0.0 } else { v8699 };
+        let v8701 = if v4622 == 0.0 { 0.0 } else { v8700 };
+        let v8702 = v4580 * v8692;
+        let v8703 = v4568 * v8694;
+        let v8704 = v8702 + v8703;
+        let v8705 = v4557 * v8697;
+        let v8706 = v8704 + v8705;
+        let v8707 = -v8706;
+        let v8708 = if params[84] == 0.0 { 0.0 } else { v8707 };
+        let v8709 = if v4622 == 0.0 { 0.0 } else { v8708 };
+        let v8710 = v5053 * v5006;
+        let v8711 = -v8710;
+        let v8712 = if v4622 == 0.0 { 0.0 } else { v8711 };
+        let v8713 = v6441 * v5006;
+        let v8714 = -v8713;
+        let v8715 = v8691 * v5008;
+        let v8716 = v8689 * v5010;
+        let v8717 = if v4654 == 0.0 { 0.0 } else { v8348 };
+        let v8718 = v8691 * v5012;
+        let v8719 = v8691 * v5014;
         (
-            v7539, v7553, v7569, v7583, v7597, v7610, v7623, v7638, v7652, v7666, v7680, v7693,
-            v7700, v7707, v7714, v7721, v7728, v7735, v7742, v7755, v7762, v7769, v7776, v7783,
-            v7790, v7797, v7804, v7811, v7818, v7825, v7832, v7839, v7846, v7853, v7860, v7867,
-            v7874, v7881, v7883, v7884, v7910, v7936, v7968, v7994, v8020, v8043, v8066, v8095,
-            v8121, v8147, v8173, v8196, v8203, v8210, v8217, v8224, v8231, v8238, v8245, v8268,
-            v8275, v8282, v8289, v8296, v8303, v8310, v8317, v8324, v8331, v8338, v8345, v8352,
-            v8359, v8366, v8373, v8380, v8387, v8394,
+            v8701, v8709, v8712, v8714, v8715, v8716, v8717, v8718, v8719,
         )
     } else {
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let v8720 = v8701 + v5909;
+    let v8721 = v8709 - v5971;
+    let (v8735, v8743, v8746, v8748, v8749, v8750, v8751, v8752, v8753) = if v3707 != 0.0 {
+        let v8722 = v4138 * v6493;
+        let v8723 = v3684 * v8722;
+        let v8724 = v4072 * v8723;
+        let v8725 = v217 * v8724;
+        let v8726 = v4070 * v8725;
+        let v8727 = v3663 * v8726;
+        let v8728 = v4073 * v8725;
+        let v8729 = v3651 * v8728;
+        let v8730 = v8727 + v8729;
+        let v8731 = v4074 * v8725;
+        let v8732 = v3640 * v8731;
+        let v8733 = v8730 + v8732;
+        let v8734 = if params[68] == 0.0 { 0.0 } else { v8733 };
+        let v8735 = if v3707 == 0.0 { 0.0 } else { v8734 };
+        let v8736 = v3665 * v8726;
+        let v8737 = v3653 * v8728;
+        let v8738 = v8736 + v8737;
+        let v8739 = v3642 * v8731;
+        let v8740 = v8738 + v8739;
+        let v8741 = -v8740;
+        let v8742 = if params[68] == 0.0 { 0.0 } else { v8741 };
+        let v8743 = if v3707 == 0.0 { 0.0 } else { v8742 };
+        let v8744 = v4138 * v4091;
+        let v8745 = -v8744;
+        let v8746 = if v3707 == 0.0 { 0.0 } else { v8745 };
+        let v8747 = v6493 * v4091;
+        let v8748 = -v8747;
+        let v8749 = v8725 * v4093;
+        let v8750 = v8723 * v4095;
+        let v8751 = if v3739 == 0.0 { 0.0 } else { v8386 };
+        let v8752 = v8725 * v4097;
+        let v8753 = v8725 * v4099;
         (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            v8735, v8743, v8746, v8748, v8749, v8750, v8751, v8752, v8753,
         )
-    };
-    let v8395 = v7488 + v7539;
-    let v8396 = v8395 + v5425;
-    let v8397 = v8396 + v5426;
-    let v8398 = 0.0823 * v8397;
-    let v8399 = v5416 + v8398;
-    let v8400 = v38 * v8399;
-    let v8401 = v5412 - v8400;
-    let v8402 = v33 * v8401;
-    let v8403 = v7489 + v7553;
-    let v8404 = v8403 + v8397;
-    let v8405 = 0.09465 * v8404;
-    let v8406 = v5429 + v8405;
-    let v8407 = v27 * v8406;
-    let v8408 = v8402 + v8407;
-    let v8409 = v13 * v8408;
-    let v8410 = v7490 + v7569;
-    let v8411 = 0.3 * v8410;
-    let v8412 = v7491 + v7583;
-    let v8413 = 0.2 * v8412;
-    let v8414 = v8411 + v8413;
-    let v8415 = v7492 + v7597;
-    let v8416 = 0.1 * v8415;
-    let v8417 = v8414 + v8416;
-    let v8418 = v41 * v8401;
-    let v8419 = v8417 - v8418;
-    let v8420 = v33 * v8406;
-    let v8421 = v8419 + v8420;
-    let v8422 = v7493 + v7610;
-    let v8423 = v7494 + v7623;
-    let v8424 = v8423 + v8404;
-    let v8425 = v8422 + v8424;
-    let v8426 = v8425 - v5505;
-    let v8427 = 0.39225 * v8426;
-    let v8428 = v8421 + v8427;
-    let v8429 = v12 * v8428;
-    let v8430 = v8409 + v8429;
-    let v8431 = v15 * v8430;
-    let v8432 = v5403 + v8431;
-    let v8433 = v7495 + v7638;
-    let v8434 = 0.425 * v8433;
-    let v8435 = v7496 + v7652;
-    let v8436 = 0.319 * v8435;
-    let v8437 = v8434 + v8436;
-    let v8438 = v7497 + v7666;
-    let v8439 = 0.2125 * v8438;
-    let v8440 = v8437 + v8439;
-    let v8441 = v7498 + v7680;
-    let v8442 = 0.106 * v8441;
-    let v8443 = v8440 + v8442;
-    let v8444 = v12 * v8408;
-    let v8445 = v8443 - v8444;
-    let v8446 = v13 * v8428;
-    let v8447 = v8445 + v8446;
-    let v8448 = v7499 + v8410;
-    let v8449 = v8448 + v8412;
-    let v8450 = v8449 + v8415;
-    let v8451 = v8450 + v7693;
-    let v8452 = v8451 + v8425;
-    let v8453 = v8452 + v5566;
-    let v8454 = 0.425 * v8453;
-    let v8455 = v8447 + v8454;
-    let v8456 = v3 * v8455;
-    let v8457 = v8432 + v8456;
-    let v8458 = v7500 + v7700;
-    let v8459 = v8458 + v5571;
-    let v8460 = v8459 + v5572;
-    let v8461 = 0.0823 * v8460;
-    let v8462 = v5570 - v8461;
-    let v8463 = v39 * v8462;
-    let v8464 = v8457 + v8463;
-    let v8465 = v7501 + v7707;
-    let v8466 = v7502 + v7714;
-    let v8467 = v8466 + v8460;
-    let v8468 = v8465 + v8467;
-    let v8469 = 0.093 * v8468;
-    let v8470 = v8464 - v8469;
-    let v8471 = v7504 + v7721;
-    let v8472 = v7503 - v8471;
-    let v8473 = v7505 + v7728;
-    let v8474 = v8472 - v8473;
-    let v8475 = v7506 + v7735;
-    let v8476 = v8474 - v8475;
-    let v8477 = v7507 + v7742;
-    let v8478 = v8476 - v8477;
-    let v8479 = v8478 + v7755;
-    let v8480 = v7509 + v7762;
-    let v8481 = v7508 + v8480;
-    let v8482 = v7510 + v7769;
-    let v8483 = v8481 + v8482;
-    let v8484 = v7511 + v7776;
-    let v8485 = v8483 + v8484;
-    let v8486 = v8485 + v7783;
-    let v8487 = v7512 + v7790;
-    let v8488 = v8487 + v8468;
-    let v8489 = v8486 + v8488;
-    let v8490 = v8479 - v8489;
-    let v8491 = 0.13585 * v8490;
-    let v8492 = v8470 + v8491;
-    let v8493 = v8489 + v5643;
-    let v8494 = (-0.1197) * v8493;
-    let v8495 = v8492 - v8494;
-    let v8496 = v5 * v8495;
-    let v8497 = v5368 + v8496;
-    let v8498 = v39 * v8399;
-    let v8499 = v5653 + v8498;
-    let v8500 = 0.093 * v8424;
-    let v8501 = v8499 + v8500;
-    let v8502 = (-0.1197) * v8453;
-    let v8503 = v8501 + v8502;
-    let v8504 = v7513 + v8433;
-    let v8505 = v8504 + v8435;
-    let v8506 = v8505 + v8438;
-    let v8507 = v8506 + v8441;
-    let v8508 = v8507 + v7797;
-    let v8509 = v8508 + v8452;
-    let v8510 = 0.13585 * v8509;
-    let v8511 = v8503 + v8510;
-    let v8512 = v38 * v8462;
-    let v8513 = v5659 + v8512;
-    let v8514 = v33 * v8513;
-    let v8515 = 0.09465 * v8467;
-    let v8516 = v5662 + v8515;
-    let v8517 = v27 * v8516;
-    let v8518 = v8514 + v8517;
-    let v8519 = v13 * v8518;
-    let v8520 = 0.3 * v8480;
-    let v8521 = 0.2 * v8482;
-    let v8522 = v8520 + v8521;
-    let v8523 = 0.1 * v8484;
-    let v8524 = v8522 + v8523;
-    let v8525 = v41 * v8513;
-    let v8526 = v8524 - v8525;
-    let v8527 = v33 * v8516;
-    let v8528 = v8526 + v8527;
-    let v8529 = v8488 - v5663;
-    let v8530 = 0.39225 * v8529;
-    let v8531 = v8528 + v8530;
-    let v8532 = v12 * v8531;
-    let v8533 = v8519 + v8532;
-    let v8534 = v15 * v8533;
-    let v8535 = v8511 + v8534;
-    let v8536 = 0.425 * v8471;
-    let v8537 = 0.319 * v8473;
-    let v8538 = v8536 + v8537;
-    let v8539 = 0.2125 * v8475;
-    let v8540 = v8538 + v8539;
-    let v8541 = 0.106 * v8477;
-    let v8542 = v8540 + v8541;
-    let v8543 = v12 * v8518;
-    let v8544 = v8542 - v8543;
-    let v8545 = v13 * v8531;
-    let v8546 = v8544 + v8545;
-    let v8547 = 0.425 * v8493;
-    let v8548 = v8546 + v8547;
-    let v8549 = v3 * v8548;
-    let v8550 = v8535 + v8549;
-    let v8551 = v4 * v8550;
-    let v8552 = v8497 - v8551;
-    let v8553 = v5354 * v8552;
-    let v8554 = v7514 + v7804;
-    let v8555 = v8554 + v5688;
-    let v8556 = v8555 + v5689;
-    let v8557 = 0.0823 * v8556;
-    let v8558 = v5687 + v8557;
-    let v8559 = v38 * v8558;
-    let v8560 = v5681 + v8559;
-    let v8561 = v33 * v8560;
-    let v8562 = v7515 + v7811;
-    let v8563 = v8562 + v8556;
-    let v8564 = 0.09465 * v8563;
-    let v8565 = v5693 + v8564;
-    let v8566 = v27 * v8565;
-    let v8567 = v8561 - v8566;
-    let v8568 = v13 * v8567;
-    let v8569 = v7516 + v7818;
-    let v8570 = 0.3 * v8569;
-    let v8571 = v7517 + v7825;
-    let v8572 = 0.2 * v8571;
-    let v8573 = v8570 + v8572;
-    let v8574 = v7518 + v7832;
-    let v8575 = 0.1 * v8574;
-    let v8576 = v8573 + v8575;
-    let v8577 = v41 * v8560;
-    let v8578 = v8576 + v8577;
-    let v8579 = v33 * v8565;
-    let v8580 = v8578 + v8579;
-    let v8581 = v7520 + v7839;
-    let v8582 = v8581 + v7846;
-    let v8583 = v8582 + v8563;
-    let v8584 = v8583 + v5727;
-    let v8585 = 0.39225 * v8584;
-    let v8586 = v8580 + v8585;
-    let v8587 = v12 * v8586;
-    let v8588 = v8568 - v8587;
-    let v8589 = v7521 + v7853;
-    let v8590 = 0.425 * v8589;
-    let v8591 = v7522 + v7860;
-    let v8592 = 0.319 * v8591;
-    let v8593 = v8590 + v8592;
-    let v8594 = v7523 + v7867;
-    let v8595 = 0.2125 * v8594;
-    let v8596 = v8593 + v8595;
-    let v8597 = v7524 + v7874;
-    let v8598 = 0.106 * v8597;
-    let v8599 = v8596 + v8598;
-    let v8600 = v12 * v8567;
-    let v8601 = v8599 + v8600;
-    let v8602 = v13 * v8586;
-    let v8603 = v8601 + v8602;
-    let v8604 = v7525 + v8569;
-    let v8605 = v8604 + v8571;
-    let v8606 = v8605 + v8574;
-    let v8607 = v8606 + v7881;
-    let v8608 = v8607 + v8583;
-    let v8609 = v8608 - v5755;
-    let v8610 = 0.425 * v8609;
-    let v8611 = v8603 + v8610;
-    let v8612 = 4.8965888601467475e-12 * v8611;
-    let v8613 = v8588 + v8612;
-    let v8614 = v4 * v8430;
-    let v8615 = v5 * v8533;
-    let v8616 = v8614 + v8615;
-    let v8617 = 4.8965888601467475e-12 * v8616;
-    let v8618 = v8613 + v8617;
-    let v8619 = v4 * v8455;
-    let v8620 = v5 * v8548;
-    let v8621 = v8619 + v8620;
-    let v8622 = v8618 + v8621;
-    let v8623 = v0 * v8622;
-    let v8624 = v5672 - v8623;
-    let v8625 = 4.8965888601467475e-12 * v8588;
-    let v8626 = v8625 - v8611;
-    let v8627 = v8626 - v8616;
-    let v8628 = 4.8965888601467475e-12 * v8621;
-    let v8629 = v8627 + v8628;
-    let v8630 = v1 * v8629;
-    let v8631 = v8624 + v8630;
-    let v8632 = v5354 * v8631;
-    let v8633 = v87 * v8567;
-    let v8634 = v15 * v8586;
-    let v8635 = v8633 + v8634;
-    let v8636 = v57 * v8408;
-    let v8637 = v8635 + v8636;
-    let v8638 = v53 * v8428;
-    let v8639 = v8637 + v8638;
-    let v8640 = v16 * v8518;
-    let v8641 = v8639 + v8640;
-    let v8642 = v6 * v8531;
-    let v8643 = v8641 + v8642;
-    let v8644 = v12 * v8643;
-    let v8645 = v5764 - v8644;
-    let v8646 = v15 * v8567;
-    let v8647 = v87 * v8586;
-    let v8648 = v8646 - v8647;
-    let v8649 = v53 * v8408;
-    let v8650 = v8648 - v8649;
-    let v8651 = v57 * v8428;
-    let v8652 = v8650 + v8651;
-    let v8653 = v6 * v8518;
-    let v8654 = v8652 - v8653;
-    let v8655 = v16 * v8531;
-    let v8656 = v8654 + v8655;
-    let v8657 = v13 * v8656;
-    let v8658 = v8645 + v8657;
-    let v8659 = v5354 * v8658;
-    let v8660 = v89 * v8560;
-    let v8661 = v60 * v8401;
-    let v8662 = v8660 - v8661;
-    let v8663 = v19 * v8513;
-    let v8664 = v8662 - v8663;
-    let v8665 = v95 * v8560;
-    let v8666 = v67 * v8401;
-    let v8667 = v8665 + v8666;
-    let v8668 = v30 * v8513;
-    let v8669 = v8667 + v8668;
-    let v8670 = 4.8965888601467475e-12 * v8669;
-    let v8671 = v8664 + v8670;
-    let v8672 = v89 * v8565;
-    let v8673 = v60 * v8406;
-    let v8674 = v8672 + v8673;
-    let v8675 = v19 * v8516;
-    let v8676 = v8674 + v8675;
-    let v8677 = 4.8965888601467475e-12 * v8676;
-    let v8678 = v8671 + v8677;
-    let v8679 = v67 * v8406;
-    let v8680 = v95 * v8565;
-    let v8681 = v8679 - v8680;
-    let v8682 = v30 * v8516;
-    let v8683 = v8681 + v8682;
-    let v8684 = v8678 + v8683;
-    let v8685 = v24 * v8684;
-    let v8686 = v5773 - v8685;
-    let v8687 = 4.8965888601467475e-12 * v8664;
-    let v8688 = v8687 - v8669;
-    let v8689 = v8688 - v8676;
-    let v8690 = 4.8965888601467475e-12 * v8683;
-    let v8691 = v8689 + v8690;
-    let v8692 = v25 * v8691;
-    let v8693 = v8686 + v8692;
-    let v8694 = v5354 * v8693;
-    let v8695 = v5 * v8399;
-    let v8696 = v5787 + v8695;
-    let v8697 = v4 * v8462;
-    let v8698 = v8696 + v8697;
-    let v8699 = v38 * v8698;
-    let v8700 = v5782 - v8699;
-    let v8701 = v102 * v8558;
-    let v8702 = v5790 + v8701;
-    let v8703 = v76 * v8399;
-    let v8704 = v8702 - v8703;
-    let v8705 = v43 * v8462;
-    let v8706 = v8704 + v8705;
-    let v8707 = v39 * v8706;
-    let v8708 = v8700 + v8707;
-    let v8709 = v5354 * v8708;
-    let v8710 = v8553 - f_t[0];
-    let v8711 = params[168] * v8710;
-    let v8712 = -v8711;
-    let v8713 = v8632 - f_t[1];
-    let v8714 = params[168] * v8713;
-    let v8715 = -v8714;
-    let v8716 = v8659 - f_t[2];
-    let v8717 = params[168] * v8716;
-    let v8718 = -v8717;
-    let v8719 = v8694 - f_t[3];
-    let v8720 = params[168] * v8719;
-    let v8721 = -v8720;
-    let v8722 = v8709 - f_t[4];
-    let v8723 = params[168] * v8722;
-    let v8724 = -v8723;
-    let v8725 = v7883 + v3422;
-    let v8726 = v4336 * v8725;
-    let v8727 = v8726 + v4267;
-    let v8728 = v5181 * v8727;
-    let v8729 = v8728 + v5112;
-    let v8730 = v625 * v8729;
-    let v8731 = v8730 + v5185;
-    let v8732 = v5346 * v8731;
-    let v8733 = v8732 + v6098;
-    let v8734 = v666 * v8733;
-    let v8735 = v8734 + v5836;
-    let v8736 = v710 * v8735;
-    let v8737 = v8736 + v5837;
-    let v8738 = v702 * v8737;
-    let v8739 = v5835 + v8738;
-    let v8740 = v696 * v8739;
-    let v8741 = v5834 + v8740;
-    let v8742 = v690 * v8741;
-    let v8743 = v5833 + v8742;
-    let v8744 = v684 * v8743;
-    let v8745 = v5832 + v8744;
-    let v8746 = v678 * v8745;
-    let v8747 = v5831 + v8746;
-    let v8748 = v708 * v8747;
-    let v8749 = v8748 - v5838;
-    let v8750 = v671 * v8749;
-    let v8751 = v667 * v8750;
-    let v8752 = v5830 + v8751;
-    let v8753 = v668 * v8750;
-    let v8754 = v8753 - v5830;
-    let v8755 = v8752 - v8754;
-    let v8756 = v703 * v8735;
-    let v8757 = v8756 + v5840;
-    let v8758 = v215 * v8757;
-    let v8759 = v8758 - v5841;
-    let v8760 = params[153] * v8759;
-    let v8761 = v711 * v8760;
-    let v8762 = v5839 + v8761;
-    let v8763 = v8755 + v8762;
-    let v8764 = v715 * v8733;
-    let v8765 = v8764 + v5846;
-    let v8766 = v665 * v8765;
-    let v8767 = v5845 + v8766;
-    let v8768 = v641 * v8767;
-    let v8769 = v5844 + v8768;
-    let v8770 = v714 * v8769;
-    let v8771 = v8770 - v5847;
-    let v8772 = v654 * v8771;
-    let v8773 = v712 * v8772;
-    let v8774 = v5843 + v8773;
-    let v8775 = 2.3529411764705883 * v8774;
-    let v8776 = v648 * v8775;
-    let v8777 = v5842 + v8776;
-    let v8778 = v657 * v8765;
-    let v8779 = v5850 + v8778;
-    let v8780 = v718 * v8779;
-    let v8781 = v8780 - v5851;
-    let v8782 = v663 * v8781;
-    let v8783 = v716 * v8782;
-    let v8784 = v5849 + v8783;
-    let v8785 = v72 * v8784;
-    let v8786 = v5848 + v8785;
-    let v8787 = v8777 - v8786;
-    let v8788 = v656 * v8767;
-    let v8789 = v5853 + v8788;
-    let v8790 = v721 * v8789;
-    let v8791 = v8790 - v5854;
-    let v8792 = v639 * v8791;
-    let v8793 = v719 * v8792;
-    let v8794 = v5852 + v8793;
-    let v8795 = v78 * v8794;
-    let v8796 = v8795 - v5855;
-    let v8797 = v8787 + v8796;
-    let v8798 = v722 * v8792;
-    let v8799 = v5857 + v8798;
-    let v8800 = v103 * v8799;
-    let v8801 = v5856 + v8800;
-    let v8802 = v8797 - v8801;
-    let v8803 = params[145] * v8759;
-    let v8804 = 0.5 * v8803;
-    let v8805 = v723 * v8804;
-    let v8806 = v5860 + v8805;
-    let v8807 = 4.8965888601467475e-12 * v8806;
-    let v8808 = v724 * v8804;
-    let v8809 = v5861 + v8808;
-    let v8810 = v8807 + v8809;
-    let v8811 = v109 * v8810;
-    let v8812 = v5859 + v8811;
-    let v8813 = v725 * v8804;
-    let v8814 = v5862 + v8813;
-    let v8815 = v110 * v8814;
-    let v8816 = v8815 - v5863;
-    let v8817 = v8812 + v8816;
-    let v8818 = v38 * v8817;
-    let v8819 = v5858 + v8818;
-    let v8820 = v8802 - v8819;
-    let v8821 = v726 * v8804;
-    let v8822 = v5865 + v8821;
-    let v8823 = 4.8965888601467475e-12 * v8822;
-    let v8824 = v727 * v8804;
-    let v8825 = v5866 + v8824;
-    let v8826 = v8823 - v8825;
-    let v8827 = v109 * v8826;
-    let v8828 = v5864 + v8827;
-    let v8829 = v728 * v8804;
-    let v8830 = v5867 + v8829;
-    let v8831 = v110 * v8830;
-    let v8832 = v8831 - v5868;
-    let v8833 = v8828 + v8832;
-    let v8834 = v39 * v8833;
-    let v8835 = v8834 - v5869;
-    let v8836 = v8399 * v993;
-    let v8837 = v4 * v8794;
-    let v8838 = v5870 + v8837;
-    let v8839 = v8822 + v8838;
-    let v8840 = 4.8965888601467475e-12 * v8825;
-    let v8841 = v8839 + v8840;
-    let v8842 = v729 * v8731;
-    let v8843 = v8842 + v5186;
-    let v8844 = v5345 * v8843;
-    let v8845 = v5342 + v8844;
-    let v8846 = v5290 * v8845;
-    let v8847 = v6042 + v8846;
-    let v8848 = v709 * v8757;
-    let v8849 = v8848 + v5874;
-    let v8850 = v213 * v8849;
-    let v8851 = v730 * v8850;
-    let v8852 = v5873 + v8851;
-    let v8853 = v731 * v8759;
-    let v8854 = v5875 + v8853;
-    let v8855 = v8401 * v955;
-    let v8856 = v8406 * v942;
-    let v8857 = v110 * v8826;
-    let v8858 = v8857 - v5876;
-    let v8859 = v109 * v8830;
-    let v8860 = v5877 + v8859;
-    let v8861 = v8858 - v8860;
-    let v8862 = v4 * v8784;
-    let v8863 = v5878 + v8862;
-    let v8864 = v5419 * v8729;
-    let v8865 = v8864 + v6104;
-    let v8866 = v595 * v8865;
-    let v8867 = v5880 + v8866;
-    let v8868 = v734 * v8867;
-    let v8869 = v8868 - v5881;
-    let v8870 = v299 * v8869;
-    let v8871 = v732 * v8870;
-    let v8872 = v5879 + v8871;
-    let v8873 = v286 * v8872;
-    let v8874 = v735 * v8870;
-    let v8875 = v5882 + v8874;
-    let v8876 = v274 * v8875;
-    let v8877 = v8873 + v8876;
-    let v8878 = v736 * v8870;
-    let v8879 = v5883 + v8878;
-    let v8880 = v263 * v8879;
-    let v8881 = v8877 + v8880;
-    let v8882 = v8863 + v8881;
-    let v8883 = v8408 * v890;
-    let v8884 = v8428 * v882;
-    let v8885 = v624 * v8865;
-    let v8886 = v5888 + v8885;
-    let v8887 = v594 * v8886;
-    let v8888 = v5887 + v8887;
-    let v8889 = v571 * v8888;
-    let v8890 = v5886 + v8889;
-    let v8891 = v515 * v8890;
-    let v8892 = v5885 + v8891;
-    let v8893 = v739 * v8892;
-    let v8894 = v8893 - v5889;
-    let v8895 = v299 * v8894;
-    let v8896 = v737 * v8895;
-    let v8897 = v5884 + v8896;
-    let v8898 = v286 * v8897;
-    let v8899 = v740 * v8895;
-    let v8900 = v5890 + v8899;
-    let v8901 = v274 * v8900;
-    let v8902 = v8898 + v8901;
-    let v8903 = v741 * v8895;
-    let v8904 = v5891 + v8903;
-    let v8905 = v263 * v8904;
-    let v8906 = v8902 + v8905;
-    let v8907 = v541 * v8890;
-    let v8908 = v5894 + v8907;
-    let v8909 = v488 * v8908;
-    let v8910 = v5893 + v8909;
-    let v8911 = v744 * v8910;
-    let v8912 = v8911 - v5895;
-    let v8913 = v299 * v8912;
-    let v8914 = v742 * v8913;
-    let v8915 = v5892 + v8914;
-    let v8916 = v286 * v8915;
-    let v8917 = v745 * v8913;
-    let v8918 = v5896 + v8917;
-    let v8919 = v274 * v8918;
-    let v8920 = v8916 + v8919;
-    let v8921 = v746 * v8913;
-    let v8922 = v5897 + v8921;
-    let v8923 = v263 * v8922;
-    let v8924 = v8920 + v8923;
-    let v8925 = v514 * v8908;
-    let v8926 = v5900 + v8925;
-    let v8927 = v458 * v8926;
-    let v8928 = v5899 + v8927;
-    let v8929 = v749 * v8928;
-    let v8930 = v8929 - v5901;
-    let v8931 = v299 * v8930;
-    let v8932 = v747 * v8931;
-    let v8933 = v5898 + v8932;
-    let v8934 = v286 * v8933;
-    let v8935 = v750 * v8931;
-    let v8936 = v5902 + v8935;
-    let v8937 = v274 * v8936;
-    let v8938 = v8934 + v8937;
-    let v8939 = v751 * v8931;
-    let v8940 = v5903 + v8939;
-    let v8941 = v263 * v8940;
-    let v8942 = v8938 + v8941;
-    let v8943 = v8401 * v942;
-    let v8944 = v8406 * v955;
-    let v8945 = v542 * v8888;
-    let v8946 = v5905 + v8945;
-    let v8947 = v754 * v8946;
-    let v8948 = v8947 - v5906;
-    let v8949 = v299 * v8948;
-    let v8950 = v752 * v8949;
-    let v8951 = v5904 + v8950;
-    let v8952 = v286 * v8951;
-    let v8953 = v755 * v8949;
-    let v8954 = v5907 + v8953;
-    let v8955 = v274 * v8954;
-    let v8956 = v8952 + v8955;
-    let v8957 = v756 * v8949;
-    let v8958 = v5908 + v8957;
-    let v8959 = v263 * v8958;
-    let v8960 = v8956 + v8959;
-    let v8961 = v572 * v8886;
-    let v8962 = v5910 + v8961;
-    let v8963 = v759 * v8962;
-    let v8964 = v8963 - v5911;
-    let v8965 = v299 * v8964;
-    let v8966 = v757 * v8965;
-    let v8967 = v5909 + v8966;
-    let v8968 = v286 * v8967;
-    let v8969 = v760 * v8965;
-    let v8970 = v5912 + v8969;
-    let v8971 = v274 * v8970;
-    let v8972 = v8968 + v8971;
-    let v8973 = v761 * v8965;
-    let v8974 = v5913 + v8973;
-    let v8975 = v263 * v8974;
-    let v8976 = v8972 + v8975;
-    let v8977 = v4 * v8775;
-    let v8978 = v5914 + v8977;
-    let v8979 = v84 * v8978;
-    let v8980 = v8979 - v5915;
-    let v8981 = v8430 * v859;
-    let v8982 = v8455 * v843;
-    let v8983 = v487 * v8926;
-    let v8984 = v5919 + v8983;
-    let v8985 = v457 * v8984;
-    let v8986 = v5918 + v8985;
-    let v8987 = v408 * v8986;
-    let v8988 = v5917 + v8987;
-    let v8989 = v764 * v8988;
-    let v8990 = v8989 - v5920;
-    let v8991 = v299 * v8990;
-    let v8992 = v762 * v8991;
-    let v8993 = v5916 + v8992;
-    let v8994 = v286 * v8993;
-    let v8995 = v765 * v8991;
-    let v8996 = v5921 + v8995;
-    let v8997 = v274 * v8996;
-    let v8998 = v8994 + v8997;
-    let v8999 = v766 * v8991;
-    let v9000 = v5922 + v8999;
-    let v9001 = v263 * v9000;
-    let v9002 = v8998 + v9001;
-    let v9003 = v434 * v8986;
-    let v9004 = v5925 + v9003;
-    let v9005 = v381 * v9004;
-    let v9006 = v5924 + v9005;
-    let v9007 = v769 * v9006;
-    let v9008 = v9007 - v5926;
-    let v9009 = v299 * v9008;
-    let v9010 = v767 * v9009;
-    let v9011 = v5923 + v9010;
-    let v9012 = v286 * v9011;
-    let v9013 = v770 * v9009;
-    let v9014 = v5927 + v9013;
-    let v9015 = v274 * v9014;
-    let v9016 = v9012 + v9015;
-    let v9017 = v771 * v9009;
-    let v9018 = v5928 + v9017;
-    let v9019 = v263 * v9018;
-    let v9020 = v9016 + v9019;
-    let v9021 = v407 * v9004;
-    let v9022 = v5931 + v9021;
-    let v9023 = v354 * v9022;
-    let v9024 = v5930 + v9023;
-    let v9025 = v774 * v9024;
-    let v9026 = v9025 - v5932;
-    let v9027 = v299 * v9026;
-    let v9028 = v772 * v9027;
-    let v9029 = v5929 + v9028;
-    let v9030 = v286 * v9029;
-    let v9031 = v775 * v9027;
-    let v9032 = v5933 + v9031;
-    let v9033 = v274 * v9032;
-    let v9034 = v9030 + v9033;
-    let v9035 = v776 * v9027;
-    let v9036 = v5934 + v9035;
-    let v9037 = v263 * v9036;
-    let v9038 = v9034 + v9037;
-    let v9039 = v380 * v9022;
-    let v9040 = v5936 + v9039;
-    let v9041 = v324 * v9040;
-    let v9042 = v9041 - v5937;
-    let v9043 = v779 * v9042;
-    let v9044 = v9043 - v5938;
-    let v9045 = v299 * v9044;
-    let v9046 = v777 * v9045;
-    let v9047 = v5935 + v9046;
-    let v9048 = v286 * v9047;
-    let v9049 = v780 * v9045;
-    let v9050 = v5939 + v9049;
-    let v9051 = v274 * v9050;
-    let v9052 = v9048 + v9051;
-    let v9053 = v781 * v9045;
-    let v9054 = v5940 + v9053;
-    let v9055 = v263 * v9054;
-    let v9056 = v9052 + v9055;
-    let v9057 = v8408 * v882;
-    let v9058 = v8428 * v890;
-    let v9059 = v435 * v8984;
-    let v9060 = v5942 + v9059;
-    let v9061 = v784 * v9060;
-    let v9062 = v9061 - v5943;
-    let v9063 = v299 * v9062;
-    let v9064 = v782 * v9063;
-    let v9065 = v5941 + v9064;
-    let v9066 = v286 * v9065;
-    let v9067 = v785 * v9063;
-    let v9068 = v5944 + v9067;
-    let v9069 = v274 * v9068;
-    let v9070 = v9066 + v9069;
-    let v9071 = v786 * v9063;
-    let v9072 = v5945 + v9071;
-    let v9073 = v263 * v9072;
-    let v9074 = v9070 + v9073;
-    let v9075 = v90 * v8978;
-    let v9076 = v9075 - v5946;
-    let v9077 = 4.8965888601467475e-12 * v8809;
-    let v9078 = v5 * v8794;
-    let v9079 = v9078 - v5947;
-    let v9080 = v9079 + v8806;
-    let v9081 = v9077 - v9080;
-    let v9082 = v787 * v8850;
-    let v9083 = v5948 + v9082;
-    let v9084 = v788 * v8759;
-    let v9085 = v5949 + v9084;
-    let v9086 = v8462 * v1005;
-    let v9087 = v284 * v8967;
-    let v9088 = v272 * v8970;
-    let v9089 = v9087 + v9088;
-    let v9090 = v261 * v8974;
-    let v9091 = v9089 + v9090;
-    let v9092 = v5 * v8784;
-    let v9093 = v9092 - v5950;
-    let v9094 = v284 * v8872;
-    let v9095 = v272 * v8875;
-    let v9096 = v9094 + v9095;
-    let v9097 = v261 * v8879;
-    let v9098 = v9096 + v9097;
-    let v9099 = v9093 + v9098;
-    let v9100 = v353 * v9040;
-    let v9101 = v5953 + v9100;
-    let v9102 = v301 * v9101;
-    let v9103 = v791 * v9102;
-    let v9104 = v5952 + v9103;
-    let v9105 = v299 * v9104;
-    let v9106 = v789 * v9105;
-    let v9107 = v5951 + v9106;
-    let v9108 = v284 * v9107;
-    let v9109 = v792 * v9105;
-    let v9110 = v5954 + v9109;
-    let v9111 = v272 * v9110;
-    let v9112 = v9108 + v9111;
-    let v9113 = v793 * v9105;
-    let v9114 = v5955 + v9113;
-    let v9115 = v261 * v9114;
-    let v9116 = v9112 + v9115;
-    let v9117 = v284 * v8993;
-    let v9118 = v272 * v8996;
-    let v9119 = v9117 + v9118;
-    let v9120 = v261 * v9000;
-    let v9121 = v9119 + v9120;
-    let v9122 = v284 * v9011;
-    let v9123 = v272 * v9014;
-    let v9124 = v9122 + v9123;
-    let v9125 = v261 * v9018;
-    let v9126 = v9124 + v9125;
-    let v9127 = v284 * v9029;
-    let v9128 = v272 * v9032;
-    let v9129 = v9127 + v9128;
-    let v9130 = v261 * v9036;
-    let v9131 = v9129 + v9130;
-    let v9132 = v284 * v9047;
-    let v9133 = v272 * v9050;
-    let v9134 = v9132 + v9133;
-    let v9135 = v261 * v9054;
-    let v9136 = v9134 + v9135;
-    let v9137 = v284 * v9065;
-    let v9138 = v272 * v9068;
-    let v9139 = v9137 + v9138;
-    let v9140 = v261 * v9072;
-    let v9141 = v9139 + v9140;
-    let v9142 = v284 * v8897;
-    let v9143 = v272 * v8900;
-    let v9144 = v9142 + v9143;
-    let v9145 = v261 * v8904;
-    let v9146 = v9144 + v9145;
-    let v9147 = v284 * v8915;
-    let v9148 = v272 * v8918;
-    let v9149 = v9147 + v9148;
-    let v9150 = v261 * v8922;
-    let v9151 = v9149 + v9150;
-    let v9152 = v284 * v8933;
-    let v9153 = v272 * v8936;
-    let v9154 = v9152 + v9153;
-    let v9155 = v261 * v8940;
-    let v9156 = v9154 + v9155;
-    let v9157 = v284 * v8951;
-    let v9158 = v272 * v8954;
-    let v9159 = v9157 + v9158;
-    let v9160 = v261 * v8958;
-    let v9161 = v9159 + v9160;
-    let v9162 = v5 * v8775;
-    let v9163 = v9162 - v5956;
-    let v9164 = v90 * v9163;
-    let v9165 = v9164 - v5957;
-    let v9166 = v8495 * v845;
-    let v9167 = v8550 * v849;
-    let v9168 = v38 * v8833;
-    let v9169 = v5958 + v9168;
-    let v9170 = v37 * v8784;
-    let v9171 = v5959 + v9170;
-    let v9172 = v644 * v8775;
-    let v9173 = v5960 + v9172;
-    let v9174 = v9171 + v9173;
-    let v9175 = v46 * v8794;
-    let v9176 = v5961 + v9175;
-    let v9177 = v9174 + v9176;
-    let v9178 = v794 * v8792;
-    let v9179 = v5963 + v9178;
-    let v9180 = v103 * v9179;
-    let v9181 = v5962 + v9180;
-    let v9182 = v9177 + v9181;
-    let v9183 = v9169 - v9182;
-    let v9184 = v8399 * v1005;
-    let v9185 = v286 * v9107;
-    let v9186 = v274 * v9110;
-    let v9187 = v9185 + v9186;
-    let v9188 = v263 * v9114;
-    let v9189 = v9187 + v9188;
-    let v9190 = v39 * v8817;
-    let v9191 = v9190 - v5964;
-    let v9192 = v8462 * v993;
-    let v9193 = v8513 * v955;
-    let v9194 = v8516 * v942;
-    let v9195 = v110 * v8810;
-    let v9196 = v9195 - v5965;
-    let v9197 = v109 * v8814;
-    let v9198 = v5966 + v9197;
-    let v9199 = v9196 - v9198;
-    let v9200 = v8518 * v890;
-    let v9201 = v8531 * v882;
-    let v9202 = v8513 * v942;
-    let v9203 = v8516 * v955;
-    let v9204 = v84 * v9163;
-    let v9205 = v9204 - v5967;
-    let v9206 = v8533 * v859;
-    let v9207 = v8548 * v843;
-    let v9208 = v8518 * v882;
-    let v9209 = v8531 * v890;
-    let v9210 = v1631 + v8759;
-    let v9211 = v5969 * v9210;
-    let v9212 = v9211 / v5351;
-    let v9213 = v5970 * v9210;
-    let v9214 = v9212 + v9213;
-    let v9215 = v8552 * v9214;
-    let v9216 = v673 * v8745;
-    let v9217 = v5972 + v9216;
-    let v9218 = v796 * v9217;
-    let v9219 = v9218 - v5973;
-    let v9220 = v671 * v9219;
-    let v9221 = v674 * v9220;
-    let v9222 = v5971 + v9221;
-    let v9223 = v675 * v9220;
-    let v9224 = v9223 - v5971;
-    let v9225 = v9222 - v9224;
-    let v9226 = params[154] * v8759;
-    let v9227 = v797 * v9226;
-    let v9228 = v5974 + v9227;
-    let v9229 = v9225 + v9228;
-    let v9230 = v8622 * v840;
-    let v9231 = v798 * v8804;
-    let v9232 = v5976 + v9231;
-    let v9233 = v799 * v8804;
-    let v9234 = v5977 + v9233;
-    let v9235 = 4.8965888601467475e-12 * v9234;
-    let v9236 = v9232 - v9235;
-    let v9237 = v109 * v9236;
-    let v9238 = v5975 + v9237;
-    let v9239 = v800 * v8804;
-    let v9240 = v5978 + v9239;
-    let v9241 = v110 * v9240;
-    let v9242 = v9241 - v5979;
-    let v9243 = v9238 + v9242;
-    let v9244 = v39 * v9243;
-    let v9245 = v9244 - v5980;
-    let v9246 = v8558 * v993;
-    let v9247 = v4 * v8799;
-    let v9248 = v5981 + v9247;
-    let v9249 = v5 * v9179;
-    let v9250 = v9249 - v5982;
-    let v9251 = v9248 + v9250;
-    let v9252 = v9234 - v9251;
-    let v9253 = 4.8965888601467475e-12 * v9232;
-    let v9254 = v9252 + v9253;
-    let v9255 = v801 * v8850;
-    let v9256 = v5983 + v9255;
-    let v9257 = v802 * v8759;
-    let v9258 = v5984 + v9257;
-    let v9259 = v8560 * v955;
-    let v9260 = v8565 * v942;
-    let v9261 = v9235 - v9232;
-    let v9262 = v110 * v9261;
-    let v9263 = v9262 - v5985;
-    let v9264 = v109 * v9240;
-    let v9265 = v5986 + v9264;
-    let v9266 = v9263 + v9265;
-    let v9267 = v282 * v8872;
-    let v9268 = v270 * v8875;
-    let v9269 = v9267 + v9268;
-    let v9270 = v258 * v8879;
-    let v9271 = v9269 + v9270;
-    let v9272 = v8567 * v890;
-    let v9273 = v8586 * v882;
-    let v9274 = v282 * v8897;
-    let v9275 = v270 * v8900;
-    let v9276 = v9274 + v9275;
-    let v9277 = v258 * v8904;
-    let v9278 = v9276 + v9277;
-    let v9279 = v282 * v8915;
-    let v9280 = v270 * v8918;
-    let v9281 = v9279 + v9280;
-    let v9282 = v258 * v8922;
-    let v9283 = v9281 + v9282;
-    let v9284 = v282 * v8933;
-    let v9285 = v270 * v8936;
-    let v9286 = v9284 + v9285;
-    let v9287 = v258 * v8940;
-    let v9288 = v9286 + v9287;
-    let v9289 = v8560 * v942;
-    let v9290 = v8565 * v955;
-    let v9291 = v282 * v8967;
-    let v9292 = v270 * v8970;
-    let v9293 = v9291 + v9292;
-    let v9294 = v258 * v8974;
-    let v9295 = v9293 + v9294;
-    let v9296 = v282 * v8951;
-    let v9297 = v270 * v8954;
-    let v9298 = v9296 + v9297;
-    let v9299 = v258 * v8958;
-    let v9300 = v9298 + v9299;
-    let v9301 = v9295 + v9300;
-    let v9302 = v55 * v8978;
-    let v9303 = v5987 + v9302;
-    let v9304 = v9 * v9163;
-    let v9305 = v5988 + v9304;
-    let v9306 = v9303 + v9305;
-    let v9307 = v282 * v8993;
-    let v9308 = v270 * v8996;
-    let v9309 = v9307 + v9308;
-    let v9310 = v258 * v9000;
-    let v9311 = v9309 + v9310;
-    let v9312 = v282 * v9011;
-    let v9313 = v270 * v9014;
-    let v9314 = v9312 + v9313;
-    let v9315 = v258 * v9018;
-    let v9316 = v9314 + v9315;
-    let v9317 = v282 * v9029;
-    let v9318 = v270 * v9032;
-    let v9319 = v9317 + v9318;
-    let v9320 = v258 * v9036;
-    let v9321 = v9319 + v9320;
-    let v9322 = v282 * v9047;
-    let v9323 = v270 * v9050;
-    let v9324 = v9322 + v9323;
-    let v9325 = v258 * v9054;
-    let v9326 = v9324 + v9325;
-    let v9327 = v8567 * v882;
-    let v9328 = v8586 * v890;
-    let v9329 = v282 * v9065;
-    let v9330 = v270 * v9068;
-    let v9331 = v9329 + v9330;
-    let v9332 = v258 * v9072;
-    let v9333 = v9331 + v9332;
-    let v9334 = v61 * v8978;
-    let v9335 = v5989 + v9334;
-    let v9336 = v20 * v9163;
-    let v9337 = v5990 + v9336;
-    let v9338 = v9335 + v9337;
-    let v9339 = v8430 * v849;
-    let v9340 = v8533 * v845;
-    let v9341 = v8455 * v849;
-    let v9342 = v8548 * v845;
-    let v9343 = v8629 * v842;
-    let v9344 = v8631 * v9214;
-    let v9345 = v679 * v8743;
-    let v9346 = v5992 + v9345;
-    let v9347 = v804 * v9346;
-    let v9348 = v9347 - v5993;
-    let v9349 = v671 * v9348;
-    let v9350 = v680 * v9349;
-    let v9351 = v5991 + v9350;
-    let v9352 = v681 * v9349;
-    let v9353 = v9352 - v5991;
-    let v9354 = v9351 - v9353;
-    let v9355 = params[155] * v8759;
-    let v9356 = v805 * v9355;
-    let v9357 = v5994 + v9356;
-    let v9358 = v9354 + v9357;
-    let v9359 = v8643 * v882;
-    let v9360 = v8567 * v843;
-    let v9361 = v8586 * v859;
-    let v9362 = v8408 * v899;
-    let v9363 = v8428 * v854;
-    let v9364 = v8518 * v886;
-    let v9365 = v8531 * v847;
-    let v9366 = v8567 * v859;
-    let v9367 = v8586 * v843;
-    let v9368 = v8408 * v854;
-    let v9369 = v8428 * v899;
-    let v9370 = v8518 * v847;
-    let v9371 = v8531 * v886;
-    let v9372 = v8656 * v890;
-    let v9373 = v8658 * v9214;
-    let v9374 = v685 * v8741;
-    let v9375 = v5996 + v9374;
-    let v9376 = v807 * v9375;
-    let v9377 = v9376 - v5997;
-    let v9378 = v671 * v9377;
-    let v9379 = v686 * v9378;
-    let v9380 = v5995 + v9379;
-    let v9381 = v687 * v9378;
-    let v9382 = v9381 - v5995;
-    let v9383 = v9380 - v9382;
-    let v9384 = params[156] * v8759;
-    let v9385 = v808 * v9384;
-    let v9386 = v5998 + v9385;
-    let v9387 = v9383 + v9386;
-    let v9388 = v8684 * v939;
-    let v9389 = v8560 * v914;
-    let v9390 = v8401 * v905;
-    let v9391 = v8513 * v893;
-    let v9392 = v8560 * v987;
-    let v9393 = v8401 * v968;
-    let v9394 = v8513 * v950;
-    let v9395 = v8565 * v914;
-    let v9396 = v8406 * v905;
-    let v9397 = v8516 * v893;
-    let v9398 = v8406 * v968;
-    let v9399 = v8565 * v987;
-    let v9400 = v8516 * v950;
-    let v9401 = v8691 * v941;
-    let v9402 = v8693 * v9214;
-    let v9403 = v691 * v8739;
-    let v9404 = v6000 + v9403;
-    let v9405 = v810 * v9404;
-    let v9406 = v9405 - v6001;
-    let v9407 = v671 * v9406;
-    let v9408 = v692 * v9407;
-    let v9409 = v5999 + v9408;
-    let v9410 = v693 * v9407;
-    let v9411 = v9410 - v5999;
-    let v9412 = v9409 - v9411;
-    let v9413 = params[157] * v8759;
-    let v9414 = v811 * v9413;
-    let v9415 = v6002 + v9414;
-    let v9416 = v9412 + v9415;
-    let v9417 = v8698 * v993;
-    let v9418 = v102 * v9243;
-    let v9419 = v6003 + v9418;
-    let v9420 = v76 * v8833;
-    let v9421 = v6004 + v9420;
-    let v9422 = v9419 + v9421;
-    let v9423 = v43 * v8817;
-    let v9424 = v9423 - v6005;
-    let v9425 = v9422 + v9424;
-    let v9426 = v8399 * v845;
-    let v9427 = v8462 * v849;
-    let v9428 = v5 * v8833;
-    let v9429 = v9428 - v6006;
-    let v9430 = v4 * v8817;
-    let v9431 = v6007 + v9430;
-    let v9432 = v9429 - v9431;
-    let v9433 = v8558 * v1034;
-    let v9434 = v8399 * v1021;
-    let v9435 = v8462 * v1001;
-    let v9436 = v8706 * v1005;
-    let v9437 = v8708 * v9214;
-    let v9438 = v697 * v8737;
-    let v9439 = v6009 + v9438;
-    let v9440 = v813 * v9439;
-    let v9441 = v9440 - v6010;
-    let v9442 = v671 * v9441;
-    let v9443 = v698 * v9442;
-    let v9444 = v6008 + v9443;
-    let v9445 = v699 * v9442;
-    let v9446 = v9445 - v6008;
-    let v9447 = v9444 - v9446;
-    let v9448 = params[158] * v8759;
-    let v9449 = v814 * v9448;
-    let v9450 = v6011 + v9449;
-    let v9451 = v9447 + v9450;
-    let v9452 = v128 * v9236;
-    let v9453 = v6012 + v9452;
-    let v9454 = v121 * v8826;
-    let v9455 = v6013 + v9454;
-    let v9456 = v9453 + v9455;
-    let v9457 = v113 * v8810;
-    let v9458 = v9457 - v6014;
-    let v9459 = v9456 + v9458;
-    let v9460 = v97 * v9240;
-    let v9461 = v9460 - v6015;
-    let v9462 = v9459 + v9461;
-    let v9463 = v70 * v8830;
-    let v9464 = v6016 + v9463;
-    let v9465 = v9462 - v9464;
-    let v9466 = v35 * v8814;
-    let v9467 = v6017 + v9466;
-    let v9468 = v9465 - v9467;
-    let v9469 = v110 * v9468;
-    let v9470 = v9469 - v6018;
-    let v9471 = v9451 + v9470;
-    let v9472 = v97 * v9261;
-    let v9473 = v9472 - v6020;
-    let v9474 = v70 * v8826;
-    let v9475 = v6021 + v9474;
-    let v9476 = v9473 + v9475;
-    let v9477 = v35 * v8810;
-    let v9478 = v6022 + v9477;
-    let v9479 = v9476 + v9478;
-    let v9480 = v128 * v9240;
-    let v9481 = v6023 + v9480;
-    let v9482 = v9479 + v9481;
-    let v9483 = v121 * v8830;
-    let v9484 = v6024 + v9483;
-    let v9485 = v9482 + v9484;
-    let v9486 = v113 * v8814;
-    let v9487 = v9486 - v6025;
-    let v9488 = v9485 + v9487;
-    let v9489 = v109 * v9488;
-    let v9490 = v6019 + v9489;
-    let v9491 = v9471 - v9490;
-    let v9492 = v5354 * v9491;
-    let v9493 = v5825 * v9214;
-    let v9494 = v9492 - v9493;
-    let v9495 = params[168] * v9494;
-    let v9496 = -v9495;
-    let (v9507, v9511, v9515) = if params[104] != 0.0 {
-        let v9497 = v5184 * v6095;
-        let v9498 = v5291 * v8843;
-        let v9499 = v9497 + v9498;
-        let v9500 = v5311 * v9499;
-        let v9501 = v9500 - v5340;
-        let v9502 = v627 * v9501;
-        let v9503 = v5302 * v9502;
-        let v9504 = v5309 * v9503;
-        let v9505 = v5337 + v9504;
-        let v9506 = -v9505;
-        let v9507 = if params[104] == 0.0 { 0.0 } else { v9506 };
-        let v9508 = v5319 * v9503;
-        let v9509 = v5343 + v9508;
-        let v9510 = -v9509;
-        let v9511 = if params[104] == 0.0 { 0.0 } else { v9510 };
-        let v9512 = v5323 * v9503;
-        let v9513 = v5344 + v9512;
-        let v9514 = -v9513;
-        let v9515 = if params[104] == 0.0 { 0.0 } else { v9514 };
-        (v9507, v9511, v9515)
     } else {
-        (0.0, 0.0, 0.0)
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let (v9526, v9530, v9534) = if params[99] != 0.0 {
-        let v9516 = v5417 * v6093;
-        let v9517 = v5255 * v8845;
-        let v9518 = v9516 + v9517;
-        let v9519 = v5275 * v9518;
-        let v9520 = v9519 - v6040;
-        let v9521 = v627 * v9520;
-        let v9522 = v5266 * v9521;
-        let v9523 = v5273 * v9522;
-        let v9524 = v6039 + v9523;
-        let v9525 = -v9524;
-        let v9526 = if params[99] == 0.0 { 0.0 } else { v9525 };
-        let v9527 = v5276 * v9522;
-        let v9528 = v6043 + v9527;
-        let v9529 = -v9528;
-        let v9530 = if params[99] == 0.0 { 0.0 } else { v9529 };
-        let v9531 = v5277 * v9522;
-        let v9532 = v6044 + v9531;
-        let v9533 = -v9532;
-        let v9534 = if params[99] == 0.0 { 0.0 } else { v9533 };
-        (v9526, v9530, v9534)
+    let v8754 = v8720 + v8735;
+    let v8755 = v8721 + v8743;
+    let (v8769, v8777, v8780, v8782, v8783, v8784, v8785, v8786, v8787) = if v2792 != 0.0 {
+        let v8756 = v3223 * v6544;
+        let v8757 = v2769 * v8756;
+        let v8758 = v3157 * v8757;
+        let v8759 = v217 * v8758;
+        let v8760 = v3155 * v8759;
+        let v8761 = v2748 * v8760;
+        let v8762 = v3158 * v8759;
+        let v8763 = v2736 * v8762;
+        let v8764 = v8761 + v8763;
+        let v8765 = v3159 * v8759;
+        let v8766 = v2725 * v8765;
+        let v8767 = v8764 + v8766;
+        let v8768 = if params[52] == 0.0 { 0.0 } else { v8767 };
+        let v8769 = if v2792 == 0.0 { 0.0 } else { v8768 };
+        let v8770 = v2750 * v8760;
+        let v8771 = v2738 * v8762;
+        let v8772 = v8770 + v8771;
+        let v8773 = v2727 * v8765;
+        let v8774 = v8772 + v8773;
+        let v8775 = -v8774;
+        let v8776 = if params[52] == 0.0 { 0.0 } else { v8775 };
+        let v8777 = if v2792 == 0.0 { 0.0 } else { v8776 };
+        let v8778 = v3223 * v3176;
+        let v8779 = -v8778;
+        let v8780 = if v2792 == 0.0 { 0.0 } else { v8779 };
+        let v8781 = v6544 * v3176;
+        let v8782 = -v8781;
+        let v8783 = v8759 * v3178;
+        let v8784 = v8757 * v3180;
+        let v8785 = if v2824 == 0.0 { 0.0 } else { v8424 };
+        let v8786 = v8759 * v3182;
+        let v8787 = v8759 * v3184;
+        (
+            v8769, v8777, v8780, v8782, v8783, v8784, v8785, v8786, v8787,
+        )
     } else {
-        (0.0, 0.0, 0.0)
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v9535 = v9507 + v9526;
-    let v9536 = v9511 + v9530;
-    let v9537 = v9515 + v9534;
-    let (v9548, v9552, v9556) = if params[94] != 0.0 {
-        let v9538 = if params[89] == 0.0 { 0.0 } else { v6084 };
-        let v9539 = v5219 * v8847;
-        let v9540 = v9538 + v9539;
-        let v9541 = v5239 * v9540;
-        let v9542 = v9541 - v6062;
-        let v9543 = v627 * v9542;
-        let v9544 = v5230 * v9543;
-        let v9545 = v5237 * v9544;
-        let v9546 = v6061 + v9545;
-        let v9547 = -v9546;
-        let v9548 = if params[94] == 0.0 { 0.0 } else { v9547 };
-        let v9549 = v5240 * v9544;
-        let v9550 = v6064 + v9549;
-        let v9551 = -v9550;
-        let v9552 = if params[94] == 0.0 { 0.0 } else { v9551 };
-        let v9553 = v5241 * v9544;
-        let v9554 = v6065 + v9553;
-        let v9555 = -v9554;
-        let v9556 = if params[94] == 0.0 { 0.0 } else { v9555 };
-        (v9548, v9552, v9556)
+    let v8788 = v8754 + v8769;
+    let v8789 = v8788 - v7986;
+    let v8790 = v8789 - v8146;
+    let v8791 = v8790 - v8308;
+    let v8792 = v8791 - v8468;
+    let v8793 = v8755 + v8777;
+    let v8794 = v8793 + v7984;
+    let v8795 = v8794 + v8143;
+    let v8796 = v8795 + v8305;
+    let v8797 = v8796 + v8463;
+    let (v8811, v8819, v8822, v8824, v8825, v8826, v8827, v8828, v8829) = if v1878 != 0.0 {
+        let v8798 = v2309 * v6595;
+        let v8799 = v1855 * v8798;
+        let v8800 = v2243 * v8799;
+        let v8801 = v217 * v8800;
+        let v8802 = v2241 * v8801;
+        let v8803 = v1834 * v8802;
+        let v8804 = v2244 * v8801;
+        let v8805 = v1822 * v8804;
+        let v8806 = v8803 + v8805;
+        let v8807 = v2245 * v8801;
+        let v8808 = v1811 * v8807;
+        let v8809 = v8806 + v8808;
+        let v8810 = if params[36] == 0.0 { 0.0 } else { v8809 };
+        let v8811 = if v1878 == 0.0 { 0.0 } else { v8810 };
+        let v8812 = v1836 * v8802;
+        let v8813 = v1824 * v8804;
+        let v8814 = v8812 + v8813;
+        let v8815 = v1813 * v8807;
+        let v8816 = v8814 + v8815;
+        let v8817 = -v8816;
+        let v8818 = if params[36] == 0.0 { 0.0 } else { v8817 };
+        let v8819 = if v1878 == 0.0 { 0.0 } else { v8818 };
+        let v8820 = v2309 * v2262;
+        let v8821 = -v8820;
+        let v8822 = if v1878 == 0.0 { 0.0 } else { v8821 };
+        let v8823 = v6595 * v2262;
+        let v8824 = -v8823;
+        let v8825 = v8801 * v2264;
+        let v8826 = v8799 * v2266;
+        let v8827 = if v1910 == 0.0 { 0.0 } else { v8462 };
+        let v8828 = v8801 * v2268;
+        let v8829 = v8801 * v2270;
+        (
+            v8811, v8819, v8822, v8824, v8825, v8826, v8827, v8828, v8829,
+        )
     } else {
-        (0.0, 0.0, 0.0)
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     };
-    let v9557 = v9535 + v9548;
-    let v9558 = v9536 + v9552;
-    let v9559 = v9537 + v9556;
-    let (v9569, v9573, v9577) = if params[89] != 0.0 {
-        let v9560 = v5254 * v8847;
-        let v9561 = v6086 + v9560;
-        let v9562 = v5206 * v9561;
-        let v9563 = v9562 - v6087;
-        let v9564 = v627 * v9563;
-        let v9565 = v5197 * v9564;
-        let v9566 = v5204 * v9565;
-        let v9567 = v6085 + v9566;
-        let v9568 = -v9567;
-        let v9569 = if params[89] == 0.0 { 0.0 } else { v9568 };
-        let v9570 = v5207 * v9565;
-        let v9571 = v6088 + v9570;
-        let v9572 = -v9571;
-        let v9573 = if params[89] == 0.0 { 0.0 } else { v9572 };
-        let v9574 = v5208 * v9565;
-        let v9575 = v6089 + v9574;
-        let v9576 = -v9575;
-        let v9577 = if params[89] == 0.0 { 0.0 } else { v9576 };
-        (v9569, v9573, v9577)
-    } else {
-        (0.0, 0.0, 0.0)
-    };
-    let v9578 = v9557 + v9569;
-    let v9579 = v9558 + v9573;
-    let v9580 = v9559 + v9577;
+    let v8830 = v8792 + v8811;
+    let v8831 = v8830 - v8650;
+    let v8832 = 0.13585 * v8831;
+    let v8833 = v8648 + v8832;
+    let v8834 = v8833 - v8652;
+    let v8835 = v5 * v8834;
+    let v8836 = v5681 + v8835;
+    let v8837 = v8797 + v8819;
+    let v8838 = v8837 + v8641;
+    let v8839 = 0.13585 * v8838;
+    let v8840 = v8654 + v8839;
+    let v8841 = v8840 + v7773;
+    let v8842 = v8841 + v8657;
+    let v8843 = v4 * v8842;
+    let v8844 = v8836 - v8843;
+    let v8845 = v5667 * v8844;
+    let v8846 = v8845 - f_t[0];
+    let v8847 = params[168] * v8846;
+    let v8848 = -v8847;
+    let v8849 = v8834 * v840;
+    let v8850 = v8842 * v842;
+    let (v8851, v8853, v8855, v8857, v8859, v8861, v8863, v8865, v8867, v8869, v8871, v8875, v8876) =
+        if params[36] != 0.0 {
+            let v8851 = v8822 + v2303;
+            let v8852 = v2347 * v8851;
+            let v8853 = v8852 + v2341;
+            let v8854 = v2385 * v8853;
+            let v8855 = v8854 + v2379;
+            let v8856 = v2420 * v8855;
+            let v8857 = v8856 + v2414;
+            let v8858 = v2455 * v8857;
+            let v8859 = v8858 + v2449;
+            let v8860 = v2493 * v8859;
+            let v8861 = v8860 + v2487;
+            let v8862 = v2531 * v8861;
+            let v8863 = v8862 + v2525;
+            let v8864 = v2569 * v8863;
+            let v8865 = v8864 + v2563;
+            let v8866 = v2604 * v8865;
+            let v8867 = v8866 + v2598;
+            let v8868 = v2639 * v8867;
+            let v8869 = v8868 + v2633;
+            let v8870 = v2677 * v8869;
+            let v8871 = v8870 + v2671;
+            let v8872 = v2715 * v8871;
+            let v8873 = v8872 + v2709;
+            let v8874 = v3633 * v8873;
+            let v8875 = if params[36] == 0.0 { 0.0 } else { v8874 };
+            let v8876 = v5735 * v8873;
+            (
+                v8851, v8853, v8855, v8857, v8859, v8861, v8863, v8865, v8867, v8869, v8871, v8875,
+                v8876,
+            )
+        } else {
+            (
+                0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            )
+        };
     let (
-        v9600,
-        v9620,
-        v9644,
-        v9664,
-        v9684,
-        v9702,
-        v9720,
-        v9742,
-        v9762,
-        v9782,
-        v9802,
-        v9820,
-        v9827,
-        v9834,
-        v9841,
-        v9859,
-        v9866,
-        v9873,
-        v9880,
-        v9887,
-        v9894,
-        v9901,
-        v9908,
-        v9915,
-        v9922,
-        v9929,
-        v9936,
-        v9943,
-        v9950,
-        v9957,
-        v9964,
-        v9971,
-        v9978,
-        v9985,
-        v9992,
-        v9999,
-        v10006,
-        v10013,
-    ) = if params[84] != 0.0 {
-        let v9581 = v5420 * v8727;
-        let v9582 = v9581 + v6463;
-        let v9583 = v4705 * v9582;
-        let v9584 = v6462 + v9583;
-        let v9585 = v4737 * v9584;
-        let v9586 = v9585 - v6464;
-        let v9587 = v217 * v9586;
-        let v9588 = v4735 * v9587;
-        let v9589 = v6461 + v9588;
-        let v9590 = v4368 * v9589;
-        let v9591 = v4738 * v9587;
-        let v9592 = v6465 + v9591;
-        let v9593 = v4356 * v9592;
-        let v9594 = v9590 + v9593;
-        let v9595 = v4739 * v9587;
-        let v9596 = v6466 + v9595;
-        let v9597 = v4345 * v9596;
-        let v9598 = v9594 + v9597;
-        let v9599 = -v9598;
-        let v9600 = if params[84] == 0.0 { 0.0 } else { v9599 };
-        let v9601 = v4731 * v9582;
-        let v9602 = v6471 + v9601;
-        let v9603 = v4675 * v9602;
-        let v9604 = v6470 + v9603;
-        let v9605 = v4742 * v9604;
-        let v9606 = v9605 - v6472;
-        let v9607 = v217 * v9606;
-        let v9608 = v4740 * v9607;
-        let v9609 = v6469 + v9608;
-        let v9610 = v4368 * v9609;
-        let v9611 = v4743 * v9607;
-        let v9612 = v6473 + v9611;
-        let v9613 = v4356 * v9612;
-        let v9614 = v9610 + v9613;
-        let v9615 = v4744 * v9607;
-        let v9616 = v6474 + v9615;
-        let v9617 = v4345 * v9616;
-        let v9618 = v9614 + v9617;
-        let v9619 = -v9618;
-        let v9620 = if params[84] == 0.0 { 0.0 } else { v9619 };
-        let v9621 = v4704 * v9602;
-        let v9622 = v6479 + v9621;
-        let v9623 = v4674 * v9622;
-        let v9624 = v6478 + v9623;
-        let v9625 = v4651 * v9624;
-        let v9626 = v6477 + v9625;
-        let v9627 = v4595 * v9626;
-        let v9628 = v6476 + v9627;
-        let v9629 = v4747 * v9628;
-        let v9630 = v9629 - v6480;
-        let v9631 = v217 * v9630;
-        let v9632 = v4745 * v9631;
-        let v9633 = v6475 + v9632;
-        let v9634 = v4368 * v9633;
-        let v9635 = v4748 * v9631;
-        let v9636 = v6481 + v9635;
-        let v9637 = v4356 * v9636;
-        let v9638 = v9634 + v9637;
-        let v9639 = v4749 * v9631;
-        let v9640 = v6482 + v9639;
-        let v9641 = v4345 * v9640;
-        let v9642 = v9638 + v9641;
-        let v9643 = -v9642;
-        let v9644 = if params[84] == 0.0 { 0.0 } else { v9643 };
-        let v9645 = v4621 * v9626;
-        let v9646 = v6485 + v9645;
-        let v9647 = v4568 * v9646;
-        let v9648 = v6484 + v9647;
-        let v9649 = v4752 * v9648;
-        let v9650 = v9649 - v6486;
-        let v9651 = v217 * v9650;
-        let v9652 = v4750 * v9651;
-        let v9653 = v6483 + v9652;
-        let v9654 = v4368 * v9653;
-        let v9655 = v4753 * v9651;
-        let v9656 = v6487 + v9655;
-        let v9657 = v4356 * v9656;
-        let v9658 = v9654 + v9657;
-        let v9659 = v4754 * v9651;
-        let v9660 = v6488 + v9659;
-        let v9661 = v4345 * v9660;
-        let v9662 = v9658 + v9661;
-        let v9663 = -v9662;
-        let v9664 = if params[84] == 0.0 { 0.0 } else { v9663 };
-        let v9665 = v4594 * v9646;
-        let v9666 = v6491 + v9665;
-        let v9667 = v4538 * v9666;
-        let v9668 = v6490 + v9667;
-        let v9669 = v4757 * v9668;
-        let v9670 = v9669 - v6492;
-        let v9671 = v217 * v9670;
-        let v9672 = v4755 * v9671;
-        let v9673 = v6489 + v9672;
-        let v9674 = v4368 * v9673;
-        let v9675 = v4758 * v9671;
-        let v9676 = v6493 + v9675;
-        let v9677 = v4356 * v9676;
-        let v9678 = v9674 + v9677;
-        let v9679 = v4759 * v9671;
-        let v9680 = v6494 + v9679;
-        let v9681 = v4345 * v9680;
-        let v9682 = v9678 + v9681;
-        let v9683 = -v9682;
-        let v9684 = if params[84] == 0.0 { 0.0 } else { v9683 };
-        let v9685 = v4622 * v9624;
-        let v9686 = v6496 + v9685;
-        let v9687 = v4762 * v9686;
-        let v9688 = v9687 - v6497;
-        let v9689 = v217 * v9688;
-        let v9690 = v4760 * v9689;
-        let v9691 = v6495 + v9690;
-        let v9692 = v4368 * v9691;
-        let v9693 = v4763 * v9689;
-        let v9694 = v6498 + v9693;
-        let v9695 = v4356 * v9694;
-        let v9696 = v9692 + v9695;
-        let v9697 = v4764 * v9689;
-        let v9698 = v6499 + v9697;
-        let v9699 = v4345 * v9698;
-        let v9700 = v9696 + v9699;
-        let v9701 = -v9700;
-        let v9702 = if params[84] == 0.0 { 0.0 } else { v9701 };
-        let v9703 = v4652 * v9622;
-        let v9704 = v6501 + v9703;
-        let v9705 = v4767 * v9704;
-        let v9706 = v9705 - v6502;
-        let v9707 = v217 * v9706;
-        let v9708 = v4765 * v9707;
-        let v9709 = v6500 + v9708;
-        let v9710 = v4368 * v9709;
-        let v9711 = v4768 * v9707;
-        let v9712 = v6503 + v9711;
-        let v9713 = v4356 * v9712;
-        let v9714 = v9710 + v9713;
-        let v9715 = v4769 * v9707;
-        let v9716 = v6504 + v9715;
-        let v9717 = v4345 * v9716;
-        let v9718 = v9714 + v9717;
-        let v9719 = -v9718;
-        let v9720 = if params[84] == 0.0 { 0.0 } else { v9719 };
-        let v9721 = v4567 * v9666;
-        let v9722 = v6508 + v9721;
-        let v9723 = v4537 * v9722;
-        let v9724 = v6507 + v9723;
-        let v9725 = v4488 * v9724;
-        let v9726 = v6506 + v9725;
-        let v9727 = v4772 * v9726;
-        let v9728 = v9727 - v6509;
-        let v9729 = v217 * v9728;
-        let v9730 = v4770 * v9729;
-        let v9731 = v6505 + v9730;
-        let v9732 = v4368 * v9731;
-        let v9733 = v4773 * v9729;
-        let v9734 = v6510 + v9733;
-        let v9735 = v4356 * v9734;
-        let v9736 = v9732 + v9735;
-        let v9737 = v4774 * v9729;
-        let v9738 = v6511 + v9737;
-        let v9739 = v4345 * v9738;
-        let v9740 = v9736 + v9739;
-        let v9741 = -v9740;
-        let v9742 = if params[84] == 0.0 { 0.0 } else { v9741 };
-        let v9743 = v4514 * v9724;
-        let v9744 = v6514 + v9743;
-        let v9745 = v4461 * v9744;
-        let v9746 = v6513 + v9745;
-        let v9747 = v4777 * v9746;
-        let v9748 = v9747 - v6515;
-        let v9749 = v217 * v9748;
-        let v9750 = v4775 * v9749;
-        let v9751 = v6512 + v9750;
-        let v9752 = v4368 * v9751;
-        let v9753 = v4778 * v9749;
-        let v9754 = v6516 + v9753;
-        let v9755 = v4356 * v9754;
-        let v9756 = v9752 + v9755;
-        let v9757 = v4779 * v9749;
-        let v9758 = v6517 + v9757;
-        let v9759 = v4345 * v9758;
-        let v9760 = v9756 + v9759;
-        let v9761 = -v9760;
-        let v9762 = if params[84] == 0.0 { 0.0 } else { v9761 };
-        let v9763 = v4487 * v9744;
-        let v9764 = v6520 + v9763;
-        let v9765 = v4434 * v9764;
-        let v9766 = v6519 + v9765;
-        let v9767 = v4782 * v9766;
-        let v9768 = v9767 - v6521;
-        let v9769 = v217 * v9768;
-        let v9770 = v4780 * v9769;
-        let v9771 = v6518 + v9770;
-        let v9772 = v4368 * v9771;
-        let v9773 = v4783 * v9769;
-        let v9774 = v6522 + v9773;
-        let v9775 = v4356 * v9774;
-        let v9776 = v9772 + v9775;
-        let v9777 = v4784 * v9769;
-        let v9778 = v6523 + v9777;
-        let v9779 = v4345 * v9778;
-        let v9780 = v9776 + v9779;
-        let v9781 = -v9780;
-        let v9782 = if params[84] == 0.0 { 0.0 } else { v9781 };
-        let v9783 = v4460 * v9764;
-        let v9784 = v6525 + v9783;
-        let v9785 = v4404 * v9784;
-        let v9786 = v9785 - v6526;
-        let v9787 = v4787 * v9786;
-        let v9788 = v9787 - v6527;
-        let v9789 = v217 * v9788;
-        let v9790 = v4785 * v9789;
-        let v9791 = v6524 + v9790;
-        let v9792 = v4368 * v9791;
-        let v9793 = v4788 * v9789;
-        let v9794 = v6528 + v9793;
-        let v9795 = v4356 * v9794;
-        let v9796 = v9792 + v9795;
-        let v9797 = v4789 * v9789;
-        let v9798 = v6529 + v9797;
-        let v9799 = v4345 * v9798;
-        let v9800 = v9796 + v9799;
-        let v9801 = -v9800;
-        let v9802 = if params[84] == 0.0 { 0.0 } else { v9801 };
-        let v9803 = v4515 * v9722;
-        let v9804 = v6531 + v9803;
-        let v9805 = v4792 * v9804;
-        let v9806 = v9805 - v6532;
-        let v9807 = v217 * v9806;
-        let v9808 = v4790 * v9807;
-        let v9809 = v6530 + v9808;
-        let v9810 = v4368 * v9809;
-        let v9811 = v4793 * v9807;
-        let v9812 = v6533 + v9811;
-        let v9813 = v4356 * v9812;
-        let v9814 = v9810 + v9813;
-        let v9815 = v4794 * v9807;
-        let v9816 = v6534 + v9815;
-        let v9817 = v4345 * v9816;
-        let v9818 = v9814 + v9817;
-        let v9819 = -v9818;
-        let v9820 = if params[84] == 0.0 { 0.0 } else { v9819 };
-        let v9821 = v4366 * v9589;
-        let v9822 = v4354 * v9592;
-        let v9823 = v9821 + v9822;
-        let v9824 = v4343 * v9596;
-        let v9825 = v9823 + v9824;
-        let v9826 = -v9825;
-        let v9827 = if params[84] == 0.0 { 0.0 } else { v9826 };
-        let v9828 = v4366 * v9709;
-        let v9829 = v4354 * v9712;
-        let v9830 = v9828 + v9829;
-        let v9831 = v4343 * v9716;
-        let v9832 = v9830 + v9831;
-        let v9833 = -v9832;
-        let v9834 = if params[84] == 0.0 { 0.0 } else { v9833 };
-        let v9835 = v4366 * v9609;
-        let v9836 = v4354 * v9612;
-        let v9837 = v9835 + v9836;
-        let v9838 = v4343 * v9616;
-        let v9839 = v9837 + v9838;
-        let v9840 = -v9839;
-        let v9841 = if params[84] == 0.0 { 0.0 } else { v9840 };
-        let v9842 = v4433 * v9784;
-        let v9843 = v6537 + v9842;
-        let v9844 = v4381 * v9843;
-        let v9845 = v4797 * v9844;
-        let v9846 = v6536 + v9845;
-        let v9847 = v217 * v9846;
-        let v9848 = v4795 * v9847;
-        let v9849 = v6535 + v9848;
-        let v9850 = v4366 * v9849;
-        let v9851 = v4798 * v9847;
-        let v9852 = v6538 + v9851;
-        let v9853 = v4354 * v9852;
-        let v9854 = v9850 + v9853;
-        let v9855 = v4799 * v9847;
-        let v9856 = v6539 + v9855;
-        let v9857 = v4343 * v9856;
-        let v9858 = v9854 + v9857;
-        let v9859 = if params[84] == 0.0 { 0.0 } else { v9858 };
-        let v9860 = v4366 * v9731;
-        let v9861 = v4354 * v9734;
-        let v9862 = v9860 + v9861;
-        let v9863 = v4343 * v9738;
-        let v9864 = v9862 + v9863;
-        let v9865 = -v9864;
-        let v9866 = if params[84] == 0.0 { 0.0 } else { v9865 };
-        let v9867 = v4366 * v9751;
-        let v9868 = v4354 * v9754;
-        let v9869 = v9867 + v9868;
-        let v9870 = v4343 * v9758;
-        let v9871 = v9869 + v9870;
-        let v9872 = -v9871;
-        let v9873 = if params[84] == 0.0 { 0.0 } else { v9872 };
-        let v9874 = v4366 * v9771;
-        let v9875 = v4354 * v9774;
-        let v9876 = v9874 + v9875;
-        let v9877 = v4343 * v9778;
-        let v9878 = v9876 + v9877;
-        let v9879 = -v9878;
-        let v9880 = if params[84] == 0.0 { 0.0 } else { v9879 };
-        let v9881 = v4366 * v9791;
-        let v9882 = v4354 * v9794;
-        let v9883 = v9881 + v9882;
-        let v9884 = v4343 * v9798;
-        let v9885 = v9883 + v9884;
-        let v9886 = -v9885;
-        let v9887 = if params[84] == 0.0 { 0.0 } else { v9886 };
-        let v9888 = v4366 * v9809;
-        let v9889 = v4354 * v9812;
-        let v9890 = v9888 + v9889;
-        let v9891 = v4343 * v9816;
-        let v9892 = v9890 + v9891;
-        let v9893 = -v9892;
-        let v9894 = if params[84] == 0.0 { 0.0 } else { v9893 };
-        let v9895 = v4366 * v9633;
-        let v9896 = v4354 * v9636;
-        let v9897 = v9895 + v9896;
-        let v9898 = v4343 * v9640;
-        let v9899 = v9897 + v9898;
-        let v9900 = -v9899;
-        let v9901 = if params[84] == 0.0 { 0.0 } else { v9900 };
-        let v9902 = v4366 * v9653;
-        let v9903 = v4354 * v9656;
-        let v9904 = v9902 + v9903;
-        let v9905 = v4343 * v9660;
-        let v9906 = v9904 + v9905;
-        let v9907 = -v9906;
-        let v9908 = if params[84] == 0.0 { 0.0 } else { v9907 };
-        let v9909 = v4366 * v9673;
-        let v9910 = v4354 * v9676;
-        let v9911 = v9909 + v9910;
-        let v9912 = v4343 * v9680;
-        let v9913 = v9911 + v9912;
-        let v9914 = -v9913;
-        let v9915 = if params[84] == 0.0 { 0.0 } else { v9914 };
-        let v9916 = v4366 * v9691;
-        let v9917 = v4354 * v9694;
-        let v9918 = v9916 + v9917;
-        let v9919 = v4343 * v9698;
-        let v9920 = v9918 + v9919;
-        let v9921 = -v9920;
-        let v9922 = if params[84] == 0.0 { 0.0 } else { v9921 };
-        let v9923 = v4368 * v9849;
-        let v9924 = v4356 * v9852;
-        let v9925 = v9923 + v9924;
-        let v9926 = v4345 * v9856;
-        let v9927 = v9925 + v9926;
-        let v9928 = -v9927;
-        let v9929 = if params[84] == 0.0 { 0.0 } else { v9928 };
-        let v9930 = v4364 * v9589;
-        let v9931 = v4352 * v9592;
-        let v9932 = v9930 + v9931;
-        let v9933 = v4340 * v9596;
-        let v9934 = v9932 + v9933;
-        let v9935 = -v9934;
-        let v9936 = if params[84] == 0.0 { 0.0 } else { v9935 };
-        let v9937 = v4364 * v9609;
-        let v9938 = v4352 * v9612;
-        let v9939 = v9937 + v9938;
-        let v9940 = v4340 * v9616;
-        let v9941 = v9939 + v9940;
-        let v9942 = -v9941;
-        let v9943 = if params[84] == 0.0 { 0.0 } else { v9942 };
-        let v9944 = v4364 * v9633;
-        let v9945 = v4352 * v9636;
-        let v9946 = v9944 + v9945;
-        let v9947 = v4340 * v9640;
-        let v9948 = v9946 + v9947;
-        let v9949 = -v9948;
-        let v9950 = if params[84] == 0.0 { 0.0 } else { v9949 };
-        let v9951 = v4364 * v9653;
-        let v9952 = v4352 * v9656;
-        let v9953 = v9951 + v9952;
-        let v9954 = v4340 * v9660;
-        let v9955 = v9953 + v9954;
-        let v9956 = -v9955;
-        let v9957 = if params[84] == 0.0 { 0.0 } else { v9956 };
-        let v9958 = v4364 * v9673;
-        let v9959 = v4352 * v9676;
-        let v9960 = v9958 + v9959;
-        let v9961 = v4340 * v9680;
-        let v9962 = v9960 + v9961;
-        let v9963 = -v9962;
-        let v9964 = if params[84] == 0.0 { 0.0 } else { v9963 };
-        let v9965 = v4364 * v9709;
-        let v9966 = v4352 * v9712;
-        let v9967 = v9965 + v9966;
-        let v9968 = v4340 * v9716;
-        let v9969 = v9967 + v9968;
-        let v9970 = -v9969;
-        let v9971 = if params[84] == 0.0 { 0.0 } else { v9970 };
-        let v9972 = v4364 * v9691;
-        let v9973 = v4352 * v9694;
-        let v9974 = v9972 + v9973;
-        let v9975 = v4340 * v9698;
-        let v9976 = v9974 + v9975;
-        let v9977 = -v9976;
-        let v9978 = if params[84] == 0.0 { 0.0 } else { v9977 };
-        let v9979 = v4364 * v9731;
-        let v9980 = v4352 * v9734;
-        let v9981 = v9979 + v9980;
-        let v9982 = v4340 * v9738;
-        let v9983 = v9981 + v9982;
-        let v9984 = -v9983;
-        let v9985 = if params[84] == 0.0 { 0.0 } else { v9984 };
-        let v9986 = v4364 * v9751;
-        let v9987 = v4352 * v9754;
-        let v9988 = v9986 + v9987;
-        let v9989 = v4340 * v9758;
-        let v9990 = v9988 + v9989;
-        let v9991 = -v9990;
-        let v9992 = if params[84] == 0.0 { 0.0 } else { v9991 };
-        let v9993 = v4364 * v9771;
-        let v9994 = v4352 * v9774;
-        let v9995 = v9993 + v9994;
-        let v9996 = v4340 * v9778;
-        let v9997 = v9995 + v9996;
-        let v9998 = -v9997;
-        let v9999 = if params[84] == 0.0 { 0.0 } else { v9998 };
-        let v10000 = v4364 * v9791;
-        let v10001 = v4352 * v9794;
-        let v10002 = v10000 + v10001;
-        let v10003 = v4340 * v9798;
-        let v10004 = v10002 + v10003;
-        let v10005 = -v10004;
-        let v10006 = if params[84] == 0.0 { 0.0 } else { v10005 };
-        let v10007 = v4364 * v9809;
-        let v10008 = v4352 * v9812;
-        let v10009 = v10007 + v10008;
-        let v10010 = v4340 * v9816;
-        let v10011 = v10009 + v10010;
-        let v10012 = -v10011;
-        let v10013 = if params[84] == 0.0 { 0.0 } else { v10012 };
+        v8877,
+        v8879,
+        v8881,
+        v8883,
+        v8885,
+        v8887,
+        v8889,
+        v8891,
+        v8893,
+        v8895,
+        v8897,
+        v8901,
+        v8902,
+        v8903,
+    ) = if params[52] != 0.0 {
+        let v8877 = v8780 + v3217;
+        let v8878 = v3261 * v8877;
+        let v8879 = v8878 + v3255;
+        let v8880 = v3299 * v8879;
+        let v8881 = v8880 + v3293;
+        let v8882 = v3334 * v8881;
+        let v8883 = v8882 + v3328;
+        let v8884 = v3369 * v8883;
+        let v8885 = v8884 + v3363;
+        let v8886 = v3407 * v8885;
+        let v8887 = v8886 + v3401;
+        let v8888 = v3445 * v8887;
+        let v8889 = v8888 + v3439;
+        let v8890 = v3483 * v8889;
+        let v8891 = v8890 + v3477;
+        let v8892 = v3518 * v8891;
+        let v8893 = v8892 + v3512;
+        let v8894 = v3553 * v8893;
+        let v8895 = v8894 + v3547;
+        let v8896 = v3591 * v8895;
+        let v8897 = v8896 + v3585;
+        let v8898 = v3629 * v8897;
+        let v8899 = v8898 + v3623;
+        let v8900 = v2719 * v8899;
+        let v8901 = if params[52] == 0.0 { 0.0 } else { v8900 };
+        let v8902 = if params[36] == 0.0 { 0.0 } else { v8876 };
+        let v8903 = v5735 * v8899;
         (
-            v9600, v9620, v9644, v9664, v9684, v9702, v9720, v9742, v9762, v9782, v9802, v9820,
-            v9827, v9834, v9841, v9859, v9866, v9873, v9880, v9887, v9894, v9901, v9908, v9915,
-            v9922, v9929, v9936, v9943, v9950, v9957, v9964, v9971, v9978, v9985, v9992, v9999,
-            v10006, v10013,
+            v8877, v8879, v8881, v8883, v8885, v8887, v8889, v8891, v8893, v8895, v8897, v8901,
+            v8902, v8903,
         )
     } else {
         (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         )
     };
-    let v10014 = v9578 + v9600;
-    let v10015 = v9620 - v8882;
-    let v10016 = v9644 - v8906;
-    let v10017 = v9664 - v8924;
-    let v10018 = v9684 - v8942;
-    let v10019 = v9702 - v8960;
-    let v10020 = v9720 - v8976;
-    let v10021 = v9742 - v9002;
-    let v10022 = v9762 - v9020;
-    let v10023 = v9782 - v9038;
-    let v10024 = v9802 - v9056;
-    let v10025 = v9820 - v9074;
-    let v10026 = v9579 + v9827;
-    let v10027 = v9834 - v9091;
-    let v10028 = v9841 - v9099;
-    let v10029 = v9859 + v9116;
-    let v10030 = v9866 - v9121;
-    let v10031 = v9873 - v9126;
-    let v10032 = v9880 - v9131;
-    let v10033 = v9887 - v9136;
-    let v10034 = v9894 - v9141;
-    let v10035 = v9901 - v9146;
-    let v10036 = v9908 - v9151;
-    let v10037 = v9915 - v9156;
-    let v10038 = v9922 - v9161;
-    let v10039 = v9929 - v9189;
-    let v10040 = v9580 + v9936;
-    let v10041 = v9943 - v9271;
-    let v10042 = v9950 - v9278;
-    let v10043 = v9957 - v9283;
-    let v10044 = v9964 - v9288;
-    let v10045 = v9971 - v9301;
-    let v10046 = v10045 + v9978;
-    let v10047 = v9985 - v9311;
-    let v10048 = v9992 - v9316;
-    let v10049 = v9999 - v9321;
-    let v10050 = v10006 - v9326;
-    let v10051 = v10013 - v9333;
+    let v8904 = v8875 + v8901;
+    let v8905 = v4548 * v8904;
     let (
-        v10071,
-        v10091,
-        v10115,
-        v10135,
-        v10155,
-        v10173,
-        v10191,
-        v10213,
-        v10233,
-        v10253,
-        v10273,
-        v10291,
-        v10298,
-        v10305,
-        v10312,
-        v10330,
-        v10337,
-        v10344,
-        v10351,
-        v10358,
-        v10365,
-        v10372,
-        v10379,
-        v10386,
-        v10393,
-        v10400,
-        v10407,
-        v10414,
-        v10421,
-        v10428,
-        v10435,
-        v10442,
-        v10449,
-        v10456,
-        v10463,
-        v10470,
-        v10477,
-        v10484,
+        v8906,
+        v8908,
+        v8910,
+        v8912,
+        v8914,
+        v8916,
+        v8918,
+        v8920,
+        v8922,
+        v8924,
+        v8926,
+        v8930,
+        v8931,
+        v8933,
     ) = if params[68] != 0.0 {
-        let v10052 = v5421 * v8725;
-        let v10053 = v10052 + v6938;
-        let v10054 = v3860 * v10053;
-        let v10055 = v6937 + v10054;
-        let v10056 = v3892 * v10055;
-        let v10057 = v10056 - v6939;
-        let v10058 = v217 * v10057;
-        let v10059 = v3890 * v10058;
-        let v10060 = v6936 + v10059;
-        let v10061 = v3523 * v10060;
-        let v10062 = v3893 * v10058;
-        let v10063 = v6940 + v10062;
-        let v10064 = v3511 * v10063;
-        let v10065 = v10061 + v10064;
-        let v10066 = v3894 * v10058;
-        let v10067 = v6941 + v10066;
-        let v10068 = v3500 * v10067;
-        let v10069 = v10065 + v10068;
-        let v10070 = -v10069;
-        let v10071 = if params[68] == 0.0 { 0.0 } else { v10070 };
-        let v10072 = v3886 * v10053;
-        let v10073 = v6946 + v10072;
-        let v10074 = v3830 * v10073;
-        let v10075 = v6945 + v10074;
-        let v10076 = v3897 * v10075;
-        let v10077 = v10076 - v6947;
-        let v10078 = v217 * v10077;
-        let v10079 = v3895 * v10078;
-        let v10080 = v6944 + v10079;
-        let v10081 = v3523 * v10080;
-        let v10082 = v3898 * v10078;
-        let v10083 = v6948 + v10082;
-        let v10084 = v3511 * v10083;
-        let v10085 = v10081 + v10084;
-        let v10086 = v3899 * v10078;
-        let v10087 = v6949 + v10086;
-        let v10088 = v3500 * v10087;
-        let v10089 = v10085 + v10088;
-        let v10090 = -v10089;
-        let v10091 = if params[68] == 0.0 { 0.0 } else { v10090 };
-        let v10092 = v3859 * v10073;
-        let v10093 = v6954 + v10092;
-        let v10094 = v3829 * v10093;
-        let v10095 = v6953 + v10094;
-        let v10096 = v3806 * v10095;
-        let v10097 = v6952 + v10096;
-        let v10098 = v3750 * v10097;
-        let v10099 = v6951 + v10098;
-        let v10100 = v3902 * v10099;
-        let v10101 = v10100 - v6955;
-        let v10102 = v217 * v10101;
-        let v10103 = v3900 * v10102;
-        let v10104 = v6950 + v10103;
-        let v10105 = v3523 * v10104;
-        let v10106 = v3903 * v10102;
-        let v10107 = v6956 + v10106;
-        let v10108 = v3511 * v10107;
-        let v10109 = v10105 + v10108;
-        let v10110 = v3904 * v10102;
-        let v10111 = v6957 + v10110;
-        let v10112 = v3500 * v10111;
-        let v10113 = v10109 + v10112;
-        let v10114 = -v10113;
-        let v10115 = if params[68] == 0.0 { 0.0 } else { v10114 };
-        let v10116 = v3776 * v10097;
-        let v10117 = v6960 + v10116;
-        let v10118 = v3723 * v10117;
-        let v10119 = v6959 + v10118;
-        let v10120 = v3907 * v10119;
-        let v10121 = v10120 - v6961;
-        let v10122 = v217 * v10121;
-        let v10123 = v3905 * v10122;
-        let v10124 = v6958 + v10123;
-        let v10125 = v3523 * v10124;
-        let v10126 = v3908 * v10122;
-        let v10127 = v6962 + v10126;
-        let v10128 = v3511 * v10127;
-        let v10129 = v10125 + v10128;
-        let v10130 = v3909 * v10122;
-        let v10131 = v6963 + v10130;
-        let v10132 = v3500 * v10131;
-        let v10133 = v10129 + v10132;
-        let v10134 = -v10133;
-        let v10135 = if params[68] == 0.0 { 0.0 } else { v10134 };
-        let v10136 = v3749 * v10117;
-        let v10137 = v6966 + v10136;
-        let v10138 = v3693 * v10137;
-        let v10139 = v6965 + v10138;
-        let v10140 = v3912 * v10139;
-        let v10141 = v10140 - v6967;
-        let v10142 = v217 * v10141;
-        let v10143 = v3910 * v10142;
-        let v10144 = v6964 + v10143;
-        let v10145 = v3523 * v10144;
-        let v10146 = v3913 * v10142;
-        let v10147 = v6968 + v10146;
-        let v10148 = v3511 * v10147;
-        let v10149 = v10145 + v10148;
-        let v10150 = v3914 * v10142;
-        let v10151 = v6969 + v10150;
-        let v10152 = v3500 * v10151;
-        let v10153 = v10149 + v10152;
-        let v10154 = -v10153;
-        let v10155 = if params[68] == 0.0 { 0.0 } else { v10154 };
-        let v10156 = v3777 * v10095;
-        let v10157 = v6971 + v10156;
-        let v10158 = v3917 * v10157;
-        let v10159 = v10158 - v6972;
-        let v10160 = v217 * v10159;
-        let v10161 = v3915 * v10160;
-        let v10162 = v6970 + v10161;
-        let v10163 = v3523 * v10162;
-        let v10164 = v3918 * v10160;
-        let v10165 = v6973 + v10164;
-        let v10166 = v3511 * v10165;
-        let v10167 = v10163 + v10166;
-        let v10168 = v3919 * v10160;
-        let v10169 = v6974 + v10168;
-        let v10170 = v3500 * v10169;
-        let v10171 = v10167 + v10170;
-        let v10172 = -v10171;
-        let v10173 = if params[68] == 0.0 { 0.0 } else { v10172 };
-        let v10174 = v3807 * v10093;
-        let v10175 = v6976 + v10174;
-        let v10176 = v3922 * v10175;
-        let v10177 = v10176 - v6977;
-        let v10178 = v217 * v10177;
-        let v10179 = v3920 * v10178;
-        let v10180 = v6975 + v10179;
-        let v10181 = v3523 * v10180;
-        let v10182 = v3923 * v10178;
-        let v10183 = v6978 + v10182;
-        let v10184 = v3511 * v10183;
+        let v8906 = v8746 + v4132;
+        let v8907 = v4176 * v8906;
+        let v8908 = v8907 + v4170;
+        let v8909 = v4214 * v8908;
+        let v8910 = v8909 + v4208;
+        let v8911 = v4249 * v8910;
+        let v8912 = v8911 + v4243;
+        let v8913 = v4284 * v8912;
+        let v8914 = v8913 + v4278;
+        let v8915 = v4322 * v8914;
+        let v8916 = v8915 + v4316;
+        let v8917 = v4360 * v8916;
+        let v8918 = v8917 + v4354;
+        let v8919 = v4398 * v8918;
+        let v8920 = v8919 + v4392;
+        let v8921 = v4433 * v8920;
+        let v8922 = v8921 + v4427;
+        let v8923 = v4468 * v8922;
+        let v8924 = v8923 + v4462;
+        let v8925 = v4506 * v8924;
+        let v8926 = v8925 + v4500;
+        let v8927 = v4544 * v8926;
+        let v8928 = v8927 + v4538;
+        let v8929 = v3634 * v8928;
+        let v8930 = if params[68] == 0.0 { 0.0 } else { v8929 };
+        let v8931 = v5734 * v8904;
+        let v8932 = v5734 * v8928;
+        let v8933 = if params[68] == 0.0 { 0.0 } else { v8932 };
+        (
+            v8906, v8908, v8910, v8912, v8914, v8916, v8918, v8920, v8922, v8924, v8926, v8930,
+            v8931, v8933,
+        )
+    } else {
+        (
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        )
+    };
+    let v8934 = v8905 + v8930;
+    let v8935 = v5463 * v8934;
+    let (
+        v8936,
+        v8938,
+        v8940,
+        v8942,
+        v8944,
+        v8946,
+        v8948,
+        v8950,
+        v8952,
+        v8954,
+        v8956,
+        v8960,
+        v8962,
+        v8964,
+        v8966,
+        v8968,
+        v8970,
+        v8972,
+        v8974,
+        v8976,
+        v8978,
+        v8980,
+        v8982,
+        v8984,
+        v8986,
+    ) = if params[84] != 0.0 {
+        let v8936 = v8712 + v5047;
+        let v8937 = v5091 * v8936;
+        let v8938 = v8937 + v5085;
+        let v8939 = v5129 * v8938;
+        let v8940 = v8939 + v5123;
+        let v8941 = v5164 * v8940;
+        let v8942 = v8941 + v5158;
+        let v8943 = v5199 * v8942;
+        let v8944 = v8943 + v5193;
+        let v8945 = v5237 * v8944;
+        let v8946 = v8945 + v5231;
+        let v8947 = v5275 * v8946;
+        let v8948 = v8947 + v5269;
+        let v8949 = v5313 * v8948;
+        let v8950 = v8949 + v5307;
+        let v8951 = v5348 * v8950;
+        let v8952 = v8951 + v5342;
+        let v8953 = v5383 * v8952;
+        let v8954 = v8953 + v5377;
+        let v8955 = v5421 * v8954;
+        let v8956 = v8955 + v5415;
+        let v8957 = v5459 * v8956;
+        let v8958 = v8957 + v5453;
+        let v8959 = v4549 * v8958;
+        let v8960 = if params[84] == 0.0 { 0.0 } else { v8959 };
+        let v8961 = v5733 * v8934;
+        let v8962 = v8961 + v6442;
+        let v8963 = v5733 * v8958;
+        let v8964 = if params[84] == 0.0 { 0.0 } else { v8963 };
+        let v8965 = v5459 * v8962;
+        let v8966 = v6478 + v8965;
+        let v8967 = v5421 * v8966;
+        let v8968 = v6753 + v8967;
+        let v8969 = v5383 * v8968;
+        let v8970 = v7626 + v8969;
+        let v8971 = v5348 * v8970;
+        let v8972 = v7474 + v8971;
+        let v8973 = v5313 * v8972;
+        let v8974 = v6989 + v8973;
+        let v8975 = v5275 * v8974;
+        let v8976 = v7148 + v8975;
+        let v8977 = v5237 * v8976;
+        let v8978 = v7310 + v8977;
+        let v8979 = v5199 * v8978;
+        let v8980 = v8509 + v8979;
+        let v8981 = v5164 * v8980;
+        let v8982 = v7866 + v8981;
+        let v8983 = v5129 * v8982;
+        let v8984 = v8025 + v8983;
+        let v8985 = v5091 * v8984;
+        let v8986 = v8187 + v8985;
+        (
+            v8936, v8938, v8940, v8942, v8944, v8946, v8948, v8950, v8952, v8954, v8956, v8960,
+            v8962, v8964, v8966, v8968, v8970, v8972, v8974, v8976, v8978, v8980, v8982, v8984,
+            v8986,
+        )
+    } else {
+        (
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        )
+    };
+    let v8987 = v8935 + v8960;
+    let v8988 = v625 * v8987;
+    let v8989 = v8988 + v5467;
+    let v8990 = v5659 * v8989;
+    let v8991 = v8990 + v6423;
+    let v8992 = v666 * v8991;
+    let v8993 = v8992 + v6149;
+    let v8994 = v710 * v8993;
+    let v8995 = v8994 + v6150;
+    let v8996 = v702 * v8995;
+    let v8997 = v6148 + v8996;
+    let v8998 = v696 * v8997;
+    let v8999 = v6147 + v8998;
+    let v9000 = v690 * v8999;
+    let v9001 = v6146 + v9000;
+    let v9002 = v684 * v9001;
+    let v9003 = v6145 + v9002;
+    let v9004 = v678 * v9003;
+    let v9005 = v6144 + v9004;
+    let v9006 = v708 * v9005;
+    let v9007 = v9006 - v6151;
+    let v9008 = v671 * v9007;
+    let v9009 = v667 * v9008;
+    let v9010 = v6143 + v9009;
+    let v9011 = v668 * v9008;
+    let v9012 = v9011 - v6143;
+    let v9013 = v9010 - v9012;
+    let v9014 = v703 * v8993;
+    let v9015 = v9014 + v6153;
+    let v9016 = v215 * v9015;
+    let v9017 = v9016 - v6154;
+    let v9018 = params[153] * v9017;
+    let v9019 = v711 * v9018;
+    let v9020 = v6152 + v9019;
+    let v9021 = v9013 + v9020;
+    let v9022 = v715 * v8991;
+    let v9023 = v9022 + v6159;
+    let v9024 = v665 * v9023;
+    let v9025 = v6158 + v9024;
+    let v9026 = v641 * v9025;
+    let v9027 = v6157 + v9026;
+    let v9028 = v714 * v9027;
+    let v9029 = v9028 - v6160;
+    let v9030 = v654 * v9029;
+    let v9031 = v712 * v9030;
+    let v9032 = v6156 + v9031;
+    let v9033 = 2.3529411764705883 * v9032;
+    let v9034 = v648 * v9033;
+    let v9035 = v6155 + v9034;
+    let v9036 = v657 * v9023;
+    let v9037 = v6163 + v9036;
+    let v9038 = v718 * v9037;
+    let v9039 = v9038 - v6164;
+    let v9040 = v663 * v9039;
+    let v9041 = v716 * v9040;
+    let v9042 = v6162 + v9041;
+    let v9043 = v72 * v9042;
+    let v9044 = v6161 + v9043;
+    let v9045 = v9035 - v9044;
+    let v9046 = v656 * v9025;
+    let v9047 = v6166 + v9046;
+    let v9048 = v721 * v9047;
+    let v9049 = v9048 - v6167;
+    let v9050 = v639 * v9049;
+    let v9051 = v719 * v9050;
+    let v9052 = v6165 + v9051;
+    let v9053 = v78 * v9052;
+    let v9054 = v9053 - v6168;
+    let v9055 = v9045 + v9054;
+    let v9056 = v722 * v9050;
+    let v9057 = v6170 + v9056;
+    let v9058 = v103 * v9057;
+    let v9059 = v6169 + v9058;
+    let v9060 = v9055 - v9059;
+    let v9061 = params[145] * v9017;
+    let v9062 = 0.5 * v9061;
+    let v9063 = v723 * v9062;
+    let v9064 = v6173 + v9063;
+    let v9065 = 4.8965888601467475e-12 * v9064;
+    let v9066 = v724 * v9062;
+    let v9067 = v6174 + v9066;
+    let v9068 = v9065 + v9067;
+    let v9069 = v109 * v9068;
+    let v9070 = v6172 + v9069;
+    let v9071 = v725 * v9062;
+    let v9072 = v6175 + v9071;
+    let v9073 = v110 * v9072;
+    let v9074 = v9073 - v6176;
+    let v9075 = v9070 + v9074;
+    let v9076 = v38 * v9075;
+    let v9077 = v6171 + v9076;
+    let v9078 = v9060 - v9077;
+    let v9079 = v726 * v9062;
+    let v9080 = v6178 + v9079;
+    let v9081 = 4.8965888601467475e-12 * v9080;
+    let v9082 = v727 * v9062;
+    let v9083 = v6179 + v9082;
+    let v9084 = v9081 - v9083;
+    let v9085 = v109 * v9084;
+    let v9086 = v6177 + v9085;
+    let v9087 = v728 * v9062;
+    let v9088 = v6180 + v9087;
+    let v9089 = v110 * v9088;
+    let v9090 = v9089 - v6181;
+    let v9091 = v9086 + v9090;
+    let v9092 = v39 * v9091;
+    let v9093 = v9092 - v6182;
+    let v9094 = v4 * v9052;
+    let v9095 = v6183 + v9094;
+    let v9096 = v9080 + v9095;
+    let v9097 = 4.8965888601467475e-12 * v9083;
+    let v9098 = v9096 + v9097;
+    let v9099 = v729 * v8989;
+    let v9100 = v9099 + v5468;
+    let v9101 = v5658 * v9100;
+    let v9102 = v5652 + v9101;
+    let v9103 = v5592 * v9102;
+    let v9104 = v6359 + v9103;
+    let v9105 = v8964 + v6428;
+    let v9106 = v4548 * v9105;
+    let v9107 = v8933 + v9106;
+    let v9108 = v709 * v9015;
+    let v9109 = v9108 + v6187;
+    let v9110 = v213 * v9109;
+    let v9111 = v730 * v9110;
+    let v9112 = v6186 + v9111;
+    let v9113 = v731 * v9017;
+    let v9114 = v6188 + v9113;
+    let v9115 = v110 * v9084;
+    let v9116 = v9115 - v6189;
+    let v9117 = v109 * v9088;
+    let v9118 = v6190 + v9117;
+    let v9119 = v9116 - v9118;
+    let v9120 = v4 * v9042;
+    let v9121 = v6191 + v9120;
+    let v9122 = v5732 * v8987;
+    let v9123 = v9122 + v6429;
+    let v9124 = v595 * v9123;
+    let v9125 = v6193 + v9124;
+    let v9126 = v734 * v9125;
+    let v9127 = v9126 - v6194;
+    let v9128 = v299 * v9127;
+    let v9129 = v732 * v9128;
+    let v9130 = v6192 + v9129;
+    let v9131 = v286 * v9130;
+    let v9132 = v735 * v9128;
+    let v9133 = v6195 + v9132;
+    let v9134 = v274 * v9133;
+    let v9135 = v9131 + v9134;
+    let v9136 = v736 * v9128;
+    let v9137 = v6196 + v9136;
+    let v9138 = v263 * v9137;
+    let v9139 = v9135 + v9138;
+    let v9140 = v9121 + v9139;
+    let v9141 = v624 * v9123;
+    let v9142 = v6201 + v9141;
+    let v9143 = v594 * v9142;
+    let v9144 = v6200 + v9143;
+    let v9145 = v571 * v9144;
+    let v9146 = v6199 + v9145;
+    let v9147 = v515 * v9146;
+    let v9148 = v6198 + v9147;
+    let v9149 = v739 * v9148;
+    let v9150 = v9149 - v6202;
+    let v9151 = v299 * v9150;
+    let v9152 = v737 * v9151;
+    let v9153 = v6197 + v9152;
+    let v9154 = v286 * v9153;
+    let v9155 = v740 * v9151;
+    let v9156 = v6203 + v9155;
+    let v9157 = v274 * v9156;
+    let v9158 = v9154 + v9157;
+    let v9159 = v741 * v9151;
+    let v9160 = v6204 + v9159;
+    let v9161 = v263 * v9160;
+    let v9162 = v9158 + v9161;
+    let v9163 = v541 * v9146;
+    let v9164 = v6207 + v9163;
+    let v9165 = v488 * v9164;
+    let v9166 = v6206 + v9165;
+    let v9167 = v744 * v9166;
+    let v9168 = v9167 - v6208;
+    let v9169 = v299 * v9168;
+    let v9170 = v742 * v9169;
+    let v9171 = v6205 + v9170;
+    let v9172 = v286 * v9171;
+    let v9173 = v745 * v9169;
+    let v9174 = v6209 + v9173;
+    let v9175 = v274 * v9174;
+    let v9176 = v9172 + v9175;
+    let v9177 = v746 * v9169;
+    let v9178 = v6210 + v9177;
+    let v9179 = v263 * v9178;
+    let v9180 = v9176 + v9179;
+    let v9181 = v514 * v9164;
+    let v9182 = v6213 + v9181;
+    let v9183 = v458 * v9182;
+    let v9184 = v6212 + v9183;
+    let v9185 = v749 * v9184;
+    let v9186 = v9185 - v6214;
+    let v9187 = v299 * v9186;
+    let v9188 = v747 * v9187;
+    let v9189 = v6211 + v9188;
+    let v9190 = v286 * v9189;
+    let v9191 = v750 * v9187;
+    let v9192 = v6215 + v9191;
+    let v9193 = v274 * v9192;
+    let v9194 = v9190 + v9193;
+    let v9195 = v751 * v9187;
+    let v9196 = v6216 + v9195;
+    let v9197 = v263 * v9196;
+    let v9198 = v9194 + v9197;
+    let v9199 = v542 * v9144;
+    let v9200 = v6218 + v9199;
+    let v9201 = v754 * v9200;
+    let v9202 = v9201 - v6219;
+    let v9203 = v299 * v9202;
+    let v9204 = v752 * v9203;
+    let v9205 = v6217 + v9204;
+    let v9206 = v286 * v9205;
+    let v9207 = v755 * v9203;
+    let v9208 = v6220 + v9207;
+    let v9209 = v274 * v9208;
+    let v9210 = v9206 + v9209;
+    let v9211 = v756 * v9203;
+    let v9212 = v6221 + v9211;
+    let v9213 = v263 * v9212;
+    let v9214 = v9210 + v9213;
+    let v9215 = v572 * v9142;
+    let v9216 = v6223 + v9215;
+    let v9217 = v759 * v9216;
+    let v9218 = v9217 - v6224;
+    let v9219 = v299 * v9218;
+    let v9220 = v757 * v9219;
+    let v9221 = v6222 + v9220;
+    let v9222 = v286 * v9221;
+    let v9223 = v760 * v9219;
+    let v9224 = v6225 + v9223;
+    let v9225 = v274 * v9224;
+    let v9226 = v9222 + v9225;
+    let v9227 = v761 * v9219;
+    let v9228 = v6226 + v9227;
+    let v9229 = v263 * v9228;
+    let v9230 = v9226 + v9229;
+    let v9231 = v4 * v9033;
+    let v9232 = v6227 + v9231;
+    let v9233 = v84 * v9232;
+    let v9234 = v9233 - v6228;
+    let v9235 = v487 * v9182;
+    let v9236 = v6232 + v9235;
+    let v9237 = v457 * v9236;
+    let v9238 = v6231 + v9237;
+    let v9239 = v408 * v9238;
+    let v9240 = v6230 + v9239;
+    let v9241 = v764 * v9240;
+    let v9242 = v9241 - v6233;
+    let v9243 = v299 * v9242;
+    let v9244 = v762 * v9243;
+    let v9245 = v6229 + v9244;
+    let v9246 = v286 * v9245;
+    let v9247 = v765 * v9243;
+    let v9248 = v6234 + v9247;
+    let v9249 = v274 * v9248;
+    let v9250 = v9246 + v9249;
+    let v9251 = v766 * v9243;
+    let v9252 = v6235 + v9251;
+    let v9253 = v263 * v9252;
+    let v9254 = v9250 + v9253;
+    let v9255 = v434 * v9238;
+    let v9256 = v6238 + v9255;
+    let v9257 = v381 * v9256;
+    let v9258 = v6237 + v9257;
+    let v9259 = v769 * v9258;
+    let v9260 = v9259 - v6239;
+    let v9261 = v299 * v9260;
+    let v9262 = v767 * v9261;
+    let v9263 = v6236 + v9262;
+    let v9264 = v286 * v9263;
+    let v9265 = v770 * v9261;
+    let v9266 = v6240 + v9265;
+    let v9267 = v274 * v9266;
+    let v9268 = v9264 + v9267;
+    let v9269 = v771 * v9261;
+    let v9270 = v6241 + v9269;
+    let v9271 = v263 * v9270;
+    let v9272 = v9268 + v9271;
+    let v9273 = v407 * v9256;
+    let v9274 = v6244 + v9273;
+    let v9275 = v354 * v9274;
+    let v9276 = v6243 + v9275;
+    let v9277 = v774 * v9276;
+    let v9278 = v9277 - v6245;
+    let v9279 = v299 * v9278;
+    let v9280 = v772 * v9279;
+    let v9281 = v6242 + v9280;
+    let v9282 = v286 * v9281;
+    let v9283 = v775 * v9279;
+    let v9284 = v6246 + v9283;
+    let v9285 = v274 * v9284;
+    let v9286 = v9282 + v9285;
+    let v9287 = v776 * v9279;
+    let v9288 = v6247 + v9287;
+    let v9289 = v263 * v9288;
+    let v9290 = v9286 + v9289;
+    let v9291 = v380 * v9274;
+    let v9292 = v6249 + v9291;
+    let v9293 = v324 * v9292;
+    let v9294 = v9293 - v6250;
+    let v9295 = v779 * v9294;
+    let v9296 = v9295 - v6251;
+    let v9297 = v299 * v9296;
+    let v9298 = v777 * v9297;
+    let v9299 = v6248 + v9298;
+    let v9300 = v286 * v9299;
+    let v9301 = v780 * v9297;
+    let v9302 = v6252 + v9301;
+    let v9303 = v274 * v9302;
+    let v9304 = v9300 + v9303;
+    let v9305 = v781 * v9297;
+    let v9306 = v6253 + v9305;
+    let v9307 = v263 * v9306;
+    let v9308 = v9304 + v9307;
+    let v9309 = v435 * v9236;
+    let v9310 = v6255 + v9309;
+    let v9311 = v784 * v9310;
+    let v9312 = v9311 - v6256;
+    let v9313 = v299 * v9312;
+    let v9314 = v782 * v9313;
+    let v9315 = v6254 + v9314;
+    let v9316 = v286 * v9315;
+    let v9317 = v785 * v9313;
+    let v9318 = v6257 + v9317;
+    let v9319 = v274 * v9318;
+    let v9320 = v9316 + v9319;
+    let v9321 = v786 * v9313;
+    let v9322 = v6258 + v9321;
+    let v9323 = v263 * v9322;
+    let v9324 = v9320 + v9323;
+    let v9325 = v90 * v9232;
+    let v9326 = v9325 - v6259;
+    let v9327 = 4.8965888601467475e-12 * v9067;
+    let v9328 = v5 * v9052;
+    let v9329 = v9328 - v6260;
+    let v9330 = v9329 + v9064;
+    let v9331 = v9327 - v9330;
+    let v9332 = v787 * v9110;
+    let v9333 = v6261 + v9332;
+    let v9334 = v788 * v9017;
+    let v9335 = v6262 + v9334;
+    let v9336 = v284 * v9221;
+    let v9337 = v272 * v9224;
+    let v9338 = v9336 + v9337;
+    let v9339 = v261 * v9228;
+    let v9340 = v9338 + v9339;
+    let v9341 = v5 * v9042;
+    let v9342 = v9341 - v6263;
+    let v9343 = v284 * v9130;
+    let v9344 = v272 * v9133;
+    let v9345 = v9343 + v9344;
+    let v9346 = v261 * v9137;
+    let v9347 = v9345 + v9346;
+    let v9348 = v9342 + v9347;
+    let v9349 = v353 * v9292;
+    let v9350 = v6266 + v9349;
+    let v9351 = v301 * v9350;
+    let v9352 = v791 * v9351;
+    let v9353 = v6265 + v9352;
+    let v9354 = v299 * v9353;
+    let v9355 = v789 * v9354;
+    let v9356 = v6264 + v9355;
+    let v9357 = v284 * v9356;
+    let v9358 = v792 * v9354;
+    let v9359 = v6267 + v9358;
+    let v9360 = v272 * v9359;
+    let v9361 = v9357 + v9360;
+    let v9362 = v793 * v9354;
+    let v9363 = v6268 + v9362;
+    let v9364 = v261 * v9363;
+    let v9365 = v9361 + v9364;
+    let v9366 = v284 * v9245;
+    let v9367 = v272 * v9248;
+    let v9368 = v9366 + v9367;
+    let v9369 = v261 * v9252;
+    let v9370 = v9368 + v9369;
+    let v9371 = v284 * v9263;
+    let v9372 = v272 * v9266;
+    let v9373 = v9371 + v9372;
+    let v9374 = v261 * v9270;
+    let v9375 = v9373 + v9374;
+    let v9376 = v284 * v9281;
+    let v9377 = v272 * v9284;
+    let v9378 = v9376 + v9377;
+    let v9379 = v261 * v9288;
+    let v9380 = v9378 + v9379;
+    let v9381 = v284 * v9299;
+    let v9382 = v272 * v9302;
+    let v9383 = v9381 + v9382;
+    let v9384 = v261 * v9306;
+    let v9385 = v9383 + v9384;
+    let v9386 = v284 * v9315;
+    let v9387 = v272 * v9318;
+    let v9388 = v9386 + v9387;
+    let v9389 = v261 * v9322;
+    let v9390 = v9388 + v9389;
+    let v9391 = v284 * v9153;
+    let v9392 = v272 * v9156;
+    let v9393 = v9391 + v9392;
+    let v9394 = v261 * v9160;
+    let v9395 = v9393 + v9394;
+    let v9396 = v284 * v9171;
+    let v9397 = v272 * v9174;
+    let v9398 = v9396 + v9397;
+    let v9399 = v261 * v9178;
+    let v9400 = v9398 + v9399;
+    let v9401 = v284 * v9189;
+    let v9402 = v272 * v9192;
+    let v9403 = v9401 + v9402;
+    let v9404 = v261 * v9196;
+    let v9405 = v9403 + v9404;
+    let v9406 = v284 * v9205;
+    let v9407 = v272 * v9208;
+    let v9408 = v9406 + v9407;
+    let v9409 = v261 * v9212;
+    let v9410 = v9408 + v9409;
+    let v9411 = v5 * v9033;
+    let v9412 = v9411 - v6269;
+    let v9413 = v90 * v9412;
+    let v9414 = v9413 - v6270;
+    let v9415 = v38 * v9091;
+    let v9416 = v6271 + v9415;
+    let v9417 = v37 * v9042;
+    let v9418 = v6272 + v9417;
+    let v9419 = v644 * v9033;
+    let v9420 = v6273 + v9419;
+    let v9421 = v9418 + v9420;
+    let v9422 = v46 * v9052;
+    let v9423 = v6274 + v9422;
+    let v9424 = v9421 + v9423;
+    let v9425 = v794 * v9050;
+    let v9426 = v6276 + v9425;
+    let v9427 = v103 * v9426;
+    let v9428 = v6275 + v9427;
+    let v9429 = v9424 + v9428;
+    let v9430 = v9416 - v9429;
+    let v9431 = v286 * v9356;
+    let v9432 = v274 * v9359;
+    let v9433 = v9431 + v9432;
+    let v9434 = v263 * v9363;
+    let v9435 = v9433 + v9434;
+    let v9436 = v39 * v9075;
+    let v9437 = v9436 - v6277;
+    let v9438 = v110 * v9068;
+    let v9439 = v9438 - v6278;
+    let v9440 = v109 * v9072;
+    let v9441 = v6279 + v9440;
+    let v9442 = v9439 - v9441;
+    let v9443 = v84 * v9412;
+    let v9444 = v9443 - v6280;
+    let v9445 = v1631 + v9017;
+    let v9446 = v6282 * v9445;
+    let v9447 = v9446 / v5664;
+    let v9448 = v6283 * v9445;
+    let v9449 = v9447 + v9448;
+    let v9450 = v8844 * v9449;
+    let v9451 = v673 * v9003;
+    let v9452 = v6285 + v9451;
+    let v9453 = v796 * v9452;
+    let v9454 = v9453 - v6286;
+    let v9455 = v671 * v9454;
+    let v9456 = v674 * v9455;
+    let v9457 = v6284 + v9456;
+    let v9458 = v675 * v9455;
+    let v9459 = v9458 - v6284;
+    let v9460 = v9457 - v9459;
+    let v9461 = params[154] * v9017;
+    let v9462 = v797 * v9461;
+    let v9463 = v6287 + v9462;
+    let v9464 = v9460 + v9463;
+    let v9465 = v798 * v9062;
+    let v9466 = v6289 + v9465;
+    let v9467 = v799 * v9062;
+    let v9468 = v6290 + v9467;
+    let v9469 = 4.8965888601467475e-12 * v9468;
+    let v9470 = v9466 - v9469;
+    let v9471 = v109 * v9470;
+    let v9472 = v6288 + v9471;
+    let v9473 = v800 * v9062;
+    let v9474 = v6291 + v9473;
+    let v9475 = v110 * v9474;
+    let v9476 = v9475 - v6292;
+    let v9477 = v9472 + v9476;
+    let v9478 = v39 * v9477;
+    let v9479 = v9478 - v6293;
+    let v9480 = v4 * v9057;
+    let v9481 = v6294 + v9480;
+    let v9482 = v5 * v9426;
+    let v9483 = v9482 - v6295;
+    let v9484 = v9481 + v9483;
+    let v9485 = v9468 - v9484;
+    let v9486 = 4.8965888601467475e-12 * v9466;
+    let v9487 = v9485 + v9486;
+    let v9488 = v801 * v9110;
+    let v9489 = v6296 + v9488;
+    let v9490 = v802 * v9017;
+    let v9491 = v6297 + v9490;
+    let v9492 = v9469 - v9466;
+    let v9493 = v110 * v9492;
+    let v9494 = v9493 - v6298;
+    let v9495 = v109 * v9474;
+    let v9496 = v6299 + v9495;
+    let v9497 = v9494 + v9496;
+    let v9498 = v282 * v9130;
+    let v9499 = v270 * v9133;
+    let v9500 = v9498 + v9499;
+    let v9501 = v258 * v9137;
+    let v9502 = v9500 + v9501;
+    let v9503 = v282 * v9153;
+    let v9504 = v270 * v9156;
+    let v9505 = v9503 + v9504;
+    let v9506 = v258 * v9160;
+    let v9507 = v9505 + v9506;
+    let v9508 = v282 * v9171;
+    let v9509 = v270 * v9174;
+    let v9510 = v9508 + v9509;
+    let v9511 = v258 * v9178;
+    let v9512 = v9510 + v9511;
+    let v9513 = v282 * v9189;
+    let v9514 = v270 * v9192;
+    let v9515 = v9513 + v9514;
+    let v9516 = v258 * v9196;
+    let v9517 = v9515 + v9516;
+    let v9518 = v282 * v9221;
+    let v9519 = v270 * v9224;
+    let v9520 = v9518 + v9519;
+    let v9521 = v258 * v9228;
+    let v9522 = v9520 + v9521;
+    let v9523 = v282 * v9205;
+    let v9524 = v270 * v9208;
+    let v9525 = v9523 + v9524;
+    let v9526 = v258 * v9212;
+    let v9527 = v9525 + v9526;
+    let v9528 = v9522 + v9527;
+    let v9529 = v55 * v9232;
+    let v9530 = v6300 + v9529;
+    let v9531 = v9 * v9412;
+    let v9532 = v6301 + v9531;
+    let v9533 = v9530 + v9532;
+    let v9534 = v282 * v9245;
+    let v9535 = v270 * v9248;
+    let v9536 = v9534 + v9535;
+    let v9537 = v258 * v9252;
+    let v9538 = v9536 + v9537;
+    let v9539 = v282 * v9263;
+    let v9540 = v270 * v9266;
+    let v9541 = v9539 + v9540;
+    let v9542 = v258 * v9270;
+    let v9543 = v9541 + v9542;
+    let v9544 = v282 * v9281;
+    let v9545 = v270 * v9284;
+    let v9546 = v9544 + v9545;
+    let v9547 = v258 * v9288;
+    let v9548 = v9546 + v9547;
+    let v9549 = v282 * v9299;
+    let v9550 = v270 * v9302;
+    let v9551 = v9549 + v9550;
+    let v9552 = v258 * v9306;
+    let v9553 = v9551 + v9552;
+    let v9554 = v282 * v9315;
+    let v9555 = v270 * v9318;
+    let v9556 = v9554 + v9555;
+    let v9557 = v258 * v9322;
+    let v9558 = v9556 + v9557;
+    let v9559 = v61 * v9232;
+    let v9560 = v6302 + v9559;
+    let v9561 = v20 * v9412;
+    let v9562 = v6303 + v9561;
+    let v9563 = v9560 + v9562;
+    let v9564 = v8677 * v9449;
+    let v9565 = v679 * v9001;
+    let v9566 = v6305 + v9565;
+    let v9567 = v804 * v9566;
+    let v9568 = v9567 - v6306;
+    let v9569 = v671 * v9568;
+    let v9570 = v680 * v9569;
+    let v9571 = v6304 + v9570;
+    let v9572 = v681 * v9569;
+    let v9573 = v9572 - v6304;
+    let v9574 = v9571 - v9573;
+    let v9575 = params[155] * v9017;
+    let v9576 = v805 * v9575;
+    let v9577 = v6307 + v9576;
+    let v9578 = v9574 + v9577;
+    let v9579 = v7808 * v9449;
+    let v9580 = v685 * v8999;
+    let v9581 = v6309 + v9580;
+    let v9582 = v807 * v9581;
+    let v9583 = v9582 - v6310;
+    let v9584 = v671 * v9583;
+    let v9585 = v686 * v9584;
+    let v9586 = v6308 + v9585;
+    let v9587 = v687 * v9584;
+    let v9588 = v9587 - v6308;
+    let v9589 = v9586 - v9588;
+    let v9590 = params[156] * v9017;
+    let v9591 = v808 * v9590;
+    let v9592 = v6311 + v9591;
+    let v9593 = v9589 + v9592;
+    let v9594 = v6923 * v9449;
+    let v9595 = v691 * v8997;
+    let v9596 = v6313 + v9595;
+    let v9597 = v810 * v9596;
+    let v9598 = v9597 - v6314;
+    let v9599 = v671 * v9598;
+    let v9600 = v692 * v9599;
+    let v9601 = v6312 + v9600;
+    let v9602 = v693 * v9599;
+    let v9603 = v9602 - v6312;
+    let v9604 = v9601 - v9603;
+    let v9605 = params[157] * v9017;
+    let v9606 = v811 * v9605;
+    let v9607 = v6315 + v9606;
+    let v9608 = v9604 + v9607;
+    let v9609 = v102 * v9477;
+    let v9610 = v6316 + v9609;
+    let v9611 = v76 * v9091;
+    let v9612 = v6317 + v9611;
+    let v9613 = v9610 + v9612;
+    let v9614 = v43 * v9075;
+    let v9615 = v9614 - v6318;
+    let v9616 = v9613 + v9615;
+    let v9617 = v5 * v9091;
+    let v9618 = v9617 - v6319;
+    let v9619 = v4 * v9075;
+    let v9620 = v6320 + v9619;
+    let v9621 = v9618 - v9620;
+    let v9622 = v6689 * v9449;
+    let v9623 = v697 * v8995;
+    let v9624 = v6322 + v9623;
+    let v9625 = v813 * v9624;
+    let v9626 = v9625 - v6323;
+    let v9627 = v671 * v9626;
+    let v9628 = v698 * v9627;
+    let v9629 = v6321 + v9628;
+    let v9630 = v699 * v9627;
+    let v9631 = v9630 - v6321;
+    let v9632 = v9629 - v9631;
+    let v9633 = params[158] * v9017;
+    let v9634 = v814 * v9633;
+    let v9635 = v6324 + v9634;
+    let v9636 = v9632 + v9635;
+    let v9637 = v128 * v9470;
+    let v9638 = v6325 + v9637;
+    let v9639 = v121 * v9084;
+    let v9640 = v6326 + v9639;
+    let v9641 = v9638 + v9640;
+    let v9642 = v113 * v9068;
+    let v9643 = v9642 - v6327;
+    let v9644 = v9641 + v9643;
+    let v9645 = v97 * v9474;
+    let v9646 = v9645 - v6328;
+    let v9647 = v9644 + v9646;
+    let v9648 = v70 * v9088;
+    let v9649 = v6329 + v9648;
+    let v9650 = v9647 - v9649;
+    let v9651 = v35 * v9072;
+    let v9652 = v6330 + v9651;
+    let v9653 = v9650 - v9652;
+    let v9654 = v110 * v9653;
+    let v9655 = v9654 - v6331;
+    let v9656 = v9636 + v9655;
+    let v9657 = v97 * v9492;
+    let v9658 = v9657 - v6333;
+    let v9659 = v70 * v9084;
+    let v9660 = v6334 + v9659;
+    let v9661 = v9658 + v9660;
+    let v9662 = v35 * v9068;
+    let v9663 = v6335 + v9662;
+    let v9664 = v9661 + v9663;
+    let v9665 = v128 * v9474;
+    let v9666 = v6336 + v9665;
+    let v9667 = v9664 + v9666;
+    let v9668 = v121 * v9088;
+    let v9669 = v6337 + v9668;
+    let v9670 = v9667 + v9669;
+    let v9671 = v113 * v9072;
+    let v9672 = v9671 - v6338;
+    let v9673 = v9670 + v9672;
+    let v9674 = v109 * v9673;
+    let v9675 = v6332 + v9674;
+    let v9676 = v9656 - v9675;
+    let v9677 = v5667 * v9676;
+    let v9678 = v6138 * v9449;
+    let v9679 = v9677 - v9678;
+    let v9680 = params[168] * v9679;
+    let v9681 = -v9680;
+    let (v9693, v9698, v9703) = if v5609 != 0.0 {
+        let v9682 = v5466 * v6420;
+        let v9683 = v5593 * v9100;
+        let v9684 = v9682 + v9683;
+        let v9685 = v5616 * v9684;
+        let v9686 = v9685 - v5649;
+        let v9687 = v627 * v9686;
+        let v9688 = v5604 * v9687;
+        let v9689 = v5614 * v9688;
+        let v9690 = v5646 + v9689;
+        let v9691 = -v9690;
+        let v9692 = if params[104] == 0.0 { 0.0 } else { v9691 };
+        let v9693 = if v5609 == 0.0 { 0.0 } else { v9692 };
+        let v9694 = v5625 * v9688;
+        let v9695 = v5653 + v9694;
+        let v9696 = -v9695;
+        let v9697 = if params[104] == 0.0 { 0.0 } else { v9696 };
+        let v9698 = if v5609 == 0.0 { 0.0 } else { v9697 };
+        let v9699 = v5630 * v9688;
+        let v9700 = v5654 + v9699;
+        let v9701 = -v9700;
+        let v9702 = if params[104] == 0.0 { 0.0 } else { v9701 };
+        let v9703 = if v5609 == 0.0 { 0.0 } else { v9702 };
+        (v9693, v9698, v9703)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let (v9715, v9720, v9725) = if v5566 != 0.0 {
+        let v9704 = v5730 * v6418;
+        let v9705 = v5550 * v9102;
+        let v9706 = v9704 + v9705;
+        let v9707 = v5573 * v9706;
+        let v9708 = v9707 - v6356;
+        let v9709 = v627 * v9708;
+        let v9710 = v5561 * v9709;
+        let v9711 = v5571 * v9710;
+        let v9712 = v6355 + v9711;
+        let v9713 = -v9712;
+        let v9714 = if params[99] == 0.0 { 0.0 } else { v9713 };
+        let v9715 = if v5566 == 0.0 { 0.0 } else { v9714 };
+        let v9716 = v5574 * v9710;
+        let v9717 = v6360 + v9716;
+        let v9718 = -v9717;
+        let v9719 = if params[99] == 0.0 { 0.0 } else { v9718 };
+        let v9720 = if v5566 == 0.0 { 0.0 } else { v9719 };
+        let v9721 = v5575 * v9710;
+        let v9722 = v6361 + v9721;
+        let v9723 = -v9722;
+        let v9724 = if params[99] == 0.0 { 0.0 } else { v9723 };
+        let v9725 = if v5566 == 0.0 { 0.0 } else { v9724 };
+        (v9715, v9720, v9725)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v9726 = v9693 + v9715;
+    let v9727 = v9698 + v9720;
+    let v9728 = v9703 + v9725;
+    let (v9741, v9746, v9751) = if v5523 != 0.0 {
+        let v9729 = if v5484 == 0.0 { 0.0 } else { v6408 };
+        let v9730 = if params[89] == 0.0 { 0.0 } else { v9729 };
+        let v9731 = v5507 * v9104;
+        let v9732 = v9730 + v9731;
+        let v9733 = v5530 * v9732;
+        let v9734 = v9733 - v6382;
+        let v9735 = v627 * v9734;
+        let v9736 = v5518 * v9735;
+        let v9737 = v5528 * v9736;
+        let v9738 = v6381 + v9737;
+        let v9739 = -v9738;
+        let v9740 = if params[94] == 0.0 { 0.0 } else { v9739 };
+        let v9741 = if v5523 == 0.0 { 0.0 } else { v9740 };
+        let v9742 = v5531 * v9736;
+        let v9743 = v6384 + v9742;
+        let v9744 = -v9743;
+        let v9745 = if params[94] == 0.0 { 0.0 } else { v9744 };
+        let v9746 = if v5523 == 0.0 { 0.0 } else { v9745 };
+        let v9747 = v5532 * v9736;
+        let v9748 = v6385 + v9747;
+        let v9749 = -v9748;
+        let v9750 = if params[94] == 0.0 { 0.0 } else { v9749 };
+        let v9751 = if v5523 == 0.0 { 0.0 } else { v9750 };
+        (v9741, v9746, v9751)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v9752 = v9726 + v9741;
+    let v9753 = v9727 + v9746;
+    let v9754 = v9728 + v9751;
+    let (v9765, v9770, v9775) = if v5484 != 0.0 {
+        let v9755 = v5549 * v9104;
+        let v9756 = v6411 + v9755;
+        let v9757 = v5491 * v9756;
+        let v9758 = v9757 - v6412;
+        let v9759 = v627 * v9758;
+        let v9760 = v5479 * v9759;
+        let v9761 = v5489 * v9760;
+        let v9762 = v6409 + v9761;
+        let v9763 = -v9762;
+        let v9764 = if params[89] == 0.0 { 0.0 } else { v9763 };
+        let v9765 = if v5484 == 0.0 { 0.0 } else { v9764 };
+        let v9766 = v5492 * v9760;
+        let v9767 = v6413 + v9766;
+        let v9768 = -v9767;
+        let v9769 = if params[89] == 0.0 { 0.0 } else { v9768 };
+        let v9770 = if v5484 == 0.0 { 0.0 } else { v9769 };
+        let v9771 = v5493 * v9760;
+        let v9772 = v6414 + v9771;
+        let v9773 = -v9772;
+        let v9774 = if params[89] == 0.0 { 0.0 } else { v9773 };
+        let v9775 = if v5484 == 0.0 { 0.0 } else { v9774 };
+        (v9765, v9770, v9775)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v9776 = v9752 + v9765;
+    let v9777 = v9753 + v9770;
+    let v9778 = v9754 + v9775;
+    let (v9798, v9806, v9814) = if v4974 != 0.0 {
+        let v9779 = v6430 * v8956;
+        let v9780 = v5422 * v8962;
+        let v9781 = v9779 + v9780;
+        let v9782 = v5427 * v9781;
+        let v9783 = v9782 - v6474;
+        let v9784 = v217 * v9783;
+        let v9785 = v5425 * v9784;
+        let v9786 = v6473 + v9785;
+        let v9787 = v4580 * v9786;
+        let v9788 = v5428 * v9784;
+        let v9789 = v6475 + v9788;
+        let v9790 = v4568 * v9789;
+        let v9791 = v9787 + v9790;
+        let v9792 = v5429 * v9784;
+        let v9793 = v6476 + v9792;
+        let v9794 = v4557 * v9793;
+        let v9795 = v9791 + v9794;
+        let v9796 = -v9795;
+        let v9797 = if params[84] == 0.0 { 0.0 } else { v9796 };
+        let v9798 = if v4974 == 0.0 { 0.0 } else { v9797 };
+        let v9799 = v4578 * v9786;
+        let v9800 = v4566 * v9789;
+        let v9801 = v9799 + v9800;
+        let v9802 = v4555 * v9793;
+        let v9803 = v9801 + v9802;
+        let v9804 = -v9803;
+        let v9805 = if params[84] == 0.0 { 0.0 } else { v9804 };
+        let v9806 = if v4974 == 0.0 { 0.0 } else { v9805 };
+        let v9807 = v4576 * v9786;
+        let v9808 = v4564 * v9789;
+        let v9809 = v9807 + v9808;
+        let v9810 = v4552 * v9793;
+        let v9811 = v9809 + v9810;
+        let v9812 = -v9811;
+        let v9813 = if params[84] == 0.0 { 0.0 } else { v9812 };
+        let v9814 = if v4974 == 0.0 { 0.0 } else { v9813 };
+        (v9798, v9806, v9814)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v9815 = v9776 + v9798;
+    let v9816 = v9777 + v9806;
+    let v9817 = v9778 + v9814;
+    let v9818 = if v4059 != 0.0 { v6482 * v8926 } else { 0.0 };
+    let (v9820, v9822, v9824, v9826, v9828, v9830, v9832, v9834, v9836, v9838, v9840, v9842) =
+        if params[68] != 0.0 {
+            let v9819 = v3634 * v9105;
+            let v9820 = v8931 + v9819;
+            let v9821 = v4544 * v9820;
+            let v9822 = v6529 + v9821;
+            let v9823 = v4506 * v9822;
+            let v9824 = v6792 + v9823;
+            let v9825 = v4468 * v9824;
+            let v9826 = v7666 + v9825;
+            let v9827 = v4433 * v9826;
+            let v9828 = v7512 + v9827;
+            let v9829 = v4398 * v9828;
+            let v9830 = v7028 + v9829;
+            let v9831 = v4360 * v9830;
+            let v9832 = v7187 + v9831;
+            let v9833 = v4322 * v9832;
+            let v9834 = v7349 + v9833;
+            let v9835 = v4284 * v9834;
+            let v9836 = v8548 + v9835;
+            let v9837 = v4249 * v9836;
+            let v9838 = v7905 + v9837;
+            let v9839 = v4214 * v9838;
+            let v9840 = v8064 + v9839;
+            let v9841 = v4176 * v9840;
+            let v9842 = v8226 + v9841;
+            (
+                v9820, v9822, v9824, v9826, v9828, v9830, v9832, v9834, v9836, v9838, v9840, v9842,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v9861, v9869, v9877) = if v4059 != 0.0 {
+        let v9843 = v4507 * v9820;
+        let v9844 = v9818 + v9843;
+        let v9845 = v4512 * v9844;
+        let v9846 = v9845 - v6525;
+        let v9847 = v217 * v9846;
+        let v9848 = v4510 * v9847;
+        let v9849 = v6524 + v9848;
+        let v9850 = v3665 * v9849;
+        let v9851 = v4513 * v9847;
+        let v9852 = v6526 + v9851;
+        let v9853 = v3653 * v9852;
+        let v9854 = v9850 + v9853;
+        let v9855 = v4514 * v9847;
+        let v9856 = v6527 + v9855;
+        let v9857 = v3642 * v9856;
+        let v9858 = v9854 + v9857;
+        let v9859 = -v9858;
+        let v9860 = if params[68] == 0.0 { 0.0 } else { v9859 };
+        let v9861 = if v4059 == 0.0 { 0.0 } else { v9860 };
+        let v9862 = v3663 * v9849;
+        let v9863 = v3651 * v9852;
+        let v9864 = v9862 + v9863;
+        let v9865 = v3640 * v9856;
+        let v9866 = v9864 + v9865;
+        let v9867 = -v9866;
+        let v9868 = if params[68] == 0.0 { 0.0 } else { v9867 };
+        let v9869 = if v4059 == 0.0 { 0.0 } else { v9868 };
+        let v9870 = v3661 * v9849;
+        let v9871 = v3649 * v9852;
+        let v9872 = v9870 + v9871;
+        let v9873 = v3637 * v9856;
+        let v9874 = v9872 + v9873;
+        let v9875 = -v9874;
+        let v9876 = if params[68] == 0.0 { 0.0 } else { v9875 };
+        let v9877 = if v4059 == 0.0 { 0.0 } else { v9876 };
+        (v9861, v9869, v9877)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v9878 = v9815 + v9861;
+    let v9879 = v9816 + v9869;
+    let v9880 = v9817 + v9877;
+    let v9881 = if v3144 != 0.0 { v6533 * v8897 } else { 0.0 };
+    let (v9883, v9885, v9887, v9889, v9891, v9893, v9895, v9897, v9899, v9901, v9903, v9905) =
+        if params[52] != 0.0 {
+            let v9882 = v2719 * v9107;
+            let v9883 = v8902 + v9882;
+            let v9884 = v3629 * v9883;
+            let v9885 = v6580 + v9884;
+            let v9886 = v3591 * v9885;
+            let v9887 = v6831 + v9886;
+            let v9888 = v3553 * v9887;
+            let v9889 = v7706 + v9888;
+            let v9890 = v3518 * v9889;
+            let v9891 = v7550 + v9890;
+            let v9892 = v3483 * v9891;
+            let v9893 = v7067 + v9892;
+            let v9894 = v3445 * v9893;
+            let v9895 = v7226 + v9894;
+            let v9896 = v3407 * v9895;
+            let v9897 = v7388 + v9896;
+            let v9898 = v3369 * v9897;
+            let v9899 = v8587 + v9898;
+            let v9900 = v3334 * v9899;
+            let v9901 = v7944 + v9900;
+            let v9902 = v3299 * v9901;
+            let v9903 = v8103 + v9902;
+            let v9904 = v3261 * v9903;
+            let v9905 = v8265 + v9904;
+            (
+                v9883, v9885, v9887, v9889, v9891, v9893, v9895, v9897, v9899, v9901, v9903, v9905,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v9924, v9932, v9940) = if v3144 != 0.0 {
+        let v9906 = v3592 * v9883;
+        let v9907 = v9881 + v9906;
+        let v9908 = v3597 * v9907;
+        let v9909 = v9908 - v6576;
+        let v9910 = v217 * v9909;
+        let v9911 = v3595 * v9910;
+        let v9912 = v6575 + v9911;
+        let v9913 = v2750 * v9912;
+        let v9914 = v3598 * v9910;
+        let v9915 = v6577 + v9914;
+        let v9916 = v2738 * v9915;
+        let v9917 = v9913 + v9916;
+        let v9918 = v3599 * v9910;
+        let v9919 = v6578 + v9918;
+        let v9920 = v2727 * v9919;
+        let v9921 = v9917 + v9920;
+        let v9922 = -v9921;
+        let v9923 = if params[52] == 0.0 { 0.0 } else { v9922 };
+        let v9924 = if v3144 == 0.0 { 0.0 } else { v9923 };
+        let v9925 = v2748 * v9912;
+        let v9926 = v2736 * v9915;
+        let v9927 = v9925 + v9926;
+        let v9928 = v2725 * v9919;
+        let v9929 = v9927 + v9928;
+        let v9930 = -v9929;
+        let v9931 = if params[52] == 0.0 { 0.0 } else { v9930 };
+        let v9932 = if v3144 == 0.0 { 0.0 } else { v9931 };
+        let v9933 = v2746 * v9912;
+        let v9934 = v2734 * v9915;
+        let v9935 = v9933 + v9934;
+        let v9936 = v2722 * v9919;
+        let v9937 = v9935 + v9936;
+        let v9938 = -v9937;
+        let v9939 = if params[52] == 0.0 { 0.0 } else { v9938 };
+        let v9940 = if v3144 == 0.0 { 0.0 } else { v9939 };
+        (v9924, v9932, v9940)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v9941 = v9878 + v9924;
+    let v9942 = v9879 + v9932;
+    let v9943 = v9880 + v9940;
+    let v9944 = if v2230 != 0.0 { v6584 * v8871 } else { 0.0 };
+    let (v9947, v9949, v9951, v9953, v9955, v9957, v9959, v9961, v9963, v9965, v9967, v9969) =
+        if params[36] != 0.0 {
+            let v9945 = if params[52] == 0.0 { 0.0 } else { v8903 };
+            let v9946 = v3633 * v9107;
+            let v9947 = v9945 + v9946;
+            let v9948 = v2715 * v9947;
+            let v9949 = v6631 + v9948;
+            let v9950 = v2677 * v9949;
+            let v9951 = v6870 + v9950;
+            let v9952 = v2639 * v9951;
+            let v9953 = v7746 + v9952;
+            let v9954 = v2604 * v9953;
+            let v9955 = v7588 + v9954;
+            let v9956 = v2569 * v9955;
+            let v9957 = v7106 + v9956;
+            let v9958 = v2531 * v9957;
+            let v9959 = v7265 + v9958;
+            let v9960 = v2493 * v9959;
+            let v9961 = v7427 + v9960;
+            let v9962 = v2455 * v9961;
+            let v9963 = v8635 + v9962;
+            let v9964 = v2420 * v9963;
+            let v9965 = v7983 + v9964;
+            let v9966 = v2385 * v9965;
+            let v9967 = v8142 + v9966;
+            let v9968 = v2347 * v9967;
+            let v9969 = v8304 + v9968;
+            (
+                v9947, v9949, v9951, v9953, v9955, v9957, v9959, v9961, v9963, v9965, v9967, v9969,
+            )
+        } else {
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        };
+    let (v9988, v9996, v10004) = if v2230 != 0.0 {
+        let v9970 = v2678 * v9947;
+        let v9971 = v9944 + v9970;
+        let v9972 = v2683 * v9971;
+        let v9973 = v9972 - v6627;
+        let v9974 = v217 * v9973;
+        let v9975 = v2681 * v9974;
+        let v9976 = v6626 + v9975;
+        let v9977 = v1836 * v9976;
+        let v9978 = v2684 * v9974;
+        let v9979 = v6628 + v9978;
+        let v9980 = v1824 * v9979;
+        let v9981 = v9977 + v9980;
+        let v9982 = v2685 * v9974;
+        let v9983 = v6629 + v9982;
+        let v9984 = v1813 * v9983;
+        let v9985 = v9981 + v9984;
+        let v9986 = -v9985;
+        let v9987 = if params[36] == 0.0 { 0.0 } else { v9986 };
+        let v9988 = if v2230 == 0.0 { 0.0 } else { v9987 };
+        let v9989 = v1834 * v9976;
+        let v9990 = v1822 * v9979;
+        let v9991 = v9989 + v9990;
+        let v9992 = v1811 * v9983;
+        let v9993 = v9991 + v9992;
+        let v9994 = -v9993;
+        let v9995 = if params[36] == 0.0 { 0.0 } else { v9994 };
+        let v9996 = if v2230 == 0.0 { 0.0 } else { v9995 };
+        let v9997 = v1832 * v9976;
+        let v9998 = v1820 * v9979;
+        let v9999 = v9997 + v9998;
+        let v10000 = v1808 * v9983;
+        let v10001 = v9999 + v10000;
+        let v10002 = -v10001;
+        let v10003 = if params[36] == 0.0 { 0.0 } else { v10002 };
+        let v10004 = if v2230 == 0.0 { 0.0 } else { v10003 };
+        (v9988, v9996, v10004)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10005 = v9941 + v9988;
+    let v10006 = v10005 + v9112;
+    let v10007 = v10006 + v9114;
+    let v10008 = 0.0823 * v10007;
+    let v10009 = v9098 + v10008;
+    let v10010 = v38 * v10009;
+    let v10011 = v6694 + v10010;
+    let v10012 = v9093 - v10011;
+    let v10013 = v33 * v10012;
+    let v10014 = v10013 - v6695;
+    let v10015 = v41 * v10012;
+    let v10016 = v6696 + v10015;
+    let v10017 = v9942 + v9996;
+    let v10018 = v10017 + v9333;
+    let v10019 = v10018 + v9335;
+    let v10020 = 0.0823 * v10019;
+    let v10021 = v9331 - v10020;
+    let v10022 = v39 * v10021;
+    let v10023 = v10022 - v6697;
+    let v10024 = v39 * v10009;
+    let v10025 = v10024 - v6698;
+    let v10026 = v9430 + v10025;
+    let v10027 = v38 * v10021;
+    let v10028 = v6699 + v10027;
+    let v10029 = v9437 + v10028;
+    let v10030 = v33 * v10029;
+    let v10031 = v10030 - v6700;
+    let v10032 = v41 * v10029;
+    let v10033 = v6701 + v10032;
+    let v10034 = v9943 + v10004;
+    let v10035 = v10034 + v9489;
+    let v10036 = v10035 + v9491;
+    let v10037 = 0.0823 * v10036;
+    let v10038 = v9487 + v10037;
+    let v10039 = v38 * v10038;
+    let v10040 = v6702 + v10039;
+    let v10041 = v9479 + v10040;
+    let v10042 = v33 * v10041;
+    let v10043 = v10042 - v6703;
+    let v10044 = v41 * v10041;
+    let v10045 = v6704 + v10044;
+    let v10046 = v89 * v10041;
+    let v10047 = v10046 - v6705;
+    let v10048 = v60 * v10012;
+    let v10049 = v6706 + v10048;
+    let v10050 = v10047 - v10049;
+    let v10051 = v19 * v10029;
+    let v10052 = v6707 + v10051;
+    let v10053 = v10050 - v10052;
+    let v10054 = v95 * v10041;
+    let v10055 = v6708 + v10054;
+    let v10056 = v67 * v10012;
+    let v10057 = v6709 + v10056;
+    let v10058 = v10055 + v10057;
+    let v10059 = v30 * v10029;
+    let v10060 = v10059 - v6710;
+    let v10061 = v10058 + v10060;
+    let v10062 = 4.8965888601467475e-12 * v10061;
+    let v10063 = v10053 + v10062;
+    let v10064 = 4.8965888601467475e-12 * v10053;
+    let v10065 = v10064 - v10061;
+    let v10066 = v5 * v10009;
+    let v10067 = v10066 - v6712;
+    let v10068 = v9616 + v10067;
+    let v10069 = v4 * v10021;
+    let v10070 = v6713 + v10069;
+    let v10071 = v10068 + v10070;
+    let v10072 = v38 * v10071;
+    let v10073 = v6711 + v10072;
+    let v10074 = v9608 - v10073;
+    let v10075 = v102 * v10038;
+    let v10076 = v6714 + v10075;
+    let v10077 = v9621 + v10076;
+    let v10078 = v76 * v10009;
+    let v10079 = v6715 + v10078;
+    let v10080 = v10077 - v10079;
+    let v10081 = v43 * v10021;
+    let v10082 = v10081 - v6716;
+    let v10083 = v10080 + v10082;
+    let v10084 = v39 * v10083;
+    let v10085 = v10084 - v6717;
+    let v10086 = v10074 + v10085;
+    let v10087 = v5667 * v10086;
+    let v10088 = v10087 - v9622;
+    let v10089 = params[168] * v10088;
+    let v10090 = -v10089;
+    let (v10110, v10118, v10126) = if v4945 != 0.0 {
+        let v10091 = v6431 * v8954;
+        let v10092 = v5384 * v8966;
+        let v10093 = v10091 + v10092;
+        let v10094 = v5389 * v10093;
+        let v10095 = v10094 - v6749;
+        let v10096 = v217 * v10095;
+        let v10097 = v5387 * v10096;
+        let v10098 = v6748 + v10097;
+        let v10099 = v4580 * v10098;
+        let v10100 = v5390 * v10096;
+        let v10101 = v6750 + v10100;
+        let v10102 = v4568 * v10101;
+        let v10103 = v10099 + v10102;
+        let v10104 = v5391 * v10096;
+        let v10105 = v6751 + v10104;
+        let v10106 = v4557 * v10105;
+        let v10107 = v10103 + v10106;
+        let v10108 = -v10107;
+        let v10109 = if params[84] == 0.0 { 0.0 } else { v10108 };
+        let v10110 = if v4945 == 0.0 { 0.0 } else { v10109 };
+        let v10111 = v4578 * v10098;
+        let v10112 = v4566 * v10101;
+        let v10113 = v10111 + v10112;
+        let v10114 = v4555 * v10105;
+        let v10115 = v10113 + v10114;
+        let v10116 = -v10115;
+        let v10117 = if params[84] == 0.0 { 0.0 } else { v10116 };
+        let v10118 = if v4945 == 0.0 { 0.0 } else { v10117 };
+        let v10119 = v4576 * v10098;
+        let v10120 = v4564 * v10101;
+        let v10121 = v10119 + v10120;
+        let v10122 = v4552 * v10105;
+        let v10123 = v10121 + v10122;
+        let v10124 = -v10123;
+        let v10125 = if params[84] == 0.0 { 0.0 } else { v10124 };
+        let v10126 = if v4945 == 0.0 { 0.0 } else { v10125 };
+        (v10110, v10118, v10126)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10127 = v10110 - v9140;
+    let v10128 = v10118 - v9348;
+    let v10129 = v10126 - v9502;
+    let (v10149, v10157, v10165) = if v4030 != 0.0 {
+        let v10130 = v6483 * v8924;
+        let v10131 = v4469 * v9822;
+        let v10132 = v10130 + v10131;
+        let v10133 = v4474 * v10132;
+        let v10134 = v10133 - v6788;
+        let v10135 = v217 * v10134;
+        let v10136 = v4472 * v10135;
+        let v10137 = v6787 + v10136;
+        let v10138 = v3665 * v10137;
+        let v10139 = v4475 * v10135;
+        let v10140 = v6789 + v10139;
+        let v10141 = v3653 * v10140;
+        let v10142 = v10138 + v10141;
+        let v10143 = v4476 * v10135;
+        let v10144 = v6790 + v10143;
+        let v10145 = v3642 * v10144;
+        let v10146 = v10142 + v10145;
+        let v10147 = -v10146;
+        let v10148 = if params[68] == 0.0 { 0.0 } else { v10147 };
+        let v10149 = if v4030 == 0.0 { 0.0 } else { v10148 };
+        let v10150 = v3663 * v10137;
+        let v10151 = v3651 * v10140;
+        let v10152 = v10150 + v10151;
+        let v10153 = v3640 * v10144;
+        let v10154 = v10152 + v10153;
+        let v10155 = -v10154;
+        let v10156 = if params[68] == 0.0 { 0.0 } else { v10155 };
+        let v10157 = if v4030 == 0.0 { 0.0 } else { v10156 };
+        let v10158 = v3661 * v10137;
+        let v10159 = v3649 * v10140;
+        let v10160 = v10158 + v10159;
+        let v10161 = v3637 * v10144;
+        let v10162 = v10160 + v10161;
+        let v10163 = -v10162;
+        let v10164 = if params[68] == 0.0 { 0.0 } else { v10163 };
+        let v10165 = if v4030 == 0.0 { 0.0 } else { v10164 };
+        (v10149, v10157, v10165)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10166 = v10127 + v10149;
+    let v10167 = v10128 + v10157;
+    let v10168 = v10129 + v10165;
+    let (v10188, v10196, v10204) = if v3115 != 0.0 {
+        let v10169 = v6534 * v8895;
+        let v10170 = v3554 * v9885;
+        let v10171 = v10169 + v10170;
+        let v10172 = v3559 * v10171;
+        let v10173 = v10172 - v6827;
+        let v10174 = v217 * v10173;
+        let v10175 = v3557 * v10174;
+        let v10176 = v6826 + v10175;
+        let v10177 = v2750 * v10176;
+        let v10178 = v3560 * v10174;
+        let v10179 = v6828 + v10178;
+        let v10180 = v2738 * v10179;
+        let v10181 = v10177 + v10180;
+        let v10182 = v3561 * v10174;
+        let v10183 = v6829 + v10182;
+        let v10184 = v2727 * v10183;
         let v10185 = v10181 + v10184;
-        let v10186 = v3924 * v10178;
-        let v10187 = v6979 + v10186;
-        let v10188 = v3500 * v10187;
-        let v10189 = v10185 + v10188;
-        let v10190 = -v10189;
-        let v10191 = if params[68] == 0.0 { 0.0 } else { v10190 };
-        let v10192 = v3722 * v10137;
-        let v10193 = v6983 + v10192;
-        let v10194 = v3692 * v10193;
-        let v10195 = v6982 + v10194;
-        let v10196 = v3643 * v10195;
-        let v10197 = v6981 + v10196;
-        let v10198 = v3927 * v10197;
-        let v10199 = v10198 - v6984;
-        let v10200 = v217 * v10199;
-        let v10201 = v3925 * v10200;
-        let v10202 = v6980 + v10201;
-        let v10203 = v3523 * v10202;
-        let v10204 = v3928 * v10200;
-        let v10205 = v6985 + v10204;
-        let v10206 = v3511 * v10205;
-        let v10207 = v10203 + v10206;
-        let v10208 = v3929 * v10200;
-        let v10209 = v6986 + v10208;
-        let v10210 = v3500 * v10209;
-        let v10211 = v10207 + v10210;
-        let v10212 = -v10211;
-        let v10213 = if params[68] == 0.0 { 0.0 } else { v10212 };
-        let v10214 = v3669 * v10195;
-        let v10215 = v6989 + v10214;
-        let v10216 = v3616 * v10215;
-        let v10217 = v6988 + v10216;
-        let v10218 = v3932 * v10217;
-        let v10219 = v10218 - v6990;
-        let v10220 = v217 * v10219;
-        let v10221 = v3930 * v10220;
-        let v10222 = v6987 + v10221;
-        let v10223 = v3523 * v10222;
-        let v10224 = v3933 * v10220;
-        let v10225 = v6991 + v10224;
-        let v10226 = v3511 * v10225;
-        let v10227 = v10223 + v10226;
-        let v10228 = v3934 * v10220;
-        let v10229 = v6992 + v10228;
-        let v10230 = v3500 * v10229;
-        let v10231 = v10227 + v10230;
-        let v10232 = -v10231;
-        let v10233 = if params[68] == 0.0 { 0.0 } else { v10232 };
-        let v10234 = v3642 * v10215;
-        let v10235 = v6995 + v10234;
-        let v10236 = v3589 * v10235;
-        let v10237 = v6994 + v10236;
-        let v10238 = v3937 * v10237;
-        let v10239 = v10238 - v6996;
-        let v10240 = v217 * v10239;
-        let v10241 = v3935 * v10240;
-        let v10242 = v6993 + v10241;
-        let v10243 = v3523 * v10242;
-        let v10244 = v3938 * v10240;
-        let v10245 = v6997 + v10244;
-        let v10246 = v3511 * v10245;
-        let v10247 = v10243 + v10246;
-        let v10248 = v3939 * v10240;
-        let v10249 = v6998 + v10248;
-        let v10250 = v3500 * v10249;
-        let v10251 = v10247 + v10250;
-        let v10252 = -v10251;
-        let v10253 = if params[68] == 0.0 { 0.0 } else { v10252 };
-        let v10254 = v3615 * v10235;
-        let v10255 = v7000 + v10254;
-        let v10256 = v3559 * v10255;
-        let v10257 = v10256 - v7001;
-        let v10258 = v3942 * v10257;
-        let v10259 = v10258 - v7002;
-        let v10260 = v217 * v10259;
-        let v10261 = v3940 * v10260;
-        let v10262 = v6999 + v10261;
-        let v10263 = v3523 * v10262;
-        let v10264 = v3943 * v10260;
-        let v10265 = v7003 + v10264;
-        let v10266 = v3511 * v10265;
-        let v10267 = v10263 + v10266;
-        let v10268 = v3944 * v10260;
-        let v10269 = v7004 + v10268;
-        let v10270 = v3500 * v10269;
-        let v10271 = v10267 + v10270;
-        let v10272 = -v10271;
-        let v10273 = if params[68] == 0.0 { 0.0 } else { v10272 };
-        let v10274 = v3670 * v10193;
-        let v10275 = v7006 + v10274;
-        let v10276 = v3947 * v10275;
-        let v10277 = v10276 - v7007;
-        let v10278 = v217 * v10277;
-        let v10279 = v3945 * v10278;
-        let v10280 = v7005 + v10279;
-        let v10281 = v3523 * v10280;
-        let v10282 = v3948 * v10278;
-        let v10283 = v7008 + v10282;
-        let v10284 = v3511 * v10283;
-        let v10285 = v10281 + v10284;
-        let v10286 = v3949 * v10278;
-        let v10287 = v7009 + v10286;
-        let v10288 = v3500 * v10287;
-        let v10289 = v10285 + v10288;
-        let v10290 = -v10289;
-        let v10291 = if params[68] == 0.0 { 0.0 } else { v10290 };
-        let v10292 = v3521 * v10060;
-        let v10293 = v3509 * v10063;
-        let v10294 = v10292 + v10293;
-        let v10295 = v3498 * v10067;
-        let v10296 = v10294 + v10295;
-        let v10297 = -v10296;
-        let v10298 = if params[68] == 0.0 { 0.0 } else { v10297 };
-        let v10299 = v3521 * v10180;
-        let v10300 = v3509 * v10183;
-        let v10301 = v10299 + v10300;
-        let v10302 = v3498 * v10187;
-        let v10303 = v10301 + v10302;
-        let v10304 = -v10303;
-        let v10305 = if params[68] == 0.0 { 0.0 } else { v10304 };
-        let v10306 = v3521 * v10080;
-        let v10307 = v3509 * v10083;
-        let v10308 = v10306 + v10307;
-        let v10309 = v3498 * v10087;
-        let v10310 = v10308 + v10309;
-        let v10311 = -v10310;
-        let v10312 = if params[68] == 0.0 { 0.0 } else { v10311 };
-        let v10313 = v3588 * v10255;
-        let v10314 = v7012 + v10313;
-        let v10315 = v3536 * v10314;
-        let v10316 = v3952 * v10315;
-        let v10317 = v7011 + v10316;
-        let v10318 = v217 * v10317;
-        let v10319 = v3950 * v10318;
-        let v10320 = v7010 + v10319;
-        let v10321 = v3521 * v10320;
-        let v10322 = v3953 * v10318;
-        let v10323 = v7013 + v10322;
-        let v10324 = v3509 * v10323;
-        let v10325 = v10321 + v10324;
-        let v10326 = v3954 * v10318;
-        let v10327 = v7014 + v10326;
-        let v10328 = v3498 * v10327;
-        let v10329 = v10325 + v10328;
-        let v10330 = if params[68] == 0.0 { 0.0 } else { v10329 };
-        let v10331 = v3521 * v10202;
-        let v10332 = v3509 * v10205;
-        let v10333 = v10331 + v10332;
-        let v10334 = v3498 * v10209;
-        let v10335 = v10333 + v10334;
-        let v10336 = -v10335;
-        let v10337 = if params[68] == 0.0 { 0.0 } else { v10336 };
-        let v10338 = v3521 * v10222;
-        let v10339 = v3509 * v10225;
-        let v10340 = v10338 + v10339;
-        let v10341 = v3498 * v10229;
-        let v10342 = v10340 + v10341;
-        let v10343 = -v10342;
-        let v10344 = if params[68] == 0.0 { 0.0 } else { v10343 };
-        let v10345 = v3521 * v10242;
-        let v10346 = v3509 * v10245;
-        let v10347 = v10345 + v10346;
-        let v10348 = v3498 * v10249;
+        let v10186 = -v10185;
+        let v10187 = if params[52] == 0.0 { 0.0 } else { v10186 };
+        let v10188 = if v3115 == 0.0 { 0.0 } else { v10187 };
+        let v10189 = v2748 * v10176;
+        let v10190 = v2736 * v10179;
+        let v10191 = v10189 + v10190;
+        let v10192 = v2725 * v10183;
+        let v10193 = v10191 + v10192;
+        let v10194 = -v10193;
+        let v10195 = if params[52] == 0.0 { 0.0 } else { v10194 };
+        let v10196 = if v3115 == 0.0 { 0.0 } else { v10195 };
+        let v10197 = v2746 * v10176;
+        let v10198 = v2734 * v10179;
+        let v10199 = v10197 + v10198;
+        let v10200 = v2722 * v10183;
+        let v10201 = v10199 + v10200;
+        let v10202 = -v10201;
+        let v10203 = if params[52] == 0.0 { 0.0 } else { v10202 };
+        let v10204 = if v3115 == 0.0 { 0.0 } else { v10203 };
+        (v10188, v10196, v10204)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10205 = v10166 + v10188;
+    let v10206 = v10167 + v10196;
+    let v10207 = v10168 + v10204;
+    let (v10227, v10235, v10243) = if v2201 != 0.0 {
+        let v10208 = v6585 * v8869;
+        let v10209 = v2640 * v9949;
+        let v10210 = v10208 + v10209;
+        let v10211 = v2645 * v10210;
+        let v10212 = v10211 - v6866;
+        let v10213 = v217 * v10212;
+        let v10214 = v2643 * v10213;
+        let v10215 = v6865 + v10214;
+        let v10216 = v1836 * v10215;
+        let v10217 = v2646 * v10213;
+        let v10218 = v6867 + v10217;
+        let v10219 = v1824 * v10218;
+        let v10220 = v10216 + v10219;
+        let v10221 = v2647 * v10213;
+        let v10222 = v6868 + v10221;
+        let v10223 = v1813 * v10222;
+        let v10224 = v10220 + v10223;
+        let v10225 = -v10224;
+        let v10226 = if params[36] == 0.0 { 0.0 } else { v10225 };
+        let v10227 = if v2201 == 0.0 { 0.0 } else { v10226 };
+        let v10228 = v1834 * v10215;
+        let v10229 = v1822 * v10218;
+        let v10230 = v10228 + v10229;
+        let v10231 = v1811 * v10222;
+        let v10232 = v10230 + v10231;
+        let v10233 = -v10232;
+        let v10234 = if params[36] == 0.0 { 0.0 } else { v10233 };
+        let v10235 = if v2201 == 0.0 { 0.0 } else { v10234 };
+        let v10236 = v1832 * v10215;
+        let v10237 = v1820 * v10218;
+        let v10238 = v10236 + v10237;
+        let v10239 = v1808 * v10222;
+        let v10240 = v10238 + v10239;
+        let v10241 = -v10240;
+        let v10242 = if params[36] == 0.0 { 0.0 } else { v10241 };
+        let v10243 = if v2201 == 0.0 { 0.0 } else { v10242 };
+        (v10227, v10235, v10243)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10244 = v10205 + v10227;
+    let v10245 = v10244 + v10007;
+    let v10246 = 0.09465 * v10245;
+    let v10247 = v9119 + v10246;
+    let v10248 = v27 * v10247;
+    let v10249 = v6928 + v10248;
+    let v10250 = v10014 + v10249;
+    let v10251 = v13 * v10250;
+    let v10252 = v10251 - v6929;
+    let v10253 = v33 * v10247;
+    let v10254 = v10253 - v6930;
+    let v10255 = v12 * v10250;
+    let v10256 = v6931 + v10255;
+    let v10257 = v10206 + v10235;
+    let v10258 = v10257 + v10019;
+    let v10259 = 0.09465 * v10258;
+    let v10260 = v9442 + v10259;
+    let v10261 = v27 * v10260;
+    let v10262 = v6932 + v10261;
+    let v10263 = v10031 + v10262;
+    let v10264 = v13 * v10263;
+    let v10265 = v10264 - v6933;
+    let v10266 = v33 * v10260;
+    let v10267 = v10266 - v6934;
+    let v10268 = v12 * v10263;
+    let v10269 = v6935 + v10268;
+    let v10270 = v10207 + v10243;
+    let v10271 = v10270 + v10036;
+    let v10272 = 0.09465 * v10271;
+    let v10273 = v9497 + v10272;
+    let v10274 = v27 * v10273;
+    let v10275 = v6936 + v10274;
+    let v10276 = v10043 - v10275;
+    let v10277 = v13 * v10276;
+    let v10278 = v10277 - v6937;
+    let v10279 = v33 * v10273;
+    let v10280 = v10279 - v6938;
+    let v10281 = v12 * v10276;
+    let v10282 = v6939 + v10281;
+    let v10283 = v87 * v10276;
+    let v10284 = v6940 + v10283;
+    let v10285 = v57 * v10250;
+    let v10286 = v6941 + v10285;
+    let v10287 = v16 * v10263;
+    let v10288 = v10287 - v6942;
+    let v10289 = v15 * v10276;
+    let v10290 = v10289 - v6943;
+    let v10291 = v53 * v10250;
+    let v10292 = v6944 + v10291;
+    let v10293 = v6 * v10263;
+    let v10294 = v6945 + v10293;
+    let v10295 = v89 * v10273;
+    let v10296 = v10295 - v6947;
+    let v10297 = v60 * v10247;
+    let v10298 = v6948 + v10297;
+    let v10299 = v10296 + v10298;
+    let v10300 = v19 * v10260;
+    let v10301 = v6949 + v10300;
+    let v10302 = v10299 + v10301;
+    let v10303 = 4.8965888601467475e-12 * v10302;
+    let v10304 = v10063 + v10303;
+    let v10305 = v67 * v10247;
+    let v10306 = v6950 + v10305;
+    let v10307 = v95 * v10273;
+    let v10308 = v6951 + v10307;
+    let v10309 = v10306 - v10308;
+    let v10310 = v30 * v10260;
+    let v10311 = v10310 - v6952;
+    let v10312 = v10309 + v10311;
+    let v10313 = v10304 + v10312;
+    let v10314 = v24 * v10313;
+    let v10315 = v6946 + v10314;
+    let v10316 = v9593 - v10315;
+    let v10317 = v10065 - v10302;
+    let v10318 = 4.8965888601467475e-12 * v10312;
+    let v10319 = v10317 + v10318;
+    let v10320 = v25 * v10319;
+    let v10321 = v10320 - v6953;
+    let v10322 = v10316 + v10321;
+    let v10323 = v5667 * v10322;
+    let v10324 = v10323 - v9594;
+    let v10325 = params[168] * v10324;
+    let v10326 = -v10325;
+    let (v10346, v10354, v10362) = if v4856 != 0.0 {
+        let v10327 = v6434 * v8948;
+        let v10328 = v5276 * v8972;
+        let v10329 = v10327 + v10328;
+        let v10330 = v5281 * v10329;
+        let v10331 = v10330 - v6985;
+        let v10332 = v217 * v10331;
+        let v10333 = v5279 * v10332;
+        let v10334 = v6984 + v10333;
+        let v10335 = v4580 * v10334;
+        let v10336 = v5282 * v10332;
+        let v10337 = v6986 + v10336;
+        let v10338 = v4568 * v10337;
+        let v10339 = v10335 + v10338;
+        let v10340 = v5283 * v10332;
+        let v10341 = v6987 + v10340;
+        let v10342 = v4557 * v10341;
+        let v10343 = v10339 + v10342;
+        let v10344 = -v10343;
+        let v10345 = if params[84] == 0.0 { 0.0 } else { v10344 };
+        let v10346 = if v4856 == 0.0 { 0.0 } else { v10345 };
+        let v10347 = v4578 * v10334;
+        let v10348 = v4566 * v10337;
         let v10349 = v10347 + v10348;
-        let v10350 = -v10349;
-        let v10351 = if params[68] == 0.0 { 0.0 } else { v10350 };
-        let v10352 = v3521 * v10262;
-        let v10353 = v3509 * v10265;
-        let v10354 = v10352 + v10353;
-        let v10355 = v3498 * v10269;
-        let v10356 = v10354 + v10355;
-        let v10357 = -v10356;
-        let v10358 = if params[68] == 0.0 { 0.0 } else { v10357 };
-        let v10359 = v3521 * v10280;
-        let v10360 = v3509 * v10283;
-        let v10361 = v10359 + v10360;
-        let v10362 = v3498 * v10287;
-        let v10363 = v10361 + v10362;
-        let v10364 = -v10363;
-        let v10365 = if params[68] == 0.0 { 0.0 } else { v10364 };
-        let v10366 = v3521 * v10104;
-        let v10367 = v3509 * v10107;
+        let v10350 = v4555 * v10341;
+        let v10351 = v10349 + v10350;
+        let v10352 = -v10351;
+        let v10353 = if params[84] == 0.0 { 0.0 } else { v10352 };
+        let v10354 = if v4856 == 0.0 { 0.0 } else { v10353 };
+        let v10355 = v4576 * v10334;
+        let v10356 = v4564 * v10337;
+        let v10357 = v10355 + v10356;
+        let v10358 = v4552 * v10341;
+        let v10359 = v10357 + v10358;
+        let v10360 = -v10359;
+        let v10361 = if params[84] == 0.0 { 0.0 } else { v10360 };
+        let v10362 = if v4856 == 0.0 { 0.0 } else { v10361 };
+        (v10346, v10354, v10362)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10363 = v10346 - v9162;
+    let v10364 = v10354 - v9395;
+    let v10365 = v10362 - v9507;
+    let (v10385, v10393, v10401) = if v3941 != 0.0 {
+        let v10366 = v6486 * v8918;
+        let v10367 = v4361 * v9828;
         let v10368 = v10366 + v10367;
-        let v10369 = v3498 * v10111;
-        let v10370 = v10368 + v10369;
-        let v10371 = -v10370;
-        let v10372 = if params[68] == 0.0 { 0.0 } else { v10371 };
-        let v10373 = v3521 * v10124;
-        let v10374 = v3509 * v10127;
-        let v10375 = v10373 + v10374;
-        let v10376 = v3498 * v10131;
-        let v10377 = v10375 + v10376;
-        let v10378 = -v10377;
-        let v10379 = if params[68] == 0.0 { 0.0 } else { v10378 };
-        let v10380 = v3521 * v10144;
-        let v10381 = v3509 * v10147;
-        let v10382 = v10380 + v10381;
-        let v10383 = v3498 * v10151;
-        let v10384 = v10382 + v10383;
-        let v10385 = -v10384;
-        let v10386 = if params[68] == 0.0 { 0.0 } else { v10385 };
-        let v10387 = v3521 * v10162;
-        let v10388 = v3509 * v10165;
-        let v10389 = v10387 + v10388;
-        let v10390 = v3498 * v10169;
-        let v10391 = v10389 + v10390;
-        let v10392 = -v10391;
-        let v10393 = if params[68] == 0.0 { 0.0 } else { v10392 };
-        let v10394 = v3523 * v10320;
-        let v10395 = v3511 * v10323;
+        let v10369 = v4366 * v10368;
+        let v10370 = v10369 - v7024;
+        let v10371 = v217 * v10370;
+        let v10372 = v4364 * v10371;
+        let v10373 = v7023 + v10372;
+        let v10374 = v3665 * v10373;
+        let v10375 = v4367 * v10371;
+        let v10376 = v7025 + v10375;
+        let v10377 = v3653 * v10376;
+        let v10378 = v10374 + v10377;
+        let v10379 = v4368 * v10371;
+        let v10380 = v7026 + v10379;
+        let v10381 = v3642 * v10380;
+        let v10382 = v10378 + v10381;
+        let v10383 = -v10382;
+        let v10384 = if params[68] == 0.0 { 0.0 } else { v10383 };
+        let v10385 = if v3941 == 0.0 { 0.0 } else { v10384 };
+        let v10386 = v3663 * v10373;
+        let v10387 = v3651 * v10376;
+        let v10388 = v10386 + v10387;
+        let v10389 = v3640 * v10380;
+        let v10390 = v10388 + v10389;
+        let v10391 = -v10390;
+        let v10392 = if params[68] == 0.0 { 0.0 } else { v10391 };
+        let v10393 = if v3941 == 0.0 { 0.0 } else { v10392 };
+        let v10394 = v3661 * v10373;
+        let v10395 = v3649 * v10376;
         let v10396 = v10394 + v10395;
-        let v10397 = v3500 * v10327;
+        let v10397 = v3637 * v10380;
         let v10398 = v10396 + v10397;
         let v10399 = -v10398;
         let v10400 = if params[68] == 0.0 { 0.0 } else { v10399 };
-        let v10401 = v3519 * v10060;
-        let v10402 = v3507 * v10063;
-        let v10403 = v10401 + v10402;
-        let v10404 = v3495 * v10067;
-        let v10405 = v10403 + v10404;
-        let v10406 = -v10405;
-        let v10407 = if params[68] == 0.0 { 0.0 } else { v10406 };
-        let v10408 = v3519 * v10080;
-        let v10409 = v3507 * v10083;
-        let v10410 = v10408 + v10409;
-        let v10411 = v3495 * v10087;
-        let v10412 = v10410 + v10411;
-        let v10413 = -v10412;
-        let v10414 = if params[68] == 0.0 { 0.0 } else { v10413 };
-        let v10415 = v3519 * v10104;
-        let v10416 = v3507 * v10107;
-        let v10417 = v10415 + v10416;
-        let v10418 = v3495 * v10111;
-        let v10419 = v10417 + v10418;
-        let v10420 = -v10419;
-        let v10421 = if params[68] == 0.0 { 0.0 } else { v10420 };
-        let v10422 = v3519 * v10124;
-        let v10423 = v3507 * v10127;
-        let v10424 = v10422 + v10423;
-        let v10425 = v3495 * v10131;
-        let v10426 = v10424 + v10425;
-        let v10427 = -v10426;
-        let v10428 = if params[68] == 0.0 { 0.0 } else { v10427 };
-        let v10429 = v3519 * v10144;
-        let v10430 = v3507 * v10147;
-        let v10431 = v10429 + v10430;
-        let v10432 = v3495 * v10151;
-        let v10433 = v10431 + v10432;
-        let v10434 = -v10433;
-        let v10435 = if params[68] == 0.0 { 0.0 } else { v10434 };
-        let v10436 = v3519 * v10180;
-        let v10437 = v3507 * v10183;
-        let v10438 = v10436 + v10437;
-        let v10439 = v3495 * v10187;
-        let v10440 = v10438 + v10439;
-        let v10441 = -v10440;
-        let v10442 = if params[68] == 0.0 { 0.0 } else { v10441 };
-        let v10443 = v3519 * v10162;
-        let v10444 = v3507 * v10165;
-        let v10445 = v10443 + v10444;
-        let v10446 = v3495 * v10169;
-        let v10447 = v10445 + v10446;
-        let v10448 = -v10447;
-        let v10449 = if params[68] == 0.0 { 0.0 } else { v10448 };
-        let v10450 = v3519 * v10202;
-        let v10451 = v3507 * v10205;
-        let v10452 = v10450 + v10451;
-        let v10453 = v3495 * v10209;
-        let v10454 = v10452 + v10453;
-        let v10455 = -v10454;
-        let v10456 = if params[68] == 0.0 { 0.0 } else { v10455 };
-        let v10457 = v3519 * v10222;
-        let v10458 = v3507 * v10225;
-        let v10459 = v10457 + v10458;
-        let v10460 = v3495 * v10229;
-        let v10461 = v10459 + v10460;
-        let v10462 = -v10461;
-        let v10463 = if params[68] == 0.0 { 0.0 } else { v10462 };
-        let v10464 = v3519 * v10242;
-        let v10465 = v3507 * v10245;
+        let v10401 = if v3941 == 0.0 { 0.0 } else { v10400 };
+        (v10385, v10393, v10401)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10402 = v10363 + v10385;
+    let v10403 = v10364 + v10393;
+    let v10404 = v10365 + v10401;
+    let (v10424, v10432, v10440) = if v3026 != 0.0 {
+        let v10405 = v6537 * v8889;
+        let v10406 = v3446 * v9891;
+        let v10407 = v10405 + v10406;
+        let v10408 = v3451 * v10407;
+        let v10409 = v10408 - v7063;
+        let v10410 = v217 * v10409;
+        let v10411 = v3449 * v10410;
+        let v10412 = v7062 + v10411;
+        let v10413 = v2750 * v10412;
+        let v10414 = v3452 * v10410;
+        let v10415 = v7064 + v10414;
+        let v10416 = v2738 * v10415;
+        let v10417 = v10413 + v10416;
+        let v10418 = v3453 * v10410;
+        let v10419 = v7065 + v10418;
+        let v10420 = v2727 * v10419;
+        let v10421 = v10417 + v10420;
+        let v10422 = -v10421;
+        let v10423 = if params[52] == 0.0 { 0.0 } else { v10422 };
+        let v10424 = if v3026 == 0.0 { 0.0 } else { v10423 };
+        let v10425 = v2748 * v10412;
+        let v10426 = v2736 * v10415;
+        let v10427 = v10425 + v10426;
+        let v10428 = v2725 * v10419;
+        let v10429 = v10427 + v10428;
+        let v10430 = -v10429;
+        let v10431 = if params[52] == 0.0 { 0.0 } else { v10430 };
+        let v10432 = if v3026 == 0.0 { 0.0 } else { v10431 };
+        let v10433 = v2746 * v10412;
+        let v10434 = v2734 * v10415;
+        let v10435 = v10433 + v10434;
+        let v10436 = v2722 * v10419;
+        let v10437 = v10435 + v10436;
+        let v10438 = -v10437;
+        let v10439 = if params[52] == 0.0 { 0.0 } else { v10438 };
+        let v10440 = if v3026 == 0.0 { 0.0 } else { v10439 };
+        (v10424, v10432, v10440)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10441 = v10402 + v10424;
+    let v10442 = v10403 + v10432;
+    let v10443 = v10404 + v10440;
+    let (v10463, v10471, v10479) = if v2112 != 0.0 {
+        let v10444 = v6588 * v8863;
+        let v10445 = v2532 * v9955;
+        let v10446 = v10444 + v10445;
+        let v10447 = v2537 * v10446;
+        let v10448 = v10447 - v7102;
+        let v10449 = v217 * v10448;
+        let v10450 = v2535 * v10449;
+        let v10451 = v7101 + v10450;
+        let v10452 = v1836 * v10451;
+        let v10453 = v2538 * v10449;
+        let v10454 = v7103 + v10453;
+        let v10455 = v1824 * v10454;
+        let v10456 = v10452 + v10455;
+        let v10457 = v2539 * v10449;
+        let v10458 = v7104 + v10457;
+        let v10459 = v1813 * v10458;
+        let v10460 = v10456 + v10459;
+        let v10461 = -v10460;
+        let v10462 = if params[36] == 0.0 { 0.0 } else { v10461 };
+        let v10463 = if v2112 == 0.0 { 0.0 } else { v10462 };
+        let v10464 = v1834 * v10451;
+        let v10465 = v1822 * v10454;
         let v10466 = v10464 + v10465;
-        let v10467 = v3495 * v10249;
+        let v10467 = v1811 * v10458;
         let v10468 = v10466 + v10467;
         let v10469 = -v10468;
-        let v10470 = if params[68] == 0.0 { 0.0 } else { v10469 };
-        let v10471 = v3519 * v10262;
-        let v10472 = v3507 * v10265;
-        let v10473 = v10471 + v10472;
-        let v10474 = v3495 * v10269;
-        let v10475 = v10473 + v10474;
-        let v10476 = -v10475;
-        let v10477 = if params[68] == 0.0 { 0.0 } else { v10476 };
-        let v10478 = v3519 * v10280;
-        let v10479 = v3507 * v10283;
-        let v10480 = v10478 + v10479;
-        let v10481 = v3495 * v10287;
-        let v10482 = v10480 + v10481;
-        let v10483 = -v10482;
-        let v10484 = if params[68] == 0.0 { 0.0 } else { v10483 };
-        (
-            v10071, v10091, v10115, v10135, v10155, v10173, v10191, v10213, v10233, v10253, v10273,
-            v10291, v10298, v10305, v10312, v10330, v10337, v10344, v10351, v10358, v10365, v10372,
-            v10379, v10386, v10393, v10400, v10407, v10414, v10421, v10428, v10435, v10442, v10449,
-            v10456, v10463, v10470, v10477, v10484,
-        )
+        let v10470 = if params[36] == 0.0 { 0.0 } else { v10469 };
+        let v10471 = if v2112 == 0.0 { 0.0 } else { v10470 };
+        let v10472 = v1832 * v10451;
+        let v10473 = v1820 * v10454;
+        let v10474 = v10472 + v10473;
+        let v10475 = v1808 * v10458;
+        let v10476 = v10474 + v10475;
+        let v10477 = -v10476;
+        let v10478 = if params[36] == 0.0 { 0.0 } else { v10477 };
+        let v10479 = if v2112 == 0.0 { 0.0 } else { v10478 };
+        (v10463, v10471, v10479)
     } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0,
-        )
+        (0.0, 0.0, 0.0)
     };
-    let v10485 = v10014 + v10071;
-    let v10486 = v10015 + v10091;
-    let v10487 = v10016 + v10115;
-    let v10488 = v10017 + v10135;
-    let v10489 = v10018 + v10155;
-    let v10490 = v10019 + v10173;
-    let v10491 = v10020 + v10191;
-    let v10492 = v10021 + v10213;
-    let v10493 = v10022 + v10233;
-    let v10494 = v10023 + v10253;
-    let v10495 = v10024 + v10273;
-    let v10496 = v10025 + v10291;
-    let v10497 = v10026 + v10298;
-    let v10498 = v10027 + v10305;
-    let v10499 = v10028 + v10312;
-    let v10500 = v10029 + v10330;
-    let v10501 = v10030 + v10337;
-    let v10502 = v10031 + v10344;
-    let v10503 = v10032 + v10351;
-    let v10504 = v10033 + v10358;
-    let v10505 = v10034 + v10365;
-    let v10506 = v10035 + v10372;
-    let v10507 = v10036 + v10379;
-    let v10508 = v10037 + v10386;
-    let v10509 = v10038 + v10393;
-    let v10510 = v10039 + v10400;
-    let v10511 = v10040 + v10407;
-    let v10512 = v10041 + v10414;
-    let v10513 = v10042 + v10421;
-    let v10514 = v10043 + v10428;
-    let v10515 = v10044 + v10435;
-    let v10516 = v10046 + v10442;
-    let v10517 = v10516 + v10449;
-    let v10518 = v10047 + v10456;
-    let v10519 = v10048 + v10463;
-    let v10520 = v10049 + v10470;
-    let v10521 = v10050 + v10477;
-    let v10522 = v10051 + v10484;
-    let (
-        v10542,
-        v10562,
-        v10586,
-        v10606,
-        v10626,
-        v10644,
-        v10662,
-        v10684,
-        v10704,
-        v10724,
-        v10744,
-        v10762,
-        v10769,
-        v10776,
-        v10783,
-        v10801,
-        v10808,
-        v10815,
-        v10822,
-        v10829,
-        v10836,
-        v10843,
-        v10850,
-        v10857,
-        v10864,
-        v10871,
-        v10878,
-        v10885,
-        v10892,
-        v10899,
-        v10906,
-        v10913,
-        v10920,
-        v10927,
-        v10934,
-        v10941,
-        v10948,
-        v10955,
-    ) = if params[52] != 0.0 {
-        let v10523 = if params[36] == 0.0 { 0.0 } else { v7884 };
-        let v10524 = v10523 + v7412;
-        let v10525 = v3015 * v10524;
-        let v10526 = v7411 + v10525;
-        let v10527 = v3047 * v10526;
-        let v10528 = v10527 - v7413;
-        let v10529 = v217 * v10528;
-        let v10530 = v3045 * v10529;
-        let v10531 = v7410 + v10530;
-        let v10532 = v2678 * v10531;
-        let v10533 = v3048 * v10529;
-        let v10534 = v7414 + v10533;
-        let v10535 = v2666 * v10534;
-        let v10536 = v10532 + v10535;
-        let v10537 = v3049 * v10529;
-        let v10538 = v7415 + v10537;
-        let v10539 = v2655 * v10538;
-        let v10540 = v10536 + v10539;
-        let v10541 = -v10540;
-        let v10542 = if params[52] == 0.0 { 0.0 } else { v10541 };
-        let v10543 = v3041 * v10524;
-        let v10544 = v7419 + v10543;
-        let v10545 = v2985 * v10544;
-        let v10546 = v7418 + v10545;
-        let v10547 = v3052 * v10546;
-        let v10548 = v10547 - v7420;
-        let v10549 = v217 * v10548;
-        let v10550 = v3050 * v10549;
-        let v10551 = v7417 + v10550;
-        let v10552 = v2678 * v10551;
-        let v10553 = v3053 * v10549;
-        let v10554 = v7421 + v10553;
-        let v10555 = v2666 * v10554;
-        let v10556 = v10552 + v10555;
-        let v10557 = v3054 * v10549;
-        let v10558 = v7422 + v10557;
-        let v10559 = v2655 * v10558;
-        let v10560 = v10556 + v10559;
-        let v10561 = -v10560;
-        let v10562 = if params[52] == 0.0 { 0.0 } else { v10561 };
-        let v10563 = v3014 * v10544;
-        let v10564 = v7427 + v10563;
-        let v10565 = v2984 * v10564;
-        let v10566 = v7426 + v10565;
-        let v10567 = v2961 * v10566;
-        let v10568 = v7425 + v10567;
-        let v10569 = v2905 * v10568;
-        let v10570 = v7424 + v10569;
-        let v10571 = v3057 * v10570;
-        let v10572 = v10571 - v7428;
-        let v10573 = v217 * v10572;
-        let v10574 = v3055 * v10573;
-        let v10575 = v7423 + v10574;
-        let v10576 = v2678 * v10575;
-        let v10577 = v3058 * v10573;
-        let v10578 = v7429 + v10577;
-        let v10579 = v2666 * v10578;
+    let v10480 = v10441 + v10463;
+    let v10481 = 0.3 * v10480;
+    let v10482 = v10442 + v10471;
+    let v10483 = 0.3 * v10482;
+    let v10484 = v10443 + v10479;
+    let v10485 = 0.3 * v10484;
+    let (v10505, v10513, v10521) = if v4827 != 0.0 {
+        let v10486 = v6435 * v8946;
+        let v10487 = v5238 * v8974;
+        let v10488 = v10486 + v10487;
+        let v10489 = v5243 * v10488;
+        let v10490 = v10489 - v7144;
+        let v10491 = v217 * v10490;
+        let v10492 = v5241 * v10491;
+        let v10493 = v7143 + v10492;
+        let v10494 = v4580 * v10493;
+        let v10495 = v5244 * v10491;
+        let v10496 = v7145 + v10495;
+        let v10497 = v4568 * v10496;
+        let v10498 = v10494 + v10497;
+        let v10499 = v5245 * v10491;
+        let v10500 = v7146 + v10499;
+        let v10501 = v4557 * v10500;
+        let v10502 = v10498 + v10501;
+        let v10503 = -v10502;
+        let v10504 = if params[84] == 0.0 { 0.0 } else { v10503 };
+        let v10505 = if v4827 == 0.0 { 0.0 } else { v10504 };
+        let v10506 = v4578 * v10493;
+        let v10507 = v4566 * v10496;
+        let v10508 = v10506 + v10507;
+        let v10509 = v4555 * v10500;
+        let v10510 = v10508 + v10509;
+        let v10511 = -v10510;
+        let v10512 = if params[84] == 0.0 { 0.0 } else { v10511 };
+        let v10513 = if v4827 == 0.0 { 0.0 } else { v10512 };
+        let v10514 = v4576 * v10493;
+        let v10515 = v4564 * v10496;
+        let v10516 = v10514 + v10515;
+        let v10517 = v4552 * v10500;
+        let v10518 = v10516 + v10517;
+        let v10519 = -v10518;
+        let v10520 = if params[84] == 0.0 { 0.0 } else { v10519 };
+        let v10521 = if v4827 == 0.0 { 0.0 } else { v10520 };
+        (v10505, v10513, v10521)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10522 = v10505 - v9180;
+    let v10523 = v10513 - v9400;
+    let v10524 = v10521 - v9512;
+    let (v10544, v10552, v10560) = if v3912 != 0.0 {
+        let v10525 = v6487 * v8916;
+        let v10526 = v4323 * v9830;
+        let v10527 = v10525 + v10526;
+        let v10528 = v4328 * v10527;
+        let v10529 = v10528 - v7183;
+        let v10530 = v217 * v10529;
+        let v10531 = v4326 * v10530;
+        let v10532 = v7182 + v10531;
+        let v10533 = v3665 * v10532;
+        let v10534 = v4329 * v10530;
+        let v10535 = v7184 + v10534;
+        let v10536 = v3653 * v10535;
+        let v10537 = v10533 + v10536;
+        let v10538 = v4330 * v10530;
+        let v10539 = v7185 + v10538;
+        let v10540 = v3642 * v10539;
+        let v10541 = v10537 + v10540;
+        let v10542 = -v10541;
+        let v10543 = if params[68] == 0.0 { 0.0 } else { v10542 };
+        let v10544 = if v3912 == 0.0 { 0.0 } else { v10543 };
+        let v10545 = v3663 * v10532;
+        let v10546 = v3651 * v10535;
+        let v10547 = v10545 + v10546;
+        let v10548 = v3640 * v10539;
+        let v10549 = v10547 + v10548;
+        let v10550 = -v10549;
+        let v10551 = if params[68] == 0.0 { 0.0 } else { v10550 };
+        let v10552 = if v3912 == 0.0 { 0.0 } else { v10551 };
+        let v10553 = v3661 * v10532;
+        let v10554 = v3649 * v10535;
+        let v10555 = v10553 + v10554;
+        let v10556 = v3637 * v10539;
+        let v10557 = v10555 + v10556;
+        let v10558 = -v10557;
+        let v10559 = if params[68] == 0.0 { 0.0 } else { v10558 };
+        let v10560 = if v3912 == 0.0 { 0.0 } else { v10559 };
+        (v10544, v10552, v10560)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10561 = v10522 + v10544;
+    let v10562 = v10523 + v10552;
+    let v10563 = v10524 + v10560;
+    let (v10583, v10591, v10599) = if v2997 != 0.0 {
+        let v10564 = v6538 * v8887;
+        let v10565 = v3408 * v9893;
+        let v10566 = v10564 + v10565;
+        let v10567 = v3413 * v10566;
+        let v10568 = v10567 - v7222;
+        let v10569 = v217 * v10568;
+        let v10570 = v3411 * v10569;
+        let v10571 = v7221 + v10570;
+        let v10572 = v2750 * v10571;
+        let v10573 = v3414 * v10569;
+        let v10574 = v7223 + v10573;
+        let v10575 = v2738 * v10574;
+        let v10576 = v10572 + v10575;
+        let v10577 = v3415 * v10569;
+        let v10578 = v7224 + v10577;
+        let v10579 = v2727 * v10578;
         let v10580 = v10576 + v10579;
-        let v10581 = v3059 * v10573;
-        let v10582 = v7430 + v10581;
-        let v10583 = v2655 * v10582;
-        let v10584 = v10580 + v10583;
-        let v10585 = -v10584;
-        let v10586 = if params[52] == 0.0 { 0.0 } else { v10585 };
-        let v10587 = v2931 * v10568;
-        let v10588 = v7433 + v10587;
-        let v10589 = v2878 * v10588;
-        let v10590 = v7432 + v10589;
-        let v10591 = v3062 * v10590;
-        let v10592 = v10591 - v7434;
-        let v10593 = v217 * v10592;
-        let v10594 = v3060 * v10593;
-        let v10595 = v7431 + v10594;
-        let v10596 = v2678 * v10595;
-        let v10597 = v3063 * v10593;
-        let v10598 = v7435 + v10597;
-        let v10599 = v2666 * v10598;
-        let v10600 = v10596 + v10599;
-        let v10601 = v3064 * v10593;
-        let v10602 = v7436 + v10601;
-        let v10603 = v2655 * v10602;
-        let v10604 = v10600 + v10603;
-        let v10605 = -v10604;
-        let v10606 = if params[52] == 0.0 { 0.0 } else { v10605 };
-        let v10607 = v2904 * v10588;
-        let v10608 = v7439 + v10607;
-        let v10609 = v2848 * v10608;
-        let v10610 = v7438 + v10609;
-        let v10611 = v3067 * v10610;
-        let v10612 = v10611 - v7440;
-        let v10613 = v217 * v10612;
-        let v10614 = v3065 * v10613;
-        let v10615 = v7437 + v10614;
-        let v10616 = v2678 * v10615;
-        let v10617 = v3068 * v10613;
-        let v10618 = v7441 + v10617;
-        let v10619 = v2666 * v10618;
-        let v10620 = v10616 + v10619;
-        let v10621 = v3069 * v10613;
-        let v10622 = v7442 + v10621;
-        let v10623 = v2655 * v10622;
-        let v10624 = v10620 + v10623;
-        let v10625 = -v10624;
-        let v10626 = if params[52] == 0.0 { 0.0 } else { v10625 };
-        let v10627 = v2932 * v10566;
-        let v10628 = v7444 + v10627;
-        let v10629 = v3072 * v10628;
-        let v10630 = v10629 - v7445;
-        let v10631 = v217 * v10630;
-        let v10632 = v3070 * v10631;
-        let v10633 = v7443 + v10632;
-        let v10634 = v2678 * v10633;
-        let v10635 = v3073 * v10631;
-        let v10636 = v7446 + v10635;
-        let v10637 = v2666 * v10636;
-        let v10638 = v10634 + v10637;
-        let v10639 = v3074 * v10631;
-        let v10640 = v7447 + v10639;
-        let v10641 = v2655 * v10640;
-        let v10642 = v10638 + v10641;
-        let v10643 = -v10642;
-        let v10644 = if params[52] == 0.0 { 0.0 } else { v10643 };
-        let v10645 = v2962 * v10564;
-        let v10646 = v7449 + v10645;
-        let v10647 = v3077 * v10646;
-        let v10648 = v10647 - v7450;
-        let v10649 = v217 * v10648;
-        let v10650 = v3075 * v10649;
-        let v10651 = v7448 + v10650;
-        let v10652 = v2678 * v10651;
-        let v10653 = v3078 * v10649;
-        let v10654 = v7451 + v10653;
-        let v10655 = v2666 * v10654;
-        let v10656 = v10652 + v10655;
-        let v10657 = v3079 * v10649;
-        let v10658 = v7452 + v10657;
-        let v10659 = v2655 * v10658;
+        let v10581 = -v10580;
+        let v10582 = if params[52] == 0.0 { 0.0 } else { v10581 };
+        let v10583 = if v2997 == 0.0 { 0.0 } else { v10582 };
+        let v10584 = v2748 * v10571;
+        let v10585 = v2736 * v10574;
+        let v10586 = v10584 + v10585;
+        let v10587 = v2725 * v10578;
+        let v10588 = v10586 + v10587;
+        let v10589 = -v10588;
+        let v10590 = if params[52] == 0.0 { 0.0 } else { v10589 };
+        let v10591 = if v2997 == 0.0 { 0.0 } else { v10590 };
+        let v10592 = v2746 * v10571;
+        let v10593 = v2734 * v10574;
+        let v10594 = v10592 + v10593;
+        let v10595 = v2722 * v10578;
+        let v10596 = v10594 + v10595;
+        let v10597 = -v10596;
+        let v10598 = if params[52] == 0.0 { 0.0 } else { v10597 };
+        let v10599 = if v2997 == 0.0 { 0.0 } else { v10598 };
+        (v10583, v10591, v10599)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10600 = v10561 + v10583;
+    let v10601 = v10562 + v10591;
+    let v10602 = v10563 + v10599;
+    let (v10622, v10630, v10638) = if v2083 != 0.0 {
+        let v10603 = v6589 * v8861;
+        let v10604 = v2494 * v9957;
+        let v10605 = v10603 + v10604;
+        let v10606 = v2499 * v10605;
+        let v10607 = v10606 - v7261;
+        let v10608 = v217 * v10607;
+        let v10609 = v2497 * v10608;
+        let v10610 = v7260 + v10609;
+        let v10611 = v1836 * v10610;
+        let v10612 = v2500 * v10608;
+        let v10613 = v7262 + v10612;
+        let v10614 = v1824 * v10613;
+        let v10615 = v10611 + v10614;
+        let v10616 = v2501 * v10608;
+        let v10617 = v7263 + v10616;
+        let v10618 = v1813 * v10617;
+        let v10619 = v10615 + v10618;
+        let v10620 = -v10619;
+        let v10621 = if params[36] == 0.0 { 0.0 } else { v10620 };
+        let v10622 = if v2083 == 0.0 { 0.0 } else { v10621 };
+        let v10623 = v1834 * v10610;
+        let v10624 = v1822 * v10613;
+        let v10625 = v10623 + v10624;
+        let v10626 = v1811 * v10617;
+        let v10627 = v10625 + v10626;
+        let v10628 = -v10627;
+        let v10629 = if params[36] == 0.0 { 0.0 } else { v10628 };
+        let v10630 = if v2083 == 0.0 { 0.0 } else { v10629 };
+        let v10631 = v1832 * v10610;
+        let v10632 = v1820 * v10613;
+        let v10633 = v10631 + v10632;
+        let v10634 = v1808 * v10617;
+        let v10635 = v10633 + v10634;
+        let v10636 = -v10635;
+        let v10637 = if params[36] == 0.0 { 0.0 } else { v10636 };
+        let v10638 = if v2083 == 0.0 { 0.0 } else { v10637 };
+        (v10622, v10630, v10638)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10639 = v10600 + v10622;
+    let v10640 = 0.2 * v10639;
+    let v10641 = v10481 + v10640;
+    let v10642 = v10601 + v10630;
+    let v10643 = 0.2 * v10642;
+    let v10644 = v10483 + v10643;
+    let v10645 = v10602 + v10638;
+    let v10646 = 0.2 * v10645;
+    let v10647 = v10485 + v10646;
+    let (v10667, v10675, v10683) = if v4798 != 0.0 {
+        let v10648 = v6436 * v8944;
+        let v10649 = v5200 * v8976;
+        let v10650 = v10648 + v10649;
+        let v10651 = v5205 * v10650;
+        let v10652 = v10651 - v7306;
+        let v10653 = v217 * v10652;
+        let v10654 = v5203 * v10653;
+        let v10655 = v7305 + v10654;
+        let v10656 = v4580 * v10655;
+        let v10657 = v5206 * v10653;
+        let v10658 = v7307 + v10657;
+        let v10659 = v4568 * v10658;
         let v10660 = v10656 + v10659;
-        let v10661 = -v10660;
-        let v10662 = if params[52] == 0.0 { 0.0 } else { v10661 };
-        let v10663 = v2877 * v10608;
-        let v10664 = v7456 + v10663;
-        let v10665 = v2847 * v10664;
-        let v10666 = v7455 + v10665;
-        let v10667 = v2798 * v10666;
-        let v10668 = v7454 + v10667;
-        let v10669 = v3082 * v10668;
-        let v10670 = v10669 - v7457;
-        let v10671 = v217 * v10670;
-        let v10672 = v3080 * v10671;
-        let v10673 = v7453 + v10672;
-        let v10674 = v2678 * v10673;
-        let v10675 = v3083 * v10671;
-        let v10676 = v7458 + v10675;
-        let v10677 = v2666 * v10676;
-        let v10678 = v10674 + v10677;
-        let v10679 = v3084 * v10671;
-        let v10680 = v7459 + v10679;
-        let v10681 = v2655 * v10680;
-        let v10682 = v10678 + v10681;
-        let v10683 = -v10682;
-        let v10684 = if params[52] == 0.0 { 0.0 } else { v10683 };
-        let v10685 = v2824 * v10666;
-        let v10686 = v7462 + v10685;
-        let v10687 = v2771 * v10686;
-        let v10688 = v7461 + v10687;
-        let v10689 = v3087 * v10688;
-        let v10690 = v10689 - v7463;
-        let v10691 = v217 * v10690;
-        let v10692 = v3085 * v10691;
-        let v10693 = v7460 + v10692;
-        let v10694 = v2678 * v10693;
-        let v10695 = v3088 * v10691;
-        let v10696 = v7464 + v10695;
-        let v10697 = v2666 * v10696;
-        let v10698 = v10694 + v10697;
-        let v10699 = v3089 * v10691;
-        let v10700 = v7465 + v10699;
-        let v10701 = v2655 * v10700;
-        let v10702 = v10698 + v10701;
-        let v10703 = -v10702;
-        let v10704 = if params[52] == 0.0 { 0.0 } else { v10703 };
-        let v10705 = v2797 * v10686;
-        let v10706 = v7468 + v10705;
-        let v10707 = v2744 * v10706;
-        let v10708 = v7467 + v10707;
-        let v10709 = v3092 * v10708;
-        let v10710 = v10709 - v7469;
-        let v10711 = v217 * v10710;
-        let v10712 = v3090 * v10711;
-        let v10713 = v7466 + v10712;
-        let v10714 = v2678 * v10713;
-        let v10715 = v3093 * v10711;
-        let v10716 = v7470 + v10715;
-        let v10717 = v2666 * v10716;
-        let v10718 = v10714 + v10717;
-        let v10719 = v3094 * v10711;
-        let v10720 = v7471 + v10719;
-        let v10721 = v2655 * v10720;
-        let v10722 = v10718 + v10721;
-        let v10723 = -v10722;
-        let v10724 = if params[52] == 0.0 { 0.0 } else { v10723 };
-        let v10725 = v2770 * v10706;
-        let v10726 = v7473 + v10725;
-        let v10727 = v2714 * v10726;
-        let v10728 = v10727 - v7474;
-        let v10729 = v3097 * v10728;
-        let v10730 = v10729 - v7475;
+        let v10661 = v5207 * v10653;
+        let v10662 = v7308 + v10661;
+        let v10663 = v4557 * v10662;
+        let v10664 = v10660 + v10663;
+        let v10665 = -v10664;
+        let v10666 = if params[84] == 0.0 { 0.0 } else { v10665 };
+        let v10667 = if v4798 == 0.0 { 0.0 } else { v10666 };
+        let v10668 = v4578 * v10655;
+        let v10669 = v4566 * v10658;
+        let v10670 = v10668 + v10669;
+        let v10671 = v4555 * v10662;
+        let v10672 = v10670 + v10671;
+        let v10673 = -v10672;
+        let v10674 = if params[84] == 0.0 { 0.0 } else { v10673 };
+        let v10675 = if v4798 == 0.0 { 0.0 } else { v10674 };
+        let v10676 = v4576 * v10655;
+        let v10677 = v4564 * v10658;
+        let v10678 = v10676 + v10677;
+        let v10679 = v4552 * v10662;
+        let v10680 = v10678 + v10679;
+        let v10681 = -v10680;
+        let v10682 = if params[84] == 0.0 { 0.0 } else { v10681 };
+        let v10683 = if v4798 == 0.0 { 0.0 } else { v10682 };
+        (v10667, v10675, v10683)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10684 = v10667 - v9198;
+    let v10685 = v10675 - v9405;
+    let v10686 = v10683 - v9517;
+    let (v10706, v10714, v10722) = if v3883 != 0.0 {
+        let v10687 = v6488 * v8914;
+        let v10688 = v4285 * v9832;
+        let v10689 = v10687 + v10688;
+        let v10690 = v4290 * v10689;
+        let v10691 = v10690 - v7345;
+        let v10692 = v217 * v10691;
+        let v10693 = v4288 * v10692;
+        let v10694 = v7344 + v10693;
+        let v10695 = v3665 * v10694;
+        let v10696 = v4291 * v10692;
+        let v10697 = v7346 + v10696;
+        let v10698 = v3653 * v10697;
+        let v10699 = v10695 + v10698;
+        let v10700 = v4292 * v10692;
+        let v10701 = v7347 + v10700;
+        let v10702 = v3642 * v10701;
+        let v10703 = v10699 + v10702;
+        let v10704 = -v10703;
+        let v10705 = if params[68] == 0.0 { 0.0 } else { v10704 };
+        let v10706 = if v3883 == 0.0 { 0.0 } else { v10705 };
+        let v10707 = v3663 * v10694;
+        let v10708 = v3651 * v10697;
+        let v10709 = v10707 + v10708;
+        let v10710 = v3640 * v10701;
+        let v10711 = v10709 + v10710;
+        let v10712 = -v10711;
+        let v10713 = if params[68] == 0.0 { 0.0 } else { v10712 };
+        let v10714 = if v3883 == 0.0 { 0.0 } else { v10713 };
+        let v10715 = v3661 * v10694;
+        let v10716 = v3649 * v10697;
+        let v10717 = v10715 + v10716;
+        let v10718 = v3637 * v10701;
+        let v10719 = v10717 + v10718;
+        let v10720 = -v10719;
+        let v10721 = if params[68] == 0.0 { 0.0 } else { v10720 };
+        let v10722 = if v3883 == 0.0 { 0.0 } else { v10721 };
+        (v10706, v10714, v10722)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10723 = v10684 + v10706;
+    let v10724 = v10685 + v10714;
+    let v10725 = v10686 + v10722;
+    let (v10745, v10753, v10761) = if v2968 != 0.0 {
+        let v10726 = v6539 * v8885;
+        let v10727 = v3370 * v9895;
+        let v10728 = v10726 + v10727;
+        let v10729 = v3375 * v10728;
+        let v10730 = v10729 - v7384;
         let v10731 = v217 * v10730;
-        let v10732 = v3095 * v10731;
-        let v10733 = v7472 + v10732;
-        let v10734 = v2678 * v10733;
-        let v10735 = v3098 * v10731;
-        let v10736 = v7476 + v10735;
-        let v10737 = v2666 * v10736;
+        let v10732 = v3373 * v10731;
+        let v10733 = v7383 + v10732;
+        let v10734 = v2750 * v10733;
+        let v10735 = v3376 * v10731;
+        let v10736 = v7385 + v10735;
+        let v10737 = v2738 * v10736;
         let v10738 = v10734 + v10737;
-        let v10739 = v3099 * v10731;
-        let v10740 = v7477 + v10739;
-        let v10741 = v2655 * v10740;
+        let v10739 = v3377 * v10731;
+        let v10740 = v7386 + v10739;
+        let v10741 = v2727 * v10740;
         let v10742 = v10738 + v10741;
         let v10743 = -v10742;
         let v10744 = if params[52] == 0.0 { 0.0 } else { v10743 };
-        let v10745 = v2825 * v10664;
-        let v10746 = v7479 + v10745;
-        let v10747 = v3102 * v10746;
-        let v10748 = v10747 - v7480;
-        let v10749 = v217 * v10748;
-        let v10750 = v3100 * v10749;
-        let v10751 = v7478 + v10750;
-        let v10752 = v2678 * v10751;
-        let v10753 = v3103 * v10749;
-        let v10754 = v7481 + v10753;
-        let v10755 = v2666 * v10754;
-        let v10756 = v10752 + v10755;
-        let v10757 = v3104 * v10749;
-        let v10758 = v7482 + v10757;
-        let v10759 = v2655 * v10758;
-        let v10760 = v10756 + v10759;
-        let v10761 = -v10760;
-        let v10762 = if params[52] == 0.0 { 0.0 } else { v10761 };
-        let v10763 = v2676 * v10531;
-        let v10764 = v2664 * v10534;
-        let v10765 = v10763 + v10764;
-        let v10766 = v2653 * v10538;
+        let v10745 = if v2968 == 0.0 { 0.0 } else { v10744 };
+        let v10746 = v2748 * v10733;
+        let v10747 = v2736 * v10736;
+        let v10748 = v10746 + v10747;
+        let v10749 = v2725 * v10740;
+        let v10750 = v10748 + v10749;
+        let v10751 = -v10750;
+        let v10752 = if params[52] == 0.0 { 0.0 } else { v10751 };
+        let v10753 = if v2968 == 0.0 { 0.0 } else { v10752 };
+        let v10754 = v2746 * v10733;
+        let v10755 = v2734 * v10736;
+        let v10756 = v10754 + v10755;
+        let v10757 = v2722 * v10740;
+        let v10758 = v10756 + v10757;
+        let v10759 = -v10758;
+        let v10760 = if params[52] == 0.0 { 0.0 } else { v10759 };
+        let v10761 = if v2968 == 0.0 { 0.0 } else { v10760 };
+        (v10745, v10753, v10761)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10762 = v10723 + v10745;
+    let v10763 = v10724 + v10753;
+    let v10764 = v10725 + v10761;
+    let (v10784, v10792, v10800) = if v2054 != 0.0 {
+        let v10765 = v6590 * v8859;
+        let v10766 = v2456 * v9959;
         let v10767 = v10765 + v10766;
-        let v10768 = -v10767;
-        let v10769 = if params[52] == 0.0 { 0.0 } else { v10768 };
-        let v10770 = v2676 * v10651;
-        let v10771 = v2664 * v10654;
-        let v10772 = v10770 + v10771;
-        let v10773 = v2653 * v10658;
-        let v10774 = v10772 + v10773;
-        let v10775 = -v10774;
-        let v10776 = if params[52] == 0.0 { 0.0 } else { v10775 };
-        let v10777 = v2676 * v10551;
-        let v10778 = v2664 * v10554;
-        let v10779 = v10777 + v10778;
-        let v10780 = v2653 * v10558;
-        let v10781 = v10779 + v10780;
+        let v10768 = v2461 * v10767;
+        let v10769 = v10768 - v7423;
+        let v10770 = v217 * v10769;
+        let v10771 = v2459 * v10770;
+        let v10772 = v7422 + v10771;
+        let v10773 = v1836 * v10772;
+        let v10774 = v2462 * v10770;
+        let v10775 = v7424 + v10774;
+        let v10776 = v1824 * v10775;
+        let v10777 = v10773 + v10776;
+        let v10778 = v2463 * v10770;
+        let v10779 = v7425 + v10778;
+        let v10780 = v1813 * v10779;
+        let v10781 = v10777 + v10780;
         let v10782 = -v10781;
-        let v10783 = if params[52] == 0.0 { 0.0 } else { v10782 };
-        let v10784 = v2743 * v10726;
-        let v10785 = v7485 + v10784;
-        let v10786 = v2691 * v10785;
-        let v10787 = v3107 * v10786;
-        let v10788 = v7484 + v10787;
-        let v10789 = v217 * v10788;
-        let v10790 = v3105 * v10789;
-        let v10791 = v7483 + v10790;
-        let v10792 = v2676 * v10791;
-        let v10793 = v3108 * v10789;
-        let v10794 = v7486 + v10793;
-        let v10795 = v2664 * v10794;
-        let v10796 = v10792 + v10795;
-        let v10797 = v3109 * v10789;
-        let v10798 = v7487 + v10797;
-        let v10799 = v2653 * v10798;
-        let v10800 = v10796 + v10799;
-        let v10801 = if params[52] == 0.0 { 0.0 } else { v10800 };
-        let v10802 = v2676 * v10673;
-        let v10803 = v2664 * v10676;
-        let v10804 = v10802 + v10803;
-        let v10805 = v2653 * v10680;
-        let v10806 = v10804 + v10805;
-        let v10807 = -v10806;
-        let v10808 = if params[52] == 0.0 { 0.0 } else { v10807 };
-        let v10809 = v2676 * v10693;
-        let v10810 = v2664 * v10696;
-        let v10811 = v10809 + v10810;
-        let v10812 = v2653 * v10700;
-        let v10813 = v10811 + v10812;
-        let v10814 = -v10813;
-        let v10815 = if params[52] == 0.0 { 0.0 } else { v10814 };
-        let v10816 = v2676 * v10713;
-        let v10817 = v2664 * v10716;
+        let v10783 = if params[36] == 0.0 { 0.0 } else { v10782 };
+        let v10784 = if v2054 == 0.0 { 0.0 } else { v10783 };
+        let v10785 = v1834 * v10772;
+        let v10786 = v1822 * v10775;
+        let v10787 = v10785 + v10786;
+        let v10788 = v1811 * v10779;
+        let v10789 = v10787 + v10788;
+        let v10790 = -v10789;
+        let v10791 = if params[36] == 0.0 { 0.0 } else { v10790 };
+        let v10792 = if v2054 == 0.0 { 0.0 } else { v10791 };
+        let v10793 = v1832 * v10772;
+        let v10794 = v1820 * v10775;
+        let v10795 = v10793 + v10794;
+        let v10796 = v1808 * v10779;
+        let v10797 = v10795 + v10796;
+        let v10798 = -v10797;
+        let v10799 = if params[36] == 0.0 { 0.0 } else { v10798 };
+        let v10800 = if v2054 == 0.0 { 0.0 } else { v10799 };
+        (v10784, v10792, v10800)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10801 = v10762 + v10784;
+    let v10802 = 0.1 * v10801;
+    let v10803 = v10641 + v10802;
+    let v10804 = v10803 - v10016;
+    let v10805 = v10804 + v10254;
+    let v10806 = v10763 + v10792;
+    let v10807 = 0.1 * v10806;
+    let v10808 = v10644 + v10807;
+    let v10809 = v10808 - v10033;
+    let v10810 = v10809 + v10267;
+    let v10811 = v10764 + v10800;
+    let v10812 = 0.1 * v10811;
+    let v10813 = v10647 + v10812;
+    let v10814 = v10813 + v10045;
+    let v10815 = v10814 + v10280;
+    let (v10835, v10843, v10851) = if v4888 != 0.0 {
+        let v10816 = v6433 * v8950;
+        let v10817 = v5314 * v8970;
         let v10818 = v10816 + v10817;
-        let v10819 = v2653 * v10720;
-        let v10820 = v10818 + v10819;
-        let v10821 = -v10820;
-        let v10822 = if params[52] == 0.0 { 0.0 } else { v10821 };
-        let v10823 = v2676 * v10733;
-        let v10824 = v2664 * v10736;
-        let v10825 = v10823 + v10824;
-        let v10826 = v2653 * v10740;
-        let v10827 = v10825 + v10826;
-        let v10828 = -v10827;
-        let v10829 = if params[52] == 0.0 { 0.0 } else { v10828 };
-        let v10830 = v2676 * v10751;
-        let v10831 = v2664 * v10754;
-        let v10832 = v10830 + v10831;
-        let v10833 = v2653 * v10758;
-        let v10834 = v10832 + v10833;
-        let v10835 = -v10834;
-        let v10836 = if params[52] == 0.0 { 0.0 } else { v10835 };
-        let v10837 = v2676 * v10575;
-        let v10838 = v2664 * v10578;
-        let v10839 = v10837 + v10838;
-        let v10840 = v2653 * v10582;
-        let v10841 = v10839 + v10840;
-        let v10842 = -v10841;
-        let v10843 = if params[52] == 0.0 { 0.0 } else { v10842 };
-        let v10844 = v2676 * v10595;
-        let v10845 = v2664 * v10598;
+        let v10819 = v5319 * v10818;
+        let v10820 = v10819 - v7476;
+        let v10821 = v217 * v10820;
+        let v10822 = v5317 * v10821;
+        let v10823 = v7475 + v10822;
+        let v10824 = v4580 * v10823;
+        let v10825 = v5320 * v10821;
+        let v10826 = v7477 + v10825;
+        let v10827 = v4568 * v10826;
+        let v10828 = v10824 + v10827;
+        let v10829 = v5321 * v10821;
+        let v10830 = v7478 + v10829;
+        let v10831 = v4557 * v10830;
+        let v10832 = v10828 + v10831;
+        let v10833 = -v10832;
+        let v10834 = if params[84] == 0.0 { 0.0 } else { v10833 };
+        let v10835 = if v4888 == 0.0 { 0.0 } else { v10834 };
+        let v10836 = v4578 * v10823;
+        let v10837 = v4566 * v10826;
+        let v10838 = v10836 + v10837;
+        let v10839 = v4555 * v10830;
+        let v10840 = v10838 + v10839;
+        let v10841 = -v10840;
+        let v10842 = if params[84] == 0.0 { 0.0 } else { v10841 };
+        let v10843 = if v4888 == 0.0 { 0.0 } else { v10842 };
+        let v10844 = v4576 * v10823;
+        let v10845 = v4564 * v10826;
         let v10846 = v10844 + v10845;
-        let v10847 = v2653 * v10602;
+        let v10847 = v4552 * v10830;
         let v10848 = v10846 + v10847;
         let v10849 = -v10848;
-        let v10850 = if params[52] == 0.0 { 0.0 } else { v10849 };
-        let v10851 = v2676 * v10615;
-        let v10852 = v2664 * v10618;
-        let v10853 = v10851 + v10852;
-        let v10854 = v2653 * v10622;
-        let v10855 = v10853 + v10854;
-        let v10856 = -v10855;
-        let v10857 = if params[52] == 0.0 { 0.0 } else { v10856 };
-        let v10858 = v2676 * v10633;
-        let v10859 = v2664 * v10636;
-        let v10860 = v10858 + v10859;
-        let v10861 = v2653 * v10640;
-        let v10862 = v10860 + v10861;
-        let v10863 = -v10862;
-        let v10864 = if params[52] == 0.0 { 0.0 } else { v10863 };
-        let v10865 = v2678 * v10791;
-        let v10866 = v2666 * v10794;
-        let v10867 = v10865 + v10866;
-        let v10868 = v2655 * v10798;
-        let v10869 = v10867 + v10868;
-        let v10870 = -v10869;
-        let v10871 = if params[52] == 0.0 { 0.0 } else { v10870 };
-        let v10872 = v2674 * v10531;
-        let v10873 = v2662 * v10534;
-        let v10874 = v10872 + v10873;
-        let v10875 = v2650 * v10538;
-        let v10876 = v10874 + v10875;
-        let v10877 = -v10876;
-        let v10878 = if params[52] == 0.0 { 0.0 } else { v10877 };
-        let v10879 = v2674 * v10551;
-        let v10880 = v2662 * v10554;
-        let v10881 = v10879 + v10880;
-        let v10882 = v2650 * v10558;
-        let v10883 = v10881 + v10882;
-        let v10884 = -v10883;
-        let v10885 = if params[52] == 0.0 { 0.0 } else { v10884 };
-        let v10886 = v2674 * v10575;
-        let v10887 = v2662 * v10578;
-        let v10888 = v10886 + v10887;
-        let v10889 = v2650 * v10582;
-        let v10890 = v10888 + v10889;
-        let v10891 = -v10890;
-        let v10892 = if params[52] == 0.0 { 0.0 } else { v10891 };
-        let v10893 = v2674 * v10595;
-        let v10894 = v2662 * v10598;
-        let v10895 = v10893 + v10894;
-        let v10896 = v2650 * v10602;
-        let v10897 = v10895 + v10896;
-        let v10898 = -v10897;
-        let v10899 = if params[52] == 0.0 { 0.0 } else { v10898 };
-        let v10900 = v2674 * v10615;
-        let v10901 = v2662 * v10618;
-        let v10902 = v10900 + v10901;
-        let v10903 = v2650 * v10622;
-        let v10904 = v10902 + v10903;
-        let v10905 = -v10904;
-        let v10906 = if params[52] == 0.0 { 0.0 } else { v10905 };
-        let v10907 = v2674 * v10651;
-        let v10908 = v2662 * v10654;
-        let v10909 = v10907 + v10908;
-        let v10910 = v2650 * v10658;
-        let v10911 = v10909 + v10910;
-        let v10912 = -v10911;
-        let v10913 = if params[52] == 0.0 { 0.0 } else { v10912 };
-        let v10914 = v2674 * v10633;
-        let v10915 = v2662 * v10636;
-        let v10916 = v10914 + v10915;
-        let v10917 = v2650 * v10640;
-        let v10918 = v10916 + v10917;
-        let v10919 = -v10918;
-        let v10920 = if params[52] == 0.0 { 0.0 } else { v10919 };
-        let v10921 = v2674 * v10673;
-        let v10922 = v2662 * v10676;
-        let v10923 = v10921 + v10922;
-        let v10924 = v2650 * v10680;
-        let v10925 = v10923 + v10924;
-        let v10926 = -v10925;
-        let v10927 = if params[52] == 0.0 { 0.0 } else { v10926 };
-        let v10928 = v2674 * v10693;
-        let v10929 = v2662 * v10696;
-        let v10930 = v10928 + v10929;
-        let v10931 = v2650 * v10700;
-        let v10932 = v10930 + v10931;
-        let v10933 = -v10932;
-        let v10934 = if params[52] == 0.0 { 0.0 } else { v10933 };
-        let v10935 = v2674 * v10713;
-        let v10936 = v2662 * v10716;
-        let v10937 = v10935 + v10936;
-        let v10938 = v2650 * v10720;
-        let v10939 = v10937 + v10938;
-        let v10940 = -v10939;
-        let v10941 = if params[52] == 0.0 { 0.0 } else { v10940 };
-        let v10942 = v2674 * v10733;
-        let v10943 = v2662 * v10736;
-        let v10944 = v10942 + v10943;
-        let v10945 = v2650 * v10740;
-        let v10946 = v10944 + v10945;
-        let v10947 = -v10946;
-        let v10948 = if params[52] == 0.0 { 0.0 } else { v10947 };
-        let v10949 = v2674 * v10751;
-        let v10950 = v2662 * v10754;
-        let v10951 = v10949 + v10950;
-        let v10952 = v2650 * v10758;
-        let v10953 = v10951 + v10952;
-        let v10954 = -v10953;
-        let v10955 = if params[52] == 0.0 { 0.0 } else { v10954 };
-        (
-            v10542, v10562, v10586, v10606, v10626, v10644, v10662, v10684, v10704, v10724, v10744,
-            v10762, v10769, v10776, v10783, v10801, v10808, v10815, v10822, v10829, v10836, v10843,
-            v10850, v10857, v10864, v10871, v10878, v10885, v10892, v10899, v10906, v10913, v10920,
-            v10927, v10934, v10941, v10948, v10955,
-        )
+        let v10850 = if params[84] == 0.0 { 0.0 } else { v10849 };
+        let v10851 = if v4888 == 0.0 { 0.0 } else { v10850 };
+        (v10835, v10843, v10851)
     } else {
-        (
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0,
-        )
+        (0.0, 0.0, 0.0)
     };
-    let v10956 = v10485 + v10542;
-    let v10957 = v10956 + v7910;
-    let v10958 = v10957 + v8852;
-    let v10959 = v10958 + v8854;
-    let v10960 = 0.0823 * v10959;
-    let v10961 = v8841 + v10960;
-    let v10962 = v38 * v10961;
-    let v10963 = v8836 + v10962;
-    let v10964 = v8835 - v10963;
-    let v10965 = v33 * v10964;
-    let v10966 = v10965 - v8855;
-    let v10967 = v10486 + v10562;
-    let v10968 = v10967 + v7936;
-    let v10969 = v10968 + v10959;
-    let v10970 = 0.09465 * v10969;
-    let v10971 = v8861 + v10970;
-    let v10972 = v27 * v10971;
-    let v10973 = v8856 + v10972;
-    let v10974 = v10966 + v10973;
-    let v10975 = v13 * v10974;
-    let v10976 = v10975 - v8883;
-    let v10977 = v10487 + v10586;
-    let v10978 = v10977 + v7968;
-    let v10979 = 0.3 * v10978;
-    let v10980 = v10488 + v10606;
-    let v10981 = v10980 + v7994;
-    let v10982 = 0.2 * v10981;
-    let v10983 = v10979 + v10982;
-    let v10984 = v10489 + v10626;
-    let v10985 = v10984 + v8020;
-    let v10986 = 0.1 * v10985;
-    let v10987 = v10983 + v10986;
-    let v10988 = v41 * v10964;
-    let v10989 = v8943 + v10988;
-    let v10990 = v10987 - v10989;
-    let v10991 = v33 * v10971;
-    let v10992 = v10991 - v8944;
-    let v10993 = v10990 + v10992;
-    let v10994 = v10490 + v10644;
-    let v10995 = v10994 + v8043;
-    let v10996 = v10491 + v10662;
-    let v10997 = v10996 + v8066;
-    let v10998 = v10997 + v10969;
-    let v10999 = v10995 + v10998;
-    let v11000 = v10999 - v8980;
-    let v11001 = 0.39225 * v11000;
-    let v11002 = v10993 + v11001;
-    let v11003 = v12 * v11002;
-    let v11004 = v8884 + v11003;
-    let v11005 = v10976 + v11004;
-    let v11006 = v15 * v11005;
-    let v11007 = v11006 - v8981;
-    let v11008 = v8820 + v11007;
-    let v11009 = v10492 + v10684;
-    let v11010 = v11009 + v8095;
-    let v11011 = 0.425 * v11010;
-    let v11012 = v10493 + v10704;
-    let v11013 = v11012 + v8121;
-    let v11014 = 0.319 * v11013;
-    let v11015 = v11011 + v11014;
-    let v11016 = v10494 + v10724;
-    let v11017 = v11016 + v8147;
-    let v11018 = 0.2125 * v11017;
-    let v11019 = v11015 + v11018;
-    let v11020 = v10495 + v10744;
-    let v11021 = v11020 + v8173;
-    let v11022 = 0.106 * v11021;
-    let v11023 = v11019 + v11022;
-    let v11024 = v12 * v10974;
-    let v11025 = v9057 + v11024;
-    let v11026 = v11023 - v11025;
-    let v11027 = v13 * v11002;
-    let v11028 = v11027 - v9058;
-    let v11029 = v11026 + v11028;
-    let v11030 = v10496 + v10762;
-    let v11031 = v11030 + v10978;
-    let v11032 = v11031 + v10981;
-    let v11033 = v11032 + v10985;
-    let v11034 = v11033 + v8196;
-    let v11035 = v11034 + v10999;
-    let v11036 = v11035 + v9076;
-    let v11037 = 0.425 * v11036;
-    let v11038 = v11029 + v11037;
-    let v11039 = v3 * v11038;
-    let v11040 = v8982 + v11039;
-    let v11041 = v11008 + v11040;
-    let v11042 = v10497 + v10769;
-    let v11043 = v11042 + v8203;
-    let v11044 = v11043 + v9083;
-    let v11045 = v11044 + v9085;
-    let v11046 = 0.0823 * v11045;
-    let v11047 = v9081 - v11046;
-    let v11048 = v39 * v11047;
-    let v11049 = v11048 - v9086;
-    let v11050 = v11041 + v11049;
-    let v11051 = v10498 + v10776;
-    let v11052 = v11051 + v8210;
-    let v11053 = v10499 + v10783;
-    let v11054 = v11053 + v8217;
-    let v11055 = v11054 + v11045;
-    let v11056 = v11052 + v11055;
-    let v11057 = 0.093 * v11056;
-    let v11058 = v11050 - v11057;
-    let v11059 = v10500 + v10801;
-    let v11060 = v10501 + v10808;
-    let v11061 = v11060 + v8224;
-    let v11062 = v11059 - v11061;
-    let v11063 = v10502 + v10815;
-    let v11064 = v11063 + v8231;
-    let v11065 = v11062 - v11064;
-    let v11066 = v10503 + v10822;
-    let v11067 = v11066 + v8238;
-    let v11068 = v11065 - v11067;
-    let v11069 = v10504 + v10829;
-    let v11070 = v11069 + v8245;
-    let v11071 = v11068 - v11070;
-    let v11072 = v11071 + v8268;
-    let v11073 = v10505 + v10836;
-    let v11074 = v10506 + v10843;
-    let v11075 = v11074 + v8275;
-    let v11076 = v11073 + v11075;
-    let v11077 = v10507 + v10850;
-    let v11078 = v11077 + v8282;
-    let v11079 = v11076 + v11078;
-    let v11080 = v10508 + v10857;
-    let v11081 = v11080 + v8289;
-    let v11082 = v11079 + v11081;
-    let v11083 = v11082 + v8296;
-    let v11084 = v10509 + v10864;
-    let v11085 = v11084 + v8303;
-    let v11086 = v11085 + v11056;
-    let v11087 = v11083 + v11086;
-    let v11088 = v11072 - v11087;
-    let v11089 = 0.13585 * v11088;
-    let v11090 = v11058 + v11089;
-    let v11091 = v11087 + v9165;
-    let v11092 = (-0.1197) * v11091;
-    let v11093 = v11090 - v11092;
-    let v11094 = v5 * v11093;
-    let v11095 = v11094 - v9166;
-    let v11096 = v8763 + v11095;
-    let v11097 = v39 * v10961;
-    let v11098 = v11097 - v9184;
-    let v11099 = v9183 + v11098;
-    let v11100 = 0.093 * v10998;
-    let v11101 = v11099 + v11100;
-    let v11102 = (-0.1197) * v11036;
-    let v11103 = v11101 + v11102;
-    let v11104 = v10510 + v10871;
-    let v11105 = v11104 + v11010;
-    let v11106 = v11105 + v11013;
-    let v11107 = v11106 + v11017;
-    let v11108 = v11107 + v11021;
-    let v11109 = v11108 + v8310;
-    let v11110 = v11109 + v11035;
-    let v11111 = 0.13585 * v11110;
-    let v11112 = v11103 + v11111;
-    let v11113 = v38 * v11047;
-    let v11114 = v9192 + v11113;
-    let v11115 = v9191 + v11114;
-    let v11116 = v33 * v11115;
-    let v11117 = v11116 - v9193;
-    let v11118 = 0.09465 * v11055;
-    let v11119 = v9199 + v11118;
-    let v11120 = v27 * v11119;
-    let v11121 = v9194 + v11120;
-    let v11122 = v11117 + v11121;
-    let v11123 = v13 * v11122;
-    let v11124 = v11123 - v9200;
-    let v11125 = 0.3 * v11075;
-    let v11126 = 0.2 * v11078;
-    let v11127 = v11125 + v11126;
-    let v11128 = 0.1 * v11081;
-    let v11129 = v11127 + v11128;
-    let v11130 = v41 * v11115;
-    let v11131 = v9202 + v11130;
-    let v11132 = v11129 - v11131;
-    let v11133 = v33 * v11119;
-    let v11134 = v11133 - v9203;
-    let v11135 = v11132 + v11134;
-    let v11136 = v11086 - v9205;
-    let v11137 = 0.39225 * v11136;
-    let v11138 = v11135 + v11137;
-    let v11139 = v12 * v11138;
-    let v11140 = v9201 + v11139;
-    let v11141 = v11124 + v11140;
-    let v11142 = v15 * v11141;
-    let v11143 = v11142 - v9206;
-    let v11144 = v11112 + v11143;
-    let v11145 = 0.425 * v11061;
-    let v11146 = 0.319 * v11064;
-    let v11147 = v11145 + v11146;
-    let v11148 = 0.2125 * v11067;
-    let v11149 = v11147 + v11148;
-    let v11150 = 0.106 * v11070;
-    let v11151 = v11149 + v11150;
-    let v11152 = v12 * v11122;
-    let v11153 = v9208 + v11152;
-    let v11154 = v11151 - v11153;
-    let v11155 = v13 * v11138;
-    let v11156 = v11155 - v9209;
-    let v11157 = v11154 + v11156;
-    let v11158 = 0.425 * v11091;
-    let v11159 = v11157 + v11158;
-    let v11160 = v3 * v11159;
-    let v11161 = v9207 + v11160;
-    let v11162 = v11144 + v11161;
-    let v11163 = v4 * v11162;
-    let v11164 = v9167 + v11163;
-    let v11165 = v11096 - v11164;
-    let v11166 = v5354 * v11165;
-    let v11167 = v11166 - v9215;
-    let v11168 = params[168] * v11167;
-    let v11169 = -v11168;
-    let v11170 = v10511 + v10878;
-    let v11171 = v11170 + v8317;
-    let v11172 = v11171 + v9256;
-    let v11173 = v11172 + v9258;
-    let v11174 = 0.0823 * v11173;
-    let v11175 = v9254 + v11174;
-    let v11176 = v38 * v11175;
-    let v11177 = v9246 + v11176;
-    let v11178 = v9245 + v11177;
-    let v11179 = v33 * v11178;
-    let v11180 = v11179 - v9259;
-    let v11181 = v10512 + v10885;
-    let v11182 = v11181 + v8324;
-    let v11183 = v11182 + v11173;
-    let v11184 = 0.09465 * v11183;
-    let v11185 = v9266 + v11184;
-    let v11186 = v27 * v11185;
-    let v11187 = v9260 + v11186;
-    let v11188 = v11180 - v11187;
-    let v11189 = v13 * v11188;
-    let v11190 = v11189 - v9272;
-    let v11191 = v10513 + v10892;
-    let v11192 = v11191 + v8331;
-    let v11193 = 0.3 * v11192;
-    let v11194 = v10514 + v10899;
-    let v11195 = v11194 + v8338;
-    let v11196 = 0.2 * v11195;
-    let v11197 = v11193 + v11196;
-    let v11198 = v10515 + v10906;
-    let v11199 = v11198 + v8345;
-    let v11200 = 0.1 * v11199;
-    let v11201 = v11197 + v11200;
-    let v11202 = v41 * v11178;
-    let v11203 = v9289 + v11202;
-    let v11204 = v11201 + v11203;
-    let v11205 = v33 * v11185;
-    let v11206 = v11205 - v9290;
-    let v11207 = v11204 + v11206;
-    let v11208 = v10517 + v10913;
-    let v11209 = v11208 + v10920;
-    let v11210 = v11209 + v8352;
-    let v11211 = v11210 + v8359;
-    let v11212 = v11211 + v11183;
-    let v11213 = v11212 + v9306;
-    let v11214 = 0.39225 * v11213;
-    let v11215 = v11207 + v11214;
-    let v11216 = v12 * v11215;
-    let v11217 = v9273 + v11216;
-    let v11218 = v11190 - v11217;
-    let v11219 = v10518 + v10927;
-    let v11220 = v11219 + v8366;
-    let v11221 = 0.425 * v11220;
-    let v11222 = v10519 + v10934;
-    let v11223 = v11222 + v8373;
-    let v11224 = 0.319 * v11223;
-    let v11225 = v11221 + v11224;
-    let v11226 = v10520 + v10941;
-    let v11227 = v11226 + v8380;
-    let v11228 = 0.2125 * v11227;
-    let v11229 = v11225 + v11228;
-    let v11230 = v10521 + v10948;
-    let v11231 = v11230 + v8387;
-    let v11232 = 0.106 * v11231;
-    let v11233 = v11229 + v11232;
-    let v11234 = v12 * v11188;
-    let v11235 = v9327 + v11234;
-    let v11236 = v11233 + v11235;
-    let v11237 = v13 * v11215;
-    let v11238 = v11237 - v9328;
-    let v11239 = v11236 + v11238;
-    let v11240 = v10522 + v10955;
-    let v11241 = v11240 + v11192;
-    let v11242 = v11241 + v11195;
-    let v11243 = v11242 + v11199;
-    let v11244 = v11243 + v8394;
-    let v11245 = v11244 + v11212;
-    let v11246 = v11245 - v9338;
-    let v11247 = 0.425 * v11246;
-    let v11248 = v11239 + v11247;
-    let v11249 = 4.8965888601467475e-12 * v11248;
-    let v11250 = v11218 + v11249;
-    let v11251 = v4 * v11005;
-    let v11252 = v9339 + v11251;
-    let v11253 = v5 * v11141;
-    let v11254 = v11253 - v9340;
-    let v11255 = v11252 + v11254;
-    let v11256 = 4.8965888601467475e-12 * v11255;
-    let v11257 = v11250 + v11256;
-    let v11258 = v4 * v11038;
-    let v11259 = v9341 + v11258;
-    let v11260 = v5 * v11159;
-    let v11261 = v11260 - v9342;
-    let v11262 = v11259 + v11261;
-    let v11263 = v11257 + v11262;
-    let v11264 = v0 * v11263;
-    let v11265 = v9230 + v11264;
-    let v11266 = v9229 - v11265;
-    let v11267 = 4.8965888601467475e-12 * v11218;
-    let v11268 = v11267 - v11248;
-    let v11269 = v11268 - v11255;
-    let v11270 = 4.8965888601467475e-12 * v11262;
-    let v11271 = v11269 + v11270;
-    let v11272 = v1 * v11271;
-    let v11273 = v11272 - v9343;
-    let v11274 = v11266 + v11273;
-    let v11275 = v5354 * v11274;
-    let v11276 = v11275 - v9344;
-    let v11277 = params[168] * v11276;
-    let v11278 = -v11277;
-    let v11279 = v87 * v11188;
-    let v11280 = v9360 + v11279;
-    let v11281 = v15 * v11215;
-    let v11282 = v11281 - v9361;
-    let v11283 = v11280 + v11282;
-    let v11284 = v57 * v10974;
-    let v11285 = v9362 + v11284;
-    let v11286 = v11283 + v11285;
-    let v11287 = v53 * v11002;
-    let v11288 = v9363 + v11287;
-    let v11289 = v11286 + v11288;
-    let v11290 = v16 * v11122;
-    let v11291 = v11290 - v9364;
-    let v11292 = v11289 + v11291;
-    let v11293 = v6 * v11138;
-    let v11294 = v9365 + v11293;
-    let v11295 = v11292 + v11294;
-    let v11296 = v12 * v11295;
-    let v11297 = v9359 + v11296;
-    let v11298 = v9358 - v11297;
-    let v11299 = v15 * v11188;
-    let v11300 = v11299 - v9366;
-    let v11301 = v87 * v11215;
-    let v11302 = v9367 + v11301;
-    let v11303 = v11300 - v11302;
-    let v11304 = v53 * v10974;
-    let v11305 = v9368 + v11304;
-    let v11306 = v11303 - v11305;
-    let v11307 = v57 * v11002;
-    let v11308 = v9369 + v11307;
-    let v11309 = v11306 + v11308;
-    let v11310 = v6 * v11122;
-    let v11311 = v9370 + v11310;
-    let v11312 = v11309 - v11311;
-    let v11313 = v16 * v11138;
-    let v11314 = v11313 - v9371;
-    let v11315 = v11312 + v11314;
-    let v11316 = v13 * v11315;
-    let v11317 = v11316 - v9372;
-    let v11318 = v11298 + v11317;
-    let v11319 = v5354 * v11318;
-    let v11320 = v11319 - v9373;
-    let v11321 = params[168] * v11320;
-    let v11322 = -v11321;
-    let v11323 = v89 * v11178;
-    let v11324 = v11323 - v9389;
-    let v11325 = v60 * v10964;
-    let v11326 = v9390 + v11325;
-    let v11327 = v11324 - v11326;
-    let v11328 = v19 * v11115;
-    let v11329 = v9391 + v11328;
-    let v11330 = v11327 - v11329;
-    let v11331 = v95 * v11178;
-    let v11332 = v9392 + v11331;
-    let v11333 = v67 * v10964;
-    let v11334 = v9393 + v11333;
-    let v11335 = v11332 + v11334;
-    let v11336 = v30 * v11115;
-    let v11337 = v11336 - v9394;
-    let v11338 = v11335 + v11337;
-    let v11339 = 4.8965888601467475e-12 * v11338;
-    let v11340 = v11330 + v11339;
-    let v11341 = v89 * v11185;
-    let v11342 = v11341 - v9395;
-    let v11343 = v60 * v10971;
-    let v11344 = v9396 + v11343;
-    let v11345 = v11342 + v11344;
-    let v11346 = v19 * v11119;
-    let v11347 = v9397 + v11346;
-    let v11348 = v11345 + v11347;
-    let v11349 = 4.8965888601467475e-12 * v11348;
-    let v11350 = v11340 + v11349;
-    let v11351 = v67 * v10971;
-    let v11352 = v9398 + v11351;
-    let v11353 = v95 * v11185;
-    let v11354 = v9399 + v11353;
-    let v11355 = v11352 - v11354;
-    let v11356 = v30 * v11119;
-    let v11357 = v11356 - v9400;
-    let v11358 = v11355 + v11357;
-    let v11359 = v11350 + v11358;
-    let v11360 = v24 * v11359;
-    let v11361 = v9388 + v11360;
-    let v11362 = v9387 - v11361;
-    let v11363 = 4.8965888601467475e-12 * v11330;
-    let v11364 = v11363 - v11338;
-    let v11365 = v11364 - v11348;
-    let v11366 = 4.8965888601467475e-12 * v11358;
-    let v11367 = v11365 + v11366;
-    let v11368 = v25 * v11367;
-    let v11369 = v11368 - v9401;
-    let v11370 = v11362 + v11369;
-    let v11371 = v5354 * v11370;
-    let v11372 = v11371 - v9402;
-    let v11373 = params[168] * v11372;
-    let v11374 = -v11373;
-    let v11375 = v5 * v10961;
-    let v11376 = v11375 - v9426;
-    let v11377 = v9425 + v11376;
-    let v11378 = v4 * v11047;
-    let v11379 = v9427 + v11378;
-    let v11380 = v11377 + v11379;
-    let v11381 = v38 * v11380;
-    let v11382 = v9417 + v11381;
-    let v11383 = v9416 - v11382;
-    let v11384 = v102 * v11175;
-    let v11385 = v9433 + v11384;
-    let v11386 = v9432 + v11385;
-    let v11387 = v76 * v10961;
-    let v11388 = v9434 + v11387;
-    let v11389 = v11386 - v11388;
-    let v11390 = v43 * v11047;
-    let v11391 = v11390 - v9435;
-    let v11392 = v11389 + v11391;
-    let v11393 = v39 * v11392;
-    let v11394 = v11393 - v9436;
-    let v11395 = v11383 + v11394;
-    let v11396 = v5354 * v11395;
-    let v11397 = v11396 - v9437;
-    let v11398 = params[168] * v11397;
-    let v11399 = -v11398;
+    let v10852 = v10835 - v9214;
+    let v10853 = v10843 - v9410;
+    let (v10873, v10881, v10889) = if v3973 != 0.0 {
+        let v10854 = v6485 * v8920;
+        let v10855 = v4399 * v9826;
+        let v10856 = v10854 + v10855;
+        let v10857 = v4404 * v10856;
+        let v10858 = v10857 - v7514;
+        let v10859 = v217 * v10858;
+        let v10860 = v4402 * v10859;
+        let v10861 = v7513 + v10860;
+        let v10862 = v3665 * v10861;
+        let v10863 = v4405 * v10859;
+        let v10864 = v7515 + v10863;
+        let v10865 = v3653 * v10864;
+        let v10866 = v10862 + v10865;
+        let v10867 = v4406 * v10859;
+        let v10868 = v7516 + v10867;
+        let v10869 = v3642 * v10868;
+        let v10870 = v10866 + v10869;
+        let v10871 = -v10870;
+        let v10872 = if params[68] == 0.0 { 0.0 } else { v10871 };
+        let v10873 = if v3973 == 0.0 { 0.0 } else { v10872 };
+        let v10874 = v3663 * v10861;
+        let v10875 = v3651 * v10864;
+        let v10876 = v10874 + v10875;
+        let v10877 = v3640 * v10868;
+        let v10878 = v10876 + v10877;
+        let v10879 = -v10878;
+        let v10880 = if params[68] == 0.0 { 0.0 } else { v10879 };
+        let v10881 = if v3973 == 0.0 { 0.0 } else { v10880 };
+        let v10882 = v3661 * v10861;
+        let v10883 = v3649 * v10864;
+        let v10884 = v10882 + v10883;
+        let v10885 = v3637 * v10868;
+        let v10886 = v10884 + v10885;
+        let v10887 = -v10886;
+        let v10888 = if params[68] == 0.0 { 0.0 } else { v10887 };
+        let v10889 = if v3973 == 0.0 { 0.0 } else { v10888 };
+        (v10873, v10881, v10889)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10890 = v10852 + v10873;
+    let v10891 = v10853 + v10881;
+    let (v10911, v10919, v10927) = if v3058 != 0.0 {
+        let v10892 = v6536 * v8891;
+        let v10893 = v3484 * v9889;
+        let v10894 = v10892 + v10893;
+        let v10895 = v3489 * v10894;
+        let v10896 = v10895 - v7552;
+        let v10897 = v217 * v10896;
+        let v10898 = v3487 * v10897;
+        let v10899 = v7551 + v10898;
+        let v10900 = v2750 * v10899;
+        let v10901 = v3490 * v10897;
+        let v10902 = v7553 + v10901;
+        let v10903 = v2738 * v10902;
+        let v10904 = v10900 + v10903;
+        let v10905 = v3491 * v10897;
+        let v10906 = v7554 + v10905;
+        let v10907 = v2727 * v10906;
+        let v10908 = v10904 + v10907;
+        let v10909 = -v10908;
+        let v10910 = if params[52] == 0.0 { 0.0 } else { v10909 };
+        let v10911 = if v3058 == 0.0 { 0.0 } else { v10910 };
+        let v10912 = v2748 * v10899;
+        let v10913 = v2736 * v10902;
+        let v10914 = v10912 + v10913;
+        let v10915 = v2725 * v10906;
+        let v10916 = v10914 + v10915;
+        let v10917 = -v10916;
+        let v10918 = if params[52] == 0.0 { 0.0 } else { v10917 };
+        let v10919 = if v3058 == 0.0 { 0.0 } else { v10918 };
+        let v10920 = v2746 * v10899;
+        let v10921 = v2734 * v10902;
+        let v10922 = v10920 + v10921;
+        let v10923 = v2722 * v10906;
+        let v10924 = v10922 + v10923;
+        let v10925 = -v10924;
+        let v10926 = if params[52] == 0.0 { 0.0 } else { v10925 };
+        let v10927 = if v3058 == 0.0 { 0.0 } else { v10926 };
+        (v10911, v10919, v10927)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10928 = v10890 + v10911;
+    let v10929 = v10891 + v10919;
+    let (v10949, v10957, v10965) = if v2144 != 0.0 {
+        let v10930 = v6587 * v8865;
+        let v10931 = v2570 * v9953;
+        let v10932 = v10930 + v10931;
+        let v10933 = v2575 * v10932;
+        let v10934 = v10933 - v7590;
+        let v10935 = v217 * v10934;
+        let v10936 = v2573 * v10935;
+        let v10937 = v7589 + v10936;
+        let v10938 = v1836 * v10937;
+        let v10939 = v2576 * v10935;
+        let v10940 = v7591 + v10939;
+        let v10941 = v1824 * v10940;
+        let v10942 = v10938 + v10941;
+        let v10943 = v2577 * v10935;
+        let v10944 = v7592 + v10943;
+        let v10945 = v1813 * v10944;
+        let v10946 = v10942 + v10945;
+        let v10947 = -v10946;
+        let v10948 = if params[36] == 0.0 { 0.0 } else { v10947 };
+        let v10949 = if v2144 == 0.0 { 0.0 } else { v10948 };
+        let v10950 = v1834 * v10937;
+        let v10951 = v1822 * v10940;
+        let v10952 = v10950 + v10951;
+        let v10953 = v1811 * v10944;
+        let v10954 = v10952 + v10953;
+        let v10955 = -v10954;
+        let v10956 = if params[36] == 0.0 { 0.0 } else { v10955 };
+        let v10957 = if v2144 == 0.0 { 0.0 } else { v10956 };
+        let v10958 = v1832 * v10937;
+        let v10959 = v1820 * v10940;
+        let v10960 = v10958 + v10959;
+        let v10961 = v1808 * v10944;
+        let v10962 = v10960 + v10961;
+        let v10963 = -v10962;
+        let v10964 = if params[36] == 0.0 { 0.0 } else { v10963 };
+        let v10965 = if v2144 == 0.0 { 0.0 } else { v10964 };
+        (v10949, v10957, v10965)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v10966 = v10928 + v10949;
+    let v10967 = v10929 + v10957;
+    let (v10987, v10995, v11003) = if v4913 != 0.0 {
+        let v10968 = v6432 * v8952;
+        let v10969 = v5349 * v8968;
+        let v10970 = v10968 + v10969;
+        let v10971 = v5354 * v10970;
+        let v10972 = v10971 - v7628;
+        let v10973 = v217 * v10972;
+        let v10974 = v5352 * v10973;
+        let v10975 = v7627 + v10974;
+        let v10976 = v4580 * v10975;
+        let v10977 = v5355 * v10973;
+        let v10978 = v7629 + v10977;
+        let v10979 = v4568 * v10978;
+        let v10980 = v10976 + v10979;
+        let v10981 = v5356 * v10973;
+        let v10982 = v7630 + v10981;
+        let v10983 = v4557 * v10982;
+        let v10984 = v10980 + v10983;
+        let v10985 = -v10984;
+        let v10986 = if params[84] == 0.0 { 0.0 } else { v10985 };
+        let v10987 = if v4913 == 0.0 { 0.0 } else { v10986 };
+        let v10988 = v4578 * v10975;
+        let v10989 = v4566 * v10978;
+        let v10990 = v10988 + v10989;
+        let v10991 = v4555 * v10982;
+        let v10992 = v10990 + v10991;
+        let v10993 = -v10992;
+        let v10994 = if params[84] == 0.0 { 0.0 } else { v10993 };
+        let v10995 = if v4913 == 0.0 { 0.0 } else { v10994 };
+        let v10996 = v4576 * v10975;
+        let v10997 = v4564 * v10978;
+        let v10998 = v10996 + v10997;
+        let v10999 = v4552 * v10982;
+        let v11000 = v10998 + v10999;
+        let v11001 = -v11000;
+        let v11002 = if params[84] == 0.0 { 0.0 } else { v11001 };
+        let v11003 = if v4913 == 0.0 { 0.0 } else { v11002 };
+        (v10987, v10995, v11003)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11004 = v10987 - v9230;
+    let v11005 = v10995 - v9340;
+    let v11006 = v11003 - v9528;
+    let v11007 = v11006 + v10851;
+    let (v11027, v11035, v11043) = if v3998 != 0.0 {
+        let v11008 = v6484 * v8922;
+        let v11009 = v4434 * v9824;
+        let v11010 = v11008 + v11009;
+        let v11011 = v4439 * v11010;
+        let v11012 = v11011 - v7668;
+        let v11013 = v217 * v11012;
+        let v11014 = v4437 * v11013;
+        let v11015 = v7667 + v11014;
+        let v11016 = v3665 * v11015;
+        let v11017 = v4440 * v11013;
+        let v11018 = v7669 + v11017;
+        let v11019 = v3653 * v11018;
+        let v11020 = v11016 + v11019;
+        let v11021 = v4441 * v11013;
+        let v11022 = v7670 + v11021;
+        let v11023 = v3642 * v11022;
+        let v11024 = v11020 + v11023;
+        let v11025 = -v11024;
+        let v11026 = if params[68] == 0.0 { 0.0 } else { v11025 };
+        let v11027 = if v3998 == 0.0 { 0.0 } else { v11026 };
+        let v11028 = v3663 * v11015;
+        let v11029 = v3651 * v11018;
+        let v11030 = v11028 + v11029;
+        let v11031 = v3640 * v11022;
+        let v11032 = v11030 + v11031;
+        let v11033 = -v11032;
+        let v11034 = if params[68] == 0.0 { 0.0 } else { v11033 };
+        let v11035 = if v3998 == 0.0 { 0.0 } else { v11034 };
+        let v11036 = v3661 * v11015;
+        let v11037 = v3649 * v11018;
+        let v11038 = v11036 + v11037;
+        let v11039 = v3637 * v11022;
+        let v11040 = v11038 + v11039;
+        let v11041 = -v11040;
+        let v11042 = if params[68] == 0.0 { 0.0 } else { v11041 };
+        let v11043 = if v3998 == 0.0 { 0.0 } else { v11042 };
+        (v11027, v11035, v11043)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11044 = v11004 + v11027;
+    let v11045 = v11005 + v11035;
+    let v11046 = v11007 + v11043;
+    let v11047 = v11046 + v10889;
+    let (v11067, v11075, v11083) = if v3083 != 0.0 {
+        let v11048 = v6535 * v8893;
+        let v11049 = v3519 * v9887;
+        let v11050 = v11048 + v11049;
+        let v11051 = v3524 * v11050;
+        let v11052 = v11051 - v7708;
+        let v11053 = v217 * v11052;
+        let v11054 = v3522 * v11053;
+        let v11055 = v7707 + v11054;
+        let v11056 = v2750 * v11055;
+        let v11057 = v3525 * v11053;
+        let v11058 = v7709 + v11057;
+        let v11059 = v2738 * v11058;
+        let v11060 = v11056 + v11059;
+        let v11061 = v3526 * v11053;
+        let v11062 = v7710 + v11061;
+        let v11063 = v2727 * v11062;
+        let v11064 = v11060 + v11063;
+        let v11065 = -v11064;
+        let v11066 = if params[52] == 0.0 { 0.0 } else { v11065 };
+        let v11067 = if v3083 == 0.0 { 0.0 } else { v11066 };
+        let v11068 = v2748 * v11055;
+        let v11069 = v2736 * v11058;
+        let v11070 = v11068 + v11069;
+        let v11071 = v2725 * v11062;
+        let v11072 = v11070 + v11071;
+        let v11073 = -v11072;
+        let v11074 = if params[52] == 0.0 { 0.0 } else { v11073 };
+        let v11075 = if v3083 == 0.0 { 0.0 } else { v11074 };
+        let v11076 = v2746 * v11055;
+        let v11077 = v2734 * v11058;
+        let v11078 = v11076 + v11077;
+        let v11079 = v2722 * v11062;
+        let v11080 = v11078 + v11079;
+        let v11081 = -v11080;
+        let v11082 = if params[52] == 0.0 { 0.0 } else { v11081 };
+        let v11083 = if v3083 == 0.0 { 0.0 } else { v11082 };
+        (v11067, v11075, v11083)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11084 = v11044 + v11067;
+    let v11085 = v11045 + v11075;
+    let v11086 = v11047 + v11083;
+    let v11087 = v11086 + v10927;
+    let (v11107, v11115, v11123) = if v2169 != 0.0 {
+        let v11088 = v6586 * v8867;
+        let v11089 = v2605 * v9951;
+        let v11090 = v11088 + v11089;
+        let v11091 = v2610 * v11090;
+        let v11092 = v11091 - v7748;
+        let v11093 = v217 * v11092;
+        let v11094 = v2608 * v11093;
+        let v11095 = v7747 + v11094;
+        let v11096 = v1836 * v11095;
+        let v11097 = v2611 * v11093;
+        let v11098 = v7749 + v11097;
+        let v11099 = v1824 * v11098;
+        let v11100 = v11096 + v11099;
+        let v11101 = v2612 * v11093;
+        let v11102 = v7750 + v11101;
+        let v11103 = v1813 * v11102;
+        let v11104 = v11100 + v11103;
+        let v11105 = -v11104;
+        let v11106 = if params[36] == 0.0 { 0.0 } else { v11105 };
+        let v11107 = if v2169 == 0.0 { 0.0 } else { v11106 };
+        let v11108 = v1834 * v11095;
+        let v11109 = v1822 * v11098;
+        let v11110 = v11108 + v11109;
+        let v11111 = v1811 * v11102;
+        let v11112 = v11110 + v11111;
+        let v11113 = -v11112;
+        let v11114 = if params[36] == 0.0 { 0.0 } else { v11113 };
+        let v11115 = if v2169 == 0.0 { 0.0 } else { v11114 };
+        let v11116 = v1832 * v11095;
+        let v11117 = v1820 * v11098;
+        let v11118 = v11116 + v11117;
+        let v11119 = v1808 * v11102;
+        let v11120 = v11118 + v11119;
+        let v11121 = -v11120;
+        let v11122 = if params[36] == 0.0 { 0.0 } else { v11121 };
+        let v11123 = if v2169 == 0.0 { 0.0 } else { v11122 };
+        (v11107, v11115, v11123)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11124 = v11084 + v11107;
+    let v11125 = v11124 + v10245;
+    let v11126 = v10966 + v11125;
+    let v11127 = v11126 - v9234;
+    let v11128 = 0.39225 * v11127;
+    let v11129 = v10805 + v11128;
+    let v11130 = v12 * v11129;
+    let v11131 = v7813 + v11130;
+    let v11132 = v10252 + v11131;
+    let v11133 = v15 * v11132;
+    let v11134 = v11133 - v7814;
+    let v11135 = v9078 + v11134;
+    let v11136 = v13 * v11129;
+    let v11137 = v11136 - v7815;
+    let v11138 = v11085 + v11115;
+    let v11139 = v11138 + v10258;
+    let v11140 = 0.093 * v11139;
+    let v11141 = v10967 + v11139;
+    let v11142 = 0.093 * v11125;
+    let v11143 = v10026 + v11142;
+    let v11144 = v11141 - v9444;
+    let v11145 = 0.39225 * v11144;
+    let v11146 = v10810 + v11145;
+    let v11147 = v12 * v11146;
+    let v11148 = v7816 + v11147;
+    let v11149 = v10265 + v11148;
+    let v11150 = v15 * v11149;
+    let v11151 = v11150 - v7817;
+    let v11152 = v13 * v11146;
+    let v11153 = v11152 - v7818;
+    let v11154 = v11087 + v11123;
+    let v11155 = v11154 + v10965;
+    let v11156 = v11155 + v10271;
+    let v11157 = v11156 + v9533;
+    let v11158 = 0.39225 * v11157;
+    let v11159 = v10815 + v11158;
+    let v11160 = v12 * v11159;
+    let v11161 = v7819 + v11160;
+    let v11162 = v10278 - v11161;
+    let v11163 = v13 * v11159;
+    let v11164 = v11163 - v7820;
+    let v11165 = v4 * v11132;
+    let v11166 = v7821 + v11165;
+    let v11167 = v5 * v11149;
+    let v11168 = v11167 - v7822;
+    let v11169 = v11166 + v11168;
+    let v11170 = 4.8965888601467475e-12 * v11169;
+    let v11171 = 4.8965888601467475e-12 * v11162;
+    let v11172 = v15 * v11159;
+    let v11173 = v11172 - v7824;
+    let v11174 = v10284 + v11173;
+    let v11175 = v11174 + v10286;
+    let v11176 = v53 * v11129;
+    let v11177 = v7825 + v11176;
+    let v11178 = v11175 + v11177;
+    let v11179 = v11178 + v10288;
+    let v11180 = v6 * v11146;
+    let v11181 = v7826 + v11180;
+    let v11182 = v11179 + v11181;
+    let v11183 = v12 * v11182;
+    let v11184 = v7823 + v11183;
+    let v11185 = v9578 - v11184;
+    let v11186 = v87 * v11159;
+    let v11187 = v7827 + v11186;
+    let v11188 = v10290 - v11187;
+    let v11189 = v11188 - v10292;
+    let v11190 = v57 * v11129;
+    let v11191 = v7828 + v11190;
+    let v11192 = v11189 + v11191;
+    let v11193 = v11192 - v10294;
+    let v11194 = v16 * v11146;
+    let v11195 = v11194 - v7829;
+    let v11196 = v11193 + v11195;
+    let v11197 = v13 * v11196;
+    let v11198 = v11197 - v7830;
+    let v11199 = v11185 + v11198;
+    let v11200 = v5667 * v11199;
+    let v11201 = v11200 - v9579;
+    let v11202 = params[168] * v11201;
+    let v11203 = -v11202;
+    let (v11223, v11231, v11239) = if v4741 != 0.0 {
+        let v11204 = v6438 * v8940;
+        let v11205 = v5130 * v8980;
+        let v11206 = v11204 + v11205;
+        let v11207 = v5135 * v11206;
+        let v11208 = v11207 - v7862;
+        let v11209 = v217 * v11208;
+        let v11210 = v5133 * v11209;
+        let v11211 = v7861 + v11210;
+        let v11212 = v4580 * v11211;
+        let v11213 = v5136 * v11209;
+        let v11214 = v7863 + v11213;
+        let v11215 = v4568 * v11214;
+        let v11216 = v11212 + v11215;
+        let v11217 = v5137 * v11209;
+        let v11218 = v7864 + v11217;
+        let v11219 = v4557 * v11218;
+        let v11220 = v11216 + v11219;
+        let v11221 = -v11220;
+        let v11222 = if params[84] == 0.0 { 0.0 } else { v11221 };
+        let v11223 = if v4741 == 0.0 { 0.0 } else { v11222 };
+        let v11224 = v4578 * v11211;
+        let v11225 = v4566 * v11214;
+        let v11226 = v11224 + v11225;
+        let v11227 = v4555 * v11218;
+        let v11228 = v11226 + v11227;
+        let v11229 = -v11228;
+        let v11230 = if params[84] == 0.0 { 0.0 } else { v11229 };
+        let v11231 = if v4741 == 0.0 { 0.0 } else { v11230 };
+        let v11232 = v4576 * v11211;
+        let v11233 = v4564 * v11214;
+        let v11234 = v11232 + v11233;
+        let v11235 = v4552 * v11218;
+        let v11236 = v11234 + v11235;
+        let v11237 = -v11236;
+        let v11238 = if params[84] == 0.0 { 0.0 } else { v11237 };
+        let v11239 = if v4741 == 0.0 { 0.0 } else { v11238 };
+        (v11223, v11231, v11239)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11240 = v11223 - v9254;
+    let v11241 = v11231 - v9370;
+    let v11242 = v11239 - v9538;
+    let (v11262, v11270, v11278) = if v3826 != 0.0 {
+        let v11243 = v6490 * v8910;
+        let v11244 = v4215 * v9836;
+        let v11245 = v11243 + v11244;
+        let v11246 = v4220 * v11245;
+        let v11247 = v11246 - v7901;
+        let v11248 = v217 * v11247;
+        let v11249 = v4218 * v11248;
+        let v11250 = v7900 + v11249;
+        let v11251 = v3665 * v11250;
+        let v11252 = v4221 * v11248;
+        let v11253 = v7902 + v11252;
+        let v11254 = v3653 * v11253;
+        let v11255 = v11251 + v11254;
+        let v11256 = v4222 * v11248;
+        let v11257 = v7903 + v11256;
+        let v11258 = v3642 * v11257;
+        let v11259 = v11255 + v11258;
+        let v11260 = -v11259;
+        let v11261 = if params[68] == 0.0 { 0.0 } else { v11260 };
+        let v11262 = if v3826 == 0.0 { 0.0 } else { v11261 };
+        let v11263 = v3663 * v11250;
+        let v11264 = v3651 * v11253;
+        let v11265 = v11263 + v11264;
+        let v11266 = v3640 * v11257;
+        let v11267 = v11265 + v11266;
+        let v11268 = -v11267;
+        let v11269 = if params[68] == 0.0 { 0.0 } else { v11268 };
+        let v11270 = if v3826 == 0.0 { 0.0 } else { v11269 };
+        let v11271 = v3661 * v11250;
+        let v11272 = v3649 * v11253;
+        let v11273 = v11271 + v11272;
+        let v11274 = v3637 * v11257;
+        let v11275 = v11273 + v11274;
+        let v11276 = -v11275;
+        let v11277 = if params[68] == 0.0 { 0.0 } else { v11276 };
+        let v11278 = if v3826 == 0.0 { 0.0 } else { v11277 };
+        (v11262, v11270, v11278)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11279 = v11240 + v11262;
+    let v11280 = v11241 + v11270;
+    let v11281 = v11242 + v11278;
+    let (v11301, v11309, v11317) = if v2911 != 0.0 {
+        let v11282 = v6541 * v8881;
+        let v11283 = v3300 * v9899;
+        let v11284 = v11282 + v11283;
+        let v11285 = v3305 * v11284;
+        let v11286 = v11285 - v7940;
+        let v11287 = v217 * v11286;
+        let v11288 = v3303 * v11287;
+        let v11289 = v7939 + v11288;
+        let v11290 = v2750 * v11289;
+        let v11291 = v3306 * v11287;
+        let v11292 = v7941 + v11291;
+        let v11293 = v2738 * v11292;
+        let v11294 = v11290 + v11293;
+        let v11295 = v3307 * v11287;
+        let v11296 = v7942 + v11295;
+        let v11297 = v2727 * v11296;
+        let v11298 = v11294 + v11297;
+        let v11299 = -v11298;
+        let v11300 = if params[52] == 0.0 { 0.0 } else { v11299 };
+        let v11301 = if v2911 == 0.0 { 0.0 } else { v11300 };
+        let v11302 = v2748 * v11289;
+        let v11303 = v2736 * v11292;
+        let v11304 = v11302 + v11303;
+        let v11305 = v2725 * v11296;
+        let v11306 = v11304 + v11305;
+        let v11307 = -v11306;
+        let v11308 = if params[52] == 0.0 { 0.0 } else { v11307 };
+        let v11309 = if v2911 == 0.0 { 0.0 } else { v11308 };
+        let v11310 = v2746 * v11289;
+        let v11311 = v2734 * v11292;
+        let v11312 = v11310 + v11311;
+        let v11313 = v2722 * v11296;
+        let v11314 = v11312 + v11313;
+        let v11315 = -v11314;
+        let v11316 = if params[52] == 0.0 { 0.0 } else { v11315 };
+        let v11317 = if v2911 == 0.0 { 0.0 } else { v11316 };
+        (v11301, v11309, v11317)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11318 = v11279 + v11301;
+    let v11319 = v11280 + v11309;
+    let v11320 = v11281 + v11317;
+    let (v11340, v11348, v11356) = if v1997 != 0.0 {
+        let v11321 = v6592 * v8855;
+        let v11322 = v2386 * v9963;
+        let v11323 = v11321 + v11322;
+        let v11324 = v2391 * v11323;
+        let v11325 = v11324 - v7979;
+        let v11326 = v217 * v11325;
+        let v11327 = v2389 * v11326;
+        let v11328 = v7978 + v11327;
+        let v11329 = v1836 * v11328;
+        let v11330 = v2392 * v11326;
+        let v11331 = v7980 + v11330;
+        let v11332 = v1824 * v11331;
+        let v11333 = v11329 + v11332;
+        let v11334 = v2393 * v11326;
+        let v11335 = v7981 + v11334;
+        let v11336 = v1813 * v11335;
+        let v11337 = v11333 + v11336;
+        let v11338 = -v11337;
+        let v11339 = if params[36] == 0.0 { 0.0 } else { v11338 };
+        let v11340 = if v1997 == 0.0 { 0.0 } else { v11339 };
+        let v11341 = v1834 * v11328;
+        let v11342 = v1822 * v11331;
+        let v11343 = v11341 + v11342;
+        let v11344 = v1811 * v11335;
+        let v11345 = v11343 + v11344;
+        let v11346 = -v11345;
+        let v11347 = if params[36] == 0.0 { 0.0 } else { v11346 };
+        let v11348 = if v1997 == 0.0 { 0.0 } else { v11347 };
+        let v11349 = v1832 * v11328;
+        let v11350 = v1820 * v11331;
+        let v11351 = v11349 + v11350;
+        let v11352 = v1808 * v11335;
+        let v11353 = v11351 + v11352;
+        let v11354 = -v11353;
+        let v11355 = if params[36] == 0.0 { 0.0 } else { v11354 };
+        let v11356 = if v1997 == 0.0 { 0.0 } else { v11355 };
+        (v11340, v11348, v11356)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11357 = v11318 + v11340;
+    let v11358 = 0.425 * v11357;
+    let v11359 = v11319 + v11348;
+    let v11360 = 0.425 * v11359;
+    let v11361 = v11320 + v11356;
+    let v11362 = 0.425 * v11361;
+    let (v11382, v11390, v11398) = if v4712 != 0.0 {
+        let v11363 = v6439 * v8938;
+        let v11364 = v5092 * v8982;
+        let v11365 = v11363 + v11364;
+        let v11366 = v5097 * v11365;
+        let v11367 = v11366 - v8021;
+        let v11368 = v217 * v11367;
+        let v11369 = v5095 * v11368;
+        let v11370 = v8020 + v11369;
+        let v11371 = v4580 * v11370;
+        let v11372 = v5098 * v11368;
+        let v11373 = v8022 + v11372;
+        let v11374 = v4568 * v11373;
+        let v11375 = v11371 + v11374;
+        let v11376 = v5099 * v11368;
+        let v11377 = v8023 + v11376;
+        let v11378 = v4557 * v11377;
+        let v11379 = v11375 + v11378;
+        let v11380 = -v11379;
+        let v11381 = if params[84] == 0.0 { 0.0 } else { v11380 };
+        let v11382 = if v4712 == 0.0 { 0.0 } else { v11381 };
+        let v11383 = v4578 * v11370;
+        let v11384 = v4566 * v11373;
+        let v11385 = v11383 + v11384;
+        let v11386 = v4555 * v11377;
+        let v11387 = v11385 + v11386;
+        let v11388 = -v11387;
+        let v11389 = if params[84] == 0.0 { 0.0 } else { v11388 };
+        let v11390 = if v4712 == 0.0 { 0.0 } else { v11389 };
+        let v11391 = v4576 * v11370;
+        let v11392 = v4564 * v11373;
+        let v11393 = v11391 + v11392;
+        let v11394 = v4552 * v11377;
+        let v11395 = v11393 + v11394;
+        let v11396 = -v11395;
+        let v11397 = if params[84] == 0.0 { 0.0 } else { v11396 };
+        let v11398 = if v4712 == 0.0 { 0.0 } else { v11397 };
+        (v11382, v11390, v11398)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11399 = v11382 - v9272;
+    let v11400 = v11390 - v9375;
+    let v11401 = v11398 - v9543;
+    let (v11421, v11429, v11437) = if v3797 != 0.0 {
+        let v11402 = v6491 * v8908;
+        let v11403 = v4177 * v9838;
+        let v11404 = v11402 + v11403;
+        let v11405 = v4182 * v11404;
+        let v11406 = v11405 - v8060;
+        let v11407 = v217 * v11406;
+        let v11408 = v4180 * v11407;
+        let v11409 = v8059 + v11408;
+        let v11410 = v3665 * v11409;
+        let v11411 = v4183 * v11407;
+        let v11412 = v8061 + v11411;
+        let v11413 = v3653 * v11412;
+        let v11414 = v11410 + v11413;
+        let v11415 = v4184 * v11407;
+        let v11416 = v8062 + v11415;
+        let v11417 = v3642 * v11416;
+        let v11418 = v11414 + v11417;
+        let v11419 = -v11418;
+        let v11420 = if params[68] == 0.0 { 0.0 } else { v11419 };
+        let v11421 = if v3797 == 0.0 { 0.0 } else { v11420 };
+        let v11422 = v3663 * v11409;
+        let v11423 = v3651 * v11412;
+        let v11424 = v11422 + v11423;
+        let v11425 = v3640 * v11416;
+        let v11426 = v11424 + v11425;
+        let v11427 = -v11426;
+        let v11428 = if params[68] == 0.0 { 0.0 } else { v11427 };
+        let v11429 = if v3797 == 0.0 { 0.0 } else { v11428 };
+        let v11430 = v3661 * v11409;
+        let v11431 = v3649 * v11412;
+        let v11432 = v11430 + v11431;
+        let v11433 = v3637 * v11416;
+        let v11434 = v11432 + v11433;
+        let v11435 = -v11434;
+        let v11436 = if params[68] == 0.0 { 0.0 } else { v11435 };
+        let v11437 = if v3797 == 0.0 { 0.0 } else { v11436 };
+        (v11421, v11429, v11437)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11438 = v11399 + v11421;
+    let v11439 = v11400 + v11429;
+    let v11440 = v11401 + v11437;
+    let (v11460, v11468, v11476) = if v2882 != 0.0 {
+        let v11441 = v6542 * v8879;
+        let v11442 = v3262 * v9901;
+        let v11443 = v11441 + v11442;
+        let v11444 = v3267 * v11443;
+        let v11445 = v11444 - v8099;
+        let v11446 = v217 * v11445;
+        let v11447 = v3265 * v11446;
+        let v11448 = v8098 + v11447;
+        let v11449 = v2750 * v11448;
+        let v11450 = v3268 * v11446;
+        let v11451 = v8100 + v11450;
+        let v11452 = v2738 * v11451;
+        let v11453 = v11449 + v11452;
+        let v11454 = v3269 * v11446;
+        let v11455 = v8101 + v11454;
+        let v11456 = v2727 * v11455;
+        let v11457 = v11453 + v11456;
+        let v11458 = -v11457;
+        let v11459 = if params[52] == 0.0 { 0.0 } else { v11458 };
+        let v11460 = if v2882 == 0.0 { 0.0 } else { v11459 };
+        let v11461 = v2748 * v11448;
+        let v11462 = v2736 * v11451;
+        let v11463 = v11461 + v11462;
+        let v11464 = v2725 * v11455;
+        let v11465 = v11463 + v11464;
+        let v11466 = -v11465;
+        let v11467 = if params[52] == 0.0 { 0.0 } else { v11466 };
+        let v11468 = if v2882 == 0.0 { 0.0 } else { v11467 };
+        let v11469 = v2746 * v11448;
+        let v11470 = v2734 * v11451;
+        let v11471 = v11469 + v11470;
+        let v11472 = v2722 * v11455;
+        let v11473 = v11471 + v11472;
+        let v11474 = -v11473;
+        let v11475 = if params[52] == 0.0 { 0.0 } else { v11474 };
+        let v11476 = if v2882 == 0.0 { 0.0 } else { v11475 };
+        (v11460, v11468, v11476)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11477 = v11438 + v11460;
+    let v11478 = v11439 + v11468;
+    let v11479 = v11440 + v11476;
+    let (v11499, v11507, v11515) = if v1968 != 0.0 {
+        let v11480 = v6593 * v8853;
+        let v11481 = v2348 * v9965;
+        let v11482 = v11480 + v11481;
+        let v11483 = v2353 * v11482;
+        let v11484 = v11483 - v8138;
+        let v11485 = v217 * v11484;
+        let v11486 = v2351 * v11485;
+        let v11487 = v8137 + v11486;
+        let v11488 = v1836 * v11487;
+        let v11489 = v2354 * v11485;
+        let v11490 = v8139 + v11489;
+        let v11491 = v1824 * v11490;
+        let v11492 = v11488 + v11491;
+        let v11493 = v2355 * v11485;
+        let v11494 = v8140 + v11493;
+        let v11495 = v1813 * v11494;
+        let v11496 = v11492 + v11495;
+        let v11497 = -v11496;
+        let v11498 = if params[36] == 0.0 { 0.0 } else { v11497 };
+        let v11499 = if v1968 == 0.0 { 0.0 } else { v11498 };
+        let v11500 = v1834 * v11487;
+        let v11501 = v1822 * v11490;
+        let v11502 = v11500 + v11501;
+        let v11503 = v1811 * v11494;
+        let v11504 = v11502 + v11503;
+        let v11505 = -v11504;
+        let v11506 = if params[36] == 0.0 { 0.0 } else { v11505 };
+        let v11507 = if v1968 == 0.0 { 0.0 } else { v11506 };
+        let v11508 = v1832 * v11487;
+        let v11509 = v1820 * v11490;
+        let v11510 = v11508 + v11509;
+        let v11511 = v1808 * v11494;
+        let v11512 = v11510 + v11511;
+        let v11513 = -v11512;
+        let v11514 = if params[36] == 0.0 { 0.0 } else { v11513 };
+        let v11515 = if v1968 == 0.0 { 0.0 } else { v11514 };
+        (v11499, v11507, v11515)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11516 = v11477 + v11499;
+    let v11517 = 0.319 * v11516;
+    let v11518 = v11358 + v11517;
+    let v11519 = v11478 + v11507;
+    let v11520 = 0.319 * v11519;
+    let v11521 = v11360 + v11520;
+    let v11522 = v11479 + v11515;
+    let v11523 = 0.319 * v11522;
+    let v11524 = v11362 + v11523;
+    let (v11544, v11552, v11560) = if v4683 != 0.0 {
+        let v11525 = v6440 * v8936;
+        let v11526 = v5054 * v8984;
+        let v11527 = v11525 + v11526;
+        let v11528 = v5059 * v11527;
+        let v11529 = v11528 - v8183;
+        let v11530 = v217 * v11529;
+        let v11531 = v5057 * v11530;
+        let v11532 = v8182 + v11531;
+        let v11533 = v4580 * v11532;
+        let v11534 = v5060 * v11530;
+        let v11535 = v8184 + v11534;
+        let v11536 = v4568 * v11535;
+        let v11537 = v11533 + v11536;
+        let v11538 = v5061 * v11530;
+        let v11539 = v8185 + v11538;
+        let v11540 = v4557 * v11539;
+        let v11541 = v11537 + v11540;
+        let v11542 = -v11541;
+        let v11543 = if params[84] == 0.0 { 0.0 } else { v11542 };
+        let v11544 = if v4683 == 0.0 { 0.0 } else { v11543 };
+        let v11545 = v4578 * v11532;
+        let v11546 = v4566 * v11535;
+        let v11547 = v11545 + v11546;
+        let v11548 = v4555 * v11539;
+        let v11549 = v11547 + v11548;
+        let v11550 = -v11549;
+        let v11551 = if params[84] == 0.0 { 0.0 } else { v11550 };
+        let v11552 = if v4683 == 0.0 { 0.0 } else { v11551 };
+        let v11553 = v4576 * v11532;
+        let v11554 = v4564 * v11535;
+        let v11555 = v11553 + v11554;
+        let v11556 = v4552 * v11539;
+        let v11557 = v11555 + v11556;
+        let v11558 = -v11557;
+        let v11559 = if params[84] == 0.0 { 0.0 } else { v11558 };
+        let v11560 = if v4683 == 0.0 { 0.0 } else { v11559 };
+        (v11544, v11552, v11560)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11561 = v11544 - v9290;
+    let v11562 = v11552 - v9380;
+    let v11563 = v11560 - v9548;
+    let (v11583, v11591, v11599) = if v3768 != 0.0 {
+        let v11564 = v6492 * v8906;
+        let v11565 = v4139 * v9840;
+        let v11566 = v11564 + v11565;
+        let v11567 = v4144 * v11566;
+        let v11568 = v11567 - v8222;
+        let v11569 = v217 * v11568;
+        let v11570 = v4142 * v11569;
+        let v11571 = v8221 + v11570;
+        let v11572 = v3665 * v11571;
+        let v11573 = v4145 * v11569;
+        let v11574 = v8223 + v11573;
+        let v11575 = v3653 * v11574;
+        let v11576 = v11572 + v11575;
+        let v11577 = v4146 * v11569;
+        let v11578 = v8224 + v11577;
+        let v11579 = v3642 * v11578;
+        let v11580 = v11576 + v11579;
+        let v11581 = -v11580;
+        let v11582 = if params[68] == 0.0 { 0.0 } else { v11581 };
+        let v11583 = if v3768 == 0.0 { 0.0 } else { v11582 };
+        let v11584 = v3663 * v11571;
+        let v11585 = v3651 * v11574;
+        let v11586 = v11584 + v11585;
+        let v11587 = v3640 * v11578;
+        let v11588 = v11586 + v11587;
+        let v11589 = -v11588;
+        let v11590 = if params[68] == 0.0 { 0.0 } else { v11589 };
+        let v11591 = if v3768 == 0.0 { 0.0 } else { v11590 };
+        let v11592 = v3661 * v11571;
+        let v11593 = v3649 * v11574;
+        let v11594 = v11592 + v11593;
+        let v11595 = v3637 * v11578;
+        let v11596 = v11594 + v11595;
+        let v11597 = -v11596;
+        let v11598 = if params[68] == 0.0 { 0.0 } else { v11597 };
+        let v11599 = if v3768 == 0.0 { 0.0 } else { v11598 };
+        (v11583, v11591, v11599)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11600 = v11561 + v11583;
+    let v11601 = v11562 + v11591;
+    let v11602 = v11563 + v11599;
+    let (v11622, v11630, v11638) = if v2853 != 0.0 {
+        let v11603 = v6543 * v8877;
+        let v11604 = v3224 * v9903;
+        let v11605 = v11603 + v11604;
+        let v11606 = v3229 * v11605;
+        let v11607 = v11606 - v8261;
+        let v11608 = v217 * v11607;
+        let v11609 = v3227 * v11608;
+        let v11610 = v8260 + v11609;
+        let v11611 = v2750 * v11610;
+        let v11612 = v3230 * v11608;
+        let v11613 = v8262 + v11612;
+        let v11614 = v2738 * v11613;
+        let v11615 = v11611 + v11614;
+        let v11616 = v3231 * v11608;
+        let v11617 = v8263 + v11616;
+        let v11618 = v2727 * v11617;
+        let v11619 = v11615 + v11618;
+        let v11620 = -v11619;
+        let v11621 = if params[52] == 0.0 { 0.0 } else { v11620 };
+        let v11622 = if v2853 == 0.0 { 0.0 } else { v11621 };
+        let v11623 = v2748 * v11610;
+        let v11624 = v2736 * v11613;
+        let v11625 = v11623 + v11624;
+        let v11626 = v2725 * v11617;
+        let v11627 = v11625 + v11626;
+        let v11628 = -v11627;
+        let v11629 = if params[52] == 0.0 { 0.0 } else { v11628 };
+        let v11630 = if v2853 == 0.0 { 0.0 } else { v11629 };
+        let v11631 = v2746 * v11610;
+        let v11632 = v2734 * v11613;
+        let v11633 = v11631 + v11632;
+        let v11634 = v2722 * v11617;
+        let v11635 = v11633 + v11634;
+        let v11636 = -v11635;
+        let v11637 = if params[52] == 0.0 { 0.0 } else { v11636 };
+        let v11638 = if v2853 == 0.0 { 0.0 } else { v11637 };
+        (v11622, v11630, v11638)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11639 = v11600 + v11622;
+    let v11640 = v11601 + v11630;
+    let v11641 = v11602 + v11638;
+    let (v11661, v11669, v11677) = if v1939 != 0.0 {
+        let v11642 = v6594 * v8851;
+        let v11643 = v2310 * v9967;
+        let v11644 = v11642 + v11643;
+        let v11645 = v2315 * v11644;
+        let v11646 = v11645 - v8300;
+        let v11647 = v217 * v11646;
+        let v11648 = v2313 * v11647;
+        let v11649 = v8299 + v11648;
+        let v11650 = v1836 * v11649;
+        let v11651 = v2316 * v11647;
+        let v11652 = v8301 + v11651;
+        let v11653 = v1824 * v11652;
+        let v11654 = v11650 + v11653;
+        let v11655 = v2317 * v11647;
+        let v11656 = v8302 + v11655;
+        let v11657 = v1813 * v11656;
+        let v11658 = v11654 + v11657;
+        let v11659 = -v11658;
+        let v11660 = if params[36] == 0.0 { 0.0 } else { v11659 };
+        let v11661 = if v1939 == 0.0 { 0.0 } else { v11660 };
+        let v11662 = v1834 * v11649;
+        let v11663 = v1822 * v11652;
+        let v11664 = v11662 + v11663;
+        let v11665 = v1811 * v11656;
+        let v11666 = v11664 + v11665;
+        let v11667 = -v11666;
+        let v11668 = if params[36] == 0.0 { 0.0 } else { v11667 };
+        let v11669 = if v1939 == 0.0 { 0.0 } else { v11668 };
+        let v11670 = v1832 * v11649;
+        let v11671 = v1820 * v11652;
+        let v11672 = v11670 + v11671;
+        let v11673 = v1808 * v11656;
+        let v11674 = v11672 + v11673;
+        let v11675 = -v11674;
+        let v11676 = if params[36] == 0.0 { 0.0 } else { v11675 };
+        let v11677 = if v1939 == 0.0 { 0.0 } else { v11676 };
+        (v11661, v11669, v11677)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11678 = v11639 + v11661;
+    let v11679 = 0.2125 * v11678;
+    let v11680 = v11518 + v11679;
+    let v11681 = v11640 + v11669;
+    let v11682 = 0.2125 * v11681;
+    let v11683 = v11521 + v11682;
+    let v11684 = v11641 + v11677;
+    let v11685 = 0.2125 * v11684;
+    let v11686 = v11524 + v11685;
+    let (v11706, v11714, v11722) = if v4654 != 0.0 {
+        let v11687 = if v4622 == 0.0 { 0.0 } else { v8714 };
+        let v11688 = v5016 * v8986;
+        let v11689 = v11687 + v11688;
+        let v11690 = v5021 * v11689;
+        let v11691 = v11690 - v8345;
+        let v11692 = v217 * v11691;
+        let v11693 = v5019 * v11692;
+        let v11694 = v8344 + v11693;
+        let v11695 = v4580 * v11694;
+        let v11696 = v5022 * v11692;
+        let v11697 = v8346 + v11696;
+        let v11698 = v4568 * v11697;
+        let v11699 = v11695 + v11698;
+        let v11700 = v5023 * v11692;
+        let v11701 = v8347 + v11700;
+        let v11702 = v4557 * v11701;
+        let v11703 = v11699 + v11702;
+        let v11704 = -v11703;
+        let v11705 = if params[84] == 0.0 { 0.0 } else { v11704 };
+        let v11706 = if v4654 == 0.0 { 0.0 } else { v11705 };
+        let v11707 = v4578 * v11694;
+        let v11708 = v4566 * v11697;
+        let v11709 = v11707 + v11708;
+        let v11710 = v4555 * v11701;
+        let v11711 = v11709 + v11710;
+        let v11712 = -v11711;
+        let v11713 = if params[84] == 0.0 { 0.0 } else { v11712 };
+        let v11714 = if v4654 == 0.0 { 0.0 } else { v11713 };
+        let v11715 = v4576 * v11694;
+        let v11716 = v4564 * v11697;
+        let v11717 = v11715 + v11716;
+        let v11718 = v4552 * v11701;
+        let v11719 = v11717 + v11718;
+        let v11720 = -v11719;
+        let v11721 = if params[84] == 0.0 { 0.0 } else { v11720 };
+        let v11722 = if v4654 == 0.0 { 0.0 } else { v11721 };
+        (v11706, v11714, v11722)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11723 = v11706 - v9308;
+    let v11724 = v11714 - v9385;
+    let v11725 = v11722 - v9553;
+    let (v11745, v11753, v11761) = if v3739 != 0.0 {
+        let v11726 = if v3707 == 0.0 { 0.0 } else { v8748 };
+        let v11727 = v4101 * v9842;
+        let v11728 = v11726 + v11727;
+        let v11729 = v4106 * v11728;
+        let v11730 = v11729 - v8383;
+        let v11731 = v217 * v11730;
+        let v11732 = v4104 * v11731;
+        let v11733 = v8382 + v11732;
+        let v11734 = v3665 * v11733;
+        let v11735 = v4107 * v11731;
+        let v11736 = v8384 + v11735;
+        let v11737 = v3653 * v11736;
+        let v11738 = v11734 + v11737;
+        let v11739 = v4108 * v11731;
+        let v11740 = v8385 + v11739;
+        let v11741 = v3642 * v11740;
+        let v11742 = v11738 + v11741;
+        let v11743 = -v11742;
+        let v11744 = if params[68] == 0.0 { 0.0 } else { v11743 };
+        let v11745 = if v3739 == 0.0 { 0.0 } else { v11744 };
+        let v11746 = v3663 * v11733;
+        let v11747 = v3651 * v11736;
+        let v11748 = v11746 + v11747;
+        let v11749 = v3640 * v11740;
+        let v11750 = v11748 + v11749;
+        let v11751 = -v11750;
+        let v11752 = if params[68] == 0.0 { 0.0 } else { v11751 };
+        let v11753 = if v3739 == 0.0 { 0.0 } else { v11752 };
+        let v11754 = v3661 * v11733;
+        let v11755 = v3649 * v11736;
+        let v11756 = v11754 + v11755;
+        let v11757 = v3637 * v11740;
+        let v11758 = v11756 + v11757;
+        let v11759 = -v11758;
+        let v11760 = if params[68] == 0.0 { 0.0 } else { v11759 };
+        let v11761 = if v3739 == 0.0 { 0.0 } else { v11760 };
+        (v11745, v11753, v11761)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11762 = v11723 + v11745;
+    let v11763 = v11724 + v11753;
+    let v11764 = v11725 + v11761;
+    let (v11784, v11792, v11800) = if v2824 != 0.0 {
+        let v11765 = if v2792 == 0.0 { 0.0 } else { v8782 };
+        let v11766 = v3186 * v9905;
+        let v11767 = v11765 + v11766;
+        let v11768 = v3191 * v11767;
+        let v11769 = v11768 - v8421;
+        let v11770 = v217 * v11769;
+        let v11771 = v3189 * v11770;
+        let v11772 = v8420 + v11771;
+        let v11773 = v2750 * v11772;
+        let v11774 = v3192 * v11770;
+        let v11775 = v8422 + v11774;
+        let v11776 = v2738 * v11775;
+        let v11777 = v11773 + v11776;
+        let v11778 = v3193 * v11770;
+        let v11779 = v8423 + v11778;
+        let v11780 = v2727 * v11779;
+        let v11781 = v11777 + v11780;
+        let v11782 = -v11781;
+        let v11783 = if params[52] == 0.0 { 0.0 } else { v11782 };
+        let v11784 = if v2824 == 0.0 { 0.0 } else { v11783 };
+        let v11785 = v2748 * v11772;
+        let v11786 = v2736 * v11775;
+        let v11787 = v11785 + v11786;
+        let v11788 = v2725 * v11779;
+        let v11789 = v11787 + v11788;
+        let v11790 = -v11789;
+        let v11791 = if params[52] == 0.0 { 0.0 } else { v11790 };
+        let v11792 = if v2824 == 0.0 { 0.0 } else { v11791 };
+        let v11793 = v2746 * v11772;
+        let v11794 = v2734 * v11775;
+        let v11795 = v11793 + v11794;
+        let v11796 = v2722 * v11779;
+        let v11797 = v11795 + v11796;
+        let v11798 = -v11797;
+        let v11799 = if params[52] == 0.0 { 0.0 } else { v11798 };
+        let v11800 = if v2824 == 0.0 { 0.0 } else { v11799 };
+        (v11784, v11792, v11800)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11801 = v11762 + v11784;
+    let v11802 = v11763 + v11792;
+    let v11803 = v11764 + v11800;
+    let (v11823, v11831, v11839) = if v1910 != 0.0 {
+        let v11804 = if v1878 == 0.0 { 0.0 } else { v8824 };
+        let v11805 = v2272 * v9969;
+        let v11806 = v11804 + v11805;
+        let v11807 = v2277 * v11806;
+        let v11808 = v11807 - v8459;
+        let v11809 = v217 * v11808;
+        let v11810 = v2275 * v11809;
+        let v11811 = v8458 + v11810;
+        let v11812 = v1836 * v11811;
+        let v11813 = v2278 * v11809;
+        let v11814 = v8460 + v11813;
+        let v11815 = v1824 * v11814;
+        let v11816 = v11812 + v11815;
+        let v11817 = v2279 * v11809;
+        let v11818 = v8461 + v11817;
+        let v11819 = v1813 * v11818;
+        let v11820 = v11816 + v11819;
+        let v11821 = -v11820;
+        let v11822 = if params[36] == 0.0 { 0.0 } else { v11821 };
+        let v11823 = if v1910 == 0.0 { 0.0 } else { v11822 };
+        let v11824 = v1834 * v11811;
+        let v11825 = v1822 * v11814;
+        let v11826 = v11824 + v11825;
+        let v11827 = v1811 * v11818;
+        let v11828 = v11826 + v11827;
+        let v11829 = -v11828;
+        let v11830 = if params[36] == 0.0 { 0.0 } else { v11829 };
+        let v11831 = if v1910 == 0.0 { 0.0 } else { v11830 };
+        let v11832 = v1832 * v11811;
+        let v11833 = v1820 * v11814;
+        let v11834 = v11832 + v11833;
+        let v11835 = v1808 * v11818;
+        let v11836 = v11834 + v11835;
+        let v11837 = -v11836;
+        let v11838 = if params[36] == 0.0 { 0.0 } else { v11837 };
+        let v11839 = if v1910 == 0.0 { 0.0 } else { v11838 };
+        (v11823, v11831, v11839)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11840 = v11801 + v11823;
+    let v11841 = 0.106 * v11840;
+    let v11842 = v11680 + v11841;
+    let v11843 = v11842 - v10256;
+    let v11844 = v11843 + v11137;
+    let v11845 = v11802 + v11831;
+    let v11846 = 0.106 * v11845;
+    let v11847 = v11683 + v11846;
+    let v11848 = v11847 - v10269;
+    let v11849 = v11848 + v11153;
+    let v11850 = v11803 + v11839;
+    let v11851 = 0.106 * v11850;
+    let v11852 = v11686 + v11851;
+    let v11853 = v11852 + v10282;
+    let v11854 = v11853 + v11164;
+    let (v11874, v11882, v11890) = if v4766 != 0.0 {
+        let v11855 = v6437 * v8942;
+        let v11856 = v5165 * v8978;
+        let v11857 = v11855 + v11856;
+        let v11858 = v5170 * v11857;
+        let v11859 = v11858 - v8511;
+        let v11860 = v217 * v11859;
+        let v11861 = v5168 * v11860;
+        let v11862 = v8510 + v11861;
+        let v11863 = v4580 * v11862;
+        let v11864 = v5171 * v11860;
+        let v11865 = v8512 + v11864;
+        let v11866 = v4568 * v11865;
+        let v11867 = v11863 + v11866;
+        let v11868 = v5172 * v11860;
+        let v11869 = v8513 + v11868;
+        let v11870 = v4557 * v11869;
+        let v11871 = v11867 + v11870;
+        let v11872 = -v11871;
+        let v11873 = if params[84] == 0.0 { 0.0 } else { v11872 };
+        let v11874 = if v4766 == 0.0 { 0.0 } else { v11873 };
+        let v11875 = v4578 * v11862;
+        let v11876 = v4566 * v11865;
+        let v11877 = v11875 + v11876;
+        let v11878 = v4555 * v11869;
+        let v11879 = v11877 + v11878;
+        let v11880 = -v11879;
+        let v11881 = if params[84] == 0.0 { 0.0 } else { v11880 };
+        let v11882 = if v4766 == 0.0 { 0.0 } else { v11881 };
+        let v11883 = v4576 * v11862;
+        let v11884 = v4564 * v11865;
+        let v11885 = v11883 + v11884;
+        let v11886 = v4552 * v11869;
+        let v11887 = v11885 + v11886;
+        let v11888 = -v11887;
+        let v11889 = if params[84] == 0.0 { 0.0 } else { v11888 };
+        let v11890 = if v4766 == 0.0 { 0.0 } else { v11889 };
+        (v11874, v11882, v11890)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11891 = v11874 - v9324;
+    let v11892 = v11882 - v9390;
+    let v11893 = v11890 - v9558;
+    let (v11913, v11921, v11929) = if v3851 != 0.0 {
+        let v11894 = v6489 * v8912;
+        let v11895 = v4250 * v9834;
+        let v11896 = v11894 + v11895;
+        let v11897 = v4255 * v11896;
+        let v11898 = v11897 - v8550;
+        let v11899 = v217 * v11898;
+        let v11900 = v4253 * v11899;
+        let v11901 = v8549 + v11900;
+        let v11902 = v3665 * v11901;
+        let v11903 = v4256 * v11899;
+        let v11904 = v8551 + v11903;
+        let v11905 = v3653 * v11904;
+        let v11906 = v11902 + v11905;
+        let v11907 = v4257 * v11899;
+        let v11908 = v8552 + v11907;
+        let v11909 = v3642 * v11908;
+        let v11910 = v11906 + v11909;
+        let v11911 = -v11910;
+        let v11912 = if params[68] == 0.0 { 0.0 } else { v11911 };
+        let v11913 = if v3851 == 0.0 { 0.0 } else { v11912 };
+        let v11914 = v3663 * v11901;
+        let v11915 = v3651 * v11904;
+        let v11916 = v11914 + v11915;
+        let v11917 = v3640 * v11908;
+        let v11918 = v11916 + v11917;
+        let v11919 = -v11918;
+        let v11920 = if params[68] == 0.0 { 0.0 } else { v11919 };
+        let v11921 = if v3851 == 0.0 { 0.0 } else { v11920 };
+        let v11922 = v3661 * v11901;
+        let v11923 = v3649 * v11904;
+        let v11924 = v11922 + v11923;
+        let v11925 = v3637 * v11908;
+        let v11926 = v11924 + v11925;
+        let v11927 = -v11926;
+        let v11928 = if params[68] == 0.0 { 0.0 } else { v11927 };
+        let v11929 = if v3851 == 0.0 { 0.0 } else { v11928 };
+        (v11913, v11921, v11929)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11930 = v11891 + v11913;
+    let v11931 = v11892 + v11921;
+    let v11932 = v11893 + v11929;
+    let (v11952, v11960, v11968) = if v2936 != 0.0 {
+        let v11933 = v6540 * v8883;
+        let v11934 = v3335 * v9897;
+        let v11935 = v11933 + v11934;
+        let v11936 = v3340 * v11935;
+        let v11937 = v11936 - v8589;
+        let v11938 = v217 * v11937;
+        let v11939 = v3338 * v11938;
+        let v11940 = v8588 + v11939;
+        let v11941 = v2750 * v11940;
+        let v11942 = v3341 * v11938;
+        let v11943 = v8590 + v11942;
+        let v11944 = v2738 * v11943;
+        let v11945 = v11941 + v11944;
+        let v11946 = v3342 * v11938;
+        let v11947 = v8591 + v11946;
+        let v11948 = v2727 * v11947;
+        let v11949 = v11945 + v11948;
+        let v11950 = -v11949;
+        let v11951 = if params[52] == 0.0 { 0.0 } else { v11950 };
+        let v11952 = if v2936 == 0.0 { 0.0 } else { v11951 };
+        let v11953 = v2748 * v11940;
+        let v11954 = v2736 * v11943;
+        let v11955 = v11953 + v11954;
+        let v11956 = v2725 * v11947;
+        let v11957 = v11955 + v11956;
+        let v11958 = -v11957;
+        let v11959 = if params[52] == 0.0 { 0.0 } else { v11958 };
+        let v11960 = if v2936 == 0.0 { 0.0 } else { v11959 };
+        let v11961 = v2746 * v11940;
+        let v11962 = v2734 * v11943;
+        let v11963 = v11961 + v11962;
+        let v11964 = v2722 * v11947;
+        let v11965 = v11963 + v11964;
+        let v11966 = -v11965;
+        let v11967 = if params[52] == 0.0 { 0.0 } else { v11966 };
+        let v11968 = if v2936 == 0.0 { 0.0 } else { v11967 };
+        (v11952, v11960, v11968)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v11969 = v11930 + v11952;
+    let v11970 = v11969 + v10480;
+    let v11971 = v11970 + v10639;
+    let v11972 = v11971 + v10801;
+    let v11973 = v11931 + v11960;
+    let v11974 = v11973 + v10482;
+    let v11975 = v11974 + v10642;
+    let v11976 = v11975 + v10806;
+    let v11977 = v11932 + v11968;
+    let v11978 = v11977 + v10484;
+    let v11979 = v11978 + v10645;
+    let v11980 = v11979 + v10811;
+    let (v12000, v12008, v12016) = if v2022 != 0.0 {
+        let v11981 = v6591 * v8857;
+        let v11982 = v2421 * v9961;
+        let v11983 = v11981 + v11982;
+        let v11984 = v2426 * v11983;
+        let v11985 = v11984 - v8637;
+        let v11986 = v217 * v11985;
+        let v11987 = v2424 * v11986;
+        let v11988 = v8636 + v11987;
+        let v11989 = v1836 * v11988;
+        let v11990 = v2427 * v11986;
+        let v11991 = v8638 + v11990;
+        let v11992 = v1824 * v11991;
+        let v11993 = v11989 + v11992;
+        let v11994 = v2428 * v11986;
+        let v11995 = v8639 + v11994;
+        let v11996 = v1813 * v11995;
+        let v11997 = v11993 + v11996;
+        let v11998 = -v11997;
+        let v11999 = if params[36] == 0.0 { 0.0 } else { v11998 };
+        let v12000 = if v2022 == 0.0 { 0.0 } else { v11999 };
+        let v12001 = v1834 * v11988;
+        let v12002 = v1822 * v11991;
+        let v12003 = v12001 + v12002;
+        let v12004 = v1811 * v11995;
+        let v12005 = v12003 + v12004;
+        let v12006 = -v12005;
+        let v12007 = if params[36] == 0.0 { 0.0 } else { v12006 };
+        let v12008 = if v2022 == 0.0 { 0.0 } else { v12007 };
+        let v12009 = v1832 * v11988;
+        let v12010 = v1820 * v11991;
+        let v12011 = v12009 + v12010;
+        let v12012 = v1808 * v11995;
+        let v12013 = v12011 + v12012;
+        let v12014 = -v12013;
+        let v12015 = if params[36] == 0.0 { 0.0 } else { v12014 };
+        let v12016 = if v2022 == 0.0 { 0.0 } else { v12015 };
+        (v12000, v12008, v12016)
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let v12017 = v11972 + v12000;
+    let v12018 = v12017 + v11126;
+    let v12019 = v12018 + v9326;
+    let v12020 = 0.425 * v12019;
+    let v12021 = v11844 + v12020;
+    let v12022 = v3 * v12021;
+    let v12023 = v8682 + v12022;
+    let v12024 = v11135 + v12023;
+    let v12025 = v12024 + v10023;
+    let v12026 = v12025 - v11140;
+    let v12027 = v11976 + v12008;
+    let v12028 = v12027 + v11141;
+    let v12029 = v12028 + v9414;
+    let v12030 = (-0.1197) * v12029;
+    let v12031 = (-0.1197) * v12019;
+    let v12032 = v11143 + v12031;
+    let v12033 = 0.425 * v12029;
+    let v12034 = v11849 + v12033;
+    let v12035 = v3 * v12034;
+    let v12036 = v8683 + v12035;
+    let v12037 = v11980 + v12016;
+    let v12038 = v12037 + v11156;
+    let v12039 = v12038 - v9563;
+    let v12040 = 0.425 * v12039;
+    let v12041 = v11854 + v12040;
+    let v12042 = 4.8965888601467475e-12 * v12041;
+    let v12043 = v11162 + v12042;
+    let v12044 = v12043 + v11170;
+    let v12045 = v4 * v12021;
+    let v12046 = v8685 + v12045;
+    let v12047 = v5 * v12034;
+    let v12048 = v12047 - v8686;
+    let v12049 = v12046 + v12048;
+    let v12050 = v12044 + v12049;
+    let v12051 = v0 * v12050;
+    let v12052 = v8684 + v12051;
+    let v12053 = v9464 - v12052;
+    let v12054 = v11171 - v12041;
+    let v12055 = v12054 - v11169;
+    let v12056 = 4.8965888601467475e-12 * v12049;
+    let v12057 = v12055 + v12056;
+    let v12058 = v1 * v12057;
+    let v12059 = v12058 - v8687;
+    let v12060 = v12053 + v12059;
+    let v12061 = v5667 * v12060;
+    let v12062 = v12061 - v9564;
+    let v12063 = params[168] * v12062;
+    let v12064 = -v12063;
+    let (v12083, v12091) = if v4622 != 0.0 {
+        let v12065 = v5053 * v8986;
+        let v12066 = v8717 + v12065;
+        let v12067 = v4599 * v12066;
+        let v12068 = v4987 * v12067;
+        let v12069 = v8716 + v12068;
+        let v12070 = v217 * v12069;
+        let v12071 = v4985 * v12070;
+        let v12072 = v8715 + v12071;
+        let v12073 = v4578 * v12072;
+        let v12074 = v4988 * v12070;
+        let v12075 = v8718 + v12074;
+        let v12076 = v4566 * v12075;
+        let v12077 = v12073 + v12076;
+        let v12078 = v4989 * v12070;
+        let v12079 = v8719 + v12078;
+        let v12080 = v4555 * v12079;
+        let v12081 = v12077 + v12080;
+        let v12082 = if params[84] == 0.0 { 0.0 } else { v12081 };
+        let v12083 = if v4622 == 0.0 { 0.0 } else { v12082 };
+        let v12084 = v4580 * v12072;
+        let v12085 = v4568 * v12075;
+        let v12086 = v12084 + v12085;
+        let v12087 = v4557 * v12079;
+        let v12088 = v12086 + v12087;
+        let v12089 = -v12088;
+        let v12090 = if params[84] == 0.0 { 0.0 } else { v12089 };
+        let v12091 = if v4622 == 0.0 { 0.0 } else { v12090 };
+        (v12083, v12091)
+    } else {
+        (0.0, 0.0)
+    };
+    let v12092 = v12083 + v9365;
+    let v12093 = v12091 - v9435;
+    let (v12112, v12120) = if v3707 != 0.0 {
+        let v12094 = v4138 * v9842;
+        let v12095 = v8751 + v12094;
+        let v12096 = v3684 * v12095;
+        let v12097 = v4072 * v12096;
+        let v12098 = v8750 + v12097;
+        let v12099 = v217 * v12098;
+        let v12100 = v4070 * v12099;
+        let v12101 = v8749 + v12100;
+        let v12102 = v3663 * v12101;
+        let v12103 = v4073 * v12099;
+        let v12104 = v8752 + v12103;
+        let v12105 = v3651 * v12104;
+        let v12106 = v12102 + v12105;
+        let v12107 = v4074 * v12099;
+        let v12108 = v8753 + v12107;
+        let v12109 = v3640 * v12108;
+        let v12110 = v12106 + v12109;
+        let v12111 = if params[68] == 0.0 { 0.0 } else { v12110 };
+        let v12112 = if v3707 == 0.0 { 0.0 } else { v12111 };
+        let v12113 = v3665 * v12101;
+        let v12114 = v3653 * v12104;
+        let v12115 = v12113 + v12114;
+        let v12116 = v3642 * v12108;
+        let v12117 = v12115 + v12116;
+        let v12118 = -v12117;
+        let v12119 = if params[68] == 0.0 { 0.0 } else { v12118 };
+        let v12120 = if v3707 == 0.0 { 0.0 } else { v12119 };
+        (v12112, v12120)
+    } else {
+        (0.0, 0.0)
+    };
+    let v12121 = v12092 + v12112;
+    let v12122 = v12093 + v12120;
+    let (v12141, v12149) = if v2792 != 0.0 {
+        let v12123 = v3223 * v9905;
+        let v12124 = v8785 + v12123;
+        let v12125 = v2769 * v12124;
+        let v12126 = v3157 * v12125;
+        let v12127 = v8784 + v12126;
+        let v12128 = v217 * v12127;
+        let v12129 = v3155 * v12128;
+        let v12130 = v8783 + v12129;
+        let v12131 = v2748 * v12130;
+        let v12132 = v3158 * v12128;
+        let v12133 = v8786 + v12132;
+        let v12134 = v2736 * v12133;
+        let v12135 = v12131 + v12134;
+        let v12136 = v3159 * v12128;
+        let v12137 = v8787 + v12136;
+        let v12138 = v2725 * v12137;
+        let v12139 = v12135 + v12138;
+        let v12140 = if params[52] == 0.0 { 0.0 } else { v12139 };
+        let v12141 = if v2792 == 0.0 { 0.0 } else { v12140 };
+        let v12142 = v2750 * v12130;
+        let v12143 = v2738 * v12133;
+        let v12144 = v12142 + v12143;
+        let v12145 = v2727 * v12137;
+        let v12146 = v12144 + v12145;
+        let v12147 = -v12146;
+        let v12148 = if params[52] == 0.0 { 0.0 } else { v12147 };
+        let v12149 = if v2792 == 0.0 { 0.0 } else { v12148 };
+        (v12141, v12149)
+    } else {
+        (0.0, 0.0)
+    };
+    let v12150 = v12121 + v12141;
+    let v12151 = v12150 - v11359;
+    let v12152 = v12151 - v11519;
+    let v12153 = v12152 - v11681;
+    let v12154 = v12153 - v11845;
+    let v12155 = v12122 + v12149;
+    let v12156 = v12155 + v11357;
+    let v12157 = v12156 + v11516;
+    let v12158 = v12157 + v11678;
+    let v12159 = v12158 + v11840;
+    let (v12178, v12186) = if v1878 != 0.0 {
+        let v12160 = v2309 * v9969;
+        let v12161 = v8827 + v12160;
+        let v12162 = v1855 * v12161;
+        let v12163 = v2243 * v12162;
+        let v12164 = v8826 + v12163;
+        let v12165 = v217 * v12164;
+        let v12166 = v2241 * v12165;
+        let v12167 = v8825 + v12166;
+        let v12168 = v1834 * v12167;
+        let v12169 = v2244 * v12165;
+        let v12170 = v8828 + v12169;
+        let v12171 = v1822 * v12170;
+        let v12172 = v12168 + v12171;
+        let v12173 = v2245 * v12165;
+        let v12174 = v8829 + v12173;
+        let v12175 = v1811 * v12174;
+        let v12176 = v12172 + v12175;
+        let v12177 = if params[36] == 0.0 { 0.0 } else { v12176 };
+        let v12178 = if v1878 == 0.0 { 0.0 } else { v12177 };
+        let v12179 = v1836 * v12167;
+        let v12180 = v1824 * v12170;
+        let v12181 = v12179 + v12180;
+        let v12182 = v1813 * v12174;
+        let v12183 = v12181 + v12182;
+        let v12184 = -v12183;
+        let v12185 = if params[36] == 0.0 { 0.0 } else { v12184 };
+        let v12186 = if v1878 == 0.0 { 0.0 } else { v12185 };
+        (v12178, v12186)
+    } else {
+        (0.0, 0.0)
+    };
+    let v12187 = v12154 + v12178;
+    let v12188 = v12187 - v12028;
+    let v12189 = 0.13585 * v12188;
+    let v12190 = v12026 + v12189;
+    let v12191 = v12190 - v12030;
+    let v12192 = v5 * v12191;
+    let v12193 = v12192 - v8849;
+    let v12194 = v9021 + v12193;
+    let v12195 = v12159 + v12186;
+    let v12196 = v12195 + v12018;
+    let v12197 = 0.13585 * v12196;
+    let v12198 = v12032 + v12197;
+    let v12199 = v12198 + v11151;
+    let v12200 = v12199 + v12036;
+    let v12201 = v4 * v12200;
+    let v12202 = v8850 + v12201;
+    let v12203 = v12194 - v12202;
+    let v12204 = v5667 * v12203;
+    let v12205 = v12204 - v9450;
+    let v12206 = params[168] * v12205;
+    let v12207 = -v12206;
     Ur5NavApproachOutput {
-        phi: [v5353],
-        grad: [v8553, v8632, v8659, v8694, v8709, v5826],
-        f: [v8712, v8715, v8718, v8721, v8724, v5829],
-        df_dq_qd: [v11169, v11278, v11322, v11374, v11399, v9496],
+        phi: [v5666],
+        grad: [v8845, v8678, v7809, v6924, v6690, v6139],
+        f: [v8848, v8681, v7812, v6927, v6693, v6142],
+        df_dq_qd: [v12207, v12064, v11203, v10326, v10090, v9681],
         h: [v1805],
     }
 }
