@@ -30,7 +30,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from model import dynamics, kinematics, navigation, surface
+from model import dynamics, kinematics, navigation, obstacles, surface
 from model.params import Layout, Params
 from model.robot import Robot, RobotFileError, load_robot
 from model.tape import Golden, Port, count_operations, dumps, evaluate_finite, make_function, tape_text
@@ -760,10 +760,14 @@ def build_robot(path: Path) -> Generated:
     """Every tape and C file of one robot file, and its index entry."""
     robot = load_robot(path, repo_path(path))
     specs = robot_specs(robot)
+    # CasADi's C of each function: of the same model, with plain far-field factors (`obstacles.far_factor`).
+    c_specs = {}
     layout = None
     if robot.navigates:
         layout = Layout.for_robot(robot)
         specs += navigation_specs(robot, layout)
+        with obstacles.plain_far_factors():
+            c_specs = {spec.name: spec for spec in navigation_specs(robot, layout)}
     else:
         print(
             f"{robot.name}: general joints without a [singularities] table: kinematics and dynamics functions "
@@ -783,7 +787,13 @@ def build_robot(path: Path) -> Generated:
             outputs=spec.outputs,
             golden=golden_vectors(function, spec),
         )
-        c_files.update(casadi_c(function))
+        c_spec = c_specs.get(spec.name)
+        c_function = (
+            function
+            if c_spec is None
+            else make_function(function.name(), tuple(i.port for i in c_spec.inputs), c_spec.outputs)
+        )
+        c_files.update(casadi_c(c_function))
         print(f"{function.name():32} {count_operations(function):6} ops")
     prefix = robot.name.upper()
     constants = [

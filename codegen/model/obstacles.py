@@ -9,6 +9,7 @@ Scalars and 3-vectors are those of `kinematics` (CasADi `SX` or exact `float`, v
 robot file's constants fold before they reach CasADi.
 """
 
+import contextlib
 import math
 
 import casadi as ca
@@ -43,6 +44,20 @@ def factor(u: Scalar, inverse_scale: Scalar) -> ca.SX:
 # factor is 1 and its every derivative is 0, with a margin.
 TANH_SATURATION = 20.0
 
+_far_field_tests = True
+
+
+@contextlib.contextmanager
+def plain_far_factors():
+    """Within it, `far_factor` is the plain tanh(u/s): for CasADi's C of the navigation functions, which
+    evaluates both sides of every selection and could only lose by the test (the benchmark peer)."""
+    global _far_field_tests
+    _far_field_tests = False
+    try:
+        yield
+    finally:
+        _far_field_tests = True
+
 
 def far_factor(u: Scalar, inverse_scale: Scalar, active: ca.SX) -> ca.SX:
     """b(u, s) = tanh(u/s) of a far-field family (obstacles, bad regions), as
@@ -55,6 +70,8 @@ def far_factor(u: Scalar, inverse_scale: Scalar, active: ca.SX) -> ca.SX:
     slot, whose arithmetic the renderer skips as a whole.
     """
     x = u * inverse_scale
+    if not _far_field_tests:
+        return ca.tanh(x)
     near = ca.logic_and(active, x < TANH_SATURATION)
     return ca.if_else(near, ca.tanh(x), 1)
 
