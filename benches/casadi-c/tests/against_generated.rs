@@ -1,8 +1,10 @@
 //! CasADi's C code against the generated Rust, function by function, on the tapes' golden vectors and on
 //! seeded random states near them, and against the values CasADi itself computed for those vectors.
 //!
-//! The C and the Rust come from the same CasADi expression graph; the renderer folds constants, expands small
-//! powers and fuses sin/cos, so they differ by the order of rounding only. `cargo test -p surfnav-casadi-c
+//! The C and the Rust come from the same CasADi model (the navigation functions' C with plain far-field
+//! factors, the Rust's with their saturation test, which keeps the values); the renderer folds constants,
+//! expands small powers and fuses sin/cos, and the two sides' libm functions differ in the last bit, so
+//! they differ by the order of rounding only. `cargo test -p surfnav-casadi-c
 //! -- --nocapture` prints the largest difference of each function.
 
 use rand::{Rng, SeedableRng};
@@ -16,9 +18,16 @@ use surfnav_generated as generated;
 /// Same expression graph, different rounding order: relative to each output's largest magnitude.
 const TOL: f64 = 1e-12;
 
-/// The C against CasADi's own evaluation (its virtual machine, with the C++ runtime's tanh and pow): the
-/// UR5's φ_t, a dot product that cancels, differs by 1.5e-12 relative at one golden state.
-const CASADI_TOL: f64 = 1e-11;
+/// The scale an output's difference is measured against: its largest entry, or at least 1 for φ_t.
+///
+/// φ_t = s·(∇_{p_d}γ · ṗ_d) is a dot product that cancels when p − p_d is nearly orthogonal to ṗ_d: there
+/// its relative error grows without bound while its terms agree to rounding (UR5 9.8e-11 relative at one
+/// seeded state, where the two sides' sines and cosines differ in the last bit). φ ∈ [0, 1), so its rate is
+/// compared as the golden vectors compare every output, to `TOL`·max(1, |φ_t|).
+fn scale_floor(output: &str) -> f64 {
+    if output == "phi_t" { 1.0 } else { 1e-300 }
+}
+
 /// Seeded random states drawn around each golden vector.
 const PERTURBATIONS: usize = 4;
 
@@ -166,11 +175,11 @@ fn vectors(value: &Value) -> Vec<Vec<f64>> {
 }
 
 /// Largest difference of `a` from `reference` relative to the reference's largest magnitude (at least
-/// 1e-300, so an all-zero output must match exactly): entries that are structural zeros on one side come
+/// `floor`: 1e-300, so an all-zero output must match exactly, or `scale_floor`'s): entries that are structural zeros on one side come
 /// out as rounding noise on the other, which a per-entry relative error would blow up.
-fn rel_diff(a: &[f64], reference: &[f64]) -> f64 {
+fn rel_diff(a: &[f64], reference: &[f64], floor: f64) -> f64 {
     assert_eq!(a.len(), reference.len());
-    let scale = reference.iter().fold(1e-300_f64, |m, x| m.max(x.abs()));
+    let scale = reference.iter().fold(floor, |m, x| m.max(x.abs()));
     a.iter()
         .zip(reference)
         .map(|(x, y)| (x - y).abs())
@@ -185,7 +194,7 @@ fn worst(case: &Case, a: &[Vec<f64>], reference: &[Vec<f64>]) -> (f64, &'static 
     case.outputs
         .iter()
         .zip(a.iter().zip(reference))
-        .map(|(port, (x, y))| (rel_diff(x, y), port.name))
+        .map(|(port, (x, y))| (rel_diff(x, y, scale_floor(port.name)), port.name))
         .fold((0.0, ""), |w, d| if d.0 > w.0 { d } else { w })
 }
 
@@ -261,7 +270,7 @@ fn casadi_c_equals_the_generated_rust_and_casadi_on_the_golden_vectors() {
             }
             let (d, output) = worst(&case, &c, &casadi);
             assert!(
-                d <= CASADI_TOL,
+                d <= TOL,
                 "{}.{output}: CasADi-C vs CasADi's golden values {d:e}",
                 case.name
             );
