@@ -2,9 +2,10 @@
 //! the contract for every formula): φ, ∇φ, the vector fields and the derivatives the control laws (8) and (10)
 //! need, the Hessian for the saddle-point set P₁, and the factors of β for monitoring.
 //!
-//! They are what a careful engineer writes without a code generator: each
-//! formula once, over a [`Scalar`] that is `f64` or a forward-mode dual number of `num_dual`, so the
-//! derivatives come from the same expressions as the values. They are the reference the generated
+//! They are what a careful engineer writes without a code generator: each formula once, over a [`Scalar`]
+//! that is `f64` or a fixed-size forward-mode dual number ([`dual`]: plain arrays, no heap), so the
+//! derivatives come from the same expressions as the values; num-dual's dual numbers, the independent
+//! reference, evaluate the same formulas in the tests. They are the reference the generated
 //! `surfnav-generated` functions must equal and the baseline they must beat.
 //!
 //! - [`NavScene`]: the scene in the robot's base frame; [`Mode`].
@@ -17,6 +18,7 @@
 //!   scalar.
 
 mod chain;
+pub mod dual;
 mod navigator;
 mod pairs;
 pub mod params;

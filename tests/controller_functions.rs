@@ -1,5 +1,5 @@
 //! The whole closed loop on two independent implementations of the control functions: the paper's scenario
-//! run with the controller on the generated code and on the hand-written nalgebra/num-dual version
+//! run with the controller on the generated code and on the hand-written nalgebra/dual-number version
 //! ([`HandWritten`]) must give the same trajectory, up to rounding amplified by the dynamics.
 
 use surfnav::control::HandWritten;

@@ -6,9 +6,9 @@
 //!
 //! | outputs | scalar | ε₁ lanes | ε₂ lanes |
 //! |---|---|---|---|
-//! | φ, ∇φ, f, (∂f/∂q)q̇ of modes Φ and B | `HyperDualVec<f64, 6, 1>` | q₁ … q₆ | along q̇ |
-//! | tracking: φ, ∇φ, φ_t, f_tr, (∂f_tr/∂q)q̇, ∂f_tr/∂t | `HyperDualVec<f64, 7, 2>` | q₁ … q₆, τ | along q̇, along τ |
-//! | ∇²φ | `Dual2Vec<f64, 6>` | q₁ … q₆ | (second derivatives) |
+//! | φ, ∇φ, f, (∂f/∂q)q̇ of modes Φ and B | `HyperDual<6, 1>` | q₁ … q₆ | along q̇ |
+//! | tracking: φ, ∇φ, φ_t, f_tr, (∂f_tr/∂q)q̇, ∂f_tr/∂t | `HyperDual<7, 2>` | q₁ … q₆, τ | along q̇, along τ |
+//! | ∇²φ | `HyperDual<6, 6>` | q₁ … q₆ | q₁ … q₆ |
 //! | φ, factors, h | `f64` | — | — |
 //!
 //! φ is never differentiated as written: γ and β are split into their values and first derivatives, each a
@@ -20,12 +20,13 @@
 //! ∂φ_t/∂t = ṗ_dᵀ∇²_{p_d}φ ṗ_d + ∇_{p_d}φ·p̈_d, while the ε₂ τ lanes of ∇φ are ∇²_{q p_d}φ·ṗ_d. The tracking
 //! field is then formed in the ε₂ arithmetic, which applies the chain rule through f_tr.
 //!
-//! (num-dual's hyper-dual and second-order types are 25–40 % faster here than the equivalent nested
-//! `DualVec<DualVec<…>>`.)
+//! The dual numbers are those of [`dual`](super::dual): hyper-dual rather than nested first-order ones, so
+//! the mixed part is carried once; the test module `reference` evaluates the same formulas in num-dual's
+//! and checks every output against it.
 //!
 //! The construction (the scene's constants precomputed, the robot checked) is here; the rest in submodules,
 //! one concern each: `modes` (φ, ∇φ and the fields of the three modes), `hessian` (∇²φ), `factored` (the
-//! factored form and the splitting of the dual numbers), `factors` (β's factor families and their
+//! factored form), `factors` (β's factor families and their
 //! arguments), `belt` (h and its closed-form derivatives) and `outputs` (what the functions return).
 
 mod belt;
@@ -34,6 +35,8 @@ mod factors;
 mod hessian;
 mod modes;
 mod outputs;
+#[cfg(test)]
+mod reference;
 #[cfg(test)]
 mod tests;
 

@@ -1,49 +1,131 @@
-//! The scalar the navigation functions are written in: `f64`, or a forward-mode dual number of [`num_dual`]
-//! whose derivative parts carry the gradients, Hessian-vector products and time derivatives that the
-//! control laws need. One implementation of every formula serves all of them.
+//! The scalar the navigation functions are written in: `f64`, or a forward-mode dual number whose derivative
+//! parts carry the gradients, Hessian-vector products and time derivatives that the control laws need. One
+//! implementation of every formula serves all of them.
 //!
-//! The few functions whose num-dual versions do not suit the formulas of docs/navigation.md are here, each
-//! applied by its Taylor expansion about the real part ([`chain`]):
-//! - [`tanh`]: num-dual's is sinh/cosh, which is ∞/∞ = NaN beyond |x| ≈ 710, where an obstacle far away (a
-//!   large clearance over a small scale) puts its factor; here it is tanh(x) with derivative 1 − tanh²(x),
-//!   CasADi's rule, exactly 1 with derivative 0 once tanh rounds to 1;
-//! - [`powf`]: num-dual's forms x^(n−3)·x³, which is ∞·0 = NaN at x = 0 for n < 3, and γ = 0 at the target;
+//! The navigator evaluates them in the fixed-size dual numbers of [`dual`](super::dual); every dual number
+//! of [`num_dual`] is a [`Scalar`] too, the independent reference the tests check those against.
+//!
+//! The functions beyond the four operations are applied by their first two derivatives at the real part
+//! ([`Scalar::chain`]), so each has one formula for every scalar:
+//! - [`tanh`]: tanh(x) with derivative 1 − tanh²(x), CasADi's rule, exactly 1 with derivative 0 once tanh
+//!   rounds to 1 (num-dual's is sinh/cosh, which is ∞/∞ = NaN beyond |x| ≈ 710, where an obstacle far away,
+//!   a large clearance over a small scale, puts its factor);
+//! - [`powf`]: finite with its derivatives at x = 0 for n ≥ 2 (num-dual's forms x^(n−3)·x³, which is
+//!   ∞·0 = NaN at x = 0 for n < 3, and γ = 0 at the target);
 //! - [`floor_at`] and [`abs`]: branches on the real part, as CasADi differentiates fmax and fabs almost
 //!   everywhere.
 
+use core::fmt::Debug;
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
 use num_dual::DualNum;
 
-/// A real scalar or a (nested) forward-mode dual number over `f64` with derivatives up to second order.
-pub trait Scalar: DualNum<Primitive = f64> + Copy {}
+/// A real scalar or a forward-mode dual number over `f64` with derivatives up to second order.
+pub trait Scalar:
+    Copy
+    + Debug
+    + From<f64>
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+    + DivAssign
+{
+    /// The highest order of the derivatives carried: 0 for `f64`.
+    const NDERIV: usize;
 
-impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
+    /// The real part.
+    fn re(&self) -> f64;
+
+    /// f(x) from f and its first two derivatives at the real part x₀: f₀ + f₁·d + ½f₂·d² with d = x − x₀,
+    /// exact for dual numbers of order ≤ 2 (d³ = 0). For `f64` only f₀ is used, so an infinite derivative
+    /// at x₀ (pow at 0) does not turn the value into NaN.
+    fn chain(self, f0: f64, f1: f64, f2: f64) -> Self;
+
+    /// 0.
+    #[inline(always)]
+    fn zero() -> Self {
+        Self::from(0.0)
+    }
+
+    /// 1.
+    #[inline(always)]
+    fn one() -> Self {
+        Self::from(1.0)
+    }
+
+    /// √x, with √′ = 1/(2√x) and √″ = −√′/(2x).
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let x0 = self.re();
+        let f0 = x0.sqrt();
+        let f1 = 0.5 / f0;
+        self.chain(f0, f1, -0.5 * f1 / x0)
+    }
+
+    /// (sin x, cos x).
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = self.re().sin_cos();
+        (self.chain(s, c, -s), self.chain(c, -s, -c))
+    }
+}
+
+/// `f64` and every dual number of num-dual over it.
+impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {
+    const NDERIV: usize = <T as DualNum>::NDERIV;
+
+    #[inline(always)]
+    fn re(&self) -> f64 {
+        num_dual::DualStruct::re(self)
+    }
+
+    #[inline(always)]
+    fn chain(self, f0: f64, f1: f64, f2: f64) -> Self {
+        const {
+            assert!(
+                <T as DualNum>::NDERIV <= 2,
+                "chain() is exact up to second derivatives"
+            )
+        };
+        match <T as DualNum>::NDERIV {
+            0 => T::from(f0),
+            1 => (self - Scalar::re(&self)) * f1 + f0,
+            _ => {
+                let d = self - Scalar::re(&self);
+                d * (d * (0.5 * f2) + f1) + f0
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        DualNum::sqrt(&self)
+    }
+
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        DualNum::sin_cos(&self)
+    }
+}
 
 /// A 3-vector of scalars.
 pub type Vec3<T> = [T; 3];
-
-/// f(x) from f and its first two derivatives at the real part x₀ of `x`: f₀ + f₁·d + ½f₂·d² with d = x − x₀,
-/// exact for dual numbers of order ≤ 2 (d³ = 0). For `f64` only f₀ is used, so an infinite derivative at x₀
-/// (pow at 0) does not turn the value into NaN.
-#[inline(always)]
-pub(crate) fn chain<T: Scalar>(x: T, f0: f64, f1: f64, f2: f64) -> T {
-    const { assert!(T::NDERIV <= 2, "chain() is exact up to second derivatives") };
-    if T::NDERIV == 0 {
-        return T::from(f0);
-    }
-    let d = x - x.re();
-    if T::NDERIV == 1 {
-        d * f1 + f0
-    } else {
-        d * (d * (0.5 * f2) + f1) + f0
-    }
-}
 
 /// tanh(x), with tanh′ = 1 − tanh² and tanh″ = −2·tanh·tanh′.
 #[inline(always)]
 pub(crate) fn tanh<T: Scalar>(x: T) -> T {
     let f0 = x.re().tanh();
     let f1 = 1.0 - f0 * f0;
-    chain(x, f0, f1, -2.0 * f0 * f1)
+    x.chain(f0, f1, -2.0 * f0 * f1)
 }
 
 /// xⁿ for x ≥ 0 and a real n > 0, finite with its derivatives at x = 0 for n ≥ 2 (0ⁿ = 0).
@@ -59,7 +141,7 @@ pub(crate) fn powf<T: Scalar>(x: T, n: f64) -> T {
     } else {
         0.0
     };
-    chain(x, x0.powf(n), f1, f2)
+    x.chain(x0.powf(n), f1, f2)
 }
 
 /// max(x, floor) with the floor a constant: `x` where its real part is ≥ floor, the constant floor elsewhere

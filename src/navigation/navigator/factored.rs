@@ -1,40 +1,12 @@
 //! φ and ∇φ in the factored form, computed in an inner dual arithmetic from γ and β split into their values
-//! and first derivatives (module documentation of the navigator), and the seeds of the dual numbers.
-
-use nalgebra::{Const, U1};
-use num_dual::{Derivative, Dual2Vec, DualVec, HyperDualVec};
+//! and first derivatives (module documentation of the navigator).
 
 use crate::navigation::scalar::{Scalar, abs, powf};
 
 /// A second-order dual split into first-order duals: the value and each ∂/∂x_i, each carrying its own
-/// derivatives along the second-order lanes (the directions of ε₂, or every x_j for a Hessian).
+/// derivatives along the second-order lanes (the directions of ε₂, or every x_j for a Hessian), as
+/// [`HyperDual::split`](crate::navigation::dual::HyperDual::split) gives them.
 pub(super) type Split<I, const K: usize> = (I, [I; K]);
-
-/// (value, ∂/∂x_i) of a hyper-dual number, each with its derivatives along the lanes of ε₂.
-pub(super) fn split<const M: usize, const N: usize>(
-    x: &HyperDualVec<f64, Const<M>, Const<N>>,
-) -> Split<DualVec<f64, Const<N>>, M> {
-    let first = x.eps1.unwrap_generic(Const::<M>, U1);
-    let mixed = x.eps1eps2.unwrap_generic(Const::<M>, Const::<N>);
-    (
-        DualVec::new(x.re, Derivative::new(x.eps2.0.map(|row| row.transpose()))),
-        std::array::from_fn(|i| DualVec::new(first[i], Derivative::some(mixed.row(i).transpose()))),
-    )
-}
-
-/// (value, ∂/∂x_i) of a second-order dual number, each with its derivatives along every x_j.
-pub(super) fn split_second<const K: usize>(
-    x: &Dual2Vec<f64, Const<K>>,
-) -> Split<DualVec<f64, Const<K>>, K> {
-    let first = x.v1.unwrap_generic(U1, Const::<K>);
-    let second = x.v2.unwrap_generic(Const::<K>, Const::<K>);
-    (
-        DualVec::new(x.re, Derivative::some(first.transpose())),
-        std::array::from_fn(|i| {
-            DualVec::new(first[i], Derivative::some(second.row(i).transpose()))
-        }),
-    )
-}
 
 /// φ and ∇φ assembled from γ and β in the factored form, each an inner scalar.
 #[derive(Debug, Clone, Copy)]
@@ -68,9 +40,4 @@ pub(super) fn navigation<I: Scalar, const K: usize>(
 /// σ(x) = x/(1 + |x|) (§V-B).
 pub(super) fn sigma<T: Scalar>(x: T) -> T {
     x / (abs(x) + 1.0)
-}
-
-/// The ε₁ part with 1 in lane `i`: the seed of variable i.
-pub(super) fn unit<const M: usize>(i: usize) -> Derivative<f64, Const<M>, U1> {
-    Derivative::derivative_generic(Const::<M>, U1, i)
 }

@@ -1,10 +1,11 @@
-//! ∇²φ of each mode, for the saddle-point set P₁ of §V-B: one `Dual2Vec<f64, 6>` pass.
+//! ∇²φ of each mode, for the saddle-point set P₁ of §V-B: one `HyperDual<6, 6>` pass, ε₁ and ε₂ both seeded
+//! by q, so that the mixed part of φ is its Hessian.
 
-use nalgebra::{Const, SMatrix, SVector, U1, Vector3};
-use num_dual::{Derivative, Dual2Vec};
+use nalgebra::{SMatrix, SVector, Vector3};
 
-use super::factored::{navigation, split_second};
+use super::factored::navigation;
 use super::{NQ, Navigator};
+use crate::navigation::dual::HyperDual;
 use crate::navigation::scene::Mode;
 
 impl Navigator {
@@ -17,21 +18,21 @@ impl Navigator {
         q: &SVector<f64, NQ>,
         p_d: &Vector3<f64>,
     ) -> SMatrix<f64, NQ, NQ> {
-        type X = Dual2Vec<f64, Const<NQ>>;
+        type X = HyperDual<NQ, NQ>;
         let x: [X; NQ] = std::array::from_fn(|i| {
-            X::new(
+            X::variable(
                 q[i],
-                Derivative::derivative_generic(U1, Const::<NQ>, i),
-                Derivative::none(),
+                i,
+                std::array::from_fn(|k| if k == i { 1.0 } else { 0.0 }),
             )
         });
         let target = self.target_position(mode, p_d).map(X::from);
         let terms = self.terms(mode, &x, &target);
         let nav = navigation(
-            &split_second(&terms.gamma),
-            &split_second(&terms.beta),
+            &terms.gamma.split(),
+            &terms.beta.split(),
             self.kappa.get(mode),
         );
-        SMatrix::from_fn(|i, j| nav.grad[i.max(j)].eps.0.map_or(0.0, |row| row[i.min(j)]))
+        SMatrix::from_fn(|i, j| nav.grad[i.max(j)].eps[i.min(j)])
     }
 }

@@ -1,12 +1,12 @@
-//! The three modes: φ, ∇φ, the field and its derivatives of modes Φ and B (one `HyperDualVec<f64, 6, 1>`
-//! pass) and of tracking (one `HyperDualVec<f64, 7, 2>` pass), φ alone in `f64`, and the γ, β and h all of
+//! The three modes: φ, ∇φ, the field and its derivatives of modes Φ and B (one `HyperDual<6, 1>` pass) and
+//! of tracking (one `HyperDual<7, 2>` pass), φ alone in `f64`, and the γ, β and h all of
 //! them stand on (module documentation of the navigator).
 
-use nalgebra::{Const, SMatrix, SVector, Vector3};
-use num_dual::{Derivative, DualVec, HyperDualVec};
+use nalgebra::{SVector, Vector3};
 
-use super::factored::{navigation, sigma, split, unit};
+use super::factored::{navigation, sigma};
 use super::{NQ, NavOutput, Navigator, TrackingOutput};
+use crate::navigation::dual::{Dual, HyperDual};
 use crate::navigation::scalar::{Scalar, Vec3, floor_at, norm2, powf, sub};
 use crate::navigation::scene::Mode;
 
@@ -60,32 +60,22 @@ impl Navigator {
         a_d: &Vector3<f64>,
     ) -> TrackingOutput {
         // Lanes of ε₁: q₁ … q₆, τ. Lanes of ε₂: along q̇, along τ.
-        type X = HyperDualVec<f64, Const<7>, Const<2>>;
-        let x: [X; NQ] = std::array::from_fn(|i| {
-            X::new(
-                q[i],
-                unit(i),
-                Derivative::some(SMatrix::from([[qd[i]], [0.0]])),
-                Derivative::none(),
-            )
-        });
+        type X = HyperDual<7, 2>;
+        let x: [X; NQ] = std::array::from_fn(|i| X::variable(q[i], i, [qd[i], 0.0]));
         let p_d: [X; 3] = std::array::from_fn(|k| {
-            let mut curvature = SMatrix::<f64, 7, 2>::zeros();
-            curvature[(NQ, 1)] = a_d[k];
-            X::new(
-                p_d[k],
-                Derivative::some(SVector::from_fn(|i, _| if i == NQ { v_d[k] } else { 0.0 })),
-                Derivative::some(SMatrix::from([[0.0], [v_d[k]]])),
-                Derivative::some(curvature),
-            )
+            let mut p = X::constant(p_d[k]);
+            p.eps1[NQ] = v_d[k];
+            p.eps2[1] = v_d[k];
+            p.eps1eps2[NQ][1] = a_d[k];
+            p
         });
         let terms = self.terms(Mode::Tracking, &x, &p_d);
         let nav = navigation(
-            &split(&terms.gamma),
-            &split(&terms.beta),
+            &terms.gamma.split(),
+            &terms.beta.split(),
             self.kappa.tracking,
         );
-        type Inner = DualVec<f64, Const<2>>;
+        type Inner = Dual<2>;
         let phi_t = nav.grad[NQ];
         let g: [Inner; NQ] = std::array::from_fn(|i| nav.grad[i] - f_t[i]);
         let g2 = g.iter().fold(Inner::from(0.0), |sum, &g_i| sum + g_i * g_i);
@@ -94,14 +84,14 @@ impl Navigator {
         let c = phi_t / d;
         let gain = self.gain.tracking;
         let f: [Inner; NQ] = std::array::from_fn(|i| g[i] * (-gain) - c * g[i]);
-        let lane = |v: &Inner, k: usize| v.eps.0.map_or(0.0, |e| e[k]);
+
         TrackingOutput {
             phi: nav.phi.re,
             grad: SVector::from_fn(|i, _| nav.grad[i].re),
             phi_t: phi_t.re,
             f: SVector::from_fn(|i, _| f[i].re),
-            df_dq_qd: SVector::from_fn(|i, _| lane(&f[i], 0)),
-            df_dt: SVector::from_fn(|i, _| lane(&f[i], 1)),
+            df_dq_qd: SVector::from_fn(|i, _| f[i].eps[0]),
+            df_dt: SVector::from_fn(|i, _| f[i].eps[1]),
             h: terms.h,
         }
     }
@@ -127,7 +117,7 @@ impl Navigator {
         }
     }
 
-    /// Modes Φ and B: one pass in `HyperDualVec<f64, 6, 1>` (∂/∂q_i, and along q̇).
+    /// Modes Φ and B: one pass in `HyperDual<6, 1>` (∂/∂q_i, and along q̇).
     fn field(
         &self,
         mode: Mode,
@@ -136,30 +126,21 @@ impl Navigator {
         qd: &SVector<f64, NQ>,
         f_t: &SVector<f64, NQ>,
     ) -> NavOutput {
-        type X = HyperDualVec<f64, Const<NQ>, Const<1>>;
-        let x: [X; NQ] = std::array::from_fn(|i| {
-            X::new(
-                q[i],
-                unit(i),
-                Derivative::some(SMatrix::from([[qd[i]]])),
-                Derivative::none(),
-            )
-        });
+        type X = HyperDual<NQ, 1>;
+        let x: [X; NQ] = std::array::from_fn(|i| X::variable(q[i], i, [qd[i]]));
         let terms = self.terms(mode, &x, &target.map(X::from));
         let nav = navigation(
-            &split(&terms.gamma),
-            &split(&terms.beta),
+            &terms.gamma.split(),
+            &terms.beta.split(),
             self.kappa.get(mode),
         );
         let gain = self.gain.get(mode);
-        let f: [DualVec<f64, Const<1>>; NQ] =
-            std::array::from_fn(|i| (nav.grad[i] - f_t[i]) * (-gain));
-        let along_qd = |v: &DualVec<f64, Const<1>>| v.eps.0.map_or(0.0, |e| e[0]);
+        let f: [Dual<1>; NQ] = std::array::from_fn(|i| (nav.grad[i] - f_t[i]) * (-gain));
         NavOutput {
             phi: nav.phi.re,
             grad: SVector::from_fn(|i, _| nav.grad[i].re),
             f: SVector::from_fn(|i, _| f[i].re),
-            df_dq_qd: SVector::from_fn(|i, _| along_qd(&f[i])),
+            df_dq_qd: SVector::from_fn(|i, _| f[i].eps[0]),
             h: terms.h,
         }
     }
