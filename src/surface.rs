@@ -350,7 +350,7 @@ impl Ellipsoid {
     }
 }
 
-/// The scalar of [`newton_foot`]: `f64`, or (with `std`) any forward-mode dual number of `num_dual`.
+/// The scalar of [`newton_foot`]: `f64` (and, in the tests, num-dual's second-order dual numbers).
 pub trait NewtonScalar:
     Copy
     + Add<Output = Self>
@@ -369,20 +369,6 @@ pub trait NewtonScalar:
     fn root(self) -> Self;
 }
 
-#[cfg(feature = "std")]
-impl<T: num_dual::DualNum<Primitive = f64> + Copy> NewtonScalar for T {
-    fn real(&self) -> f64 {
-        self.re()
-    }
-    fn constant(x: f64) -> Self {
-        T::from(x)
-    }
-    fn root(self) -> Self {
-        self.sqrt()
-    }
-}
-
-#[cfg(not(feature = "std"))]
 impl NewtonScalar for f64 {
     fn real(&self) -> f64 {
         *self
@@ -392,6 +378,21 @@ impl NewtonScalar for f64 {
     }
     fn root(self) -> Self {
         libm::sqrt(self)
+    }
+}
+
+/// num-dual's second-order dual numbers (a test-only dependency): the derivatives of the unrolled iteration,
+/// which the tests compare with the closed forms of the navigator.
+#[cfg(test)]
+impl<const N: usize> NewtonScalar for num_dual::Dual2Vec<f64, nalgebra::Const<N>> {
+    fn real(&self) -> f64 {
+        self.re
+    }
+    fn constant(x: f64) -> Self {
+        Self::from(x)
+    }
+    fn root(self) -> Self {
+        num_dual::DualNum::sqrt(&self)
     }
 }
 

@@ -2,8 +2,8 @@
 //! parts carry the gradients, Hessian-vector products and time derivatives that the control laws need. One
 //! implementation of every formula serves all of them.
 //!
-//! The navigator evaluates them in the fixed-size dual numbers of [`dual`](super::dual); every dual number
-//! of [`num_dual`] is a [`Scalar`] too, the independent reference the tests check those against.
+//! The navigator evaluates them in the fixed-size dual numbers of [`dual`](super::dual); in the tests, the
+//! dual numbers of num-dual are [`Scalar`]s too, the independent reference those are checked against.
 //!
 //! The functions beyond the four operations are applied by their first two derivatives at the real part
 //! ([`Scalar::chain`]), so each has one formula for every scalar:
@@ -17,8 +17,6 @@
 
 use core::fmt::Debug;
 use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
-
-use num_dual::DualNum;
 
 /// A real scalar or a forward-mode dual number over `f64` with derivatives up to second order.
 pub trait Scalar:
@@ -79,41 +77,99 @@ pub trait Scalar:
     }
 }
 
-/// `f64` and every dual number of num-dual over it.
-impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {
-    const NDERIV: usize = <T as DualNum>::NDERIV;
+/// The real scalar: the value only.
+impl Scalar for f64 {
+    const NDERIV: usize = 0;
 
     #[inline(always)]
     fn re(&self) -> f64 {
-        num_dual::DualStruct::re(self)
+        *self
     }
 
     #[inline(always)]
-    fn chain(self, f0: f64, f1: f64, f2: f64) -> Self {
-        const {
-            assert!(
-                <T as DualNum>::NDERIV <= 2,
-                "chain() is exact up to second derivatives"
-            )
-        };
-        match <T as DualNum>::NDERIV {
-            0 => T::from(f0),
-            1 => (self - Scalar::re(&self)) * f1 + f0,
-            _ => {
-                let d = self - Scalar::re(&self);
-                d * (d * (0.5 * f2) + f1) + f0
-            }
-        }
+    fn chain(self, f0: f64, _f1: f64, _f2: f64) -> Self {
+        f0
     }
 
     #[inline(always)]
     fn sqrt(self) -> Self {
-        DualNum::sqrt(&self)
+        f64::sqrt(self)
     }
 
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
-        DualNum::sin_cos(&self)
+        f64::sin_cos(self)
+    }
+}
+
+/// num-dual's dual numbers over `f64` (a test-only dependency): the independent reference the tests evaluate
+/// the same formulas in, with num-dual's own sqrt and sin_cos.
+#[cfg(test)]
+mod num_dual_reference {
+    use nalgebra::Const;
+    use num_dual::{Dual, Dual2Vec, DualNum, DualVec, HyperDualVec};
+
+    use super::Scalar;
+
+    macro_rules! scalar_by_num_dual {
+        () => {
+            const NDERIV: usize = <Self as DualNum>::NDERIV;
+
+            fn re(&self) -> f64 {
+                num_dual::DualStruct::re(self)
+            }
+
+            fn chain(self, f0: f64, f1: f64, f2: f64) -> Self {
+                const {
+                    assert!(
+                        <Self as DualNum>::NDERIV <= 2,
+                        "chain() is exact up to second derivatives"
+                    )
+                };
+                let d = self - Scalar::re(&self);
+                match <Self as DualNum>::NDERIV {
+                    1 => d * f1 + f0,
+                    _ => d * (d * (0.5 * f2) + f1) + f0,
+                }
+            }
+
+            fn sqrt(self) -> Self {
+                DualNum::sqrt(&self)
+            }
+
+            fn sin_cos(self) -> (Self, Self) {
+                DualNum::sin_cos(&self)
+            }
+        };
+    }
+
+    impl<T> Scalar for Dual<T>
+    where
+        Self: DualNum<Primitive = f64> + Copy,
+    {
+        scalar_by_num_dual!();
+    }
+
+    impl<T: nalgebra::Scalar, const N: usize> Scalar for DualVec<T, Const<N>>
+    where
+        Self: DualNum<Primitive = f64> + Copy,
+    {
+        scalar_by_num_dual!();
+    }
+
+    impl<T: nalgebra::Scalar, const N: usize> Scalar for Dual2Vec<T, Const<N>>
+    where
+        Self: DualNum<Primitive = f64> + Copy,
+    {
+        scalar_by_num_dual!();
+    }
+
+    impl<T: nalgebra::Scalar, const M: usize, const N: usize> Scalar
+        for HyperDualVec<T, Const<M>, Const<N>>
+    where
+        Self: DualNum<Primitive = f64> + Copy,
+    {
+        scalar_by_num_dual!();
     }
 }
 
