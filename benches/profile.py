@@ -105,10 +105,15 @@ def profile_step(binary: Path, mode: str, work: Path, ns_per_division: float, st
 def profile_run(binary: Path, work: Path) -> dict:
     shares = perf_report(binary, ["run", "--runs", str(RUNS)], work)
     total = inclusive(shares, r"^surfnav::simulation::run$") or 100.0
+    # The monitor watches every physics step from inside the plant's step (its observer): the plant's row is
+    # its step without the monitor. Either may be inlined, so each pattern names the inlined frame and the
+    # function.
+    plant = inclusive(shares, r"^(step_plant|step_observed)<|Plant<.*>::step_observed$")
+    monitor = inclusive(shares, r"^observe<surfnav::plant|CollisionMonitor<.*>::(observe|record)$")
     parts = {
         "controller (one step)": inclusive(shares, r"Controller<.*>::step_sensed$"),
-        "plant (RK4, contact)": inclusive(shares, r"^step_plant<"),
-        "collision monitor": inclusive(shares, r"CollisionMonitor<.*>::record$"),
+        "plant (RK4, contact)": max(0.0, plant - monitor),
+        "collision monitor": monitor,
         "log": inclusive(shares, r"^push<surfnav::log::LogRecord"),
     }
     parts = {k: 100.0 * v / total for k, v in parts.items()}
