@@ -423,7 +423,8 @@ def cmd_write(args: argparse.Namespace) -> int:
         "Criterion's median time per call. The control-step rows are `Controller::step` (measurement in, torque "
         "out) on a controller already in the mode, stepping through the paper's run's own measurements of that "
         "mode (`benches/control_step.rs`); the `puma560/*` and `ur5/*` rows are single functions on seeded inputs "
-        "(`benches/dynamics.rs`; hand-written: the nalgebra reference model of the robot file). Pinocchio runs on "
+        "(`benches/dynamics.rs`; hand-written: the nalgebra reference model of the robot file and the navigation "
+        "functions in fixed-size dual numbers, docs/benchmarks.md). Pinocchio runs on "
         "the robot's URDF (`tests/data/puma560.urdf`, `codegen/robots/urdf/ur5_robot.urdf`) with the robot "
         "file's armature, checked equal to the generated functions to 1e-12 before timing; its `coriolis` is "
         "`nonLinearEffects` of the model without gravity, its `dynamics_set` one call of the shim (B, C q̇, g, the "
@@ -563,6 +564,10 @@ def cmd_write(args: argparse.Namespace) -> int:
     every = targets(results, latency) + issue_13_targets(results, latency, target)
     lines += table(["target", "measured", "verdict"], [t.row() for t in every], "lrl")
     lines += [
+        "",
+        "Issue 5's hand-written / generated ≥ 10 was set against a hand-written baseline whose navigation "
+        "functions ran in num-dual's dual numbers; since issue 13 they run in fixed-size dual numbers of their "
+        "own (docs/benchmarks.md), and the target is kept as it was set.",
         "",
         "Zero allocations per control step is asserted, not measured: `tests/no_allocation.rs` (in `make test`) "
         "counts the allocations inside `Controller::step` with a counting global allocator.",
