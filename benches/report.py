@@ -393,7 +393,10 @@ def cmd_write(args: argparse.Namespace) -> int:
     ops = read_op_counts()
 
     commit = run_text(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"])
-    dirty = run_text(["git", "-C", str(REPO), "status", "--porcelain"])
+    # The page itself does not count: rewriting it is not a change to what was measured.
+    out = Path(args.out).resolve()
+    own = [f":(exclude){out.relative_to(REPO)}"] if out.is_relative_to(REPO) else []
+    dirty = run_text(["git", "-C", str(REPO), "status", "--porcelain", "--", ".", *own])
     rustflags = os.environ.get("RUSTFLAGS", "")
     lines = [
         "# Benchmarks",
