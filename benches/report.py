@@ -367,6 +367,9 @@ def targets(results: Results, latency: dict | None) -> list[Target]:
             continue
         ratio = r["p99_9_ns"] / r["p50_ns"]
         measured = f"{ratio:.2f}× ({fmt_time(r['p99_9_ns'])} / {fmt_time(r['p50_ns'])})"
+        work = latency.get("fixed_work")
+        if work:
+            measured += f"; fixed workload {work['p99_9_ns'] / work['p50_ns']:.2f}×"
         out.append(Target(name, measured, ratio < TAIL_RATIO_MAX))
     return out
 
@@ -489,6 +492,16 @@ def cmd_write(args: argparse.Namespace) -> int:
             "mean includes those preemptions, as criterion's batches do.",
             "",
         ]
+        work = latency.get("fixed_work")
+        if work:
+            lines += [
+                f"The machine's own tail for a task of a step's length: a fixed workload of {work['iterations']:,} "
+                "dependent multiply-adds (the same arithmetic every call, sized to the generated steps' median "
+                f"p50), timed the same way: p50 {fmt_time(work['p50_ns'])}, p99 {fmt_time(work['p99_ns'])}, "
+                f"p99.9 {fmt_time(work['p99_9_ns'])}, max {fmt_time(work['max_ns'])}, p99.9 / p50 "
+                f"{work['p99_9_ns'] / work['p50_ns']:.2f}. A step's p99.9 / p50 is to be read against it.",
+                "",
+            ]
         rows = [
             [
                 r["mode"],

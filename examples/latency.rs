@@ -11,7 +11,10 @@
 //! measurements of that mode, round and round (`benches/support/replay.rs`), so every timed step is a real
 //! period of the mode on a warm controller. Each step is timed alone with two `Instant::now()` calls; the
 //! timer's own cost, measured the same way around nothing, is reported beside it and is included in every
-//! figure (it is not subtracted: its own distribution has a tail too).
+//! figure (it is not subtracted: its own distribution has a tail too). So is a fixed workload as long as
+//! the generated steps' median, the same arithmetic every call: the tail the machine alone (its interrupts,
+//! the hypervisor, other processes) gives a task of that length, which a step's own tail is to be read
+//! against.
 //!
 //! An example rather than a criterion bench: criterion reports means of batches, never the tail of single
 //! calls, and a bench binary under `benches/` would be built and run by every `cargo bench`, for tens of
@@ -89,7 +92,45 @@ struct Report {
     steps_per_mode: u64,
     /// Two back-to-back `Instant::now()` calls around nothing, timed as the steps are.
     timer_overhead: Percentiles,
+    /// The fixed workload of about the generated steps' median length, timed as the steps are.
+    fixed_work: FixedWork,
     latencies: Vec<ModeLatency>,
+}
+
+/// The same arithmetic every call, `iterations` dependent multiply-adds long.
+#[derive(Debug, Serialize)]
+struct FixedWork {
+    iterations: u32,
+    #[serde(flatten)]
+    percentiles: Percentiles,
+}
+
+/// A dependent chain of `iterations` multiply-adds: no branch on data, no memory traffic, so every call
+/// does the same work and takes the same time but for what the machine adds.
+fn fixed_work(iterations: u32) -> f64 {
+    let mut x = black_box(1.0_f64);
+    for _ in 0..black_box(iterations) {
+        x = x * 0.999_999_9 + 1e-7;
+    }
+    x
+}
+
+/// The fixed workload sized to take `target_ns` (its median over a calibration run), then timed `steps`
+/// times.
+fn time_fixed_work(target_ns: u64, steps: u64) -> FixedWork {
+    const CALIBRATION: u32 = 10_000;
+    let p50 = Percentiles::of(time_each(2_000, || {
+        black_box(fixed_work(CALIBRATION));
+    }))
+    .p50_ns;
+    let iterations = (target_ns as f64 / p50.max(1) as f64 * f64::from(CALIBRATION)).round();
+    let iterations = iterations.clamp(1.0, 1e8) as u32;
+    FixedWork {
+        iterations,
+        percentiles: Percentiles::of(time_each(steps, || {
+            black_box(fixed_work(iterations));
+        })),
+    }
 }
 
 /// `steps` timings of `f`, one call each, ns.
@@ -197,6 +238,17 @@ fn markdown(report: &Report) -> String {
          p50 {} ns, p99 {} ns, p99.9 {} ns, max {} ns.\n",
         report.steps_per_mode, t.p50_ns, t.p99_ns, t.p99_9_ns, t.max_ns
     );
+    let w = &report.fixed_work.percentiles;
+    s += &format!(
+        "A fixed workload of {} multiply-adds, timed the same way: p50 {} ns, p99 {} ns, p99.9 {} ns, max {} ns \
+         (p99.9 / p50 {:.2}).\n",
+        report.fixed_work.iterations,
+        w.p50_ns,
+        w.p99_ns,
+        w.p99_9_ns,
+        w.max_ns,
+        w.p99_9_ns as f64 / w.p50_ns as f64
+    );
     s
 }
 
@@ -219,10 +271,19 @@ fn run(args: &Args, out: Output) -> Result<()> {
         || surfnav::robots::casadi::CasadiC::new().context("CasADi's C code"),
         &mut latencies,
     )?;
+    // As long as the generated steps' median p50, so that its tail is that of a task of their length.
+    let mut generated: Vec<u64> = latencies
+        .iter()
+        .filter(|l| l.implementation == "generated")
+        .map(|l| l.percentiles.p50_ns)
+        .collect();
+    generated.sort_unstable();
+    let fixed_work = time_fixed_work(generated[generated.len() / 2], args.steps);
     let report = Report {
         scenario: recording.scenario.name.clone(),
         steps_per_mode: args.steps,
         timer_overhead,
+        fixed_work,
         latencies,
     };
     print!("{}", markdown(&report));
