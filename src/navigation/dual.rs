@@ -50,6 +50,12 @@ fn scale<const N: usize>(a: f64, x: &[f64; N]) -> [f64; N] {
     x.map(|x_i| a * x_i)
 }
 
+/// The seed of variable `i` among N: 1 in lane `i`, 0 elsewhere.
+#[inline(always)]
+pub fn unit<const N: usize>(i: usize) -> [f64; N] {
+    array::from_fn(|k| if k == i { 1.0 } else { 0.0 })
+}
+
 impl<const N: usize> Dual<N> {
     /// A constant: every derivative 0.
     pub const fn constant(re: f64) -> Self {
@@ -73,7 +79,7 @@ impl<const M: usize, const N: usize> HyperDual<M, N> {
     pub fn variable(re: f64, i: usize, eps2: [f64; N]) -> Self {
         HyperDual {
             re,
-            eps1: array::from_fn(|k| if k == i { 1.0 } else { 0.0 }),
+            eps1: unit(i),
             eps2,
             eps1eps2: [[0.0; N]; M],
         }

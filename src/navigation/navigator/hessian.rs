@@ -5,7 +5,7 @@ use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::factored::navigation;
 use super::{NQ, Navigator};
-use crate::navigation::dual::HyperDual;
+use crate::navigation::dual::{HyperDual, unit};
 use crate::navigation::scene::Mode;
 
 impl Navigator {
@@ -19,13 +19,7 @@ impl Navigator {
         p_d: &Vector3<f64>,
     ) -> SMatrix<f64, NQ, NQ> {
         type X = HyperDual<NQ, NQ>;
-        let x: [X; NQ] = std::array::from_fn(|i| {
-            X::variable(
-                q[i],
-                i,
-                std::array::from_fn(|k| if k == i { 1.0 } else { 0.0 }),
-            )
-        });
+        let x: [X; NQ] = std::array::from_fn(|i| X::variable(q[i], i, unit(i)));
         let target = self.target_position(mode, p_d).map(X::from);
         let terms = self.terms(mode, &x, &target);
         let nav = navigation(
