@@ -586,8 +586,8 @@ impl MathFn {
                 "sin_cos",
                 1,
                 "Sine and cosine of one angle in one call, each equal to what `sin` and `cos` give: libm's \
-                 (musl's), with or without `std`. Pure Rust, it is about a third faster than the C library's \
-                 `sincos` here, within 1 ulp of it, and the same bits in every build.",
+                 (musl's), with or without `std`. Pure Rust, faster than the C library's `sincos` (measured \
+                 when it was chosen), within 1 ulp of it, and the same bits in every build.",
                 Always("libm::sincos(x)"),
             ),
             MathFn::Sinh => (
