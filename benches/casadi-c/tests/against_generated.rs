@@ -175,8 +175,9 @@ fn vectors(value: &Value) -> Vec<Vec<f64>> {
 }
 
 /// Largest difference of `a` from `reference` relative to the reference's largest magnitude (at least
-/// `floor`: 1e-300, so an all-zero output must match exactly, or `scale_floor`'s): entries that are structural zeros on one side come
-/// out as rounding noise on the other, which a per-entry relative error would blow up.
+/// `floor`, `scale_floor`'s: 1e-300 makes an all-zero output match exactly): entries that are structural
+/// zeros on one side come out as rounding noise on the other, which a per-entry relative error would blow
+/// up.
 fn rel_diff(a: &[f64], reference: &[f64], floor: f64) -> f64 {
     assert_eq!(a.len(), reference.len());
     let scale = reference.iter().fold(floor, |m, x| m.max(x.abs()));
