@@ -276,40 +276,21 @@ def issue_13_targets(results: Results, latency: dict | None, target: Path) -> li
     CppADCodeGen path (each robot), the paper's scenario in real time; the step's p50 and tail are the rows
     above."""
     out = []
-
-    def ratio(name: str, num: float | None, den: float | None, minimum: float) -> None:
-        if num is None or den is None:
-            out.append(Target(name, "–", None))
-        else:
-            out.append(Target(name, f"{num / den:.2f}×", num / den >= minimum))
-
     for mode in MODES:
         subject = f"control_step_{mode}"
-        ratio(
-            f"control step ({mode}): CasADi-C / generated ≥ {CASADI_STEP_RATIO_MIN:g}",
-            results.median(subject, "casadi_c"),
-            results.median(subject, "generated"),
-            CASADI_STEP_RATIO_MIN,
-        )
-    cppadcg = {}
-    for path in sorted(target.glob("pinocchio-cppadcg-*.json")):
-        run = load_json(path, "cppadcg")
-        cppadcg[run["robot"]] = run["functions"].get("dynamics_set", {}).get("codegen_ns")
+        name = f"control step ({mode}): CasADi-C / generated ≥ {CASADI_STEP_RATIO_MIN:g}"
+        casadi, generated = results.median(subject, "casadi_c"), results.median(subject, "generated")
+        out.append(ratio_target(name, casadi, generated, CASADI_STEP_RATIO_MIN))
+    cppadcg = {
+        run["robot"]: run["functions"].get("dynamics_set", {}).get("codegen_ns") for run in cppadcg_runs(target)
+    }
     for robot in ("puma560", "ur5"):
         subject = f"{robot}/dynamics_set"
         generated = results.median(subject, "generated")
-        ratio(
-            f"dynamics set ({robot}): Pinocchio / generated ≥ {PINOCCHIO_RATIO_MIN:g}",
-            results.median(subject, "pinocchio"),
-            generated,
-            PINOCCHIO_RATIO_MIN,
-        )
-        ratio(
-            f"dynamics set ({robot}): Pinocchio's CppADCodeGen / generated ≥ {CPPADCG_RATIO_MIN:g}",
-            cppadcg.get(robot),
-            generated,
-            CPPADCG_RATIO_MIN,
-        )
+        name = f"dynamics set ({robot}): Pinocchio / generated ≥ {PINOCCHIO_RATIO_MIN:g}"
+        out.append(ratio_target(name, results.median(subject, "pinocchio"), generated, PINOCCHIO_RATIO_MIN))
+        name = f"dynamics set ({robot}): Pinocchio's CppADCodeGen / generated ≥ {CPPADCG_RATIO_MIN:g}"
+        out.append(ratio_target(name, cppadcg.get(robot), generated, CPPADCG_RATIO_MIN))
     run = results.medians.get("paper_scenario", {}).get("generated")
     name = f"the paper's scenario (generated) ≥ {REAL_TIME_MIN:g}× real time"
     if run is None or not run.throughput_elements:
@@ -320,33 +301,37 @@ def issue_13_targets(results: Results, latency: dict | None, target: Path) -> li
     return out
 
 
+def ratio_target(name: str, num: float | None, den: float | None, minimum: float) -> Target:
+    """The target num / den ≥ minimum; unjudged ("–") when either was not measured."""
+    if num is None or den is None:
+        return Target(name, "–", None)
+    return Target(name, f"{num / den:.2f}×", num / den >= minimum)
+
+
 def targets(results: Results, latency: dict | None) -> list[Target]:
     out = []
 
-    def ratio_target(name: str, subject: str | None, implementation: str, minimum: float) -> None:
+    def versus_generated(name: str, subject: str | None, implementation: str, minimum: float) -> None:
         num = results.median(subject, implementation) if subject else None
         den = results.median(subject, "generated") if subject else None
-        if num is None or den is None:
-            out.append(Target(name, "–", None))
-        else:
-            out.append(Target(name, f"{num / den:.2f}×", num / den >= minimum))
+        out.append(ratio_target(name, num, den, minimum))
 
     for mode in MODES:
-        ratio_target(
+        versus_generated(
             f"control step ({mode}): hand-written / generated ≥ {STEP_SPEEDUP_MIN:g}",
             f"control_step_{mode}",
             "hand_written",
             STEP_SPEEDUP_MIN,
         )
     for mode in MODES:
-        ratio_target(
+        versus_generated(
             f"control step ({mode}): CasADi-C / generated ≥ {CASADI_RATIO_MIN:g}",
             f"control_step_{mode}",
             "casadi_c",
             CASADI_RATIO_MIN,
         )
     dyn = dynamics_set_subject(results)
-    ratio_target(f"dynamics set: CasADi-C / generated ≥ {CASADI_RATIO_MIN:g}", dyn, "casadi_c", CASADI_RATIO_MIN)
+    versus_generated(f"dynamics set: CasADi-C / generated ≥ {CASADI_RATIO_MIN:g}", dyn, "casadi_c", CASADI_RATIO_MIN)
     ns = results.median(dyn, "generated") if dyn else None
     met = None if ns is None else ns < DYNAMICS_SET_MAX_NS
     out.append(Target(f"dynamics set (generated) < {DYNAMICS_SET_MAX_NS:g} ns", fmt_time(ns), met))
@@ -594,11 +579,20 @@ def cmd_write(args: argparse.Namespace) -> int:
     return 0
 
 
+def cppadcg_files(target: Path) -> list[Path]:
+    """The JSON files `make pinocchio-cppadcg-bench` leaves in the target directory, one per robot."""
+    return sorted(target.glob("pinocchio-cppadcg-*.json"))
+
+
+def cppadcg_runs(target: Path) -> list[dict]:
+    return [load_json(path, "cppadcg") for path in cppadcg_files(target)]
+
+
 def cppadcg_section(target: Path, results: Results) -> list[str]:
     """Pinocchio's CppADCodeGen path, if `make pinocchio-cppadcg-bench` left its JSON files in the target
     directory: its own run (a C++ timing loop, not criterion), so its time is named and its ratio to the
     generated code uses this page's criterion medians."""
-    files = sorted(target.glob("pinocchio-cppadcg-*.json"))
+    files = cppadcg_files(target)
     if not files:
         return []
     when = max(f.stat().st_mtime for f in files)
@@ -616,8 +610,7 @@ def cppadcg_section(target: Path, results: Results) -> list[str]:
         "",
     ]
     rows = []
-    for path in files:
-        run = load_json(path, "cppadcg")
+    for run in cppadcg_runs(target):
         for function, r in run["functions"].items():
             subject = f"{run['robot']}/{function}"
             generated = results.median(subject, "generated")
