@@ -99,8 +99,8 @@ def robot_specs(robot: Robot) -> list[Spec]:
     q, qd, qdd = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("qdd", n)
     qd_list, qdd_list, zeros = [qd[i] for i in range(n)], [qdd[i] for i in range(n)], [0.0] * n
 
-    # A robot file in DH form uses the DH-specialised model; one with general (URDF) joints the general one,
-    # with g(q) from Newton–Euler at q̇ = q̈ = 0. `sources` names the model functions each output comes from.
+    # A robot file in DH form uses the DH-specialised model; one with general (URDF) joints the general one.
+    # `sources` names the model functions each output comes from.
     dh = robot.is_dh
     if dh:
         joints = kinematics.dh_joints(robot, q)
@@ -118,7 +118,7 @@ def robot_specs(robot: Robot) -> list[Spec]:
         jacobian = kinematics.columns_matrix(kinematics.general_jacobian(poses, joints, ee[1]))
         inertia = kinematics.columns_matrix(dynamics.general_inertia_matrix(robot, joints))
         coriolis = ca.vertcat(*dynamics.general_newton_euler(robot, joints, qd_list, zeros, gravity=False))
-        gravity = ca.vertcat(*dynamics.general_newton_euler(robot, joints, zeros, zeros, gravity=True))
+        gravity = ca.vertcat(*dynamics.general_gravity_torque(robot, poses, joints))
         tau = ca.vertcat(*dynamics.general_newton_euler(robot, joints, qd_list, qdd_list, gravity=True))
     t_ee = kinematics.pose_matrix(ee)
     general_source = {
@@ -126,7 +126,7 @@ def robot_specs(robot: Robot) -> list[Spec]:
         kinematics.geometric_jacobian: kinematics.general_jacobian,
         dynamics.inertia_matrix: dynamics.general_inertia_matrix,
         dynamics.newton_euler: dynamics.general_newton_euler,
-        dynamics.gravity_torque: dynamics.general_newton_euler,
+        dynamics.gravity_torque: dynamics.general_gravity_torque,
     }
 
     def sources(*functions: Callable) -> tuple:
@@ -218,14 +218,9 @@ def robot_specs(robot: Robot) -> list[Spec]:
         ),
         Spec(
             "gravity",
-            (
-                f"Gravity torques g(q) of {eq1}, where the paper writes gr(q): for each joint, the torque that holds "
-                "the bodies beyond it against gravity, from their composite first moments (equal to Newton–Euler at "
-                "q̇ = q̈ = 0, computed independently of it)."
-                if dh
-                else f"Gravity torques g(q) of {eq1}, where the paper writes gr(q): for each joint, the torque that "
-                "holds the bodies beyond it against gravity, by recursive Newton–Euler at q̇ = q̈ = 0."
-            ),
+            f"Gravity torques g(q) of {eq1}, where the paper writes gr(q): for each joint, the torque that holds "
+            "the bodies beyond it against gravity, from their composite first moments (equal to Newton–Euler at "
+            "q̇ = q̈ = 0, computed independently of it).",
             sources(kinematics.frame_poses, dynamics.gravity_torque),
             (q_in,),
             (g_out,),

@@ -355,6 +355,18 @@ def general_inertia_matrix(robot: Robot, joints: list) -> list[list[Scalar]]:
     return b
 
 
+def general_gravity_torque(robot: Robot, poses: list[tuple[Rot3, Vec3]], joints: list) -> list[Scalar]:
+    """g(q) of eq. (1) (N·m) for general joints: g_i = u_i · (g₀ × h_i), as `gravity_torque`, with u_i, h_i
+    (the first moment of bodies i…n about o_i) and gravity in frame i's axes, gravity from the rows of R_{0i}.
+    """
+    g0 = list(robot.gravity)
+    torques = []
+    for (r, _), joint, bodies in zip(poses, joints, _general_composites(robot, joints)):
+        gravity = [dot(column, g0) for column in r]
+        torques.append(dot(joint.axis, cross(gravity, bodies.first_moment)))
+    return torques
+
+
 def general_newton_euler(robot: Robot, joints: list, qd: list[Scalar], qdd: list[Scalar], gravity: bool) -> list[Scalar]:
     """τ (N·m) for general joints by the recursive Newton–Euler algorithm in link frames (Siciliano et al.
     §7.5), moments about each frame's origin, which lies on its joint's axis; as `newton_euler` otherwise."""

@@ -3,9 +3,9 @@
 
 use crate::math;
 
-/// Gravity torques g(q) of the paper's eq. (1), B(q)q̈ + C(q, q̇) + g(q) + Jᵀ(q)F = τ, where the paper writes gr(q): for each joint, the torque that holds the bodies beyond it against gravity, by recursive Newton–Euler at q̇ = q̈ = 0.
+/// Gravity torques g(q) of the paper's eq. (1), B(q)q̈ + C(q, q̇) + g(q) + Jᵀ(q)F = τ, where the paper writes gr(q): for each joint, the torque that holds the bodies beyond it against gravity, from their composite first moments (equal to Newton–Euler at q̇ = q̈ = 0, computed independently of it).
 ///
-/// Source: `codegen/model/kinematics.py: GeneralJoint; codegen/model/dynamics.py: general_newton_euler`.
+/// Source: `codegen/model/kinematics.py: GeneralJoint; codegen/model/dynamics.py: general_gravity_torque`.
 ///
 /// # Inputs
 ///
@@ -15,136 +15,52 @@ use crate::math;
 ///
 /// - `g` (`[6]`): \[6×1\] gravity torques g(q) of eq. (1) (N·m), gravity \[0.0, 0.0, -9.81\] m/s²
 ///
-/// Total ops: 128 (the CasADi tape has `n_ops` = 133).
+/// Total ops: 44 (the CasADi tape has `n_ops` = 47).
 #[must_use]
 pub fn ur5_gravity(q: &[f64; 6]) -> [f64; 6] {
-    let (v0, v1) = math::sin_cos(q[5]);
-    let (v2, v3) = math::sin_cos(q[3]);
-    let v4 = 4.8965888601467475e-12 * v3;
-    let v5 = v4 - v2;
-    let (v6, v7) = math::sin_cos(q[2]);
-    let (v8, v9) = math::sin_cos(q[1]);
-    let v10 = 4.8965888601467475e-12 * v9;
-    let v11 = v10 - v8;
-    let v12 = 9.81 * v11;
-    let v13 = v7 * v12;
-    let v14 = 4.8965888601467475e-12 * v8;
-    let v15 = v9 + v14;
-    let v16 = 9.81 * v15;
-    let v17 = v6 * v16;
-    let v18 = v13 - v17;
-    let v19 = v5 * v18;
-    let v20 = 4.8965888601467475e-12 * v2;
-    let v21 = v20 + v3;
-    let v22 = v7 * v16;
-    let v23 = v6 * v12;
-    let v24 = v22 + v23;
-    let v25 = v21 * v24;
-    let v26 = v19 - v25;
-    let v27 = v1 * v26;
-    let (v28, v29) = math::sin_cos(q[4]);
-    let v30 = v5 * v24;
-    let v31 = v3 + v20;
-    let v32 = v31 * v18;
-    let v33 = v30 + v32;
-    let v34 = v29 * v33;
-    let v35 = v0 * v34;
-    let v36 = v27 - v35;
-    let v37 = 0.1879 * v36;
-    let v38 = v37 * v0;
-    let v39 = v1 * v34;
-    let v40 = v0 * v26;
-    let v41 = v39 + v40;
-    let v42 = 0.1879 * v41;
-    let v43 = v42 * v1;
-    let v44 = v38 - v43;
-    let v45 = 1.219 * v34;
-    let v46 = v44 - v45;
-    let v47 = v46 * v29;
-    let v48 = v28 * v33;
-    let v49 = 1.219 * v48;
-    let v50 = 0.1879 * v48;
-    let v51 = v49 + v50;
-    let v52 = v51 * v28;
-    let v53 = v47 - v52;
-    let v54 = (-0.093) * v53;
-    let v55 = v54 * v5;
-    let v56 = (-0.017784735) * v48;
-    let v57 = v56 * v29;
-    let v58 = 0.09465 * v44;
-    let v59 = v58 * v28;
-    let v60 = v57 - v59;
-    let v61 = 1.219 * v26;
-    let v62 = v42 * v0;
-    let v63 = v37 * v1;
-    let v64 = v62 + v63;
-    let v65 = v61 + v64;
-    let v66 = 0.093 * v65;
-    let v67 = v60 + v66;
-    let v68 = v67 * v31;
-    let v69 = v55 - v68;
-    let v70 = v69 * v7;
-    let v71 = v67 * v5;
-    let v72 = v54 * v21;
-    let v73 = v71 + v72;
-    let v74 = v46 * v28;
-    let v75 = v51 * v29;
-    let v76 = v74 + v75;
-    let v77 = (-0.39225) * v76;
-    let v78 = v73 + v77;
-    let v79 = v78 * v6;
-    let v80 = v70 - v79;
-    let v81 = 1.219 * v33;
-    let v82 = v53 - v81;
-    let v83 = v82 * v5;
-    let v84 = v61 + v65;
-    let v85 = v84 * v21;
-    let v86 = v83 + v85;
-    let v87 = 2.275 * v24;
-    let v88 = v86 - v87;
-    let v89 = v88 * v7;
-    let v90 = 2.275 * v18;
-    let v91 = v84 * v5;
-    let v92 = v82 * v31;
-    let v93 = v91 - v92;
-    let v94 = v90 + v93;
-    let v95 = v94 * v6;
-    let v96 = v89 + v95;
-    let v97 = 0.1197 * v96;
-    let v98 = v80 + v97;
-    let v99 = v98 * v11;
-    let v100 = v78 * v7;
-    let v101 = v69 * v6;
-    let v102 = v100 + v101;
-    let v103 = v94 * v7;
-    let v104 = v88 * v6;
-    let v105 = v103 - v104;
-    let v106 = (-0.1197) * v105;
-    let v107 = 0.425 * v76;
-    let v108 = v106 - v107;
-    let v109 = v102 + v108;
-    let v110 = v109 * v15;
-    let v111 = v99 - v110;
-    let v112 = 82.33533000000001 * v15;
-    let v113 = v96 - v112;
-    let v114 = v113 * v11;
-    let v115 = 82.33533000000001 * v11;
-    let v116 = v115 + v105;
-    let v117 = v14 + v9;
-    let v118 = v116 * v117;
-    let v119 = v114 + v118;
-    let v120 = (-0.13585) * v119;
-    let v121 = v111 + v120;
-    let v122 = v56 * v28;
-    let v123 = v58 * v29;
-    let v124 = v122 + v123;
-    let v125 = 0.39225 * v86;
-    let v126 = v124 + v125;
-    let v127 = 0.56875 * v24;
-    let v128 = v126 - v127;
-    let v129 = 0.425 * v96;
-    let v130 = v128 + v129;
-    let v131 = 23.053892400000006 * v15;
-    let v132 = v130 - v131;
-    [v121, v132, v128, v124, 0.0, 0.0]
+    let (v0, v1) = math::sin_cos(q[1]);
+    let v2 = 4.8965888601467475e-12 * v1;
+    let v3 = v2 - v0;
+    let v4 = (-9.81) * v3;
+    let (v5, v6) = math::sin_cos(q[3]);
+    let v7 = 4.8965888601467475e-12 * v5;
+    let v8 = v7 + v6;
+    let v9 = 0.017784735 * v8;
+    let (v10, v11) = math::sin_cos(q[2]);
+    let v12 = v9 * v11;
+    let v13 = 4.8965888601467475e-12 * v6;
+    let v14 = v13 - v5;
+    let v15 = 0.017784735 * v14;
+    let v16 = v15 + 1.030009275;
+    let v17 = 0.56875 + v16;
+    let v18 = v17 * v10;
+    let v19 = v12 + v18;
+    let v20 = v4 * v19;
+    let v21 = 4.8965888601467475e-12 * v0;
+    let v22 = v1 + v21;
+    let v23 = (-9.81) * v22;
+    let v24 = v17 * v11;
+    let v25 = v9 * v10;
+    let v26 = v24 - v25;
+    let v27 = v26 + 2.0828824999999997;
+    let v28 = 2.3500400000000004 + v27;
+    let v29 = v23 * v28;
+    let v30 = v20 + v29;
+    let v31 = v11 * v3;
+    let v32 = v10 * v22;
+    let v33 = v31 - v32;
+    let v34 = (-9.81) * v33;
+    let v35 = v34 * v9;
+    let v36 = v11 * v22;
+    let v37 = v10 * v3;
+    let v38 = v36 + v37;
+    let v39 = (-9.81) * v38;
+    let v40 = v39 * v17;
+    let v41 = v35 + v40;
+    let v42 = v14 * v38;
+    let v43 = v6 + v7;
+    let v44 = v43 * v33;
+    let v45 = v42 + v44;
+    let v46 = (-0.17446825035) * v45;
+    [0.0, v30, v41, v46, 0.0, 0.0]
 }
