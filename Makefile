@@ -26,8 +26,8 @@ codegen: $(STAMP)
 	$(MAKE) --no-print-directory render
 
 ## joints-fixture: the general-joint PUMA's tapes (tests/data/puma560_joints.toml) that
-## codegen/tests/general_joints.rs checks against the DH PUMA's; only those four are kept.
-JOINTS_FIXTURE := $(addprefix codegen/tests/general_joints/puma560_joints_,fk.json inertia.json inverse_dynamics.json nav_factors.json)
+## codegen/tests/general_joints.rs checks against the DH PUMA's; only those five are kept.
+JOINTS_FIXTURE := $(addprefix codegen/tests/general_joints/puma560_joints_,fk.json inertia.json gravity.json inverse_dynamics.json nav_factors.json)
 .PHONY: joints-fixture
 joints-fixture: $(STAMP)
 	@tmp=$$(mktemp -d) && trap 'rm -rf "$$tmp"' EXIT && \

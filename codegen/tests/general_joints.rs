@@ -3,7 +3,7 @@
 //! and as `codegen/robots/puma560.toml`. The tapes of the first (`codegen/tests/general_joints/`, written by
 //! `codegen/build.py --robots tests/data`; `make codegen-check` fails if they are stale) run through the tape
 //! interpreter at the committed DH tapes' golden inputs must give the DH tapes' golden outputs: the same pose,
-//! B(q) and τ from a different chain of frames, inertias and algorithms, and the same β factors from the
+//! B(q), g(q) and τ from a different chain of frames, inertias and algorithms, and the same β factors from the
 //! generic singularity measures of a `[singularities]` table as from the DH closed forms.
 //!
 //! Tolerance 1e-12 × the output's largest magnitude (at least 1): both sides are double precision with
@@ -46,7 +46,7 @@ fn difference(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
 fn general_joint_tapes_equal_the_dh_tapes_at_their_golden_inputs() {
     // nav_factors: the general-joint PUMA's singularity factors come from its `[singularities]` table
     // (docs/singularities.md), the DH PUMA's from the closed forms; the spheres are the same ones.
-    for function in ["fk", "inertia", "inverse_dynamics", "nav_factors"] {
+    for function in ["fk", "inertia", "gravity", "inverse_dynamics", "nav_factors"] {
         let general = tape(root().join(format!(
             "codegen/tests/general_joints/puma560_joints_{function}.json"
         )));
