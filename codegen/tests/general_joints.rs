@@ -46,7 +46,13 @@ fn difference(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
 fn general_joint_tapes_equal_the_dh_tapes_at_their_golden_inputs() {
     // nav_factors: the general-joint PUMA's singularity factors come from its `[singularities]` table
     // (docs/singularities.md), the DH PUMA's from the closed forms; the spheres are the same ones.
-    for function in ["fk", "inertia", "gravity", "inverse_dynamics", "nav_factors"] {
+    for function in [
+        "fk",
+        "inertia",
+        "gravity",
+        "inverse_dynamics",
+        "nav_factors",
+    ] {
         let general = tape(root().join(format!(
             "codegen/tests/general_joints/puma560_joints_{function}.json"
         )));
