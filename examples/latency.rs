@@ -71,6 +71,11 @@ impl Percentiles {
             mean_ns: ns.iter().sum::<u64>() as f64 / ns.len() as f64,
         }
     }
+
+    /// p99.9 / p50: how far the tail reaches beyond the typical call.
+    fn tail_ratio(&self) -> f64 {
+        self.p99_9_ns as f64 / self.p50_ns as f64
+    }
 }
 
 /// The timings of one mode on one implementation.
@@ -229,7 +234,7 @@ fn markdown(report: &Report) -> String {
             p.p99_ns,
             p.p99_9_ns,
             p.max_ns,
-            p.p99_9_ns as f64 / p.p50_ns as f64
+            p.tail_ratio()
         );
     }
     let t = &report.timer_overhead;
@@ -247,7 +252,7 @@ fn markdown(report: &Report) -> String {
         w.p99_ns,
         w.p99_9_ns,
         w.max_ns,
-        w.p99_9_ns as f64 / w.p50_ns as f64
+        w.tail_ratio()
     );
     s
 }
