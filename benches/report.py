@@ -281,9 +281,8 @@ def issue_13_targets(results: Results, latency: dict | None, target: Path) -> li
         name = f"control step ({mode}): CasADi-C / generated ≥ {CASADI_STEP_RATIO_MIN:g}"
         casadi, generated = results.median(subject, "casadi_c"), results.median(subject, "generated")
         out.append(ratio_target(name, casadi, generated, CASADI_STEP_RATIO_MIN))
-    cppadcg = {
-        run["robot"]: run["functions"].get("dynamics_set", {}).get("codegen_ns") for run in cppadcg_runs(target)
-    }
+    runs = cppadcg_runs(cppadcg_files(target))
+    cppadcg = {run["robot"]: run["functions"].get("dynamics_set", {}).get("codegen_ns") for run in runs}
     for robot in ("puma560", "ur5"):
         subject = f"{robot}/dynamics_set"
         generated = results.median(subject, "generated")
@@ -584,8 +583,8 @@ def cppadcg_files(target: Path) -> list[Path]:
     return sorted(target.glob("pinocchio-cppadcg-*.json"))
 
 
-def cppadcg_runs(target: Path) -> list[dict]:
-    return [load_json(path, "cppadcg") for path in cppadcg_files(target)]
+def cppadcg_runs(files: list[Path]) -> list[dict]:
+    return [load_json(path, "cppadcg") for path in files]
 
 
 def cppadcg_section(target: Path, results: Results) -> list[str]:
@@ -610,7 +609,7 @@ def cppadcg_section(target: Path, results: Results) -> list[str]:
         "",
     ]
     rows = []
-    for run in cppadcg_runs(target):
+    for run in cppadcg_runs(files):
         for function, r in run["functions"].items():
             subject = f"{run['robot']}/{function}"
             generated = results.median(subject, "generated")

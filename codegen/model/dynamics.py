@@ -242,8 +242,8 @@ def inertia_matrix(robot: Robot, joints: list[DHJoint]) -> list[list[Scalar]]:
 def gravity_torque(robot: Robot, poses: list[tuple[Rot3, Vec3]], joints: list[DHJoint]) -> list[Scalar]:
     """g(q) of eq. (1) (N·m): g_i = z_{i-1} · (g₀ × h_i), h_i the first moment of bodies i…n about o_{i-1}.
 
-    `poses` are the DH frames' base-frame poses (`kinematics.frame_poses`); gravity is read in frame i-1's
-    axes from the rows of R_{0,i-1}.
+    `poses` are the DH frames' base-frame poses (`kinematics.frame_poses`); gravity in frame i-1's axes is
+    R_{0,i-1}ᵀ g₀, one column of R_{0,i-1} dotted with g₀ per component.
     """
     g0 = list(robot.gravity)
     # Only the x and y components of gravity in frame i-1 enter (g₀ × h)·z: R_{0,i-1}ᵀ g₀'s first two rows.
@@ -356,9 +356,9 @@ def general_inertia_matrix(robot: Robot, joints: list) -> list[list[Scalar]]:
 
 
 def general_gravity_torque(robot: Robot, poses: list[tuple[Rot3, Vec3]], joints: list) -> list[Scalar]:
-    """g(q) of eq. (1) (N·m) for general joints: g_i = u_i · (g₀ × h_i), as `gravity_torque`, with u_i, h_i
-    (the first moment of bodies i…n about o_i) and gravity in frame i's axes, gravity from the rows of R_{0i}.
-    """
+    """g(q) of eq. (1) (N·m) for general joints: g_i = u_i · (g₀ × h_i), as `gravity_torque`, h_i the first
+    moment of bodies i…n about o_i; u_i, h_i and gravity in frame i's axes (gravity R_{0i}ᵀ g₀, one column of
+    R_{0i} dotted with g₀ per component)."""
     g0 = list(robot.gravity)
     torques = []
     for (r, _), joint, bodies in zip(poses, joints, _general_composites(robot, joints)):
