@@ -205,7 +205,7 @@ fn twisted_arm() -> SerialArm<6> {
 }
 
 fn unit(i: usize) -> V6 {
-    V6::from_fn(|k, _| if k == i { 1.0 } else { 0.0 })
+    V6::ith(i, 1.0)
 }
 
 #[test]
