@@ -78,7 +78,7 @@ WORKSPACE := --workspace --exclude surfnav-pinocchio
 test: codegen-check
 	$(CARGO) test $(WORKSPACE) --profile $(TEST_PROFILE)
 	$(CARGO) build -p surfnav-generated --no-default-features --profile $(TEST_PROFILE)
-	$(CARGO) build -p surfnav --lib --no-default-features --profile $(TEST_PROFILE)
+	$(CARGO) build -p surfnav-core --no-default-features --profile $(TEST_PROFILE)
 	$(CARGO) run --quiet -p surfnav --example embed --profile $(TEST_PROFILE)
 	$(MAKE) --no-print-directory python-test
 	$(MAKE) --no-print-directory pinocchio-test
@@ -171,7 +171,7 @@ python-example: python-install
 
 lint:
 	$(CARGO) clippy $(WORKSPACE) --all-targets --profile $(TEST_PROFILE) -- -D warnings
-	$(CARGO) clippy -p surfnav --lib --no-default-features --profile $(TEST_PROFILE) -- -D warnings
+	$(CARGO) clippy -p surfnav-core --no-default-features --all-targets --profile $(TEST_PROFILE) -- -D warnings
 
 ## run: the paper's scenario end to end.
 run:

@@ -19,8 +19,9 @@ use criterion::measurement::WallTime;
 use criterion::{
     BatchSize, BenchmarkGroup, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
-use surfnav::control::{ControlFunctions, HandWritten};
-use surfnav::robots::{Generated, NP, NQ};
+use surfnav::control::ControlFunctions;
+use surfnav::navigation::HandWritten;
+use surfnav::robot::generated::{Generated, NP, NQ};
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
 
@@ -31,8 +32,8 @@ fn hand_written(scenario: &Scenario) -> HandWritten {
 }
 
 #[cfg(feature = "casadi-c")]
-fn casadi_c() -> surfnav::robots::casadi::CasadiC {
-    surfnav::robots::casadi::CasadiC::new().expect("CasADi's C code with the generated signatures")
+fn casadi_c() -> surfnav::robot::casadi::CasadiC {
+    surfnav::robot::casadi::CasadiC::new().expect("CasADi's C code with the generated signatures")
 }
 
 /// Benches `replay` as `name`, after one checked cycle through its periods (which also warms it up).

@@ -13,10 +13,10 @@ use nalgebra::{SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::hint::black_box;
-use surfnav::arm::SerialArm;
 use surfnav::navigation::Navigator;
 use surfnav::navigation::params::NavParams;
 use surfnav::robot::Robot;
+use surfnav::robot::arm::SerialArm;
 #[cfg(feature = "casadi-c")]
 use surfnav_casadi_c as casadi_c;
 use surfnav_generated as generated;

@@ -12,17 +12,17 @@
 use std::error::Error;
 
 use nalgebra::{Matrix3, Rotation3, SVector, Vector3};
-use surfnav::arm::SerialArm;
 use surfnav::control::{
     Controller, ControllerConfig, Convergence, ForceProfile, LoggedMode, Measurement,
     ParameterCurve, PerMode, Pose, Sensors, Trajectory, surface_parameters,
 };
-use surfnav::ik;
 use surfnav::navigation::params::NavParams;
 use surfnav::navigation::{EllipsoidShape, FactorScales, JointTerm, NavScene};
+use surfnav::plant::GeneratedArm;
 use surfnav::plant::{Plant, PlantConfig};
 use surfnav::robot::Robot;
-use surfnav::robots::GeneratedArm;
+use surfnav::robot::arm::SerialArm;
+use surfnav::robot::ik;
 use surfnav::surface::Ellipsoid;
 use surfnav_generated::Puma560;
 

@@ -11,9 +11,9 @@ mod stiffness;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use surfnav::log::{LogRecord, LoggedMode};
 use surfnav::report::{ForcePanel, write_force_comparison};
 use surfnav::simulation;
+use surfnav::simulation::log::{LogRecord, LoggedMode};
 
 /// The runs of one panel: each case's label and its records in contact.
 type Group = Vec<(&'static str, Vec<LogRecord>)>;

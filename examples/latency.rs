@@ -33,7 +33,7 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use serde::Serialize;
 use surfnav::control::ControlFunctions;
-use surfnav::robots::{Generated, NP, NQ};
+use surfnav::robot::generated::{Generated, NP, NQ};
 
 use replay::{MODES, Recording, mode_name};
 
@@ -273,7 +273,7 @@ fn run(args: &Args, out: Output) -> Result<()> {
         &recording,
         "casadi_c",
         args.steps,
-        || surfnav::robots::casadi::CasadiC::new().context("CasADi's C code"),
+        || surfnav::robot::casadi::CasadiC::new().context("CasADi's C code"),
         &mut latencies,
     )?;
     // As long as the generated steps' median p50, so that its tail is that of a task of their length.

@@ -19,7 +19,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
-use surfnav::robots::Generated;
+use surfnav::robot::generated::Generated;
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
 

@@ -1,52 +1,37 @@
 //! surfnav: navigation functions, belt-zone vector fields and switched integrator-backstepping controllers
 //! that make a manipulator press on a curved surface with a chosen force while moving across it.
 //!
-//! The layers, from what a real-time loop links to what a person runs:
-//! - control core ([`control`], [`surface`]): the switched controller on the generated functions; builds
-//!   without `std` and without an allocator (`--no-default-features`);
-//! - the robot the std layers run (`robots`: the PUMA-560's glue, the one place that names it);
-//! - reference model (`arm`, `kinematics`, `dynamics`, `navigation`, `robot`, `model`, `ik`): the
-//!   hand-written nalgebra version the generated code is checked against;
-//! - simulation (`plant`, `monitor`, `simulation`): the arm in contact with the surface, and its collisions;
-//! - scenario (`scenario`, `validate`): the TOML files, checked and expressed in the base frame;
-//! - I/O (`log`, `report`, `sweep`): what a run writes, and many runs.
-//!
-//! `docs/design.md` describes the pipeline, the layers, the parameter vector and the numerical choices.
-#![cfg_attr(not(feature = "std"), no_std)]
+//! This crate is everything around the control core: files, the reference model, the simulator, the
+//! report and the sweep. Its layers, ground first; a layer uses only the layers below it
+//! (`tests/architecture.rs` keeps that true; docs/design.md draws them):
+//! - [`control`], [`surface`]: the control core, the `no_std` crate `surfnav-core`, re-exported;
+//! - [`validate`], [`autodiff`]: the checks every file surfnav reads shares; forward-mode dual numbers;
+//! - [`robot`]: the robot file, the hand-written kinematics, dynamics and inverse kinematics, and the
+//!   registry of generated robots;
+//! - [`navigation`]: the hand-written navigation functions, the reference the generated ones must equal;
+//! - [`plant`]: the simulated arm in contact with the surface, and the collision monitor that watches it;
+//! - [`scenario`]: the scenario files, checked and expressed in the robot's base frame;
+//! - [`simulation`]: a closed-loop run and its log;
+//! - [`sweep`]: many runs from drawn starts;
+//! - [`report`]: what a run or a sweep writes to disk.
 #![forbid(unsafe_code)]
 
-pub mod control;
-pub mod surface;
+pub use surfnav_core::{control, surface};
 
-#[cfg(feature = "std")]
-pub mod arm;
-#[cfg(feature = "std")]
-pub mod dynamics;
-#[cfg(feature = "std")]
-pub mod ik;
-#[cfg(feature = "std")]
-pub mod kinematics;
-#[cfg(feature = "std")]
-pub mod log;
-#[cfg(feature = "std")]
-pub mod model;
-#[cfg(feature = "std")]
-pub mod monitor;
-#[cfg(feature = "std")]
-pub mod navigation;
-#[cfg(feature = "std")]
-pub mod plant;
-#[cfg(feature = "std")]
-pub mod report;
-#[cfg(feature = "std")]
-pub mod robot;
-#[cfg(feature = "std")]
-pub mod robots;
-#[cfg(feature = "std")]
-pub mod scenario;
-#[cfg(feature = "std")]
-pub mod simulation;
-#[cfg(feature = "std")]
-pub mod sweep;
-#[cfg(feature = "std")]
 pub mod validate;
+
+pub mod autodiff;
+
+pub mod robot;
+
+pub mod navigation;
+
+pub mod plant;
+
+pub mod scenario;
+
+pub mod simulation;
+
+pub mod sweep;
+
+pub mod report;

@@ -5,14 +5,16 @@
 
 use nalgebra::SVector;
 use surfnav::control::{ParamLayout, bad_regions};
-use surfnav::robots::{Controller, ControllerConfig, Generated, Measurement};
+use surfnav::robot::generated::{Controller, ControllerConfig, Generated, Measurement};
 use surfnav::scenario::Scenario;
 
 /// A change of one field.
 type Edit = Box<dyn Fn(&mut ControllerConfig)>;
 
 fn paper() -> ControllerConfig {
-    ControllerConfig::from_scenario(&Scenario::paper().expect("paper scenario"))
+    Scenario::paper()
+        .expect("paper scenario")
+        .controller_config()
 }
 
 /// The error of `Controller::new` on the paper's configuration changed by `edit`.
@@ -128,7 +130,7 @@ fn a_parameter_vector_of_another_length_is_refused() {
 #[test]
 fn a_configuration_drives_the_controller_as_its_scenario_does() {
     let scenario = Scenario::paper().unwrap();
-    let mut from_scenario = Controller::from_scenario(&scenario, Generated::default());
+    let mut from_scenario = scenario.controller(Generated::default());
     let mut from_config = Controller::new(&paper(), Generated::default()).unwrap();
     let mut qd = SVector::zeros();
     for k in 0..200 {

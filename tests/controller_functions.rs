@@ -2,9 +2,9 @@
 //! run with the controller on the generated code and on the hand-written nalgebra/dual-number version
 //! ([`HandWritten`]) must give the same trajectory, up to rounding amplified by the dynamics.
 
-use surfnav::control::HandWritten;
-use surfnav::log::LoggedMode;
+use surfnav::navigation::HandWritten;
 use surfnav::scenario::Scenario;
+use surfnav::simulation::log::LoggedMode;
 use surfnav::simulation::{run, run_with};
 
 #[test]

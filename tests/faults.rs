@@ -11,10 +11,11 @@
 use std::sync::LazyLock;
 
 use nalgebra::SVector;
-use surfnav::log::{FaultSet, LogRecord, LoggedMode};
+use surfnav::plant::GeneratedArm;
 use surfnav::plant::{Plant, PlantConfig};
-use surfnav::robots::{Controller, Generated, GeneratedArm, Measurement};
+use surfnav::robot::generated::{Controller, Generated, Measurement};
 use surfnav::scenario::{Fault, FaultKind, Scenario, Signal};
+use surfnav::simulation::log::{FaultSet, LogRecord, LoggedMode};
 use surfnav::simulation::{self, Run};
 
 fn load(name: &str) -> Scenario {
@@ -207,7 +208,7 @@ fn assert_safe_and_complete(scenario: &Scenario, run: &Run) {
     let tracking = scenario.tracking.as_ref().expect("a tracking task");
     let start = s.tracking.t_start_s.expect("tracking never started");
     let end = run.records.last().map_or(f64::NAN, |r| r.t);
-    // The reference waits while the safe torque is applied (`surfnav::controller`, "Faults").
+    // The reference waits while the safe torque is applied (`surfnav::control`, "Faults").
     let paused = run
         .records
         .iter()
@@ -377,7 +378,7 @@ fn controller_in_mode_b() -> (Controller, Measurement, Plant<GeneratedArm, 6>) {
     };
     let mut plant =
         Plant::new(GeneratedArm::new(), scenario.q0.q, SVector::zeros(), config).expect("plant");
-    let mut controller = Controller::from_scenario(scenario, Generated::default());
+    let mut controller = scenario.controller(Generated::default());
     let mut wrench = plant.measured_wrench();
     loop {
         let m = Measurement {

@@ -8,9 +8,9 @@
 mod stiffness;
 
 use stiffness::{variant, with_gain};
-use surfnav::log::Summary;
 use surfnav::scenario::{PAPER_TOML, Scenario};
 use surfnav::simulation;
+use surfnav::simulation::log::Summary;
 
 /// The loop's gains of the runs here, 1/s, in mode B and while tracking. The loop's rate is k_F times the
 /// stiffness ratio: mode B at 50 oscillated on the 2× stiffer plant at 10³ N/m, and at 5 had not converged
@@ -141,7 +141,7 @@ fn torque_change_rms(run: &simulation::Run) -> f64 {
     let tracking: Vec<_> = run
         .records
         .iter()
-        .filter(|r| r.mode == surfnav::log::LoggedMode::Tracking)
+        .filter(|r| r.mode == surfnav::simulation::log::LoggedMode::Tracking)
         .collect();
     let sum: f64 = tracking
         .windows(2)

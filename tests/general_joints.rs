@@ -14,7 +14,7 @@
 //! gradient of the potential energy.
 
 use nalgebra::{IsometryMatrix3, Rotation3, SMatrix, SVector, Translation3, Vector3};
-use surfnav::{arm::SerialArm, robot::Robot};
+use surfnav::robot::{Robot, arm::SerialArm};
 
 type V6 = SVector<f64, 6>;
 
@@ -89,7 +89,7 @@ impl Worst {
     }
 }
 
-fn frame_matrix(frame: &surfnav::navigation::Frame<f64>) -> nalgebra::Matrix4<f64> {
+fn frame_matrix(frame: &surfnav::robot::chain::Frame<f64>) -> nalgebra::Matrix4<f64> {
     let mut m = nalgebra::Matrix4::identity();
     for (j, column) in [frame.x, frame.y, frame.z, frame.origin].iter().enumerate() {
         for r in 0..3 {

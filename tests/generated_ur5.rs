@@ -8,8 +8,8 @@ use common::rel_diff;
 use nalgebra::{Matrix4, SMatrix, SVector};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use surfnav::arm::SerialArm;
 use surfnav::robot::Robot;
+use surfnav::robot::arm::SerialArm;
 use surfnav_generated as generated;
 
 /// Two implementations of the same algebra in another order of operations.

@@ -13,7 +13,7 @@
 
 use nalgebra::{DMatrix, SMatrix, SVector};
 use serde::Deserialize;
-use surfnav::{arm::SerialArm, robot::Robot};
+use surfnav::robot::{Robot, arm::SerialArm};
 
 const TOLERANCE: f64 = 1e-12;
 

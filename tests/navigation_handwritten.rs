@@ -19,12 +19,12 @@ mod common;
 use nalgebra::{Matrix3, Point3, Rotation3, SMatrix, SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use surfnav::arm::SerialArm;
 use surfnav::navigation::{
     Ball, EllipsoidShape, FactorScales, JointTerm, Mode, NQ, NavScene, Navigator, PerMode,
     dissipative_force,
 };
 use surfnav::robot::Robot;
+use surfnav::robot::arm::SerialArm;
 use surfnav::surface::{BeltZone, Ellipsoid};
 
 type Vector6 = SVector<f64, NQ>;
@@ -587,7 +587,7 @@ fn belt_distance_is_the_surface_modules_and_eberlys() {
         .unwrap();
         let zone = BeltZone::new(&surface, DELTA, EPS_PERP, 0.5).unwrap();
         let belt = navigator.belt_distance(&s.q);
-        let p = surfnav::arm::SerialArm::<NQ>::new(&sampler.robot)
+        let p = surfnav::robot::arm::SerialArm::<NQ>::new(&sampler.robot)
             .unwrap()
             .end_effector(&s.q)
             .translation
@@ -872,4 +872,72 @@ fn scenes_out_of_range_are_refused() {
         .unwrap_err()
         .to_string();
     assert!(message.contains("spherical wrist"), "{message}");
+}
+
+#[test]
+fn proximity_arguments_multiply_into_the_factor_products() {
+    // The paper's scene, two obstacles and three bad regions: each family's factors, tanh(u/s) of the
+    // arguments one by one, multiply into the product the navigation functions use.
+    let scenario = surfnav::scenario::Scenario::paper().unwrap();
+    let navigator = surfnav::navigation::Navigator::new(&scenario.robot, &scenario.scene).unwrap();
+    let s = &scenario.scene.scales;
+    for q in [
+        scenario.q0.q,
+        scenario.q_surface_target.q,
+        SVector::<f64, 6>::from([0.3, 1.0, -2.0, 0.5, 0.8, 0.1]),
+    ] {
+        let arguments = navigator.proximity_arguments(&q);
+        let count = |pick: fn(&surfnav::navigation::Target) -> bool| {
+            arguments.iter().filter(|a| pick(&a.pair.target)).count()
+        };
+        let spheres = scenario.robot.spheres.len();
+        assert_eq!(
+            count(|a| matches!(a, surfnav::navigation::Target::Obstacle(_))),
+            2 * (spheres + 1)
+        );
+        assert_eq!(
+            count(|a| matches!(a, surfnav::navigation::Target::Surface)),
+            spheres
+        );
+        assert_eq!(
+            count(|a| matches!(a, surfnav::navigation::Target::BadRegion(_))),
+            3
+        );
+        let product = |pick: fn(&surfnav::navigation::Target) -> bool, scale: f64| {
+            arguments
+                .iter()
+                .filter(|a| pick(&a.pair.target))
+                .map(|a| (a.u / scale).tanh())
+                .product::<f64>()
+        };
+        let factors = navigator.factors(&q);
+        for (got, want) in [
+            (
+                product(
+                    |a| matches!(a, surfnav::navigation::Target::Obstacle(_)),
+                    s.obstacle,
+                ),
+                factors.obstacles,
+            ),
+            (
+                product(
+                    |a| matches!(a, surfnav::navigation::Target::Surface),
+                    s.surface,
+                ),
+                factors.surface,
+            ),
+            (
+                product(
+                    |a| matches!(a, surfnav::navigation::Target::BadRegion(_)),
+                    s.bad_region,
+                ),
+                factors.bad_regions,
+            ),
+        ] {
+            assert!(
+                (got - want).abs() <= 1e-14 * want.abs().max(1e-300),
+                "{got} vs {want}"
+            );
+        }
+    }
 }

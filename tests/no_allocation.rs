@@ -11,10 +11,11 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::SVector;
-use surfnav::log::LoggedMode;
+use surfnav::plant::GeneratedArm;
 use surfnav::plant::{Plant, PlantConfig};
-use surfnav::robots::{Controller, Generated, GeneratedArm, Measurement};
+use surfnav::robot::generated::{Generated, Measurement};
 use surfnav::scenario::Scenario;
+use surfnav::simulation::log::LoggedMode;
 
 struct Counting;
 
@@ -74,7 +75,7 @@ fn controller_step_allocates_nothing_in_any_mode() {
             let mut plant =
                 Plant::new(GeneratedArm::new(), scenario.q0.q, SVector::zeros(), config)
                     .expect("plant");
-            let mut controller = Controller::from_scenario(&scenario, Generated::default());
+            let mut controller = scenario.controller(Generated::default());
             let mut wrench = plant.measured_wrench();
             let horizon = scenario.horizon();
             while plant.t() < horizon {

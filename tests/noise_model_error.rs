@@ -19,8 +19,8 @@
 //! model errors (every link 10 % lighter: 678–7425 periods; every link heavier: none): no bound on it is
 //! asserted here.
 
-use surfnav::log::{FaultSet, LoggedMode, Summary};
 use surfnav::scenario::{PAPER_TOML, Scenario};
+use surfnav::simulation::log::{FaultSet, LoggedMode, Summary};
 use surfnav::simulation::{self, Run};
 
 fn load(name: &str) -> Scenario {

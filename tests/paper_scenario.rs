@@ -10,9 +10,9 @@
 //! allocator needs `unsafe`, which the workspace forbids.)
 
 use nalgebra::SVector;
-use surfnav::log::LoggedMode;
-use surfnav::robots::{Controller, Generated, Measurement};
+use surfnav::robot::generated::{Generated, Measurement};
 use surfnav::scenario::Scenario;
+use surfnav::simulation::log::LoggedMode;
 use surfnav::simulation::{self, Run};
 
 fn scenario_file(name: &str) -> Scenario {
@@ -188,7 +188,7 @@ fn another_target_meets_every_bound() {
 
 #[test]
 fn the_ur5_scenario_meets_every_bound() {
-    // A second robot, imported from its URDF, on its own generated functions (surfnav::robots::Which).
+    // A second robot, imported from its URDF, on its own generated functions (surfnav::robot::registry::Which).
     let scenario = scenario_file("ur5_melon.toml");
     assert_eq!(scenario.robot.name, "ur5");
     let run = run(&scenario);
@@ -207,7 +207,7 @@ fn moved_obstacles_meet_every_bound() {
         .monitor
         .pairs()
         .iter()
-        .filter(|p| matches!(p.pair.target, surfnav::monitor::Target::Obstacle(_)))
+        .filter(|p| matches!(p.pair.target, surfnav::plant::monitor::Target::Obstacle(_)))
         .filter_map(|p| p.minimum.map(|m| m.clearance))
         .fold(f64::INFINITY, f64::min);
     assert!(
@@ -249,7 +249,7 @@ fn stiff_surface_meets_every_bound() {
 #[test]
 fn faults_give_a_finite_safe_torque() {
     let scenario = Scenario::paper().expect("the embedded paper scenario");
-    let mut controller = Controller::from_scenario(&scenario, Generated::default());
+    let mut controller = scenario.controller(Generated::default());
     let m = Measurement {
         t: 0.0,
         q: scenario.q0.q,

@@ -14,13 +14,15 @@ use common::{NQ, States, puma_arm, puma_robot};
 use nalgebra::{Cholesky, IsometryMatrix3, Point3, SVector, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use surfnav::arm::SerialArm;
-use surfnav::monitor::{BadRegion, CollisionMonitor, DEFAULT_EXACT_BELOW, Pair, Part, Target};
+use surfnav::plant::GeneratedArm;
+use surfnav::plant::monitor::{
+    BadRegion, CollisionMonitor, DEFAULT_EXACT_BELOW, Pair, Part, Target,
+};
 use surfnav::plant::{
     PhysicsObserver, PhysicsSample, Plant, PlantConfig, PlantDynamics, PlantError, penetration,
 };
+use surfnav::robot::arm::SerialArm;
 use surfnav::robot::{Robot, Sphere};
-use surfnav::robots::GeneratedArm;
 use surfnav::surface::{Ellipsoid, exact_distance};
 
 type V6 = SVector<f64, NQ>;

@@ -26,15 +26,16 @@ use proptest::array::{uniform3, uniform6};
 use proptest::collection::vec;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseResult, TestRunner};
-use surfnav::arm::SerialArm;
-use surfnav::ik::{self, Pose};
-use surfnav::log::LoggedMode;
 use surfnav::navigation::params::NP;
 use surfnav::navigation::{Mode, NavOutput, Navigator};
+use surfnav::plant::GeneratedArm;
 use surfnav::plant::{Plant, PlantConfig};
+use surfnav::robot::arm::SerialArm;
+use surfnav::robot::generated::{Controller, Generated, Measurement};
+use surfnav::robot::ik::{self, Pose};
 use surfnav::robot::{JointLimits, Robot};
-use surfnav::robots::{Controller, Generated, GeneratedArm, Measurement};
 use surfnav::scenario::{PAPER_TOML, Scenario, ScenarioError};
+use surfnav::simulation::log::LoggedMode;
 use surfnav_generated as generated;
 
 type Vec6 = SVector<f64, NQ>;
@@ -453,7 +454,7 @@ static SNAPSHOTS: LazyLock<Vec<Snapshot>> = LazyLock::new(|| {
     };
     let mut plant =
         Plant::new(GeneratedArm::new(), scenario.q0.q, SVector::zeros(), config).expect("plant");
-    let mut controller = Controller::from_scenario(scenario, Generated::default());
+    let mut controller = scenario.controller(Generated::default());
     let mut wrench = plant.measured_wrench();
     let horizon = scenario.control.approach_max + scenario.control.surface_max + 2.0;
     let settled = |mode| match mode {

@@ -9,12 +9,12 @@ use std::fs;
 use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
-use surfnav::log::{
-    ApproachSummary, DrawnEllipsoid, FaultSet, FaultSummary, LogRecord, LoggedMode, Summary,
-    SurfaceSummary, TrackingSummary, WorldGeometry,
-};
 use surfnav::report::{
     ForcePanel, ReportError, summary_table, write_force_comparison, write_report,
+};
+use surfnav::simulation::log::{
+    ApproachSummary, DrawnEllipsoid, FaultSet, FaultSummary, LogRecord, LoggedMode, Summary,
+    SurfaceSummary, TrackingSummary, WorldGeometry,
 };
 
 const FIGURES: [&str; 8] = [

@@ -1,8 +1,8 @@
-//! The std layers on more than one generated robot (`surfnav::robots::Which`): a scenario runs on the
+//! The std layers on more than one generated robot (`surfnav::robot::registry::Which`): a scenario runs on the
 //! generated functions of its own robot file, and nothing runs one robot's scenario on another's functions.
 
 use surfnav::robot::Robot;
-use surfnav::robots::Which;
+use surfnav::robot::registry::Which;
 use surfnav::scenario::Scenario;
 use surfnav::simulation::{self, SimulationError};
 

@@ -9,9 +9,9 @@ mod common;
 use common::{NQ, States, puma_arm, puma_robot, rel_diff};
 use nalgebra::{Matrix4, SMatrix, SVector};
 use surfnav::control::{
-    ControlFunctions, DynamicsView, GeneratedDynamics, GeneratedRobot, HandWritten, ParamLayout,
-    matrix,
+    ControlFunctions, DynamicsView, GeneratedDynamics, GeneratedRobot, ParamLayout, matrix,
 };
+use surfnav::navigation::HandWritten;
 use surfnav::scenario::Scenario;
 use surfnav_generated::{self as generated, Puma560, puma560_params as layout};
 

@@ -15,11 +15,11 @@ use common::golden;
 use nalgebra::{SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use surfnav::arm::SerialArm;
 use surfnav::navigation::params::NavParams;
 use surfnav::navigation::{NavScene, Navigator};
 use surfnav::robot::Robot;
-use surfnav::sweep::SingularityCell;
+use surfnav::robot::arm::SerialArm;
+use surfnav::robot::cell::SingularityCell;
 use surfnav_generated as generated;
 
 type Vec6 = SVector<f64, 6>;

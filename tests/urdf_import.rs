@@ -18,7 +18,7 @@ use std::process::{Command, Output};
 
 use common::{States, rel_diff};
 use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
-use surfnav::{arm::SerialArm, robot::Robot};
+use surfnav::robot::{Robot, arm::SerialArm};
 
 const TOLERANCE: f64 = 1e-12;
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");

@@ -22,12 +22,13 @@ use std::ops::Range;
 use anyhow::{Context, Result, bail, ensure};
 use nalgebra::{SVector, Vector6};
 use surfnav::control::{ControlFunctions, Torque};
-use surfnav::log::LoggedMode;
 use surfnav::navigation::Mode;
+use surfnav::plant::GeneratedArm;
 use surfnav::plant::{Plant, PlantConfig};
-use surfnav::robots::{Controller, Generated, GeneratedArm, Measurement, NP, NQ};
+use surfnav::robot::generated::{Controller, Generated, Measurement, NP, NQ};
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
+use surfnav::simulation::log::LoggedMode;
 
 /// The three modes, in the order a run visits them.
 pub(crate) const MODES: [Mode; 3] = [Mode::Approach, Mode::Surface, Mode::Tracking];
@@ -102,7 +103,7 @@ impl Recording {
             });
         }
         let recording = Recording { scenario, periods };
-        let mut controller = Controller::from_scenario(&recording.scenario, Generated::default());
+        let mut controller = recording.scenario.controller(Generated::default());
         for (i, p) in recording.periods.iter().enumerate() {
             let tau = controller.step(&p.measurement);
             ensure!(
@@ -144,7 +145,7 @@ impl Recording {
             range.len(),
             mode_name(mode)
         );
-        let mut controller = Controller::from_scenario(&self.scenario, functions);
+        let mut controller = self.scenario.controller(functions);
         for p in &self.periods[..=range.start] {
             controller.step(&p.measurement);
         }

@@ -26,7 +26,6 @@ pub mod ir;
 pub mod op;
 pub mod passes;
 pub mod render;
-pub mod render_robot;
 pub mod rustfmt;
 pub mod tape;
 
@@ -230,16 +229,16 @@ pub fn render(tapes: &Path, rustfmt_dir: &Path) -> Result<Files, Error> {
             files.insert(file, text);
         }
     }
-    render_robot::check(&index).map_err(|message| Error::Tape {
+    render::robot::check(&index).map_err(|message| Error::Tape {
         path: tapes.join(INDEX_FILE),
         source: TapeError::Invalid(message),
     })?;
-    if let Some(result) = render_robot::traits_file(&index) {
+    if let Some(result) = render::robot::traits_file(&index) {
         let (file, text) = rust("src/traits.rs".to_owned(), result)?;
         files.insert(file, text);
     }
-    for robot in render_robot::typed_robots(&index) {
-        if let Some(result) = render_robot::robot_file(&index, robot) {
+    for robot in render::robot::typed_robots(&index) {
+        if let Some(result) = render::robot::robot_file(&index, robot) {
             let (file, text) = rust(format!("src/{}_robot.rs", robot.name), result)?;
             files.insert(file, text);
         }

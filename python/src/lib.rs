@@ -12,7 +12,7 @@
 //! [`simulation::run`]: surfnav::simulation::run
 //! [`sweep::sweep`]: surfnav::sweep::sweep
 //! [`sweep::sweep_range`]: surfnav::sweep::sweep_range
-//! [`ModelTerms`]: surfnav::model::ModelTerms
+//! [`ModelTerms`]: surfnav::robot::model::ModelTerms
 
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
@@ -62,12 +62,12 @@ fn _surfnav(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("SurfnavError", py.get_type::<SurfnavError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("NQ", surfnav::model::NQ)?;
+    m.add("NQ", surfnav::robot::model::NQ)?;
     m.add("PAPER_TOML", surfnav::scenario::PAPER_TOML)?;
     m.add("MODES", run::MODES)?;
     m.add(
         "FAULT_KINDS",
-        surfnav::log::FaultSet::KINDS
+        surfnav::simulation::log::FaultSet::KINDS
             .iter()
             .map(|(_, name)| *name)
             .collect::<Vec<_>>(),

@@ -6,14 +6,14 @@ use std::path::PathBuf;
 use nalgebra::SVector;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use surfnav::arm::SerialArm;
-use surfnav::model::{Implementation, JointState, ModelTerms, NQ};
+use surfnav::robot::arm::SerialArm;
+use surfnav::robot::model::{Implementation, JointState, ModelTerms, NQ};
 use surfnav::robot::Robot;
 
 use crate::arrays::{Input, Output, batch, type_name};
 use crate::{error, library_error, message_of};
 
-/// The robot `value` names: `None` or the embedded robot's name (`"puma560"`, [`surfnav::robots::NAME`])
+/// The robot `value` names: `None` or the embedded robot's name (`"puma560"`, [`surfnav::robot::generated::NAME`])
 /// for the robot file the generated code is built from, else a robot file's path.
 fn robot_of(value: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
     let path = match value.filter(|v| !v.is_none()) {
@@ -21,14 +21,14 @@ fn robot_of(value: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
         Some(v)
             if v.is_instance_of::<PyString>()
                 && v.extract::<String>()
-                    .is_ok_and(|s| s == surfnav::robots::NAME) =>
+                    .is_ok_and(|s| s == surfnav::robot::generated::NAME) =>
         {
             None
         }
         Some(v) => Some(v.extract::<PathBuf>().map_err(|_| {
             error(format!(
                 "robot: expected None, \"{}\" or a robot file's path, got {}",
-                surfnav::robots::NAME,
+                surfnav::robot::generated::NAME,
                 type_name(v)
             ))
         })?),
@@ -38,7 +38,7 @@ fn robot_of(value: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
         Some(path) if !path.is_file() => Err(error(format!(
             "robot: `{}` is not a known robot (\"{}\") nor a robot file: {}",
             path.display(),
-            surfnav::robots::NAME,
+            surfnav::robot::generated::NAME,
             Robot::load(&path)
                 .err()
                 .map_or_else(|| "not a file".to_owned(), |e| message_of(&e))
@@ -112,7 +112,7 @@ pub(crate) fn model<'py>(
             qd: SVector::zeros(),
             qdd: SVector::zeros(),
         };
-        implementation = if surfnav::robots::generated_model_terms(&robot, &zero).is_some() {
+        implementation = if surfnav::robot::model::generated_model_terms(&robot, &zero).is_some() {
             Implementation::Generated
         } else {
             Implementation::HandWritten

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use surfnav::log::{DrawnEllipsoid, FaultSet, LogRecord, LoggedMode, Summary, WorldGeometry};
+use surfnav::simulation::log::{DrawnEllipsoid, FaultSet, LogRecord, LoggedMode, Summary, WorldGeometry};
 use surfnav::report::{summary_table, write_report};
 use surfnav::simulation;
 use surfnav::sweep::{StartId, draw_start};

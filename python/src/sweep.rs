@@ -141,7 +141,7 @@ fn columns<'py>(py: Python<'py>, r: &[StartResult]) -> PyResult<Bound<'py, PyDic
         rows_array(py, r.iter().map(|x| x.surface_target_rpy))?,
     )?;
     let cell =
-        |c: &Option<surfnav::sweep::SingularityCell>| c.map(|c| c.to_string()).unwrap_or_default();
+        |c: &Option<surfnav::robot::cell::SingularityCell>| c.map(|c| c.to_string()).unwrap_or_default();
     d.set_item("cell", str_array(py, r.iter().map(|x| cell(&x.cell)))?)?;
     d.set_item(
         "target_cell",

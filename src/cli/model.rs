@@ -7,9 +7,9 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use nalgebra::{Dim, Matrix, SVector, Storage};
 use serde_json::json;
-use surfnav::arm::SerialArm;
-use surfnav::model::{Implementation, JointState, ModelTerms, NQ};
 use surfnav::robot::Robot;
+use surfnav::robot::arm::SerialArm;
+use surfnav::robot::model::{Implementation, JointState, ModelTerms, NQ};
 
 #[derive(Debug, Args)]
 pub(crate) struct ModelArgs {

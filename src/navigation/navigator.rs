@@ -36,7 +36,7 @@ mod hessian;
 mod modes;
 mod outputs;
 #[cfg(test)]
-mod reference;
+pub(crate) mod reference;
 #[cfg(test)]
 mod tests;
 
@@ -44,11 +44,11 @@ pub use outputs::{
     BeltDistance, Factors, NavOutput, ProximityArgument, SingularityMeasures, TrackingOutput,
 };
 
-use super::scalar::{Scalar, Vec3, mat_vec_const, norm2, sub_const};
 use super::scene::{EllipsoidShape, FactorScales, JointTerm, NavScene, NavigationError, PerMode};
-use super::singularities::Singularities;
-use crate::arm::SerialArm;
+use crate::autodiff::scalar::{Scalar, Vec3, mat_vec_const, norm2, sub_const};
 use crate::robot::Robot;
+use crate::robot::arm::SerialArm;
+use crate::robot::measures::Singularities;
 
 /// Number of joints of the robots the navigation functions are written for (the PUMA-560, the UR5).
 pub const NQ: usize = 6;
@@ -169,7 +169,7 @@ impl Navigator {
     /// ([`NavScene::validate`]).
     pub fn new(robot: &Robot, scene: &NavScene) -> Result<Self, NavigationError> {
         let arm = SerialArm::<NQ>::new(robot)?;
-        let singularities = Singularities::new(robot, &arm)?;
+        let singularities = Singularities::new(robot, &arm.poses(&[0.0_f64; NQ]))?;
         scene.validate()?;
         let s = &scene.scales;
         let links = &robot.links;

@@ -2,13 +2,13 @@
 //! functions (docs/navigation.md, "Parameter vector").
 //!
 //! The vector's role and the choices behind it: docs/design.md, "The parameter vector".
-//! Every number is placed through the named ranges of [`crate::robots::layout`], which the
+//! Every number is placed through the named ranges of [`crate::robot::generated::layout`], which the
 //! renderer makes from the model script's layout: nothing here knows an offset, so a layout change in
 //! `codegen/model/params.py` is a compile error or a test failure, never a silent misreading.
 
 use core::ops::Range;
 
-use crate::robots::layout;
+use crate::robot::generated::layout;
 use nalgebra::{Matrix3, Vector3};
 
 use super::scene::{Ball, EllipsoidShape, FactorScales, NavScene, PerMode};

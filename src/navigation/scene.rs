@@ -6,8 +6,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::model::NQ;
 use crate::robot::RobotError;
+use crate::robot::model::NQ;
 use crate::validate::{FieldError, at_least, finite_all, non_negative, positive};
 
 /// The smallest κ of φ = γ_d/(γ_d^κ + β)^{1/κ} (eqs. 4, 9) accepted. The paper asks only κ > 0, but
@@ -119,13 +119,9 @@ pub struct JointTerm {
 /// Why a robot or a scene cannot be given navigation functions. Each message is one line naming the field.
 #[derive(Debug, thiserror::Error)]
 pub enum NavigationError {
-    /// The robot file does not make a 6-joint arm.
+    /// The robot file does not make a 6-joint arm, or has no singularity model.
     #[error(transparent)]
     Robot(#[from] RobotError),
-    /// The robot has no singularity model: no `[singularities]` table and not a DH anthropomorphic arm with a
-    /// spherical wrist, or a table whose elbow length is 0 (docs/singularities.md).
-    #[error("{0}")]
-    NotAnthropomorphic(String),
     /// A scene value is out of its range.
     #[error("scene {field}: {message}")]
     Scene {

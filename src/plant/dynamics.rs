@@ -6,10 +6,10 @@
 use nalgebra::{IsometryMatrix3, Rotation3, SMatrix, SVector, Translation3, Vector3};
 use surfnav_generated::GeneratedRobot;
 
-use crate::arm::SerialArm;
 use crate::control::{DynamicsView, pose_parts};
-use crate::model::is_generated;
 use crate::robot::Robot;
+use crate::robot::arm::SerialArm;
+use crate::robot::model::is_generated;
 
 /// The terms of the paper's eq. (1), B(q)q̈ + C(q, q̇) + g(q) + Jᵀ(q)F = τ, at one state, and the end
 /// effector's position, which the contact spring needs: everything the plant's right-hand side uses.
@@ -188,7 +188,7 @@ impl<R: GeneratedRobot<NQ, NP>, const NQ: usize, const NP: usize> PlantDynamics<
 }
 
 /// The hand-written model: CRBA for B, one Newton–Euler pass for C + g, one pass of the chain for the pose
-/// and the Jacobian ([`crate::dynamics`], [`crate::kinematics`]).
+/// and the Jacobian ([`crate::robot::dynamics`], [`crate::robot::kinematics`]).
 impl<const N: usize> PlantDynamics<N> for SerialArm<N> {
     fn terms(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> DynamicsTerms<N> {
         let (pose, jacobian) = self.fk_jacobian(q);
@@ -219,7 +219,7 @@ mod tests {
     use nalgebra::{Cholesky, SMatrix, SVector};
 
     use super::cholesky_solve;
-    use crate::arm::test_support::{puma, random_q, random_vector, rng};
+    use crate::robot::arm::test_support::{puma, random_q, random_vector, rng};
 
     #[test]
     fn cholesky_solve_equals_nalgebra() {

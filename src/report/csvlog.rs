@@ -1,6 +1,6 @@
 //! `log.csv`: every record of the run, one row each.
 
-use crate::log::LogRecord;
+use crate::simulation::log::LogRecord;
 
 /// The header: each name carries its unit (`_s`, `_rad`, `_rad_s`, `_nm`, `_m`, `_n`); `lyapunov` has
 /// none (V mixes the navigation function with a kinetic-like term) and `ref_in_bad_region` is 0 or 1.

@@ -12,7 +12,7 @@ use super::style::{
     BAD_REGION, DrawError, FONT, Figure, LABEL_SIZE, MODES, PAPER, TICK_SIZE, TITLE_SIZE,
     draw_note, mode_color,
 };
-use crate::log::{LogRecord, LoggedMode, WorldGeometry};
+use crate::simulation::log::{LogRecord, LoggedMode, WorldGeometry};
 
 const SIZE: (u32, u32) = (1200, 700);
 

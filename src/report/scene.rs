@@ -15,7 +15,7 @@ use super::style::{
     BAD_REGION, DrawError, FONT, Figure, LABEL_SIZE, MODES, REFERENCE, TICK_SIZE, TITLE_SIZE,
     draw_note, mode_color,
 };
-use crate::log::{DrawnEllipsoid, LogRecord, LoggedMode, WorldGeometry};
+use crate::simulation::log::{DrawnEllipsoid, LogRecord, LoggedMode, WorldGeometry};
 
 /// A point in the world frame.
 type Point = [f64; 3];

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontStyle, register_font};
 
-use crate::log::LoggedMode;
+use crate::simulation::log::LoggedMode;
 
 /// The font family every text element names. plotters' defaults (tick labels, legends) use it too.
 pub(super) const FONT: &str = "sans-serif";

@@ -13,7 +13,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::style::{DrawError, FONT, Figure, LABEL_SIZE, TICK_SIZE, TITLE_SIZE, draw_note};
 use super::{ReportError, atomic, emit, style};
-use crate::log::DrawnEllipsoid;
+use crate::simulation::log::DrawnEllipsoid;
 use crate::sweep::{
     Cause, MANIFEST, Percentiles, ROWS, ShardManifest, SweepReport, SweepStats, rerun_flags,
 };

@@ -2,7 +2,7 @@
 
 use std::fmt::Write;
 
-use crate::log::Summary;
+use crate::simulation::log::Summary;
 
 /// A short, aligned table of the run: phase times, the end of mode B, the tracking statistics, the
 /// smallest clearance and its pair, collisions, Lyapunov increases, faults and timing.

@@ -3,7 +3,7 @@
 
 use serde::Deserialize;
 
-use super::{RobotError, invalid};
+use super::error::{RobotError, invalid};
 
 /// Where each singularity measure looks, by joint number 1 … n. a_j is joint j's unit axis and o_j the point
 /// of joint j (the frame origin on that axis: a general joint's own frame, DH frame j−1), in the base frame.

@@ -8,11 +8,11 @@ use super::contacts::{Contacts, joints, touched_factor};
 use super::start::{StartScene, check_start};
 use super::targets::Targets;
 use super::{ScenarioError, Tracking, component, invalid, tracking};
-use crate::arm::SerialArm;
-use crate::ik::{self, BranchCriteria, Pose, Solution};
-use crate::model::NQ;
 use crate::navigation::params::NavParams;
-use crate::sweep::SingularityCell;
+use crate::robot::arm::SerialArm;
+use crate::robot::cell::SingularityCell;
+use crate::robot::ik::{self, BranchCriteria, Pose, Solution};
+use crate::robot::model::NQ;
 
 /// The file's start and p_d2 in joint space.
 pub(super) struct Branches {

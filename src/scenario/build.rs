@@ -18,11 +18,11 @@ use super::{
     Control, Convergence, Disturbances, Scenario, ScenarioError, Sensors, Tracking, disturbance,
     invalid, placement, rates, tracking,
 };
-use crate::arm::SerialArm;
-use crate::model::NQ;
 use crate::navigation::NavScene;
 use crate::navigation::params::NavParams;
 use crate::robot::Robot;
+use crate::robot::arm::SerialArm;
+use crate::robot::model::NQ;
 
 /// The checked scenario of `file`; a relative robot file is taken from `dir`.
 pub(super) fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioError> {

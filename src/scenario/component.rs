@@ -23,9 +23,9 @@ use std::collections::BinaryHeap;
 
 use nalgebra::SVector;
 
-use crate::arm::SerialArm;
-use crate::model::NQ;
-use crate::sweep::SingularityCell;
+use crate::robot::arm::SerialArm;
+use crate::robot::cell::SingularityCell;
+use crate::robot::model::NQ;
 
 type Q = SVector<f64, NQ>;
 

@@ -4,13 +4,13 @@
 use nalgebra::SVector;
 
 use super::{ScenarioError, invalid};
-use crate::arm::SerialArm;
+use crate::robot::arm::SerialArm;
 
-use crate::model::NQ;
-use crate::monitor::{BadRegion, CollisionMonitor, Part, Target};
 use crate::navigation::params::NavParams;
+use crate::plant::monitor::{BadRegion, CollisionMonitor, Part, Target};
 use crate::robot::Robot;
-use crate::robots::Which;
+use crate::robot::model::NQ;
+use crate::robot::registry::Which;
 use crate::surface::Ellipsoid;
 
 /// The robot's volume against the scene at configurations, by the collision monitor's exact clearances

@@ -38,7 +38,7 @@
 //! ```
 //!
 //! - The sensors' ranges are the one source of truth of what the controller takes for a valid measurement
-//!   (`crate::controller`, "Faults"): the joint limits and speeds of the robot file, widened by the margin
+//!   (`crate::control`, "Faults"): the joint limits and speeds of the robot file, widened by the margin
 //!   and the factor, and the force sensor's range. Their defaults: the joint-limit factors of β keep q
 //!   inside the limits, so 0.05 rad (3°) past one is no true reading; the paper's scenario moves at most
 //!   0.55·qd_max, so 2·qd_max is a glitch; its contact force stays below 6 N (5.1 N nominal, 6.0 N under
@@ -48,7 +48,7 @@
 //!   contact force), not what the law reads. Under noise the raw test never holds for its hold time: the
 //!   noise of `tests/scenarios/noise/noise.toml` moves the measured p by 0.95 mm RMS at p_d2, against a
 //!   1 mm bound. 0 (the default) keeps the paper's test.
-//! - Model error: the plant is then the hand-written model ([`crate::arm::SerialArm`]) of the scaled robot,
+//! - Model error: the plant is then the hand-written model ([`crate::robot::arm::SerialArm`]) of the scaled robot,
 //!   even at fractions of 0 (the test `zero_model_error_plant_equals_the_generated_plant` compares the two).
 //!   Scaling a link's mass, first moment and inertia tensor about its centre of mass by one factor is a
 //!   heavier or lighter link of the same shape and material, so its inertia stays physical; the motor
@@ -59,7 +59,7 @@
 
 use serde::Deserialize;
 
-use crate::model::NQ;
+use crate::robot::model::NQ;
 use crate::robot::{JointLimits, Robot};
 use crate::validate::{FieldError, non_negative, positive};
 
@@ -778,7 +778,7 @@ mod tests {
 
     #[test]
     fn the_plant_robot_scales_mass_and_inertia_and_keeps_the_centre_of_mass() {
-        let robot = Robot::from_toml_str(crate::robots::ROBOT_TOML).unwrap();
+        let robot = Robot::from_toml_str(crate::robot::generated::ROBOT_TOML).unwrap();
         let error = ModelError {
             mass_fraction: [0.1, -0.1, 0.2, 0.0, 0.5, -0.5],
         };
@@ -797,6 +797,6 @@ mod tests {
             assert_eq!(a.motor_inertia, b.motor_inertia);
         }
         assert!(plant.validate().is_ok());
-        assert_eq!(crate::robots::Which::of(&plant), None);
+        assert_eq!(crate::robot::registry::Which::of(&plant), None);
     }
 }

@@ -1,14 +1,13 @@
 //! The surface, the obstacles and the bad regions of the file, in the base frame, with their world-frame
 //! drawings for the figures; and the point-in-shape tests the other checks use.
 
-use nalgebra::{IsometryMatrix3, Rotation3, Vector3};
+use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Vector3};
 
 use super::file::{BadRegionSection, ObstacleSection, ScenarioFile, SurfaceSection, finite3};
 use super::placement::{point_to_base, rotation_to_base};
 use super::{ScenarioError, invalid, rpy_of};
-use crate::log::{DrawnEllipsoid, WorldGeometry};
-use crate::monitor::BadRegion;
 use crate::navigation::EllipsoidShape;
+use crate::plant::monitor::BadRegion;
 use crate::surface::Ellipsoid;
 use crate::validate::{positive, positive_all};
 
@@ -192,4 +191,28 @@ pub(super) fn bad_region_containing(
         .map(|b| (p - b.centre).norm())
         .enumerate()
         .find(|&(k, d)| d <= regions[k].radius)
+}
+
+/// An ellipsoid to draw: centre, semi-axes, orientation (local → world).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrawnEllipsoid {
+    /// Centre, m.
+    pub center: Vector3<f64>,
+    /// Semi-axes, m.
+    pub axes: Vector3<f64>,
+    /// Orientation, local → world.
+    pub rotation: Matrix3<f64>,
+}
+
+/// The scene as the figures draw it, in the world frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorldGeometry {
+    /// The surface of interest.
+    pub surface: DrawnEllipsoid,
+    /// Workspace obstacles.
+    pub obstacles: Vec<DrawnEllipsoid>,
+    /// Bad regions: centre and radius, m.
+    pub bad_regions: Vec<(Vector3<f64>, f64)>,
+    /// The tracking tolerance ε, m (the band of the tracking-error figure).
+    pub epsilon: f64,
 }

@@ -5,11 +5,11 @@ use super::file::{NavigationSection, ScalesSection, per_mode};
 use super::geometry::{Geometry, shape};
 use super::targets::Targets;
 use super::{ScenarioError, Tracking, invalid};
-use crate::model::NQ;
 use crate::navigation::params::NavParams;
 use crate::navigation::{
     Ball, FactorScales, JointTerm, KAPPA_MIN, KAPPA_MIN_REASON, NavScene, PerMode,
 };
+use crate::robot::model::NQ;
 use crate::surface::BeltZone;
 use crate::validate::{at_least, non_negative, positive};
 

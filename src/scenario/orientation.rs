@@ -74,7 +74,7 @@ pub(super) fn rotation(
         })
 }
 
-/// (roll, pitch, yaw) of a rotation matrix, R = Rz(yaw)·Ry(pitch)·Rx(roll), as [`crate::log::LogRecord`]
+/// (roll, pitch, yaw) of a rotation matrix, R = Rz(yaw)·Ry(pitch)·Rx(roll), as [`crate::simulation::log::LogRecord`]
 /// writes orientations.
 pub fn rpy_of(rotation: &Matrix3<f64>) -> [f64; 3] {
     let (roll, pitch, yaw) = Rotation3::from_matrix_unchecked(*rotation).euler_angles();

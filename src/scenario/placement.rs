@@ -7,10 +7,10 @@ use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 
 use super::file::{RobotSection, finite3};
 use super::{ScenarioError, invalid};
-use crate::arm::SerialArm;
-use crate::model::NQ;
 use crate::robot::Robot;
-use crate::robots::Which;
+use crate::robot::arm::SerialArm;
+use crate::robot::model::NQ;
+use crate::robot::registry::Which;
 
 /// The robot of `robot.file` (relative to `dir`; the embedded PUMA-560 when absent) and its arm. The robot
 /// must be one the generated code was built from ([`Which`]): the navigation functions and the plant are compiled

@@ -8,13 +8,13 @@ use super::contacts::{Contacts, joints, touched_factor};
 use super::geometry::obstacle_containing;
 use super::targets::check_in_workspace;
 use super::{ScenarioError, invalid};
-use crate::arm::SerialArm;
-use crate::ik::Pose;
-use crate::model::NQ;
-use crate::monitor::Target;
 use crate::navigation::params::NavParams;
 use crate::navigation::{NavScene, Navigator, ProximityArgument};
+use crate::plant::monitor::Target;
 use crate::robot::Robot;
+use crate::robot::arm::SerialArm;
+use crate::robot::ik::Pose;
+use crate::robot::model::NQ;
 use crate::surface::{BeltZone, Ellipsoid};
 
 /// The scene a start is checked against, in the base frame.

@@ -8,7 +8,7 @@ use super::geometry::{Geometry, bad_region_containing, obstacle_containing};
 use super::orientation::rotation;
 use super::placement::{point_to_base, rotation_to_base};
 use super::{ScenarioError, invalid};
-use crate::ik::Pose;
+use crate::robot::ik::Pose;
 use crate::surface::BeltZone;
 use crate::validate::positive;
 

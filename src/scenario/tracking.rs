@@ -9,12 +9,12 @@ use super::geometry::{Geometry, bad_region_containing, obstacle_containing};
 use super::orientation::rotation;
 use super::placement::{point_to_base, rotation_to_base};
 use super::{ScenarioError, Tracking, invalid};
-use crate::arm::SerialArm;
 use crate::control::{ForceProfile, ParameterCurve, Slowdown, Trajectory, surface_parameters};
-use crate::ik::{self, Pose, Solution};
-use crate::model::NQ;
-use crate::monitor::{BadRegion, Target};
 use crate::navigation::params::NavParams;
+use crate::plant::monitor::{BadRegion, Target};
+use crate::robot::arm::SerialArm;
+use crate::robot::ik::{self, Pose, Solution};
+use crate::robot::model::NQ;
 use crate::surface::{BeltZone, Ellipsoid};
 use crate::validate::{non_negative, positive};
 

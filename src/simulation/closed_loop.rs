@@ -5,14 +5,15 @@ use nalgebra::{Matrix3, SVector, Vector3};
 use super::disturbances::{NoiseSource, inject_faults, plant_config};
 use super::figures::Figures;
 use super::lyapunov::LyapunovCheck;
+use super::period::Period;
 use super::stop::StopRule;
 use super::{Run, SimulationError};
 use crate::control::{ControlFunctions, Controller, Measurement, Status};
-use crate::log::{FaultSet, LogRecord, LoggedMode};
-use crate::monitor::CollisionMonitor;
+use crate::plant::monitor::CollisionMonitor;
 use crate::plant::{PhysicsObserver, PhysicsSample, Plant, PlantDynamics};
-use crate::robots::{NP, NQ};
+use crate::robot::generated::{NP, NQ};
 use crate::scenario::{Scenario, rpy_of};
+use crate::simulation::log::{FaultSet, LogRecord, LoggedMode};
 
 /// Passes every physics step to the monitor and keeps the period's smallest clearance.
 struct PeriodObserver<'a> {
@@ -25,32 +26,6 @@ impl PhysicsObserver<NQ> for PeriodObserver<'_> {
         self.monitor.observe(sample);
         self.minimum = self.minimum.min(self.monitor.last_step_minimum());
     }
-}
-
-/// What one control period was, in the plant's truth (the log's, [`crate::simulation`], "Disturbances").
-#[derive(Debug)]
-pub(super) struct Period {
-    /// The period's start, s.
-    pub(super) t: f64,
-    /// The plant's q and q̇ at its start.
-    pub(super) q: SVector<f64, NQ>,
-    pub(super) qd: SVector<f64, NQ>,
-    /// The controller's status after its step.
-    pub(super) status: Status,
-    /// The contact's normal force at its start, N.
-    pub(super) normal_force: f64,
-    /// The plant's end-effector position, base frame, m.
-    pub(super) position_base: Vector3<f64>,
-    /// The plant's end-effector position (m), orientation and the controller's reference (m), world frame.
-    pub(super) position: Vector3<f64>,
-    pub(super) rotation: Matrix3<f64>,
-    pub(super) reference: Vector3<f64>,
-    /// The torque the plant applied, N·m.
-    pub(super) applied: SVector<f64, NQ>,
-    /// The measurement's and the law's faults, and the actuators' torque limit.
-    pub(super) faults: FaultSet,
-    /// The smallest clearance over the period's physics steps, m.
-    pub(super) min_clearance: f64,
 }
 
 /// The plant, monitor and controller of one run, and what the run has gathered so far.
@@ -97,7 +72,7 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
             wrench: plant.measured_wrench(),
             plant,
             monitor,
-            controller: Controller::from_scenario(scenario, functions),
+            controller: scenario.controller(functions),
             noise: scenario.disturbances.noise.map(NoiseSource::new),
             stop,
             lyapunov: LyapunovCheck::default(),

@@ -8,8 +8,8 @@ use rand_pcg::Pcg64;
 
 use super::SimulationError;
 use crate::control::Measurement;
-use crate::model::NQ;
 use crate::plant::PlantConfig;
+use crate::robot::model::NQ;
 use crate::scenario::{Disturbances, FaultKind, Noise, Scenario, Signal};
 
 /// The plant's configuration: the scenario's substeps and its surface's spring, or the spring, damping and

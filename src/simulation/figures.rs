@@ -3,14 +3,14 @@
 use nalgebra::Matrix3;
 
 use super::LYAPUNOV_TOLERANCE;
-use super::closed_loop::Period;
+use super::period::Period;
 use crate::control::Events;
-use crate::log::{
+use crate::plant::monitor::CollisionMonitor;
+use crate::robot::model::NQ;
+use crate::scenario::{Scenario, angle_between};
+use crate::simulation::log::{
     ApproachSummary, FaultSet, FaultSummary, LoggedMode, Summary, SurfaceSummary, TrackingSummary,
 };
-use crate::model::NQ;
-use crate::monitor::CollisionMonitor;
-use crate::scenario::{Scenario, angle_between};
 
 /// Running figures of the tracking phase.
 #[derive(Debug)]

@@ -3,8 +3,8 @@
 
 use super::LYAPUNOV_TOLERANCE;
 use crate::control::Status;
-use crate::log::LoggedMode;
 use crate::navigation::Mode;
+use crate::simulation::log::LoggedMode;
 
 /// The previous period V is compared with, and the increases counted so far.
 #[derive(Debug, Default)]

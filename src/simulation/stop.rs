@@ -4,7 +4,7 @@
 use super::{PROGRESS_CAP, PROGRESS_FALL, PROGRESS_WINDOW};
 use crate::control::{ControlFunctions, Controller, Status};
 use crate::navigation::Mode;
-use crate::robots::{NP, NQ};
+use crate::robot::generated::{NP, NQ};
 use crate::scenario::Scenario;
 
 /// Whether a mode still makes progress: V, sampled every [`PROGRESS_WINDOW`] of the mode's time, fell by

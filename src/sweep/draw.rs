@@ -1,8 +1,8 @@
 //! Starts and targets of a sweep, drawn from generators seeded from (S, K) alone (module `sweep`, "Starts").
 
 use super::*;
-use crate::ik::Pose;
-use crate::model::NQ;
+use crate::robot::ik::Pose;
+use crate::robot::model::NQ;
 use crate::scenario::{Scenario, ScenarioError};
 use nalgebra::{Matrix3, SVector, Vector3};
 use rand::{Rng, SeedableRng};

@@ -1,7 +1,7 @@
 //! The sweep's figures: [`SweepReport`] and the [`SweepStats`] over its starts.
 
 use super::*;
-use crate::log::WorldGeometry;
+use crate::simulation::log::WorldGeometry;
 use serde::Serialize;
 use std::collections::BTreeMap;
 

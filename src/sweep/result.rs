@@ -1,7 +1,7 @@
 //! One row of a sweep: the [`StartResult`] of a start, run or not.
 
 use super::*;
-use crate::model::NQ;
+use crate::robot::model::NQ;
 use crate::scenario::{Scenario, rpy_of};
 use crate::simulation;
 use nalgebra::Vector3;

@@ -14,7 +14,7 @@
 //! for byte.
 
 use super::*;
-use crate::model::NQ;
+use crate::robot::model::NQ;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::ops::Range;

@@ -3,9 +3,9 @@ use rand::Rng;
 
 use super::draw::random_surface_target;
 use super::*;
-use crate::log::{FaultSet, LogRecord};
-use crate::model::NQ;
+use crate::robot::model::NQ;
 use crate::scenario::ScenarioError;
+use crate::simulation::log::{FaultSet, LogRecord};
 
 #[test]
 fn start_ids_read_back_and_refuse_garbage() {
@@ -236,7 +236,7 @@ fn failure_causes_follow_the_documented_rules_in_order() {
 fn record(t: f64, tau: [f64; NQ], faults: FaultSet) -> LogRecord {
     LogRecord {
         t,
-        mode: crate::log::LoggedMode::Approach,
+        mode: crate::simulation::log::LoggedMode::Approach,
         q: [0.0; 6],
         qd: [0.0; 6],
         tau,

@@ -8,8 +8,8 @@ pub mod navigation;
 use nalgebra::{Dim, Matrix, SVector, Storage};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use surfnav::arm::SerialArm;
 use surfnav::robot::Robot;
+use surfnav::robot::arm::SerialArm;
 
 pub const NQ: usize = 6;
 

@@ -3,7 +3,7 @@
 use nalgebra::{SVector, Vector3};
 
 use super::{BeltDistance, NQ, Navigator};
-use crate::navigation::scalar::{Scalar, Vec3, mat_vec_const, sub_const};
+use crate::autodiff::scalar::{Scalar, Vec3, mat_vec_const, sub_const};
 use crate::surface::{CENTRE_REGULARISER, newton_foot};
 
 impl Navigator {

@@ -1,11 +1,11 @@
 //! φ and ∇φ in the factored form, computed in an inner dual arithmetic from γ and β split into their values
 //! and first derivatives (module documentation of the navigator).
 
-use crate::navigation::scalar::{Scalar, abs, powf};
+use crate::autodiff::scalar::{Scalar, abs, powf};
 
 /// A second-order dual split into first-order duals: the value and each ∂/∂x_i, each carrying its own
 /// derivatives along the second-order lanes (the directions of ε₂, or every x_j for a Hessian), as
-/// [`HyperDual::split`](crate::navigation::dual::HyperDual::split) gives them.
+/// [`HyperDual::split`](crate::autodiff::dual::HyperDual::split) gives them.
 pub(super) type Split<I, const K: usize> = (I, [I; K]);
 
 /// φ and ∇φ assembled from γ and β in the factored form, each an inner scalar.

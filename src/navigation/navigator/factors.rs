@@ -5,9 +5,9 @@
 use nalgebra::SVector;
 
 use super::{Factors, NQ, Navigator, ProximityArgument, SingularityMeasures};
-use crate::navigation::chain::Poses;
+use crate::autodiff::scalar::{Scalar, Vec3, norm2, sub_const, tanh};
 use crate::navigation::pairs::{Pair, Part, Target};
-use crate::navigation::scalar::{Scalar, Vec3, norm2, sub_const, tanh};
+use crate::robot::chain::Poses;
 
 /// The product of each factor family.
 #[derive(Debug, Clone, Copy)]

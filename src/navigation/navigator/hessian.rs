@@ -5,7 +5,7 @@ use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::factored::navigation;
 use super::{NQ, Navigator};
-use crate::navigation::dual::{HyperDual, unit};
+use crate::autodiff::dual::{HyperDual, unit};
 use crate::navigation::scene::Mode;
 
 impl Navigator {

@@ -6,8 +6,8 @@ use nalgebra::{SVector, Vector3};
 
 use super::factored::{navigation, sigma};
 use super::{NQ, NavOutput, Navigator, TrackingOutput};
-use crate::navigation::dual::{Dual, HyperDual};
-use crate::navigation::scalar::{Scalar, Vec3, floor_at, norm2, powf, sub};
+use crate::autodiff::dual::{Dual, HyperDual};
+use crate::autodiff::scalar::{Scalar, Vec3, floor_at, norm2, powf, sub};
 use crate::navigation::scene::Mode;
 
 /// γ, β and h of one mode at one configuration.
@@ -109,7 +109,7 @@ impl Navigator {
     }
 
     /// The position target of `mode`: p_d1, p_d2 or the tracking reference.
-    pub(super) fn target_position(&self, mode: Mode, p_d: &Vector3<f64>) -> [f64; 3] {
+    pub(crate) fn target_position(&self, mode: Mode, p_d: &Vector3<f64>) -> [f64; 3] {
         match mode {
             Mode::Approach => self.target_approach_position,
             Mode::Surface => self.target_surface_position,

@@ -1,13 +1,14 @@
 //! The navigator's own dual numbers against num-dual's: the same generic formulas (`terms`, the factored
 //! form, the fields) evaluated in num-dual's hyper-dual and second-order types, the independent reference,
-//! give the outputs of the three modes and the Hessian.
+//! give the outputs of the three modes and the Hessian. The test that compares them on the paper's scene is
+//! the scenario layer's (`scenario/navigator_reference.rs`), which can build that scene.
 
 use nalgebra::{Const, SMatrix, SVector, U1, Vector3};
 use num_dual::{Derivative, Dual2Vec, DualVec, HyperDualVec};
 
 use super::factored::{Split, navigation, sigma};
 use super::{NQ, Navigator};
-use crate::navigation::scalar::floor_at;
+use crate::autodiff::scalar::floor_at;
 use crate::navigation::scene::Mode;
 
 /// (value, ∂/∂x_i) of a num-dual hyper-dual number, each with its derivatives along the lanes of ε₂.
@@ -39,7 +40,7 @@ fn lane<const N: usize>(v: &DualVec<f64, Const<N>>, k: usize) -> f64 {
 }
 
 /// Mode Φ or B in `HyperDualVec<f64, 6, 1>`: φ, ∇φ, f, (∂f/∂q)q̇ in one list.
-fn field(
+pub(crate) fn field(
     navigator: &Navigator,
     mode: Mode,
     q: &SVector<f64, NQ>,
@@ -74,7 +75,7 @@ fn field(
 }
 
 /// Tracking in `HyperDualVec<f64, 7, 2>`: φ, h, ∇φ, φ_t, f, (∂f/∂q)q̇, ∂f/∂t in one list.
-fn tracking(
+pub(crate) fn tracking(
     navigator: &Navigator,
     q: &SVector<f64, NQ>,
     qd: &SVector<f64, NQ>,
@@ -123,7 +124,7 @@ fn tracking(
 }
 
 /// ∇²φ in `Dual2Vec<f64, 6>`, row by row.
-fn hessian(
+pub(crate) fn hessian(
     navigator: &Navigator,
     mode: Mode,
     q: &SVector<f64, NQ>,
@@ -149,7 +150,7 @@ fn hessian(
         .collect()
 }
 
-fn assert_close(what: &str, got: &[f64], reference: &[f64]) {
+pub(crate) fn assert_close(what: &str, got: &[f64], reference: &[f64]) {
     assert_eq!(got.len(), reference.len());
     let scale = reference.iter().fold(1.0_f64, |m, r| m.max(r.abs()));
     for (k, (g, r)) in got.iter().zip(reference).enumerate() {
@@ -159,85 +160,4 @@ fn assert_close(what: &str, got: &[f64], reference: &[f64]) {
             "{what}: output {k}: {g} vs num-dual {r} (scale {scale})"
         );
     }
-}
-
-#[test]
-fn every_output_equals_the_num_dual_evaluation() {
-    // The paper's scene (two obstacles, three bad regions): around its start for mode Φ, around its surface
-    // target (in the belt, where β⊥ > 0) for mode B and tracking; rates, F_T and the reference's
-    // derivatives of every sign. A mode is checked where its β is positive, its domain.
-    let scenario = crate::scenario::Scenario::paper().unwrap();
-    let navigator = Navigator::new(&scenario.robot, &scenario.scene).unwrap();
-    let spread = |k: usize, scale: f64| {
-        SVector::<f64, NQ>::from_fn(|i, _| scale * ((k * 7 + i * 3) as f64 * 1.37).sin())
-    };
-    let (start, on_surface) = (scenario.q0.q, scenario.q_surface_target.q);
-    let mut configurations = vec![start, on_surface];
-    for k in 0..6 {
-        configurations.push(start + spread(k, 0.25));
-        configurations.push(on_surface + spread(k, 0.01));
-    }
-    let target = Vector3::from(navigator.target_position(Mode::Surface, &Vector3::zeros()));
-    let mut checked = [0; 3];
-    for (k, q) in configurations.iter().enumerate() {
-        let (qd, f_t) = (spread(k + 11, 1.5), spread(k + 23, 0.4));
-        let p_d = target + Vector3::from_fn(|i, _| 0.003 * spread(k, 1.0)[i]);
-        let factors = navigator.factors(q);
-        let common = factors.obstacles
-            * factors.surface
-            * factors.bad_regions
-            * factors.singularities
-            * factors.joint_limits;
-        let in_domain = [
-            factors.beta_0 * common > 0.0,
-            factors.beta_perp * common > 0.0,
-        ];
-        let reference = [
-            p_d,
-            Vector3::new(0.05, -0.02, 0.01),
-            Vector3::new(0.1, 0.2, -0.05),
-        ];
-        for (m, mode) in [Mode::Approach, Mode::Surface, Mode::Tracking]
-            .into_iter()
-            .enumerate()
-        {
-            if !in_domain[m.min(1)] {
-                continue;
-            }
-            checked[m] += 1;
-            let what = |part: &str| format!("{part} of {mode:?} at q #{k}");
-            let (got, want) = match mode {
-                Mode::Tracking => {
-                    let out = navigator.tracking(q, &qd, &f_t, &p_d, &reference[1], &reference[2]);
-                    let mut got = vec![out.phi, out.h, out.phi_t];
-                    got.extend(
-                        out.grad
-                            .iter()
-                            .chain(&out.f)
-                            .chain(&out.df_dq_qd)
-                            .chain(&out.df_dt),
-                    );
-                    (got, tracking(&navigator, q, &qd, &f_t, reference))
-                }
-                _ => {
-                    let out = if mode == Mode::Approach {
-                        navigator.approach(q, &qd, &f_t)
-                    } else {
-                        navigator.surface(q, &qd, &f_t)
-                    };
-                    let mut got = vec![out.phi, out.h];
-                    got.extend(out.grad.iter().chain(&out.f).chain(&out.df_dq_qd));
-                    (got, field(&navigator, mode, q, &qd, &f_t))
-                }
-            };
-            assert_close(&what("the outputs"), &got, &want);
-            let h = navigator.hessian(mode, q, &p_d);
-            let got: Vec<f64> = (0..NQ * NQ).map(|k| h[(k / NQ, k % NQ)]).collect();
-            assert_close(&what("∇²φ"), &got, &hessian(&navigator, mode, q, &p_d));
-        }
-    }
-    assert!(
-        checked.iter().all(|&n| n >= 6),
-        "configurations in each mode's domain: {checked:?}"
-    );
 }

@@ -4,8 +4,7 @@ use nalgebra::{Const, Matrix3, Rotation3, SVector, U1, Vector3};
 use num_dual::{Derivative, Dual2Vec};
 
 use super::{NQ, Navigator};
-use crate::navigation::pairs::Target;
-use crate::navigation::scalar::{mat_vec_const, sub_const};
+use crate::autodiff::scalar::{mat_vec_const, sub_const};
 use crate::navigation::scene::{Ball, EllipsoidShape, FactorScales, JointTerm, NavScene, PerMode};
 use crate::robot::Robot;
 use crate::surface::{Ellipsoid, newton_foot};
@@ -13,7 +12,7 @@ use crate::surface::{Ellipsoid, newton_foot};
 type X = Dual2Vec<f64, Const<3>>;
 
 fn robot() -> Robot {
-    Robot::from_toml_str(crate::robots::ROBOT_TOML).unwrap()
+    Robot::from_toml_str(crate::robot::generated::ROBOT_TOML).unwrap()
 }
 
 fn scene(surface: EllipsoidShape) -> NavScene {
@@ -139,58 +138,6 @@ fn the_surface_factor_ignores_the_end_effector_and_bad_regions_only_see_it() {
     let p = navigator.belt_distance(&q).p;
     let u = ((p - Vector3::new(0.3, 0.1, 0.2)).norm_squared() / 0.05_f64.powi(2)) - 1.0;
     assert!((factors.bad_regions - u.tanh()).abs() < 1e-15);
-}
-
-#[test]
-fn proximity_arguments_multiply_into_the_factor_products() {
-    // The paper's scene, two obstacles and three bad regions: each family's factors, tanh(u/s) of the
-    // arguments one by one, multiply into the product the navigation functions use.
-    let scenario = crate::scenario::Scenario::paper().unwrap();
-    let navigator = Navigator::new(&scenario.robot, &scenario.scene).unwrap();
-    let s = &scenario.scene.scales;
-    for q in [
-        scenario.q0.q,
-        scenario.q_surface_target.q,
-        SVector::<f64, NQ>::from([0.3, 1.0, -2.0, 0.5, 0.8, 0.1]),
-    ] {
-        let arguments = navigator.proximity_arguments(&q);
-        let count =
-            |pick: fn(&Target) -> bool| arguments.iter().filter(|a| pick(&a.pair.target)).count();
-        let spheres = scenario.robot.spheres.len();
-        assert_eq!(
-            count(|a| matches!(a, Target::Obstacle(_))),
-            2 * (spheres + 1)
-        );
-        assert_eq!(count(|a| matches!(a, Target::Surface)), spheres);
-        assert_eq!(count(|a| matches!(a, Target::BadRegion(_))), 3);
-        let product = |pick: fn(&Target) -> bool, scale: f64| {
-            arguments
-                .iter()
-                .filter(|a| pick(&a.pair.target))
-                .map(|a| (a.u / scale).tanh())
-                .product::<f64>()
-        };
-        let factors = navigator.factors(&q);
-        for (got, want) in [
-            (
-                product(|a| matches!(a, Target::Obstacle(_)), s.obstacle),
-                factors.obstacles,
-            ),
-            (
-                product(|a| matches!(a, Target::Surface), s.surface),
-                factors.surface,
-            ),
-            (
-                product(|a| matches!(a, Target::BadRegion(_)), s.bad_region),
-                factors.bad_regions,
-            ),
-        ] {
-            assert!(
-                (got - want).abs() <= 1e-14 * want.abs().max(1e-300),
-                "{got} vs {want}"
-            );
-        }
-    }
 }
 
 #[test]

@@ -1,0 +1,185 @@
+//! The crate's own files: `src/lib.rs` (modules, per-robot constants, the robot lists), `src/math.rs` and
+//! `Cargo.toml`.
+
+use std::collections::BTreeSet;
+
+use askama::Template;
+
+use super::function::{Function, math_fns};
+use super::text::{doc_comment, escape_brackets, hex_literal};
+use crate::op::{MathFn, MathImpl};
+use crate::tape::Index;
+
+/// A robot's constants in `lib.rs`.
+struct RobotConstants {
+    name: String,
+    file: String,
+    hash_name: String,
+    hash: String,
+    /// `(doc lines, name, value)`.
+    constants: Vec<(Vec<String>, String, u64)>,
+}
+
+#[derive(Template)]
+#[template(path = "lib.rs.jinja", escape = "none")]
+struct LibFile<'a> {
+    casadi_version: &'a str,
+    modules: Vec<&'a str>,
+    /// `<robot>_params` modules, one per robot with a parameter layout.
+    param_modules: Vec<String>,
+    /// `(doc lines, name, type, literal)` of the model's own constants.
+    model_constants: Vec<(Vec<String>, String, String, String)>,
+    robots: Vec<RobotConstants>,
+    /// `(<robot>_robot, unit type)` of each robot that implements the generic traits.
+    robot_types: Vec<(String, String)>,
+    /// The unit types of the robots with navigation functions (`GeneratedRobot`).
+    navigating_types: Vec<String>,
+}
+
+/// Renders `src/lib.rs` (before rustfmt): crate docs, modules in name order, constants per robot.
+///
+/// # Errors
+///
+/// A template error, which would be a bug of the template.
+pub fn lib_file(index: &Index, functions: &[Function]) -> Result<String, askama::Error> {
+    let mut modules: Vec<&str> = functions.iter().map(|f| f.tape.name.as_str()).collect();
+    modules.sort_unstable();
+    let robots = index
+        .robots
+        .iter()
+        .map(|r| RobotConstants {
+            name: r.name.clone(),
+            file: r.file.clone(),
+            hash_name: format!("{}_ROBOT_FILE_FNV1A64", r.name.to_uppercase()),
+            hash: hex_literal(r.file_fnv1a64),
+            constants: r
+                .constants
+                .iter()
+                .map(|c| {
+                    (
+                        doc_comment(&escape_brackets(&c.doc)),
+                        c.name.clone(),
+                        c.value,
+                    )
+                })
+                .collect(),
+        })
+        .collect();
+    let param_modules = index
+        .robots
+        .iter()
+        .filter(|r| r.params.is_some())
+        .map(|r| format!("{}_params", r.name))
+        .collect();
+    let model_constants = index
+        .model_constants
+        .iter()
+        .map(|c| {
+            (
+                doc_comment(&escape_brackets(&c.doc)),
+                c.name.clone(),
+                c.rust_type.clone(),
+                c.literal(),
+            )
+        })
+        .collect();
+    LibFile {
+        casadi_version: &index.casadi_version,
+        modules,
+        param_modules,
+        model_constants,
+        robots,
+        robot_types: super::robot::typed_robots(index)
+            .map(|r| {
+                (
+                    format!("{}_robot", r.name),
+                    super::robot::type_name(&r.name),
+                )
+            })
+            .collect(),
+        navigating_types: super::robot::generic_robots(index)
+            .map(|r| super::robot::type_name(&r.name))
+            .collect(),
+    }
+    .render()
+}
+
+/// A wrapper of `math.rs`.
+struct MathItem {
+    name: &'static str,
+    doc: &'static str,
+    params: &'static str,
+    ret: &'static str,
+    /// The body with `std`, or the only body.
+    std: &'static str,
+    /// The body without `std`, when it differs.
+    libm: Option<&'static str>,
+    /// `always`, or `never` where [`MathFn::inlined`] says so.
+    inline: &'static str,
+}
+
+#[derive(Template)]
+#[template(path = "math.rs.jinja", escape = "none")]
+struct MathFile<'a> {
+    casadi_version: &'a str,
+    fns: Vec<MathItem>,
+}
+
+/// Renders `src/math.rs` (before rustfmt) with a wrapper for every math function the programs use.
+///
+/// # Errors
+///
+/// A template error, which would be a bug of the template.
+pub fn math_file(index: &Index, functions: &[Function]) -> Result<String, askama::Error> {
+    let used: BTreeSet<MathFn> = functions
+        .iter()
+        .flat_map(|f| math_fns(&f.program))
+        .collect();
+    let fns = used
+        .into_iter()
+        .map(|m| {
+            let (std, libm) = match m.body() {
+                MathImpl::Always(body) => (body, None),
+                MathImpl::Dispatch { std, libm } => (std, Some(libm)),
+            };
+            MathItem {
+                name: m.name(),
+                doc: m.doc(),
+                params: if m.arity() == 1 {
+                    "x: f64"
+                } else {
+                    "x: f64, y: f64"
+                },
+                ret: m.ret(),
+                std,
+                libm,
+                inline: if m.inlined() { "always" } else { "never" },
+            }
+        })
+        .collect();
+    MathFile {
+        casadi_version: &index.casadi_version,
+        fns,
+    }
+    .render()
+}
+
+#[derive(Template)]
+#[template(path = "Cargo.toml.jinja", escape = "none")]
+struct CargoFile<'a> {
+    casadi_version: &'a str,
+}
+
+/// Renders the generated crate's `Cargo.toml`.
+///
+/// # Errors
+///
+/// A template error, which would be a bug of the template.
+pub fn cargo_file(index: &Index) -> Result<String, askama::Error> {
+    // askama drops a template's final newline; rustfmt restores it in the Rust files, nothing does here.
+    CargoFile {
+        casadi_version: &index.casadi_version,
+    }
+    .render()
+    .map(|text| text + "\n")
+}

@@ -1,0 +1,91 @@
+//! Every generated robot the std layers can run, named once: [`Which`], one variant per robot of the
+//! generated crate's `with_navigating_robots!` list (so `make codegen` of a new robot file adds one), and the
+//! model terms of any generated robot. The dimensions the std layers are written at are
+//! [`super::generated`]'s.
+
+use surfnav_generated::traits::NavFactors;
+use surfnav_generated::{GeneratedDynamics, GeneratedRobot, ParamLayout};
+
+use super::file::Robot;
+use super::generated::{NP, NQ};
+use super::model::is_generated;
+
+/// What to do with one generated robot's type, for [`Which::visit`]: a closure generic over the robot.
+pub trait Visit {
+    /// The result.
+    type Output;
+    /// Calls the visitor with the robot `R`.
+    fn visit<R: GeneratedRobot<NQ, NP, Robot = R>>(self) -> Self::Output;
+}
+
+/// [`Which`] over the robots `surfnav_generated::with_navigating_robots!` lists: every generated robot
+/// with navigation functions, each checked at compile time to share [`Generated`]'s parameter layout
+/// length (the std layers fill one [`crate::navigation::params::NavParams`] for each; its offsets are
+/// checked by `tests/navigation_ur5.rs`).
+macro_rules! which {
+    ($($robot:ident),+) => {
+        /// A generated robot a scenario can run on: one with every navigation function (the variants are
+        /// the generated crate's unit types, so `make codegen` of a new robot file adds one).
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum Which {
+            $(
+                #[doc = concat!("`surfnav_generated::", stringify!($robot), "`.")]
+                $robot,
+            )+
+        }
+
+        $(const _: () = assert!(<surfnav_generated::$robot as ParamLayout>::LEN == NP);)+
+
+        impl Which {
+            /// Every robot a scenario can run on.
+            pub const ALL: &[Which] = &[$(Which::$robot),+];
+
+            /// `visitor` on this robot's type.
+            pub fn visit<V: Visit>(self, visitor: V) -> V::Output {
+                match self {
+                    $(Which::$robot => visitor.visit::<surfnav_generated::$robot>(),)+
+                }
+            }
+        }
+    };
+}
+
+surfnav_generated::with_navigating_robots!(which);
+
+impl Which {
+    /// The generated robot `robot` is (same name, same file bytes), if any.
+    pub fn of(robot: &Robot) -> Option<Which> {
+        struct Matches<'a>(&'a Robot);
+        impl Visit for Matches<'_> {
+            type Output = bool;
+            fn visit<R: GeneratedRobot<NQ, NP, Robot = R>>(self) -> bool {
+                is_generated::<R, NQ>(self.0)
+            }
+        }
+        Which::ALL.iter().copied().find(|w| w.visit(Matches(robot)))
+    }
+
+    /// The robot file's `name`.
+    pub fn name(self) -> &'static str {
+        struct Name;
+        impl Visit for Name {
+            type Output = &'static str;
+            fn visit<R: GeneratedRobot<NQ, NP, Robot = R>>(self) -> &'static str {
+                <R as GeneratedDynamics<NQ>>::NAME
+            }
+        }
+        self.visit(Name)
+    }
+
+    /// The β factors at `q` from this robot's generated `nav_factors`.
+    pub fn nav_factors(self, q: &[f64; NQ], params: &[f64; NP]) -> NavFactors {
+        struct Factors<'a>(&'a [f64; NQ], &'a [f64; NP]);
+        impl Visit for Factors<'_> {
+            type Output = NavFactors;
+            fn visit<R: GeneratedRobot<NQ, NP, Robot = R>>(self) -> NavFactors {
+                R::nav_factors(self.0, self.1)
+            }
+        }
+        self.visit(Factors(q, params))
+    }
+}

@@ -1,0 +1,129 @@
+//! What a closed-loop run records: one [`LogRecord`] per control period, the [`Summary`] of the run, and
+//! the [`WorldGeometry`] the figures draw. Everything here is in the WORLD frame (the scenario's frame, the
+//! paper's ellipsoid frame), not the robot's base frame: it is what a person reads and compares with the
+//! paper's figures.
+
+use serde::Serialize;
+
+pub use crate::control::{FaultSet, LoggedMode};
+pub use crate::scenario::{DrawnEllipsoid, WorldGeometry};
+
+/// One control period of a run, at its start (the state the plant was in and the controller measured) with
+/// the torque it chose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LogRecord {
+    /// Time, s.
+    pub t: f64,
+    /// The mode the controller was in.
+    pub mode: LoggedMode,
+    /// Joint angles, rad: the plant's (the controller measured them with the scenario's noise or faults).
+    pub q: [f64; 6],
+    /// Joint rates, rad/s: the plant's.
+    pub qd: [f64; 6],
+    /// Joint torques the plant applied, N·m: the controller's (saturated at `tau_max`), clipped again by an
+    /// actuator limit of a torque-limit fault.
+    pub tau: [f64; 6],
+    /// The faults of this period (empty in a run without faults).
+    pub faults: FaultSet,
+    /// End-effector position, m (world frame): the plant's, not the one the controller measured.
+    pub position: [f64; 3],
+    /// End-effector orientation as roll, pitch, yaw, rad (world frame; R = Rz(yaw)·Ry(pitch)·Rx(roll)).
+    pub rpy: [f64; 3],
+    /// The position the controller steers to: p_d1, p_d2 or the tracking reference p_d(t), m (world frame).
+    pub reference: [f64; 3],
+    /// Whether the tracking reference is inside a bad region at this time (only meaningful while tracking).
+    pub reference_in_bad_region: bool,
+    /// Normal contact force the surface exerts on the end effector, N (≥ 0; 0 out of contact).
+    pub normal_force: f64,
+    /// The desired normal force F^d at this time, N.
+    pub desired_force: f64,
+    /// The Lyapunov function V = φ + ½‖q̇ − f‖² of the current mode.
+    pub lyapunov: f64,
+    /// The smallest clearance of any monitored pair over the physics steps of this period, m.
+    pub min_clearance: f64,
+}
+
+/// The figures of merit of a run (written as `summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Mode Φ.
+    pub approach: ApproachSummary,
+    /// Mode B.
+    pub surface: SurfaceSummary,
+    /// Tracking.
+    pub tracking: TrackingSummary,
+    /// The smallest clearance over every monitored pair and every physics step, m.
+    pub min_clearance_m: f64,
+    /// The pair that had it ("sphere 2 (link 3) – obstacle 1").
+    pub min_clearance_pair: String,
+    /// Physics steps with a negative clearance.
+    pub collisions: u64,
+    /// Control periods in mode Φ or B where V rose by more than the tolerance below (periods with a fault
+    /// that changed the torque, the safe torque or an actuator limit, are not judged).
+    pub lyapunov_increases: u64,
+    /// The tolerance on a rise of V over one control period, and why it is that.
+    pub lyapunov_tolerance: f64,
+    /// The faults of the run.
+    pub faults: FaultSummary,
+    /// Simulated time, s.
+    pub sim_time_s: f64,
+    /// Wall-clock time of the simulation loop, s.
+    pub wall_time_s: f64,
+    /// `sim_time_s / wall_time_s`.
+    pub real_time_factor: f64,
+}
+
+/// What the faults of a run did (`crate::control`, "Faults").
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct FaultSummary {
+    /// Control periods with any fault.
+    pub periods: u64,
+    /// Of those, periods in which the controller applied the safe torque ([`LoggedMode::Fault`]).
+    pub safe_torque_periods: u64,
+    /// Runs of consecutive periods with a fault.
+    pub episodes: u64,
+    /// Every kind seen.
+    pub kinds: FaultSet,
+    /// The start of the first fault, s (None without faults).
+    pub first_s: Option<f64>,
+}
+
+/// Mode Φ's figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ApproachSummary {
+    /// When the controller switched from Φ to B, s (None if it never did).
+    pub t_switch_s: Option<f64>,
+    /// How many times it switched from Φ to B (the paper's scheme switches once).
+    pub switches: u32,
+}
+
+/// Mode B's figures, at the end of the phase.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SurfaceSummary {
+    /// When the B task converged (position and orientation within tolerance), s.
+    pub t_converged_s: Option<f64>,
+    /// ‖p − p_d2‖ at the end of the phase, m.
+    pub final_position_error_m: f64,
+    /// The rotation angle between R and R_d2 at the end of the phase, rad.
+    pub final_orientation_error_rad: f64,
+    /// The normal force at the end of the phase, N.
+    pub final_normal_force_n: f64,
+}
+
+/// The tracking phase's figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrackingSummary {
+    /// When tracking started, s (None if it never did).
+    pub t_start_s: Option<f64>,
+    /// The largest ‖p − p_d(t)‖ while the reference is outside every bad region (after the margin), m.
+    pub max_error_outside_bad_regions_m: f64,
+    /// The RMS of ‖p − p_d(t)‖ over the whole tracking phase, m.
+    pub rms_error_m: f64,
+    /// The RMS of (normal force − F^d) while tracking, N.
+    pub normal_force_rms_error_n: f64,
+    /// The RMS of (normal force − F^d) over the periods where the position error is judged too (the
+    /// reference outside every bad region, after the margin and the rejoin time), N.
+    pub normal_force_rms_error_outside_bad_regions_n: f64,
+    /// The smallest distance from the end effector to a bad region while tracking, m (> 0: it stayed out).
+    pub min_bad_region_clearance_m: f64,
+}
