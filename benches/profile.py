@@ -114,7 +114,7 @@ def profile_run(binary: Path, work: Path) -> dict:
         "controller (one step)": inclusive(shares, r"Controller<.*>::step_sensed$"),
         "plant (RK4, contact)": max(0.0, plant - monitor),
         "collision monitor": monitor,
-        "log": inclusive(shares, r"^push<surfnav::log::LogRecord"),
+        "log": inclusive(shares, r"^push<surfnav::simulation::log::LogRecord"),
     }
     parts = {k: 100.0 * v / total for k, v in parts.items()}
     parts["the rest (the run's setup and the period's bookkeeping)"] = max(0.0, 100.0 - sum(parts.values()))

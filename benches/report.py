@@ -43,7 +43,7 @@ IMPLEMENTATIONS = {
 # The columns of ratios to the generated code, in table order.
 RATIOS = ["hand_written", "casadi_c", "pinocchio"]
 
-# The generated functions one control step evaluates in each mode (src/control/mod.rs, steps 1–5): the
+# The generated functions one control step evaluates in each mode (core/src/control/mod.rs, steps 1–5): the
 # dynamics set and the mode's navigation function, whose h picks the mode (it is evaluated a second time
 # only in a period whose h changes the mode or F_T). The Hessian of φ_tr is evaluated only while mode B
 # waits to start tracking (the saddle test P₁), not per step.
@@ -517,7 +517,7 @@ def cmd_write(args: argparse.Namespace) -> int:
         "## Generated code size and build cost",
         "",
         "Operations per generated function (`Total ops: N` of its doc comment) that one control step evaluates, "
-        "per mode (src/control/mod.rs, steps 1–5; the Hessian of φ_tr only while mode B waits to start tracking):",
+        "per mode (core/src/control/mod.rs, steps 1–5; the Hessian of φ_tr only while mode B waits to start tracking):",
         "",
     ]
     skipped = read_skipped_ops()

@@ -5,7 +5,7 @@
 //! `cargo run --release --example force_stiffness -- [DIR]` writes `DIR/force_stiffness.png` and `.svg`
 //! (default `out/force_stiffness`) and prints each run's figures.
 
-#[path = "../tests/support/stiffness.rs"]
+#[path = "../tests/suite/support/stiffness.rs"]
 mod stiffness;
 
 use std::path::PathBuf;
@@ -18,9 +18,9 @@ use surfnav::simulation::log::{LogRecord, LoggedMode};
 /// The runs of one panel: each case's label and its records in contact.
 type Group = Vec<(&'static str, Vec<LogRecord>)>;
 
-/// The gains of `tests/force_feedback.rs` (mode B, tracking), 1/s.
+/// The gains of `tests/suite/force_feedback.rs` (mode B, tracking), 1/s.
 const GAIN: (f64, f64) = (20.0, 100.0);
-/// The reference's speed near bad regions of `tests/force_feedback.rs`.
+/// The reference's speed near bad regions of `tests/suite/force_feedback.rs`.
 const SPEED: f64 = 0.2;
 
 fn main() -> ExitCode {

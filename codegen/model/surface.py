@@ -9,7 +9,7 @@ and builds an expression of the same kind, so that any geometric parameter can b
 scenario's geometry is a parameter vector. No function branches on a value.
 
 ``signed_distance`` and ``h`` are the same computation as ``Ellipsoid::signed_distance`` and ``BeltZone::h`` in
-``src/surface.rs`` (operation for operation); ``N_NEWTON``, ``NEWTON_FLOOR`` and ``CENTRE_REGULARISER`` are
+``core/src/surface.rs`` (operation for operation); ``N_NEWTON``, ``NEWTON_FLOOR`` and ``CENTRE_REGULARISER`` are
 written only here: ``codegen/build.py`` exports them through the generated crate, whose constants the Rust
 runtime uses. The reasons for each
 choice are documented there; in short:
@@ -149,7 +149,7 @@ def _count_ops(function):
 
 def _self_check():
     """Compare with the Rust implementation, check ∇h against the normal, and print operation counts."""
-    # The rotated and translated ellipsoid and the paper's belt of tests/surface_geometry.rs, and h exact (Eberly)
+    # The rotated and translated ellipsoid and the paper's belt of tests/suite/surface_geometry.rs, and h exact (Eberly)
     # and Newton, both from Rust, at three points, copied from that test's REFERENCE table.
     c, a, rpy = ca.DM([0.1, -0.2, 0.3]), ca.DM([0.5, 0.3, 0.2]), ca.DM([0.3, -0.5, 1.2])
     delta, eps_perp = 0.02, 5.0 / 1e3

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reference values of the PUMA-560's kinematics and dynamics from the Robotics Toolbox for Python.
 
-Writes ``tests/data/rtb_puma560.json``, which ``tests/handwritten_reference.rs`` compares the hand-written
+Writes ``tests/data/rtb_puma560.json``, which ``tests/suite/handwritten_reference.rs`` compares the hand-written
 Rust kinematics and dynamics (``src/kinematics.rs``, ``src/dynamics.rs``) against. The JSON file is
 committed; this script is only needed to remake it::
 

@@ -215,7 +215,7 @@ pub fn render(tapes: &Path, rustfmt_dir: &Path) -> Result<Files, Error> {
         let (file, text) = rust(format!("src/{}.rs", f.tape.name), render::function_file(f))?;
         files.insert(file, text);
         let (file, text) = rust(
-            format!("tests/golden_{}.rs", f.tape.name),
+            format!("tests/golden/{}.rs", f.tape.name),
             render::golden_file(f),
         )?;
         files.insert(file, text);
@@ -244,6 +244,10 @@ pub fn render(tapes: &Path, rustfmt_dir: &Path) -> Result<Files, Error> {
         }
     }
     for (file, result) in [
+        (
+            "tests/golden/main.rs",
+            render::golden_main_file(&index, &functions),
+        ),
         ("src/lib.rs", render::lib_file(&index, &functions)),
         ("src/math.rs", render::math_file(&index, &functions)),
     ] {

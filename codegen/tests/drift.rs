@@ -47,9 +47,10 @@ fn render_writes_every_file_with_its_banner() {
             "src/toy_mixed.rs",
             "src/toy_params.rs",
             "src/toy_rotation.rs",
-            "tests/golden_toy_allops.rs",
-            "tests/golden_toy_mixed.rs",
-            "tests/golden_toy_rotation.rs",
+            "tests/golden/main.rs",
+            "tests/golden/toy_allops.rs",
+            "tests/golden/toy_mixed.rs",
+            "tests/golden/toy_rotation.rs",
         ]
     );
     for (name, text) in &files {
@@ -132,7 +133,7 @@ fn check_fails_when_a_generated_file_is_edited() {
 #[test]
 fn check_fails_when_a_generated_file_is_deleted() {
     let (out, _) = rendered();
-    let path = out.path().join("tests/golden_toy_mixed.rs");
+    let path = out.path().join("tests/golden/toy_mixed.rs");
     fs::remove_file(&path).unwrap();
     let report = failing_check(out.path());
     assert!(

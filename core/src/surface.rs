@@ -138,7 +138,7 @@ pub enum SurfaceError {
     #[cfg_attr(
         feature = "std",
         error(
-            "belt delta, eps_perp too deep for the {N_NEWTON}-step Newton h: error {error:.3e} m exceeds {tolerance:.3e} m ({H_TOLERANCE}*delta) at depth (delta+eps_perp)/rho_m = {depth_ratio:.3}; make the belt shallower or raise N_NEWTON in src/surface.rs and codegen/model/surface.py"
+            "belt delta, eps_perp too deep for the {N_NEWTON}-step Newton h: error {error:.3e} m exceeds {tolerance:.3e} m ({H_TOLERANCE}*delta) at depth (delta+eps_perp)/rho_m = {depth_ratio:.3}; make the belt shallower or raise N_NEWTON in core/src/surface.rs and codegen/model/surface.py"
         )
     )]
     HInaccurate {

@@ -666,7 +666,7 @@ mod tests {
         );
     }
 
-    /// The PUMA written with general joints (the test fixture of tests/general_joints.rs).
+    /// The PUMA written with general joints (the test fixture of tests/suite/general_joints.rs).
     const JOINTS: &str = include_str!("../../tests/data/puma560_joints.toml");
     /// The first link's joint keys in that file.
     const FIRST_JOINT: &str =

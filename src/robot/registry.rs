@@ -21,7 +21,7 @@ pub trait Visit {
 /// [`Which`] over the robots `surfnav_generated::with_navigating_robots!` lists: every generated robot
 /// with navigation functions, each checked at compile time to share [`Generated`]'s parameter layout
 /// length (the std layers fill one [`crate::navigation::params::NavParams`] for each; its offsets are
-/// checked by `tests/navigation_ur5.rs`).
+/// checked by `tests/suite/navigation_ur5.rs`).
 macro_rules! which {
     ($($robot:ident),+) => {
         /// A generated robot a scenario can run on: one with every navigation function (the variants are

@@ -42,7 +42,7 @@
 //!   and the factor, and the force sensor's range. Their defaults: the joint-limit factors of β keep q
 //!   inside the limits, so 0.05 rad (3°) past one is no true reading; the paper's scenario moves at most
 //!   0.55·qd_max, so 2·qd_max is a glitch; its contact force stays below 6 N (5.1 N nominal, 6.0 N under
-//!   the noise and model errors of `tests/noise_model_error.rs`) and is a pure force, so 100 N and 10 N·m
+//!   the noise and model errors of `tests/suite/noise_model_error.rs`) and is a pure force, so 100 N and 10 N·m
 //!   are the range of a small wrist force-torque sensor, far above any true reading.
 //! - `convergence_filter_s` smooths what mode B's convergence test reads (the end-effector pose and the
 //!   contact force), not what the law reads. Under noise the raw test never holds for its hold time: the

@@ -50,6 +50,8 @@ mod disturbance;
 mod file;
 mod force;
 mod geometry;
+#[cfg(test)]
+mod keys;
 mod nav_scene;
 #[cfg(test)]
 mod navigator_reference;
@@ -204,10 +206,10 @@ pub struct Control {
     pub approach_max: f64,
     /// Longest mode B may last (to convergence and, with tracking, the start of it), s.
     pub surface_max: f64,
-    /// v of the speed-bounded field f = −K·k·g of modes Φ and B (src/control/shaping.rs), rad/s; ∞
+    /// v of the speed-bounded field f = −K·k·g of modes Φ and B (core/src/control/shaping.rs), rad/s; ∞
     /// (no `control.speed_limit`) is the paper's f = −K·g. Tracking is never bounded.
     pub speed_limit: PerMode<f64>,
-    /// Whether modes Φ and B steer on the barrier P = −ln(1 − φ) instead of φ (src/control/shaping.rs;
+    /// Whether modes Φ and B steer on the barrier P = −ln(1 − φ) instead of φ (core/src/control/shaping.rs;
     /// `control.barrier`, default false: the paper's φ).
     pub barrier: bool,
     /// λ of V = λP + ½‖q̇ − f‖² in modes Φ and B, and of the −λg term of law (8) that goes with it

@@ -4,7 +4,7 @@ frame), B (CRBA), C(q, q̇)q̇ (non-linear effects minus gravity), g and τ (RNE
 
 Pinocchio is an independent implementation (its own URDF parser, spatial algebra and algorithms); surfnav's
 side is `surfnav model --robot codegen/robots/ur5.toml --json`, which evaluates the UR5's generated functions
-(`implementation` is checked). tests/generated_ur5.rs checks those against the hand-written model.
+(`implementation` is checked). tests/suite/generated_ur5.rs checks those against the hand-written model.
 """
 
 import json

@@ -36,6 +36,29 @@ struct LibFile<'a> {
     navigating_types: Vec<String>,
 }
 
+#[derive(Template)]
+#[template(path = "golden_main.rs.jinja", escape = "none")]
+struct GoldenMain<'a> {
+    casadi_version: &'a str,
+    modules: Vec<&'a str>,
+}
+
+/// Renders `tests/golden/main.rs` (before rustfmt): the one golden test binary, a module per function
+/// (`tests/golden/<function>.rs`), so the crate's tests link once rather than once per function.
+///
+/// # Errors
+///
+/// A template error, which would be a bug of the template.
+pub fn golden_main_file(index: &Index, functions: &[Function]) -> Result<String, askama::Error> {
+    let mut modules: Vec<&str> = functions.iter().map(|f| f.tape.name.as_str()).collect();
+    modules.sort_unstable();
+    GoldenMain {
+        casadi_version: &index.casadi_version,
+        modules,
+    }
+    .render()
+}
+
 /// Renders `src/lib.rs` (before rustfmt): crate docs, modules in name order, constants per robot.
 ///
 /// # Errors

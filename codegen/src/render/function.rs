@@ -319,7 +319,7 @@ struct GoldenFile<'a> {
     checks: Vec<(String, String)>,
 }
 
-/// Renders `tests/golden_<function>.rs` (before rustfmt).
+/// Renders `tests/golden/<function>.rs`, a module of the golden test binary (before rustfmt).
 ///
 /// # Errors
 ///

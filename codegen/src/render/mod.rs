@@ -8,7 +8,7 @@
 //!
 //! Parts, ground first: [`text`] (literals, doc comments, names) → the function files ([`function`]), the
 //! parameter layout ([`params`]) → the robot-generic files ([`robot`]) → the crate's own files
-//! ([`crate_files`]: `lib.rs`, `math.rs`, `Cargo.toml`).
+//! ([`crate_files`]: `lib.rs`, `math.rs`, `Cargo.toml`, `tests/golden/main.rs`).
 
 pub mod crate_files;
 pub mod function;
@@ -16,7 +16,7 @@ pub mod params;
 pub mod robot;
 pub mod text;
 
-pub use crate_files::{cargo_file, lib_file, math_file};
+pub use crate_files::{cargo_file, golden_main_file, lib_file, math_file};
 pub use function::{Function, function_file, golden_file};
 pub use params::params_file;
 pub use text::{escape_brackets, literal, output_struct_name};

@@ -72,7 +72,7 @@
 //!   position, by pressing to g′ at ε⊥ = F^d/K_e (§IV-B): the measured wrench enters τ only to cancel the
 //!   contact's reaction, so a held one errs by how much the contact force changed since the last sample,
 //!   little while the end effector presses on the surface (the paper's run with dropouts of 0.5 s in mode B
-//!   and 1 s while tracking tracks as well as without them, `tests/faults.rs`). The safe torque would lose
+//!   and 1 s while tracking tracks as well as without them, `tests/suite/faults.rs`). The safe torque would lose
 //!   more: gravity compensation without the contact's reaction lets the spring push the end effector out of
 //!   the belt, back to mode Φ. Only mode B's convergence test needs a fresh force: it does not pass without
 //!   one, so a dropout delays tracking rather than starting it on a stale force.

@@ -14,7 +14,7 @@
 //! entry and `FD_FLOOR` leaves a wide margin (the largest errors seen are 2·10⁻⁷, printed by each test) while
 //! any wrong term (a missing chain-rule factor, a sign) shows at 10⁻³ or more.
 
-mod common;
+use crate::common;
 
 use nalgebra::{Matrix3, Point3, Rotation3, SMatrix, SVector, Vector3};
 use rand::{Rng, SeedableRng};

@@ -4,8 +4,7 @@
 //! stiffness_scale`) and with Coulomb friction 0.3; and the paper's pure penetration control (gain 0),
 //! which the loop must leave as it was.
 
-#[path = "support/stiffness.rs"]
-mod stiffness;
+use crate::support::stiffness;
 
 use stiffness::{variant, with_gain};
 use surfnav::scenario::{PAPER_TOML, Scenario};

@@ -8,7 +8,7 @@
 //! - the cell of `Navigator::singularity_cell` is the sweep's `SingularityCell` on the PUMA;
 //! - a bad table is refused with one line naming its key.
 
-mod common;
+use crate::common;
 
 use common::golden;
 

@@ -1,9 +1,10 @@
 //! The UR5's generated navigation functions (codegen/robots/ur5.toml: general joints, its `[singularities]`
-//! table, 13 spheres, a tool): the checks every robot runs (tests/common/navigation.rs: generated vs the
+//! table, 13 spheres, a tool): the checks every robot runs (tests/suite/common/navigation.rs: generated vs the
 //! hand-written ones of the same file vs CasADi's own evaluation, the tapes' golden vectors drawn in the
 //! paper's scene in the UR5's base frame; then finite differences), its parameter layout and its traits.
 
-mod common;
+use crate::common;
+use crate::navigation_tests;
 
 use common::navigation::params;
 use common::{a3, a6, golden};
@@ -12,7 +13,7 @@ use surfnav::robot::Robot;
 use surfnav_generated::{self as generated, ParamLayout, Puma560, Ur5};
 
 /// The hand-written side differentiates with dual numbers through h's Newton steps, the generated side
-/// in reverse mode with h's derivatives in closed form (tests/navigation_generated.rs allows 1e-10); measured
+/// in reverse mode with h's derivatives in closed form (tests/suite/navigation_generated.rs allows 1e-10); measured
 /// here: 8e-14 (modes Φ, B), 7e-13 (tracking), 4e-14 (Hessians, factors, h).
 const TOL: f64 = 1e-12;
 

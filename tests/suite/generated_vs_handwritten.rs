@@ -1,7 +1,7 @@
 //! The generated PUMA-560 kinematics and dynamics against the hand-written nalgebra version, and both
 //! against the physics they must obey (Pinocchio-style cross-checks of independent computations).
 
-mod common;
+use crate::common;
 
 use common::{NQ, States, puma_arm, rel_diff};
 use nalgebra::{Matrix4, SMatrix, SVector, Vector3};

@@ -5,7 +5,7 @@
 //!
 //! Run with `--nocapture` to see the measured numbers; `--ignored plant_speed` prints the cost per step.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::time::Instant;

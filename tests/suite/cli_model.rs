@@ -1,6 +1,6 @@
 //! `surfnav model` end to end: the binary's JSON against the hand-written library, and its errors.
 
-mod common;
+use crate::common;
 
 use std::process::{Command, Output};
 

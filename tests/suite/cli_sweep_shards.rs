@@ -4,8 +4,7 @@
 //! refuses a missing shard, a doubled one, one of another seed and one without its manifest, each in one
 //! line naming it; the Slurm array variables select the shard; a bad `--shard` is an error of exit code 2.
 
-#[path = "support/cli.rs"]
-mod cli;
+use crate::support::cli;
 
 use cli::{succeeded, summary_without_wall_time as summary};
 use std::path::{Path, PathBuf};

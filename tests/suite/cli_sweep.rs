@@ -4,8 +4,7 @@
 //! its argument errors; and on `tests/scenarios/sweep_no_targets.toml`, where no random target can be
 //! drawn, that such starts are rows of their own rather than the end of the sweep.
 
-#[path = "support/cli.rs"]
-mod cli;
+use crate::support::cli;
 
 use cli::succeeded;
 use std::collections::BTreeMap;

@@ -1,5 +1,5 @@
 //! The paper's scenario on a surface of another stiffness, with the force loop's gains and contact
-//! disturbances: shared by `tests/force_feedback.rs` and `examples/force_stiffness.rs` (each includes it
+//! disturbances: shared by `tests/suite/force_feedback.rs` and `examples/force_stiffness.rs` (each includes it
 //! with `#[path]`).
 
 #![allow(dead_code)]

@@ -2,7 +2,7 @@
 //! the hand-written model of the same file. With tests/pinocchio/test_ur5.py (the hand-written model
 //! against Pinocchio on the URDF) this ties the generated UR5 to an independent peer.
 
-mod common;
+use crate::common;
 
 use common::rel_diff;
 use nalgebra::{Matrix4, SMatrix, SVector};

@@ -226,7 +226,7 @@ fn moved_obstacles_meet_every_bound() {
 fn stiff_surface_meets_every_bound() {
     // K_e = 10⁵ N/m with the force loop on and the reference paced near bad regions: the paper's bounds,
     // and F^d within 0.1 N RMS over the whole tracking phase and where the position error is judged
-    // (tests/force_feedback.rs covers the mismatched plants).
+    // (tests/suite/force_feedback.rs covers the mismatched plants).
     // V rises in one period, at first contact (t = 3.833 s, +1.5 %): the law cancels the contact's
     // reaction with the wrench of the period before, and on 10⁵ N/m the force rises 100 times as fast as
     // on the paper's surface.

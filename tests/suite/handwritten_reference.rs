@@ -39,7 +39,7 @@ struct State {
 }
 
 fn reference() -> Reference {
-    let text = include_str!("data/rtb_puma560.json");
+    let text = include_str!("../data/rtb_puma560.json");
     let reference: Reference = serde_json::from_str(text).expect("tests/data/rtb_puma560.json");
     assert_eq!(reference.format, "surfnav-rtb-reference-1");
     assert_eq!(reference.roboticstoolbox_version, "1.5.0");

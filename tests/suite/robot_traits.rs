@@ -4,7 +4,7 @@
 //! control trait and agrees with it; and code written against the traits alone (finite differences of
 //! the pose against the Jacobian) holds for the robot.
 
-mod common;
+use crate::common;
 
 use common::{NQ, States, puma_arm, puma_robot, rel_diff};
 use nalgebra::{Matrix4, SMatrix, SVector};

@@ -1,5 +1,5 @@
-//! Helpers of the tests that run the `surfnav` binary: shared by `tests/cli_sweep.rs`,
-//! `tests/cli_sweep_shards.rs` and `tests/cluster_slurm.rs` (each includes it with `#[path]`).
+//! Helpers of the tests that run the `surfnav` binary: shared by `tests/suite/cli_sweep.rs`,
+//! `tests/suite/cli_sweep_shards.rs` and `tests/suite/cluster_slurm.rs` (each includes it with `#[path]`).
 
 #![allow(dead_code)]
 

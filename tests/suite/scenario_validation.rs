@@ -397,7 +397,7 @@ fn each_invalid_file_is_a_small_edit_of_the_paper_scenario() {
             case.file
         );
     }
-    let puma = include_str!("../codegen/robots/puma560.toml");
+    let puma = include_str!("../../codegen/robots/puma560.toml");
     for robot in ["unparsable", "heavier_link"] {
         let text =
             std::fs::read_to_string(invalid_dir().join(format!("robots/{robot}.toml"))).unwrap();

@@ -4,8 +4,7 @@
 //! byte for byte the unsharded sweep's and the merged summary.json equals its (rates included) but for the
 //! wall time.
 
-#[path = "support/cli.rs"]
-mod cli;
+use crate::support::cli;
 
 use cli::{succeeded, summary_without_wall_time as summary};
 use std::path::Path;

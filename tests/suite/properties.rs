@@ -13,7 +13,7 @@
 //! every machine and nothing is written into the tree. A failure prints its minimal input, which then
 //! belongs in a named regression test. `PROPTEST_CASES=… PROPTEST_RNG_SEED=…` search further.
 
-mod common;
+use crate::common;
 
 use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
@@ -43,8 +43,8 @@ type Vec6 = SVector<f64, NQ>;
 /// The seed of every runner.
 const SEED: u64 = 0x0006_0005;
 
-/// Generated vs hand-written, relative to max(1, ‖hand-written‖∞), as tests/generated_vs_handwritten.rs and
-/// tests/navigation_generated.rs: the same algebra in a different order of operations (and, for the
+/// Generated vs hand-written, relative to max(1, ‖hand-written‖∞), as tests/suite/generated_vs_handwritten.rs and
+/// tests/suite/navigation_generated.rs: the same algebra in a different order of operations (and, for the
 /// navigation functions, differentiated two ways).
 const TOL: f64 = 1e-10;
 
@@ -659,7 +659,7 @@ fn the_control_law_gives_a_finite_torque_within_the_limits_for_any_measurement()
 }
 
 /// The robot file the generated code is built from.
-const PUMA560_TOML: &str = include_str!("../codegen/robots/puma560.toml");
+const PUMA560_TOML: &str = include_str!("../../codegen/robots/puma560.toml");
 
 /// One edit of a TOML file. Indices are taken modulo the number of lines (numbers, `key = value` lines) of
 /// the text at the time the edit is applied.

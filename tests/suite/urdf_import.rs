@@ -11,7 +11,7 @@
 //! The script runs with the project's venv (`.venv/bin/python`, made by `make codegen`, always there within
 //! `make test`); without it, or without the URDF parser in it, each test prints why and passes.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -1,8 +1,9 @@
-//! The PUMA-560's generated navigation functions: the checks every robot runs (tests/common/navigation.rs:
+//! The PUMA-560's generated navigation functions: the checks every robot runs (tests/suite/common/navigation.rs:
 //! generated vs hand-written vs CasADi's own evaluation, and finite differences), then the parameter
 //! vector's round trip through the scene and the capacity errors.
 
-mod common;
+use crate::common;
+use crate::navigation_tests;
 
 use common::{a6, golden};
 use surfnav::navigation::params::NavParams;
