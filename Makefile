@@ -49,7 +49,17 @@ render:
 	$(CARGO) run --quiet --profile $(TEST_PROFILE) -p surfnav-codegen -- render --tapes codegen/tapes --out generated
 
 ## codegen-check: regenerate into a temporary folder and fail with a diff if anything committed differs.
-codegen-check: $(STAMP)
+## The Python half (CasADi rebuilding every tape and the C, minutes on 2 cores) is remade only when a file
+## it reads or compares has changed since it last passed: its stamp depends on all of them (a fresh clone
+## has no stamp, so it always runs there). The Rust half, render-check, always runs.
+CODEGEN_INPUTS := codegen/requirements.txt $(wildcard codegen/*.py) \
+  $(shell find codegen/model codegen/robots codegen/tapes codegen/casadi_c tests/data \
+    codegen/tests/general_joints -type f -not -name '*.pyc' 2>/dev/null)
+CODEGEN_CHECKED := $(or $(CARGO_TARGET_DIR),target)/.codegen-checked
+codegen-check: $(CODEGEN_CHECKED)
+	$(MAKE) --no-print-directory render-check
+
+$(CODEGEN_CHECKED): $(STAMP) $(CODEGEN_INPUTS)
 	@tmp=$$(mktemp -d) && trap 'rm -rf "$$tmp"' EXIT && \
 	$(PY) codegen/build.py --out-tapes "$$tmp/tapes" --out-c "$$tmp/casadi_c" >/dev/null && \
 	if ! diff -ru codegen/tapes "$$tmp/tapes" || ! diff -ru codegen/casadi_c "$$tmp/casadi_c"; then \
@@ -63,7 +73,7 @@ codegen-check: $(STAMP)
 	    echo "$$f is not up to date with codegen/model: run \`make joints-fixture\` and commit the result"; exit 1; }; \
 	done
 	@echo "codegen-check: codegen/tapes, codegen/casadi_c and the general-joint fixture tapes are up to date"
-	$(MAKE) --no-print-directory render-check
+	@mkdir -p $(@D) && touch $@
 
 ## render-check: the Rust half of codegen-check (generated/ against the committed tapes).
 render-check:
@@ -73,8 +83,9 @@ render-check:
 ## core, and the embedding example (a configuration made in code, run in a 1 kHz loop against the plant).
 ## The Pinocchio peer (surfnav-pinocchio) is left out of the workspace run: it builds only against pip's pin,
 ## which pinocchio-test installs; pinocchio-bench-test runs its tests last.
-# Every workspace crate but the Pinocchio peer, which needs SURFNAV_PINOCCHIO_PREFIX (pinocchio-bench-test).
-WORKSPACE := --workspace --exclude surfnav-pinocchio
+# Every workspace crate but the Pinocchio peer, which needs SURFNAV_PINOCCHIO_PREFIX (pinocchio-bench-test), and
+# the Python extension, which does not link as a test binary (python-test builds it with maturin).
+WORKSPACE := --workspace --exclude surfnav-pinocchio --exclude surfnav-python
 test: codegen-check
 	$(CARGO) test $(WORKSPACE) --profile $(TEST_PROFILE)
 	$(CARGO) build -p surfnav-generated --no-default-features --profile $(TEST_PROFILE)
@@ -172,6 +183,7 @@ python-example: python-install
 lint:
 	$(CARGO) clippy $(WORKSPACE) --all-targets --profile $(TEST_PROFILE) -- -D warnings
 	$(CARGO) clippy -p surfnav-core --no-default-features --all-targets --profile $(TEST_PROFILE) -- -D warnings
+	$(CARGO) clippy -p surfnav-python --profile $(TEST_PROFILE) -- -D warnings
 
 ## run: the paper's scenario end to end.
 run:

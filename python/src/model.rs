@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use nalgebra::SVector;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
+use surfnav::robot::Robot;
 use surfnav::robot::arm::SerialArm;
 use surfnav::robot::model::{Implementation, JointState, ModelTerms, NQ};
-use surfnav::robot::Robot;
 
 use crate::arrays::{Input, Output, batch, type_name};
 use crate::{error, library_error, message_of};

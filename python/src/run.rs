@@ -5,9 +5,11 @@ use std::path::PathBuf;
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use surfnav::simulation::log::{DrawnEllipsoid, FaultSet, LogRecord, LoggedMode, Summary, WorldGeometry};
 use surfnav::report::{summary_table, write_report};
 use surfnav::simulation;
+use surfnav::simulation::log::{
+    DrawnEllipsoid, FaultSet, LogRecord, LoggedMode, Summary, WorldGeometry,
+};
 use surfnav::sweep::{StartId, draw_start};
 
 use crate::arrays::{f64_array, matrix_array, rows_array, str_array};

@@ -140,8 +140,9 @@ fn columns<'py>(py: Python<'py>, r: &[StartResult]) -> PyResult<Bound<'py, PyDic
         "pd2_rpy",
         rows_array(py, r.iter().map(|x| x.surface_target_rpy))?,
     )?;
-    let cell =
-        |c: &Option<surfnav::robot::cell::SingularityCell>| c.map(|c| c.to_string()).unwrap_or_default();
+    let cell = |c: &Option<surfnav::robot::cell::SingularityCell>| {
+        c.map(|c| c.to_string()).unwrap_or_default()
+    };
     d.set_item("cell", str_array(py, r.iter().map(|x| cell(&x.cell)))?)?;
     d.set_item(
         "target_cell",
