@@ -265,3 +265,14 @@ profile:
 	@command -v perf >/dev/null || { echo "make profile: perf not found (Debian: apt-get install linux-perf)"; exit 2; }
 	$(CARGO) build --release --example profile
 	$(PYTHON) benches/profile.py --binary $(BENCH_TARGET)/release/examples/profile --target $(BENCH_TARGET)
+
+## vendor-three: the three.js files every replay.html embeds (vendor/three/README.md), from the npm package at
+## THREE_VERSION (`npm pack`: the registry's tarball, no install), into vendor/three/.
+THREE_VERSION := 0.185.1
+.PHONY: vendor-three
+vendor-three:
+	@tmp=$$(mktemp -d) && trap 'rm -rf "$$tmp"' EXIT && \
+	(cd "$$tmp" && npm pack --silent three@$(THREE_VERSION) >/dev/null && tar xzf three-$(THREE_VERSION).tgz) && \
+	cp "$$tmp/package/build/three.core.min.js" "$$tmp/package/build/three.module.min.js" \
+	  "$$tmp/package/examples/jsm/controls/OrbitControls.js" "$$tmp/package/LICENSE" vendor/three/ && \
+	echo "vendor/three: three@$(THREE_VERSION)"

@@ -21,6 +21,7 @@
 mod atomic;
 mod csvlog;
 mod figures;
+pub mod replay;
 mod scene;
 mod series;
 mod style;

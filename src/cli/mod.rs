@@ -1,6 +1,7 @@
 //! Subcommands of `surfnav`.
 
 mod model;
+mod replay;
 mod run;
 mod sweep;
 
@@ -20,6 +21,8 @@ enum Command {
     Run(run::RunArgs),
     /// Print the robot model of eq. (1) at one joint state: pose, Jacobian, B, C(q, q̇)q̇, g and τ.
     Model(model::ModelArgs),
+    /// Make a run's replay.html again from its folder (log.csv and scene.json).
+    Replay(replay::ReplayArgs),
     /// Run N random starts of a scenario in parallel: convergence rates, times, clearances, collisions.
     Sweep(sweep::SweepArgs),
 }
@@ -28,6 +31,7 @@ pub(crate) fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Model(args) => model::run(&args),
+        Command::Replay(args) => replay::run(&args),
         Command::Sweep(args) => sweep::run(&args),
     }
 }

@@ -1,11 +1,13 @@
 //! `surfnav run`: a scenario end to end (the paper's by default): approach, force on the surface, motion to
-//! a point, tracking; prints the summary and writes `summary.json`, `log.csv` and the figures.
+//! a point, tracking; prints the summary and writes `summary.json`, `log.csv`, the figures, `scene.json`
+//! and the 3-D replay `replay.html`.
 
 use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use surfnav::report::replay::{self, ReplayScene};
 use surfnav::report::{summary_table, write_report};
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
@@ -15,7 +17,7 @@ use surfnav::sweep::{Outcome, StartId, draw_start};
 pub(crate) struct RunArgs {
     /// Scenario file (TOML) [default: the paper's scenario, embedded in the binary].
     scenario: Option<PathBuf>,
-    /// Folder for summary.json, log.csv and the figures [default: out/<scenario name>].
+    /// Folder for summary.json, log.csv, the figures and replay.html [default: out/<scenario name>].
     #[arg(long)]
     out: Option<PathBuf>,
     /// Print the summary as JSON instead of a table.
@@ -31,6 +33,9 @@ pub(crate) struct RunArgs {
     /// With --start-from-sweep: a sweep with --in-target-cell.
     #[arg(long, requires = "start_from_sweep")]
     in_target_cell: bool,
+    /// Do not write replay.html (scene.json is still written: `surfnav replay DIR` makes the page later).
+    #[arg(long)]
+    no_replay: bool,
 }
 
 pub(crate) fn run(args: &RunArgs) -> Result<()> {
@@ -56,7 +61,9 @@ pub(crate) fn run(args: &RunArgs) -> Result<()> {
         };
         PathBuf::from("out").join(name)
     });
-    let written = write_report(&out, &result.records, &result.summary, &result.world)?;
+    let mut written = write_report(&out, &result.records, &result.summary, &result.world)?;
+    let scene = ReplayScene::of(&scenario, start.map(|id| id.to_string()));
+    written.extend(replay::write(&out, &result.records, &scene, !args.no_replay)?);
     let mut stdout = std::io::stdout().lock();
     if args.json {
         writeln!(stdout, "{}", serde_json::to_string_pretty(&result.summary)?)?;

@@ -4,7 +4,7 @@ use crate::log::LogRecord;
 
 /// The header: each name carries its unit (`_s`, `_rad`, `_rad_s`, `_nm`, `_m`, `_n`); `lyapunov` has
 /// none (V mixes the navigation function with a kinetic-like term) and `ref_in_bad_region` is 0 or 1.
-const HEADER: [&str; 34] = [
+pub(super) const HEADER: [&str; 34] = [
     "t_s",
     "mode",
     "q1_rad",
