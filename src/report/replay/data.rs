@@ -9,10 +9,11 @@ use surfnav_generated::GeneratedRobot;
 use super::ReplayError;
 use super::robot::{Segment, SphereOnFrame};
 use super::scene::{Ball, ReplayScene, SceneEllipsoid, placement};
-use crate::log::{LogRecord, LoggedMode};
+use crate::simulation::log::{LogRecord, LoggedMode};
 use crate::plant::{GeneratedModel, PlantDynamics};
 use crate::report::style::{BAD_REGION, MODES, REFERENCE, mode_color};
-use crate::robots::{NP, NQ, Visit, Which};
+use crate::robot::generated::{NP, NQ};
+use crate::robot::registry::{Visit, Which};
 use crate::surface::{Ellipsoid, exact_distance};
 
 /// Frames per simulated second the page gets (and the first period of every mode).

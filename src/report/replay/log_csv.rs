@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::ReplayError;
-use crate::log::{FaultSet, LogRecord};
+use crate::simulation::log::{FaultSet, LogRecord};
 use crate::report::csvlog::HEADER;
 use crate::report::style::MODES;
 
@@ -115,7 +115,7 @@ fn record(row: &csv::StringRecord) -> Result<LogRecord, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::log::LoggedMode;
+    use crate::simulation::log::LoggedMode;
     use crate::report::csvlog::to_csv;
 
     fn record(t: f64, mode: LoggedMode) -> LogRecord {

@@ -31,7 +31,7 @@ mod scene;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use crate::log::LogRecord;
+use crate::simulation::log::LogRecord;
 
 pub use data::{FRAMES_PER_SECOND, frame_indices};
 pub use log_csv::read_log;

@@ -13,7 +13,7 @@ use base64::engine::general_purpose::STANDARD;
 use super::ReplayError;
 use super::data::json;
 use super::scene::ReplayScene;
-use crate::log::LogRecord;
+use crate::simulation::log::LogRecord;
 
 const TEMPLATE: &str = include_str!("page.html");
 const STYLE: &str = include_str!("page.css");

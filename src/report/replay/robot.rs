@@ -120,9 +120,9 @@ mod tests {
     use nalgebra::{Point3, SVector};
 
     use super::*;
-    use crate::arm::SerialArm;
+    use crate::robot::arm::SerialArm;
     use crate::plant::{GeneratedModel, PlantDynamics};
-    use crate::robots::{NP, NQ};
+    use crate::robot::generated::{NP, NQ};
 
     /// The chain's segments, placed by the plant's generated frames at random q, join end to end from the
     /// base's origin to the end effector: the shapes are fixed where the kinematics says they are.

@@ -5,7 +5,7 @@ use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::robot::RobotGeometry;
-use crate::log::DrawnEllipsoid;
+use crate::simulation::log::DrawnEllipsoid;
 use crate::scenario::Scenario;
 
 /// The `format` of the `scene.json` this version writes and reads.
