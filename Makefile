@@ -65,6 +65,17 @@ codegen-check: $(STAMP)
 	@echo "codegen-check: codegen/tapes, codegen/casadi_c and the general-joint fixture tapes are up to date"
 	$(MAKE) --no-print-directory render-check
 
+## chromium: the headless browser tests/replay_browser.rs opens replay.html in (Debian's `chromium`),
+## installed with apt-get when absent (as root, or through sudo); SURFNAV_CHROMIUM names another binary.
+CHROMIUM ?= $(or $(SURFNAV_CHROMIUM),/usr/bin/chromium)
+.PHONY: chromium
+chromium:
+	@test -x "$(CHROMIUM)" || { \
+	  echo "chromium: $(CHROMIUM) absent, installing Debian's chromium"; \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq chromium >/dev/null; }
+	@test -x "$(CHROMIUM)" || { echo "chromium: $(CHROMIUM) still absent"; exit 1; }
+
 ## render-check: the Rust half of codegen-check (generated/ against the committed tapes).
 render-check:
 	$(CARGO) run --quiet --profile $(TEST_PROFILE) -p surfnav-codegen -- check --tapes codegen/tapes --out generated
@@ -75,7 +86,7 @@ render-check:
 ## which pinocchio-test installs; pinocchio-bench-test runs its tests last.
 # Every workspace crate but the Pinocchio peer, which needs SURFNAV_PINOCCHIO_PREFIX (pinocchio-bench-test).
 WORKSPACE := --workspace --exclude surfnav-pinocchio
-test: codegen-check
+test: codegen-check chromium
 	$(CARGO) test $(WORKSPACE) --profile $(TEST_PROFILE)
 	$(CARGO) build -p surfnav-generated --no-default-features --profile $(TEST_PROFILE)
 	$(CARGO) build -p surfnav-core --no-default-features --profile $(TEST_PROFILE)
@@ -178,7 +189,7 @@ run:
 	$(CARGO) run --release -- run
 
 ## figures: rerun the paper's scenario and the force loop's stiffness cases (examples/force_stiffness.rs),
-## and refresh the figures the README shows.
+## and refresh the figures the README shows (replay.png: a screenshot of the replay page in headless Chromium).
 FIGURES := scene_3d scene_3d_surface position joints tracking_error normal_force
 figures:
 	$(CARGO) run --release -- run --out out/paper
@@ -186,6 +197,8 @@ figures:
 	mkdir -p docs/figures
 	for f in $(FIGURES); do cp out/paper/$$f.png docs/figures/; done
 	cp out/force_stiffness/force_stiffness.png docs/figures/
+	$(MAKE) --no-print-directory chromium
+	$(CARGO) run --release --example replay_screenshot -- out/paper/replay.html docs/figures/replay.png
 
 ## bench: generated vs hand-written vs CasADi's C vs Pinocchio (criterion: benches/dynamics.rs, benches/control_step.rs),
 ## the latency of one control step (examples/latency.rs), its profile (make profile; skipped without perf), the

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use surfnav::simulation::log::{DrawnEllipsoid, FaultSet, LogRecord, LoggedMode, Summary, WorldGeometry};
+use surfnav::report::replay::{self, ReplayScene};
 use surfnav::report::{summary_table, write_report};
 use surfnav::simulation;
 use surfnav::sweep::{StartId, draw_start};
@@ -77,10 +78,11 @@ pub(crate) fn run(
             None => resolved.scenario,
         };
         let run = simulation::run(&scenario).map_err(|e| message_of(&e))?;
-        Ok((scenario.name, run))
+        let scene = ReplayScene::of(&scenario, start.map(|id| id.to_string()));
+        Ok((scenario.name, run, scene))
     });
-    let (name, run) = result.map_err(error)?;
-    Run::new(py, name, run)
+    let (name, run, scene) = result.map_err(error)?;
+    Run::new(py, name, run, scene)
 }
 
 /// A finished run (``surfnav.run``): ``summary``, the log as NumPy arrays, one row per control period
@@ -154,6 +156,8 @@ pub(crate) struct Run {
     records: Vec<LogRecord>,
     summary_rust: Summary,
     world_rust: WorldGeometry,
+    /// What the replay page needs beside the records (`scene.json`).
+    scene: ReplayScene,
 }
 
 fn ellipsoid<'py>(py: Python<'py>, e: &DrawnEllipsoid) -> PyResult<Bound<'py, PyDict>> {
@@ -185,7 +189,7 @@ fn world_dict<'py>(py: Python<'py>, world: &WorldGeometry) -> PyResult<Bound<'py
 }
 
 impl Run {
-    fn new(py: Python<'_>, scenario: String, run: simulation::Run) -> PyResult<Run> {
+    fn new(py: Python<'_>, scenario: String, run: simulation::Run, scene: ReplayScene) -> PyResult<Run> {
         let r = &run.records;
         let events = PyDict::new(py);
         let e = &run.events;
@@ -222,6 +226,7 @@ impl Run {
             records: run.records,
             summary_rust: run.summary,
             world_rust: run.world,
+            scene,
         })
     }
 }
@@ -271,12 +276,23 @@ impl Run {
     }
 
     /// Writes what ``surfnav run --out DIR`` writes into ``dir`` (created if missing): ``summary.json``,
-    /// ``log.csv`` and the figures as PNG and SVG. Returns the paths written (``list[str]``).
+    /// ``log.csv``, the figures as PNG and SVG, ``scene.json`` and the replay page ``replay.html``.
+    /// Returns the paths written (``list[str]``).
     fn write_report(&self, py: Python<'_>, dir: PathBuf) -> PyResult<Vec<String>> {
-        let written = py
-            .detach(|| write_report(&dir, &self.records, &self.summary_rust, &self.world_rust))
-            .map_err(|e| library_error(&e))?;
-        Ok(written.iter().map(|p| p.display().to_string()).collect())
+        let written = py.detach(|| -> Result<_, String> {
+            let mut written = write_report(&dir, &self.records, &self.summary_rust, &self.world_rust)
+                .map_err(|e| message_of(&e))?;
+            written.extend(replay::write(&dir, &self.records, &self.scene, true).map_err(|e| message_of(&e))?);
+            Ok(written)
+        });
+        Ok(written.map_err(error)?.iter().map(|p| p.display().to_string()).collect())
+    }
+
+    /// The run's 3-D replay page, what ``surfnav run`` writes as ``replay.html`` (``str``: one HTML
+    /// document with three.js and the run's frames inside it; docs/replay.md).
+    fn replay_html(&self, py: Python<'_>) -> PyResult<String> {
+        py.detach(|| replay::page(&self.records, &self.scene))
+            .map_err(|e| library_error(&e))
     }
 
     fn __repr__(&self) -> String {

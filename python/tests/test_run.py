@@ -118,6 +118,13 @@ def test_write_report_writes_what_the_command_line_writes(paper_run, cli_paper, 
     assert names == sorted(p.name for p in cli_paper.out.iterdir())
     assert load_json(tmp_path / "report" / "summary.json") == paper_run.summary
     assert (tmp_path / "report" / "log.csv").read_bytes() == (cli_paper.out / "log.csv").read_bytes()
+    assert (tmp_path / "report" / "replay.html").read_bytes() == (cli_paper.out / "replay.html").read_bytes()
+
+
+def test_replay_html_is_the_command_lines_replay_page(paper_run, cli_paper):
+    html = paper_run.replay_html()
+    assert html.startswith("<!doctype html>") and 'id="surfnav-data"' in html
+    assert html == (cli_paper.out / "replay.html").read_text(encoding="utf-8")
 
 
 def test_a_sweep_start_rerun_alone_gives_its_sweep_row():

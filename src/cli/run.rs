@@ -63,7 +63,12 @@ pub(crate) fn run(args: &RunArgs) -> Result<()> {
     });
     let mut written = write_report(&out, &result.records, &result.summary, &result.world)?;
     let scene = ReplayScene::of(&scenario, start.map(|id| id.to_string()));
-    written.extend(replay::write(&out, &result.records, &scene, !args.no_replay)?);
+    written.extend(replay::write(
+        &out,
+        &result.records,
+        &scene,
+        !args.no_replay,
+    )?);
     let mut stdout = std::io::stdout().lock();
     if args.json {
         writeln!(stdout, "{}", serde_json::to_string_pretty(&result.summary)?)?;

@@ -9,11 +9,11 @@ use surfnav_generated::GeneratedRobot;
 use super::ReplayError;
 use super::robot::{Segment, SphereOnFrame};
 use super::scene::{Ball, ReplayScene, SceneEllipsoid, placement};
-use crate::simulation::log::{LogRecord, LoggedMode};
 use crate::plant::{GeneratedModel, PlantDynamics};
 use crate::report::style::{BAD_REGION, MODES, REFERENCE, mode_color};
 use crate::robot::generated::{NP, NQ};
 use crate::robot::registry::{Visit, Which};
+use crate::simulation::log::{LogRecord, LoggedMode};
 use crate::surface::{Ellipsoid, exact_distance};
 
 /// Frames per simulated second the page gets (and the first period of every mode).
@@ -22,7 +22,6 @@ pub const FRAMES_PER_SECOND: f64 = 50.0;
 /// The longest the force arrow is drawn, m: the scale (m per N) is the largest of 2 cm/N, 1 cm/N, 5 mm/N,
 /// … that keeps the run's largest force within it.
 const LONGEST_ARROW_M: f64 = 0.3;
-
 
 fn code(mode: LoggedMode) -> u8 {
     MODES.iter().position(|m| *m == mode).unwrap_or(0) as u8
@@ -262,9 +261,15 @@ pub(super) fn json(records: &[LogRecord], scene: &ReplayScene) -> Result<String,
         let p = Vector3::from(r.position);
         frames.t.push(round(r.t, UNIT));
         frames.mode.push(code(r.mode));
-        frames.end_effector.extend(r.position.map(|x| round(x, METRE)));
-        frames.reference.extend(r.reference.map(|x| round(x, METRE)));
-        frames.reference_in_bad_region.push(u8::from(r.reference_in_bad_region));
+        frames
+            .end_effector
+            .extend(r.position.map(|x| round(x, METRE)));
+        frames
+            .reference
+            .extend(r.reference.map(|x| round(x, METRE)));
+        frames
+            .reference_in_bad_region
+            .push(u8::from(r.reference_in_bad_region));
         frames.normal_force.push(round(r.normal_force, NEWTON));
         frames.desired_force.push(round(r.desired_force, NEWTON));
         let direction = if r.normal_force > 0.0 {
@@ -272,7 +277,9 @@ pub(super) fn json(records: &[LogRecord], scene: &ReplayScene) -> Result<String,
         } else {
             Vector3::zeros()
         };
-        frames.force_direction.extend(direction.iter().map(|x| round(*x, UNIT)));
+        frames
+            .force_direction
+            .extend(direction.iter().map(|x| round(*x, UNIT)));
         frames.tracking_error.push(
             (r.mode == LoggedMode::Tracking)
                 .then(|| round((p - Vector3::from(r.reference)).norm(), METRE))

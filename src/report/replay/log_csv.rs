@@ -4,9 +4,9 @@
 use std::path::Path;
 
 use super::ReplayError;
-use crate::simulation::log::{FaultSet, LogRecord};
 use crate::report::csvlog::HEADER;
 use crate::report::style::MODES;
+use crate::simulation::log::{FaultSet, LogRecord};
 
 /// The records of the `log.csv` at `path`. The header must be `surfnav run`'s, every row complete, every
 /// number a number, t increasing, and q and the positions finite (the page draws them); the log has no
@@ -27,7 +27,10 @@ fn parse(bytes: &[u8]) -> Result<Vec<LogRecord>, String> {
         .has_headers(true)
         .flexible(true)
         .from_reader(bytes);
-    let header = reader.headers().map_err(|e| format!("header: {e}"))?.clone();
+    let header = reader
+        .headers()
+        .map_err(|e| format!("header: {e}"))?
+        .clone();
     if header.len() != HEADER.len() || header.iter().zip(HEADER).any(|(a, b)| a != b) {
         let found = header.iter().collect::<Vec<_>>().join(",");
         let shown: String = found.chars().take(60).collect();
@@ -60,7 +63,11 @@ fn parse(bytes: &[u8]) -> Result<Vec<LogRecord>, String> {
 
 fn record(row: &csv::StringRecord) -> Result<LogRecord, String> {
     if row.len() != HEADER.len() {
-        return Err(format!("{} fields, the header has {}", row.len(), HEADER.len()));
+        return Err(format!(
+            "{} fields, the header has {}",
+            row.len(),
+            HEADER.len()
+        ));
     }
     let number = |i: usize| -> Result<f64, String> {
         let text = &row[i];
@@ -78,7 +85,11 @@ fn record(row: &csv::StringRecord) -> Result<LogRecord, String> {
     let array = |from: usize, finite_only: bool| -> Result<[f64; 6], String> {
         let mut out = [0.0; 6];
         for (k, v) in out.iter_mut().enumerate() {
-            *v = if finite_only { finite(from + k)? } else { number(from + k)? };
+            *v = if finite_only {
+                finite(from + k)?
+            } else {
+                number(from + k)?
+            };
         }
         Ok(out)
     };
@@ -88,7 +99,12 @@ fn record(row: &csv::StringRecord) -> Result<LogRecord, String> {
     let mode = MODES
         .into_iter()
         .find(|m| m.name() == &row[1])
-        .ok_or_else(|| format!("mode: `{}` is none of approach, surface, tracking, fault", &row[1]))?;
+        .ok_or_else(|| {
+            format!(
+                "mode: `{}` is none of approach, surface, tracking, fault",
+                &row[1]
+            )
+        })?;
     let in_bad_region = match &row[29] {
         "0" => false,
         "1" => true,
@@ -115,8 +131,8 @@ fn record(row: &csv::StringRecord) -> Result<LogRecord, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulation::log::LoggedMode;
     use crate::report::csvlog::to_csv;
+    use crate::simulation::log::LoggedMode;
 
     fn record(t: f64, mode: LoggedMode) -> LogRecord {
         LogRecord {
@@ -151,15 +167,23 @@ mod tests {
 
     #[test]
     fn what_the_report_writes_reads_back_bit_for_bit() {
-        let records: Vec<_> = [LoggedMode::Approach, LoggedMode::Surface, LoggedMode::Tracking, LoggedMode::Fault]
-            .into_iter()
-            .enumerate()
-            .map(|(i, m)| record(0.001 * i as f64, m))
-            .collect();
+        let records: Vec<_> = [
+            LoggedMode::Approach,
+            LoggedMode::Surface,
+            LoggedMode::Tracking,
+            LoggedMode::Fault,
+        ]
+        .into_iter()
+        .enumerate()
+        .map(|(i, m)| record(0.001 * i as f64, m))
+        .collect();
         let back = parse(&to_csv(&records).unwrap()).unwrap();
         assert_eq!(back.len(), records.len());
         for (a, b) in records.iter().zip(&back) {
-            assert_eq!((a.t, a.mode, a.reference_in_bad_region), (b.t, b.mode, b.reference_in_bad_region));
+            assert_eq!(
+                (a.t, a.mode, a.reference_in_bad_region),
+                (b.t, b.mode, b.reference_in_bad_region)
+            );
             assert_eq!(bits(a), bits(b));
         }
     }
@@ -167,7 +191,11 @@ mod tests {
     #[test]
     fn a_damaged_log_is_one_line_naming_the_line_and_the_column() {
         let good = String::from_utf8(
-            to_csv(&[record(0.0, LoggedMode::Approach), record(0.001, LoggedMode::Approach)]).unwrap(),
+            to_csv(&[
+                record(0.0, LoggedMode::Approach),
+                record(0.001, LoggedMode::Approach),
+            ])
+            .unwrap(),
         )
         .unwrap();
         let lines: Vec<String> = good.lines().map(str::to_owned).collect();
@@ -177,13 +205,31 @@ mod tests {
             parse(l.join("\n").as_bytes()).unwrap_err()
         };
         let cases: Vec<(Box<dyn Fn(&mut Vec<String>)>, &str)> = vec![
-            (Box::new(|l| l[2] = l[2].replacen("0.3", "abc", 1)), "line 3: q3_rad: `abc` is not a number"),
-            (Box::new(|l| l[1] = l[1].replacen("approach", "hover", 1)), "line 2: mode: `hover`"),
-            (Box::new(|l| l[2] = l[2].replacen("0.1", "NaN", 1)), "line 3: q1_rad: NaN is not finite"),
-            (Box::new(|l| l[2] = l[2].rsplit_once(',').unwrap().0.to_owned()), "line 3: 33 fields"),
+            (
+                Box::new(|l| l[2] = l[2].replacen("0.3", "abc", 1)),
+                "line 3: q3_rad: `abc` is not a number",
+            ),
+            (
+                Box::new(|l| l[1] = l[1].replacen("approach", "hover", 1)),
+                "line 2: mode: `hover`",
+            ),
+            (
+                Box::new(|l| l[2] = l[2].replacen("0.1", "NaN", 1)),
+                "line 3: q1_rad: NaN is not finite",
+            ),
+            (
+                Box::new(|l| l[2] = l[2].rsplit_once(',').unwrap().0.to_owned()),
+                "line 3: 33 fields",
+            ),
             (Box::new(|l| l.truncate(1)), "no records"),
-            (Box::new(|l| l[0] = l[0].replacen("t_s", "time", 1)), "is not surfnav's"),
-            (Box::new(|l| l.swap(1, 2)), "line 3: t_s = 0 does not follow"),
+            (
+                Box::new(|l| l[0] = l[0].replacen("t_s", "time", 1)),
+                "is not surfnav's",
+            ),
+            (
+                Box::new(|l| l.swap(1, 2)),
+                "line 3: t_s = 0 does not follow",
+            ),
             (Box::new(|l| l.clear()), "is not surfnav's"),
         ];
         for (edit, expected) in cases {

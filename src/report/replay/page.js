@@ -221,7 +221,8 @@ linkFrames[J].add(tool);
 const EE = 0xff1fa8;
 const endEffector = new THREE.Mesh(
   new THREE.SphereGeometry(0.012, 24, 16),
-  new THREE.MeshBasicMaterial({ color: EE, depthTest: false, depthWrite: false }),
+  // Transparent (at full opacity) so that it is drawn after the transparent grid and reference too.
+  new THREE.MeshBasicMaterial({ color: EE, depthTest: false, depthWrite: false, transparent: true }),
 );
 endEffector.renderOrder = 10;
 tool.add(endEffector);
@@ -247,9 +248,12 @@ scene.add(reference);
 // The contact force: an arrow from the end effector along the surface's outward normal, length F·scale.
 const FORCE = 0xd62828;
 const arrow = new THREE.Group();
-const forceMaterial = new THREE.MeshBasicMaterial({ color: FORCE });
+// Drawn over everything, as the end effector: pressing along the tool, the arrow runs into the wrist.
+const forceMaterial = new THREE.MeshBasicMaterial({ color: FORCE, depthTest: false, depthWrite: false, transparent: true });
 const shaft = new THREE.Mesh(new THREE.CylinderGeometry(0.004, 0.004, 1, 16), forceMaterial);
 const head = new THREE.Mesh(new THREE.ConeGeometry(0.011, 1, 20), forceMaterial);
+shaft.renderOrder = 9;
+head.renderOrder = 9;
 arrow.add(shaft, head);
 scene.add(arrow);
 function placeArrow(origin, direction, length) {
@@ -327,10 +331,14 @@ function drawTimeline() {
   g.setTransform(ratio, 0, 0, ratio, 0, 0);
   g.clearRect(0, 0, w, h);
   const x = (t) => ((t - T0) / span) * w;
-  for (let i = 0; i < N; i++) {
-    const end = i + 1 < N ? F.t[i + 1] : T1;
+  // One band per run of frames in one mode (a rectangle per frame would leave seams between them).
+  for (let i = 0; i < N; ) {
+    let j = i + 1;
+    while (j < N && F.mode[j] === F.mode[i]) j++;
+    const end = j < N ? F.t[j] : T1;
     g.fillStyle = modeColor(F.mode[i]);
     g.fillRect(x(F.t[i]), h - 8, Math.max(x(end) - x(F.t[i]), 1), 8);
+    i = j;
   }
   g.font = "10px system-ui, sans-serif";
   g.textBaseline = "top";
@@ -434,8 +442,8 @@ function frameView() {
   const toBase = vec3(data.base).sub(vec3(s.center));
   const side = new THREE.Vector3().crossVectors(toBase, new THREE.Vector3(0, 0, 1));
   if (side.lengthSq() < 1e-12) side.set(1, 0, 0);
-  const direction = work.normalize().add(side.normalize().multiplyScalar(0.8)).add(new THREE.Vector3(0, 0, 0.2)).normalize();
-  const distance = (0.8 * sphere.radius) / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2));
+  const direction = work.normalize().add(side.normalize().multiplyScalar(0.8)).add(new THREE.Vector3(0, 0, 0.35)).normalize();
+  const distance = sphere.radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2));
   controls.target.copy(sphere.center);
   camera.position.copy(sphere.center).addScaledVector(direction, distance);
   camera.near = distance / 100;
@@ -542,6 +550,11 @@ window.surfnav = {
     return { projection: camera.projectionMatrix.toArray(), view: camera.matrixWorldInverse.toArray(), left: r.left, top: r.top, width: r.width, height: r.height };
   },
   coverage,
+  /** The first frame's time with a normal force above `newtons` (the end, if none). */
+  firstContact(newtons) {
+    const i = F.normal_force.findIndex((f) => f > newtons);
+    return i < 0 ? T1 : F.t[i];
+  },
   /** Shows or hides the panels over the view. */
   panels(visible) {
     for (const id of ["info", "legend", "timeline"]) document.getElementById(id).classList.toggle("hidden", !visible);

@@ -120,8 +120,8 @@ mod tests {
     use nalgebra::{Point3, SVector};
 
     use super::*;
-    use crate::robot::arm::SerialArm;
     use crate::plant::{GeneratedModel, PlantDynamics};
+    use crate::robot::arm::SerialArm;
     use crate::robot::generated::{NP, NQ};
 
     /// The chain's segments, placed by the plant's generated frames at random q, join end to end from the
@@ -170,7 +170,11 @@ mod tests {
 
     #[test]
     fn the_ur5s_chain_runs_from_the_base_to_the_end_effector() {
-        let robot = Robot::load(concat!(env!("CARGO_MANIFEST_DIR"), "/codegen/robots/ur5.toml")).unwrap();
+        let robot = Robot::load(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/codegen/robots/ur5.toml"
+        ))
+        .unwrap();
         chain_is_connected::<surfnav_generated::Ur5>(&robot);
     }
 }

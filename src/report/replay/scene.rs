@@ -5,8 +5,8 @@ use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::robot::RobotGeometry;
-use crate::simulation::log::DrawnEllipsoid;
 use crate::scenario::Scenario;
+use crate::simulation::log::DrawnEllipsoid;
 
 /// The `format` of the `scene.json` this version writes and reads.
 const FORMAT: u32 = 1;
