@@ -127,7 +127,7 @@ fn project(camera: &Value, p: [f64; 3]) -> (f64, f64) {
 }
 
 /// The logged record a page frame shows: its time is the record's, rounded to 1 µs.
-fn record_at<'a>(records: &'a [LogRecord], t: f64) -> &'a LogRecord {
+fn record_at(records: &[LogRecord], t: f64) -> &LogRecord {
     let record = records
         .iter()
         .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
@@ -182,6 +182,16 @@ fn check_page(page: &Path, log: &Path, name: &str, robot: &str) -> cdp::Browser 
             assert!(
                 (world[i] - record.position[i]).abs() < 1e-4,
                 "{name}, t = {shown}: drawn end effector {world:?}, logged {:?}",
+                record.position
+            );
+        }
+        // The trace drawn up to t ends there too.
+        let trace_end = browser.evaluate(&format!("surfnav.traceEnd({t})")).unwrap();
+        let trace_end: Vec<f64> = trace_end.as_array().unwrap().iter().map(number).collect();
+        for i in 0..3 {
+            assert!(
+                (trace_end[i] - record.position[i]).abs() < 1e-4,
+                "{name}, t = {shown}: the trace ends at {trace_end:?}, the end effector is at {:?}",
                 record.position
             );
         }

@@ -45,13 +45,14 @@ fn parse(bytes: &[u8]) -> Result<Vec<LogRecord>, String> {
         // The header is line 1.
         let line = row.position().map_or(0, |p| p.line());
         let record = record(&row).map_err(|message| format!("line {line}: {message}"))?;
-        if let Some(last) = records.last().map(|r: &LogRecord| r.t) {
-            if !(record.t > last) {
-                return Err(format!(
-                    "line {line}: t_s = {} does not follow the previous row's {last}",
-                    record.t
-                ));
-            }
+        // t is finite (`record` checks it), so `<=` is "not after".
+        if let Some(last) = records.last().map(|r: &LogRecord| r.t)
+            && record.t <= last
+        {
+            return Err(format!(
+                "line {line}: t_s = {} does not follow the previous row's {last}",
+                record.t
+            ));
         }
         records.push(record);
     }
@@ -204,7 +205,8 @@ mod tests {
             edit(&mut l);
             parse(l.join("\n").as_bytes()).unwrap_err()
         };
-        let cases: Vec<(Box<dyn Fn(&mut Vec<String>)>, &str)> = vec![
+        type Edit = Box<dyn Fn(&mut Vec<String>)>;
+        let cases: Vec<(Edit, &str)> = vec![
             (
                 Box::new(|l| l[2] = l[2].replacen("0.3", "abc", 1)),
                 "line 3: q3_rad: `abc` is not a number",

@@ -19,8 +19,8 @@
 //!   beside the log as `scene.json` so that `surfnav replay DIR` can make the page again from the folder
 //!   alone ([`remake`], reading `log.csv` with [`read_log`]).
 //!
-//! The page exposes `window.surfnav` for tests (`tests/browser/`): `setTime(t)`, `endEffectorScreen(t)`,
-//! `camera()` and `coverage(t)` (docs/replay.md).
+//! The page exposes `window.surfnav` for tests (`tests/replay_browser.rs`): `setTime(t)`,
+//! `endEffectorScreen(t)`, `traceEnd(t)`, `camera()` and `coverage(t)` (docs/replay.md).
 
 mod data;
 mod log_csv;

@@ -125,11 +125,30 @@ function paintBadRegions(material, regions, color) {
 function polylineTube(points, colors, radius) {
   const count = points.length / 3;
   const at = (i) => vec3(points, 3 * Math.min(Math.max(i, 0), count - 1));
+  // The tangent at each point: the mean of its two segments' directions, or the last one's where the
+  // point does not move (a resting end effector), so the tube's frames never see a zero tangent.
+  const tangents = [];
+  let last = new THREE.Vector3(1, 0, 0);
+  for (let i = 0; i < count; i++) {
+    const t = new THREE.Vector3();
+    if (i > 0) t.add(at(i).sub(at(i - 1)).normalize());
+    if (i + 1 < count) t.add(at(i + 1).sub(at(i)).normalize());
+    if (t.lengthSq() > 1e-12) last = t.normalize();
+    tangents.push(last.clone());
+  }
+  // Parameterised by point index, not by arc length (three.js's default), so that ring i of the tube is
+  // point i: the draw range and the colours then follow the frames.
   class Polyline extends THREE.Curve {
     getPoint(u, target = new THREE.Vector3()) {
       const x = u * (count - 1);
-      const i = Math.min(Math.floor(x), count - 2);
+      const i = Math.min(Math.max(Math.floor(x), 0), count - 2);
       return target.lerpVectors(at(i), at(i + 1), x - i);
+    }
+    getUtoTmapping(u) {
+      return u;
+    }
+    getTangentAt(u, target = new THREE.Vector3()) {
+      return target.copy(tangents[Math.min(Math.max(Math.round(u * (count - 1)), 0), count - 1)]);
     }
   }
   const radial = 6;
@@ -144,7 +163,18 @@ function polylineTube(points, colors, radius) {
   }
   const mesh = new THREE.Mesh(geometry, lambert(0xffffff, { vertexColors: Boolean(colors) }));
   // Each segment between two points is `radial` quads, six indices each.
-  mesh.upTo = (i) => geometry.setDrawRange(0, Math.max(i, 0) * radial * 6);
+  let drawnTo = 0;
+  mesh.upTo = (i) => {
+    drawnTo = Math.min(Math.max(i, 0), count - 1);
+    geometry.setDrawRange(0, drawnTo * radial * 6);
+  };
+  /** The centre of the last ring drawn (the mean of its `radial` distinct vertices), world frame. */
+  mesh.drawnEnd = () => {
+    const p = geometry.attributes.position;
+    const centre = new THREE.Vector3();
+    for (let k = 0; k < radial; k++) centre.add(new THREE.Vector3().fromBufferAttribute(p, drawnTo * (radial + 1) + k));
+    return centre.divideScalar(radial).applyMatrix4(mesh.matrixWorld);
+  };
   return mesh;
 }
 
@@ -467,7 +497,7 @@ controls.addEventListener("change", render);
 window.addEventListener("resize", resize);
 
 // ---------------------------------------------------------------------------------------------------------
-// The hook for tests (tests/browser/): what is drawn where, without reading pixels of the screen.
+// The hook for tests (tests/replay_browser.rs): what is drawn where, without reading pixels of the screen.
 
 /** Pixels each kind of object covers at time t, from the same camera: a render of flat ids. */
 function coverage(t) {
@@ -542,6 +572,11 @@ window.surfnav = {
     const ndc = p.clone().project(camera);
     const r = canvas.getBoundingClientRect();
     return { t: shown, x: r.left + ((ndc.x + 1) / 2) * r.width, y: r.top + ((1 - ndc.y) / 2) * r.height, world: p.toArray() };
+  },
+  /** Where the end-effector trace drawn at time t ends, in the world (the logged position of that frame). */
+  traceEnd(t) {
+    this.setTime(t);
+    return trace.drawnEnd().toArray();
   },
   /** The camera's projection and view matrices (column-major, as three.js keeps them) and the canvas box. */
   camera() {

@@ -161,8 +161,11 @@ impl ReplayScene {
             Some(v) => invalid(field.to_owned(), format!("{v} is not finite")),
             None => Ok(()),
         };
-        let positive = |field: &str, values: &[f64]| match values.iter().find(|v| !(**v > 0.0)) {
-            Some(v) => invalid(field.to_owned(), format!("{v} is not > 0")),
+        let positive = |field: &str, values: &[f64]| match values
+            .iter()
+            .find(|v| !v.is_finite() || **v <= 0.0)
+        {
+            Some(v) => invalid(field.to_owned(), format!("{v} is not a finite number > 0")),
             None => Ok(()),
         };
         let rotation = |field: &str, r: &[[f64; 3]; 3]| {
