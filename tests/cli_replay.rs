@@ -129,3 +129,39 @@ fn no_replay_writes_the_scene_but_no_page() {
     );
     assert!(out.join("replay.html").is_file());
 }
+
+#[test]
+fn a_sweep_start_gets_its_own_page() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("start");
+    let run = surfnav(&[
+        "run",
+        "--start-from-sweep",
+        "7:3",
+        "--in-target-cell",
+        "--out",
+        path(&out),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let page = fs::read_to_string(out.join("replay.html")).unwrap();
+    assert!(page.contains("<title>surfnav replay: paper (sweep start 7:3)</title>"));
+    let scene: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("scene.json")).unwrap()).unwrap();
+    assert_eq!(scene["start"], "7:3");
+    // The start's page shows its own run: its first frame is the drawn start, not the paper's p(0).
+    let paper = dir.path().join("paper");
+    assert!(surfnav(&["run", "--out", path(&paper)]).status.success());
+    let first_row = |dir: &Path| {
+        fs::read_to_string(dir.join("log.csv"))
+            .unwrap()
+            .lines()
+            .nth(1)
+            .unwrap()
+            .to_owned()
+    };
+    assert_ne!(first_row(&out), first_row(&paper));
+}
