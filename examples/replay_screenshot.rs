@@ -1,6 +1,6 @@
-//! A screenshot of a run's `replay.html` in headless Chromium, at the first time the normal force exceeds
-//! half a newton (the arm on the surface, the force arrow drawn), panels shown: `make figures` makes
-//! docs/figures/replay.png with it.
+//! A screenshot of a run's `replay.html` in headless Chromium, halfway through the run (for the paper's:
+//! tracking on the surface, the force arrow drawn, the trace coloured by mode), panels shown: `make figures`
+//! makes docs/figures/replay.png with it.
 //!
 //! `cargo run --release --example replay_screenshot -- out/paper/replay.html docs/figures/replay.png`
 
@@ -21,7 +21,7 @@ fn main() -> Result<()> {
         .open(page, "window.surfnav && window.surfnav.ready")
         .map_err(anyhow::Error::msg)?;
     let t = browser
-        .evaluate("surfnav.firstContact(0.5)")
+        .evaluate("(surfnav.t0 + surfnav.t1) / 2")
         .map_err(anyhow::Error::msg)?;
     browser
         .evaluate(&format!("surfnav.setTime({t})"))

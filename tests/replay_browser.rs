@@ -11,7 +11,7 @@ mod cdp;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use nalgebra::{Matrix4, Vector4};
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use serde_json::Value;
 use surfnav::report::replay::{frame_indices, read_log};
 use surfnav::simulation::log::LogRecord;
@@ -126,6 +126,29 @@ fn project(camera: &Value, p: [f64; 3]) -> (f64, f64) {
     )
 }
 
+/// The surface's implicit function at `p`: Σ (xᵢ/aᵢ)² in its own axes (1 on it, < 1 inside).
+fn implicit(surface: &Value, p: [f64; 3]) -> f64 {
+    let v = |key: &str| -> Vec<f64> {
+        surface[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(number)
+            .collect()
+    };
+    let rows: Vec<Vec<f64>> = surface["rotation"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r.as_array().unwrap().iter().map(number).collect())
+        .collect();
+    let rotation = Matrix3::from_fn(|i, j| rows[i][j]);
+    let local =
+        rotation.transpose() * (Vector3::from(p) - Vector3::from_column_slice(&v("center")));
+    let axes = v("semi_axes");
+    (0..3).map(|i| (local[i] / axes[i]).powi(2)).sum()
+}
+
 /// The logged record a page frame shows: its time is the record's, rounded to 1 µs.
 fn record_at(records: &[LogRecord], t: f64) -> &LogRecord {
     let record = records
@@ -139,6 +162,10 @@ fn record_at(records: &[LogRecord], t: f64) -> &LogRecord {
 /// Opens `page`, checks what the module's doc says, and returns the browser for more checks.
 fn check_page(page: &Path, log: &Path, name: &str, robot: &str) -> cdp::Browser {
     let records = read_log(log).unwrap();
+    let scene: Value =
+        serde_json::from_str(&std::fs::read_to_string(log.with_file_name("scene.json")).unwrap())
+            .unwrap();
+    let surface = scene["surface"].clone();
     let frames = frame_indices(&records);
     let mut browser = cdp::Browser::start(WIDTH, HEIGHT).unwrap();
     browser
@@ -185,14 +212,22 @@ fn check_page(page: &Path, log: &Path, name: &str, robot: &str) -> cdp::Browser 
                 record.position
             );
         }
-        // The trace drawn up to t ends there too.
+        // The trace drawn up to t ends there too, or on the surface beside it where the contact spring
+        // has the end effector inside the surface.
         let trace_end = browser.evaluate(&format!("surfnav.traceEnd({t})")).unwrap();
         let trace_end: Vec<f64> = trace_end.as_array().unwrap().iter().map(number).collect();
-        for i in 0..3 {
+        let gap = (Vector3::from_column_slice(&trace_end) - Vector3::from(record.position)).norm();
+        let inside = implicit(&surface, record.position) < 1.0;
+        if inside {
+            let on = implicit(&surface, [trace_end[0], trace_end[1], trace_end[2]]);
             assert!(
-                (trace_end[i] - record.position[i]).abs() < 1e-4,
-                "{name}, t = {shown}: the trace ends at {trace_end:?}, the end effector is at {:?}",
-                record.position
+                (on - 1.0).abs() < 1e-3 && gap < 0.02,
+                "{name}, t = {shown}: the trace ends at {trace_end:?} (F = {on}), {gap} m from the end effector inside the surface"
+            );
+        } else {
+            assert!(
+                gap < 1e-4,
+                "{name}, t = {shown}: the trace ends {gap} m from the end effector"
             );
         }
         let (x, y) = project(&camera, record.position);

@@ -131,6 +131,9 @@ struct Frames {
     links: Vec<f64>,
     /// The logged end-effector position, world frame.
     end_effector: Vec<f64>,
+    /// The trace's points: the logged position, or its foot point on the surface where the contact
+    /// spring has it inside (by F/k, millimetres), so that the trace is not hidden in the surface.
+    trace: Vec<f64>,
     /// The position the controller steers to (p_d1, p_d2 or p_d(t)).
     reference: Vec<f64>,
     reference_in_bad_region: Vec<u8>,
@@ -272,8 +275,17 @@ pub(super) fn json(records: &[LogRecord], scene: &ReplayScene) -> Result<String,
             .push(u8::from(r.reference_in_bad_region));
         frames.normal_force.push(round(r.normal_force, NEWTON));
         frames.desired_force.push(round(r.desired_force, NEWTON));
+        let distance = exact_distance(&surface, &p);
+        let on_surface = if distance.signed_distance < 0.0 {
+            p - distance.signed_distance * distance.normal
+        } else {
+            p
+        };
+        frames
+            .trace
+            .extend(on_surface.iter().map(|x| round(*x, METRE)));
         let direction = if r.normal_force > 0.0 {
-            exact_distance(&surface, &p).normal
+            distance.normal
         } else {
             Vector3::zeros()
         };

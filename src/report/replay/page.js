@@ -258,7 +258,8 @@ endEffector.renderOrder = 10;
 tool.add(endEffector);
 
 // The end-effector trace (the log's positions), coloured by mode, drawn up to the shown frame.
-const trace = polylineTube(F.end_effector, F.mode.map(modeColor), 0.0025);
+// Its points are the logged positions, lifted onto the surface where the contact spring has them inside.
+const trace = polylineTube(F.trace, F.mode.map(modeColor), 0.0025);
 scene.add(trace);
 
 // The tracking reference: its whole path, and where it is at the shown frame.
@@ -472,7 +473,7 @@ function frameView() {
   const toBase = vec3(data.base).sub(vec3(s.center));
   const side = new THREE.Vector3().crossVectors(toBase, new THREE.Vector3(0, 0, 1));
   if (side.lengthSq() < 1e-12) side.set(1, 0, 0);
-  const direction = work.normalize().add(side.normalize().multiplyScalar(0.8)).add(new THREE.Vector3(0, 0, 0.35)).normalize();
+  const direction = work.normalize().add(side.normalize().multiplyScalar(0.8)).normalize();
   const distance = sphere.radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2));
   controls.target.copy(sphere.center);
   camera.position.copy(sphere.center).addScaledVector(direction, distance);
@@ -585,11 +586,6 @@ window.surfnav = {
     return { projection: camera.projectionMatrix.toArray(), view: camera.matrixWorldInverse.toArray(), left: r.left, top: r.top, width: r.width, height: r.height };
   },
   coverage,
-  /** The first frame's time with a normal force above `newtons` (the end, if none). */
-  firstContact(newtons) {
-    const i = F.normal_force.findIndex((f) => f > newtons);
-    return i < 0 ? T1 : F.t[i];
-  },
   /** Shows or hides the panels over the view. */
   panels(visible) {
     for (const id of ["info", "legend", "timeline"]) document.getElementById(id).classList.toggle("hidden", !visible);
