@@ -6,11 +6,13 @@
 
 mod common;
 mod support {
+    pub(crate) mod cdp;
     pub(crate) mod cli;
     pub(crate) mod stiffness;
 }
 
 mod cli_model;
+mod cli_replay;
 mod cli_run;
 mod cli_sweep;
 mod cli_sweep_shards;
@@ -32,6 +34,7 @@ mod noise_model_error;
 mod paper_scenario;
 mod plant;
 mod properties;
+mod replay_browser;
 mod report;
 mod robot_dispatch;
 mod robot_traits;
