@@ -18,11 +18,9 @@ has built.
 """
 
 import argparse
-import math
 import random
 import sys
 import tempfile
-import tomllib
 import zlib
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -35,13 +33,14 @@ from model.params import Layout, Params
 from model.robot import Robot, RobotFileError, load_robot
 from model.tape import Golden, Port, count_operations, dumps, evaluate_finite, make_function, tape_text
 
+from golden_scene import QD_RANGE, Scenario
+
 REPO = Path(__file__).resolve().parent.parent
 GOLDEN_COUNT = 20
 # The navigation functions' golden vectors: more of them, as they have more branches (masks, fmax, |·|).
 NAV_GOLDEN_COUNT = 50
 GOLDEN_ATTEMPTS = 100
-# Golden joint rates and accelerations: rad/s and rad/s², a range a controller can meet.
-QD_RANGE = (-2.0, 2.0)
+# Golden joint accelerations (rad/s², a range a controller can meet; the rates' QD_RANGE is golden_scene's).
 QDD_RANGE = (-5.0, 5.0)
 EQ1 = "B(q)q̈ + C(q, q̇) + g(q) + Jᵀ(q)F = τ"
 
@@ -250,257 +249,6 @@ def robot_specs(robot: Robot) -> list[Spec]:
             (b_out, c_out, g_out, t_ee_out, j_out),
         ),
     ]
-
-
-# The navigation functions' golden vectors are drawn in one fixed test scenario: the paper's (§VI), written in
-# the robot's base frame, as the runtime fills the parameter vector. Values the paper does not give are ours,
-# marked so (what our kinematic study of the scene chose).
-#
-# The test scene of the golden vectors: the geometry, targets and scales of the paper's scenario, read from
-# scenarios/paper.toml (world frame) so that they are written once; the weights and gains are the test's own
-# (below), chosen to exercise every index rather than to steer well.
-PAPER_SCENARIO = tomllib.loads((Path(__file__).resolve().parent.parent / "scenarios" / "paper.toml").read_text())
-
-
-def _paper_scene(paper: dict) -> tuple[tuple[float, float, float], float, dict]:
-    """The base position and yaw of the robot in the world frame, and the test scene (world frame)."""
-    robot, surface = paper["robot"], paper["surface"]
-    if robot["base_rpy"][0] != 0.0 or robot["base_rpy"][1] != 0.0:
-        raise ValueError("scenarios/paper.toml: the test scene expects a base turned about z only")
-    scene = {
-        "surface_center": tuple(surface["center"]),
-        "surface_axes": tuple(surface["semi_axes"]),
-        "surface_rpy": tuple(surface["rpy"]),
-        "delta": paper["belt"]["delta"],
-        "eps_perp": paper["force"]["desired"] / surface["stiffness"],
-        "workspace_center": tuple(paper["workspace"]["center"]),
-        "workspace_radius": paper["workspace"]["radius"],
-        "obstacles": tuple(
-            (tuple(o["center"]), tuple(o["semi_axes"]), tuple(o["rpy"])) for o in paper["obstacles"]
-        ),
-        "bad_regions": tuple((tuple(b["center"]), b["radius"]) for b in paper["bad_regions"]),
-        "scales": dict(paper["navigation"]["scales"]),
-        "target_approach_position": tuple(paper["targets"]["approach"]["position"]),
-        "target_surface_position": tuple(paper["targets"]["surface"]["position"]),
-        "target_surface_zyz": tuple(paper["targets"]["surface"]["zyz"]),
-        "weight_orientation": paper["navigation"]["weight_orientation"],
-        # The test's own: the paper's eq. (5) weight; q* near the paper's p_d2 branch with weights distinct
-        # per joint, so that the golden vectors check each one's index; one gain for every mode.
-        "weight_normal": 1.0,
-        "joint_target": (0.578, -0.472, 0.078, -0.150, 0.887, 0.910),
-        "weight_joint_approach": (0.05, 0.06, 0.07, 0.08, 0.09, 0.10),
-        "weight_joint_surface": (0.0, 0.0, 0.0, 0.02, 0.03, 0.04),
-        "gain": 10.0,
-        "epsilon_tracking": paper["navigation"]["epsilon"],
-    }
-    return tuple(robot["base_position"]), robot["base_rpy"][2], scene
-
-
-SCENARIO_BASE, SCENARIO_BASE_YAW, SCENARIO = _paper_scene(PAPER_SCENARIO)
-# κ is drawn per golden vector, the same for the three modes: it is a runtime parameter, κ ≥ 2 in practice.
-KAPPA_RANGE = (2.0, 8.0)
-# The far-field scales of a golden vector: the scene's own (most robot parts far enough from the obstacles and
-# bad regions that their factors are saturated), or up to this many times larger (most of them not), so that
-# the golden vectors check both sides of the renderer's saturation blocks.
-FAR_SCALE_FACTOR = (1.0, 30.0)
-# Belt states (modes B and tracking) are drawn at h uniform in this fraction of (0, 2δ); the tracking
-# reference p_d lies on g′ within this distance (m) of the end effector, moving at up to V_D_MAX (m/s)
-# and accelerating at up to A_D_MAX (m/s²) per axis.
-BELT_FRACTION = (0.05, 0.95)
-P_D_OFFSET = 0.03
-V_D_MAX = 0.1
-A_D_MAX = 0.5
-# Projection of a random q onto a level set of h: Newton steps along ∇_q h, and its tolerance (m).
-PROJECTION_STEPS = 20
-PROJECTION_TOLERANCE = 1e-12
-
-
-Mat3 = tuple[tuple[float, float, float], ...]
-_IDENTITY: Mat3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
-
-
-def _rz(angle: float) -> Mat3:
-    c, s = math.cos(angle), math.sin(angle)
-    return ((c, -s, 0.0), (s, c, 0.0), (0.0, 0.0, 1.0))
-
-
-def _ry(angle: float) -> Mat3:
-    c, s = math.cos(angle), math.sin(angle)
-    return ((c, 0.0, s), (0.0, 1.0, 0.0), (-s, 0.0, c))
-
-
-def _rx(angle: float) -> Mat3:
-    c, s = math.cos(angle), math.sin(angle)
-    return ((1.0, 0.0, 0.0), (0.0, c, -s), (0.0, s, c))
-
-
-def _matmul(a: Mat3, b: Mat3) -> Mat3:
-    return tuple(tuple(sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)) for i in range(3))
-
-
-def _transpose(a: Mat3) -> Mat3:
-    return tuple(tuple(a[j][i] for j in range(3)) for i in range(3))
-
-
-def _apply(a: Mat3, v) -> tuple[float, float, float]:
-    return tuple(sum(a[i][k] * v[k] for k in range(3)) for i in range(3))
-
-
-def _column_major(a: Mat3) -> list[float]:
-    return [a[i][j] for j in range(3) for i in range(3)]
-
-
-class Scenario:
-    """The test scenario in the robot's base frame, and the states its golden vectors are drawn at."""
-
-    def __init__(self, robot: Robot, layout: Layout):
-        self.robot = robot
-        self.layout = layout
-        to_base = _transpose(_rz(SCENARIO_BASE_YAW))
-
-        def point(x) -> tuple[float, float, float]:
-            return _apply(to_base, [x[i] - SCENARIO_BASE[i] for i in range(3)])
-
-        def rotation(r: Mat3) -> list[float]:
-            return _column_major(_matmul(to_base, r))
-
-        def rpy(angles) -> Mat3:
-            return _matmul(_rz(angles[2]), _matmul(_ry(angles[1]), _rx(angles[0])))
-
-        sc = SCENARIO
-        for key, capacity in (("obstacles", robot.capacities.obstacles), ("bad_regions", robot.capacities.bad_regions)):
-            if len(sc[key]) > capacity:
-                raise ValueError(
-                    f"{robot.name}: the test scenario has {len(sc[key])} {key}, the capacity is {capacity}"
-                )
-        self.surface_center = point(sc["surface_center"])
-        self.surface_rotation = _matmul(to_base, rpy(sc["surface_rpy"]))
-        self.surface_axes = sc["surface_axes"]
-        zero_rotation = [0.0] * 9
-        # Unused slots are left all zero, as a runtime fills them: zero axes and radii put infinities and
-        # NaNs in the masked factors, and the golden vectors check that none leaks out.
-        obstacles = [
-            {"center": point(c), "axes": a, "rotation": rotation(rpy(angles)), "active": 1.0}
-            for c, a, angles in sc["obstacles"]
-        ]
-        obstacles += [{"center": (0.0,) * 3, "axes": (0.0,) * 3, "rotation": zero_rotation, "active": 0.0}] * (
-            robot.capacities.obstacles - len(obstacles)
-        )
-        bad = [{"center": point(c), "radius": r, "active": 1.0} for c, r in sc["bad_regions"]]
-        bad += [{"center": (0.0,) * 3, "radius": 0.0, "active": 0.0}] * (robot.capacities.bad_regions - len(bad))
-        zyz = sc["target_surface_zyz"]
-        surface_target = _matmul(_rz(zyz[0]), _matmul(_ry(zyz[1]), _rz(zyz[2])))
-        self.values = {
-            "surface_center": self.surface_center,
-            "surface_axes": self.surface_axes,
-            "surface_rotation": _column_major(self.surface_rotation),
-            "delta": sc["delta"],
-            "eps_perp": sc["eps_perp"],
-            "workspace_center": point(sc["workspace_center"]),
-            "workspace_radius": sc["workspace_radius"],
-            "obstacle": obstacles,
-            "bad_region": bad,
-            **{f"scale_{name}": value for name, value in sc["scales"].items()},
-            "target_approach_position": point(sc["target_approach_position"]),
-            "target_approach_rotation": rotation(_IDENTITY),
-            "target_surface_position": point(sc["target_surface_position"]),
-            "target_surface_rotation": rotation(surface_target),
-            "tracking_rotation": rotation(surface_target),
-            "weight_orientation": sc["weight_orientation"],
-            "weight_normal": sc["weight_normal"],
-            **{key: sc[key] for key in ("joint_target", "weight_joint_approach", "weight_joint_surface")},
-            **{f"gain_{mode}": sc["gain"] for mode in ("approach", "surface", "tracking")},
-            "epsilon_tracking": sc["epsilon_tracking"],
-        }
-
-        # Numeric helpers from the same symbolic model: h and p at q, ∇_q h, and every factor family.
-        q = ca.SX.sym("q", robot.nq)
-        params = Params(layout)
-        h, p = navigation.end_effector_and_belt_distance(robot, q, params)
-        self._belt = ca.Function("belt", [q, params.vector], [h, p, ca.gradient(h, q)])
-        m = navigation.monitor(robot, q, params)
-        f = m.factors
-        self._factors = ca.Function(
-            "factors",
-            [q, params.vector],
-            [ca.vertcat(f.obstacles, f.surface, f.bad_regions, f.singular, f.joint_limits), m.beta_0, m.beta_perp],
-        )
-
-    def params(self, rng: random.Random) -> list[float]:
-        kappa = rng.uniform(*KAPPA_RANGE)
-        far = rng.uniform(*FAR_SCALE_FACTOR) if rng.random() < 0.5 else 1.0
-        scales = {key: far * self.values[key] for key in ("scale_obstacle", "scale_bad_region")}
-        return self.layout.pack(
-            {**self.values, **scales, "kappa_approach": kappa, "kappa_surface": kappa, "kappa_tracking": kappa}
-        )
-
-    def _clear(self, q: list[float], params: list[float]) -> tuple[bool, float, float]:
-        """Whether every factor family is positive at q (no contact, singularity or joint stop), and β₀, β⊥."""
-        families, beta_0, beta_perp = self._factors(q, params)
-        return bool(min(float(x) for x in families.nonzeros()) > 0.0), float(beta_0), float(beta_perp)
-
-    def _on_level(self, q: list[float], params: list[float], level: float) -> list[float] | None:
-        """q moved by Newton steps along ∇_q h until h = level, or None if it fails or leaves the joint limits."""
-        for _ in range(PROJECTION_STEPS):
-            h, _, grad = self._belt(q, params)
-            error, grad = float(h) - level, [float(g) for g in grad.nonzeros()]
-            if abs(error) < PROJECTION_TOLERANCE:
-                break
-            norm2 = sum(g * g for g in grad)
-            if not norm2 > 0.0:
-                return None
-            q = [qi - error * gi / norm2 for qi, gi in zip(q, grad)]
-        else:
-            return None
-        within = all(lo < qi < hi for qi, (lo, hi) in zip(q, (link.q_limits for link in self.robot.links)))
-        return q if within else None
-
-    def state(self, rng: random.Random, belt: bool) -> dict[str, list[float]] | None:
-        """A random state of mode Φ (free, outside the belt) or, with `belt`, of modes B and tracking (free, in
-        the belt); None when the draw is not such a state.
-
-        q is uniform within the joint limits (for a belt state, then moved onto h = uniform in BELT_FRACTION·2δ),
-        q̇ uniform in QD_RANGE, F_T = −λ·q̇·tanh(‖q̇‖)/‖q̇‖ with λ uniform in [0, 1] (at most the dissipative term of
-        §V-A), p_d on g′ near the end effector, ṗ_d, p̈_d uniform within V_D_MAX, A_D_MAX.
-        """
-        params = self.params(rng)
-        q = [rng.uniform(link.q_limits[0], link.q_limits[1]) for link in self.robot.links]
-        qd = [rng.uniform(*QD_RANGE) for _ in q]
-        speed = math.sqrt(sum(x * x for x in qd))
-        damping = rng.uniform(0.0, 1.0) * math.tanh(speed) / speed
-        delta = SCENARIO["delta"]
-        level = 2.0 * delta * rng.uniform(*BELT_FRACTION)
-        offset = [rng.uniform(-P_D_OFFSET, P_D_OFFSET) for _ in range(3)]
-        v_d = [rng.uniform(-V_D_MAX, V_D_MAX) for _ in range(3)]
-        a_d = [rng.uniform(-A_D_MAX, A_D_MAX) for _ in range(3)]
-        if belt:
-            q = self._on_level(q, params, level)
-            if q is None:
-                return None
-        h, p, _ = self._belt(q, params)
-        clear, beta_0, beta_perp = self._clear(q, params)
-        if not clear or (beta_perp <= 0.0 if belt else (beta_0 <= 0.0 or float(h) <= 2.0 * delta)):
-            return None
-        return {
-            "q": q,
-            "qd": qd,
-            "f_t": [-damping * x for x in qd],
-            "params": params,
-            "p_d": self._on_g_prime([float(x) + o for x, o in zip(p.nonzeros(), offset)]),
-            "v_d": v_d,
-            "a_d": a_d,
-        }
-
-    def _on_g_prime(self, x: list[float]) -> list[float]:
-        """x moved radially onto the ellipsoid g, then ε⊥ along its inward normal: a point of g′."""
-        r = self.surface_rotation
-        local = _apply(_transpose(r), [x[i] - self.surface_center[i] for i in range(3)])
-        a = self.surface_axes
-        on_g = [v / math.sqrt(sum((local[i] / a[i]) ** 2 for i in range(3))) for v in local]
-        gradient = [on_g[i] / (a[i] * a[i]) for i in range(3)]
-        norm = math.sqrt(sum(g * g for g in gradient))
-        inside = [on_g[i] - SCENARIO["eps_perp"] * gradient[i] / norm for i in range(3)]
-        return [c + d for c, d in zip(self.surface_center, _apply(r, inside))]
 
 
 def navigation_specs(robot: Robot, layout: Layout) -> list[Spec]:
@@ -732,7 +480,10 @@ def golden_vectors(function: ca.Function, spec: Spec) -> list[Golden]:
             vectors.append(golden)
             if len(vectors) == spec.golden_count:
                 return vectors
-    raise ValueError(f"{function.name()}: only {len(vectors)} of {spec.golden_count} golden vectors drawn")
+    raise ValueError(
+        f"{function.name()}: only {len(vectors)} of {spec.golden_count} golden vectors drawn in "
+        f"{GOLDEN_ATTEMPTS * spec.golden_count} tries (the test scene fitted to the robot: codegen/golden_scene.py)"
+    )
 
 
 def casadi_c(function: ca.Function) -> dict[str, str]:
@@ -867,6 +618,18 @@ def model_constants() -> list[dict]:
     ]
 
 
+def build_error(path: Path, error: Exception) -> str:
+    """The one-line reason a robot file did not build, naming the file (the loader's errors name it already)
+    and saying that nothing was written."""
+    message = " ".join(str(error).split()) or type(error).__name__
+    if not isinstance(error, ValueError):
+        message = f"{type(error).__name__}: {message}"
+    label = repo_path(path)
+    if not message.startswith(label):
+        message = f"{label}: {message}"
+    return f"{message} (nothing written: fix {label} or move it out of the robots folder)"
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--robots", type=Path, default=REPO / "codegen/robots", help="folder of robot files (*.toml)")
@@ -878,11 +641,13 @@ def main(argv: list[str] | None = None) -> int:
     if not robot_files:
         print(f"error: no robot files (*.toml) in {args.robots}", file=sys.stderr)
         return 1
-    try:
-        robots = [build_robot(path) for path in robot_files]
-    except RobotFileError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 1
+    robots = []
+    for path in robot_files:
+        try:
+            robots.append(build_robot(path))
+        except Exception as e:  # noqa: BLE001 - one line naming the file, never a traceback
+            print(f"error: {build_error(path, e)}", file=sys.stderr)
+            return 1
 
     tapes = {name: text for r in robots for name, text in r.tapes.items()}
     index = [

@@ -15,7 +15,7 @@ urdf_parser_py (ROS's parser, pinned in codegen/requirements.txt); this script o
   into `[tool]`; a fixed child link's inertial is added to its movable link's (rotated, parallel-axis
   theorem); those fixed to the base never move and are left out;
 - a continuous joint is taken only if the side file gives its `q_limits`; a prismatic, planar or floating
-  joint is refused.
+  joint is refused, and so is a chain of other than 6 movable joints (the runtime's `SerialArm<6>`).
 
 What URDF does not carry comes from the optional side file (TOML; codegen/README.md, "From a URDF"):
 
@@ -53,13 +53,15 @@ import re
 import sys
 import tempfile
 import tomllib
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from model.robot import RobotFileError, load_robot  # noqa: E402
+from model import navigation, singularities  # noqa: E402
+from model.robot import JOINTS, RobotFileError, load_robot  # noqa: E402
 from urdf_singularities import singularities_lines  # noqa: E402
 
 # The side file's defaults (module docstring; codegen/README.md).
@@ -324,8 +326,11 @@ def build(urdf_path: Path, base: str, tip: str, side_path: Path | None, name: st
         current = np.eye(4)
         bodies[-1].add(child.inertial, current)
         attach(child.name, current, next_joint)
-    if not links:
-        raise ImportError_(f"no revolute joint between {base!r} and {tip!r}")
+    if len(links) != JOINTS:
+        raise ImportError_(
+            f"the chain {base!r} → {tip!r} has {len(links)} revolute joints: surfnav runs arms of {JOINTS} "
+            "(7-joint arms are a later step)"
+        )
     for link, body in zip(links, bodies):
         link["mass"], link["com"], link["inertia"] = body.totals()
 
@@ -420,6 +425,13 @@ def build(urdf_path: Path, base: str, tip: str, side_path: Path | None, name: st
     return "\n".join(out)
 
 
+def check_buildable(robot) -> None:
+    """The checks of `make codegen` that need no golden vectors, so that a file it would refuse is not written:
+    the elbow measure's length L of a `[singularities]` table (codegen/model/singularities.py)."""
+    if robot.singularities is not None:
+        singularities.elbow_length(robot, partial(navigation.link_poses, robot))
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("urdf", type=Path, help="the URDF file")
@@ -448,9 +460,13 @@ def main(argv: list[str] | None = None) -> int:
             staged = Path(tmp) / out.name
             staged.write_text(text, encoding="utf-8")
             try:
-                load_robot(staged, label=str(out))
+                robot = load_robot(staged, label=str(out))
             except RobotFileError as e:
                 raise ImportError_(f"the written robot file is refused: {e}") from e
+            try:
+                check_buildable(robot)
+            except RobotFileError as e:
+                raise ImportError_(f"side file {args.side}: {e}") from e
             os.replace(staged, out)
     except ImportError_ as e:
         print(f"urdf_import: error: {e}", file=sys.stderr)

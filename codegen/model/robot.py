@@ -240,6 +240,9 @@ class _Table:
 
 _DH_KEYS = ("a", "d", "alpha", "offset")
 _JOINT_KEYS = ("origin_xyz", "origin_rpy", "axis")
+# The joints of every arm surfnav runs: its runtime is written for 6 (`SerialArm<6>`, one parameter layout), and
+# `make robot` refuses other chains; 7-joint arms are a later step.
+JOINTS = 6
 # How far from 1 the norm of a general joint's axis may be (rounding of the written digits); as src/robot.rs.
 AXIS_NORM_TOLERANCE = 1e-9
 
@@ -359,6 +362,11 @@ def load_robot(path: Path, label: str | None = None) -> Robot:
         raise top.error("name", f"{name!r} differs from the file name {path.name!r}")
     tool = top.table("tool")
     links = tuple(_read_link(t) for t in top.tables("links"))
+    if len(links) != JOINTS:
+        raise top.error(
+            "links",
+            f"{len(links)} joints: surfnav runs arms of {JOINTS} revolute joints (7-joint arms are a later step)",
+        )
     for i, link in enumerate(links):
         if link.is_dh != links[0].is_dh:
             forms = ("a general joint", "DH")

@@ -42,6 +42,8 @@ extern crate std;
 pub mod math;
 pub mod puma560_params;
 pub mod traits;
+pub mod ur10_params;
+pub mod ur3_params;
 pub mod ur5_params;
 pub use traits::{
     ControlFunctions, FORCE_PROFILE_CAPACITY, GeneratedDynamics, GeneratedRobot, ParamLayout,
@@ -49,6 +51,10 @@ pub use traits::{
 
 mod puma560_robot;
 pub use puma560_robot::Puma560;
+mod ur10_robot;
+pub use ur10_robot::Ur10;
+mod ur3_robot;
+pub use ur3_robot::Ur3;
 mod ur5_robot;
 pub use ur5_robot::Ur5;
 
@@ -84,6 +90,70 @@ mod puma560_nav_tracking;
 pub use puma560_nav_tracking::*;
 mod puma560_nav_tracking_hessian;
 pub use puma560_nav_tracking_hessian::*;
+mod ur10_belt_distance;
+pub use ur10_belt_distance::*;
+mod ur10_coriolis;
+pub use ur10_coriolis::*;
+mod ur10_dynamics_set;
+pub use ur10_dynamics_set::*;
+mod ur10_fk;
+pub use ur10_fk::*;
+mod ur10_frames;
+pub use ur10_frames::*;
+mod ur10_gravity;
+pub use ur10_gravity::*;
+mod ur10_inertia;
+pub use ur10_inertia::*;
+mod ur10_inverse_dynamics;
+pub use ur10_inverse_dynamics::*;
+mod ur10_jacobian;
+pub use ur10_jacobian::*;
+mod ur10_nav_approach;
+pub use ur10_nav_approach::*;
+mod ur10_nav_approach_hessian;
+pub use ur10_nav_approach_hessian::*;
+mod ur10_nav_factors;
+pub use ur10_nav_factors::*;
+mod ur10_nav_surface;
+pub use ur10_nav_surface::*;
+mod ur10_nav_surface_hessian;
+pub use ur10_nav_surface_hessian::*;
+mod ur10_nav_tracking;
+pub use ur10_nav_tracking::*;
+mod ur10_nav_tracking_hessian;
+pub use ur10_nav_tracking_hessian::*;
+mod ur3_belt_distance;
+pub use ur3_belt_distance::*;
+mod ur3_coriolis;
+pub use ur3_coriolis::*;
+mod ur3_dynamics_set;
+pub use ur3_dynamics_set::*;
+mod ur3_fk;
+pub use ur3_fk::*;
+mod ur3_frames;
+pub use ur3_frames::*;
+mod ur3_gravity;
+pub use ur3_gravity::*;
+mod ur3_inertia;
+pub use ur3_inertia::*;
+mod ur3_inverse_dynamics;
+pub use ur3_inverse_dynamics::*;
+mod ur3_jacobian;
+pub use ur3_jacobian::*;
+mod ur3_nav_approach;
+pub use ur3_nav_approach::*;
+mod ur3_nav_approach_hessian;
+pub use ur3_nav_approach_hessian::*;
+mod ur3_nav_factors;
+pub use ur3_nav_factors::*;
+mod ur3_nav_surface;
+pub use ur3_nav_surface::*;
+mod ur3_nav_surface_hessian;
+pub use ur3_nav_surface_hessian::*;
+mod ur3_nav_tracking;
+pub use ur3_nav_tracking::*;
+mod ur3_nav_tracking_hessian;
+pub use ur3_nav_tracking_hessian::*;
 mod ur5_belt_distance;
 pub use ur5_belt_distance::*;
 mod ur5_coriolis;
@@ -141,6 +211,38 @@ pub const PUMA560_N_SPHERES: usize = 4;
 pub const PUMA560_ROBOT_FILE_FNV1A64: u64 = 0xfa34_c3e0_7fad_4930;
 
 /// number of joints
+pub const UR10_NQ: usize = 6;
+/// obstacle slots of the parameter vector
+pub const UR10_OBSTACLE_CAPACITY: usize = 4;
+/// bad-region slots of the parameter vector
+pub const UR10_BAD_REGION_CAPACITY: usize = 4;
+/// points of a tracking force profile the controller holds
+pub const UR10_FORCE_PROFILE_CAPACITY: usize = 16;
+/// length of the navigation functions' parameter vector
+pub const UR10_NP: usize = 172;
+/// spheres of the robot's volume (robot file \[\[spheres\]\])
+pub const UR10_N_SPHERES: usize = 17;
+/// The 64-bit FNV-1a hash of `codegen/robots/ur10.toml`, the robot file the `ur10_*` functions were generated
+/// from: a file whose hash differs has changed since `make codegen`.
+pub const UR10_ROBOT_FILE_FNV1A64: u64 = 0xd58b_07ff_1b72_0ee1;
+
+/// number of joints
+pub const UR3_NQ: usize = 6;
+/// obstacle slots of the parameter vector
+pub const UR3_OBSTACLE_CAPACITY: usize = 4;
+/// bad-region slots of the parameter vector
+pub const UR3_BAD_REGION_CAPACITY: usize = 4;
+/// points of a tracking force profile the controller holds
+pub const UR3_FORCE_PROFILE_CAPACITY: usize = 16;
+/// length of the navigation functions' parameter vector
+pub const UR3_NP: usize = 172;
+/// spheres of the robot's volume (robot file \[\[spheres\]\])
+pub const UR3_N_SPHERES: usize = 13;
+/// The 64-bit FNV-1a hash of `codegen/robots/ur3.toml`, the robot file the `ur3_*` functions were generated
+/// from: a file whose hash differs has changed since `make codegen`.
+pub const UR3_ROBOT_FILE_FNV1A64: u64 = 0xc79d_b6f3_9567_0144;
+
+/// number of joints
 pub const UR5_NQ: usize = 6;
 /// obstacle slots of the parameter vector
 pub const UR5_OBSTACLE_CAPACITY: usize = 4;
@@ -162,6 +264,6 @@ pub const UR5_ROBOT_FILE_FNV1A64: u64 = 0x881d_7654_fa29_204f;
 #[macro_export]
 macro_rules! with_navigating_robots {
     ($m:ident) => {
-        $m!(Puma560, Ur5);
+        $m!(Puma560, Ur10, Ur3, Ur5);
     };
 }
