@@ -107,7 +107,7 @@ python-test: python-install
 	$(CARGO) test --quiet $(WORKSPACE) --profile $(TEST_PROFILE) --no-run
 	SURFNAV_BIN=$(PY_TARGET)/$(TEST_PROFILE)/surfnav $(VENV)/bin/pytest -q python/tests
 
-## pinocchio-test: the UR5 imported from its URDF against Pinocchio on the same URDF (tests/pinocchio/,
+## pinocchio-test: the UR3, UR5 and UR10 imported from their URDFs against Pinocchio on the same URDF (tests/pinocchio/,
 ## Pinocchio pinned in tests/pinocchio/requirements.txt, installed into $(VENV); pytest from python-install's).
 .PHONY: pinocchio-test
 PIN_STAMP := $(VENV)/.pinocchio-requirements-installed

@@ -40,7 +40,10 @@ pub fn generated_model_terms(robot: &Robot, state: &JointState) -> Option<ModelT
     fn terms<R: GeneratedDynamics<NQ>>(robot: &Robot, state: &JointState) -> Option<ModelTerms> {
         is_generated::<R, NQ>(robot).then(|| ModelTerms::generated::<R>(state))
     }
-    terms::<Generated>(robot, state).or_else(|| terms::<surfnav_generated::Ur5>(robot, state))
+    terms::<Generated>(robot, state)
+        .or_else(|| terms::<surfnav_generated::Ur5>(robot, state))
+        .or_else(|| terms::<surfnav_generated::Ur3>(robot, state))
+        .or_else(|| terms::<surfnav_generated::Ur10>(robot, state))
 }
 
 /// The switched controller for [`Generated`]'s dimensions, on the functions `F` (the generated ones by

@@ -1,7 +1,8 @@
 //! The UR5's generated navigation functions (codegen/robots/ur5.toml: general joints, its `[singularities]`
 //! table, 13 spheres, a tool): the checks every robot runs (tests/common/navigation.rs: generated vs the
 //! hand-written ones of the same file vs CasADi's own evaluation, the tapes' golden vectors drawn in the
-//! paper's scene in the UR5's base frame; then finite differences), its parameter layout and its traits.
+//! test scene fitted to the UR5, codegen/golden_scene.py; then finite differences), its parameter layout and
+//! its traits. tests/navigation_ur3_ur10.rs runs the same checks on the UR3 and the UR10.
 
 mod common;
 

@@ -16,31 +16,16 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use common::venv::ROOT;
 use common::{States, rel_diff};
 use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
 use surfnav::{arm::SerialArm, robot::Robot};
 
 const TOLERANCE: f64 = 1e-12;
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 /// The venv's python if it can import the URDF parser, else None (after saying why).
 fn python() -> Option<PathBuf> {
-    let python = Path::new(ROOT).join(".venv/bin/python");
-    if !python.exists() {
-        eprintln!("skipped: no {} (run `make codegen`)", python.display());
-        return None;
-    }
-    let probe = Command::new(&python)
-        .args(["-c", "import urdf_parser_py.urdf"])
-        .output()
-        .expect("run the venv's python");
-    if !probe.status.success() {
-        eprintln!(
-            "skipped: the venv has no urdf_parser_py (run `make robot` or `make codegen-check`)"
-        );
-        return None;
-    }
-    Some(python)
+    common::venv::python_with("urdf_parser_py.urdf")
 }
 
 fn import(python: &Path, urdf: &Path, side: Option<&Path>, out: &Path) -> Output {
@@ -206,9 +191,26 @@ fn imported_urdf_has_the_joints_files_kinematics_and_dynamics() {
     assert!(worst.iter().all(|&d| d <= TOLERANCE), "{shown:?}");
 }
 
-/// A two-joint URDF: `world` → (joint `first`, of type `kind`) → `a` → (revolute `second`) → `tcp`.
-fn two_joint_urdf(kind: &str) -> String {
+/// A six-joint URDF: `world` → (joint `first`, of type `kind`) → `a` → (revolute `second`) → `b` → … →
+/// (revolute `sixth`) → `tcp`; surfnav runs 6-joint arms, and `make robot` refuses other chains.
+fn six_joint_urdf(kind: &str) -> String {
     let inertial = r#"<inertial><origin xyz="0 0 0.1"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
+    let more: String = ["third", "fourth", "fifth", "sixth"]
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let (parent, child) = (["b", "c", "d", "e"][k], ["c", "d", "e", "tcp"][k]);
+            let axis = if k % 2 == 0 { "0 0 1" } else { "0 1 0" };
+            format!(
+                r#"  <joint name="{name}" type="revolute">
+    <parent link="{parent}"/><child link="{child}"/><origin xyz="0 0 0.1"/><axis xyz="{axis}"/>
+    <limit lower="-2" upper="2" velocity="2" effort="10"/>
+  </joint>
+  <link name="{child}">{inertial}</link>
+"#
+            )
+        })
+        .collect();
     format!(
         r#"<?xml version="1.0"?>
 <robot name="two">
@@ -219,22 +221,22 @@ fn two_joint_urdf(kind: &str) -> String {
   </joint>
   <link name="a">{inertial}</link>
   <joint name="second" type="revolute">
-    <parent link="a"/><child link="tcp"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/>
+    <parent link="a"/><child link="b"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/>
     <limit lower="-2" upper="2" velocity="2" effort="10"/>
   </joint>
-  <link name="tcp">{inertial}</link>
-</robot>
+  <link name="b">{inertial}</link>
+{more}</robot>
 "#
     )
 }
 
-/// Runs the import of `two_joint_urdf(kind)` (with `side`, if any) into an empty folder.
-fn import_two(kind: &str, side: Option<&str>) -> Option<(Output, tempfile::TempDir, PathBuf)> {
+/// Runs the import of `six_joint_urdf(kind)` (with `side`, if any) into an empty folder.
+fn import_six(kind: &str, side: Option<&str>) -> Option<(Output, tempfile::TempDir, PathBuf)> {
     let python = python()?;
     let dir = tempfile::tempdir().unwrap();
     let inputs = tempfile::tempdir().unwrap();
     let urdf = inputs.path().join("two.urdf");
-    std::fs::write(&urdf, two_joint_urdf(kind)).unwrap();
+    std::fs::write(&urdf, six_joint_urdf(kind)).unwrap();
     let side_path = inputs.path().join("side.toml");
     if let Some(side) = side {
         std::fs::write(&side_path, side).unwrap();
@@ -258,7 +260,7 @@ fn assert_refused(output: &Output, dir: &Path, needles: &[&str]) {
 
 #[test]
 fn a_prismatic_joint_is_refused_by_name() {
-    let Some((output, dir, _)) = import_two("prismatic", None) else {
+    let Some((output, dir, _)) = import_six("prismatic", None) else {
         return;
     };
     assert_refused(&output, dir.path(), &["'first'", "prismatic"]);
@@ -266,13 +268,13 @@ fn a_prismatic_joint_is_refused_by_name() {
 
 #[test]
 fn a_continuous_joint_needs_limits_from_the_side_file() {
-    let Some((output, dir, _)) = import_two("continuous", None) else {
+    let Some((output, dir, _)) = import_six("continuous", None) else {
         return;
     };
     assert_refused(&output, dir.path(), &["'first'", "continuous", "q_limits"]);
 
     let side = "[joints.first]\nq_limits = [-3.0, 3.0]\n";
-    let Some((output, _dir, out)) = import_two("continuous", Some(side)) else {
+    let Some((output, _dir, out)) = import_six("continuous", Some(side)) else {
         return;
     };
     assert!(output.status.success(), "{}", stderr(&output));
@@ -287,7 +289,7 @@ fn a_continuous_joint_needs_limits_from_the_side_file() {
             .iter()
             .all(|l| l.motor_inertia == 0.0 && l.gear_ratio == 1.0)
     );
-    assert_eq!(robot.spheres.len(), 2);
+    assert_eq!(robot.spheres.len(), 6);
     assert_eq!(robot.links[1].origin_xyz, Some([0.0, 0.0, 0.3]));
     assert_eq!(robot.links[1].axis, Some([0.0, 1.0, 0.0]));
 }
@@ -302,19 +304,19 @@ fn a_bad_singularity_table_in_the_side_file_is_refused_by_key() {
         )
     };
     // A joint name the chain does not have: the importer's own error.
-    let side = table("{ axes = [\"first\", \"third\"], sign_axis = \"second\" }");
-    let Some((output, dir, _)) = import_two("revolute", Some(&side)) else {
+    let side = table("{ axes = [\"first\", \"seventh\"], sign_axis = \"second\" }");
+    let Some((output, dir, _)) = import_six("revolute", Some(&side)) else {
         return;
     };
     assert_refused(
         &output,
         dir.path(),
-        &["singularities.wrist.axes", "'third'", "not a movable joint"],
+        &["singularities.wrist.axes", "'seventh'", "not a movable joint"],
     );
-    // Names that exist, but the elbow's three points name a joint twice (two joints only): refused by
+    // Names that exist, but the elbow's three points name a joint twice: refused by
     // codegen/model/robot.py's check of the written file, naming the key.
     let side = table("{ axes = [\"first\", \"second\"], sign_axis = \"second\" }");
-    let Some((output, dir, _)) = import_two("revolute", Some(&side)) else {
+    let Some((output, dir, _)) = import_six("revolute", Some(&side)) else {
         return;
     };
     assert_refused(
@@ -322,7 +324,63 @@ fn a_bad_singularity_table_in_the_side_file_is_refused_by_key() {
         dir.path(),
         &[
             "singularities.elbow.points",
-            "3 different joint numbers 1 … 2",
+            "3 different joint numbers 1 … 6",
         ],
+    );
+}
+
+#[test]
+fn a_seven_joint_arm_is_refused_with_its_count() {
+    // The Franka Panda of example-robot-data (tests/data/urdf/panda.urdf): 7 revolute joints to its hand.
+    let Some(python) = python() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("panda.toml");
+    let output = Command::new(&python)
+        .arg(Path::new(ROOT).join("codegen/urdf_import.py"))
+        .arg(Path::new(ROOT).join("tests/data/urdf/panda.urdf"))
+        .args(["--base", "panda_link0", "--tip", "panda_hand", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_refused(
+        &output,
+        dir.path(),
+        &["'panda_link0' → 'panda_hand'", "7 revolute joints", "6"],
+    );
+}
+
+#[test]
+fn a_singularity_entry_with_the_wrong_count_is_refused_by_key() {
+    let side = "[singularities]\n\
+                wrist = { axes = [\"fourth\", \"fifth\", \"sixth\"], sign_axis = \"fifth\" }\n\
+                elbow = { points = [\"second\", \"third\", \"fourth\"], axis = \"second\" }\n\
+                shoulder = { axes = [\"first\", \"second\"], point = \"sixth\" }\n";
+    let Some((output, dir, _)) = import_six("revolute", Some(side)) else {
+        return;
+    };
+    assert_refused(
+        &output,
+        dir.path(),
+        &["side file", "singularities.wrist.axes", "2 joint names"],
+    );
+}
+
+#[test]
+fn an_elbow_that_make_codegen_would_refuse_is_not_written() {
+    // The points of joints 2 and 3 of the test chain are 0.1 m apart along joint 1's axis at q = 0: L = 0,
+    // which `make codegen` would refuse; the import refuses it first, naming the side file's key.
+    let side = "[singularities]\n\
+                wrist = { axes = [\"fourth\", \"sixth\"], sign_axis = \"fifth\" }\n\
+                elbow = { points = [\"second\", \"third\", \"fourth\"], axis = \"first\" }\n\
+                shoulder = { axes = [\"first\", \"second\"], point = \"sixth\" }\n";
+    let Some((output, dir, _)) = import_six("revolute", Some(side)) else {
+        return;
+    };
+    assert_refused(
+        &output,
+        dir.path(),
+        &["side file", "singularities.elbow", "L = "],
     );
 }

@@ -1,9 +1,10 @@
 //! Helpers shared by the integration tests: the PUMA-560 robot file, seeded random states, tolerances, the
 //! golden vectors of the committed tapes and a finite-difference comparison; `navigation` holds the
-//! navigation tests every robot runs.
+//! navigation tests every robot runs; `venv` the project's Python for the code generator's scripts.
 #![allow(dead_code, unreachable_pub)]
 
 pub mod navigation;
+pub mod venv;
 
 use nalgebra::{Dim, Matrix, SVector, Storage};
 use rand::{Rng, SeedableRng};

@@ -1,9 +1,10 @@
-"""The UR5 imported from its URDF (codegen/robots/ur5.toml, `make robot` of codegen/robots/urdf/ur5_robot.urdf)
-against Pinocchio loading the same URDF: the end-effector pose, the Jacobian (world-aligned, at the tool
-frame), B (CRBA), C(q, q̇)q̇ (non-linear effects minus gravity), g and τ (RNEA), on 100 seeded states.
+"""The arms imported from their URDFs (codegen/robots/ur3.toml, ur5.toml, ur10.toml, `make robot` of
+codegen/robots/urdf/urN_robot.urdf) against Pinocchio loading the same URDF: the end-effector pose, the
+Jacobian (world-aligned, at the tool frame), B (CRBA), C(q, q̇)q̇ (non-linear effects minus gravity), g and τ
+(RNEA), on 100 seeded states each.
 
 Pinocchio is an independent implementation (its own URDF parser, spatial algebra and algorithms); surfnav's
-side is `surfnav model --robot codegen/robots/ur5.toml --json`, which evaluates the UR5's generated functions
+side is `surfnav model --robot codegen/robots/urN.toml --json`, which evaluates the arm's generated functions
 (`implementation` is checked). tests/generated_ur5.rs checks those against the hand-written model.
 """
 
@@ -14,20 +15,20 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-URDF = ROOT / "codegen/robots/urdf/ur5_robot.urdf"
-ROBOT = ROOT / "codegen/robots/ur5.toml"
+ARMS = ("ur3", "ur5", "ur10")
 SURFNAV = os.environ.get("SURFNAV_BIN", str(ROOT / "target/test-opt/surfnav"))
 TOLERANCE = 1e-10
 
 
-def surfnav_model(q, qd, qdd):
+def surfnav_model(robot, q, qd, qdd):
     def arg(v):
         return ",".join(repr(float(x)) for x in v)
 
     out = subprocess.run(
-        [SURFNAV, "model", "--robot", str(ROBOT), "--json", "--q", arg(q), "--qd", arg(qd), "--qdd", arg(qdd)],
+        [SURFNAV, "model", "--robot", str(robot), "--json", "--q", arg(q), "--qd", arg(qd), "--qdd", arg(qdd)],
         check=True,
         capture_output=True,
         text=True,
@@ -35,8 +36,8 @@ def surfnav_model(q, qd, qdd):
     return {k: np.array(v) if isinstance(v, list) else v for k, v in json.loads(out.stdout).items()}
 
 
-def pinocchio_model():
-    model = pin.buildModelFromUrdf(str(URDF))
+def pinocchio_model(urdf):
+    model = pin.buildModelFromUrdf(str(urdf))
     return model, model.createData(), model.getFrameId("tool0")
 
 
@@ -44,8 +45,10 @@ def relative(a, b):
     return np.max(np.abs(a - b)) / max(1.0, np.max(np.abs(b)))
 
 
-def test_the_imported_ur5_agrees_with_pinocchio():
-    model, data, tool = pinocchio_model()
+@pytest.mark.parametrize("arm", ARMS)
+def test_the_imported_arm_agrees_with_pinocchio(arm):
+    robot = ROOT / f"codegen/robots/{arm}.toml"
+    model, data, tool = pinocchio_model(ROOT / f"codegen/robots/urdf/{arm}_robot.urdf")
     assert model.nq == 6
     rng = np.random.default_rng(5)
     worst = {}
@@ -53,7 +56,7 @@ def test_the_imported_ur5_agrees_with_pinocchio():
         q = rng.uniform(-np.pi, np.pi, 6)
         qd = rng.uniform(-2.0, 2.0, 6)
         qdd = rng.uniform(-5.0, 5.0, 6)
-        ours = surfnav_model(q, qd, qdd)
+        ours = surfnav_model(robot, q, qd, qdd)
         assert not ours["armature"]
         assert ours["implementation"] == "generated", ours["implementation"]
 
@@ -76,6 +79,6 @@ def test_the_imported_ur5_agrees_with_pinocchio():
             ("tau", tau),
         ]:
             worst[name] = max(worst.get(name, 0.0), relative(ours[name], theirs))
-    print("largest relative differences:", {k: f"{v:.1e}" for k, v in worst.items()})
+    print(f"{arm}: largest relative differences:", {k: f"{v:.1e}" for k, v in worst.items()})
     for name, value in worst.items():
-        assert value < TOLERANCE, f"{name}: {value:e}"
+        assert value < TOLERANCE, f"{arm} {name}: {value:e}"
