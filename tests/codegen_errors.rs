@@ -32,7 +32,9 @@ fn assert_refused(edit: impl Fn(&str) -> String, needles: &[&str]) {
         .arg(&c)
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&output.stderr).trim_end().to_owned();
+    let stderr = String::from_utf8_lossy(&output.stderr)
+        .trim_end()
+        .to_owned();
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(!stderr.contains('\n'), "not one line: {stderr:?}");
     assert!(!stderr.contains("Traceback"), "{stderr}");
@@ -76,7 +78,10 @@ fn a_singularity_entry_with_the_wrong_count_is_refused_by_key() {
             "wrist = { axes = [4, 5, 6], sign_axis = 5 }",
         )
     };
-    assert_refused(edit, &["singularities.wrist.axes", "2 different joint numbers"]);
+    assert_refused(
+        edit,
+        &["singularities.wrist.axes", "2 different joint numbers"],
+    );
 }
 
 #[test]

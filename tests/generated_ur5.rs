@@ -8,8 +8,8 @@ use common::rel_diff;
 use nalgebra::{Matrix4, SMatrix, SVector};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use surfnav::arm::SerialArm;
 use surfnav::robot::Robot;
+use surfnav::robot::arm::SerialArm;
 use surfnav_generated::{self as generated, GeneratedDynamics};
 
 /// Two implementations of the same algebra in another order of operations.
@@ -23,7 +23,11 @@ fn check<R: GeneratedDynamics<6>>(file: &str) {
     ))
     .expect("the imported arm");
     assert_eq!(robot.name, R::NAME);
-    assert_eq!(robot.file_fnv1a64, R::ROBOT_FILE_FNV1A64, "run `make codegen`");
+    assert_eq!(
+        robot.file_fnv1a64,
+        R::ROBOT_FILE_FNV1A64,
+        "run `make codegen`"
+    );
     let arm = SerialArm::<6>::new(&robot).expect("6 joints");
     let mut rng = Pcg64::seed_from_u64(3);
     let mut worst = [0.0_f64; 6];

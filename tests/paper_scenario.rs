@@ -10,10 +10,11 @@
 //! allocator needs `unsafe`, which the workspace forbids.)
 
 use nalgebra::SVector;
-use surfnav::log::LoggedMode;
-use surfnav::robots::{Controller, Generated, Measurement};
+use surfnav::robot::generated::{Generated, Measurement};
 use surfnav::scenario::Scenario;
+use surfnav::simulation::log::LoggedMode;
 use surfnav::simulation::{self, Run};
+use surfnav::sweep::failure;
 
 fn scenario_file(name: &str) -> Scenario {
     let path = format!("{}/scenarios/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -38,6 +39,9 @@ fn assert_acceptance_with(scenario: &Scenario, run: &Run, v_increases: u64) {
     let s = &run.summary;
     let name = &scenario.name;
     println!("{name}: {s:#?}");
+    // What `surfnav run` exits 0 on: completed, no collision, no fault in force at the end.
+    assert_eq!(failure(scenario, run), None, "{name}");
+    assert_eq!(s.robot.name, scenario.robot.name);
 
     // Mode Φ reaches the belt in finite time and hands over to B exactly once.
     let t_switch = s
@@ -187,8 +191,33 @@ fn another_target_meets_every_bound() {
 }
 
 #[test]
+fn a_run_that_collided_or_ended_in_a_fault_fails_with_that_reason_first() {
+    // A completed run of the paper's scenario, then the same run as if it had collided, or had ended with
+    // a fault in force: `failure` (surfnav run's exit status 1) names the collision first, then the fault.
+    let scenario = Scenario::paper().unwrap();
+    let completed = run(&scenario);
+    assert_eq!(failure(&scenario, &completed), None);
+    let mut faulted = completed.clone();
+    let last = faulted.records.last_mut().unwrap();
+    last.faults = surfnav::simulation::log::FaultSet::NON_FINITE;
+    let reason = failure(&scenario, &faulted).expect("a fault in force at the end");
+    assert!(
+        reason.starts_with("a fault (") && reason.contains("still in force at the end"),
+        "{reason}"
+    );
+    let mut collided = faulted;
+    collided.summary.collisions = 3;
+    let reason = failure(&scenario, &collided).expect("a collision");
+    assert!(reason.starts_with("3 physics steps collided"), "{reason}");
+    // A fault that cleared before the end is no failure of its own.
+    let mut cleared = completed;
+    cleared.records[10].faults = surfnav::simulation::log::FaultSet::NON_FINITE;
+    assert_eq!(failure(&scenario, &cleared), None);
+}
+
+#[test]
 fn the_ur5_scenario_meets_every_bound() {
-    // A second robot, imported from its URDF, on its own generated functions (surfnav::robots::Which).
+    // A second robot, imported from its URDF, on its own generated functions (surfnav::robot::registry::Which).
     let scenario = scenario_file("ur5_melon.toml");
     assert_eq!(scenario.robot.name, "ur5");
     let run = run(&scenario);
@@ -207,7 +236,7 @@ fn moved_obstacles_meet_every_bound() {
         .monitor
         .pairs()
         .iter()
-        .filter(|p| matches!(p.pair.target, surfnav::monitor::Target::Obstacle(_)))
+        .filter(|p| matches!(p.pair.target, surfnav::plant::monitor::Target::Obstacle(_)))
         .filter_map(|p| p.minimum.map(|m| m.clearance))
         .fold(f64::INFINITY, f64::min);
     assert!(
@@ -249,7 +278,7 @@ fn stiff_surface_meets_every_bound() {
 #[test]
 fn faults_give_a_finite_safe_torque() {
     let scenario = Scenario::paper().expect("the embedded paper scenario");
-    let mut controller = Controller::from_scenario(&scenario, Generated::default());
+    let mut controller = scenario.controller(Generated::default());
     let m = Measurement {
         t: 0.0,
         q: scenario.q0.q,

@@ -19,7 +19,7 @@ use std::process::{Command, Output};
 use common::venv::ROOT;
 use common::{States, rel_diff};
 use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
-use surfnav::{arm::SerialArm, robot::Robot};
+use surfnav::robot::{Robot, arm::SerialArm};
 
 const TOLERANCE: f64 = 1e-12;
 
@@ -311,7 +311,11 @@ fn a_bad_singularity_table_in_the_side_file_is_refused_by_key() {
     assert_refused(
         &output,
         dir.path(),
-        &["singularities.wrist.axes", "'seventh'", "not a movable joint"],
+        &[
+            "singularities.wrist.axes",
+            "'seventh'",
+            "not a movable joint",
+        ],
     );
     // Names that exist, but the elbow's three points name a joint twice: refused by
     // codegen/model/robot.py's check of the written file, naming the key.

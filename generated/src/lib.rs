@@ -258,12 +258,18 @@ pub const UR5_N_SPHERES: usize = 13;
 /// from: a file whose hash differs has changed since `make codegen`.
 pub const UR5_ROBOT_FILE_FNV1A64: u64 = 0x881d_7654_fa29_204f;
 
-/// `$m!(A, B, …)` with the unit types of every robot that has navigation functions (each implements
-/// [`GeneratedRobot`]): a runtime dispatches over them without naming them, so a robot added by
-/// `make codegen` is one it runs.
+/// `$m!(A = "file", B = "file", …)` with the unit types of every robot that has navigation functions (each
+/// implements [`GeneratedRobot`]) and the robot file each was generated from (relative to the workspace
+/// root): a runtime dispatches over them without naming them, so a robot added by `make codegen` is one it
+/// runs.
 #[macro_export]
 macro_rules! with_navigating_robots {
     ($m:ident) => {
-        $m!(Puma560, Ur10, Ur3, Ur5);
+        $m!(
+            Puma560 = "codegen/robots/puma560.toml",
+            Ur10 = "codegen/robots/ur10.toml",
+            Ur3 = "codegen/robots/ur3.toml",
+            Ur5 = "codegen/robots/ur5.toml"
+        );
     };
 }

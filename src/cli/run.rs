@@ -1,5 +1,7 @@
 //! `surfnav run`: a scenario end to end (the paper's by default): approach, force on the surface, motion to
-//! a point, tracking; prints the summary and writes `summary.json`, `log.csv` and the figures.
+//! a point, tracking; prints the summary and writes `summary.json`, `log.csv` and the figures. Exit status 0
+//! for a completed, collision-free run with no fault in force at its end, 1 (with the reason in one line)
+//! for a run that collided, ended in a fault or did not complete its task, 2 for bad input.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -9,7 +11,7 @@ use clap::Args;
 use surfnav::report::{summary_table, write_report};
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
-use surfnav::sweep::{Outcome, StartId, draw_start};
+use surfnav::sweep::{Outcome, StartId, draw_start, failure};
 
 #[derive(Debug, Args)]
 pub(crate) struct RunArgs {
@@ -73,5 +75,14 @@ pub(crate) fn run(args: &RunArgs) -> Result<()> {
         write!(stdout, "{}", summary_table(&result.summary))?;
         writeln!(stdout, "wrote {} files to {}", written.len(), out.display())?;
     }
-    Ok(())
+    match failure(&scenario, &result) {
+        Some(reason) => Err(RunFailed(reason).into()),
+        None => Ok(()),
+    }
 }
+
+/// A run that ran to its end without completing its task safely (`sweep::failure`): exit status 1, its
+/// summary and files written all the same.
+#[derive(Debug, thiserror::Error)]
+#[error("the run failed: {0}")]
+pub(crate) struct RunFailed(pub(crate) String);

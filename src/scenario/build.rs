@@ -18,11 +18,11 @@ use super::{
     Control, Convergence, Disturbances, Scenario, ScenarioError, Sensors, Tracking, disturbance,
     invalid, placement, rates, tracking,
 };
-use crate::arm::SerialArm;
-use crate::model::NQ;
 use crate::navigation::NavScene;
 use crate::navigation::params::NavParams;
 use crate::robot::Robot;
+use crate::robot::arm::SerialArm;
+use crate::robot::model::NQ;
 
 /// The checked scenario of `file`; a relative robot file is taken from `dir`.
 pub(super) fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, ScenarioError> {
@@ -35,6 +35,7 @@ pub(super) fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, 
 /// frame.
 struct Read {
     robot: Robot,
+    robot_file: String,
     arm: SerialArm<NQ>,
     sensors: Sensors<NQ>,
     disturbances: Disturbances,
@@ -53,7 +54,7 @@ struct Read {
 /// The file's sections in order, each checked and transformed to the base frame.
 fn read(file: &ScenarioFile, dir: Option<&Path>) -> Result<Read, ScenarioError> {
     check_name(&file.name)?;
-    let (robot, arm) = placement::robot(&file.robot, dir)?;
+    let (robot, arm, robot_file) = placement::robot(&file.robot, dir)?;
     let sensors = disturbance::sensors(&file.sensors, arm.limits())?;
     let disturbances = disturbance::disturbances(&file.disturbances, arm.limits(), &sensors)?;
     let base = placement::base(&file.robot)?;
@@ -87,6 +88,7 @@ fn read(file: &ScenarioFile, dir: Option<&Path>) -> Result<Read, ScenarioError> 
     )?;
     Ok(Read {
         robot,
+        robot_file,
         arm,
         sensors,
         disturbances,
@@ -142,6 +144,7 @@ impl Read {
             name: file.name,
             description: file.description,
             robot: self.robot,
+            robot_file: self.robot_file,
             arm: self.arm,
             base: self.base,
             world: self.geometry.world(epsilon),
