@@ -235,7 +235,9 @@ SWEEPS = "paper-cell $(SWEEP_N) --in-target-cell" \
          "other-target-cell $(SWEEP_N) scenarios/other_target.toml --in-target-cell" \
          "moved-obstacles-cell $(SWEEP_N) scenarios/moved_obstacles.toml --in-target-cell" \
          "stiff-surface-cell $(SWEEP_N) scenarios/stiff_surface.toml --in-target-cell" \
-         "ur5-melon-cell $(SWEEP_N) scenarios/ur5_melon.toml --in-target-cell"
+         "ur5-melon-cell $(SWEEP_N) scenarios/ur5_melon.toml --in-target-cell" \
+         "ur3-melon-cell $(SWEEP_N) scenarios/ur3_melon.toml --in-target-cell" \
+         "ur10-melon-cell $(SWEEP_N) scenarios/ur10_melon.toml --in-target-cell"
 # SWEEP_ONLY: names of SWEEPS to rerun (e.g. `make sweep SWEEP_ONLY="ur5-melon-cell"`); the page keeps the
 # other sweeps' sections as they were, each with the commit it ran at.
 SWEEP_ONLY ?=

@@ -227,6 +227,30 @@ fn the_ur5_scenario_meets_every_bound() {
 }
 
 #[test]
+fn the_ur3_and_ur10_scenarios_meet_every_bound() {
+    // A small arm and a large one, each in ur5_melon.toml's scene scaled to its reach, on its own generated
+    // functions.
+    for (file, name, functions) in [
+        ("ur3_melon.toml", "ur3", "Ur3"),
+        ("ur10_melon.toml", "ur10", "Ur10"),
+    ] {
+        let scenario = scenario_file(file);
+        assert_eq!(scenario.robot.name, name);
+        let run = run(&scenario);
+        assert_acceptance(&scenario, &run);
+        assert_eq!(run.summary.robot.controller, functions);
+        let force = run
+            .summary
+            .tracking
+            .normal_force_rms_error_outside_bad_regions_n;
+        assert!(
+            force <= 0.1,
+            "{file}: tracking force RMS error outside bad regions {force} N"
+        );
+    }
+}
+
+#[test]
 fn moved_obstacles_meet_every_bound() {
     let scenario = scenario_file("moved_obstacles.toml");
     let run = run(&scenario);
