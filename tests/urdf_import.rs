@@ -246,11 +246,17 @@ fn import_six(kind: &str, side: Option<&str>) -> Option<(Output, tempfile::TempD
     Some((output, dir, out))
 }
 
-/// Exit 2, one line naming the joint, nothing left in the output folder.
+/// Exit 2, one error line naming the joint (after the import's notes, if any), nothing left in the output
+/// folder.
 fn assert_refused(output: &Output, dir: &Path, needles: &[&str]) {
-    let message = stderr(output);
-    assert_eq!(output.status.code(), Some(2), "{message}");
-    assert!(!message.contains('\n'), "not one line: {message:?}");
+    let all = stderr(output);
+    assert_eq!(output.status.code(), Some(2), "{all}");
+    let errors: Vec<&str> = all
+        .lines()
+        .filter(|l| !l.starts_with("urdf_import: note: "))
+        .collect();
+    assert_eq!(errors.len(), 1, "not one error line: {all:?}");
+    let message = errors[0];
     for needle in needles {
         assert!(message.contains(needle), "{needle:?} not in {message:?}");
     }
