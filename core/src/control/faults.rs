@@ -100,10 +100,11 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let dynamics = self.functions.dynamics_set(&q.into(), &qd.into());
         let b = SMatrix::<f64, NQ, NQ>::from_column_slice(dynamics.b());
         let j = SMatrix::<f64, 6, NQ>::from_column_slice(dynamics.j());
-        let mut tau = b * (-self.c.get(self.mode) * qd)
+        let target = self.safe_target(faults, &dynamics);
+        let mut tau = b * (-self.c.get(self.mode) * (qd - target.qd))
             + JointVector::<NQ>::from(*dynamics.c())
             + JointVector::<NQ>::from(*dynamics.g())
-            + j.tr_mul(&self.last_good_wrench);
+            + j.tr_mul(&target.wrench);
         if !tau.iter().all(|x| x.is_finite()) {
             // Only reachable if the model itself fails at a finite state: hold still, torque-free.
             tau = JointVector::<NQ>::zeros();

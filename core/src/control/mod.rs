@@ -63,7 +63,11 @@
 //!   reckoning: compensating gravity at a stale angle lets the arm sag in a long fault); a rate by the
 //!   difference of the joint's last two consecutive valid angles (as an encoder's rate is measured), or by
 //!   0 without them (a wild q̇ would make the damping wild); the wrench by the last valid one (which keeps
-//!   the contact where it was: without JᵀF the spring would push the end effector off the surface).
+//!   the contact where it was: without JᵀF the spring would push the end effector off the surface). A
+//!   navigation fault is the exception (`retreat.rs`): the state has left φ's domain, at a bad region or
+//!   an obstacle, and holding the contact would hold it there, so its safe torque lets the contact go and
+//!   damps q̇ about the joint rates that move the end effector along the surface's outward normal at
+//!   [`RETREAT_SPEED`], τ = B(q)(−c(q̇ − q̇_r)) + C + g, until the law is finite again.
 //!   [`Status::mode`] is then [`LoggedMode::Fault`]; the law resumes with the first valid measurement. A
 //!   joint with neither a valid angle nor a valid rate is compensated at its last angle and may sag: the
 //!   safe torque bridges a fault, it cannot hold a blind joint for long.
@@ -105,6 +109,7 @@ mod functions;
 mod laws;
 mod mode;
 mod pacing;
+mod retreat;
 mod shaping;
 mod status;
 mod trajectory;
@@ -124,6 +129,7 @@ pub use laws::{
 };
 pub use mode::{Mode, PerMode};
 pub use pacing::Slowdown;
+pub use retreat::RETREAT_SPEED;
 pub use status::{FaultSet, LoggedMode};
 pub use trajectory::{
     DIFFERENCE_STEP, FORCE_PROFILE_CAPACITY, ForceProfile, ParameterCurve, Trajectory,
