@@ -14,7 +14,12 @@ fn main() -> ExitCode {
         Err(error) => {
             // One line, naming what is wrong: anyhow's alternate form joins the causes with ": ".
             eprintln!("error: {error:#}");
-            ExitCode::from(2)
+            // 1: a run that went wrong (its files are written); 2: input that could not be used.
+            if error.downcast_ref::<cli::RunFailed>().is_some() {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::from(2)
+            }
         }
     }
 }

@@ -5,45 +5,51 @@ use std::path::PathBuf;
 
 use nalgebra::SVector;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
-use surfnav::robot::Robot;
+use pyo3::types::PyDict;
 use surfnav::robot::arm::SerialArm;
 use surfnav::robot::model::{Implementation, JointState, ModelTerms, NQ};
+use surfnav::robot::Robot;
+use surfnav::robot::registry::Which;
 
 use crate::arrays::{Input, Output, batch, type_name};
 use crate::{error, library_error, message_of};
 
-/// The robot `value` names: `None` or the embedded robot's name (`"puma560"`, [`surfnav::robot::generated::NAME`])
-/// for the robot file the generated code is built from, else a robot file's path.
+/// The robot `value` names: `None` for the embedded PUMA-560 ([`surfnav::robot::generated::NAME`]), a
+/// generated robot's name (`"ur10"`: its robot file as embedded, [`Which`]) or a robot file's path (an
+/// existing file wins over a name).
 fn robot_of(value: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
-    let path = match value.filter(|v| !v.is_none()) {
-        None => None,
-        Some(v)
-            if v.is_instance_of::<PyString>()
-                && v.extract::<String>()
-                    .is_ok_and(|s| s == surfnav::robot::generated::NAME) =>
-        {
-            None
-        }
-        Some(v) => Some(v.extract::<PathBuf>().map_err(|_| {
-            error(format!(
-                "robot: expected None, \"{}\" or a robot file's path, got {}",
-                surfnav::robot::generated::NAME,
-                type_name(v)
-            ))
-        })?),
+    let names = || {
+        Which::ALL
+            .iter()
+            .map(|w| format!("\"{}\"", w.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
     };
+    let Some(v) = value.filter(|v| !v.is_none()) else {
+        return Robot::embedded().map_err(|e| library_error(&e));
+    };
+    let path = v.extract::<PathBuf>().map_err(|_| {
+        error(format!(
+            "robot: expected None, a robot's name ({}) or a robot file's path, got {}",
+            names(),
+            type_name(v)
+        ))
+    })?;
+    if !path.exists() {
+        if let Some(which) = path.to_str().and_then(Which::named) {
+            return which.robot().map_err(|e| library_error(&e));
+        }
+    }
     match path {
-        None => Robot::embedded().map_err(|e| library_error(&e)),
-        Some(path) if !path.is_file() => Err(error(format!(
-            "robot: `{}` is not a known robot (\"{}\") nor a robot file: {}",
+        path if !path.is_file() => Err(error(format!(
+            "robot: `{}` is not a known robot ({}) nor a robot file: {}",
             path.display(),
-            surfnav::robot::generated::NAME,
+            names(),
             Robot::load(&path)
                 .err()
                 .map_or_else(|| "not a file".to_owned(), |e| message_of(&e))
         ))),
-        Some(path) => Robot::load(&path).map_err(|e| library_error(&e)),
+        path => Robot::load(&path).map_err(|e| library_error(&e)),
     }
 }
 
@@ -52,9 +58,9 @@ fn robot_of(value: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
 /// --json`` prints them.
 ///
 /// Each of ``q``, ``qd``, ``qdd`` is one state ``(6,)`` or a batch ``(N, 6)`` (one-row inputs are
-/// broadcast). ``robot``: ``None`` or ``"puma560"`` (the PUMA-560 the generated code is built from), or a
-/// robot file's path (evaluated by the generated code if it is that file, else by the hand-written
-/// version). ``rigid``: leave the motor armature G²Jm out of B and τ.
+/// broadcast). ``robot``: ``None`` (the PUMA-560), a generated robot's name (``"puma560"``, ``"ur3"``,
+/// ``"ur5"``, ``"ur10"``: every robot ``make codegen`` built, its file as embedded) or a robot file's path
+/// (evaluated by the generated code if it is one of those files, else by the hand-written version). ``rigid``: leave the motor armature G²Jm out of B and τ.
 ///
 /// Returns a ``dict``: ``robot`` (name), ``implementation`` (``"generated"`` or ``"hand-written"``),
 /// ``armature`` (bool), ``q``, ``qd``, ``qdd`` as given, ``pose`` (end-effector pose, homogeneous, m,

@@ -141,7 +141,9 @@ def test_non_finite_values_are_refused():
 
 def test_an_unknown_robot_is_a_one_line_error(cli):
     message = raised(surfnav.model, np.zeros(6), robot="kuka")
-    assert message.startswith('robot: `kuka` is not a known robot ("puma560") nor a robot file: kuka: ')
+    assert message.startswith(
+        'robot: `kuka` is not a known robot ("puma560", "ur10", "ur3", "ur5") nor a robot file: kuka: '
+    )
     assert raised(surfnav.model, np.zeros(6), robot=3).startswith("robot: expected None")
     # A robot file that does not parse: the command line's message.
     bad = INVALID / "robots" / "unparsable.toml"

@@ -64,6 +64,18 @@ def test_a_robot_file_without_generated_code_is_evaluated_by_the_hand_written_ve
     assert_same_terms(surfnav.model(q, qd, qdd, robot="puma560"), cli_model(cli, q, qd, qdd))
 
 
+@pytest.mark.parametrize("name", ["ur3", "ur5", "ur10"])
+def test_every_generated_robot_is_found_by_its_name(cli, name):
+    # By name: the robot file embedded in the library, evaluated by its generated code, as the file itself
+    # is by the command line.
+    file = ROOT / "codegen" / "robots" / f"{name}.toml"
+    for q, qd, qdd in STATES:
+        got = surfnav.model(q, qd, qdd, robot=name)
+        assert got["robot"] == name and got["implementation"] == "generated"
+        assert_same_terms(got, cli_model(cli, q, qd, qdd, "--robot", file))
+        assert_same_terms(got, surfnav.model(q, qd, qdd, robot=file))
+
+
 def test_a_batch_equals_each_state_alone():
     q = np.array([s[0] for s in STATES], dtype=float)
     qd = np.array([s[1] for s in STATES], dtype=float)

@@ -5,6 +5,8 @@ mod replay;
 mod run;
 mod sweep;
 
+pub(crate) use run::RunFailed;
+
 use clap::{Parser, Subcommand};
 
 /// Force control and motion on curved surfaces with navigation functions (see the README).

@@ -10,6 +10,7 @@ use serde_json::json;
 use surfnav::robot::Robot;
 use surfnav::robot::arm::SerialArm;
 use surfnav::robot::model::{Implementation, JointState, ModelTerms, NQ};
+use surfnav::robot::registry::Which;
 
 #[derive(Debug, Args)]
 pub(crate) struct ModelArgs {
@@ -28,14 +29,18 @@ pub(crate) struct ModelArgs {
     /// Leave the motor armature G²Jm out of B and τ.
     #[arg(long)]
     rigid: bool,
-    /// Robot file (TOML) [default: the PUMA-560 the generated code is built from].
+    /// A generated robot's name (`ur10`: its file as embedded) or a robot file (TOML) [default: the
+    /// PUMA-560 the generated code is built from].
     #[arg(long)]
     robot: Option<PathBuf>,
 }
 
 pub(crate) fn run(args: &ModelArgs) -> Result<()> {
     let robot = match &args.robot {
-        Some(path) => Robot::load(path)?,
+        Some(path) => match path.to_str().and_then(Which::named) {
+            Some(which) if !path.exists() => which.robot()?,
+            _ => Robot::load(path)?,
+        },
         None => Robot::embedded().context("embedded robot file")?,
     };
     let arm = SerialArm::<NQ>::new(&robot)?;
@@ -76,10 +81,12 @@ pub(crate) fn run(args: &ModelArgs) -> Result<()> {
         writeln!(out, "{}", serde_json::to_string_pretty(&value)?)?;
     } else {
         if terms.implementation == Implementation::HandWritten {
+            let names: Vec<&str> = Which::ALL.iter().map(|w| w.name()).collect();
             eprintln!(
-                "note: robot `{}` has no generated code (or its file changed since `make codegen`): \
-                 evaluated by the hand-written version",
-                robot.name
+                "note: robot `{}` is none of the generated robots ({}), or its file changed since \
+                 `make codegen`: evaluated by the hand-written version",
+                robot.name,
+                names.join(", ")
             );
         }
         writeln!(

@@ -9,7 +9,7 @@ use surfnav_generated::GeneratedRobot;
 use crate::control::{DynamicsView, pose_parts};
 use crate::robot::Robot;
 use crate::robot::arm::SerialArm;
-use crate::robot::model::is_generated;
+use crate::robot::registry::is_generated;
 
 /// The terms of the paper's eq. (1), B(q)q̈ + C(q, q̇) + g(q) + Jᵀ(q)F = τ, at one state, and the end
 /// effector's position, which the contact spring needs: everything the plant's right-hand side uses.

@@ -11,8 +11,9 @@ use crate::simulation::log::Summary;
 /// reads "never", and a value that is not finite (the NaN or infinity of a figure whose phase never came)
 /// reads `–`, never `NaN`.
 pub fn summary_table(summary: &Summary) -> String {
-    let rows = approach_rows(summary)
+    let rows = robot_rows(summary)
         .into_iter()
+        .chain(approach_rows(summary))
         .chain(surface_rows(summary))
         .chain(tracking_rows(summary))
         .chain(safety_rows(summary))
@@ -27,6 +28,24 @@ pub fn summary_table(summary: &Summary) -> String {
 
 /// A row of the table: its section (on the section's first row only), its label and its value.
 type Row = (&'static str, &'static str, String);
+
+/// The robot section: which robot ran, from which file, on which code.
+fn robot_rows(summary: &Summary) -> [Row; 3] {
+    let r = &summary.robot;
+    [
+        ("robot", "name", r.name.clone()),
+        (
+            "",
+            "file",
+            format!("{} (FNV-1a {})", r.file, r.file_fnv1a64),
+        ),
+        (
+            "",
+            "code",
+            format!("controller {}, plant {}", r.controller, r.plant),
+        ),
+    ]
+}
 
 /// The approach section: when mode Φ switched to B, and how many switches there were.
 fn approach_rows(summary: &Summary) -> [Row; 1] {

@@ -6,12 +6,13 @@
 use nalgebra::{Matrix4, SMatrix, SVector};
 use serde::Serialize;
 
-use surfnav_generated::GeneratedDynamics;
+use surfnav_generated::{GeneratedDynamics, GeneratedRobot};
 
 use crate::control::matrix;
 use crate::robot::Robot;
 use crate::robot::arm::SerialArm;
-use crate::robot::generated::Generated;
+use crate::robot::generated::NP;
+use crate::robot::registry::{Visit, Which};
 
 /// Number of joints of the arms surfnav is built for (the generated PUMA-560's).
 pub use crate::robot::generated::NQ;
@@ -43,11 +44,6 @@ pub struct ModelTerms {
     pub gravity: SVector<f64, NQ>,
     /// Inverse dynamics τ = B(q)q̈ + C(q, q̇)q̇ + g(q).
     pub tau: SVector<f64, NQ>,
-}
-
-/// Whether `robot` is the robot file `R` was generated from (same name and same bytes).
-pub fn is_generated<R: GeneratedDynamics<N>, const N: usize>(robot: &Robot) -> bool {
-    robot.name == R::NAME && robot.file_fnv1a64 == R::ROBOT_FILE_FNV1A64
 }
 
 impl ModelTerms {
@@ -116,12 +112,16 @@ pub struct JointState {
     pub qdd: SVector<f64, NQ>,
 }
 
-/// The terms of eq. (1) from the generated code of whichever generated robot `robot` is (the std layers'
-/// robot, or one with kinematics and dynamics only, such as the UR5 imported from its URDF); `None` for a
-/// robot file with no generated code, or changed since `make codegen`.
+/// The terms of eq. (1) from the generated code of whichever generated robot `robot` is ([`Which::of`]: every
+/// robot of the generated crate); `None` for a robot file with no generated code, or changed since
+/// `make codegen`.
 pub fn generated_model_terms(robot: &Robot, state: &JointState) -> Option<ModelTerms> {
-    fn terms<R: GeneratedDynamics<NQ>>(robot: &Robot, state: &JointState) -> Option<ModelTerms> {
-        is_generated::<R, NQ>(robot).then(|| ModelTerms::generated::<R>(state))
+    struct Terms<'a>(&'a JointState);
+    impl Visit for Terms<'_> {
+        type Output = ModelTerms;
+        fn visit<R: GeneratedRobot<NQ, NP, Robot = R>>(self) -> ModelTerms {
+            ModelTerms::generated::<R>(self.0)
+        }
     }
-    terms::<Generated>(robot, state).or_else(|| terms::<surfnav_generated::Ur5>(robot, state))
+    Which::of(robot).map(|which| which.visit(Terms(state)))
 }

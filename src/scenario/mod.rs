@@ -70,6 +70,7 @@ pub use disturbance::{
 };
 pub use geometry::{DrawnEllipsoid, WorldGeometry};
 pub use orientation::{Orientation, OrientationFile, angle_between, rpy_of};
+pub use placement::EMBEDDED_ROBOT;
 
 use std::path::{Path, PathBuf};
 
@@ -228,6 +229,9 @@ pub struct Scenario {
     pub description: String,
     /// The robot file.
     pub robot: Robot,
+    /// Where it was read from: `robot.file` resolved against the scenario's folder, or
+    /// [`EMBEDDED_ROBOT`].
+    pub robot_file: String,
     /// The hand-written arm of the robot file (inverse kinematics).
     pub arm: SerialArm<NQ>,
     /// The robot's base in the world frame (world ← base).

@@ -12,18 +12,18 @@ use crate::robot::arm::SerialArm;
 use crate::robot::model::NQ;
 use crate::robot::registry::Which;
 
-/// The robot of `robot.file` (relative to `dir`; the embedded PUMA-560 when absent) and its arm. The robot
-/// must be one the generated code was built from ([`Which`]): the navigation functions and the plant are compiled
-/// for it.
+/// The robot of `robot.file` (relative to `dir`; the embedded PUMA-560 when absent), its arm and the file
+/// as read ([`EMBEDDED_ROBOT`] for the embedded one). The robot must be one the generated code was built from
+/// ([`Which`]): the navigation functions and the plant are compiled for it.
 pub(super) fn robot(
     section: &RobotSection,
     dir: Option<&Path>,
-) -> Result<(Robot, SerialArm<NQ>), ScenarioError> {
-    let robot = match &section.file {
-        None => Robot::embedded()?,
+) -> Result<(Robot, SerialArm<NQ>, String), ScenarioError> {
+    let (robot, file) = match &section.file {
+        None => (Robot::embedded()?, EMBEDDED_ROBOT.to_owned()),
         Some(path) => {
             let full = dir.map_or_else(|| path.clone(), |d| d.join(path));
-            Robot::load(&full)?
+            (Robot::load(&full)?, full.display().to_string())
         }
     };
     if Which::of(&robot).is_none() {
@@ -39,8 +39,12 @@ pub(super) fn robot(
         ));
     }
     let arm = SerialArm::<NQ>::new(&robot)?;
-    Ok((robot, arm))
+    Ok((robot, arm, file))
 }
+
+/// [`crate::scenario::Scenario::robot_file`] of a scenario without `robot.file`: the PUMA-560's file,
+/// embedded in the binary.
+pub const EMBEDDED_ROBOT: &str = "embedded codegen/robots/puma560.toml";
 
 /// The robot's base in the world frame (world ← base), from a finite `robot.base_position` and
 /// `robot.base_rpy`.

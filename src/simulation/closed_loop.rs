@@ -13,7 +13,7 @@ use crate::plant::monitor::CollisionMonitor;
 use crate::plant::{PhysicsObserver, PhysicsSample, Plant, PlantDynamics};
 use crate::robot::generated::{NP, NQ};
 use crate::scenario::{Scenario, rpy_of};
-use crate::simulation::log::{FaultSet, LogRecord, LoggedMode};
+use crate::simulation::log::{FaultSet, LogRecord, LoggedMode, RobotRun};
 
 /// Passes every physics step to the monitor and keeps the period's smallest clearance.
 struct PeriodObserver<'a> {
@@ -200,7 +200,9 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
     /// events and the monitor.
     pub(super) fn finish(self, wall: f64) -> Run {
         let events = *self.controller.events();
+        let robot = RobotRun::of::<F, D>(&self.scenario.robot, &self.scenario.robot_file);
         let summary = self.figures.summary(
+            robot,
             &events,
             &self.monitor,
             self.lyapunov.increases(),

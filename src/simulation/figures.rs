@@ -9,7 +9,8 @@ use crate::plant::monitor::CollisionMonitor;
 use crate::robot::model::NQ;
 use crate::scenario::{Scenario, angle_between};
 use crate::simulation::log::{
-    ApproachSummary, FaultSet, FaultSummary, LoggedMode, Summary, SurfaceSummary, TrackingSummary,
+    ApproachSummary, FaultSet, FaultSummary, LoggedMode, RobotRun, Summary, SurfaceSummary,
+    TrackingSummary,
 };
 
 /// Running figures of the tracking phase.
@@ -159,6 +160,7 @@ impl Figures {
     /// collisions, the Lyapunov check's count, the simulated time and the loop's wall time, s.
     pub(super) fn summary(
         self,
+        robot: RobotRun,
         events: &Events,
         monitor: &CollisionMonitor<NQ>,
         lyapunov_increases: u64,
@@ -171,6 +173,7 @@ impl Figures {
                 (pair.to_string(), m.clearance)
             });
         Summary {
+            robot,
             approach: ApproachSummary {
                 t_switch_s: events.first_switch,
                 switches: events.switches,

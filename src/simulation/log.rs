@@ -46,6 +46,8 @@ pub struct LogRecord {
 /// The figures of merit of a run (written as `summary.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
+    /// The robot that ran and the code that computed it.
+    pub robot: RobotRun,
     /// Mode Φ.
     pub approach: ApproachSummary,
     /// Mode B.
@@ -71,6 +73,53 @@ pub struct Summary {
     pub wall_time_s: f64,
     /// `sim_time_s / wall_time_s`.
     pub real_time_factor: f64,
+}
+
+/// The robot of a run: its name, its file and which code computed the controller's and the plant's terms.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct RobotRun {
+    /// The robot file's `name`.
+    pub name: String,
+    /// The robot file as the scenario read it (`robot.file` resolved against the scenario's folder, or the
+    /// embedded PUMA-560's).
+    pub file: String,
+    /// The 64-bit FNV-1a hash of that file (hex), the one the generated code was built from.
+    pub file_fnv1a64: String,
+    /// The controller's functions, by their Rust type (`Ur5`: the generated `ur5_*` functions).
+    pub controller: String,
+    /// The plant's model, by its Rust type (`GeneratedModel<Ur5, 6, 172>`: the generated `ur5_*` dynamics;
+    /// `SerialArm<6>`: the hand-written model of a scenario's `model_error`).
+    pub plant: String,
+}
+
+impl RobotRun {
+    /// The run of `robot` (read from `file`) with the control functions `F` on the plant model `D`.
+    pub fn of<F, D>(robot: &crate::robot::Robot, file: &str) -> RobotRun {
+        RobotRun {
+            name: robot.name.clone(),
+            file: file.to_owned(),
+            file_fnv1a64: format!("{:016x}", robot.file_fnv1a64),
+            controller: short_type_name(std::any::type_name::<F>()),
+            plant: short_type_name(std::any::type_name::<D>()),
+        }
+    }
+}
+
+/// A type's name without its module paths: `a::B<c::D, 6>` → `B<D, 6>`.
+fn short_type_name(full: &str) -> String {
+    let mut out = String::with_capacity(full.len());
+    let mut word = String::new();
+    for c in full.chars() {
+        if c.is_alphanumeric() || c == '_' || c == ':' {
+            word.push(c);
+        } else {
+            out.push_str(word.rsplit("::").next().unwrap_or(""));
+            word.clear();
+            out.push(c);
+        }
+    }
+    out.push_str(word.rsplit("::").next().unwrap_or(""));
+    out
 }
 
 /// What the faults of a run did (`crate::control`, "Faults").
@@ -126,4 +175,19 @@ pub struct TrackingSummary {
     pub normal_force_rms_error_outside_bad_regions_n: f64,
     /// The smallest distance from the end effector to a bad region while tracking, m (> 0: it stayed out).
     pub min_bad_region_clearance_m: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short_type_name;
+
+    #[test]
+    fn a_type_name_loses_its_module_paths_and_keeps_its_arguments() {
+        assert_eq!(
+            short_type_name("surfnav::plant::GeneratedModel<surfnav_generated::Ur5, 6, 172>"),
+            "GeneratedModel<Ur5, 6, 172>"
+        );
+        assert_eq!(short_type_name("surfnav_generated::Ur10"), "Ur10");
+        assert_eq!(short_type_name("Plain"), "Plain");
+    }
 }

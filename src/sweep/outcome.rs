@@ -100,6 +100,45 @@ impl Outcome {
     }
 }
 
+/// Why `run` of `scenario` failed, in one line, or `None` for a run that completed its task
+/// ([`Outcome::Completed`]) without a collision and ended with no fault in force: what `surfnav run`'s exit
+/// status 1 reports. A collision comes first, then a fault still in force at the end (one that never cleared:
+/// the controller ended on the safe torque or a held reading), then the task's [`Outcome`].
+pub fn failure(scenario: &Scenario, run: &Run) -> Option<String> {
+    let summary = &run.summary;
+    if summary.collisions > 0 {
+        return Some(format!(
+            "{} physics steps collided (smallest clearance {:.2} mm, {})",
+            summary.collisions,
+            summary.min_clearance_m * 1e3,
+            summary.min_clearance_pair
+        ));
+    }
+    if let Some(last) = run.records.last().filter(|r| !r.faults.is_empty()) {
+        let kinds: Vec<&str> = last.faults.names().collect();
+        let began = summary
+            .faults
+            .first_s
+            .map_or_else(String::new, |t| format!(", the first began at {t:.3} s"));
+        return Some(format!(
+            "a fault ({}) was still in force at the end, t = {:.3} s ({} periods on the safe torque{began})",
+            kinds.join(", "),
+            last.t,
+            summary.faults.safe_torque_periods
+        ));
+    }
+    match Outcome::of(scenario, run) {
+        Outcome::Completed => None,
+        Outcome::NoContact => Some("mode Φ never reached the belt within its phase limit".into()),
+        Outcome::NotConverged => Some("mode B did not converge within its phase limit".into()),
+        Outcome::Incomplete => Some(match (&scenario.tracking, run.events.tracking_start) {
+            (Some(_), None) => "mode B converged but tracking never started".into(),
+            _ => "the task did not run to its end (tracking not finished and settled)".into(),
+        }),
+        other => Some(format!("the run ended as {other}")),
+    }
+}
+
 impl fmt::Display for Outcome {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())

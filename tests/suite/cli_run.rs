@@ -49,6 +49,14 @@ fn the_paper_scenario_runs_and_writes_its_report() {
         );
     }
     assert_eq!(summary["collisions"], 0);
+    // The robot that ran, its file and the code: the PUMA-560's generated functions and dynamics.
+    assert_eq!(summary["robot"]["name"], "puma560");
+    assert_eq!(
+        summary["robot"]["file"],
+        "embedded codegen/robots/puma560.toml"
+    );
+    assert_eq!(summary["robot"]["controller"], "Puma560");
+    assert_eq!(summary["robot"]["plant"], "GeneratedModel<Puma560, 6, 172>");
     let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
     assert!(log.lines().count() > 1000, "log.csv has too few rows");
     for figure in [
@@ -106,4 +114,51 @@ fn a_bad_scenario_is_a_one_line_error_and_writes_nothing() {
         );
         assert!(!out.exists(), "{args:?}: wrote {}", out.display());
     }
+}
+
+/// The paper scenario with `edit` applied, written into `dir`.
+fn edited_paper(dir: &std::path::Path, edit: impl Fn(&str) -> String) -> std::path::PathBuf {
+    let paper =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml"))
+            .unwrap();
+    let edited = edit(&paper);
+    assert_ne!(edited, paper, "the edit changed nothing");
+    let path = dir.join("edited.toml");
+    std::fs::write(&path, edited).unwrap();
+    path
+}
+
+#[test]
+fn a_run_that_does_not_complete_its_task_exits_1_with_its_reason_and_writes_its_report() {
+    // Mode Φ given 0.2 s: it cannot reach the belt (the paper's switch is at about 3 s).
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = edited_paper(dir.path(), |paper| {
+        with_number(paper, "approach_max_s = ", "0.2")
+    });
+    let out = dir.path().join("out");
+    let output = surfnav(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert_eq!(
+        stderr.trim_end(),
+        "error: the run failed: mode Φ never reached the belt within its phase limit"
+    );
+    // The summary is printed and written all the same: the failure is the run's, not the input's.
+    assert!(String::from_utf8_lossy(&output.stdout).contains("switch Φ → B at"));
+    assert!(out.join("summary.json").is_file());
+}
+
+/// `text` with the number after the first `key` replaced by `value`.
+fn with_number(text: &str, key: &str, value: &str) -> String {
+    let start = text.find(key).expect("key") + key.len();
+    let end = start
+        + text[start..]
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap();
+    format!("{}{value}{}", &text[..start], &text[end..])
 }

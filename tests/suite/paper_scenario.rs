@@ -14,6 +14,7 @@ use surfnav::robot::generated::{Generated, Measurement};
 use surfnav::scenario::Scenario;
 use surfnav::simulation::log::LoggedMode;
 use surfnav::simulation::{self, Run};
+use surfnav::sweep::failure;
 
 fn scenario_file(name: &str) -> Scenario {
     let path = format!("{}/scenarios/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -38,6 +39,9 @@ fn assert_acceptance_with(scenario: &Scenario, run: &Run, v_increases: u64) {
     let s = &run.summary;
     let name = &scenario.name;
     println!("{name}: {s:#?}");
+    // What `surfnav run` exits 0 on: completed, no collision, no fault in force at the end.
+    assert_eq!(failure(scenario, run), None, "{name}");
+    assert_eq!(s.robot.name, scenario.robot.name);
 
     // Mode Φ reaches the belt in finite time and hands over to B exactly once.
     let t_switch = s
@@ -187,6 +191,31 @@ fn another_target_meets_every_bound() {
 }
 
 #[test]
+fn a_run_that_collided_or_ended_in_a_fault_fails_with_that_reason_first() {
+    // A completed run of the paper's scenario, then the same run as if it had collided, or had ended with
+    // a fault in force: `failure` (surfnav run's exit status 1) names the collision first, then the fault.
+    let scenario = Scenario::paper().unwrap();
+    let completed = run(&scenario);
+    assert_eq!(failure(&scenario, &completed), None);
+    let mut faulted = completed.clone();
+    let last = faulted.records.last_mut().unwrap();
+    last.faults = surfnav::simulation::log::FaultSet::NON_FINITE;
+    let reason = failure(&scenario, &faulted).expect("a fault in force at the end");
+    assert!(
+        reason.starts_with("a fault (") && reason.contains("still in force at the end"),
+        "{reason}"
+    );
+    let mut collided = faulted;
+    collided.summary.collisions = 3;
+    let reason = failure(&scenario, &collided).expect("a collision");
+    assert!(reason.starts_with("3 physics steps collided"), "{reason}");
+    // A fault that cleared before the end is no failure of its own.
+    let mut cleared = completed;
+    cleared.records[10].faults = surfnav::simulation::log::FaultSet::NON_FINITE;
+    assert_eq!(failure(&scenario, &cleared), None);
+}
+
+#[test]
 fn the_ur5_scenario_meets_every_bound() {
     // A second robot, imported from its URDF, on its own generated functions (surfnav::robot::registry::Which).
     let scenario = scenario_file("ur5_melon.toml");
@@ -195,6 +224,30 @@ fn the_ur5_scenario_meets_every_bound() {
     assert_acceptance(&scenario, &run);
     let force = run.summary.tracking.normal_force_rms_error_n;
     assert!(force <= 0.1, "tracking force RMS error {force} N");
+}
+
+#[test]
+fn the_ur3_and_ur10_scenarios_meet_every_bound() {
+    // A small arm and a large one, each in ur5_melon.toml's scene scaled to its reach, on its own generated
+    // functions.
+    for (file, name, functions) in [
+        ("ur3_melon.toml", "ur3", "Ur3"),
+        ("ur10_melon.toml", "ur10", "Ur10"),
+    ] {
+        let scenario = scenario_file(file);
+        assert_eq!(scenario.robot.name, name);
+        let run = run(&scenario);
+        assert_acceptance(&scenario, &run);
+        assert_eq!(run.summary.robot.controller, functions);
+        let force = run
+            .summary
+            .tracking
+            .normal_force_rms_error_outside_bad_regions_n;
+        assert!(
+            force <= 0.1,
+            "{file}: tracking force RMS error outside bad regions {force} N"
+        );
+    }
 }
 
 #[test]

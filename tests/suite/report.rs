@@ -13,8 +13,8 @@ use surfnav::report::{
     ForcePanel, ReportError, summary_table, write_force_comparison, write_report,
 };
 use surfnav::simulation::log::{
-    ApproachSummary, DrawnEllipsoid, FaultSet, FaultSummary, LogRecord, LoggedMode, Summary,
-    SurfaceSummary, TrackingSummary, WorldGeometry,
+    ApproachSummary, DrawnEllipsoid, FaultSet, FaultSummary, LogRecord, LoggedMode, RobotRun,
+    Summary, SurfaceSummary, TrackingSummary, WorldGeometry,
 };
 
 const FIGURES: [&str; 8] = [
@@ -154,6 +154,13 @@ fn run(hz: f64) -> Vec<LogRecord> {
 
 fn summary() -> Summary {
     Summary {
+        robot: RobotRun {
+            name: "puma560".into(),
+            file: "embedded codegen/robots/puma560.toml".into(),
+            file_fnv1a64: "fa34c3e07fad4930".into(),
+            controller: "Puma560".into(),
+            plant: "GeneratedModel<Puma560, 6, 172>".into(),
+        },
         approach: ApproachSummary {
             t_switch_s: Some(3.0),
             switches: 1,
@@ -626,6 +633,9 @@ fn a_long_run_is_decimated_for_drawing_but_logged_whole() {
 fn the_summary_table_is_aligned_and_says_what_happened() {
     let table = summary_table(&summary());
     for needle in [
+        "puma560",
+        "embedded codegen/robots/puma560.toml (FNV-1a fa34c3e07fad4930)",
+        "controller Puma560, plant GeneratedModel<Puma560, 6, 172>",
         "switch Φ → B at",
         "3.000 s (1 switch)",
         "0.84 mm",

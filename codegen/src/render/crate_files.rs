@@ -32,7 +32,7 @@ struct LibFile<'a> {
     robots: Vec<RobotConstants>,
     /// `(<robot>_robot, unit type)` of each robot that implements the generic traits.
     robot_types: Vec<(String, String)>,
-    /// The unit types of the robots with navigation functions (`GeneratedRobot`).
+    /// `Type = "robot file"` of each robot with navigation functions (`GeneratedRobot`).
     navigating_types: Vec<String>,
 }
 
@@ -121,7 +121,7 @@ pub fn lib_file(index: &Index, functions: &[Function]) -> Result<String, askama:
             })
             .collect(),
         navigating_types: super::robot::generic_robots(index)
-            .map(|r| super::robot::type_name(&r.name))
+            .map(|r| format!("{} = {:?}", super::robot::type_name(&r.name), r.file))
             .collect(),
     }
     .render()
