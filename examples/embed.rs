@@ -13,7 +13,7 @@ use std::error::Error;
 
 use nalgebra::{Matrix3, Rotation3, SVector, Vector3};
 use surfnav::control::{
-    Controller, ControllerConfig, Convergence, ForceProfile, LoggedMode, Measurement,
+    Controller, ControllerConfig, Convergence, ForceProfile, LoggedMode, LoopConfig, Measurement,
     ParameterCurve, PerMode, Pose, Sensors, Trajectory, surface_parameters,
 };
 use surfnav::navigation::params::NavParams;
@@ -177,6 +177,11 @@ fn main() -> Result<(), Box<dyn Error>> {
             convergence_filter: 0.0,
         },
         q0,
+        // Libfranka's torque-rate limit: no mode switch steps the torque.
+        real_loop: LoopConfig {
+            delay_periods: 0,
+            torque_rate_limit: 1000.0,
+        },
     };
 
     // 1. Once: the controller on the robot's generated functions (it checks the configuration).

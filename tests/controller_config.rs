@@ -119,6 +119,7 @@ fn a_parameter_vector_of_another_length_is_refused() {
         convergence: paper.convergence,
         sensors: paper.sensors,
         q0: paper.q0,
+        real_loop: paper.real_loop,
     };
     assert_ne!(100, <Generated as ParamLayout>::LEN);
     assert_eq!(

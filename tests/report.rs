@@ -178,6 +178,7 @@ fn summary() -> Summary {
         lyapunov_increases: 2,
         lyapunov_tolerance: 1e-9,
         faults: FaultSummary::default(),
+        real_loop: surfnav::simulation::log::LoopSummary::default(),
         sim_time_s: 12.0,
         wall_time_s: 1.92,
         real_time_factor: 6.25,

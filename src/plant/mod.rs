@@ -16,7 +16,10 @@
 //! - A [`PhysicsObserver`] (the [`CollisionMonitor`]) sees the state after every physics step, not only every
 //!   control period.
 //!
-//! Everything is in the robot's base frame. The model has no joint stops and no joint friction.
+//! - Joint friction and torque ripple ([`JointLosses`], [`Plant::set_joint_losses`], none by default) act
+//!   between the drive and the link at every RK4 stage.
+//!
+//! Everything is in the robot's base frame. The model has no joint stops.
 //!
 //! Cost: per physics step, four evaluations of the model ([`PlantDynamics::terms`]) and four 6×6 Cholesky
 //! solves. The terms at the end state of a step are kept: they are the next step's first RK4 stage (they do
@@ -25,10 +28,12 @@
 
 mod contact;
 mod dynamics;
+mod joint;
 pub mod monitor;
 
 pub use contact::{ContactModel, ContactState, FRICTION_SMOOTHING_SPEED, Penetration, penetration};
 pub use dynamics::{DynamicsTerms, Frames, GeneratedModel, PlantDynamics};
+pub use joint::{JOINT_FRICTION_SMOOTHING_SPEED, JointLosses};
 
 /// The std layers' generated robot ([`crate::robot::generated::Generated`]) as the plant's model.
 pub type GeneratedArm = GeneratedModel<
@@ -98,6 +103,9 @@ pub enum PlantError {
         /// The offending value.
         value: f64,
     },
+    /// Joint friction or ripple that is no physical one.
+    #[error("plant joint losses: {0}")]
+    JointLosses(String),
     /// A time given to [`Plant::set_state`] is not finite.
     #[error("plant time must be finite, got {0} s")]
     Time(f64),
@@ -204,6 +212,8 @@ pub struct Plant<D, const N: usize> {
     applied: SVector<f64, N>,
     /// Whether an actuator limit clipped it.
     clipped: bool,
+    /// The drives' friction and ripple.
+    joints: JointLosses<N>,
 }
 
 impl<D: PlantDynamics<N>, const N: usize> Plant<D, N> {
@@ -244,6 +254,7 @@ impl<D: PlantDynamics<N>, const N: usize> Plant<D, N> {
             actuator_limits: None,
             applied: SVector::zeros(),
             clipped: false,
+            joints: JointLosses::NONE,
         })
     }
 
@@ -263,6 +274,18 @@ impl<D: PlantDynamics<N>, const N: usize> Plant<D, N> {
         }
         self.actuator_limits = limits;
         Ok(())
+    }
+
+    /// Sets the drives' friction and ripple from the next step on.
+    pub fn set_joint_losses(&mut self, losses: JointLosses<N>) -> Result<(), PlantError> {
+        losses.check().map_err(PlantError::JointLosses)?;
+        self.joints = losses;
+        Ok(())
+    }
+
+    /// The drives' friction and ripple.
+    pub fn joint_losses(&self) -> &JointLosses<N> {
+        &self.joints
     }
 
     /// The torque the last step applied (N·m): the one given, clipped at the actuator limits.
@@ -366,7 +389,11 @@ impl<D: PlantDynamics<N>, const N: usize> Plant<D, N> {
     fn rk4(&mut self, tau: &SVector<f64, N>, h: f64) -> Option<()> {
         let (q0, v0) = (self.q, self.qd);
         // The first stage is the current state, whose terms and contact are kept from the last step.
-        let a1 = acceleration(&self.terms, &self.contact_state, tau)?;
+        let a1 = acceleration(
+            &self.terms,
+            &self.contact_state,
+            &self.link_torque(tau, &q0, &v0),
+        )?;
         let v2 = v0 + (0.5 * h) * a1;
         let a2 = self.stage(&(q0 + (0.5 * h) * v0), &v2, tau)?;
         let v3 = v0 + (0.5 * h) * a2;
@@ -393,7 +420,25 @@ impl<D: PlantDynamics<N>, const N: usize> Plant<D, N> {
         tau: &SVector<f64, N>,
     ) -> Option<SVector<f64, N>> {
         let terms = self.dynamics.terms(q, qd);
-        acceleration(&terms, &contact_at(self.contact.as_ref(), &terms, qd), tau)
+        acceleration(
+            &terms,
+            &contact_at(self.contact.as_ref(), &terms, qd),
+            &self.link_torque(tau, q, qd),
+        )
+    }
+
+    /// The torque reaching the links under the commanded `tau` at (q, q̇): `tau` itself without losses.
+    fn link_torque(
+        &self,
+        tau: &SVector<f64, N>,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        if self.joints.is_none() {
+            *tau
+        } else {
+            self.joints.link_torque(tau, q, qd)
+        }
     }
 
     /// Time, s.

@@ -55,7 +55,6 @@ fn read(file: &ScenarioFile, dir: Option<&Path>) -> Result<Read, ScenarioError> 
     check_name(&file.name)?;
     let (robot, arm) = placement::robot(&file.robot, dir)?;
     let sensors = disturbance::sensors(&file.sensors, arm.limits())?;
-    let disturbances = disturbance::disturbances(&file.disturbances, arm.limits(), &sensors)?;
     let base = placement::base(&file.robot)?;
     let geometry = Geometry::read(file, &base)?;
     let force = ForceAndBelt::read(&file.force, &file.belt, &geometry.surface)?;
@@ -85,6 +84,8 @@ fn read(file: &ScenarioFile, dir: Option<&Path>) -> Result<Read, ScenarioError> 
         &file.convergence,
         tracking.as_ref(),
     )?;
+    let disturbances =
+        disturbance::disturbances(&file.disturbances, arm.limits(), &sensors, control.rate_hz)?;
     Ok(Read {
         robot,
         arm,

@@ -28,6 +28,7 @@ impl Scenario {
             convergence: self.convergence,
             sensors: self.sensors,
             q0: self.q0.q.into(),
+            real_loop: self.control.real_loop,
         }
     }
 

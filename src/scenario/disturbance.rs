@@ -1,6 +1,7 @@
 //! What makes a run less than ideal, from the scenario's optional sections: the sensors' valid ranges
 //! (`[sensors]`), and the `[disturbances]`: Gaussian measurement noise, a plant whose link masses and
-//! inertias differ from the controller's model, and faults injected at run time. A scenario without them
+//! inertias differ from the controller's model, and faults injected at run time; the real loop's delays,
+//! joint friction, ripple and lost readings are read in `real_loop.rs`. A scenario without them
 //! runs exactly as before (the nominal plant, exact measurements, no fault).
 //!
 //! ```toml
@@ -20,6 +21,7 @@
 //!
 //! [disturbances.model_error] # the plant's link i has (1 + f_i)·mass and (1 + f_i)·inertia, same centre
 //! mass_fraction = [0.1, -0.1, 0.1, -0.1, 0.1, -0.1]   # of mass; the controller keeps the robot file's
+//! armature_fraction = [0.2, 0.2, 0.2, 0.2, 0.2, 0.2]  # the plant's motor armature is (1 + g_i)·G²Jm
 //!
 //! [disturbances.contact]     # the plant's contact; the controller keeps the spring of [surface]
 //! stiffness_scale = 2.0      # the plant's K_e over the scenario's (default 1)
@@ -52,13 +54,15 @@
 //!   even at fractions of 0 (the test `zero_model_error_plant_equals_the_generated_plant` compares the two).
 //!   Scaling a link's mass, first moment and inertia tensor about its centre of mass by one factor is a
 //!   heavier or lighter link of the same shape and material, so its inertia stays physical; the motor
-//!   armature G²Jm is the motor's, not the link's, and is not scaled.
+//!   armature G²Jm is the motor's, not the link's, and is not scaled by it: `armature_fraction` (per joint,
+//!   default 0) scales it on its own.
 //! - Noise and faults change only what the controller measures (and, for a torque limit, what the plant
 //!   applies): the log and the summary keep the plant's true state, so the acceptance numbers are those of
 //!   the arm, not of its sensors.
 
 use serde::Deserialize;
 
+use super::real_loop::{FrictionFile, LostFile, RealLoop, RealLoopFile, RippleFile, real_loop};
 use crate::robot::model::NQ;
 use crate::robot::{JointLimits, Robot};
 use crate::validate::{FieldError, non_negative, positive};
@@ -86,6 +90,11 @@ pub(crate) struct DisturbancesFile {
     contact: Option<ContactFile>,
     #[serde(default)]
     faults: Vec<FaultFile>,
+    measurement_delay_s: Option<f64>,
+    actuation_delay_s: Option<f64>,
+    friction: Option<FrictionFile>,
+    torque_ripple: Option<RippleFile>,
+    lost_measurements: Option<LostFile>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -109,7 +118,8 @@ struct ContactFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ModelErrorFile {
-    mass_fraction: [f64; NQ],
+    mass_fraction: Option<[f64; NQ]>,
+    armature_fraction: Option<[f64; NQ]>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -183,8 +193,11 @@ pub struct ContactError {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelError {
     /// f_i of each link: the plant's link i has (1 + f_i) times the robot file's mass, first moment and
-    /// inertia tensor about the centre of mass (> −1).
+    /// inertia tensor about the centre of mass (> −1; default 0).
     pub mass_fraction: [f64; NQ],
+    /// g_i of each joint: the plant's motor armature G²Jm is (1 + g_i) times the robot file's (> −1;
+    /// default 0), as a motor's rotor inertia is known to a few tens of percent.
+    pub armature_fraction: [f64; NQ],
 }
 
 impl ModelError {
@@ -192,10 +205,16 @@ impl ModelError {
     /// nothing takes it for the one the generated code was built from).
     pub fn plant_robot(&self, robot: &Robot) -> Robot {
         let mut plant = robot.clone();
-        for (link, f) in plant.links.iter_mut().zip(self.mass_fraction) {
+        for ((link, f), g) in plant
+            .links
+            .iter_mut()
+            .zip(self.mass_fraction)
+            .zip(self.armature_fraction)
+        {
             let scale = 1.0 + f;
             link.mass *= scale;
             link.inertia = link.inertia.map(|i| i * scale);
+            link.motor_inertia *= 1.0 + g;
         }
         plant.file_fnv1a64 = 0;
         plant
@@ -268,6 +287,8 @@ pub struct Disturbances {
     pub contact: Option<ContactError>,
     /// Faults, in the file's order.
     pub faults: Vec<Fault>,
+    /// The real loop's delays, joint friction, ripple and lost readings.
+    pub real_loop: RealLoop,
 }
 
 impl Disturbances {
@@ -277,6 +298,7 @@ impl Disturbances {
             && self.model_error.is_none()
             && self.contact.is_none()
             && self.faults.is_empty()
+            && self.real_loop.is_none()
     }
 }
 
@@ -312,11 +334,13 @@ pub(crate) fn sensors(
     })
 }
 
-/// The checked `[disturbances]`, for a robot with limits `limits` read through `sensors`.
+/// The checked `[disturbances]`, for a robot with limits `limits` read through `sensors`, controlled at
+/// `rate_hz`.
 pub(crate) fn disturbances(
     file: &DisturbancesFile,
     limits: &JointLimits<NQ>,
     sensors: &Sensors<NQ>,
+    rate_hz: f64,
 ) -> Result<Disturbances, FieldError> {
     let noise = match &file.noise {
         None => None,
@@ -331,18 +355,24 @@ pub(crate) fn disturbances(
     let model_error = match &file.model_error {
         None => None,
         Some(m) => {
-            for (k, &f) in m.mass_fraction.iter().enumerate() {
-                if !(f.is_finite() && f > -1.0) {
-                    return Err(FieldError::new(
-                        format!("disturbances.model_error.mass_fraction[{k}]"),
-                        format!(
-                            "must be finite and > -1 (the link's mass stays positive), got {f}"
-                        ),
-                    ));
+            let mass_fraction = m.mass_fraction.unwrap_or([0.0; NQ]);
+            let armature_fraction = m.armature_fraction.unwrap_or([0.0; NQ]);
+            for (name, fractions, what) in [
+                ("mass_fraction", &mass_fraction, "link's mass"),
+                ("armature_fraction", &armature_fraction, "motor's inertia"),
+            ] {
+                for (k, &f) in fractions.iter().enumerate() {
+                    if !(f.is_finite() && f > -1.0) {
+                        return Err(FieldError::new(
+                            format!("disturbances.model_error.{name}[{k}]"),
+                            format!("must be finite and > -1 (the {what} stays positive), got {f}"),
+                        ));
+                    }
                 }
             }
             Some(ModelError {
-                mass_fraction: m.mass_fraction,
+                mass_fraction,
+                armature_fraction,
             })
         }
     };
@@ -363,11 +393,23 @@ pub(crate) fn disturbances(
             friction: non_negative("disturbances.contact.friction", c.friction.unwrap_or(0.0))?,
         }),
     };
+    let real_loop = real_loop(
+        &RealLoopFile {
+            measurement_delay_s: file.measurement_delay_s,
+            actuation_delay_s: file.actuation_delay_s,
+            friction: file.friction.as_ref(),
+            torque_ripple: file.torque_ripple.as_ref(),
+            lost_measurements: file.lost_measurements.as_ref(),
+        },
+        rate_hz,
+        limits,
+    )?;
     Ok(Disturbances {
         noise,
         model_error,
         contact,
         faults,
+        real_loop,
     })
 }
 
@@ -608,7 +650,8 @@ mod tests {
         }
         let file: File = toml::from_str(text).map_err(|e| e.message().to_owned())?;
         let sensors = sensors(&file.sensors, &limits()).map_err(|e| e.to_string())?;
-        let d = disturbances(&file.disturbances, &limits(), &sensors).map_err(|e| e.to_string())?;
+        let d = disturbances(&file.disturbances, &limits(), &sensors, 1000.0)
+            .map_err(|e| e.to_string())?;
         Ok((sensors, d))
     }
 
@@ -781,6 +824,7 @@ mod tests {
         let robot = Robot::from_toml_str(crate::robot::generated::ROBOT_TOML).unwrap();
         let error = ModelError {
             mass_fraction: [0.1, -0.1, 0.2, 0.0, 0.5, -0.5],
+            armature_fraction: [0.2, 0.0, -0.2, 0.0, 0.0, 0.5],
         };
         let plant = error.plant_robot(&robot);
         for ((a, b), f) in robot
@@ -794,7 +838,14 @@ mod tests {
             for k in 0..6 {
                 assert!((b.inertia[k] - (1.0 + f) * a.inertia[k]).abs() <= 1e-15);
             }
-            assert_eq!(a.motor_inertia, b.motor_inertia);
+        }
+        for ((a, b), g) in robot
+            .links
+            .iter()
+            .zip(&plant.links)
+            .zip(error.armature_fraction)
+        {
+            assert!((b.armature_inertia() - (1.0 + g) * a.armature_inertia()).abs() <= 1e-15);
         }
         assert!(plant.validate().is_ok());
         assert_eq!(crate::robot::registry::Which::of(&plant), None);

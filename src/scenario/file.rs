@@ -150,6 +150,8 @@ pub(super) struct ControlSection {
     pub(super) speed_limit: Option<SpeedLimitFile>,
     pub(super) barrier: Option<bool>,
     pub(super) potential_weight: Option<f64>,
+    pub(super) delay_s: Option<f64>,
+    pub(super) torque_rate_limit_nm_s: Option<f64>,
 }
 
 /// `control.speed_limit`: v of the speed-bounded fields of modes Φ and B, rad/s.

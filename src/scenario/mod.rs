@@ -56,6 +56,7 @@ mod navigator_reference;
 mod orientation;
 mod placement;
 mod rates;
+mod real_loop;
 mod start;
 mod targets;
 mod tracking;
@@ -68,6 +69,7 @@ pub use disturbance::{
 };
 pub use geometry::{DrawnEllipsoid, WorldGeometry};
 pub use orientation::{Orientation, OrientationFile, angle_between, rpy_of};
+pub use real_loop::{LostMeasurements, MAX_DELAY_PERIODS, RealLoop};
 
 use std::path::{Path, PathBuf};
 
@@ -213,7 +215,15 @@ pub struct Control {
     /// λ of V = λP + ½‖q̇ − f‖² in modes Φ and B, and of the −λg term of law (8) that goes with it
     /// (`control.potential_weight`, > 0, default 1: the paper's V).
     pub potential_weight: f64,
+    /// The loop's delay the controller is told and predicts over (`control.delay_s`, whole periods,
+    /// default 0), and the torque-rate limit it commands within (`control.torque_rate_limit_nm_s`, N·m/s
+    /// per joint, default [`DEFAULT_TORQUE_RATE_LIMIT`]).
+    pub real_loop: crate::control::LoopConfig,
 }
+
+/// The torque-rate limit of a scenario that gives none, N·m/s per joint: libfranka's (`rate_limiting.h`,
+/// kMaxTorqueRate), the interface that stops a controller whose torque changes faster.
+pub const DEFAULT_TORQUE_RATE_LIMIT: f64 = 1000.0;
 
 pub use crate::control::Convergence;
 

@@ -3,9 +3,10 @@
 
 use super::file::{ControlSection, ConvergenceSection, PhasesSection, per_mode};
 use super::{
-    Control, Convergence, MAX_PHYSICS_STEPS, PROGRESS_CAP, ScenarioError, Tracking, invalid,
-    run_horizon,
+    Control, Convergence, DEFAULT_TORQUE_RATE_LIMIT, MAX_PHYSICS_STEPS, PROGRESS_CAP,
+    ScenarioError, Tracking, invalid, run_horizon,
 };
+use crate::control::LoopConfig;
 use crate::navigation::PerMode;
 use crate::validate::{non_negative, positive};
 
@@ -39,9 +40,23 @@ pub(super) fn read(
 
 /// `[control]` and `[phases]`: rates, c, limits and λ > 0, at least one substep; no speed limit is ∞.
 fn control(c: &ControlSection, phases: &PhasesSection) -> Result<Control, ScenarioError> {
+    let rate_hz = positive("control.rate_hz", c.rate_hz)?;
     Ok(Control {
+        real_loop: LoopConfig {
+            delay_periods: super::real_loop::periods("control.delay_s", c.delay_s, rate_hz)?,
+            torque_rate_limit: match c.torque_rate_limit_nm_s {
+                None => DEFAULT_TORQUE_RATE_LIMIT,
+                Some(limit) if limit > 0.0 => limit,
+                Some(limit) => {
+                    return Err(invalid(
+                        "control.torque_rate_limit_nm_s",
+                        format!("must be > 0 (inf: no limit), got {limit}"),
+                    ));
+                }
+            },
+        },
         c: per_mode("control.c", c.c, positive)?,
-        rate_hz: positive("control.rate_hz", c.rate_hz)?,
+        rate_hz,
         substeps: if c.substeps >= 1 {
             c.substeps
         } else {

@@ -6,6 +6,7 @@ use super::disturbances::{NoiseSource, inject_faults, plant_config};
 use super::figures::Figures;
 use super::lyapunov::LyapunovCheck;
 use super::period::Period;
+use super::real_loop::{LoopLine, Reading};
 use super::stop::StopRule;
 use super::{Run, SimulationError};
 use crate::control::{ControlFunctions, Controller, Measurement, Status};
@@ -39,6 +40,11 @@ pub(super) struct ClosedLoop<'s, F, D> {
     /// The wrench the sensor read at the end of the last period: the next period's reading.
     wrench: SVector<f64, 6>,
     noise: Option<NoiseSource>,
+    /// The real loop's delay lines and lost readings.
+    line: LoopLine,
+    /// Whether a reading has reached the controller yet (the first is never lost: the controller starts on
+    /// it).
+    started: bool,
     stop: StopRule,
     lyapunov: LyapunovCheck,
     figures: Figures,
@@ -55,7 +61,17 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
     ) -> Result<Self, SimulationError> {
         let dt = 1.0 / scenario.control.rate_hz;
         let config = plant_config(scenario)?;
-        let plant = Plant::new(dynamics, scenario.q0.q, SVector::zeros(), config)?;
+        let mut plant = Plant::new(dynamics, scenario.q0.q, SVector::zeros(), config)?;
+        let real_loop = &scenario.disturbances.real_loop;
+        plant.set_joint_losses(real_loop.joints)?;
+        let line = LoopLine::new(
+            real_loop,
+            Reading {
+                q: *plant.q(),
+                qd: *plant.qd(),
+                wrench: plant.measured_wrench(),
+            },
+        );
         let mut monitor = CollisionMonitor::<NQ>::new(
             &scenario.robot.spheres,
             &scenario.obstacles,
@@ -74,6 +90,8 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
             monitor,
             controller: scenario.controller(functions),
             noise: scenario.disturbances.noise.map(NoiseSource::new),
+            line,
+            started: false,
             stop,
             lyapunov: LyapunovCheck::default(),
             figures: Figures::new(scenario),
@@ -86,23 +104,32 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
     pub(super) fn period(&mut self) -> Result<bool, SimulationError> {
         let t = self.plant.t();
         let (q, qd) = (*self.plant.q(), *self.plant.qd());
-        let (measurement, dropout) = self.measure(t, q, qd)?;
+        let now = Reading {
+            q,
+            qd,
+            wrench: self.wrench,
+        };
+        let delivered = match self.line.measure(now) {
+            None if self.started => None,
+            delivered => Some(delivered.unwrap_or(now)),
+        };
+        self.started = true;
+        let (measurement, dropout) = self.measure(t, delivered)?;
         let normal_force = self.plant.contact().normal_force;
-        let tau = if dropout {
-            self.controller.step_without_wrench(&measurement)
-        } else {
-            self.controller.step(&measurement)
+        let tau = match measurement {
+            None => self.controller.step_lost(t),
+            Some(m) if dropout => self.controller.step_without_wrench(&m),
+            Some(m) => self.controller.step(&m),
         };
         let status = *self.controller.status();
-        let (position_base, rotation_base) = self.plant_pose(&status, &measurement, &q);
-        let min_clearance = self.step_plant(&tau.0)?;
+        let (position_base, rotation_base) = self.plant_pose(&status, measurement.as_ref(), &q);
+        let to_drives = self.line.actuate(tau.0);
+        let min_clearance = self.step_plant(&to_drives)?;
         let mut faults = status.faults;
-        let applied = if self.plant.clipped() {
+        if self.plant.clipped() {
             faults |= FaultSet::TORQUE_LIMIT;
-            *self.plant.applied_torque()
-        } else {
-            tau.0
-        };
+        }
+        let applied = *self.plant.applied_torque();
         self.figures.count_faults(t, faults, status.mode);
         self.lyapunov.check(&status, self.figures.in_fault());
         let scenario = self.scenario;
@@ -123,25 +150,37 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
         Ok(self.stop.stops(&self.controller, self.plant.t(), &status))
     }
 
-    /// The controller's reading at the period's start `t`: the plant's `q`, `q̇` and last wrench, with the
-    /// noise and the faults active at `t`; and whether the wrench is withheld. Sets the plant's actuator
-    /// limits of the faults for the period.
+    /// The controller's reading at the period's start `t`: the `delivered` q, `q̇` and wrench (the plant's
+    /// of `measurement_delay` periods ago; `None`: lost), with the noise and the faults active at `t`; and
+    /// whether the wrench is withheld. Sets the plant's actuator limits of the faults for the period.
     fn measure(
         &mut self,
         t: f64,
-        q: SVector<f64, NQ>,
-        qd: SVector<f64, NQ>,
-    ) -> Result<(Measurement<NQ>, bool), SimulationError> {
-        let wrench = self.wrench;
-        let mut measurement = Measurement { t, q, qd, wrench };
-        if let Some(noise) = &mut self.noise {
-            noise.apply(&mut measurement);
+        delivered: Option<Reading>,
+    ) -> Result<(Option<Measurement<NQ>>, bool), SimulationError> {
+        let mut measurement = delivered.map(|r| Measurement {
+            t,
+            q: r.q,
+            qd: r.qd,
+            wrench: r.wrench,
+        });
+        if let (Some(noise), Some(m)) = (&mut self.noise, &mut measurement) {
+            noise.apply(m);
         }
         let mut dropout = false;
         let disturbances = &self.scenario.disturbances;
         // Without faults the plant keeps no limits, as it was built.
         if !disturbances.faults.is_empty() {
-            let (withheld, limits) = inject_faults(disturbances, t, &mut measurement);
+            let mut scratch = measurement.unwrap_or(Measurement {
+                t,
+                q: SVector::zeros(),
+                qd: SVector::zeros(),
+                wrench: SVector::zeros(),
+            });
+            let (withheld, limits) = inject_faults(disturbances, t, &mut scratch);
+            if let Some(m) = &mut measurement {
+                *m = scratch;
+            }
             dropout = withheld;
             self.plant.set_actuator_limits(limits)?;
         }
@@ -153,10 +192,14 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
     fn plant_pose(
         &self,
         status: &Status,
-        measurement: &Measurement<NQ>,
+        measurement: Option<&Measurement<NQ>>,
         q: &SVector<f64, NQ>,
     ) -> (Vector3<f64>, Matrix3<f64>) {
-        if status.mode != LoggedMode::Fault && measurement.q == *q {
+        if status.mode != LoggedMode::Fault
+            && measurement.is_some_and(|m| m.q == *q)
+            && self.scenario.disturbances.real_loop.measurement_delay == 0
+            && self.scenario.control.real_loop.delay_periods == 0
+        {
             (status.position, status.rotation)
         } else {
             let pose = self.plant.dynamics().frames(q).end_effector;

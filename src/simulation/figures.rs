@@ -9,7 +9,8 @@ use crate::plant::monitor::CollisionMonitor;
 use crate::robot::model::NQ;
 use crate::scenario::{Scenario, angle_between};
 use crate::simulation::log::{
-    ApproachSummary, FaultSet, FaultSummary, LoggedMode, Summary, SurfaceSummary, TrackingSummary,
+    ApproachSummary, FaultSet, FaultSummary, LoggedMode, LoopSummary, Summary, SurfaceSummary,
+    TrackingSummary,
 };
 
 /// Running figures of the tracking phase.
@@ -90,6 +91,51 @@ impl TrackingFigures {
     }
 }
 
+/// The running figures of the real loop: what the drives saw and how close the tool came to a bad region.
+#[derive(Debug, Default)]
+struct LoopFigures {
+    saturated_periods: u64,
+    rate_limited_periods: u64,
+    /// The last period's applied torque and the largest |Δτ_i|/Δt so far.
+    last_torque: Option<nalgebra::SVector<f64, NQ>>,
+    max_torque_rate: f64,
+    /// Periods that started with the end effector inside a bad region, and the runs of them.
+    bad_region_periods: u64,
+    bad_region_entries: u64,
+    inside: bool,
+}
+
+impl LoopFigures {
+    fn add(&mut self, scenario: &Scenario, p: &Period) {
+        self.saturated_periods += u64::from(p.status.saturated);
+        self.rate_limited_periods += u64::from(p.status.rate_limited);
+        if let Some(last) = self.last_torque {
+            let rate = (p.applied - last).amax() * scenario.control.rate_hz;
+            self.max_torque_rate = self.max_torque_rate.max(rate);
+        }
+        self.last_torque = Some(p.applied);
+        let inside = scenario
+            .bad_regions
+            .iter()
+            .any(|b| b.distance(&p.position_base) < 0.0);
+        if inside {
+            self.bad_region_periods += 1;
+            self.bad_region_entries += u64::from(!self.inside);
+        }
+        self.inside = inside;
+    }
+
+    fn summary(&self) -> LoopSummary {
+        LoopSummary {
+            saturated_periods: self.saturated_periods,
+            rate_limited_periods: self.rate_limited_periods,
+            max_torque_rate_nm_s: self.max_torque_rate,
+            bad_region_periods: self.bad_region_periods,
+            bad_region_entries: self.bad_region_entries,
+        }
+    }
+}
+
 /// The running figures of the whole run.
 #[derive(Debug)]
 pub(super) struct Figures {
@@ -102,6 +148,7 @@ pub(super) struct Figures {
     faults: FaultSummary,
     /// Whether the last period had a fault (an episode goes on while periods with faults follow).
     in_fault: bool,
+    real_loop: LoopFigures,
 }
 
 impl Figures {
@@ -113,6 +160,7 @@ impl Figures {
             tracking: TrackingFigures::new(),
             faults: FaultSummary::default(),
             in_fault: false,
+            real_loop: LoopFigures::default(),
         }
     }
 
@@ -141,6 +189,7 @@ impl Figures {
 
     /// Adds the period `p` of `scenario` to the figures of its mode.
     pub(super) fn add(&mut self, scenario: &Scenario, p: &Period) {
+        self.real_loop.add(scenario, p);
         match p.status.mode {
             LoggedMode::Surface => {
                 // p_d2 as the controller steered to it: the file's, moved along N by the force loop.
@@ -188,6 +237,7 @@ impl Figures {
             lyapunov_increases,
             lyapunov_tolerance: LYAPUNOV_TOLERANCE,
             faults: self.faults,
+            real_loop: self.real_loop.summary(),
             sim_time_s,
             wall_time_s,
             real_time_factor: sim_time_s / wall_time_s,

@@ -65,12 +65,30 @@ pub struct Summary {
     pub lyapunov_tolerance: f64,
     /// The faults of the run.
     pub faults: FaultSummary,
+    /// What the drives saw and the bad regions' entries.
+    pub real_loop: LoopSummary,
     /// Simulated time, s.
     pub sim_time_s: f64,
     /// Wall-clock time of the simulation loop, s.
     pub wall_time_s: f64,
     /// `sim_time_s / wall_time_s`.
     pub real_time_factor: f64,
+}
+
+/// What the drives of a run saw, and whether the tool entered a bad region (checked at every period's
+/// start; the monitor's collisions count every physics step).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct LoopSummary {
+    /// Control periods whose torque the law shortened to tau_max.
+    pub saturated_periods: u64,
+    /// Control periods whose torque change the torque-rate limit shortened.
+    pub rate_limited_periods: u64,
+    /// The largest |τ_i(k+1) − τ_i(k)|·rate of the applied torque over the joints and periods, N·m/s.
+    pub max_torque_rate_nm_s: f64,
+    /// Periods that started with the end effector inside a bad region.
+    pub bad_region_periods: u64,
+    /// Runs of such periods: how often the tool entered one.
+    pub bad_region_entries: u64,
 }
 
 /// What the faults of a run did (`crate::control`, "Faults").

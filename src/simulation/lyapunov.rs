@@ -42,11 +42,11 @@ impl LyapunovCheck {
             }
             self.previous = Some((status.nav_mode, v, status.dissipating));
         }
-        if in_fault || status.saturated || status.adapted {
+        if in_fault || status.saturated || status.rate_limited || status.adapted {
             // This period's torque was not the law's on a valid measurement, or was the law's shortened to
             // tau_max (V̇ ≤ 0 holds only while it is not): V may rise over it. The summary counts those
             // periods (`saturated_periods`). With force feedback, ε⊥ moved: V is another function now
-            // (V̇ ≤ 0 holds for a frozen ε⊥).
+            // (V̇ ≤ 0 holds for a frozen ε⊥). A torque the rate limit shortened is not the law's either.
             self.previous = None;
         }
     }

@@ -45,6 +45,7 @@ mod figures;
 pub mod log;
 mod lyapunov;
 mod period;
+mod real_loop;
 mod stop;
 
 use std::time::Instant;

@@ -12,6 +12,12 @@ use surfnav::scenario::{PAPER_TOML, Scenario};
 /// regions to `speed` (1: the paper's time law) and `contact` as the body of `[disturbances.contact]`
 /// (empty: none).
 pub(crate) fn variant(k_e: f64, gain: (f64, f64), speed: f64, contact: &str) -> Scenario {
+    let text = variant_text(k_e, gain, speed, contact);
+    Scenario::from_toml_str(&text, None).unwrap_or_else(|e| panic!("K_e {k_e}, {contact}: {e}"))
+}
+
+/// The text of [`variant`]'s scenario, for a caller that adds keys of its own.
+pub(crate) fn variant_text(k_e: f64, gain: (f64, f64), speed: f64, contact: &str) -> String {
     // p_d2 of the file is on g′ at ε⊥ = 5 N / 10³ N/m; N is the ellipsoid's normal there (world frame,
     // axes 0.5, 0.3, 0.2 about the origin).
     let p = Vector3::new(0.2475, -0.1475, -0.1375);
@@ -35,7 +41,7 @@ pub(crate) fn variant(k_e: f64, gain: (f64, f64), speed: f64, contact: &str) -> 
     if !contact.is_empty() {
         text.push_str(&format!("\n[disturbances.contact]\n{contact}\n"));
     }
-    Scenario::from_toml_str(&text, None).unwrap_or_else(|e| panic!("K_e {k_e}, {contact}: {e}"))
+    text
 }
 
 /// `text` (a copy of the paper's file) with `force.feedback_gain = { surface = gain.0, tracking = gain.1 }`.

@@ -6,6 +6,7 @@
 use super::PerMode;
 use super::error::ConfigError;
 use super::functions::ParamLayout;
+use super::real_loop::{LoopConfig, MAX_DELAY_PERIODS};
 use super::trajectory::Trajectory;
 use super::types::{Convergence, Pose, Sensors};
 use crate::surface::Ellipsoid;
@@ -49,6 +50,8 @@ pub struct ControllerConfig<const NQ: usize, const NP: usize> {
     pub sensors: Sensors<NQ>,
     /// The joint angles at the start, rad: the safe torque's angles until a valid one is read.
     pub q0: [f64; NQ],
+    /// The loop's delay and the torque-rate limit ([`LoopConfig::default`]: the paper's ideal loop).
+    pub real_loop: LoopConfig,
 }
 
 /// A check of one value.
@@ -164,6 +167,18 @@ impl<const NQ: usize, const NP: usize> ControllerConfig<NQ, NP> {
         non_negative(
             "sensors.convergence_filter",
             self.sensors.convergence_filter,
+        )?;
+        check(
+            self.real_loop.delay_periods <= MAX_DELAY_PERIODS,
+            "real_loop.delay_periods",
+            "at most MAX_DELAY_PERIODS (50)",
+            self.real_loop.delay_periods as f64,
+        )?;
+        check(
+            self.real_loop.torque_rate_limit > 0.0,
+            "real_loop.torque_rate_limit",
+            "> 0 (infinity: no limit)",
+            self.real_loop.torque_rate_limit,
         )?;
         if let Some(tr) = &self.tracking {
             positive("tracking.duration", tr.duration())?;

@@ -16,6 +16,7 @@ use super::functions::{
 };
 use super::laws::{Dissipation, dissipative_force, saddle_set_p1};
 use super::pacing::ReferenceClock;
+use super::real_loop::LoopState;
 use super::shaping;
 use super::trajectory::Trajectory;
 use super::types::ReferenceSample;
@@ -93,6 +94,8 @@ pub struct Status {
     pub adapted: bool,
     /// Whether some joint's torque was clipped at `tau_max`.
     pub saturated: bool,
+    /// Whether the torque-rate limit shortened the change of some joint's torque.
+    pub rate_limited: bool,
     /// What was wrong with the measurement or the law this period (module documentation, "Faults").
     pub faults: FaultSet,
 }
@@ -171,6 +174,8 @@ pub struct Controller<F, const NQ: usize, const NP: usize> {
     pub(super) smoothed: Option<(Vector3<f64>, Matrix3<f64>, Vector3<f64>)>,
     pub(super) events: Events,
     pub(super) status: Status,
+    /// The real loop: its delay, the last commands and reading, the torque-rate limit.
+    pub(super) real_loop: LoopState<NQ>,
 }
 
 impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F, NQ, NP> {
@@ -250,8 +255,10 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
                 dissipating: false,
                 adapted: false,
                 saturated: false,
+                rate_limited: false,
                 faults: FaultSet::NONE,
             },
+            real_loop: LoopState::new(config.real_loop),
         }
     }
 
@@ -311,16 +318,16 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
 
     /// One control period: the torque for the measurement `m` (module documentation). Allocates nothing.
     pub fn step(&mut self, m: &Measurement<NQ>) -> Torque<NQ> {
-        self.step_sensed(m, true)
+        self.step_real(m, true)
     }
 
     /// One control period in which the force sensor gave no sample: `m.wrench` is not read, the last valid
     /// wrench is held (module documentation, "Faults"). Allocates nothing.
     pub fn step_without_wrench(&mut self, m: &Measurement<NQ>) -> Torque<NQ> {
-        self.step_sensed(m, false)
+        self.step_real(m, false)
     }
 
-    fn step_sensed(&mut self, m: &Measurement<NQ>, wrench_sampled: bool) -> Torque<NQ> {
+    pub(super) fn step_sensed(&mut self, m: &Measurement<NQ>, wrench_sampled: bool) -> Torque<NQ> {
         let (faults, qd_safe, valid) = self.check_measurement(m, wrench_sampled);
         if !valid {
             return self.safe_torque(m, faults, &qd_safe);
@@ -387,6 +394,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             dissipating: f_t != JointVector::<NQ>::zeros(),
             adapted,
             saturated: false,
+            rate_limited: false,
             faults,
         };
         if !(phi.is_finite() && u.iter().all(|x| x.is_finite())) {

@@ -105,6 +105,7 @@ mod functions;
 mod laws;
 mod mode;
 mod pacing;
+mod real_loop;
 mod shaping;
 mod status;
 mod trajectory;
@@ -124,6 +125,7 @@ pub use laws::{
 };
 pub use mode::{Mode, PerMode};
 pub use pacing::Slowdown;
+pub use real_loop::{LoopConfig, MAX_DELAY_PERIODS};
 pub use status::{FaultSet, LoggedMode};
 pub use trajectory::{
     DIFFERENCE_STEP, FORCE_PROFILE_CAPACITY, ForceProfile, ParameterCurve, Trajectory,

@@ -1,0 +1,200 @@
+//! The controller's side of a real arm's loop (docs/navigation.md, "The real loop"): the loop's delay it is
+//! told (`control.delay_s`), over which it predicts the state it measured with the model's own dynamics;
+//! readings that do not arrive; and the torque-rate limit a torque-controlled arm enforces (libfranka stops
+//! a controller whose torque changes faster than 1000 N·m/s on a joint), so that no switch of mode and no
+//! fault steps the torque.
+
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use nalgebra::ComplexField;
+use nalgebra::{SMatrix, SVector, Vector3};
+
+use super::controller::{Controller, Measurement, Torque};
+use super::functions::{ControlFunctions, DynamicsView, pose_parts};
+use super::types::JointVector;
+
+/// The longest loop delay the controller predicts over, in control periods: its history of torques is a
+/// fixed array of this length (no allocator). 50 periods is 50 ms at 1 kHz, far beyond any torque loop.
+pub const MAX_DELAY_PERIODS: usize = 50;
+
+/// What the controller knows of its loop ([`super::ControllerConfig::real_loop`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopConfig {
+    /// The delay between the plant's state and the reading that reaches the controller, plus the delay
+    /// from the command to the drives, in control periods (≤ [`MAX_DELAY_PERIODS`]; 0: none).
+    pub delay_periods: usize,
+    /// The largest |Δτ_i|/Δt the controller commands, N·m/s per joint (> 0; ∞: no limit).
+    pub torque_rate_limit: f64,
+}
+
+impl Default for LoopConfig {
+    /// The paper's ideal loop: no delay, no rate limit.
+    fn default() -> Self {
+        LoopConfig {
+            delay_periods: 0,
+            torque_rate_limit: f64::INFINITY,
+        }
+    }
+}
+
+/// The loop's state in the controller: the torques of the last periods, the last reading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct LoopState<const NQ: usize> {
+    config: LoopConfig,
+    /// The last `MAX_DELAY_PERIODS` commands, a ring: `torques[head]` is the latest.
+    torques: [JointVector<NQ>; MAX_DELAY_PERIODS],
+    head: usize,
+    /// Commands so far (up to MAX_DELAY_PERIODS).
+    count: usize,
+    /// The last reading that arrived, and how many periods have passed since.
+    last: Option<Measurement<NQ>>,
+    stale: usize,
+}
+
+impl<const NQ: usize> LoopState<NQ> {
+    /// No command yet, no reading.
+    pub(super) fn new(config: LoopConfig) -> Self {
+        LoopState {
+            config,
+            torques: [JointVector::zeros(); MAX_DELAY_PERIODS],
+            head: 0,
+            count: 0,
+            last: None,
+            stale: 0,
+        }
+    }
+
+    /// The command of `k` periods ago (k = 1: the last one); `None` before it.
+    fn command(&self, k: usize) -> Option<&JointVector<NQ>> {
+        (k >= 1 && k <= self.count)
+            .then(|| &self.torques[(self.head + MAX_DELAY_PERIODS - (k - 1)) % MAX_DELAY_PERIODS])
+    }
+
+    /// `tau` limited to the rate limit from the last command over `dt` (s), and kept as the last command;
+    /// whether the limit shortened it.
+    fn limit(&mut self, tau: JointVector<NQ>, dt: f64) -> (JointVector<NQ>, bool) {
+        let step = self.config.torque_rate_limit * dt;
+        let (out, limited) = match self.command(1) {
+            Some(last) if step.is_finite() => {
+                let out = JointVector::from_fn(|i, _| tau[i].clamp(last[i] - step, last[i] + step));
+                (out, out != tau)
+            }
+            _ => (tau, false),
+        };
+        self.head = (self.head + 1) % MAX_DELAY_PERIODS;
+        self.torques[self.head] = out;
+        self.count = (self.count + 1).min(MAX_DELAY_PERIODS);
+        (out, limited)
+    }
+}
+
+impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F, NQ, NP> {
+    /// One control period on a reading that arrived: the state predicted over the loop's delay from it
+    /// ([`Self::predict`]), the law's torque there, rate-limited.
+    pub(super) fn step_real(&mut self, m: &Measurement<NQ>, wrench_sampled: bool) -> Torque<NQ> {
+        self.real_loop.last = Some(*m);
+        self.real_loop.stale = 0;
+        let predicted = self.predict(m, self.real_loop.config.delay_periods);
+        let tau = self.step_sensed(&predicted, wrench_sampled);
+        self.rate_limited(tau)
+    }
+
+    /// One control period whose reading did not arrive (lost on the bus), at time `t` (s): the last
+    /// reading that did, predicted over the periods since and the loop's delay, its wrench held (the force
+    /// loop and the convergence test wait). Before any reading, the safe torque of the start. Allocates
+    /// nothing.
+    pub fn step_lost(&mut self, t: f64) -> Torque<NQ> {
+        self.real_loop.stale += 1;
+        let m = match self.real_loop.last {
+            Some(last) => {
+                let ahead = self.real_loop.stale + self.real_loop.config.delay_periods;
+                Measurement {
+                    t,
+                    ..self.predict(&last, ahead)
+                }
+            }
+            None => Measurement {
+                t,
+                q: self.last_good_q,
+                qd: JointVector::zeros(),
+                wrench: SVector::zeros(),
+            },
+        };
+        let tau = self.step_sensed(&m, false);
+        self.rate_limited(tau)
+    }
+
+    /// `tau` within the torque-rate limit of the last command; the status says when it was shortened.
+    fn rate_limited(&mut self, tau: Torque<NQ>) -> Torque<NQ> {
+        let (tau, limited) = self.real_loop.limit(tau.0, self.period);
+        self.status.rate_limited = limited;
+        Torque(tau)
+    }
+
+    /// The reading `m` carried `ahead` control periods forward: eq. (1) integrated by semi-implicit Euler
+    /// under the commands of those periods, B(q)q̈ = τ − C − g − JᵀF̂, with the contact force F̂ moved along
+    /// the surface normal by K̂ times the predicted change of penetration (linearised through the
+    /// Jacobian at the reading). `m` itself without delay or before enough commands.
+    pub(super) fn predict(&mut self, m: &Measurement<NQ>, ahead: usize) -> Measurement<NQ> {
+        let ahead = ahead.min(MAX_DELAY_PERIODS);
+        if ahead == 0 || self.real_loop.command(ahead).is_none() {
+            return *m;
+        }
+        let dt = self.period;
+        let dynamics = self.functions.dynamics_set(&m.q.into(), &m.qd.into());
+        let (p0, _) = pose_parts(dynamics.t_ee());
+        let jv0 = SMatrix::<f64, 6, NQ>::from_column_slice(dynamics.j())
+            .fixed_rows::<3>(0)
+            .into_owned();
+        let force0 = Vector3::new(m.wrench[0], m.wrench[1], m.wrench[2]);
+        let normal = self.surface.normal_at(&p0);
+        let stiffness = self.force_loop.stiffness(self.stiffness);
+        // F̂ at the joint angles q: the reading's force, its normal part moved by K̂·Δπ (Δπ = −N·Δp), never
+        // pulling; the reading's force off the surface.
+        let force_at = |q: &JointVector<NQ>| -> Vector3<f64> {
+            match normal {
+                Some(n) if force0.norm() > 0.0 => {
+                    let dp = jv0 * (q - m.q);
+                    let f_n = -n.dot(&force0);
+                    let f_n_new = (f_n - stiffness * n.dot(&dp)).max(0.0);
+                    force0 - n * (f_n_new - f_n)
+                }
+                _ => force0,
+            }
+        };
+        let (mut q, mut qd) = (m.q, m.qd);
+        for k in (1..=ahead).rev() {
+            let Some(&tau) = self.real_loop.command(k) else {
+                break;
+            };
+            let at = self.functions.dynamics_set(&q.into(), &qd.into());
+            let b = SMatrix::<f64, NQ, NQ>::from_column_slice(at.b());
+            let jv = SMatrix::<f64, 6, NQ>::from_column_slice(at.j())
+                .fixed_rows::<3>(0)
+                .into_owned();
+            let rhs = tau
+                - JointVector::from(*at.c())
+                - JointVector::from(*at.g())
+                - jv.tr_mul(&force_at(&q));
+            let Some(qdd) = b.cholesky().map(|c| c.solve(&rhs)) else {
+                return *m;
+            };
+            qd += dt * qdd;
+            q += dt * qd;
+        }
+        if !(q.iter().chain(qd.iter()).all(|x| x.is_finite())) {
+            return *m;
+        }
+        let force = force_at(&q);
+        let mut wrench = m.wrench;
+        wrench[0] = force[0];
+        wrench[1] = force[1];
+        wrench[2] = force[2];
+        Measurement {
+            t: m.t,
+            q,
+            qd,
+            wrench,
+        }
+    }
+}
