@@ -181,6 +181,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         real_loop: LoopConfig {
             delay_periods: 0,
             torque_rate_limit: 1000.0,
+            observer_gain: 0.0,
+            estimate_gain: 1.0,
         },
     };
 

@@ -152,6 +152,8 @@ pub(super) struct ControlSection {
     pub(super) potential_weight: Option<f64>,
     pub(super) delay_s: Option<f64>,
     pub(super) torque_rate_limit_nm_s: Option<f64>,
+    pub(super) observer_gain: Option<f64>,
+    pub(super) estimate_gain: Option<f64>,
 }
 
 /// `control.speed_limit`: v of the speed-bounded fields of modes Φ and B, rad/s.

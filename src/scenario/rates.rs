@@ -43,6 +43,17 @@ fn control(c: &ControlSection, phases: &PhasesSection) -> Result<Control, Scenar
     let rate_hz = positive("control.rate_hz", c.rate_hz)?;
     Ok(Control {
         real_loop: LoopConfig {
+            estimate_gain: match c.estimate_gain {
+                None => 1.0,
+                Some(a) if a > 0.0 && a <= 1.0 => a,
+                Some(a) => {
+                    return Err(invalid(
+                        "control.estimate_gain",
+                        format!("must be in (0, 1] (1: the measurement as it is), got {a}"),
+                    ));
+                }
+            },
+            observer_gain: non_negative("control.observer_gain", c.observer_gain.unwrap_or(0.0))?,
             delay_periods: super::real_loop::periods("control.delay_s", c.delay_s, rate_hz)?,
             torque_rate_limit: match c.torque_rate_limit_nm_s {
                 None => DEFAULT_TORQUE_RATE_LIMIT,

@@ -180,6 +180,13 @@ impl<const NQ: usize, const NP: usize> ControllerConfig<NQ, NP> {
             "> 0 (infinity: no limit)",
             self.real_loop.torque_rate_limit,
         )?;
+        non_negative("real_loop.observer_gain", self.real_loop.observer_gain)?;
+        check(
+            self.real_loop.estimate_gain > 0.0 && self.real_loop.estimate_gain <= 1.0,
+            "real_loop.estimate_gain",
+            "in (0, 1]",
+            self.real_loop.estimate_gain,
+        )?;
         if let Some(tr) = &self.tracking {
             positive("tracking.duration", tr.duration())?;
             if let Some(s) = tr.slowdown() {

@@ -9,6 +9,7 @@
 use nalgebra::ComplexField;
 use nalgebra::{SMatrix, SVector, Vector3};
 
+use super::FaultSet;
 use super::controller::{Controller, Measurement, Torque};
 use super::functions::{ControlFunctions, DynamicsView, pose_parts};
 use super::types::JointVector;
@@ -25,6 +26,12 @@ pub struct LoopConfig {
     pub delay_periods: usize,
     /// The largest |Δτ_i|/Δt the controller commands, N·m/s per joint (> 0; ∞: no limit).
     pub torque_rate_limit: f64,
+    /// K_O of the momentum observer of the torque the model does not explain (joint friction, the
+    /// armature's error), 1/s (≥ 0; 0: no observer, the paper's control).
+    pub observer_gain: f64,
+    /// α of the state estimate's correction per period, in (0, 1]: x̂ = x̂⁻ + α(x_measured − x̂⁻), x̂⁻ the
+    /// model's step from the last estimate under the command that acted (1: the measurement as it is).
+    pub estimate_gain: f64,
 }
 
 impl Default for LoopConfig {
@@ -33,6 +40,8 @@ impl Default for LoopConfig {
         LoopConfig {
             delay_periods: 0,
             torque_rate_limit: f64::INFINITY,
+            observer_gain: 0.0,
+            estimate_gain: 1.0,
         }
     }
 }
@@ -49,6 +58,25 @@ pub(super) struct LoopState<const NQ: usize> {
     /// The last reading that arrived, and how many periods have passed since.
     last: Option<Measurement<NQ>>,
     stale: usize,
+    observer: Option<MomentumObserver<NQ>>,
+    /// The state estimate at the last reading's time.
+    estimate: Option<Measurement<NQ>>,
+}
+
+/// The generalised-momentum observer (De Luca and Mattone, 2003) of the torque d the model does not
+/// explain: with p = B(q)q̇, ṗ = τ + d − C(q, q̇)q̇ − g − JᵀF + Ḃq̇, and r = K_O(p − ∫(τ − Cq̇ − g − JᵀF + Ḃq̇
+/// + r)), ṙ = K_O(d − r): r follows d through a first-order lag of time constant 1/K_O, from q and q̇ alone
+/// (no acceleration).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct MomentumObserver<const NQ: usize> {
+    /// ∫(…) dt + p(0).
+    integral: JointVector<NQ>,
+    /// r, N·m.
+    residual: JointVector<NQ>,
+    /// At the last reading: B, q̇, and τ − Cq̇ − g − JᵀF without the command.
+    b: SMatrix<f64, NQ, NQ>,
+    qd: JointVector<NQ>,
+    known: JointVector<NQ>,
 }
 
 impl<const NQ: usize> LoopState<NQ> {
@@ -61,7 +89,19 @@ impl<const NQ: usize> LoopState<NQ> {
             count: 0,
             last: None,
             stale: 0,
+            observer: None,
+            estimate: None,
         }
+    }
+
+    /// The same history as it was `k` periods ago (its command 1 is this one's command k + 1 − 1 = k).
+    fn clone_shifted(&self, k: usize) -> Self {
+        let mut shifted = *self;
+        let back = k - 1;
+        shifted.head =
+            (self.head + MAX_DELAY_PERIODS - back % MAX_DELAY_PERIODS) % MAX_DELAY_PERIODS;
+        shifted.count = self.count.saturating_sub(back);
+        shifted
     }
 
     /// The command of `k` periods ago (k = 1: the last one); `None` before it.
@@ -94,7 +134,11 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
     pub(super) fn step_real(&mut self, m: &Measurement<NQ>, wrench_sampled: bool) -> Torque<NQ> {
         self.real_loop.last = Some(*m);
         self.real_loop.stale = 0;
-        let predicted = self.predict(m, self.real_loop.config.delay_periods);
+        if self.real_loop.config.observer_gain > 0.0 {
+            self.observe_momentum(m);
+        }
+        let estimate = self.estimate(m);
+        let predicted = self.predict(&estimate, self.real_loop.config.delay_periods);
         let tau = self.step_sensed(&predicted, wrench_sampled);
         self.rate_limited(tau)
     }
@@ -121,12 +165,103 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             },
         };
         let tau = self.step_sensed(&m, false);
+        // The wrench is held as in a dropout, but the controller was told the reading is lost: no fault.
+        self.status.faults = self.status.faults.without(FaultSet::WRENCH_DROPOUT);
         self.rate_limited(tau)
     }
 
-    /// `tau` within the torque-rate limit of the last command; the status says when it was shortened.
+    /// The state estimate at the reading `m`: the model's step from the last estimate under the command that
+    /// acted over the period (and the observed unexplained torque), corrected towards `m` by α; `m` itself
+    /// with α = 1 or before a first estimate.
+    fn estimate(&mut self, m: &Measurement<NQ>) -> Measurement<NQ> {
+        let alpha = self.real_loop.config.estimate_gain;
+        if alpha >= 1.0 {
+            return *m;
+        }
+        let delay = self.real_loop.config.delay_periods;
+        let next = match self.real_loop.estimate {
+            Some(last) if self.real_loop.command(delay + 1).is_some() => {
+                let before = self.real_loop.clone_shifted(delay + 1);
+                let ahead = Measurement {
+                    wrench: m.wrench,
+                    ..last
+                };
+                let stepped = self.predict_with(&ahead, 1, &before);
+                Measurement {
+                    t: m.t,
+                    q: stepped.q + alpha * (m.q - stepped.q),
+                    qd: stepped.qd + alpha * (m.qd - stepped.qd),
+                    wrench: m.wrench,
+                }
+            }
+            _ => *m,
+        };
+        let next = if next.q.iter().chain(next.qd.iter()).all(|x| x.is_finite()) {
+            next
+        } else {
+            *m
+        };
+        self.real_loop.estimate = Some(next);
+        next
+    }
+
+    /// One step of the momentum observer on the reading `m` (the command that acted since the last reading
+    /// is the one of `delay + 1` periods ago).
+    fn observe_momentum(&mut self, m: &Measurement<NQ>) {
+        let k_o = self.real_loop.config.observer_gain;
+        let dt = self.period;
+        let at = self.functions.dynamics_set(&m.q.into(), &m.qd.into());
+        let b = SMatrix::<f64, NQ, NQ>::from_column_slice(at.b());
+        let j = SMatrix::<f64, 6, NQ>::from_column_slice(at.j());
+        let known = -JointVector::from(*at.c()) - JointVector::from(*at.g()) - j.tr_mul(&m.wrench);
+        let p = b * m.qd;
+        let acted = self
+            .real_loop
+            .command(self.real_loop.config.delay_periods + 1)
+            .copied();
+        let next = match (self.real_loop.observer, acted) {
+            (Some(o), Some(tau)) => {
+                // Ḃq̇ over the interval from the change of B between the readings.
+                let b_dot_qd = (b - o.b) * o.qd / dt;
+                let integral = o.integral + dt * (tau + o.known + b_dot_qd + o.residual);
+                let residual = k_o * (p - integral);
+                if integral
+                    .iter()
+                    .chain(residual.iter())
+                    .all(|x| x.is_finite())
+                {
+                    MomentumObserver {
+                        integral,
+                        residual,
+                        b,
+                        qd: m.qd,
+                        known,
+                    }
+                } else {
+                    o
+                }
+            }
+            _ => MomentumObserver {
+                integral: p,
+                residual: JointVector::zeros(),
+                b,
+                qd: m.qd,
+                known,
+            },
+        };
+        self.real_loop.observer = Some(next);
+    }
+
+    /// `tau` less the observed unexplained torque, within the torque-rate limit of the last command and
+    /// tau_max; the status says when the rate limit shortened it.
     fn rate_limited(&mut self, tau: Torque<NQ>) -> Torque<NQ> {
-        let (tau, limited) = self.real_loop.limit(tau.0, self.period);
+        let mut tau = tau.0;
+        if let Some(o) = &self.real_loop.observer {
+            for i in 0..NQ {
+                tau[i] = (tau[i] - o.residual[i]).clamp(-self.tau_max[i], self.tau_max[i]);
+            }
+        }
+        let (tau, limited) = self.real_loop.limit(tau, self.period);
         self.status.rate_limited = limited;
         Torque(tau)
     }
@@ -136,8 +271,19 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
     /// the surface normal by K̂ times the predicted change of penetration (linearised through the
     /// Jacobian at the reading). `m` itself without delay or before enough commands.
     pub(super) fn predict(&mut self, m: &Measurement<NQ>, ahead: usize) -> Measurement<NQ> {
+        let history = self.real_loop;
+        self.predict_with(m, ahead, &history)
+    }
+
+    /// [`Self::predict`] under the commands of `history`.
+    fn predict_with(
+        &mut self,
+        m: &Measurement<NQ>,
+        ahead: usize,
+        history: &LoopState<NQ>,
+    ) -> Measurement<NQ> {
         let ahead = ahead.min(MAX_DELAY_PERIODS);
-        if ahead == 0 || self.real_loop.command(ahead).is_none() {
+        if ahead == 0 || history.command(ahead).is_none() {
             return *m;
         }
         let dt = self.period;
@@ -162,9 +308,14 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
                 _ => force0,
             }
         };
+        // The observed unexplained torque acts over the prediction too.
+        let unexplained = self
+            .real_loop
+            .observer
+            .map_or(JointVector::zeros(), |o| o.residual);
         let (mut q, mut qd) = (m.q, m.qd);
         for k in (1..=ahead).rev() {
-            let Some(&tau) = self.real_loop.command(k) else {
+            let Some(&tau) = history.command(k) else {
                 break;
             };
             let at = self.functions.dynamics_set(&q.into(), &qd.into());
@@ -172,7 +323,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             let jv = SMatrix::<f64, 6, NQ>::from_column_slice(at.j())
                 .fixed_rows::<3>(0)
                 .into_owned();
-            let rhs = tau
+            let rhs = tau + unexplained
                 - JointVector::from(*at.c())
                 - JointVector::from(*at.g())
                 - jv.tr_mul(&force_at(&q));

@@ -87,6 +87,13 @@ impl FaultSet {
     }
 }
 
+impl FaultSet {
+    /// These faults but `other`'s.
+    pub(super) fn without(self, other: FaultSet) -> FaultSet {
+        FaultSet(self.0 & !other.0)
+    }
+}
+
 impl core::ops::BitOr for FaultSet {
     type Output = FaultSet;
     fn bitor(self, other: FaultSet) -> FaultSet {
