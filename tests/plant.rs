@@ -1064,3 +1064,68 @@ fn plant_speed() {
         monitor.steps()
     );
 }
+
+#[test]
+fn joint_friction_dissipates_what_it_takes() {
+    // τ = 0, no contact, viscous and Coulomb friction in every joint: the arm's energy ½q̇ᵀBq̇ + U (from the
+    // frames and the hand-written B) never rises from one period to the next, and what it loses over the
+    // run is the friction's work ∫q̇ᵀτ_f dt (trapezoid over the 0.25 ms physics steps, to 1 %).
+    use surfnav::plant::JointLosses;
+    let (robot, arm) = (puma_robot(), puma_arm());
+    let config = PlantConfig {
+        substeps: 4,
+        ..PlantConfig::default()
+    };
+    let q0 = v6([0.2, 0.3, -2.0, 0.4, 0.9, 0.2]);
+    let mut plant = Plant::new(generated(), q0, V6::zeros(), config).unwrap();
+    let losses = JointLosses {
+        viscous: V6::repeat(0.1),
+        coulomb: V6::from([2.0, 3.0, 1.0, 0.2, 0.2, 0.2]),
+        ..JointLosses::NONE
+    };
+    plant.set_joint_losses(losses).unwrap();
+    struct Work<'a> {
+        losses: &'a JointLosses<NQ>,
+        power: f64,
+        work: f64,
+        last_t: f64,
+    }
+    impl PhysicsObserver<NQ> for Work<'_> {
+        fn observe<D: PlantDynamics<NQ>>(&mut self, s: &PhysicsSample<'_, D, NQ>) {
+            let power = s.qd.dot(&self.losses.friction(s.qd));
+            self.work += 0.5 * (power + self.power) * (s.t - self.last_t);
+            (self.power, self.last_t) = (power, s.t);
+        }
+    }
+    let mut work = Work {
+        losses: &losses,
+        power: 0.0,
+        work: 0.0,
+        last_t: 0.0,
+    };
+    let energy = |p: &Plant<GeneratedArm, NQ>| {
+        kinetic_energy(&arm, p.q(), p.qd()) + potential_energy(&robot, &arm, p.q())
+    };
+    let e0 = energy(&plant);
+    let mut last = e0;
+    for _ in 0..1000 {
+        plant.step_observed(&V6::zeros(), DT, &mut work).unwrap();
+        let e = energy(&plant);
+        assert!(e <= last + 1e-9, "energy rose from {last} to {e} J");
+        last = e;
+    }
+    let lost = e0 - last;
+    println!(
+        "friction over 1 s: lost {lost:.4} J, friction's work {:.4} J",
+        work.work
+    );
+    assert!(
+        lost > 1.0,
+        "the friction takes a fair share of the swing: {lost} J"
+    );
+    assert!(
+        (lost - work.work).abs() <= 0.01 * work.work,
+        "{lost} J vs {} J",
+        work.work
+    );
+}

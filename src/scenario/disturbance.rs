@@ -820,6 +820,74 @@ mod tests {
     }
 
     #[test]
+    fn the_real_loop_parses_and_refuses_bad_values_in_one_line() {
+        let (_, d) = parse(
+            "[disturbances]\nmeasurement_delay_s = 0.002\nactuation_delay_s = 0.001\n\
+             [disturbances.friction]\nviscous_nm_s_rad = [0.1, 0.1, 0.1, 0.1, 0.1, 0.2]\n\
+             coulomb_tau_max_fraction = 0.02\n\
+             [disturbances.torque_ripple]\nfraction = [0.01, 0.0, 0.0, 0.0, 0.0, 0.05]\ncycles_per_rad = 6.0\n\
+             [disturbances.lost_measurements]\nseed = 2\nprobability = 0.01\nburst = 3\n",
+        )
+        .unwrap();
+        let r = d.real_loop;
+        assert_eq!((r.measurement_delay, r.actuation_delay), (2, 1));
+        // 2 % of tau_max = 50 N·m.
+        assert!((r.joints.coulomb[0] - 1.0).abs() < 1e-12 && r.joints.viscous[5] == 0.2);
+        assert_eq!(r.joints.ripple[5], 0.05);
+        assert_eq!(r.lost.unwrap().burst, 3);
+        assert!(!d.is_none());
+        for (text, field) in [
+            (
+                "[disturbances]\nmeasurement_delay_s = -0.001",
+                "disturbances.measurement_delay_s",
+            ),
+            (
+                "[disturbances]\nmeasurement_delay_s = 0.0015",
+                "disturbances.measurement_delay_s",
+            ),
+            (
+                "[disturbances]\nactuation_delay_s = 0.06",
+                "disturbances.actuation_delay_s",
+            ),
+            (
+                "[disturbances.friction]\nviscous_nm_s_rad = [0.1, 0.1]",
+                "disturbances.friction.viscous_nm_s_rad",
+            ),
+            (
+                "[disturbances.friction]\ncoulomb_nm = [1.0, 1.0, -1.0, 1.0, 1.0, 1.0]",
+                "disturbances.friction.coulomb_nm[2]",
+            ),
+            (
+                "[disturbances.friction]\ncoulomb_nm = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]\ncoulomb_tau_max_fraction = 0.1",
+                "disturbances.friction",
+            ),
+            (
+                "[disturbances.torque_ripple]\nfraction = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]\ncycles_per_rad = 1.0",
+                "disturbances.torque_ripple.fraction[0]",
+            ),
+            (
+                "[disturbances.lost_measurements]\nseed = 1\nprobability = 1.5",
+                "disturbances.lost_measurements.probability",
+            ),
+            (
+                "[disturbances.lost_measurements]\nseed = 1\nprobability = 0.1\nburst = 0",
+                "disturbances.lost_measurements.burst",
+            ),
+            (
+                "[disturbances.model_error]\narmature_fraction = [0.0, -1.0, 0.0, 0.0, 0.0, 0.0]",
+                "disturbances.model_error.armature_fraction[1]",
+            ),
+        ] {
+            let message = parse(text).expect_err(text);
+            assert!(
+                message.starts_with(&format!("{field}: ")),
+                "{text:?}: {message}"
+            );
+            assert!(!message.contains('\n'), "{message}");
+        }
+    }
+
+    #[test]
     fn the_plant_robot_scales_mass_and_inertia_and_keeps_the_centre_of_mass() {
         let robot = Robot::from_toml_str(crate::robot::generated::ROBOT_TOML).unwrap();
         let error = ModelError {

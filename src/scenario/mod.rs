@@ -570,5 +570,28 @@ mod tests {
             error_of(&paper_with("duration_s = ", "duration_s = -"))
                 .contains("tracking.duration_s")
         );
+        for (key, field) in [
+            ("delay_s = 0.0005", "control.delay_s"),
+            (
+                "torque_rate_limit_nm_s = 0.0",
+                "control.torque_rate_limit_nm_s",
+            ),
+            ("observer_gain = -1.0", "control.observer_gain"),
+            ("estimate_gain = 1.5", "control.estimate_gain"),
+        ] {
+            let message = error_of(&paper_with("[control]", &format!("[control]\n{key}")));
+            assert!(
+                message.contains(field) && !message.contains('\n'),
+                "{message}"
+            );
+        }
+        let told =
+            Scenario::from_toml_str(&paper_with("[control]", "[control]\ndelay_s = 0.002"), None)
+                .unwrap();
+        assert_eq!(told.control.real_loop.delay_periods, 2);
+        assert_eq!(
+            told.control.real_loop.torque_rate_limit,
+            DEFAULT_TORQUE_RATE_LIMIT
+        );
     }
 }
