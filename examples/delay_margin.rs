@@ -65,10 +65,11 @@ fn row(k_e: f64, ms: u32, control: &str) -> Result<String, String> {
     let s = &run.summary;
     let outcome = Outcome::of(&scenario, &run);
     Ok(format!(
-        "| {ms} | {k_e:.0e} | {outcome} | {:.3} | {:.3} | {} | {:.0} | {} ({} periods) | {} |",
+        "| {ms} | {k_e:.0e} | {outcome} | {:.3} | {:.3} | {} | {} | {:.0} | {} ({} periods) | {} |",
         s.tracking.normal_force_rms_error_n,
         s.min_clearance_m * 1e3,
         s.real_loop.saturated_periods,
+        s.real_loop.rate_limited_periods,
         s.real_loop.max_torque_rate_nm_s,
         s.real_loop.bad_region_entries,
         s.real_loop.bad_region_periods,
@@ -88,7 +89,8 @@ fn main() -> ExitCode {
          reference slowed near bad regions, as `scenarios/stiff_surface.toml`). Outcome as in SWEEP.md \
          (`collision` includes the end effector inside a bad region); tracking force RMS of (f_n − F^d) over \
          the whole tracking phase; the smallest clearance of any monitored pair over every physics step; \
-         periods whose torque the law shortened to tau_max; the largest change of an applied joint torque \
+         periods whose torque the law shortened to tau_max; periods whose torque change the torque-rate \
+         limit shortened; the largest change of an applied joint torque \
          per second; entries into a bad region (and the periods that started inside one); physics steps \
          with a negative clearance.\n",
     );
@@ -96,8 +98,8 @@ fn main() -> ExitCode {
         let _ = write!(
             out,
             "\n## {}\n\n| delay (ms) | K_e (N/m) | outcome | tracking force RMS (N) | smallest clearance (mm) \
-             | torque-saturated periods | max torque rate (N·m/s) | bad-region entries | collision steps |\n\
-             |---|---|---|---|---|---|---|---|---|\n",
+             | torque-saturated periods | rate-limited periods | max torque rate (N·m/s) | bad-region entries \
+             | collision steps |\n|---|---|---|---|---|---|---|---|---|---|\n",
             setting.name
         );
         for k_e in STIFFNESSES {
