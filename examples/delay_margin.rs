@@ -1,6 +1,6 @@
 //! The delay margin, measured (issue 26): the paper's task with a measurement delay of 0, 1, 2 and 4 ms on
 //! surfaces of 10³, 10⁴ and 10⁵ N/m, run twice: with the controller of the ideal loop (no torque-rate
-//! limit, told no delay) and with the real loop's controller (the default torque-rate limit of 1000 N·m/s,
+//! limit, told no delay) and with the real loop's controller (libfranka's torque-rate limit of 1000 N·m/s,
 //! told the true delay: `control.delay_s`). 10³ N/m is `scenarios/paper.toml`; 10⁴ and 10⁵ N/m are its
 //! stiff variants with the force loop on and the reference slowed near bad regions, as
 //! `scenarios/stiff_surface.toml` (`tests/support/stiffness.rs`).
@@ -32,11 +32,16 @@ struct Setting {
 const SETTINGS: [Setting; 2] = [
     Setting {
         name: "ideal-loop controller (no torque-rate limit, told no delay)",
-        control: |_| "torque_rate_limit_nm_s = inf".to_string(),
+        control: |_| String::new(),
     },
     Setting {
         name: "real-loop controller (torque-rate limit 1000 N·m/s, told the true delay)",
-        control: |ms| format!("delay_s = {}", f64::from(ms) * 1e-3),
+        control: |ms| {
+            format!(
+                "delay_s = {}\ntorque_rate_limit_nm_s = 1000.0",
+                f64::from(ms) * 1e-3
+            )
+        },
     },
 ];
 

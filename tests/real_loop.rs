@@ -27,11 +27,12 @@ fn real_loop(delay_s: f64, extra: &str) -> String {
 const NOISE: &str = "[disturbances.noise]\nseed = 1\nq_rad = 1e-3\nqd_rad_s = 1e-2\nforce_n = 0.2\n\
                      moment_nm = 0.0\n[sensors]\nconvergence_filter_s = 0.05\n";
 
-/// The controller's keys for the real loop: told `told_s` of delay, the momentum observer at 30/s (joint
+/// The controller's keys for the real loop: told `told_s` of delay, libfranka's torque-rate limit of
+/// 1000 N·m/s, the momentum observer at 30/s (joint
 /// friction and the armature's error: without it, Coulomb friction of 2 % of tau_max stalls mode Φ short
 /// of the belt), and `extra`.
 fn told(told_s: f64, extra: &str) -> String {
-    format!("delay_s = {told_s}\nobserver_gain = 30.0\n{extra}")
+    format!("delay_s = {told_s}\nobserver_gain = 30.0\ntorque_rate_limit_nm_s = 1000.0\n{extra}")
 }
 
 /// `scenarios/<name>` with the `[control]` keys `control` and the sections `disturbances`.

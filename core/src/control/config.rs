@@ -6,7 +6,7 @@
 use super::PerMode;
 use super::error::ConfigError;
 use super::functions::ParamLayout;
-use super::real_loop::{LoopConfig, MAX_DELAY_PERIODS};
+use super::loop_state::{LoopConfig, MAX_DELAY_PERIODS};
 use super::trajectory::Trajectory;
 use super::types::{Convergence, Pose, Sensors};
 use crate::surface::Ellipsoid;

@@ -15,8 +15,8 @@ use super::functions::{
     ControlFunctions, DynamicsView, NavField, ParamLayout, TrackingField, matrix, pose_parts,
 };
 use super::laws::{Dissipation, dissipative_force, saddle_set_p1};
+use super::loop_state::LoopState;
 use super::pacing::ReferenceClock;
-use super::real_loop::LoopState;
 use super::shaping;
 use super::trajectory::Trajectory;
 use super::types::ReferenceSample;

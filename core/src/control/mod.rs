@@ -103,6 +103,7 @@ mod faults;
 mod force;
 mod functions;
 mod laws;
+mod loop_state;
 mod mode;
 mod pacing;
 mod real_loop;
@@ -123,9 +124,9 @@ pub use laws::{
     Dissipation, SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1,
     symmetric_eigen,
 };
+pub use loop_state::{LoopConfig, MAX_DELAY_PERIODS};
 pub use mode::{Mode, PerMode};
 pub use pacing::Slowdown;
-pub use real_loop::{LoopConfig, MAX_DELAY_PERIODS};
 pub use status::{FaultSet, LoggedMode};
 pub use trajectory::{
     DIFFERENCE_STEP, FORCE_PROFILE_CAPACITY, ForceProfile, ParameterCurve, Trajectory,

@@ -12,127 +12,14 @@ use nalgebra::{SMatrix, SVector, Vector3};
 use super::FaultSet;
 use super::controller::{Controller, Measurement, Torque};
 use super::functions::{ControlFunctions, DynamicsView, pose_parts};
+use super::loop_state::{LoopState, MAX_DELAY_PERIODS, MomentumObserver, Sample};
 use super::types::JointVector;
-
-/// The longest loop delay the controller predicts over, in control periods: its history of torques is a
-/// fixed array of this length (no allocator). 50 periods is 50 ms at 1 kHz, far beyond any torque loop.
-pub const MAX_DELAY_PERIODS: usize = 50;
-
-/// What the controller knows of its loop ([`super::ControllerConfig::real_loop`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LoopConfig {
-    /// The delay between the plant's state and the reading that reaches the controller, plus the delay
-    /// from the command to the drives, in control periods (≤ [`MAX_DELAY_PERIODS`]; 0: none).
-    pub delay_periods: usize,
-    /// The largest |Δτ_i|/Δt the controller commands, N·m/s per joint (> 0; ∞: no limit).
-    pub torque_rate_limit: f64,
-    /// K_O of the momentum observer of the torque the model does not explain (joint friction, the
-    /// armature's error), 1/s (≥ 0; 0: no observer, the paper's control).
-    pub observer_gain: f64,
-    /// α of the state estimate's correction per period, in (0, 1]: x̂ = x̂⁻ + α(x_measured − x̂⁻), x̂⁻ the
-    /// model's step from the last estimate under the command that acted (1: the measurement as it is).
-    pub estimate_gain: f64,
-}
-
-impl Default for LoopConfig {
-    /// The paper's ideal loop: no delay, no rate limit.
-    fn default() -> Self {
-        LoopConfig {
-            delay_periods: 0,
-            torque_rate_limit: f64::INFINITY,
-            observer_gain: 0.0,
-            estimate_gain: 1.0,
-        }
-    }
-}
-
-/// The loop's state in the controller: the torques of the last periods, the last reading.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct LoopState<const NQ: usize> {
-    config: LoopConfig,
-    /// The last `MAX_DELAY_PERIODS` commands, a ring: `torques[head]` is the latest.
-    torques: [JointVector<NQ>; MAX_DELAY_PERIODS],
-    head: usize,
-    /// Commands so far (up to MAX_DELAY_PERIODS).
-    count: usize,
-    /// The last reading that arrived, and how many periods have passed since.
-    last: Option<Measurement<NQ>>,
-    stale: usize,
-    observer: Option<MomentumObserver<NQ>>,
-    /// The state estimate at the last reading's time.
-    estimate: Option<Measurement<NQ>>,
-}
-
-/// The generalised-momentum observer (De Luca and Mattone, 2003) of the torque d the model does not
-/// explain: with p = B(q)q̇, ṗ = τ + d − C(q, q̇)q̇ − g − JᵀF + Ḃq̇, and r = K_O(p − ∫(τ − Cq̇ − g − JᵀF + Ḃq̇
-/// + r)), ṙ = K_O(d − r): r follows d through a first-order lag of time constant 1/K_O, from q and q̇ alone
-/// (no acceleration).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct MomentumObserver<const NQ: usize> {
-    /// ∫(…) dt + p(0).
-    integral: JointVector<NQ>,
-    /// r, N·m.
-    residual: JointVector<NQ>,
-    /// At the last reading: B, q̇, and τ − Cq̇ − g − JᵀF without the command.
-    b: SMatrix<f64, NQ, NQ>,
-    qd: JointVector<NQ>,
-    known: JointVector<NQ>,
-}
-
-impl<const NQ: usize> LoopState<NQ> {
-    /// No command yet, no reading.
-    pub(super) fn new(config: LoopConfig) -> Self {
-        LoopState {
-            config,
-            torques: [JointVector::zeros(); MAX_DELAY_PERIODS],
-            head: 0,
-            count: 0,
-            last: None,
-            stale: 0,
-            observer: None,
-            estimate: None,
-        }
-    }
-
-    /// The same history as it was `k` periods ago (its command 1 is this one's command k + 1 − 1 = k).
-    fn clone_shifted(&self, k: usize) -> Self {
-        let mut shifted = *self;
-        let back = k - 1;
-        shifted.head =
-            (self.head + MAX_DELAY_PERIODS - back % MAX_DELAY_PERIODS) % MAX_DELAY_PERIODS;
-        shifted.count = self.count.saturating_sub(back);
-        shifted
-    }
-
-    /// The command of `k` periods ago (k = 1: the last one); `None` before it.
-    fn command(&self, k: usize) -> Option<&JointVector<NQ>> {
-        (k >= 1 && k <= self.count)
-            .then(|| &self.torques[(self.head + MAX_DELAY_PERIODS - (k - 1)) % MAX_DELAY_PERIODS])
-    }
-
-    /// `tau` limited to the rate limit from the last command over `dt` (s), and kept as the last command;
-    /// whether the limit shortened it.
-    fn limit(&mut self, tau: JointVector<NQ>, dt: f64) -> (JointVector<NQ>, bool) {
-        let step = self.config.torque_rate_limit * dt;
-        let (out, limited) = match self.command(1) {
-            Some(last) if step.is_finite() => {
-                let out = JointVector::from_fn(|i, _| tau[i].clamp(last[i] - step, last[i] + step));
-                (out, out != tau)
-            }
-            _ => (tau, false),
-        };
-        self.head = (self.head + 1) % MAX_DELAY_PERIODS;
-        self.torques[self.head] = out;
-        self.count = (self.count + 1).min(MAX_DELAY_PERIODS);
-        (out, limited)
-    }
-}
 
 impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F, NQ, NP> {
     /// One control period on a reading that arrived: the state predicted over the loop's delay from it
     /// ([`Self::predict`]), the law's torque there, rate-limited.
     pub(super) fn step_real(&mut self, m: &Measurement<NQ>, wrench_sampled: bool) -> Torque<NQ> {
-        self.real_loop.last = Some(*m);
+        self.real_loop.last = Some(sample(m));
         self.real_loop.stale = 0;
         if self.real_loop.config.observer_gain > 0.0 {
             self.observe_momentum(m);
@@ -149,7 +36,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
     /// nothing.
     pub fn step_lost(&mut self, t: f64) -> Torque<NQ> {
         self.real_loop.stale += 1;
-        let m = match self.real_loop.last {
+        let m = match self.real_loop.last.map(measurement) {
             Some(last) => {
                 let ahead = self.real_loop.stale + self.real_loop.config.delay_periods;
                 Measurement {
@@ -179,7 +66,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             return *m;
         }
         let delay = self.real_loop.config.delay_periods;
-        let next = match self.real_loop.estimate {
+        let next = match self.real_loop.estimate.map(measurement) {
             Some(last) if self.real_loop.command(delay + 1).is_some() => {
                 let before = self.real_loop.clone_shifted(delay + 1);
                 let ahead = Measurement {
@@ -201,7 +88,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         } else {
             *m
         };
-        self.real_loop.estimate = Some(next);
+        self.real_loop.estimate = Some(sample(&next));
         next
     }
 
@@ -347,5 +234,25 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             qd,
             wrench,
         }
+    }
+}
+
+/// `m` as the loop keeps it.
+fn sample<const NQ: usize>(m: &Measurement<NQ>) -> Sample<NQ> {
+    Sample {
+        t: m.t,
+        q: m.q,
+        qd: m.qd,
+        wrench: m.wrench,
+    }
+}
+
+/// The measurement of a kept reading.
+fn measurement<const NQ: usize>(s: Sample<NQ>) -> Measurement<NQ> {
+    Measurement {
+        t: s.t,
+        q: s.q,
+        qd: s.qd,
+        wrench: s.wrench,
     }
 }
