@@ -65,9 +65,9 @@ pub(super) struct LoopState<const NQ: usize> {
 }
 
 /// The generalised-momentum observer (De Luca and Mattone, 2003) of the torque d the model does not
-/// explain: with p = B(q)q̇, ṗ = τ + d − C(q, q̇)q̇ − g − JᵀF + Ḃq̇, and r = K_O(p − ∫(τ − Cq̇ − g − JᵀF + Ḃq̇
-/// + r)), ṙ = K_O(d − r): r follows d through a first-order lag of time constant 1/K_O, from q and q̇ alone
-/// (no acceleration).
+/// explain: with p = B(q)q̇, ṗ = τ + d − C(q, q̇)q̇ − g − JᵀF + Ḃq̇, and
+/// r = K_O(p − ∫(τ − Cq̇ − g − JᵀF + Ḃq̇ + r)), ṙ = K_O(d − r): r follows d through a first-order lag of
+/// time constant 1/K_O, from q and q̇ alone (no acceleration).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct MomentumObserver<const NQ: usize> {
     /// ∫(…) dt + p(0).
