@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use nalgebra::SVector;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use surfnav::robot::Robot;
 use surfnav::robot::arm::SerialArm;
 use surfnav::robot::model::{Implementation, JointState, ModelTerms, NQ};
-use surfnav::robot::Robot;
 use surfnav::robot::registry::Which;
 
 use crate::arrays::{Input, Output, batch, type_name};

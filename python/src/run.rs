@@ -191,7 +191,12 @@ fn world_dict<'py>(py: Python<'py>, world: &WorldGeometry) -> PyResult<Bound<'py
 }
 
 impl Run {
-    fn new(py: Python<'_>, scenario: String, run: simulation::Run, scene: ReplayScene) -> PyResult<Run> {
+    fn new(
+        py: Python<'_>,
+        scenario: String,
+        run: simulation::Run,
+        scene: ReplayScene,
+    ) -> PyResult<Run> {
         let r = &run.records;
         let events = PyDict::new(py);
         let e = &run.events;
@@ -282,12 +287,20 @@ impl Run {
     /// Returns the paths written (``list[str]``).
     fn write_report(&self, py: Python<'_>, dir: PathBuf) -> PyResult<Vec<String>> {
         let written = py.detach(|| -> Result<_, String> {
-            let mut written = write_report(&dir, &self.records, &self.summary_rust, &self.world_rust)
-                .map_err(|e| message_of(&e))?;
-            written.extend(replay::write(&dir, &self.records, &self.scene, true).map_err(|e| message_of(&e))?);
+            let mut written =
+                write_report(&dir, &self.records, &self.summary_rust, &self.world_rust)
+                    .map_err(|e| message_of(&e))?;
+            written.extend(
+                replay::write(&dir, &self.records, &self.scene, true)
+                    .map_err(|e| message_of(&e))?,
+            );
             Ok(written)
         });
-        Ok(written.map_err(error)?.iter().map(|p| p.display().to_string()).collect())
+        Ok(written
+            .map_err(error)?
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect())
     }
 
     /// The run's 3-D replay page, what ``surfnav run`` writes as ``replay.html`` (``str``: one HTML

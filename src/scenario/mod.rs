@@ -58,6 +58,7 @@ mod navigator_reference;
 mod orientation;
 mod placement;
 mod rates;
+mod real_loop;
 mod start;
 mod targets;
 mod tracking;
@@ -71,6 +72,7 @@ pub use disturbance::{
 pub use geometry::{DrawnEllipsoid, WorldGeometry};
 pub use orientation::{Orientation, OrientationFile, angle_between, rpy_of};
 pub use placement::EMBEDDED_ROBOT;
+pub use real_loop::{LostMeasurements, MAX_DELAY_PERIODS, RealLoop};
 
 use std::path::{Path, PathBuf};
 
@@ -216,7 +218,20 @@ pub struct Control {
     /// λ of V = λP + ½‖q̇ − f‖² in modes Φ and B, and of the −λg term of law (8) that goes with it
     /// (`control.potential_weight`, > 0, default 1: the paper's V).
     pub potential_weight: f64,
+    /// The loop's delay the controller is told and predicts over (`control.delay_s`, whole periods,
+    /// default 0), and the torque-rate limit it commands within (`control.torque_rate_limit_nm_s`, N·m/s
+    /// per joint, default [`DEFAULT_TORQUE_RATE_LIMIT`]).
+    pub real_loop: crate::control::LoopConfig,
 }
+
+/// The torque-rate limit of a scenario that gives none: none (∞), the paper's controller. A real arm's
+/// scenario gives libfranka's 1000 N·m/s ([`FRANKA_TORQUE_RATE_LIMIT`]). With 1000 as the default, the
+/// torque-limit fault of `tests/faults.rs` recovers with a tracking force RMS of 0.42 N instead of ≤ 0.25 N.
+pub const DEFAULT_TORQUE_RATE_LIMIT: f64 = f64::INFINITY;
+
+/// Libfranka's torque-rate limit (`rate_limiting.h`, kMaxTorqueRate), N·m/s per joint: the interface
+/// stops a controller whose torque changes faster.
+pub const FRANKA_TORQUE_RATE_LIMIT: f64 = 1000.0;
 
 pub use crate::control::Convergence;
 
@@ -565,6 +580,29 @@ mod tests {
         assert!(
             error_of(&paper_with("duration_s = ", "duration_s = -"))
                 .contains("tracking.duration_s")
+        );
+        for (key, field) in [
+            ("delay_s = 0.0005", "control.delay_s"),
+            (
+                "torque_rate_limit_nm_s = 0.0",
+                "control.torque_rate_limit_nm_s",
+            ),
+            ("observer_gain = -1.0", "control.observer_gain"),
+            ("estimate_gain = 1.5", "control.estimate_gain"),
+        ] {
+            let message = error_of(&paper_with("[control]", &format!("[control]\n{key}")));
+            assert!(
+                message.contains(field) && !message.contains('\n'),
+                "{message}"
+            );
+        }
+        let told =
+            Scenario::from_toml_str(&paper_with("[control]", "[control]\ndelay_s = 0.002"), None)
+                .unwrap();
+        assert_eq!(told.control.real_loop.delay_periods, 2);
+        assert_eq!(
+            told.control.real_loop.torque_rate_limit,
+            DEFAULT_TORQUE_RATE_LIMIT
         );
     }
 }

@@ -37,6 +37,7 @@ mod noise_model_error;
 mod paper_scenario;
 mod plant;
 mod properties;
+mod real_loop;
 mod replay_browser;
 mod report;
 mod robot_dispatch;

@@ -4,7 +4,6 @@
 //! evaluation, at the tapes' golden vectors, drawn in the test scene fitted to each arm, then finite
 //! differences), as tests/suite/navigation_ur5.rs runs them on the UR5.
 
-
 use surfnav::robot::Robot;
 use surfnav_generated as generated;
 

@@ -107,8 +107,10 @@ mod faults;
 mod force;
 mod functions;
 mod laws;
+mod loop_state;
 mod mode;
 mod pacing;
+mod real_loop;
 mod retreat;
 mod shaping;
 mod status;
@@ -127,6 +129,7 @@ pub use laws::{
     Dissipation, SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1,
     symmetric_eigen,
 };
+pub use loop_state::{LoopConfig, MAX_DELAY_PERIODS};
 pub use mode::{Mode, PerMode};
 pub use pacing::Slowdown;
 pub use retreat::RETREAT_SPEED;
