@@ -90,8 +90,12 @@ chromium:
 render-check:
 	$(CARGO) run --quiet --profile $(TEST_PROFILE) -p surfnav-codegen -- check --tapes codegen/tapes --out generated
 
-## test: the drift check, every test of the workspace, no_std builds of the generated crate and of the control
+## test: the drift check, every test of the workspace, no_std checks of the generated crate and of the control
 ## core, and the embedding example (a configuration made in code, run in a 1 kHz loop against the plant).
+## Everything after `cargo test` uses what it built (the example, the binary) rather than asking cargo again
+## with another package selection, whose other feature set would compile surfnav once more. The no_std
+## crates are type-checked (`cargo check`): what std-less compilation can refuse, checking refuses, and a
+## library is not linked.
 ## The Pinocchio peer (surfnav-pinocchio) is left out of the workspace run: it builds only against pip's pin,
 ## which pinocchio-test installs; pinocchio-bench-test runs its tests last.
 # Every workspace crate but the Pinocchio peer, which needs SURFNAV_PINOCCHIO_PREFIX (pinocchio-bench-test), and
@@ -99,9 +103,9 @@ render-check:
 WORKSPACE := --workspace --exclude surfnav-pinocchio --exclude surfnav-python
 test: codegen-check chromium
 	$(CARGO) test $(WORKSPACE) --profile $(TEST_PROFILE)
-	$(CARGO) build -p surfnav-generated --no-default-features --profile $(TEST_PROFILE)
-	$(CARGO) build -p surfnav-core --no-default-features --profile $(TEST_PROFILE)
-	$(CARGO) run --quiet -p surfnav --example embed --profile $(TEST_PROFILE)
+	$(CARGO) check -p surfnav-generated --no-default-features --profile $(TEST_PROFILE)
+	$(CARGO) check -p surfnav-core --no-default-features --profile $(TEST_PROFILE)
+	$(BENCH_TARGET)/$(TEST_PROFILE)/examples/embed
 	$(MAKE) --no-print-directory python-test
 	$(MAKE) --no-print-directory pinocchio-test
 	$(MAKE) --no-print-directory pinocchio-bench-test
@@ -138,7 +142,7 @@ $(PIN_STAMP): tests/pinocchio/requirements.txt $(PY_STAMP)
 	@touch $@
 
 pinocchio-test: $(PIN_STAMP)
-	$(CARGO) build --quiet --profile $(TEST_PROFILE) --bin surfnav
+	$(CARGO) test --quiet $(WORKSPACE) --profile $(TEST_PROFILE) --no-run
 	SURFNAV_BIN=$(PY_TARGET)/$(TEST_PROFILE)/surfnav $(VENV)/bin/pytest -q -s tests/pinocchio
 
 ## pinocchio-bench-test: the benchmark peer (crate surfnav-pinocchio: Pinocchio's C++ behind a shim, compiled

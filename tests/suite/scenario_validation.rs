@@ -325,7 +325,9 @@ const CASES: &[Case] = &[
         "robot_file_not_generated",
         "robot.file",
         &[
-            "none of the files the navigation functions were generated from (puma560, ur5)",
+            // The list names every generated robot (so a robot a user adds joins it): the PUMA among them.
+            "none of the files the navigation functions were generated from (",
+            "puma560",
             "make codegen",
         ],
     ),

@@ -1,10 +1,12 @@
 //! One typed wrapper per CasADi C function, with the signature and the output type of the generated Rust
-//! function of the same name (`surfnav_generated::puma560_*`, `ur5_*`), so that a benchmark or a test calls
+//! function of the same name (`surfnav_generated::puma560_*`, `ur3_*`, `ur5_*`, `ur10_*`), so that a benchmark or a test calls
 //! both the same way. Every robot has the same sixteen functions: [`robot_wrappers!`] declares them from the
 //! robot's names, once for every robot.
 
 use crate::ffi::{self, CasadiError, CasadiFunction, Port};
-use surfnav_generated::{self as generated, PUMA560_NP, PUMA560_NQ, UR5_NP, UR5_NQ};
+use surfnav_generated::{
+    self as generated, PUMA560_NP, PUMA560_NQ, UR3_NP, UR3_NQ, UR5_NP, UR5_NQ, UR10_NP, UR10_NQ,
+};
 
 /// Defines the wrapper `$wrapper` of the C function `$name`, whose inputs and outputs are dense matrices of
 /// the given `[rows, cols]`: a single output is returned as an array, several as the generated struct
@@ -253,4 +255,44 @@ robot_wrappers!("UR5", nq = UR5_NQ, np = UR5_NP, {
     Ur5NavSurfaceHessian = ur5_nav_surface_hessian,
     Ur5NavTracking = ur5_nav_tracking -> Ur5NavTrackingOutput,
     Ur5NavTrackingHessian = ur5_nav_tracking_hessian,
+});
+
+// The UR10 (codegen/robots/ur10.toml, imported from its URDF).
+robot_wrappers!("UR10", nq = UR10_NQ, np = UR10_NP, {
+    Ur10BeltDistance = ur10_belt_distance -> Ur10BeltDistanceOutput,
+    Ur10Coriolis = ur10_coriolis,
+    Ur10DynamicsSet = ur10_dynamics_set -> Ur10DynamicsSetOutput,
+    Ur10Fk = ur10_fk,
+    Ur10Frames = ur10_frames -> Ur10FramesOutput,
+    Ur10Gravity = ur10_gravity,
+    Ur10Inertia = ur10_inertia,
+    Ur10InverseDynamics = ur10_inverse_dynamics,
+    Ur10Jacobian = ur10_jacobian,
+    Ur10NavApproach = ur10_nav_approach -> Ur10NavApproachOutput,
+    Ur10NavApproachHessian = ur10_nav_approach_hessian,
+    Ur10NavFactors = ur10_nav_factors -> Ur10NavFactorsOutput,
+    Ur10NavSurface = ur10_nav_surface -> Ur10NavSurfaceOutput,
+    Ur10NavSurfaceHessian = ur10_nav_surface_hessian,
+    Ur10NavTracking = ur10_nav_tracking -> Ur10NavTrackingOutput,
+    Ur10NavTrackingHessian = ur10_nav_tracking_hessian,
+});
+
+// The UR3 (codegen/robots/ur3.toml, imported from its URDF).
+robot_wrappers!("UR3", nq = UR3_NQ, np = UR3_NP, {
+    Ur3BeltDistance = ur3_belt_distance -> Ur3BeltDistanceOutput,
+    Ur3Coriolis = ur3_coriolis,
+    Ur3DynamicsSet = ur3_dynamics_set -> Ur3DynamicsSetOutput,
+    Ur3Fk = ur3_fk,
+    Ur3Frames = ur3_frames -> Ur3FramesOutput,
+    Ur3Gravity = ur3_gravity,
+    Ur3Inertia = ur3_inertia,
+    Ur3InverseDynamics = ur3_inverse_dynamics,
+    Ur3Jacobian = ur3_jacobian,
+    Ur3NavApproach = ur3_nav_approach -> Ur3NavApproachOutput,
+    Ur3NavApproachHessian = ur3_nav_approach_hessian,
+    Ur3NavFactors = ur3_nav_factors -> Ur3NavFactorsOutput,
+    Ur3NavSurface = ur3_nav_surface -> Ur3NavSurfaceOutput,
+    Ur3NavSurfaceHessian = ur3_nav_surface_hessian,
+    Ur3NavTracking = ur3_nav_tracking -> Ur3NavTrackingOutput,
+    Ur3NavTrackingHessian = ur3_nav_tracking_hessian,
 });

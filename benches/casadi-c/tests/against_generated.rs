@@ -24,8 +24,18 @@ const TOL: f64 = 1e-12;
 /// its relative error grows without bound while its terms agree to rounding (UR5 9.8e-11 relative at one
 /// seeded state, where the two sides' sines and cosines differ in the last bit). φ ∈ [0, 1), so its rate is
 /// compared as the golden vectors compare every output, to `TOL`·max(1, |φ_t|).
+///
+/// A factor β = Π tanh(u/s) near contact is a clearance u that is a difference of distances of order 0.1 m:
+/// its absolute rounding is ~1e-17, so its relative error grows as u → 0 (the UR3's β_surface of 3.2e-7 at
+/// a golden vector: 4.5e-12 relative, 1.4e-18 absolute). β ∈ [0, 1], so it is compared to `TOL`·max(1e-4, |β|).
 fn scale_floor(output: &str) -> f64 {
-    if output == "phi_t" { 1.0 } else { 1e-300 }
+    if output == "phi_t" {
+        1.0
+    } else if output.starts_with("beta_") {
+        1e-4
+    } else {
+        1e-300
+    }
 }
 
 /// Seeded random states drawn around each golden vector.
@@ -154,6 +164,80 @@ fn cases() -> Vec<Case> {
             }
         ),
         case!(Ur5NavTrackingHessian = ur5_nav_tracking_hessian(q, params, p_d) -> hess),
+        case!(Ur10BeltDistance = ur10_belt_distance(q, params) -> { h, p }),
+        case!(Ur10Coriolis = ur10_coriolis(q, qd) -> c),
+        case!(Ur10DynamicsSet = ur10_dynamics_set(q, qd) -> { b, c, g, t_ee, j }),
+        case!(Ur10Fk = ur10_fk(q) -> t_ee),
+        case!(Ur10Frames = ur10_frames(q) -> { t1, t2, t3, t4, t5, t6, t_ee }),
+        case!(Ur10Gravity = ur10_gravity(q) -> g),
+        case!(Ur10Inertia = ur10_inertia(q) -> b),
+        case!(Ur10InverseDynamics = ur10_inverse_dynamics(q, qd, qdd) -> tau),
+        case!(Ur10Jacobian = ur10_jacobian(q) -> j),
+        case!(Ur10NavApproach = ur10_nav_approach(q, qd, f_t, params) -> { phi, grad, f, df_dq_qd, h }),
+        case!(Ur10NavApproachHessian = ur10_nav_approach_hessian(q, params) -> hess),
+        case!(
+            Ur10NavFactors = ur10_nav_factors(q, params) -> {
+                beta_obstacles,
+                beta_surface,
+                beta_bad_regions,
+                beta_singular,
+                beta_joint_limits,
+                beta_0,
+                beta_perp,
+                h
+            }
+        ),
+        case!(Ur10NavSurface = ur10_nav_surface(q, qd, f_t, params) -> { phi, grad, f, df_dq_qd, h }),
+        case!(Ur10NavSurfaceHessian = ur10_nav_surface_hessian(q, params) -> hess),
+        case!(
+            Ur10NavTracking = ur10_nav_tracking(q, qd, f_t, params, p_d, v_d, a_d) -> {
+                phi,
+                grad,
+                phi_t,
+                f,
+                df_dq_qd,
+                df_dt,
+                h
+            }
+        ),
+        case!(Ur10NavTrackingHessian = ur10_nav_tracking_hessian(q, params, p_d) -> hess),
+        case!(Ur3BeltDistance = ur3_belt_distance(q, params) -> { h, p }),
+        case!(Ur3Coriolis = ur3_coriolis(q, qd) -> c),
+        case!(Ur3DynamicsSet = ur3_dynamics_set(q, qd) -> { b, c, g, t_ee, j }),
+        case!(Ur3Fk = ur3_fk(q) -> t_ee),
+        case!(Ur3Frames = ur3_frames(q) -> { t1, t2, t3, t4, t5, t6, t_ee }),
+        case!(Ur3Gravity = ur3_gravity(q) -> g),
+        case!(Ur3Inertia = ur3_inertia(q) -> b),
+        case!(Ur3InverseDynamics = ur3_inverse_dynamics(q, qd, qdd) -> tau),
+        case!(Ur3Jacobian = ur3_jacobian(q) -> j),
+        case!(Ur3NavApproach = ur3_nav_approach(q, qd, f_t, params) -> { phi, grad, f, df_dq_qd, h }),
+        case!(Ur3NavApproachHessian = ur3_nav_approach_hessian(q, params) -> hess),
+        case!(
+            Ur3NavFactors = ur3_nav_factors(q, params) -> {
+                beta_obstacles,
+                beta_surface,
+                beta_bad_regions,
+                beta_singular,
+                beta_joint_limits,
+                beta_0,
+                beta_perp,
+                h
+            }
+        ),
+        case!(Ur3NavSurface = ur3_nav_surface(q, qd, f_t, params) -> { phi, grad, f, df_dq_qd, h }),
+        case!(Ur3NavSurfaceHessian = ur3_nav_surface_hessian(q, params) -> hess),
+        case!(
+            Ur3NavTracking = ur3_nav_tracking(q, qd, f_t, params, p_d, v_d, a_d) -> {
+                phi,
+                grad,
+                phi_t,
+                f,
+                df_dq_qd,
+                df_dt,
+                h
+            }
+        ),
+        case!(Ur3NavTrackingHessian = ur3_nav_tracking_hessian(q, params, p_d) -> hess),
     ]
 }
 
