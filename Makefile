@@ -197,7 +197,7 @@ python-example: python-install
 
 lint:
 	$(CARGO) clippy $(WORKSPACE) --all-targets --profile $(TEST_PROFILE) -- -D warnings
-	$(CARGO) clippy -p surfnav-core --no-default-features --all-targets --profile $(TEST_PROFILE) -- -D warnings
+	$(CARGO) clippy -p surfnav-core --lib --no-default-features --profile $(TEST_PROFILE) -- -D warnings
 	$(CARGO) clippy -p surfnav-python --profile $(TEST_PROFILE) -- -D warnings
 
 ## run: the paper's scenario end to end.

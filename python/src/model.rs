@@ -35,10 +35,10 @@ fn robot_of(value: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
             type_name(v)
         ))
     })?;
-    if !path.exists() {
-        if let Some(which) = path.to_str().and_then(Which::named) {
-            return which.robot().map_err(|e| library_error(&e));
-        }
+    if !path.exists()
+        && let Some(which) = path.to_str().and_then(Which::named)
+    {
+        return which.robot().map_err(|e| library_error(&e));
     }
     match path {
         path if !path.is_file() => Err(error(format!(
