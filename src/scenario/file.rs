@@ -130,6 +130,7 @@ pub(super) struct NavigationSection {
     pub(super) epsilon: f64,
     pub(super) scales: ScalesSection,
     pub(super) joint_weight: Option<JointWeightSection>,
+    pub(super) bad_region_margin_m: Option<f64>,
 }
 
 /// `navigation.joint_weight`: w_q,i of the joint term of γ_Φ and γ_B, one per joint (absent: zeros, the
@@ -154,6 +155,7 @@ pub(super) struct ControlSection {
     pub(super) torque_rate_limit_nm_s: Option<f64>,
     pub(super) observer_gain: Option<f64>,
     pub(super) estimate_gain: Option<f64>,
+    pub(super) desired_force_feedforward: Option<bool>,
 }
 
 /// `control.speed_limit`: v of the speed-bounded fields of modes Φ and B, rad/s.

@@ -29,6 +29,8 @@ pub(super) struct NavigationValues {
     pub epsilon: f64,
     /// The joint term's weights (its target q* is set with the branch).
     joint: JointTerm,
+    /// How much larger than its ball each bad region is to the navigation functions, m.
+    bad_region_margin: f64,
 }
 
 impl NavigationValues {
@@ -53,7 +55,12 @@ impl NavigationValues {
                 n.joint_weight.as_ref().map(|j| &j.surface),
             )?,
         };
+        let bad_region_margin = non_negative(
+            "navigation.bad_region_margin_m",
+            n.bad_region_margin_m.unwrap_or(0.0),
+        )?;
         Ok(NavigationValues {
+            bad_region_margin,
             kappa,
             gain,
             scales,
@@ -96,7 +103,10 @@ fn joint_weights(field: &str, w: Option<&Vec<f64>>) -> Result<[f64; NQ], Scenari
     Ok(out)
 }
 
-/// The navigation functions' scene of the file (base frame) and its parameter vector. The scene must pass
+/// The navigation functions' scene of the file (base frame) and its parameter vector: each bad region's
+/// ball grown by `navigation.bad_region_margin_m`, so that the end effector the factor stops at the grown
+/// ball keeps that margin from the true one, which the collision monitor judges. p_d2 must lie outside
+/// the grown balls. The scene must pass
 /// [`NavScene::validate`], and fit the generated code's capacities for obstacles and bad regions.
 pub(super) fn scene(
     values: &NavigationValues,
@@ -117,7 +127,7 @@ pub(super) fn scene(
             .iter()
             .map(|b| Ball {
                 center: b.centre,
-                radius: b.radius,
+                radius: b.radius + values.bad_region_margin,
             })
             .collect(),
         scales: values.scales,
@@ -133,6 +143,21 @@ pub(super) fn scene(
         epsilon_tracking: values.epsilon,
         joint: values.joint,
     };
+    if let Some((k, ball)) = scene
+        .bad_regions
+        .iter()
+        .enumerate()
+        .find(|(_, b)| (targets.surface.position - b.center).norm() <= b.radius)
+    {
+        return Err(invalid(
+            "navigation.bad_region_margin_m",
+            format!(
+                "p_d2 is within the margin of bad region {k}: {:.4} m from its centre, radius {} m with the margin",
+                (targets.surface.position - ball.center).norm(),
+                ball.radius
+            ),
+        ));
+    }
     scene
         .validate()
         .map_err(|error| invalid("navigation", error.to_string()))?;

@@ -53,6 +53,7 @@ fn control(c: &ControlSection, phases: &PhasesSection) -> Result<Control, Scenar
                     ));
                 }
             },
+            desired_force_feedforward: c.desired_force_feedforward.unwrap_or(false),
             observer_gain: non_negative("control.observer_gain", c.observer_gain.unwrap_or(0.0))?,
             delay_periods: super::real_loop::periods("control.delay_s", c.delay_s, rate_hz)?,
             torque_rate_limit: match c.torque_rate_limit_nm_s {

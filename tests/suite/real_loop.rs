@@ -23,16 +23,25 @@ fn real_loop(delay_s: f64, extra: &str) -> String {
     )
 }
 
-/// The noise of `tests/scenarios/noise/noise.toml`, with its convergence filter.
-const NOISE: &str = "[disturbances.noise]\nseed = 1\nq_rad = 1e-3\nqd_rad_s = 1e-2\nforce_n = 0.2\n\
-                     moment_nm = 0.0\n[sensors]\nconvergence_filter_s = 0.05\n";
+/// The wrench noise of `tests/scenarios/noise/noise.toml` (0.2 N on each force component), with its
+/// convergence filter.
+const WRENCH_NOISE: &str = "[disturbances.noise]\nseed = 1\nq_rad = 0.0\nqd_rad_s = 0.0\nforce_n = 0.2\n\
+                            moment_nm = 0.0\n[sensors]\nconvergence_filter_s = 0.05\n";
+
+/// The whole noise of `tests/scenarios/noise/noise.toml`: the wrench's and 1 mrad, 10 mrad/s on the joints.
+const FULL_NOISE: &str = "[disturbances.noise]\nseed = 1\nq_rad = 1e-3\nqd_rad_s = 1e-2\nforce_n = 0.2\n\
+                          moment_nm = 0.0\n[sensors]\nconvergence_filter_s = 0.05\n";
 
 /// The controller's keys for the real loop: told `told_s` of delay, libfranka's torque-rate limit of
 /// 1000 N·m/s, the momentum observer at 30/s (joint
 /// friction and the armature's error: without it, Coulomb friction of 2 % of tau_max stalls mode Φ short
-/// of the belt), and `extra`.
+/// of the belt), F^d fed forward for the measured normal force (the sensor's noise kept out of the
+/// torque), and `extra`.
 fn told(told_s: f64, extra: &str) -> String {
-    format!("delay_s = {told_s}\nobserver_gain = 30.0\ntorque_rate_limit_nm_s = 1000.0\n{extra}")
+    format!(
+        "delay_s = {told_s}\nobserver_gain = 30.0\ntorque_rate_limit_nm_s = 1000.0\n\
+         desired_force_feedforward = true\n{extra}"
+    )
 }
 
 /// `scenarios/<name>` with the `[control]` keys `control` and the sections `disturbances`.
@@ -93,10 +102,8 @@ fn paper_on_the_real_loop() {
 
 #[test]
 fn ur5_on_the_real_loop() {
-    // The issue asks 0.06 N; the UR5 gives 0.076 N here (0.014 N outside the bad region's margin): the
-    // bound is its delay-free one of tests/paper_scenario.rs.
     let scenario = variant("ur5_melon.toml", &told(1e-3, ""), &real_loop(1e-3, ""));
-    assert_real_loop("ur5, 1 ms", &scenario, &run(&scenario), 0.1);
+    assert_real_loop("ur5, 1 ms", &scenario, &run(&scenario), 0.06);
 }
 
 #[test]
@@ -141,15 +148,32 @@ fn bursts_of_three_lost_readings_do_no_harm() {
 }
 
 #[test]
-fn the_paper_with_the_noise_completes_and_stays_safe() {
-    // With the noise of tests/scenarios/noise/ as well the paper's task completes, safe and unsaturated,
-    // through the state estimate (control.estimate_gain); its force RMS (0.085 N) misses the issue's
-    // 0.06 N, which the delay-free loop under this noise misses too (0.078 N without the rate limit).
-    let disturbances = format!("{}{NOISE}", real_loop(1e-3, ""));
+fn the_issues_set_with_the_wrench_noise() {
+    // The acceptance set of issue 26: 1 ms, friction, the armature's error and the wrench noise. Before
+    // the prediction took a force below a fifth of F^d for no contact, the sensor's noise in the air,
+    // moved by K̂ = 10⁵ N/m over the delay, drove the stiff run's link 3 43 mm into the surface.
+    let disturbances = format!("{}{WRENCH_NOISE}", real_loop(1e-3, ""));
+    for (name, bound) in [
+        ("paper.toml", 0.06),
+        ("ur5_melon.toml", 0.06),
+        ("stiff_surface.toml", 0.1),
+    ] {
+        let scenario = variant(name, &told(1e-3, ""), &disturbances);
+        let label = format!("{name}, 1 ms, wrench noise");
+        assert_real_loop(&label, &scenario, &run(&scenario), bound);
+    }
+}
+
+#[test]
+fn the_paper_with_the_whole_noise_completes_and_stays_safe() {
+    // With the joints' noise as well (1 mrad: half a millimetre at the tool) the paper's task completes,
+    // safe and unsaturated, through the state estimate (control.estimate_gain); its force RMS is not held
+    // to the issue's bound, which asks for the wrench noise only.
+    let disturbances = format!("{}{FULL_NOISE}", real_loop(1e-3, ""));
     let scenario = variant(
         "paper.toml",
         &told(1e-3, "estimate_gain = 0.1"),
         &disturbances,
     );
-    assert_real_loop("paper, 1 ms, noise", &scenario, &run(&scenario), 0.1);
+    assert_real_loop("paper, 1 ms, all noise", &scenario, &run(&scenario), 0.1);
 }

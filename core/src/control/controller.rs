@@ -404,6 +404,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let b = SMatrix::<f64, NQ, NQ>::from_column_slice(dynamics.b());
         let j = SMatrix::<f64, 6, NQ>::from_column_slice(dynamics.j());
         let bu = b * u;
+        let wrench = self.feedforward_wrench(wrench, reading, &position, reference.force);
         let rest =
             JointVector::from(*dynamics.c()) + JointVector::from(*dynamics.g()) + j.tr_mul(&wrench);
         if !(bu + rest).iter().all(|x| x.is_finite()) {
@@ -415,6 +416,29 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let (tau, saturated) = shaping::scale_to_limits(&bu, &rest, &self.tau_max);
         self.status.saturated = saturated;
         Torque(tau)
+    }
+
+    /// The wrench of the law's Jᵀ F: `wrench` as read, or with `control.desired_force_feedforward` and a
+    /// contact reading f_n its normal part −f_n N replaced by −F^d N (`desired`, N): the sensor's noise
+    /// then stays out of the torque, and f_n − F^d acts as the contact's own spring about the depth of F^d,
+    /// which the force loop puts at ε⊥ (docs/navigation.md, "The real loop").
+    fn feedforward_wrench(
+        &self,
+        wrench: SVector<f64, 6>,
+        reading: Reading,
+        position: &Vector3<f64>,
+        desired: f64,
+    ) -> SVector<f64, 6> {
+        let normal = self.surface.normal_at(position);
+        match (reading, normal) {
+            (Reading::Contact(f_n), Some(n)) if self.real_loop.config.desired_force_feedforward => {
+                let mut out = wrench;
+                let force = wrench.fixed_rows::<3>(0) + n * (f_n - desired);
+                out.fixed_rows_mut::<3>(0).copy_from(&force);
+                out
+            }
+            _ => wrench,
+        }
     }
 
     /// The reference of this period and ε⊥ after one step of the force loop (the force profile moves g′

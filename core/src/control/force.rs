@@ -31,8 +31,8 @@ pub(crate) enum Reading {
 /// mode's duration.
 const STIFFNESS_TIME_CONSTANT_S: f64 = 0.1;
 /// The estimate reads only forces above this fraction of F^d: near first contact f_n/penetration is all
-/// noise and damping.
-const STIFFNESS_MIN_FORCE_FRACTION: f64 = 0.2;
+/// noise and damping. The delay's prediction takes a force below it for no contact (sensor noise).
+pub(crate) const STIFFNESS_MIN_FORCE_FRACTION: f64 = 0.2;
 /// The estimate stays within this factor of the believed K_e either way: it scales the loop's gain, and a
 /// wild reading must not make the loop stall or jump.
 const STIFFNESS_RANGE: f64 = 8.0;

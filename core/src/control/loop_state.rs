@@ -33,6 +33,10 @@ pub struct LoopConfig {
     /// α of the state estimate's correction per period, in (0, 1]: x̂ = x̂⁻ + α(x_measured − x̂⁻), x̂⁻ the
     /// model's step from the last estimate under the command that acted (1: the measurement as it is).
     pub estimate_gain: f64,
+    /// Whether the law's Jᵀ F takes F^d for the measured normal force while in contact, so that the force
+    /// sensor's noise does not act on the surface through the torque (docs/navigation.md, "The real
+    /// loop"); false: the measured wrench, as the paper's laws (8) and (10).
+    pub desired_force_feedforward: bool,
 }
 
 impl Default for LoopConfig {
@@ -43,6 +47,7 @@ impl Default for LoopConfig {
             torque_rate_limit: f64::INFINITY,
             observer_gain: 0.0,
             estimate_gain: 1.0,
+            desired_force_feedforward: false,
         }
     }
 }

@@ -11,6 +11,7 @@ use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::FaultSet;
 use super::controller::{Controller, Measurement, Torque};
+use super::force::STIFFNESS_MIN_FORCE_FRACTION;
 use super::functions::{ControlFunctions, DynamicsView, pose_parts};
 use super::loop_state::{LoopState, MAX_DELAY_PERIODS, MomentumObserver, Sample};
 use super::types::JointVector;
@@ -182,11 +183,14 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let force0 = Vector3::new(m.wrench[0], m.wrench[1], m.wrench[2]);
         let normal = self.surface.normal_at(&p0);
         let stiffness = self.force_loop.stiffness(self.stiffness);
+        // A contact only above a fraction of F^d: the noise of a sensor in the air moved by K̂·Δπ would be
+        // a stiff surface's force out of nothing.
+        let in_contact = STIFFNESS_MIN_FORCE_FRACTION * self.status.desired_force;
         // F̂ at the joint angles q: the reading's force, its normal part moved by K̂·Δπ (Δπ = −N·Δp), never
         // pulling; the reading's force off the surface.
         let force_at = |q: &JointVector<NQ>| -> Vector3<f64> {
             match normal {
-                Some(n) if force0.norm() > 0.0 => {
+                Some(n) if -n.dot(&force0) > in_contact => {
                     let dp = jv0 * (q - m.q);
                     let f_n = -n.dot(&force0);
                     let f_n_new = (f_n - stiffness * n.dot(&dp)).max(0.0);
