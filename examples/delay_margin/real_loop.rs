@@ -32,7 +32,7 @@ fn scenario(name: &str) -> Result<Scenario, String> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
     let text = std::fs::read_to_string(dir.join(name)).map_err(|e| format!("{name}: {e}"))?;
     let marker = "[control]\n";
-    if !text.contains(marker) || text.contains("[disturbances") {
+    if !text.contains(marker) || text.lines().any(|l| l.starts_with("[disturbances")) {
         return Err(format!(
             "{name}: expected a [control] section and no [disturbances]"
         ));

@@ -79,3 +79,94 @@ fn a_navigation_fault_in_contact_retreats_out_of_the_bad_region() {
         run.summary.faults.periods, run.summary.faults.episodes
     );
 }
+
+/// The retreat of a navigation fault out of an obstacle (docs/navigation.md, "The real loop"): the paper's
+/// PUMA started with a link a little inside obstacle O2, where mode Φ's barrier is not finite. The safe
+/// torque of a held state would keep it there; the retreat climbs β_obstacles in joint space, so the arm
+/// leaves the obstacle and the law takes over again.
+#[test]
+fn a_navigation_fault_in_an_obstacle_climbs_out_in_joint_space() {
+    use nalgebra::SVector;
+    use surfnav::control::Pose;
+    use surfnav::plant::{GeneratedArm, Plant, PlantConfig};
+    use surfnav::robot::generated::{Generated, Measurement};
+    use surfnav::robot::registry::Which;
+
+    let scenario = Scenario::from_toml_str(surfnav::scenario::PAPER_TOML, None).unwrap();
+    let robot = Which::of(&scenario.robot).expect("the embedded PUMA is generated");
+    let beta = |q: &SVector<f64, 6>| {
+        robot
+            .nav_factors(&(*q).into(), &scenario.params.0)
+            .beta_obstacles
+    };
+    // The end effector 3 mm inside an obstacle, along one of its axes, at an orientation of the task,
+    // where only the obstacles' factor is violated: a state a delay or a push could leave the arm in.
+    let base_inverse = scenario.base.inverse();
+    let clear = |q: &SVector<f64, 6>| {
+        let f = robot.nav_factors(&(*q).into(), &scenario.params.0);
+        [
+            f.beta_surface,
+            f.beta_singular,
+            f.beta_joint_limits,
+            f.beta_0,
+        ]
+        .iter()
+        .all(|b| *b > 0.05)
+    };
+    let q = scenario
+        .world
+        .obstacles
+        .iter()
+        .flat_map(|o| {
+            (0..6).map(move |k| {
+                let axis = nalgebra::Vector3::ith(k % 3, if k < 3 { 1.0 } else { -1.0 });
+                let depth = o.axes[k % 3] - 0.003;
+                o.center + o.rotation * axis * depth
+            })
+        })
+        .flat_map(|p| {
+            [scenario.start.rotation, scenario.surface_target.rotation].map(|rotation| Pose {
+                position: base_inverse.transform_point(&p.into()).coords,
+                rotation,
+            })
+        })
+        .flat_map(|pose| surfnav::robot::ik::solutions(&scenario.arm, &pose))
+        .map(|s| s.q)
+        .find(|q| (-0.5..0.0).contains(&beta(q)) && clear(q))
+        .expect("a pose 3 mm inside an obstacle the arm can take");
+    let inside = beta(&q);
+    let config = PlantConfig {
+        substeps: scenario.control.substeps,
+        surface: Some(scenario.surface),
+        contact_damping: 0.0,
+        contact_friction: 0.0,
+    };
+    let mut plant = Plant::new(GeneratedArm::new(), q, SVector::zeros(), config).expect("plant");
+    let mut controller = scenario.controller(Generated::default());
+    let dt = 1.0 / scenario.control.rate_hz;
+    let mut wrench = plant.measured_wrench();
+    let (mut faulted, mut out_at) = (0, None);
+    while plant.t() < 3.0 {
+        let m = Measurement {
+            t: plant.t(),
+            q: *plant.q(),
+            qd: *plant.qd(),
+            wrench,
+        };
+        let tau = controller.step(&m);
+        if controller.status().faults.contains(FaultSet::NAVIGATION) {
+            faulted += 1;
+        } else if out_at.is_none() {
+            out_at = Some(plant.t());
+        }
+        wrench = plant.step(&tau.0, dt).expect("plant step");
+    }
+    let out_at = out_at.expect("the arm never left the obstacle");
+    let after = beta(plant.q());
+    eprintln!(
+        "β_obstacles {inside:.4} → {after:.4}; {faulted} fault periods, out at {out_at:.3} s"
+    );
+    assert!(faulted > 0, "the start inside was no navigation fault");
+    assert!(out_at < 1.0, "still inside at {out_at} s");
+    assert!(after > 0.0, "back inside at the end: β_obstacles {after}");
+}

@@ -100,7 +100,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let dynamics = self.functions.dynamics_set(&q.into(), &qd.into());
         let b = SMatrix::<f64, NQ, NQ>::from_column_slice(dynamics.b());
         let j = SMatrix::<f64, 6, NQ>::from_column_slice(dynamics.j());
-        let target = self.safe_target(faults, &dynamics);
+        let target = self.safe_target(faults, &q, &dynamics);
         let mut tau = b * (-self.c.get(self.mode) * (qd - target.qd))
             + JointVector::<NQ>::from(*dynamics.c())
             + JointVector::<NQ>::from(*dynamics.g())

@@ -65,9 +65,11 @@
 //!   0 without them (a wild q̇ would make the damping wild); the wrench by the last valid one (which keeps
 //!   the contact where it was: without JᵀF the spring would push the end effector off the surface). A
 //!   navigation fault is the exception (`retreat.rs`): the state has left φ's domain, at a bad region or
-//!   an obstacle, and holding the contact would hold it there, so its safe torque lets the contact go and
-//!   damps q̇ about the joint rates that move the end effector along the surface's outward normal at
-//!   [`RETREAT_SPEED`], τ = B(q)(−c(q̇ − q̇_r)) + C + g, until the law is finite again.
+//!   an obstacle, and holding still would hold it there, so its safe torque damps q̇ about a retreat q̇_r,
+//!   τ = B(q)(−c(q̇ − q̇_r)) + C + g, until the law is finite again: up the gradient of the violated
+//!   factors at [`RETREAT_JOINT_SPEED`] for a link in an obstacle or the surface, a joint limit, a
+//!   singular wall or the workspace; else (a bad region, the belt) the contact let go and the end
+//!   effector moved along the surface's outward normal at [`RETREAT_SPEED`].
 //!   [`Status::mode`] is then [`LoggedMode::Fault`]; the law resumes with the first valid measurement. A
 //!   joint with neither a valid angle nor a valid rate is compensated at its last angle and may sag: the
 //!   safe torque bridges a fault, it cannot hold a blind joint for long.
@@ -132,7 +134,7 @@ pub use laws::{
 pub use loop_state::{LoopConfig, MAX_DELAY_PERIODS};
 pub use mode::{Mode, PerMode};
 pub use pacing::Slowdown;
-pub use retreat::RETREAT_SPEED;
+pub use retreat::{RETREAT_JOINT_SPEED, RETREAT_SPEED};
 pub use status::{FaultSet, LoggedMode};
 pub use trajectory::{
     DIFFERENCE_STEP, FORCE_PROFILE_CAPACITY, ForceProfile, ParameterCurve, Trajectory,
