@@ -177,3 +177,35 @@ fn the_paper_with_the_whole_noise_completes_and_stays_safe() {
     );
     assert_real_loop("paper, 1 ms, all noise", &scenario, &run(&scenario), 0.1);
 }
+
+#[test]
+fn the_torque_rate_limit_starts_from_the_holding_torque() {
+    // Start 1:981 of the in-cell sweep on the set begins 0.15 m above the surface. The rate
+    // limit used to let the first command through whole (186 N·m on joint 2 against ~90 N·m of
+    // gravity), then brake it at 1 N·m per period: joint 2 reached 2.7 rad/s and link 3 went 40 mm into
+    // the surface. Started from gravity at the first reading, the torque ramps up and the run completes.
+    let disturbances = format!("{}{WRENCH_NOISE}", real_loop(1e-3, ""));
+    let scenario = variant("paper.toml", &told(1e-3, ""), &disturbances);
+    let id = surfnav::sweep::StartId {
+        seed: 1,
+        index: 981,
+    };
+    let drawn = surfnav::sweep::draw_start(&scenario, id, false, true).expect("a runnable start");
+    let run = run(&drawn.scenario);
+    let s = &run.summary;
+    // A sweep start, not the nominal task: the law may ask for more than tau_max (the rate-limited torque
+    // the drives get stays within it), so saturation is not judged here.
+    assert_eq!(Outcome::of(&drawn.scenario, &run), Outcome::Completed);
+    assert_eq!((s.collisions, s.real_loop.bad_region_periods), (0, 0));
+    assert!(s.real_loop.max_torque_rate_nm_s <= 1000.0 * (1.0 + 1e-9));
+    let peak = run
+        .records
+        .iter()
+        .take_while(|r| r.t < 1.0)
+        .map(|r| r.qd[1].abs())
+        .fold(0.0, f64::max);
+    assert!(
+        peak < 2.0,
+        "joint 2 reached {peak} rad/s in the first second"
+    );
+}

@@ -67,6 +67,10 @@ pub(super) struct LoopState<const NQ: usize> {
     pub(super) observer: Option<MomentumObserver<NQ>>,
     /// The state estimate at the last reading's time.
     pub(super) estimate: Option<Sample<NQ>>,
+    /// The torque the rate limit starts from before any command: gravity at the first reading, what an
+    /// arm holding still commands when the controller takes over (without it the first command is free,
+    /// and a law's large first torque is then braked at only the limit's rate).
+    pub(super) hold: Option<JointVector<NQ>>,
 }
 
 /// The generalised-momentum observer (De Luca and Mattone, 2003) of the torque d the model does not
@@ -97,6 +101,7 @@ impl<const NQ: usize> LoopState<NQ> {
             stale: 0,
             observer: None,
             estimate: None,
+            hold: None,
         }
     }
 
@@ -120,7 +125,7 @@ impl<const NQ: usize> LoopState<NQ> {
     /// whether the limit shortened it.
     pub(super) fn limit(&mut self, tau: JointVector<NQ>, dt: f64) -> (JointVector<NQ>, bool) {
         let step = self.config.torque_rate_limit * dt;
-        let (out, limited) = match self.command(1) {
+        let (out, limited) = match self.command(1).or(self.hold.as_ref()) {
             Some(last) if step.is_finite() => {
                 let out = JointVector::from_fn(|i, _| tau[i].clamp(last[i] - step, last[i] + step));
                 (out, out != tau)

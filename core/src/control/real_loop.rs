@@ -20,6 +20,13 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
     /// One control period on a reading that arrived: the state predicted over the loop's delay from it
     /// ([`Self::predict`]), the law's torque there, rate-limited.
     pub(super) fn step_real(&mut self, m: &Measurement<NQ>, wrench_sampled: bool) -> Torque<NQ> {
+        if self.real_loop.hold.is_none()
+            && self.real_loop.config.torque_rate_limit.is_finite()
+            && m.q.iter().all(|x| x.is_finite())
+        {
+            let at = self.functions.dynamics_set(&m.q.into(), &[0.0; NQ]);
+            self.real_loop.hold = Some(JointVector::from(*at.g()));
+        }
         self.real_loop.last = Some(sample(m));
         self.real_loop.stale = 0;
         if self.real_loop.config.observer_gain > 0.0 {
