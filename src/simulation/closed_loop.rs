@@ -13,7 +13,7 @@ use crate::control::{ControlFunctions, Controller, Measurement, Status};
 use crate::plant::monitor::CollisionMonitor;
 use crate::plant::{PhysicsObserver, PhysicsSample, Plant, PlantDynamics};
 use crate::robot::generated::{NP, NQ};
-use crate::scenario::{Scenario, rpy_of};
+use crate::scenario::{Disturbances, Scenario};
 use crate::simulation::log::{FaultSet, LogRecord, LoggedMode, RobotRun};
 
 /// Passes every physics step to the monitor and keeps the period's smallest clearance.
@@ -150,38 +150,18 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
         Ok(self.stop.stops(&self.controller, self.plant.t(), &status))
     }
 
-    /// The controller's reading at the period's start `t`: the `delivered` q, `q̇` and wrench (the plant's
-    /// of `measurement_delay` periods ago; `None`: lost), with the noise and the faults active at `t`; and
-    /// whether the wrench is withheld. Sets the plant's actuator limits of the faults for the period.
+    /// The controller's reading at the period's start `t` ([`reading_at`]); sets the plant's actuator limits
+    /// of the faults for the period.
     fn measure(
         &mut self,
         t: f64,
         delivered: Option<Reading>,
     ) -> Result<(Option<Measurement<NQ>>, bool), SimulationError> {
-        let mut measurement = delivered.map(|r| Measurement {
-            t,
-            q: r.q,
-            qd: r.qd,
-            wrench: r.wrench,
-        });
-        if let (Some(noise), Some(m)) = (&mut self.noise, &mut measurement) {
-            noise.apply(m);
-        }
-        let mut dropout = false;
         let disturbances = &self.scenario.disturbances;
+        let (measurement, dropout, limits) =
+            reading_at(&mut self.noise, disturbances, t, delivered);
         // Without faults the plant keeps no limits, as it was built.
         if !disturbances.faults.is_empty() {
-            let mut scratch = measurement.unwrap_or(Measurement {
-                t,
-                q: SVector::zeros(),
-                qd: SVector::zeros(),
-                wrench: SVector::zeros(),
-            });
-            let (withheld, limits) = inject_faults(disturbances, t, &mut scratch);
-            if let Some(m) = &mut measurement {
-                *m = scratch;
-            }
-            dropout = withheld;
             self.plant.set_actuator_limits(limits)?;
         }
         Ok((measurement, dropout))
@@ -195,11 +175,7 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
         measurement: Option<&Measurement<NQ>>,
         q: &SVector<f64, NQ>,
     ) -> (Vector3<f64>, Matrix3<f64>) {
-        if status.mode != LoggedMode::Fault
-            && measurement.is_some_and(|m| m.q == *q)
-            && self.scenario.disturbances.real_loop.measurement_delay == 0
-            && self.scenario.control.real_loop.delay_periods == 0
-        {
+        if measured_pose_is_plants(self.scenario, status, measurement, q) {
             (status.position, status.rotation)
         } else {
             let pose = self.plant.dynamics().frames(q).end_effector;
@@ -221,22 +197,7 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
     /// Adds the period `p` to the running figures and its record to the log.
     fn record(&mut self, p: Period) {
         self.figures.add(self.scenario, &p);
-        self.records.push(LogRecord {
-            t: p.t,
-            mode: p.status.mode,
-            q: p.q.into(),
-            qd: p.qd.into(),
-            tau: p.applied.into(),
-            faults: p.faults,
-            position: p.position.into(),
-            rpy: rpy_of(&p.rotation),
-            reference: p.reference.into(),
-            reference_in_bad_region: p.status.reference_in_bad_region,
-            normal_force: p.normal_force,
-            desired_force: p.status.desired_force,
-            lyapunov: p.status.lyapunov,
-            min_clearance: p.min_clearance,
-        });
+        self.records.push(p.record());
     }
 
     /// The run: its records, its summary (the loop's wall time `wall`, s), the world, the controller's
@@ -260,4 +221,53 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
             monitor: self.monitor,
         }
     }
+}
+
+/// The controller's reading at a period's start `t`: the `delivered` q, q̇ and wrench (the plant's of
+/// `measurement_delay` periods ago; `None`: lost), with `noise` and the faults of `disturbances` active at
+/// `t`; whether the wrench is withheld; and the actuator limits of the faults (`None`: no limit). The one
+/// reading of both loops, the own plant's and an outside plant's ([`super::ExternalLoop`]).
+pub(super) fn reading_at(
+    noise: &mut Option<NoiseSource>,
+    disturbances: &Disturbances,
+    t: f64,
+    delivered: Option<Reading>,
+) -> (Option<Measurement<NQ>>, bool, Option<SVector<f64, NQ>>) {
+    let mut measurement = delivered.map(|r| Measurement {
+        t,
+        q: r.q,
+        qd: r.qd,
+        wrench: r.wrench,
+    });
+    if let (Some(noise), Some(m)) = (noise, &mut measurement) {
+        noise.apply(m);
+    }
+    if disturbances.faults.is_empty() {
+        return (measurement, false, None);
+    }
+    let mut scratch = measurement.unwrap_or(Measurement {
+        t,
+        q: SVector::zeros(),
+        qd: SVector::zeros(),
+        wrench: SVector::zeros(),
+    });
+    let (withheld, limits) = inject_faults(disturbances, t, &mut scratch);
+    if let Some(m) = &mut measurement {
+        *m = scratch;
+    }
+    (measurement, withheld, limits)
+}
+
+/// Whether the controller's end-effector pose of this period (`status`) is the one of the plant's `q`: it
+/// measured that very q, without a fault, delay or prediction (which saves the log a forward kinematics).
+pub(super) fn measured_pose_is_plants(
+    scenario: &Scenario,
+    status: &Status,
+    measurement: Option<&Measurement<NQ>>,
+    q: &SVector<f64, NQ>,
+) -> bool {
+    status.mode != LoggedMode::Fault
+        && measurement.is_some_and(|m| m.q == *q)
+        && scenario.disturbances.real_loop.measurement_delay == 0
+        && scenario.control.real_loop.delay_periods == 0
 }

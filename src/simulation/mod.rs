@@ -41,6 +41,7 @@
 
 mod closed_loop;
 mod disturbances;
+mod external;
 mod figures;
 pub mod log;
 mod lyapunov;
@@ -63,6 +64,7 @@ use crate::simulation::log::{LogRecord, Summary};
 use surfnav_generated::{GeneratedDynamics, GeneratedRobot};
 
 use closed_loop::ClosedLoop;
+pub use external::ExternalLoop;
 
 /// The relative rise of V over one control period that counts as an increase in modes Φ and B.
 ///
@@ -100,6 +102,9 @@ pub enum SimulationError {
         /// The robot the functions follow.
         functions: &'static str,
     },
+    /// An [`ExternalLoop`]'s calls out of their order (command, observe, conclude).
+    #[error("external loop: {0}")]
+    External(&'static str),
 }
 
 /// What a run produces.

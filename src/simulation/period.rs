@@ -4,7 +4,8 @@ use nalgebra::{Matrix3, SVector, Vector3};
 
 use crate::control::Status;
 use crate::robot::generated::NQ;
-use crate::simulation::log::FaultSet;
+use crate::scenario::rpy_of;
+use crate::simulation::log::{FaultSet, LogRecord};
 
 /// What one control period was, in the plant's truth (the log's, [`crate::simulation`], "Disturbances").
 #[derive(Debug)]
@@ -30,4 +31,26 @@ pub(super) struct Period {
     pub(super) faults: FaultSet,
     /// The smallest clearance over the period's physics steps, m.
     pub(super) min_clearance: f64,
+}
+
+impl Period {
+    /// The period's record of the log.
+    pub(super) fn record(&self) -> LogRecord {
+        LogRecord {
+            t: self.t,
+            mode: self.status.mode,
+            q: self.q.into(),
+            qd: self.qd.into(),
+            tau: self.applied.into(),
+            faults: self.faults,
+            position: self.position.into(),
+            rpy: rpy_of(&self.rotation),
+            reference: self.reference.into(),
+            reference_in_bad_region: self.status.reference_in_bad_region,
+            normal_force: self.normal_force,
+            desired_force: self.status.desired_force,
+            lyapunov: self.status.lyapunov,
+            min_clearance: self.min_clearance,
+        }
+    }
 }

@@ -21,6 +21,7 @@ mod codegen_errors;
 mod controller_config;
 mod controller_functions;
 mod convergence;
+mod external_loop;
 mod faults;
 mod force_feedback;
 mod general_joints;
