@@ -111,7 +111,8 @@ test: codegen-check chromium
 	$(MAKE) --no-print-directory pinocchio-bench-test
 
 ## python-test: the Python package (python/: PyO3, maturin, an abi3 wheel), built and installed into $(VENV)
-## by python-install, then its pytest tests (python/tests/), which check it against the `surfnav` binary of
+## by python-install with MuJoCo (python/mujoco-requirements.txt: surfnav.mujoco, docs/mujoco.md), then its
+## pytest tests (python/tests/), which check it against the `surfnav` binary of
 ## `cargo test --workspace` (built here if it is not: a no-op within `make test`).
 ## python-install: the wheel, built in $(TEST_PROFILE) into the shared target directory (it reuses the registry
 ## crates `cargo test` compiled; surfnav itself is compiled once more: python/Cargo.toml), installed into $(VENV).
@@ -119,8 +120,9 @@ test: codegen-check chromium
 PY_STAMP   := $(VENV)/.python-requirements-installed
 PY_TARGET   = $(abspath $(BENCH_TARGET))
 PY_WHEELS   = $(PY_TARGET)/python-wheel
-$(PY_STAMP): python/requirements.txt $(STAMP)
-	$(PY) -m pip install --quiet --disable-pip-version-check -r python/requirements.txt
+$(PY_STAMP): python/requirements.txt python/mujoco-requirements.txt $(STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r python/requirements.txt \
+	  -r python/mujoco-requirements.txt
 	@touch $@
 
 python-install: $(PY_STAMP)

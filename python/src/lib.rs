@@ -19,6 +19,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 mod arrays;
+mod controller;
+mod external;
 mod generated;
 mod json;
 mod model;
@@ -78,6 +80,9 @@ fn _surfnav(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(model::model, m)?)?;
+    m.add_class::<controller::Controller>()?;
+    m.add_class::<controller::ExternalLoop>()?;
+    m.add_function(wrap_pyfunction!(external::plant_description, m)?)?;
     let generated = PyModule::new(py, "generated")?;
     generated::register(&generated)?;
     m.add_submodule(&generated)?;

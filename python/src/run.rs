@@ -191,7 +191,7 @@ fn world_dict<'py>(py: Python<'py>, world: &WorldGeometry) -> PyResult<Bound<'py
 }
 
 impl Run {
-    fn new(
+    pub(crate) fn new(
         py: Python<'_>,
         scenario: String,
         run: simulation::Run,

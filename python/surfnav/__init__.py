@@ -8,6 +8,9 @@ name, through its Python bindings).
 - ``sweep(scenario=None, n=...)`` runs N random starts in parallel and returns a ``Sweep``.
 - ``Scenario(path_or_toml=None)`` reads and checks a scenario once (``params``, ``q0``, ``base``, ...).
 - ``model(q, qd, qdd, robot=None)`` gives the terms of the robot model, eq. (1), as NumPy arrays.
+- ``Controller(scenario=None)`` is the library's controller of a scenario, one control period per ``step``;
+  ``ExternalLoop(scenario=None)`` the library's closed loop on a plant outside it (``surfnav.mujoco`` drives
+  it with MuJoCo: docs/mujoco.md).
 - ``surfnav.generated`` holds the generated functions (``puma560_nav_surface``, ``puma560_dynamics_set``,
   ...) on one configuration ``(6,)`` or a batch ``(N, 6)``.
 
@@ -26,6 +29,8 @@ except ImportError as _error:  # the source folder python/surfnav/, not an insta
     ) from _error
 from ._surfnav import (
     FAULT_KINDS,
+    Controller,
+    ExternalLoop,
     MODES,
     NQ,
     PAPER_TOML,
@@ -44,6 +49,8 @@ from ._surfnav import (
 _sys.modules[__name__ + ".generated"] = generated
 
 __all__ = [
+    "Controller",
+    "ExternalLoop",
     "FAULT_KINDS",
     "MODES",
     "NQ",

@@ -19,8 +19,9 @@ pub fn is_generated<R: GeneratedDynamics<N>, const N: usize>(robot: &Robot) -> b
 pub trait Visit {
     /// The result.
     type Output;
-    /// Calls the visitor with the robot `R`.
-    fn visit<R: GeneratedRobot<NQ, NP, Robot = R>>(self) -> Self::Output;
+    /// Calls the visitor with the robot `R` (a unit type of the generated crate, so `'static`: a visitor
+    /// may box a controller on it as a trait object).
+    fn visit<R: GeneratedRobot<NQ, NP, Robot = R> + 'static>(self) -> Self::Output;
 }
 
 /// [`Which`] over the robots `surfnav_generated::with_navigating_robots!` lists: every generated robot
