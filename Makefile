@@ -135,6 +135,14 @@ python-test: python-install
 	$(CARGO) test --quiet $(WORKSPACE) --profile $(TEST_PROFILE) --no-run
 	SURFNAV_BIN=$(PY_TARGET)/$(TEST_PROFILE)/surfnav $(VENV)/bin/pytest -q python/tests
 
+## mujoco: MUJOCO.md, the scenarios run on the own plant and in MuJoCo side by side, what MuJoCo's own
+## contact, friction and capsule links do, an in-cell sweep on both plants on the same starts, and the speed (python/surfnav/mujoco/report.py, docs/mujoco.md).
+## MUJOCO_N: starts of its in-cell sweep (the issue's report has 500: `make mujoco MUJOCO_N=500`).
+.PHONY: mujoco
+MUJOCO_N ?= 20
+mujoco: python-install
+	$(PY) -m surfnav.mujoco report --root . --md MUJOCO.md --figures docs/figures --n $(MUJOCO_N)
+
 ## pinocchio-test: the UR3, UR5 and UR10 imported from their URDFs against Pinocchio on the same URDF (tests/pinocchio/,
 ## Pinocchio pinned in tests/pinocchio/requirements.txt, installed into $(VENV); pytest from python-install's).
 .PHONY: pinocchio-test

@@ -1,16 +1,25 @@
 //! What a plant outside the library needs from it (`surfnav.mujoco`): the scene and the plant's robot of a
-//! scenario as plain data (`plant_description`), by the library's own code (the scenario's frames, its
-//! `[disturbances.model_error]`'s plant robot, its `[disturbances.contact]`).
+//! scenario as plain data (`plant_description`: the scenario's frames, its `[disturbances.model_error]`'s
+//! plant robot, its `[disturbances.contact]`), the starts of a sweep as `surfnav sweep` draws them
+//! (`draw_start`), and a sweep's rows and report from runs made elsewhere (`SweepStart.row`,
+//! `sweep_report`), all by the library's own code.
 
 use nalgebra::Matrix3;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use surfnav::robot::Robot;
+use surfnav::scenario::Scenario as Checked;
 use surfnav::surface::Ellipsoid;
+use surfnav::sweep::{
+    Drawn, StartId, StartResult, SweepOptions, draw, report_of, results_from_csv,
+};
 
 use crate::arrays::matrix_array;
+use crate::error;
+use crate::run::Run;
 use crate::scenario::Scenario;
+use crate::sweep::Sweep;
 
 fn ellipsoid<'py>(py: Python<'py>, e: &Ellipsoid) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -129,4 +138,175 @@ pub(crate) fn plant_description<'py>(
     d.set_item("substeps", s.control.substeps)?;
     d.set_item("base", matrix_array(py, &s.base.to_homogeneous())?)?;
     Ok(d)
+}
+
+/// One start of a sweep as ``surfnav sweep`` draws it (``surfnav._surfnav.draw_start``): ``scenario``
+/// (a ``surfnav.Scenario`` with this start's q(0), and p_d2 with random targets; ``None`` for a start that
+/// cannot run), ``id`` (``"S:K"``), ``outcome`` (``None`` to run, else the refusal's outcome) and
+/// ``message``.
+#[pyclass(frozen, module = "surfnav", name = "SweepStart")]
+#[derive(Debug)]
+pub(crate) struct SweepStart {
+    drawn: Drawn,
+    /// The sweep's scenario (an unrun start's row reads it).
+    base: Checked,
+    random_targets: bool,
+}
+
+/// Start ``index`` of the sweep of ``scenario`` with ``seed``: the very start ``surfnav sweep`` draws
+/// for (S, K) with these flags (``surfnav::sweep::draw``).
+#[pyfunction]
+#[pyo3(signature = (scenario, seed, index, *, random_targets = false, in_target_cell = false))]
+pub(crate) fn draw_start(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    seed: u64,
+    index: u64,
+    random_targets: bool,
+    in_target_cell: bool,
+) -> PyResult<SweepStart> {
+    let resolved = Scenario::resolve(Some(scenario), None)?;
+    let base = resolved.scenario;
+    let id = StartId { seed, index };
+    let drawn = py.detach(|| draw(&base, id, random_targets, in_target_cell));
+    Ok(SweepStart {
+        drawn,
+        base,
+        random_targets,
+    })
+}
+
+#[pymethods]
+impl SweepStart {
+    /// The start's scenario, ``None`` if it cannot run.
+    #[getter]
+    fn scenario(&self) -> Option<Scenario> {
+        match &self.drawn {
+            Drawn::Run(d) => Some(Scenario {
+                scenario: d.scenario.clone(),
+                file: None,
+            }),
+            Drawn::Unrun(_) => None,
+        }
+    }
+
+    /// ``"S:K"``.
+    #[getter]
+    fn id(&self) -> String {
+        match &self.drawn {
+            Drawn::Run(d) => d.id.to_string(),
+            Drawn::Unrun(u) => u.id.to_string(),
+        }
+    }
+
+    /// ``None`` for a start to run, else why not (``"start-refused"``, ``"target-refused"``, ``"refused"``).
+    #[getter]
+    fn outcome(&self) -> Option<&'static str> {
+        match &self.drawn {
+            Drawn::Run(_) => None,
+            Drawn::Unrun(u) => Some(u.outcome.name()),
+        }
+    }
+
+    /// Why it cannot run (``""`` for one to run).
+    #[getter]
+    fn message(&self) -> String {
+        match &self.drawn {
+            Drawn::Run(_) => String::new(),
+            Drawn::Unrun(u) => u.message.clone(),
+        }
+    }
+
+    /// The start's row of ``sweep.csv`` (``sweep_report`` takes a list of them): from its ``run`` (a
+    /// ``surfnav.Run`` on any plant), or ``error`` (why the run could not be made), or for a start that
+    /// cannot run, from nothing. ``wall_time_s``: the run's.
+    #[pyo3(signature = (run = None, error = None, wall_time_s = 0.0))]
+    fn row(
+        &self,
+        run: Option<PyRef<'_, Run>>,
+        error: Option<String>,
+        wall_time_s: f64,
+    ) -> PyResult<StartRow> {
+        let result = match (&self.drawn, run, error) {
+            (Drawn::Unrun(u), None, None) => StartResult::unrun(&self.base, u, self.random_targets),
+            (Drawn::Run(d), Some(run), None) => {
+                StartResult::of_run(d, Ok(run.to_library()), wall_time_s)
+            }
+            (Drawn::Run(d), None, Some(e)) => StartResult::of_run(d, Err(e), wall_time_s),
+            _ => {
+                return Err(crate::error(
+                    "row: a start to run takes its run or its error, one that cannot run neither",
+                ));
+            }
+        };
+        Ok(StartRow { result })
+    }
+}
+
+/// One row of a sweep (``SweepStart.row``).
+#[pyclass(frozen, module = "surfnav", name = "StartRow")]
+#[derive(Debug)]
+pub(crate) struct StartRow {
+    result: StartResult,
+}
+
+#[pymethods]
+impl StartRow {
+    /// How the start ended (``sweep.csv``'s ``outcome``).
+    #[getter]
+    fn outcome(&self) -> &'static str {
+        self.result.outcome.name()
+    }
+
+    /// Why it did not complete (``""`` if it did).
+    #[getter]
+    fn cause(&self) -> &'static str {
+        self.result.cause.map_or("", |c| c.name())
+    }
+}
+
+/// A sweep's report from rows made elsewhere (``surfnav.Sweep``, as ``surfnav.sweep`` returns it):
+/// ``rows`` a list of ``StartRow`` or the texts of ``sweep.csv`` (``Sweep.csv()``) of parts of the sweep,
+/// in index order; the options as ``surfnav.sweep`` takes them (``threads``: how many ran it).
+#[pyfunction]
+#[pyo3(signature = (scenario, rows, *, n, seed, random_targets = false, in_target_cell = false, threads = 1, wall_time_s = 0.0, scenario_file = None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn sweep_report(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    rows: &Bound<'_, PyList>,
+    n: u64,
+    seed: u64,
+    random_targets: bool,
+    in_target_cell: bool,
+    threads: usize,
+    wall_time_s: f64,
+    scenario_file: Option<String>,
+) -> PyResult<Sweep> {
+    let resolved = Scenario::resolve(Some(scenario), None)?;
+    let mut results = Vec::new();
+    for (i, item) in rows.iter().enumerate() {
+        if let Ok(row) = item.cast::<StartRow>() {
+            results.push(row.get().result.clone());
+        } else if let Ok(text) = item.extract::<String>() {
+            results.extend(results_from_csv(&text).map_err(|e| error(format!("rows[{i}]: {e}")))?);
+        } else {
+            return Err(error(format!(
+                "rows[{i}]: expected a surfnav.StartRow or the text of a sweep.csv"
+            )));
+        }
+    }
+    if results.is_empty() {
+        return Err(error("rows: no start"));
+    }
+    let options = SweepOptions {
+        n,
+        seed,
+        random_targets,
+        in_target_cell,
+        threads: Some(threads),
+    };
+    let mut report = report_of(&resolved.scenario, &options, results, wall_time_s);
+    report.scenario_file = scenario_file.or_else(|| resolved.file.clone());
+    Sweep::new(py, report)
 }

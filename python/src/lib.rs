@@ -82,7 +82,11 @@ fn _surfnav(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::model, m)?)?;
     m.add_class::<controller::Controller>()?;
     m.add_class::<controller::ExternalLoop>()?;
+    m.add_class::<external::SweepStart>()?;
+    m.add_class::<external::StartRow>()?;
     m.add_function(wrap_pyfunction!(external::plant_description, m)?)?;
+    m.add_function(wrap_pyfunction!(external::draw_start, m)?)?;
+    m.add_function(wrap_pyfunction!(external::sweep_report, m)?)?;
     let generated = PyModule::new(py, "generated")?;
     generated::register(&generated)?;
     m.add_submodule(&generated)?;

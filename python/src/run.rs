@@ -158,6 +158,8 @@ pub(crate) struct Run {
     records: Vec<LogRecord>,
     summary_rust: Summary,
     world_rust: WorldGeometry,
+    events_rust: surfnav::control::Events,
+    monitor: surfnav::plant::monitor::CollisionMonitor<{ surfnav::robot::generated::NQ }>,
     /// What the replay page needs beside the records (`scene.json`).
     scene: ReplayScene,
 }
@@ -191,6 +193,17 @@ fn world_dict<'py>(py: Python<'py>, world: &WorldGeometry) -> PyResult<Bound<'py
 }
 
 impl Run {
+    /// The library's run this one holds (a copy).
+    pub(crate) fn to_library(&self) -> simulation::Run {
+        simulation::Run {
+            records: self.records.clone(),
+            summary: self.summary_rust.clone(),
+            world: self.world_rust.clone(),
+            events: self.events_rust,
+            monitor: self.monitor.clone(),
+        }
+    }
+
     pub(crate) fn new(
         py: Python<'_>,
         scenario: String,
@@ -233,6 +246,8 @@ impl Run {
             records: run.records,
             summary_rust: run.summary,
             world_rust: run.world,
+            events_rust: run.events,
+            monitor: run.monitor,
             scene,
         })
     }

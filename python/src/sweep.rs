@@ -211,7 +211,7 @@ fn columns<'py>(py: Python<'py>, r: &[StartResult]) -> PyResult<Bound<'py, PyDic
 }
 
 impl Sweep {
-    fn new(py: Python<'_>, report: SweepReport) -> PyResult<Sweep> {
+    pub(crate) fn new(py: Python<'_>, report: SweepReport) -> PyResult<Sweep> {
         Ok(Sweep {
             summary: json::serialize(py, &report.stats())?.unbind(),
             starts: columns(py, &report.results)?.into_any().unbind(),

@@ -133,3 +133,36 @@ class ExternalLoop:
     def finish(self, collisions: int, plant: str, wall_time_s: float) -> Tuple[Run, Optional[str]]: ...
 
 def plant_description(scenario: ScenarioLike = None, *, dir: Optional[Union[str, "os.PathLike[str]"]] = None) -> dict[str, Any]: ...
+
+class StartRow:
+    @property
+    def outcome(self) -> str: ...
+    @property
+    def cause(self) -> str: ...
+
+class SweepStart:
+    @property
+    def scenario(self) -> Optional[Scenario]: ...
+    @property
+    def id(self) -> str: ...
+    @property
+    def outcome(self) -> Optional[str]: ...
+    @property
+    def message(self) -> str: ...
+    def row(self, run: Optional[Run] = None, error: Optional[str] = None, wall_time_s: float = 0.0) -> StartRow: ...
+
+def draw_start(
+    scenario: ScenarioLike, seed: int, index: int, *, random_targets: bool = False, in_target_cell: bool = False
+) -> SweepStart: ...
+def sweep_report(
+    scenario: ScenarioLike,
+    rows: Sequence[Union[StartRow, str]],
+    *,
+    n: int,
+    seed: int,
+    random_targets: bool = False,
+    in_target_cell: bool = False,
+    threads: int = 1,
+    wall_time_s: float = 0.0,
+    scenario_file: Optional[str] = None,
+) -> Sweep: ...

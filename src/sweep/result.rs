@@ -153,6 +153,18 @@ impl StartResult {
 
     /// Runs the drawn start and records what it gave.
     pub fn of(drawn: &DrawnStart) -> StartResult {
+        let started = Instant::now();
+        let run = simulation::run(&drawn.scenario).map_err(|error| error.to_string());
+        StartResult::of_run(drawn, run, started.elapsed().as_secs_f64())
+    }
+
+    /// The row of the drawn start from `run`, its run on some plant (the library's own, or an outside
+    /// one's through [`simulation::ExternalLoop`]) or why it could not be made, which took `wall_time_s`.
+    pub fn of_run(
+        drawn: &DrawnStart,
+        run: Result<simulation::Run, String>,
+        wall_time_s: f64,
+    ) -> StartResult {
         let s = &drawn.scenario;
         let world = |p: &Vector3<f64>| -> [f64; 3] { s.point_to_world(p).into() };
         let mut result = StartResult::blank(drawn.id, Outcome::Error);
@@ -164,8 +176,7 @@ impl StartResult {
         result.surface_target_rpy = rpy_of(&s.rotation_to_world(&s.surface_target.rotation));
         result.cell = Some(SingularityCell::of(&s.arm, &s.q0.q));
         result.target_cell = Some(SingularityCell::of(&s.arm, &s.q_surface_target.q));
-        let started = Instant::now();
-        match simulation::run(s) {
+        match run {
             Ok(run) => {
                 let m = &run.summary;
                 result.outcome = Outcome::of(s, &run);
@@ -198,10 +209,10 @@ impl StartResult {
                     }
                 }
             }
-            Err(error) => result.error = Some(error.to_string()),
+            Err(error) => result.error = Some(error),
         }
         result.cause = Cause::of(&result);
-        result.wall_time_s = started.elapsed().as_secs_f64();
+        result.wall_time_s = wall_time_s;
         result
     }
 }

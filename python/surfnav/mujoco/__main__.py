@@ -1,5 +1,6 @@
 """``python -m surfnav.mujoco run [SCENARIO.toml] --out DIR``: a scenario's closed loop in MuJoCo, beside the
-own plant's (docs/mujoco.md). As ``surfnav run``: exit status 0 for a run that completed, 1 for one that
+own plant's (docs/mujoco.md); ``sweep SCENARIO.toml --n N --seed S``: the starts ``surfnav sweep`` draws, in
+MuJoCo; ``report``: MUJOCO.md. As ``surfnav run``: exit status 0 for a run that completed, 1 for one that
 failed (its files written all the same, ``error: the run failed: ...`` on stderr), 2 for input that could not
 be used (one line, ``error: ...``, never a traceback)."""
 
@@ -75,8 +76,33 @@ def main(argv=None) -> int:
     p_run.add_argument("--out", type=Path, default=None, help="report folder (default: out/mujoco-<name>)")
     p_run.add_argument("--no-compare", action="store_true", help="skip the own plant's run and the overlay")
     _add_plant_options(p_run)
+    p_sweep = sub.add_parser("sweep", help="the starts of `surfnav sweep` for (S, N), in MuJoCo")
+    p_sweep.add_argument("scenario", help="scenario file")
+    p_sweep.add_argument("--n", type=int, required=True, help="number of starts N")
+    p_sweep.add_argument("--seed", type=int, default=1, help="the seed S")
+    p_sweep.add_argument("--in-target-cell", action="store_true")
+    p_sweep.add_argument("--random-targets", action="store_true")
+    p_sweep.add_argument("--jobs", type=int, default=None, help="worker processes (default: one per core)")
+    p_sweep.add_argument("--out", type=Path, default=None, help="report folder (default: out/mujoco-sweep-<name>)")
+    _add_plant_options(p_sweep)
+    p_report = sub.add_parser("report", help="MUJOCO.md: the scenarios side by side, own plant and MuJoCo")
+    p_report.add_argument("--root", type=Path, default=Path("."), help="the repository (its scenarios/)")
+    p_report.add_argument("--md", type=Path, default=Path("MUJOCO.md"))
+    p_report.add_argument("--figures", type=Path, default=Path("docs/figures"))
+    p_report.add_argument("--n", type=int, default=20, help="starts of the in-cell sweep")
+    p_report.add_argument("--seed", type=int, default=1)
+    p_report.add_argument("--jobs", type=int, default=None, help="worker processes (default: one per core)")
     args = parser.parse_args(argv)
     try:
+        if args.command == "sweep":
+            from .sweep import sweep_command
+
+            return sweep_command(args.scenario, args.n, args.seed, args.in_target_cell, args.random_targets,
+                                 _options(args), args.jobs, args.out)
+        if args.command == "report":
+            from .report import main as report
+
+            return report(args.root, args.md, args.figures, args.n, args.seed, args.jobs)
         return run_command(args.scenario, _options(args), args.out, compare=not args.no_compare)
     except (ValueError, OSError) as error:  # MujocoRunError and SurfnavError are ValueErrors
         print(f"error: {error}", file=sys.stderr)
