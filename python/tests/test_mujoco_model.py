@@ -128,3 +128,28 @@ def test_the_tuned_contact_is_the_tip_centre_point():
             assert plant.normal_force() == 0.0
             return
     pytest.fail("no configuration with the end effector within the tip's radius outside g")
+
+
+def test_mujoco_counts_what_the_issue_calls_a_collision():
+    """On the paper's scene with an obstacle moved onto link 3's first sphere and a bad region onto the
+    tool point at q(0): the initial state is in collision with both, judged on MuJoCo's own contacts; a
+    joint beyond its limit counts too; the scene as it is has none."""
+    scenario = surfnav.Scenario(str(ROOT / "scenarios" / "paper.toml"))
+    description = surfnav._surfnav.plant_description(scenario)
+    clean = Plant(mjscene.build(description))
+    assert clean.collision_steps == 0
+    m, d = clean.model, clean.data
+    sphere = next(s for s in description["robot"]["spheres"] if s["link"] == 3)
+    body = m.body("link3").id
+    centre = d.xpos[body] + d.xmat[body].reshape(3, 3) @ np.asarray(sphere["center"])
+    tool = clean.end_effector()
+    moved = dict(description)
+    moved["obstacles"] = [dict(description["obstacles"][0], centre=centre)] + description["obstacles"][1:]
+    moved["bad_regions"] = [{"centre": tool, "radius": 0.01}]
+    plant = Plant(mjscene.build(moved))
+    assert plant.collision_steps == 1
+    assert set(plant.collision_kinds) == {"arm–obstacle 0", "end effector–bad region 0"}
+    clean.data.qpos[0] = description["robot"]["links"][0]["q_limits"][1] + 0.01
+    mujoco.mj_forward(clean.model, clean.data)
+    clean.check()
+    assert clean.collision_kinds == {"joint 1 beyond its limit": 1}
