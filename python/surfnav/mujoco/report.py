@@ -113,7 +113,8 @@ def report_command(root: Path, md: Path, figures: Path, n: int = 20, seed: int =
         "",
         "## What only an engine of its own has (the force loop on)",
         "",
-        "Each row is a MuJoCo run of the scenario with one plant option changed (docs/mujoco.md, \"Options\").",
+        "Each row is a MuJoCo run of the scenario with one plant option changed (`python -m surfnav.mujoco run "
+        "--contact default`, `--friction 0.3`, `--links capsules`; docs/mujoco.md, \"Contact\").",
         "",
     ]
     for name in ENGINE:
@@ -137,7 +138,8 @@ def report_command(root: Path, md: Path, figures: Path, n: int = 20, seed: int =
         wall = result.mujoco["wall_time_s"]
         lines.append(_row([f"`{name}`", f"{sim:.2f} s", f"{wall:.2f} s", f"{sim / wall:.1f}", f"{1 / wall:.2f}"]))
     lines += ["", "The wall time is the loop's (MuJoCo's steps, the library's loop through PyO3, the sensor and "
-              "contact reads in Python), on one core.", ""]
+              "contact reads in Python) on one core, of the machine as it was shared while the report ran; runs/s is "
+              "one process's (a sweep runs one per core).", ""]
     md.write_text("\n".join(lines))
     print(f"wrote {md} and {figures / 'mujoco_overlay.png'}")
     return 0
