@@ -111,7 +111,8 @@ test: codegen-check chromium
 	$(MAKE) --no-print-directory pinocchio-bench-test
 
 ## python-test: the Python package (python/: PyO3, maturin, an abi3 wheel), built and installed into $(VENV)
-## by python-install, then its pytest tests (python/tests/), which check it against the `surfnav` binary of
+## by python-install with MuJoCo (python/mujoco-requirements.txt: surfnav.mujoco, docs/mujoco.md), then its
+## pytest tests (python/tests/), which check it against the `surfnav` binary of
 ## `cargo test --workspace` (built here if it is not: a no-op within `make test`).
 ## python-install: the wheel, built in $(TEST_PROFILE) into the shared target directory (it reuses the registry
 ## crates `cargo test` compiled; surfnav itself is compiled once more: python/Cargo.toml), installed into $(VENV).
@@ -119,8 +120,9 @@ test: codegen-check chromium
 PY_STAMP   := $(VENV)/.python-requirements-installed
 PY_TARGET   = $(abspath $(BENCH_TARGET))
 PY_WHEELS   = $(PY_TARGET)/python-wheel
-$(PY_STAMP): python/requirements.txt $(STAMP)
-	$(PY) -m pip install --quiet --disable-pip-version-check -r python/requirements.txt
+$(PY_STAMP): python/requirements.txt python/mujoco-requirements.txt $(STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r python/requirements.txt \
+	  -r python/mujoco-requirements.txt
 	@touch $@
 
 python-install: $(PY_STAMP)
@@ -132,6 +134,14 @@ python-install: $(PY_STAMP)
 python-test: python-install
 	$(CARGO) test --quiet $(WORKSPACE) --profile $(TEST_PROFILE) --no-run
 	SURFNAV_BIN=$(PY_TARGET)/$(TEST_PROFILE)/surfnav $(VENV)/bin/pytest -q python/tests
+
+## mujoco: MUJOCO.md, the scenarios run on the own plant and in MuJoCo side by side, what MuJoCo's own
+## contact, friction and capsule links do, an in-cell sweep on both plants on the same starts, and the speed (python/surfnav/mujoco/report.py, docs/mujoco.md).
+## MUJOCO_N: starts of its in-cell sweep (the issue's report has 500: `make mujoco MUJOCO_N=500`).
+.PHONY: mujoco
+MUJOCO_N ?= 20
+mujoco: python-install
+	$(PY) -m surfnav.mujoco report --root . --md MUJOCO.md --figures docs/figures --n $(MUJOCO_N)
 
 ## pinocchio-test: the UR3, UR5 and UR10 imported from their URDFs against Pinocchio on the same URDF (tests/pinocchio/,
 ## Pinocchio pinned in tests/pinocchio/requirements.txt, installed into $(VENV); pytest from python-install's).
