@@ -3,12 +3,14 @@
 
 use std::path::PathBuf;
 
+use nalgebra::SVector;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyString;
+use surfnav::robot::model::NQ;
 use surfnav::scenario::Scenario as Checked;
 
-use crate::arrays::{matrix_array, type_name};
+use crate::arrays::{Input, Rows, matrix_array, type_name};
 use crate::{error, library_error};
 
 /// A checked scenario (``surfnav.Scenario(path_or_toml=None, *, dir=None)``).
@@ -147,6 +149,24 @@ impl Scenario {
     #[getter]
     fn base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         matrix_array(py, &self.scenario.base.to_homogeneous())
+    }
+
+    /// The same scenario started from the joint angles ``q`` (rad, ``(6,)``, finite) instead of its start,
+    /// checked as a file's ``targets.start.q`` is (joint limits, collisions, the free space of mode Φ).
+    /// Raises ``SurfnavError`` with the command line's line if the start is refused.
+    fn with_start_q(&self, py: Python<'_>, q: &Bound<'_, PyAny>) -> PyResult<Scenario> {
+        let q = Input::<NQ>::new(py, "q", q)?;
+        if q.rows().is_some() {
+            return Err(error(format!("q: expected shape ({NQ},), one start")));
+        }
+        let q0 = SVector::<f64, NQ>::from_column_slice(q.row(0));
+        let scenario = py
+            .detach(|| self.scenario.with_start(q0))
+            .map_err(|e| library_error(&e))?;
+        Ok(Scenario {
+            scenario,
+            file: self.file.clone(),
+        })
     }
 
     /// The longest a run of it lasts, s (every phase at its progress cap).

@@ -150,3 +150,30 @@ def test_scenario_properties_are_the_scenarios():
     # The paper's file places the base at base_position (world frame).
     np.testing.assert_allclose(base[:3, 3], [-0.049, 0.361, -1.004], atol=1e-12)
     assert s.horizon_s > 10
+
+
+def test_a_joint_start_is_the_command_lines_start_q(cli, tmp_path):
+    paper = surfnav.Scenario()
+    same = paper.with_start_q(paper.q0)
+    np.testing.assert_array_equal(same.q0, paper.q0)
+    np.testing.assert_array_equal(same.q_star, paper.q_star)
+    # Another start in the paper's cell: the Python run is the command line's `--start-q` run.
+    q = paper.q0 + np.array([0.05, -0.03, 0.04, 0.0, -0.05, 0.02])
+    moved = paper.with_start_q(q)
+    np.testing.assert_array_equal(moved.q0, q)
+    run = surfnav.run(moved)
+    np.testing.assert_array_equal(run.q[0], q)
+    cli("run", "--no-replay", "--out", tmp_path, f"--start-q={','.join(repr(float(v)) for v in q)}")
+    log = np.genfromtxt(tmp_path / "log.csv", delimiter=",", names=True, dtype=None, encoding=None)
+    np.testing.assert_array_equal(log["t_s"], run.t)
+    np.testing.assert_array_equal(np.column_stack([log[f"q{i}_rad"] for i in range(1, 7)]), run.q)
+
+
+def test_a_joint_start_is_refused_with_the_command_lines_line(cli, tmp_path):
+    from test_errors import cli_error, raised
+
+    q = [-0.37, 0.4, -1.1, 0.0, 1.0, 3.2]
+    expected = cli_error(cli, "run", "--out", tmp_path, f"--start-q={','.join(map(str, q))}")
+    assert "in collision" in expected
+    assert raised(surfnav.Scenario().with_start_q, q) == expected
+    assert "shape" in raised(surfnav.Scenario().with_start_q, [0.0, 1.0])

@@ -7,10 +7,12 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Args;
+use nalgebra::SVector;
 use surfnav::report::replay::{self, ReplayScene};
 use surfnav::report::{summary_table, write_report};
+use surfnav::robot::model::NQ;
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
 use surfnav::sweep::{Outcome, StartId, draw_start, failure};
@@ -29,6 +31,17 @@ pub(crate) struct RunArgs {
     /// scenario's p(0).
     #[arg(long, value_name = "S:K")]
     start_from_sweep: Option<String>,
+    /// Start from these joint angles q(0), rad, written q1,…,q6, instead of the scenario's start (checked
+    /// as a file's `targets.start.q` is).
+    #[arg(
+        long,
+        value_name = "Q1,..,Q6",
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        num_args = 1,
+        conflicts_with = "start_from_sweep"
+    )]
+    start_q: Option<Vec<f64>>,
     /// With --start-from-sweep: that start's random surface target too (a sweep with --random-targets).
     #[arg(long, requires = "start_from_sweep")]
     random_targets: bool,
@@ -47,13 +60,17 @@ pub(crate) fn run(args: &RunArgs) -> Result<()> {
         .as_deref()
         .map(|s| s.parse::<StartId>().context("--start-from-sweep"))
         .transpose()?;
+    let start_q = args.start_q.as_deref().map(start_joints).transpose()?;
     let scenario = match &args.scenario {
         Some(path) => Scenario::load(path)?,
         None => Scenario::paper().context("embedded paper scenario")?,
     };
-    let scenario = match start {
-        Some(id) => draw_start(&scenario, id, args.random_targets, args.in_target_cell)?.scenario,
-        None => scenario,
+    let scenario = match (start, start_q) {
+        (Some(id), _) => {
+            draw_start(&scenario, id, args.random_targets, args.in_target_cell)?.scenario
+        }
+        (None, Some(q)) => scenario.with_start(q)?,
+        (None, None) => scenario,
     };
     let result = simulation::run(&scenario)?;
     let out = args.out.clone().unwrap_or_else(|| {
@@ -91,6 +108,20 @@ pub(crate) fn run(args: &RunArgs) -> Result<()> {
         Some(reason) => Err(RunFailed(reason).into()),
         None => Ok(()),
     }
+}
+
+/// The joint angles of `--start-q`: exactly one per joint, each finite.
+fn start_joints(q: &[f64]) -> Result<SVector<f64, NQ>> {
+    if q.len() != NQ {
+        bail!(
+            "--start-q: give {NQ} joint angles q1,...,q{NQ} (rad), got {}",
+            q.len()
+        );
+    }
+    if let Some(i) = q.iter().position(|v| !v.is_finite()) {
+        bail!("--start-q: q{} = {} is not finite", i + 1, q[i]);
+    }
+    Ok(SVector::from_column_slice(q))
 }
 
 /// A run that ran to its end without completing its task safely (`sweep::failure`): exit status 1, its

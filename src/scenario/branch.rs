@@ -5,8 +5,8 @@
 use nalgebra::{IsometryMatrix3, SVector};
 
 use super::contacts::{Contacts, joints, touched_factor};
-use super::start::{StartScene, check_start};
-use super::targets::Targets;
+use super::start::{StartScene, check_joint_limits, check_start, pose_at};
+use super::targets::{Start, Targets};
 use super::{ScenarioError, Tracking, component, invalid, tracking};
 use crate::navigation::params::NavParams;
 use crate::robot::arm::SerialArm;
@@ -16,6 +16,8 @@ use crate::robot::model::NQ;
 
 /// The file's start and p_d2 in joint space.
 pub(super) struct Branches {
+    /// p(0) and R(0): the file's pose, or the pose at its joint angles.
+    pub start: Pose,
     /// q(0), the chosen branch of p(0).
     pub q0: Solution,
     /// The branch at p_d2 a run from q(0) converges to.
@@ -36,23 +38,40 @@ pub(super) fn solve(
 ) -> Result<Branches, ScenarioError> {
     let arm = s.contacts.arm;
     let surface_target_solutions = ik::solutions(arm, &targets.surface);
-    let (q0, nearest_target) = choose_start(
-        arm,
-        s.contacts,
-        &targets.start,
-        &targets.surface,
-        &surface_target_solutions,
-    )?;
-    check_start(s, &targets.start, &q0.q)?;
-    if let Some(what) = s.contacts.first(&nearest_target.q, |_| true) {
-        return Err(invalid(
-            "targets.surface",
-            format!(
-                "the arm at p_d2 (q = {}) is in collision: {what}",
-                joints(&nearest_target.q)
-            ),
-        ));
-    }
+    let (start, q0) = match targets.start {
+        Start::Pose(start) => {
+            let (q0, nearest_target) = choose_start(
+                arm,
+                s.contacts,
+                &start,
+                &targets.surface,
+                &surface_target_solutions,
+            )?;
+            check_start(s, &start, &q0.q)?;
+            if let Some(what) = s.contacts.first(&nearest_target.q, |_| true) {
+                return Err(invalid(
+                    "targets.surface",
+                    format!(
+                        "the arm at p_d2 (q = {}) is in collision: {what}",
+                        joints(&nearest_target.q)
+                    ),
+                ));
+            }
+            (start, q0)
+        }
+        Start::Joints(q) => {
+            check_joint_limits(arm, &q)?;
+            let start = pose_at(arm, &q);
+            check_start(s, &start, &q)?;
+            if surface_target_solutions.is_empty() {
+                return Err(invalid(
+                    "targets.surface",
+                    "the arm cannot reach p_d2: no inverse-kinematics solution within the joint limits",
+                ));
+            }
+            (start, ik::assess(arm, q))
+        }
+    };
     let q_surface_target =
         branch_in_cell(arm, s.contacts, s.params, &surface_target_solutions, &q0.q)?;
     if let Some(tr) = tracking {
@@ -60,6 +79,7 @@ pub(super) fn solve(
         tracking::check_path_clear(s.contacts, s.params, &samples)?;
     }
     Ok(Branches {
+        start,
         q0,
         q_surface_target,
         surface_target_solutions,

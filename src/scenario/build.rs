@@ -157,7 +157,7 @@ impl Read {
             bad_regions: self.geometry.bad_regions,
             force: self.force.force,
             force_feedback_gain: self.force.feedback_gain,
-            start: self.targets.start,
+            start: branches.start,
             q0: branches.q0,
             q_surface_target: branches.q_surface_target,
             surface_target_solutions: branches.surface_target_solutions,

@@ -8,6 +8,7 @@ use serde::Deserialize;
 
 use super::{ScenarioError, disturbance};
 use crate::navigation::PerMode;
+use crate::robot::model::NQ;
 use crate::validate::{FieldError, finite_all};
 
 /// A whole scenario file; a section absent from it is empty or has its defaults where `serde(default)`.
@@ -172,10 +173,20 @@ pub(super) struct PoseSection {
     pub(super) zyz: Option<[f64; 3]>,
 }
 
+/// `targets.start`: a pose p(0) (`position` with `rpy` or `zyz`), or the joint angles q(0) (`q`), not both.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct StartSection {
+    pub(super) position: Option<[f64; 3]>,
+    pub(super) rpy: Option<[f64; 3]>,
+    pub(super) zyz: Option<[f64; 3]>,
+    pub(super) q: Option<[f64; NQ]>,
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct TargetsSection {
-    pub(super) start: PoseSection,
+    pub(super) start: StartSection,
     pub(super) approach: PoseSection,
     pub(super) surface: PoseSection,
 }

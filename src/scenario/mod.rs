@@ -444,11 +444,7 @@ impl Scenario {
         q0: nalgebra::SVector<f64, NQ>,
     ) -> Result<Scenario, ScenarioError> {
         start::check_joint_limits(&self.arm, &q0)?;
-        let pose = self.arm.end_effector(&q0);
-        let start = Pose {
-            position: pose.translation.vector,
-            rotation: *pose.rotation.matrix(),
-        };
+        let start = start::pose_at(&self.arm, &q0);
         let contacts = self.contacts()?;
         start::check_start(&self.start_scene(&contacts), &start, &q0)?;
         Ok(Scenario {

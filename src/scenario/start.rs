@@ -78,6 +78,15 @@ pub(super) fn check_start(
     check_each_factor(s.robot, s.scene, q0)
 }
 
+/// The end effector's pose at joint angles `q`: the p(0) and R(0) of a start given as joint angles.
+pub(super) fn pose_at(arm: &SerialArm<NQ>, q: &SVector<f64, NQ>) -> Pose {
+    let pose = arm.end_effector(q);
+    Pose {
+        position: pose.translation.vector,
+        rotation: *pose.rotation.matrix(),
+    }
+}
+
 /// Joint angles given for q(0) (not solved for) must be finite and within the arm's joint limits.
 pub(super) fn check_joint_limits(
     arm: &SerialArm<NQ>,

@@ -1,21 +1,22 @@
 //! The targets p(0), p_d1 and p_d2 of `[targets]` and the workspace sphere of β₀, in the base frame; the
 //! checks of p_d1 and p_d2 (those of p(0) are [`super::start`]'s, shared with other starts).
 
-use nalgebra::{IsometryMatrix3, Vector3};
+use nalgebra::{IsometryMatrix3, SVector, Vector3};
 
-use super::file::{PoseSection, ScenarioFile, finite3};
+use super::file::{PoseSection, ScenarioFile, StartSection, finite3};
 use super::geometry::{Geometry, bad_region_containing, obstacle_containing};
 use super::orientation::rotation;
 use super::placement::{point_to_base, rotation_to_base};
 use super::{ScenarioError, invalid};
 use crate::robot::ik::Pose;
+use crate::robot::model::NQ;
 use crate::surface::BeltZone;
 use crate::validate::positive;
 
 /// The file's targets and workspace sphere, in the base frame.
 pub(super) struct Targets {
-    /// p(0) and R(0), checked with the arm later ([`super::start::check_start`]).
-    pub start: Pose,
+    /// p(0) and R(0), or q(0), checked with the arm later ([`super::start::check_start`]).
+    pub start: Start,
     /// p_d1 and R_d1.
     pub approach: Pose,
     /// p_d2 and R_d2.
@@ -35,7 +36,7 @@ impl Targets {
         belt: &BeltZone,
     ) -> Result<Targets, ScenarioError> {
         let t = &file.targets;
-        let start = pose("targets.start", &t.start, base)?;
+        let start = Start::read(&t.start, base)?;
         let approach = pose("targets.approach", &t.approach, base)?;
         let surface = pose("targets.surface", &t.surface, base)?;
         for (field, name, p) in [
@@ -69,6 +70,47 @@ impl Targets {
             workspace_center,
             workspace_radius,
         })
+    }
+}
+
+/// The start as the file gives it: a pose to solve for, or the joint angles a robot reports.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Start {
+    /// p(0) and R(0), base frame: q(0) is the inverse-kinematics branch chosen with p_d2's.
+    Pose(Pose),
+    /// q(0) itself, rad (`targets.start.q`), checked against the joint limits with the arm.
+    Joints(SVector<f64, NQ>),
+}
+
+impl Start {
+    /// `targets.start`: exactly one of a pose (`position` with `rpy` or `zyz`) and `q`.
+    fn read(s: &StartSection, base: &IsometryMatrix3<f64>) -> Result<Start, ScenarioError> {
+        const FIELD: &str = "targets.start";
+        let pose_given = s.position.is_some() || s.rpy.is_some() || s.zyz.is_some();
+        match (s.q, s.position) {
+            (Some(_), _) if pose_given => Err(invalid(
+                FIELD,
+                "give either the joint angles `q` or the pose `position` with `rpy`/`zyz`, not both",
+            )),
+            (Some(q), _) => {
+                crate::validate::finite_all("targets.start.q", &q)?;
+                Ok(Start::Joints(SVector::from(q)))
+            }
+            (None, Some(position)) => pose(
+                FIELD,
+                &PoseSection {
+                    position,
+                    rpy: s.rpy,
+                    zyz: s.zyz,
+                },
+                base,
+            )
+            .map(Start::Pose),
+            (None, None) => Err(invalid(
+                FIELD,
+                "give the joint angles `q` (rad) or the pose `position` (m) with `rpy`/`zyz` (rad)",
+            )),
+        }
     }
 }
 

@@ -44,5 +44,6 @@ mod robot_dispatch;
 mod robot_traits;
 mod scenario_validation;
 mod singularities;
+mod start_joints;
 mod surface_geometry;
 mod urdf_import;
