@@ -22,6 +22,8 @@
 //!   surface, p_d2 on g′ (within `convergence.position_m`); no target inside an obstacle, p_d2 in no bad
 //!   region; `tracking.to`/`via` on the surface, the reference never inside an obstacle and not ending in
 //!   a bad region (it may cross one, as the paper's does);
+//! - the tracking path held to margins along its whole length (src/scenario/path_margins.rs): σ_min(J) at
+//!   least p_d2's, no singularity crossed, every joint 0.1 rad from its limits;
 //! - the arm: p(0), p_d2 and every sampled reference point reachable within the joint limits; the robot's
 //!   spheres clear of the obstacles and the surface (exact clearances, as the collision monitor counts
 //!   them) at q(0), at p_d2 and along the path, and q(0) in the free space of mode Φ;
@@ -56,6 +58,7 @@ mod nav_scene;
 #[cfg(test)]
 mod navigator_reference;
 mod orientation;
+mod path_margins;
 mod placement;
 mod rates;
 mod real_loop;

@@ -7,6 +7,7 @@ use super::contacts::{Contacts, touched_factor};
 use super::file::{SlowdownSection, TrackingSection, finite3};
 use super::geometry::{Geometry, bad_region_containing, obstacle_containing};
 use super::orientation::rotation;
+use super::path_margins::MarginCheck;
 use super::placement::{point_to_base, rotation_to_base};
 use super::{ScenarioError, Tracking, invalid};
 use crate::control::{ForceProfile, ParameterCurve, Slowdown, Trajectory, surface_parameters};
@@ -18,8 +19,12 @@ use crate::robot::model::NQ;
 use crate::surface::{BeltZone, Ellipsoid};
 use crate::validate::{non_negative, positive};
 
-/// Samples of the tracking path checked for reachability.
+/// Samples of the tracking path checked for clearance.
 const PATH_CHECKS: usize = 60;
+
+/// Inverse-kinematics solutions per clearance sample, checked for reachability and p_d2's margins
+/// (src/scenario/path_margins.rs): a close pass by a singularity lasts a fraction of a clearance step.
+const MARGIN_STEPS: usize = 10;
 
 /// `[tracking]`, starting at p_d2 (`surface_target`) with the force `force`; R_tr is R_d2 when the section
 /// gives no orientation. The reference is checked against the obstacles and bad regions
@@ -171,7 +176,8 @@ fn check_reference(
 }
 
 /// Every sampled reference point of the tracking path must be reachable with R_tr within the joint limits,
-/// by continuation from the branch at p_d2; the samples' times and configurations.
+/// by continuation from the branch at p_d2, and keep p_d2's margins from the joint limits and the
+/// singularities ([`MarginCheck`]); the clearance samples' times and configurations.
 pub(super) fn check_path(
     arm: &SerialArm<NQ>,
     tracking: &Tracking,
@@ -180,9 +186,11 @@ pub(super) fn check_path(
 ) -> Result<Vec<(f64, SVector<f64, NQ>)>, ScenarioError> {
     let trajectory = &tracking.trajectory;
     let mut q = from.q;
+    let mut margins = MarginCheck::new(arm, from);
     let mut samples = Vec::with_capacity(PATH_CHECKS + 1);
-    for k in 0..=PATH_CHECKS {
-        let t = trajectory.duration() * k as f64 / PATH_CHECKS as f64;
+    let steps = PATH_CHECKS * MARGIN_STEPS;
+    for k in 0..=steps {
+        let t = trajectory.duration() * k as f64 / steps as f64;
         let target = Pose {
             position: trajectory.position(t),
             rotation: tracking.rotation,
@@ -190,7 +198,10 @@ pub(super) fn check_path(
         match ik::solve_from(arm, &target, &q) {
             Some(s) => {
                 q = s.q;
-                samples.push((t, q));
+                margins.at(t, &q)?;
+                if k % MARGIN_STEPS == 0 {
+                    samples.push((t, q));
+                }
             }
             None => {
                 let world = base * nalgebra::Point3::from(target.position);

@@ -235,7 +235,14 @@ const CASES: &[Case] = &[
     case(
         "trajectory_unreachable",
         "tracking.to",
-        &["out of the arm's reach", "t = 13.33 s"],
+        // Out of reach from t = 13.33 s; refused at 13.07 s, where q3 comes within the path's margin of
+        // the limit that stops it (src/scenario/path_margins.rs).
+        &[
+            "t = 13.07 s",
+            "q3 = ",
+            "of its joint limit",
+            "refused before it moves",
+        ],
     ),
     case(
         "start_arm_in_collision",
