@@ -27,6 +27,7 @@ pub(crate) use navigator::reference;
 mod pairs;
 pub mod params;
 mod scene;
+pub mod transit;
 
 pub use crate::control::{SaddleTest, dissipative_force, dissipative_jacobian, saddle_set_p1};
 pub use handwritten::HandWritten;

@@ -118,3 +118,24 @@ pub(super) fn joints(q: &SVector<f64, NQ>) -> String {
     let angles: Vec<String> = q.iter().map(|x| format!("{x:.3}")).collect();
     format!("[{}]", angles.join(", "))
 }
+
+impl Contacts<'_> {
+    /// The smallest exact clearance at `q` between the robot's spheres and the obstacles and the surface, m
+    /// (negative in contact): the collision monitor's, as the run counts collisions (the bad regions are not
+    /// obstacles).
+    pub(super) fn clearance(&self, q: &SVector<f64, NQ>) -> f64 {
+        let links = self.arm.frames(q);
+        let end_effector = self.arm.end_effector(q).translation.vector;
+        let mut monitor = self.monitor.clone();
+        monitor.record(0.0, &links, &end_effector);
+        monitor
+            .pairs()
+            .iter()
+            .filter(|r| {
+                matches!(r.pair.part, Part::Sphere { .. })
+                    && !matches!(r.pair.target, Target::BadRegion(_))
+            })
+            .filter_map(|r| r.minimum.map(|m| m.clearance))
+            .fold(f64::INFINITY, f64::min)
+    }
+}

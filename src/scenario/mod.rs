@@ -65,6 +65,8 @@ mod real_loop;
 mod start;
 mod targets;
 mod tracking;
+mod transit;
+pub use transit::{TRANSIT_LIMIT_MARGIN, TRANSIT_MARGIN, TRANSIT_SAMPLES};
 
 pub use crate::control::{
     DIFFERENCE_STEP, ForceProfile, ParameterCurve, ReferenceSample, Trajectory, surface_parameters,
