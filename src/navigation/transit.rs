@@ -74,7 +74,7 @@ pub struct TransitProblem<C> {
 /// Why no plan was made; one line each.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TransitError {
-    /// The start or the goal is not clear by the margin (or outside the joint box).
+    /// The start or the goal is not clear by the margin (or not finite).
     #[error(
         "the {which} configuration is not clear of the scene by {margin} m (clearance {clearance:.4} m)"
     )]
@@ -122,7 +122,7 @@ pub fn segment_clear<C: Fn(&Q<6>) -> f64>(
     true
 }
 
-impl<C: Fn(&Q<6>) -> f64> TransitProblem<C> {
+impl<C: Fn(&Q<6>) -> f64 + Copy> TransitProblem<C> {
     fn within_box(&self, q: &Q<6>) -> bool {
         (0..6).all(|i| q[i] >= self.q_min[i] && q[i] <= self.q_max[i])
     }
@@ -134,12 +134,13 @@ impl<C: Fn(&Q<6>) -> f64> TransitProblem<C> {
             && (self.clearance)(q) >= self.margin + 0.5 * self.lipschitz.norm() * self.extend
     }
 
-    /// A clear path from `start` to `goal`, its edges each proven clear by the margin: RRT-Connect, then
-    /// shortcuts (deterministic for the seed).
+    /// A clear path from `start` to `goal`, its edges each proven clear by the margin, within the box
+    /// (widened to the ends where they are nearer a limit): RRT-Connect, then shortcuts (deterministic for
+    /// the seed).
     pub fn plan(&self, start: &Q<6>, goal: &Q<6>) -> Result<Vec<Q<6>>, TransitError> {
         for (which, q) in [("start", start), ("goal", goal)] {
             let c = (self.clearance)(q);
-            if !(self.within_box(q) && c >= self.margin) {
+            if !(q.iter().all(|v| v.is_finite()) && c >= self.margin) {
                 return Err(TransitError::EndNotClear {
                     which,
                     clearance: c,
@@ -147,6 +148,18 @@ impl<C: Fn(&Q<6>) -> f64> TransitProblem<C> {
                 });
             }
         }
+        // An end nearer a joint limit than the box's margin (the arm is where it is) widens the box to it:
+        // the path never goes nearer that limit than the end itself.
+        let this = TransitProblem {
+            q_min: self.q_min.inf(start).inf(goal),
+            q_max: self.q_max.sup(start).sup(goal),
+            ..*self
+        };
+        this.plan_in_box(start, goal)
+    }
+
+    /// [`Self::plan`] with both ends in the box.
+    fn plan_in_box(&self, start: &Q<6>, goal: &Q<6>) -> Result<Vec<Q<6>>, TransitError> {
         if segment_clear(&self.clearance, &self.lipschitz, self.margin, start, goal) {
             return Ok(vec![*start, *goal]);
         }

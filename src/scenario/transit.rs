@@ -116,12 +116,15 @@ mod tests {
         least
     }
 
+    /// Every point of `path` within the joint limits less the margin, or as near a limit as its ends.
     fn within_limits(s: &Scenario, path: &[Q]) -> bool {
         let l = s.arm.limits();
+        let (a, b) = (path[0], path[path.len() - 1]);
         path.iter().all(|q| {
             (0..NQ).all(|i| {
-                q[i] >= l.q_min[i] + TRANSIT_LIMIT_MARGIN - 1e-12
-                    && q[i] <= l.q_max[i] - TRANSIT_LIMIT_MARGIN + 1e-12
+                let lo = (l.q_min[i] + TRANSIT_LIMIT_MARGIN).min(a[i]).min(b[i]);
+                let hi = (l.q_max[i] - TRANSIT_LIMIT_MARGIN).max(a[i]).max(b[i]);
+                q[i] >= lo && q[i] <= hi
             })
         })
     }
