@@ -22,6 +22,8 @@
 //!   surface, p_d2 on g′ (within `convergence.position_m`); no target inside an obstacle, p_d2 in no bad
 //!   region; `tracking.to`/`via` on the surface, the reference never inside an obstacle and not ending in
 //!   a bad region (it may cross one, as the paper's does);
+//! - the tracking path held to margins along its whole length (src/scenario/path_margins.rs): σ_min(J) at
+//!   least p_d2's, no singularity crossed, every joint 0.1 rad from its limits;
 //! - the arm: p(0), p_d2 and every sampled reference point reachable within the joint limits; the robot's
 //!   spheres clear of the obstacles and the surface (exact clearances, as the collision monitor counts
 //!   them) at q(0), at p_d2 and along the path, and q(0) in the free space of mode Φ;
@@ -56,12 +58,15 @@ mod nav_scene;
 #[cfg(test)]
 mod navigator_reference;
 mod orientation;
+mod path_margins;
 mod placement;
 mod rates;
 mod real_loop;
 mod start;
 mod targets;
 mod tracking;
+mod transit;
+pub use transit::{TRANSIT_LIMIT_MARGIN, TRANSIT_MARGIN, TRANSIT_SAMPLES};
 
 pub use crate::control::{
     DIFFERENCE_STEP, ForceProfile, ParameterCurve, ReferenceSample, Trajectory, surface_parameters,
@@ -444,11 +449,7 @@ impl Scenario {
         q0: nalgebra::SVector<f64, NQ>,
     ) -> Result<Scenario, ScenarioError> {
         start::check_joint_limits(&self.arm, &q0)?;
-        let pose = self.arm.end_effector(&q0);
-        let start = Pose {
-            position: pose.translation.vector,
-            rotation: *pose.rotation.matrix(),
-        };
+        let start = start::pose_at(&self.arm, &q0);
         let contacts = self.contacts()?;
         start::check_start(&self.start_scene(&contacts), &start, &q0)?;
         Ok(Scenario {
