@@ -183,6 +183,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             torque_rate_limit: 1000.0,
             observer_gain: 0.0,
             estimate_gain: 1.0,
+            desired_force_feedforward: false,
         },
     };
 
