@@ -125,3 +125,46 @@ def test_a_refused_scenario_gets_the_line_of_surfnav_run(cli):
     assert "Traceback" not in missing.stderr
     usage = mujoco_cli("run", PAPER, "--contact", "rubber")
     assert usage.returncode == 2 and usage.stderr.startswith("error: ") and len(usage.stderr.strip().splitlines()) == 1
+
+
+REAL_LOOP_CONTROL = ("delay_s = 0.001\nobserver_gain = 30.0\ntorque_rate_limit_nm_s = 1000.0\n"
+                     "desired_force_feedforward = true\n")
+REAL_LOOP = """
+[disturbances]
+measurement_delay_s = 0.001
+[disturbances.friction]
+viscous_nm_s_rad = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]
+coulomb_tau_max_fraction = 0.02
+[disturbances.model_error]
+armature_fraction = [0.2, 0.2, 0.2, 0.2, 0.2, 0.2]
+[disturbances.noise]
+seed = 1
+q_rad = 0.0
+qd_rad_s = 0.0
+force_n = 0.2
+moment_nm = 0.0
+[sensors]
+convergence_filter_s = 0.05
+"""
+
+
+def test_the_stiff_surface_on_a_real_arms_loop_in_mujoco(tmp_path):
+    """The real loop's acceptance set (1 ms delay, joint friction, the armature 20 % off, 0.2 N of wrench
+    noise; the controller told the delay, with the observer, libfranka's rate limit and F^d fed forward) on
+    scenarios/stiff_surface.toml, in MuJoCo: completes, tracking force RMS ≤ 0.1 N, no saturated period,
+    the torque rate within 1000 N·m/s, never inside a bad region, nothing touched."""
+    text = (ROOT / "scenarios" / "stiff_surface.toml").read_text()
+    text = text.replace("[control]\n", "[control]\n" + REAL_LOOP_CONTROL, 1)
+    text = text.replace('file = "../codegen', f'file = "{ROOT}/codegen')
+    path = tmp_path / "stiff_real_loop.toml"
+    path.write_text(text + REAL_LOOP)
+    result = run(path)
+    s = result.summary
+    loop = s["real_loop"]
+    print(f"MuJoCo, stiff, 1 ms: force RMS {s['tracking']['normal_force_rms_error_n']:.4f} N, clearance "
+          f"{s['min_clearance_m'] * 1e3:.3f} mm, saturated {loop['saturated_periods']}")
+    assert result.failure is None
+    assert s["tracking"]["normal_force_rms_error_n"] <= 0.1
+    assert loop["saturated_periods"] == 0 and loop["bad_region_periods"] == 0
+    assert loop["max_torque_rate_nm_s"] <= 1000.0 * (1 + 1e-9)
+    assert s["collisions"] == 0 and result.mujoco["collision_steps"] == 0
