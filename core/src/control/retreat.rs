@@ -9,9 +9,9 @@
 //!   violated families' products (central differences of `nav_factors`), at [`RETREAT_JOINT_SPEED`]: the
 //!   fastest way back into the domain in joint space, in any mode;
 //! - otherwise (the end effector in a bad region or outside the belt; in mode Φ too, where the switching
-//!   may have handed a lifted end effector back), the contact is let go (no JᵀF, so the surface's own reaction pushes the end effector out) and q̇ is damped
-//!   towards the rates of the end effector moving along the surface's outward normal N(p) at
-//!   [`RETREAT_SPEED`] without turning: J(q) q̇_r = [v_r N; 0].
+//!   may have handed a lifted end effector back), the contact is let go (no JᵀF, so the surface's own
+//!   reaction pushes the end effector out) and q̇ is damped towards the rates of the end effector moving
+//!   along the surface's outward normal N(p) at [`RETREAT_SPEED`] without turning: J(q) q̇_r = [v_r N; 0].
 //!
 //! Any other fault keeps the safe torque of a held contact, which bridges a short sensor fault without
 //! losing the surface.
@@ -56,13 +56,22 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             return hold;
         }
         let q: [f64; NQ] = (*q).into();
-        let at = <F::Robot as GeneratedRobot<NQ, NP>>::nav_factors(&q, &self.params);
-        let families = Families::of(&at, self.mode);
-        if families.joint_space {
+        let factors = |q: &[f64; NQ]| {
+            families(
+                &<F::Robot as GeneratedRobot<NQ, NP>>::nav_factors(q, &self.params),
+                self.mode,
+            )
+        };
+        let violated = factors(&q).map(|b| b <= 0.0);
+        if violated.iter().any(|v| *v) {
             // Up the gradient of the violated families' sum, the same families at every difference.
             let value = |q: &[f64; NQ]| {
-                let f = <F::Robot as GeneratedRobot<NQ, NP>>::nav_factors(q, &self.params);
-                families.sum(&f)
+                factors(q)
+                    .iter()
+                    .zip(violated)
+                    .filter(|(_, v)| *v)
+                    .map(|(b, _)| b)
+                    .sum::<f64>()
             };
             return gradient_rates(&q, value).map_or(hold, |qd| SafeTarget {
                 qd,
@@ -84,50 +93,23 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
     }
 }
 
-/// Which families of factors a navigation fault has made negative, among those the joint-space retreat
-/// climbs: obstacles, surface, joint limits, singularities, and the workspace β₀ in mode Φ. A bad region
-/// or the belt (the end effector's own factors in contact) are left to the lift along the normal, which
-/// takes the end effector out of both: out of the ball, then back into the belt by the law.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Families {
-    obstacles: bool,
-    surface: bool,
-    joint_limits: bool,
-    singular: bool,
-    workspace: bool,
-    /// Whether any of them is violated.
-    joint_space: bool,
-}
-
-impl Families {
-    fn of(f: &NavFactors, mode: Mode) -> Families {
-        let (obstacles, surface) = (f.beta_obstacles <= 0.0, f.beta_surface <= 0.0);
-        let (joint_limits, singular) = (f.beta_joint_limits <= 0.0, f.beta_singular <= 0.0);
-        let workspace = mode == Mode::Approach && f.beta_0 <= 0.0;
-        Families {
-            obstacles,
-            surface,
-            joint_limits,
-            singular,
-            workspace,
-            joint_space: obstacles || surface || joint_limits || singular || workspace,
-        }
-    }
-
-    /// The sum of these families' products at `f`.
-    fn sum(&self, f: &NavFactors) -> f64 {
-        [
-            (self.obstacles, f.beta_obstacles),
-            (self.surface, f.beta_surface),
-            (self.joint_limits, f.beta_joint_limits),
-            (self.singular, f.beta_singular),
-            (self.workspace, f.beta_0),
-        ]
-        .iter()
-        .filter(|(on, _)| *on)
-        .map(|(_, b)| b)
-        .sum()
-    }
+/// The factor families the joint-space retreat climbs, at `f`: obstacles, surface, joint limits,
+/// singularities, and the workspace β₀ in mode Φ (1 elsewhere: not a wall there). A bad region or the belt
+/// (the end effector's own factors in contact) are left to the lift along the normal, which takes the end
+/// effector out of both: out of the ball, then back into the belt by the law.
+fn families(f: &NavFactors, mode: Mode) -> [f64; 5] {
+    let workspace = if mode == Mode::Approach {
+        f.beta_0
+    } else {
+        1.0
+    };
+    [
+        f.beta_obstacles,
+        f.beta_surface,
+        f.beta_joint_limits,
+        f.beta_singular,
+        workspace,
+    ]
 }
 
 /// q̇_r = [`RETREAT_JOINT_SPEED`]·∇β/‖∇β‖ for `value` = β(q), its gradient by central differences of step
