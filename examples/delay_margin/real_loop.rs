@@ -2,7 +2,6 @@
 //! in-cell sweep of N starts each, with the real-loop controller of `tests/suite/real_loop.rs`.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use surfnav::scenario::Scenario;
 use surfnav::simulation;
@@ -15,45 +14,30 @@ const SCENARIOS: [(&str, f64); 3] = [
     ("stiff_surface.toml", 0.1),
 ];
 
-/// The controller's keys: told 1 ms, the momentum observer, libfranka's rate limit, F^d fed forward.
-const CONTROL: &str = "delay_s = 0.001\nobserver_gain = 30.0\ntorque_rate_limit_nm_s = 1000.0\n\
-                       desired_force_feedforward = true\n";
+/// The issue's loop and the controller's keys for it, as `tests/suite/real_loop.rs` has them.
+#[path = "../../tests/suite/support/real_loop_set.rs"]
+mod set;
 
-/// The loop: 1 ms, damping 0.1 N·m·s/rad, Coulomb 2 % of tau_max, armature +20 %, 0.2 N of wrench noise.
-const LOOP: &str = "\n[disturbances]\nmeasurement_delay_s = 0.001\n\
-                    [disturbances.friction]\nviscous_nm_s_rad = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]\n\
-                    coulomb_tau_max_fraction = 0.02\n\
-                    [disturbances.model_error]\narmature_fraction = [0.2, 0.2, 0.2, 0.2, 0.2, 0.2]\n\
-                    [disturbances.noise]\nseed = 1\nq_rad = 0.0\nqd_rad_s = 0.0\nforce_n = 0.2\nmoment_nm = 0.0\n\
-                    [sensors]\nconvergence_filter_s = 0.05\n";
-
-/// `scenarios/<name>` on the issue's loop.
+/// `scenarios/<name>` on the issue's loop: 1 ms, damping 0.1 N·m·s/rad, Coulomb 2 % of tau_max, armature
+/// +20 %, 0.2 N of wrench noise; the controller told 1 ms.
 fn scenario(name: &str) -> Result<Scenario, String> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let text = std::fs::read_to_string(dir.join(name)).map_err(|e| format!("{name}: {e}"))?;
-    let marker = "[control]\n";
-    if !text.contains(marker) || text.lines().any(|l| l.starts_with("[disturbances")) {
-        return Err(format!(
-            "{name}: expected a [control] section and no [disturbances]"
-        ));
-    }
-    let mut text = text.replacen(marker, &format!("{marker}{CONTROL}"), 1);
-    text.push_str(LOOP);
-    Scenario::from_toml_str(&text, Some(&dir)).map_err(|e| format!("{name}: {e}"))
+    let disturbances = format!("{}{}", set::real_loop(1e-3, ""), set::WRENCH_NOISE);
+    set::variant(name, &set::told(1e-3, ""), &disturbances)
 }
 
 /// The section: a table of single runs, then one of sweeps of `n` starts (none for n = 0).
 pub(crate) fn section(n: u64) -> Result<String, String> {
-    let mut out = String::from(
+    let mut out = format!(
         "\n## The issue's real loop on the shipped scenarios\n\n\
          1 ms measurement delay, joint damping 0.1 N·m·s/rad, Coulomb friction of 2 % of each joint's \
          tau_max, the plant's armature 20 % above the model's, 0.2 N of noise on each force component \
          (`tests/scenarios/noise/`'s wrench noise); the controller told 1 ms, with the momentum observer \
-         (30/s), libfranka's torque-rate limit and F^d fed forward (`tests/suite/real_loop.rs`). \
+         ({:.0}/s), libfranka's torque-rate limit and F^d fed forward (`tests/suite/real_loop.rs`). \
          Bounds of the issue: tracking force RMS ≤ 0.06 N on 10³ N/m, ≤ 0.1 N on 10⁵ N/m.\n\n\
          | scenario | outcome | tracking force RMS (N) | bound (N) | smallest clearance (mm) | \
          torque-saturated periods | max torque rate (N·m/s) | bad-region entries | collision steps |\n\
          |---|---|---|---|---|---|---|---|---|\n",
+        set::OBSERVER_GAIN
     );
     for (name, bound) in SCENARIOS {
         let scenario = scenario(name)?;

@@ -510,3 +510,25 @@ fn an_actuator_limit_clips_the_torque_the_plant_integrates() {
     bad[3] = f64::NAN;
     assert!(limited.set_actuator_limits(Some(bad)).is_err());
 }
+
+#[test]
+fn a_joint_faster_than_its_range_is_damped_at_its_angles_rate() {
+    // A rate reading beyond the range while two valid angles show the joint moving that fast: the safe
+    // torque damps the joint (at the range's rate) instead of taking it for at rest.
+    let (mut controller, m, _) = controller_in_mode_b();
+    controller.step(&m);
+    let dt = 1.0 / PAPER.control.rate_hz;
+    let i = 1;
+    let fast = 2.0 * PAPER.sensors.qd_max[i];
+    let mut moving = Measurement { t: m.t + dt, ..m };
+    moving.qd[i] = fast;
+    let resting = moving;
+    moving.q[i] += fast * dt;
+    let (mut a, mut b) = (controller.clone(), controller);
+    let (tau_moving, tau_resting) = (a.step(&moving), b.step(&resting));
+    assert_eq!(a.status().faults, FaultSet::OUT_OF_RANGE);
+    assert_eq!(b.status().faults, FaultSet::OUT_OF_RANGE);
+    // At rest the angles give no rate; moving, the damping −c·B·q̇ opposes the motion by newton-metres.
+    let braking = tau_resting.0[i] - tau_moving.0[i];
+    assert!(braking > 1.0, "joint {i} braked by {braking} N·m");
+}

@@ -8,6 +8,7 @@ mod common;
 mod support {
     pub(crate) mod cdp;
     pub(crate) mod cli;
+    pub(crate) mod real_loop_set;
     pub(crate) mod stiffness;
 }
 

@@ -6,57 +6,15 @@
 //!
 //! Run with `--nocapture` to see each run's figures.
 
-use std::path::Path;
-
 use surfnav::scenario::Scenario;
 use surfnav::simulation::{self, Run};
 use surfnav::sweep::Outcome;
 
-/// The real loop of the issue without its noise, with the measurement delay `delay_s` (s) and `extra`
-/// (more `[disturbances]` sections, or nothing).
-fn real_loop(delay_s: f64, extra: &str) -> String {
-    format!(
-        "\n[disturbances]\nmeasurement_delay_s = {delay_s}\n\
-         [disturbances.friction]\nviscous_nm_s_rad = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]\n\
-         coulomb_tau_max_fraction = 0.02\n\
-         [disturbances.model_error]\narmature_fraction = [0.2, 0.2, 0.2, 0.2, 0.2, 0.2]\n{extra}\n"
-    )
-}
+use crate::support::real_loop_set::{self as set, FULL_NOISE, WRENCH_NOISE, real_loop, told};
 
-/// The wrench noise of `tests/scenarios/noise/noise.toml` (0.2 N on each force component), with its
-/// convergence filter.
-const WRENCH_NOISE: &str = "[disturbances.noise]\nseed = 1\nq_rad = 0.0\nqd_rad_s = 0.0\nforce_n = 0.2\n\
-                            moment_nm = 0.0\n[sensors]\nconvergence_filter_s = 0.05\n";
-
-/// The whole noise of `tests/scenarios/noise/noise.toml`: the wrench's and 1 mrad, 10 mrad/s on the joints.
-const FULL_NOISE: &str = "[disturbances.noise]\nseed = 1\nq_rad = 1e-3\nqd_rad_s = 1e-2\nforce_n = 0.2\n\
-                          moment_nm = 0.0\n[sensors]\nconvergence_filter_s = 0.05\n";
-
-/// The controller's keys for the real loop: told `told_s` of delay, libfranka's torque-rate limit of
-/// 1000 N·m/s, the momentum observer at 30/s (joint
-/// friction and the armature's error: without it, Coulomb friction of 2 % of tau_max stalls mode Φ short
-/// of the belt), F^d fed forward for the measured normal force (the sensor's noise kept out of the
-/// torque), and `extra`.
-fn told(told_s: f64, extra: &str) -> String {
-    format!(
-        "delay_s = {told_s}\nobserver_gain = 30.0\ntorque_rate_limit_nm_s = 1000.0\n\
-         desired_force_feedforward = true\n{extra}"
-    )
-}
-
-/// `scenarios/<name>` with the `[control]` keys `control` and the sections `disturbances`.
+/// `scenarios/<name>` on a real loop ([`set::variant`]).
 fn variant(name: &str, control: &str, disturbances: &str) -> Scenario {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let text = std::fs::read_to_string(dir.join(name)).expect("the scenario file");
-    assert!(
-        !text.lines().any(|l| l.starts_with("[disturbances")),
-        "{name} has no disturbances of its own"
-    );
-    let marker = "[control]\n";
-    assert!(text.contains(marker), "{name} has a [control] section");
-    let mut text = text.replacen(marker, &format!("{marker}{control}\n"), 1);
-    text.push_str(disturbances);
-    Scenario::from_toml_str(&text, Some(&dir)).unwrap_or_else(|e| panic!("{name}: {e}"))
+    set::variant(name, control, disturbances).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn run(scenario: &Scenario) -> Run {
@@ -207,5 +165,38 @@ fn the_torque_rate_limit_starts_from_the_holding_torque() {
     assert!(
         peak < 2.0,
         "joint 2 reached {peak} rad/s in the first second"
+    );
+}
+
+#[test]
+fn the_field_rises_from_rest_under_the_rate_limit() {
+    // Start 1:254 of the UR5's in-cell sweep on the issue's set: the law's first torque (−59 N·m on
+    // joint 2 against 1 N·m of gravity) reached through the rate limit only after 60 ms, and the lag grew
+    // into a limit cycle: joint 3 passed its sensor range within 0.12 s, and the safe torque that followed
+    // ended with link 3 114 mm inside the table. With the field raised from rest (START_RAMP_S) the run
+    // completes with no fault, and no joint reaches its qd_max (the fastest moment is when the joints break
+    // away from Coulomb friction and the observer's estimate of it lags).
+    let disturbances = format!("{}{WRENCH_NOISE}", real_loop(1e-3, ""));
+    let scenario = variant("ur5_melon.toml", &told(1e-3, ""), &disturbances);
+    let id = surfnav::sweep::StartId {
+        seed: 1,
+        index: 254,
+    };
+    let drawn = surfnav::sweep::draw_start(&scenario, id, false, true).expect("a runnable start");
+    let run = run(&drawn.scenario);
+    let s = &run.summary;
+    assert_eq!(Outcome::of(&drawn.scenario, &run), Outcome::Completed);
+    assert_eq!((s.collisions, s.real_loop.bad_region_periods), (0, 0));
+    assert_eq!(s.faults.periods, 0);
+    let qd_max = drawn.scenario.arm.limits().qd_max;
+    let peak = run
+        .records
+        .iter()
+        .take_while(|r| r.t < 1.0)
+        .flat_map(|r| (0..6).map(|i| r.qd[i].abs() / qd_max[i]))
+        .fold(0.0, f64::max);
+    assert!(
+        peak < 1.0,
+        "a joint reached {peak} of its qd_max in the first second"
     );
 }

@@ -373,7 +373,10 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             self.field(m, &f_t, &reference)
         };
         let (phi, potential, f, u) = match field {
-            ModeField::Field(o) => self.law_8(m, h, eps_perp, &f_t, &o),
+            ModeField::Field(o) => {
+                let ramp = self.field_ramp(m.t);
+                self.law_8(m, h, eps_perp, &f_t, &o, ramp)
+            }
             ModeField::Tracking(o) => self.law_10(m, &f_t, &o),
         };
         let switched = core::mem::replace(&mut self.fresh, false);
@@ -535,6 +538,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         eps_perp: f64,
         f_t: &JointVector<NQ>,
         o: &NavField<NQ>,
+        ramp: (f64, f64),
     ) -> (f64, f64, JointVector<NQ>, JointVector<NQ>) {
         let gain = self.gain.get(self.mode);
         let (mut phi, mut grad) = (o.phi, JointVector::from(o.grad));
@@ -546,6 +550,9 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         }
         let (f, df, k) =
             shaping::speed_bounded(&grad, &f0, &df0, gain, self.speed_limit.get(self.mode));
+        // Raised from rest under a rate limit: f = r f̄, ḟ = r ḟ̄ + ṙ f̄ keep V̇ ≤ 0 for any r ≥ 0.
+        let (r, r_dot) = ramp;
+        let (f, df, k) = (f * r, df * r + f * r_dot, k * r);
         let g = grad - f_t;
         let lambda = self.potential_weight;
         let dissipation = Dissipation::at(&m.qd, h, self.delta, eps_perp);

@@ -54,10 +54,13 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
                 m.qd[i]
             } else {
                 match previous {
+                    // A joint faster than the range is damped at the range's rate, not left undamped:
+                    // two valid angles are evidence the rate sensor lacks.
                     Some((t, q)) if angle_valid && sensors.q_joint_valid(i, q[i]) && m.t > t => {
+                        let limit = sensors.qd_max[i];
                         Some((m.q[i] - q[i]) / (m.t - t))
-                            .filter(|&rate| sensors.qd_joint_valid(i, rate))
-                            .unwrap_or(0.0)
+                            .filter(|rate| rate.is_finite())
+                            .map_or(0.0, |rate| rate.clamp(-limit, limit))
                     }
                     _ => 0.0,
                 }
@@ -96,6 +99,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         }
         self.converged_since = None;
         self.smoothed = None;
+        self.real_loop.ramp_start = None;
         let (q, qd) = (self.last_good_q, *qd);
         let dynamics = self.functions.dynamics_set(&q.into(), &qd.into());
         let b = SMatrix::<f64, NQ, NQ>::from_column_slice(dynamics.b());

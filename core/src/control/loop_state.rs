@@ -71,6 +71,9 @@ pub(super) struct LoopState<const NQ: usize> {
     /// arm holding still commands when the controller takes over (without it the first command is free,
     /// and a law's large first torque is then braked at only the limit's rate).
     pub(super) hold: Option<JointVector<NQ>>,
+    /// When the law's field started its ramp ([`super::real_loop::START_RAMP_S`]): the first period the
+    /// law ran, again after each fault; `None` until then.
+    pub(super) ramp_start: Option<f64>,
 }
 
 /// The generalised-momentum observer (De Luca and Mattone, 2003) of the torque d the model does not
@@ -102,6 +105,7 @@ impl<const NQ: usize> LoopState<NQ> {
             observer: None,
             estimate: None,
             hold: None,
+            ramp_start: None,
         }
     }
 

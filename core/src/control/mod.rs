@@ -61,8 +61,9 @@
 //!   gravity compensation and damping, τ = B(q)(−c q̇) + C + g + JᵀF. Each reading that is not valid is
 //!   replaced, joint by joint: an angle by its last valid value moved on by the joint's valid rate (dead
 //!   reckoning: compensating gravity at a stale angle lets the arm sag in a long fault); a rate by the
-//!   difference of the joint's last two consecutive valid angles (as an encoder's rate is measured), or by
-//!   0 without them (a wild q̇ would make the damping wild); the wrench by the last valid one (which keeps
+//!   difference of the joint's last two consecutive valid angles (as an encoder's rate is measured),
+//!   clamped to the valid range (a joint genuinely too fast is damped, not let run), or by 0 without them
+//!   (a wild q̇ would make the damping wild); the wrench by the last valid one (which keeps
 //!   the contact where it was: without JᵀF the spring would push the end effector off the surface). A
 //!   navigation fault is the exception (`retreat.rs`): the state has left φ's domain, at a bad region or
 //!   an obstacle, and holding still would hold it there, so its safe torque damps q̇ about a retreat q̇_r,
@@ -134,6 +135,7 @@ pub use laws::{
 pub use loop_state::{LoopConfig, MAX_DELAY_PERIODS};
 pub use mode::{Mode, PerMode};
 pub use pacing::Slowdown;
+pub use real_loop::START_RAMP_S;
 pub use retreat::{RETREAT_JOINT_SPEED, RETREAT_SPEED};
 pub use status::{FaultSet, LoggedMode};
 pub use trajectory::{

@@ -16,7 +16,30 @@ use super::functions::{ControlFunctions, DynamicsView, pose_parts};
 use super::loop_state::{LoopState, MAX_DELAY_PERIODS, MomentumObserver, Sample};
 use super::types::JointVector;
 
+/// The ramp of the field of law (8) under a torque-rate limit, s: from rest the law asks at once for
+/// c·B·f (tens of N·m on the shipped arms), a step the limit would stretch into a lag the loop answers
+/// with a growing oscillation; the field is raised from 0 over this time instead (docs/navigation.md,
+/// "The real loop").
+pub const START_RAMP_S: f64 = 0.5;
+
 impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F, NQ, NP> {
+    /// The ramp r(t) of the field of law (8) and ṙ (1/s): the smoothstep r = 3s² − 2s³, s = (t − t₀)/T,
+    /// T = [`START_RAMP_S`], from the first period the law runs (and again after a fault), so that f = r f̄
+    /// and ḟ = r ḟ̄ + ṙ f̄ start at zero and the torque at the holding torque; (1, 0) without a rate limit
+    /// (the paper's law).
+    pub(super) fn field_ramp(&mut self, t: f64) -> (f64, f64) {
+        if !self.real_loop.config.torque_rate_limit.is_finite() {
+            return (1.0, 0.0);
+        }
+        let start = *self.real_loop.ramp_start.get_or_insert(t);
+        let s = (t - start) / START_RAMP_S;
+        if s >= 1.0 || s.is_nan() {
+            return (1.0, 0.0);
+        }
+        let s = s.max(0.0);
+        (s * s * (3.0 - 2.0 * s), 6.0 * s * (1.0 - s) / START_RAMP_S)
+    }
+
     /// One control period on a reading that arrived: the state predicted over the loop's delay from it
     /// ([`Self::predict`]), the law's torque there, rate-limited.
     pub(super) fn step_real(&mut self, m: &Measurement<NQ>, wrench_sampled: bool) -> Torque<NQ> {
