@@ -326,7 +326,7 @@ impl Visit for MakeLoop<'_> {
 /// ``conclude(t_end)`` at its end (True when the run ends there). ``link_torque(tau, q, qd)``: what
 /// reaches the links of the drives' torque, with the scenario's joint friction and ripple, for the plant to
 /// apply at each integration stage. ``finish(collisions, plant, wall_time_s)`` gives the ``surfnav.Run``
-/// and why it failed.
+/// (its ``failure``: why it failed).
 /// ``wrench``: as ``Controller.step`` (base frame, the end effector's on the environment);
 /// ``normal_force``: the contact's, N, for the log.
 #[pyclass(unsendable, module = "surfnav", name = "ExternalLoop")]
@@ -448,9 +448,9 @@ impl ExternalLoop {
         status_dict(py, self.inner_ref()?.status())
     }
 
-    /// The run and why it failed: ``(surfnav.Run, reason)``, ``reason`` the line ``surfnav run`` gives a
-    /// failed run (exit status 1: a collision, a fault in force at the end, the task not done), ``None``
-    /// for one that completed. ``collisions``, the plant's own count of physics steps in collision,
+    /// The run (``surfnav.Run``; its ``failure`` is the line ``surfnav run`` gives a failed run, exit
+    /// status 1: a collision, a fault in force at the end, the task not done; ``None`` for one that
+    /// completed). ``collisions``, the plant's own count of physics steps in collision,
     /// replaces the spheres' in the summary; ``plant``, the summary's ``robot.plant``; ``wall_time_s``,
     /// the loop's wall time. The loop is finished after it.
     fn finish(
@@ -459,7 +459,7 @@ impl ExternalLoop {
         collisions: u64,
         plant: &str,
         wall_time_s: f64,
-    ) -> PyResult<(Run, Option<String>)> {
+    ) -> PyResult<Run> {
         let inner = self
             .inner
             .take()
@@ -467,9 +467,6 @@ impl ExternalLoop {
         let run = inner.finish(collisions, plant, wall_time_s);
         let failed = failure(&self.scenario, &run);
         let scene = ReplayScene::of(&self.scenario, None);
-        Ok((
-            Run::new(py, self.scenario.name.clone(), run, scene)?,
-            failed,
-        ))
+        Run::new(py, self.scenario.name.clone(), run, scene, failed)
     }
 }

@@ -11,7 +11,7 @@ use surfnav::simulation;
 use surfnav::simulation::log::{
     DrawnEllipsoid, FaultSet, LogRecord, LoggedMode, Summary, WorldGeometry,
 };
-use surfnav::sweep::{StartId, draw_start};
+use surfnav::sweep::{StartId, draw_start, failure};
 
 use crate::arrays::{f64_array, matrix_array, rows_array, str_array};
 use crate::scenario::Scenario;
@@ -81,10 +81,11 @@ pub(crate) fn run(
         };
         let run = simulation::run(&scenario).map_err(|e| message_of(&e))?;
         let scene = ReplayScene::of(&scenario, start.map(|id| id.to_string()));
-        Ok((scenario.name, run, scene))
+        let failed = failure(&scenario, &run);
+        Ok((scenario.name, run, scene, failed))
     });
-    let (name, run, scene) = result.map_err(error)?;
-    Run::new(py, name, run, scene)
+    let (name, run, scene, failed) = result.map_err(error)?;
+    Run::new(py, name, run, scene, failed)
 }
 
 /// A finished run (``surfnav.run``): ``summary``, the log as NumPy arrays, one row per control period
@@ -95,6 +96,10 @@ pub(crate) struct Run {
     /// The scenario's name.
     #[pyo3(get)]
     scenario: String,
+    /// Why the run failed, the line ``surfnav run`` gives after ``error: the run failed:`` (``None``: it
+    /// completed, collision-free).
+    #[pyo3(get)]
+    failure: Option<String>,
     /// The figures of merit, as ``summary.json`` has them (``dict``; ``None`` where the JSON has
     /// ``null``).
     #[pyo3(get)]
@@ -209,6 +214,7 @@ impl Run {
         scenario: String,
         run: simulation::Run,
         scene: ReplayScene,
+        failure: Option<String>,
     ) -> PyResult<Run> {
         let r = &run.records;
         let events = PyDict::new(py);
@@ -225,6 +231,7 @@ impl Run {
         let in_bad: Vec<bool> = r.iter().map(|x| x.reference_in_bad_region).collect();
         Ok(Run {
             scenario,
+            failure,
             summary: json::serialize(py, &run.summary)?.unbind(),
             world: world_dict(py, &run.world)?.into_any().unbind(),
             events: events.into_any().unbind(),

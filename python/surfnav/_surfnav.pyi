@@ -43,6 +43,7 @@ class Scenario:
 
 class Run:
     scenario: str
+    failure: str | None
     summary: dict[str, Any]
     world: dict[str, Any]
     events: dict[str, Any]
@@ -130,7 +131,7 @@ class ExternalLoop:
     def mode(self) -> str: ...
     @property
     def status(self) -> dict[str, Any]: ...
-    def finish(self, collisions: int, plant: str, wall_time_s: float) -> Tuple[Run, Optional[str]]: ...
+    def finish(self, collisions: int, plant: str, wall_time_s: float) -> Run: ...
 
 def plant_description(scenario: ScenarioLike = None, *, dir: Optional[Union[str, "os.PathLike[str]"]] = None) -> dict[str, Any]: ...
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import surfnav
-from surfnav.mujoco import MujocoRunError, run
+from surfnav.mujoco import MujocoRunError, real_loop, run
 
 from conftest import PAPER, ROOT
 
@@ -101,6 +101,9 @@ def test_the_disturbances_act_in_mujoco_as_on_the_own_plant_and_a_failed_run_exi
     assert done.returncode == 1, done.stderr
     assert done.stderr.strip() == own.stderr.strip()
     assert "Traceback" not in done.stderr
+    # The library's run says the same as the command line's exit line.
+    assert "error: the run failed: " + surfnav.run(path).failure == own.stderr.strip()
+    assert surfnav.run(PAPER).failure is None
     a = json.loads((tmp_path / "own" / "summary.json").read_text())
     b = json.loads((tmp_path / "mujoco" / "summary.json").read_text())
     assert b["sim_time_s"] == a["sim_time_s"]
@@ -127,37 +130,12 @@ def test_a_refused_scenario_gets_the_line_of_surfnav_run(cli):
     assert usage.returncode == 2 and usage.stderr.startswith("error: ") and len(usage.stderr.strip().splitlines()) == 1
 
 
-REAL_LOOP_CONTROL = ("delay_s = 0.001\nobserver_gain = 30.0\ntorque_rate_limit_nm_s = 1000.0\n"
-                     "desired_force_feedforward = true\n")
-REAL_LOOP = """
-[disturbances]
-measurement_delay_s = 0.001
-[disturbances.friction]
-viscous_nm_s_rad = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]
-coulomb_tau_max_fraction = 0.02
-[disturbances.model_error]
-armature_fraction = [0.2, 0.2, 0.2, 0.2, 0.2, 0.2]
-[disturbances.noise]
-seed = 1
-q_rad = 0.0
-qd_rad_s = 0.0
-force_n = 0.2
-moment_nm = 0.0
-[sensors]
-convergence_filter_s = 0.05
-"""
-
-
 def test_the_stiff_surface_on_a_real_arms_loop_in_mujoco(tmp_path):
     """The real loop's acceptance set (1 ms delay, joint friction, the armature 20 % off, 0.2 N of wrench
     noise; the controller told the delay, with the observer, libfranka's rate limit and F^d fed forward) on
     scenarios/stiff_surface.toml, in MuJoCo: completes, tracking force RMS ≤ 0.1 N, no saturated period,
     the torque rate within 1000 N·m/s, never inside a bad region, nothing touched."""
-    text = (ROOT / "scenarios" / "stiff_surface.toml").read_text()
-    text = text.replace("[control]\n", "[control]\n" + REAL_LOOP_CONTROL, 1)
-    text = text.replace('file = "../codegen', f'file = "{ROOT}/codegen')
-    path = tmp_path / "stiff_real_loop.toml"
-    path.write_text(text + REAL_LOOP)
+    path = real_loop.variant(ROOT / "scenarios" / "stiff_surface.toml", tmp_path / "stiff_real_loop.toml")
     result = run(path)
     s = result.summary
     loop = s["real_loop"]

@@ -116,7 +116,7 @@ def run(scenario=None, options: Options = Options()) -> MujocoRun:
             mujoco.set_mjcb_passive(None)
     if not plant.finite():
         raise MujocoRunError(f"MuJoCo: the state is not finite at t = {plant.t:.3f} s")
-    result, failure = loop.finish(plant.collision_steps, f"MuJoCo {mujoco.__version__}", wall)
+    result = loop.finish(plant.collision_steps, f"MuJoCo {mujoco.__version__}", wall)
     m = scene.model
     info = {
         "options": asdict(options),
@@ -133,4 +133,4 @@ def run(scenario=None, options: Options = Options()) -> MujocoRun:
         "wall_time_s": wall,
         "real_time_factor": plant.t / wall if wall > 0 else None,
     }
-    return MujocoRun(run=result, failure=failure, mujoco=info, xml=scene.xml)
+    return MujocoRun(run=result, failure=result.failure, mujoco=info, xml=scene.xml)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import datetime
 import platform
+import tempfile
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -17,12 +18,24 @@ from .closed_loop import run
 from .compare import COMPARED, value
 from .export import Options
 from .figure import overlay
+from .real_loop import variant as real_loop_variant
 from .sweep import sweep as mujoco_sweep
 
 #: The single runs side by side.
 SCENARIOS = ["paper.toml", "ur5_melon.toml", "stiff_surface.toml", "other_target.toml"]
-#: The scenarios of the sweeps side by side.
-SWEPT = ["paper.toml"]
+#: The scenarios of the sweeps side by side, nominal (and, those of ``REAL_LOOP``, on the real loop).
+SWEPT = SCENARIOS
+#: The scenarios of the real loop's table, with their tracking force RMS bounds (N).
+REAL_LOOP = [("paper.toml", 0.06), ("ur5_melon.toml", 0.06), ("stiff_surface.toml", 0.1)]
+#: The figures of that table: label, the summary's keys, scale, format.
+REAL_LOOP_FIGURES = [
+    ("tracking force RMS", ("tracking", "normal_force_rms_error_n"), 1.0, "{:.3f} N"),
+    ("smallest clearance", ("min_clearance_m",), 1e3, "{:.2f} mm"),
+    ("torque-saturated periods", ("real_loop", "saturated_periods"), 1, "{:d}"),
+    ("max torque rate", ("real_loop", "max_torque_rate_nm_s"), 1.0, "{:.0f} N·m/s"),
+    ("periods inside a bad region", ("real_loop", "bad_region_periods"), 1, "{:d}"),
+    ("collisions (physics steps)", ("collisions",), 1, "{:d}"),
+]
 #: The scenarios of the table of what only an engine of its own has: the force loop on.
 ENGINE = ["paper_force_loop.toml", "stiff_surface.toml"]
 #: (label, options) of that table.
@@ -50,10 +63,9 @@ def _outcome(result) -> str:
     return "completed" if result.failure is None else f"failed: {result.failure}"
 
 
-def _sweep_section(scenarios: Path, name: str, n: int, seed: int, jobs: int | None) -> list[str]:
-    """The in-cell sweep of ``name`` on both plants on the same starts, and every start whose outcome
-    differs."""
-    path = scenarios / name
+def _sweep_section(path: Path, label: str, n: int, seed: int, jobs: int | None) -> list[str]:
+    """The in-cell sweep of the scenario file ``path`` on both plants on the same starts, and every start
+    whose outcome differs."""
     own = _surfnav.sweep(str(path), n=n, seed=seed, in_target_cell=True)
     mj = mujoco_sweep(path, n, seed, in_target_cell=True, jobs=jobs)
 
@@ -63,22 +75,46 @@ def _sweep_section(scenarios: Path, name: str, n: int, seed: int, jobs: int | No
         return runnable, outcome.count("completed"), int(sum(sweep.starts["collisions"] > 0))
 
     (ran_a, done_a, hit_a), (ran_b, done_b, hit_b) = counts(own), counts(mj)
-    lines = [f"### `{name}`, in-cell, N = {n}, seed {seed}", "",
+    lines = [f"### {label}, in-cell, N = {n}, seed {seed}", "",
              _row(["", "own plant", "MuJoCo"]), _row(["---"] * 3),
              _row(["runnable starts", str(ran_a), str(ran_b)]),
              _row(["completed", f"{done_a} ({done_a / max(ran_a, 1):.1%})", f"{done_b} ({done_b / max(ran_b, 1):.1%})"]),
              _row(["with a collision", str(hit_a), str(hit_b)]), ""]
     differ = [k for k in range(n) if own.starts["outcome"][k] != mj.starts["outcome"][k]]
+    failed = [k for k in range(n) if own.starts["outcome"][k] != "completed" or mj.starts["outcome"][k] != "completed"]
     if differ:
         lines += ["Starts whose outcome differs (rerun one with `surfnav run --start-from-sweep S:K --in-target-cell` "
-                  "and `python -m surfnav.mujoco sweep`):", "",
-                  _row(["start", "own plant", "MuJoCo"]), _row(["---"] * 3)]
-        for k in differ:
+                  "and `python -m surfnav.mujoco sweep`):", ""]
+    elif failed:
+        lines += ["Every start has the same outcome on both plants; those that fail on both:", ""]
+    else:
+        lines.append("Every start completes on both plants.")
+    if failed:
+        lines += [_row(["start", "own plant", "MuJoCo"]), _row(["---"] * 3)]
+        for k in (differ or failed):
             cells = [f"{o} ({c})" if c else o for o, c in
                      ((own.starts["outcome"][k], own.starts["cause"][k]), (mj.starts["outcome"][k], mj.starts["cause"][k]))]
             lines.append(_row([own.starts["start"][k]] + cells))
-    else:
-        lines.append("Every start has the same outcome on both plants.")
+    return lines + [""]
+
+
+def _real_loop_section(scenarios: Path, work: Path) -> list[str]:
+    """The acceptance set of the real loop (``real_loop.py``) on both plants."""
+    lines = ["## The real loop on both plants", "",
+             "1 ms measurement delay, joint damping 0.1 N·m·s/rad, Coulomb friction of 2 % of tau_max, the armature "
+             "20 % off, 0.2 N of wrench noise; the controller told 1 ms, with the momentum observer, libfranka's "
+             "1000 N·m/s rate limit and F^d fed forward (python/surfnav/mujoco/real_loop.py; the same keys drive "
+             "both plants).", "",
+             _row(["scenario", "plant", "outcome", "bound"] + [f[0] for f in REAL_LOOP_FIGURES]),
+             _row(["---"] * (4 + len(REAL_LOOP_FIGURES)))]
+    for name, bound in REAL_LOOP:
+        path = real_loop_variant(scenarios / name, work / f"real_loop_{name}")
+        scenario = _surfnav.Scenario(str(path))
+        own = _surfnav.run(scenario)
+        result = run(scenario)
+        for plant, summary, outcome in (("own", own.summary, _outcome(own)), ("MuJoCo", result.summary, _outcome(result))):
+            cells = [value(summary, keys, scale, fmt) for _, keys, scale, fmt in REAL_LOOP_FIGURES]
+            lines.append(_row([f"`{name}`", plant, outcome, f"{bound} N"] + cells))
     return lines + [""]
 
 
@@ -111,6 +147,10 @@ def report_command(root: Path, md: Path, figures: Path, n: int = 20, seed: int =
     lines += [
         "![The paper's run on the own plant and in MuJoCo](docs/figures/mujoco_overlay.png)",
         "",
+    ]
+    with tempfile.TemporaryDirectory() as work:
+        lines += _real_loop_section(scenarios, Path(work))
+    lines += [
         "## What only an engine of its own has (the force loop on)",
         "",
         "Each row is a MuJoCo run of the scenario with one plant option changed (`python -m surfnav.mujoco run "
@@ -128,9 +168,14 @@ def report_command(root: Path, md: Path, figures: Path, n: int = 20, seed: int =
         lines.append("")
     lines += ["## A sweep on the same starts", "",
               f"The starts `surfnav sweep --n {n} --seed {seed} --in-target-cell` draws, run on both plants "
-              "(`python -m surfnav.mujoco sweep`).", ""]
-    for name in SWEPT:
-        lines += _sweep_section(scenarios, name, n, seed, jobs)
+              "(`python -m surfnav.mujoco sweep`): each scenario as it is, then those of the real loop's table "
+              "on the real loop.", ""]
+    with tempfile.TemporaryDirectory() as work:
+        for name in SWEPT:
+            lines += _sweep_section(scenarios / name, f"`{name}`", n, seed, jobs)
+        for name, _ in REAL_LOOP:
+            path = real_loop_variant(scenarios / name, Path(work) / f"real_loop_{name}")
+            lines += _sweep_section(path, f"`{name}` on the real loop", n, seed, jobs)
     lines += ["## Speed", "", _row(["scenario", "simulated", "wall", "real-time factor", "runs/s"]),
               _row(["---"] * 5)]
     for name, result in speed:
