@@ -120,7 +120,7 @@ def test_the_tuned_contact_is_the_tip_centre_point():
     d.qpos[:] = scenario.q_star
     mujoco.mj_forward(plant.model, d)
     s = plant.scene.description["surface"]
-    for dq in np.linspace(0.0, 0.05, 51):
+    for dq in np.linspace(0.0, 0.05, 501):
         d.qpos[1] = scenario.q_star[1] - dq
         mujoco.mj_forward(plant.model, d)
         distance, _ = exact_signed_distance(plant.end_effector(), s["centre"], s["semi_axes"], s["rotation"])

@@ -12,6 +12,7 @@ import pytest
 
 import surfnav
 from surfnav.mujoco import MujocoRunError, real_loop, run
+from surfnav.mujoco.export import Options
 
 from conftest import PAPER, ROOT
 
@@ -145,4 +146,27 @@ def test_the_stiff_surface_on_a_real_arms_loop_in_mujoco(tmp_path):
     assert s["tracking"]["normal_force_rms_error_n"] <= 0.1
     assert loop["saturated_periods"] == 0 and loop["bad_region_periods"] == 0
     assert loop["max_torque_rate_nm_s"] <= 1000.0 * (1 + 1e-9)
+    assert s["collisions"] == 0 and result.mujoco["collision_steps"] == 0
+
+
+@pytest.mark.parametrize(
+    "options, force_rms",
+    [(Options(contact="default"), 0.5), (Options(friction=0.3), 0.05)],
+    ids=["default-contact", "friction-0.3"],
+)
+def test_the_force_loop_holds_on_mujocos_own_contact_and_with_friction(options, force_rms):
+    """scenarios/paper_force_loop.toml on MuJoCo's default contact (about 2·10⁵ N/m under the believed
+    10³ N/m: the loop's fit must find it, or mode B touches down past the sensor's range) and with Coulomb
+    friction μ = 0.3 on the tuned contact: completes, the final force within ±0.2 N of F^d, no fault, never
+    inside a bad region, nothing touched; the tracking force RMS within a bound that the old loop (integral
+    only, fit within 8× K_e, fit while sliding) missed by 100× and 150× (69.7 N, 7.7 N)."""
+    result = run(ROOT / "scenarios" / "paper_force_loop.toml", options)
+    s = result.summary
+    print(f"MuJoCo {options}: final force {s['surface']['final_normal_force_n']:.4f} N, tracking force RMS "
+          f"{s['tracking']['normal_force_rms_error_n']:.4f} N, bad-region clearance "
+          f"{s['tracking']['min_bad_region_clearance_m'] * 1e3:.3f} mm")
+    assert result.failure is None
+    assert abs(s["surface"]["final_normal_force_n"] - 5.0) <= 0.2
+    assert s["tracking"]["normal_force_rms_error_n"] <= force_rms
+    assert s["faults"]["periods"] == 0
     assert s["collisions"] == 0 and result.mujoco["collision_steps"] == 0

@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, SVector, Vector3};
 
 use super::config::ControllerConfig;
 use super::error::ConfigError;
-use super::force::{ForceLoop, Reading};
+use super::force::{ForceLoop, Reading, STIFFNESS_MIN_FORCE_FRACTION};
 use nalgebra::SMatrix;
 
 use super::functions::{
@@ -353,6 +353,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         // K̂'s reading while the loop is on: f_n at the penetration d = δ + ε⊥ − h (h = d(p) + δ + ε⊥
         // inside g, "Force feedback" in docs/navigation.md).
         if let Reading::Contact(f_n) = reading
+            && self.mode == Mode::Surface
             && self.force_gain.get(self.mode) > 0.0
         {
             self.force_loop
@@ -459,11 +460,21 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         let reading = if !wrench_sampled || self.mode == Mode::Approach {
             Reading::Hold
         } else {
+            // In contact by the kinematics (I′) or by the force itself: a tool of some size, or a
+            // surface a little off its model, touches before the tool point reaches g, and a loop that
+            // took that for no contact would sink g′ in while the force rose.
             match self.surface.normal_at(position) {
-                Some(n) if self.status.dissipating => {
-                    Reading::Contact(-n.dot(&wrench.fixed_rows::<3>(0)))
+                Some(n) => {
+                    let f_n = -n.dot(&wrench.fixed_rows::<3>(0));
+                    if self.status.dissipating
+                        || f_n > STIFFNESS_MIN_FORCE_FRACTION * reference.force
+                    {
+                        Reading::Contact(f_n)
+                    } else {
+                        Reading::Free
+                    }
                 }
-                _ => Reading::Free,
+                None => Reading::Free,
             }
         };
         let (eps_perp, adapted) = self.force_loop.depth(

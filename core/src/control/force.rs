@@ -2,13 +2,17 @@
 //! the paper fixes at F^d/K_e, becomes a state adapted from the measured normal force, so that the force
 //! holds when K_e is not the surface's true stiffness or the position loop leaves a normal offset.
 //!
-//! ε⊥ = F^d/K_e + Δε, with Δε̇ = k_F (F^d − f_n)/K̂ while the end effector is in contact (I′) and a fresh
+//! ε⊥ = F^d/K̂ + Δε, with Δε̇ = k_F (F^d − f_n)/K̂ while the end effector is in contact (I′) and a fresh
 //! wrench is read, and ε⊥ kept within [ε_min, ε_max]: at a bound Δε stops (anti-windup by clamping the
 //! state). K̂ is the contact stiffness fitted to f_n against the penetration the kinematics give (K_e
-//! before the first reading), so that the loop's rate is k_F on a surface of any stiffness: dividing by
-//! the believed K_e, a surface s times as stiff made it s·k_F, past the position loop's bandwidth at
-//! s = 4. ε_min < 0 is allowed: g′ then lies outside g, where the position loop's own inward offset
-//! presses (on a surface of 10⁵ N/m, a 25 µm offset is 2.5 N).
+//! before the first reading). Its depth F^d/K̂ puts g′ where the fitted surface gives F^d from the first
+//! readings on, and the integral only trims what the fit and the position loop leave: a surface 200×
+//! as stiff as believed (MuJoCo's own contact under the paper's K_e) asks for 25 µm, not 5 mm, and an
+//! integral alone would press at 5 mm — 1 kN — for as long as it took to get there. Dividing the
+//! integral by K̂ keeps its rate k_F on a surface of any stiffness: dividing by the believed K_e, a
+//! surface s times as stiff made it s·k_F, past the position loop's bandwidth at s = 4. ε_min < 0 is
+//! allowed: g′ then lies outside g, where the position loop's own inward offset presses (on a surface
+//! of 10⁵ N/m, a 25 µm offset is 2.5 N).
 //! Out of contact (in modes B and tracking, a fresh wrench read) a lifted g′ (Δε < 0) sinks back towards
 //! F^d/K_e at the rate of f_n = 0, and no further: after an overshoot lifts the end effector off, the
 //! loop would otherwise stay frozen with g′ outside g, and the end effector at rest in the air.
@@ -33,9 +37,10 @@ const STIFFNESS_TIME_CONSTANT_S: f64 = 0.1;
 /// The estimate reads only forces above this fraction of F^d: near first contact f_n/penetration is all
 /// noise and damping. The delay's prediction takes a force below it for no contact (sensor noise).
 pub(crate) const STIFFNESS_MIN_FORCE_FRACTION: f64 = 0.2;
-/// The estimate stays within this factor of the believed K_e either way: it scales the loop's gain, and a
-/// wild reading must not make the loop stall or jump.
-const STIFFNESS_RANGE: f64 = 8.0;
+/// The estimate stays within this factor of the believed K_e either way: a wild reading must not make
+/// the loop stall or jump, yet a believed K_e is often a guess off by two decades (a stiffness the user
+/// never measured, a simulator's default contact).
+const STIFFNESS_RANGE: f64 = 1000.0;
 
 /// The force loop's bounds, its state Δε and its estimate of the contact stiffness (its gain k_F is the
 /// caller's, per mode).
@@ -46,6 +51,8 @@ pub(crate) struct ForceLoop {
     max_depth: f64,
     /// Δε, m.
     offset: f64,
+    /// The last ε⊥ − F^d/K_e, m: how far the loop has moved g′ from the paper's.
+    shift: f64,
     /// Exponentially weighted Σ f_n·d and Σ d² of the contact stiffness's least-squares fit (f_n = K d,
     /// d the penetration); both 0 until the first reading.
     force_depth: f64,
@@ -59,6 +66,7 @@ impl ForceLoop {
             min_depth,
             max_depth,
             offset: 0.0,
+            shift: 0.0,
             force_depth: 0.0,
             depth_squared: 0.0,
         }
@@ -102,16 +110,17 @@ impl ForceLoop {
         gain: f64,
         dt: f64,
     ) -> (f64, bool) {
-        let nominal = desired / stiffness;
-        let before = self.offset;
+        let fitted = self.stiffness(stiffness);
+        let nominal = desired / fitted;
+        let before = (self.offset, self.shift);
         if gain > 0.0 {
             match reading {
                 Reading::Contact(f_n) if f_n.is_finite() => {
-                    self.offset += dt * gain * (desired - f_n) / self.stiffness(stiffness);
+                    self.offset += dt * gain * (desired - f_n) / fitted;
                 }
-                // Only back towards the paper's g′: out of contact the loop must not wind up.
+                // Only back towards F^d/K̂: out of contact the loop must not wind up.
                 Reading::Free if self.offset < 0.0 => {
-                    self.offset = (self.offset + dt * gain * desired / stiffness).min(0.0);
+                    self.offset = (self.offset + dt * gain * desired / fitted).min(0.0);
                 }
                 _ => {}
             }
@@ -120,12 +129,15 @@ impl ForceLoop {
         self.offset = self
             .offset
             .clamp(self.min_depth - nominal, self.max_depth - nominal);
-        (nominal + self.offset, self.offset != before)
+        let depth = (nominal + self.offset).clamp(self.min_depth, self.max_depth);
+        self.shift = depth - desired / stiffness;
+        (depth, (self.offset, self.shift) != before)
     }
 
-    /// Δε, m: how far g′ is moved inwards from F^d/K_e.
+    /// ε⊥ − F^d/K_e at the last [`Self::depth`], m: how far g′ is moved inwards from the paper's (by
+    /// the fit and the integral).
     pub(crate) fn offset(&self) -> f64 {
-        self.offset
+        self.shift
     }
 }
 
@@ -135,28 +147,34 @@ mod tests {
 
     #[test]
     fn the_estimate_fits_the_true_stiffness_and_sets_the_loops_rate() {
-        // A plant 4× as stiff as believed, the end effector exactly at ε⊥: K̂ = 4K_e from readings, and the
-        // force error then falls at the rate k_F (not 4k_F) per second.
+        // A plant 4× as stiff as believed: K̂ = 4K_e from readings at the loop's first ε⊥ = F^d/K_e
+        // (f_n = 4F^d there), and ε⊥ = F^d/K̂ at once.
         let (k_e, desired, dt, gain) = (1e5, 5.0, 1e-3, 20.0);
         let mut force = ForceLoop::new(-0.005, 0.015);
         assert_eq!(force.stiffness(k_e), k_e);
-        // The loop's own ε⊥ = F^d/K_e: f_n = 4F^d there.
         let mut eps = force.depth(desired, k_e, Reading::Hold, gain, dt).0;
+        assert_eq!(eps, desired / k_e);
         for _ in 0..1000 {
             force.observe(4.0 * k_e * eps, eps, desired, dt);
         }
         assert!((force.stiffness(k_e) / (4.0 * k_e) - 1.0).abs() < 1e-12);
-        let error = |eps: f64| 4.0 * k_e * eps - desired;
+        eps = force.depth(desired, k_e, Reading::Hold, gain, dt).0;
+        assert!((eps - desired / (4.0 * k_e)).abs() < 1e-15, "{eps}");
+        assert!((force.offset() - (eps - desired / k_e)).abs() < 1e-18);
+        // A position loop that stops 10 µm short of ε⊥: the integral trims the force error at the rate
+        // k_F (not 4k_F) per second.
+        let short = 1e-5;
+        let error = |eps: f64| 4.0 * k_e * (eps - short) - desired;
         let before = error(eps);
         for _ in 0..50 {
-            force.observe(4.0 * k_e * eps, eps, desired, dt);
-            let reading = Reading::Contact(4.0 * k_e * eps);
-            eps = force.depth(desired, k_e, reading, gain, dt).0;
+            let f_n = 4.0 * k_e * (eps - short);
+            force.observe(f_n, eps - short, desired, dt);
+            eps = force.depth(desired, k_e, Reading::Contact(f_n), gain, dt).0;
         }
         // 50 ms at k_F = 20 1/s: e^(−1) of the error, to the first-order step's rounding.
         let ratio = error(eps) / before;
         assert!((ratio - (1.0 - gain * dt).powi(50)).abs() < 1e-9, "{ratio}");
-        // Readings of little force or none, or no depth, leave it; a wild one is clamped to 8K_e.
+        // Readings of little force or none, or no depth, leave it; a wild one is clamped to 1000K_e.
         let k = force.stiffness(k_e);
         force.observe(0.1 * desired, 1e-6, desired, dt);
         force.observe(desired, 0.0, desired, dt);
@@ -165,7 +183,7 @@ mod tests {
         for _ in 0..10_000 {
             force.observe(1e3, 1e-6, desired, dt);
         }
-        assert_eq!(force.stiffness(k_e), 8.0 * k_e);
+        assert_eq!(force.stiffness(k_e), STIFFNESS_RANGE * k_e);
     }
 
     #[test]

@@ -14,7 +14,7 @@
 //!   along the surface's outward normal N(p) at [`RETREAT_SPEED`] without turning: J(q) q̇_r = [v_r N; 0].
 //!
 //! Any other fault keeps the safe torque of a held contact, which bridges a short sensor fault without
-//! losing the surface.
+//! losing the surface; the held wrench's force is at most F^d (`held_wrench`).
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
@@ -50,7 +50,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
     ) -> SafeTarget<NQ> {
         let hold = SafeTarget {
             qd: JointVector::<NQ>::zeros(),
-            wrench: self.last_good_wrench,
+            wrench: self.held_wrench(),
         };
         if !faults.contains(FaultSet::NAVIGATION) {
             return hold;
@@ -90,6 +90,28 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             qd,
             wrench: SVector::zeros(),
         })
+    }
+}
+
+impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F, NQ, NP> {
+    /// The wrench a held contact compensates: the last valid one, scaled down to a force of at most the
+    /// task's F^d. Held as read, a reading near the sensor's range (an impact's peak, the last before
+    /// the wrench went out of range) would press the end effector in with that force for as long as the
+    /// fault lasts, and keep the reading out of range: a fault that sustains itself.
+    fn held_wrench(&self) -> SVector<f64, 6> {
+        let wrench = self.last_good_wrench;
+        let desired = self.status.desired_force;
+        let limit = if desired.is_finite() && desired > 0.0 {
+            desired
+        } else {
+            self.force
+        };
+        let force = wrench.fixed_rows::<3>(0).norm();
+        if force > limit && limit >= 0.0 {
+            wrench * (limit / force)
+        } else {
+            wrench
+        }
     }
 }
 

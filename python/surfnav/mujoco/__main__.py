@@ -92,6 +92,8 @@ def main(argv=None) -> int:
     p_report.add_argument("--n", type=int, default=20, help="starts of the in-cell sweep")
     p_report.add_argument("--seed", type=int, default=1)
     p_report.add_argument("--jobs", type=int, default=None, help="worker processes (default: one per core)")
+    p_report.add_argument("--only", choices=("engine",), default=None,
+                          help="rewrite only this section of --md (engine: what only an engine of its own has)")
     args = parser.parse_args(argv)
     try:
         if args.command == "sweep":
@@ -102,6 +104,10 @@ def main(argv=None) -> int:
         if args.command == "report":
             from .report import main as report
 
+            if args.only == "engine":
+                from .report import engine_command
+
+                return engine_command(args.root, args.md)
             return report(args.root, args.md, args.figures, args.n, args.seed, args.jobs)
         return run_command(args.scenario, _options(args), args.out, compare=not args.no_compare)
     except (ValueError, OSError) as error:  # MujocoRunError and SurfnavError are ValueErrors

@@ -17,17 +17,21 @@ import numpy as np
 
 from .. import _surfnav
 
-#: The tool-tip geom's radius, m. With the tuned contact it acts as its centre point (``Options``).
-TIP_RADIUS = 0.005
+#: The tool-tip geom's radius, m. With the tuned contact it acts as its centre point (``Options``); with
+#: the default contact it is small, so that tilted it touches little before the tool point would.
+TIP_RADIUS = 0.001
 #: The impedance of the tuned contact: MuJoCo's smallest (mjMINIMP), so that the constraint is a spring of
 #: the gain below and nothing of the solver's own stiffness.
 TUNED_IMPEDANCE = 1e-4
 #: MuJoCo's smallest mass and inertia of a moving body (mjMINVAL): a link below it gets a stand-in in the XML.
 MIN_VALUE = 1e-15
-#: The viscous gain of the tuned contact's friction inside its Coulomb cone, N·s/m: the own plant's
-#: smoothed Coulomb friction's slope at rest, μ f_n / v_s, at μ = 0.3, f_n = 5 N and its v_s = 1 mm/s
-#: (MuJoCo's soft friction is viscous up to the cone μ f_n, where it saturates as Coulomb's).
-FRICTION_VISCOSITY = 1500.0
+#: The viscous gain of the tuned contact's friction inside its Coulomb cone, N·s/m: μ f_n / v_s at μ = 0.3,
+#: f_n = 5 N and a v_s of 10 mm/s, above which MuJoCo's soft friction saturates as Coulomb's μ f_n. Its
+#: elliptic cone projects the contact's unconstrained force onto the cone, so a friction demand b·v far
+#: outside it raises the normal force, whatever the depth: at the own plant's v_s = 1 mm/s (1500 N·s/m) that
+#: exceeded F^d at the tracking speeds, and the force loop, reading it, lifted the tool off the surface
+#: (docs/mujoco.md, "Contact").
+FRICTION_VISCOSITY = 150.0
 
 # contype/conaffinity bits: the arm's geoms (1) and the tool tip (2) against the obstacles (1|2) and the
 # surface (1; the tip meets it through its own <pair>). Nothing else collides: no self-collision, as in the

@@ -118,6 +118,49 @@ def _real_loop_section(scenarios: Path, work: Path) -> list[str]:
     return lines + [""]
 
 
+ENGINE_HEADING = "## What only an engine of its own has (the force loop on)"
+
+
+def _engine_section(scenarios: Path, regenerated: bool = False) -> list[str]:
+    """The table of what only an engine of its own has; ``regenerated``: say that it was made alone."""
+    lines = [
+        ENGINE_HEADING,
+        "",
+        "Each row is a MuJoCo run of the scenario with one plant option changed (`python -m surfnav.mujoco run "
+        "--contact default`, `--friction 0.3`, `--links capsules`; docs/mujoco.md, \"Contact\").",
+        "",
+    ]
+    if regenerated:
+        lines += [f"This section was regenerated alone (`python -m surfnav.mujoco report --only engine`) on "
+                  f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC.", ""]
+    for name in ENGINE:
+        scenario = _surfnav.Scenario(str(scenarios / name))
+        lines += [f"### `{name}`", "", _row(["plant", "outcome"] + [f[0] for f in VARIANT_FIGURES]),
+                  _row(["---"] * (2 + len(VARIANT_FIGURES)))]
+        for label, options in VARIANTS:
+            result = run(scenario, replace(options))
+            cells = [value(result.summary, keys, scale, fmt) for _, keys, scale, fmt in VARIANT_FIGURES]
+            lines.append(_row([label, _outcome(result)] + cells))
+        lines.append("")
+    return lines
+
+
+def engine_command(root: Path, md: Path) -> int:
+    """Rewrites only MUJOCO.md's engine section in ``md`` (minutes, not the hours of the sweeps); returns 0.
+    Raises ``ValueError`` (one line) when ``md`` has no such section."""
+    lines = (md.read_text() if md.exists() else "").split("\n")
+    if ENGINE_HEADING not in lines:
+        raise ValueError(f"{md} has no section '{ENGINE_HEADING[3:]}': run the whole report")
+    start = lines.index(ENGINE_HEADING)
+    end = next((i for i in range(start + 1, len(lines)) if lines[i].startswith("## ")), len(lines))
+    lines[start:end] = _engine_section(root / "scenarios", regenerated=True)
+    tmp = md.with_name(f".{md.name}.tmp")
+    tmp.write_text("\n".join(lines))
+    tmp.replace(md)
+    print(f"wrote the engine section of {md}")
+    return 0
+
+
 def report_command(root: Path, md: Path, figures: Path, n: int = 20, seed: int = 1, jobs: int | None = None) -> int:
     """Runs everything, writes ``md`` and the paper's overlay figure into ``figures``; returns 0."""
     scenarios = root / "scenarios"
@@ -150,22 +193,7 @@ def report_command(root: Path, md: Path, figures: Path, n: int = 20, seed: int =
     ]
     with tempfile.TemporaryDirectory() as work:
         lines += _real_loop_section(scenarios, Path(work))
-    lines += [
-        "## What only an engine of its own has (the force loop on)",
-        "",
-        "Each row is a MuJoCo run of the scenario with one plant option changed (`python -m surfnav.mujoco run "
-        "--contact default`, `--friction 0.3`, `--links capsules`; docs/mujoco.md, \"Contact\").",
-        "",
-    ]
-    for name in ENGINE:
-        scenario = _surfnav.Scenario(str(scenarios / name))
-        lines += [f"### `{name}`", "", _row(["plant", "outcome"] + [f[0] for f in VARIANT_FIGURES]),
-                  _row(["---"] * (2 + len(VARIANT_FIGURES)))]
-        for label, options in VARIANTS:
-            result = run(scenario, replace(options))
-            cells = [value(result.summary, keys, scale, fmt) for _, keys, scale, fmt in VARIANT_FIGURES]
-            lines.append(_row([label, _outcome(result)] + cells))
-        lines.append("")
+    lines += _engine_section(scenarios)
     lines += ["## A sweep on the same starts", "",
               f"The starts `surfnav sweep --n {n} --seed {seed} --in-target-cell` draws, run on both plants "
               "(`python -m surfnav.mujoco sweep`): each scenario as it is, then those of the real loop's table "
