@@ -486,7 +486,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
         );
         self.params[<F::Robot as ParamLayout>::EPS_PERP.start] = eps_perp;
         if self.force_gain.surface > 0.0 || self.force_gain.tracking > 0.0 {
-            let offset = self.force_loop.offset();
+            let offset = self.force_loop.shift();
             let p_d2 = self.surface_target_position();
             self.params[<F::Robot as ParamLayout>::TARGET_SURFACE_POSITION]
                 .copy_from_slice(p_d2.as_slice());
@@ -738,7 +738,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
 
     /// p_d2 as mode B steers to it: the scenario's, moved along N by the force loop's Δε.
     fn surface_target_position(&self) -> Vector3<f64> {
-        self.surface_target.position - self.normal_d2 * self.force_loop.offset()
+        self.surface_target.position - self.normal_d2 * self.force_loop.shift()
     }
 
     /// Whether `p` is inside a bad region, and its distance to the nearest one's ball (m).

@@ -136,7 +136,7 @@ impl ForceLoop {
 
     /// ε⊥ − F^d/K_e at the last [`Self::depth`], m: how far g′ is moved inwards from the paper's (by
     /// the fit and the integral).
-    pub(crate) fn offset(&self) -> f64 {
+    pub(crate) fn shift(&self) -> f64 {
         self.shift
     }
 }
@@ -160,7 +160,7 @@ mod tests {
         assert!((force.stiffness(k_e) / (4.0 * k_e) - 1.0).abs() < 1e-12);
         eps = force.depth(desired, k_e, Reading::Hold, gain, dt).0;
         assert!((eps - desired / (4.0 * k_e)).abs() < 1e-15, "{eps}");
-        assert!((force.offset() - (eps - desired / k_e)).abs() < 1e-18);
+        assert!((force.shift() - (eps - desired / k_e)).abs() < 1e-18);
         // A position loop that stops 10 µm short of ε⊥: the integral trims the force error at the rate
         // k_F (not 4k_F) per second.
         let short = 1e-5;
@@ -204,7 +204,7 @@ mod tests {
             "{}",
             2.0 * k_e * eps
         );
-        assert!((force.offset() + desired / (2.0 * k_e)).abs() < 1e-9);
+        assert!((force.shift() + desired / (2.0 * k_e)).abs() < 1e-9);
         // No contact force at all: ε⊥ deepens to its bound and stays there.
         for _ in 0..100_000 {
             eps = force.depth(desired, k_e, Reading::Contact(0.0), gain, dt).0;
@@ -218,20 +218,20 @@ mod tests {
         let (eps, moved) = force.depth(desired, k_e, Reading::Contact(0.0), gain, dt);
         assert!(eps > -0.001 && moved);
         // Without a reading, or off, nothing moves.
-        let before = force.offset();
+        let before = force.shift();
         assert!(!force.depth(desired, k_e, Reading::Hold, gain, dt).1);
-        assert_eq!(force.offset(), before);
+        assert_eq!(force.shift(), before);
         // Lifted off (Δε < 0) and out of contact: g′ sinks back to F^d/K_e and stops there.
         let mut lifted = ForceLoop::new(-0.001, 0.01);
         for _ in 0..100_000 {
             lifted.depth(desired, k_e, Reading::Contact(1e3), gain, dt);
         }
-        assert!(lifted.offset() < 0.0);
+        assert!(lifted.shift() < 0.0);
         let mut steps = 0;
         while lifted.depth(desired, k_e, Reading::Free, gain, dt).1 {
             steps += 1;
         }
-        assert_eq!(lifted.offset(), 0.0);
+        assert_eq!(lifted.shift(), 0.0);
         // (ε_min − F^d/K_e) / (k_F F^d/K_e dt) = 1.5 mm / 2.5 µm: 600 periods.
         assert!((599..=601).contains(&steps), "{steps}");
         assert!(!lifted.depth(desired, k_e, Reading::Free, gain, dt).1);
