@@ -159,7 +159,7 @@ def test_the_force_loop_holds_on_mujocos_own_contact_and_with_friction(options, 
     10³ N/m: the loop's fit must find it, or mode B touches down past the sensor's range) and with Coulomb
     friction μ = 0.3 on the tuned contact: completes, the final force within ±0.2 N of F^d, no fault, never
     inside a bad region, nothing touched; the tracking force RMS within a bound that the old loop (integral
-    only, fit within 8× K_e, fit while sliding) missed by 100× and 150× (69.7 N, 7.7 N)."""
+    only, fit within 8× K_e, fit while sliding) missed by two decades."""
     result = run(ROOT / "scenarios" / "paper_force_loop.toml", options)
     s = result.summary
     print(f"MuJoCo {options}: final force {s['surface']['final_normal_force_n']:.4f} N, tracking force RMS "

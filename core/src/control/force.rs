@@ -2,19 +2,21 @@
 //! the paper fixes at F^d/K_e, becomes a state adapted from the measured normal force, so that the force
 //! holds when K_e is not the surface's true stiffness or the position loop leaves a normal offset.
 //!
-//! ε⊥ = F^d/K̂ + Δε, with Δε̇ = k_F (F^d − f_n)/K̂ while the end effector is in contact (I′) and a fresh
-//! wrench is read, and ε⊥ kept within [ε_min, ε_max]: at a bound Δε stops (anti-windup by clamping the
-//! state). K̂ is the contact stiffness fitted to f_n against the penetration the kinematics give (K_e
-//! before the first reading). Its depth F^d/K̂ puts g′ where the fitted surface gives F^d from the first
-//! readings on, and the integral only trims what the fit and the position loop leave: a surface 200×
-//! as stiff as believed (MuJoCo's own contact under the paper's K_e) asks for 25 µm, not 5 mm, and an
-//! integral alone would press at 5 mm — 1 kN — for as long as it took to get there. Dividing the
+//! ε⊥ = F^d/K̂ + Δε, with Δε̇ = k_F (F^d − f_n)/K̂ while the end effector is in contact (I′, or a
+//! measured f_n above a fraction of F^d) and a fresh wrench is read, and ε⊥ kept within [ε_min, ε_max]:
+//! at a bound Δε stops (anti-windup by clamping the state). K̂ is the contact stiffness fitted to f_n
+//! against the penetration the kinematics give (K_e before the first reading; the controller feeds the
+//! fit in mode B only, where f_n is the surface's reaction to the depth alone). Its depth F^d/K̂ puts g′
+//! where the fitted surface gives F^d from the first readings on, and the integral only trims what the
+//! fit and the position loop leave: a surface two decades stiffer than believed asks for a hundredth of
+//! F^d/K_e, and an integral alone would press at F^d/K_e — a hundred times F^d — for as long as it took
+//! to get there. Dividing the
 //! integral by K̂ keeps its rate k_F on a surface of any stiffness: dividing by the believed K_e, a
 //! surface s times as stiff made it s·k_F, past the position loop's bandwidth at s = 4. ε_min < 0 is
 //! allowed: g′ then lies outside g, where the position loop's own inward offset presses (on a surface
 //! of 10⁵ N/m, a 25 µm offset is 2.5 N).
 //! Out of contact (in modes B and tracking, a fresh wrench read) a lifted g′ (Δε < 0) sinks back towards
-//! F^d/K_e at the rate of f_n = 0, and no further: after an overshoot lifts the end effector off, the
+//! F^d/K̂ at the rate of f_n = 0, and no further: after an overshoot lifts the end effector off, the
 //! loop would otherwise stay frozen with g′ outside g, and the end effector at rest in the air.
 //! g′, the belt, p_d2 and the tracking reference move with ε⊥ along the normal; the navigation functions,
 //! the modes and their switching are the paper's for every frozen ε⊥.
@@ -22,7 +24,7 @@
 /// What the force sensor says this period, for the loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Reading {
-    /// In contact (I′), with a fresh wrench: the measured normal force f_n, N.
+    /// In contact (I′, or by the force itself), with a fresh wrench: the measured normal force f_n, N.
     Contact(f64),
     /// In mode B or tracking out of contact, with a fresh wrench: f_n = 0.
     Free,
@@ -129,7 +131,7 @@ impl ForceLoop {
         self.offset = self
             .offset
             .clamp(self.min_depth - nominal, self.max_depth - nominal);
-        let depth = (nominal + self.offset).clamp(self.min_depth, self.max_depth);
+        let depth = nominal + self.offset;
         self.shift = depth - desired / stiffness;
         (depth, (self.offset, self.shift) != before)
     }

@@ -63,9 +63,9 @@
 //!   reckoning: compensating gravity at a stale angle lets the arm sag in a long fault); a rate by the
 //!   difference of the joint's last two consecutive valid angles (as an encoder's rate is measured),
 //!   clamped to the valid range (a joint genuinely too fast is damped, not let run), or by 0 without them
-//!   (a wild q̇ would make the damping wild); the wrench by the last valid one, its force capped at F^d (which keeps
-//!   the contact where it was: without JᵀF the spring would push the end effector off the surface; held
-//!   above F^d, an impact's peak would keep pressing the reading out of range). A
+//!   (a wild q̇ would make the damping wild); the wrench by the last valid one, its force capped at F^d
+//!   (which keeps the contact where it was: without JᵀF the spring would push the end effector off the
+//!   surface; held above F^d, an impact's peak would keep pressing the reading out of range). A
 //!   navigation fault is the exception (`retreat.rs`): the state has left φ's domain, at a bad region or
 //!   an obstacle, and holding still would hold it there, so its safe torque damps q̇ about a retreat q̇_r,
 //!   τ = B(q)(−c(q̇ − q̇_r)) + C + g, until the law is finite again: up the gradient of the violated

@@ -91,9 +91,7 @@ impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F
             wrench: SVector::zeros(),
         })
     }
-}
 
-impl<F: ControlFunctions<NQ, NP>, const NQ: usize, const NP: usize> Controller<F, NQ, NP> {
     /// The wrench a held contact compensates: the last valid one, scaled down to a force of at most the
     /// task's F^d. Held as read, a reading near the sensor's range (an impact's peak, the last before
     /// the wrench went out of range) would press the end effector in with that force for as long as the
