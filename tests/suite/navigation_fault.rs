@@ -1,5 +1,5 @@
 //! A navigation fault in contact (issue 28, item 4): the UR10 of `scenarios/ur10_melon.toml` with the
-//! UR5's tracking gain (40 instead of 20). Held at the edge of bad region 0 while the reference crosses it,
+//! UR5's tracking gain (40 instead of 12). Held at the edge of bad region 0 while the reference crosses it,
 //! the arm closes on the region to 0.01 mm, where the 1 kHz loop on the barrier chatters (τ₂ at ±330 N·m)
 //! and crosses in: the navigation function is not finite (β < 0), a navigation fault.
 //!
@@ -19,7 +19,7 @@ fn a_navigation_fault_in_contact_retreats_out_of_the_bad_region() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios");
     let text = std::fs::read_to_string(format!("{dir}/ur10_melon.toml")).unwrap();
     let fast = text.replace(
-        "gain = { approach = 3.0, surface = 20.0, tracking = 20.0 }",
+        "gain = { approach = 3.0, surface = 20.0, tracking = 12.0 }",
         "gain = { approach = 3.0, surface = 20.0, tracking = 40.0 }",
     );
     assert_ne!(fast, text);
