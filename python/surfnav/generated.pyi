@@ -1,7 +1,8 @@
 # Type stubs of `surfnav.generated`, the generated functions on NumPy arrays (python/src/generated.rs):
 # each input (K,) or (N, K); one output as an array, several as a dict by the Rust output's fields (a 1×1 one
-# a float for one row).
-from typing import Any
+# a float for one row). Every robot of the generated crate has the same functions under its own prefix
+# (`ROBOTS`); the PUMA-560's are spelled out below, the others' are typed by `__getattr__`.
+from typing import Any, Callable
 
 import numpy as np
 import numpy.typing as npt
@@ -9,6 +10,9 @@ import numpy.typing as npt
 NQ: int
 NP: int
 PARAMS: dict[str, Any]
+ROBOTS: dict[str, dict[str, Any]]
+
+def __getattr__(name: str) -> Callable[..., Any]: ...
 
 def puma560_fk(q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 def puma560_jacobian(q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...

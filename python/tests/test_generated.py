@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import surfnav
+from conftest import ROOT
 from surfnav import generated as g
 
 SCENARIO = surfnav.Scenario()
@@ -61,6 +62,66 @@ def test_every_generated_function_is_exposed():
     exposed = {n for n in dir(g) if n.startswith("puma560_")}
     assert exposed == set(SIGNATURES)
     assert g.NQ == 6 and g.NP == PARAMS.shape[0] == 172
+
+
+# Each robot's functions by their name without the robot's prefix.
+FUNCTIONS = {name.removeprefix("puma560_") for name in SIGNATURES}
+
+
+def test_every_robot_of_the_generated_crate_is_bound():
+    # One entry per robot file the generated crate was made from, each with the same 16 functions.
+    files = sorted(p.stem for p in (ROOT / "codegen" / "robots").glob("*.toml"))
+    assert sorted(g.ROBOTS) == files
+    for name, robot in g.ROBOTS.items():
+        expected = sorted(f"{name}_{f}" for f in FUNCTIONS)
+        assert robot["functions"] == expected
+        assert all("Inputs:" in getattr(g, f).__doc__ for f in expected)
+        assert robot["file"] == f"codegen/robots/{name}.toml"
+        assert robot["nq"] == 6 and robot["np"] == 172
+    assert g.ROBOTS["puma560"]["params"] == g.PARAMS
+
+
+@pytest.mark.parametrize("name", ["ur3", "ur5", "ur10"])
+def test_each_robots_generated_dynamics_equal_the_hand_written_model(name, tmp_path):
+    # A copy of the robot file with one more comment line is a file the code was not generated from, so
+    # surfnav.model evaluates it by the hand-written version: an independent computation of the same terms.
+    copy = tmp_path / f"{name}.toml"
+    copy.write_text((ROOT / "codegen" / "robots" / f"{name}.toml").read_text() + "\n# a copy\n")
+    q = RNG.uniform(-np.pi, np.pi, (5, 6))
+    qd, qdd = RNG.standard_normal((5, 6)), RNG.standard_normal((5, 6))
+    hand = surfnav.model(q, qd, qdd, robot=copy)
+    assert hand["implementation"] == "hand-written"
+    fn = lambda f: getattr(g, f"{name}_{f}")
+    for got, key in [
+        (fn("fk")(q), "pose"),
+        (fn("jacobian")(q), "jacobian"),
+        (fn("inertia")(q), "inertia"),
+        (fn("coriolis")(q, qd), "coriolis"),
+        (fn("gravity")(q), "gravity"),
+        (fn("inverse_dynamics")(q, qd, qdd), "tau"),
+    ]:
+        scale = max(1.0, np.abs(hand[key]).max())
+        np.testing.assert_allclose(got, hand[key], rtol=0, atol=1e-10 * scale, err_msg=f"{name} {key}")
+
+
+@pytest.mark.parametrize("name", ["ur3", "ur5", "ur10"])
+def test_each_robots_navigation_gradient_equals_finite_differences(name):
+    # Mode Φ of the robot's shipped scenario, near its start: ∇φ from the generated function against
+    # central differences of its φ.
+    scenario = surfnav.Scenario(ROOT / "scenarios" / f"{name}_melon.toml")
+    params, q0 = scenario.params, scenario.q0
+    zero = np.zeros(6)
+    phi = lambda q: fn_phi(name, q, zero, params)
+    out = getattr(g, f"{name}_nav_approach")(q0, zero, zero, params)
+    assert 0.0 < out["phi"] < 1.0
+    step = 1e-6
+    fd = np.array([(phi(q0 + step * e) - phi(q0 - step * e)) / (2 * step) for e in np.eye(6)])
+    np.testing.assert_allclose(out["grad"], fd, rtol=1e-5, atol=1e-9)
+    np.testing.assert_allclose(out["f"], -params[g.ROBOTS[name]["params"]["gain_approach"]][0] * out["grad"], atol=1e-12)
+
+
+def fn_phi(name, q, qd, params):
+    return getattr(g, f"{name}_nav_approach")(q, qd, qd, params)["phi"]
 
 
 @pytest.mark.parametrize("name", sorted(SIGNATURES))

@@ -34,6 +34,38 @@ struct LibFile<'a> {
     robot_types: Vec<(String, String)>,
     /// `Type = "robot file"` of each robot with navigation functions (`GeneratedRobot`).
     navigating_types: Vec<String>,
+    /// Every function as one entry of `with_flat_functions!` (see [`flat_function_entry`]).
+    flat_functions: Vec<String>,
+}
+
+/// One function as `with_flat_functions!` lists it: `name "doc" (input: len, …) -> len` for one output, or
+/// `-> { field: len, … }` for an output struct; lengths are element counts (column-major), the doc the
+/// tape's with each argument's (shape, meaning and unit), as a string literal.
+fn flat_function_entry(f: &Function) -> String {
+    let t = &f.tape;
+    let args = |args: &[crate::tape::Arg]| {
+        args.iter()
+            .map(|a| format!("{}: {}", a.name, a.numel()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let described = |args: &[crate::tape::Arg]| {
+        args.iter()
+            .map(|a| format!("- {}: {}", a.name, a.doc))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    let doc = format!(
+        "{}\n\nInputs:\n{}\n\nOutputs:\n{}",
+        t.doc,
+        described(&t.inputs),
+        described(&t.outputs)
+    );
+    let outputs = match t.outputs.as_slice() {
+        [one] => one.numel().to_string(),
+        many => format!("{{ {} }}", args(many)),
+    };
+    format!("{} {:?} ({}) -> {}", t.name, doc, args(&t.inputs), outputs)
 }
 
 #[derive(Template)]
@@ -123,6 +155,11 @@ pub fn lib_file(index: &Index, functions: &[Function]) -> Result<String, askama:
         navigating_types: super::robot::generic_robots(index)
             .map(|r| format!("{} = {:?}", super::robot::type_name(&r.name), r.file))
             .collect(),
+        flat_functions: {
+            let mut sorted: Vec<&Function> = functions.iter().collect();
+            sorted.sort_unstable_by(|a, b| a.tape.name.cmp(&b.tape.name));
+            sorted.into_iter().map(flat_function_entry).collect()
+        },
     }
     .render()
 }
