@@ -1,6 +1,7 @@
 //! Subcommands of `surfnav`.
 
 mod model;
+mod place;
 mod replay;
 mod run;
 mod sweep;
@@ -23,6 +24,8 @@ enum Command {
     Run(run::RunArgs),
     /// Print the robot model of eq. (1) at one joint state: pose, Jacobian, B, C(q, q̇)q̇, g and τ.
     Model(model::ModelArgs),
+    /// Report the part of the surface the arm can press on from its base (or from --base-position).
+    Place(place::PlaceArgs),
     /// Make a run's replay.html again from its folder (log.csv and scene.json).
     Replay(replay::ReplayArgs),
     /// Run N random starts of a scenario in parallel: convergence rates, times, clearances, collisions.
@@ -33,6 +36,7 @@ pub(crate) fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Model(args) => model::run(&args),
+        Command::Place(args) => place::run(&args),
         Command::Replay(args) => replay::run(&args),
         Command::Sweep(args) => sweep::run(&args),
     }

@@ -8,7 +8,8 @@
 //!   (Fig. 8), the tracking error with its ±ε band (Fig. 9), and three the paper does not have but a run
 //!   needs: the normal force against F^d, the mode timeline and the Lyapunov function V(t).
 //!
-//! [`summary_table`] is the short table `surfnav run` prints.
+//! [`summary_table`] is the short table `surfnav run` prints; [`write_reach_csv`] writes `surfnav place`'s
+//! `reach.csv`.
 //!
 //! Every file is written whole or not at all: its bytes are produced in memory, written to a temporary
 //! name in the same directory and renamed into place, so an interrupted or failed report never leaves a
@@ -21,6 +22,7 @@
 mod atomic;
 mod csvlog;
 mod figures;
+mod reach;
 pub mod replay;
 mod scene;
 mod series;
@@ -36,6 +38,7 @@ use thiserror::Error;
 
 use crate::simulation::log::{LogRecord, Summary, WorldGeometry};
 
+pub use reach::write_reach_csv;
 pub use table::summary_table;
 
 /// Why a report could not be written. Each message is one line naming the file (or directory) at fault.

@@ -33,17 +33,17 @@ pub(super) fn build(file: ScenarioFile, dir: Option<&Path>) -> Result<Scenario, 
 
 /// Everything of the scenario but the arm's configurations: the file's sections, checked, in the base
 /// frame.
-struct Read {
-    robot: Robot,
+pub(super) struct Read {
+    pub(super) robot: Robot,
     robot_file: String,
-    arm: SerialArm<NQ>,
+    pub(super) arm: SerialArm<NQ>,
     sensors: Sensors<NQ>,
     disturbances: Disturbances,
-    base: IsometryMatrix3<f64>,
-    geometry: Geometry,
-    force: ForceAndBelt,
+    pub(super) base: IsometryMatrix3<f64>,
+    pub(super) geometry: Geometry,
+    pub(super) force: ForceAndBelt,
     navigation: NavigationValues,
-    targets: Targets,
+    pub(super) targets: Targets,
     tracking: Option<Tracking>,
     scene: NavScene,
     params: NavParams,
@@ -52,7 +52,7 @@ struct Read {
 }
 
 /// The file's sections in order, each checked and transformed to the base frame.
-fn read(file: &ScenarioFile, dir: Option<&Path>) -> Result<Read, ScenarioError> {
+pub(super) fn read(file: &ScenarioFile, dir: Option<&Path>) -> Result<Read, ScenarioError> {
     check_name(&file.name)?;
     let (robot, arm, robot_file) = placement::robot(&file.robot, dir)?;
     let sensors = disturbance::sensors(&file.sensors, arm.limits())?;

@@ -61,6 +61,7 @@ mod orientation;
 mod path_margins;
 mod placement;
 mod rates;
+mod reach;
 mod real_loop;
 mod start;
 mod targets;
@@ -77,6 +78,7 @@ pub use disturbance::{
 pub use geometry::{DrawnEllipsoid, WorldGeometry};
 pub use orientation::{Orientation, OrientationFile, angle_between, rpy_of};
 pub use placement::EMBEDDED_ROBOT;
+pub use reach::{PointStatus, Reach, ReachPoint, reach};
 pub use real_loop::{LostMeasurements, MAX_DELAY_PERIODS, RealLoop};
 
 use std::path::{Path, PathBuf};

@@ -13,6 +13,7 @@ mod support {
 }
 
 mod cli_model;
+mod cli_place;
 mod cli_replay;
 mod cli_run;
 mod cli_sweep;
