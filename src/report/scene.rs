@@ -1,5 +1,6 @@
 //! The 3-D scene (the paper's Figs. 5–6): the surface and the obstacles as wireframes, the bad regions as
-//! red spheres, the end-effector path coloured by mode, the tracking reference and the two targets.
+//! red spheres, the end-effector path coloured by mode, the tracking reference, the two targets and the arm
+//! (its chain of joints) at the start and at the end.
 
 use std::f64::consts::PI;
 
@@ -19,6 +20,11 @@ use crate::simulation::log::{DrawnEllipsoid, LogRecord, LoggedMode, WorldGeometr
 
 /// A point in the world frame.
 type Point = [f64; 3];
+
+/// The arm's colours at the start and at the end of the run.
+const ARM_START: RGBColor = RGBColor(175, 175, 175);
+/// See [`ARM_START`].
+const ARM_END: RGBColor = RGBColor(70, 70, 70);
 
 /// A polyline in the world frame.
 type Polyline = Vec<Point>;
@@ -145,6 +151,8 @@ pub(super) struct Scene {
     /// The path, in stretches of one mode each (each stretch starts where the previous ended).
     path: Vec<(LoggedMode, Polyline)>,
     reference: Vec<Polyline>,
+    /// The arm's chains (label, clipped pieces), start first.
+    arm: Vec<(String, Vec<Polyline>)>,
     /// Marked points: the start and the targets p_d1, p_d2.
     marks: Vec<(String, Point)>,
     note: Option<String>,
@@ -190,6 +198,7 @@ struct Content {
     bad_regions: Vec<(Point, f64)>,
     path: Vec<(LoggedMode, Polyline)>,
     reference: Vec<Polyline>,
+    arm: Vec<(String, Polyline)>,
     marks: Vec<(String, Point)>,
     note: Option<String>,
 }
@@ -218,6 +227,16 @@ impl Content {
                 .map(|r| r.reference),
             stride(records.len()),
         );
+        let arm = geometry
+            .arm
+            .iter()
+            .map(|(label, chain)| {
+                (
+                    label.clone(),
+                    chain.iter().map(|p| [p.x, p.y, p.z]).collect(),
+                )
+            })
+            .collect();
         let marks = marks(records);
         let note = records
             .is_empty()
@@ -229,6 +248,7 @@ impl Content {
             bad_regions,
             path,
             reference,
+            arm,
             marks,
             note,
         }
@@ -242,6 +262,7 @@ impl Content {
             .chain(&self.obstacles)
             .chain(self.path.iter().map(|(_, line)| line))
             .chain(&self.reference)
+            .chain(self.arm.iter().map(|(_, chain)| chain))
             .flatten()
             .copied()
             .chain(self.marks.iter().map(|m| m.1))
@@ -296,6 +317,11 @@ impl Content {
                 .flat_map(|(mode, l)| bounds.clip(l).into_iter().map(move |piece| (*mode, piece)))
                 .collect(),
             reference: self.reference.iter().flat_map(|l| bounds.clip(l)).collect(),
+            arm: self
+                .arm
+                .iter()
+                .map(|(label, chain)| (label.clone(), bounds.clip(chain)))
+                .collect(),
             marks: self
                 .marks
                 .iter()
@@ -419,6 +445,7 @@ impl Figure for Scene {
         draw_axes(&mut chart, lo, hi)?;
         self.draw_wireframes(&mut chart)?;
         self.draw_bad_regions(&mut chart)?;
+        self.draw_arm(&mut chart)?;
         self.draw_path(&mut chart)?;
         self.draw_marks(&mut chart)?;
         if let Some(note) = &self.note {
@@ -577,6 +604,35 @@ impl Scene {
                 drawn.label("tracking reference").legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], style.stroke_width(3))
                 });
+            }
+        }
+        Ok(())
+    }
+
+    /// The arm's chains, the base to the end effector through every joint frame's origin: light grey at
+    /// the start, dark grey at the end, a dot at each joint.
+    fn draw_arm<DB: DrawingBackend>(
+        &self,
+        chart: &mut SceneChart<'_, DB>,
+    ) -> Result<(), DrawError> {
+        for (k, (label, pieces)) in self.arm.iter().enumerate() {
+            let color = if k == 0 { ARM_START } else { ARM_END };
+            let mut first = true;
+            for piece in pieces {
+                let drawn = chart.draw_series(LineSeries::new(
+                    piece.iter().map(to_chart),
+                    color.stroke_width(4),
+                ))?;
+                if std::mem::take(&mut first) {
+                    drawn.label(label.clone()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(4))
+                    });
+                }
+                chart.draw_series(
+                    piece
+                        .iter()
+                        .map(|p| Circle::new(to_chart(p), 4, color.filled())),
+                )?;
             }
         }
         Ok(())

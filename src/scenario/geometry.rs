@@ -56,6 +56,7 @@ impl Geometry {
             obstacles: self.drawn_obstacles.clone(),
             bad_regions: self.drawn_regions.clone(),
             epsilon,
+            arm: Vec::new(),
         }
     }
 }
@@ -215,4 +216,7 @@ pub struct WorldGeometry {
     pub bad_regions: Vec<(Vector3<f64>, f64)>,
     /// The tracking tolerance ε, m (the band of the tracking-error figure).
     pub epsilon: f64,
+    /// The arm at moments of a run, each a label and its chain (the base, every joint frame's origin and
+    /// the end effector), m; empty until a run fills it in (the scenario's own has no run).
+    pub arm: Vec<(String, Vec<Vector3<f64>>)>,
 }

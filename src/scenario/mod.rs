@@ -347,6 +347,16 @@ impl Scenario {
         self.base.rotation * p + self.base.translation.vector
     }
 
+    /// The arm's chain at `q` in the world frame: the base, every joint frame's origin and the end effector
+    /// (what the scene figure draws of the arm).
+    pub fn chain_in_world(&self, q: &nalgebra::SVector<f64, NQ>) -> Vec<Vector3<f64>> {
+        std::iter::once(Vector3::zeros())
+            .chain(self.arm.frames(q).iter().map(|f| f.translation.vector))
+            .chain(std::iter::once(self.arm.end_effector(q).translation.vector))
+            .map(|p| self.point_to_world(&p))
+            .collect()
+    }
+
     /// Base → world for a rotation.
     pub fn rotation_to_world(&self, r: &Matrix3<f64>) -> Matrix3<f64> {
         self.base.rotation.matrix() * r

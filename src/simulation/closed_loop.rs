@@ -214,9 +214,9 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
             wall,
         );
         Run {
+            world: super::world_with_arm(&self.scenario, &self.records),
             records: self.records,
             summary,
-            world: self.scenario.world.clone(),
             events,
             monitor: self.monitor,
         }

@@ -248,9 +248,9 @@ impl<F: ControlFunctions<NQ, NP>> ExternalLoop<F> {
         );
         summary.collisions = collisions;
         Run {
+            world: super::world_with_arm(&self.scenario, &self.records),
             records: self.records,
             summary,
-            world: self.scenario.world.clone(),
             events,
             monitor: self.monitor,
         }

@@ -178,6 +178,25 @@ fn plant_model(scenario: &Scenario, error: &ModelError) -> Result<SerialArm<NQ>,
     SerialArm::new(&error.plant_robot(&scenario.robot))
 }
 
+/// The scenario's world geometry with the arm at the run's first and last record (the scene figure's arm).
+fn world_with_arm(
+    scenario: &Scenario,
+    records: &[LogRecord],
+) -> crate::simulation::log::WorldGeometry {
+    let mut world = scenario.world.clone();
+    let ends = [
+        ("arm at the start", records.first()),
+        ("arm at the end", records.last()),
+    ];
+    world.arm = ends
+        .into_iter()
+        .filter_map(|(label, r)| {
+            r.map(|r| (label.to_owned(), scenario.chain_in_world(&r.q.into())))
+        })
+        .collect();
+    world
+}
+
 /// The closed loop on the plant model `dynamics`: set up, run period by period until the stop rule ends it,
 /// and gather the records and the summary.
 fn run_on<F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>>(

@@ -49,6 +49,23 @@ fn geometry() -> WorldGeometry {
             (Vector3::new(-0.25, -0.15, -0.14), 0.04),
         ],
         epsilon: 0.01,
+        // An arm of three links from below the surface, drawn at the start and the end.
+        arm: ["arm at the start", "arm at the end"]
+            .into_iter()
+            .zip([0.3, -0.3])
+            .map(|(label, y)| {
+                let chain = [
+                    [0.0, 0.0, -0.9],
+                    [0.0, 0.0, -0.5],
+                    [0.3, y, -0.5],
+                    [0.2, -0.15, -0.2],
+                ];
+                (
+                    label.to_owned(),
+                    chain.iter().map(|p| Vector3::from(*p)).collect(),
+                )
+            })
+            .collect(),
     }
 }
 
@@ -388,8 +405,17 @@ fn a_report_has_every_file_and_each_is_readable() {
         "path (approach)",
         "p_d2",
         "start",
+        "arm at the start",
+        "arm at the end",
     ] {
         assert!(scene.contains(label), "scene_3d.svg lacks {label}");
+    }
+    // The arm's chains in their colours (the start's light grey, the end's dark grey).
+    for colour in ["#AFAFAF", "#464646"] {
+        assert!(
+            scene.contains(colour),
+            "scene_3d.svg has no arm in {colour}"
+        );
     }
     assert!(svg("scene_3d_surface").contains("bad regions"));
 }
