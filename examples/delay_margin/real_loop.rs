@@ -37,7 +37,7 @@ pub(crate) fn section(n: u64) -> Result<String, String> {
          | scenario | outcome | tracking force RMS (N) | bound (N) | smallest clearance (mm) | \
          torque-saturated periods | max torque rate (N·m/s) | bad-region entries | collision steps |\n\
          |---|---|---|---|---|---|---|---|---|\n",
-        set::OBSERVER_GAIN
+        set::observer_gain()
     );
     for (name, bound) in SCENARIOS {
         let scenario = scenario(name)?;

@@ -2,46 +2,63 @@
 //! last section (`examples/delay_margin/real_loop.rs` includes this file): the plant's loop — a
 //! measurement delay, joint damping 0.1 N·m·s/rad, Coulomb friction of 2 % of each joint's tau_max, the
 //! motor armature 20 % above the model's, the noise of `tests/scenarios/noise/noise.toml` — and the
-//! controller's keys for it.
+//! controller's keys for it. The values are `scenarios/real_loop/`'s, which the MuJoCo report reads too.
 
 use std::path::Path;
 
 use surfnav::scenario::Scenario;
 
+/// The plant's side of the real loop, with its 1 ms delay (`scenarios/real_loop/plant.toml`).
+const PLANT: &str = include_str!("../../../scenarios/real_loop/plant.toml");
+/// The controller's keys, told 1 ms (`scenarios/real_loop/control.toml`).
+const CONTROL: &str = include_str!("../../../scenarios/real_loop/control.toml");
+
+/// `text` with its one line `line` replaced by `by` (a fragment's own value, changed for one test).
+fn with_line(text: &str, line: &str, by: &str) -> String {
+    assert_eq!(
+        text.lines().filter(|l| *l == line).count(),
+        1,
+        "the fragment has no single line {line:?}"
+    );
+    text.lines()
+        .map(|l| if l == line { by } else { l })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
 /// The plant's real loop without noise, with the measurement delay `delay_s` (s) and `extra` (more
 /// `[disturbances]` sections, or nothing).
 pub(crate) fn real_loop(delay_s: f64, extra: &str) -> String {
-    format!(
-        "\n[disturbances]\nmeasurement_delay_s = {delay_s}\n\
-         [disturbances.friction]\nviscous_nm_s_rad = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]\n\
-         coulomb_tau_max_fraction = 0.02\n\
-         [disturbances.model_error]\narmature_fraction = [0.2, 0.2, 0.2, 0.2, 0.2, 0.2]\n{extra}\n"
-    )
+    let plant = with_line(
+        PLANT,
+        "measurement_delay_s = 0.001",
+        &format!("measurement_delay_s = {delay_s}"),
+    );
+    format!("\n{plant}{extra}\n")
 }
 
-/// The wrench noise of `tests/scenarios/noise/noise.toml` (0.2 N on each force component), with its
+/// The wrench noise of `scenarios/real_loop/wrench_noise.toml` (0.2 N on each force component), with its
 /// convergence filter.
-pub(crate) const WRENCH_NOISE: &str = "[disturbances.noise]\nseed = 1\nq_rad = 0.0\nqd_rad_s = 0.0\n\
-                                force_n = 0.2\nmoment_nm = 0.0\n[sensors]\nconvergence_filter_s = 0.05\n";
+pub(crate) const WRENCH_NOISE: &str = include_str!("../../../scenarios/real_loop/wrench_noise.toml");
 
 /// The whole noise of `tests/scenarios/noise/noise.toml`: the wrench's and 1 mrad, 10 mrad/s on the joints.
 #[allow(dead_code)] // the tests' alone
 pub(crate) const FULL_NOISE: &str = "[disturbances.noise]\nseed = 1\nq_rad = 1e-3\nqd_rad_s = 1e-2\n\
                               force_n = 0.2\nmoment_nm = 0.0\n[sensors]\nconvergence_filter_s = 0.05\n";
 
-/// K_O of the momentum observer, 1/s. It must undo Coulomb friction of 2 % of tau_max in mode Φ, where
-/// the field's torque near the belt is of that size and reverses (docs/navigation.md, "Momentum
-/// observer", has the sweeps that chose it).
-pub(crate) const OBSERVER_GAIN: f64 = 100.0;
+/// K_O of the momentum observer, 1/s, as `scenarios/real_loop/control.toml` sets it.
+#[allow(dead_code)] // DELAY.md's alone
+pub(crate) fn observer_gain() -> f64 {
+    let keys: toml::Table = toml::from_str(CONTROL).expect("control.toml is TOML");
+    keys["observer_gain"].as_float().expect("observer_gain is a number")
+}
 
-/// The controller's keys for the real loop: told `told_s` of delay, libfranka's torque-rate limit of
-/// 1000 N·m/s, the momentum observer ([`OBSERVER_GAIN`]: joint friction and the armature's error), F^d
-/// fed forward for the measured normal force (the sensor's noise kept out of the torque), and `extra`.
+/// The controller's keys for the real loop (`scenarios/real_loop/control.toml`: the momentum observer,
+/// libfranka's torque-rate limit of 1000 N·m/s, F^d fed forward), told `told_s` of delay, and `extra`.
 pub(crate) fn told(told_s: f64, extra: &str) -> String {
-    format!(
-        "delay_s = {told_s}\nobserver_gain = {OBSERVER_GAIN:.1}\ntorque_rate_limit_nm_s = 1000.0\n\
-         desired_force_feedforward = true\n{extra}"
-    )
+    let control = with_line(CONTROL, "delay_s = 0.001", &format!("delay_s = {told_s}"));
+    format!("{control}{extra}")
 }
 
 /// `scenarios/<name>` with the `[control]` keys `control` and the sections `disturbances`; the first
