@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use surfnav::report::write_reach_csv;
+use surfnav::robot::ik::BranchCriteria;
 use surfnav::scenario::{PAPER_TOML, PointStatus, Reach, ReachPoint, reach};
 
 #[derive(Debug, Args)]
@@ -136,11 +137,14 @@ fn print_table(r: &Reach, name: &str) -> Result<()> {
         "surface    {} points on g′, {candidates} outside obstacles and bad regions (the tool along −N)",
         r.points.len()
     )?;
+    let criteria = BranchCriteria::default();
     writeln!(
         out,
-        "reachable  {reachable} of {candidates} ({:.1} %): a solution {}",
+        "reachable  {reachable} of {candidates} ({:.1} %): a solution {} rad from every joint limit, \
+         σ_min ≥ {}, the arm clear",
         share(reachable),
-        "with 0.2 rad from every joint limit, σ_min ≥ 0.02 and the arm clear"
+        criteria.limit_margin,
+        criteria.sigma_min
     )?;
     for (cell, k) in &by_cell {
         writeln!(out, "  in cell {cell}  {k} ({:.1} %)", share(*k))?;

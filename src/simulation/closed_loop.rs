@@ -214,7 +214,7 @@ impl<'s, F: ControlFunctions<NQ, NP>, D: PlantDynamics<NQ>> ClosedLoop<'s, F, D>
             wall,
         );
         Run {
-            world: super::world_with_arm(&self.scenario, &self.records),
+            world: super::world_with_arm(self.scenario, &self.records),
             records: self.records,
             summary,
             events,

@@ -40,7 +40,8 @@ pub(crate) fn real_loop(delay_s: f64, extra: &str) -> String {
 
 /// The wrench noise of `scenarios/real_loop/wrench_noise.toml` (0.2 N on each force component), with its
 /// convergence filter.
-pub(crate) const WRENCH_NOISE: &str = include_str!("../../../scenarios/real_loop/wrench_noise.toml");
+pub(crate) const WRENCH_NOISE: &str =
+    include_str!("../../../scenarios/real_loop/wrench_noise.toml");
 
 /// The whole noise of `tests/scenarios/noise/noise.toml`: the wrench's and 1 mrad, 10 mrad/s on the joints.
 #[allow(dead_code)] // the tests' alone
@@ -51,7 +52,9 @@ pub(crate) const FULL_NOISE: &str = "[disturbances.noise]\nseed = 1\nq_rad = 1e-
 #[allow(dead_code)] // DELAY.md's alone
 pub(crate) fn observer_gain() -> f64 {
     let keys: toml::Table = toml::from_str(CONTROL).expect("control.toml is TOML");
-    keys["observer_gain"].as_float().expect("observer_gain is a number")
+    keys["observer_gain"]
+        .as_float()
+        .expect("observer_gain is a number")
 }
 
 /// The controller's keys for the real loop (`scenarios/real_loop/control.toml`: the momentum observer,
