@@ -18,8 +18,7 @@ pub(crate) struct PlaceArgs {
     /// The base's position in the world frame, m, written x,y,z [default: the scenario's].
     #[arg(long, allow_hyphen_values = true)]
     base_position: Option<String>,
-    /// The base's roll, pitch and yaw in the world frame, rad, written r,p,y [default: the scenario's, or
-    /// zeros with --base-position].
+    /// The base's roll, pitch and yaw in the world frame, rad, written r,p,y [default: the scenario's].
     #[arg(long, allow_hyphen_values = true)]
     base_rpy: Option<String>,
     /// Points spread over the surface.
@@ -41,42 +40,22 @@ pub(crate) fn run(args: &PlaceArgs) -> Result<()> {
         ),
         None => (PAPER_TOML.to_owned(), None),
     };
-    let base = match (&args.base_position, &args.base_rpy) {
-        (None, None) => None,
-        (position, rpy) => {
-            let file: toml::Table =
-                toml::from_str(&text).context("reading the scenario's [robot]")?;
-            let from_file = |key: &str| -> [f64; 3] {
-                let value = file.get("robot").and_then(|r| r.get(key));
-                let numbers = value.and_then(|v| v.as_array()).map(|a| {
-                    a.iter()
-                        .filter_map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
-                        .collect::<Vec<f64>>()
-                });
-                match numbers.as_deref() {
-                    Some(&[a, b, c]) => [a, b, c],
-                    _ => [0.0; 3],
-                }
-            };
-            Some((
-                match position {
-                    Some(text) => three("--base-position", text)?,
-                    None => from_file("base_position"),
-                },
-                match rpy {
-                    Some(text) => three("--base-rpy", text)?,
-                    None => from_file("base_rpy"),
-                },
-            ))
-        }
-    };
-    let report = reach(&text, dir.as_deref(), base, args.n)?;
-    let name = scenario_name(&text);
+    let base_position = args
+        .base_position
+        .as_deref()
+        .map(|text| three("--base-position", text))
+        .transpose()?;
+    let base_rpy = args
+        .base_rpy
+        .as_deref()
+        .map(|text| three("--base-rpy", text))
+        .transpose()?;
+    let report = reach(&text, dir.as_deref(), base_position, base_rpy, args.n)?;
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(format!("{name}-place")));
-    print_table(&report, &name)?;
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-place", report.name)));
+    print_table(&report)?;
     let written = write_reach_csv(&out, &report)?;
     writeln!(std::io::stdout().lock(), "wrote {}", written.display())?;
     Ok(())
@@ -101,16 +80,8 @@ fn three(flag: &str, text: &str) -> Result<[f64; 3]> {
     Ok(out)
 }
 
-/// The scenario's `name` (already checked by the reach).
-fn scenario_name(text: &str) -> String {
-    toml::from_str::<toml::Table>(text)
-        .ok()
-        .and_then(|t| t.get("name").and_then(|n| n.as_str()).map(str::to_owned))
-        .unwrap_or_else(|| "scenario".to_owned())
-}
-
 /// The table `surfnav place` prints.
-fn print_table(r: &Reach, name: &str) -> Result<()> {
+fn print_table(r: &Reach) -> Result<()> {
     let mut out = std::io::stdout().lock();
     let count = |f: &dyn Fn(&ReachPoint) -> bool| r.points.iter().filter(|p| f(p)).count();
     let candidates =
@@ -127,7 +98,7 @@ fn print_table(r: &Reach, name: &str) -> Result<()> {
     }
     let [x, y, z] = r.base_position;
     let [roll, pitch, yaw] = r.base_rpy;
-    writeln!(out, "scenario   {name}, robot {}", r.robot)?;
+    writeln!(out, "scenario   {}, robot {}", r.name, r.robot)?;
     writeln!(
         out,
         "base       position [{x}, {y}, {z}] m, rpy [{roll}, {pitch}, {yaw}] rad (world frame)"

@@ -69,6 +69,8 @@ pub struct ReachPoint {
 /// The surface from one base placement.
 #[derive(Debug, Clone)]
 pub struct Reach {
+    /// The scenario's name.
+    pub name: String,
     /// The robot file's name.
     pub robot: String,
     /// The base, world frame: position (m) and roll, pitch, yaw (rad).
@@ -81,17 +83,20 @@ pub struct Reach {
     pub surface_target: ReachPoint,
 }
 
-/// [`Reach`] of the scenario `text` (a relative robot file taken from `dir`) with `n` points, its base
-/// replaced by `base` (position, roll-pitch-yaw) when given.
+/// [`Reach`] of the scenario `text` (a relative robot file taken from `dir`) with `n` points, its base's
+/// position and roll-pitch-yaw replaced by `base_position` and `base_rpy` where given.
 pub fn reach(
     text: &str,
     dir: Option<&Path>,
-    base: Option<([f64; 3], [f64; 3])>,
+    base_position: Option<[f64; 3]>,
+    base_rpy: Option<[f64; 3]>,
     n: usize,
 ) -> Result<Reach, ScenarioError> {
     let mut file: ScenarioFile = validate::from_toml(text)?;
-    if let Some((position, rpy)) = base {
+    if let Some(position) = base_position {
         file.robot.base_position = position;
+    }
+    if let Some(rpy) = base_rpy {
         file.robot.base_rpy = rpy;
     }
     let read = build::read(&file, dir)?;
@@ -134,6 +139,7 @@ pub fn reach(
         .normal_at(&target.position)
         .unwrap_or_else(Vector3::z);
     Ok(Reach {
+        name: file.name.clone(),
         robot: read.robot.name.clone(),
         base_position: file.robot.base_position,
         base_rpy: file.robot.base_rpy,
