@@ -111,17 +111,14 @@ def test_each_robots_navigation_gradient_equals_finite_differences(name):
     scenario = surfnav.Scenario(ROOT / "scenarios" / f"{name}_melon.toml")
     params, q0 = scenario.params, scenario.q0
     zero = np.zeros(6)
-    phi = lambda q: fn_phi(name, q, zero, params)
-    out = getattr(g, f"{name}_nav_approach")(q0, zero, zero, params)
+    nav = getattr(g, f"{name}_nav_approach")
+    phi = lambda q: nav(q, zero, zero, params)["phi"]
+    out = nav(q0, zero, zero, params)
     assert 0.0 < out["phi"] < 1.0
     step = 1e-6
     fd = np.array([(phi(q0 + step * e) - phi(q0 - step * e)) / (2 * step) for e in np.eye(6)])
     np.testing.assert_allclose(out["grad"], fd, rtol=1e-5, atol=1e-9)
     np.testing.assert_allclose(out["f"], -params[g.ROBOTS[name]["params"]["gain_approach"]][0] * out["grad"], atol=1e-12)
-
-
-def fn_phi(name, q, qd, params):
-    return getattr(g, f"{name}_nav_approach")(q, qd, qd, params)["phi"]
 
 
 @pytest.mark.parametrize("name", sorted(SIGNATURES))

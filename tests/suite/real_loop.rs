@@ -10,7 +10,7 @@ use surfnav::scenario::Scenario;
 use surfnav::simulation::{self, Run};
 use surfnav::sweep::Outcome;
 
-use crate::support::real_loop_set::{self as set, FULL_NOISE, WRENCH_NOISE, real_loop, told};
+use crate::support::real_loop_set::{self as set, WRENCH_NOISE, full_noise, real_loop, told};
 
 /// `scenarios/<name>` on a real loop ([`set::variant`]).
 fn variant(name: &str, control: &str, disturbances: &str) -> Scenario {
@@ -127,7 +127,7 @@ fn the_paper_with_the_whole_noise_completes_and_stays_safe() {
     // With the joints' noise as well (1 mrad: half a millimetre at the tool) the paper's task completes,
     // safe and unsaturated, through the state estimate (control.estimate_gain); its force RMS is not held
     // to the bound, which asks for the wrench noise only.
-    let disturbances = format!("{}{FULL_NOISE}", real_loop(1e-3, ""));
+    let disturbances = format!("{}{}", real_loop(1e-3, ""), full_noise());
     let scenario = variant(
         "paper.toml",
         &told(1e-3, "estimate_gain = 0.1"),

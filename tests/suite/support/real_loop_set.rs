@@ -43,10 +43,13 @@ pub(crate) fn real_loop(delay_s: f64, extra: &str) -> String {
 pub(crate) const WRENCH_NOISE: &str =
     include_str!("../../../scenarios/real_loop/wrench_noise.toml");
 
-/// The whole noise of `tests/scenarios/noise/noise.toml`: the wrench's and 1 mrad, 10 mrad/s on the joints.
+/// The whole noise of `tests/scenarios/noise/noise.toml`: [`WRENCH_NOISE`] and 1 mrad, 10 mrad/s on the
+/// joints.
 #[allow(dead_code)] // the tests' alone
-pub(crate) const FULL_NOISE: &str = "[disturbances.noise]\nseed = 1\nq_rad = 1e-3\nqd_rad_s = 1e-2\n\
-                              force_n = 0.2\nmoment_nm = 0.0\n[sensors]\nconvergence_filter_s = 0.05\n";
+pub(crate) fn full_noise() -> String {
+    let joints = with_line(WRENCH_NOISE, "q_rad = 0.0", "q_rad = 1e-3");
+    with_line(&joints, "qd_rad_s = 0.0", "qd_rad_s = 1e-2")
+}
 
 /// K_O of the momentum observer, 1/s, as `scenarios/real_loop/control.toml` sets it.
 #[allow(dead_code)] // DELAY.md's alone
